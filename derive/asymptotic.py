@@ -1,0 +1,138 @@
+"""Section 3.2.2-3.2.3: the asymptotic bifurcation condition (Eq. 16-20) and the
+asymptotic symmetric solution and mean speed (Eq. 21-27).
+
+Scaling (Section 3.2.2): gamma ~ eps^2, beta ~ eps, omega ~ eps^(-1/2).  The paper's
+truncation of Eq. 12 to Eq. 16 and Eq. 19 is reproduced exactly when, in addition,
+a1 ~ eps^0 and b1 ~ eps^1 (b1 = -2 gamma / beta at the bifurcation, Eq. 13) and every
+term of order higher than eps^1 is dropped; ``PAPER_SCALING`` holds these exponents.
+"""
+import functools
+
+import sympy as sp
+
+from .expansion import taylor_trig
+from .harmonic import bifurcation_b1, fourier_coefficients, harmonic_balance
+from .nondim import dimensionless_rhs
+from .reduction import small_phi_system
+from .symbols import (beta, c1, d1, gamma, harmonic_unknowns, omega, phi, phi_dot, t,
+                      theta, vartheta)
+
+a0, a1, b1 = harmonic_unknowns(1)
+PAPER_SCALING = {gamma: 2, beta: 1, omega: sp.Rational(-1, 2), a1: 0, b1: 1}
+
+
+def truncate(expr, scaling=None, keep=1):
+    """Keep the terms of ``expr`` of order eps^p with p <= keep under ``scaling``."""
+    scaling = PAPER_SCALING if scaling is None else scaling
+    terms = sp.Add.make_args(sp.expand(expr))
+    kept = []
+    for term in terms:
+        power = sum(sp.degree(term, s) * p if term.has(s) else 0 for s, p in scaling.items())
+        if power <= keep:
+            kept.append(term)
+    return sp.Add(*kept)
+
+
+@functools.lru_cache(maxsize=None)
+def truncated_balance(center=sp.pi):
+    """Eq. 16 (M1) and Eq. 19 (N1) at a0 = 0, truncated under the paper's scaling."""
+    _, (M0, M1, N1) = harmonic_balance(1, 2, center)
+    return truncate(M1.subs(a0, 0)), truncate(N1.subs(a0, 0))
+
+
+def asymptotic_a1_roots():
+    """Eq. 17: the roots a1 of Eq. 16 with b1 = -2 gamma / beta (Eq. 13); (small, large)."""
+    M1, _ = truncated_balance()
+    qa, qb, qc = sp.Poly(M1.subs(b1, bifurcation_b1()), a1).all_coeffs()
+    disc = sp.factor(sp.expand(qb**2 - 4 * qa * qc))
+    return ((-qb - sp.sqrt(disc)) / (2 * qa), (-qb + sp.sqrt(disc)) / (2 * qa))
+
+
+def a1_squared():
+    """Eq. 18: Eq. 16 solved for a1^2."""
+    M1, _ = truncated_balance()
+    A2 = sp.Symbol("A2")
+    (sol,) = sp.solve(M1.subs(a1**2, A2), A2)
+    return sp.factor(sol)
+
+
+def asymptotic_bifurcation_condition(root=0):
+    """Eq. 20: Eq. 19 with a1^2 from Eq. 18, a1 from Eq. 17 (``root`` 0: small) and b1 from Eq. 13.
+
+    The printed form is the same expression multiplied by -1.
+    """
+    _, N1 = truncated_balance()
+    A2 = sp.Symbol("A2")
+    e = sp.expand(N1.subs(a1**2, A2)).subs(A2, a1_squared())
+    e = e.subs(b1, bifurcation_b1()).subs(a1, asymptotic_a1_roots()[root])
+    return sp.expand(e)
+
+
+@functools.lru_cache(maxsize=None)
+def asymptotic_symmetric_solution(center=sp.pi):
+    """Eq. 21: (a1, b1) of the symmetric solution solving the truncated Eq. 16 and Eq. 19.
+
+    Eliminating a1^2 between them gives b1 linear in a1; the root of the remaining
+    quadratic that vanishes with beta is taken.
+    """
+    M1, N1 = truncated_balance(center)
+    A2 = sp.Symbol("A2")
+    (a1sq,) = sp.solve(M1.subs(a1**2, A2), A2)
+    (b1_of_a1,) = sp.solve(N1.subs(a1**2, A2).subs(A2, a1sq), b1)
+    quad = sp.Poly(sp.numer(sp.together(M1.subs(b1, b1_of_a1))), a1)
+    qa, qb, qc = quad.all_coeffs()
+    disc = sp.factor(sp.expand(qb**2 - 4 * qa * qc))
+    roots = [(-qb + s * sp.sqrt(disc)) / (2 * qa) for s in (1, -1)]
+    test = {beta: sp.Rational(1, 1000), omega: 3, gamma: 0}
+    a1_sol = min(roots, key=lambda r: abs(complex(r.subs(test).evalf())))
+    return sp.simplify(a1_sol), sp.simplify(b1_of_a1.subs(a1, a1_sol))
+
+
+def phi_equation_expanded(center=sp.pi, order=2):
+    """Eq. 23: the second row of Eq. 5 with sin, cos of theta expanded about ``center``.
+
+    Returned as phidot - rhs, to be zero; theta enters through theta - center.
+    """
+    th = vartheta
+    s, c = taylor_trig(center, order, th)
+    phidot = small_phi_system()[1].subs({sp.sin(theta): s, sp.cos(theta): c})
+    return phi_dot - sp.expand(phidot)
+
+
+def phi_harmonic_coefficients(center=sp.pi):
+    """Eq. 24: phi = c1 cos + d1 sin (Eq. 22) balanced in Eq. 23 with vartheta = a1 cos + b1 sin."""
+    th = vartheta
+    theta_t = a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t)
+    phi_t = c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t)
+    e = phi_equation_expanded(center).subs({phi_dot: sp.diff(phi_t, t),
+                                            th: theta_t, phi: phi_t})
+    _, (cos1,), (sin1,) = fourier_coefficients(e, 1)
+    sol = sp.solve([cos1, sin1], [c1, d1], dict=True)[0]
+    return sp.factor(sol[c1]), sp.factor(sol[d1])
+
+
+def xdot_linearised(center=sp.pi):
+    """Eq. 26: Eq. 25 with each trig function of theta, phi replaced by its first-order
+    Taylor polynomial about (center, 0)."""
+    xdot = dimensionless_rhs()[2]
+    th = vartheta
+    s, c = taylor_trig(center, 1, th)
+    rep = {sp.sin(theta): s, sp.cos(theta): c, sp.sin(phi): phi, sp.cos(phi): 1}
+    return sp.expand(sp.expand_trig(xdot).subs(rep))
+
+
+def mean_speed(center=sp.pi):
+    """Eq. 27: the time mean of Eq. 26 with vartheta = a1 cos + b1 sin, phi = c1 cos + d1 sin."""
+    th = vartheta
+    e = xdot_linearised(center).subs({th: a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t),
+                                      phi: c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t)})
+    mean, _, _ = fourier_coefficients(e, 1)
+    return sp.expand(mean)
+
+
+def asymptotic_speed(center=sp.pi):
+    """V(beta, gamma, omega): Eq. 27 with Eq. 21 and Eq. 24 substituted."""
+    a1s, b1s = asymptotic_symmetric_solution(center)
+    c1s, d1s = phi_harmonic_coefficients(center)
+    sub = {a1: a1s, b1: b1s}
+    return mean_speed(center).subs({c1: c1s.subs(sub), d1: d1s.subs(sub)}).subs(sub)

@@ -1,0 +1,122 @@
+"""Errata: where the printed equations (derive/printed.py) and the derivation disagree.
+
+Each entry says what is printed, what the derivation gives, why, and which test shows
+it; ``corrected(key)`` returns the corrected form that the test checks against the
+derivation (the printed one is checked to differ).  The table in README.md and in
+docs/derivation.md is generated from ``ERRATA``.
+"""
+from dataclasses import dataclass
+
+import sympy as sp
+
+from . import printed as P
+from .symbols import Omega, b, beta, c, c_t, gamma, h, k, l, omega, phi, t, theta, vartheta
+
+
+@dataclass(frozen=True)
+class Erratum:
+    key: str
+    equation: str
+    printed: str
+    derived: str
+    why: str
+    test: str
+
+
+ERRATA = (
+    Erratum("eq3_vt", "Eq. 3, $v_t$",
+            r"$\cos\phi\,(bh\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
+            r"$\cos\phi\,(ch\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
+            "the static field enters through $c$, as in A11 and A12", "tests/test_errata.py::test_eq3"),
+    Erratum("eq3_vn", "Eq. 3, $v_n$",
+            r"$\cos^2\phi\,(c\sin\theta+\dots)$ and $\sin(t\omega)$",
+            r"$\cos^2\phi\,(ch\sin\theta+\dots)$ and $\sin(t\Omega)$",
+            "the torque is $h(b\\cos\\theta\\sin\\Omega t - c\\sin\\theta)$; Eq. 3 is dimensional",
+            "tests/test_errata.py::test_eq3"),
+    Erratum("eq3_thetadot", "Eq. 3, $\\dot\\theta$",
+            r"$(\sin^2\phi-19)(ch\sin\theta + kh\phi - \dots)$",
+            r"$(\sin^2\phi-19)(ch\sin\theta + k\phi - \dots)$",
+            "the spring torque is $-k\\phi$ (A6); $kh\\phi$ is not even a torque",
+            "tests/test_errata.py::test_eq3"),
+    Erratum("eq4_alpha", "Eq. 4, $\\dot\\theta$",
+            r"$\dots + 36\alpha\phi\cos\phi$, split over two rows",
+            r"$\dots + 36\phi\cos\phi$, one row",
+            "$\\alpha$ is defined nowhere; A12 made dimensionless gives 1",
+            "tests/test_errata.py::test_eq4_alpha"),
+    Erratum("eq11_labels", "Eq. 11",
+            r"$M_0 + \sum M_k \sin k\omega t + N_k\cos k\omega t$",
+            r"$M_0 + \sum M_k \cos k\omega t + N_k\sin k\omega t$",
+            "Eq. 12's $M_1$ holds $-a_1\\omega^2$, the $\\cos$ part of $\\ddot{\\tilde\\theta}$",
+            "tests/test_errata.py::test_eq11_labels"),
+    Erratum("eq20_root", "Eq. 20",
+            r"$32\omega(\sqrt{S}+8\omega) + 10\gamma(5\omega^2+144) = 0$",
+            r"$32\omega(8\omega-\sqrt{S}) + 10\gamma(5\omega^2+144) = 0$",
+            "the print takes the root $a_1=-2(\\sqrt S+8\\omega)/(15\\beta)$ of Eq. 17, which does not "
+            "vanish with the forcing; with it every term is positive and there is no transition. "
+            "The small root $a_1=2(\\sqrt S-8\\omega)/(15\\beta)$ gives the corrected form, whose "
+            "root agrees with Eq. 15",
+            "tests/test_errata.py::test_eq20_root"),
+    Erratum("eq23_phi", "Eq. 23",
+            r"$\ddot\phi + 6(\gamma(\pi-\theta) - 2\phi + \beta(-1+\tfrac12(\theta-\pi)^2)\sin\omega t) = 0$",
+            r"$\dot\phi + 6(\gamma(\pi-\theta) + 2\phi + \beta(1-\tfrac12(\theta-\pi)^2)\sin\omega t) = 0$",
+            "the second row of Eq. 5 is first order in $\\phi$; two signs are flipped. Eq. 24 "
+            "follows from the corrected form, not from the printed one",
+            "tests/test_errata.py::test_eq23"),
+    Erratum("eq27_gamma", "Eq. 27",
+            r"$V \approx -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2)$",
+            r"$V = -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2) "
+            r"+ \tfrac{3}{16}\gamma(a_1^2 + b_1^2 + a_1c_1 + b_1 d_1)$",
+            "the mean of Eq. 26 has $\\gamma$ terms that the print drops without saying so; "
+            "they are of higher order under the scaling of Section 3.2.2 only",
+            "tests/test_errata.py::test_eq27"),
+    Erratum("a2_shape", "A2",
+            r"$(\dot x,\dot y)^T = R_{3\times3}^T (v_t, v_n)^T$",
+            r"$(\dot x,\dot y)^T = R_{2\times2}^T (v_t, v_n)^T$",
+            "a 3x3 matrix cannot act on a 2-vector; its upper 2x2 block gives A13",
+            "tests/test_errata.py::test_a2_shape"),
+)
+
+#: slips in the text (references, captions) that no equation test can show
+TEXT_SLIPS = (
+    "Appendix A: 'Eq. (1) can be written in the matrix form' refers to the drag law, Eq. (2).",
+    "Fig. 3 caption: the asymptotic curve is 'obtained below in Eq. (19)'; it is Eq. (20).",
+    "Fig. 4 caption: '(a) and (c), omega = 2, gamma = 0.1' should read '(a) and (d)'.",
+    "Fig. 5 caption: the analytical speed is 'using Eq. (23)'; it is Eq. (27).",
+)
+
+
+def _G():
+    return c * h * sp.sin(theta) + k * phi - b * h * sp.cos(theta) * sp.sin(t * Omega)
+
+
+def corrected(key):
+    """The corrected form of an erratum, in the shape of the printed one."""
+    sin, cos = sp.sin, sp.cos
+    if key == "eq3_vt":
+        return -(3 * sin(phi) * (cos(phi) * _G() + 3 * k * phi) / (c_t * l**2 * (cos(phi)**2 - 9)))
+    if key == "eq3_vn":
+        return (6 * (cos(phi)**2 * _G() - (sin(phi)**2 + 5) * _G() + 4 * k * phi * cos(phi))
+                / (c_t * l**2 * (68 - 4 * cos(2 * phi))))
+    if key == "eq3_thetadot":
+        return ((3 * cos(phi)**2 * _G() - 3 * (sin(phi)**2 - 19) * _G() + 36 * k * phi * cos(phi))
+                / (c_t * l**3 * (cos(2 * phi) - 17)))
+    if key == "eq4_alpha":
+        return P.eq4()[0].subs(P.alpha, 1)
+    if key == "eq20_root":
+        return (32 * omega * (8 * omega - P._S()) + 10 * gamma * (5 * omega**2 + 144)) / (25 * beta)
+    if key == "eq23_phi":
+        return P.phi_dot_symbol + 6 * (gamma * (-vartheta) + 2 * phi
+                                       + beta * (1 - sp.Rational(1, 2) * vartheta**2) * sin(t * omega))
+    if key == "eq27_gamma":
+        a1, b1, c1, d1 = sp.symbols("a1 b1 c1 d1", real=True)
+        return P.eq27() + sp.Rational(3, 16) * gamma * (a1**2 + b1**2 + a1 * c1 + b1 * d1)
+    if key == "a2_shape":
+        return P.a2_rotation()[:2, :2]
+    raise KeyError(key)
+
+
+def markdown_table():
+    rows = ["| equation | as printed | as derived | why | test |", "|---|---|---|---|---|"]
+    for e in ERRATA:
+        rows.append(f"| {e.equation} | {e.printed} | {e.derived} | {e.why} | `{e.test}` |")
+    return "\n".join(rows)

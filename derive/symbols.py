@@ -1,0 +1,43 @@
+"""The symbols of the model, shared by every derivation step.
+
+Dimensional (Section 2, Appendix A): link length ``l``, tangential drag ``c_t``
+(``c_n = 2 c_t``, Eq. 2), spring stiffness ``k``, magnetisation ``h``, field
+``B = c x + b sin(Omega t) y`` (Eq. 1).  Dimensionless (Section 2):
+``beta = b h / k``, ``gamma = c h / k``, ``omega = Omega t_k``, ``t_k = c_t l^3 / k``.
+"""
+import sympy as sp
+
+# time and state
+t = sp.Symbol("t", real=True)
+theta, phi = sp.symbols("theta phi", real=True)
+x, y = sp.symbols("x y", real=True)
+
+# dimensional parameters (Eq. 1, 2, A3-A6)
+l, c_t, k, h, b, c, Omega = sp.symbols("l c_t k h b c Omega", positive=True)
+
+# dimensionless parameters (Section 2)
+beta, gamma = sp.symbols("beta gamma", real=True)
+omega = sp.Symbol("omega", positive=True)
+PARAMS = (beta, gamma, omega)
+
+# body velocities in the head frame (A1)
+v_t, v_n = sp.symbols("v_t v_n", real=True)
+theta_dot, phi_dot = sp.symbols("thetadot phidot", real=True)
+
+# theta-only equation (Eq. 8) and its expansion (Eq. 9): deviation from the centre
+theta_ddot = sp.Symbol("thetaddot", real=True)
+vartheta = sp.Symbol("vartheta", real=True)            # \tilde\theta = theta - centre
+vartheta_dot, vartheta_ddot = sp.symbols("varthetadot varthetaddot", real=True)
+
+
+
+def harmonic_unknowns(n_harmonics):
+    """a0, a1, b1, ..., a_n, b_n of the truncated Fourier series (Eq. 10)."""
+    names = ["a0"]
+    for j in range(1, n_harmonics + 1):
+        names += [f"a{j}", f"b{j}"]
+    return tuple(sp.Symbol(n, real=True) for n in names)
+
+
+# harmonic-balance coefficients of phi (Eq. 22)
+c1, d1 = sp.symbols("c1 d1", real=True)

@@ -1,0 +1,96 @@
+"""What ``python -m derive`` writes into generated/: one entry per module."""
+import sympy as sp
+
+from . import asymptotic as As
+from . import harmonic as H
+from .codegen import Function
+from .nondim import dimensionless_rhs
+from .reduction import small_phi_system, theta_first_order_system
+from .symbols import (PARAMS, beta, gamma, harmonic_unknowns, omega, phi, t, theta,
+                      theta_dot)
+from .variational import rhs_jacobians
+
+STATE_ARGS = (t, theta, phi) + PARAMS
+
+
+def _model():
+    return [Function("rhs", STATE_ARGS, dimensionless_rhs(),
+                     "(thetadot, phidot, xdot, ydot) of Eq. 4 and Eq. 25 (derived, corrected).")]
+
+
+def _variational():
+    f, dz, dp = rhs_jacobians()
+    return [Function("rhs_variational", STATE_ARGS, tuple(f) + tuple(dz) + tuple(dp),
+                     "f (4), then d(thetadot, phidot, xdot)/d(theta, phi) row-major (6), then "
+                     "d(thetadot, phidot, xdot)/d(beta, gamma, omega) row-major (9).")]
+
+
+def _small_phi():
+    thd, thdd = theta_first_order_system()
+    return [Function("rhs_small_phi", STATE_ARGS, small_phi_system(),
+                     "(thetadot, phidot) of the small-phi system, Eq. 5."),
+            Function("rhs_theta_equation", (t, theta, theta_dot) + PARAMS, (thd, thdd),
+                     "(thetadot, thetaddot) of Eq. 8 as a first-order system.")]
+
+
+def _hb_functions(n):
+    u, res = H.harmonic_balance(n, 2)
+    res = sp.Matrix(res)
+    names = ", ".join(str(s) for s in u)
+    return [Function(f"hb{n}_residual", u + PARAMS, tuple(res),
+                     f"(M0, M1, N1{', M2, N2' if n > 1 else ''}) of the {n}-harmonic balance of "
+                     f"Eq. 9 about theta = pi (Eq. 12 for n = 1); unknowns ({names}); M_k is the "
+                     "cos part."),
+            Function(f"hb{n}_jacobian", u + PARAMS,
+                     tuple(res.jacobian(list(u))) + tuple(res.jacobian(list(PARAMS))),
+                     f"d(residual)/d({names}) row-major, then d(residual)/d(beta, gamma, omega) "
+                     "row-major.")]
+
+
+def _harmonic_balance():
+    _, a1, _ = harmonic_unknowns(1)
+    M1 = H.bifurcation_M1()
+    N1 = H.bifurcation_N1()
+    pair = sp.Matrix([M1, N1])
+    return (_hb_functions(1) + _hb_functions(2) + [
+        Function("bifurcation_residual", (a1,) + PARAMS,
+                 tuple(pair) + tuple(pair.jacobian([a1] + list(PARAMS))),
+                 "(M1, N1) at a0 = 0, b1 = -2 gamma / beta (Eq. 13-15), then their Jacobian with "
+                 "respect to (a1, beta, gamma, omega) row-major."),
+        Function("bifurcation_condition_eq15", PARAMS, (H.bifurcation_condition(),),
+                 "Eq. 15 with Eq. 13 and the small root of Eq. 14: zero at the first-harmonic "
+                 "pitchfork of the backward orbit.")])
+
+
+def _asymptotic():
+    cond = As.asymptotic_bifurcation_condition()
+    grad = tuple(sp.diff(cond, p) for p in PARAMS)
+    out = [Function("bifurcation_condition_eq20", PARAMS, (cond,) + grad,
+                    "Eq. 20 (corrected root, see errata) and its gradient in (beta, gamma, omega).")]
+    for name, center in (("backward", sp.pi), ("forward", sp.S.Zero)):
+        a1s, b1s = As.asymptotic_symmetric_solution(center)
+        c1s, d1s = As.phi_harmonic_coefficients(center)
+        a1, b1, c1, d1 = (harmonic_unknowns(1)[1], harmonic_unknowns(1)[2]) + sp.symbols(
+            "c1 d1", real=True)
+        sub = {a1: a1s, b1: b1s}
+        c1v, d1v = c1s.subs(sub), d1s.subs(sub)
+        V = As.mean_speed(center).subs({c1: c1v, d1: d1v}).subs(sub)
+        out.append(Function(f"asymptotic_speed_{name}", PARAMS, (a1s, b1s, c1v, d1v, V),
+                            f"(a1, b1, c1, d1, V) of the asymptotic {name} solution: Eq. 21, 24 "
+                            "and 27 (derived mean of Eq. 26)."))
+    return out
+
+
+#: module name -> (docstring, derive module it comes from, builder of its functions)
+TARGETS = {
+    "model": ("Full right-hand side of the two-link swimmer (Eq. 4, Eq. 25).",
+              "derive/nondim.py", _model),
+    "variational": ("Variational equations of the full model (monodromy and sensitivities).",
+                    "derive/variational.py", _variational),
+    "small_phi": ("The small-phi system (Eq. 5) and the theta equation (Eq. 8).",
+                  "derive/reduction.py", _small_phi),
+    "harmonic_balance": ("Harmonic-balance residuals and Jacobians (Eq. 12-15).",
+                         "derive/harmonic.py", _harmonic_balance),
+    "asymptotic": ("Asymptotic bifurcation condition and mean speed (Eq. 20-27).",
+                   "derive/asymptotic.py", _asymptotic),
+}

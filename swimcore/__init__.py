@@ -1,0 +1,1 @@
+"""swimcore: fast numerics for the two-link magnetic microswimmer, on the generated code."""

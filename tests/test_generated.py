@@ -1,0 +1,117 @@
+"""The generated numba code against the sympy expressions it came from, and the
+right-hand side against an independent numpy solve of the 4x4 system (A9)."""
+import importlib
+import subprocess
+import sys
+from pathlib import Path
+
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+
+from derive import __main__ as cli
+from derive.compare import DEFAULT_RANGES
+from derive.targets import TARGETS
+
+ROOT = Path(__file__).resolve().parents[1]
+RNG = np.random.default_rng(1)
+ALL = [(mod, fn) for mod, (_, _, build) in TARGETS.items() for fn in build()]
+
+
+def _point(args):
+    vals = []
+    for a in args:
+        lo, hi = DEFAULT_RANGES.get(a, (-1.0, 1.0))
+        vals.append(RNG.uniform(lo, hi))
+    return vals
+
+
+@pytest.mark.parametrize("mod,fn", ALL, ids=[f"{m}.{f.name}" for m, f in ALL])
+def test_generated_function_matches_sympy(mod, fn):
+    compiled = getattr(importlib.import_module(f"generated.{mod}"), fn.name)
+    reference = sp.lambdify(fn.args, list(fn.outputs), modules="mpmath")
+    for _ in range(5):
+        p = _point(fn.args)
+        got = np.array(compiled(*p), dtype=float)
+        with mpmath.workdps(30):
+            want = np.array([complex(v).real for v in reference(*p)], dtype=float)
+        assert got.shape == want.shape
+        np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-12)
+
+
+def _numpy_rhs(t, theta, phi, beta, gamma, omega):
+    """Independent evaluation: A assembled numerically from Eq. 2 and the link kinematics
+    (l = c_t = k = h = 1), solved with numpy, rotated by A2."""
+    s, c = np.sin(phi), np.cos(phi)
+    def resistance(tx, ty):
+        tvec, nvec = np.array([tx, ty]), np.array([-ty, tx])
+        R = np.zeros((3, 3))
+        R[:2, :2] = np.outer(tvec, tvec) + 2 * np.outer(nvec, nvec)
+        R[2, 2] = 2.0 / 12
+        return R
+    R1, R2 = resistance(1.0, 0.0), resistance(c, -s)
+    T1, E1 = np.eye(3), np.zeros(3)
+    T2 = np.array([[1, 0, -0.5 * s], [0, 1, -0.5 - 0.5 * c], [0, 0, 1]])
+    E2 = np.array([0.5 * s, 0.5 * c, -1.0])
+    A = np.zeros((4, 4))
+    A[:3, :3] = T1.T @ R1 @ T1 + T2.T @ R2 @ T2
+    A[:3, 3] = T2.T @ R2 @ E2
+    A[3, :3] = A[:3, 3]
+    A[3, 3] = E2 @ R2 @ E2
+    torque = beta * np.cos(theta) * np.sin(omega * t) - gamma * np.sin(theta)
+    v_t, v_n, th_dot, ph_dot = np.linalg.solve(A, [0.0, 0.0, torque, -phi])
+    ct, st = np.cos(theta), np.sin(theta)
+    return th_dot, ph_dot, ct * v_t - st * v_n, st * v_t + ct * v_n
+
+
+def test_rhs_matches_numpy_solve_of_A9():
+    from generated.model import rhs
+    for _ in range(200):
+        t, theta, phi = RNG.uniform(0, 10), RNG.uniform(-np.pi, np.pi), RNG.uniform(-2.5, 2.5)
+        beta, gamma, omega = RNG.uniform(0, 10), RNG.uniform(0, 2), RNG.uniform(0.1, 20)
+        got = np.array(rhs(t, theta, phi, beta, gamma, omega))
+        want = np.array(_numpy_rhs(t, theta, phi, beta, gamma, omega))
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+
+
+def test_variational_matches_finite_differences():
+    from generated.model import rhs
+    from generated.variational import rhs_variational
+    t, z, p = 0.7, np.array([2.5, 0.3]), np.array([1.1, 0.4, 2.5])
+    out = np.array(rhs_variational(t, *z, *p))
+    dz, dp = out[4:10].reshape(3, 2), out[10:19].reshape(3, 3)
+    h = 1e-6
+    for j in range(2):
+        e = np.eye(2)[j] * h
+        fd = (np.array(rhs(t, *(z + e), *p)) - np.array(rhs(t, *(z - e), *p)))[:3] / (2 * h)
+        np.testing.assert_allclose(dz[:, j], fd, rtol=1e-7, atol=1e-8)
+    for j in range(3):
+        e = np.eye(3)[j] * h
+        fd = (np.array(rhs(t, *z, *(p + e))) - np.array(rhs(t, *z, *(p - e))))[:3] / (2 * h)
+        np.testing.assert_allclose(dp[:, j], fd, rtol=1e-7, atol=1e-8)
+
+
+def test_generated_files_are_fresh_and_self_contained():
+    assert cli.main(["--check"]) == 0
+    for path in (ROOT / "generated").glob("*.py"):
+        text = path.read_text()
+        assert text.startswith("# This file was generated") or "do not edit it by hand" in text
+        assert "Source hash" in text
+        imports = {line.split()[1] for line in text.splitlines() if line.startswith("import ")}
+        assert imports <= {"math", "numba", "os"}, path
+        assert "from " not in "".join(l for l in text.splitlines() if l.startswith("from "))
+
+
+def test_check_names_stale_files(monkeypatch, capsys):
+    real = cli.render_all()
+    target = ROOT / "generated" / "model.py"
+    monkeypatch.setattr(cli, "render_all", lambda: {**real, target: real[target] + "# changed\n"})
+    assert cli.main(["--check"]) == 1
+    assert "generated/model.py" in capsys.readouterr().err
+
+
+def test_cli_rejects_unknown_option():
+    r = subprocess.run([sys.executable, "-m", "derive", "--frobnicate"], cwd=ROOT,
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "usage:" in r.stderr
