@@ -66,7 +66,7 @@ def _function_source(fn, printer):
                                    optimizations="basic", order="canonical")
     ops = sum(sp.count_ops(v) for _, v in replacements) + sum(sp.count_ops(e) for e in reduced)
     arg_names = ", ".join(str(a) for a in fn.args)
-    lines = ["@numba.njit(cache=True)", f"def {fn.name}({arg_names}):", f'    """{fn.doc}"""']
+    lines = ["@numba.njit(cache=True, error_model=\"numpy\")", f"def {fn.name}({arg_names}):", f'    """{fn.doc}"""']
     if replacements:
         lines.append("    # intermediate terms")
         lines += [f"    {s} = {printer.doprint(v)}" for s, v in replacements]

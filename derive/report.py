@@ -5,6 +5,7 @@ from . import asymptotic as As
 from . import expansion as Ex
 from . import harmonic as H
 from .errata import ERRATA, TEXT_SLIPS, markdown_table
+from .small_amplitude import small_amplitude_speed
 from .steps import STEPS
 
 TOL = 1e-20
@@ -60,7 +61,11 @@ def render_report():
               "first-harmonic balance cannot see:",
               _block(H.harmonic_balance(2, 2)[1][0]),
               "Asymptotic symmetric forward solution (Eq. 21 about $\\theta=0$), $(a_1, b_1)$:",
-              _block(As.asymptotic_symmetric_solution(sp.S.Zero)), ""]
+              _block(As.asymptotic_symmetric_solution(sp.S.Zero)),
+              "Small-amplitude forward speed (`derive/small_amplitude.py`): Eq. 4 linearised "
+              "about $(0, 0)$ at $O(\\beta)$, Eq. 25 to second order, averaged; "
+              "$V + O(\\beta^4)$ =",
+              _block(small_amplitude_speed()), ""]
     parts += ["## Errata", "", markdown_table(), "",
               "Slips in the text (not equations):", ""]
     parts += [f"- {s}" for s in TEXT_SLIPS]

@@ -6,6 +6,7 @@ from . import harmonic as H
 from .codegen import Function
 from .nondim import dimensionless_rhs
 from .reduction import small_phi_system, theta_first_order_system
+from .small_amplitude import small_amplitude_speed
 from .symbols import (PARAMS, beta, gamma, harmonic_unknowns, omega, phi, t, theta,
                       theta_dot)
 from .variational import rhs_jacobians
@@ -78,6 +79,9 @@ def _asymptotic():
         out.append(Function(f"asymptotic_speed_{name}", PARAMS, (a1s, b1s, c1v, d1v, V),
                             f"(a1, b1, c1, d1, V) of the asymptotic {name} solution: Eq. 21, 24 "
                             "and 27 (derived mean of Eq. 26)."))
+    out.append(Function("small_amplitude_speed_forward", PARAMS, (small_amplitude_speed(),),
+                        "V = beta^2 V2(gamma, omega) + O(beta^4) of the forward orbit "
+                        "(derive/small_amplitude.py)."))
     return out
 
 
@@ -91,6 +95,7 @@ TARGETS = {
                   "derive/reduction.py", _small_phi),
     "harmonic_balance": ("Harmonic-balance residuals and Jacobians (Eq. 12-15).",
                          "derive/harmonic.py", _harmonic_balance),
-    "asymptotic": ("Asymptotic bifurcation condition and mean speed (Eq. 20-27).",
-                   "derive/asymptotic.py", _asymptotic),
+    "asymptotic": ("Asymptotic bifurcation condition and mean speed (Eq. 20-27), and the "
+                   "small-amplitude forward speed.",
+                   "derive/asymptotic.py, derive/small_amplitude.py", _asymptotic),
 }

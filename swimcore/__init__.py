@@ -1,1 +1,13 @@
-"""swimcore: fast numerics for the two-link magnetic microswimmer, on the generated code."""
+"""swimcore: fast numerics for the two-link magnetic microswimmer, on the generated code.
+
+    import swimcore
+    p = swimcore.Params(beta=10, gamma=1, omega=10)
+    orbit = swimcore.find_orbit(p, branch="backward")
+    orbit.V, orbit.stable, orbit.multipliers, orbit.to_dict()
+"""
+from .orbits import Orbit, find_orbit, flow_map, stroboscopic_map, wrap_angle
+from .params import Params, Scales, from_physical
+from .simulate import Trajectory, simulate
+
+__all__ = ["Orbit", "Params", "Scales", "Trajectory", "find_orbit", "flow_map",
+           "from_physical", "simulate", "stroboscopic_map", "wrap_angle"]

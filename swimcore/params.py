@@ -1,0 +1,70 @@
+"""Dimensionless parameters (beta, gamma, omega) of Section 2 and their physical origin."""
+import math
+from dataclasses import dataclass
+
+
+def _finite(name, value):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class Params:
+    """beta = b h / k, gamma = c h / k, omega = Omega t_k (Section 2); omega > 0."""
+    beta: float
+    gamma: float
+    omega: float
+
+    def __post_init__(self):
+        for name in ("beta", "gamma", "omega"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+        if self.omega <= 0:
+            raise ValueError(f"omega must be > 0, got {self.omega!r}")
+
+    @property
+    def period(self):
+        """T = 2 pi / omega, in units of t_k."""
+        return 2 * math.pi / self.omega
+
+    def replace(self, **changes):
+        return Params(**{**self.as_dict(), **changes})
+
+    def as_dict(self):
+        return {"beta": self.beta, "gamma": self.gamma, "omega": self.omega}
+
+    def as_tuple(self):
+        return (self.beta, self.gamma, self.omega)
+
+
+@dataclass(frozen=True)
+class Scales:
+    """SI units of the dimensionless results: time t_k [s], length l [m], speed l / t_k [m/s]."""
+    time: float
+    length: float
+
+    @property
+    def speed(self):
+        return self.length / self.time
+
+
+def from_physical(l, c_t, k, h, b, c, Omega):
+    """Dimensionless parameters and scales from SI values (Section 2).
+
+    l link length [m], c_t tangential drag coefficient [N s / m^2], k spring stiffness
+    [N m / rad], h magnetisation [A m^2], b, c field amplitudes [T], Omega [rad/s].
+    Returns (Params, Scales); multiply a dimensionless speed by ``scales.speed``.
+    """
+    vals = {n: _finite(n, v) for n, v in dict(l=l, c_t=c_t, k=k, h=h, b=b, c=c,
+                                                Omega=Omega).items()}
+    for n in ("l", "c_t", "k", "Omega"):
+        if vals[n] <= 0:
+            raise ValueError(f"{n} must be > 0, got {vals[n]!r}")
+    t_k = vals["c_t"] * vals["l"] ** 3 / vals["k"]
+    p = Params(beta=vals["b"] * vals["h"] / vals["k"], gamma=vals["c"] * vals["h"] / vals["k"],
+               omega=vals["Omega"] * t_k)
+    return p, Scales(time=t_k, length=vals["l"])
