@@ -86,7 +86,7 @@ def startup():
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=3, help="scipy repeats (swimcore: 10x)")
+    ap.add_argument("--repeats", type=int, default=5, help="scipy repeats (swimcore: 10x)")
     args = ap.parse_args(argv)
     find_orbit(CASES[0][1], "forward")                           # compile / load cache
     print(f"{'case':10} {'branch':9} {'swimcore F(z)=z':>16} {'symmetric':>10} "

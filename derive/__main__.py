@@ -3,7 +3,7 @@ import argparse
 import sys
 import time
 
-from .codegen import GENERATED_DIR, ROOT, render_module, source_hash
+from .codegen import GENERATED_DIR, ROOT, header, render_module, source_hash
 
 
 def render_all():
@@ -14,6 +14,11 @@ def render_all():
     files = {GENERATED_DIR / "__init__.py": _package_init(digest)}
     for name, (title, src, build) in TARGETS.items():
         files[GENERATED_DIR / f"{name}.py"] = render_module(title, src, build(), digest)
+    from . import integrator
+    ops = sum(int(c != 0) for c in integrator.tab.A.flat) + 2 * len(integrator.tab.B)
+    files[GENERATED_DIR / "dop853.py"] = integrator.render(header(
+        "DOP853 stage combinations and error norm, coefficients written out.",
+        "derive/integrator.py, derive/dop853_tableau.py", digest, ops))
     files[ROOT / "docs" / "derivation.md"] = render_report()
     readme = ROOT / "README.md"
     files[readme] = _with_errata_table(readme.read_text(encoding="utf-8"))

@@ -19,7 +19,7 @@ import numpy as np
 from generated.model import rhs
 from generated.variational import rhs_variational
 
-from .tableau import A, B, C, E3, E5, N_STAGES
+from generated.dop853 import C, N_STAGES, error_norm, solution, stage
 
 N_STATE = 6
 N_VAR = 21
@@ -35,7 +35,7 @@ STATUS_MESSAGES = {SUCCESS: "integration succeeded",
                    NOT_FINITE: "integration stopped: the solution is not finite"}
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def derivative(t, y, beta, gamma, omega, out, row, variational):
     """Right-hand side of the augmented system into out[row] (only the first N_STATE
     entries if not variational).  A row index rather than a row view: no array view is
@@ -63,42 +63,6 @@ def derivative(t, y, beta, gamma, omega, out, row, variational):
         out[row, 18 + k] = jx0 * s0 + jx1 * s1 + r[16 + k]
 
 
-B_ROW = B.reshape(1, -1)
-#: the stages with non-zero weights in the error estimators (E3, E5)
-_ERROR_STAGES = (0, 5, 6, 7, 8, 9, 10, 11)
-# re-association and fused multiply-adds only: no assumption that values are finite
-_FAST = {"contract", "reassoc", "arcp"}
-
-
-@numba.njit(cache=True, fastmath=_FAST, inline="always", error_model="numpy")
-def _combine(y, h, coef, row, K, stages, out, n):
-    """out[:n] = y[:n] + h sum_j coef[row, j] K[j, :n] over j < stages (zeros skipped)."""
-    for i in range(n):
-        out[i] = y[i]
-    for j in range(stages):
-        a = h * coef[row, j]
-        if a != 0.0:
-            for i in range(n):
-                out[i] += a * K[j, i]
-
-
-@numba.njit(cache=True, fastmath=_FAST, inline="always", error_model="numpy")
-def _error_norm(K, h, y, y_new, rtol, atol, n):
-    """DOP853's error norm (Hairer; scipy's _estimate_error_norm)."""
-    e5, e3 = 0.0, 0.0
-    for i in range(n):
-        inv = 1.0 / (atol + rtol * max(abs(y[i]), abs(y_new[i])))
-        a5, a3 = 0.0, 0.0
-        for s in _ERROR_STAGES:
-            a5 += E5[s] * K[s, i]
-            a3 += E3[s] * K[s, i]
-        e5 += (a5 * inv) ** 2
-        e3 += (a3 * inv) ** 2
-    if e5 == 0.0 and e3 == 0.0:
-        return 0.0
-    return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
-
-
 @numba.njit(cache=True, error_model="numpy")
 def integrate(y0, t0, t1, beta, gamma, omega, variational, rtol, atol, max_steps, t_samples,
               samples):
@@ -116,12 +80,12 @@ def integrate(y0, t0, t1, beta, gamma, omega, variational, rtol, atol, max_steps
                       max_steps, t_samples, samples)
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _integrate(y0, t0, t1, beta, gamma, omega, variational, n, n_feedback, rtol, atol,
                max_steps, t_samples, samples):
     y = y0[:n].copy()
     K = np.empty((N_STAGES + 1, n))
-    tmp, y_new = np.empty(n), np.empty(n)
+    tmp = np.empty(n)             # stage input; after the last stage, the new solution
     t = t0
     derivative(t, y, beta, gamma, omega, K, 0, variational)
     nfev = 1
@@ -152,20 +116,25 @@ def _integrate(y0, t0, t1, beta, gamma, omega, variational, n, n_feedback, rtol,
         if h <= 1e-14 * max(1.0, abs(t)):
             status = STEP_TOO_SMALL
             break
-        for s in range(1, N_STAGES):
-            _combine(y, h, A, s, K, s, tmp, n_feedback)
-            derivative(t + C[s] * h, tmp, beta, gamma, omega, K, s, variational)
-        _combine(y, h, B_ROW, 0, K, N_STAGES, y_new, n)
-        derivative(t + h, y_new, beta, gamma, omega, K, N_STAGES, variational)
+        # one call site of the right-hand side for all stages (each call site is compiled
+        # with the right-hand side inlined; twelve of them take half a minute to compile)
+        for s in range(1, N_STAGES + 1):
+            if s < N_STAGES:
+                stage(s, y, h, K, tmp, n_feedback)
+                ts = t + C[s] * h
+            else:
+                solution(y, h, K, tmp, n)
+                ts = t + h
+            derivative(ts, tmp, beta, gamma, omega, K, s, variational)
         nfev += N_STAGES
-        err = _error_norm(K, h, y, y_new, rtol, atol, n)
+        err = error_norm(K, h, y, tmp, rtol, atol, n)
         if not np.isfinite(err):
             status = NOT_FINITE
             break
         if err <= 1.0:
             t = target if clipped else t + h
             for i in range(n):
-                y[i] = y_new[i]
+                y[i] = tmp[i]
                 K[0, i] = K[N_STAGES, i]            # first same as last
             accepted += 1
             if clipped and next_sample < n_samples and t >= t_samples[next_sample]:

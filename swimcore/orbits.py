@@ -113,26 +113,45 @@ def _symmetry(center):
     return (lambda z: np.array([2 * center - z[0], -z[1]])), -np.eye(2)
 
 
-def _newton(residual, z0, tol, max_iter):
-    """Damped Newton on residual(z) -> (r, dr/dz, map result).
+#: the loosest integration tolerance of an early Newton iteration
+LOOSEST_RTOL = 1e-6
 
+
+def _newton(residual, z0, tol, max_iter, rtol):
+    """Damped, inexact Newton on residual(z, rtol) -> (r, dr/dz, map result).
+
+    Early iterations integrate at a tolerance tied to the residual,
+    rtol_k = clip(1e-3 |r_k|, rtol, LOOSEST_RTOL), which costs fewer steps while the
+    Newton error dominates; a residual below ``tol`` is accepted only when it was
+    computed at the final tolerance ``rtol``.
     Returns (z, |r|, iterations, converged, message, map result at z).
     """
     z = np.asarray(z0, dtype=float).copy()
-    r, J, m = residual(z)
+    acc = LOOSEST_RTOL
+    r, J, m = residual(z, acc)
     norm = float(np.linalg.norm(r))
-    for it in range(1, max_iter + 1):
+    it = 0
+    while True:
         if norm < tol:
-            return z, norm, it - 1, True, "converged", m
+            if acc <= rtol:
+                return z, norm, it, True, "converged", m
+            acc = rtol                                   # confirm at the final tolerance
+            r, J, m = residual(z, acc)
+            norm = float(np.linalg.norm(r))
+            continue
+        if it >= max_iter:
+            return z, norm, it, False, f"no convergence in {max_iter} Newton iterations", m
+        it += 1
         try:
             dz = np.linalg.solve(J, -r)
         except np.linalg.LinAlgError:
             return z, norm, it, False, "singular Jacobian in Newton's method", m
+        acc = min(LOOSEST_RTOL, max(rtol, 1e-3 * norm))
         lam = 1.0
         while True:
             z_try = z + lam * dz
             try:
-                r_try, J_try, m_try = residual(z_try)
+                r_try, J_try, m_try = residual(z_try, acc)
                 n_try = float(np.linalg.norm(r_try))
             except IntegrationError:
                 n_try = math.inf
@@ -142,25 +161,27 @@ def _newton(residual, z0, tol, max_iter):
             if lam < 1e-4:
                 return z, norm, it, False, "line search failed: no decrease of the residual", m
         z, r, J, m, norm = z_try, r_try, J_try, m_try, n_try
-    if norm < tol:
-        return z, norm, max_iter, True, "converged", m
-    return z, norm, max_iter, False, f"no convergence in {max_iter} Newton iterations", m
 
 
-def _half_period_residual(params, center, tol):
+def _scaled(integ, rtol):
+    """Integration settings at relative tolerance rtol (atol scaled alike)."""
+    return {**integ, "rtol": rtol, "atol": integ["atol"] * rtol / integ["rtol"]}
+
+
+def _half_period_residual(params, center, integ):
     S, dS = _symmetry(center)
 
-    def residual(z):
-        m = flow_map(params, z, params.period / 2, **tol)
+    def residual(z, rtol):
+        m = flow_map(params, z, params.period / 2, **_scaled(integ, rtol))
         return m.z - S(z), m.jacobian - dS, m
     return residual
 
 
-def _full_period_residual(params, winding, tol):
+def _full_period_residual(params, winding, integ):
     shift = np.array([TWO_PI * winding, 0.0])
 
-    def residual(z):
-        m = flow_map(params, z, params.period, **tol)
+    def residual(z, rtol):
+        m = flow_map(params, z, params.period, **_scaled(integ, rtol))
         return m.z - z - shift, m.jacobian - np.eye(2), m
     return residual
 
@@ -169,7 +190,7 @@ def _solve(params, branch, guess, method, tol, max_iter, integ):
     center = CENTERS[branch]
     res = (_half_period_residual(params, center, integ) if method == "symmetric"
            else _full_period_residual(params, 0, integ))
-    return _newton(res, guess, tol, max_iter)
+    return _newton(res, guess, tol, max_iter, integ["rtol"])
 
 
 def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-10,

@@ -52,3 +52,25 @@ def test_integrator_converges_at_fifth_order():
     errs = [np.abs(run(p, np.array([0.3, 0.1]), p.period, rtol=r, atol=r * 1e-2)["y"][:2]
                    - tight).max() for r in (1e-6, 1e-8, 1e-10)]
     assert errs[0] > errs[1] > errs[2] and errs[2] < 1e-8
+
+
+def test_dop853_tableau_and_generated_stages():
+    """The tableau is Hairer's (scipy's copy) and generated/dop853.py implements it."""
+    import scipy.integrate._ivp.dop853_coefficients as dc
+    from derive import dop853_tableau as tab
+    from generated import dop853 as gen
+    n = tab.N_STAGES
+    assert np.array_equal(tab.A, dc.A[:n, :n]) and np.array_equal(tab.B, dc.B)
+    assert np.array_equal(tab.E3, dc.E3) and np.array_equal(tab.E5, dc.E5)
+    assert np.array_equal(np.array(gen.C), dc.C[:n])
+    rng = np.random.default_rng(0)
+    K, y, out, h = rng.normal(size=(n + 1, 7)), rng.normal(size=7), np.empty(7), 0.37
+    for s in range(1, n):
+        gen.stage(s, y, h, K, out, 7)
+        np.testing.assert_allclose(out, y + h * tab.A[s, :s] @ K[:s], rtol=1e-14, atol=1e-14)
+    gen.solution(y, h, K, out, 7)
+    np.testing.assert_allclose(out, y + h * tab.B @ K[:n], rtol=1e-14, atol=1e-14)
+    scale = 1e-6 + 1e-4 * np.maximum(np.abs(y), np.abs(out))
+    e5, e3 = (tab.E5 @ K) / scale, (tab.E3 @ K) / scale
+    want = h * (e5 @ e5) / np.sqrt((e5 @ e5 + 0.01 * (e3 @ e3)) * 7)
+    assert abs(gen.error_norm(K, h, y, out, 1e-4, 1e-6, 7) - want) < 1e-12 * want
