@@ -53,7 +53,13 @@ def _harmonic_balance():
     M1 = H.bifurcation_M1()
     N1 = H.bifurcation_N1()
     pair = sp.Matrix([M1, N1])
+    u1, (M0, M1_full, N1_full) = H.harmonic_balance(1, 2)
+    asym = sp.Matrix([H.symmetry_factor(), M1_full, N1_full])
     return (_hb_functions(1) + _hb_functions(2) + [
+        Function("hb1_asymmetric_residual", u1 + PARAMS,
+                 tuple(asym) + tuple(asym.jacobian(list(u1))) + tuple(asym.jacobian(list(PARAMS))),
+                 "(Q, M1, N1) with M0 = a0 Q (after Eq. 12): the asymmetric solutions (a0 != 0); "
+                 "then the Jacobians in (a0, a1, b1) and (beta, gamma, omega), row-major."),
         Function("bifurcation_residual", (a1,) + PARAMS,
                  tuple(pair) + tuple(pair.jacobian([a1] + list(PARAMS))),
                  "(M1, N1) at a0 = 0, b1 = -2 gamma / beta (Eq. 13-15), then their Jacobian with "

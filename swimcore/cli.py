@@ -6,6 +6,8 @@ import sys
 from .orbits import find_orbit
 from .params import Params
 
+PARAMS = ("beta", "gamma", "omega")
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
@@ -13,10 +15,24 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def _add_params(p, skip=()):
-    for name in ("beta", "gamma", "omega"):
-        if name not in skip:
-            p.add_argument(f"--{name}", type=float, required=True, metavar=name[0].upper())
+def _add_params(p, required=True):
+    for name in PARAMS:
+        p.add_argument(f"--{name}", type=float, required=required, metavar=name[0].upper())
+
+
+def _fixed_params(args, value):
+    """Params with the varied one at ``value``; the two others must be given."""
+    vals = {}
+    for name in PARAMS:
+        v = getattr(args, name)
+        if name == args.vary:
+            if v is not None:
+                raise ValueError(f"--{name} is the varied parameter; give --from/--near instead")
+            v = value
+        elif v is None:
+            raise ValueError(f"--{name} is required (it is held fixed)")
+        vals[name] = v
+    return Params(**vals)
 
 
 def _format_orbit(o):
@@ -42,6 +58,62 @@ def cmd_orbit(args):
     return 0 if o.converged else 1
 
 
+def cmd_continue(args):
+    from .branches import continue_branch, switch_branches
+    p = _fixed_params(args, getattr(args, "from"))
+    b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
+                        step_max=args.step_max)
+    branches = [b]
+    if args.switch:
+        for sp in b.special_points:
+            if sp["type"] == "pitchfork":
+                branches += switch_branches(b, sp)[:2]
+    if args.out:
+        b.save(args.out)
+    if args.json:
+        d = b.to_dict()
+        if args.switch:
+            d["asymmetric_branches"] = [x.to_dict() for x in branches[1:]]
+        print(json.dumps(d))
+        return 0
+    for br in branches:
+        stable = br.stable
+        print(f"{br.label} branch in {br.vary} from {br.values[0]:.8g} to {br.values[-1]:.8g}: "
+              f"{len(br)} points ({br.stop_reason}); stable at {int(stable.sum())} of them")
+        for sp in br.special_points:
+            extra = f", {sp['criticality']}" if "criticality" in sp else ""
+            print(f"  {sp['type']} at {br.vary} = {sp['value']:.10f}{extra}")
+    if args.out:
+        print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_transition(args):
+    from .branches import transition_numeric
+    from .harmonic import transition_asymptotic, transition_hb
+    p = _fixed_params(args, args.near)
+    if args.method == "numeric":
+        r = transition_numeric(p, args.vary, args.near, args.branch)
+        if r is None:
+            raise ValueError(f"no stability change of the {args.branch} orbit within 30% of "
+                             f"{args.vary} = {args.near}")
+        value, kind, ok = r["value"], r["type"], True
+    elif args.method == "hb":
+        value, _, ok = transition_hb(p, args.vary, args.near)
+        kind = "pitchfork"
+    else:
+        value, ok = transition_asymptotic(p, args.vary, args.near)
+        kind = "pitchfork"
+    out = {"vary": args.vary, "value": value, "method": args.method, "type": kind,
+           "converged": bool(ok), **{k: v for k, v in p.as_dict().items() if k != args.vary}}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(f"{args.method}: {kind} of the {args.branch} orbit at {args.vary} = {value:.10f}"
+              + ("" if ok else " (NOT CONVERGED)"))
+    return 0 if ok else 1
+
+
 def build_parser():
     parser = _Parser(prog="python -m swimcore",
                      description="Periodic orbits, stability and speed of the two-link "
@@ -56,6 +128,29 @@ def build_parser():
     p.add_argument("--tol", type=float, default=1e-10, help="Newton residual tolerance")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_orbit)
+
+    p = sub.add_parser("continue", help="continue the symmetric orbit in one parameter")
+    p.add_argument("--vary", choices=PARAMS, required=True)
+    p.add_argument("--from", type=float, required=True, metavar="A")
+    p.add_argument("--to", type=float, required=True, metavar="B")
+    _add_params(p, required=False)
+    p.add_argument("--branch", choices=["forward", "backward"], required=True)
+    p.add_argument("--switch", action="store_true",
+                   help="also continue the asymmetric branches born at each pitchfork")
+    p.add_argument("--max-points", type=int, default=500)
+    p.add_argument("--step-max", type=float, default=None)
+    p.add_argument("--out", help="save the branch (.json or .npz)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_continue)
+
+    p = sub.add_parser("transition", help="locate the stability transition of the backward orbit")
+    p.add_argument("--vary", choices=PARAMS, required=True)
+    _add_params(p, required=False)
+    p.add_argument("--branch", choices=["backward"], default="backward")
+    p.add_argument("--method", choices=["numeric", "hb", "asymptotic"], required=True)
+    p.add_argument("--near", type=float, required=True, metavar="X")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_transition)
     return parser
 
 
@@ -64,6 +159,6 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except ValueError as exc:
+    except (ValueError, RuntimeError) as exc:
         print(f"{parser.prog} {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -239,11 +239,16 @@ def _failed(params, branch, z, method, message):
 
 
 def _characterise(params, branch, method, z, norm, its, ok, msg, m):
-    """Multipliers, means and speed from the map evaluated at the last Newton iterate.
+    return orbit_from_map(params, branch, method, z, m, norm, its, ok, msg)
 
-    Full-period shooting: M, X and the means come from the full-period map.  Symmetric
-    shooting: F = (S F_half)^2 with dS = -I, so M = M_half^2; xdot is invariant under
-    the symmetry, so X = 2 x(T/2); and the means are exactly (c, 0).
+
+def orbit_from_map(params, branch, method, z, m, residual=0.0, iterations=0, converged=True,
+                   message="converged"):
+    """Multipliers, means and speed from the map ``m`` evaluated at z.
+
+    Full-period shooting (method "periodic"): M, X and the means come from the
+    full-period map.  Symmetric shooting: F = (S F_half)^2 with dS = -I, so M = M_half^2;
+    xdot is invariant under the symmetry, so X = 2 x(T/2); and the means are exactly (c, 0).
     """
     if method == "symmetric":
         M, X = m.jacobian @ m.jacobian, 2 * m.x
@@ -255,6 +260,6 @@ def _characterise(params, branch, method, z, norm, its, ok, msg, m):
     mult = mult[np.argsort(-np.abs(mult))]
     rho = float(np.max(np.abs(mult)))
     z0 = np.array([wrap_angle(z[0], th_mean), z[1]])
-    return Orbit(params, branch, z0, params.period, mult, rho, bool(ok and rho < 1),
-                 float(th_mean), float(ph_mean), X / params.period, X, norm, its, ok,
-                 msg, M, method)
+    return Orbit(params, branch, z0, params.period, mult, rho, bool(converged and rho < 1),
+                 float(th_mean), float(ph_mean), X / params.period, X, float(residual),
+                 iterations, converged, message, M, method)

@@ -1,0 +1,206 @@
+"""Pseudo-arclength continuation of the zeros of r(u, lam) = 0, with detection and
+location of sign changes of test functions (BifurcationKit / pacopy in spirit: the driver
+knows nothing of swimmers; a problem is any object with
+
+    residual(u, lam) -> (r, dr/du, dr/dlam, info)
+    test_functions(u, lam, info) -> 1-D array (optional; named by ``test_names``)
+
+where u has n entries and r has n entries).
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .orbits import IntegrationError
+
+
+@dataclass
+class RawPoint:
+    u: np.ndarray
+    lam: float
+    info: object
+    tests: np.ndarray
+    tangent: np.ndarray
+
+
+@dataclass
+class Crossing:
+    """A located sign change of test function ``name`` between points ``index - 1`` and ``index``."""
+    name: str
+    index: int
+    point: RawPoint
+
+
+@dataclass
+class ContinuationResult:
+    points: list
+    crossings: list
+    stop_reason: str
+    steps_rejected: int = 0
+    corrector_failures: list = field(default_factory=list)
+
+
+def _tangent(Ju, Jl, previous):
+    """Unit null vector of [Ju | Jl], oriented along ``previous``."""
+    A = np.hstack([Ju, Jl[:, None]])
+    _, _, vt = np.linalg.svd(A)
+    t = vt[-1]
+    return t if t @ previous >= 0 else -t
+
+
+def _correct(problem, w_pred, normal, tol, max_iter):
+    """Newton on [r(w); normal . (w - w_pred)] = 0; returns (w, (r, Ju, Jl, info), iterations)
+    or None.  The constraint is linear, so it holds after any Newton step; the point is
+    accepted when, after at least one step, |r| < tol."""
+    w = w_pred.copy()
+    n = w.size - 1
+    for it in range(max_iter + 1):
+        try:
+            r, Ju, Jl, info = problem.residual(w[:n], w[n])
+        except (IntegrationError, ValueError):          # ValueError: parameter out of domain
+            return None
+        if it > 0 and np.linalg.norm(r) < tol:
+            return w, (r, Ju, Jl, info), it
+        if it == max_iter:
+            return None
+        F = np.append(r, normal @ (w - w_pred))
+        J = np.vstack([np.hstack([Ju, Jl[:, None]]), normal])
+        try:
+            w = w + np.linalg.solve(J, -F)
+        except np.linalg.LinAlgError:
+            return None
+    return None
+
+
+def _fixed_lambda(problem, u, lam, tol, max_iter=20):
+    """Newton in u at fixed lam (to land exactly on the end of the range)."""
+    for _ in range(max_iter):
+        r, Ju, Jl, info = problem.residual(u, lam)
+        if np.linalg.norm(r) < tol:
+            return u, (r, Ju, Jl, info)
+        u = u + np.linalg.solve(Ju, -r)
+    return None
+
+
+def _tests(problem, u, lam, info, tangent):
+    """The problem's test functions, then the lam-component of the tangent (turning points)."""
+    f = getattr(problem, "test_functions", None)
+    own = np.asarray(f(u, lam, info), dtype=float) if f else np.zeros(0)
+    return np.append(own, tangent[-1])
+
+
+def test_names(problem):
+    return tuple(getattr(problem, "test_names", ())) + ("turning_point",)
+
+
+def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=0.2,
+                 max_points=500, tol=1e-10, max_corrector=8, locate_tol=1e-11,
+                 progress=None, seed=None, bounds=None):
+    """Follow the solution through (u0, lam0) towards lam_end with adaptive arclength steps.
+
+    Stops at the end of the range (the last point lands exactly on lam_end, or on either
+    end of ``bounds`` = (lo, hi) when given: a branch may turn at a fold and leave through
+    the other end), below the step-size floor ``step_min``, or after ``max_points``;
+    ``stop_reason`` says which.
+    Every sign change of a test function between consecutive points is located by
+    Brent's method along the secant hyperplanes, to ``locate_tol`` in arclength.
+    The first tangent is oriented along ``seed`` (a vector in (u, lam)), by default
+    towards lam_end.
+    """
+    u0 = np.asarray(u0, dtype=float)
+    n = u0.size
+    r, Ju, Jl, info = problem.residual(u0, lam0)
+    if np.linalg.norm(r) > 1e3 * tol:
+        raise ValueError(f"the starting point is not a solution (|r| = {np.linalg.norm(r):.2e})")
+    direction = 1.0 if lam_end >= lam0 else -1.0
+    if seed is None:
+        seed = np.zeros(n + 1)
+        seed[n] = direction
+    t = _tangent(Ju, Jl, np.asarray(seed, dtype=float))
+    lo, hi = bounds if bounds is not None else ((lam_end, np.inf) if direction < 0
+                                                 else (-np.inf, lam_end))
+    pts = [RawPoint(u0, float(lam0), info, _tests(problem, u0, lam0, info, t), t)]
+    crossings, rejected, h = [], 0, step
+    reason = f"maximum number of points ({max_points}) reached"
+    while len(pts) < max_points:
+        prev = pts[-1]
+        w_prev = np.append(prev.u, prev.lam)
+        res = _correct(problem, w_prev + h * prev.tangent, prev.tangent, tol, max_corrector)
+        if res is None:
+            rejected += 1
+            h *= 0.5
+            if h < step_min:
+                reason = f"step size below the floor {step_min:g} at {prev.lam:.10g}"
+                break
+            continue
+        w, (r, Ju, Jl, info), its = res
+        t_new = _tangent(Ju, Jl, prev.tangent)
+        if np.linalg.norm(w - w_prev - h * prev.tangent) > 0.5 * h or t_new @ prev.tangent < 0.9:
+            # the corrector went far from the predictor or the branch bends sharply: a
+            # smaller step keeps the continuation on this branch (no jump to another one)
+            rejected += 1
+            h *= 0.5
+            if h < step_min:
+                reason = f"step size below the floor {step_min:g} at {prev.lam:.10g}"
+                break
+            continue
+        lam = w[n]
+        if lam < lo or lam > hi:                                # passed an end of the range
+            edge = lo if lam < lo else hi
+            landed = _fixed_lambda(problem, prev.u + (w[:n] - prev.u) * (edge - prev.lam)
+                                   / (lam - prev.lam), edge, tol)
+            if landed is not None:
+                u_end, (r, Ju, Jl, info) = landed
+                w = np.append(u_end, edge)
+                reason = "end of the parameter range reached"
+            else:
+                reason = "end of the parameter range passed (could not land on it)"
+            _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corrector)
+            break
+        _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corrector)
+        if progress is not None:
+            progress(len(pts), lam)
+        h = min(step_max, h * 1.5) if its <= 3 else (h * 0.7 if its >= 6 else h)
+    return ContinuationResult(pts, crossings, reason, rejected)
+
+
+def _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corrector):
+    n = w.size - 1
+    prev = pts[-1]
+    t = _tangent(Ju, Jl, prev.tangent)
+    point = RawPoint(w[:n].copy(), float(w[n]), info, _tests(problem, w[:n], w[n], info, t), t)
+    names = test_names(problem)
+    for k in np.nonzero(np.sign(prev.tests) * np.sign(point.tests) < 0)[0]:
+        located = _locate(problem, prev, w, int(k), locate_tol, tol, max_corrector)
+        if located is not None:
+            crossings.append(Crossing(names[k], len(pts), located))
+    pts.append(point)
+
+
+def _locate(problem, prev, w_next, k, locate_tol, tol, max_corrector):
+    """The zero of test function k between prev and w_next, along the secant."""
+    w_prev = np.append(prev.u, prev.lam)
+    secant = w_next - w_prev
+    length = np.linalg.norm(secant)
+    direction = secant / length
+    n = w_prev.size - 1
+    cache = {}
+
+    def on_branch(s):
+        res = _correct(problem, w_prev + s * direction, direction, tol, max_corrector)
+        if res is None:
+            raise RuntimeError("corrector failed while locating a test-function zero")
+        w, (r, Ju, Jl, info), _ = res
+        t = _tangent(Ju, Jl, prev.tangent)
+        cache[s] = (w, info, t)
+        return _tests(problem, w[:n], w[n], info, t)[k]
+
+    try:
+        s = brentq(on_branch, 0.0, length, xtol=locate_tol, rtol=1e-14, maxiter=100)
+    except (RuntimeError, ValueError):
+        return None
+    if s not in cache:
+        on_branch(s)
+    w, info, t = cache[s]
+    return RawPoint(w[:n].copy(), float(w[n]), info, _tests(problem, w[:n], w[n], info, t), t)

@@ -1,0 +1,178 @@
+"""Continuation, bifurcations of the backward orbit (Fig. 3, Fig. 4) and harmonic balance."""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from swimcore import Params, find_orbit, flow_map
+from swimcore.branches import (Branch, continue_branch, switch_branches, transition_curve,
+                               transition_numeric)
+from swimcore.harmonic import (hb1_asymmetric, hb1_symmetric, transition_asymptotic,
+                               transition_hb)
+from swimcore.hbnum import harmonic_balance_orbit
+
+# the three settings of Fig. 4: (fixed params, varied, start, end, expected transition)
+FIG4 = {
+    "beta": (Params(0.5, 0.1, 2.0), "beta", 0.5, 2.0),
+    "gamma": (Params(1.0, 0.02, 10.0), "gamma", 0.02, 0.12),
+    "omega": (Params(1.0, 0.06, 6.0), "omega", 6.0, 20.0),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(FIG4))
+def fig4(request):
+    params, vary, start, end = FIG4[request.param]
+    b = continue_branch(params, vary, end, "backward", step_max=(end - start) / 40)
+    pitchforks = [sp for sp in b.special_points if sp["type"] == "pitchfork"]
+    plus, minus, crit = switch_branches(b, pitchforks[0])
+    return params, vary, b, pitchforks, plus, minus, crit
+
+
+def test_fig4_backward_branch_has_one_subcritical_pitchfork(fig4):
+    params, vary, b, pitchforks, plus, minus, crit = fig4
+    assert b.stop_reason == "end of the parameter range reached"
+    assert len(pitchforks) == 1 and crit == "subcritical"
+    assert not [sp for sp in b.special_points if sp["type"] != "pitchfork"]
+    lam = pitchforks[0]["value"]
+    # stability changes exactly there
+    below, above = b.stable[b.values < lam], b.stable[b.values > lam]
+    assert below.all() != above.all() and (below.all() or above.all())
+    # the located point is a pitchfork: M_half has the eigenvalue +1 there
+    p = params.replace(**{vary: lam})
+    Mh = flow_map(p, pitchforks[0]["z0"], p.period / 2).jacobian
+    assert np.min(np.abs(np.linalg.eigvals(Mh) - 1.0)) < 1e-7
+
+
+def test_fig4_asymmetric_branches_are_unstable_mirror_images(fig4):
+    params, vary, b, pitchforks, plus, minus, crit = fig4
+    for br in (plus, minus):
+        assert len(br) > 5 and not br.stable.any()
+    # theta_mean = pi +- a0 on the two branches, a0 growing away from the pitchfork
+    assert plus.theta_mean[3] - math.pi == pytest.approx(math.pi - minus.theta_mean[3], rel=0.2)
+    assert abs(plus.theta_mean[5] - math.pi) > abs(plus.theta_mean[1] - math.pi)
+
+
+def test_fig4_three_methods_agree(fig4):
+    """Numeric, first-harmonic (Eq. 15) and asymptotic (Eq. 20) transitions within 2 %,
+    the paper's 'excellent agreement' in Fig. 3."""
+    params, vary, b, pitchforks, *_ = fig4
+    lam = pitchforks[0]["value"]
+    hb, _, ok_hb = transition_hb(params, vary, lam)
+    asym, ok_as = transition_asymptotic(params, vary, lam)
+    assert ok_hb and ok_as
+    print(f"{vary}: numeric {lam:.8f}, hb {hb:.8f}, asymptotic {asym:.8f}")
+    assert abs(hb - lam) / lam < 0.02 and abs(asym - lam) / lam < 0.02
+
+
+@pytest.mark.parametrize("vary", sorted(FIG4))
+def test_numeric_transition_independent_of_step_and_tolerance(vary):
+    params, _, start, end = FIG4[vary]
+    near = {"beta": 0.9, "gamma": 0.07, "omega": 12.0}[vary]
+    a = transition_numeric(params, vary, near, step=0.02, rtol=1e-11, atol=1e-13)
+    b = transition_numeric(params, vary, near, step=0.08, rtol=1e-12, atol=1e-14)
+    assert a["type"] == b["type"] == "pitchfork"
+    assert abs(a["value"] - b["value"]) < 1e-7
+
+
+def test_first_harmonic_asymmetric_solution_near_the_pitchfork():
+    """theta_mean = pi + a0 of Eq. 12 (Q = 0) against shooting, at beta = 1.1 > beta* (Fig. 4a)."""
+    params = Params(1.1, 0.1, 2.0)
+    b = continue_branch(params.replace(beta=0.8), "beta", 1.3, "backward")
+    sp = [s for s in b.special_points if s["type"] == "pitchfork"][0]
+    plus, _, _ = switch_branches(b, sp, to=(0.8, 1.3))
+    i = int(np.argmin(np.abs(plus.values - 1.1)))
+    o = find_orbit(params.replace(beta=float(plus.values[i])), "backward",
+                   guess=plus.z0[i], method="periodic")
+    (a1, b1), ok = hb1_symmetric(o.params)
+    u, ok2 = hb1_asymmetric(o.params, [o.theta_mean - math.pi, a1, -2 * o.params.gamma / o.params.beta])
+    assert ok and ok2
+    a0_shoot, a0_hb = o.theta_mean - math.pi, u[0]
+    assert a0_shoot * a0_hb > 0 and abs(a0_hb - a0_shoot) / abs(a0_shoot) < 0.15
+
+
+def test_n_harmonic_balance_of_eq4_converges_to_shooting():
+    p = Params(0.95, 0.1, 2.0)
+    o = find_orbit(p, "backward", rtol=1e-13, atol=1e-15, tol=1e-12)
+    errs = [np.abs(harmonic_balance_orbit(p, n).z0 - o.z0).max() for n in (1, 3, 6, 10, 16)]
+    assert all(e1 > e2 for e1, e2 in zip(errs, errs[1:]))
+    assert errs[0] > 1e-3 and errs[-1] < 1e-10
+    # Eq. 8 (small phi) converges to its own, different, solution
+    s8 = [harmonic_balance_orbit(p, n, model="eq8").z0[0] for n in (10, 16)]
+    assert abs(s8[0] - s8[1]) < 1e-8 and abs(s8[1] - o.z0[0]) > 1e-3
+
+
+def test_transition_curve_fig3a():
+    omegas = np.linspace(2.0, 14.0, 7)
+    w, beta, z0, ok = transition_curve(Params(0.9, 0.1, 2.0), "beta", "omega", omegas)
+    assert ok.all()
+    for j in (2, 5):
+        single = transition_numeric(Params(1.0, 0.1, float(w[j])), "beta", float(beta[j]))
+        assert abs(single["value"] - beta[j]) < 1e-7
+    asym = [transition_asymptotic(Params(1, 0.1, float(wj)), "beta", float(bj))[0]
+            for wj, bj in zip(w, beta)]
+    assert np.all(np.abs(np.array(asym) - beta) / beta < 0.03)
+
+
+def test_branch_save_and_load(tmp_path):
+    b = continue_branch(Params(0.5, 0.1, 2.0), "beta", 1.2, "backward")
+    for name in ("b.json", "b.npz"):
+        b.save(tmp_path / name)
+        c = Branch.load(tmp_path / name)
+        np.testing.assert_allclose(c.values, b.values)
+        np.testing.assert_allclose(c.multipliers, b.multipliers)
+        assert c.special_points[0]["type"] == "pitchfork" and c.vary == "beta"
+    with pytest.raises(ValueError):
+        b.save(tmp_path / "b.txt")
+
+
+def test_continuation_stops_and_says_why():
+    b = continue_branch(Params(0.5, 0.1, 2.0), "beta", 2.0, "backward", max_points=4)
+    assert len(b) == 4 and "maximum number of points" in b.stop_reason
+    b = continue_branch(Params(0.5, 0.1, 2.0), "beta", 0.7, "backward")
+    assert b.values[-1] == pytest.approx(0.7, abs=1e-12) and "end of the parameter" in b.stop_reason
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "swimcore", *args], capture_output=True, text=True)
+
+
+def test_cli_continue_and_transition(tmp_path):
+    out = tmp_path / "branch.json"
+    r = _cli("continue", "--vary", "beta", "--from", "0.5", "--to", "1.5", "--gamma", "0.1",
+             "--omega", "2", "--branch", "backward", "--json", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert d["points"] and d["special_points"][0]["type"] == "pitchfork"
+    assert Branch.load(out).vary == "beta"
+    values = {}
+    for m in ("numeric", "hb", "asymptotic"):
+        r = _cli("transition", "--vary", "omega", "--beta", "1", "--gamma", "0.06", "--method", m,
+                 "--near", "12", "--json")
+        assert r.returncode == 0, r.stderr
+        d = json.loads(r.stdout)
+        assert d["vary"] == "omega" and d["type"] == "pitchfork" and d["method"] == m
+        values[m] = d["value"]
+    assert max(values.values()) - min(values.values()) < 0.02 * values["numeric"]
+    r = _cli("transition", "--vary", "omega", "--beta", "1", "--method", "hb", "--near", "12")
+    assert r.returncode == 2 and "gamma" in r.stderr
+
+
+def test_continuation_turns_around_a_fold():
+    """The asymmetric branch of Fig. 4(c) (beta = 1, gamma = 0.06) runs down in omega to a fold
+    near omega = 0.58, where the continuation turns and goes on (it does not stop)."""
+    b = continue_branch(Params(1.0, 0.06, 20.0), "omega", 6.0, "backward")
+    sp = [s for s in b.special_points if s["type"] == "pitchfork"][0]
+    plus, _, _ = switch_branches(b, sp, to=(0.05, 20.0))
+    folds = [s for s in plus.special_points if s["type"] == "fold"]
+    assert len(folds) == 1 and 0.3 < folds[0]["value"] < 1.0
+    i = int(np.argmin(plus.values))
+    assert 5 < i < len(plus) - 10                      # turned, and went on well past it
+    assert plus.values.min() == pytest.approx(folds[0]["value"], abs=1e-3)
+    assert plus.values[-1] > 2 * folds[0]["value"]
+    # at the fold a Floquet multiplier is +1
+    p = Params(1.0, 0.06, folds[0]["value"])
+    M = flow_map(p, folds[0]["z0"], p.period).jacobian
+    assert np.min(np.abs(np.linalg.eigvals(M) - 1.0)) < 1e-6
