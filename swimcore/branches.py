@@ -174,12 +174,22 @@ def _classify(problem, result, crossing):
             abs(np.linalg.eigvals(full)[0].imag) > 1e-12 else None
     turned = before.tangent[-1] * after.tangent[-1] < 0
     if name == "turning_point":
+        if problem.kind == "periodic" and _is_symmetric(crossing.point.info):
+            # an asymmetric branch turns where it runs into a symmetric orbit: there it
+            # rejoins the symmetric branch at a pitchfork (and goes on as its mirror image)
+            return "pitchfork"
         return "fold"
     if name == "fold":
         # a fold is reported once, by the turning point; a multiplier +1 without a turn
         # on a periodic branch is a branch point
         return None if turned else ("branch_point" if problem.kind == "periodic" else "fold")
     return name
+
+
+def _is_symmetric(m, tol=1e-3):
+    """Whether a full-period map result belongs to a symmetric orbit (theta_mean = 0 or pi)."""
+    d = min(abs(math.remainder(m.mean_theta - c, 2 * math.pi)) for c in CENTERS.values())
+    return d < tol and abs(m.mean_phi) < tol
 
 
 def _special_points(problem, result, orbits_side):

@@ -160,19 +160,39 @@ def test_cli_continue_and_transition(tmp_path):
     assert r.returncode == 2 and "gamma" in r.stderr
 
 
+class _ToyFold:
+    """r(u, lam) = u^2 + lam - 1: a fold at lam = 1, u = 0."""
+    test_names = ()
+
+    def residual(self, u, lam):
+        return (np.array([u[0] ** 2 + lam - 1.0]), np.array([[2 * u[0]]]), np.array([1.0]),
+                None)
+
+
 def test_continuation_turns_around_a_fold():
-    """The asymmetric branch of Fig. 4(c) (beta = 1, gamma = 0.06) runs down in omega to a fold
-    near omega = 0.58, where the continuation turns and goes on (it does not stop)."""
-    b = continue_branch(Params(1.0, 0.06, 20.0), "omega", 6.0, "backward")
-    sp = [s for s in b.special_points if s["type"] == "pitchfork"][0]
+    """The driver follows u^2 + lam = 1 from (u, lam) = (-1, 0) through its fold at lam = 1
+    and back down, instead of stopping there; the fold is located."""
+    from swimcore.continuation import continuation
+    res = continuation(_ToyFold(), [-1.0], 0.0, 2.0, step=0.1, step_max=0.1, bounds=(-0.5, 2.0))
+    lam = np.array([p.lam for p in res.points])
+    u = np.array([p.u[0] for p in res.points])
+    assert lam.max() < 1.0 + 1e-12 and u[-1] > 0.5 and lam[-1] == pytest.approx(-0.5)
+    folds = [c for c in res.crossings if c.name == "turning_point"]
+    assert len(folds) == 1
+    assert folds[0].point.lam == pytest.approx(1.0, abs=1e-9) and abs(folds[0].point.u[0]) < 1e-5
+
+
+def test_asymmetric_branch_turns_where_it_rejoins_the_symmetric_branch():
+    """Fig. 4(c) setting: the asymmetric branch born at omega ~ 12.4 runs down in omega and turns
+    at omega ~ 0.58, where it meets the symmetric backward orbit again (a second pitchfork of
+    the backward branch); the continuation turns there and goes on."""
+    b = continue_branch(Params(1.0, 0.06, 0.4), "omega", 20.0, "backward")
+    pfs = sorted(s["value"] for s in b.special_points if s["type"] == "pitchfork")
+    assert len(pfs) == 2 and 0.3 < pfs[0] < 1.0 and 12 < pfs[1] < 13
+    sp = [s for s in b.special_points if s["type"] == "pitchfork" and s["value"] > 10][0]
     plus, _, _ = switch_branches(b, sp, to=(0.05, 20.0))
-    folds = [s for s in plus.special_points if s["type"] == "fold"]
-    assert len(folds) == 1 and 0.3 < folds[0]["value"] < 1.0
+    turns = [s for s in plus.special_points if s["type"] == "pitchfork"]
+    assert len(turns) == 1 and turns[0]["value"] == pytest.approx(pfs[0], abs=1e-6)
     i = int(np.argmin(plus.values))
-    assert 5 < i < len(plus) - 10                      # turned, and went on well past it
-    assert plus.values.min() == pytest.approx(folds[0]["value"], abs=1e-3)
-    assert plus.values[-1] > 2 * folds[0]["value"]
-    # at the fold a Floquet multiplier is +1
-    p = Params(1.0, 0.06, folds[0]["value"])
-    M = flow_map(p, folds[0]["z0"], p.period).jacobian
-    assert np.min(np.abs(np.linalg.eigvals(M) - 1.0)) < 1e-6
+    assert 5 < i < len(plus) - 10 and plus.values[-1] > 2 * pfs[0]
+    assert not [s for s in plus.special_points if s["type"] == "fold"]

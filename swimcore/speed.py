@@ -1,0 +1,48 @@
+"""Mean speed V and displacement per cycle X along the symmetric branches (Fig. 5), and
+their optima over one parameter, located by a bounded scalar optimiser."""
+import math
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .branches import continue_branch
+from .orbits import find_orbit
+
+
+def speed_curve(params, vary, to, branch, step_max=None, max_points=400):
+    """The symmetric ``branch`` continued in ``vary`` from params to ``to`` (a Branch)."""
+    return continue_branch(params, vary, to, branch, step_max=step_max, max_points=max_points)
+
+
+def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol=1e-14):
+    """The extremum of |quantity| (V or X) along a symmetric branch, refined by Brent's
+    bounded method on the orbit found at each trial value (guess from the nearest branch
+    point).  Returns a dict (value of the varied parameter, quantity, interior, converged)."""
+    b = branch_result
+    q = getattr(b, quantity)
+    s = sign if sign is not None else (1.0 if np.nanmean(q) >= 0 else -1.0)
+    k = int(np.nanargmax(s * q))
+    interior = 0 < k < len(q) - 1
+    lo, hi = b.values[max(k - 1, 0)], b.values[min(k + 1, len(q) - 1)]
+    lo, hi = min(lo, hi), max(lo, hi)
+    base = {**b.fixed}
+    failures = []
+
+    def objective(x):
+        from .params import Params
+        j = int(np.argmin(np.abs(b.values - x)))
+        o = find_orbit(Params(**{**base, b.vary: x}), b.label, guess=b.z0[j], rtol=rtol,
+                       atol=atol, tol=1e-11)
+        if not o.converged:
+            failures.append(x)
+            return math.inf
+        return -s * getattr(o, quantity)
+
+    if not interior:
+        return {"vary": b.vary, "value": float(b.values[k]), quantity: float(q[k]),
+                "interior": False, "converged": False, "branch": b.label}
+    res = minimize_scalar(objective, bounds=(lo, hi), method="bounded",
+                          options={"xatol": xatol})
+    return {"vary": b.vary, "value": float(res.x), quantity: float(-s * res.fun),
+            "interior": True, "converged": bool(res.success and not failures),
+            "branch": b.label}
