@@ -114,6 +114,40 @@ def cmd_transition(args):
     return 0 if ok else 1
 
 
+def cmd_basins(args):
+    from . import figures
+    from .basins import basins
+    p = Params(args.beta, args.gamma, args.omega)
+    b = basins(p, args.grid, progress=not args.json)
+    if args.out:
+        from pathlib import Path
+        out = Path(args.out)
+        fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
+                                        f"omega={p.omega:g}, {args.grid}x{args.grid}")
+        fig.savefig(out, dpi=130, bbox_inches="tight")
+    if args.json:
+        print(json.dumps(b.to_dict()))
+    else:
+        print(", ".join(f"{k}: {100 * v:.2f} %" for k, v in b.fractions().items()))
+        if args.out:
+            print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_reproduce(args):
+    from .reproduce import check, reproduce
+    data, checklist = reproduce(args.out, quick=args.quick)
+    for c in checklist:
+        print(f"{c['verdict']:>13}: {c['claim']}  [{c['evidence']}]")
+    print(f"wrote {args.out}/report.md and the figures in {data['seconds']:.0f} s")
+    if args.expect:
+        problems = check(args.out, args.expect)
+        for pr in problems:
+            print(f"check: {pr}", file=sys.stderr)
+        return 1 if problems else 0
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="python -m swimcore",
                      description="Periodic orbits, stability and speed of the two-link "
@@ -151,6 +185,20 @@ def build_parser():
     p.add_argument("--near", type=float, required=True, metavar="X")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_transition)
+
+    p = sub.add_parser("basins", help="basins of attraction of the stable orbits (Fig. 2(c))")
+    _add_params(p)
+    p.add_argument("--grid", type=int, default=128, metavar="N", help="N x N initial conditions")
+    p.add_argument("--out", help="write the picture here (PNG or PDF)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_basins)
+
+    p = sub.add_parser("reproduce", help="all figures and the report of the paper")
+    p.add_argument("--out", default="reproduction", help="output folder (default reproduction)")
+    p.add_argument("--quick", action="store_true", help="coarser grids (a few minutes at most)")
+    p.add_argument("--expect", help="verdicts.json of a full run: fail when a verdict differs "
+                                    "or a figure is missing")
+    p.set_defaults(func=cmd_reproduce)
     return parser
 
 

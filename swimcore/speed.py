@@ -40,9 +40,13 @@ def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol
 
     if not interior:
         return {"vary": b.vary, "value": float(b.values[k]), quantity: float(q[k]),
-                "interior": False, "converged": False, "branch": b.label}
+                "interior": False, "converged": False, "stable": bool(b.stable[k]),
+                "branch": b.label}
     res = minimize_scalar(objective, bounds=(lo, hi), method="bounded",
                           options={"xatol": xatol})
+    from .params import Params
+    j = int(np.argmin(np.abs(b.values - res.x)))
+    at = find_orbit(Params(**{**base, b.vary: float(res.x)}), b.label, guess=b.z0[j])
     return {"vary": b.vary, "value": float(res.x), quantity: float(-s * res.fun),
             "interior": True, "converged": bool(res.success and not failures),
-            "branch": b.label}
+            "stable": bool(at.stable), "branch": b.label}

@@ -1,0 +1,159 @@
+"""The paper's figures (Fig. 2-5), drawn from computed data with matplotlib.
+
+Styles follow the captions: stable solid, unstable dashed (dotted for speeds), forward
+red, backward blue, asymmetric purple (Fig. 2) or green/blue (Fig. 4), harmonic balance
+black dotted, asymptotic dashed.  Each figure is written as PNG and PDF.
+"""
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+RED, BLUE, GREEN, PURPLE = "#d62728", "#1f77b4", "#2ca02c", "#9467bd"
+
+
+def save(fig, out_dir, name):
+    paths = []
+    for ext in ("png", "pdf"):
+        p = out_dir / f"{name}.{ext}"
+        fig.savefig(p, dpi=130, bbox_inches="tight")
+        paths.append(p)
+    plt.close(fig)
+    return paths
+
+
+def _unwrap_about(theta, center):
+    return (theta - center + math.pi) % (2 * math.pi) - math.pi + center
+
+
+def orbit_plane(trajectories, title):
+    """Fig. 2(a), 2(b): one period of each orbit in the (theta, phi) plane.
+
+    trajectories: list of (Trajectory, center, colour, linestyle, label)."""
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    for tr, center, colour, ls, label in trajectories:
+        ax.plot(_unwrap_about(tr.theta, center), tr.phi, color=colour, ls=ls, lw=1.8, label=label)
+    ax.set_xlabel(r"$\theta$ [rad]")
+    ax.set_ylabel(r"$\phi$ [rad]")
+    ax.set_title(title, fontsize=10)
+    ax.set_xticks([-math.pi / 2, 0, math.pi / 2, math.pi, 3 * math.pi / 2])
+    ax.set_xticklabels([r"$-\pi/2$", "0", r"$\pi/2$", r"$\pi$", r"$3\pi/2$"])
+    ax.legend(fontsize=8, loc="best")
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def basin_map(b, orbit_points, title):
+    """Fig. 2(c): the grid coloured by attractor (forward red, backward blue)."""
+    from matplotlib.colors import ListedColormap
+    colours = {"forward": RED, "backward": BLUE}
+    img = np.full(b.labels.shape, np.nan)
+    cmap_list = []
+    for i, name in enumerate(b.attractor_names):
+        img[b.labels == i] = i
+        cmap_list.append(colours.get(name, "grey"))
+    fig, ax = plt.subplots(figsize=(5.2, 4.2))
+    ax.imshow(img, origin="lower", aspect="auto", interpolation="nearest",
+              extent=(b.theta[0], b.theta[-1], b.phi[0], b.phi[-1]),
+              cmap=ListedColormap(cmap_list or ["grey"]), vmin=-0.5,
+              vmax=max(len(cmap_list) - 0.5, 0.5))
+    other = np.ma.masked_where(b.labels >= 0, np.ones(b.labels.shape))
+    ax.imshow(other, origin="lower", aspect="auto", interpolation="nearest",
+              extent=(b.theta[0], b.theta[-1], b.phi[0], b.phi[-1]),
+              cmap=ListedColormap(["white"]))
+    for tr, center, colour in orbit_points:
+        ax.plot(_unwrap_about(tr.theta, 0.0), tr.phi, ".", color="k", ms=1.2)
+    ax.set_xlabel(r"$\theta(0)$ [rad]")
+    ax.set_ylabel(r"$\phi(0)$ [rad]")
+    fr = b.fractions()
+    ax.set_title(title + "\n" + ", ".join(f"{k} {100 * v:.1f}%" for k, v in fr.items()
+                                         if v > 0), fontsize=9)
+    return fig
+
+
+def transition_curves(x, numeric, asymptotic, hb, xlabel, ylabel, title):
+    """Fig. 3: stability transition of the backward orbit, numeric solid, Eq. 20 dashed."""
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    ax.plot(x, numeric, "-", color=BLUE, lw=2, label="numerical (shooting)")
+    ax.plot(x, asymptotic, "--", color="k", lw=1.5, label="asymptotic, Eq. (20)")
+    if hb is not None:
+        ax.plot(x, hb, ":", color=GREEN, lw=1.8, label="first harmonic, Eq. (15)")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8):
+    """Solid where stable, ``unstable_ls`` where unstable (one legend entry)."""
+    stable = np.asarray(stable, bool)
+    first = True
+    for flag, ls in ((True, "-"), (False, unstable_ls)):
+        yy = np.where(stable == flag, y, np.nan)
+        # join the segments at the stability change
+        for i in range(1, len(yy)):
+            if stable[i] != stable[i - 1]:
+                j = i if flag == stable[i - 1] else i - 1
+                yy[j] = y[j]
+        if np.isfinite(yy).any():
+            ax.plot(x, yy, ls=ls, color=colour, lw=lw, label=label if first else None)
+            first = False
+
+
+def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title):
+    """Fig. 4(a)-(c): theta_mean against the parameter, and 4(d)-(f): max |lambda|."""
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(5.2, 6.4), sharex=True)
+    _stability_line(ax, sym.values, sym.theta_mean, sym.stable, RED, r"backward, $\bar\theta=\pi$")
+    for br, colour in zip(asym, (GREEN, BLUE)):
+        _stability_line(ax, br.values, br.theta_mean, br.stable, colour,
+                        f"asymmetric ({br.label[-1]})")
+    if forward is not None:
+        for offset in (0.0, 2 * math.pi):
+            _stability_line(ax, forward.values, forward.theta_mean + offset, forward.stable,
+                            PURPLE, r"forward, $\bar\theta=0$" if offset == 0 else None)
+    for i, (x, th) in enumerate([hb_sym] + list(hb_asym)):
+        ax.plot(x, th, ":", color="k", lw=1.4, label="harmonic balance" if i == 0 else None)
+    ax.set_ylabel(r"$\bar\theta$ [rad]")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3)
+    _stability_line(bx, sym.values, sym.spectral_radius, sym.stable, RED, "backward")
+    for br, colour in zip(asym, (GREEN, BLUE)):
+        _stability_line(bx, br.values, br.spectral_radius, br.stable, colour, br.label)
+    if forward is not None:
+        _stability_line(bx, forward.values, forward.spectral_radius, forward.stable, PURPLE,
+                        "forward")
+    bx.axhline(1.0, color="grey", lw=0.8)
+    bx.set_yscale("log")
+    bx.set_xlabel(vary_label)
+    bx.set_ylabel(r"max $|\lambda|$")
+    bx.grid(alpha=0.3, which="both")
+    return fig
+
+
+def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima):
+    """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, asymptotic dashed,
+    vertical black lines at the stability transitions, optima marked."""
+    fig, ax = plt.subplots(figsize=(5.6, 4.2))
+    for br, colour, label in curves:
+        _stability_line(ax, br.values, getattr(br, quantity), br.stable, colour, label,
+                        unstable_ls=":", lw=2)
+    for x, y, colour in asymptotic:
+        ax.plot(x, y, "--", color=colour, lw=1.2)
+    for xv in transitions:
+        ax.axvline(xv, color="k", lw=0.9)
+    for o, colour in optima:
+        if o.get("interior"):
+            ax.plot(o["value"], o[quantity], "o", color=colour, ms=5, mfc="none")
+    ax.axhline(0.0, color="grey", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    ax.grid(alpha=0.3)
+    return fig

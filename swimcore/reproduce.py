@@ -1,0 +1,334 @@
+"""python -m swimcore reproduce: the paper's figures and numbers from nothing.
+
+Writes fig2a ... fig5c (PNG and PDF), report.md (the numbers behind the figures and a
+checklist of the paper's claims, each with the number that decides it) and
+verdicts.json into the output folder.  ``quick`` uses coarser grids and steps (what CI
+runs); the verdicts must not depend on it.
+"""
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from . import figures as F
+from .basins import basins
+from .branches import continue_branch, switch_branches, transition_curve
+from .continuation import continuation
+from .harmonic import (HarmonicBalanceProblem, asymptotic_speed, hb1_asymmetric,
+                       hb1_symmetric, transition_asymptotic, transition_hb)
+from .orbits import find_orbit
+from .params import Params
+from .simulate import simulate
+from .speed import optimum
+
+SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80},
+            "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25}}
+
+#: Fig. 4's three settings: (label, fixed params at the start, varied, range)
+FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
+        ("b", Params(1.0, 0.02, 10.0), "gamma", (0.02, 0.12), r"$\gamma$"),
+        ("c", Params(1.0, 0.06, 6.0), "omega", (6.0, 20.0), r"$\omega$"))
+#: Fig. 5 (the paper does not print its parameters; these show what its text describes)
+FIG5A = Params(1.0, 0.06, 0.7)          # V(omega), omega in [0.7, 30]
+FIG5B = Params(2.0, 0.3, 1.5)           # larger beta and gamma, omega in [1.5, 30]
+FIG5C = Params(0.05, 0.1, 2.0)          # X(beta), beta in [0.05, 6]
+
+
+def _orbit_track(params, z0, n=400):
+    return simulate(params, z0, 1, samples_per_period=n)
+
+
+def fig2(out, cfg, data):
+    pa, pb = Params(1.1, 1.0, 2.5), Params(10.0, 1.0, 10.0)
+    fa, ba = find_orbit(pa, "forward"), find_orbit(pa, "backward")
+    fb, bb = find_orbit(pb, "forward"), find_orbit(pb, "backward")
+    F.save(F.orbit_plane([(_orbit_track(pa, fa.z0), 0.0, F.RED, "-", "forward (stable)"),
+                          (_orbit_track(pa, ba.z0), math.pi, F.BLUE, "--",
+                           "backward (unstable)")],
+                         r"Fig. 2(a): $\omega=2.5$, $\gamma=1$, $\beta=1.1$"), out, "fig2a")
+    # the asymmetric orbits of Fig. 2(b): from the pitchfork of the backward branch in beta
+    sym = continue_branch(pb.replace(beta=1.0), "beta", 10.0, "backward")
+    pf = [s for s in sym.special_points if s["type"] == "pitchfork"][0]
+    asym = switch_branches(sym, pf, to=(1.0, 10.0))[:2]
+    tracks = [(_orbit_track(pb, fb.z0), 0.0, F.RED, "-", "forward (stable)"),
+              (_orbit_track(pb, bb.z0), math.pi, F.BLUE, "-", "backward (stable)")]
+    asym_orbits = []
+    for i, br in enumerate(asym):
+        o = find_orbit(pb, "backward", guess=br.z0[-1], method="periodic")
+        asym_orbits.append(o)
+        tracks.append((_orbit_track(pb, o.z0), math.pi, F.PURPLE, "--",
+                       "asymmetric (unstable)" if i == 0 else None))
+    F.save(F.orbit_plane(tracks, r"Fig. 2(b): $\omega=10$, $\gamma=1$, $\beta=10$"), out, "fig2b")
+    data["fig2"] = {"a": {"forward": fa.to_dict(), "backward": ba.to_dict()},
+                    "b": {"forward": fb.to_dict(), "backward": bb.to_dict(),
+                          "asymmetric": [o.to_dict() for o in asym_orbits],
+                          "pitchfork_beta": pf["value"]}}
+    t0 = time.perf_counter()
+    b = basins(pb, cfg["basin_grid"], progress=False)
+    elapsed = time.perf_counter() - t0
+    F.save(F.basin_map(b, [], rf"Fig. 2(c): basins at $\beta=10$, $\gamma=1$, $\omega=10$, "
+                             f"{cfg['basin_grid']}$^2$ grid"), out, "fig2c")
+    data["basins"] = {**b.to_dict(), "seconds": elapsed}
+
+
+def fig3(out, cfg, data):
+    omegas = np.linspace(1.0, 20.0, cfg["curve_points"])
+    res = {}
+    for tag, params, vary, label in (("a", Params(1.0, 0.1, 1.0), "beta", r"$\beta$"),
+                                     ("b", Params(1.0, 0.07, 1.0), "gamma", r"$\gamma$")):
+        w, lam, _, ok = transition_curve(params, vary, "omega", omegas)
+        fixed = params
+        asym = np.array([transition_asymptotic(fixed.replace(omega=wi), vary, li)[0]
+                         for wi, li in zip(w, lam)])
+        hb = np.array([transition_hb(fixed.replace(omega=wi), vary, li)[0]
+                       for wi, li in zip(w, lam)])
+        other = "gamma = 0.1" if vary == "beta" else "beta = 1"
+        F.save(F.transition_curves(w, lam, asym, hb, r"$\omega$", label,
+                                   f"Fig. 3({tag}): transition of the backward orbit, {other}"),
+               out, f"fig3{tag}")
+        rel = np.abs(asym - lam) / lam
+        rel_hb = np.abs(hb - lam) / lam
+        res[tag] = {"vary": vary, "omega": w.tolist(), "numeric": lam.tolist(),
+                    "asymptotic": asym.tolist(), "hb": hb.tolist(), "converged": bool(ok.all()),
+                    "max_rel_asymptotic_omega_ge_2": float(rel[w >= 2].max()),
+                    "max_rel_asymptotic_all": float(rel.max()),
+                    "max_rel_hb_all": float(rel_hb.max())}
+    data["fig3"] = res
+
+
+def _hb_asymmetric_curves(params, vary, rng, asym_branch, steps):
+    """theta_mean = pi +- a0 of the first-harmonic asymmetric solutions along ``vary``,
+    continued from a point of the shooting branch (its a0 as the guess) in both directions."""
+    u = None
+    for i in range(len(asym_branch) // 4, len(asym_branch)):
+        lam0 = float(asym_branch.values[i])
+        p0 = params.replace(**{vary: lam0})
+        guess = [asym_branch.theta_mean[i] - math.pi, hb1_symmetric(p0)[0][0],
+                 -2 * p0.gamma / p0.beta]
+        u, ok = hb1_asymmetric(p0, guess)
+        if ok:
+            break
+    else:
+        return []
+    prob = HarmonicBalanceProblem(params, vary, "asymmetric")
+    lam, a0 = [], []
+    for k, end in enumerate(rng):
+        res = continuation(prob, u, lam0, end, step=0.01, step_max=(rng[1] - rng[0]) / steps,
+                           max_points=4 * steps, bounds=rng)
+        pts = res.points[::-1] if k == 0 else res.points[1:]
+        lam += [pt.lam for pt in pts]
+        a0 += [pt.u[0] for pt in pts]
+    lam, a0 = np.array(lam), np.array(a0)
+    return [(lam, math.pi + a0), (lam, math.pi - a0)]
+
+
+def fig4(out, cfg, data):
+    res = {}
+    for tag, params, vary, rng, label in FIG4:
+        step_max = (rng[1] - rng[0]) / cfg["steps"]
+        sym = continue_branch(params, vary, rng[1], "backward", step_max=step_max)
+        fwd = continue_branch(params, vary, rng[1], "forward", step_max=step_max)
+        pfs = [s for s in sym.special_points if s["type"] == "pitchfork"]
+        plus, minus, crit = switch_branches(sym, pfs[0], to=rng, step=0.01)
+        lam = pfs[0]["value"]
+        hb_lam = transition_hb(params, vary, lam)[0]
+        as_lam = transition_asymptotic(params, vary, lam)[0]
+        hb_sym = (np.array(rng), np.array([math.pi, math.pi]))
+        hb_asym = _hb_asymmetric_curves(params, vary, rng, plus, cfg["steps"])
+        fixed = ", ".join(f"{k} = {v:g}" for k, v in sym.fixed.items())
+        F.save(F.bifurcation_diagram(sym, (plus, minus), fwd, hb_sym, hb_asym, label,
+                                     f"Fig. 4({tag}) / 4({'def'['abc'.index(tag)]}): {fixed}"),
+               out, f"fig4{tag}")
+        res[tag] = {"vary": vary, "fixed": sym.fixed, "numeric": lam, "hb": hb_lam,
+                    "asymptotic": as_lam, "pitchforks": len(pfs), "criticality": crit,
+                    "asymmetric_unstable": bool(not plus.stable.any() and not minus.stable.any()),
+                    "forward_max_radius": float(fwd.spectral_radius.max()),
+                    "other_special_points": [s["type"] for s in sym.special_points
+                                             if s["type"] != "pitchfork"]}
+    data["fig4"] = res
+
+
+def _speed_branches(params, vary, to, steps):
+    step_max = (to - getattr(params, vary)) / steps
+    out = {}
+    for key, p, branch in (("forward", params, "forward"), ("backward", params, "backward"),
+                           ("forward_gamma0", params.replace(gamma=0.0), "forward")):
+        out[key] = continue_branch(p, vary, to, branch, step_max=step_max, max_points=2000)
+    return out
+
+
+def fig5(out, cfg, data):
+    res = {}
+    for tag, params, vary, to, quantity in (("a", FIG5A, "omega", 30.0, "V"),
+                                            ("b", FIG5B, "omega", 30.0, "V"),
+                                            ("c", FIG5C, "beta", 6.0, "X")):
+        brs = _speed_branches(params, vary, to, cfg["steps"])
+        opts = {k: optimum(b, quantity) for k, b in brs.items()}
+        grid = brs["backward"].values
+        asym = []
+        for key, colour, branch in (("forward", F.RED, "forward"), ("backward", F.BLUE, "backward")):
+            vals = np.array([asymptotic_speed(params.replace(**{vary: x}), branch) for x in grid])
+            if quantity == "X":
+                vals = vals * 2 * math.pi / params.omega
+            asym.append((grid, vals, colour))
+        transitions = [s["value"] for s in brs["backward"].special_points
+                       if s["type"] == "pitchfork"]
+        fixed = ", ".join(f"{k} = {v:g}" for k, v in brs["backward"].fixed.items())
+        ylabel = r"$V$ [$l/t_k$]" if quantity == "V" else r"$X$ [$l$]"
+        xlabel = r"$\omega$" if vary == "omega" else r"$\beta$"
+        F.save(F.speed_figure([(brs["forward"], F.RED, r"forward, $\gamma\neq0$"),
+                               (brs["backward"], F.BLUE, r"backward, $\gamma\neq0$"),
+                               (brs["forward_gamma0"], F.GREEN, r"forward, $\gamma=0$")],
+                              asym, transitions, quantity, xlabel, ylabel,
+                              f"Fig. 5({tag}): {fixed}",
+                              [(opts["forward"], F.RED), (opts["backward"], F.BLUE),
+                               (opts["forward_gamma0"], F.GREEN)]), out, f"fig5{tag}")
+        res[tag] = {"vary": vary, "quantity": quantity, "fixed": brs["backward"].fixed,
+                    "optima": opts, "transitions": transitions,
+                    "max_forward": float(np.max(getattr(brs["forward"], quantity))),
+                    "forward_max_radius": float(max(brs["forward"].spectral_radius.max(),
+                                                    brs["forward_gamma0"].spectral_radius.max()))}
+    # the asymptotic speed at small beta (Section 3.2.3)
+    small = Params(0.1, 0.01, 5.0)
+    res["small_beta"] = {}
+    for branch in ("forward", "backward"):
+        v_num = find_orbit(small, branch, rtol=1e-13, atol=1e-15, tol=1e-12).V
+        v_as = asymptotic_speed(small, branch)
+        res["small_beta"][branch] = {"numeric": v_num, "asymptotic": v_as,
+                                     "rel_error": abs(v_as / v_num - 1)}
+    data["fig5"] = res
+
+
+def claims(data):
+    """The paper's claims, each with the number that decides it."""
+    f4, f5, f3 = data["fig4"], data["fig5"], data["fig3"]
+    fwd_radius = max([v["forward_max_radius"] for v in f4.values()]
+                     + [f5[t]["forward_max_radius"] for t in "abc"])
+    out = []
+
+    def claim(key, text, ok, evidence):
+        out.append({"id": key, "claim": text, "verdict": "supported" if ok else "not supported",
+                    "evidence": evidence})
+    claim("forward_stable", "The forward orbit is stable throughout.", fwd_radius < 1,
+          f"largest spectral radius on all forward branches computed: {fwd_radius:.4f}")
+    sub = all(v["pitchforks"] == 1 and v["criticality"] == "subcritical" and
+              v["asymmetric_unstable"] for v in f4.values())
+    claim("subcritical_pitchfork",
+          "The backward orbit changes stability through a subcritical pitchfork (Fig. 4).", sub,
+          "; ".join(f"{v['vary']}: {v['pitchforks']} pitchfork at {v['numeric']:.6f}, "
+                    f"{v['criticality']}, asymmetric branches "
+                    f"{'unstable' if v['asymmetric_unstable'] else 'not all unstable'}"
+                    for v in f4.values()))
+    fa = f5["a"]["optima"]
+    faster = abs(fa["backward"]["V"]) > abs(fa["forward"]["V"]) and fa["backward"]["stable"]
+    claim("backward_faster", "For gamma != 0 the backward orbit can be faster than the forward "
+          "one (optimal speeds, Fig. 5(a)).", faster,
+          f"|V| optimum backward {abs(fa['backward']['V']):.6f} at omega = "
+          f"{fa['backward']['value']:.6f} ({'stable' if fa['backward']['stable'] else 'unstable'}"
+          f" there), "
+          f"forward {fa['forward']['V']:.6f} at omega = {fa['forward']['value']:.6f}")
+    g0 = fa["forward_gamma0"]
+    claim("propulsion_gamma0", "There is net propulsion at gamma = 0.", g0["V"] > 1e-6,
+          f"forward speed optimum at gamma = 0: V = {g0['V']:.6f} at omega = {g0['value']:.6f}")
+    opt_ok = all(o["interior"] and o["converged"] for t in "ac"
+                 for k, o in f5[t]["optima"].items() if k != "forward_gamma0")
+    claim("optima", "V (over omega) and X (over beta) have optima.", opt_ok,
+          "; ".join(f"{f5[t]['quantity']} {k}: {o[f5[t]['quantity']]:.6f} at "
+                    f"{f5[t]['vary']} = {o['value']:.6f}{'' if o['interior'] else ' (at the edge)'}"
+                    for t in "ac" for k, o in f5[t]["optima"].items() if k != "forward_gamma0"))
+    worst = max(f3["a"]["max_rel_asymptotic_omega_ge_2"], f3["b"]["max_rel_asymptotic_omega_ge_2"])
+    claim("eq20_agrees", "The asymptotic condition Eq. 20 agrees with the numerical transition "
+          "(Fig. 3), here within 3 % for omega >= 2.", worst < 0.03,
+          f"largest relative difference for omega >= 2: {100 * worst:.2f} % (over omega in "
+          f"[1, 20]: {100 * max(f3['a']['max_rel_asymptotic_all'], f3['b']['max_rel_asymptotic_all']):.2f} %)")
+    sb = f5["small_beta"]
+    err = max(v["rel_error"] for v in sb.values())
+    claim("asymptotic_speed", "The asymptotic mean speed (Eq. 27) agrees with the numerics at "
+          "small beta (beta = 0.1, gamma = 0.01, omega = 5), within 2 %.", err < 0.02,
+          "; ".join(f"{k}: numeric {v['numeric']:.6e}, Eq. 27 {v['asymptotic']:.6e} "
+                    f"({100 * v['rel_error']:.2f} %)" for k, v in sb.items()))
+    return out
+
+
+def _report(data, checklist, mode, seconds):
+    lines = [f"# Reproduction of Paul, Or & Gendelman ({mode} run, {seconds:.0f} s)", "",
+             "Generated by `python -m swimcore reproduce`; every number below is computed "
+             "by this run.", "", "## Claims", "", "| claim | verdict | evidence |", "|---|---|---|"]
+    for c in checklist:
+        lines.append(f"| {c['claim']} | **{c['verdict']}** | {c['evidence']} |")
+    lines += ["", "## Stability transition of the backward orbit (Fig. 4 settings)", "",
+              "| varied | fixed | numeric | first harmonic (Eq. 15) | asymptotic (Eq. 20) | type |",
+              "|---|---|---|---|---|---|"]
+    for v in data["fig4"].values():
+        fixed = ", ".join(f"{k} = {x:g}" for k, x in v["fixed"].items())
+        lines.append(f"| {v['vary']} | {fixed} | {v['numeric']:.8f} | {v['hb']:.8f} | "
+                     f"{v['asymptotic']:.8f} | pitchfork, {v['criticality']} |")
+    lines += ["", "## Optima (Fig. 5)", "", "| figure | branch | quantity | at | value |",
+              "|---|---|---|---|---|"]
+    for t in "abc":
+        f = data["fig5"][t]
+        for k, o in f["optima"].items():
+            lines.append(f"| 5({t}) | {k} | {f['quantity']} | {f['vary']} = {o['value']:.6f} | "
+                         f"{o[f['quantity']]:.6f}{'' if o['interior'] else ' (edge of the range)'} |")
+    lines += ["", "Fig. 5 parameters (not printed in the paper): (a) beta = 1, gamma = 0.06; "
+              "(b) beta = 2, gamma = 0.3; (c) omega = 2, gamma = 0.1; green curves at gamma = 0.",
+              "", "## Fig. 2", ""]
+    for tag in "ab":
+        for k in ("forward", "backward"):
+            o = data["fig2"][tag][k]
+            lines.append(f"- 2({tag}) {k}: V = {o['V']:.6f}, spectral radius "
+                         f"{o['spectral_radius']:.4f} ({'stable' if o['stable'] else 'unstable'})")
+    for o in data["fig2"]["b"]["asymmetric"]:
+        lines.append(f"- 2(b) asymmetric: theta_mean = {o['theta_mean']:.6f}, spectral radius "
+                     f"{o['spectral_radius']:.4f} ({'stable' if o['stable'] else 'unstable'})")
+    b = data["basins"]
+    lines += ["", f"Basins (Fig. 2(c), {b['grid'][0]} x {b['grid'][1]} grid, "
+              f"{b['seconds']:.1f} s): " + ", ".join(f"{k} {100 * v:.2f} %"
+                                                    for k, v in b["fractions"].items()), ""]
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(out="reproduction", quick=False, progress=True):
+    """Run everything; returns (data, checklist)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    mode = "quick" if quick else "full"
+    cfg = SETTINGS[mode]
+    data = {"mode": mode}
+    t0 = time.perf_counter()
+    steps = [("Fig. 2 (orbits, basins)", fig2), ("Fig. 3 (transition curves)", fig3),
+             ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5)]
+    bar = tqdm(steps, desc="reproduce", unit="figure", disable=not progress)
+    for label, fn in bar:
+        bar.set_postfix_str(label)
+        fn(out, cfg, data)
+    checklist = claims(data)
+    seconds = time.perf_counter() - t0
+    data["seconds"] = seconds
+    (out / "report.md").write_text(_report(data, checklist, mode, seconds))
+    (out / "verdicts.json").write_text(json.dumps({c["id"]: c["verdict"] for c in checklist},
+                                                  indent=1, sort_keys=True) + "\n")
+    (out / "data.json").write_text(json.dumps(data, indent=1, default=float))
+    return data, checklist
+
+
+FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c",
+           "fig5a", "fig5b", "fig5c")
+
+
+def check(out, expected):
+    """Problems (a list of strings) with a reproduction in ``out`` against expected verdicts."""
+    out = Path(out)
+    problems = [f"missing {out / f'{n}.{e}'}" for n in FIGURES for e in ("png", "pdf")
+                if not (out / f"{n}.{e}").exists()]
+    if not (out / "report.md").exists():
+        problems.append(f"missing {out / 'report.md'}")
+    got = json.loads((out / "verdicts.json").read_text())
+    want = json.loads(Path(expected).read_text())
+    for k, v in want.items():
+        if got.get(k) != v:
+            problems.append(f"claim {k}: {got.get(k)} here, {v} in the full run")
+    return problems
