@@ -11,7 +11,6 @@ the right-hand-side evaluations it performs; and cold (empty numba cache) and wa
 start-up times of a one-orbit script.
 """
 import argparse
-import math
 import os
 import statistics
 import subprocess
@@ -93,7 +92,6 @@ def main(argv=None):
           f"{'scipy':>9} {'ratio':>7} {'|dz0|':>8}  residuals (swimcore, scipy)")
     for label, p in CASES:
         for branch in ("forward", "backward"):
-            c = 0.0 if branch == "forward" else math.pi
             sym = find_orbit(p, branch)
             guess = sym.z0 + np.array([0.05, 0.05])
             t_sw, o = median_time(lambda: find_orbit(p, branch, guess=guess, method="periodic"),

@@ -53,7 +53,7 @@ class Step:
 
 
 def _eq11_printed_labels():
-    _, (M0, M1, N1) = P.eq12(), P.eq12()
+    _, M1, N1 = P.eq12()
     return N1, M1          # Eq. 11 puts N1 with cos and M1 with sin
 
 

@@ -7,8 +7,7 @@ from .codegen import Function
 from .nondim import dimensionless_rhs
 from .reduction import small_phi_system, theta_first_order_system
 from .small_amplitude import small_amplitude_speed
-from .symbols import (PARAMS, beta, gamma, harmonic_unknowns, omega, phi, t, theta,
-                      theta_dot)
+from .symbols import PARAMS, harmonic_unknowns, phi, t, theta, theta_dot
 from .variational import rhs_jacobians
 
 STATE_ARGS = (t, theta, phi) + PARAMS

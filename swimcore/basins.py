@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from .integrate import N_STATE, N_VAR, SUCCESS, initial_state, integrate
+from .integrate import N_STATE, N_VAR, SUCCESS, integrate
 from .orbits import find_orbit
 from .params import Params
 

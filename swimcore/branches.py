@@ -21,7 +21,7 @@ import numpy as np
 from generated.model import rhs
 
 from .continuation import continuation
-from .orbits import CENTERS, Orbit, find_orbit, flow_map, orbit_from_map
+from .orbits import CENTERS, find_orbit, flow_map, orbit_from_map
 from .params import Params
 
 PARAM_INDEX = {"beta": 0, "gamma": 1, "omega": 2}
@@ -192,7 +192,7 @@ def _is_symmetric(m, tol=1e-3):
     return d < tol and abs(m.mean_phi) < tol
 
 
-def _special_points(problem, result, orbits_side):
+def _special_points(problem, result):
     out = []
     for c in result.crossings:
         kind = _classify(problem, result, c)
@@ -230,7 +230,7 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
 
 def _make_branch(problem, result, label):
     orbits = [problem.orbit(p.u, p.lam, p.info) for p in result.points]
-    special = _special_points(problem, result, orbits)
+    special = _special_points(problem, result)
     for sp in special:
         if sp["type"] == "pitchfork":
             sp["stable_side"] = _stable_side(orbits[sp["index"] - 1], orbits[sp["index"]],

@@ -7,7 +7,7 @@ knows nothing of swimmers; a problem is any object with
 
 where u has n entries and r has n entries).
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
@@ -38,7 +38,6 @@ class ContinuationResult:
     crossings: list
     stop_reason: str
     steps_rejected: int = 0
-    corrector_failures: list = field(default_factory=list)
 
 
 def _tangent(Ju, Jl, previous):
@@ -71,6 +70,14 @@ def _correct(problem, w_pred, normal, tol, max_iter):
         except np.linalg.LinAlgError:
             return None
     return None
+
+
+def _stays_on_branch(res, w_prev, h, tangent):
+    """False when the corrector went far from the predictor or the branch bends sharply:
+    a smaller step then keeps the continuation on this branch (no jump to another one)."""
+    w, (r, Ju, Jl, info), _ = res
+    return (np.linalg.norm(w - w_prev - h * tangent) <= 0.5 * h
+            and _tangent(Ju, Jl, tangent) @ tangent >= 0.9)
 
 
 def _fixed_lambda(problem, u, lam, tol, max_iter=20):
@@ -127,7 +134,7 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
         prev = pts[-1]
         w_prev = np.append(prev.u, prev.lam)
         res = _correct(problem, w_prev + h * prev.tangent, prev.tangent, tol, max_corrector)
-        if res is None:
+        if res is None or not _stays_on_branch(res, w_prev, h, prev.tangent):
             rejected += 1
             h *= 0.5
             if h < step_min:
@@ -135,16 +142,6 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
                 break
             continue
         w, (r, Ju, Jl, info), its = res
-        t_new = _tangent(Ju, Jl, prev.tangent)
-        if np.linalg.norm(w - w_prev - h * prev.tangent) > 0.5 * h or t_new @ prev.tangent < 0.9:
-            # the corrector went far from the predictor or the branch bends sharply: a
-            # smaller step keeps the continuation on this branch (no jump to another one)
-            rejected += 1
-            h *= 0.5
-            if h < step_min:
-                reason = f"step size below the floor {step_min:g} at {prev.lam:.10g}"
-                break
-            continue
         lam = w[n]
         if lam < lo or lam > hi:                                # passed an end of the range
             edge = lo if lam < lo else hi

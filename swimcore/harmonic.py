@@ -9,7 +9,6 @@ import numpy as np
 from generated import asymptotic as gen_asym
 from generated import harmonic_balance as gen_hb
 
-from .params import Params
 
 PARAM_INDEX = {"beta": 0, "gamma": 1, "omega": 2}
 

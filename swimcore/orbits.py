@@ -215,7 +215,8 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-
         out = _solve(params, branch, start, method, tol, max_iter, integ)
         if not out[3] and guess is None and homotopy_steps > 0:
             out = _homotopy(params, branch, start, method, tol, max_iter, integ, homotopy_steps)
-        return _characterise(params, branch, method, *out)
+        z, norm, its, ok, msg, m = out
+        return orbit_from_map(params, branch, method, z, m, norm, its, ok, msg)
     except IntegrationError as exc:
         return _failed(params, branch, start, method, str(exc))
 
@@ -236,10 +237,6 @@ def _failed(params, branch, z, method, message):
     return Orbit(params, branch, np.asarray(z, float), params.period, nan2.astype(complex),
                  math.nan, False, math.nan, math.nan, math.nan, math.nan, math.nan, 0, False,
                  message, np.full((2, 2), np.nan), method)
-
-
-def _characterise(params, branch, method, z, norm, its, ok, msg, m):
-    return orbit_from_map(params, branch, method, z, m, norm, its, ok, msg)
 
 
 def orbit_from_map(params, branch, method, z, m, residual=0.0, iterations=0, converged=True,

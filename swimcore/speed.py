@@ -5,13 +5,8 @@ import math
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .branches import continue_branch
 from .orbits import find_orbit
-
-
-def speed_curve(params, vary, to, branch, step_max=None, max_points=400):
-    """The symmetric ``branch`` continued in ``vary`` from params to ``to`` (a Branch)."""
-    return continue_branch(params, vary, to, branch, step_max=step_max, max_points=max_points)
+from .params import Params
 
 
 def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol=1e-14):
@@ -29,7 +24,6 @@ def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol
     failures = []
 
     def objective(x):
-        from .params import Params
         j = int(np.argmin(np.abs(b.values - x)))
         o = find_orbit(Params(**{**base, b.vary: x}), b.label, guess=b.z0[j], rtol=rtol,
                        atol=atol, tol=1e-11)
@@ -44,7 +38,6 @@ def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol
                 "branch": b.label}
     res = minimize_scalar(objective, bounds=(lo, hi), method="bounded",
                           options={"xatol": xatol})
-    from .params import Params
     j = int(np.argmin(np.abs(b.values - res.x)))
     at = find_orbit(Params(**{**base, b.vary: float(res.x)}), b.label, guess=b.z0[j])
     return {"vary": b.vary, "value": float(res.x), quantity: float(-s * res.fun),

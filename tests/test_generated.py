@@ -51,7 +51,7 @@ def _numpy_rhs(t, theta, phi, beta, gamma, omega):
         R[2, 2] = 2.0 / 12
         return R
     R1, R2 = resistance(1.0, 0.0), resistance(c, -s)
-    T1, E1 = np.eye(3), np.zeros(3)
+    T1 = np.eye(3)
     T2 = np.array([[1, 0, -0.5 * s], [0, 1, -0.5 - 0.5 * c], [0, 0, 1]])
     E2 = np.array([0.5 * s, 0.5 * c, -1.0])
     A = np.zeros((4, 4))

@@ -1,13 +1,11 @@
 """The compiled integrator against scipy's DOP853, and its failure reporting."""
-import math
-
 import numpy as np
 import pytest
 
 from swimcore import Params, simulate
 from swimcore import reference as ref
 from swimcore.integrate import MAX_STEPS, run
-from swimcore.orbits import IntegrationError, find_orbit, flow_map
+from swimcore.orbits import IntegrationError, flow_map
 from tests.test_generated import _numpy_rhs
 
 
