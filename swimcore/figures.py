@@ -19,7 +19,9 @@ def save(fig, out_dir, name):
     paths = []
     for ext in ("png", "pdf"):
         p = out_dir / f"{name}.{ext}"
-        fig.savefig(p, dpi=130, bbox_inches="tight")
+        # no creation date in the PDF: the same data give the same file
+        fig.savefig(p, dpi=130, bbox_inches="tight",
+                    metadata={"CreationDate": None} if ext == "pdf" else None)
         paths.append(p)
     plt.close(fig)
     return paths

@@ -104,6 +104,21 @@ def test_n_harmonic_balance_of_eq4_converges_to_shooting():
     assert abs(s8[0] - s8[1]) < 1e-8 and abs(s8[1] - o.z0[0]) > 1e-3
 
 
+def test_n_harmonic_balance_has_its_own_continuation():
+    """The 9-harmonic balance of Eq. 4 continued in beta from 0.9 to 1.2 ends on the shooting orbit."""
+    from swimcore.continuation import continuation
+    from swimcore.hbnum import HarmonicSolution, NHarmonicProblem
+    p = Params(0.9, 0.1, 2.0)
+    start = harmonic_balance_orbit(p, 9)
+    res = continuation(NHarmonicProblem(p, "beta", 9), start.coefficients.ravel(), 0.9, 1.2,
+                       step=0.05, step_max=0.05)
+    assert res.stop_reason == "end of the parameter range reached"
+    z0 = HarmonicSolution(p.replace(beta=1.2), "eq4", 9, res.points[-1].u.reshape(2, -1),
+                          0.0, True).z0
+    o = find_orbit(p.replace(beta=1.2), "backward", rtol=1e-13, atol=1e-15, tol=1e-12)
+    assert np.abs(z0 - o.z0).max() < 1e-6
+
+
 def test_transition_curve_fig3a():
     omegas = np.linspace(2.0, 14.0, 7)
     w, beta, z0, ok = transition_curve(Params(0.9, 0.1, 2.0), "beta", "omega", omegas)
