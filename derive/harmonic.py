@@ -10,8 +10,7 @@ import functools
 import sympy as sp
 
 from .expansion import expanded_theta_equation
-from .symbols import (beta, gamma, harmonic_unknowns, omega, t, vartheta,
-                      vartheta_ddot, vartheta_dot)
+from .symbols import harmonic_unknowns, omega, t, vartheta, vartheta_ddot, vartheta_dot
 
 _z = sp.Symbol("z")   # exp(i omega t)
 
@@ -111,5 +110,3 @@ def bifurcation_condition():
     small, _, _ = bifurcation_a1_roots()
     return bifurcation_N1().subs(a1, small)
 
-
-PARAMS = (beta, gamma, omega)

@@ -25,7 +25,7 @@ def small_phi_system():
 def _split(expr):
     """expr = e0(theta, t) + e1 phi with e1 constant (Eq. 5 is affine in phi)."""
     e1 = sp.diff(expr, phi)
-    if e1.free_symbols - {theta, t} != e1.free_symbols or e1.has(theta, t):
+    if e1.has(theta, t, phi):
         raise ValueError("Eq. 5 is expected to have constant coefficients of phi")
     return sp.expand(expr.subs(phi, 0)), e1
 

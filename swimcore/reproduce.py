@@ -80,10 +80,9 @@ def fig3(out, cfg, data):
     for tag, params, vary, label in (("a", Params(1.0, 0.1, 1.0), "beta", r"$\beta$"),
                                      ("b", Params(1.0, 0.07, 1.0), "gamma", r"$\gamma$")):
         w, lam, _, ok = transition_curve(params, vary, "omega", omegas)
-        fixed = params
-        asym = np.array([transition_asymptotic(fixed.replace(omega=wi), vary, li)[0]
+        asym = np.array([transition_asymptotic(params.replace(omega=wi), vary, li)[0]
                          for wi, li in zip(w, lam)])
-        hb = np.array([transition_hb(fixed.replace(omega=wi), vary, li)[0]
+        hb = np.array([transition_hb(params.replace(omega=wi), vary, li)[0]
                        for wi, li in zip(w, lam)])
         other = "gamma = 0.1" if vary == "beta" else "beta = 1"
         F.save(F.transition_curves(w, lam, asym, hb, r"$\omega$", label,
