@@ -18,13 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from generated.model import rhs
-
 from .continuation import continuation
-from .orbits import CENTERS, find_orbit, flow_map, orbit_from_map
-from .params import Params
-
-PARAM_INDEX = {"beta": 0, "gamma": 1, "omega": 2}
+from .orbits import CENTERS, find_orbit, flow_map, orbit_from_map, shooting_residual
+from .params import PARAM_INDEX, Params
 
 
 def _check_vary(vary):
@@ -49,20 +45,8 @@ class ShootingProblem:
         return self.params.replace(**{self.vary: float(lam)})
 
     def residual(self, u, lam):
-        p = self.at(lam)
-        half = self.kind == "symmetric"
-        t1 = p.period / 2 if half else p.period
-        m = flow_map(p, u, t1, **self.integ)
-        jl = m.sensitivity[:, PARAM_INDEX[self.vary]].copy()
-        if self.vary == "omega":                       # t1 = pi/omega or 2 pi/omega
-            jl += np.array(rhs(t1, m.z[0], m.z[1], *p.as_tuple())[:2]) * (-t1 / p.omega)
-        if half:
-            r = m.z - np.array([2 * self.center - u[0], -u[1]])
-            Ju = m.jacobian + np.eye(2)
-        else:
-            r = m.z - u
-            Ju = m.jacobian - np.eye(2)
-        return r, Ju, jl, m
+        r, Ju, dp, m = shooting_residual(self.at(lam), u, self.kind, self.center, **self.integ)
+        return r, Ju, dp[:, PARAM_INDEX[self.vary]], m
 
     def test_functions(self, u, lam, m):
         M = m.jacobian

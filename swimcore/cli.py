@@ -4,9 +4,8 @@ import json
 import sys
 
 from .orbits import find_orbit
+from .params import PARAM_NAMES as PARAMS
 from .params import Params
-
-PARAMS = ("beta", "gamma", "omega")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -9,8 +9,7 @@ import numpy as np
 from generated import asymptotic as gen_asym
 from generated import harmonic_balance as gen_hb
 
-
-PARAM_INDEX = {"beta": 0, "gamma": 1, "omega": 2}
+from .params import PARAM_INDEX
 
 
 def newton(fun, x0, tol=1e-12, max_iter=50):

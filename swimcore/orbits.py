@@ -59,19 +59,24 @@ def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000):
                      nfev=r["nfev"], steps=r["accepted"] + r["rejected"])
 
 
-def stroboscopic_map(params, z0, **tol):
-    """F(z0) = z(T), the monodromy dF/dz and dF/d(beta, gamma, omega).
+def period_map(params, z0, fraction=1.0, **tol):
+    """The flow over ``fraction`` of the period T = 2 pi / omega: (MapResult, dz/dp).
 
-    The period T = 2 pi / omega depends on omega: dF/domega includes F's dependence
-    through T (the chain rule adds f(T) dT/domega).
+    The end time depends on omega, so dz/domega adds f(t1) dt1/domega to the sensitivity
+    at fixed time (t1 = fraction T, dt1/domega = -t1 / omega).
     """
-    params = params if isinstance(params, Params) else Params(*params)
-    T = params.period
-    m = flow_map(params, z0, T, **tol)
-    f = rhs(T, m.z[0], m.z[1], *params.as_tuple())
-    dT = -T / params.omega
+    t1 = fraction * params.period
+    m = flow_map(params, z0, t1, **tol)
+    f = rhs(t1, m.z[0], m.z[1], *params.as_tuple())
     sens = m.sensitivity.copy()
-    sens[:, 2] += np.array(f[:2]) * dT
+    sens[:, 2] += np.array(f[:2]) * (-t1 / params.omega)
+    return m, sens
+
+
+def stroboscopic_map(params, z0, **tol):
+    """F(z0) = z(T), the monodromy dF/dz and dF/d(beta, gamma, omega)."""
+    params = params if isinstance(params, Params) else Params(*params)
+    m, sens = period_map(params, z0, 1.0, **tol)
     return m.z, m.jacobian, sens
 
 
@@ -108,9 +113,18 @@ class Orbit:
                 "converged": bool(self.converged), "message": self.message}
 
 
-def _symmetry(center):
-    """S z = (2c - theta, -phi) and its Jacobian (-I)."""
-    return (lambda z: np.array([2 * center - z[0], -z[1]])), -np.eye(2)
+def shooting_residual(params, z, method, center, **tol):
+    """The shooting condition G(z), dG/dz, dG/dp and the map it came from.
+
+    method "symmetric": G = F_half(z) - S z with S z = (2c - theta, -phi), dS = -I;
+    method "periodic": G = F(z) - z.
+    """
+    z = np.asarray(z, dtype=float)
+    if method == "symmetric":
+        m, dp = period_map(params, z, 0.5, **tol)
+        return m.z - np.array([2 * center - z[0], -z[1]]), m.jacobian + np.eye(2), dp, m
+    m, dp = period_map(params, z, 1.0, **tol)
+    return m.z - z, m.jacobian - np.eye(2), dp, m
 
 
 #: the loosest integration tolerance of an early Newton iteration
@@ -168,29 +182,13 @@ def _scaled(integ, rtol):
     return {**integ, "rtol": rtol, "atol": integ["atol"] * rtol / integ["rtol"]}
 
 
-def _half_period_residual(params, center, integ):
-    S, dS = _symmetry(center)
-
-    def residual(z, rtol):
-        m = flow_map(params, z, params.period / 2, **_scaled(integ, rtol))
-        return m.z - S(z), m.jacobian - dS, m
-    return residual
-
-
-def _full_period_residual(params, winding, integ):
-    shift = np.array([TWO_PI * winding, 0.0])
-
-    def residual(z, rtol):
-        m = flow_map(params, z, params.period, **_scaled(integ, rtol))
-        return m.z - z - shift, m.jacobian - np.eye(2), m
-    return residual
-
-
 def _solve(params, branch, guess, method, tol, max_iter, integ):
     center = CENTERS[branch]
-    res = (_half_period_residual(params, center, integ) if method == "symmetric"
-           else _full_period_residual(params, 0, integ))
-    return _newton(res, guess, tol, max_iter, integ["rtol"])
+
+    def residual(z, rtol):
+        r, J, _, m = shooting_residual(params, z, method, center, **_scaled(integ, rtol))
+        return r, J, m
+    return _newton(residual, guess, tol, max_iter, integ["rtol"])
 
 
 def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-10,

@@ -2,6 +2,10 @@
 import math
 from dataclasses import dataclass
 
+#: the dimensionless parameters, in the order of every (beta, gamma, omega) tuple
+PARAM_NAMES = ("beta", "gamma", "omega")
+PARAM_INDEX = {name: i for i, name in enumerate(PARAM_NAMES)}
+
 
 def _finite(name, value):
     try:
