@@ -18,6 +18,7 @@ from .symbols import (beta, c1, d1, gamma, harmonic_unknowns, omega, phi, phi_do
                       theta, vartheta)
 
 a0, a1, b1 = harmonic_unknowns(1)
+_eps = sp.Symbol("epsilon", positive=True)   # bookkeeping parameter of Eq. 26
 PAPER_SCALING = {gamma: 2, beta: 1, omega: sp.Rational(-1, 2), a1: 0, b1: 1}
 
 
@@ -38,6 +39,14 @@ def truncated_balance(center=sp.pi):
     """Eq. 16 (M1) and Eq. 19 (N1) at a0 = 0, truncated under the paper's scaling."""
     _, (M0, M1, N1) = harmonic_balance(1, 2, center)
     return truncate(M1.subs(a0, 0)), truncate(N1.subs(a0, 0))
+
+
+def eq17_radicand():
+    """S = 450 beta^2 + 64 (omega^2 - 45 gamma): Eq. 17 has real roots a1 only where S >= 0."""
+    M1, _ = truncated_balance()
+    qa, qb, qc = sp.Poly(M1.subs(b1, bifurcation_b1()), a1).all_coeffs()
+    disc = sp.expand(qb**2 - 4 * qa * qc)
+    return sp.expand(disc * 64 / omega**2)
 
 
 def asymptotic_a1_roots():
@@ -68,24 +77,48 @@ def asymptotic_bifurcation_condition(root=0):
     return sp.expand(e)
 
 
-@functools.lru_cache(maxsize=None)
-def asymptotic_symmetric_solution(center=sp.pi):
-    """Eq. 21: (a1, b1) of the symmetric solution solving the truncated Eq. 16 and Eq. 19.
+def small_root(qa, qb, qc):
+    """The root of qa x^2 + qb x + qc = 0 that vanishes with qc, in the cancellation-free form.
 
-    Eliminating a1^2 between them gives b1 linear in a1; the root of the remaining
-    quadratic that vanishes with beta is taken.
+    (-qb - sign(qb) sqrt(D)) / (2 qa) is the large root; the small one is
+    2 qc / (-qb - sign(qb) sqrt(D)) (the product of the roots is qc / qa).  Written
+    this way no difference of nearly equal terms is formed when qc is small, which is
+    what keeps the generated speed accurate at small beta.  qb must have a definite
+    sign on the domain (sympy decides it from the symbols' assumptions).
+    """
+    sign = 1 if qb.is_positive else -1 if qb.is_negative else None
+    if sign is None:
+        raise ValueError(f"the sign of {qb} is not definite")
+    disc = sp.factor(sp.expand(qb**2 - 4 * qa * qc))
+    return 2 * qc / (-qb - sign * sp.sqrt(disc))
+
+
+@functools.lru_cache(maxsize=None)
+def symmetric_quadratic(center=sp.pi):
+    """Eq. 16 and Eq. 19 at a0 = 0 reduced to one quadratic in a1 and b1 linear in a1.
+
+    Eliminating a1^2 between them gives b1 = b1(a1) (linear); Eq. 16 with it is the
+    quadratic qa a1^2 + qb a1 + qc = 0.  Returns (b1(a1), (qa, qb, qc)).
     """
     M1, N1 = truncated_balance(center)
     A2 = sp.Symbol("A2")
     (a1sq,) = sp.solve(M1.subs(a1**2, A2), A2)
     (b1_of_a1,) = sp.solve(N1.subs(a1**2, A2).subs(A2, a1sq), b1)
     quad = sp.Poly(sp.numer(sp.together(M1.subs(b1, b1_of_a1))), a1)
-    qa, qb, qc = quad.all_coeffs()
-    disc = sp.factor(sp.expand(qb**2 - 4 * qa * qc))
-    roots = [(-qb + s * sp.sqrt(disc)) / (2 * qa) for s in (1, -1)]
-    test = {beta: sp.Rational(1, 1000), omega: 3, gamma: 0}
-    a1_sol = min(roots, key=lambda r: abs(complex(r.subs(test).evalf())))
-    return sp.simplify(a1_sol), sp.simplify(b1_of_a1.subs(a1, a1_sol))
+    return sp.factor(b1_of_a1), tuple(sp.factor(q) for q in quad.all_coeffs())
+
+
+@functools.lru_cache(maxsize=None)
+def asymptotic_symmetric_solution(center=sp.pi):
+    """Eq. 21: (a1, b1) of the symmetric solution solving the truncated Eq. 16 and Eq. 19.
+
+    The root of the quadratic that vanishes with the forcing beta is taken (the other
+    one is O(omega / beta), far outside the expansion), written by ``small_root``:
+    a1 = 2 qc / (-qb + sqrt(D)), the rationalised form of the printed Eq. 21.
+    """
+    b1_of_a1, (qa, qb, qc) = symmetric_quadratic(center)
+    a1_sol = sp.factor(sp.cancel(small_root(qa, qb, qc)))
+    return a1_sol, sp.factor(b1_of_a1.subs(a1, a1_sol))
 
 
 def phi_equation_expanded(center=sp.pi, order=2):
@@ -111,18 +144,31 @@ def phi_harmonic_coefficients(center=sp.pi):
     return sp.factor(sol[c1]), sp.factor(sol[d1])
 
 
-def xdot_linearised(center=sp.pi):
-    """Eq. 26: Eq. 25 with each trig function of theta, phi replaced by its first-order
-    Taylor polynomial about (center, 0)."""
-    xdot = dimensionless_rhs()[2]
-    th = vartheta
-    s, c = taylor_trig(center, 1, th)
-    rep = {sp.sin(theta): s, sp.cos(theta): c, sp.sin(phi): phi, sp.cos(phi): 1}
-    return sp.expand(sp.expand_trig(xdot).subs(rep))
+def xdot_linearised(center=sp.pi, xdot=None):
+    """Eq. 26: the leading term of Eq. 25 in a bookkeeping parameter eps.
+
+    With theta = center + eps vartheta, phi = eps phi and beta -> eps beta (the
+    amplitudes of the motion and of the forcing are small together; gamma is a
+    parameter), xdot = eps^2 xdot_2 + O(eps^3): there is no eps^0 or eps^1 term,
+    and xdot_2, quadratic in (vartheta, phi, beta sin omega t), is Eq. 26.  It does not
+    depend on how Eq. 25 is written: ``xdot`` may be any equivalent form of it (the
+    printed one, for instance); the default is the derived Eq. 25.
+    """
+    xdot = dimensionless_rhs()[2] if xdot is None else xdot
+    e = xdot.subs({theta: center + _eps * vartheta, phi: _eps * phi, beta: _eps * beta},
+                  simultaneous=True)
+    series = sp.expand(sp.series(e, _eps, 0, 3).removeO())
+    if any(sp.simplify(series.coeff(_eps, n)) != 0 for n in (0, 1)):
+        raise RuntimeError("Eq. 25 has terms below second order")
+    return sp.expand(sp.simplify(series.coeff(_eps, 2)))
 
 
 def mean_speed(center=sp.pi):
-    """Eq. 27: the time mean of Eq. 26 with vartheta = a1 cos + b1 sin, phi = c1 cos + d1 sin."""
+    """The time mean of Eq. 26 with vartheta = a1 cos + b1 sin, phi = c1 cos + d1 sin, in full.
+
+    It has the terms of the printed Eq. 27 and four gamma terms more; ``eq27_speed``
+    is its consistent truncation.
+    """
     th = vartheta
     e = xdot_linearised(center).subs({th: a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t),
                                       phi: c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t)})
@@ -130,9 +176,31 @@ def mean_speed(center=sp.pi):
     return sp.expand(mean)
 
 
-def asymptotic_speed(center=sp.pi):
-    """V(beta, gamma, omega): Eq. 27 with Eq. 21 and Eq. 24 substituted."""
+#: orders in eps of the asymptotic symmetric solution (Eq. 21, 24) under the scaling of
+#: Section 3.2.2: a1 ~ beta / omega, b1 ~ beta / omega^2, and c1, d1 alike
+SOLUTION_SCALING = {beta: 1, gamma: 2, omega: sp.Rational(-1, 2), a1: sp.Rational(3, 2), b1: 2,
+                    c1: sp.Rational(3, 2), d1: 2}
+#: Eq. 27 keeps the mean speed to this order
+EQ27_ORDER = 4
+
+
+def term_orders(expr, scaling=None):
+    """{term: order in eps} of each term of ``expr`` under ``scaling`` (default SOLUTION_SCALING)."""
+    scaling = SOLUTION_SCALING if scaling is None else scaling
+    return {term: sum(sp.degree(term, s) * p for s, p in scaling.items() if term.has(s))
+            for term in sp.Add.make_args(sp.expand(expr))}
+
+
+def eq27_speed(center=sp.pi):
+    """Eq. 27: the mean of Eq. 26 to O(eps^4) on the solution; the gamma terms are O(eps^5)."""
+    return truncate(mean_speed(center), SOLUTION_SCALING, keep=EQ27_ORDER)
+
+
+def asymptotic_speed(center=sp.pi, printed=True):
+    """V(beta, gamma, omega): Eq. 27 (``printed``) or the full mean of Eq. 26, with Eq. 21
+    and Eq. 24 substituted."""
     a1s, b1s = asymptotic_symmetric_solution(center)
     c1s, d1s = phi_harmonic_coefficients(center)
     sub = {a1: a1s, b1: b1s}
-    return mean_speed(center).subs({c1: c1s.subs(sub), d1: d1s.subs(sub)}).subs(sub)
+    V = eq27_speed(center) if printed else mean_speed(center)
+    return V.subs({c1: c1s.subs(sub), d1: d1s.subs(sub)}).subs(sub)

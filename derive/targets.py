@@ -63,16 +63,21 @@ def _harmonic_balance():
                  tuple(pair) + tuple(pair.jacobian([a1] + list(PARAMS))),
                  "(M1, N1) at a0 = 0, b1 = -2 gamma / beta (Eq. 13-15), then their Jacobian with "
                  "respect to (a1, beta, gamma, omega) row-major."),
-        Function("bifurcation_condition_eq15", PARAMS, (H.bifurcation_condition(),),
-                 "Eq. 15 with Eq. 13 and the small root of Eq. 14: zero at the first-harmonic "
-                 "pitchfork of the backward orbit.")])
+        Function("bifurcation_condition_eq15", PARAMS,
+                 (H.bifurcation_condition(), H.bifurcation_a1_roots()[2]),
+                 "Eq. 15 with Eq. 13 and the small root of Eq. 14 (zero at the first-harmonic "
+                 "pitchfork of the backward orbit), then the radicand of Eq. 14: where it is "
+                 "negative, M1 = 0 has no real a1 and Eq. 15 is not defined (the first output is "
+                 "nan).")])
 
 
 def _asymptotic():
     cond = As.asymptotic_bifurcation_condition()
     grad = tuple(sp.diff(cond, p) for p in PARAMS)
-    out = [Function("bifurcation_condition_eq20", PARAMS, (cond,) + grad,
-                    "Eq. 20 (corrected root, see errata) and its gradient in (beta, gamma, omega).")]
+    out = [Function("bifurcation_condition_eq20", PARAMS, (cond,) + grad + (As.eq17_radicand(),),
+                    "Eq. 20 (corrected root, see errata) and its gradient in (beta, gamma, omega), "
+                    "then the radicand S of Eq. 17: where S < 0 Eq. 16 has no real a1 and the "
+                    "condition is not defined (the first four outputs are nan).")]
     for name, center in (("backward", sp.pi), ("forward", sp.S.Zero)):
         a1s, b1s = As.asymptotic_symmetric_solution(center)
         c1s, d1s = As.phi_harmonic_coefficients(center)
@@ -80,10 +85,13 @@ def _asymptotic():
             "c1 d1", real=True)
         sub = {a1: a1s, b1: b1s}
         c1v, d1v = c1s.subs(sub), d1s.subs(sub)
+        V27 = As.eq27_speed(center).subs({c1: c1v, d1: d1v}).subs(sub)
         V = As.mean_speed(center).subs({c1: c1v, d1: d1v}).subs(sub)
-        out.append(Function(f"asymptotic_speed_{name}", PARAMS, (a1s, b1s, c1v, d1v, V),
-                            f"(a1, b1, c1, d1, V) of the asymptotic {name} solution: Eq. 21, 24 "
-                            "and 27 (derived mean of Eq. 26)."))
+        out.append(Function(f"asymptotic_speed_{name}", PARAMS, (a1s, b1s, c1v, d1v, V27, V),
+                            f"(a1, b1, c1, d1, V, V_full) of the asymptotic {name} solution: Eq. 21 "
+                            "(rationalised: no cancellation at small beta), Eq. 24, V of Eq. 27 "
+                            "and V_full, the whole mean of Eq. 26 (with the gamma terms that "
+                            "Eq. 27 drops as higher order)."))
     out.append(Function("small_amplitude_speed_forward", PARAMS, (small_amplitude_speed(),),
                         "V = beta^2 V2(gamma, omega) + O(beta^4) of the forward orbit "
                         "(derive/small_amplitude.py)."))

@@ -1,6 +1,8 @@
 """The generated numba code against the sympy expressions it came from, and the
 right-hand side against an independent numpy solve of the 4x4 system (A9)."""
+import functools
 import importlib
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -115,3 +117,63 @@ def test_cli_rejects_unknown_option():
     r = subprocess.run([sys.executable, "-m", "derive", "--frobnicate"], cwd=ROOT,
                        capture_output=True, text=True)
     assert r.returncode == 2 and "usage:" in r.stderr
+
+
+# --- the asymptotic formulas at the hard inputs -------------------------------------------
+
+HARD_BETAS = (1e-8, 1e-6, 1e-4, 1e-2, 1.0, 5.0)
+
+
+@functools.lru_cache(maxsize=None)
+def _reference_speed(center):
+    """f(beta, gamma, omega) -> (a1, b1, c1, d1, V, V_full) in 50-digit arithmetic, from the
+    textbook quadratic formula (the form that cancels catastrophically in double precision)
+    and Eq. 24, 27."""
+    from derive import asymptotic as As
+    from derive.symbols import PARAMS, c1, d1, harmonic_unknowns
+    _, a1, b1 = harmonic_unknowns(1)
+    b1_of_a1, quad = As.symmetric_quadratic(center)
+    c1e, d1e = As.phi_harmonic_coefficients(center)
+    coeffs = sp.lambdify(PARAMS, list(quad), "mpmath")
+    b1f = sp.lambdify(PARAMS + (a1,), b1_of_a1, "mpmath")
+    phif = sp.lambdify(PARAMS + (a1, b1), [c1e, d1e], "mpmath")
+    args = PARAMS + (a1, b1, c1, d1)
+    Vf = sp.lambdify(args, [As.eq27_speed(center), As.mean_speed(center)], "mpmath")
+
+    def f(*p):
+        with mpmath.workdps(50):
+            p = [mpmath.mpf(v) for v in p]
+            A, B, C = coeffs(*p)
+            s = 1 if B > 0 else -1
+            a = (-B + s * mpmath.sqrt(B**2 - 4 * A * C)) / (2 * A)     # the small root
+            b = b1f(*p, a)
+            c, d = phif(*p, a, b)
+            return [float(v) for v in [a, b, c, d, *Vf(*p, a, b, c, d)]]
+    return f
+
+
+@pytest.mark.parametrize("branch,center", [("backward", sp.pi), ("forward", sp.S.Zero)])
+def test_asymptotic_speed_accurate_at_small_beta(branch, center):
+    """Each output to 1e-12 relative down to beta = 1e-8 (before the rationalisation of
+    Eq. 21 the error was 1e-2 at beta = 1e-6 and the sign was wrong at 1e-8)."""
+    fn = getattr(importlib.import_module("generated.asymptotic"), f"asymptotic_speed_{branch}")
+    for beta in HARD_BETAS:
+        for gamma in (0.0, 0.06, 1.0):
+            for omega in (0.5, 2.0, 10.0, 100.0):
+                got = np.array(fn(beta, gamma, omega))
+                want = np.array(_reference_speed(center)(beta, gamma, omega))
+                np.testing.assert_allclose(got, want, rtol=1e-12, atol=0,
+                                           err_msg=f"{branch} {beta} {gamma} {omega}")
+
+
+def test_eq20_and_eq15_report_their_radicands():
+    """Outside the domain (beta 1, gamma 1, omega 5) the radicands are negative: the
+    generated functions return them, so that swimcore can say there is no root there."""
+    from generated.asymptotic import bifurcation_condition_eq20
+    from generated.harmonic_balance import bifurcation_condition_eq15
+    out = bifurcation_condition_eq20(1.0, 1.0, 5.0)
+    assert out[4] == 450 + 64 * (25 - 45) and all(math.isnan(v) for v in out[:4])
+    cond, disc = bifurcation_condition_eq15(1.0, 1.0, 5.0)
+    assert disc < 0 and math.isnan(cond)
+    cond, disc = bifurcation_condition_eq15(1.0, 0.01, 5.0)
+    assert disc > 0 and math.isfinite(cond)
