@@ -5,9 +5,15 @@
     orbit = swimcore.find_orbit(p, branch="backward")
     orbit.V, orbit.stable, orbit.multipliers, orbit.to_dict()
 """
-from .orbits import Orbit, find_orbit, flow_map, stroboscopic_map, wrap_angle
-from .params import Params, Scales, from_physical
-from .simulate import Trajectory, simulate
+import generated  # noqa: F401  (first: it points NUMBA_CACHE_DIR away from read-only installs)
+
+from ._numba_cache import allow_uncached
+
+allow_uncached()
+
+from .orbits import Orbit, find_orbit, flow_map, stroboscopic_map, wrap_angle  # noqa: E402
+from .params import Params, Scales, from_physical  # noqa: E402
+from .simulate import Trajectory, simulate  # noqa: E402
 
 __all__ = ["Orbit", "Params", "Scales", "Trajectory", "find_orbit", "flow_map",
            "from_physical", "simulate", "stroboscopic_map", "wrap_angle"]

@@ -9,11 +9,14 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from . import validate
 from .integrate import N_STATE, N_VAR, SUCCESS, integrate
 from .orbits import find_orbit
 from .params import Params
 
 NOT_CONVERGED, OTHER = -1, -2
+#: the largest period budget per trajectory
+MAX_PERIODS = 100_000
 
 
 @numba.njit(cache=True)
@@ -86,6 +89,7 @@ class Basins:
 
 def stable_attractors(params):
     """The stable symmetric forward and backward orbits of params, by name."""
+    params = validate.params(params)
     names, zs = [], []
     for branch in ("forward", "backward"):
         o = find_orbit(params, branch)
@@ -99,17 +103,22 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
            max_periods=200, capture=1e-3, settle=1e-9, rtol=1e-7, atol=1e-9, chunks=16,
            progress=True):
     """Basins of the stable forward and backward orbits on a grid x grid of (theta0, phi0)."""
-    params = params if isinstance(params, Params) else Params(**params)
-    grid = int(grid)
-    if grid < 2:
-        raise ValueError(f"grid must be >= 2, got {grid!r}")
+    params = validate.params(params)
+    grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
+    theta_range = validate.interval("theta_range", theta_range)
+    phi_range = validate.interval("phi_range", phi_range)
+    max_periods = validate.integer("max_periods", max_periods, 1, MAX_PERIODS)
+    capture = validate.positive("capture", capture, math.pi)
+    settle = validate.positive("settle", settle, math.pi)
+    rtol, atol = validate.tolerances(rtol, atol)
+    chunks = validate.integer("chunks", chunks, 1)
     names, att = stable_attractors(params)
     th = np.linspace(*theta_range, grid)
     ph = np.linspace(*phi_range, grid)
     TH, PH = np.meshgrid(th, ph)
     flat_t, flat_p = TH.ravel(), PH.ravel()
-    labels = np.empty(flat_t.size, dtype=np.int64)
-    periods = np.empty(flat_t.size, dtype=np.int64)
+    labels = np.full(flat_t.size, NOT_CONVERGED, dtype=np.int64)   # never uninitialised
+    periods = np.zeros(flat_t.size, dtype=np.int64)
     bounds = np.linspace(0, flat_t.size, min(chunks, flat_t.size) + 1).astype(int)
     bar = None
     if progress:

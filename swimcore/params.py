@@ -2,19 +2,15 @@
 import math
 from dataclasses import dataclass
 
+from . import validate
+
 #: the dimensionless parameters, in the order of every (beta, gamma, omega) tuple
 PARAM_NAMES = ("beta", "gamma", "omega")
 PARAM_INDEX = {name: i for i, name in enumerate(PARAM_NAMES)}
 
 
 def _finite(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return v
+    return validate.number(name, value)
 
 
 @dataclass(frozen=True)
@@ -25,10 +21,9 @@ class Params:
     omega: float
 
     def __post_init__(self):
-        for name in ("beta", "gamma", "omega"):
+        for name in ("beta", "gamma"):
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
-        if self.omega <= 0:
-            raise ValueError(f"omega must be > 0, got {self.omega!r}")
+        object.__setattr__(self, "omega", validate.positive("omega", self.omega))
 
     @property
     def period(self):
@@ -36,6 +31,9 @@ class Params:
         return 2 * math.pi / self.omega
 
     def replace(self, **changes):
+        unknown = set(changes) - set(PARAM_NAMES)
+        if unknown:
+            raise ValueError(f"unknown parameter {sorted(unknown)[0]!r} (use beta, gamma, omega)")
         return Params(**{**self.as_dict(), **changes})
 
     def as_dict(self):
@@ -66,9 +64,10 @@ def from_physical(l, c_t, k, h, b, c, Omega):
     vals = {n: _finite(n, v) for n, v in dict(l=l, c_t=c_t, k=k, h=h, b=b, c=c,
                                                 Omega=Omega).items()}
     for n in ("l", "c_t", "k", "Omega"):
-        if vals[n] <= 0:
-            raise ValueError(f"{n} must be > 0, got {vals[n]!r}")
+        validate.positive(n, vals[n])
     t_k = vals["c_t"] * vals["l"] ** 3 / vals["k"]
+    if not (math.isfinite(t_k) and t_k > 0 and math.isfinite(vals["l"] / t_k)):
+        raise ValueError(f"c_t l^3 / k = {validate.show(t_k)} s is not a usable time scale")
     p = Params(beta=vals["b"] * vals["h"] / vals["k"], gamma=vals["c"] * vals["h"] / vals["k"],
                omega=vals["Omega"] * t_k)
     return p, Scales(time=t_k, length=vals["l"])

@@ -3,8 +3,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import validate
 from .integrate import SUCCESS, run
-from .params import Params
+
+
+#: at most this many periods, and this many samples in all (a 21-column float64 array)
+MAX_PERIODS = 1e6
+MAX_SAMPLES = 1_000_000
 
 
 @dataclass
@@ -26,15 +31,22 @@ def simulate(params, z0, periods, samples_per_period=200, rtol=1e-10, atol=1e-12
     A failed integration is reported in ``success``/``message``; samples after the
     failure are NaN.
     """
-    params = params if isinstance(params, Params) else Params(**params)
-    if not (periods > 0):
-        raise ValueError(f"periods must be > 0, got {periods!r}")
-    if int(samples_per_period) < 1:
-        raise ValueError(f"samples_per_period must be >= 1, got {samples_per_period!r}")
-    t1 = periods * params.period
+    params = validate.params(params)
+    z0 = validate.point("z0", z0)
+    periods = validate.positive("periods", periods, MAX_PERIODS)
+    samples_per_period = validate.integer("samples_per_period", samples_per_period, 1,
+                                          MAX_SAMPLES)
+    rtol, atol = validate.tolerances(rtol, atol)
+    max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
     n = int(round(periods * samples_per_period)) + 1
+    if n > MAX_SAMPLES:
+        raise ValueError(f"periods * samples_per_period must be at most {MAX_SAMPLES}, got "
+                         f"{validate.show(periods * samples_per_period)}")
+    t1 = periods * params.period
+    if not np.isfinite(t1):
+        raise ValueError(f"periods * T = {validate.show(t1)} is not a finite time")
     ts = np.linspace(0.0, t1, n)
-    r = run(params, np.asarray(z0, dtype=float), t1, rtol=rtol, atol=atol,
+    r = run(params, z0, t1, rtol=rtol, atol=atol,
             max_steps=max_steps, t_samples=ts)
     s = r["samples"]
     return Trajectory(ts, s[:, 0], s[:, 1], s[:, 2], s[:, 3], r["status"] == SUCCESS,

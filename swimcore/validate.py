@@ -1,0 +1,377 @@
+"""Argument checks at the boundary of every public function and CLI command, and the
+atomic writing of outputs (docs/design.md, 'Validation and outputs').
+
+Every check raises a one-line ``ValueError`` that names the argument and shows the value
+as the user wrote it (``nan``, ``-1.0``, never ``np.float64(nan)``); the command line
+prints it and exits 2.  Output paths are checked before any computation starts, and
+outputs are written to a temporary file or folder beside the target and renamed onto it
+when complete, so that an interrupted run leaves the previous output or nothing.
+"""
+import contextlib
+import hashlib
+import json
+import math
+import numbers
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+#: the loosest relative integration tolerance accepted anywhere (looser answers are noise)
+MAX_RTOL = 1e-3
+#: the tightest: below a few ulps the integrator cannot take a step
+MIN_RTOL = 1e-14
+#: the loosest Newton residual tolerance accepted (angles, so 1e-3 rad is already coarse)
+MAX_TOL = 1e-3
+#: consecutive step halvings in continuation are bounded by log2 of this ratio
+MAX_STEP_RATIO = 1e12
+#: the largest basin grid (grid x grid trajectories; 2048^2 is about 4 million)
+MAX_GRID = 2048
+#: the largest point budget of a continuation
+MAX_POINTS = 100_000
+#: the largest step budget of one integration (fits the integrator's int64)
+MAX_STEPS = 10 ** 9
+
+
+def show(value):
+    """``value`` as the user wrote it: plain floats and ints, no numpy reprs."""
+    if isinstance(value, (bool, np.bool_)):
+        return repr(bool(value))
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))
+    if isinstance(value, np.ndarray):
+        return "[" + ", ".join(show(v) for v in value.ravel().tolist()) + "]"
+    if isinstance(value, (list, tuple)):
+        return "(" + ", ".join(show(v) for v in value) + ")"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _real(name, value, what):
+    """float(value) for a real number (not a bool, string or complex), else ValueError."""
+    if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(
+            value, (numbers.Real, np.ndarray)) or (isinstance(value, np.ndarray)
+                                                   and value.shape != ()):
+        raise ValueError(f"{name} must be {what}, got {show(value)}")
+    try:
+        return float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{name} must be {what}, got {show(value)}") from None
+
+
+def number(name, value):
+    """A finite real number."""
+    v = _real(name, value, "a finite number")
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be a finite number, got {show(value)}")
+    return v
+
+
+def positive(name, value, maximum=None, minimum=None):
+    """A finite number > 0 (and within [minimum, maximum] when given)."""
+    if maximum is None and minimum is None:
+        what = "a positive finite number"
+    elif minimum is None:
+        what = f"a positive finite number <= {maximum:g}"
+    else:
+        what = f"a finite number in [{minimum:g}, {maximum:g}]"
+    v = _real(name, value, what)
+    if not (math.isfinite(v) and v > 0 and (maximum is None or v <= maximum)
+            and (minimum is None or v >= minimum)):
+        raise ValueError(f"{name} must be {what}, got {show(value)}")
+    return v
+
+
+def nonnegative(name, value):
+    v = _real(name, value, "a non-negative finite number")
+    if not (math.isfinite(v) and v >= 0):
+        raise ValueError(f"{name} must be a non-negative finite number, got {show(value)}")
+    return v
+
+
+def integer(name, value, minimum=1, maximum=None):
+    """An integer (an integral float is accepted) in [minimum, maximum]."""
+    what = (f"an integer >= {minimum}" if maximum is None
+            else f"an integer in [{minimum}, {maximum}]")
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be {what}, got {show(value)}")
+    if isinstance(value, numbers.Integral):
+        v = int(value)
+    else:
+        f = _real(name, value, what)
+        if not (math.isfinite(f) and f.is_integer()):
+            raise ValueError(f"{name} must be {what}, got {show(value)}")
+        v = int(f)
+    if v < minimum or (maximum is not None and v > maximum):
+        raise ValueError(f"{name} must be {what}, got {show(value)}")
+    return v
+
+
+def choice(name, value, options):
+    if not isinstance(value, str) or value not in options:
+        listed = ", ".join(repr(o) for o in options)
+        raise ValueError(f"{name} must be one of {listed}, got {show(value)}")
+    return value
+
+
+def point(name, value, n=2):
+    """A vector of n finite numbers (tuple, list or array)."""
+    what = f"{n} finite numbers"
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"{name} must be {what}, got {show(value)}")
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{name} must be {what}, got {show(value)}") from None
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be {what}, got {show(value)}")
+    return arr
+
+
+def interval(name, value):
+    """(lo, hi): two finite numbers, lo < hi."""
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"{name} must be two finite numbers lo < hi, got {show(value)}")
+    try:
+        lo, hi = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be two finite numbers lo < hi, got {show(value)}") from None
+    lo, hi = number(f"{name}[0]", lo), number(f"{name}[1]", hi)
+    if not lo < hi:
+        raise ValueError(f"{name} must be two finite numbers lo < hi, got {show(value)}")
+    return lo, hi
+
+
+def params(value, name="params"):
+    """Params from a Params, a mapping (beta=, gamma=, omega=) or a (beta, gamma, omega)."""
+    from .params import Params
+    if isinstance(value, Params):
+        return value
+    if isinstance(value, dict):
+        extra = set(value) - {"beta", "gamma", "omega"}
+        missing = {"beta", "gamma", "omega"} - set(value)
+        if extra or missing:
+            raise ValueError(f"{name} must have the keys beta, gamma, omega, got "
+                             f"{sorted(map(str, value))}")
+        return Params(**value)
+    if isinstance(value, (tuple, list, np.ndarray)) and len(value) == 3:
+        return Params(*value)
+    raise ValueError(f"{name} must be Params, a dict or a (beta, gamma, omega) tuple, "
+                     f"got {show(value)}")
+
+
+def param_value(name, vary, value):
+    """``value`` as a value of parameter ``vary`` (finite; omega > 0)."""
+    v = number(name, value)
+    if vary == "omega" and v <= 0:
+        raise ValueError(f"{name} must be a positive omega, got {show(value)}")
+    return v
+
+
+def tolerances(rtol, atol, tol=None):
+    """Integration tolerances rtol in [MIN_RTOL, MAX_RTOL], atol in (0, 1]; Newton tol."""
+    out = (positive("rtol", rtol, MAX_RTOL, MIN_RTOL), positive("atol", atol, 1.0))
+    if tol is not None:
+        out += (positive("tol", tol, MAX_TOL),)
+    return out
+
+
+def steps(step, step_min, step_max):
+    """Continuation step bounds: positive, finite, step_min <= step_max, and a ratio of at
+    most MAX_STEP_RATIO between the largest and step_min (so the halvings are bounded)."""
+    step, step_min, step_max = (positive("step", step), positive("step_min", step_min),
+                                positive("step_max", step_max))
+    if step_min > step_max:
+        raise ValueError(f"step_min must be <= step_max, got {show(step_min)} > "
+                         f"{show(step_max)}")
+    if max(step, step_max) / step_min > MAX_STEP_RATIO:
+        raise ValueError(f"step_min must be at least {1 / MAX_STEP_RATIO:g} times the largest "
+                         f"step, got {show(step_min)}")
+    return step, step_min, step_max
+
+
+def max_points(value, name="max_points"):
+    return integer(name, value, 2, MAX_POINTS)
+
+
+def in_domain(vary, value):
+    """Whether ``value`` is an admissible value of parameter ``vary`` (a found transition)."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return False
+    return math.isfinite(v) and (vary != "omega" or v > 0)
+
+
+def branch_side(theta_mean):
+    """'forward' where the mean angle is nearer 0 than pi (modulo 2 pi), else 'backward'."""
+    return "forward" if abs(math.remainder(theta_mean, 2 * math.pi)) < math.pi / 2 else "backward"
+
+
+def branch_found(orbit):
+    """``orbit`` when its label matches what was found, else a failed copy saying what was.
+
+    Symmetric shooting finds the orbit of its centre by construction (its means are
+    exactly (c, 0)); full-period shooting ("periodic") finds whatever orbit its guess
+    leads to, so its label is checked against the computed theta mean: an orbit whose
+    mean lies on the other side (nearer the other centre) does not answer the call.
+    """
+    if not orbit.converged or orbit.method != "periodic":
+        return orbit
+    side = branch_side(orbit.theta_mean)
+    if side == orbit.branch:
+        return orbit
+    import dataclasses
+    return dataclasses.replace(
+        orbit, converged=False, stable=False,
+        message=f"found an orbit on the {side} side (theta mean {orbit.theta_mean:.6g}), "
+                f"not a {orbit.branch} orbit")
+
+
+# ---------------------------------------------------------------------------- outputs
+
+def _writable_folder(name, folder, path):
+    if not folder.exists():
+        raise ValueError(f"{name} {path}: the folder {folder} does not exist")
+    if not folder.is_dir():
+        raise ValueError(f"{name} {path}: {folder} is not a folder")
+    try:
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".swimmer-probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ValueError(f"{name} {path}: the folder {folder} is not writable "
+                         f"({exc.strerror or exc})") from None
+
+
+def output_file(name, path, suffixes=None):
+    """A file path that can be written: not a folder, its folder exists and is writable,
+    its suffix one of ``suffixes`` when given.  Checked before any computation starts."""
+    if not isinstance(path, (str, os.PathLike)) or str(path) == "":
+        raise ValueError(f"{name} must be a file name, got {show(path)}")
+    p = Path(path)
+    if suffixes is not None and p.suffix.lower() not in suffixes:
+        raise ValueError(f"{name} must end in {', '.join(suffixes)}, got {path}")
+    if p.is_dir():
+        raise ValueError(f"{name} {path} is a folder; give a file name")
+    _writable_folder(name, p.parent if str(p.parent) else Path("."), path)
+    return p
+
+
+def output_folder(name, path):
+    """A folder that can be (re)written atomically: not a file; its nearest existing
+    ancestor is a writable folder (missing parents are created, as by mkdir -p; the new
+    output is built beside the target and renamed onto it)."""
+    if not isinstance(path, (str, os.PathLike)) or str(path) == "":
+        raise ValueError(f"{name} must be a folder name, got {show(path)}")
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise ValueError(f"{name} {path} is a file, not a folder")
+    ancestor = p.absolute().parent
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    _writable_folder(name, ancestor, path)
+    return p
+
+
+@contextlib.contextmanager
+def atomic_file(path):
+    """Yields a temporary path beside ``path`` (same suffix); renamed onto ``path`` when the
+    block completes, removed when it fails."""
+    p = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=p.parent if str(p.parent) else ".",
+                               prefix=f".{p.name}.", suffix=f".part{p.suffix}")
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, p)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def version():
+    try:
+        from importlib.metadata import version as _v
+        return _v("swimmer")
+    except Exception:                                    # noqa: BLE001 - not installed
+        return "unknown"
+
+
+MANIFEST = "manifest.json"
+
+
+def write_manifest(folder, description):
+    """manifest.json in ``folder``: ``description`` (parameters, tolerances, ...), the
+    version, the sha256 and size of every other file, and ``"complete": true``."""
+    folder = Path(folder)
+    files = {}
+    for f in sorted(folder.rglob("*")):
+        if f.is_file() and f.name != MANIFEST:
+            files[f.relative_to(folder).as_posix()] = {"sha256": sha256(f),
+                                                       "bytes": f.stat().st_size}
+    manifest = {"complete": True, "version": version(),
+                "written": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                **description, "files": files}
+    (folder / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True,
+                                              default=float) + "\n")
+    return manifest
+
+
+def read_manifest(folder):
+    """The manifest of a complete output folder; ValueError when it is missing, not
+    complete, or a file differs from its recorded hash."""
+    folder = Path(folder)
+    path = folder / MANIFEST
+    try:
+        m = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{folder} has no {MANIFEST}: not a complete output") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path} cannot be read: {exc}") from None
+    if not isinstance(m, dict) or m.get("complete") is not True:
+        raise ValueError(f"{path} does not mark a complete output")
+    for name, info in m.get("files", {}).items():
+        f = folder / name
+        if not f.is_file():
+            raise ValueError(f"{f} is listed in {MANIFEST} but missing")
+        if sha256(f) != info.get("sha256"):
+            raise ValueError(f"{f} differs from the hash in {MANIFEST}")
+    return m
+
+
+@contextlib.contextmanager
+def atomic_folder(path):
+    """Yields a fresh temporary folder beside ``path``; when the block completes, it
+    replaces ``path`` (the previous output is moved aside, then removed).  When the block
+    fails or is interrupted, the temporary folder is removed and ``path`` is untouched."""
+    p = Path(path).absolute()
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=p.parent, prefix=f".{p.name}.part-"))
+    try:
+        yield tmp
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    old = None
+    if p.exists():
+        old = Path(tempfile.mkdtemp(dir=p.parent, prefix=f".{p.name}.old-"))
+        os.rmdir(old)
+        os.rename(p, old)
+    os.rename(tmp, p)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
