@@ -64,6 +64,10 @@ def main(argv=None):
     parser.add_argument("--check", action="store_true",
                         help="exit 1 naming each file that regeneration would change")
     args = parser.parse_args(argv)
+    if not (ROOT / "README.md").is_file() or not (ROOT / "docs").is_dir():
+        print(f"python -m derive: error: needs a source checkout of swimmer (README.md and "
+              f"docs/ beside derive/), not an installed copy at {ROOT}", file=sys.stderr)
+        return 2
     t0 = time.perf_counter()
     files = render_all()
     stale = [p for p, text in files.items()

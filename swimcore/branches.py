@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import validate
 from .continuation import continuation
 from .orbits import CENTERS, find_orbit, flow_map, orbit_from_map, shooting_residual
 from .params import PARAM_INDEX, Params
@@ -125,25 +126,45 @@ class Branch:
 
     @classmethod
     def load(cls, path):
+        """The branch saved in ``path`` (.json or .npz); a missing, truncated or corrupt
+        file raises a one-line ValueError naming it."""
+        import zipfile
         path = Path(path)
-        if path.suffix == ".json":
-            d = json.loads(path.read_text())
-            pts = d["points"]
-            get = lambda k: np.array([p[k] for p in pts], dtype=float)  # noqa: E731
-            mult = np.array([[complex(*m) for m in p["multipliers"]] for p in pts]).reshape(-1, 2)
-            return cls(d["vary"], d["fixed"], d["label"], d["kind"], get(d["vary"]),
-                       np.array([p["z0"] for p in pts]).reshape(-1, 2), get("theta_mean"),
-                       get("phi_mean"), mult, get("spectral_radius"),
-                       np.array([p["stable"] for p in pts], dtype=bool), get("V"), get("X"),
-                       d["special_points"], d["stop_reason"])
-        if path.suffix == ".npz":
-            f = np.load(path)
-            meta = json.loads(str(f["meta"]))
-            return cls(meta["vary"], meta["fixed"], meta["label"], meta["kind"], f["values"],
-                       f["z0"], f["theta_mean"], f["phi_mean"], f["multipliers"],
-                       f["spectral_radius"], f["stable"], f["V"], f["X"],
-                       meta["special_points"], meta["stop_reason"])
-        raise ValueError(f"unknown branch file type {path.suffix!r} (use .json or .npz)")
+        if path.suffix not in (".json", ".npz"):
+            raise ValueError(f"unknown branch file type {path.suffix!r} (use .json or .npz)")
+        try:
+            if path.suffix == ".json":
+                d = json.loads(path.read_text())
+                pts = d["points"]
+                get = lambda k: np.array([p[k] for p in pts], dtype=float)  # noqa: E731
+                mult = np.array([[complex(*m) for m in p["multipliers"]] for p in pts],
+                                dtype=complex).reshape(-1, 2)
+                b = cls(d["vary"], dict(d["fixed"]), d["label"], d["kind"], get(d["vary"]),
+                        np.array([p["z0"] for p in pts], dtype=float).reshape(-1, 2),
+                        get("theta_mean"), get("phi_mean"), mult, get("spectral_radius"),
+                        np.array([p["stable"] for p in pts], dtype=bool), get("V"), get("X"),
+                        list(d["special_points"]), str(d["stop_reason"]))
+            else:
+                with np.load(path, allow_pickle=False) as f:
+                    meta = json.loads(str(f["meta"]))
+                    b = cls(meta["vary"], dict(meta["fixed"]), meta["label"], meta["kind"],
+                            f["values"], f["z0"].reshape(-1, 2), f["theta_mean"],
+                            f["phi_mean"], f["multipliers"].reshape(-1, 2),
+                            f["spectral_radius"], f["stable"], f["V"], f["X"],
+                            list(meta["special_points"]), str(meta["stop_reason"]))
+        except FileNotFoundError:
+            raise ValueError(f"{path}: no such branch file") from None
+        except (OSError, EOFError, UnicodeDecodeError, ValueError, KeyError, IndexError,
+                TypeError, AttributeError, zipfile.BadZipFile) as exc:
+            why = f"{type(exc).__name__}: {exc}".splitlines()[0][:120]
+            raise ValueError(f"{path} is not a readable branch file ({why})") from None
+        n = len(b.values)
+        if b.vary not in PARAM_INDEX or any(len(a) != n for a in (
+                b.z0, b.theta_mean, b.phi_mean, b.multipliers, b.spectral_radius, b.stable,
+                b.V, b.X)):
+            raise ValueError(f"{path} is not a readable branch file (inconsistent arrays "
+                             f"or unknown varied parameter)")
+        return b
 
 
 def _classify(problem, result, crossing):
@@ -195,8 +216,16 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     The branch starts from ``find_orbit`` (or from ``start`` = z0); steps are in the
     arclength of (theta0, phi0, lam) and adapt between ``step_min`` and ``step_max``.
     """
-    params = params if isinstance(params, Params) else Params(**params)
+    params = validate.params(params)
     _check_vary(vary)
+    validate.choice("branch", branch, tuple(CENTERS))
+    validate.choice("kind", kind, ("symmetric", "periodic"))
+    to = validate.param_value("to", vary, to)
+    if to == getattr(params, vary):
+        raise ValueError(f"to must differ from the start {vary} = {validate.show(to)} "
+                         "(the range is empty)")
+    start = None if start is None else validate.point("start", start)
+    rtol, atol = validate.tolerances(rtol, atol)
     problem = ShootingProblem(params, vary, kind, branch, rtol, atol)
     lam0 = getattr(params, vary)
     if start is None:
@@ -247,8 +276,12 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     symmetric orbit is stable.
     """
     from .continuation import _correct
-    if special_point["type"] != "pitchfork":
-        raise ValueError("branch switching needs a pitchfork")
+    if not isinstance(special_point, dict) or special_point.get("type") != "pitchfork":
+        raise ValueError("special_point must be a pitchfork of the branch")
+    eps, step = validate.positive("eps", eps), validate.positive("step", step)
+    max_points = validate.max_points(max_points)
+    to = None if to is None else validate.interval("to", to)
+    rtol, atol = validate.tolerances(rtol, atol)
     vary = branch.vary
     lam_star = special_point["value"]
     z_star = np.array(special_point["z0"])
@@ -287,8 +320,14 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     located (Brent's method on the test functions) and classified; the change closest
     to ``near`` is returned as a dict (vary, value, method, type, z0), or None.
     """
+    params = validate.params(params)
     _check_vary(vary)
+    near = validate.param_value("near", vary, near)
+    window = validate.positive("window", window, 0.99)
+    if near == 0:
+        raise ValueError("near must be nonzero (the window is a fraction of it)")
     lo, hi = near * (1 - window), near * (1 + window)
+    lo, hi = min(lo, hi), max(lo, hi)
     if vary == "omega":
         lo = max(lo, 1e-3)
     b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch, step=step,
@@ -312,9 +351,18 @@ def transition_curve(params, vary, over, values, near=None, branch="backward", k
     converged) arrays.
     """
     from .harmonic import newton
+    params = validate.params(params)
     _check_vary(vary)
     _check_vary(over)
-    values = np.asarray(values, dtype=float)
+    if over == vary:
+        raise ValueError(f"over must differ from vary, got {over!r} twice")
+    values = validate.point("values", values, np.size(values))
+    if values.size < 1:
+        raise ValueError("values must hold at least one value of over")
+    for v in values:
+        validate.param_value("values", over, v)
+    near = None if near is None else validate.param_value("near", vary, near)
+    fd_step = validate.positive("fd_step", fd_step, 1e-2)
     first = params.replace(**{over: values[0]})
     if near is None:
         from .harmonic import transition_asymptotic

@@ -1,8 +1,9 @@
-"""python -m swimcore: the command line (DESIGN.md, 'Interfaces')."""
+"""python -m swimcore: the command line (docs/design.md, 'Interfaces')."""
 import argparse
 import json
 import sys
 
+from . import validate
 from .orbits import find_orbit
 from .params import PARAM_NAMES as PARAMS
 from .params import Params
@@ -59,6 +60,9 @@ def cmd_orbit(args):
 
 def cmd_continue(args):
     from .branches import continue_branch, switch_branches
+    validate.param_value("--from", args.vary, getattr(args, "from"))
+    validate.param_value("--to", args.vary, args.to)
+    out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
     p = _fixed_params(args, getattr(args, "from"))
     b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
                         step_max=args.step_max)
@@ -67,8 +71,9 @@ def cmd_continue(args):
         for sp in b.special_points:
             if sp["type"] == "pitchfork":
                 branches += switch_branches(b, sp)[:2]
-    if args.out:
-        b.save(args.out)
+    if out is not None:
+        with validate.atomic_file(out) as tmp:
+            b.save(tmp)
     if args.json:
         d = b.to_dict()
         if args.switch:
@@ -90,12 +95,14 @@ def cmd_continue(args):
 def cmd_transition(args):
     from .branches import transition_numeric
     from .harmonic import transition_asymptotic, transition_hb
+    validate.param_value("--near", args.vary, args.near)
     p = _fixed_params(args, args.near)
     if args.method == "numeric":
         r = transition_numeric(p, args.vary, args.near, args.branch)
         if r is None:
-            raise ValueError(f"no stability change of the {args.branch} orbit within 30% of "
-                             f"{args.vary} = {args.near}")
+            print(f"numeric: no stability change of the {args.branch} orbit within 30% of "
+                  f"{args.vary} = {args.near:g}", file=sys.stderr)
+            return 1
         value, kind, ok = r["value"], r["type"], True
     elif args.method == "hb":
         value, _, ok = transition_hb(p, args.vary, args.near)
@@ -105,6 +112,15 @@ def cmd_transition(args):
         kind = "pitchfork"
     out = {"vary": args.vary, "value": value, "method": args.method, "type": kind,
            "converged": bool(ok), **{k: v for k, v in p.as_dict().items() if k != args.vary}}
+    if not ok:
+        out["type"] = None
+        why = ("Newton did not converge" if validate.in_domain(args.vary, value) else
+               f"the root {args.vary} = {value:.3g} is outside the domain")
+        print(f"{args.method}: no pitchfork of the {args.branch} orbit found near "
+              f"{args.vary} = {args.near:g} ({why})", file=sys.stderr)
+        if args.json:
+            print(json.dumps(out))
+        return 1
     if args.json:
         print(json.dumps(out))
     else:
@@ -117,13 +133,13 @@ def cmd_basins(args):
     from . import figures
     from .basins import basins
     p = Params(args.beta, args.gamma, args.omega)
+    out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
     b = basins(p, args.grid, progress=not args.json)
-    if args.out:
-        from pathlib import Path
-        out = Path(args.out)
+    if out is not None:
         fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
                                         f"omega={p.omega:g}, {args.grid}x{args.grid}")
-        fig.savefig(out, dpi=130, bbox_inches="tight")
+        with validate.atomic_file(out) as tmp:
+            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=out.suffix[1:].lower())
     if args.json:
         print(json.dumps(b.to_dict()))
     else:
@@ -134,7 +150,10 @@ def cmd_basins(args):
 
 
 def cmd_reproduce(args):
-    from .reproduce import check, reproduce
+    from .reproduce import check, expectations, reproduce
+    validate.output_folder("--out", args.out)
+    if args.expect:
+        expectations(args.expect)                   # a bad file fails now, not after the run
     data, checklist = reproduce(args.out, quick=args.quick)
     for c in checklist:
         print(f"{c['verdict']:>13}: {c['claim']}  [{c['evidence']}]")
@@ -206,6 +225,10 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, RuntimeError) as exc:
-        print(f"{parser.prog} {args.command}: error: {exc}", file=sys.stderr)
+    except (ValueError, RuntimeError, OSError, ArithmeticError) as exc:
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        print(f"{parser.prog} {args.command}: error: {msg}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
+        return 130

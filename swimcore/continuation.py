@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from . import validate
 from .orbits import IntegrationError
 
 
@@ -115,7 +116,13 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
     The first tangent is oriented along ``seed`` (a vector in (u, lam)), by default
     towards lam_end.
     """
-    u0 = np.asarray(u0, dtype=float)
+    u0 = validate.point("u0", u0, np.size(u0))
+    lam0, lam_end = validate.number("lam0", lam0), validate.number("lam_end", lam_end)
+    step, step_min, step_max = validate.steps(step, step_min, step_max)
+    max_points = validate.max_points(max_points)
+    tol, locate_tol = validate.positive("tol", tol), validate.positive("locate_tol", locate_tol)
+    max_corrector = validate.integer("max_corrector", max_corrector, 1, 100)
+    bounds = None if bounds is None else validate.interval("bounds", bounds)
     n = u0.size
     r, Ju, Jl, info = problem.residual(u0, lam0)
     if np.linalg.norm(r) > 1e3 * tol:

@@ -9,7 +9,8 @@ import numpy as np
 from generated import asymptotic as gen_asym
 from generated import harmonic_balance as gen_hb
 
-from .params import PARAM_INDEX
+from . import validate
+from .params import PARAM_INDEX, PARAM_NAMES
 
 
 def newton(fun, x0, tol=1e-12, max_iter=50):
@@ -99,6 +100,8 @@ def transition_hb(params, vary, near):
     Solves (M1, N1) = 0 at a0 = 0, b1 = -2 gamma / beta for (a1, lam) by Newton with the
     generated Jacobian; returns (lam, a1, converged).
     """
+    params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
+    near = validate.param_value("near", vary, near)
     k = PARAM_INDEX[vary]
     base = params.replace(**{vary: near})
     (a1_guess, _), _ = hb1_symmetric(base)
@@ -110,11 +113,13 @@ def transition_hb(params, vary, near):
         J = out[2:].reshape(2, 4)
         return out[:2], J[:, [0, 1 + k]]
     x, norm, ok = newton(fun, [a1_guess, near])
-    return float(x[1]), float(x[0]), ok
+    return float(x[1]), float(x[0]), bool(ok and validate.in_domain(vary, x[1]))
 
 
 def transition_asymptotic(params, vary, near):
     """The asymptotic pitchfork condition (Eq. 20, corrected root) solved for ``vary`` near ``near``."""
+    params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
+    near = validate.param_value("near", vary, near)
     k = PARAM_INDEX[vary]
 
     def fun(x):
@@ -123,11 +128,13 @@ def transition_asymptotic(params, vary, near):
         out = gen_asym.bifurcation_condition_eq20(*p)
         return np.array([out[0]]), np.array([[out[1 + k]]])
     x, norm, ok = newton(fun, [near])
-    return float(x[0]), ok
+    return float(x[0]), bool(ok and validate.in_domain(vary, x[0]))
 
 
 def asymptotic_speed(params, branch="backward"):
     """V of Eq. 27 (derived mean of Eq. 26, with Eq. 21 and 24) for the symmetric orbit."""
+    params = validate.params(params)
+    validate.choice("branch", branch, ("forward", "backward"))
     f = (gen_asym.asymptotic_speed_backward if branch == "backward"
          else gen_asym.asymptotic_speed_forward)
     return float(f(*params.as_tuple())[4])

@@ -4,7 +4,8 @@ and their Floquet stability.
 F(z0) = z(T): a periodic orbit is a fixed point of F, stable when every Floquet
 multiplier (eigenvalue of dF/dz) has modulus < 1.  Symmetric orbits satisfy the
 half-period condition z(T/2) = S z(0), S(theta, phi) = (2c - theta, -phi), c = 0
-(forward) or pi (backward) (DESIGN.md); shooting on it finds them whether stable or not.
+(forward) or pi (backward) (docs/design.md, 'Symmetry'); shooting on it finds them
+whether stable or not.
 """
 import math
 from dataclasses import dataclass, field
@@ -14,6 +15,7 @@ import numpy as np
 from generated.model import rhs
 
 from .integrate import I_DXDP, I_DXDZ, I_MEAN, I_PHI, I_S, I_X, SUCCESS, run
+from . import validate
 from .params import Params
 
 CENTERS = {"forward": 0.0, "backward": math.pi}
@@ -46,6 +48,10 @@ class MapResult:
 
 def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000):
     """The flow from t = 0 to t1 with its variational equations; raises IntegrationError."""
+    params, z0 = validate.params(params), validate.point("z0", z0)
+    t1 = validate.positive("t1", t1)
+    rtol, atol = validate.tolerances(rtol, atol)
+    max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
     r = run(params, np.asarray(z0, dtype=float), t1, variational=True, rtol=rtol, atol=atol,
             max_steps=max_steps)
     if r["status"] != SUCCESS:
@@ -75,7 +81,7 @@ def period_map(params, z0, fraction=1.0, **tol):
 
 def stroboscopic_map(params, z0, **tol):
     """F(z0) = z(T), the monodromy dF/dz and dF/d(beta, gamma, omega)."""
-    params = params if isinstance(params, Params) else Params(*params)
+    params = validate.params(params)
     m, sens = period_map(params, z0, 1.0, **tol)
     return m.z, m.jacobian, sens
 
@@ -201,11 +207,14 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-
     followed from small beta (where (c, 0) is close) up to the requested beta.
     Non-convergence is reported in ``converged``/``message``, never returned as an answer.
     """
-    params = params if isinstance(params, Params) else Params(**params)
-    if branch not in CENTERS:
-        raise ValueError(f"branch must be 'forward' or 'backward', got {branch!r}")
-    if method not in ("symmetric", "periodic"):
-        raise ValueError(f"method must be 'symmetric' or 'periodic', got {method!r}")
+    params = validate.params(params)
+    validate.choice("branch", branch, tuple(CENTERS))
+    validate.choice("method", method, ("symmetric", "periodic"))
+    guess = None if guess is None else validate.point("guess", guess)
+    rtol, atol, tol = validate.tolerances(rtol, atol, tol)
+    max_iter = validate.integer("max_iter", max_iter, 1, 1000)
+    homotopy_steps = validate.integer("homotopy_steps", homotopy_steps, 0, 1000)
+    max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
     integ = {"rtol": rtol, "atol": atol, "max_steps": max_steps}
     center = CENTERS[branch]
     start = np.array([center, 0.0]) if guess is None else np.asarray(guess, dtype=float)
@@ -214,7 +223,8 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-
         if not out[3] and guess is None and homotopy_steps > 0:
             out = _homotopy(params, branch, start, method, tol, max_iter, integ, homotopy_steps)
         z, norm, its, ok, msg, m = out
-        return orbit_from_map(params, branch, method, z, m, norm, its, ok, msg)
+        return validate.branch_found(orbit_from_map(params, branch, method, z, m, norm, its,
+                                                    ok, msg))
     except IntegrationError as exc:
         return _failed(params, branch, start, method, str(exc))
 

@@ -1,9 +1,14 @@
 """python -m swimcore reproduce: the paper's figures and numbers from nothing.
 
 Writes fig2a ... fig5c (PNG and PDF), report.md (the numbers behind the figures and a
-checklist of the paper's claims, each with the number that decides it) and
-verdicts.json into the output folder.  ``quick`` uses coarser grids and steps (what CI
-runs); the verdicts must not depend on it.
+checklist of the paper's claims, each with the number that decides it), verdicts.json,
+data.json and manifest.json into the output folder.  ``quick`` uses coarser grids and
+steps (what CI runs); the verdicts must not depend on it.
+
+The output is atomic: everything is written into a temporary folder beside the target,
+which replaces the target only when complete, with manifest.json (mode, settings,
+parameters, tolerances, version, the sha256 of every file, ``"complete": true``) written
+last.  An interrupted run leaves the previous output untouched (docs/design.md).
 """
 import json
 import math
@@ -14,6 +19,7 @@ import numpy as np
 from tqdm import tqdm
 
 from . import figures as F
+from . import validate
 from .basins import basins
 from .branches import continue_branch, switch_branches, transition_curve
 from .continuation import continuation
@@ -290,10 +296,34 @@ def _report(data, checklist, mode, seconds):
     return "\n".join(lines) + "\n"
 
 
+#: what manifest.json records of the numerical settings (the library defaults used)
+TOLERANCES = {"find_orbit": {"rtol": 1e-11, "atol": 1e-13, "tol": 1e-10},
+              "continuation": {"rtol": 1e-11, "atol": 1e-13, "tol": 1e-10},
+              "basins": {"rtol": 1e-7, "atol": 1e-9, "capture": 1e-3}}
+
+
+def _parameters():
+    return {"fig2": {"a": Params(1.1, 1.0, 2.5).as_dict(), "b": Params(10.0, 1.0, 10.0).as_dict()},
+            "fig4": {tag: {"start": p.as_dict(), "vary": vary, "range": list(rng)}
+                     for tag, p, vary, rng, _ in FIG4},
+            "fig5": {"a": FIG5A.as_dict(), "b": FIG5B.as_dict(), "c": FIG5C.as_dict()}}
+
+
 def reproduce(out="reproduction", quick=False, progress=True):
-    """Run everything; returns (data, checklist)."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    """Run everything; returns (data, checklist).  ``out`` is replaced atomically."""
+    final = validate.output_folder("out", out)
+    with validate.atomic_folder(final) as tmp:
+        data, checklist = _reproduce(tmp, quick, progress)
+        validate.write_manifest(tmp, {
+            "command": "python -m swimcore reproduce" + (" --quick" if quick else ""),
+            "mode": data["mode"], "settings": SETTINGS[data["mode"]],
+            "parameters": _parameters(), "tolerances": TOLERANCES,
+            "seconds": data["seconds"],
+            "verdicts": {c["id"]: c["verdict"] for c in checklist}})
+    return data, checklist
+
+
+def _reproduce(out, quick, progress):
     mode = "quick" if quick else "full"
     cfg = SETTINGS[mode]
     data = {"mode": mode}
@@ -318,16 +348,63 @@ FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c
            "fig5a", "fig5b", "fig5c")
 
 
+VERDICTS = ("supported", "not supported")
+
+
+def expectations(path):
+    """The expected verdicts in ``path``: a non-empty JSON object {claim id: verdict};
+    ValueError (one line) when the file is missing, empty, not such an object."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise ValueError(f"--expect {path}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"--expect {path}: cannot be read ({exc})") from None
+    if not text.strip():
+        raise ValueError(f"--expect {path}: the file is empty")
+    try:
+        want = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"--expect {path}: not JSON ({exc})") from None
+    if not isinstance(want, dict) or not want:
+        raise ValueError(f"--expect {path}: must be a non-empty JSON object "
+                         "{claim id: verdict}")
+    for k, v in want.items():
+        if v not in VERDICTS:
+            raise ValueError(f"--expect {path}: claim {k} has verdict {v!r}, not one of "
+                             f"{', '.join(map(repr, VERDICTS))}")
+    return want
+
+
 def check(out, expected):
-    """Problems (a list of strings) with a reproduction in ``out`` against expected verdicts."""
+    """Problems (a list of strings) with a reproduction in ``out`` against expected verdicts.
+
+    The output must be complete (manifest.json, every file matching its hash, every
+    figure) and the expectation must hold a verdict for every claim of the run, and no
+    other: a partial expectation file cannot make the check vacuous.
+    """
     out = Path(out)
-    problems = [f"missing {out / f'{n}.{e}'}" for n in FIGURES for e in ("png", "pdf")
-                if not (out / f"{n}.{e}").exists()]
+    want = expectations(expected)
+    problems = []
+    try:
+        validate.read_manifest(out)
+    except ValueError as exc:
+        problems.append(str(exc))
+    problems += [f"missing {out / f'{n}.{e}'}" for n in FIGURES for e in ("png", "pdf")
+                 if not (out / f"{n}.{e}").exists()]
     if not (out / "report.md").exists():
         problems.append(f"missing {out / 'report.md'}")
-    got = json.loads((out / "verdicts.json").read_text())
-    want = json.loads(Path(expected).read_text())
-    for k, v in want.items():
-        if got.get(k) != v:
-            problems.append(f"claim {k}: {got.get(k)} here, {v} in the full run")
+    try:
+        got = json.loads((out / "verdicts.json").read_text())
+    except (OSError, ValueError):
+        return problems + [f"missing or unreadable {out / 'verdicts.json'}"]
+    for k in sorted(set(got) | set(want)):
+        if k not in want:
+            problems.append(f"claim {k}: no expected verdict in {expected} (it must list "
+                            "every claim)")
+        elif k not in got:
+            problems.append(f"claim {k}: expected in {expected} but not checked by this run")
+        elif got[k] != want[k]:
+            problems.append(f"claim {k}: {got[k]} here, {want[k]} in the full run")
     return problems
