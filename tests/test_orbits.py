@@ -16,11 +16,22 @@ FIG2A, FIG2B = Params(1.1, 1.0, 2.5), Params(10.0, 1.0, 10.0)
 TIGHT = {"rtol": 1e-13, "atol": 1e-15}
 
 
+def _scipy_means(params, z0, n=512):
+    """(theta_mean, phi_mean, z(T/2), z(T)) of the orbit through z0, by scipy's DOP853 and
+    the trapezoidal rule (spectrally accurate for a periodic integrand): independent of
+    the shooting, which sets the means of a symmetric orbit to (c, 0) by construction."""
+    ts = np.linspace(0.0, params.period, n + 1)          # n even: ts[n // 2] = T / 2
+    y = ref.flow(z0, params.period, *params.as_tuple(), t_eval=ts).y[:2]
+    return float(y[0, :-1].mean()), float(y[1, :-1].mean()), y[:, n // 2], y[:, -1]
+
+
 def test_fig2a_forward_stable_backward_unstable():
     fwd, bwd = find_orbit(FIG2A, "forward"), find_orbit(FIG2A, "backward")
     assert fwd.converged and bwd.converged
     assert fwd.stable and not bwd.stable
-    assert abs(fwd.theta_mean) < 1e-8 and abs(bwd.theta_mean - math.pi) < 1e-8
+    for o, c in ((fwd, 0.0), (bwd, math.pi)):
+        th, ph, _, _ = _scipy_means(FIG2A, o.z0)
+        assert abs(math.remainder(th - c, 2 * math.pi)) < 1e-7 and abs(ph) < 1e-7
 
 
 def test_fig2b_both_stable():
@@ -70,11 +81,20 @@ def test_orbit_matches_scipy_reference(params, branch):
     assert abs(o.V - V) < 1e-8
 
 
-def test_symmetric_monodromy_is_square_of_half_map():
-    """For a symmetric orbit F = (S F_half)^2 with dS = -I, so M = M_half^2."""
-    o = find_orbit(FIG2B, "backward")
-    half = flow_map(FIG2B, o.z0, FIG2B.period / 2)
-    np.testing.assert_allclose(o.monodromy, half.jacobian @ half.jacobian, rtol=1e-7, atol=1e-9)
+@pytest.mark.parametrize("params,branch", [(FIG2A, "backward"), (FIG2B, "backward"),
+                                           (FIG2B, "forward")])
+def test_symmetric_monodromy_is_the_full_period_jacobian(params, branch):
+    """Symmetric shooting computes M as M_half^2 (F = (S F_half)^2, dS = -I); here M is
+    integrated over the whole period instead, and checked by finite differences of the
+    full-period map (scipy), so that a wrong symmetry argument would show."""
+    o = find_orbit(params, branch)
+    full = flow_map(params, o.z0, params.period, **TIGHT).jacobian
+    np.testing.assert_allclose(o.monodromy, full, rtol=1e-6, atol=1e-8 * np.abs(full).max())
+    h = 1e-6
+    fd = np.column_stack([(ref.stroboscopic_map(o.z0 + e, *params.as_tuple())
+                           - ref.stroboscopic_map(o.z0 - e, *params.as_tuple())) / (2 * h)
+                          for e in np.eye(2) * h])
+    np.testing.assert_allclose(o.monodromy, fd, rtol=1e-5, atol=1e-5 * np.abs(fd).max())
 
 
 def test_periodic_method_finds_the_same_orbit():
@@ -112,13 +132,15 @@ def test_symmetry_and_periodicity(beta, gamma, omega, branch):
     o = find_orbit(p, branch)
     assert o.converged, o.message
     c = 0.0 if branch == "forward" else math.pi
-    half = flow_map(p, o.z0, p.period / 2).z
-    np.testing.assert_allclose(half, [2 * c - o.z0[0], -o.z0[1]], atol=1e-8)
-    full = flow_map(p, o.z0, p.period).z
-    np.testing.assert_allclose(full, o.z0, atol=1e-8)
+    # Newton solved z(T/2) = S z(0) with swimcore's integrator; the half-period symmetry,
+    # the periodicity and the means are checked here with scipy's instead
+    th, ph, half, full = _scipy_means(p, o.z0)
+    np.testing.assert_allclose(half, [2 * c - o.z0[0], -o.z0[1]], atol=1e-7)
+    np.testing.assert_allclose(full, o.z0, atol=1e-7)
+    assert abs(math.remainder(th - c, 2 * math.pi)) < 1e-6 and abs(ph) < 1e-6
     shifted = flow_map(p, o.z0 + [2 * math.pi, 0.0], p.period).z
-    np.testing.assert_allclose(shifted, full + [2 * math.pi, 0.0], atol=1e-8)
-    assert abs(o.phi_mean) < 1e-7 and abs(o.theta_mean - c) < 1e-7
+    np.testing.assert_allclose(shifted, flow_map(p, o.z0, p.period).z + [2 * math.pi, 0.0],
+                               atol=1e-8)
 
 
 def test_params_validation():
