@@ -217,6 +217,9 @@ def build_parser():
     p.add_argument("--expect", help="verdicts.json of a full run: fail when a verdict differs "
                                     "or a figure is missing")
     p.set_defaults(func=cmd_reproduce)
+
+    from .atlas import add_parser as add_atlas_parser
+    add_atlas_parser(sub)
     return parser
 
 

@@ -65,7 +65,10 @@ def from_physical(l, c_t, k, h, b, c, Omega):
                                                 Omega=Omega).items()}
     for n in ("l", "c_t", "k", "Omega"):
         validate.positive(n, vals[n])
-    t_k = vals["c_t"] * vals["l"] ** 3 / vals["k"]
+    try:
+        t_k = vals["c_t"] * vals["l"] ** 3 / vals["k"]
+    except OverflowError:
+        t_k = math.inf
     if not (math.isfinite(t_k) and t_k > 0 and math.isfinite(vals["l"] / t_k)):
         raise ValueError(f"c_t l^3 / k = {validate.show(t_k)} s is not a usable time scale")
     p = Params(beta=vals["b"] * vals["h"] / vals["k"], gamma=vals["c"] * vals["h"] / vals["k"],

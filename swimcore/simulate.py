@@ -38,7 +38,7 @@ def simulate(params, z0, periods, samples_per_period=200, rtol=1e-10, atol=1e-12
                                           MAX_SAMPLES)
     rtol, atol = validate.tolerances(rtol, atol)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
-    n = int(round(periods * samples_per_period)) + 1
+    n = max(1, int(round(periods * samples_per_period))) + 1     # always t = 0 and the end
     if n > MAX_SAMPLES:
         raise ValueError(f"periods * samples_per_period must be at most {MAX_SAMPLES}, got "
                          f"{validate.show(periods * samples_per_period)}")

@@ -1,0 +1,74 @@
+"""Benchmark: the stability atlas (issue 9).
+
+    python benchmarks/atlas.py [--grid NB NO] [--scaling-grid NB NO] [--repeats R] [--dask]
+
+Times the NB x NO (default 200 x 200) atlas at gamma = 0.1, beta in [0.5, 6], omega in
+[0.5, 20] on all local cores (median of R runs, wall clock, warm numba cache) with the
+converged fractions of both orbits, then the scaling from 1 to 2 local worker processes
+on the scaling grid (default 100 x 100; goal 1.8x), and with --dask the same atlas on a
+dask LocalCluster of 2 processes.  Each run's CPU seconds inside the tiles are printed
+too: on a machine shared with other work the wall clock follows the load, the ratio of
+CPU seconds to wall seconds shows how much of both cores the run had.
+"""
+import argparse
+import os
+import statistics
+import time
+
+from swimcore.atlas import atlas
+
+WINDOW = dict(gamma=0.1, beta=(0.5, 6.0), omega=(0.5, 20.0))
+
+
+def timed(grid, workers=None, scheduler=None):
+    t0 = time.perf_counter()
+    ds = atlas(**WINDOW, grid=grid, workers=workers, scheduler=scheduler, progress=False)
+    wall = time.perf_counter() - t0
+    return wall, ds
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--grid", type=int, nargs=2, default=(200, 200))
+    ap.add_argument("--scaling-grid", type=int, nargs=2, default=(100, 100))
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--dask", action="store_true", help="also time a LocalCluster")
+    args = ap.parse_args(argv)
+    grid, sgrid = tuple(args.grid), tuple(args.scaling_grid)
+    print(f"{os.cpu_count()} cores; load average before: {os.getloadavg()[0]:.2f}")
+    atlas(**WINDOW, grid=(4, 4), workers=0, progress=False)          # numba cache
+    walls = []
+    for _ in range(args.repeats):
+        wall, ds = timed(grid)
+        walls.append(wall)
+        print(f"  {grid[0]} x {grid[1]} atlas, all cores: {wall:.1f} s "
+              f"(forward converged {100 * ds.attrs['forward_converged_fraction']:.2f} %, "
+              f"backward {100 * ds.attrs['backward_converged_fraction']:.2f} %, "
+              f"{ds.attrs['solves']} solves, {ds.attrs['cold_starts']} cold; "
+              f"{ds.attrs['tile_seconds']:.0f} s inside the tiles; "
+              f"load average {os.getloadavg()[0]:.2f})")
+    print(f"{grid[0]} x {grid[1]} atlas at gamma = 0.1: median {statistics.median(walls):.1f} s "
+          f"over {len(walls)} runs ({statistics.median(walls) / (grid[0] * grid[1]) * 1e3:.2f} "
+          f"ms per grid point, both orbits)")
+    one, two = [], []
+    for _ in range(args.repeats):
+        one.append(timed(sgrid, workers=1)[0])
+        two.append(timed(sgrid, workers=2)[0])
+        print(f"  {sgrid[0]} x {sgrid[1]}: 1 worker {one[-1]:.1f} s, 2 workers {two[-1]:.1f} s "
+              f"(load average {os.getloadavg()[0]:.2f})")
+    m1, m2 = statistics.median(one), statistics.median(two)
+    print(f"scaling 1 -> 2 local workers on {sgrid[0]} x {sgrid[1]}: {m1:.1f} s -> {m2:.1f} s, "
+          f"{m1 / m2:.2f}x (median of {len(one)}; goal 1.8x); paired ratios "
+          f"{', '.join(f'{a / b:.2f}' for a, b in zip(one, two))}")
+    if args.dask:
+        from distributed import Client, LocalCluster
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as c, Client(c):
+            timed(sgrid, scheduler=c.scheduler_address)              # workers' numba cache
+            w = [timed(sgrid, scheduler=c.scheduler_address)[0] for _ in range(args.repeats)]
+        print(f"{sgrid[0]} x {sgrid[1]} on a LocalCluster of 2 processes: median "
+              f"{statistics.median(w):.1f} s")
+
+
+if __name__ == "__main__":
+    main()

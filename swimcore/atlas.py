@@ -1,0 +1,850 @@
+"""The stability atlas: the symmetric forward and backward orbits over a (beta, omega)
+grid, for one or several gamma, as an xarray Dataset (NetCDF), on all local cores or on
+a dask.distributed cluster.
+
+The grid is cut into tiles (fixed by the grid and the tile shape alone, never by the
+number of workers, so that every way of running gives the same numbers).  A tile is a
+continuation, not a set of cold solves: it starts with one cold ``find_orbit`` at its
+easiest corner (largest omega, smallest beta) and walks its rows from large to small
+omega, each row from small to large beta, each point started from a predictor built
+from the converged neighbours already solved (bilinear from left, upper and upper-left,
+else a secant along beta or omega, else the nearest neighbour).  A point that cannot be
+solved is recorded as not converged, with a status code saying why (the CF flag
+convention: ``flag_values`` / ``flag_meanings``), and NaN in every value.
+
+Tiles are checkpointed as they finish (one ``.npz`` each, written atomically, beside the
+output), so ``resume=True`` recomputes only what is missing; tiles lost with a dying
+worker are submitted again.  The same machinery runs the basin-share atlas
+(:func:`basin_atlas`): per grid point, the share of a grid of initial conditions that
+each stable symmetric orbit attracts.
+"""
+import hashlib
+import json
+import math
+import os
+import re
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .orbits import find_orbit
+from .params import Params
+
+BRANCHES = ("forward", "backward")
+CENTERS = {"forward": 0.0, "backward": math.pi}
+
+#: why a point is (not) converged: the values of ``{branch}_status``
+STATUS = ("converged", "newton_no_convergence", "line_search_failed", "integration_failed",
+          "singular_jacobian", "other_failure", "not_attempted")
+_STATUS_PATTERNS = (("no convergence in", 1), ("line search failed", 2),
+                    ("integration stopped", 3), ("not finite", 3), ("singular", 4))
+NOT_ATTEMPTED = STATUS.index("not_attempted")
+
+#: how ``asymmetric_exist`` is decided (stored in the dataset's attributes)
+ASYMMETRIC_DETECTION = (
+    "Lefschetz fixed-point index. Each hyperbolic fixed point z* of the stroboscopic map F "
+    "has index sign det(I - M) (M its monodromy). F is the time-T map of a flow on the "
+    "(theta mod 2 pi, phi) cylinder, homotopic to the identity, and maps a compact annulus "
+    "(|phi| bounded by the spring) into itself, so the indices of all its fixed points sum "
+    "to the Euler characteristic of the annulus, 0. If index(forward) + index(backward) != 0 "
+    "further period-T orbits must exist; they are the asymmetric orbits (they come in pairs "
+    "exchanged by the symmetry S, of equal index; at the subcritical pitchfork of the "
+    "backward orbit the pair of saddles, index -1 each, balances the stable backward orbit). "
+    "Values: 1 exist (forced by the index), 0 not forced (index sum 0: none need exist, "
+    "pairs of opposite index are not excluded), -1 unknown (a symmetric orbit did not "
+    "converge).")
+
+AMPLITUDE = ("half the peak-to-peak of theta(t) (resp. phi(t)) over one period, i.e. "
+             "max |theta - c| (max |phi|) for the symmetric orbit: sampled at "
+             "{n} points per half period (the half period suffices by the symmetry), the "
+             "interval beside the largest sample integrated again with 16 samples, and a "
+             "parabola through the largest of those and its neighbours")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Solver settings of an atlas (all of them go into the dataset's attributes)."""
+    tol: float = 1e-10                 # Newton residual tolerance of the shooting
+    rtol: float = 1e-11                # integration tolerances
+    atol: float = 1e-13
+    max_iter: int = 30                 # Newton iterations (find_orbit's default)
+    max_guesses: int = 3               # predictors tried per point before a cold start
+    cold_starts: int = 3               # cold find_orbit calls per tile and branch, plus
+    cold_fraction: float = 0.02        # this share of the tile's points
+    amplitude_samples: int = 32        # samples per half period for the amplitudes
+    amplitude_rtol: float = 1e-9
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The (gamma, beta, omega) grid and its cutting into tiles."""
+    gammas: tuple
+    beta: tuple                        # (lo, hi)
+    omega: tuple
+    shape: tuple                       # (n_beta, n_omega)
+    log: tuple = ()                    # names of the axes with logarithmic spacing
+    tile: tuple = (20, 20)             # (n_beta, n_omega) of a tile
+
+    def __post_init__(self):
+        object.__setattr__(self, "gammas", tuple(float(g) for g in np.atleast_1d(self.gammas)))
+        for name in ("beta", "omega"):
+            lo, hi = (float(v) for v in getattr(self, name))
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise ValueError(f"--{name} needs two finite values A < B, got {lo!r} {hi!r}")
+            object.__setattr__(self, name, (lo, hi))
+        if self.omega[0] <= 0:
+            raise ValueError(f"omega must be > 0, got the range {self.omega}")
+        shape = tuple(int(n) for n in self.shape)
+        tile = tuple(int(n) for n in self.tile)
+        if len(shape) != 2 or min(shape) < 2:
+            raise ValueError(f"the grid needs two sizes >= 2, got {self.shape!r}")
+        if len(tile) != 2 or min(tile) < 1:
+            raise ValueError(f"the tile needs two sizes >= 1, got {self.tile!r}")
+        log = tuple(sorted(set(self.log)))
+        for name in log:
+            if name not in ("beta", "omega"):
+                raise ValueError(f"--log takes beta or omega, got {name!r}")
+            if getattr(self, name)[0] <= 0:
+                raise ValueError(f"a logarithmic {name} axis needs {name} > 0")
+        if not self.gammas:
+            raise ValueError("at least one gamma is needed")
+        object.__setattr__(self, "shape", shape)
+        object.__setattr__(self, "tile", tile)
+        object.__setattr__(self, "log", log)
+
+    def axis(self, name):
+        lo, hi = getattr(self, name)
+        n = self.shape[0 if name == "beta" else 1]
+        return np.geomspace(lo, hi, n) if name in self.log else np.linspace(lo, hi, n)
+
+    def tiles(self):
+        """(gamma index, beta slice, omega slice) of every tile, cheapest last."""
+        out = []
+        nb, no = self.shape
+        tb, to = self.tile
+        for g in range(len(self.gammas)):
+            for b0 in range(0, nb, tb):
+                for o0 in range(0, no, to):
+                    out.append((g, slice(b0, min(b0 + tb, nb)), slice(o0, min(o0 + to, no))))
+        # small omega (long periods, very unstable backward orbits) costs most: submit the
+        # expensive tiles first, so that the last ones to finish are short
+        return sorted(out, key=lambda t: (t[2].start, t[1].start, t[0]))
+
+
+def tile_name(t):
+    g, bs, os_ = t
+    return f"g{g}-b{bs.start}-o{os_.start}"
+
+
+# -- one tile of the orbit atlas -------------------------------------------------------
+
+#: per-point variables of the orbit atlas (name: dtype); each is prefixed by the branch
+ORBIT_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
+              "X": float, "theta_amplitude": float, "phi_amplitude": float,
+              "theta0": float, "phi0": float, "fixed_point_index": np.int8,
+              "leading_multiplier_sign": np.int8, "status": np.int8, "iterations": np.int16}
+
+
+_MSG_NUMBERS = re.compile(r"\s*\([^)]*\)")
+
+
+def status_code(message):
+    if message.startswith("converged"):
+        return 0
+    low = message.lower()
+    for pattern, code in _STATUS_PATTERNS:
+        if pattern in low:
+            return code
+    return STATUS.index("other_failure")
+
+
+def log_spectral_radius(orbit):
+    """The orbit's own value when it has one (the robust solver), else log of rho."""
+    v = getattr(orbit, "log_spectral_radius", None)
+    if v is not None:
+        return float(v)
+    rho = float(orbit.spectral_radius)
+    return math.log(rho) if rho > 0 else -math.inf
+
+
+def _amplitudes(params, z0, center, settings):
+    """max |theta - c| and max |phi| of the symmetric orbit from z0.
+
+    On a symmetric orbit z(t + T/2) = S z(t), so |theta - c| and |phi| are T/2-periodic:
+    the half period is sampled at ``amplitude_samples`` points, then the interval of the
+    two samples beside each maximum is integrated again with 16 samples, and a parabola
+    through the largest of those and its neighbours gives the peak."""
+    from .integrate import N_STATE, SUCCESS, initial_state, integrate
+    n = settings.amplitude_samples
+    half = 0.5 * params.period
+    rt, at = settings.amplitude_rtol, settings.amplitude_rtol * 1e-2
+    ts = np.linspace(0.0, half, n + 1)
+    rows = np.full((n + 1, N_STATE), np.nan)
+    args = (*params.as_tuple(), False, rt, at, 200_000)
+    _, status, _, _, _ = integrate(initial_state(z0, False), 0.0, half, *args, ts, rows)
+    if status != SUCCESS:
+        return math.nan, math.nan
+    out = []
+    h = half / n
+    for col, c in ((0, center), (1, 0.0)):
+        y = np.abs(rows[1:, col] - c)              # samples 1..n; sample n ~ sample 0
+        k = int(np.argmax(y)) + 1                  # index into rows, 1..n
+        fine_t = np.linspace(ts[k] - h, ts[k] + h, 17)
+        fine = np.full((17, N_STATE), np.nan)
+        _, status, _, _, _ = integrate(rows[k - 1].copy(), fine_t[0], fine_t[-1], *args,
+                                       fine_t, fine)
+        if status != SUCCESS:
+            return math.nan, math.nan
+        out.append(_peak(np.abs(fine[:, col] - c)))
+    return out[0], out[1]
+
+
+def _peak(y):
+    """The maximum of samples y, refined by a parabola through the largest and its
+    neighbours (when it is not at an end)."""
+    k = int(np.argmax(y))
+    if k == 0 or k == y.size - 1:
+        return float(y[k])
+    a, b, c = y[k - 1], y[k], y[k + 1]
+    curv = a - 2 * b + c
+    return float(b - (c - a) ** 2 / (8 * curv)) if curv < 0 else float(b)
+
+
+def _predictors(ok, jb, io, betas, omegas):
+    """Predictors for point (jb, io) from its solved neighbours, best first (a generator
+    of [(coefficient, (j, i)), ...]: the guess is the sum of coefficient * solution).
+
+    Rows are walked from large to small omega (io descending), each from small to large
+    beta (jb ascending): left (jb-1) and upper (io+1) neighbours are already solved."""
+    nb, no = ok.shape
+
+    def good(j, i):
+        return 0 <= j < nb and 0 <= i < no and ok[j, i]
+    left, up = good(jb - 1, io), good(jb, io + 1)
+    if left and up and good(jb - 1, io + 1):
+        yield [(1.0, (jb - 1, io)), (1.0, (jb, io + 1)), (-1.0, (jb - 1, io + 1))]
+    if left and good(jb - 2, io):
+        s = (betas[jb] - betas[jb - 1]) / (betas[jb - 1] - betas[jb - 2])
+        yield [(1.0 + s, (jb - 1, io)), (-s, (jb - 2, io))]
+    if up and good(jb, io + 2):
+        s = (omegas[io] - omegas[io + 1]) / (omegas[io + 1] - omegas[io + 2])
+        yield [(1.0 + s, (jb, io + 1)), (-s, (jb, io + 2))]
+    found = False
+    for j, i in ((jb - 1, io), (jb, io + 1), (jb + 1, io + 1), (jb - 1, io + 1)):
+        if good(j, i):
+            found = True
+            yield [(1.0, (j, i))]
+    if not found and ok.any():
+        # nothing next to it: the nearest converged point of the tile
+        jj, ii = np.nonzero(ok)
+        k = int(np.argmin((jj - jb) ** 2 + (ii - io) ** 2))
+        yield [(1.0, (int(jj[k]), int(ii[k])))]
+
+
+def _guesses(z, shots, ok, jb, io, betas, omegas, n):
+    """The first n distinct guesses: (z0, multiple-shooting nodes and mesh or None)."""
+    out = []
+    for combo in _predictors(ok, jb, io, betas, omegas):
+        g = sum(c * z[ji] for c, ji in combo)
+        if any(abs(g[0] - u[0]) + abs(g[1] - u[1]) <= 1e-12 for u, _ in out):
+            continue
+        out.append((g, _node_guess(combo, shots)))
+        if len(out) == n:
+            break
+    return out
+
+
+def _node_guess(combo, shots):
+    """The same combination of the neighbours' shooting nodes, when they were solved by
+    multiple shooting on one mesh; the nearest neighbour's nodes and mesh otherwise."""
+    first = shots.get(combo[0][1])
+    if first is None or getattr(first, "nodes", None) is None or len(first.nodes) < 2:
+        return None
+    mesh = first.mesh
+    parts = [shots.get(ji) for _, ji in combo]
+    if all(p is not None and p.mesh == mesh for p in parts):
+        return sum(c * p.nodes for (c, _), p in zip(combo, parts)), mesh
+    return first.nodes.copy(), mesh
+
+
+def _solve_warm(p, branch, guess, s):
+    """find_orbit from the guess; with multiple-shooting nodes, Newton starts from all the
+    nodes (the robust solver's own routine), since z0 alone is a poor start where the
+    orbit is very unstable (the other nodes follow from it through the unstable flow)."""
+    z0, nodes = guess
+    if nodes is not None:
+        try:
+            from . import orbits, shooting
+            res = shooting.solve(p, nodes[0], "symmetric", CENTERS[branch], mesh=nodes[1],
+                                 tol=s.tol, max_iter=s.max_iter, rtol=s.rtol, atol=s.atol)
+            o = orbits.orbit_from_shooting(p, branch, "symmetric", res)
+            if o.converged:
+                return o
+        except (ImportError, AttributeError, TypeError, RuntimeError, ValueError,
+                np.linalg.LinAlgError):
+            pass
+    return find_orbit(p, branch, guess=z0, tol=s.tol, max_iter=s.max_iter, rtol=s.rtol,
+                      atol=s.atol)
+
+
+def orbit_tile(task):
+    """Solve one tile: task = (gamma, betas, omegas, settings dict).  Returns a dict of
+    (n_beta, n_omega) arrays named like the dataset's variables, and 'stats'."""
+    gamma, betas, omegas, sdict = task
+    s = Settings(**sdict)
+    betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
+    nb, no = betas.size, omegas.size
+    out = {}
+    t0 = time.perf_counter()
+    stats = {"solves": 0, "cold": 0, "points": 0}
+    slow = []
+    messages = {}
+    for branch in BRANCHES:
+        center = CENTERS[branch]
+        arr = {k: np.zeros((nb, no), dtype=dt) if dt is not float
+               else np.full((nb, no), np.nan) for k, dt in ORBIT_VARS.items()}
+        arr["status"][:] = NOT_ATTEMPTED
+        z = np.full((nb, no, 2), np.nan)
+        ok = np.zeros((nb, no), dtype=bool)
+        shots = {}
+        cold_left = s.cold_starts + int(s.cold_fraction * nb * no)
+        for io in range(no - 1, -1, -1):
+            for jb in range(nb):
+                p = Params(betas[jb], gamma, omegas[io])
+                tp = time.perf_counter()
+                guesses = _guesses(z, shots, ok, jb, io, betas, omegas, s.max_guesses)
+                orbit = None
+                for g in guesses:
+                    stats["solves"] += 1
+                    orbit = _solve_warm(p, branch, g, s)
+                    if orbit.converged:
+                        break
+                if (orbit is None or not orbit.converged) and cold_left > 0:
+                    # no neighbour to start from, or none that worked: a cold start
+                    # (find_orbit's own strategy: from (c, 0), then following beta up)
+                    cold_left -= 1
+                    stats["cold"] += 1
+                    stats["solves"] += 1
+                    orbit = find_orbit(p, branch, tol=s.tol, rtol=s.rtol, atol=s.atol)
+                stats["points"] += 1
+                slow.append((time.perf_counter() - tp, branch, float(p.beta), float(p.omega),
+                             len(guesses), orbit.message[:60] if orbit is not None else ""))
+                if orbit is None:
+                    continue
+                code = status_code(orbit.message) if not orbit.converged else 0
+                arr["status"][jb, io] = code
+                arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+                if not orbit.converged:
+                    key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
+                    messages[key] = messages.get(key, 0) + 1
+                    continue
+                z[jb, io] = orbit.z0
+                ok[jb, io] = True
+                shots[jb, io] = getattr(orbit, "shooting", None)
+                arr["converged"][jb, io] = True
+                arr["stable"][jb, io] = bool(orbit.stable)
+                arr["log_spectral_radius"][jb, io] = log_spectral_radius(orbit)
+                arr["V"][jb, io] = orbit.V
+                arr["X"][jb, io] = orbit.X
+                arr["theta0"][jb, io], arr["phi0"][jb, io] = orbit.z0
+                lead = orbit.multipliers[0]
+                arr["leading_multiplier_sign"][jb, io] = (
+                    0 if abs(lead.imag) > 1e-9 * abs(lead) else int(np.sign(lead.real)))
+                det = np.prod(1.0 - np.asarray(orbit.multipliers))
+                arr["fixed_point_index"][jb, io] = int(np.sign(det.real))
+                arr["theta_amplitude"][jb, io], arr["phi_amplitude"][jb, io] = _amplitudes(
+                    p, orbit.z0, center, s)
+        for k, v in arr.items():
+            out[f"{branch}_{k}"] = v
+    both = out["forward_converged"] & out["backward_converged"]
+    idx = out["forward_fixed_point_index"].astype(int) + out["backward_fixed_point_index"]
+    out["asymmetric_exist"] = np.where(both, (idx != 0).astype(np.int8), -1).astype(np.int8)
+    stats["seconds"] = time.perf_counter() - t0
+    stats["messages"] = messages
+    stats["slowest"] = sorted(slow, reverse=True)[:5]
+    out["stats"] = stats
+    return out
+
+
+# -- one tile of the basin-share atlas ---------------------------------------------------
+
+BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": float,
+              "share_not_converged": float, "forward_stable": bool, "backward_stable": bool}
+
+
+def basin_tile(task):
+    """Basin shares at each point of a tile: task = (gamma, betas, omegas, settings)."""
+    from .basins import NOT_CONVERGED, OTHER, _follow, stable_attractors
+    gamma, betas, omegas, sd = task
+    n = int(sd["basin_grid"])
+    th = np.linspace(-math.pi, math.pi, n, endpoint=False)
+    ph = np.linspace(-math.pi, math.pi, n)
+    TH, PH = (a.ravel() for a in np.meshgrid(th, ph))
+    nb, no = len(betas), len(omegas)
+    out = {k: np.zeros((nb, no), dtype=dt) for k, dt in BASIN_VARS.items()}
+    t0 = time.perf_counter()
+    for jb in range(nb):
+        for io in range(no):
+            p = Params(betas[jb], gamma, omegas[io])
+            names, att = stable_attractors(p)
+            counts = {}
+            for t, f in zip(TH, PH):
+                # serial on purpose: one tile per worker process, numba's parallel layer
+                # must not be entered from several dask threads at once
+                lab, _ = _follow(t, f, *p.as_tuple(), att, int(sd["max_periods"]),
+                                 sd["capture"], 1e-9, sd["rtol"], sd["rtol"] * 1e-2)
+                counts[lab] = counts.get(lab, 0) + 1
+            total = TH.size
+            for i, name in enumerate(names):
+                out[f"share_{name}"][jb, io] = counts.get(i, 0) / total
+                out[f"{name}_stable"][jb, io] = True
+            out["share_other"][jb, io] = counts.get(OTHER, 0) / total
+            out["share_not_converged"][jb, io] = counts.get(NOT_CONVERGED, 0) / total
+    out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no}
+    return out
+
+
+TILE_FUNCTIONS = {"orbits": orbit_tile, "basins": basin_tile}
+
+
+# -- running the tiles: local processes or a dask.distributed cluster --------------------
+
+def _tasks(grid, settings):
+    betas, omegas = grid.axis("beta"), grid.axis("omega")
+    return {tile_name(t): (t, (grid.gammas[t[0]], betas[t[1]], omegas[t[2]], settings))
+            for t in grid.tiles()}
+
+
+class Checkpoint:
+    """Tiles as .npz files in a folder, with the grid and settings they belong to."""
+
+    def __init__(self, folder, fingerprint, resume):
+        self.folder = Path(folder)
+        self.fingerprint = fingerprint
+        self.folder.mkdir(parents=True, exist_ok=True)
+        spec = self.folder / "atlas.json"
+        if resume and spec.exists():
+            old = json.loads(spec.read_text())
+            if old.get("fingerprint") != fingerprint["key"]:
+                raise ValueError(f"cannot resume: the tiles in {self.folder} belong to another "
+                                 "grid or other settings (remove the folder or drop --resume)")
+        else:
+            for f in [*self.folder.glob("*.npz"), *self.folder.glob(".*.part")]:
+                f.unlink()
+            spec.write_text(json.dumps({"fingerprint": fingerprint["key"],
+                                        "spec": fingerprint["spec"]}, indent=1))
+
+    def load(self, name):
+        path = self.folder / f"{name}.npz"
+        if not path.exists():
+            return None
+        try:
+            with np.load(path, allow_pickle=False) as f:
+                res = {k: f[k] for k in f.files if k != "stats"}
+                res["stats"] = json.loads(str(f["stats"]))
+            return res
+        except Exception:             # a torn or foreign file: compute the tile again
+            return None
+
+    def save(self, name, result):
+        tmp = self.folder / f".{name}.{os.getpid()}.part"
+        arrays = {k: v for k, v in result.items() if k != "stats"}
+        with open(tmp, "wb") as f:                # a file object: no .npz appended
+            np.savez(f, stats=np.array(json.dumps(result["stats"])), **arrays)
+        os.replace(tmp, self.folder / f"{name}.npz")
+
+
+def _progress(total, initial, enabled, desc):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+    return tqdm(total=total, initial=initial, desc=desc, unit="tile", leave=False)
+
+
+def run_tiles(fn, tasks, done, on_result, scheduler=None, workers=None, progress=True,
+              desc="atlas", max_retries=3):
+    """Run fn over the tasks not in ``done``; on_result(name, result) as each finishes.
+
+    scheduler None: a pool of ``workers`` local processes (default all cores; 0 runs in
+    this process).  scheduler an address or a distributed.Client: that cluster.  Tiles
+    whose worker died are submitted again (up to ``max_retries`` times each)."""
+    todo = [n for n in tasks if n not in done]
+    bar = _progress(len(tasks), len(tasks) - len(todo), progress, desc)
+    try:
+        if scheduler is not None:
+            _run_dask(fn, tasks, todo, on_result, scheduler, bar, max_retries)
+        elif workers == 0:
+            for n in todo:
+                on_result(n, fn(tasks[n][1]))
+                if bar is not None:
+                    bar.update(1)
+        else:
+            _run_local(fn, tasks, todo, on_result, workers or os.cpu_count() or 1, bar,
+                       max_retries)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _run_local(fn, tasks, todo, on_result, workers, bar, max_retries):
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures.process import BrokenProcessPool
+    remaining = list(todo)
+    broken = 0
+    ctx = mp.get_context("spawn")       # no fork of a process that may hold threads
+    while remaining:
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(remaining)), mp_context=ctx)
+        try:
+            pending = {pool.submit(fn, tasks[n][1]): n for n in remaining}
+            while pending:
+                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    n = pending.pop(fut)
+                    try:
+                        res = fut.result()
+                    except BrokenProcessPool:
+                        continue
+                    on_result(n, res)
+                    remaining.remove(n)
+                    if bar is not None:
+                        bar.update(1)
+        except BrokenProcessPool:
+            pass
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True, cancel_futures=True)
+        if remaining:
+            broken += 1                 # a worker process died: a new pool for the rest
+            if broken > max_retries:
+                raise RuntimeError(f"local worker processes died {broken} times; "
+                                   f"{len(remaining)} tiles left undone")
+
+
+def _run_dask(fn, tasks, todo, on_result, scheduler, bar, max_retries):
+    from distributed import Client, as_completed
+    own = not hasattr(scheduler, "submit")
+    client = Client(scheduler) if own else scheduler
+    try:
+        tries = {n: 0 for n in todo}
+        futures = {}
+
+        def submit(n):
+            fut = client.submit(fn, tasks[n][1], key=f"atlas-{n}-{tries[n]}-{os.urandom(4).hex()}",
+                                pure=False, retries=max_retries)
+            futures[fut.key] = n
+            return fut
+        ac = as_completed([submit(n) for n in todo])
+        for fut in ac:
+            n = futures.pop(fut.key)
+            try:
+                res = fut.result()
+            except Exception as exc:
+                # KilledWorker (the tile's workers kept dying) or a lost connection:
+                # compute the tile again, a bounded number of times; a genuine error in
+                # the tile function is raised after the retries
+                tries[n] += 1
+                if tries[n] > max_retries:
+                    raise RuntimeError(f"tile {n} failed {tries[n]} times: {exc!r}") from exc
+                ac.add(submit(n))
+                continue
+            on_result(n, res)
+            if bar is not None:
+                bar.update(1)
+    finally:
+        if own:
+            client.close()
+
+
+# -- the atlas ---------------------------------------------------------------------------
+
+def _software_version():
+    try:
+        from importlib.metadata import version
+        v = version("swimmer")
+    except Exception:
+        v = "unknown"
+    try:
+        import subprocess
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, timeout=5, cwd=Path(__file__).parent).stdout.strip()
+    except Exception:
+        head = ""
+    return f"swimmer {v}" + (f" (git {head})" if head else "")
+
+
+def _fingerprint(kind, grid, settings):
+    spec = {"kind": kind, "grid": {**asdict(grid)}, "settings": settings}
+    text = json.dumps(spec, sort_keys=True, default=list)
+    return {"key": hashlib.sha256(text.encode()).hexdigest()[:16], "spec": json.loads(text)}
+
+
+def _compute(kind, grid, settings, out, scheduler, workers, resume, progress, checkpoint):
+    fn = TILE_FUNCTIONS[kind]
+    tasks = _tasks(grid, settings)
+    fp = _fingerprint(kind, grid, settings)
+    folder = checkpoint if checkpoint is not None else (
+        Path(str(out) + ".tiles") if out is not None else None)
+    store = Checkpoint(folder, fp, resume) if folder is not None else None
+    results = {}
+    if store is not None and resume:
+        for n in tasks:
+            r = store.load(n)
+            if r is not None:
+                results[n] = r
+    reused = len(results)
+
+    def on_result(n, r):
+        if store is not None:
+            store.save(n, r)
+        results[n] = r
+    t0 = time.perf_counter()
+    run_tiles(fn, tasks, set(results), on_result, scheduler, workers, progress,
+              desc=f"{kind} atlas")
+    info = {"seconds": time.perf_counter() - t0, "tiles": len(tasks), "tiles_reused": reused,
+            "tiles_computed": len(tasks) - reused,
+            "tile_seconds": sum(r["stats"].get("seconds", 0.0) for r in results.values())}
+    return tasks, results, fp, store, info
+
+
+def _assemble(grid, tasks, results, varspec, dims_extra=()):
+    ng = len(grid.gammas)
+    nb, no = grid.shape
+    data = {}
+    for name, dt in varspec.items():
+        fill = np.nan if dt is float else 0
+        data[name] = np.full((ng, nb, no), fill, dtype=dt)
+    for n, (t, _) in tasks.items():
+        g, bs, os_ = t
+        for name in varspec:
+            data[name][g, bs, os_] = results[n][name]
+    return data
+
+
+def _dataset(grid, data, attrs, var_attrs):
+    import xarray as xr
+    coords = {"beta": ("beta", grid.axis("beta"), {"long_name": "beta = b h / k"}),
+              "omega": ("omega", grid.axis("omega"), {"long_name": "omega = Omega t_k"})}
+    several = len(grid.gammas) > 1
+    if several:
+        coords["gamma"] = ("gamma", np.array(grid.gammas), {"long_name": "gamma = c h / k"})
+        dims = ("gamma", "beta", "omega")
+    else:
+        coords["gamma"] = ((), grid.gammas[0], {"long_name": "gamma = c h / k"})
+        dims = ("beta", "omega")
+    variables = {}
+    for name, arr in data.items():
+        variables[name] = (dims, arr if several else arr[0], var_attrs.get(name, {}))
+    return xr.Dataset(variables, coords=coords, attrs=attrs)
+
+
+def _orbit_var_attrs(settings):
+    flag = {"flag_values": np.arange(len(STATUS), dtype=np.int8),
+            "flag_meanings": " ".join(STATUS)}
+    desc = {"converged": "the shooting converged (residual below tol at the final "
+                         "integration tolerance)",
+            "stable": "converged and every Floquet multiplier has modulus < 1",
+            "log_spectral_radius": "natural log of max |Floquet multiplier|; NaN where not "
+                                   "converged",
+            "V": "mean speed (x(T) - x(0)) / T", "X": "net displacement x(T) - x(0)",
+            "theta_amplitude": AMPLITUDE.format(n=settings["amplitude_samples"]),
+            "phi_amplitude": AMPLITUDE.format(n=settings["amplitude_samples"]),
+            "theta0": "theta(0) of the orbit (modulo 2 pi about its mean)",
+            "phi0": "phi(0) of the orbit",
+            "fixed_point_index": "sign det(I - M): +1 node/focus/flip, -1 saddle",
+            "leading_multiplier_sign": "sign of the largest multiplier: +1 real positive "
+                                       "(loses stability through a pitchfork or fold), -1 real "
+                                       "negative (period doubling), 0 complex pair",
+            "status": "why the point did (not) converge", "iterations": "Newton iterations"}
+    out = {}
+    for b in BRANCHES:
+        for k, text in desc.items():
+            out[f"{b}_{k}"] = {"description": f"{b} orbit: {text}",
+                               **(flag if k == "status" else {})}
+    out["asymmetric_exist"] = {"description": "whether asymmetric period-T orbits exist",
+                               "flag_values": np.array([-1, 0, 1], dtype=np.int8),
+                               "flag_meanings": "unknown not_forced exist",
+                               "detection": ASYMMETRIC_DETECTION}
+    return out
+
+
+def _common_attrs(kind, grid, settings, fp, info, scheduler):
+    attrs = {"title": f"swimmer {kind} atlas", "software_version": _software_version(),
+             "gammas": np.array(grid.gammas), "beta_range": np.array(grid.beta),
+             "omega_range": np.array(grid.omega), "grid": np.array(grid.shape, dtype=np.int32),
+             "log_axes": ",".join(grid.log) or "none",
+             "tile": np.array(grid.tile, dtype=np.int32), "fingerprint": fp["key"],
+             "settings": json.dumps(settings, sort_keys=True),
+             "run_on": "dask.distributed" if scheduler is not None else "local processes",
+             "seconds": float(info["seconds"]), "tiles": int(info["tiles"]),
+             "tiles_reused": int(info["tiles_reused"]),
+             "tile_seconds": float(info["tile_seconds"]),
+             "conventions_note": "DESIGN.md of the swimmer project: beta = bh/k, gamma = ch/k, "
+                                 "omega = Omega t_k; forward orbit theta mean 0, backward pi"}
+    for k, v in settings.items():
+        attrs[f"setting_{k}"] = v
+    return attrs
+
+
+def _write(ds, out):
+    out = Path(out)
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    ds.to_netcdf(tmp, engine="scipy")
+    os.replace(tmp, out)
+
+
+def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), out=None,
+          scheduler=None, workers=None, resume=False, tile=(20, 20), progress=True,
+          checkpoint=None, keep_tiles=False, plot=None, **settings):
+    """The stability atlas of the symmetric forward and backward orbits.
+
+    gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega); log:
+    names of axes spaced logarithmically.  out: a .nc file to write (scipy engine), with
+    its tiles checkpointed in ``out + '.tiles'`` (or ``checkpoint``) while it runs;
+    resume: reuse the tiles already there.  scheduler: a dask.distributed address
+    (tcp://HOST:PORT) or Client; else ``workers`` local processes (default all cores).
+    settings: fields of :class:`Settings`.  Returns an xarray.Dataset.
+    """
+    g = Grid(gamma, beta, omega, grid, tuple(log), tile)
+    s = asdict(Settings(**settings))
+    tasks, results, fp, store, info = _compute("orbits", g, s, out, scheduler, workers, resume,
+                                               progress, checkpoint)
+    varspec = {f"{b}_{k}": dt for b in BRANCHES for k, dt in ORBIT_VARS.items()}
+    varspec["asymmetric_exist"] = np.int8
+    data = _assemble(g, tasks, results, varspec)
+    attrs = _common_attrs("orbits", g, s, fp, info, scheduler)
+    for b in BRANCHES:
+        conv = data[f"{b}_converged"]
+        attrs[f"{b}_converged_fraction"] = float(conv.mean())
+    msgs = {}
+    for r in results.values():
+        for m, c in r["stats"].get("messages", {}).items():
+            msgs[m] = msgs.get(m, 0) + c
+    attrs["failure_messages"] = json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20]))
+    attrs["solves"] = int(sum(r["stats"].get("solves", 0) for r in results.values()))
+    attrs["cold_starts"] = int(sum(r["stats"].get("cold", 0) for r in results.values()))
+    attrs["log_spectral_radius_source"] = (
+        "Orbit.log_spectral_radius" if _orbit_has_log_rho() else
+        "log(Orbit.spectral_radius) (the solver has no log_spectral_radius yet)")
+    attrs["asymmetric_detection"] = ASYMMETRIC_DETECTION
+    ds = _dataset(g, data, attrs, _orbit_var_attrs(s))
+    _finish(ds, out, store, keep_tiles)
+    if plot is not None:
+        from .atlas_plot import regime_map
+        regime_map(ds, plot)
+        import matplotlib.pyplot as plt
+        plt.close("all")
+    return ds
+
+
+def _orbit_has_log_rho():
+    import dataclasses
+
+    from .orbits import Orbit
+    names = {f.name for f in dataclasses.fields(Orbit)}
+    return "log_spectral_radius" in names or hasattr(Orbit, "log_spectral_radius")
+
+
+def _finish(ds, out, store, keep_tiles):
+    if out is not None:
+        _write(ds, out)
+    if store is not None and out is not None and not keep_tiles:
+        for f in [*store.folder.glob("*.npz"), *store.folder.glob(".*.part")]:
+            f.unlink()
+        (store.folder / "atlas.json").unlink(missing_ok=True)
+        try:
+            store.folder.rmdir()
+        except OSError:
+            pass
+
+
+def basin_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(12, 12), basin_grid=32,
+                log=(), out=None, scheduler=None, workers=None, resume=False, tile=(1, 1),
+                progress=True, checkpoint=None, keep_tiles=False, max_periods=200,
+                capture=1e-3, rtol=1e-7):
+    """The share of a basin_grid x basin_grid grid of initial conditions (theta0, phi0)
+    in [-pi, pi)^2 attracted to each stable symmetric orbit, at each (beta, omega) of a
+    coarse grid, through the same tiles, checkpoints and schedulers as :func:`atlas`."""
+    g = Grid(gamma, beta, omega, grid, tuple(log), tile)
+    s = {"basin_grid": int(basin_grid), "max_periods": int(max_periods),
+         "capture": float(capture), "rtol": float(rtol)}
+    tasks, results, fp, store, info = _compute("basins", g, s, out, scheduler, workers, resume,
+                                               progress, checkpoint)
+    data = _assemble(g, tasks, results, BASIN_VARS)
+    attrs = _common_attrs("basins", g, s, fp, info, scheduler)
+    var_attrs = {k: {"description": f"share of the initial conditions attracted to the "
+                                    f"{k[6:]} orbit" if k.startswith("share_f") or
+                                    k.startswith("share_b") else k.replace("_", " ")}
+                 for k in BASIN_VARS}
+    ds = _dataset(g, data, attrs, var_attrs)
+    _finish(ds, out, store, keep_tiles)
+    return ds
+
+
+# -- the command line: python -m swimcore atlas ... --------------------------------------
+
+def add_parser(sub):
+    """The ``atlas`` subcommand (added to the parser of cli.py)."""
+    p = sub.add_parser("atlas", help="stability atlas over (beta, omega) [and gamma], to NetCDF")
+    p.add_argument("--gamma", type=float, nargs="+", required=True, metavar="G")
+    p.add_argument("--beta", type=float, nargs=2, default=(0.5, 6.0), metavar=("A", "B"))
+    p.add_argument("--omega", type=float, nargs=2, default=(0.5, 20.0), metavar=("A", "B"))
+    p.add_argument("--grid", type=int, nargs=2, default=(200, 200), metavar=("NB", "NO"))
+    p.add_argument("--log", choices=["beta", "omega"], action="append", default=[],
+                   help="logarithmic spacing of that axis (may be repeated)")
+    p.add_argument("--tile", type=int, nargs=2, default=None, metavar=("TB", "TO"),
+                   help="grid points per tile, the unit of work and of checkpoints "
+                        "(default 20 20; 1 1 with --basins)")
+    p.add_argument("--out", required=True, help="the NetCDF file (.nc) to write")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the tiles on this dask.distributed scheduler (tcp://HOST:PORT)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="local worker processes (default: all cores)")
+    p.add_argument("--resume", action="store_true",
+                   help="reuse the tiles already checkpointed in OUT.tiles/")
+    p.add_argument("--plot", metavar="PNG", help="also draw the regime map here")
+    p.add_argument("--basins", type=int, metavar="N", default=None,
+                   help="basin-share atlas instead: an N x N grid of initial conditions "
+                        "per point (use a coarse --grid)")
+    p.add_argument("--json", action="store_true", help="print a JSON summary")
+    p.set_defaults(func=cmd_atlas)
+    return p
+
+
+def cmd_atlas(args):
+    import sys
+    if not str(args.out).endswith(".nc"):
+        raise ValueError(f"--out must name a .nc file, got {args.out!r}")
+    if args.plot and not str(args.plot).lower().endswith((".png", ".pdf", ".svg")):
+        raise ValueError(f"--plot must name a .png, .pdf or .svg file, got {args.plot!r}")
+    if args.workers is not None and args.workers < 0:
+        raise ValueError(f"--workers must be >= 0, got {args.workers}")
+    common = dict(beta=tuple(args.beta), omega=tuple(args.omega), grid=tuple(args.grid),
+                  log=tuple(args.log), out=args.out, scheduler=args.scheduler,
+                  workers=args.workers, resume=args.resume, progress=not args.json)
+    if args.basins is not None:
+        ds = basin_atlas(args.gamma, basin_grid=args.basins,
+                         tile=tuple(args.tile or (1, 1)), **common)
+        summary = {"out": args.out, "kind": "basins", "seconds": ds.attrs["seconds"],
+                   "tiles": ds.attrs["tiles"], "tiles_reused": ds.attrs["tiles_reused"]}
+    else:
+        ds = atlas(args.gamma, tile=tuple(args.tile or (20, 20)), plot=args.plot, **common)
+        summary = {"out": args.out, "kind": "orbits", "seconds": ds.attrs["seconds"],
+                   "tiles": ds.attrs["tiles"], "tiles_reused": ds.attrs["tiles_reused"],
+                   "forward_converged_fraction": ds.attrs["forward_converged_fraction"],
+                   "backward_converged_fraction": ds.attrs["backward_converged_fraction"]}
+        if args.plot:
+            summary["plot"] = args.plot
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        extra = "".join(f", {k.split('_')[0]} converged at {100 * v:.2f} %"
+                        for k, v in summary.items() if k.endswith("converged_fraction"))
+        print(f"wrote {args.out}: {summary['tiles']} tiles ({summary['tiles_reused']} reused) "
+              f"in {summary['seconds']:.1f} s{extra}", file=sys.stdout)
+        if args.plot:
+            print(f"wrote {args.plot}")
+    return 0

@@ -1,0 +1,169 @@
+"""Regime maps of a stability atlas: which symmetric orbits are stable where, the
+continued pitchfork curves of the backward orbit, its mean speed as contours, and the
+window of the paper's Fig. 3.
+
+The pitchfork curves are two-parameter continuations (``branches.transition_curve``, the
+Fig. 3 machinery) seeded where the atlas's backward stability changes along beta.
+"""
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+from .params import Params  # noqa: E402
+
+#: regime codes of :func:`regimes`, their names and colours
+REGIMES = ("forward stable only", "both stable", "backward stable only", "neither stable",
+           "not converged")
+COLOURS = ("#f4b6b6", "#b9a3d9", "#9cc3e6", "#ffffff", "#bdbdbd")
+#: the paper's Fig. 3(a) (gamma = 0.1, beta at the transition against omega) and the cut
+#: of Fig. 3(b) (beta = 1, gamma against omega); ranges from results/data.json
+FIG3A = {"gamma": 0.1, "omega": (1.0, 20.0), "beta": (0.92, 1.76)}
+FIG3B = {"beta": 1.0, "omega": (1.0, 20.0), "gamma": (0.033, 0.118)}
+
+
+def _slices(ds):
+    if "gamma" in ds.dims:
+        return [(float(g), ds.sel(gamma=g)) for g in ds.gamma.values]
+    return [(float(ds.gamma), ds)]
+
+
+def regimes(ds):
+    """Regime code per point (dims beta, omega [, gamma]): index into REGIMES."""
+    f, b = ds.forward_stable.values, ds.backward_stable.values
+    known = ds.forward_converged.values & ds.backward_converged.values
+    code = np.select([f & ~b, f & b, ~f & b], [0, 1, 2], 3)
+    return np.where(known, code, 4)
+
+
+def stability_flips(sl):
+    """(omega index, beta between the two points) where the backward orbit turns from
+    unstable to stable with increasing beta through a real multiplier +1, per row."""
+    st = sl.backward_stable.values
+    conv = sl.backward_converged.values
+    sign = sl.backward_leading_multiplier_sign.values
+    betas = sl.beta.values
+    flips = []
+    for io in range(st.shape[1]):
+        for jb in range(st.shape[0] - 1):
+            a, c = (jb, io), (jb + 1, io)
+            if conv[a] and conv[c] and st[a] != st[c]:
+                unstable = a if not st[a] else c
+                if sign[unstable] == 1:
+                    flips.append((io, 0.5 * (betas[jb] + betas[jb + 1])))
+    return flips
+
+
+def pitchfork_curves(sl, gamma, points=40):
+    """The pitchfork curve beta(omega) of the backward orbit across the atlas slice ``sl``,
+    continued both ways from the first (smallest beta) stability change of the median row
+    that has one, within the omega range of the rows that have one.  Returns a list of
+    (omega, beta) arrays in order along the curve (possibly empty)."""
+    flips = stability_flips(sl)
+    if not flips:
+        return []
+    first = {}
+    for io, beta in flips:
+        first.setdefault(io, beta)
+    rows = sorted(first)
+    io = rows[len(rows) // 2]
+    omegas, betas = sl.omega.values, sl.beta.values
+    w0, b0 = float(omegas[io]), float(first[io])
+    ends = (float(omegas[rows[-1]]), float(omegas[rows[0]]))
+    pieces = []
+    for end in ends:
+        if end == w0:
+            pieces.append((np.array([w0]), np.array([b0])))
+            continue
+        try:
+            pieces.append(_continue(Params(b0, gamma, w0), end, points,
+                                    (float(betas[0]), float(betas[-1]))))
+        except Exception:            # noqa: BLE001 - a curve that cannot start is left out
+            pieces.append((np.array([]), np.array([])))
+    (wu, bu), (wd, bd) = pieces
+    w = np.concatenate([wd[::-1], wu[1:] if wd.size else wu])
+    lam = np.concatenate([bd[::-1], bu[1:] if bd.size else bu])
+    return [(w, lam)] if w.size > 1 else []
+
+
+def _continue(params, to, points, beta_range):
+    """(omega, beta) of the pitchfork curve from params (beta there a guess) to omega = to:
+    the pseudo-arclength curve of swimcore.curves when it is there, else the fixed-step
+    one of swimcore.branches, cut at its first non-converged point."""
+    try:
+        from .curves import transition_curve
+    except ImportError:
+        from .branches import transition_curve as fixed_steps
+        w0 = params.omega
+        values = np.linspace(w0, to, max(2, points))
+        w, lam, _, ok = fixed_steps(params, "beta", "omega", values, near=params.beta)
+        bad = np.nonzero(~np.asarray(ok) | ~np.isfinite(lam)
+                         | (lam < beta_range[0]) | (lam > beta_range[1]))[0]
+        end = bad[0] if bad.size else len(w)
+        return np.asarray(w[:end]), np.asarray(lam[:end])
+    c = transition_curve(params, "beta", "omega", to, near=params.beta,
+                         step_max=abs(to - params.omega) / max(4, points // 2),
+                         criticality=False, vary_range=beta_range)
+    return c.arrays()
+
+
+def regime_map(ds, path=None, curves=None, title=None):
+    """The figure: one panel per gamma.  ``curves``: {gamma: [(omega, beta), ...]} to use
+    instead of continuing them here.  Writes ``path`` (PNG/PDF) when given; returns
+    (figure, curves)."""
+    from matplotlib.patches import Patch, Rectangle
+    slices = _slices(ds)
+    if curves is None:
+        curves = {g: pitchfork_curves(sl, g) for g, sl in slices}
+    n = len(slices)
+    fig, axes = plt.subplots(1, n, figsize=(5.6 * n, 4.6), squeeze=False)
+    cmap = ListedColormap(COLOURS)
+    used = {}
+    log_omega = "omega" in str(ds.attrs.get("log_axes", ""))
+    log_beta = "beta" in str(ds.attrs.get("log_axes", ""))
+    for ax, (g, sl) in zip(axes[0], slices):
+        code = regimes(sl)
+        W, B = sl.omega.values, sl.beta.values
+        ax.pcolormesh(W, B, code, cmap=cmap, vmin=-0.5, vmax=len(REGIMES) - 0.5,
+                      shading="nearest", rasterized=True)
+        for c in np.unique(code):
+            used[int(c)] = True
+        V = np.where(sl.backward_converged.values, sl.backward_V.values, np.nan)
+        if np.isfinite(V).sum() > 4:
+            cs = ax.contour(W, B, V, levels=8, colors="#1f3b73", linewidths=0.8,
+                            linestyles="solid")
+            ax.clabel(cs, fontsize=7, fmt="%.3g")
+        for i, (w, lam) in enumerate(curves.get(g) or []):
+            ax.plot(w, lam, "k-", lw=1.8, label="pitchfork, continued" if i == 0 else None)
+        if abs(g - FIG3A["gamma"]) < 1e-12:
+            (w0, w1), (b0, b1) = FIG3A["omega"], FIG3A["beta"]
+            ax.add_patch(Rectangle((w0, b0), w1 - w0, b1 - b0, fill=False, ls="--", lw=1.3,
+                                   ec="#d62728", label="Fig. 3(a) window"))
+        if FIG3B["gamma"][0] <= g <= FIG3B["gamma"][1]:
+            ax.plot(FIG3B["omega"], [FIG3B["beta"]] * 2, ":", color="#d62728", lw=1.6,
+                    label=r"Fig. 3(b) cut, $\beta = 1$")
+        if log_omega:
+            ax.set_xscale("log")
+        if log_beta:
+            ax.set_yscale("log")
+        ax.set_xlim(W[0], W[-1])
+        ax.set_ylim(B[0], B[-1])
+        ax.set_xlabel(r"$\omega$")
+        ax.set_ylabel(r"$\beta$")
+        fb = float(sl.backward_converged.mean()) * 100
+        ax.set_title(rf"$\gamma = {g:g}$ (backward converged at {fb:.1f} %; contours: "
+                     r"backward $V$)", fontsize=9)
+        ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
+    handles = [Patch(facecolor=COLOURS[c], edgecolor="0.5", label=REGIMES[c]) for c in sorted(used)]
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8,
+               frameon=False, bbox_to_anchor=(0.5, -0.02))
+    fig.suptitle(title or "Stability atlas of the symmetric orbits", fontsize=11)
+    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
+    if path is not None:
+        fig.savefig(path, dpi=130, bbox_inches="tight",
+                    metadata={"CreationDate": None} if str(path).endswith(".pdf") else None)
+    return fig, curves

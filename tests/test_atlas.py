@@ -1,0 +1,229 @@
+"""The stability atlas (swimcore/atlas.py): local processes against a real dask
+LocalCluster, a worker killed mid-run, an interrupted run resumed, agreement with
+find_orbit and with the continued pitchfork curve, the NetCDF form, the basin shares."""
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+xr = pytest.importorskip("xarray")
+distributed = pytest.importorskip("distributed")
+
+from swimcore import find_orbit  # noqa: E402
+from swimcore.atlas import NOT_ATTEMPTED, atlas, basin_atlas  # noqa: E402
+from swimcore.params import Params  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+#: a small window around the paper's Fig. 3(a) (gamma = 0.1): the backward orbit turns
+#: stable through the pitchfork as beta grows
+SMALL = dict(gamma=0.1, beta=(0.6, 2.2), omega=(2.0, 12.0), grid=(10, 8), tile=(5, 4))
+
+
+def _same(a, b, atol=1e-8):
+    """Every data variable equal (NaN where NaN) to atol."""
+    assert set(a.data_vars) == set(b.data_vars)
+    for name in a.data_vars:
+        x, y = a[name].values, b[name].values
+        if x.dtype.kind == "f":
+            assert np.array_equal(np.isnan(x), np.isnan(y)), name
+            np.testing.assert_allclose(x[~np.isnan(x)], y[~np.isnan(y)], rtol=0, atol=atol,
+                                       err_msg=name)
+        else:
+            np.testing.assert_array_equal(x, y, err_msg=name)
+
+
+@pytest.fixture(scope="module")
+def reference():
+    """The small atlas in this process (workers=0): what every other run must give."""
+    return atlas(**SMALL, workers=0, progress=False)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from distributed import Client, LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None, silence_logs=40) as c, Client(c) as client:
+        yield c, client
+
+
+def test_dataset_form(reference, tmp_path):
+    ds = reference
+    assert ds.beta.size == 10 and ds.omega.size == 8 and "gamma" not in ds.dims
+    for b in ("forward", "backward"):
+        for k in ("converged", "stable", "log_spectral_radius", "V", "X", "theta_amplitude",
+                  "phi_amplitude", "status"):
+            assert ds[f"{b}_{k}"].dims == ("beta", "omega")
+        assert ds[f"{b}_converged"].values.all()          # nothing hard in this window
+    assert ds.forward_stable.values.all()                 # the forward orbit always is
+    assert ds.backward_stable.values.any() and not ds.backward_stable.values.all()
+    # stable <=> log spectral radius < 0; asymmetric orbits forced exactly where the
+    # backward orbit is stable (subcritical pitchfork: two saddles beside a stable node)
+    np.testing.assert_array_equal(ds.backward_stable.values,
+                                  ds.backward_log_spectral_radius.values < 0)
+    np.testing.assert_array_equal(ds.asymmetric_exist.values == 1, ds.backward_stable.values)
+    for key in ("software_version", "setting_tol", "setting_rtol", "setting_atol",
+                "asymmetric_detection", "gammas", "fingerprint"):
+        assert key in ds.attrs
+    out = tmp_path / "a.nc"
+    ds.to_netcdf(out, engine="scipy")
+    back = xr.open_dataset(out, engine="scipy")
+    assert back.forward_converged.dtype == bool
+    _same(ds, back, atol=0)
+    back.close()
+
+
+def test_local_processes_and_local_cluster_agree(reference, cluster, tmp_path):
+    _, client = cluster
+    t0 = time.perf_counter()
+    local = atlas(**SMALL, workers=2, progress=False)
+    t1 = time.perf_counter()
+    remote = atlas(**SMALL, scheduler=cluster[0].scheduler_address, progress=False,
+                   out=tmp_path / "remote.nc")
+    t2 = time.perf_counter()
+    print(f"local pool {t1 - t0:.1f} s, LocalCluster {t2 - t1:.1f} s")
+    _same(reference, local)
+    _same(reference, remote)
+    assert remote.attrs["run_on"] == "dask.distributed"
+    assert (tmp_path / "remote.nc").exists() and not (tmp_path / "remote.nc.tiles").exists()
+
+
+def test_dying_worker_loses_nothing(reference, cluster, tmp_path):
+    c, client = cluster
+    spec = dict(SMALL, tile=(2, 2))                          # 20 tiles
+    ref = atlas(**spec, workers=0, progress=False)
+    tiles = tmp_path / "tiles"
+    result = {}
+
+    def run():
+        result["ds"] = atlas(**spec, scheduler=client, progress=False, checkpoint=tiles,
+                             keep_tiles=True)
+    th = threading.Thread(target=run)
+    th.start()
+    deadline = time.time() + 60
+    while not list(tiles.glob("*.npz")) and time.time() < deadline:
+        time.sleep(0.005)
+    busy = [w for w, keys in client.processing().items() if keys]
+    done_at_kill = len(list(tiles.glob("*.npz")))
+    assert busy and done_at_kill < 20
+    os.kill(client.run(os.getpid, workers=[busy[0]])[busy[0]], signal.SIGKILL)
+    th.join(120)
+    assert not th.is_alive()
+    ds = result["ds"]
+    for b in ("forward", "backward"):
+        assert not (ds[f"{b}_status"].values == NOT_ATTEMPTED).any()
+    assert len(list(tiles.glob("*.npz"))) == 20
+    _same(ref, ds)
+
+
+def test_interrupted_run_resumes(reference, tmp_path):
+    out = tmp_path / "atlas.nc"
+    tiles = Path(str(out) + ".tiles")
+    cmd = [sys.executable, "-m", "swimcore", "atlas", "--gamma", "0.1", "--beta", "0.6", "2.2",
+           "--omega", "2", "12", "--grid", "10", "8", "--tile", "2", "2", "--workers", "1",
+           "--out", str(out), "--json"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 90
+    while len(list(tiles.glob("*.npz"))) < 3 and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)                     # the hardest interruption
+    proc.wait(30)
+    done = len(list(tiles.glob("*.npz")))
+    assert 3 <= done < 20 and not out.exists()
+    ds = atlas(**dict(SMALL, tile=(2, 2)), workers=0, progress=False, out=out, resume=True)
+    assert ds.attrs["tiles_reused"] == done and ds.attrs["tiles"] == 20
+    _same(atlas(**dict(SMALL, tile=(2, 2)), workers=0, progress=False), ds)
+    assert out.exists() and not tiles.exists()
+    # a checkpoint of another grid is refused, not mixed in
+    from swimcore.atlas import Checkpoint
+    Checkpoint(tiles, {"key": "a", "spec": {}}, resume=False)
+    with pytest.raises(ValueError, match="another grid"):
+        atlas(**SMALL, workers=0, progress=False, out=out, resume=True)
+
+
+def test_agrees_with_find_orbit(reference):
+    rng = np.random.default_rng(9)
+    ds = reference
+    for _ in range(6):
+        jb, io = rng.integers(ds.beta.size), rng.integers(ds.omega.size)
+        p = Params(float(ds.beta[jb]), 0.1, float(ds.omega[io]))
+        for b in ("forward", "backward"):
+            o = find_orbit(p, b)
+            assert o.converged
+            assert bool(ds[f"{b}_stable"][jb, io]) == o.stable
+            assert abs(float(ds[f"{b}_V"][jb, io]) - o.V) < 1e-7
+            assert abs(float(ds[f"{b}_log_spectral_radius"][jb, io])
+                       - math.log(o.spectral_radius)) < 1e-6
+
+
+def test_agrees_with_the_continued_pitchfork_curve(reference):
+    from swimcore.atlas_plot import pitchfork_curves
+    ds = reference
+    curves = pitchfork_curves(ds, 0.1, points=6)
+    assert curves
+    w, lam = curves[0]
+    assert w[0] <= ds.omega[0] + 1e-9 and w[-1] >= ds.omega[-1] - 1e-9
+    cell = float(ds.beta[1] - ds.beta[0])
+    curve = np.interp(ds.omega.values, w, lam)
+    B = ds.beta.values[:, None]
+    above = B > curve[None, :]
+    wrong = above != ds.backward_stable.values
+    # no point on the wrong side of the curve by more than one grid cell
+    assert not (wrong & (np.abs(B - curve[None, :]) > cell)).any()
+
+
+def test_several_gammas_and_the_cli(tmp_path):
+    from swimcore.cli import main
+    out, png = tmp_path / "g.nc", tmp_path / "g.png"
+    rc = main(["atlas", "--gamma", "0.06", "0.1", "--beta", "0.8", "1.8", "--omega", "2", "10",
+               "--grid", "4", "3", "--log", "omega", "--workers", "0", "--out", str(out),
+               "--plot", str(png), "--json"])
+    assert rc == 0 and png.stat().st_size > 10_000
+    ds = xr.open_dataset(out, engine="scipy")
+    assert ds.forward_V.dims == ("gamma", "beta", "omega")
+    np.testing.assert_allclose(ds.gamma, [0.06, 0.1])
+    np.testing.assert_allclose(ds.omega, np.geomspace(2, 10, 3))
+    assert ds.attrs["log_axes"] == "omega"
+    ds.close()
+    assert main(["atlas", "--gamma", "0.1", "--out", str(tmp_path / "x.txt")]) == 2
+
+
+def test_asymmetric_orbits_where_the_index_says(tmp_path):
+    # Fig. 2(b): beta = 10, gamma = 1, omega = 10, both symmetric orbits stable
+    ds = atlas(1.0, beta=(9.9, 10.0), omega=(9.9, 10.0), grid=(2, 2), workers=0,
+               progress=False)
+    assert (ds.asymmetric_exist.values == 1).all()
+    o = find_orbit(Params(10, 1, 10), "backward", guess=(4.681326216270253, 0.683683925661161),
+                   method="periodic")
+    assert o.converged and abs(o.theta_mean - math.pi) > 0.5
+    assert o.spectral_radius > 1                       # a saddle: index -1
+    # beta = 0.5, omega = 5, gamma = 0.1: the backward orbit a saddle, nothing forced
+    ds = atlas(0.1, beta=(0.5, 0.55), omega=(5.0, 5.5), grid=(2, 2), workers=0,
+               progress=False)
+    assert (ds.asymmetric_exist.values == 0).all()
+    assert (ds.backward_fixed_point_index.values == -1).all()
+
+
+def test_basin_shares_match_basins(tmp_path):
+    from swimcore.basins import basins
+    ds = basin_atlas(1.0, beta=(10.0, 10.5), omega=(10.0, 10.5), grid=(2, 2), basin_grid=6,
+                     workers=0, progress=False, out=tmp_path / "b.nc")
+    b = basins(Params(10.0, 1.0, 10.0), grid=6, theta_range=(-math.pi, math.pi - 2 * math.pi / 6),
+               progress=False)
+    fr = b.fractions()
+    assert ds.share_forward.values[0, 0] == pytest.approx(fr["forward"])
+    assert ds.share_backward.values[0, 0] == pytest.approx(fr["backward"])
+    total = (ds.share_forward + ds.share_backward + ds.share_other
+             + ds.share_not_converged).values
+    np.testing.assert_allclose(total, 1.0)
+    back = xr.open_dataset(tmp_path / "b.nc", engine="scipy")
+    _same(ds, back, atol=0)
+    back.close()
+    json.dumps({k: str(v) for k, v in ds.attrs.items()})
