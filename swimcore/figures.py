@@ -139,14 +139,16 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title):
 
 
 def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima):
-    """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, asymptotic dashed,
+    """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, asymptotic dashed
+    (each entry of ``asymptotic`` is (x, y, colour) or (x, y, colour, linestyle, label)),
     vertical black lines at the stability transitions, optima marked."""
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     for br, colour, label in curves:
         _stability_line(ax, br.values, getattr(br, quantity), br.stable, colour, label,
                         unstable_ls=":", lw=2)
-    for x, y, colour in asymptotic:
-        ax.plot(x, y, "--", color=colour, lw=1.2)
+    for x, y, colour, *style in asymptotic:     # (x, y, colour[, linestyle, label])
+        ls, label = style if style else ("--", None)
+        ax.plot(x, y, ls, color=colour, lw=1.2, label=label)
     for xv in transitions:
         ax.axvline(xv, color="k", lw=0.9)
     for o, colour in optima:

@@ -13,6 +13,81 @@ from . import validate
 from .params import PARAM_INDEX, PARAM_NAMES
 
 
+class Solution(tuple):
+    """A root found by Newton: unpacks as the tuple ``(*values, converged)`` and says why.
+
+    ``converged`` (bool), ``status`` ("converged", "no_root_in_domain" or
+    "not_converged") and ``message`` (one line).  Where there is no root, the values are
+    nan and ``converged`` is False: callers must check it, never use the value alone.
+    """
+
+    def __new__(cls, values, status, message=""):
+        obj = super().__new__(cls, (*values, status == "converged"))
+        obj.status, obj.message = status, message or status.replace("_", " ")
+        return obj
+
+    @property
+    def converged(self):
+        return self[-1]
+
+    @property
+    def value(self):
+        return self[0]
+
+
+#: the radicands under the square roots of the closed-form conditions: (name, formula)
+EQ_NAMES = {"eq20": "Eq. 20", "eq15": "Eq. 15"}
+RADICANDS = {"eq20": "S = 450 beta^2 + 64 (omega^2 - 45 gamma) of Eq. 17",
+             "eq15": "the discriminant of Eq. 14 (M1 = 0 as a quadratic in a1)"}
+
+
+def condition(params, eq="eq20"):
+    """(F, radicand) of the pitchfork condition Eq. 20 (asymptotic, corrected root) or Eq. 15
+    (first harmonic, small root of Eq. 14) at ``params``.  Where the radicand is negative the
+    condition is not defined (no real a1): F is then nan, and ``radicand < 0`` says why."""
+    p = params.as_tuple()
+    if eq == "eq20":
+        out = gen_asym.bifurcation_condition_eq20(*p)
+        return float(out[0]), float(out[4])
+    if eq == "eq15":
+        F, disc = gen_hb.bifurcation_condition_eq15(*p)
+        return float(F), float(disc)
+    raise ValueError(f"eq must be 'eq20' or 'eq15', got {eq!r}")
+
+
+def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
+    """Scalar Newton on fun(x) -> (F, dF/dx, radicand) that never leaves the domain of the
+    closed form (radicand >= 0): a step that would is halved.  Returns a Solution."""
+    where = RADICANDS[eq]
+    x = float(x0)
+    F, dF, rad = fun(x)
+    if not rad >= 0:
+        return Solution((math.nan,), "no_root_in_domain",
+                        f"no root in the domain: at {vary} = {x:g}, {where} is {rad:.6g} < 0, "
+                        f"so the condition {EQ_NAMES[eq]} has no real value there")
+    for _ in range(max_iter):
+        if abs(F) < tol * max(1.0, abs(x)) and math.isfinite(F):
+            return Solution((x,), "converged")
+        if not (math.isfinite(dF) and dF != 0.0):
+            break
+        step = -F / dF
+        for _ in range(40):
+            if vary != "omega" or x + step > 0:
+                Fn, dFn, radn = fun(x + step)
+                if radn >= 0 and math.isfinite(Fn):
+                    break
+            step /= 2
+        else:
+            return Solution((math.nan,), "no_root_in_domain",
+                            f"no root in the domain: Newton from {vary} = {x0:g} is driven to "
+                            f"the edge where {where} vanishes")
+        x, F, dF, rad = x + step, Fn, dFn, radn
+        if abs(step) < 1e-15 * max(1.0, abs(x)) and abs(F) < 1e-8:
+            return Solution((x,), "converged")
+    return Solution((math.nan,), "not_converged",
+                    f"Newton on {EQ_NAMES[eq]} from {vary} = {x0:g} did not converge (|F| = {abs(F):.3g})")
+
+
 def newton(fun, x0, tol=1e-12, max_iter=50):
     """Plain Newton on fun(x) -> (r, J); returns (x, |r|, converged)."""
     x = np.asarray(x0, dtype=float).copy()
@@ -98,7 +173,7 @@ def transition_hb(params, vary, near):
     """The first-harmonic pitchfork of the backward orbit (Eq. 13-15) in ``vary`` near ``near``.
 
     Solves (M1, N1) = 0 at a0 = 0, b1 = -2 gamma / beta for (a1, lam) by Newton with the
-    generated Jacobian; returns (lam, a1, converged).
+    generated Jacobian; returns a Solution (lam, a1, converged).
     """
     params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
     near = validate.param_value("near", vary, near)
@@ -113,28 +188,57 @@ def transition_hb(params, vary, near):
         J = out[2:].reshape(2, 4)
         return out[:2], J[:, [0, 1 + k]]
     x, norm, ok = newton(fun, [a1_guess, near])
-    return float(x[1]), float(x[0]), bool(ok and validate.in_domain(vary, x[1]))
+    if ok and validate.in_domain(vary, x[1]):
+        return Solution((float(x[1]), float(x[0])), "converged")
+    return Solution((math.nan, math.nan), "not_converged",
+                    f"Newton on (M1, N1) of Eq. 13-15 from {vary} = {near:g} did not converge "
+                    f"(|r| = {norm:.3g})")
 
 
 def transition_asymptotic(params, vary, near):
-    """The asymptotic pitchfork condition (Eq. 20, corrected root) solved for ``vary`` near ``near``."""
+    """The asymptotic pitchfork condition (Eq. 20, corrected root) solved for ``vary`` near ``near``.
+
+    Returns a Solution ``(value, converged)``; where Eq. 20 is not defined (its radicand
+    S < 0, e.g. beta 1, gamma 1, omega 5) the status is "no_root_in_domain" and the value nan.
+    """
     params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
     near = validate.param_value("near", vary, near)
     k = PARAM_INDEX[vary]
 
     def fun(x):
-        p = list(params.as_tuple())
-        p[k] = x[0]
-        out = gen_asym.bifurcation_condition_eq20(*p)
-        return np.array([out[0]]), np.array([[out[1 + k]]])
-    x, norm, ok = newton(fun, [near])
-    return float(x[0]), bool(ok and validate.in_domain(vary, x[0]))
+        out = gen_asym.bifurcation_condition_eq20(*params.replace(**{vary: x}).as_tuple())
+        return out[0], out[1 + k], out[4]
+    return _domain_newton(fun, near, "eq20", vary)
 
 
-def asymptotic_speed(params, branch="backward"):
-    """V of Eq. 27 (derived mean of Eq. 26, with Eq. 21 and 24) for the symmetric orbit."""
+def transition_eq15(params, vary, near, h=1e-7):
+    """The first-harmonic pitchfork from the closed form Eq. 15 (small root of Eq. 14
+    substituted) solved for ``vary`` near ``near``; a central difference gives dF.
+
+    Returns a Solution ``(value, converged)``, "no_root_in_domain" where the radicand of
+    Eq. 14 is negative.  ``transition_hb`` solves the same condition without the square root.
+    """
+    params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
+    near = validate.param_value("near", vary, near)
+
+    def at(x):
+        return condition(params.replace(**{vary: x}), "eq15")
+
+    def fun(x):
+        F, rad = at(x)
+        d = h * max(1.0, abs(x))
+        dF = (at(x + d)[0] - at(x - d)[0]) / (2 * d)
+        return F, dF, rad
+    return _domain_newton(fun, near, "eq15", vary, tol=1e-10)
+
+
+def asymptotic_speed(params, branch="backward", form="eq27"):
+    """V of the symmetric orbit in the asymptotic approximation (Eq. 21, 24): ``form``
+    "eq27" is Eq. 27 as printed (the mean of Eq. 26 to O(eps^4)); "full" the whole mean of
+    Eq. 26, with the gamma terms that Eq. 27 drops as O(eps^5) (docs/derivation.md)."""
     params = validate.params(params)
     validate.choice("branch", branch, ("forward", "backward"))
+    validate.choice("form", form, ("eq27", "full"))
     f = (gen_asym.asymptotic_speed_backward if branch == "backward"
          else gen_asym.asymptotic_speed_forward)
-    return float(f(*params.as_tuple())[4])
+    return float(f(*params.as_tuple())[4 if form == "eq27" else 5])

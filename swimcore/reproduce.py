@@ -86,10 +86,13 @@ def fig3(out, cfg, data):
     for tag, params, vary, label in (("a", Params(1.0, 0.1, 1.0), "beta", r"$\beta$"),
                                      ("b", Params(1.0, 0.07, 1.0), "gamma", r"$\gamma$")):
         w, lam, _, ok = transition_curve(params, vary, "omega", omegas)
-        asym = np.array([transition_asymptotic(params.replace(omega=wi), vary, li)[0]
-                         for wi, li in zip(w, lam)])
-        hb = np.array([transition_hb(params.replace(omega=wi), vary, li)[0]
-                       for wi, li in zip(w, lam)])
+        # every Solution's flag is kept: a value that did not converge is nan and counted
+        sol_as = [transition_asymptotic(params.replace(omega=wi), vary, li)
+                  if math.isfinite(li) else None for wi, li in zip(w, lam)]
+        sol_hb = [transition_hb(params.replace(omega=wi), vary, li)
+                  if math.isfinite(li) else None for wi, li in zip(w, lam)]
+        asym = np.array([r.value if r is not None and r.converged else math.nan for r in sol_as])
+        hb = np.array([r.value if r is not None and r.converged else math.nan for r in sol_hb])
         other = "gamma = 0.1" if vary == "beta" else "beta = 1"
         F.save(F.transition_curves(w, lam, asym, hb, r"$\omega$", label,
                                    f"Fig. 3({tag}): transition of the backward orbit, {other}"),
@@ -98,9 +101,13 @@ def fig3(out, cfg, data):
         rel_hb = np.abs(hb - lam) / lam
         res[tag] = {"vary": vary, "omega": w.tolist(), "numeric": lam.tolist(),
                     "asymptotic": asym.tolist(), "hb": hb.tolist(), "converged": bool(ok.all()),
-                    "max_rel_asymptotic_omega_ge_2": float(rel[w >= 2].max()),
-                    "max_rel_asymptotic_all": float(rel.max()),
-                    "max_rel_hb_all": float(rel_hb.max())}
+                    "asymptotic_failures": [f"omega = {wi:g}: {r.message}" for wi, r in
+                                            zip(w, sol_as) if r is not None and not r.converged],
+                    "hb_failures": [f"omega = {wi:g}: {r.message}" for wi, r in
+                                    zip(w, sol_hb) if r is not None and not r.converged],
+                    "max_rel_asymptotic_omega_ge_2": float(np.nanmax(rel[w >= 2])),
+                    "max_rel_asymptotic_all": float(np.nanmax(rel)),
+                    "max_rel_hb_all": float(np.nanmax(rel_hb))}
     data["fig3"] = res
 
 
@@ -111,8 +118,10 @@ def _hb_asymmetric_curves(params, vary, rng, asym_branch, steps):
     for i in range(len(asym_branch) // 4, len(asym_branch)):
         lam0 = float(asym_branch.values[i])
         p0 = params.replace(**{vary: lam0})
-        guess = [asym_branch.theta_mean[i] - math.pi, hb1_symmetric(p0)[0][0],
-                 -2 * p0.gamma / p0.beta]
+        (a1_sym, _), ok_sym = hb1_symmetric(p0)
+        if not ok_sym:
+            continue
+        guess = [asym_branch.theta_mean[i] - math.pi, a1_sym, -2 * p0.gamma / p0.beta]
         u, ok = hb1_asymmetric(p0, guess)
         if ok:
             break
@@ -139,8 +148,9 @@ def fig4(out, cfg, data):
         pfs = [s for s in sym.special_points if s["type"] == "pitchfork"]
         plus, minus, crit = switch_branches(sym, pfs[0], to=rng, step=0.01)
         lam = pfs[0]["value"]
-        hb_lam = transition_hb(params, vary, lam)[0]
-        as_lam = transition_asymptotic(params, vary, lam)[0]
+        sol_hb, sol_as = transition_hb(params, vary, lam), transition_asymptotic(params, vary, lam)
+        hb_lam = sol_hb.value if sol_hb.converged else math.nan
+        as_lam = sol_as.value if sol_as.converged else math.nan
         hb_sym = (np.array(rng), np.array([math.pi, math.pi]))
         hb_asym = _hb_asymmetric_curves(params, vary, rng, plus, cfg["steps"])
         fixed = ", ".join(f"{k} = {v:g}" for k, v in sym.fixed.items())
@@ -148,6 +158,8 @@ def fig4(out, cfg, data):
                                      f"Fig. 4({tag}) / 4({'def'['abc'.index(tag)]}): {fixed}"),
                out, f"fig4{tag}")
         res[tag] = {"vary": vary, "fixed": sym.fixed, "numeric": lam, "hb": hb_lam,
+                    "hb_converged": sol_hb.converged, "hb_message": sol_hb.message,
+                    "asymptotic_converged": sol_as.converged, "asymptotic_message": sol_as.message,
                     "asymptotic": as_lam, "pitchforks": len(pfs), "criticality": crit,
                     "asymmetric_unstable": bool(not plus.stable.any() and not minus.stable.any()),
                     "forward_max_radius": float(fwd.spectral_radius.max()),
@@ -174,11 +186,16 @@ def fig5(out, cfg, data):
         opts = {k: optimum(b, quantity) for k, b in brs.items()}
         grid = brs["backward"].values
         asym = []
+        # Eq. 27 as printed (dashed); beside it, thin dash-dot, the whole mean of Eq. 26
+        # with the gamma terms that Eq. 27 drops as higher order (docs/derivation.md)
         for key, colour, branch in (("forward", F.RED, "forward"), ("backward", F.BLUE, "backward")):
-            vals = np.array([asymptotic_speed(params.replace(**{vary: x}), branch) for x in grid])
-            if quantity == "X":
-                vals = vals * 2 * math.pi / params.omega
-            asym.append((grid, vals, colour))
+            for form, ls, label in (("eq27", "--", "Eq. (27)"),
+                                    ("full", "-.", r"Eq. (27) + $\gamma$ terms")):
+                vals = np.array([asymptotic_speed(params.replace(**{vary: x}), branch, form)
+                                 for x in grid])
+                if quantity == "X":
+                    vals = vals * 2 * math.pi / params.omega       # X = V T (beta varies)
+                asym.append((grid, vals, colour, ls, label if branch == "backward" else None))
         transitions = [s["value"] for s in brs["backward"].special_points
                        if s["type"] == "pitchfork"]
         fixed = ", ".join(f"{k} = {v:g}" for k, v in brs["backward"].fixed.items())
@@ -200,10 +217,13 @@ def fig5(out, cfg, data):
     small = Params(0.1, 0.01, 5.0)
     res["small_beta"] = {}
     for branch in ("forward", "backward"):
-        v_num = find_orbit(small, branch, rtol=1e-13, atol=1e-15, tol=1e-12).V
-        v_as = asymptotic_speed(small, branch)
-        res["small_beta"][branch] = {"numeric": v_num, "asymptotic": v_as,
-                                     "rel_error": abs(v_as / v_num - 1)}
+        o = find_orbit(small, branch, rtol=1e-13, atol=1e-15, tol=1e-12)
+        v_num = o.V if o.converged else math.nan
+        v_as, v_full = asymptotic_speed(small, branch), asymptotic_speed(small, branch, "full")
+        res["small_beta"][branch] = {"numeric": v_num, "converged": bool(o.converged),
+                                     "asymptotic": v_as, "asymptotic_full": v_full,
+                                     "rel_error": abs(v_as / v_num - 1),
+                                     "rel_error_full": abs(v_full / v_num - 1)}
     data["fig5"] = res
 
 
@@ -245,16 +265,20 @@ def claims(data):
                     f"{f5[t]['vary']} = {o['value']:.6f}{'' if o['interior'] else ' (at the edge)'}"
                     for t in "ac" for k, o in f5[t]["optima"].items() if k != "forward_gamma0"))
     worst = max(f3["a"]["max_rel_asymptotic_omega_ge_2"], f3["b"]["max_rel_asymptotic_omega_ge_2"])
+    failed = f3["a"]["asymptotic_failures"] + f3["b"]["asymptotic_failures"]
     claim("eq20_agrees", "The asymptotic condition Eq. 20 agrees with the numerical transition "
-          "(Fig. 3), here within 3 % for omega >= 2.", worst < 0.03,
+          "(Fig. 3), here within 3 % for omega >= 2.", worst < 0.03 and not failed,
           f"largest relative difference for omega >= 2: {100 * worst:.2f} % (over omega in "
-          f"[1, 20]: {100 * max(f3['a']['max_rel_asymptotic_all'], f3['b']['max_rel_asymptotic_all']):.2f} %)")
+          f"[1, 20]: {100 * max(f3['a']['max_rel_asymptotic_all'], f3['b']['max_rel_asymptotic_all']):.2f} %)"
+          + (f"; {len(failed)} points without a root: {failed[0]}" if failed else ""))
     sb = f5["small_beta"]
     err = max(v["rel_error"] for v in sb.values())
     claim("asymptotic_speed", "The asymptotic mean speed (Eq. 27) agrees with the numerics at "
-          "small beta (beta = 0.1, gamma = 0.01, omega = 5), within 2 %.", err < 0.02,
+          "small beta (beta = 0.1, gamma = 0.01, omega = 5), within 2 %.",
+          err < 0.02 and all(v["converged"] for v in sb.values()),
           "; ".join(f"{k}: numeric {v['numeric']:.6e}, Eq. 27 {v['asymptotic']:.6e} "
-                    f"({100 * v['rel_error']:.2f} %)" for k, v in sb.items()))
+                    f"({100 * v['rel_error']:.2f} %; with the gamma terms "
+                    f"{100 * v['rel_error_full']:.2f} %)" for k, v in sb.items()))
     return out
 
 
