@@ -30,13 +30,15 @@ START, END = "<!-- errata:start -->", "<!-- errata:end -->"
 
 def _with_errata_table(readme):
     """README.md with the errata table between its markers regenerated from derive/errata.py."""
-    from .errata import TEXT_SLIPS, markdown_table
+    from .errata import TEXT_SLIPS, markdown_table, notes_table
     if START not in readme or END not in readme:
         raise SystemExit("README.md lacks the errata markers")
     head, rest = readme.split(START, 1)
     _, tail = rest.split(END, 1)
     slips = "\n".join(f"- {s}" for s in TEXT_SLIPS)
-    body = f"{markdown_table()}\n\nSlips in the text (not equations):\n\n{slips}\n"
+    body = (f"{markdown_table()}\n\nNot errata: approximations that the print makes on purpose "
+            f"(docs/derivation.md has the order analysis):\n\n{notes_table()}\n\n"
+            f"Slips in the text (not equations):\n\n{slips}\n")
     return f"{head}{START}\n{body}{END}{tail}"
 
 

@@ -132,6 +132,7 @@ def phi_equation_expanded(center=sp.pi, order=2):
     return phi_dot - sp.expand(phidot)
 
 
+@functools.lru_cache(maxsize=None)
 def phi_harmonic_coefficients(center=sp.pi):
     """Eq. 24: phi = c1 cos + d1 sin (Eq. 22) balanced in Eq. 23 with vartheta = a1 cos + b1 sin."""
     th = vartheta
@@ -144,34 +145,55 @@ def phi_harmonic_coefficients(center=sp.pi):
     return sp.factor(sol[c1]), sp.factor(sol[d1])
 
 
-def xdot_linearised(center=sp.pi, xdot=None):
-    """Eq. 26: the leading term of Eq. 25 in a bookkeeping parameter eps.
+@functools.lru_cache(maxsize=None)
+def xdot_series(center=sp.pi, order=2, xdot=None):
+    """Coefficients (x_0, ..., x_order) of Eq. 25 in a bookkeeping parameter eps.
 
-    With theta = center + eps vartheta, phi = eps phi and beta -> eps beta (the
-    amplitudes of the motion and of the forcing are small together; gamma is a
-    parameter), xdot = eps^2 xdot_2 + O(eps^3): there is no eps^0 or eps^1 term,
-    and xdot_2, quadratic in (vartheta, phi, beta sin omega t), is Eq. 26.  It does not
-    depend on how Eq. 25 is written: ``xdot`` may be any equivalent form of it (the
-    printed one, for instance); the default is the derived Eq. 25.
+    theta = center + eps vartheta, phi = eps phi and beta -> eps beta: the amplitudes of
+    the motion and of the forcing are small together; gamma is a parameter.
     """
     xdot = dimensionless_rhs()[2] if xdot is None else xdot
     e = xdot.subs({theta: center + _eps * vartheta, phi: _eps * phi, beta: _eps * beta},
                   simultaneous=True)
-    series = sp.expand(sp.series(e, _eps, 0, 3).removeO())
-    if any(sp.simplify(series.coeff(_eps, n)) != 0 for n in (0, 1)):
+    series = sp.expand(sp.series(e, _eps, 0, order + 1).removeO())
+    return tuple(sp.expand(sp.simplify(series.coeff(_eps, n))) for n in range(order + 1))
+
+
+def xdot_linearised(center=sp.pi, xdot=None):
+    """Eq. 26: the leading term of Eq. 25 in the bookkeeping parameter of ``xdot_series``.
+
+    xdot = eps^2 xdot_2 + O(eps^3): there is no eps^0 or eps^1 term, and xdot_2, quadratic
+    in (vartheta, phi, beta sin omega t), is Eq. 26.  It does not depend on how Eq. 25 is
+    written: ``xdot`` may be any equivalent form of it (the printed one, for instance);
+    the default is the derived Eq. 25.
+    """
+    x0, x1, x2 = xdot_series(center, 2, xdot)
+    if x0 != 0 or x1 != 0:
         raise RuntimeError("Eq. 25 has terms below second order")
-    return sp.expand(sp.simplify(series.coeff(_eps, 2)))
+    return x2
 
 
+def _on_first_harmonics(expr):
+    return expr.subs({vartheta: a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t),
+                      phi: c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t)})
+
+
+def mean_of_series_term(n, center=sp.pi):
+    """The time mean of the eps^n term of Eq. 25 on the first-harmonic solution: what the
+    terms beyond Eq. 26 add to the mean speed (zero for n = 3)."""
+    term = xdot_series(center, n)[n]
+    mean, _, _ = fourier_coefficients(sp.expand(_on_first_harmonics(term)), 1)
+    return sp.expand(mean)
+
+
+@functools.lru_cache(maxsize=None)
 def mean_speed(center=sp.pi):
     """The time mean of Eq. 26 with vartheta = a1 cos + b1 sin, phi = c1 cos + d1 sin, in full.
 
     It has the terms of the printed Eq. 27 and four gamma terms more; ``eq27_speed``
     is its consistent truncation.
     """
-    th = vartheta
-    e = xdot_linearised(center).subs({th: a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t),
-                                      phi: c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t)})
+    e = _on_first_harmonics(xdot_linearised(center))
     mean, _, _ = fourier_coefficients(e, 1)
     return sp.expand(mean)
 
@@ -191,6 +213,7 @@ def term_orders(expr, scaling=None):
             for term in sp.Add.make_args(sp.expand(expr))}
 
 
+@functools.lru_cache(maxsize=None)
 def eq27_speed(center=sp.pi):
     """Eq. 27: the mean of Eq. 26 to O(eps^4) on the solution; the gamma terms are O(eps^5)."""
     return truncate(mean_speed(center), SOLUTION_SCALING, keep=EQ27_ORDER)

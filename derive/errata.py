@@ -24,6 +24,12 @@ class Erratum:
 
 
 ERRATA = (
+    Erratum("eq1_time", "Eq. 1",
+            r"$\mathbf B(t) = c\hat{\mathbf x} + b\sin(\Omega\tau)\hat{\mathbf y}$",
+            r"$\mathbf B(t) = c\hat{\mathbf x} + b\sin(\Omega t)\hat{\mathbf y}$",
+            "the field is a function of $t$ (as Section 2 writes it); $\\tau$ is defined nowhere "
+            "before and is the spring torque $\\tau=-k\\phi$ in Eq. 2's text and A6",
+            "tests/test_errata.py::test_eq1_time"),
     Erratum("eq3_vt", "Eq. 3, $v_t$",
             r"$\cos\phi\,(bh\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
             r"$\cos\phi\,(ch\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
@@ -62,19 +68,58 @@ ERRATA = (
             "the second row of Eq. 5 is first order in $\\phi$; two signs are flipped. Eq. 24 "
             "follows from the corrected form, not from the printed one",
             "tests/test_errata.py::test_eq23"),
-    Erratum("eq27_gamma", "Eq. 27",
-            r"$V \approx -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2)$",
-            r"$V = -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2) "
-            r"+ \tfrac{3}{16}\gamma(a_1^2 + b_1^2 + a_1c_1 + b_1 d_1)$",
-            "the mean of Eq. 26 has $\\gamma$ terms that the print drops without saying so; "
-            "they are of higher order under the scaling of Section 3.2.2 only",
-            "tests/test_errata.py::test_eq27"),
     Erratum("a2_shape", "A2",
             r"$(\dot x,\dot y)^T = R_{3\times3}^T (v_t, v_n)^T$",
             r"$(\dot x,\dot y)^T = R_{2\times2}^T (v_t, v_n)^T$",
             "a 3x3 matrix cannot act on a 2-vector; its upper 2x2 block gives A13",
             "tests/test_errata.py::test_a2_shape"),
+    Erratum("a8_transpose", "A8, second equation",
+            r"$\mathbf R_{bu}\mathbf v_b + R_{uu}\dot\phi = \dots$",
+            r"$\mathbf R_{bu}^T\mathbf v_b + R_{uu}\dot\phi = \dots$",
+            "$\\mathbf R_{bu}$ is $3\\times1$ and $\\mathbf v_b$ is $3\\times1$: the product is not "
+            "defined; $\\sum\\mathbf E_i^T\\mathbf R_i\\mathbf T_i = \\mathbf R_{bu}^T$ "
+            "($\\mathbf R_i$ symmetric), as A9 writes it",
+            "tests/test_errata.py::test_a8_transpose"),
+    Erratum("a8_link_index", "A8 (and A6)",
+            r"$\sum\mathbf T_i^T\mathbf F_b$, $\sum\mathbf E_i^T\mathbf F_b - k\phi$",
+            r"$\sum\mathbf T_i^T\mathbf F_{b,i}$, $\sum\mathbf E_i^T\mathbf F_{b,i} - k\phi$, "
+            r"$\mathbf F_{b,1} = (0,0,\mathbf L\cdot\hat{\mathbf z})$, $\mathbf F_{b,2} = 0$",
+            "only the head is magnetised; with the one $\\mathbf F_b$ of A6 on both links the sums "
+            "give $(0, 0, 2\\mathbf L\\cdot\\hat{\\mathbf z}, -\\mathbf L\\cdot\\hat{\\mathbf z}-k\\phi)$ "
+            "instead of A11's $(0, 0, \\mathbf L\\cdot\\hat{\\mathbf z}, -k\\phi)$; A7 and A9 "
+            "carry the index",
+            "tests/test_errata.py::test_a8_link_index"),
 )
+
+
+@dataclass(frozen=True)
+class Note:
+    """Where the print is a deliberate approximation, not a misprint: what it keeps, what
+    it drops and why that is consistent, and the test that shows it."""
+    key: str
+    equation: str
+    printed: str
+    full: str
+    why: str
+    test: str
+
+
+NOTES = (
+    Note("eq27_truncation", "Eq. 27",
+         r"$V \approx -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2)$",
+         r"$\bar{\dot x} = -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2) "
+         r"+ \tfrac{3}{16}\gamma(a_1^2 + b_1^2 + a_1c_1 + b_1 d_1)$",
+         "the time mean of Eq. 26 has four $\\gamma$ terms more. On the solution "
+         "$a_1, c_1 = O(\\varepsilon^{3/2})$ and $b_1, d_1 = O(\\varepsilon^2)$ "
+         "($\\gamma\\sim\\varepsilon^2$, $\\beta\\sim\\varepsilon$, "
+         "$\\omega\\sim\\varepsilon^{-1/2}$): the kept terms are $O(\\varepsilon^3)$ and "
+         "$O(\\varepsilon^4)$, the dropped ones $O(\\varepsilon^5)$ and $O(\\varepsilon^6)$: the order "
+         "at which Eq. 21 is itself in error (Eq. 19 drops $\\tfrac{15}{4}a_1\\gamma\\omega$, "
+         "$O(\\varepsilon^2)$ relative to what it keeps); the terms of Eq. 25 beyond Eq. 26 add "
+         "$O(\\varepsilon^6)$. Eq. 27 is a consistent truncation",
+         "tests/test_errata.py::test_eq27_truncation"),
+)
+
 
 #: slips in the text (references, captions) that no equation test can show
 TEXT_SLIPS = (
@@ -82,6 +127,11 @@ TEXT_SLIPS = (
     "Fig. 3 caption: the asymptotic curve is 'obtained below in Eq. (19)'; it is Eq. (20).",
     "Fig. 4 caption: '(a) and (c), omega = 2, gamma = 0.1' should read '(a) and (d)'.",
     "Fig. 5 caption: the analytical speed is 'using Eq. (23)'; it is Eq. (27).",
+    "Section 3.2: 'Multiplying the first equation of (5) by (D+12) and substituting Eq. (6), one "
+    "obtains (7)': Eq. (7) still holds (D+12) phi; Eq. (6) is substituted only in the next step "
+    "('Eliminating phi by substitution of (6) into (7)').",
+    "Section 3.2.3: 'The mean speed xdot(t) ... can be obtained as (25)': Eq. (25) is the "
+    "velocity xdot(t); the mean speed is its time mean V (Eq. 27).",
 )
 
 
@@ -107,9 +157,16 @@ def corrected(key):
     if key == "eq23_phi":
         return P.phi_dot_symbol + 6 * (gamma * (-vartheta) + 2 * phi
                                        + beta * (1 - sp.Rational(1, 2) * vartheta**2) * sin(t * omega))
-    if key == "eq27_gamma":
-        a1, b1, c1, d1 = sp.symbols("a1 b1 c1 d1", real=True)
-        return P.eq27() + sp.Rational(3, 16) * gamma * (a1**2 + b1**2 + a1 * c1 + b1 * d1)
+    if key == "eq1_time":
+        return P.eq1().subs(P.tau, t)
+    if key == "a8_transpose":
+        return P.a8_coupling().T
+    if key == "a8_link_index":
+        from .mechanics import magnetic_torque, transformation_matrices
+        T1, T2, E1, E2 = transformation_matrices()
+        F1, F2 = sp.Matrix([0, 0, magnetic_torque()]), sp.zeros(3, 1)
+        rb = T1.T * F1 + T2.T * F2
+        return sp.Matrix([rb[0], rb[1], rb[2], (E1.T * F1 + E2.T * F2)[0, 0] - k * phi])
     if key == "a2_shape":
         return P.a2_rotation()[:2, :2]
     raise KeyError(key)
@@ -119,4 +176,12 @@ def markdown_table():
     rows = ["| equation | as printed | as derived | why | test |", "|---|---|---|---|---|"]
     for e in ERRATA:
         rows.append(f"| {e.equation} | {e.printed} | {e.derived} | {e.why} | `{e.test}` |")
+    return "\n".join(rows)
+
+
+def notes_table():
+    rows = ["| equation | as printed | in full | why the print stands | test |",
+            "|---|---|---|---|---|"]
+    for n in NOTES:
+        rows.append(f"| {n.equation} | {n.printed} | {n.full} | {n.why} | `{n.test}` |")
     return "\n".join(rows)

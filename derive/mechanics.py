@@ -49,11 +49,29 @@ def transformation_matrices():
     return sp.eye(3), T2, sp.zeros(3, 1), E2
 
 
+def magnetic_field():
+    """(B_x, B_y) = (c, b sin(Omega t)) of Eq. 1 and Section 2."""
+    return sp.Matrix([c, b * sp.sin(Omega * t)])
+
+
 def magnetic_torque():
     """L . z with L = h t x B (Section 2), B = c x + b sin(Omega t) y (Eq. 1)."""
     t_hat = sp.Matrix([sp.cos(theta), sp.sin(theta), 0])
-    B = sp.Matrix([c, b * sp.sin(Omega * t), 0])
+    B = sp.Matrix([*magnetic_field(), 0])
     return (h * t_hat.cross(B))[2]
+
+
+def generalised_forces():
+    """The right-hand sides of A8 and A9, link by link: sum_i T_i^T F_b,i and
+    sum_i E_i^T F_b,i - k phi with F_b,1 = (0, 0, L.z), F_b,2 = 0 (only the head is magnetised)."""
+    return assembled_system()[1]
+
+
+def balance_coupling():
+    """The matrix that multiplies v_b in the second equation of A8: sum_i E_i^T R_i T_i = R_bu^T."""
+    R = resistance_matrices()
+    T1, T2, E1, E2 = transformation_matrices()
+    return (E1.T * R[0] * T1 + E2.T * R[1] * T2).applyfunc(lambda e: sp.factor_terms(sp.expand(e)))
 
 
 @functools.lru_cache(maxsize=None)

@@ -26,6 +26,15 @@ phi_ddot_symbol = sp.Symbol("phiddot", real=True)
 phi_dot_symbol = phi_dot
 
 
+#: the time symbol of the printed Eq. 1 (tau is the spring torque in A6)
+tau = sp.Symbol("tau", real=True)
+
+
+def eq1():
+    """Eq. 1: B(t) = c x + b sin(Omega tau) y, as the vector (B_x, B_y)."""
+    return sp.Matrix([c, b * sin(Omega * tau)])
+
+
 def eq3():
     """Eq. 3: (v_t, v_n, thetadot, phidot), dimensional."""
     W = Omega
@@ -92,6 +101,13 @@ def eq9():
     return (vartheta_ddot + R(15, 4) * vartheta_dot * (-beta * vartheta * sin(t * omega) + gamma * q)
             - 9 * gamma * vartheta + 12 * vartheta_dot
             - R(15, 4) * beta * omega * q * cos(t * omega) - 9 * beta * q * sin(t * omega))
+
+
+def eq10():
+    """Eq. 10: (vartheta, its first and second time derivatives)."""
+    return (a0 + a1 * cos(t * omega) + b1 * sin(t * omega),
+            -a1 * omega * sin(t * omega) + b1 * omega * cos(t * omega),
+            -omega**2 * (a1 * cos(t * omega) + b1 * sin(t * omega)))
 
 
 def eq12():
@@ -233,6 +249,23 @@ def a4():
                        [0, 0, 1]]),
             sp.zeros(3, 1),
             sp.Matrix([half * l * sin(phi), half * l * cos(phi), -1]))
+
+
+def a8_rhs():
+    """A8, right-hand sides: sum T_i^T F_b and sum E_i^T F_b - k phi, with the one F_b of A6
+    (no link index) in both terms of each sum, as printed."""
+    from .mechanics import magnetic_torque, transformation_matrices
+    T1, T2, E1, E2 = transformation_matrices()
+    F_b = sp.Matrix([0, 0, magnetic_torque()])
+    rb = T1.T * F_b + T2.T * F_b
+    ru = (E1.T * F_b + E2.T * F_b)[0, 0] - k * phi
+    return sp.Matrix([rb[0], rb[1], rb[2], ru])
+
+
+def a8_coupling():
+    """A8, second equation: the matrix that multiplies v_b, printed R_bu (3 x 1)."""
+    from .mechanics import assembled_system
+    return assembled_system()[0][:3, 3]
 
 
 def a10():

@@ -63,12 +63,19 @@ def _hb_cos_sin():
 
 
 STEPS = (
+    Step("Eq. 1", "The field", "$\\mathbf B(t) = c\\hat{\\mathbf x} + b\\sin(\\Omega t)\\hat{\\mathbf y}$.",
+         M.magnetic_field, P.eq1, errata=("eq1_time",), symbolic=True),
     Step("A3", "Resistance matrices",
          "Drag law of Eq. 2 for the head (along $\\hat t$) and the tail (at angle $-\\phi$), "
          "$c_n = 2c_t$.", M.resistance_matrices, P.a3, symbolic=True),
     Step("A4", "Link kinematics",
          "Velocity of the tail's centre from the head's $(v_t, v_n, \\dot\\theta)$ and $\\dot\\phi$.",
          M.transformation_matrices, P.a4, symbolic=True),
+    Step("A8 (coupling)", "Balance equations", "The matrix multiplying $v_b$ in the second "
+         "equation of A8.", M.balance_coupling, P.a8_coupling, errata=("a8_transpose",),
+         symbolic=True),
+    Step("A8 (forces)", "", "The generalised magnetic and spring forces of A8.",
+         M.generalised_forces, P.a8_rhs, errata=("a8_link_index",), symbolic=True),
     Step("A10", "Assembled resistance matrix",
          "$A = \\begin{pmatrix}R_{bb}&R_{bu}\\\\R_{bu}^T&R_{uu}\\end{pmatrix}$ from A5-A9.",
          lambda: M.assembled_system()[0], P.a10),
@@ -102,6 +109,8 @@ STEPS = (
     Step("Eq. 9", "Expansion about $\\theta=\\pi$",
          "$\\theta=\\pi+\\tilde\\theta$, $\\sin$ and $\\cos$ to second order.",
          Ex.expanded_theta_equation, P.eq9, symbolic=True),
+    Step("Eq. 10", "First-harmonic ansatz", "The truncated Fourier series and its derivatives.",
+         lambda: H.fourier_ansatz(1)[1:], P.eq10, symbolic=True),
     Step("Eq. 11", "Harmonic-balance labels", "Which coefficient goes with $\\cos\\omega t$.",
          _hb_cos_sin, _eq11_printed_labels, errata=("eq11_labels",), symbolic=True),
     Step("Eq. 12", "First-harmonic balance", "Eq. 10 substituted into Eq. 9, projected on "
@@ -131,6 +140,6 @@ STEPS = (
          As.phi_harmonic_coefficients, P.eq24),
     Step("Eq. 26", "Linearised swimming velocity", "Each trig function of Eq. 25 to first order.",
          As.xdot_linearised, P.eq26),
-    Step("Eq. 27", "Asymptotic mean speed", "Time mean of Eq. 26.", As.mean_speed, P.eq27,
-         errata=("eq27_gamma",), ranges={gamma: (0.5, 2.0)}),
+    Step("Eq. 27", "Asymptotic mean speed", "Time mean of Eq. 26 to $O(\\varepsilon^4)$ on the "
+         "solution.", As.eq27_speed, P.eq27, symbolic=True),
 )

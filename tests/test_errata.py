@@ -7,9 +7,10 @@ import sympy as sp
 
 from derive import harmonic as H
 from derive import printed as P
-from derive.errata import ERRATA, corrected
+from derive import mechanics as M
+from derive.errata import ERRATA, NOTES, corrected
 from derive.steps import STEPS
-from derive.symbols import beta, gamma, omega
+from derive.symbols import beta, gamma, k, omega, phi
 
 ROOT = Path(__file__).resolve().parents[1]
 BY_KEY = {k: s for s in STEPS for k in s.errata}
@@ -58,8 +59,49 @@ def test_eq23():
     _check("eq23_phi")
 
 
-def test_eq27():
-    _check("eq27_gamma")
+def test_eq1_time():
+    _check("eq1_time")
+    assert P.tau in P.eq1().free_symbols and not P.eq1().has(sp.Symbol("t", real=True))
+
+
+def test_a8_transpose():
+    step = BY_KEY["a8_transpose"]
+    assert step.difference() == float("inf")              # 3x1 where 1x3 is needed
+    assert step.difference(corrected("a8_transpose")) == 0.0
+    with pytest.raises(sp.ShapeError):                      # R_bu v_b is not defined
+        P.a8_coupling() * sp.Matrix(sp.symbols("v_t v_n thetadot"))
+
+
+def test_a8_link_index():
+    _check("a8_link_index")
+    # read literally, the torque on the head is doubled and -L.z acts on the joint
+    L = M.magnetic_torque()
+    assert sp.simplify(P.a8_rhs()[2] - 2 * L) == 0
+    assert sp.simplify(P.a8_rhs()[3] - (-L - k * phi)) == 0
+
+
+def test_eq27_truncation():
+    """Eq. 27 is the mean of Eq. 26 to O(eps^4) on the solution, not a misprint: what it drops
+    is O(eps^5) and beyond, the order of the error of Eq. 21 itself."""
+    from derive import asymptotic as As
+    full, kept = As.mean_speed(), As.eq27_speed()
+    assert sp.expand(kept - P.eq27()) == 0
+    dropped = As.term_orders(full - kept)
+    assert len(dropped) == 4 and min(dropped.values()) == 5
+    assert all(sp.Add.make_args(term)[0].has(gamma) for term in dropped)
+    assert max(As.term_orders(kept).values()) == 4 and min(As.term_orders(kept).values()) == 3
+    # the next terms of the bookkeeping series of Eq. 25 on the first-harmonic solution
+    # (cubic: mean zero; quartic: O(eps^6)) are smaller still
+    assert As.mean_of_series_term(3) == 0
+    assert min(As.term_orders(As.mean_of_series_term(4)).values()) == 6
+
+
+def test_numbers_in_the_derivation_are_reproduced():
+    """The numerical checks quoted in docs/derivation.md, recomputed with swimcore."""
+    from derive.notes import NUMERIC_CHECKS, recompute
+    for key, (value, digits) in NUMERIC_CHECKS.items():
+        got = recompute(key)
+        assert abs(got - value) <= 0.6 * 10.0**-digits, (key, got, value)
 
 
 def test_a2_shape():
@@ -71,7 +113,7 @@ def test_a2_shape():
 def test_each_erratum_has_a_step_and_a_test():
     keys = {e.key for e in ERRATA}
     assert keys == set(BY_KEY)
-    for e in ERRATA:
+    for e in ERRATA + NOTES:
         path, name = e.test.split("::")
         assert (ROOT / path).exists() and f"def {name}(" in (ROOT / path).read_text()
 
@@ -79,5 +121,5 @@ def test_each_erratum_has_a_step_and_a_test():
 def test_readme_and_report_list_every_erratum():
     readme = (ROOT / "README.md").read_text()
     report = (ROOT / "docs" / "derivation.md").read_text()
-    for e in ERRATA:
+    for e in ERRATA + NOTES:
         assert e.test in readme and e.test in report

@@ -23,8 +23,31 @@ def test_difference_detects_a_wrong_factor():
 
 
 def test_every_numbered_equation_has_a_step():
-    wanted = {"A3", "A4", "A10", "A11", "A12", "A2", "A13", "Eq. 25"} | {
-        f"Eq. {n}" for n in (5, 6, 7, 8, 9, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 23, 24, 26, 27)}
+    wanted = {"A3", "A4", "A8", "A10", "A11", "A12", "A2", "A13", "Eq. 25"} | {
+        f"Eq. {n}" for n in (1, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 23,
+                             24, 26, 27)}
     have = {s.eq.split(" (")[0] for s in STEPS}
     assert wanted <= have
     assert {"Eq. 3", "Eq. 4"} <= have
+
+
+def test_derivation_document_is_a_readable_derivation():
+    """docs/derivation.md: every display tagged with a left-hand side, no display line over
+    300 characters, math that GitHub renders (blank lines around $$), every equation of the
+    paper from Eq. 1 to Eq. 27 and A2 to A13 tagged."""
+    from pathlib import Path
+    from derive.texfmt import MAX_LINE, display_lines
+    text = (Path(__file__).resolve().parents[1] / "docs" / "derivation.md").read_text()
+    assert max(len(line) for line in display_lines(text)) <= MAX_LINE
+    lines = text.splitlines()
+    opens = [i for i, line in enumerate(lines) if line.strip() == "$$"]
+    assert len(opens) % 2 == 0
+    for i, j in zip(opens[::2], opens[1::2]):
+        assert lines[i - 1].strip() == "" and lines[j + 1].strip() == "", lines[i + 1][:60]
+    for tag in [str(n) for n in range(1, 28) if n not in (3,)] + [
+            f"A{n}" for n in (2, 3, 4, 7, 8, 9, 10, 11, 12, 13)]:
+        assert f"\\tag{{{tag}}}" in text, tag
+    for heading in ("assumptions", "virtual power", "Why the small root", "caveat",
+                    "not a misprint", "Checks against the numerics"):
+        assert heading.lower() in text.lower(), heading
+    assert "vartheta" not in text and "\\vartheta" not in text

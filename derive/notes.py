@@ -1,0 +1,65 @@
+"""Numbers from the numerical library that docs/derivation.md quotes beside the formulas.
+
+``python -m derive`` must not depend on swimcore (which is built on what derive
+generates), so the numbers are written here, rounded, and
+tests/test_errata.py::test_numbers_in_the_derivation_are_reproduced recomputes each one
+with swimcore: if the derivation or the numerics change, that test fails until the
+numbers here are updated.
+"""
+
+#: key -> (value, decimals it is quoted to)
+NUMERIC_CHECKS = {
+    # stability transition of the backward orbit in beta, gamma = 0.1 (Fig. 3(a), 4(a))
+    "beta_c_w2_floquet": (0.92425, 5), "beta_c_w2_eq15": (0.92971, 5), "beta_c_w2_eq20": (0.91478, 5),
+    "beta_c_w10_floquet": (1.16698, 5), "beta_c_w10_eq15": (1.17400, 5),
+    "beta_c_w10_eq20": (1.16814, 5),
+    # ... in omega at beta = 1, gamma = 0.06 (Fig. 4(c))
+    "omega_c_floquet": (12.4251, 4), "omega_c_eq15": (12.3570, 4), "omega_c_eq20": (12.4388, 4),
+    # mean speed at beta = 1, gamma = 0.06, omega = 2: numeric, Eq. 27, full mean of Eq. 26
+    "V_back_numeric": (-0.040562, 6), "V_back_eq27": (-0.039119, 6), "V_back_full": (-0.034988, 6),
+    "V_fwd_numeric": (0.038482, 6), "V_fwd_eq27": (0.031424, 6), "V_fwd_full": (0.035408, 6),
+    # the beta^2 law of the forward speed, gamma = 0.06, omega = 2: V / beta^2
+    "V_over_beta2_b001": (0.044278, 6), "V_over_beta2_b004": (0.044269, 6),
+    "V2_small_amplitude": (0.044279, 6),
+}
+
+
+def recompute(key):
+    """The number behind ``key``, computed now with swimcore."""
+    import swimcore
+    from generated.asymptotic import small_amplitude_speed_forward
+    from swimcore.branches import transition_numeric
+    from swimcore.harmonic import asymptotic_speed, transition_asymptotic, transition_eq15
+    from swimcore.params import Params
+
+    def transition(method, p, vary, near):
+        if method == "floquet":
+            return transition_numeric(p, vary, near)["value"]
+        r = (transition_eq15 if method == "eq15" else transition_asymptotic)(p, vary, near)
+        if not r.converged:
+            raise RuntimeError(r.message)
+        return r.value
+
+    def speed(branch, form, p):
+        if form == "numeric":
+            o = swimcore.find_orbit(p, branch, rtol=1e-13, atol=1e-15, tol=1e-12)
+            if not o.converged:
+                raise RuntimeError(f"no {branch} orbit at {p}")
+            return o.V
+        return asymptotic_speed(p, branch, form)
+
+    head, _, tail = key.rpartition("_")
+    if key.startswith("beta_c_"):
+        w = float(key.split("_")[2][1:])
+        return transition(tail, Params(1.0, 0.1, w), "beta", 1.0)
+    if key.startswith("omega_c_"):
+        return transition(tail, Params(1.0, 0.06, 12.0), "omega", 12.0)
+    if key.startswith("V_back_") or key.startswith("V_fwd_"):
+        branch = "backward" if key.startswith("V_back") else "forward"
+        return speed(branch, tail, Params(1.0, 0.06, 2.0))
+    if key.startswith("V_over_beta2_"):
+        b = {"b001": 0.01, "b004": 0.04}[tail]
+        return speed("forward", "numeric", Params(b, 0.06, 2.0)) / b**2
+    if key == "V2_small_amplitude":
+        return small_amplitude_speed_forward(1.0, 0.06, 2.0)[0]
+    raise KeyError(key)
