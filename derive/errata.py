@@ -52,7 +52,9 @@ ERRATA = (
     Erratum("eq11_labels", "Eq. 11",
             r"$M_0 + \sum M_k \sin k\omega t + N_k\cos k\omega t$",
             r"$M_0 + \sum M_k \cos k\omega t + N_k\sin k\omega t$",
-            "Eq. 12's $M_1$ holds $-a_1\\omega^2$, the $\\cos$ part of $\\ddot{\\tilde\\theta}$",
+            "Eq. 12's $M_1$ holds $-a_1\\omega^2$, the $\\cos$ part of $\\ddot{\\tilde\\theta}$ "
+            "(also: the sum's upper limit is printed $k$, its own index, and the brackets around "
+            "$M_k\\sin + N_k\\cos$ are missing; the residual has harmonics up to $3\\omega$)",
             "tests/test_errata.py::test_eq11_labels"),
     Erratum("eq20_root", "Eq. 20",
             r"$32\omega(\sqrt{S}+8\omega) + 10\gamma(5\omega^2+144) = 0$",
@@ -124,7 +126,8 @@ NOTES = (
 #: slips in the text (references, captions) that no equation test can show
 TEXT_SLIPS = (
     "Appendix A: 'Eq. (1) can be written in the matrix form' refers to the drag law, Eq. (2).",
-    "Fig. 3 caption: the asymptotic curve is 'obtained below in Eq. (19)'; it is Eq. (20).",
+    "Fig. 3 caption: the asymptotic curve is 'obtained below in in Eq. (19)'; it is Eq. (20) "
+    "(and 'in' is doubled).",
     "Fig. 4 caption: '(a) and (c), omega = 2, gamma = 0.1' should read '(a) and (d)'.",
     "Fig. 5 caption: the analytical speed is 'using Eq. (23)'; it is Eq. (27).",
     "Section 3.2: 'Multiplying the first equation of (5) by (D+12) and substituting Eq. (6), one "
@@ -132,6 +135,18 @@ TEXT_SLIPS = (
     "('Eliminating phi by substitution of (6) into (7)').",
     "Section 3.2.3: 'The mean speed xdot(t) ... can be obtained as (25)': Eq. (25) is the "
     "velocity xdot(t); the mean speed is its time mean V (Eq. 27).",
+    "Section 3.2.2: 'Which gives a1 as (17)' and 'Substituting (17) and (18) into (19)' also use "
+    "b1 = -2 gamma / beta of Eq. (13), which the text does not say (Eq. 17 contains gamma only "
+    "through it).",
+    "Section 3.2.3: 'the symmetric periodic solution of (12) with a0 = 0 is obtained as (21)': "
+    "Eq. (21) solves the truncated pair (16), (19) (without Eq. 13, hence no gamma), not Eq. (12).",
+    "Section 3.2.3: 'In Fig. 5(c), for large beta, the deviation ... is very large since beta and "
+    "gamma are large': this describes the panel with large beta and gamma, Fig. 5(b) (Section 3.1: "
+    "'amplified for larger beta and gamma, see Fig. 5(b)'); the next sentence introduces Fig. 5(c), "
+    "X against beta, afresh. Likely 5(b).",
+    "Appendix A, last line: 'Using the nondimensionalization introduced in Section 2, one obtains "
+    "Eq. (25)': Section 2 scales time and frequency only; Eq. (25) also needs the length unit l "
+    "(velocities in l / t_k), which is never stated.",
 )
 
 

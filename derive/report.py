@@ -143,6 +143,9 @@ The assumptions, all of them used below:
 | $V$, $X$ | mean speed along $\hat{\mathbf x}$, displacement per period | $l/t_k$, $l$ |
 | $\varepsilon$ | small bookkeeping parameter of the expansions | - |
 
+(Eq. 2's $\omega_i$ is a link's angular velocity, not the forcing frequency $\omega$; the
+harmonic index $k$ of Eq. 11 is not the stiffness; $c_1$ is not the field $c$.)
+
 Two named combinations keep the formulas short: $L$, the magnetic torque on the head, and
 $G = k\phi - L$, the spring torque minus the magnetic torque, which is how the paper
 groups its terms:
@@ -626,7 +629,14 @@ $-a_1\omega^2 + 12b_1\omega + \tfrac{15}{4}\beta\omega = O(\varepsilon^{1/2})$, 
 $a_1^2$ term is no larger than dropped ones such as $-9a_1\gamma$; in $N_1$, $-b_1\omega^2$ is
 $O(1)$ and alone at that order. So Eqs. 16-20 are not a consistent expansion in
 $\varepsilon$ at the transition: they are a model equation, which keeps the quadratic
-nonlinearity of $M_1$, and at the transition points of the paper's figures ($\beta \approx 1$,
+nonlinearity of $M_1$. Expanding $\sqrt S$ about $8\omega$ shows what Eq. 20 is at leading
+order:
+""",
+        _d("0", _eq20_leading(), None),
+        r"""
+the balance of the linear forced response, $\gamma(\omega^2 + 144) = 18\beta^2$: at the
+transition $\gamma \sim \beta^2/\omega^2 \sim \varepsilon^3$, not $\varepsilon^2$ as assumed,
+which is why the stated ordering cannot hold there. At the transition points of the paper's figures ($\beta \approx 1$,
 $\gamma = 0.1$, $\omega$ from 2 to 20) $\varepsilon$ is not small anyway. Its justification
 is the comparison with the Floquet transition in Section 14, which it passes within about
 1 % (and within 3 % along the curves of Fig. 3 for $\omega \ge 2$; `python -m swimcore reproduce`
@@ -658,6 +668,27 @@ returns $S$ beside the condition and `swimcore.harmonic.transition_asymptotic` a
 $S = -830$).
 """,
     ])
+
+
+def _eq20_leading():
+    """Eq. 20 with sqrt(S) replaced by its first-order expansion about 8 omega: 50 gamma (omega^2
+    + 144) - 900 beta^2 (the numerator, times 25 beta)."""
+    delta = sp.Symbol("delta")
+    S_split = 64 * omega**2 + delta * (As.eq17_radicand() - 64 * omega**2)
+    shown = 32 * omega * (8 * omega - sp.sqrt(S_split)) + 10 * gamma * (5 * omega**2 + 144)
+    lead = sp.series(shown, delta, 0, 2).removeO().subs(delta, 1)
+    return sp.factor(sp.expand(lead) / 50)
+
+
+def _leading_speed():
+    """lim V / beta^2 at gamma = 0 of Eq. 27 (backward) and the small-amplitude law (forward)."""
+    lead = sp.limit((As.asymptotic_speed(sp.pi) / beta**2).subs(gamma, 0), beta, 0)
+    lead = sp.factor(lead.replace(lambda e: e.is_Pow and e.exp == sp.S.Half,
+                                  lambda e: sp.sqrt(sp.factor(e.base))))
+    small = sp.factor((small_amplitude_speed() / beta**2).subs(gamma, 0))
+    if sp.simplify(lead + small) != 0:
+        raise RuntimeError("Eq. 27 at leading order should be minus the forward beta^2 law")
+    return lead
 
 
 def section_speed():
@@ -746,6 +777,17 @@ terms have the orders
 Eq. 27 keeps everything to $O(\varepsilon^4)$:
 """,
         _d("V", kept, "27"),
+        r"""
+At leading order (with Eq. 21, 24 inserted, $\gamma = 0$, $\beta \to 0$):
+""",
+        _d(r"\lim_{\beta\to0} V/\beta^2", _leading_speed()),
+        r"""
+the same magnitude, with the opposite sign, as the exact small-amplitude speed of the forward
+orbit (Section 15) at $\gamma = 0$: a check of Eqs. 21-27 against an independent
+expansion. It has no interior optimum in $\omega$; the optimum that Eq. 27 shows comes
+from the nonlinear terms that Eqs. 21 and 24 keep, outside the formal ordering, which is
+why it captures the optimum only "with some deviation", as the paper says.
+""",
         _agrees("Eq. 27", "$V \\approx -\\frac{3}{64}(4\\beta b_1 + 16c_1^2 + 4\\beta d_1 + 16d_1^2)$.\n"),
         r"""
 **Eq. 27 is not a misprint.** The four $\gamma$ terms it drops are $O(\varepsilon^5)$ and
