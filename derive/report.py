@@ -357,9 +357,9 @@ $G = k\phi - L$ the result is
         r"""
 Read it physically: with no field ($L = 0$) a bent joint relaxes,
 $\dot\phi = 12 k\phi(\cos\phi+3)^2/(c_t l^3(\cos2\phi-17)) < 0$ for $\phi > 0$, on the time scale
-$c_t l^3/k$; and the head's translation $(v_t, v_n)$ is nonzero only through $\phi$ and
-$\sin\phi$: a straight swimmer that merely rotates does not translate. Propulsion needs the
-joint to flap.
+$c_t l^3/k$. And with the joint straight ($\phi = 0$) the head only slides across itself,
+$v_t = 0$, $v_n = 3L/(8c_tl^2)$: motion along the body needs a bent joint ($v_t \propto \sin\phi$),
+and net propulsion needs the joint to flap.
 """,
         _agrees("A12", _sys([("v_t", P.a12()[0].subs(_G(), G_sym)),
                              ("v_n", P.a12()[1].subs(_G(), G_sym))]),

@@ -51,3 +51,14 @@ def test_derivation_document_is_a_readable_derivation():
                     "not a misprint", "Checks against the numerics"):
         assert heading.lower() in text.lower(), heading
     assert "vartheta" not in text and "\\vartheta" not in text
+
+
+def test_eq26_from_any_form_of_eq25():
+    """Eq. 26 is the eps^2 term of the bookkeeping series of Eq. 25, whatever form Eq. 25 is
+    written in (the derived one, the printed one, a trig-rewritten one)."""
+    import sympy as sp
+    from derive import asymptotic as As
+    from derive import printed as P
+    from derive.nondim import dimensionless_rhs
+    for form in (None, P.eq25(), sp.expand_trig(P.eq25()), sp.expand_trig(dimensionless_rhs()[2])):
+        assert sp.expand(As.xdot_linearised(xdot=form) - P.eq26()) == 0
