@@ -152,14 +152,14 @@ def cmd_basins(args):
 def cmd_reproduce(args):
     from .reproduce import check, expectations, reproduce
     validate.output_folder("--out", args.out)
-    if args.expect:
-        expectations(args.expect)                   # a bad file fails now, not after the run
+    # read now: a bad file fails before the run, and a file inside --out is read as it was
+    want = expectations(args.expect) if args.expect else None
     data, checklist = reproduce(args.out, quick=args.quick)
     for c in checklist:
         print(f"{c['verdict']:>13}: {c['claim']}  [{c['evidence']}]")
     print(f"wrote {args.out}/report.md and the figures in {data['seconds']:.0f} s")
     if args.expect:
-        problems = check(args.out, args.expect)
+        problems = check(args.out, want)
         for pr in problems:
             print(f"check: {pr}", file=sys.stderr)
         return 1 if problems else 0

@@ -375,6 +375,11 @@ FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c
 VERDICTS = ("supported", "not supported")
 
 
+class Expectations(dict):
+    """Expected verdicts, with the file they came from (``source``)."""
+    source = None
+
+
 def expectations(path):
     """The expected verdicts in ``path``: a non-empty JSON object {claim id: verdict};
     ValueError (one line) when the file is missing, empty, not such an object."""
@@ -398,18 +403,23 @@ def expectations(path):
         if v not in VERDICTS:
             raise ValueError(f"--expect {path}: claim {k} has verdict {v!r}, not one of "
                              f"{', '.join(map(repr, VERDICTS))}")
-    return want
+    out = Expectations(want)
+    out.source = path
+    return out
 
 
 def check(out, expected):
-    """Problems (a list of strings) with a reproduction in ``out`` against expected verdicts.
+    """Problems (a list of strings) with a reproduction in ``out`` against expected verdicts
+    (a file, or the dict that ``expectations`` read from it before the run: an expectation
+    file inside ``out`` is replaced by the run).
 
     The output must be complete (manifest.json, every file matching its hash, every
     figure) and the expectation must hold a verdict for every claim of the run, and no
     other: a partial expectation file cannot make the check vacuous.
     """
     out = Path(out)
-    want = expectations(expected)
+    want = expected if isinstance(expected, dict) else expectations(expected)
+    expected = getattr(expected, "source", expected)
     problems = []
     try:
         validate.read_manifest(out)

@@ -374,6 +374,26 @@ def test_reproduce_interrupted_leaves_previous_run(tmp_path, monkeypatch):
     assert any("fig2a.png" in p for p in reproduce.check(out, exp))
 
 
+def test_expect_file_inside_out_is_read_before_the_run(tmp_path, monkeypatch):
+    """reproduce --out D --expect D/verdicts.json: the run replaces D, so the expectation
+    must be what the file said before it (else the check compares the run with itself)."""
+    monkeypatch.setattr(reproduce, "fig2", _fake_figures)
+    for name in ("fig3", "fig4", "fig5"):
+        monkeypatch.setattr(reproduce, name, lambda out, cfg, data: None)
+    monkeypatch.setattr(reproduce, "_report", lambda *a: "# report\n")
+    verdict = {"v": "not supported"}
+    monkeypatch.setattr(reproduce, "claims", lambda data: [
+        {"id": "c1", "claim": "one", "verdict": verdict["v"], "evidence": "e"}])
+    out = tmp_path / "D"
+    reproduce.reproduce(out, quick=True, progress=False)
+    want = reproduce.expectations(out / "verdicts.json")
+    verdict["v"] = "supported"
+    reproduce.reproduce(out, quick=True, progress=False)
+    assert reproduce.check(out, want) == [
+        f"claim c1: supported here, not supported in the full run"]
+    assert reproduce.check(out, out / "verdicts.json") == []       # read after: vacuous
+
+
 @pytest.mark.parametrize("content,match", [(None, "no such file"), ("", "empty"),
                                            ("  \n", "empty"), ("{}", "non-empty"),
                                            ("[1]", "non-empty"), ("{not json", "not JSON"),
