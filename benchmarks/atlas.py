@@ -15,9 +15,19 @@ import os
 import statistics
 import time
 
+import numpy as np
+
 from swimcore.atlas import atlas
 
 WINDOW = dict(gamma=0.1, beta=(0.5, 6.0), omega=(0.5, 20.0))
+
+
+def _cpu(ds):
+    """CPU seconds of each worker process, and the speed-up they bound: the total over
+    the largest (what the run would take on free cores, start-up aside)."""
+    w = [float(v) for v in np.atleast_1d(ds.attrs["worker_cpu_seconds"])]
+    return (f"{' + '.join(f'{v:.1f}' for v in w)} s by worker, bound {sum(w) / max(w):.2f}x "
+            f"on free cores")
 
 
 def timed(grid, workers=None, scheduler=None):
@@ -45,17 +55,20 @@ def main(argv=None):
               f"(forward converged {100 * ds.attrs['forward_converged_fraction']:.2f} %, "
               f"backward {100 * ds.attrs['backward_converged_fraction']:.2f} %, "
               f"{ds.attrs['solves']} solves, {ds.attrs['cold_starts']} cold; "
-              f"{ds.attrs['tile_seconds']:.0f} s inside the tiles; "
+              f"{ds.attrs['tile_seconds']:.0f} s inside the tiles, CPU "
+              f"{_cpu(ds)}; "
               f"load average {os.getloadavg()[0]:.2f})")
     print(f"{grid[0]} x {grid[1]} atlas at gamma = 0.1: median {statistics.median(walls):.1f} s "
           f"over {len(walls)} runs ({statistics.median(walls) / (grid[0] * grid[1]) * 1e3:.2f} "
           f"ms per grid point, both orbits)")
     one, two = [], []
     for _ in range(args.repeats):
-        one.append(timed(sgrid, workers=1)[0])
-        two.append(timed(sgrid, workers=2)[0])
-        print(f"  {sgrid[0]} x {sgrid[1]}: 1 worker {one[-1]:.1f} s, 2 workers {two[-1]:.1f} s "
-              f"(load average {os.getloadavg()[0]:.2f})")
+        w1, d1 = timed(sgrid, workers=1)
+        w2, d2 = timed(sgrid, workers=2)
+        one.append(w1)
+        two.append(w2)
+        print(f"  {sgrid[0]} x {sgrid[1]}: 1 worker {w1:.1f} s (CPU {_cpu(d1)}), "
+              f"2 workers {w2:.1f} s (CPU {_cpu(d2)}; load average {os.getloadavg()[0]:.2f})")
     m1, m2 = statistics.median(one), statistics.median(two)
     print(f"scaling 1 -> 2 local workers on {sgrid[0]} x {sgrid[1]}: {m1:.1f} s -> {m2:.1f} s, "
           f"{m1 / m2:.2f}x (median of {len(one)}; goal 1.8x); paired ratios "

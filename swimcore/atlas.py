@@ -297,7 +297,7 @@ def orbit_tile(task):
     betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
     nb, no = betas.size, omegas.size
     out = {}
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     stats = {"solves": 0, "cold": 0, "points": 0}
     slow = []
     messages = {}
@@ -362,6 +362,8 @@ def orbit_tile(task):
     idx = out["forward_fixed_point_index"].astype(int) + out["backward_fixed_point_index"]
     out["asymmetric_exist"] = np.where(both, (idx != 0).astype(np.int8), -1).astype(np.int8)
     stats["seconds"] = time.perf_counter() - t0
+    stats["cpu_seconds"] = time.process_time() - c0
+    stats["pid"] = os.getpid()
     stats["messages"] = messages
     stats["slowest"] = sorted(slow, reverse=True)[:5]
     out["stats"] = stats
@@ -384,7 +386,7 @@ def basin_tile(task):
     TH, PH = (a.ravel() for a in np.meshgrid(th, ph))
     nb, no = len(betas), len(omegas)
     out = {k: np.zeros((nb, no), dtype=dt) for k, dt in BASIN_VARS.items()}
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for jb in range(nb):
         for io in range(no):
             p = Params(betas[jb], gamma, omegas[io])
@@ -402,7 +404,8 @@ def basin_tile(task):
                 out[f"{name}_stable"][jb, io] = True
             out["share_other"][jb, io] = counts.get(OTHER, 0) / total
             out["share_not_converged"][jb, io] = counts.get(NOT_CONVERGED, 0) / total
-    out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no}
+    out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
+                    "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
     return out
 
 
@@ -596,6 +599,7 @@ def _compute(kind, grid, settings, out, scheduler, workers, resume, progress, ch
             if r is not None:
                 results[n] = r
     reused = len(results)
+    resumed = set(results)
 
     def on_result(n, r):
         if store is not None:
@@ -607,6 +611,13 @@ def _compute(kind, grid, settings, out, scheduler, workers, resume, progress, ch
     info = {"seconds": time.perf_counter() - t0, "tiles": len(tasks), "tiles_reused": reused,
             "tiles_computed": len(tasks) - reused,
             "tile_seconds": sum(r["stats"].get("seconds", 0.0) for r in results.values())}
+    per_worker = {}
+    for n in tasks:
+        if n in results and n not in resumed:
+            st = results[n]["stats"]
+            per_worker[st.get("pid", 0)] = per_worker.get(st.get("pid", 0), 0.0) + \
+                st.get("cpu_seconds", 0.0)
+    info["worker_cpu_seconds"] = sorted(per_worker.values(), reverse=True)
     return tasks, results, fp, store, info
 
 
@@ -682,6 +693,7 @@ def _common_attrs(kind, grid, settings, fp, info, scheduler):
              "seconds": float(info["seconds"]), "tiles": int(info["tiles"]),
              "tiles_reused": int(info["tiles_reused"]),
              "tile_seconds": float(info["tile_seconds"]),
+             "worker_cpu_seconds": np.array(info["worker_cpu_seconds"] or [0.0]),
              "conventions_note": "DESIGN.md of the swimmer project: beta = bh/k, gamma = ch/k, "
                                  "omega = Omega t_k; forward orbit theta mean 0, backward pi"}
     for k, v in settings.items():

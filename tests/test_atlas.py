@@ -47,6 +47,12 @@ def reference():
 
 
 @pytest.fixture(scope="module")
+def reference22():
+    """The same with 2 x 2 tiles (20 of them): the runs that are interrupted."""
+    return atlas(**dict(SMALL, tile=(2, 2)), workers=0, progress=False)
+
+
+@pytest.fixture(scope="module")
 def cluster():
     from distributed import Client, LocalCluster
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -95,10 +101,10 @@ def test_local_processes_and_local_cluster_agree(reference, cluster, tmp_path):
     assert (tmp_path / "remote.nc").exists() and not (tmp_path / "remote.nc.tiles").exists()
 
 
-def test_dying_worker_loses_nothing(reference, cluster, tmp_path):
+def test_dying_worker_loses_nothing(reference22, cluster, tmp_path):
     c, client = cluster
     spec = dict(SMALL, tile=(2, 2))                          # 20 tiles
-    ref = atlas(**spec, workers=0, progress=False)
+    ref = reference22
     tiles = tmp_path / "tiles"
     result = {}
 
@@ -123,7 +129,31 @@ def test_dying_worker_loses_nothing(reference, cluster, tmp_path):
     _same(ref, ds)
 
 
-def test_interrupted_run_resumes(reference, tmp_path):
+def test_dying_local_process_loses_nothing(reference22, tmp_path):
+    psutil = pytest.importorskip("psutil")
+    spec = dict(SMALL, tile=(2, 2))
+    tiles = tmp_path / "tiles"
+    result = {}
+
+    def run():
+        result["ds"] = atlas(**spec, workers=2, progress=False, checkpoint=tiles,
+                             keep_tiles=True)
+    th = threading.Thread(target=run)
+    th.start()
+    deadline = time.time() + 60
+    while not list(tiles.glob("*.npz")) and time.time() < deadline:
+        time.sleep(0.005)
+    workers = [p for p in psutil.Process().children(recursive=True)
+               if "spawn_main" in " ".join(p.cmdline())]
+    assert workers and len(list(tiles.glob("*.npz"))) < 20
+    workers[0].kill()
+    th.join(120)
+    assert not th.is_alive()
+    assert len(list(tiles.glob("*.npz"))) == 20
+    _same(reference22, result["ds"])
+
+
+def test_interrupted_run_resumes(reference22, tmp_path):
     out = tmp_path / "atlas.nc"
     tiles = Path(str(out) + ".tiles")
     cmd = [sys.executable, "-m", "swimcore", "atlas", "--gamma", "0.1", "--beta", "0.6", "2.2",
@@ -139,7 +169,7 @@ def test_interrupted_run_resumes(reference, tmp_path):
     assert 3 <= done < 20 and not out.exists()
     ds = atlas(**dict(SMALL, tile=(2, 2)), workers=0, progress=False, out=out, resume=True)
     assert ds.attrs["tiles_reused"] == done and ds.attrs["tiles"] == 20
-    _same(atlas(**dict(SMALL, tile=(2, 2)), workers=0, progress=False), ds)
+    _same(reference22, ds)
     assert out.exists() and not tiles.exists()
     # a checkpoint of another grid is refused, not mixed in
     from swimcore.atlas import Checkpoint
