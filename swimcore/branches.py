@@ -2,14 +2,18 @@
 detection and location of bifurcations, and branch switching at pitchforks.
 
 Problems for the driver in continuation.py:
-- ``ShootingProblem(kind="symmetric")``: G(z, lam) = F_half(z) - S z (DESIGN.md).  With
-  M_h = dF_half/dz the monodromy is M = M_h^2 (orbits.orbit_from_map), so a multiplier of
+- ``ShootingProblem(kind="symmetric")``: G(z, lam) = F_half(z) - S z (docs/design.md),
+  by single or multiple shooting (shooting.py: u holds the states at the K nodes, and
+  the nodes are re-placed as the orbit's growth changes along the branch).  With
+  M_h = dF_half/dz the monodromy is M = M_h^2 (orbits.orbit_from_shooting), so a multiplier of
   M through +1 is either M_h -> -1 (G_z = M_h + I singular: a fold of the symmetric
   branch) or M_h -> +1 (G_z regular: a symmetry-breaking pitchfork, where a pair of
   asymmetric orbits branches off); M through -1 is M_h -> +-i (period doubling).
 - ``ShootingProblem(kind="periodic")``: G(z, lam) = F(z) - z for any orbit; a multiplier
   +1 is a fold where the branch turns in lam, otherwise a branch point.
-A complex pair through the unit circle (Neimark-Sacker) is watched by det M - 1.
+A complex pair through the unit circle (Neimark-Sacker) is watched by det M - 1.  The
+test functions are det(M - sigma I) / (1 + ||M||) from the log form of M (floquet.py),
+finite however unstable the orbit.
 """
 import json
 import math
@@ -19,9 +23,14 @@ from pathlib import Path
 import numpy as np
 
 from . import validate
-from .continuation import continuation
-from .orbits import CENTERS, find_orbit, flow_map, orbit_from_map, shooting_residual
+from .continuation import ContinuationResult, continuation, test_names
+from .floquet import multipliers
+from . import shooting
+from .orbits import CENTERS, find_orbit, orbit_from_shooting
 from .params import PARAM_INDEX, Params
+
+#: continuation re-places the shooting nodes when a segment grows by more than this
+REFINE_GROWTH = 5 * shooting.GROWTH_TARGET
 
 
 def _check_vary(vary):
@@ -30,14 +39,16 @@ def _check_vary(vary):
 
 
 class ShootingProblem:
-    """Periodic orbits of the swimmer as zeros of G(z, lam), lam = one of beta, gamma, omega."""
+    """Periodic orbits of the swimmer as zeros of G(u, lam), lam = one of beta, gamma,
+    omega, u = the states at the shooting nodes of ``mesh`` (one node: single shooting)."""
 
     def __init__(self, params, vary, kind="symmetric", branch="backward", rtol=1e-11,
-                 atol=1e-13):
+                 atol=1e-13, mesh=shooting.SINGLE):
         _check_vary(vary)
         self.params, self.vary, self.kind, self.branch = params, vary, kind, branch
         self.center = CENTERS[branch]
         self.integ = {"rtol": rtol, "atol": atol}
+        self.mesh = mesh
         self.test_names = (("fold", "pitchfork", "period_doubling", "neimark_sacker")
                            if kind == "symmetric" else
                            ("fold", "period_doubling", "neimark_sacker"))
@@ -46,20 +57,50 @@ class ShootingProblem:
         return self.params.replace(**{self.vary: float(lam)})
 
     def residual(self, u, lam):
-        r, Ju, dp, m = shooting_residual(self.at(lam), u, self.kind, self.center, **self.integ)
-        return r, Ju, dp[:, PARAM_INDEX[self.vary]], m
+        seg = shooting.evaluate(self.at(lam), u, self.kind, self.mesh, **self.integ)
+        r = shooting.residual(seg, u, self.kind, self.center)
+        return (r, shooting.dense_jacobian(seg, self.kind),
+                seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel(), seg)
 
-    def test_functions(self, u, lam, m):
-        M = m.jacobian
-        I = np.eye(2)
+    def noise_floor(self, u, seg):
+        return shooting.noise_floor(seg, u, **self.integ)
+
+    def remesh(self, u, lam, seg):
+        """New nodes where a segment grows by more than REFINE_GROWTH, or where half as
+        many segments would do."""
+        g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
+        needed = max(1, math.ceil(g.sum() / math.log(shooting.GROWTH_TARGET)))
+        if g.max() <= math.log(REFINE_GROWTH) and not (self.mesh.K > 1 and
+                                                        2 * needed <= self.mesh.K):
+            return None
+        p = self.at(lam)
+        try:
+            if needed == 1 and g.max() <= math.log(REFINE_GROWTH):
+                mesh = shooting.SINGLE
+                nodes = np.asarray(u, float).reshape(-1, 2)[:1]
+            else:
+                mesh, nodes = shooting.mesh_for_growth(p, u, self.kind, self.mesh,
+                                                       **self.integ)
+        except shooting.IntegrationError:
+            return None
+        if mesh == self.mesh:
+            return None
+        self.mesh = mesh
+        return nodes.ravel()
+
+    def test_functions(self, u, lam, seg):
+        lm = seg.log_monodromy()
         if self.kind == "symmetric":
-            full = M @ M
-            return np.array([np.linalg.det(M + I), np.linalg.det(M - I),
-                             np.linalg.det(full + I), np.linalg.det(full) - 1.0])
-        return np.array([np.linalg.det(M - I), np.linalg.det(M + I), np.linalg.det(M) - 1.0])
+            full = lm.squared()
+            return np.array([lm.scaled_det_shift(-1.0), lm.scaled_det_shift(1.0),
+                             full.scaled_det_shift(-1.0), math.expm1(full.log_det)])
+        return np.array([lm.scaled_det_shift(1.0), lm.scaled_det_shift(-1.0),
+                         math.expm1(lm.log_det)])
 
-    def orbit(self, u, lam, m):
-        return orbit_from_map(self.at(lam), self.branch, self.kind, u, m)
+    def orbit(self, u, lam, seg, residual=0.0):
+        res = shooting.ShootingResult(np.asarray(u, float).reshape(-1, 2), seg.mesh, seg,
+                                      residual, 0, True, "converged", seg.nfev)
+        return orbit_from_shooting(self.at(lam), self.branch, self.kind, res)
 
 
 @dataclass
@@ -80,6 +121,24 @@ class Branch:
     X: np.ndarray
     special_points: list = field(default_factory=list)
     stop_reason: str = ""
+    #: natural logs of the multipliers' moduli (largest first), finite where the
+    #: multipliers overflow; and the number of shooting segments at each point
+    log_multipliers: np.ndarray = None
+    segments: np.ndarray = None
+
+    def __post_init__(self):
+        n = len(self.values)
+        if self.log_multipliers is None:
+            with np.errstate(divide="ignore"):
+                self.log_multipliers = np.log(np.abs(np.asarray(self.multipliers)))
+        self.log_multipliers = np.asarray(self.log_multipliers, dtype=float).reshape(n, 2)
+        if self.segments is None:
+            self.segments = np.ones(n, dtype=int)
+        self.segments = np.asarray(self.segments, dtype=int).reshape(n)
+
+    @property
+    def log_spectral_radius(self):
+        return self.log_multipliers[:, 0]
 
     @classmethod
     def from_orbits(cls, vary, fixed, label, kind, orbits, special_points, stop_reason):
@@ -90,7 +149,9 @@ class Branch:
                    arr(lambda o: o.theta_mean), arr(lambda o: o.phi_mean),
                    np.array([o.multipliers for o in orbits], dtype=complex).reshape(-1, 2),
                    arr(lambda o: o.spectral_radius), arr(lambda o: o.stable, bool),
-                   arr(lambda o: o.V), arr(lambda o: o.X), list(special_points), stop_reason)
+                   arr(lambda o: o.V), arr(lambda o: o.X), list(special_points), stop_reason,
+                   np.array([o.log_multipliers for o in orbits], dtype=float).reshape(-1, 2),
+                   arr(lambda o: o.segments, int))
 
     def __len__(self):
         return len(self.values)
@@ -102,9 +163,16 @@ class Branch:
                            "theta_mean": float(self.theta_mean[i]),
                            "phi_mean": float(self.phi_mean[i]),
                            "V": float(self.V[i]), "X": float(self.X[i]),
-                           "multipliers": [[float(m.real), float(m.imag)]
-                                           for m in self.multipliers[i]],
-                           "spectral_radius": float(self.spectral_radius[i]),
+                           "multipliers": ([[float(m.real), float(m.imag)]
+                                            for m in self.multipliers[i]]
+                                           if np.all(np.isfinite(self.multipliers[i]))
+                                           else None),
+                           "spectral_radius": (float(self.spectral_radius[i])
+                                               if np.isfinite(self.spectral_radius[i])
+                                               else None),
+                           "log_spectral_radius": float(self.log_multipliers[i, 0]),
+                           "log_multipliers": self.log_multipliers[i].tolist(),
+                           "segments": int(self.segments[i]),
                            "stable": bool(self.stable[i])})
         return {"vary": self.vary, "fixed": self.fixed, "label": self.label, "kind": self.kind,
                 "stop_reason": self.stop_reason, "points": points,
@@ -119,7 +187,8 @@ class Branch:
             np.savez(path, values=self.values, z0=self.z0, theta_mean=self.theta_mean,
                      phi_mean=self.phi_mean, multipliers=self.multipliers,
                      spectral_radius=self.spectral_radius, stable=self.stable, V=self.V,
-                     X=self.X, meta=json.dumps({k: v for k, v in self.to_dict().items()
+                     X=self.X, log_multipliers=self.log_multipliers, segments=self.segments,
+                     meta=json.dumps({k: v for k, v in self.to_dict().items()
                                                 if k != "points"}))
         else:
             raise ValueError(f"unknown branch file type {path.suffix!r} (use .json or .npz)")
@@ -136,14 +205,22 @@ class Branch:
             if path.suffix == ".json":
                 d = json.loads(path.read_text())
                 pts = d["points"]
-                get = lambda k: np.array([p[k] for p in pts], dtype=float)  # noqa: E731
-                mult = np.array([[complex(*m) for m in p["multipliers"]] for p in pts],
-                                dtype=complex).reshape(-1, 2)
+                get = lambda k: np.array([np.nan if p[k] is None else p[k]  # noqa: E731
+                                          for p in pts], dtype=float)
+                mult = np.array([[complex(*m) for m in p["multipliers"]]
+                                 if p["multipliers"] is not None else [np.inf, np.inf]
+                                 for p in pts], dtype=complex).reshape(-1, 2)
+                rho = np.array([np.inf if p["spectral_radius"] is None else p["spectral_radius"]
+                                for p in pts], dtype=float)
+                logs = (np.array([p["log_multipliers"] for p in pts], dtype=float)
+                        if all("log_multipliers" in p for p in pts) else None)
+                segs = (np.array([p["segments"] for p in pts], dtype=int)
+                        if all("segments" in p for p in pts) else None)
                 b = cls(d["vary"], dict(d["fixed"]), d["label"], d["kind"], get(d["vary"]),
                         np.array([p["z0"] for p in pts], dtype=float).reshape(-1, 2),
-                        get("theta_mean"), get("phi_mean"), mult, get("spectral_radius"),
+                        get("theta_mean"), get("phi_mean"), mult, rho,
                         np.array([p["stable"] for p in pts], dtype=bool), get("V"), get("X"),
-                        list(d["special_points"]), str(d["stop_reason"]))
+                        list(d["special_points"]), str(d["stop_reason"]), logs, segs)
             else:
                 with np.load(path, allow_pickle=False) as f:
                     meta = json.loads(str(f["meta"]))
@@ -151,7 +228,9 @@ class Branch:
                             f["values"], f["z0"].reshape(-1, 2), f["theta_mean"],
                             f["phi_mean"], f["multipliers"].reshape(-1, 2),
                             f["spectral_radius"], f["stable"], f["V"], f["X"],
-                            list(meta["special_points"]), str(meta["stop_reason"]))
+                            list(meta["special_points"]), str(meta["stop_reason"]),
+                            f["log_multipliers"] if "log_multipliers" in f else None,
+                            f["segments"] if "segments" in f else None)
         except FileNotFoundError:
             raise ValueError(f"{path}: no such branch file") from None
         except (OSError, EOFError, UnicodeDecodeError, ValueError, KeyError, IndexError,
@@ -173,16 +252,16 @@ def _classify(problem, result, crossing):
     before, after = pts[crossing.index - 1], pts[crossing.index]
     name = crossing.name
     if name == "neimark_sacker":
-        M = crossing.point.info.jacobian
-        full = M @ M if problem.kind == "symmetric" else M
-        return "neimark_sacker" if np.iscomplexobj(np.linalg.eigvals(full)) and \
-            abs(np.linalg.eigvals(full)[0].imag) > 1e-12 else None
+        lm = crossing.point.info.log_monodromy()
+        mult = multipliers(lm.squared() if problem.kind == "symmetric" else lm)
+        return "neimark_sacker" if abs(mult.values[0].imag) > 1e-12 else None
     turned = before.tangent[-1] * after.tangent[-1] < 0
     if name == "turning_point":
-        if problem.kind == "periodic" and _is_symmetric(crossing.point.info):
+        if problem.kind == "periodic" and _is_symmetric(crossing.point.info,
+                                                        problem.at(crossing.point.lam)):
             # an asymmetric branch turns where it runs into a symmetric orbit: there it
-            # rejoins the symmetric branch at a pitchfork (and goes on as its mirror image)
-            return "pitchfork"
+            # rejoins the symmetric branch at a pitchfork, reported as the branch's end
+            return None
         return "fold"
     if name == "fold":
         # a fold is reported once, by the turning point; a multiplier +1 without a turn
@@ -191,10 +270,16 @@ def _classify(problem, result, crossing):
     return name
 
 
-def _is_symmetric(m, tol=1e-3):
-    """Whether a full-period map result belongs to a symmetric orbit (theta_mean = 0 or pi)."""
-    d = min(abs(math.remainder(m.mean_theta - c, 2 * math.pi)) for c in CENTERS.values())
-    return d < tol and abs(m.mean_phi) < tol
+def _means(seg, params):
+    """(theta_mean, phi_mean) of a full-period shooting evaluation."""
+    return seg.int_theta / params.period, seg.int_phi / params.period
+
+
+def _is_symmetric(seg, params, tol=1e-3):
+    """Whether a full-period evaluation belongs to a symmetric orbit (theta_mean = 0 or pi)."""
+    th, ph = _means(seg, params)
+    d = min(abs(math.remainder(th - c, 2 * math.pi)) for c in CENTERS.values())
+    return d < tol and abs(ph) < tol
 
 
 def _special_points(problem, result):
@@ -204,7 +289,9 @@ def _special_points(problem, result):
         if kind is None:
             continue
         out.append({"type": kind, "value": c.point.lam, "index": c.index,
-                    "z0": c.point.u.tolist(), "vary": problem.vary})
+                    "z0": c.point.u[:2].tolist(), "vary": problem.vary,
+                    "nodes": c.point.u.tolist(),
+                    "mesh": list(c.point.info.mesh.fractions)})
     return out
 
 
@@ -226,13 +313,18 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
                          "(the range is empty)")
     start = None if start is None else validate.point("start", start)
     rtol, atol = validate.tolerances(rtol, atol)
-    problem = ShootingProblem(params, vary, kind, branch, rtol, atol)
     lam0 = getattr(params, vary)
     if start is None:
         o = find_orbit(params, branch, method=kind, rtol=rtol, atol=atol)
         if not o.converged:
             raise RuntimeError(f"no starting orbit: {o.message}")
-        start = o.z0
+        sol = o.shooting
+    else:
+        sol = shooting.solve(params, start, kind, CENTERS[branch], rtol=rtol, atol=atol)
+        if not sol.converged:
+            raise RuntimeError(f"no orbit from the given start: {sol.message}")
+    problem = ShootingProblem(params, vary, kind, branch, rtol, atol, sol.mesh)
+    start = sol.nodes.ravel()
     span = abs(to - lam0)
     step_max = step_max if step_max is not None else max(0.05, span / 20)
     result = continuation(problem, start, lam0, to, step=step, step_min=step_min,
@@ -263,19 +355,72 @@ def _stable_side(a, b, vary):
     return "neither"
 
 
+class AsymmetricProblem(ShootingProblem):
+    """Full-period shooting for an asymmetric orbit (theta_mean = c +- a0) that watches
+    its asymmetry a0 = theta_mean - c: the branch ends where a0 reaches zero, at the
+    pitchfork where it rejoins the symmetric orbit (and not on that orbit, or on its own
+    mirror image beyond)."""
+
+    def __init__(self, params, vary, branch, side, rtol, atol, mesh):
+        super().__init__(params, vary, "periodic", branch, rtol, atol, mesh)
+        self.side = side
+        self.test_names = self.test_names + ("asymmetry",)
+
+    def asymmetry(self, lam, seg):
+        th, _ = _means(seg, self.at(lam))
+        return self.side * math.remainder(th - self.center, 2 * math.pi)
+
+    def test_functions(self, u, lam, seg):
+        return np.append(super().test_functions(u, lam, seg), self.asymmetry(lam, seg))
+
+    def stop(self, u, lam, seg):
+        a = self.asymmetry(lam, seg)
+        if a <= ASYMMETRY_FLOOR:
+            return f"rejoined the symmetric orbit (asymmetry {a:.1e})"
+        return None
+
+
+#: an asymmetry |theta_mean - c| below this is the symmetric orbit
+ASYMMETRY_FLOOR = 1e-7
+
+
+def _full_period_nodes(params, sp, branch, rtol, atol):
+    """The symmetric orbit at a pitchfork on a full-period mesh (its half-period nodes z_k
+    and S z_k half a period later), with the direction in which the asymmetric orbits
+    branch off: the Floquet vector of M_half for +1 carried to every node."""
+    center = CENTERS[branch]
+    nodes = np.asarray(sp["nodes"], float).reshape(-1, 2)
+    half = shooting.Mesh(tuple(sp["mesh"]))
+    seg = shooting.evaluate(params, nodes, "symmetric", half, rtol, atol)
+    vals, vecs = np.linalg.eig(seg.log_monodromy().P)
+    v = np.real(vecs[:, np.argmax(np.real(vals))])
+    dirs = [v]
+    for M in seg.jacobians[:-1]:
+        dirs.append(M @ dirs[-1])
+    dirs = np.array(dirs) / np.linalg.norm(v)
+    full = shooting.Mesh(tuple(0.5 * f for f in half.fractions[:-1])
+                         + tuple(0.5 + 0.5 * f for f in half.fractions))
+    sym = np.array([shooting.symmetry(z, center) for z in nodes])
+    return full, np.vstack([nodes, sym]), np.vstack([dirs, dirs])
+
+
 def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_points=300,
                     rtol=1e-11, atol=1e-13):
-    """The two asymmetric branches (theta_mean = pi +- a0) born at a pitchfork of ``branch``.
+    """The two asymmetric branches (theta_mean = c +- a0) born at a pitchfork of ``branch``.
 
     The asymmetric orbits are fixed points of the full-period map near z* + eps v, with v
     the eigenvector of M_half for the eigenvalue +1 (antisymmetric under S); each is
     corrected on the hyperplane through z* + eps v normal to v, then continued away from
     the pitchfork to the end of the parameter range on its side (``to``: a pair (lo, hi),
-    by default the branch's own range).  Returns (branch_plus, branch_minus, criticality):
-    the pitchfork is subcritical when the asymmetric orbits lie on the side where the
-    symmetric orbit is stable.
+    by default the branch's own range), or to the pitchfork where it rejoins the symmetric
+    orbit, whichever comes first (``stop_reason`` says which, and the rejoining
+    pitchfork is the branch's last special point).  Returns (branch_plus, branch_minus,
+    criticality): the pitchfork is subcritical when the asymmetric orbits lie on the side
+    where the symmetric orbit is stable; the cubic normal-form coefficient of the
+    pitchfork (normal_form.py) is added to ``special_point``.
     """
     from .continuation import _correct
+    from .normal_form import pitchfork_coefficient
     if not isinstance(special_point, dict) or special_point.get("type") != "pitchfork":
         raise ValueError("special_point must be a pitchfork of the branch")
     eps, step = validate.positive("eps", eps), validate.positive("step", step)
@@ -284,32 +429,108 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     rtol, atol = validate.tolerances(rtol, atol)
     vary = branch.vary
     lam_star = special_point["value"]
-    z_star = np.array(special_point["z0"])
     params = Params(**{**branch.fixed, vary: lam_star})
     lo, hi = to if to is not None else (float(branch.values.min()), float(branch.values.max()))
-    Mh = flow_map(params, z_star, params.period / 2, rtol=rtol, atol=atol).jacobian
-    vals, vecs = np.linalg.eig(Mh)
-    v = np.real(vecs[:, np.argmin(np.abs(vals - 1.0))])
-    problem = ShootingProblem(params, vary, "periodic", branch.label, rtol, atol)
-    w_star = np.append(z_star, lam_star)
-    d = np.append(v / np.linalg.norm(v), 0.0)
+    mesh, nodes, dirs = _full_period_nodes(params, special_point, branch.label, rtol, atol)
+    w_star = np.append(nodes.ravel(), lam_star)
+    d = np.append(dirs.ravel(), 0.0)
     out = []
     for sign, label in ((1, "asymmetric+"), (-1, "asymmetric-")):
+        problem = AsymmetricProblem(params, vary, branch.label, 1.0, rtol, atol, mesh)
         res = _correct(problem, w_star + sign * eps * d, d, 1e-10, 12)
         if res is None:
             raise RuntimeError("branch switching failed: no asymmetric orbit near the pitchfork")
-        w = res[0]
-        end = hi if w[2] > lam_star else lo
-        result = continuation(problem, w[:2], w[2], end, step=step, max_points=max_points,
+        w, (_, _, _, seg), _ = res
+        problem.side = math.copysign(1.0, problem.asymmetry(w[-1], seg))
+        end = hi if w[-1] > lam_star else lo
+        # steps of at most 0.5: an asymmetric branch bends sharply where it rejoins, and
+        # a longer step could land on the symmetric orbit or on the mirror branch
+        result = continuation(problem, w[:-1], w[-1], end, step=step, max_points=max_points,
                               tol=1e-10, seed=w - w_star, bounds=(lo, hi),
-                              step_max=max(0.05, abs(hi - lo) / 20))
-        out.append(_make_branch(problem, result, label))
-    side = "above" if out[0].values[0] > lam_star else "below"
+                              step_max=min(0.5, max(0.05, abs(hi - lo) / 20)))
+        out.append(_asymmetric_branch(problem, result, label, w_star))
+    side = "above" if out[0].values[1] > lam_star else "below"     # [0] is the pitchfork
     stable_side = special_point.get("stable_side", "neither")
     criticality = "subcritical" if side == stable_side else (
         "supercritical" if stable_side != "neither" else "undetermined")
     special_point["criticality"] = criticality
+    special_point.update(pitchfork_coefficient(params, special_point, branch.label,
+                                               rtol=rtol, atol=atol))
     return out[0], out[1], criticality
+
+
+def _asymmetric_branch(problem, result, label, w_star):
+    """The branch from the pitchfork it is born at (``w_star``, on the full-period mesh)
+    to where its asymmetry vanishes.  Points at or past that (on the symmetric orbit, or
+    on the mirror branch beyond) are dropped, and the pitchfork of the symmetric orbit
+    where the branch rejoins it, solved on the extended system (orbit +
+    det(M_half - I) = 0), ends the branch."""
+    from .continuation import RawPoint
+    k = test_names(problem).index("asymmetry")
+    mesh, problem.mesh = problem.mesh, result.points[0].info.mesh
+    _, _, _, seg = problem.residual(w_star[:-1], w_star[-1])
+    problem.mesh = mesh
+    born = RawPoint(w_star[:-1], float(w_star[-1]), seg,
+                    problem.test_functions(w_star[:-1], w_star[-1], seg), np.zeros(w_star.size))
+    result.points = [born] + result.points
+    result.crossings = [c.__class__(c.name, c.index + 1, c.point) for c in result.crossings]
+    pts = result.points
+    cut = next((i for i, p in enumerate(pts[1:], 1) if p.tests[k] <= ASYMMETRY_FLOOR), None)
+    if cut is None:
+        return _make_branch(problem, result, label)
+    pts = pts[:cut]
+    crossings = [c for c in result.crossings if c.name != "asymmetry" and c.index < cut]
+    end = _rejoining_pitchfork(problem, pts[-1].lam, result.points[cut].lam)
+    if end is None:
+        reason = (f"reached the symmetric orbit between {problem.vary} = {pts[-1].lam:.10g} "
+                  f"and {result.points[cut].lam:.10g} (the pitchfork there was not solved)")
+    else:
+        pts = pts + [end]
+        reason = f"rejoined the symmetric orbit at the pitchfork {problem.vary} = {end.lam:.10g}"
+    b = _make_branch(problem, ContinuationResult(pts, crossings, reason,
+                                                 result.steps_rejected), label)
+    if end is not None:
+        b.special_points.append({"type": "pitchfork", "value": end.lam, "index": len(pts) - 1,
+                                 "z0": end.u[:2].tolist(), "vary": problem.vary,
+                                 "rejoins": True})
+    return b
+
+
+def _rejoining_pitchfork(problem, lam_asym, lam_sym):
+    """The pitchfork of the symmetric orbit between the last asymmetric point (at
+    lam_asym) and the first one on the symmetric orbit, as a point of the full-period
+    problem (u on its mesh), or None."""
+    from .continuation import RawPoint
+    from .curves import CurveProblem
+    over = next(n for n in PARAM_INDEX if n != problem.vary)
+    for guess in (lam_asym, 0.5 * (lam_asym + lam_sym), lam_sym):
+        p = problem.at(guess)
+        o = find_orbit(p, problem.branch, **problem.integ)
+        if not o.converged:
+            continue
+        sol = o.shooting
+        cp = CurveProblem(p, problem.vary, over, problem.branch, "pitchfork",
+                          mesh=sol.mesh, criticality=False, **problem.integ)
+        got = cp.solve_point(np.append(sol.nodes.ravel(), guess), getattr(p, over))
+        if got is None:
+            continue
+        u, seg_half = got
+        lam = float(u[-1])
+        # the branch meets the symmetric orbit at the extreme of a parabola in lam, so
+        # the pitchfork need not lie between the two points: near them is enough
+        if abs(lam - lam_asym) > max(2 * abs(lam_sym - lam_asym), 0.05 * abs(lam_asym)):
+            continue
+        sp = {"nodes": u[:-1].tolist(), "mesh": list(seg_half.mesh.fractions)}
+        mesh, nodes, _ = _full_period_nodes(problem.at(lam), sp, problem.branch,
+                                            **problem.integ)
+        problem.mesh = mesh
+        try:
+            r, Ju, Jl, seg = problem.residual(nodes.ravel(), lam)
+        except shooting.IntegrationError:
+            return None
+        return RawPoint(nodes.ravel(), lam, seg, problem.test_functions(nodes.ravel(), lam, seg),
+                        np.zeros(nodes.size + 1))
+    return None
 
 
 def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0.02,
@@ -338,64 +559,3 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     best = min(found, key=lambda sp: abs(sp["value"] - near))
     return {"vary": vary, "value": best["value"], "method": "numeric", "type": best["type"],
             "z0": best["z0"], "branch": b, "special_point": best}
-
-
-def transition_curve(params, vary, over, values, near=None, branch="backward", kind="pitchfork",
-                     rtol=1e-11, atol=1e-13, fd_step=1e-7, progress=None):
-    """Two-parameter continuation of a stability transition of the symmetric orbit: the
-    value of ``vary`` at the transition for each value of ``over`` (Fig. 3).
-
-    Each point solves G(z, lam) = 0 together with the test function of ``kind`` (for a
-    pitchfork det(M_half - I) = 0) by Newton, its derivatives by forward differences;
-    the guess is extrapolated from the previous points.  Returns (values, lam, z0,
-    converged) arrays.
-    """
-    from .harmonic import newton
-    params = validate.params(params)
-    _check_vary(vary)
-    _check_vary(over)
-    if over == vary:
-        raise ValueError(f"over must differ from vary, got {over!r} twice")
-    values = validate.point("values", values, np.size(values))
-    if values.size < 1:
-        raise ValueError("values must hold at least one value of over")
-    for v in values:
-        validate.param_value("values", over, v)
-    near = None if near is None else validate.param_value("near", vary, near)
-    fd_step = validate.positive("fd_step", fd_step, 1e-2)
-    first = params.replace(**{over: values[0]})
-    if near is None:
-        from .harmonic import transition_asymptotic
-        near, _ = transition_asymptotic(first, vary, getattr(first, vary))
-    start = transition_numeric(first, vary, near, branch)
-    if start is None or start["type"] != kind:
-        raise RuntimeError(f"no {kind} of the {branch} orbit near {vary} = {near:g}")
-    k = ShootingProblem(first, vary).test_names.index(kind)
-    sols = [np.append(start["z0"], start["value"])]
-    ok = [True]
-    for j, val in enumerate(values[1:], start=1):
-        prob = ShootingProblem(params.replace(**{over: val}), vary, "symmetric", branch,
-                               rtol, atol)
-
-        def fun(w):
-            r, Ju, Jl, m = prob.residual(w[:2], w[2])
-            psi = prob.test_functions(w[:2], w[2], m)[k]
-            grad = np.empty(3)
-            for i in range(3):
-                e = np.zeros(3)
-                e[i] = fd_step * max(1.0, abs(w[i]))
-                _, _, _, m2 = prob.residual(w[:2] + e[:2], w[2] + e[2])
-                grad[i] = (prob.test_functions(w[:2] + e[:2], w[2] + e[2], m2)[k] - psi) / e[i]
-            return np.append(r, psi), np.vstack([np.hstack([Ju, Jl[:, None]]), grad])
-        if len(sols) >= 2:
-            x0, x1 = values[j - 2], values[j - 1]
-            guess = sols[-1] + (sols[-1] - sols[-2]) * (val - x1) / (x1 - x0)
-        else:
-            guess = sols[-1]
-        w, norm, conv = newton(fun, guess, tol=1e-10, max_iter=30)
-        sols.append(w)
-        ok.append(conv)
-        if progress is not None:
-            progress(j, val)
-    sols = np.array(sols)
-    return values, sols[:, 2], sols[:, :2], np.array(ok)

@@ -35,8 +35,22 @@ def _fixed_params(args, value):
     return Params(**vals)
 
 
+def _format_multipliers(o):
+    """The Floquet line: the multipliers where representable and moderate, otherwise the
+    logs of their moduli; nothing for an orbit that did not converge."""
+    if not o.converged:
+        return "  Floquet multipliers: none (not converged)"
+    logs = ", ".join(f"{v:.10g}" for v in o.log_multipliers)
+    verdict = "stable" if o.stable else "unstable"
+    if all(abs(v) < 50 for v in o.log_multipliers):
+        mult = ", ".join(f"{m.real:.6g}{m.imag:+.3g}j" for m in o.multipliers)
+        return (f"  Floquet multipliers: {mult}; spectral radius {o.spectral_radius:.8g} -> "
+                f"{verdict}\n  log |multipliers| = {logs}")
+    return (f"  Floquet multipliers: log |mu| = {logs} (log spectral radius "
+            f"{o.log_spectral_radius:.10g}) -> {verdict}")
+
+
 def _format_orbit(o):
-    mult = ", ".join(f"{m.real:.6g}{m.imag:+.3g}j" for m in o.multipliers)
     lines = [
         f"{o.branch} orbit at beta={o.params.beta:g}, gamma={o.params.gamma:g}, "
         f"omega={o.params.omega:g}: {'converged' if o.converged else 'NOT CONVERGED'} "
@@ -44,8 +58,8 @@ def _format_orbit(o):
         f"  z0 = (theta, phi) = ({o.z0[0]:.10f}, {o.z0[1]:.10f})",
         f"  mean (theta, phi) = ({o.theta_mean:.8f}, {o.phi_mean:.8f})",
         f"  V = {o.V:.10g}, X = {o.X:.10g}, period T = {o.period:.8g}",
-        f"  Floquet multipliers: {mult}; spectral radius {o.spectral_radius:.8g} -> "
-        f"{'stable' if o.stable else 'unstable'}",
+        _format_multipliers(o),
+        f"  shooting segments: {o.segments}",
     ]
     return "\n".join(lines)
 
@@ -72,8 +86,12 @@ def cmd_continue(args):
             if sp["type"] == "pitchfork":
                 branches += switch_branches(b, sp)[:2]
     if out is not None:
-        with validate.atomic_file(out) as tmp:
-            b.save(tmp)
+        # with --switch, one file per branch: OUT, then OUT's stem + ".<label>-<n>"
+        for i, br in enumerate(branches):
+            path = out if i == 0 else out.with_name(f"{out.stem}.{br.label}-{(i + 1) // 2}"
+                                                    f"{out.suffix}")
+            with validate.atomic_file(path) as tmp:
+                br.save(tmp)
     if args.json:
         d = b.to_dict()
         if args.switch:
@@ -87,9 +105,56 @@ def cmd_continue(args):
         for sp in br.special_points:
             extra = f", {sp['criticality']}" if "criticality" in sp else ""
             print(f"  {sp['type']} at {br.vary} = {sp['value']:.10f}{extra}")
-    if args.out:
-        print(f"wrote {args.out}")
+    if out is not None:
+        print(f"wrote {out}" + (f" and {len(branches) - 1} asymmetric branch files beside it"
+                                if len(branches) > 1 else ""))
     return 0
+
+
+def cmd_curve(args):
+    from .curves import transition_curve
+    validate.param_value("--from", args.over, getattr(args, "from"))
+    validate.param_value("--to", args.over, args.to)
+    out = validate.output_file("--out", args.out, (".json",)) if args.out else None
+    if args.over == args.vary:
+        raise ValueError("--over must differ from --vary")
+    vals = {name: getattr(args, name) for name in PARAMS}
+    for name in (args.vary, args.over):
+        if vals[name] is not None:
+            raise ValueError(f"--{name} is continued; give --near/--from instead")
+    missing = [n for n in PARAMS if n not in (args.vary, args.over) and vals[n] is None]
+    if missing:
+        raise ValueError(f"--{missing[0]} is required (it is held fixed)")
+    vals[args.vary], vals[args.over] = args.near, getattr(args, "from")
+    c = transition_curve(Params(**vals), args.vary, args.over, args.to, near=args.near,
+                         branch=args.branch, kind=args.kind, max_points=args.max_points,
+                         vary_range=args.vary_range,
+                         progress=None if args.json else _progress_printer(args.over))
+    if out is not None:
+        with validate.atomic_file(out) as tmp:
+            c.save(tmp)
+    if args.json:
+        print(json.dumps(c.to_dict()))
+        return 0
+    x, y = c.arrays()
+    print(f"{c.kind} curve of the {c.branch} orbit in ({args.over}, {args.vary}), "
+          f"{', '.join(f'{k} = {v:g}' for k, v in c.fixed.items())}: {len(x)} points, "
+          f"{args.over} in [{x.min():.6g}, {x.max():.6g}], {args.vary} in "
+          f"[{y.min():.6g}, {y.max():.6g}] ({c.stop_reason})")
+    for sp in c.special_points:
+        where = ", ".join(f"{k} = {sp[k]:.10g}" for k in (args.over, args.vary))
+        extra = f" (in {sp['in']})" if "in" in sp else ""
+        print(f"  {sp['type']}{extra} at {where}")
+    if out is not None:
+        print(f"wrote {out}")
+    return 0
+
+
+def _progress_printer(name):
+    def show(n, value):
+        if n % 25 == 0:
+            print(f"  ... {n} points, {name} = {value:.6g}", file=sys.stderr, flush=True)
+    return show
 
 
 def cmd_transition(args):
@@ -191,9 +256,31 @@ def build_parser():
                    help="also continue the asymmetric branches born at each pitchfork")
     p.add_argument("--max-points", type=int, default=500)
     p.add_argument("--step-max", type=float, default=None)
-    p.add_argument("--out", help="save the branch (.json or .npz)")
+    p.add_argument("--out", help="save the branch (.json or .npz); with --switch every "
+                                 "branch, one file each: OUT, then OUT's name with "
+                                 "'.asymmetric+-N' / '.asymmetric--N' before the suffix")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_continue)
+
+    p = sub.add_parser("curve", help="continue a bifurcation of the symmetric orbit in two "
+                                     "parameters (Fig. 3), around turns of the curve")
+    p.add_argument("--vary", choices=PARAMS, required=True,
+                   help="the parameter solved for on the curve")
+    p.add_argument("--over", choices=PARAMS, required=True,
+                   help="the parameter the curve is continued in")
+    p.add_argument("--from", type=float, required=True, metavar="A", help="start value of --over")
+    p.add_argument("--to", type=float, required=True, metavar="B", help="end value of --over")
+    p.add_argument("--near", type=float, required=True, metavar="X",
+                   help="guess for --vary at --over = --from")
+    _add_params(p, required=False)
+    p.add_argument("--branch", choices=["forward", "backward"], default="backward")
+    p.add_argument("--kind", choices=["pitchfork", "fold"], default="pitchfork")
+    p.add_argument("--vary-range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
+                   help="stop where --vary leaves [LO, HI]")
+    p.add_argument("--max-points", type=int, default=400)
+    p.add_argument("--out", help="save the curve (.json)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_curve)
 
     p = sub.add_parser("transition", help="locate the stability transition of the backward orbit")
     p.add_argument("--vary", choices=PARAMS, required=True)

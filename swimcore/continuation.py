@@ -4,6 +4,13 @@ knows nothing of swimmers; a problem is any object with
 
     residual(u, lam) -> (r, dr/du, dr/dlam, info)
     test_functions(u, lam, info) -> 1-D array (optional; named by ``test_names``)
+    tangent_tests -> ((name, index), ...) (optional): tangent components whose sign
+        changes are turning points; by default the lam component, named "turning_point"
+    noise_floor(u, info) -> float (optional): the residual that the evaluation's own
+        errors produce; the corrector accepts |r| < max(tol, noise_floor)
+    remesh(u, lam, info) -> new u or None (optional): a new discretisation of the
+        accepted point (multiple shooting re-placing its nodes)
+    stop(u, lam, info) -> reason or None (optional): end the continuation here
 
 where u has n entries and r has n entries).
 """
@@ -60,7 +67,7 @@ def _correct(problem, w_pred, normal, tol, max_iter):
             r, Ju, Jl, info = problem.residual(w[:n], w[n])
         except (IntegrationError, ValueError):          # ValueError: parameter out of domain
             return None
-        if it > 0 and np.linalg.norm(r) < tol:
+        if it > 0 and np.linalg.norm(r) < _tolerance(problem, w[:n], info, tol):
             return w, (r, Ju, Jl, info), it
         if it == max_iter:
             return None
@@ -71,6 +78,11 @@ def _correct(problem, w_pred, normal, tol, max_iter):
         except np.linalg.LinAlgError:
             return None
     return None
+
+
+def _tolerance(problem, u, info, tol):
+    floor = getattr(problem, "noise_floor", None)
+    return max(tol, floor(u, info)) if floor else tol
 
 
 def _stays_on_branch(res, w_prev, h, tangent):
@@ -84,22 +96,30 @@ def _stays_on_branch(res, w_prev, h, tangent):
 def _fixed_lambda(problem, u, lam, tol, max_iter=20):
     """Newton in u at fixed lam (to land exactly on the end of the range)."""
     for _ in range(max_iter):
-        r, Ju, Jl, info = problem.residual(u, lam)
-        if np.linalg.norm(r) < tol:
-            return u, (r, Ju, Jl, info)
-        u = u + np.linalg.solve(Ju, -r)
+        try:
+            r, Ju, Jl, info = problem.residual(u, lam)
+            if np.linalg.norm(r) < _tolerance(problem, u, info, tol):
+                return u, (r, Ju, Jl, info)
+            u = u + np.linalg.solve(Ju, -r)
+        except (IntegrationError, ValueError, np.linalg.LinAlgError):
+            return None
     return None
 
 
+def _tangent_tests(problem):
+    return tuple(getattr(problem, "tangent_tests", (("turning_point", -1),)))
+
+
 def _tests(problem, u, lam, info, tangent):
-    """The problem's test functions, then the lam-component of the tangent (turning points)."""
+    """The problem's test functions, then the tangent components watched for turning
+    points (by default the lam component)."""
     f = getattr(problem, "test_functions", None)
     own = np.asarray(f(u, lam, info), dtype=float) if f else np.zeros(0)
-    return np.append(own, tangent[-1])
+    return np.append(own, [tangent[i] for _, i in _tangent_tests(problem)])
 
 
 def test_names(problem):
-    return tuple(getattr(problem, "test_names", ())) + ("turning_point",)
+    return tuple(getattr(problem, "test_names", ())) + tuple(n for n, _ in _tangent_tests(problem))
 
 
 def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=0.2,
@@ -125,7 +145,7 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
     bounds = None if bounds is None else validate.interval("bounds", bounds)
     n = u0.size
     r, Ju, Jl, info = problem.residual(u0, lam0)
-    if np.linalg.norm(r) > 1e3 * tol:
+    if np.linalg.norm(r) > 1e3 * _tolerance(problem, u0, info, tol):
         raise ValueError(f"the starting point is not a solution (|r| = {np.linalg.norm(r):.2e})")
     direction = 1.0 if lam_end >= lam0 else -1.0
     if seed is None:
@@ -149,6 +169,7 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
                 break
             continue
         w, (r, Ju, Jl, info), its = res
+        n = w.size - 1                      # the problem may have re-meshed (remesh)
         lam = w[n]
         if lam < lo or lam > hi:                                # passed an end of the range
             edge = lo if lam < lo else hi
@@ -165,8 +186,31 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
         _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corrector)
         if progress is not None:
             progress(len(pts), lam)
+        stop = getattr(problem, "stop", None)
+        why = stop(pts[-1].u, pts[-1].lam, pts[-1].info) if stop else None
+        if why:
+            reason = why
+            break
+        _remesh(problem, pts)
         h = min(step_max, h * 1.5) if its <= 3 else (h * 0.7 if its >= 6 else h)
     return ContinuationResult(pts, crossings, reason, rejected)
+
+
+def _remesh(problem, pts):
+    """Let the problem re-discretise the last point (``remesh``); the tangent is then
+    recomputed and oriented like the old one on the entries both share (the first two
+    entries of u, as the first shooting node, and lam)."""
+    hook = getattr(problem, "remesh", None)
+    last = pts[-1]
+    u_new = hook(last.u, last.lam, last.info) if hook else None
+    if u_new is None:
+        return
+    r, Ju, Jl, info = problem.residual(u_new, last.lam)
+    shared = np.zeros(u_new.size + 1)
+    shared[:2], shared[-1] = last.tangent[:2], last.tangent[-1]
+    t = _tangent(Ju, Jl, shared)
+    pts[-1] = RawPoint(np.asarray(u_new, float), last.lam, info,
+                       _tests(problem, u_new, last.lam, info, t), t)
 
 
 def _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corrector):

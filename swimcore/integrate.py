@@ -2,11 +2,13 @@
 scipy's DOP853) of the full model and its variational equations, compiled with numba.
 
 State without variations (``N_STATE`` = 6 entries): theta, phi, x, y, int theta dt,
-int phi dt.  With variations (``N_VAR`` = 21): theta, phi, the monodromy Phi = dz/dz0
+int phi dt.  With variations (``N_VAR`` = 22): theta, phi, the monodromy Phi = dz/dz0
 (2x2, row-major), the sensitivities S = dz/dp (2x3, p = (beta, gamma, omega)), then x,
-y, int theta dt, int phi dt, dx/dz0 (2) and dx/dp (3):
+y, int theta dt, int phi dt, dx/dz0 (2), dx/dp (3) and int tr J dt:
 
-    Phi' = J Phi,  S' = J S + P,  (dx/dz0)' = Jx Phi,  (dx/dp)' = Jx S + Px
+    Phi' = J Phi,  S' = J S + P,  (dx/dz0)' = Jx Phi,  (dx/dp)' = Jx S + Px,
+    (log det Phi)' = tr J   (Liouville: det Phi = exp(int tr J dt), which stays
+                             representable where det Phi itself underflows)
 
 with J, P, Jx, Px from generated/variational.py.  The error norm covers every
 integrated component (mixed rtol/atol), so the monodromy is as accurate as the state.
@@ -22,10 +24,10 @@ from generated.variational import rhs_variational
 from generated.dop853 import C, N_STAGES, error_norm, solution, stage
 
 N_STATE = 6
-N_VAR = 21
+N_VAR = 22
 N_FEEDBACK = {False: 2, True: 12}
 #: where each quantity sits in the state with variations
-I_PHI, I_S, I_X, I_MEAN, I_DXDZ, I_DXDP = 2, 6, 12, 14, 16, 18
+I_PHI, I_S, I_X, I_MEAN, I_DXDZ, I_DXDP, I_LOGDET = 2, 6, 12, 14, 16, 18, 21
 
 #: integration status codes
 SUCCESS, MAX_STEPS, STEP_TOO_SMALL, NOT_FINITE = 0, 1, 2, 3
@@ -49,6 +51,7 @@ def derivative(t, y, beta, gamma, omega, out, row, variational):
     out[row, 0], out[row, 1] = r[0], r[1]
     out[row, 12], out[row, 13], out[row, 14], out[row, 15] = r[2], r[3], y[0], y[1]
     j00, j01, j10, j11, jx0, jx1 = r[4], r[5], r[6], r[7], r[8], r[9]
+    out[row, 21] = j00 + j11
     # Phi' = J Phi, (dx/dz0)' = Jx Phi
     for k in range(2):
         p0, p1 = y[2 + k], y[4 + k]
@@ -162,14 +165,14 @@ _NO_SAMPLE_ROWS = np.empty((0, N_VAR))
 
 
 def run(params, z0, t1, variational=False, rtol=1e-10, atol=1e-12, max_steps=200_000,
-        t_samples=None):
-    """Integrate from t = 0 to t1 (forcing phase 0 at t = 0) and return a result dict."""
+        t_samples=None, t0=0.0):
+    """Integrate from t0 to t1 (forcing phase 0 at t = 0) and return a result dict."""
     if t_samples is None:
         ts, rows = _NO_SAMPLES, _NO_SAMPLE_ROWS
     else:
         ts = np.ascontiguousarray(t_samples, dtype=float)
         rows = np.full((ts.shape[0], N_VAR), np.nan)
-    y, status, acc, rej, nfev = integrate(initial_state(z0, variational), 0.0, float(t1),
+    y, status, acc, rej, nfev = integrate(initial_state(z0, variational), float(t0), float(t1),
                                           *params.as_tuple(), variational, float(rtol),
                                           float(atol), int(max_steps), ts, rows)
     return {"y": y, "status": int(status), "message": STATUS_MESSAGES[int(status)],

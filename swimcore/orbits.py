@@ -14,16 +14,14 @@ import numpy as np
 
 from generated.model import rhs
 
+from . import shooting, validate
+from .floquet import multipliers
 from .integrate import I_DXDP, I_DXDZ, I_MEAN, I_PHI, I_S, I_X, SUCCESS, run
-from . import validate
 from .params import Params
+from .shooting import IntegrationError
 
 CENTERS = {"forward": 0.0, "backward": math.pi}
 TWO_PI = 2 * math.pi
-
-
-class IntegrationError(RuntimeError):
-    """The integrator stopped before the end of the interval."""
 
 
 def wrap_angle(theta, center=0.0):
@@ -88,7 +86,14 @@ def stroboscopic_map(params, z0, **tol):
 
 @dataclass
 class Orbit:
-    """A periodic orbit (fixed point of the stroboscopic map) and its stability."""
+    """A periodic orbit (fixed point of the stroboscopic map) and its stability.
+
+    ``log_multipliers`` are the natural logs of the multipliers' moduli (largest first)
+    and ``log_spectral_radius`` the first of them: finite however unstable the orbit
+    (floquet.py).  ``multipliers``/``spectral_radius``/``monodromy`` hold inf or nan
+    where the values are not representable as floats; ``segments`` is the number of
+    shooting segments used (1: single shooting).
+    """
     params: Params
     branch: str
     z0: np.ndarray
@@ -106,95 +111,36 @@ class Orbit:
     message: str
     monodromy: np.ndarray = field(repr=False)
     method: str = "symmetric"
+    log_spectral_radius: float = math.nan
+    log_multipliers: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
+    segments: int = 1
+    #: the shooting solution (nodes, mesh, segments) behind the orbit, when there is one
+    shooting: object = field(default=None, repr=False, compare=False)
 
     def to_dict(self):
+        """The JSON form (docs/design.md): multipliers and spectral radius are null where
+        they are not representable, and every Floquet entry is null when not converged."""
+        ok = bool(self.converged)
+        mult = None
+        if ok and np.all(np.isfinite(self.multipliers)):
+            mult = [[float(m.real), float(m.imag)] for m in self.multipliers]
+        rho = self.spectral_radius if ok and math.isfinite(self.spectral_radius) else None
         return {"beta": self.params.beta, "gamma": self.params.gamma, "omega": self.params.omega,
                 "branch": self.branch, "method": self.method,
                 "z0": [float(v) for v in self.z0], "period": self.period,
-                "theta_mean": self.theta_mean, "phi_mean": self.phi_mean,
-                "V": self.V, "X": self.X,
-                "multipliers": [[float(m.real), float(m.imag)] for m in self.multipliers],
-                "spectral_radius": self.spectral_radius, "stable": bool(self.stable),
-                "residual": self.residual, "iterations": self.iterations,
-                "converged": bool(self.converged), "message": self.message}
+                "theta_mean": _finite(self.theta_mean), "phi_mean": _finite(self.phi_mean),
+                "V": _finite(self.V), "X": _finite(self.X),
+                "multipliers": mult, "spectral_radius": rho,
+                "log_spectral_radius": _finite(self.log_spectral_radius) if ok else None,
+                "log_multipliers": ([float(v) for v in self.log_multipliers] if ok else None),
+                "stable": bool(self.stable), "segments": int(self.segments),
+                "residual": _finite(self.residual), "iterations": self.iterations,
+                "converged": ok, "message": self.message}
 
 
-def shooting_residual(params, z, method, center, **tol):
-    """The shooting condition G(z), dG/dz, dG/dp and the map it came from.
-
-    method "symmetric": G = F_half(z) - S z with S z = (2c - theta, -phi), dS = -I;
-    method "periodic": G = F(z) - z.
-    """
-    z = np.asarray(z, dtype=float)
-    if method == "symmetric":
-        m, dp = period_map(params, z, 0.5, **tol)
-        return m.z - np.array([2 * center - z[0], -z[1]]), m.jacobian + np.eye(2), dp, m
-    m, dp = period_map(params, z, 1.0, **tol)
-    return m.z - z, m.jacobian - np.eye(2), dp, m
-
-
-#: the loosest integration tolerance of an early Newton iteration
-LOOSEST_RTOL = 1e-6
-
-
-def _newton(residual, z0, tol, max_iter, rtol):
-    """Damped, inexact Newton on residual(z, rtol) -> (r, dr/dz, map result).
-
-    Early iterations integrate at a tolerance tied to the residual,
-    rtol_k = clip(1e-3 |r_k|, rtol, LOOSEST_RTOL), which costs fewer steps while the
-    Newton error dominates; a residual below ``tol`` is accepted only when it was
-    computed at the final tolerance ``rtol``.
-    Returns (z, |r|, iterations, converged, message, map result at z).
-    """
-    z = np.asarray(z0, dtype=float).copy()
-    acc = LOOSEST_RTOL
-    r, J, m = residual(z, acc)
-    norm = float(np.linalg.norm(r))
-    it = 0
-    while True:
-        if norm < tol:
-            if acc <= rtol:
-                return z, norm, it, True, "converged", m
-            acc = rtol                                   # confirm at the final tolerance
-            r, J, m = residual(z, acc)
-            norm = float(np.linalg.norm(r))
-            continue
-        if it >= max_iter:
-            return z, norm, it, False, f"no convergence in {max_iter} Newton iterations", m
-        it += 1
-        try:
-            dz = np.linalg.solve(J, -r)
-        except np.linalg.LinAlgError:
-            return z, norm, it, False, "singular Jacobian in Newton's method", m
-        acc = min(LOOSEST_RTOL, max(rtol, 1e-3 * norm))
-        lam = 1.0
-        while True:
-            z_try = z + lam * dz
-            try:
-                r_try, J_try, m_try = residual(z_try, acc)
-                n_try = float(np.linalg.norm(r_try))
-            except IntegrationError:
-                n_try = math.inf
-            if n_try < (1 - 1e-4 * lam) * norm or n_try < tol:
-                break
-            lam *= 0.5
-            if lam < 1e-4:
-                return z, norm, it, False, "line search failed: no decrease of the residual", m
-        z, r, J, m, norm = z_try, r_try, J_try, m_try, n_try
-
-
-def _scaled(integ, rtol):
-    """Integration settings at relative tolerance rtol (atol scaled alike)."""
-    return {**integ, "rtol": rtol, "atol": integ["atol"] * rtol / integ["rtol"]}
-
-
-def _solve(params, branch, guess, method, tol, max_iter, integ):
-    center = CENTERS[branch]
-
-    def residual(z, rtol):
-        r, J, _, m = shooting_residual(params, z, method, center, **_scaled(integ, rtol))
-        return r, J, m
-    return _newton(residual, guess, tol, max_iter, integ["rtol"])
+def _finite(v):
+    v = float(v)
+    return v if math.isfinite(v) else None
 
 
 def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-10,
@@ -215,29 +161,38 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-
     max_iter = validate.integer("max_iter", max_iter, 1, 1000)
     homotopy_steps = validate.integer("homotopy_steps", homotopy_steps, 0, 1000)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
-    integ = {"rtol": rtol, "atol": atol, "max_steps": max_steps}
+    integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol,
+             "max_steps": max_steps}
     center = CENTERS[branch]
     start = np.array([center, 0.0]) if guess is None else np.asarray(guess, dtype=float)
     try:
-        out = _solve(params, branch, start, method, tol, max_iter, integ)
-        if not out[3] and guess is None and homotopy_steps > 0:
-            out = _homotopy(params, branch, start, method, tol, max_iter, integ, homotopy_steps)
-        z, norm, its, ok, msg, m = out
-        return validate.branch_found(orbit_from_map(params, branch, method, z, m, norm, its,
-                                                    ok, msg))
+        res = shooting.solve(params, start, method, center, **integ)
     except IntegrationError as exc:
-        return _failed(params, branch, start, method, str(exc))
+        res, failure = None, str(exc)
+    if (res is None or not res.converged) and guess is None and homotopy_steps > 0:
+        res, failure = _homotopy(params, start, method, center, integ, homotopy_steps)
+    if res is None:
+        return _failed(params, branch, start, method, failure)
+    return validate.branch_found(orbit_from_shooting(params, branch, method, res))
 
 
-def _homotopy(params, branch, start, method, tol, max_iter, integ, steps):
-    z, total = start, 0
+def _homotopy(params, start, method, center, integ, steps):
+    """Follow the orbit from small beta, where (c, 0) is close to it, up to params.beta;
+    the nodes and mesh of each stage start the next.  Returns (result or None, message)."""
+    nodes, mesh, total = start[None, :], None, 0
     for beta in np.linspace(params.beta / steps, params.beta, steps):
-        z, norm, its, ok, msg, m = _solve(params.replace(beta=beta), branch, z, method, tol,
-                                          max_iter, integ)
-        total += its
-        if not ok:
-            return z, norm, total, False, f"{msg} (while following beta up to {beta:g})", m
-    return z, norm, total, True, "converged (followed from small beta)", m
+        try:
+            res = shooting.solve(params.replace(beta=float(beta)), nodes, method, center,
+                                 mesh=mesh, **integ)
+        except IntegrationError as exc:
+            return None, f"{exc} (while following beta up to {beta:g})"
+        total += res.iterations
+        if not res.converged:
+            res.message += f" (while following beta up to {beta:g})"
+            return res, res.message
+        nodes, mesh = res.nodes, res.mesh
+    res.iterations, res.message = total, "converged (followed from small beta)"
+    return res, res.message
 
 
 def _failed(params, branch, z, method, message):
@@ -247,24 +202,28 @@ def _failed(params, branch, z, method, message):
                  message, np.full((2, 2), np.nan), method)
 
 
-def orbit_from_map(params, branch, method, z, m, residual=0.0, iterations=0, converged=True,
-                   message="converged"):
-    """Multipliers, means and speed from the map ``m`` evaluated at z.
+def orbit_from_shooting(params, branch, method, res):
+    """Multipliers, means and speed of a shooting result (shooting.ShootingResult).
 
     Full-period shooting (method "periodic"): M, X and the means come from the
-    full-period map.  Symmetric shooting: F = (S F_half)^2 with dS = -I, so M = M_half^2;
-    xdot is invariant under the symmetry, so X = 2 x(T/2); and the means are exactly (c, 0).
+    full-period segments.  Symmetric shooting: F = (S F_half)^2 with dS = -I, so
+    M = M_half^2; xdot is invariant under the symmetry, so X = 2 x(T/2); and the means are
+    exactly (c, 0).  M is kept in log form (floquet.py).
     """
+    seg = res.segments
+    lm = seg.log_monodromy()
     if method == "symmetric":
-        M, X = m.jacobian @ m.jacobian, 2 * m.x
+        lm, X = lm.squared(), 2 * seg.x
         th_mean, ph_mean = CENTERS[branch], 0.0
     else:
-        M, X = m.jacobian, m.x
-        th_mean, ph_mean = wrap_angle(m.mean_theta, math.pi / 2), m.mean_phi
-    mult = np.linalg.eigvals(M)
-    mult = mult[np.argsort(-np.abs(mult))]
-    rho = float(np.max(np.abs(mult)))
+        X = seg.x
+        th_mean = wrap_angle(seg.int_theta / params.period, math.pi / 2)
+        ph_mean = seg.int_phi / params.period
+    mult = multipliers(lm)
+    z = res.nodes[0]
     z0 = np.array([wrap_angle(z[0], th_mean), z[1]])
-    return Orbit(params, branch, z0, params.period, mult, rho, bool(converged and rho < 1),
-                 float(th_mean), float(ph_mean), X / params.period, X, float(residual),
-                 iterations, converged, message, M, method)
+    return Orbit(params, branch, z0, params.period, mult.values, mult.spectral_radius,
+                 bool(res.converged and mult.log_spectral_radius < 0), float(th_mean),
+                 float(ph_mean), X / params.period, X, float(res.residual), res.iterations,
+                 bool(res.converged), res.message, lm.matrix(), method,
+                 mult.log_spectral_radius, mult.log_moduli.copy(), res.mesh.K, res)

@@ -21,7 +21,8 @@ from tqdm import tqdm
 from . import figures as F
 from . import validate
 from .basins import basins
-from .branches import continue_branch, switch_branches, transition_curve
+from .branches import continue_branch, switch_branches
+from .curves import transition_curve
 from .continuation import continuation
 from .harmonic import (HarmonicBalanceProblem, asymptotic_speed, hb1_asymmetric,
                        hb1_symmetric, transition_asymptotic, transition_hb)
@@ -85,7 +86,13 @@ def fig3(out, cfg, data):
     res = {}
     for tag, params, vary, label in (("a", Params(1.0, 0.1, 1.0), "beta", r"$\beta$"),
                                      ("b", Params(1.0, 0.07, 1.0), "gamma", r"$\gamma$")):
-        w, lam, _, ok = transition_curve(params, vary, "omega", omegas)
+        # the curve continued from omega = 20 down to 1 (single-valued there: the nose of
+        # the stable region lies below omega = 1), read off at the plotted omegas
+        curve = transition_curve(params.replace(omega=float(omegas[-1])), vary, "omega",
+                                 float(omegas[0]), criticality=False)
+        w = omegas
+        lam = np.array([(curve.values_at(float(wi)) or [math.nan])[0] for wi in omegas])
+        ok = np.isfinite(lam)
         # every Solution's flag is kept: a value that did not converge is nan and counted
         sol_as = [transition_asymptotic(params.replace(omega=wi), vary, li)
                   if math.isfinite(li) else None for wi, li in zip(w, lam)]

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from swimcore import Params, find_orbit, flow_map
-from swimcore.branches import (Branch, continue_branch, switch_branches, transition_curve,
-                               transition_numeric)
+from swimcore.branches import Branch, continue_branch, switch_branches, transition_numeric
+from swimcore.curves import transition_curve
 from swimcore.harmonic import (hb1_asymmetric, hb1_symmetric, transition_asymptotic,
                                transition_hb)
 from swimcore.hbnum import harmonic_balance_orbit
@@ -49,7 +49,9 @@ def test_fig4_backward_branch_has_one_subcritical_pitchfork(fig4):
 def test_fig4_asymmetric_branches_are_unstable_mirror_images(fig4):
     params, vary, b, pitchforks, plus, minus, crit = fig4
     for br in (plus, minus):
-        assert len(br) > 5 and not br.stable.any()
+        # the first point is the pitchfork itself (a multiplier exactly 1)
+        assert br.values[0] == pitchforks[0]["value"]
+        assert len(br) > 5 and not br.stable[1:].any()
     # theta_mean = pi +- a0 on the two branches, a0 growing away from the pitchfork
     assert plus.theta_mean[3] - math.pi == pytest.approx(math.pi - minus.theta_mean[3], rel=0.2)
     assert abs(plus.theta_mean[5] - math.pi) > abs(plus.theta_mean[1] - math.pi)
@@ -120,15 +122,40 @@ def test_n_harmonic_balance_has_its_own_continuation():
 
 
 def test_transition_curve_fig3a():
-    omegas = np.linspace(2.0, 14.0, 7)
-    w, beta, z0, ok = transition_curve(Params(0.9, 0.1, 2.0), "beta", "omega", omegas)
-    assert ok.all()
-    for j in (2, 5):
-        single = transition_numeric(Params(1.0, 0.1, float(w[j])), "beta", float(beta[j]))
-        assert abs(single["value"] - beta[j]) < 1e-7
+    """The curve from omega = 14 down to 2 against separate one-parameter continuations at
+    two omegas, and the asymptotic Eq. 20 within 3 % there."""
+    c = transition_curve(Params(0.9, 0.1, 14.0), "beta", "omega", 2.0, criticality=False)
+    assert c.stop_reason == "end of the parameter range reached"
+    w, beta = c.arrays()
+    assert w[0] == 14.0 and w[-1] == 2.0 and np.all(np.diff(w) < 0)
+    for wj in (4.0, 10.0):
+        (bj,) = c.values_at(wj)
+        single = transition_numeric(Params(1.0, 0.1, wj), "beta", bj)
+        assert abs(single["value"] - bj) < 1e-7
     asym = [transition_asymptotic(Params(1, 0.1, float(wj)), "beta", float(bj))[0]
             for wj, bj in zip(w, beta)]
     assert np.all(np.abs(np.array(asym) - beta) / beta < 0.03)
+
+
+def test_pitchfork_curve_turns_at_the_nose_fig3a():
+    """gamma = 0.1: from omega = 20 the lower boundary of the backward orbit's stable region
+    runs down to a nose near omega ~ 0.7-0.8, turns, and comes back up as the upper
+    boundary.  Both boundaries at omega = 1 agree with the pitchforks that a continuation
+    in beta at omega = 1 locates (an independent computation) to 1e-6."""
+    c = transition_curve(Params(1.0, 0.1, 20.0), "beta", "omega", 0.5, near=1.0,
+                         criticality=False, vary_range=(0.3, 5.0))
+    assert "left the range of beta" in c.stop_reason
+    turns = [s for s in c.special_points if s["type"] == "turning point" and s["in"] == "omega"]
+    assert len(turns) == 1 and 0.7 < turns[0]["omega"] < 0.8
+    lower, upper = c.values_at(1.0)
+    b = continue_branch(Params(0.5, 0.1, 1.0), "beta", 6.0, "backward", step_max=0.1)
+    pfs = sorted(s["value"] for s in b.special_points if s["type"] == "pitchfork")
+    assert len(pfs) == 2
+    assert abs(lower - pfs[0]) < 1e-6 and abs(upper - pfs[1]) < 1e-6
+    # between the boundaries the orbit is stable, outside them not
+    inside = b.stable[(b.values > pfs[0] + 1e-3) & (b.values < pfs[1] - 1e-3)]
+    outside = b.stable[(b.values < pfs[0] - 1e-3) | (b.values > pfs[1] + 1e-3)]
+    assert inside.all() and not outside.any()
 
 
 def test_branch_save_and_load(tmp_path):
@@ -197,17 +224,22 @@ def test_continuation_turns_around_a_fold():
     assert folds[0].point.lam == pytest.approx(1.0, abs=1e-9) and abs(folds[0].point.u[0]) < 1e-5
 
 
-def test_asymmetric_branch_turns_where_it_rejoins_the_symmetric_branch():
-    """Fig. 4(c) setting: the asymmetric branch born at omega ~ 12.4 runs down in omega and turns
-    at omega ~ 0.58, where it meets the symmetric backward orbit again (a second pitchfork of
-    the backward branch); the continuation turns there and goes on."""
-    b = continue_branch(Params(1.0, 0.06, 0.4), "omega", 20.0, "backward")
+def test_asymmetric_branches_end_where_they_rejoin_the_symmetric_orbit():
+    """The Fig. 4(c) setting over omega in [0.4, 100]: the backward orbit has two
+    pitchforks (omega ~ 0.579 and ~ 12.425); the asymmetric branches born at one run to the
+    other, end there (the pitchfork solved on the extended system, which agrees with the
+    symmetric branch's own pitchfork), and never go on along the symmetric orbit."""
+    b = continue_branch(Params(1.0, 0.06, 0.4), "omega", 100.0, "backward")
     pfs = sorted(s["value"] for s in b.special_points if s["type"] == "pitchfork")
-    assert len(pfs) == 2 and 0.3 < pfs[0] < 1.0 and 12 < pfs[1] < 13
-    sp = [s for s in b.special_points if s["type"] == "pitchfork" and s["value"] > 10][0]
-    plus, _, _ = switch_branches(b, sp, to=(0.05, 20.0))
-    turns = [s for s in plus.special_points if s["type"] == "pitchfork"]
-    assert len(turns) == 1 and turns[0]["value"] == pytest.approx(pfs[0], abs=1e-6)
-    i = int(np.argmin(plus.values))
-    assert 5 < i < len(plus) - 10 and plus.values[-1] > 2 * pfs[0]
-    assert not [s for s in plus.special_points if s["type"] == "fold"]
+    assert len(pfs) == 2 and 0.5 < pfs[0] < 0.65 and 12 < pfs[1] < 13
+    sp = [s for s in b.special_points if s["type"] == "pitchfork" and s["value"] < 1][0]
+    for br in switch_branches(b, sp)[:2]:
+        assert br.values[0] == sp["value"]
+        assert br.values[-1] == pytest.approx(pfs[1], abs=1e-8)
+        assert br.values.max() <= pfs[1] + 1e-8          # nothing beyond the rejoin
+        assert "rejoined the symmetric orbit" in br.stop_reason
+        ends = [s for s in br.special_points if s.get("rejoins")]
+        assert len(ends) == 1 and ends[0]["value"] == pytest.approx(pfs[1], abs=1e-8)
+        # every point but the two ends is asymmetric
+        assert np.all(np.abs(br.theta_mean[1:-1] - math.pi) > 1e-4)
+        assert abs(br.theta_mean[-1] - math.pi) < 1e-8

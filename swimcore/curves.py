@@ -1,0 +1,286 @@
+"""Two-parameter continuation of a bifurcation of the symmetric orbit (Fig. 3): the curve
+in a plane of two of (beta, gamma, omega) on which the orbit has a pitchfork (or a fold).
+
+The extended system is the shooting conditions of the symmetric orbit (shooting.py, any
+number of segments) and the test function of the bifurcation,
+psi = det(M_half - sigma I) / (1 + ||M_half||) (sigma = +1 for a pitchfork, -1 for a fold),
+in the unknowns (nodes, vary), continued in ``over`` by pseudo-arclength
+(continuation.py).  So the curve may turn in ``over`` (the nose of Fig. 3(a), where the
+lower and upper boundaries of the stable region meet) or in ``vary``; both are turning
+points, located by Brent's method on the tangent.  Along a pitchfork curve the cubic
+normal-form coefficient (normal_form.py) is computed at every point and a change of its
+sign, a change of criticality, is located.  The derivatives of psi are forward
+differences: with respect to a node only that node's segment is integrated again.
+"""
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import shooting, validate
+from .branches import REFINE_GROWTH, transition_numeric
+from .continuation import continuation
+from .integrate import I_LOGDET
+from .normal_form import pitchfork_coefficient
+from .orbits import CENTERS
+from .params import PARAM_INDEX, PARAM_NAMES
+
+SIGMA = {"pitchfork": 1.0, "fold": -1.0}
+#: forward-difference step for the derivatives of psi (about sqrt of the map's accuracy)
+FD_STEP = 1e-6
+
+
+class CurveProblem:
+    """u = (nodes, vary), lam = over: the symmetric orbit of ``branch`` at a bifurcation."""
+
+    def __init__(self, params, vary, over, branch="backward", kind="pitchfork", rtol=1e-11,
+                 atol=1e-13, mesh=shooting.SINGLE, criticality=True, vary_range=None):
+        self.params, self.vary, self.over, self.branch, self.kind = params, vary, over, branch, kind
+        self.center = CENTERS[branch]
+        self.sigma = SIGMA[kind]
+        self.integ = {"rtol": rtol, "atol": atol}
+        self.mesh = mesh
+        self.criticality = criticality and kind == "pitchfork"
+        self.test_names = ("criticality change",) if self.criticality else ()
+        self.tangent_tests = ((f"turning point in {over}", -1), (f"turning point in {vary}", -2))
+        self.vary_range = vary_range
+
+    def stop(self, u, lam, seg):
+        lo, hi = self.vary_range if self.vary_range is not None else (-np.inf, np.inf)
+        if not lo <= u[-1] <= hi:
+            return (f"left the range of {self.vary} [{self.vary_range[0]:g}, "
+                    f"{self.vary_range[1]:g}] at {self.vary} = {u[-1]:.10g}")
+        return None
+
+    def at(self, v, lam):
+        return self.params.replace(**{self.vary: float(v), self.over: float(lam)})
+
+    def _psi(self, jacobians, log_det):
+        return shooting.LogMonodromy.product(jacobians, log_det).scaled_det_shift(self.sigma)
+
+    def residual(self, u, lam):
+        nodes, v = np.asarray(u[:-1], float).reshape(-1, 2), float(u[-1])
+        p = self.at(v, lam)
+        seg = shooting.evaluate(p, nodes, "symmetric", self.mesh, **self.integ)
+        r = shooting.residual(seg, nodes, "symmetric", self.center)
+        psi = self._psi(seg.jacobians, seg.log_det)
+        n = nodes.size
+        J = np.zeros((n + 1, n + 1))
+        J[:n, :n] = shooting.dense_jacobian(seg, "symmetric")
+        J[:n, n] = seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel()
+        Jl = np.append(seg.sensitivities[:, :, PARAM_INDEX[self.over]].ravel(), 0.0)
+        # d psi / d node: only that node's segment changes
+        t = shooting.node_times(p, "symmetric", self.mesh)
+        for k in range(nodes.shape[0]):
+            for j in range(2):
+                z = nodes[k].copy()
+                h = FD_STEP * max(1.0, abs(z[j]))
+                z[j] += h
+                _, Mk, _, y, _ = shooting.evaluate_segment(p, z, t[k], t[k + 1], k == 0,
+                                                           **self.integ)
+                jacs = seg.jacobians.copy()
+                jacs[k] = Mk
+                ld = seg.log_det - seg.log_dets[k] + y[I_LOGDET]
+                J[n, 2 * k + j] = (self._psi(jacs, ld) - psi) / h
+        # d psi / d vary and d psi / d over
+        for which, value in ((self.vary, v), (self.over, lam)):
+            h = FD_STEP * max(1.0, abs(value))
+            q = p.replace(**{which: value + h})
+            s2 = shooting.evaluate(q, nodes, "symmetric", self.mesh, **self.integ)
+            d = (self._psi(s2.jacobians, s2.log_det) - psi) / h
+            if which == self.vary:
+                J[n, n] = d
+            else:
+                Jl[n] = d
+        return np.append(r, psi), J, Jl, seg
+
+    def noise_floor(self, u, seg):
+        return 10 * shooting.noise_floor(seg, np.asarray(u[:-1]), **self.integ)
+
+    def test_functions(self, u, lam, seg):
+        if not self.criticality:
+            return np.zeros(0)
+        c = self.coefficient(u, lam, seg)["criticality_coefficient"]
+        return np.array([math.nan if c is None else c])
+
+    def coefficient(self, u, lam, seg):
+        sp = {"nodes": list(u[:-1]), "mesh": list(seg.mesh.fractions), "z0": list(u[:2])}
+        return pitchfork_coefficient(self.at(u[-1], lam), sp, self.branch, **self.integ)
+
+    def remesh(self, u, lam, seg):
+        g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
+        needed = max(1, math.ceil(g.sum() / math.log(shooting.GROWTH_TARGET)))
+        if g.max() <= math.log(REFINE_GROWTH) and not (self.mesh.K > 1
+                                                        and 2 * needed <= self.mesh.K):
+            return None
+        try:
+            mesh, nodes = shooting.mesh_for_growth(self.at(u[-1], lam), u[:-1], "symmetric",
+                                                   self.mesh, **self.integ)
+        except shooting.IntegrationError:
+            return None
+        if mesh == self.mesh:
+            return None
+        self.mesh = mesh
+        return np.append(nodes.ravel(), u[-1])
+
+    def solve_point(self, u, lam, tol=1e-10, max_iter=20):
+        """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""
+        u = np.asarray(u, float).copy()
+        for _ in range(max_iter):
+            try:
+                r, J, _, seg = self.residual(u, lam)
+            except (shooting.IntegrationError, ValueError):
+                return None
+            if np.linalg.norm(r) < max(tol, self.noise_floor(u, seg)):
+                return u, seg
+            try:
+                u = u - np.linalg.solve(J, r)
+            except np.linalg.LinAlgError:
+                return None
+        return None
+
+
+@dataclass
+class Curve:
+    """A continued bifurcation curve: its points (both parameters, z0, the normal-form
+    coefficient), its special points and why it stopped."""
+    vary: str
+    over: str
+    fixed: dict
+    kind: str
+    branch: str
+    points: list
+    special_points: list = field(default_factory=list)
+    stop_reason: str = ""
+    problem: object = field(default=None, repr=False, compare=False)
+    raw: list = field(default=None, repr=False, compare=False)
+
+    def arrays(self):
+        """(over values, vary values) along the curve, in order."""
+        return (np.array([p[self.over] for p in self.points]),
+                np.array([p[self.vary] for p in self.points]))
+
+    def values_at(self, value, tol=1e-10):
+        """Every value of ``vary`` at which the curve crosses ``over`` = value, each solved
+        on the extended system from the two points that bracket it."""
+        x, _ = self.arrays()
+        out = []
+        for i in range(len(x) - 1):
+            a, b = x[i] - value, x[i + 1] - value
+            if a == 0.0:
+                out.append(self.points[i][self.vary])
+                continue
+            if a * b >= 0:
+                continue
+            f = a / (a - b)
+            u0, u1 = self.raw[i].u, self.raw[i + 1].u
+            if u0.size != u1.size:           # re-meshed in between: the later mesh
+                u0 = u1
+            guess = u0 + f * (u1 - u0)
+            self.problem.mesh = self.raw[i + 1].info.mesh
+            got = self.problem.solve_point(guess, value, tol)
+            out.append(math.nan if got is None else float(got[0][-1]))
+        if len(x) and x[-1] == value:
+            out.append(self.points[-1][self.vary])
+        return out
+
+    def to_dict(self):
+        return {"vary": self.vary, "over": self.over, "fixed": dict(self.fixed),
+                "kind": self.kind, "branch": self.branch, "points": list(self.points),
+                "special_points": list(self.special_points), "stop_reason": self.stop_reason}
+
+    def save(self, path):
+        Path(path).write_text(json.dumps(self.to_dict(), indent=1))
+
+
+def transition_curve(params, vary, over, to, near=None, branch="backward", kind="pitchfork",
+                     step=0.05, step_min=1e-5, step_max=None, max_points=400, rtol=1e-11,
+                     atol=1e-13, criticality=True, vary_range=None, progress=None):
+    """Continue the ``kind`` bifurcation of the symmetric orbit of ``branch`` in the plane
+    (over, vary), from ``over`` = its value in ``params`` towards ``to``.
+
+    ``near`` is the guess for ``vary`` at the start (default: the asymptotic Eq. 20).  The
+    curve may turn; it ends where it leaves [min(start, to), max(start, to)] in ``over``
+    through either end, at the step floor or at ``max_points`` (``stop_reason`` says
+    which), or where ``vary`` leaves ``vary_range`` = (lo, hi) when given.  Numerical
+    failures end the curve with a reason, they do not raise; a start that cannot be found
+    raises RuntimeError.
+    """
+    params = validate.params(params)
+    for name, v in (("vary", vary), ("over", over)):
+        validate.choice(name, v, PARAM_NAMES)
+    if vary == over:
+        raise ValueError(f"over must differ from vary, got {over!r} twice")
+    validate.choice("kind", kind, tuple(SIGMA))
+    validate.choice("branch", branch, tuple(CENTERS))
+    to = validate.param_value("to", over, to)
+    vary_range = None if vary_range is None else validate.interval("vary_range", vary_range)
+    start = getattr(params, over)
+    if to == start:
+        raise ValueError(f"to must differ from the start {over} = {validate.show(to)}")
+    if near is None:
+        from .harmonic import transition_asymptotic
+        sol = transition_asymptotic(params, vary, getattr(params, vary))
+        if not sol.converged:
+            raise RuntimeError(f"no asymptotic guess for {vary}; give near")
+        near = sol.value
+    near = validate.param_value("near", vary, near)
+    for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
+        found = transition_numeric(params.replace(**{vary: near}), vary, near, branch,
+                                   window=window, rtol=rtol, atol=atol)
+        if found is not None and found["type"] == kind:
+            break
+    if found is None or found["type"] != kind:
+        raise RuntimeError(f"no {kind} of the {branch} orbit near {vary} = {near:g} "
+                           f"at {over} = {start:g}")
+    sp = found["special_point"]
+    mesh = shooting.Mesh(tuple(sp["mesh"]))
+    problem = CurveProblem(params, vary, over, branch, kind, rtol, atol, mesh, criticality,
+                           vary_range)
+    u0 = np.append(np.asarray(sp["nodes"], float), sp["value"])
+    got = problem.solve_point(u0, start)
+    if got is None:
+        raise RuntimeError(f"the {kind} at {vary} = {sp['value']:g} could not be refined")
+    u0 = got[0]
+    span = abs(to - start)
+    step_max = step_max if step_max is not None else max(0.05, span / 25)
+    try:
+        result = continuation(problem, u0, start, to, step=step, step_min=step_min,
+                              step_max=step_max, max_points=max_points, tol=1e-10,
+                              progress=progress, bounds=(min(start, to), max(start, to)))
+    except (shooting.IntegrationError, ValueError, np.linalg.LinAlgError) as exc:
+        raise RuntimeError(f"the curve could not start: {exc}") from None
+    return _make_curve(problem, result)
+
+
+def _make_curve(problem, result):
+    vary, over = problem.vary, problem.over
+    names = (problem.test_names + tuple(n for n, _ in problem.tangent_tests))
+    points = []
+    for p in result.points:
+        c = p.tests[0] if problem.criticality else math.nan
+        points.append({over: float(p.lam), vary: float(p.u[-1]), "z0": p.u[:2].tolist(),
+                       "segments": p.info.mesh.K,
+                       "criticality_coefficient": None if not math.isfinite(c) else float(c)})
+    special = []
+    for cr in result.crossings:
+        kind = ("turning point" if cr.name.startswith("turning point") else cr.name)
+        sp = {"type": kind, over: float(cr.point.lam), vary: float(cr.point.u[-1]),
+              "z0": cr.point.u[:2].tolist(), "index": cr.index}
+        if kind == "turning point":
+            sp["in"] = cr.name.rsplit(" ", 1)[-1]
+        else:
+            # a sign change of the coefficient is a change of criticality where it passes
+            # through zero; through a pole (M_half near a double multiplier +1, where the
+            # centre-manifold reduction degenerates) it is no such change
+            nf = problem.coefficient(cr.point.u, cr.point.lam, cr.point.info)
+            c, err = nf["criticality_coefficient"], nf["criticality_coefficient_error"]
+            if c is None or abs(c) > 10 * err:
+                sp["type"] = "criticality coefficient pole"
+        special.append(sp)
+    assert len(names) == len(result.points[0].tests)
+    fixed = {k: v for k, v in problem.params.as_dict().items() if k not in (vary, over)}
+    return Curve(vary, over, fixed, problem.kind, problem.branch, points, special,
+                 result.stop_reason, problem, result.points)

@@ -1,0 +1,88 @@
+"""Criticality of a symmetry-breaking pitchfork from its cubic normal-form coefficient.
+
+A symmetric orbit is a fixed point of the half-period map H(z) = S F_half(z), with
+dH = -M_half, and F = H o H.  At a pitchfork M_half q = q, so H has the multiplier -1:
+the pitchfork of F is a flip of H, and the asymmetric orbits are H's period-2 points.
+On H's centre manifold, eta -> -(1 + mu) eta + c eta^3 with (Kuznetsov, Elements of
+Applied Bifurcation Theory, Sec. 5.4)
+
+    c = <p, C(q, q, q)> / 6 + <p, B(q, (I - A)^{-1} B(q, q))> / 2,
+    A = dH,  A q = -q,  A^T p = -p,  <p, q> = 1,
+
+B and C the second and third derivatives of H.  Then H^2: eta -> (1 + 2 mu) eta - 2 c eta^3,
+so the period-2 points (the asymmetric orbits) lie where mu / c > 0: for c > 0 on the side
+where the symmetric orbit is unstable in q (supercritical), for c < 0 on the side where
+it is stable (subcritical).  B and C are central differences of H; the coefficient is
+computed at two step sizes and their difference is its error estimate; within that
+error of zero the pitchfork is "degenerate".
+"""
+import math
+
+import numpy as np
+
+from . import shooting
+from .integrate import SUCCESS, run
+from .orbits import CENTERS
+
+#: the finite-difference steps (in the units of z, scaled by |q| = 1)
+STEPS = (2e-2, 1e-2)
+
+
+def _half_map(params, center, rtol, atol):
+    t1 = params.period / 2
+
+    def H(z):
+        r = run(params, z, t1, rtol=rtol, atol=atol)
+        if r["status"] != SUCCESS:
+            raise shooting.IntegrationError(r["message"])
+        return shooting.symmetry(r["y"][0:2], center)
+    return H
+
+
+def _coefficient(H, z, A, q, p, eps):
+    Hz = H(z)
+    Bqq = (H(z + eps * q) - 2 * Hz + H(z - eps * q)) / eps ** 2
+    Cqqq = (H(z + 2 * eps * q) - 2 * H(z + eps * q) + 2 * H(z - eps * q)
+            - H(z - 2 * eps * q)) / (2 * eps ** 3)
+    h2 = np.linalg.solve(np.eye(2) - A, Bqq)
+    nh = float(np.linalg.norm(h2))
+    if nh == 0.0:
+        Bqh = np.zeros(2)
+    else:
+        h = h2 / nh
+        Bqh = nh * (H(z + eps * (q + h)) - H(z + eps * (q - h)) - H(z - eps * (q - h))
+                    + H(z - eps * (q + h))) / (4 * eps ** 2)
+    return float(p @ Cqqq / 6 + p @ Bqh / 2)
+
+
+def pitchfork_coefficient(params, special_point, branch, rtol=1e-12, atol=1e-14):
+    """The normal-form coefficient c of a pitchfork of the symmetric orbit of ``branch``
+    (``special_point`` as found by continuation: its "nodes" and "mesh"), its error, and
+    the criticality it gives: {"criticality_coefficient", "criticality_coefficient_error",
+    "normal_form_criticality": "subcritical" | "supercritical" | "degenerate"}."""
+    center = CENTERS[branch]
+    nodes = np.asarray(special_point.get("nodes", special_point["z0"]), float).reshape(-1, 2)
+    mesh = shooting.Mesh(tuple(special_point.get("mesh", (0.0, 1.0))))
+    try:
+        seg = shooting.evaluate(params, nodes, "symmetric", mesh, rtol, atol)
+        Mh = seg.log_monodromy().matrix()
+        if not np.all(np.isfinite(Mh)):
+            raise shooting.IntegrationError("the half-period monodromy is not representable")
+        A = -Mh
+        vals, vecs = np.linalg.eig(Mh)
+        i = int(np.argmin(np.abs(vals - 1.0)))
+        q = np.real(vecs[:, i])
+        q /= np.linalg.norm(q)
+        lvals, lvecs = np.linalg.eig(Mh.T)
+        p = np.real(lvecs[:, int(np.argmin(np.abs(lvals - 1.0)))])
+        p /= p @ q
+        H = _half_map(params, center, rtol, atol)
+        c_coarse, c_fine = (_coefficient(H, nodes[0], A, q, p, e) for e in STEPS)
+    except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
+        return {"criticality_coefficient": None, "criticality_coefficient_error": None,
+                "normal_form_criticality": f"undetermined ({exc})"}
+    err = abs(c_coarse - c_fine) + 1e3 * rtol / STEPS[1] ** 3
+    verdict = ("degenerate" if abs(c_fine) <= err or not math.isfinite(c_fine) else
+               "supercritical" if c_fine > 0 else "subcritical")
+    return {"criticality_coefficient": c_fine, "criticality_coefficient_error": err,
+            "normal_form_criticality": verdict}

@@ -1,0 +1,466 @@
+"""Single and multiple shooting for periodic orbits (Section 3.1).
+
+The shooting interval is tau = T/2 for symmetric orbits, z(T/2) = S z(0) with
+S(theta, phi) = (2c - theta, -phi) (docs/design.md, 'Symmetry'), and tau = T for any
+orbit, z(T) = z(0).  It is cut at the nodes t_k = s_k tau, 0 = s_0 < ... < s_K = 1 (a
+``Mesh``); the unknowns are the states z_k at the nodes and the conditions are
+
+    r_k     = phi(t_{k+1}; t_k, z_k) - z_{k+1}      k = 0 .. K-2
+    r_{K-1} = phi(tau; t_{K-1}, z_{K-1}) - S z_0    (symmetric;  z_0 when periodic)
+
+whose Jacobian is block-bidiagonal (M_k on the diagonal, -I above it) plus one corner
+block (+I symmetric, since dS = -I; -I periodic).  K = 1 is single shooting, the fast
+path wherever the orbit is mild; where the monodromy grows (an unstable orbit over a long
+period), the nodes are placed so that no segment's monodromy grows by more than
+``GROWTH_TARGET``, which keeps each segment's error near the integration tolerance
+instead of rtol times the spectral radius.  The linear system is solved in O(K) by
+orthogonal (Householder) elimination of one block column at a time (``solve_cyclic``).
+"""
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from generated.model import rhs
+
+from .floquet import LogMonodromy
+from .integrate import I_LOGDET, I_MEAN, I_PHI, I_S, I_X, N_VAR, STATUS_MESSAGES, SUCCESS, run
+
+#: the shooting interval as a fraction of the period
+FRACTION = {"symmetric": 0.5, "periodic": 1.0}
+#: growth of a segment's monodromy (Frobenius norm) aimed at when placing nodes
+GROWTH_TARGET = 20.0
+#: beyond this growth in one segment the mesh is refined (single shooting included)
+GROWTH_MAX = 1e3
+#: most segments a mesh may have (the growth of e^1500 over a half period)
+MAX_SEGMENTS = 512
+#: the loosest integration tolerance of an early Newton iteration
+LOOSEST_RTOL = 1e-6
+
+
+class IntegrationError(RuntimeError):
+    """The integrator stopped before the end of the interval."""
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """Node fractions s_0 = 0 < s_1 < ... < s_K = 1 of the shooting interval."""
+    fractions: tuple
+
+    @classmethod
+    def uniform(cls, K):
+        return cls(tuple(float(s) for s in np.linspace(0.0, 1.0, int(K) + 1)))
+
+    @property
+    def K(self):
+        return len(self.fractions) - 1
+
+
+SINGLE = Mesh((0.0, 1.0))
+
+
+@dataclass
+class Segments:
+    """The flow over every segment of a mesh from its node: end states, monodromies
+    M_k, sensitivities d(end_k)/dp (p = beta, gamma, omega; with the motion of the node
+    times with omega), and the sums over the interval of x, the time integrals of theta
+    and phi, and int tr J dt."""
+    ends: np.ndarray          # (K, 2)
+    jacobians: np.ndarray     # (K, 2, 2)
+    sensitivities: np.ndarray  # (K, 2, 3)
+    x: float
+    int_theta: float
+    int_phi: float
+    log_det: float
+    nfev: int
+    mesh: Mesh = SINGLE
+    log_dets: np.ndarray = None     # int tr J dt over each segment
+
+    def growth(self):
+        """max_k ||M_k||_F, at least 1."""
+        return max(1.0, float(np.max(np.linalg.norm(self.jacobians, axis=(1, 2)))))
+
+    def log_monodromy(self):
+        return LogMonodromy.product(self.jacobians, self.log_det)
+
+
+def node_times(params, kind, mesh):
+    return np.asarray(mesh.fractions) * (FRACTION[kind] * params.period)
+
+
+def evaluate_segment(params, z, t0, t1, first, rtol=1e-11, atol=1e-13, max_steps=200_000):
+    """The flow from z at t0 to t1 with its variational equations: (end, M, d end/dp, the
+    integrated state, nfev); the node times are t_k = s_k tau, so they move with omega
+    (dt/domega = -t/omega), with d phi(t1; t0, z)/dt1 = f(t1) and d phi/dt0 = -M f(t0, z)
+    (``first``: t0 = 0, which does not move).  Raises IntegrationError."""
+    r = run(params, z, t1, variational=True, rtol=rtol, atol=atol, max_steps=max_steps, t0=t0)
+    if r["status"] != SUCCESS:
+        raise IntegrationError(f"{r['message']} (t = {t0:.6g} to {t1:.6g}, {params})")
+    y = r["y"]
+    p = params.as_tuple()
+    M = y[I_PHI:I_PHI + 4].reshape(2, 2).copy()
+    sens = y[I_S:I_S + 6].reshape(2, 3).copy()
+    sens[:, 2] -= np.array(rhs(t1, y[0], y[1], *p)[:2]) * t1 / params.omega
+    if not first:
+        sens[:, 2] += M @ np.array(rhs(t0, z[0], z[1], *p)[:2]) * t0 / params.omega
+    return y[0:2].copy(), M, sens, y, r["nfev"]
+
+
+def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000):
+    """The flow with its variational equations over each segment; raises IntegrationError."""
+    nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
+    K = mesh.K
+    if nodes.shape[0] != K:
+        raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {K} segments")
+    t = node_times(params, kind, mesh)
+    ends, jacs, sens = np.empty((K, 2)), np.empty((K, 2, 2)), np.empty((K, 2, 3))
+    x = ith = iph = 0.0
+    logdets = np.empty(K)
+    nfev = 0
+    for k in range(K):
+        try:
+            ends[k], jacs[k], sens[k], y, n = evaluate_segment(
+                params, nodes[k], t[k], t[k + 1], k == 0, rtol, atol, max_steps)
+        except IntegrationError as exc:
+            raise IntegrationError(f"segment {k + 1} of {K}: {exc}") from None
+        x += y[I_X]
+        ith += y[I_MEAN]
+        iph += y[I_MEAN + 1]
+        logdets[k] = y[I_LOGDET]
+        nfev += n
+    return Segments(ends, jacs, sens, float(x), float(ith), float(iph), float(logdets.sum()),
+                    nfev, mesh, logdets)
+
+
+def symmetry(z, center):
+    """S z = (2c - theta, -phi)."""
+    return np.array([2 * center - z[0], -z[1]])
+
+
+def corner(kind):
+    """The corner block's factor: -dS = +I (symmetric), -I (periodic)."""
+    return 1.0 if kind == "symmetric" else -1.0
+
+
+def residual(seg, nodes, kind, center):
+    """The shooting conditions r (2K entries)."""
+    nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
+    target = np.empty_like(nodes)
+    target[:-1] = nodes[1:]
+    target[-1] = symmetry(nodes[0], center) if kind == "symmetric" else nodes[0]
+    return (seg.ends - target).ravel()
+
+
+def dense_jacobian(seg, kind):
+    """dr/d(nodes), 2K x 2K (for the continuation's bordered systems)."""
+    K = seg.jacobians.shape[0]
+    J = np.zeros((2 * K, 2 * K))
+    for k in range(K):
+        J[2 * k:2 * k + 2, 2 * k:2 * k + 2] = seg.jacobians[k]
+        if k < K - 1:
+            J[2 * k:2 * k + 2, 2 * k + 2:2 * k + 4] = -np.eye(2)
+    J[2 * K - 2:, 0:2] += corner(kind) * np.eye(2)
+    return J
+
+
+@numba.njit(cache=True)
+def _householder_two_columns(W):
+    """Reduce the first two columns of W (4 x m) to upper triangular form in place by
+    two Householder reflections applied to all of its columns.  Returns False when a
+    column is zero (singular system)."""
+    rows, cols = W.shape
+    for j in range(2):
+        nrm = 0.0
+        for i in range(j, rows):
+            nrm += W[i, j] * W[i, j]
+        nrm = math.sqrt(nrm)
+        if nrm == 0.0:
+            return False
+        alpha = -nrm if W[j, j] >= 0 else nrm
+        v = np.zeros(rows)
+        v[j] = W[j, j] - alpha
+        for i in range(j + 1, rows):
+            v[i] = W[i, j]
+        vv = 0.0
+        for i in range(j, rows):
+            vv += v[i] * v[i]
+        if vv == 0.0:
+            continue
+        for c in range(cols):
+            d = 0.0
+            for i in range(j, rows):
+                d += v[i] * W[i, c]
+            f = 2.0 * d / vv
+            for i in range(j, rows):
+                W[i, c] -= f * v[i]
+    return True
+
+
+@numba.njit(cache=True)
+def _solve2(A, b):
+    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    out = np.empty(2)
+    out[0] = (A[1, 1] * b[0] - A[0, 1] * b[1]) / det
+    out[1] = (A[0, 0] * b[1] - A[1, 0] * b[0]) / det
+    return out
+
+
+@numba.njit(cache=True)
+def solve_cyclic(M, c, b):
+    """Solve the multiple-shooting system in O(K): M_k d_k - d_{k+1} = b_k (k < K-1),
+    M_{K-1} d_{K-1} + c d_0 = b_{K-1}; M is (K, 2, 2), b is (2K,).  Each step takes
+    the row block of column k and the running last row block and eliminates column k by
+    Householder reflections (no pivoting needed, no growth).  Returns (d, ok)."""
+    K = M.shape[0]
+    d = np.zeros(2 * K)
+    if K == 1:
+        A = M[0].copy()
+        A[0, 0] += c
+        A[1, 1] += c
+        det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+        scale = abs(A[0, 0]) + abs(A[0, 1]) + abs(A[1, 0]) + abs(A[1, 1])
+        if scale == 0.0 or abs(det) <= 1e-300 * scale * scale:
+            return d, False
+        d[:] = _solve2(A, b)
+        return d, True
+    # saved upper rows: R_k (2x2), U1_k (col k+1), U2_k (col K-1), rho_k
+    R = np.zeros((K - 1, 2, 2))
+    U1 = np.zeros((K - 1, 2, 2))
+    U2 = np.zeros((K - 1, 2, 2))
+    rho = np.zeros((K - 1, 2))
+    # the running last row block: B on column k, L on column K-1, beta
+    B = np.zeros((2, 2))
+    B[0, 0] = c
+    B[1, 1] = c
+    L = M[K - 1].copy()
+    beta = b[2 * K - 2:2 * K].copy()
+    W = np.zeros((4, 7))
+    for k in range(K - 1):
+        W[:, :] = 0.0
+        W[0:2, 0:2] = M[k]
+        W[0, 2] = -1.0
+        W[1, 3] = -1.0
+        W[2:4, 0:2] = B
+        W[2:4, 4:6] = L
+        W[0:2, 6] = b[2 * k:2 * k + 2]
+        W[2:4, 6] = beta
+        if not _householder_two_columns(W):
+            return d, False
+        R[k] = W[0:2, 0:2]
+        U1[k] = W[0:2, 2:4]
+        U2[k] = W[0:2, 4:6]
+        rho[k] = W[0:2, 6]
+        B = W[2:4, 2:4].copy()
+        L = W[2:4, 4:6].copy()
+        beta = W[2:4, 6].copy()
+    # the last row block acts on d_{K-1} through both of its columns
+    A = B + L
+    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    scale = abs(A[0, 0]) + abs(A[0, 1]) + abs(A[1, 0]) + abs(A[1, 1])
+    if scale == 0.0 or abs(det) <= 1e-300 * scale * scale:
+        return d, False
+    last = _solve2(A, beta)
+    d[2 * K - 2:] = last
+    nxt = last
+    for k in range(K - 2, -1, -1):
+        rhs_k = rho[k] - U2[k] @ last
+        if k == K - 2:
+            rhs_k = rhs_k - U1[k] @ last
+        else:
+            rhs_k = rhs_k - U1[k] @ nxt
+        Rk = R[k]
+        if Rk[0, 0] == 0.0 or Rk[1, 1] == 0.0:
+            return d, False
+        x1 = rhs_k[1] / Rk[1, 1]
+        x0 = (rhs_k[0] - Rk[0, 1] * x1) / Rk[0, 0]
+        d[2 * k] = x0
+        d[2 * k + 1] = x1
+        nxt = d[2 * k:2 * k + 2].copy()
+    return d, True
+
+
+def noise_floor(seg, nodes, rtol, atol):
+    """The residual that integration errors alone produce: (rtol |z| + atol) times the
+    largest growth of a segment."""
+    scale = 1.0 + float(np.max(np.abs(nodes)))
+    return (rtol * scale + atol) * seg.growth()
+
+
+@dataclass
+class ShootingResult:
+    nodes: np.ndarray
+    mesh: Mesh
+    segments: Segments      # at the final integration tolerance
+    residual: float         # max |r_k|
+    iterations: int
+    converged: bool
+    message: str
+    nfev: int
+
+
+def newton(params, nodes, kind, center, mesh, tol=1e-10, max_iter=30, rtol=1e-11, atol=1e-13,
+           max_steps=200_000):
+    """Damped, inexact Newton on the shooting conditions.
+
+    Early iterations integrate at rtol_k = clip(1e-3 |r_k|, rtol, LOOSEST_RTOL) (fewer
+    steps while Newton's error dominates); the result is converged only when
+    max |r| <= max(tol, noise floor) at the final tolerance ``rtol``.  A line search
+    that cannot decrease |r| is reported as a stall, never accepted.
+    Raises IntegrationError only when the first evaluation fails.
+    """
+    nodes = np.array(nodes, dtype=float).reshape(-1, 2)
+    c = corner(kind)
+    nfev = 0
+
+    def at(z, acc):
+        seg = evaluate(params, z, kind, mesh, acc, atol * acc / rtol, max_steps)
+        return seg, residual(seg, z, kind, center)
+
+    acc = LOOSEST_RTOL
+    seg, r = at(nodes, acc)
+    nfev += seg.nfev
+    norm = float(np.max(np.abs(r)))
+    it = 0
+    while True:
+        floor = noise_floor(seg, nodes, rtol, atol)
+        if norm <= max(tol, floor):
+            if acc <= rtol:
+                return ShootingResult(nodes, mesh, seg, norm, it, True, "converged", nfev)
+            acc = rtol                                   # confirm at the final tolerance
+            seg, r = at(nodes, acc)
+            nfev += seg.nfev
+            norm = float(np.max(np.abs(r)))
+            continue
+        if it >= max_iter:
+            return ShootingResult(nodes, mesh, seg, norm, it, False,
+                                  f"no convergence in {max_iter} Newton iterations "
+                                  f"(|r| = {norm:.2e})", nfev)
+        it += 1
+        dz, ok = solve_cyclic(seg.jacobians, c, -r)
+        if not ok or not np.all(np.isfinite(dz)):
+            return ShootingResult(nodes, mesh, seg, norm, it, False,
+                                  "singular Jacobian in Newton's method", nfev)
+        dz = dz.reshape(-1, 2)
+        acc_now, acc = acc, min(LOOSEST_RTOL, max(rtol, 1e-3 * norm))
+        lam = 1.0
+        while True:
+            z_try = nodes + lam * dz
+            try:
+                seg_try, r_try = at(z_try, acc)
+                nfev += seg_try.nfev
+                n_try = float(np.max(np.abs(r_try)))
+            except IntegrationError:
+                n_try = math.inf
+            if n_try < (1 - 1e-4 * lam) * norm or n_try <= tol:
+                break
+            lam *= 0.5
+            if lam < 1e-4:
+                break
+        if lam < 1e-4:
+            if acc_now > rtol:           # the step came from a loose evaluation: redo it
+                acc = rtol
+                seg, r = at(nodes, acc)
+                nfev += seg.nfev
+                norm = float(np.max(np.abs(r)))
+                continue
+            return ShootingResult(nodes, mesh, seg, norm, it, False,
+                                  f"Newton stalled at |r| = {norm:.2e} (noise floor of "
+                                  f"the integration {floor:.1e})", nfev)
+        nodes, seg, r, norm = z_try, seg_try, r_try, n_try
+
+
+def sample_nodes(params, nodes, kind, mesh, new_mesh, rtol=1e-11, atol=1e-13,
+                 max_steps=200_000):
+    """States at the nodes of ``new_mesh``, each integrated from the latest node of
+    ``mesh`` at or before it (short, mild pieces of trajectory)."""
+    nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
+    t_old = node_times(params, kind, mesh)
+    t_new = node_times(params, kind, new_mesh)[:-1]
+    out = np.empty((len(t_new), 2))
+    for i, t in enumerate(t_new):
+        k = int(np.searchsorted(t_old, t, side="right")) - 1
+        k = min(max(k, 0), mesh.K - 1)
+        if t - t_old[k] <= 1e-14 * max(1.0, t):
+            out[i] = nodes[k]
+            continue
+        r = run(params, nodes[k], t, rtol=rtol, atol=atol, max_steps=max_steps, t0=t_old[k])
+        if r["status"] != SUCCESS:
+            raise IntegrationError(STATUS_MESSAGES[r["status"]])
+        out[i] = r["y"][0:2]
+    return out
+
+
+def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000,
+                    probe=64):
+    """A mesh whose segments each grow by about GROWTH_TARGET, and the states at its
+    nodes, from the trajectory pieces through ``nodes`` on ``mesh``.
+
+    The interval is cut into ``probe`` equal pieces (each integrated from the nearest
+    earlier node), the growth log ||M|| of each is measured, and consecutive pieces are
+    merged while their summed growth stays below log GROWTH_TARGET.  A piece that grows
+    by more than GROWTH_MAX makes the probe finer.
+    """
+    while True:
+        fine = Mesh.uniform(probe)
+        fine_nodes = sample_nodes(params, nodes, kind, mesh, fine, rtol, atol, max_steps)
+        seg = evaluate(params, fine_nodes, kind, fine, rtol, atol, max_steps)
+        g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
+        if g.max() <= math.log(GROWTH_MAX) or probe >= MAX_SEGMENTS:
+            break
+        probe *= 4
+    keep, acc = [0], 0.0
+    for k in range(1, probe):
+        acc += g[k - 1]
+        if acc + g[k] > math.log(GROWTH_TARGET):
+            keep.append(k)
+            acc = 0.0
+    new = Mesh(tuple(fine.fractions[k] for k in keep) + (1.0,))
+    return new, fine_nodes[keep]
+
+
+def solve(params, nodes, kind, center, mesh=None, auto=True, tol=1e-10, max_iter=30,
+          rtol=1e-11, atol=1e-13, max_steps=200_000, max_remesh=4):
+    """Shooting from ``nodes`` on ``mesh`` (by default uniform, K = len(nodes): one node
+    is single shooting).  With ``auto`` the mesh follows the growth of the monodromy:
+    where Newton fails, or converges with a segment that grows by more than GROWTH_MAX,
+    the nodes are re-placed (``mesh_for_growth``) and Newton runs again.
+    Raises IntegrationError only when no mesh allows an evaluation."""
+    integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol,
+             "max_steps": max_steps}
+    nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
+    mesh = mesh if mesh is not None else (SINGLE if nodes.shape[0] == 1
+                                          else Mesh.uniform(nodes.shape[0]))
+    first_error = None
+    try:
+        res = newton(params, nodes, kind, center, mesh, **integ)
+    except IntegrationError as exc:
+        if not auto:
+            raise
+        res, first_error = None, str(exc)
+    if not auto:
+        return res
+    nfev = 0 if res is None else res.nfev
+    for _ in range(max_remesh):
+        if res is not None and res.converged and res.segments.growth() <= GROWTH_MAX:
+            break
+        if res is not None and (res.converged or res.mesh.K > 1):
+            base_nodes, base_mesh = res.nodes, res.mesh
+        else:                            # the guess held at every node of a fine mesh
+            base_mesh = Mesh.uniform(64)
+            base_nodes = nodes[np.minimum(np.searchsorted(mesh.fractions,
+                                                          base_mesh.fractions[:-1],
+                                                          side="right") - 1, mesh.K - 1)]
+        try:
+            new_mesh, new_nodes = mesh_for_growth(params, base_nodes, kind, base_mesh,
+                                                  rtol, atol, max_steps)
+            if res is not None and new_mesh == res.mesh:
+                break
+            res = newton(params, new_nodes, kind, center, new_mesh, **integ)
+        except IntegrationError:
+            break
+        nfev += res.nfev
+    if res is None:
+        raise IntegrationError(f"{first_error}; multiple shooting from the guess failed too")
+    res.nfev = nfev
+    return res
