@@ -146,9 +146,9 @@ The assumptions, all of them used below:
 (Eq. 2's $\omega_i$ is a link's angular velocity, not the forcing frequency $\omega$; the
 harmonic index $k$ of Eq. 11 is not the stiffness; $c_1$ is not the field $c$.)
 
-Two named combinations keep the formulas short: $L$, the magnetic torque on the head, and
-$G = k\phi - L$, the spring torque minus the magnetic torque, which is how the paper
-groups its terms:
+The field, the torque $L$ it exerts on the head, and the combination
+$G = k\phi - L$ (minus the sum of the spring torque $-k\phi$ and the magnetic torque; the
+paper groups its terms by it), which keeps the formulas short:
 """
 
 

@@ -65,9 +65,16 @@ def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
         return Solution((math.nan,), "no_root_in_domain",
                         f"no root in the domain: at {vary} = {x:g}, {where} is {rad:.6g} < 0, "
                         f"so the condition {EQ_NAMES[eq]} has no real value there")
+    def done(x):
+        if vary == "omega" and not x > 1e-6 * abs(float(x0)):
+            return Solution((math.nan,), "no_root_in_domain",
+                            f"no root in the domain: Newton on {EQ_NAMES[eq]} from omega = {x0:g} "
+                            f"runs to omega = 0, the edge of the domain omega > 0")
+        return Solution((x,), "converged")
+
     for _ in range(max_iter):
         if abs(F) < tol * max(1.0, abs(x)) and math.isfinite(F):
-            return Solution((x,), "converged")
+            return done(x)
         if not (math.isfinite(dF) and dF != 0.0):
             break
         step = -F / dF
@@ -83,7 +90,7 @@ def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
                             f"the edge where {where} vanishes")
         x, F, dF, rad = x + step, Fn, dFn, radn
         if abs(step) < 1e-15 * max(1.0, abs(x)) and abs(F) < 1e-8:
-            return Solution((x,), "converged")
+            return done(x)
     return Solution((math.nan,), "not_converged",
                     f"Newton on {EQ_NAMES[eq]} from {vary} = {x0:g} did not converge (|F| = {abs(F):.3g})")
 
