@@ -491,3 +491,19 @@ def test_cli_never_prints_a_traceback():
              ["basins", "--beta", "10", "--gamma", "1", "--omega", "10", "--grid", "2.5"]]
     for args in cases:
         assert_usage_error(cli(*args))
+
+
+def test_design_citations_name_sections_of_docs_design():
+    """The code cites docs/design.md by section; every cited section exists (the notes
+    live in the project, not in a DESIGN.md outside it)."""
+    import re
+    design = (ROOT / "docs" / "design.md").read_text(encoding="utf-8")
+    sections = set(re.findall(r"^## (.+)$", design, flags=re.M))
+    assert {"Conventions", "Symmetry", "Interfaces", "Validation and outputs"} <= sections
+    cited = set()
+    for f in [*ROOT.glob("swimcore/*.py"), *ROOT.glob("derive/*.py")]:
+        text = " ".join(f.read_text(encoding="utf-8").split())
+        for name in re.findall(r"docs/design\.md, '([^']+)'", text):
+            cited.add(name)
+            assert name in sections, f"{f.name} cites docs/design.md, '{name}': no such section"
+    assert cited
