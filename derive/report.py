@@ -727,8 +727,9 @@ $R = 2(9\beta^2P^2 + 32\omega^2Q^2)$:
         r"""
 The paper prints $a_1 = 2(\sqrt{R} - 8\omega Q)/(3\beta P)$, the textbook root formula. It is the
 same number, but not numerically: for small $\beta$, $\sqrt R$ and $8\omega Q$ agree in their
-leading digits, and the difference, divided by $\beta$, loses them all (a relative error of
-$10^{-2}$ at $\beta = 10^{-6}$, the wrong sign at $10^{-8}$). Multiplying by the conjugate,
+leading digits, and the difference, divided by $\beta$, loses them all: in double precision
+the printed form is off by 0.4-1.3 % in $a_1$ at $\beta = 10^{-6}$ and by a factor 30-300 at
+$10^{-8}$, where the speed built on it even has the wrong sign. Multiplying by the conjugate,
 $a_1 = 2q_c/(-q_b + \sqrt{q_b^2 - 4q_aq_c})$, removes the cancellation; this is the form the
 code emits, accurate to $10^{-15}$ down to $\beta = 10^{-8}$.
 """,
