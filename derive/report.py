@@ -61,7 +61,8 @@ def _agrees(eq, printed_md, extra=""):
         raise RuntimeError(f"{eq} was expected to agree with the print (difference {d:.3g})")
     how = ("symbolically" if step.symbolic
            else "at 12 random points in 30-digit arithmetic, relative difference below 1e-20")
-    return details(f"{eq} as printed: agrees ({how})", printed_md + extra)
+    name = eq.replace(" (phidot)", ", second row").replace(" (thetadot)", ", first row")
+    return details(f"{name} as printed: agrees ({how})", printed_md + extra)
 
 
 def _erratum(key):
