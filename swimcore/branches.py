@@ -454,8 +454,7 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     criticality = "subcritical" if side == stable_side else (
         "supercritical" if stable_side != "neither" else "undetermined")
     special_point["criticality"] = criticality
-    special_point.update(pitchfork_coefficient(params, special_point, branch.label,
-                                               rtol=rtol, atol=atol))
+    special_point.update(pitchfork_coefficient(params, special_point, branch.label))
     return out[0], out[1], criticality
 
 

@@ -242,7 +242,9 @@ def build_parser():
     p.add_argument("--method", choices=["symmetric", "periodic"], default="symmetric",
                    help="half-period symmetry condition (default) or F(z) = z")
     p.add_argument("--guess", type=float, nargs=2, metavar=("THETA0", "PHI0"))
-    p.add_argument("--tol", type=float, default=1e-10, help="Newton residual tolerance")
+    p.add_argument("--tol", type=float, default=None,
+                   help="Newton residual tolerance (default: 1e-10, or the integration's "
+                        "noise floor where that is larger)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_orbit)
 

@@ -107,7 +107,7 @@ class CurveProblem:
 
     def coefficient(self, u, lam, seg):
         sp = {"nodes": list(u[:-1]), "mesh": list(seg.mesh.fractions), "z0": list(u[:2])}
-        return pitchfork_coefficient(self.at(u[-1], lam), sp, self.branch, **self.integ)
+        return pitchfork_coefficient(self.at(u[-1], lam), sp, self.branch)
 
     def remesh(self, u, lam, seg):
         g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))

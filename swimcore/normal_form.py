@@ -24,8 +24,9 @@ from . import shooting
 from .integrate import SUCCESS, run
 from .orbits import CENTERS
 
-#: the finite-difference steps (in the units of z, scaled by |q| = 1)
-STEPS = (2e-2, 1e-2)
+#: the finite-difference steps (in the units of z, |q| = 1): truncation errors O(eps^2)
+#: about 1e-5 relative, rounding errors (10 rtol |z| / eps^3) below 1e-6 at rtol 1e-13
+STEPS = (4e-2, 2e-2)
 
 
 def _half_map(params, center, rtol, atol):
@@ -55,7 +56,7 @@ def _coefficient(H, z, A, q, p, eps):
     return float(p @ Cqqq / 6 + p @ Bqh / 2)
 
 
-def pitchfork_coefficient(params, special_point, branch, rtol=1e-12, atol=1e-14):
+def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15):
     """The normal-form coefficient c of a pitchfork of the symmetric orbit of ``branch``
     (``special_point`` as found by continuation: its "nodes" and "mesh"), its error, and
     the criticality it gives: {"criticality_coefficient", "criticality_coefficient_error",
@@ -81,7 +82,8 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-12, atol=1e-14)
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
         return {"criticality_coefficient": None, "criticality_coefficient_error": None,
                 "normal_form_criticality": f"undetermined ({exc})"}
-    err = abs(c_coarse - c_fine) + 1e3 * rtol / STEPS[1] ** 3
+    scale = 1.0 + float(np.max(np.abs(nodes[0])))
+    err = abs(c_coarse - c_fine) + 10 * rtol * scale / STEPS[1] ** 3
     verdict = ("degenerate" if abs(c_fine) <= err or not math.isfinite(c_fine) else
                "supercritical" if c_fine > 0 else "subcritical")
     return {"criticality_coefficient": c_fine, "criticality_coefficient_error": err,

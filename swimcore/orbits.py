@@ -143,21 +143,27 @@ def _finite(v):
     return v if math.isfinite(v) else None
 
 
-def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=1e-10,
+def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=None,
                max_iter=30, rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000):
     """A periodic orbit of the given branch, with its Floquet multipliers.
 
     method "symmetric" shoots on z(T/2) = S z(0) (symmetric forward or backward orbits,
     stable or not); "periodic" on F(z) - z = 0 (any orbit, e.g. asymmetric ones, from
     ``guess``).  Without a guess, Newton starts from (c, 0), and if that fails the orbit is
-    followed from small beta (where (c, 0) is close) up to the requested beta.
+    followed from small beta (where (c, 0) is close) up to the requested beta.  Single
+    shooting is tried first; where it fails or its monodromy grows by more than
+    shooting.GROWTH_MAX, multiple shooting takes over (``segments`` says how many).
+    ``tol`` bounds max |r| of the shooting conditions; by default it is
+    max(1e-10, the noise floor of the integration: (rtol |z| + atol) times the largest
+    growth of a segment), and a ``tol`` given explicitly is held to as it is.
     Non-convergence is reported in ``converged``/``message``, never returned as an answer.
     """
     params = validate.params(params)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("method", method, ("symmetric", "periodic"))
     guess = None if guess is None else validate.point("guess", guess)
-    rtol, atol, tol = validate.tolerances(rtol, atol, tol)
+    rtol, atol = validate.tolerances(rtol, atol)
+    tol = None if tol is None else validate.tolerances(rtol, atol, tol)[2]
     max_iter = validate.integer("max_iter", max_iter, 1, 1000)
     homotopy_steps = validate.integer("homotopy_steps", homotopy_steps, 0, 1000)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)

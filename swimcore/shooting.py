@@ -299,14 +299,20 @@ class ShootingResult:
     nfev: int
 
 
-def newton(params, nodes, kind, center, mesh, tol=1e-10, max_iter=30, rtol=1e-11, atol=1e-13,
+#: the residual aimed at by default, where the noise floor is lower
+DEFAULT_TOL = 1e-10
+
+
+def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11, atol=1e-13,
            max_steps=200_000):
     """Damped, inexact Newton on the shooting conditions.
 
     Early iterations integrate at rtol_k = clip(1e-3 |r_k|, rtol, LOOSEST_RTOL) (fewer
-    steps while Newton's error dominates); the result is converged only when
-    max |r| <= max(tol, noise floor) at the final tolerance ``rtol``.  A line search
-    that cannot decrease |r| is reported as a stall, never accepted.
+    steps while Newton's error dominates); the result is converged only when max |r| is
+    at most ``tol`` at the final tolerance ``rtol`` (by default, tol = None:
+    max(DEFAULT_TOL, noise floor), so the test scales with the integration's accuracy,
+    the size of the state and the growth of the segments).  A line search that cannot
+    decrease |r| is reported as a stall, never accepted.
     Raises IntegrationError only when the first evaluation fails.
     """
     nodes = np.array(nodes, dtype=float).reshape(-1, 2)
@@ -324,7 +330,7 @@ def newton(params, nodes, kind, center, mesh, tol=1e-10, max_iter=30, rtol=1e-11
     it = 0
     while True:
         floor = noise_floor(seg, nodes, rtol, atol)
-        if norm <= max(tol, floor):
+        if norm <= (max(DEFAULT_TOL, floor) if tol is None else tol):
             if acc <= rtol:
                 return ShootingResult(nodes, mesh, seg, norm, it, True, "converged", nfev)
             acc = rtol                                   # confirm at the final tolerance
@@ -352,7 +358,7 @@ def newton(params, nodes, kind, center, mesh, tol=1e-10, max_iter=30, rtol=1e-11
                 n_try = float(np.max(np.abs(r_try)))
             except IntegrationError:
                 n_try = math.inf
-            if n_try < (1 - 1e-4 * lam) * norm or n_try <= tol:
+            if n_try < (1 - 1e-4 * lam) * norm or n_try <= (tol or 0.0):
                 break
             lam *= 0.5
             if lam < 1e-4:
@@ -419,7 +425,7 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
     return new, fine_nodes[keep]
 
 
-def solve(params, nodes, kind, center, mesh=None, auto=True, tol=1e-10, max_iter=30,
+def solve(params, nodes, kind, center, mesh=None, auto=True, tol=None, max_iter=30,
           rtol=1e-11, atol=1e-13, max_steps=200_000, max_remesh=4):
     """Shooting from ``nodes`` on ``mesh`` (by default uniform, K = len(nodes): one node
     is single shooting).  With ``auto`` the mesh follows the growth of the monodromy:

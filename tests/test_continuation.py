@@ -35,6 +35,9 @@ def test_fig4_backward_branch_has_one_subcritical_pitchfork(fig4):
     params, vary, b, pitchforks, plus, minus, crit = fig4
     assert b.stop_reason == "end of the parameter range reached"
     assert len(pitchforks) == 1 and crit == "subcritical"
+    # the cubic normal-form coefficient says the same as the side the branches lie on
+    assert pitchforks[0]["normal_form_criticality"] == crit
+    assert pitchforks[0]["criticality_coefficient"] < -pitchforks[0]["criticality_coefficient_error"]
     assert not [sp for sp in b.special_points if sp["type"] != "pitchfork"]
     lam = pitchforks[0]["value"]
     # stability changes exactly there
@@ -243,3 +246,21 @@ def test_asymmetric_branches_end_where_they_rejoin_the_symmetric_orbit():
         # every point but the two ends is asymmetric
         assert np.all(np.abs(br.theta_mean[1:-1] - math.pi) > 1e-4)
         assert abs(br.theta_mean[-1] - math.pi) < 1e-8
+
+
+def test_cli_curve_json_and_switch_out_saves_every_branch(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "swimcore", "curve", "--vary", "beta", "--over",
+                          "omega", "--from", "14", "--to", "10", "--gamma", "0.1", "--near",
+                          "1.4", "--json"], capture_output=True, text=True, check=True)
+    d = json.loads(out.stdout)
+    assert d["vary"] == "beta" and d["over"] == "omega" and d["fixed"] == {"gamma": 0.1}
+    assert d["stop_reason"] == "end of the parameter range reached"
+    assert d["points"][0]["omega"] == 14 and d["points"][-1]["omega"] == 10
+    assert all(set(p) >= {"omega", "beta", "z0", "criticality_coefficient"} for p in d["points"])
+    path = tmp_path / "b.json"
+    subprocess.run([sys.executable, "-m", "swimcore", "continue", "--vary", "beta", "--from",
+                    "0.5", "--to", "2", "--gamma", "0.1", "--omega", "2", "--branch", "backward",
+                    "--switch", "--out", str(path)], capture_output=True, text=True, check=True)
+    files = sorted(p.name for p in tmp_path.iterdir())
+    assert files == ["b.asymmetric+-1.json", "b.asymmetric--1.json", "b.json"]
+    assert Branch.load(tmp_path / "b.asymmetric+-1.json").label == "asymmetric+"

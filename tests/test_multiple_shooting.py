@@ -107,6 +107,9 @@ def test_log_multipliers_where_the_multipliers_overflow():
     assert d["spectral_radius"] == pytest.approx(math.exp(d["log_spectral_radius"]))
     assert not o.stable
     json.dumps(d, allow_nan=False)                       # valid JSON: no NaN or Infinity
+    # accurate to 1e-8 relative: the same at a hundred times tighter tolerances
+    tight = find_orbit(Params(1.0, 0.5, 0.05), "backward", rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(tight.log_multipliers, o.log_multipliers, rtol=1e-8)
 
 
 def test_floquet_log_form_matches_eigenvalues_of_mild_matrices():
