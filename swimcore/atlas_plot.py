@@ -73,7 +73,9 @@ def pitchfork_curves(sl, gamma, points=40):
     io = rows[len(rows) // 2]
     omegas, betas = sl.omega.values, sl.beta.values
     w0, b0 = float(omegas[io]), float(first[io])
-    ends = (float(omegas[rows[-1]]), float(omegas[rows[0]]))
+    # both ways to the ends of the atlas: the curve may turn (the nose of Fig. 3(a)); it
+    # stops where beta leaves the atlas
+    ends = (float(omegas[-1]), float(omegas[0]))
     pieces = []
     for end in ends:
         if end == w0:
@@ -120,12 +122,16 @@ def regime_map(ds, path=None, curves=None, title=None):
     if curves is None:
         curves = {g: pitchfork_curves(sl, g) for g, sl in slices}
     n = len(slices)
-    fig, axes = plt.subplots(1, n, figsize=(5.6 * n, 4.6), squeeze=False)
+    ncols = n if n <= 3 else 2
+    nrows = -(-n // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(5.6 * ncols, 4.6 * nrows), squeeze=False)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
     cmap = ListedColormap(COLOURS)
     used = {}
     log_omega = "omega" in str(ds.attrs.get("log_axes", ""))
     log_beta = "beta" in str(ds.attrs.get("log_axes", ""))
-    for ax, (g, sl) in zip(axes[0], slices):
+    for ax, (g, sl) in zip(axes.ravel(), slices):
         code = regimes(sl)
         W, B = sl.omega.values, sl.beta.values
         ax.pcolormesh(W, B, code, cmap=cmap, vmin=-0.5, vmax=len(REGIMES) - 0.5,
@@ -157,13 +163,42 @@ def regime_map(ds, path=None, curves=None, title=None):
         fb = float(sl.backward_converged.mean()) * 100
         ax.set_title(rf"$\gamma = {g:g}$ (backward converged at {fb:.1f} %; contours: "
                      r"backward $V$)", fontsize=9)
-        ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
     handles = [Patch(facecolor=COLOURS[c], edgecolor="0.5", label=REGIMES[c]) for c in sorted(used)]
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8,
-               frameon=False, bbox_to_anchor=(0.5, -0.02))
+               frameon=False, bbox_to_anchor=(0.5, 0.0))
     fig.suptitle(title or "Stability atlas of the symmetric orbits", fontsize=11)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
+    fig.tight_layout(rect=(0, 0.06 / nrows, 1, 1 - 0.03 / nrows))
     if path is not None:
         fig.savefig(path, dpi=130, bbox_inches="tight",
                     metadata={"CreationDate": None} if str(path).endswith(".pdf") else None)
     return fig, curves
+
+
+#: the gammas of the regime maps that ``reproduce`` is to draw (issue 9)
+PAPER_GAMMAS = (0.0, 0.06, 0.1, 1.0)
+
+
+def paper_regime_maps(out_dir, quick=False, workers=None, progress=False):
+    """The atlas at gamma = 0, 0.06, 0.1, 1 over beta in [0.5, 6], omega in [0.5, 20] and
+    its regime map, as ``atlas.nc``, ``atlas.png`` and ``atlas.pdf`` in out_dir (for
+    ``reproduce``; quick: a 30 x 30 grid, else 100 x 100).  Returns a summary dict."""
+    from pathlib import Path
+
+    from .atlas import atlas
+    out_dir = Path(out_dir)
+    grid = (30, 30) if quick else (100, 100)
+    ds = atlas(PAPER_GAMMAS, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=grid,
+               out=out_dir / "atlas.nc", workers=workers, progress=progress)
+    fig, curves = regime_map(ds, out_dir / "atlas.png",
+                             title=f"Stability atlas, {grid[0]} x {grid[1]} (beta, omega) "
+                                   "per gamma")
+    fig.savefig(out_dir / "atlas.pdf", dpi=130, bbox_inches="tight",
+                metadata={"CreationDate": None})
+    plt.close(fig)
+    return {"grid": list(grid), "gammas": list(PAPER_GAMMAS), "seconds": ds.attrs["seconds"],
+            "forward_converged_fraction": ds.attrs["forward_converged_fraction"],
+            "backward_converged_fraction": ds.attrs["backward_converged_fraction"],
+            "curves": {str(g): [[w.tolist(), b.tolist()] for w, b in c]
+                       for g, c in curves.items()}}
