@@ -66,7 +66,8 @@ AMPLITUDE = ("half the peak-to-peak of theta(t) (resp. phi(t)) over one period, 
 @dataclass(frozen=True)
 class Settings:
     """Solver settings of an atlas (all of them go into the dataset's attributes)."""
-    tol: float = 1e-10                 # Newton residual tolerance of the shooting
+    tol: float = None                  # shooting tolerance; None: find_orbit's default,
+    #                                    max(1e-10, the integration's noise floor)
     rtol: float = 1e-11                # integration tolerances
     atol: float = 1e-13
     max_iter: int = 30                 # Newton iterations (find_orbit's default)
@@ -697,7 +698,8 @@ def _common_attrs(kind, grid, settings, fp, info, scheduler):
              "conventions_note": "DESIGN.md of the swimmer project: beta = bh/k, gamma = ch/k, "
                                  "omega = Omega t_k; forward orbit theta mean 0, backward pi"}
     for k, v in settings.items():
-        attrs[f"setting_{k}"] = v
+        attrs[f"setting_{k}"] = ("solver default: max(1e-10, the integration's noise floor)"
+                                 if v is None else v)
     return attrs
 
 
