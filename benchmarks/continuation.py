@@ -3,7 +3,7 @@
     python benchmarks/continuation.py
 
 Prints the median time of a 200-point branch with Floquet multipliers (warm numba
-cache), of the two-parameter transition curve of Fig. 3(a) over omega in [1, 20], the
+cache), of the two-parameter transition curve of Fig. 3(a) from omega = 20 to 1, the
 transition values of the three methods for the Fig. 4 settings, and the error of the
 N-harmonic balance of Eq. 4 against shooting as harmonics are added.
 """
@@ -13,7 +13,8 @@ import time
 import numpy as np
 
 from swimcore import Params, find_orbit
-from swimcore.branches import continue_branch, transition_curve, transition_numeric
+from swimcore.branches import continue_branch, transition_numeric
+from swimcore.curves import transition_curve
 from swimcore.harmonic import transition_asymptotic, transition_hb
 from swimcore.hbnum import harmonic_balance_orbit
 
@@ -33,11 +34,10 @@ def main():
                                           step_max=0.02, max_points=200))
     print(f"200-point branch (beta 0.5 -> 5, gamma 0.1, omega 2) with multipliers: "
           f"{t:.3f} s for {len(b)} points ({t / len(b) * 1e3:.2f} ms/point)")
-    omegas = np.linspace(1.0, 20.0, 96)
-    t, (w, beta, _, ok) = median(lambda: transition_curve(Params(1.0, 0.1, 1.0), "beta",
-                                                          "omega", omegas), 3)
-    print(f"Fig. 3(a) transition curve, {len(w)} values of omega in [1, 20]: {t:.2f} s "
-          f"(all converged: {bool(ok.all())})")
+    t, c = median(lambda: transition_curve(Params(1.0, 0.1, 20.0), "beta", "omega", 1.0,
+                                           criticality=False), 3)
+    print(f"Fig. 3(a) transition curve, omega 20 -> 1 by pseudo-arclength: {t:.2f} s for "
+          f"{len(c.points)} points ({c.stop_reason})")
     print("\ntransition of the backward orbit, three methods:")
     print(f"  {'setting':28} {'numeric':>14} {'hb (Eq. 15)':>14} {'asymptotic':>14}")
     for label, p, vary, near in (("beta  (omega 2, gamma 0.1)", Params(1, 0.1, 2), "beta", 0.9),

@@ -168,19 +168,16 @@ def cmd_transition(args):
             print(f"numeric: no stability change of the {args.branch} orbit within 30% of "
                   f"{args.vary} = {args.near:g}", file=sys.stderr)
             return 1
-        value, kind, ok = r["value"], r["type"], True
-    elif args.method == "hb":
-        value, _, ok = transition_hb(p, args.vary, args.near)
-        kind = "pitchfork"
+        value, kind, ok, why = r["value"], r["type"], True, ""
     else:
-        value, ok = transition_asymptotic(p, args.vary, args.near)
-        kind = "pitchfork"
-    out = {"vary": args.vary, "value": value, "method": args.method, "type": kind,
-           "converged": bool(ok), **{k: v for k, v in p.as_dict().items() if k != args.vary}}
+        sol = (transition_hb if args.method == "hb" else transition_asymptotic)(
+            p, args.vary, args.near)
+        value, kind, ok, why = sol[0], "pitchfork", bool(sol.converged), sol.message
+    out = {"vary": args.vary, "value": value if ok else None, "method": args.method,
+           "type": kind, "converged": bool(ok),
+           **{k: v for k, v in p.as_dict().items() if k != args.vary}}
     if not ok:
         out["type"] = None
-        why = ("Newton did not converge" if validate.in_domain(args.vary, value) else
-               f"the root {args.vary} = {value:.3g} is outside the domain")
         print(f"{args.method}: no pitchfork of the {args.branch} orbit found near "
               f"{args.vary} = {args.near:g} ({why})", file=sys.stderr)
         if args.json:

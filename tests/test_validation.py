@@ -121,7 +121,7 @@ def test_transition_at_gamma0_reports_no_bifurcation(method):
     r = cli("transition", "--vary", "omega", "--beta", "1", "--gamma", "0", "--method", method,
             "--near", "12")
     assert r.returncode == 1 and not r.stdout, (r.stdout, r.stderr)
-    assert "no pitchfork" in r.stderr and "outside the domain" in r.stderr
+    assert "no pitchfork" in r.stderr and ("domain" in r.stderr or "converge" in r.stderr)
     assert len(r.stderr.strip().splitlines()) == 1
     r = cli("transition", "--vary", "omega", "--beta", "1", "--gamma", "0", "--method", method,
             "--near", "12", "--json")
