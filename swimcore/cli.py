@@ -200,8 +200,11 @@ def cmd_basins(args):
     if out is not None:
         fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
                                         f"omega={p.omega:g}, {args.grid}x{args.grid}")
-        with validate.atomic_file(out) as tmp:
-            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=out.suffix[1:].lower())
+        about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
+                            "version": validate.version(), "fractions": b.fractions()})
+        with validate.atomic_file(out) as tmp:                  # self-describing: Title
+            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=out.suffix[1:].lower(),
+                        metadata={"Title": about})
     if args.json:
         print(json.dumps(b.to_dict()))
     else:

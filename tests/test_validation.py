@@ -234,6 +234,11 @@ def test_output_suffix_is_what_gets_written(tmp_path):
     assert r.returncode == 0 and f"wrote {tmp_path / 'b.pdf'}" in r.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == ["b.pdf"]     # no temporary left
     assert (tmp_path / "b.pdf").read_bytes().startswith(b"%PDF")
+    r = cli("basins", "--beta", "10", "--gamma", "1", "--omega", "10", "--grid", "4",
+            "--out", tmp_path / "b.png")
+    from PIL import Image
+    about = json.loads(Image.open(tmp_path / "b.png").info["Title"])   # self-describing
+    assert about["grid"] == 4 and about["beta"] == 10 and "fractions" in about
 
 
 def test_continue_out_is_written_atomically(tmp_path):
