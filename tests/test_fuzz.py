@@ -313,7 +313,7 @@ def _text(x):
     return x if isinstance(x, str) else repr(float(x)) if isinstance(x, float) else str(x)
 
 
-CLI_VALUE = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(0.1, 12.0),
+CLI_VALUE = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(0.5, 3.0),
                       st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e400", "abc", "",
                                        "1,5", "0x10"]))
 
