@@ -50,7 +50,7 @@ def _bare_rhs_loop(n, y, beta, gamma, omega, out):
     for i in range(n):
         y[0] += 1e-7
         y[1] -= 1e-7
-        derivative(1e-4 * i, y, beta, gamma, omega, out, 0, True)
+        derivative(1e-4 * i, y, beta, gamma, omega, out, 0, 3)
         s += out[0, 0]
     return s
 

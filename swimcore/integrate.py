@@ -1,19 +1,29 @@
 """Adaptive DOP853 integration (8th order, embedded 5th/3rd-order error estimate, as
 scipy's DOP853) of the full model and its variational equations, compiled with numba.
 
-State without variations (``N_STATE`` = 6 entries): theta, phi, x, y, int theta dt,
-int phi dt.  With variations (``N_VAR`` = 22): theta, phi, the monodromy Phi = dz/dz0
-(2x2, row-major), the sensitivities S = dz/dp (2x3, p = (beta, gamma, omega)), then x,
-y, int theta dt, int phi dt, dx/dz0 (2), dx/dp (3) and int tr J dt:
+What is integrated is chosen by a ``level``; each level's state is a prefix of the
+next, so a caller integrates only what it needs:
+
+- ``STATE`` (``N_STATE`` = 6 entries): theta, phi, x, y, int theta dt, int phi dt
+  (its own layout, without variations);
+- ``MONODROMY`` (7): theta, phi, the monodromy Phi = dz/dz0 (2x2, row-major) and
+  int tr J dt (Newton on the shooting conditions, Floquet multipliers);
+- ``QUADRATURES`` (11): + x, y, int theta dt, int phi dt (the converged orbit);
+- ``SENSITIVITY`` (17): + the sensitivities S = dz/dp (2x3, p = (beta, gamma, omega))
+  (continuation tangents, dG/dlam);
+- ``FULL`` (``N_VAR`` = 22): + dx/dz0 (2), dx/dp (3):
 
     Phi' = J Phi,  S' = J S + P,  (dx/dz0)' = Jx Phi,  (dx/dp)' = Jx S + Px,
     (log det Phi)' = tr J   (Liouville: det Phi = exp(int tr J dt), which stays
                              representable where det Phi itself underflows)
 
-with J, P, Jx, Px from generated/variational.py.  The error norm covers every
-integrated component (mixed rtol/atol), so the monodromy is as accurate as the state.
-The components that the right-hand side reads come first (``N_FEEDBACK``); the others
-are quadratures, whose intermediate Runge-Kutta stage values are never needed.
+with J, P, Jx, Px from generated/variational.py.  The error norm covers the first
+``n_err`` components (mixed rtol/atol): the state and the monodromy (``N_ERR_MONODROMY``)
+by default for the variational levels, never the quadratures (x, y, the means, int tr J),
+whose errors follow the state's.  The components that the right-hand side reads come
+first; the others are quadratures, whose intermediate Runge-Kutta stage values are never
+needed.  One compiled kernel serves every level (the level is a run-time argument): one
+specialisation and one call site of each right-hand side to compile.
 """
 import numba
 import numpy as np
@@ -23,11 +33,18 @@ from generated.variational import rhs_variational
 
 from generated.dop853 import C, N_STAGES, error_norm, solution, stage
 
+#: levels: what is integrated
+STATE, MONODROMY, QUADRATURES, SENSITIVITY, FULL = 0, 1, 2, 3, 4
+#: entries of each level's state, and how many of them the right-hand side reads
+N_LEVEL = (6, 7, 11, 17, 22)
+N_FEEDBACK_LEVEL = (2, 6, 6, 17, 17)
 N_STATE = 6
 N_VAR = 22
-N_FEEDBACK = {False: 2, True: 12}
+N_FEEDBACK = {False: 2, True: 17}
 #: where each quantity sits in the state with variations
-I_PHI, I_S, I_X, I_MEAN, I_DXDZ, I_DXDP, I_LOGDET = 2, 6, 12, 14, 16, 18, 21
+I_PHI, I_LOGDET, I_X, I_MEAN, I_S, I_DXDZ, I_DXDP = 2, 6, 7, 9, 11, 17, 19
+#: error norm over the state only, or over the state and the monodromy
+N_ERR_STATE, N_ERR_MONODROMY = 2, 6
 
 #: integration status codes
 SUCCESS, MAX_STEPS, STEP_TOO_SMALL, NOT_FINITE = 0, 1, 2, 3
@@ -38,67 +55,79 @@ STATUS_MESSAGES = {SUCCESS: "integration succeeded",
 
 
 @numba.njit(cache=True, error_model="numpy")
-def derivative(t, y, beta, gamma, omega, out, row, variational):
-    """Right-hand side of the augmented system into out[row] (only the first N_STATE
-    entries if not variational).  A row index rather than a row view: no array view is
-    created (and reference-counted) per evaluation."""
-    if not variational:
+def derivative(t, y, beta, gamma, omega, out, row, level):
+    """Right-hand side of the augmented system of ``level`` into out[row] (a row index
+    rather than a row view: no array view is created, and reference-counted, per
+    evaluation)."""
+    if level == STATE:
         f = rhs(t, y[0], y[1], beta, gamma, omega)
         out[row, 0], out[row, 1], out[row, 2], out[row, 3] = f[0], f[1], f[2], f[3]
         out[row, 4], out[row, 5] = y[0], y[1]
         return
     r = rhs_variational(t, y[0], y[1], beta, gamma, omega)
     out[row, 0], out[row, 1] = r[0], r[1]
-    out[row, 12], out[row, 13], out[row, 14], out[row, 15] = r[2], r[3], y[0], y[1]
     j00, j01, j10, j11, jx0, jx1 = r[4], r[5], r[6], r[7], r[8], r[9]
-    out[row, 21] = j00 + j11
-    # Phi' = J Phi, (dx/dz0)' = Jx Phi
+    out[row, 6] = j00 + j11
+    # Phi' = J Phi
     for k in range(2):
         p0, p1 = y[2 + k], y[4 + k]
         out[row, 2 + k] = j00 * p0 + j01 * p1
         out[row, 4 + k] = j10 * p0 + j11 * p1
-        out[row, 16 + k] = jx0 * p0 + jx1 * p1
-    # S' = J S + P, (dx/dp)' = Jx S + Px
+    if level == MONODROMY:
+        return
+    out[row, 7], out[row, 8], out[row, 9], out[row, 10] = r[2], r[3], y[0], y[1]
+    if level == QUADRATURES:
+        return
+    # S' = J S + P
     for k in range(3):
-        s0, s1 = y[6 + k], y[9 + k]
-        out[row, 6 + k] = j00 * s0 + j01 * s1 + r[10 + k]
-        out[row, 9 + k] = j10 * s0 + j11 * s1 + r[13 + k]
-        out[row, 18 + k] = jx0 * s0 + jx1 * s1 + r[16 + k]
+        s0, s1 = y[11 + k], y[14 + k]
+        out[row, 11 + k] = j00 * s0 + j01 * s1 + r[10 + k]
+        out[row, 14 + k] = j10 * s0 + j11 * s1 + r[13 + k]
+    if level == SENSITIVITY:
+        return
+    # (dx/dz0)' = Jx Phi, (dx/dp)' = Jx S + Px
+    for k in range(2):
+        out[row, 17 + k] = jx0 * y[2 + k] + jx1 * y[4 + k]
+    for k in range(3):
+        out[row, 19 + k] = jx0 * y[11 + k] + jx1 * y[14 + k] + r[16 + k]
 
 
 @numba.njit(cache=True, error_model="numpy")
 def integrate(y0, t0, t1, beta, gamma, omega, variational, rtol, atol, max_steps, t_samples,
               samples):
-    """Integrate the augmented system from t0 to t1 (> t0).
+    """Integrate the STATE (``variational`` False) or FULL system from t0 to t1 (> t0),
+    the error norm over every component (``integrate_level`` chooses both)."""
+    level = FULL if variational else STATE
+    return integrate_level(y0, t0, t1, beta, gamma, omega, level, N_LEVEL[level], rtol, atol,
+                           max_steps, t_samples, samples)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, max_steps,
+                    t_samples, samples):
+    """Integrate the augmented system of ``level`` from t0 to t1 (> t0), the error norm
+    over its first ``n_err`` components.
 
     Steps are clipped to land on each of ``t_samples`` (increasing, inside [t0, t1]);
     the state there is written to the rows of ``samples``.  Returns
     (y(t1), status, accepted steps, rejected steps, right-hand-side evaluations).
     """
-    # two specialisations, so that the dimensions are compile-time constants in each
-    if variational:
-        return _integrate(y0, t0, t1, beta, gamma, omega, True, N_VAR, 12, rtol, atol,
-                          max_steps, t_samples, samples)
-    return _integrate(y0, t0, t1, beta, gamma, omega, False, N_STATE, 2, rtol, atol,
-                      max_steps, t_samples, samples)
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _integrate(y0, t0, t1, beta, gamma, omega, variational, n, n_feedback, rtol, atol,
-               max_steps, t_samples, samples):
+    n = N_LEVEL[level]
+    n_feedback = N_FEEDBACK_LEVEL[level]
+    n_err = min(max(n_err, 1), n)
     y = y0[:n].copy()
     K = np.empty((N_STAGES + 1, n))
     tmp = np.empty(n)             # stage input; after the last stage, the new solution
     t = t0
-    derivative(t, y, beta, gamma, omega, K, 0, variational)
+    derivative(t, y, beta, gamma, omega, K, 0, level)
     nfev = 1
     # initial step (Hairer-Wanner's heuristic, simplified)
     d0, d1 = 0.0, 0.0
-    for i in range(n):
+    for i in range(n_err):
         sc = atol + rtol * abs(y[i])
         d0 += (y[i] / sc) ** 2
         d1 += (K[0, i] / sc) ** 2
-    d0, d1 = np.sqrt(d0 / n), np.sqrt(d1 / n)
+    d0, d1 = np.sqrt(d0 / n_err), np.sqrt(d1 / n_err)
     h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h = min(h, (t1 - t0) * 0.1)
     accepted, rejected = 0, 0
@@ -128,9 +157,9 @@ def _integrate(y0, t0, t1, beta, gamma, omega, variational, n, n_feedback, rtol,
             else:
                 solution(y, h, K, tmp, n)
                 ts = t + h
-            derivative(ts, tmp, beta, gamma, omega, K, s, variational)
+            derivative(ts, tmp, beta, gamma, omega, K, s, level)
         nfev += N_STAGES
-        err = error_norm(K, h, y, tmp, rtol, atol, n)
+        err = error_norm(K, h, y, tmp, rtol, atol, n_err)
         if not np.isfinite(err):
             status = NOT_FINITE
             break
@@ -152,12 +181,20 @@ def _integrate(y0, t0, t1, beta, gamma, omega, variational, n, n_feedback, rtol,
 
 
 def initial_state(z0, variational):
-    """Augmented initial state for z0 = (theta0, phi0): x = y = 0, Phi = I, the rest 0."""
-    y0 = np.zeros(N_VAR if variational else N_STATE)
+    """Augmented initial state for z0 = (theta0, phi0): x = y = 0, Phi = I, the rest 0.
+    ``variational``: a level, or a bool (False: STATE, True: FULL)."""
+    level = _level(variational)
+    y0 = np.zeros(N_LEVEL[level])
     y0[0], y0[1] = z0
-    if variational:
+    if level != STATE:
         y0[I_PHI] = y0[I_PHI + 3] = 1.0
     return y0
+
+
+def _level(variational):
+    if isinstance(variational, (bool, np.bool_)):
+        return FULL if variational else STATE
+    return int(variational)
 
 
 _NO_SAMPLES = np.empty(0)
@@ -165,16 +202,24 @@ _NO_SAMPLE_ROWS = np.empty((0, N_VAR))
 
 
 def run(params, z0, t1, variational=False, rtol=1e-10, atol=1e-12, max_steps=200_000,
-        t_samples=None, t0=0.0):
-    """Integrate from t0 to t1 (forcing phase 0 at t = 0) and return a result dict."""
+        t_samples=None, t0=0.0, n_err=None):
+    """Integrate from t0 to t1 (forcing phase 0 at t = 0) and return a result dict.
+
+    ``variational``: False (STATE), True (FULL) or a level; ``n_err``: the components in
+    the error norm (by default every one for STATE, the state and the monodromy for the
+    variational levels)."""
+    level = _level(variational)
+    if n_err is None:
+        n_err = N_STATE if level == STATE else N_ERR_MONODROMY
     if t_samples is None:
         ts, rows = _NO_SAMPLES, _NO_SAMPLE_ROWS
     else:
         ts = np.ascontiguousarray(t_samples, dtype=float)
         rows = np.full((ts.shape[0], N_VAR), np.nan)
-    y, status, acc, rej, nfev = integrate(initial_state(z0, variational), float(t0), float(t1),
-                                          *params.as_tuple(), variational, float(rtol),
-                                          float(atol), int(max_steps), ts, rows)
+    y, status, acc, rej, nfev = integrate_level(initial_state(z0, level), float(t0),
+                                                float(t1), *params.as_tuple(), level,
+                                                int(n_err), float(rtol), float(atol),
+                                                int(max_steps), ts, rows)
     return {"y": y, "status": int(status), "message": STATUS_MESSAGES[int(status)],
             "accepted": int(acc), "rejected": int(rej), "nfev": int(nfev),
             "samples": rows[:, :N_STATE] if t_samples is not None else None}

@@ -25,7 +25,9 @@ import numpy as np
 from generated.model import rhs
 
 from .floquet import LogMonodromy
-from .integrate import I_LOGDET, I_MEAN, I_PHI, I_S, I_X, N_VAR, STATUS_MESSAGES, SUCCESS, run
+from .integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY, N_ERR_MONODROMY,
+                        N_VAR, QUADRATURES, SENSITIVITY, STATUS_MESSAGES, SUCCESS,
+                        integrate_level, run)
 
 #: the shooting interval as a fraction of the period
 FRACTION = {"symmetric": 0.5, "periodic": 1.0}
@@ -65,7 +67,8 @@ class Segments:
     """The flow over every segment of a mesh from its node: end states, monodromies
     M_k, sensitivities d(end_k)/dp (p = beta, gamma, omega; with the motion of the node
     times with omega), and the sums over the interval of x, the time integrals of theta
-    and phi, and int tr J dt."""
+    and phi, and int tr J dt.  What was not integrated is None (``sensitivities``) or
+    nan (``x``, ``int_theta``, ``int_phi``): see ``evaluate``'s ``need``."""
     ends: np.ndarray          # (K, 2)
     jacobians: np.ndarray     # (K, 2, 2)
     sensitivities: np.ndarray  # (K, 2, 3)
@@ -89,44 +92,67 @@ def node_times(params, kind, mesh):
     return np.asarray(mesh.fractions) * (FRACTION[kind] * params.period)
 
 
-def evaluate_segment(params, z, t0, t1, first, rtol=1e-11, atol=1e-13, max_steps=200_000):
+#: what an evaluation integrates, by the name a caller gives it
+LEVELS = {"monodromy": MONODROMY, "quadratures": QUADRATURES, "sensitivities": SENSITIVITY,
+          "full": FULL}
+
+
+def evaluate_segment(params, z, t0, t1, first, rtol=1e-11, atol=1e-13, max_steps=200_000,
+                     need="full"):
     """The flow from z at t0 to t1 with its variational equations: (end, M, d end/dp, the
     integrated state, nfev); the node times are t_k = s_k tau, so they move with omega
     (dt/domega = -t/omega), with d phi(t1; t0, z)/dt1 = f(t1) and d phi/dt0 = -M f(t0, z)
-    (``first``: t0 = 0, which does not move).  Raises IntegrationError."""
-    r = run(params, z, t1, variational=True, rtol=rtol, atol=atol, max_steps=max_steps, t0=t0)
+    (``first``: t0 = 0, which does not move).  ``need``: "monodromy" (state, M and
+    int tr J; d end/dp is None), "quadratures" (+ x, y and the means), "sensitivities"
+    (+ d end/dp) or "full" (+ the derivatives of x; ``integrate.I_*`` index the
+    integrated state).
+    Raises IntegrationError."""
+    level = LEVELS[need]
+    r = run(params, z, t1, variational=level, rtol=rtol, atol=atol, max_steps=max_steps,
+            t0=t0)
     if r["status"] != SUCCESS:
         raise IntegrationError(f"{r['message']} (t = {t0:.6g} to {t1:.6g}, {params})")
     y = r["y"]
-    p = params.as_tuple()
     M = y[I_PHI:I_PHI + 4].reshape(2, 2).copy()
-    sens = y[I_S:I_S + 6].reshape(2, 3).copy()
-    sens[:, 2] -= np.array(rhs(t1, y[0], y[1], *p)[:2]) * t1 / params.omega
-    if not first:
-        sens[:, 2] += M @ np.array(rhs(t0, z[0], z[1], *p)[:2]) * t0 / params.omega
+    sens = None
+    if level >= SENSITIVITY:
+        p = params.as_tuple()
+        sens = y[I_S:I_S + 6].reshape(2, 3).copy()
+        sens[:, 2] -= np.array(rhs(t1, y[0], y[1], *p)[:2]) * t1 / params.omega
+        if not first:
+            sens[:, 2] += M @ np.array(rhs(t0, z[0], z[1], *p)[:2]) * t0 / params.omega
     return y[0:2].copy(), M, sens, y, r["nfev"]
 
 
-def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000):
-    """The flow with its variational equations over each segment; raises IntegrationError."""
+def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000,
+             need="full"):
+    """The flow with its variational equations over each segment; raises IntegrationError.
+    ``need`` (see ``evaluate_segment``): "full" integrates everything (the default),
+    "sensitivities" leaves out the derivatives of x, "quadratures" the sensitivities too,
+    "monodromy" also x and the means (nan)."""
     nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
     K = mesh.K
     if nodes.shape[0] != K:
         raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {K} segments")
     t = node_times(params, kind, mesh)
-    ends, jacs, sens = np.empty((K, 2)), np.empty((K, 2, 2)), np.empty((K, 2, 3))
-    x = ith = iph = 0.0
+    level = LEVELS[need]
+    ends, jacs = np.empty((K, 2)), np.empty((K, 2, 2))
+    sens = np.empty((K, 2, 3)) if level >= SENSITIVITY else None
+    x = ith = iph = 0.0 if level >= QUADRATURES else math.nan
     logdets = np.empty(K)
     nfev = 0
     for k in range(K):
         try:
-            ends[k], jacs[k], sens[k], y, n = evaluate_segment(
-                params, nodes[k], t[k], t[k + 1], k == 0, rtol, atol, max_steps)
+            ends[k], jacs[k], s_k, y, n = evaluate_segment(
+                params, nodes[k], t[k], t[k + 1], k == 0, rtol, atol, max_steps, need)
         except IntegrationError as exc:
             raise IntegrationError(f"segment {k + 1} of {K}: {exc}") from None
-        x += y[I_X]
-        ith += y[I_MEAN]
-        iph += y[I_MEAN + 1]
+        if sens is not None:
+            sens[k] = s_k
+        if level >= QUADRATURES:
+            x += y[I_X]
+            ith += y[I_MEAN]
+            iph += y[I_MEAN + 1]
         logdets[k] = y[I_LOGDET]
         nfev += n
     return Segments(ends, jacs, sens, float(x), float(ith), float(iph), float(logdets.sum()),
@@ -303,9 +329,245 @@ class ShootingResult:
 DEFAULT_TOL = 1e-10
 
 
+#: Newton outcomes of the compiled iteration
+_CONVERGED, _MAX_ITER, _SINGULAR, _STALLED, _FAILED = 0, 1, 2, 3, 4
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs, logdets,
+                quad):
+    """The flow over every segment into ends, jacs, logdets: the state, the monodromy and
+    int tr J (error norm over the state and the monodromy), with x and the means where
+    ``quad`` (the same steps: quadratures are not in the norm).  Returns (status,
+    failing segment, nfev, x, int theta, int phi), the sums nan without ``quad``."""
+    K = nodes.shape[0]
+    level = QUADRATURES if quad else MONODROMY
+    y0 = np.zeros(11)
+    none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
+    nfev = 0
+    x = ith = iph = 0.0 if quad else math.nan
+    for k in range(K):
+        y0[:] = 0.0
+        y0[0], y0[1], y0[2], y0[5] = nodes[k, 0], nodes[k, 1], 1.0, 1.0
+        y, status, _, _, nf = integrate_level(y0, t[k], t[k + 1], beta, gamma, omega, level,
+                                              N_ERR_MONODROMY, rtol, atol, max_steps,
+                                              none_t, none_rows)
+        if status != SUCCESS:
+            return status, k, nfev, x, ith, iph
+        nfev += nf
+        ends[k, 0], ends[k, 1] = y[0], y[1]
+        jacs[k, 0, 0], jacs[k, 0, 1], jacs[k, 1, 0], jacs[k, 1, 1] = y[2], y[3], y[4], y[5]
+        logdets[k] = y[I_LOGDET]
+        if quad:
+            x += y[I_X]
+            ith += y[I_MEAN]
+            iph += y[I_MEAN + 1]
+    return SUCCESS, -1, nfev, x, ith, iph
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _residual_into(ends, nodes, symmetric, center, r):
+    """r = the shooting conditions; returns max |r| (nan if any entry is nan)."""
+    K = nodes.shape[0]
+    for k in range(K - 1):
+        r[2 * k] = ends[k, 0] - nodes[k + 1, 0]
+        r[2 * k + 1] = ends[k, 1] - nodes[k + 1, 1]
+    if symmetric:
+        r[2 * K - 2] = ends[K - 1, 0] - (2.0 * center - nodes[0, 0])
+        r[2 * K - 1] = ends[K - 1, 1] + nodes[0, 1]
+    else:
+        r[2 * K - 2] = ends[K - 1, 0] - nodes[0, 0]
+        r[2 * K - 1] = ends[K - 1, 1] - nodes[0, 1]
+    m = 0.0
+    for i in range(2 * K):
+        a = abs(r[i])
+        if a != a:
+            return math.nan
+        if a > m:
+            m = a
+    return m
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _noise_floor_of(jacs, nodes, rtol, atol):
+    """``noise_floor`` on arrays."""
+    K = nodes.shape[0]
+    zmax = 0.0
+    for k in range(K):
+        for j in range(2):
+            a = abs(nodes[k, j])
+            if a != a:
+                zmax = math.nan
+                break
+            if a > zmax:
+                zmax = a
+    g = 0.0
+    for k in range(K):
+        nrm = math.sqrt(jacs[k, 0, 0] ** 2 + jacs[k, 0, 1] ** 2 + jacs[k, 1, 0] ** 2
+                        + jacs[k, 1, 1] ** 2)
+        if nrm != nrm:
+            g = math.nan
+            break
+        if nrm > g:
+            g = nrm
+    growth = 1.0 if not g > 1.0 else g          # max(1.0, nan) is 1.0, as in Python
+    return (rtol * (1.0 + zmax) + atol) * growth
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_iter, rtol,
+                   atol, max_steps):
+    """``newton`` compiled end to end (tol nan: the default test).  Returns (outcome,
+    integration status, failing segment, nodes, ends, jacs, logdets, |r|, iterations,
+    nfev, noise floor, x, int theta, int phi)."""
+    K = nodes0.shape[0]
+    c = 1.0 if symmetric else -1.0
+    nodes = nodes0.copy()
+    z_try = nodes0.copy()
+    ends, jacs, logdets = np.empty((K, 2)), np.empty((K, 2, 2)), np.empty(K)
+    ends_t, jacs_t, logdets_t = np.empty((K, 2)), np.empty((K, 2, 2)), np.empty(K)
+    r, r_t, b = np.empty(2 * K), np.empty(2 * K), np.empty(2 * K)
+    has_tol = not math.isnan(tol)
+    tol_ls = tol if has_tol else 0.0
+    nfev = 0
+    it = 0
+    x_t = ith_t = iph_t = math.nan
+    floor = math.nan
+    acc = LOOSEST_RTOL
+    st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc, atol * acc / rtol,
+                                          max_steps, ends, jacs, logdets, acc <= rtol)
+    nfev += nf
+    if st != SUCCESS:
+        return (_FAILED, st, kf, nodes, ends, jacs, logdets, math.nan, it, nfev, floor,
+                math.nan, math.nan, math.nan)
+    norm = _residual_into(ends, nodes, symmetric, center, r)
+    outcome = _CONVERGED
+    while True:
+        floor = _noise_floor_of(jacs, nodes, rtol, atol)
+        if norm <= (tol if has_tol else max(DEFAULT_TOL, floor)):
+            if acc <= rtol:
+                outcome = _CONVERGED
+                break
+            acc = rtol                                   # confirm at the final tolerance
+            st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
+                                                  atol * acc / rtol, max_steps, ends, jacs,
+                                                  logdets, True)
+            nfev += nf
+            if st != SUCCESS:
+                return (_FAILED, st, kf, nodes, ends, jacs, logdets, norm, it, nfev, floor,
+                        x, ith, iph)
+            norm = _residual_into(ends, nodes, symmetric, center, r)
+            continue
+        if it >= max_iter:
+            outcome = _MAX_ITER
+            break
+        it += 1
+        for i in range(2 * K):
+            b[i] = -r[i]
+        dz, ok = solve_cyclic(jacs, c, b)
+        finite = True
+        for i in range(2 * K):
+            if not math.isfinite(dz[i]):
+                finite = False
+        if not ok or not finite:
+            outcome = _SINGULAR
+            break
+        acc_now = acc
+        acc = min(LOOSEST_RTOL, max(rtol, 1e-3 * norm))
+        lam = 1.0
+        n_try = math.inf
+        while True:
+            for k in range(K):
+                z_try[k, 0] = nodes[k, 0] + lam * dz[2 * k]
+                z_try[k, 1] = nodes[k, 1] + lam * dz[2 * k + 1]
+            st, kf, nf, x_t, ith_t, iph_t = _flow_nodes(z_try, t, beta, gamma, omega, acc,
+                                                        atol * acc / rtol, max_steps, ends_t,
+                                                        jacs_t, logdets_t, acc <= rtol)
+            if st == SUCCESS:
+                nfev += nf
+                n_try = _residual_into(ends_t, z_try, symmetric, center, r_t)
+            else:
+                n_try = math.inf
+            if n_try < (1 - 1e-4 * lam) * norm or n_try <= tol_ls:
+                break
+            lam *= 0.5
+            if lam < 1e-4:
+                break
+        if lam < 1e-4:
+            if acc_now > rtol:           # the step came from a loose evaluation: redo it
+                acc = rtol
+                st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
+                                                      atol * acc / rtol, max_steps, ends,
+                                                      jacs, logdets, True)
+                nfev += nf
+                if st != SUCCESS:
+                    return (_FAILED, st, kf, nodes, ends, jacs, logdets, norm, it, nfev,
+                            floor, math.nan, math.nan, math.nan)
+                norm = _residual_into(ends, nodes, symmetric, center, r)
+                continue
+            outcome = _STALLED
+            break
+        nodes, z_try = z_try, nodes
+        ends, ends_t = ends_t, ends
+        jacs, jacs_t = jacs_t, jacs
+        logdets, logdets_t = logdets_t, logdets
+        r, r_t = r_t, r
+        x, ith, iph = x_t, ith_t, iph_t
+        norm = n_try
+    if math.isnan(x):      # not converged, the last evaluation a loose one: x at its nodes
+        _, _, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
+                                            atol * acc / rtol, max_steps, ends_t, jacs_t,
+                                            logdets_t, True)
+        nfev += nf
+    return (outcome, SUCCESS, -1, nodes, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
+            iph)
+
+
 def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11, atol=1e-13,
            max_steps=200_000):
-    """Damped, inexact Newton on the shooting conditions.
+    """Damped, inexact Newton on the shooting conditions, compiled end to end (one call
+    from the guess to the result; ``newton_python`` is the same iteration in Python).
+
+    Early iterations integrate at rtol_k = clip(1e-3 |r_k|, rtol, LOOSEST_RTOL) (fewer
+    steps while Newton's error dominates); the result is converged only when max |r| is
+    at most ``tol`` at the final tolerance ``rtol`` (by default, tol = None:
+    max(DEFAULT_TOL, noise floor), so the test scales with the integration's accuracy,
+    the size of the state and the growth of the segments).  A line search that cannot
+    decrease |r| is reported as a stall, never accepted.  Each Newton evaluation
+    integrates the state, the monodromy and int tr J only (error norm over the state and
+    the monodromy), those at the final tolerance x and the means too.  The
+    result's ``segments.sensitivities`` is None (``evaluate`` integrates them).
+    Raises IntegrationError when an evaluation at the current nodes fails (the first
+    one, or a re-evaluation at the final tolerance), as ``newton_python`` does.
+    """
+    nodes = np.array(nodes, dtype=float).reshape(-1, 2)
+    K = mesh.K
+    if nodes.shape[0] != K:
+        raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {K} segments")
+    t = node_times(params, kind, mesh)
+    (outcome, status, kfail, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
+     iph) = _newton_kernel(nodes, t, kind == "symmetric", float(center), *params.as_tuple(),
+                           math.nan if tol is None else float(tol), int(max_iter),
+                           float(rtol), float(atol), int(max_steps))
+    if outcome == _FAILED:
+        raise IntegrationError(f"segment {kfail + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
+                               f"(t = {t[kfail]:.6g} to {t[kfail + 1]:.6g}, {params})")
+    seg = Segments(ends, jacs, None, float(x), float(ith), float(iph), float(logdets.sum()),
+                   int(nfev), mesh, logdets)
+    norm = float(norm)
+    message = {_CONVERGED: "converged",
+               _MAX_ITER: f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})",
+               _SINGULAR: "singular Jacobian in Newton's method",
+               _STALLED: f"Newton stalled at |r| = {norm:.2e} (noise floor of the "
+                         f"integration {floor:.1e})"}[int(outcome)]
+    return ShootingResult(z, mesh, seg, norm, int(it), outcome == _CONVERGED, message,
+                          int(nfev))
+
+
+def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
+                  atol=1e-13, max_steps=200_000):
+    """``newton`` step by step in Python, each evaluation integrating everything
+    (``evaluate``): the reference that the compiled ``newton`` is tested against.
 
     Early iterations integrate at rtol_k = clip(1e-3 |r_k|, rtol, LOOSEST_RTOL) (fewer
     steps while Newton's error dominates); the result is converged only when max |r| is
@@ -410,7 +672,8 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
     while True:
         fine = Mesh.uniform(probe)
         fine_nodes = sample_nodes(params, nodes, kind, mesh, fine, rtol, atol, max_steps)
-        seg = evaluate(params, fine_nodes, kind, fine, rtol, atol, max_steps)
+        seg = evaluate(params, fine_nodes, kind, fine, rtol, atol, max_steps,
+                       need="monodromy")
         g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
         if g.max() <= math.log(GROWTH_MAX) or probe >= MAX_SEGMENTS:
             break

@@ -1,0 +1,92 @@
+"""The fast paths of issue 13 against the reference paths they replace: the compiled
+Newton against shooting.newton_python (every evaluation integrating everything), and
+the integration levels against the full variational system."""
+import math
+
+import numpy as np
+import pytest
+
+from swimcore import Params, find_orbit, shooting
+from swimcore.integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY,
+                                QUADRATURES, SENSITIVITY, run)
+from swimcore.orbits import CENTERS
+
+CASES = [(Params(1.1, 1.0, 2.5), "forward"), (Params(1.1, 1.0, 2.5), "backward"),
+         (Params(10.0, 1.0, 10.0), "forward"), (Params(10.0, 1.0, 10.0), "backward")]
+
+
+@pytest.mark.parametrize("params,branch", CASES)
+@pytest.mark.parametrize("kind", ["symmetric", "periodic"])
+def test_compiled_newton_matches_python_newton(params, branch, kind):
+    center = CENTERS[branch]
+    ref = find_orbit(params, branch)
+    assert ref.converged
+    guess = ref.z0 + np.array([0.02, -0.02])
+    a = shooting.newton(params, guess, kind, center, shooting.SINGLE)
+    b = shooting.newton_python(params, guess, kind, center, shooting.SINGLE)
+    assert a.converged and b.converged
+    assert np.abs(a.nodes - b.nodes).max() <= 1e-10
+    assert a.iterations == b.iterations and a.message == b.message
+    assert np.abs(a.segments.jacobians - b.segments.jacobians).max() <= 1e-9
+    assert abs(a.segments.log_det - b.segments.log_det) <= 1e-9
+    for name in ("x", "int_theta", "int_phi"):
+        assert abs(getattr(a.segments, name) - getattr(b.segments, name)) <= 1e-10
+    assert a.segments.sensitivities is None
+
+
+def test_compiled_multiple_shooting_matches_python():
+    p = Params(10.0, 0.06, 0.3)
+    o = find_orbit(p, "backward")
+    assert o.converged and o.segments > 1
+    sol = o.shooting
+    guess = sol.nodes + 1e-3
+    a = shooting.newton(p, guess, "symmetric", math.pi, sol.mesh)
+    b = shooting.newton_python(p, guess, "symmetric", math.pi, sol.mesh)
+    assert a.converged and b.converged
+    assert np.abs(a.nodes - b.nodes).max() <= 1e-10
+    assert a.iterations == b.iterations
+
+
+def test_compiled_newton_failures_match_python():
+    p, center = Params(10.0, 1.0, 10.0), math.pi
+    guess = np.array([math.pi + 0.5, 0.4])
+    a = shooting.newton(p, guess, "symmetric", center, shooting.SINGLE, max_iter=1)
+    b = shooting.newton_python(p, guess, "symmetric", center, shooting.SINGLE, max_iter=1)
+    assert not a.converged and not b.converged
+    assert a.message == b.message and a.iterations == b.iterations
+    assert np.abs(a.nodes - b.nodes).max() <= 1e-12
+    assert math.isfinite(a.segments.x) and abs(a.segments.x - b.segments.x) <= 1e-8
+    # an explicit tolerance below the noise floor: a stall, reported, never accepted
+    a = shooting.newton(p, guess, "symmetric", center, shooting.SINGLE, tol=1e-17)
+    b = shooting.newton_python(p, guess, "symmetric", center, shooting.SINGLE, tol=1e-17)
+    assert not a.converged and a.message == b.message and "stalled" in a.message
+    with pytest.raises(shooting.IntegrationError, match="segment 1 of 1"):
+        shooting.newton(p, guess, "symmetric", center, shooting.SINGLE, max_steps=3)
+    with pytest.raises(shooting.IntegrationError, match="segment 1 of 1"):
+        shooting.newton_python(p, guess, "symmetric", center, shooting.SINGLE, max_steps=3)
+
+
+def test_levels_integrate_the_same_trajectory():
+    """The error norm covers the state and the monodromy at every variational level, so
+    every level takes the same steps: its components agree with the full system's."""
+    p, z0 = Params(10.0, 1.0, 10.0), np.array([0.3, 0.1])
+    full = run(p, z0, p.period, variational=FULL, rtol=1e-10, atol=1e-12)
+    assert full["y"].size == 22
+    for level, n in ((MONODROMY, 7), (QUADRATURES, 11), (SENSITIVITY, 17)):
+        r = run(p, z0, p.period, variational=level, rtol=1e-10, atol=1e-12)
+        assert r["y"].size == n and r["nfev"] == full["nfev"]
+        assert np.array_equal(r["y"], full["y"][:n])
+    y = full["y"]
+    assert I_PHI == 2 and I_LOGDET == 6 and I_X == 7 and I_MEAN == 9 and I_S == 11
+    # Liouville: the integrated log det is that of the integrated monodromy
+    assert abs(np.log(np.linalg.det(y[2:6].reshape(2, 2))) - y[I_LOGDET]) < 1e-8
+
+
+def test_evaluate_needs():
+    p, z = Params(10.0, 1.0, 10.0), np.array([[math.pi, 0.2]])
+    full = shooting.evaluate(p, z, "symmetric", shooting.SINGLE)
+    mono = shooting.evaluate(p, z, "symmetric", shooting.SINGLE, need="monodromy")
+    sens = shooting.evaluate(p, z, "symmetric", shooting.SINGLE, need="sensitivities")
+    assert np.array_equal(full.jacobians, mono.jacobians) and mono.sensitivities is None
+    assert math.isnan(mono.x) and sens.x == full.x
+    assert np.array_equal(sens.sensitivities, full.sensitivities)
