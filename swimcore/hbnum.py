@@ -16,6 +16,7 @@ import numpy as np
 from generated.small_phi import rhs_theta_equation
 from generated.variational import rhs_variational
 
+from . import validate
 from .harmonic import newton
 from .orbits import CENTERS, find_orbit
 from .params import Params
@@ -155,10 +156,16 @@ def harmonic_balance_orbit(params, n_harmonics, branch="backward", model="eq4", 
     Without a guess, Newton starts from the Fourier coefficients of the shooting orbit;
     the solution is that of the balance equations, whatever the guess.
     """
-    params = params if isinstance(params, Params) else Params(**params)
+    params = validate.params(params)
+    n_harmonics = validate.integer("n_harmonics", n_harmonics, 1, 200)
+    validate.choice("branch", branch, tuple(CENTERS))
+    validate.choice("model", model, ("eq4", "eq8"))
+    tol = validate.positive("tol", tol, validate.MAX_TOL)
     prob = NHarmonicProblem(params, "beta", n_harmonics, model)
     B = Basis(n_harmonics, params.omega)
-    u0 = _guess_from_orbit(params, branch, B, model) if guess is None else np.asarray(guess)
+    n_unknowns = (2 if model == "eq4" else 1) * B.size
+    u0 = (_guess_from_orbit(params, branch, B, model) if guess is None
+          else validate.point("guess", guess, n_unknowns))
     u, norm, ok = newton(lambda u: prob.balance(u, params), u0, tol=tol)
     coef = u.reshape(2, -1) if model == "eq4" else u.reshape(1, -1)
     return HarmonicSolution(params, model, n_harmonics, coef, norm, ok)

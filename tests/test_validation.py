@@ -512,3 +512,16 @@ def test_design_citations_name_sections_of_docs_design():
             cited.add(name)
             assert name in sections, f"{f.name} cites docs/design.md, '{name}': no such section"
     assert cited
+
+
+def test_harmonic_balance_orbit_arguments():
+    from swimcore.hbnum import harmonic_balance_orbit
+    one_line_error("^n_harmonics", harmonic_balance_orbit, P, 0)
+    one_line_error("^n_harmonics", harmonic_balance_orbit, P, 10 ** 9)
+    one_line_error("^n_harmonics", harmonic_balance_orbit, P, NAN)
+    one_line_error("^branch", harmonic_balance_orbit, P, 2, branch="sideways")
+    one_line_error("^model", harmonic_balance_orbit, P, 2, model="eq5")
+    one_line_error("^tol", harmonic_balance_orbit, P, 2, tol=INF)
+    one_line_error("^guess", harmonic_balance_orbit, P, 2, guess=[1.0, 2.0])
+    sol = harmonic_balance_orbit(Params(1.0, 0.06, 12.0), 3)
+    assert sol.converged
