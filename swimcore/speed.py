@@ -6,6 +6,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from .orbits import find_orbit
+from . import validate
 from .params import Params
 
 
@@ -13,6 +14,14 @@ def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol
     """The extremum of |quantity| (V or X) along a symmetric branch, refined by Brent's
     bounded method on the orbit found at each trial value (guess from the nearest branch
     point).  Returns a dict (value of the varied parameter, quantity, interior, converged)."""
+    if not hasattr(branch_result, "values") or len(branch_result) < 1:
+        raise ValueError(f"branch_result must be a Branch with points, got "
+                         f"{validate.show(branch_result)}")
+    validate.choice("quantity", quantity, ("V", "X"))
+    if sign is not None and sign not in (1, -1):
+        raise ValueError(f"sign must be None, 1 or -1, got {validate.show(sign)}")
+    xatol = validate.positive("xatol", xatol)
+    rtol, atol = validate.tolerances(rtol, atol)
     b = branch_result
     q = getattr(b, quantity)
     s = sign if sign is not None else (1.0 if np.nanmean(q) >= 0 else -1.0)

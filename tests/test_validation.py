@@ -525,3 +525,12 @@ def test_harmonic_balance_orbit_arguments():
     one_line_error("^guess", harmonic_balance_orbit, P, 2, guess=[1.0, 2.0])
     sol = harmonic_balance_orbit(Params(1.0, 0.06, 12.0), 3)
     assert sol.converged
+
+
+def test_speed_optimum_arguments():
+    from swimcore.speed import optimum
+    one_line_error("^quantity", optimum, _branch(), "W")
+    one_line_error("^sign", optimum, _branch(), "V", sign=2)
+    one_line_error("^xatol", optimum, _branch(), "V", xatol=NAN)
+    one_line_error("^rtol", optimum, _branch(), "V", rtol=0.0)
+    one_line_error("^branch_result", optimum, None, "V")
