@@ -18,6 +18,7 @@ worker are submitted again.  The same machinery runs the basin-share atlas
 (:func:`basin_atlas`): per grid point, the share of a grid of initial conditions that
 each stable symmetric orbit attracts.
 """
+import functools
 import hashlib
 import json
 import math
@@ -177,15 +178,15 @@ def _amplitudes(params, z0, center, settings):
     the half period is sampled at ``amplitude_samples`` points, then the interval of the
     two samples beside each maximum is integrated again with 16 samples, and a parabola
     through the largest of those and its neighbours gives the peak."""
-    from .integrate import N_STATE, SUCCESS, initial_state, integrate
+    from .integrate import N_STATE, SUCCESS
     n = settings.amplitude_samples
     half = 0.5 * params.period
     rt, at = settings.amplitude_rtol, settings.amplitude_rtol * 1e-2
     ts = np.linspace(0.0, half, n + 1)
     rows = np.full((n + 1, N_STATE), np.nan)
-    args = (*params.as_tuple(), False, rt, at, 200_000)
-    _, status, _, _, _ = integrate(initial_state(z0, False), 0.0, half, *args, ts, rows)
-    if status != SUCCESS:
+    integ = _state_integrator()
+    if integ(np.array([z0[0], z0[1], 0, 0, 0, 0], float), 0.0, half, params, rt, at, ts,
+             rows) != SUCCESS:
         return math.nan, math.nan
     out = []
     h = half / n
@@ -194,12 +195,27 @@ def _amplitudes(params, z0, center, settings):
         k = int(np.argmax(y)) + 1                  # index into rows, 1..n
         fine_t = np.linspace(ts[k] - h, ts[k] + h, 17)
         fine = np.full((17, N_STATE), np.nan)
-        _, status, _, _, _ = integrate(rows[k - 1].copy(), fine_t[0], fine_t[-1], *args,
-                                       fine_t, fine)
-        if status != SUCCESS:
+        if integ(rows[k - 1].copy(), fine_t[0], fine_t[-1], params, rt, at, fine_t,
+                 fine) != SUCCESS:
             return math.nan, math.nan
         out.append(_peak(np.abs(fine[:, col] - c)))
     return out[0], out[1]
+
+
+@functools.lru_cache(maxsize=None)
+def _state_integrator():
+    """integrate(y0, t0, t1, params, rtol, atol, t_samples, samples) -> status, of theta
+    and phi alone where integrate.py has that level (REDUCED), else of its state."""
+    from . import integrate as I
+    if hasattr(I, "integrate_level") and hasattr(I, "REDUCED"):
+        def run(y0, t0, t1, p, rtol, atol, ts, rows):
+            return I.integrate_level(y0[:2].copy(), t0, t1, *p.as_tuple(), I.REDUCED, 2, rtol,
+                                     atol, 200_000, ts, rows)[1]
+    else:
+        def run(y0, t0, t1, p, rtol, atol, ts, rows):
+            return I.integrate(y0, t0, t1, *p.as_tuple(), False, rtol, atol, 200_000, ts,
+                               rows)[1]
+    return run
 
 
 def _peak(y):
