@@ -476,7 +476,9 @@ def _asymmetric_branch(problem, result, label, w_star):
     pts = result.points
     cut = next((i for i, p in enumerate(pts[1:], 1) if p.tests[k] <= ASYMMETRY_FLOOR), None)
     if cut is None:
-        return _make_branch(problem, result, label)
+        b = _make_branch(problem, result, label)
+        b.stable[0] = False          # the pitchfork it is born at: a multiplier 1
+        return b
     pts = pts[:cut]
     crossings = [c for c in result.crossings if c.name != "asymmetry" and c.index < cut]
     end = _rejoining_pitchfork(problem, pts[-1].lam, result.points[cut].lam)
@@ -488,7 +490,10 @@ def _asymmetric_branch(problem, result, label, w_star):
         reason = f"rejoined the symmetric orbit at the pitchfork {problem.vary} = {end.lam:.10g}"
     b = _make_branch(problem, ContinuationResult(pts, crossings, reason,
                                                  result.steps_rejected), label)
+    # the end points are pitchforks: a multiplier is 1 there (neutral, not stable)
+    b.stable[0] = False
     if end is not None:
+        b.stable[-1] = False
         b.special_points.append({"type": "pitchfork", "value": end.lam, "index": len(pts) - 1,
                                  "z0": end.u[:2].tolist(), "vary": problem.vary,
                                  "rejoins": True})
