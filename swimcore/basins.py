@@ -1,8 +1,18 @@
 """Basins of attraction (Fig. 2(c)): a grid of initial conditions (theta0, phi0), each
-followed period by period (stroboscopically) until it is within ``capture`` of a known
-attractor (theta modulo 2 pi), or until it has settled elsewhere, or until the period
-budget is spent.  The grid is computed in parallel over all cores (numba prange), in
-chunks so that a progress bar can follow it."""
+followed period by period (stroboscopically) until it is captured by a known attractor
+(theta modulo 2 pi), or until it has settled elsewhere, or until the period budget is
+spent.  The grid is computed in parallel over all cores (numba prange), in chunks so that
+a progress bar can follow it.
+
+Capture: within ``capture`` of the attractor, or inside its linear capture region, the
+ellipse e^T P e < R^2 (e = z - z*) of the Lyapunov function of its monodromy M
+(M^T P M - P = -I, so that the linearised map decreases e^T P e).  R is chosen where the
+nonlinear map decreases e^T P e too: checked on rings of points of the ellipse, each
+integrated over one period at a tight tolerance, and halved until every one of them
+does (``capture_regions``).  A trajectory is followed only until it enters the region,
+not until it is within ``capture`` of the orbit: fewer periods for the same labels.
+The trajectories integrate theta and phi alone (``integrate.REDUCED``), the error norm
+over both."""
 import math
 from dataclasses import dataclass
 
@@ -10,7 +20,7 @@ import numba
 import numpy as np
 
 from . import validate
-from .integrate import N_STATE, N_VAR, SUCCESS, integrate
+from .integrate import N_VAR, REDUCED, SUCCESS, integrate_level, run
 from .orbits import find_orbit
 from .params import Params
 
@@ -26,37 +36,56 @@ def _angle_distance(a, b):
 
 
 @numba.njit(cache=True)
-def _follow(theta0, phi0, beta, gamma, omega, attractors, max_periods, capture, settle,
-            rtol, atol):
-    """Label of the attractor that (theta0, phi0) converges to, and the periods it took."""
+def _follow_regions(theta0, phi0, beta, gamma, omega, attractors, shapes, radii2, max_periods,
+                    capture, settle, rtol, atol):
+    """Label of the attractor that (theta0, phi0) converges to, and the periods it took;
+    captured within ``capture`` of attractor a, or where e^T shapes[a] e < radii2[a]."""
     T = 2 * math.pi / omega
-    y = np.zeros(N_STATE)
+    y = np.zeros(2)
     y[0], y[1] = theta0, phi0
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
     prev0, prev1 = theta0, phi0
+    n_regions = shapes.shape[0]
     for k in range(1, max_periods + 1):
-        y, status, _, _, _ = integrate(y, 0.0, T, beta, gamma, omega, False, rtol, atol,
-                                       100000, none_t, none_rows)
+        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, REDUCED, 2, rtol,
+                                             atol, 100000, none_t, none_rows)
         if status != SUCCESS:
             return NOT_CONVERGED, k
         for a in range(attractors.shape[0]):
-            if (_angle_distance(y[0], attractors[a, 0]) < capture
-                    and abs(y[1] - attractors[a, 1]) < capture):
+            d0 = (y[0] - attractors[a, 0] + math.pi) % (2 * math.pi) - math.pi
+            d1 = y[1] - attractors[a, 1]
+            if abs(d0) < capture and abs(d1) < capture:
                 return a, k
+            if a < n_regions:
+                v = (shapes[a, 0, 0] * d0 * d0 + 2.0 * shapes[a, 0, 1] * d0 * d1
+                     + shapes[a, 1, 1] * d1 * d1)
+                if v < radii2[a]:
+                    return a, k
         if _angle_distance(y[0], prev0) < settle and abs(y[1] - prev1) < settle:
             return OTHER, k
         prev0, prev1 = y[0], y[1]
-        y[2] = y[3] = y[4] = y[5] = 0.0
     return NOT_CONVERGED, max_periods
 
 
+
+
+@numba.njit(cache=True)
+def _follow(theta0, phi0, beta, gamma, omega, attractors, max_periods, capture, settle,
+            rtol, atol):
+    """Label of the attractor that (theta0, phi0) converges to, and the periods it took
+    (captured within ``capture`` of an attractor only)."""
+    return _follow_regions(theta0, phi0, beta, gamma, omega, attractors, np.zeros((0, 2, 2)),
+                           np.zeros(0), max_periods, capture, settle, rtol, atol)
+
+
 @numba.njit(cache=True, parallel=True)
-def _basin_chunk(thetas, phis, beta, gamma, omega, attractors, max_periods, capture, settle,
-                 rtol, atol, labels, periods):
+def _basin_chunk(thetas, phis, beta, gamma, omega, attractors, shapes, radii2, max_periods,
+                 capture, settle, rtol, atol, labels, periods):
     n = thetas.shape[0]
     for i in numba.prange(n):
-        labels[i], periods[i] = _follow(thetas[i], phis[i], beta, gamma, omega, attractors,
-                                        max_periods, capture, settle, rtol, atol)
+        labels[i], periods[i] = _follow_regions(thetas[i], phis[i], beta, gamma, omega,
+                                                attractors, shapes, radii2, max_periods,
+                                                capture, settle, rtol, atol)
 
 
 @dataclass
@@ -87,22 +116,90 @@ class Basins:
                 "mean_periods": float(self.periods.mean())}
 
 
-def stable_attractors(params):
+def stable_orbits(params):
     """The stable symmetric forward and backward orbits of params, by name."""
     params = validate.params(params)
-    names, zs = [], []
+    out = {}
     for branch in ("forward", "backward"):
         o = find_orbit(params, branch)
         if o.converged and o.stable:
-            names.append(branch)
-            zs.append(o.z0)
-    return names, np.array(zs).reshape(-1, 2)
+            out[branch] = o
+    return out
+
+
+def stable_attractors(params):
+    """The stable symmetric forward and backward orbits of params, by name."""
+    orbits = stable_orbits(params)
+    return list(orbits), np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
+
+
+#: the linear capture region's largest semi-axis, before any halving
+REGION_AXIS = 0.25
+#: rings and points per ring on which a capture region is checked
+_RINGS, _RING_POINTS = (1.0, 0.75, 0.5, 0.25), 24
+
+
+def lyapunov_shape(M):
+    """P with M^T P M - P = -I (spectral radius of M < 1), normalised to its largest
+    eigenvalue 1."""
+    M = np.asarray(M, float)
+    P = np.linalg.solve(np.kron(M.T, M.T) - np.eye(4), -np.eye(2).ravel()).reshape(2, 2)
+    P = 0.5 * (P + P.T)
+    return P / np.linalg.eigvalsh(P).max()
+
+
+@numba.njit(cache=True)
+def _decreases(points, z0, P, beta, gamma, omega, rtol, atol):
+    """Whether e^T P e decreases over one period from each of z0 + points[i]."""
+    T = 2 * math.pi / omega
+    y = np.zeros(2)
+    none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
+    for i in range(points.shape[0]):
+        e0, e1 = points[i, 0], points[i, 1]
+        y[0], y[1] = z0[0] + e0, z0[1] + e1
+        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, REDUCED, 2, rtol,
+                                             atol, 100000, none_t, none_rows)
+        if status != SUCCESS:
+            return False
+        d0 = (y[0] - z0[0] + math.pi) % (2 * math.pi) - math.pi
+        d1 = y[1] - z0[1]
+        v0 = P[0, 0] * e0 * e0 + 2.0 * P[0, 1] * e0 * e1 + P[1, 1] * e1 * e1
+        v1 = P[0, 0] * d0 * d0 + 2.0 * P[0, 1] * d0 * d1 + P[1, 1] * d1 * d1
+        if not v1 < v0:
+            return False
+    return True
+
+
+def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12):
+    """(P, R^2) of the orbit's linear capture region e^T P e < R^2 (module docstring);
+    R^2 = 0 where none is found (then only the ``capture`` ball captures)."""
+    M = np.asarray(orbit.monodromy, float)
+    if not (np.all(np.isfinite(M)) and orbit.spectral_radius < 1):
+        return np.eye(2), 0.0
+    P = lyapunov_shape(M)
+    lam, vec = np.linalg.eigh(P)
+    if not np.all(lam > 0):
+        return np.eye(2), 0.0
+    L_inv_T = vec / np.sqrt(lam)               # e = L^-T u has e^T P e = |u|^2
+    R = REGION_AXIS * math.sqrt(lam.min())     # the largest semi-axis is REGION_AXIS
+    angles = np.linspace(0.0, 2 * math.pi, _RING_POINTS, endpoint=False)
+    units = np.concatenate([ring * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+                            for ring in _RINGS])
+    z0 = np.asarray(orbit.z0, float)
+    for _ in range(halvings):
+        points = np.ascontiguousarray((R * units) @ L_inv_T.T)
+        if _decreases(points, z0, P, *params.as_tuple(), rtol, atol):
+            return P, R * R
+        R *= 0.5
+    return P, 0.0
 
 
 def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, math.pi),
            max_periods=200, capture=1e-3, settle=1e-9, rtol=1e-7, atol=1e-9, chunks=16,
-           progress=True):
-    """Basins of the stable forward and backward orbits on a grid x grid of (theta0, phi0)."""
+           progress=True, linear_capture=True):
+    """Basins of the stable forward and backward orbits on a grid x grid of (theta0, phi0).
+    ``linear_capture``: capture inside each orbit's linear capture region too (module
+    docstring); False: only within ``capture`` of it."""
     params = validate.params(params)
     grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
     theta_range = validate.interval("theta_range", theta_range)
@@ -112,7 +209,16 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     settle = validate.positive("settle", settle, math.pi)
     rtol, atol = validate.tolerances(rtol, atol)
     chunks = validate.integer("chunks", chunks, 1)
-    names, att = stable_attractors(params)
+    if not isinstance(linear_capture, (bool, np.bool_)):
+        raise ValueError(f"linear_capture must be True or False, got "
+                         f"{validate.show(linear_capture)}")
+    orbits = stable_orbits(params)
+    names = list(orbits)
+    att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
+    shapes, radii2 = np.zeros((len(names), 2, 2)), np.zeros(len(names))
+    if linear_capture:
+        for i, o in enumerate(orbits.values()):
+            shapes[i], radii2[i] = capture_region(params, o)
     th = np.linspace(*theta_range, grid)
     ph = np.linspace(*phi_range, grid)
     TH, PH = np.meshgrid(th, ph)
@@ -125,8 +231,8 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
         from tqdm import tqdm
         bar = tqdm(total=flat_t.size, desc="basins", unit="traj", leave=False)
     for a, b in zip(bounds[:-1], bounds[1:]):
-        _basin_chunk(flat_t[a:b], flat_p[a:b], *params.as_tuple(), att, max_periods, capture,
-                     settle, rtol, atol, labels[a:b], periods[a:b])
+        _basin_chunk(flat_t[a:b], flat_p[a:b], *params.as_tuple(), att, shapes, radii2,
+                     max_periods, capture, settle, rtol, atol, labels[a:b], periods[a:b])
         if bar is not None:
             bar.update(b - a)
     if bar is not None:

@@ -5,7 +5,7 @@ What is integrated is chosen by a ``level``; each level's state is a prefix of t
 next, so a caller integrates only what it needs:
 
 - ``STATE`` (``N_STATE`` = 6 entries): theta, phi, x, y, int theta dt, int phi dt
-  (its own layout, without variations);
+  (its own layout, without variations; ``REDUCED``: theta and phi alone);
 - ``MONODROMY`` (7): theta, phi, the monodromy Phi = dz/dz0 (2x2, row-major) and
   int tr J dt (Newton on the shooting conditions, Floquet multipliers);
 - ``QUADRATURES`` (11): + x, y, int theta dt, int phi dt (the converged orbit);
@@ -33,11 +33,11 @@ from generated.variational import rhs_variational
 
 from generated.dop853 import C, N_STAGES, error_norm, solution, stage
 
-#: levels: what is integrated
-STATE, MONODROMY, QUADRATURES, SENSITIVITY, FULL = 0, 1, 2, 3, 4
+#: levels: what is integrated (REDUCED: theta and phi alone, for basins)
+STATE, MONODROMY, QUADRATURES, SENSITIVITY, FULL, REDUCED = 0, 1, 2, 3, 4, 5
 #: entries of each level's state, and how many of them the right-hand side reads
-N_LEVEL = (6, 7, 11, 17, 22)
-N_FEEDBACK_LEVEL = (2, 6, 6, 17, 17)
+N_LEVEL = (6, 7, 11, 17, 22, 2)
+N_FEEDBACK_LEVEL = (2, 6, 6, 17, 17, 2)
 N_STATE = 6
 N_VAR = 22
 N_FEEDBACK = {False: 2, True: 17}
@@ -54,15 +54,22 @@ STATUS_MESSAGES = {SUCCESS: "integration succeeded",
                    NOT_FINITE: "integration stopped: the solution is not finite"}
 
 
-@numba.njit(cache=True, error_model="numpy")
+_F8, _I8 = numba.float64, numba.int64
+_A1, _A2 = numba.float64[::1], numba.float64[:, ::1]
+
+
+# explicit signatures: one specialisation each, however the callers' argument types
+# (literal constants among them) would have specialised them
+@numba.njit((_F8, _A1, _F8, _F8, _F8, _A2, _I8, _I8), cache=True, error_model="numpy")
 def derivative(t, y, beta, gamma, omega, out, row, level):
     """Right-hand side of the augmented system of ``level`` into out[row] (a row index
     rather than a row view: no array view is created, and reference-counted, per
     evaluation)."""
-    if level == STATE:
+    if level == STATE or level == REDUCED:
         f = rhs(t, y[0], y[1], beta, gamma, omega)
-        out[row, 0], out[row, 1], out[row, 2], out[row, 3] = f[0], f[1], f[2], f[3]
-        out[row, 4], out[row, 5] = y[0], y[1]
+        out[row, 0], out[row, 1] = f[0], f[1]
+        if level == STATE:
+            out[row, 2], out[row, 3], out[row, 4], out[row, 5] = f[2], f[3], y[0], y[1]
         return
     r = rhs_variational(t, y[0], y[1], beta, gamma, omega)
     out[row, 0], out[row, 1] = r[0], r[1]
@@ -102,7 +109,8 @@ def integrate(y0, t0, t1, beta, gamma, omega, variational, rtol, atol, max_steps
                            max_steps, t_samples, samples)
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit((_A1, _F8, _F8, _F8, _F8, _F8, _I8, _I8, _F8, _F8, _I8, _A1, _A2), cache=True,
+            error_model="numpy")
 def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, max_steps,
                     t_samples, samples):
     """Integrate the augmented system of ``level`` from t0 to t1 (> t0), the error norm
@@ -134,7 +142,8 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
     next_sample = 0
     n_samples = t_samples.shape[0]
     while next_sample < n_samples and t_samples[next_sample] <= t:
-        samples[next_sample, :n] = y
+        for i in range(n):        # loops, not slices: no shape-checking code to compile
+            samples[next_sample, i] = y[i]
         next_sample += 1
     status = SUCCESS
     while t < t1:
@@ -170,7 +179,8 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
                 K[0, i] = K[N_STAGES, i]            # first same as last
             accepted += 1
             if clipped and next_sample < n_samples and t >= t_samples[next_sample]:
-                samples[next_sample, :n] = y
+                for i in range(n):
+                    samples[next_sample, i] = y[i]
                 next_sample += 1
             factor = 10.0 if err == 0.0 else min(10.0, 0.9 * err ** (-1.0 / 8.0))
         else:
@@ -186,7 +196,7 @@ def initial_state(z0, variational):
     level = _level(variational)
     y0 = np.zeros(N_LEVEL[level])
     y0[0], y0[1] = z0
-    if level != STATE:
+    if level != STATE and level != REDUCED:
         y0[I_PHI] = y0[I_PHI + 3] = 1.0
     return y0
 
@@ -210,7 +220,7 @@ def run(params, z0, t1, variational=False, rtol=1e-10, atol=1e-12, max_steps=200
     variational levels)."""
     level = _level(variational)
     if n_err is None:
-        n_err = N_STATE if level == STATE else N_ERR_MONODROMY
+        n_err = N_LEVEL[level] if level in (STATE, REDUCED) else N_ERR_MONODROMY
     if t_samples is None:
         ts, rows = _NO_SAMPLES, _NO_SAMPLE_ROWS
     else:

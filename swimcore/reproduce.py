@@ -146,6 +146,12 @@ def _hb_asymmetric_curves(params, vary, rng, asym_branch, steps):
     return [(lam, math.pi + a0), (lam, math.pi - a0)]
 
 
+def _clearly_stable(branch, margin=1e-9):
+    """Points of a branch that are stable by more than rounding: spectral radius below
+    1 - margin (the pitchfork where an asymmetric branch starts has radius 1)."""
+    return np.asarray(branch.stable) & (np.asarray(branch.spectral_radius) < 1 - margin)
+
+
 def fig4(out, cfg, data):
     res = {}
     for tag, params, vary, rng, label in FIG4:
@@ -168,7 +174,9 @@ def fig4(out, cfg, data):
                     "hb_converged": sol_hb.converged, "hb_message": sol_hb.message,
                     "asymptotic_converged": sol_as.converged, "asymptotic_message": sol_as.message,
                     "asymptotic": as_lam, "pitchforks": len(pfs), "criticality": crit,
-                    "asymmetric_unstable": bool(not plus.stable.any() and not minus.stable.any()),
+                    # the branch point itself (multiplier +1 to rounding) is not counted
+                    "asymmetric_unstable": bool(not _clearly_stable(plus).any()
+                                                and not _clearly_stable(minus).any()),
                     "forward_max_radius": float(fwd.spectral_radius.max()),
                     "other_special_points": [s["type"] for s in sym.special_points
                                              if s["type"] != "pitchfork"]}

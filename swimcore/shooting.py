@@ -233,22 +233,34 @@ def _solve2(A, b):
 
 
 @numba.njit(cache=True)
+def _mul2(A, x0, x1):
+    """A @ (x0, x1) for a 2 x 2 A."""
+    return A[0, 0] * x0 + A[0, 1] * x1, A[1, 0] * x0 + A[1, 1] * x1
+
+
+@numba.njit(cache=True)
 def solve_cyclic(M, c, b):
     """Solve the multiple-shooting system in O(K): M_k d_k - d_{k+1} = b_k (k < K-1),
     M_{K-1} d_{K-1} + c d_0 = b_{K-1}; M is (K, 2, 2), b is (2K,).  Each step takes
     the row block of column k and the running last row block and eliminates column k by
-    Householder reflections (no pivoting needed, no growth).  Returns (d, ok)."""
+    Householder reflections (no pivoting needed, no growth).  Returns (d, ok).
+    (Element loops rather than slice copies and matrix products: nothing of numpy's
+    shape checks and BLAS to compile.)"""
     K = M.shape[0]
     d = np.zeros(2 * K)
+    A = np.empty((2, 2))
     if K == 1:
-        A = M[0].copy()
+        for i in range(2):
+            for j in range(2):
+                A[i, j] = M[0, i, j]
         A[0, 0] += c
         A[1, 1] += c
         det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
         scale = abs(A[0, 0]) + abs(A[0, 1]) + abs(A[1, 0]) + abs(A[1, 1])
         if scale == 0.0 or abs(det) <= 1e-300 * scale * scale:
             return d, False
-        d[:] = _solve2(A, b)
+        sol = _solve2(A, b)
+        d[0], d[1] = sol[0], sol[1]
         return d, True
     # saved upper rows: R_k (2x2), U1_k (col k+1), U2_k (col K-1), rho_k
     R = np.zeros((K - 1, 2, 2))
@@ -259,50 +271,60 @@ def solve_cyclic(M, c, b):
     B = np.zeros((2, 2))
     B[0, 0] = c
     B[1, 1] = c
-    L = M[K - 1].copy()
-    beta = b[2 * K - 2:2 * K].copy()
+    L = np.empty((2, 2))
+    for i in range(2):
+        for j in range(2):
+            L[i, j] = M[K - 1, i, j]
+    beta = np.empty(2)
+    beta[0], beta[1] = b[2 * K - 2], b[2 * K - 1]
     W = np.zeros((4, 7))
     for k in range(K - 1):
-        W[:, :] = 0.0
-        W[0:2, 0:2] = M[k]
+        for i in range(4):
+            for j in range(7):
+                W[i, j] = 0.0
+        for i in range(2):
+            for j in range(2):
+                W[i, j] = M[k, i, j]
+                W[2 + i, j] = B[i, j]
+                W[2 + i, 4 + j] = L[i, j]
+            W[i, 6] = b[2 * k + i]
+            W[2 + i, 6] = beta[i]
         W[0, 2] = -1.0
         W[1, 3] = -1.0
-        W[2:4, 0:2] = B
-        W[2:4, 4:6] = L
-        W[0:2, 6] = b[2 * k:2 * k + 2]
-        W[2:4, 6] = beta
         if not _householder_two_columns(W):
             return d, False
-        R[k] = W[0:2, 0:2]
-        U1[k] = W[0:2, 2:4]
-        U2[k] = W[0:2, 4:6]
-        rho[k] = W[0:2, 6]
-        B = W[2:4, 2:4].copy()
-        L = W[2:4, 4:6].copy()
-        beta = W[2:4, 6].copy()
+        for i in range(2):
+            for j in range(2):
+                R[k, i, j] = W[i, j]
+                U1[k, i, j] = W[i, 2 + j]
+                U2[k, i, j] = W[i, 4 + j]
+                B[i, j] = W[2 + i, 2 + j]
+                L[i, j] = W[2 + i, 4 + j]
+            rho[k, i] = W[i, 6]
+            beta[i] = W[2 + i, 6]
     # the last row block acts on d_{K-1} through both of its columns
-    A = B + L
+    for i in range(2):
+        for j in range(2):
+            A[i, j] = B[i, j] + L[i, j]
     det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
     scale = abs(A[0, 0]) + abs(A[0, 1]) + abs(A[1, 0]) + abs(A[1, 1])
     if scale == 0.0 or abs(det) <= 1e-300 * scale * scale:
         return d, False
     last = _solve2(A, beta)
-    d[2 * K - 2:] = last
-    nxt = last
+    d[2 * K - 2], d[2 * K - 1] = last[0], last[1]
+    n0, n1 = last[0], last[1]
     for k in range(K - 2, -1, -1):
-        rhs_k = rho[k] - U2[k] @ last
-        if k == K - 2:
-            rhs_k = rhs_k - U1[k] @ last
-        else:
-            rhs_k = rhs_k - U1[k] @ nxt
-        Rk = R[k]
-        if Rk[0, 0] == 0.0 or Rk[1, 1] == 0.0:
+        u0, u1 = _mul2(U2[k], last[0], last[1])
+        v0, v1 = _mul2(U1[k], n0, n1)        # at k = K-2 the next node is the last one
+        r0 = rho[k, 0] - u0 - v0
+        r1 = rho[k, 1] - u1 - v1
+        if R[k, 0, 0] == 0.0 or R[k, 1, 1] == 0.0:
             return d, False
-        x1 = rhs_k[1] / Rk[1, 1]
-        x0 = (rhs_k[0] - Rk[0, 1] * x1) / Rk[0, 0]
+        x1 = r1 / R[k, 1, 1]
+        x0 = (r0 - R[k, 0, 1] * x1) / R[k, 0, 0]
         d[2 * k] = x0
         d[2 * k + 1] = x1
-        nxt = d[2 * k:2 * k + 2].copy()
+        n0, n1 = x0, x1
     return d, True
 
 
@@ -333,7 +355,11 @@ DEFAULT_TOL = 1e-10
 _CONVERGED, _MAX_ITER, _SINGULAR, _STALLED, _FAILED = 0, 1, 2, 3, 4
 
 
-@numba.njit(cache=True, error_model="numpy")
+_A1, _A2, _A3 = numba.float64[::1], numba.float64[:, ::1], numba.float64[:, :, ::1]
+
+
+@numba.njit((_A2, _A1, *(numba.float64,) * 5, numba.int64, _A2, _A3, _A1, numba.boolean),
+            cache=True, error_model="numpy")
 def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs, logdets,
                 quad):
     """The flow over every segment into ends, jacs, logdets: the state, the monodromy and
@@ -347,7 +373,8 @@ def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs,
     nfev = 0
     x = ith = iph = 0.0 if quad else math.nan
     for k in range(K):
-        y0[:] = 0.0
+        for i in range(11):
+            y0[i] = 0.0
         y0[0], y0[1], y0[2], y0[5] = nodes[k, 0], nodes[k, 1], 1.0, 1.0
         y, status, _, _, nf = integrate_level(y0, t[k], t[k + 1], beta, gamma, omega, level,
                                               N_ERR_MONODROMY, rtol, atol, max_steps,

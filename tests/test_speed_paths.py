@@ -90,3 +90,36 @@ def test_evaluate_needs():
     assert np.array_equal(full.jacobians, mono.jacobians) and mono.sensitivities is None
     assert math.isnan(mono.x) and sens.x == full.x
     assert np.array_equal(sens.sensitivities, full.sensitivities)
+
+
+def test_basin_labels_unchanged_against_a_tight_run():
+    """Linear capture regions at the default tolerance: the same labels as trajectories
+    followed at rtol 1e-11 into a 1e-5 ball, in fewer periods; one compiled chunk kernel
+    for all chunks."""
+    from swimcore.basins import _basin_chunk, basins
+    p = Params(10.0, 1.0, 10.0)
+    fast = basins(p, 24, progress=False, chunks=5)
+    tight = basins(p, 24, progress=False, linear_capture=False, rtol=1e-11, atol=1e-13,
+                   capture=1e-5)
+    assert np.array_equal(fast.labels, tight.labels)
+    assert fast.fractions()["not_converged"] == 0
+    assert fast.periods.mean() < 0.6 * tight.periods.mean()
+    assert len(_basin_chunk.signatures) == 1
+
+
+def test_capture_region_is_inside_the_basin():
+    """Points on the boundary of each capture region converge to its orbit."""
+    from swimcore.basins import capture_region, stable_orbits
+    from swimcore.orbits import flow_map
+    p = Params(10.0, 1.0, 10.0)
+    for name, o in stable_orbits(p).items():
+        P, R2 = capture_region(p, o)
+        assert R2 > 0
+        lam, vec = np.linalg.eigh(P)
+        for a in np.linspace(0, 2 * math.pi, 7, endpoint=False):
+            z = o.z0 + (vec / np.sqrt(lam)) @ (math.sqrt(R2) * np.array([math.cos(a),
+                                                                          math.sin(a)]))
+            for _ in range(30):
+                z = flow_map(p, z, p.period, rtol=1e-11, atol=1e-13).z
+            assert abs(math.remainder(z[0] - o.z0[0], 2 * math.pi)) < 1e-8
+            assert abs(z[1] - o.z0[1]) < 1e-8

@@ -1,0 +1,165 @@
+"""Benchmark: swimcore's orbits against a hand-written peer (issue 13).
+
+    python benchmarks/peer.py [--repeats N]
+
+In one run, on the Fig. 2 cases from guesses 0.02 away, rtol 1e-11 / atol 1e-13:
+
+- one orbit: ``swimcore.find_orbit`` (compiled Newton on the half-period map), the same
+  Newton step by step in Python with every evaluation integrating the full variational
+  system (``shooting.newton_python``, the path before issue 13), a numbalsoda peer (Newton
+  on the half-period map with numbalsoda's DOP853 and a numba cfunc right-hand side with
+  the 2 x 2 variational equations) and scipy (fsolve on solve_ivp DOP853,
+  ``swimcore.reference``);
+- one stroboscopic map with its monodromy at rtol 1e-10 (and the state alone): swimcore's
+  compiled integrator at the MONODROMY and FULL levels against numbalsoda's DOP853 on the
+  same outputs.
+
+numbalsoda is optional (it needs a Fortran compiler to build): without it its columns are
+skipped with a message.  Timings are medians of many repeats; on a shared machine compare
+the ratios, which come from the same run.
+"""
+import argparse
+import math
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from swimcore import Params, find_orbit, shooting
+from swimcore import reference as ref
+from swimcore.integrate import FULL, MONODROMY, STATE, initial_state, integrate_level
+
+CASES = [("Fig. 2(a)", Params(1.1, 1.0, 2.5)), ("Fig. 2(b)", Params(10.0, 1.0, 10.0))]
+RTOL, ATOL = 1e-11, 1e-13
+
+try:
+    import numbalsoda
+except ImportError:                        # pragma: no cover - depends on the machine
+    numbalsoda = None
+
+
+def median_time(fn, repeats):
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def make_peer():
+    """The numbalsoda peer: (half-period Newton, map with monodromy, map of the state)."""
+    import numba
+    from numbalsoda import dop853, lsoda_sig
+
+    from generated.model import rhs
+    from generated.variational import rhs_variational
+
+    @numba.cfunc(lsoda_sig)
+    def f_var(t, u, du, p):
+        u_, du_, p_ = numba.carray(u, (6,)), numba.carray(du, (6,)), numba.carray(p, (3,))
+        r = rhs_variational(t, u_[0], u_[1], p_[0], p_[1], p_[2])
+        du_[0], du_[1] = r[0], r[1]
+        for k in range(2):
+            du_[2 + k] = r[4] * u_[2 + k] + r[5] * u_[4 + k]
+            du_[4 + k] = r[6] * u_[2 + k] + r[7] * u_[4 + k]
+
+    @numba.cfunc(lsoda_sig)
+    def f_state(t, u, du, p):
+        u_, du_, p_ = numba.carray(u, (2,)), numba.carray(du, (2,)), numba.carray(p, (3,))
+        r = rhs(t, u_[0], u_[1], p_[0], p_[1], p_[2])
+        du_[0], du_[1] = r[0], r[1]
+
+    var_ptr, state_ptr = f_var.address, f_state.address
+
+    def flow(z, t1, p, rtol, atol):
+        u0 = np.array([z[0], z[1], 1.0, 0.0, 0.0, 1.0])
+        u, ok = dop853(var_ptr, u0, np.array([0.0, t1]), data=p, rtol=rtol, atol=atol)
+        return u[-1], ok
+
+    def newton(params, z, center, tol=1e-10, max_iter=30):
+        p = np.array(params.as_tuple())
+        t1 = params.period / 2
+        for _ in range(max_iter):
+            u, ok = flow(z, t1, p, RTOL, ATOL)
+            r = np.array([u[0] - (2 * center - z[0]), u[1] + z[1]])
+            if np.max(np.abs(r)) <= tol:
+                return z, True
+            J = u[2:6].reshape(2, 2) + np.eye(2)
+            z = z - np.linalg.solve(J, r)
+        return z, False
+
+    def strobe(params, z, rtol, atol, state_only=False):
+        p = np.array(params.as_tuple())
+        if state_only:
+            return dop853(state_ptr, np.asarray(z, float), np.array([0.0, params.period]),
+                          data=p, rtol=rtol, atol=atol)
+        return flow(z, params.period, p, rtol, atol)
+
+    return newton, strobe
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=200, help="repeats of each timing")
+    args = ap.parse_args(argv)
+    peer = None
+    if numbalsoda is None:
+        print("numbalsoda is not installed (it needs a Fortran compiler to build): its "
+              "columns are skipped", file=sys.stderr)
+    else:
+        peer = make_peer()
+    n = args.repeats
+    print(f"one orbit from a guess 0.02 away (rtol {RTOL:g}), medians of {n}:")
+    print(f"  {'case':10} {'branch':9} {'find_orbit':>11} {'newton':>9} {'Python newton':>14} "
+          f"{'numbalsoda':>11} {'scipy':>9}  ratios: Python/compiled newton, "
+          "find_orbit/numbalsoda, scipy/find_orbit")
+    for label, p in CASES:
+        for branch in ("forward", "backward"):
+            c = 0.0 if branch == "forward" else math.pi
+            o = find_orbit(p, branch)
+            g = o.z0 + 0.02
+            t_c, oc = median_time(lambda: find_orbit(p, branch, guess=g), n)
+            t_n, _ = median_time(lambda: shooting.newton(p, g, "symmetric", c, shooting.SINGLE),
+                                 n)
+            t_py, rp = median_time(lambda: shooting.newton_python(p, g, "symmetric", c,
+                                                                  shooting.SINGLE), n)
+            t_peer = math.nan
+            if peer is not None:
+                peer[0](p, g.copy(), c)
+                t_peer, _ = median_time(lambda: peer[0](p, g.copy(), c), n)
+            t_sp, _ = median_time(lambda: ref.find_orbit(g, *p.as_tuple(), xtol=1e-13),
+                                  max(2, n // 50))
+            assert oc.converged and rp.converged
+            assert np.abs(rp.nodes[0] - oc.shooting.nodes[0]).max() <= 1e-10
+            print(f"  {label:10} {branch:9} {t_c * 1e3:8.3f} ms {t_n * 1e3:6.3f} ms "
+                  f"{t_py * 1e3:11.3f} ms {t_peer * 1e3:8.3f} ms {t_sp:7.3f} s   "
+                  f"{t_py / t_n:5.2f}, "
+                  f"{t_c / t_peer:5.2f}, {t_sp / t_c:6.0f}")
+    print("\none stroboscopic map (rtol 1e-10), medians of", n)
+    none_t, none_rows = np.empty(0), np.empty((0, 22))
+    z0 = np.array([0.3, 0.1])
+    for label, p in CASES:
+        row = []
+        for level, n_err, name in ((MONODROMY, 6, "state + monodromy"),
+                                   (FULL, 6, "full (22 components)"),
+                                   (STATE, 6, "state (with x, y, means)")):
+            a = (initial_state(z0, level), 0.0, p.period, *p.as_tuple(), level, n_err, 1e-10,
+                 1e-12, 10**6, none_t, none_rows)
+            integrate_level(*a)
+            t, res = median_time(lambda: integrate_level(*a), n)
+            row.append(f"{name} {t * 1e6:.0f} us ({res[4]} evaluations)")
+        if peer is not None:
+            for state_only, name in ((False, "numbalsoda with monodromy"),
+                                     (True, "numbalsoda state")):
+                peer[1](p, z0, 1e-10, 1e-12, state_only)
+                t, _ = median_time(lambda: peer[1](p, z0, 1e-10, 1e-12, state_only), n)
+                row.append(f"{name} {t * 1e6:.0f} us")
+        else:
+            row.append("numbalsoda skipped")
+        print(f"  {label}: " + "; ".join(row))
+
+
+if __name__ == "__main__":
+    main()
