@@ -132,6 +132,10 @@ class Branch:
             with np.errstate(divide="ignore"):
                 self.log_multipliers = np.log(np.abs(np.asarray(self.multipliers)))
         self.log_multipliers = np.asarray(self.log_multipliers, dtype=float).reshape(n, 2)
+        # a multiplier that overflowed is inf (its log says so), e.g. after a JSON round trip
+        m = np.asarray(self.multipliers, dtype=complex).reshape(n, 2)
+        m[np.isnan(m) & (self.log_multipliers > 709.0)] = np.inf
+        self.multipliers = m
         if self.segments is None:
             self.segments = np.ones(n, dtype=int)
         self.segments = np.asarray(self.segments, dtype=int).reshape(n)
@@ -163,10 +167,10 @@ class Branch:
                            "theta_mean": float(self.theta_mean[i]),
                            "phi_mean": float(self.phi_mean[i]),
                            "V": float(self.V[i]), "X": float(self.X[i]),
-                           "multipliers": ([[float(m.real), float(m.imag)]
-                                            for m in self.multipliers[i]]
-                                           if np.all(np.isfinite(self.multipliers[i]))
-                                           else None),
+                           # each multiplier null where it over- or underflows
+                           "multipliers": [[float(m.real), float(m.imag)]
+                                           if np.isfinite(m) else None
+                                           for m in self.multipliers[i]],
                            "spectral_radius": (float(self.spectral_radius[i])
                                                if np.isfinite(self.spectral_radius[i])
                                                else None),
@@ -207,8 +211,8 @@ class Branch:
                 pts = d["points"]
                 get = lambda k: np.array([np.nan if p[k] is None else p[k]  # noqa: E731
                                           for p in pts], dtype=float)
-                mult = np.array([[complex(*m) for m in p["multipliers"]]
-                                 if p["multipliers"] is not None else [np.inf, np.inf]
+                mult = np.array([[np.nan if m is None else complex(*m) for m in
+                                  (p["multipliers"] or [None, None])]
                                  for p in pts], dtype=complex).reshape(-1, 2)
                 rho = np.array([np.inf if p["spectral_radius"] is None else p["spectral_radius"]
                                 for p in pts], dtype=float)
@@ -384,6 +388,21 @@ class AsymmetricProblem(ShootingProblem):
 ASYMMETRY_FLOOR = 1e-7
 
 
+def _check_pitchfork(params, sp, branch, rtol, atol, tol=1e-6):
+    """ValueError unless the symmetric orbit at ``sp`` has M_half with a multiplier +1."""
+    try:
+        nodes = np.asarray(sp["nodes"], float).reshape(-1, 2)
+        mesh = shooting.Mesh(tuple(sp["mesh"]))
+        seg = shooting.evaluate(params, nodes, "symmetric", mesh, rtol, atol)
+        r = shooting.residual(seg, nodes, "symmetric", CENTERS[branch])
+        vals = np.linalg.eigvals(seg.log_monodromy().matrix())
+    except (KeyError, TypeError, ValueError, shooting.IntegrationError) as exc:
+        raise ValueError(f"special_point is not a pitchfork of this branch ({exc})") from None
+    if np.abs(r).max() > 1e-6 or np.min(np.abs(vals - 1.0)) > tol:
+        raise ValueError("special_point is not a pitchfork of this branch (no symmetric orbit "
+                         "with a half-period multiplier +1 there)")
+
+
 def _full_period_nodes(params, sp, branch, rtol, atol):
     """The symmetric orbit at a pitchfork on a full-period mesh (its half-period nodes z_k
     and S z_k half a period later), with the direction in which the asymmetric orbits
@@ -427,10 +446,16 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     max_points = validate.max_points(max_points)
     to = None if to is None else validate.interval("to", to)
     rtol, atol = validate.tolerances(rtol, atol)
+    if not isinstance(branch, Branch) or branch.kind != "symmetric":
+        raise ValueError("branch must be a symmetric Branch from continue_branch")
     vary = branch.vary
     lam_star = special_point["value"]
     params = Params(**{**branch.fixed, vary: lam_star})
     lo, hi = to if to is not None else (float(branch.values.min()), float(branch.values.max()))
+    if not lo < lam_star < hi:
+        raise ValueError(f"to = ({validate.show(lo)}, {validate.show(hi)}) must contain the "
+                         f"pitchfork at {vary} = {validate.show(lam_star)}")
+    _check_pitchfork(params, special_point, branch.label, rtol, atol)
     mesh, nodes, dirs = _full_period_nodes(params, special_point, branch.label, rtol, atol)
     w_star = np.append(nodes.ravel(), lam_star)
     d = np.append(dirs.ravel(), 0.0)

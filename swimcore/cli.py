@@ -83,7 +83,10 @@ def cmd_continue(args):
     branches = [b]
     if args.switch:
         for sp in b.special_points:
-            if sp["type"] == "pitchfork":
+            # a pitchfork where earlier asymmetric branches already ended gives them again
+            ends = [x.special_points[-1]["value"] for x in branches[1:]
+                    if x.special_points and x.special_points[-1].get("rejoins")]
+            if sp["type"] == "pitchfork" and not any(abs(e - sp["value"]) < 1e-8 for e in ends):
                 branches += switch_branches(b, sp)[:2]
     if out is not None:
         # with --switch, one file per branch: OUT, then OUT's stem + ".<label>-<n>"
@@ -115,6 +118,7 @@ def cmd_curve(args):
     from .curves import transition_curve
     validate.param_value("--from", args.over, getattr(args, "from"))
     validate.param_value("--to", args.over, args.to)
+    validate.param_value("--near", args.vary, args.near)
     out = validate.output_file("--out", args.out, (".json",)) if args.out else None
     if args.over == args.vary:
         raise ValueError("--over must differ from --vary")
@@ -317,10 +321,31 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, RuntimeError, OSError, ArithmeticError) as exc:
+    except RuntimeError as exc:          # a computation that did not succeed: exit 1
+        if _interrupted(exc):
+            print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
+            return 130
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        print(f"{parser.prog} {args.command}: {msg}", file=sys.stderr)
+        return 1
+    except (ValueError, OSError, ArithmeticError) as exc:
         msg = " ".join(str(exc).split()) or type(exc).__name__
         print(f"{parser.prog} {args.command}: error: {msg}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
         return 130
+    except SystemError as exc:           # Ctrl-C inside a compiled kernel
+        if not _interrupted(exc):
+            raise
+        print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _interrupted(exc):
+    """Whether a KeyboardInterrupt is behind ``exc`` (numba re-raises it as SystemError)."""
+    while exc is not None:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False

@@ -15,7 +15,6 @@ differences: with respect to a node only that node's segment is integrated again
 import json
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -164,7 +163,11 @@ class Curve:
 
     def values_at(self, value, tol=1e-10):
         """Every value of ``vary`` at which the curve crosses ``over`` = value, each solved
-        on the extended system from the two points that bracket it."""
+        on the extended system from the two points that bracket it (a crossing between
+        the last point and a turn of the curve beyond it is not seen).  Raises
+        RuntimeError when a bracketed crossing cannot be solved."""
+        value = validate.number("value", value)
+        tol = validate.positive("tol", tol)
         x, _ = self.arrays()
         out = []
         for i in range(len(x) - 1):
@@ -181,7 +184,10 @@ class Curve:
             guess = u0 + f * (u1 - u0)
             self.problem.mesh = self.raw[i + 1].info.mesh
             got = self.problem.solve_point(guess, value, tol)
-            out.append(math.nan if got is None else float(got[0][-1]))
+            if got is None:
+                raise RuntimeError(f"the crossing of the curve with {self.over} = {value:g} "
+                                   f"between points {i} and {i + 1} could not be solved")
+            out.append(float(got[0][-1]))
         if len(x) and x[-1] == value:
             out.append(self.points[-1][self.vary])
         return out
@@ -192,7 +198,10 @@ class Curve:
                 "special_points": list(self.special_points), "stop_reason": self.stop_reason}
 
     def save(self, path):
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1))
+        """Write the curve's JSON form to ``path`` (.json), atomically."""
+        path = validate.output_file("path", path, (".json",))
+        with validate.atomic_file(path) as tmp:
+            tmp.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False))
 
 
 def transition_curve(params, vary, over, to, near=None, branch="backward", kind="pitchfork",
@@ -217,6 +226,9 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     validate.choice("branch", branch, tuple(CENTERS))
     to = validate.param_value("to", over, to)
     vary_range = None if vary_range is None else validate.interval("vary_range", vary_range)
+    max_points = validate.max_points(max_points)
+    step, step_min, _ = validate.steps(step, step_min, step if step_max is None else step_max)
+    rtol, atol = validate.tolerances(rtol, atol)
     start = getattr(params, over)
     if to == start:
         raise ValueError(f"to must differ from the start {over} = {validate.show(to)}")
@@ -227,6 +239,9 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
             raise RuntimeError(f"no asymptotic guess for {vary}; give near")
         near = sol.value
     near = validate.param_value("near", vary, near)
+    if vary_range is not None and not vary_range[0] <= near <= vary_range[1]:
+        raise ValueError(f"near = {validate.show(near)} must lie in vary_range "
+                         f"[{validate.show(vary_range[0])}, {validate.show(vary_range[1])}]")
     for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
         found = transition_numeric(params.replace(**{vary: near}), vary, near, branch,
                                    window=window, rtol=rtol, atol=atol)
@@ -259,11 +274,15 @@ def _make_curve(problem, result):
     vary, over = problem.vary, problem.over
     names = (problem.test_names + tuple(n for n, _ in problem.tangent_tests))
     points = []
-    for p in result.points:
-        c = p.tests[0] if problem.criticality else math.nan
+    raw = list(result.points)
+    if problem.vary_range is not None and raw and "left the range" in result.stop_reason:
+        raw = raw[:-1]                       # the point outside the range of vary
+    for p in raw:
+        nf = (problem.coefficient(p.u, p.lam, p.info) if problem.criticality else
+              {"criticality_coefficient": None, "criticality_coefficient_error": None})
         points.append({over: float(p.lam), vary: float(p.u[-1]), "z0": p.u[:2].tolist(),
-                       "segments": p.info.mesh.K,
-                       "criticality_coefficient": None if not math.isfinite(c) else float(c)})
+                       "segments": p.info.mesh.K, **{k: nf[k] for k in (
+                           "criticality_coefficient", "criticality_coefficient_error")}})
     special = []
     for cr in result.crossings:
         kind = ("turning point" if cr.name.startswith("turning point") else cr.name)
@@ -273,14 +292,23 @@ def _make_curve(problem, result):
             sp["in"] = cr.name.rsplit(" ", 1)[-1]
         else:
             # a sign change of the coefficient is a change of criticality where it passes
-            # through zero; through a pole (M_half near a double multiplier +1, where the
-            # centre-manifold reduction degenerates) it is no such change
+            # through zero while resolved on both sides (|c| above its error at the two
+            # bracketing points); through a pole (M_half near a double multiplier +1, where
+            # the centre-manifold reduction degenerates) or within its error it is not
             nf = problem.coefficient(cr.point.u, cr.point.lam, cr.point.info)
             c, err = nf["criticality_coefficient"], nf["criticality_coefficient_error"]
-            if c is None or abs(c) > 10 * err:
-                sp["type"] = "criticality coefficient pole"
+            sides = [points[i] for i in (cr.index - 1, cr.index) if 0 <= i < len(points)]
+            resolved = all(p["criticality_coefficient"] is not None and
+                           p["criticality_coefficient_error"] is not None and
+                           abs(p["criticality_coefficient"]) > p["criticality_coefficient_error"]
+                           for p in sides)
+            if c is None or abs(c) > 10 * err or not resolved or err > 0.1 * min(
+                    abs(p["criticality_coefficient"]) for p in sides):
+                sp["type"] = "criticality undetermined"
+            sp["criticality_coefficient_error"] = err
         special.append(sp)
     assert len(names) == len(result.points[0].tests)
     fixed = {k: v for k, v in problem.params.as_dict().items() if k not in (vary, over)}
+    special = [sp for sp in special if sp["index"] < len(points) or sp["type"] == "turning point"]
     return Curve(vary, over, fixed, problem.kind, problem.branch, points, special,
-                 result.stop_reason, problem, result.points)
+                 result.stop_reason, problem, raw)

@@ -28,6 +28,8 @@ class LogMonodromy:
         for M in jacobians:
             P = M @ P
             nrm = float(np.linalg.norm(P))
+            if not (0.0 < nrm < math.inf):        # not representable: nan throughout
+                return cls(np.full((2, 2), np.nan), math.nan, math.nan)
             P, s = P / nrm, s + math.log(nrm)
         return cls(P, s, float(log_det))
 
@@ -74,6 +76,8 @@ class Multipliers:
 def multipliers(lm):
     """The eigenvalues of M = e^s P (log_det = log det M) in log form."""
     P, s, L = lm.P, lm.log_scale, lm.log_det
+    if not (math.isfinite(s) and math.isfinite(L)):
+        return Multipliers(np.full(2, np.nan, complex), np.full(2, np.nan))
     tr = float(np.trace(P))
     d = _exp(L - 2 * s)                  # det P, from Liouville (no cancellation)
     disc = tr * tr - 4 * d
@@ -102,4 +106,6 @@ def _value(log_modulus):
 
 def _exp(x):
     """exp without OverflowError: inf beyond the float range."""
+    if math.isnan(x):
+        return math.nan
     return math.exp(x) if x < 709.0 else math.inf

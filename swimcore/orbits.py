@@ -21,6 +21,9 @@ from .params import Params
 from .shooting import IntegrationError
 
 CENTERS = {"forward": 0.0, "backward": math.pi}
+#: the largest residual accepted as converged, whatever the integration's noise floor:
+#: beyond it the integration (rtol) is too loose for the orbit to mean anything
+MAX_RESIDUAL = 1e-6
 TWO_PI = 2 * math.pi
 
 
@@ -217,6 +220,11 @@ def orbit_from_shooting(params, branch, method, res):
     exactly (c, 0).  M is kept in log form (floquet.py).
     """
     seg = res.segments
+    converged, message = bool(res.converged), res.message
+    if converged and res.residual > MAX_RESIDUAL:
+        converged, message = False, (f"residual {res.residual:.1e} above {MAX_RESIDUAL:g}: "
+                                     f"the integration is too loose for this orbit "
+                                     f"(tighten rtol)")
     lm = seg.log_monodromy()
     if method == "symmetric":
         lm, X = lm.squared(), 2 * seg.x
@@ -226,10 +234,14 @@ def orbit_from_shooting(params, branch, method, res):
         th_mean = wrap_angle(seg.int_theta / params.period, math.pi / 2)
         ph_mean = seg.int_phi / params.period
     mult = multipliers(lm)
+    if converged and not math.isfinite(mult.log_spectral_radius):
+        converged, message = False, "the Floquet multipliers are not representable"
+    if not converged:                   # nothing of a non-orbit is reported as a value
+        X, th_mean, ph_mean = math.nan, math.nan, math.nan
     z = res.nodes[0]
-    z0 = np.array([wrap_angle(z[0], th_mean), z[1]])
+    z0 = np.array([wrap_angle(z[0], th_mean if converged else CENTERS[branch]), z[1]])
     return Orbit(params, branch, z0, params.period, mult.values, mult.spectral_radius,
-                 bool(res.converged and mult.log_spectral_radius < 0), float(th_mean),
+                 bool(converged and mult.log_spectral_radius < 0), float(th_mean),
                  float(ph_mean), X / params.period, X, float(res.residual), res.iterations,
-                 bool(res.converged), res.message, lm.matrix(), method,
+                 converged, message, lm.matrix(), method,
                  mult.log_spectral_radius, mult.log_moduli.copy(), res.mesh.K, res)

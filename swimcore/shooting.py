@@ -712,6 +712,9 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
             keep.append(k)
             acc = 0.0
     new = Mesh(tuple(fine.fractions[k] for k in keep) + (1.0,))
+    if new.K > MAX_SEGMENTS:
+        raise IntegrationError(f"the orbit needs {new.K} shooting segments, more than "
+                               f"{MAX_SEGMENTS}")
     return new, fine_nodes[keep]
 
 

@@ -287,6 +287,9 @@ def atomic_file(path):
     fd, tmp = tempfile.mkstemp(dir=p.parent if str(p.parent) else ".",
                                prefix=f".{p.name}.", suffix=f".part{p.suffix}")
     os.close(fd)
+    mask = os.umask(0)                   # mkstemp makes 0600; a file gets the umask's mode
+    os.umask(mask)
+    os.chmod(tmp, 0o666 & ~mask)
     try:
         yield Path(tmp)
         os.replace(tmp, p)

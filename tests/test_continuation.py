@@ -264,3 +264,26 @@ def test_cli_curve_json_and_switch_out_saves_every_branch(tmp_path):
     files = sorted(p.name for p in tmp_path.iterdir())
     assert files == ["b.asymmetric+-1.json", "b.asymmetric--1.json", "b.json"]
     assert Branch.load(tmp_path / "b.asymmetric+-1.json").label == "asymmetric+"
+
+
+def test_curve_and_switching_refuse_what_they_cannot_use(tmp_path):
+    c = transition_curve(Params(0.9, 0.1, 14.0), "beta", "omega", 12.0, criticality=False)
+    for bad in (math.nan, math.inf, "x"):
+        with pytest.raises(ValueError, match="value"):
+            c.values_at(bad)
+    with pytest.raises(ValueError, match="json"):
+        c.save(tmp_path / "c.npz")
+    c.save(tmp_path / "c.json")
+    assert json.loads((tmp_path / "c.json").read_text())["vary"] == "beta"
+    b = continue_branch(Params(0.5, 0.1, 2.0), "beta", 2.0, "backward")
+    sp = [s for s in b.special_points if s["type"] == "pitchfork"][0]
+    fake = {**sp, "value": 1.7}
+    with pytest.raises(ValueError, match="not a pitchfork"):
+        switch_branches(b, fake)
+    with pytest.raises(ValueError, match="must contain"):
+        switch_branches(b, sp, to=(0.5, 0.9))
+    # no pitchfork to start from: a computation that does not succeed, exit 1
+    r = subprocess.run([sys.executable, "-m", "swimcore", "curve", "--vary", "beta", "--over",
+                        "omega", "--from", "10", "--to", "5", "--gamma", "0", "--near", "1"],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1, r.stderr

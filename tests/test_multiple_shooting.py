@@ -172,3 +172,25 @@ def test_continuation_to_small_omega_with_log_multipliers():
     # the end point agrees with find_orbit there
     o = find_orbit(Params(1.0, 0.5, 0.05), "backward")
     assert b.log_spectral_radius[-1] == pytest.approx(o.log_spectral_radius, rel=1e-8)
+
+
+def test_loose_integration_is_not_reported_as_converged():
+    """rtol 1e-3 puts the noise floor above any useful residual: the orbit is not
+    converged (and none of its values are reported), however Newton ended."""
+    o = find_orbit(Params(4.0, 0.1, 0.5), "backward", rtol=1e-3)
+    assert not o.converged and "too loose" in o.message
+    d = o.to_dict()
+    assert d["V"] is None and d["X"] is None and d["multipliers"] is None
+    assert d["log_spectral_radius"] is None
+
+
+def test_branch_json_round_trip_keeps_what_is_representable(tmp_path):
+    from swimcore.branches import Branch
+    b = continue_branch(Params(1.0, 0.5, 0.07), "omega", 0.05, "backward")
+    assert np.isnan(b.multipliers[-1, 1])                 # det M underflows there
+    b.save(tmp_path / "b.json")
+    c = Branch.load(tmp_path / "b.json")
+    np.testing.assert_allclose(c.multipliers[-1, 0], b.multipliers[-1, 0])
+    assert np.isnan(c.multipliers[-1, 1])
+    np.testing.assert_array_equal(c.log_multipliers, b.log_multipliers)
+    np.testing.assert_array_equal(c.segments, b.segments)
