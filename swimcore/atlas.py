@@ -394,8 +394,12 @@ BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": fl
 
 
 def basin_tile(task):
-    """Basin shares at each point of a tile: task = (gamma, betas, omegas, settings)."""
-    from .basins import NOT_CONVERGED, OTHER, _follow, stable_attractors
+    """Basin shares at each point of a tile: task = (gamma, betas, omegas, settings).
+    Each initial condition is followed as ``basins.basins`` follows it (captured inside a
+    stable orbit's linear capture region where basins.py has them), serially: one tile
+    per worker process, and numba's parallel layer is not to be entered from several dask
+    threads at once."""
+    from . import basins as B
     gamma, betas, omegas, sd = task
     n = int(sd["basin_grid"])
     th = np.linspace(-math.pi, math.pi, n, endpoint=False)
@@ -404,23 +408,39 @@ def basin_tile(task):
     nb, no = len(betas), len(omegas)
     out = {k: np.zeros((nb, no), dtype=dt) for k, dt in BASIN_VARS.items()}
     t0, c0 = time.perf_counter(), time.process_time()
+    regions = hasattr(B, "_follow_regions") and hasattr(B, "stable_orbits")
+    rtol, atol = sd["rtol"], sd["rtol"] * 1e-2
     for jb in range(nb):
         for io in range(no):
             p = Params(betas[jb], gamma, omegas[io])
-            names, att = stable_attractors(p)
+            if regions:
+                orbits = B.stable_orbits(p)
+                names = list(orbits)
+                att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
+                shapes, radii2 = np.zeros((len(names), 2, 2)), np.zeros(len(names))
+                for i, o in enumerate(orbits.values()):
+                    shapes[i], radii2[i] = B.capture_region(p, o)
+
+                def follow(t, f):
+                    return B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,
+                                             int(sd["max_periods"]), sd["capture"], 1e-9,
+                                             rtol, atol)[0]
+            else:
+                names, att = B.stable_attractors(p)
+
+                def follow(t, f):
+                    return B._follow(t, f, *p.as_tuple(), att, int(sd["max_periods"]),
+                                     sd["capture"], 1e-9, rtol, atol)[0]
             counts = {}
             for t, f in zip(TH, PH):
-                # serial on purpose: one tile per worker process, numba's parallel layer
-                # must not be entered from several dask threads at once
-                lab, _ = _follow(t, f, *p.as_tuple(), att, int(sd["max_periods"]),
-                                 sd["capture"], 1e-9, sd["rtol"], sd["rtol"] * 1e-2)
+                lab = int(follow(t, f))
                 counts[lab] = counts.get(lab, 0) + 1
             total = TH.size
             for i, name in enumerate(names):
                 out[f"share_{name}"][jb, io] = counts.get(i, 0) / total
                 out[f"{name}_stable"][jb, io] = True
-            out["share_other"][jb, io] = counts.get(OTHER, 0) / total
-            out["share_not_converged"][jb, io] = counts.get(NOT_CONVERGED, 0) / total
+            out["share_other"][jb, io] = counts.get(B.OTHER, 0) / total
+            out["share_not_converged"][jb, io] = counts.get(B.NOT_CONVERGED, 0) / total
     out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
                     "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
     return out
