@@ -21,8 +21,9 @@ from .params import Params
 from .shooting import IntegrationError
 
 CENTERS = {"forward": 0.0, "backward": math.pi}
-#: the largest residual accepted as converged, whatever the integration's noise floor:
-#: beyond it the integration (rtol) is too loose for the orbit to mean anything
+#: the largest residual the default tolerance accepts as converged, whatever the
+#: integration's noise floor: beyond it the integration (rtol) is too loose for the orbit
+#: to mean anything (an explicit tol is held to as given)
 MAX_RESIDUAL = 1e-6
 TWO_PI = 2 * math.pi
 
@@ -182,7 +183,8 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=Non
         res, failure = _homotopy(params, start, method, center, integ, homotopy_steps)
     if res is None:
         return _failed(params, branch, start, method, failure)
-    return validate.branch_found(orbit_from_shooting(params, branch, method, res))
+    return validate.branch_found(orbit_from_shooting(
+        params, branch, method, res, MAX_RESIDUAL if tol is None else math.inf))
 
 
 def _homotopy(params, start, method, center, integ, steps):
@@ -211,7 +213,7 @@ def _failed(params, branch, z, method, message):
                  message, np.full((2, 2), np.nan), method)
 
 
-def orbit_from_shooting(params, branch, method, res):
+def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL):
     """Multipliers, means and speed of a shooting result (shooting.ShootingResult).
 
     Full-period shooting (method "periodic"): M, X and the means come from the
@@ -221,8 +223,8 @@ def orbit_from_shooting(params, branch, method, res):
     """
     seg = res.segments
     converged, message = bool(res.converged), res.message
-    if converged and res.residual > MAX_RESIDUAL:
-        converged, message = False, (f"residual {res.residual:.1e} above {MAX_RESIDUAL:g}: "
+    if converged and res.residual > max_residual:
+        converged, message = False, (f"residual {res.residual:.1e} above {max_residual:g}: "
                                      f"the integration is too loose for this orbit "
                                      f"(tighten rtol)")
     lm = seg.log_monodromy()
