@@ -76,7 +76,7 @@ def main(argv=None):
     if args.dask:
         from distributed import Client, LocalCluster
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as c, Client(c):
+                          dashboard_address=":0") as c, Client(c):
             timed(sgrid, scheduler=c.scheduler_address)              # workers' numba cache
             w = [timed(sgrid, scheduler=c.scheduler_address)[0] for _ in range(args.repeats)]
         print(f"{sgrid[0]} x {sgrid[1]} on a LocalCluster of 2 processes: median "
