@@ -20,7 +20,7 @@ import numba
 import numpy as np
 
 from . import validate
-from .integrate import N_VAR, REDUCED, SUCCESS, integrate_level, run
+from .integrate import N_VAR, REDUCED, SUCCESS, integrate_level
 from .orbits import find_orbit
 from .params import Params
 

@@ -1,0 +1,75 @@
+"""Benchmark: start-up times (issue 13).
+
+    python benchmarks/startup.py [--repeats N] [--reproduce] [--compare CHECKOUT]
+
+Each in a fresh process: ``import swimcore`` (warm), a one-orbit script cold (empty
+``NUMBA_CACHE_DIR``: every kernel compiled) and warm (the cache it left), and with
+``--reproduce`` also ``python -m swimcore reproduce --quick`` cold and warm.  With
+``--compare`` the same for another checkout (e.g. a ``git worktree`` of an older commit)
+in the same run, alternating, so that the ratios compare like with like on a shared
+machine.  Warm figures are medians of ``--repeats``.
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ONE_ORBIT = ("import swimcore; o = swimcore.find_orbit(swimcore.Params(10, 1, 10), "
+             "branch='backward'); assert o.converged")
+
+
+def timed(args, env, cwd=None):
+    t0 = time.perf_counter()
+    subprocess.run(args, env=env, cwd=cwd, check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+
+
+def measure(trees, repeats, reproduce):
+    """{measurement: [seconds per tree]}, the trees alternating within each measurement."""
+    out = {}
+    with tempfile.TemporaryDirectory() as root:
+        envs, works = [], []
+        for i, (_, checkout) in enumerate(trees):
+            cache, work = os.path.join(root, f"cache{i}"), os.path.join(root, f"work{i}")
+            os.makedirs(work)
+            envs.append({**os.environ, "NUMBA_CACHE_DIR": cache, "PYTHONPATH": checkout})
+            works.append(work)
+        orbit = [sys.executable, "-c", ONE_ORBIT]
+        out["one orbit, cold"] = [timed(orbit, env) for env in envs]
+        warm = [[] for _ in trees]
+        imp = [[] for _ in trees]
+        for _ in range(repeats):
+            for i, env in enumerate(envs):
+                warm[i].append(timed(orbit, env))
+                imp[i].append(timed([sys.executable, "-c", "import swimcore"], env))
+        out["one orbit, warm"] = [statistics.median(w) for w in warm]
+        out["import swimcore, warm"] = [statistics.median(w) for w in imp]
+        if reproduce:
+            cmd = [sys.executable, "-m", "swimcore", "reproduce", "--quick", "--out", "q"]
+            out["reproduce --quick, cold"] = [timed(cmd, env, w) for env, w in zip(envs, works)]
+            out["reproduce --quick, warm"] = [timed(cmd, env, w) for env, w in zip(envs, works)]
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--reproduce", action="store_true")
+    ap.add_argument("--compare", default=None, help="another checkout to time beside this one")
+    args = ap.parse_args(argv)
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    trees = [("this checkout", here)] + ([("compared", args.compare)] if args.compare else [])
+    results = measure(trees, args.repeats, args.reproduce)
+    print(f"{'':26}" + "".join(f"{name:>16}" for name, _ in trees)
+          + ("        ratio" if args.compare else ""))
+    for k, vals in results.items():
+        ratio = f"   {vals[0] / vals[1]:8.2f}" if args.compare else ""
+        print(f"{k:26}" + "".join(f"{v:14.2f} s" for v in vals) + ratio)
+
+
+if __name__ == "__main__":
+    main()
