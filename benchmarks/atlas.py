@@ -5,8 +5,8 @@
 Times the NB x NO (default 200 x 200) atlas at gamma = 0.1, beta in [0.5, 6], omega in
 [0.5, 20] on all local cores (median of R runs, wall clock, warm numba cache) with the
 converged fractions of both orbits, then the scaling from 1 to 2 local worker processes
-on the scaling grid (default 100 x 100; goal 1.8x), and with --dask the same atlas on a
-dask LocalCluster of 2 processes.  Each run's CPU seconds inside the tiles are printed
+on the scaling grid (default the same grid; goal 1.8x), and with --dask the same atlas on
+a dask LocalCluster of 2 processes.  Each run's CPU seconds inside the tiles are printed
 too: on a machine shared with other work the wall clock follows the load, the ratio of
 CPU seconds to wall seconds shows how much of both cores the run had.
 """
@@ -40,11 +40,12 @@ def timed(grid, workers=None, scheduler=None):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grid", type=int, nargs=2, default=(200, 200))
-    ap.add_argument("--scaling-grid", type=int, nargs=2, default=(100, 100))
+    ap.add_argument("--scaling-grid", type=int, nargs=2, default=None)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--dask", action="store_true", help="also time a LocalCluster")
     args = ap.parse_args(argv)
-    grid, sgrid = tuple(args.grid), tuple(args.scaling_grid)
+    grid = tuple(args.grid)
+    sgrid = tuple(args.scaling_grid) if args.scaling_grid else grid
     print(f"{os.cpu_count()} cores; load average before: {os.getloadavg()[0]:.2f}")
     atlas(**WINDOW, grid=(4, 4), workers=0, progress=False)          # numba cache
     walls = []
