@@ -38,14 +38,15 @@ def measure(trees, repeats, reproduce):
             os.makedirs(work)
             envs.append({**os.environ, "NUMBA_CACHE_DIR": cache, "PYTHONPATH": checkout})
             works.append(work)
+        # run outside any checkout: with -c the current folder comes first on sys.path
         orbit = [sys.executable, "-c", ONE_ORBIT]
-        out["one orbit, cold"] = [timed(orbit, env) for env in envs]
+        out["one orbit, cold"] = [timed(orbit, env, w) for env, w in zip(envs, works)]
         warm = [[] for _ in trees]
         imp = [[] for _ in trees]
         for _ in range(repeats):
             for i, env in enumerate(envs):
-                warm[i].append(timed(orbit, env))
-                imp[i].append(timed([sys.executable, "-c", "import swimcore"], env))
+                warm[i].append(timed(orbit, env, works[i]))
+                imp[i].append(timed([sys.executable, "-c", "import swimcore"], env, works[i]))
         out["one orbit, warm"] = [statistics.median(w) for w in warm]
         out["import swimcore, warm"] = [statistics.median(w) for w in imp]
         if reproduce:

@@ -46,9 +46,11 @@ def _follow_regions(theta0, phi0, beta, gamma, omega, attractors, shapes, radii2
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
     prev0, prev1 = theta0, phi0
     n_regions = shapes.shape[0]
+    zero = 0 * max_periods        # no literal constants as arguments (integrate.derivative)
+    level, n_err, max_steps = REDUCED + zero, 2 + zero, 100000 + zero
     for k in range(1, max_periods + 1):
-        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, REDUCED, 2, rtol,
-                                             atol, 100000, none_t, none_rows)
+        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, level, n_err, rtol,
+                                             atol, max_steps, none_t, none_rows)
         if status != SUCCESS:
             return NOT_CONVERGED, k
         for a in range(attractors.shape[0]):
@@ -154,11 +156,13 @@ def _decreases(points, z0, P, beta, gamma, omega, rtol, atol):
     T = 2 * math.pi / omega
     y = np.zeros(2)
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
+    zero = 0 * points.shape[0]    # no literal constants as arguments (integrate.derivative)
+    level, n_err, max_steps = REDUCED + zero, 2 + zero, 100000 + zero
     for i in range(points.shape[0]):
         e0, e1 = points[i, 0], points[i, 1]
         y[0], y[1] = z0[0] + e0, z0[1] + e1
-        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, REDUCED, 2, rtol,
-                                             atol, 100000, none_t, none_rows)
+        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, level, n_err, rtol,
+                                             atol, max_steps, none_t, none_rows)
         if status != SUCCESS:
             return False
         d0 = (y[0] - z0[0] + math.pi) % (2 * math.pi) - math.pi

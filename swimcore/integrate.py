@@ -54,13 +54,12 @@ STATUS_MESSAGES = {SUCCESS: "integration succeeded",
                    NOT_FINITE: "integration stopped: the solution is not finite"}
 
 
-_F8, _I8 = numba.float64, numba.int64
-_A1, _A2 = numba.float64[::1], numba.float64[:, ::1]
-
-
-# explicit signatures: one specialisation each, however the callers' argument types
-# (literal constants among them) would have specialised them
-@numba.njit((_F8, _A1, _F8, _F8, _F8, _A2, _I8, _I8), cache=True, error_model="numpy")
+# One specialisation of each kernel: numba compiles a callee again for every literal
+# constant a compiled caller passes it (derivative(..., 0, level) and (..., s, level)
+# would be two copies of the right-hand side), so the callers pass variables, e.g.
+# ``level * 0`` rather than 0.  (Explicit signatures would do it too, but they compile,
+# or load, at import: 0.6 s more for every command.)
+@numba.njit(cache=True, error_model="numpy")
 def derivative(t, y, beta, gamma, omega, out, row, level):
     """Right-hand side of the augmented system of ``level`` into out[row] (a row index
     rather than a row view: no array view is created, and reference-counted, per
@@ -109,8 +108,7 @@ def integrate(y0, t0, t1, beta, gamma, omega, variational, rtol, atol, max_steps
                            max_steps, t_samples, samples)
 
 
-@numba.njit((_A1, _F8, _F8, _F8, _F8, _F8, _I8, _I8, _F8, _F8, _I8, _A1, _A2), cache=True,
-            error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, max_steps,
                     t_samples, samples):
     """Integrate the augmented system of ``level`` from t0 to t1 (> t0), the error norm
@@ -127,7 +125,8 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
     K = np.empty((N_STAGES + 1, n))
     tmp = np.empty(n)             # stage input; after the last stage, the new solution
     t = t0
-    derivative(t, y, beta, gamma, omega, K, 0, level)
+    first_row = level * 0                    # not a literal: see derivative
+    derivative(t, y, beta, gamma, omega, K, first_row, level)
     nfev = 1
     # initial step (Hairer-Wanner's heuristic, simplified)
     d0, d1 = 0.0, 0.0

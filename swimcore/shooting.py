@@ -355,11 +355,7 @@ DEFAULT_TOL = 1e-10
 _CONVERGED, _MAX_ITER, _SINGULAR, _STALLED, _FAILED = 0, 1, 2, 3, 4
 
 
-_A1, _A2, _A3 = numba.float64[::1], numba.float64[:, ::1], numba.float64[:, :, ::1]
-
-
-@numba.njit((_A2, _A1, *(numba.float64,) * 5, numba.int64, _A2, _A3, _A1, numba.boolean),
-            cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy")
 def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs, logdets,
                 quad):
     """The flow over every segment into ends, jacs, logdets: the state, the monodromy and
@@ -368,6 +364,7 @@ def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs,
     failing segment, nfev, x, int theta, int phi), the sums nan without ``quad``."""
     K = nodes.shape[0]
     level = QUADRATURES if quad else MONODROMY
+    n_err = N_ERR_MONODROMY + 0 * K          # not literal constants (integrate.derivative)
     y0 = np.zeros(11)
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
     nfev = 0
@@ -377,8 +374,8 @@ def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs,
             y0[i] = 0.0
         y0[0], y0[1], y0[2], y0[5] = nodes[k, 0], nodes[k, 1], 1.0, 1.0
         y, status, _, _, nf = integrate_level(y0, t[k], t[k + 1], beta, gamma, omega, level,
-                                              N_ERR_MONODROMY, rtol, atol, max_steps,
-                                              none_t, none_rows)
+                                              n_err, rtol, atol, max_steps, none_t,
+                                              none_rows)
         if status != SUCCESS:
             return status, k, nfev, x, ith, iph
         nfev += nf
@@ -455,6 +452,7 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
     ends_t, jacs_t, logdets_t = np.empty((K, 2)), np.empty((K, 2, 2)), np.empty(K)
     r, r_t, b = np.empty(2 * K), np.empty(2 * K), np.empty(2 * K)
     has_tol = not math.isnan(tol)
+    always = has_tol or not has_tol         # True, not a literal (integrate.derivative)
     tol_ls = tol if has_tol else 0.0
     nfev = 0
     it = 0
@@ -478,7 +476,7 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
             acc = rtol                                   # confirm at the final tolerance
             st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
                                                   atol * acc / rtol, max_steps, ends, jacs,
-                                                  logdets, True)
+                                                  logdets, always)
             nfev += nf
             if st != SUCCESS:
                 return (_FAILED, st, kf, nodes, ends, jacs, logdets, norm, it, nfev, floor,
@@ -525,7 +523,7 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
                 acc = rtol
                 st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
                                                       atol * acc / rtol, max_steps, ends,
-                                                      jacs, logdets, True)
+                                                      jacs, logdets, always)
                 nfev += nf
                 if st != SUCCESS:
                     return (_FAILED, st, kf, nodes, ends, jacs, logdets, norm, it, nfev,
@@ -544,7 +542,7 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
     if math.isnan(x):      # not converged, the last evaluation a loose one: x at its nodes
         _, _, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
                                             atol * acc / rtol, max_steps, ends_t, jacs_t,
-                                            logdets_t, True)
+                                            logdets_t, always)
         nfev += nf
     return (outcome, SUCCESS, -1, nodes, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
             iph)

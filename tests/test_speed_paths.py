@@ -123,3 +123,19 @@ def test_capture_region_is_inside_the_basin():
                 z = flow_map(p, z, p.period, rtol=1e-11, atol=1e-13).z
             assert abs(math.remainder(z[0] - o.z0[0], 2 * math.pi)) < 1e-8
             assert abs(z[1] - o.z0[1]) < 1e-8
+
+
+def test_one_specialisation_per_kernel():
+    """Orbits, multiple shooting, maps at every level and basins share one compiled copy
+    of each kernel (a literal constant passed by a compiled caller would add one)."""
+    from swimcore import basins as B, integrate
+    p = Params(10.0, 1.0, 10.0)
+    find_orbit(p, "backward")
+    find_orbit(Params(10.0, 0.06, 0.3), "backward")
+    for level in (False, True, MONODROMY, QUADRATURES, SENSITIVITY):
+        run(p, np.array([0.3, 0.1]), 1.0, variational=level)
+    B.basins(p, 4, progress=False)
+    for f in (integrate.integrate_level, integrate.derivative, shooting._flow_nodes,
+              shooting._newton_kernel, shooting.solve_cyclic, B._follow_regions,
+              B._decreases):
+        assert len(f.signatures) <= 1, (f.__name__, f.signatures)   # 0: from the cache
