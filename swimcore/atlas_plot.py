@@ -180,15 +180,15 @@ def regime_map(ds, path=None, curves=None, title=None):
 PAPER_GAMMAS = (0.0, 0.06, 0.1, 1.0)
 
 
-def paper_regime_maps(out_dir, quick=False, workers=None, progress=False):
+def paper_regime_maps(out_dir, grid=(100, 100), workers=None, progress=False):
     """The atlas at gamma = 0, 0.06, 0.1, 1 over beta in [0.5, 6], omega in [0.5, 20] and
     its regime map, as ``atlas.nc``, ``atlas.png`` and ``atlas.pdf`` in out_dir (for
-    ``reproduce``; quick: a 30 x 30 grid, else 100 x 100).  Returns a summary dict."""
+    ``reproduce``, on a ``grid`` of (beta, omega) points).  Returns a summary dict."""
     from pathlib import Path
 
     from .atlas import atlas
     out_dir = Path(out_dir)
-    grid = (30, 30) if quick else (100, 100)
+    grid = tuple(grid)
     ds = atlas(PAPER_GAMMAS, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=grid,
                out=out_dir / "atlas.nc", workers=workers, progress=progress)
     fig, curves = regime_map(ds, out_dir / "atlas.png",

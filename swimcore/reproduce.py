@@ -31,8 +31,8 @@ from .params import Params
 from .simulate import simulate
 from .speed import optimum
 
-SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80},
-            "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25}}
+SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100)},
+            "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30)}}
 
 #: Fig. 4's three settings: (label, fixed params at the start, varied, range)
 FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
@@ -242,6 +242,13 @@ def fig5(out, cfg, data):
     data["fig5"] = res
 
 
+def atlas_maps(out, cfg, data):
+    """The stability atlas and its regime map at gamma = 0, 0.06, 0.1, 1 (atlas_plot.py)."""
+    from .atlas_plot import paper_regime_maps
+    summary = paper_regime_maps(out, grid=cfg["atlas_grid"])
+    data["atlas"] = {k: v for k, v in summary.items() if k != "curves"}
+
+
 def claims(data):
     """The paper's claims, each with the number that decides it."""
     f4, f5, f3 = data["fig4"], data["fig5"], data["fig3"]
@@ -328,6 +335,12 @@ def _report(data, checklist, mode, seconds):
     for o in data["fig2"]["b"]["asymmetric"]:
         lines.append(f"- 2(b) asymmetric: theta_mean = {o['theta_mean']:.6f}, spectral radius "
                      f"{o['spectral_radius']:.4f} ({'stable' if o['stable'] else 'unstable'})")
+    a = data["atlas"]
+    lines += ["", f"Stability atlas (`atlas.png`, `atlas.nc`): gamma = "
+              f"{', '.join(f'{g:g}' for g in a['gammas'])}, beta in [0.5, 6], omega in [0.5, 20], "
+              f"{a['grid'][0]} x {a['grid'][1]} grid per gamma, {a['seconds']:.1f} s; converged: "
+              f"forward {100 * a['forward_converged_fraction']:.2f} %, backward "
+              f"{100 * a['backward_converged_fraction']:.2f} %."]
     b = data["basins"]
     lines += ["", f"Basins (Fig. 2(c), {b['grid'][0]} x {b['grid'][1]} grid, "
               f"{b['seconds']:.1f} s): " + ", ".join(f"{k} {100 * v:.2f} %"
@@ -368,7 +381,8 @@ def _reproduce(out, quick, progress):
     data = {"mode": mode}
     t0 = time.perf_counter()
     steps = [("Fig. 2 (orbits, basins)", fig2), ("Fig. 3 (transition curves)", fig3),
-             ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5)]
+             ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5),
+             ("stability atlas (regime maps)", atlas_maps)]
     bar = tqdm(steps, desc="reproduce", unit="figure", disable=not progress)
     for label, fn in bar:
         bar.set_postfix_str(label)
@@ -384,7 +398,7 @@ def _reproduce(out, quick, progress):
 
 
 FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c",
-           "fig5a", "fig5b", "fig5c")
+           "fig5a", "fig5b", "fig5c", "atlas")
 
 
 VERDICTS = ("supported", "not supported")
