@@ -10,8 +10,6 @@ numba loop (one thread; the issue's yardstick).  The machine may be shared: medi
 several repeats, and the ratios are what to compare.
 """
 import argparse
-import statistics
-import time
 
 import numba
 import numpy as np
@@ -19,6 +17,7 @@ import numpy as np
 from generated.model import rhs
 from swimcore import Params
 from swimcore.basins import basins
+from timing import median_time
 
 
 @numba.njit(cache=False)
@@ -32,15 +31,6 @@ def _bare_rhs(n, beta, gamma, omega):
         ph -= 1e-9 * f[1]
         s += f[0]
     return s
-
-
-def median_time(fn, repeats):
-    times, out = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
 
 
 def main(argv=None):

@@ -7,8 +7,6 @@ cache), of the two-parameter transition curve of Fig. 3(a) from omega = 20 to 1,
 transition values of the three methods for the Fig. 4 settings, and the error of the
 N-harmonic balance of Eq. 4 against shooting as harmonics are added.
 """
-import statistics
-import time
 
 import numpy as np
 
@@ -17,24 +15,16 @@ from swimcore.branches import continue_branch, transition_numeric
 from swimcore.curves import transition_curve
 from swimcore.harmonic import transition_asymptotic, transition_hb
 from swimcore.hbnum import harmonic_balance_orbit
-
-
-def median(fn, repeats=5):
-    times, out = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+from timing import median_time
 
 
 def main():
     continue_branch(Params(0.5, 0.1, 2.0), "beta", 0.6, "backward")            # warm up
-    t, b = median(lambda: continue_branch(Params(0.5, 0.1, 2.0), "beta", 5.0, "backward",
-                                          step_max=0.02, max_points=200))
+    t, b = median_time(lambda: continue_branch(Params(0.5, 0.1, 2.0), "beta", 5.0, "backward",
+                                               step_max=0.02, max_points=200), 5)
     print(f"200-point branch (beta 0.5 -> 5, gamma 0.1, omega 2) with multipliers: "
           f"{t:.3f} s for {len(b)} points ({t / len(b) * 1e3:.2f} ms/point)")
-    t, c = median(lambda: transition_curve(Params(1.0, 0.1, 20.0), "beta", "omega", 1.0,
+    t, c = median_time(lambda: transition_curve(Params(1.0, 0.1, 20.0), "beta", "omega", 1.0,
                                            criticality=False), 3)
     print(f"Fig. 3(a) transition curve, omega 20 -> 1 by pseudo-arclength: {t:.2f} s for "
           f"{len(c.points)} points ({c.stop_reason})")

@@ -12,7 +12,6 @@ start-up times of a one-orbit script.
 """
 import argparse
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -24,18 +23,10 @@ import numpy as np
 from swimcore import Params, find_orbit
 from swimcore import reference as ref
 from swimcore.integrate import N_VAR, derivative, initial_state, integrate, run
+from timing import median_time
 
 CASES = [("Fig. 2(a)", Params(1.1, 1.0, 2.5)), ("Fig. 2(b)", Params(10.0, 1.0, 10.0))]
 RESIDUAL = 1e-10
-
-
-def median_time(fn, repeats):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
 
 
 def residual(p, z):

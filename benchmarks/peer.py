@@ -20,15 +20,14 @@ the ratios, which come from the same run.
 """
 import argparse
 import math
-import statistics
 import sys
-import time
 
 import numpy as np
 
 from swimcore import Params, find_orbit, shooting
 from swimcore import reference as ref
 from swimcore.integrate import FULL, MONODROMY, STATE, initial_state, integrate_level
+from timing import median_time
 
 CASES = [("Fig. 2(a)", Params(1.1, 1.0, 2.5)), ("Fig. 2(b)", Params(10.0, 1.0, 10.0))]
 RTOL, ATOL = 1e-11, 1e-13
@@ -37,15 +36,6 @@ try:
     import numbalsoda
 except ImportError:                        # pragma: no cover - depends on the machine
     numbalsoda = None
-
-
-def median_time(fn, repeats):
-    times, out = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
 
 
 def make_peer():

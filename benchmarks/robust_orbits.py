@@ -13,23 +13,13 @@ Prints the median time of
 """
 import argparse
 import math
-import statistics
-import time
 
 import numpy as np
 
 from swimcore import Params, find_orbit, shooting
 from swimcore.branches import continue_branch
 from swimcore.curves import transition_curve
-
-
-def median_time(fn, repeats):
-    times, out = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+from timing import median_time
 
 
 def main():
