@@ -29,9 +29,6 @@ from . import shooting
 from .orbits import CENTERS, find_orbit, orbit_from_shooting
 from .params import PARAM_INDEX, Params
 
-#: continuation re-places the shooting nodes when a segment grows by more than this
-REFINE_GROWTH = 5 * shooting.GROWTH_TARGET
-
 
 def _check_vary(vary):
     if vary not in PARAM_INDEX:
@@ -66,27 +63,12 @@ class ShootingProblem:
         return shooting.noise_floor(seg, u, **self.integ)
 
     def remesh(self, u, lam, seg):
-        """New nodes where a segment grows by more than REFINE_GROWTH, or where half as
-        many segments would do."""
-        g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
-        needed = max(1, math.ceil(g.sum() / math.log(shooting.GROWTH_TARGET)))
-        if g.max() <= math.log(REFINE_GROWTH) and not (self.mesh.K > 1 and
-                                                        2 * needed <= self.mesh.K):
+        """New nodes as the orbit's growth changes (shooting.remesh)."""
+        new = shooting.remesh(self.at(lam), u, self.kind, seg, **self.integ)
+        if new is None:
             return None
-        p = self.at(lam)
-        try:
-            if needed == 1 and g.max() <= math.log(REFINE_GROWTH):
-                mesh = shooting.SINGLE
-                nodes = np.asarray(u, float).reshape(-1, 2)[:1]
-            else:
-                mesh, nodes = shooting.mesh_for_growth(p, u, self.kind, self.mesh,
-                                                       **self.integ)
-        except shooting.IntegrationError:
-            return None
-        if mesh == self.mesh:
-            return None
-        self.mesh = mesh
-        return nodes.ravel()
+        self.mesh = new[0]
+        return new[1].ravel()
 
     def test_functions(self, u, lam, seg):
         lm = seg.log_monodromy()

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import shooting, validate
-from .branches import REFINE_GROWTH, transition_numeric
+from .branches import transition_numeric
 from .continuation import continuation
 from .integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
@@ -109,20 +109,12 @@ class CurveProblem:
         return pitchfork_coefficient(self.at(u[-1], lam), sp, self.branch)
 
     def remesh(self, u, lam, seg):
-        g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
-        needed = max(1, math.ceil(g.sum() / math.log(shooting.GROWTH_TARGET)))
-        if g.max() <= math.log(REFINE_GROWTH) and not (self.mesh.K > 1
-                                                        and 2 * needed <= self.mesh.K):
+        """New nodes as the orbit's growth changes (shooting.remesh); vary stays last."""
+        new = shooting.remesh(self.at(u[-1], lam), u[:-1], "symmetric", seg, **self.integ)
+        if new is None:
             return None
-        try:
-            mesh, nodes = shooting.mesh_for_growth(self.at(u[-1], lam), u[:-1], "symmetric",
-                                                   self.mesh, **self.integ)
-        except shooting.IntegrationError:
-            return None
-        if mesh == self.mesh:
-            return None
-        self.mesh = mesh
-        return np.append(nodes.ravel(), u[-1])
+        self.mesh = new[0]
+        return np.append(new[1].ravel(), u[-1])
 
     def solve_point(self, u, lam, tol=1e-10, max_iter=20):
         """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""

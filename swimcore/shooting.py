@@ -716,6 +716,29 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
     return new, fine_nodes[keep]
 
 
+#: continuation re-places the shooting nodes when a segment grows by more than this
+REFINE_GROWTH = 5 * GROWTH_TARGET
+
+
+def remesh(params, nodes, kind, seg, rtol=1e-11, atol=1e-13, max_steps=200_000):
+    """A new (mesh, nodes) for a continued point whose evaluation is ``seg``, where a
+    segment grows by more than REFINE_GROWTH or half as many segments would do (one
+    segment: single shooting again); None where the mesh should stay."""
+    mesh = seg.mesh
+    g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
+    needed = max(1, math.ceil(g.sum() / math.log(GROWTH_TARGET)))
+    refine = g.max() > math.log(REFINE_GROWTH)
+    if not refine and not (mesh.K > 1 and 2 * needed <= mesh.K):
+        return None
+    if needed == 1 and not refine:
+        return SINGLE, np.asarray(nodes, float).reshape(-1, 2)[:1]
+    try:
+        new, new_nodes = mesh_for_growth(params, nodes, kind, mesh, rtol, atol, max_steps)
+    except IntegrationError:
+        return None
+    return None if new == mesh else (new, new_nodes)
+
+
 def solve(params, nodes, kind, center, mesh=None, auto=True, tol=None, max_iter=30,
           rtol=1e-11, atol=1e-13, max_steps=200_000, max_remesh=4):
     """Shooting from ``nodes`` on ``mesh`` (by default uniform, K = len(nodes): one node

@@ -11,7 +11,6 @@ import contextlib
 import inspect
 import io
 import math
-import signal
 import sys
 import time
 
@@ -28,6 +27,8 @@ from swimcore.cli import main
 from swimcore.continuation import continuation
 from swimcore.orbits import IntegrationError
 from swimcore.validate import branch_side
+
+from .limits import time_limit
 
 #: per call; a hang (e.g. a NaN that disables a loop bound) fails the test instead
 CALL_LIMIT_S = 20
@@ -58,19 +59,6 @@ BRANCH = maybe(st.sampled_from(["forward", "backward"]), 0.15,
                st.one_of(WILD, st.sampled_from(["sideways", "Forward", "BACKWARD", ""])))
 
 
-@contextlib.contextmanager
-def _time_limit(seconds):
-    def boom(signum, frame):
-        raise TimeoutError(f"a call ran longer than {seconds} s (a hang?)")
-    old = signal.signal(signal.SIGALRM, boom)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
-
-
 def call(fn, *args, names=(), flagged=(), **kwargs):
     """fn(*args, **kwargs) under a time limit: ("ok", result), ("error", message) for a
     ValueError that names one of the arguments, ("flagged", exc) for the documented
@@ -81,7 +69,7 @@ def call(fn, *args, names=(), flagged=(), **kwargs):
     STATS.setdefault(name, [0, 0])[0] += 1
     t0 = time.perf_counter()
     try:
-        with _time_limit(CALL_LIMIT_S):
+        with time_limit(CALL_LIMIT_S):
             return "ok", fn(*args, **kwargs)
     except ValueError as exc:
         STATS["errors"] += 1
@@ -339,7 +327,7 @@ def test_cli(command, a, b, c, d, grid, extra):
                 "--step-max", c]
     STATS["calls"] += 1
     STATS["tests"].add("test_cli")
-    with _time_limit(CALL_LIMIT_S):
+    with time_limit(CALL_LIMIT_S):
         code, out, err = _run_cli(argv)
     assert code in (0, 1, 2), (argv, code, err)
     assert "Traceback" not in err

@@ -4,11 +4,9 @@ import json
 import math
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -20,23 +18,11 @@ from swimcore.basins import NOT_CONVERGED, OTHER, basins
 from swimcore.branches import Branch, continue_branch, switch_branches, transition_numeric
 from swimcore.continuation import continuation
 
+from .limits import time_limit
+
 ROOT = Path(__file__).resolve().parents[1]
 P = Params(10.0, 1.0, 10.0)
 NAN, INF = math.nan, math.inf
-
-
-@contextmanager
-def time_limit(seconds):
-    """Fail (instead of hanging) when the block runs longer than ``seconds``."""
-    def boom(signum, frame):
-        raise TimeoutError(f"still running after {seconds} s")
-    old = signal.signal(signal.SIGALRM, boom)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
 
 
 def one_line_error(match, fn, *args, **kwargs):
