@@ -1,87 +1,664 @@
 """The paper's claims, each decided by a threshold fixed before the results (issue 12),
-and the report that states them with the numbers that decide them."""
+and the report that states them with the numbers that decide them.
+
+Every checkable sentence of the abstract, Sections 3-4 and the conclusions is a row of
+``CLAIMS``: the paper's words and where they are, the threshold and where it comes from
+(the paper's own wording, or one of the ``CONVENTIONS`` below, written down before any
+result was looked at), the region over which it is decided, and a decider that reads the
+numbers computed by the reproduction (``data``: the figure steps of reproduce.py and
+evidence.py) and returns the verdict with the deciding numbers.
+
+Verdicts (``VERDICTS``), over the points of the stated region:
+
+- ``supported``: the criterion holds at every point;
+- ``partly supported``: it holds on part of the region (the part is named);
+- ``not supported``: it fails at every point where it could be decided;
+- ``undecided``: no point could be decided (no converged result, or every value within
+  its numerical error of the threshold).
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
 #: the only verdicts a claim can have
 VERDICTS = ("supported", "partly supported", "not supported", "undecided")
 
+#: conventions fixed before the results were computed, each with its reason
+CONVENTIONS = {
+    "agree": (0.05, "'agrees', 'good/excellent agreement', 'very well predicts', "
+                    "'accurately captures': relative difference at most 5 % at every point of "
+                    "the region (the convention named in issue 12: within 5 % over the whole "
+                    "plotted range)"),
+    "visual": (0.01, "'not visually distinguishable': the two curves differ by at most 1 % of "
+                     "the plotted axis span (a 1.5 pt line on a 3 inch axis is 0.7 % of it)"),
+    "stability_margin": (1e-6, "a spectral radius decides stability only where |rho - 1| > "
+                               "1e-6 (the multipliers' error at the orbit tolerance 1e-10 with "
+                               "monodromy growth up to 1e3 is below 1e-6); closer it is "
+                               "undecided"),
+    "visible_basin": (0.01, "'each has its own basin' (Fig. 2(c)): each basin covers at least "
+                            "1 % of the grid (a region one can see), and at most 1 % of the "
+                            "grid converges to neither"),
+    "nonzero": (1e-8, "'nonzero net propulsion': |V| above 1e-8, a hundred times the "
+                      "integration error of V at rtol 1e-11"),
+    "sensitive": (1.0, "'very sensitive parameter': |d ln Q / d ln gamma| > 1 (elastic "
+                       "response: a relative change of gamma changes Q by more, relatively)"),
+    "about": (0.5, "'up to beta ~ 1.5': the agreement holds up to beta = 1.5 and is first lost "
+                   "between 1.0 and 2.0 (one significant figure: 1.5 +- 0.5)"),
+}
+
+
+def threshold(name):
+    return CONVENTIONS[name][0]
+
+
+@dataclass
+class Claim:
+    id: str
+    where: str          # the place in the paper
+    words: str          # the paper's words
+    threshold: str      # the criterion, and where it comes from
+    region: str         # what the verdict is decided over (and why)
+    decide: object      # data -> (verdict, numbers)
+
+
+CLAIMS = []
+
+
+def claim(id, where, words, threshold, region):
+    def register(fn):
+        CLAIMS.append(Claim(id, where, words, threshold, region, fn))
+        return fn
+    return register
+
+
+def graded(holds, decided=None):
+    """The verdict from the points of a region: where the criterion holds, and where it
+    could be decided at all (module docstring)."""
+    holds = np.asarray(holds, bool).ravel()
+    decided = np.ones_like(holds) if decided is None else np.asarray(decided, bool).ravel()
+    ok = holds & decided
+    if holds.size == 0 or not decided.any():
+        return "undecided"
+    if ok.all():
+        return "supported"
+    if not ok.any():
+        return "not supported"
+    return "partly supported"
+
+
+def intervals(x, mask, name, fmt="{:.4g}"):
+    """The sub-ranges of x (sorted as given) where mask holds, as text."""
+    x, mask = np.asarray(x, float), np.asarray(mask, bool)
+    if not mask.any():
+        return f"nowhere in {name}"
+    parts, start = [], None
+    for i, m in enumerate(mask):
+        if m and start is None:
+            start = i
+        if start is not None and (not m or i == len(mask) - 1):
+            end = i if m else i - 1
+            lo, hi = sorted((x[start], x[end]))
+            parts.append(f"[{fmt.format(lo)}, {fmt.format(hi)}]" if lo != hi
+                         else fmt.format(lo))
+            start = None
+    return f"{name} in " + " U ".join(parts)
+
+
+def rel(a, b):
+    """|a - b| / |b| (NaN where either is NaN)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.abs(a - b) / np.abs(b)
+
+
+def _stability(rho, want_stable):
+    """(holds, decided) for 'stable' (rho < 1) or 'unstable' at the stability margin."""
+    rho = np.asarray([math.nan if r is None else r for r in np.atleast_1d(rho)], float)
+    m = threshold("stability_margin")
+    decided = np.isfinite(rho) & (np.abs(rho - 1) > m) | np.isinf(rho)
+    holds = (rho < 1) if want_stable else (rho > 1)
+    return holds & decided, decided
+
+
+def _pct(x):
+    return f"{100 * x:.2f} %"
+
+
+# ---------------------------------------------------------------- Fig. 2 and the statics
+
+@claim("fig2a_stability", "Sec. 3.1, Fig. 2(a) caption",
+       "In (a), omega = 2.5, gamma = 1, beta = 1.1: red solid forward stable solution; blue "
+       "dashed unstable backward solution.",
+       "spectral radius < 1 (forward) and > 1 (backward) beyond the stability margin "
+       "(paper: |lambda_i| < 1; convention 'stability_margin')",
+       "the two orbits at the printed parameters")
+def _fig2a(data):
+    a = data["fig2"]["a"]
+    h1, d1 = _stability(a["forward"]["spectral_radius"], True)
+    h2, d2 = _stability(a["backward"]["spectral_radius"], False)
+    return graded([h1[0], h2[0]], [d1[0], d2[0]]), (
+        f"rho forward {a['forward']['spectral_radius']:.6g}, backward "
+        f"{a['backward']['spectral_radius']:.6g}")
+
+
+@claim("fig2b_stability", "Sec. 3.1, Fig. 2(b) caption; abstract ('multiplicity of periodic "
+       "solutions')",
+       "In (b), omega = 10, gamma = 1, beta = 10: stable solutions around (0, 0) and (pi, 0), "
+       "and purple dashed asymmetric unstable periodic solutions.",
+       "forward and backward rho < 1, each asymmetric orbit rho > 1, beyond the stability "
+       "margin; at least two asymmetric orbits (convention 'stability_margin')",
+       "the four orbits at the printed parameters")
+def _fig2b(data):
+    b = data["fig2"]["b"]
+    asym = b["asymmetric"]
+    hs, ds = zip(*[_stability(b[k]["spectral_radius"], True) for k in ("forward", "backward")],
+                 *[_stability(o["spectral_radius"], False) for o in asym])
+    holds = [h[0] for h in hs] + [len(asym) >= 2]
+    decided = [d[0] for d in ds] + [True]
+    return graded(holds, decided), (
+        f"rho forward {b['forward']['spectral_radius']:.6g}, backward "
+        f"{b['backward']['spectral_radius']:.6g}; {len(asym)} asymmetric orbits, rho "
+        + ", ".join(f"{o['spectral_radius']:.6g}" for o in asym))
+
+
+@claim("fig2c_basins", "Sec. 3.1, Fig. 2(c)",
+       "Each of the two stable periodic solutions has its own basin of attraction; initial "
+       "conditions converge to either the forward (red) or backward (blue) solution.",
+       "each basin >= 1 % of the grid, at most 1 % of the grid elsewhere (convention "
+       "'visible_basin')",
+       "the basin grid of Fig. 2(c) (window and grid in the choices)")
+def _fig2c(data):
+    fr = data["basins"]["fractions"]
+    t = threshold("visible_basin")
+    rest = sum(v for k, v in fr.items() if k not in ("forward", "backward"))
+    holds = [fr["forward"] >= t, fr["backward"] >= t, rest <= t]
+    return graded(holds), (f"forward {_pct(fr['forward'])}, backward {_pct(fr['backward'])}, "
+                           f"neither {_pct(rest)}; saddles' stable manifolds on the basin "
+                           f"boundary: {_manifold(data)}")
+
+
+def _manifold(data):
+    f = data["basins"].get("manifold_on_boundary_fraction")
+    return "not computed" if f is None else _pct(f)
+
+
+@claim("static_instability", "Sec. 1",
+       "The swimmer's orientation theta = pi is statically unstable (for b = 0, c > 0).",
+       "at beta = 0 the equilibrium (pi, 0) of Eq. 4 has an eigenvalue with positive real "
+       "part, and (0, 0) has none (the statement itself: 'unstable')",
+       "gamma over the grid in the choices (beta = 0)")
+def _static(data):
+    s = data["static"]
+    g = np.array(s["gamma"])
+    back = np.array(s["backward_max_real"])
+    fwd = np.array(s["forward_max_real"])
+    holds = (back > 0) & (fwd < 0)
+    return graded(holds), (f"{intervals(g, holds, 'gamma')}; max Re lambda at (pi, 0): "
+                           f"{back.min():.4g} .. {back.max():.4g}, at (0, 0): "
+                           f"{fwd.min():.4g} .. {fwd.max():.4g}")
+
+
+# ------------------------------------------------------------------------- stability
+
+@claim("forward_always_stable", "Sec. 3.1; Sec. 4",
+       "Unlike the forward motion which is always stable ... In the forward direction, the "
+       "motion is always stable.",
+       "forward rho < 1 beyond the stability margin at every point (convention "
+       "'stability_margin')",
+       "the stability atlas (gamma = 0, 0.06, 0.1, 1; beta in [0.5, 6], omega in [0.5, 20]) "
+       "and every forward branch of Fig. 4 and 5")
+def _forward(data):
+    a = data["atlas"]["forward_radius"]
+    rho = np.array(a["values"], float)
+    branch_rho = np.array(data["forward_branch_radii"], float)
+    h, d = _stability(np.concatenate([rho, branch_rho]), True)
+    bad = len(h) - int(h.sum())
+    return graded(h, d), (
+        f"{len(h)} orbits, {bad} not stable by the margin; largest rho {np.nanmax(rho):.6g} "
+        f"in the atlas (at {a['worst']}), {np.nanmax(branch_rho):.6g} on the branches; "
+        f"{int((~np.isfinite(rho)).sum())} atlas points without a converged orbit")
+
+
+def _pitchforks(data):
+    """Every pitchfork the run computed: on the Fig. 3 boundaries (a criticality per
+    boundary point) and in the Fig. 4 windows."""
+    rows = []
+    for tag in "ab":
+        b = data["fig3"][tag]["boundary"]
+        for w, v, c, e in zip(b["omega"], b["value"], b["criticality_coefficient"],
+                              b["criticality_error"]):
+            rows.append((f"3({tag})", w, v, c, e))
+    for tag, f in data["fig4"].items():
+        for p in f["pitchfork_list"]:
+            rows.append((f"4({tag})", p["value"], p["value"], p["coefficient"],
+                         p["coefficient_error"]))
+    return rows
+
+
+@claim("subcritical_pitchfork", "Sec. 3.1; Fig. 4 caption; Sec. 4; abstract",
+       "In the backward direction the swimmer shows stability transition with subcritical "
+       "pitchfork bifurcation, upon varying a single parameter out of beta, gamma, omega.",
+       "normal-form coefficient c < 0 (subcritical) by more than its error estimate at "
+       "every transition point (the statement itself; c's error from two step sizes)",
+       "every point of the continued Fig. 3 boundaries (both sides of the nose) and every "
+       "pitchfork in the Fig. 4 windows")
+def _subcritical(data):
+    rows = _pitchforks(data)
+    c = np.array([math.nan if r[3] is None else r[3] for r in rows], float)
+    e = np.array([math.nan if r[4] is None else r[4] for r in rows], float)
+    decided = np.isfinite(c) & np.isfinite(e) & (np.abs(c) > e)
+    holds = decided & (c < 0)
+    sup = [(r[0], r[1], r[2]) for r, ok, d in zip(rows, holds, decided) if d and not ok]
+    und = [(r[0], r[1], r[2]) for r, d in zip(rows, decided) if not d]
+    return graded(holds, decided), (
+        f"{int(holds.sum())} of {len(rows)} transition points subcritical, {len(sup)} "
+        f"supercritical{_where(sup)}, {len(und)} undetermined{_where(und)}")
+
+
+def _where(pts, n=3):
+    if not pts:
+        return ""
+    return " (" + "; ".join(f"Fig. {f}: omega {w:.4g}, value {v:.4g}" for f, w, v in pts[:n]) \
+        + (f"; {len(pts) - n} more" if len(pts) > n else "") + ")"
+
+
+@claim("asymmetric_unstable", "Sec. 3.1; Fig. 2(b), Fig. 4 captions",
+       "A pair of asymmetric branches of unstable periodic solutions begins to evolve.",
+       "rho > 1 beyond the stability margin at every point of every asymmetric branch (the "
+       "pitchfork end points, where rho = 1, excluded)",
+       "every asymmetric branch of the Fig. 4 windows and the asymmetric orbits of Fig. 2(b)")
+def _asym_unstable(data):
+    rho = []
+    for f in data["fig4"].values():
+        for br in f["asymmetric"]:
+            rho += list(br["spectral_radius"])[1:-1]
+    rho += [o["spectral_radius"] for o in data["fig2"]["b"]["asymmetric"]]
+    h, d = _stability(rho, False)
+    r = np.array([math.nan if x is None else x for x in rho], float)
+    return graded(h, d), (f"{int(h.sum())} of {len(h)} asymmetric orbits unstable; smallest "
+                          f"rho {np.nanmin(r):.6g}")
+
+
+# ------------------------------------------------------------ bifurcation conditions
+
+def _boundary(data, tag):
+    b = data["fig3"][tag]["boundary"]
+    return {k: np.array(v, float) if k not in ("part", "asymptotic_messages", "hb_messages")
+            else list(v) for k, v in b.items()}
+
+
+@claim("eq20_agrees", "Sec. 3.2.2, Fig. 3; Sec. 4",
+       "Bifurcation condition calculated from the approximate Eq. (20) ... showing excellent "
+       "agreement with the numerical results.",
+       "|Eq. 20 - numeric| / numeric <= 5 % at every point (convention 'agree'); a point where "
+       "Eq. 20 has no root fails",
+       "every point of the continued boundary in both Fig. 3 panels (the plotted window, both "
+       "sides of the nose)")
+def _eq20(data):
+    out, holds = [], []
+    for tag in "ab":
+        b = _boundary(data, tag)
+        r = rel(b["asymptotic"], b["value"])
+        ok = r <= threshold("agree")
+        holds.append(ok)
+        part = np.array([p == "lower" for p in b["part"]])
+        out.append(f"3({tag}): holds at {int(ok.sum())} of {len(ok)} points, "
+                   f"{intervals(b['omega'][part], ok[part], 'lower-boundary omega')}; upper "
+                   f"boundary {int(ok[~part].sum())} of {int((~part).sum())}; largest "
+                   f"difference {_pct(np.nanmax(r))}, {int(np.isnan(r).sum())} points without "
+                   "a root")
+    return graded(np.concatenate(holds)), "; ".join(out)
+
+
+@claim("eq15_indistinguishable", "Sec. 3.2.2, Fig. 3",
+       "We also calculated the exact bifurcation condition from Eq. (15), and its curves are "
+       "not visually distinguishable in Fig. 3.",
+       "|Eq. 15 - Eq. 20| <= 1 % of the plotted axis span at every point (convention "
+       "'visual'); a point where only one of them has a root fails",
+       "every point of the continued boundary in both Fig. 3 panels")
+def _eq15(data):
+    out, holds = [], []
+    for tag in "ab":
+        b = _boundary(data, tag)
+        lo, hi = data["fig3"][tag]["plot_window"]["value"]
+        d = np.abs(b["hb"] - b["asymptotic"]) / (hi - lo)
+        both_nan = np.isnan(b["hb"]) & np.isnan(b["asymptotic"])
+        ok = (d <= threshold("visual")) | both_nan
+        holds.append(ok)
+        out.append(f"3({tag}): {int(ok.sum())} of {len(ok)} points, largest difference "
+                   f"{_pct(np.nanmax(d))} of the axis span, "
+                   f"{intervals(b['omega'], ok, 'omega')}")
+    return graded(np.concatenate(holds)), "; ".join(out)
+
+
+@claim("hb_transitions", "Sec. 3.2, Fig. 4; Sec. 4",
+       "The harmonic balance approach ... very well predicts ... the bifurcation (Eq. 15).",
+       "|Eq. 15 - numeric| / numeric <= 5 % at every pitchfork (convention 'agree')",
+       "every pitchfork of the backward orbit in the Fig. 4 windows")
+def _hb_transitions(data):
+    rows = [(t, p["value"], p.get("hb")) for t, f in data["fig4"].items()
+            for p in f["pitchfork_list"]]
+    r = np.array([rel(h if h is not None else math.nan, v) for _, v, h in rows], float)
+    ok = r <= threshold("agree")
+    return graded(ok), "; ".join(f"4({t}): {v:.6g} vs Eq. 15 "
+                                 f"{'no root' if h is None else f'{h:.6g}'}"
+                                 f" ({'-' if math.isnan(x) else _pct(x)})"
+                                 for (t, v, h), x in zip(rows, r))
+
+
+@claim("hb_symmetric_branch", "Sec. 3.2, Fig. 4; Sec. 4",
+       "The harmonic balance approach together with the small-angle approximation ... very "
+       "well predicts the symmetric ... branches.",
+       "first-harmonic amplitude of theta (Eq. 12 with a0 = 0) within 5 % of the numerical "
+       "orbit's (convention 'agree'; theta_mean = pi holds by symmetry in both)",
+       "the backward symmetric branch at the points in the choices across each Fig. 4 window")
+def _hb_symmetric(data):
+    s = data["hb_symmetric"]
+    out, holds = [], []
+    for tag, v in s.items():
+        r = rel(v["hb_amplitude"], v["numeric_amplitude"])
+        ok = r <= threshold("agree")
+        holds.append(ok)
+        out.append(f"4({tag}): largest difference {_pct(np.nanmax(r))}, "
+                   f"{intervals(v['values'], ok, v['vary'])}")
+    return graded(np.concatenate(holds)), "; ".join(out)
+
+
+@claim("hb_asymmetric_branch", "Sec. 3.2, Fig. 4; Sec. 4",
+       "Solutions of (12) give nice plot of the pitchfork bifurcation (Fig. 4) ... very well "
+       "predicts the ... asymmetric branches.",
+       "|a0 (first harmonic) - a0 (numeric)| <= 5 % of the numerical branch's largest |a0| in "
+       "the window, at each numerical point where a first-harmonic solution exists at the "
+       "same parameter (convention 'agree'); a numerical point without one fails",
+       "every asymmetric branch in the Fig. 4 windows (a0 = theta_mean - pi)")
+def _hb_asymmetric(data):
+    out, holds = [], []
+    for tag, f in data["fig4"].items():
+        hb = f["hb_asymmetric"]
+        x_hb, a_hb = np.array(hb["values"], float), np.abs(np.array(hb["a0"], float))
+        order = np.argsort(x_hb)
+        x_hb, a_hb = x_hb[order], a_hb[order]
+        for br in f["asymmetric"]:
+            x = np.array(br["values"], float)
+            a = np.abs(np.array(br["theta_mean"], float) - math.pi)
+            inside = (x >= x_hb[0]) & (x <= x_hb[-1]) if len(x_hb) else np.zeros(len(x), bool)
+            pred = np.where(inside, np.interp(x, x_hb, a_hb) if len(x_hb) else np.nan, np.nan)
+            err = np.abs(pred - a) / np.nanmax(a)
+            ok = err <= threshold("agree")
+            holds.append(ok)
+            out.append(f"4({tag}) {br['label']}: largest difference {_pct(np.nanmax(err))} of "
+                       f"max |a0| = {np.nanmax(a):.4g}, "
+                       f"{intervals(x, ok, f['vary'])}")
+    return graded(np.concatenate(holds)), "; ".join(out)
+
+
+@claim("small_phi_reduction", "Sec. 3.2",
+       "Small-angle linear approximation in the joint angle phi results in a second-order "
+       "nonlinear equation in theta only, which accurately captures (numerically) the "
+       "dynamic.",
+       "max over the period of |theta (Eq. 8) - theta (Eq. 4)| <= 5 % of theta's amplitude "
+       "(half its peak-to-peak) (convention 'agree'); Eq. 8 solved by N-harmonic balance "
+       "converged in N",
+       "forward and backward orbits at the paper's parameter points (Fig. 2(a), 2(b), the "
+       "Fig. 4 starting points and transitions)")
+def _small_phi(data):
+    s = data["small_phi"]
+    r = np.array([math.nan if v is None else v for v in s["error"]], float)
+    ok = r <= threshold("agree")
+    decided = np.array(s["converged"], bool)
+    return graded(ok, decided), "; ".join(
+        f"{lab}: {'-' if math.isnan(x) else _pct(x)}" for lab, x in zip(s["labels"], r))
+
+
+# -------------------------------------------------------------------------- speeds
+
+def _grid(data):
+    return data["speed_grid"]
+
+
+@claim("backward_faster", "Sec. 3.1 (Fig. 5); Sec. 4; abstract",
+       "The swimmer goes faster in the backward direction compared to forward direction, for "
+       "gamma != 0 ... there exists a faster, backward motion.",
+       "the fastest stable backward orbit over the omega window is faster (|V|) than the "
+       "fastest forward orbit (the statement itself; the swimmer moves on stable orbits)",
+       "the (beta, gamma) grid in the choices, omega in the window there")
+def _faster(data):
+    g = _grid(data)
+    ratio = np.array(g["ratio_stable"], float)
+    decided = np.isfinite(ratio)
+    ok = decided & (ratio > 1)
+    cells = [f"({b:g}, {c:g}): {r:.4f}" for b, c, r in zip(g["beta"], g["gamma"], ratio)]
+    return graded(ok, decided), ("|V_b| / |V_f| at (beta, gamma): " + ", ".join(cells))
+
+
+@claim("faster_amplified", "Sec. 3.1, Fig. 5(b)",
+       "This effect is even amplified for larger beta and gamma, see Fig. 5(b).",
+       "the speed ratio |V_b| / |V_f| (stable optima) grows from each grid point to the next "
+       "larger beta (same gamma) and to the next larger gamma (same beta) (the statement "
+       "itself)",
+       "each neighbouring pair of the (beta, gamma) grid in the choices; Fig. 5(a) vs 5(b)")
+def _amplified(data):
+    g = _grid(data)
+    key = {(b, c): r for b, c, r in zip(g["beta"], g["gamma"], g["ratio_stable"])}
+    betas, gammas = sorted(set(g["beta"])), sorted(set(g["gamma"]))
+    holds, decided, bad = [], [], []
+    for axis, seq, other in (("beta", betas, gammas), ("gamma", gammas, betas)):
+        for o in other:
+            for lo, hi in zip(seq, seq[1:]):
+                k1, k2 = ((lo, o), (hi, o)) if axis == "beta" else ((o, lo), (o, hi))
+                r1, r2 = key[k1], key[k2]
+                d = math.isfinite(r1) and math.isfinite(r2)
+                holds.append(d and r2 > r1)
+                decided.append(d)
+                if d and not r2 > r1:
+                    bad.append(f"{k1} -> {k2}: {r1:.4f} -> {r2:.4f}")
+    f5 = data["fig5"]
+    ra = abs(f5["a"]["optima"]["backward"]["V"] / f5["a"]["optima"]["forward"]["V"])
+    rb = abs(f5["b"]["optima"]["backward"]["V"] / f5["b"]["optima"]["forward"]["V"])
+    holds.append(rb > ra)
+    decided.append(True)
+    return graded(holds, decided), (
+        f"ratio grows on {int(np.sum(holds))} of {len(holds)} pairs; Fig. 5(a) {ra:.4f} -> "
+        f"5(b) {rb:.4f}" + ("; decreases: " + "; ".join(bad[:4]) +
+                            (f"; {len(bad) - 4} more" if len(bad) > 4 else "") if bad else ""))
+
+
+@claim("propulsion_gamma0", "Sec. 3.1; Sec. 4",
+       "There is nonzero net propulsion in the case of gamma = 0.",
+       "|V| > 1e-8 on the forward orbit at gamma = 0 (convention 'nonzero')",
+       "the gamma = 0 forward branch of Fig. 5(a), all its points")
+def _propulsion(data):
+    v = np.abs(np.array(data["fig5"]["a"]["curves"]["forward_gamma0"]["V"], float))
+    ok = v > threshold("nonzero")
+    x = data["fig5"]["a"]["curves"]["forward_gamma0"]["values"]
+    return graded(ok), f"|V| from {v.min():.4g} to {v.max():.4g}; {intervals(x, ok, 'omega')}"
+
+
+@claim("optima", "Sec. 3.1, Fig. 5; abstract",
+       "There exist optimum mean speed V and net displacement X with respect to beta and "
+       "omega.",
+       "|V| over omega and |X| over beta have an interior maximum, converged (the statement "
+       "itself)",
+       "the forward and backward branches (gamma != 0) of Fig. 5(a), (b) (V) and (c) (X) in "
+       "their windows")
+def _optima(data):
+    f5 = data["fig5"]
+    rows = [(t, k, o) for t in "abc" for k, o in f5[t]["optima"].items()
+            if k != "forward_gamma0"]
+    ok = [o["interior"] and o["converged"] for _, _, o in rows]
+    return graded(ok), "; ".join(
+        f"5({t}) {k}: {f5[t]['quantity']} = {o[f5[t]['quantity']]:.6g} at {f5[t]['vary']} = "
+        f"{o['value']:.6g}{'' if o['interior'] else ' (edge)'}" for t, k, o in rows)
+
+
+@claim("optimum_into_stable", "Sec. 3.1; Sec. 4",
+       "The optimum values can be tuned into stable region by setting gamma -> 0 ... The "
+       "parameter gamma can be tuned to obtain the optimum mean speed or displacement in the "
+       "stable region.",
+       "the backward optimum (V over omega at beta = 1, Fig. 3(b)'s setting; X over beta at "
+       "omega = 2) is stable for every gamma of the grid below some gamma_0 > 0, the smallest "
+       "included (the statement itself; rho at the margin)",
+       "the gamma grid in the choices")
+def _into_stable(data):
+    s = data["gamma_optimum"]
+    holds, out = [], []
+    for key in ("V", "X"):
+        v = s[key]
+        st = np.array(v["stable"], bool)
+        g = np.array(v["gamma"], float)
+        prefix = st[0] and (st[:int(np.argmin(st))].all() if not st.all() else True)
+        holds.append(prefix)
+        out.append(f"{key}: optimum stable {intervals(g, st, 'gamma')} (optimum at "
+                   + ", ".join(f"{gi:g}: {xi:.4g}" for gi, xi in zip(g, v["at"])) + ")")
+    out.append(f"Fig. 3(b) boundary at the V optima: {s['V'].get('fig3b_check', 'n/a')}")
+    return graded(holds), "; ".join(out)
+
+
+def _speed_agreement(data, tag, quantity):
+    """(branch, values, |Eq. 27 - numeric| / |numeric|) along Fig. 5(tag)'s branches."""
+    c = data["fig5"][tag]["curves"]
+    return [(key, np.array(c[key]["values"], float), rel(c[key]["eq27"], c[key][quantity]))
+            for key in ("forward", "backward")]
+
+
+@claim("eq27_speed", "Sec. 3.2.3, Fig. 5(a); Sec. 4",
+       "There is good agreement between the analytic approximation and the numeric "
+       "calculation of V as a function of omega in Fig. 5(a) ... very well predicts ... the "
+       "mean speed with respect to the actuation frequency.",
+       "|Eq. 27 - numeric| / |numeric| <= 5 % at every point (convention 'agree')",
+       "the forward and backward branches of Fig. 5(a) over its omega window")
+def _eq27_speed(data):
+    holds, out = [], []
+    for key, x, r in _speed_agreement(data, "a", "V"):
+        ok = r <= threshold("agree")
+        holds.append(ok)
+        out.append(f"{key}: largest difference {_pct(np.nanmax(r))}, {intervals(x, ok, 'omega')}")
+    return graded(np.concatenate(holds)), "; ".join(out)
+
+
+@claim("eq27_optimum", "Sec. 3.2.3, Fig. 5(a)",
+       "... which also qualitatively captures the optimum point with some deviation.",
+       "Eq. 27's |V| has an interior maximum over the window on each branch (the statement "
+       "itself: 'qualitatively'; the deviation of its place is reported, not judged)",
+       "the forward and backward branches of Fig. 5(a)")
+def _eq27_optimum(data):
+    c = data["fig5"]["a"]["curves"]
+    holds, out = [], []
+    for key in ("forward", "backward"):
+        x, v = np.array(c[key]["values"], float), np.abs(np.array(c[key]["eq27"], float))
+        k = int(np.nanargmax(v))
+        interior = 0 < k < len(v) - 1
+        holds.append(interior)
+        num = data["fig5"]["a"]["optima"][key]["value"]
+        out.append(f"{key}: Eq. 27 maximum at omega = {x[k]:.4g}"
+                   f"{'' if interior else ' (edge)'}, numeric {num:.4g} "
+                   f"({_pct(abs(x[k] / num - 1))} apart)")
+    return graded(holds), "; ".join(out)
+
+
+@claim("eq27_displacement", "Sec. 3.2.3, Fig. 5(c)",
+       "A good agreement between approximate and numeric calculation only up to beta ~ 1.5 "
+       "for the backward motion, and larger deviation beyond this range.",
+       "|X (Eq. 27) - X| / |X| <= 5 % for every beta <= 1.5 (convention 'agree'), first "
+       "exceeded between beta = 1.0 and 2.0 (convention 'about')",
+       "the backward branch of Fig. 5(c) over its beta window")
+def _eq27_x(data):
+    c = data["fig5"]["c"]["curves"]["backward"]
+    x = np.array(c["values"], float)
+    xa = np.array(c["eq27"], float) * 2 * math.pi / data["fig5"]["c"]["fixed"]["omega"]
+    r = rel(xa, c["X"])
+    ok = r <= threshold("agree")
+    low = x <= 1.5
+    lost = x[~ok]
+    first = float(lost.min()) if lost.size else math.nan
+    t = threshold("about")
+    holds = list(ok[low]) + [math.isfinite(first) and 1.5 - t <= first <= 1.5 + t]
+    return graded(holds), (f"{intervals(x, ok, 'beta')}; agreement first lost at beta = "
+                           f"{first:.4g}; largest difference for beta <= 1.5: "
+                           f"{_pct(np.nanmax(r[low]))}")
+
+
+@claim("gamma_sensitive", "Sec. 4",
+       "Gamma is a very sensitive parameter in the system.",
+       "|d ln Q / d ln gamma| > 1 (convention 'sensitive') for Q = the transition frequency "
+       "omega_c (Fig. 3(b)'s lower boundary) and Q = |V| of both orbits",
+       "Fig. 3(b)'s lower boundary; |V| over the atlas window between gamma = 0.06 and 0.1")
+def _sensitive(data):
+    s = data["sensitivity"]
+    e_t = np.abs(np.array(s["transition_elasticity"], float))
+    e_v = np.abs(np.array(s["speed_elasticity"], float))
+    t = threshold("sensitive")
+    holds = np.concatenate([e_t > t, e_v > t])
+    decided = np.isfinite(np.concatenate([e_t, e_v]))
+    return graded(holds, decided), (
+        f"transition: |e| {np.nanmin(e_t):.3g} .. {np.nanmax(e_t):.3g}, > 1 at "
+        f"{_pct(np.nanmean(e_t > t))} of the boundary points "
+        f"({intervals(s['transition_omega'], e_t > t, 'omega')}); speed: |e| median "
+        f"{np.nanmedian(e_v):.3g}, > 1 at {_pct(np.nanmean(e_v[np.isfinite(e_v)] > t))} of "
+        f"{int(np.isfinite(e_v).sum())} atlas points")
+
 
 def claims(data):
-    """The paper's claims, each with the number that decides it."""
-    f4, f5, f3 = data["fig4"], data["fig5"], data["fig3"]
-    fwd_radius = max([v["forward_max_radius"] for v in f4.values()]
-                     + [f5[t]["forward_max_radius"] for t in "abc"])
+    """Every claim decided on ``data``: a list of dicts (id, where, words, threshold,
+    region, verdict, evidence)."""
     out = []
-
-    def claim(key, text, ok, evidence):
-        out.append({"id": key, "claim": text, "verdict": "supported" if ok else "not supported",
-                    "evidence": evidence})
-    claim("forward_stable", "The forward orbit is stable throughout.", fwd_radius < 1,
-          f"largest spectral radius on all forward branches computed: {fwd_radius:.4f}")
-    sub = all(v["pitchforks"] == 1 and v["criticality"] == "subcritical" and
-              v["asymmetric_unstable"] for v in f4.values())
-    claim("subcritical_pitchfork",
-          "The backward orbit changes stability through a subcritical pitchfork (Fig. 4).", sub,
-          "; ".join(f"{v['vary']}: {v['pitchforks']} pitchfork at {v['numeric']:.6f}, "
-                    f"{v['criticality']}, asymmetric branches "
-                    f"{'unstable' if v['asymmetric_unstable'] else 'not all unstable'}"
-                    for v in f4.values()))
-    fa = f5["a"]["optima"]
-    faster = abs(fa["backward"]["V"]) > abs(fa["forward"]["V"]) and fa["backward"]["stable"]
-    claim("backward_faster", "For gamma != 0 the backward orbit can be faster than the forward "
-          "one (optimal speeds, Fig. 5(a)).", faster,
-          f"|V| optimum backward {abs(fa['backward']['V']):.6f} at omega = "
-          f"{fa['backward']['value']:.6f} ({'stable' if fa['backward']['stable'] else 'unstable'}"
-          f" there), "
-          f"forward {fa['forward']['V']:.6f} at omega = {fa['forward']['value']:.6f}")
-    g0 = fa["forward_gamma0"]
-    claim("propulsion_gamma0", "There is net propulsion at gamma = 0.", g0["V"] > 1e-6,
-          f"forward speed optimum at gamma = 0: V = {g0['V']:.6f} at omega = {g0['value']:.6f}")
-    opt_ok = all(o["interior"] and o["converged"] for t in "ac"
-                 for k, o in f5[t]["optima"].items() if k != "forward_gamma0")
-    claim("optima", "V (over omega) and X (over beta) have optima.", opt_ok,
-          "; ".join(f"{f5[t]['quantity']} {k}: {o[f5[t]['quantity']]:.6f} at "
-                    f"{f5[t]['vary']} = {o['value']:.6f}{'' if o['interior'] else ' (at the edge)'}"
-                    for t in "ac" for k, o in f5[t]["optima"].items() if k != "forward_gamma0"))
-    worst = max(f3["a"]["max_rel_asymptotic_omega_ge_2"], f3["b"]["max_rel_asymptotic_omega_ge_2"])
-    failed = f3["a"]["asymptotic_failures"] + f3["b"]["asymptotic_failures"]
-    claim("eq20_agrees", "The asymptotic condition Eq. 20 agrees with the numerical transition "
-          "(Fig. 3), here within 3 % for omega >= 2.", worst < 0.03 and not failed,
-          f"largest relative difference for omega >= 2: {100 * worst:.2f} % (over omega in "
-          f"[1, 20]: {100 * max(f3['a']['max_rel_asymptotic_all'], f3['b']['max_rel_asymptotic_all']):.2f} %)"
-          + (f"; {len(failed)} points without a root: {failed[0]}" if failed else ""))
-    sb = f5["small_beta"]
-    err = max(v["rel_error"] for v in sb.values())
-    claim("asymptotic_speed", "The asymptotic mean speed (Eq. 27) agrees with the numerics at "
-          "small beta (beta = 0.1, gamma = 0.01, omega = 5), within 2 %.",
-          err < 0.02 and all(v["converged"] for v in sb.values()),
-          "; ".join(f"{k}: numeric {v['numeric']:.6e}, Eq. 27 {v['asymptotic']:.6e} "
-                    f"({100 * v['rel_error']:.2f} %; with the gamma terms "
-                    f"{100 * v['rel_error_full']:.2f} %)" for k, v in sb.items()))
+    for c in CLAIMS:
+        verdict, evidence = c.decide(data)
+        assert verdict in VERDICTS, verdict
+        out.append({"id": c.id, "where": c.where, "claim": c.words, "threshold": c.threshold,
+                    "region": c.region, "verdict": verdict, "evidence": evidence})
     return out
 
 
+def _cell(text):
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
 def report(data, checklist, mode, seconds):
+    """report.md: the conventions, the claims table (each row with the paper's words, the
+    threshold and its source, the region, the verdict and the deciding numbers), every
+    choice the paper leaves open with its reason, and the numbers behind the figures."""
+    counts = {v: sum(c["verdict"] == v for c in checklist) for v in VERDICTS}
     lines = [f"# Reproduction of Paul, Or & Gendelman ({mode} run, {seconds:.0f} s)", "",
              "Generated by `python -m swimcore reproduce`; every number below is computed "
-             "by this run.", "", "## Claims", "", "| claim | verdict | evidence |", "|---|---|---|"]
-    for c in checklist:
-        lines.append(f"| {c['claim']} | **{c['verdict']}** | {c['evidence']} |")
-    lines += ["", "## Stability transition of the backward orbit (Fig. 4 settings)", "",
-              "| varied | fixed | numeric | first harmonic (Eq. 15) | asymptotic (Eq. 20) | type |",
-              "|---|---|---|---|---|---|"]
-    for v in data["fig4"].values():
+             "by this run. Each claim is decided by a threshold from the paper's own words "
+             "or from a convention fixed before the results (below); a claim that holds on "
+             "part of its region is 'partly supported', with the part.", "",
+             "Verdicts: " + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".", "",
+             "## Conventions", "", "| name | value | meaning and reason |", "|---|---|---|"]
+    lines += [f"| {k} | {v:g} | {_cell(why)} |" for k, (v, why) in CONVENTIONS.items()]
+    lines += ["", "## Claims", "",
+              "| # | claim (paper's words; where) | threshold (source) | region | verdict | "
+              "deciding numbers |", "|---|---|---|---|---|---|"]
+    for i, c in enumerate(checklist, 1):
+        lines.append(f"| {i} `{c['id']}` | {_cell(c['claim'])} ({_cell(c['where'])}) | "
+                     f"{_cell(c['threshold'])} | {_cell(c['region'])} | **{c['verdict']}** | "
+                     f"{_cell(c['evidence'])} |")
+    lines += ["", "## Choices the paper leaves open", "", "| what | choice | reason |",
+              "|---|---|---|"]
+    lines += [f"| {_cell(c['item'])} | {_cell(c['choice'])} | {_cell(c['reason'])} |"
+              for c in data.get("choices", [])]
+    lines += ["", "## Stability transitions of the backward orbit (Fig. 4 windows)", "",
+              "| figure | varied | fixed | numeric | first harmonic (Eq. 15) | asymptotic "
+              "(Eq. 20) | criticality |", "|---|---|---|---|---|---|---|"]
+    for tag, v in data["fig4"].items():
         fixed = ", ".join(f"{k} = {x:g}" for k, x in v["fixed"].items())
-        lines.append(f"| {v['vary']} | {fixed} | {v['numeric']:.8f} | {v['hb']:.8f} | "
-                     f"{v['asymptotic']:.8f} | pitchfork, {v['criticality']} |")
-    lines += ["", "## Optima (Fig. 5)", "", "| figure | branch | quantity | at | value |",
-              "|---|---|---|---|---|"]
+        for p in v["pitchfork_list"]:
+            hb, asy = p.get("hb"), p.get("asymptotic")
+            lines.append(f"| 4({tag}) | {v['vary']} | {fixed} | {p['value']:.8f} | "
+                         f"{'no root' if hb is None else f'{hb:.8f}'} | "
+                         f"{'no root' if asy is None else f'{asy:.8f}'} | "
+                         f"{p['criticality']} |")
+    lines += ["", "## Optima (Fig. 5)", "", "| figure | branch | quantity | at | value | stable |",
+              "|---|---|---|---|---|---|"]
     for t in "abc":
         f = data["fig5"][t]
         for k, o in f["optima"].items():
             lines.append(f"| 5({t}) | {k} | {f['quantity']} | {f['vary']} = {o['value']:.6f} | "
-                         f"{o[f['quantity']]:.6f}{'' if o['interior'] else ' (edge of the range)'} |")
-    lines += ["", "Fig. 5 parameters (not printed in the paper): (a) beta = 1, gamma = 0.06; "
-              "(b) beta = 2, gamma = 0.3; (c) omega = 2, gamma = 0.1; green curves at gamma = 0.",
-              "", "## Fig. 2", ""]
+                         f"{o[f['quantity']]:.6f}{'' if o['interior'] else ' (edge)'} | "
+                         f"{'yes' if o['stable'] else 'no'} |")
+    lines += ["", "## Fig. 2", ""]
     for tag in "ab":
         for k in ("forward", "backward"):
             o = data["fig2"][tag][k]
@@ -101,5 +678,3 @@ def report(data, checklist, mode, seconds):
               f"{b['seconds']:.1f} s): " + ", ".join(f"{k} {100 * v:.2f} %"
                                                     for k, v in b["fractions"].items()), ""]
     return "\n".join(lines) + "\n"
-
-
