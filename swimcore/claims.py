@@ -121,6 +121,15 @@ def _stability(rho, want_stable):
     return holds & decided, decided
 
 
+def _nanmax(x):
+    x = np.asarray(x, float)
+    return float(np.nanmax(x)) if np.isfinite(x).any() else math.nan
+
+
+def _nanmin(x):
+    return -_nanmax(-np.asarray(x, float))
+
+
 def _pct(x):
     return f"{100 * x:.2f} %"
 
@@ -215,8 +224,8 @@ def _forward(data):
     h, d = _stability(np.concatenate([rho, branch_rho]), True)
     bad = len(h) - int(h.sum())
     return graded(h, d), (
-        f"{len(h)} orbits, {bad} not stable by the margin; largest rho {np.nanmax(rho):.6g} "
-        f"in the atlas (at {a['worst']}), {np.nanmax(branch_rho):.6g} on the branches; "
+        f"{len(h)} orbits, {bad} not stable by the margin; largest rho {_nanmax(rho):.6g} "
+        f"in the atlas (at {a['worst']}), {_nanmax(branch_rho):.6g} on the branches; "
         f"{int((~np.isfinite(rho)).sum())} atlas points without a converged orbit")
 
 
@@ -277,7 +286,7 @@ def _asym_unstable(data):
     h, d = _stability(rho, False)
     r = np.array([math.nan if x is None else x for x in rho], float)
     return graded(h, d), (f"{int(h.sum())} of {len(h)} asymmetric orbits unstable; smallest "
-                          f"rho {np.nanmin(r):.6g}")
+                          f"rho {_nanmin(r):.6g}")
 
 
 # ------------------------------------------------------------ bifurcation conditions
@@ -306,7 +315,7 @@ def _eq20(data):
         out.append(f"3({tag}): holds at {int(ok.sum())} of {len(ok)} points, "
                    f"{intervals(b['omega'][part], ok[part], 'lower-boundary omega')}; upper "
                    f"boundary {int(ok[~part].sum())} of {int((~part).sum())}; largest "
-                   f"difference {_pct(np.nanmax(r))}, {int(np.isnan(r).sum())} points without "
+                   f"difference {_pct(_nanmax(r))}, {int(np.isnan(r).sum())} points without "
                    "a root")
     return graded(np.concatenate(holds)), "; ".join(out)
 
@@ -327,7 +336,7 @@ def _eq15(data):
         ok = (d <= threshold("visual")) | both_nan
         holds.append(ok)
         out.append(f"3({tag}): {int(ok.sum())} of {len(ok)} points, largest difference "
-                   f"{_pct(np.nanmax(d))} of the axis span, "
+                   f"{_pct(_nanmax(d))} of the axis span, "
                    f"{intervals(b['omega'], ok, 'omega')}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
@@ -360,7 +369,7 @@ def _hb_symmetric(data):
         r = rel(v["hb_amplitude"], v["numeric_amplitude"])
         ok = r <= threshold("agree")
         holds.append(ok)
-        out.append(f"4({tag}): largest difference {_pct(np.nanmax(r))}, "
+        out.append(f"4({tag}): largest difference {_pct(_nanmax(r))}, "
                    f"{intervals(v['values'], ok, v['vary'])}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
@@ -384,11 +393,11 @@ def _hb_asymmetric(data):
             a = np.abs(np.array(br["theta_mean"], float) - math.pi)
             inside = (x >= x_hb[0]) & (x <= x_hb[-1]) if len(x_hb) else np.zeros(len(x), bool)
             pred = np.where(inside, np.interp(x, x_hb, a_hb) if len(x_hb) else np.nan, np.nan)
-            err = np.abs(pred - a) / np.nanmax(a)
+            err = np.abs(pred - a) / _nanmax(a)
             ok = err <= threshold("agree")
             holds.append(ok)
-            out.append(f"4({tag}) {br['label']}: largest difference {_pct(np.nanmax(err))} of "
-                       f"max |a0| = {np.nanmax(a):.4g}, "
+            out.append(f"4({tag}) {br['label']}: largest difference {_pct(_nanmax(err))} of "
+                       f"max |a0| = {_nanmax(a):.4g}, "
                        f"{intervals(x, ok, f['vary'])}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
@@ -533,7 +542,7 @@ def _eq27_speed(data):
     for key, x, r in _speed_agreement(data, "a", "V"):
         ok = r <= threshold("agree")
         holds.append(ok)
-        out.append(f"{key}: largest difference {_pct(np.nanmax(r))}, {intervals(x, ok, 'omega')}")
+        out.append(f"{key}: largest difference {_pct(_nanmax(r))}, {intervals(x, ok, 'omega')}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
 
@@ -576,7 +585,7 @@ def _eq27_x(data):
     holds = list(ok[low]) + [math.isfinite(first) and 1.5 - t <= first <= 1.5 + t]
     return graded(holds), (f"{intervals(x, ok, 'beta')}; agreement first lost at beta = "
                            f"{first:.4g}; largest difference for beta <= 1.5: "
-                           f"{_pct(np.nanmax(r[low]))}")
+                           f"{_pct(_nanmax(r[low]))}")
 
 
 @claim("gamma_sensitive", "Sec. 4",
@@ -591,12 +600,12 @@ def _sensitive(data):
     t = threshold("sensitive")
     holds = np.concatenate([e_t > t, e_v > t])
     decided = np.isfinite(np.concatenate([e_t, e_v]))
+    ft, fv = e_t[np.isfinite(e_t)], e_v[np.isfinite(e_v)]
     return graded(holds, decided), (
-        f"transition: |e| {np.nanmin(e_t):.3g} .. {np.nanmax(e_t):.3g}, > 1 at "
-        f"{_pct(np.nanmean(e_t > t))} of the boundary points "
-        f"({intervals(s['transition_omega'], e_t > t, 'omega')}); speed: |e| median "
-        f"{np.nanmedian(e_v):.3g}, > 1 at {_pct(np.nanmean(e_v[np.isfinite(e_v)] > t))} of "
-        f"{int(np.isfinite(e_v).sum())} atlas points")
+        f"transition: |e| {_nanmin(ft):.3g} .. {_nanmax(ft):.3g}, > 1 at {int((ft > t).sum())} "
+        f"of {ft.size} boundary points ({intervals(s['transition_omega'], e_t > t, 'omega')}); "
+        f"speed: |e| {_nanmin(fv):.3g} .. {_nanmax(fv):.3g}, > 1 at {int((fv > t).sum())} of "
+        f"{fv.size} atlas points")
 
 
 def claims(data):

@@ -23,6 +23,7 @@ from . import validate
 from .basins import basins
 from .claims import VERDICTS, claims
 from .claims import report as _report
+from .evidence import evidence
 from .branches import continue_branch, switch_branches
 from .curves import transition_curve
 from .continuation import continuation
@@ -281,11 +282,12 @@ def reproduce(out="reproduction", quick=False, progress=True):
 def _reproduce(out, quick, progress):
     mode = "quick" if quick else "full"
     cfg = SETTINGS[mode]
-    data = {"mode": mode}
+    data = {"mode": mode, "choices": []}
     t0 = time.perf_counter()
     steps = [("Fig. 2 (orbits, basins)", fig2), ("Fig. 3 (transition curves)", fig3),
              ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5),
-             ("stability atlas (regime maps)", atlas_maps)]
+             ("stability atlas (regime maps)", atlas_maps),
+             ("evidence for the claims", evidence)]
     bar = tqdm(steps, desc="reproduce", unit="figure", disable=not progress)
     for label, fn in bar:
         bar.set_postfix_str(label)

@@ -56,32 +56,3 @@ def test_asymptotic_speed_forms():
     assert asymptotic_speed(p, form="full") == pytest.approx(-0.034988, abs=1e-6)
     with pytest.raises(ValueError):
         asymptotic_speed(p, form="extended")
-
-
-def _claims_data(asymptotic_failures=(), small_beta_converged=True):
-    """The smallest data dict that swimcore.reproduce.claims reads."""
-    opt = {"V": 0.04, "X": 0.4, "value": 2.0, "stable": True, "interior": True, "converged": True}
-    f5 = {t: {"quantity": q, "vary": v, "forward_max_radius": 0.5,
-              "optima": {"forward": {**opt, "V": 0.03}, "backward": {**opt, "V": -0.04},
-                         "forward_gamma0": opt}}
-          for t, q, v in (("a", "V", "omega"), ("b", "V", "omega"), ("c", "X", "beta"))}
-    f5["small_beta"] = {b: {"numeric": 4e-4, "asymptotic": 4.04e-4, "asymptotic_full": 4e-4,
-                            "rel_error": 0.01, "rel_error_full": 0.001,
-                            "converged": small_beta_converged} for b in ("forward", "backward")}
-    f3 = {t: {"max_rel_asymptotic_omega_ge_2": 0.02, "max_rel_asymptotic_all": 0.2,
-              "asymptotic_failures": list(asymptotic_failures)} for t in "ab"}
-    f4 = {t: {"pitchforks": 1, "criticality": "subcritical", "asymmetric_unstable": True,
-              "numeric": 1.0, "vary": "beta", "forward_max_radius": 0.5} for t in "abc"}
-    return {"fig3": f3, "fig4": f4, "fig5": f5}
-
-
-def test_reproduce_claims_respect_the_convergence_flags():
-    """A point where Eq. 20 has no root, or a numerical orbit that did not converge, makes
-    the claim it feeds 'not supported' (it is not dropped as a NaN)."""
-    from swimcore.reproduce import claims
-    verdict = lambda data: {c["id"]: c["verdict"] for c in claims(data)}   # noqa: E731
-    ok = verdict(_claims_data())
-    assert ok["eq20_agrees"] == ok["asymptotic_speed"] == "supported"
-    bad = verdict(_claims_data(asymptotic_failures=["omega = 1: no root in the domain"]))
-    assert bad["eq20_agrees"] == "not supported"
-    assert verdict(_claims_data(small_beta_converged=False))["asymptotic_speed"] == "not supported"

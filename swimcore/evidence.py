@@ -1,0 +1,254 @@
+"""The numbers that decide the claims no figure computes (claims.py), as one reproduce step.
+
+Each function adds one entry to ``data`` and states its grid or window, with the reason,
+in ``data["choices"]``.  The grids are the same in the quick and the full run (they are
+small), so the verdicts cannot depend on the mode.
+"""
+import math
+
+import numpy as np
+
+from generated.variational import rhs_variational
+
+from .branches import continue_branch
+from .harmonic import hb1_symmetric, transition_asymptotic, transition_hb
+from .hbnum import harmonic_balance_orbit
+from .orbits import find_orbit
+from .params import Params
+from .simulate import simulate
+from .speed import optimum
+
+#: Sec. 1's statics: gamma from near 0 to ten times the paper's largest gamma (1)
+STATIC_GAMMAS = tuple(np.logspace(-3, 1, 9))
+#: the (beta, gamma) grid of the speed ratio: beta doubling across the atlas window,
+#: gamma from below Fig. 4(c)'s 0.06 to Fig. 2's 1; it holds Fig. 5(a) (1, 0.06) and
+#: 5(b) (2, 0.3)
+SPEED_BETAS = (0.5, 1.0, 2.0, 4.0)
+SPEED_GAMMAS = (0.03, 0.06, 0.1, 0.3, 1.0)
+#: the omega window of the speed ratio (that of Fig. 5(a) and (b)) and its step
+SPEED_OMEGA = (30.0, 0.7)
+#: gamma -> 0 (Sec. 4): from 0.005 to past Fig. 4(b)'s transition (0.074 at omega 10)
+OPTIMUM_GAMMAS = (0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.12, 0.15, 0.2)
+#: harmonics of the Eq. 8 solution, and the larger number that shows it converged
+SMALL_PHI_HARMONICS = (16, 24)
+#: points per Fig. 4 window for the symmetric first-harmonic amplitude
+HB_POINTS = 9
+#: one step size for every continuation here (omega and beta), in both run modes
+STEP = 0.25
+
+
+def _choice(data, item, choice, reason):
+    data.setdefault("choices", []).append({"item": item, "choice": choice, "reason": reason})
+
+
+def static_stability(data):
+    """Sec. 1: at beta = 0 Eq. 4 is autonomous; the largest real part of the Jacobian's
+    eigenvalues at (pi, 0) and (0, 0) over STATIC_GAMMAS."""
+    out = {"gamma": list(STATIC_GAMMAS), "backward_max_real": [], "forward_max_real": []}
+    for g in STATIC_GAMMAS:
+        for key, theta in (("backward_max_real", math.pi), ("forward_max_real", 0.0)):
+            r = rhs_variational(0.0, theta, 0.0, 0.0, g, 1.0)
+            J = np.array([[r[4], r[5]], [r[6], r[7]]])
+            out[key].append(float(np.linalg.eigvals(J).real.max()))
+    data["static"] = out
+    _choice(data, "static stability (Sec. 1)", "gamma = 1e-3 .. 10, 9 values (log-spaced), "
+            "beta = 0", "from near gamma = 0 to ten times the paper's largest gamma")
+
+
+def _branch(params, vary, to, branch):
+    return continue_branch(params, vary, to, branch, step_max=STEP, max_points=2000)
+
+
+def _fastest_stable(br, quantity="V"):
+    """|quantity| at the fastest stable orbit of a branch (the refined optimum where it is
+    stable, else the best stable branch point), 0 where no orbit of it is stable (no
+    stable motion), and the refined optimum."""
+    o = optimum(br, quantity)
+    if o["interior"] and o["converged"] and o["stable"]:
+        return abs(o[quantity]), o
+    q = np.abs(getattr(br, quantity))
+    st = np.asarray(br.stable, bool)
+    return (float(q[st].max()) if st.any() else 0.0), o
+
+
+def speed_grid(data):
+    """Sec. 3.1 / Fig. 5(b): |V| of the fastest stable backward orbit over that of the
+    fastest forward one, over SPEED_BETAS x SPEED_GAMMAS."""
+    out = {"beta": [], "gamma": [], "ratio_stable": [], "ratio_all": [],
+           "backward_optimum_stable": []}
+    w0, w1 = SPEED_OMEGA
+    for b in SPEED_BETAS:
+        for g in SPEED_GAMMAS:
+            p = Params(b, g, w0)
+            fwd, _ = _fastest_stable(_branch(p, "omega", w1, "forward"))
+            bwd, o = _fastest_stable(_branch(p, "omega", w1, "backward"))
+            out["beta"].append(b)
+            out["gamma"].append(g)
+            out["ratio_stable"].append(bwd / fwd)
+            out["ratio_all"].append(abs(o["V"]) / fwd)
+            out["backward_optimum_stable"].append(bool(o["stable"]))
+    data["speed_grid"] = out
+    _choice(data, "speed ratio grid (backward faster, amplified)",
+            f"beta in {SPEED_BETAS} x gamma in {SPEED_GAMMAS}, omega from {w0:g} down to {w1:g}",
+            "beta doubling across the atlas window, gamma from below Fig. 4(c)'s to Fig. 2's; "
+            "holds Fig. 5(a) and 5(b)'s settings; the omega window is Fig. 5(a)'s; where no "
+            "backward orbit in the window is stable its stable speed counts as 0")
+
+
+def gamma_optimum(data):
+    """Sec. 4: the backward optimum of V over omega (beta = 1, Fig. 3(b)'s setting) and of
+    X over beta (omega = 2, Fig. 5(c)'s), and whether it is stable, for OPTIMUM_GAMMAS."""
+    out = {}
+    for key, start, vary, to in (("V", lambda g: Params(1.0, g, SPEED_OMEGA[0]), "omega",
+                                  SPEED_OMEGA[1]),
+                                 ("X", lambda g: Params(0.05, g, 2.0), "beta", 6.0)):
+        at, stable = [], []
+        for g in OPTIMUM_GAMMAS:
+            o = optimum(_branch(start(g), vary, to, "backward"), key)
+            at.append(o["value"])
+            stable.append(bool(o["stable"] and o["interior"] and o["converged"]))
+        out[key] = {"gamma": list(OPTIMUM_GAMMAS), "at": at, "stable": stable}
+    curve = data["fig3"]["b"]["boundary"]
+    lower = [(w, v) for w, v, s in zip(curve["omega"], curve["value"], curve["part"])
+             if s == "lower"]
+    if lower:
+        w, v = np.array(sorted(lower)).T
+        gc = np.interp(out["V"]["at"], w, v, left=np.nan, right=np.nan)
+        out["V"]["fig3b_check"] = ", ".join(
+            f"gamma {g:g}: gamma_c(omega*) = {c:.4g} ({'stable' if s else 'unstable'})"
+            for g, c, s in zip(OPTIMUM_GAMMAS, gc, out["V"]["stable"]))
+    data["gamma_optimum"] = out
+    _choice(data, "gamma -> 0 (optimum into the stable region)",
+            f"gamma in {OPTIMUM_GAMMAS}; V over omega in [{SPEED_OMEGA[1]:g}, "
+            f"{SPEED_OMEGA[0]:g}] at beta = 1; X over beta in [0.05, 6] at omega = 2",
+            "from near 0 to past Fig. 4(b)'s transition gamma = 0.074; beta = 1 is Fig. 3(b)'s, "
+            "omega = 2 Fig. 5(c)'s")
+
+
+def _theta_samples(params, z0, m):
+    tr = simulate(params, z0, 1, samples_per_period=m)
+    return tr.theta[:-1] if tr.success else np.full(m, np.nan)
+
+
+def _eq8_theta(sol, m):
+    """theta(t) of an N-harmonic solution at m equally spaced times over one period."""
+    c = sol.coefficients[0]
+    wt = 2 * math.pi * np.arange(m) / m
+    th = np.full(m, c[0])
+    for k in range(1, (len(c) - 1) // 2 + 1):
+        th += c[2 * k - 1] * np.cos(k * wt) + c[2 * k] * np.sin(k * wt)
+    return th
+
+
+def small_phi(data):
+    """Sec. 3.2: theta(t) of Eq. 8 (the small-phi reduction, N-harmonic balance) against
+    theta(t) of the full Eq. 4 orbit, at the paper's parameter points."""
+    points = [("2(a)", Params(1.1, 1.0, 2.5)), ("2(b)", Params(10.0, 1.0, 10.0))]
+    for tag, f in data["fig4"].items():
+        fixed = Params(**{**f["fixed"], f["vary"]: f["window"][0]})
+        points.append((f"4({tag}) start", fixed))
+        points.append((f"4({tag}) transition",
+                       fixed.replace(**{f["vary"]: f["pitchfork_list"][-1]["value"]})))
+    out = {"labels": [], "error": [], "converged": []}
+    m = 256
+    for label, p in points:
+        for branch in ("forward", "backward"):
+            o = find_orbit(p, branch)
+            sols = [harmonic_balance_orbit(p, n, branch, model="eq8")
+                    for n in SMALL_PHI_HARMONICS]
+            th4 = _theta_samples(p, o.z0, m) if o.converged else np.full(m, np.nan)
+            th8, th8_fine = (_eq8_theta(s, m) for s in sols)
+            amp = 0.5 * (th4.max() - th4.min())
+            ok = (o.converged and all(s.converged for s in sols)
+                  and np.max(np.abs(th8 - th8_fine)) < 1e-3 * amp)
+            err = float(np.max(np.abs(th8_fine - th4)) / amp) if ok else None
+            out["labels"].append(f"{label} {branch}")
+            out["error"].append(err)
+            out["converged"].append(bool(ok))
+    data["small_phi"] = out
+    _choice(data, "small-phi reduction (Eq. 8 vs Eq. 4)",
+            f"Fig. 2(a), 2(b), the Fig. 4 starting points and transitions; N = "
+            f"{SMALL_PHI_HARMONICS[1]} harmonics (converged: N = {SMALL_PHI_HARMONICS[0]} "
+            "within 1e-3 of the amplitude), 256 samples",
+            "the parameter points the paper computes on; the Eq. 8 solution's own error is "
+            "far below the 5 % threshold")
+
+
+def hb_symmetric(data):
+    """Sec. 3.2: the first-harmonic amplitude of theta on the symmetric backward orbit,
+    Eq. 12 (a0 = 0) against the numerical orbit's first Fourier coefficient."""
+    out = {}
+    m = 256
+    wt = 2 * math.pi * np.arange(m) / m
+    for tag, f in data["fig4"].items():
+        xs = np.linspace(*f["window"], HB_POINTS)
+        num, hb = [], []
+        for x in xs:
+            p = Params(**{**f["fixed"], f["vary"]: float(x)})
+            o = find_orbit(p, "backward")
+            th = _theta_samples(p, o.z0, m) - math.pi if o.converged else np.full(m, np.nan)
+            num.append(float(2 * abs(np.mean(th * np.exp(-1j * wt)))))
+            (a1, b1), ok = hb1_symmetric(p)
+            hb.append(float(math.hypot(a1, b1)) if ok else math.nan)
+        out[tag] = {"vary": f["vary"], "values": xs.tolist(), "numeric_amplitude": num,
+                    "hb_amplitude": hb}
+    data["hb_symmetric"] = out
+    _choice(data, "symmetric first harmonic (Eq. 12, a0 = 0)",
+            f"{HB_POINTS} equally spaced points across each Fig. 4 window",
+            "both sides of each transition")
+
+
+def transitions(data):
+    """Eq. 15 and Eq. 20 at every pitchfork of the Fig. 4 windows (None: no root)."""
+    for f in data["fig4"].values():
+        for pf in f["pitchfork_list"]:
+            p = Params(**{**f["fixed"], f["vary"]: pf["value"]})
+            for key, fn in (("hb", transition_hb), ("asymptotic", transition_asymptotic)):
+                s = fn(p, f["vary"], pf["value"])
+                pf[key] = s.value if s.converged else None
+
+
+def atlas_evidence(out, data):
+    """The forward spectral radius over the atlas, and the elasticity of |V| in gamma
+    between the atlas's gamma = 0.06 and 0.1 (atlas.nc, read back with xarray)."""
+    import xarray as xr
+    with xr.open_dataset(out / "atlas.nc") as ds:
+        rho = np.exp(ds["forward_log_spectral_radius"].where(ds["forward_converged"]))
+        k = np.unravel_index(int(np.nanargmax(rho.values)), rho.shape)
+        worst = ", ".join(f"{d} = {float(ds[d][i]):.4g}" for d, i in zip(rho.dims, k))
+        data["atlas"]["forward_radius"] = {"values": rho.values.ravel().tolist(),
+                                           "worst": worst}
+        el = []
+        for b in ("forward", "backward"):
+            v = np.abs(ds[f"{b}_V"].where(ds[f"{b}_converged"]))
+            lo, hi = v.sel(gamma=0.06), v.sel(gamma=0.1)
+            el.append((np.log(hi / lo) / math.log(0.1 / 0.06)).values.ravel())
+    return np.concatenate(el)
+
+
+def sensitivity(out, data):
+    """Sec. 4: elasticities in gamma of the transition frequency (Fig. 3(b)'s lower
+    boundary, central differences along the curve) and of |V| (the atlas)."""
+    b = data["fig3"]["b"]["boundary"]
+    pts = sorted((w, g) for w, g, s in zip(b["omega"], b["value"], b["part"]) if s == "lower")
+    w, g = np.log(np.array(pts)).T if pts else (np.array([]), np.array([]))
+    e = (w[2:] - w[:-2]) / (g[2:] - g[:-2]) if len(w) > 2 else np.array([])
+    data["sensitivity"] = {"transition_omega": np.exp(w[1:-1]).tolist(),
+                           "transition_elasticity": e.tolist(),
+                           "speed_elasticity": atlas_evidence(out, data).tolist()}
+    _choice(data, "gamma sensitivity", "d ln omega_c / d ln gamma along Fig. 3(b)'s lower "
+            "boundary; d ln |V| / d ln gamma between the atlas's gamma = 0.06 and 0.1 at every "
+            "(beta, omega)", "the transition and the speed are what the paper computes")
+
+
+def evidence(out, cfg, data):
+    """The reproduce step: every entry above (after the figures and the atlas)."""
+    static_stability(data)
+    transitions(data)
+    data["forward_branch_radii"] = ([f["forward_max_radius"] for f in data["fig4"].values()]
+                                    + [data["fig5"][t]["forward_max_radius"] for t in "abc"])
+    sensitivity(out, data)
+    hb_symmetric(data)
+    small_phi(data)
+    gamma_optimum(data)
+    speed_grid(data)
