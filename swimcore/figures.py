@@ -107,11 +107,13 @@ def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8):
             first = False
 
 
-def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title):
-    """Fig. 4(a)-(c): theta_mean against the parameter, and 4(d)-(f): max |lambda|."""
+def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, log_x=False):
+    """Fig. 4(a)-(c): theta_mean against the parameter, and 4(d)-(f): max |lambda|.  The
+    mirror asymmetric branches have the same multipliers: in (d)-(f) the second is drawn
+    thinner over the first, so both show."""
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(5.2, 6.4), sharex=True)
     _stability_line(ax, sym.values, sym.theta_mean, sym.stable, RED, r"backward, $\bar\theta=\pi$")
-    for br, colour in zip(asym, (GREEN, BLUE)):
+    for br, colour in zip(asym, (GREEN, BLUE) * len(asym)):
         _stability_line(ax, br.values, br.theta_mean, br.stable, colour,
                         f"asymmetric ({br.label[-1]})")
     if forward is not None:
@@ -122,16 +124,19 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title):
         ax.plot(x, th, ":", color="k", lw=1.4, label="harmonic balance" if i == 0 else None)
     ax.set_ylabel(r"$\bar\theta$ [rad]")
     ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))   # hides no curve
     ax.grid(alpha=0.3)
     _stability_line(bx, sym.values, sym.spectral_radius, sym.stable, RED, "backward")
-    for br, colour in zip(asym, (GREEN, BLUE)):
-        _stability_line(bx, br.values, br.spectral_radius, br.stable, colour, br.label)
+    for i, (br, colour) in enumerate(zip(asym, (GREEN, BLUE) * len(asym))):
+        _stability_line(bx, br.values, br.spectral_radius, br.stable, colour, br.label,
+                        lw=2.6 if i % 2 == 0 else 1.2)
     if forward is not None:
         _stability_line(bx, forward.values, forward.spectral_radius, forward.stable, PURPLE,
                         "forward")
     bx.axhline(1.0, color="grey", lw=0.8)
     bx.set_yscale("log")
+    if log_x:
+        bx.set_xscale("log")
     bx.set_xlabel(vary_label)
     bx.set_ylabel(r"max $|\lambda|$")
     bx.grid(alpha=0.3, which="both")

@@ -37,10 +37,12 @@ from .speed import optimum
 SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100)},
             "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30)}}
 
-#: Fig. 4's three settings: (label, fixed params at the start, varied, range)
+#: Fig. 4's three settings: (label, fixed params at the start, varied, window, axis label).
+#: (c) starts at omega = 0.4, below the second pitchfork of the backward orbit (omega ~ 0.579,
+#: where the stable interval of Fig. 4(c) begins), so that the window holds both pitchforks
 FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
         ("b", Params(1.0, 0.02, 10.0), "gamma", (0.02, 0.12), r"$\gamma$"),
-        ("c", Params(1.0, 0.06, 6.0), "omega", (6.0, 20.0), r"$\omega$"))
+        ("c", Params(1.0, 0.06, 0.4), "omega", (0.4, 20.0), r"$\omega$"))
 #: Fig. 5 (the paper does not print its parameters; these show what its text describes)
 FIG5A = Params(1.0, 0.06, 0.7)          # V(omega), omega in [0.7, 30]
 FIG5B = Params(2.0, 0.3, 1.5)           # larger beta and gamma, omega in [1.5, 30]
@@ -121,9 +123,33 @@ def fig3(out, cfg, data):
     data["fig3"] = res
 
 
-def _hb_asymmetric_curves(params, vary, rng, asym_branch, steps):
-    """theta_mean = pi +- a0 of the first-harmonic asymmetric solutions along ``vary``,
-    continued from a point of the shooting branch (its a0 as the guess) in both directions."""
+class _StopWhereClosed:
+    """A continuation problem (delegated to) that also ends where its curve closes: back
+    within ``near`` of its start after having gone ``far`` from it (in Fig. 4(c) the
+    first-harmonic asymmetric solutions join the two pitchforks in one loop, +a0 one way
+    and -a0 back)."""
+
+    def __init__(self, problem, u0, lam0, near, far):
+        self.problem, self.start, self.near, self.far = problem, np.append(u0, lam0), near, far
+        self.left = False
+
+    def __getattr__(self, name):
+        return getattr(self.problem, name)
+
+    def stop(self, u, lam, info):
+        d = float(np.linalg.norm(np.append(u, lam) - self.start))
+        self.left = self.left or d > self.far
+        return "the curve closed (back at its start)" if self.left and d < self.near else None
+
+
+def _hb_asymmetric_curve(params, vary, rng, asym_branch, steps):
+    """The first-harmonic asymmetric solutions (Eq. 12 with Q = 0, theta_mean = pi + a0,
+    Section 3.2) along ``vary``, continued from a point of the shooting branch (its a0 as
+    the guess) both ways until they leave the window ``rng`` or close; through the
+    first-harmonic pitchfork the curve passes onto the mirror solution (-a0), so one
+    curve holds both.  Returns (values, a0, stop): ``stop`` says why each direction ended
+    (at the window, where the curve closed, at the step floor or at validate.MAX_POINTS,
+    never silently)."""
     u = None
     for i in range(len(asym_branch) // 4, len(asym_branch)):
         lam0 = float(asym_branch.values[i])
@@ -136,17 +162,23 @@ def _hb_asymmetric_curves(params, vary, rng, asym_branch, steps):
         if ok:
             break
     else:
-        return []
-    prob = HarmonicBalanceProblem(params, vary, "asymmetric")
-    lam, a0 = [], []
+        return np.zeros(0), np.zeros(0), ("no first-harmonic asymmetric solution near the "
+                                          "shooting branch to start from")
+    h = (rng[1] - rng[0]) / steps
+    lam, a0, stops = [], [], []
     for k, end in enumerate(rng):
-        res = continuation(prob, u, lam0, end, step=0.01, step_max=(rng[1] - rng[0]) / steps,
-                           max_points=4 * steps, bounds=rng)
+        prob = _StopWhereClosed(HarmonicBalanceProblem(params, vary, "asymmetric"), u, lam0,
+                                near=h, far=4 * h)
+        res = continuation(prob, u, lam0, end, step=min(0.01, h), step_max=h,
+                           max_points=validate.MAX_POINTS, bounds=rng)
         pts = res.points[::-1] if k == 0 else res.points[1:]
         lam += [pt.lam for pt in pts]
         a0 += [pt.u[0] for pt in pts]
-    lam, a0 = np.array(lam), np.array(a0)
-    return [(lam, math.pi + a0), (lam, math.pi - a0)]
+        stops.append(f"towards {vary} = {end:g}: {res.stop_reason} at {vary} = "
+                     f"{res.points[-1].lam:.6g}")
+        if res.stop_reason.startswith("the curve closed"):
+            break                                   # the whole loop, from one side
+    return np.array(lam), np.array(a0), "; ".join(stops)
 
 
 def _clearly_stable(branch, margin=1e-9):
@@ -155,34 +187,114 @@ def _clearly_stable(branch, margin=1e-9):
     return np.asarray(branch.stable) & (np.asarray(branch.spectral_radius) < 1 - margin)
 
 
+def _choice(data, item, choice, reason):
+    """Record a choice the paper leaves open (data["choices"], stated in the report)."""
+    data.setdefault("choices", []).append({"item": item, "choice": choice, "reason": reason})
+
+
+def _rejoins(branch):
+    """The value where an asymmetric branch rejoins the symmetric orbit, or None."""
+    return next((sp["value"] for sp in branch.special_points if sp.get("rejoins")), None)
+
+
+def _same_branch(a, b):
+    """Whether two asymmetric branches are one, met from its two ends: each born where the
+    other rejoins the symmetric orbit, on the same side of theta_mean = pi."""
+    ea, eb = _rejoins(a), _rejoins(b)
+    if ea is None or eb is None:
+        return False
+    close = lambda x, y: abs(x - y) <= 1e-6 * max(1.0, abs(x))  # noqa: E731
+    side = lambda br: np.sign(np.median(br.theta_mean) - math.pi)  # noqa: E731
+    return close(a.values[0], eb) and close(b.values[0], ea) and side(a) == side(b)
+
+
+def _pitchforks(sym, window, params, vary):
+    """Every pitchfork of the symmetric backward branch ``sym`` in the window (Fig. 4): its
+    criticality (from switch_branches: the side of the asymmetric orbits against the
+    stable side; and the normal-form coefficient, normal_form.py), Eq. 15 and Eq. 20
+    solved from it, and the asymmetric branches born there.  A pair born at one pitchfork
+    that rejoins at another is the pair born there too: it is kept once, the second copy
+    marked ``duplicate_of``.  Returns (list of pitchforks, list of (label, Branch, entry))."""
+    pfs = [s for s in sym.special_points if s["type"] == "pitchfork"]
+    listed, branches = [], []
+    for pf in pfs:
+        plus, minus, crit = switch_branches(sym, pf, to=window, step=0.01)
+        sol_hb, sol_as = (transition_hb(params, vary, pf["value"]),
+                          transition_asymptotic(params, vary, pf["value"]))
+        labels = []
+        for br in (plus, minus):
+            label = f"{br.label} from {vary} = {pf['value']:.6g}"
+            end = _rejoins(br)
+            dup = next((lab for lab, other, _ in branches if _same_branch(br, other)), None)
+            labels.append(label)
+            branches.append((label, br, {
+                "label": label, "born": pf["value"], "rejoins": end, "stop": br.stop_reason,
+                "duplicate_of": dup, "values": br.values.tolist(),
+                "theta_mean": br.theta_mean.tolist(),
+                "spectral_radius": br.spectral_radius.tolist(), "stable": br.stable.tolist()}))
+        listed.append({"value": pf["value"], "criticality": crit,
+                       "coefficient": pf.get("criticality_coefficient"),
+                       "coefficient_error": pf.get("criticality_coefficient_error"),
+                       "normal_form_criticality": pf.get("normal_form_criticality"),
+                       "stable_side": pf.get("stable_side"),
+                       "hb": sol_hb.value if sol_hb.converged else math.nan,
+                       "hb_message": sol_hb.message,
+                       "asymptotic": sol_as.value if sol_as.converged else math.nan,
+                       "asymptotic_message": sol_as.message, "branches": labels})
+    return listed, branches
+
+
 def fig4(out, cfg, data):
     res = {}
     for tag, params, vary, rng, label in FIG4:
         step_max = (rng[1] - rng[0]) / cfg["steps"]
         sym = continue_branch(params, vary, rng[1], "backward", step_max=step_max)
         fwd = continue_branch(params, vary, rng[1], "forward", step_max=step_max)
-        pfs = [s for s in sym.special_points if s["type"] == "pitchfork"]
-        plus, minus, crit = switch_branches(sym, pfs[0], to=rng, step=0.01)
-        lam = pfs[0]["value"]
-        sol_hb, sol_as = transition_hb(params, vary, lam), transition_asymptotic(params, vary, lam)
-        hb_lam = sol_hb.value if sol_hb.converged else math.nan
-        as_lam = sol_as.value if sol_as.converged else math.nan
+        pf_list, branches = _pitchforks(sym, rng, params, vary)
+        # the transition compared with Eq. 15 and Eq. 20: the first pitchfork where omega
+        # is above 1, the scaling of Section 3.2.2 (gamma << beta << 1 < omega)
+        main = next(p for p in pf_list if (p["value"] if vary == "omega" else params.omega) > 1)
+        drawn = [br for _, br, e in branches if e["duplicate_of"] is None]
+        hb_lam, hb_a0, hb_stop = _hb_asymmetric_curve(params, vary, rng, drawn[0], cfg["steps"])
         hb_sym = (np.array(rng), np.array([math.pi, math.pi]))
-        hb_asym = _hb_asymmetric_curves(params, vary, rng, plus, cfg["steps"])
+        hb_asym = [(hb_lam, math.pi + hb_a0), (hb_lam, math.pi - hb_a0)]
         fixed = ", ".join(f"{k} = {v:g}" for k, v in sym.fixed.items())
-        F.save(F.bifurcation_diagram(sym, (plus, minus), fwd, hb_sym, hb_asym, label,
-                                     f"Fig. 4({tag}) / 4({'def'['abc'.index(tag)]}): {fixed}"),
+        # omega over [0.4, 20] on a log axis: both pitchforks, 0.579 and 12.4, visible
+        F.save(F.bifurcation_diagram(sym, drawn, fwd, hb_sym, hb_asym, label,
+                                     f"Fig. 4({tag}) / 4({'def'['abc'.index(tag)]}): {fixed}",
+                                     log_x=vary == "omega"),
                out, f"fig4{tag}")
-        res[tag] = {"vary": vary, "fixed": sym.fixed, "numeric": lam, "hb": hb_lam,
-                    "hb_converged": sol_hb.converged, "hb_message": sol_hb.message,
-                    "asymptotic_converged": sol_as.converged, "asymptotic_message": sol_as.message,
-                    "asymptotic": as_lam, "pitchforks": len(pfs), "criticality": crit,
-                    # the branch point itself (multiplier +1 to rounding) is not counted
-                    "asymmetric_unstable": bool(not _clearly_stable(plus).any()
-                                                and not _clearly_stable(minus).any()),
+        all_asym = [br for _, br, _ in branches]
+        res[tag] = {"vary": vary, "fixed": sym.fixed, "window": list(rng),
+                    "numeric": main["value"], "hb": main["hb"],
+                    "hb_converged": math.isfinite(main["hb"]), "hb_message": main["hb_message"],
+                    "asymptotic": main["asymptotic"],
+                    "asymptotic_converged": math.isfinite(main["asymptotic"]),
+                    "asymptotic_message": main["asymptotic_message"],
+                    "pitchforks": len(pf_list), "criticality": main["criticality"],
+                    "pitchfork_list": pf_list,
+                    "asymmetric": [e for _, _, e in branches],
+                    # the branch points themselves (multiplier +1 to rounding) are not counted
+                    "asymmetric_unstable": bool(not any(_clearly_stable(b).any()
+                                                        for b in all_asym)),
+                    "hb_asymmetric": {"values": hb_lam.tolist(), "a0": hb_a0.tolist()},
+                    "hb_stop": hb_stop,
                     "forward_max_radius": float(fwd.spectral_radius.max()),
                     "other_special_points": [s["type"] for s in sym.special_points
                                              if s["type"] != "pitchfork"]}
+        _choice(data, f"Fig. 4({tag}) window",
+                f"{vary} in [{rng[0]:g}, {rng[1]:g}], {fixed}",
+                "the fixed values are the caption's; the paper prints no range: this one "
+                "holds every pitchfork of the backward orbit found in it (" + ", ".join(f"{p['value']:.6g}" for p in pf_list) + ")"
+                + (" down to omega = 0.4, below the second pitchfork at omega ~ 0.579"
+                   if tag == "c" else ""))
+    _choice(data, "Fig. 4(c) axis", "omega on a log axis",
+            "the window spans a factor 50 (0.4 to 20); on a linear axis the pitchfork at "
+            "omega ~ 0.579 and the first-harmonic one at 0.43 merge into the axis")
+    _choice(data, "Fig. 4 transition compared with Eq. 15/20",
+            "the first pitchfork at omega > 1 (every pitchfork's Eq. 15/20 values are in "
+            "pitchfork_list)", "the scaling gamma << beta << 1 < omega of Section 3.2.2, "
+            "under which Eq. 20 is derived")
     data["fig4"] = res
 
 
