@@ -143,26 +143,51 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, 
     return fig
 
 
-def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima):
-    """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, asymptotic dashed
-    (each entry of ``asymptotic`` is (x, y, colour) or (x, y, colour, linestyle, label)),
-    vertical black lines at the stability transitions, optima marked."""
+#: Fig. 5's line styles: what each means (one legend, in black, beside the colour legend)
+SPEED_STYLES = {"stable": ("-", "numerical, stable"), "unstable": (":", "numerical, unstable"),
+                "eq27": ("--", "Eq. (27)"), "eq27_full": ("-.", r"Eq. (27) + $\gamma$ terms")}
+
+
+def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima,
+                 log_x=False):
+    """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, Eq. 27 dashed and
+    its gamma-terms variant dash-dot (each entry of ``asymptotic`` is (x, y, colour, style),
+    style a key of SPEED_STYLES), vertical black lines at the stability transitions of the
+    backward orbit, optima marked.  Two legends, outside the axes so that they hide no
+    curve: the colours (branches) and the styles.  The branches are drawn widest first
+    (forward at gamma != 0 under the thinner forward at gamma = 0, which lies close to it),
+    so no curve hides another."""
+    from matplotlib.lines import Line2D
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
-    for br, colour, label in curves:
-        _stability_line(ax, br.values, getattr(br, quantity), br.stable, colour, label,
-                        unstable_ls=":", lw=2)
-    for x, y, colour, *style in asymptotic:     # (x, y, colour[, linestyle, label])
-        ls, label = style if style else ("--", None)
-        ax.plot(x, y, ls, color=colour, lw=1.2, label=label)
+    widths = (3.4, 2.2, 1.3)
+    for (br, colour, label), lw in zip(curves, widths):
+        _stability_line(ax, br.values, getattr(br, quantity), br.stable, colour, None,
+                        unstable_ls=SPEED_STYLES["unstable"][0], lw=lw)
+    for x, y, colour, style in asymptotic:
+        ax.plot(x, y, SPEED_STYLES[style][0], color=colour, lw=1.2, zorder=3)
     for xv in transitions:
         ax.axvline(xv, color="k", lw=0.9)
     for o, colour in optima:
         if o.get("interior"):
-            ax.plot(o["value"], o[quantity], "o", color=colour, ms=5, mfc="none")
+            ax.plot(o["value"], o[quantity], "o", color=colour, ms=7, mfc="none", mew=1.5,
+                    zorder=4)
     ax.axhline(0.0, color="grey", lw=0.6)
+    if log_x:
+        ax.set_xscale("log")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8, loc="best")
     ax.grid(alpha=0.3)
+    colours = ax.legend(handles=[Line2D([], [], color=c, lw=lw, label=label)
+                                 for (_, c, label), lw in zip(curves, widths)],
+                        fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                        title="branch", title_fontsize=7)
+    ax.add_artist(colours)
+    styles = [Line2D([], [], color="k", ls=ls, lw=1.4, label=label)
+              for ls, label in SPEED_STYLES.values()]
+    styles += [Line2D([], [], color="k", lw=0.9, marker="|", ms=10, ls="none",
+                      label="stability transition (backward)"),
+               Line2D([], [], color="k", marker="o", mfc="none", ls="none", label="optimum")]
+    ax.legend(handles=styles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 0.55),
+              title="line style", title_fontsize=7)
     return fig

@@ -43,11 +43,12 @@ SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_
 FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
         ("b", Params(1.0, 0.02, 10.0), "gamma", (0.02, 0.12), r"$\gamma$"),
         ("c", Params(1.0, 0.06, 0.4), "omega", (0.4, 20.0), r"$\omega$"))
-#: Fig. 5 (the paper does not print its parameters; these show what its text describes)
-FIG5A = Params(1.0, 0.06, 0.7)          # V(omega), omega in [0.7, 30]
-FIG5B = Params(2.0, 0.3, 1.5)           # larger beta and gamma, omega in [1.5, 30]
-FIG5C = Params(0.05, 0.1, 2.0)          # X(beta), beta in [0.05, 6]
-
+#: Fig. 5 (the paper does not print its parameters; these show what its text describes):
+#: (start, varied, end of the window, quantity).  (a) starts at omega = 0.4, below the
+#: second pitchfork of the backward orbit (omega ~ 0.579), as Fig. 4(c) at the same beta, gamma
+FIG5 = (("a", Params(1.0, 0.06, 0.4), "omega", 30.0, "V"),
+        ("b", Params(2.0, 0.3, 1.5), "omega", 30.0, "V"),      # larger beta and gamma
+        ("c", Params(0.05, 0.1, 2.0), "beta", 6.0, "X"))
 
 def _orbit_track(params, z0, n=400):
     return simulate(params, z0, 1, samples_per_period=n)
@@ -299,33 +300,35 @@ def fig4(out, cfg, data):
 
 
 def _speed_branches(params, vary, to, steps):
+    """The forward and backward branches at params and the forward one at gamma = 0 (Fig. 5),
+    each with Eq. 27 (as printed) and the whole mean of Eq. 26 (with the gamma terms that
+    Eq. 27 drops) at its points: {key: (Branch, eq27, eq27_full)}, speeds V."""
     step_max = (to - getattr(params, vary)) / steps
     out = {}
     for key, p, branch in (("forward", params, "forward"), ("backward", params, "backward"),
                            ("forward_gamma0", params.replace(gamma=0.0), "forward")):
-        out[key] = continue_branch(p, vary, to, branch, step_max=step_max, max_points=2000)
+        br = continue_branch(p, vary, to, branch, step_max=step_max, max_points=2000)
+        eq27 = [np.array([asymptotic_speed(p.replace(**{vary: x}), branch, form)
+                          for x in br.values]) for form in ("eq27", "full")]
+        out[key] = (br, *eq27)
     return out
 
 
 def fig5(out, cfg, data):
     res = {}
-    for tag, params, vary, to, quantity in (("a", FIG5A, "omega", 30.0, "V"),
-                                            ("b", FIG5B, "omega", 30.0, "V"),
-                                            ("c", FIG5C, "beta", 6.0, "X")):
-        brs = _speed_branches(params, vary, to, cfg["steps"])
+    for tag, params, vary, to, quantity in FIG5:
+        curves = _speed_branches(params, vary, to, cfg["steps"])
+        brs = {k: c[0] for k, c in curves.items()}
         opts = {k: optimum(b, quantity) for k, b in brs.items()}
-        grid = brs["backward"].values
         asym = []
-        # Eq. 27 as printed (dashed); beside it, thin dash-dot, the whole mean of Eq. 26
-        # with the gamma terms that Eq. 27 drops as higher order (docs/derivation.md)
-        for key, colour, branch in (("forward", F.RED, "forward"), ("backward", F.BLUE, "backward")):
-            for form, ls, label in (("eq27", "--", "Eq. (27)"),
-                                    ("full", "-.", r"Eq. (27) + $\gamma$ terms")):
-                vals = np.array([asymptotic_speed(params.replace(**{vary: x}), branch, form)
-                                 for x in grid])
-                if quantity == "X":
-                    vals = vals * 2 * math.pi / params.omega       # X = V T (beta varies)
-                asym.append((grid, vals, colour, ls, label if branch == "backward" else None))
+        # Eq. 27 as printed (dashed); beside it the whole mean of Eq. 26 with the gamma
+        # terms that Eq. 27 drops as higher order (dash-dot; docs/derivation.md)
+        for key, colour in (("forward", F.RED), ("backward", F.BLUE)):
+            br, eq27, full = curves[key]
+            scale = 2 * math.pi / br.values if vary == "omega" else 2 * math.pi / params.omega
+            for vals, style in ((eq27, "eq27"), (full, "eq27_full")):
+                asym.append((br.values, vals * (scale if quantity == "X" else 1.0), colour,
+                             style))
         transitions = [s["value"] for s in brs["backward"].special_points
                        if s["type"] == "pitchfork"]
         fixed = ", ".join(f"{k} = {v:g}" for k, v in brs["backward"].fixed.items())
@@ -337,12 +340,32 @@ def fig5(out, cfg, data):
                               asym, transitions, quantity, xlabel, ylabel,
                               f"Fig. 5({tag}): {fixed}",
                               [(opts["forward"], F.RED), (opts["backward"], F.BLUE),
-                               (opts["forward_gamma0"], F.GREEN)]), out, f"fig5{tag}")
+                               (opts["forward_gamma0"], F.GREEN)],
+                              log_x=tag == "a"), out, f"fig5{tag}")
+        start = getattr(params, vary)
         res[tag] = {"vary": vary, "quantity": quantity, "fixed": brs["backward"].fixed,
-                    "optima": opts, "transitions": transitions,
+                    "window": [start, to], "optima": opts, "transitions": transitions,
+                    "curves": {k: {"values": b.values.tolist(), "V": b.V.tolist(),
+                                   "X": b.X.tolist(), "stable": b.stable.tolist(),
+                                   "spectral_radius": b.spectral_radius.tolist(),
+                                   "eq27": eq27.tolist(), "eq27_full": full.tolist()}
+                               for k, (b, eq27, full) in curves.items()},
                     "max_forward": float(np.max(getattr(brs["forward"], quantity))),
                     "forward_max_radius": float(max(brs["forward"].spectral_radius.max(),
                                                     brs["forward_gamma0"].spectral_radius.max()))}
+        _choice(data, f"Fig. 5({tag}) parameters",
+                f"{vary} in [{start:g}, {to:g}], {fixed}",
+                {"a": "the paper prints none; beta = 1, gamma = 0.06 are Fig. 4(c)'s, and the "
+                      "window starts at omega = 0.4, below the backward orbit's second "
+                      "pitchfork (omega ~ 0.579), so that both transitions are drawn (on a log "
+                      "omega axis: the window spans a factor 75)",
+                 "b": "the paper prints none; 'larger beta and gamma' than (a) (Section 3.1)",
+                 "c": "the paper prints none; omega = 2, gamma = 0.1 are Fig. 4(a)'s, beta from "
+                      "0.05 (the small-beta scaling of Eq. 27) to 6 (past the optimum of X)"}[tag])
+    _choice(data, "Fig. 5 Eq. 27 data", "curves[key]['eq27'] and ['eq27_full'] are speeds V "
+            "(X = V T, T = 2 pi / omega, in the X figure); at gamma = 0 in the data, not drawn",
+            "the paper draws Eq. 27 for the forward (red) and backward (blue) orbits only; at "
+            "gamma = 0 its curve would lie on the red one")
     # the asymptotic speed at small beta (Section 3.2.3)
     small = Params(0.1, 0.01, 5.0)
     res["small_beta"] = {}
@@ -374,7 +397,8 @@ def _parameters():
     return {"fig2": {"a": Params(1.1, 1.0, 2.5).as_dict(), "b": Params(10.0, 1.0, 10.0).as_dict()},
             "fig4": {tag: {"start": p.as_dict(), "vary": vary, "range": list(rng)}
                      for tag, p, vary, rng, _ in FIG4},
-            "fig5": {"a": FIG5A.as_dict(), "b": FIG5B.as_dict(), "c": FIG5C.as_dict()}}
+            "fig5": {tag: {"start": p.as_dict(), "vary": vary, "to": to}
+                     for tag, p, vary, to, _ in FIG5}}
 
 
 def reproduce(out="reproduction", quick=False, progress=True):
