@@ -76,18 +76,72 @@ def basin_map(b, orbit_points, title):
     return fig
 
 
-def transition_curves(x, numeric, asymptotic, hb, xlabel, ylabel, title):
-    """Fig. 3: stability transition of the backward orbit, numeric solid, Eq. 20 dashed."""
-    fig, ax = plt.subplots(figsize=(5.2, 4.0))
-    ax.plot(x, numeric, "-", color=BLUE, lw=2, label="numerical (shooting)")
-    ax.plot(x, asymptotic, "--", color="k", lw=1.5, label="asymptotic, Eq. (20)")
-    if hb is not None:
-        ax.plot(x, hb, ":", color=GREEN, lw=1.8, label="first harmonic, Eq. (15)")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+def _perimeter(x, y, window):
+    """Position of (x, y) on the boundary of the window, counter-clockwise from its
+    lower-left corner, in [0, 4) (each side 1; the point is projected onto the nearest
+    side, distances measured as drawn: log x, linear y)."""
+    (x0, x1), (y0, y1) = window["omega"], window["value"]
+    u, v = math.log(x / x0) / math.log(x1 / x0), (y - y0) / (y1 - y0)
+    d = {0: v, 1: 1 - u, 2: 1 - v, 3: u}                 # distance to each side
+    side = min(d, key=d.get)
+    return {0: u, 1: 1 + v, 2: 3 - u, 3: 4 - v}[side] % 4
+
+
+def stable_polygon(x, y, stable_side, window):
+    """The stable region of Fig. 3 inside ``window``: the boundary curve (x, y), in order,
+    closed along the window's edge by whichever of the two ways round holds the stable
+    side of the curve's first point (``stable_side`` "above" or "below" in y).  Returns the
+    polygon's vertices (N x 2)."""
+    from matplotlib.path import Path
+    (x0, x1), (y0, y1) = window["omega"], window["value"]
+    corners = {0.0: (x0, y0), 1.0: (x1, y0), 2.0: (x1, y1), 3.0: (x0, y1)}
+    s_end, s_start = _perimeter(x[-1], y[-1], window), _perimeter(x[0], y[0], window)
+    curve = np.column_stack([x, y])
+    probe = (x[0] - 1e-3 * (x[0] - x[1]) if len(x) > 1 else x[0],
+             y[0] + (1 if stable_side == "above" else -1) * 1e-3 * (y1 - y0))
+    for sense in (1, -1):           # counter-clockwise, then clockwise, from end to start
+        span = (s_start - s_end) % 4 if sense == 1 else (s_end - s_start) % 4
+        passed = sorted((c for c in corners if 0 < (sense * (c - s_end)) % 4 < span),
+                        key=lambda c: (sense * (c - s_end)) % 4)
+        poly = np.vstack([curve] + [np.array([corners[c]]) for c in passed])
+        if Path(poly).contains_point(probe):
+            return poly
+    raise RuntimeError("neither closure of the boundary holds its stable side")
+
+
+def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, ylabel,
+                       windows, title):
+    """Fig. 3: the boundary of the backward orbit's stable region in the (omega, value)
+    plane, continued through the nose (numeric, solid), the stable region shaded, and at
+    every boundary point Eq. 20 (dashed) and Eq. 15 (dotted) solved from it; on the upper
+    boundary (beyond the nose) those are markers, each the root Newton finds from that
+    point.  One panel per window (the whole boundary; a zoom), omega on a log axis."""
+    from matplotlib.patches import Patch
+    fig, axes = plt.subplots(1, len(windows), figsize=(5.4 * len(windows), 4.2), squeeze=False)
+    upper = part == "upper"
+    for ax, window in zip(axes[0], windows):
+        ax.fill(*stable_polygon(omega, value, stable_side, windows[0]).T, color=BLUE,
+                alpha=0.15, lw=0, label="backward orbit stable")
+        ax.plot(omega, value, "-", color=BLUE, lw=2, label="numerical (shooting)")
+        for ys, ls, marker, colour, name in ((asymptotic, "--", "x", "k", "asymptotic, Eq. (20)"),
+                                             (hb, ":", "+", GREEN, "first harmonic, Eq. (15)")):
+            ax.plot(omega, np.where(upper, np.nan, ys), ls, color=colour, lw=1.6, label=name)
+            if upper.any():
+                ax.plot(omega[upper], ys[upper], marker, color=colour, ms=5, ls="none",
+                        label=f"{name.split(',')[1].strip()} from the upper boundary")
+        for sp in noses:
+            ax.plot(sp["omega"], sp["value"], "o", color="k", mfc="none", ms=8,
+                    label=rf"nose, $\omega$ = {sp['omega']:.4f}")
+        ax.set_xscale("log")
+        ax.set_xlim(*window["omega"])
+        ax.set_ylim(*window["value"])
+        ax.set_xlabel(r"$\omega$")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3, which="both")
+    axes[0, 0].set_title(title, fontsize=10, loc="left")
+    if len(windows) > 1:
+        axes[0, 1].set_title("zoom: the lower boundary and the nose", fontsize=9)
+    axes[0, -1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 

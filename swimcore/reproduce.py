@@ -87,41 +87,138 @@ def fig2(out, cfg, data):
     data["basins"] = {**b.to_dict(), "seconds": elapsed}
 
 
+#: Fig. 3: (tag, start on the lower boundary at omega = 20, varied, window, zoom windows).
+#: The windows hold the whole boundary of the backward orbit's stable region there: in
+#: (a) the lower boundary, the nose (a turning point in omega at omega ~ 0.7275) and the
+#: upper boundary up to beta = 6 (the atlas's range; it rises on, beta 30 at omega 1.69);
+#: in (b) the curve, with its maximum in gamma at omega ~ 2.56, down to omega = 0.4 (no
+#: nose there).  omega from 0.4, as Fig. 4(c) and 5(a); gamma >= 0 (the paper's c >= 0).
+FIG3 = (("a", Params(1.0, 0.1, 20.0), "beta",
+         {"omega": (0.4, 20.0), "value": (0.5, 6.0)}, {"omega": (0.4, 20.0), "value": (0.85, 1.9)}),
+        ("b", Params(1.0, 0.07, 20.0), "gamma",
+         {"omega": (0.4, 20.0), "value": (0.0, 0.13)}, None))
+
+
+def _closed_form_roots(solver, params, vary, omegas, values, window):
+    """Eq. 20 or Eq. 15 (``solver``: transition_asymptotic or transition_hb) solved by Newton
+    for ``vary`` from the numeric value at each boundary point: (roots, statuses,
+    messages).  Every Solution's flag is kept; a root that did not converge, or that
+    converged outside the window (Eq. 20 has spurious zeros as beta -> infinity, where its
+    1/(25 beta) factor vanishes, and mirror roots at beta < 0), is nan and says why."""
+    roots, status, messages = [], [], []
+    lo, hi = window
+    for w, v in zip(omegas, values):
+        sol = solver(params.replace(omega=float(w)), vary, float(v))
+        if sol.converged and not lo <= sol.value <= hi:
+            roots.append(math.nan)
+            status.append("outside_window")
+            messages.append(f"converged to {vary} = {sol.value:.6g}, outside the window "
+                            f"[{lo:g}, {hi:g}]")
+        else:
+            roots.append(sol.value if sol.converged else math.nan)
+            status.append(sol.status)
+            messages.append(sol.message)
+    return roots, status, messages
+
+
 def fig3(out, cfg, data):
-    omegas = np.linspace(1.0, 20.0, cfg["curve_points"])
     res = {}
-    for tag, params, vary, label in (("a", Params(1.0, 0.1, 1.0), "beta", r"$\beta$"),
-                                     ("b", Params(1.0, 0.07, 1.0), "gamma", r"$\gamma$")):
-        # the curve continued from omega = 20 down to 1 (single-valued there: the nose of
-        # the stable region lies below omega = 1), read off at the plotted omegas
-        curve = transition_curve(params.replace(omega=float(omegas[-1])), vary, "omega",
-                                 float(omegas[0]), criticality=False)
-        w = omegas
-        lam = np.array([(curve.values_at(float(wi)) or [math.nan])[0] for wi in omegas])
-        ok = np.isfinite(lam)
-        # every Solution's flag is kept: a value that did not converge is nan and counted
-        sol_as = [transition_asymptotic(params.replace(omega=wi), vary, li)
-                  if math.isfinite(li) else None for wi, li in zip(w, lam)]
-        sol_hb = [transition_hb(params.replace(omega=wi), vary, li)
-                  if math.isfinite(li) else None for wi, li in zip(w, lam)]
-        asym = np.array([r.value if r is not None and r.converged else math.nan for r in sol_as])
-        hb = np.array([r.value if r is not None and r.converged else math.nan for r in sol_hb])
+    for tag, start, vary, window, zoom in FIG3:
+        (w_lo, w_hi), value_range = window["omega"], window["value"]
+        # the boundary continued from omega = 20 through the nose (a turning point in
+        # omega, curves.py) until it leaves the window; steps so that quick and full draw
+        # the same curve, finer or coarser
+        margin = 0.1 * (value_range[1] - value_range[0])      # to run past the window's edge
+        curve = transition_curve(start, vary, "omega", w_lo,
+                                 vary_range=(value_range[0] - margin, value_range[1] + margin),
+                                 step_max=(w_hi - w_lo) / cfg["curve_points"])
+        omega, value = curve.arrays()
+        noses = [{**sp, "value": sp[vary]} for sp in curve.special_points
+                 if sp["type"] == "turning point" and sp["in"] == "omega"]
+        part = ["lower" if not noses or i <= noses[0]["index"] - 1 else "upper"
+                for i in range(len(omega))]
+        asym, asym_status, asym_msg = _closed_form_roots(transition_asymptotic, start, vary,
+                                                         omega, value, value_range)
+        hb, hb_status, hb_msg = _closed_form_roots(transition_hb, start, vary, omega, value,
+                                                   value_range)
+        stable_side = _stable_side(start, vary, float(value[0]))
         other = "gamma = 0.1" if vary == "beta" else "beta = 1"
-        F.save(F.transition_curves(w, lam, asym, hb, r"$\omega$", label,
-                                   f"Fig. 3({tag}): transition of the backward orbit, {other}"),
-               out, f"fig3{tag}")
-        rel = np.abs(asym - lam) / lam
-        rel_hb = np.abs(hb - lam) / lam
-        res[tag] = {"vary": vary, "omega": w.tolist(), "numeric": lam.tolist(),
-                    "asymptotic": asym.tolist(), "hb": hb.tolist(), "converged": bool(ok.all()),
-                    "asymptotic_failures": [f"omega = {wi:g}: {r.message}" for wi, r in
-                                            zip(w, sol_as) if r is not None and not r.converged],
-                    "hb_failures": [f"omega = {wi:g}: {r.message}" for wi, r in
-                                    zip(w, sol_hb) if r is not None and not r.converged],
+        label = r"$\beta$" if vary == "beta" else r"$\gamma$"
+        F.save(F.stability_boundary(omega, value, np.array(asym), np.array(hb),
+                                    np.array(part), noses, stable_side, label,
+                                    [window] + ([zoom] if zoom else []),
+                                    f"Fig. 3({tag}): stability boundary of the backward "
+                                    f"orbit, {other}"), out, f"fig3{tag}")
+        # the lower boundary at the plotted omegas of the earlier figure (the old claim)
+        w = np.linspace(1.0, 20.0, cfg["curve_points"])
+        lam = np.array([min(curve.values_at(float(wi)) or [math.nan]) for wi in w])
+        lower = [(transition_asymptotic(start.replace(omega=wi), vary, li),
+                  transition_hb(start.replace(omega=wi), vary, li)) for wi, li in zip(w, lam)]
+        asym_w = np.array([a.value if a.converged else math.nan for a, _ in lower])
+        hb_w = np.array([h.value if h.converged else math.nan for _, h in lower])
+        rel, rel_hb = np.abs(asym_w - lam) / lam, np.abs(hb_w - lam) / lam
+        res[tag] = {"vary": vary, "fixed": curve.fixed,
+                    "boundary": {"omega": omega.tolist(), "value": value.tolist(),
+                                 "asymptotic": asym, "hb": hb,
+                                 "asymptotic_status": asym_status, "hb_status": hb_status,
+                                 "asymptotic_messages": asym_msg, "hb_messages": hb_msg,
+                                 "part": part,
+                                 "criticality_coefficient": [pt["criticality_coefficient"]
+                                                             for pt in curve.points],
+                                 "criticality_error": [pt["criticality_coefficient_error"]
+                                                       for pt in curve.points]},
+                    "turning_points": [{"omega": sp["omega"], "value": sp[vary], "in": sp["in"]}
+                                       for sp in curve.special_points
+                                       if sp["type"] == "turning point"],
+                    "special_points": [{k: v for k, v in sp.items() if k != "z0"}
+                                       for sp in curve.special_points],
+                    "stop_reason": curve.stop_reason, "stable_side": stable_side,
+                    "plot_window": {"omega": list(window["omega"]),
+                                    "value": list(window["value"])},
+                    "omega": w.tolist(), "numeric": lam.tolist(), "asymptotic": asym_w.tolist(),
+                    "hb": hb_w.tolist(), "converged": bool(np.isfinite(lam).all()),
+                    "asymptotic_failures": [f"omega = {wi:g}: {a.message}" for wi, (a, _) in
+                                            zip(w, lower) if not a.converged],
+                    "hb_failures": [f"omega = {wi:g}: {h.message}" for wi, (_, h) in
+                                    zip(w, lower) if not h.converged],
                     "max_rel_asymptotic_omega_ge_2": float(np.nanmax(rel[w >= 2])),
                     "max_rel_asymptotic_all": float(np.nanmax(rel)),
                     "max_rel_hb_all": float(np.nanmax(rel_hb))}
+        _choice(data, f"Fig. 3({tag}) window",
+                f"omega in [{w_lo:g}, {w_hi:g}] (log axis), {vary} in "
+                f"[{value_range[0]:g}, {value_range[1]:g}]"
+                + (f"; zoom {vary} in [{zoom['value'][0]:g}, {zoom['value'][1]:g}]" if zoom else ""),
+                "the whole boundary of the stable region in the atlas's range: "
+                + ("the lower boundary, the nose at omega ~ 0.7275 and the upper boundary "
+                   "until it leaves beta = 6 (the atlas's largest beta; it rises on to beta "
+                   "30 at omega ~ 1.69); the zoom shows the lower boundary, where Eq. 20 and "
+                   "Eq. 15 apply" if tag == "a" else
+                   "gamma >= 0 (the paper's c >= 0), omega from 0.4 (as Fig. 4(c), 5(a)); the "
+                   "curve has a maximum in gamma at omega ~ 2.56 and no nose in the window"))
+    _choice(data, "Fig. 3 closed forms on the boundary",
+            "Eq. 20 and Eq. 15 solved by Newton for the varied parameter from the numeric "
+            "value at every boundary point; nan where Newton fails, finds no root in the "
+            "closed form's domain, or converges outside the window (status per point)",
+            "one value per boundary point, nose and upper boundary included; Eq. 20 has "
+            "spurious zeros as beta -> infinity (its 1/(25 beta) factor) and mirror roots at "
+            "beta < 0, which are not transitions")
+    _choice(data, "Fig. 3 step", f"curve step at most (20 - 0.4) / {cfg['curve_points']} "
+            "in arclength", "curve_points of the run's settings: quick and full draw the "
+            "same curve, coarser or finer")
     data["fig3"] = res
+
+
+def _stable_side(params, vary, value, rel=0.05):
+    """Which side of the boundary point (params with ``vary`` = value) the backward orbit
+    is stable on: "above" or "below" in ``vary`` (find_orbit at value (1 -+ rel))."""
+    side = {}
+    for name, v in (("above", value * (1 + rel)), ("below", value * (1 - rel))):
+        o = find_orbit(params.replace(**{vary: v}), "backward")
+        side[name] = bool(o.converged and o.stable)
+    if side["above"] == side["below"]:
+        raise RuntimeError(f"the backward orbit is {'stable' if side['above'] else 'unstable'} "
+                           f"on both sides of {vary} = {value:g} at {params}")
+    return "above" if side["above"] else "below"
 
 
 class _StopWhereClosed:
