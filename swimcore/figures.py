@@ -48,31 +48,64 @@ def orbit_plane(trajectories, title):
     return fig
 
 
-def basin_map(b, orbit_points, title):
-    """Fig. 2(c): the grid coloured by attractor (forward red, backward blue)."""
+def _wrapped(theta, phi, lo):
+    """(theta, phi) with theta wrapped into [lo, lo + 2 pi) and nan where the wrap jumps,
+    so that a line drawn through them does not cross the window."""
+    th = (np.asarray(theta) - lo) % (2 * math.pi) + lo
+    ph = np.asarray(phi, float)
+    jumps = np.nonzero(np.abs(np.diff(th)) > math.pi)[0] + 1
+    return np.insert(th, jumps, np.nan), np.insert(ph, jumps, np.nan)
+
+
+def basin_map(b, attractors, saddles, manifolds, title):
+    """Fig. 2(c): the grid of initial conditions coloured by the attractor it converges to
+    (forward red, backward blue, as the caption), with a key; the attractors (z(0), filled
+    circles, and one period of each, solid) and the saddle orbits (z(0), crosses, one
+    period dashed) with their stable manifolds (black), the basin boundaries.
+
+    attractors: list of (name, z0, Trajectory); saddles: list of (z0, Trajectory);
+    manifolds: list of (N, 2) arrays of (theta, phi)."""
     from matplotlib.colors import ListedColormap
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
     colours = {"forward": RED, "backward": BLUE}
     img = np.full(b.labels.shape, np.nan)
     cmap_list = []
     for i, name in enumerate(b.attractor_names):
         img[b.labels == i] = i
         cmap_list.append(colours.get(name, "grey"))
-    fig, ax = plt.subplots(figsize=(5.2, 4.2))
-    ax.imshow(img, origin="lower", aspect="auto", interpolation="nearest",
-              extent=(b.theta[0], b.theta[-1], b.phi[0], b.phi[-1]),
+    fig, ax = plt.subplots(figsize=(5.4, 4.4))
+    extent = (b.theta[0], b.theta[-1], b.phi[0], b.phi[-1])
+    ax.imshow(img, origin="lower", aspect="auto", interpolation="nearest", extent=extent,
               cmap=ListedColormap(cmap_list or ["grey"]), vmin=-0.5,
-              vmax=max(len(cmap_list) - 0.5, 0.5))
-    other = np.ma.masked_where(b.labels >= 0, np.ones(b.labels.shape))
-    ax.imshow(other, origin="lower", aspect="auto", interpolation="nearest",
-              extent=(b.theta[0], b.theta[-1], b.phi[0], b.phi[-1]),
-              cmap=ListedColormap(["white"]))
-    for tr, center, colour in orbit_points:
-        ax.plot(_unwrap_about(tr.theta, 0.0), tr.phi, ".", color="k", ms=1.2)
+              vmax=max(len(cmap_list) - 0.5, 0.5), alpha=0.45)
+    lo = b.theta[0]
+    for points in manifolds:
+        ax.plot(*_wrapped(points[:, 0], points[:, 1], lo), "-", color="k", lw=1.3)
+    for name, z0, tr in attractors:
+        c = colours.get(name, "grey")
+        ax.plot(*_wrapped(tr.theta, tr.phi, lo), "-", color=c, lw=1.8)
+        ax.plot(*_wrapped([z0[0]], [z0[1]], lo), "o", color=c, mec="k", ms=7)
+    for z0, tr in saddles:
+        ax.plot(*_wrapped(tr.theta, tr.phi, lo), "--", color=PURPLE, lw=1.5)
+        ax.plot(*_wrapped([z0[0]], [z0[1]], lo), "X", color=PURPLE, mec="k", ms=8)
+    ax.set_xlim(extent[:2])
+    ax.set_ylim(extent[2:])
     ax.set_xlabel(r"$\theta(0)$ [rad]")
     ax.set_ylabel(r"$\phi(0)$ [rad]")
     fr = b.fractions()
     ax.set_title(title + "\n" + ", ".join(f"{k} {100 * v:.1f}%" for k, v in fr.items()
                                          if v > 0), fontsize=9)
+    key = [Patch(facecolor=colours.get(n, "grey"), alpha=0.45, label=f"basin of the {n} orbit")
+           for n in b.attractor_names]
+    if (b.labels < 0).any():
+        key.append(Patch(facecolor="white", edgecolor="0.5", label="other / not converged"))
+    key += [Line2D([], [], color="0.3", marker="o", mec="k", lw=1.8,
+                   label="stable orbit: z(0) and one period"),
+            Line2D([], [], color=PURPLE, marker="X", mec="k", ls="--", lw=1.5,
+                   label="saddle orbit: z(0) and one period"),
+            Line2D([], [], color="k", lw=1.3, label="stable manifolds of the saddles")]
+    ax.legend(handles=key, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 
