@@ -274,7 +274,8 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
               for ls, label in SPEED_STYLES.values()]
     styles += [Line2D([], [], color="k", lw=0.9, marker="|", ms=10, ls="none",
                       label="stability transition (backward)"),
-               Line2D([], [], color="k", marker="o", mfc="none", ls="none", label="optimum")]
+               Line2D([], [], color="k", marker="o", mfc="none", ls="none", label="optimum"),
+               Line2D([], [], color="grey", lw=0.6, label=f"{quantity} = 0")]
     ax.legend(handles=styles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 0.55),
               title="line style", title_fontsize=7)
     return fig

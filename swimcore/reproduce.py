@@ -216,7 +216,6 @@ def fig3(out, cfg, data):
         res[tag] = {"vary": vary, "fixed": curve.fixed,
                     "boundary": {"omega": omega.tolist(), "value": value.tolist(),
                                  "asymptotic": asym, "hb": hb,
-                                 "asymptotic_status": asym_status, "hb_status": hb_status,
                                  "asymptotic_messages": asym_msg, "hb_messages": hb_msg,
                                  "part": part,
                                  "criticality_coefficient": [pt["criticality_coefficient"]
@@ -228,6 +227,9 @@ def fig3(out, cfg, data):
                                        if sp["type"] == "turning point"],
                     "special_points": [{k: v for k, v in sp.items() if k != "z0"}
                                        for sp in curve.special_points],
+                    # per boundary point: converged, no_root_in_domain, not_converged or
+                    # outside_window (a root that converged outside the plot window)
+                    "boundary_status": {"asymptotic": asym_status, "hb": hb_status},
                     "stop_reason": curve.stop_reason, "stable_side": stable_side,
                     "plot_window": {"omega": list(window["omega"]),
                                     "value": list(window["value"])},

@@ -1,0 +1,245 @@
+"""The figure steps of ``reproduce`` (issue 12): what Fig. 2(c), 3, 4 and 5 draw and the data
+they give the claims, each checked against something computed another way (find_orbit
+on either side of a shaded boundary, the forward integrator on the backward-grown
+manifolds, a shifted manifold on the basin grid, the legends against the drawn lines)."""
+import math
+
+import matplotlib.colors as mcolors
+import numpy as np
+import pytest
+from matplotlib.path import Path
+
+from swimcore import Params, find_orbit, flow_map
+from swimcore import figures as F
+from swimcore import manifolds, reproduce
+from swimcore.basins import basins
+
+FIG2B = Params(10.0, 1.0, 10.0)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    """The four figure steps at the quick settings; the figures kept, not written."""
+    figs, data = {}, {"choices": []}
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(F, "save", lambda fig, out, name: figs.__setitem__(name, fig))
+        out = tmp_path_factory.mktemp("figs")
+        for step in (reproduce.fig2, reproduce.fig3, reproduce.fig4, reproduce.fig5):
+            step(out, reproduce.SETTINGS["quick"], data)
+    return figs, data
+
+
+def test_every_choice_has_a_reason(run):
+    _, data = run
+    items = [c["item"] for c in data["choices"]]
+    assert all(c["choice"] and c["reason"] for c in data["choices"])
+    for needed in ("Fig. 2(c) window and grid", "Fig. 3(a) window", "Fig. 3(b) window",
+                   "Fig. 4(c) window", "Fig. 5(a) parameters", "manifold_on_boundary_fraction"):
+        assert needed in items
+
+
+# Fig. 2(c)
+
+def test_saddles_are_the_asymmetric_orbits_of_fig2b(run):
+    _, data = run
+    saddles = data["fig2"]["saddles"]
+    asym = data["fig2"]["b"]["asymmetric"]
+    assert len(saddles) == 2 == len(asym)
+    for s in saddles:
+        assert any(abs(math.remainder(s["z0"][0] - a["z0"][0], 2 * math.pi)) < 1e-6
+                   and abs(s["z0"][1] - a["z0"][1]) < 1e-6 for a in asym)
+        assert not s["stable"] and s["spectral_radius"] > 1
+
+
+def test_manifold_is_the_basin_boundary(run):
+    _, data = run
+    b = data["basins"]
+    assert b["window"] == {"theta": [-math.pi, math.pi], "phi": [-math.pi, math.pi]}
+    assert b["manifold_on_boundary_fraction"] > 0.95
+    assert b["boundary_near_manifold_fraction"] > 0.95
+
+
+def test_manifold_measure_can_tell():
+    """Shifted off the boundary, the same curves are not on it: the measure discriminates."""
+    bas = basins(FIG2B, 48, progress=False)
+    saddle = next(o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12))
+                  if manifolds.is_saddle(o))
+    pts = np.vstack([p for p, _ in manifolds.stable_manifold(FIG2B, saddle, 0.13)])
+    assert manifolds.manifold_on_boundary_fraction(bas, pts) > 0.95
+    shifted = pts + [0.8, 0.0]
+    assert manifolds.manifold_on_boundary_fraction(bas, shifted) < 0.5
+
+
+def test_manifold_points_go_to_the_saddle_forward():
+    """Grown backwards with scipy, checked forwards with swimcore's integrator: two periods
+    bring every point of W^s (however far out) to the saddle."""
+    saddle = next(o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12))
+                  if manifolds.is_saddle(o))
+    sides = manifolds.stable_manifold(FIG2B, saddle, 0.13)
+    assert all("left the window" in stop for _, stop in sides)
+    for pts, _ in sides:
+        assert np.ptp(pts[:, 1]) > 1.0                  # reaches across the window
+        for z in pts[::max(1, len(pts) // 8)]:
+            for _ in range(2):
+                z = flow_map(FIG2B, z, FIG2B.period, rtol=1e-12, atol=1e-14).z
+            d = math.hypot(math.remainder(z[0] - saddle.z0[0], 2 * math.pi), z[1] - saddle.z0[1])
+            assert d < 1e-3
+
+
+def test_fig2c_has_a_key_and_states_its_grid(run):
+    figs, data = run
+    ax = figs["fig2c"].axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "basin of the forward orbit" in labels and "basin of the backward orbit" in labels
+    assert any("manifold" in t for t in labels) and any("saddle" in t for t in labels)
+    g = data["basins"]["grid"][0]
+    assert f"{g} $\\times$ {g} grid" in ax.get_title()
+
+
+# Fig. 3
+
+def test_fig3a_boundary_passes_through_the_nose(run):
+    _, data = run
+    f = data["fig3"]["a"]
+    nose = [t for t in f["turning_points"] if t["in"] == "omega"]
+    assert len(nose) == 1
+    assert nose[0]["omega"] == pytest.approx(0.72753, abs=2e-5)
+    assert nose[0]["value"] == pytest.approx(1.60939, abs=2e-5)
+    b = f["boundary"]
+    n = len(b["omega"])
+    assert all(len(b[k]) == n for k in ("value", "asymptotic", "hb", "asymptotic_messages",
+                                          "hb_messages", "part", "criticality_coefficient",
+                                          "criticality_error"))
+    upper = [v for v, p in zip(b["value"], b["part"]) if p == "upper"]
+    assert upper and max(upper) > f["plot_window"]["value"][1]     # to the window's top
+    assert min(b["omega"]) == pytest.approx(nose[0]["omega"], abs=0.01)
+    # the closed forms: a value, or nan with the reason
+    for key in ("asymptotic", "hb"):
+        for v, msg, st in zip(b[key], b[f"{key}_messages"], f["boundary_status"][key]):
+            assert math.isfinite(v) == (st == "converged"), (v, msg, st)
+
+
+def test_fig3b_has_no_nose_in_its_window(run):
+    _, data = run
+    f = data["fig3"]["b"]
+    assert not [t for t in f["turning_points"] if t["in"] == "omega"]
+    assert set(f["boundary"]["part"]) == {"lower"}
+    assert min(f["boundary"]["omega"]) == pytest.approx(f["plot_window"]["omega"][0])
+
+
+@pytest.mark.parametrize("tag, probes", [
+    ("a", [(5.0, 3.0), (3.0, 1.5), (15.0, 5.0), (0.6, 1.2), (1.0, 5.0), (10.0, 0.8)]),
+    ("b", [(5.0, 0.05), (1.0, 0.05), (5.0, 0.12), (0.5, 0.08), (15.0, 0.06)])])
+def test_fig3_shading_is_the_stable_region(run, tag, probes):
+    """The shaded polygon against find_orbit at points away from the boundary."""
+    _, data = run
+    f = data["fig3"][tag]
+    b = f["boundary"]
+    poly = F.stable_polygon(np.array(b["omega"]), np.array(b["value"]), f["stable_side"],
+                            f["plot_window"])
+    inside_count = 0
+    for omega, value in probes:
+        p = Params(**{**f["fixed"], "omega": omega, f["vary"]: value})
+        o = find_orbit(p, "backward")
+        assert o.converged
+        inside = Path(poly).contains_point((omega, value))
+        inside_count += inside
+        assert inside == o.stable, (omega, value, o.spectral_radius)
+    assert 0 < inside_count < len(probes)
+
+
+# Fig. 4
+
+def test_fig4b_first_harmonic_curve_reaches_the_window_end(run):
+    _, data = run
+    f = data["fig4"]["b"]
+    assert min(f["hb_asymmetric"]["values"]) == pytest.approx(f["window"][0])
+    assert "end of the parameter range reached at gamma = 0.02" in f["hb_stop"]
+    assert max(np.abs(f["hb_asymmetric"]["a0"])) > 1.0
+
+
+def test_fig4c_both_pitchforks_subcritical(run):
+    _, data = run
+    f = data["fig4"]["c"]
+    assert f["window"][0] <= 0.4
+    values = [p["value"] for p in f["pitchfork_list"]]
+    assert values == pytest.approx([0.578624, 12.425144], abs=1e-5)
+    for p in f["pitchfork_list"]:
+        assert p["criticality"] == "subcritical" == p["normal_form_criticality"]
+        assert p["coefficient"] < -p["coefficient_error"] < 0
+    # one pair joins the two pitchforks: the pair from the second is marked a duplicate
+    dups = [a for a in f["asymmetric"] if a["duplicate_of"]]
+    assert len(dups) == 2 and len(f["asymmetric"]) == 4
+    assert "closed" in f["hb_stop"]
+    assert min(f["hb_asymmetric"]["values"]) < 0.5 < 12 < max(f["hb_asymmetric"]["values"])
+
+
+# Fig. 5
+
+def _style(line):
+    ls = line.get_linestyle()
+    return (None if ls in ("None", "", " ") else ls,
+            None if line.get_marker() in ("None", "", " ", None) else line.get_marker())
+
+
+def _drawn(ax):
+    return [ln for ln in ax.lines if ln.get_visible() and _style(ln) != (None, None)
+            and len(np.atleast_1d(ln.get_xdata())) > 0]
+
+
+@pytest.mark.parametrize("tag", "abc")
+def test_fig5_every_line_style_is_in_a_legend(run, tag):
+    figs, _ = run
+    ax = figs[f"fig5{tag}"].axes[0]
+    legends = [a for a in ax.get_children() if isinstance(a, type(ax.get_legend()))]
+    handles = [h for lg in legends for h in lg.legend_handles]
+    styles = {_style(h) for h in handles}
+    colours = {mcolors.to_hex(h.get_color()) for h in handles}
+    for ln in _drawn(ax):
+        ls, marker = _style(ln)
+        # a line's style (or its marker) and its colour are each in a legend
+        assert (ls, None) in styles or (None, marker) in styles or (ls, marker) in styles, \
+            (ls, marker)
+        assert mcolors.to_hex(ln.get_color()) in colours, ln.get_color()
+    assert {"numerical, unstable", "Eq. (27)", r"Eq. (27) + $\gamma$ terms", "optimum",
+            "stability transition (backward)"} <= {h.get_label() for h in handles}
+
+
+@pytest.mark.parametrize("tag", "abc")
+def test_fig5_no_curve_hides_another(run, tag):
+    """Where two numerical curves of different colours overlap (within 1 % of the axis
+    span), the one drawn later is the thinner, so both show."""
+    figs, _ = run
+    ax = figs[f"fig5{tag}"].axes[0]
+    span = np.diff(ax.get_ylim())[0]
+    curves = [ln for ln in _drawn(ax) if _style(ln)[0] in ("-", ":") and len(ln.get_xdata()) > 2]
+    overlaps = 0
+    for i, a in enumerate(curves):
+        for b in curves[i + 1:]:
+            if a.get_color() == b.get_color():
+                continue
+            xa, ya = np.asarray(a.get_xdata(), float), np.asarray(a.get_ydata(), float)
+            xb, yb = np.asarray(b.get_xdata(), float), np.asarray(b.get_ydata(), float)
+            ok = np.isfinite(yb) & (xb >= np.nanmin(xa)) & (xb <= np.nanmax(xa))
+            if not ok.any():
+                continue
+            close = np.abs(np.interp(xb[ok], xa, np.nan_to_num(ya, nan=np.inf)) - yb[ok])
+            if (close < 0.01 * span).any():
+                overlaps += 1
+                assert b.get_linewidth() < a.get_linewidth(), (a.get_color(), b.get_color())
+    if tag == "a":
+        assert overlaps >= 1                  # forward at gamma = 0.06 and at gamma = 0
+
+
+def test_fig5_data_curves(run):
+    _, data = run
+    for tag in "abc":
+        f = data["fig5"][tag]
+        assert set(f["curves"]) == {"forward", "backward", "forward_gamma0"}
+        for c in f["curves"].values():
+            n = len(c["values"])
+            assert all(len(c[k]) == n for k in ("V", "X", "stable", "spectral_radius", "eq27",
+                                                "eq27_full"))
+            assert c["values"][0] == pytest.approx(f["window"][0])
+            assert c["values"][-1] == pytest.approx(f["window"][1])
+    assert data["fig5"]["a"]["transitions"] == pytest.approx([0.578624, 12.425144], abs=1e-5)
