@@ -403,7 +403,7 @@ def _pitchforks(sym, window, params, vary):
 def fig4(out, cfg, data):
     res = {}
     for tag, params, vary, rng, label in FIG4:
-        step_max = (rng[1] - rng[0]) / cfg["steps"]
+        step_max = _step_max(rng, cfg["steps"], log=vary == "omega")
         sym = continue_branch(params, vary, rng[1], "backward", step_max=step_max)
         fwd = continue_branch(params, vary, rng[1], "forward", step_max=step_max)
         pf_list, branches = _pitchforks(sym, rng, params, vary)
@@ -454,11 +454,18 @@ def fig4(out, cfg, data):
     data["fig4"] = res
 
 
-def _speed_branches(params, vary, to, steps):
+def _step_max(window, steps, log):
+    """The largest continuation step for ``steps`` points over the window, a quarter of
+    it where the window is drawn on a log axis (Fig. 4(c), 5(a)): its low end, below
+    omega = 1, spans half the figure."""
+    return (window[1] - window[0]) / steps / (4 if log else 1)
+
+
+def _speed_branches(params, vary, to, steps, log):
     """The forward and backward branches at params and the forward one at gamma = 0 (Fig. 5),
     each with Eq. 27 (as printed) and the whole mean of Eq. 26 (with the gamma terms that
     Eq. 27 drops) at its points: {key: (Branch, eq27, eq27_full)}, speeds V."""
-    step_max = (to - getattr(params, vary)) / steps
+    step_max = _step_max((getattr(params, vary), to), steps, log)
     out = {}
     for key, p, branch in (("forward", params, "forward"), ("backward", params, "backward"),
                            ("forward_gamma0", params.replace(gamma=0.0), "forward")):
@@ -472,7 +479,7 @@ def _speed_branches(params, vary, to, steps):
 def fig5(out, cfg, data):
     res = {}
     for tag, params, vary, to, quantity in FIG5:
-        curves = _speed_branches(params, vary, to, cfg["steps"])
+        curves = _speed_branches(params, vary, to, cfg["steps"], log=tag == "a")
         brs = {k: c[0] for k, c in curves.items()}
         opts = {k: optimum(b, quantity) for k, b in brs.items()}
         asym = []
