@@ -78,11 +78,17 @@ def graded(holds, decided=None):
     holds = np.asarray(holds, bool).ravel()
     decided = np.ones_like(holds) if decided is None else np.asarray(decided, bool).ravel()
     ok = holds & decided
-    if holds.size == 0 or not decided.any():
+    return graded_counts(int(ok.sum()), int((decided & ~holds).sum()), int((~decided).sum()))
+
+
+def graded_counts(holds, fails, undecided=0):
+    """The verdict from the numbers of points where the criterion holds, fails, and could
+    not be decided."""
+    if holds + fails == 0:
         return "undecided"
-    if ok.all():
+    if fails == 0 and undecided == 0:
         return "supported"
-    if not ok.any():
+    if holds == 0:
         return "not supported"
     return "partly supported"
 
@@ -219,14 +225,16 @@ def _static(data):
        "and every forward branch of Fig. 4 and 5")
 def _forward(data):
     a = data["atlas"]["forward_radius"]
-    rho = np.array(a["values"], float)
     branch_rho = np.array(data["forward_branch_radii"], float)
-    h, d = _stability(np.concatenate([rho, branch_rho]), True)
-    bad = len(h) - int(h.sum())
-    return graded(h, d), (
-        f"{len(h)} orbits, {bad} not stable by the margin; largest rho {_nanmax(rho):.6g} "
-        f"in the atlas (at {a['worst']}), {_nanmax(branch_rho):.6g} on the branches; "
-        f"{int((~np.isfinite(rho)).sum())} atlas points without a converged orbit")
+    h, d = _stability(branch_rho, True)
+    holds = a["stable"] + int(h.sum())
+    fails = a["unstable"] + int((d & ~h).sum())
+    undecided = a["undecided"] + int((~d).sum())
+    return graded_counts(holds, fails, undecided), (
+        f"{a['n'] + len(h)} orbits: {holds} stable, {fails} unstable, {undecided} within the "
+        f"margin or not converged ({a['unconverged']} atlas points without a converged "
+        f"orbit); largest rho {a['max']:.6g} in the atlas (at {a['worst']}), "
+        f"{_nanmax(branch_rho):.6g} on the branches")
 
 
 def _pitchforks(data):
@@ -525,9 +533,13 @@ def _into_stable(data):
 
 
 def _speed_agreement(data, tag, quantity):
-    """(branch, values, |Eq. 27 - numeric| / |numeric|) along Fig. 5(tag)'s branches."""
-    c = data["fig5"][tag]["curves"]
-    return [(key, np.array(c[key]["values"], float), rel(c[key]["eq27"], c[key][quantity]))
+    """(branch, values, |Eq. 27 - numeric| / |numeric|) along Fig. 5(tag)'s branches, for
+    quantity V, or X = V T (T = 2 pi / omega)."""
+    f = data["fig5"][tag]
+    scale = 2 * math.pi / f["fixed"]["omega"] if quantity == "X" else 1.0
+    c = f["curves"]
+    return [(key, np.array(c[key]["values"], float),
+             rel(np.array(c[key]["eq27"], float) * scale, c[key][quantity]))
             for key in ("forward", "backward")]
 
 
@@ -573,10 +585,7 @@ def _eq27_optimum(data):
        "exceeded between beta = 1.0 and 2.0 (convention 'about')",
        "the backward branch of Fig. 5(c) over its beta window")
 def _eq27_x(data):
-    c = data["fig5"]["c"]["curves"]["backward"]
-    x = np.array(c["values"], float)
-    xa = np.array(c["eq27"], float) * 2 * math.pi / data["fig5"]["c"]["fixed"]["omega"]
-    r = rel(xa, c["X"])
+    _, x, r = _speed_agreement(data, "c", "X")[1]
     ok = r <= threshold("agree")
     low = x <= 1.5
     lost = x[~ok]
@@ -588,6 +597,25 @@ def _eq27_x(data):
                            f"{_pct(_nanmax(r[low]))}")
 
 
+@claim("eq27_diverges", "Fig. 5 caption (c)",
+       "Here, the analytical calculation (dashed curves) diverges with beta.",
+       "|X (Eq. 27) - X| / |X| grows with beta at every step beyond beta = 1.5, on each branch "
+       "(the statement itself; 1.5 is where Sec. 3.2.3 says the agreement ends)",
+       "the forward and backward branches of Fig. 5(c), beta from 1.5 to the window's end")
+def _eq27_diverges(data):
+    holds, out = [], []
+    for key, x, r in _speed_agreement(data, "c", "X"):
+        order = np.argsort(x)
+        x, r = x[order], r[order]
+        far = x >= 1.5
+        grows = np.diff(r[far]) > 0
+        holds.append(grows)
+        out.append(f"{key}: deviation {_pct(r[far][0])} at beta = {x[far][0]:.3g} -> "
+                   f"{_pct(r[far][-1])} at {x[far][-1]:.3g}, grows on {int(grows.sum())} of "
+                   f"{grows.size} steps")
+    return graded(np.concatenate(holds)), "; ".join(out)
+
+
 @claim("gamma_sensitive", "Sec. 4",
        "Gamma is a very sensitive parameter in the system.",
        "|d ln Q / d ln gamma| > 1 (convention 'sensitive') for Q = the transition frequency "
@@ -596,16 +624,16 @@ def _eq27_x(data):
 def _sensitive(data):
     s = data["sensitivity"]
     e_t = np.abs(np.array(s["transition_elasticity"], float))
-    e_v = np.abs(np.array(s["speed_elasticity"], float))
+    v = s["speed"]
     t = threshold("sensitive")
-    holds = np.concatenate([e_t > t, e_v > t])
-    decided = np.isfinite(np.concatenate([e_t, e_v]))
-    ft, fv = e_t[np.isfinite(e_t)], e_v[np.isfinite(e_v)]
-    return graded(holds, decided), (
+    ft = e_t[np.isfinite(e_t)]
+    holds = int((ft > t).sum()) + v["elastic"]
+    fails = int((ft <= t).sum()) + v["n"] - v["elastic"]
+    return graded_counts(holds, fails, int((~np.isfinite(e_t)).sum()) + v["undecided"]), (
         f"transition: |e| {_nanmin(ft):.3g} .. {_nanmax(ft):.3g}, > 1 at {int((ft > t).sum())} "
         f"of {ft.size} boundary points ({intervals(s['transition_omega'], e_t > t, 'omega')}); "
-        f"speed: |e| {_nanmin(fv):.3g} .. {_nanmax(fv):.3g}, > 1 at {int((fv > t).sum())} of "
-        f"{fv.size} atlas points")
+        f"speed: |e| {v['min']:.3g} .. {v['max']:.3g} (median {v['median']:.3g}), > 1 at "
+        f"{v['elastic']} of {v['n']} atlas points")
 
 
 def claims(data):

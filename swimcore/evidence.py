@@ -11,6 +11,7 @@ import numpy as np
 from generated.variational import rhs_variational
 
 from .branches import continue_branch
+from .claims import threshold
 from .harmonic import hb1_symmetric, transition_asymptotic, transition_hb
 from .hbnum import harmonic_balance_orbit
 from .orbits import find_orbit
@@ -209,21 +210,31 @@ def transitions(data):
 
 
 def atlas_evidence(out, data):
-    """The forward spectral radius over the atlas, and the elasticity of |V| in gamma
-    between the atlas's gamma = 0.06 and 0.1 (atlas.nc, read back with xarray)."""
+    """From atlas.nc (read back with xarray): the forward spectral radius over the atlas
+    (counted at the claims' stability margin), and the elasticity of |V| in gamma between
+    the atlas's gamma = 0.06 and 0.1 (counted at the claims' 'sensitive' threshold)."""
     import xarray as xr
+    margin, elastic = threshold("stability_margin"), threshold("sensitive")
     with xr.open_dataset(out / "atlas.nc") as ds:
         rho = np.exp(ds["forward_log_spectral_radius"].where(ds["forward_converged"]))
         k = np.unravel_index(int(np.nanargmax(rho.values)), rho.shape)
-        worst = ", ".join(f"{d} = {float(ds[d][i]):.4g}" for d, i in zip(rho.dims, k))
-        data["atlas"]["forward_radius"] = {"values": rho.values.ravel().tolist(),
-                                           "worst": worst}
+        r = rho.values
+        data["atlas"]["forward_radius"] = {
+            "n": int(r.size), "stable": int((r < 1 - margin).sum()),
+            "unstable": int((r > 1 + margin).sum()),
+            "undecided": int((~(np.abs(r - 1) > margin)).sum()),
+            "unconverged": int(np.isnan(r).sum()), "max": float(np.nanmax(r)),
+            "worst": ", ".join(f"{d} = {float(ds[d][i]):.4g}" for d, i in zip(rho.dims, k))}
         el = []
         for b in ("forward", "backward"):
             v = np.abs(ds[f"{b}_V"].where(ds[f"{b}_converged"]))
             lo, hi = v.sel(gamma=0.06), v.sel(gamma=0.1)
             el.append((np.log(hi / lo) / math.log(0.1 / 0.06)).values.ravel())
-    return np.concatenate(el)
+    e = np.abs(np.concatenate(el))
+    f = e[np.isfinite(e)]
+    stats = (float(f.min()), float(f.max()), float(np.median(f))) if f.size else (math.nan,) * 3
+    return {"n": int(f.size), "elastic": int((f > elastic).sum()),
+            "undecided": int(e.size - f.size), **dict(zip(("min", "max", "median"), stats))}
 
 
 def sensitivity(out, data):
@@ -235,7 +246,7 @@ def sensitivity(out, data):
     e = (w[2:] - w[:-2]) / (g[2:] - g[:-2]) if len(w) > 2 else np.array([])
     data["sensitivity"] = {"transition_omega": np.exp(w[1:-1]).tolist(),
                            "transition_elasticity": e.tolist(),
-                           "speed_elasticity": atlas_evidence(out, data).tolist()}
+                           "speed": atlas_evidence(out, data)}
     _choice(data, "gamma sensitivity", "d ln omega_c / d ln gamma along Fig. 3(b)'s lower "
             "boundary; d ln |V| / d ln gamma between the atlas's gamma = 0.06 and 0.1 at every "
             "(beta, omega)", "the transition and the speed are what the paper computes")
