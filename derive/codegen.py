@@ -35,21 +35,32 @@ class NumbaPrinter(PythonCodePrinter):
         base, exp = expr.as_base_exp()
         if exp == sp.S.Half:
             return f"math.sqrt({self._print(base)})"
-        if exp.is_Integer and 2 <= int(exp) <= 4:
+        if exp.is_Integer and 1 <= abs(int(exp)) <= 4:
+            # small integer powers as products: x**(-2.0) would be a call of libm's pow
             b = self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Pow"])
-            return "(" + "*".join([b] * int(exp)) + ")"
-        if exp.is_Integer and int(exp) == -1:
-            return f"1.0/{self.parenthesize(base, sp.printing.precedence.PRECEDENCE['Pow'])}"
+            n = int(exp)
+            if n == -1:
+                return f"1.0/{b}"
+            product = "*".join([b] * abs(n))
+            return f"({product})" if n > 0 else f"(1.0/({product}))"
         return super()._print_Pow(expr, rational)
 
 
 @dataclass(frozen=True)
 class Function:
-    """One generated function: name(args) -> tuple(outputs)."""
+    """One generated function: name(args) -> tuple(outputs).  ``inline``: inlined into
+    its compiled callers by numba itself (a right-hand side called once per integration
+    stage): a call of another compiled function is an exception path for numba, and on
+    such paths it keeps the caller's array arguments reference-counted, two atomic
+    operations per array and call.  ``first``: indices of outputs computed first and on
+    their own, by the same code as a function of those outputs alone, so that the two
+    agree to the last bit (integrations at different levels take the same steps)."""
     name: str
     args: tuple
     outputs: tuple
     doc: str
+    inline: bool = False
+    first: tuple = ()
 
 
 def source_hash():
@@ -62,11 +73,26 @@ def source_hash():
 
 
 def _function_source(fn, printer):
-    replacements, reduced = sp.cse(list(fn.outputs), symbols=sp.numbered_symbols("x"),
-                                   optimizations="basic", order="canonical")
+    rest = [i for i in range(len(fn.outputs)) if i not in fn.first]
+    replacements, reduced = [], [None] * len(fn.outputs)
+    for group in (fn.first, rest):
+        if not group:
+            continue
+        exprs = [fn.outputs[i] for i in group]
+        for sym, value in replacements:     # the first group's sines and cosines, reused
+            if value.func in (sp.sin, sp.cos):
+                exprs = [e.subs(value, sym) for e in exprs]
+        reps, red = sp.cse(exprs,
+                           symbols=sp.numbered_symbols("x", start=len(replacements)),
+                           optimizations="basic", order="canonical")
+        replacements += reps
+        for i, e in zip(group, red):
+            reduced[i] = e
     ops = sum(sp.count_ops(v) for _, v in replacements) + sum(sp.count_ops(e) for e in reduced)
     arg_names = ", ".join(str(a) for a in fn.args)
-    lines = ["@numba.njit(cache=True, error_model=\"numpy\")", f"def {fn.name}({arg_names}):", f'    """{fn.doc}"""']
+    inline = ', inline="always"' if fn.inline else ""
+    lines = [f'@numba.njit(cache=True, error_model="numpy"{inline})',
+             f"def {fn.name}({arg_names}):", f'    """{fn.doc}"""']
     if replacements:
         lines.append("    # intermediate terms")
         lines += [f"    {s} = {printer.doprint(v)}" for s, v in replacements]

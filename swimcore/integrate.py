@@ -29,7 +29,7 @@ import numba
 import numpy as np
 
 from generated.model import rhs
-from generated.variational import rhs_variational
+from generated.variational import rhs_monodromy, rhs_variational
 
 from generated.dop853 import C, N_STAGES, error_norm, solution, stage
 
@@ -54,6 +54,17 @@ STATUS_MESSAGES = {SUCCESS: "integration succeeded",
                    NOT_FINITE: "integration stopped: the solution is not finite"}
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _monodromy_derivative(y, out, row, f0, f1, j00, j01, j10, j11):
+    """out[row, :7] = (f, J Phi, tr J): Phi' = J Phi, (log det Phi)' = tr J."""
+    out[row, 0], out[row, 1] = f0, f1
+    out[row, 6] = j00 + j11
+    for k in range(2):
+        p0, p1 = y[2 + k], y[4 + k]
+        out[row, 2 + k] = j00 * p0 + j01 * p1
+        out[row, 4 + k] = j10 * p0 + j11 * p1
+
+
 # One specialisation of each kernel: numba compiles a callee again for every literal
 # constant a compiled caller passes it (derivative(..., 0, level) and (..., s, level)
 # would be two copies of the right-hand side), so the callers pass variables, e.g.
@@ -69,33 +80,26 @@ def derivative(t, y, beta, gamma, omega, out, row, level):
         out[row, 0], out[row, 1] = f[0], f[1]
         if level == STATE:
             out[row, 2], out[row, 3], out[row, 4], out[row, 5] = f[2], f[3], y[0], y[1]
-        return
-    r = rhs_variational(t, y[0], y[1], beta, gamma, omega)
-    out[row, 0], out[row, 1] = r[0], r[1]
-    j00, j01, j10, j11, jx0, jx1 = r[4], r[5], r[6], r[7], r[8], r[9]
-    out[row, 6] = j00 + j11
-    # Phi' = J Phi
-    for k in range(2):
-        p0, p1 = y[2 + k], y[4 + k]
-        out[row, 2 + k] = j00 * p0 + j01 * p1
-        out[row, 4 + k] = j10 * p0 + j11 * p1
-    if level == MONODROMY:
-        return
-    out[row, 7], out[row, 8], out[row, 9], out[row, 10] = r[2], r[3], y[0], y[1]
-    if level == QUADRATURES:
-        return
-    # S' = J S + P
-    for k in range(3):
-        s0, s1 = y[11 + k], y[14 + k]
-        out[row, 11 + k] = j00 * s0 + j01 * s1 + r[10 + k]
-        out[row, 14 + k] = j10 * s0 + j11 * s1 + r[13 + k]
-    if level == SENSITIVITY:
-        return
-    # (dx/dz0)' = Jx Phi, (dx/dp)' = Jx S + Px
-    for k in range(2):
-        out[row, 17 + k] = jx0 * y[2 + k] + jx1 * y[4 + k]
-    for k in range(3):
-        out[row, 19 + k] = jx0 * y[11 + k] + jx1 * y[14 + k] + r[16 + k]
+    elif level == MONODROMY:
+        m = rhs_monodromy(t, y[0], y[1], beta, gamma, omega)
+        _monodromy_derivative(y, out, row, m[0], m[1], m[2], m[3], m[4], m[5])
+    else:
+        r = rhs_variational(t, y[0], y[1], beta, gamma, omega)
+        j00, j01, j10, j11, jx0, jx1 = r[4], r[5], r[6], r[7], r[8], r[9]
+        _monodromy_derivative(y, out, row, r[0], r[1], j00, j01, j10, j11)
+        out[row, 7], out[row, 8], out[row, 9], out[row, 10] = r[2], r[3], y[0], y[1]
+        if level != QUADRATURES:
+            # S' = J S + P
+            for k in range(3):
+                s0, s1 = y[11 + k], y[14 + k]
+                out[row, 11 + k] = j00 * s0 + j01 * s1 + r[10 + k]
+                out[row, 14 + k] = j10 * s0 + j11 * s1 + r[13 + k]
+            if level == FULL:
+                # (dx/dz0)' = Jx Phi, (dx/dp)' = Jx S + Px
+                for k in range(2):
+                    out[row, 17 + k] = jx0 * y[2 + k] + jx1 * y[4 + k]
+                for k in range(3):
+                    out[row, 19 + k] = jx0 * y[11 + k] + jx1 * y[14 + k] + r[16 + k]
 
 
 @numba.njit(cache=True, error_model="numpy")
