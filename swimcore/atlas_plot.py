@@ -20,10 +20,15 @@ from .params import Params  # noqa: E402
 REGIMES = ("forward stable only", "both stable", "backward stable only", "neither stable",
            "not converged")
 COLOURS = ("#f4b6b6", "#b9a3d9", "#9cc3e6", "#ffffff", "#bdbdbd")
-#: the paper's Fig. 3(a) (gamma = 0.1, beta at the transition against omega) and the cut
-#: of Fig. 3(b) (beta = 1, gamma against omega); ranges from results/data.json
-FIG3A = {"gamma": 0.1, "omega": (1.0, 20.0), "beta": (0.92, 1.76)}
-FIG3B = {"beta": 1.0, "omega": (1.0, 20.0), "gamma": (0.033, 0.118)}
+
+
+def fig3_windows():
+    """The window of Fig. 3(a) (gamma = 0.1, beta against omega) and the cut of Fig. 3(b)
+    (beta = 1, gamma against omega), as reproduce.FIG3 draws them."""
+    from .reproduce import FIG3
+    (_, pa, _, wa, _), (_, pb, _, wb, _) = FIG3
+    return ({"gamma": pa.gamma, "omega": wa["omega"], "beta": wa["value"]},
+            {"beta": pb.beta, "omega": wb["omega"], "gamma": wb["value"]})
 
 
 def _slices(ds):
@@ -145,12 +150,13 @@ def regime_map(ds, path=None, curves=None, title=None):
             ax.clabel(cs, fontsize=7, fmt="%.3g")
         for i, (w, lam) in enumerate(curves.get(g) or []):
             ax.plot(w, lam, "k-", lw=1.8, label="pitchfork, continued" if i == 0 else None)
-        if abs(g - FIG3A["gamma"]) < 1e-12:
-            (w0, w1), (b0, b1) = FIG3A["omega"], FIG3A["beta"]
+        fig3a, fig3b = fig3_windows()
+        if abs(g - fig3a["gamma"]) < 1e-12:
+            (w0, w1), (b0, b1) = fig3a["omega"], fig3a["beta"]
             ax.add_patch(Rectangle((w0, b0), w1 - w0, b1 - b0, fill=False, ls="--", lw=1.3,
                                    ec="#d62728", label="Fig. 3(a) window"))
-        if FIG3B["gamma"][0] <= g <= FIG3B["gamma"][1]:
-            ax.plot(FIG3B["omega"], [FIG3B["beta"]] * 2, ":", color="#d62728", lw=1.6,
+        if fig3b["gamma"][0] <= g <= fig3b["gamma"][1]:
+            ax.plot(fig3b["omega"], [fig3b["beta"]] * 2, ":", color="#d62728", lw=1.6,
                     label=r"Fig. 3(b) cut, $\beta = 1$")
         if log_omega:
             ax.set_xscale("log")
