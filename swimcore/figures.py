@@ -75,7 +75,9 @@ def basin_map(b, attractors, saddles, manifolds, title):
         img[b.labels == i] = i
         cmap_list.append(colours.get(name, "grey"))
     fig, ax = plt.subplots(figsize=(5.4, 4.4))
-    extent = (b.theta[0], b.theta[-1], b.phi[0], b.phi[-1])
+    # each pixel centred on its grid node (the nodes include both ends of the window)
+    dth, dph = (b.theta[1] - b.theta[0]) / 2, (b.phi[1] - b.phi[0]) / 2
+    extent = (b.theta[0] - dth, b.theta[-1] + dth, b.phi[0] - dph, b.phi[-1] + dph)
     ax.imshow(img, origin="lower", aspect="auto", interpolation="nearest", extent=extent,
               cmap=ListedColormap(cmap_list or ["grey"]), vmin=-0.5,
               vmax=max(len(cmap_list) - 0.5, 0.5), alpha=0.45)
@@ -89,8 +91,8 @@ def basin_map(b, attractors, saddles, manifolds, title):
     for z0, tr in saddles:
         ax.plot(*_wrapped(tr.theta, tr.phi, lo), "--", color=PURPLE, lw=1.5)
         ax.plot(*_wrapped([z0[0]], [z0[1]], lo), "X", color=PURPLE, mec="k", ms=8)
-    ax.set_xlim(extent[:2])
-    ax.set_ylim(extent[2:])
+    ax.set_xlim(b.theta[0], b.theta[-1])
+    ax.set_ylim(b.phi[0], b.phi[-1])
     ax.set_xlabel(r"$\theta(0)$ [rad]")
     ax.set_ylabel(r"$\phi(0)$ [rad]")
     fr = b.fractions()
