@@ -268,9 +268,12 @@ def _subcritical(data):
     holds = decided & (c < 0)
     sup = [(r[0], r[1], r[2]) for r, ok, d in zip(rows, holds, decided) if d and not ok]
     und = [(r[0], r[1], r[2]) for r, d in zip(rows, decided) if not d]
+    sup_err = e[decided & ~holds] / np.abs(c[decided & ~holds])
     return graded(holds, decided), (
         f"{int(holds.sum())} of {len(rows)} transition points subcritical, {len(sup)} "
-        f"supercritical{_where(sup)}, {len(und)} undetermined{_where(und)}")
+        f"supercritical{_where(sup)}"
+        + (f" with error estimates {_pct(sup_err.min())} .. {_pct(sup_err.max())} of |c|"
+           if sup else "") + f", {len(und)} undetermined{_where(und)}")
 
 
 def _where(pts, n=3):
@@ -522,13 +525,17 @@ def _into_stable(data):
     holds, out = [], []
     for key in ("V", "X"):
         v = s[key]
-        st = np.array(v["stable"], bool)
         g = np.array(v["gamma"], float)
-        prefix = st[0] and (st[:int(np.argmin(st))].all() if not st.all() else True)
-        holds.append(prefix)
+        st = np.array(v["stable"], bool)
+        if key == "V":      # decided on Fig. 3(b)'s boundary, the branch's own rho beside it
+            gc = np.array(v.get("fig3b_gamma_c", [math.nan] * len(g)), float)
+            st, own = g < gc, st
+            out.append(f"V: Fig. 3(b)'s gamma_c at the optima {_nanmin(gc):.4g} .. "
+                       f"{_nanmax(gc):.4g}; the optimum orbit's own stability agrees at "
+                       f"{int((own == st).sum())} of {len(g)} gamma")
+        holds.append(bool(st[0]))      # every gamma below the first unstable one is stable
         out.append(f"{key}: optimum stable {intervals(g, st, 'gamma')} (optimum at "
                    + ", ".join(f"{gi:g}: {xi:.4g}" for gi, xi in zip(g, v["at"])) + ")")
-    out.append(f"Fig. 3(b) boundary at the V optima: {s['V'].get('fig3b_check', 'n/a')}")
     return graded(holds), "; ".join(out)
 
 

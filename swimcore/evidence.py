@@ -26,7 +26,7 @@ STATIC_GAMMAS = tuple(np.logspace(-3, 1, 9))
 #: 5(b) (2, 0.3)
 SPEED_BETAS = (0.5, 1.0, 2.0, 4.0)
 SPEED_GAMMAS = (0.03, 0.06, 0.1, 0.3, 1.0)
-#: the omega window of the speed ratio (that of Fig. 5(a) and (b)) and its step
+#: the omega window of the speed ratio: below every speed optimum of Fig. 5 (2.4 - 3.9) to 30
 SPEED_OMEGA = (30.0, 0.7)
 #: gamma -> 0 (Sec. 4): from 0.005 to past Fig. 4(b)'s transition (0.074 at omega 10)
 OPTIMUM_GAMMAS = (0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.12, 0.15, 0.2)
@@ -92,7 +92,8 @@ def speed_grid(data):
     _choice(data, "speed ratio grid (backward faster, amplified)",
             f"beta in {SPEED_BETAS} x gamma in {SPEED_GAMMAS}, omega from {w0:g} down to {w1:g}",
             "beta doubling across the atlas window, gamma from below Fig. 4(c)'s to Fig. 2's; "
-            "holds Fig. 5(a) and 5(b)'s settings; the omega window is Fig. 5(a)'s; where no "
+            "holds Fig. 5(a) and 5(b)'s settings; omega from 0.7, below every speed optimum "
+            "(2.4 - 3.9 in Fig. 5), to Fig. 5's 30; where no "
             "backward orbit in the window is stable its stable speed counts as 0")
 
 
@@ -114,10 +115,9 @@ def gamma_optimum(data):
              if s == "lower"]
     if lower:
         w, v = np.array(sorted(lower)).T
-        gc = np.interp(out["V"]["at"], w, v, left=np.nan, right=np.nan)
-        out["V"]["fig3b_check"] = ", ".join(
-            f"gamma {g:g}: gamma_c(omega*) = {c:.4g} ({'stable' if s else 'unstable'})"
-            for g, c, s in zip(OPTIMUM_GAMMAS, gc, out["V"]["stable"]))
+        # the stable region of Fig. 3(b) lies below its lower boundary gamma_c(omega)
+        out["V"]["fig3b_gamma_c"] = np.interp(out["V"]["at"], w, v, left=np.nan,
+                                              right=np.nan).tolist()
     data["gamma_optimum"] = out
     _choice(data, "gamma -> 0 (optimum into the stable region)",
             f"gamma in {OPTIMUM_GAMMAS}; V over omega in [{SPEED_OMEGA[1]:g}, "
