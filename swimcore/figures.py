@@ -57,11 +57,12 @@ def _wrapped(theta, phi, lo):
     return np.insert(th, jumps, np.nan), np.insert(ph, jumps, np.nan)
 
 
-def basin_map(b, attractors, saddles, manifolds, title):
+def basin_map(b, attractors, title, saddles=(), manifolds=()):
     """Fig. 2(c): the grid of initial conditions coloured by the attractor it converges to
     (forward red, backward blue, as the caption), with a key; the attractors (z(0), filled
     circles, and one period of each, solid) and the saddle orbits (z(0), crosses, one
-    period dashed) with their stable manifolds (black), the basin boundaries.
+    period dashed) with their stable manifolds (black), the basin boundaries.  The key
+    names what is drawn (``basins --out`` draws the basins alone).
 
     attractors: list of (name, z0, Trajectory); saddles: list of (z0, Trajectory);
     manifolds: list of (N, 2) arrays of (theta, phi)."""
@@ -102,11 +103,15 @@ def basin_map(b, attractors, saddles, manifolds, title):
            for n in b.attractor_names]
     if (b.labels < 0).any():
         key.append(Patch(facecolor="white", edgecolor="0.5", label="other / not converged"))
-    key += [Line2D([], [], color="0.3", marker="o", mec="k", lw=1.8,
-                   label="stable orbit: z(0) and one period"),
-            Line2D([], [], color=PURPLE, marker="X", mec="k", ls="--", lw=1.5,
-                   label="saddle orbit: z(0) and one period"),
-            Line2D([], [], color="k", lw=1.3, label="stable manifolds of the saddles")]
+    for drawn, handle in (
+            (attractors, Line2D([], [], color="0.3", marker="o", mec="k", lw=1.8,
+                                label="stable orbit: z(0) and one period")),
+            (saddles, Line2D([], [], color=PURPLE, marker="X", mec="k", ls="--", lw=1.5,
+                             label="saddle orbit: z(0) and one period")),
+            (manifolds, Line2D([], [], color="k", lw=1.3,
+                               label="stable manifolds of the saddles"))):
+        if len(drawn):
+            key.append(handle)
     ax.legend(handles=key, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 

@@ -99,11 +99,10 @@ def fig2(out, cfg, data):
     grid = cfg["basin_grid"]
     F.save(F.basin_map(b, [(n, z, _orbit_track(pb, z)) for n, z in zip(b.attractor_names,
                                                                          b.attractors)],
-                       [(o.z0, _orbit_track(pb, o.z0)) for o in saddles],
-                       [pts for pts, _ in sides],
                        rf"Fig. 2(c): basins at $\beta=10$, $\gamma=1$, $\omega=10$; "
-                       rf"$\theta(0), \phi(0) \in [-\pi, \pi]$, {grid} $\times$ {grid} grid"),
-           out, "fig2c")
+                       rf"$\theta(0), \phi(0) \in [-\pi, \pi]$, {grid} $\times$ {grid} grid",
+                       [(o.z0, _orbit_track(pb, o.z0)) for o in saddles],
+                       [pts for pts, _ in sides]), out, "fig2c")
     unknown = [o for o in fps if not o.stable and not manifolds.is_saddle(o)]
     data["fig2"]["saddles"] = [o.to_dict() for o in saddles]
     data["fig2"]["fixed_points"] = [o.to_dict() for o in fps]
