@@ -50,6 +50,7 @@ FIG5 = (("a", Params(1.0, 0.06, 0.4), "omega", 30.0, "V"),
         ("b", Params(2.0, 0.3, 1.5), "omega", 30.0, "V"),      # larger beta and gamma
         ("c", Params(0.05, 0.1, 2.0), "beta", 6.0, "X"))
 
+
 def _orbit_track(params, z0, n=400):
     return simulate(params, z0, 1, samples_per_period=n)
 
@@ -556,6 +557,9 @@ TOLERANCES = {"find_orbit": {"rtol": 1e-11, "atol": 1e-13, "tol": 1e-10},
 
 def _parameters():
     return {"fig2": {"a": Params(1.1, 1.0, 2.5).as_dict(), "b": Params(10.0, 1.0, 10.0).as_dict()},
+            "fig3": {tag: {"start": p.as_dict(), "vary": vary, "over": "omega",
+                           "window": {k: list(v) for k, v in window.items()}}
+                     for tag, p, vary, window, _ in FIG3},
             "fig4": {tag: {"start": p.as_dict(), "vary": vary, "range": list(rng)}
                      for tag, p, vary, rng, _ in FIG4},
             "fig5": {tag: {"start": p.as_dict(), "vary": vary, "to": to}
