@@ -5,8 +5,6 @@ window of the paper's Fig. 3.
 The pitchfork curves are two-parameter continuations (``branches.transition_curve``, the
 Fig. 3 machinery) seeded where the atlas's backward stability changes along beta.
 """
-import math
-
 import matplotlib
 
 matplotlib.use("Agg")

@@ -156,7 +156,6 @@ def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, y
     every boundary point Eq. 20 (dashed) and Eq. 15 (dotted) solved from it; on the upper
     boundary (beyond the nose) those are markers, each the root Newton finds from that
     point.  One panel per window (the whole boundary; a zoom), omega on a log axis."""
-    from matplotlib.patches import Patch
     fig, axes = plt.subplots(1, len(windows), figsize=(5.4 * len(windows), 4.2), squeeze=False)
     upper = part == "upper"
     for ax, window in zip(axes[0], windows):
