@@ -23,21 +23,23 @@ class LogMonodromy:
 
     @classmethod
     def product(cls, jacobians, log_det):
-        """M_{K-1} ... M_1 M_0 of the segment monodromies, normalised as it is formed."""
-        P, s = np.eye(2), 0.0
-        for M in jacobians:
-            P = M @ P
-            nrm = float(np.linalg.norm(P))
+        """M_{K-1} ... M_1 M_0 of the segment monodromies, normalised as it is formed
+        (2 x 2 products in floats: a numpy call per product would cost more)."""
+        a, b, c, d, s = 1.0, 0.0, 0.0, 1.0, 0.0
+        for (m00, m01), (m10, m11) in np.asarray(jacobians, dtype=float).tolist():
+            a, b, c, d = (m00 * a + m01 * c, m00 * b + m01 * d,
+                          m10 * a + m11 * c, m10 * b + m11 * d)
+            nrm = math.hypot(a, b, c, d)
             if not (0.0 < nrm < math.inf):        # not representable: nan throughout
                 return cls(np.full((2, 2), np.nan), math.nan, math.nan)
-            P, s = P / nrm, s + math.log(nrm)
-        return cls(P, s, float(log_det))
+            a, b, c, d, s = a / nrm, b / nrm, c / nrm, d / nrm, s + math.log(nrm)
+        return cls(np.array([[a, b], [c, d]]), s, float(log_det))
 
     def squared(self):
         """(S M_half)^2 = M_half^2 for symmetric orbits (dS = -I)."""
-        Q = self.P @ self.P
-        nrm = float(np.linalg.norm(Q))
-        return LogMonodromy(Q / nrm, 2 * self.log_scale + math.log(nrm), 2 * self.log_det)
+        lm = LogMonodromy.product((self.P, self.P), 2 * self.log_det)
+        lm.log_scale += 2 * self.log_scale
+        return lm
 
     def matrix(self):
         """M itself (entries inf where it overflows)."""

@@ -81,8 +81,9 @@ class Segments:
     log_dets: np.ndarray = None     # int tr J dt over each segment
 
     def growth(self):
-        """max_k ||M_k||_F, at least 1."""
-        return max(1.0, float(np.max(np.linalg.norm(self.jacobians, axis=(1, 2)))))
+        """max_k ||M_k||_F, at least 1 (1 where a norm is nan, as max(1.0, nan))."""
+        norms = [math.hypot(*m) for m in np.asarray(self.jacobians).reshape(-1, 4).tolist()]
+        return 1.0 if any(n != n for n in norms) else max(1.0, *norms)
 
     def log_monodromy(self):
         return LogMonodromy.product(self.jacobians, self.log_det)
