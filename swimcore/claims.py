@@ -136,6 +136,16 @@ def _nanmin(x):
     return -_nanmax(-np.asarray(x, float))
 
 
+def _value(x):
+    """A computed value, NaN where there is none (None or NaN: no root, not converged)."""
+    return math.nan if x is None else float(x)
+
+
+def _show(x, fmt):
+    x = _value(x)
+    return "no root" if math.isnan(x) else format(x, fmt)
+
+
 def _pct(x):
     return f"{100 * x:.2f} %"
 
@@ -283,6 +293,12 @@ def _where(pts, n=3):
         + (f"; {len(pts) - n} more" if len(pts) > n else "") + ")"
 
 
+def _distinct(branches):
+    """The asymmetric branches of a window, each once (a branch switched onto from both of
+    its pitchforks is listed twice, the second with ``duplicate_of``)."""
+    return [br for br in branches if br.get("duplicate_of") is None]
+
+
 @claim("asymmetric_unstable", "Sec. 3.1; Fig. 2(b), Fig. 4 captions",
        "A pair of asymmetric branches of unstable periodic solutions begins to evolve.",
        "rho > 1 beyond the stability margin at every point of every asymmetric branch (the "
@@ -291,7 +307,7 @@ def _where(pts, n=3):
 def _asym_unstable(data):
     rho = []
     for f in data["fig4"].values():
-        for br in f["asymmetric"]:
+        for br in _distinct(f["asymmetric"]):
             rho += list(br["spectral_radius"])[1:-1]
     rho += [o["spectral_radius"] for o in data["fig2"]["b"]["asymmetric"]]
     h, d = _stability(rho, False)
@@ -357,12 +373,11 @@ def _eq15(data):
        "|Eq. 15 - numeric| / numeric <= 5 % at every pitchfork (convention 'agree')",
        "every pitchfork of the backward orbit in the Fig. 4 windows")
 def _hb_transitions(data):
-    rows = [(t, p["value"], p.get("hb")) for t, f in data["fig4"].items()
+    rows = [(t, p["value"], _value(p["hb"])) for t, f in data["fig4"].items()
             for p in f["pitchfork_list"]]
-    r = np.array([rel(h if h is not None else math.nan, v) for _, v, h in rows], float)
+    r = np.array([rel(h, v) for _, v, h in rows], float)
     ok = r <= threshold("agree")
-    return graded(ok), "; ".join(f"4({t}): {v:.6g} vs Eq. 15 "
-                                 f"{'no root' if h is None else f'{h:.6g}'}"
+    return graded(ok), "; ".join(f"4({t}): {v:.6g} vs Eq. 15 {_show(h, '.6g')}"
                                  f" ({'-' if math.isnan(x) else _pct(x)})"
                                  for (t, v, h), x in zip(rows, r))
 
@@ -399,7 +414,7 @@ def _hb_asymmetric(data):
         x_hb, a_hb = np.array(hb["values"], float), np.abs(np.array(hb["a0"], float))
         order = np.argsort(x_hb)
         x_hb, a_hb = x_hb[order], a_hb[order]
-        for br in f["asymmetric"]:
+        for br in _distinct(f["asymmetric"]):
             x = np.array(br["values"], float)
             a = np.abs(np.array(br["theta_mean"], float) - math.pi)
             inside = (x >= x_hb[0]) & (x <= x_hb[-1]) if len(x_hb) else np.zeros(len(x), bool)
@@ -689,10 +704,8 @@ def report(data, checklist, mode, seconds):
     for tag, v in data["fig4"].items():
         fixed = ", ".join(f"{k} = {x:g}" for k, x in v["fixed"].items())
         for p in v["pitchfork_list"]:
-            hb, asy = p.get("hb"), p.get("asymptotic")
             lines.append(f"| 4({tag}) | {v['vary']} | {fixed} | {p['value']:.8f} | "
-                         f"{'no root' if hb is None else f'{hb:.8f}'} | "
-                         f"{'no root' if asy is None else f'{asy:.8f}'} | "
+                         f"{_show(p['hb'], '.8f')} | {_show(p['asymptotic'], '.8f')} | "
                          f"{p['criticality']} |")
     lines += ["", "## Optima (Fig. 5)", "", "| figure | branch | quantity | at | value | stable |",
               "|---|---|---|---|---|---|"]

@@ -12,7 +12,7 @@ from generated.variational import rhs_variational
 
 from .branches import continue_branch
 from .claims import threshold
-from .harmonic import hb1_symmetric, transition_asymptotic, transition_hb
+from .harmonic import hb1_symmetric
 from .hbnum import harmonic_balance_orbit
 from .orbits import find_orbit
 from .params import Params
@@ -199,16 +199,6 @@ def hb_symmetric(data):
             "both sides of each transition")
 
 
-def transitions(data):
-    """Eq. 15 and Eq. 20 at every pitchfork of the Fig. 4 windows (None: no root)."""
-    for f in data["fig4"].values():
-        for pf in f["pitchfork_list"]:
-            p = Params(**{**f["fixed"], f["vary"]: pf["value"]})
-            for key, fn in (("hb", transition_hb), ("asymptotic", transition_asymptotic)):
-                s = fn(p, f["vary"], pf["value"])
-                pf[key] = s.value if s.converged else None
-
-
 def atlas_evidence(out, data):
     """From atlas.nc (read back with xarray): the forward spectral radius over the atlas
     (counted at the claims' stability margin), and the elasticity of |V| in gamma between
@@ -255,7 +245,6 @@ def sensitivity(out, data):
 def evidence(out, cfg, data):
     """The reproduce step: every entry above (after the figures and the atlas)."""
     static_stability(data)
-    transitions(data)
     data["forward_branch_radii"] = ([f["forward_max_radius"] for f in data["fig4"].values()]
                                     + [data["fig5"][t]["forward_max_radius"] for t in "abc"])
     sensitivity(out, data)

@@ -205,14 +205,6 @@ def fig3(out, cfg, data):
                                     [window] + ([zoom] if zoom else []),
                                     f"Fig. 3({tag}): stability boundary of the backward "
                                     f"orbit, {other}"), out, f"fig3{tag}")
-        # the lower boundary at the plotted omegas of the earlier figure (the old claim)
-        w = np.linspace(1.0, 20.0, cfg["curve_points"])
-        lam = np.array([min(curve.values_at(float(wi)) or [math.nan]) for wi in w])
-        lower = [(transition_asymptotic(start.replace(omega=wi), vary, li),
-                  transition_hb(start.replace(omega=wi), vary, li)) for wi, li in zip(w, lam)]
-        asym_w = np.array([a.value if a.converged else math.nan for a, _ in lower])
-        hb_w = np.array([h.value if h.converged else math.nan for _, h in lower])
-        rel, rel_hb = np.abs(asym_w - lam) / lam, np.abs(hb_w - lam) / lam
         res[tag] = {"vary": vary, "fixed": curve.fixed,
                     "boundary": {"omega": omega.tolist(), "value": value.tolist(),
                                  "asymptotic": asym, "hb": hb,
@@ -232,16 +224,7 @@ def fig3(out, cfg, data):
                     "boundary_status": {"asymptotic": asym_status, "hb": hb_status},
                     "stop_reason": curve.stop_reason, "stable_side": stable_side,
                     "plot_window": {"omega": list(window["omega"]),
-                                    "value": list(window["value"])},
-                    "omega": w.tolist(), "numeric": lam.tolist(), "asymptotic": asym_w.tolist(),
-                    "hb": hb_w.tolist(), "converged": bool(np.isfinite(lam).all()),
-                    "asymptotic_failures": [f"omega = {wi:g}: {a.message}" for wi, (a, _) in
-                                            zip(w, lower) if not a.converged],
-                    "hb_failures": [f"omega = {wi:g}: {h.message}" for wi, (_, h) in
-                                    zip(w, lower) if not h.converged],
-                    "max_rel_asymptotic_omega_ge_2": float(np.nanmax(rel[w >= 2])),
-                    "max_rel_asymptotic_all": float(np.nanmax(rel)),
-                    "max_rel_hb_all": float(np.nanmax(rel_hb))}
+                                    "value": list(window["value"])}}
         _choice(data, f"Fig. 3({tag}) window",
                 f"omega in [{w_lo:g}, {w_hi:g}] (log axis), {vary} in "
                 f"[{value_range[0]:g}, {value_range[1]:g}]"
@@ -337,12 +320,6 @@ def _hb_asymmetric_curve(params, vary, rng, asym_branch, steps):
     return np.array(lam), np.array(a0), "; ".join(stops)
 
 
-def _clearly_stable(branch, margin=1e-9):
-    """Points of a branch that are stable by more than rounding: spectral radius below
-    1 - margin (the pitchfork where an asymmetric branch starts has radius 1)."""
-    return np.asarray(branch.stable) & (np.asarray(branch.spectral_radius) < 1 - margin)
-
-
 def _choice(data, item, choice, reason):
     """Record a choice the paper leaves open (data["choices"], stated in the report)."""
     data.setdefault("choices", []).append({"item": item, "choice": choice, "reason": reason})
@@ -407,9 +384,6 @@ def fig4(out, cfg, data):
         sym = continue_branch(params, vary, rng[1], "backward", step_max=step_max)
         fwd = continue_branch(params, vary, rng[1], "forward", step_max=step_max)
         pf_list, branches = _pitchforks(sym, rng, params, vary)
-        # the transition compared with Eq. 15 and Eq. 20: the first pitchfork where omega
-        # is above 1, the scaling of Section 3.2.2 (gamma << beta << 1 < omega)
-        main = next(p for p in pf_list if (p["value"] if vary == "omega" else params.omega) > 1)
         drawn = [br for _, br, e in branches if e["duplicate_of"] is None]
         hb_lam, hb_a0, hb_stop = _hb_asymmetric_curve(params, vary, rng, drawn[0], cfg["steps"])
         hb_sym = (np.array(rng), np.array([math.pi, math.pi]))
@@ -420,19 +394,9 @@ def fig4(out, cfg, data):
                                      f"Fig. 4({tag}) / 4({'def'['abc'.index(tag)]}): {fixed}",
                                      log_x=vary == "omega"),
                out, f"fig4{tag}")
-        all_asym = [br for _, br, _ in branches]
         res[tag] = {"vary": vary, "fixed": sym.fixed, "window": list(rng),
-                    "numeric": main["value"], "hb": main["hb"],
-                    "hb_converged": math.isfinite(main["hb"]), "hb_message": main["hb_message"],
-                    "asymptotic": main["asymptotic"],
-                    "asymptotic_converged": math.isfinite(main["asymptotic"]),
-                    "asymptotic_message": main["asymptotic_message"],
-                    "pitchforks": len(pf_list), "criticality": main["criticality"],
                     "pitchfork_list": pf_list,
                     "asymmetric": [e for _, _, e in branches],
-                    # the branch points themselves (multiplier +1 to rounding) are not counted
-                    "asymmetric_unstable": bool(not any(_clearly_stable(b).any()
-                                                        for b in all_asym)),
                     "hb_asymmetric": {"values": hb_lam.tolist(), "a0": hb_a0.tolist()},
                     "hb_stop": hb_stop,
                     "forward_max_radius": float(fwd.spectral_radius.max()),
@@ -447,10 +411,6 @@ def fig4(out, cfg, data):
     _choice(data, "Fig. 4(c) axis", "omega on a log axis",
             "the window spans a factor 50 (0.4 to 20); on a linear axis the pitchfork at "
             "omega ~ 0.579 and the first-harmonic one at 0.43 merge into the axis")
-    _choice(data, "Fig. 4 transition compared with Eq. 15/20",
-            "the first pitchfork at omega > 1 (every pitchfork's Eq. 15/20 values are in "
-            "pitchfork_list)", "the scaling gamma << beta << 1 < omega of Section 3.2.2, "
-            "under which Eq. 20 is derived")
     data["fig4"] = res
 
 
@@ -512,7 +472,6 @@ def fig5(out, cfg, data):
                                    "spectral_radius": b.spectral_radius.tolist(),
                                    "eq27": eq27.tolist(), "eq27_full": full.tolist()}
                                for k, (b, eq27, full) in curves.items()},
-                    "max_forward": float(np.max(getattr(brs["forward"], quantity))),
                     "forward_max_radius": float(max(brs["forward"].spectral_radius.max(),
                                                     brs["forward_gamma0"].spectral_radius.max()))}
         _choice(data, f"Fig. 5({tag}) parameters",
@@ -528,17 +487,6 @@ def fig5(out, cfg, data):
             "(X = V T, T = 2 pi / omega, in the X figure); at gamma = 0 in the data, not drawn",
             "the paper draws Eq. 27 for the forward (red) and backward (blue) orbits only; at "
             "gamma = 0 its curve would lie on the red one")
-    # the asymptotic speed at small beta (Section 3.2.3)
-    small = Params(0.1, 0.01, 5.0)
-    res["small_beta"] = {}
-    for branch in ("forward", "backward"):
-        o = find_orbit(small, branch, rtol=1e-13, atol=1e-15, tol=1e-12)
-        v_num = o.V if o.converged else math.nan
-        v_as, v_full = asymptotic_speed(small, branch), asymptotic_speed(small, branch, "full")
-        res["small_beta"][branch] = {"numeric": v_num, "converged": bool(o.converged),
-                                     "asymptotic": v_as, "asymptotic_full": v_full,
-                                     "rel_error": abs(v_as / v_num - 1),
-                                     "rel_error_full": abs(v_full / v_num - 1)}
     data["fig5"] = res
 
 
