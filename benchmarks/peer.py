@@ -11,8 +11,8 @@ In one run, on the Fig. 2 cases from guesses 0.02 away, rtol 1e-11 / atol 1e-13:
   the 2 x 2 variational equations) and scipy (fsolve on solve_ivp DOP853,
   ``swimcore.reference``);
 - one stroboscopic map with its monodromy at rtol 1e-10 (and the state alone): swimcore's
-  compiled integrator at the MONODROMY and FULL levels against numbalsoda's DOP853 on the
-  same outputs.
+  compiled integrator at the MONODROMY and FULL levels (and STATE, REDUCED) against
+  numbalsoda's DOP853 on the same outputs (MONODROMY and REDUCED), with their ratios.
 
 numbalsoda is optional (it needs a Fortran compiler to build): without it its columns are
 skipped with a message.  Timings are medians of many repeats; on a shared machine compare
@@ -26,7 +26,8 @@ import numpy as np
 
 from swimcore import Params, find_orbit, shooting
 from swimcore import reference as ref
-from swimcore.integrate import FULL, MONODROMY, STATE, initial_state, integrate_level
+from swimcore.integrate import (FULL, MONODROMY, REDUCED, STATE, initial_state,
+                                integrate_level)
 from timing import median_time
 
 CASES = [("Fig. 2(a)", Params(1.1, 1.0, 2.5)), ("Fig. 2(b)", Params(10.0, 1.0, 10.0))]
@@ -104,7 +105,7 @@ def main(argv=None):
     print(f"one orbit from a guess 0.02 away (rtol {RTOL:g}), medians of {n}:")
     print(f"  {'case':10} {'branch':9} {'find_orbit':>11} {'newton':>9} {'Python newton':>14} "
           f"{'numbalsoda':>11} {'scipy':>9}  ratios: Python/compiled newton, "
-          "find_orbit/numbalsoda, scipy/find_orbit")
+          "find_orbit/numbalsoda, newton/numbalsoda, scipy/find_orbit")
     for label, p in CASES:
         for branch in ("forward", "backward"):
             c = 0.0 if branch == "forward" else math.pi
@@ -125,27 +126,30 @@ def main(argv=None):
             assert np.abs(rp.nodes[0] - oc.shooting.nodes[0]).max() <= 1e-10
             print(f"  {label:10} {branch:9} {t_c * 1e3:8.3f} ms {t_n * 1e3:6.3f} ms "
                   f"{t_py * 1e3:11.3f} ms {t_peer * 1e3:8.3f} ms {t_sp:7.3f} s   "
-                  f"{t_py / t_n:5.2f}, "
-                  f"{t_c / t_peer:5.2f}, {t_sp / t_c:6.0f}")
+                  f"{t_py / t_n:5.2f}, {t_c / t_peer:5.2f}, {t_n / t_peer:5.2f}, "
+                  f"{t_sp / t_c:6.0f}")
     print("\none stroboscopic map (rtol 1e-10), medians of", n)
     none_t, none_rows = np.empty(0), np.empty((0, 22))
     z0 = np.array([0.3, 0.1])
     for label, p in CASES:
-        row = []
+        row, times = [], {}
         for level, n_err, name in ((MONODROMY, 6, "state + monodromy"),
                                    (FULL, 6, "full (22 components)"),
-                                   (STATE, 6, "state (with x, y, means)")):
+                                   (STATE, 6, "state with x, y, means"),
+                                   (REDUCED, 2, "state (theta, phi)")):
             a = (initial_state(z0, level), 0.0, p.period, *p.as_tuple(), level, n_err, 1e-10,
                  1e-12, 10**6, none_t, none_rows)
             integrate_level(*a)
             t, res = median_time(lambda: integrate_level(*a), n)
+            times[level] = t
             row.append(f"{name} {t * 1e6:.0f} us ({res[4]} evaluations)")
         if peer is not None:
-            for state_only, name in ((False, "numbalsoda with monodromy"),
-                                     (True, "numbalsoda state")):
+            for state_only, level, name in ((False, MONODROMY, "numbalsoda with monodromy"),
+                                            (True, REDUCED, "numbalsoda state")):
                 peer[1](p, z0, 1e-10, 1e-12, state_only)
                 t, _ = median_time(lambda: peer[1](p, z0, 1e-10, 1e-12, state_only), n)
-                row.append(f"{name} {t * 1e6:.0f} us")
+                row.append(f"{name} {t * 1e6:.0f} us (swimcore/numbalsoda "
+                           f"{times[level] / t:.2f})")
         else:
             row.append("numbalsoda skipped")
         print(f"  {label}: " + "; ".join(row))

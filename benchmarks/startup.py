@@ -1,16 +1,19 @@
 """Benchmark: start-up times (issue 13).
 
-    python benchmarks/startup.py [--repeats N] [--reproduce] [--compare CHECKOUT]
+    python benchmarks/startup.py [--repeats N] [--cold-repeats N] [--reproduce]
+                                 [--compare CHECKOUT]
 
 Each in a fresh process: ``import swimcore`` (warm), a one-orbit script cold (empty
 ``NUMBA_CACHE_DIR``: every kernel compiled) and warm (the cache it left), and with
-``--reproduce`` also ``python -m swimcore reproduce --quick`` cold and warm.  With
+``--reproduce`` also ``python -m swimcore reproduce --quick`` cold (an empty cache of its
+own) and warm.  With
 ``--compare`` the same for another checkout (e.g. a ``git worktree`` of an older commit)
 in the same run, alternating, so that the ratios compare like with like on a shared
-machine.  Warm figures are medians of ``--repeats``.
+machine.  Warm figures are medians of ``--repeats``, cold ones of ``--cold-repeats``.
 """
 import argparse
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -28,7 +31,7 @@ def timed(args, env, cwd=None):
     return time.perf_counter() - t0
 
 
-def measure(trees, repeats, reproduce):
+def measure(trees, repeats, reproduce, cold_repeats=1):
     """{measurement: [seconds per tree]}, the trees alternating within each measurement."""
     out = {}
     with tempfile.TemporaryDirectory() as root:
@@ -40,7 +43,12 @@ def measure(trees, repeats, reproduce):
             works.append(work)
         # run outside any checkout: with -c the current folder comes first on sys.path
         orbit = [sys.executable, "-c", ONE_ORBIT]
-        out["one orbit, cold"] = [timed(orbit, env, w) for env, w in zip(envs, works)]
+        cold = [[] for _ in trees]
+        for _ in range(cold_repeats):     # each in an empty cache; the last one stays
+            for i, env in enumerate(envs):
+                shutil.rmtree(env["NUMBA_CACHE_DIR"], ignore_errors=True)
+                cold[i].append(timed(orbit, env, works[i]))
+        out["one orbit, cold"] = [statistics.median(c) for c in cold]
         warm = [[] for _ in trees]
         imp = [[] for _ in trees]
         for _ in range(repeats):
@@ -49,22 +57,26 @@ def measure(trees, repeats, reproduce):
                 imp[i].append(timed([sys.executable, "-c", "import swimcore"], env, works[i]))
         out["one orbit, warm"] = [statistics.median(w) for w in warm]
         out["import swimcore, warm"] = [statistics.median(w) for w in imp]
-        if reproduce:
+        if reproduce:           # cold: a cache of its own, not the one the orbits filled
             cmd = [sys.executable, "-m", "swimcore", "reproduce", "--quick", "--out", "q"]
-            out["reproduce --quick, cold"] = [timed(cmd, env, w) for env, w in zip(envs, works)]
-            out["reproduce --quick, warm"] = [timed(cmd, env, w) for env, w in zip(envs, works)]
+            fresh = [{**env, "NUMBA_CACHE_DIR": env["NUMBA_CACHE_DIR"] + "-reproduce"}
+                     for env in envs]
+            for label in ("reproduce --quick, cold", "reproduce --quick, warm"):
+                out[label] = [timed(cmd, env, w) for env, w in zip(fresh, works)]
     return out
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--cold-repeats", type=int, default=1,
+                    help="cold one-orbit runs per checkout (median)")
     ap.add_argument("--reproduce", action="store_true")
     ap.add_argument("--compare", default=None, help="another checkout to time beside this one")
     args = ap.parse_args(argv)
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     trees = [("this checkout", here)] + ([("compared", args.compare)] if args.compare else [])
-    results = measure(trees, args.repeats, args.reproduce)
+    results = measure(trees, args.repeats, args.reproduce, args.cold_repeats)
     print(f"{'':26}" + "".join(f"{name:>16}" for name, _ in trees)
           + ("        ratio" if args.compare else ""))
     for k, vals in results.items():
