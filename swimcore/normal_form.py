@@ -13,8 +13,9 @@ B and C the second and third derivatives of H.  Then H^2: eta -> (1 + 2 mu) eta 
 so the period-2 points (the asymmetric orbits) lie where mu / c > 0: for c > 0 on the side
 where the symmetric orbit is unstable in q (supercritical), for c < 0 on the side where
 it is stable (subcritical).  B and C are central differences of H; the coefficient is
-computed at two step sizes and their difference is its error estimate; within that
-error of zero the pitchfork is "degenerate".
+computed at halving step sizes until two successive ones agree, and the difference of
+the best pair (plus rounding) is its error estimate; within that error of zero the
+pitchfork is "degenerate".
 """
 import math
 
@@ -24,9 +25,13 @@ from . import shooting
 from .integrate import SUCCESS, run
 from .orbits import CENTERS
 
-#: the finite-difference steps (in the units of z, |q| = 1): truncation errors O(eps^2)
-#: about 1e-5 relative, rounding errors (10 rtol |z| / eps^3) below 1e-6 at rtol 1e-13
-STEPS = (4e-2, 2e-2)
+#: the finite-difference steps (in the units of z, |q| = 1), tried in turn: truncation
+#: errors O(eps^2), rounding errors 10 rtol |z| / eps^3 (below 1e-6 at rtol 1e-13 down to
+#: 1e-2, 1e-4 at 2.5e-3); smaller steps only where the larger ones disagree (a strongly
+#: expanding half map, e.g. the upper boundary of Fig. 3(a))
+STEPS = (4e-2, 2e-2, 1e-2, 5e-3, 2.5e-3)
+#: the relative difference of two successive steps at which the coefficient has converged
+CONVERGED = 1e-3
 
 
 def _half_map(params, center, rtol, atol):
@@ -56,6 +61,22 @@ def _coefficient(H, z, A, q, p, eps):
     return float(p @ Cqqq / 6 + p @ Bqh / 2)
 
 
+def _converged(coefficient, rounding):
+    """The coefficient at the STEPS in turn, until two successive ones agree to CONVERGED:
+    (value, error) of the pair with the smallest error estimate, |difference| + the
+    rounding error rounding / eps^3 of the smaller step."""
+    best, prev = (math.nan, math.inf), coefficient(STEPS[0])
+    for eps in STEPS[1:]:
+        c = coefficient(eps)
+        err = abs(c - prev) + rounding / eps ** 3
+        if err < best[1]:
+            best = (c, err)
+        if abs(c - prev) <= CONVERGED * abs(c):
+            break
+        prev = c
+    return best
+
+
 def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15):
     """The normal-form coefficient c of a pitchfork of the symmetric orbit of ``branch``
     (``special_point`` as found by continuation: its "nodes" and "mesh"), its error, and
@@ -78,12 +99,11 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
         p = np.real(lvecs[:, int(np.argmin(np.abs(lvals - 1.0)))])
         p /= p @ q
         H = _half_map(params, center, rtol, atol)
-        c_coarse, c_fine = (_coefficient(H, nodes[0], A, q, p, e) for e in STEPS)
+        c_fine, err = _converged(lambda eps: _coefficient(H, nodes[0], A, q, p, eps),
+                                 10 * rtol * (1.0 + float(np.max(np.abs(nodes[0])))))
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
         return {"criticality_coefficient": None, "criticality_coefficient_error": None,
                 "normal_form_criticality": f"undetermined ({exc})"}
-    scale = 1.0 + float(np.max(np.abs(nodes[0])))
-    err = abs(c_coarse - c_fine) + 10 * rtol * scale / STEPS[1] ** 3
     verdict = ("degenerate" if abs(c_fine) <= err or not math.isfinite(c_fine) else
                "supercritical" if c_fine > 0 else "subcritical")
     return {"criticality_coefficient": c_fine, "criticality_coefficient_error": err,

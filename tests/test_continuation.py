@@ -287,3 +287,18 @@ def test_curve_and_switching_refuse_what_they_cannot_use(tmp_path):
                         "omega", "--from", "10", "--to", "5", "--gamma", "0", "--near", "1"],
                        capture_output=True, text=True)
     assert r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_criticality_on_the_upper_boundary_agrees_with_the_branches_side():
+    """Fig. 3(a)'s upper boundary (omega 1, beta 4.2; the half map strongly expanding):
+    the normal-form coefficient needs smaller difference steps there (with only 4e-2 and
+    2e-2 it was 7e3 +- 9e5, 'degenerate'); it must be decided and give the criticality of
+    the side test of switch_branches, where the asymmetric orbits actually lie."""
+    from swimcore.normal_form import pitchfork_coefficient
+    sym = continue_branch(Params(4.0, 0.1, 1.0), "beta", 4.5, "backward", step_max=0.05)
+    pf = next(s for s in sym.special_points if s["type"] == "pitchfork")
+    assert pf["value"] == pytest.approx(4.2031057438, abs=1e-8)
+    nf = pitchfork_coefficient(Params(4.2, 0.1, 1.0).replace(beta=pf["value"]), pf, "backward")
+    assert abs(nf["criticality_coefficient"]) > nf["criticality_coefficient_error"]
+    side = switch_branches(sym, pf, to=(3.0, 9.0), step=0.01)[2]
+    assert nf["normal_form_criticality"] == side == "subcritical"
