@@ -39,6 +39,8 @@ CONVENTIONS = {
     "visible_basin": (0.01, "'each has its own basin' (Fig. 2(c)): each basin covers at least "
                             "1 % of the grid (a region one can see), and at most 1 % of the "
                             "grid converges to neither"),
+    "equal": (1e-8, "two computed values are 'equal' within 1e-8, a hundred times the orbit "
+                    "tolerance 1e-10"),
     "nonzero": (1e-8, "'nonzero net propulsion': |V| above 1e-8, a hundred times the "
                       "integration error of V at rtol 1e-11"),
     "sensitive": (1.0, "'very sensitive parameter': |d ln Q / d ln gamma| > 1 (elastic "
@@ -146,6 +148,11 @@ def _show(x, fmt):
     return "no root" if math.isnan(x) else format(x, fmt)
 
 
+def _count(ok):
+    ok = np.asarray(ok, bool)
+    return f"{int(ok.sum())} of {ok.size}"
+
+
 def _pct(x):
     return f"{100 * x:.2f} %"
 
@@ -185,6 +192,20 @@ def _fig2b(data):
         f"rho forward {b['forward']['spectral_radius']:.6g}, backward "
         f"{b['backward']['spectral_radius']:.6g}; {len(asym)} asymmetric orbits, rho "
         + ", ".join(f"{o['spectral_radius']:.6g}" for o in asym))
+
+
+@claim("symmetric_means", "Sec. 3.1, Fig. 2",
+       "Co-existing symmetric periodic solutions with mean values (theta_mean, phi_mean) = "
+       "(0, 0) and (pi, 0) are observed, representing forward and backward motion.",
+       "|theta_mean - 0 or pi| and |phi_mean| within 1e-8 (convention 'equal') for orbits "
+       "found by F(z) = z, without the symmetry imposed",
+       "the forward and backward orbits of Fig. 2(a) and 2(b), Newton from 0.05 away")
+def _means(data):
+    s = data["symmetric_means"]
+    e = np.maximum(np.array(s["theta_mean_error"]), np.abs(np.array(s["phi_mean"])))
+    ok = e <= threshold("equal")
+    return graded(ok, s["converged"]), "; ".join(
+        f"{lab}: {x:.2g}" for lab, x in zip(s["labels"], e)) + " (largest |mean error|)"
 
 
 @claim("fig2c_basins", "Sec. 3.1, Fig. 2(c)",
@@ -350,8 +371,9 @@ def _eq20(data):
 @claim("eq15_indistinguishable", "Sec. 3.2.2, Fig. 3",
        "We also calculated the exact bifurcation condition from Eq. (15), and its curves are "
        "not visually distinguishable in Fig. 3.",
-       "|Eq. 15 - Eq. 20| <= 1 % of the plotted axis span at every point (convention "
-       "'visual'); a point where only one of them has a root fails",
+       "|Eq. 15 - Eq. 20| <= 1 % of the plotted axis span (the main panel's) at every "
+       "point (convention 'visual'); a point where only one of them has a root fails, one "
+       "where neither has is undecided",
        "every point of the continued boundary in both Fig. 3 panels")
 def _eq15(data):
     out, holds = [], []
@@ -359,17 +381,21 @@ def _eq15(data):
         b = _boundary(data, tag)
         lo, hi = data["fig3"][tag]["plot_window"]["value"]
         d = np.abs(b["hb"] - b["asymptotic"]) / (hi - lo)
-        both_nan = np.isnan(b["hb"]) & np.isnan(b["asymptotic"])
-        ok = (d <= threshold("visual")) | both_nan
-        holds.append(ok)
-        out.append(f"3({tag}): {int(ok.sum())} of {len(ok)} points, largest difference "
-                   f"{_pct(_nanmax(d))} of the axis span, "
-                   f"{intervals(b['omega'], ok, 'omega')}")
-    return graded(np.concatenate(holds)), "; ".join(out)
+        neither = np.isnan(b["hb"]) & np.isnan(b["asymptotic"])
+        ok = d <= threshold("visual")
+        holds.append((ok, ~neither))
+        out.append(f"3({tag}): {_count(ok)} points within 1 % of the main panel's "
+                   f"{data['fig3'][tag]['vary']} span {hi - lo:.4g}, largest difference "
+                   f"{_pct(_nanmax(d))}, {int(neither.sum())} points where neither has a "
+                   f"root (undecided), {intervals(b['omega'], ok, 'omega')}")
+    return graded(np.concatenate([h for h, _ in holds]),
+                  np.concatenate([d for _, d in holds])), "; ".join(out)
 
 
 @claim("hb_transitions", "Sec. 3.2, Fig. 4; Sec. 4",
-       "The harmonic balance approach ... very well predicts ... the bifurcation (Eq. 15).",
+       "Solutions of (12) give nice plot of the pitchfork bifurcation (see Fig. 4) and the "
+       "result is compared with numerical simulation ... The harmonic balance approach ... "
+       "very well predicts the symmetric and asymmetric branches of the bifurcation.",
        "|Eq. 15 - numeric| / numeric <= 5 % at every pitchfork (convention 'agree')",
        "every pitchfork of the backward orbit in the Fig. 4 windows")
 def _hb_transitions(data):
@@ -377,9 +403,11 @@ def _hb_transitions(data):
             for p in f["pitchfork_list"]]
     r = np.array([rel(h, v) for _, v, h in rows], float)
     ok = r <= threshold("agree")
+    asym = [_value(p["asymptotic"]) for f in data["fig4"].values() for p in f["pitchfork_list"]]
     return graded(ok), "; ".join(f"4({t}): {v:.6g} vs Eq. 15 {_show(h, '.6g')}"
-                                 f" ({'-' if math.isnan(x) else _pct(x)})"
-                                 for (t, v, h), x in zip(rows, r))
+                                 f" ({'-' if math.isnan(x) else _pct(x)}; Eq. 20 "
+                                 f"{_show(a, '.6g')})"
+                                 for (t, v, h), x, a in zip(rows, r, asym))
 
 
 @claim("hb_symmetric_branch", "Sec. 3.2, Fig. 4; Sec. 4",
@@ -395,8 +423,8 @@ def _hb_symmetric(data):
         r = rel(v["hb_amplitude"], v["numeric_amplitude"])
         ok = r <= threshold("agree")
         holds.append(ok)
-        out.append(f"4({tag}): largest difference {_pct(_nanmax(r))}, "
-                   f"{intervals(v['values'], ok, v['vary'])}")
+        out.append(f"4({tag}): within 5 % at {_count(ok)} points, largest difference "
+                   f"{_pct(_nanmax(r))}, {intervals(v['values'], ok, v['vary'])}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
 
@@ -422,8 +450,8 @@ def _hb_asymmetric(data):
             err = np.abs(pred - a) / _nanmax(a)
             ok = err <= threshold("agree")
             holds.append(ok)
-            out.append(f"4({tag}) {br['label']}: largest difference {_pct(_nanmax(err))} of "
-                       f"max |a0| = {_nanmax(a):.4g}, "
+            out.append(f"4({tag}) {br['label']}: within 5 % at {_count(ok)} points, largest "
+                       f"difference {_pct(_nanmax(err))} of max |a0| = {_nanmax(a):.4g}, "
                        f"{intervals(x, ok, f['vary'])}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
@@ -464,39 +492,51 @@ def _faster(data):
     decided = np.isfinite(ratio)
     ok = decided & (ratio > 1)
     cells = [f"({b:g}, {c:g}): {r:.4f}" for b, c, r in zip(g["beta"], g["gamma"], ratio)]
-    return graded(ok, decided), ("|V_b| / |V_f| at (beta, gamma): " + ", ".join(cells))
+    none = ratio == 0
+    return graded(ok, decided), (
+        f"faster at {int(ok.sum())} of {len(ok)} cells; no stable backward orbit at "
+        f"{int(none.sum())} (these fail); where one exists, faster at {int(ok.sum())} of "
+        f"{int((~none).sum())}, smallest ratio {_nanmin(ratio[~none]):.4f}; |V_b| / |V_f| at "
+        "(beta, gamma): " + ", ".join(cells))
 
 
-@claim("faster_amplified", "Sec. 3.1, Fig. 5(b)",
-       "This effect is even amplified for larger beta and gamma, see Fig. 5(b).",
-       "the speed ratio |V_b| / |V_f| (stable optima) grows from each grid point to the next "
-       "larger beta (same gamma) and to the next larger gamma (same beta) (the statement "
-       "itself)",
-       "each neighbouring pair of the (beta, gamma) grid in the choices; Fig. 5(a) vs 5(b)")
-def _amplified(data):
+def _amplified(data, axis):
+    """(verdict, text): the stable speed ratio along ``axis`` of the (beta, gamma) grid;
+    a pair with a cell where no backward orbit is stable (ratio 0) cannot be compared."""
     g = _grid(data)
     key = {(b, c): r for b, c, r in zip(g["beta"], g["gamma"], g["ratio_stable"])}
     betas, gammas = sorted(set(g["beta"])), sorted(set(g["gamma"]))
+    seq, other = (betas, gammas) if axis == "beta" else (gammas, betas)
     holds, decided, bad = [], [], []
-    for axis, seq, other in (("beta", betas, gammas), ("gamma", gammas, betas)):
-        for o in other:
-            for lo, hi in zip(seq, seq[1:]):
-                k1, k2 = ((lo, o), (hi, o)) if axis == "beta" else ((o, lo), (o, hi))
-                r1, r2 = key[k1], key[k2]
-                d = math.isfinite(r1) and math.isfinite(r2)
-                holds.append(d and r2 > r1)
-                decided.append(d)
-                if d and not r2 > r1:
-                    bad.append(f"{k1} -> {k2}: {r1:.4f} -> {r2:.4f}")
+    for o in other:
+        for lo, hi in zip(seq, seq[1:]):
+            k1, k2 = ((lo, o), (hi, o)) if axis == "beta" else ((o, lo), (o, hi))
+            r1, r2 = key[k1], key[k2]
+            d = r1 > 0 and r2 > 0
+            holds.append(d and r2 > r1)
+            decided.append(d)
+            if d and not r2 > r1:
+                bad.append(f"{k1} -> {k2}: {r1:.4f} -> {r2:.4f}")
     f5 = data["fig5"]
-    ra = abs(f5["a"]["optima"]["backward"]["V"] / f5["a"]["optima"]["forward"]["V"])
-    rb = abs(f5["b"]["optima"]["backward"]["V"] / f5["b"]["optima"]["forward"]["V"])
-    holds.append(rb > ra)
-    decided.append(True)
+    ra, rb = (abs(f5[t]["optima"]["backward"]["V"] / f5[t]["optima"]["forward"]["V"])
+              for t in "ab")
     return graded(holds, decided), (
-        f"ratio grows on {int(np.sum(holds))} of {len(holds)} pairs; Fig. 5(a) {ra:.4f} -> "
-        f"5(b) {rb:.4f}" + ("; decreases: " + "; ".join(bad[:4]) +
-                            (f"; {len(bad) - 4} more" if len(bad) > 4 else "") if bad else ""))
+        f"the ratio grows on {int(np.sum(holds))} of {int(np.sum(decided))} comparable pairs "
+        f"({len(holds) - int(np.sum(decided))} pairs have a cell without a stable backward "
+        "orbit)" + ("; it falls: " + "; ".join(bad[:4]) +
+                    (f"; {len(bad) - 4} more" if len(bad) > 4 else "") if bad else "")
+        + f"; for reference, the optima of Fig. 5(a) {ra:.4f} and 5(b) {rb:.4f} (this "
+        "reproduction's choice of parameters, not counted)")
+
+
+for _axis in ("beta", "gamma"):
+    claim(f"faster_amplified_{_axis}", "Sec. 3.1, Fig. 5(b)",
+          "This effect is even amplified for larger beta and gamma, see Fig. 5(b).",
+          f"the speed ratio |V_b| / |V_f| (fastest stable orbits) grows from each grid point "
+          f"to the next larger {_axis}, the other parameter fixed (the statement itself)",
+          f"each neighbouring pair in {_axis} of the (beta, gamma) grid in the choices, where "
+          "both cells have a stable backward orbit")(
+        lambda data, _a=_axis: _amplified(data, _a))
 
 
 @claim("propulsion_gamma0", "Sec. 3.1; Sec. 4",
@@ -515,8 +555,9 @@ def _propulsion(data):
        "omega.",
        "|V| over omega and |X| over beta have an interior maximum, converged (the statement "
        "itself)",
-       "the forward and backward branches (gamma != 0) of Fig. 5(a), (b) (V) and (c) (X) in "
-       "their windows")
+       "the forward and backward branches (gamma != 0) of Fig. 5(a), (b) (V over omega) and "
+       "(c) (X over beta) in their windows; V over beta and X over omega, which the paper "
+       "does not plot, are not decided")
 def _optima(data):
     f5 = data["fig5"]
     rows = [(t, k, o) for t in "abc" for k, o in f5[t]["optima"].items()
@@ -576,7 +617,8 @@ def _eq27_speed(data):
     for key, x, r in _speed_agreement(data, "a", "V"):
         ok = r <= threshold("agree")
         holds.append(ok)
-        out.append(f"{key}: largest difference {_pct(_nanmax(r))}, {intervals(x, ok, 'omega')}")
+        out.append(f"{key}: within 5 % at {_count(ok)} points, largest difference "
+                   f"{_pct(_nanmax(r))}, {intervals(x, ok, 'omega')}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
 
@@ -593,11 +635,22 @@ def _eq27_optimum(data):
         k = int(np.nanargmax(v))
         interior = 0 < k < len(v) - 1
         holds.append(interior)
+        at = _vertex(np.log(x[k - 1:k + 2]), v[k - 1:k + 2]) if interior else math.log(x[k])
         num = data["fig5"]["a"]["optima"][key]["value"]
-        out.append(f"{key}: Eq. 27 maximum at omega = {x[k]:.4g}"
-                   f"{'' if interior else ' (edge)'}, numeric {num:.4g} "
-                   f"({_pct(abs(x[k] / num - 1))} apart)")
+        out.append(f"{key}: Eq. 27 maximum at omega = {math.exp(at):.4g}"
+                   f"{'' if interior else ' (edge)'} (parabola through the three branch points "
+                   f"around it), numerical optimum {num:.4g} ({_pct(abs(math.exp(at) / num - 1))} "
+                   "apart)")
     return graded(holds), "; ".join(out)
+
+
+def _vertex(x, y):
+    """The abscissa of the parabola's vertex through three points."""
+    (x0, x1, x2), (y0, y1, y2) = x, y
+    d = (x0 - x1) * (x0 - x2) * (x1 - x2)
+    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d
+    b = (x2 ** 2 * (y0 - y1) + x1 ** 2 * (y2 - y0) + x0 ** 2 * (y1 - y2)) / d
+    return -b / (2 * a)
 
 
 @claim("eq27_displacement", "Sec. 3.2.3, Fig. 5(c)",
@@ -638,24 +691,31 @@ def _eq27_diverges(data):
     return graded(np.concatenate(holds)), "; ".join(out)
 
 
-@claim("gamma_sensitive", "Sec. 4",
+@claim("gamma_sensitive_transition", "Sec. 4",
        "Gamma is a very sensitive parameter in the system.",
-       "|d ln Q / d ln gamma| > 1 (convention 'sensitive') for Q = the transition frequency "
-       "omega_c (Fig. 3(b)'s lower boundary) and Q = |V| of both orbits",
-       "Fig. 3(b)'s lower boundary; |V| over the atlas window between gamma = 0.06 and 0.1")
-def _sensitive(data):
+       "|d ln omega_c / d ln gamma| > 1 (convention 'sensitive') for the transition frequency "
+       "omega_c",
+       "every interior point of Fig. 3(b)'s lower boundary (central differences along it)")
+def _sensitive_transition(data):
     s = data["sensitivity"]
-    e_t = np.abs(np.array(s["transition_elasticity"], float))
-    v = s["speed"]
-    t = threshold("sensitive")
-    ft = e_t[np.isfinite(e_t)]
-    holds = int((ft > t).sum()) + v["elastic"]
-    fails = int((ft <= t).sum()) + v["n"] - v["elastic"]
-    return graded_counts(holds, fails, int((~np.isfinite(e_t)).sum()) + v["undecided"]), (
-        f"transition: |e| {_nanmin(ft):.3g} .. {_nanmax(ft):.3g}, > 1 at {int((ft > t).sum())} "
-        f"of {ft.size} boundary points ({intervals(s['transition_omega'], e_t > t, 'omega')}); "
-        f"speed: |e| {v['min']:.3g} .. {v['max']:.3g} (median {v['median']:.3g}), > 1 at "
-        f"{v['elastic']} of {v['n']} atlas points")
+    e = np.abs(np.array(s["transition_elasticity"], float))
+    ok = e > threshold("sensitive")
+    f = e[np.isfinite(e)]
+    return graded(ok, np.isfinite(e)), (
+        f"|e| {_nanmin(f):.3g} .. {_nanmax(f):.3g}, > 1 at {_count(ok)} boundary points "
+        f"({intervals(s['transition_omega'], ok, 'omega')})")
+
+
+@claim("gamma_sensitive_speed", "Sec. 4",
+       "Gamma is a very sensitive parameter in the system.",
+       "|d ln |V| / d ln gamma| > 1 (convention 'sensitive') for the mean speed of both orbits",
+       "every (beta, omega) of the atlas where both orbits converged at gamma = 0.06 and 0.1 "
+       "(finite differences between them)")
+def _sensitive_speed(data):
+    v = data["sensitivity"]["speed"]
+    return graded_counts(v["elastic"], v["n"] - v["elastic"], v["undecided"]), (
+        f"|e| {v['min']:.3g} .. {v['max']:.3g} (median {v['median']:.3g}), > 1 at "
+        f"{v['elastic']} of {v['n']} atlas points ({_pct(v['elastic'] / max(v['n'], 1))})")
 
 
 def claims(data):
@@ -687,6 +747,21 @@ def report(data, checklist, mode, seconds):
              "Verdicts: " + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".", "",
              "## Conventions", "", "| name | value | meaning and reason |", "|---|---|---|"]
     lines += [f"| {k} | {v:g} | {_cell(why)} |" for k, (v, why) in CONVENTIONS.items()]
+    lines += ["", "## Equations used", "",
+              "The closed forms are the derived ones where the print differs (README.md, "
+              "'Errata'; docs/derivation.md):", "",
+              "- Eq. 20 with the root a1 = 2(sqrt(S) - 8 omega) / (15 beta) of Eq. 17: as "
+              "printed, 32 omega (sqrt(S) + 8 omega) + 10 gamma (5 omega^2 + 144) is positive "
+              "for every beta, omega > 0, gamma >= 0, so the printed Eq. 20 has no root at all "
+              "and could not give a transition;",
+              "- Eq. 23 (the phi equation about theta = pi) as derived; the c1, d1 of Eq. 24 "
+              "that follow from it are the printed ones, and enter Eq. 27;",
+              "- Eq. 27 as printed (dashed in Fig. 5); beside it, dash-dot, the whole mean of "
+              "Eq. 26 with the gamma terms Eq. 27 drops as higher order; the forward orbit's "
+              "Eq. 27, which the paper says 'can be obtained in a similar way', is derived the "
+              "same way about theta = 0;",
+              "- Eq. 15 (first harmonic, Eq. 12-14) and Eq. 8 (the small-phi reduction) as "
+              "derived (they agree with the print)."]
     lines += ["", "## Claims", "",
               "| # | claim (paper's words; where) | threshold (source) | region | verdict | "
               "deciding numbers |", "|---|---|---|---|---|---|"]

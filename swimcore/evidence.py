@@ -14,7 +14,7 @@ from .branches import continue_branch
 from .claims import threshold
 from .harmonic import hb1_symmetric
 from .hbnum import harmonic_balance_orbit
-from .orbits import find_orbit
+from .orbits import CENTERS, find_orbit
 from .params import Params
 from .simulate import simulate
 from .speed import optimum
@@ -54,6 +54,21 @@ def static_stability(data):
     data["static"] = out
     _choice(data, "static stability (Sec. 1)", "gamma = 1e-3 .. 10, 9 values (log-spaced), "
             "beta = 0", "from near gamma = 0 to ten times the paper's largest gamma")
+
+
+def symmetric_means(data):
+    """Sec. 3.1: the means of the Fig. 2 orbits found without imposing the symmetry
+    (F(z) = z from the symmetric orbit moved by 0.05), against (0, 0) and (pi, 0)."""
+    out = {"labels": [], "theta_mean_error": [], "phi_mean": [], "converged": []}
+    for tag, p in (("2(a)", Params(1.1, 1.0, 2.5)), ("2(b)", Params(10.0, 1.0, 10.0))):
+        for branch in ("forward", "backward"):
+            o = find_orbit(p, branch, guess=find_orbit(p, branch).z0 + 0.05, method="periodic")
+            d = (o.theta_mean - CENTERS[branch] + math.pi) % (2 * math.pi) - math.pi
+            out["labels"].append(f"{tag} {branch}")
+            out["theta_mean_error"].append(float(abs(d)))
+            out["phi_mean"].append(float(o.phi_mean))
+            out["converged"].append(bool(o.converged))
+    data["symmetric_means"] = out
 
 
 def _branch(params, vary, to, branch):
@@ -245,6 +260,7 @@ def sensitivity(out, data):
 def evidence(out, cfg, data):
     """The reproduce step: every entry above (after the figures and the atlas)."""
     static_stability(data)
+    symmetric_means(data)
     data["forward_branch_radii"] = ([f["forward_max_radius"] for f in data["fig4"].values()]
                                     + [data["fig5"][t]["forward_max_radius"] for t in "abc"])
     sensitivity(out, data)

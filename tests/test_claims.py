@@ -136,3 +136,33 @@ def test_first_harmonic_amplitude_against_scipy():
         T = 2 * math.pi / p.omega
         th = ref.flow(z, T, *p.as_tuple(), t_eval=np.arange(m) * T / m).y[0]
         assert 2 * abs(np.fft.rfft(th)[1]) / m == pytest.approx(amp, rel=1e-7)
+
+
+def _speed_grid(ratio):
+    betas, gammas = (1.0, 2.0), (0.1, 0.3)
+    cells = [(b, g) for b in betas for g in gammas]
+    opt = {"forward": {"V": 1.0}, "backward": {"V": -1.1}}
+    return {"speed_grid": {"beta": [b for b, _ in cells], "gamma": [g for _, g in cells],
+                           "ratio_stable": [ratio[c] for c in cells]},
+            "fig5": {"a": {"optima": opt}, "b": {"optima": opt}}}
+
+
+def test_amplified_compares_only_cells_with_a_stable_backward_orbit():
+    data = _speed_grid({(1.0, 0.1): 1.1, (1.0, 0.3): 1.2, (2.0, 0.1): 1.05, (2.0, 0.3): 0.0})
+    by_id = {c.id: c for c in C.CLAIMS}
+    beta = by_id["faster_amplified_beta"].decide(data)
+    gamma = by_id["faster_amplified_gamma"].decide(data)
+    # in beta: (1, 0.1) -> (2, 0.1) falls; (1, 0.3) -> (2, 0.3) cannot be compared
+    assert beta[0] == "not supported" and "1 pairs have a cell without" in beta[1]
+    assert gamma[0] == "partly supported"          # grows at beta 1; not comparable at 2
+    faster = C._faster(data)
+    assert faster[0] == "partly supported" and "no stable backward orbit at 1" in faster[1]
+
+
+def test_eq15_decider_leaves_points_without_either_root_undecided():
+    f3 = _fig3([math.nan, 1.0], [1.0, 1.0], ["lower"] * 2)
+    f3["boundary"]["hb"] = [math.nan, 1.001]
+    f3["vary"] = "beta"
+    assert C._eq15({"fig3": {"a": f3, "b": f3}})[0] == "partly supported"
+    f3["boundary"]["hb"] = [math.nan, 1.5]
+    assert C._eq15({"fig3": {"a": f3, "b": f3}})[0] == "not supported"
