@@ -273,7 +273,7 @@ def _pitchforks(data):
     boundary point) and in the Fig. 4 windows."""
     rows = []
     for tag in "ab":
-        b = data["fig3"][tag]["boundary"]
+        b, _ = _boundary(data, tag)
         for w, v, c, e in zip(b["omega"], b["value"], b["criticality_coefficient"],
                               b["criticality_error"]):
             rows.append((f"3({tag})", w, v, c, e))
@@ -289,8 +289,8 @@ def _pitchforks(data):
        "pitchfork bifurcation, upon varying a single parameter out of beta, gamma, omega.",
        "normal-form coefficient c < 0 (subcritical) by more than its error estimate at "
        "every transition point (the statement itself; c's error from two step sizes)",
-       "every point of the continued Fig. 3 boundaries (both sides of the nose) and every "
-       "pitchfork in the Fig. 4 windows")
+       "every point of the continued Fig. 3 boundaries in the plot windows (both sides of "
+       "the nose) and every pitchfork in the Fig. 4 windows")
 def _subcritical(data):
     rows = _pitchforks(data)
     c = np.array([math.nan if r[3] is None else r[3] for r in rows], float)
@@ -301,10 +301,28 @@ def _subcritical(data):
     und = [(r[0], r[1], r[2]) for r, d in zip(rows, decided) if not d]
     sup_err = e[decided & ~holds] / np.abs(c[decided & ~holds])
     return graded(holds, decided), (
-        f"{int(holds.sum())} of {len(rows)} transition points subcritical, {len(sup)} "
+        f"{int(holds.sum())} of {len(rows)} transition points subcritical ({_beyond(data)}), "
+        f"{len(sup)} "
         f"supercritical{_where(sup)}"
         + (f" with error estimates {_pct(sup_err.min())} .. {_pct(sup_err.max())} of |c|"
            if sup else "") + f", {len(und)} undetermined{_where(und)}")
+
+
+def _beyond(data):
+    """What the Fig. 3 boundaries hold beyond their plot windows (not counted)."""
+    out = []
+    for tag in "ab":
+        b = data["fig3"][tag]["boundary"]
+        inside, _ = _boundary(data, tag)
+        n = len(b["omega"]) - len(inside["omega"])
+        if n:
+            c = np.array([_value(x) for x in b["criticality_coefficient"]])
+            e = np.array([_value(x) for x in b["criticality_error"]])
+            keep = ~np.isin(np.array(b["omega"], float), inside["omega"])
+            sub = int(((c < 0) & (np.abs(c) > e))[keep].sum())
+            out.append(f"Fig. 3({tag}): {n} points beyond the plot window, not counted, "
+                       f"{sub} of them decided subcritical")
+    return "; ".join(out) or "no point beyond the Fig. 3 plot windows"
 
 
 def _where(pts, n=3):
@@ -340,9 +358,17 @@ def _asym_unstable(data):
 # ------------------------------------------------------------ bifurcation conditions
 
 def _boundary(data, tag):
-    b = data["fig3"][tag]["boundary"]
-    return {k: np.array(v, float) if k not in ("part", "asymptotic_messages", "hb_messages")
-            else list(v) for k, v in b.items()}
+    """The points of Fig. 3(tag)'s continued boundary inside its plot window (the curve is
+    continued a little past the window's edge, which the axes clip), as arrays, and the
+    number of points outside."""
+    f = data["fig3"][tag]
+    (w0, w1), (v0, v1) = f["plot_window"]["omega"], f["plot_window"]["value"]
+    b = f["boundary"]
+    w, v = np.array(b["omega"], float), np.array(b["value"], float)
+    inside = (w >= w0) & (w <= w1) & (v >= v0) & (v <= v1)
+    out = {k: (np.array(x, float) if k not in ("part", "asymptotic_messages", "hb_messages")
+               else np.array(x, object))[inside] for k, x in b.items()}
+    return out, int((~inside).sum())
 
 
 @claim("eq20_agrees", "Sec. 3.2.2, Fig. 3; Sec. 4",
@@ -355,12 +381,13 @@ def _boundary(data, tag):
 def _eq20(data):
     out, holds = [], []
     for tag in "ab":
-        b = _boundary(data, tag)
+        b, outside = _boundary(data, tag)
         r = rel(b["asymptotic"], b["value"])
         ok = r <= threshold("agree")
         holds.append(ok)
-        part = np.array([p == "lower" for p in b["part"]])
-        out.append(f"3({tag}): holds at {int(ok.sum())} of {len(ok)} points, "
+        part = np.array([p == "lower" for p in b["part"]], bool)
+        out.append(f"3({tag}): holds at {int(ok.sum())} of {len(ok)} points in the window "
+                   f"({outside} beyond it not counted), "
                    f"{intervals(b['omega'][part], ok[part], 'lower-boundary omega')}; upper "
                    f"boundary {int(ok[~part].sum())} of {int((~part).sum())}; largest "
                    f"difference {_pct(_nanmax(r))}, {int(np.isnan(r).sum())} points without "
@@ -378,7 +405,7 @@ def _eq20(data):
 def _eq15(data):
     out, holds = [], []
     for tag in "ab":
-        b = _boundary(data, tag)
+        b, _ = _boundary(data, tag)
         lo, hi = data["fig3"][tag]["plot_window"]["value"]
         d = np.abs(b["hb"] - b["asymptotic"]) / (hi - lo)
         neither = np.isnan(b["hb"]) & np.isnan(b["asymptotic"])

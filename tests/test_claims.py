@@ -53,7 +53,7 @@ def _fig3(asymptotic, value, part):
     return {"boundary": {"omega": list(np.linspace(1, 20, n)), "value": value,
                          "asymptotic": asymptotic, "hb": asymptotic, "part": part,
                          "criticality_coefficient": [-1.0] * n, "criticality_error": [0.1] * n},
-            "plot_window": {"value": [0.0, 2.0]}}
+            "plot_window": {"omega": [0.0, 100.0], "value": [0.0, 2.0]}}
 
 
 def test_eq20_decider_counts_a_point_without_a_root_as_a_failure():
