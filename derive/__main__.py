@@ -86,8 +86,22 @@ def main(argv=None):
     for p in stale:
         p.parent.mkdir(parents=True, exist_ok=True)
         p.write_text(files[p], encoding="utf-8")
-    print(f"wrote {len(stale)} of {len(files)} files in {time.perf_counter() - t0:.1f} s")
+    cleared = _clear_numba_caches() if any(p.parent == GENERATED_DIR for p in stale) else 0
+    print(f"wrote {len(stale)} of {len(files)} files in {time.perf_counter() - t0:.1f} s"
+          + (f"; cleared {cleared} numba cache files beside the sources" if cleared else ""))
     return 0
+
+
+def _clear_numba_caches():
+    """Remove numba's cache files beside the sources (swimcore/, generated/): numba keys a
+    cached kernel on its own source file only, so a kernel that inlines a regenerated
+    function would otherwise keep running the old code.  Returns how many were removed."""
+    n = 0
+    for folder in ("swimcore", "generated"):
+        for path in (ROOT / folder / "__pycache__").glob("*.nb[ic]"):
+            path.unlink(missing_ok=True)
+            n += 1
+    return n
 
 
 if __name__ == "__main__":
