@@ -28,7 +28,7 @@ from swimcore import Params, find_orbit, shooting
 from swimcore import reference as ref
 from swimcore.integrate import (FULL, MONODROMY, REDUCED, STATE, initial_state,
                                 integrate_level)
-from timing import median_time
+from timing import median_time, median_times
 
 CASES = [("Fig. 2(a)", Params(1.1, 1.0, 2.5)), ("Fig. 2(b)", Params(10.0, 1.0, 10.0))]
 RTOL, ATOL = 1e-11, 1e-13
@@ -102,7 +102,8 @@ def main(argv=None):
     else:
         peer = make_peer()
     n = args.repeats
-    print(f"one orbit from a guess 0.02 away (rtol {RTOL:g}), medians of {n}:")
+    print(f"one orbit from a guess 0.02 away (rtol {RTOL:g}), medians of {n} rounds (each "
+          "calling every method once in turn):")
     print(f"  {'case':10} {'branch':9} {'find_orbit':>11} {'newton':>9} {'Python newton':>14} "
           f"{'numbalsoda':>11} {'scipy':>9}  ratios: Python/compiled newton, "
           "find_orbit/numbalsoda, newton/numbalsoda, scipy/find_orbit")
@@ -111,15 +112,16 @@ def main(argv=None):
             c = 0.0 if branch == "forward" else math.pi
             o = find_orbit(p, branch)
             g = o.z0 + 0.02
-            t_c, oc = median_time(lambda: find_orbit(p, branch, guess=g), n)
-            t_n, _ = median_time(lambda: shooting.newton(p, g, "symmetric", c, shooting.SINGLE),
-                                 n)
-            t_py, rp = median_time(lambda: shooting.newton_python(p, g, "symmetric", c,
-                                                                  shooting.SINGLE), n)
-            t_peer = math.nan
+            fns = [lambda: find_orbit(p, branch, guess=g),
+                   lambda: shooting.newton(p, g, "symmetric", c, shooting.SINGLE),
+                   lambda: shooting.newton_python(p, g, "symmetric", c, shooting.SINGLE)]
             if peer is not None:
-                peer[0](p, g.copy(), c)
-                t_peer, _ = median_time(lambda: peer[0](p, g.copy(), c), n)
+                fns.append(lambda: peer[0](p, g.copy(), c))
+            for fn in fns:
+                fn()
+            times, (oc, _, rp, *_) = median_times(fns, n)
+            t_c, t_n, t_py = times[:3]
+            t_peer = times[3] if peer is not None else math.nan
             t_sp, _ = median_time(lambda: ref.find_orbit(g, *p.as_tuple(), xtol=1e-13),
                                   max(2, n // 50))
             assert oc.converged and rp.converged
@@ -128,32 +130,32 @@ def main(argv=None):
                   f"{t_py * 1e3:11.3f} ms {t_peer * 1e3:8.3f} ms {t_sp:7.3f} s   "
                   f"{t_py / t_n:5.2f}, {t_c / t_peer:5.2f}, {t_n / t_peer:5.2f}, "
                   f"{t_sp / t_c:6.0f}")
-    print("\none stroboscopic map (rtol 1e-10), medians of", n)
+    print(f"\none stroboscopic map (rtol 1e-10), medians of {n} rounds")
     none_t, none_rows = np.empty(0), np.empty((0, 22))
     z0 = np.array([0.3, 0.1])
+    levels = ((MONODROMY, 6, "state + monodromy"), (FULL, 6, "full (22 components)"),
+              (STATE, 6, "state with x, y, means"), (REDUCED, 2, "state (theta, phi)"))
     for label, p in CASES:
-        row, times = [], {}
-        for level, n_err, name in ((MONODROMY, 6, "state + monodromy"),
-                                   (FULL, 6, "full (22 components)"),
-                                   (STATE, 6, "state with x, y, means"),
-                                   (REDUCED, 2, "state (theta, phi)")):
+        fns = []
+        for level, n_err, _ in levels:
             a = (initial_state(z0, level), 0.0, p.period, *p.as_tuple(), level, n_err, 1e-10,
                  1e-12, 10**6, none_t, none_rows)
-            integrate_level(*a)
-            t, res = median_time(lambda: integrate_level(*a), n)
-            times[level] = t
-            row.append(f"{name} {t * 1e6:.0f} us ({res[4]} evaluations)")
+            fns.append(lambda a=a: integrate_level(*a))
         if peer is not None:
-            for state_only, level, name in ((False, MONODROMY, "numbalsoda with monodromy"),
-                                            (True, REDUCED, "numbalsoda state")):
-                peer[1](p, z0, 1e-10, 1e-12, state_only)
-                t, _ = median_time(lambda: peer[1](p, z0, 1e-10, 1e-12, state_only), n)
-                row.append(f"{name} {t * 1e6:.0f} us (swimcore/numbalsoda "
-                           f"{times[level] / t:.2f})")
+            for state_only in (False, True):
+                fns.append(lambda s=state_only: peer[1](p, z0, 1e-10, 1e-12, s))
+        for fn in fns:
+            fn()
+        times, res = median_times(fns, n)
+        row = [f"{name} {t * 1e6:.0f} us ({r[4]} evaluations)"
+               for (_, _, name), t, r in zip(levels, times, res)]
+        if peer is not None:
+            for name, t_sw, t in (("numbalsoda with monodromy", times[0], times[4]),
+                                  ("numbalsoda state", times[3], times[5])):
+                row.append(f"{name} {t * 1e6:.0f} us (swimcore/numbalsoda {t_sw / t:.2f})")
         else:
             row.append("numbalsoda skipped")
         print(f"  {label}: " + "; ".join(row))
-
 
 if __name__ == "__main__":
     main()

@@ -4,11 +4,20 @@ import statistics
 import time
 
 
+def median_times(fns, repeats):
+    """([median wall time of each fn], [its last result]) over ``repeats`` rounds, each
+    round calling every fn once in turn: on a shared machine the load then falls on all
+    of them alike, and their ratios hold."""
+    times, out = [[] for _ in fns], [None] * len(fns)
+    for _ in range(repeats):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            out[i] = fn()
+            times[i].append(time.perf_counter() - t0)
+    return [statistics.median(t) for t in times], out
+
+
 def median_time(fn, repeats):
     """(median wall time of ``repeats`` calls of fn, the last call's result)."""
-    times, out = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+    (t,), (out,) = median_times([fn], repeats)
+    return t, out
