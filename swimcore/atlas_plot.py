@@ -1,6 +1,7 @@
 """Regime maps of a stability atlas: which symmetric orbits are stable where, the
 continued pitchfork curves of the backward orbit, its mean speed as contours, and the
-window of the paper's Fig. 3.
+marks of the paper's Fig. 3 (the zoom window of (a), its whole window where that does not
+hold the panel, the cut of (b)).
 
 The pitchfork curves are two-parameter continuations (``branches.transition_curve``, the
 Fig. 3 machinery) seeded where the atlas's backward stability changes along beta.
@@ -21,12 +22,37 @@ COLOURS = ("#f4b6b6", "#b9a3d9", "#9cc3e6", "#ffffff", "#bdbdbd")
 
 
 def fig3_windows():
-    """The window of Fig. 3(a) (gamma = 0.1, beta against omega) and the cut of Fig. 3(b)
-    (beta = 1, gamma against omega), as reproduce.FIG3 draws them."""
+    """The window of Fig. 3(a) (gamma = 0.1, beta against omega) with its zoom (``zoom``:
+    the window of its second panel, None if none) and the cut of Fig. 3(b) (beta = 1, gamma
+    against omega), as reproduce.FIG3 draws them."""
     from .reproduce import FIG3
-    (_, pa, _, wa, _), (_, pb, _, wb, _) = FIG3
-    return ({"gamma": pa.gamma, "omega": wa["omega"], "beta": wa["value"]},
+    (_, pa, _, wa, za), (_, pb, _, wb, _) = FIG3
+    zoom = {"omega": za["omega"], "beta": za["value"]} if za else None
+    return ({"gamma": pa.gamma, "omega": wa["omega"], "beta": wa["value"], "zoom": zoom},
             {"beta": pb.beta, "omega": wb["omega"], "gamma": wb["value"]})
+
+
+def fig3a_marks(fig3a, omega, beta):
+    """What the atlas marks of Fig. 3(a) in a slice spanning ``omega``, ``beta`` (each
+    (lo, hi)): the boxes that show something, each (omega range, beta range, label), clipped
+    to the slice.  Fig. 3(a)'s whole window is left out where it holds the slice (from
+    omega 0.4 and beta 0.5 to 20 and 6, it does the atlas's [0.5, 20] x [0.5, 6]): its box
+    would be the frame; its zoom (beta 0.85 to 1.9, the lower boundary and the nose) is
+    drawn."""
+    def clip(rng, lim):
+        return (max(rng[0], lim[0]), min(rng[1], lim[1]))
+    marks = []
+    for key, label in ((None, "Fig. 3(a) window"), ("zoom", "Fig. 3(a) zoom window")):
+        box = fig3a if key is None else fig3a.get(key)
+        if not box:
+            continue
+        w, b = clip(box["omega"], omega), clip(box["beta"], beta)
+        if w[0] >= w[1] or b[0] >= b[1]:
+            continue                                  # outside the slice
+        if key is None and np.allclose([*w, *b], [*omega, *beta], rtol=1e-9, atol=0):
+            continue                                  # the whole slice: the frame
+        marks.append((w, b, label))
+    return marks
 
 
 def _slices(ds):
@@ -149,10 +175,15 @@ def regime_map(ds, path=None, curves=None, title=None):
         for i, (w, lam) in enumerate(curves.get(g) or []):
             ax.plot(w, lam, "k-", lw=1.8, label="pitchfork, continued" if i == 0 else None)
         fig3a, fig3b = fig3_windows()
-        if abs(g - fig3a["gamma"]) < 1e-12:
-            (w0, w1), (b0, b1) = fig3a["omega"], fig3a["beta"]
-            ax.add_patch(Rectangle((w0, b0), w1 - w0, b1 - b0, fill=False, ls="--", lw=1.3,
-                                   ec="#d62728", label="Fig. 3(a) window"))
+        in_fig3a = abs(g - fig3a["gamma"]) < 1e-12
+        marks = fig3a_marks(fig3a, (float(W[0]), float(W[-1])), (float(B[0]), float(B[-1])))
+        holds = in_fig3a and (fig3a["omega"][0] <= W[0] and W[-1] <= fig3a["omega"][1]
+                              and fig3a["beta"][0] <= B[0] and B[-1] <= fig3a["beta"][1])
+        if in_fig3a:
+            for (w0, w1), (b0, b1), label in marks:
+                ax.add_patch(Rectangle((w0, b0), w1 - w0, b1 - b0, fill=False, ls="--",
+                                       lw=1.8, ec="#d62728", zorder=3,
+                                       label=f"{label}, " + rf"$\beta$ {b0:g}-{b1:g}"))
         if fig3b["gamma"][0] <= g <= fig3b["gamma"][1]:
             ax.plot(fig3b["omega"], [fig3b["beta"]] * 2, ":", color="#d62728", lw=1.6,
                     label=r"Fig. 3(b) cut, $\beta = 1$")
@@ -166,7 +197,8 @@ def regime_map(ds, path=None, curves=None, title=None):
         ax.set_ylabel(r"$\beta$")
         fb = float(sl.backward_converged.mean()) * 100
         ax.set_title(rf"$\gamma = {g:g}$ (backward converged at {fb:.1f} %; contours: "
-                     r"backward $V$)", fontsize=9)
+                     r"backward $V$)" + ("\nthe plane of Fig. 3(a)" if in_fig3a else "")
+                     + ("; its window holds this whole panel" if holds else ""), fontsize=9)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
     handles = [Patch(facecolor=COLOURS[c], edgecolor="0.5", label=REGIMES[c]) for c in sorted(used)]

@@ -2,7 +2,11 @@
 
 Styles follow the captions: stable solid, unstable dashed (dotted for speeds), forward
 red, backward blue, asymmetric purple (Fig. 2) or green/blue (Fig. 4), harmonic balance
-black dotted, asymptotic dashed.  Each figure is written as PNG and PDF.
+black dotted, asymptotic dashed.  Every colour and style drawn is in a legend (Fig. 4 and
+5: a branch legend and a style legend); where two curves coincide both are made to show
+(thin harmonic balance over the wider branch, alternating dashes for equal multipliers,
+the numerical branches above the asymptotic curves).  Each figure is written as PNG and
+PDF.
 """
 import math
 
@@ -10,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import patheffects  # noqa: E402
 import numpy as np  # noqa: E402
 
 RED, BLUE, GREEN, PURPLE = "#d62728", "#1f77b4", "#2ca02c", "#9467bd"
@@ -184,11 +189,13 @@ def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, y
     return fig
 
 
-def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8):
-    """Solid where stable, ``unstable_ls`` where unstable (one legend entry)."""
+def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8, stable_ls="-",
+                    zorder=2.5, unstable_kw=None):
+    """``stable_ls`` where stable, ``unstable_ls`` where unstable (one legend entry);
+    ``unstable_kw``: further keywords of the unstable part's line."""
     stable = np.asarray(stable, bool)
     first = True
-    for flag, ls in ((True, "-"), (False, unstable_ls)):
+    for flag, ls in ((True, stable_ls), (False, unstable_ls)):
         yy = np.where(stable == flag, y, np.nan)
         # join the segments at the stability change
         for i in range(1, len(yy)):
@@ -196,81 +203,175 @@ def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8):
                 j = i if flag == stable[i - 1] else i - 1
                 yy[j] = y[j]
         if np.isfinite(yy).any():
-            ax.plot(x, yy, ls=ls, color=colour, lw=lw, label=label if first else None)
+            # the unstable part just under the stable one: where they join, the solid shows
+            ax.plot(x, yy, ls=ls, color=colour, lw=lw, label=label if first else None,
+                    zorder=zorder if flag else zorder - 0.01,
+                    **({} if flag else unstable_kw or {}))
             first = False
 
 
+#: Fig. 4's line styles: what each means (a legend in black beside the colour legend, as
+#: Fig. 5).  The harmonic-balance curves are drawn thin over the wider shooting branches:
+#: on the symmetric branch (theta_mean = pi in both) the red line's solid or dashed stroke
+#: shows round the black dots.
+BIF_STYLES = {"stable": ("-", "numerical, stable"), "unstable": ("--", "numerical, unstable"),
+              "hb": (":", "harmonic balance (Sec. 3.2.1)")}
+BIF_LW, HB_LW = 2.6, 1.1
+#: the mirror asymmetric branches have equal multipliers: in max |lambda| (+) and (-) are
+#: drawn in alternating dashes, so that both show on the one curve: {stability: (pattern of
+#: (+), pattern of (-))}; stable, the dashes join (a solid line in two colours), unstable,
+#: gaps part them (a dashed line in two colours).  In units of the line width.
+MIRROR_DASHES = {True: ((0.0, (3.0, 3.0)), (3.0, (3.0, 3.0))),
+                 False: ((0.0, (2.5, 5.0)), (3.75, (2.5, 5.0)))}
+
+
 def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, log_x=False):
-    """Fig. 4(a)-(c): theta_mean against the parameter, and 4(d)-(f): max |lambda|.  The
-    mirror asymmetric branches have the same multipliers: in (d)-(f) the second is drawn
-    thinner over the first, so both show."""
+    """Fig. 4(a)-(c): theta_mean against the parameter, and 4(d)-(f): max |lambda|.  Every
+    colour and line style drawn is in a legend: the branches (colours) and the styles
+    (stable solid, unstable dashed, harmonic balance dotted) beside the top panel, the
+    mirror branches' alternating dashes and |lambda| = 1 beside the lower one."""
+    from matplotlib.legend_handler import HandlerTuple
+    from matplotlib.lines import Line2D
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(5.2, 6.4), sharex=True)
-    _stability_line(ax, sym.values, sym.theta_mean, sym.stable, RED, r"backward, $\bar\theta=\pi$")
-    for br, colour in zip(asym, (GREEN, BLUE) * len(asym)):
-        _stability_line(ax, br.values, br.theta_mean, br.stable, colour,
-                        f"asymmetric ({br.label[-1]})")
+    colours = [(RED, r"backward, $\bar\theta=\pi$")]
+    _stability_line(ax, sym.values, sym.theta_mean, sym.stable, RED, None, lw=BIF_LW)
+    mirror = list(zip(asym, (GREEN, BLUE) * len(asym)))
+    for br, colour in mirror:
+        _stability_line(ax, br.values, br.theta_mean, br.stable, colour, None, lw=BIF_LW)
+    for br, colour in mirror[:2]:
+        colours.append((colour, f"asymmetric ({br.label[-1]})"))
     if forward is not None:
         for offset in (0.0, 2 * math.pi):
             _stability_line(ax, forward.values, forward.theta_mean + offset, forward.stable,
-                            PURPLE, r"forward, $\bar\theta=0$" if offset == 0 else None)
-    for i, (x, th) in enumerate([hb_sym] + list(hb_asym)):
-        ax.plot(x, th, ":", color="k", lw=1.4, label="harmonic balance" if i == 0 else None)
+                            PURPLE, None, lw=BIF_LW)
+        colours.append((PURPLE, r"forward, $\bar\theta=0$ ($\equiv 2\pi$)"))
+    for x, th in [hb_sym] + list(hb_asym):
+        ax.plot(x, th, BIF_STYLES["hb"][0], color="k", lw=HB_LW, zorder=3)
     ax.set_ylabel(r"$\bar\theta$ [rad]")
     ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))   # hides no curve
     ax.grid(alpha=0.3)
-    _stability_line(bx, sym.values, sym.spectral_radius, sym.stable, RED, "backward")
-    for i, (br, colour) in enumerate(zip(asym, (GREEN, BLUE) * len(asym))):
-        _stability_line(bx, br.values, br.spectral_radius, br.stable, colour, br.label,
-                        lw=2.6 if i % 2 == 0 else 1.2)
+    # outside the axes: they hide no curve
+    key = ax.legend(handles=[Line2D([], [], color=c, lw=BIF_LW, label=label)
+                             for c, label in colours],
+                    fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                    title="branch", title_fontsize=7)
+    ax.add_artist(key)
+    ax.legend(handles=[Line2D([], [], color="k", ls=ls, lw=HB_LW if k == "hb" else 1.6,
+                              label=label) for k, (ls, label) in BIF_STYLES.items()],
+              fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 0.42),
+              title="line style", title_fontsize=7)
+
+    _stability_line(bx, sym.values, sym.spectral_radius, sym.stable, RED, None, lw=1.8)
+    for i, (br, colour) in enumerate(mirror):
+        _stability_line(bx, br.values, br.spectral_radius, br.stable, colour, None, lw=1.8,
+                        stable_ls=MIRROR_DASHES[True][i % 2],
+                        unstable_ls=MIRROR_DASHES[False][i % 2])
     if forward is not None:
         _stability_line(bx, forward.values, forward.spectral_radius, forward.stable, PURPLE,
-                        "forward")
+                        None, lw=1.8)
     bx.axhline(1.0, color="grey", lw=0.8)
     bx.set_yscale("log")
     if log_x:
-        bx.set_xscale("log")
+        _log_axis(bx.xaxis, [sym.values[0], sym.values[-1]])
     bx.set_xlabel(vary_label)
     bx.set_ylabel(r"max $|\lambda|$")
     bx.grid(alpha=0.3, which="both")
+    handles, labels = [], []
+    if len(mirror) >= 2:
+        for flag, word in ((False, "unstable"), (True, "stable")):
+            if any((np.asarray(br.stable, bool) == flag).any() for br, _ in mirror):
+                handles.append(tuple(Line2D([], [], color=c, ls=MIRROR_DASHES[flag][i], lw=1.8)
+                                     for i, (_, c) in enumerate(mirror[:2])))
+                labels.append(f"asymmetric (+) and (-), {word}:\nequal multipliers, one "
+                              "curve\nin alternating colours")
+    handles.append(Line2D([], [], color="grey", lw=0.8))
+    labels.append(r"$|\lambda| = 1$ (stability transition)")
+    bx.legend(handles, labels, handler_map={tuple: HandlerTuple(ndivide=1)}, fontsize=7,
+              loc="upper left", bbox_to_anchor=(1.01, 1.0), handlelength=3.0)
     return fig
 
 
+def _log_axis(axis, values, ticks=(0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100)):
+    """A log axis labelled in plain numbers at 1, 2, 5 times the powers of ten within
+    ``values``' range (the default labels 2 x 10^0, 3 x 10^0 ... of a window under a factor
+    100 overlap), minor ticks unlabelled."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+    if axis.axis_name == "x":
+        axis.axes.set_xscale("log")
+    else:
+        axis.axes.set_yscale("log")
+    lo, hi = min(values), max(values)
+    axis.set_major_locator(FixedLocator([t for t in ticks if lo <= t <= hi]))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
 #: Fig. 5's line styles: what each means (one legend, in black, beside the colour legend)
+#: "eq27_full" is not in the paper: the whole time mean of Eq. (26), i.e. Eq. (27) with the
+#: gamma terms it drops as higher order (docs/derivation.md; harmonic.asymptotic_speed)
 SPEED_STYLES = {"stable": ("-", "numerical, stable"), "unstable": (":", "numerical, unstable"),
-                "eq27": ("--", "Eq. (27)"), "eq27_full": ("-.", r"Eq. (27) + $\gamma$ terms")}
+                "eq27": ("--", "Eq. (27)"),
+                "eq27_full": ("-.", "whole mean of Eq. (26):\nEq. (27) + the $\\gamma$ terms\n"
+                                    "it drops (not in the paper)")}
+#: drawing order: the numerical branches above the asymptotic curves, so that where they
+#: meet (small beta in Fig. 5(c), the unstable dotted backward branch) the numerical shows
+NUMERIC_Z, ASYMPTOTIC_Z = 3.0, 2.0
+#: the asymptotic curves a shade lighter than the numerical ones; the unstable (dotted)
+#: numerical parts in round dots, each in a white rim, so that they show over what they cross
+ASYMPTOTIC_ALPHA = 0.7
+UNSTABLE_KW = {"dash_capstyle": "round",
+               "path_effects": [patheffects.withStroke(linewidth=3.4, foreground="white")]}
 
 
 def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima,
-                 log_x=False):
+                 log_x=False, inset=None):
     """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, Eq. 27 dashed and
-    its gamma-terms variant dash-dot (each entry of ``asymptotic`` is (x, y, colour, style),
-    style a key of SPEED_STYLES), vertical black lines at the stability transitions of the
-    backward orbit, optima marked.  Two legends, outside the axes so that they hide no
-    curve: the colours (branches) and the styles.  The branches are drawn widest first
-    (forward at gamma != 0 under the thinner forward at gamma = 0, which lies close to it),
-    so no curve hides another."""
+    the whole mean of Eq. 26 (Eq. 27 with the gamma terms it drops; not in the paper)
+    dash-dot (each entry of ``asymptotic`` is (x, y, colour, style), style a key of
+    SPEED_STYLES), under the numerical branches (NUMERIC_Z), vertical black lines at the
+    stability transitions of the backward orbit, optima marked.  Two legends, outside the
+    axes so that they hide no curve: the colours (branches) and the styles.  The branches
+    are drawn widest first (forward at gamma != 0 under the thinner forward at gamma = 0,
+    which lies close to it), so no curve hides another.  ``inset``: ((x0, x1), (y0, y1),
+    bounds), the same curves magnified in an inset at ``bounds`` (axes fraction x, y, w, h),
+    its window marked on the main axes (Fig. 5(c): the small-beta part, where the unstable
+    backward branch lies near X = 0)."""
     from matplotlib.lines import Line2D
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     widths = (3.4, 2.2, 1.3)
-    for (br, colour, label), lw in zip(curves, widths):
-        _stability_line(ax, br.values, getattr(br, quantity), br.stable, colour, None,
-                        unstable_ls=SPEED_STYLES["unstable"][0], lw=lw)
-    for x, y, colour, style in asymptotic:
-        ax.plot(x, y, SPEED_STYLES[style][0], color=colour, lw=1.2, zorder=3)
-    for xv in transitions:
-        ax.axvline(xv, color="k", lw=0.9)
-    for o, colour in optima:
-        if o.get("interior"):
-            ax.plot(o["value"], o[quantity], "o", color=colour, ms=7, mfc="none", mew=1.5,
-                    zorder=4)
-    ax.axhline(0.0, color="grey", lw=0.6)
-    if log_x:
-        ax.set_xscale("log")
+
+    def draw(a, scale=1.0):
+        for (br, colour, label), lw in zip(curves, widths):
+            _stability_line(a, br.values, getattr(br, quantity), br.stable, colour, None,
+                            unstable_ls=SPEED_STYLES["unstable"][0], lw=lw * scale,
+                            zorder=NUMERIC_Z, unstable_kw=UNSTABLE_KW)
+        for x, y, colour, style in asymptotic:
+            a.plot(x, y, SPEED_STYLES[style][0], color=colour, lw=1.2 * scale,
+                   alpha=ASYMPTOTIC_ALPHA, zorder=ASYMPTOTIC_Z)
+        for xv in transitions:
+            a.axvline(xv, color="k", lw=0.9)
+        for o, colour in optima:
+            if o.get("interior"):
+                a.plot(o["value"], o[quantity], "o", color=colour, ms=7, mfc="none", mew=1.5,
+                       zorder=4)
+        a.axhline(0.0, color="grey", lw=0.6)
+        if log_x:
+            _log_axis(a.xaxis, [x for br, _, _ in curves for x in (br.values[0], br.values[-1])])
+        a.grid(alpha=0.3)
+
+    draw(ax)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
-    ax.grid(alpha=0.3)
+    if inset is not None:
+        (x0, x1), (y0, y1), bounds = inset
+        axins = ax.inset_axes(bounds)
+        draw(axins, scale=0.8)
+        axins.set_xlim(x0, x1)
+        axins.set_ylim(y0, y1)
+        axins.tick_params(labelsize=6)
+        axins.set_facecolor("white")
+        ax.indicate_inset_zoom(axins, edgecolor="0.3", lw=0.8)
     colours = ax.legend(handles=[Line2D([], [], color=c, lw=lw, label=label)
                                  for (_, c, label), lw in zip(curves, widths)],
                         fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),

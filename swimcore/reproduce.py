@@ -436,15 +436,32 @@ def _speed_branches(params, vary, to, steps, log):
     return out
 
 
+def _small_beta_inset(branches, quantity, transitions):
+    """Fig. 5(c)'s inset: from the window's start to 1.5 times the backward orbit's first
+    transition (beta ~ 0.92), where the backward branch is unstable (dotted) and X ~ beta^2
+    is small beside the rest of the figure; y from the numerical branches there, padded.
+    ((x0, x1), (y0, y1), bounds in axes fraction), or None without a transition."""
+    if not transitions:
+        return None
+    x0 = min(float(br.values[0]) for br in branches.values())
+    x1 = 1.5 * min(transitions)
+    ys = np.concatenate([np.asarray(getattr(br, quantity))[np.asarray(br.values) <= x1]
+                         for br in branches.values()])
+    lo, hi = float(np.min(ys)), float(np.max(ys))
+    pad = 0.15 * (hi - lo)
+    return (x0, x1), (lo - pad, hi + pad), (0.07, 0.56, 0.36, 0.4)
+
+
 def fig5(out, cfg, data):
     res = {}
     for tag, params, vary, to, quantity in FIG5:
-        curves = _speed_branches(params, vary, to, cfg["steps"], log=tag == "a")
+        log_x = vary == "omega"             # (a) and (b): omega on a log axis
+        curves = _speed_branches(params, vary, to, cfg["steps"], log=log_x)
         brs = {k: c[0] for k, c in curves.items()}
         opts = {k: optimum(b, quantity) for k, b in brs.items()}
         asym = []
-        # Eq. 27 as printed (dashed); beside it the whole mean of Eq. 26 with the gamma
-        # terms that Eq. 27 drops as higher order (dash-dot; docs/derivation.md)
+        # Eq. 27 as printed (dashed); beside it (not in the paper) the whole mean of Eq. 26,
+        # with the gamma terms that Eq. 27 drops as higher order (dash-dot; docs/derivation.md)
         for key, colour in (("forward", F.RED), ("backward", F.BLUE)):
             br, eq27, full = curves[key]
             scale = 2 * math.pi / br.values if vary == "omega" else 2 * math.pi / params.omega
@@ -455,6 +472,7 @@ def fig5(out, cfg, data):
                        if s["type"] == "pitchfork"]
         fixed = ", ".join(f"{k} = {v:g}" for k, v in brs["backward"].fixed.items())
         ylabel = r"$V$ [$l/t_k$]" if quantity == "V" else r"$X$ [$l$]"
+        inset = _small_beta_inset(brs, quantity, transitions) if tag == "c" else None
         xlabel = r"$\omega$" if vary == "omega" else r"$\beta$"
         F.save(F.speed_figure([(brs["forward"], F.RED, r"forward, $\gamma\neq0$"),
                                (brs["backward"], F.BLUE, r"backward, $\gamma\neq0$"),
@@ -463,7 +481,7 @@ def fig5(out, cfg, data):
                               f"Fig. 5({tag}): {fixed}",
                               [(opts["forward"], F.RED), (opts["backward"], F.BLUE),
                                (opts["forward_gamma0"], F.GREEN)],
-                              log_x=tag == "a"), out, f"fig5{tag}")
+                              log_x=log_x, inset=inset), out, f"fig5{tag}")
         start = getattr(params, vary)
         res[tag] = {"vary": vary, "quantity": quantity, "fixed": brs["backward"].fixed,
                     "window": [start, to], "optima": opts, "transitions": transitions,
@@ -480,9 +498,29 @@ def fig5(out, cfg, data):
                       "window starts at omega = 0.4, below the backward orbit's second "
                       "pitchfork (omega ~ 0.579), so that both transitions are drawn (on a log "
                       "omega axis: the window spans a factor 75)",
-                 "b": "the paper prints none; 'larger beta and gamma' than (a) (Section 3.1)",
+                 "b": "the paper prints none; 'larger beta and gamma' than (a) (Section 3.1); "
+                      "omega on a log axis, as (a)",
                  "c": "the paper prints none; omega = 2, gamma = 0.1 are Fig. 4(a)'s, beta from "
                       "0.05 (the small-beta scaling of Eq. 27) to 6 (past the optimum of X)"}[tag])
+    _choice(data, "Fig. 5 dash-dot curves",
+            "the whole time mean of Eq. 26, i.e. Eq. 27 plus the four gamma terms "
+            "(3/16) gamma (a1^2 + b1^2 + a1 c1 + b1 d1) that Eq. 27 drops as higher order, "
+            "on the same a1, b1, c1, d1 (Eq. 21, 24; harmonic.asymptotic_speed(form='full')); "
+            "legend 'whole mean of Eq. (26): Eq. (27) + the gamma terms it drops'",
+            "not in the paper, which draws Eq. 27 alone (dashed): the dropped terms are "
+            "O(eps^5) against Eq. 27's O(eps^3), O(eps^4) (docs/derivation.md), and the "
+            "distance between the two curves shows how large they are where the scaling "
+            "assumptions fail (large gamma in (b), large beta in (c))")
+    _choice(data, "Fig. 5(c) inset",
+            "an inset magnifies beta from 0.05 to 1.5 times the backward orbit's transition "
+            "(beta ~ 0.92), y from the numerical branches there",
+            "there X ~ beta^2 is small beside the window's range, and the unstable (dotted) "
+            "part of the backward branch, below the transition, would lie on the Eq. 27 "
+            "curves and the forward branches at X ~ 0; the numerical branches are drawn above "
+            "the Eq. 27 curves in both")
+    _choice(data, "Fig. 5 omega axis", "omega on a log axis in (a) and (b)",
+            "the windows span a factor 75 and 20 (0.4 to 30, 1.5 to 30); on a log axis both "
+            "show the low-omega pitchfork and the optimum, and (a) and (b) read alike")
     _choice(data, "Fig. 5 Eq. 27 data", "curves[key]['eq27'] and ['eq27_full'] are speeds V "
             "(X = V T, T = 2 pi / omega, in the X figure); at gamma = 0 in the data, not drawn",
             "the paper draws Eq. 27 for the forward (red) and backward (blue) orbits only; at "
@@ -495,6 +533,13 @@ def atlas_maps(out, cfg, data):
     from .atlas_plot import paper_regime_maps
     summary = paper_regime_maps(out, grid=cfg["atlas_grid"])
     data["atlas"] = {k: v for k, v in summary.items() if k != "curves"}
+    _choice(data, "atlas: Fig. 3 marks",
+            "at gamma = 0.1 the box of Fig. 3(a)'s zoom window (beta 0.85 to 1.9, the lower "
+            "boundary and the nose); Fig. 3(a)'s whole window is not boxed; the Fig. 3(b) cut "
+            "(beta = 1) dotted at each gamma in its range",
+            "Fig. 3(a)'s window (omega 0.4 to 20, beta 0.5 to 6) holds the whole atlas "
+            "(omega 0.5 to 20, beta 0.5 to 6): its box would be the frame, so the panel's "
+            "title says it instead")
 
 
 #: what manifest.json records of the numerical settings (the library defaults used)

@@ -7,6 +7,7 @@ import math
 import matplotlib.colors as mcolors
 import numpy as np
 import pytest
+from matplotlib.lines import Line2D
 from matplotlib.path import Path
 
 from swimcore import Params, find_orbit, flow_map
@@ -182,6 +183,26 @@ def _style(line):
             None if line.get_marker() in ("None", "", " ", None) else line.get_marker())
 
 
+def _pattern(line):
+    """A line's look apart from colour and width: its dash pattern (offset and sequence, in
+    units of the line width) or solid, and its marker."""
+    ls, marker = _style(line)
+    if ls not in (None, "-"):
+        off, seq = line._unscaled_dash_pattern
+        ls = (float(off), tuple(float(x) for x in seq))
+    return ls, marker
+
+
+def _panels(fig):
+    """The figure's axes and their insets."""
+    return [a for ax in fig.axes for a in [ax, *ax.child_axes]]
+
+
+def _legends(ax):
+    from matplotlib.legend import Legend
+    return [a for a in ax.get_children() if isinstance(a, Legend)]
+
+
 def _drawn(ax):
     return [ln for ln in ax.lines if ln.get_visible() and _style(ln) != (None, None)
             and len(np.atleast_1d(ln.get_xdata())) > 0]
@@ -201,8 +222,151 @@ def test_fig5_every_line_style_is_in_a_legend(run, tag):
         assert (ls, None) in styles or (None, marker) in styles or (ls, marker) in styles, \
             (ls, marker)
         assert mcolors.to_hex(ln.get_color()) in colours, ln.get_color()
-    assert {"numerical, unstable", "Eq. (27)", r"Eq. (27) + $\gamma$ terms", "optimum",
+    assert {"numerical, unstable", "Eq. (27)", F.SPEED_STYLES["eq27_full"][1], "optimum",
             "stability transition (backward)"} <= {h.get_label() for h in handles}
+    # the dash-dot curve is not in the paper: its label says what it is
+    assert "Eq. (26)" in F.SPEED_STYLES["eq27_full"][1]
+    assert "not in the paper" in F.SPEED_STYLES["eq27_full"][1]
+
+
+@pytest.mark.parametrize("name", ["fig4a", "fig4b", "fig4c", "fig5a", "fig5b", "fig5c"])
+def test_every_colour_and_style_pair_is_explained(run, name):
+    """Every line drawn, in every panel (insets included), is explained by a legend of the
+    figure: its colour and its dash pattern (or marker) together in one entry, or its
+    colour in one and its pattern in a style key (the black entries)."""
+    figs, _ = run
+    fig = figs[name]
+    handles = [h for ax in _panels(fig) for lg in _legends(ax) for h in lg.findobj(Line2D)]
+    pairs = {(mcolors.to_hex(h.get_color()), _pattern(h)) for h in handles}
+    colours = {c for c, _ in pairs}
+    keys = {p for c, p in pairs if c == "#000000"}
+    lines = [ln for ax in _panels(fig) for ln in _drawn(ax)]
+    assert lines
+    for ln in lines:
+        c, p = mcolors.to_hex(ln.get_color()), _pattern(ln)
+        assert (c, p) in pairs or (c in colours and p in keys), (name, c, p)
+
+
+@pytest.mark.parametrize("tag", "abc")
+def test_fig4_harmonic_balance_over_the_branches_leaves_them_visible(run, tag):
+    """On the symmetric branch the harmonic-balance line (black dotted) lies on the red one:
+    it is drawn thinner and above, so that the red line's solid or dashed stroke shows
+    round it; and both the stable and unstable parts of the symmetric branch are drawn."""
+    figs, _ = run
+    ax = figs[f"fig4{tag}"].axes[0]
+    hb = [ln for ln in _drawn(ax) if mcolors.to_hex(ln.get_color()) == "#000000"]
+    red = [ln for ln in _drawn(ax) if mcolors.to_hex(ln.get_color()) == F.RED]
+    assert hb and {ln.get_linestyle() for ln in red} == {"-", "--"}
+    for h in hb:
+        for r in red:
+            assert h.get_linewidth() < 0.6 * r.get_linewidth()
+            assert h.get_zorder() > r.get_zorder()
+
+
+@pytest.mark.parametrize("tag", "abc")
+def test_fig4_mirror_multipliers_both_show(run, tag):
+    """In max |lambda| the two mirror branches coincide: drawn in dash patterns that
+    alternate (same period, offset by half of it), so both colours show, and the legend
+    says so."""
+    figs, _ = run
+    bx = figs[f"fig4{tag}"].axes[1]
+    by = {}
+    for ln in _drawn(bx):
+        by.setdefault(mcolors.to_hex(ln.get_color()), []).append(ln)
+    assert F.GREEN in by and F.BLUE in by
+    for g, b in zip(by[F.GREEN], by[F.BLUE]):
+        (xg, yg), (xb, yb) = ((np.asarray(x.get_xdata(), float), np.asarray(x.get_ydata(), float))
+                              for x in (g, b))
+        ok = np.isfinite(yg) & (xg >= np.nanmin(xb)) & (xg <= np.nanmax(xb))
+        assert ok.sum() > 3
+        order = np.argsort(xb)
+        np.testing.assert_allclose(np.interp(xg[ok], xb[order], yb[order]), yg[ok],
+                                   rtol=5e-2)     # the same curve (to linear interpolation)
+        (og, sg), (ob, sb) = g._unscaled_dash_pattern, b._unscaled_dash_pattern
+        assert tuple(sg) == tuple(sb)
+        assert abs(ob - og) == pytest.approx(sum(sg) / 2)
+    labels = [t.get_text() for lg in _legends(bx) for t in lg.get_texts()]
+    assert any("(+) and (-)" in t for t in labels)
+
+
+def test_fig5c_unstable_backward_branch_is_visible(run):
+    """The unstable (dotted) backward branch below the transition (beta ~ 0.92) is drawn
+    above the Eq. 27 curves, in the axes and in an inset that magnifies it."""
+    figs, data = run
+    fig = figs["fig5c"]
+    beta_t = data["fig5"]["c"]["transitions"][0]
+    panels = _panels(fig)
+    assert len(panels) == 2                                  # the axes and the inset
+    for ax in panels:
+        dotted = [ln for ln in _drawn(ax) if ln.get_linestyle() == ":"
+                  and mcolors.to_hex(ln.get_color()) == F.BLUE]
+        assert dotted
+        x = np.asarray(dotted[0].get_xdata(), float)
+        y = np.asarray(dotted[0].get_ydata(), float)
+        assert (np.isfinite(y) & (x < beta_t)).sum() >= 2
+        asym = [ln for ln in _drawn(ax) if ln.get_linestyle() in ("--", "-.")]
+        assert asym
+        assert all(d.get_zorder() > a.get_zorder() for d in dotted for a in asym)
+    inset = panels[1]
+    lo, hi = inset.get_xlim()
+    assert lo <= data["fig5"]["c"]["window"][0] + 1e-9 and beta_t < hi
+    # magnified: the inset's y range is a small part of the axes'
+    assert np.diff(inset.get_ylim())[0] < 0.25 * np.diff(fig.axes[0].get_ylim())[0]
+
+
+def test_fig5_omega_axes_are_log(run):
+    figs, data = run
+    assert figs["fig5a"].axes[0].get_xscale() == "log" == figs["fig5b"].axes[0].get_xscale()
+    assert figs["fig5c"].axes[0].get_xscale() == "linear"
+    items = {c["item"]: c for c in data["choices"]}
+    assert "log" in items["Fig. 5 omega axis"]["choice"]
+    assert "Eq. 26" in items["Fig. 5 dash-dot curves"]["choice"]
+    assert "not in the paper" in items["Fig. 5 dash-dot curves"]["reason"]
+
+
+# the atlas
+
+def _regime_ds(omega, beta, gamma=0.1):
+    xr = pytest.importorskip("xarray")
+    W, B = np.meshgrid(np.linspace(*omega, 12), np.linspace(*beta, 10))
+    stable = B > 1.0 + 0.02 * W
+    true = np.ones_like(stable)
+    return xr.Dataset(
+        {"forward_stable": (("beta", "omega"), true),
+         "backward_stable": (("beta", "omega"), stable),
+         "forward_converged": (("beta", "omega"), true),
+         "backward_converged": (("beta", "omega"), true),
+         "backward_V": (("beta", "omega"), -0.01 * B * W / (1 + W))},
+        coords={"beta": B[:, 0], "omega": W[0], "gamma": gamma})
+
+
+@pytest.mark.parametrize("omega, beta, boxes", [
+    ((0.5, 20.0), (0.5, 6.0), ["Fig. 3(a) zoom window"]),      # reproduce's atlas
+    ((0.2, 40.0), (0.2, 10.0), ["Fig. 3(a) window", "Fig. 3(a) zoom window"])])
+def test_atlas_fig3a_boxes_are_visible(omega, beta, boxes):
+    """A box of Fig. 3(a) is drawn only where it shows: not where it is the panel's frame
+    (Fig. 3(a)'s window holds the whole atlas of reproduce), and each drawn box has an
+    edge inside the axes."""
+    from matplotlib.patches import Rectangle
+
+    from swimcore.atlas_plot import regime_map
+    fig, _ = regime_map(_regime_ds(omega, beta), curves={0.1: []})
+    ax = fig.axes[0]
+    rects = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_label()
+             and not p.get_label().startswith("_")]
+    assert [r.get_label().split(",")[0] for r in rects] == boxes
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    for r in rects:
+        rx0, ry0 = r.get_xy()
+        rx1, ry1 = rx0 + r.get_width(), ry0 + r.get_height()
+        assert x0 <= rx0 < rx1 <= x1 and y0 <= ry0 < ry1 <= y1
+        inside = [x0 < rx0, rx1 < x1, y0 < ry0, ry1 < y1]
+        assert sum(inside) >= 2, r.get_label()                # not the frame
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any("zoom" in t for t in labels)
+    assert ("holds this whole panel" in ax.get_title()) == (len(boxes) == 1)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
 
 
 @pytest.mark.parametrize("tag", "abc")
