@@ -7,7 +7,7 @@ the linear capture regions (the default) and without them (capture within 1e-3 o
 orbit only, as before issue 13), the mean number of periods followed, whether their labels
 agree, and the ratio of each to the time of 2e7 bare ``generated.model.rhs`` calls in a
 numba loop (one thread; the issue's yardstick).  The machine may be shared: medians of
-several repeats, and the ratios are what to compare.
+several rounds, each timing the three in turn, and the ratios are what to compare.
 """
 import argparse
 
@@ -17,7 +17,7 @@ import numpy as np
 from generated.model import rhs
 from swimcore import Params
 from swimcore.basins import basins
-from timing import median_time
+from timing import median_times
 
 
 @numba.njit(cache=False)
@@ -42,10 +42,10 @@ def main(argv=None):
     basins(p, 8, progress=False)                                   # compile / load the cache
     basins(p, 8, progress=False, linear_capture=False)
     _bare_rhs(10, *p.as_tuple())
-    t_rhs, _ = median_time(lambda: _bare_rhs(20_000_000, *p.as_tuple()), args.repeats)
-    t_new, b = median_time(lambda: basins(p, args.grid, progress=False), args.repeats)
-    t_old, b_old = median_time(lambda: basins(p, args.grid, progress=False,
-                                              linear_capture=False), args.repeats)
+    (t_rhs, t_new, t_old), (_, b, b_old) = median_times(
+        [lambda: _bare_rhs(20_000_000, *p.as_tuple()),
+         lambda: basins(p, args.grid, progress=False),
+         lambda: basins(p, args.grid, progress=False, linear_capture=False)], args.repeats)
     n = args.grid ** 2
     same = int(np.count_nonzero(b.labels != b_old.labels))
     print(f"{args.grid} x {args.grid} basin grid at (beta, gamma, omega) = (10, 1, 10) on "
