@@ -288,7 +288,8 @@ def _pitchforks(data):
        "In the backward direction the swimmer shows stability transition with subcritical "
        "pitchfork bifurcation, upon varying a single parameter out of beta, gamma, omega.",
        "normal-form coefficient c < 0 (subcritical) by more than its error estimate at "
-       "every transition point (the statement itself; c's error from two step sizes)",
+       "every transition point (the statement itself; c's error: the difference at two "
+       "successive finite-difference steps, normal_form.py)",
        "every point of the continued Fig. 3 boundaries in the plot windows (both sides of "
        "the nose) and every pitchfork in the Fig. 4 windows")
 def _subcritical(data):
