@@ -196,12 +196,12 @@ def cmd_transition(args):
 
 
 def cmd_basins(args):
-    from . import figures
     from .basins import basins
     p = Params(args.beta, args.gamma, args.omega)
     out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
     b = basins(p, args.grid, progress=not args.json)
     if out is not None:
+        from . import figures                   # matplotlib only where a figure is drawn
         fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
                                         f"omega={p.omega:g}, {args.grid}x{args.grid}")
         about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
