@@ -31,6 +31,9 @@ from .orbits import find_orbit, wrap_angle
 MAX_POINTS = 20_000
 #: largest local piece |s| (linear in s: its error, O(s^2), is contracted by F^-1)
 S_LIMIT = 0.05
+#: the finest spacing of W^s's points (a window 2 pi wide then holds ~6000 per side:
+#: each is one backward integration, so a finer one would take minutes)
+MIN_SPACING = 1e-3
 
 
 def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, math.pi),
@@ -40,7 +43,18 @@ def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, m
     of starts in the window, each once (theta modulo 2 pi): converged Orbits, stable
     first.  (Newton's basins of the saddles are small: a coarse grid can miss them.)"""
     params = validate.params(params)
-    starts = [np.asarray(z, float) for z in seeds] + [
+    theta_range = validate.interval("theta_range", theta_range)
+    phi_range = validate.interval("phi_range", phi_range)
+    try:
+        n_theta, n_phi = guesses
+    except (TypeError, ValueError):
+        raise ValueError(f"guesses must be two grid sizes (n_theta, n_phi), got "
+                         f"{validate.show(guesses)}") from None
+    guesses = (validate.integer("guesses[0]", n_theta, 1, 256),
+               validate.integer("guesses[1]", n_phi, 1, 256))
+    seeds = [validate.point("seeds[i]", z) for z in seeds]
+    tol_same = validate.positive("tol_same", tol_same)
+    starts = seeds + [
         np.array([th, ph]) for th in np.linspace(*theta_range, guesses[0], endpoint=False)
         for ph in np.linspace(*phi_range, guesses[1])]
     found = []
@@ -65,6 +79,10 @@ def is_saddle(orbit):
 def inverse_map(params, z, rtol=1e-10, atol=1e-12, phi_bound=2 * math.pi):
     """F^-1(z): the state at t = 0 of the solution through z at t = T (solve_ivp backwards);
     None where |phi| passed ``phi_bound`` on the way or the integration failed."""
+    params = validate.params(params)
+    z = validate.point("z", z)
+    rtol, atol = validate.tolerances(rtol, atol)
+    phi_bound = validate.positive("phi_bound", phi_bound)
     args = params.as_tuple()
 
     def f(t, y):
@@ -85,7 +103,13 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
     a list of (points, stop), points an (N, 2) array of (theta, phi) from the saddle
     outwards (theta continuous, not wrapped), stop why the side ended."""
     params = validate.params(params)
-    spacing = validate.positive("spacing", spacing)
+    spacing = validate.positive("spacing", spacing, maximum=2 * math.pi, minimum=MIN_SPACING)
+    phi_range = validate.interval("phi_range", phi_range)
+    phi_bound = validate.positive("phi_bound", phi_bound)
+    rtol, atol = validate.tolerances(rtol, atol)
+    if not hasattr(orbit, "monodromy") or not is_saddle(orbit):
+        raise ValueError(f"orbit must be a converged saddle Orbit (one real multiplier inside "
+                         f"the unit circle, one outside), got {validate.show(orbit)}")
     M = np.asarray(orbit.monodromy, float)
     lam, vec = np.linalg.eig(M)
     k = int(np.argmin(np.abs(lam)))

@@ -407,3 +407,18 @@ def test_fig5_data_curves(run):
             assert c["values"][0] == pytest.approx(f["window"][0])
             assert c["values"][-1] == pytest.approx(f["window"][1])
     assert data["fig5"]["a"]["transitions"] == pytest.approx([0.578624, 12.425144], abs=1e-5)
+
+
+@pytest.mark.parametrize("call,match", [
+    (lambda: manifolds.fixed_points(FIG2B, theta_range=(1, -1)), "theta_range"),
+    (lambda: manifolds.fixed_points(FIG2B, guesses=(0, 3)), "guesses"),
+    (lambda: manifolds.fixed_points(FIG2B, seeds=[(math.inf, 0)]), "seeds"),
+    (lambda: manifolds.stable_manifold(FIG2B, "x", 0.1), "saddle"),
+    (lambda: manifolds.stable_manifold(FIG2B, find_orbit(FIG2B, "backward"), 0.1), "saddle"),
+    (lambda: manifolds.stable_manifold(FIG2B, None, 1e-12), "spacing"),
+    (lambda: manifolds.inverse_map(FIG2B, (math.nan, 0)), "z must be")])
+def test_manifold_functions_refuse_what_they_cannot_use(call, match):
+    """One-line ValueErrors, at once: a stable orbit has no stable manifold curve, and a
+    spacing below MIN_SPACING would take minutes (one backward integration a point)."""
+    with pytest.raises(ValueError, match=match):
+        call()
