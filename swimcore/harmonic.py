@@ -213,8 +213,13 @@ def transition_asymptotic(params, vary, near):
     k = PARAM_INDEX[vary]
 
     def fun(x):
-        out = gen_asym.bifurcation_condition_eq20(*params.replace(**{vary: x}).as_tuple())
-        return out[0], out[1 + k], out[4]
+        # Newton on beta F, Eq. 20's numerator: F itself carries a factor 1 / (25 beta)
+        # and tends to 0 as beta -> infinity, where a residual test would accept it as a
+        # root (it "converged" to beta ~ 1e14 from beta = 3 at gamma 0.1, omega 0.8)
+        p = params.replace(**{vary: x})
+        out = gen_asym.bifurcation_condition_eq20(*p.as_tuple())
+        return (p.beta * out[0], p.beta * out[1 + k] + (out[0] if vary == "beta" else 0.0),
+                out[4])
     return _domain_newton(fun, near, "eq20", vary)
 
 

@@ -56,3 +56,16 @@ def test_asymptotic_speed_forms():
     assert asymptotic_speed(p, form="full") == pytest.approx(-0.034988, abs=1e-6)
     with pytest.raises(ValueError):
         asymptotic_speed(p, form="extended")
+
+
+@pytest.mark.parametrize("near", [1.6, 3.0, 6.0, 50.0])
+def test_eq20_transition_is_never_a_vanishing_tail(near):
+    """Eq. 20's F carries 1 / (25 beta) and tends to 0 as beta -> infinity: Newton on F
+    "converged" to beta ~ 4e14 from near = 3 (gamma 0.1, omega 0.8).  The root must be the
+    sign change of F that brentq brackets (second method)."""
+    from scipy.optimize import brentq
+    from swimcore.harmonic import condition, transition_asymptotic
+    p = Params(1.0, 0.1, 0.8)
+    s = transition_asymptotic(p, "beta", near)
+    want = brentq(lambda b: condition(p.replace(beta=b))[0], 0.8, 1.5, xtol=1e-14)
+    assert s.converged and s.value == pytest.approx(want, rel=1e-10)
