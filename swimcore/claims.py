@@ -445,14 +445,19 @@ def _hb_transitions(data):
        "orbit's (convention 'agree'; theta_mean = pi holds by symmetry in both)",
        "the backward symmetric branch at the points in the choices across each Fig. 4 window")
 def _hb_symmetric(data):
-    s = data["hb_symmetric"]
-    out, holds = [], []
-    for tag, v in s.items():
-        r = rel(v["hb_amplitude"], v["numeric_amplitude"])
+    return _agreement([(f"4({tag})", v["values"], rel(v["hb_amplitude"], v["numeric_amplitude"]),
+                        v["vary"]) for tag, v in data["hb_symmetric"].items()])
+
+
+def _agreement(rows):
+    """(verdict, text) of the 'agree' convention over rows of (label, x, relative
+    difference, name of x)."""
+    holds, out = [], []
+    for label, x, r, name in rows:
         ok = r <= threshold("agree")
         holds.append(ok)
-        out.append(f"4({tag}): within 5 % at {_count(ok)} points, largest difference "
-                   f"{_pct(_nanmax(r))}, {intervals(v['values'], ok, v['vary'])}")
+        out.append(f"{label}: within 5 % at {_count(ok)} points, largest difference "
+                   f"{_pct(_nanmax(r))}, {intervals(x, ok, name)}")
     return graded(np.concatenate(holds)), "; ".join(out)
 
 
@@ -641,13 +646,7 @@ def _speed_agreement(data, tag, quantity):
        "|Eq. 27 - numeric| / |numeric| <= 5 % at every point (convention 'agree')",
        "the forward and backward branches of Fig. 5(a) over its omega window")
 def _eq27_speed(data):
-    holds, out = [], []
-    for key, x, r in _speed_agreement(data, "a", "V"):
-        ok = r <= threshold("agree")
-        holds.append(ok)
-        out.append(f"{key}: within 5 % at {_count(ok)} points, largest difference "
-                   f"{_pct(_nanmax(r))}, {intervals(x, ok, 'omega')}")
-    return graded(np.concatenate(holds)), "; ".join(out)
+    return _agreement([(key, x, r, "omega") for key, x, r in _speed_agreement(data, "a", "V")])
 
 
 @claim("eq27_optimum", "Sec. 3.2.3, Fig. 5(a)",
