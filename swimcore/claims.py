@@ -54,6 +54,11 @@ def threshold(name):
     return CONVENTIONS[name][0]
 
 
+def record_choice(data, item, choice, reason):
+    """Record a choice the paper leaves open (data["choices"], stated in the report)."""
+    data.setdefault("choices", []).append({"item": item, "choice": choice, "reason": reason})
+
+
 @dataclass
 class Claim:
     id: str
@@ -509,10 +514,6 @@ def _small_phi(data):
 
 # -------------------------------------------------------------------------- speeds
 
-def _grid(data):
-    return data["speed_grid"]
-
-
 @claim("backward_faster", "Sec. 3.1 (Fig. 5); Sec. 4; abstract",
        "The swimmer goes faster in the backward direction compared to forward direction, for "
        "gamma != 0 ... there exists a faster, backward motion.",
@@ -520,7 +521,7 @@ def _grid(data):
        "fastest forward orbit (the statement itself; the swimmer moves on stable orbits)",
        "the (beta, gamma) grid in the choices, omega in the window there")
 def _faster(data):
-    g = _grid(data)
+    g = data["speed_grid"]
     ratio = np.array(g["ratio_stable"], float)
     decided = np.isfinite(ratio)
     ok = decided & (ratio > 1)
@@ -536,7 +537,7 @@ def _faster(data):
 def _amplified(data, axis):
     """(verdict, text): the stable speed ratio along ``axis`` of the (beta, gamma) grid;
     a pair with a cell where no backward orbit is stable (ratio 0) cannot be compared."""
-    g = _grid(data)
+    g = data["speed_grid"]
     key = {(b, c): r for b, c, r in zip(g["beta"], g["gamma"], g["ratio_stable"])}
     betas, gammas = sorted(set(g["beta"])), sorted(set(g["gamma"]))
     seq, other = (betas, gammas) if axis == "beta" else (gammas, betas)
@@ -617,7 +618,7 @@ def _into_stable(data):
         g = np.array(v["gamma"], float)
         st = np.array(v["stable"], bool)
         if key == "V":      # decided on Fig. 3(b)'s boundary, the branch's own rho beside it
-            gc = np.array(v.get("fig3b_gamma_c", [math.nan] * len(g)), float)
+            gc = np.array(v["fig3b_gamma_c"], float)
             st, own = g < gc, st
             out.append(f"V: Fig. 3(b)'s gamma_c at the optima {_nanmin(gc):.4g} .. "
                        f"{_nanmax(gc):.4g}; the optimum orbit's own stability agrees at "

@@ -11,6 +11,7 @@ import numpy as np
 from generated.variational import rhs_variational
 
 from .branches import continue_branch
+from .claims import record_choice as _choice
 from .claims import threshold
 from .harmonic import hb1_symmetric
 from .hbnum import harmonic_balance_orbit
@@ -36,10 +37,6 @@ SMALL_PHI_HARMONICS = (16, 24)
 HB_POINTS = 9
 #: one step size for every continuation here (omega and beta), in both run modes
 STEP = 0.25
-
-
-def _choice(data, item, choice, reason):
-    data.setdefault("choices", []).append({"item": item, "choice": choice, "reason": reason})
 
 
 def static_stability(data):
@@ -71,6 +68,13 @@ def symmetric_means(data):
     data["symmetric_means"] = out
 
 
+def _lower_boundary(data, tag):
+    """(omega, value) of Fig. 3(tag)'s lower boundary (below the nose), sorted in omega."""
+    b = data["fig3"][tag]["boundary"]
+    pts = sorted((w, v) for w, v, s in zip(b["omega"], b["value"], b["part"]) if s == "lower")
+    return np.array(pts, float).reshape(-1, 2).T
+
+
 def _branch(params, vary, to, branch):
     return continue_branch(params, vary, to, branch, step_max=STEP, max_points=2000)
 
@@ -78,31 +82,28 @@ def _branch(params, vary, to, branch):
 def _fastest_stable(br, quantity="V"):
     """|quantity| at the fastest stable orbit of a branch (the refined optimum where it is
     stable, else the best stable branch point), 0 where no orbit of it is stable (no
-    stable motion), and the refined optimum."""
+    stable motion)."""
     o = optimum(br, quantity)
     if o["interior"] and o["converged"] and o["stable"]:
-        return abs(o[quantity]), o
+        return abs(o[quantity])
     q = np.abs(getattr(br, quantity))
     st = np.asarray(br.stable, bool)
-    return (float(q[st].max()) if st.any() else 0.0), o
+    return float(q[st].max()) if st.any() else 0.0
 
 
 def speed_grid(data):
     """Sec. 3.1 / Fig. 5(b): |V| of the fastest stable backward orbit over that of the
     fastest forward one, over SPEED_BETAS x SPEED_GAMMAS."""
-    out = {"beta": [], "gamma": [], "ratio_stable": [], "ratio_all": [],
-           "backward_optimum_stable": []}
+    out = {"beta": [], "gamma": [], "ratio_stable": []}
     w0, w1 = SPEED_OMEGA
     for b in SPEED_BETAS:
         for g in SPEED_GAMMAS:
             p = Params(b, g, w0)
-            fwd, _ = _fastest_stable(_branch(p, "omega", w1, "forward"))
-            bwd, o = _fastest_stable(_branch(p, "omega", w1, "backward"))
+            fwd = _fastest_stable(_branch(p, "omega", w1, "forward"))
+            bwd = _fastest_stable(_branch(p, "omega", w1, "backward"))
             out["beta"].append(b)
             out["gamma"].append(g)
             out["ratio_stable"].append(bwd / fwd)
-            out["ratio_all"].append(abs(o["V"]) / fwd)
-            out["backward_optimum_stable"].append(bool(o["stable"]))
     data["speed_grid"] = out
     _choice(data, "speed ratio grid (backward faster, amplified)",
             f"beta in {SPEED_BETAS} x gamma in {SPEED_GAMMAS}, omega from {w0:g} down to {w1:g}",
@@ -125,14 +126,10 @@ def gamma_optimum(data):
             at.append(o["value"])
             stable.append(bool(o["stable"] and o["interior"] and o["converged"]))
         out[key] = {"gamma": list(OPTIMUM_GAMMAS), "at": at, "stable": stable}
-    curve = data["fig3"]["b"]["boundary"]
-    lower = [(w, v) for w, v, s in zip(curve["omega"], curve["value"], curve["part"])
-             if s == "lower"]
-    if lower:
-        w, v = np.array(sorted(lower)).T
-        # the stable region of Fig. 3(b) lies below its lower boundary gamma_c(omega)
-        out["V"]["fig3b_gamma_c"] = np.interp(out["V"]["at"], w, v, left=np.nan,
-                                              right=np.nan).tolist()
+    w, v = _lower_boundary(data, "b")
+    # the stable region of Fig. 3(b) lies below its lower boundary gamma_c(omega)
+    out["V"]["fig3b_gamma_c"] = (np.interp(out["V"]["at"], w, v, left=np.nan, right=np.nan)
+                                 if w.size else np.full(len(OPTIMUM_GAMMAS), np.nan)).tolist()
     data["gamma_optimum"] = out
     _choice(data, "gamma -> 0 (optimum into the stable region)",
             f"gamma in {OPTIMUM_GAMMAS}; V over omega in [{SPEED_OMEGA[1]:g}, "
@@ -214,44 +211,46 @@ def hb_symmetric(data):
             "both sides of each transition")
 
 
-def atlas_evidence(out, data):
-    """From atlas.nc (read back with xarray): the forward spectral radius over the atlas
-    (counted at the claims' stability margin), and the elasticity of |V| in gamma between
-    the atlas's gamma = 0.06 and 0.1 (counted at the claims' 'sensitive' threshold)."""
-    import xarray as xr
-    margin, elastic = threshold("stability_margin"), threshold("sensitive")
-    with xr.open_dataset(out / "atlas.nc") as ds:
-        rho = np.exp(ds["forward_log_spectral_radius"].where(ds["forward_converged"]))
-        k = np.unravel_index(int(np.nanargmax(rho.values)), rho.shape)
-        r = rho.values
-        data["atlas"]["forward_radius"] = {
-            "n": int(r.size), "stable": int((r < 1 - margin).sum()),
+def _forward_radius(ds):
+    """The forward spectral radius over the atlas, counted at the claims' stability margin."""
+    margin = threshold("stability_margin")
+    rho = np.exp(ds["forward_log_spectral_radius"].where(ds["forward_converged"]))
+    k = np.unravel_index(int(np.nanargmax(rho.values)), rho.shape)
+    r = rho.values
+    return {"n": int(r.size), "stable": int((r < 1 - margin).sum()),
             "unstable": int((r > 1 + margin).sum()),
             "undecided": int((~(np.abs(r - 1) > margin)).sum()),
             "unconverged": int(np.isnan(r).sum()), "max": float(np.nanmax(r)),
             "worst": ", ".join(f"{d} = {float(ds[d][i]):.4g}" for d, i in zip(rho.dims, k))}
-        el = []
-        for b in ("forward", "backward"):
-            v = np.abs(ds[f"{b}_V"].where(ds[f"{b}_converged"]))
-            lo, hi = v.sel(gamma=0.06), v.sel(gamma=0.1)
-            el.append((np.log(hi / lo) / math.log(0.1 / 0.06)).values.ravel())
+
+
+def _speed_elasticity(ds):
+    """|d ln |V| / d ln gamma| of both orbits between the atlas's gamma = 0.06 and 0.1,
+    counted at the claims' 'sensitive' threshold."""
+    el = []
+    for b in ("forward", "backward"):
+        v = np.abs(ds[f"{b}_V"].where(ds[f"{b}_converged"]))
+        lo, hi = v.sel(gamma=0.06), v.sel(gamma=0.1)
+        el.append((np.log(hi / lo) / math.log(0.1 / 0.06)).values.ravel())
     e = np.abs(np.concatenate(el))
     f = e[np.isfinite(e)]
     stats = (float(f.min()), float(f.max()), float(np.median(f))) if f.size else (math.nan,) * 3
-    return {"n": int(f.size), "elastic": int((f > elastic).sum()),
+    return {"n": int(f.size), "elastic": int((f > threshold("sensitive")).sum()),
             "undecided": int(e.size - f.size), **dict(zip(("min", "max", "median"), stats))}
 
 
 def sensitivity(out, data):
     """Sec. 4: elasticities in gamma of the transition frequency (Fig. 3(b)'s lower
-    boundary, central differences along the curve) and of |V| (the atlas)."""
-    b = data["fig3"]["b"]["boundary"]
-    pts = sorted((w, g) for w, g, s in zip(b["omega"], b["value"], b["part"]) if s == "lower")
-    w, g = np.log(np.array(pts)).T if pts else (np.array([]), np.array([]))
+    boundary, central differences along the curve) and of |V| (the atlas); and the
+    forward radius over the atlas (atlas.nc, read back with xarray, opened once)."""
+    import xarray as xr
+    w, g = np.log(_lower_boundary(data, "b"))
     e = (w[2:] - w[:-2]) / (g[2:] - g[:-2]) if len(w) > 2 else np.array([])
+    with xr.open_dataset(out / "atlas.nc") as ds:
+        data["atlas"]["forward_radius"] = _forward_radius(ds)
+        speed = _speed_elasticity(ds)
     data["sensitivity"] = {"transition_omega": np.exp(w[1:-1]).tolist(),
-                           "transition_elasticity": e.tolist(),
-                           "speed": atlas_evidence(out, data)}
+                           "transition_elasticity": e.tolist(), "speed": speed}
     _choice(data, "gamma sensitivity", "d ln omega_c / d ln gamma along Fig. 3(b)'s lower "
             "boundary; d ln |V| / d ln gamma between the atlas's gamma = 0.06 and 0.1 at every "
             "(beta, omega)", "the transition and the speed are what the paper computes")

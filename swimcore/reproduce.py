@@ -22,6 +22,7 @@ from . import figures as F
 from . import manifolds, validate
 from .basins import basins
 from .claims import VERDICTS, claims
+from .claims import record_choice as _choice
 from .claims import report as _report
 from .evidence import evidence
 from .branches import continue_branch, switch_branches
@@ -318,11 +319,6 @@ def _hb_asymmetric_curve(params, vary, rng, asym_branch, steps):
         if res.stop_reason.startswith("the curve closed"):
             break                                   # the whole loop, from one side
     return np.array(lam), np.array(a0), "; ".join(stops)
-
-
-def _choice(data, item, choice, reason):
-    """Record a choice the paper leaves open (data["choices"], stated in the report)."""
-    data.setdefault("choices", []).append({"item": item, "choice": choice, "reason": reason})
 
 
 def _rejoins(branch):
