@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derive import harmonic as H
-from derive import printed as P
-from derive import mechanics as M
-from derive.errata import ERRATA, NOTES, corrected
-from derive.steps import STEPS
-from derive.symbols import beta, gamma, k, omega, phi
+from derive.paper import harmonic as H
+from derive.paper import printed as P
+from derive.core import mechanics as M
+from derive.paper.errata import ERRATA, NOTES, corrected
+from derive.paper.steps import STEPS
+from derive.core.symbols import beta, gamma, k, omega, phi
 
 ROOT = Path(__file__).resolve().parents[1]
 BY_KEY = {k: s for s in STEPS for k in s.errata}
@@ -83,7 +83,7 @@ def test_a8_link_index():
 def test_eq27_truncation():
     """Eq. 27 is the mean of Eq. 26 to O(eps^4) on the solution, not a misprint: what it drops
     is O(eps^5) and beyond, the order of the error of Eq. 21 itself."""
-    from derive import asymptotic as As
+    from derive.paper import asymptotic as As
     full, kept = As.mean_speed(), As.eq27_speed()
     assert sp.expand(kept - P.eq27()) == 0
     dropped = As.term_orders(full - kept)
@@ -98,7 +98,7 @@ def test_eq27_truncation():
 
 def test_numbers_in_the_derivation_are_reproduced():
     """The numerical checks quoted in docs/derivation.md, recomputed with swimcore."""
-    from derive.notes import NUMERIC_CHECKS, recompute
+    from derive.paper.notes import NUMERIC_CHECKS, recompute
     for key, (value, digits) in NUMERIC_CHECKS.items():
         got = recompute(key)
         assert abs(got - value) <= 0.6 * 10.0**-digits, (key, got, value)

@@ -13,12 +13,12 @@ import pytest
 import sympy as sp
 
 from derive import __main__ as cli
-from derive.compare import DEFAULT_RANGES
-from derive.targets import TARGETS
+from derive.core.compare import DEFAULT_RANGES
+from derive.__main__ import all_targets
 
 ROOT = Path(__file__).resolve().parents[1]
 RNG = np.random.default_rng(1)
-ALL = [(mod, fn) for mod, (_, _, build) in TARGETS.items() for fn in build()]
+ALL = [(mod, fn) for mod, (_, _, build) in all_targets().items() for fn in build()]
 
 
 def _point(args):
@@ -129,8 +129,9 @@ def _reference_speed(center):
     """f(beta, gamma, omega) -> (a1, b1, c1, d1, V, V_full) in 50-digit arithmetic, from the
     textbook quadratic formula (the form that cancels catastrophically in double precision)
     and Eq. 24, 27."""
-    from derive import asymptotic as As
-    from derive.symbols import PARAMS, c1, d1, harmonic_unknowns
+    from derive.paper import asymptotic as As
+    from derive.core.symbols import PARAMS
+    from derive.paper.symbols import c1, d1, harmonic_unknowns
     _, a1, b1 = harmonic_unknowns(1)
     b1_of_a1, quad = As.symmetric_quadratic(center)
     c1e, d1e = As.phi_harmonic_coefficients(center)

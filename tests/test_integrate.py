@@ -55,7 +55,7 @@ def test_integrator_converges_at_fifth_order():
 def test_dop853_tableau_and_generated_stages():
     """The tableau is Hairer's (scipy's copy) and generated/dop853.py implements it."""
     import scipy.integrate._ivp.dop853_coefficients as dc
-    from derive import dop853_tableau as tab
+    from derive.core import dop853_tableau as tab
     from generated import dop853 as gen
     n = tab.N_STAGES
     assert np.array_equal(tab.A, dc.A[:n, :n]) and np.array_equal(tab.B, dc.B)

@@ -1,7 +1,7 @@
 """Each derived step against the paper's printed form (derive/steps.py)."""
 import pytest
 
-from derive.steps import STEPS
+from derive.paper.steps import STEPS
 
 AGREEING = [s for s in STEPS if not s.errata]
 
@@ -14,8 +14,8 @@ def test_derived_equals_printed(step):
 def test_difference_detects_a_wrong_factor():
     """The comparison is sharp: a factor 1 + 1e-6 or a flipped sign is seen."""
     import sympy as sp
-    from derive.compare import max_relative_difference
-    from derive.nondim import dimensionless_rhs
+    from derive.core.compare import max_relative_difference
+    from derive.core.nondim import dimensionless_rhs
     f = dimensionless_rhs()[0]
     assert max_relative_difference(f, f * (1 + sp.Rational(1, 10**6))) > 1e-7
     beta = sp.Symbol("beta", real=True)
@@ -36,7 +36,7 @@ def test_derivation_document_is_a_readable_derivation():
     300 characters, math that GitHub renders (blank lines around $$), every equation of the
     paper from Eq. 1 to Eq. 27 and A2 to A13 tagged."""
     from pathlib import Path
-    from derive.texfmt import MAX_LINE, display_lines
+    from derive.paper.texfmt import MAX_LINE, display_lines
     text = (Path(__file__).resolve().parents[1] / "docs" / "derivation.md").read_text()
     assert max(len(line) for line in display_lines(text)) <= MAX_LINE
     lines = text.splitlines()
@@ -57,8 +57,8 @@ def test_eq26_from_any_form_of_eq25():
     """Eq. 26 is the eps^2 term of the bookkeeping series of Eq. 25, whatever form Eq. 25 is
     written in (the derived one, the printed one, a trig-rewritten one)."""
     import sympy as sp
-    from derive import asymptotic as As
-    from derive import printed as P
-    from derive.nondim import dimensionless_rhs
+    from derive.paper import asymptotic as As
+    from derive.paper import printed as P
+    from derive.core.nondim import dimensionless_rhs
     for form in (None, P.eq25(), sp.expand_trig(P.eq25()), sp.expand_trig(dimensionless_rhs()[2])):
         assert sp.expand(As.xdot_linearised(xdot=form) - P.eq26()) == 0

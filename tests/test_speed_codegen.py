@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from derive.codegen import NumbaPrinter
+from derive.core.codegen import NumbaPrinter
 from generated.variational import rhs_monodromy, rhs_variational
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -492,7 +492,7 @@ def test_design_citations_name_sections_of_docs_design():
     sections = set(re.findall(r"^## (.+)$", design, flags=re.M))
     assert {"Conventions", "Symmetry", "Interfaces", "Validation and outputs"} <= sections
     cited = set()
-    for f in [*ROOT.glob("swimcore/*.py"), *ROOT.glob("derive/*.py")]:
+    for f in [*ROOT.glob("swimcore/*.py"), *ROOT.glob("derive/**/*.py")]:
         text = " ".join(f.read_text(encoding="utf-8").split())
         for name in re.findall(r"docs/design\.md, '([^']+)'", text):
             cited.add(name)

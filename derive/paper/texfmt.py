@@ -5,8 +5,9 @@ import re
 
 import sympy as sp
 
-from .compare import max_relative_difference
-from .symbols import phi_dot, theta_ddot, theta_dot, vartheta, vartheta_ddot, vartheta_dot
+from ..core.compare import max_relative_difference
+from ..core.symbols import phi_dot, theta_dot
+from .symbols import theta_ddot, vartheta, vartheta_ddot, vartheta_dot
 
 MAX_LINE = 300
 ROW = 170          # target length of one row of an aligned display

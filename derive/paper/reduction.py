@@ -4,8 +4,9 @@ import functools
 
 import sympy as sp
 
-from .nondim import dimensionless_rhs
-from .symbols import phi, t, theta, theta_ddot, theta_dot
+from ..core.nondim import dimensionless_rhs
+from ..core.symbols import phi, t, theta, theta_dot
+from .symbols import theta_ddot
 
 
 def linearise_in_phi(expr):

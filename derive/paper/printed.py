@@ -9,9 +9,9 @@ both against the derivation.  Conventions of the print that are not typos:
 """
 import sympy as sp
 
-from .symbols import (Omega, b, beta, c, c1, c_t, d1, gamma, h, k, l, omega, phi, t,
-                      theta, theta_ddot, theta_dot, vartheta, vartheta_ddot, vartheta_dot)
-from .symbols import harmonic_unknowns, phi_dot
+from ..core.symbols import (Omega, b, beta, c, c_t, gamma, h, k, l, omega, phi, phi_dot, t, theta,
+                            theta_dot)
+from .symbols import c1, d1, harmonic_unknowns, theta_ddot, vartheta, vartheta_ddot, vartheta_dot
 
 sin, cos, sqrt, pi = sp.sin, sp.cos, sp.sqrt, sp.pi
 R = sp.Rational
@@ -254,7 +254,7 @@ def a4():
 def a8_rhs():
     """A8, right-hand sides: sum T_i^T F_b and sum E_i^T F_b - k phi, with the one F_b of A6
     (no link index) in both terms of each sum, as printed."""
-    from .mechanics import magnetic_torque, transformation_matrices
+    from ..core.mechanics import magnetic_torque, transformation_matrices
     T1, T2, E1, E2 = transformation_matrices()
     F_b = sp.Matrix([0, 0, magnetic_torque()])
     rb = T1.T * F_b + T2.T * F_b
@@ -264,7 +264,7 @@ def a8_rhs():
 
 def a8_coupling():
     """A8, second equation: the matrix that multiplies v_b, printed R_bu (3 x 1)."""
-    from .mechanics import assembled_system
+    from ..core.mechanics import assembled_system
     return assembled_system()[0][:3, 3]
 
 

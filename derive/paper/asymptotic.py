@@ -10,12 +10,12 @@ import functools
 
 import sympy as sp
 
+from ..core.nondim import dimensionless_rhs
+from ..core.symbols import beta, gamma, omega, phi, phi_dot, t, theta
 from .expansion import taylor_trig
 from .harmonic import bifurcation_b1, fourier_coefficients, harmonic_balance
-from .nondim import dimensionless_rhs
 from .reduction import small_phi_system
-from .symbols import (beta, c1, d1, gamma, harmonic_unknowns, omega, phi, phi_dot, t,
-                      theta, vartheta)
+from .symbols import c1, d1, harmonic_unknowns, vartheta
 
 a0, a1, b1 = harmonic_unknowns(1)
 _eps = sp.Symbol("epsilon", positive=True)   # bookkeeping parameter of Eq. 26

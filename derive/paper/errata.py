@@ -9,8 +9,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ..core.symbols import Omega, b, beta, c, c_t, gamma, h, k, l, omega, phi, t, theta
 from . import printed as P
-from .symbols import Omega, b, beta, c, c_t, gamma, h, k, l, omega, phi, t, theta, vartheta
+from .symbols import vartheta
 
 
 @dataclass(frozen=True)
@@ -177,7 +178,7 @@ def corrected(key):
     if key == "a8_transpose":
         return P.a8_coupling().T
     if key == "a8_link_index":
-        from .mechanics import magnetic_torque, transformation_matrices
+        from ..core.mechanics import magnetic_torque, transformation_matrices
         T1, T2, E1, E2 = transformation_matrices()
         F1, F2 = sp.Matrix([0, 0, magnetic_torque()]), sp.zeros(3, 1)
         rb = T1.T * F1 + T2.T * F2

@@ -2,8 +2,9 @@
 theta = pi + vartheta) and likewise about theta = 0 (forward)."""
 import sympy as sp
 
+from ..core.symbols import theta, theta_dot
 from .reduction import theta_equation
-from .symbols import theta, theta_ddot, theta_dot, vartheta, vartheta_ddot, vartheta_dot
+from .symbols import theta_ddot, vartheta, vartheta_ddot, vartheta_dot
 
 
 def taylor_trig(center, order, var=vartheta):

@@ -9,15 +9,16 @@ from typing import Callable
 
 import sympy as sp
 
+from ..core import mechanics as M
+from ..core import nondim as N
+from ..core.compare import max_relative_difference
+from ..core.symbols import gamma
 from . import asymptotic as As
 from . import expansion as Ex
 from . import harmonic as H
-from . import mechanics as M
-from . import nondim as N
 from . import printed as P
 from . import reduction as Rd
-from .compare import max_relative_difference
-from .symbols import gamma, harmonic_unknowns
+from .symbols import harmonic_unknowns
 
 a0, a1, b1 = harmonic_unknowns(1)
 

@@ -1,34 +1,14 @@
-"""What ``python -m derive`` writes into generated/: one entry per module."""
+"""What ``python -m derive`` writes into generated/ for the paper's analysis (Eq. 5-27)."""
 import sympy as sp
 
+from ..core.codegen import Function
+from ..core.symbols import PARAMS, t, theta, theta_dot
+from ..core.targets import STATE_ARGS
 from . import asymptotic as As
 from . import harmonic as H
-from .codegen import Function
-from .nondim import dimensionless_rhs
 from .reduction import small_phi_system, theta_first_order_system
 from .small_amplitude import small_amplitude_speed
-from .symbols import PARAMS, harmonic_unknowns, phi, t, theta, theta_dot
-from .variational import rhs_jacobians
-
-STATE_ARGS = (t, theta, phi) + PARAMS
-
-
-def _model():
-    return [Function("rhs", STATE_ARGS, dimensionless_rhs(),
-                     "(thetadot, phidot, xdot, ydot) of Eq. 4 and Eq. 25 (derived, corrected).",
-                     inline=True)]
-
-
-def _variational():
-    f, dz, dp = rhs_jacobians()
-    return [Function("rhs_monodromy", STATE_ARGS, tuple(f[:2]) + tuple(dz[:2, :]),
-                     "(thetadot, phidot), then d(thetadot, phidot)/d(theta, phi) row-major (4): "
-                     "what the monodromy needs, without the terms of x and the sensitivities.",
-                     inline=True),
-            Function("rhs_variational", STATE_ARGS, tuple(f) + tuple(dz) + tuple(dp),
-                     "f (4), then d(thetadot, phidot, xdot)/d(theta, phi) row-major (6), then "
-                     "d(thetadot, phidot, xdot)/d(beta, gamma, omega) row-major (9).",
-                     inline=True, first=(0, 1, 4, 5, 6, 7))]
+from .symbols import harmonic_unknowns
 
 
 def _small_phi():
@@ -100,21 +80,17 @@ def _asymptotic():
                             "Eq. 27 drops as higher order)."))
     out.append(Function("small_amplitude_speed_forward", PARAMS, (small_amplitude_speed(),),
                         "V = beta^2 V2(gamma, omega) + O(beta^4) of the forward orbit "
-                        "(derive/small_amplitude.py)."))
+                        "(derive/paper/small_amplitude.py)."))
     return out
 
 
 #: module name -> (docstring, derive module it comes from, builder of its functions)
 TARGETS = {
-    "model": ("Full right-hand side of the two-link swimmer (Eq. 4, Eq. 25).",
-              "derive/nondim.py", _model),
-    "variational": ("Variational equations of the full model (monodromy and sensitivities).",
-                    "derive/variational.py", _variational),
     "small_phi": ("The small-phi system (Eq. 5) and the theta equation (Eq. 8).",
-                  "derive/reduction.py", _small_phi),
+                  "derive/paper/reduction.py", _small_phi),
     "harmonic_balance": ("Harmonic-balance residuals and Jacobians (Eq. 12-15).",
-                         "derive/harmonic.py", _harmonic_balance),
+                         "derive/paper/harmonic.py", _harmonic_balance),
     "asymptotic": ("Asymptotic bifurcation condition and mean speed (Eq. 20-27), and the "
                    "small-amplitude forward speed.",
-                   "derive/asymptotic.py, derive/small_amplitude.py", _asymptotic),
+                   "derive/paper/asymptotic.py, derive/paper/small_amplitude.py", _asymptotic),
 }

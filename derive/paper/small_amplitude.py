@@ -15,9 +15,9 @@ import functools
 
 import sympy as sp
 
+from ..core.nondim import dimensionless_rhs
+from ..core.symbols import beta, omega, phi, t, theta
 from .harmonic import fourier_coefficients
-from .nondim import dimensionless_rhs
-from .symbols import beta, omega, phi, t, theta
 
 _eps = sp.Symbol("_eps")
 

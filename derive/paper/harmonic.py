@@ -9,8 +9,9 @@ import functools
 
 import sympy as sp
 
+from ..core.symbols import omega, t
 from .expansion import expanded_theta_equation
-from .symbols import harmonic_unknowns, omega, t, vartheta, vartheta_ddot, vartheta_dot
+from .symbols import harmonic_unknowns, vartheta, vartheta_ddot, vartheta_dot
 
 _z = sp.Symbol("z")   # exp(i omega t)
 
