@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from swimcore.atlas import atlas
+from swimcore.maps.atlas import atlas
 
 WINDOW = dict(gamma=0.1, beta=(0.5, 6.0), omega=(0.5, 20.0))
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from generated.model import rhs
 from swimcore import Params
-from swimcore.basins import basins
+from swimcore.maps.basins import basins
 from timing import median_times
 
 

@@ -11,10 +11,10 @@ N-harmonic balance of Eq. 4 against shooting as harmonics are added.
 import numpy as np
 
 from swimcore import Params, find_orbit
-from swimcore.branches import continue_branch, transition_numeric
-from swimcore.curves import transition_curve
-from swimcore.harmonic import transition_asymptotic, transition_hb
-from swimcore.hbnum import harmonic_balance_orbit
+from swimcore.bifurcations.branches import continue_branch, transition_numeric
+from swimcore.bifurcations.curves import transition_curve
+from swimcore.approximations.harmonic import transition_asymptotic, transition_hb
+from swimcore.approximations.hbnum import harmonic_balance_orbit
 from timing import median_time
 
 

@@ -5,7 +5,7 @@
 Prints, for the paper's Fig. 2 cases: the median time to find each orbit from the same
 initial guess to the residual |F(z) - z| < 1e-10 with swimcore (Newton on F(z) - z with
 the variational monodromy; also the half-period symmetric shooting) and with
-swimcore.reference (solve_ivp DOP853 + fsolve, Python right-hand side), and their ratio;
+swimcore.dynamics.reference (solve_ivp DOP853 + fsolve, Python right-hand side), and their ratio;
 the integrator overhead of one stroboscopic map with monodromy against the bare cost of
 the right-hand-side evaluations it performs; and cold (empty numba cache) and warm
 start-up times of a one-orbit script.
@@ -21,8 +21,8 @@ import numba
 import numpy as np
 
 from swimcore import Params, find_orbit
-from swimcore import reference as ref
-from swimcore.integrate import N_VAR, derivative, initial_state, integrate, run
+from swimcore.dynamics import reference as ref
+from swimcore.dynamics.integrate import N_VAR, derivative, initial_state, integrate, run
 from timing import median_time
 
 CASES = [("Fig. 2(a)", Params(1.1, 1.0, 2.5)), ("Fig. 2(b)", Params(10.0, 1.0, 10.0))]

@@ -9,7 +9,7 @@ In one run, on the Fig. 2 cases from guesses 0.02 away, rtol 1e-11 / atol 1e-13:
   system (``shooting.newton_python``, the path before issue 13), a numbalsoda peer (Newton
   on the half-period map with numbalsoda's DOP853 and a numba cfunc right-hand side with
   the 2 x 2 variational equations) and scipy (fsolve on solve_ivp DOP853,
-  ``swimcore.reference``);
+  ``swimcore.dynamics.reference``);
 - one stroboscopic map with its monodromy at rtol 1e-10 (and the state alone): swimcore's
   compiled integrator at the MONODROMY and FULL levels (and STATE, REDUCED) against
   numbalsoda's DOP853 on the same outputs (MONODROMY and REDUCED), with their ratios.
@@ -24,10 +24,11 @@ import sys
 
 import numpy as np
 
-from swimcore import Params, find_orbit, shooting
-from swimcore import reference as ref
-from swimcore.integrate import (FULL, MONODROMY, REDUCED, STATE, initial_state,
-                                integrate_level)
+from swimcore import Params, find_orbit
+from swimcore.dynamics import shooting
+from swimcore.dynamics import reference as ref
+from swimcore.dynamics.integrate import (FULL, MONODROMY, REDUCED, STATE, initial_state,
+                                         integrate_level)
 from timing import median_time, median_times
 
 CASES = [("Fig. 2(a)", Params(1.1, 1.0, 2.5)), ("Fig. 2(b)", Params(10.0, 1.0, 10.0))]

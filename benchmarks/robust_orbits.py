@@ -16,9 +16,10 @@ import math
 
 import numpy as np
 
-from swimcore import Params, find_orbit, shooting
-from swimcore.branches import continue_branch
-from swimcore.curves import transition_curve
+from swimcore import Params, find_orbit
+from swimcore.dynamics import shooting
+from swimcore.bifurcations.branches import continue_branch
+from swimcore.bifurcations.curves import transition_curve
 from timing import median_time
 
 

@@ -7,16 +7,16 @@
 """
 import generated  # noqa: F401  (first: it points NUMBA_CACHE_DIR away from read-only installs)
 
-from ._numba_cache import allow_uncached
+from .common.numba_cache import allow_uncached
 
 allow_uncached()
 
-from .orbits import Orbit, find_orbit, flow_map, stroboscopic_map, wrap_angle  # noqa: E402
-# swimcore.atlas is the function (DESIGN: each command a function of swimcore); the
-# module's other names: from swimcore.atlas import ...
-from .atlas import atlas, basin_atlas  # noqa: E402
-from .params import Params, Scales, from_physical  # noqa: E402
-from .simulate import Trajectory, simulate  # noqa: E402
+from .dynamics.orbits import Orbit, find_orbit, flow_map, stroboscopic_map, wrap_angle  # noqa: E402
+# atlas is the function (DESIGN: each command a function of swimcore); its module is
+# maps/atlas.py
+from .maps.atlas import atlas, basin_atlas  # noqa: E402
+from .model.params import Params, Scales, from_physical  # noqa: E402
+from .dynamics.simulate import Trajectory, simulate  # noqa: E402
 
 __all__ = ["Orbit", "Params", "Scales", "Trajectory", "atlas", "basin_atlas", "find_orbit",
            "flow_map", "from_physical", "simulate", "stroboscopic_map", "wrap_angle"]

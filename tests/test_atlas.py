@@ -18,8 +18,8 @@ xr = pytest.importorskip("xarray")
 distributed = pytest.importorskip("distributed")
 
 from swimcore import find_orbit  # noqa: E402
-from swimcore.atlas import NOT_ATTEMPTED, atlas, basin_atlas  # noqa: E402
-from swimcore.params import Params  # noqa: E402
+from swimcore.maps.atlas import NOT_ATTEMPTED, atlas, basin_atlas  # noqa: E402
+from swimcore.model.params import Params  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 #: a small window around the paper's Fig. 3(a) (gamma = 0.1): the backward orbit turns
@@ -172,7 +172,7 @@ def test_interrupted_run_resumes(reference22, tmp_path):
     _same(reference22, ds)
     assert out.exists() and not tiles.exists()
     # a checkpoint of another grid is refused, not mixed in
-    from swimcore.atlas import Checkpoint
+    from swimcore.maps.atlas import Checkpoint
     Checkpoint(tiles, {"key": "a", "spec": {}}, resume=False)
     with pytest.raises(ValueError, match="another grid"):
         atlas(**SMALL, workers=0, progress=False, out=out, resume=True)
@@ -194,7 +194,7 @@ def test_agrees_with_find_orbit(reference):
 
 
 def test_agrees_with_the_continued_pitchfork_curve(reference):
-    from swimcore.atlas_plot import pitchfork_curves
+    from swimcore.maps.atlas_plot import pitchfork_curves
     ds = reference
     curves = pitchfork_curves(ds, 0.1, points=6)
     assert curves
@@ -242,7 +242,7 @@ def test_asymmetric_orbits_where_the_index_says(tmp_path):
 
 
 def test_basin_shares_match_basins(tmp_path):
-    from swimcore.basins import basins
+    from swimcore.maps.basins import basins
     ds = basin_atlas(1.0, beta=(10.0, 10.5), omega=(10.0, 10.5), grid=(2, 2), basin_grid=6,
                      workers=0, progress=False, out=tmp_path / "b.nc")
     b = basins(Params(10.0, 1.0, 10.0), grid=6, theta_range=(-math.pi, math.pi - 2 * math.pi / 6),

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from swimcore import Params, find_orbit, flow_map
-from swimcore.basins import NOT_CONVERGED, basins
-from swimcore.branches import continue_branch
-from swimcore.reproduce import FIGURES, check
-from swimcore.speed import optimum
+from swimcore.maps.basins import NOT_CONVERGED, basins
+from swimcore.bifurcations.branches import continue_branch
+from swimcore.paper.reproduce import FIGURES, check
+from swimcore.bifurcations.speed import optimum
 
 FIG2B = Params(10.0, 1.0, 10.0)
 

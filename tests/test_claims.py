@@ -11,12 +11,12 @@ from scipy.integrate import solve_ivp
 
 from generated.model import rhs
 from generated.small_phi import rhs_theta_equation
-from swimcore import claims as C
-from swimcore import evidence as E
-from swimcore import reference as ref
-from swimcore.hbnum import harmonic_balance_orbit
-from swimcore.orbits import find_orbit
-from swimcore.params import Params
+from swimcore.paper import claims as C
+from swimcore.paper import evidence as E
+from swimcore.dynamics import reference as ref
+from swimcore.approximations.hbnum import harmonic_balance_orbit
+from swimcore.dynamics.orbits import find_orbit
+from swimcore.model.params import Params
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -8,11 +8,12 @@ import numpy as np
 import pytest
 
 from swimcore import Params, find_orbit, flow_map
-from swimcore.branches import Branch, continue_branch, switch_branches, transition_numeric
-from swimcore.curves import transition_curve
-from swimcore.harmonic import (hb1_asymmetric, hb1_symmetric, transition_asymptotic,
-                               transition_hb)
-from swimcore.hbnum import harmonic_balance_orbit
+from swimcore.bifurcations.branches import (Branch, continue_branch, switch_branches,
+                                            transition_numeric)
+from swimcore.bifurcations.curves import transition_curve
+from swimcore.approximations.harmonic import (hb1_asymmetric, hb1_symmetric, transition_asymptotic,
+                                              transition_hb)
+from swimcore.approximations.hbnum import harmonic_balance_orbit
 
 # the three settings of Fig. 4: (fixed params, varied, start, end, expected transition)
 FIG4 = {
@@ -111,8 +112,8 @@ def test_n_harmonic_balance_of_eq4_converges_to_shooting():
 
 def test_n_harmonic_balance_has_its_own_continuation():
     """The 9-harmonic balance of Eq. 4 continued in beta from 0.9 to 1.2 ends on the shooting orbit."""
-    from swimcore.continuation import continuation
-    from swimcore.hbnum import HarmonicSolution, NHarmonicProblem
+    from swimcore.bifurcations.continuation import continuation
+    from swimcore.approximations.hbnum import HarmonicSolution, NHarmonicProblem
     p = Params(0.9, 0.1, 2.0)
     start = harmonic_balance_orbit(p, 9)
     res = continuation(NHarmonicProblem(p, "beta", 9), start.coefficients.ravel(), 0.9, 1.2,
@@ -217,7 +218,7 @@ class _ToyFold:
 def test_continuation_turns_around_a_fold():
     """The driver follows u^2 + lam = 1 from (u, lam) = (-1, 0) through its fold at lam = 1
     and back down, instead of stopping there; the fold is located."""
-    from swimcore.continuation import continuation
+    from swimcore.bifurcations.continuation import continuation
     res = continuation(_ToyFold(), [-1.0], 0.0, 2.0, step=0.1, step_max=0.1, bounds=(-0.5, 2.0))
     lam = np.array([p.lam for p in res.points])
     u = np.array([p.u[0] for p in res.points])
@@ -294,7 +295,7 @@ def test_criticality_on_the_upper_boundary_agrees_with_the_branches_side():
     the normal-form coefficient needs smaller difference steps there (with only 4e-2 and
     2e-2 it was 7e3 +- 9e5, 'degenerate'); it must be decided and give the criticality of
     the side test of switch_branches, where the asymmetric orbits actually lie."""
-    from swimcore.normal_form import pitchfork_coefficient
+    from swimcore.bifurcations.normal_form import pitchfork_coefficient
     sym = continue_branch(Params(4.0, 0.1, 1.0), "beta", 4.5, "backward", step_max=0.05)
     pf = next(s for s in sym.special_points if s["type"] == "pitchfork")
     assert pf["value"] == pytest.approx(4.2031057438, abs=1e-8)

@@ -11,9 +11,10 @@ from matplotlib.lines import Line2D
 from matplotlib.path import Path
 
 from swimcore import Params, find_orbit, flow_map
-from swimcore import figures as F
-from swimcore import manifolds, reproduce
-from swimcore.basins import basins
+from swimcore.paper import figures as F
+from swimcore.maps import manifolds
+from swimcore.paper import reproduce
+from swimcore.maps.basins import basins
 
 FIG2B = Params(10.0, 1.0, 10.0)
 
@@ -349,7 +350,7 @@ def test_atlas_fig3a_boxes_are_visible(omega, beta, boxes):
     edge inside the axes."""
     from matplotlib.patches import Rectangle
 
-    from swimcore.atlas_plot import regime_map
+    from swimcore.maps.atlas_plot import regime_map
     fig, _ = regime_map(_regime_ds(omega, beta), curves={0.1: []})
     ax = fig.axes[0]
     rects = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_label()

@@ -19,14 +19,15 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from swimcore import (Params, find_orbit, flow_map, from_physical, harmonic, simulate,
-                      stroboscopic_map)
-from swimcore.basins import NOT_CONVERGED, OTHER, basins
-from swimcore.branches import Branch, continue_branch
+from swimcore import Params, find_orbit, flow_map, from_physical, stroboscopic_map
+from swimcore.approximations import harmonic
+from swimcore.dynamics import simulate
+from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
+from swimcore.bifurcations.branches import Branch, continue_branch
 from swimcore.cli import main
-from swimcore.continuation import continuation
-from swimcore.orbits import IntegrationError
-from swimcore.validate import branch_side
+from swimcore.bifurcations.continuation import continuation
+from swimcore.dynamics.orbits import IntegrationError
+from swimcore.common.validate import branch_side
 
 from .limits import time_limit
 

@@ -1,12 +1,13 @@
-"""swimcore.harmonic at the hard inputs: outside the domain of the closed-form conditions
+"""swimcore.approximations.harmonic at the hard inputs: outside the domain of the closed-form conditions
 (Eq. 15, Eq. 20) there is no root, and that is said, never returned as a number."""
 import math
 
 import pytest
 
-from swimcore.harmonic import (Solution, asymptotic_speed, condition, transition_asymptotic,
-                               transition_eq15, transition_hb)
-from swimcore.params import Params
+from swimcore.approximations.harmonic import (Solution, asymptotic_speed, condition,
+                                              transition_asymptotic, transition_eq15,
+                                              transition_hb)
+from swimcore.model.params import Params
 
 OUTSIDE = Params(1.0, 1.0, 5.0)        # S = 450 + 64 (25 - 45) = -830 < 0
 
@@ -64,7 +65,7 @@ def test_eq20_transition_is_never_a_vanishing_tail(near):
     "converged" to beta ~ 4e14 from near = 3 (gamma 0.1, omega 0.8).  The root must be the
     sign change of F that brentq brackets (second method)."""
     from scipy.optimize import brentq
-    from swimcore.harmonic import condition, transition_asymptotic
+    from swimcore.approximations.harmonic import condition, transition_asymptotic
     p = Params(1.0, 0.1, 0.8)
     s = transition_asymptotic(p, "beta", near)
     want = brentq(lambda b: condition(p.replace(beta=b))[0], 0.8, 1.5, xtol=1e-14)

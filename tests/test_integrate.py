@@ -2,10 +2,11 @@
 import numpy as np
 import pytest
 
-from swimcore import Params, simulate
-from swimcore import reference as ref
-from swimcore.integrate import MAX_STEPS, run
-from swimcore.orbits import IntegrationError, flow_map
+from swimcore import Params
+from swimcore.dynamics import simulate
+from swimcore.dynamics import reference as ref
+from swimcore.dynamics.integrate import MAX_STEPS, run
+from swimcore.dynamics.orbits import IntegrationError, flow_map
 from tests.test_generated import _numpy_rhs
 
 

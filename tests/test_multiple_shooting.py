@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from swimcore import Params, find_orbit, shooting, wrap_angle
-from swimcore.branches import continue_branch
-from swimcore.floquet import LogMonodromy, multipliers
-from swimcore.reference import rhs as reference_rhs
+from swimcore import Params, find_orbit, wrap_angle
+from swimcore.dynamics import shooting
+from swimcore.bifurcations.branches import continue_branch
+from swimcore.dynamics.floquet import LogMonodromy, multipliers
+from swimcore.dynamics.reference import rhs as reference_rhs
 
 
 def _scipy_segment(p, z, t0, t1):
@@ -185,7 +186,7 @@ def test_loose_integration_is_not_reported_as_converged():
 
 
 def test_branch_json_round_trip_keeps_what_is_representable(tmp_path):
-    from swimcore.branches import Branch
+    from swimcore.bifurcations.branches import Branch
     b = continue_branch(Params(1.0, 0.5, 0.07), "omega", 0.05, "backward")
     assert np.isnan(b.multipliers[-1, 1])                 # det M underflows there
     b.save(tmp_path / "b.json")

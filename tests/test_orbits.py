@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 
 from generated.asymptotic import small_amplitude_speed_forward
 from swimcore import Params, find_orbit, flow_map, from_physical, stroboscopic_map
-from swimcore import reference as ref
+from swimcore.dynamics import reference as ref
 
 FIG2A, FIG2B = Params(1.1, 1.0, 2.5), Params(10.0, 1.0, 10.0)
 TIGHT = {"rtol": 1e-13, "atol": 1e-15}

@@ -6,10 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from swimcore import Params, find_orbit, shooting
-from swimcore.integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY,
-                                QUADRATURES, SENSITIVITY, run)
-from swimcore.orbits import CENTERS
+from swimcore import Params, find_orbit
+from swimcore.dynamics import shooting
+from swimcore.dynamics.integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY,
+                                         QUADRATURES, SENSITIVITY, run)
+from swimcore.dynamics.orbits import CENTERS
 
 CASES = [(Params(1.1, 1.0, 2.5), "forward"), (Params(1.1, 1.0, 2.5), "backward"),
          (Params(10.0, 1.0, 10.0), "forward"), (Params(10.0, 1.0, 10.0), "backward")]
@@ -96,7 +97,7 @@ def test_basin_labels_unchanged_against_a_tight_run():
     """Linear capture regions at the default tolerance: the same labels as trajectories
     followed at rtol 1e-11 into a 1e-5 ball, in fewer periods; one compiled chunk kernel
     for all chunks."""
-    from swimcore.basins import _basin_chunk, basins
+    from swimcore.maps.basins import _basin_chunk, basins
     p = Params(10.0, 1.0, 10.0)
     fast = basins(p, 24, progress=False, chunks=5)
     tight = basins(p, 24, progress=False, linear_capture=False, rtol=1e-11, atol=1e-13,
@@ -109,8 +110,8 @@ def test_basin_labels_unchanged_against_a_tight_run():
 
 def test_capture_region_is_inside_the_basin():
     """Points on the boundary of each capture region converge to its orbit."""
-    from swimcore.basins import capture_region, stable_orbits
-    from swimcore.orbits import flow_map
+    from swimcore.maps.basins import capture_region, stable_orbits
+    from swimcore.dynamics.orbits import flow_map
     p = Params(10.0, 1.0, 10.0)
     for name, o in stable_orbits(p).items():
         P, R2 = capture_region(p, o)
@@ -128,7 +129,8 @@ def test_capture_region_is_inside_the_basin():
 def test_one_specialisation_per_kernel():
     """Orbits, multiple shooting, maps at every level and basins share one compiled copy
     of each kernel (a literal constant passed by a compiled caller would add one)."""
-    from swimcore import basins as B, integrate
+    from swimcore.maps import basins as B
+    from swimcore.dynamics import integrate
     p = Params(10.0, 1.0, 10.0)
     find_orbit(p, "backward")
     find_orbit(Params(10.0, 0.06, 0.3), "backward")

@@ -12,11 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swimcore import Params, find_orbit, flow_map, from_physical, simulate, stroboscopic_map
-from swimcore import harmonic, reproduce, validate
-from swimcore.basins import NOT_CONVERGED, OTHER, basins
-from swimcore.branches import Branch, continue_branch, switch_branches, transition_numeric
-from swimcore.continuation import continuation
+from swimcore import Params, find_orbit, flow_map, from_physical, stroboscopic_map
+from swimcore.dynamics import simulate
+from swimcore.approximations import harmonic
+from swimcore.paper import reproduce
+from swimcore.common import validate
+from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
+from swimcore.bifurcations.branches import (Branch, continue_branch, switch_branches,
+                                            transition_numeric)
+from swimcore.bifurcations.continuation import continuation
 
 from .limits import time_limit
 
@@ -501,7 +505,7 @@ def test_design_citations_name_sections_of_docs_design():
 
 
 def test_harmonic_balance_orbit_arguments():
-    from swimcore.hbnum import harmonic_balance_orbit
+    from swimcore.approximations.hbnum import harmonic_balance_orbit
     one_line_error("^n_harmonics", harmonic_balance_orbit, P, 0)
     one_line_error("^n_harmonics", harmonic_balance_orbit, P, 10 ** 9)
     one_line_error("^n_harmonics", harmonic_balance_orbit, P, NAN)
@@ -514,7 +518,7 @@ def test_harmonic_balance_orbit_arguments():
 
 
 def test_speed_optimum_arguments():
-    from swimcore.speed import optimum
+    from swimcore.bifurcations.speed import optimum
     one_line_error("^quantity", optimum, _branch(), "W")
     one_line_error("^sign", optimum, _branch(), "V", sign=2)
     one_line_error("^xatol", optimum, _branch(), "V", xatol=NAN)

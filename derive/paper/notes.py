@@ -28,9 +28,10 @@ def recompute(key):
     """The number behind ``key``, computed now with swimcore."""
     import swimcore
     from generated.asymptotic import small_amplitude_speed_forward
-    from swimcore.branches import transition_numeric
-    from swimcore.harmonic import asymptotic_speed, transition_asymptotic, transition_eq15
-    from swimcore.params import Params
+    from swimcore.bifurcations.branches import transition_numeric
+    from swimcore.approximations.harmonic import (asymptotic_speed, transition_asymptotic,
+                                                  transition_eq15)
+    from swimcore.model.params import Params
 
     def transition(method, p, vary, near):
         if method == "floquet":

@@ -143,7 +143,7 @@ $\omega/\beta$ and is outside the expansion. The small one is
         r"""
 Where $\Delta < 0$ there is no real $a_1$: the condition has no root there, and the
 generated code returns $\Delta$ beside the condition so that the library says so
-(`swimcore.harmonic.transition_eq15`) instead of returning a NaN. Finally $N_1 = 0$, a cubic in
+(`swimcore.approximations.harmonic.transition_eq15`) instead of returning a NaN. Finally $N_1 = 0$, a cubic in
 $a_1$, with the small root inserted is the first-harmonic pitchfork condition:
 """,
         _d("0", e15, "15"),
@@ -240,7 +240,7 @@ condition:
         _erratum("eq20_root"),
         r"""
 As with Eq. 15, $S < 0$ means that there is no real $a_1$ and no root: the generated code
-returns $S$ beside the condition and `swimcore.harmonic.transition_asymptotic` answers
+returns $S$ beside the condition and `swimcore.approximations.harmonic.transition_asymptotic` answers
 "no root in the domain" (for instance at $\beta = 1$, $\gamma = 1$, $\omega = 5$, where
 $S = -830$).
 """,

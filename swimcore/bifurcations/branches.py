@@ -22,12 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import validate
+from ..common import validate
 from .continuation import ContinuationResult, continuation, test_names
-from .floquet import multipliers
-from . import shooting
-from .orbits import CENTERS, find_orbit, orbit_from_shooting
-from .params import PARAM_INDEX, Params
+from ..dynamics.floquet import multipliers
+from ..dynamics import shooting
+from ..dynamics.orbits import CENTERS, find_orbit, orbit_from_shooting
+from ..model.params import PARAM_INDEX, Params
 
 
 def _check_vary(vary):

@@ -25,9 +25,8 @@ import numpy as np
 from generated.model import rhs
 
 from .floquet import LogMonodromy
-from .integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY, N_ERR_MONODROMY,
-                        N_VAR, QUADRATURES, SENSITIVITY, STATUS_MESSAGES, SUCCESS,
-                        integrate_level, run)
+from .integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY, N_ERR_MONODROMY, N_VAR,
+                        QUADRATURES, SENSITIVITY, STATUS_MESSAGES, SUCCESS, integrate_level, run)
 
 #: the shooting interval as a fraction of the period
 FRACTION = {"symmetric": 0.5, "periodic": 1.0}

@@ -19,10 +19,10 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from . import validate
-from .integrate import N_VAR, REDUCED, SUCCESS, integrate_level
-from .orbits import find_orbit
-from .params import Params
+from ..common import validate
+from ..dynamics.integrate import N_VAR, REDUCED, SUCCESS, integrate_level
+from ..dynamics.orbits import find_orbit
+from ..model.params import Params
 
 NOT_CONVERGED, OTHER = -1, -2
 #: the largest period budget per trajectory

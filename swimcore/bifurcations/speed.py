@@ -5,9 +5,9 @@ import math
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .orbits import find_orbit
-from . import validate
-from .params import Params
+from ..dynamics.orbits import find_orbit
+from ..common import validate
+from ..model.params import Params
 
 
 def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol=1e-14):

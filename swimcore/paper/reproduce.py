@@ -19,21 +19,22 @@ import numpy as np
 from tqdm import tqdm
 
 from . import figures as F
-from . import manifolds, validate
-from .basins import basins
+from ..maps import manifolds
+from ..common import validate
+from ..maps.basins import basins
 from .claims import VERDICTS, claims
 from .claims import record_choice as _choice
 from .claims import report as _report
 from .evidence import evidence
-from .branches import continue_branch, switch_branches
-from .curves import transition_curve
-from .continuation import continuation
-from .harmonic import (HarmonicBalanceProblem, asymptotic_speed, hb1_asymmetric,
-                       hb1_symmetric, transition_asymptotic, transition_hb)
-from .orbits import find_orbit
-from .params import Params
-from .simulate import simulate
-from .speed import optimum
+from ..bifurcations.branches import continue_branch, switch_branches
+from ..bifurcations.curves import transition_curve
+from ..bifurcations.continuation import continuation
+from ..approximations.harmonic import (HarmonicBalanceProblem, asymptotic_speed, hb1_asymmetric,
+                                       hb1_symmetric, transition_asymptotic, transition_hb)
+from ..dynamics.orbits import find_orbit
+from ..model.params import Params
+from ..dynamics.simulate import simulate
+from ..bifurcations.speed import optimum
 
 SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100)},
             "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30)}}
@@ -526,7 +527,7 @@ def fig5(out, cfg, data):
 
 def atlas_maps(out, cfg, data):
     """The stability atlas and its regime map at gamma = 0, 0.06, 0.1, 1 (atlas_plot.py)."""
-    from .atlas_plot import paper_regime_maps
+    from ..maps.atlas_plot import paper_regime_maps
     summary = paper_regime_maps(out, grid=cfg["atlas_grid"])
     data["atlas"] = {k: v for k, v in summary.items() if k != "curves"}
     _choice(data, "atlas: Fig. 3 marks",

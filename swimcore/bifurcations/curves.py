@@ -18,13 +18,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import shooting, validate
+from ..dynamics import shooting
+from ..common import validate
 from .branches import transition_numeric
 from .continuation import continuation
-from .integrate import I_LOGDET
+from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
-from .orbits import CENTERS
-from .params import PARAM_INDEX, PARAM_NAMES
+from ..dynamics.orbits import CENTERS
+from ..model.params import PARAM_INDEX, PARAM_NAMES
 
 SIGMA = {"pitchfork": 1.0, "fold": -1.0}
 #: forward-difference step for the derivatives of psi (about sqrt of the map's accuracy)
@@ -225,7 +226,7 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     if to == start:
         raise ValueError(f"to must differ from the start {over} = {validate.show(to)}")
     if near is None:
-        from .harmonic import transition_asymptotic
+        from ..approximations.harmonic import transition_asymptotic
         sol = transition_asymptotic(params, vary, getattr(params, vary))
         if not sol.converged:
             raise RuntimeError(f"no asymptotic guess for {vary}; give near")

@@ -2,7 +2,7 @@
 import math
 from dataclasses import dataclass
 
-from . import validate
+from ..common import validate
 
 #: the dimensionless parameters, in the order of every (beta, gamma, omega) tuple
 PARAM_NAMES = ("beta", "gamma", "omega")

@@ -10,15 +10,15 @@ import numpy as np
 
 from generated.variational import rhs_variational
 
-from .branches import continue_branch
+from ..bifurcations.branches import continue_branch
 from .claims import record_choice as _choice
 from .claims import threshold
-from .harmonic import hb1_symmetric
-from .hbnum import harmonic_balance_orbit
-from .orbits import CENTERS, find_orbit
-from .params import Params
-from .simulate import simulate
-from .speed import optimum
+from ..approximations.harmonic import hb1_symmetric
+from ..approximations.hbnum import harmonic_balance_orbit
+from ..dynamics.orbits import CENTERS, find_orbit
+from ..model.params import Params
+from ..dynamics.simulate import simulate
+from ..bifurcations.speed import optimum
 
 #: Sec. 1's statics: gamma from near 0 to ten times the paper's largest gamma (1)
 STATIC_GAMMAS = tuple(np.logspace(-3, 1, 9))

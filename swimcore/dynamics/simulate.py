@@ -3,7 +3,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import validate
+from ..common import validate
 from .integrate import SUCCESS, run
 
 

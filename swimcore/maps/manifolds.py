@@ -23,8 +23,8 @@ from scipy.integrate import solve_ivp
 
 from generated.model import rhs
 
-from . import validate
-from .orbits import find_orbit, wrap_angle
+from ..common import validate
+from ..dynamics.orbits import find_orbit, wrap_angle
 
 #: points of W^s per side at most (bisections included); the side's ``stop`` says when
 #: it was reached

@@ -14,10 +14,11 @@ import numpy as np
 
 from generated.model import rhs
 
-from . import shooting, validate
+from . import shooting
+from ..common import validate
 from .floquet import multipliers
 from .integrate import I_DXDP, I_DXDZ, I_MEAN, I_PHI, I_S, I_X, SUCCESS, run
-from .params import Params
+from ..model.params import Params
 from .shooting import IntegrationError
 
 CENTERS = {"forward": 0.0, "backward": math.pi}

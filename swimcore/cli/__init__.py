@@ -3,10 +3,10 @@ import argparse
 import json
 import sys
 
-from . import validate
-from .orbits import find_orbit
-from .params import PARAM_NAMES as PARAMS
-from .params import Params
+from ..common import validate
+from ..dynamics.orbits import find_orbit
+from ..model.params import PARAM_NAMES as PARAMS
+from ..model.params import Params
 
 
 class _Parser(argparse.ArgumentParser):
@@ -73,7 +73,7 @@ def cmd_orbit(args):
 
 
 def cmd_continue(args):
-    from .branches import continue_branch, switch_branches
+    from ..bifurcations.branches import continue_branch, switch_branches
     validate.param_value("--from", args.vary, getattr(args, "from"))
     validate.param_value("--to", args.vary, args.to)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
@@ -115,7 +115,7 @@ def cmd_continue(args):
 
 
 def cmd_curve(args):
-    from .curves import transition_curve
+    from ..bifurcations.curves import transition_curve
     validate.param_value("--from", args.over, getattr(args, "from"))
     validate.param_value("--to", args.over, args.to)
     validate.param_value("--near", args.vary, args.near)
@@ -162,8 +162,8 @@ def _progress_printer(name):
 
 
 def cmd_transition(args):
-    from .branches import transition_numeric
-    from .harmonic import transition_asymptotic, transition_hb
+    from ..bifurcations.branches import transition_numeric
+    from ..approximations.harmonic import transition_asymptotic, transition_hb
     validate.param_value("--near", args.vary, args.near)
     p = _fixed_params(args, args.near)
     if args.method == "numeric":
@@ -196,12 +196,12 @@ def cmd_transition(args):
 
 
 def cmd_basins(args):
-    from .basins import basins
+    from ..maps.basins import basins
     p = Params(args.beta, args.gamma, args.omega)
     out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
     b = basins(p, args.grid, progress=not args.json)
     if out is not None:
-        from . import figures                   # matplotlib only where a figure is drawn
+        from ..paper import figures  # matplotlib only where a figure is drawn
         fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
                                         f"omega={p.omega:g}, {args.grid}x{args.grid}")
         about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
@@ -219,7 +219,7 @@ def cmd_basins(args):
 
 
 def cmd_reproduce(args):
-    from .reproduce import check, expectations, reproduce
+    from ..paper.reproduce import check, expectations, reproduce
     validate.output_folder("--out", args.out)
     # read now: a bad file fails before the run, and a file inside --out is read as it was
     want = expectations(args.expect) if args.expect else None
@@ -311,7 +311,7 @@ def build_parser():
                                     "or a figure is missing")
     p.set_defaults(func=cmd_reproduce)
 
-    from .atlas import add_parser as add_atlas_parser
+    from ..maps.atlas import add_parser as add_atlas_parser
     add_atlas_parser(sub)
     return parser
 

@@ -16,11 +16,11 @@ import numpy as np
 from generated.small_phi import rhs_theta_equation
 from generated.variational import rhs_variational
 
-from . import validate
+from ..common import validate
 from .harmonic import newton
-from .orbits import CENTERS, find_orbit
-from .params import Params
-from .simulate import simulate
+from ..dynamics.orbits import CENTERS, find_orbit
+from ..model.params import Params
+from ..dynamics.simulate import simulate
 
 
 @numba.njit(cache=True)

@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
-from .params import Params  # noqa: E402
+from ..model.params import Params  # noqa: E402
 
 #: regime codes of :func:`regimes`, their names and colours
 REGIMES = ("forward stable only", "both stable", "backward stable only", "neither stable",
@@ -25,7 +25,7 @@ def fig3_windows():
     """The window of Fig. 3(a) (gamma = 0.1, beta against omega) with its zoom (``zoom``:
     the window of its second panel, None if none) and the cut of Fig. 3(b) (beta = 1, gamma
     against omega), as reproduce.FIG3 draws them."""
-    from .reproduce import FIG3
+    from ..paper.reproduce import FIG3
     (_, pa, _, wa, za), (_, pb, _, wb, _) = FIG3
     zoom = {"omega": za["omega"], "beta": za["value"]} if za else None
     return ({"gamma": pa.gamma, "omega": wa["omega"], "beta": wa["value"], "zoom": zoom},
@@ -123,12 +123,12 @@ def pitchfork_curves(sl, gamma, points=40):
 
 def _continue(params, to, points, beta_range):
     """(omega, beta) of the pitchfork curve from params (beta there a guess) to omega = to:
-    the pseudo-arclength curve of swimcore.curves when it is there, else the fixed-step
-    one of swimcore.branches, cut at its first non-converged point."""
+    the pseudo-arclength curve of swimcore.bifurcations.curves when it is there, else the fixed-step
+    one of swimcore.bifurcations.branches, cut at its first non-converged point."""
     try:
-        from .curves import transition_curve
+        from ..bifurcations.curves import transition_curve
     except ImportError:
-        from .branches import transition_curve as fixed_steps
+        from ..bifurcations.branches import transition_curve as fixed_steps
         w0 = params.omega
         values = np.linspace(w0, to, max(2, points))
         w, lam, _, ok = fixed_steps(params, "beta", "omega", values, near=params.beta)

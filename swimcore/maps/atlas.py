@@ -30,8 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .orbits import find_orbit
-from .params import Params
+from ..dynamics.orbits import find_orbit
+from ..model.params import Params
 
 BRANCHES = ("forward", "backward")
 CENTERS = {"forward": 0.0, "backward": math.pi}
@@ -178,7 +178,7 @@ def _amplitudes(params, z0, center, settings):
     the half period is sampled at ``amplitude_samples`` points, then the interval of the
     two samples beside each maximum is integrated again with 16 samples, and a parabola
     through the largest of those and its neighbours gives the peak."""
-    from .integrate import N_STATE, SUCCESS
+    from ..dynamics.integrate import N_STATE, SUCCESS
     n = settings.amplitude_samples
     half = 0.5 * params.period
     rt, at = settings.amplitude_rtol, settings.amplitude_rtol * 1e-2
@@ -206,7 +206,7 @@ def _amplitudes(params, z0, center, settings):
 def _state_integrator():
     """integrate(y0, t0, t1, params, rtol, atol, t_samples, samples) -> status, of theta
     and phi alone where integrate.py has that level (REDUCED), else of its state."""
-    from . import integrate as I
+    from ..dynamics import integrate as I
     if hasattr(I, "integrate_level") and hasattr(I, "REDUCED"):
         def run(y0, t0, t1, p, rtol, atol, ts, rows):
             return I.integrate_level(y0[:2].copy(), t0, t1, *p.as_tuple(), I.REDUCED, 2, rtol,
@@ -293,7 +293,7 @@ def _solve_warm(p, branch, guess, s):
     z0, nodes = guess
     if nodes is not None:
         try:
-            from . import orbits, shooting
+            from ..dynamics import orbits, shooting
             res = shooting.solve(p, nodes[0], "symmetric", CENTERS[branch], mesh=nodes[1],
                                  tol=s.tol, max_iter=s.max_iter, rtol=s.rtol, atol=s.atol)
             o = orbits.orbit_from_shooting(p, branch, "symmetric", res)
@@ -793,7 +793,7 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
 def _orbit_has_log_rho():
     import dataclasses
 
-    from .orbits import Orbit
+    from ..dynamics.orbits import Orbit
     names = {f.name for f in dataclasses.fields(Orbit)}
     return "log_spectral_radius" in names or hasattr(Orbit, "log_spectral_radius")
 

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from . import validate
-from .orbits import IntegrationError
+from ..common import validate
+from ..dynamics.orbits import IntegrationError
 
 
 @dataclass

@@ -21,9 +21,9 @@ import math
 
 import numpy as np
 
-from . import shooting
-from .integrate import SUCCESS, run
-from .orbits import CENTERS
+from ..dynamics import shooting
+from ..dynamics.integrate import SUCCESS, run
+from ..dynamics.orbits import CENTERS
 
 #: the finite-difference steps (in the units of z, |q| = 1), tried in turn: truncation
 #: errors O(eps^2), rounding errors 10 rtol |z| / eps^3 (below 1e-6 at rtol 1e-13 down to

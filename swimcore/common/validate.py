@@ -149,7 +149,7 @@ def interval(name, value):
 
 def params(value, name="params"):
     """Params from a Params, a mapping (beta=, gamma=, omega=) or a (beta, gamma, omega)."""
-    from .params import Params
+    from ..model.params import Params
     if isinstance(value, Params):
         return value
     if isinstance(value, dict):

@@ -9,8 +9,8 @@ import numpy as np
 from generated import asymptotic as gen_asym
 from generated import harmonic_balance as gen_hb
 
-from . import validate
-from .params import PARAM_INDEX, PARAM_NAMES
+from ..common import validate
+from ..model.params import PARAM_INDEX, PARAM_NAMES
 
 
 class Solution(tuple):
