@@ -12,6 +12,10 @@ from scipy.integrate import solve_ivp
 from generated.model import rhs
 from generated.small_phi import rhs_theta_equation
 from swimcore.paper import claims as C
+from swimcore.paper.claims import bifurcations as CB
+from swimcore.paper.claims import orbits as CO
+from swimcore.paper.claims import rules as CR
+from swimcore.paper.claims import speed as CS
 from swimcore.paper import evidence as E
 from swimcore.dynamics import reference as ref
 from swimcore.approximations.hbnum import harmonic_balance_orbit
@@ -22,19 +26,19 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_graded_verdicts():
-    assert C.graded([True, True]) == "supported"
-    assert C.graded([True, False]) == "partly supported"
-    assert C.graded([False, False]) == "not supported"
-    assert C.graded([False, True], [True, False]) == "not supported"   # fails where decided
-    assert C.graded([True, True], [True, False]) == "partly supported"
-    assert C.graded([True], [False]) == "undecided"
-    assert C.graded([]) == "undecided"
+    assert CR.graded([True, True]) == "supported"
+    assert CR.graded([True, False]) == "partly supported"
+    assert CR.graded([False, False]) == "not supported"
+    assert CR.graded([False, True], [True, False]) == "not supported"   # fails where decided
+    assert CR.graded([True, True], [True, False]) == "partly supported"
+    assert CR.graded([True], [False]) == "undecided"
+    assert CR.graded([]) == "undecided"
 
 
 def test_intervals_name_the_part():
     x = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
-    assert C.intervals(x, [False, True, True, False, True], "omega") == "omega in [2, 3] U 5"
-    assert C.intervals(x, [False] * 5, "omega") == "nowhere in omega"
+    assert CR.intervals(x, [False, True, True, False, True], "omega") == "omega in [2, 3] U 5"
+    assert CR.intervals(x, [False] * 5, "omega") == "nowhere in omega"
 
 
 def test_every_claim_is_stated_and_the_committed_verdicts_cover_them():
@@ -59,29 +63,29 @@ def _fig3(asymptotic, value, part):
 def test_eq20_decider_counts_a_point_without_a_root_as_a_failure():
     ok = _fig3([1.0, 1.01, 0.99], [1.0, 1.0, 1.0], ["lower"] * 3)
     data = {"fig3": {"a": ok, "b": ok}}
-    assert C._eq20(data)[0] == "supported"
+    assert CB._eq20(data)[0] == "supported"
     data["fig3"]["b"] = _fig3([1.0, math.nan, 1.2], [1.0, 1.0, 1.0], ["lower", "upper", "upper"])
-    verdict, text = C._eq20(data)
+    verdict, text = CB._eq20(data)
     assert verdict == "partly supported" and "1 points without a root" in text
     bad = _fig3([math.nan] * 3, [1.0] * 3, ["lower"] * 3)
-    assert C._eq20({"fig3": {"a": bad, "b": bad}})[0] == "not supported"
+    assert CB._eq20({"fig3": {"a": bad, "b": bad}})[0] == "not supported"
 
 
 def test_subcritical_decider_separates_supercritical_from_undetermined():
     f3 = _fig3([1.0] * 3, [1.0] * 3, ["lower"] * 3)
     data = {"fig3": {"a": f3, "b": f3}, "fig4": {"a": {"pitchfork_list": [
         {"value": 1.0, "coefficient": -0.5, "coefficient_error": 1e-3}]}}}
-    assert C._subcritical(data)[0] == "supported"
+    assert CO._subcritical(data)[0] == "supported"
     data["fig4"]["a"]["pitchfork_list"].append({"value": 2.0, "coefficient": 1e-4,
                                                 "coefficient_error": 1e-3})
-    verdict, text = C._subcritical(data)
+    verdict, text = CO._subcritical(data)
     assert verdict == "partly supported" and "1 undetermined" in text
     data["fig4"]["a"]["pitchfork_list"][-1]["coefficient"] = 0.3
-    assert "1 supercritical" in C._subcritical(data)[1]
+    assert "1 supercritical" in CO._subcritical(data)[1]
 
 
 def test_stability_margin_leaves_rho_near_one_undecided():
-    holds, decided = C._stability([0.5, 1 - 1e-9, 1.5, None], True)
+    holds, decided = CR._stability([0.5, 1 - 1e-9, 1.5, None], True)
     assert list(decided) == [True, False, True, False]
     assert list(holds) == [True, False, False, False]
 
@@ -155,7 +159,7 @@ def test_amplified_compares_only_cells_with_a_stable_backward_orbit():
     # in beta: (1, 0.1) -> (2, 0.1) falls; (1, 0.3) -> (2, 0.3) cannot be compared
     assert beta[0] == "not supported" and "1 pairs have a cell without" in beta[1]
     assert gamma[0] == "partly supported"          # grows at beta 1; not comparable at 2
-    faster = C._faster(data)
+    faster = CS._faster(data)
     assert faster[0] == "partly supported" and "no stable backward orbit at 1" in faster[1]
 
 
@@ -163,6 +167,6 @@ def test_eq15_decider_leaves_points_without_either_root_undecided():
     f3 = _fig3([math.nan, 1.0], [1.0, 1.0], ["lower"] * 2)
     f3["boundary"]["hb"] = [math.nan, 1.001]
     f3["vary"] = "beta"
-    assert C._eq15({"fig3": {"a": f3, "b": f3}})[0] == "partly supported"
+    assert CB._eq15({"fig3": {"a": f3, "b": f3}})[0] == "partly supported"
     f3["boundary"]["hb"] = [math.nan, 1.5]
-    assert C._eq15({"fig3": {"a": f3, "b": f3}})[0] == "not supported"
+    assert CB._eq15({"fig3": {"a": f3, "b": f3}})[0] == "not supported"

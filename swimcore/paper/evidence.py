@@ -11,8 +11,8 @@ import numpy as np
 from generated.variational import rhs_variational
 
 from ..bifurcations.branches import continue_branch
-from .claims import record_choice as _choice
-from .claims import threshold
+from .claims.rules import record_choice as _choice
+from .claims.rules import threshold
 from ..approximations.harmonic import hb1_symmetric
 from ..approximations.hbnum import harmonic_balance_orbit
 from ..dynamics.orbits import CENTERS, find_orbit

@@ -23,8 +23,8 @@ from ..maps import manifolds
 from ..common import validate
 from ..maps.basins import basins
 from .claims import VERDICTS, claims
-from .claims import record_choice as _choice
-from .claims import report as _report
+from .claims.rules import record_choice as _choice
+from .claims.report import report as _report
 from .evidence import evidence
 from ..bifurcations.branches import continue_branch, switch_branches
 from ..bifurcations.curves import transition_curve
