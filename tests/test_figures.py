@@ -351,7 +351,8 @@ def test_atlas_fig3a_boxes_are_visible(omega, beta, boxes):
     from matplotlib.patches import Rectangle
 
     from swimcore.maps.atlas_plot import regime_map
-    fig, _ = regime_map(_regime_ds(omega, beta), curves={0.1: []})
+    from swimcore.paper.atlas_maps import fig3_marks
+    fig, _ = regime_map(_regime_ds(omega, beta), curves={0.1: []}, marks=fig3_marks)
     ax = fig.axes[0]
     rects = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_label()
              and not p.get_label().startswith("_")]

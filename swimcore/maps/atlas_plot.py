@@ -1,7 +1,7 @@
 """Regime maps of a stability atlas: which symmetric orbits are stable where, the
-continued pitchfork curves of the backward orbit, its mean speed as contours, and the
-marks of the paper's Fig. 3 (the zoom window of (a), its whole window where that does not
-hold the panel, the cut of (b)).
+continued pitchfork curves of the backward orbit, its mean speed as contours, and any
+windows or cuts a caller marks on a panel (the paper's Fig. 3 marks are
+swimcore.paper.atlas_maps').
 
 The pitchfork curves are two-parameter continuations (``branches.transition_curve``, the
 Fig. 3 machinery) seeded where the atlas's backward stability changes along beta.
@@ -19,40 +19,6 @@ from ..model.params import Params  # noqa: E402
 REGIMES = ("forward stable only", "both stable", "backward stable only", "neither stable",
            "not converged")
 COLOURS = ("#f4b6b6", "#b9a3d9", "#9cc3e6", "#ffffff", "#bdbdbd")
-
-
-def fig3_windows():
-    """The window of Fig. 3(a) (gamma = 0.1, beta against omega) with its zoom (``zoom``:
-    the window of its second panel, None if none) and the cut of Fig. 3(b) (beta = 1, gamma
-    against omega), as reproduce.FIG3 draws them."""
-    from ..paper.reproduce import FIG3
-    (_, pa, _, wa, za), (_, pb, _, wb, _) = FIG3
-    zoom = {"omega": za["omega"], "beta": za["value"]} if za else None
-    return ({"gamma": pa.gamma, "omega": wa["omega"], "beta": wa["value"], "zoom": zoom},
-            {"beta": pb.beta, "omega": wb["omega"], "gamma": wb["value"]})
-
-
-def fig3a_marks(fig3a, omega, beta):
-    """What the atlas marks of Fig. 3(a) in a slice spanning ``omega``, ``beta`` (each
-    (lo, hi)): the boxes that show something, each (omega range, beta range, label), clipped
-    to the slice.  Fig. 3(a)'s whole window is left out where it holds the slice (from
-    omega 0.4 and beta 0.5 to 20 and 6, it does the atlas's [0.5, 20] x [0.5, 6]): its box
-    would be the frame; its zoom (beta 0.85 to 1.9, the lower boundary and the nose) is
-    drawn."""
-    def clip(rng, lim):
-        return (max(rng[0], lim[0]), min(rng[1], lim[1]))
-    marks = []
-    for key, label in ((None, "Fig. 3(a) window"), ("zoom", "Fig. 3(a) zoom window")):
-        box = fig3a if key is None else fig3a.get(key)
-        if not box:
-            continue
-        w, b = clip(box["omega"], omega), clip(box["beta"], beta)
-        if w[0] >= w[1] or b[0] >= b[1]:
-            continue                                  # outside the slice
-        if key is None and np.allclose([*w, *b], [*omega, *beta], rtol=1e-9, atol=0):
-            continue                                  # the whole slice: the frame
-        marks.append((w, b, label))
-    return marks
 
 
 def _slices(ds):
@@ -142,10 +108,13 @@ def _continue(params, to, points, beta_range):
     return c.arrays()
 
 
-def regime_map(ds, path=None, curves=None, title=None):
+def regime_map(ds, path=None, curves=None, title=None, marks=None):
     """The figure: one panel per gamma.  ``curves``: {gamma: [(omega, beta), ...]} to use
-    instead of continuing them here.  Writes ``path`` (PNG/PDF) when given; returns
-    (figure, curves)."""
+    instead of continuing them here.  ``marks(gamma, omega_range, beta_range)``, when
+    given, returns what to mark on a panel: (boxes, cuts, note), boxes a list of
+    ((omega lo, hi), (beta lo, hi), label) drawn dashed, cuts a list of ((omega lo, hi),
+    beta, label) drawn dotted, note a text added to the panel's title.  Writes ``path``
+    (PNG/PDF) when given; returns (figure, curves)."""
     from matplotlib.patches import Patch, Rectangle
     slices = _slices(ds)
     if curves is None:
@@ -174,19 +143,14 @@ def regime_map(ds, path=None, curves=None, title=None):
             ax.clabel(cs, fontsize=7, fmt="%.3g")
         for i, (w, lam) in enumerate(curves.get(g) or []):
             ax.plot(w, lam, "k-", lw=1.8, label="pitchfork, continued" if i == 0 else None)
-        fig3a, fig3b = fig3_windows()
-        in_fig3a = abs(g - fig3a["gamma"]) < 1e-12
-        marks = fig3a_marks(fig3a, (float(W[0]), float(W[-1])), (float(B[0]), float(B[-1])))
-        holds = in_fig3a and (fig3a["omega"][0] <= W[0] and W[-1] <= fig3a["omega"][1]
-                              and fig3a["beta"][0] <= B[0] and B[-1] <= fig3a["beta"][1])
-        if in_fig3a:
-            for (w0, w1), (b0, b1), label in marks:
-                ax.add_patch(Rectangle((w0, b0), w1 - w0, b1 - b0, fill=False, ls="--",
-                                       lw=1.8, ec="#d62728", zorder=3,
-                                       label=f"{label}, " + rf"$\beta$ {b0:g}-{b1:g}"))
-        if fig3b["gamma"][0] <= g <= fig3b["gamma"][1]:
-            ax.plot(fig3b["omega"], [fig3b["beta"]] * 2, ":", color="#d62728", lw=1.6,
-                    label=r"Fig. 3(b) cut, $\beta = 1$")
+        boxes, cuts, note = (marks(g, (float(W[0]), float(W[-1])), (float(B[0]), float(B[-1])))
+                             if marks else ([], [], ""))
+        for (w0, w1), (b0, b1), label in boxes:
+            ax.add_patch(Rectangle((w0, b0), w1 - w0, b1 - b0, fill=False, ls="--", lw=1.8,
+                                   ec="#d62728", zorder=3,
+                                   label=f"{label}, " + rf"$\beta$ {b0:g}-{b1:g}"))
+        for w, b, label in cuts:
+            ax.plot(w, [b] * 2, ":", color="#d62728", lw=1.6, label=label)
         if log_omega:
             ax.set_xscale("log")
         if log_beta:
@@ -197,8 +161,7 @@ def regime_map(ds, path=None, curves=None, title=None):
         ax.set_ylabel(r"$\beta$")
         fb = float(sl.backward_converged.mean()) * 100
         ax.set_title(rf"$\gamma = {g:g}$ (backward converged at {fb:.1f} %; contours: "
-                     r"backward $V$)" + ("\nthe plane of Fig. 3(a)" if in_fig3a else "")
-                     + ("; its window holds this whole panel" if holds else ""), fontsize=9)
+                     r"backward $V$)" + note, fontsize=9)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
     handles = [Patch(facecolor=COLOURS[c], edgecolor="0.5", label=REGIMES[c]) for c in sorted(used)]
@@ -210,31 +173,3 @@ def regime_map(ds, path=None, curves=None, title=None):
         fig.savefig(path, dpi=130, bbox_inches="tight",
                     metadata={"CreationDate": None} if str(path).endswith(".pdf") else None)
     return fig, curves
-
-
-#: the gammas of the regime maps that ``reproduce`` is to draw (issue 9)
-PAPER_GAMMAS = (0.0, 0.06, 0.1, 1.0)
-
-
-def paper_regime_maps(out_dir, grid=(100, 100), workers=None, progress=False):
-    """The atlas at gamma = 0, 0.06, 0.1, 1 over beta in [0.5, 6], omega in [0.5, 20] and
-    its regime map, as ``atlas.nc``, ``atlas.png`` and ``atlas.pdf`` in out_dir (for
-    ``reproduce``, on a ``grid`` of (beta, omega) points).  Returns a summary dict."""
-    from pathlib import Path
-
-    from .atlas import atlas
-    out_dir = Path(out_dir)
-    grid = tuple(grid)
-    ds = atlas(PAPER_GAMMAS, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=grid,
-               out=out_dir / "atlas.nc", workers=workers, progress=progress)
-    fig, curves = regime_map(ds, out_dir / "atlas.png",
-                             title=f"Stability atlas, {grid[0]} x {grid[1]} (beta, omega) "
-                                   "per gamma")
-    fig.savefig(out_dir / "atlas.pdf", dpi=130, bbox_inches="tight",
-                metadata={"CreationDate": None})
-    plt.close(fig)
-    return {"grid": list(grid), "gammas": list(PAPER_GAMMAS), "seconds": ds.attrs["seconds"],
-            "forward_converged_fraction": ds.attrs["forward_converged_fraction"],
-            "backward_converged_fraction": ds.attrs["backward_converged_fraction"],
-            "curves": {str(g): [[w.tolist(), b.tolist()] for w, b in c]
-                       for g, c in curves.items()}}

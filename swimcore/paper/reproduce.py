@@ -35,23 +35,10 @@ from ..dynamics.orbits import find_orbit
 from ..model.params import Params
 from ..dynamics.simulate import simulate
 from ..bifurcations.speed import optimum
+from .windows import FIG3, FIG4, FIG5
 
 SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100)},
             "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30)}}
-
-#: Fig. 4's three settings: (label, fixed params at the start, varied, window, axis label).
-#: (c) starts at omega = 0.4, below the second pitchfork of the backward orbit (omega ~ 0.579,
-#: where the stable interval of Fig. 4(c) begins), so that the window holds both pitchforks
-FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
-        ("b", Params(1.0, 0.02, 10.0), "gamma", (0.02, 0.12), r"$\gamma$"),
-        ("c", Params(1.0, 0.06, 0.4), "omega", (0.4, 20.0), r"$\omega$"))
-#: Fig. 5 (the paper does not print its parameters; these show what its text describes):
-#: (start, varied, end of the window, quantity).  (a) starts at omega = 0.4, below the
-#: second pitchfork of the backward orbit (omega ~ 0.579), as Fig. 4(c) at the same beta, gamma
-FIG5 = (("a", Params(1.0, 0.06, 0.4), "omega", 30.0, "V"),
-        ("b", Params(2.0, 0.3, 1.5), "omega", 30.0, "V"),      # larger beta and gamma
-        ("c", Params(0.05, 0.1, 2.0), "beta", 6.0, "X"))
-
 
 def _orbit_track(params, z0, n=400):
     return simulate(params, z0, 1, samples_per_period=n)
@@ -143,18 +130,6 @@ def fig2(out, cfg, data):
             "the share of boundary nodes (a 4-neighbour with the other label) within 1.5 "
             "cells of a manifold point", "the stable manifolds of the saddles are the basin "
             "boundaries when both are near 1, to the grid's resolution")
-
-
-#: Fig. 3: (tag, start on the lower boundary at omega = 20, varied, window, zoom windows).
-#: The windows hold the whole boundary of the backward orbit's stable region there: in
-#: (a) the lower boundary, the nose (a turning point in omega at omega ~ 0.7275) and the
-#: upper boundary up to beta = 6 (the atlas's range; it rises on, beta 30 at omega 1.69);
-#: in (b) the curve, with its maximum in gamma at omega ~ 2.56, down to omega = 0.4 (no
-#: nose there).  omega from 0.4, as Fig. 4(c) and 5(a); gamma >= 0 (the paper's c >= 0).
-FIG3 = (("a", Params(1.0, 0.1, 20.0), "beta",
-         {"omega": (0.4, 20.0), "value": (0.5, 6.0)}, {"omega": (0.4, 20.0), "value": (0.85, 1.9)}),
-        ("b", Params(1.0, 0.07, 20.0), "gamma",
-         {"omega": (0.4, 20.0), "value": (0.0, 0.13)}, None))
 
 
 def _closed_form_roots(solver, params, vary, omegas, values, window):
@@ -526,8 +501,8 @@ def fig5(out, cfg, data):
 
 
 def atlas_maps(out, cfg, data):
-    """The stability atlas and its regime map at gamma = 0, 0.06, 0.1, 1 (atlas_plot.py)."""
-    from ..maps.atlas_plot import paper_regime_maps
+    """The stability atlas and its regime map at gamma = 0, 0.06, 0.1, 1 (atlas_maps.py)."""
+    from .atlas_maps import paper_regime_maps
     summary = paper_regime_maps(out, grid=cfg["atlas_grid"])
     data["atlas"] = {k: v for k, v in summary.items() if k != "curves"}
     _choice(data, "atlas: Fig. 3 marks",

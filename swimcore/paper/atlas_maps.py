@@ -1,0 +1,47 @@
+"""The paper's regime maps: the stability atlas at the gammas of Fig. 3 and 4 over Fig. 3's
+window, with the marks of Fig. 3 (the zoom window of (a), its whole window where that does
+not hold the panel, the cut of (b)) on the library's regime map."""
+from ..maps.atlas_plot import regime_map
+from .windows import PAPER_GAMMAS, fig3_windows, fig3a_marks
+
+
+def fig3_marks(gamma, omega, beta):
+    """What a regime-map panel at ``gamma`` spanning ``omega``, ``beta`` shows of Fig. 3
+    (``regime_map``'s ``marks``): Fig. 3(a)'s boxes in its plane gamma = 0.1, Fig. 3(b)'s
+    cut beta = 1 where the panel's gamma is in its range, and a note on the title."""
+    fig3a, fig3b = fig3_windows()
+    in_fig3a = abs(gamma - fig3a["gamma"]) < 1e-12
+    boxes = fig3a_marks(fig3a, omega, beta) if in_fig3a else []
+    holds = in_fig3a and (fig3a["omega"][0] <= omega[0] and omega[1] <= fig3a["omega"][1]
+                          and fig3a["beta"][0] <= beta[0] and beta[1] <= fig3a["beta"][1])
+    cuts = ([(fig3b["omega"], fig3b["beta"], r"Fig. 3(b) cut, $\beta = 1$")]
+            if fig3b["gamma"][0] <= gamma <= fig3b["gamma"][1] else [])
+    note = (("\nthe plane of Fig. 3(a)" if in_fig3a else "")
+            + ("; its window holds this whole panel" if holds else ""))
+    return boxes, cuts, note
+
+
+def paper_regime_maps(out_dir, grid=(100, 100), workers=None, progress=False):
+    """The atlas at gamma = 0, 0.06, 0.1, 1 over beta in [0.5, 6], omega in [0.5, 20] and
+    its regime map, as ``atlas.nc``, ``atlas.png`` and ``atlas.pdf`` in out_dir (for
+    ``reproduce``, on a ``grid`` of (beta, omega) points).  Returns a summary dict."""
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt  # (after atlas_plot, which sets the Agg backend)
+
+    from ..maps.atlas import atlas
+    out_dir = Path(out_dir)
+    grid = tuple(grid)
+    ds = atlas(PAPER_GAMMAS, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=grid,
+               out=out_dir / "atlas.nc", workers=workers, progress=progress)
+    fig, curves = regime_map(ds, out_dir / "atlas.png", marks=fig3_marks,
+                             title=f"Stability atlas, {grid[0]} x {grid[1]} (beta, omega) "
+                                   "per gamma")
+    fig.savefig(out_dir / "atlas.pdf", dpi=130, bbox_inches="tight",
+                metadata={"CreationDate": None})
+    plt.close(fig)
+    return {"grid": list(grid), "gammas": list(PAPER_GAMMAS), "seconds": ds.attrs["seconds"],
+            "forward_converged_fraction": ds.attrs["forward_converged_fraction"],
+            "backward_converged_fraction": ds.attrs["backward_converged_fraction"],
+            "curves": {str(g): [[w.tolist(), b.tolist()] for w, b in c]
+                       for g, c in curves.items()}}
