@@ -18,18 +18,24 @@ worker are submitted again.  The same machinery runs the basin-share atlas
 (:func:`basin_atlas`): per grid point, the share of a grid of initial conditions that
 each stable symmetric orbit attracts.
 """
+import ast
+import contextlib
+import dataclasses
 import functools
 import hashlib
 import json
 import math
 import os
 import re
+import sys
 import time
-from dataclasses import asdict, dataclass, field
+import warnings
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from . import outputs, validate
 from .orbits import find_orbit
 from .params import Params
 
@@ -90,31 +96,13 @@ class Grid:
     tile: tuple = (20, 20)             # (n_beta, n_omega) of a tile
 
     def __post_init__(self):
+        # plain tuples of floats and ints (the checks are in _grid, before a Grid is made)
         object.__setattr__(self, "gammas", tuple(float(g) for g in np.atleast_1d(self.gammas)))
         for name in ("beta", "omega"):
-            lo, hi = (float(v) for v in getattr(self, name))
-            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-                raise ValueError(f"--{name} needs two finite values A < B, got {lo!r} {hi!r}")
-            object.__setattr__(self, name, (lo, hi))
-        if self.omega[0] <= 0:
-            raise ValueError(f"omega must be > 0, got the range {self.omega}")
-        shape = tuple(int(n) for n in self.shape)
-        tile = tuple(int(n) for n in self.tile)
-        if len(shape) != 2 or min(shape) < 2:
-            raise ValueError(f"the grid needs two sizes >= 2, got {self.shape!r}")
-        if len(tile) != 2 or min(tile) < 1:
-            raise ValueError(f"the tile needs two sizes >= 1, got {self.tile!r}")
-        log = tuple(sorted(set(self.log)))
-        for name in log:
-            if name not in ("beta", "omega"):
-                raise ValueError(f"--log takes beta or omega, got {name!r}")
-            if getattr(self, name)[0] <= 0:
-                raise ValueError(f"a logarithmic {name} axis needs {name} > 0")
-        if not self.gammas:
-            raise ValueError("at least one gamma is needed")
-        object.__setattr__(self, "shape", shape)
-        object.__setattr__(self, "tile", tile)
-        object.__setattr__(self, "log", log)
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        object.__setattr__(self, "shape", tuple(int(n) for n in self.shape))
+        object.__setattr__(self, "tile", tuple(int(n) for n in self.tile))
+        object.__setattr__(self, "log", tuple(sorted(set(self.log))))
 
     def axis(self, name):
         lo, hi = getattr(self, name)
@@ -138,6 +126,198 @@ class Grid:
 def tile_name(t):
     g, bs, os_ = t
     return f"g{g}-b{bs.start}-o{os_.start}"
+
+
+# -- the arguments: one set of checks for the API and the command line ----------------
+
+#: the most points an atlas holds, all gammas together: the orbit atlas keeps 127 bytes a
+#: point (26 variables), about four times over while its tiles are gathered, assembled
+#: and written, so about 2 GB at the limit (the 200 x 200 default is 40,000 points)
+MAX_POINTS = 4_000_000
+#: the most tiles (each is a task, a checkpoint file and a step of the progress bar)
+MAX_TILES = 100_000
+#: the most local worker processes
+MAX_WORKERS = 256
+#: how long a dask run waits for a worker while its cluster has none; then it gives up
+#: (the finished tiles stay checkpointed, so that a resumed run goes on from them)
+NO_WORKER_TIMEOUT_S = 120.0
+
+#: the command line's flag for each argument: its errors name the flag, the API's the
+#: argument
+CLI_NAMES = {"gamma": "--gamma", "beta": "--beta", "omega": "--omega", "grid": "--grid",
+             "log": "--log", "tile": "--tile", "out": "--out", "plot": "--plot",
+             "scheduler": "--scheduler", "workers": "--workers", "resume": "--resume",
+             "basin_grid": "--basins"}
+
+
+def _pair(name, value, minimum):
+    """Two integers >= minimum (a grid or tile shape)."""
+    what = f"{name} must be two integers >= {minimum}, got {validate.show(value)}"
+    if isinstance(value, (str, bytes, dict)):
+        raise ValueError(what)
+    try:
+        items = list(value)
+    except TypeError:
+        raise ValueError(what) from None
+    if len(items) != 2:
+        raise ValueError(what)
+    return tuple(validate.integer(name, v, minimum) for v in items)
+
+
+def _gammas(name, gamma):
+    """One finite number or a list of distinct ones."""
+    try:
+        ndim = np.ndim(gamma)
+    except (TypeError, ValueError):
+        ndim = -1
+    if ndim not in (0, 1) or isinstance(gamma, (str, bytes)):
+        raise ValueError(f"{name} must be a number or a list of numbers, got "
+                         f"{validate.show(gamma)}")
+    values = tuple(validate.number(name, g) for g in ([gamma] if ndim == 0 else list(gamma)))
+    if not values:
+        raise ValueError(f"{name} needs at least one value")
+    if len(set(values)) < len(values):
+        raise ValueError(f"{name} lists a value twice, got {validate.show(values)}")
+    return values
+
+
+def _grid(names, gamma, beta, omega, grid, log, tile):
+    """The checked Grid; sizes bounded by MAX_POINTS and MAX_TILES."""
+    name = {k: names.get(k, k) for k in ("gamma", "beta", "omega", "grid", "log", "tile")}
+    gammas = _gammas(name["gamma"], gamma)
+    beta = validate.interval(name["beta"], beta)
+    omega = validate.interval(name["omega"], omega)
+    if omega[0] <= 0:
+        raise ValueError(f"{name['omega']} must be two finite numbers 0 < lo < hi, got "
+                         f"{validate.show(omega)}")
+    logs = (log,) if isinstance(log, str) else log
+    try:
+        logs = tuple(validate.choice(name["log"], a, ("beta", "omega")) for a in logs)
+    except TypeError:
+        raise ValueError(f"{name['log']} must be 'beta', 'omega' or a list of them, got "
+                         f"{validate.show(log)}") from None
+    for axis in logs:
+        if (beta, omega)[axis == "omega"][0] <= 0:
+            raise ValueError(f"{name['log']} {axis} needs {names.get(axis, axis)} > 0, got "
+                             f"{validate.show((beta, omega)[axis == 'omega'])}")
+    nb, no = _pair(name["grid"], grid, 2)
+    tb, to = _pair(name["tile"], tile, 1)
+    points = len(gammas) * nb * no
+    if points > MAX_POINTS:
+        raise ValueError(f"{name['grid']} {nb} x {no}"
+                         + (f" at {len(gammas)} gammas" if len(gammas) > 1 else "")
+                         + f" is {points:,} points; an atlas holds at most {MAX_POINTS:,} "
+                           "(127 bytes a point, held about 4 times over: 2 GB)")
+    tiles = len(gammas) * -(-nb // tb) * -(-no // to)
+    if tiles > MAX_TILES:
+        raise ValueError(f"{name['tile']} {tb} x {to} cuts the grid into {tiles:,} tiles; at "
+                         f"most {MAX_TILES:,} (each is a task and a checkpoint file): give "
+                         "larger tiles")
+    return Grid(gammas, beta, omega, (nb, no), logs, (tb, to))
+
+
+@dataclass(frozen=True)
+class _Run:
+    """How an atlas runs and what it writes (checked)."""
+    out: Path = None                   # the .nc file
+    plot: Path = None                  # the regime map
+    folder: Path = None                # the checkpoint (tiles) folder
+    scheduler: object = None           # a dask address or Client
+    workers: int = None
+    resume: bool = False
+    progress: bool = True
+    keep_tiles: bool = False
+
+
+def _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles):
+    """The checked _Run: every output checked before anything is computed (the file's
+    folder exists, the tiles folder is ours or new, outputs.py)."""
+    def name(k):
+        return names.get(k, k)
+    resume, progress, keep_tiles = (validate.boolean(name(k), v) for k, v in (
+        ("resume", resume), ("progress", progress), ("keep_tiles", keep_tiles)))
+    out = None if out is None else validate.output_file(name("out"), out, (".nc",))
+    plot = None if plot is None else validate.output_file(name("plot"), plot,
+                                                          (".png", ".pdf", ".svg"))
+    folder = None
+    if checkpoint is not None:
+        folder = outputs.output_folder(name("checkpoint"), checkpoint, "atlas", _foreign)
+    elif out is not None:
+        folder = outputs.output_folder(f"{name('out')} {out}: its tiles folder",
+                                       Path(f"{out}.tiles"), "atlas", _foreign)
+    if resume and folder is None:
+        raise ValueError(f"{name('resume')} needs {name('out')} or checkpoint (where the tiles "
+                         "are)")
+    if scheduler is not None and not hasattr(scheduler, "submit") and (
+            not isinstance(scheduler, str) or not scheduler.strip()):
+        raise ValueError(f"{name('scheduler')} must be a dask.distributed address "
+                         f"(tcp://HOST:PORT) or Client, got {validate.show(scheduler)}")
+    if workers is not None:
+        workers = validate.integer(name("workers"), workers, 0, MAX_WORKERS)
+    if scheduler is None and ((os.cpu_count() or 1) if workers is None else workers) > 1:
+        _check_spawn(name("workers"), workers)
+    return _Run(out, plot, folder, scheduler, workers, resume, progress, keep_tiles)
+
+
+def _check_spawn(name, workers):
+    """Local worker processes are started by multiprocessing's spawn, which runs the main
+    script again in each of them (as ``__mp_main__``): a script that calls the atlas
+    outside an ``if __name__ == "__main__":`` block would start it again in every worker,
+    which multiprocessing refuses.  A script with no such block is refused here."""
+    main = sys.modules.get("__main__")
+    spec = getattr(main, "__spec__", None)
+    if spec is not None:
+        if spec.name.rpartition(".")[2] == "__main__":   # python -m package: not run again
+            return
+        path = spec.origin
+    else:
+        path = getattr(main, "__file__", None)
+    if not path:                                         # interactive, python -c
+        return
+    try:
+        tree = ast.parse(Path(path).read_text())
+    except (OSError, SyntaxError, ValueError):
+        return
+    guards = ("__name__ == '__main__'", "'__main__' == __name__")
+    if any(isinstance(n, ast.Compare) and ast.unparse(n) in guards for n in ast.walk(tree)):
+        return
+    shown = "all cores" if workers is None else workers
+    raise ValueError(f"{name} {shown}: worker processes run {path} again (multiprocessing's "
+                     "spawn), so it needs its work under 'if __name__ == \"__main__\":' "
+                     f"(or {name} 1, in this process)")
+
+
+def _orbit_settings(settings):
+    """The checked Settings of the orbit atlas, as a dict."""
+    known = [f.name for f in dataclasses.fields(Settings)]
+    for k in settings:
+        if k not in known:
+            raise ValueError(f"{k} is not an argument of atlas (its settings: "
+                             f"{', '.join(known)})")
+    s = asdict(Settings(**settings))
+    s["rtol"], s["atol"] = validate.tolerances(s["rtol"], s["atol"])
+    if s["tol"] is not None:
+        s["tol"] = validate.tolerances(s["rtol"], s["atol"], s["tol"])[2]
+    for k, lo, hi in (("max_iter", 1, 1000), ("max_guesses", 0, 100),
+                      ("cold_starts", 0, MAX_POINTS), ("amplitude_samples", 2, 100_000)):
+        s[k] = validate.integer(k, s[k], lo, hi)
+    if validate.nonnegative("cold_fraction", s["cold_fraction"]) > 1:
+        raise ValueError(f"cold_fraction must be a share in [0, 1], got "
+                         f"{validate.show(s['cold_fraction'])}")
+    s["cold_fraction"] = float(s["cold_fraction"])
+    s["amplitude_rtol"] = validate.positive("amplitude_rtol", s["amplitude_rtol"],
+                                            validate.MAX_RTOL, validate.MIN_RTOL)
+    return s
+
+
+def _basin_settings(names, basin_grid, max_periods, capture, rtol):
+    """The checked settings of the basin-share atlas: as basins.basins checks them."""
+    from .basins import MAX_PERIODS
+    return {"basin_grid": validate.integer(names.get("basin_grid", "basin_grid"), basin_grid,
+                                           2, validate.MAX_GRID),
+            "max_periods": validate.integer("max_periods", max_periods, 1, MAX_PERIODS),
+            "capture": validate.positive("capture", capture, math.pi),
+            "rtol": validate.positive("rtol", rtol, validate.MAX_RTOL, validate.MIN_RTOL)}
 
 
 # -- one tile of the orbit atlas -------------------------------------------------------
@@ -169,6 +349,28 @@ def log_spectral_radius(orbit):
         return float(v)
     rho = float(orbit.spectral_radius)
     return math.log(rho) if rho > 0 else -math.inf
+
+
+def floquet_signs(orbit):
+    """(sign of the leading Floquet multiplier, fixed-point index sign det(I - M)) of a
+    converged orbit, from its multipliers in log form (floquet.py), so that they are
+    defined however large or small the multipliers (a modulus below 1e-308 is NaN in
+    ``multipliers``; its log is finite).  0 where a value is not determined: the index
+    when the log moduli are not finite, the sign when the leading modulus underflows.
+
+    det M > 0 (Liouville), so a real pair has one sign; then 1 - mu > 0 for mu < 0, and
+    1 - e^l has the sign of -l for mu = e^l > 0.  A complex pair gives |1 - mu|^2 > 0."""
+    lead = complex(orbit.multipliers[0])
+    logs = np.asarray(orbit.log_multipliers, dtype=float)
+    if np.isnan(logs).any():
+        return 0, 0
+    if math.isnan(lead.real) or lead == 0:  # |mu| < 1e-308 for both: 1 - mu > 0
+        return 0, 1
+    if abs(lead.imag) > 1e-9 * abs(lead):   # a complex pair
+        return 0, 1
+    if lead.real < 0:
+        return -1, 1
+    return 1, int(np.sign(logs[0]) * np.sign(logs[1]))
 
 
 def _amplitudes(params, z0, center, settings):
@@ -366,18 +568,16 @@ def orbit_tile(task):
                 arr["V"][jb, io] = orbit.V
                 arr["X"][jb, io] = orbit.X
                 arr["theta0"][jb, io], arr["phi0"][jb, io] = orbit.z0
-                lead = orbit.multipliers[0]
-                arr["leading_multiplier_sign"][jb, io] = (
-                    0 if abs(lead.imag) > 1e-9 * abs(lead) else int(np.sign(lead.real)))
-                det = np.prod(1.0 - np.asarray(orbit.multipliers))
-                arr["fixed_point_index"][jb, io] = int(np.sign(det.real))
+                (arr["leading_multiplier_sign"][jb, io],
+                 arr["fixed_point_index"][jb, io]) = floquet_signs(orbit)
                 arr["theta_amplitude"][jb, io], arr["phi_amplitude"][jb, io] = _amplitudes(
                     p, orbit.z0, center, s)
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
-    both = out["forward_converged"] & out["backward_converged"]
-    idx = out["forward_fixed_point_index"].astype(int) + out["backward_fixed_point_index"]
-    out["asymmetric_exist"] = np.where(both, (idx != 0).astype(np.int8), -1).astype(np.int8)
+    fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]
+    known = out["forward_converged"] & out["backward_converged"] & (fi != 0) & (bi != 0)
+    idx = fi.astype(int) + bi
+    out["asymmetric_exist"] = np.where(known, (idx != 0).astype(np.int8), -1).astype(np.int8)
     stats["seconds"] = time.perf_counter() - t0
     stats["cpu_seconds"] = time.process_time() - c0
     stats["pid"] = os.getpid()
@@ -457,24 +657,73 @@ def _tasks(grid, settings):
             for t in grid.tiles()}
 
 
+#: the marker of a checkpoint folder (the grid and settings its tiles belong to)
+SPEC = "atlas.json"
+#: the files of a checkpoint folder: its marker, tiles, and their parts being written
+_OURS = re.compile(r"atlas\.json|g\d+-b\d+-o\d+\.npz|\.(atlas\.json|g\d+-b\d+-o\d+)\.\d+\.part")
+
+
+def _spec_key(folder):
+    """The fingerprint key in ``folder``'s atlas.json; ValueError naming the file when it
+    cannot be read or is not a checkpoint's."""
+    path = Path(folder) / SPEC
+    try:
+        spec = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise ValueError(f"{path} cannot be read ({' '.join(str(exc).split())}): not a "
+                         "checkpoint of the atlas") from None
+    if not isinstance(spec, dict) or not isinstance(spec.get("fingerprint"), str):
+        raise ValueError(f"{path} holds no fingerprint: not a checkpoint of the atlas")
+    return spec["fingerprint"]
+
+
+def _foreign(folder):
+    """Why ``folder`` is not an atlas checkpoint (None when it is): an atlas.json that
+    says so, and nothing but tiles beside it (outputs.py)."""
+    if not (folder / SPEC).exists():
+        return f"no {SPEC}"
+    try:
+        _spec_key(folder)
+    except ValueError as exc:
+        return str(exc)
+    return outputs.unlisted(folder, _OURS.fullmatch)
+
+
+def _clear(folder):
+    """Remove a checkpoint's files from ``folder`` (and nothing else)."""
+    for f in Path(folder).iterdir():
+        if _OURS.fullmatch(f.name):
+            f.unlink()
+
+
+def _replace(path, write):
+    """write(file object) to a part file beside ``path``, then renamed onto it."""
+    tmp = path.with_name(f".{path.name[:-4] if path.suffix == '.npz' else path.name}"
+                         f".{os.getpid()}.part")
+    with open(tmp, "wb") as f:                # a file object: no .npz appended
+        write(f)
+    os.replace(tmp, path)
+
+
 class Checkpoint:
-    """Tiles as .npz files in a folder, with the grid and settings they belong to."""
+    """Tiles as .npz files in a folder, with the grid and settings they belong to
+    (atlas.json).  Made when the first tile is saved, so that a run that fails before
+    leaves no folder; a folder that is not a checkpoint is refused before (_run)."""
 
     def __init__(self, folder, fingerprint, resume):
         self.folder = Path(folder)
         self.fingerprint = fingerprint
         self.folder.mkdir(parents=True, exist_ok=True)
-        spec = self.folder / "atlas.json"
+        spec = self.folder / SPEC
         if resume and spec.exists():
-            old = json.loads(spec.read_text())
-            if old.get("fingerprint") != fingerprint["key"]:
+            if _spec_key(self.folder) != fingerprint["key"]:
                 raise ValueError(f"cannot resume: the tiles in {self.folder} belong to another "
-                                 "grid or other settings (remove the folder or drop --resume)")
+                                 "grid or other settings (remove the folder, or do not resume)")
         else:
-            for f in [*self.folder.glob("*.npz"), *self.folder.glob(".*.part")]:
-                f.unlink()
-            spec.write_text(json.dumps({"fingerprint": fingerprint["key"],
-                                        "spec": fingerprint["spec"]}, indent=1))
+            _clear(self.folder)
+            text = json.dumps({"fingerprint": fingerprint["key"], "spec": fingerprint["spec"]},
+                              indent=1)
+            _replace(spec, lambda f: f.write(text.encode()))
 
     def load(self, name):
         path = self.folder / f"{name}.npz"
@@ -489,11 +738,9 @@ class Checkpoint:
             return None
 
     def save(self, name, result):
-        tmp = self.folder / f".{name}.{os.getpid()}.part"
         arrays = {k: v for k, v in result.items() if k != "stats"}
-        with open(tmp, "wb") as f:                # a file object: no .npz appended
-            np.savez(f, stats=np.array(json.dumps(result["stats"])), **arrays)
-        os.replace(tmp, self.folder / f"{name}.npz")
+        _replace(self.folder / f"{name}.npz", lambda f: np.savez(
+            f, stats=np.array(json.dumps(result["stats"])), **arrays))
 
 
 def _progress(total, initial, enabled, desc):
@@ -503,26 +750,26 @@ def _progress(total, initial, enabled, desc):
     return tqdm(total=total, initial=initial, desc=desc, unit="tile", leave=False)
 
 
-def run_tiles(fn, tasks, done, on_result, scheduler=None, workers=None, progress=True,
+def run_tiles(fn, tasks, done, on_result, client=None, workers=None, progress=True,
               desc="atlas", max_retries=3):
     """Run fn over the tasks not in ``done``; on_result(name, result) as each finishes.
 
-    scheduler None: a pool of ``workers`` local processes (default all cores; 0 runs in
-    this process).  scheduler an address or a distributed.Client: that cluster.  Tiles
-    whose worker died are submitted again (up to ``max_retries`` times each)."""
+    client None: ``workers`` local processes (default all cores; 0 or 1 runs in this
+    process).  client a distributed.Client: its cluster.  Tiles whose worker died are
+    submitted again (up to ``max_retries`` times each)."""
     todo = [n for n in tasks if n not in done]
     bar = _progress(len(tasks), len(tasks) - len(todo), progress, desc)
+    workers = (os.cpu_count() or 1) if workers is None else workers
     try:
-        if scheduler is not None:
-            _run_dask(fn, tasks, todo, on_result, scheduler, bar, max_retries)
-        elif workers == 0:
+        if client is not None:
+            _run_dask(fn, tasks, todo, on_result, client, bar, max_retries)
+        elif workers <= 1 or len(todo) <= 1:
             for n in todo:
                 on_result(n, fn(tasks[n][1]))
                 if bar is not None:
                     bar.update(1)
         else:
-            _run_local(fn, tasks, todo, on_result, workers or os.cpu_count() or 1, bar,
-                       max_retries)
+            _run_local(fn, tasks, todo, on_result, workers, bar, max_retries)
     finally:
         if bar is not None:
             bar.close()
@@ -560,26 +807,32 @@ def _run_local(fn, tasks, todo, on_result, workers, bar, max_retries):
         if remaining:
             broken += 1                 # a worker process died: a new pool for the rest
             if broken > max_retries:
-                raise RuntimeError(f"local worker processes died {broken} times; "
-                                   f"{len(remaining)} tiles left undone")
+                raise RuntimeError(
+                    f"local worker processes died {broken} times; {len(remaining)} tiles left "
+                    "undone (from a script, the workers run it again: it needs its work under "
+                    "'if __name__ == \"__main__\":')")
 
 
-def _run_dask(fn, tasks, todo, on_result, scheduler, bar, max_retries):
-    from distributed import Client, as_completed
-    own = not hasattr(scheduler, "submit")
-    client = Client(scheduler) if own else scheduler
+def _run_dask(fn, tasks, todo, on_result, client, bar, max_retries):
+    from distributed import as_completed
+    tries = {n: 0 for n in todo}
+    futures = {}
+
+    def submit(n):
+        fut = client.submit(fn, tasks[n][1], key=f"atlas-{n}-{tries[n]}-{os.urandom(4).hex()}",
+                            pure=False, retries=max_retries)
+        futures[fut.key] = fut, n
+        return fut
+    ac = as_completed([submit(n) for n in todo])
+    alone = None                        # since when the cluster has had no worker
     try:
-        tries = {n: 0 for n in todo}
-        futures = {}
-
-        def submit(n):
-            fut = client.submit(fn, tasks[n][1], key=f"atlas-{n}-{tries[n]}-{os.urandom(4).hex()}",
-                                pure=False, retries=max_retries)
-            futures[fut.key] = n
-            return fut
-        ac = as_completed([submit(n) for n in todo])
-        for fut in ac:
-            n = futures.pop(fut.key)
+        while not ac.is_empty():
+            if not ac.has_ready():
+                alone = _no_worker_since(client, alone)
+                time.sleep(0.25)
+                continue
+            fut = next(ac)
+            _, n = futures.pop(fut.key)
             try:
                 res = fut.result()
             except Exception as exc:
@@ -595,8 +848,48 @@ def _run_dask(fn, tasks, todo, on_result, scheduler, bar, max_retries):
             if bar is not None:
                 bar.update(1)
     finally:
-        if own:
-            client.close()
+        if futures:                     # given up or interrupted: nothing left running
+            client.cancel([f for f, _ in futures.values()])
+
+
+def _no_worker_since(client, since):
+    """When (time.monotonic) the cluster was last seen losing its last worker; None while
+    it has one.  Warns as it happens; RuntimeError after NO_WORKER_TIMEOUT_S without one."""
+    if client.nthreads():
+        return None
+    now = time.monotonic()
+    if since is None:
+        warnings.warn(f"the dask cluster has no worker (the last one died or left): waiting "
+                      f"{NO_WORKER_TIMEOUT_S:g} s for one, then giving up", RuntimeWarning,
+                      stacklevel=2)
+        return now
+    if now - since > NO_WORKER_TIMEOUT_S:
+        raise RuntimeError(f"the dask cluster had no worker for {NO_WORKER_TIMEOUT_S:g} s: "
+                           "gave up (the finished tiles are checkpointed; resume goes on from "
+                           "them)")
+    return since
+
+
+@contextlib.contextmanager
+def _client(name, scheduler):
+    """A distributed.Client for ``scheduler`` (an address, connected here and closed after,
+    or a Client), None for None; ValueError naming ``name`` when it cannot connect."""
+    if scheduler is None or hasattr(scheduler, "submit"):
+        yield scheduler
+        return
+    try:
+        from distributed import Client
+    except ImportError:
+        raise ValueError(f"{name} needs dask.distributed (pip install distributed)") from None
+    try:
+        client = Client(scheduler)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise ValueError(f"{name} {scheduler}: cannot connect "
+                         f"({' '.join(str(exc).split())})") from None
+    try:
+        yield client
+    finally:
+        client.close()
 
 
 # -- the atlas ---------------------------------------------------------------------------
@@ -622,29 +915,38 @@ def _fingerprint(kind, grid, settings):
     return {"key": hashlib.sha256(text.encode()).hexdigest()[:16], "spec": json.loads(text)}
 
 
-def _compute(kind, grid, settings, out, scheduler, workers, resume, progress, checkpoint):
+def _compute(kind, names, grid, settings, run):
+    """The tiles of the atlas: those of the checkpoint when resuming, the others computed
+    (and checkpointed as they finish).  Returns (tasks, results, fingerprint, info)."""
     fn = TILE_FUNCTIONS[kind]
     tasks = _tasks(grid, settings)
     fp = _fingerprint(kind, grid, settings)
-    folder = checkpoint if checkpoint is not None else (
-        Path(str(out) + ".tiles") if out is not None else None)
-    store = Checkpoint(folder, fp, resume) if folder is not None else None
+    store = None
+    if run.resume and (run.folder / SPEC).exists():
+        if _spec_key(run.folder) != fp["key"]:
+            raise ValueError(f"cannot resume: the tiles in {run.folder} belong to another grid "
+                             f"or other settings (remove the folder, or drop "
+                             f"{names.get('resume', 'resume')})")
+        store = Checkpoint(run.folder, fp, resume=True)
     results = {}
-    if store is not None and resume:
-        for n in tasks:
-            r = store.load(n)
-            if r is not None:
-                results[n] = r
+    for n in tasks if store is not None else ():
+        r = store.load(n)
+        if r is not None:
+            results[n] = r
     reused = len(results)
     resumed = set(results)
 
     def on_result(n, r):
-        if store is not None:
+        nonlocal store
+        if run.folder is not None:
+            if store is None:             # the first tile: the checkpoint folder now
+                store = Checkpoint(run.folder, fp, run.resume)
             store.save(n, r)
         results[n] = r
     t0 = time.perf_counter()
-    run_tiles(fn, tasks, set(results), on_result, scheduler, workers, progress,
-              desc=f"{kind} atlas")
+    with _client(names.get("scheduler", "scheduler"), run.scheduler) as client:
+        run_tiles(fn, tasks, set(results), on_result, client, run.workers, run.progress,
+                  desc=f"{kind} atlas")
     info = {"seconds": time.perf_counter() - t0, "tiles": len(tasks), "tiles_reused": reused,
             "tiles_computed": len(tasks) - reused,
             "tile_seconds": sum(r["stats"].get("seconds", 0.0) for r in results.values())}
@@ -655,7 +957,7 @@ def _compute(kind, grid, settings, out, scheduler, workers, resume, progress, ch
             per_worker[st.get("pid", 0)] = per_worker.get(st.get("pid", 0), 0.0) + \
                 st.get("cpu_seconds", 0.0)
     info["worker_cpu_seconds"] = sorted(per_worker.values(), reverse=True)
-    return tasks, results, fp, store, info
+    return tasks, results, fp, info
 
 
 def _assemble(grid, tasks, results, varspec, dims_extra=()):
@@ -731,19 +1033,13 @@ def _common_attrs(kind, grid, settings, fp, info, scheduler):
              "tiles_reused": int(info["tiles_reused"]),
              "tile_seconds": float(info["tile_seconds"]),
              "worker_cpu_seconds": np.array(info["worker_cpu_seconds"] or [0.0]),
-             "conventions_note": "DESIGN.md of the swimmer project: beta = bh/k, gamma = ch/k, "
-                                 "omega = Omega t_k; forward orbit theta mean 0, backward pi"}
+             "conventions_note": "docs/design.md of the swimmer project ('Conventions'): "
+                                 "beta = bh/k, gamma = ch/k, omega = Omega t_k; forward orbit "
+                                 "theta mean 0, backward pi"}
     for k, v in settings.items():
         attrs[f"setting_{k}"] = ("solver default: max(1e-10, the integration's noise floor)"
                                  if v is None else v)
     return attrs
-
-
-def _write(ds, out):
-    out = Path(out)
-    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-    ds.to_netcdf(tmp, engine="scipy")
-    os.replace(tmp, out)
 
 
 def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), out=None,
@@ -751,21 +1047,31 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
           checkpoint=None, keep_tiles=False, plot=None, **settings):
     """The stability atlas of the symmetric forward and backward orbits.
 
-    gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega); log:
-    names of axes spaced logarithmically.  out: a .nc file to write (scipy engine), with
-    its tiles checkpointed in ``out + '.tiles'`` (or ``checkpoint``) while it runs;
-    resume: reuse the tiles already there.  scheduler: a dask.distributed address
-    (tcp://HOST:PORT) or Client; else ``workers`` local processes (default all cores).
-    settings: fields of :class:`Settings`.  Returns an xarray.Dataset.
+    gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega), at most
+    MAX_POINTS points in all; log: names of axes spaced logarithmically.  out: a .nc file
+    to write (scipy engine), with its tiles checkpointed in ``out + '.tiles'`` (or
+    ``checkpoint``) while it runs; resume: reuse the tiles already there.  A tiles folder
+    must be new, empty or an atlas's checkpoint.  scheduler: a dask.distributed address
+    (tcp://HOST:PORT) or Client; else ``workers`` local processes (default all cores; 1:
+    in this process; more, from a script, need its work under ``if __name__ ==
+    "__main__":``).  plot: the regime map's file (.png, .pdf, .svg).  settings: fields of
+    :class:`Settings`.  Every argument is checked, and every output path, before anything
+    is computed.  Returns an xarray.Dataset.
     """
-    g = Grid(gamma, beta, omega, grid, tuple(log), tile)
-    s = asdict(Settings(**settings))
-    tasks, results, fp, store, info = _compute("orbits", g, s, out, scheduler, workers, resume,
-                                               progress, checkpoint)
+    return _orbit_atlas(**locals())       # the arguments, checked and named as here
+
+
+def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
+                 progress, checkpoint, keep_tiles, plot, settings, names=None):
+    names = names or {}
+    g = _grid(names, gamma, beta, omega, grid, log, tile)
+    s = _orbit_settings(settings)
+    run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles)
+    tasks, results, fp, info = _compute("orbits", names, g, s, run)
     varspec = {f"{b}_{k}": dt for b in BRANCHES for k, dt in ORBIT_VARS.items()}
     varspec["asymmetric_exist"] = np.int8
     data = _assemble(g, tasks, results, varspec)
-    attrs = _common_attrs("orbits", g, s, fp, info, scheduler)
+    attrs = _common_attrs("orbits", g, s, fp, info, run.scheduler)
     for b in BRANCHES:
         conv = data[f"{b}_converged"]
         attrs[f"{b}_converged_fraction"] = float(conv.mean())
@@ -781,34 +1087,33 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
         "log(Orbit.spectral_radius) (the solver has no log_spectral_radius yet)")
     attrs["asymmetric_detection"] = ASYMMETRIC_DETECTION
     ds = _dataset(g, data, attrs, _orbit_var_attrs(s))
-    _finish(ds, out, store, keep_tiles)
-    if plot is not None:
-        from .atlas_plot import regime_map
-        regime_map(ds, plot)
+    _finish(ds, run)
+    if run.plot is not None:
         import matplotlib.pyplot as plt
-        plt.close("all")
+
+        from .atlas_plot import regime_map
+        with validate.atomic_file(run.plot) as tmp:
+            fig, _ = regime_map(ds, tmp)
+        plt.close(fig)
     return ds
 
 
 def _orbit_has_log_rho():
-    import dataclasses
-
     from .orbits import Orbit
     names = {f.name for f in dataclasses.fields(Orbit)}
     return "log_spectral_radius" in names or hasattr(Orbit, "log_spectral_radius")
 
 
-def _finish(ds, out, store, keep_tiles):
-    if out is not None:
-        _write(ds, out)
-    if store is not None and out is not None and not keep_tiles:
-        for f in [*store.folder.glob("*.npz"), *store.folder.glob(".*.part")]:
-            f.unlink()
-        (store.folder / "atlas.json").unlink(missing_ok=True)
-        try:
-            store.folder.rmdir()
-        except OSError:
-            pass
+def _finish(ds, run):
+    """Write the dataset (atomically), then remove the checkpoint's files unless kept."""
+    if run.out is None:
+        return
+    with validate.atomic_file(run.out) as tmp:
+        ds.to_netcdf(tmp, engine="scipy")
+    if run.folder is not None and run.folder.is_dir() and not run.keep_tiles:
+        _clear(run.folder)
+        with contextlib.suppress(OSError):
+            run.folder.rmdir()
 
 
 def basin_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(12, 12), basin_grid=32,
@@ -817,20 +1122,28 @@ def basin_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(12, 12), basin_
                 capture=1e-3, rtol=1e-7):
     """The share of a basin_grid x basin_grid grid of initial conditions (theta0, phi0)
     in [-pi, pi)^2 attracted to each stable symmetric orbit, at each (beta, omega) of a
-    coarse grid, through the same tiles, checkpoints and schedulers as :func:`atlas`."""
-    g = Grid(gamma, beta, omega, grid, tuple(log), tile)
-    s = {"basin_grid": int(basin_grid), "max_periods": int(max_periods),
-         "capture": float(capture), "rtol": float(rtol)}
-    tasks, results, fp, store, info = _compute("basins", g, s, out, scheduler, workers, resume,
-                                               progress, checkpoint)
+    coarse grid, through the same tiles, checkpoints and schedulers as :func:`atlas`.
+    basin_grid, max_periods, capture and rtol are checked as ``basins.basins`` checks
+    them (basin_grid at most validate.MAX_GRID), the rest as :func:`atlas` checks them."""
+    return _basin_atlas(**locals())       # the arguments, checked and named as here
+
+
+def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, workers, resume,
+                 tile, progress, checkpoint, keep_tiles, max_periods, capture, rtol,
+                 names=None):
+    names = names or {}
+    g = _grid(names, gamma, beta, omega, grid, log, tile)
+    s = _basin_settings(names, basin_grid, max_periods, capture, rtol)
+    run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
+    tasks, results, fp, info = _compute("basins", names, g, s, run)
     data = _assemble(g, tasks, results, BASIN_VARS)
-    attrs = _common_attrs("basins", g, s, fp, info, scheduler)
+    attrs = _common_attrs("basins", g, s, fp, info, run.scheduler)
     var_attrs = {k: {"description": f"share of the initial conditions attracted to the "
                                     f"{k[6:]} orbit" if k.startswith("share_f") or
                                     k.startswith("share_b") else k.replace("_", " ")}
                  for k in BASIN_VARS}
     ds = _dataset(g, data, attrs, var_attrs)
-    _finish(ds, out, store, keep_tiles)
+    _finish(ds, run)
     return ds
 
 
@@ -842,7 +1155,8 @@ def add_parser(sub):
     p.add_argument("--gamma", type=float, nargs="+", required=True, metavar="G")
     p.add_argument("--beta", type=float, nargs=2, default=(0.5, 6.0), metavar=("A", "B"))
     p.add_argument("--omega", type=float, nargs=2, default=(0.5, 20.0), metavar=("A", "B"))
-    p.add_argument("--grid", type=int, nargs=2, default=(200, 200), metavar=("NB", "NO"))
+    p.add_argument("--grid", type=int, nargs=2, default=(200, 200), metavar=("NB", "NO"),
+                   help=f"grid points in beta and omega (at most {MAX_POINTS:,} in all)")
     p.add_argument("--log", choices=["beta", "omega"], action="append", default=[],
                    help="logarithmic spacing of that axis (may be repeated)")
     p.add_argument("--tile", type=int, nargs=2, default=None, metavar=("TB", "TO"),
@@ -850,51 +1164,63 @@ def add_parser(sub):
                         "(default 20 20; 1 1 with --basins)")
     p.add_argument("--out", required=True, help="the NetCDF file (.nc) to write")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run the tiles on this dask.distributed scheduler (tcp://HOST:PORT)")
+                   help="run the tiles on this dask.distributed scheduler (tcp://HOST:PORT); "
+                        f"without a worker for {NO_WORKER_TIMEOUT_S:g} s the run gives up "
+                        "(exit 1; --resume goes on)")
     p.add_argument("--workers", type=int, default=None,
-                   help="local worker processes (default: all cores)")
+                   help="local worker processes (default: all cores; 1: in this process)")
     p.add_argument("--resume", action="store_true",
                    help="reuse the tiles already checkpointed in OUT.tiles/")
-    p.add_argument("--plot", metavar="PNG", help="also draw the regime map here")
+    p.add_argument("--plot", metavar="PNG", help="also draw the regime map here (.png, .pdf, "
+                                                 ".svg; not with --basins)")
     p.add_argument("--basins", type=int, metavar="N", default=None,
                    help="basin-share atlas instead: an N x N grid of initial conditions "
-                        "per point (use a coarse --grid)")
+                        f"per point, N at most {validate.MAX_GRID} (use a coarse --grid)")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(func=cmd_atlas)
     return p
 
 
+@contextlib.contextmanager
+def _warnings_on_stderr(prog):
+    """Warnings as one line each on stderr, as they happen."""
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"{prog}: warning: {message}", file=sys.stderr, flush=True)
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        yield
+
+
 def cmd_atlas(args):
-    import sys
-    if not str(args.out).endswith(".nc"):
-        raise ValueError(f"--out must name a .nc file, got {args.out!r}")
-    if args.plot and not str(args.plot).lower().endswith((".png", ".pdf", ".svg")):
-        raise ValueError(f"--plot must name a .png, .pdf or .svg file, got {args.plot!r}")
-    if args.workers is not None and args.workers < 0:
-        raise ValueError(f"--workers must be >= 0, got {args.workers}")
-    common = dict(beta=tuple(args.beta), omega=tuple(args.omega), grid=tuple(args.grid),
-                  log=tuple(args.log), out=args.out, scheduler=args.scheduler,
-                  workers=args.workers, resume=args.resume, progress=not args.json)
-    if args.basins is not None:
-        ds = basin_atlas(args.gamma, basin_grid=args.basins,
-                         tile=tuple(args.tile or (1, 1)), **common)
-        summary = {"out": args.out, "kind": "basins", "seconds": ds.attrs["seconds"],
-                   "tiles": ds.attrs["tiles"], "tiles_reused": ds.attrs["tiles_reused"]}
-    else:
-        ds = atlas(args.gamma, tile=tuple(args.tile or (20, 20)), plot=args.plot, **common)
-        summary = {"out": args.out, "kind": "orbits", "seconds": ds.attrs["seconds"],
-                   "tiles": ds.attrs["tiles"], "tiles_reused": ds.attrs["tiles_reused"],
-                   "forward_converged_fraction": ds.attrs["forward_converged_fraction"],
-                   "backward_converged_fraction": ds.attrs["backward_converged_fraction"]}
-        if args.plot:
-            summary["plot"] = args.plot
+    if args.basins is not None and args.plot is not None:
+        raise ValueError("--plot draws the regime map of the orbit atlas; the basin-share "
+                         "atlas (--basins) has none")
+    common = dict(gamma=args.gamma, beta=tuple(args.beta), omega=tuple(args.omega),
+                  grid=tuple(args.grid), log=tuple(args.log), out=args.out,
+                  scheduler=args.scheduler, workers=args.workers, resume=args.resume,
+                  progress=not args.json, checkpoint=None, keep_tiles=False, names=CLI_NAMES)
+    with _warnings_on_stderr("python -m swimcore atlas"):
+        if args.basins is not None:
+            ds = _basin_atlas(basin_grid=args.basins, tile=tuple(args.tile or (1, 1)),
+                              max_periods=200, capture=1e-3, rtol=1e-7, **common)
+        else:
+            ds = _orbit_atlas(tile=tuple(args.tile or (20, 20)), plot=args.plot, settings={},
+                              **common)
+    summary = {"out": args.out, "kind": "orbits" if args.basins is None else "basins",
+               "seconds": ds.attrs["seconds"], "tiles": ds.attrs["tiles"],
+               "tiles_reused": ds.attrs["tiles_reused"]}
+    for b in BRANCHES:
+        if f"{b}_converged_fraction" in ds.attrs:
+            summary[f"{b}_converged_fraction"] = ds.attrs[f"{b}_converged_fraction"]
+    if args.plot:
+        summary["plot"] = args.plot
     if args.json:
         print(json.dumps(summary))
     else:
         extra = "".join(f", {k.split('_')[0]} converged at {100 * v:.2f} %"
                         for k, v in summary.items() if k.endswith("converged_fraction"))
         print(f"wrote {args.out}: {summary['tiles']} tiles ({summary['tiles_reused']} reused) "
-              f"in {summary['seconds']:.1f} s{extra}", file=sys.stdout)
+              f"in {summary['seconds']:.1f} s{extra}")
         if args.plot:
             print(f"wrote {args.plot}")
     return 0

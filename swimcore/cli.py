@@ -219,8 +219,8 @@ def cmd_basins(args):
 
 
 def cmd_reproduce(args):
-    from .reproduce import check, expectations, reproduce
-    validate.output_folder("--out", args.out)
+    from .reproduce import check, expectations, output_folder, reproduce
+    output_folder("--out", args.out)
     # read now: a bad file fails before the run, and a file inside --out is read as it was
     want = expectations(args.expect) if args.expect else None
     data, checklist = reproduce(args.out, quick=args.quick)

@@ -19,7 +19,7 @@ import numpy as np
 from tqdm import tqdm
 
 from . import figures as F
-from . import manifolds, validate
+from . import manifolds, outputs, validate
 from .basins import basins
 from .claims import VERDICTS, claims
 from .claims import record_choice as _choice
@@ -555,13 +555,40 @@ def _parameters():
                      for tag, p, vary, to, _ in FIG5}}
 
 
+#: the command that manifest.json names: a folder whose manifest names it is ours to replace
+COMMAND = "python -m swimcore reproduce"
+
+
+def _foreign(folder):
+    """Why ``folder`` is not an earlier output of reproduce (None when it is one): its
+    manifest.json names COMMAND, and it holds only the files that the manifest lists."""
+    path = folder / validate.MANIFEST
+    try:
+        m = json.loads(path.read_text())
+    except FileNotFoundError:
+        return f"no {validate.MANIFEST}"
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        return f"{path} cannot be read: {exc}"
+    if not isinstance(m, dict) or not str(m.get("command", "")).startswith(COMMAND):
+        return f"{path} is not of {COMMAND}"
+    listed = set(m.get("files") or ()) | {validate.MANIFEST}
+    return outputs.unlisted(folder, listed.__contains__)
+
+
+def output_folder(name, out):
+    """``out`` as a Path when reproduce may replace it: missing, empty, or an earlier
+    output of reproduce (outputs.py); ValueError naming ``name`` otherwise."""
+    return outputs.output_folder(name, out, "reproduce", _foreign)
+
+
 def reproduce(out="reproduction", quick=False, progress=True):
-    """Run everything; returns (data, checklist).  ``out`` is replaced atomically."""
-    final = validate.output_folder("out", out)
+    """Run everything; returns (data, checklist).  ``out`` is replaced atomically; it must
+    be missing, empty or an earlier output of reproduce (checked before anything runs)."""
+    final = output_folder("out", out)
     with validate.atomic_folder(final) as tmp:
         data, checklist = _reproduce(tmp, quick, progress)
         validate.write_manifest(tmp, {
-            "command": "python -m swimcore reproduce" + (" --quick" if quick else ""),
+            "command": COMMAND + (" --quick" if quick else ""),
             "mode": data["mode"], "settings": SETTINGS[data["mode"]],
             "parameters": _parameters(), "tolerances": TOLERANCES,
             "seconds": data["seconds"],

@@ -119,6 +119,13 @@ def choice(name, value, options):
     return value
 
 
+def boolean(name, value):
+    """True or False (numpy's bools too); not 0/1, strings or None."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {show(value)}")
+    return bool(value)
+
+
 def point(name, value, n=2):
     """A vector of n finite numbers (tuple, list or array)."""
     what = f"{n} finite numbers"
@@ -279,6 +286,13 @@ def output_folder(name, path):
     return p
 
 
+def umask():
+    """The process's umask (read without changing it for longer than the call)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_file(path):
     """Yields a temporary path beside ``path`` (same suffix); renamed onto ``path`` when the
@@ -287,9 +301,7 @@ def atomic_file(path):
     fd, tmp = tempfile.mkstemp(dir=p.parent if str(p.parent) else ".",
                                prefix=f".{p.name}.", suffix=f".part{p.suffix}")
     os.close(fd)
-    mask = os.umask(0)                   # mkstemp makes 0600; a file gets the umask's mode
-    os.umask(mask)
-    os.chmod(tmp, 0o666 & ~mask)
+    os.chmod(tmp, 0o666 & ~umask())      # mkstemp makes 0600; a file gets the umask's mode
     try:
         yield Path(tmp)
         os.replace(tmp, p)
@@ -365,6 +377,7 @@ def atomic_folder(path):
     p = Path(path).absolute()
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=p.parent, prefix=f".{p.name}.part-"))
+    os.chmod(tmp, 0o777 & ~umask())      # mkdtemp makes 0700; a folder gets the umask's mode
     try:
         yield tmp
     except BaseException:
