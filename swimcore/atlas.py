@@ -19,6 +19,7 @@ worker are submitted again.  The same machinery runs the basin-share atlas
 each stable symmetric orbit attracts.
 """
 import ast
+import cmath
 import contextlib
 import dataclasses
 import functools
@@ -151,7 +152,7 @@ CLI_NAMES = {"gamma": "--gamma", "beta": "--beta", "omega": "--omega", "grid": "
 
 
 def _pair(name, value, minimum):
-    """Two integers >= minimum (a grid or tile shape)."""
+    """Two integers in [minimum, MAX_POINTS] (a grid or tile shape)."""
     what = f"{name} must be two integers >= {minimum}, got {validate.show(value)}"
     if isinstance(value, (str, bytes, dict)):
         raise ValueError(what)
@@ -161,7 +162,7 @@ def _pair(name, value, minimum):
         raise ValueError(what) from None
     if len(items) != 2:
         raise ValueError(what)
-    return tuple(validate.integer(name, v, minimum) for v in items)
+    return tuple(validate.integer(name, v, minimum, MAX_POINTS) for v in items)
 
 
 def _gammas(name, gamma):
@@ -366,7 +367,7 @@ def floquet_signs(orbit):
         return 0, 0
     if math.isnan(lead.real) or lead == 0:  # |mu| < 1e-308 for both: 1 - mu > 0
         return 0, 1
-    if abs(lead.imag) > 1e-9 * abs(lead):   # a complex pair
+    if abs(math.sin(cmath.phase(lead))) > 1e-9:   # a complex pair (of any modulus)
         return 0, 1
     if lead.real < 0:
         return -1, 1
@@ -832,18 +833,26 @@ def _run_dask(fn, tasks, todo, on_result, client, bar, max_retries):
                 time.sleep(0.25)
                 continue
             fut = next(ac)
-            _, n = futures.pop(fut.key)
+            _, n = futures[fut.key]
             try:
-                res = fut.result()
+                res = fut.result(timeout=5.0)
+            except TimeoutError:
+                # finished, but its result is on a worker that died: the client computes
+                # it again, and this loop goes on watching the workers meanwhile
+                alone = _no_worker_since(client, alone)
+                ac.add(fut)
+                continue
             except Exception as exc:
                 # KilledWorker (the tile's workers kept dying) or a lost connection:
                 # compute the tile again, a bounded number of times; a genuine error in
                 # the tile function is raised after the retries
+                del futures[fut.key]
                 tries[n] += 1
                 if tries[n] > max_retries:
                     raise RuntimeError(f"tile {n} failed {tries[n]} times: {exc!r}") from exc
                 ac.add(submit(n))
                 continue
+            del futures[fut.key]
             on_result(n, res)
             if bar is not None:
                 bar.update(1)

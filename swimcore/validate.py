@@ -119,13 +119,6 @@ def choice(name, value, options):
     return value
 
 
-def boolean(name, value):
-    """True or False (numpy's bools too); not 0/1, strings or None."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be True or False, got {show(value)}")
-    return bool(value)
-
-
 def point(name, value, n=2):
     """A vector of n finite numbers (tuple, list or array)."""
     what = f"{n} finite numbers"
@@ -238,6 +231,13 @@ def branch_found(orbit):
         orbit, converged=False, stable=False,
         message=f"found an orbit on the {side} side (theta mean {orbit.theta_mean:.6g}), "
                 f"not a {orbit.branch} orbit")
+
+
+def boolean(name, value):
+    """True or False (numpy's bools too); not 0/1, strings or None."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {show(value)}")
+    return bool(value)
 
 
 # ---------------------------------------------------------------------------- outputs
