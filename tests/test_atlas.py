@@ -1,6 +1,9 @@
 """The stability atlas (swimcore/atlas.py): local processes against a real dask
 LocalCluster, a worker killed mid-run, an interrupted run resumed, agreement with
 find_orbit and with the continued pitchfork curve, the NetCDF form, the basin shares."""
+import contextlib
+import gc
+import importlib
 import json
 import math
 import os
@@ -9,6 +12,7 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +25,7 @@ from swimcore import find_orbit  # noqa: E402
 from swimcore.atlas import NOT_ATTEMPTED, atlas, basin_atlas  # noqa: E402
 from swimcore.params import Params  # noqa: E402
 
+A = importlib.import_module("swimcore.atlas")       # the module (swimcore.atlas is the function)
 ROOT = Path(__file__).resolve().parents[1]
 #: a small window around the paper's Fig. 3(a) (gamma = 0.1): the backward orbit turns
 #: stable through the pitchfork as beta grows
@@ -159,12 +164,16 @@ def test_interrupted_run_resumes(reference22, tmp_path):
     cmd = [sys.executable, "-m", "swimcore", "atlas", "--gamma", "0.1", "--beta", "0.6", "2.2",
            "--omega", "2", "12", "--grid", "10", "8", "--tile", "2", "2", "--workers", "1",
            "--out", str(out), "--json"]
-    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # in a session of its own: killed, nothing it started outlives it (a worker process or
+    # multiprocessing's resource tracker did, orphaned, before --workers 1 ran in-process)
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
     deadline = time.time() + 90
     while len(list(tiles.glob("*.npz"))) < 3 and time.time() < deadline and proc.poll() is None:
         time.sleep(0.01)
-    proc.send_signal(signal.SIGKILL)                     # the hardest interruption
+    os.killpg(proc.pid, signal.SIGKILL)                  # the hardest interruption
     proc.wait(30)
+    assert _group(proc.pid) == []
     done = len(list(tiles.glob("*.npz")))
     assert 3 <= done < 20 and not out.exists()
     ds = atlas(**dict(SMALL, tile=(2, 2)), workers=0, progress=False, out=out, resume=True)
@@ -176,6 +185,144 @@ def test_interrupted_run_resumes(reference22, tmp_path):
     Checkpoint(tiles, {"key": "a", "spec": {}}, resume=False)
     with pytest.raises(ValueError, match="another grid"):
         atlas(**SMALL, workers=0, progress=False, out=out, resume=True)
+
+
+def _group(pgid):
+    """The live processes of process group ``pgid``."""
+    psutil = pytest.importorskip("psutil")
+    out = []
+    for p in psutil.process_iter(["pid", "status"]):
+        try:
+            if os.getpgid(p.pid) == pgid and p.info["status"] != psutil.STATUS_ZOMBIE:
+                out.append(p.pid)
+        except (ProcessLookupError, psutil.Error):
+            pass
+    return out
+
+
+def test_only_worker_dying_gives_up_and_resumes(reference22, tmp_path, monkeypatch):
+    # was: a dask run whose only worker died waited silently forever
+    from distributed import Client, LocalCluster
+
+    monkeypatch.setattr(A, "NO_WORKER_TIMEOUT_S", 4.0)
+    spec = dict(SMALL, tile=(2, 2))
+    tiles = tmp_path / "tiles"
+    result = {}
+    with LocalCluster(n_workers=0, processes=True, dashboard_address=":0",
+                      silence_logs=40) as c, Client(c) as client:
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT),
+                                                           os.environ.get("PYTHONPATH", "")]))
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker",
+                                   c.scheduler_address, "--no-nanny", "--nthreads", "1"],
+                                  env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                  start_new_session=True)
+        try:
+            client.wait_for_workers(1, timeout=60)
+
+            def run():
+                with warnings.catch_warnings(record=True) as seen:
+                    warnings.simplefilter("always")
+                    try:
+                        atlas(**spec, scheduler=client, progress=False, checkpoint=tiles)
+                    except RuntimeError as exc:
+                        result["error"] = (str(exc), time.monotonic())
+                result["warnings"] = [(str(w.message), w.category) for w in seen]
+            th = threading.Thread(target=run)
+            th.start()
+            deadline = time.time() + 120
+            while not list(tiles.glob("*.npz")) and time.time() < deadline:
+                time.sleep(0.01)
+            os.killpg(worker.pid, signal.SIGKILL)
+            killed = time.monotonic()
+            th.join(120)
+            assert not th.is_alive()
+        finally:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(worker.pid, signal.SIGKILL)
+            worker.wait(30)
+    gc.collect()      # the client's leftovers finalized here, not inside a later ast.parse
+    message, when = result["error"]
+    assert "no worker for 4 s" in message and "resume" in message
+    assert 4.0 <= when - killed < 30
+    assert [m for m, cat in result["warnings"] if cat is RuntimeWarning
+            and "no worker" in m], result["warnings"]
+    done = len(list(tiles.glob("*.npz")))
+    assert 1 <= done < 20
+    ds = atlas(**spec, workers=0, progress=False, checkpoint=tiles, resume=True)
+    assert ds.attrs["tiles_reused"] == done
+    _same(reference22, ds)
+
+
+def test_floquet_signs_match_the_determinant():
+    """Sign of the leading multiplier and sign det(I - M), from the log form, against
+    det(I - M) in 50-digit arithmetic for multipliers far beyond the float range (the
+    atlas crashed on int(np.sign(nan)) where a stable orbit's multipliers underflow)."""
+    from types import SimpleNamespace
+
+    import mpmath
+
+    from swimcore.atlas import floquet_signs
+    from swimcore.floquet import LogMonodromy, multipliers
+    rng = np.random.default_rng(4)
+    checked = {"under": 0, "over": 0, "complex": 0, "negative": 0}
+    for _ in range(400):
+        P = rng.normal(size=(2, 2))
+        s = float(rng.choice([-2000.0, -800.0, -3.0, 0.0, 3.0, 800.0, 2000.0]))
+        s += float(rng.normal())
+        det_p = float(np.linalg.det(P))
+        if det_p <= 0:                      # det M = e^(int tr J) > 0: a flow's monodromy
+            P[0] *= -1
+            det_p = -det_p
+        nrm = float(np.linalg.norm(P))
+        P, s = P / nrm, s + math.log(nrm)
+        L = 2 * s + math.log(det_p / nrm ** 2)
+        mu = multipliers(LogMonodromy(P, s, L))
+        orbit = SimpleNamespace(multipliers=mu.values, log_multipliers=mu.log_moduli)
+        sign, index = floquet_signs(orbit)
+        with mpmath.workdps(50):
+            M = mpmath.matrix(P.tolist()) * mpmath.exp(s)
+            det = mpmath.det(mpmath.eye(2) - M)
+            ev = sorted(mpmath.eig(M)[0], key=lambda z: -abs(z))
+        assert index == (1 if det > 0 else -1), (P, s)
+        lead = ev[0]
+        if abs(mpmath.im(lead)) > 1e-9 * abs(lead):
+            assert sign == 0
+            checked["complex"] += 1
+        elif math.isnan(mu.values[0].real):
+            assert sign == 0 and abs(lead) < mpmath.mpf("1e-300")
+            checked["under"] += 1
+        else:
+            assert sign == (1 if mpmath.re(lead) > 0 else -1)
+            checked["negative"] += sign < 0
+            checked["over"] += math.isinf(mu.values[0].real)
+    assert min(checked.values()) >= 5, checked
+
+
+def test_nonrepresentable_multipliers_do_not_stop_a_tile(monkeypatch):
+    # was: atlas --gamma 0.1 --beta 0.5 6 --omega 1e-4 1e-3 ended with "cannot convert
+    # float NaN to integer" where a converged stable orbit's multipliers underflowed
+    import dataclasses
+
+    real = A.find_orbit
+
+    def underflowing(p, branch, **kw):
+        o = real(p, branch, **kw)
+        if branch == "forward" and o.converged:   # as at omega = 1e-3: logs -1458, -81963
+            return dataclasses.replace(o, multipliers=np.full(2, complex(np.nan)),
+                                       log_multipliers=np.array([-1457.6, -81962.8]))
+        return o
+    monkeypatch.setattr(A, "find_orbit", underflowing)
+    settings = dataclasses.asdict(A.Settings())
+    out = A.orbit_tile((1.0, np.array([9.9, 10.0]), np.array([9.9, 10.0]), settings))
+    assert out["forward_converged"].all() and out["backward_converged"].all()
+    assert (out["forward_fixed_point_index"] == 1).all()             # both |mu| < 1
+    assert (out["forward_leading_multiplier_sign"] == 0).all()       # not determined
+    # the backward orbit as before; asymmetric orbits forced as the index says (Fig. 2(b))
+    ref = atlas(1.0, beta=(9.9, 10.0), omega=(9.9, 10.0), grid=(2, 2), workers=0,
+                progress=False)
+    np.testing.assert_array_equal(out["backward_fixed_point_index"],
+                                  ref.backward_fixed_point_index.values)
+    np.testing.assert_array_equal(out["asymmetric_exist"], ref.asymmetric_exist.values)
 
 
 def test_agrees_with_find_orbit(reference):
