@@ -230,7 +230,7 @@ def test_atlas_replaces_its_own_checkpoint(tmp_path):
     tiles = A.Checkpoint(tmp_path / "a.nc.tiles", {"key": "another grid", "spec": {}},
                          resume=False)
     tiles.save("g0-b5-o5", {"x": np.zeros(2), "stats": {}})              # a stale tile
-    rc, out_text, _ = cli("atlas", *FAST, "--out", out)
+    rc, _, _ = cli("atlas", *FAST, "--out", out)
     assert rc == 0 and out.exists() and not tiles.folder.exists()
 
 
