@@ -68,12 +68,17 @@ def stubbed():
 
 @pytest.fixture(scope="module")
 def where(tmp_path_factory):
+    """A folder to write in, also the current one (relative names such as "x.nc" and
+    "nan" are valid outputs)."""
     d = tmp_path_factory.mktemp("fuzz_atlas")
     (d / "dir.nc").mkdir()
     (d / "dir.png").mkdir()
     (d / "theirs").mkdir()
     (d / "theirs" / "file.txt").write_text("not ours")
-    return d
+    mp = pytest.MonkeyPatch()
+    mp.chdir(d)
+    yield d
+    mp.undo()
 
 
 def call(fn, argument, **kwargs):
@@ -143,7 +148,7 @@ def test_basin_atlas_arguments(stubbed, where, argument):
     run()
 
 
-def test_unknown_setting_is_named(stubbed):
+def test_unknown_setting_is_named(stubbed, where):
     kind, msg = call(A.atlas, "nonsense", **VALID, nonsense=1)
     assert kind == "error" and "rtol" in msg                 # and the settings listed
 
