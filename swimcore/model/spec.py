@@ -1,0 +1,192 @@
+"""A model of the family (issue 19): a planar chain of N >= 2 magnetic links, from a TOML
+file or keywords, the paper's two-link swimmer by default (DESIGN.md, 'Model family').
+
+Dimensionless as the paper's Section 2: c_t = 1, the head's length l = 1, the first joint's
+stiffness k = 1, the magnetisation scale h = 1.  Link 1 is the head.  An omitted key takes
+the paper's value, generalised to N links where N is set by another key (equal links,
+equal joints, only the head magnetised, along its axis); an empty file is the paper's model.
+"""
+import hashlib
+import json
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..common import validate
+
+#: the most links a model may have: deriving A(q), b(q, t) and their derivatives grows as
+#: N^3 (measured: 4 s at N = 4, 13 s at N = 6, 33 s at N = 8, 90 s at N = 10, before any
+#: compilation), so beyond 8 links a first use would take minutes
+MAX_LINKS = 8
+
+#: the keys of a model file, in the order of the issue's example
+KEYS = ("name", "lengths", "stiffness", "magnetization", "magnetization_angle", "drag_ratio",
+        "ellipticity")
+#: the list keys and how many values each has for N links
+_LIST_SIZE = {"lengths": lambda n: n, "stiffness": lambda n: n - 1,
+              "magnetization": lambda n: n, "magnetization_angle": lambda n: n}
+
+
+def _paper_lists(n):
+    """The paper's values generalised to N links."""
+    return {"lengths": (1.0,) * n, "stiffness": (1.0,) * (n - 1),
+            "magnetization": (1.0,) + (0.0,) * (n - 1), "magnetization_angle": (0.0,) * n}
+
+
+def _is_list(value):
+    return isinstance(value, (list, tuple, np.ndarray)) and np.ndim(value) == 1
+
+
+def _links(keys):
+    """N from the first list key given (2, the paper's, when none is)."""
+    for key, size in _LIST_SIZE.items():
+        value = keys.get(key)
+        if value is None:
+            continue
+        if not _is_list(value):
+            raise ValueError(f"{key} must be a list of numbers, got {validate.show(value)}")
+        n = len(value) + (1 if key == "stiffness" else 0)
+        if n < 2:
+            raise ValueError(f"{key} must describe N >= 2 links, got {len(value)} values")
+        if n > MAX_LINKS:
+            raise ValueError(f"{key} describes {n} links; models of at most {MAX_LINKS} links "
+                             f"are supported (deriving one grows as N^3: about 30 s at "
+                             f"N = 8, 90 s at N = 10)")
+        return key, n
+    return None, 2
+
+
+def _numbers(key, value, n, first_key, check):
+    if not _is_list(value):
+        raise ValueError(f"{key} must be a list of numbers, got {validate.show(value)}")
+    want = _LIST_SIZE[key](n)
+    if len(value) != want:
+        raise ValueError(f"{key} must have {want} values for the {n} links of {first_key}, "
+                         f"got {len(value)}")
+    return tuple(check(f"{key}[{i}]", v) + 0.0 for i, v in enumerate(value))
+
+
+def _unit_first(key, values, what):
+    if values[0] != 1.0:
+        raise ValueError(f"{key}[0] must be 1 ({key} are in units of {what}), "
+                         f"got {validate.show(values[0])}")
+
+
+@dataclass(frozen=True, init=False)
+class ModelSpec:
+    """A chain of N links: ``ModelSpec(lengths=[1, 1, 1])``, ``ModelSpec.from_file(path)``.
+
+    lengths (N values, in units of the head's: lengths[0] = 1), stiffness (N - 1 joint
+    stiffnesses in units of the first's: stiffness[0] = 1), magnetization (N values in
+    units of h, not all 0), magnetization_angle (N angles of each link's magnetisation to
+    its axis, radians), drag_ratio c_n / c_t > 0 (the paper: 2), ellipticity epsilon of
+    the field B(t) = (gamma + epsilon beta cos(omega t), beta sin(omega t)).
+    """
+    name: str
+    lengths: tuple
+    stiffness: tuple
+    magnetization: tuple
+    magnetization_angle: tuple
+    drag_ratio: float
+    ellipticity: float
+
+    def __init__(self, **keys):
+        unknown = [k for k in keys if k not in KEYS]
+        if unknown:
+            raise ValueError(f"unknown model key {unknown[0]!r} (the keys are "
+                             f"{', '.join(KEYS)})")
+        first_key, n = _links(keys)
+        fields = {"name": keys.get("name", "paper" if not keys else "model")}
+        if not isinstance(fields["name"], str) or not fields["name"].strip():
+            raise ValueError(f"name must be a non-empty string, got "
+                             f"{validate.show(fields['name'])}")
+        checks = {"lengths": validate.positive, "stiffness": validate.positive,
+                  "magnetization": validate.number, "magnetization_angle": validate.number}
+        for key, default in _paper_lists(n).items():
+            value = keys.get(key)
+            fields[key] = (default if value is None
+                           else _numbers(key, value, n, first_key, checks[key]))
+        _unit_first("lengths", fields["lengths"], "the head's length")
+        _unit_first("stiffness", fields["stiffness"], "the first joint's stiffness")
+        if not any(fields["magnetization"]):
+            raise ValueError("magnetization must not be all 0: nothing would drive the swimmer")
+        fields["drag_ratio"] = validate.positive("drag_ratio", keys.get("drag_ratio", 2.0))
+        fields["ellipticity"] = validate.number("ellipticity", keys.get("ellipticity", 0.0))
+        for key, value in fields.items():
+            # + 0.0 turns -0.0 into 0.0: the same model, the same canonical form
+            object.__setattr__(self, key, value if key == "name" or isinstance(value, tuple)
+                               else value + 0.0)
+
+    @classmethod
+    def from_dict(cls, keys):
+        """A model from a mapping of the file's keys (a parsed TOML document)."""
+        if not isinstance(keys, dict):
+            raise ValueError(f"a model must be a table of keys, got {validate.show(keys)}")
+        bad = [k for k in keys if not isinstance(k, str)]
+        if bad:
+            raise ValueError(f"unknown model key {bad[0]!r} (the keys are {', '.join(KEYS)})")
+        return cls(**keys)
+
+    @classmethod
+    def from_file(cls, path):
+        """A model from a TOML file (named after the file unless it says ``name``); every
+        error is one line naming the file."""
+        try:
+            with open(path, "rb") as f:
+                keys = tomllib.load(f)
+        except FileNotFoundError:
+            raise ValueError(f"model file {path}: no such file") from None
+        except IsADirectoryError:
+            raise ValueError(f"model file {path}: is a folder, not a file") from None
+        except OSError as exc:
+            raise ValueError(f"model file {path}: cannot be read "
+                             f"({exc.strerror or exc})") from None
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+            raise ValueError(f"model file {path}: not TOML ({exc})") from None
+        try:
+            return cls.from_dict({"name": Path(path).stem, **keys})
+        except ValueError as exc:
+            raise ValueError(f"model file {path}: {exc}") from None
+
+    @property
+    def n_links(self):
+        return len(self.lengths)
+
+    @property
+    def has_symmetry(self):
+        """Whether the half-period symmetry exists: every magnetisation along its link's
+        axis and a field without ellipticity (then z -> -z, t -> t + T/2 maps solutions
+        to solutions, as for the paper's model)."""
+        return not any(self.magnetization_angle) and self.ellipticity == 0.0
+
+    def as_dict(self):
+        """The model written out: every key, lists as lists."""
+        return {key: list(v) if isinstance(v, tuple) else v
+                for key in KEYS for v in (getattr(self, key),)}
+
+    def replace(self, **changes):
+        """A copy with some keys changed (validated as a new model)."""
+        return ModelSpec(**{**self.as_dict(), **changes})
+
+    def content_hash(self):
+        """sha256 of the model's content: every key but the name, numbers as their exact
+        float repr, so that the same model written differently (omitted keys, 1 for 1.0,
+        another key order, another name) hashes the same."""
+        content = {k: v for k, v in self.as_dict().items() if k != "name"}
+        text = json.dumps(content, sort_keys=True, separators=(",", ":"), allow_nan=False)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def to_toml(self):
+        """The model as a TOML file's text (read back by ``from_file``)."""
+        lines = [f"name = {json.dumps(self.name)}"]
+        for key in KEYS[1:]:
+            value = getattr(self, key)
+            lines.append(f"{key} = [{', '.join(map(repr, value))}]" if isinstance(value, tuple)
+                         else f"{key} = {value!r}")
+        return "\n".join(lines) + "\n"
+
+
+PAPER = ModelSpec()
+
