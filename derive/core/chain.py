@@ -132,7 +132,8 @@ def magnetic_field():
 
 
 def magnetic_torques(n):
-    """(m_i x B).z of every link (the L.z of A6): m_i = M_i at alpha_i to t_i, theta_i = theta + a_i."""
+    """(m_i x B).z of every link (the L.z of A6): m_i of size M_i at alpha_i to t_i, at
+    theta_i = theta + a_i to x."""
     s = chain_symbols(n)
     B = magnetic_field()
     torques = []
@@ -236,6 +237,7 @@ def world_velocities(v_t, v_n):
 
 @functools.lru_cache(maxsize=None)
 def dimensionless_rhs(spec):
-    """(thetadot, phidot_1..phidot_{N-1}, xdot, ydot) in closed form: Eq. 4 and Eq. 25 for N links."""
+    """(thetadot, phidot_1..phidot_{N-1}, xdot, ydot) in closed form: Eq. 4 and Eq. 25
+    generalised to N links."""
     u = body_velocities(spec)
     return tuple(u[2:]) + world_velocities(u[0], u[1])

@@ -36,12 +36,13 @@ def _paper_lists(n):
 
 
 def _is_list(value):
-    return isinstance(value, (list, tuple, np.ndarray)) and np.ndim(value) == 1
+    return isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray)
+                                                and value.ndim == 1)
 
 
 def _links(keys):
     """N from the first list key given (2, the paper's, when none is)."""
-    for key, size in _LIST_SIZE.items():
+    for key in _LIST_SIZE:
         value = keys.get(key)
         if value is None:
             continue
