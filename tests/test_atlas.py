@@ -22,10 +22,12 @@ xr = pytest.importorskip("xarray")
 distributed = pytest.importorskip("distributed")
 
 from swimcore import find_orbit  # noqa: E402
-from swimcore.maps.atlas import NOT_ATTEMPTED, atlas, basin_atlas  # noqa: E402
+from swimcore.maps.atlas import atlas, basin_atlas  # noqa: E402
+from swimcore.maps.grid import NOT_ATTEMPTED  # noqa: E402
 from swimcore.model.params import Params  # noqa: E402
 
-A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.maps.atlas is the function)
+A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.atlas is the function)
+T = importlib.import_module("swimcore.maps.tiles")       # one tile's computation
 ROOT = Path(__file__).resolve().parents[1]
 #: a small window around the paper's Fig. 3(a) (gamma = 0.1): the backward orbit turns
 #: stable through the pitchfork as beta grows
@@ -204,7 +206,7 @@ def test_only_worker_dying_gives_up_and_resumes(reference22, tmp_path, monkeypat
     # was: a dask run whose only worker died waited silently forever
     from distributed import Client, LocalCluster
 
-    monkeypatch.setattr(A, "NO_WORKER_TIMEOUT_S", 4.0)
+    monkeypatch.setattr(importlib.import_module("swimcore.maps.runner"), "NO_WORKER_TIMEOUT_S", 4.0)
     spec = dict(SMALL, tile=(2, 2))
     tiles = tmp_path / "tiles"
     result = {}
@@ -261,7 +263,7 @@ def test_floquet_signs_match_the_determinant():
 
     import mpmath
 
-    from swimcore.maps.atlas import floquet_signs
+    from swimcore.maps.tiles import floquet_signs
     from swimcore.dynamics.floquet import LogMonodromy, multipliers
     rng = np.random.default_rng(4)
     checked = {"under": 0, "over": 0, "complex": 0, "negative": 0}
@@ -303,7 +305,7 @@ def test_nonrepresentable_multipliers_do_not_stop_a_tile(monkeypatch):
     # float NaN to integer" where a converged stable orbit's multipliers underflowed
     import dataclasses
 
-    real = A.find_orbit
+    real = T.find_orbit
 
     def underflowing(p, branch, **kw):
         o = real(p, branch, **kw)
@@ -311,9 +313,9 @@ def test_nonrepresentable_multipliers_do_not_stop_a_tile(monkeypatch):
             return dataclasses.replace(o, multipliers=np.full(2, complex(np.nan)),
                                        log_multipliers=np.array([-1457.6, -81962.8]))
         return o
-    monkeypatch.setattr(A, "find_orbit", underflowing)
-    settings = dataclasses.asdict(A.Settings())
-    out = A.orbit_tile((1.0, np.array([9.9, 10.0]), np.array([9.9, 10.0]), settings))
+    monkeypatch.setattr(T, "find_orbit", underflowing)
+    settings = dataclasses.asdict(T.Settings())
+    out = T.orbit_tile((1.0, np.array([9.9, 10.0]), np.array([9.9, 10.0]), settings))
     assert out["forward_converged"].all() and out["backward_converged"].all()
     assert (out["forward_fixed_point_index"] == 1).all()             # both |mu| < 1
     assert (out["forward_leading_multiplier_sign"] == 0).all()       # not determined

@@ -22,7 +22,7 @@ from swimcore.cli import main
 
 from .limits import time_limit
 
-A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.maps.atlas is the function)
+A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.atlas is the function)
 CALL_LIMIT_S = 10
 FUZZ = settings(deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
@@ -58,10 +58,11 @@ def stubbed():
     for kind in A.TILE_FUNCTIONS:
         mp.setitem(A.TILE_FUNCTIONS, kind, _stub)
     # any accepted number of workers runs in this process (the stub cannot be pickled)
-    mp.setattr(A, "_run_local", lambda fn, tasks, todo, on_result, *a: [
-        on_result(n, fn(tasks[n][1])) for n in todo])
-    mp.setattr(A, "MAX_POINTS", 2_000)
-    mp.setattr(A, "MAX_TILES", 200)
+    mp.setattr(importlib.import_module("swimcore.maps.runner"), "_run_local",
+               lambda fn, tasks, todo, on_result, *a: [on_result(n, fn(tasks[n][1])) for n in todo])
+    grid = importlib.import_module("swimcore.maps.grid")
+    mp.setattr(grid, "MAX_POINTS", 2_000)
+    mp.setattr(grid, "MAX_TILES", 200)
     yield
     mp.undo()
 

@@ -24,7 +24,8 @@ from swimcore.paper import reproduce
 from swimcore.common import validate
 from swimcore.cli import main
 
-A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.maps.atlas is the function)
+A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.atlas is the function)
+T = importlib.import_module("swimcore.maps.tiles")       # one tile's computation
 
 ROOT = Path(__file__).resolve().parents[1]
 #: a window where both symmetric orbits converge at once (Fig. 2(b))

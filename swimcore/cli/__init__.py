@@ -311,7 +311,7 @@ def build_parser():
                                     "or a figure is missing")
     p.set_defaults(func=cmd_reproduce)
 
-    from ..maps.atlas import add_parser as add_atlas_parser
+    from .atlas import add_parser as add_atlas_parser
     add_atlas_parser(sub)
     return parser
 

@@ -1,0 +1,332 @@
+"""One tile of the atlas: its orbits solved as a continuation from converged neighbours
+(predictors, warm Newton, amplitudes, Floquet signs), or its basin shares.
+"""
+import functools
+import math
+import os
+import time
+
+import cmath
+import numpy as np
+
+from ..dynamics.orbits import find_orbit
+from ..model.params import Params
+from .grid import _MSG_NUMBERS, BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, status_code, tile_name
+
+
+#: per-point variables of the orbit atlas (name: dtype); each is prefixed by the branch
+ORBIT_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
+              "X": float, "theta_amplitude": float, "phi_amplitude": float,
+              "theta0": float, "phi0": float, "fixed_point_index": np.int8,
+              "leading_multiplier_sign": np.int8, "status": np.int8, "iterations": np.int16}
+
+
+def log_spectral_radius(orbit):
+    """The orbit's own value when it has one (the robust solver), else log of rho."""
+    v = getattr(orbit, "log_spectral_radius", None)
+    if v is not None:
+        return float(v)
+    rho = float(orbit.spectral_radius)
+    return math.log(rho) if rho > 0 else -math.inf
+
+
+def floquet_signs(orbit):
+    """(sign of the leading Floquet multiplier, fixed-point index sign det(I - M)) of a
+    converged orbit, from its multipliers in log form (floquet.py), so that they are
+    defined however large or small the multipliers (a modulus below 1e-308 is NaN in
+    ``multipliers``; its log is finite).  0 where a value is not determined: the index
+    when the log moduli are not finite, the sign when the leading modulus underflows.
+
+    det M > 0 (Liouville), so a real pair has one sign; then 1 - mu > 0 for mu < 0, and
+    1 - e^l has the sign of -l for mu = e^l > 0.  A complex pair gives |1 - mu|^2 > 0."""
+    lead = complex(orbit.multipliers[0])
+    logs = np.asarray(orbit.log_multipliers, dtype=float)
+    if np.isnan(logs).any():
+        return 0, 0
+    if math.isnan(lead.real) or lead == 0:  # |mu| < 1e-308 for both: 1 - mu > 0
+        return 0, 1
+    if abs(math.sin(cmath.phase(lead))) > 1e-9:   # a complex pair (of any modulus)
+        return 0, 1
+    if lead.real < 0:
+        return -1, 1
+    return 1, int(np.sign(logs[0]) * np.sign(logs[1]))
+
+
+def _amplitudes(params, z0, center, settings):
+    """max |theta - c| and max |phi| of the symmetric orbit from z0.
+
+    On a symmetric orbit z(t + T/2) = S z(t), so |theta - c| and |phi| are T/2-periodic:
+    the half period is sampled at ``amplitude_samples`` points, then the interval of the
+    two samples beside each maximum is integrated again with 16 samples, and a parabola
+    through the largest of those and its neighbours gives the peak."""
+    from ..dynamics.integrate import N_STATE, SUCCESS
+    n = settings.amplitude_samples
+    half = 0.5 * params.period
+    rt, at = settings.amplitude_rtol, settings.amplitude_rtol * 1e-2
+    ts = np.linspace(0.0, half, n + 1)
+    rows = np.full((n + 1, N_STATE), np.nan)
+    integ = _state_integrator()
+    if integ(np.array([z0[0], z0[1], 0, 0, 0, 0], float), 0.0, half, params, rt, at, ts,
+             rows) != SUCCESS:
+        return math.nan, math.nan
+    out = []
+    h = half / n
+    for col, c in ((0, center), (1, 0.0)):
+        y = np.abs(rows[1:, col] - c)              # samples 1..n; sample n ~ sample 0
+        k = int(np.argmax(y)) + 1                  # index into rows, 1..n
+        fine_t = np.linspace(ts[k] - h, ts[k] + h, 17)
+        fine = np.full((17, N_STATE), np.nan)
+        if integ(rows[k - 1].copy(), fine_t[0], fine_t[-1], params, rt, at, fine_t,
+                 fine) != SUCCESS:
+            return math.nan, math.nan
+        out.append(_peak(np.abs(fine[:, col] - c)))
+    return out[0], out[1]
+
+
+@functools.lru_cache(maxsize=None)
+def _state_integrator():
+    """integrate(y0, t0, t1, params, rtol, atol, t_samples, samples) -> status, of theta
+    and phi alone where integrate.py has that level (REDUCED), else of its state."""
+    from ..dynamics import integrate as I
+    if hasattr(I, "integrate_level") and hasattr(I, "REDUCED"):
+        def run(y0, t0, t1, p, rtol, atol, ts, rows):
+            return I.integrate_level(y0[:2].copy(), t0, t1, *p.as_tuple(), I.REDUCED, 2, rtol,
+                                     atol, 200_000, ts, rows)[1]
+    else:
+        def run(y0, t0, t1, p, rtol, atol, ts, rows):
+            return I.integrate(y0, t0, t1, *p.as_tuple(), False, rtol, atol, 200_000, ts,
+                               rows)[1]
+    return run
+
+
+def _peak(y):
+    """The maximum of samples y, refined by a parabola through the largest and its
+    neighbours (when it is not at an end)."""
+    k = int(np.argmax(y))
+    if k == 0 or k == y.size - 1:
+        return float(y[k])
+    a, b, c = y[k - 1], y[k], y[k + 1]
+    curv = a - 2 * b + c
+    return float(b - (c - a) ** 2 / (8 * curv)) if curv < 0 else float(b)
+
+
+def _predictors(ok, jb, io, betas, omegas):
+    """Predictors for point (jb, io) from its solved neighbours, best first (a generator
+    of [(coefficient, (j, i)), ...]: the guess is the sum of coefficient * solution).
+
+    Rows are walked from large to small omega (io descending), each from small to large
+    beta (jb ascending): left (jb-1) and upper (io+1) neighbours are already solved."""
+    nb, no = ok.shape
+
+    def good(j, i):
+        return 0 <= j < nb and 0 <= i < no and ok[j, i]
+    left, up = good(jb - 1, io), good(jb, io + 1)
+    if left and up and good(jb - 1, io + 1):
+        yield [(1.0, (jb - 1, io)), (1.0, (jb, io + 1)), (-1.0, (jb - 1, io + 1))]
+    if left and good(jb - 2, io):
+        s = (betas[jb] - betas[jb - 1]) / (betas[jb - 1] - betas[jb - 2])
+        yield [(1.0 + s, (jb - 1, io)), (-s, (jb - 2, io))]
+    if up and good(jb, io + 2):
+        s = (omegas[io] - omegas[io + 1]) / (omegas[io + 1] - omegas[io + 2])
+        yield [(1.0 + s, (jb, io + 1)), (-s, (jb, io + 2))]
+    found = False
+    for j, i in ((jb - 1, io), (jb, io + 1), (jb + 1, io + 1), (jb - 1, io + 1)):
+        if good(j, i):
+            found = True
+            yield [(1.0, (j, i))]
+    if not found and ok.any():
+        # nothing next to it: the nearest converged point of the tile
+        jj, ii = np.nonzero(ok)
+        k = int(np.argmin((jj - jb) ** 2 + (ii - io) ** 2))
+        yield [(1.0, (int(jj[k]), int(ii[k])))]
+
+
+def _guesses(z, shots, ok, jb, io, betas, omegas, n):
+    """The first n distinct guesses: (z0, multiple-shooting nodes and mesh or None)."""
+    out = []
+    for combo in _predictors(ok, jb, io, betas, omegas):
+        g = sum(c * z[ji] for c, ji in combo)
+        if any(abs(g[0] - u[0]) + abs(g[1] - u[1]) <= 1e-12 for u, _ in out):
+            continue
+        out.append((g, _node_guess(combo, shots)))
+        if len(out) == n:
+            break
+    return out
+
+
+def _node_guess(combo, shots):
+    """The same combination of the neighbours' shooting nodes, when they were solved by
+    multiple shooting on one mesh; the nearest neighbour's nodes and mesh otherwise."""
+    first = shots.get(combo[0][1])
+    if first is None or getattr(first, "nodes", None) is None or len(first.nodes) < 2:
+        return None
+    mesh = first.mesh
+    parts = [shots.get(ji) for _, ji in combo]
+    if all(p is not None and p.mesh == mesh for p in parts):
+        return sum(c * p.nodes for (c, _), p in zip(combo, parts)), mesh
+    return first.nodes.copy(), mesh
+
+
+def _solve_warm(p, branch, guess, s):
+    """find_orbit from the guess; with multiple-shooting nodes, Newton starts from all the
+    nodes (the robust solver's own routine), since z0 alone is a poor start where the
+    orbit is very unstable (the other nodes follow from it through the unstable flow)."""
+    z0, nodes = guess
+    if nodes is not None:
+        try:
+            from ..dynamics import orbits, shooting
+            res = shooting.solve(p, nodes[0], "symmetric", CENTERS[branch], mesh=nodes[1],
+                                 tol=s.tol, max_iter=s.max_iter, rtol=s.rtol, atol=s.atol)
+            o = orbits.orbit_from_shooting(p, branch, "symmetric", res)
+            if o.converged:
+                return o
+        except (ImportError, AttributeError, TypeError, RuntimeError, ValueError,
+                np.linalg.LinAlgError):
+            pass
+    return find_orbit(p, branch, guess=z0, tol=s.tol, max_iter=s.max_iter, rtol=s.rtol,
+                      atol=s.atol)
+
+
+def orbit_tile(task):
+    """Solve one tile: task = (gamma, betas, omegas, settings dict).  Returns a dict of
+    (n_beta, n_omega) arrays named like the dataset's variables, and 'stats'."""
+    gamma, betas, omegas, sdict = task
+    s = Settings(**sdict)
+    betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
+    nb, no = betas.size, omegas.size
+    out = {}
+    t0, c0 = time.perf_counter(), time.process_time()
+    stats = {"solves": 0, "cold": 0, "points": 0}
+    slow = []
+    messages = {}
+    for branch in BRANCHES:
+        center = CENTERS[branch]
+        arr = {k: np.zeros((nb, no), dtype=dt) if dt is not float
+               else np.full((nb, no), np.nan) for k, dt in ORBIT_VARS.items()}
+        arr["status"][:] = NOT_ATTEMPTED
+        z = np.full((nb, no, 2), np.nan)
+        ok = np.zeros((nb, no), dtype=bool)
+        shots = {}
+        cold_left = s.cold_starts + int(s.cold_fraction * nb * no)
+        for io in range(no - 1, -1, -1):
+            for jb in range(nb):
+                p = Params(betas[jb], gamma, omegas[io])
+                tp = time.perf_counter()
+                guesses = _guesses(z, shots, ok, jb, io, betas, omegas, s.max_guesses)
+                orbit = None
+                for g in guesses:
+                    stats["solves"] += 1
+                    orbit = _solve_warm(p, branch, g, s)
+                    if orbit.converged:
+                        break
+                if (orbit is None or not orbit.converged) and cold_left > 0:
+                    # no neighbour to start from, or none that worked: a cold start
+                    # (find_orbit's own strategy: from (c, 0), then following beta up)
+                    cold_left -= 1
+                    stats["cold"] += 1
+                    stats["solves"] += 1
+                    orbit = find_orbit(p, branch, tol=s.tol, rtol=s.rtol, atol=s.atol)
+                stats["points"] += 1
+                slow.append((time.perf_counter() - tp, branch, float(p.beta), float(p.omega),
+                             len(guesses), orbit.message[:60] if orbit is not None else ""))
+                if orbit is None:
+                    continue
+                code = status_code(orbit.message) if not orbit.converged else 0
+                arr["status"][jb, io] = code
+                arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+                if not orbit.converged:
+                    key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
+                    messages[key] = messages.get(key, 0) + 1
+                    continue
+                z[jb, io] = orbit.z0
+                ok[jb, io] = True
+                shots[jb, io] = getattr(orbit, "shooting", None)
+                arr["converged"][jb, io] = True
+                arr["stable"][jb, io] = bool(orbit.stable)
+                arr["log_spectral_radius"][jb, io] = log_spectral_radius(orbit)
+                arr["V"][jb, io] = orbit.V
+                arr["X"][jb, io] = orbit.X
+                arr["theta0"][jb, io], arr["phi0"][jb, io] = orbit.z0
+                (arr["leading_multiplier_sign"][jb, io],
+                 arr["fixed_point_index"][jb, io]) = floquet_signs(orbit)
+                arr["theta_amplitude"][jb, io], arr["phi_amplitude"][jb, io] = _amplitudes(
+                    p, orbit.z0, center, s)
+        for k, v in arr.items():
+            out[f"{branch}_{k}"] = v
+    fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]
+    known = out["forward_converged"] & out["backward_converged"] & (fi != 0) & (bi != 0)
+    idx = fi.astype(int) + bi
+    out["asymmetric_exist"] = np.where(known, (idx != 0).astype(np.int8), -1).astype(np.int8)
+    stats["seconds"] = time.perf_counter() - t0
+    stats["cpu_seconds"] = time.process_time() - c0
+    stats["pid"] = os.getpid()
+    stats["messages"] = messages
+    stats["slowest"] = sorted(slow, reverse=True)[:5]
+    out["stats"] = stats
+    return out
+
+
+BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": float,
+              "share_not_converged": float, "forward_stable": bool, "backward_stable": bool}
+
+
+def basin_tile(task):
+    """Basin shares at each point of a tile: task = (gamma, betas, omegas, settings).
+    Each initial condition is followed as ``basins.basins`` follows it (captured inside a
+    stable orbit's linear capture region where basins.py has them), serially: one tile
+    per worker process, and numba's parallel layer is not to be entered from several dask
+    threads at once."""
+    from . import basins as B
+    gamma, betas, omegas, sd = task
+    n = int(sd["basin_grid"])
+    th = np.linspace(-math.pi, math.pi, n, endpoint=False)
+    ph = np.linspace(-math.pi, math.pi, n)
+    TH, PH = (a.ravel() for a in np.meshgrid(th, ph))
+    nb, no = len(betas), len(omegas)
+    out = {k: np.zeros((nb, no), dtype=dt) for k, dt in BASIN_VARS.items()}
+    t0, c0 = time.perf_counter(), time.process_time()
+    regions = hasattr(B, "_follow_regions") and hasattr(B, "stable_orbits")
+    rtol, atol = sd["rtol"], sd["rtol"] * 1e-2
+    for jb in range(nb):
+        for io in range(no):
+            p = Params(betas[jb], gamma, omegas[io])
+            if regions:
+                orbits = B.stable_orbits(p)
+                names = list(orbits)
+                att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
+                shapes, radii2 = np.zeros((len(names), 2, 2)), np.zeros(len(names))
+                for i, o in enumerate(orbits.values()):
+                    shapes[i], radii2[i] = B.capture_region(p, o)
+
+                def follow(t, f):
+                    return B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,
+                                             int(sd["max_periods"]), sd["capture"], 1e-9,
+                                             rtol, atol)[0]
+            else:
+                names, att = B.stable_attractors(p)
+
+                def follow(t, f):
+                    return B._follow(t, f, *p.as_tuple(), att, int(sd["max_periods"]),
+                                     sd["capture"], 1e-9, rtol, atol)[0]
+            counts = {}
+            for t, f in zip(TH, PH):
+                lab = int(follow(t, f))
+                counts[lab] = counts.get(lab, 0) + 1
+            total = TH.size
+            for i, name in enumerate(names):
+                out[f"share_{name}"][jb, io] = counts.get(i, 0) / total
+                out[f"{name}_stable"][jb, io] = True
+            out["share_other"][jb, io] = counts.get(B.OTHER, 0) / total
+            out["share_not_converged"][jb, io] = counts.get(B.NOT_CONVERGED, 0) / total
+    out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
+                    "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
+    return out
+
+
+TILE_FUNCTIONS = {"orbits": orbit_tile, "basins": basin_tile}
+
+
+def _tasks(grid, settings):
+    betas, omegas = grid.axis("beta"), grid.axis("omega")
+    return {tile_name(t): (t, (grid.gammas[t[0]], betas[t[1]], omegas[t[2]], settings))
+            for t in grid.tiles()}
