@@ -19,9 +19,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from swimcore import Params, find_orbit, flow_map, from_physical, stroboscopic_map
+from swimcore import Params, find_orbit, flow_map, from_physical, simulate, stroboscopic_map
 from swimcore.approximations import harmonic
-from swimcore.dynamics import simulate
 from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
 from swimcore.bifurcations.branches import Branch, continue_branch
 from swimcore.cli import main

@@ -2,8 +2,7 @@
 import numpy as np
 import pytest
 
-from swimcore import Params
-from swimcore.dynamics import simulate
+from swimcore import Params, simulate
 from swimcore.dynamics import reference as ref
 from swimcore.dynamics.integrate import MAX_STEPS, run
 from swimcore.dynamics.orbits import IntegrationError, flow_map

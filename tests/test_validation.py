@@ -12,8 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swimcore import Params, find_orbit, flow_map, from_physical, stroboscopic_map
-from swimcore.dynamics import simulate
+from swimcore import Params, find_orbit, flow_map, from_physical, simulate, stroboscopic_map
 from swimcore.approximations import harmonic
 from swimcore.paper import reproduce
 from swimcore.common import validate
@@ -496,7 +495,7 @@ def test_design_citations_name_sections_of_docs_design():
     sections = set(re.findall(r"^## (.+)$", design, flags=re.M))
     assert {"Conventions", "Symmetry", "Interfaces", "Validation and outputs"} <= sections
     cited = set()
-    for f in [*ROOT.glob("swimcore/*.py"), *ROOT.glob("derive/**/*.py")]:
+    for f in [*ROOT.glob("swimcore/**/*.py"), *ROOT.glob("derive/**/*.py")]:
         text = " ".join(f.read_text(encoding="utf-8").split())
         for name in re.findall(r"docs/design\.md, '([^']+)'", text):
             cited.add(name)
