@@ -313,6 +313,8 @@ def build_parser():
 
     from ..maps.atlas import add_parser as add_atlas_parser
     add_atlas_parser(sub)
+    from .optimize import add_parser as add_optimize_parser
+    add_optimize_parser(sub)
     return parser
 
 

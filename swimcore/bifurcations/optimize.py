@@ -1,0 +1,507 @@
+"""The best gait: maximise the speed |V|, the displacement per cycle |X| = |V| T or
+Lighthill's efficiency eta = c_t L V^2 / <P> of a symmetric periodic orbit over chosen
+parameters within bounds, optionally subject to its stability (issue 20; docs/optimize.md).
+
+- Gradients are exact: dV/dp, dX/dp and d<P>/dp by the implicit function theorem on the
+  shooting conditions (dynamics/sensitivity.py); the stability constraint
+  log rho <= -margin (rho the spectral radius of the monodromy) has its gradient by
+  central differences of step FD_STEP (in the unit box) along the family of orbits, each
+  neighbour continued from the orbit by its first-order predictor.  (The exact gradient
+  of a multiplier needs the second-order variational equations, which are not
+  integrated.)
+- scipy's SLSQP optimises in the unit box x = (p - lo) / (hi - lo), from several starts:
+  the local maxima of the objective over a coarse grid of the box (the objective has
+  several), among the points that satisfy the constraint (or, where none does, the least
+  unstable ones).
+- Every orbit is continued from the nearest one already solved (its shooting nodes and
+  mesh, moved by dnodes/dp when they are known), never found cold unless that fails.
+
+Parameters are looked up in ``PARAMETERS`` (name -> index into the sensitivities, domain):
+the field's (beta, gamma, omega) now; the model family's own parameters register there
+with their sensitivities when the model has them (issue 19).
+"""
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..common import validate
+from ..dynamics import shooting
+from ..dynamics.orbits import CENTERS, find_orbit, orbit_from_shooting
+from ..dynamics.power import lighthill_efficiency, lighthill_gradient
+from ..dynamics.sensitivity import orbit_derivatives
+from ..dynamics.shooting import IntegrationError
+from ..model.params import Params
+
+OBJECTIVES = ("speed", "displacement", "efficiency")
+#: the default stability margin: log rho <= -MARGIN (a multiplier at most e^-1e-4 ~ 0.9999)
+MARGIN = 1e-4
+#: the central difference step of the constraint's gradient, in the unit box
+FD_STEP = 1e-5
+#: a bound or the constraint is reported active within this of it (unit box, log rho)
+ACTIVE_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """An optimisable parameter: its column in the sensitivities d(.)/dp and its domain
+    (values > ``lower``)."""
+    name: str
+    index: int
+    lower: float
+    meaning: str
+
+
+PARAMETERS = {
+    "beta": Parameter("beta", 0, -math.inf, "oscillating field amplitude b h / k"),
+    "gamma": Parameter("gamma", 1, -math.inf, "static field c h / k"),
+    "omega": Parameter("omega", 2, 0.0, "field frequency Omega t_k"),
+}
+
+
+def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
+              fixed_name="{}"):
+    """(names, lo, hi, fixed values) from the parameters optimised, their bounds (one
+    (lo, hi) pair each) and the fixed values of the others; one-line ValueErrors that
+    name the argument (``fixed_name`` formats a fixed parameter's name)."""
+    over = [over] if isinstance(over, str) else list(over)
+    if not over:
+        raise ValueError(f"{over_name} must name at least one parameter")
+    for name in over:
+        if name not in PARAMETERS:
+            raise ValueError(f"{over_name}: unknown parameter {validate.show(name)} (known: "
+                             f"{', '.join(PARAMETERS)}; the model's own parameters come "
+                             f"with the model family)")
+    if len(set(over)) < len(over):
+        raise ValueError(f"{over_name} names a parameter twice: {' '.join(over)}")
+    pairs = np.asarray(bounds, dtype=object).reshape(-1) if bounds is not None else []
+    if len(pairs) != 2 * len(over):
+        raise ValueError(f"{bounds_name} needs a (lo, hi) pair for each of {', '.join(over)} "
+                         f"({2 * len(over)} numbers), got {validate.show(list(pairs))}")
+    lo, hi = np.empty(len(over)), np.empty(len(over))
+    for i, name in enumerate(over):
+        lo[i], hi[i] = validate.interval(f"{bounds_name} of {name}", pairs[2 * i:2 * i + 2])
+        if lo[i] <= PARAMETERS[name].lower:
+            raise ValueError(f"{bounds_name} of {name} must lie above "
+                             f"{PARAMETERS[name].lower:g}, got {validate.show(lo[i])}")
+    fixed = dict(fixed or {})
+    for name in fixed:
+        if name in over:
+            raise ValueError(f"{fixed_name.format(name)} is optimised ({over_name}): give "
+                             f"its range in {bounds_name}, not a value")
+        if name not in PARAMETERS:
+            raise ValueError(f"{fixed_name.format(name)}: unknown parameter")
+    for name, par in PARAMETERS.items():
+        if name in over:
+            continue
+        if fixed.get(name) is None:
+            raise ValueError(f"{fixed_name.format(name)} is required (it is held fixed)")
+        fixed[name] = validate.number(fixed_name.format(name), fixed[name])
+        if fixed[name] <= par.lower:
+            raise ValueError(f"{fixed_name.format(name)} must be > {par.lower:g}, got "
+                             f"{validate.show(fixed[name])}")
+    return over, lo, hi, fixed
+
+
+@dataclass
+class _Point:
+    params: Params
+    orbit: object
+    derivatives: object = None
+
+
+@dataclass
+class Optimum:
+    """The result of ``optimize``: the optimum (parameters, orbit, V, X, eta, Floquet
+    multipliers in ``orbit``), which constraints are active, the stability constraint's
+    Lagrange multiplier (d value / d(allowed log rho), None when it is not imposed or
+    inactive), and what it took."""
+    objective: str
+    value: float
+    params: dict
+    orbit: object
+    V: float
+    X: float
+    efficiency: float
+    active: list
+    stability_multiplier: float
+    orbits_solved: int
+    starts: int
+    converged: bool
+    feasible: bool
+    message: str
+    boundary: dict = None
+    seconds: float = math.nan
+    x: np.ndarray = field(default=None, repr=False)
+
+    def to_dict(self):
+        """The JSON form of ``python -m swimcore optimize --json`` (issue 20)."""
+        fin = lambda v: None if v is None or not math.isfinite(v) else float(v)  # noqa: E731
+        return {"objective": self.objective, "value": fin(self.value),
+                "params": dict(self.params), "orbit": self.orbit.to_dict(),
+                "active": list(self.active),
+                "stability_multiplier": fin(self.stability_multiplier),
+                "orbits_solved": int(self.orbits_solved), "starts": int(self.starts),
+                "message": self.message}
+
+
+class _Problem:
+    """The objective and the constraint on the unit box, with the orbits behind them."""
+
+    def __init__(self, objective, over, lo, hi, fixed, branch, stable, margin, integ):
+        self.objective, self.over, self.lo, self.hi = objective, over, lo, hi
+        self.fixed, self.branch, self.stable, self.margin = fixed, branch, stable, margin
+        self.integ = integ
+        self.columns = [PARAMETERS[n].index for n in over]
+        self.scale = np.ones(3)                # distances between points in the unit box
+        self.scale[self.columns] = hi - lo
+        self.points, self.where, self.cache, self.solved = [], [], {}, 0
+
+    def add(self, pt):
+        self.points.append(pt)
+        self.where.append(np.array(pt.params.as_tuple()) / self.scale)
+
+    def params_at(self, x, clip=True):
+        """Params at x of the unit box (``clip``: held inside it, its ends exact)."""
+        x = np.asarray(x, float)
+        p = self.lo + x * (self.hi - self.lo)
+        if clip:
+            p = np.where(x <= 0, self.lo, np.where(x >= 1, self.hi, p))
+        return Params(**self.fixed, **{n: float(v) for n, v in zip(self.over, p)})
+
+    def point(self, x):
+        """The orbit at x, continued from the nearest solved point (cached)."""
+        return self.point_at(self.params_at(x))
+
+    def point_at(self, params):
+        key = params.as_tuple()
+        if key in self.cache:
+            return self.cache[key]
+        pt = _Point(params, self._solve(params))
+        if not pt.orbit.converged:
+            raise IntegrationError(f"no {self.branch} orbit at {params} "
+                                   f"({pt.orbit.message})")
+        self.cache[key] = pt
+        self.add(pt)
+        return pt
+
+    def _solve(self, params):
+        p = np.array(params.as_tuple())
+        near = None
+        if self.points:
+            d = np.sum((np.array(self.where) - p / self.scale) ** 2, axis=1)
+            near = self.points[int(np.argmin(d))]
+        center, s = CENTERS[self.branch], self.integ
+        if near is not None:
+            res = near.orbit.shooting
+            nodes = res.nodes
+            if near.derivatives is not None:       # the first-order predictor
+                nodes = nodes + near.derivatives.dnodes_dp @ (p - near.params.as_tuple())
+            self.solved += 1
+            try:
+                o = orbit_from_shooting(params, self.branch, "symmetric", shooting.solve(
+                    params, nodes, "symmetric", center, mesh=res.mesh, **s))
+                if o.converged:
+                    return o
+            except IntegrationError:
+                pass
+        self.solved += 1
+        return find_orbit(params, self.branch, **s)
+
+    def derivatives(self, pt):
+        if pt.derivatives is None:
+            pt.derivatives = orbit_derivatives(pt.orbit, power=self.objective == "efficiency",
+                                               rtol=self.integ["rtol"],
+                                               atol=self.integ["atol"])
+        return pt.derivatives
+
+    def value(self, pt, gradient=False):
+        """The objective at a point (and its gradient in the unit box)."""
+        o = pt.orbit
+        if self.objective == "speed" and not gradient:
+            return abs(o.V)
+        if self.objective == "displacement" and not gradient:
+            return abs(o.X)
+        d = self.derivatives(pt)
+        if self.objective == "efficiency":
+            v, g = (lighthill_efficiency(d.V, d.power),
+                    lighthill_gradient(d.V, d.dV_dp, d.power, d.dpower_dp))
+        else:
+            q, dq = (d.V, d.dV_dp) if self.objective == "speed" else (d.X, d.dX_dp)
+            v, g = abs(q), math.copysign(1.0, q) * dq
+        return (v, g[self.columns] * (self.hi - self.lo)) if gradient else v
+
+    def log_rho(self, x):
+        return self.point(x).orbit.log_spectral_radius
+
+    def log_rho_gradient(self, x):
+        """d log rho / dx by central differences of step FD_STEP (less where the domain
+        ends), each neighbour continued from the orbit at x."""
+        x = np.asarray(x, float)
+        center = self.point(x)
+        self.derivatives(center)               # the neighbours' predictor
+        g = np.empty(x.size)
+        for i, name in enumerate(self.over):
+            width = self.hi[i] - self.lo[i]
+            p_i = self.lo[i] + x[i] * width
+            h = min(FD_STEP, 0.5 * (p_i - PARAMETERS[name].lower) / width)
+            up, down = x.copy(), x.copy()
+            up[i] += h
+            down[i] -= h
+            g[i] = (self._log_rho_outside(up) - self._log_rho_outside(down)) / (2 * h)
+        return g
+
+    def _log_rho_outside(self, x):
+        """log rho at x, which may lie just outside the box (a difference quotient)."""
+        return self.point_at(self.params_at(x, clip=False)).orbit.log_spectral_radius
+
+    def grid(self, n):
+        """The points of an n^d grid of the box (geometric where hi / lo >= 10 > 0), in
+        an order in which each is next to the one before."""
+        axes = []
+        for lo, hi in zip(self.lo, self.hi):
+            u = (np.geomspace(lo, hi, n) if lo > 0 and hi / lo >= 10
+                 else np.linspace(lo, hi, n))
+            axes.append((u - lo) / (hi - lo))
+        pts = [[]]
+        for k, a in enumerate(axes):     # snake order: every point continues its neighbour
+            pts = [q + [v] for j, q in enumerate(pts)
+                   for v in (a if j % 2 == 0 else a[::-1])]
+        return np.array(pts), axes
+
+
+def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (0.7, 20.0)),
+             fixed=None, branch="backward", stable=False, margin=MARGIN, grid=6, starts=3,
+             check_boundary=True, rtol=1e-11, atol=1e-13, tol=None, max_iter=100,
+             ftol=1e-12, start=None, seed=None):
+    """The maximum of ``objective`` ("speed" |V|, "displacement" |X| or "efficiency"
+    eta = c_t L V^2 / <P>) of the symmetric orbit of ``branch`` over the parameters
+    ``over`` within ``bounds`` (one (lo, hi) each), the others ``fixed`` ({name: value});
+    with ``stable``, subject to log rho <= -``margin``.
+
+    Starts: the best ``starts`` local maxima of a ``grid``^d grid of the box (module
+    docstring), or ``start`` ({name: value}, one start without a grid); ``seed``: an
+    orbit of ``branch`` to continue the first orbit from (e.g. a previous optimum's),
+    else it is found by ``find_orbit``.  Returns an
+    ``Optimum``; where no point satisfies the constraint it says so (``feasible``
+    False, ``converged`` False), never returning an unconstrained optimum instead.
+    ``check_boundary``: where the constraint is active, locate the bifurcation the
+    optimum sits beside (``Optimum.boundary``).
+    """
+    t0 = time.perf_counter()
+    validate.choice("objective", objective, OBJECTIVES)
+    validate.choice("branch", branch, tuple(CENTERS))
+    over, lo, hi, fixed = check_box(over, bounds, fixed)
+    margin = validate.nonnegative("margin", margin)
+    grid = validate.integer("grid", grid, 2, 50)
+    starts = validate.integer("starts", starts, 1, 100)
+    rtol, atol = validate.tolerances(rtol, atol)
+    tol = None if tol is None else validate.tolerances(rtol, atol, tol)[2]
+    max_iter = validate.integer("max_iter", max_iter, 1, 10_000)
+    ftol = validate.positive("ftol", ftol, 1e-3)
+    if grid ** len(over) > 10_000:
+        raise ValueError(f"grid ** {len(over)} = {grid ** len(over)} points: at most 10000")
+    prob = _Problem(objective, over, lo, hi, fixed, branch, bool(stable), margin,
+                    {"tol": tol, "rtol": rtol, "atol": atol})
+    if seed is not None:
+        if not getattr(seed, "converged", False) or getattr(seed, "branch", None) != branch:
+            raise ValueError(f"seed must be a converged {branch} orbit")
+        prob.add(_Point(seed.params, seed))
+    if start is not None:
+        x_start = [_unit(prob, validate.number(f"start[{n!r}]", dict(start).get(n, math.nan)),
+                         i) for i, n in enumerate(over)]
+        candidates = [np.array(x_start)]
+    else:
+        candidates = _starts(prob, grid, starts)
+    results = [_run(prob, x, max_iter, ftol) for x in candidates]
+    best = _best(prob, results)
+    return _finish(prob, best, len(candidates), check_boundary, time.perf_counter() - t0)
+
+
+def _unit(prob, value, i):
+    if not prob.lo[i] <= value <= prob.hi[i]:
+        raise ValueError(f"start of {prob.over[i]} must lie in the bounds "
+                         f"[{prob.lo[i]:g}, {prob.hi[i]:g}], got {validate.show(value)}")
+    return (value - prob.lo[i]) / (prob.hi[i] - prob.lo[i])
+
+
+def _starts(prob, n, count):
+    """The ``count`` best grid points that are local maxima of the objective among the
+    feasible grid points (then the best others); where none is feasible, the least
+    unstable ones."""
+    xs, axes = prob.grid(n)
+    vals = np.array([prob.value(prob.point(x)) for x in xs])
+    rho = np.array([prob.log_rho(x) for x in xs])
+    ok = rho <= -prob.margin if prob.stable else np.ones(len(xs), bool)
+    if not ok.any():
+        return [xs[i] for i in np.argsort(rho)[:count]]
+    reach = np.array([np.diff(a).max() for a in axes]) * 1.01   # one grid step
+
+    def neighbours(i):
+        return [j for j in range(len(xs))
+                if j != i and ok[j] and np.all(np.abs(xs[j] - xs[i]) <= reach)]
+    order = [int(i) for i in np.argsort(-np.where(ok, vals, -np.inf)) if ok[i]]
+    peaks = [i for i in order if all(vals[j] <= vals[i] for j in neighbours(i))]
+    chosen = (peaks + [i for i in order if i not in peaks])[:count]
+    return [xs[i] for i in chosen]
+
+
+def _run(prob, x0, max_iter, ftol):
+    """One SLSQP run from x0: (x, scipy's result or None, failure message)."""
+    from scipy.optimize import minimize     # loaded where it is used: import swimcore stays light
+    try:
+        v0 = prob.value(prob.point(x0))
+    except (IntegrationError, ValueError) as exc:
+        return x0, None, str(exc)
+    scale = v0 if v0 > 0 else 1.0
+
+    def fun(x):
+        v, g = prob.value(prob.point(x), gradient=True)
+        return -v / scale, -g / scale
+
+    cons = []
+    if prob.stable:
+        cons = [{"type": "ineq", "fun": lambda x: -prob.margin - prob.log_rho(x),
+                 "jac": lambda x: -prob.log_rho_gradient(x)}]
+    try:
+        res = minimize(fun, x0, jac=True, method="SLSQP", bounds=[(0.0, 1.0)] * len(x0),
+                       constraints=cons, options={"maxiter": max_iter, "ftol": ftol})
+    except (IntegrationError, ValueError) as exc:
+        return x0, None, f"stopped: {' '.join(str(exc).split())}"
+    return np.clip(res.x, 0.0, 1.0), res, res.message
+
+
+def _best(prob, results):
+    """The best feasible run (converged ones first); else the least infeasible."""
+    scored = []
+    for x, res, msg in results:
+        try:
+            pt = prob.point(x)
+        except (IntegrationError, ValueError):
+            continue
+        feasible = not prob.stable or pt.orbit.log_spectral_radius <= -prob.margin + 1e-8
+        scored.append((feasible, res is not None and res.success, prob.value(pt),
+                       -pt.orbit.log_spectral_radius, x, res, msg))
+    if not scored:
+        raise RuntimeError(f"no start could be solved: {results[0][2]}")
+    feasible_first = lambda s: (s[0], s[1], s[2] if s[0] else s[3])  # noqa: E731
+    return max(scored, key=feasible_first)
+
+
+def _finish(prob, best, n_starts, check_boundary, seconds):
+    feasible, success, value, _, x, res, msg = best
+    pt = prob.point(x)
+    o = pt.orbit
+    d = orbit_derivatives(o, power=True, rtol=prob.integ["rtol"], atol=prob.integ["atol"])
+    active = []
+    lam, boundary = None, None
+    on_boundary = prob.stable and abs(o.log_spectral_radius + prob.margin) <= ACTIVE_TOL
+    if on_boundary and feasible:
+        active.append("stability")
+    for i, name in enumerate(prob.over):
+        if feasible and x[i] <= ACTIVE_TOL:
+            active.append(f"{name} lower bound")
+        elif feasible and x[i] >= 1 - ACTIVE_TOL:
+            active.append(f"{name} upper bound")
+    if "stability" in active:
+        lam = _stability_multiplier(prob, pt, x)
+        if check_boundary:
+            boundary = _boundary(prob, pt, x)
+    converged = bool(feasible and success)
+    where = ", ".join(f"{k} = {v:.8g}" for k, v in pt.params.as_dict().items())
+    if not feasible:
+        message = (f"infeasible: no point of the box found with log spectral radius <= "
+                   f"{-prob.margin:g} (the least unstable has {o.log_spectral_radius:.4g}, "
+                   f"at {where})")
+    else:
+        message = (f"{'converged' if converged else 'NOT CONVERGED'} ({msg}): "
+                   f"{prob.objective} {value:.10g} at {where}")
+        if boundary is not None:
+            message += f"; on the stability boundary: {boundary['note']}"
+    params = pt.params.as_dict()
+    return Optimum(prob.objective, value if feasible else math.nan, params, o, o.V, o.X,
+                   lighthill_efficiency(d.V, d.power), active, lam, prob.solved, n_starts,
+                   converged, bool(feasible), message, boundary, seconds, x)
+
+
+def _stability_multiplier(prob, pt, x):
+    """lambda of the KKT condition grad J = lambda grad log rho on the coordinates not held
+    by a bound: the objective gained per unit of log rho allowed (>= 0 at a maximum)."""
+    _, g = prob.value(pt, gradient=True)
+    c = prob.log_rho_gradient(x)
+    free = (x > ACTIVE_TOL) & (x < 1 - ACTIVE_TOL)
+    if not free.any() or not np.any(c[free]):
+        return math.nan
+    return float(g[free] @ c[free] / (c[free] @ c[free]))
+
+
+def _boundary(prob, pt, x):
+    """The bifurcation beside an optimum on the stability boundary: the half-period
+    multipliers say which (branches.py: M_h -> +1 a pitchfork, -> -1 a fold, complex a
+    Neimark-Sacker), and ``transition_numeric`` locates it in the parameter along which
+    log rho changes fastest; it should lie about margin / |d log rho / dp| away."""
+    from ..dynamics.floquet import multipliers
+    from .branches import transition_numeric
+    half = multipliers(pt.orbit.shooting.segments.log_monodromy())
+    lead = half.values[0]
+    kind = ("neimark_sacker" if abs(lead.imag) > 1e-9 * abs(lead) else
+            "pitchfork" if lead.real > 0 else "fold")
+    c = prob.log_rho_gradient(x) / (prob.hi - prob.lo)        # d log rho / dp
+    i = int(np.argmax(np.abs(c) * (prob.hi - prob.lo)))
+    name, value = prob.over[i], getattr(pt.params, prob.over[i])
+    expected = value + prob.margin / c[i]
+    out = {"type": kind, "half_period_multiplier": [float(lead.real), float(lead.imag)],
+           "vary": name, "optimum": value, "expected": float(expected)}
+    window = min(0.3, max(20 * abs(expected - value) / abs(value), 1e-3))
+    try:
+        r = transition_numeric(pt.params, name, value, prob.branch, window=window,
+                               step=window * abs(value) / 20)
+    except (IntegrationError, ValueError) as exc:
+        r, out["error"] = None, str(exc)
+    if r is None:
+        out.update(located=None, agrees=False,
+                   note=f"a {kind} expected near {name} = {expected:.8g}, none located")
+        return out
+    gap = abs(r["value"] - expected)
+    agrees = r["type"] == kind and gap <= max(1e-6 * abs(value), 0.1 * abs(expected - value))
+    out.update(located=float(r["value"]), located_type=r["type"], agrees=bool(agrees),
+               note=f"{r['type']} of the {prob.branch} orbit at {name} = {r['value']:.8g} "
+                    f"(expected {expected:.8g} from the margin)"
+                    + ("" if agrees else ", which does not match"))
+    return out
+
+
+def optimize_along(along, values, objective="speed", over=("gamma", "omega"),
+                   bounds=((0.005, 1.0), (0.7, 20.0)), fixed=None, **options):
+    """``optimize`` at each value of the parameter ``along`` (in order), each started from
+    the optimum before it (a full multi-start where that does not converge).  Returns
+    (list of Optimum, changes: where the stability constraint becomes active or inactive
+    between consecutive values)."""
+    fixed = dict(fixed or {})
+    if along not in PARAMETERS:
+        raise ValueError(f"along: unknown parameter {validate.show(along)} (known: "
+                         f"{', '.join(PARAMETERS)})")
+    if along in ([over] if isinstance(over, str) else list(over)) or along in fixed:
+        raise ValueError(f"along: {along} is optimised or fixed; it cannot also be traced")
+    values = [validate.number(f"values[{i}]", v) for i, v in enumerate(values)]
+    if not values:
+        raise ValueError("values must hold at least one value")
+    names = [over] if isinstance(over, str) else list(over)
+    out, changes, previous = [], [], None
+    for v in values:
+        opts = dict(options)
+        if previous is not None:
+            opts["seed"] = previous.orbit
+            if previous.feasible:
+                opts["start"] = {n: previous.params[n] for n in names}
+        r = optimize(objective, over, bounds, {**fixed, along: v}, **opts)
+        if not r.converged and "start" in opts:
+            opts.pop("start")
+            r = optimize(objective, over, bounds, {**fixed, along: v}, **opts)
+        if out and ("stability" in out[-1].active) != ("stability" in r.active):
+            changes.append({"between": [out[-1].params[along], v],
+                            "stability": "active" if "stability" in r.active else "inactive"})
+        out.append(r)
+        previous = r
+    return out, changes
