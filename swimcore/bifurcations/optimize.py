@@ -16,9 +16,9 @@ parameters within bounds, optionally subject to its stability (issue 20; docs/op
 - Every orbit is continued from the nearest one already solved (its shooting nodes and
   mesh, moved by dnodes/dp when they are known), never found cold unless that fails.
 
-Parameters are looked up in ``PARAMETERS`` (name -> index into the sensitivities, domain):
-the field's (beta, gamma, omega) now; the model family's own parameters register there
-with their sensitivities when the model has them (issue 19).
+Parameters are looked up in model/registry.py's ``PARAMETERS`` (name -> index into the
+sensitivities, domain): the field's (beta, gamma, omega) now; the model family's own
+parameters register there with their sensitivities when the model has them (issue 19).
 """
 import math
 import time
@@ -33,6 +33,7 @@ from ..dynamics.power import lighthill_efficiency, lighthill_gradient
 from ..dynamics.sensitivity import orbit_derivatives
 from ..dynamics.shooting import IntegrationError
 from ..model.params import Params
+from ..model.registry import PARAMETERS, check_box
 
 OBJECTIVES = ("speed", "displacement", "efficiency")
 #: the default stability margin: log rho <= -MARGIN (a multiplier at most e^-1e-4 ~ 0.9999)
@@ -43,65 +44,16 @@ FD_STEP = 1e-5
 ACTIVE_TOL = 1e-6
 
 
-@dataclass(frozen=True)
-class Parameter:
-    """An optimisable parameter: its column in the sensitivities d(.)/dp and its domain
-    (values > ``lower``)."""
-    name: str
-    index: int
-    lower: float
-    meaning: str
-
-
-PARAMETERS = {
-    "beta": Parameter("beta", 0, -math.inf, "oscillating field amplitude b h / k"),
-    "gamma": Parameter("gamma", 1, -math.inf, "static field c h / k"),
-    "omega": Parameter("omega", 2, 0.0, "field frequency Omega t_k"),
-}
-
-
-def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
-              fixed_name="{}"):
-    """(names, lo, hi, fixed values) from the parameters optimised, their bounds (one
-    (lo, hi) pair each) and the fixed values of the others; one-line ValueErrors that
-    name the argument (``fixed_name`` formats a fixed parameter's name)."""
-    over = [over] if isinstance(over, str) else list(over)
-    if not over:
-        raise ValueError(f"{over_name} must name at least one parameter")
-    for name in over:
-        if name not in PARAMETERS:
-            raise ValueError(f"{over_name}: unknown parameter {validate.show(name)} (known: "
-                             f"{', '.join(PARAMETERS)}; the model's own parameters come "
-                             f"with the model family)")
-    if len(set(over)) < len(over):
-        raise ValueError(f"{over_name} names a parameter twice: {' '.join(over)}")
-    pairs = np.asarray(bounds, dtype=object).reshape(-1) if bounds is not None else []
-    if len(pairs) != 2 * len(over):
-        raise ValueError(f"{bounds_name} needs a (lo, hi) pair for each of {', '.join(over)} "
-                         f"({2 * len(over)} numbers), got {validate.show(list(pairs))}")
-    lo, hi = np.empty(len(over)), np.empty(len(over))
-    for i, name in enumerate(over):
-        lo[i], hi[i] = validate.interval(f"{bounds_name} of {name}", pairs[2 * i:2 * i + 2])
-        if lo[i] <= PARAMETERS[name].lower:
-            raise ValueError(f"{bounds_name} of {name} must lie above "
-                             f"{PARAMETERS[name].lower:g}, got {validate.show(lo[i])}")
-    fixed = dict(fixed or {})
-    for name in fixed:
-        if name in over:
-            raise ValueError(f"{fixed_name.format(name)} is optimised ({over_name}): give "
-                             f"its range in {bounds_name}, not a value")
-        if name not in PARAMETERS:
-            raise ValueError(f"{fixed_name.format(name)}: unknown parameter")
-    for name, par in PARAMETERS.items():
-        if name in over:
-            continue
-        if fixed.get(name) is None:
-            raise ValueError(f"{fixed_name.format(name)} is required (it is held fixed)")
-        fixed[name] = validate.number(fixed_name.format(name), fixed[name])
-        if fixed[name] <= par.lower:
-            raise ValueError(f"{fixed_name.format(name)} must be > {par.lower:g}, got "
-                             f"{validate.show(fixed[name])}")
-    return over, lo, hi, fixed
+def objective_value(derivatives, objective):
+    """(value, d value / d(beta, gamma, omega)) of ``objective`` from an orbit's
+    ``sensitivity.orbit_derivatives`` (with its power for "efficiency"): |V|, |X| or
+    eta = 2 V^2 / <P> (power.lighthill_efficiency)."""
+    d = derivatives
+    if objective == "efficiency":
+        return (lighthill_efficiency(d.V, d.power),
+                lighthill_gradient(d.V, d.dV_dp, d.power, d.dpower_dp))
+    q, dq = (d.V, d.dV_dp) if objective == "speed" else (d.X, d.dX_dp)
+    return abs(q), math.copysign(1.0, q) * dq
 
 
 @dataclass
@@ -218,18 +170,9 @@ class _Problem:
 
     def value(self, pt, gradient=False):
         """The objective at a point (and its gradient in the unit box)."""
-        o = pt.orbit
-        if self.objective == "speed" and not gradient:
-            return abs(o.V)
-        if self.objective == "displacement" and not gradient:
-            return abs(o.X)
-        d = self.derivatives(pt)
-        if self.objective == "efficiency":
-            v, g = (lighthill_efficiency(d.V, d.power),
-                    lighthill_gradient(d.V, d.dV_dp, d.power, d.dpower_dp))
-        else:
-            q, dq = (d.V, d.dV_dp) if self.objective == "speed" else (d.X, d.dX_dp)
-            v, g = abs(q), math.copysign(1.0, q) * dq
+        if not gradient and self.objective != "efficiency":
+            return abs(pt.orbit.V if self.objective == "speed" else pt.orbit.X)
+        v, g = objective_value(self.derivatives(pt), self.objective)
         return (v, g[self.columns] * (self.hi - self.lo)) if gradient else v
 
     def log_rho(self, x):
@@ -369,7 +312,9 @@ def _run(prob, x0, max_iter, ftol):
                        constraints=cons, options={"maxiter": max_iter, "ftol": ftol})
     except (IntegrationError, ValueError) as exc:
         return x0, None, f"stopped: {' '.join(str(exc).split())}"
-    return np.clip(res.x, 0.0, 1.0), res, res.message
+    x = np.clip(res.x, 0.0, 1.0)
+    x[x < 1e-10], x[x > 1 - 1e-10] = 0.0, 1.0        # on a bound: exactly on it
+    return x, res, res.message
 
 
 def _best(prob, results):
@@ -381,16 +326,16 @@ def _best(prob, results):
         except (IntegrationError, ValueError):
             continue
         feasible = not prob.stable or pt.orbit.log_spectral_radius <= -prob.margin + 1e-8
-        scored.append((feasible, res is not None and res.success, prob.value(pt),
-                       -pt.orbit.log_spectral_radius, x, res, msg))
+        success = feasible and res is not None and res.success
+        score = prob.value(pt) if feasible else -pt.orbit.log_spectral_radius
+        scored.append(((feasible, success, score), x, msg))
     if not scored:
         raise RuntimeError(f"no start could be solved: {results[0][2]}")
-    feasible_first = lambda s: (s[0], s[1], s[2] if s[0] else s[3])  # noqa: E731
-    return max(scored, key=feasible_first)
+    return max(scored, key=lambda s: s[0])
 
 
 def _finish(prob, best, n_starts, check_boundary, seconds):
-    feasible, success, value, _, x, res, msg = best
+    (feasible, success, value), x, msg = best
     pt = prob.point(x)
     o = pt.orbit
     d = orbit_derivatives(o, power=True, rtol=prob.integ["rtol"], atol=prob.integ["atol"])

@@ -4,9 +4,9 @@ import json
 
 import numpy as np
 
-from ..bifurcations.optimize import (MARGIN, OBJECTIVES, PARAMETERS, check_box, optimize,
-                                     optimize_along)
+from ..bifurcations.optimize import MARGIN, OBJECTIVES, optimize, optimize_along
 from ..common import validate
+from ..model.registry import PARAMETERS, check_box
 
 
 def add_parser(sub):
@@ -96,8 +96,9 @@ def _float(name, text):
 
 def _format(r, args):
     o = r.orbit
+    stable = f", stable (log spectral radius <= {-args.margin:g})" if args.stable else ""
     lines = [f"{r.objective} optimum of the {args.branch} orbit over {', '.join(args.over)}"
-             + (f", stable (log spectral radius <= {-args.margin:g})" if args.stable else ""),
+             f"{stable}",
              f"  {r.message}",
              f"  V = {o.V:.10g}, X = {o.X:.10g}, efficiency = {r.efficiency:.8g}, "
              f"period T = {o.period:.8g}",

@@ -22,7 +22,6 @@ import math
 import numba
 import numpy as np
 
-from generated.model import rhs
 from generated.variational import rhs_variational
 
 
@@ -55,12 +54,6 @@ def field_power_terms(ts, zs, beta, gamma, omega):
         dq_dp[i, 0] = forcing * c * thd + tau * r[10]
         dq_dp[i, 1] = -s * thd + tau * r[11]
     return q, dq_dz, dq_dp
-
-
-def field_power(t, theta, phi, params):
-    """tau thetadot at one time and state (units of k / t_k)."""
-    p = params.as_tuple()
-    return field_torque(t, theta, *p) * rhs(t, theta, phi, *p)[0]
 
 
 def lighthill_efficiency(V, power):

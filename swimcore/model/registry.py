@@ -1,0 +1,76 @@
+"""The parameters that can be optimised (bifurcations/optimize.py), with their domains,
+and the check of a box of them.
+
+Each entry names its column in the sensitivities d(.)/dp that the integrator carries
+(integrate.py: p = (beta, gamma, omega)).  The field's three parameters are all there is
+today; the model family (issue 19) adds its own (a length or stiffness ratio, a
+magnetisation ratio, the ellipticity) here, with their sensitivities, and ``over`` then
+accepts them with no other change.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..common import validate
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """An optimisable parameter: its column in the sensitivities d(.)/dp and its domain
+    (values > ``lower``)."""
+    name: str
+    index: int
+    lower: float
+    meaning: str
+
+
+PARAMETERS = {
+    "beta": Parameter("beta", 0, -math.inf, "oscillating field amplitude b h / k"),
+    "gamma": Parameter("gamma", 1, -math.inf, "static field c h / k"),
+    "omega": Parameter("omega", 2, 0.0, "field frequency Omega t_k"),
+}
+
+
+def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
+              fixed_name="{}"):
+    """(names, lo, hi, fixed values) from the parameters optimised, their bounds (one
+    (lo, hi) pair each) and the fixed values of the others; one-line ValueErrors that
+    name the argument (``fixed_name`` formats a fixed parameter's name)."""
+    over = [over] if isinstance(over, str) else list(over)
+    if not over:
+        raise ValueError(f"{over_name} must name at least one parameter")
+    for name in over:
+        if name not in PARAMETERS:
+            raise ValueError(f"{over_name}: unknown parameter {validate.show(name)} (known: "
+                             f"{', '.join(PARAMETERS)}; the model's own parameters come "
+                             f"with the model family)")
+    if len(set(over)) < len(over):
+        raise ValueError(f"{over_name} names a parameter twice: {' '.join(over)}")
+    pairs = np.asarray(bounds, dtype=object).reshape(-1) if bounds is not None else []
+    if len(pairs) != 2 * len(over):
+        raise ValueError(f"{bounds_name} needs a (lo, hi) pair for each of {', '.join(over)} "
+                         f"({2 * len(over)} numbers), got {validate.show(list(pairs))}")
+    lo, hi = np.empty(len(over)), np.empty(len(over))
+    for i, name in enumerate(over):
+        lo[i], hi[i] = validate.interval(f"{bounds_name} of {name}", pairs[2 * i:2 * i + 2])
+        if lo[i] <= PARAMETERS[name].lower:
+            raise ValueError(f"{bounds_name} of {name} must lie above "
+                             f"{PARAMETERS[name].lower:g}, got {validate.show(lo[i])}")
+    fixed = dict(fixed or {})
+    for name in fixed:
+        if name in over:
+            raise ValueError(f"{fixed_name.format(name)} is optimised ({over_name}): give "
+                             f"its range in {bounds_name}, not a value")
+        if name not in PARAMETERS:
+            raise ValueError(f"{fixed_name.format(name)}: unknown parameter")
+    for name, par in PARAMETERS.items():
+        if name in over:
+            continue
+        if fixed.get(name) is None:
+            raise ValueError(f"{fixed_name.format(name)} is required (it is held fixed)")
+        fixed[name] = validate.number(fixed_name.format(name), fixed[name])
+        if fixed[name] <= par.lower:
+            raise ValueError(f"{fixed_name.format(name)} must be > {par.lower:g}, got "
+                             f"{validate.show(fixed[name])}")
+    return over, lo, hi, fixed
