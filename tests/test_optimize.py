@@ -261,6 +261,8 @@ def test_cli_json(capsys):
     ({"margin": -1.0}, "margin"),
     ({"branch": "sideways"}, "branch must be one of"),
     ({"grid": 1}, "grid"),
+    ({"start": {"gamma": 0.1}}, "start must give a value of each of gamma, omega"),
+    ({"start": {"gamma": 0.1, "omega": 30.0}}, "start of omega must lie in the bounds"),
 ])
 def test_bad_input_is_one_line(kwargs, words):
     args = {"objective": "speed", **BOX, **kwargs}

@@ -22,7 +22,7 @@ parameters register there with their sensitivities when the model has them (issu
 """
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -85,7 +85,6 @@ class Optimum:
     message: str
     boundary: dict = None
     seconds: float = math.nan
-    x: np.ndarray = field(default=None, repr=False)
 
     def to_dict(self):
         """The JSON form of ``python -m swimcore optimize --json`` (issue 20)."""
@@ -106,7 +105,7 @@ class _Problem:
         self.fixed, self.branch, self.stable, self.margin = fixed, branch, stable, margin
         self.integ = integ
         self.columns = [PARAMETERS[n].index for n in over]
-        self.scale = np.ones(3)                # distances between points in the unit box
+        self.scale = np.ones(len(PARAMETERS))  # distances between points in the unit box
         self.scale[self.columns] = hi - lo
         self.points, self.where, self.cache, self.solved = [], [], {}, 0
 
@@ -200,18 +199,20 @@ class _Problem:
         return self.point_at(self.params_at(x, clip=False)).orbit.log_spectral_radius
 
     def grid(self, n):
-        """The points of an n^d grid of the box (geometric where hi / lo >= 10 > 0), in
-        an order in which each is next to the one before."""
+        """The points of an n^d grid of the box (geometric where hi / lo >= 10 > 0) and
+        their indices on it, in an order in which each is next to the one before (so
+        that each orbit continues the previous one)."""
         axes = []
         for lo, hi in zip(self.lo, self.hi):
             u = (np.geomspace(lo, hi, n) if lo > 0 and hi / lo >= 10
                  else np.linspace(lo, hi, n))
             axes.append((u - lo) / (hi - lo))
-        pts = [[]]
-        for k, a in enumerate(axes):     # snake order: every point continues its neighbour
-            pts = [q + [v] for j, q in enumerate(pts)
-                   for v in (a if j % 2 == 0 else a[::-1])]
-        return np.array(pts), axes
+        index = [[]]
+        for _ in axes:                   # snake order: every other row reversed
+            index = [q + [k] for j, q in enumerate(index)
+                     for k in (range(n) if j % 2 == 0 else range(n - 1, -1, -1))]
+        index = np.array(index)
+        return np.array([[a[k] for a, k in zip(axes, row)] for row in index]), index
 
 
 def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (0.7, 20.0)),
@@ -252,9 +253,7 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
             raise ValueError(f"seed must be a converged {branch} orbit")
         prob.add(_Point(seed.params, seed))
     if start is not None:
-        x_start = [_unit(prob, validate.number(f"start[{n!r}]", dict(start).get(n, math.nan)),
-                         i) for i, n in enumerate(over)]
-        candidates = [np.array(x_start)]
+        candidates = [np.array([_unit(prob, start, i) for i in range(len(over))])]
     else:
         candidates = _starts(prob, grid, starts)
     results = [_run(prob, x, max_iter, ftol) for x in candidates]
@@ -262,7 +261,13 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
     return _finish(prob, best, len(candidates), check_boundary, time.perf_counter() - t0)
 
 
-def _unit(prob, value, i):
+def _unit(prob, start, i):
+    """The start's value of parameter i in the unit box."""
+    name = prob.over[i]
+    if not isinstance(start, dict) or name not in start:
+        raise ValueError(f"start must give a value of each of {', '.join(prob.over)}, got "
+                         f"{validate.show(start)}")
+    value = validate.number(f"start[{name!r}]", start[name])
     if not prob.lo[i] <= value <= prob.hi[i]:
         raise ValueError(f"start of {prob.over[i]} must lie in the bounds "
                          f"[{prob.lo[i]:g}, {prob.hi[i]:g}], got {validate.show(value)}")
@@ -273,17 +278,16 @@ def _starts(prob, n, count):
     """The ``count`` best grid points that are local maxima of the objective among the
     feasible grid points (then the best others); where none is feasible, the least
     unstable ones."""
-    xs, axes = prob.grid(n)
+    xs, index = prob.grid(n)
     vals = np.array([prob.value(prob.point(x)) for x in xs])
     rho = np.array([prob.log_rho(x) for x in xs])
     ok = rho <= -prob.margin if prob.stable else np.ones(len(xs), bool)
     if not ok.any():
         return [xs[i] for i in np.argsort(rho)[:count]]
-    reach = np.array([np.diff(a).max() for a in axes]) * 1.01   # one grid step
 
     def neighbours(i):
-        return [j for j in range(len(xs))
-                if j != i and ok[j] and np.all(np.abs(xs[j] - xs[i]) <= reach)]
+        near = np.max(np.abs(index - index[i]), axis=1) == 1
+        return np.nonzero(near & ok)[0]
     order = [int(i) for i in np.argsort(-np.where(ok, vals, -np.inf)) if ok[i]]
     peaks = [i for i in order if all(vals[j] <= vals[i] for j in neighbours(i))]
     chosen = (peaks + [i for i in order if i not in peaks])[:count]
@@ -367,7 +371,7 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
     params = pt.params.as_dict()
     return Optimum(prob.objective, value if feasible else math.nan, params, o, o.V, o.X,
                    lighthill_efficiency(d.V, d.power), active, lam, prob.solved, n_starts,
-                   converged, bool(feasible), message, boundary, seconds, x)
+                   converged, bool(feasible), message, boundary, seconds)
 
 
 def _stability_multiplier(prob, pt, x):
