@@ -176,11 +176,43 @@ def hb1_asymmetric(params, guess):
     return x, ok
 
 
+#: a small amplitude, where the first-harmonic symmetric solution is the linear one
+#: (hb1_symmetric's guess is exact there): the start of the branch that roots are checked on
+SMALL_BETA = 1e-3
+
+
+def symmetric_branch(params):
+    """(a1, b1) of the first-harmonic symmetric backward solution (Eq. 12, a0 = 0) on its
+    branch: continued in beta from SMALL_BETA * beta, where it is the linear solution, to
+    params.beta (hb1_symmetric from the asymptotic guess at params itself can land on
+    another solution of Eq. 12).  Returns ((a1, b1), None), or (None, why)."""
+    from .continuation import continuation
+    if params.beta == 0:
+        return None, "at beta = 0 there is no amplitude to follow the branch in"
+    start = params.replace(beta=SMALL_BETA * params.beta)
+    x0, ok = hb1_symmetric(start)
+    if not ok:
+        return None, f"no first-harmonic solution at the small amplitude beta = {start.beta:g}"
+    res = continuation(HarmonicBalanceProblem(params, "beta"), x0, start.beta, params.beta,
+                       step_max=max(0.05, abs(params.beta) / 20), max_points=2000,
+                       bounds=tuple(sorted((start.beta, params.beta))))
+    last = res.points[-1]
+    if last.lam != params.beta:
+        return None, (f"the first-harmonic branch continued in beta from {start.beta:g} did "
+                      f"not reach beta = {params.beta:g} ({res.stop_reason} at "
+                      f"beta = {last.lam:.6g})")
+    return last.u, None
+
+
 def transition_hb(params, vary, near):
     """The first-harmonic pitchfork of the backward orbit (Eq. 13-15) in ``vary`` near ``near``.
 
     Solves (M1, N1) = 0 at a0 = 0, b1 = -2 gamma / beta for (a1, lam) by Newton with the
-    generated Jacobian; returns a Solution (lam, a1, converged).
+    generated Jacobian; returns a Solution (lam, a1, converged).  A root counts only where
+    it lies on the symmetric first-harmonic branch (``symmetric_branch`` at the root:
+    (a1, b1) agree to 1e-6); Eq. 12 has other solutions (at beta 1, gamma 0.06 Newton from
+    omega = 0.01 converges to (M1, N1) = 0 at omega = 0.2157 with a1 = -4.26, off the
+    branch), which are "not_converged".
     """
     params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
     near = validate.param_value("near", vary, near)
@@ -195,11 +227,24 @@ def transition_hb(params, vary, near):
         J = out[2:].reshape(2, 4)
         return out[:2], J[:, [0, 1 + k]]
     x, norm, ok = newton(fun, [a1_guess, near])
-    if ok and validate.in_domain(vary, x[1]):
-        return Solution((float(x[1]), float(x[0])), "converged")
-    return Solution((math.nan, math.nan), "not_converged",
-                    f"Newton on (M1, N1) of Eq. 13-15 from {vary} = {near:g} did not converge "
-                    f"(|r| = {norm:.3g})")
+    if not (ok and validate.in_domain(vary, x[1])):
+        return Solution((math.nan, math.nan), "not_converged",
+                        f"Newton on (M1, N1) of Eq. 13-15 from {vary} = {near:g} did not "
+                        f"converge (|r| = {norm:.3g})")
+    root = params.replace(**{vary: float(x[1])})
+    on, why = symmetric_branch(root)
+    where = f"{vary} = {x[1]:.10g}, a1 = {x[0]:.6g}"
+    if on is None:
+        return Solution((math.nan, math.nan), "not_converged",
+                        f"the root at {where} could not be checked to lie on the symmetric "
+                        f"first-harmonic branch: {why}")
+    b1 = -2 * root.gamma / root.beta
+    if not np.allclose(on, (x[0], b1), rtol=1e-6, atol=1e-6):
+        return Solution((math.nan, math.nan), "not_converged",
+                        f"the root at {where} is not on the symmetric first-harmonic branch, "
+                        f"which has (a1, b1) = ({on[0]:.6g}, {on[1]:.6g}) there, not "
+                        f"({x[0]:.6g}, {b1:.6g})")
+    return Solution((float(x[1]), float(x[0])), "converged")
 
 
 def transition_asymptotic(params, vary, near):

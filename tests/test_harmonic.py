@@ -2,6 +2,7 @@
 (Eq. 15, Eq. 20) there is no root, and that is said, never returned as a number."""
 import math
 
+import numpy as np
 import pytest
 
 from swimcore.harmonic import (Solution, asymptotic_speed, condition, transition_asymptotic,
@@ -69,3 +70,66 @@ def test_eq20_transition_is_never_a_vanishing_tail(near):
     s = transition_asymptotic(p, "beta", near)
     want = brentq(lambda b: condition(p.replace(beta=b))[0], 0.8, 1.5, xtol=1e-14)
     assert s.converged and s.value == pytest.approx(want, rel=1e-10)
+
+
+def _branch_pitchforks(params, lo, hi):
+    """The first-harmonic pitchforks by a second method: the symmetric branch continued in
+    omega from hi (large omega, the asymptotic regime) down to lo, and the sign changes
+    of b1 + 2 gamma / beta along it (Eq. 13: the pitchfork has b1 = -2 gamma / beta)."""
+    from swimcore.continuation import continuation
+    from swimcore.harmonic import HarmonicBalanceProblem, hb1_symmetric
+    start = params.replace(omega=hi)
+    x0, ok = hb1_symmetric(start)
+    assert ok
+    res = continuation(HarmonicBalanceProblem(start, "omega"), x0, hi, lo, step_max=0.5,
+                       max_points=3000, bounds=(lo, hi))
+    from scipy.optimize import brentq
+    from swimcore.harmonic import newton
+    pts = res.points
+    g = [p.u[1] + 2 * params.gamma / params.beta for p in pts]
+    out = []
+    for a, b, ga, gb in zip(pts[:-1], pts[1:], g[:-1], g[1:]):
+        if ga * gb < 0:
+            prob = HarmonicBalanceProblem(start, "omega")
+
+            def f(w, u=a.u, prob=prob):
+                x, _, ok = newton(lambda v: prob.residual(v, w)[:2], u)
+                assert ok
+                return x[1] + 2 * params.gamma / params.beta
+            out.append(brentq(f, a.lam, b.lam, xtol=1e-13))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("params", [Params(1.0, 0.06, 1.0), Params(2.0, 0.3, 1.0)])
+def test_hb_roots_lie_on_the_symmetric_branch(params):
+    """transition_hb from every start: a root on the symmetric first-harmonic branch, or
+    not converged.  From omega 1e-6, 0.01, 0.03 (beta 1, gamma 0.06) it printed a
+    pitchfork at omega = 0.2157 with a1 = -4.26, a solution of (M1, N1) = 0 off the branch."""
+    known = _branch_pitchforks(params, 0.05, 20.0)
+    assert len(known) >= 1
+    off = 0
+    for near in (1e-6, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 12.0):
+        s = transition_hb(params, "omega", near)
+        if s.converged:
+            assert np.min(np.abs(known - s.value)) < 1e-8 * s.value, (near, s.value, known)
+        else:
+            off += "not on the symmetric first-harmonic branch" in s.message
+    assert off >= 1
+
+
+@pytest.mark.parametrize("vary,near", [("omega", 0.01), ("beta", 1.5), ("gamma", 0.03)])
+def test_off_branch_roots_are_not_converged_in_every_parameter(vary, near):
+    p = Params(1.0, 0.06, 0.2157171688352574)
+    s = transition_hb(p, vary, near)
+    assert not s.converged and s.status == "not_converged" and math.isnan(s.value)
+    assert "not on the symmetric first-harmonic branch" in s.message
+
+
+def test_off_branch_root_exits_1_on_the_command_line():
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-m", "swimcore", "transition", "--vary", "omega",
+                        "--beta", "1", "--gamma", "0.06", "--method", "hb", "--near", "1e-6",
+                        "--json"], capture_output=True, text=True)
+    assert r.returncode == 1 and "not on the symmetric first-harmonic branch" in r.stderr
+    assert __import__("json").loads(r.stdout)["value"] is None
