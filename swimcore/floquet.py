@@ -1,4 +1,5 @@
-"""Floquet multipliers in log form (Section 3.1), representable however unstable the orbit.
+"""Floquet multipliers in log form (Section 3.1), representable however unstable (or
+strongly stable) the orbit.
 
 The monodromy of a very unstable orbit overflows (spectral radius e^100 and more at small
 omega) while det M = exp(int tr J dt) underflows (e^-1100 at omega = 0.05).  Both are
@@ -6,9 +7,13 @@ kept as logs: the product of the segment monodromies is normalised as it is form
 M = e^s P with ||P||_F = 1, and log det M is the integral of tr J beside the state
 (Liouville; ``integrate.I_LOGDET``).  For a 2x2 matrix the eigenvalues then follow from
 tr P and det P = exp(log det M - 2 s): the large one from the quadratic formula (no
-cancellation), the small one as det / large, in logs.
+cancellation), the small one as det / large, in logs.  A strongly stable orbit's
+monodromy would underflow within one shooting segment instead: the shooting mesh bounds
+each segment's decay as it bounds its growth (shooting.strain), so the product stays
+representable in this form (log spectral radius -9879 at beta 10, gamma 1, omega 1e-3).
 """
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,7 +35,9 @@ class LogMonodromy:
             a, b, c, d = (m00 * a + m01 * c, m00 * b + m01 * d,
                           m10 * a + m11 * c, m10 * b + m11 * d)
             nrm = math.hypot(a, b, c, d)
-            if not (0.0 < nrm < math.inf):        # not representable: nan throughout
+            # not representable (a monodromy of subnormal entries has lost its digits:
+            # single shooting gave log rho -1487, the subnormal floor, for -2470)
+            if not (sys.float_info.min < nrm < math.inf):
                 return cls(np.full((2, 2), np.nan), math.nan, math.nan)
             a, b, c, d, s = a / nrm, b / nrm, c / nrm, d / nrm, s + math.log(nrm)
         return cls(np.array([[a, b], [c, d]]), s, float(log_det))
@@ -69,7 +76,8 @@ class Multipliers:
 
     @property
     def spectral_radius(self):
-        return float(_exp(self.log_moduli[0]))
+        """inf where it overflows, nan where it underflows (as ``values``)."""
+        return float(_value(self.log_moduli[0]))
 
     def representable(self):
         return bool(np.all(np.isfinite(self.values)))

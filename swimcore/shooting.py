@@ -13,7 +13,8 @@ block (+I symmetric, since dS = -I; -I periodic).  K = 1 is single shooting, the
 path wherever the orbit is mild; where the monodromy grows (an unstable orbit over a long
 period), the nodes are placed so that no segment's monodromy grows by more than
 ``GROWTH_TARGET``, which keeps each segment's error near the integration tolerance
-instead of rtol times the spectral radius.  The linear system is solved in O(K) by
+instead of rtol times the spectral radius; where it decays (a strongly stable orbit over
+a long period), so that none decays by more than ``DECAY_TARGET``, far from underflow.  The linear system is solved in O(K) by
 orthogonal (Householder) elimination of one block column at a time (``solve_cyclic``).
 """
 import math
@@ -25,7 +26,7 @@ import numpy as np
 from generated.model import rhs
 
 from .floquet import LogMonodromy
-from .integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY, N_ERR_MONODROMY,
+from .integrate import (FULL, I_DXDZ, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY, N_ERR_MONODROMY,
                         N_VAR, QUADRATURES, SENSITIVITY, STATUS_MESSAGES, SUCCESS,
                         integrate_level, run)
 
@@ -39,6 +40,10 @@ GROWTH_MAX = 1e3
 MAX_SEGMENTS = 512
 #: the loosest integration tolerance of an early Newton iteration
 LOOSEST_RTOL = 1e-6
+#: decay of a segment's monodromy aimed at where it contracts (a strongly stable orbit):
+#: far from the end of the float range (1e-308), where the monodromy would underflow and
+#: its multipliers be lost; it counts as much as a growth of GROWTH_TARGET (``strain``)
+DECAY_TARGET = 1e-100
 
 
 class IntegrationError(RuntimeError):
@@ -79,6 +84,7 @@ class Segments:
     nfev: int
     mesh: Mesh = SINGLE
     log_dets: np.ndarray = None     # int tr J dt over each segment
+    dx_dz: np.ndarray = None        # (K, 2): d x_k / d z_k ("full" evaluations only)
 
     def growth(self):
         """max_k ||M_k||_F, at least 1 (1 where a norm is nan, as max(1.0, nan))."""
@@ -87,6 +93,23 @@ class Segments:
 
     def log_monodromy(self):
         return LogMonodromy.product(self.jacobians, self.log_det)
+
+    def strain(self):
+        """max_k of ``strain``: by it the mesh is refined (inf where a monodromy
+        underflowed; 0 where one is nan, as ``growth``)."""
+        g = strain(self.jacobians)
+        return 0.0 if np.isnan(g).any() else float(g.max())
+
+
+def strain(jacobians):
+    """The log growth of each segment's monodromy (Frobenius norm), its log decay weighted
+    so that a decay of DECAY_TARGET counts as a growth of GROWTH_TARGET: the measure by
+    which nodes are placed, for unstable and strongly stable orbits alike (inf where a
+    monodromy underflowed to 0, nan where it is nan)."""
+    with np.errstate(divide="ignore"):
+        g = np.log(np.linalg.norm(np.asarray(jacobians, float).reshape(-1, 2, 2),
+                                  axis=(1, 2)))
+    return np.where(g >= 0, g, g * (math.log(GROWTH_TARGET) / math.log(DECAY_TARGET)))
 
 
 def node_times(params, kind, mesh):
@@ -141,6 +164,7 @@ def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_00
     sens = np.empty((K, 2, 3)) if level >= SENSITIVITY else None
     x = ith = iph = 0.0 if level >= QUADRATURES else math.nan
     logdets = np.empty(K)
+    dx_dz = np.empty((K, 2)) if level == FULL else None
     nfev = 0
     for k in range(K):
         try:
@@ -155,9 +179,11 @@ def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_00
             ith += y[I_MEAN]
             iph += y[I_MEAN + 1]
         logdets[k] = y[I_LOGDET]
+        if dx_dz is not None:
+            dx_dz[k] = y[I_DXDZ:I_DXDZ + 2]
         nfev += n
     return Segments(ends, jacs, sens, float(x), float(ith), float(iph), float(logdets.sum()),
-                    nfev, mesh, logdets)
+                    nfev, mesh, logdets, dx_dz)
 
 
 def symmetry(z, center):
@@ -346,6 +372,9 @@ class ShootingResult:
     converged: bool
     message: str
     nfev: int
+    noise_floor: float = math.nan       # at the final nodes (``noise_floor``)
+    #: the integration's rtol, atol and max_steps (for evaluations at the final nodes)
+    integration: dict = None
 
 
 #: the residual aimed at by default, where the noise floor is lower
@@ -587,7 +616,8 @@ def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
                _STALLED: f"Newton stalled at |r| = {norm:.2e} (noise floor of the "
                          f"integration {floor:.1e})"}[int(outcome)]
     return ShootingResult(z, mesh, seg, norm, int(it), outcome == _CONVERGED, message,
-                          int(nfev))
+                          int(nfev), noise_floor(seg, z, rtol, atol),
+                          {"rtol": rtol, "atol": atol, "max_steps": max_steps})
 
 
 def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
@@ -606,6 +636,11 @@ def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol
     nodes = np.array(nodes, dtype=float).reshape(-1, 2)
     c = corner(kind)
     nfev = 0
+    integration = {"rtol": rtol, "atol": atol, "max_steps": max_steps}
+
+    def result(converged, message):
+        return ShootingResult(nodes, mesh, seg, norm, it, converged, message, nfev,
+                              noise_floor(seg, nodes, rtol, atol), integration)
 
     def at(z, acc):
         seg = evaluate(params, z, kind, mesh, acc, atol * acc / rtol, max_steps)
@@ -620,21 +655,19 @@ def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol
         floor = noise_floor(seg, nodes, rtol, atol)
         if norm <= (max(DEFAULT_TOL, floor) if tol is None else tol):
             if acc <= rtol:
-                return ShootingResult(nodes, mesh, seg, norm, it, True, "converged", nfev)
+                return result(True, "converged")
             acc = rtol                                   # confirm at the final tolerance
             seg, r = at(nodes, acc)
             nfev += seg.nfev
             norm = float(np.max(np.abs(r)))
             continue
         if it >= max_iter:
-            return ShootingResult(nodes, mesh, seg, norm, it, False,
-                                  f"no convergence in {max_iter} Newton iterations "
-                                  f"(|r| = {norm:.2e})", nfev)
+            return result(False, f"no convergence in {max_iter} Newton iterations "
+                                 f"(|r| = {norm:.2e})")
         it += 1
         dz, ok = solve_cyclic(seg.jacobians, c, -r)
         if not ok or not np.all(np.isfinite(dz)):
-            return ShootingResult(nodes, mesh, seg, norm, it, False,
-                                  "singular Jacobian in Newton's method", nfev)
+            return result(False, "singular Jacobian in Newton's method")
         dz = dz.reshape(-1, 2)
         acc_now, acc = acc, min(LOOSEST_RTOL, max(rtol, 1e-3 * norm))
         lam = 1.0
@@ -658,9 +691,8 @@ def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol
                 nfev += seg.nfev
                 norm = float(np.max(np.abs(r)))
                 continue
-            return ShootingResult(nodes, mesh, seg, norm, it, False,
-                                  f"Newton stalled at |r| = {norm:.2e} (noise floor of "
-                                  f"the integration {floor:.1e})", nfev)
+            return result(False, f"Newton stalled at |r| = {norm:.2e} (noise floor of "
+                                 f"the integration {floor:.1e})")
         nodes, seg, r, norm = z_try, seg_try, r_try, n_try
 
 
@@ -691,16 +723,17 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
     nodes, from the trajectory pieces through ``nodes`` on ``mesh``.
 
     The interval is cut into ``probe`` equal pieces (each integrated from the nearest
-    earlier node), the growth log ||M|| of each is measured, and consecutive pieces are
-    merged while their summed growth stays below log GROWTH_TARGET.  A piece that grows
-    by more than GROWTH_MAX makes the probe finer.
+    earlier node), the growth log ||M|| of each is measured (``strain``: decay counts
+    too, weighted), and consecutive pieces are merged while their summed growth stays
+    below log GROWTH_TARGET.  A piece that grows by more than GROWTH_MAX (or decays by
+    the weighted equivalent) makes the probe finer.
     """
     while True:
         fine = Mesh.uniform(probe)
         fine_nodes = sample_nodes(params, nodes, kind, mesh, fine, rtol, atol, max_steps)
         seg = evaluate(params, fine_nodes, kind, fine, rtol, atol, max_steps,
                        need="monodromy")
-        g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
+        g = strain(seg.jacobians)
         if g.max() <= math.log(GROWTH_MAX) or probe >= MAX_SEGMENTS:
             break
         probe *= 4
@@ -718,6 +751,7 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
 
 
 #: continuation re-places the shooting nodes when a segment grows by more than this
+#: (``strain``: or decays by the weighted equivalent)
 REFINE_GROWTH = 5 * GROWTH_TARGET
 
 
@@ -726,8 +760,9 @@ def remesh(params, nodes, kind, seg, rtol=1e-11, atol=1e-13, max_steps=200_000):
     segment grows by more than REFINE_GROWTH or half as many segments would do (one
     segment: single shooting again); None where the mesh should stay."""
     mesh = seg.mesh
-    g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, axis=(1, 2))))
-    needed = max(1, math.ceil(g.sum() / math.log(GROWTH_TARGET)))
+    g = strain(seg.jacobians)
+    total = g.sum() / math.log(GROWTH_TARGET)
+    needed = max(1, math.ceil(total)) if math.isfinite(total) else MAX_SEGMENTS
     refine = g.max() > math.log(REFINE_GROWTH)
     if not refine and not (mesh.K > 1 and 2 * needed <= mesh.K):
         return None
@@ -744,7 +779,8 @@ def solve(params, nodes, kind, center, mesh=None, auto=True, tol=None, max_iter=
           rtol=1e-11, atol=1e-13, max_steps=200_000, max_remesh=4):
     """Shooting from ``nodes`` on ``mesh`` (by default uniform, K = len(nodes): one node
     is single shooting).  With ``auto`` the mesh follows the growth of the monodromy:
-    where Newton fails, or converges with a segment that grows by more than GROWTH_MAX,
+    where Newton fails, or converges with a segment that grows by more than GROWTH_MAX
+    (or decays by the weighted equivalent, ``strain``: its monodromy near underflow),
     the nodes are re-placed (``mesh_for_growth``) and Newton runs again.
     Raises IntegrationError only when no mesh allows an evaluation."""
     integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol,
@@ -763,7 +799,7 @@ def solve(params, nodes, kind, center, mesh=None, auto=True, tol=None, max_iter=
         return res
     nfev = 0 if res is None else res.nfev
     for _ in range(max_remesh):
-        if res is not None and res.converged and res.segments.growth() <= GROWTH_MAX:
+        if res is not None and res.converged and res.segments.strain() <= math.log(GROWTH_MAX):
             break
         if res is not None and (res.converged or res.mesh.K > 1):
             base_nodes, base_mesh = res.nodes, res.mesh
