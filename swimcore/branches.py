@@ -26,7 +26,7 @@ from . import validate
 from .continuation import ContinuationResult, continuation, test_names
 from .floquet import multipliers
 from . import shooting
-from .orbits import CENTERS, find_orbit, orbit_from_shooting
+from .orbits import CENTERS, find_orbit, finite_or_none, inaccurate, orbit_from_shooting
 from .params import PARAM_INDEX, Params
 
 
@@ -79,9 +79,12 @@ class ShootingProblem:
         return np.array([lm.scaled_det_shift(1.0), lm.scaled_det_shift(-1.0),
                          math.expm1(lm.log_det)])
 
-    def orbit(self, u, lam, seg, residual=0.0):
-        res = shooting.ShootingResult(np.asarray(u, float).reshape(-1, 2), seg.mesh, seg,
-                                      residual, 0, True, "converged", seg.nfev)
+    def orbit(self, u, lam, seg):
+        nodes = np.asarray(u, float).reshape(-1, 2)
+        r = shooting.residual(seg, nodes, self.kind, self.center)
+        res = shooting.ShootingResult(nodes, seg.mesh, seg, float(np.max(np.abs(r))), 0,
+                                      True, "converged", seg.nfev,
+                                      self.noise_floor(nodes, seg), dict(self.integ))
         return orbit_from_shooting(self.at(lam), self.branch, self.kind, res)
 
 
@@ -107,9 +110,21 @@ class Branch:
     #: multipliers overflow; and the number of shooting segments at each point
     log_multipliers: np.ndarray = None
     segments: np.ndarray = None
+    #: "stable", "unstable" or "marginal" at each point (``stable`` is True only where
+    #: stable), and the error estimates of X, V and the log multipliers (orbits.Orbit)
+    stability: np.ndarray = None
+    X_error: np.ndarray = None
+    log_multipliers_error: np.ndarray = None
 
     def __post_init__(self):
         n = len(self.values)
+        if self.stability is None:
+            self.stability = np.where(np.asarray(self.stable, bool), "stable", "unstable")
+        self.stability = np.asarray(self.stability, dtype=str).reshape(n)
+        for name in ("X_error", "log_multipliers_error"):
+            v = getattr(self, name)
+            setattr(self, name, np.full(n, np.nan) if v is None
+                    else np.asarray(v, dtype=float).reshape(n))
         if self.log_multipliers is None:
             with np.errstate(divide="ignore"):
                 self.log_multipliers = np.log(np.abs(np.asarray(self.multipliers)))
@@ -126,6 +141,21 @@ class Branch:
     def log_spectral_radius(self):
         return self.log_multipliers[:, 0]
 
+    @property
+    def period(self):
+        """T = 2 pi / omega at each point."""
+        omega = self.values if self.vary == "omega" else np.full(len(self), self.fixed["omega"])
+        return 2 * math.pi / np.asarray(omega, float)
+
+    @property
+    def V_error(self):
+        return self.X_error / self.period
+
+    def inaccurate(self, i):
+        """The values at point i whose error estimate exceeds orbits.ACCURACY of them."""
+        return inaccurate(self.X[i], self.X_error[i], self.log_multipliers[i],
+                          self.log_multipliers_error[i])
+
     @classmethod
     def from_orbits(cls, vary, fixed, label, kind, orbits, special_points, stop_reason):
         arr = lambda f, dt=float: np.array([f(o) for o in orbits], dtype=dt)  # noqa: E731
@@ -137,7 +167,8 @@ class Branch:
                    arr(lambda o: o.spectral_radius), arr(lambda o: o.stable, bool),
                    arr(lambda o: o.V), arr(lambda o: o.X), list(special_points), stop_reason,
                    np.array([o.log_multipliers for o in orbits], dtype=float).reshape(-1, 2),
-                   arr(lambda o: o.segments, int))
+                   arr(lambda o: o.segments, int), arr(lambda o: o.stability, str),
+                   arr(lambda o: o.X_error), arr(lambda o: o.log_multipliers_error))
 
     def __len__(self):
         return len(self.values)
@@ -159,7 +190,13 @@ class Branch:
                            "log_spectral_radius": float(self.log_multipliers[i, 0]),
                            "log_multipliers": self.log_multipliers[i].tolist(),
                            "segments": int(self.segments[i]),
-                           "stable": bool(self.stable[i])})
+                           "stability": str(self.stability[i]),
+                           "stable": (None if self.stability[i] == "marginal"
+                                      else bool(self.stable[i])),
+                           "V_error": finite_or_none(self.V_error[i]),
+                           "X_error": finite_or_none(self.X_error[i]),
+                           "log_multipliers_error": finite_or_none(self.log_multipliers_error[i]),
+                           "inaccurate": self.inaccurate(i)})
         return {"vary": self.vary, "fixed": self.fixed, "label": self.label, "kind": self.kind,
                 "stop_reason": self.stop_reason, "points": points,
                 "special_points": [dict(sp) for sp in self.special_points]}
@@ -174,6 +211,8 @@ class Branch:
                      phi_mean=self.phi_mean, multipliers=self.multipliers,
                      spectral_radius=self.spectral_radius, stable=self.stable, V=self.V,
                      X=self.X, log_multipliers=self.log_multipliers, segments=self.segments,
+                     stability=self.stability, X_error=self.X_error,
+                     log_multipliers_error=self.log_multipliers_error,
                      meta=json.dumps({k: v for k, v in self.to_dict().items()
                                                 if k != "points"}))
         else:
@@ -196,17 +235,23 @@ class Branch:
                 mult = np.array([[np.nan if m is None else complex(*m) for m in
                                   (p["multipliers"] or [None, None])]
                                  for p in pts], dtype=complex).reshape(-1, 2)
-                rho = np.array([np.inf if p["spectral_radius"] is None else p["spectral_radius"]
-                                for p in pts], dtype=float)
+                # null: overflow (inf) or, with a negative log, underflow (nan)
+                rho = np.array([p["spectral_radius"] if p["spectral_radius"] is not None
+                                else np.inf if p.get("log_spectral_radius", 1.0) > 0
+                                else np.nan for p in pts], dtype=float)
                 logs = (np.array([p["log_multipliers"] for p in pts], dtype=float)
                         if all("log_multipliers" in p for p in pts) else None)
                 segs = (np.array([p["segments"] for p in pts], dtype=int)
                         if all("segments" in p for p in pts) else None)
+                new = all("stability" in p for p in pts)      # files before these fields
                 b = cls(d["vary"], dict(d["fixed"]), d["label"], d["kind"], get(d["vary"]),
                         np.array([p["z0"] for p in pts], dtype=float).reshape(-1, 2),
                         get("theta_mean"), get("phi_mean"), mult, rho,
-                        np.array([p["stable"] for p in pts], dtype=bool), get("V"), get("X"),
-                        list(d["special_points"]), str(d["stop_reason"]), logs, segs)
+                        np.array([bool(p["stable"]) for p in pts], dtype=bool), get("V"),
+                        get("X"), list(d["special_points"]), str(d["stop_reason"]), logs, segs,
+                        [p["stability"] for p in pts] if new else None,
+                        get("X_error") if new else None,
+                        get("log_multipliers_error") if new else None)
             else:
                 with np.load(path, allow_pickle=False) as f:
                     meta = json.loads(str(f["meta"]))
@@ -215,8 +260,9 @@ class Branch:
                             f["phi_mean"], f["multipliers"].reshape(-1, 2),
                             f["spectral_radius"], f["stable"], f["V"], f["X"],
                             list(meta["special_points"]), str(meta["stop_reason"]),
-                            f["log_multipliers"] if "log_multipliers" in f else None,
-                            f["segments"] if "segments" in f else None)
+                            *(f[k] if k in f else None for k in (
+                                "log_multipliers", "segments", "stability", "X_error",
+                                "log_multipliers_error")))
         except FileNotFoundError:
             raise ValueError(f"{path}: no such branch file") from None
         except (OSError, EOFError, UnicodeDecodeError, ValueError, KeyError, IndexError,
@@ -320,7 +366,23 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
 
 
 def _make_branch(problem, result, label):
-    orbits = [problem.orbit(p.u, p.lam, p.info) for p in result.points]
+    """The Branch of a continuation result.  It ends before the first point that is not a
+    converged orbit (e.g. multipliers not representable), with that as its stop reason:
+    nothing of a non-orbit is reported, or counted, as a point of the branch."""
+    orbits = []
+    for p in result.points:
+        o = problem.orbit(p.u, p.lam, p.info)
+        if not o.converged:
+            if not orbits:
+                raise RuntimeError(f"no starting orbit: {o.message}")
+            result = ContinuationResult(result.points[:len(orbits)],
+                                        [c for c in result.crossings
+                                         if c.index < len(orbits)],
+                                        f"ended at {problem.vary} = {p.lam:.10g}, where the "
+                                        f"continued point is not a converged orbit "
+                                        f"({o.message})", result.steps_rejected)
+            break
+        orbits.append(o)
     special = _special_points(problem, result)
     for sp in special:
         if sp["type"] == "pitchfork":
@@ -484,7 +546,7 @@ def _asymmetric_branch(problem, result, label, w_star):
     cut = next((i for i, p in enumerate(pts[1:], 1) if p.tests[k] <= ASYMMETRY_FLOOR), None)
     if cut is None:
         b = _make_branch(problem, result, label)
-        b.stable[0] = False          # the pitchfork it is born at: a multiplier 1
+        b.stable[0], b.stability[0] = False, "marginal"  # born at a pitchfork: multiplier 1
         return b
     pts = pts[:cut]
     crossings = [c for c in result.crossings if c.name != "asymmetry" and c.index < cut]
@@ -498,9 +560,9 @@ def _asymmetric_branch(problem, result, label, w_star):
     b = _make_branch(problem, ContinuationResult(pts, crossings, reason,
                                                  result.steps_rejected), label)
     # the end points are pitchforks: a multiplier is 1 there (neutral, not stable)
-    b.stable[0] = False
-    if end is not None:
-        b.stable[-1] = False
+    b.stable[0], b.stability[0] = False, "marginal"
+    if end is not None and len(b) == len(pts):
+        b.stable[-1], b.stability[-1] = False, "marginal"
         b.special_points.append({"type": "pitchfork", "value": end.lam, "index": len(pts) - 1,
                                  "z0": end.u[:2].tolist(), "vary": problem.vary,
                                  "rejoins": True})

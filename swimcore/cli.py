@@ -3,8 +3,10 @@ import argparse
 import json
 import sys
 
+import numpy as np
+
 from . import validate
-from .orbits import find_orbit
+from .orbits import ACCURACY, find_orbit
 from .params import PARAM_NAMES as PARAMS
 from .params import Params
 
@@ -41,7 +43,11 @@ def _format_multipliers(o):
     if not o.converged:
         return "  Floquet multipliers: none (not converged)"
     logs = ", ".join(f"{v:.10g}" for v in o.log_multipliers)
-    verdict = "stable" if o.stable else "unstable"
+    if "log_multipliers" in o.inaccurate:
+        logs += f" (INACCURATE: error estimate {o.log_multipliers_error:.1e})"
+    verdict = o.stability + (f" (|rho - 1| within the stability margin "
+                             f"{o.stability_margin:.1e}: not decided)"
+                             if o.stability == "marginal" else "")
     if all(abs(v) < 50 for v in o.log_multipliers):
         mult = ", ".join(f"{m.real:.6g}{m.imag:+.3g}j" for m in o.multipliers)
         return (f"  Floquet multipliers: {mult}; spectral radius {o.spectral_radius:.8g} -> "
@@ -51,13 +57,18 @@ def _format_multipliers(o):
 
 
 def _format_orbit(o):
+    detail = "" if o.message == "converged" else f"{o.message}, "
+    speed = f"V = {o.V:.10g}, X = {o.X:.10g}"
+    if "V" in o.inaccurate:
+        speed = (f"V = {o.V:.3g} +- {o.V_error:.1g}, X = {o.X:.3g} +- {o.X_error:.1g} "
+                 f"(INACCURATE: error estimate above {100 * ACCURACY:g} % of the value)")
     lines = [
         f"{o.branch} orbit at beta={o.params.beta:g}, gamma={o.params.gamma:g}, "
         f"omega={o.params.omega:g}: {'converged' if o.converged else 'NOT CONVERGED'} "
-        f"({o.message}, {o.iterations} iterations, residual {o.residual:.2e})",
+        f"({detail}{o.iterations} iterations, residual {o.residual:.2e})",
         f"  z0 = (theta, phi) = ({o.z0[0]:.10f}, {o.z0[1]:.10f})",
         f"  mean (theta, phi) = ({o.theta_mean:.8f}, {o.phi_mean:.8f})",
-        f"  V = {o.V:.10g}, X = {o.X:.10g}, period T = {o.period:.8g}",
+        f"  {speed}, period T = {o.period:.8g}",
         _format_multipliers(o),
         f"  shooting segments: {o.segments}",
     ]
@@ -102,9 +113,13 @@ def cmd_continue(args):
         print(json.dumps(d))
         return 0
     for br in branches:
-        stable = br.stable
+        marginal = int(np.sum(br.stability == "marginal"))
+        inaccurate = sum("V" in br.inaccurate(i) for i in range(len(br)))
         print(f"{br.label} branch in {br.vary} from {br.values[0]:.8g} to {br.values[-1]:.8g}: "
-              f"{len(br)} points ({br.stop_reason}); stable at {int(stable.sum())} of them")
+              f"{len(br)} points ({br.stop_reason}); stable at {int(br.stable.sum())} of them"
+              + (f", marginal at {marginal}" if marginal else "")
+              + (f"; V INACCURATE (error estimate above {100 * ACCURACY:g} %) at "
+                 f"{inaccurate}" if inaccurate else ""))
         for sp in br.special_points:
             extra = f", {sp['criticality']}" if "criticality" in sp else ""
             print(f"  {sp['type']} at {br.vary} = {sp['value']:.10f}{extra}")

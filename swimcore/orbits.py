@@ -25,6 +25,13 @@ CENTERS = {"forward": 0.0, "backward": math.pi}
 #: integration's noise floor: beyond it the integration (rtol) is too loose for the orbit
 #: to mean anything (an explicit tol is held to as given)
 MAX_RESIDUAL = 1e-6
+#: stability is decided only where |rho - 1| exceeds this, or the multipliers' error
+#: estimate where that is larger; closer the orbit is "marginal" (the claims' convention
+#: 'stability_margin', claims.py; docs/design.md, 'Accuracy')
+STABILITY_MARGIN = 1e-6
+#: a value whose error estimate exceeds this fraction of it is flagged as inaccurate
+#: (``Orbit.inaccurate``; docs/design.md, 'Accuracy')
+ACCURACY = 0.01
 TWO_PI = 2 * math.pi
 
 
@@ -93,10 +100,16 @@ class Orbit:
     """A periodic orbit (fixed point of the stroboscopic map) and its stability.
 
     ``log_multipliers`` are the natural logs of the multipliers' moduli (largest first)
-    and ``log_spectral_radius`` the first of them: finite however unstable the orbit
-    (floquet.py).  ``multipliers``/``spectral_radius``/``monodromy`` hold inf or nan
-    where the values are not representable as floats; ``segments`` is the number of
+    and ``log_spectral_radius`` the first of them: finite however unstable or stable the
+    orbit (floquet.py).  ``multipliers``/``spectral_radius``/``monodromy`` hold inf or
+    nan where the values are not representable as floats; ``segments`` is the number of
     shooting segments used (1: single shooting).
+
+    ``stability`` is "stable", "unstable" or "marginal" (|rho - 1| within
+    ``stability_margin``: not decided), None when not converged; ``stable`` is True,
+    False or None (marginal).  ``X_error``/``V_error`` and ``log_multipliers_error``
+    are error estimates (docs/design.md, 'Accuracy'); ``inaccurate`` names the values
+    whose estimate exceeds ACCURACY of them.
     """
     params: Params
     branch: str
@@ -120,6 +133,31 @@ class Orbit:
     segments: int = 1
     #: the shooting solution (nodes, mesh, segments) behind the orbit, when there is one
     shooting: object = field(default=None, repr=False, compare=False)
+    stability: str = None
+    stability_margin: float = STABILITY_MARGIN
+    log_multipliers_error: float = math.nan
+    #: X's error estimate, computed on first use (``X_error``)
+    _x_error: float = field(default=None, repr=False, compare=False)
+
+    @property
+    def X_error(self):
+        """First-order error estimate of X (docs/design.md, 'Accuracy'); nan when not
+        converged.  Computed on first use: it may integrate the derivatives of x at the
+        shooting nodes once."""
+        if self._x_error is None:
+            self._x_error = (_quadrature_error(self.params, self.branch, self.method,
+                                               self.shooting)
+                             if self.converged and self.shooting is not None else math.nan)
+        return self._x_error
+
+    @property
+    def V_error(self):
+        return self.X_error / self.period
+
+    @property
+    def inaccurate(self):
+        return inaccurate(self.X, self.X_error, self.log_multipliers,
+                          self.log_multipliers_error) if self.converged else []
 
     def to_dict(self):
         """The JSON form (docs/design.md): multipliers and spectral radius are null where
@@ -132,17 +170,35 @@ class Orbit:
         return {"beta": self.params.beta, "gamma": self.params.gamma, "omega": self.params.omega,
                 "branch": self.branch, "method": self.method,
                 "z0": [float(v) for v in self.z0], "period": self.period,
-                "theta_mean": _finite(self.theta_mean), "phi_mean": _finite(self.phi_mean),
-                "V": _finite(self.V), "X": _finite(self.X),
+                "theta_mean": finite_or_none(self.theta_mean), "phi_mean": finite_or_none(self.phi_mean),
+                "V": finite_or_none(self.V), "X": finite_or_none(self.X),
                 "multipliers": mult, "spectral_radius": rho,
-                "log_spectral_radius": _finite(self.log_spectral_radius) if ok else None,
+                "log_spectral_radius": finite_or_none(self.log_spectral_radius) if ok else None,
                 "log_multipliers": ([float(v) for v in self.log_multipliers] if ok else None),
-                "stable": bool(self.stable), "segments": int(self.segments),
-                "residual": _finite(self.residual), "iterations": self.iterations,
+                "stability": self.stability if ok else None,
+                "stable": None if self.stable is None else bool(self.stable),
+                "stability_margin": self.stability_margin if ok else None,
+                "V_error": finite_or_none(self.V_error) if ok else None,
+                "X_error": finite_or_none(self.X_error) if ok else None,
+                "log_multipliers_error": finite_or_none(self.log_multipliers_error) if ok else None,
+                "inaccurate": self.inaccurate, "accuracy": ACCURACY,
+                "segments": int(self.segments),
+                "residual": finite_or_none(self.residual), "iterations": self.iterations,
                 "converged": ok, "message": self.message}
 
 
-def _finite(v):
+def inaccurate(X, X_error, log_multipliers, log_multipliers_error):
+    """The values of a converged orbit whose error estimate exceeds ACCURACY of them (or
+    is not known): "V" and "X" (one relative error), "log_multipliers" (the smaller
+    modulus of the two)."""
+    out = [] if X_error <= ACCURACY * abs(X) else ["V", "X"]
+    if not log_multipliers_error <= ACCURACY * float(np.min(np.abs(log_multipliers))):
+        out.append("log_multipliers")
+    return out
+
+
+def finite_or_none(v):
+    """float(v), or None where it is not finite (JSON null)."""
     v = float(v)
     return v if math.isfinite(v) else None
 
@@ -242,8 +298,56 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL):
         X, th_mean, ph_mean = math.nan, math.nan, math.nan
     z = res.nodes[0]
     z0 = np.array([wrap_angle(z[0], th_mean if converged else CENTERS[branch]), z[1]])
+    stability, margin, log_error = None, STABILITY_MARGIN, math.nan
+    if converged:
+        log_error = _floquet_error(res, method, CENTERS[branch])
+        margin = max(STABILITY_MARGIN, log_error)
+        distance = math.expm1(mult.log_spectral_radius)       # rho - 1, however small
+        stability = ("marginal" if abs(distance) <= margin else
+                     "stable" if distance < 0 else "unstable")
+    stable = {"stable": True, "marginal": None}.get(stability, False)
     return Orbit(params, branch, z0, params.period, mult.values, mult.spectral_radius,
-                 bool(converged and mult.log_spectral_radius < 0), float(th_mean),
-                 float(ph_mean), X / params.period, X, float(res.residual), res.iterations,
-                 converged, message, lm.matrix(), method,
-                 mult.log_spectral_radius, mult.log_moduli.copy(), res.mesh.K, res)
+                 stable, float(th_mean), float(ph_mean), X / params.period, X,
+                 float(res.residual), res.iterations, converged, message, lm.matrix(), method,
+                 mult.log_spectral_radius, mult.log_moduli.copy(), res.mesh.K, res,
+                 stability, margin, log_error)
+
+
+def _solve_linearised(seg, nodes, method, center, transpose=False, rhs=None):
+    """J^-1 r (or J^-T rhs) for the shooting conditions r at ``nodes`` and their dense
+    Jacobian J (2K x 2K); inf where J is singular (a fold: the orbit is not determined).
+    J^-1 r is the nodes' offset from the exact orbit, to first order."""
+    r = shooting.residual(seg, nodes, method, center)
+    J = shooting.dense_jacobian(seg, method)
+    try:
+        return np.linalg.solve(J.T, rhs) if transpose else np.linalg.solve(J, r), r
+    except np.linalg.LinAlgError:
+        return np.full(r.shape, math.inf), r
+
+
+def _floquet_error(res, method, center):
+    """Error estimate of the log multipliers: the relative error of the product of K
+    segment monodromies, each about the noise floor (the integration's error of a
+    segment, scaled by its growth), plus the nodes' offset (multipliers move by about as
+    much as the orbit does)."""
+    delta, _ = _solve_linearised(res.segments, res.nodes, method, center)
+    return float(res.mesh.K * res.noise_floor + np.max(np.abs(delta)))
+
+
+def _quadrature_error(params, branch, method, res):
+    """Error estimate of X from the nodes' error (docs/design.md, 'Accuracy').
+
+    X = f sum_k x_k(z_k) (f = 2 for symmetric shooting, X = 2 x(T/2); 1 periodic) moves
+    with the nodes to first order: X - X* = w . r with w = J^-T f dx/dz (J the shooting
+    Jacobian, r the residual), and r is known only to the noise floor e of the
+    integration, so |X - X*| <= |w . r| + e ||w||_1.  Where the orbit is small and the
+    period short, this is no longer small against X (e.g. V ~ 1e-9 at omega = 1e6).
+    """
+    seg = res.segments
+    if seg.dx_dz is None:        # Newton integrates no derivatives of x: one evaluation
+        seg = shooting.evaluate(params, res.nodes, method, res.mesh,
+                                **(res.integration or {}))
+    fac = 2.0 if method == "symmetric" else 1.0
+    w, r = _solve_linearised(seg, res.nodes, method, CENTERS[branch], True,
+                             fac * seg.dx_dz.ravel())
+    return float(abs(w @ r) + res.noise_floor * np.sum(np.abs(w)))

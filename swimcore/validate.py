@@ -228,7 +228,7 @@ def branch_found(orbit):
         return orbit
     import dataclasses
     return dataclasses.replace(
-        orbit, converged=False, stable=False,
+        orbit, converged=False, stable=False, stability=None,
         message=f"found an orbit on the {side} side (theta mean {orbit.theta_mean:.6g}), "
                 f"not a {orbit.branch} orbit")
 

@@ -302,3 +302,48 @@ def test_criticality_on_the_upper_boundary_agrees_with_the_branches_side():
     assert abs(nf["criticality_coefficient"]) > nf["criticality_coefficient_error"]
     side = switch_branches(sym, pf, to=(3.0, 9.0), step=0.01)[2]
     assert nf["normal_form_criticality"] == side == "subcritical"
+
+
+def _growth_only(jacobians):
+    """The mesh measure before issue 18: growth alone (a decaying monodromy never refines
+    the mesh, so a strongly stable orbit's underflows)."""
+    with np.errstate(divide="ignore"):
+        n = np.linalg.norm(np.asarray(jacobians, float).reshape(-1, 2, 2), axis=(1, 2))
+        return np.maximum(np.log(n), 0.0)
+
+
+def test_a_point_that_is_no_orbit_ends_the_branch(monkeypatch):
+    """Where the continued points stop being converged orbits (here: multipliers not
+    representable, the monodromy underflowing with the mesh blind to decay), the branch
+    ends there and says why: it had 6 points of NaN V, theta_mean and multipliers
+    counted among its points."""
+    from swimcore import shooting
+    monkeypatch.setattr(shooting, "strain", _growth_only)
+    p = Params(10.0, 1.0, 0.012)
+    b = continue_branch(p, "omega", 0.004, "forward", max_points=30,
+                        start=find_orbit(p, "forward").z0)
+    assert "not a converged orbit" in b.stop_reason and "not representable" in b.stop_reason
+    assert b.values.min() > 0.004
+    for a in (b.V, b.X, b.theta_mean, b.log_multipliers):
+        assert np.all(np.isfinite(a))
+    assert all(sp["index"] < len(b) for sp in b.special_points)
+    # every point is the orbit find_orbit finds there (a second solve, its own mesh)
+    monkeypatch.undo()
+    o = find_orbit(Params(10.0, 1.0, float(b.values[-1])), "forward")
+    assert o.log_spectral_radius == pytest.approx(b.log_spectral_radius[-1], rel=1e-8)
+
+
+def test_a_start_that_is_no_orbit_is_an_error(monkeypatch):
+    from swimcore import orbits
+    monkeypatch.setattr(orbits, "MAX_RESIDUAL", 0.0)        # no residual is small enough
+    with pytest.raises(RuntimeError, match="no starting orbit"):
+        continue_branch(Params(1.0, 0.06, 2.0), "omega", 3.0, "backward", max_points=5)
+
+
+def test_the_strongly_stable_forward_branch_is_continued_to_small_omega():
+    """The same branch without the patch: converged and stable at every point, with
+    finite log multipliers below the float range (they were NaN)."""
+    b = continue_branch(Params(10.0, 1.0, 0.012), "omega", 0.004, "forward", max_points=30)
+    assert b.stop_reason == "end of the parameter range reached" and b.values[-1] == 0.004
+    assert b.stable.all() and np.all(np.isfinite(b.log_multipliers))
+    assert b.log_spectral_radius[-1] < -2000
