@@ -118,12 +118,20 @@ class Basins:
                 "mean_periods": float(self.periods.mean())}
 
 
-def stable_orbits(params):
-    """The stable symmetric forward and backward orbits of params, by name."""
+def stable_orbits(params, strict=False):
+    """The stable symmetric forward and backward orbits of params, by name.  ``strict``:
+    an orbit that is not converged, or whose stability is marginal, raises RuntimeError
+    (whether it is an attractor is not known); otherwise it is left out."""
     params = validate.params(params)
     out = {}
     for branch in ("forward", "backward"):
         o = find_orbit(params, branch)
+        if strict and o.stability in (None, "marginal"):
+            why = f"not converged: {o.message}" if not o.converged else (
+                f"its stability is marginal, |rho - 1| within {o.stability_margin:.1e}")
+            at = ", ".join(f"{k} = {v:g}" for k, v in params.as_dict().items())
+            raise RuntimeError(f"whether the {branch} orbit at {at} is an attractor is not "
+                               f"known ({why}), so its basin cannot be computed")
         if o.converged and o.stable:
             out[branch] = o
     return out
@@ -203,7 +211,9 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
            progress=True, linear_capture=True):
     """Basins of the stable forward and backward orbits on a grid x grid of (theta0, phi0).
     ``linear_capture``: capture inside each orbit's linear capture region too (module
-    docstring); False: only within ``capture`` of it."""
+    docstring); False: only within ``capture`` of it.  Raises RuntimeError where either
+    symmetric orbit cannot be computed or its stability is marginal (never an answer
+    without an attractor that may be there)."""
     params = validate.params(params)
     grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
     theta_range = validate.interval("theta_range", theta_range)
@@ -216,7 +226,7 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     if not isinstance(linear_capture, (bool, np.bool_)):
         raise ValueError(f"linear_capture must be True or False, got "
                          f"{validate.show(linear_capture)}")
-    orbits = stable_orbits(params)
+    orbits = stable_orbits(params, strict=True)
     names = list(orbits)
     att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
     shapes, radii2 = np.zeros((len(names), 2, 2)), np.zeros(len(names))

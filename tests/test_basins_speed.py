@@ -55,3 +55,25 @@ def test_reproduction_check_finds_missing_files_and_changed_verdicts(tmp_path):
     problems = check(tmp_path, expected)
     assert any("claim b" in p for p in problems)
     assert sum("missing" in p for p in problems) == 2 * len(FIGURES) + 1
+
+
+@pytest.mark.parametrize("params,why", [
+    (Params(10.0, 1.0, 1e-3), "not converged"),          # the backward orbit is not found
+    (Params(1.0, 0.06, 12.4251439845), "marginal"),      # the backward orbit at its pitchfork
+])
+def test_basins_without_a_known_attractor_fail(params, why):
+    """An attractor that cannot be computed is a failure, never an empty answer: at
+    beta 10, gamma 1, omega 1e-3 basins returned no attractors and 'other: 100 %'."""
+    with pytest.raises(RuntimeError, match=why):
+        basins(params, grid=4, progress=False)
+
+
+def test_basins_command_exits_1_without_its_attractors():
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-m", "swimcore", "basins", "--beta", "1", "--gamma",
+                        "0.06", "--omega", "12.4251439840", "--grid", "8", "--json"],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and r.stdout == "" and len(r.stderr.splitlines()) == 1
+    assert "is an attractor is not known" in r.stderr and "marginal" in r.stderr
+
