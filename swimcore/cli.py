@@ -3,8 +3,6 @@ import argparse
 import json
 import sys
 
-import numpy as np
-
 from . import validate
 from .orbits import ACCURACY, find_orbit
 from .params import PARAM_NAMES as PARAMS
@@ -113,7 +111,7 @@ def cmd_continue(args):
         print(json.dumps(d))
         return 0
     for br in branches:
-        marginal = int(np.sum(br.stability == "marginal"))
+        marginal = int((br.stability == "marginal").sum())
         inaccurate = sum("V" in br.inaccurate(i) for i in range(len(br)))
         print(f"{br.label} branch in {br.vary} from {br.values[0]:.8g} to {br.values[-1]:.8g}: "
               f"{len(br)} points ({br.stop_reason}); stable at {int(br.stable.sum())} of them"
