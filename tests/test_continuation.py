@@ -112,7 +112,7 @@ def test_n_harmonic_balance_of_eq4_converges_to_shooting():
 
 def test_n_harmonic_balance_has_its_own_continuation():
     """The 9-harmonic balance of Eq. 4 continued in beta from 0.9 to 1.2 ends on the shooting orbit."""
-    from swimcore.bifurcations.continuation import continuation
+    from swimcore.numerics.continuation import continuation
     from swimcore.approximations.hbnum import HarmonicSolution, NHarmonicProblem
     p = Params(0.9, 0.1, 2.0)
     start = harmonic_balance_orbit(p, 9)
@@ -218,7 +218,7 @@ class _ToyFold:
 def test_continuation_turns_around_a_fold():
     """The driver follows u^2 + lam = 1 from (u, lam) = (-1, 0) through its fold at lam = 1
     and back down, instead of stopping there; the fold is located."""
-    from swimcore.bifurcations.continuation import continuation
+    from swimcore.numerics.continuation import continuation
     res = continuation(_ToyFold(), [-1.0], 0.0, 2.0, step=0.1, step_max=0.1, bounds=(-0.5, 2.0))
     lam = np.array([p.lam for p in res.points])
     u = np.array([p.u[0] for p in res.points])

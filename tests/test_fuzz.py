@@ -24,7 +24,7 @@ from swimcore.approximations import harmonic
 from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
 from swimcore.bifurcations.branches import Branch, continue_branch
 from swimcore.cli import main
-from swimcore.bifurcations.continuation import continuation
+from swimcore.numerics.continuation import continuation
 from swimcore.dynamics.orbits import IntegrationError
 from swimcore.common.validate import branch_side
 

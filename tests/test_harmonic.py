@@ -77,7 +77,7 @@ def _branch_pitchforks(params, lo, hi):
     """The first-harmonic pitchforks by a second method: the symmetric branch continued in
     omega from hi (large omega, the asymptotic regime) down to lo, and the sign changes
     of b1 + 2 gamma / beta along it (Eq. 13: the pitchfork has b1 = -2 gamma / beta)."""
-    from swimcore.bifurcations.continuation import continuation
+    from swimcore.numerics.continuation import continuation
     from swimcore.approximations.harmonic import HarmonicBalanceProblem, hb1_symmetric
     start = params.replace(omega=hi)
     x0, ok = hb1_symmetric(start)

@@ -19,7 +19,7 @@ from swimcore.common import validate
 from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
 from swimcore.bifurcations.branches import (Branch, continue_branch, switch_branches,
                                             transition_numeric)
-from swimcore.bifurcations.continuation import continuation
+from swimcore.numerics.continuation import continuation
 
 from .limits import time_limit
 

@@ -186,7 +186,7 @@ def symmetric_branch(params):
     branch: continued in beta from SMALL_BETA * beta, where it is the linear solution, to
     params.beta (hb1_symmetric from the asymptotic guess at params itself can land on
     another solution of Eq. 12).  Returns ((a1, b1), None), or (None, why)."""
-    from ..bifurcations.continuation import continuation
+    from ..numerics.continuation import continuation
     if params.beta == 0:
         return None, "at beta = 0 there is no amplitude to follow the branch in"
     start = params.replace(beta=SMALL_BETA * params.beta)

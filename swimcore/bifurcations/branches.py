@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..common import validate
-from .continuation import ContinuationResult, continuation, test_names
+from ..numerics.continuation import ContinuationResult, continuation, test_names
 from ..dynamics.floquet import multipliers
 from ..dynamics import shooting
 from ..dynamics.orbits import CENTERS, find_orbit, finite_or_none, inaccurate, orbit_from_shooting
@@ -482,7 +482,7 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     where the symmetric orbit is stable; the cubic normal-form coefficient of the
     pitchfork (normal_form.py) is added to ``special_point``.
     """
-    from .continuation import _correct
+    from ..numerics.continuation import _correct
     from .normal_form import pitchfork_coefficient
     if not isinstance(special_point, dict) or special_point.get("type") != "pitchfork":
         raise ValueError("special_point must be a pitchfork of the branch")
@@ -533,7 +533,7 @@ def _asymmetric_branch(problem, result, label, w_star):
     on the mirror branch beyond) are dropped, and the pitchfork of the symmetric orbit
     where the branch rejoins it, solved on the extended system (orbit +
     det(M_half - I) = 0), ends the branch."""
-    from .continuation import RawPoint
+    from ..numerics.continuation import RawPoint
     k = test_names(problem).index("asymmetry")
     mesh, problem.mesh = problem.mesh, result.points[0].info.mesh
     _, _, _, seg = problem.residual(w_star[:-1], w_star[-1])
@@ -573,7 +573,7 @@ def _rejoining_pitchfork(problem, lam_asym, lam_sym):
     """The pitchfork of the symmetric orbit between the last asymmetric point (at
     lam_asym) and the first one on the symmetric orbit, as a point of the full-period
     problem (u on its mesh), or None."""
-    from .continuation import RawPoint
+    from ..numerics.continuation import RawPoint
     from .curves import CurveProblem
     over = next(n for n in PARAM_INDEX if n != problem.vary)
     for guess in (lam_asym, 0.5 * (lam_asym + lam_sym), lam_sym):

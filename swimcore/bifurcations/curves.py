@@ -21,7 +21,7 @@ import numpy as np
 from ..dynamics import shooting
 from ..common import validate
 from .branches import transition_numeric
-from .continuation import continuation
+from ..numerics.continuation import continuation
 from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
 from ..dynamics.orbits import CENTERS

@@ -25,6 +25,7 @@ import numpy as np
 
 from generated.model import rhs
 
+from ..numerics.continuation import StepFailed
 from .floquet import LogMonodromy
 from .integrate import (FULL, I_DXDZ, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY, N_ERR_MONODROMY,
                         N_VAR, QUADRATURES, SENSITIVITY, STATUS_MESSAGES, SUCCESS,
@@ -46,8 +47,9 @@ LOOSEST_RTOL = 1e-6
 DECAY_TARGET = 1e-100
 
 
-class IntegrationError(RuntimeError):
-    """The integrator stopped before the end of the interval."""
+class IntegrationError(StepFailed):
+    """The integrator stopped before the end of the interval (a continuation step fails
+    with it)."""
 
 
 @dataclass(frozen=True)

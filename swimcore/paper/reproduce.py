@@ -28,7 +28,7 @@ from .claims.report import report as _report
 from .evidence import evidence
 from ..bifurcations.branches import continue_branch, switch_branches
 from ..bifurcations.curves import transition_curve
-from ..bifurcations.continuation import continuation
+from ..numerics.continuation import continuation
 from ..approximations.harmonic import (HarmonicBalanceProblem, asymptotic_speed, hb1_asymmetric,
                                        hb1_symmetric, transition_asymptotic, transition_hb)
 from ..dynamics.orbits import find_orbit

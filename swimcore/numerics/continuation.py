@@ -20,7 +20,11 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..common import validate
-from ..dynamics.orbits import IntegrationError
+
+
+class StepFailed(RuntimeError):
+    """An evaluation of the problem failed at this point (an integration that stopped, say):
+    the driver shrinks its step and tries again."""
 
 
 @dataclass
@@ -65,7 +69,7 @@ def _correct(problem, w_pred, normal, tol, max_iter):
     for it in range(max_iter + 1):
         try:
             r, Ju, Jl, info = problem.residual(w[:n], w[n])
-        except (IntegrationError, ValueError):          # ValueError: parameter out of domain
+        except (StepFailed, ValueError):          # ValueError: parameter out of domain
             return None
         if it > 0 and np.linalg.norm(r) < _tolerance(problem, w[:n], info, tol):
             return w, (r, Ju, Jl, info), it
@@ -101,7 +105,7 @@ def _fixed_lambda(problem, u, lam, tol, max_iter=20):
             if np.linalg.norm(r) < _tolerance(problem, u, info, tol):
                 return u, (r, Ju, Jl, info)
             u = u + np.linalg.solve(Ju, -r)
-        except (IntegrationError, ValueError, np.linalg.LinAlgError):
+        except (StepFailed, ValueError, np.linalg.LinAlgError):
             return None
     return None
 
