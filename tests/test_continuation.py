@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from swimcore import Params, find_orbit, flow_map
-from swimcore.bifurcations.branches import (Branch, continue_branch, switch_branches,
-                                            transition_numeric)
+from swimcore.bifurcations.asymmetric import switch_branches
+from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
 from swimcore.bifurcations.curves import transition_curve
 from swimcore.approximations.harmonic import (hb1_asymmetric, hb1_symmetric, transition_asymptotic,
                                               transition_hb)

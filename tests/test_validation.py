@@ -17,8 +17,8 @@ from swimcore.approximations import harmonic
 from swimcore.paper import reproduce
 from swimcore.common import validate
 from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
-from swimcore.bifurcations.branches import (Branch, continue_branch, switch_branches,
-                                            transition_numeric)
+from swimcore.bifurcations.asymmetric import switch_branches
+from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
 from swimcore.numerics.continuation import continuation
 
 from .limits import time_limit

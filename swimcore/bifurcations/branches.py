@@ -14,6 +14,8 @@ Problems for the driver in continuation.py:
 A complex pair through the unit circle (Neimark-Sacker) is watched by det M - 1.  The
 test functions are det(M - sigma I) / (1 + ||M||) from the log form of M (floquet.py),
 finite however unstable the orbit.
+
+The asymmetric branches born at its pitchforks are asymmetric.py's.
 """
 import json
 import math
@@ -23,11 +25,11 @@ from pathlib import Path
 import numpy as np
 
 from ..common import validate
-from ..numerics.continuation import ContinuationResult, continuation, test_names
-from ..dynamics.floquet import multipliers
 from ..dynamics import shooting
+from ..dynamics.floquet import multipliers
 from ..dynamics.orbits import CENTERS, find_orbit, finite_or_none, inaccurate, orbit_from_shooting
-from ..model.params import PARAM_INDEX, Params
+from ..model.params import PARAM_INDEX
+from ..numerics.continuation import continuation, ContinuationResult
 
 
 def _check_vary(vary):
@@ -401,209 +403,6 @@ def _stable_side(a, b, vary):
     if lo.stable and not hi.stable:
         return "below"
     return "neither"
-
-
-class AsymmetricProblem(ShootingProblem):
-    """Full-period shooting for an asymmetric orbit (theta_mean = c +- a0) that watches
-    its asymmetry a0 = theta_mean - c: the branch ends where a0 reaches zero, at the
-    pitchfork where it rejoins the symmetric orbit (and not on that orbit, or on its own
-    mirror image beyond)."""
-
-    def __init__(self, params, vary, branch, side, rtol, atol, mesh):
-        super().__init__(params, vary, "periodic", branch, rtol, atol, mesh)
-        self.side = side
-        self.test_names = self.test_names + ("asymmetry",)
-
-    def asymmetry(self, lam, seg):
-        th, _ = _means(seg, self.at(lam))
-        return self.side * math.remainder(th - self.center, 2 * math.pi)
-
-    def test_functions(self, u, lam, seg):
-        return np.append(super().test_functions(u, lam, seg), self.asymmetry(lam, seg))
-
-    def stop(self, u, lam, seg):
-        a = self.asymmetry(lam, seg)
-        if a <= ASYMMETRY_FLOOR:
-            return f"rejoined the symmetric orbit (asymmetry {a:.1e})"
-        return None
-
-
-#: an asymmetry |theta_mean - c| below this is the symmetric orbit
-ASYMMETRY_FLOOR = 1e-7
-
-
-def _check_pitchfork(params, sp, branch, rtol, atol, tol=1e-6):
-    """ValueError unless the symmetric orbit at ``sp`` has M_half with a multiplier +1."""
-    try:
-        nodes = np.asarray(sp["nodes"], float).reshape(-1, 2)
-        mesh = shooting.Mesh(tuple(sp["mesh"]))
-        seg = shooting.evaluate(params, nodes, "symmetric", mesh, rtol, atol)
-        r = shooting.residual(seg, nodes, "symmetric", CENTERS[branch])
-        vals = np.linalg.eigvals(seg.log_monodromy().matrix())
-    except (KeyError, TypeError, ValueError, shooting.IntegrationError) as exc:
-        raise ValueError(f"special_point is not a pitchfork of this branch ({exc})") from None
-    if np.abs(r).max() > 1e-6 or np.min(np.abs(vals - 1.0)) > tol:
-        raise ValueError("special_point is not a pitchfork of this branch (no symmetric orbit "
-                         "with a half-period multiplier +1 there)")
-
-
-def _full_period_nodes(params, sp, branch, rtol, atol):
-    """The symmetric orbit at a pitchfork on a full-period mesh (its half-period nodes z_k
-    and S z_k half a period later), with the direction in which the asymmetric orbits
-    branch off: the Floquet vector of M_half for +1 carried to every node."""
-    center = CENTERS[branch]
-    nodes = np.asarray(sp["nodes"], float).reshape(-1, 2)
-    half = shooting.Mesh(tuple(sp["mesh"]))
-    seg = shooting.evaluate(params, nodes, "symmetric", half, rtol, atol)
-    vals, vecs = np.linalg.eig(seg.log_monodromy().P)
-    v = np.real(vecs[:, np.argmax(np.real(vals))])
-    dirs = [v]
-    for M in seg.jacobians[:-1]:
-        dirs.append(M @ dirs[-1])
-    dirs = np.array(dirs) / np.linalg.norm(v)
-    full = shooting.Mesh(tuple(0.5 * f for f in half.fractions[:-1])
-                         + tuple(0.5 + 0.5 * f for f in half.fractions))
-    sym = np.array([shooting.symmetry(z, center) for z in nodes])
-    return full, np.vstack([nodes, sym]), np.vstack([dirs, dirs])
-
-
-def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_points=300,
-                    rtol=1e-11, atol=1e-13):
-    """The two asymmetric branches (theta_mean = c +- a0) born at a pitchfork of ``branch``.
-
-    The asymmetric orbits are fixed points of the full-period map near z* + eps v, with v
-    the eigenvector of M_half for the eigenvalue +1 (antisymmetric under S); each is
-    corrected on the hyperplane through z* + eps v normal to v, then continued away from
-    the pitchfork to the end of the parameter range on its side (``to``: a pair (lo, hi),
-    by default the branch's own range), or to the pitchfork where it rejoins the symmetric
-    orbit, whichever comes first (``stop_reason`` says which, and the rejoining
-    pitchfork is the branch's last special point).  Returns (branch_plus, branch_minus,
-    criticality): the pitchfork is subcritical when the asymmetric orbits lie on the side
-    where the symmetric orbit is stable; the cubic normal-form coefficient of the
-    pitchfork (normal_form.py) is added to ``special_point``.
-    """
-    from ..numerics.continuation import _correct
-    from .normal_form import pitchfork_coefficient
-    if not isinstance(special_point, dict) or special_point.get("type") != "pitchfork":
-        raise ValueError("special_point must be a pitchfork of the branch")
-    eps, step = validate.positive("eps", eps), validate.positive("step", step)
-    max_points = validate.max_points(max_points)
-    to = None if to is None else validate.interval("to", to)
-    rtol, atol = validate.tolerances(rtol, atol)
-    if not isinstance(branch, Branch) or branch.kind != "symmetric":
-        raise ValueError("branch must be a symmetric Branch from continue_branch")
-    vary = branch.vary
-    lam_star = special_point["value"]
-    params = Params(**{**branch.fixed, vary: lam_star})
-    lo, hi = to if to is not None else (float(branch.values.min()), float(branch.values.max()))
-    if not lo < lam_star < hi:
-        raise ValueError(f"to = ({validate.show(lo)}, {validate.show(hi)}) must contain the "
-                         f"pitchfork at {vary} = {validate.show(lam_star)}")
-    _check_pitchfork(params, special_point, branch.label, rtol, atol)
-    mesh, nodes, dirs = _full_period_nodes(params, special_point, branch.label, rtol, atol)
-    w_star = np.append(nodes.ravel(), lam_star)
-    d = np.append(dirs.ravel(), 0.0)
-    out = []
-    for sign, label in ((1, "asymmetric+"), (-1, "asymmetric-")):
-        problem = AsymmetricProblem(params, vary, branch.label, 1.0, rtol, atol, mesh)
-        res = _correct(problem, w_star + sign * eps * d, d, 1e-10, 12)
-        if res is None:
-            raise RuntimeError("branch switching failed: no asymmetric orbit near the pitchfork")
-        w, (_, _, _, seg), _ = res
-        problem.side = math.copysign(1.0, problem.asymmetry(w[-1], seg))
-        end = hi if w[-1] > lam_star else lo
-        # steps of at most 0.5: an asymmetric branch bends sharply where it rejoins, and
-        # a longer step could land on the symmetric orbit or on the mirror branch
-        result = continuation(problem, w[:-1], w[-1], end, step=step, max_points=max_points,
-                              tol=1e-10, seed=w - w_star, bounds=(lo, hi),
-                              step_max=min(0.5, max(0.05, abs(hi - lo) / 20)))
-        out.append(_asymmetric_branch(problem, result, label, w_star))
-    side = "above" if out[0].values[1] > lam_star else "below"     # [0] is the pitchfork
-    stable_side = special_point.get("stable_side", "neither")
-    criticality = "subcritical" if side == stable_side else (
-        "supercritical" if stable_side != "neither" else "undetermined")
-    special_point["criticality"] = criticality
-    special_point.update(pitchfork_coefficient(params, special_point, branch.label))
-    return out[0], out[1], criticality
-
-
-def _asymmetric_branch(problem, result, label, w_star):
-    """The branch from the pitchfork it is born at (``w_star``, on the full-period mesh)
-    to where its asymmetry vanishes.  Points at or past that (on the symmetric orbit, or
-    on the mirror branch beyond) are dropped, and the pitchfork of the symmetric orbit
-    where the branch rejoins it, solved on the extended system (orbit +
-    det(M_half - I) = 0), ends the branch."""
-    from ..numerics.continuation import RawPoint
-    k = test_names(problem).index("asymmetry")
-    mesh, problem.mesh = problem.mesh, result.points[0].info.mesh
-    _, _, _, seg = problem.residual(w_star[:-1], w_star[-1])
-    problem.mesh = mesh
-    born = RawPoint(w_star[:-1], float(w_star[-1]), seg,
-                    problem.test_functions(w_star[:-1], w_star[-1], seg), np.zeros(w_star.size))
-    result.points = [born] + result.points
-    result.crossings = [c.__class__(c.name, c.index + 1, c.point) for c in result.crossings]
-    pts = result.points
-    cut = next((i for i, p in enumerate(pts[1:], 1) if p.tests[k] <= ASYMMETRY_FLOOR), None)
-    if cut is None:
-        b = _make_branch(problem, result, label)
-        b.stable[0], b.stability[0] = False, "marginal"  # born at a pitchfork: multiplier 1
-        return b
-    pts = pts[:cut]
-    crossings = [c for c in result.crossings if c.name != "asymmetry" and c.index < cut]
-    end = _rejoining_pitchfork(problem, pts[-1].lam, result.points[cut].lam)
-    if end is None:
-        reason = (f"reached the symmetric orbit between {problem.vary} = {pts[-1].lam:.10g} "
-                  f"and {result.points[cut].lam:.10g} (the pitchfork there was not solved)")
-    else:
-        pts = pts + [end]
-        reason = f"rejoined the symmetric orbit at the pitchfork {problem.vary} = {end.lam:.10g}"
-    b = _make_branch(problem, ContinuationResult(pts, crossings, reason,
-                                                 result.steps_rejected), label)
-    # the end points are pitchforks: a multiplier is 1 there (neutral, not stable)
-    b.stable[0], b.stability[0] = False, "marginal"
-    if end is not None and len(b) == len(pts):
-        b.stable[-1], b.stability[-1] = False, "marginal"
-        b.special_points.append({"type": "pitchfork", "value": end.lam, "index": len(pts) - 1,
-                                 "z0": end.u[:2].tolist(), "vary": problem.vary,
-                                 "rejoins": True})
-    return b
-
-
-def _rejoining_pitchfork(problem, lam_asym, lam_sym):
-    """The pitchfork of the symmetric orbit between the last asymmetric point (at
-    lam_asym) and the first one on the symmetric orbit, as a point of the full-period
-    problem (u on its mesh), or None."""
-    from ..numerics.continuation import RawPoint
-    from .curves import CurveProblem
-    over = next(n for n in PARAM_INDEX if n != problem.vary)
-    for guess in (lam_asym, 0.5 * (lam_asym + lam_sym), lam_sym):
-        p = problem.at(guess)
-        o = find_orbit(p, problem.branch, **problem.integ)
-        if not o.converged:
-            continue
-        sol = o.shooting
-        cp = CurveProblem(p, problem.vary, over, problem.branch, "pitchfork",
-                          mesh=sol.mesh, criticality=False, **problem.integ)
-        got = cp.solve_point(np.append(sol.nodes.ravel(), guess), getattr(p, over))
-        if got is None:
-            continue
-        u, seg_half = got
-        lam = float(u[-1])
-        # the branch meets the symmetric orbit at the extreme of a parabola in lam, so
-        # the pitchfork need not lie between the two points: near them is enough
-        if abs(lam - lam_asym) > max(2 * abs(lam_sym - lam_asym), 0.05 * abs(lam_asym)):
-            continue
-        sp = {"nodes": u[:-1].tolist(), "mesh": list(seg_half.mesh.fractions)}
-        mesh, nodes, _ = _full_period_nodes(problem.at(lam), sp, problem.branch,
-                                            **problem.integ)
-        problem.mesh = mesh
-        try:
-            r, Ju, Jl, seg = problem.residual(nodes.ravel(), lam)
-        except shooting.IntegrationError:
-            return None
-        return RawPoint(nodes.ravel(), lam, seg, problem.test_functions(nodes.ravel(), lam, seg),
-                        np.zeros(nodes.size + 1))
-    return None
 
 
 def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0.02,

@@ -82,7 +82,8 @@ def cmd_orbit(args):
 
 
 def cmd_continue(args):
-    from ..bifurcations.branches import continue_branch, switch_branches
+    from ..bifurcations.asymmetric import switch_branches
+    from ..bifurcations.branches import continue_branch
     validate.param_value("--from", args.vary, getattr(args, "from"))
     validate.param_value("--to", args.vary, args.to)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None

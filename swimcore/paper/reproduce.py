@@ -26,7 +26,8 @@ from .claims import VERDICTS, claims
 from .claims.rules import record_choice as _choice
 from .claims.report import report as _report
 from .evidence import evidence
-from ..bifurcations.branches import continue_branch, switch_branches
+from ..bifurcations.asymmetric import switch_branches
+from ..bifurcations.branches import continue_branch
 from ..bifurcations.curves import transition_curve
 from ..numerics.continuation import continuation
 from ..approximations.harmonic import (HarmonicBalanceProblem, asymptotic_speed, hb1_asymmetric,
