@@ -11,6 +11,7 @@ from generated import harmonic_balance as gen_hb
 
 from ..common import validate
 from ..model.params import PARAM_INDEX, PARAM_NAMES
+from ..model.params import as_params
 
 
 class Solution(tuple):
@@ -214,7 +215,7 @@ def transition_hb(params, vary, near):
     omega = 0.01 converges to (M1, N1) = 0 at omega = 0.2157 with a1 = -4.26, off the
     branch), which are "not_converged".
     """
-    params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
+    params, vary = as_params(params), validate.choice("vary", vary, PARAM_NAMES)
     near = validate.param_value("near", vary, near)
     k = PARAM_INDEX[vary]
     base = params.replace(**{vary: near})
@@ -253,7 +254,7 @@ def transition_asymptotic(params, vary, near):
     Returns a Solution ``(value, converged)``; where Eq. 20 is not defined (its radicand
     S < 0, e.g. beta 1, gamma 1, omega 5) the status is "no_root_in_domain" and the value nan.
     """
-    params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
+    params, vary = as_params(params), validate.choice("vary", vary, PARAM_NAMES)
     near = validate.param_value("near", vary, near)
     k = PARAM_INDEX[vary]
 
@@ -275,7 +276,7 @@ def transition_eq15(params, vary, near, h=1e-7):
     Returns a Solution ``(value, converged)``, "no_root_in_domain" where the radicand of
     Eq. 14 is negative.  ``transition_hb`` solves the same condition without the square root.
     """
-    params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
+    params, vary = as_params(params), validate.choice("vary", vary, PARAM_NAMES)
     near = validate.param_value("near", vary, near)
 
     def at(x):
@@ -293,7 +294,7 @@ def asymptotic_speed(params, branch="backward", form="eq27"):
     """V of the symmetric orbit in the asymptotic approximation (Eq. 21, 24): ``form``
     "eq27" is Eq. 27 as printed (the mean of Eq. 26 to O(eps^4)); "full" the whole mean of
     Eq. 26, with the gamma terms that Eq. 27 drops as O(eps^5) (docs/derivation.md)."""
-    params = validate.params(params)
+    params = as_params(params)
     validate.choice("branch", branch, ("forward", "backward"))
     validate.choice("form", form, ("eq27", "full"))
     f = (gen_asym.asymptotic_speed_backward if branch == "backward"

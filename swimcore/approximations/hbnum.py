@@ -21,6 +21,7 @@ from .harmonic import newton
 from ..dynamics.orbits import CENTERS, find_orbit
 from ..model.params import Params
 from ..dynamics.simulate import simulate
+from ..model.params import as_params
 
 
 @numba.njit(cache=True)
@@ -156,7 +157,7 @@ def harmonic_balance_orbit(params, n_harmonics, branch="backward", model="eq4", 
     Without a guess, Newton starts from the Fourier coefficients of the shooting orbit;
     the solution is that of the balance equations, whatever the guess.
     """
-    params = validate.params(params)
+    params = as_params(params)
     n_harmonics = validate.integer("n_harmonics", n_harmonics, 1, 200)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("model", model, ("eq4", "eq8"))

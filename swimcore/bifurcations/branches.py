@@ -30,6 +30,7 @@ from ..dynamics.floquet import multipliers
 from ..dynamics.orbits import CENTERS, find_orbit, finite_or_none, inaccurate, orbit_from_shooting
 from ..model.params import PARAM_INDEX
 from ..numerics.continuation import continuation, ContinuationResult
+from ..model.params import as_params
 
 
 def _check_vary(vary):
@@ -337,7 +338,7 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     The branch starts from ``find_orbit`` (or from ``start`` = z0); steps are in the
     arclength of (theta0, phi0, lam) and adapt between ``step_min`` and ``step_max``.
     """
-    params = validate.params(params)
+    params = as_params(params)
     _check_vary(vary)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("kind", kind, ("symmetric", "periodic"))
@@ -413,7 +414,7 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     located (Brent's method on the test functions) and classified; the change closest
     to ``near`` is returned as a dict (vary, value, method, type, z0), or None.
     """
-    params = validate.params(params)
+    params = as_params(params)
     _check_vary(vary)
     near = validate.param_value("near", vary, near)
     window = validate.positive("window", window, 0.99)

@@ -26,6 +26,7 @@ from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
 from ..dynamics.orbits import CENTERS
 from ..model.params import PARAM_INDEX, PARAM_NAMES
+from ..model.params import as_params
 
 SIGMA = {"pitchfork": 1.0, "fold": -1.0}
 #: forward-difference step for the derivatives of psi (about sqrt of the map's accuracy)
@@ -210,7 +211,7 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     failures end the curve with a reason, they do not raise; a start that cannot be found
     raises RuntimeError.
     """
-    params = validate.params(params)
+    params = as_params(params)
     for name, v in (("vary", vary), ("over", over)):
         validate.choice(name, v, PARAM_NAMES)
     if vary == over:

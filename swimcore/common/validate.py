@@ -147,24 +147,6 @@ def interval(name, value):
     return lo, hi
 
 
-def params(value, name="params"):
-    """Params from a Params, a mapping (beta=, gamma=, omega=) or a (beta, gamma, omega)."""
-    from ..model.params import Params
-    if isinstance(value, Params):
-        return value
-    if isinstance(value, dict):
-        extra = set(value) - {"beta", "gamma", "omega"}
-        missing = {"beta", "gamma", "omega"} - set(value)
-        if extra or missing:
-            raise ValueError(f"{name} must have the keys beta, gamma, omega, got "
-                             f"{sorted(map(str, value))}")
-        return Params(**value)
-    if isinstance(value, (tuple, list, np.ndarray)) and len(value) == 3:
-        return Params(*value)
-    raise ValueError(f"{name} must be Params, a dict or a (beta, gamma, omega) tuple, "
-                     f"got {show(value)}")
-
-
 def param_value(name, vary, value):
     """``value`` as a value of parameter ``vary`` (finite; omega > 0)."""
     v = number(name, value)

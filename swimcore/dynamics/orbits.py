@@ -20,6 +20,7 @@ from .floquet import multipliers
 from .integrate import I_DXDP, I_DXDZ, I_MEAN, I_PHI, I_S, I_X, SUCCESS, run
 from ..model.params import Params
 from .shooting import IntegrationError
+from ..model.params import as_params
 
 CENTERS = {"forward": 0.0, "backward": math.pi}
 #: the largest residual the default tolerance accepts as converged, whatever the
@@ -58,7 +59,7 @@ class MapResult:
 
 def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000):
     """The flow from t = 0 to t1 with its variational equations; raises IntegrationError."""
-    params, z0 = validate.params(params), validate.point("z0", z0)
+    params, z0 = as_params(params), validate.point("z0", z0)
     t1 = validate.positive("t1", t1)
     rtol, atol = validate.tolerances(rtol, atol)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
@@ -91,7 +92,7 @@ def period_map(params, z0, fraction=1.0, **tol):
 
 def stroboscopic_map(params, z0, **tol):
     """F(z0) = z(T), the monodromy dF/dz and dF/d(beta, gamma, omega)."""
-    params = validate.params(params)
+    params = as_params(params)
     m, sens = period_map(params, z0, 1.0, **tol)
     return m.z, m.jacobian, sens
 
@@ -219,7 +220,7 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=Non
     growth of a segment), and a ``tol`` given explicitly is held to as it is.
     Non-convergence is reported in ``converged``/``message``, never returned as an answer.
     """
-    params = validate.params(params)
+    params = as_params(params)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("method", method, ("symmetric", "periodic"))
     guess = None if guess is None else validate.point("guess", guess)

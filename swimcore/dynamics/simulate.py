@@ -5,6 +5,7 @@ import numpy as np
 
 from ..common import validate
 from .integrate import SUCCESS, run
+from ..model.params import as_params
 
 
 #: at most this many periods, and this many samples in all (a 21-column float64 array)
@@ -31,7 +32,7 @@ def simulate(params, z0, periods, samples_per_period=200, rtol=1e-10, atol=1e-12
     A failed integration is reported in ``success``/``message``; samples after the
     failure are NaN.
     """
-    params = validate.params(params)
+    params = as_params(params)
     z0 = validate.point("z0", z0)
     periods = validate.positive("periods", periods, MAX_PERIODS)
     samples_per_period = validate.integer("samples_per_period", samples_per_period, 1,

@@ -23,6 +23,7 @@ from ..common import validate
 from ..dynamics.integrate import N_VAR, REDUCED, SUCCESS, integrate_level
 from ..dynamics.orbits import find_orbit
 from ..model.params import Params
+from ..model.params import as_params
 
 NOT_CONVERGED, OTHER = -1, -2
 #: the largest period budget per trajectory
@@ -122,7 +123,7 @@ def stable_orbits(params, strict=False):
     """The stable symmetric forward and backward orbits of params, by name.  ``strict``:
     an orbit that is not converged, or whose stability is marginal, raises RuntimeError
     (whether it is an attractor is not known); otherwise it is left out."""
-    params = validate.params(params)
+    params = as_params(params)
     out = {}
     for branch in ("forward", "backward"):
         o = find_orbit(params, branch)
@@ -214,7 +215,7 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     docstring); False: only within ``capture`` of it.  Raises RuntimeError where either
     symmetric orbit cannot be computed or its stability is marginal (never an answer
     without an attractor that may be there)."""
-    params = validate.params(params)
+    params = as_params(params)
     grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
     theta_range = validate.interval("theta_range", theta_range)
     phi_range = validate.interval("phi_range", phi_range)

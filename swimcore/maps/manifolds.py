@@ -25,6 +25,7 @@ from generated.model import rhs
 
 from ..common import validate
 from ..dynamics.orbits import find_orbit, wrap_angle
+from ..model.params import as_params
 
 #: points of W^s per side at most (bisections included); the side's ``stop`` says when
 #: it was reached
@@ -42,7 +43,7 @@ def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, m
     method "periodic") finds from ``seeds`` and from a ``guesses`` = (n_theta, n_phi) grid
     of starts in the window, each once (theta modulo 2 pi): converged Orbits, stable
     first.  (Newton's basins of the saddles are small: a coarse grid can miss them.)"""
-    params = validate.params(params)
+    params = as_params(params)
     theta_range = validate.interval("theta_range", theta_range)
     phi_range = validate.interval("phi_range", phi_range)
     try:
@@ -79,7 +80,7 @@ def is_saddle(orbit):
 def inverse_map(params, z, rtol=1e-10, atol=1e-12, phi_bound=2 * math.pi):
     """F^-1(z): the state at t = 0 of the solution through z at t = T (solve_ivp backwards);
     None where |phi| passed ``phi_bound`` on the way or the integration failed."""
-    params = validate.params(params)
+    params = as_params(params)
     z = validate.point("z", z)
     rtol, atol = validate.tolerances(rtol, atol)
     phi_bound = validate.positive("phi_bound", phi_bound)
@@ -102,7 +103,7 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
     """The two sides of the stable manifold of the saddle ``orbit`` (module docstring):
     a list of (points, stop), points an (N, 2) array of (theta, phi) from the saddle
     outwards (theta continuous, not wrapped), stop why the side ended."""
-    params = validate.params(params)
+    params = as_params(params)
     spacing = validate.positive("spacing", spacing, maximum=2 * math.pi, minimum=MIN_SPACING)
     phi_range = validate.interval("phi_range", phi_range)
     phi_bound = validate.positive("phi_bound", phi_bound)

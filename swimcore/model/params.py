@@ -2,6 +2,8 @@
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..common import validate
 
 #: the dimensionless parameters, in the order of every (beta, gamma, omega) tuple
@@ -41,6 +43,23 @@ class Params:
 
     def as_tuple(self):
         return (self.beta, self.gamma, self.omega)
+
+
+def as_params(value, name="params"):
+    """Params from a Params, a mapping (beta=, gamma=, omega=) or a (beta, gamma, omega)."""
+    if isinstance(value, Params):
+        return value
+    if isinstance(value, dict):
+        extra = set(value) - {"beta", "gamma", "omega"}
+        missing = {"beta", "gamma", "omega"} - set(value)
+        if extra or missing:
+            raise ValueError(f"{name} must have the keys beta, gamma, omega, got "
+                             f"{sorted(map(str, value))}")
+        return Params(**value)
+    if isinstance(value, (tuple, list, np.ndarray)) and len(value) == 3:
+        return Params(*value)
+    raise ValueError(f"{name} must be Params, a dict or a (beta, gamma, omega) tuple, "
+                     f"got {validate.show(value)}")
 
 
 @dataclass(frozen=True)
