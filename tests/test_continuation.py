@@ -318,8 +318,9 @@ def test_a_point_that_is_no_orbit_ends_the_branch(monkeypatch):
     representable, the monodromy underflowing with the mesh blind to decay), the branch
     ends there and says why: it had 6 points of NaN V, theta_mean and multipliers
     counted among its points."""
-    from swimcore.dynamics import shooting
-    monkeypatch.setattr(shooting, "strain", _growth_only)
+    from swimcore.dynamics.shooting import mesh, segments
+    for module in (mesh, segments):          # the mesh's growth, wherever it is measured
+        monkeypatch.setattr(module, "strain", _growth_only)
     p = Params(10.0, 1.0, 0.012)
     b = continue_branch(p, "omega", 0.004, "forward", max_points=30,
                         start=find_orbit(p, "forward").z0)

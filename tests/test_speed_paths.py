@@ -8,6 +8,7 @@ import pytest
 
 from swimcore import Params, find_orbit
 from swimcore.dynamics import shooting
+from swimcore.dynamics.shooting import newton as shooting_newton
 from swimcore.dynamics.integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY,
                                          QUADRATURES, SENSITIVITY, run)
 from swimcore.dynamics.orbits import CENTERS
@@ -137,7 +138,7 @@ def test_one_specialisation_per_kernel():
     for level in (False, True, MONODROMY, QUADRATURES, SENSITIVITY):
         run(p, np.array([0.3, 0.1]), 1.0, variational=level)
     B.basins(p, 4, progress=False)
-    for f in (integrate.integrate_level, integrate.derivative, shooting._flow_nodes,
-              shooting._newton_kernel, shooting.solve_cyclic, B._follow_regions,
+    for f in (integrate.integrate_level, integrate.derivative, shooting_newton._flow_nodes,
+              shooting_newton._newton_kernel, shooting.solve_cyclic, B._follow_regions,
               B._decreases):
         assert len(f.signatures) <= 1, (f.__name__, f.signatures)   # 0: from the cache

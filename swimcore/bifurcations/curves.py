@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..dynamics import shooting
+from ..dynamics.floquet import LogMonodromy
 from ..common import validate
 from .branches import transition_numeric
 from ..numerics.continuation import continuation
@@ -59,7 +60,7 @@ class CurveProblem:
         return self.params.replace(**{self.vary: float(v), self.over: float(lam)})
 
     def _psi(self, jacobians, log_det):
-        return shooting.LogMonodromy.product(jacobians, log_det).scaled_det_shift(self.sigma)
+        return LogMonodromy.product(jacobians, log_det).scaled_det_shift(self.sigma)
 
     def residual(self, u, lam):
         nodes, v = np.asarray(u[:-1], float).reshape(-1, 2), float(u[-1])
