@@ -2,6 +2,7 @@
 window, with the marks of Fig. 3 (the zoom window of (a), its whole window where that does
 not hold the panel, the cut of (b)) on the library's regime map."""
 from ..maps.atlas_plot import regime_map
+from .claims.rules import record_choice as _choice
 from .windows import PAPER_GAMMAS, fig3_windows, fig3a_marks
 
 
@@ -45,3 +46,16 @@ def paper_regime_maps(out_dir, grid=(100, 100), workers=None, progress=False):
             "backward_converged_fraction": ds.attrs["backward_converged_fraction"],
             "curves": {str(g): [[w.tolist(), b.tolist()] for w, b in c]
                        for g, c in curves.items()}}
+
+
+def atlas_maps(out, cfg, data):
+    """The reproduction's step: the stability atlas and its regime map (PAPER_GAMMAS)."""
+    summary = paper_regime_maps(out, grid=cfg["atlas_grid"])
+    data["atlas"] = {k: v for k, v in summary.items() if k != "curves"}
+    _choice(data, "atlas: Fig. 3 marks",
+            "at gamma = 0.1 the box of Fig. 3(a)'s zoom window (beta 0.85 to 1.9, the lower "
+            "boundary and the nose); Fig. 3(a)'s whole window is not boxed; the Fig. 3(b) cut "
+            "(beta = 1) dotted at each gamma in its range",
+            "Fig. 3(a)'s window (omega 0.4 to 20, beta 0.5 to 6) holds the whole atlas "
+            "(omega 0.5 to 20, beta 0.5 to 6): its box would be the frame, so the panel's "
+            "title says it instead")

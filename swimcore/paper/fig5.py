@@ -1,0 +1,127 @@
+"""Fig. 5: the mean speed (a, b) and displacement (c) along omega and beta, the optima, and
+Eq. 27 beside them.
+"""
+import math
+
+import numpy as np
+
+from . import figures as F
+from ..approximations.harmonic import asymptotic_speed
+from ..bifurcations.branches import continue_branch
+from ..bifurcations.speed import optimum
+from .claims.rules import record_choice as _choice
+from .windows import FIG5
+
+
+def _step_max(window, steps, log):
+    """The largest continuation step for ``steps`` points over the window, a quarter of
+    it where the window is drawn on a log axis (Fig. 4(c), 5(a)): its low end, below
+    omega = 1, spans half the figure."""
+    return (window[1] - window[0]) / steps / (4 if log else 1)
+
+
+def _speed_branches(params, vary, to, steps, log):
+    """The forward and backward branches at params and the forward one at gamma = 0 (Fig. 5),
+    each with Eq. 27 (as printed) and the whole mean of Eq. 26 (with the gamma terms that
+    Eq. 27 drops) at its points: {key: (Branch, eq27, eq27_full)}, speeds V."""
+    step_max = _step_max((getattr(params, vary), to), steps, log)
+    out = {}
+    for key, p, branch in (("forward", params, "forward"), ("backward", params, "backward"),
+                           ("forward_gamma0", params.replace(gamma=0.0), "forward")):
+        br = continue_branch(p, vary, to, branch, step_max=step_max, max_points=2000)
+        eq27 = [np.array([asymptotic_speed(p.replace(**{vary: x}), branch, form)
+                          for x in br.values]) for form in ("eq27", "full")]
+        out[key] = (br, *eq27)
+    return out
+
+
+def _small_beta_inset(branches, quantity, transitions):
+    """Fig. 5(c)'s inset: from the window's start to 1.5 times the backward orbit's first
+    transition (beta ~ 0.92), where the backward branch is unstable (dotted) and X ~ beta^2
+    is small beside the rest of the figure; y from the numerical branches there, padded.
+    ((x0, x1), (y0, y1), bounds in axes fraction), or None without a transition."""
+    if not transitions:
+        return None
+    x0 = min(float(br.values[0]) for br in branches.values())
+    x1 = 1.5 * min(transitions)
+    ys = np.concatenate([np.asarray(getattr(br, quantity))[np.asarray(br.values) <= x1]
+                         for br in branches.values()])
+    lo, hi = float(np.min(ys)), float(np.max(ys))
+    pad = 0.15 * (hi - lo)
+    return (x0, x1), (lo - pad, hi + pad), (0.07, 0.56, 0.36, 0.4)
+
+
+def fig5(out, cfg, data):
+    res = {}
+    for tag, params, vary, to, quantity in FIG5:
+        log_x = vary == "omega"             # (a) and (b): omega on a log axis
+        curves = _speed_branches(params, vary, to, cfg["steps"], log=log_x)
+        brs = {k: c[0] for k, c in curves.items()}
+        opts = {k: optimum(b, quantity) for k, b in brs.items()}
+        asym = []
+        # Eq. 27 as printed (dashed); beside it (not in the paper) the whole mean of Eq. 26,
+        # with the gamma terms that Eq. 27 drops as higher order (dash-dot; docs/derivation.md)
+        for key, colour in (("forward", F.RED), ("backward", F.BLUE)):
+            br, eq27, full = curves[key]
+            scale = 2 * math.pi / br.values if vary == "omega" else 2 * math.pi / params.omega
+            for vals, style in ((eq27, "eq27"), (full, "eq27_full")):
+                asym.append((br.values, vals * (scale if quantity == "X" else 1.0), colour,
+                             style))
+        transitions = [s["value"] for s in brs["backward"].special_points
+                       if s["type"] == "pitchfork"]
+        fixed = ", ".join(f"{k} = {v:g}" for k, v in brs["backward"].fixed.items())
+        ylabel = r"$V$ [$l/t_k$]" if quantity == "V" else r"$X$ [$l$]"
+        inset = _small_beta_inset(brs, quantity, transitions) if tag == "c" else None
+        xlabel = r"$\omega$" if vary == "omega" else r"$\beta$"
+        F.save(F.speed_figure([(brs["forward"], F.RED, r"forward, $\gamma\neq0$"),
+                               (brs["backward"], F.BLUE, r"backward, $\gamma\neq0$"),
+                               (brs["forward_gamma0"], F.GREEN, r"forward, $\gamma=0$")],
+                              asym, transitions, quantity, xlabel, ylabel,
+                              f"Fig. 5({tag}): {fixed}",
+                              [(opts["forward"], F.RED), (opts["backward"], F.BLUE),
+                               (opts["forward_gamma0"], F.GREEN)],
+                              log_x=log_x, inset=inset), out, f"fig5{tag}")
+        start = getattr(params, vary)
+        res[tag] = {"vary": vary, "quantity": quantity, "fixed": brs["backward"].fixed,
+                    "window": [start, to], "optima": opts, "transitions": transitions,
+                    "curves": {k: {"values": b.values.tolist(), "V": b.V.tolist(),
+                                   "X": b.X.tolist(), "stable": b.stable.tolist(),
+                                   "spectral_radius": b.spectral_radius.tolist(),
+                                   "eq27": eq27.tolist(), "eq27_full": full.tolist()}
+                               for k, (b, eq27, full) in curves.items()},
+                    "forward_max_radius": float(max(brs["forward"].spectral_radius.max(),
+                                                    brs["forward_gamma0"].spectral_radius.max()))}
+        _choice(data, f"Fig. 5({tag}) parameters",
+                f"{vary} in [{start:g}, {to:g}], {fixed}",
+                {"a": "the paper prints none; beta = 1, gamma = 0.06 are Fig. 4(c)'s, and the "
+                      "window starts at omega = 0.4, below the backward orbit's second "
+                      "pitchfork (omega ~ 0.579), so that both transitions are drawn (on a log "
+                      "omega axis: the window spans a factor 75)",
+                 "b": "the paper prints none; 'larger beta and gamma' than (a) (Section 3.1); "
+                      "omega on a log axis, as (a)",
+                 "c": "the paper prints none; omega = 2, gamma = 0.1 are Fig. 4(a)'s, beta from "
+                      "0.05 (the small-beta scaling of Eq. 27) to 6 (past the optimum of X)"}[tag])
+    _choice(data, "Fig. 5 dash-dot curves",
+            "the whole time mean of Eq. 26, i.e. Eq. 27 plus the four gamma terms "
+            "(3/16) gamma (a1^2 + b1^2 + a1 c1 + b1 d1) that Eq. 27 drops as higher order, "
+            "on the same a1, b1, c1, d1 (Eq. 21, 24; harmonic.asymptotic_speed(form='full')); "
+            "legend 'whole mean of Eq. (26): Eq. (27) + the gamma terms it drops'",
+            "not in the paper, which draws Eq. 27 alone (dashed): the dropped terms are "
+            "O(eps^5) against Eq. 27's O(eps^3), O(eps^4) (docs/derivation.md), and the "
+            "distance between the two curves shows how large they are where the scaling "
+            "assumptions fail (large gamma in (b), large beta in (c))")
+    _choice(data, "Fig. 5(c) inset",
+            "an inset magnifies beta from 0.05 to 1.5 times the backward orbit's transition "
+            "(beta ~ 0.92), y from the numerical branches there",
+            "there X ~ beta^2 is small beside the window's range, and the unstable (dotted) "
+            "part of the backward branch, below the transition, would lie on the Eq. 27 "
+            "curves and the forward branches at X ~ 0; the numerical branches are drawn above "
+            "the Eq. 27 curves in both")
+    _choice(data, "Fig. 5 omega axis", "omega on a log axis in (a) and (b)",
+            "the windows span a factor 75 and 20 (0.4 to 30, 1.5 to 30); on a log axis both "
+            "show the low-omega pitchfork and the optimum, and (a) and (b) read alike")
+    _choice(data, "Fig. 5 Eq. 27 data", "curves[key]['eq27'] and ['eq27_full'] are speeds V "
+            "(X = V T, T = 2 pi / omega, in the X figure); at gamma = 0 in the data, not drawn",
+            "the paper draws Eq. 27 for the forward (red) and backward (blue) orbits only; at "
+            "gamma = 0 its curve would lie on the red one")
+    data["fig5"] = res
