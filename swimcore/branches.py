@@ -293,10 +293,10 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     _check_vary(vary)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("kind", kind, ("symmetric", "periodic"))
-    to = validate.param_value("to", vary, to)
-    if to == getattr(params, vary):
-        raise ValueError(f"to must differ from the start {vary} = {validate.show(to)} "
-                         "(the range is empty)")
+    to = validate.range_end("to", vary, to, getattr(params, vary))
+    step, step_min, step_max = validate.step_bounds(step, step_min, step_max,
+                                                    abs(to - getattr(params, vary)), 20)
+    max_points = validate.max_points(max_points)
     start = None if start is None else validate.point("start", start)
     rtol, atol = validate.tolerances(rtol, atol)
     lam0 = getattr(params, vary)
@@ -311,8 +311,6 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
             raise RuntimeError(f"no orbit from the given start: {sol.message}")
     problem = ShootingProblem(params, vary, kind, branch, rtol, atol, sol.mesh)
     start = sol.nodes.ravel()
-    span = abs(to - lam0)
-    step_max = step_max if step_max is not None else max(0.05, span / 20)
     result = continuation(problem, start, lam0, to, step=step, step_min=step_min,
                           step_max=step_max, max_points=max_points, tol=1e-10,
                           progress=progress, bounds=(min(lam0, to), max(lam0, to)))

@@ -14,20 +14,51 @@ class _Parser(argparse.ArgumentParser):
         print(f"{self.prog}: error: {message} (see --help)", file=sys.stderr)
         sys.exit(2)
 
+    def parse_args(self, args=None, namespace=None):
+        """As argparse, but words left over (``--guess 1 2 3``) are the error of the
+        subcommand that was given, in its name (argparse reports them at the top)."""
+        args, extra = self.parse_known_args(args, namespace)
+        if extra:
+            commands = getattr(self, "commands", {})
+            commands.get(getattr(args, "command", None), self).error(
+                f"unrecognized arguments: {' '.join(extra)}")
+        return args
+
+
+def _flags(parser):
+    """{Python argument name: flag} of a subcommand: each option's dest (``step_max`` ->
+    ``--step-max``), and the ``flags`` default where the API's name differs."""
+    flags = {a.dest: a.option_strings[-1] for a in parser._actions
+             if a.option_strings and a.dest != "help"}
+    return {**flags, **(parser.get_default("flags") or {})}
+
+
+def _message(exc, flags):
+    """The one-line message of ``exc`` in the command's terms: an ArgumentError names its
+    arguments by this command's flags (validate.ArgumentError), one the command does not
+    have as 'the built-in NAME'."""
+    if isinstance(exc, validate.ArgumentError):
+        text = exc.render(lambda a: flags.get(a, a if a == exc.argument else f"the built-in {a}"))
+    else:
+        text = str(exc)
+    return " ".join(text.split()) or type(exc).__name__
+
 
 def _add_params(p, required=True):
     for name in PARAMS:
         p.add_argument(f"--{name}", type=float, required=required, metavar=name[0].upper())
 
 
-def _fixed_params(args, value):
-    """Params with the varied one at ``value``; the two others must be given."""
+def _fixed_params(args, value, given_by):
+    """Params with the varied one at ``value`` (the option ``given_by``); the two others
+    must be given."""
     vals = {}
     for name in PARAMS:
         v = getattr(args, name)
         if name == args.vary:
             if v is not None:
-                raise ValueError(f"--{name} is the varied parameter; give --from/--near instead")
+                raise ValueError(f"--{name} is the varied parameter: leave it out, {given_by} "
+                                 f"gives its value")
             v = value
         elif v is None:
             raise ValueError(f"--{name} is required (it is held fixed)")
@@ -74,10 +105,10 @@ def cmd_orbit(args):
 
 def cmd_continue(args):
     from .branches import continue_branch, switch_branches
-    validate.param_value("--from", args.vary, getattr(args, "from"))
-    validate.param_value("--to", args.vary, args.to)
+    start = validate.param_value("from", args.vary, getattr(args, "from"))
+    validate.range_end("to", args.vary, args.to, start)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
-    p = _fixed_params(args, getattr(args, "from"))
+    p = _fixed_params(args, start, "--from")
     b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
                         step_max=args.step_max)
     branches = [b]
@@ -116,16 +147,16 @@ def cmd_continue(args):
 
 def cmd_curve(args):
     from .curves import transition_curve
-    validate.param_value("--from", args.over, getattr(args, "from"))
-    validate.param_value("--to", args.over, args.to)
-    validate.param_value("--near", args.vary, args.near)
-    out = validate.output_file("--out", args.out, (".json",)) if args.out else None
     if args.over == args.vary:
         raise ValueError("--over must differ from --vary")
+    start = validate.param_value("from", args.over, getattr(args, "from"))
+    validate.range_end("to", args.over, args.to, start)
+    validate.param_value("near", args.vary, args.near)
+    out = validate.output_file("--out", args.out, (".json",)) if args.out else None
     vals = {name: getattr(args, name) for name in PARAMS}
-    for name in (args.vary, args.over):
+    for name, given_by in ((args.vary, "--near"), (args.over, "--from")):
         if vals[name] is not None:
-            raise ValueError(f"--{name} is continued; give --near/--from instead")
+            raise ValueError(f"--{name} is continued: leave it out, {given_by} gives its value")
     missing = [n for n in PARAMS if n not in (args.vary, args.over) and vals[n] is None]
     if missing:
         raise ValueError(f"--{missing[0]} is required (it is held fixed)")
@@ -164,8 +195,8 @@ def _progress_printer(name):
 def cmd_transition(args):
     from .branches import transition_numeric
     from .harmonic import transition_asymptotic, transition_hb
-    validate.param_value("--near", args.vary, args.near)
-    p = _fixed_params(args, args.near)
+    validate.param_value("near", args.vary, args.near)
+    p = _fixed_params(args, args.near, "--near")
     if args.method == "numeric":
         r = transition_numeric(p, args.vary, args.near, args.branch)
         if r is None:
@@ -224,13 +255,16 @@ def cmd_reproduce(args):
     # read now: a bad file fails before the run, and a file inside --out is read as it was
     want = expectations(args.expect) if args.expect else None
     data, checklist = reproduce(args.out, quick=args.quick)
-    for c in checklist:
-        print(f"{c['verdict']:>13}: {c['claim']}  [{c['evidence']}]")
+    for c in checklist:                  # by id: one sentence may be tested twice
+        print(f"{c['verdict']:>16}  {c['id']}: {c['claim']}  [{c['evidence']}]")
     print(f"wrote {args.out}/report.md and the figures in {data['seconds']:.0f} s")
     if args.expect:
         problems = check(args.out, want)
         for pr in problems:
             print(f"check: {pr}", file=sys.stderr)
+        if not problems:
+            print(f"check: the {len(checklist)} verdicts match {args.expect}, and every file "
+                  f"its manifest")
         return 1 if problems else 0
     return 0
 
@@ -239,6 +273,8 @@ def build_parser():
     parser = _Parser(prog="python -m swimcore",
                      description="Periodic orbits, stability and speed of the two-link "
                                  "magnetic microswimmer.")
+    parser.add_argument("--version", action="version",
+                        version=f"%(prog)s {validate.version()}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     p = sub.add_parser("orbit", help="find a periodic orbit and its Floquet multipliers")
     _add_params(p)
@@ -313,6 +349,9 @@ def build_parser():
 
     from .atlas import add_parser as add_atlas_parser
     add_atlas_parser(sub)
+    parser.commands = sub.choices
+    for command in sub.choices.values():
+        command.set_defaults(flags=_flags(command))
     return parser
 
 
@@ -325,12 +364,11 @@ def main(argv=None):
         if _interrupted(exc):
             print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
             return 130
-        msg = " ".join(str(exc).split()) or type(exc).__name__
-        print(f"{parser.prog} {args.command}: {msg}", file=sys.stderr)
+        print(f"{parser.prog} {args.command}: {_message(exc, args.flags)}", file=sys.stderr)
         return 1
     except (ValueError, OSError, ArithmeticError) as exc:
-        msg = " ".join(str(exc).split()) or type(exc).__name__
-        print(f"{parser.prog} {args.command}: error: {msg}", file=sys.stderr)
+        print(f"{parser.prog} {args.command}: error: {_message(exc, args.flags)}",
+              file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)

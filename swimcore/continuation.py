@@ -143,6 +143,7 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
     tol, locate_tol = validate.positive("tol", tol), validate.positive("locate_tol", locate_tol)
     max_corrector = validate.integer("max_corrector", max_corrector, 1, 100)
     bounds = None if bounds is None else validate.interval("bounds", bounds)
+    progress = validate.callback("progress", progress)
     n = u0.size
     r, Ju, Jl, info = problem.residual(u0, lam0)
     if np.linalg.norm(r) > 1e3 * _tolerance(problem, u0, info, tol):

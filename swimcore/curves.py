@@ -213,17 +213,18 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     for name, v in (("vary", vary), ("over", over)):
         validate.choice(name, v, PARAM_NAMES)
     if vary == over:
-        raise ValueError(f"over must differ from vary, got {over!r} twice")
+        raise validate.ArgumentError("over", f"must differ from vary, got {over!r} twice",
+                                     ("vary",))
     validate.choice("kind", kind, tuple(SIGMA))
     validate.choice("branch", branch, tuple(CENTERS))
-    to = validate.param_value("to", over, to)
+    to = validate.range_end("to", over, to, getattr(params, over))
     vary_range = None if vary_range is None else validate.interval("vary_range", vary_range)
     max_points = validate.max_points(max_points)
-    step, step_min, _ = validate.steps(step, step_min, step if step_max is None else step_max)
-    rtol, atol = validate.tolerances(rtol, atol)
     start = getattr(params, over)
-    if to == start:
-        raise ValueError(f"to must differ from the start {over} = {validate.show(to)}")
+    step, step_min, step_max = validate.step_bounds(step, step_min, step_max, abs(to - start),
+                                                    25)
+    rtol, atol = validate.tolerances(rtol, atol)
+    progress = validate.callback("progress", progress)
     if near is None:
         from .harmonic import transition_asymptotic
         sol = transition_asymptotic(params, vary, getattr(params, vary))
@@ -232,8 +233,9 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
         near = sol.value
     near = validate.param_value("near", vary, near)
     if vary_range is not None and not vary_range[0] <= near <= vary_range[1]:
-        raise ValueError(f"near = {validate.show(near)} must lie in vary_range "
-                         f"[{validate.show(vary_range[0])}, {validate.show(vary_range[1])}]")
+        raise validate.ArgumentError(
+            "near", f"must lie in vary_range [{validate.show(vary_range[0])}, "
+                    f"{validate.show(vary_range[1])}], got {validate.show(near)}", ("vary_range",))
     for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
         found = transition_numeric(params.replace(**{vary: near}), vary, near, branch,
                                    window=window, rtol=rtol, atol=atol)
@@ -251,8 +253,6 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     if got is None:
         raise RuntimeError(f"the {kind} at {vary} = {sp['value']:g} could not be refined")
     u0 = got[0]
-    span = abs(to - start)
-    step_max = step_max if step_max is not None else max(0.05, span / 25)
     try:
         result = continuation(problem, u0, start, to, step=step, step_min=step_min,
                               step_max=step_max, max_points=max_points, tol=1e-10,

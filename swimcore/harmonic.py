@@ -66,10 +66,11 @@ def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
                         f"no root in the domain: at {vary} = {x:g}, {where} is {rad:.6g} < 0, "
                         f"so the condition {EQ_NAMES[eq]} has no real value there")
     def done(x):
-        if vary == "omega" and not x > 1e-6 * abs(float(x0)):
+        why = validate.domain_problem(vary, x, x0)
+        if why is not None:
             return Solution((math.nan,), "no_root_in_domain",
-                            f"no root in the domain: Newton on {EQ_NAMES[eq]} from omega = {x0:g} "
-                            f"runs to omega = 0, the edge of the domain omega > 0")
+                            f"no root in the domain: Newton on {EQ_NAMES[eq]} from {vary} = "
+                            f"{x0:g} converged, but {why}")
         return Solution((x,), "converged")
 
     for _ in range(max_iter):
@@ -195,8 +196,13 @@ def transition_hb(params, vary, near):
         J = out[2:].reshape(2, 4)
         return out[:2], J[:, [0, 1 + k]]
     x, norm, ok = newton(fun, [a1_guess, near])
-    if ok and validate.in_domain(vary, x[1]):
+    why = validate.domain_problem(vary, x[1], near) if ok else None
+    if ok and why is None:
         return Solution((float(x[1]), float(x[0])), "converged")
+    if ok:
+        return Solution((math.nan, math.nan), "no_root_in_domain",
+                        f"no root in the domain: Newton on (M1, N1) of Eq. 13-15 from {vary} = "
+                        f"{near:g} converged (|r| = {norm:.3g}), but {why}")
     return Solution((math.nan, math.nan), "not_converged",
                     f"Newton on (M1, N1) of Eq. 13-15 from {vary} = {near:g} did not converge "
                     f"(|r| = {norm:.3g})")

@@ -6,6 +6,10 @@ as the user wrote it (``nan``, ``-1.0``, never ``np.float64(nan)``); the command
 prints it and exits 2.  Output paths are checked before any computation starts, and
 outputs are written to a temporary file or folder beside the target and renamed onto it
 when complete, so that an interrupted run leaves the previous output or nothing.
+
+An error is an ``ArgumentError`` (a ``ValueError``) that knows the Python name of its
+argument: the API prints it with that name, the command line renders it once, in
+``cli.main``, with its own flag for each argument it has (``step_max`` -> ``--step-max``).
 """
 import contextlib
 import hashlib
@@ -13,6 +17,7 @@ import json
 import math
 import numbers
 import os
+import re
 import shutil
 import tempfile
 import time
@@ -36,6 +41,31 @@ MAX_POINTS = 100_000
 MAX_STEPS = 10 ** 9
 
 
+class ArgumentError(ValueError):
+    """A bad value of the argument ``argument`` (its Python name).  The message is that
+    name followed by ``text``; ``mentions`` are other arguments that ``text`` names as
+    words.  ``render(name)`` spells every argument as ``name(argument)``: the command
+    line passes its flags, so the API and the CLI share one validation and one wording."""
+
+    def __init__(self, argument, text, mentions=()):
+        self.argument, self.text, self.mentions = argument, text, tuple(mentions)
+        super().__init__(self.render())
+
+    def __reduce__(self):                        # pickled across worker processes
+        return type(self), (self.argument, self.text, self.mentions)
+
+    def render(self, name=str):
+        text = self.text
+        for m in self.mentions:
+            text = re.sub(rf"\b{re.escape(m)}\b", lambda _, m=m: name(m), text)
+        return f"{name(self.argument)} {text}"
+
+
+def invalid(name, what, value):
+    """The error "NAME must be WHAT, got VALUE" (value shown as typed)."""
+    return ArgumentError(name, f"must be {what}, got {show(value)}")
+
+
 def show(value):
     """``value`` as the user wrote it: plain floats and ints, no numpy reprs."""
     if isinstance(value, (bool, np.bool_)):
@@ -57,18 +87,18 @@ def _real(name, value, what):
     if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(
             value, (numbers.Real, np.ndarray)) or (isinstance(value, np.ndarray)
                                                    and value.shape != ()):
-        raise ValueError(f"{name} must be {what}, got {show(value)}")
+        raise invalid(name, what, value)
     try:
         return float(value)
     except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"{name} must be {what}, got {show(value)}") from None
+        raise invalid(name, what, value) from None
 
 
 def number(name, value):
     """A finite real number."""
     v = _real(name, value, "a finite number")
     if not math.isfinite(v):
-        raise ValueError(f"{name} must be a finite number, got {show(value)}")
+        raise invalid(name, "a finite number", value)
     return v
 
 
@@ -83,14 +113,14 @@ def positive(name, value, maximum=None, minimum=None):
     v = _real(name, value, what)
     if not (math.isfinite(v) and v > 0 and (maximum is None or v <= maximum)
             and (minimum is None or v >= minimum)):
-        raise ValueError(f"{name} must be {what}, got {show(value)}")
+        raise invalid(name, what, value)
     return v
 
 
 def nonnegative(name, value):
     v = _real(name, value, "a non-negative finite number")
     if not (math.isfinite(v) and v >= 0):
-        raise ValueError(f"{name} must be a non-negative finite number, got {show(value)}")
+        raise invalid(name, "a non-negative finite number", value)
     return v
 
 
@@ -99,23 +129,23 @@ def integer(name, value, minimum=1, maximum=None):
     what = (f"an integer >= {minimum}" if maximum is None
             else f"an integer in [{minimum}, {maximum}]")
     if isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be {what}, got {show(value)}")
+        raise invalid(name, what, value)
     if isinstance(value, numbers.Integral):
         v = int(value)
     else:
         f = _real(name, value, what)
         if not (math.isfinite(f) and f.is_integer()):
-            raise ValueError(f"{name} must be {what}, got {show(value)}")
+            raise invalid(name, what, value)
         v = int(f)
     if v < minimum or (maximum is not None and v > maximum):
-        raise ValueError(f"{name} must be {what}, got {show(value)}")
+        raise invalid(name, what, value)
     return v
 
 
 def choice(name, value, options):
     if not isinstance(value, str) or value not in options:
         listed = ", ".join(repr(o) for o in options)
-        raise ValueError(f"{name} must be one of {listed}, got {show(value)}")
+        raise invalid(name, f"one of {listed}", value)
     return value
 
 
@@ -123,27 +153,31 @@ def point(name, value, n=2):
     """A vector of n finite numbers (tuple, list or array)."""
     what = f"{n} finite numbers"
     if isinstance(value, (str, bytes)):
-        raise ValueError(f"{name} must be {what}, got {show(value)}")
+        raise invalid(name, what, value)
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError, OverflowError):
-        raise ValueError(f"{name} must be {what}, got {show(value)}") from None
+        raise invalid(name, what, value) from None
     if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be {what}, got {show(value)}")
+        raise invalid(name, what, value)
     return arr
 
 
 def interval(name, value):
     """(lo, hi): two finite numbers, lo < hi."""
+    what = "two finite numbers lo < hi"
     if isinstance(value, (str, bytes)):
-        raise ValueError(f"{name} must be two finite numbers lo < hi, got {show(value)}")
+        raise invalid(name, what, value)
     try:
         lo, hi = value
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be two finite numbers lo < hi, got {show(value)}") from None
-    lo, hi = number(f"{name}[0]", lo), number(f"{name}[1]", hi)
-    if not lo < hi:
-        raise ValueError(f"{name} must be two finite numbers lo < hi, got {show(value)}")
+        raise invalid(name, what, value) from None
+    try:
+        lo, hi = (_real(name, v, what) for v in (lo, hi))
+    except ArgumentError:
+        raise invalid(name, what, value) from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise invalid(name, what, value)
     return lo, hi
 
 
@@ -156,21 +190,37 @@ def params(value, name="params"):
         extra = set(value) - {"beta", "gamma", "omega"}
         missing = {"beta", "gamma", "omega"} - set(value)
         if extra or missing:
-            raise ValueError(f"{name} must have the keys beta, gamma, omega, got "
-                             f"{sorted(map(str, value))}")
+            raise ArgumentError(name, f"must have the keys beta, gamma, omega, got "
+                                      f"{sorted(map(str, value))}")
         return Params(**value)
     if isinstance(value, (tuple, list, np.ndarray)) and len(value) == 3:
         return Params(*value)
-    raise ValueError(f"{name} must be Params, a dict or a (beta, gamma, omega) tuple, "
-                     f"got {show(value)}")
+    raise invalid(name, "Params, a dict or a (beta, gamma, omega) tuple", value)
 
 
 def param_value(name, vary, value):
     """``value`` as a value of parameter ``vary`` (finite; omega > 0)."""
     v = number(name, value)
     if vary == "omega" and v <= 0:
-        raise ValueError(f"{name} must be a positive omega, got {show(value)}")
+        raise invalid(name, "a positive omega", value)
     return v
+
+
+def range_end(name, vary, value, start):
+    """``value`` as the end of a range of ``vary`` that starts at ``start``: a value of
+    ``vary`` (param_value) other than the start (else the range is empty)."""
+    v = param_value(name, vary, value)
+    if v == start:
+        raise ArgumentError(name, f"must differ from the start {vary} = {show(start)} (the "
+                                  f"range is empty)")
+    return v
+
+
+def callback(name, value):
+    """None or a callable (a progress report)."""
+    if value is not None and not callable(value):
+        raise invalid(name, "None or a function", value)
+    return value
 
 
 def tolerances(rtol, atol, tol=None):
@@ -183,16 +233,28 @@ def tolerances(rtol, atol, tol=None):
 
 def steps(step, step_min, step_max):
     """Continuation step bounds: positive, finite, step_min <= step_max, and a ratio of at
-    most MAX_STEP_RATIO between the largest and step_min (so the halvings are bounded)."""
+    most MAX_STEP_RATIO between the largest and step_min (so the halvings are bounded).
+    A bound that does not fit step_min is the larger step's error: step_min is the fixed
+    floor (the command line has no option for it)."""
     step, step_min, step_max = (positive("step", step), positive("step_min", step_min),
                                 positive("step_max", step_max))
     if step_min > step_max:
-        raise ValueError(f"step_min must be <= step_max, got {show(step_min)} > "
-                         f"{show(step_max)}")
-    if max(step, step_max) / step_min > MAX_STEP_RATIO:
-        raise ValueError(f"step_min must be at least {1 / MAX_STEP_RATIO:g} times the largest "
-                         f"step, got {show(step_min)}")
+        raise ArgumentError("step_max", f"must be >= step_min = {show(step_min)}, got "
+                                        f"{show(step_max)}", ("step_min",))
+    name, big = ("step", step) if step > step_max else ("step_max", step_max)
+    if big / step_min > MAX_STEP_RATIO:
+        raise ArgumentError(name, f"must be at most {MAX_STEP_RATIO:g} times step_min = "
+                                  f"{show(step_min)}, got {show(big)}", ("step_min",))
     return step, step_min, step_max
+
+
+def step_bounds(step, step_min, step_max, span, parts):
+    """``steps`` for a continuation over a range ``span`` wide; step_max None gives the
+    default span / parts, at least 0.05 and within MAX_STEP_RATIO of step_min (a huge
+    range must not make the default invalid)."""
+    if step_max is None:
+        step_max = min(max(0.05, span / parts), MAX_STEP_RATIO * positive("step_min", step_min))
+    return steps(step, step_min, step_max)
 
 
 def max_points(value, name="max_points"):
@@ -201,11 +263,24 @@ def max_points(value, name="max_points"):
 
 def in_domain(vary, value):
     """Whether ``value`` is an admissible value of parameter ``vary`` (a found transition)."""
+    return domain_problem(vary, value) is None
+
+
+def domain_problem(vary, value, start=None):
+    """Why a root ``value`` of a transition condition in ``vary`` is not a transition, or
+    None.  Outside the domain (not finite; omega <= 0), or, from a start ``start``, at
+    omega <= 1e-6 start: Newton running to the edge omega = 0, where the harmonic
+    conditions have a root at gamma = 0 that is no bifurcation (Eq. 20; Eq. 13-15)."""
     try:
         v = float(value)
     except (TypeError, ValueError):
-        return False
-    return math.isfinite(v) and (vary != "omega" or v > 0)
+        return f"the root {show(value)} is not a number"
+    if not math.isfinite(v):
+        return f"the root {vary} = {show(v)} is not finite"
+    if vary == "omega" and not v > (0.0 if start is None else 1e-6 * abs(float(start))):
+        return (f"the root omega = {v:.3g} is the edge omega = 0 of the domain omega > 0, "
+                f"not a bifurcation")
+    return None
 
 
 def branch_side(theta_mean):

@@ -78,9 +78,10 @@ def test_continuation_driver_validates_its_loop_bounds():
 def test_cli_step_and_point_bounds():
     base = ["continue", "--vary", "beta", "--from", "0.5", "--to", "2", "--gamma", "0.1",
             "--omega", "2", "--branch", "backward"]
-    for extra, name in ((["--step-max", "nan"], "step_max"), (["--step-max", "0"], "step_max"),
-                        (["--step-max", "-1"], "step_max"), (["--max-points", "0"], "max_points"),
-                        (["--max-points", "1"], "max_points")):
+    # issue 18: the command names its own flags (was: "step_max", the Python argument)
+    for extra, name in ((["--step-max", "nan"], "--step-max"), (["--step-max", "0"], "--step-max"),
+                        (["--step-max", "-1"], "--step-max"), (["--max-points", "0"], "--max-points"),
+                        (["--max-points", "1"], "--max-points")):
         assert_usage_error(cli(*base, *extra, timeout=60), name)
 
 
