@@ -177,6 +177,9 @@ def _decreases(points, z0, P, beta, gamma, omega, rtol, atol):
 def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12):
     """(P, R^2) of the orbit's linear capture region e^T P e < R^2 (module docstring);
     R^2 = 0 where none is found (then only the ``capture`` ball captures)."""
+    params = validate.params(params)
+    orbit, halvings = validate.orbit("orbit", orbit, params), validate.integer("halvings", halvings, 0, 60)
+    rtol, atol = validate.tolerances(rtol, atol)
     M = np.asarray(orbit.monodromy, float)
     if not (np.all(np.isfinite(M)) and orbit.spectral_radius < 1):
         return np.eye(2), 0.0
@@ -213,9 +216,8 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     settle = validate.positive("settle", settle, math.pi)
     rtol, atol = validate.tolerances(rtol, atol)
     chunks = validate.integer("chunks", chunks, 1)
-    if not isinstance(linear_capture, (bool, np.bool_)):
-        raise ValueError(f"linear_capture must be True or False, got "
-                         f"{validate.show(linear_capture)}")
+    linear_capture, progress = (validate.flag("linear_capture", linear_capture),
+                                validate.flag("progress", progress))
     orbits = stable_orbits(params)
     names = list(orbits)
     att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)

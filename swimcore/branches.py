@@ -31,8 +31,7 @@ from .params import PARAM_INDEX, Params
 
 
 def _check_vary(vary):
-    if vary not in PARAM_INDEX:
-        raise ValueError(f"vary must be one of beta, gamma, omega, got {vary!r}")
+    validate.choice("vary", vary, tuple(PARAM_INDEX))
 
 
 class ShootingProblem:
@@ -420,8 +419,7 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     """
     from .continuation import _correct
     from .normal_form import pitchfork_coefficient
-    if not isinstance(special_point, dict) or special_point.get("type") != "pitchfork":
-        raise ValueError("special_point must be a pitchfork of the branch")
+    validate.special_point("special_point", special_point, "pitchfork")
     eps, step = validate.positive("eps", eps), validate.positive("step", step)
     max_points = validate.max_points(max_points)
     to = None if to is None else validate.interval("to", to)
@@ -552,14 +550,7 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     """
     params = validate.params(params)
     _check_vary(vary)
-    near = validate.param_value("near", vary, near)
-    window = validate.positive("window", window, 0.99)
-    if near == 0:
-        raise ValueError("near must be nonzero (the window is a fraction of it)")
-    lo, hi = near * (1 - window), near * (1 + window)
-    lo, hi = min(lo, hi), max(lo, hi)
-    if vary == "omega":
-        lo = max(lo, 1e-3)
+    near, lo, hi = validate.transition_window("near", vary, near, window)
     b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch, step=step,
                         step_max=(hi - lo) / 10, rtol=rtol, atol=atol)
     found = [sp for sp in b.special_points if sp["type"] != "branch_point"]

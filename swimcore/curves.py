@@ -225,6 +225,7 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
                                                     25)
     rtol, atol = validate.tolerances(rtol, atol)
     progress = validate.callback("progress", progress)
+    criticality = validate.flag("criticality", criticality)
     if near is None:
         from .harmonic import transition_asymptotic
         sol = transition_asymptotic(params, vary, getattr(params, vary))

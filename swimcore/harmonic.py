@@ -45,14 +45,14 @@ def condition(params, eq="eq20"):
     """(F, radicand) of the pitchfork condition Eq. 20 (asymptotic, corrected root) or Eq. 15
     (first harmonic, small root of Eq. 14) at ``params``.  Where the radicand is negative the
     condition is not defined (no real a1): F is then nan, and ``radicand < 0`` says why."""
-    p = params.as_tuple()
+    p = validate.params(params).as_tuple()
     if eq == "eq20":
         out = gen_asym.bifurcation_condition_eq20(*p)
         return float(out[0]), float(out[4])
     if eq == "eq15":
         F, disc = gen_hb.bifurcation_condition_eq15(*p)
         return float(F), float(disc)
-    raise ValueError(f"eq must be 'eq20' or 'eq15', got {eq!r}")
+    raise validate.invalid("eq", "one of 'eq20', 'eq15'", eq)
 
 
 def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
@@ -162,6 +162,7 @@ class HarmonicBalanceProblem:
 
 def hb1_symmetric(params, guess=None):
     """(a1, b1) of the first-harmonic symmetric backward solution (Eq. 12, a0 = 0)."""
+    params, guess = validate.params(params), None if guess is None else validate.point("guess", guess)
     p = params.as_tuple()
     if guess is None:
         guess = gen_asym.asymptotic_speed_backward(*p)[:2]
@@ -172,6 +173,7 @@ def hb1_symmetric(params, guess=None):
 
 def hb1_asymmetric(params, guess):
     """(a0, a1, b1) of a first-harmonic asymmetric solution (Q = M1 = N1 = 0) from a guess."""
+    params, guess = validate.params(params), validate.point("guess", guess, 3)
     prob = HarmonicBalanceProblem(params, "beta", "asymmetric")
     x, norm, ok = newton(lambda u: prob.residual(u, params.beta)[:2], guess)
     return x, ok
@@ -237,7 +239,7 @@ def transition_eq15(params, vary, near, h=1e-7):
     Eq. 14 is negative.  ``transition_hb`` solves the same condition without the square root.
     """
     params, vary = validate.params(params), validate.choice("vary", vary, PARAM_NAMES)
-    near = validate.param_value("near", vary, near)
+    near, h = validate.param_value("near", vary, near), validate.positive("h", h, 1e-2)
 
     def at(x):
         return condition(params.replace(**{vary: x}), "eq15")

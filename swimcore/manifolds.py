@@ -52,6 +52,8 @@ def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, m
                          f"{validate.show(guesses)}") from None
     guesses = (validate.integer("guesses[0]", n_theta, 1, 256),
                validate.integer("guesses[1]", n_phi, 1, 256))
+    if isinstance(seeds, (str, bytes)) or not hasattr(seeds, "__iter__"):
+        raise validate.invalid("seeds", "a sequence of (theta, phi) points", seeds)
     seeds = [validate.point("seeds[i]", z) for z in seeds]
     tol_same = validate.positive("tol_same", tol_same)
     starts = seeds + [
@@ -71,6 +73,7 @@ def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, m
 
 def is_saddle(orbit):
     """One Floquet multiplier inside the unit circle and one outside, both real."""
+    orbit = validate.orbit("orbit", orbit)
     m = np.abs(np.asarray(orbit.multipliers))
     return bool(orbit.converged and np.all(np.isreal(orbit.multipliers))
                 and m.min() < 1 < m.max())
@@ -107,7 +110,7 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
     phi_range = validate.interval("phi_range", phi_range)
     phi_bound = validate.positive("phi_bound", phi_bound)
     rtol, atol = validate.tolerances(rtol, atol)
-    if not hasattr(orbit, "monodromy") or not is_saddle(orbit):
+    if not is_saddle(validate.orbit("orbit", orbit, params)):
         raise ValueError(f"orbit must be a converged saddle Orbit (one real multiplier inside "
                          f"the unit circle, one outside), got {validate.show(orbit)}")
     M = np.asarray(orbit.monodromy, float)

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from . import shooting
+from . import shooting, validate
 from .integrate import SUCCESS, run
 from .orbits import CENTERS
 
@@ -82,9 +82,11 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
     (``special_point`` as found by continuation: its "nodes" and "mesh"), its error, and
     the criticality it gives: {"criticality_coefficient", "criticality_coefficient_error",
     "normal_form_criticality": "subcritical" | "supercritical" | "degenerate"}."""
-    center = CENTERS[branch]
-    nodes = np.asarray(special_point.get("nodes", special_point["z0"]), float).reshape(-1, 2)
-    mesh = shooting.Mesh(tuple(special_point.get("mesh", (0.0, 1.0))))
+    params = validate.params(params)
+    nodes, fractions = validate.special_point("special_point", special_point)
+    center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
+    rtol, atol = validate.tolerances(rtol, atol)
+    mesh = shooting.Mesh(fractions)
     try:
         seg = shooting.evaluate(params, nodes, "symmetric", mesh, rtol, atol)
         Mh = seg.log_monodromy().matrix()

@@ -216,6 +216,69 @@ def range_end(name, vary, value, start):
     return v
 
 
+def flag(name, value):
+    """True or False (a truthy string or number is not a yes)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise invalid(name, "True or False", value)
+    return bool(value)
+
+
+def orbit(name, value, params=None):
+    """An Orbit (from find_orbit), at ``params`` when given."""
+    from .orbits import Orbit
+    if not isinstance(value, Orbit):
+        raise invalid(name, "an Orbit from find_orbit", value)
+    if params is not None and value.params != params:
+        raise ArgumentError(name, f"must be an orbit at params = {show(params.as_tuple())}, "
+                                  f"got one at {show(value.params.as_tuple())}", ("params",))
+    return value
+
+
+def special_point(name, value, kind=None):
+    """A special point found by continuation: a dict with its shooting "nodes" (or its
+    "z0", one node) and "mesh" (the node times as fractions 0 = f0 < ... < fK = 1 of the
+    period); with ``kind``, of that "type" and at a finite "value" of the parameter.
+    Returns (nodes as a (K, 2) array, mesh fractions)."""
+    what = ("a special point: a dict with 'nodes' (or 'z0') and 'mesh'" if kind is None else
+            f"a {kind} of the branch: a dict with 'type', 'value', 'nodes' (or 'z0'), 'mesh'")
+    if not isinstance(value, dict) or not ("nodes" in value or "z0" in value) or (
+            kind is not None and value.get("type") != kind):
+        raise invalid(name, what, value)
+    if kind is not None:
+        number(f"{name}['value']", value.get("value"))
+    raw = value["nodes"] if "nodes" in value else value["z0"]
+    try:
+        size = np.size(np.array(raw, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise invalid(f"{name}['nodes']", "finite numbers, two per node", raw) from None
+    if size < 2 or size % 2:
+        raise invalid(f"{name}['nodes']", "finite numbers, two per node", raw)
+    nodes = point(f"{name}['nodes']", np.ravel(np.array(raw, dtype=float)), size).reshape(-1, 2)
+    mesh = point(f"{name}['mesh']", value.get("mesh", (0.0, 1.0)), nodes.shape[0] + 1)
+    if not (mesh[0] == 0.0 and mesh[-1] == 1.0 and np.all(np.diff(mesh) > 0)):
+        raise invalid(f"{name}['mesh']", "increasing fractions of the period from 0 to 1",
+                      value.get("mesh"))
+    return nodes, tuple(float(f) for f in mesh)
+
+
+def transition_window(name, vary, near, window, step_min=1e-6):
+    """(near, lo, hi): the search range near (1 -+ window) of a transition in ``vary``
+    (omega from 1e-3), continued in steps of a tenth of it: near is nonzero (the window
+    is a fraction of it), and the step lies in [step_min, MAX_STEP_RATIO step_min]."""
+    near = param_value(name, vary, near)
+    window = positive("window", window, 0.99)
+    if near == 0:
+        raise ArgumentError(name, "must be nonzero (the window is a fraction of it)")
+    lo, hi = sorted((near * (1 - window), near * (1 + window)))
+    lo = max(lo, 1e-3) if vary == "omega" else lo
+    if not step_min <= (hi - lo) / 10 <= MAX_STEP_RATIO * step_min:
+        raise ArgumentError(name, f"must give a search range {vary} = {name} (1 -+ window) "
+                                  f"{10 * step_min:g} to {10 * MAX_STEP_RATIO * step_min:g} "
+                                  f"wide (omega >= 1e-3), got {show(near)} with window = "
+                                  f"{show(window)}", (name, "window"))
+    return near, lo, hi
+
+
 def callback(name, value):
     """None or a callable (a progress report)."""
     if value is not None and not callable(value):

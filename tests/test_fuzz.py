@@ -19,12 +19,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from swimcore import (Params, find_orbit, flow_map, from_physical, harmonic, simulate,
-                      stroboscopic_map)
+from swimcore import (Params, find_orbit, flow_map, from_physical, harmonic, manifolds,
+                      simulate, stroboscopic_map)
 from swimcore.basins import NOT_CONVERGED, OTHER, basins
-from swimcore.branches import Branch, continue_branch
-from swimcore.cli import main
+from swimcore.branches import Branch, continue_branch, transition_numeric
+from swimcore.cli import build_parser, main
 from swimcore.continuation import continuation
+from swimcore.curves import transition_curve
+from swimcore.normal_form import pitchfork_coefficient
 from swimcore.orbits import IntegrationError
 from swimcore.validate import branch_side
 
@@ -98,6 +100,7 @@ def _warm():
     find_orbit(p, "backward")
     simulate(p, (0.1, 0.0), 1, samples_per_period=2)
     basins(p, grid=2, max_periods=2, progress=False)
+    transition_curve(CURVE_P, "omega", "beta", 1.005, near=12.3, max_points=2)
     yield
 
 
@@ -274,6 +277,122 @@ def test_asymptotic_speed(beta, gamma, omega, branch):
         assert branch in ("forward", "backward") and isinstance(v, float)
 
 
+# ------------------------------------------ curves, manifolds, normal forms (issue 18)
+
+#: a point on the lower boundary of Fig. 3(a)'s stable region: the backward orbit's
+#: pitchfork near omega = 12.36 at beta = 1, gamma = 0.06
+CURVE_P = Params(1.0, 0.06, 12.3)
+FIG2B = Params(10.0, 1.0, 10.0)
+
+
+@pytest.fixture(scope="module")
+def saddle():
+    return next(o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12))
+                if manifolds.is_saddle(o))
+
+
+@pytest.fixture(scope="module")
+def pitchfork():
+    found = transition_numeric(CURVE_P, "omega", 12.3, window=0.05)
+    assert found is not None and found["type"] == "pitchfork"
+    return found["special_point"]
+
+
+#: WILD without its ordinary floats: a wild parameter of a curve is refused or fails
+#: fast, where an ordinary one (omega = 0.125) starts a legitimate, slow search
+EXTREME = st.one_of(st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e-300,
+                                     5e-324, 1e300, -1e300]),
+                    st.sampled_from([None, "1.0", "nan", True, 1j, (1.0, 2.0), [],
+                                     np.float64(math.nan), np.int64(-3),
+                                     np.array([1.0, 2.0])]))
+
+
+@settings(FUZZ, max_examples=40)
+@given(beta=maybe(st.floats(0.98, 1.0), 0.1, EXTREME),
+       omega=maybe(st.floats(12.2, 12.5), 0.1, EXTREME),
+       over=maybe(st.just("beta"), 0.1, st.one_of(WILD, st.sampled_from(["omega", "delta"]))),
+       to=maybe(st.floats(1.005, 1.02), 0.1, EXTREME),
+       near=maybe(st.one_of(st.none(), st.floats(12.2, 12.5)), 0.1, EXTREME),
+       kind=maybe(st.just("pitchfork"), 0.1, st.one_of(WILD, st.sampled_from(["fold", "hopf"]))),
+       step=maybe(st.floats(1e-3, 0.05)), max_points=maybe(st.integers(2, 3)),
+       vary_range=maybe(st.one_of(st.none(), st.just((5.0, 20.0))), 0.15,
+                        st.tuples(WILD, WILD)),
+       criticality=maybe(st.booleans()))
+def test_transition_curve(beta, omega, over, to, near, kind, step, max_points, vary_range,
+                          criticality):
+    kind_, c = call(transition_curve, (beta, 0.06, omega), "omega", over, to, near=near,
+                    kind=kind, step=step, max_points=max_points, vary_range=vary_range,
+                    criticality=criticality, flagged=(RuntimeError,))
+    if kind_ != "ok":
+        return
+    assert isinstance(criticality, bool) and kind in ("pitchfork", "fold")   # never a guess
+    x, y = c.arrays()
+    assert 1 <= len(x) <= max_points and c.stop_reason
+    assert np.all(np.isfinite(x)) and np.all(np.isfinite(y)) and np.all(y > 0)
+    lo, hi = sorted((beta, to))
+    assert np.all((x >= lo - 1e-9) & (x <= hi + 1e-9))
+    if vary_range is not None:
+        assert np.all((y >= vary_range[0]) & (y <= vary_range[1]))
+    # a second method: the symmetric orbit at the first point has a multiplier on the
+    # unit circle (the pitchfork of F, Section 3.1), within the continuation's accuracy
+    o = find_orbit(c.fixed | {"beta": x[0], "omega": y[0]}, "backward")
+    assert o.converged and abs(o.spectral_radius - 1) < 1e-4, o.spectral_radius
+
+
+@settings(FUZZ, max_examples=30)
+@given(beta=maybe(st.just(10.0), 0.1), which=st.sampled_from(["saddle"] * 8 + ["stable", "wild"]),
+       spacing=maybe(st.floats(0.4, 2.0)),
+       phi_range=maybe(st.just((-math.pi, math.pi)), 0.15, st.tuples(WILD, WILD)),
+       phi_bound=maybe(st.floats(4.0, 8.0)), rtol=maybe(st.floats(1e-10, 1e-7)),
+       wild=WILD)
+def test_stable_manifold(saddle, beta, which, spacing, phi_range, phi_bound, rtol, wild):
+    orbit = {"saddle": saddle, "stable": find_orbit(FIG2B, "forward"), "wild": wild}[which]
+    kind, sides = call(manifolds.stable_manifold, (beta, 1.0, 10.0), orbit, spacing,
+                       phi_range=phi_range, phi_bound=phi_bound, rtol=rtol, atol=1e-12)
+    if kind != "ok":
+        return
+    assert which == "saddle" and beta == 10.0 and len(sides) == 2    # the orbit's own params
+    for pts, stop in sides:
+        assert pts.ndim == 2 and pts.shape[1] == 2 and np.all(np.isfinite(pts)) and stop
+        assert np.all((pts[:, 1] >= phi_range[0]) & (pts[:, 1] <= phi_range[1]))
+        if len(pts) > 1:                 # a second method: F brings W^s towards the saddle
+            z = pts[1]
+            Fz = stroboscopic_map(FIG2B, z)[0]
+            assert np.hypot(*(Fz - saddle.z0)) < np.hypot(*(z - saddle.z0))
+
+
+SP_WILD = st.one_of(WILD, st.sampled_from([{}, {"z0": [math.nan, 0.0]}, {"nodes": [1.0]},
+                                           {"z0": [0.1, 0.2], "mesh": [0.0, 0.5]},
+                                           {"z0": [0.1, 0.2], "mesh": [1.0, 0.0]},
+                                           {"nodes": "ab"}, {"nodes": [[1.0, 2.0], [3.0]]}]))
+
+
+@settings(FUZZ, max_examples=80)
+@given(omega=maybe(st.floats(-1e-3, 1e-3), 0.1), use=maybe(st.just(True), 0.2, SP_WILD),
+       branch=maybe(st.just("backward"), 0.15, BRANCH), rtol=maybe(st.floats(1e-13, 1e-9)),
+       atol=maybe(st.floats(1e-15, 1e-11)))
+def test_pitchfork_coefficient(pitchfork, omega, use, branch, rtol, atol):
+    sp = pitchfork if use is True else use
+    if isinstance(omega, float) and math.isfinite(omega):
+        omega = pitchfork["value"] + omega
+    kind, nf = call(pitchfork_coefficient, (1.0, 0.06, omega), sp, branch, rtol=rtol,
+                    atol=atol)
+    if kind != "ok":
+        return
+    assert sp is pitchfork                                     # every SP_WILD is refused
+    assert set(nf) == {"criticality_coefficient", "criticality_coefficient_error",
+                       "normal_form_criticality"}
+    c, err, verdict = (nf[k] for k in ("criticality_coefficient",
+                                       "criticality_coefficient_error",
+                                       "normal_form_criticality"))
+    if c is None:
+        assert verdict.startswith("undetermined")
+        return
+    assert math.isfinite(err) and err >= 0
+    assert verdict == ("degenerate" if abs(c) <= err else
+                       "supercritical" if c > 0 else "subcritical")
+
+
 # -------------------------------------------------------------------- files, CLI
 
 @settings(FUZZ, max_examples=150)
@@ -333,6 +452,26 @@ def test_cli(command, a, b, c, d, grid, extra):
     assert "Traceback" not in err
     if code == 2:
         assert len(err.strip().splitlines()) == 1 and not out, (argv, out, err)
+        assert err.startswith(f"python -m swimcore {command}: "), err
+        assert_names_own_flags(command, err)
+
+
+def assert_names_own_flags(command, text):
+    """``text`` names only options of ``command``, and none of them by its Python name
+    (issue 18: "give --from/--near" in a command without --near, "step_min must be ..."
+    where only --step-max exists)."""
+    import re
+    flags = _OPTIONS[command]
+    named = set(re.findall(r"(?<![\w-])--[a-z][a-z-]*", text))
+    assert named <= set(flags.values()) | {"--help"}, (text, named - set(flags.values()))
+    for dest in flags:
+        if "_" in dest:
+            assert not re.search(rf"(?<![\w-]){dest}\b", text), (text, dest)
+
+
+_OPTIONS = {name: {a.dest: a.option_strings[-1] for a in p._actions if a.option_strings}
+            for a in build_parser()._actions if a.choices and isinstance(a.choices, dict)
+            for name, p in a.choices.items()}
 
 
 # ------------------------------------------------------------------------- count
