@@ -92,6 +92,10 @@ def _basin_chunk(thetas, phis, beta, gamma, omega, attractors, shapes, radii2, m
 
 @dataclass
 class Basins:
+    """The basins on a grid: ``labels[i, j]`` is the label of the initial condition
+    (theta[j], phi[i]), rows phi and columns theta (np.meshgrid(theta, phi); imshow with
+    origin="lower" puts theta across, phi up): the index of the attractor reached in
+    ``attractor_names``, NOT_CONVERGED (-1) or OTHER (-2)."""
     params: Params
     theta: np.ndarray               # grid axes
     phi: np.ndarray

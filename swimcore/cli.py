@@ -9,6 +9,10 @@ from .params import PARAM_NAMES as PARAMS
 from .params import Params
 
 
+#: how long ``reproduce --quick`` takes (the README states the same)
+QUICK_TIME = "about 17 s on a 2-core machine, numba's cache warm"
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
         print(f"{self.prog}: error: {message} (see --help)", file=sys.stderr)
@@ -342,7 +346,8 @@ def build_parser():
 
     p = sub.add_parser("reproduce", help="all figures and the report of the paper")
     p.add_argument("--out", default="reproduction", help="output folder (default reproduction)")
-    p.add_argument("--quick", action="store_true", help="coarser grids (a few minutes at most)")
+    p.add_argument("--quick", action="store_true",
+                   help=f"coarser grids ({QUICK_TIME}; README.md, Quick start)")
     p.add_argument("--expect", help="verdicts.json of a full run: fail when a verdict differs "
                                     "or a figure is missing")
     p.set_defaults(func=cmd_reproduce)

@@ -247,6 +247,8 @@ def transition_eq15(params, vary, near, h=1e-7):
     def fun(x):
         F, rad = at(x)
         d = h * max(1.0, abs(x))
+        if vary == "omega":              # x - d stays in the domain omega > 0
+            d = min(d, x / 2)
         dF = (at(x + d)[0] - at(x - d)[0]) / (2 * d)
         return F, dF, rad
     return _domain_newton(fun, near, "eq15", vary, tol=1e-10)

@@ -462,6 +462,7 @@ def assert_names_own_flags(command, text):
     where only --step-max exists)."""
     import re
     flags = _OPTIONS[command]
+    text = re.sub(r"unrecognized arguments: .*? \(see --help\)", "", text)   # the user's words
     named = set(re.findall(r"(?<![\w-])--[a-z][a-z-]*", text))
     assert named <= set(flags.values()) | {"--help"}, (text, named - set(flags.values()))
     for dest in flags:
