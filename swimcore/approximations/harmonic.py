@@ -10,8 +10,7 @@ from generated import asymptotic as gen_asym
 from generated import harmonic_balance as gen_hb
 
 from ..common import validate
-from ..model.params import PARAM_INDEX, PARAM_NAMES
-from ..model.params import as_params
+from ..model.params import PARAM_INDEX, PARAM_NAMES, as_params
 
 
 class Solution(tuple):
@@ -46,14 +45,14 @@ def condition(params, eq="eq20"):
     """(F, radicand) of the pitchfork condition Eq. 20 (asymptotic, corrected root) or Eq. 15
     (first harmonic, small root of Eq. 14) at ``params``.  Where the radicand is negative the
     condition is not defined (no real a1): F is then nan, and ``radicand < 0`` says why."""
-    p = params.as_tuple()
+    p = as_params(params).as_tuple()
     if eq == "eq20":
         out = gen_asym.bifurcation_condition_eq20(*p)
         return float(out[0]), float(out[4])
     if eq == "eq15":
         F, disc = gen_hb.bifurcation_condition_eq15(*p)
         return float(F), float(disc)
-    raise ValueError(f"eq must be 'eq20' or 'eq15', got {eq!r}")
+    raise validate.invalid("eq", "one of 'eq20', 'eq15'", eq)
 
 
 def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
@@ -67,10 +66,11 @@ def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
                         f"no root in the domain: at {vary} = {x:g}, {where} is {rad:.6g} < 0, "
                         f"so the condition {EQ_NAMES[eq]} has no real value there")
     def done(x):
-        if vary == "omega" and not x > 1e-6 * abs(float(x0)):
+        why = validate.domain_problem(vary, x, x0)
+        if why is not None:
             return Solution((math.nan,), "no_root_in_domain",
-                            f"no root in the domain: Newton on {EQ_NAMES[eq]} from omega = {x0:g} "
-                            f"runs to omega = 0, the edge of the domain omega > 0")
+                            f"no root in the domain: Newton on {EQ_NAMES[eq]} from {vary} = "
+                            f"{x0:g} converged, but {why}")
         return Solution((x,), "converged")
 
     for _ in range(max_iter):
@@ -162,6 +162,7 @@ class HarmonicBalanceProblem:
 
 def hb1_symmetric(params, guess=None):
     """(a1, b1) of the first-harmonic symmetric backward solution (Eq. 12, a0 = 0)."""
+    params, guess = as_params(params), None if guess is None else validate.point("guess", guess)
     p = params.as_tuple()
     if guess is None:
         guess = gen_asym.asymptotic_speed_backward(*p)[:2]
@@ -172,6 +173,7 @@ def hb1_symmetric(params, guess=None):
 
 def hb1_asymmetric(params, guess):
     """(a0, a1, b1) of a first-harmonic asymmetric solution (Q = M1 = N1 = 0) from a guess."""
+    params, guess = as_params(params), validate.point("guess", guess, 3)
     prob = HarmonicBalanceProblem(params, "beta", "asymmetric")
     x, norm, ok = newton(lambda u: prob.residual(u, params.beta)[:2], guess)
     return x, ok
@@ -228,10 +230,15 @@ def transition_hb(params, vary, near):
         J = out[2:].reshape(2, 4)
         return out[:2], J[:, [0, 1 + k]]
     x, norm, ok = newton(fun, [a1_guess, near])
-    if not (ok and validate.in_domain(vary, x[1])):
+    why = validate.domain_problem(vary, x[1], near) if ok else None
+    if not ok:
         return Solution((math.nan, math.nan), "not_converged",
                         f"Newton on (M1, N1) of Eq. 13-15 from {vary} = {near:g} did not "
                         f"converge (|r| = {norm:.3g})")
+    if why is not None:
+        return Solution((math.nan, math.nan), "no_root_in_domain",
+                        f"no root in the domain: Newton on (M1, N1) of Eq. 13-15 from {vary} = "
+                        f"{near:g} converged (|r| = {norm:.3g}), but {why}")
     root = params.replace(**{vary: float(x[1])})
     on, why = symmetric_branch(root)
     where = f"{vary} = {x[1]:.10g}, a1 = {x[0]:.6g}"
@@ -277,7 +284,7 @@ def transition_eq15(params, vary, near, h=1e-7):
     Eq. 14 is negative.  ``transition_hb`` solves the same condition without the square root.
     """
     params, vary = as_params(params), validate.choice("vary", vary, PARAM_NAMES)
-    near = validate.param_value("near", vary, near)
+    near, h = validate.param_value("near", vary, near), validate.positive("h", h, 1e-2)
 
     def at(x):
         return condition(params.replace(**{vary: x}), "eq15")
@@ -285,6 +292,8 @@ def transition_eq15(params, vary, near, h=1e-7):
     def fun(x):
         F, rad = at(x)
         d = h * max(1.0, abs(x))
+        if vary == "omega":              # x - d stays in the domain omega > 0
+            d = min(d, x / 2)
         dF = (at(x + d)[0] - at(x - d)[0]) / (2 * d)
         return F, dF, rad
     return _domain_newton(fun, near, "eq15", vary, tol=1e-10)

@@ -96,8 +96,7 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     """
     from ..numerics.continuation import _correct
     from .normal_form import pitchfork_coefficient
-    if not isinstance(special_point, dict) or special_point.get("type") != "pitchfork":
-        raise ValueError("special_point must be a pitchfork of the branch")
+    validate.special_point("special_point", special_point, "pitchfork")
     eps, step = validate.positive("eps", eps), validate.positive("step", step)
     max_points = validate.max_points(max_points)
     to = None if to is None else validate.interval("to", to)

@@ -34,8 +34,7 @@ from ..model.params import as_params
 
 
 def _check_vary(vary):
-    if vary not in PARAM_INDEX:
-        raise ValueError(f"vary must be one of beta, gamma, omega, got {vary!r}")
+    validate.choice("vary", vary, tuple(PARAM_INDEX))
 
 
 class ShootingProblem:
@@ -342,10 +341,10 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     _check_vary(vary)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("kind", kind, ("symmetric", "periodic"))
-    to = validate.param_value("to", vary, to)
-    if to == getattr(params, vary):
-        raise ValueError(f"to must differ from the start {vary} = {validate.show(to)} "
-                         "(the range is empty)")
+    to = validate.range_end("to", vary, to, getattr(params, vary))
+    step, step_min, step_max = validate.step_bounds(step, step_min, step_max,
+                                                    abs(to - getattr(params, vary)), 20)
+    max_points = validate.max_points(max_points)
     start = None if start is None else validate.point("start", start)
     rtol, atol = validate.tolerances(rtol, atol)
     lam0 = getattr(params, vary)
@@ -360,8 +359,6 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
             raise RuntimeError(f"no orbit from the given start: {sol.message}")
     problem = ShootingProblem(params, vary, kind, branch, rtol, atol, sol.mesh)
     start = sol.nodes.ravel()
-    span = abs(to - lam0)
-    step_max = step_max if step_max is not None else max(0.05, span / 20)
     result = continuation(problem, start, lam0, to, step=step, step_min=step_min,
                           step_max=step_max, max_points=max_points, tol=1e-10,
                           progress=progress, bounds=(min(lam0, to), max(lam0, to)))
@@ -416,14 +413,7 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     """
     params = as_params(params)
     _check_vary(vary)
-    near = validate.param_value("near", vary, near)
-    window = validate.positive("window", window, 0.99)
-    if near == 0:
-        raise ValueError("near must be nonzero (the window is a fraction of it)")
-    lo, hi = near * (1 - window), near * (1 + window)
-    lo, hi = min(lo, hi), max(lo, hi)
-    if vary == "omega":
-        lo = max(lo, 1e-3)
+    near, lo, hi = validate.transition_window("near", vary, near, window)
     b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch, step=step,
                         step_max=(hi - lo) / 10, rtol=rtol, atol=atol)
     found = [sp for sp in b.special_points if sp["type"] != "branch_point"]

@@ -22,8 +22,10 @@ import math
 import numpy as np
 
 from ..dynamics import shooting
+from ..common import validate
 from ..dynamics.integrate import SUCCESS, run
 from ..dynamics.orbits import CENTERS
+from ..model.params import as_params
 
 #: the finite-difference steps (in the units of z, |q| = 1), tried in turn: truncation
 #: errors O(eps^2), rounding errors 10 rtol |z| / eps^3 (below 1e-6 at rtol 1e-13 down to
@@ -82,9 +84,11 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
     (``special_point`` as found by continuation: its "nodes" and "mesh"), its error, and
     the criticality it gives: {"criticality_coefficient", "criticality_coefficient_error",
     "normal_form_criticality": "subcritical" | "supercritical" | "degenerate"}."""
-    center = CENTERS[branch]
-    nodes = np.asarray(special_point.get("nodes", special_point["z0"]), float).reshape(-1, 2)
-    mesh = shooting.Mesh(tuple(special_point.get("mesh", (0.0, 1.0))))
+    params = as_params(params)
+    nodes, fractions = validate.special_point("special_point", special_point)
+    center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
+    rtol, atol = validate.tolerances(rtol, atol)
+    mesh = shooting.Mesh(fractions)
     try:
         seg = shooting.evaluate(params, nodes, "symmetric", mesh, rtol, atol)
         Mh = seg.log_monodromy().matrix()

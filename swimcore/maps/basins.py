@@ -22,8 +22,7 @@ import numpy as np
 from ..common import validate
 from ..dynamics.integrate import N_VAR, REDUCED, SUCCESS, integrate_level
 from ..dynamics.orbits import find_orbit
-from ..model.params import Params
-from ..model.params import as_params
+from ..model.params import Params, as_params
 
 NOT_CONVERGED, OTHER = -1, -2
 #: the largest period budget per trajectory
@@ -93,6 +92,10 @@ def _basin_chunk(thetas, phis, beta, gamma, omega, attractors, shapes, radii2, m
 
 @dataclass
 class Basins:
+    """The basins on a grid: ``labels[i, j]`` is the label of the initial condition
+    (theta[j], phi[i]), rows phi and columns theta (np.meshgrid(theta, phi); imshow with
+    origin="lower" puts theta across, phi up): the index of the attractor reached in
+    ``attractor_names``, NOT_CONVERGED (-1) or OTHER (-2)."""
     params: Params
     theta: np.ndarray               # grid axes
     phi: np.ndarray
@@ -186,6 +189,9 @@ def _decreases(points, z0, P, beta, gamma, omega, rtol, atol):
 def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12):
     """(P, R^2) of the orbit's linear capture region e^T P e < R^2 (module docstring);
     R^2 = 0 where none is found (then only the ``capture`` ball captures)."""
+    params = as_params(params)
+    orbit, halvings = validate.orbit("orbit", orbit, params), validate.integer("halvings", halvings, 0, 60)
+    rtol, atol = validate.tolerances(rtol, atol)
     M = np.asarray(orbit.monodromy, float)
     if not (np.all(np.isfinite(M)) and orbit.spectral_radius < 1):
         return np.eye(2), 0.0
@@ -224,9 +230,8 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     settle = validate.positive("settle", settle, math.pi)
     rtol, atol = validate.tolerances(rtol, atol)
     chunks = validate.integer("chunks", chunks, 1)
-    if not isinstance(linear_capture, (bool, np.bool_)):
-        raise ValueError(f"linear_capture must be True or False, got "
-                         f"{validate.show(linear_capture)}")
+    linear_capture, progress = (validate.flag("linear_capture", linear_capture),
+                                validate.flag("progress", progress))
     orbits = stable_orbits(params, strict=True)
     names = list(orbits)
     att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)

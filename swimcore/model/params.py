@@ -53,13 +53,12 @@ def as_params(value, name="params"):
         extra = set(value) - {"beta", "gamma", "omega"}
         missing = {"beta", "gamma", "omega"} - set(value)
         if extra or missing:
-            raise ValueError(f"{name} must have the keys beta, gamma, omega, got "
-                             f"{sorted(map(str, value))}")
+            raise validate.ArgumentError(name, f"must have the keys beta, gamma, omega, got "
+                                               f"{sorted(map(str, value))}")
         return Params(**value)
     if isinstance(value, (tuple, list, np.ndarray)) and len(value) == 3:
         return Params(*value)
-    raise ValueError(f"{name} must be Params, a dict or a (beta, gamma, omega) tuple, "
-                     f"got {validate.show(value)}")
+    raise validate.invalid(name, "Params, a dict or a (beta, gamma, omega) tuple", value)
 
 
 @dataclass(frozen=True)
