@@ -24,7 +24,7 @@ from scipy.integrate import solve_ivp
 from generated.model import rhs
 
 from . import validate
-from .orbits import find_orbit, wrap_angle
+from .orbits import Orbit, find_orbit, wrap_angle
 
 #: points of W^s per side at most (bisections included); the side's ``stop`` says when
 #: it was reached
@@ -110,9 +110,10 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
     phi_range = validate.interval("phi_range", phi_range)
     phi_bound = validate.positive("phi_bound", phi_bound)
     rtol, atol = validate.tolerances(rtol, atol)
-    if not is_saddle(validate.orbit("orbit", orbit, params)):
-        raise ValueError(f"orbit must be a converged saddle Orbit (one real multiplier inside "
-                         f"the unit circle, one outside), got {validate.show(orbit)}")
+    if not (isinstance(orbit, Orbit) and is_saddle(orbit)):
+        raise validate.invalid("orbit", "a converged saddle Orbit (one real multiplier inside "
+                                        "the unit circle, one outside)", orbit)
+    validate.orbit("orbit", orbit, params)
     M = np.asarray(orbit.monodromy, float)
     lam, vec = np.linalg.eig(M)
     k = int(np.argmin(np.abs(lam)))
