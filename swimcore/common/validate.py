@@ -206,17 +206,6 @@ def flag(name, value):
     return bool(value)
 
 
-def orbit(name, value, params=None):
-    """An Orbit (from find_orbit), at ``params`` when given."""
-    from ..dynamics.orbits import Orbit
-    if not isinstance(value, Orbit):
-        raise invalid(name, "an Orbit from find_orbit", value)
-    if params is not None and value.params != params:
-        raise ArgumentError(name, f"must be an orbit at params = {show(params.as_tuple())}, "
-                                  f"got one at {show(value.params.as_tuple())}", ("params",))
-    return value
-
-
 def special_point(name, value, kind=None):
     """A special point found by continuation: a dict with its shooting "nodes" (or its
     "z0", one node) and "mesh" (the node times as fractions 0 = f0 < ... < fK = 1 of the

@@ -353,3 +353,14 @@ def _quadrature_error(params, branch, method, res):
     w, r = _solve_linearised(seg, res.nodes, method, CENTERS[branch], True,
                              fac * seg.dx_dz.ravel())
     return float(abs(w @ r) + res.noise_floor * np.sum(np.abs(w)))
+
+
+def checked_orbit(name, value, params=None):
+    """An Orbit (from find_orbit), at ``params`` when given."""
+    if not isinstance(value, Orbit):
+        raise validate.invalid(name, "an Orbit from find_orbit", value)
+    if params is not None and value.params != params:
+        raise validate.ArgumentError(
+            name, f"must be an orbit at params = {validate.show(params.as_tuple())}, got one at "
+                  f"{validate.show(value.params.as_tuple())}", ("params",))
+    return value

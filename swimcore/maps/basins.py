@@ -21,7 +21,7 @@ import numpy as np
 
 from ..common import validate
 from ..dynamics.integrate import N_VAR, REDUCED, SUCCESS, integrate_level
-from ..dynamics.orbits import find_orbit
+from ..dynamics.orbits import checked_orbit, find_orbit
 from ..model.params import Params, as_params
 
 NOT_CONVERGED, OTHER = -1, -2
@@ -190,7 +190,8 @@ def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12):
     """(P, R^2) of the orbit's linear capture region e^T P e < R^2 (module docstring);
     R^2 = 0 where none is found (then only the ``capture`` ball captures)."""
     params = as_params(params)
-    orbit, halvings = validate.orbit("orbit", orbit, params), validate.integer("halvings", halvings, 0, 60)
+    orbit = checked_orbit("orbit", orbit, params)
+    halvings = validate.integer("halvings", halvings, 0, 60)
     rtol, atol = validate.tolerances(rtol, atol)
     M = np.asarray(orbit.monodromy, float)
     if not (np.all(np.isfinite(M)) and orbit.spectral_radius < 1):

@@ -24,7 +24,7 @@ from scipy.integrate import solve_ivp
 from generated.model import rhs
 
 from ..common import validate
-from ..dynamics.orbits import Orbit, find_orbit, wrap_angle
+from ..dynamics.orbits import Orbit, checked_orbit, find_orbit, wrap_angle
 from ..model.params import as_params
 
 #: points of W^s per side at most (bisections included); the side's ``stop`` says when
@@ -74,7 +74,7 @@ def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, m
 
 def is_saddle(orbit):
     """One Floquet multiplier inside the unit circle and one outside, both real."""
-    orbit = validate.orbit("orbit", orbit)
+    orbit = checked_orbit("orbit", orbit)
     m = np.abs(np.asarray(orbit.multipliers))
     return bool(orbit.converged and np.all(np.isreal(orbit.multipliers))
                 and m.min() < 1 < m.max())
@@ -114,7 +114,7 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
     if not (isinstance(orbit, Orbit) and is_saddle(orbit)):
         raise validate.invalid("orbit", "a converged saddle Orbit (one real multiplier inside "
                                         "the unit circle, one outside)", orbit)
-    validate.orbit("orbit", orbit, params)
+    checked_orbit("orbit", orbit, params)
     M = np.asarray(orbit.monodromy, float)
     lam, vec = np.linalg.eig(M)
     k = int(np.argmin(np.abs(lam)))
