@@ -8,7 +8,7 @@ import pytest
 
 from swimcore import Params, find_orbit
 from swimcore.dynamics import shooting
-from swimcore.dynamics.shooting import newton as shooting_newton
+from swimcore.dynamics.shooting import kernel as shooting_newton
 from swimcore.dynamics.integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY,
                                          QUADRATURES, SENSITIVITY, run)
 from swimcore.dynamics.orbits import CENTERS

@@ -17,7 +17,7 @@ instead of rtol times the spectral radius; where it decays (a strongly stable or
 a long period), so that none decays by more than ``DECAY_TARGET``, far from underflow.  The linear system is solved in O(K) by
 orthogonal (Householder) elimination of one block column at a time (``solve_cyclic``).
 
-The parts: ``segments`` (mesh, segment flows, residual, Jacobian, growth), ``newton`` (the
+The parts: ``segments`` (mesh, segment flows, residual, Jacobian, growth), ``kernel`` (the
 compiled Newton iteration and the block solver), ``mesh`` (node placement); ``solve`` here
 puts them together.  The names other modules use are exported here.
 """
@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from .mesh import mesh_for_growth, remesh, sample_nodes
-from .newton import ShootingResult, newton, newton_python, solve_cyclic
+from .kernel import ShootingResult, newton, newton_python, solve_cyclic
 from .segments import (DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, IntegrationError, Mesh,
                        Segments, corner, dense_jacobian, evaluate, evaluate_segment, node_times,
                        noise_floor, residual, strain, symmetry)
