@@ -48,9 +48,18 @@ def _message(exc, flags):
     return " ".join(text.split()) or type(exc).__name__
 
 
+#: what each parameter is (Section 2), for the options' help
+PARAM_HELP = {"beta": "oscillating field amplitude beta = b h / k (dimensionless)",
+              "gamma": "static field gamma = c h / k (dimensionless)",
+              "omega": "forcing frequency omega = Omega t_k (dimensionless, > 0)"}
+BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta mean pi)"
+
+
 def _add_params(p, required=True):
     for name in PARAMS:
-        p.add_argument(f"--{name}", type=float, required=required, metavar=name[0].upper())
+        p.add_argument(f"--{name}", type=float, required=required, metavar=name[0].upper(),
+                       help=PARAM_HELP[name] + ("" if required else
+                                                "; the two not varied are required"))
 
 
 def _fixed_params(args, value, given_by):
@@ -289,41 +298,49 @@ def cmd_reproduce(args):
 
 def build_parser():
     parser = _Parser(prog="python -m swimcore",
-                     description="Periodic orbits, stability and speed of the two-link "
-                                 "magnetic microswimmer.")
+                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                     usage="python -m swimcore [-h] [--version] COMMAND [options]",
+                     epilog="python -m swimcore COMMAND --help: the options of one command.")
     parser.add_argument("--version", action="version",
                         version=f"%(prog)s {validate.version()}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    p = sub.add_parser("orbit", help="find a periodic orbit and its Floquet multipliers")
+    # the commands are listed by group in the description (below), not by argparse
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
+                                prog=parser.prog, metavar="COMMAND", help=argparse.SUPPRESS)
+    p = sub.add_parser("orbit", description="find a periodic orbit and its Floquet multipliers")
     _add_params(p)
-    p.add_argument("--branch", choices=["forward", "backward"], required=True)
+    p.add_argument("--branch", choices=["forward", "backward"], required=True, help=BRANCH_HELP)
     p.add_argument("--method", choices=["symmetric", "periodic"], default="symmetric",
                    help="half-period symmetry condition (default) or F(z) = z")
-    p.add_argument("--guess", type=float, nargs=2, metavar=("THETA0", "PHI0"))
+    p.add_argument("--guess", type=float, nargs=2, metavar=("THETA0", "PHI0"),
+                   help="initial (theta, phi) at t = 0, radians (default: the static "
+                        "equilibrium, continued from small beta)")
     p.add_argument("--tol", type=float, default=None,
                    help="Newton residual tolerance (default: 1e-10, or the integration's "
                         "noise floor where that is larger)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_orbit)
 
-    p = sub.add_parser("continue", help="continue the symmetric orbit in one parameter")
-    p.add_argument("--vary", choices=PARAMS, required=True)
-    p.add_argument("--from", type=float, required=True, metavar="A")
-    p.add_argument("--to", type=float, required=True, metavar="B")
+    p = sub.add_parser("continue", description="continue the symmetric orbit in one parameter")
+    p.add_argument("--vary", choices=PARAMS, required=True, help="the parameter continued in")
+    p.add_argument("--from", type=float, required=True, metavar="A", help="start value of --vary")
+    p.add_argument("--to", type=float, required=True, metavar="B", help="end value of --vary")
     _add_params(p, required=False)
-    p.add_argument("--branch", choices=["forward", "backward"], required=True)
+    p.add_argument("--branch", choices=["forward", "backward"], required=True, help=BRANCH_HELP)
     p.add_argument("--switch", action="store_true",
                    help="also continue the asymmetric branches born at each pitchfork")
-    p.add_argument("--max-points", type=int, default=500)
-    p.add_argument("--step-max", type=float, default=None)
+    p.add_argument("--max-points", type=int, default=500,
+                   help="most points on the branch (default 500)")
+    p.add_argument("--step-max", type=float, default=None,
+                   help="largest pseudo-arclength step (default: from the range, 1/20 of it "
+                        "or 0.05, whichever is larger)")
     p.add_argument("--out", help="save the branch (.json or .npz); with --switch every "
                                  "branch, one file each: OUT, then OUT's name with "
                                  "'.asymmetric+-N' / '.asymmetric--N' before the suffix")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_continue)
 
-    p = sub.add_parser("curve", help="continue a bifurcation of the symmetric orbit in two "
-                                     "parameters (Fig. 3), around turns of the curve")
+    p = sub.add_parser("curve", description="continue a bifurcation of the symmetric orbit in two "
+                                            "parameters (Fig. 3)")
     p.add_argument("--vary", choices=PARAMS, required=True,
                    help="the parameter solved for on the curve")
     p.add_argument("--over", choices=PARAMS, required=True,
@@ -333,32 +350,43 @@ def build_parser():
     p.add_argument("--near", type=float, required=True, metavar="X",
                    help="guess for --vary at --over = --from")
     _add_params(p, required=False)
-    p.add_argument("--branch", choices=["forward", "backward"], default="backward")
-    p.add_argument("--kind", choices=["pitchfork", "fold"], default="pitchfork")
+    p.add_argument("--branch", choices=["forward", "backward"], default="backward",
+                   help=BRANCH_HELP + " (default backward)")
+    p.add_argument("--kind", choices=["pitchfork", "fold"], default="pitchfork",
+                   help="the bifurcation followed: pitchfork (a half-period multiplier +1) or "
+                        "fold (-1) (default pitchfork)")
     p.add_argument("--vary-range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
                    help="stop where --vary leaves [LO, HI]")
-    p.add_argument("--max-points", type=int, default=400)
+    p.add_argument("--max-points", type=int, default=400,
+                   help="most points on the curve (default 400)")
     p.add_argument("--out", help="save the curve (.json)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_curve)
 
-    p = sub.add_parser("transition", help="locate the stability transition of the backward orbit")
-    p.add_argument("--vary", choices=PARAMS, required=True)
+    p = sub.add_parser("transition",
+                       description="locate the stability transition of the backward orbit")
+    p.add_argument("--vary", choices=PARAMS, required=True,
+                   help="the parameter in which the transition is located")
     _add_params(p, required=False)
-    p.add_argument("--branch", choices=["backward"], default="backward")
-    p.add_argument("--method", choices=["numeric", "hb", "asymptotic"], required=True)
-    p.add_argument("--near", type=float, required=True, metavar="X")
+    p.add_argument("--branch", choices=["backward"], default="backward",
+                   help="the orbit (backward, the one that changes stability; the default)")
+    p.add_argument("--method", choices=["numeric", "hb", "asymptotic"], required=True,
+                   help="numeric: continuation and Floquet multipliers; hb: first-harmonic "
+                        "balance (Eq. 15); asymptotic: Eq. 20")
+    p.add_argument("--near", type=float, required=True, metavar="X",
+                   help="where to look: a guess of the value of --vary")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_transition)
 
-    p = sub.add_parser("basins", help="basins of attraction of the stable orbits (Fig. 2(c))")
+    p = sub.add_parser("basins",
+                       description="basins of attraction of the stable orbits (Fig. 2(c))")
     _add_params(p)
     p.add_argument("--grid", type=int, default=128, metavar="N", help="N x N initial conditions")
     p.add_argument("--out", help="write the picture here (PNG or PDF)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_basins)
 
-    p = sub.add_parser("reproduce", help="all figures and the report of the paper")
+    p = sub.add_parser("reproduce", description="all figures and the report of the paper")
     p.add_argument("--out", default="reproduction", help="output folder (default reproduction)")
     p.add_argument("--quick", action="store_true",
                    help=f"coarser grids ({QUICK_TIME}; README.md, Quick start)")
@@ -373,7 +401,28 @@ def build_parser():
     parser.commands = sub.choices
     for command in sub.choices.values():
         command.set_defaults(flags=_flags(command))
+    parser.description = _listing(sub.choices)
     return parser
+
+
+#: the commands by the layer of the library they run (docs/design.md, 'Layers')
+GROUPS = (("periodic orbits (swimcore.dynamics)", ("orbit",)),
+          ("bifurcations and optima (swimcore.bifurcations, swimcore.approximations)",
+           ("continue", "transition", "curve", "optimize")),
+          ("maps over parameters and initial conditions (swimcore.maps)", ("basins", "atlas")),
+          ("the paper (swimcore.paper)", ("reproduce",)))
+
+
+def _listing(commands):
+    """The top-level description: what the tool is, then every command with its one line,
+    by group (each command's line is its parser's description)."""
+    assert sorted(n for _, names in GROUPS for n in names) == sorted(commands), commands
+    width = max(map(len, commands)) + 2
+    lines = ["Periodic orbits, stability and speed of the two-link magnetic microswimmer.", ""]
+    for title, names in GROUPS:
+        lines.append(f"{title}:")
+        lines += [f"  {n:<{width}}{commands[n].description}" for n in names]
+    return "\n".join(lines)
 
 
 def main(argv=None):

@@ -12,10 +12,14 @@ from ..maps.atlas import _basin_atlas, _orbit_atlas
 
 def add_parser(sub):
     """The ``atlas`` subcommand (added to the parser of cli.py)."""
-    p = sub.add_parser("atlas", help="stability atlas over (beta, omega) [and gamma], to NetCDF")
-    p.add_argument("--gamma", type=float, nargs="+", required=True, metavar="G")
-    p.add_argument("--beta", type=float, nargs=2, default=(0.5, 6.0), metavar=("A", "B"))
-    p.add_argument("--omega", type=float, nargs=2, default=(0.5, 20.0), metavar=("A", "B"))
+    p = sub.add_parser("atlas",
+                       description="stability atlas over (beta, omega) [and gamma], to NetCDF")
+    p.add_argument("--gamma", type=float, nargs="+", required=True, metavar="G",
+                   help="static field gamma = c h / k: one value, or several (a gamma axis)")
+    p.add_argument("--beta", type=float, nargs=2, default=(0.5, 6.0), metavar=("A", "B"),
+                   help="range of the oscillating field amplitude beta (default 0.5 6)")
+    p.add_argument("--omega", type=float, nargs=2, default=(0.5, 20.0), metavar=("A", "B"),
+                   help="range of the forcing frequency omega (default 0.5 20)")
     p.add_argument("--grid", type=int, nargs=2, default=(200, 200), metavar=("NB", "NO"),
                    help=f"grid points in beta and omega (at most {MAX_POINTS:,} in all)")
     p.add_argument("--log", choices=["beta", "omega"], action="append", default=[],

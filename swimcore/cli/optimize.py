@@ -10,8 +10,8 @@ from ..model.registry import PARAMETERS, check_box
 
 
 def add_parser(sub):
-    p = sub.add_parser("optimize", help="maximise speed, displacement or efficiency over "
-                                        "parameters within bounds, optionally stable")
+    p = sub.add_parser("optimize", description="the fastest (or most efficient) gait within "
+                                               "bounds, optionally stable")
     p.add_argument("--objective", choices=OBJECTIVES, required=True,
                    help="speed |V|, displacement |X| = |V| T, or Lighthill's efficiency "
                         "c_t L V^2 / <P>")
@@ -22,7 +22,8 @@ def add_parser(sub):
     for name in PARAMETERS:
         p.add_argument(f"--{name}", type=float, default=None, metavar=name[0].upper(),
                        help=f"{PARAMETERS[name].meaning} (held fixed)")
-    p.add_argument("--branch", choices=["forward", "backward"], required=True)
+    p.add_argument("--branch", choices=["forward", "backward"], required=True,
+                   help="the symmetric orbit: forward (theta mean 0) or backward (theta mean pi)")
     p.add_argument("--stable", action="store_true",
                    help="only stable orbits: log spectral radius <= -MARGIN")
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
