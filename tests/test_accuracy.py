@@ -11,7 +11,7 @@ import pytest
 from scipy.optimize import fsolve
 
 from swimcore import Params, find_orbit
-from swimcore.paper import claims
+from swimcore.paper.claims import rules as claims
 from swimcore.dynamics import orbits, shooting
 from swimcore.dynamics import reference as ref
 from swimcore.bifurcations.branches import continue_branch
