@@ -1,4 +1,6 @@
-"""python -m derive [--check]: regenerate generated/ and docs/derivation.md."""
+"""python -m derive [--check]: regenerate generated/, docs/derivation.md and the packages of the
+committed model files (models/*.toml -> models/generated/<name>/); python -m derive --model FILE
+[--out DIR]: the package of any model (derive/core/family.py)."""
 import argparse
 import os
 import sys
@@ -9,6 +11,9 @@ from pathlib import Path
 # Ctrl-C while it loads is handled like any other (_run)
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED_DIR = ROOT / "generated"
+MODELS_DIR = ROOT / "models"
+#: where the package of each committed model file is kept, compared by --check
+MODEL_PACKAGES_DIR = MODELS_DIR / "generated"
 
 
 def all_targets():
@@ -20,7 +25,8 @@ def all_targets():
 
 def render_all():
     """{path: text} of every generated file, in a fixed order."""
-    from .core.codegen import header, render_module, source_hash
+    from .core.codegen import header, render_module
+    from .core.provenance import source_hash
     from .paper.report import render_report
     digest = source_hash()
     files = {GENERATED_DIR / "__init__.py": _package_init(digest)}
@@ -34,7 +40,20 @@ def render_all():
     files[ROOT / "docs" / "derivation.md"] = render_report()
     readme = ROOT / "README.md"
     files[readme] = _with_errata_table(readme.read_text(encoding="utf-8"))
+    for path in sorted(MODELS_DIR.glob("*.toml")):
+        files.update(model_files(_read_model(path), MODEL_PACKAGES_DIR / path.stem))
     return files
+
+
+def _read_model(path):
+    from swimcore.model.spec import ModelSpec
+    return ModelSpec.from_file(path)
+
+
+def model_files(spec, out, solve=None):
+    """{path: text} of a model's package in the folder ``out``."""
+    from .core.family import package
+    return {out / name: text for name, text in package(spec, solve).items()}
 
 
 START, END = "<!-- errata:start -->", "<!-- errata:end -->"
@@ -76,22 +95,79 @@ def main(argv=None):
                     "derivation; with --check, only report files that are stale.")
     parser.add_argument("--check", action="store_true",
                         help="exit 1 naming each file that regeneration would change")
+    parser.add_argument("--model", metavar="FILE",
+                        help="emit the generated package of this model file instead")
+    parser.add_argument("--out", metavar="DIR",
+                        help="with --model: the package's folder (default: the per-user "
+                             "model cache that swimcore uses, compiled there)")
+    parser.add_argument("--solve", choices=("closed-form", "kernel"),
+                        help="with --model --out: how A u = b is solved (default: the "
+                             "closed form up to 3 links, the kernel solve beyond)")
     args = parser.parse_args(argv)
+    if args.model is not None:
+        return _model_main(args)
+    for flag in ("out", "solve"):
+        if getattr(args, flag) is not None:
+            print(f"python -m derive: error: --{flag} needs --model", file=sys.stderr)
+            return 2
     if not (ROOT / "README.md").is_file() or not (ROOT / "docs").is_dir():
         print(f"python -m derive: error: needs a source checkout of swimmer (README.md and "
               f"docs/ beside derive/), not an installed copy at {ROOT}", file=sys.stderr)
         return 2
     t0 = time.perf_counter()
-    files = render_all()
+    return _emit(render_all(), args.check, "generated files", t0, "python -m derive")
+
+
+def _model_main(args):
+    """--model FILE [--out DIR]: the model is read and validated first (one line, exit 2)."""
+    from swimcore.common import outputs
+    try:
+        spec = _read_model(args.model)
+        if args.out is None:
+            if args.solve is not None or args.check:
+                raise ValueError(f"--{'solve' if args.solve else 'check'} needs --out (the "
+                                 "cache holds each model's package as swimcore derives it)")
+        else:
+            out = outputs.output_folder("--out", args.out, "python -m derive --model",
+                                        _foreign_to_package)
+    except ValueError as exc:
+        print(f"python -m derive: error: {exc}", file=sys.stderr)
+        return 2
+    if args.out is None:
+        from swimcore.model import cache
+        folder = cache.entry(spec)
+        cache.load(spec, repr(spec.name))
+        print(f"model {spec.name!r}: its package is {folder}")
+        return 0
+    t0 = time.perf_counter()
+    solve = None if args.solve is None else args.solve.replace("-", " ")
+    return _emit(model_files(spec, out, solve), args.check, f"model {spec.name!r} files", t0,
+                 "python -m derive --model FILE --out DIR" + (f" --solve {args.solve}"
+                                                               if args.solve else ""))
+
+
+#: what a folder written by --model --out may hold
+PACKAGE_FILES = ("__init__.py", "model.py", "variational.py", "sensitivities.py")
+
+
+def _foreign_to_package(folder):
+    from swimcore.common import outputs
+    return outputs.unlisted(folder, lambda name: name in PACKAGE_FILES
+                            or name.startswith("__pycache__/"))
+
+
+def _emit(files, check, what, t0, command):
+    """Compare (``check``) or write {path: text} (rendered since ``t0``); with ``check``,
+    exit status 1 naming stale files and the ``command`` that regenerates them."""
     stale = [p for p, text in files.items()
              if not p.exists() or p.read_text(encoding="utf-8") != text]
-    if args.check:
+    if check:
         if stale:
             for p in stale:
-                print(f"stale: {p.relative_to(ROOT)}", file=sys.stderr)
-            print("run `python -m derive` to regenerate", file=sys.stderr)
+                print(f"stale: {_shown(p)}", file=sys.stderr)
+            print(f"run `{command}` to regenerate", file=sys.stderr)
             return 1
-        print(f"generated files are up to date ({len(files)} files, "
+        print(f"{what} are up to date ({len(files)} files, "
               f"{time.perf_counter() - t0:.1f} s)")
         return 0
     for p in stale:
@@ -103,6 +179,10 @@ def main(argv=None):
     print(f"wrote {len(stale)} of {len(files)} files in {time.perf_counter() - t0:.1f} s"
           + (f"; cleared {cleared} numba cache files beside the sources" if cleared else ""))
     return 0
+
+
+def _shown(path):
+    return path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
 
 
 def _clear_numba_caches():

@@ -1,0 +1,189 @@
+"""Generated packages of the family's models, derived and compiled on first use into a
+per-user cache (issue 19), never into the installed package (which may be read-only).
+
+An entry is ``<root>/<model content sha256>/<derive/core sha256, 16 digits>/``: the
+package that ``python -m derive --model`` emits (derive/core/family.py) plus a
+``manifest.json`` with the sha256 of each of its files, written last.  ``<root>`` is
+$SWIMMER_MODEL_CACHE, else ~/.cache/swimmer/models.  Keying on derive/core's sources too
+means a changed derivation derives again, and two checkouts of different versions do not
+take turns overwriting one entry.
+
+Concurrency: one lock file per entry (fcntl.flock).  Readers hold it shared while they
+check and import an entry; the one process that derives holds it exclusively, builds the
+package in a temporary folder beside the entry, renames it into place (atomic) and
+compiles it before letting go, so a second process asking for the same model waits and
+then imports what the first one built.  An entry whose files do not match its manifest
+(or without one) is damaged: it is derived again.
+
+Deriving needs derive/ (sympy): it is imported inside ``_build`` only, so that using a
+cached model, or the paper's, loads no sympy.
+"""
+import contextlib
+import fcntl
+import hashlib
+import importlib
+import importlib.util
+import json
+import os
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ENV = "SWIMMER_MODEL_CACHE"
+MANIFEST = "manifest.json"
+#: the modules of a model's package (derive/core/family.py) and what they define
+MODULES = {"model": ("rhs",), "variational": ("rhs_monodromy", "rhs_variational"),
+           "sensitivities": ("rhs_model_sensitivities",)}
+
+
+def cache_root():
+    """$SWIMMER_MODEL_CACHE, else ~/.cache/swimmer/models."""
+    env = os.environ.get(ENV)
+    return Path(env).expanduser() if env else Path.home() / ".cache" / "swimmer" / "models"
+
+
+def _derive_version():
+    """sha256 of derive/core's sources (derive/core/provenance.py, which loads no sympy)."""
+    from derive.core.provenance import source_hash  # deriving's inputs: imported when used
+    return source_hash("core")
+
+
+def entry(spec):
+    """The folder of a model's package in the cache."""
+    return cache_root() / spec.content_hash() / _derive_version()[:16]
+
+
+def _digest(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def damage(folder):
+    """Why ``folder`` is not a complete package (None when it is one)."""
+    try:
+        files = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))["files"]
+    except FileNotFoundError:
+        return "it has no manifest"
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        return f"its manifest cannot be read ({exc})"
+    for name in [f"{m}.py" for m in MODULES] + ["__init__.py"]:
+        if name not in files:
+            return f"its manifest lacks {name}"
+    for name, digest in files.items():
+        path = folder / name
+        if not path.is_file():
+            return f"{name} is missing"
+        if _digest(path) != digest:
+            return f"{name} does not match its manifest"
+    return None
+
+
+def write_package(files, folder):
+    """Write a package's files ({name: text}) into ``folder``, then the manifest."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, text in files.items():
+        (folder / name).write_text(text, encoding="utf-8")
+    manifest = {"files": {name: _digest(folder / name) for name in files}}
+    (folder / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n",
+                                   encoding="utf-8")
+
+
+def import_package(folder, name):
+    """The package in ``folder`` imported as ``name`` with its modules loaded: a namespace
+    of its functions and metadata (its ``__init__``'s constants)."""
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            name, folder / "__init__.py", submodule_search_locations=[str(folder)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        try:
+            spec.loader.exec_module(module)
+        except BaseException:
+            del sys.modules[name]
+            raise
+    package = sys.modules[name]
+    for sub in MODULES:
+        importlib.import_module(f"{name}.{sub}")
+    return package
+
+
+def function(package, name):
+    """A generated function of a package by name."""
+    for sub, names in MODULES.items():
+        if name in names:
+            return getattr(getattr(package, sub), name)
+    raise KeyError(name)
+
+
+def compile_package(package):
+    """Compile (or load from numba's cache) the functions every use needs: rhs and the
+    variational right-hand sides (the model sensitivities compile when first called)."""
+    args = (0.1,) + (0.2,) * package.N_LINKS + (1.0, 0.5, 2.0)
+    for sub in ("model", "variational"):
+        for name in MODULES[sub]:
+            function(package, name)(*args)
+
+
+def _module_name(folder):
+    return f"swimmer_model_{folder.parent.name[:16]}_{folder.name}"
+
+
+@contextlib.contextmanager
+def _locked(path, shared, waiting):
+    """flock on ``path``; when another process holds it, prints ``waiting`` and how long."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a+b") as f:
+        mode = fcntl.LOCK_SH if shared else fcntl.LOCK_EX
+        try:
+            fcntl.flock(f, mode | fcntl.LOCK_NB)
+        except BlockingIOError:
+            t0 = time.perf_counter()
+            print(f"swimcore: {waiting} ...", end="", file=sys.stderr, flush=True)
+            fcntl.flock(f, mode)
+            print(f" waited {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
+def load(spec, label):
+    """The package of model ``spec`` from the cache, derived and compiled first where the
+    cache has none (or a damaged one); ``label`` names the model in what is printed."""
+    folder = entry(spec)
+    lock = folder.with_name(folder.name + ".lock")
+    waiting = f"model {label}: waiting for another process deriving it into {folder}"
+    with _locked(lock, shared=True, waiting=waiting):
+        if damage(folder) is None:
+            return import_package(folder, _module_name(folder))
+    with _locked(lock, shared=False, waiting=waiting):
+        why = damage(folder)
+        if why is not None:
+            _build(spec, label, folder, why if folder.exists() else None)
+        return import_package(folder, _module_name(folder))
+
+
+def _build(spec, label, folder, damaged):
+    """Derive the model's package into a temporary folder, rename it into place, compile."""
+    from derive.core import family  # sympy: only to derive
+    t0 = time.perf_counter()
+    what = (f"the cached package of model {label} in {folder} is damaged ({damaged}): "
+            "deriving it again" if damaged else
+            f"deriving model {label} ({len(spec.lengths)} links, "
+            f"{family.default_solve(len(spec.lengths))}) into {folder}")
+    print(f"swimcore: {what} and compiling it ...", end="", file=sys.stderr, flush=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
+    try:
+        write_package(family.package(spec), tmp)
+        if folder.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.old.", dir=folder.parent))
+            os.rename(folder, old / "entry")
+            shutil.rmtree(old)
+        os.rename(tmp, folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        print(" failed", file=sys.stderr, flush=True)
+        raise
+    compile_package(import_package(folder, _module_name(folder)))
+    print(f" done in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
