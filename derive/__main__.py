@@ -91,8 +91,10 @@ def _package_init(digest):
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="python -m derive",
-        description="Regenerate generated/ (numba code) and docs/derivation.md from the sympy "
-                    "derivation; with --check, only report files that are stale.")
+        description="Regenerate generated/ (numba code), docs/derivation.md and the packages of "
+                    "models/*.toml (models/generated/) from the sympy derivation; with "
+                    "--model, the package of one model file; with --check, only report "
+                    "files that are stale.")
     parser.add_argument("--check", action="store_true",
                         help="exit 1 naming each file that regeneration would change")
     parser.add_argument("--model", metavar="FILE",

@@ -52,7 +52,9 @@ class Function:
     ``steps`` and ``returns``: an algorithm written out after the outputs (a linear solve
     on them, derive/core/linsolve.py): assignments (symbol, expression) in order, whose
     expressions use the outputs as ``output_symbol(i)`` and the earlier steps; the function
-    then returns ``returns`` instead of its outputs."""
+    then returns ``returns`` instead of its outputs.  ``optimizations``: sympy cse's
+    ("basic" factors terms first, which saves a few operations but costs time growing fast
+    with the expressions' size: the kernel solve's many derivatives of A take None)."""
     name: str
     args: tuple
     outputs: tuple
@@ -61,6 +63,7 @@ class Function:
     first: tuple = ()
     steps: tuple = ()
     returns: tuple = ()
+    optimizations: str | None = "basic"
 
 
 def output_symbol(i):
@@ -80,7 +83,7 @@ def _function_source(fn, printer):
                 exprs = [e.subs(value, sym) for e in exprs]
         reps, red = sp.cse(exprs,
                            symbols=sp.numbered_symbols("x", start=len(replacements)),
-                           optimizations="basic", order="canonical")
+                           optimizations=fn.optimizations, order="canonical")
         replacements += reps
         for i, e in zip(group, red):
             reduced[i] = e

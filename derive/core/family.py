@@ -36,11 +36,12 @@ from .symbols import PARAMS, t, theta
 
 SOLVES = ("closed form", "kernel")
 
-#: the closed form up to 3 links, the kernel solve beyond, measured (2 shared cores, so
-#: absolute times are high): compiled, the closed form is the faster at N = 2 and N = 3
-#: (rhs_variational 190 ns vs 320 ns at N = 2, 880 ns vs 1550 ns at N = 3), at the price of
-#: a longer derivation at N = 3 (20 s vs 9 s); at N = 4 its symbolic solve alone takes
-#: minutes, while the kernel solve derives N = 4 in 25 s and N = 6 in 70 s
+#: the closed form up to 3 links, the kernel solve beyond, measured (2 shared cores):
+#: compiled, the closed form is the faster, rhs / rhs_monodromy / rhs_variational in
+#: 146 / 146 / 252 ns against 142 / 194 / 316 ns at N = 2 and 218 / 351 / 610 ns against
+#: 429 / 659 / 878 ns at N = 3, for a longer derivation (N = 3: 10 s against 2 s; both
+#: compile in 8 s); at N = 4 its symbolic solve alone took 6 minutes, the kernel solve's
+#: whole package 4 s
 CLOSED_FORM_MAX_LINKS = 3
 
 COMMAND = "python -m derive --model <model file>"
@@ -156,8 +157,8 @@ class _Kernel:
 
     def function(self, name, returns, doc):
         return Function(name, arguments(self.n), tuple(self.outputs), doc, inline=True,
-                        first=self.first, steps=self.steps,
-                        returns=tuple(returns))
+                        first=self.first, steps=self.steps, returns=tuple(returns),
+                        optimizations=None)
 
 
 def _row_major(columns):
@@ -227,10 +228,15 @@ def _content(spec):
 def package(spec, solve=None):
     """{file name: text} of the model's package; ``solve``: "closed form" or "kernel"
     (default: ``default_solve``)."""
-    n = len(spec.lengths)
-    solve = default_solve(n) if solve is None else solve
+    solve = default_solve(len(spec.lengths)) if solve is None else solve
     if solve not in SOLVES:
         raise ValueError(f"solve must be one of {', '.join(SOLVES)}, got {solve!r}")
+    return dict(_package(spec, solve))
+
+
+@functools.lru_cache(maxsize=None)
+def _package(spec, solve):
+    n = len(spec.lengths)
     digest = source_hash("core")
     content_hash = spec.content_hash()
     how = ("closed form, u = A^-1 b solved symbolically (A12 for N links) and differentiated"
@@ -255,7 +261,7 @@ def package(spec, solve=None):
             (_sensitivities(spec),), digest, **{**head, "notes": sens_notes}),
     }
     files["__init__.py"] = _init(spec, solve, digest, content_hash, notes)
-    return dict(sorted(files.items()))
+    return tuple(sorted(files.items()))
 
 
 def _init(spec, solve, digest, content_hash, notes):

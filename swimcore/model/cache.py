@@ -132,8 +132,13 @@ def _module_name(folder):
 @contextlib.contextmanager
 def _locked(path, shared, waiting):
     """flock on ``path``; when another process holds it, prints ``waiting`` and how long."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "a+b") as f:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        f = open(path, "a+b")
+    except OSError as exc:
+        raise OSError(f"the model cache {cache_root()} cannot be written "
+                      f"({exc.strerror or exc}); set {ENV} to a writable folder") from None
+    with f:
         mode = fcntl.LOCK_SH if shared else fcntl.LOCK_EX
         try:
             fcntl.flock(f, mode | fcntl.LOCK_NB)

@@ -16,9 +16,10 @@ import numpy as np
 
 from ..common import validate
 
-#: the most links a model may have: deriving A(q), b(q, t) and their derivatives grows as
-#: N^3 (measured: 4 s at N = 4, 13 s at N = 6, 33 s at N = 8, 90 s at N = 10, before any
-#: compilation), so beyond 8 links a first use would take minutes
+#: the most links a model may have: deriving and emitting a model's package (A(q), b(q, t)
+#: and their derivatives, solved in the kernel; derive/core/family.py) grows fast with N
+#: (measured on 2 shared cores: 4 s at N = 4, 19 s at N = 6, 45 s at N = 8, then its
+#: compilation, 16 s at N = 4), so beyond 8 links a first use would take minutes
 MAX_LINKS = 8
 
 #: the keys of a model file, in the order of the issue's example
@@ -53,8 +54,8 @@ def _links(keys):
             raise ValueError(f"{key} must describe N >= 2 links, got {len(value)} values")
         if n > MAX_LINKS:
             raise ValueError(f"{key} describes {n} links; models of at most {MAX_LINKS} links "
-                             f"are supported (deriving one grows as N^3: about 30 s at "
-                             f"N = 8, 90 s at N = 10)")
+                             f"are supported (deriving one takes about 45 s at N = 8 "
+                             f"and grows fast with N)")
         return key, n
     return None, 2
 
