@@ -172,7 +172,9 @@ def test_find_orbit(beta, gamma, omega, branch, method, guess, tol, rtol, max_it
     if o.converged:
         assert o.residual < tol, (o.residual, tol)              # converged means converged
         assert np.all(np.isfinite(o.z0)) and math.isfinite(o.V) and math.isfinite(o.X)
-        if math.isfinite(o.spectral_radius):
+        if o.stability == "marginal":                           # |rho - 1| within the margin
+            assert o.stable is None and abs(o.spectral_radius - 1) <= o.stability_margin
+        elif math.isfinite(o.spectral_radius):
             assert o.stable == (o.spectral_radius < 1)
         assert branch_side(o.theta_mean) == branch              # the label is what was found
     else:
