@@ -11,6 +11,7 @@ import sympy as sp
 
 from ..core.symbols import Omega, b, beta, c, c_t, gamma, h, k, l, omega, phi, t, theta
 from . import printed as P
+from .notes import NUMERIC_CHECKS
 from .symbols import vartheta
 
 
@@ -107,19 +108,31 @@ class Note:
     test: str
 
 
+def _eq27_small_beta_error():
+    """|Eq. 27 / shooting - 1| of the backward V / beta^2 at beta = 0.01, gamma = 0.06, omega = 2
+    (derive/paper/notes.py, recomputed by the tests)."""
+    return abs(NUMERIC_CHECKS["Vb2_back_eq27_g006_w2"][0]
+               / NUMERIC_CHECKS["Vb2_back_numeric_g006_w2"][0] - 1)
+
+
 NOTES = (
     Note("eq27_truncation", "Eq. 27",
          r"$V \approx -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2)$",
          r"$\bar{\dot x} = -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2) "
          r"+ \tfrac{3}{16}\gamma(a_1^2 + b_1^2 + a_1c_1 + b_1 d_1)$",
-         "the time mean of Eq. 26 has four $\\gamma$ terms more. On the solution "
-         "$a_1, c_1 = O(\\varepsilon^{3/2})$ and $b_1, d_1 = O(\\varepsilon^2)$ "
-         "($\\gamma\\sim\\varepsilon^2$, $\\beta\\sim\\varepsilon$, "
-         "$\\omega\\sim\\varepsilon^{-1/2}$): the kept terms are $O(\\varepsilon^3)$ and "
-         "$O(\\varepsilon^4)$, the dropped ones $O(\\varepsilon^5)$ and $O(\\varepsilon^6)$: the order "
-         "at which Eq. 21 is itself in error (Eq. 19 drops $\\tfrac{15}{4}a_1\\gamma\\omega$, "
-         "$O(\\varepsilon^2)$ relative to what it keeps); the terms of Eq. 25 beyond Eq. 26 add "
-         "$O(\\varepsilon^6)$. Eq. 27 is a consistent truncation",
+         "the time mean of Eq. 26 has four $\\gamma$ terms more. The paper does not state its "
+         "truncation; the one that gives Eq. 27 counts $a_1, c_1 = O(\\varepsilon^{3/2})$ and "
+         "$b_1, d_1 = O(\\varepsilon^2)$ on the solution ($\\gamma\\sim\\varepsilon^2$, "
+         "$\\beta\\sim\\varepsilon$, $\\omega\\sim\\varepsilon^{-1/2}$) and keeps $O(\\varepsilon^3)$ "
+         "and $O(\\varepsilon^4)$: the dropped terms are $O(\\varepsilon^5)$ and "
+         "$O(\\varepsilon^6)$, and the terms of Eq. 25 beyond Eq. 26 add $O(\\varepsilon^6)$. "
+         "Consistent is not accurate at the paper's own parameters: there the formally small "
+         "$\\gamma$ corrections are not small (the $\\gamma$ term of Eq. 17's radicand, "
+         "$64\\omega^2(1 - 45\\gamma/\\omega^2)$, is $45\\gamma/\\omega^2 \\approx 0.7$ of the leading "
+         "one at $\\omega = 2$, $\\gamma = 0.06$), and Eq. 21 drops the $\\gamma$ terms of "
+         "Eqs. 16, 19 altogether, so that even at $\\beta = 0.01$ Eq. 27 is "
+         f"{100 * _eq27_small_beta_error():.1f} % off the exact speed there "
+         "(docs/derivation.md, Section 14)",
          "tests/test_errata.py::test_eq27_truncation"),
 )
 
@@ -142,9 +155,17 @@ TEXT_SLIPS = (
     "Section 3.2.3: 'the symmetric periodic solution of (12) with a0 = 0 is obtained as (21)': "
     "Eq. (21) solves the truncated pair (16), (19) (without Eq. 13, hence no gamma), not Eq. (12).",
     "Section 3.2.3: 'In Fig. 5(c), for large beta, the deviation ... is very large since beta and "
-    "gamma are large': this describes the panel with large beta and gamma, Fig. 5(b) (Section 3.1: "
-    "'amplified for larger beta and gamma, see Fig. 5(b)'); the next sentence introduces Fig. 5(c), "
-    "X against beta, afresh. Likely 5(b).",
+    "gamma are large, ... and it is not shown for higher values of beta': the sentence mixes two "
+    "panels. 'Since beta and gamma are large' describes Fig. 5(b), the panel with larger beta and "
+    "gamma (Section 3.1: 'amplified for larger beta and gamma, see Fig. 5(b)'); 'not shown for "
+    "higher values of beta' fits Fig. 5(c), X against beta, which the next sentence introduces "
+    "afresh.",
+    "Section 3.2.3: 'The dashed curves in Fig. 5 (a) and (c) show the analytical prediction of V': "
+    "V is drawn in Fig. 5(a) and (b); (c) shows the displacement X.",
+    "Appendix A, before (A7): 'the net forces and torques on each link will be zero': (A7) is not "
+    "the balance of each link (that one would need the joint's reaction force on each) but the "
+    "sum over the links projected on the swimmer's degrees of freedom (virtual power), in which "
+    "the reaction forces cancel.",
     "Appendix A, last line: 'Using the nondimensionalization introduced in Section 2, one obtains "
     "Eq. (25)': Section 2 scales time and frequency only; Eq. (25) also needs the length unit l "
     "(velocities in l / t_k), which is never stated.",

@@ -21,7 +21,40 @@ NUMERIC_CHECKS = {
     # the beta^2 law of the forward speed, gamma = 0.06, omega = 2: V / beta^2
     "V_over_beta2_b001": (0.044278, 6), "V_over_beta2_b004": (0.044269, 6),
     "V2_small_amplitude": (0.044279, 6),
+    # the linear-response transition gamma (omega^2 + 144) = 18 beta^2 at the three settings
+    "beta_c_w2_linear": (0.90676, 5), "beta_c_w10_linear": (1.16428, 5),
+    "omega_c_linear": (12.4900, 4),
+    # the largest |phi| on the orbits: at the check point (1, 0.06, 2) and Fig. 2(b) (10, 1, 10)
+    "phi_max_check_forward": (0.471, 3), "phi_max_check_backward": (0.485, 3),
+    "phi_max_fig2b_forward": (1.686, 3), "phi_max_fig2b_backward": (1.883, 3),
 }
+
+#: (gamma, omega) of the small-beta checks (beta = SMALL_BETA): the check point, Fig. 4(a)'s
+#: gamma at omega = 2 and 10, and the forward optimum's neighbourhood at gamma = 0.06
+SMALL_BETA = 0.01
+SMALL_BETA_POINTS = {"g006_w2": (0.06, 2.0), "g01_w2": (0.1, 2.0), "g01_w10": (0.1, 10.0),
+                     "g006_w05": (0.06, 0.5), "g006_wopt": (0.06, 3 * 0.06**0.5),
+                     "g006_w1": (0.06, 1.0)}
+#: V / beta^2 at beta = SMALL_BETA: Vb2_<orbit>_<form>_<point>, orbit 'back' or 'fwd', form
+#: 'numeric' (shooting), 'exact' (the small-beta law, -V2(-gamma) or V2(gamma)) or 'eq27'
+SMALL_BETA_SPEEDS = {
+    "back_numeric_g006_w2": -0.0469384, "back_exact_g006_w2": -0.0469390,
+    "back_eq27_g006_w2": -0.0501320,
+    "fwd_numeric_g006_w2": 0.0442781, "fwd_exact_g006_w2": 0.0442787,
+    "fwd_eq27_g006_w2": 0.0413865,
+    "back_numeric_g01_w2": -0.0478231, "back_exact_g01_w2": -0.0478238,
+    "back_eq27_g01_w2": -0.0533179,
+    "fwd_numeric_g01_w2": 0.0433957, "fwd_exact_g01_w2": 0.0433963,
+    "fwd_eq27_g01_w2": 0.0387420,
+    "back_numeric_g01_w10": -0.0284870, "back_exact_g01_w10": -0.0284872,
+    "back_eq27_g01_w10": -0.0310928,
+    "fwd_numeric_g01_w10": 0.0268550, "fwd_exact_g01_w10": 0.0268551,
+    "fwd_eq27_g01_w10": 0.0243695,
+    "fwd_numeric_g006_w05": 0.0450598, "fwd_exact_g006_w05": 0.0450640,
+    "fwd_numeric_g006_wopt": 0.0451632, "fwd_exact_g006_wopt": 0.0451654,
+    "fwd_numeric_g006_w1": 0.0451002, "fwd_exact_g006_w1": 0.0451016,
+}
+NUMERIC_CHECKS.update({f"Vb2_{k}": (v, 7) for k, v in SMALL_BETA_SPEEDS.items()})
 
 
 def recompute(key):
@@ -50,6 +83,26 @@ def recompute(key):
         return asymptotic_speed(p, branch, form)
 
     head, _, tail = key.rpartition("_")
+    if key.endswith("_linear"):
+        from generated.asymptotic import transition_linear_response
+        if key.startswith("omega_c_"):
+            return transition_linear_response(1.0, 0.06, 12.0)[3]
+        w = float(key.split("_")[2][1:])
+        return transition_linear_response(1.0, 0.1, w)[1]
+    if key.startswith("phi_max_"):
+        p = Params(1.0, 0.06, 2.0) if "_check_" in key else Params(10.0, 1.0, 10.0)
+        o = swimcore.find_orbit(p, tail, rtol=1e-13, atol=1e-15, tol=1e-12)
+        return float(abs(swimcore.simulate(p, o.z0, 1, 2000).phi).max())
+    if key.startswith("Vb2_"):
+        from generated.asymptotic import small_amplitude_speed_backward
+        _, b_key, form, tag = key.split("_", 3)
+        branch = {"back": "backward", "fwd": "forward"}[b_key]
+        p = Params(SMALL_BETA, *SMALL_BETA_POINTS[tag])
+        if form == "exact":
+            fn = small_amplitude_speed_backward if branch == "backward" else \
+                small_amplitude_speed_forward
+            return fn(*p.as_tuple())[0] / SMALL_BETA**2
+        return speed(branch, form, p) / SMALL_BETA**2
     if key.startswith("beta_c_"):
         w = float(key.split("_")[2][1:])
         return transition(tail, Params(1.0, 0.1, w), "beta", 1.0)

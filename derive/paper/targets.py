@@ -6,6 +6,7 @@ from ..core.symbols import PARAMS, t, theta, theta_dot
 from ..core.targets import STATE_ARGS
 from . import asymptotic as As
 from . import harmonic as H
+from . import linear_response as LR
 from .reduction import small_phi_system, theta_first_order_system
 from .small_amplitude import small_amplitude_speed
 from .symbols import harmonic_unknowns
@@ -81,6 +82,17 @@ def _asymptotic():
     out.append(Function("small_amplitude_speed_forward", PARAMS, (small_amplitude_speed(),),
                         "V = beta^2 V2(gamma, omega) + O(beta^4) of the forward orbit "
                         "(derive/paper/small_amplitude.py)."))
+    out.append(Function("small_amplitude_speed_backward", PARAMS, (LR.backward_speed(),),
+                        "V = -beta^2 V2(-gamma, omega) + O(beta^4) of the backward orbit (not in "
+                        "the paper; derive/paper/linear_response.py): the exact small-beta speed "
+                        "beside Eq. 27."))
+    out.append(Function("transition_linear_response", PARAMS,
+                        (LR.linear_transition(),) + LR.critical_values(),
+                        "F = gamma (omega^2 + 144) - 18 beta^2, zero at the linear-response "
+                        "transition of the backward orbit (not in the paper; the leading order "
+                        "of Eq. 20), then its roots beta_c(gamma, omega), gamma_c(beta, omega), "
+                        "omega_c(beta, gamma) (nan where there is none: gamma < 0, or "
+                        "18 beta^2 < 144 gamma for omega_c)."))
     return out
 
 
@@ -90,7 +102,8 @@ TARGETS = {
                   "derive/paper/reduction.py", _small_phi),
     "harmonic_balance": ("Harmonic-balance residuals and Jacobians (Eq. 12-15).",
                          "derive/paper/harmonic.py", _harmonic_balance),
-    "asymptotic": ("Asymptotic bifurcation condition and mean speed (Eq. 20-27), and the "
-                   "small-amplitude forward speed.",
-                   "derive/paper/asymptotic.py, derive/paper/small_amplitude.py", _asymptotic),
+    "asymptotic": ("Asymptotic bifurcation condition and mean speed (Eq. 20-27); not in the "
+                   "paper: the exact small-beta speeds and the linear-response transition.",
+                   "derive/paper/asymptotic.py, derive/paper/small_amplitude.py, "
+                   "derive/paper/linear_response.py", _asymptotic),
 }

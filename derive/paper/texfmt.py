@@ -1,6 +1,7 @@
-"""LaTeX for docs/derivation.md: the paper's notation, compact trig, and displays that
-GitHub renders (blank lines around ``$$``, ``aligned`` rows, ``\\tag``) with no line
-longer than ``MAX_LINE`` characters."""
+"""LaTeX for docs/derivation.md: the paper's notation, compact trig, and math that GitHub
+renders: blank lines around ``$$``, one ``aligned`` or matrix row per line, no display line
+longer than ``MAX_LINE`` characters, prose reflowed so that no inline math spans a line
+break (``reflow``); ``render_problems`` lists what breaks these rules."""
 import re
 
 import sympy as sp
@@ -9,8 +10,9 @@ from ..core.compare import max_relative_difference
 from ..core.symbols import phi_dot, theta_dot
 from .symbols import theta_ddot, vartheta, vartheta_ddot, vartheta_dot
 
-MAX_LINE = 300
-ROW = 170          # target length of one row of an aligned display
+MAX_LINE = 120     # the longest display line (GitHub scrolls, and a reader loses the row)
+ROW = 104          # target length of one row of an aligned display, its lhs included
+WIDTH = 100        # prose is reflowed to lines of about this length
 
 NAMES = {vartheta: r"\tilde\theta", vartheta_dot: r"\dot{\tilde\theta}",
          vartheta_ddot: r"\ddot{\tilde\theta}", theta_dot: r"\dot\theta",
@@ -65,31 +67,57 @@ def _rows(expr, names, width):
         rows.append(cur)
         return rows
     if expr.is_Mul:
-        num, den = sp.fraction(expr)
-        if den != 1:
-            inner = _rows(sp.expand(num) if not num.is_Add else num, names, width)
-            if len(inner) > 1:
-                inner[0] = r"\frac{1}{" + tex(den, names) + r"}\Big[" + inner[0]
-                inner[-1] += r"\Big]"
-                return inner
+        args = sp.Mul.make_args(expr)
+        den = [a for a in args if a.is_Pow and a.exp.is_negative]
+        nums = [a for a in args if a not in den and not a.is_Number]
+        if den and len(nums) == 1 and nums[0].is_Add:
+            coeff = sp.Mul(*[a for a in args if a.is_Number])
+            D = sp.Mul(*[a.base**-a.exp for a in den])
+            q = "" if coeff.q == 1 else f"{coeff.q} "
+            d = tex(D, names) if not (q and D.is_Add) else r"\left(" + tex(D, names) + r"\right)"
+            pre = f"{'-' if coeff < 0 else ''}\\frac{{{abs(coeff.p)}}}{{{q}{d}}}"
+            inner = _rows(nums[0], names, max(width - len(pre) - 6, 30))
+            inner[0] = pre + r"\Big[" + inner[0]
+            inner[-1] += r"\Big]"
+            return inner
         factors = sorted(sp.Mul.make_args(expr), key=lambda f: len(tex(f, names)))
         big, rest = factors[-1], sp.Mul(*factors[:-1])
         if big.is_Add:
-            inner = _rows(big, names, width)
-            inner[0] = tex(rest, names) + r"\Big(" + inner[0]
+            pre = tex(rest, names)
+            inner = _rows(big, names, max(width - len(pre) - 6, 30))
+            inner[0] = pre + r"\Big(" + inner[0]
             inner[-1] += r"\Big)"
             return inner
     return [s]
 
 
+def _split(lhs, rhs, names):
+    """The rows of ``rhs``: a sympy expression (split to fit, unless one row fits within
+    ``MAX_LINE``), a LaTeX string (one row) or a list of LaTeX rows."""
+    if isinstance(rhs, str):
+        return [rhs]
+    if isinstance(rhs, list):
+        return rhs
+    whole = tex(rhs, names)
+    if len(lhs) + len(whole) + 12 <= MAX_LINE:
+        return [whole]
+    return _rows(rhs, names, ROW - len(lhs))
+
+
+def _lines(lhs, rhs, names, rel):
+    """The aligned lines ``lhs &rel row`` and ``&\\quad row`` of one equation."""
+    rows = _split(lhs, rhs, names)
+    return [f"{lhs} &{rel} {rows[0]}"] + [f"&\\quad {r}" for r in rows[1:]]
+
+
 def display(lhs, rhs, tag=None, names=None, rel="="):
     """A display equation ``lhs = rhs`` (rhs a sympy expression or a LaTeX string)."""
-    rows = [rhs] if isinstance(rhs, str) else _rows(rhs, names, ROW)
+    rows = _split(lhs, rhs, names)
     tagged = f" \\tag{{{tag}}}" if tag else ""
-    if len(rows) == 1 and len(lhs) + len(rows[0]) < ROW:
+    if len(rows) == 1:
         body = f"{lhs} {rel} {rows[0]}{tagged}"
     else:
-        lines = [f"{lhs} &{rel} {rows[0]}"] + [f"&\\quad {r}" for r in rows[1:]]
+        lines = _lines(lhs, rhs, names, rel)
         body = "\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}" + tagged
     return f"\n$$\n{body}\n$$\n"
 
@@ -98,10 +126,7 @@ def system(pairs, tag=None, names=None):
     """Several equations ``lhs = rhs`` aligned under one tag."""
     lines = []
     for lhs, rhs, *rel in pairs:
-        rows = [rhs] if isinstance(rhs, str) else _rows(rhs, names, ROW)
-        r = rel[0] if rel else "="
-        lines.append(f"{lhs} &{r} {rows[0]}")
-        lines += [f"&\\quad {x}" for x in rows[1:]]
+        lines += _lines(lhs, rhs, names, rel[0] if rel else "=")
     tagged = f" \\tag{{{tag}}}" if tag else ""
     return "\n$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}" + tagged + "\n$$\n"
 
@@ -109,15 +134,10 @@ def system(pairs, tag=None, names=None):
 def matrix(lhs, M, tag=None, names=None, factor=None):
     """A small matrix written out (its entries must be short)."""
     rows = [" & ".join(tex(M[i, j], names) for j in range(M.shape[1])) for i in range(M.shape[0])]
-    pre = f"{tex(factor, names)} " if factor is not None else ""
+    pre = "" if factor is None else (factor if isinstance(factor, str) else tex(factor, names)) + " "
     tagged = f" \\tag{{{tag}}}" if tag else ""
     return (f"\n$$\n{lhs} = {pre}\\begin{{pmatrix}}\n" + " \\\\\n".join(rows)
             + f"\n\\end{{pmatrix}}{tagged}\n$$\n")
-
-
-def details(summary, body):
-    """A collapsed block (GitHub renders math inside when blank lines surround it)."""
-    return f"\n<details>\n<summary>{summary}</summary>\n\n{body.strip()}\n\n</details>\n"
 
 
 def same(compact, derived, what, ranges=None):
@@ -143,3 +163,142 @@ def display_lines(text):
         if inside:
             out.append(line)
     return out
+
+
+_LIST_ITEM = re.compile(r"^(\s*)(- |\d+\. |> )")
+
+
+def _wrap(words, width, first, rest):
+    """Lines of at most about ``width`` characters from ``words`` (math spans kept whole)."""
+    lines, cur = [], first
+    for w in words:
+        if cur.strip() and len(cur) + 1 + len(w) > width:
+            lines.append(cur.rstrip())
+            cur = rest + w
+        else:
+            cur = (cur + " " + w) if cur.strip() and not cur.endswith(" ") else cur + w
+    lines.append(cur.rstrip())
+    return lines
+
+
+def _math_words(text):
+    """``text`` split at spaces outside inline math ($...$)."""
+    words, cur, inside = [], "", False
+    for ch in text:
+        if ch == "$":
+            inside = not inside
+        if ch == " " and not inside:
+            if cur:
+                words.append(cur)
+            cur = ""
+        else:
+            cur += ch
+    if inside:
+        raise RuntimeError(f"docs/derivation.md: unclosed inline math in: {text[:80]}")
+    if cur:
+        words.append(cur)
+    return words
+
+
+def _reflow_block(lines, width):
+    """One prose block (no blank line inside) reflowed; list items and quotes keep their
+    markers and hang their continuation lines."""
+    items = []                       # (marker prefix, hanging indent, text)
+    for line in lines:
+        m = _LIST_ITEM.match(line)
+        if m:
+            indent, marker = m.group(1), m.group(2)
+            hang = indent + ("> " if marker == "> " else " " * len(marker))
+            if marker == "> " and items and items[-1][0].endswith("> "):
+                items[-1][2].append(line[m.end():].strip())
+                continue
+            items.append([indent + marker, hang, [line[m.end():].strip()]])
+        elif items:
+            items[-1][2].append(line.strip())
+        else:
+            items.append(["", "", [line.strip()]])
+    out = []
+    for first, hang, texts in items:
+        out += _wrap(_math_words(" ".join(texts)), width, first, hang)
+    return out
+
+
+def reflow(text, width=WIDTH):
+    """Markdown ``text`` with its prose blocks rewrapped at spaces outside inline math;
+    displays, code fences, tables, headings and HTML are left as they are."""
+    out, block, fenced, display = [], [], False, False
+
+    def flush():
+        if block:
+            out.extend(_reflow_block(block, width))
+            block.clear()
+    for line in text.split("\n"):
+        s = line.strip()
+        if s.startswith("```"):
+            flush()
+            fenced = not fenced
+            out.append(line)
+        elif s == "$$":
+            flush()
+            display = not display
+            out.append(line)
+        elif fenced or display or not s or s.startswith(("|", "#", "<")):
+            flush()
+            out.append(line)
+        else:
+            block.append(line)
+    flush()
+    return "\n".join(out)
+
+
+_OPEN = re.compile(r"(?<!\\)\$")
+
+
+def render_problems(text):
+    """What keeps GitHub from rendering the math of ``text``: a list of
+    ``(line number, rule, line)``.  The rules: no letter or digit directly before an
+    opening ``$`` (or after a closing one); no inline math across a line break; ``$$`` on
+    lines of their own with blank lines around; one matrix or ``aligned`` row per display
+    line (``\\\\`` only at a line's end); no display line over ``MAX_LINE`` characters;
+    no math inside ``<details>``."""
+    problems, fenced, display, details = [], False, False, False
+    lines = text.split("\n")
+    for n, line in enumerate(lines, 1):
+        s = line.strip()
+        if s.startswith("```"):
+            fenced = not fenced
+            continue
+        if fenced:
+            continue
+        if "<details>" in s:
+            details = True
+        if "</details>" in s:
+            details = False
+        if details and "$" in s:
+            problems.append((n, "math inside <details>", line))
+        if s == "$$":
+            if not display and n > 1 and lines[n - 2].strip():
+                problems.append((n, "no blank line before $$", line))
+            if display and n < len(lines) and lines[n].strip():
+                problems.append((n, "no blank line after $$", line))
+            display = not display
+            continue
+        if display:
+            if len(line) > MAX_LINE:
+                problems.append((n, f"display line over {MAX_LINE} characters", line))
+            if "\\\\" in s.rstrip("\\").rstrip() or s.count("\\\\") > 1:
+                problems.append((n, "more than one row on a display line", line))
+            continue
+        if "$$" in s:
+            problems.append((n, "$$ not on a line of its own", line))
+            continue
+        marks = [m.start() for m in _OPEN.finditer(line)]
+        if len(marks) % 2:
+            problems.append((n, "inline math across a line break", line))
+            continue
+        for i, j in zip(marks[::2], marks[1::2]):
+            if i > 0 and line[i - 1].isalnum():
+                problems.append((n, "letter or digit before an opening $", line))
+            if j + 1 < len(line) and line[j + 1].isalnum():
+                problems.append((n, "letter or digit after a closing $", line))
+    return problems

@@ -1,33 +1,37 @@
 """docs/derivation.md: the derivation from the drag law to the mean speed, as a text a
-student can follow beside the paper.
+student can follow by hand beside the paper.
 
 Every displayed formula is computed from the derivation (derive/core, derive/paper); where a
 compact form is shown instead of sympy's own, ``texfmt.same`` checks that it equals the
 derived expression, so the document cannot drift from the code.  Verdicts (agrees /
 erratum) come from derive/paper/steps.py, the errata and notes from derive/paper/errata.py,
 the numbers from derive/paper/notes.py (recomputed by the tests).  One module per part of
-the document: intro, mechanics (A1-A13, Eq. 4, 25), bifurcations (Eq. 5-20), speed
-(Eq. 21-27), audit (checks, beyond the paper, errata tables).
+the document: intro (Section 1), mechanics (Sections 2-6: A1-A13, Eq. 4, 25), bifurcations
+(Sections 7-12: Eq. 5-20 and the linear-response transition), speed (Sections 13-14:
+Eq. 21-27 and the exact small-beta speed), audit (the appendices).  The prose is reflowed
+and the result checked against GitHub's rendering rules (``texfmt.render_problems``).
 """
 from ..errata import ERRATA
-from ..texfmt import MAX_LINE, display_lines
-from .audit import section_beyond, section_checks, section_tables
+from ..texfmt import reflow, render_problems
+from .audit import section_appendix
 from .bifurcations import (section_asymptotic, section_expansion, section_harmonic,
-                           section_pitchfork, section_reduction)
-from .intro import INTRO
+                           section_linear_response, section_pitchfork, section_reduction)
+from .intro import section_intro
 from .mechanics import (section_balance, section_drag, section_kinematics, section_nondim,
                         section_solve)
-from .speed import section_speed
+from .speed import section_small_beta, section_speed
 
 
 def render_report():
     assert len(ERRATA) == len({e.key for e in ERRATA})
-    text = "".join([INTRO, section_drag(), section_kinematics(), section_balance(),
-                    section_solve(), section_nondim(), section_reduction(), section_expansion(),
-                    section_harmonic(), section_pitchfork(), section_asymptotic(), section_speed(),
-                    section_checks(), section_beyond(), section_tables()])
-    long = [line for line in display_lines(text) if len(line) > MAX_LINE]
-    if long:
-        raise RuntimeError(f"docs/derivation.md: {len(long)} display lines over {MAX_LINE} "
-                           f"characters, the first: {long[0][:120]}...")
+    text = reflow("".join([
+        section_intro(), section_drag(), section_kinematics(), section_balance(),
+        section_solve(), section_nondim(), section_reduction(), section_expansion(),
+        section_harmonic(), section_pitchfork(), section_linear_response(),
+        section_asymptotic(), section_speed(), section_small_beta(), section_appendix()]))
+    problems = render_problems(text)
+    if problems:
+        n, rule, line = problems[0]
+        raise RuntimeError(f"docs/derivation.md: {len(problems)} lines break GitHub's math "
+                           f"rendering, the first (line {n}, {rule}): {line[:120]}")
     return text

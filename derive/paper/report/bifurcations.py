@@ -1,174 +1,389 @@
 """Sections of docs/derivation.md on the paper's analysis: the small-phi reduction (Eq. 5-8),
-the expansion (Eq. 9), harmonic balance (Eq. 10-15) and its asymptotic form (Eq. 16-20).
+the expansion (Eq. 9), harmonic balance (Eq. 10-15), the linear-response transition (not in
+the paper) and its refinement, the asymptotic condition (Eq. 16-20).
 """
+import math
+
 import sympy as sp
 
-from ...core.symbols import beta, gamma, omega, theta_dot
+from ...core.symbols import beta, gamma, omega, phi, t, theta, theta_dot
 from .. import asymptotic as As
 from .. import expansion as Ex
 from .. import harmonic as H
+from .. import linear_response as LR
 from .. import reduction as Rd
-from ..symbols import vartheta_dot
+from ..symbols import theta_ddot, vartheta_dot
 from ..texfmt import same
-from .common import S_sym, _agrees, _d, _erratum, _sys, _tex, a0, a1, b1
+from .common import (S_sym, _d, _sys, _tex, a0, a1, agrees, b1, box, cos, erratum, mu_sym, num,
+                     pct, sin, value)
+
+MU = beta * cos(theta) * sin(omega * t) - gamma * sin(theta)
+
+
+def _phi_table():
+    """|phi| on the orbits against the linear estimate 6 beta / sqrt(omega^2 + 144), and the
+    coefficient (cos phi + 3)^2 / (9 - cos^2 phi) of Eq. 4 there against its value 2 at 0."""
+    rows = ["| where | $\\beta, \\gamma, \\omega$ | estimate $6\\beta/\\sqrt{\\omega^2+144}$ | "
+            "largest $\\lvert\\phi\\rvert$, forward / backward | coefficient at the larger, "
+            "against 2 |", "|---|---|---|---|---|"]
+    for label, (bb, gg, ww), key in (("Section 12, 13 check point", (1, 0.06, 2), "check"),
+                                     ("Fig. 2(b)", (10, 1, 10), "fig2b")):
+        f, bk = value(f"phi_max_{key}_forward"), value(f"phi_max_{key}_backward")
+        c = math.cos(max(f, bk))
+        coef = (c + 3)**2 / (9 - c**2)
+        rows.append(f"| {label} | {bb}, {gg}, {ww} | {6 * bb / math.sqrt(ww**2 + 144):.2f} | "
+                    f"{num(f'phi_max_{key}_forward')} / {num(f'phi_max_{key}_backward')} rad | "
+                    f"{coef:.2f} ({100 * abs(coef / 2 - 1):.0f} % off) |")
+    return "\n" + "\n".join(rows) + "\n"
+
+
+BOX7 = r"""
+import sympy as sp
+t, w, b, g = sp.symbols('t omega beta gamma', real=True); th = sp.Function('theta')(t); D = lambda e: sp.diff(e, t)
+mu, R = b*sp.cos(th)*sp.sin(w*t) - g*sp.sin(th), sp.Rational(15, 4)         # Eq. 5: D th = R mu - 6 phi, (D + 12) phi = 6 mu
+eq8 = D(D(th)) + 12*D(th) - R*(D(mu) + 12*mu) + 6*6*mu                          # (D + 12) on Eq. 5's first row, Eq. 6 inserted
+paper = D(D(th)) + R*D(th)*(b*sp.sin(th)*sp.sin(w*t) + g*sp.cos(th)) + 9*g*sp.sin(th) + 12*D(th) - R*b*w*sp.cos(th)*sp.cos(w*t) - 9*b*sp.cos(th)*sp.sin(w*t)
+assert sp.expand(eq8 - paper) == 0
+"""
 
 
 def section_reduction():
     f, g = Rd.small_phi_system()
+    same(sp.Rational(15, 4) * MU - 6 * phi, f, "thetadot (Eq. 5)")
+    same(6 * MU - 12 * phi, g, "phidot (Eq. 5)")
     shift, g0 = Rd.phi_operator_equation()
-    e8 = sp.collect(Rd.theta_equation(), theta_dot)
-    return "".join([
-        r"""
-## 8. Small joint angle and the elimination of $\phi$ (Eq. 5-8)
+    if shift != 12 or sp.expand(g0 - 6 * MU) != 0:
+        raise RuntimeError("Eq. 6 is expected to read (D + 12) phi = 6 mu")
+    e8 = Rd.theta_equation()
+    mu_dot = sp.diff(MU.subs(theta, sp.Function("th")(t)), t)
+    mu_dot = mu_dot.subs(sp.Derivative(sp.Function("th")(t), t), theta_dot).subs(
+        sp.Function("th")(t), theta)
+    if sp.expand(e8 - (theta_ddot + 12 * theta_dot - sp.Rational(15, 4) * mu_dot - 9 * MU)) != 0:
+        raise RuntimeError("Eq. 8 is expected to read thetaddot + 12 thetadot = 15/4 mudot + 9 mu")
+    for eq in ("Eq. 5", "Eq. 6", "Eq. 7", "Eq. 8"):
+        agrees(eq)
+    return "".join([r"""
+## 7. Small joint angle and the elimination of $\phi$ (Eq. 5-8)
 
-The joint angle stays small in the regimes of interest (the spring is stiff compared with
-the torques it transmits). Keeping Eq. 4 to first order in $\phi$, i.e. the Taylor polynomial
-$e(0) + e'(0)\phi$ of each right-hand side, gives a system that is linear in $\phi$:
+**Goal.** One second-order equation for $\theta$ alone, valid when $\phi$ is small, and the
+numbers that say when it is.
+
+**Step 1: first order in $\phi$.** In Eq. 4 the angle $\phi$ enters through $\cos\phi$, which is
+$1 + O(\phi^2)$, and linearly. To first order in $\phi$ every coefficient is taken at
+$\cos\phi = 1$: $(\cos^2\phi + 9)/(9 - \cos^2\phi) \to \tfrac54$ and
+$(\cos\phi + 3)^2/(9 - \cos^2\phi) \to 2$, so
 """,
-        _sys([(r"\dot\theta", f), (r"\dot\phi", g)], "5"),
-        _agrees("Eq. 5", "$\\dot\\theta = \\frac{60(\\gamma\\sin\\theta - \\beta\\cos\\theta\\sin\\omega t) + 96\\phi}{-16}$, "
-                "$\\dot\\phi = -6(\\gamma\\sin\\theta + 2\\phi - \\beta\\cos\\theta\\sin\\omega t)$.\n"),
+        _sys([(r"\dot\theta", sp.Rational(15, 4) * mu_sym - 6 * phi),
+              (r"\dot\phi", 6 * mu_sym - 12 * phi)], "5"),
         r"""
-The second row is a linear first-order equation for $\phi$ driven by $\theta$. With
-$D = d/dt$ it reads
+**Step 2: the joint angle as a filtered torque.** The second row, with $D = d/dt$, is
 """,
-        _d(r"(D + " + _tex(shift) + r")\,\phi", g0, "6"),
-        _agrees("Eq. 6", "The same.\n"),
+        _d(r"(D + 12)\,\phi", 6 * mu_sym, "6"),
         r"""
-Apply $(D + 12)$ to the first row of Eq. 5: the left side becomes $\ddot\theta + 12\dot\theta$,
-and on the right $(D+12)\phi$ appears, which Eq. 6 replaces by a function of $\theta$ and $t$:
+**Step 3: apply $(D + 12)$ to the first row** (the left side becomes $\ddot\theta + 12\dot\theta$):
 """,
-        _d(r"(D+12)\,\dot\theta",
-           r"-\tfrac{15}{4}(D+12)\big(\gamma\sin\theta - \beta\cos\theta\sin\omega t\big) - 6\,(D+12)\,\phi", "7"),
-        _agrees("Eq. 7", "The same, written $\\frac{60(D+12)(\\dots) + 96(D+12)\\phi}{-16}$ (checked symbolically "
-                "with $\\theta(t)$, $\\phi(t)$ as functions).\n"),
+        _d(r"(D+12)\,\dot\theta", r"\tfrac{15}{4}(D+12)\,\mu - 6\,(D+12)\,\phi", "7"),
         r"""
-With Eq. 6 substituted, $\phi$ is gone and one second-order equation in $\theta$ remains:
+**Step 4: insert Eq. 6.** $-6(D+12)\phi = -36\mu$, and $\tfrac{15}{4}\cdot12\,\mu = 45\mu$: the
+two torque terms combine to $45\mu - 36\mu = 9\mu$. This is where the 9s of Eq. 8 come from:
 """,
-        _d("0", e8, "8"),
-        _agrees("Eq. 8", "The same terms, in another order.\n"),
+        _d(r"\ddot\theta + 12\dot\theta", r"\tfrac{15}{4}\dot\mu + 9\mu"),
         r"""
-It is a damped pendulum ($\ddot\theta + 12\dot\theta + 9\gamma\sin\theta$: the static field
-is gravity, $\theta = 0$ the hanging and $\theta = \pi$ the inverted position) with parametric,
-state-dependent damping and a forcing through the oscillating field: the Kapitza pendulum
-with an inclined base excitation, which is why the inverted position can be stabilised by
-fast forcing.
+**Step 5: the chain rule.** $\mu = \beta\cos\theta\sin\omega t - \gamma\sin\theta$ depends on
+time directly and through $\theta$:
+$\dot\mu = -\beta\sin\theta\,\dot\theta\sin\omega t + \beta\omega\cos\theta\cos\omega t - \gamma\cos\theta\,\dot\theta$.
+The first and the last term carry $\dot\theta$ and join the damping; the middle one is a
+forcing. With $9\mu = 9\beta\cos\theta\sin\omega t - 9\gamma\sin\theta$:
 """,
-    ])
+        _d("0", sp.collect(e8, theta_dot), "8"),
+        r"""
+It is a damped pendulum ($\ddot\theta + 12\dot\theta + 9\gamma\sin\theta$: the static field is
+gravity, $\theta = 0$ the hanging and $\theta = \pi$ the inverted position) with parametric,
+state-dependent damping and a forcing through the oscillating field: the Kapitza pendulum with
+an inclined base excitation, which is why the inverted position can be stabilised by fast
+forcing.
+
+**Step 6: when is $\phi$ small?** Eq. 6 filters the torque: with $\lvert\cos\theta\rvert \approx 1$
+and $\gamma\sin\theta$ small, $\phi \approx 6\beta\,\mathrm{Im}(e^{i\omega t}/(12 + i\omega))$, of
+amplitude $6\beta/\sqrt{\omega^2 + 144}$. Step 1 then errs by the change of the coefficients
+with $\cos\phi$. At the point where Sections 12 and 13 check their formulas the estimate holds
+and $\phi$ is moderate; at Fig. 2(b) it is not small at all (the largest $\lvert\phi\rvert$ on
+the numerical orbits of the full Eq. 4):
+""",
+        _phi_table(),
+        r"""
+So the reduction is a fair approximation for $6\beta/\sqrt{\omega^2+144} \lesssim 0.5$ (a
+coefficient off by about 10 %), and not a small-angle approximation at the paper's Fig. 2(b),
+where the joint swings by more than a right angle.
+""",
+        box(BOX7)])
+
+
+BOX8 = r"""
+import sympy as sp
+u, ud, udd, t, w, b, g = sp.symbols('u udot uddot t omega beta gamma', real=True); R = sp.Rational(15, 4)
+s, c = -u, -1 + u**2/2                                                # sin, cos of pi + u to second order
+e9 = udd + R*ud*(b*s*sp.sin(w*t) + g*c) + 9*g*s + 12*ud - R*b*w*c*sp.cos(w*t) - 9*b*c*sp.sin(w*t)   # Eq. 8
+flip = sp.expand(e9.subs({u: -u, ud: -ud, udd: -udd, t: t + sp.pi/w}, simultaneous=True))
+assert sp.expand(flip + e9) == 0                                      # (u, t) -> (-u, t + T/2) flips every term
+"""
 
 
 def section_expansion():
     e9 = sp.collect(Ex.expanded_theta_equation(), vartheta_dot)
-    return "".join([
-        r"""
-## 9. The backward orientation (Eq. 9)
+    agrees("Eq. 9")
+    return "".join([r"""
+## 8. The backward orientation (Eq. 9)
 
-The backward orbit oscillates about $\theta = \pi$. Writing $\theta = \pi + \tilde\theta$ and
-keeping $\sin\theta = -\tilde\theta$, $\cos\theta = -1 + \tilde\theta^2/2$ (second order, the
-lowest that keeps a nonlinearity, and with it the pitchfork) turns Eq. 8 into a polynomial
-equation in $\tilde\theta$:
+**Goal.** A polynomial equation for the deviation from $\theta = \pi$.
+
+**Step 1: expand.** Write $\theta = \pi + \tilde\theta$ and keep $\sin\theta = -\tilde\theta$,
+$\cos\theta = -1 + \tilde\theta^2/2$ (second order: the lowest that keeps a nonlinearity, and
+with it the pitchfork). Eq. 8 becomes
 """,
         _d("0", e9, "9"),
-        _agrees("Eq. 9", "The same terms, grouped as $\\gamma(-1+\\tfrac12\\tilde\\theta^2)$.\n"),
         r"""
-Its symmetry: $(\tilde\theta, t) \to (-\tilde\theta, t + T/2)$ changes the sign of every
-term, so the mirror image of a solution, shifted by half a period, is a solution. A
-*symmetric* orbit is its own image (mean $\bar{\tilde\theta} = 0$); an asymmetric one
-comes with its twin.
+**Step 2: its symmetry.** $(\tilde\theta, t) \to (-\tilde\theta, t + T/2)$ changes the sign of
+every term, so the mirror image of a solution, shifted by half a period, is a solution. A
+*symmetric* orbit is its own image (mean $\bar{\tilde\theta} = 0$); an asymmetric one comes
+with its twin.
 """,
-    ])
+        box(BOX8)])
+
+
+BOX9 = r"""
+import sympy as sp
+x, w, b, g, a0, a1, b1 = sp.symbols('x omega beta gamma a0 a1 b1', real=True); R = sp.Rational(15, 4)   # x = omega t
+u = a0 + a1*sp.cos(x) + b1*sp.sin(x); ud, udd = w*sp.diff(u, x), w**2*sp.diff(u, x, 2)                   # Eq. 10
+e9 = udd + R*ud*(-b*u*sp.sin(x) + g*(-1 + u**2/2)) - 9*g*u + 12*ud - R*b*w*(-1 + u**2/2)*sp.cos(x) - 9*b*(-1 + u**2/2)*sp.sin(x)
+M0 = sp.integrate(sp.expand(e9), (x, 0, 2*sp.pi))/(2*sp.pi)
+assert sp.factor(M0) == sp.factor(-9*a0*(b*b1 + 2*g)/2)
+"""
 
 
 def section_harmonic():
     u, th, thd, thdd = H.fourier_ansatz(1)
     _, (M0, M1, N1) = H.harmonic_balance(1, 2)
-    return "".join([
-        r"""
-## 10. Harmonic balance (Eq. 10-12)
+    for eq in ("Eq. 10", "Eq. 12"):
+        agrees(eq)
+    return "".join([r"""
+## 9. Harmonic balance (Eq. 10-12)
 
-A periodic solution is sought as its first Fourier harmonics:
+**Goal.** Algebraic equations for the first harmonics of a periodic solution of Eq. 9.
+
+**Step 1: the ansatz.**
 """,
-        _sys([(r"\tilde\theta", th), (r"\dot{\tilde\theta}", thd), (r"\ddot{\tilde\theta}", thdd)], "10"),
-        _agrees("Eq. 10", "The same.\n"),
+        _sys([(r"\tilde\theta", th), (r"\dot{\tilde\theta}", thd), (r"\ddot{\tilde\theta}", thdd)],
+             "10"),
         r"""
-Substituted into Eq. 9 this cannot satisfy it exactly: the cubic and product terms create
-harmonics $2\omega$ and $3\omega$. The method asks instead that the *residual* $r(t)$ be
-orthogonal to the functions the ansatz is made of, a Galerkin projection:
-$\frac1T\int_0^T r\,dt = 0$, $\frac2T\int_0^T r\cos\omega t\,dt = 0$,
+**Step 2: project the residual.** Substituted into Eq. 9 the ansatz cannot satisfy it exactly:
+the cubic and product terms create harmonics $2\omega$ and $3\omega$. The method asks instead
+that the residual $r(t)$ be orthogonal to the functions the ansatz is made of (a Galerkin
+projection): $\frac1T\int_0^T r\,dt = 0$, $\frac2T\int_0^T r\cos\omega t\,dt = 0$ and
 $\frac2T\int_0^T r\sin\omega t\,dt = 0$. The residual is a trigonometric polynomial, so these
 are its coefficients in
 """,
         _d("r(t)", r"M_0 + \sum_{k\ge1}\big(M_k\cos k\omega t + N_k\sin k\omega t\big)", "11"),
-        _erratum("eq11_labels"),
+        erratum("eq11_labels"),
         r"""
-and the first three must vanish (the code writes $\cos k\omega t$, $\sin k\omega t$ through
-$e^{\pm ik\omega t}$ and reads off the coefficients):
+**Step 3: the mean, by hand.** Average each term of Eq. 9 over a period, using that a product
+of an odd number of first harmonics has mean zero and
+$\overline{\cos^2\omega t} = \overline{\sin^2\omega t} = \tfrac12$. The derivatives average to
+zero, and so does $\tfrac{15}{8}\gamma\tilde\theta^2\dot{\tilde\theta} = \tfrac58\gamma\,\tfrac{d}{dt}\tilde\theta^3$.
+$-9\gamma\tilde\theta$ gives $-9\gamma a_0$; $-\tfrac92\beta\tilde\theta^2\sin\omega t$ gives
+$-\tfrac92\beta a_0b_1$; and the two terms in $\beta\omega$, $-\tfrac{15}{4}\beta\tilde\theta\dot{\tilde\theta}\sin\omega t$
+and $-\tfrac{15}{8}\beta\omega\tilde\theta^2\cos\omega t$, give $+\tfrac{15}{8}\beta\omega a_0a_1$ and
+$-\tfrac{15}{8}\beta\omega a_0a_1$, which cancel. The $\cos$ and $\sin$ coefficients are
+collected the same way (more terms, no new idea). Together:
 """,
         _sys([("M_0", sp.factor(M0)), ("M_1", M1), ("N_1", N1)], "12"),
-        _agrees("Eq. 12", "The same polynomials.\n"),
-    ])
+        box(BOX9)])
+
+
+BOX10 = r"""
+import sympy as sp
+b, g, w, a1, b1 = sp.symbols('beta gamma omega a1 b1', real=True)
+(b1c,) = sp.solve(-sp.Rational(9, 2)*b*b1 - 9*g, b1)                                   # Q = 0 (Eq. 13)
+lin = (-a1*w**2 - 9*a1*g - sp.Rational(9, 4)*a1*b1*b).subs(b1, b1c)                   # the a1 terms of M_1 (Eq. 12)
+assert b1c == -2*g/b and sp.expand(lin + a1*(9*g + 2*w**2)/2) == 0
+"""
 
 
 def section_pitchfork():
     small, large, disc = H.bifurcation_a1_roots()
-    qa, qb, qc = sp.Poly(H.bifurcation_M1(), a1).all_coeffs()
+    m2, m1, m0 = sp.Poly(H.bifurcation_M1(), a1).all_coeffs()
     e15 = sp.collect(H.bifurcation_N1(), a1)
-    return "".join([
-        r"""
-## 11. The pitchfork (Eq. 13-15)
+    for eq in ("Eq. 13", "Eq. 14", "Eq. 15"):
+        agrees(eq)
+    return "".join([r"""
+## 10. The pitchfork (Eq. 13-15)
 
-The half-period symmetry acts on the coefficients as $a_0 \to -a_0$ with $a_1$, $b_1$ fixed.
-Hence $M_0$ is odd in $a_0$ and $M_1$, $N_1$ are even: $M_0 = a_0\,Q(b_1)$ with
-$Q = -\tfrac92\beta b_1 - 9\gamma$. There are two kinds of solutions: *symmetric*, $a_0 = 0$,
-and *asymmetric* pairs $\pm a_0$ with $Q = 0$. At the pitchfork the asymmetric pair is born
-from the symmetric orbit, so both conditions hold at once: $a_0 = 0$ and $Q = 0$, plus
-$M_1 = N_1 = 0$, four equations for $a_0, a_1, b_1$: one condition on $(\beta, \gamma, \omega)$.
-$Q = 0$ fixes
+**Goal.** The condition on $(\beta, \gamma, \omega)$ at which the symmetric backward orbit
+gives birth to an asymmetric pair, within the first-harmonic balance.
+
+**Step 1: two kinds of solutions.** The half-period symmetry acts on the coefficients as
+$a_0 \to -a_0$ with $a_1$, $b_1$ fixed, so $M_0$ is odd in $a_0$ and $M_1$, $N_1$ are even:
+$M_0 = a_0\,Q$ with $Q = -\tfrac92\beta b_1 - 9\gamma$. Solutions are *symmetric*, $a_0 = 0$,
+or *asymmetric* pairs $\pm a_0$ with $Q = 0$.
+
+**Step 2: where they meet.** At the pitchfork the pair is born from the symmetric orbit, so
+$a_0 = 0$ and $Q = 0$ hold together, with $M_1 = N_1 = 0$: four equations for the three
+unknowns $a_0, a_1, b_1$, hence one condition on $(\beta, \gamma, \omega)$. $Q = 0$ fixes
 """,
         _d("b_1", H.bifurcation_b1(), "13"),
-        _agrees("Eq. 13", "The same.\n"),
         r"""
-With it, $M_1 = 0$ is a quadratic $q_a a_1^2 + q_b a_1 + q_c = 0$ with
+**Step 3: $M_1 = 0$ is a quadratic** $m_2a_1^2 + m_1a_1 + m_0 = 0$ in $a_1$ with
 """,
-        _sys([("q_a", sp.factor(qa)), ("q_b", sp.factor(qb)), ("q_c", sp.factor(qc))]),
+        _sys([("m_2", sp.factor(m2)), ("m_1", sp.factor(m1)), ("m_0", sp.factor(m0))]),
         r"""
-and discriminant $\Delta = q_b^2 - 4q_aq_c$. Of its two roots one tends to zero with the
-forcing and continues the small oscillation of the symmetric orbit; the other grows like
-$\omega/\beta$ and is outside the expansion. The small one is
+and discriminant $\Delta = m_1^2 - 4m_2m_0$. **Why the small root.** Of the two roots one tends
+to zero with the forcing and continues the small oscillation of the symmetric orbit; the
+other grows like $\omega/\beta$ and lies outside the expansion. The small one is
 """,
-        _d("a_1", r"\frac{-q_b - \sqrt{\Delta}}{2q_a}", "14"),
+        _d("a_1", r"\frac{-m_1 - \sqrt{\Delta}}{2m_2}", "14"),
         _d(r"\Delta", disc),
-        _agrees("Eq. 14", "$a_1 = \\frac{2(\\sqrt{\\dots}/\\beta^2 - 36\\gamma - 8\\omega^2)}{15(2\\gamma^2\\omega/\\beta + \\beta\\omega)}$, "
-                "with $64\\beta^4\\Delta$ under the root: the same function where $\\Delta \\ge 0$.\n"),
         r"""
-Where $\Delta < 0$ there is no real $a_1$: the condition has no root there, and the
-generated code returns $\Delta$ beside the condition so that the library says so
-(`swimcore.approximations.harmonic.transition_eq15`) instead of returning a NaN. Finally $N_1 = 0$, a cubic in
-$a_1$, with the small root inserted is the first-harmonic pitchfork condition:
+Where $\Delta < 0$ there is no real $a_1$ and no pitchfork of this kind.
+
+**Step 4: $N_1 = 0$,** a cubic in $a_1$, with the small root inserted, is the first-harmonic
+pitchfork condition:
 """,
         _d("0", e15, "15"),
-        _agrees("Eq. 15", "The same polynomial in $a_1$, $b_1$ (printed before substituting Eq. 13).\n"),
-    ])
+        box(BOX10)])
+
+
+def _transition_table(methods):
+    """The transition at the three settings of Appendix A by the given methods."""
+    heads = {"floquet": "Floquet (full model)", "eq15": "Eq. 15", "eq20": "Eq. 20",
+             "linear": "linear response (R1)"}
+    rows = ["| setting | " + " | ".join(heads[m] for m in methods) + " |",
+            "|---" * (len(methods) + 1) + "|"]
+    for key, label in (("beta_c_w2", "$\\beta_c$ at $\\gamma = 0.1$, $\\omega = 2$"),
+                       ("beta_c_w10", "$\\beta_c$ at $\\gamma = 0.1$, $\\omega = 10$"),
+                       ("omega_c", "$\\omega_c$ at $\\beta = 1$, $\\gamma = 0.06$")):
+        ref = value(f"{key}_floquet")
+        cells = [num(f"{key}_{m}") + ("" if m == "floquet" else
+                                      f" ({pct(value(f'{key}_{m}'), ref)} %)") for m in methods]
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n" + "\n".join(rows) + "\n"
+
+
+def worst(method):
+    """The largest difference (per cent) from Floquet over the three settings."""
+    return max(abs(value(f"{k}_{method}") / value(f"{k}_floquet") - 1)
+               for k in ("beta_c_w2", "beta_c_w10", "omega_c")) * 100
+
+
+BOX11 = r"""
+import sympy as sp
+b, g, w, a1, b1 = sp.symbols('beta gamma omega a1 b1', real=True)
+sol = sp.solve([-a1*w**2 + 12*b1*w + sp.Rational(15, 4)*b*w, -12*a1*w - b1*w**2 + 9*b], [a1, b1])   # linear M_1, N_1
+Q = -sp.Rational(9, 2)*b*sol[b1] - 9*g                                                          # M_0 = a_0 Q
+assert sp.simplify(sol[b1] + 36*b/(w**2 + 144)) == 0 and sp.simplify(Q*(w**2 + 144)/9 - (18*b**2 - g*(w**2 + 144))) == 0
+"""
+
+
+def section_linear_response():
+    M1l, N1l = LR.linear_balance()
+    a1l, b1l = LR.linear_response()
+    F = LR.linear_transition()
+    bc, gc, wc = LR.critical_values()
+    Qb = sp.factor(H.symmetry_factor().subs(b1, b1l))
+    return "".join([r"""
+## 11. The transition from the linear response (not in the paper)
+
+**Goal.** The stability transition of the symmetric backward orbit at leading order, in one
+line. The paper does not state it; its Eq. 20 (Section 12) refines it.
+
+**Step 1: what decides stability.** On the symmetric orbit $a_0 = 0$, and a small mean
+deviation $a_0$ obeys the mean of Eq. 9, $12\,\dot a_0 + Q\,a_0 \approx 0$ for slowly varying
+$a_0$ (the mean of $12\dot{\tilde\theta}$ is $12\dot a_0$; $M_0 = a_0 Q$ is the rest). A mean
+deviation decays where $Q > 0$ and grows where $Q < 0$: the orbit changes stability where
+$Q = -\tfrac92\beta b_1 - 9\gamma$ vanishes, which is Eq. 13 again. All that is needed is $b_1$
+on the symmetric orbit.
+
+**Step 2: $b_1$ from the linear forced response.** At first order in $\beta$ the orbit is the
+response of the linear part of Eq. 9: drop the nonlinear terms and (as $\gamma$ is a size
+smaller than $\beta$) the $\gamma$ terms. What is left of $M_1 = 0$ and $N_1 = 0$ at $a_0 = 0$:
+""",
+        _sys([("0", M1l), ("0", N1l)]),
+        r"""
+The first gives $a_1 = (12b_1 + \tfrac{15}{4}\beta)/\omega$; in the second,
+$-144b_1 - 45\beta - \omega^2 b_1 + 9\beta = 0$, so
+""",
+        _sys([("a_1", a1l), ("b_1", b1l)]),
+        r"""
+**Step 3: the transition.** Then $Q = """ + _tex(Qb) + r"""$: the static field destabilises the
+inverted position by $9\gamma$, the fast forcing stabilises it by $162\beta^2/(\omega^2+144)$ (the
+Kapitza effect). $Q = 0$ is
+""",
+        _d("0", F, "R1"),
+        r"""
+that is $\gamma(\omega^2 + 144) = 18\beta^2$, or
+""",
+        _sys([(r"\beta_c", bc), (r"\gamma_c", gc), (r"\omega_c", wc)]),
+        r"""
+The orbit is stable for $\beta > \beta_c$ (where $Q > 0$). $\omega_c$ exists where
+$18\beta^2 > 144\gamma$; for larger $\gamma$ the orbit is unstable at every frequency.
+
+**Step 4: against the full model.** The critical values of the full Eq. 4 (where a Floquet
+multiplier of the backward orbit crosses $+1$), of the first-harmonic Eq. 15 and of R1, with
+the difference from Floquet:
+""",
+        _transition_table(("floquet", "eq15", "linear")),
+        f"""
+R1 is within {worst('linear'):.1f} % of the full model at these settings, although its
+assumptions (small $\\beta$, $\\gamma \\ll \\beta$) do not hold there ($\\beta \\approx 1$). The
+reproduction draws it beside Eq. 15 and 20 in Fig. 3 and reports its agreement along the
+whole boundary (Appendix A).
+""",
+        box(BOX11)])
 
 
 def _order_table(exprs, names):
-    paper = As.term_orders(exprs[0], As.PAPER_SCALING)
-    rows = ["| equation | term | order, paper's bookkeeping ($a_1\\sim1$, $b_1\\sim\\varepsilon$) "
-            "| kept | order at the bifurcation ($a_1\\sim\\varepsilon^{3/2}$, $b_1\\sim\\varepsilon$) |",
+    rows = ["| equation | term | order, counting $a_1\\sim1$, $b_1\\sim\\varepsilon$ | in Eq. 16, 19 "
+            "| order on the orbit, $a_1\\sim\\varepsilon^{3/2}$, $b_1\\sim\\varepsilon$ |",
             "|---|---|---|---|---|"]
-    at_bif = {gamma: 2, beta: 1, omega: sp.Rational(-1, 2), a1: sp.Rational(3, 2), b1: 1}
+    on_orbit = {gamma: 2, beta: 1, omega: sp.Rational(-1, 2), a1: sp.Rational(3, 2), b1: 1}
     for expr, name in zip(exprs, names):
         paper = As.term_orders(expr, As.PAPER_SCALING)
-        bif = As.term_orders(expr, at_bif)
+        orbit = As.term_orders(expr, on_orbit)
         for term in sorted(paper, key=lambda x: (paper[x], str(x))):
             rows.append(f"| {name} | ${_tex(term)}$ | $\\varepsilon^{{{_tex(paper[term])}}}$ | "
-                        f"{'yes' if paper[term] <= 1 else 'no'} | $\\varepsilon^{{{_tex(bif[term])}}}$ |")
+                        f"{'yes' if paper[term] <= 1 else 'no'} | "
+                        f"$\\varepsilon^{{{_tex(orbit[term])}}}$ |")
     return "\n" + "\n".join(rows) + "\n"
+
+
+def _eq20_leading():
+    """Eq. 20 with sqrt(S) replaced by its first-order expansion about 8 omega, over 50:
+    the linear-response condition R1."""
+    delta = sp.Symbol("delta")
+    S_split = 64 * omega**2 + delta * (As.eq17_radicand() - 64 * omega**2)
+    shown = 32 * omega * (8 * omega - sp.sqrt(S_split)) + 10 * gamma * (5 * omega**2 + 144)
+    lead = sp.factor(sp.expand(sp.series(shown, delta, 0, 2).removeO().subs(delta, 1)) / 50)
+    if sp.expand(lead - LR.linear_transition()) != 0:
+        raise RuntimeError("Eq. 20 at leading order should be the linear-response condition")
+    return lead
+
+
+BOX12 = r"""
+import sympy as sp
+b, g, w, d = sp.symbols('beta gamma omega delta', positive=True)
+S = 64*w**2 + d*(450*b**2 - 2880*g)                        # Eq. 17's radicand, its correction marked by delta
+F = 32*w*(8*w - sp.sqrt(S)) + 10*g*(5*w**2 + 144)          # 25 beta times Eq. 20 (small root)
+assert sp.expand(sp.series(F, d, 0, 2).removeO().subs(d, 1)/50 - (g*(w**2 + 144) - 18*b**2)) == 0
+"""
 
 
 def section_asymptotic():
     _, (M0, M1, N1) = H.harmonic_balance(1, 2)
     M1t, N1t = As.truncated_balance()
+    M1l, N1l = LR.linear_balance()
+    for kept, lin, name in ((M1t, M1l, "Eq. 16"), (N1t, N1l, "Eq. 19")):
+        extra = sp.expand(kept - lin)
+        if len(sp.Add.make_args(extra)) != 1 or sp.degree(extra, a1) != 2:
+            raise RuntimeError(f"{name} should be the linear balance plus one a1^2 term")
     small, large = As.asymptotic_a1_roots()
     Sx = As.eq17_radicand()
     a1_small = 2 * (sp.sqrt(S_sym) - 8 * omega) / (15 * beta)
@@ -178,80 +393,69 @@ def section_asymptotic():
     cond = As.asymptotic_bifurcation_condition()
     shown = (32 * omega * (8 * omega - sp.sqrt(S_sym)) + 10 * gamma * (5 * omega**2 + 144)) / (25 * beta)
     same(shown.subs(S_sym, Sx), cond, "Eq. 20")
-    return "".join([
-        r"""
-## 12. The asymptotic pitchfork condition (Eq. 16-20)
+    for eq in ("Eq. 16", "Eq. 17", "Eq. 18", "Eq. 19"):
+        agrees(eq)
+    S_neg = Sx.subs({beta: 1, gamma: 1, omega: 5})
+    return "".join([r"""
+## 12. The paper's asymptotic condition (Eq. 16-20) as a refinement
 
-Eq. 15 is exact within the first-harmonic balance but unwieldy. Section 3.2.2 simplifies it
-for a weak field and fast forcing, $\gamma \ll \beta \ll 1 < \omega$, made concrete with a
-small $\varepsilon$: $\gamma\sim\varepsilon^2$, $\beta\sim\varepsilon$,
-$\omega\sim\varepsilon^{-1/2}$, keeping terms up to $O(\varepsilon)$. The print's truncation
-is reproduced exactly when, in addition, $a_1$ counts as $O(1)$ and $b_1 = -2\gamma/\beta$ as
-$O(\varepsilon)$: this is the paper's bookkeeping, and the table shows every term of $M_1$ and
-$N_1$ at $a_0 = 0$ with its order:
-""",
-        _order_table([M1.subs(a0, 0), N1.subs(a0, 0)], ["$M_1$", "$N_1$"]),
-        r"""
-What is kept:
+**Goal.** Follow Section 3.2.2 of the paper in its order, and see what it adds to R1.
+
+**Step 1: the paper's scaling.** A weak field and fast forcing, $\gamma \ll \beta \ll 1 < \omega$,
+made concrete with a small $\varepsilon$: $\gamma\sim\varepsilon^2$, $\beta\sim\varepsilon$,
+$\omega\sim\varepsilon^{-1/2}$, keeping terms up to $O(\varepsilon)$. The paper does not say how
+large $a_1$ and $b_1$ count; its truncation is reproduced exactly by counting $a_1\sim1$ and
+$b_1\sim\varepsilon$ (third column of the table below). What it keeps of $M_1$ at $a_0 = 0$ is
+the linear balance of Section 11 plus one quadratic term:
 """,
         _d("0", M1t, "16"),
-        _agrees("Eq. 16", "The same four terms.\n"),
-        _d("0", N1t, "19"),
-        _agrees("Eq. 19", "The same four terms.\n"),
         r"""
-**A caveat on the scaling.** On the root it selects, $a_1$ is not $O(1)$: the small root
-below is $a_1 \approx (450\beta^2 - 2880\gamma)/(120\beta\omega) = O(\varepsilon^{3/2})$. With
-that size (last column) the leading balance of $M_1$ is linear,
-$-a_1\omega^2 + 12b_1\omega + \tfrac{15}{4}\beta\omega = O(\varepsilon^{1/2})$, and the kept
-$a_1^2$ term is no larger than dropped ones such as $-9a_1\gamma$; in $N_1$, $-b_1\omega^2$ is
-$O(1)$ and alone at that order. So Eqs. 16-20 are not a consistent expansion in
-$\varepsilon$ at the transition: they are a model equation, which keeps the quadratic
-nonlinearity of $M_1$. Expanding $\sqrt S$ about $8\omega$ shows what Eq. 20 is at leading
-order:
-""",
-        _d("0", _eq20_leading(), None),
-        r"""
-the balance of the linear forced response, $\gamma(\omega^2 + 144) = 18\beta^2$: at the
-transition $\gamma \sim \beta^2/\omega^2 \sim \varepsilon^3$, not $\varepsilon^2$ as assumed,
-which is why the stated ordering cannot hold there. At the transition points of the paper's figures ($\beta \approx 1$,
-$\gamma = 0.1$, $\omega$ from 2 to 20) $\varepsilon$ is not small anyway. Its justification
-is the comparison with the Floquet transition in Section 14, which it passes within about
-1 % (and within 3 % along the curves of Fig. 3 for $\omega \ge 2$; `python -m swimcore reproduce`
-reports the number).
-
-With $b_1 = -2\gamma/\beta$ (Eq. 13), Eq. 16 is a quadratic in $a_1$ with the roots
+**Step 2: solve for $a_1$** with $b_1 = -2\gamma/\beta$ of Eq. 13 (which the paper uses here
+without saying so); the two roots are
 """,
         _sys([(r"a_1^{\rm small}", a1_small), (r"a_1^{\rm large}", a1_large)], "17"),
         _d("S", Sx),
-        _agrees("Eq. 17", "$a_1 \\approx -\\frac{2(\\pm\\sqrt{450\\beta^2 + 64(\\omega^2 - 45\\gamma)} + 8\\omega)}{15\\beta}$: the two roots.\n"),
         r"""
-**Why the small root.** The symmetric backward orbit must shrink to $\theta = \pi$ when the
-forcing is switched off, $a_1 \to 0$ as $\beta, \gamma \to 0$. The small root does
-($\sqrt S - 8\omega \approx (450\beta^2 - 2880\gamma)/(16\omega)$); the large one tends to
-$-32\omega/(15\beta)$, which diverges. Solved for $a_1^2$, Eq. 16 gives
+The small root is the one that vanishes with the forcing:
+$\sqrt S - 8\omega \approx (450\beta^2 - 2880\gamma)/(16\omega)$, while the large one tends to
+$-32\omega/(15\beta)$ (Step 3 of Section 10 again).
+
+**Step 3: Eq. 16 solved for $a_1^2$:**
 """,
         _d("a_1^2", As.a1_squared(), "18"),
-        _agrees("Eq. 18", "The same.\n"),
         r"""
-and Eq. 18 and then the small root of Eq. 17 in Eq. 19 give the asymptotic pitchfork
-condition:
+**Step 4: $N_1$ kept the same way,** the linear balance plus one quadratic term:
+""",
+        _d("0", N1t, "19"),
+        r"""
+**Step 5: the condition.** Eq. 18 for $a_1^2$ in Eq. 19, then the small root of Eq. 17 and
+$b_1 = -2\gamma/\beta$, give
 """,
         _d("0", shown, "20"),
-        _erratum("eq20_root"),
+        erratum("eq20_root"),
         r"""
-As with Eq. 15, $S < 0$ means that there is no real $a_1$ and no root: the generated code
-returns $S$ beside the condition and `swimcore.approximations.harmonic.transition_asymptotic` answers
-"no root in the domain" (for instance at $\beta = 1$, $\gamma = 1$, $\omega = 5$, where
-$S = -830$).
+Where $S < 0$ there is no real $a_1$ and Eq. 20 has no root (for instance at $\beta = 1$,
+$\gamma = 1$, $\omega = 5$, where $S = """ + _tex(S_neg) + r"""$).
+
+**Step 6: Eq. 20 refines R1.** Expanding $\sqrt S$ to first order about $8\omega$ in Eq. 20
+gives back the linear-response condition of Section 11 exactly:
 """,
-    ])
+        _d("0", _eq20_leading()),
+        r"""
+Eq. 20 adds the quadratic terms $-\tfrac{15}{32}a_1^2\beta\omega$ and $-\tfrac98a_1^2\beta$ to R1.
 
-
-def _eq20_leading():
-    """Eq. 20 with sqrt(S) replaced by its first-order expansion about 8 omega: 50 gamma (omega^2
-    + 144) - 900 beta^2 (the numerator, times 25 beta)."""
-    delta = sp.Symbol("delta")
-    S_split = 64 * omega**2 + delta * (As.eq17_radicand() - 64 * omega**2)
-    shown = 32 * omega * (8 * omega - sp.sqrt(S_split)) + 10 * gamma * (5 * omega**2 + 144)
-    lead = sp.series(shown, delta, 0, 2).removeO().subs(delta, 1)
-    return sp.factor(sp.expand(lead) / 50)
+**A caveat on the ordering.** On the orbit $a_1 = O(\beta/\omega) = O(\varepsilon^{3/2})$ (Section
+11), not $O(1)$, and at the transition $\gamma \approx 18\beta^2/\omega^2 = O(\varepsilon^3)$, not
+$O(\varepsilon^2)$. Counted with these sizes (last column), the kept quadratic terms are no
+larger than dropped ones (in $M_1$, $-\tfrac{15}{32}a_1^2\beta\omega$ is $O(\varepsilon^{7/2})$
+while $-\tfrac{15}{4}b_1\gamma\omega$ is $O(\varepsilon^{5/2})$). So Eqs. 16-20 are not a
+consistent expansion beyond R1: they are R1 with one nonlinearity of each balance kept. The
+comparison with the full model decides whether that helps:
+""",
+        _order_table([M1.subs(a0, 0), N1.subs(a0, 0)], ["$M_1$", "$N_1$"]),
+        _transition_table(("floquet", "eq20", "linear")),
+        f"""
+Here it helps: Eq. 20 is within {worst('eq20'):.1f} % of the full model, R1 within
+{worst('linear'):.1f} %, and at each setting Eq. 20 is the closer of the two.
+""",
+        box(BOX12)])

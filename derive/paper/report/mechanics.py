@@ -1,295 +1,365 @@
 """Sections of docs/derivation.md on the model: the drag law, kinematics and force balance
-(A1-A11), the solve (A12, A13) and the dimensionless equations (Eq. 4, 25).
+(A1-A11), the solve by the Schur complement (A12, A2, A13) and the dimensionless
+equations (Eq. 4, 25) with their symmetries.
 """
 import sympy as sp
 
 from ...core import mechanics as M
 from ...core import nondim as N
 from ...core.symbols import Omega, b, beta, c, c_t, gamma, h, k, l, omega, phi, t, theta
-from .. import printed as P
-from ..texfmt import matrix, same
-from .common import NAMES, G_sym, _agrees, _d, _erratum, _sys, _tex, cos, sin
+from .. import schur as Sc
+from ..texfmt import same
+from .common import L_sym, _d, _mat, _sys, _tex, agrees, box, cos, erratum, mu_sym, sin
+
+Sphi, Cphi = sin(phi), cos(phi)
+
+
+def _compact_trig(e):
+    """The shortest of a few equivalent forms of a trigonometric polynomial in phi."""
+    base = sp.factor_terms(sp.trigsimp(e)).subs(sin(2 * phi), 2 * Sphi * Cphi)
+    forms = [base, sp.factor(sp.expand(base).subs(Sphi**2, 1 - Cphi**2))]
+    best = min(forms, key=lambda f: len(_tex(f)))
+    return same(best, e, "a matrix entry")
+
+
+BOX2 = r"""
+import sympy as sp
+p, s, l, ct = sp.symbols('phi s l c_t', positive=True)
+t2, n2 = sp.Matrix([sp.cos(p), -sp.sin(p)]), sp.Matrix([sp.sin(p), sp.cos(p)])
+R2 = ct*l*(t2*t2.T + 2*n2*n2.T)                                   # c_n = 2 c_t
+assert sp.simplify(R2 - ct*l*sp.Matrix([[1 + sp.sin(p)**2, sp.sin(p)*sp.cos(p)], [sp.sin(p)*sp.cos(p), 1 + sp.cos(p)**2]])) == sp.zeros(2)
+assert sp.integrate(2*ct*s**2, (s, -l/2, l/2)) == 2*ct*l**3/12    # rotational drag c_n l^3 / 12
+"""
 
 
 def section_drag():
     R1, R2 = M.resistance_matrices()
     R2c = R2.applyfunc(_compact_trig)
     same(R2c, R2, "R2 (A3)")
-    Bx, By = M.magnetic_field()
-    return "".join([
-        _d(r"\mathbf B(t)", _tex(Bx) + r"\,\hat{\mathbf x} + " + _tex(By) + r"\,\hat{\mathbf y}", "1"),
-        _d(r"\mathbf L\cdot\hat{\mathbf z} = h(\hat{\mathbf t}\times\mathbf B)\cdot\hat{\mathbf z}",
-           M.magnetic_torque()),
-        r"""
-with $G = c h\sin\theta + k\phi - b h\cos\theta\sin(\Omega t)$.
-
+    agrees("A3")
+    return "".join([r"""
 ## 2. The drag on one link (Eq. 2, A1, A3)
 
-RFT gives the force and torque on link $i$ moving with velocity $\mathbf v_i$ (at its
-centre) and angular velocity $\omega_i$:
+**Goal.** The force and torque that the fluid exerts on one link, as a matrix acting on the
+link's velocity, in the head's frame.
+
+**Step 1: the drag law.** RFT gives the force and torque on link $i$ moving with velocity
+$\mathbf v_i$ (at its centre) and angular velocity $\omega_i$:
 """,
-        _d(r"\mathbf f_i", r"-c_t l\,(\mathbf v_i\cdot\hat{\mathbf t}_i)\,\hat{\mathbf t}_i - c_n l\,(\mathbf v_i\cdot\hat{\mathbf n}_i)\,\hat{\mathbf n}_i,\qquad m_i = -\tfrac{1}{12}c_n l^3\omega_i", "2"),
+        _sys([(r"\mathbf f_i", [r"-c_t l\,(\mathbf v_i\cdot\hat{\mathbf t}_i)\,\hat{\mathbf t}_i",
+                                r"- c_n l\,(\mathbf v_i\cdot\hat{\mathbf n}_i)\,\hat{\mathbf n}_i"]),
+              ("m_i", r"-\tfrac{1}{12}c_n l^3\omega_i")], "2"),
         r"""
-The torque coefficient is the drag $c_n\,s\,\omega_i$ per unit length at the distance $s$
-from the centre, times the lever arm $s$, integrated over $-l/2 < s < l/2$. Collect
-$\mathbf F_i = (\mathbf f_i, m_i)$ and $\mathbf V_i = (\mathbf v_i, \omega_i)$, all written in
-the head's frame $(\hat{\mathbf t}, \hat{\mathbf n})$; then $\mathbf F_i = -\mathbf R_i\mathbf V_i$
-(A1) with a resistance matrix $\mathbf R_i$. For the head $\hat{\mathbf t}_1 = (1, 0)$; the
-tail's axis is rotated by $-\phi$, $\hat{\mathbf t}_2 = (\cos\phi, -\sin\phi)$,
-$\hat{\mathbf n}_2 = (\sin\phi, \cos\phi)$, and
-$c_t\hat{\mathbf t}_2\hat{\mathbf t}_2^T + c_n\hat{\mathbf n}_2\hat{\mathbf n}_2^T$ gives
+**Step 2: the torque coefficient.** A point at the distance $s$ from the centre moves across
+the link at $s\,\omega_i$; its drag $c_n s\,\omega_i$ per unit length has the lever arm $s$, and
+$\int_{-l/2}^{l/2} c_n s^2\,ds = c_n l^3/12$.
+
+**Step 3: as matrices.** Collect $\mathbf F_i = (\mathbf f_i, m_i)$ and
+$\mathbf V_i = (\mathbf v_i, \omega_i)$, all written in the head's frame
+$(\hat{\mathbf t}, \hat{\mathbf n})$; then $\mathbf F_i = -\mathbf R_i\mathbf V_i$ (A1). For the
+head $\hat{\mathbf t}_1 = (1, 0)$. The tail's axis is rotated by $-\phi$,
+$\hat{\mathbf t}_2 = (\cos\phi, -\sin\phi)$, $\hat{\mathbf n}_2 = (\sin\phi, \cos\phi)$, and its
+force block is $c_t l\,\hat{\mathbf t}_2\hat{\mathbf t}_2^T + c_n l\,\hat{\mathbf n}_2\hat{\mathbf n}_2^T$:
 """,
-        matrix(r"\mathbf R_1", R1 / (c_t * l), "A3", NAMES, factor=c_t * l),
-        matrix(r"\mathbf R_2", R2c / (c_t * l), None, NAMES, factor=c_t * l),
+        _mat(r"\mathbf R_1", R1 / (c_t * l), "A3", factor=c_t * l),
+        _mat(r"\mathbf R_2", R2c / (c_t * l), None, factor=c_t * l),
         r"""
 Both are symmetric and positive definite: the power the fluid takes from a link,
 $\mathbf V_i^T\mathbf R_i\mathbf V_i$, is positive for every motion.
 """,
-        _agrees("A3", matrix(r"\mathbf R_2", (P.a3()[1] / (c_t * l)), None, NAMES, factor=c_t * l)),
-    ])
+        box(BOX2)])
+
+
+BOX3 = r"""
+import sympy as sp
+p, l, vt, vn, thd, phd = sp.symbols('phi l v_t v_n thetadot phidot', real=True)
+zx = lambda w, r: w*sp.Matrix([-r[1], r[0]])                          # (w z) x r in the plane
+v2 = sp.Matrix([vt, vn]) + zx(thd, [-l/2, 0]) + zx(thd - phd, [-l/2*sp.cos(p), l/2*sp.sin(p)])
+assert sp.expand(v2 - sp.Matrix([vt - l*sp.sin(p)*(thd - phd)/2, vn - l*(1 + sp.cos(p))*thd/2 + l*sp.cos(p)*phd/2])) == sp.zeros(2, 1)
+"""
 
 
 def section_kinematics():
     T1, T2, E1, E2 = M.transformation_matrices()
-    return "".join([
-        r"""
+    agrees("A4")
+    return "".join([r"""
 ## 3. Where the tail goes when the head moves (A4)
 
-The tail's velocity follows from rigid-body kinematics. The joint is at $-\tfrac l2\hat{\mathbf t}$
-from the head's centre, the tail's centre a further $-\tfrac l2\hat{\mathbf t}_2$ from the joint;
-the head turns at $\dot\theta$ and the tail at $\dot\theta - \dot\phi$. In the plane,
-$\omega\hat{\mathbf z}\times\mathbf r = \omega(-r_y, r_x)$, so
-$\mathbf v_2 = (v_t, v_n) + \dot\theta\,\hat{\mathbf z}\times(-\tfrac l2\hat{\mathbf t})
-+ (\dot\theta-\dot\phi)\,\hat{\mathbf z}\times(-\tfrac l2\hat{\mathbf t}_2)$. Written as
-$\mathbf V_i = \mathbf T_i\mathbf v_b + \mathbf E_i\dot\phi$ (A1), with $\mathbf T_1 = \mathbf I$,
-$\mathbf E_1 = 0$:
+**Goal.** The tail's velocity $\mathbf V_2$ in terms of the head's $\mathbf v_b$ and the joint
+rate $\dot\phi$.
+
+**Step 1: positions.** The joint is at $-\tfrac l2\hat{\mathbf t}$ from the head's centre, and
+the tail's centre a further $-\tfrac l2\hat{\mathbf t}_2$ from the joint. The head turns at
+$\dot\theta$ and the tail at $\dot\theta - \dot\phi$.
+
+**Step 2: rigid-body velocities.** In the plane $\omega\hat{\mathbf z}\times\mathbf r = \omega(-r_y, r_x)$, so
+$\mathbf v_2 = (v_t, v_n) + \dot\theta\,\hat{\mathbf z}\times(-\tfrac l2\hat{\mathbf t}) + (\dot\theta-\dot\phi)\,\hat{\mathbf z}\times(-\tfrac l2\hat{\mathbf t}_2)$.
+
+**Step 3: as matrices.** Written as $\mathbf V_i = \mathbf T_i\mathbf v_b + \mathbf E_i\dot\phi$
+(A1), with $\mathbf T_1 = \mathbf I$ and $\mathbf E_1 = 0$ for the head:
 """,
-        _sys([(r"\mathbf T_2", r"\begin{pmatrix}" + r" \\ ".join(
-            " & ".join(_tex(T2[i, j]) for j in range(3)) for i in range(3)) + r"\end{pmatrix}"),
-              (r"\mathbf E_2", r"\begin{pmatrix}" + r" \\ ".join(_tex(E2[i]) for i in range(3))
-               + r"\end{pmatrix}")], "A4"),
-        _agrees("A4", "The same matrices, with $0.5$ for $\\tfrac12$.\n"),
-    ])
+        _mat(r"\mathbf T_2", T2, "A4"),
+        _mat(r"\mathbf E_2", E2),
+        box(BOX3)])
+
+
+BOX4 = r"""
+import sympy as sp
+p, l = sp.symbols('phi l', positive=True); s, c = sp.sin(p), sp.cos(p)
+R1, R2 = sp.diag(1, 2, l**2/6), sp.Matrix([[1 + s**2, s*c, 0], [s*c, 1 + c**2, 0], [0, 0, l**2/6]])
+J1, J2 = sp.eye(3).row_join(sp.zeros(3, 1)), sp.Matrix([[1, 0, -l*s/2, l*s/2], [0, 1, -l*(1 + c)/2, l*c/2], [0, 0, 1, -1]])
+A = (J1.T*R1*J1 + J2.T*R2*J2).applyfunc(sp.simplify)                          # A10 over c_t l
+assert A == A.T and sp.simplify(A[1, 2] + l*(1 + c)**2/2) == 0 and sp.simplify(A[2, 3] + l**2*(3*c + 4)/6) == 0
+"""
 
 
 def section_balance():
     A, bvec = M.assembled_system()
-    Rbu = A[:3, 3]
-    return "".join([
-        r"""
-## 4. The balance of forces by virtual power; why $\mathbf A$ is symmetric (A5-A9)
+    agrees("A10")
+    agrees("A11")
+    return "".join([r"""
+## 4. The balance of forces by virtual power; the assembled system (A5-A11)
 
-The hydrodynamic load on link $i$ is $\mathbf F_{hyd,i} = -\mathbf R_i(\mathbf T_i\mathbf v_b + \mathbf E_i\dot\phi)$
-(A5). The magnetic load acts on the head only: $\mathbf F_{b,1} = (0, 0, \mathbf L\cdot\hat{\mathbf z})$,
-$\mathbf F_{b,2} = 0$ (A6), and the spring acts on the joint angle with $\tau = -k\phi$.
+**Goal.** Four linear equations for the four velocities $(v_t, v_n, \dot\theta, \dot\phi)$,
+with a symmetric matrix.
 
-Without inertia the loads are in equilibrium, and the cleanest way to write that for a
-chain of bodies is the principle of virtual power: for every virtual velocity
-$(\delta\mathbf v_b, \delta\dot\phi)$ the total power of all loads vanishes. The virtual
-velocity of link $i$ is $\mathbf T_i\delta\mathbf v_b + \mathbf E_i\delta\dot\phi$, so the total
-virtual power is $\delta\mathbf v_b^T\sum_i\mathbf T_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i})
-+ \delta\dot\phi\,[\sum_i\mathbf E_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i}) + \tau]$, and its
-vanishing for all $\delta\mathbf v_b$, $\delta\dot\phi$ gives the four equations
+**Step 1: the loads.** The hydrodynamic load on link $i$ is
+$\mathbf F_{hyd,i} = -\mathbf R_i(\mathbf T_i\mathbf v_b + \mathbf E_i\dot\phi)$ (A5). The magnetic
+load acts on the head only, $\mathbf F_{b,1} = (0, 0, L)$ and $\mathbf F_{b,2} = 0$ (A6), and the
+spring acts on the joint angle with $\tau = -k\phi$.
 
-$$
-\sum_i \mathbf T_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i}) = 0,\qquad
-\sum_i \mathbf E_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i}) + \tau = 0 \tag{A7}
-$$
-
-Inserting A5 moves the velocities to the left:
-
-$$
-\mathbf R_{bb}\mathbf v_b + \mathbf R_{bu}\dot\phi = \sum_i\mathbf T_i^T\mathbf F_{b,i},\qquad
-\mathbf R_{bu}^T\mathbf v_b + R_{uu}\dot\phi = \sum_i\mathbf E_i^T\mathbf F_{b,i} - k\phi \tag{A8}
-$$
-
-with $\mathbf R_{bb} = \sum\mathbf T_i^T\mathbf R_i\mathbf T_i$, $\mathbf R_{bu} = \sum\mathbf T_i^T\mathbf R_i\mathbf E_i$,
-$R_{uu} = \sum\mathbf E_i^T\mathbf R_i\mathbf E_i$. In the second equation the velocities are
-multiplied by $\sum\mathbf E_i^T\mathbf R_i\mathbf T_i$, which is $\mathbf R_{bu}^T$ because each
-$\mathbf R_i$ is symmetric. So the whole system is
-$\mathbf A(\mathbf v_b, \dot\phi)^T = \mathbf b$ (A9) with
-
-$$
-\mathbf A = \sum_i \mathbf J_i^T\mathbf R_i\mathbf J_i,\qquad \mathbf J_i = (\mathbf T_i\;\mathbf E_i) \tag{A9}
-$$
-
-This is why $\mathbf A$ is symmetric: it is the resistance matrix of the whole swimmer in the
-coordinates $(\mathbf v_b, \dot\phi)$, the matrix of the quadratic form
-$\sum_i\mathbf V_i^T\mathbf R_i\mathbf V_i$, the power dissipated in the fluid. It is also
-positive definite (the head's own block is $\mathbf T_1 = \mathbf I$, so no motion escapes the
-drag), hence invertible for every $\phi$: the motion is determined uniquely by the loads.
+**Step 2: virtual power.** Without inertia the loads are in equilibrium: for every virtual
+velocity $(\delta\mathbf v_b, \delta\dot\phi)$ the total power of all loads vanishes. Link $i$
+then moves with $\mathbf T_i\delta\mathbf v_b + \mathbf E_i\delta\dot\phi$, so the power is
+$\delta\mathbf v_b^T\sum_i\mathbf T_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i}) + \delta\dot\phi\,[\sum_i\mathbf E_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i}) + \tau]$,
+and it vanishes for all $\delta\mathbf v_b$, $\delta\dot\phi$ when
 """,
-        _erratum("a8_transpose"),
-        _erratum("a8_link_index"),
+        _sys([(r"\sum_i \mathbf T_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i})", "0"),
+              (r"\sum_i \mathbf E_i^T(\mathbf F_{hyd,i}+\mathbf F_{b,i}) + \tau", "0")], "A7"),
         r"""
-## 5. The assembled system (A10, A11)
+These are the balances projected on the swimmer's four degrees of freedom (the head's
+motion and the joint's), not the balance of each link on its own: the links exchange
+forces at the joint.
 
-Carried out, the sums give (entries trigonometrically simplified; the matrix is
-symmetric, so only the upper triangle is listed):
+**Step 3: the velocities to the left.** Inserting A5,
+""",
+        _sys([(r"\mathbf R_{bb}\mathbf v_b + \mathbf R_{bu}\dot\phi", r"\sum_i\mathbf T_i^T\mathbf F_{b,i}"),
+              (r"\mathbf R_{bu}^T\mathbf v_b + R_{uu}\dot\phi",
+               r"\sum_i\mathbf E_i^T\mathbf F_{b,i} - k\phi")], "A8"),
+        r"""
+with $\mathbf R_{bb} = \sum\mathbf T_i^T\mathbf R_i\mathbf T_i$, $\mathbf R_{bu} = \sum\mathbf T_i^T\mathbf R_i\mathbf E_i$ and $R_{uu} = \sum\mathbf E_i^T\mathbf R_i\mathbf E_i$.
+In the second equation the velocities are multiplied by $\sum\mathbf E_i^T\mathbf R_i\mathbf T_i$,
+which is $\mathbf R_{bu}^T$ because each $\mathbf R_i$ is symmetric.
+""",
+        erratum("a8_transpose"),
+        erratum("a8_link_index"),
+        r"""
+**Step 4: one symmetric matrix.** So $\mathbf A(\mathbf v_b, \dot\phi)^T = \mathbf b$ (A9) with
+""",
+        _d(r"\mathbf A", r"\sum_i \mathbf J_i^T\mathbf R_i\mathbf J_i,\qquad \mathbf J_i = "
+           r"(\mathbf T_i\;\mathbf E_i)", "A9"),
+        r"""
+$\mathbf A$ is the resistance matrix of the whole swimmer in the coordinates
+$(\mathbf v_b, \dot\phi)$: the matrix of the dissipated power $\sum_i\mathbf V_i^T\mathbf R_i\mathbf V_i$.
+It is symmetric, and positive definite (the head's own block is $\mathbf T_1 = \mathbf I$, so no
+motion escapes the drag), hence invertible for every $\phi$.
+
+**Step 5: the entries.** Carried out, the sums give (the upper triangle; the matrix is
+symmetric):
 """,
         _upper_triangle(A),
-        _agrees("A10", "The paper prints the same entries, with $-2l\\cos^4(\\phi/2)$ for the "
-                "(2,3) entry and $\\tfrac{l^2}{24}(24\\cos\\phi + 3\\cos2\\phi + 29)$ for the (3,3) "
-                "entry, which are the same functions.\n"),
         r"""
-The load vector holds the magnetic torque on the head and the spring torque on the joint:
+and the load vector holds the magnetic torque on the head and the spring torque on the joint:
 """,
-        _d(r"\mathbf b", r"\begin{pmatrix} 0 & 0 & " + _tex(bvec[2]) + " & " + _tex(bvec[3])
-           + r"\end{pmatrix}^T", "A11"),
-        _agrees("A11", "Identical.\n"),
-    ])
-
-
-def _compact_trig(e):
-    """The shortest of a few equivalent forms of a trigonometric polynomial in phi."""
-    base = sp.factor_terms(sp.trigsimp(e)).subs(sin(2 * phi), 2 * sin(phi) * cos(phi))
-    forms = [base, sp.factor(sp.expand(base).subs(sin(phi)**2, 1 - cos(phi)**2))]
-    best = min(forms, key=lambda f: len(_tex(f)))
-    return same(best, e, "a matrix entry")
+        _mat(r"\mathbf b", bvec, "A11"),
+        box(BOX4)])
 
 
 def _upper_triangle(A):
     pairs = []
     for i in range(4):
         for j in range(i, 4):
-            e = _compact_trig(A[i, j])
-            same(e, A[i, j], f"A[{i + 1},{j + 1}] (A10)")
-            pairs.append((f"A_{{{i + 1}{j + 1}}}", e))
-    lines = []
-    for n in range(0, len(pairs), 2):
-        row = pairs[n:n + 2]
-        lines.append(",\\qquad ".join(f"{p} = {_tex(e)}" for p, e in row))
+            pairs.append((f"A_{{{i + 1}{j + 1}}}", _compact_trig(A[i, j])))
+    lines = [",\\qquad ".join(f"{p} = {_tex(e)}" for p, e in pairs[n:n + 2])
+             for n in range(0, len(pairs), 2)]
     return ("\n$$\n\\begin{aligned}\n" + " \\\\\n".join("&" + x for x in lines)
             + "\n\\end{aligned} \\tag{A10}\n$$\n")
 
 
-def _body_compact(dimensional=True):
-    """(v_t, v_n, thetadot, phidot) through G (compact forms of A12 / Eq. 4, Eq. 25)."""
-    kk = k if dimensional else 1
-    a, bb = (c_t * l**2, c_t * l**3) if dimensional else (1, 1)
-    G = G_sym
-    v_t = -3 * sin(phi) * (G * cos(phi) + 3 * kk * phi) / (a * (cos(phi)**2 - 9))
-    v_n = 3 * ((5 - cos(2 * phi)) * G - 4 * kk * phi * cos(phi)) / (2 * a * (cos(2 * phi) - 17))
-    th = 3 * ((cos(2 * phi) + 19) * G + 12 * kk * phi * cos(phi)) / (bb * (cos(2 * phi) - 17))
-    ph = 6 * (cos(phi) + 3)**2 * (G + kk * phi) / (bb * (cos(2 * phi) - 17))
-    return v_t, v_n, th, ph
+def _hand_forms():
+    """The forms of Section 5, written as a student would, each checked against the
+    elimination (derive/paper/schur.py) and the exact solve of A12."""
+    C, S = Cphi, Sphi
+    Y = sp.Matrix([[-S * (C + 3), 3 * S], [-(C + 1) * (C + 3) / 2, 2 * C]])
+    K = sp.Matrix([[2 * (C + 3)**2, -(C + 3)**2], [-(C + 3)**2, C**2 + 9]])
+    Kinv = sp.Matrix([[C**2 + 9, (C + 3)**2], [(C + 3)**2, 2 * (C + 3)**2]])
+    back = {Sc.S: S, Sc.C: C}
+    same(Y / (9 - C**2), Sc.elimination().subs(back), "Ah_vv^-1 Ah_vw")
+    same(K / (3 * (9 - C**2)), Sc.reduced_resistance().subs(back), "the reduced resistance K")
+    det_vv, det_K = Sc.determinants()
+    if sp.expand(det_vv - (9 - Sc.C**2)) != 0 or det_K != sp.Rational(1, 9):
+        raise RuntimeError(f"unexpected determinants {det_vv}, {det_K}")
+    L, kp = L_sym, k * phi
+    thd = 3 * ((C**2 + 9) * L - (C + 3)**2 * kp) / (c_t * l**3 * (9 - C**2))
+    phd = 3 * (C + 3)**2 * (L - 2 * kp) / (c_t * l**3 * (9 - C**2))
+    v_t = 3 * S * ((C + 3) * kp - C * L) / (c_t * l**2 * (9 - C**2))
+    v_n = 3 * ((3 - C**2) * L + (C**2 + 2 * C - 3) * kp) / (2 * c_t * l**2 * (9 - C**2))
+    torque = M.magnetic_torque()
+    for name, shown, derived, other in zip(("v_t", "v_n", "thetadot", "phidot"),
+                                           (v_t, v_n, thd, phd), Sc.velocities(),
+                                           M.body_velocities()):
+        same(shown.subs(L, torque), derived, f"{name} (Section 5)")
+        same(shown.subs(L, torque), other, f"{name} (A12)")
+    return Y, K, Kinv, (v_t, v_n, thd, phd)
 
 
-def _G(dimensional=True):
-    if dimensional:
-        return c * h * sin(theta) + k * phi - b * h * cos(theta) * sin(Omega * t)
-    return gamma * sin(theta) + phi - beta * cos(theta) * sin(omega * t)
-
-
-def _det_hat():
-    A, _ = M.assembled_system()
-    D = sp.diag(1, 1, l, l)
-    Ah = (D.inv() * A * D.inv() / (c_t * l))
-    det = M._to_polynomial(Ah.det(method="berkowitz"))
-    S, C = sp.symbols("S C")
-    shown = sp.factor(sp.expand(det.subs(C, sp.sqrt(1 - S**2)))).subs({S: sin(phi), C: cos(phi)})
-    return same(shown, det.subs({S: sin(phi), C: cos(phi)}), "det A-hat")
+BOX5 = r"""
+import sympy as sp
+C = sp.symbols('C'); S = sp.sqrt(1 - C**2)                               # C = cos(phi), S = sin(phi)
+Avv, Avw = sp.Matrix([[S**2 + 2, S*C], [S*C, C**2 + 3]]), sp.Matrix([[-S*(C + 2)/2, S], [-(C + 1)**2/2, C]])
+Aww = sp.Matrix([[(3*C**2 + 12*C + 13)/12, -(3*C + 4)/6], [-(3*C + 4)/6, sp.Rational(2, 3)]])
+K = (Aww - Avw.T*Avv.inv()*Avw).applyfunc(sp.simplify)                   # the reduced resistance
+assert sp.expand(Avv.det()) == 9 - C**2 and sp.simplify(K.det()) == sp.Rational(1, 9)
+"""
 
 
 def section_solve():
-    derived = M.body_velocities()
-    compact = _body_compact()
-    for name, cf, dv in zip(("v_t", "v_n", "thetadot", "phidot"), compact, derived):
-        same(cf.subs(G_sym, _G()), dv, f"{name} (A12)")
-    xd, yd = M.world_velocities()
-    v_t, v_n = sp.symbols("v_t v_n")
-    same((v_t * cos(theta) - v_n * sin(theta)).subs({v_t: derived[0], v_n: derived[1]}), xd, "xdot")
-    return "".join([
-        r"""
-## 6. Solving for the velocities (A12, A2, A13, and Eq. 3)
+    Y, K, Kinv, (v_t, v_n, thd, phd) = _hand_forms()
+    xd, _ = M.world_velocities()
+    vt_s, vn_s = sp.symbols("v_t v_n")
+    same((vt_s * cos(theta) - vn_s * sin(theta)).subs({vt_s: M.body_velocities()[0],
+                                                      vn_s: M.body_velocities()[1]}), xd, "xdot")
+    agrees("A12")
+    agrees("A13")
+    return "".join([r"""
+## 5. Solving for the velocities (A12, A2, A13, and Eq. 3)
 
-$\mathbf A$ depends on $\phi$ only, and $\mathbf b = (0, 0, L, -k\phi)$ has two nonzero
-entries, so only the last two columns of $\mathbf A^{-1}$ are needed. The code writes
-$\mathbf A = c_t l\,\mathbf D\hat{\mathbf A}\mathbf D$ with $\mathbf D = \mathrm{diag}(1, 1, l, l)$,
-treats $S = \sin\phi$, $C = \cos\phi$ as polynomial variables with $S^2 + C^2 = 1$, and inverts
-$\hat{\mathbf A}$ exactly (adjugate over determinant); the determinant,
-$\det\hat{\mathbf A} = """ + _tex(_det_hat()) + r"""$, never vanishes. In terms of
-$G = k\phi - L$ the result is
+**Goal.** Solve $\mathbf A(v_t, v_n, \dot\theta, \dot\phi)^T = \mathbf b$ by hand. The key is
+that $\mathbf b = (0, 0, L, -k\phi)$ has no force entries: eliminate $(v_t, v_n)$ first.
+
+**Step 1: blocks.** Pull out the units, $\mathbf A = c_t l\,\mathbf D\hat{\mathbf A}\mathbf D$ with
+$\mathbf D = \mathrm{diag}(1, 1, l, l)$, and split $\hat{\mathbf A}$ into $2\times2$ blocks for
+$\mathbf v = (v_t, v_n)$ and $\mathbf w = (\dot\theta, \dot\phi)$, read off A10:
 """,
-        _sys([("v_t", compact[0]), ("v_n", compact[1]), (r"\dot\theta", compact[2]),
-              (r"\dot\phi", compact[3])], "A12"),
+        _mat(r"\hat{\mathbf A}_{vv}", Sc.blocks()[0].subs({Sc.S: Sphi, Sc.C: Cphi})
+             .applyfunc(_compact_trig)),
+        _mat(r"\hat{\mathbf A}_{vw}", Sc.blocks()[1].subs({Sc.S: Sphi, Sc.C: Cphi})
+             .applyfunc(sp.factor)),
+        _mat(r"\hat{\mathbf A}_{ww}", Sc.blocks()[2].subs({Sc.S: Sphi, Sc.C: Cphi})
+             .applyfunc(sp.factor)),
         r"""
-Read it physically: with no field ($L = 0$) a bent joint relaxes,
-$\dot\phi = 12 k\phi(\cos\phi+3)^2/(c_t l^3(\cos2\phi-17)) < 0$ for $\phi > 0$, on the time scale
-$c_t l^3/k$. And with the joint straight ($\phi = 0$) the head only slides across itself,
-$v_t = 0$, $v_n = 3L/(8c_tl^2)$: motion along the body needs a bent joint ($v_t \propto \sin\phi$),
-and net propulsion needs the joint to flap.
+The four equations read $\hat{\mathbf A}_{vv}\mathbf v + l\hat{\mathbf A}_{vw}\mathbf w = 0$ and
+$l\hat{\mathbf A}_{vw}^T\mathbf v + l^2\hat{\mathbf A}_{ww}\mathbf w = (L, -k\phi)^T/(c_t l)$.
+
+**Step 2: the velocity block.** Its determinant is
+$(\sin^2\phi + 2)(\cos^2\phi + 3) - \sin^2\phi\cos^2\phi = 6 + 3\sin^2\phi + 2\cos^2\phi = 9 - \cos^2\phi$,
+never zero. The first two equations give $\mathbf v = -l\,\hat{\mathbf A}_{vv}^{-1}\hat{\mathbf A}_{vw}\mathbf w$ with
 """,
-        _agrees("A12", _sys([("v_t", P.a12()[0].subs(_G(), G_sym)),
-                             ("v_n", P.a12()[1].subs(_G(), G_sym))]),
-                "\n(the $\\dot\\theta$, $\\dot\\phi$ rows likewise; the paper writes $v_t$'s denominator "
-                "as $(\\cos\\phi-3)(\\cos\\phi+3)$ and $v_n$'s as $2(\\cos2\\phi-17)$.)\n"),
+        _mat(r"\hat{\mathbf A}_{vv}^{-1}\hat{\mathbf A}_{vw}", Y, factor=1 / (9 - Cphi**2)),
         r"""
-The world-frame velocity of the head's centre is the head-frame velocity rotated by
-$\theta$: $\dot x = v_t\cos\theta - v_n\sin\theta$, $\dot y = v_t\sin\theta + v_n\cos\theta$,
-that is
+**Step 3: the reduced resistance.** Inserted in the last two equations,
+$c_t l^3\,\mathbf K\mathbf w = (L, -k\phi)^T$ with the Schur complement
+$\mathbf K = \hat{\mathbf A}_{ww} - \hat{\mathbf A}_{vw}^T\hat{\mathbf A}_{vv}^{-1}\hat{\mathbf A}_{vw}$, the
+resistance of the two angles once the head's centre moves freely:
 """,
-        _d(r"\begin{pmatrix}\dot x\\ \dot y\end{pmatrix}",
-           r"\begin{pmatrix}\cos\theta & \sin\theta\\ -\sin\theta & \cos\theta\end{pmatrix}^T"
-           r"\begin{pmatrix} v_t\\ v_n\end{pmatrix}", "A2"),
-        _erratum("a2_shape"),
+        _mat(r"\mathbf K", K, factor=r"\frac{1}{3(9 - \cos^2\phi)}"),
         r"""
-Inserting A12 gives A13, which is the same pair with $v_t$, $v_n$ written out:
+Its determinant is a constant:
+$\det\mathbf K = \frac{(\cos\phi+3)^2\left[2(\cos^2\phi+9) - (\cos\phi+3)^2\right]}{9(9-\cos^2\phi)^2} = \frac{(\cos\phi+3)^2(\cos\phi-3)^2}{9(9-\cos^2\phi)^2} = \frac19$.
+
+**Step 4: invert.** So $\mathbf K^{-1} = 9\,\mathrm{adj}\,\mathbf K$,
+""",
+        _mat(r"\mathbf K^{-1}", Kinv, factor=3 / (9 - Cphi**2)),
+        r"""
+and $\mathbf w = \mathbf K^{-1}(L, -k\phi)^T/(c_t l^3)$ gives the angular rates, the last two
+rows of A12:
+""",
+        _sys([(r"\dot\theta", thd), (r"\dot\phi", phd)], "A12"),
+        r"""
+**Step 5: back-substitute** in $\mathbf v = -l\,\hat{\mathbf A}_{vv}^{-1}\hat{\mathbf A}_{vw}\mathbf w$; a
+factor $(\cos\phi + 3)(\cos\phi - 3)$ cancels in each row:
+""",
+        _sys([("v_t", v_t), ("v_n", v_n)]),
+        r"""
+The paper writes the same four rows with $G = k\phi - L$ in place of $L$. Read them
+physically: with no field ($L = 0$) a bent joint relaxes, $\dot\phi = -6k\phi(\cos\phi+3)^2/(c_t l^3(9-\cos^2\phi)) < 0$
+for $\phi > 0$, on the time scale $c_t l^3/k$. With the joint straight ($\phi = 0$) the head
+only slides across itself, $v_t = 0$ and $v_n = 3L/(8c_tl^2)$: motion along the body needs a
+bent joint ($v_t \propto \sin\phi$), and net propulsion needs the joint to flap.
+
+**Step 6: the world frame.** The head-frame velocity rotated by $\theta$ is
+$(\dot x, \dot y)^T = \mathbf R(\theta)^T(v_t, v_n)^T$ with the rotation
+""",
+        _mat(r"\mathbf R(\theta)", M.rotation_matrix(), "A2"),
+        erratum("a2_shape"),
+        r"""
+and with the rows of A12 inserted this is A13:
 """,
         _sys([(r"\dot x", r"v_t\cos\theta - v_n\sin\theta"),
               (r"\dot y", r"v_t\sin\theta + v_n\cos\theta")], "A13"),
-        _agrees("A13", "The paper writes out both components with $v_t$, $v_n$ of A12 substituted.\n"),
         r"""
-Eq. 3 of the paper's Section 2 repeats A12. Its $\dot\phi$ row agrees; the three others carry
-misprints (each is a slip against A12, not a different model):
+The paper's Eq. 3 repeats A12; its $\dot\phi$ row agrees and the three others carry
+misprints:
 """,
-        _erratum("eq3_vt"), _erratum("eq3_vn"), _erratum("eq3_thetadot"),
-        r"""
-The field itself, as Eq. 1 prints it, has a stray time symbol:
-""",
-        _erratum("eq1_time"),
-    ])
+        erratum("eq3_vt"), erratum("eq3_vn"), erratum("eq3_thetadot"),
+        box(BOX5)])
+
+
+BOX6 = r"""
+import sympy as sp
+th, p, b, g, w, t = sp.symbols('theta phi beta gamma omega t', real=True); C = sp.cos(p)
+mu = lambda th, b, g: b*sp.cos(th)*sp.sin(w*t) - g*sp.sin(th)                   # L / k
+thd = lambda th, b, g: 3*((C**2 + 9)*mu(th, b, g) - (C + 3)**2*p)/(9 - C**2)     # Eq. 4, first row
+assert sp.simplify(thd(th + sp.pi, b, g) - thd(th, -b, -g)) == 0 and sp.simplify(thd(-th, -b, g).subs(p, -p) + thd(th, b, g)) == 0
+"""
 
 
 def section_nondim():
     rhs = N.dimensionless_rhs()
-    compact = _body_compact(dimensional=False)
-    for name, cf, dv in zip(("thetadot", "phidot"), compact[2:], rhs[:2]):
-        same(cf.subs(G_sym, _G(False)), dv, f"{name} (Eq. 4)")
-    same((compact[0] * cos(theta) - compact[1] * sin(theta)).subs(G_sym, _G(False)), rhs[2],
-         "xdot (Eq. 25)")
-    return "".join([
-        r"""
-## 7. Units: the elastic time scale (Eq. 4, Eq. 25)
+    mu = beta * cos(theta) * sin(omega * t) - gamma * sin(theta)
+    C, S = Cphi, Sphi
+    thd = 3 * ((C**2 + 9) * mu_sym - (C + 3)**2 * phi) / (9 - C**2)
+    phd = 3 * (C + 3)**2 * (mu_sym - 2 * phi) / (9 - C**2)
+    v_t = 3 * S * ((C + 3) * phi - C * mu_sym) / (9 - C**2)
+    v_n = 3 * ((3 - C**2) * mu_sym + (C**2 + 2 * C - 3) * phi) / (2 * (9 - C**2))
+    for name, shown, derived in (("thetadot", thd, rhs[0]), ("phidot", phd, rhs[1]),
+                                 ("xdot", v_t * cos(theta) - v_n * sin(theta), rhs[2])):
+        same(shown.subs(mu_sym, mu), derived, f"{name} (Eq. 4, 25)")
+    agrees("Eq. 4 (phidot)")
+    agrees("Eq. 25")
+    return "".join([r"""
+## 6. Units: the elastic time scale (Eq. 4, Eq. 25) and two symmetries
 
-Only ratios matter. Measure torques in units of $k$, lengths in units of $l$ and time in units
-of the elastic relaxation time $t_k = c_t l^3/k$. Then three numbers are left:
-$\beta = bh/k$ and $\gamma = ch/k$ (the oscillating and the static magnetic torque relative to
-the spring) and $\omega = \Omega t_k$ (how fast the field oscillates compared with the
-relaxation of the joint). With the dimensionless
+**Goal.** The equations in the three numbers that matter, and the symmetries that organise
+the rest.
+
+**Step 1: units.** Measure torques in units of $k$, lengths in units of $l$ and time in units
+of the elastic relaxation time $t_k = c_t l^3/k$. Three numbers are left: $\beta = bh/k$ and
+$\gamma = ch/k$ (the oscillating and the static magnetic torque relative to the spring) and
+$\omega = \Omega t_k$ (how fast the field oscillates compared with the relaxation of the
+joint). The torque becomes
 """,
-        _d("G", _G(False)),
+        _d(r"\mu = L/k", mu),
         r"""
-the angles obey a closed system, Eq. 4 ($x$, $y$ do not enter: the dynamics is the same
-wherever the swimmer is and whichever way it has drifted, which is why $(\theta, \phi)$
-alone is the state of Section 3.1):
+**Step 2: Eq. 4 and Eq. 25.** Set $k = 1$, $c_t l^3 = 1$ in A12. The angles obey a closed
+system ($x$, $y$ do not enter: the dynamics is the same wherever the swimmer is, which is why
+$(\theta, \phi)$ alone is the state):
 """,
-        _sys([(r"\dot\theta", compact[2]), (r"\dot\phi", compact[3])], "4"),
-        _erratum("eq4_alpha"),
-        _agrees("Eq. 4 (phidot)", "The $\\dot\\phi$ row as printed.\n"),
+        _sys([(r"\dot\theta", thd), (r"\dot\phi", phd)], "4"),
+        erratum("eq4_alpha"),
         r"""
-and the swimming velocity along $\hat{\mathbf x}$ is, with $v_t$, $v_n$ the dimensionless rows of A12,
+and the swimming velocity along $\hat{\mathbf x}$ is, in units of $l/t_k$,
 """,
-        _d(r"\dot x", r"v_t\cos\theta - v_n\sin\theta,\qquad v_t = " + _tex(compact[0])
-           + r",\quad v_n = " + _tex(compact[1]), "25"),
-        _agrees("Eq. 25", _d(r"\dot x", P.eq25().subs(-_G(False), -G_sym).subs(_G(False), G_sym)
-                             .subs(-beta * cos(theta) * sin(omega * t) + gamma * sin(theta) + phi, G_sym))),
+        _sys([(r"\dot x", r"v_t\cos\theta - v_n\sin\theta"), ("v_t", v_t), ("v_n", v_n)], "25"),
         r"""
-Two symmetries organise everything that follows. Shifting time by half a period flips the
-forcing, $\sin\omega(t + T/2) = -\sin\omega t$, so $(\theta, \phi, t) \to (-\theta, -\phi, t + T/2)$
-maps solutions to solutions; and $\theta \to \theta + \pi$ is the same as
-$(\beta, \gamma) \to (-\beta, -\gamma)$, i.e. (with the half-period shift) as $\gamma \to -\gamma$:
-the backward orientation sees the static field as destabilising. Orbits about $\theta = 0$ swim towards $+\hat{\mathbf x}$ (forward), orbits
-about $\theta = \pi$ towards $-\hat{\mathbf x}$ (backward).
+**Step 3: two symmetries.** (i) Shifting time by half a period flips the forcing,
+$\sin\omega(t + T/2) = -\sin\omega t$, so $(\theta, \phi, t) \to (-\theta, -\phi, t + T/2)$ maps
+solutions to solutions ($\mu$ changes sign, and so do both rows of Eq. 4). (ii) Replacing
+$\theta$ by $\theta + \pi$ changes the sign of $\cos\theta$ and $\sin\theta$, which is the same
+as $(\beta, \gamma) \to (-\beta, -\gamma)$ in $\mu$; in Eq. 25 it also changes the sign of
+$\dot x$. With (i), $\beta \to -\beta$ is only a time shift, so the orbit about $\theta = \pi$
+(backward) at $(\beta, \gamma)$ is the orbit about $\theta = 0$ (forward) at $(\beta, -\gamma)$,
+turned round: the backward orientation sees the static field as destabilising, and swims
+towards $-\hat{\mathbf x}$ where the forward one swims towards $+\hat{\mathbf x}$.
 """,
-    ])
+        box(BOX6)])

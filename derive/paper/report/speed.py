@@ -1,136 +1,315 @@
-"""The section of docs/derivation.md on the mean speed (Eq. 21-27).
+"""The sections of docs/derivation.md on the mean speed: Eq. 21-27 for both orbits, and the
+exact small-beta speeds with their optimum (not in the paper).
 """
 import sympy as sp
 
 from ...core.symbols import beta, gamma, omega, t
 from .. import asymptotic as As
+from .. import linear_response as LR
 from .. import printed as P
-from ..small_amplitude import small_amplitude_speed
+from ..notes import SMALL_BETA, SMALL_BETA_POINTS
 from ..symbols import c1, d1
 from ..texfmt import same
-from .common import P_sym, Q_sym, R_sym, _agrees, _d, _erratum, _sys, _tex, a1, cos, sin
+from .common import (A1F_sym, Sig_sym, W1_sym, W5_sym, _d, _mat, _sys, _tex, a1, agrees, box, cos,
+                     erratum, num, pct, sin, value)
+
+W1, W5 = omega**2 + 144, 5 * omega**2 + 144
+SIGMA = 2 * (9 * beta**2 * W5**2 + 32 * omega**2 * W1**2)
+SUB = {W1_sym: W1, W5_sym: W5, Sig_sym: SIGMA}
+CENTERS = ((sp.pi, "backward"), (sp.S.Zero, "forward"))
 
 
-def _leading_speed():
-    """lim V / beta^2 at gamma = 0 of Eq. 27 (backward) and the small-amplitude law (forward)."""
-    lead = sp.limit((As.asymptotic_speed(sp.pi) / beta**2).subs(gamma, 0), beta, 0)
-    lead = sp.factor(lead.replace(lambda e: e.is_Pow and e.exp == sp.S.Half,
-                                  lambda e: sp.sqrt(sp.factor(e.base))))
-    small = sp.factor((small_amplitude_speed() / beta**2).subs(gamma, 0))
-    if sp.simplify(lead + small) != 0:
-        raise RuntimeError("Eq. 27 at leading order should be minus the forward beta^2 law")
-    return lead
+def _solution(center):
+    """(a1, b1) of Eq. 21 about ``center`` in the W notation, checked against the derivation."""
+    sign = 1 if center == sp.pi else -1
+    a1_shown = sign * 12 * beta * W5_sym / (8 * omega * W1_sym + sp.sqrt(Sig_sym))
+    b1_shown = -48 * omega * a1 / W5_sym
+    a1d, b1d = As.asymptotic_symmetric_solution(center)
+    same(a1_shown.subs(SUB), a1d, f"a1 (Eq. 21 about {center})")
+    same(b1_shown.subs(a1, a1_shown).subs(SUB), b1d, f"b1 (Eq. 21 about {center})")
+    return a1_shown, b1_shown
+
+
+def _quadratic():
+    b1_of_a1, (k2, k1, k0) = As.symmetric_quadratic()
+    same(b1_of_a1, (-48 * omega * a1 / W5_sym).subs(SUB), "b1(a1)")
+    return b1_of_a1, (k2, k1, k0)
+
+
+def _speed_table():
+    rows = ["| orbit | numerical $V$ | Eq. 27 | whole mean of Eq. 26 |", "|---|---|---|---|"]
+    for key, label in (("back", "backward ($\\bar\\theta = \\pi$)"),
+                       ("fwd", "forward ($\\bar\\theta = 0$)")):
+        ref = value(f"V_{key}_numeric")
+        rows.append(f"| {label} | {num(f'V_{key}_numeric')} | {num(f'V_{key}_eq27')} "
+                    f"({pct(value(f'V_{key}_eq27'), ref)} %) | {num(f'V_{key}_full')} "
+                    f"({pct(value(f'V_{key}_full'), ref)} %) |")
+    return "\n" + "\n".join(rows) + "\n"
+
+
+def _eq27_small_beta():
+    """lim V / beta^2 of Eq. 27 (backward) over the exact -V2(-gamma), to first order in gamma."""
+    lead = sp.limit(As.asymptotic_speed(sp.pi) / beta**2, beta, 0)
+    exact = LR.backward_speed() / beta**2
+    ratio = sp.series(sp.cancel(sp.simplify(lead / exact)), gamma, 0, 2).removeO()
+    first = sp.factor(sp.simplify(ratio.coeff(gamma, 1)))
+    if sp.simplify(ratio.coeff(gamma, 0) - 1) != 0:
+        raise RuntimeError("Eq. 27 at small beta and gamma = 0 should be the exact speed")
+    return first
+
+
+BOX13 = r"""
+import sympy as sp
+x, b, g, a1, b1, c1, d1 = sp.symbols('x beta gamma a1 b1 c1 d1', real=True)               # x = omega t
+u, p, r = a1*sp.cos(x) + b1*sp.sin(x), c1*sp.cos(x) + d1*sp.sin(x), sp.Rational(3, 8)
+xdot = -4*r*p**2 + r*g*u**2 - r*b*sp.sin(x)*(p + u) + r*g*p*u                             # Eq. 26 (backward)
+V = sp.integrate(sp.expand(xdot), (x, 0, 2*sp.pi))/(2*sp.pi)
+assert sp.expand(V + sp.Rational(3, 64)*(4*b*b1 + 16*c1**2 + 4*b*d1 + 16*d1**2) - sp.Rational(3, 16)*g*(a1**2 + b1**2 + a1*c1 + b1*d1)) == 0
+"""
 
 
 def section_speed():
-    b1_of_a1, (qa, qb, qc) = As.symmetric_quadratic()
-    a1s, b1s = As.asymptotic_symmetric_solution()
-    Pw, Qw = 5 * omega**2 + 144, omega**2 + 144
-    Rw = 2 * (9 * beta**2 * Pw**2 + 32 * omega**2 * Qw**2)
-    a1_shown = 12 * beta * P_sym / (8 * omega * Q_sym + sp.sqrt(R_sym))
-    sub = {P_sym: Pw, Q_sym: Qw, R_sym: Rw}
-    same(a1_shown.subs(sub), a1s, "a1 (Eq. 21)")
-    same((-48 * omega * a1 / P_sym).subs(a1, a1_shown).subs(sub), b1s, "b1 (Eq. 21)")
-    c1s, d1s = As.phi_harmonic_coefficients()
-    x26 = As.xdot_linearised()
-    full, kept = As.mean_speed(), As.eq27_speed()
-    orders = As.term_orders(full)
+    b1_of_a1, (k2, k1, k0) = _quadratic()
+    sols = {name: _solution(center) for center, name in CENTERS}
+    phi_eqs = {name: As.phi_equation_expanded(center) for center, name in CENTERS}
+    cd = {name: As.phi_harmonic_coefficients(center) for center, name in CENTERS}
+    x26 = {name: As.xdot_linearised(center) for center, name in CENTERS}
+    full = {name: As.mean_speed(center) for center, name in CENTERS}
+    kept = {name: As.eq27_speed(center) for center, name in CENTERS}
+    x0, x1, _ = As.xdot_series(sp.pi, 2)
+    if x0 != 0 or x1 != 0:
+        raise RuntimeError("Eq. 25 should have no terms below delta^2")
+    orders = As.term_orders(full["backward"])
     order_rows = "\n".join(f"| ${_tex(term)}$ | $\\varepsilon^{{{_tex(o)}}}$ | "
                            f"{'yes' if o <= As.EQ27_ORDER else 'no'} |"
                            for term, o in sorted(orders.items(), key=lambda x: (x[1], str(x[0]))))
-    return "".join([
-        r"""
-## 13. The mean speed (Eq. 21-27)
+    first = _eq27_small_beta()
+    g0, w0 = SMALL_BETA_POINTS["g006_w2"]
+    first_num = float(first.subs({omega: w0})) * g0
+    for eq in ("Eq. 21", "Eq. 24", "Eq. 26", "Eq. 27"):
+        agrees(eq)
+    a1p, b1p = P.eq21()
+    same((2 * (sp.sqrt(Sig_sym) - 8 * omega * W1_sym) / (3 * beta * W5_sym)).subs(SUB), a1p,
+         "a1 as printed (Eq. 21)")
+    same((32 * omega * (8 * omega * W1_sym - sp.sqrt(Sig_sym)) / (beta * W5_sym**2)).subs(SUB), b1p,
+         "b1 as printed (Eq. 21)")
+    return "".join([r"""
+## 13. The mean speed (Eq. 21-27), backward and forward
 
-To predict how fast the backward orbit swims, Section 3.2.3 needs $\theta(t)$ and $\phi(t)$
-on the symmetric orbit, now not at the transition but anywhere ($b_1$ is no longer fixed by
-Eq. 13). The truncated pair Eq. 16, Eq. 19 at $a_0 = 0$ is solved for $(a_1, b_1)$:
-eliminating $a_1^2$ between them leaves $b_1$ linear in $a_1$,
+**Goal.** A closed formula for the mean speed $V$ on the symmetric orbits, following Section
+3.2.3 of the paper for the backward orbit ($\theta$ near $\pi$) and, in the same steps, for the
+forward one ($\theta$ near 0), which the paper only says "can be obtained in a similar way".
+This section uses the paper's $\varepsilon$ ($\gamma\sim\varepsilon^2$, $\beta\sim\varepsilon$,
+$\omega\sim\varepsilon^{-1/2}$) to count orders, and a separate amplitude parameter $\delta$ to
+expand $\dot x$ (Step 4).
+
+**Step 1: $(a_1, b_1)$ away from the transition.** Now $b_1$ is not fixed by Eq. 13: the pair
+Eq. 16, Eq. 19 at $a_0 = 0$ is solved for both. Eliminating $a_1^2$ between them leaves $b_1$
+linear in $a_1$; with $W_1 = \omega^2 + 144$ and $W_5 = 5\omega^2 + 144$,
 """,
-        _d("b_1", b1_of_a1),
+        _d("b_1", -48 * omega * a1 / W5_sym),
         r"""
-and Eq. 16 becomes the quadratic $q_a a_1^2 + q_b a_1 + q_c = 0$ with $q_a = """ + _tex(qa)
-        + r"$, $q_b = " + _tex(qb) + r"$, $q_c = " + _tex(qc) + r"""$. Its small root, by the same
-argument as for Eq. 17, with $P = 5\omega^2 + 144$, $Q = \omega^2 + 144$,
-$R = 2(9\beta^2P^2 + 32\omega^2Q^2)$:
+and Eq. 16 becomes the quadratic $\kappa_2a_1^2 + \kappa_1a_1 + \kappa_0 = 0$ with
 """,
-        _sys([("a_1", a1_shown), ("b_1", -48 * omega * a1 / P_sym)], "21"),
+        _sys([(r"\kappa_2", k2), (r"\kappa_1", k1), (r"\kappa_0", k0)]),
         r"""
-The paper prints $a_1 = 2(\sqrt{R} - 8\omega Q)/(3\beta P)$, the textbook root formula. It is the
-same number, but not numerically: for small $\beta$, $\sqrt R$ and $8\omega Q$ agree in their
-leading digits, and the difference, divided by $\beta$, loses them all: in double precision
-the printed form is off by 0.4-1.3 % in $a_1$ at $\beta = 10^{-6}$ and by a factor 30-300 at
-$10^{-8}$, where the speed built on it even has the wrong sign. Multiplying by the conjugate,
-$a_1 = 2q_c/(-q_b + \sqrt{q_b^2 - 4q_aq_c})$, removes the cancellation; this is the form the
-code emits, accurate to $10^{-15}$ down to $\beta = 10^{-8}$.
+Its small root (the one that vanishes with $\beta$), with $\Sigma = 2(9\beta^2W_5^2 + 32\omega^2W_1^2)$,
+written without the difference of nearly equal numbers that the textbook root formula forms
+at small $\beta$ (multiply numerator and denominator by the conjugate):
 """,
-        _agrees("Eq. 21", _sys([("a_1", P.eq21()[0]), ("b_1", P.eq21()[1])])),
+        _sys([("a_1", sols["backward"][0]), ("b_1", sols["backward"][1])], "21"),
         r"""
-For $\phi$ the same first-harmonic ansatz, without a mean (the orbit is symmetric):
+The paper prints the textbook form, $a_1 = 2(\sqrt\Sigma - 8\omega W_1)/(3\beta W_5)$ and
+$b_1 = 32\omega(8\omega W_1 - \sqrt\Sigma)/(\beta W_5^2)$, with $W_1$, $W_5$, $\Sigma$ written out:
+the same functions. About $\theta = 0$ the same steps give the same magnitudes with the
+opposite sign of $a_1$:
+""",
+        _sys([(r"a_1^{\rm fwd}", sols["forward"][0]),
+              (r"b_1^{\rm fwd}", -48 * omega * A1F_sym / W5_sym)]),
+        r"""
+**Step 2: the joint angle.** For $\phi$ the same first-harmonic ansatz, without a mean (the
+orbit is symmetric):
 """,
         _d(r"\phi", c1 * cos(omega * t) + d1 * sin(omega * t), "22"),
         r"""
-$\phi$ obeys the second row of Eq. 5, a first-order equation; with $\sin\theta$, $\cos\theta$
-expanded to second order about $\pi$ it reads
+$\phi$ obeys Eq. 6, a first-order equation. With $\sin\theta$, $\cos\theta$ expanded to second
+order about $\pi$ (backward) and about 0 (forward), with $\tilde\theta$ the deviation,
 """,
-        _d("0", As.phi_equation_expanded(), "23"),
-        _erratum("eq23_phi"),
+        _sys([("0", phi_eqs["backward"]), ("0", phi_eqs["forward"])], "23"),
+        erratum("eq23_phi"),
         r"""
-Projected on $\cos\omega t$ and $\sin\omega t$ with $\tilde\theta = a_1\cos\omega t + b_1\sin\omega t$
-it gives two linear equations for $c_1$, $d_1$:
+**Step 3: project** on $\cos\omega t$ and $\sin\omega t$ with
+$\tilde\theta = a_1\cos\omega t + b_1\sin\omega t$: two linear equations for $c_1$, $d_1$.
+Backward:
 """,
-        _sys([("c_1", c1s), ("d_1", d1s)], "24"),
-        _agrees("Eq. 24", "The same (they follow from the corrected Eq. 23).\n"),
+        _sys([("c_1", cd["backward"][0]), ("d_1", cd["backward"][1])], "24"),
         r"""
-The swimming velocity Eq. 25 is now expanded for small motions. Eq. 26 is the leading term
-of a series in a bookkeeping parameter $\varepsilon$: put $\theta = \pi + \varepsilon\tilde\theta$,
-$\phi \to \varepsilon\phi$, $\beta \to \varepsilon\beta$ (the motion and the forcing are small
-together; $\gamma$ is a parameter). Eq. 25 has no $\varepsilon^0$ or $\varepsilon^1$ term
-(a swimmer that does not flap does not move, and one that flaps symmetrically to first
-order goes nowhere on average), and its $\varepsilon^2$ term is
+and forward:
 """,
-        _d(r"\dot x", x26, "26"),
-        _agrees("Eq. 26", "$\\dot x = -\\frac{3(\\pi-\\theta)(G' - 5G' + 4\\phi)}{32} - \\frac{3\\phi(G' + 3\\phi)}{8}$ with "
-                "$G' = \\beta\\sin\\omega t + \\gamma(\\pi-\\theta) + \\phi$; the series gives it from any "
-                "equivalent form of Eq. 25, the printed one included.\n"),
+        _sys([(r"c_1^{\rm fwd}", cd["forward"][0]), (r"d_1^{\rm fwd}", cd["forward"][1])]),
         r"""
-Averaged over a period on the first harmonics of $\tilde\theta$ and $\phi$ (products of
-harmonics: $\overline{\cos^2} = \overline{\sin^2} = \tfrac12$, $\overline{\beta\sin\omega t\,\tilde\theta} = \tfrac12\beta b_1$),
-the mean of Eq. 26 is
+**Step 4: expand $\dot x$ for small motions.** Put $\theta = \pi + \delta\tilde\theta$ (or
+$\delta\tilde\theta$ forward), $\phi \to \delta\phi$ and $\beta \to \delta\beta$ in Eq. 25 (the
+motion and the forcing are small together; $\gamma$ is a parameter) and expand in $\delta$.
+The $\delta^0$ and $\delta^1$ terms are identically zero (a swimmer that does not flap does not
+move, and to first order it only wobbles), and the $\delta^2$ term is, backward and forward,
 """,
-        _d(r"\overline{\dot x}", full),
+        _sys([(r"\dot x", x26["backward"]), (r"\dot x^{\rm fwd}", x26["forward"])], "26"),
         r"""
-On the solution, $a_1, c_1 = O(\beta/\omega) = O(\varepsilon^{3/2})$ and
-$b_1, d_1 = O(\beta/\omega^2) = O(\varepsilon^2)$ under the scaling of Section 3.2.2, and the
-terms have the orders
+**Step 5: average** over a period on the first harmonics of $\tilde\theta$ and $\phi$ (the mean
+of a product of two first harmonics: $\overline{\cos^2} = \overline{\sin^2} = \tfrac12$,
+$\overline{\sin\cos} = 0$; for instance $\overline{\beta\sin\omega t\,\tilde\theta} = \tfrac12\beta b_1$):
+""",
+        _sys([(r"\overline{\dot x}", full["backward"]),
+              (r"\overline{\dot x}^{\rm fwd}", full["forward"])]),
+        r"""
+**Step 6: keep what Eq. 27 keeps.** On the solution $a_1, c_1 = O(\beta/\omega) = O(\varepsilon^{3/2})$
+and $b_1, d_1 = O(\beta/\omega^2) = O(\varepsilon^2)$, and the terms of the backward mean have
+the orders (the forward ones alike)
 """,
         "\n| term | order | in Eq. 27 |\n|---|---|---|\n" + order_rows + "\n",
         r"""
-Eq. 27 keeps everything to $O(\varepsilon^4)$:
+Eq. 27 keeps everything to $O(\varepsilon^4)$, and so does its forward analogue:
 """,
-        _d("V", kept, "27"),
+        _sys([("V", kept["backward"]), (r"V^{\rm fwd}", kept["forward"])], "27"),
         r"""
-At leading order (with Eq. 21, 24 inserted, $\gamma = 0$, $\beta \to 0$):
+With Eq. 21 and Eq. 24 inserted, each is a closed formula $V(\beta, \gamma, \omega)$. At
+$\beta = 1$, $\gamma = 0.06$, $\omega = 2$ the backward orbit swims towards $-\hat{\mathbf x}$, the
+forward one towards $+\hat{\mathbf x}$, the backward one faster, as the paper finds (difference
+from the numerical $V$ of the full model in brackets):
 """,
-        _d(r"\lim_{\beta\to0} V/\beta^2", _leading_speed()),
+        _speed_table(),
         r"""
-the same magnitude, with the opposite sign, as the exact small-amplitude speed of the forward
-orbit (Section 15) at $\gamma = 0$: a check of Eqs. 21-27 against an independent
-expansion. It has no interior optimum in $\omega$; the optimum that Eq. 27 shows comes
-from the nonlinear terms that Eqs. 21 and 24 keep, outside the formal ordering, which is
-why it captures the optimum only "with some deviation", as the paper says.
+**What "consistent" means here.** Eq. 27 is a consistent truncation of the mean in Step 5
+*given* $a_1, b_1, c_1, d_1$: what it drops is $O(\varepsilon^5)$. It is not a consistent
+expansion of $V$ itself, for the reason of Section 12: Eq. 21 comes from Eqs. 16 and 19, which
+drop $\gamma$ terms (such as $-9a_1\gamma$ and $\tfrac{15}{4}a_1\gamma\omega$) of the same order
+as terms of Eq. 27. Section 14 measures the effect exactly: for small $\beta$, Eq. 27 differs
+from the exact speed by the factor $1 + \gamma\,f(\omega) + O(\gamma^2)$ with
 """,
-        _agrees("Eq. 27", "$V \\approx -\\frac{3}{64}(4\\beta b_1 + 16c_1^2 + 4\\beta d_1 + 16d_1^2)$.\n"),
+        _d(r"f(\omega)", first),
+        f"""
+$f(2) = {float(first.subs(omega, 2)):.3f}$, so at $\\gamma = {g0}$, $\\omega = {w0:g}$ Eq. 27 is
+{100 * first_num:.1f} % off even where the expansion should be best (Section 14 gives the
+numbers).
+""",
+        box(BOX13)])
+
+
+def _small_beta_table():
+    rows = ["| $\\gamma$, $\\omega$ | orbit | numerical $V/\\beta^2$ | exact | Eq. 27 |",
+            "|---|---|---|---|---|"]
+    for tag in ("g006_w2", "g01_w2", "g01_w10"):
+        g, w = SMALL_BETA_POINTS[tag]
+        for key, label in (("back", "backward"), ("fwd", "forward")):
+            ref = value(f"Vb2_{key}_numeric_{tag}")
+            rows.append(f"| {g:g}, {w:g} | {label} | {num(f'Vb2_{key}_numeric_{tag}')} | "
+                        f"{num(f'Vb2_{key}_exact_{tag}')} "
+                        f"({pct(value(f'Vb2_{key}_exact_{tag}'), ref, 4)} %) | "
+                        f"{num(f'Vb2_{key}_eq27_{tag}')} "
+                        f"({pct(value(f'Vb2_{key}_eq27_{tag}'), ref)} %) |")
+    return "\n" + "\n".join(rows) + "\n"
+
+
+def _optimum_table():
+    rows = ["| $\\omega$ | numerical $V/\\beta^2$ | exact $V_2$ |", "|---|---|---|"]
+    for tag in ("g006_w05", "g006_wopt", "g006_w1"):
+        _, w = SMALL_BETA_POINTS[tag]
+        rows.append(f"| {w:.4g} | {num(f'Vb2_fwd_numeric_{tag}')} | {num(f'Vb2_fwd_exact_{tag}')} |")
+    return "\n" + "\n".join(rows) + "\n"
+
+
+BOX14 = r"""
+import sympy as sp
+w, g = sp.symbols('omega gamma', positive=True); m = lambda A, B: sp.re(A*sp.conjugate(B))/2   # mean of Im(A e) Im(B e)
+J, f = sp.Matrix([[-sp.Rational(15, 4)*g, -6], [-6*g, -12]]), sp.Matrix([sp.Rational(15, 4), 6])   # Eq. 5 at (0, 0)
+Th, Ph = (sp.I*w*sp.eye(2) - J).LUsolve(f)                                                     # per unit beta
+V2 = sp.Rational(3, 2)*m(Ph, Ph) + sp.Rational(3, 8)*(g*m(Th, Th) - m(Ph, 1) - m(Th, 1) + g*m(Ph, Th))   # forward Eq. 26
+assert sp.simplify(V2 - sp.Rational(27, 4)/((w - 9*g/w)**2 + (12 + sp.Rational(15, 4)*g)**2)) == 0
+"""
+
+
+TIDY_V2 = (r"\frac{27/4}{(\omega - 9\gamma/\omega)^2 + (12 + \tfrac{15}{4}\gamma)^2}")
+TIDY_BACK = (r"-\frac{27/4}{(\omega + 9\gamma/\omega)^2 + (12 - \tfrac{15}{4}\gamma)^2}")
+
+
+def section_small_beta():
+    V2 = LR.V2()
+    tidy = sp.Rational(27, 4) / ((omega - 9 * gamma / omega)**2 + (12 + sp.Rational(15, 4) * gamma)**2)
+    same(tidy, V2, "V2")
+    back = LR.backward_speed() / beta**2
+    back_tidy = -sp.Rational(27, 4) / ((omega + 9 * gamma / omega)**2
+                                       + (12 - sp.Rational(15, 4) * gamma)**2)
+    same(back_tidy, back, "backward V2")
+    w_opt = LR.speed_optimum()
+    if w_opt != 3 * sp.sqrt(gamma):
+        raise RuntimeError(f"unexpected optimum {w_opt}")
+    g_opt, w_num = SMALL_BETA_POINTS["g006_wopt"]
+    J = sp.Matrix([[-sp.Rational(15, 4) * gamma, -6], [-6 * gamma, -12]])
+    worst = max(abs(value(f"Vb2_{k}_exact_{tag}") / value(f"Vb2_{k}_numeric_{tag}") - 1)
+                for tag in ("g006_w2", "g01_w2", "g01_w10") for k in ("back", "fwd"))
+    worst27 = [abs(value(f"Vb2_{k}_eq27_{tag}") / value(f"Vb2_{k}_numeric_{tag}") - 1)
+               for tag in ("g006_w2", "g01_w2", "g01_w10") for k in ("back", "fwd")]
+    return "".join([r"""
+## 14. The exact small-$\beta$ speed and its optimum (not in the paper)
+
+**Goal.** The mean speed of both orbits to leading order in $\beta$ exactly, without the
+first-harmonic truncation and the $\varepsilon$ bookkeeping of Section 13, and the frequency at
+which it is largest.
+
+**Step 1: linearise.** For $\beta \to 0$ the forward orbit is $\theta, \phi = O(\beta)$, and at
+first order Eq. 4 (or Eq. 5, the same at this order) about $(0, 0)$ is a linear system forced
+by $\beta\sin\omega t$: $\dot\theta = -\tfrac{15}{4}\gamma\theta - 6\phi + \tfrac{15}{4}\beta\sin\omega t$ and
+$\dot\phi = -6\gamma\theta - 12\phi + 6\beta\sin\omega t$, that is
+""",
+        _d(r"\frac{d}{dt}(\theta, \phi)^T", r"\mathbf J(\theta, \phi)^T + \beta\sin\omega t\,"
+           r"(\tfrac{15}{4}, 6)^T"),
+        _mat(r"\mathbf J", J),
         r"""
-**Eq. 27 is not a misprint.** The four $\gamma$ terms it drops are $O(\varepsilon^5)$ and
-$O(\varepsilon^6)$, the order at which Eq. 21 is itself in error (Eq. 19 drops
-$\tfrac{15}{4}a_1\gamma\omega$, $O(\varepsilon^2)$ relative to the terms it keeps); the
-terms of Eq. 25 beyond Eq. 26 add still less: the $\varepsilon^3$ term of the series averages
-to zero and the $\varepsilon^4$ term contributes $O(\varepsilon^6)$. Eq. 27 is a consistent
-truncation, and it is what the figures draw (Fig. 5 draws the whole mean beside it, labelled
-"+ $\gamma$ terms"). Which is closer to the numerics depends on the regime: see Section 14.
-With Eq. 21 and Eq. 24 inserted, Eq. 27 is a closed formula $V(\beta, \gamma, \omega)$
-(`generated/asymptotic.py`: `asymptotic_speed_backward`, and `_forward` for the orbit about
-$\theta = 0$).
+**Step 2: complex amplitudes.** Write $\sin\omega t = \mathrm{Im}\,e^{i\omega t}$ and
+$(\theta, \phi) = \beta\,\mathrm{Im}\big((\Theta, \Phi)\,e^{i\omega t}\big)$; then
+$(i\omega - \mathbf J)(\Theta, \Phi)^T = (\tfrac{15}{4}, 6)^T$, with
+$\det(i\omega - \mathbf J) = 9\gamma - \omega^2 + i\omega(12 + \tfrac{15}{4}\gamma)$ (trace $-12 - \tfrac{15}{4}\gamma$,
+determinant $45\gamma - 36\gamma = 9\gamma$).
+
+**Step 3: average the quadratic velocity.** The forward Eq. 26 is exact at second order (it
+is the $\delta^2$ term of $\dot x$), and the mean of a product of two such harmonics is
+$\overline{\mathrm{Im}(Ae^{i\omega t})\,\mathrm{Im}(Be^{i\omega t})} = \tfrac12\mathrm{Re}(A\bar B)$.
+Carried out, $V = \beta^2V_2 + O(\beta^4)$ ($V$ is even in $\beta$, Section 6) with
 """,
-    ])
+        _d("V_2", TIDY_V2, "R2"),
+        r"""
+that is $V_2 = """ + _tex(V2) + r"""$.
+
+**Step 4: the backward orbit by symmetry.** By Section 6 the backward orbit at $(\beta, \gamma)$
+is the forward one at $(\beta, -\gamma)$ turned round, so its speed is $-\beta^2V_2(-\gamma)$, which
+the expansion about $\theta = \pi$ confirms term by term:
+""",
+        _d(r"V^{\rm back}/\beta^2", TIDY_BACK),
+        r"""
+**Step 5: the optimum.** Only $(\omega \mp 9\gamma/\omega)^2$ depends on $\omega$. Forward, it is
+zero at $\omega^2 = 9\gamma$; backward, $\omega + 9\gamma/\omega \ge 6\sqrt\gamma$ with equality at
+the same place. Both speeds are largest at
+""",
+        _d(r"\omega^*", w_opt),
+        r"""
+with $V_2(\omega^*) = 108/(48 + 15\gamma)^2$ forward and
+$\tfrac{27}{4}/\big(36\gamma + (12 - \tfrac{15}{4}\gamma)^2\big)$ backward: the frequency at which the
+forcing resonates with the static field's restoring stiffness $9\gamma$ (the determinant of
+$\mathbf J$). At $\gamma = 0$ the optimum moves to $\omega \to 0$ and $V_2 = \tfrac{27}{4}/(\omega^2 + 144)$
+decreases with $\omega$: the "no interior optimum" of the $\gamma$-free leading order of Eq. 27
+describes that truncation, not the swimmer. (The optima of the paper's Fig. 5, at
+$\beta \approx 1$ and $\omega \approx 2$-4, are not this small-$\beta$ one.)
+
+**Step 6: against the full model.** Shooting on the full Eq. 4 at $\beta = """ + f"{SMALL_BETA:g}"
+        + r"""$ (difference from the numerical value in brackets):
+""",
+        _small_beta_table(),
+        f"""
+The exact law agrees with the full model to {100 * worst:.4f} % (the $O(\\beta^2)$ relative
+correction), where Eq. 27 is {100 * min(worst27):.1f}-{100 * max(worst27):.1f} % off. Around the
+optimum, at $\\gamma = {g_opt}$ ($\\omega^* = {w_num:.4f}$), the numerical speed has the interior
+maximum that R2 predicts:
+""",
+        _optimum_table(),
+        box(BOX14)])

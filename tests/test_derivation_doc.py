@@ -1,0 +1,180 @@
+"""docs/derivation.md as a student's text (issue 22): math that GitHub renders, every
+"Reproduce this step" box runs, and the two results the paper does not state (the
+linear-response transition R1 and the exact small-beta speed R2) against the full model."""
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from derive.paper.report.common import BOX_HEADING
+from derive.paper.texfmt import MAX_LINE, reflow, render_problems
+
+ROOT = Path(__file__).resolve().parents[1]
+DOC = (ROOT / "docs" / "derivation.md").read_text(encoding="utf-8")
+MAIN = DOC.split("## Appendix A")[0]
+
+
+def _boxes(text):
+    return re.findall(re.escape(BOX_HEADING) + r"\n\n```python\n(.*?)\n```", text, re.S)
+
+
+# ------------------------------------------------------------------ rendering on GitHub
+
+def test_math_renders_on_github():
+    assert render_problems(DOC) == []
+
+
+@pytest.mark.parametrize("snippet, rule", [
+    ("| $c_t$ | drag | N s m$^{-2}$ |", "letter or digit before an opening $"),
+    ("the speed $V$s of", "letter or digit after a closing $"),
+    ("where $\\beta\nomega$ is", "inline math across a line break"),
+    ("\n$$\nT = \\begin{pmatrix}1 & 0\\\\ 0 & 1\\end{pmatrix}\n$$\n", "more than one row"),
+    ("\n$$\n" + "x + " * 40 + "y\n$$\n", f"display line over {MAX_LINE}"),
+    ("<details>\n<summary>as printed</summary>\n\n$x = 1$\n\n</details>", "math inside <details>"),
+    ("text\n$$\nx = 1\n$$\n", "no blank line before $$"),
+])
+def test_render_rules_catch_each_problem(snippet, rule):
+    """Each rule of ``render_problems`` on the kind of line issue 22 found in the old file."""
+    assert any(r.startswith(rule) for _, r, _ in render_problems(snippet)), snippet
+
+
+def test_reflow_never_breaks_inline_math():
+    text = "word " * 15 + "$a + b + c + d + e + f + g$ " + "word " * 30 + "$x$, $y$."
+    out = reflow(text, width=40)
+    assert render_problems(out) == [] and out.replace("\n", " ").split() == text.split()
+    assert max(len(line) for line in out.splitlines()) <= 40 + len("$a + b + c + d + e + f + g$")
+
+
+def test_every_display_line_short_and_no_details():
+    assert "<details>" not in DOC
+    inside, lines = False, []
+    for line in DOC.splitlines():
+        if line.strip() == "$$":
+            inside = not inside
+        elif inside:
+            lines.append(line)
+    assert lines and max(map(len, lines)) <= MAX_LINE
+
+
+# ------------------------------------------------------------------ the main line
+
+def test_each_section_has_a_goal_and_a_box_and_no_code_names():
+    sections = re.split(r"\n## \d+\. ", MAIN)[1:]
+    assert len(sections) == 14
+    for s in sections:
+        assert "**Goal.**" in s and BOX_HEADING in s, s[:60]
+    prose = re.sub(r"```python.*?```", "", MAIN, flags=re.S)
+    for word in ("the code", "swimcore", "generated/", "derive/paper", "_speed", "transition_"):
+        assert word not in prose.split("\n", 3)[3], word     # the header names the generator
+
+
+def test_one_epsilon_per_section_and_no_reused_names():
+    """The speed section counts orders with the paper's epsilon and expands xdot in delta;
+    its quadratic's coefficients and sub-expressions do not reuse Q (Eq. 13) or R (A3)."""
+    speed = MAIN.split("## 13.")[1].split("## 14.")[0]
+    assert "\\delta" in speed and "\\varepsilon" in speed
+    assert "\\kappa_2" in speed and "q_a" not in MAIN
+    for name in ("P = ", "Q = \\omega", "R = 2"):
+        assert name not in speed
+
+
+def test_forward_and_backward_speed_formulas_written_out():
+    speed = MAIN.split("## 13.")[1].split("## 14.")[0]
+    for lhs in ("a_1^{\\rm fwd}", "c_1^{\\rm fwd}", "d_1^{\\rm fwd}", "\\dot x^{\\rm fwd}",
+                "V^{\\rm fwd}"):
+        assert lhs + " &=" in speed, lhs
+
+
+# ------------------------------------------------------------------ Reproduce boxes
+
+BOXES = _boxes(DOC)
+
+
+def test_a_box_in_every_section():
+    assert len(BOXES) == 14
+
+
+@pytest.mark.parametrize("code", BOXES, ids=[f"section{i}" for i in range(1, len(BOXES) + 1)])
+def test_reproduce_boxes(code):
+    """Each box runs in a fresh namespace and asserts what its step claims."""
+    lines = code.strip().split("\n")
+    assert 3 <= len(lines) <= 6 and lines[0] == "import sympy as sp"
+    assert "assert " in code
+    exec(compile(code, "<Reproduce box>", "exec"), {})
+
+
+def test_a_box_fails_when_its_claim_is_wrong():
+    """The boxes are real checks: a changed coefficient makes the Section 11 box fail."""
+    code = next(c for c in BOXES if "36*b/(w**2 + 144)" in c)
+    with pytest.raises(AssertionError):
+        exec(code.replace("36*b/(w**2 + 144)", "35*b/(w**2 + 144)"), {})
+
+
+# ------------------------------------------------------------------ R1 and R2 against the model
+
+TRANSITIONS = [((1.0, 0.1, 2.0), "beta"), ((1.0, 0.1, 10.0), "beta"), ((1.0, 0.06, 12.0), "omega"),
+               ((1.0, 0.05, 5.0), "gamma")]
+
+
+def test_linear_response_transition():
+    """R1, gamma (omega^2 + 144) = 18 beta^2, as generated, against its sympy form and
+    against the Floquet transition of the full model at four settings (within 2 %, the
+    document quotes 1.9 % as the largest of the first three)."""
+    from generated.asymptotic import transition_linear_response
+    from swimcore.bifurcations.branches import transition_numeric
+    from swimcore.model.params import Params
+    for (b, g, w), vary in TRANSITIONS:
+        F, beta_c, gamma_c, omega_c = transition_linear_response(b, g, w)
+        assert F == pytest.approx(g * (w**2 + 144) - 18 * b**2, rel=1e-13)
+        root = {"beta": beta_c, "gamma": gamma_c, "omega": omega_c}[vary]
+        p = dict(zip(("beta", "gamma", "omega"), (b, g, w)), **{vary: root})
+        assert transition_linear_response(p["beta"], p["gamma"], p["omega"])[0] == \
+            pytest.approx(0.0, abs=1e-9)
+        floquet = transition_numeric(Params(b, g, w), vary, root)["value"]
+        assert abs(root / floquet - 1) < 0.02, (vary, root, floquet)
+    assert math.isnan(transition_linear_response(0.1, 1.0, 2.0)[3])   # 18 beta^2 < 144 gamma
+
+
+SPEED_POINTS = [(0.06, 2.0), (0.1, 2.0), (0.1, 10.0), (0.3, 5.0)]
+
+
+@pytest.mark.parametrize("gamma, omega", SPEED_POINTS)
+def test_small_beta_speed(gamma, omega):
+    """R2: V = beta^2 V2(gamma) forward and -beta^2 V2(-gamma) backward, against shooting on
+    the full model at beta = 0.01 (relative error O(beta^2): below 1e-4); the backward law is
+    the forward one at -gamma, turned round (Section 6's symmetry); Eq. 27 is 5 % or more off."""
+    import swimcore
+    from generated.asymptotic import small_amplitude_speed_backward as back
+    from generated.asymptotic import small_amplitude_speed_forward as fwd
+    from swimcore.approximations.harmonic import asymptotic_speed
+    b = 0.01
+    p = swimcore.Params(b, gamma, omega)
+    assert back(b, gamma, omega)[0] == pytest.approx(-fwd(b, -gamma, omega)[0], rel=1e-13)
+    for branch, law in (("backward", back), ("forward", fwd)):
+        o = swimcore.find_orbit(p, branch, rtol=1e-13, atol=1e-15, tol=1e-12)
+        assert o.converged
+        assert abs(law(b, gamma, omega)[0] / o.V - 1) < 1e-4, (branch, o.V)
+        assert abs(asymptotic_speed(p, branch, "eq27") / o.V - 1) > 0.05
+
+
+def test_small_beta_optimum():
+    """V2 is largest at omega = 3 sqrt(gamma): a numerical maximisation of the generated law,
+    and shooting at beta = 0.01 on either side of it."""
+    import swimcore
+    from generated.asymptotic import small_amplitude_speed_backward as back
+    from generated.asymptotic import small_amplitude_speed_forward as fwd
+    for gamma in (0.02, 0.06, 0.5):
+        w = np.linspace(0.05, 5, 200001)
+        for law in (fwd, back):
+            v = np.abs(np.array([law(1.0, gamma, x)[0] for x in w[::50]]))
+            k = int(np.argmax(v)) * 50
+            fine = np.abs(np.array([law(1.0, gamma, x)[0] for x in w[max(k - 60, 0):k + 60]]))
+            assert w[max(k - 60, 0) + int(np.argmax(fine))] == pytest.approx(3 * gamma**0.5,
+                                                                             abs=1e-4)
+    gamma, b = 0.06, 0.01
+    w_opt = 3 * gamma**0.5
+    V = {w: swimcore.find_orbit(swimcore.Params(b, gamma, w), "forward", rtol=1e-13,
+                                atol=1e-15, tol=1e-12).V for w in (0.7 * w_opt, w_opt, 1.3 * w_opt)}
+    assert V[w_opt] > V[0.7 * w_opt] and V[w_opt] > V[1.3 * w_opt]
