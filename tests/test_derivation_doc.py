@@ -178,3 +178,46 @@ def test_small_beta_optimum():
     V = {w: swimcore.find_orbit(swimcore.Params(b, gamma, w), "forward", rtol=1e-13,
                                 atol=1e-15, tol=1e-12).V for w in (0.7 * w_opt, w_opt, 1.3 * w_opt)}
     assert V[w_opt] > V[0.7 * w_opt] and V[w_opt] > V[1.3 * w_opt]
+
+
+# ------------------------------------------------------------------ the reproduction's rows
+
+def _fig3(linear, value):
+    n = len(value)
+    return {"boundary": {"omega": list(np.linspace(1, 20, n)), "value": value, "linear": linear,
+                         "asymptotic": value, "hb": value, "part": ["lower"] * n,
+                         "criticality_coefficient": [-1.0] * n, "criticality_error": [0.1] * n},
+            "plot_window": {"omega": [0.0, 100.0], "value": [0.0, 2.0]}}
+
+
+def test_linear_response_row_decides_by_the_agree_convention():
+    from swimcore.paper import claims as C
+    good = _fig3([1.0, 1.04, 0.97], [1.0, 1.0, 1.0])
+    assert C._linear_transition({"fig3": {"a": good, "b": good}})[0] == "supported"
+    off = _fig3([1.0, 1.06, 1.0], [1.0, 1.0, 1.0])
+    verdict, text = C._linear_transition({"fig3": {"a": good, "b": off}})
+    assert verdict == "partly supported" and "holds at 2 of 3 points" in text
+    # the same decider as Eq. 20's row, on its own column
+    assert C._eq20({"fig3": {"a": off, "b": off}})[0] == "supported"
+
+
+def test_small_beta_row_names_where_it_holds():
+    from swimcore.paper import claims as C
+    beta = np.array([0.1, 0.5, 1.0, 2.0])
+    X = 2 * math.pi / 2.0 * 0.04 * beta**2
+    curve = {"values": beta.tolist(), "X": X.tolist(),
+             "small_beta": (0.04 * beta**2 * np.array([1.0, 1.01, 1.2, 2.0])).tolist()}
+    data = {"fig5": {"c": {"fixed": {"omega": 2.0}, "curves": {"forward": curve,
+                                                                 "backward": curve}}}}
+    verdict, text = C._small_beta(data)
+    assert verdict == "partly supported" and "beta in [0.1, 0.5]" in text
+
+
+def test_linear_response_on_the_fig3_boundary_is_the_closed_form():
+    from swimcore.model.params import Params
+    from swimcore.paper.reproduce import _linear_response
+    w = np.array([0.5, 2.0, 10.0])
+    np.testing.assert_allclose(_linear_response(Params(1.0, 0.1, 20.0), "beta", w),
+                               np.sqrt(0.1 * (w**2 + 144) / 18), rtol=1e-13)
+    np.testing.assert_allclose(_linear_response(Params(1.0, 0.07, 20.0), "gamma", w),
+                               18 / (w**2 + 144), rtol=1e-13)

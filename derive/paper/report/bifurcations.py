@@ -333,9 +333,11 @@ the difference from Floquet:
         _transition_table(("floquet", "eq15", "linear")),
         f"""
 R1 is within {worst('linear'):.1f} % of the full model at these settings, although its
-assumptions (small $\\beta$, $\\gamma \\ll \\beta$) do not hold there ($\\beta \\approx 1$). The
-reproduction draws it beside Eq. 15 and 20 in Fig. 3 and reports its agreement along the
-whole boundary (Appendix A).
+assumptions (small $\\beta$, $\\gamma \\ll \\beta$) do not hold there ($\\beta \\approx 1$). It
+cannot follow the boundary beyond the nose of Fig. 3(a) (R1 has one $\\beta_c$ per $\\omega$), and
+it degrades towards low $\\omega$, where $a_1 \\sim \\beta/\\omega$ is no longer small. The
+reproduction draws it beside Eq. 15 and 20 in Fig. 3 and names the range of $\\omega$ where it
+is within 5 % (Appendix A).
 """,
         box(BOX11)])
 

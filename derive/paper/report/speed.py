@@ -104,8 +104,10 @@ $\omega\sim\varepsilon^{-1/2}$) to count orders, and a separate amplitude parame
 expand $\dot x$ (Step 4).
 
 **Step 1: $(a_1, b_1)$ away from the transition.** Now $b_1$ is not fixed by Eq. 13: the pair
-Eq. 16, Eq. 19 at $a_0 = 0$ is solved for both. Eliminating $a_1^2$ between them leaves $b_1$
-linear in $a_1$; with $W_1 = \omega^2 + 144$ and $W_5 = 5\omega^2 + 144$,
+Eq. 16, Eq. 19 at $a_0 = 0$ is solved for both. Eliminate $a_1^2$: Eq. 18 in Eq. 19 gives
+$-\tfrac35(-4a_1\omega + 15\beta + 48b_1) - 12a_1\omega - b_1\omega^2 + 9\beta = 0$, where the
+$\beta$ terms cancel and $-\tfrac{48}{5}a_1\omega - (\omega^2 + \tfrac{144}{5})b_1 = 0$ is left: $b_1$ is
+linear in $a_1$. With $W_1 = \omega^2 + 144$ and $W_5 = 5\omega^2 + 144$,
 """,
         _d("b_1", -48 * omega * a1 / W5_sym),
         r"""
@@ -151,8 +153,13 @@ and forward:
 **Step 4: expand $\dot x$ for small motions.** Put $\theta = \pi + \delta\tilde\theta$ (or
 $\delta\tilde\theta$ forward), $\phi \to \delta\phi$ and $\beta \to \delta\beta$ in Eq. 25 (the
 motion and the forcing are small together; $\gamma$ is a parameter) and expand in $\delta$.
-The $\delta^0$ and $\delta^1$ terms are identically zero (a swimmer that does not flap does not
-move, and to first order it only wobbles), and the $\delta^2$ term is, backward and forward,
+By hand: to second order $v_t \approx \tfrac38\phi(4\phi - \mu)$ and $v_n \approx \tfrac38\mu$ (the
+$\phi$ term of $v_n$ vanishes at $\phi = 0$). Backward, $\cos\theta \approx -1$,
+$\sin\theta \approx -\tilde\theta$ and $\mu \approx -\beta\sin\omega t + \gamma\tilde\theta$, so
+$\dot x \approx -v_t + \tilde\theta v_n$; forward, $\dot x \approx v_t - \tilde\theta v_n$ with
+$\mu \approx \beta\sin\omega t - \gamma\tilde\theta$. The $\delta^0$ and $\delta^1$ terms are
+identically zero (a swimmer that does not flap does not move, and to first order it only
+wobbles), and the $\delta^2$ term is, backward and forward,
 """,
         _sys([(r"\dot x", x26["backward"]), (r"\dot x^{\rm fwd}", x26["forward"])], "26"),
         r"""
@@ -275,7 +282,11 @@ determinant $45\gamma - 36\gamma = 9\gamma$).
 **Step 3: average the quadratic velocity.** The forward Eq. 26 is exact at second order (it
 is the $\delta^2$ term of $\dot x$), and the mean of a product of two such harmonics is
 $\overline{\mathrm{Im}(Ae^{i\omega t})\,\mathrm{Im}(Be^{i\omega t})} = \tfrac12\mathrm{Re}(A\bar B)$.
-Carried out, $V = \beta^2V_2 + O(\beta^4)$ ($V$ is even in $\beta$, Section 6) with
+With $\Delta_J = \det(i\omega - \mathbf J)$, Cramer's rule gives $\Theta = (9 + \tfrac{15}{4}i\omega)/\Delta_J$
+and $\Phi = 6i\omega/\Delta_J$, and the mean of the forward Eq. 26 is
+$V/\beta^2 = \tfrac34\lvert\Phi\rvert^2 + \tfrac{3}{16}\big(\gamma\lvert\Theta\rvert^2 + \gamma\,\mathrm{Re}\,\Phi\bar\Theta - \mathrm{Re}\,\Phi - \mathrm{Re}\,\Theta\big)$.
+Over the common denominator $\lvert\Delta_J\rvert^2$ the numerator collects to $\tfrac{27}{4}\omega^2$:
+$V = \beta^2V_2 + O(\beta^4)$ ($V$ is even in $\beta$, Section 6) with
 """,
         _d("V_2", TIDY_V2, "R2"),
         r"""
@@ -312,4 +323,9 @@ optimum, at $\\gamma = {g_opt}$ ($\\omega^* = {w_num:.4f}$), the numerical speed
 maximum that R2 predicts:
 """,
         _optimum_table(),
+        r"""
+The reproduction draws R2 beside Eq. 27 in Fig. 5(a) and (c) and names the range of $\beta$
+along Fig. 5(c) where it is within 5 % of the full model (Appendix A): a law for small $\beta$,
+it is not meant for the $\beta \approx 1$ of Fig. 5(a).
+""",
         box(BOX14)])
