@@ -385,10 +385,16 @@ def _boundary(data, tag):
        "every point of the continued boundary in both Fig. 3 panels (the plotted window, both "
        "sides of the nose)")
 def _eq20(data):
+    return _on_boundary(data, "asymptotic")
+
+
+def _on_boundary(data, key):
+    """(verdict, text) of a closed form on the Fig. 3 boundary (``key``: 'asymptotic' for
+    Eq. 20, 'linear' for R1) against the numerical boundary, by the 'agree' convention."""
     out, holds = [], []
     for tag in "ab":
         b, outside = _boundary(data, tag)
-        r = rel(b["asymptotic"], b["value"])
+        r = rel(b[key], b["value"])
         ok = r <= threshold("agree")
         holds.append(ok)
         part = np.array([p == "lower" for p in b["part"]], bool)
@@ -399,6 +405,17 @@ def _eq20(data):
                    f"difference {_pct(_nanmax(r))}, {int(np.isnan(r).sum())} points without "
                    "a root")
     return graded(np.concatenate(holds)), "; ".join(out)
+
+
+@claim("linear_response_transition", "not in the paper: docs/derivation.md, Section 11; Fig. 3",
+       "(Not in the paper.) The linear response of the symmetric backward orbit gives its "
+       "stability transition at gamma (omega^2 + 144) = 18 beta^2 (R1, the leading order of "
+       "Eq. 20).",
+       "|R1 - numeric| / numeric <= 5 % at every point (convention 'agree'), as Eq. 20's row",
+       "every point of the continued boundary in both Fig. 3 panels (the plotted window, both "
+       "sides of the nose)")
+def _linear_transition(data):
+    return _on_boundary(data, "linear")
 
 
 @claim("eq15_indistinguishable", "Sec. 3.2.2, Fig. 3",
@@ -629,14 +646,15 @@ def _into_stable(data):
     return graded(holds), "; ".join(out)
 
 
-def _speed_agreement(data, tag, quantity):
-    """(branch, values, |Eq. 27 - numeric| / |numeric|) along Fig. 5(tag)'s branches, for
-    quantity V, or X = V T (T = 2 pi / omega)."""
+def _speed_agreement(data, tag, quantity, form="eq27"):
+    """(branch, values, |approximation - numeric| / |numeric|) along Fig. 5(tag)'s branches,
+    for quantity V, or X = V T (T = 2 pi / omega); the approximation ``form`` is Eq. 27, or
+    'small_beta', the exact small-beta law R2."""
     f = data["fig5"][tag]
     scale = 2 * math.pi / f["fixed"]["omega"] if quantity == "X" else 1.0
     c = f["curves"]
     return [(key, np.array(c[key]["values"], float),
-             rel(np.array(c[key]["eq27"], float) * scale, c[key][quantity]))
+             rel(np.array(c[key][form], float) * scale, c[key][quantity]))
             for key in ("forward", "backward")]
 
 
@@ -698,6 +716,16 @@ def _eq27_x(data):
     return graded(holds), (f"{intervals(x, ok, 'beta')}; agreement first lost at beta = "
                            f"{first:.4g}; largest difference for beta <= 1.5: "
                            f"{_pct(_nanmax(r[low]))}")
+
+
+@claim("small_beta_speed", "not in the paper: docs/derivation.md, Section 14; Fig. 5(c)",
+       "(Not in the paper.) For small beta the mean speed is V = beta^2 V2(gamma, omega) on the "
+       "forward orbit and -beta^2 V2(-gamma, omega) on the backward one (R2, exact at O(beta^2)).",
+       "|X (R2) - X| / |X| <= 5 % at every point (convention 'agree'); where it holds is named",
+       "the forward and backward branches of Fig. 5(c) over its beta window (0.05 to 6)")
+def _small_beta(data):
+    return _agreement([(key, x, r, "beta")
+                       for key, x, r in _speed_agreement(data, "c", "X", "small_beta")])
 
 
 @claim("eq27_diverges", "Fig. 5 caption (c)",
@@ -789,7 +817,11 @@ def report(data, checklist, mode, seconds):
               "Eq. 27, which the paper says 'can be obtained in a similar way', is derived the "
               "same way about theta = 0;",
               "- Eq. 15 (first harmonic, Eq. 12-14) and Eq. 8 (the small-phi reduction) as "
-              "derived (they agree with the print)."]
+              "derived (they agree with the print);",
+              "- not in the paper (docs/derivation.md, Sections 11 and 14): the linear-response "
+              "transition R1, gamma (omega^2 + 144) = 18 beta^2, beside Eq. 15 and 20 in Fig. 3, "
+              "and the exact small-beta speed R2, V = +-beta^2 V2(+-gamma, omega), beside Eq. 27 "
+              "in Fig. 5(a) and (c)."]
     lines += ["", "## Claims", "",
               "| # | claim (paper's words; where) | threshold (source) | region | verdict | "
               "deciding numbers |", "|---|---|---|---|---|---|"]

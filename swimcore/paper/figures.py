@@ -155,12 +155,14 @@ def stable_polygon(x, y, stable_side, window):
 
 
 def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, ylabel,
-                       windows, title):
+                       windows, title, linear=None):
     """Fig. 3: the boundary of the backward orbit's stable region in the (omega, value)
     plane, continued through the nose (numeric, solid), the stable region shaded, and at
     every boundary point Eq. 20 (dashed) and Eq. 15 (dotted) solved from it; on the upper
     boundary (beyond the nose) those are markers, each the root Newton finds from that
-    point.  One panel per window (the whole boundary; a zoom), omega on a log axis."""
+    point.  ``linear``: (omega, value) of the linear-response transition R1 (not in the
+    paper; docs/derivation.md, Section 11), dash-dot.  One panel per window (the whole
+    boundary; a zoom), omega on a log axis."""
     fig, axes = plt.subplots(1, len(windows), figsize=(5.4 * len(windows), 4.2), squeeze=False)
     upper = part == "upper"
     for ax, window in zip(axes[0], windows):
@@ -173,6 +175,9 @@ def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, y
             if upper.any():
                 ax.plot(omega[upper], ys[upper], marker, color=colour, ms=5, ls="none",
                         label=f"{name.split(',')[1].strip()} from the upper boundary")
+        if linear is not None:
+            ax.plot(*linear, "-.", color=RED, lw=1.3,
+                    label="linear response, R1 (not in the paper)")
         for sp in noses:
             ax.plot(sp["omega"], sp["value"], "o", color="k", mfc="none", ms=8,
                     label=rf"nose, $\omega$ = {sp['omega']:.4f}")
@@ -312,7 +317,9 @@ def _log_axis(axis, values, ticks=(0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100)):
 SPEED_STYLES = {"stable": ("-", "numerical, stable"), "unstable": (":", "numerical, unstable"),
                 "eq27": ("--", "Eq. (27)"),
                 "eq27_full": ("-.", "whole mean of Eq. (26):\nEq. (27) + the $\\gamma$ terms\n"
-                                    "it drops (not in the paper)")}
+                                    "it drops (not in the paper)"),
+                "small_beta": ((0, (6, 2, 1, 2, 1, 2)), "exact small-$\\beta$ law\n"
+                               "$\\pm\\beta^2 V_2(\\pm\\gamma)$, R2 (not in the paper)")}
 #: drawing order: the numerical branches above the asymptotic curves, so that where they
 #: meet (small beta in Fig. 5(c), the unstable dotted backward branch) the numerical shows
 NUMERIC_Z, ASYMPTOTIC_Z = 3.0, 2.0
@@ -325,9 +332,10 @@ UNSTABLE_KW = {"dash_capstyle": "round",
 
 def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima,
                  log_x=False, inset=None):
-    """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, Eq. 27 dashed and
+    """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, Eq. 27 dashed,
     the whole mean of Eq. 26 (Eq. 27 with the gamma terms it drops; not in the paper)
-    dash-dot (each entry of ``asymptotic`` is (x, y, colour, style), style a key of
+    dash-dot and the exact small-beta law R2 (not in the paper) dash-dot-dot, where given
+    (each entry of ``asymptotic`` is (x, y, colour, style), style a key of
     SPEED_STYLES), under the numerical branches (NUMERIC_Z), vertical black lines at the
     stability transitions of the backward orbit, optima marked.  Two legends, outside the
     axes so that they hide no curve: the colours (branches) and the styles.  The branches
@@ -346,7 +354,7 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
                             unstable_ls=SPEED_STYLES["unstable"][0], lw=lw * scale,
                             zorder=NUMERIC_Z, unstable_kw=UNSTABLE_KW)
         for x, y, colour, style in asymptotic:
-            a.plot(x, y, SPEED_STYLES[style][0], color=colour, lw=1.2 * scale,
+            a.plot(x, y, ls=SPEED_STYLES[style][0], color=colour, lw=1.2 * scale,
                    alpha=ASYMPTOTIC_ALPHA, zorder=ASYMPTOTIC_Z)
         for xv in transitions:
             a.axvline(xv, color="k", lw=0.9)
@@ -377,12 +385,13 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
                         fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
                         title="branch", title_fontsize=7)
     ax.add_artist(colours)
+    drawn = {"stable", "unstable"} | {style for *_, style in asymptotic}
     styles = [Line2D([], [], color="k", ls=ls, lw=1.4, label=label)
-              for ls, label in SPEED_STYLES.values()]
+              for key, (ls, label) in SPEED_STYLES.items() if key in drawn]
     styles += [Line2D([], [], color="k", lw=0.9, marker="|", ms=10, ls="none",
                       label="stability transition (backward)"),
                Line2D([], [], color="k", marker="o", mfc="none", ls="none", label="optimum"),
                Line2D([], [], color="grey", lw=0.6, label=f"{quantity} = 0")]
     ax.legend(handles=styles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 0.55),
-              title="line style", title_fontsize=7)
+              title="line style", title_fontsize=7, handlelength=3.2)
     return fig

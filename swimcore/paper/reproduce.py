@@ -18,6 +18,9 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from generated.asymptotic import (small_amplitude_speed_backward, small_amplitude_speed_forward,
+                                  transition_linear_response)
+
 from . import figures as F
 from ..maps import manifolds
 from ..common import validate
@@ -48,6 +51,10 @@ FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
 #: Fig. 5 (the paper does not print its parameters; these show what its text describes):
 #: (start, varied, end of the window, quantity).  (a) starts at omega = 0.4, below the
 #: second pitchfork of the backward orbit (omega ~ 0.579), as Fig. 4(c) at the same beta, gamma
+#: the Fig. 5 panels that draw the small-beta law R2 beside Eq. 27 (not (b): beta = 2), and
+#: the largest beta it is drawn to in (c) (beyond, it grows as beta^2 and only stretches the axis)
+SMALL_BETA_PANELS = ("a", "c")
+SMALL_BETA_MAX = 2.0
 FIG5 = (("a", Params(1.0, 0.06, 0.4), "omega", 30.0, "V"),
         ("b", Params(2.0, 0.3, 1.5), "omega", 30.0, "V"),      # larger beta and gamma
         ("c", Params(0.05, 0.1, 2.0), "beta", 6.0, "X"))
@@ -179,6 +186,15 @@ def _closed_form_roots(solver, params, vary, omegas, values, window):
     return roots, status, messages
 
 
+def _linear_response(params, vary, omegas):
+    """The linear-response transition R1 (not in the paper; docs/derivation.md, Section 11),
+    a closed form: the critical ``vary`` (beta or gamma) at each omega, the other parameter
+    as in ``params``."""
+    k = {"beta": 1, "gamma": 2}[vary]
+    return np.array([transition_linear_response(params.beta, params.gamma, float(w))[k]
+                     for w in omegas])
+
+
 def fig3(out, cfg, data):
     res = {}
     for tag, start, vary, window, zoom in FIG3:
@@ -199,6 +215,8 @@ def fig3(out, cfg, data):
                                                          omega, value, value_range)
         hb, hb_status, hb_msg = _closed_form_roots(transition_hb, start, vary, omega, value,
                                                    value_range)
+        linear = _linear_response(start, vary, omega)
+        w_grid = np.geomspace(w_lo, w_hi, 200)
         stable_side = _stable_side(start, vary, float(value[0]))
         other = "gamma = 0.1" if vary == "beta" else "beta = 1"
         label = r"$\beta$" if vary == "beta" else r"$\gamma$"
@@ -206,10 +224,12 @@ def fig3(out, cfg, data):
                                     np.array(part), noses, stable_side, label,
                                     [window] + ([zoom] if zoom else []),
                                     f"Fig. 3({tag}): stability boundary of the backward "
-                                    f"orbit, {other}"), out, f"fig3{tag}")
+                                    f"orbit, {other}",
+                                    linear=(w_grid, _linear_response(start, vary, w_grid))),
+               out, f"fig3{tag}")
         res[tag] = {"vary": vary, "fixed": curve.fixed,
                     "boundary": {"omega": omega.tolist(), "value": value.tolist(),
-                                 "asymptotic": asym, "hb": hb,
+                                 "asymptotic": asym, "hb": hb, "linear": linear.tolist(),
                                  "asymptotic_messages": asym_msg, "hb_messages": hb_msg,
                                  "part": part,
                                  "criticality_coefficient": [pt["criticality_coefficient"]
@@ -245,6 +265,12 @@ def fig3(out, cfg, data):
             "one value per boundary point, nose and upper boundary included; Eq. 20 has "
             "spurious zeros as beta -> infinity (its 1/(25 beta) factor) and mirror roots at "
             "beta < 0, which are not transitions")
+    _choice(data, "Fig. 3 linear response (not in the paper)",
+            "R1, gamma (omega^2 + 144) = 18 beta^2 (docs/derivation.md, Section 11), dash-dot "
+            "over the window (200 log-spaced omega), and its critical value at every boundary "
+            "point's omega for the claim 'linear_response_transition'",
+            "the leading order of Eq. 20, drawn beside Eq. 15 and 20 to show what their "
+            "nonlinear terms add; a closed form, so no Newton and no status per point")
     _choice(data, "Fig. 3 step", f"curve step at most (20 - 0.4) / {cfg['curve_points']} "
             "in arclength", "curve_points of the run's settings: quick and full draw the "
             "same curve, coarser or finer")
@@ -421,7 +447,8 @@ def _step_max(window, steps, log):
 def _speed_branches(params, vary, to, steps, log):
     """The forward and backward branches at params and the forward one at gamma = 0 (Fig. 5),
     each with Eq. 27 (as printed) and the whole mean of Eq. 26 (with the gamma terms that
-    Eq. 27 drops) at its points: {key: (Branch, eq27, eq27_full)}, speeds V."""
+    Eq. 27 drops) and the exact small-beta law R2 (not in the paper) at its points:
+    {key: (Branch, eq27, eq27_full, small_beta)}, speeds V."""
     step_max = _step_max((getattr(params, vary), to), steps, log)
     out = {}
     for key, p, branch in (("forward", params, "forward"), ("backward", params, "backward"),
@@ -429,7 +456,10 @@ def _speed_branches(params, vary, to, steps, log):
         br = continue_branch(p, vary, to, branch, step_max=step_max, max_points=2000)
         eq27 = [np.array([asymptotic_speed(p.replace(**{vary: x}), branch, form)
                           for x in br.values]) for form in ("eq27", "full")]
-        out[key] = (br, *eq27)
+        law = small_amplitude_speed_backward if branch == "backward" else \
+            small_amplitude_speed_forward
+        small = np.array([law(*p.replace(**{vary: x}).as_tuple())[0] for x in br.values])
+        out[key] = (br, *eq27, small)
     return out
 
 
@@ -460,9 +490,13 @@ def fig5(out, cfg, data):
         # Eq. 27 as printed (dashed); beside it (not in the paper) the whole mean of Eq. 26,
         # with the gamma terms that Eq. 27 drops as higher order (dash-dot; docs/derivation.md)
         for key, colour in (("forward", F.RED), ("backward", F.BLUE)):
-            br, eq27, full = curves[key]
+            br, eq27, full, small = curves[key]
             scale = 2 * math.pi / br.values if vary == "omega" else 2 * math.pi / params.omega
-            for vals, style in ((eq27, "eq27"), (full, "eq27_full")):
+            drawn = np.where(br.values <= SMALL_BETA_MAX, small, np.nan) if vary == "beta" \
+                else small
+            forms = ((eq27, "eq27"), (full, "eq27_full")) + (
+                ((drawn, "small_beta"),) if tag in SMALL_BETA_PANELS else ())
+            for vals, style in forms:
                 asym.append((br.values, vals * (scale if quantity == "X" else 1.0), colour,
                              style))
         transitions = [s["value"] for s in brs["backward"].special_points
@@ -485,8 +519,9 @@ def fig5(out, cfg, data):
                     "curves": {k: {"values": b.values.tolist(), "V": b.V.tolist(),
                                    "X": b.X.tolist(), "stable": b.stable.tolist(),
                                    "spectral_radius": b.spectral_radius.tolist(),
-                                   "eq27": eq27.tolist(), "eq27_full": full.tolist()}
-                               for k, (b, eq27, full) in curves.items()},
+                                   "eq27": eq27.tolist(), "eq27_full": full.tolist(),
+                                   "small_beta": small.tolist()}
+                               for k, (b, eq27, full, small) in curves.items()},
                     "forward_max_radius": float(max(brs["forward"].spectral_radius.max(),
                                                     brs["forward_gamma0"].spectral_radius.max()))}
         _choice(data, f"Fig. 5({tag}) parameters",
@@ -508,6 +543,14 @@ def fig5(out, cfg, data):
             "O(eps^5) against Eq. 27's O(eps^3), O(eps^4) (docs/derivation.md), and the "
             "distance between the two curves shows how large they are where the scaling "
             "assumptions fail (large gamma in (b), large beta in (c))")
+    _choice(data, "Fig. 5 small-beta law (not in the paper)",
+            "V = beta^2 V2(gamma, omega) forward and -beta^2 V2(-gamma, omega) backward "
+            "(docs/derivation.md, Section 14), dash-dot-dot beside Eq. 27 in Fig. 5(a) and 5(c) "
+            f"(there up to beta = {SMALL_BETA_MAX:g}); in the data of every panel, at every "
+            "branch point, as curves[key]['small_beta'] (speeds V)",
+            "the exact leading order in beta, which Eq. 27 misses by 6-12 % even at small beta; "
+            "drawn where beta is the paper's (a) or the axis (c), not in (b), whose beta = 2 "
+            "is far outside it")
     _choice(data, "Fig. 5(c) inset",
             "an inset magnifies beta from 0.05 to 1.5 times the backward orbit's transition "
             "(beta ~ 0.92), y from the numerical branches there",
