@@ -111,7 +111,8 @@ linear in $a_1$. With $W_1 = \omega^2 + 144$ and $W_5 = 5\omega^2 + 144$,
 """,
         _d("b_1", -48 * omega * a1 / W5_sym),
         r"""
-and Eq. 16 becomes the quadratic $\kappa_2a_1^2 + \kappa_1a_1 + \kappa_0 = 0$ with
+and Eq. 16 with it, multiplied by $32W_5$, becomes the quadratic
+$\kappa_2a_1^2 + \kappa_1a_1 + \kappa_0 = 0$ with
 """,
         _sys([(r"\kappa_2", k2), (r"\kappa_1", k1), (r"\kappa_0", k0)]),
         r"""
