@@ -1,9 +1,12 @@
 """Fig. 3: the boundary of the backward orbit's stable region, continued as a pitchfork curve,
-with Eq. 15 and Eq. 20 solved along it.
+with Eq. 15 and Eq. 20 solved along it and the linear-response transition R1 (not in the
+paper) beside them.
 """
 import math
 
 import numpy as np
+
+from generated.asymptotic import transition_linear_response
 
 from . import figures as F
 from ..approximations.harmonic import transition_asymptotic, transition_hb
@@ -35,6 +38,15 @@ def _closed_form_roots(solver, params, vary, omegas, values, window):
     return roots, status, messages
 
 
+def _linear_response(params, vary, omegas):
+    """The linear-response transition R1 (not in the paper; docs/derivation.md, Section 11),
+    a closed form: the critical ``vary`` (beta or gamma) at each omega, the other parameter
+    as in ``params``."""
+    k = {"beta": 1, "gamma": 2}[vary]
+    return np.array([transition_linear_response(params.beta, params.gamma, float(w))[k]
+                     for w in omegas])
+
+
 def fig3(out, cfg, data):
     res = {}
     for tag, start, vary, window, zoom in FIG3:
@@ -55,6 +67,8 @@ def fig3(out, cfg, data):
                                                          omega, value, value_range)
         hb, hb_status, hb_msg = _closed_form_roots(transition_hb, start, vary, omega, value,
                                                    value_range)
+        linear = _linear_response(start, vary, omega)
+        w_grid = np.geomspace(w_lo, w_hi, 200)
         stable_side = _stable_side(start, vary, float(value[0]))
         other = "gamma = 0.1" if vary == "beta" else "beta = 1"
         label = r"$\beta$" if vary == "beta" else r"$\gamma$"
@@ -62,10 +76,12 @@ def fig3(out, cfg, data):
                                     np.array(part), noses, stable_side, label,
                                     [window] + ([zoom] if zoom else []),
                                     f"Fig. 3({tag}): stability boundary of the backward "
-                                    f"orbit, {other}"), out, f"fig3{tag}")
+                                    f"orbit, {other}",
+                                    linear=(w_grid, _linear_response(start, vary, w_grid))),
+               out, f"fig3{tag}")
         res[tag] = {"vary": vary, "fixed": curve.fixed,
                     "boundary": {"omega": omega.tolist(), "value": value.tolist(),
-                                 "asymptotic": asym, "hb": hb,
+                                 "asymptotic": asym, "hb": hb, "linear": linear.tolist(),
                                  "asymptotic_messages": asym_msg, "hb_messages": hb_msg,
                                  "part": part,
                                  "criticality_coefficient": [pt["criticality_coefficient"]
@@ -101,6 +117,12 @@ def fig3(out, cfg, data):
             "one value per boundary point, nose and upper boundary included; Eq. 20 has "
             "spurious zeros as beta -> infinity (its 1/(25 beta) factor) and mirror roots at "
             "beta < 0, which are not transitions")
+    _choice(data, "Fig. 3 linear response (not in the paper)",
+            "R1, gamma (omega^2 + 144) = 18 beta^2 (docs/derivation.md, Section 11), dash-dot "
+            "over the window (200 log-spaced omega), and its critical value at every boundary "
+            "point's omega for the claim 'linear_response_transition'",
+            "the leading order of Eq. 20, drawn beside Eq. 15 and 20 to show what their "
+            "nonlinear terms add; a closed form, so no Newton and no status per point")
     _choice(data, "Fig. 3 step", f"curve step at most (20 - 0.4) / {cfg['curve_points']} "
             "in arclength", "curve_points of the run's settings: quick and full draw the "
             "same curve, coarser or finer")

@@ -5,12 +5,14 @@ import math
 
 import numpy as np
 
+from generated.asymptotic import small_amplitude_speed_backward, small_amplitude_speed_forward
+
 from . import figures as F
 from ..approximations.harmonic import asymptotic_speed
 from ..bifurcations.branches import continue_branch
 from ..bifurcations.speed import optimum
 from .claims.rules import record_choice as _choice
-from .windows import FIG5
+from .windows import FIG5, SMALL_BETA_MAX, SMALL_BETA_PANELS
 
 
 def _step_max(window, steps, log):
@@ -23,7 +25,8 @@ def _step_max(window, steps, log):
 def _speed_branches(params, vary, to, steps, log):
     """The forward and backward branches at params and the forward one at gamma = 0 (Fig. 5),
     each with Eq. 27 (as printed) and the whole mean of Eq. 26 (with the gamma terms that
-    Eq. 27 drops) at its points: {key: (Branch, eq27, eq27_full)}, speeds V."""
+    Eq. 27 drops) and the exact small-beta law R2 (not in the paper) at its points:
+    {key: (Branch, eq27, eq27_full, small_beta)}, speeds V."""
     step_max = _step_max((getattr(params, vary), to), steps, log)
     out = {}
     for key, p, branch in (("forward", params, "forward"), ("backward", params, "backward"),
@@ -31,7 +34,10 @@ def _speed_branches(params, vary, to, steps, log):
         br = continue_branch(p, vary, to, branch, step_max=step_max, max_points=2000)
         eq27 = [np.array([asymptotic_speed(p.replace(**{vary: x}), branch, form)
                           for x in br.values]) for form in ("eq27", "full")]
-        out[key] = (br, *eq27)
+        law = small_amplitude_speed_backward if branch == "backward" else \
+            small_amplitude_speed_forward
+        small = np.array([law(*p.replace(**{vary: x}).as_tuple())[0] for x in br.values])
+        out[key] = (br, *eq27, small)
     return out
 
 
@@ -62,9 +68,13 @@ def fig5(out, cfg, data):
         # Eq. 27 as printed (dashed); beside it (not in the paper) the whole mean of Eq. 26,
         # with the gamma terms that Eq. 27 drops as higher order (dash-dot; docs/derivation.md)
         for key, colour in (("forward", F.RED), ("backward", F.BLUE)):
-            br, eq27, full = curves[key]
+            br, eq27, full, small = curves[key]
             scale = 2 * math.pi / br.values if vary == "omega" else 2 * math.pi / params.omega
-            for vals, style in ((eq27, "eq27"), (full, "eq27_full")):
+            drawn = np.where(br.values <= SMALL_BETA_MAX, small, np.nan) if vary == "beta" \
+                else small
+            forms = ((eq27, "eq27"), (full, "eq27_full")) + (
+                ((drawn, "small_beta"),) if tag in SMALL_BETA_PANELS else ())
+            for vals, style in forms:
                 asym.append((br.values, vals * (scale if quantity == "X" else 1.0), colour,
                              style))
         transitions = [s["value"] for s in brs["backward"].special_points
@@ -87,8 +97,9 @@ def fig5(out, cfg, data):
                     "curves": {k: {"values": b.values.tolist(), "V": b.V.tolist(),
                                    "X": b.X.tolist(), "stable": b.stable.tolist(),
                                    "spectral_radius": b.spectral_radius.tolist(),
-                                   "eq27": eq27.tolist(), "eq27_full": full.tolist()}
-                               for k, (b, eq27, full) in curves.items()},
+                                   "eq27": eq27.tolist(), "eq27_full": full.tolist(),
+                                   "small_beta": small.tolist()}
+                               for k, (b, eq27, full, small) in curves.items()},
                     "forward_max_radius": float(max(brs["forward"].spectral_radius.max(),
                                                     brs["forward_gamma0"].spectral_radius.max()))}
         _choice(data, f"Fig. 5({tag}) parameters",
@@ -110,6 +121,14 @@ def fig5(out, cfg, data):
             "O(eps^5) against Eq. 27's O(eps^3), O(eps^4) (docs/derivation.md), and the "
             "distance between the two curves shows how large they are where the scaling "
             "assumptions fail (large gamma in (b), large beta in (c))")
+    _choice(data, "Fig. 5 small-beta law (not in the paper)",
+            "V = beta^2 V2(gamma, omega) forward and -beta^2 V2(-gamma, omega) backward "
+            "(docs/derivation.md, Section 14), dash-dot-dot beside Eq. 27 in Fig. 5(a) and 5(c) "
+            f"(there up to beta = {SMALL_BETA_MAX:g}); in the data of every panel, at every "
+            "branch point, as curves[key]['small_beta'] (speeds V)",
+            "the exact leading order in beta, which Eq. 27 misses by 6-12 % even at small beta; "
+            "drawn where beta is the paper's (a) or the axis (c), not in (b), whose beta = 2 "
+            "is far outside it")
     _choice(data, "Fig. 5(c) inset",
             "an inset magnifies beta from 0.05 to 1.5 times the backward orbit's transition "
             "(beta ~ 0.92), y from the numerical branches there",

@@ -14,6 +14,10 @@ FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
 #: Fig. 5 (the paper does not print its parameters; these show what its text describes):
 #: (start, varied, end of the window, quantity).  (a) starts at omega = 0.4, below the
 #: second pitchfork of the backward orbit (omega ~ 0.579), as Fig. 4(c) at the same beta, gamma
+#: the Fig. 5 panels that draw the small-beta law R2 beside Eq. 27 (not (b): beta = 2), and
+#: the largest beta it is drawn to in (c) (beyond, it grows as beta^2 and only stretches the axis)
+SMALL_BETA_PANELS = ("a", "c")
+SMALL_BETA_MAX = 2.0
 FIG5 = (("a", Params(1.0, 0.06, 0.4), "omega", 30.0, "V"),
         ("b", Params(2.0, 0.3, 1.5), "omega", 30.0, "V"),      # larger beta and gamma
         ("c", Params(0.05, 0.1, 2.0), "beta", 6.0, "X"))

@@ -17,10 +17,16 @@ from .rules import (_agreement, _boundary, _count, _distinct, _nanmax, _pct, _sh
        "every point of the continued boundary in both Fig. 3 panels (the plotted window, both "
        "sides of the nose)")
 def _eq20(data):
+    return _on_boundary(data, "asymptotic")
+
+
+def _on_boundary(data, key):
+    """(verdict, text) of a closed form on the Fig. 3 boundary (``key``: 'asymptotic' for
+    Eq. 20, 'linear' for R1) against the numerical boundary, by the 'agree' convention."""
     out, holds = [], []
     for tag in "ab":
         b, outside = _boundary(data, tag)
-        r = rel(b["asymptotic"], b["value"])
+        r = rel(b[key], b["value"])
         ok = r <= threshold("agree")
         holds.append(ok)
         part = np.array([p == "lower" for p in b["part"]], bool)
@@ -31,6 +37,17 @@ def _eq20(data):
                    f"difference {_pct(_nanmax(r))}, {int(np.isnan(r).sum())} points without "
                    "a root")
     return graded(np.concatenate(holds)), "; ".join(out)
+
+
+@claim("linear_response_transition", "not in the paper: docs/derivation.md, Section 11; Fig. 3",
+       "(Not in the paper.) The linear response of the symmetric backward orbit gives its "
+       "stability transition at gamma (omega^2 + 144) = 18 beta^2 (R1, the leading order of "
+       "Eq. 20).",
+       "|R1 - numeric| / numeric <= 5 % at every point (convention 'agree'), as Eq. 20's row",
+       "every point of the continued boundary in both Fig. 3 panels (the plotted window, both "
+       "sides of the nose)")
+def _linear_transition(data):
+    return _on_boundary(data, "linear")
 
 
 @claim("eq15_indistinguishable", "Sec. 3.2.2, Fig. 3",

@@ -35,7 +35,11 @@ def report(data, checklist, mode, seconds):
               "Eq. 27, which the paper says 'can be obtained in a similar way', is derived the "
               "same way about theta = 0;",
               "- Eq. 15 (first harmonic, Eq. 12-14) and Eq. 8 (the small-phi reduction) as "
-              "derived (they agree with the print)."]
+              "derived (they agree with the print);",
+              "- not in the paper (docs/derivation.md, Sections 11 and 14): the linear-response "
+              "transition R1, gamma (omega^2 + 144) = 18 beta^2, beside Eq. 15 and 20 in Fig. 3, "
+              "and the exact small-beta speed R2, V = +-beta^2 V2(+-gamma, omega), beside Eq. 27 "
+              "in Fig. 5(a) and (c)."]
     lines += ["", "## Claims", "",
               "| # | claim (paper's words; where) | threshold (source) | region | verdict | "
               "deciding numbers |", "|---|---|---|---|---|---|"]

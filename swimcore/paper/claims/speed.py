@@ -124,14 +124,15 @@ def _into_stable(data):
     return graded(holds), "; ".join(out)
 
 
-def _speed_agreement(data, tag, quantity):
-    """(branch, values, |Eq. 27 - numeric| / |numeric|) along Fig. 5(tag)'s branches, for
-    quantity V, or X = V T (T = 2 pi / omega)."""
+def _speed_agreement(data, tag, quantity, form="eq27"):
+    """(branch, values, |approximation - numeric| / |numeric|) along Fig. 5(tag)'s branches,
+    for quantity V, or X = V T (T = 2 pi / omega); the approximation ``form`` is Eq. 27, or
+    'small_beta', the exact small-beta law R2."""
     f = data["fig5"][tag]
     scale = 2 * math.pi / f["fixed"]["omega"] if quantity == "X" else 1.0
     c = f["curves"]
     return [(key, np.array(c[key]["values"], float),
-             rel(np.array(c[key]["eq27"], float) * scale, c[key][quantity]))
+             rel(np.array(c[key][form], float) * scale, c[key][quantity]))
             for key in ("forward", "backward")]
 
 
@@ -193,6 +194,16 @@ def _eq27_x(data):
     return graded(holds), (f"{intervals(x, ok, 'beta')}; agreement first lost at beta = "
                            f"{first:.4g}; largest difference for beta <= 1.5: "
                            f"{_pct(_nanmax(r[low]))}")
+
+
+@claim("small_beta_speed", "not in the paper: docs/derivation.md, Section 14; Fig. 5(c)",
+       "(Not in the paper.) For small beta the mean speed is V = beta^2 V2(gamma, omega) on the "
+       "forward orbit and -beta^2 V2(-gamma, omega) on the backward one (R2, exact at O(beta^2)).",
+       "|X (R2) - X| / |X| <= 5 % at every point (convention 'agree'); where it holds is named",
+       "the forward and backward branches of Fig. 5(c) over its beta window (0.05 to 6)")
+def _small_beta(data):
+    return _agreement([(key, x, r, "beta")
+                       for key, x, r in _speed_agreement(data, "c", "X", "small_beta")])
 
 
 @claim("eq27_diverges", "Fig. 5 caption (c)",
