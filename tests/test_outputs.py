@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from swimcore.paper import reproduce
-from swimcore.common import validate
 from swimcore.cli import main
+from swimcore.common import outputs
 
 A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.atlas is the function)
 T = importlib.import_module("swimcore.maps.tiles")       # one tile's computation
@@ -130,11 +130,11 @@ def test_reproduce_refuses_a_folder_that_is_not_its_output(tmp_path, no_computin
 def test_reproduce_replaces_its_earlier_output_only(tmp_path, fake_reproduce):
     out = tmp_path / "rep"
     assert cli("reproduce", "--quick", "--out", out)[0] == 0
-    first = validate.read_manifest(out)
+    first = outputs.read_manifest(out)
     assert first["command"] == "python -m swimcore reproduce --quick"
     (out / "fig2a.png").write_text("edited by hand")        # still one of its files
     assert cli("reproduce", "--out", out)[0] == 0             # a full run over a quick one
-    assert validate.read_manifest(out)["mode"] == "full"
+    assert outputs.read_manifest(out)["mode"] == "full"
     assert (out / "fig2a.png").read_text() == "fig2a full"
     (out / "my notes.txt").write_text("mine")                 # a file it did not write
     before = _tree(out)
@@ -143,7 +143,7 @@ def test_reproduce_replaces_its_earlier_output_only(tmp_path, fake_reproduce):
     empty = tmp_path / "empty"
     empty.mkdir()
     assert cli("reproduce", "--quick", "--out", empty)[0] == 0
-    assert validate.read_manifest(empty)["complete"]
+    assert outputs.read_manifest(empty)["complete"]
 
 
 def test_current_folder_is_never_replaced(tmp_path, monkeypatch, fake_reproduce):
@@ -162,7 +162,7 @@ def test_current_folder_is_never_replaced(tmp_path, monkeypatch, fake_reproduce)
     assert cli("reproduce", "--quick", "--out", work / "rep")[0] == 0
     monkeypatch.chdir(work / "rep")
     usage_error(cli("reproduce", "--quick", "--out", "."), "the current folder")
-    assert validate.read_manifest(work / "rep")["complete"]
+    assert outputs.read_manifest(work / "rep")["complete"]
 
 
 @pytest.fixture

@@ -15,13 +15,13 @@ import pytest
 from swimcore import Params, find_orbit, flow_map, from_physical, simulate, stroboscopic_map
 from swimcore.approximations import harmonic
 from swimcore.paper import reproduce
-from swimcore.common import validate
 from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
 from swimcore.bifurcations.asymmetric import switch_branches
 from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
 from swimcore.numerics.continuation import continuation
 
 from .limits import time_limit
+from swimcore.common import outputs
 
 ROOT = Path(__file__).resolve().parents[1]
 P = Params(10.0, 1.0, 10.0)
@@ -311,20 +311,20 @@ def test_unwritable_numba_cache_switches_caching_off():
 
 def test_atomic_folder_keeps_the_previous_output_when_interrupted(tmp_path):
     out = tmp_path / "rep"
-    with validate.atomic_folder(out) as tmp:
+    with outputs.atomic_folder(out) as tmp:
         (tmp / "fig.png").write_text("old")
-        validate.write_manifest(tmp, {"mode": "quick"})
+        outputs.write_manifest(tmp, {"mode": "quick"})
     before = {p.name: p.read_text() for p in out.iterdir()}
     with pytest.raises(KeyboardInterrupt):
-        with validate.atomic_folder(out) as tmp:
+        with outputs.atomic_folder(out) as tmp:
             (tmp / "fig.png").write_text("new, half written")
             raise KeyboardInterrupt
     assert {p.name: p.read_text() for p in out.iterdir()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]        # no temporary left
-    assert validate.read_manifest(out)["complete"] is True
+    assert outputs.read_manifest(out)["complete"] is True
     (out / "fig.png").write_text("tampered")
     with pytest.raises(ValueError, match="differs from the hash"):
-        validate.read_manifest(out)
+        outputs.read_manifest(out)
 
 
 def _fake_figures(out, cfg, data):
@@ -343,7 +343,7 @@ def test_reproduce_interrupted_leaves_previous_run(tmp_path, monkeypatch):
     monkeypatch.setattr(reproduce, "_report", lambda *a: "# report\n")
     out = tmp_path / "D"
     reproduce.reproduce(out, quick=True, progress=False)
-    m = validate.read_manifest(out)
+    m = outputs.read_manifest(out)
     assert m["complete"] and m["mode"] == "quick" and m["verdicts"] == {"c1": "supported"}
     assert set(m["files"]) >= {"report.md", "verdicts.json", "data.json", "fig2a.png"}
     assert "rtol" in json.dumps(m["tolerances"]) and "fig4" in m["parameters"]
@@ -408,11 +408,11 @@ def test_expect_file_must_be_a_full_verdict_set(tmp_path, content, match):
 def test_partial_expectation_fails(tmp_path):
     """A verdict set missing a claim of the run is a problem, not a pass."""
     out = tmp_path / "o"
-    with validate.atomic_folder(out) as tmp:
+    with outputs.atomic_folder(out) as tmp:
         _fake_figures(tmp, {}, {"mode": "quick"})
         (tmp / "report.md").write_text("r")
         (tmp / "verdicts.json").write_text('{"a": "supported", "b": "supported"}')
-        validate.write_manifest(tmp, {})
+        outputs.write_manifest(tmp, {})
     exp = tmp_path / "v.json"
     exp.write_text('{"a": "supported"}')
     problems = reproduce.check(out, exp)

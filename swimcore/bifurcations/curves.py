@@ -28,6 +28,7 @@ from .normal_form import pitchfork_coefficient
 from ..dynamics.orbits import CENTERS
 from ..model.params import PARAM_INDEX, PARAM_NAMES
 from ..model.params import as_params
+from ..common import outputs
 
 SIGMA = {"pitchfork": 1.0, "fold": -1.0}
 #: forward-difference step for the derivatives of psi (about sqrt of the map's accuracy)
@@ -195,7 +196,7 @@ class Curve:
     def save(self, path):
         """Write the curve's JSON form to ``path`` (.json), atomically."""
         path = validate.output_file("path", path, (".json",))
-        with validate.atomic_file(path) as tmp:
+        with outputs.atomic_file(path) as tmp:
             tmp.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False))
 
 

@@ -7,6 +7,7 @@ from ..common import validate
 from ..dynamics.orbits import ACCURACY, find_orbit
 from ..model.params import PARAM_NAMES as PARAMS
 from ..model.params import Params
+from ..common import outputs
 
 
 #: how long ``reproduce --quick`` takes (the README states the same)
@@ -147,7 +148,7 @@ def cmd_continue(args):
         for i, br in enumerate(branches):
             path = out if i == 0 else out.with_name(f"{out.stem}.{br.label}-{(i + 1) // 2}"
                                                     f"{out.suffix}")
-            with validate.atomic_file(path) as tmp:
+            with outputs.atomic_file(path) as tmp:
                 br.save(tmp)
     if args.json:
         d = b.to_dict()
@@ -193,7 +194,7 @@ def cmd_curve(args):
                          vary_range=args.vary_range,
                          progress=None if args.json else _progress_printer(args.over))
     if out is not None:
-        with validate.atomic_file(out) as tmp:
+        with outputs.atomic_file(out) as tmp:
             c.save(tmp)
     if args.json:
         print(json.dumps(c.to_dict()))
@@ -263,8 +264,8 @@ def cmd_basins(args):
         fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
                                         f"omega={p.omega:g}, {args.grid}x{args.grid}")
         about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
-                            "version": validate.version(), "fractions": b.fractions()})
-        with validate.atomic_file(out) as tmp:                  # self-describing: Title
+                            "version": outputs.version(), "fractions": b.fractions()})
+        with outputs.atomic_file(out) as tmp:                  # self-describing: Title
             fig.savefig(tmp, dpi=130, bbox_inches="tight", format=out.suffix[1:].lower(),
                         metadata={"Title": about})
     if args.json:
@@ -302,7 +303,7 @@ def build_parser():
                      usage="python -m swimcore [-h] [--version] COMMAND [options]",
                      epilog="python -m swimcore COMMAND --help: the options of one command.")
     parser.add_argument("--version", action="version",
-                        version=f"%(prog)s {validate.version()}")
+                        version=f"%(prog)s {outputs.version()}")
     # the commands are listed by group in the description (below), not by argparse
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
                                 prog=parser.prog, metavar="COMMAND", help=argparse.SUPPRESS)

@@ -11,16 +11,11 @@ An error is an ``ArgumentError`` (a ``ValueError``) that knows the Python name o
 argument: the API prints it with that name, the command line renders it once, in
 ``cli.main``, with its own flag for each argument it has (``step_max`` -> ``--step-max``).
 """
-import contextlib
-import hashlib
-import json
 import math
 import numbers
 import os
 import re
-import shutil
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -394,110 +389,3 @@ def output_folder(name, path):
         ancestor = ancestor.parent
     _writable_folder(name, ancestor, path)
     return p
-
-
-def umask():
-    """The process's umask (read without changing it for longer than the call)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-@contextlib.contextmanager
-def atomic_file(path):
-    """Yields a temporary path beside ``path`` (same suffix); renamed onto ``path`` when the
-    block completes, removed when it fails."""
-    p = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=p.parent if str(p.parent) else ".",
-                               prefix=f".{p.name}.", suffix=f".part{p.suffix}")
-    os.close(fd)
-    os.chmod(tmp, 0o666 & ~umask())      # mkstemp makes 0600; a file gets the umask's mode
-    try:
-        yield Path(tmp)
-        os.replace(tmp, p)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
-def sha256(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def version():
-    try:
-        from importlib.metadata import version as _v
-        return _v("swimmer")
-    except Exception:                                    # noqa: BLE001 - not installed
-        return "unknown"
-
-
-MANIFEST = "manifest.json"
-
-
-def write_manifest(folder, description):
-    """manifest.json in ``folder``: ``description`` (parameters, tolerances, ...), the
-    version, the sha256 and size of every other file, and ``"complete": true``."""
-    folder = Path(folder)
-    files = {}
-    for f in sorted(folder.rglob("*")):
-        if f.is_file() and f.name != MANIFEST:
-            files[f.relative_to(folder).as_posix()] = {"sha256": sha256(f),
-                                                       "bytes": f.stat().st_size}
-    manifest = {"complete": True, "version": version(),
-                "written": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-                **description, "files": files}
-    (folder / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True,
-                                              default=float) + "\n")
-    return manifest
-
-
-def read_manifest(folder):
-    """The manifest of a complete output folder; ValueError when it is missing, not
-    complete, or a file differs from its recorded hash."""
-    folder = Path(folder)
-    path = folder / MANIFEST
-    try:
-        m = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{folder} has no {MANIFEST}: not a complete output") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path} cannot be read: {exc}") from None
-    if not isinstance(m, dict) or m.get("complete") is not True:
-        raise ValueError(f"{path} does not mark a complete output")
-    for name, info in m.get("files", {}).items():
-        f = folder / name
-        if not f.is_file():
-            raise ValueError(f"{f} is listed in {MANIFEST} but missing")
-        if sha256(f) != info.get("sha256"):
-            raise ValueError(f"{f} differs from the hash in {MANIFEST}")
-    return m
-
-
-@contextlib.contextmanager
-def atomic_folder(path):
-    """Yields a fresh temporary folder beside ``path``; when the block completes, it
-    replaces ``path`` (the previous output is moved aside, then removed).  When the block
-    fails or is interrupted, the temporary folder is removed and ``path`` is untouched."""
-    p = Path(path).absolute()
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=p.parent, prefix=f".{p.name}.part-"))
-    os.chmod(tmp, 0o777 & ~umask())      # mkdtemp makes 0700; a folder gets the umask's mode
-    try:
-        yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    old = None
-    if p.exists():
-        old = Path(tempfile.mkdtemp(dir=p.parent, prefix=f".{p.name}.old-"))
-        os.rmdir(old)
-        os.rename(p, old)
-    os.rename(tmp, p)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)

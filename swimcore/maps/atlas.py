@@ -179,7 +179,7 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
         import matplotlib.pyplot as plt
 
         from .atlas_plot import regime_map
-        with validate.atomic_file(run.plot) as tmp:
+        with outputs.atomic_file(run.plot) as tmp:
             fig, _ = regime_map(ds, tmp)
         plt.close(fig)
     return ds
@@ -195,7 +195,7 @@ def _finish(ds, run):
     """Write the dataset (atomically), then remove the checkpoint's files unless kept."""
     if run.out is None:
         return
-    with validate.atomic_file(run.out) as tmp:
+    with outputs.atomic_file(run.out) as tmp:
         ds.to_netcdf(tmp, engine="scipy")
     if run.folder is not None and run.folder.is_dir() and not run.keep_tiles:
         _clear(run.folder)

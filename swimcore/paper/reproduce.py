@@ -83,9 +83,9 @@ def reproduce(out="reproduction", quick=False, progress=True):
     """Run everything; returns (data, checklist).  ``out`` is replaced atomically; it must
     be missing, empty or an earlier output of reproduce (checked before anything runs)."""
     final = output_folder("out", out)
-    with validate.atomic_folder(final) as tmp:
+    with outputs.atomic_folder(final) as tmp:
         data, checklist = _reproduce(tmp, quick, progress)
-        validate.write_manifest(tmp, {
+        outputs.write_manifest(tmp, {
             "command": COMMAND + (" --quick" if quick else ""),
             "mode": data["mode"], "settings": SETTINGS[data["mode"]],
             "parameters": _parameters(), "tolerances": TOLERANCES,
@@ -168,7 +168,7 @@ def check(out, expected):
     expected = getattr(expected, "source", expected)
     problems = []
     try:
-        validate.read_manifest(out)
+        outputs.read_manifest(out)
     except ValueError as exc:
         problems.append(str(exc))
     problems += [f"missing {out / f'{n}.{e}'}" for n in FIGURES for e in ("png", "pdf")
