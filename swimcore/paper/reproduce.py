@@ -60,16 +60,16 @@ COMMAND = "python -m swimcore reproduce"
 def _foreign(folder):
     """Why ``folder`` is not an earlier output of reproduce (None when it is one): its
     manifest.json names COMMAND, and it holds only the files that the manifest lists."""
-    path = folder / validate.MANIFEST
+    path = folder / outputs.MANIFEST
     try:
         m = json.loads(path.read_text())
     except FileNotFoundError:
-        return f"no {validate.MANIFEST}"
+        return f"no {outputs.MANIFEST}"
     except (OSError, UnicodeDecodeError, ValueError) as exc:
         return f"{path} cannot be read: {exc}"
     if not isinstance(m, dict) or not str(m.get("command", "")).startswith(COMMAND):
         return f"{path} is not of {COMMAND}"
-    listed = set(m.get("files") or ()) | {validate.MANIFEST}
+    listed = set(m.get("files") or ()) | {outputs.MANIFEST}
     return outputs.unlisted(folder, listed.__contains__)
 
 
