@@ -191,7 +191,7 @@ def _fig3(linear, value):
 
 
 def test_linear_response_row_decides_by_the_agree_convention():
-    from swimcore.paper import claims as C
+    from swimcore.paper.claims import bifurcations as C
     good = _fig3([1.0, 1.04, 0.97], [1.0, 1.0, 1.0])
     assert C._linear_transition({"fig3": {"a": good, "b": good}})[0] == "supported"
     off = _fig3([1.0, 1.06, 1.0], [1.0, 1.0, 1.0])
@@ -202,7 +202,7 @@ def test_linear_response_row_decides_by_the_agree_convention():
 
 
 def test_small_beta_row_names_where_it_holds():
-    from swimcore.paper import claims as C
+    from swimcore.paper.claims import speed as C
     beta = np.array([0.1, 0.5, 1.0, 2.0])
     X = 2 * math.pi / 2.0 * 0.04 * beta**2
     curve = {"values": beta.tolist(), "X": X.tolist(),
@@ -215,7 +215,7 @@ def test_small_beta_row_names_where_it_holds():
 
 def test_linear_response_on_the_fig3_boundary_is_the_closed_form():
     from swimcore.model.params import Params
-    from swimcore.paper.reproduce import _linear_response
+    from swimcore.paper.fig3 import _linear_response
     w = np.array([0.5, 2.0, 10.0])
     np.testing.assert_allclose(_linear_response(Params(1.0, 0.1, 20.0), "beta", w),
                                np.sqrt(0.1 * (w**2 + 144) / 18), rtol=1e-13)
