@@ -89,19 +89,9 @@ def pitchfork_curves(sl, gamma, points=40):
 
 def _continue(params, to, points, beta_range):
     """(omega, beta) of the pitchfork curve from params (beta there a guess) to omega = to:
-    the pseudo-arclength curve of swimcore.bifurcations.curves when it is there, else the fixed-step
-    one of swimcore.bifurcations.branches, cut at its first non-converged point."""
-    try:
-        from ..bifurcations.curves import transition_curve
-    except ImportError:
-        from ..bifurcations.branches import transition_curve as fixed_steps
-        w0 = params.omega
-        values = np.linspace(w0, to, max(2, points))
-        w, lam, _, ok = fixed_steps(params, "beta", "omega", values, near=params.beta)
-        bad = np.nonzero(~np.asarray(ok) | ~np.isfinite(lam)
-                         | (lam < beta_range[0]) | (lam > beta_range[1]))[0]
-        end = bad[0] if bad.size else len(w)
-        return np.asarray(w[:end]), np.asarray(lam[:end])
+    the pseudo-arclength curve of swimcore.bifurcations.curves, stopped where beta leaves
+    beta_range."""
+    from ..bifurcations.curves import transition_curve
     c = transition_curve(params, "beta", "omega", to, near=params.beta,
                          step_max=abs(to - params.omega) / max(4, points // 2),
                          criticality=False, vary_range=beta_range)
