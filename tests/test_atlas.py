@@ -120,11 +120,17 @@ def test_dying_worker_loses_nothing(reference22, cluster, tmp_path):
                              keep_tiles=True)
     th = threading.Thread(target=run)
     th.start()
+    # kill a worker while it holds a tile, after at least one tile is written: poll for
+    # that moment (the scheduler's view can be empty between two tiles)
     deadline = time.time() + 60
-    while not list(tiles.glob("*.npz")) and time.time() < deadline:
+    busy, done_at_kill = [], 0
+    while time.time() < deadline:
+        done_at_kill = len(list(tiles.glob("*.npz")))
+        if done_at_kill:
+            busy = [w for w, keys in client.processing().items() if keys]
+            if busy or done_at_kill == 20:
+                break
         time.sleep(0.005)
-    busy = [w for w, keys in client.processing().items() if keys]
-    done_at_kill = len(list(tiles.glob("*.npz")))
     assert busy and done_at_kill < 20
     os.kill(client.run(os.getpid, workers=[busy[0]])[busy[0]], signal.SIGKILL)
     th.join(120)
