@@ -524,3 +524,12 @@ def test_speed_optimum_arguments():
     one_line_error("^xatol", optimum, _branch(), "V", xatol=NAN)
     one_line_error("^rtol", optimum, _branch(), "V", rtol=0.0)
     one_line_error("^branch_result", optimum, None, "V")
+
+
+@pytest.mark.parametrize("omega", [5e-324, 1e-320, 1e-310])
+def test_an_omega_whose_period_overflows_is_refused(omega):
+    # was: "converged (0 iterations)", V = 0 and T = inf with rc 0 at omega = 5e-324
+    one_line_error("^omega is too small", Params, 1.0, 0.1, omega)
+    assert_usage_error(cli("orbit", "--beta", "1", "--gamma", "0.1", "--omega", omega,
+                           "--branch", "backward"), "--omega is too small")
+    assert math.isfinite(Params(1.0, 0.1, 1e-300).period)

@@ -26,6 +26,9 @@ class Params:
         for name in ("beta", "gamma"):
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
         object.__setattr__(self, "omega", validate.positive("omega", self.omega))
+        if not math.isfinite(2 * math.pi / self.omega):
+            raise validate.ArgumentError("omega", f"is too small: the period 2 pi / omega = "
+                                                  f"2 pi / {self.omega!r} is not a finite number")
 
     @property
     def period(self):
