@@ -330,10 +330,14 @@ def _solve_linearised(seg, nodes, method, center, transpose=False, rhs=None):
 def _floquet_error(res, method, center):
     """Error estimate of the log multipliers: the relative error of the product of K
     segment monodromies, each about the noise floor (the integration's error of a
-    segment, scaled by its growth), plus the nodes' offset (multipliers move by about as
-    much as the orbit does)."""
-    delta, _ = _solve_linearised(res.segments, res.nodes, method, center)
-    return float(res.mesh.K * res.noise_floor + np.max(np.abs(delta)))
+    segment, scaled by its growth), plus the nodes' offset J^-1 r (multipliers move by
+    about as much as the orbit does), solved in O(K) on the block-bidiagonal J
+    (``shooting.solve_cyclic``; inf where J is singular: a fold)."""
+    seg = res.segments
+    r = shooting.residual(seg, res.nodes, method, center)
+    delta, ok = shooting.solve_cyclic(seg.jacobians, shooting.corner(method), r)
+    offset = float(np.max(np.abs(delta))) if ok else math.inf
+    return float(res.mesh.K * res.noise_floor + offset)
 
 
 def _quadrature_error(params, branch, method, res):

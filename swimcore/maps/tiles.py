@@ -1,7 +1,6 @@
 """One tile of the atlas: its orbits solved as a continuation from converged neighbours
 (predictors, warm Newton, amplitudes, Floquet signs), or its basin shares.
 """
-import functools
 import math
 import os
 import time
@@ -9,8 +8,10 @@ import time
 import cmath
 import numpy as np
 
-from ..dynamics.orbits import find_orbit
+from ..dynamics import shooting
+from ..dynamics.orbits import MAX_RESIDUAL, find_orbit, orbit_from_shooting
 from ..model.params import Params
+from . import walk
 from .grid import _MSG_NUMBERS, BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, status_code, tile_name
 
 
@@ -53,61 +54,11 @@ def floquet_signs(orbit):
 
 
 def _amplitudes(params, z0, center, settings):
-    """max |theta - c| and max |phi| of the symmetric orbit from z0.
-
-    On a symmetric orbit z(t + T/2) = S z(t), so |theta - c| and |phi| are T/2-periodic:
-    the half period is sampled at ``amplitude_samples`` points, then the interval of the
-    two samples beside each maximum is integrated again with 16 samples, and a parabola
-    through the largest of those and its neighbours gives the peak."""
-    from ..dynamics.integrate import N_STATE, SUCCESS
-    n = settings.amplitude_samples
-    half = 0.5 * params.period
-    rt, at = settings.amplitude_rtol, settings.amplitude_rtol * 1e-2
-    ts = np.linspace(0.0, half, n + 1)
-    rows = np.full((n + 1, N_STATE), np.nan)
-    integ = _state_integrator()
-    if integ(np.array([z0[0], z0[1], 0, 0, 0, 0], float), 0.0, half, params, rt, at, ts,
-             rows) != SUCCESS:
-        return math.nan, math.nan
-    out = []
-    h = half / n
-    for col, c in ((0, center), (1, 0.0)):
-        y = np.abs(rows[1:, col] - c)              # samples 1..n; sample n ~ sample 0
-        k = int(np.argmax(y)) + 1                  # index into rows, 1..n
-        fine_t = np.linspace(ts[k] - h, ts[k] + h, 17)
-        fine = np.full((17, N_STATE), np.nan)
-        if integ(rows[k - 1].copy(), fine_t[0], fine_t[-1], params, rt, at, fine_t,
-                 fine) != SUCCESS:
-            return math.nan, math.nan
-        out.append(_peak(np.abs(fine[:, col] - c)))
-    return out[0], out[1]
-
-
-@functools.lru_cache(maxsize=None)
-def _state_integrator():
-    """integrate(y0, t0, t1, params, rtol, atol, t_samples, samples) -> status, of theta
-    and phi alone where integrate.py has that level (REDUCED), else of its state."""
-    from ..dynamics import integrate as I
-    if hasattr(I, "integrate_level") and hasattr(I, "REDUCED"):
-        def run(y0, t0, t1, p, rtol, atol, ts, rows):
-            return I.integrate_level(y0[:2].copy(), t0, t1, *p.as_tuple(), I.REDUCED, 2, rtol,
-                                     atol, 200_000, ts, rows)[1]
-    else:
-        def run(y0, t0, t1, p, rtol, atol, ts, rows):
-            return I.integrate(y0, t0, t1, *p.as_tuple(), False, rtol, atol, 200_000, ts,
-                               rows)[1]
-    return run
-
-
-def _peak(y):
-    """The maximum of samples y, refined by a parabola through the largest and its
-    neighbours (when it is not at an end)."""
-    k = int(np.argmax(y))
-    if k == 0 or k == y.size - 1:
-        return float(y[k])
-    a, b, c = y[k - 1], y[k], y[k + 1]
-    curv = a - 2 * b + c
-    return float(b - (c - a) ** 2 / (8 * curv)) if curv < 0 else float(b)
+    """max |theta - c| and max |phi| of the symmetric orbit from z0 (``walk.amplitudes``)."""
+    rt = settings.amplitude_rtol
+    return walk.amplitudes(np.asarray(z0, dtype=float), float(center), 0.5 * params.period,
+                           *params.as_tuple(), int(settings.amplitude_samples), rt, rt * 1e-2,
+                           walk.AMPLITUDE_MAX_STEPS)
 
 
 def _predictors(ok, jb, io, betas, omegas):
@@ -187,16 +138,50 @@ def _solve_warm(p, branch, guess, s):
                       atol=s.atol)
 
 
-def orbit_tile(task):
+class _Walked:
+    """The compiled walk's per-point outputs (``walk.walk``) of one branch of a tile."""
+
+    def __init__(self, nb, no):
+        self.outcome, self.iters = np.zeros((nb, no), np.int64), np.zeros((nb, no), np.int64)
+        self.nfev = np.zeros((nb, no), np.int64)
+        self.norm, self.floor = np.zeros((nb, no)), np.zeros((nb, no))
+        self.nodes, self.ends = np.zeros((nb, no, 2)), np.zeros((nb, no, 2))
+        self.jacs, self.logdets = np.zeros((nb, no, 2, 2)), np.zeros((nb, no))
+        self.quads, self.amps = np.zeros((nb, no, 3)), np.zeros((nb, no, 2))
+
+    def result(self, p, jb, io, s):
+        """The ShootingResult of point (jb, io), as ``shooting.newton`` makes it."""
+        x, ith, iph = self.quads[jb, io]
+        out = (self.outcome[jb, io], 0, -1, self.nodes[jb, io][None, :].copy(),
+               self.ends[jb, io][None, :].copy(), self.jacs[jb, io][None].copy(),
+               self.logdets[jb, io:io + 1].copy(), self.norm[jb, io], self.iters[jb, io],
+               self.nfev[jb, io], self.floor[jb, io], x, ith, iph)
+        return shooting.shooting_result(p, shooting.SINGLE, None, out, s.max_iter, s.rtol,
+                                        s.atol, WALK_MAX_STEPS)
+
+
+#: the integration step budget of a tile's Newton solves (find_orbit's default)
+WALK_MAX_STEPS = 200_000
+
+
+def orbit_tile(task, compiled=True):
     """Solve one tile: task = (gamma, betas, omegas, settings dict).  Returns a dict of
-    (n_beta, n_omega) arrays named like the dataset's variables, and 'stats'."""
+    (n_beta, n_omega) arrays named like the dataset's variables, and 'stats'.
+
+    The points are walked in order (``_predictors``); ``compiled``: the compiled walk
+    (``walk.walk``) solves the points that it takes in one call, each from its first
+    predictor, and the Python loop here the others (cold starts, multiple shooting, a
+    first predictor that fails), with ``find_orbit`` from each predictor in turn.
+    Without it every point takes the Python loop (the reference of the tests): the same
+    numbers."""
     gamma, betas, omegas, sdict = task
     s = Settings(**sdict)
     betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
     nb, no = betas.size, omegas.size
+    order = [(jb, io) for io in range(no - 1, -1, -1) for jb in range(nb)]
     out = {}
     t0, c0 = time.perf_counter(), time.process_time()
-    stats = {"solves": 0, "cold": 0, "points": 0}
+    stats = {"solves": 0, "cold": 0, "points": 0, "walked": 0}
     slow = []
     messages = {}
     for branch in BRANCHES:
@@ -206,51 +191,75 @@ def orbit_tile(task):
         arr["status"][:] = NOT_ATTEMPTED
         z = np.full((nb, no, 2), np.nan)
         ok = np.zeros((nb, no), dtype=bool)
+        multi = np.zeros((nb, no), dtype=bool)     # solved by multiple shooting
         shots = {}
         cold_left = s.cold_starts + int(s.cold_fraction * nb * no)
-        for io in range(no - 1, -1, -1):
-            for jb in range(nb):
-                p = Params(betas[jb], gamma, omegas[io])
-                tp = time.perf_counter()
-                guesses = _guesses(z, shots, ok, jb, io, betas, omegas, s.max_guesses)
-                orbit = None
-                for g in guesses:
-                    stats["solves"] += 1
-                    orbit = _solve_warm(p, branch, g, s)
-                    if orbit.converged:
+        w = _Walked(nb, no)
+        pos = 0
+        while pos < len(order):
+            if compiled:
+                stop = walk.walk(
+                    pos, betas, omegas, float(gamma), True, float(center),
+                    math.nan if s.tol is None else float(s.tol), int(s.max_iter),
+                    float(s.rtol), float(s.atol), WALK_MAX_STEPS,
+                    MAX_RESIDUAL if s.tol is None else math.inf,
+                    math.log(shooting.GROWTH_MAX), int(s.amplitude_samples),
+                    float(s.amplitude_rtol), float(s.amplitude_rtol) * 1e-2,
+                    walk.AMPLITUDE_MAX_STEPS, z, ok, multi, w.outcome, w.nodes, w.ends,
+                    w.jacs, w.logdets, w.norm, w.iters, w.nfev, w.floor, w.quads, w.amps)
+                for q in range(pos, stop):
+                    jb, io = order[q]
+                    p = Params(betas[jb], gamma, omegas[io])
+                    res = w.result(p, jb, io, s)
+                    orbit = orbit_from_shooting(p, branch, "symmetric", res,
+                                                MAX_RESIDUAL if s.tol is None else math.inf)
+                    if not orbit.converged:    # (multipliers not representable): the
+                        for jb2, io2 in order[q:stop]:    # Python loop from here
+                            ok[jb2, io2], z[jb2, io2] = False, np.nan
+                        stop = q
                         break
-                if (orbit is None or not orbit.converged) and cold_left > 0:
-                    # no neighbour to start from, or none that worked: a cold start
-                    # (find_orbit's own strategy: from (c, 0), then following beta up)
-                    cold_left -= 1
-                    stats["cold"] += 1
                     stats["solves"] += 1
-                    orbit = find_orbit(p, branch, tol=s.tol, rtol=s.rtol, atol=s.atol)
-                stats["points"] += 1
-                slow.append((time.perf_counter() - tp, branch, float(p.beta), float(p.omega),
-                             len(guesses), orbit.message[:60] if orbit is not None else ""))
-                if orbit is None:
-                    continue
-                code = status_code(orbit.message) if not orbit.converged else 0
-                arr["status"][jb, io] = code
+                    stats["points"] += 1
+                    stats["walked"] += 1
+                    shots[jb, io] = res
+                    _record(arr, jb, io, orbit, w.amps[jb, io])
+                pos = stop
+                if pos == len(order):
+                    break
+            jb, io = order[pos]
+            pos += 1
+            p = Params(betas[jb], gamma, omegas[io])
+            tp = time.perf_counter()
+            guesses = _guesses(z, shots, ok, jb, io, betas, omegas, s.max_guesses)
+            orbit = None
+            for g in guesses:
+                stats["solves"] += 1
+                orbit = _solve_warm(p, branch, g, s)
+                if orbit.converged:
+                    break
+            if (orbit is None or not orbit.converged) and cold_left > 0:
+                # no neighbour to start from, or none that worked: a cold start
+                # (find_orbit's own strategy: from (c, 0), then following beta up)
+                cold_left -= 1
+                stats["cold"] += 1
+                stats["solves"] += 1
+                orbit = find_orbit(p, branch, tol=s.tol, rtol=s.rtol, atol=s.atol)
+            stats["points"] += 1
+            slow.append((time.perf_counter() - tp, branch, float(p.beta), float(p.omega),
+                         len(guesses), orbit.message[:60] if orbit is not None else ""))
+            if orbit is None:
+                continue
+            if not orbit.converged:
+                arr["status"][jb, io] = status_code(orbit.message)
                 arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
-                if not orbit.converged:
-                    key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
-                    messages[key] = messages.get(key, 0) + 1
-                    continue
-                z[jb, io] = orbit.z0
-                ok[jb, io] = True
-                shots[jb, io] = getattr(orbit, "shooting", None)
-                arr["converged"][jb, io] = True
-                arr["stable"][jb, io] = bool(orbit.stable)
-                arr["log_spectral_radius"][jb, io] = log_spectral_radius(orbit)
-                arr["V"][jb, io] = orbit.V
-                arr["X"][jb, io] = orbit.X
-                arr["theta0"][jb, io], arr["phi0"][jb, io] = orbit.z0
-                (arr["leading_multiplier_sign"][jb, io],
-                 arr["fixed_point_index"][jb, io]) = floquet_signs(orbit)
-                arr["theta_amplitude"][jb, io], arr["phi_amplitude"][jb, io] = _amplitudes(
-                    p, orbit.z0, center, s)
+                key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
+                messages[key] = messages.get(key, 0) + 1
+                continue
+            z[jb, io] = orbit.z0
+            ok[jb, io] = True
+            shots[jb, io] = getattr(orbit, "shooting", None)
+            multi[jb, io] = shots[jb, io] is not None and len(shots[jb, io].nodes) >= 2
+            _record(arr, jb, io, orbit, _amplitudes(p, orbit.z0, center, s))
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
     fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]
@@ -264,6 +273,21 @@ def orbit_tile(task):
     stats["slowest"] = sorted(slow, reverse=True)[:5]
     out["stats"] = stats
     return out
+
+
+def _record(arr, jb, io, orbit, amplitudes):
+    """The dataset's values of a converged orbit at point (jb, io)."""
+    arr["status"][jb, io] = 0
+    arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+    arr["converged"][jb, io] = True
+    arr["stable"][jb, io] = bool(orbit.stable)
+    arr["log_spectral_radius"][jb, io] = log_spectral_radius(orbit)
+    arr["V"][jb, io] = orbit.V
+    arr["X"][jb, io] = orbit.X
+    arr["theta0"][jb, io], arr["phi0"][jb, io] = orbit.z0
+    (arr["leading_multiplier_sign"][jb, io],
+     arr["fixed_point_index"][jb, io]) = floquet_signs(orbit)
+    arr["theta_amplitude"][jb, io], arr["phi_amplitude"][jb, io] = amplitudes
 
 
 BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": float,

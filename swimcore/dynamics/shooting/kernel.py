@@ -388,25 +388,37 @@ def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
     one, or a re-evaluation at the final tolerance), as ``newton_python`` does.
     """
     nodes = np.array(nodes, dtype=float).reshape(-1, 2)
-    K = mesh.K
-    if nodes.shape[0] != K:
-        raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {K} segments")
+    if nodes.shape[0] != mesh.K:
+        raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {mesh.K} segments")
     t = node_times(params, kind, mesh)
+    return shooting_result(params, mesh, t, _newton_kernel(
+        nodes, t, kind == "symmetric", float(center), *params.as_tuple(),
+        math.nan if tol is None else float(tol), int(max_iter), float(rtol), float(atol),
+        int(max_steps)), max_iter, rtol, atol, max_steps)
+
+
+def shooting_result(params, mesh, t, out, max_iter, rtol, atol, max_steps):
+    """The ShootingResult of ``_newton_kernel``'s output ``out`` (node times t); raises
+    IntegrationError where the kernel's evaluation failed.  (The atlas's compiled walk
+    hands its points' kernel outputs here too: one place that reads them.)"""
     (outcome, status, kfail, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
-     iph) = _newton_kernel(nodes, t, kind == "symmetric", float(center), *params.as_tuple(),
-                           math.nan if tol is None else float(tol), int(max_iter),
-                           float(rtol), float(atol), int(max_steps))
+     iph) = out
+    K = mesh.K
     if outcome == _FAILED:
         raise IntegrationError(f"segment {kfail + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
                                f"(t = {t[kfail]:.6g} to {t[kfail + 1]:.6g}, {params})")
     seg = Segments(ends, jacs, None, float(x), float(ith), float(iph), float(logdets.sum()),
                    int(nfev), mesh, logdets)
     norm = float(norm)
-    message = {_CONVERGED: "converged",
-               _MAX_ITER: f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})",
-               _SINGULAR: "singular Jacobian in Newton's method",
-               _STALLED: f"Newton stalled at |r| = {norm:.2e} (noise floor of the "
-                         f"integration {floor:.1e})"}[int(outcome)]
+    if outcome == _CONVERGED:            # the message of the outcome only (f-strings cost)
+        message = "converged"
+    elif outcome == _MAX_ITER:
+        message = f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})"
+    elif outcome == _SINGULAR:
+        message = "singular Jacobian in Newton's method"
+    else:
+        message = (f"Newton stalled at |r| = {norm:.2e} (noise floor of the integration "
+                   f"{floor:.1e})")
     return ShootingResult(z, mesh, seg, norm, int(it), outcome == _CONVERGED, message,
                           int(nfev), noise_floor(seg, z, rtol, atol),
                           {"rtol": rtol, "atol": atol, "max_steps": max_steps})

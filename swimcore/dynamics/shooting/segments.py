@@ -100,11 +100,15 @@ def strain(jacobians):
     """The log growth of each segment's monodromy (Frobenius norm), its log decay weighted
     so that a decay of DECAY_TARGET counts as a growth of GROWTH_TARGET: the measure by
     which nodes are placed, for unstable and strongly stable orbits alike (inf where a
-    monodromy underflowed to 0, nan where it is nan)."""
-    with np.errstate(divide="ignore"):
-        g = np.log(np.linalg.norm(np.asarray(jacobians, float).reshape(-1, 2, 2),
-                                  axis=(1, 2)))
-    return np.where(g >= 0, g, g * (math.log(GROWTH_TARGET) / math.log(DECAY_TARGET)))
+    monodromy underflowed to 0, nan where it is nan).  (Float arithmetic per segment: for
+    the few segments of a typical mesh, numpy's calls would cost ten times more.)"""
+    weight = math.log(GROWTH_TARGET) / math.log(DECAY_TARGET)
+    out = []
+    for m in np.asarray(jacobians, float).reshape(-1, 4).tolist():
+        n = math.hypot(*m)
+        g = math.nan if n != n else (math.log(n) if n > 0.0 else -math.inf)
+        out.append(g if g >= 0 else g * weight)
+    return np.array(out)
 
 
 def node_times(params, kind, mesh):
@@ -214,6 +218,7 @@ def dense_jacobian(seg, kind):
 
 def noise_floor(seg, nodes, rtol, atol):
     """The residual that integration errors alone produce: (rtol |z| + atol) times the
-    largest growth of a segment."""
-    scale = 1.0 + float(np.max(np.abs(nodes)))
+    largest growth of a segment (nan where a node is nan)."""
+    z = [abs(v) for v in np.asarray(nodes, dtype=float).ravel().tolist()]
+    scale = 1.0 + (math.nan if any(v != v for v in z) else max(z))
     return (rtol * scale + atol) * seg.growth()
