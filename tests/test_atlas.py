@@ -321,7 +321,10 @@ def test_nonrepresentable_multipliers_do_not_stop_a_tile(monkeypatch):
         return o
     monkeypatch.setattr(T, "find_orbit", underflowing)
     settings = dataclasses.asdict(T.Settings())
-    out = T.orbit_tile((1.0, np.array([9.9, 10.0]), np.array([9.9, 10.0]), settings))
+    # the Python loop of the tile, whose find_orbit is patched (the compiled walk's own
+    # underflowing multipliers: tests/test_walk.py)
+    out = T.orbit_tile((1.0, np.array([9.9, 10.0]), np.array([9.9, 10.0]), settings),
+                       compiled=False)
     assert out["forward_converged"].all() and out["backward_converged"].all()
     assert (out["forward_fixed_point_index"] == 1).all()             # both |mu| < 1
     assert (out["forward_leading_multiplier_sign"] == 0).all()       # not determined

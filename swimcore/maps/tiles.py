@@ -9,7 +9,7 @@ import cmath
 import numpy as np
 
 from ..dynamics import shooting
-from ..dynamics.orbits import MAX_RESIDUAL, find_orbit, orbit_from_shooting
+from ..dynamics.orbits import MAX_RESIDUAL, find_orbit
 from ..model.params import Params
 from . import walk
 from .grid import _MSG_NUMBERS, BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, status_code, tile_name
@@ -138,28 +138,6 @@ def _solve_warm(p, branch, guess, s):
                       atol=s.atol)
 
 
-class _Walked:
-    """The compiled walk's per-point outputs (``walk.walk``) of one branch of a tile."""
-
-    def __init__(self, nb, no):
-        self.outcome, self.iters = np.zeros((nb, no), np.int64), np.zeros((nb, no), np.int64)
-        self.nfev = np.zeros((nb, no), np.int64)
-        self.norm, self.floor = np.zeros((nb, no)), np.zeros((nb, no))
-        self.nodes, self.ends = np.zeros((nb, no, 2)), np.zeros((nb, no, 2))
-        self.jacs, self.logdets = np.zeros((nb, no, 2, 2)), np.zeros((nb, no))
-        self.quads, self.amps = np.zeros((nb, no, 3)), np.zeros((nb, no, 2))
-
-    def result(self, p, jb, io, s):
-        """The ShootingResult of point (jb, io), as ``shooting.newton`` makes it."""
-        x, ith, iph = self.quads[jb, io]
-        out = (self.outcome[jb, io], 0, -1, self.nodes[jb, io][None, :].copy(),
-               self.ends[jb, io][None, :].copy(), self.jacs[jb, io][None].copy(),
-               self.logdets[jb, io:io + 1].copy(), self.norm[jb, io], self.iters[jb, io],
-               self.nfev[jb, io], self.floor[jb, io], x, ith, iph)
-        return shooting.shooting_result(p, shooting.SINGLE, None, out, s.max_iter, s.rtol,
-                                        s.atol, WALK_MAX_STEPS)
-
-
 #: the integration step budget of a tile's Newton solves (find_orbit's default)
 WALK_MAX_STEPS = 200_000
 
@@ -194,7 +172,6 @@ def orbit_tile(task, compiled=True):
         multi = np.zeros((nb, no), dtype=bool)     # solved by multiple shooting
         shots = {}
         cold_left = s.cold_starts + int(s.cold_fraction * nb * no)
-        w = _Walked(nb, no)
         pos = 0
         while pos < len(order):
             if compiled:
@@ -205,24 +182,14 @@ def orbit_tile(task, compiled=True):
                     MAX_RESIDUAL if s.tol is None else math.inf,
                     math.log(shooting.GROWTH_MAX), int(s.amplitude_samples),
                     float(s.amplitude_rtol), float(s.amplitude_rtol) * 1e-2,
-                    walk.AMPLITUDE_MAX_STEPS, z, ok, multi, w.outcome, w.nodes, w.ends,
-                    w.jacs, w.logdets, w.norm, w.iters, w.nfev, w.floor, w.quads, w.amps)
-                for q in range(pos, stop):
-                    jb, io = order[q]
-                    p = Params(betas[jb], gamma, omegas[io])
-                    res = w.result(p, jb, io, s)
-                    orbit = orbit_from_shooting(p, branch, "symmetric", res,
-                                                MAX_RESIDUAL if s.tol is None else math.inf)
-                    if not orbit.converged:    # (multipliers not representable): the
-                        for jb2, io2 in order[q:stop]:    # Python loop from here
-                            ok[jb2, io2], z[jb2, io2] = False, np.nan
-                        stop = q
-                        break
-                    stats["solves"] += 1
-                    stats["points"] += 1
-                    stats["walked"] += 1
-                    shots[jb, io] = res
-                    _record(arr, jb, io, orbit, w.amps[jb, io])
+                    walk.AMPLITUDE_MAX_STEPS, z, ok, multi,
+                    *(arr[k] for k in ("converged", "stable", "log_spectral_radius", "V", "X",
+                                       "theta_amplitude", "phi_amplitude", "theta0", "phi0",
+                                       "fixed_point_index", "leading_multiplier_sign",
+                                       "status", "iterations")))
+                stats["walked"] += stop - pos
+                stats["solves"] += stop - pos
+                stats["points"] += stop - pos
                 pos = stop
                 if pos == len(order):
                     break

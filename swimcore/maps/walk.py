@@ -1,30 +1,35 @@
 """The compiled part of an orbit tile (``tiles.orbit_tile``): the walk over the tile's points
-with the first predictor of each, its Newton solve and its amplitudes in one call, and the
-amplitudes of one symmetric orbit.
+in one call (the first predictor of each, its Newton solve, its Floquet values and its
+amplitudes, written into the dataset's arrays), and the amplitudes of one symmetric orbit.
 
 The walk runs from a point of the tile's walk order (rows from large to small omega, each
-from small to large beta) until it meets a point it does not take: one whose predictor is
-not a single-shooting neighbour combination (no converged neighbour: a cold start; or a
-neighbour solved by multiple shooting, whose nodes start the next solve), or whose Newton
-solve from the first predictor does not converge on one segment within the residual and
-growth bounds of ``shooting.solve``.  There the tile's Python path (``find_orbit`` and
-``shooting.solve`` with all their fallbacks) takes over for that one point, and the walk
-goes on after it.  The walk computes what ``find_orbit`` computes for the points it takes
-(the same kernel, ``shooting._newton_kernel``, from the same predictor: bit for bit the
-same nodes); the Floquet multipliers and stability are then made from its outputs by
-``orbits.orbit_from_shooting``, in Python, as for every other orbit.
+from small to large beta) until it meets a point it does not take: one whose first
+predictor is no neighbour combination (no converged neighbour: a cold start) or starts
+from a neighbour solved by multiple shooting (whose nodes start the next solve), or whose
+Newton solve from it does not give a converged orbit on one segment (within the residual
+and growth bounds of ``shooting.solve``, with representable multipliers).  There the
+tile's Python loop (``find_orbit`` and ``shooting.solve`` with all their fallbacks) takes
+that one point, and the walk goes on after it.  For the points it takes, the walk computes
+what the Python loop computes: the same kernel (``shooting._newton_kernel``) from the same
+predictor, so bit for bit the same nodes; the multipliers as floquet.py forms them
+(``orbit_values``, tested against ``orbits.orbit_from_shooting``); the same amplitudes
+(``amplitudes``, which the Python loop calls too).
 """
 import math
+import sys
 
 import numba
 import numpy as np
 
 from ..dynamics.integrate import integrate_level, N_STATE, REDUCED, SUCCESS
 from ..dynamics.shooting.kernel import _CONVERGED, _newton_kernel
+from ..dynamics.orbits import STABILITY_MARGIN
 from ..dynamics.shooting.segments import DECAY_TARGET, GROWTH_TARGET
 
 #: the largest integration step budget of an amplitude integration
 AMPLITUDE_MAX_STEPS = 200_000
+#: the smallest normal float (floquet.LogMonodromy.product)
+FLOAT_MIN = sys.float_info.min
 #: shooting.strain's weight of a log decay
 DECAY_WEIGHT = math.log(GROWTH_TARGET) / math.log(DECAY_TARGET)
 
@@ -131,13 +136,87 @@ def _first_predictor(ok, jb, io, betas, omegas, coef, at):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _exp(x):
+    """floquet._exp: exp, inf beyond the float range."""
+    return x if x != x else (math.exp(x) if x < 709.0 else math.inf)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _normalised(a, b, c, d):
+    """(a, b, c, d) / their norm and its log (floquet.LogMonodromy.product's step); nan
+    where the norm is not a normal float."""
+    big = max(abs(a), abs(b), abs(c), abs(d))       # scaled, as math.hypot: no underflow
+    nrm = big * math.sqrt((a / big) ** 2 + (b / big) ** 2 + (c / big) ** 2
+                          + (d / big) ** 2) if 0.0 < big < math.inf else big
+    if not (FLOAT_MIN < nrm < math.inf):
+        return math.nan, math.nan, math.nan, math.nan, math.nan
+    return a / nrm, b / nrm, c / nrm, d / nrm, math.log(nrm)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def orbit_values(node, end, jac, logdet, center, floor_k):
+    """What ``orbits.orbit_from_shooting`` and ``tiles.floquet_signs`` make of a converged
+    single-shooting symmetric result (node z_0, end z(T/2), M_half = jac, int tr J dt,
+    the noise floor): (log spectral radius, log of the other modulus, stability code
+    (1 stable, 0 marginal, -1 unstable, 2 multipliers not representable), fixed-point
+    index, leading multiplier's sign).  M = M_half^2 in log form (floquet.py: the product
+    normalised as formed, det M from Liouville)."""
+    p00, p01, p10, p11, s = _normalised(jac[0, 0], jac[0, 1], jac[1, 0], jac[1, 1])
+    a, b, c, d, s1 = _normalised(p00, p01, p10, p11)  # the product (P, P) of ``squared``
+    a, b, c, d, s2 = _normalised(p00 * a + p01 * c, p00 * b + p01 * d, p10 * a + p11 * c,
+                                 p10 * b + p11 * d)
+    s, L = s1 + s2 + 2 * s, 2 * logdet
+    if not (math.isfinite(s) and math.isfinite(L)):
+        return math.nan, math.nan, 2, 0, 0
+    tr = a + d
+    det = _exp(L - 2 * s)
+    disc = tr * tr - 4 * det
+    if disc >= 0:
+        mu1 = 0.5 * (tr + math.copysign(math.sqrt(disc), tr))
+        if mu1 == 0.0:
+            return -math.inf, -math.inf, 2, 0, 0
+        log1 = s + math.log(abs(mu1))
+        log2 = L - log1
+        lead_re, lead_im = (math.nan if log1 < -708.0 else math.copysign(_exp(log1), mu1)), 0.0
+    else:
+        log1 = log2 = L / 2
+        angle = math.atan2(math.sqrt(-disc), tr)
+        r = math.nan if log1 < -708.0 else _exp(log1)
+        lead_re, lead_im = r * math.cos(angle), r * math.sin(angle)
+    if not math.isfinite(log1):
+        return log1, log2, 2, 0, 0
+    # the Floquet error (orbits._floquet_error, K = 1): noise floor + |J^-1 r|,
+    # J = M_half + I (dS = -I), r = z(T/2) - S z_0
+    r0, r1 = end[0] - (2.0 * center - node[0]), end[1] - (-node[1])
+    j00, j01, j10, j11 = jac[0, 0] + 1.0, jac[0, 1], jac[1, 0], jac[1, 1] + 1.0
+    dj = j00 * j11 - j01 * j10
+    sc = abs(j00) + abs(j01) + abs(j10) + abs(j11)
+    if sc == 0.0 or abs(dj) <= 1e-300 * sc * sc:
+        offset = math.inf
+    else:
+        offset = max(abs((j11 * r0 - j01 * r1) / dj), abs((j00 * r1 - j10 * r0) / dj))
+    margin = max(STABILITY_MARGIN, floor_k + offset)
+    distance = math.expm1(log1)
+    code = 0 if abs(distance) <= margin else (1 if distance < 0 else -1)
+    # tiles.floquet_signs
+    if lead_re != lead_re or (lead_re == 0.0 and lead_im == 0.0):
+        return log1, log2, code, 1, 0
+    if abs(math.sin(math.atan2(lead_im, lead_re))) > 1e-9:
+        return log1, log2, code, 1, 0
+    if lead_re < 0:
+        return log1, log2, code, 1, -1
+    return log1, log2, code, int(np.sign(log1) * np.sign(log2)), 1
+
+
+@numba.njit(cache=True, error_model="numpy")
 def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, atol, max_steps,
          max_residual, max_strain, n_amp, amp_rtol, amp_atol, amp_max_steps, z, ok, multi,
-         outcome, nodes, ends, jacs, logdets, norm, iters, nfev, floor, quads, amps):
+         converged, stable, log_rho, V, X, amp_theta, amp_phi, theta0, phi0, index, sign,
+         status, iters):
     """Solve the tile's points from walk position ``start`` on, each from its first
-    predictor, into the per-point outputs (the ``_newton_kernel`` outputs: outcome ...
-    quads = (x, int theta, int phi); amps = the amplitudes), marking each in z (its z0,
-    theta wrapped about the centre) and ok.  Stops at the first point it does not take
+    predictor, into the dataset's arrays (``tiles.ORBIT_VARS``), marking each in z (its
+    z0, theta wrapped about the centre) and ok; ``multi`` marks the points solved by
+    multiple shooting.  Stops at the first point it does not take
     (the module's docstring) and returns its walk position (nb * no when done)."""
     nb, no = ok.shape
     coef, at = np.empty(3), np.empty((3, 2), dtype=np.int64)
@@ -155,8 +234,9 @@ def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, at
             g1 += coef[m] * z[at[m, 0], at[m, 1], 1]
         g[0, 0], g[0, 1] = g0, g1
         omega = omegas[io]
-        t[1] = 1.0 * (0.5 * (2 * math.pi / omega))      # node_times of the single mesh
-        (oc, _, _, zz, ee, jj, ll, nr, it, nf, fl, x, ith, iph) = _newton_kernel(
+        period = 2 * math.pi / omega         # Params.period
+        t[1] = 1.0 * (0.5 * period)          # node_times of the single mesh
+        (oc, _, _, zz, ee, jj, ll, nr, it, _, fl, x, _, _) = _newton_kernel(
             g, t, symmetric, center, betas[jb], gamma, omega, tol, max_iter, rtol, atol,
             max_steps)
         if oc != _CONVERGED or not nr <= max_residual:
@@ -165,17 +245,20 @@ def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, at
                                 + jj[0, 1, 1] ** 2))
         if (lg if lg >= 0 else lg * DECAY_WEIGHT) > max_strain:
             return pos                       # shooting.strain: a mesh of more segments
-        outcome[jb, io], norm[jb, io], iters[jb, io], nfev[jb, io] = oc, nr, it, nf
-        floor[jb, io] = fl
-        nodes[jb, io] = zz[0]
-        ends[jb, io] = ee[0]
-        jacs[jb, io] = jj[0]
-        logdets[jb, io] = ll[0]
-        quads[jb, io, 0], quads[jb, io, 1], quads[jb, io, 2] = x, ith, iph
+        log1, _, code, idx, sg = orbit_values(zz[0], ee[0], jj[0], ll[0], center, fl)
+        if code == 2:
+            return pos
         theta = (zz[0, 0] - center + math.pi) % (2 * math.pi) - math.pi + center
         z[jb, io, 0], z[jb, io, 1] = theta, zz[0, 1]
-        ok[jb, io] = True
-        amps[jb, io, 0], amps[jb, io, 1] = amplitudes(
+        ok[jb, io] = converged[jb, io] = True
+        stable[jb, io] = code == 1
+        log_rho[jb, io] = log1
+        X[jb, io] = 2.0 * x
+        V[jb, io] = X[jb, io] / period
+        theta0[jb, io], phi0[jb, io] = theta, zz[0, 1]
+        index[jb, io], sign[jb, io], status[jb, io] = idx, sg, 0
+        iters[jb, io] = min(it, 32767)
+        amp_theta[jb, io], amp_phi[jb, io] = amplitudes(
             z[jb, io], center, t[1], betas[jb], gamma, omega, n_amp, amp_rtol, amp_atol,
             amp_max_steps)
         pos += 1

@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from .mesh import mesh_for_growth, remesh, sample_nodes
-from .kernel import ShootingResult, newton, newton_python, shooting_result, solve_cyclic
+from .kernel import ShootingResult, newton, newton_python, solve_cyclic
 from .segments import (DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, IntegrationError, Mesh,
                        Segments, corner, dense_jacobian, evaluate, evaluate_segment, node_times,
                        noise_floor, residual, strain, symmetry)
@@ -34,8 +34,7 @@ from .segments import (DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, Integrat
 __all__ = ["DECAY_TARGET", "GROWTH_MAX", "GROWTH_TARGET", "SINGLE", "IntegrationError", "Mesh",
            "Segments", "ShootingResult", "corner", "dense_jacobian", "evaluate",
            "evaluate_segment", "mesh_for_growth", "newton", "newton_python", "node_times",
-           "noise_floor", "remesh", "residual", "sample_nodes", "shooting_result", "solve",
-           "solve_cyclic", "strain",
+           "noise_floor", "remesh", "residual", "sample_nodes", "solve", "solve_cyclic", "strain",
            "symmetry"]
 
 
