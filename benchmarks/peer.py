@@ -108,6 +108,7 @@ def main(argv=None):
     print(f"  {'case':10} {'branch':9} {'find_orbit':>11} {'newton':>9} {'Python newton':>14} "
           f"{'numbalsoda':>11} {'scipy':>9}  ratios: Python/compiled newton, "
           "find_orbit/numbalsoda, newton/numbalsoda, scipy/find_orbit")
+    goals = []
     for label, p in CASES:
         for branch in ("forward", "backward"):
             c = 0.0 if branch == "forward" else math.pi
@@ -131,6 +132,14 @@ def main(argv=None):
                   f"{t_py * 1e3:11.3f} ms {t_peer * 1e3:8.3f} ms {t_sp:7.3f} s   "
                   f"{t_py / t_n:5.2f}, {t_c / t_peer:5.2f}, {t_n / t_peer:5.2f}, "
                   f"{t_sp / t_c:6.0f}")
+            goals.append((t_c / t_peer, t_sp / t_c))
+    if peer is not None:
+        worst = max(g[0] for g in goals)
+        print(f"  goal find_orbit/numbalsoda <= 0.6: largest {worst:.2f} "
+              f"({'met' if worst <= 0.6 else 'not met'})")
+    least = min(g[1] for g in goals)
+    print(f"  goal scipy/find_orbit >= 1000: smallest {least:.0f} "
+          f"({'met' if least >= 1000 else 'not met'})")
     print(f"\none stroboscopic map (rtol 1e-10), medians of {n} rounds")
     none_t, none_rows = np.empty(0), np.empty((0, 22))
     z0 = np.array([0.3, 0.1])

@@ -388,21 +388,14 @@ def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
     one, or a re-evaluation at the final tolerance), as ``newton_python`` does.
     """
     nodes = np.array(nodes, dtype=float).reshape(-1, 2)
-    if nodes.shape[0] != mesh.K:
-        raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {mesh.K} segments")
-    t = node_times(params, kind, mesh)
-    return _result(params, mesh, t, _newton_kernel(
-        nodes, t, kind == "symmetric", float(center), *params.as_tuple(),
-        math.nan if tol is None else float(tol), int(max_iter), float(rtol), float(atol),
-        int(max_steps)), max_iter, rtol, atol, max_steps)
-
-
-def _result(params, mesh, t, out, max_iter, rtol, atol, max_steps):
-    """The ShootingResult of ``_newton_kernel``'s output ``out`` (node times t); raises
-    IntegrationError where the kernel's evaluation failed."""
-    (outcome, status, kfail, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
-     iph) = out
     K = mesh.K
+    if nodes.shape[0] != K:
+        raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {K} segments")
+    t = node_times(params, kind, mesh)
+    (outcome, status, kfail, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
+     iph) = _newton_kernel(nodes, t, kind == "symmetric", float(center), *params.as_tuple(),
+                           math.nan if tol is None else float(tol), int(max_iter),
+                           float(rtol), float(atol), int(max_steps))
     if outcome == _FAILED:
         raise IntegrationError(f"segment {kfail + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
                                f"(t = {t[kfail]:.6g} to {t[kfail + 1]:.6g}, {params})")
