@@ -402,11 +402,15 @@ def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
     seg = Segments(ends, jacs, None, float(x), float(ith), float(iph), float(logdets.sum()),
                    int(nfev), mesh, logdets)
     norm = float(norm)
-    message = {_CONVERGED: "converged",
-               _MAX_ITER: f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})",
-               _SINGULAR: "singular Jacobian in Newton's method",
-               _STALLED: f"Newton stalled at |r| = {norm:.2e} (noise floor of the "
-                         f"integration {floor:.1e})"}[int(outcome)]
+    if outcome == _CONVERGED:            # the message of the outcome only (f-strings cost)
+        message = "converged"
+    elif outcome == _MAX_ITER:
+        message = f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})"
+    elif outcome == _SINGULAR:
+        message = "singular Jacobian in Newton's method"
+    else:
+        message = (f"Newton stalled at |r| = {norm:.2e} (noise floor of the integration "
+                   f"{floor:.1e})")
     return ShootingResult(z, mesh, seg, norm, int(it), outcome == _CONVERGED, message,
                           int(nfev), noise_floor(seg, z, rtol, atol),
                           {"rtol": rtol, "atol": atol, "max_steps": max_steps})
