@@ -149,7 +149,7 @@ def _model_main(args):
 
 
 #: what a folder written by --model --out may hold
-PACKAGE_FILES = ("__init__.py", "model.py", "variational.py", "sensitivities.py")
+PACKAGE_FILES = ("__init__.py", "model.py", "variational.py", "sensitivities.py", "flow.py")
 
 
 def _foreign_to_package(folder):

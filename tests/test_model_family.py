@@ -304,7 +304,7 @@ def test_damaged_entry_is_rebuilt(built, monkeypatch):
 
 def test_damage_names_what_is_wrong(tmp_path):
     files = {"__init__.py": "N = 1\n", "model.py": "", "variational.py": "",
-             "sensitivities.py": ""}
+             "sensitivities.py": "", "flow.py": ""}
     cache.write_package(files, tmp_path)
     assert cache.damage(tmp_path) is None
     (tmp_path / "variational.py").unlink()

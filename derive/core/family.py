@@ -12,6 +12,9 @@ its attributes), the files of one self-contained package:
   ``rhs_variational`` -> f (N + 2), then d(zdot, xdot) / d z row-major ((N + 1) x N),
   then d(zdot, xdot) / d(beta, gamma, omega) row-major ((N + 1) x 3).  For N = 2 these are
   the layouts of generated/variational.py;
+- ``flow.py``: the compiled adaptive DOP853 flow of z, x, y, the means, the monodromy and
+  the sensitivities (derive/core/flow.py's template, the levels of
+  swimcore/dynamics/integrate.py for N links);
 - ``sensitivities.py``: ``rhs_model_sensitivities`` -> d(zdot, xdot) / d(model parameters)
   row-major ((N + 1) x P), the parameters MODEL_PARAMETER_NAMES: every length but the
   head's and every stiffness but the first joint's (the units), every magnetisation and
@@ -29,8 +32,8 @@ import json
 
 import sympy as sp
 
-from . import chain, linsolve
-from .codegen import Function, output_symbol, render_module
+from . import chain, flow, linsolve
+from .codegen import Function, comments, output_symbol, render_module
 from .provenance import source_hash
 from .symbols import PARAMS, t, theta
 
@@ -260,6 +263,9 @@ def _package(spec, solve):
             f"Sensitivities of the {n}-link swimmer to its model parameters.", SOURCE,
             (_sensitivities(spec),), digest, **{**head, "notes": sens_notes}),
     }
+    files["flow.py"] = flow.render(n, comments(
+        "derive/core/flow.py", digest, "none derived (a template)", COMMAND,
+        "every derive/core source", notes[:1]))
     files["__init__.py"] = _init(spec, solve, digest, content_hash, notes)
     return tuple(sorted(files.items()))
 

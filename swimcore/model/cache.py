@@ -31,11 +31,13 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 ENV = "SWIMMER_MODEL_CACHE"
 MANIFEST = "manifest.json"
 #: the modules of a model's package (derive/core/family.py) and what they define
 MODULES = {"model": ("rhs",), "variational": ("rhs_monodromy", "rhs_variational"),
-           "sensitivities": ("rhs_model_sensitivities",)}
+           "sensitivities": ("rhs_model_sensitivities",), "flow": ("integrate_level",)}
 
 
 def cache_root():
@@ -117,12 +119,13 @@ def function(package, name):
 
 
 def compile_package(package):
-    """Compile (or load from numba's cache) the functions every use needs: rhs and the
-    variational right-hand sides (the model sensitivities compile when first called)."""
-    args = (0.1,) + (0.2,) * package.N_LINKS + (1.0, 0.5, 2.0)
-    for sub in ("model", "variational"):
-        for name in MODULES[sub]:
-            function(package, name)(*args)
+    """Compile (or load from numba's cache) what every use needs: the flow, one
+    specialisation for every level, with the right-hand sides inlined (each of them
+    compiles on its own only when first called from Python: rhs_variational alone takes
+    a third of the flow's time)."""
+    flow = package.flow
+    flow.integrate_level(np.zeros(flow.N_VAR), 0.0, 0.01, 1.0, 0.5, 2.0, flow.FULL,
+                         flow.N_VAR, 1e-6, 1e-8, 100)
 
 
 def _module_name(folder):
