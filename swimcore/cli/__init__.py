@@ -54,6 +54,10 @@ PARAM_HELP = {"beta": "oscillating field amplitude beta = b h / k (dimensionless
               "gamma": "static field gamma = c h / k (dimensionless)",
               "omega": "forcing frequency omega = Omega t_k (dimensionless, > 0)"}
 BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta mean pi)"
+MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
+              "derived and compiled into the per-user cache on first use")
+#: the commands that run any model of the family (the others: the paper's only, so far)
+MODEL_COMMANDS = ("orbit",)
 
 
 def _add_params(p, required=True):
@@ -101,16 +105,20 @@ def _format_multipliers(o):
 
 def _format_orbit(o):
     detail = "" if o.message == "converged" else f"{o.message}, "
+    names = ", ".join(getattr(o, "state_names", None) or ("theta", "phi"))
+    means = o.z_mean if getattr(o, "z_mean", None) is not None else (o.theta_mean, o.phi_mean)
+    model = f" of model {o.model.name!r} ({o.model.n_links} links)" if getattr(
+        o, "model", None) is not None else ""
     speed = f"V = {o.V:.10g}, X = {o.X:.10g}"
     if "V" in o.inaccurate:
         speed = (f"V = {o.V:.3g} +- {o.V_error:.1g}, X = {o.X:.3g} +- {o.X_error:.1g} "
                  f"(INACCURATE: error estimate above {100 * ACCURACY:g} % of the value)")
     lines = [
-        f"{o.branch} orbit at beta={o.params.beta:g}, gamma={o.params.gamma:g}, "
+        f"{o.branch} orbit{model} at beta={o.params.beta:g}, gamma={o.params.gamma:g}, "
         f"omega={o.params.omega:g}: {'converged' if o.converged else 'NOT CONVERGED'} "
         f"({detail}{o.iterations} iterations, residual {o.residual:.2e})",
-        f"  z0 = (theta, phi) = ({o.z0[0]:.10f}, {o.z0[1]:.10f})",
-        f"  mean (theta, phi) = ({o.theta_mean:.8f}, {o.phi_mean:.8f})",
+        f"  z0 = ({names}) = ({', '.join(f'{v:.10f}' for v in o.z0)})",
+        f"  mean ({names}) = ({', '.join(f'{v:.8f}' for v in means)})",
         f"  {speed}, period T = {o.period:.8g}",
         _format_multipliers(o),
         f"  shooting segments: {o.segments}",
@@ -118,10 +126,30 @@ def _format_orbit(o):
     return "\n".join(lines)
 
 
+def _model(args):
+    """The model of --model (None where not given); a model other than the paper's only
+    for the commands that run it in N dimensions (MODEL_COMMANDS)."""
+    if args.model is None:
+        return None
+    from ..dynamics.nlink import as_model
+    model = as_model(args.model)
+    if not model.is_paper and args.command not in MODEL_COMMANDS:
+        raise ValueError(f"--model: {args.command} runs the paper's model only so far; "
+                         f"model {model.name!r} ({model.n_links} links) runs with "
+                         f"{', '.join(MODEL_COMMANDS)}")
+    return model
+
+
 def cmd_orbit(args):
     p = Params(args.beta, args.gamma, args.omega)
     guess = None if args.guess is None else tuple(args.guess)
-    o = find_orbit(p, branch=args.branch, guess=guess, method=args.method, tol=args.tol)
+    model = _model(args)
+    if guess is not None and model is not None and model.n_links != 2:
+        raise ValueError(f"--guess takes (theta, phi) of two links; model {model.name!r} has "
+                         f"{model.n_links} (give its guess through the API: "
+                         f"swimcore.find_orbit(..., guess=...))")
+    o = find_orbit(p, branch=args.branch, guess=guess, method=args.method, tol=args.tol,
+                   model=model)
     print(json.dumps(o.to_dict()) if args.json else _format_orbit(o))
     return 0 if o.converged else 1
 
@@ -319,6 +347,7 @@ def build_parser():
                    help="Newton residual tolerance (default: 1e-10, or the integration's "
                         "noise floor where that is larger)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_orbit)
 
     p = sub.add_parser("continue", description="continue the symmetric orbit in one parameter")
@@ -400,6 +429,11 @@ def build_parser():
     from .optimize import add_parser as add_optimize_parser
     add_optimize_parser(sub)
     parser.commands = sub.choices
+    for name, command in sub.choices.items():
+        if name not in MODEL_COMMANDS:
+            command.add_argument("--model", metavar="FILE", default=None,
+                                 help=MODEL_HELP + "; this command: the paper's model only "
+                                                   "so far (another is refused, exit 2)")
     for command in sub.choices.values():
         command.set_defaults(flags=_flags(command))
     parser.description = _listing(sub.choices)
@@ -430,6 +464,8 @@ def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        if args.command not in MODEL_COMMANDS:
+            _model(args)                 # a model the command cannot run: exit 2 first
         return args.func(args)
     except RuntimeError as exc:          # a computation that did not succeed: exit 1
         if _interrupted(exc):

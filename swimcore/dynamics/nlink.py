@@ -1,0 +1,386 @@
+"""Periodic orbits of any model of the family in N dimensions (issue 19): the stroboscopic
+map with its N x N monodromy from the model package's compiled flow (derive/core/flow.py),
+Newton's single shooting, N log Floquet multipliers, V and X.
+
+The paper's model keeps its own path (orbits.py, integrate.py, shooting/): ``find_orbit``
+there dispatches here for any other model.  A model with the half-period symmetry
+(ModelSpec.has_symmetry: every magnetisation along its link, no ellipticity) has symmetric
+orbits z(t + T/2) = S z(t), S(theta, phi_1..phi_{N-1}) = (2 theta_c - theta, -phi_1, ...,
+-phi_{N-1}) (the paper's symmetry of docs/design.md, 'Symmetry', for N links), and is shot
+on the half period; any other on the full period F(z) = z.  Without a guess Newton starts
+from the branch's static equilibrium (beta = 0: forward, the chain's net magnetisation
+along +x; backward, along -x), and where that fails follows the orbit from small beta, as
+orbits.find_orbit does.  Single shooting only: an orbit whose monodromy overflows over one
+(half) period is reported as not converged (multiple shooting is the paper's path alone).
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..common import validate
+from ..model import Model
+from ..model.params import as_params
+from .orbits import MAX_RESIDUAL, STABILITY_MARGIN, Orbit, finite_or_none, wrap_angle
+from .shooting import IntegrationError
+
+TWO_PI = 2 * math.pi
+#: the flow's status codes (derive/core/flow.py), as integrate.STATUS_MESSAGES
+_STATUS = {1: "integration stopped: maximum number of steps reached",
+           2: "integration stopped: step size underflow",
+           3: "integration stopped: the solution is not finite"}
+
+
+def as_model(model, name="model"):
+    """A Model from a Model, a ModelSpec, a model file's path or None (the paper's)."""
+    if isinstance(model, Model):
+        return model
+    try:
+        return Model(model)
+    except (TypeError, ValueError) as exc:
+        raise validate.ArgumentError(name, f"is not a model: {exc}") from None
+
+
+def _flow(model):
+    return model.package.flow
+
+
+def _initial(flow, z0, level):
+    """The augmented state of ``level`` at z0: Phi = I, the rest 0."""
+    y0 = np.zeros(flow.N_LEVEL[level])
+    y0[:flow.N] = z0
+    if level not in (flow.STATE, flow.REDUCED):
+        y0[flow.I_PHI:flow.I_LOGDET:flow.N + 1] = 1.0
+    return y0
+
+
+def _velocity(model, t, z, beta, gamma, omega):
+    """(zdot, d zdot / dz) at z, by the flow's compiled derivative (the specialisation the
+    integration uses: nothing more to compile)."""
+    flow = _flow(model)
+    out = np.empty((1, flow.N_LEVEL[flow.MONODROMY]))
+    flow.derivative(float(t), _initial(flow, z, flow.MONODROMY), float(beta), float(gamma),
+                    float(omega), out, 0, flow.MONODROMY)
+    n = flow.N
+    return out[0, :n].copy(), out[0, flow.I_PHI:flow.I_LOGDET].reshape(n, n).copy()
+
+
+def _integrate(model, params, z0, t1, level, rtol, atol, max_steps):
+    """The model's augmented state of ``level`` at t1 from z0 at t = 0 (Phi(0) = I)."""
+    flow = _flow(model)
+    y0 = _initial(flow, z0, level)
+    n_err = flow.N_LEVEL[level] if level in (flow.STATE, flow.REDUCED) else flow.N_ERR_MONODROMY
+    y, status, _, _, nfev = flow.integrate_level(y0, 0.0, float(t1), *params.as_tuple(), level,
+                                                 n_err, float(rtol), float(atol),
+                                                 int(max_steps))
+    if status != 0:
+        raise IntegrationError(f"{_STATUS[int(status)]} (t1 = {t1:g}, z0 = "
+                               f"{[float(v) for v in z0]}, {params}, model {model.name!r})")
+    return y, int(nfev)
+
+
+@dataclass
+class ChainMap:
+    """z(t1) from z0 at t = 0 with the monodromy dz/dz0 (N x N) and log det of it
+    (Liouville); with ``sensitivities``, dz/dp (p = (beta, gamma, omega), t1 fixed),
+    x(t1) - x(0), dx/dz0 and dx/dp."""
+    z: np.ndarray
+    monodromy: np.ndarray
+    log_det: float
+    nfev: int
+    x: float = math.nan
+    sensitivity: np.ndarray = None
+    dx_dz: np.ndarray = None
+    dx_dp: np.ndarray = None
+    z_mean: np.ndarray = None
+
+
+def flow_map(params, z0, t1, model, sensitivities=False, rtol=1e-11, atol=1e-13,
+             max_steps=200_000):
+    """The flow of ``model`` from t = 0 to t1 with its monodromy (and, with
+    ``sensitivities``, everything else the flow integrates); raises IntegrationError."""
+    model, params = as_model(model), as_params(params)
+    n = model.n_links
+    z0 = validate.point("z0", z0, n)
+    t1 = validate.positive("t1", t1)
+    rtol, atol = validate.tolerances(rtol, atol)
+    max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
+    flow = _flow(model)
+    level = flow.FULL if sensitivities else flow.MONODROMY
+    y, nfev = _integrate(model, params, z0, t1, level, rtol, atol, max_steps)
+    m = ChainMap(y[:n].copy(), y[flow.I_PHI:flow.I_LOGDET].reshape(n, n).copy(),
+                 float(y[flow.I_LOGDET]), nfev)
+    if sensitivities:
+        m.x = float(y[flow.I_X])
+        m.z_mean = y[flow.I_MEAN:flow.I_MEAN + n] / t1
+        m.sensitivity = y[flow.I_S:flow.I_DXDZ].reshape(n, 3).copy()
+        m.dx_dz = y[flow.I_DXDZ:flow.I_DXDP].copy()
+        m.dx_dp = y[flow.I_DXDP:flow.N_VAR].copy()
+    return m
+
+
+def stroboscopic_map(params, z0, model, **tol):
+    """F(z0) = z(T) of ``model``, the monodromy dF/dz (N x N) and dF/d(beta, gamma, omega)
+    (T = 2 pi / omega moves with omega: f(T) dT/domega added, as orbits.period_map)."""
+    model, params = as_model(model), as_params(params)
+    m = flow_map(params, z0, params.period, model, sensitivities=True, **tol)
+    f, _ = _velocity(model, params.period, m.z, *params.as_tuple())
+    sens = m.sensitivity.copy()
+    sens[:, 2] += f * (-params.period / params.omega)
+    return m.z, m.monodromy, sens
+
+
+def static_equilibrium(model, gamma, branch):
+    """z of the branch's static equilibrium at beta = 0: forward, the chain's net
+    magnetisation along +x; backward, along -x.  The straight chain turned so that
+    sum_i M_i e^(i alpha_i) points that way, then Newton on zdot = 0 (a tilted or
+    mixed magnetisation bends the chain); the straight chain where gamma = 0 (every
+    orientation is at rest) or Newton does not converge."""
+    s = model.spec
+    net = sum(m * complex(math.cos(a), math.sin(a))
+              for m, a in zip(s.magnetization, s.magnetization_angle))
+    theta = -math.atan2(net.imag, net.real) + (math.pi if branch == "backward" else 0.0)
+    z = np.zeros(model.n_links)
+    z[0] = wrap_angle(theta, math.pi / 2)
+    if gamma == 0.0 or net == 0:
+        return z
+    start = z.copy()
+    for _ in range(50):
+        f, J = _velocity(model, 0.0, z, 0.0, gamma, 1.0)
+        if np.max(np.abs(f)) < 1e-14:
+            return z
+        z = z - np.linalg.lstsq(J, f, rcond=None)[0]
+    return start
+
+
+def _reflect(z, center):
+    """S z: theta -> 2 theta_c - theta, every phi_j -> -phi_j."""
+    out = -np.asarray(z, dtype=float)
+    out[0] += 2 * center
+    return out
+
+
+@dataclass
+class _Newton:
+    z: np.ndarray
+    residual: float
+    iterations: int
+    converged: bool
+    message: str
+    jacobian: np.ndarray          # of the shooting conditions
+    r: np.ndarray
+    noise_floor: float
+
+
+def _conditions(model, params, z, method, center, integ):
+    """(r, dr/dz, monodromy, log det, noise floor) of the shooting conditions at z:
+    symmetric r = z(T/2) - S z, periodic r = z(T) - z."""
+    frac = 0.5 if method == "symmetric" else 1.0
+    m = flow_map(params, z, frac * params.period, model, rtol=integ["rtol"],
+                 atol=integ["atol"], max_steps=integ["max_steps"])
+    if method == "symmetric":
+        r, J = m.z - _reflect(z, center), m.monodromy + np.eye(len(z))
+    else:
+        r, J = m.z - z, m.monodromy - np.eye(len(z))
+    growth = max(1.0, float(np.linalg.norm(m.monodromy, 2)))
+    noise = (integ["rtol"] * float(np.max(np.abs(m.z))) + integ["atol"]) * growth
+    return r, J, noise
+
+
+def _newton(model, params, z, method, center, integ):
+    """Damped Newton on the shooting conditions from z (the step halved, at most 10
+    times, until the residual decreases)."""
+    tol = integ["tol"]
+    z = np.asarray(z, dtype=float).copy()
+    r, J, noise = _conditions(model, params, z, method, center, integ)
+    norm = float(np.max(np.abs(r)))
+    for it in range(integ["max_iter"] + 1):
+        bound = max(1e-10, noise) if tol is None else tol
+        if norm <= bound:
+            return _Newton(z, norm, it, True, "converged", J, r, noise)
+        if it == integ["max_iter"] or not math.isfinite(norm):
+            break
+        try:
+            step = np.linalg.solve(J, -r)
+        except np.linalg.LinAlgError:
+            return _Newton(z, norm, it, False, "the shooting Jacobian is singular", J, r,
+                           noise)
+        lam = 1.0
+        for _ in range(11):
+            trial = z + lam * step
+            tr, tJ, tnoise = _conditions(model, params, trial, method, center, integ)
+            tnorm = float(np.max(np.abs(tr)))
+            if tnorm < norm:
+                break
+            lam /= 2
+        else:
+            return _Newton(z, norm, it, False, f"Newton stalled at residual {norm:.2e}", J,
+                           r, noise)
+        z, r, J, noise, norm = trial, tr, tJ, tnoise, tnorm
+    return _Newton(z, norm, integ["max_iter"], False,
+                   f"no convergence in {integ['max_iter']} Newton iterations "
+                   f"(residual {norm:.2e})", J, r, noise)
+
+
+def _solve(model, params, start, method, center, integ, homotopy_steps):
+    """Newton from ``start``, then (where that fails and homotopy_steps > 0) following the
+    orbit from small beta up to params.beta.  Returns (_Newton or None, message)."""
+    try:
+        res = _newton(model, params, start, method, center, integ)
+    except IntegrationError as exc:
+        res, failure = None, str(exc)
+    if res is not None and res.converged:
+        return res, res.message
+    if homotopy_steps == 0:
+        return res, failure if res is None else res.message
+    z, total = start, 0
+    for beta in np.linspace(params.beta / homotopy_steps, params.beta, homotopy_steps):
+        try:
+            res = _newton(model, params.replace(beta=float(beta)), z, method, center, integ)
+        except IntegrationError as exc:
+            return None, f"{exc} (while following beta up to {beta:g})"
+        total += res.iterations
+        if not res.converged:
+            res.message += f" (while following beta up to {beta:g})"
+            return res, res.message
+        z = res.z
+    res.iterations, res.message = total, "converged (followed from small beta)"
+    return res, res.message
+
+
+def log_floquet(monodromy, log_det, squared=False):
+    """(multipliers, log moduli), largest first, of M (``squared``: of M^2, the full
+    period of a symmetric orbit from its half period, dS = -I), M normalised before its
+    eigenvalues are taken; the smallest modulus (the pair, where it is complex) is set by
+    Liouville, sum log |mu| = log det M, as floquet.multipliers does for N = 2."""
+    scale = float(np.linalg.norm(monodromy))
+    if not (math.isfinite(scale) and scale > 0 and math.isfinite(log_det)):
+        n = len(monodromy)
+        return np.full(n, np.nan, complex), np.full(n, np.nan)
+    ev = np.linalg.eigvals(monodromy / scale)
+    with np.errstate(divide="ignore"):
+        logs = math.log(scale) + np.log(np.abs(ev))
+    if squared:
+        ev, logs, log_det = ev * ev, 2 * logs, 2 * log_det
+    order = np.argsort(-logs, kind="stable")
+    ev, logs = ev[order], logs[order]
+    last = 2 if abs(ev[-1].imag) > 0 else 1
+    logs[-last:] = (log_det - np.sum(logs[:-last])) / last
+    with np.errstate(over="ignore"):
+        moduli = np.where(logs < -708.0, np.nan, np.exp(np.minimum(logs, 710.0)))
+    phase = np.where(ev == 0, 1.0, ev / np.where(ev == 0, 1.0, np.abs(ev)))
+    return phase * moduli, logs
+
+
+@dataclass
+class ChainOrbit(Orbit):
+    """An Orbit of a model of the family: z0 and ``z_mean`` of length N in the order of
+    ``state_names`` (theta_mean and phi_mean: their first two), ``model`` its Model."""
+    model: object = field(default=None, repr=False, compare=False)
+    state_names: tuple = ()
+    z_mean: np.ndarray = None
+
+    def to_dict(self):
+        d = super().to_dict()
+        ok = bool(self.converged)
+        d.update(model=self.model.name, model_hash=self.model.content_hash,
+                 n_links=self.model.n_links, state_names=list(self.state_names),
+                 z_mean=([finite_or_none(v) for v in self.z_mean] if ok else None))
+        return d
+
+
+def find_orbit(params, branch, model, guess=None, method=None, tol=None, max_iter=30,
+               rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000):
+    """A periodic orbit of ``model``'s branch with its N Floquet multipliers.
+
+    ``method``: "symmetric" (the half-period condition; only for a model with the
+    symmetry), "periodic" (F(z) = z), or None: symmetric where the model has the
+    symmetry, periodic otherwise.  The rest as orbits.find_orbit."""
+    model, params = as_model(model), as_params(params)
+    n = model.n_links
+    validate.choice("branch", branch, ("forward", "backward"))
+    if method is None:
+        method = "symmetric" if model.has_symmetry else "periodic"
+    validate.choice("method", method, ("symmetric", "periodic"))
+    if method == "symmetric" and not model.has_symmetry:
+        raise validate.ArgumentError("method", f"'symmetric' needs the half-period symmetry, "
+                                               f"which model {model.name!r} lacks (a tilted "
+                                               f"magnetisation or an elliptic field): use "
+                                               f"'periodic'")
+    guess = None if guess is None else validate.point("guess", guess, n)
+    rtol, atol = validate.tolerances(rtol, atol)
+    tol = None if tol is None else validate.tolerances(rtol, atol, tol)[2]
+    integ = {"tol": tol, "max_iter": validate.integer("max_iter", max_iter, 1, 1000),
+             "rtol": rtol, "atol": atol,
+             "max_steps": validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)}
+    homotopy_steps = validate.integer("homotopy_steps", homotopy_steps, 0, 1000)
+    equilibrium = static_equilibrium(model, params.gamma, branch)
+    other = static_equilibrium(model, params.gamma,
+                               "forward" if branch == "backward" else "backward")
+    center = float(equilibrium[0])
+    start = equilibrium if guess is None else guess
+    res, message = _solve(model, params, start, method, center, integ,
+                          homotopy_steps if guess is None else 0)
+    return _orbit(model, params, branch, method, center, float(other[0]), res, message,
+                  MAX_RESIDUAL if tol is None else math.inf, start, integ)
+
+
+def _orbit(model, params, branch, method, center, other_center, res, message, max_residual,
+           start, integ):
+    n, T = model.n_links, params.period
+    converged = res is not None and res.converged
+    if converged and res.residual > max_residual:
+        converged, message = False, (f"residual {res.residual:.1e} above {max_residual:g}: "
+                                     f"the integration is too loose for this orbit "
+                                     f"(tighten rtol)")
+    z = start if res is None else res.z
+    nan = np.full(n, np.nan)
+    mult, logs, M, X, x_error, log_error, z_mean = (nan.astype(complex), nan,
+                                                    np.full((n, n), np.nan), math.nan,
+                                                    math.nan, math.nan, nan)
+    if converged:
+        frac = 0.5 if method == "symmetric" else 1.0
+        m = flow_map(params, z, frac * T, model, sensitivities=True, rtol=integ["rtol"],
+                     atol=integ["atol"], max_steps=integ["max_steps"])
+        squared = method == "symmetric"
+        mult, logs = log_floquet(m.monodromy, m.log_det, squared)
+        M = m.monodromy @ m.monodromy if squared else m.monodromy
+        fac = 2.0 if squared else 1.0
+        X = fac * m.x
+        # the means: exactly (theta_c, 0, ..., 0) by the symmetry, else the flow's
+        z_mean = np.zeros(n) if squared else m.z_mean.copy()
+        z_mean[0] = center if squared else m.z_mean[0]
+        try:
+            delta = np.linalg.solve(res.jacobian, res.r)
+            w = np.linalg.solve(res.jacobian.T, fac * m.dx_dz)
+            log_error = float(res.noise_floor + np.max(np.abs(delta)))
+            x_error = float(abs(w @ res.r) + res.noise_floor * np.sum(np.abs(w)))
+        except np.linalg.LinAlgError:
+            log_error = x_error = math.inf
+        if not np.all(np.isfinite(logs)):
+            converged, message = False, "the Floquet multipliers are not representable"
+        elif method == "periodic" and (abs(wrap_angle(z_mean[0] - center))
+                                       > abs(wrap_angle(z_mean[0] - other_center))):
+            converged, message = False, (f"the orbit found has theta mean {z_mean[0]:.4g}, "
+                                         f"nearer the other branch's centre "
+                                         f"{other_center:.4g}: not the {branch} orbit")
+    if not converged:
+        X, z_mean = math.nan, nan
+        mult, logs = nan.astype(complex), nan
+    z0 = np.asarray(z, dtype=float).copy()
+    z0[0] = wrap_angle(z0[0], center)
+    stability, margin, stable = None, STABILITY_MARGIN, False
+    if converged:
+        margin = max(STABILITY_MARGIN, log_error)
+        distance = math.expm1(float(logs[0]))
+        stability = ("marginal" if abs(distance) <= margin else
+                     "stable" if distance < 0 else "unstable")
+        stable = {"stable": True, "marginal": None}.get(stability, False)
+    rho = float(np.abs(mult[0])) if converged else math.nan
+    return ChainOrbit(params, branch, z0, T, mult, rho, stable, float(z_mean[0]),
+                      float(z_mean[1]), X / T, X,
+                      math.nan if res is None else float(res.residual),
+                      0 if res is None else res.iterations, converged, message, M, method,
+                      float(logs[0]), logs.copy(), 1, None, stability, margin, log_error,
+                      x_error if converged else math.nan, model=model,
+                      state_names=model.state_names, z_mean=z_mean)
