@@ -23,7 +23,10 @@ class NumbaPrinter(PythonCodePrinter):
         return f"({expr.p}.0/{expr.q}.0)"
 
     def _print_Integer(self, expr):
-        return f"{int(expr)}.0" if abs(int(expr)) < 2**53 else str(int(expr))
+        # a float literal, however large: numba cannot type an integer literal beyond 64
+        # bits (the closed form of a model with lengths such as 1.2 has coefficients of
+        # 10^48), and the parser rounds the literal to the nearest float
+        return f"{int(expr)}.0"
 
     def _print_Pow(self, expr, rational=False):
         base, exp = expr.as_base_exp()
