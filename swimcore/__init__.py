@@ -11,14 +11,16 @@ from .common.numba_cache import allow_uncached
 
 allow_uncached()
 
-from .dynamics.orbits import Orbit, find_orbit, flow_map, stroboscopic_map, wrap_angle  # noqa: E402
+from .dynamics.orbits import Orbit, wrap_angle  # noqa: E402
+from .dynamics.family import find_orbit, flow_map, stroboscopic_map  # noqa: E402
 from .bifurcations.optimize import optimize, optimize_along  # noqa: E402
 # atlas is the function (DESIGN: each command a function of swimcore); its module is
 # maps/atlas.py
 from .maps.atlas import atlas, basin_atlas  # noqa: E402
+from .model import Model  # noqa: E402
 from .model.params import Params, Scales, from_physical  # noqa: E402
 from .dynamics.simulate import Trajectory, simulate  # noqa: E402
 
-__all__ = ["Orbit", "Params", "Scales", "Trajectory", "atlas", "basin_atlas", "find_orbit",
+__all__ = ["Model", "Orbit", "Params", "Scales", "Trajectory", "atlas", "basin_atlas", "find_orbit",
            "flow_map", "from_physical", "optimize", "optimize_along", "simulate",
            "stroboscopic_map", "wrap_angle"]

@@ -19,7 +19,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from swimcore.dynamics import nlink
-from swimcore.dynamics.orbits import find_orbit
+from swimcore.dynamics import orbits
+from swimcore.dynamics.family import find_orbit
 from swimcore.model import Model
 from swimcore.model.params import Params
 from tests.test_chain import reference_rhs
@@ -27,11 +28,12 @@ from tests.test_chain import reference_rhs
 ROOT = Path(__file__).resolve().parents[1]
 THREE_LINK = str(ROOT / "models" / "three_link.toml")
 P = Params(5.0, 1.0, 10.0)
-#: each variant of the issue in one of three models: three equal links; a magnetised
+#: each variant of the issue in one of three models: three links (lengths and a stiffness
+#: whose exact rationals give the closed form coefficients beyond 64 bits); a magnetised
 #: tail twice as long with drag ratio 1.5 (symmetric); a tilted magnetisation in an
 #: elliptic field (no symmetry: full-period shooting)
 VARIANTS = {
-    "three_links": dict(lengths=[1, 1, 1]),
+    "three_links": dict(lengths=[1, 1.2, 0.9], stiffness=[1, 1.3]),
     "long_magnetised_tail_drag_1.5": dict(lengths=[1, 2], magnetization=[1, 1.4],
                                           drag_ratio=1.5),
     "tilted_elliptic": dict(magnetization_angle=[0.4, 0.0], ellipticity=0.5),
@@ -131,8 +133,8 @@ def test_rigid_limit_at_rate_one_over_k2():
 def test_paper_model_through_the_n_dimensional_path(branch):
     """The paper's model shot by nlink (its package's flow, the closed form derived by
     derive/core/family.py) agrees with the paper's own path (generated/, orbits.py)."""
-    want = find_orbit(P, branch)
-    got = nlink.find_orbit(P, branch, Model())
+    want = orbits.find_orbit(P, branch)
+    got = nlink.find_orbit(P, branch, model=Model())
     assert got.converged and want.converged
     assert np.max(np.abs(got.z0 - want.z0)) < 1e-10
     assert abs(got.V - want.V) < 1e-10
@@ -143,7 +145,7 @@ def test_paper_model_through_the_n_dimensional_path(branch):
 def test_model_argument_forms_and_the_paper_path():
     """model= takes a Model, a ModelSpec or a file; the paper's model (however given) is
     the paper's path itself, bit for bit."""
-    want = find_orbit(P, "backward")
+    want = orbits.find_orbit(P, "backward")
     for model in (Model(), Model().spec, ROOT / "models" / "paper.toml"):
         got = find_orbit(P, "backward", model=model)
         assert type(got) is type(want) and np.array_equal(got.z0, want.z0)
@@ -155,7 +157,7 @@ def test_model_argument_forms_and_the_paper_path():
 def test_errors_name_the_argument():
     model = Model(**VARIANTS["tilted_elliptic"])
     with pytest.raises(ValueError, match="^method 'symmetric' needs the half-period"):
-        nlink.find_orbit(P, "backward", model, method="symmetric")
+        nlink.find_orbit(P, "backward", model=model, method="symmetric")
     with pytest.raises(ValueError, match="^guess must be 3 finite numbers"):
         find_orbit(P, "backward", guess=(3.0, 0.0), model=Model(lengths=[1, 1, 1]))
     with pytest.raises(ValueError, match="^model is not a model: model file nowhere.toml"):
@@ -171,23 +173,45 @@ def test_json_of_an_n_link_orbit():
 
 
 def test_stroboscopic_map_against_finite_differences():
-    """dF/dz and dF/d(beta, gamma, omega) of the N-link map against central differences
-    of its own F (omega moves the period too)."""
-    model = Model(lengths=[1, 1, 1])
+    """dF/dz and dF/d(beta, gamma, omega) of the N-link map (swimcore.stroboscopic_map with
+    model=) against central differences of its own F (omega moves the period too), and
+    F itself against the independent formulation."""
+    import swimcore
+    model = swimcore.Model(lengths=[1, 1, 1])
+
+    def F(params, z):
+        return swimcore.stroboscopic_map(params, z, model=model)[0]
     z0 = np.array([3.0, 0.4, -0.2])
-    F, M, S = nlink.stroboscopic_map(P, z0, model)
+    F0, M, S = swimcore.stroboscopic_map(P, z0, model=model)
+    assert np.max(np.abs(F0 - _reference_flow(model.spec, P, z0)[0])) < 1e-9
     h = 1e-6
     for k in range(3):
-        e = np.zeros(3)
-        e[k] = h
-        fd = (nlink.stroboscopic_map(P, z0 + e, model)[0]
-              - nlink.stroboscopic_map(P, z0 - e, model)[0]) / (2 * h)
-        assert np.allclose(M[:, k], fd, atol=1e-7)
+        e = np.eye(3)[k] * h
+        assert np.allclose(M[:, k], (F(P, z0 + e) - F(P, z0 - e)) / (2 * h), atol=1e-7)
         p = np.array(P.as_tuple())
-        plus, minus = Params(*(p + h * np.eye(3)[k])), Params(*(p - h * np.eye(3)[k]))
-        fd = (nlink.stroboscopic_map(plus, z0, model)[0]
-              - nlink.stroboscopic_map(minus, z0, model)[0]) / (2 * h)
-        assert np.allclose(S[:, k], fd, atol=1e-7)
+        plus, minus = Params(*(p + e)), Params(*(p - e))
+        assert np.allclose(S[:, k], (F(plus, z0) - F(minus, z0)) / (2 * h), atol=1e-7)
+
+
+def test_flow_map_log_det_is_liouville():
+    """The flow's log det Phi (the integral of tr J beside the state) is log |det Phi| of
+    its own monodromy; x(t1) and dx/dz0 against the independent formulation and central
+    differences."""
+    import swimcore
+    model = swimcore.Model(lengths=[1, 1, 1])
+    z0, t1 = np.array([3.0, 0.4, -0.2]), 0.3
+    m = swimcore.flow_map(P, z0, t1, model=model)
+    assert m.monodromy.shape == (3, 3)
+    assert abs(m.log_det - math.log(abs(np.linalg.det(m.monodromy)))) < 1e-9
+    sol = solve_ivp(lambda t, y: reference_rhs(model.spec, t, y[:3], *P.as_tuple())[:4],
+                    (0.0, t1), np.r_[z0, 0.0], method="DOP853", rtol=1e-12, atol=1e-12)
+    assert abs(m.x - sol.y[3, -1]) < 1e-9
+    h = 1e-6
+    for k in range(3):
+        e = np.eye(3)[k] * h
+        fd = (swimcore.flow_map(P, z0 + e, t1, model=model).x
+              - swimcore.flow_map(P, z0 - e, t1, model=model).x) / (2 * h)
+        assert abs(m.dx_dz[k] - fd) < 1e-7
 
 
 def _cli(*argv):
@@ -229,3 +253,16 @@ def test_cli_guess_of_two_values_for_three_links_is_refused():
              "--omega", "10", "--branch", "backward", "--guess", "3", "0")
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
     assert "--guess" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_generated_code_with_integers_beyond_64_bits_compiles():
+    """The code printer writes every integer as a float literal: numba cannot type an
+    integer literal beyond 64 bits (a closed form's coefficients reach 10^48)."""
+    import numba
+    import sympy as sp
+    from derive.core.codegen import NumbaPrinter
+    x = sp.Symbol("x")
+    big = sp.Integer(879641297968537180507452470281010497758217371648)
+    text = NumbaPrinter().doprint(1 / (big * x - 3 * big))
+    f = numba.njit(eval(f"lambda x: {text}"))
+    assert f(4.0) == pytest.approx(1 / float(big))

@@ -4,7 +4,8 @@ import json
 import sys
 
 from ..common import validate
-from ..dynamics.orbits import ACCURACY, find_orbit
+from ..dynamics.family import find_orbit
+from ..dynamics.orbits import ACCURACY
 from ..model.params import PARAM_NAMES as PARAMS
 from ..model.params import Params
 from ..common import outputs

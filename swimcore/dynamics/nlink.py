@@ -2,8 +2,8 @@
 map with its N x N monodromy from the model package's compiled flow (derive/core/flow.py),
 Newton's single shooting, N log Floquet multipliers, V and X.
 
-The paper's model keeps its own path (orbits.py, integrate.py, shooting/): ``find_orbit``
-there dispatches here for any other model.  A model with the half-period symmetry
+The paper's model keeps its own path (orbits.py, integrate.py, shooting/); family.py's
+find_orbit, flow_map and stroboscopic_map (swimcore's) send any other model here.  A model with the half-period symmetry
 (ModelSpec.has_symmetry: every magnetisation along its link, no ellipticity) has symmetric
 orbits z(t + T/2) = S z(t), S(theta, phi_1..phi_{N-1}) = (2 theta_c - theta, -phi_1, ...,
 -phi_{N-1}) (the paper's symmetry of docs/design.md, 'Symmetry', for N links), and is shot
@@ -95,10 +95,11 @@ class ChainMap:
     z_mean: np.ndarray = None
 
 
-def flow_map(params, z0, t1, model, sensitivities=False, rtol=1e-11, atol=1e-13,
-             max_steps=200_000):
+def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000, *, model,
+             sensitivities=True):
     """The flow of ``model`` from t = 0 to t1 with its monodromy (and, with
-    ``sensitivities``, everything else the flow integrates); raises IntegrationError."""
+    ``sensitivities``, everything else the flow integrates); raises IntegrationError.
+    The arguments of orbits.flow_map."""
     model, params = as_model(model), as_params(params)
     n = model.n_links
     z0 = validate.point("z0", z0, n)
@@ -119,11 +120,11 @@ def flow_map(params, z0, t1, model, sensitivities=False, rtol=1e-11, atol=1e-13,
     return m
 
 
-def stroboscopic_map(params, z0, model, **tol):
+def stroboscopic_map(params, z0, *, model, **tol):
     """F(z0) = z(T) of ``model``, the monodromy dF/dz (N x N) and dF/d(beta, gamma, omega)
     (T = 2 pi / omega moves with omega: f(T) dT/domega added, as orbits.period_map)."""
     model, params = as_model(model), as_params(params)
-    m = flow_map(params, z0, params.period, model, sensitivities=True, **tol)
+    m = flow_map(params, z0, params.period, model=model, **tol)
     f, _ = _velocity(model, params.period, m.z, *params.as_tuple())
     sens = m.sensitivity.copy()
     sens[:, 2] += f * (-params.period / params.omega)
@@ -176,8 +177,8 @@ def _conditions(model, params, z, method, center, integ):
     """(r, dr/dz, monodromy, log det, noise floor) of the shooting conditions at z:
     symmetric r = z(T/2) - S z, periodic r = z(T) - z."""
     frac = 0.5 if method == "symmetric" else 1.0
-    m = flow_map(params, z, frac * params.period, model, rtol=integ["rtol"],
-                 atol=integ["atol"], max_steps=integ["max_steps"])
+    m = flow_map(params, z, frac * params.period, integ["rtol"], integ["atol"],
+                 integ["max_steps"], model=model, sensitivities=False)
     if method == "symmetric":
         r, J = m.z - _reflect(z, center), m.monodromy + np.eye(len(z))
     else:
@@ -289,13 +290,14 @@ class ChainOrbit(Orbit):
         return d
 
 
-def find_orbit(params, branch, model, guess=None, method=None, tol=None, max_iter=30,
-               rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000):
+def find_orbit(params, branch="forward", guess=None, method=None, tol=None, max_iter=30,
+               rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000, *, model):
     """A periodic orbit of ``model``'s branch with its N Floquet multipliers.
 
     ``method``: "symmetric" (the half-period condition; only for a model with the
     symmetry), "periodic" (F(z) = z), or None: symmetric where the model has the
-    symmetry, periodic otherwise.  The rest as orbits.find_orbit."""
+    symmetry, periodic otherwise.  The rest as orbits.find_orbit (the same arguments in
+    the same order, ``model`` by keyword)."""
     model, params = as_model(model), as_params(params)
     n = model.n_links
     validate.choice("branch", branch, ("forward", "backward"))
@@ -340,8 +342,8 @@ def _orbit(model, params, branch, method, center, other_center, res, message, ma
                                                     math.nan, math.nan, nan)
     if converged:
         frac = 0.5 if method == "symmetric" else 1.0
-        m = flow_map(params, z, frac * T, model, sensitivities=True, rtol=integ["rtol"],
-                     atol=integ["atol"], max_steps=integ["max_steps"])
+        m = flow_map(params, z, frac * T, integ["rtol"], integ["atol"], integ["max_steps"],
+                     model=model)
         squared = method == "symmetric"
         mult, logs = log_floquet(m.monodromy, m.log_det, squared)
         M = m.monodromy @ m.monodromy if squared else m.monodromy

@@ -206,8 +206,7 @@ def finite_or_none(v):
 
 
 def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=None,
-               max_iter=30, rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000,
-               model=None):
+               max_iter=30, rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000):
     """A periodic orbit of the given branch, with its Floquet multipliers.
 
     method "symmetric" shoots on z(T/2) = S z(0) (symmetric forward or backward orbits,
@@ -220,18 +219,7 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=Non
     max(1e-10, the noise floor of the integration: (rtol |z| + atol) times the largest
     growth of a segment), and a ``tol`` given explicitly is held to as it is.
     Non-convergence is reported in ``converged``/``message``, never returned as an answer.
-    ``model``: a swimcore.Model, ModelSpec or model file (None: the paper's); any model but
-    the paper's is shot in N dimensions by nlink.find_orbit (method "symmetric" becomes
-    "periodic" for a model without the half-period symmetry; the orbit says which).
     """
-    if model is not None:
-        from . import nlink
-        model = nlink.as_model(model)
-        if not model.is_paper:
-            if method == "symmetric" and not model.has_symmetry:
-                method = "periodic"
-            return nlink.find_orbit(params, branch, model, guess, method, tol, max_iter, rtol,
-                                    atol, homotopy_steps, max_steps)
     params = as_params(params)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("method", method, ("symmetric", "periodic"))
