@@ -403,22 +403,73 @@ def _stable_side(a, b, vary):
     return "neither"
 
 
+#: the continuation's step floor in transition_numeric: 1e-6 (continue_branch's), or
+#: STEP_FLOOR_FRACTION of the search range where that is narrower than 0.1 (a transition at
+#: a tiny gamma, e.g. gamma_c ~ 1e-5 near gamma -> 0, has a range far below 1e-5 wide)
+STEP_FLOOR_FRACTION = 1e-5
+#: how close to the unit circle the crossing multiplier of M must be to be named (its
+#: distance at a located crossing is the location's error, ~1e-9)
+CROSSING_TOLERANCE = 1e-4
+
+
 def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0.02,
                        rtol=1e-11, atol=1e-13):
     """The stability transition of the symmetric orbit of ``branch`` in ``vary`` nearest ``near``.
 
     The branch is continued over near * (1 -+ window); every change of stability on it is
     located (Brent's method on the test functions) and classified; the change closest
-    to ``near`` is returned as a dict (vary, value, method, type, z0), or None.
+    to ``near`` is returned as a dict (vary, value, method, type, z0, and the multipliers
+    at the crossing with its criticality: ``crossing``), or None.
     """
     params = as_params(params)
     _check_vary(vary)
-    near, lo, hi = validate.transition_window("near", vary, near, window)
+    span = 2 * abs(validate.param_value("near", vary, near)) * validate.positive(
+        "window", window, 0.99)
+    step_min = min(1e-6, STEP_FLOOR_FRACTION * span) or 1e-6
+    near, lo, hi = validate.transition_window("near", vary, near, window, step_min)
     b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch, step=step,
-                        step_max=(hi - lo) / 10, rtol=rtol, atol=atol)
+                        step_min=step_min, step_max=(hi - lo) / 10, rtol=rtol, atol=atol)
     found = [sp for sp in b.special_points if sp["type"] != "branch_point"]
     if not found:
         return None
     best = min(found, key=lambda sp: abs(sp["value"] - near))
     return {"vary": vary, "value": best["value"], "method": "numeric", "type": best["type"],
-            "z0": best["z0"], "branch": b, "special_point": best}
+            "z0": best["z0"], "branch": b, "special_point": best,
+            "crossing": crossing(params.replace(**{vary: best["value"]}), best, branch,
+                                 rtol, atol)}
+
+
+def crossing(params, special_point, branch="backward", rtol=1e-11, atol=1e-13):
+    """What crosses the unit circle at a located bifurcation of the symmetric orbit
+    (``special_point`` of a continuation, at ``params``), read from the multipliers there.
+
+    Returns {"multipliers": those of M = M_half^2 ([re, im] each, largest first; null where
+    not representable), "half_multipliers": those of M_half, "multiplier": "+1", "-1" or
+    "complex pair" (the multiplier of M nearest the unit circle, named when within
+    CROSSING_TOLERANCE of it; None otherwise), and the criticality: for a pitchfork the
+    cubic normal-form coefficient (normal_form.pitchfork_coefficient), for a fold none
+    (a saddle-node has no criticality), for the others not computed}."""
+    from .normal_form import pitchfork_coefficient
+    nodes = np.asarray(special_point["nodes"], float).reshape(-1, 2)
+    seg = shooting.evaluate(params, nodes, "symmetric",
+                            shooting.Mesh(tuple(special_point["mesh"])), rtol, atol)
+    half = multipliers(seg.log_monodromy())
+    full = multipliers(seg.log_monodromy().squared())
+    k = int(np.argmin(np.abs(full.log_moduli)))
+    mu = complex(full.values[k])
+    name = None
+    if abs(full.log_moduli[k]) <= CROSSING_TOLERANCE and np.isfinite(mu):
+        name = ("complex pair" if abs(mu.imag) > CROSSING_TOLERANCE else
+                "+1" if mu.real > 0 else "-1")
+
+    def listed(vals):
+        return [[float(m.real), float(m.imag)] if np.isfinite(m) else None for m in vals]
+    out = {"multipliers": listed(full.values), "half_multipliers": listed(half.values),
+           "multiplier": name}
+    if special_point["type"] == "pitchfork":
+        out.update(pitchfork_coefficient(params, special_point, branch))
+    else:
+        out.update({"criticality_coefficient": None, "criticality_coefficient_error": None,
+                    "normal_form_criticality": ("none (a fold)" if special_point["type"] ==
+                                                "fold" else "not computed")})
+    return out

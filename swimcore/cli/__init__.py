@@ -232,13 +232,15 @@ def cmd_transition(args):
                   f"{args.vary} = {args.near:g}", file=sys.stderr)
             return 1
         value, kind, ok, why = r["value"], r["type"], True, ""
+        cross = r["crossing"]
     else:
         sol = (transition_hb if args.method == "hb" else transition_asymptotic)(
             p, args.vary, args.near)
         value, kind, ok, why = sol[0], "pitchfork", bool(sol.converged), sol.message
+        cross = {}
     out = {"vary": args.vary, "value": value if ok else None, "method": args.method,
            "type": kind, "converged": bool(ok),
-           **{k: v for k, v in p.as_dict().items() if k != args.vary}}
+           **{k: v for k, v in p.as_dict().items() if k != args.vary}, **cross}
     if not ok:
         out["type"] = None
         print(f"{args.method}: no pitchfork of the {args.branch} orbit found near "
@@ -251,6 +253,9 @@ def cmd_transition(args):
     else:
         print(f"{args.method}: {kind} of the {args.branch} orbit at {args.vary} = {value:.10f}"
               + ("" if ok else " (NOT CONVERGED)"))
+        if cross:
+            print(f"  multiplier {cross['multiplier']} crosses the unit circle; criticality "
+                  f"{cross['normal_form_criticality']}")
     return 0 if ok else 1
 
 

@@ -35,6 +35,21 @@ STABILITY_MARGIN = 1e-6
 #: (``Orbit.inaccurate``; docs/design.md, 'Accuracy')
 ACCURACY = 0.01
 TWO_PI = 2 * math.pi
+#: an orbit that passes closer than this to theta = +-pi/2 (in |cos theta|) is not
+#: resolved in double precision (``Orbit.unresolved``).  At gamma = 0 these are exact
+#: equilibria (the torque of Eq. 4-5, gamma sin(theta) - beta cos(theta) sin(omega t),
+#: vanishes there), and the orbit's way out of the passage (towards theta = 0 or pi) is
+#: set by a distance that rounding knows only to ulp(theta) ~ 2e-16 to 9e-16, amplified by
+#: 1 / distance on the way out, whatever rtol.  Measured at gamma = 0 on the forward and
+#: backward orbits, which are mirror images there (theta -> pi - theta, phi -> -phi), so
+#: their log spectral radii agree exactly: apart by 8e-8 at a closest approach of 9e-8
+#: (beta 10, omega 0.25), 5e-5 at 1.6e-9 (10, 0.2), 2e-2 at 8e-10 (50, 0.3), 0.6 at 1e-12
+#: (10, 0.15), 14 at 1e-15 (10, 0.1), the same at rtol 1e-9, 1e-11 and 1e-13, while
+#: log_multipliers_error stays ~1e-10: the error estimate does not see it, so such an orbit
+#: is flagged instead.  1e-8 keeps the measured discrepancy below 1e-5 of the value on the
+#: resolved side; it is reached at beta / omega ~ 30 to 50 (gamma = 0), and for
+#: gamma > 0 the orbit keeps about gamma / beta away from pi/2 (the torque's zero).
+EQUILIBRIUM_RESOLUTION = 1e-8
 
 
 def wrap_angle(theta, center=0.0):
@@ -140,6 +155,8 @@ class Orbit:
     log_multipliers_error: float = math.nan
     #: X's error estimate, computed on first use (``X_error``)
     _x_error: float = field(default=None, repr=False, compare=False)
+    #: the closest approach to theta = +-pi/2, computed on first use
+    _equilibrium_distance: float = field(default=None, repr=False, compare=False)
 
     @property
     def X_error(self):
@@ -157,9 +174,37 @@ class Orbit:
         return self.X_error / self.period
 
     @property
+    def equilibrium_distance(self):
+        """min |cos theta(t)| over the orbit (``equilibrium_distance``); nan when not
+        converged.  Computed on first use (one integration of the state)."""
+        if self._equilibrium_distance is None:
+            integ = (self.shooting.integration or {}) if self.shooting is not None else {}
+            self._equilibrium_distance = (
+                equilibrium_distance(self.params, self.z0, self.method,
+                                     integ.get("rtol", 1e-11), integ.get("atol", 1e-13))
+                if self.converged else math.nan)
+        return self._equilibrium_distance
+
+    @property
+    def unresolved(self):
+        """Why the orbit is not resolved in double precision, or None: it passes within
+        EQUILIBRIUM_RESOLUTION of theta = +-pi/2 (exact equilibria at gamma = 0), where
+        every value of it (z0, V, X, the multipliers) is set by rounding."""
+        d = self.equilibrium_distance
+        if not d < EQUILIBRIUM_RESOLUTION:
+            return None
+        return (f"passes within {d:.1e} of theta = +-pi/2 (|cos theta|; below "
+                f"{EQUILIBRIUM_RESOLUTION:g}): rounding decides the orbit there, its values "
+                f"are not resolved")
+
+    @property
     def inaccurate(self):
+        if not self.converged:
+            return []
+        if self.unresolved:
+            return ["V", "X", "log_multipliers"]
         return inaccurate(self.X, self.X_error, self.log_multipliers,
-                          self.log_multipliers_error) if self.converged else []
+                          self.log_multipliers_error)
 
     def to_dict(self):
         """The JSON form (docs/design.md): multipliers and spectral radius are null where
@@ -184,6 +229,8 @@ class Orbit:
                 "X_error": finite_or_none(self.X_error) if ok else None,
                 "log_multipliers_error": finite_or_none(self.log_multipliers_error) if ok else None,
                 "inaccurate": self.inaccurate, "accuracy": ACCURACY,
+                "equilibrium_distance": finite_or_none(self.equilibrium_distance) if ok else None,
+                "unresolved": self.unresolved if ok else None,
                 "segments": int(self.segments),
                 "residual": finite_or_none(self.residual), "iterations": self.iterations,
                 "converged": ok, "message": self.message}
@@ -197,6 +244,31 @@ def inaccurate(X, X_error, log_multipliers, log_multipliers_error):
     if not log_multipliers_error <= ACCURACY * float(np.min(np.abs(log_multipliers))):
         out.append("log_multipliers")
     return out
+
+
+def equilibrium_distance(params, z0, method="symmetric", rtol=1e-11, atol=1e-13,
+                         samples=512):
+    """min |cos theta(t)| over the orbit through z0 (its distance to theta = +-pi/2, the
+    exact equilibria at gamma = 0; see EQUILIBRIUM_RESOLUTION): ``samples`` points of the
+    half period (|cos theta| is invariant under the symmetry S; the full period for
+    method "periodic"), then the two intervals beside the smallest sampled 64 times
+    again.  nan when the integration fails."""
+    params, z0 = as_params(params), validate.point("z0", z0)
+    t1 = params.period * (0.5 if method == "symmetric" else 1.0)
+    ts = np.linspace(0.0, t1, samples + 1)
+    r = run(params, z0, t1, rtol=rtol, atol=atol, t_samples=ts)
+    if r["status"] != SUCCESS:
+        return math.nan
+    c = np.abs(np.cos(r["samples"][:, 0]))
+    k = int(np.argmin(c))
+    a, b = ts[max(k - 1, 0)], ts[min(k + 1, samples)]
+    if a > 0:
+        start = r["samples"][max(k - 1, 0), 0:2]
+        fine = run(params, start, b, rtol=rtol, atol=atol, t0=a,
+                   t_samples=np.linspace(a, b, 65))
+        if fine["status"] == SUCCESS:
+            return float(min(c[k], np.min(np.abs(np.cos(fine["samples"][:, 0])))))
+    return float(c[k])
 
 
 def finite_or_none(v):
@@ -304,7 +376,9 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL):
     if converged:
         log_error = _floquet_error(res, method, CENTERS[branch])
         margin = max(STABILITY_MARGIN, log_error)
-        distance = math.expm1(mult.log_spectral_radius)       # rho - 1, however small
+        # rho - 1, however small (and, capped, however large: e^710 overflows, and a
+        # log spectral radius of 700 is unstable whatever the margin)
+        distance = math.expm1(min(mult.log_spectral_radius, 700.0))
         stability = ("marginal" if abs(distance) <= margin else
                      "stable" if distance < 0 else "unstable")
     stable = {"stable": True, "marginal": None}.get(stability, False)

@@ -186,13 +186,19 @@ def _decreases(points, z0, P, beta, gamma, omega, rtol, atol):
     return True
 
 
-def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12):
+def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12, exclude=()):
     """(P, R^2) of the orbit's linear capture region e^T P e < R^2 (module docstring);
-    R^2 = 0 where none is found (then only the ``capture`` ball captures)."""
+    R^2 = 0 where none is found (then only the ``capture`` ball captures).  ``exclude``:
+    the other attractors' points (theta, phi); the region reaches at most half way to each
+    in its own metric, so that it never holds another attractor (the rings it is checked
+    on can miss one: at gamma -> 0 the forward and backward orbits' points lie 4e-3 apart
+    near theta = -pi/2, beta 6, omega 0.5, and the forward region swallowed the backward
+    orbit's whole basin)."""
     params = as_params(params)
     orbit = checked_orbit("orbit", orbit, params)
     halvings = validate.integer("halvings", halvings, 0, 60)
     rtol, atol = validate.tolerances(rtol, atol)
+    exclude = np.asarray(exclude, float).reshape(-1, 2)
     M = np.asarray(orbit.monodromy, float)
     if not (np.all(np.isfinite(M)) and orbit.spectral_radius < 1):
         return np.eye(2), 0.0
@@ -202,16 +208,31 @@ def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12):
         return np.eye(2), 0.0
     L_inv_T = vec / np.sqrt(lam)               # e = L^-T u has e^T P e = |u|^2
     R = REGION_AXIS * math.sqrt(lam.min())     # the largest semi-axis is REGION_AXIS
+    z0 = np.asarray(orbit.z0, float)
+    for other in exclude:
+        d = np.array([math.remainder(other[0] - z0[0], 2 * math.pi), other[1] - z0[1]])
+        R = min(R, 0.5 * math.sqrt(float(d @ P @ d)))
     angles = np.linspace(0.0, 2 * math.pi, _RING_POINTS, endpoint=False)
     units = np.concatenate([ring * np.stack([np.cos(angles), np.sin(angles)], axis=1)
                             for ring in _RINGS])
-    z0 = np.asarray(orbit.z0, float)
     for _ in range(halvings):
         points = np.ascontiguousarray((R * units) @ L_inv_T.T)
         if _decreases(points, z0, P, *params.as_tuple(), rtol, atol):
             return P, R * R
         R *= 0.5
     return P, 0.0
+
+
+def capture_regions(params, orbits, linear=True):
+    """(points, shapes, radii^2) of the stable orbits (a dict name: Orbit): each one's
+    linear capture region (``capture_region``, excluding the others; R^2 = 0 for all
+    when not ``linear``)."""
+    att = np.array([o.z0 for o in orbits.values()], dtype=float).reshape(-1, 2)
+    shapes, radii2 = np.zeros((len(att), 2, 2)), np.zeros(len(att))
+    if linear:
+        for i, o in enumerate(orbits.values()):
+            shapes[i], radii2[i] = capture_region(params, o, exclude=np.delete(att, i, axis=0))
+    return att, shapes, radii2
 
 
 def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, math.pi),
@@ -235,11 +256,7 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
                                 validate.flag("progress", progress))
     orbits = stable_orbits(params, strict=True)
     names = list(orbits)
-    att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
-    shapes, radii2 = np.zeros((len(names), 2, 2)), np.zeros(len(names))
-    if linear_capture:
-        for i, o in enumerate(orbits.values()):
-            shapes[i], radii2[i] = capture_region(params, o)
+    att, shapes, radii2 = capture_regions(params, orbits, linear_capture)
     th = np.linspace(*theta_range, grid)
     ph = np.linspace(*phi_range, grid)
     TH, PH = np.meshgrid(th, ph)

@@ -285,7 +285,7 @@ def basin_tile(task):
     nb, no = len(betas), len(omegas)
     out = {k: np.zeros((nb, no), dtype=dt) for k, dt in BASIN_VARS.items()}
     t0, c0 = time.perf_counter(), time.process_time()
-    regions = hasattr(B, "_follow_regions") and hasattr(B, "stable_orbits")
+    regions = hasattr(B, "_follow_regions") and hasattr(B, "capture_regions")
     rtol, atol = sd["rtol"], sd["rtol"] * 1e-2
     for jb in range(nb):
         for io in range(no):
@@ -293,10 +293,7 @@ def basin_tile(task):
             if regions:
                 orbits = B.stable_orbits(p)
                 names = list(orbits)
-                att = np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
-                shapes, radii2 = np.zeros((len(names), 2, 2)), np.zeros(len(names))
-                for i, o in enumerate(orbits.values()):
-                    shapes[i], radii2[i] = B.capture_region(p, o)
+                att, shapes, radii2 = B.capture_regions(p, orbits)
 
                 def follow(t, f):
                     return B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,

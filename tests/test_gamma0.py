@@ -1,0 +1,112 @@
+"""gamma -> 0 (issue 21, item 1): the transition at tiny gamma with its crossing, the guard on
+the exact equilibria theta = +-pi/2 at gamma = 0, the basins there, the scaling fit and
+the reproduction step's data."""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+import swimcore
+from swimcore.bifurcations.branches import transition_numeric
+from swimcore.dynamics import orbits
+from swimcore.maps.basins import basins
+
+
+def _log_rho(params):
+    o = swimcore.find_orbit(params, branch="backward")
+    assert o.converged
+    return o.log_spectral_radius
+
+
+def _bracket(params, lo, hi):
+    """gamma_c by Brent's method on ln rho of find_orbit's backward orbit (in ln gamma)."""
+    return math.exp(brentq(lambda lg: _log_rho(params.replace(gamma=math.exp(lg))),
+                           math.log(lo), math.log(hi), xtol=1e-12))
+
+
+def test_transition_command_at_the_issues_point_against_a_bracket():
+    env = dict(os.environ, PYTHONPATH=os.getcwd())
+    out = subprocess.run([sys.executable, "-m", "swimcore", "transition", "--vary", "gamma",
+                          "--beta", "6", "--omega", "0.5", "--method", "numeric", "--near",
+                          "0.002", "--json"], capture_output=True, text=True, env=env,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr
+    r = json.loads(out.stdout)
+    p = swimcore.Params(6, 0, 0.5)
+    g = _bracket(p, 1.5e-3, 2.5e-3)
+    assert abs(r["value"] - g) < 1e-6 * g
+    assert r["type"] == "pitchfork" and r["multiplier"] == "+1"
+    # the type by a second way: the leading multiplier is real, positive and passes 1
+    below = swimcore.find_orbit(p.replace(gamma=g * (1 - 1e-3)), branch="backward")
+    above = swimcore.find_orbit(p.replace(gamma=g * (1 + 1e-3)), branch="backward")
+    for o, side in ((below, -1), (above, 1)):
+        mu = complex(o.multipliers[0])
+        assert mu.imag == 0 and mu.real > 0 and np.sign(math.log(mu.real)) == side
+    assert r["normal_form_criticality"] in ("supercritical", "subcritical", "degenerate")
+
+
+def test_transition_at_a_gamma_below_the_old_step_floor():
+    # gamma_c ~ 1e-5 at beta 6, omega 0.28: the search range near (1 -+ 0.3) is 6e-6
+    # wide, below ten times the old fixed step floor 1e-6 (a usage error before)
+    p = swimcore.Params(6, 0, 0.28)
+    g = _bracket(p, 3e-6, 3e-5)
+    r = transition_numeric(p.replace(gamma=g), "gamma", g)
+    assert abs(r["value"] - g) < 1e-6 * g
+    assert r["type"] == "pitchfork" and r["crossing"]["multiplier"] == "+1"
+
+
+def _closest_approach_scipy(params, z0):
+    """min |cos theta| over the half period by scipy's Radau at rtol 1e-12 (second method)."""
+    T = params.period / 2
+    sol = solve_ivp(lambda t, y: _rhs(params, t, y), (0, T), z0, method="DOP853", rtol=1e-12,
+                    atol=1e-14, dense_output=True)
+    t = np.linspace(0, T, 20001)
+    return float(np.min(np.abs(np.cos(sol.sol(t)[0]))))
+
+
+def _rhs(params, t, y):
+    from generated.model import rhs
+    return list(rhs(t, y[0], y[1], params.beta, params.gamma, params.omega))[:2]
+
+
+@pytest.mark.parametrize("beta,omega,resolved", [(6, 0.5, True), (10, 0.3, True),
+                                                 (10, 0.2, False), (10, 0.1, False)])
+def test_the_guard_at_gamma_zero(beta, omega, resolved):
+    p = swimcore.Params(beta, 0.0, omega)
+    b = swimcore.find_orbit(p, branch="backward")
+    f = swimcore.find_orbit(p, branch="forward")
+    assert b.converged and f.converged
+    d = b.equilibrium_distance
+    if d > 1e-6:      # a second method where double precision can tell
+        assert d == pytest.approx(_closest_approach_scipy(p, b.z0), rel=1e-3)
+    assert (b.unresolved is None) == resolved and (f.unresolved is None) == resolved
+    if resolved:
+        # at gamma = 0 the two orbits are mirror images (theta -> pi - theta, phi -> -phi)
+        assert abs(b.log_spectral_radius - f.log_spectral_radius) < 1e-6
+        assert "log_multipliers" not in b.inaccurate
+    else:
+        assert {"V", "X", "log_multipliers"} <= set(b.inaccurate)
+        assert b.to_dict()["unresolved"].startswith("passes within")
+
+
+def test_a_huge_spectral_radius_is_unstable_not_an_overflow():
+    # ln rho > 709 at beta 10, gamma 1e-4, omega 0.1 (find_orbit raised OverflowError)
+    o = swimcore.find_orbit(swimcore.Params(10, 1e-4, 0.1), branch="backward")
+    assert o.converged and o.log_spectral_radius > 709 and o.stability == "unstable"
+
+
+@pytest.mark.parametrize("gamma", [0.0, 1e-3])
+def test_basins_at_small_gamma_against_capture_at_the_orbit_alone(gamma):
+    # the linear capture region of one orbit must not swallow the other (4e-3 apart)
+    p = swimcore.Params(6, gamma, 0.5)
+    fast = basins(p, 12, progress=False).fractions()
+    plain = basins(p, 12, progress=False, linear_capture=False).fractions()
+    assert fast == plain
+    if gamma == 0:
+        assert 0.3 < fast["backward"] < 0.7
