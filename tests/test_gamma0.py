@@ -14,7 +14,6 @@ from scipy.optimize import brentq
 
 import swimcore
 from swimcore.bifurcations.branches import transition_numeric
-from swimcore.dynamics import orbits
 from swimcore.maps.basins import basins
 
 
@@ -110,3 +109,64 @@ def test_basins_at_small_gamma_against_capture_at_the_orbit_alone(gamma):
     assert fast == plain
     if gamma == 0:
         assert 0.3 < fast["backward"] < 0.7
+
+
+@pytest.mark.parametrize("law,p", [("power", 2.5), ("exponential", -0.55)])
+def test_scaling_fit_recovers_a_known_exponent(law, p):
+    from swimcore.maps.gamma0 import scaling_fit
+    rng = np.random.default_rng(0)
+    x = np.geomspace(0.2, 2.0, 12) if law == "power" else np.linspace(10, 25, 12)
+    y = 1e-4 * (x ** p if law == "power" else np.exp(p * (x - 17)))
+    y *= np.exp(1e-3 * rng.standard_normal(x.size))
+    # a bend outside the law's range: the tail above 1e-2 and below 1e-6 is cut by the
+    # window, a kink inside by the 'holds' criterion
+    fit = scaling_fit(x, y, law)
+    assert fit["holds"] and abs(fit["slope"] - p) < 5 * fit["slope_error"] + 1e-3
+    kinked = np.where(x > np.median(x), y * (x / np.median(x)) ** 3 if law == "power"
+                      else y * np.exp(0.5 * (x - np.median(x))), y)
+    part = scaling_fit(x, kinked, law)
+    assert part["points"] < fit["points"] or not part["holds"]
+    assert not scaling_fit(x, np.exp(np.sin(x)) * 1e-4, law)["holds"]
+
+
+def test_codim2_finds_a_criticality_change_across_a_degenerate_root():
+    from swimcore.maps.gamma0 import codim2
+    def root(x, g, c, e, crit):
+        return {"omega": x, "gamma_c": g, "unresolved": None, "multiplier": "+1",
+                "criticality_coefficient": c, "criticality_coefficient_error": e,
+                "normal_form_criticality": crit}
+    line = [root(2.0, 0.5, -10.0, 1.0, "subcritical"), root(1.5, 0.2, 0.1, 1.0, "degenerate"),
+            root(1.0, 0.1, 8.0, 1.0, "supercritical"), root(0.5, 0.2, 9.0, 1.0, "supercritical")]
+    found = codim2(line, "omega")
+    assert [c["type"] for c in found] == ["criticality change", "nose (extremum of gamma_c)"]
+    assert found[0]["between"] == [2.0, 1.0]
+
+
+def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
+    from swimcore.paper import gamma0 as step
+    import functools
+    monkeypatch.setattr(step, "atlas", functools.partial(step.atlas, workers=1))
+    monkeypatch.setitem(step.SETTINGS, "quick", {"atlas_grid": (2, 2), "line_points": 3,
+                                                 "lines": 1, "basin_grid": 4,
+                                                 "basin_gammas": 2})
+    monkeypatch.setattr(step, "GAMMAS", (0.0, 1e-3))
+    monkeypatch.setattr(step, "BETA", (1.0, 6.0))
+    monkeypatch.setattr(step, "OMEGA", (0.5, 2.0))
+    data = {"mode": "quick", "choices": []}
+    step.gamma0(tmp_path, {}, data)
+    back = json.loads(json.dumps(data, default=float))
+    d = back["gamma0"]
+    assert (tmp_path / "gamma0.png").exists() and (tmp_path / "gamma0.pdf").exists()
+    # the issue's point: the same root as an independent bracket
+    g = _bracket(swimcore.Params(6, 0, 0.5), 1.5e-3, 2.5e-3)
+    assert abs(d["issue_point"]["gamma_c"] - g) < 1e-6 * g
+    # each root on the lines: ln rho changes sign across it (a second evaluation)
+    for ln in d["lines"]:
+        for p in ln["points"]:
+            if p["gamma_c"] is None:
+                continue
+            par = swimcore.Params(p["beta"], p["gamma_c"], p["omega"])
+            assert _log_rho(par.replace(gamma=p["gamma_c"] * 0.99)) < 0 < _log_rho(
+                par.replace(gamma=p["gamma_c"] * 1.01))
+    text = step.section(back)
+    assert text.startswith("## gamma -> 0") and f"{d['issue_point']['gamma_c']:.10g}" in text

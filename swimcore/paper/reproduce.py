@@ -30,6 +30,7 @@ from .fig3 import fig3
 from .fig4 import fig4
 from .fig5 import fig5
 from .atlas_maps import atlas_maps
+from .gamma0 import gamma0, section as gamma0_section
 
 
 SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100)},
@@ -102,6 +103,7 @@ def _reproduce(out, quick, progress):
     steps = [("Fig. 2 (orbits, basins)", fig2), ("Fig. 3 (transition curves)", fig3),
              ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5),
              ("stability atlas (regime maps)", atlas_maps),
+             ("gamma -> 0 (atlas, surface, scaling)", gamma0),
              ("evidence for the claims", evidence)]
     bar = tqdm(steps, desc="reproduce", unit="figure", disable=not progress)
     for label, fn in bar:
@@ -110,7 +112,8 @@ def _reproduce(out, quick, progress):
     checklist = claims(data)
     seconds = time.perf_counter() - t0
     data["seconds"] = seconds
-    (out / "report.md").write_text(_report(data, checklist, mode, seconds))
+    (out / "report.md").write_text(_report(data, checklist, mode, seconds) + "\n"
+                                   + gamma0_section(data))
     (out / "verdicts.json").write_text(json.dumps({c["id"]: c["verdict"] for c in checklist},
                                                   indent=1, sort_keys=True) + "\n")
     (out / "data.json").write_text(json.dumps(data, indent=1, default=float))
@@ -118,7 +121,7 @@ def _reproduce(out, quick, progress):
 
 
 FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c",
-           "fig5a", "fig5b", "fig5c", "atlas")
+           "fig5a", "fig5b", "fig5c", "atlas", "gamma0")
 
 
 class Expectations(dict):
