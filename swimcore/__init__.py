@@ -15,10 +15,11 @@ from .dynamics.orbits import Orbit, find_orbit, flow_map, stroboscopic_map, wrap
 from .bifurcations.optimize import optimize, optimize_along  # noqa: E402
 # atlas is the function (DESIGN: each command a function of swimcore); its module is
 # maps/atlas.py
-from .maps.atlas import atlas, basin_atlas  # noqa: E402
+from .maps.atlas import atlas, attractor_atlas, basin_atlas  # noqa: E402
+from .maps.attractors import attractors  # noqa: E402
 from .model.params import Params, Scales, from_physical  # noqa: E402
 from .dynamics.simulate import Trajectory, simulate  # noqa: E402
 
-__all__ = ["Orbit", "Params", "Scales", "Trajectory", "atlas", "basin_atlas", "find_orbit",
-           "flow_map", "from_physical", "optimize", "optimize_along", "simulate",
-           "stroboscopic_map", "wrap_angle"]
+__all__ = ["Orbit", "Params", "Scales", "Trajectory", "atlas", "attractor_atlas", "attractors",
+           "basin_atlas", "find_orbit", "flow_map", "from_physical", "optimize",
+           "optimize_along", "simulate", "stroboscopic_map", "wrap_angle"]

@@ -399,6 +399,8 @@ def build_parser():
     add_atlas_parser(sub)
     from .optimize import add_parser as add_optimize_parser
     add_optimize_parser(sub)
+    from .attractors import add_parser as add_attractors_parser
+    add_attractors_parser(sub)
     parser.commands = sub.choices
     for command in sub.choices.values():
         command.set_defaults(flags=_flags(command))
@@ -410,7 +412,8 @@ def build_parser():
 GROUPS = (("periodic orbits (swimcore.dynamics)", ("orbit",)),
           ("bifurcations and optima (swimcore.bifurcations, swimcore.approximations)",
            ("continue", "transition", "curve", "optimize")),
-          ("maps over parameters and initial conditions (swimcore.maps)", ("basins", "atlas")),
+          ("maps over parameters and initial conditions (swimcore.maps)", ("basins", "attractors",
+                                                                        "atlas")),
           ("the paper (swimcore.paper)", ("reproduce",)))
 
 

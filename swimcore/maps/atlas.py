@@ -34,7 +34,7 @@ import numpy as np
 
 from ..common import outputs, validate
 from .grid import _basin_settings, _grid, _orbit_settings, BRANCHES, MAX_WORKERS
-from .tiles import _tasks, BASIN_VARS, ORBIT_VARS, TILE_FUNCTIONS
+from .tiles import _tasks, ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTIONS
 from .checkpoint import _clear, _foreign, _spec_key, Checkpoint, SPEC
 from .runner import _check_spawn, _client, run_tiles
 from .dataset import (_assemble, _common_attrs, _dataset, _fingerprint, _orbit_var_attrs,
@@ -229,6 +229,46 @@ def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, work
                                     f"{k[6:]} orbit" if k.startswith("share_f") or
                                     k.startswith("share_b") else k.replace("_", " ")}
                  for k in BASIN_VARS}
+    ds = _dataset(g, data, attrs, var_attrs)
+    _finish(ds, run)
+    return ds
+
+
+def attractor_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(4, 4), log=(), out=None,
+                    scheduler=None, workers=None, resume=False, tile=(1, 1), progress=True,
+                    checkpoint=None, keep_tiles=False, basin_grid=(12, 12), **search):
+    """Which attractors exist where: at each (beta, omega) of a coarse grid, the
+    attractors of the stroboscopic map (attractors.attractors) from a basin_grid =
+    (n_theta, n_phi) grid of initial conditions, as counts per type and basin shares (per
+    type, of the symmetric forward and backward orbits, of the asymmetric period-1 ones,
+    and not classified), through the same tiles, checkpoints and schedulers as
+    :func:`atlas`.  search: the fields of
+    attractors.Search (checked as attractors() checks them), the rest as :func:`atlas`
+    checks them.  The dataset's ``search`` attribute states the coverage."""
+    return _attractor_atlas(**locals())   # the arguments, checked and named as here
+
+
+def _attractor_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
+                     progress, checkpoint, keep_tiles, basin_grid, search, names=None):
+    from .attractors import TYPES as ATTRACTOR_TYPES, search_dict, search_settings
+    names = {"grid_of_initial_conditions": "basin_grid", **(names or {})}
+    g = _grid(names, gamma, beta, omega, grid, log, tile)
+    if "grid" in search:
+        raise ValueError("the grid of initial conditions is basin_grid here (grid is the "
+                         "(beta, omega) grid)")
+    s = search_dict(search_settings({"grid": names["grid_of_initial_conditions"], **names},
+                                    grid=basin_grid, **search))
+    run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
+    tasks, results, fp, info = _compute("attractors", names, g, s, run)
+    data = _assemble(g, tasks, results, ATTRACTOR_VARS)
+    attrs = _common_attrs("attractors", g, s, fp, info, run.scheduler)
+    attrs["search"] = json.dumps(s)
+    found = [t for t in ATTRACTOR_TYPES if np.any(data[f"n_{t.replace('-', '_')}"] > 0)]
+    attrs["types_found"] = ",".join(found) or "none"
+    attrs["not_classified_largest_share"] = float(np.max(data["share_not_classified"]))
+    var_attrs = {k: {"description": ("number of attractors of type " if k.startswith("n_")
+                                     else "share of the initial conditions attracted to ")
+                     + k.split("_", 1)[1].replace("_", " ")} for k in ATTRACTOR_VARS}
     ds = _dataset(g, data, attrs, var_attrs)
     _finish(ds, run)
     return ds

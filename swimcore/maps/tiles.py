@@ -11,6 +11,7 @@ import numpy as np
 
 from ..dynamics.orbits import find_orbit
 from ..model.params import Params
+from .attractors import TYPES as ATTRACTOR_TYPES
 from .grid import _MSG_NUMBERS, BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, status_code, tile_name
 
 
@@ -323,7 +324,46 @@ def basin_tile(task):
     return out
 
 
-TILE_FUNCTIONS = {"orbits": orbit_tile, "basins": basin_tile}
+#: per-point variables of the attractor atlas: how many attractors of each type, the
+#: share of the initial conditions each type attracts, the symmetric orbits' shares
+ATTRACTOR_VARS = {"n_attractors": np.int16, "largest_k": np.int16,
+                  **{f"n_{t.replace('-', '_')}": np.int16 for t in ATTRACTOR_TYPES},
+                  **{f"share_{t.replace('-', '_')}": float for t in ATTRACTOR_TYPES},
+                  "share_forward": float, "share_backward": float,
+                  "share_asymmetric_period_1": float, "share_not_classified": float}
+
+
+def attractor_tile(task):
+    """The attractors at each point of a tile (attractors.classify, its trajectories in
+    this thread alone, as basin_tile's): task = (gamma, betas, omegas, search dict)."""
+    from .attractors import SwimmerMap, classify, search_settings
+    gamma, betas, omegas, sd = task
+    s = search_settings(**sd)
+    nb, no = len(betas), len(omegas)
+    out = {k: np.zeros((nb, no), dtype=dt) for k, dt in ATTRACTOR_VARS.items()}
+    t0, c0 = time.perf_counter(), time.process_time()
+    for jb in range(nb):
+        for io in range(no):
+            r = classify(SwimmerMap(Params(betas[jb], gamma, omegas[io]), parallel=False), s)
+            total = r.coverage["initial_conditions"]
+            out["n_attractors"][jb, io] = len(r.attractors)
+            out["largest_k"][jb, io] = max([a.k or 0 for a in r.attractors] + [0])
+            for t, share in r.shares().items():
+                key = t.replace("-", "_")
+                out[f"share_{key}"][jb, io] = share
+                out[f"n_{key}"][jb, io] = sum(a.type == t for a in r.attractors)
+            for a in r.attractors:
+                name = a.branch if a.branch else ("asymmetric_period_1" if a.type == "period-1"
+                                                  else None)
+                if name is not None:
+                    out[f"share_{name}"][jb, io] += a.count / total
+            out["share_not_classified"][jb, io] = r.coverage["not_classified_share"]
+    out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
+                    "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
+    return out
+
+
+TILE_FUNCTIONS = {"orbits": orbit_tile, "basins": basin_tile, "attractors": attractor_tile}
 
 
 def _tasks(grid, settings):
