@@ -299,3 +299,75 @@ def test_attractor_atlas_local_pool_and_dask_agree_with_single_points(tmp_path):
             assert float(ds.share_backward[jb, io]) == shares.get("backward", 0.0)
             assert float(ds.share_not_classified[jb, io]) == 0.0
     assert local.attrs["types_found"] == "period-1" == dask.attrs["types_found"]
+
+
+class SlowNode(StroboscopicMap):
+    """theta -> theta / 2, phi -> 0.99 phi: one attractor, (0, 0), multipliers 1/2 and
+    0.99, approached too slowly to recur within a short transient."""
+
+    def paths(self, Z, n):
+        out = np.empty((n + 1,) + np.shape(Z))
+        out[0] = Z
+        for k in range(n):
+            out[k + 1] = out[k] * np.array([0.5, 0.99])
+        return out
+
+    def linear(self, z):
+        J = np.diag([0.5, 0.99])
+        return np.asarray(z, float) @ J, J, math.log(0.5 * 0.99)
+
+
+def test_a_slowly_reached_orbit_is_one_attractor():
+    """Trajectories that have not settled after the transient fall into several groups
+    (their clouds do not overlap), each contracting to the same orbit: one attractor with
+    every initial condition, not one per group (they were listed once each)."""
+    r = attractors(fmap=SlowNode(), grid=(4, 4), transient=40, record=100,
+                   lyapunov_periods=200)
+    assert len(r.attractors) == 1 and r.attractors[0].count == 16
+    a = r.attractors[0]
+    assert a.type == "period-1" and np.allclose(a.points, 0, atol=1e-12)
+    assert np.allclose(sorted(np.abs(a.multipliers)), [0.5, 0.99], rtol=1e-12)
+
+
+class SlowDrift(StroboscopicMap):
+    """theta -> theta - 0.003 sin(theta), phi -> phi / 2: one attractor, (0, 0) with
+    multipliers 0.997 and 1/2, approached too slowly for the transient; Newton from far
+    off finds the unstable orbit theta = pi."""
+
+    def paths(self, Z, n):
+        out = np.empty((n + 1,) + np.shape(Z))
+        out[0] = Z
+        for k in range(n):
+            out[k + 1, :, 0] = out[k, :, 0] - 0.003 * np.sin(out[k, :, 0])
+            out[k + 1, :, 1] = out[k, :, 1] / 2
+        return out
+
+    def linear(self, z):
+        J = np.diag([1 - 0.003 * math.cos(z[0]), 0.5])
+        return self.paths(np.asarray(z, float)[None], 1)[1, 0], J, math.log(J[0, 0] / 2)
+
+
+def test_a_slow_transient_is_not_quasi_periodic():
+    """The largest exponent of a slow transient (log 0.997) lies within the zero band:
+    it was reported quasi-periodic; it is the period-1 attractor where Newton confirms
+    the orbit it approaches, and otherwise not classified, saying it still drifts."""
+    r = attractors(fmap=SlowDrift(), grid=(7, 3), theta_range=(-3, 3), record=200,
+                   lyapunov_periods=200)
+    assert [a.type for a in r.attractors] == ["period-1"]
+    a = r.attractors[0]
+    assert np.allclose(a.points, 0, atol=1e-9)
+    assert np.allclose(sorted(np.abs(a.multipliers)), [0.5, 0.997], rtol=1e-9)
+    left = r.coverage["not_classified"]
+    assert list(left) == [next(w for w in left if "still drifting" in w)]
+    assert a.count / 21 + left[next(iter(left))] == pytest.approx(1.0)
+
+
+def test_newton_on_f_k_at_a_shorter_orbit_reports_its_own_period():
+    """Newton on F^2 from two points near a fixed point converges to it twice over: a
+    period-1 attractor with the multipliers of F (it was period-k, k = 2, with their
+    squares)."""
+    from swimcore.maps.attractors import _confirm, search_settings
+    a = _confirm(SlowNode(), 2, 0, np.array([[0.1, 0.1], [0.05, 0.099]]), search_settings(),
+                 {})
+    assert (a.type, a.k) == ("period-1", 1) and a.points.shape == (1, 2)
+    assert np.allclose(sorted(np.abs(a.multipliers)), [0.5, 0.99], rtol=1e-12)

@@ -266,6 +266,13 @@ def _attractor_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, res
     found = [t for t in ATTRACTOR_TYPES if np.any(data[f"n_{t.replace('-', '_')}"] > 0)]
     attrs["types_found"] = ",".join(found) or "none"
     attrs["not_classified_largest_share"] = float(np.max(data["share_not_classified"]))
+    points = int(np.size(data["n_attractors"]))
+    kinds = ("only period-1 attractors" if found == ["period-1"] else
+             f"attractors of type {', '.join(found) or 'none'}")
+    attrs["summary"] = (f"{kinds} at the {points} points; search per point: {s['grid'][0]} x "
+                        f"{s['grid'][1]} initial conditions, transient {s['transient']} "
+                        f"periods, k <= {s['k_max']}; at most "
+                        f"{100 * attrs['not_classified_largest_share']:.2f} % not classified")
     var_attrs = {k: {"description": ("number of attractors of type " if k.startswith("n_")
                                      else "share of the initial conditions attracted to ")
                      + k.split("_", 1)[1].replace("_", " ")} for k in ATTRACTOR_VARS}

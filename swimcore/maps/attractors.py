@@ -60,6 +60,9 @@ CELLS = 64
 #: a trajectory's cloud of points is on a group's attractor when this share of its cells
 #: is among the group's cells or their neighbours
 OVERLAP = 0.5
+#: a record whose halves' centroids are further apart than this share of its extent is
+#: still drifting (a chaotic cloud's sampling noise is about 1 / sqrt(record / 2))
+DRIFT = 0.25
 #: a multiplier's log modulus below this is below double precision over one period: the
 #: grid's initial conditions collapse onto the orbit within one period (issue 21's guard)
 LOG_EPSILON = math.log(np.finfo(float).eps)
@@ -224,6 +227,10 @@ def _confirm(fmap, k, m, nodes, s, symmetric):
         return None
     if not ok:
         return None
+    d = _minimal_period(z, s.tol)
+    if d < k:                   # Newton on F^k found an orbit of period d | k: solve that
+        return _confirm(fmap, d, m * d // k, z[:d], s, symmetric) if (m * d) % k == 0 \
+            else None
     mult = multipliers(LogMonodromy.product(J, float(np.sum(logdet))))
     if not mult.log_spectral_radius < 0:
         return None
@@ -235,6 +242,34 @@ def _confirm(fmap, k, m, nodes, s, symmetric):
         for name, z0 in symmetric.items():
             if _distance(z[0], np.asarray(z0)) < 1e-6:
                 a.symmetric, a.branch = True, name
+    return a
+
+
+def _minimal_period(z, tol):
+    """The smallest d dividing k = len(z) with z_{j+d} = z_j (theta modulo 2 pi) for all j."""
+    k = len(z)
+    for d in range(1, k):
+        if k % d == 0 and np.all(_distance(z, np.roll(z, -d, axis=0)) < tol):
+            return d
+    return k
+
+
+def _drifting(path):
+    """Whether the centroids of the two halves of ``path`` (theta on the circle: the
+    points as (cos theta, sin theta, phi)) are more than DRIFT of its extent apart."""
+    E = np.stack([np.cos(path[:, 0]), np.sin(path[:, 0]), path[:, 1]], axis=1)
+    half = len(E) // 2
+    shift = np.linalg.norm(E[:half].mean(axis=0) - E[half:].mean(axis=0))
+    return bool(shift > DRIFT * np.linalg.norm(np.ptp(E, axis=0)))
+
+
+def _known(found, a):
+    """The periodic attractor of ``found`` that ``a`` is (same k and winding, its first
+    point within 1e-6 of one of theirs), else ``a``, appended to found."""
+    for x in found:
+        if x.k == a.k and x.winding == a.winding and _on(x, a.points[:1], 1e-6)[0]:
+            return x
+    found.append(a)
     return a
 
 
@@ -287,7 +322,6 @@ def classify(fmap, s):
     n = Z0.shape[0]
     z = Z0.copy()
     block = s.k_max + 2              # the recurrence test needs k_max + 2 iterates
-    label = np.full(n, -1)             # attractor index; -1 not yet
     settled_k, settled_m = np.zeros(n, int), np.zeros(n, int)
     tails = {}                          # index -> its last k + 1 points (unwrapped)
     failed = np.zeros(n, bool)
@@ -331,19 +365,17 @@ def classify(fmap, s):
                  "orbit", near.sum())
             pending &= ~near
             continue
+        a = _known(found, a)
         mine = same & _on(a, finals, 1e-5)
         mine[i] = True
-        a.count = int(mine.sum())
-        label[mine] = len(found)
+        a.count += int(mine.sum())
         pending &= ~mine
-        found.append(a)
     # those still moving after the transient: first those at a periodic attractor found
     rest = np.nonzero(active)[0]
-    for ai, a in enumerate(found):
+    for a in found:
         if rest.size:
             hit = _on(a, finals[rest], 1e-5)
             a.count += int(hit.sum())
-            label[rest[hit]] = ai
             rest = rest[~hit]
     if rest.size:
         _non_periodic(fmap, s, rest, finals, found, note, symmetric)
@@ -363,20 +395,36 @@ def classify(fmap, s):
 
 
 def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
-    """Record the trajectories still moving, group them by the cells they visit, and give
-    each group its Lyapunov exponent and type (module docstring)."""
+    """Record the trajectories still moving; those approaching a stable periodic orbit
+    (``_approached``) are its; group the others by the cells they visit and give each
+    group its Lyapunov exponent and type (module docstring)."""
     P = fmap.paths(finals[rest], s.record)
     ok = np.all(np.isfinite(P[-1]), axis=1)
     note("an integration failed", (~ok).sum())
     rest, P = rest[ok], P[:, ok]
-    if not rest.size:
-        return
-    lo, hi = float(np.min(P[..., 1])), float(np.max(P[..., 1]))
-    cells = [_cells(P[:, c], lo, hi) for c in range(rest.size)]
-    winding = (P[-1, :, 0] - P[0, :, 0]) / (TWO_PI * s.record)
-    group = -np.ones(rest.size, int)
-    reps, union = [], []                # a representative and the cells of each group
+    moving = []
     for c in range(rest.size):
+        a = _approached(fmap, s, P[:, c], symmetric)
+        if a is None:
+            moving.append(c)
+        else:
+            _known(found, a).count += 1
+    # a trajectory on an attractor is stationary: the two halves of its record have one
+    # centroid (within DRIFT of the cloud's extent); a slow transient, drifting still, has
+    # not (its largest exponent may be within the zero band: a multiplier near 1)
+    drifting = [c for c in moving if _drifting(P[:, c])]
+    note(f"still drifting after {s.transient} + {s.record} periods (a slow transient: "
+         "longer transient or record)", len(drifting))
+    moving = [c for c in moving if c not in drifting]
+    if not moving:
+        return
+    P = P[:, moving]
+    lo, hi = float(np.min(P[..., 1])), float(np.max(P[..., 1]))
+    cells = [_cells(P[:, c], lo, hi) for c in range(P.shape[1])]
+    winding = (P[-1, :, 0] - P[0, :, 0]) / (TWO_PI * s.record)
+    group = -np.ones(P.shape[1], int)
+    reps, union = [], []                # a representative and the cells of each group
+    for c in range(P.shape[1]):
         for g, u in enumerate(union):
             if len(cells[c] & u) >= OVERLAP * len(cells[c]):
                 group[c] = g
@@ -389,41 +437,35 @@ def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
     for g, r in enumerate(reps):
         members = int(np.count_nonzero(group == g))
         try:
-            lam, err, z_end = lyapunov_exponent(fmap, P[-1, r], s.lyapunov_periods)
+            lam, err, _ = lyapunov_exponent(fmap, P[-1, r], s.lyapunov_periods)
         except (shooting.IntegrationError, ArithmeticError):
             note("the Lyapunov exponent could not be computed", members)
             continue
         band = s.zero_band + 3 * err
-        if lam > band:
-            kind = "chaotic"
-        elif lam >= -band:
-            kind = "quasi-periodic"
-        else:
-            a = _contracting(fmap, s, z_end, symmetric)
-            if a is None:
-                note(f"contracting (Lyapunov exponent {lam:.3g}) without a stable orbit of "
-                     f"period <= {s.k_max}: the transient is too short or the period above "
-                     "the bound", members)
-                continue
-            same = next((x for x in found if x.k == a.k and x.winding == a.winding
-                         and _on(x, a.points[:1], 1e-5)[0]), None)
-            if same is None:
-                found.append(a)
-                same = a
-            same.count += members
+        if lam < -band:
+            note(f"contracting (Lyapunov exponent {lam:.3g}) without a stable orbit of "
+                 f"period <= {s.k_max}: the transient is too short or the period above "
+                 "the bound", members)
             continue
-        found.append(Attractor(kind, count=members, winding=float(winding[r]),
-                               points=P[:, r].copy(), exponent=lam, exponent_error=err,
-                               cells=cells[r]))
+        found.append(Attractor("chaotic" if lam > band else "quasi-periodic", count=members,
+                               winding=float(winding[r]), points=P[:, r].copy(),
+                               exponent=lam, exponent_error=err, cells=cells[r]))
 
 
-def _contracting(fmap, s, z, symmetric):
-    """The stable periodic orbit (k <= k_max) a contracting trajectory at z approaches."""
-    P = fmap.paths(np.asarray(z, float)[None, :], s.k_max + 1)[:, 0]
+def _approached(fmap, s, path, symmetric):
+    """The stable periodic orbit (k <= k_max) that a trajectory still moving approaches:
+    Newton on F^k from its last k points, accepted where its last point is nearer the
+    orbit than the point k_max + 1 periods before (or within tol of it).  A weakly
+    contracting trajectory (largest exponent within the zero band) is so told from an
+    invariant circle, which has no stable orbit to approach."""
     for k in range(1, s.k_max + 1):
-        m = int(round((P[k, 0] - P[0, 0]) / TWO_PI))
-        a = _confirm(fmap, k, m, P[:k], s, symmetric)
-        if a is not None and _distance(a.points[0], P[0]) < 1e-2:
+        m = int(round((path[-1, 0] - path[-1 - k, 0]) / TWO_PI))
+        a = _confirm(fmap, k, m, path[-k:], s, symmetric)
+        if a is None:
+            continue
+        before, last = (float(np.min(_distance(p[None, :], a.points)))
+                        for p in (path[-s.k_max - 2], path[-1]))
+        if last < before or last < s.tol:
             return a
     return None
 
