@@ -19,17 +19,19 @@ form).  It is reported as
 
 an orbit that Newton does not confirm as a stable fixed point of F^k is not classified.
 A trajectory that has not settled after the transient is followed ``record`` periods
-more; those on one attractor visit the same cells of the window (their clouds of points
-overlap), which groups them, and each group's largest Lyapunov exponent per period,
-lambda = lim (1/n) log |DF^n v|, is computed from the variational equations along a
-representative (Benettin: v renormalised every period), with its standard error from
-``LYAPUNOV_BLOCKS`` blocks:
+more.  It is the stable orbit that Newton on F^k (k <= k_max) from its last k points
+finds, where it approaches that orbit (a weakly contracting trajectory, multiplier near
+1); it is still drifting, not classified, where the two halves of its record have
+different centroids.  The others on one attractor visit the same cells of the window
+(their clouds of points overlap), which groups them, and each group's largest Lyapunov
+exponent per period, lambda = lim (1/n) log |DF^n v|, is computed from the variational
+equations along a representative (Benettin: v renormalised every period), with its
+standard error from ``LYAPUNOV_BLOCKS`` blocks:
 
 - ``chaotic``: lambda > 3 error + ``zero_band`` (with ``exponent``);
 - ``quasi-periodic``: |lambda| within that band (with ``exponent`` and ``winding``);
-- contracting (lambda below the band): Newton on F^k for k <= k_max from its last point,
-  reported as the periodic attractor it finds, else not classified (period above k_max
-  or the transient too short).
+- contracting (lambda below the band) without a stable orbit of period <= k_max: not
+  classified (period above k_max or the transient too short).
 
 The map is any :class:`StroboscopicMap` (``paths`` and ``linear``); :class:`SwimmerMap` is
 the paper's swimmer, whose grid trajectories integrate theta and phi alone
