@@ -35,6 +35,27 @@ CONVENTIONS = {
                        "response: a relative change of gamma changes Q by more, relatively)"),
     "about": (0.5, "'up to beta ~ 1.5': the agreement holds up to beta = 1.5 and is first lost "
                    "between 1.0 and 2.0 (one significant figure: 1.5 +- 0.5)"),
+    # added for issue 21, before any result was computed with them
+    "vacuous": (0.0, "a point where what the sentence speaks of does not exist (no stable "
+                     "backward orbit in the window) or lies outside the regime the sentence "
+                     "itself names (the small-angle or the scaling regime) is neither for nor "
+                     "against it: it counts as undecided, exactly as a point within the "
+                     "numerical margin, in every row; such points are named, and a verdict "
+                     "over a region holding them is at best 'partly supported'"),
+    "small_angle": (0.1 ** 0.5, "'small-angle approximation in phi' (Eq. 5): the largest term "
+                                "the linearisation drops, 1 - cos phi ~ phi^2 / 2, is within "
+                                "5 % ('agree') of the kept one: max |phi| <= sqrt(0.1) = "
+                                "0.316 rad over the orbit"),
+    "scaling": (1.0, "'the scaling assumptions gamma << beta << 1 < omega' (Sec. 3.2.2): a "
+                     "point is inside them only where at least gamma / beta < 1 and omega > 1 "
+                     "(the two orderings a point can violate on its own; beta << 1 is left to "
+                     "the sentence, since Sec. 3.2.3 itself reads agreement up to beta ~ 1.5)"),
+    "grows": (2.0, "'grows / diverges with x': at each point the value exceeds every value "
+                   "at x / 2 or less within the region (growth on the scale of the axis, a "
+                   "factor 2; a single continuation step, whose size is a numerical choice, "
+                   "does not decide)"),
+    "very_large": (0.5, "'very large deviation': relative difference at least 50 %, ten "
+                        "times the 5 % of 'agree' (an order of magnitude beyond agreement)"),
 }
 
 
