@@ -151,16 +151,217 @@ def _speed_grid(ratio):
             "fig5": {"a": {"optima": opt}, "b": {"optima": opt}}}
 
 
-def test_amplified_compares_only_cells_with_a_stable_backward_orbit():
-    data = _speed_grid({(1.0, 0.1): 1.1, (1.0, 0.3): 1.2, (2.0, 0.1): 1.05, (2.0, 0.3): 0.0})
-    by_id = {c.id: c for c in C.CLAIMS}
-    beta = by_id["faster_amplified_beta"].decide(data)
-    gamma = by_id["faster_amplified_gamma"].decide(data)
-    # in beta: (1, 0.1) -> (2, 0.1) falls; (1, 0.3) -> (2, 0.3) cannot be compared
-    assert beta[0] == "not supported" and "1 pairs have a cell without" in beta[1]
-    assert gamma[0] == "partly supported"          # grows at beta 1; not comparable at 2
-    faster = CS._faster(data)
-    assert faster[0] == "partly supported" and "no stable backward orbit at 1" in faster[1]
+def _grid(ratio):
+    betas, gammas = (1.0, 2.0, 4.0), (0.1, 0.3)
+    cells = [(b, g) for b in betas for g in gammas]
+    opt = {"forward": {"V": 1.0}, "backward": {"V": -1.1}}
+    return {"speed_grid": {"beta": [b for b, _ in cells], "gamma": [g for _, g in cells],
+                           "ratio_stable": [ratio[c] for c in cells]},
+            "fig5": {"a": {"optima": opt}, "b": {"optima": opt}}}
+
+
+def test_amplified_is_the_joint_change_and_vacuous_pairs_are_undecided():
+    """'amplified for larger beta and gamma' compares cells with both larger; the ratio
+    falling with beta alone (as it must when gamma / beta -> 0) does not count; a pair with
+    a cell without a stable backward orbit is undecided, not a failure."""
+    ratio = {(1.0, 0.1): 1.1, (1.0, 0.3): 1.2, (2.0, 0.1): 1.05, (2.0, 0.3): 1.3,
+             (4.0, 0.1): 1.0, (4.0, 0.3): 0.0}
+    verdict, text = CS._faster_amplified(_grid(ratio))
+    # (1, 0.1) -> (2, 0.3) grows; (1, 0.1) -> (4, 0.3) and (2, 0.1) -> (4, 0.3) vacuous
+    assert verdict == "partly supported" and "grows on 1 of 1" in text
+    assert "2 pairs have a cell without" in text
+    ratio[(4.0, 0.3)] = 1.4
+    assert CS._faster_amplified(_grid(ratio))[0] == "supported"   # though it falls in beta
+    ratio[(2.0, 0.3)] = 1.0
+    assert CS._faster_amplified(_grid(ratio))[0] == "partly supported"
+    assert "(1, 0.1) -> (2, 0.3): 1.1000 -> 1.0000" in CS._faster_amplified(_grid(ratio))[1]
+
+
+def test_backward_faster_counts_a_cell_without_backward_motion_as_undecided():
+    """A cell with no stable backward orbit is vacuous (undecided, as in faster_amplified),
+    never a failure; a cell where the backward orbit is slower fails."""
+    ratio = {(1.0, 0.1): 1.1, (1.0, 0.3): 1.2, (2.0, 0.1): 1.05, (2.0, 0.3): 1.3,
+             (4.0, 0.1): 1.01, (4.0, 0.3): 1.4}
+    assert CS._faster(_grid(ratio))[0] == "supported"
+    ratio[(4.0, 0.3)] = 0.0
+    verdict, text = CS._faster(_grid(ratio))
+    assert verdict == "partly supported" and "1 cells without one (vacuous" in text
+    for k in ratio:
+        ratio[k] = 0.0 if k == (4.0, 0.3) else 0.9
+    assert CS._faster(_grid(ratio))[0] == "not supported"
+
+
+def test_vacuous_points_are_undecided():
+    h, d = CR.vacuous([True, False, True], [True, True, True], [True, True, False])
+    assert list(h) == [True, False, False] and list(d) == [True, True, False]
+    assert CR.graded(h, d) == "partly supported"
+    assert CR.graded(*CR.vacuous([True, True], [True, True], [True, False])) == \
+        "partly supported"
+    assert CR.graded(*CR.vacuous([False, False], [True, True], [False, False])) == "undecided"
+
+
+def _fig5c(beta, X, eq27, gamma=0.1):
+    curve = {"values": list(beta), "X": list(X),
+             "eq27": list(np.array(eq27) / (2 * math.pi / 2.0))}
+    return {"fig5": {"c": {"fixed": {"omega": 2.0, "gamma": gamma},
+                           "curves": {"forward": curve, "backward": curve}}}}
+
+
+def test_eq27_displacement_leaves_points_outside_the_scaling_undecided():
+    """Points with beta <= gamma are outside gamma << beta: undecided, not failures; the
+    agreement's end is where it stops going up from where it holds."""
+    beta = np.array([0.05, 0.08, 0.3, 1.0, 1.4, 1.8, 3.0])
+    X = -beta ** 2
+    eq = X * np.array([1.5, 1.5, 1.01, 1.02, 1.03, 1.3, 2.0])
+    verdict, text = CS._eq27_x(_fig5c(beta, X, eq))
+    assert verdict == "partly supported" and "2 points" in text and "ends at beta = 1.8" in text
+    # inside the scaling a 5 % miss below 1.5 fails
+    eq[2] = X[2] * 1.2
+    assert "ends at beta = 1.8" in CS._eq27_x(_fig5c(beta, X, eq))[1]
+    _, d = CR.vacuous([True], [True], [False])
+    assert not d[0]
+
+
+def test_eq27_diverges_is_growth_on_the_axis_scale_not_at_each_step():
+    beta = np.linspace(1.5, 6.0, 46)
+    X = -np.ones_like(beta)
+    dev = 0.1 * beta ** 2
+    dev[30] = dev[29] * 0.99                  # one step falls: the trend still grows
+    verdict, _ = CS._eq27_diverges(_fig5c(beta, X, X * (1 + dev)))
+    assert verdict == "supported"
+    dev[-1] = 0.05                            # at the end below its value at half the beta
+    assert CS._eq27_diverges(_fig5c(beta, X, X * (1 + dev)))[0] == "partly supported"
+
+
+def test_small_phi_outside_the_small_angle_regime_is_undecided():
+    s = {"labels": ["a", "b", "c"], "error": [0.01, 0.5, 0.02], "converged": [True] * 3,
+         "phi_max": [0.2, 1.8, 0.3]}
+    verdict, text = CB._small_phi({"small_phi": s})
+    assert verdict == "partly supported" and "within 5 % at 2 of 2" in text
+    s["error"][2] = 0.2
+    assert CB._small_phi({"small_phi": s})[0] == "partly supported"
+    s["phi_max"][1] = 0.2
+    assert CB._small_phi({"small_phi": s})[0] == "partly supported"   # now b fails
+    s["error"] = [0.01, 0.02, 0.03]
+    assert CB._small_phi({"small_phi": s})[0] == "supported"
+
+
+def test_hb_symmetric_branch_is_theta_mean_where_the_solution_exists():
+    v = {"vary": "beta", "values": [1.0, 2.0], "hb_amplitude": [0.3, 0.5],
+         "numeric_amplitude": [0.3, 0.9], "numeric_theta_mean": [math.pi, math.pi]}
+    data = {"hb_symmetric": {"a": v}}
+    assert CB._hb_symmetric(data)[0] == "supported"       # the amplitude is not the claim
+    v["hb_amplitude"][1] = math.nan
+    assert CB._hb_symmetric(data)[0] == "partly supported"
+    assert "within 5 % at 1 of 2" in CB._hb_amplitude(data)
+
+
+def test_pitchfork_multiplier_must_cross_at_plus_one():
+    rows = [{"figure": "4(a)", "value": 1.0, "leading": [[0.99, 0.0], [1.01, 0.0]]}]
+    assert CO._pitchfork_multiplier({"pitchfork_multipliers": rows})[0] == "supported"
+    rows.append({"figure": "4(b)", "value": 2.0, "leading": [[-0.99, 0.0], [-1.01, 0.0]]})
+    assert CO._pitchfork_multiplier({"pitchfork_multipliers": rows})[0] == "partly supported"
+    rows[1]["leading"] = [[0.7, 0.7], [0.72, 0.72]]          # a complex pair crossing
+    assert CO._pitchfork_multiplier({"pitchfork_multipliers": rows})[0] == "partly supported"
+    rows.pop(0)
+    assert CO._pitchfork_multiplier({"pitchfork_multipliers": rows})[0] == "not supported"
+
+
+def test_pitchfork_multipliers_against_scipy():
+    """The leading multiplier beside Fig. 4(a)'s pitchfork (evidence.py) against the scipy
+    reference orbit's monodromy."""
+    data = {"fig4": {"a": {"vary": "beta", "fixed": {"gamma": 0.1, "omega": 2.0},
+                           "pitchfork_list": [{"value": 0.9242548659}]}}}
+    E.pitchfork_multipliers(data)
+    lead = data["pitchfork_multipliers"][0]["leading"]
+    for (re, im), s in zip(lead, (1 - 1e-3, 1 + 1e-3)):
+        p = Params(0.9242548659 * s, 0.1, 2.0)
+        _, m, *_ = ref.find_orbit(find_orbit(p, "backward").z0 + 1e-4, *p.as_tuple())
+        k = np.argmax(np.abs(m))
+        assert complex(re, im) == pytest.approx(complex(m[k]), abs=1e-6)
+
+
+def test_eq8_linearisation_and_monodromy_against_closed_form_and_scipy():
+    """Eq. 8 at beta = 0 (evidence.kapitza): eigenvalues of the linearisation at 0 and pi
+    against the roots of lambda^2 + (12 +- 15 gamma / 4) lambda +- 9 gamma; Eq. 8's
+    monodromy (Runge-Kutta with variational equations) against central differences of a
+    scipy integration of Eq. 8."""
+    for g in (0.01, 1.0, 10.0):
+        p = Params(0.0, g, 1.0)
+        for theta, sgn in ((0.0, 1), (math.pi, -1)):
+            want = np.sort(np.roots([1, 12 + sgn * 15 * g / 4, sgn * 9 * g]).real)
+            got = np.sort(np.linalg.eigvals(E._eq8_jacobian(theta, p)).real)
+            np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-8)
+    p = Params(1.0, 0.06, 5.0)
+    z = E.eq8_orbit_start(p, "backward")
+    M = E.eq8_monodromy(z[0], z[1], *p.as_tuple(), 4000)
+    T, h = 2 * math.pi / p.omega, 1e-5
+
+    def flow(y0):
+        return solve_ivp(lambda t, y: rhs_theta_equation(t, y[0], y[1], *p.as_tuple()),
+                         (0, T), y0, method="DOP853", rtol=1e-12, atol=1e-12).y[:, -1]
+    fd = np.column_stack([(flow(np.add(z, e)) - flow(np.subtract(z, e))) / (2 * h)
+                          for e in ((h, 0.0), (0.0, h))])
+    np.testing.assert_allclose(M, fd, atol=1e-6)
+    np.testing.assert_allclose(flow(np.array(z)), z, atol=1e-6)   # a periodic orbit
+
+
+def test_kapitza_decider():
+    k = {"forward_max_real": [-1.0, -2.0], "backward_max_real": [0.5, 1.0],
+         "omega": [1.0, 2.0, 3.0], "forward_rho": [0.5, 0.6, 0.7],
+         "backward_rho": [1.2, 0.9, 0.8]}
+    assert CB._kapitza({"kapitza": k})[0] == "supported"
+    k["backward_rho"] = [0.7, 0.9, 0.8]               # no transition of the backward orbit
+    assert CB._kapitza({"kapitza": k})[0] == "partly supported"
+    k["forward_rho"][0] = 1.5
+    assert "stable at 2 of 3" in CB._kapitza({"kapitza": k})[1]
+
+
+def test_fastest_stable_speed_is_located_on_the_stability_boundary():
+    """Where the backward optimum over omega is unstable ((beta, gamma) = (4, 1)), the
+    fastest stable speed is the constrained optimum, on the stability boundary: against the
+    boundary located by bisection on the branch (brentq on log rho), a second method."""
+    from scipy.optimize import brentq
+    br = E._branch(Params(4.0, 1.0, 30.0), "omega", 0.7, "backward")
+    got = E._fastest_stable(br, (0.7, 30.0))
+    st = np.asarray(br.stable, bool)
+    V = np.abs(br.V)
+    assert got >= V[st].max()
+    k = int(np.flatnonzero(st)[np.argmax(V[st])])
+    j = k + 1 if k + 1 < len(st) and not st[k + 1] else k - 1
+    lo, hi = sorted((br.values[k], br.values[j]))
+
+    def log_rho(w):
+        return math.log(find_orbit(Params(4.0, 1.0, w), "backward").spectral_radius)
+    wc = brentq(log_rho, lo, hi, xtol=1e-12)
+    want = abs(find_orbit(Params(4.0, 1.0, wc), "backward").V)
+    assert got == pytest.approx(want, rel=1e-5)
+
+
+def test_findings_are_not_claims_and_the_report_holds_them():
+    """What the paper does not claim is a finding (no verdict), under 'Findings beyond the
+    paper', with any section added to it (the hook for the lead's sections)."""
+    ids = {c.id for c in C.CLAIMS}
+    moved = {"gamma_sensitive_speed", "small_beta_speed", "linear_response_transition",
+             "hb_first_harmonic", "eq27_ratio"}
+    assert not moved & ids and moved <= {f.id for f in C.FINDINGS_BEYOND}
+    assert {"faster_amplified", "optimum_displacement_omega", "eq27_very_large",
+            "pitchfork_multiplier", "kapitza_eq8", "eq27_backward_faster",
+            "realistic_parameters"} <= ids
+    from swimcore.paper.claims.report import report
+    data = {"fig4": {}, "fig5": {t: {"optima": {}} for t in "abc"},
+            "fig2": {t: {k: {"V": 0.0, "spectral_radius": 0.5, "stable": True}
+                         for k in ("forward", "backward")} for t in "ab"},
+            "atlas": {"gammas": [0.0], "grid": [2, 2], "seconds": 0.0,
+                      "forward_converged_fraction": 1.0, "backward_converged_fraction": 1.0},
+            "basins": {"grid": [2, 2], "seconds": 0.0, "fractions": {}}}
+    data["fig2"]["b"]["asymmetric"] = []
+    row = {"id": "x", "where": "w", "claim": "c", "threshold": "t", "region": "r",
+           "reading": "read so", "verdict": "supported", "evidence": "e"}
+    text = report(data, [row], "quick", 1.0, [("A section", "its text")])
+    assert "## How each sentence is read" in text and "- `x`: read so." in text
+    assert text.index("## Findings beyond the paper") < text.index("### A section") \
+        < text.index("its text")
 
 
 def test_eq15_decider_leaves_points_without_either_root_undecided():

@@ -6,6 +6,7 @@ small), so the verdicts cannot depend on the mode.
 """
 import math
 
+import numba
 import numpy as np
 
 from generated.variational import rhs_variational
@@ -19,6 +20,8 @@ from ..dynamics.orbits import CENTERS, find_orbit
 from ..model.params import Params
 from ..dynamics.simulate import simulate
 from ..bifurcations.speed import optimum
+from ..bifurcations.optimize import optimize
+from generated.small_phi import rhs_theta_equation
 
 #: Sec. 1's statics: gamma from near 0 to ten times the paper's largest gamma (1)
 STATIC_GAMMAS = tuple(np.logspace(-3, 1, 9))
@@ -37,6 +40,12 @@ SMALL_PHI_HARMONICS = (16, 24)
 HB_POINTS = 9
 #: one step size for every continuation here (omega and beta), in both run modes
 STEP = 0.25
+#: X over omega (Sec. 3.1): Fig. 5(a)'s beta, gamma, omega from 30 down to 0.1, below the
+#: optimum of X (omega ~ 0.3) that no Fig. 5 window holds
+DISPLACEMENT_OMEGA = (30.0, 0.1)
+#: Eq. 8's periodic orbits along Fig. 4(c)'s line (beta = 1, gamma = 0.06), both sides of
+#: Eq. 4's transitions (omega 0.579 and 12.43)
+KAPITZA_OMEGAS = (0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0)
 
 
 def static_stability(data):
@@ -79,16 +88,24 @@ def _branch(params, vary, to, branch):
     return continue_branch(params, vary, to, branch, step_max=STEP, max_points=2000)
 
 
-def _fastest_stable(br, quantity="V"):
-    """|quantity| at the fastest stable orbit of a branch (the refined optimum where it is
-    stable, else the best stable branch point), 0 where no orbit of it is stable (no
-    stable motion)."""
-    o = optimum(br, quantity)
+def _fastest_stable(br, bounds):
+    """|V| at the fastest stable orbit of a branch over ``bounds`` of its varied parameter:
+    the refined optimum where it is stable, else the constrained optimum
+    (swimcore.optimize, log rho <= -stability_margin) started from the best stable branch
+    point, which locates it exactly on the stability boundary where that binds; 0 where no
+    orbit of the branch is stable (no stable motion)."""
+    o = optimum(br, "V")
     if o["interior"] and o["converged"] and o["stable"]:
-        return abs(o[quantity])
-    q = np.abs(getattr(br, quantity))
+        return abs(o["V"])
+    q = np.abs(br.V)
     st = np.asarray(br.stable, bool)
-    return float(q[st].max()) if st.any() else 0.0
+    if not st.any():
+        return 0.0
+    k = int(np.flatnonzero(st)[np.argmax(q[st])])
+    r = optimize("speed", over=[br.vary], bounds=[bounds], fixed=dict(br.fixed),
+                 branch=br.label, stable=True, margin=threshold("stability_margin"),
+                 start={br.vary: float(br.values[k])}, check_boundary=False)
+    return max(float(r.value), float(q[k])) if r.feasible and r.converged else float(q[k])
 
 
 def speed_grid(data):
@@ -99,8 +116,8 @@ def speed_grid(data):
     for b in SPEED_BETAS:
         for g in SPEED_GAMMAS:
             p = Params(b, g, w0)
-            fwd = _fastest_stable(_branch(p, "omega", w1, "forward"))
-            bwd = _fastest_stable(_branch(p, "omega", w1, "backward"))
+            fwd, bwd = (_fastest_stable(_branch(p, "omega", w1, b), (w1, w0))
+                        for b in ("forward", "backward"))
             out["beta"].append(b)
             out["gamma"].append(g)
             out["ratio_stable"].append(bwd / fwd)
@@ -110,7 +127,10 @@ def speed_grid(data):
             "beta doubling across the atlas window, gamma from below Fig. 4(c)'s to Fig. 2's; "
             "holds Fig. 5(a) and 5(b)'s settings; omega from 0.7, below every speed optimum "
             "(2.4 - 3.9 in Fig. 5), to Fig. 5's 30; where no "
-            "backward orbit in the window is stable its stable speed counts as 0")
+            "backward orbit in the window is stable its stable speed counts as 0 (vacuous); "
+            "where the optimum is unstable, the fastest stable orbit is located by "
+            "swimcore.optimize over omega (log rho <= -1e-6), on the stability boundary "
+            "where that binds")
 
 
 def gamma_optimum(data):
@@ -138,9 +158,9 @@ def gamma_optimum(data):
             "omega = 2 Fig. 5(c)'s")
 
 
-def _theta_samples(params, z0, m):
+def _theta_samples(params, z0, m, angle="theta"):
     tr = simulate(params, z0, 1, samples_per_period=m)
-    return tr.theta[:-1] if tr.success else np.full(m, np.nan)
+    return getattr(tr, angle)[:-1] if tr.success else np.full(m, np.nan)
 
 
 def _eq8_theta(sol, m):
@@ -162,7 +182,7 @@ def small_phi(data):
         points.append((f"4({tag}) start", fixed))
         points.append((f"4({tag}) transition",
                        fixed.replace(**{f["vary"]: f["pitchfork_list"][-1]["value"]})))
-    out = {"labels": [], "error": [], "converged": []}
+    out = {"labels": [], "error": [], "converged": [], "phi_max": []}
     m = 256
     for label, p in points:
         for branch in ("forward", "backward"):
@@ -176,6 +196,8 @@ def small_phi(data):
                   and np.max(np.abs(th8 - th8_fine)) < 1e-3 * amp)
             err = float(np.max(np.abs(th8_fine - th4)) / amp) if ok else None
             out["labels"].append(f"{label} {branch}")
+            out["phi_max"].append(float(np.max(np.abs(_theta_samples(p, o.z0, m, "phi"))))
+                                  if o.converged else math.nan)
             out["error"].append(err)
             out["converged"].append(bool(ok))
     data["small_phi"] = out
@@ -195,20 +217,144 @@ def hb_symmetric(data):
     wt = 2 * math.pi * np.arange(m) / m
     for tag, f in data["fig4"].items():
         xs = np.linspace(*f["window"], HB_POINTS)
-        num, hb = [], []
+        num, hb, mean = [], [], []
         for x in xs:
             p = Params(**{**f["fixed"], f["vary"]: float(x)})
             o = find_orbit(p, "backward")
+            mean.append(float(o.theta_mean) if o.converged else math.nan)
             th = _theta_samples(p, o.z0, m) - math.pi if o.converged else np.full(m, np.nan)
             num.append(float(2 * abs(np.mean(th * np.exp(-1j * wt)))))
             (a1, b1), ok = hb1_symmetric(p)
             hb.append(float(math.hypot(a1, b1)) if ok else math.nan)
         out[tag] = {"vary": f["vary"], "values": xs.tolist(), "numeric_amplitude": num,
-                    "hb_amplitude": hb}
+                    "hb_amplitude": hb, "numeric_theta_mean": mean}
     data["hb_symmetric"] = out
     _choice(data, "symmetric first harmonic (Eq. 12, a0 = 0)",
             f"{HB_POINTS} equally spaced points across each Fig. 4 window",
             "both sides of each transition")
+
+
+def displacement_omega(data):
+    """Sec. 3.1: the optimum of |X| over omega on the forward and backward branches at Fig.
+    5(a)'s beta = 1, gamma = 0.06, omega over DISPLACEMENT_OMEGA."""
+    w0, w1 = DISPLACEMENT_OMEGA
+    out = {}
+    for branch in ("forward", "backward"):
+        o = optimum(_branch(Params(1.0, 0.06, w0), "omega", w1, branch), "X")
+        out[branch] = {k: o[k] for k in ("value", "X", "interior", "converged", "stable")}
+    data["displacement_omega"] = out
+    _choice(data, "X over omega (Sec. 3.1)", f"beta = 1, gamma = 0.06 (Fig. 5(a)'s), omega "
+            f"from {w0:g} down to {w1:g}", "the optimum of X lies near omega ~ 0.3, below "
+            "every Fig. 5 window; the window reaches a factor 3 below it")
+
+
+def pitchfork_multipliers(data):
+    """Fig. 4(d-f): the leading Floquet multiplier (largest modulus) of the backward orbit on
+    both sides of each Fig. 4 pitchfork (the varied parameter times 1 -+ 1e-3)."""
+    rows = []
+    for tag, f in data["fig4"].items():
+        for pf in f["pitchfork_list"]:
+            lead = []
+            for s in (1 - 1e-3, 1 + 1e-3):
+                p = Params(**{**f["fixed"], f["vary"]: pf["value"] * s})
+                m = np.asarray(find_orbit(p, "backward").multipliers, complex)
+                k = int(np.argmax(np.abs(m)))
+                lead.append([float(m[k].real), float(m[k].imag)])
+            rows.append({"figure": f"4({tag})", "value": pf["value"], "leading": lead})
+    data["pitchfork_multipliers"] = rows
+
+
+@numba.njit(cache=True)
+def _eq8_step(t, y, beta, gamma, omega):
+    """Eq. 8 as a first-order system in (theta, thetadot) with its variational equations
+    (Jacobian by central differences of step 1e-7): y = (theta, thetadot, Phi row-major)."""
+    h = 1e-7
+    th, thd = y[0], y[1]
+    f = rhs_theta_equation(t, th, thd, beta, gamma, omega)
+    a = rhs_theta_equation(t, th + h, thd, beta, gamma, omega)
+    b = rhs_theta_equation(t, th - h, thd, beta, gamma, omega)
+    c = rhs_theta_equation(t, th, thd + h, beta, gamma, omega)
+    d = rhs_theta_equation(t, th, thd - h, beta, gamma, omega)
+    j10, j11 = (a[1] - b[1]) / (2 * h), (c[1] - d[1]) / (2 * h)
+    out = np.empty(6)
+    out[0], out[1] = f[0], f[1]
+    for k in range(2):       # d Phi / dt = J Phi, J = [[0, 1], [j10, j11]]
+        out[2 + k] = y[4 + k]
+        out[4 + k] = j10 * y[2 + k] + j11 * y[4 + k]
+    return out
+
+
+@numba.njit(cache=True)
+def eq8_monodromy(theta0, thetadot0, beta, gamma, omega, n):
+    """The monodromy matrix of Eq. 8 over one period from (theta0, thetadot0): classical
+    Runge-Kutta with ``n`` equal steps."""
+    T = 2 * math.pi / omega
+    h = T / n
+    y = np.array([theta0, thetadot0, 1.0, 0.0, 0.0, 1.0])
+    for i in range(n):
+        t = i * h
+        k1 = _eq8_step(t, y, beta, gamma, omega)
+        k2 = _eq8_step(t + h / 2, y + h / 2 * k1, beta, gamma, omega)
+        k3 = _eq8_step(t + h / 2, y + h / 2 * k2, beta, gamma, omega)
+        k4 = _eq8_step(t + h, y + h * k3, beta, gamma, omega)
+        y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return y[2:].reshape(2, 2)
+
+
+#: Runge-Kutta steps per period for Eq. 8's monodromy, and per unit time at least (the
+#: damping 12 of Eq. 8 sets the scale: 12 h <= 0.01)
+EQ8_STEPS, EQ8_STEPS_PER_TIME = 4000, 1200
+
+
+def eq8_orbit_start(params, branch):
+    """(theta, thetadot) at t = 0 of Eq. 8's periodic orbit of ``branch`` from its
+    N-harmonic solution (SMALL_PHI_HARMONICS[1]), None where it does not converge."""
+    sol = harmonic_balance_orbit(params, SMALL_PHI_HARMONICS[1], branch, model="eq8")
+    if not sol.converged:
+        return None
+    c = sol.coefficients[0]
+    n = (len(c) - 1) // 2
+    return (c[0] + sum(c[2 * k - 1] for k in range(1, n + 1)),
+            sum(k * params.omega * c[2 * k] for k in range(1, n + 1)))
+
+
+def eq8_radius(params, branch):
+    """The spectral radius of Eq. 8's periodic orbit of ``branch``; NaN where its harmonic
+    balance does not converge."""
+    z = eq8_orbit_start(params, branch)
+    if z is None:
+        return math.nan
+    n = max(EQ8_STEPS, int(EQ8_STEPS_PER_TIME * 2 * math.pi / params.omega))
+    M = eq8_monodromy(z[0], z[1], *params.as_tuple(), n)
+    return float(np.max(np.abs(np.linalg.eigvals(M))))
+
+
+def _eq8_jacobian(theta, params):
+    """The Jacobian of Eq. 8 (first-order form) at the equilibrium (theta, 0)."""
+    y = np.array([theta, 0.0, 1.0, 0.0, 0.0, 1.0])
+    return _eq8_step(0.0, y, *params.as_tuple())[2:].reshape(2, 2)
+
+
+def kapitza(data):
+    """Sec. 3.2 after Eq. 8 (the Kapitza analogy, for Eq. 8 itself): at beta = 0 the largest
+    real part of the eigenvalues of Eq. 8 linearised at theta = 0 and pi (STATIC_GAMMAS);
+    for beta > 0 the spectral radius of Eq. 8's forward and backward orbits along Fig. 4(c)'s
+    line at KAPITZA_OMEGAS."""
+    out = {"gamma": list(STATIC_GAMMAS), "forward_max_real": [], "backward_max_real": []}
+    for g in STATIC_GAMMAS:
+        p = Params(0.0, g, 1.0)
+        for key, theta in (("forward_max_real", 0.0), ("backward_max_real", math.pi)):
+            out[key].append(float(np.linalg.eigvals(_eq8_jacobian(theta, p)).real.max()))
+    out["omega"] = list(KAPITZA_OMEGAS)
+    for branch in ("forward", "backward"):
+        out[f"{branch}_rho"] = [eq8_radius(Params(1.0, 0.06, w), branch) for w in KAPITZA_OMEGAS]
+    data["kapitza"] = out
+    _choice(data, "Kapitza statements for Eq. 8", f"beta = 0: gamma as static stability; "
+            f"beta = 1, gamma = 0.06 (Fig. 4(c)'s line), omega in {KAPITZA_OMEGAS}; Eq. 8's "
+            f"orbits from {SMALL_PHI_HARMONICS[1]}-harmonic balance, multipliers from the "
+            "variational equations (classical Runge-Kutta, at least 4000 steps a period and 1200 "
+            "per unit time)",
+            "Fig. 4(c)'s line holds both of Eq. 4's backward transitions (omega 0.579, 12.43)")
 
 
 def _forward_radius(ds):
@@ -267,3 +413,6 @@ def evidence(out, cfg, data):
     small_phi(data)
     gamma_optimum(data)
     speed_grid(data)
+    displacement_omega(data)
+    pitchfork_multipliers(data)
+    kapitza(data)

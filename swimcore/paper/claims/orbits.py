@@ -189,3 +189,28 @@ def _asym_unstable(data):
     r = np.array([math.nan if x is None else x for x in rho], float)
     return graded(h, d), (f"{int(h.sum())} of {len(h)} asymmetric orbits unstable; smallest "
                           f"rho {_nanmin(r):.6g}")
+
+
+@claim("pitchfork_multiplier", "Fig. 4(d)-(f) caption; Sec. 3.1",
+       "In (d), (e), (f), the maximal eigenvalue max |lambda| with variation of parameters is "
+       "shown, where crossing |lambda| = 1 indicates stability transition ... we captured "
+       "subcritical pitchfork bifurcation at this stability transition.",
+       "on both sides of each pitchfork (the varied parameter times 1 -+ 1e-3) the multiplier "
+       "of largest modulus is real (|Im| <= 1e-8, convention 'equal') and positive, below 1 "
+       "on one side and above on the other: it crosses at +1, as a pitchfork of the period "
+       "map must (a flip crosses at -1, a torus as a complex pair)",
+       "every pitchfork of the backward orbit in the Fig. 4 windows",
+       reading="a stability transition that is a pitchfork says which way |lambda| crosses 1: "
+               "through +1; the panels plot only |lambda|, so the sign is decided on the "
+               "multipliers themselves")
+def _pitchfork_multiplier(data):
+    rows = data["pitchfork_multipliers"]
+    holds, out = [], []
+    for r in rows:
+        lam = [complex(*m) for m in r["leading"]]
+        real = all(abs(m.imag) <= threshold("equal") and m.real > 0 for m in lam)
+        crosses = (abs(lam[0]) - 1) * (abs(lam[1]) - 1) < 0
+        holds.append(real and crosses)
+        out.append(f"{r['figure']} at {r['value']:.6g}: " + " / ".join(
+            f"{m.real:.6f}{m.imag:+.1e}i" for m in lam))
+    return graded(holds), "; ".join(out)

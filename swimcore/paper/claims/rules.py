@@ -76,17 +76,47 @@ class Claim:
     threshold: str      # the criterion, and where it comes from
     region: str         # what the verdict is decided over (and why)
     decide: object      # data -> (verdict, numbers)
+    reading: str = ""   # how the sentence is read, and why (issue 21)
 
 
 #: every claim registered by @claim (swimcore.paper.claims.CLAIMS orders them)
 REGISTRY = []
 
 
-def claim(id, where, words, threshold, region):
+def claim(id, where, words, threshold, region, reading=""):
     def register(fn):
-        REGISTRY.append(Claim(id, where, words, threshold, region, fn))
+        REGISTRY.append(Claim(id, where, words, threshold, region, fn, reading))
         return fn
     return register
+
+
+@dataclass
+class Finding:
+    """A result of the reproduction that the paper does not state: reported with its
+    numbers, never given a verdict (the report's 'Findings beyond the paper')."""
+    id: str
+    title: str
+    why: str            # why it is here and not a claim
+    describe: object    # data -> markdown text with the numbers
+
+
+#: every finding registered by @finding, in the report's order
+FINDINGS = []
+
+
+def finding(id, title, why):
+    def register(fn):
+        FINDINGS.append(Finding(id, title, why, fn))
+        return fn
+    return register
+
+
+def vacuous(holds, decided, present):
+    """(holds, decided) with the points where the sentence's subject is absent or outside
+    the regime it names (``present`` False) counted as undecided (convention 'vacuous')."""
+    present = np.asarray(present, bool).ravel()
+    return (np.asarray(holds, bool).ravel() & present,
+            np.asarray(decided, bool).ravel() & present)
 
 
 def graded(holds, decided=None):
