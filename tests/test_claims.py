@@ -371,3 +371,27 @@ def test_eq15_decider_leaves_points_without_either_root_undecided():
     assert CB._eq15({"fig3": {"a": f3, "b": f3}})[0] == "partly supported"
     f3["boundary"]["hb"] = [math.nan, 1.5]
     assert CB._eq15({"fig3": {"a": f3, "b": f3}})[0] == "not supported"
+
+
+def test_optimum_beyond_the_paper_section_and_figure(tmp_path):
+    """The 'beyond the paper' optimum (issue 20 item 3): a row per beta in the report's
+    section, the ratio as computed, the figure written; and FIGURES lists it."""
+    from swimcore.paper import beyond as B
+    from swimcore.paper.reproduce import BEYOND, FIGURES
+    trace = lambda V, g: {"V": V, "gamma": [g] * 2, "omega": [2.0, 4.0],  # noqa: E731
+                          "active": [["stability"], []], "converged": [True, True],
+                          "stability_changes": [{"between": [1.0, 2.0],
+                                                 "stability": "inactive"}]}
+    r = {"beta": [1.0, 2.0], "bounds": B.BOUNDS, "backward": trace([0.04, 0.13], 0.1),
+         "forward": trace([0.039, 0.12], 0.005),
+         "backward_unconstrained": trace([0.05, 0.14], 1.0),
+         "forward_unconstrained": trace([0.039, 0.12], 0.005),
+         "ratio_stable": [0.04 / 0.039, 0.13 / 0.12], "ratio_unconstrained": [0.05 / 0.039,
+                                                                             0.14 / 0.12]}
+    title, text = B.optimum_section({"optimum_beyond": r})
+    assert text.count("\n| ") == 2 + 2 - 1 and "| 1 | 0.04 |" in text
+    assert "2.6 to 8.3 %" in text and "inactive between beta = 1 and 2" in text
+    from swimcore.paper import figures as F
+    F.save(B._figure(r), tmp_path, "optimum")
+    assert (tmp_path / "optimum.png").stat().st_size > 0
+    assert "optimum" in FIGURES and any(step is B.optimum_beyond for _, step, _ in BEYOND)

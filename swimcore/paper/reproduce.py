@@ -21,7 +21,7 @@ from tqdm import tqdm
 
 from ..common import outputs, validate
 from ..model.params import Params
-from .claims import claims, VERDICTS
+from .claims import claims, findings, VERDICTS
 from .claims.report import report as _report
 from .evidence import evidence
 from .windows import FIG3, FIG4, FIG5
@@ -30,10 +30,19 @@ from .fig3 import fig3
 from .fig4 import fig4
 from .fig5 import fig5
 from .atlas_maps import atlas_maps
+from .beyond import optimum_beyond, optimum_section
 
 
-SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100)},
-            "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30)}}
+SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100),
+                     "optimum_points": 12},
+            "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30),
+                      "optimum_points": 4}}
+
+#: the report's 'Findings beyond the paper' beside the claims' own (claims.findings):
+#: (progress label, step (out, cfg, data) run after the evidence and before the claims,
+#: section data -> (title, markdown)), in the report's order.  A result the paper does not
+#: state is added here (its figures to FIGURES), never as a claim.
+BEYOND = [("beyond the paper: fastest stable gait", optimum_beyond, optimum_section)]
 
 
 #: what manifest.json records of the numerical settings (the library defaults used)
@@ -102,7 +111,7 @@ def _reproduce(out, quick, progress):
     steps = [("Fig. 2 (orbits, basins)", fig2), ("Fig. 3 (transition curves)", fig3),
              ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5),
              ("stability atlas (regime maps)", atlas_maps),
-             ("evidence for the claims", evidence)]
+             ("evidence for the claims", evidence)] + [(label, step) for label, step, _ in BEYOND]
     bar = tqdm(steps, desc="reproduce", unit="figure", disable=not progress)
     for label, fn in bar:
         bar.set_postfix_str(label)
@@ -110,7 +119,8 @@ def _reproduce(out, quick, progress):
     checklist = claims(data)
     seconds = time.perf_counter() - t0
     data["seconds"] = seconds
-    (out / "report.md").write_text(_report(data, checklist, mode, seconds))
+    beyond = findings(data) + [section(data) for _, _, section in BEYOND]
+    (out / "report.md").write_text(_report(data, checklist, mode, seconds, beyond))
     (out / "verdicts.json").write_text(json.dumps({c["id"]: c["verdict"] for c in checklist},
                                                   indent=1, sort_keys=True) + "\n")
     (out / "data.json").write_text(json.dumps(data, indent=1, default=float))
@@ -118,7 +128,7 @@ def _reproduce(out, quick, progress):
 
 
 FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c",
-           "fig5a", "fig5b", "fig5c", "atlas")
+           "fig5a", "fig5b", "fig5c", "atlas", "optimum")
 
 
 class Expectations(dict):
