@@ -14,6 +14,7 @@ from swimcore import Params, find_orbit, flow_map
 from swimcore.paper import figures as F
 from swimcore.maps import manifolds
 from swimcore.paper import reproduce
+from swimcore.paper import fig2 as reproduce_fig2
 from swimcore.maps.basins import basins
 
 FIG2B = Params(10.0, 1.0, 10.0)
@@ -56,9 +57,23 @@ def test_saddles_are_the_asymmetric_orbits_of_fig2b(run):
 def test_manifold_is_the_basin_boundary(run):
     _, data = run
     b = data["basins"]
-    assert b["window"] == {"theta": [-math.pi, math.pi], "phi": [-math.pi, math.pi]}
+    assert b["window"]["phi"] == [-math.pi, math.pi]
+    assert b["window"]["theta"] == pytest.approx(list(reproduce_fig2.BASIN_THETA))
+    assert b["backward_on_theta_edges"] == 0
     assert b["manifold_on_boundary_fraction"] > 0.95
     assert b["boundary_near_manifold_fraction"] > 0.95
+
+
+def test_fig2c_window_holds_the_backward_basin_whole():
+    """Fig. 2(c)'s theta window (2 pi wide) has no backward-basin point on its theta edges;
+    on [-pi, pi] the basin is split across both (the defect it replaces)."""
+    for rng, split in ((reproduce_fig2.BASIN_THETA, False), ((-math.pi, math.pi), True)):
+        bas = basins(FIG2B, 24, theta_range=rng, progress=False)
+        k = bas.attractor_names.index("backward")
+        on_edges = np.asarray(bas.labels)[:, [0, -1]] == k
+        assert on_edges.all(axis=0).tolist() != [True, True]
+        assert bool(on_edges[:, 0].any() and on_edges[:, -1].any()) is split
+        assert rng[1] - rng[0] == pytest.approx(2 * math.pi)
 
 
 def test_manifold_measure_can_tell():
@@ -223,11 +238,11 @@ def test_fig5_every_line_style_is_in_a_legend(run, tag):
         assert (ls, None) in styles or (None, marker) in styles or (ls, marker) in styles, \
             (ls, marker)
         assert mcolors.to_hex(ln.get_color()) in colours, ln.get_color()
-    assert {"numerical, unstable", "Eq. (27)", F.SPEED_STYLES["eq27_full"][1], "optimum",
+    assert {"numerical, unstable", "Eq. (27)", "optimum",
             "stability transition (backward)"} <= {h.get_label() for h in handles}
-    # the dash-dot curve is not in the paper: its label says what it is
-    assert "Eq. (26)" in F.SPEED_STYLES["eq27_full"][1]
-    assert "not in the paper" in F.SPEED_STYLES["eq27_full"][1]
+    # the dash-dot curve (the whole mean of Eq. 26, not in the paper) is no longer drawn,
+    # so it is not in the legend either (issue 21: clutter)
+    assert F.SPEED_STYLES["eq27_full"][1] not in {h.get_label() for h in handles}
 
 
 @pytest.mark.parametrize("name", ["fig4a", "fig4b", "fig4c", "fig5a", "fig5b", "fig5c"])
@@ -311,8 +326,10 @@ def test_fig5c_unstable_backward_branch_is_visible(run):
     inset = panels[1]
     lo, hi = inset.get_xlim()
     assert lo <= data["fig5"]["c"]["window"][0] + 1e-9 and beta_t < hi
-    # magnified: the inset's y range is a small part of the axes'
-    assert np.diff(inset.get_ylim())[0] < 0.25 * np.diff(fig.axes[0].get_ylim())[0]
+    # magnified: the inset's window is a small part of the axes' (in area: since the axes'
+    # y range is clipped to the numerical branches, issue 21, y alone magnifies only 2x)
+    area = lambda a: np.diff(a.get_xlim())[0] * np.diff(a.get_ylim())[0]  # noqa: E731
+    assert area(inset) < 0.25 * area(fig.axes[0])
 
 
 def test_fig5_omega_axes_are_log(run):
@@ -321,11 +338,90 @@ def test_fig5_omega_axes_are_log(run):
     assert figs["fig5c"].axes[0].get_xscale() == "linear"
     items = {c["item"]: c for c in data["choices"]}
     assert "log" in items["Fig. 5 omega axis"]["choice"]
-    assert "Eq. 26" in items["Fig. 5 dash-dot curves"]["choice"]
-    assert "not in the paper" in items["Fig. 5 dash-dot curves"]["reason"]
+    assert "Eq. 26" in items["Fig. 5 whole mean of Eq. 26 (data only)"]["choice"]
+    assert "not in the paper" in items["Fig. 5 whole mean of Eq. 26 (data only)"]["reason"]
+
+
+def test_fig5_draws_no_dash_dot_and_clips_c_to_the_numerical_branches(run):
+    """Fig. 5: the whole mean of Eq. 26 (dash-dot) is not drawn; 5(c)'s y range is the
+    numerical branches' (Eq. 27 clipped, and the figure says where); 5(a), (b) show the
+    backward optimum at a larger gamma, unstable (Sec. 3.1)."""
+    figs, data = run
+    for t in "abc":
+        ax = figs[f"fig5{t}"].axes[0]
+        assert not [ln for ln in ax.get_lines() if ln.get_linestyle() == "-."]
+    ax = figs["fig5c"].axes[0]
+    c = data["fig5"]["c"]["curves"]
+    ys = np.concatenate([c[k]["X"] for k in c])
+    lo, hi = ax.get_ylim()
+    assert lo < ys.min() and ys.max() < hi and hi - lo < 1.3 * np.ptp(ys)
+    X27 = np.array(c["backward"]["eq27"]) * 2 * math.pi / 2.0
+    assert X27.max() > hi                       # Eq. 27 runs off: it is clipped
+    assert any("clipped" in t.get_text() for t in ax.texts)
+    for t in "ab":
+        lg = data["fig5"][t]["larger_gamma"]
+        assert lg["gamma"] > data["fig5"][t]["fixed"]["gamma"] and not lg["optimum"]["stable"]
+        assert data["fig5"][t]["optima"]["backward"]["stable"]
+        o = find_orbit(Params(**{**data["fig5"][t]["fixed"], "gamma": lg["gamma"],
+                                 "omega": lg["optimum"]["value"]}), "backward")
+        assert o.spectral_radius > 1                     # unstable, by a separate orbit
+
+
+def test_fig4_radius_axis_is_readable(run):
+    """Fig. 4(d)-(f): max |lambda| spans less than a factor 10, so a linear axis (a log one
+    there labels 9.8 x 10^-1); the helper keeps a log axis for a wide range."""
+    figs, _ = run
+    for t in "abc":
+        bx = figs[f"fig4{t}"].axes[1]
+        r = np.concatenate([ln.get_ydata() for ln in bx.get_lines()])
+        r = r[np.isfinite(r) & (r > 0)]
+        assert bx.get_yscale() == ("linear" if r.max() / r.min() < 10 else "log")
+        fmt, ticks = bx.yaxis.get_major_formatter(), bx.get_yticks()
+        assert not any("times" in fmt(v, i) for i, v in enumerate(ticks))
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    F._radius_axis(ax, [np.array([0.01, 3.0])])
+    assert ax.get_yscale() == "log"
+    labels = [ax.yaxis.get_major_formatter()(v, 0) for v in ax.yaxis.get_major_locator()()]
+    assert "0.01" in labels and "2" in labels
+    plt.close(fig)
+
+
+def test_fig3a_upper_markers_say_they_are_the_lower_root(run):
+    figs, data = run
+    labels = [t.get_text() for t in figs["fig3a"].axes[-1].get_legend().get_texts()]
+    assert not any("from the upper boundary" in t for t in labels)
+    assert any("lower root" in t for t in labels)
+    b = data["fig3"]["a"]["boundary"]
+    up = np.array([p == "upper" for p in b["part"]])
+    lower_max = np.nanmax(np.array(b["value"], float)[~up])
+    # the closed forms solved at the upper boundary's omegas lie at the lower boundary
+    assert np.nanmax(np.array(b["asymptotic"], float)[up]) < 1.5 * lower_max
 
 
 # the atlas
+
+def test_atlas_log_rho_map_is_continuous_and_log_in_omega():
+    """atlas_rho: ln rho on a continuous diverging scale centred on 0 (colour at 0 the
+    middle of the map), omega on a log axis, non-converged points grey."""
+    xr = pytest.importorskip("xarray")
+    from swimcore.paper.atlas_maps import log_rho_map
+    W = np.geomspace(0.5, 20, 12)
+    B = np.linspace(0.5, 6, 10)
+    lr = np.log(np.outer(B, 1 / W))[None]
+    conv = np.ones_like(lr, bool)
+    conv[0, 0, 0] = False
+    ds = xr.Dataset({"backward_log_spectral_radius": (("gamma", "beta", "omega"), lr),
+                     "backward_converged": (("gamma", "beta", "omega"), conv)},
+                    coords={"gamma": [0.1], "beta": B, "omega": W})
+    fig = log_rho_map(ds, {0.1: []})
+    ax = fig.axes[0]
+    mesh = ax.collections[0]
+    assert ax.get_xscale() == "log"
+    assert mesh.norm(0.0) == pytest.approx(0.5)
+    assert mesh.norm(-np.abs(lr).max()) == pytest.approx(0.0)
+    assert np.ma.is_masked(mesh.get_array()[0])             # not converged: not coloured
+    assert len(fig.axes) == 2                               # the colour bar
 
 def _regime_ds(omega, beta, gamma=0.1):
     xr = pytest.importorskip("xarray")

@@ -1,6 +1,8 @@
 """The paper's regime maps: the stability atlas at the gammas of Fig. 3 and 4 over Fig. 3's
 window, with the marks of Fig. 3 (the zoom window of (a), its whole window where that does
 not hold the panel, the cut of (b)) on the library's regime map."""
+import numpy as np
+
 from ..maps.atlas_plot import regime_map
 from .claims.rules import record_choice as _choice
 from .windows import PAPER_GAMMAS, fig3_windows, fig3a_marks
@@ -33,7 +35,8 @@ def paper_regime_maps(out_dir, grid=(100, 100), workers=None, progress=False):
     from ..maps.atlas import atlas
     out_dir = Path(out_dir)
     grid = tuple(grid)
-    ds = atlas(PAPER_GAMMAS, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=grid,
+    # omega log-spaced and on a log axis, as Fig. 3 (the window spans a factor 40)
+    ds = atlas(PAPER_GAMMAS, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=grid, log=("omega",),
                out=out_dir / "atlas.nc", workers=workers, progress=progress)
     fig, curves = regime_map(ds, out_dir / "atlas.png", marks=fig3_marks,
                              title=f"Stability atlas, {grid[0]} x {grid[1]} (beta, omega) "
@@ -41,6 +44,8 @@ def paper_regime_maps(out_dir, grid=(100, 100), workers=None, progress=False):
     fig.savefig(out_dir / "atlas.pdf", dpi=130, bbox_inches="tight",
                 metadata={"CreationDate": None})
     plt.close(fig)
+    from .figures import save
+    save(log_rho_map(ds, curves), out_dir, "atlas_rho")
     return {"grid": list(grid), "gammas": list(PAPER_GAMMAS), "seconds": ds.attrs["seconds"],
             "forward_converged_fraction": ds.attrs["forward_converged_fraction"],
             "backward_converged_fraction": ds.attrs["backward_converged_fraction"],
@@ -48,10 +53,59 @@ def paper_regime_maps(out_dir, grid=(100, 100), workers=None, progress=False):
                        for g, c in curves.items()}}
 
 
+def log_rho_map(ds, curves):
+    """The atlas's backward orbit on a continuous scale: ln rho (rho its spectral radius) per
+    gamma, diverging about ln rho = 0 (blue stable, red unstable), symmetric-logarithmic
+    (linear within |ln rho| <= 0.05, logarithmic beyond, up to the largest |ln rho| drawn:
+    the stable values, of order 0.1 - 1, and the unstable ones, up to ~100, both show),
+    omega on a log axis, the continued pitchfork curves (ln rho = 0) in black; points
+    without a converged orbit grey."""
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import SymLogNorm
+
+    from .figures import _log_axis
+    gammas = [float(g) for g in ds.gamma.values]
+    lr = ds["backward_log_spectral_radius"].where(ds["backward_converged"])
+    top = float(np.nanmax(np.abs(lr.values))) if np.isfinite(lr.values).any() else 1.0
+    norm = SymLogNorm(linthresh=0.05, vmin=-top, vmax=top, base=10)
+    ncols = 2 if len(gammas) > 3 else len(gammas)
+    nrows = -(-len(gammas) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(5.4 * ncols, 4.3 * nrows), squeeze=False,
+                             layout="constrained")
+    for ax in axes.ravel()[len(gammas):]:
+        ax.set_visible(False)
+    for ax, g in zip(axes.ravel(), gammas):
+        sl = lr.sel(gamma=g)
+        ax.set_facecolor("#bdbdbd")
+        mesh = ax.pcolormesh(sl.omega.values, sl.beta.values, sl.values, cmap="RdBu_r",
+                             norm=norm, shading="nearest", rasterized=True)
+        for i, (w, b) in enumerate(curves.get(g) or []):
+            ax.plot(w, b, "k-", lw=1.4, label=r"pitchfork, continued ($\ln\rho = 0$)"
+                    if i == 0 else None)
+        _log_axis(ax.xaxis, [float(sl.omega[0]), float(sl.omega[-1])])
+        ax.set_xlim(float(sl.omega[0]), float(sl.omega[-1]))
+        ax.set_ylim(float(sl.beta[0]), float(sl.beta[-1]))
+        ax.set_xlabel(r"$\omega$")
+        ax.set_ylabel(r"$\beta$")
+        ax.set_title(rf"$\gamma = {g:g}$: backward orbit", fontsize=9)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
+    fig.colorbar(mesh, ax=axes.ravel().tolist(), shrink=0.8,
+                 label=r"$\ln\rho$ of the backward orbit (grey: not converged)")
+    fig.suptitle(r"Stability atlas, continuous: $\ln\rho$ of the backward orbit", fontsize=11)
+    return fig
+
+
 def atlas_maps(out, cfg, data):
     """The reproduction's step: the stability atlas and its regime map (PAPER_GAMMAS)."""
     summary = paper_regime_maps(out, grid=cfg["atlas_grid"])
     data["atlas"] = {k: v for k, v in summary.items() if k != "curves"}
+    _choice(data, "atlas: axes and scales",
+            "omega log-spaced and on a log axis; beside the regime classes (atlas.png), the "
+            "backward orbit's ln rho on a continuous diverging colour scale about 0 "
+            "(atlas_rho.png)",
+            "Fig. 3 draws omega on a log axis (the window spans a factor 40); two colour "
+            "classes say where the orbit is stable, the scale how far from the transition")
     _choice(data, "atlas: Fig. 3 marks",
             "at gamma = 0.1 the box of Fig. 3(a)'s zoom window (beta 0.85 to 1.9, the lower "
             "boundary and the nose); Fig. 3(a)'s whole window is not boxed; the Fig. 3(b) cut "

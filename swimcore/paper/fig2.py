@@ -16,6 +16,12 @@ from ..maps.basins import basins
 from ..model.params import Params
 from .claims.rules import record_choice as _choice
 
+#: Fig. 2(c)'s theta(0) window, 2 pi wide (theta is 2 pi-periodic): it starts at -0.5, in
+#: the forward basin's interior at every phi(0), so that the backward basin lies whole
+#: inside it (on [-pi, pi] it was split across both edges); checked in the run
+#: (data["basins"]["backward_on_theta_edges"])
+BASIN_THETA = (-0.5, 2 * math.pi - 0.5)
+
 
 def _orbit_track(params, z0, n=400):
     return simulate(params, z0, 1, samples_per_period=n)
@@ -47,7 +53,7 @@ def fig2(out, cfg, data):
                           "asymmetric": [o.to_dict() for o in asym_orbits],
                           "pitchfork_beta": pf["value"]}}
     t0 = time.perf_counter()
-    b = basins(pb, cfg["basin_grid"], progress=False)
+    b = basins(pb, cfg["basin_grid"], theta_range=BASIN_THETA, progress=False)
     elapsed = time.perf_counter() - t0
     window = {"theta": [float(b.theta[0]), float(b.theta[-1])],
               "phi": [float(b.phi[0]), float(b.phi[-1])]}
@@ -67,7 +73,8 @@ def fig2(out, cfg, data):
     F.save(F.basin_map(b, [(n, z, _orbit_track(pb, z)) for n, z in zip(b.attractor_names,
                                                                          b.attractors)],
                        rf"Fig. 2(c): basins at $\beta=10$, $\gamma=1$, $\omega=10$; "
-                       rf"$\theta(0), \phi(0) \in [-\pi, \pi]$, {grid} $\times$ {grid} grid",
+                       rf"$\theta(0) \in [{BASIN_THETA[0]:g}, {BASIN_THETA[0]:g} + 2\pi]$, "
+                       rf"$\phi(0) \in [-\pi, \pi]$, {grid} $\times$ {grid} grid",
                        [(o.z0, _orbit_track(pb, o.z0)) for o in saddles],
                        [pts for pts, _ in sides]), out, "fig2c")
     unknown = [o for o in fps if not o.stable and not manifolds.is_saddle(o)]
@@ -79,10 +86,19 @@ def fig2(out, cfg, data):
                       "manifold_points": len(points),
                       "manifold_stops": [stop for _, stop in sides],
                       "other_unstable_orbits": len(unknown)}
+    lab = np.asarray(b.labels)
+    back = b.attractor_names.index("backward") if "backward" in b.attractor_names else None
+    # labels[i, j]: phi[i], theta[j]; the theta edges are the first and last columns
+    edges = 0 if back is None else int((lab[:, [0, -1]] == back).sum())
+    data["basins"]["backward_on_theta_edges"] = edges
     _choice(data, "Fig. 2(c) window and grid",
-            f"theta(0), phi(0) in [-pi, pi], {grid} x {grid} grid",
-            "theta is 2 pi-periodic, so [-pi, pi] holds every orientation once; phi in "
-            "[-pi, pi], the joint's whole range to folding back on itself")
+            f"theta(0) in [{BASIN_THETA[0]:g}, {BASIN_THETA[0]:g} + 2 pi], phi(0) in [-pi, pi], "
+            f"{grid} x {grid} grid",
+            "theta is 2 pi-periodic, so a window 2 pi wide holds every orientation once; it "
+            "starts at theta = -0.5, inside the forward basin at every phi, so that the "
+            f"backward basin is whole inside it ({edges} backward grid points on its theta "
+            "edges; on [-pi, pi] the basin was split across both); phi in [-pi, pi], the "
+            "joint's whole range to folding back on itself")
     _choice(data, "Fig. 2(c) capture",
             "a trajectory is labelled by the stable orbit it reaches: within 1e-3 of it, or "
             "inside its linear capture region (the Lyapunov ellipse of its monodromy, checked "

@@ -12,7 +12,7 @@ from ..approximations.harmonic import asymptotic_speed
 from ..bifurcations.branches import continue_branch
 from ..bifurcations.speed import optimum
 from .claims.rules import record_choice as _choice
-from .windows import FIG5, SMALL_BETA_MAX, SMALL_BETA_PANELS
+from .windows import FIG5, FIG5_LARGER_GAMMA, SMALL_BETA_MAX, SMALL_BETA_PANELS
 
 
 def _step_max(window, steps, log):
@@ -65,14 +65,15 @@ def fig5(out, cfg, data):
         brs = {k: c[0] for k, c in curves.items()}
         opts = {k: optimum(b, quantity) for k, b in brs.items()}
         asym = []
-        # Eq. 27 as printed (dashed); beside it (not in the paper) the whole mean of Eq. 26,
-        # with the gamma terms that Eq. 27 drops as higher order (dash-dot; docs/derivation.md)
+        # Eq. 27 as printed (dashed); the whole mean of Eq. 26 (not in the paper) is in the
+        # data only: drawn dash-dot beside Eq. 27 it added a curve per branch that the paper
+        # does not draw and hid the numerical ones (issue 21)
         for key, colour in (("forward", F.RED), ("backward", F.BLUE)):
             br, eq27, full, small = curves[key]
             scale = 2 * math.pi / br.values if vary == "omega" else 2 * math.pi / params.omega
             drawn = np.where(br.values <= SMALL_BETA_MAX, small, np.nan) if vary == "beta" \
                 else small
-            forms = ((eq27, "eq27"), (full, "eq27_full")) + (
+            forms = ((eq27, "eq27"),) + (
                 ((drawn, "small_beta"),) if tag in SMALL_BETA_PANELS else ())
             for vals, style in forms:
                 asym.append((br.values, vals * (scale if quantity == "X" else 1.0), colour,
@@ -83,6 +84,13 @@ def fig5(out, cfg, data):
         ylabel = r"$V$ [$l/t_k$]" if quantity == "V" else r"$X$ [$l$]"
         inset = _small_beta_inset(brs, quantity, transitions) if tag == "c" else None
         xlabel = r"$\omega$" if vary == "omega" else r"$\beta$"
+        larger = None
+        if tag in FIG5_LARGER_GAMMA:
+            g = FIG5_LARGER_GAMMA[tag]
+            br_g = continue_branch(params.replace(gamma=g), vary, to, "backward",
+                                   step_max=_step_max((getattr(params, vary), to), cfg["steps"],
+                                                      log_x), max_points=2000)
+            larger = (br_g, optimum(br_g, quantity), g, opts["backward"])
         F.save(F.speed_figure([(brs["forward"], F.RED, r"forward, $\gamma\neq0$"),
                                (brs["backward"], F.BLUE, r"backward, $\gamma\neq0$"),
                                (brs["forward_gamma0"], F.GREEN, r"forward, $\gamma=0$")],
@@ -90,7 +98,8 @@ def fig5(out, cfg, data):
                               f"Fig. 5({tag}): {fixed}",
                               [(opts["forward"], F.RED), (opts["backward"], F.BLUE),
                                (opts["forward_gamma0"], F.GREEN)],
-                              log_x=log_x, inset=inset), out, f"fig5{tag}")
+                              log_x=log_x, inset=inset, clip=tag == "c",
+                              larger_gamma=larger), out, f"fig5{tag}")
         start = getattr(params, vary)
         res[tag] = {"vary": vary, "quantity": quantity, "fixed": brs["backward"].fixed,
                     "window": [start, to], "optima": opts, "transitions": transitions,
@@ -102,6 +111,8 @@ def fig5(out, cfg, data):
                                for k, (b, eq27, full, small) in curves.items()},
                     "forward_max_radius": float(max(brs["forward"].spectral_radius.max(),
                                                     brs["forward_gamma0"].spectral_radius.max()))}
+        if larger is not None:
+            res[tag]["larger_gamma"] = {"gamma": larger[2], "optimum": larger[1]}
         _choice(data, f"Fig. 5({tag}) parameters",
                 f"{vary} in [{start:g}, {to:g}], {fixed}",
                 {"a": "the paper prints none; beta = 1, gamma = 0.06 are Fig. 4(c)'s, and the "
@@ -112,15 +123,25 @@ def fig5(out, cfg, data):
                       "omega on a log axis, as (a)",
                  "c": "the paper prints none; omega = 2, gamma = 0.1 are Fig. 4(a)'s, beta from "
                       "0.05 (the small-beta scaling of Eq. 27) to 6 (past the optimum of X)"}[tag])
-    _choice(data, "Fig. 5 dash-dot curves",
+    _choice(data, "Fig. 5 whole mean of Eq. 26 (data only)",
             "the whole time mean of Eq. 26, i.e. Eq. 27 plus the four gamma terms "
             "(3/16) gamma (a1^2 + b1^2 + a1 c1 + b1 d1) that Eq. 27 drops as higher order, "
-            "on the same a1, b1, c1, d1 (Eq. 21, 24; harmonic.asymptotic_speed(form='full')); "
-            "legend 'whole mean of Eq. (26): Eq. (27) + the gamma terms it drops'",
-            "not in the paper, which draws Eq. 27 alone (dashed): the dropped terms are "
-            "O(eps^5) against Eq. 27's O(eps^3), O(eps^4) (docs/derivation.md), and the "
-            "distance between the two curves shows how large they are where the scaling "
-            "assumptions fail (large gamma in (b), large beta in (c))")
+            "on the same a1, b1, c1, d1 (Eq. 21, 24; harmonic.asymptotic_speed(form='full')), "
+            "in the data as curves[key]['eq27_full'], not drawn",
+            "not in the paper, which draws Eq. 27 alone (dashed); drawn dash-dot it added a "
+            "curve per branch and cluttered the figure (issue 21)")
+    _choice(data, "Fig. 5(a), (b): the optimum tuned into the stable region",
+            "the backward branch at the larger gamma " + ", ".join(
+                f"{g:g} ({t})" for t, g in FIG5_LARGER_GAMMA.items()) + " drawn thin (light "
+            "blue), its optimum a square (open: unstable), an arrow to the panel's optimum",
+            "Sec. 3.1: 'the optimum values can be tuned into stable region by setting "
+            "gamma -> 0': each larger gamma is past the backward transition at its optimum, "
+            "so the figure shows an unstable optimum made stable by lowering gamma")
+    _choice(data, "Fig. 5(c) y range", "the numerical branches' range, padded 8 %; Eq. 27 is "
+            "clipped where it leaves it, and where is written on the axes",
+            "Eq. 27 grows to |X| ~ 2.4 at beta = 6 while the numerical |X| stays below 0.44: "
+            "drawn to its range it squashed the numerical curves (the paper itself does not "
+            "show it for higher beta)")
     _choice(data, "Fig. 5 small-beta law (not in the paper)",
             "V = beta^2 V2(gamma, omega) forward and -beta^2 V2(-gamma, omega) backward "
             "(docs/derivation.md, Section 14), dash-dot-dot beside Eq. 27 in Fig. 5(a) and 5(c) "

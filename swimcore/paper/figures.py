@@ -18,6 +18,7 @@ from matplotlib import patheffects  # noqa: E402
 import numpy as np  # noqa: E402
 
 RED, BLUE, GREEN, PURPLE = "#d62728", "#1f77b4", "#2ca02c", "#9467bd"
+LIGHT_BLUE = "#9ecae1"
 
 
 def save(fig, out_dir, name):
@@ -158,9 +159,10 @@ def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, y
                        windows, title, linear=None):
     """Fig. 3: the boundary of the backward orbit's stable region in the (omega, value)
     plane, continued through the nose (numeric, solid), the stable region shaded, and at
-    every boundary point Eq. 20 (dashed) and Eq. 15 (dotted) solved from it; on the upper
-    boundary (beyond the nose) those are markers, each the root Newton finds from that
-    point.  ``linear``: (omega, value) of the linear-response transition R1 (not in the
+    every boundary point Eq. 20 (dashed) and Eq. 15 (dotted) solved from it; at the omegas
+    of the upper boundary (beyond the nose) those are markers, each the root Newton finds
+    from that point: the lower root, since neither closed form has an upper one (labelled
+    so).  ``linear``: (omega, value) of the linear-response transition R1 (not in the
     paper; docs/derivation.md, Section 11), dash-dot.  One panel per window (the whole
     boundary; a zoom), omega on a log axis."""
     fig, axes = plt.subplots(1, len(windows), figsize=(5.4 * len(windows), 4.2), squeeze=False)
@@ -173,8 +175,11 @@ def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, y
                                              (hb, ":", "+", GREEN, "first harmonic, Eq. (15)")):
             ax.plot(omega, np.where(upper, np.nan, ys), ls, color=colour, lw=1.6, label=name)
             if upper.any():
+                # solved at the upper boundary's omega, Eq. 20 / 15 have only the root
+                # near the lower boundary: these markers are that lower root
                 ax.plot(omega[upper], ys[upper], marker, color=colour, ms=5, ls="none",
-                        label=f"{name.split(',')[1].strip()} from the upper boundary")
+                        label=f"{name.split(',')[1].strip()} at the upper boundary's "
+                              r"$\omega$: its lower root (no upper one)")
         if linear is not None:
             ax.plot(*linear, "-.", color=RED, lw=1.3,
                     label="linear response, R1 (not in the paper)")
@@ -275,7 +280,8 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, 
         _stability_line(bx, forward.values, forward.spectral_radius, forward.stable, PURPLE,
                         None, lw=1.8)
     bx.axhline(1.0, color="grey", lw=0.8)
-    bx.set_yscale("log")
+    _radius_axis(bx, [sym.spectral_radius] + [br.spectral_radius for br in asym]
+                 + ([forward.spectral_radius] if forward is not None else []))
     if log_x:
         _log_axis(bx.xaxis, [sym.values[0], sym.values[-1]])
     bx.set_xlabel(vary_label)
@@ -294,6 +300,20 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, 
     bx.legend(handles, labels, handler_map={tuple: HandlerTuple(ndivide=1)}, fontsize=7,
               loc="upper left", bbox_to_anchor=(1.01, 1.0), handlelength=3.0)
     return fig
+
+
+def _radius_axis(ax, radii):
+    """Fig. 4(d)-(f)'s max |lambda| axis: linear where the radii drawn span less than a
+    factor 10 (a log axis there has a single decade label and unreadable minor labels such
+    as 9.8 x 10^-1), else log labelled in plain numbers at 1, 2, 5 times the powers of ten."""
+    r = np.concatenate([np.asarray(x, float).ravel() for x in radii])
+    r = r[np.isfinite(r) & (r > 0)]
+    lo, hi = (float(r.min()), float(r.max())) if r.size else (0.5, 2.0)
+    if hi / lo < 10:
+        ax.set_yscale("linear")
+        return
+    k = range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
+    _log_axis(ax.yaxis, [lo, hi], ticks=[m * 10.0 ** e for e in k for m in (1, 2, 5)])
 
 
 def _log_axis(axis, values, ticks=(0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100)):
@@ -331,7 +351,7 @@ UNSTABLE_KW = {"dash_capstyle": "round",
 
 
 def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima,
-                 log_x=False, inset=None):
+                 log_x=False, inset=None, clip=False, larger_gamma=None):
     """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, Eq. 27 dashed,
     the whole mean of Eq. 26 (Eq. 27 with the gamma terms it drops; not in the paper)
     dash-dot and the exact small-beta law R2 (not in the paper) dash-dot-dot, where given
@@ -343,7 +363,12 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
     which lies close to it), so no curve hides another.  ``inset``: ((x0, x1), (y0, y1),
     bounds), the same curves magnified in an inset at ``bounds`` (axes fraction x, y, w, h),
     its window marked on the main axes (Fig. 5(c): the small-beta part, where the unstable
-    backward branch lies near X = 0)."""
+    backward branch lies near X = 0).  ``clip``: the y range is the numerical branches'
+    (padded), the asymptotic curves clipped to it, and where each leaves it is written on
+    the axes.  ``larger_gamma``: (Branch, optimum, gamma, optimum at the figure's gamma),
+    the backward branch at a larger gamma drawn thin with its optimum (a square, open where
+    unstable) and an arrow to the optimum at the figure's gamma (Sec. 3.1: the optimum
+    tuned into the stable region by lowering gamma)."""
     from matplotlib.lines import Line2D
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     widths = (3.4, 2.2, 1.3)
@@ -368,6 +393,31 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
         a.grid(alpha=0.3)
 
     draw(ax)
+    if larger_gamma is not None:
+        br, o, g, target = larger_gamma
+        _stability_line(ax, br.values, getattr(br, quantity), br.stable, LIGHT_BLUE, None,
+                        unstable_ls=SPEED_STYLES["unstable"][0], lw=1.2, zorder=NUMERIC_Z,
+                        unstable_kw=UNSTABLE_KW)
+        ax.plot(o["value"], o[quantity], "s", color=BLUE, ms=7,
+                mfc=BLUE if o["stable"] else "white", mew=1.4, zorder=5)
+        ax.annotate("", xy=(target["value"], target[quantity]), xytext=(o["value"], o[quantity]),
+                    arrowprops={"arrowstyle": "->", "color": "k", "lw": 0.9}, zorder=5)
+    if clip:
+        ys = np.concatenate([np.asarray(getattr(br, quantity), float) for br, _, _ in curves])
+        lo, hi = float(np.nanmin(ys)), float(np.nanmax(ys))
+        pad = 0.08 * (hi - lo)
+        ax.set_ylim(lo - pad, hi + pad)
+        notes = []
+        for x, y, colour, style in asymptotic:
+            out = np.flatnonzero((np.asarray(y) < lo - pad) | (np.asarray(y) > hi + pad))
+            if out.size:
+                notes.append(f"{SPEED_STYLES[style][1].splitlines()[0]} "
+                             f"({'forward' if colour == RED else 'backward'}) leaves the axes "
+                             f"at {xlabel} = {x[out[0]]:.2g}")
+        if notes:
+            ax.text(0.98, 0.53, "y range: the numerical branches'; clipped:\n"
+                    + "\n".join(notes), transform=ax.transAxes, ha="right", va="bottom",
+                    fontsize=6, color="0.25")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
@@ -380,8 +430,12 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
         axins.tick_params(labelsize=6)
         axins.set_facecolor("white")
         ax.indicate_inset_zoom(axins, edgecolor="0.3", lw=0.8)
+    extra = [] if larger_gamma is None else [
+        Line2D([], [], color=LIGHT_BLUE, lw=1.2,
+               label=rf"backward, $\gamma$ = {larger_gamma[2]:g}" + "\n(arrow: its optimum "
+                     "to the one at\n" + r"the panel's $\gamma$, Sec. 3.1)")]
     colours = ax.legend(handles=[Line2D([], [], color=c, lw=lw, label=label)
-                                 for (_, c, label), lw in zip(curves, widths)],
+                                 for (_, c, label), lw in zip(curves, widths)] + extra,
                         fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
                         title="branch", title_fontsize=7)
     ax.add_artist(colours)
@@ -391,6 +445,10 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
     styles += [Line2D([], [], color="k", lw=0.9, marker="|", ms=10, ls="none",
                       label="stability transition (backward)"),
                Line2D([], [], color="k", marker="o", mfc="none", ls="none", label="optimum"),
+               *([] if larger_gamma is None else [Line2D(
+                   [], [], color=BLUE, marker="s", mfc=BLUE if larger_gamma[1]["stable"]
+                   else "white", ls="none", label=rf"optimum at $\gamma$ = {larger_gamma[2]:g} "
+                   f"({'stable' if larger_gamma[1]['stable'] else 'unstable'})")]),
                Line2D([], [], color="grey", lw=0.6, label=f"{quantity} = 0")]
     ax.legend(handles=styles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 0.55),
               title="line style", title_fontsize=7, handlelength=3.2)

@@ -18,6 +18,11 @@ FIG4 = (("a", Params(0.5, 0.1, 2.0), "beta", (0.5, 2.0), r"$\beta$"),
 #: the largest beta it is drawn to in (c) (beyond, it grows as beta^2 and only stretches the axis)
 SMALL_BETA_PANELS = ("a", "c")
 SMALL_BETA_MAX = 2.0
+#: Sec. 3.1's 'the optimum values can be tuned into stable region by setting gamma -> 0',
+#: drawn in Fig. 5(a), (b): the backward branch at a larger gamma than the panel's, past the
+#: transition at its optimum (Fig. 3(b): gamma_c ~ 0.117 at beta = 1; ~ 0.42 at beta = 2),
+#: its optimum unstable, beside the panel's stable one
+FIG5_LARGER_GAMMA = {"a": 0.2, "b": 0.6}
 FIG5 = (("a", Params(1.0, 0.06, 0.4), "omega", 30.0, "V"),
         ("b", Params(2.0, 0.3, 1.5), "omega", 30.0, "V"),      # larger beta and gamma
         ("c", Params(0.05, 0.1, 2.0), "beta", 6.0, "X"))
