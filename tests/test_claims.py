@@ -394,4 +394,7 @@ def test_optimum_beyond_the_paper_section_and_figure(tmp_path):
     from swimcore.paper import figures as F
     F.save(B._figure(r), tmp_path, "optimum")
     assert (tmp_path / "optimum.png").stat().st_size > 0
-    assert "optimum" in FIGURES and any(step is B.optimum_beyond for _, step, _ in BEYOND)
+    from swimcore.paper import reproduce
+    assert "optimum" in FIGURES and any(step == "optimum_beyond" for _, step, _ in BEYOND)
+    assert reproduce.optimum_beyond is B.optimum_beyond
+    assert reproduce.optimum_section is B.optimum_section

@@ -22,7 +22,7 @@ from tqdm import tqdm
 from ..common import outputs, validate
 from ..model.params import Params
 from .claims import claims, findings, VERDICTS
-from .claims.report import report as _report
+from .claims.report import report
 from .evidence import evidence
 from .windows import FIG3, FIG4, FIG5
 from .fig2 import fig2
@@ -39,10 +39,11 @@ SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_
                       "optimum_points": 4}}
 
 #: the report's 'Findings beyond the paper' beside the claims' own (claims.findings):
-#: (progress label, step (out, cfg, data) run after the evidence and before the claims,
-#: section data -> (title, markdown)), in the report's order.  A result the paper does not
-#: state is added here (its figures to FIGURES), never as a claim.
-BEYOND = [("beyond the paper: fastest stable gait", optimum_beyond, optimum_section)]
+#: (progress label, the name in this module of a step (out, cfg, data) run after the
+#: evidence and before the claims, the name of its section data -> (title, markdown)), in
+#: the report's order (names, looked up when run, as the other steps).  A result the paper
+#: does not state is added here (its figures to FIGURES), never as a claim.
+BEYOND = [("beyond the paper: fastest stable gait", "optimum_beyond", "optimum_section")]
 
 
 #: what manifest.json records of the numerical settings (the library defaults used)
@@ -111,7 +112,8 @@ def _reproduce(out, quick, progress):
     steps = [("Fig. 2 (orbits, basins)", fig2), ("Fig. 3 (transition curves)", fig3),
              ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5),
              ("stability atlas (regime maps)", atlas_maps),
-             ("evidence for the claims", evidence)] + [(label, step) for label, step, _ in BEYOND]
+             ("evidence for the claims", evidence)] + [(label, globals()[step])
+                                                       for label, step, _ in BEYOND]
     bar = tqdm(steps, desc="reproduce", unit="figure", disable=not progress)
     for label, fn in bar:
         bar.set_postfix_str(label)
@@ -119,16 +121,21 @@ def _reproduce(out, quick, progress):
     checklist = claims(data)
     seconds = time.perf_counter() - t0
     data["seconds"] = seconds
-    beyond = findings(data) + [section(data) for _, _, section in BEYOND]
-    (out / "report.md").write_text(_report(data, checklist, mode, seconds, beyond))
+    (out / "report.md").write_text(_report(data, checklist, mode, seconds))
     (out / "verdicts.json").write_text(json.dumps({c["id"]: c["verdict"] for c in checklist},
                                                   indent=1, sort_keys=True) + "\n")
     (out / "data.json").write_text(json.dumps(data, indent=1, default=float))
     return data, checklist
 
 
+def _report(data, checklist, mode, seconds):
+    """report.md, with the claims' findings and every BEYOND section after the claims."""
+    beyond = findings(data) + [globals()[section](data) for _, _, section in BEYOND]
+    return report(data, checklist, mode, seconds, beyond)
+
+
 FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c",
-           "fig5a", "fig5b", "fig5c", "atlas", "optimum")
+           "fig5a", "fig5b", "fig5c", "atlas", "atlas_rho", "optimum")
 
 
 class Expectations(dict):
