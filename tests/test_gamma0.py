@@ -168,5 +168,5 @@ def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
             par = swimcore.Params(p["beta"], p["gamma_c"], p["omega"])
             assert _log_rho(par.replace(gamma=p["gamma_c"] * 0.99)) < 0 < _log_rho(
                 par.replace(gamma=p["gamma_c"] * 1.01))
-    text = step.section(back)
-    assert text.startswith("## gamma -> 0") and f"{d['issue_point']['gamma_c']:.10g}" in text
+    title, text = step.section(back)
+    assert title == "gamma -> 0" and text.startswith("The paper's closing question") and f"{d['issue_point']['gamma_c']:.10g}" in text

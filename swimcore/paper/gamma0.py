@@ -221,11 +221,10 @@ def _num(v, f=".4g"):
 
 
 def section(data):
-    """The report's "gamma -> 0" section (markdown) from data["gamma0"]."""
+    """The report's "gamma -> 0" section, (title, markdown), from data["gamma0"]."""
     d = data["gamma0"]
     ip = d["issue_point"]
-    lines = ["## gamma -> 0", "",
-             "The paper's closing question (\"the dynamics at gamma -> 0 needs further "
+    lines = ["The paper's closing question (\"the dynamics at gamma -> 0 needs further "
              "investigation\"), answered for the backward orbit (`gamma0.png`).", "",
              f"- At beta = 6, omega = 0.5 the backward orbit loses stability at gamma_c = "
              f"{_num(ip['gamma_c'], '.10g')} ({ip['type']}: multiplier {ip['multiplier']} "
@@ -275,4 +274,4 @@ def section(data):
               "(`gamma0.lines`): 'unstable at the floor' (gamma_c below "
               f"{G.GAMMA_FLOOR:g}), 'not converged', 'unresolved' (the orbit passes within "
               "1e-8 of theta = +-pi/2, where rounding decides it).", ""]
-    return "\n".join(lines)
+    return "gamma -> 0", "\n".join(lines)
