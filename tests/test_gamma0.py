@@ -144,9 +144,8 @@ def test_codim2_finds_a_criticality_change_across_a_degenerate_root():
 
 def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
     from swimcore.paper import gamma0 as step
-    import functools
-    monkeypatch.setattr(step, "atlas", functools.partial(step.atlas, workers=1))
-    monkeypatch.setitem(step.SETTINGS, "quick", {"atlas_grid": (2, 2), "line_points": 3,
+    monkeypatch.setitem(step.SETTINGS, "quick", {"atlas_grid": (2, 2), "atlas_workers": 1,
+                                                 "line_points": 3,
                                                  "lines": 1, "basin_grid": 4,
                                                  "basin_gammas": 2})
     monkeypatch.setattr(step, "GAMMAS", (0.0, 1e-3))

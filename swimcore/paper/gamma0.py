@@ -21,20 +21,22 @@ from .claims.rules import record_choice as _choice
 #: the atlas's gammas: 0 and a log grid down to 1e-4 (the paper's smallest nonzero gamma
 #: is 0.06); its window on log axes
 GAMMAS = (0.0, 1e-4, 1e-3, 1e-2, 1e-1)
-#: (below omega 0.3 with beta up to 10 the backward orbit at gamma >= 1e-4 has
-#: ln rho ~ 1e3, 100-200 shooting segments and seconds a point; at gamma = 0 and beta /
-#: omega above ~30 it sits on theta = +-pi/2, the guard's region)
-BETA, OMEGA = (0.5, 10.0), (0.3, 20.0)
+#: (the paper's beta window, omega down to 0.3: beyond beta / omega ~ 20 the backward
+#: orbit at gamma >= 1e-4 has ln rho ~ 1e2 to 1e3, 40 to 200 shooting segments and up to
+#: seconds a point; at gamma = 0 and beta / omega above ~30 it sits on theta = +-pi/2,
+#: the guard's region)
+BETA, OMEGA = (0.5, 6.0), (0.3, 20.0)
 #: the lines of the surface: beta fixed (omega stepping down) and omega fixed (beta up);
 #: the quick run takes the first of each
 BETA_LINES, OMEGA_LINES = (6.0, 1.0), (0.5, 2.0)
 #: the basin point: the issue's (beta, omega), at gammas up to its gamma_c
 BASIN_POINT = (6.0, 0.5)
 
-SETTINGS = {"quick": {"atlas_grid": (4, 4), "line_points": 14, "lines": 1, "basin_grid": 12,
-                      "basin_gammas": 4},
-            "full": {"atlas_grid": (10, 10), "line_points": 28, "lines": 2, "basin_grid": 40,
-                     "basin_gammas": 8}}
+#: (the quick atlas runs in this process: spawning workers costs more than its 80 points)
+SETTINGS = {"quick": {"atlas_grid": (4, 4), "atlas_workers": 1, "line_points": 14, "lines": 1,
+                      "basin_grid": 12, "basin_gammas": 4},
+            "full": {"atlas_grid": (12, 12), "atlas_workers": None, "line_points": 28,
+                     "lines": 2, "basin_grid": 40, "basin_gammas": 8}}
 
 
 def _line_values(over, n):
@@ -94,7 +96,7 @@ def gamma0(out, cfg, data):
     s = SETTINGS[mode]
     t0 = time.perf_counter()
     ds = atlas(list(GAMMAS), beta=BETA, omega=OMEGA, grid=s["atlas_grid"],
-               log=("beta", "omega"), progress=False)
+               log=("beta", "omega"), workers=s["atlas_workers"], progress=False)
     t_atlas = time.perf_counter() - t0
     lines = surface(s["line_points"], s["lines"])
     t_lines = time.perf_counter() - t0 - t_atlas
