@@ -56,6 +56,31 @@ SMALL_BETA_SPEEDS = {
 }
 NUMERIC_CHECKS.update({f"Vb2_{k}": (v, 7) for k, v in SMALL_BETA_SPEEDS.items()})
 
+#: the headline effect D = (|V_b| - |V_f|) / (2 V_0) (docs/derivation.md, Section 15): tag ->
+#: (where, (beta, gamma, omega)), as swimcore.approximations.speed_difference.POINTS
+DIFFERENCE_POINTS = {
+    "s04": ("scaling $\\gamma/\\beta = 1/2$", (0.4, 0.2, 10.0)),
+    "s02": ("scaling $\\gamma/\\beta = 1/2$", (0.2, 0.1, 10.0)),
+    "s01": ("scaling $\\gamma/\\beta = 1/2$", (0.1, 0.05, 10.0)),
+    "p_w10": ("the paper's regime", (0.1, 0.001, 10.0)),
+    "p_w20": ("the paper's regime", (0.1, 0.001, 20.0)),
+    "a_w2": ("Fig. 5(a)", (1.0, 0.06, 2.0)), "a_w5": ("Fig. 5(a)", (1.0, 0.06, 5.0)),
+    "a_w10": ("Fig. 5(a)", (1.0, 0.06, 10.0)), "a_w30": ("Fig. 5(a)", (1.0, 0.06, 30.0)),
+    "b_w3": ("Fig. 5(b)", (2.0, 0.3, 3.0)), "b_w10": ("Fig. 5(b)", (2.0, 0.3, 10.0)),
+    "b_w30": ("Fig. 5(b)", (2.0, 0.3, 30.0)),
+    "c_b05": ("Fig. 5(c)", (0.5, 0.1, 2.0)), "c_b1": ("Fig. 5(c)", (1.0, 0.1, 2.0)),
+    "c_b2": ("Fig. 5(c)", (2.0, 0.1, 2.0)),
+}
+#: D by shooting at those points (swimcore.approximations.speed_difference.numeric_difference)
+DIFFERENCES = {
+    "s04": 0.0583025089, "s02": 0.0294184278, "s01": 0.0147428606,
+    "p_w10": 0.000294882936, "p_w20": 0.000132309320,
+    "a_w2": 0.0263127989, "a_w5": 0.0234274401, "a_w10": 0.0165899357, "a_w30": 0.00406571356,
+    "b_w3": 0.0937296430, "b_w10": 0.0695830620, "b_w30": 0.0192939980,
+    "c_b05": 0.0473327595, "c_b1": 0.0437827316, "c_b2": 0.0300844062,
+}
+NUMERIC_CHECKS.update({f"D_{k}": (v, 8 if v > 1e-3 else 11) for k, v in DIFFERENCES.items()})
+
 
 def recompute(key):
     """The number behind ``key``, computed now with swimcore."""
@@ -103,6 +128,9 @@ def recompute(key):
                 small_amplitude_speed_forward
             return fn(*p.as_tuple())[0] / SMALL_BETA**2
         return speed(branch, form, p) / SMALL_BETA**2
+    if key.startswith("D_"):
+        from swimcore.approximations.speed_difference import numeric_difference
+        return numeric_difference(Params(*DIFFERENCE_POINTS[key[2:]][1]))
     if key.startswith("beta_c_"):
         w = float(key.split("_")[2][1:])
         return transition(tail, Params(1.0, 0.1, w), "beta", 1.0)

@@ -2,11 +2,12 @@
 import sympy as sp
 
 from ..core.codegen import Function
-from ..core.symbols import PARAMS, t, theta, theta_dot
+from ..core.symbols import PARAMS, gamma, t, theta, theta_dot
 from ..core.targets import STATE_ARGS
 from . import asymptotic as As
 from . import harmonic as H
 from . import linear_response as LR
+from . import speed_difference as SD
 from .reduction import small_phi_system, theta_first_order_system
 from .small_amplitude import small_amplitude_speed
 from .symbols import harmonic_unknowns
@@ -86,6 +87,14 @@ def _asymptotic():
                         "V = -beta^2 V2(-gamma, omega) + O(beta^4) of the backward orbit (not in "
                         "the paper; derive/paper/linear_response.py): the exact small-beta speed "
                         "beside Eq. 27."))
+    V0, V1 = SD.first_order_speed()
+    out.append(Function("speed_first_order_gamma", PARAMS,
+                        (V0, V1, V0 + gamma * V1, -V0 + gamma * V1, SD.speed_difference()),
+                        "(V0, V1, V_f, V_b, D) to first order in gamma (not in the paper; "
+                        "derive/paper/speed_difference.py): V_f = V0 + gamma V1 and V_b = -V0 + "
+                        f"gamma V1, V0 and V1 to beta^{2 * SD.ORDER} (the symmetric orbits "
+                        "expanded about the gamma = 0 ones), D = (|V_b| - |V_f|) / (2 V0) = "
+                        "-gamma V1 / V0, the headline effect."))
     out.append(Function("transition_linear_response", PARAMS,
                         (LR.linear_transition(),) + LR.critical_values(),
                         "F = gamma (omega^2 + 144) - 18 beta^2, zero at the linear-response "
@@ -105,5 +114,6 @@ TARGETS = {
     "asymptotic": ("Asymptotic bifurcation condition and mean speed (Eq. 20-27); not in the "
                    "paper: the exact small-beta speeds and the linear-response transition.",
                    "derive/paper/asymptotic.py, derive/paper/small_amplitude.py, "
-                   "derive/paper/linear_response.py", _asymptotic),
+                   "derive/paper/linear_response.py, derive/paper/speed_difference.py",
+                   _asymptotic),
 }

@@ -8,12 +8,14 @@ erratum) come from derive/paper/steps.py, the errata and notes from derive/paper
 the numbers from derive/paper/notes.py (recomputed by the tests).  One module per part of
 the document: intro (Section 1), mechanics (Sections 2-6: A1-A13, Eq. 4, 25), bifurcations
 (Sections 7-12: Eq. 5-20 and the linear-response transition), speed (Sections 13-14:
-Eq. 21-27 and the exact small-beta speed), audit (the appendices).  The prose is reflowed
+Eq. 21-27 and the exact small-beta speed), difference (Section 15: the backward/forward
+difference to first order in gamma), audit (the appendices).  The prose is reflowed
 and the result checked against GitHub's rendering rules (``texfmt.render_problems``).
 """
 from ..errata import ERRATA
 from ..texfmt import reflow, render_problems
 from .audit import section_appendix
+from .difference import section_speed_difference
 from .bifurcations import (section_asymptotic, section_expansion, section_harmonic,
                            section_linear_response, section_pitchfork, section_reduction)
 from .intro import section_intro
@@ -28,7 +30,8 @@ def render_report():
         section_intro(), section_drag(), section_kinematics(), section_balance(),
         section_solve(), section_nondim(), section_reduction(), section_expansion(),
         section_harmonic(), section_pitchfork(), section_linear_response(),
-        section_asymptotic(), section_speed(), section_small_beta(), section_appendix()]))
+        section_asymptotic(), section_speed(), section_small_beta(), section_speed_difference(),
+        section_appendix()]))
     problems = render_problems(text)
     if problems:
         n, rule, line = problems[0]
