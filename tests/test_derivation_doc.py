@@ -62,7 +62,7 @@ def test_every_display_line_short_and_no_details():
 
 def test_each_section_has_a_goal_and_a_box_and_no_code_names():
     sections = re.split(r"\n## \d+\. ", MAIN)[1:]
-    assert len(sections) == 14
+    assert len(sections) == 15
     for s in sections:
         assert "**Goal.**" in s and BOX_HEADING in s, s[:60]
     prose = re.sub(r"```python.*?```", "", MAIN, flags=re.S)
@@ -93,7 +93,7 @@ BOXES = _boxes(DOC)
 
 
 def test_a_box_in_every_section():
-    assert len(BOXES) == 14
+    assert len(BOXES) == 15
 
 
 @pytest.mark.parametrize("code", BOXES, ids=[f"section{i}" for i in range(1, len(BOXES) + 1)])

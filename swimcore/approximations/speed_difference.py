@@ -5,7 +5,9 @@ import math
 
 from generated import asymptotic as gen_asym
 
+from ..dynamics.orbits import find_orbit
 from ..model.params import Params, as_params
+from .harmonic import asymptotic_speed
 
 #: where the comparison is made: (beta -> 0, gamma / beta = 1/2) at omega = 10, the paper's
 #: regime (gamma << beta << 1 < omega), and points of Fig. 5(a), (b), (c)
@@ -34,7 +36,6 @@ def first_order_speed(params):
 def eq27_difference(params):
     """D of Eq. 27 (both orbits', over the forward one at gamma = 0), as the paper would
     predict the headline effect."""
-    from .harmonic import asymptotic_speed
     p = as_params(params)
     V0 = asymptotic_speed(p.replace(gamma=0.0), "forward")
     return (abs(asymptotic_speed(p, "backward")) - abs(asymptotic_speed(p, "forward"))) / (2 * V0)
@@ -43,7 +44,6 @@ def eq27_difference(params):
 def numeric_difference(params, rtol=1e-13, atol=1e-15, tol=1e-12):
     """D = (|V_b| - |V_f|) / (2 V_0) by shooting (swimcore.find_orbit), V_0 the forward V at
     gamma = 0; raises RuntimeError where an orbit is not found."""
-    from ..dynamics.orbits import find_orbit
     p = as_params(params)
     V = []
     for branch, q in (("backward", p), ("forward", p), ("forward", p.replace(gamma=0.0))):

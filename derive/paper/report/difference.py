@@ -129,14 +129,14 @@ $\theta = \pi$ gives $-V_0 + \gamma V_1$, as Step 1 says), so that $V_b = -V_0 +
               ("", gamma * d1 + gamma * beta**2 * d3)], "R3"),
         r"""
 up to $O(\gamma^3, \gamma\beta^4)$. The effect is $72\gamma/(\omega^2 + 144)$ at small amplitude, and a larger amplitude
-lowers it. The generated code (generated/asymptotic.py,
-`speed_first_order_gamma`) keeps the ratio $-\gamma V_1/V_0$ unexpanded;
-`swimcore.approximations.speed_difference` returns it.
+lowers it. The table below and the reproduction evaluate the ratio
+$-\gamma V_1/V_0$ unexpanded (the same to this order).
 
 **Step 4: what is left.** The neglected terms are $O(\gamma^3)$ (the next odd power) and
 $O(\gamma\beta^4)$ (the next order of the amplitude). Along $\beta \to 0$ with $\gamma/\beta$
 fixed, $D = O(\beta)$ and its error is $O(\beta^3)$: halving $\beta$ and $\gamma$ divides the
-error by 8 (tests/test_speed_difference.py measures the slope). Eq. 27 has its own
+error by 8 (a test measures the slope, and in the paper's scaling $\gamma \propto \beta^2$,
+where the error is $O(\beta^6)$ against $D = O(\beta^2)$, the slope 6). Eq. 27 has its own
 $O(\gamma)$ term (through Eq. 24's $\gamma$) but not the change of $a_1, b_1$ with $\gamma$ nor the
 $\gamma$ terms of Eq. 26, so its $D$ is proportional to $\gamma$ with the wrong coefficient and
 its relative error does not fall with $\beta$.
