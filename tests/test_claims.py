@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+import swimcore
 from scipy.integrate import solve_ivp
 
 from generated.model import rhs
@@ -398,3 +400,30 @@ def test_optimum_beyond_the_paper_section_and_figure(tmp_path):
     assert "optimum" in FIGURES and any(step == "optimum_beyond" for _, step, _ in BEYOND)
     assert reproduce.optimum_beyond is B.optimum_beyond
     assert reproduce.optimum_section is B.optimum_section
+
+
+def test_every_step_of_the_reproduction_is_a_function_of_reproduce():
+    from swimcore.paper import reproduce as R
+    assert len(set(R.STEP_NAMES)) == len(R.STEP_NAMES)
+    for name in R.STEP_NAMES:
+        assert callable(getattr(R, name)), name
+    for _, _, section in R.BEYOND:
+        assert callable(getattr(R, section)), section
+
+
+def test_attractor_survey_section_reports_the_fig2_attractors():
+    """The quick survey finds Fig. 2(b)'s two symmetric orbits with the basin shares that
+    swimcore.maps.basins gives on the same 24 x 24 grid (a second method), and says the
+    quick run has no atlas."""
+    from swimcore.maps.basins import basins
+    from swimcore.paper import attractor_survey as S
+    data = {"mode": "quick"}
+    S.attractor_survey(None, None, data)
+    p = data["attractor_survey"]["points"]["Fig. 2(b)"]
+    shares = {a["branch"]: a["basin_share"] for a in p["attractors"]}
+    assert set(shares) == {"backward", "forward"}
+    b = basins(swimcore.Params(10.0, 1.0, 10.0), grid=24, progress=False)
+    assert shares["backward"] == pytest.approx(b.fractions()["backward"], abs=1e-12)
+    title, text = S.section(data)
+    assert "attractor" in title
+    assert f"{100 * shares['backward']:.1f} %" in text and "full run adds" in text

@@ -183,7 +183,7 @@ def _fake_reproduce(monkeypatch, verdict):
             for ext in ("png", "pdf"):
                 (out / f"{name}.{ext}").write_text(name)
     monkeypatch.setattr(reproduce, "fig2", figures)
-    for name in ("fig3", "fig4", "fig5", "atlas_maps", "evidence", "optimum_beyond"):
+    for name in reproduce.STEP_NAMES[1:]:   # all but fig2
         monkeypatch.setattr(reproduce, name, lambda out, cfg, data: None)
     monkeypatch.setattr(reproduce, "_report", lambda *a: "# report\n")
     # one sentence of the paper tested twice, under two ids

@@ -60,7 +60,7 @@ def _never(*args, **kwargs):
 @pytest.fixture
 def no_computing(monkeypatch):
     """Every step of reproduce and every tile of the atlas fail the test when called."""
-    for name in ("fig2", "fig3", "fig4", "fig5", "atlas_maps", "evidence", "optimum_beyond"):
+    for name in reproduce.STEP_NAMES:
         monkeypatch.setattr(reproduce, name, _never)
     for kind in A.TILE_FUNCTIONS:
         monkeypatch.setitem(A.TILE_FUNCTIONS, kind, _never)
@@ -76,7 +76,7 @@ def _fake_figures(out, cfg, data):
 def fake_reproduce(monkeypatch):
     """reproduce with its figure steps, claims and report replaced by fast fakes."""
     monkeypatch.setattr(reproduce, "fig2", _fake_figures)
-    for name in ("fig3", "fig4", "fig5", "atlas_maps", "evidence", "optimum_beyond"):
+    for name in reproduce.STEP_NAMES[1:]:   # all but fig2
         monkeypatch.setattr(reproduce, name, lambda out, cfg, data: None)
     monkeypatch.setattr(reproduce, "claims", lambda data: [
         {"id": "c1", "claim": "one", "verdict": "supported", "evidence": "e"}])

@@ -336,7 +336,7 @@ def _fake_figures(out, cfg, data):
 def test_reproduce_interrupted_leaves_previous_run(tmp_path, monkeypatch):
     # was: an interrupted reproduce --out D over an earlier run left old and new files mixed
     monkeypatch.setattr(reproduce, "fig2", _fake_figures)
-    for name in ("fig3", "fig4", "fig5", "atlas_maps", "evidence", "optimum_beyond"):
+    for name in reproduce.STEP_NAMES[1:]:   # all but fig2
         monkeypatch.setattr(reproduce, name, lambda out, cfg, data: None)
     monkeypatch.setattr(reproduce, "claims", lambda data: [
         {"id": "c1", "claim": "one", "verdict": "supported", "evidence": "e"}])
@@ -373,7 +373,7 @@ def test_expect_file_inside_out_is_read_before_the_run(tmp_path, monkeypatch):
     """reproduce --out D --expect D/verdicts.json: the run replaces D, so the expectation
     must be what the file said before it (else the check compares the run with itself)."""
     monkeypatch.setattr(reproduce, "fig2", _fake_figures)
-    for name in ("fig3", "fig4", "fig5", "atlas_maps", "evidence", "optimum_beyond"):
+    for name in reproduce.STEP_NAMES[1:]:   # all but fig2
         monkeypatch.setattr(reproduce, name, lambda out, cfg, data: None)
     monkeypatch.setattr(reproduce, "_report", lambda *a: "# report\n")
     verdict = {"v": "not supported"}

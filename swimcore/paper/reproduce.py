@@ -32,6 +32,8 @@ from .fig5 import fig5
 from .atlas_maps import atlas_maps
 from .beyond import optimum_beyond, optimum_section
 from .gamma0 import gamma0, section as gamma0_section
+from .headline import headline, section as headline_section
+from .attractor_survey import attractor_survey, section as attractor_section
 
 
 SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100),
@@ -39,13 +41,26 @@ SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_
             "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30),
                       "optimum_points": 4}}
 
+#: the steps (out, cfg, data) of the reproduction before the claims: (progress label, the
+#: step's name in this module, looked up when run, so that tests can replace each one)
+STEPS = [("Fig. 2 (orbits, basins)", "fig2"), ("Fig. 3 (transition curves)", "fig3"),
+         ("Fig. 4 (bifurcation diagrams)", "fig4"), ("Fig. 5 (speed, optima)", "fig5"),
+         ("stability atlas (regime maps)", "atlas_maps"),
+         ("evidence for the claims", "evidence")]
+
 #: the report's 'Findings beyond the paper' beside the claims' own (claims.findings):
 #: (progress label, the name in this module of a step (out, cfg, data) run after the
 #: evidence and before the claims, the name of its section data -> (title, markdown)), in
 #: the report's order (names, looked up when run, as the other steps).  A result the paper
 #: does not state is added here (its figures to FIGURES), never as a claim.
 BEYOND = [("beyond the paper: fastest stable gait", "optimum_beyond", "optimum_section"),
-          ("gamma -> 0 (atlas, surface, scaling)", "gamma0", "gamma0_section")]
+          ("gamma -> 0 (atlas, surface, scaling)", "gamma0", "gamma0_section"),
+          ("beyond the paper: the headline effect to first order in gamma", "headline",
+           "headline_section"),
+          ("beyond the paper: every attractor", "attractor_survey", "attractor_section")]
+
+#: the name of every step, in the order run
+STEP_NAMES = [step for _, step in STEPS] + [step for _, step, _ in BEYOND]
 
 
 #: what manifest.json records of the numerical settings (the library defaults used)
@@ -111,15 +126,11 @@ def _reproduce(out, quick, progress):
     cfg = SETTINGS[mode]
     data = {"mode": mode, "choices": []}
     t0 = time.perf_counter()
-    steps = [("Fig. 2 (orbits, basins)", fig2), ("Fig. 3 (transition curves)", fig3),
-             ("Fig. 4 (bifurcation diagrams)", fig4), ("Fig. 5 (speed, optima)", fig5),
-             ("stability atlas (regime maps)", atlas_maps),
-             ("evidence for the claims", evidence)] + [(label, globals()[step])
-                                                       for label, step, _ in BEYOND]
+    steps = STEPS + [(label, step) for label, step, _ in BEYOND]
     bar = tqdm(steps, desc="reproduce", unit="figure", disable=not progress)
-    for label, fn in bar:
+    for label, step in bar:
         bar.set_postfix_str(label)
-        fn(out, cfg, data)
+        globals()[step](out, cfg, data)
     checklist = claims(data)
     seconds = time.perf_counter() - t0
     data["seconds"] = seconds
