@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swimcore import Params, simulate, wrap_angle
+from swimcore import Params, find_orbit, simulate, wrap_angle
 from swimcore.approximations import harmonic
 from swimcore.paper import reproduce
 from swimcore.common import validate
@@ -164,10 +164,17 @@ def test_root_at_the_domain_edge_is_not_reported_as_not_converged(method):
 
 def test_transition_window_names_near():
     # was: transition_numeric(near=1e300) said "step_max must be ..." (no such argument)
-    for near in (1e300, 1e-9):
-        text = str(pytest.raises(ValueError, transition_numeric, Params(10, 1, 10), "beta",
-                                 near).value)
-        assert text.startswith("near must give a search range"), text
+    text = str(pytest.raises(ValueError, transition_numeric, Params(10, 1, 10), "beta",
+                             1e300).value)
+    assert text.startswith("near must give a search range"), text
+    # a tiny range is searched with a step floor relative to it (gamma_c ~ 1e-5 near
+    # gamma -> 0, issue 21): the first step is capped by the range, not refused naming
+    # step; there is no transition near beta = 1e-9, 1e-300 (the orbit's stability is the
+    # same at both ends of the range)
+    for near in (1e-9, 1e-300):
+        assert transition_numeric(Params(10, 1, 10), "beta", near) is None
+        ends = [find_orbit(Params(near * f, 1, 10), "backward") for f in (0.7, 1.3)]
+        assert all(o.converged for o in ends) and ends[0].stable == ends[1].stable
 
 
 def test_version():

@@ -427,8 +427,10 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
         "window", window, 0.99)
     step_min = min(1e-6, STEP_FLOOR_FRACTION * span) or 1e-6
     near, lo, hi = validate.transition_window("near", vary, near, window, step_min)
-    b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch, step=step,
-                        step_min=step_min, step_max=(hi - lo) / 10, rtol=rtol, atol=atol)
+    step_max = (hi - lo) / 10
+    b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch,
+                        step=min(validate.positive("step", step), step_max), step_min=step_min,
+                        step_max=step_max, rtol=rtol, atol=atol)
     found = [sp for sp in b.special_points if sp["type"] != "branch_point"]
     if not found:
         return None
