@@ -371,3 +371,16 @@ def test_newton_on_f_k_at_a_shorter_orbit_reports_its_own_period():
                  {})
     assert (a.type, a.k) == ("period-1", 1) and a.points.shape == (1, 2)
     assert np.allclose(sorted(np.abs(a.multipliers)), [0.5, 0.99], rtol=1e-12)
+
+
+def test_a_recurrence_tol_below_rounding_finds_no_spurious_period():
+    # was: tol = 1e-15 reported the backward fixed point as "period-5" and "period-6"
+    # attractors (its points equal to 1e-15), splitting its basin share (hostile test)
+    r = swimcore.attractors(swimcore.Params(10.0, 1.0, 10.0), grid=(3, 3), tol=1e-15)
+    d = r.to_dict()
+    assert {a["type"] for a in d["attractors"]} == {"period-1"}
+    branches = [a["branch"] for a in d["attractors"]]
+    assert len(branches) == len(set(branches))
+    for a in d["attractors"]:
+        o = swimcore.find_orbit(swimcore.Params(10.0, 1.0, 10.0), a["branch"])
+        assert np.allclose(np.cos(a["points"][0][0] - o.z0[0]), 1.0, atol=1e-12)

@@ -296,3 +296,12 @@ def test_cli_bad_input_exits_2_with_one_line(capsys, argv, flag):
     err = capsys.readouterr().err.strip()
     assert rc == 2
     assert flag in err and "\n" not in err and "Traceback" not in err
+
+
+def test_an_objective_below_its_accuracy_floor_is_not_a_converged_optimum():
+    # was: beta = 0 gave "converged", efficiency 5.06e-33 (V = 2.8e-35, rounding noise),
+    # exit 0 (hostile test); V's own error estimate says it is not resolved
+    r = swimcore.optimize("efficiency", over=("gamma",), bounds=((0.005, 1.0),),
+                          fixed={"beta": 0.0, "omega": 1.0}, branch="backward")
+    assert "V" in r.orbit.inaccurate and abs(r.orbit.V) < r.orbit.V_error
+    assert not r.converged and "not resolved" in r.message

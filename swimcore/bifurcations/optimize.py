@@ -357,7 +357,10 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
         lam = _stability_multiplier(prob, pt, x)
         if check_boundary:
             boundary = _boundary(prob, pt, x)
-    converged = bool(feasible and success)
+    # V (every objective is |V|, |X| or eta ~ V^2) below its accuracy floor at the optimum:
+    # the value is rounding noise (e.g. beta = 0, where V = 0), not a located optimum
+    unresolved = "V" in o.inaccurate
+    converged = bool(feasible and success and not unresolved)
     where = ", ".join(f"{k} = {v:.8g}" for k, v in pt.params.as_dict().items())
     if not feasible:
         message = (f"infeasible: no point of the box found with log spectral radius <= "
@@ -368,6 +371,9 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
                    f"{prob.objective} {value:.10g} at {where}")
         if boundary is not None:
             message += f"; on the stability boundary: {boundary['note']}"
+        if unresolved:
+            message += (f"; V = {o.V:.3g} is below its error estimate's accuracy floor "
+                        f"(V_error {o.V_error:.2g}): the objective is not resolved there")
     params = pt.params.as_dict()
     return Optimum(prob.objective, value if feasible else math.nan, params, o, o.V, o.X,
                    lighthill_efficiency(d.V, d.power), active, lam, prob.solved, n_starts,

@@ -281,6 +281,13 @@ class ChainOrbit(Orbit):
     state_names: tuple = ()
     z_mean: np.ndarray = None
 
+    @property
+    def equilibrium_distance(self):
+        """Not computed for a model of the family (nan, JSON null): the guard of
+        orbits.Orbit is the paper's model's (its exact equilibria theta = +-pi/2 at
+        gamma = 0), and a chain's equilibria at gamma = 0 depend on its magnetisations."""
+        return math.nan
+
     def to_dict(self):
         d = super().to_dict()
         ok = bool(self.converged)

@@ -229,7 +229,7 @@ def _confirm(fmap, k, m, nodes, s, symmetric):
         return None
     if not ok:
         return None
-    d = _minimal_period(z, s.tol)
+    d = _minimal_period(z, max(s.tol, 10 * s.newton_tol, SAME_POINT))
     if d < k:                   # Newton on F^k found an orbit of period d | k: solve that
         return _confirm(fmap, d, m * d // k, z[:d], s, symmetric) if (m * d) % k == 0 \
             else None
@@ -245,6 +245,11 @@ def _confirm(fmap, k, m, nodes, s, symmetric):
             if _distance(z[0], np.asarray(z0)) < 1e-6:
                 a.symmetric, a.branch = True, name
     return a
+
+
+#: two points of an orbit Newton converged on F^k closer than this are one point (rounding
+#: separates them by ~1e-15; a recurrence tol below it found one fixed point as "period 5")
+SAME_POINT = 1e-10
 
 
 def _minimal_period(z, tol):
