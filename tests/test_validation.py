@@ -119,6 +119,15 @@ def test_transition_at_gamma0_reports_no_bifurcation(method):
     assert json.loads(r.stdout)["type"] is None
 
 
+def test_numeric_transition_not_found_prints_its_json():
+    # was: exit 1 with nothing on stdout under --json (hb and asymptotic print the object)
+    r = cli("transition", "--vary", "gamma", "--beta", "6", "--omega", "0.5", "--method",
+            "numeric", "--near", "1e-12", "--json")
+    d = json.loads(r.stdout)
+    assert r.returncode == 1 and d["type"] is None and d["value"] is None
+    assert d["converged"] is False and len(r.stderr.strip().splitlines()) == 1
+
+
 def test_transition_still_found_where_it_exists():
     lam, ok = harmonic.transition_asymptotic(Params(1.0, 0.06, 12.0), "omega", 12.0)
     assert ok and lam > 0

@@ -259,6 +259,10 @@ def cmd_transition(args):
         if r is None:
             print(f"numeric: no stability change of the {args.branch} orbit within 30% of "
                   f"{args.vary} = {args.near:g}", file=sys.stderr)
+            if args.json:                      # the same object, type and value null
+                print(json.dumps({"vary": args.vary, "value": None, "method": "numeric",
+                                  "type": None, "converged": False,
+                                  **{k: v for k, v in p.as_dict().items() if k != args.vary}}))
             return 1
         value, kind, ok, why = r["value"], r["type"], True, ""
         cross = r["crossing"]
