@@ -256,16 +256,9 @@ def cmd_transition(args):
     p = _fixed_params(args, args.near, "--near")
     if args.method == "numeric":
         r = transition_numeric(p, args.vary, args.near, args.branch)
-        if r is None:
-            print(f"numeric: no stability change of the {args.branch} orbit within 30% of "
-                  f"{args.vary} = {args.near:g}", file=sys.stderr)
-            if args.json:                      # the same object, type and value null
-                print(json.dumps({"vary": args.vary, "value": None, "method": "numeric",
-                                  "type": None, "converged": False,
-                                  **{k: v for k, v in p.as_dict().items() if k != args.vary}}))
-            return 1
-        value, kind, ok, why = r["value"], r["type"], True, ""
-        cross = r["crossing"]
+        value, kind, ok, why, cross = ((None, None, False, "no stability change within 30 % "
+                                        "of it", {}) if r is None else
+                                       (r["value"], r["type"], True, "", r["crossing"]))
     else:
         sol = (transition_hb if args.method == "hb" else transition_asymptotic)(
             p, args.vary, args.near)
@@ -276,16 +269,12 @@ def cmd_transition(args):
            **{k: v for k, v in p.as_dict().items() if k != args.vary}, **cross}
     if not ok:
         out["type"] = None
-        print(f"{args.method}: no pitchfork of the {args.branch} orbit found near "
-              f"{args.vary} = {args.near:g} ({why})", file=sys.stderr)
-        if args.json:
-            print(json.dumps(out))
-        return 1
+        print(f"{args.method}: no {kind or 'stability change'} of the {args.branch} orbit "
+              f"found near {args.vary} = {args.near:g} ({why})", file=sys.stderr)
     if args.json:
         print(json.dumps(out))
-    else:
-        print(f"{args.method}: {kind} of the {args.branch} orbit at {args.vary} = {value:.10f}"
-              + ("" if ok else " (NOT CONVERGED)"))
+    elif ok:
+        print(f"{args.method}: {kind} of the {args.branch} orbit at {args.vary} = {value:.10f}")
         if cross:
             print(f"  multiplier {cross['multiplier']} crosses the unit circle; criticality "
                   f"{cross['normal_form_criticality']}")
