@@ -120,18 +120,18 @@ def test_dying_worker_loses_nothing(reference22, cluster, tmp_path):
                              keep_tiles=True)
     th = threading.Thread(target=run)
     th.start()
-    # kill a worker while it holds a tile, after at least one tile is written: poll for
-    # that moment (the scheduler's view can be empty between two tiles)
+    # kill a worker while it holds a tile: poll for that moment (the scheduler's view can
+    # be empty between two tiles, and a tile of the compiled walk takes milliseconds, so
+    # the first busy worker is taken, before or after the first tile is written)
     deadline = time.time() + 60
     busy, done_at_kill = [], 0
     while time.time() < deadline:
+        busy = [w for w, keys in client.processing().items() if keys]
         done_at_kill = len(list(tiles.glob("*.npz")))
-        if done_at_kill:
-            busy = [w for w, keys in client.processing().items() if keys]
-            if busy or done_at_kill == 20:
-                break
-        time.sleep(0.005)
-    assert busy and done_at_kill < 20
+        if busy or done_at_kill == 20:
+            break
+        time.sleep(0.002)
+    assert busy and done_at_kill < 20, (busy, done_at_kill)
     os.kill(client.run(os.getpid, workers=[busy[0]])[busy[0]], signal.SIGKILL)
     th.join(120)
     assert not th.is_alive()
