@@ -12,7 +12,7 @@ from ..common import outputs
 
 
 #: how long ``reproduce --quick`` takes (the README states the same)
-QUICK_TIME = "about 17 s on a 2-core machine, numba's cache warm"
+QUICK_TIME = "about 80 s on a 2-core machine, numba's cache warm"
 
 
 class _Parser(argparse.ArgumentParser):
