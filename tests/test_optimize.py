@@ -134,9 +134,9 @@ def _atlas_best(n):
     return float(np.max(np.where(ok, np.abs(b.backward_V.values), -1.0)))
 
 
-#: the atlas grid of the test: 100 x 100 takes 285 s (one worker, a shared machine), so
-#: the suite uses the largest that runs in about a minute, 40 x 40
-ATLAS_GRID = 40
+#: the atlas grid of the test, the issue's 100 x 100: 22 s with the compiled tile walk (one
+#: worker, a loaded shared machine; 285 s before it)
+ATLAS_GRID = 100
 
 
 def test_backward_speed_optimum_at_beta_1():
