@@ -5,22 +5,33 @@
     orbit = swimcore.find_orbit(p, branch="backward")
     orbit.V, orbit.stable, orbit.multipliers, orbit.to_dict()
 """
-import generated  # noqa: F401  (first: it points NUMBA_CACHE_DIR away from read-only installs)
+import sys
 
-from .common.numba_cache import allow_uncached
+try:
+    import generated  # noqa: F401  (first: it points NUMBA_CACHE_DIR away from read-only installs)
 
-allow_uncached()
+    from .common.numba_cache import allow_uncached
 
-from .dynamics.orbits import Orbit, wrap_angle  # noqa: E402
-from .dynamics.family import find_orbit, flow_map, stroboscopic_map  # noqa: E402
-from .bifurcations.optimize import optimize, optimize_along  # noqa: E402
-# atlas is the function (DESIGN: each command a function of swimcore); its module is
-# maps/atlas.py
-from .maps.atlas import atlas, attractor_atlas, basin_atlas  # noqa: E402
-from .maps.attractors import attractors  # noqa: E402
-from .model import Model  # noqa: E402
-from .model.params import Params, Scales, from_physical  # noqa: E402
-from .dynamics.simulate import Trajectory, simulate  # noqa: E402
+    allow_uncached()
+
+    from .dynamics.orbits import Orbit, wrap_angle  # noqa: E402
+    from .dynamics.family import find_orbit, flow_map, stroboscopic_map  # noqa: E402
+    from .bifurcations.optimize import optimize, optimize_along  # noqa: E402
+    # atlas is the function (DESIGN: each command a function of swimcore); its module is
+    # maps/atlas.py
+    from .maps.atlas import atlas, attractor_atlas, basin_atlas  # noqa: E402
+    from .maps.attractors import attractors  # noqa: E402
+    from .model import Model  # noqa: E402
+    from .model.params import Params, Scales, from_physical  # noqa: E402
+    from .dynamics.simulate import Trajectory, simulate  # noqa: E402
+except KeyboardInterrupt:
+    # Ctrl-C while `python -m swimcore` loads the library (runpy imports this package with
+    # sys.argv[0] == "-m" before the CLI's main can catch anything): the CLI's exit 130,
+    # one line, no traceback (docs/design.md, 'Interfaces')
+    if sys.argv[:1] == ["-m"]:
+        print("python -m swimcore: interrupted", file=sys.stderr)
+        raise SystemExit(130) from None
+    raise
 
 __all__ = ["Model", "Orbit", "Params", "Scales", "Trajectory", "atlas", "attractor_atlas",
            "attractors", "basin_atlas", "find_orbit", "flow_map", "from_physical", "optimize",

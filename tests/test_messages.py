@@ -251,3 +251,29 @@ def test_readme_states_the_suite_time_and_the_basin_axes():
     readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
     assert re.search(r"The whole suite takes about \d+ minutes on a 2-core machine", readme)
     assert "`labels[i, j]` is the label of (θ, φ) = (`theta[j]`, `phi[i]`)" in readme
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.8, 1.5])
+def test_ctrl_c_while_the_cli_loads_is_one_line(delay):
+    """Ctrl-C at any moment of `python -m swimcore`, while it imports the library too:
+    exit 130 and one line, never a traceback.  Was: within the first second (runpy
+    importing the package, scipy and numba loading) Python printed a KeyboardInterrupt
+    traceback and exited 1.  A run that finished before the signal arrived is fine too,
+    and so is one the signal ended before Python installed its handler (-SIGINT: the
+    shell's 130 too, and nothing printed).  Not covered: a signal within Python's own
+    start-up (its `site` import, the first ~0.1 s), where Python itself prints the
+    traceback before any of our code runs."""
+    import os
+    import signal
+    import time
+    proc = subprocess.Popen([sys.executable, "-m", "swimcore", "orbit", "--beta", "1",
+                             "--gamma", "0.1", "--omega", "1"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert "Traceback" not in err, err
+    assert proc.returncode in (0, 130, -signal.SIGINT), (proc.returncode, err)
+    if proc.returncode == 130:
+        assert err.strip().endswith("interrupted") and len(err.strip().splitlines()) == 1, err
