@@ -277,3 +277,23 @@ def test_ctrl_c_while_the_cli_loads_is_one_line(delay):
     assert proc.returncode in (0, 130, -signal.SIGINT), (proc.returncode, err)
     if proc.returncode == 130:
         assert err.strip().endswith("interrupted") and len(err.strip().splitlines()) == 1, err
+
+
+@pytest.mark.parametrize("argv", [["orbit", "--beta", "1", "--gamma", "0.1", "--omega", "1",
+                                   "--branch", "backward", "--json"],
+                                  ["continue", "--beta", "1", "--gamma", "0.1", "--vary",
+                                   "omega", "--from", "1", "--to", "2", "--branch", "forward"]])
+def test_a_closed_reader_is_exit_141_and_silent(argv):
+    """`python -m swimcore ... | true`: stdout's reader is gone before the command writes.
+    Was: "error: [Errno 32] Broken pipe", exit 2, as if the user had typed something
+    wrong.  Now the shell's 128 + SIGPIPE and nothing on stderr (not even Python's
+    'Exception ignored' at exit)."""
+    import os
+    proc = subprocess.Popen([sys.executable, "-m", "swimcore", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    proc.stdout.close()                  # the reader goes away before anything is written
+    err = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert err == "", err
+    assert proc.returncode == 141

@@ -9,6 +9,7 @@ from ..dynamics.orbits import ACCURACY
 from ..model.params import PARAM_NAMES as PARAMS
 from ..model.params import Params
 from ..common import outputs
+from . import exits
 
 
 #: how long ``reproduce --quick`` takes (the README states the same)
@@ -37,17 +38,6 @@ def _flags(parser):
     flags = {a.dest: a.option_strings[-1] for a in parser._actions
              if a.option_strings and a.dest != "help"}
     return {**flags, **(parser.get_default("flags") or {})}
-
-
-def _message(exc, flags):
-    """The one-line message of ``exc`` in the command's terms: an ArgumentError names its
-    arguments by this command's flags (validate.ArgumentError), one the command does not
-    have as 'the built-in NAME'."""
-    if isinstance(exc, validate.ArgumentError):
-        text = exc.render(lambda a: flags.get(a, a if a == exc.argument else f"the built-in {a}"))
-    else:
-        text = str(exc)
-    return " ".join(text.split()) or type(exc).__name__
 
 
 #: what each parameter is (Section 2), for the options' help
@@ -465,34 +455,9 @@ def _listing(commands):
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
+
+    def command(args):
         if args.command not in MODEL_COMMANDS:
             _model(args)                 # a model the command cannot run: exit 2 first
         return args.func(args)
-    except RuntimeError as exc:          # a computation that did not succeed: exit 1
-        if _interrupted(exc):
-            print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
-            return 130
-        print(f"{parser.prog} {args.command}: {_message(exc, args.flags)}", file=sys.stderr)
-        return 1
-    except (ValueError, OSError, ArithmeticError) as exc:
-        print(f"{parser.prog} {args.command}: error: {_message(exc, args.flags)}",
-              file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
-        return 130
-    except SystemError as exc:           # Ctrl-C inside a compiled kernel
-        if not _interrupted(exc):
-            raise
-        print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
-        return 130
-
-
-def _interrupted(exc):
-    """Whether a KeyboardInterrupt is behind ``exc`` (numba re-raises it as SystemError)."""
-    while exc is not None:
-        if isinstance(exc, KeyboardInterrupt):
-            return True
-        exc = exc.__cause__ or exc.__context__
-    return False
+    return exits.run(f"{parser.prog} {args.command}", command, args)
