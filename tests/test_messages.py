@@ -175,6 +175,18 @@ def test_transition_window_names_near():
         assert transition_numeric(Params(10, 1, 10), "beta", near) is None
         ends = [find_orbit(Params(near * f, 1, 10), "backward") for f in (0.7, 1.3)]
         assert all(o.converged for o in ends) and ends[0].stable == ends[1].stable
+    # was: near = 1e-320 (its range's step floor a subnormal) stated the absolute rule
+    # "1e-05 to 1e+07 wide (omega >= 1e-3)", which is not the one applied, for gamma too;
+    # now the least |near| that the relative floor allows, and the same for window
+    for near, window in ((1e-320, 0.3), (-1e-318, 0.3), (5e-303, 0.1)):
+        text = str(pytest.raises(ValueError, transition_numeric, Params(6, 0.1, 0.5), "gamma",
+                                 near, window=window).value)
+        least = float(text.split("at least ")[1].split()[0])
+        assert text.startswith("near must be at least") and "omega" not in text, text
+        assert least == pytest.approx(sys.float_info.min / 1e-5 / (2 * window), rel=0.05)
+        assert least > abs(near)
+    assert "omega" not in str(pytest.raises(ValueError, transition_numeric, Params(10, 1, 10),
+                                            "gamma", 1e300).value)
 
 
 def test_version():

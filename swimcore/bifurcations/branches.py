@@ -19,6 +19,7 @@ The asymmetric branches born at its pitchforks are asymmetric.py's.
 """
 import json
 import math
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -423,9 +424,19 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     """
     params = as_params(params)
     _check_vary(vary)
-    span = 2 * abs(validate.param_value("near", vary, near)) * validate.positive(
-        "window", window, 0.99)
-    step_min = min(1e-6, STEP_FLOOR_FRACTION * span) or 1e-6
+    value = validate.param_value("near", vary, near)
+    window = validate.positive("window", window, 0.99)
+    span = 2 * abs(value) * window
+    step_min = min(1e-6, STEP_FLOOR_FRACTION * span)
+    if value != 0 and not step_min >= sys.float_info.min:
+        # the search range's step floor would be a subnormal number (or 0): below double
+        # precision's normal range, where the steps and the range itself lose their digits
+        floor = sys.float_info.min / STEP_FLOOR_FRACTION
+        raise validate.ArgumentError("near", f"must be at least {floor / (2 * window):.2g} in "
+                                     f"magnitude with window = {validate.show(window)} (a "
+                                     f"search range near (1 -+ window) narrower than "
+                                     f"{floor:.2g} is below double precision), got "
+                                     f"{validate.show(value)}", ("near", "window"))
     near, lo, hi = validate.transition_window("near", vary, near, window, step_min)
     step_max = (hi - lo) / 10
     b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch,

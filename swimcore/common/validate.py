@@ -241,7 +241,8 @@ def transition_window(name, vary, near, window, step_min=1e-6):
     if not step_min <= (hi - lo) / 10 <= MAX_STEP_RATIO * step_min:
         raise ArgumentError(name, f"must give a search range {vary} = {name} (1 -+ window) "
                                   f"{10 * step_min:g} to {10 * MAX_STEP_RATIO * step_min:g} "
-                                  f"wide (omega >= 1e-3), got {show(near)} with window = "
+                                  f"wide{' (omega >= 1e-3)' if vary == 'omega' else ''}, "
+                                  f"got {show(near)} with window = "
                                   f"{show(window)}", (name, "window"))
     return near, lo, hi
 
