@@ -305,3 +305,19 @@ def test_an_objective_below_its_accuracy_floor_is_not_a_converged_optimum():
                           fixed={"beta": 0.0, "omega": 1.0}, branch="backward")
     assert "V" in r.orbit.inaccurate and abs(r.orbit.V) < r.orbit.V_error
     assert not r.converged and "not resolved" in r.message
+
+
+def test_grid_points_without_an_orbit_are_no_starts():
+    """Was: one grid point of the start grid without an orbit (omega ~ 1e59 in a box
+    reaching 1e300: the period underflows the integrator's step) stopped the whole
+    optimisation with that point's error.  Now such points are skipped: the result is
+    the optimum over the points that have orbits (its orbit re-found cold here), and a
+    box where no grid point has one says so."""
+    r = swimcore.optimize("speed", over=["gamma", "omega"], bounds=[(0.005, 1.0), (0.7, 1e300)],
+                          fixed={"beta": 1.0}, branch="backward", stable=True, grid=3, starts=1)
+    assert r.orbit.converged and r.feasible
+    cold = swimcore.find_orbit(swimcore.Params(**r.params), "backward")
+    assert cold.converged and cold.V == pytest.approx(r.orbit.V, rel=1e-9)
+    with pytest.raises(shooting.IntegrationError, match="no grid point of the box"):
+        swimcore.optimize("speed", over=["gamma", "omega"], bounds=[(0.005, 1.0), (1e250, 1e300)],
+                          fixed={"beta": 1.0}, branch="backward", grid=3, starts=1)

@@ -279,11 +279,19 @@ def _starts(prob, n, count):
     feasible grid points (then the best others); where none is feasible, the least
     unstable ones."""
     xs, index = prob.grid(n)
-    vals = np.array([prob.value(prob.point(x)) for x in xs])
-    rho = np.array([prob.log_rho(x) for x in xs])
-    ok = rho <= -prob.margin if prob.stable else np.ones(len(xs), bool)
+    vals, rho, failures = np.full(len(xs), -np.inf), np.full(len(xs), np.inf), []
+    for i, x in enumerate(xs):          # a grid point without an orbit is no start
+        try:
+            vals[i], rho[i] = prob.value(prob.point(x)), prob.log_rho(x)
+        except (IntegrationError, ValueError) as exc:
+            failures.append(str(exc))
+    if len(failures) == len(xs):
+        raise IntegrationError(f"no grid point of the box has a {prob.branch} orbit "
+                               f"({len(xs)} tried; the first: {failures[0]})")
+    solved = np.isfinite(rho)
+    ok = (rho <= -prob.margin) if prob.stable else solved
     if not ok.any():
-        return [xs[i] for i in np.argsort(rho)[:count]]
+        return [xs[i] for i in np.argsort(rho)[:min(count, int(solved.sum()))]]
 
     def neighbours(i):
         near = np.max(np.abs(index - index[i]), axis=1) == 1
