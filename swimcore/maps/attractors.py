@@ -45,13 +45,13 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..common import validate
-from ..dynamics import shooting
+from ..dynamics import nlink, shooting
 from ..dynamics.floquet import LogMonodromy, multipliers
 from ..dynamics.orbits import wrap_angle
-from .strobe import (LYAPUNOV_BLOCKS, TWO_PI, StroboscopicMap, SwimmerMap, lyapunov_exponent,
-                     newton_periodic)
+from .strobe import (LYAPUNOV_BLOCKS, TWO_PI, ModelMap, StroboscopicMap, SwimmerMap,
+                     lyapunov_exponent, newton_periodic)
 
-__all__ = ["Attractor", "Attractors", "Search", "StroboscopicMap", "SwimmerMap", "TYPES",
+__all__ = ["Attractor", "Attractors", "ModelMap", "Search", "StroboscopicMap", "SwimmerMap", "TYPES",
            "attractors", "classify", "lyapunov_exponent", "newton_periodic", "search_dict",
            "search_settings"]
 
@@ -302,20 +302,27 @@ def _dilated(cells):
     return frozenset(out)
 
 
-def attractors(params=None, fmap=None, **search):
+def attractors(params=None, fmap=None, *, model=None, **search):
     """Classify the long-time behaviour of the stroboscopic map from a grid of initial
     conditions (module docstring): period-1 (symmetric or asymmetric), period-k (k <=
     k_max, each confirmed by Newton on F^k with its multipliers), tumbling (with its
     winding number), quasi-periodic and chaotic (with the largest Lyapunov exponent per
     period), each with its basin share; the coverage says what was searched and what was
-    not classified.  ``params``: the swimmer's (beta, gamma, omega); or ``fmap``, any
-    StroboscopicMap (then params is None).  ``search``: the fields of :class:`Search`.
+    not classified.  ``params``: the swimmer's (beta, gamma, omega), of ``model`` where
+    given (a two-link swimcore.Model, ModelSpec or model file: its ModelMap; None, the
+    paper's); or ``fmap``, any StroboscopicMap (then params and model are None).
+    ``search``: the fields of :class:`Search`.
     Returns an :class:`Attractors` (``to_dict()``: the JSON)."""
     if (params is None) == (fmap is None):
         raise ValueError("attractors needs params (the swimmer's) or fmap (a "
                          "StroboscopicMap), one of them")
+    if fmap is not None and model is not None:
+        raise validate.ArgumentError("model", "is the model of params: with fmap (a "
+                                              "StroboscopicMap) give neither", ["fmap"])
     if fmap is None:
-        fmap = SwimmerMap(params)
+        model = None if model is None else nlink.as_model(model)
+        fmap = (SwimmerMap(params) if model is None or model.is_paper
+                else ModelMap(params, model))
     elif not isinstance(fmap, StroboscopicMap):
         raise validate.invalid("fmap", "a StroboscopicMap", fmap)
     s = search_settings(**search)

@@ -1,6 +1,7 @@
 """The maps that swimcore.attractors classifies: the protocol of a stroboscopic map of the
 cylinder (theta modulo 2 pi, phi) (``StroboscopicMap``), the paper's swimmer
-(``SwimmerMap``), and the two computations on any such map: Newton on F^k
+(``SwimmerMap``), any two-link model of the family (``ModelMap``: the rotating field is
+``Model(ellipticity=1.0)``), and the two computations on any such map: Newton on F^k
 (``newton_periodic``) and the largest Lyapunov exponent (``lyapunov_exponent``).
 """
 import math
@@ -9,7 +10,7 @@ import numba
 import numpy as np
 
 from ..common import validate
-from ..dynamics import shooting
+from ..dynamics import nlink, shooting
 from ..dynamics.integrate import MONODROMY, N_VAR, REDUCED, SUCCESS, integrate_level, run
 from ..dynamics.orbits import find_orbit, wrap_angle
 from ..model.params import as_params
@@ -117,6 +118,66 @@ class SwimmerMap(StroboscopicMap):
     def describe(self):
         return {"map": "swimmer stroboscopic map", **self.params.as_dict(),
                 "rtol": self.rtol, "atol": self.atol, "newton_rtol": self.newton_rtol}
+
+
+class ModelMap(StroboscopicMap):
+    """F of a two-link model of the family (nlink.py: its compiled flow) at ``params``:
+    the grid's trajectories at (rtol, atol), theta and phi alone (the flow's REDUCED
+    level), one period at a time; ``linear`` with the monodromy and its log det by
+    Liouville at (newton_rtol, newton_atol).  A model with the half-period symmetry gives
+    its converged symmetric orbits (family find_orbit); any other none."""
+
+    def __init__(self, params, model, rtol=1e-7, atol=1e-9, newton_rtol=1e-11,
+                 newton_atol=1e-13):
+        self.model = nlink.as_model(model)
+        if self.model.n_links != 2:
+            raise validate.ArgumentError("model", f"must have two links (the map of the "
+                                                  f"cylinder (theta, phi)), "
+                                                  f"{self.model.name!r} has "
+                                                  f"{self.model.n_links}")
+        self.params = as_params(params)
+        self.rtol, self.atol = validate.tolerances(rtol, atol)
+        self.newton_rtol, self.newton_atol = validate.tolerances(newton_rtol, newton_atol)
+        self._symmetric = None
+
+    def paths(self, Z, n):
+        Z = np.asarray(Z, dtype=float).reshape(-1, 2)
+        flow = self.model.package.flow
+        out = np.full((n + 1, Z.shape[0], 2), np.nan)
+        out[0] = Z
+        T, level = self.params.period, flow.REDUCED
+        for i, z in enumerate(Z):
+            y = z.copy()
+            for k in range(1, n + 1):
+                y, status, _, _, _ = flow.integrate_level(y, 0.0, T, *self.params.as_tuple(),
+                                                          level, 2, self.rtol, self.atol,
+                                                          100000)
+                if status != flow.SUCCESS:
+                    break
+                out[k, i] = y[:2]
+        return out
+
+    def linear(self, z):
+        m = nlink.flow_map(self.params, np.asarray(z, float), self.params.period,
+                           self.newton_rtol, self.newton_atol, model=self.model,
+                           sensitivities=False)
+        return m.z.copy(), m.monodromy.copy(), m.log_det
+
+    def symmetric_orbits(self):
+        if self._symmetric is None:
+            self._symmetric = {}
+            if self.model.has_symmetry:
+                for branch in ("forward", "backward"):
+                    o = nlink.find_orbit(self.params, branch, model=self.model)
+                    if o.converged:
+                        self._symmetric[branch] = o.z0
+        return dict(self._symmetric)
+
+    def describe(self):
+        return {"map": f"stroboscopic map of model {self.model.name!r}",
+                "model": self.model.name, "model_hash": self.model.content_hash,
+                **self.params.as_dict(), "rtol": self.rtol, "atol": self.atol,
+                "newton_rtol": self.newton_rtol}
 
 
 def newton_periodic(fmap, nodes, tol=1e-9, max_iter=30):
