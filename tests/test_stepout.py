@@ -35,7 +35,7 @@ def _frame_step_out(beta):
 
 @pytest.mark.parametrize("beta", [0.4, 2.0])
 def test_fold_is_the_rotating_frames_saddle_node(beta):
-    omega_s, z, res, branch = stepout.fold(beta)
+    omega_s, _, res, branch = stepout.fold(beta)
     assert res < 1e-10
     assert omega_s == pytest.approx(_frame_step_out(beta), rel=1e-8)
     # the branch below it: stable, its leading multiplier rising towards +1
@@ -86,7 +86,7 @@ def test_classification_either_side_against_scipy():
 def test_bisection_brackets_the_fold():
     beta = 0.4
     omega_s = stepout.fold(beta)[0]
-    mid, (lo, hi) = stepout.bisect(beta, 0.93 * omega_s, 1.05 * omega_s, rtol=0.03)
+    _, (lo, hi) = stepout.bisect(beta, 0.93 * omega_s, 1.05 * omega_s, rtol=0.03)
     assert lo <= omega_s <= hi and hi - lo <= 0.03 * lo
 
 

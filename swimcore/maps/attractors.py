@@ -51,9 +51,9 @@ from ..dynamics.orbits import wrap_angle
 from .strobe import (LYAPUNOV_BLOCKS, TWO_PI, ModelMap, StroboscopicMap, SwimmerMap,
                      lyapunov_exponent, newton_periodic)
 
-__all__ = ["Attractor", "Attractors", "ModelMap", "Search", "StroboscopicMap", "SwimmerMap", "TYPES",
-           "attractors", "classify", "lyapunov_exponent", "newton_periodic", "search_dict",
-           "search_settings"]
+__all__ = ["Attractor", "Attractors", "ModelMap", "Search", "StroboscopicMap", "SwimmerMap",
+           "TYPES", "attractors", "classify", "lyapunov_exponent", "newton_periodic",
+           "search_dict", "search_settings"]
 
 #: the attractor types (the JSON's ``type``)
 TYPES = ("period-1", "period-k", "tumbling", "quasi-periodic", "chaotic")

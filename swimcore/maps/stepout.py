@@ -46,7 +46,8 @@ __all__ = ["StepOut", "bisect", "fold", "rigid_step_out", "rotating_model", "ste
            "synchronous_orbit"]
 
 #: the coarse search of the bisection (k = 1 alone: the synchronous orbit has period 1)
-BISECT_SEARCH = dict(grid=(2, 2), transient=200, k_max=1, record=200, lyapunov_periods=200)
+BISECT_SEARCH = {"grid": (2, 2), "transient": 200, "k_max": 1, "record": 200,
+                 "lyapunov_periods": 200}
 
 
 def rotating_model(model=None):
@@ -79,7 +80,7 @@ def synchronous_orbit(beta, omega, guess, model=None, tol=1e-10):
     orbit found does not advance by one turn."""
     fmap = ModelMap(_params(beta, omega), rotating_model(model))
     try:
-        z, J, logdet, _, _, ok = newton_periodic(fmap, [guess], tol)
+        z, J, _, _, _, ok = newton_periodic(fmap, [guess], tol)
     except (shooting.IntegrationError, ArithmeticError, np.linalg.LinAlgError):
         return None
     if not ok or round((fmap.linear(z[0])[0][0] - z[0, 0]) / TWO_PI) != 1:
