@@ -36,7 +36,9 @@ standard error from ``LYAPUNOV_BLOCKS`` blocks:
 The map is any :class:`StroboscopicMap` (``paths`` and ``linear``); :class:`SwimmerMap` is
 the paper's swimmer, whose grid trajectories integrate theta and phi alone
 (``integrate.REDUCED``, the basins' integration) and whose Newton and Lyapunov steps
-integrate the monodromy (``integrate.MONODROMY``) (strobe.py).
+integrate the monodromy (``integrate.MONODROMY``) (strobe.py); :class:`ModelMap` is a
+two-link model of the family (``attractors(params, model=...)``; the rotating field's
+step-out: stepout.py).
 """
 import math
 import time

@@ -80,13 +80,12 @@ def synchronous_orbit(beta, omega, guess, model=None, tol=1e-10):
     orbit found does not advance by one turn."""
     fmap = ModelMap(_params(beta, omega), rotating_model(model))
     try:
-        z, J, _, _, _, ok = newton_periodic(fmap, [guess], tol)
+        z, J, logdet, _, _, ok = newton_periodic(fmap, [guess], tol)
     except (shooting.IntegrationError, ArithmeticError, np.linalg.LinAlgError):
         return None
     if not ok or round((fmap.linear(z[0])[0][0] - z[0, 0]) / TWO_PI) != 1:
         return None
-    ev = np.linalg.eigvals(J[0])
-    return z[0], np.sort(np.log(np.abs(ev)))[::-1]
+    return z[0], nlink.log_floquet(J[0], float(logdet[0]))[1]
 
 
 def _rigid_guess(beta, omega, model):
@@ -211,3 +210,59 @@ def step_out(beta, model=None, bisection=True, rtol=1e-3, **search):
         out.omega_bisect, out.bisect_bracket = bisect(
             beta, 0.95 * out.omega_fold, 1.05 * out.omega_fold, model, rtol, **search)
     return out
+
+
+def winding(beta, omega, model=None, **search):
+    """The mean turns of theta per period of the attractors at (beta, omega) (the
+    classification's winding: 1 on the synchronous orbit), [(type, winding, share)]."""
+    _, r = synchronous(beta, omega, model, **search)
+    n = r.coverage["initial_conditions"]
+    return [(a.type, a.winding, a.count / n) for a in r.attractors]
+
+
+def figure(path, betas=tuple(np.geomspace(0.01, 3.0, 12)), bisected=(0.1, 1.0, 3.0),
+           windings=(0.4, 4.0), ratios=tuple(np.linspace(0.6, 2.0, 12)), model=None):
+    """docs/attractors.md's step-out figure: (a) omega_s(beta) / beta by the saddle-node
+    at ``betas``, by bisection at ``bisected``, and the rigid chain's 3/4; (b) the winding
+    number against omega / omega_s at ``windings`` (beta), the classification's, with the
+    rigid chain's Adler law 1 - sqrt(1 - (omega_s / omega)^2) above the step-out."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    model = rotating_model(model)
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    folds = [fold(b, model)[0] for b in betas]
+    ax.semilogx(betas, np.array(folds) / np.array(betas), "o-", label="saddle-node of the "
+                "synchronous orbit")
+    for b in bisected:
+        w = fold(b, model)[0]
+        mid, (lo, hi) = bisect(b, 0.93 * w, 1.05 * w, model)
+        ax.errorbar([b], [mid / b], yerr=[[(mid - lo) / b], [(hi - mid) / b]], fmt="s",
+                    color="C3", ms=7, mfc="none",
+                    label="bisection of the classification" if b == bisected[0] else None)
+    ax.axhline(rigid_step_out(1.0, model), color="k", ls="--",
+               label="rigid chain 12 |M| / (c_n L^3) = 3/4")
+    ax.set_xlabel("beta")
+    ax.set_ylabel("omega_s / beta")
+    ax.set_title("(a) step-out of the rotating field (gamma = 0)")
+    ax.legend(fontsize=8)
+    for j, b in enumerate(windings):
+        w = fold(b, model)[0]
+        got = [(x, winding(b, x * w, model)) for x in ratios]
+        pts = [(x, wi, t) for x, atts in got for t, wi, _ in atts]
+        for t, mk in (("tumbling", "o"), ("quasi-periodic", "^")):
+            sel = [(x, wi) for x, wi, tt in pts if tt == t]
+            if sel:
+                bx.plot(*zip(*sel), mk, color=f"C{j}", mfc="none" if t == "tumbling" else None,
+                        label=f"beta = {b:g}: {t}")
+    x = np.linspace(1.0, max(ratios), 200)
+    bx.plot(x, 1 - np.sqrt(1 - 1 / x ** 2), "k--", lw=1, label="rigid chain (Adler)")
+    bx.axvline(1.0, color="0.6", lw=0.8)
+    bx.set_xlabel("omega / omega_s(beta)")
+    bx.set_ylabel("winding (turns of theta per period)")
+    bx.set_title("(b) synchronous below, quasi-periodic above")
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return dict(zip((float(b) for b in betas), folds))
