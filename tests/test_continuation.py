@@ -349,3 +349,18 @@ def test_the_strongly_stable_forward_branch_is_continued_to_small_omega():
     assert b.stop_reason == "end of the parameter range reached" and b.values[-1] == 0.004
     assert b.stable.all() and np.all(np.isfinite(b.log_multipliers))
     assert b.log_spectral_radius[-1] < -2000
+
+
+def test_branch_inaccurate_has_the_equilibrium_guard(tmp_path):
+    """Branch.inaccurate flags a point whose orbit passes within EQUILIBRIUM_RESOLUTION of
+    theta = +-pi/2 as Orbit.inaccurate does (gamma = 0, beta / omega = 100: rounding
+    decides the orbit), also after a JSON round trip; the resolved point is not flagged."""
+    orbits = [find_orbit(Params(10.0, 0.0, w), "backward")
+              for w in (0.1, 0.5)]
+    assert orbits[0].unresolved and not orbits[1].unresolved
+    b = Branch.from_orbits("omega", {"beta": 10.0, "gamma": 0.0}, "backward", "symmetric",
+                           orbits, [], "")
+    b.save(tmp_path / "b.json")
+    for branch in (b, Branch.load(tmp_path / "b.json")):
+        assert [branch.inaccurate(i) for i in range(2)] == [o.inaccurate for o in orbits]
+        assert branch.unresolved(0) == orbits[0].unresolved

@@ -27,8 +27,9 @@ import numpy as np
 from ..common import validate
 from ..dynamics import shooting
 from ..dynamics.floquet import multipliers
-from ..dynamics.orbits import CENTERS, find_orbit, finite_or_none, inaccurate, orbit_from_shooting
-from ..model.params import PARAM_INDEX
+from ..dynamics.orbits import (CENTERS, equilibrium_distance, find_orbit, finite_or_none,
+                               inaccurate, orbit_from_shooting, unresolved_reason)
+from ..model.params import PARAM_INDEX, Params
 from ..numerics.continuation import continuation, ContinuationResult
 from ..model.params import as_params
 
@@ -153,8 +154,26 @@ class Branch:
     def V_error(self):
         return self.X_error / self.period
 
+    def params(self, i):
+        """The parameters of point i."""
+        return Params(**{**self.fixed, self.vary: float(self.values[i])})
+
+    def unresolved(self, i):
+        """Why the orbit at point i is not resolved in double precision, or None: as
+        Orbit.unresolved, it passes within orbits.EQUILIBRIUM_RESOLUTION of theta = +-pi/2
+        (computed once per point, from its z0)."""
+        cache = self.__dict__.setdefault("_unresolved", {})
+        if i not in cache:
+            d = (equilibrium_distance(self.params(i), self.z0[i], self.kind)
+                 if np.all(np.isfinite(self.z0[i])) else math.nan)
+            cache[i] = unresolved_reason(d)
+        return cache[i]
+
     def inaccurate(self, i):
-        """The values at point i whose error estimate exceeds orbits.ACCURACY of them."""
+        """The values at point i whose error estimate exceeds orbits.ACCURACY of them;
+        all of V, X and the multipliers where the orbit is unresolved (Orbit.inaccurate)."""
+        if self.unresolved(i):
+            return ["V", "X", "log_multipliers"]
         return inaccurate(self.X[i], self.X_error[i], self.log_multipliers[i],
                           self.log_multipliers_error[i])
 

@@ -190,12 +190,7 @@ class Orbit:
         """Why the orbit is not resolved in double precision, or None: it passes within
         EQUILIBRIUM_RESOLUTION of theta = +-pi/2 (exact equilibria at gamma = 0), where
         every value of it (z0, V, X, the multipliers) is set by rounding."""
-        d = self.equilibrium_distance
-        if not d < EQUILIBRIUM_RESOLUTION:
-            return None
-        return (f"passes within {d:.1e} of theta = +-pi/2 (|cos theta|; below "
-                f"{EQUILIBRIUM_RESOLUTION:g}): rounding decides the orbit there, its values "
-                f"are not resolved")
+        return unresolved_reason(self.equilibrium_distance)
 
     @property
     def inaccurate(self):
@@ -234,6 +229,16 @@ class Orbit:
                 "segments": int(self.segments),
                 "residual": finite_or_none(self.residual), "iterations": self.iterations,
                 "converged": ok, "message": self.message}
+
+
+def unresolved_reason(distance):
+    """Why an orbit at ``distance`` (equilibrium_distance) from theta = +-pi/2 is not
+    resolved in double precision, or None (Orbit.unresolved, Branch.unresolved)."""
+    if not distance < EQUILIBRIUM_RESOLUTION:
+        return None
+    return (f"passes within {distance:.1e} of theta = +-pi/2 (|cos theta|; below "
+            f"{EQUILIBRIUM_RESOLUTION:g}): rounding decides the orbit there, its values "
+            f"are not resolved")
 
 
 def inaccurate(X, X_error, log_multipliers, log_multipliers_error):
