@@ -520,3 +520,22 @@ def test_manifold_functions_refuse_what_they_cannot_use(call, match):
     spacing below MIN_SPACING would take minutes (one backward integration a point)."""
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_regime_map_log_axis_labels_are_readable():
+    """On a log omega axis over 0.5-20 (the atlas's) every 1-2-5 tick inside the axis is
+    labelled with its plain value (the default labelled only 10^0 and 10^1)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from swimcore.maps.atlas_plot import readable_log_ticks
+    fig, ax = plt.subplots()
+    ax.plot([0.5, 20], [1, 2])
+    ax.set_xscale("log")
+    readable_log_ticks(ax.xaxis)
+    ax.set_xlim(0.5, 20)
+    fig.canvas.draw()
+    shown = {float(t.get_text()) for t, v in zip(ax.get_xticklabels(), ax.get_xticks())
+             if 0.5 <= v <= 20}
+    plt.close(fig)
+    assert shown == {0.5, 1.0, 2.0, 5.0, 10.0, 20.0}

@@ -98,6 +98,15 @@ def _continue(params, to, points, beta_range):
     return c.arrays()
 
 
+def readable_log_ticks(axis):
+    """A log axis labelled at 1, 2 and 5 per decade in plain numbers (0.5, 1, 2, 5, 10,
+    20): the default labels only the powers of ten, one or two on an axis over 0.5-20."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def regime_map(ds, path=None, curves=None, title=None, marks=None):
     """The figure: one panel per gamma.  ``curves``: {gamma: [(omega, beta), ...]} to use
     instead of continuing them here.  ``marks(gamma, omega_range, beta_range)``, when
@@ -143,8 +152,10 @@ def regime_map(ds, path=None, curves=None, title=None, marks=None):
             ax.plot(w, [b] * 2, ":", color="#d62728", lw=1.6, label=label)
         if log_omega:
             ax.set_xscale("log")
+            readable_log_ticks(ax.xaxis)
         if log_beta:
             ax.set_yscale("log")
+            readable_log_ticks(ax.yaxis)
         ax.set_xlim(W[0], W[-1])
         ax.set_ylim(B[0], B[-1])
         ax.set_xlabel(r"$\omega$")
