@@ -384,3 +384,30 @@ def test_a_recurrence_tol_below_rounding_finds_no_spurious_period():
     for a in d["attractors"]:
         o = swimcore.find_orbit(swimcore.Params(10.0, 1.0, 10.0), a["branch"])
         assert np.allclose(np.cos(a["points"][0][0] - o.z0[0]), 1.0, atol=1e-12)
+
+
+def test_atlas_command_attractors(tmp_path):
+    """python -m swimcore atlas --attractors N: the attractor atlas, each point's shares
+    those of swimcore.attractors there on the N x N grid (the direct call); usage errors
+    (exit 2, one line) name the flags."""
+    out = tmp_path / "a.nc"
+    cmd = [sys.executable, "-m", "swimcore", "atlas", "--gamma", "1", "--beta", "10", "11",
+           "--omega", "10", "11", "--grid", "2", "2", "--attractors", "4", "--out", str(out)]
+    r = subprocess.run(cmd + ["--json"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert d["kind"] == "attractors" and d["types_found"] == "period-1"
+    import xarray as xr
+    with xr.open_dataset(out) as ds:
+        for b, w in itertools.product((10.0, 11.0), (10.0, 11.0)):
+            sh = {a.branch: a.count / 16 for a in attractors(Params(b, 1.0, w),
+                                                              grid=(4, 4)).attractors}
+            for branch in ("forward", "backward"):
+                assert float(ds[f"share_{branch}"].sel(beta=b, omega=w)) == pytest.approx(
+                    sh.get(branch, 0.0), abs=1e-12)
+    for extra, flag in ((["--attractors", "1"], "--attractors"),
+                        (["--attractors", "4", "--basins", "4"], "--basins")):
+        r = subprocess.run(cmd[:6] + extra + ["--out", str(tmp_path / "b.nc")],
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2 and r.stdout == ""
+        assert len(r.stderr.strip().splitlines()) == 1 and flag in r.stderr

@@ -7,7 +7,7 @@ import warnings
 from ..common import validate
 from ..maps.grid import BRANCHES, CLI_NAMES, MAX_POINTS
 from ..maps.runner import NO_WORKER_TIMEOUT_S
-from ..maps.atlas import _basin_atlas, _orbit_atlas
+from ..maps.atlas import _attractor_atlas, _basin_atlas, _orbit_atlas
 
 
 def add_parser(sub):
@@ -41,6 +41,10 @@ def add_parser(sub):
     p.add_argument("--basins", type=int, metavar="N", default=None,
                    help="basin-share atlas instead: an N x N grid of initial conditions "
                         f"per point, N at most {validate.MAX_GRID} (use a coarse --grid)")
+    p.add_argument("--attractors", type=int, metavar="N", default=None,
+                   help="attractor atlas instead (swimcore.attractors at every point, "
+                        "docs/attractors.md): an N x N grid of initial conditions per point "
+                        "(use a coarse --grid)")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(func=cmd_atlas)
     return p
@@ -57,23 +61,36 @@ def _warnings_on_stderr(prog):
 
 
 def cmd_atlas(args):
-    if args.basins is not None and args.plot is not None:
-        raise ValueError("--plot draws the regime map of the orbit atlas; the basin-share "
-                         "atlas (--basins) has none")
+    if args.basins is not None and args.attractors is not None:
+        raise ValueError("--basins and --attractors are two atlases: give one of them")
+    for flag, given in (("--basins", args.basins), ("--attractors", args.attractors)):
+        if given is not None and args.plot is not None:
+            raise ValueError(f"--plot draws the regime map of the orbit atlas; the {flag} "
+                             "atlas has none")
     common = dict(gamma=args.gamma, beta=tuple(args.beta), omega=tuple(args.omega),
                   grid=tuple(args.grid), log=tuple(args.log), out=args.out,
                   scheduler=args.scheduler, workers=args.workers, resume=args.resume,
                   progress=not args.json, checkpoint=None, keep_tiles=False, names=CLI_NAMES)
     with _warnings_on_stderr("python -m swimcore atlas"):
-        if args.basins is not None:
+        if args.attractors is not None:
+            ds = _attractor_atlas(basin_grid=(args.attractors, args.attractors),
+                                  tile=tuple(args.tile or (1, 1)), search={},
+                                  **{**common, "names": {
+                                      **CLI_NAMES, "grid_of_initial_conditions":
+                                      "--attractors"}})
+        elif args.basins is not None:
             ds = _basin_atlas(basin_grid=args.basins, tile=tuple(args.tile or (1, 1)),
                               max_periods=200, capture=1e-3, rtol=1e-7, **common)
         else:
             ds = _orbit_atlas(tile=tuple(args.tile or (20, 20)), plot=args.plot, settings={},
                               **common)
-    summary = {"out": args.out, "kind": "orbits" if args.basins is None else "basins",
+    kind = ("attractors" if args.attractors is not None else
+            "basins" if args.basins is not None else "orbits")
+    summary = {"out": args.out, "kind": kind,
                "seconds": ds.attrs["seconds"], "tiles": ds.attrs["tiles"],
                "tiles_reused": ds.attrs["tiles_reused"]}
+    if kind == "attractors":
+        summary.update(types_found=ds.attrs["types_found"], summary=ds.attrs["summary"])
     for b in BRANCHES:
         if f"{b}_converged_fraction" in ds.attrs:
             summary[f"{b}_converged_fraction"] = ds.attrs[f"{b}_converged_fraction"]
@@ -88,4 +105,10 @@ def cmd_atlas(args):
               f"in {summary['seconds']:.1f} s{extra}")
         if args.plot:
             print(f"wrote {args.plot}")
+        if kind == "attractors":
+            print(summary["summary"])
+    # the attractor atlas did not succeed where no initial condition at any point was
+    # classified (docs/design.md, 'Interfaces': exit status 1)
+    if kind == "attractors" and bool((ds["share_not_classified"] == 1.0).all()):
+        return 1
     return 0

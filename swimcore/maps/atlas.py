@@ -256,7 +256,8 @@ def _attractor_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, res
     if "grid" in search:
         raise ValueError("the grid of initial conditions is basin_grid here (grid is the "
                          "(beta, omega) grid)")
-    s = search_dict(search_settings({"grid": names["grid_of_initial_conditions"], **names},
+    # the search's grid is the grid of initial conditions (names' "grid" is the atlas's)
+    s = search_dict(search_settings({**names, "grid": names["grid_of_initial_conditions"]},
                                     grid=basin_grid, **search))
     run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("attractors", names, g, s, run)
