@@ -65,12 +65,13 @@ def _velocity(model, t, z, beta, gamma, omega):
     return out[0, :n].copy(), out[0, flow.I_PHI:flow.I_LOGDET].reshape(n, n).copy()
 
 
-def _integrate(model, params, z0, t1, level, rtol, atol, max_steps):
-    """The model's augmented state of ``level`` at t1 from z0 at t = 0 (Phi(0) = I)."""
+def _integrate(model, params, z0, t1, level, rtol, atol, max_steps, t0=0.0):
+    """The model's augmented state of ``level`` at t1 from z0 at t0 (Phi(t0) = I, the
+    quadratures 0 at t0; t0 > 0: a segment of multiple shooting, nshooting.py)."""
     flow = _flow(model)
     y0 = _initial(flow, z0, level)
     n_err = flow.N_LEVEL[level] if level in (flow.STATE, flow.REDUCED) else flow.N_ERR_MONODROMY
-    y, status, _, _, nfev = flow.integrate_level(y0, 0.0, float(t1), *params.as_tuple(), level,
+    y, status, _, _, nfev = flow.integrate_level(y0, t0, float(t1), *params.as_tuple(), level,
                                                  n_err, float(rtol), float(atol),
                                                  int(max_steps))
     if status != 0:
