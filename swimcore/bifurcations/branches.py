@@ -117,9 +117,13 @@ class Branch:
     stability: np.ndarray = None
     X_error: np.ndarray = None
     log_multipliers_error: np.ndarray = None
+    #: the model of the family the branch belongs to ({name, model_hash, n_links}; None:
+    #: the paper's), and then z0 and the multipliers have N columns
+    model: dict = None
 
     def __post_init__(self):
         n = len(self.values)
+        width = 2 if self.model is None else self.model["n_links"]
         if self.stability is None:
             self.stability = np.where(np.asarray(self.stable, bool), "stable", "unstable")
         self.stability = np.asarray(self.stability, dtype=str).reshape(n)
@@ -130,9 +134,9 @@ class Branch:
         if self.log_multipliers is None:
             with np.errstate(divide="ignore"):
                 self.log_multipliers = np.log(np.abs(np.asarray(self.multipliers)))
-        self.log_multipliers = np.asarray(self.log_multipliers, dtype=float).reshape(n, 2)
+        self.log_multipliers = np.asarray(self.log_multipliers, dtype=float).reshape(n, width)
         # a multiplier that overflowed is inf (its log says so), e.g. after a JSON round trip
-        m = np.asarray(self.multipliers, dtype=complex).reshape(n, 2)
+        m = np.asarray(self.multipliers, dtype=complex).reshape(n, width)
         m[np.isnan(m) & (self.log_multipliers > 709.0)] = np.inf
         self.multipliers = m
         if self.segments is None:
@@ -161,16 +165,18 @@ class Branch:
     @classmethod
     def from_orbits(cls, vary, fixed, label, kind, orbits, special_points, stop_reason):
         arr = lambda f, dt=float: np.array([f(o) for o in orbits], dtype=dt)  # noqa: E731
+        width = len(orbits[0].z0) if orbits else 2       # N of a model of the family
         return cls(vary, dict(fixed), label, kind,
                    arr(lambda o: getattr(o.params, vary)),
-                   np.array([o.z0 for o in orbits]).reshape(-1, 2),
+                   np.array([o.z0 for o in orbits]).reshape(-1, width),
                    arr(lambda o: o.theta_mean), arr(lambda o: o.phi_mean),
-                   np.array([o.multipliers for o in orbits], dtype=complex).reshape(-1, 2),
+                   np.array([o.multipliers for o in orbits], dtype=complex).reshape(-1, width),
                    arr(lambda o: o.spectral_radius), arr(lambda o: o.stable, bool),
                    arr(lambda o: o.V), arr(lambda o: o.X), list(special_points), stop_reason,
-                   np.array([o.log_multipliers for o in orbits], dtype=float).reshape(-1, 2),
+                   np.array([o.log_multipliers for o in orbits], dtype=float).reshape(-1, width),
                    arr(lambda o: o.segments, int), arr(lambda o: o.stability, str),
-                   arr(lambda o: o.X_error), arr(lambda o: o.log_multipliers_error))
+                   arr(lambda o: o.X_error), arr(lambda o: o.log_multipliers_error),
+                   _model_of(orbits[0]) if orbits else None)
 
     def __len__(self):
         return len(self.values)
@@ -199,9 +205,12 @@ class Branch:
                            "X_error": finite_or_none(self.X_error[i]),
                            "log_multipliers_error": finite_or_none(self.log_multipliers_error[i]),
                            "inaccurate": self.inaccurate(i)})
-        return {"vary": self.vary, "fixed": self.fixed, "label": self.label, "kind": self.kind,
-                "stop_reason": self.stop_reason, "points": points,
-                "special_points": [dict(sp) for sp in self.special_points]}
+        d = {"vary": self.vary, "fixed": self.fixed, "label": self.label, "kind": self.kind,
+             "stop_reason": self.stop_reason, "points": points,
+             "special_points": [dict(sp) for sp in self.special_points]}
+        if self.model is not None:
+            d["model"] = dict(self.model)
+        return d
 
     def save(self, path):
         """Write the branch to ``path``: .json (the to_dict form) or .npz (arrays)."""
@@ -231,12 +240,13 @@ class Branch:
         try:
             if path.suffix == ".json":
                 d = json.loads(path.read_text())
-                pts = d["points"]
+                pts, model = d["points"], d.get("model")
+                width = 2 if model is None else model["n_links"]
                 get = lambda k: np.array([np.nan if p[k] is None else p[k]  # noqa: E731
                                           for p in pts], dtype=float)
                 mult = np.array([[np.nan if m is None else complex(*m) for m in
-                                  (p["multipliers"] or [None, None])]
-                                 for p in pts], dtype=complex).reshape(-1, 2)
+                                  (p["multipliers"] or [None] * width)]
+                                 for p in pts], dtype=complex).reshape(-1, width)
                 # null: overflow (inf) or, with a negative log, underflow (nan)
                 rho = np.array([p["spectral_radius"] if p["spectral_radius"] is not None
                                 else np.inf if p.get("log_spectral_radius", 1.0) > 0
@@ -247,24 +257,26 @@ class Branch:
                         if all("segments" in p for p in pts) else None)
                 new = all("stability" in p for p in pts)      # files before these fields
                 b = cls(d["vary"], dict(d["fixed"]), d["label"], d["kind"], get(d["vary"]),
-                        np.array([p["z0"] for p in pts], dtype=float).reshape(-1, 2),
+                        np.array([p["z0"] for p in pts], dtype=float).reshape(-1, width),
                         get("theta_mean"), get("phi_mean"), mult, rho,
                         np.array([bool(p["stable"]) for p in pts], dtype=bool), get("V"),
                         get("X"), list(d["special_points"]), str(d["stop_reason"]), logs, segs,
                         [p["stability"] for p in pts] if new else None,
                         get("X_error") if new else None,
-                        get("log_multipliers_error") if new else None)
+                        get("log_multipliers_error") if new else None, model)
             else:
                 with np.load(path, allow_pickle=False) as f:
                     meta = json.loads(str(f["meta"]))
+                    model = meta.get("model")
+                    width = 2 if model is None else model["n_links"]
                     b = cls(meta["vary"], dict(meta["fixed"]), meta["label"], meta["kind"],
-                            f["values"], f["z0"].reshape(-1, 2), f["theta_mean"],
-                            f["phi_mean"], f["multipliers"].reshape(-1, 2),
+                            f["values"], f["z0"].reshape(-1, width), f["theta_mean"],
+                            f["phi_mean"], f["multipliers"].reshape(-1, width),
                             f["spectral_radius"], f["stable"], f["V"], f["X"],
                             list(meta["special_points"]), str(meta["stop_reason"]),
                             *(f[k] if k in f else None for k in (
                                 "log_multipliers", "segments", "stability", "X_error",
-                                "log_multipliers_error")))
+                                "log_multipliers_error")), model)
         except FileNotFoundError:
             raise ValueError(f"{path}: no such branch file") from None
         except (OSError, EOFError, UnicodeDecodeError, ValueError, KeyError, IndexError,
@@ -278,6 +290,13 @@ class Branch:
             raise ValueError(f"{path} is not a readable branch file (inconsistent arrays "
                              f"or unknown varied parameter)")
         return b
+
+
+def _model_of(orbit):
+    """The Branch's ``model`` of an orbit: None for the paper's (an orbits.Orbit)."""
+    model = getattr(orbit, "model", None)
+    return None if model is None else {"name": model.name, "model_hash": model.content_hash,
+                                       "n_links": model.n_links}
 
 
 def _classify(problem, result, crossing):
@@ -318,12 +337,15 @@ def _is_symmetric(seg, params, tol=1e-3):
 
 def _special_points(problem, result):
     out = []
+    # a problem of N dimensions (chain.ChainProblem) classifies its own crossings
+    classify = getattr(problem, "classify", None) or (lambda *a: _classify(problem, *a))
+    n = getattr(problem, "dimension", 2)
     for c in result.crossings:
-        kind = _classify(problem, result, c)
+        kind = classify(result, c)
         if kind is None:
             continue
         out.append({"type": kind, "value": c.point.lam, "index": c.index,
-                    "z0": c.point.u[:2].tolist(), "vary": problem.vary,
+                    "z0": c.point.u[:n].tolist(), "vary": problem.vary,
                     "nodes": c.point.u.tolist(),
                     "mesh": list(c.point.info.mesh.fractions)})
     return out
@@ -331,12 +353,16 @@ def _special_points(problem, result):
 
 def continue_branch(params, vary, to, branch="backward", kind="symmetric", start=None,
                     step=0.02, step_min=1e-6, step_max=None, max_points=500, rtol=1e-11,
-                    atol=1e-13, progress=None, label=None):
+                    atol=1e-13, progress=None, label=None, model=None):
     """Continue the (symmetric, by default) orbit of ``branch`` from params in ``vary`` to ``to``.
 
     The branch starts from ``find_orbit`` (or from ``start`` = z0); steps are in the
     arclength of (theta0, phi0, lam) and adapt between ``step_min`` and ``step_max``.
+    ``model``: a swimcore.Model, ModelSpec or model file (None: the paper's); any other
+    model than the paper's is continued in N dimensions (chain.continue_branch: ``start``
+    of N values, the half period where the model has the symmetry, else the full period).
     """
+    from .chain import as_chain, continue_branch as continue_chain
     params = as_params(params)
     _check_vary(vary)
     validate.choice("branch", branch, tuple(CENTERS))
@@ -345,8 +371,13 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     step, step_min, step_max = validate.step_bounds(step, step_min, step_max,
                                                     abs(to - getattr(params, vary)), 20)
     max_points = validate.max_points(max_points)
-    start = None if start is None else validate.point("start", start)
     rtol, atol = validate.tolerances(rtol, atol)
+    chain = as_chain(model)
+    if chain is not None:
+        return continue_chain(params, vary, to, branch, kind, start, step, step_min, step_max,
+                              max_points, rtol, atol, progress,
+                              label, model=chain)
+    start = None if start is None else validate.point("start", start)
     lam0 = getattr(params, vary)
     if start is None:
         o = find_orbit(params, branch, method=kind, rtol=rtol, atol=atol)
@@ -413,14 +444,17 @@ CROSSING_TOLERANCE = 1e-4
 
 
 def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0.02,
-                       rtol=1e-11, atol=1e-13):
+                       rtol=1e-11, atol=1e-13, model=None):
     """The stability transition of the symmetric orbit of ``branch`` in ``vary`` nearest ``near``.
 
     The branch is continued over near * (1 -+ window); every change of stability on it is
     located (Brent's method on the test functions) and classified; the change closest
     to ``near`` is returned as a dict (vary, value, method, type, z0, and the multipliers
-    at the crossing with its criticality: ``crossing``), or None.
+    at the crossing with its criticality: ``crossing``), or None.  ``model``: as
+    continue_branch's (a model without the symmetry: its full-period orbit).
     """
+    from .chain import as_chain, crossing as chain_crossing
+    chain = as_chain(model)
     params = as_params(params)
     _check_vary(vary)
     span = 2 * abs(validate.param_value("near", vary, near)) * validate.positive(
@@ -430,15 +464,16 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     step_max = (hi - lo) / 10
     b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch,
                         step=min(validate.positive("step", step), step_max), step_min=step_min,
-                        step_max=step_max, rtol=rtol, atol=atol)
+                        step_max=step_max, rtol=rtol, atol=atol, model=chain)
     found = [sp for sp in b.special_points if sp["type"] != "branch_point"]
     if not found:
         return None
     best = min(found, key=lambda sp: abs(sp["value"] - near))
+    at = params.replace(**{vary: best["value"]})
     return {"vary": vary, "value": best["value"], "method": "numeric", "type": best["type"],
             "z0": best["z0"], "branch": b, "special_point": best,
-            "crossing": crossing(params.replace(**{vary: best["value"]}), best, branch,
-                                 rtol, atol)}
+            "crossing": (crossing(at, best, branch, rtol, atol) if chain is None else
+                         chain_crossing(chain, at, best, b.kind))}
 
 
 def crossing(params, special_point, branch="backward", rtol=1e-11, atol=1e-13):

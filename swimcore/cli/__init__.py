@@ -58,7 +58,7 @@ BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta me
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit",)
+MODEL_COMMANDS = ("orbit", "continue", "transition")
 
 
 def _add_params(p, required=True):
@@ -162,8 +162,12 @@ def cmd_continue(args):
     validate.range_end("to", args.vary, args.to, start)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
     p = _fixed_params(args, start, "--from")
+    model = _model(args)
+    if args.switch and model is not None and not model.is_paper:
+        raise ValueError(f"--switch: the asymmetric branches are the paper's model's only so "
+                         f"far; model {model.name!r} has {model.n_links} links")
     b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
-                        step_max=args.step_max)
+                        step_max=args.step_max, model=model)
     branches = [b]
     if args.switch:
         for sp in b.special_points:
@@ -254,8 +258,12 @@ def cmd_transition(args):
     from ..bifurcations.branches import transition_numeric
     validate.param_value("near", args.vary, args.near)
     p = _fixed_params(args, args.near, "--near")
+    model = _model(args)
+    if args.method != "numeric" and model is not None and not model.is_paper:
+        raise ValueError(f"--method {args.method}: the paper's model's only; model "
+                         f"{model.name!r} ({model.n_links} links) takes --method numeric")
     if args.method == "numeric":
-        r = transition_numeric(p, args.vary, args.near, args.branch)
+        r = transition_numeric(p, args.vary, args.near, args.branch, model=model)
         value, kind, ok, why, cross = ((None, None, False, "no stability change within 30 % "
                                         "of it", {}) if r is None else
                                        (r["value"], r["type"], True, "", r["crossing"]))
@@ -366,6 +374,7 @@ def build_parser():
                                  "branch, one file each: OUT, then OUT's name with "
                                  "'.asymmetric+-N' / '.asymmetric--N' before the suffix")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_continue)
 
     p = sub.add_parser("curve", description="continue a bifurcation of the symmetric orbit in two "
@@ -405,6 +414,7 @@ def build_parser():
     p.add_argument("--near", type=float, required=True, metavar="X",
                    help="where to look: a guess of the value of --vary")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_transition)
 
     p = sub.add_parser("basins",

@@ -12,9 +12,9 @@ in N dimensions:
                                                                or - z_0 (periodic),
 
 F_k the flow from t_k to t_{k+1}, S the half-period symmetry (nlink._reflect, dS = -I).
-The interval's monodromy is the product of the segments' M_k, kept as a normalised product
-and its log scale, so its N log multipliers stay finite however strongly the orbit grows
-or decays.  The mesh is chosen so that each segment grows by about shooting's
+The interval's monodromy is the product of the segments' M_k, never formed: its N log
+multipliers come from the product's periodic Schur form (periodic_spectrum), each finite
+and accurate to its own size however strongly the orbit grows or decays.  The mesh is chosen so that each segment grows by about shooting's
 GROWTH_TARGET (mesh_for_growth); K = 1 is single shooting (nlink's conditions).
 """
 import math
@@ -25,7 +25,7 @@ import numpy as np
 from ..common import validate
 from . import nlink
 from .orbits import MAX_RESIDUAL, STABILITY_MARGIN, wrap_angle
-from .shooting import GROWTH_MAX, GROWTH_TARGET, SINGLE, IntegrationError, Mesh
+from .shooting import DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, IntegrationError, Mesh
 from .shooting.segments import FRACTION, MAX_SEGMENTS
 
 #: the pieces the interval is cut into to measure the orbit's growth (mesh_for_growth)
@@ -71,16 +71,77 @@ class ChainSegments:
 
     def floquet(self, squared=False):
         """(phases, log moduli) of the interval's multipliers, largest first (``squared``:
-        of the full period of a symmetric orbit, M = M_half^2 as dS = -I), from the
-        normalised product by nlink.log_floquet (Liouville for the smallest)."""
-        P, s = self.product()
-        n = len(P)
-        if not math.isfinite(s):
-            return np.full(n, np.nan, complex), np.full(n, np.nan)
-        mult, logs = nlink.log_floquet(P, self.log_det - n * s, squared)
-        phase = np.where(np.isfinite(mult) & (mult != 0), mult / np.where(mult == 0, 1, np.abs(
-            mult)), 1.0)
-        return phase, logs + (2 * s if squared else s)
+        of the full period of a symmetric orbit, M = M_half^2 as dS = -I), by the periodic
+        Schur form of the product (periodic_spectrum): each accurate to its own size, not
+        to the largest's (an eigenvalue of the formed product e^-70 below the largest
+        would be rounding)."""
+        if self.mesh.K == 1:                        # single shooting: nlink's multipliers
+            mult, logs = nlink.log_floquet(self.jacobians[0], self.log_det, squared)
+            return np.where(np.isfinite(mult) & (mult != 0),
+                            mult / np.where(mult == 0, 1.0, np.abs(mult)), 1.0), logs
+        phase, logs = periodic_spectrum(self.jacobians, self.log_dets)
+        if squared:
+            phase, logs = phase * phase, 2 * logs
+        order = np.argsort(-logs, kind="stable")
+        return phase[order], logs[order]
+
+
+#: cycles of the periodic QR iteration at most; the coupling of T below which it has
+#: converged (the segments' monodromies are exact only to the integration's tolerance, so
+#: T settles at about that); and the coupling that makes one block of two multipliers (a
+#: complex pair's rotation, or a real pair of nearly equal moduli, |mu_2 / mu_1| above
+#: SCHUR_COUPLING^(1 / SCHUR_CYCLES) ~ 0.97: a block of similar scales, solved accurately)
+SCHUR_CYCLES, SCHUR_CONVERGED, SCHUR_COUPLING = 200, 1e-8, 1e-3
+
+
+def periodic_spectrum(jacobians, log_dets):
+    """(phases, log moduli) of the eigenvalues of M_{K-1} ... M_0 without forming it: the
+    periodic QR iteration M_k Q_k = Q_{k+1} R_k (diag R_k > 0), cycled until
+    T = Q_0^T Q_K is block diagonal in blocks of one or two, so that
+    Q_0^T M Q_0 = T R_{K-1} ... R_0 (or for SCHUR_CYCLES: multipliers of nearly equal
+    moduli separate slowly, and stay in one block).  A block of
+    one is a real multiplier, log |mu| = sum_k log R_k[i, i] and its sign T[i, i]; a larger
+    block (a complex pair, coupled by T) gives its multipliers as the eigenvalues of
+    T[b, b] times the product of the R_k[b, b], formed normalised with its log scale.
+    The last diagonal entry of each R_k is set by Liouville, log det M_k (``log_dets``)
+    less the others' logs: a segment's monodromy resolves a strongly contracting
+    direction only to the integration's tolerance (nlink.log_floquet's fix per segment)."""
+    n = jacobians.shape[1]
+    Q0 = np.eye(n)
+    for _ in range(SCHUR_CYCLES):
+        Q, Rs = Q0, []
+        for M in jacobians:
+            Q, R = np.linalg.qr(M @ Q)
+            sign = np.where(np.diag(R) < 0, -1.0, 1.0)
+            Q, R = Q * sign, R * sign[:, None]
+            Rs.append(R)
+        for R, log_det in zip(Rs, log_dets):
+            R[-1, -1] = math.exp(log_det - float(np.sum(np.log(np.diag(R)[:-1]))))
+        T = Q0.T @ Q
+        coupled = np.abs(np.diag(T, -1)) > SCHUR_COUPLING
+        starts = [0] + [i + 1 for i in range(n - 1) if not coupled[i]]
+        blocks = [range(a, b) for a, b in zip(starts, starts[1:] + [n])]
+        label = np.concatenate([[k] * len(b) for k, b in enumerate(blocks)])
+        outside = np.tril(label[:, None] != label[None, :])
+        if max(map(len, blocks)) <= 2 and not np.any(np.abs(T[outside]) > SCHUR_CONVERGED):
+            break
+        Q0 = Q
+    phase, logs = np.empty(n, complex), np.empty(n)
+    for b in blocks:
+        idx = np.ix_(b, b)
+        B, scale = np.eye(len(b)), 0.0
+        for R in Rs:
+            B = R[idx] @ B
+            norm = float(np.linalg.norm(B))
+            B, scale = B / norm, scale + math.log(norm)
+        # the block's smallest by its determinant (Liouville within the block)
+        log_det = (math.log(abs(np.linalg.det(T[idx]))) - len(b) * scale
+                   + sum(float(np.sum(np.log(np.diag(R)[list(b)]))) for R in Rs))
+        mult, block_logs = nlink.log_floquet(T[idx] @ B, log_det)
+        logs[list(b)] = scale + block_logs
+        phase[list(b)] = np.where(np.isfinite(mult) & (mult != 0),
+                                  mult / np.where(mult == 0, 1.0, np.abs(mult)), 1.0)
+    return phase, logs
 
 
 def multipliers(phase, logs):
@@ -206,17 +267,17 @@ def sample_nodes(model, params, nodes, kind, mesh, new_mesh, integ):
 
 
 def mesh_for_growth(model, params, nodes, kind, mesh, integ):
-    """A mesh whose segments each grow by about GROWTH_TARGET and the states at its nodes,
-    from the trajectory pieces through ``nodes`` on ``mesh`` (shooting.mesh_for_growth in
-    N dimensions): the interval cut into PROBE equal pieces (finer where one grows by
-    more than GROWTH_MAX), consecutive pieces merged while their growth log ||M|| stays
+    """A mesh whose segments each strain by about GROWTH_TARGET and the states at its
+    nodes, from the trajectory pieces through ``nodes`` on ``mesh`` (shooting.mesh_for_growth
+    in N dimensions): the interval cut into PROBE equal pieces (finer where one strains
+    by more than GROWTH_MAX), consecutive pieces merged while their ``strain`` stays
     below log GROWTH_TARGET."""
     probe = PROBE
     while True:
         fine = Mesh.uniform(probe)
         fine_nodes = sample_nodes(model, params, nodes, kind, mesh, fine, integ)
         seg = evaluate(model, params, fine_nodes, kind, fine, integ, sensitivities=False)
-        g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, 2, axis=(1, 2))))
+        g = strain(seg)
         if g.max() <= math.log(GROWTH_MAX) or probe >= MAX_SEGMENTS:
             break
         probe *= 4
@@ -230,10 +291,23 @@ def mesh_for_growth(model, params, nodes, kind, mesh, integ):
     return new, fine_nodes[keep]
 
 
+def strain(seg):
+    """Each segment's log growth log ||M_k|| and log contraction -log det M_k: a segment's
+    monodromy is exact only to the integration's tolerance, so a direction that shrinks
+    far below its largest is lost; Liouville recovers the smallest multiplier (all but it
+    for N = 2, where the contraction counts as shooting's ``strain`` weights it: a decay
+    of DECAY_TARGET as a growth of GROWTH_TARGET), and for N > 2 the others are kept by
+    counting the contraction in full."""
+    n = seg.ends.shape[1]
+    weight = 1.0 if n > 2 else math.log(GROWTH_TARGET) / -math.log(DECAY_TARGET)
+    grow = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, 2, axis=(1, 2))))
+    return grow + weight * np.maximum(0.0, -seg.log_dets)
+
+
 def growth_mismatch(seg):
-    """Whether the mesh no longer fits the orbit's growth: a segment grows by more than
+    """Whether the mesh no longer fits the orbit's strain: a segment strains by more than
     5 GROWTH_TARGET, or the whole interval needs fewer than half the segments."""
-    g = np.log(np.maximum(1.0, np.linalg.norm(seg.jacobians, 2, axis=(1, 2))))
+    g = strain(seg)
     need = max(1, math.ceil(g.sum() / math.log(GROWTH_TARGET)))
     return bool(g.max() > math.log(5 * GROWTH_TARGET) or (seg.mesh.K > 1 and need < seg.mesh.K / 2))
 

@@ -1,0 +1,203 @@
+"""Continuation and bifurcations of the periodic orbits of any model of the family in N
+dimensions (issue 19, item 2): branches.continue_branch and transition_numeric, given a
+model other than the paper's, come here.
+
+The problem for the driver (numerics/continuation.py) is nshooting's: u = the states at the
+K shooting nodes (K = 1: single shooting), the conditions G(u, lam) = 0 those of the
+symmetric half period where the model has the symmetry (nlink.py), of the full period
+otherwise.  The test functions are those of branches.ShootingProblem for N multipliers,
+each a product over them of (mu - sigma) / (1 + |mu|), from the multipliers' phases and
+log moduli (finite however unstable the orbit), zero exactly where a multiplier is sigma:
+
+- symmetric, with mu_i those of the half-period map M_h (M = M_h^2, dS = -I): fold,
+  sigma = -1 (G_u = M_h + I singular); pitchfork, sigma = +1 (G_u regular: the
+  symmetry-breaking multiplier +1 of M = M_h^2, the S-reflected map -M_h through -1);
+  period doubling, a multiplier mu_i^2 of M through -1 (mu_i -> +-i);
+- periodic: fold, sigma = +1 of M; period doubling, sigma = -1;
+- Neimark-Sacker: the bialternate product prod_{i<j} (mu_i mu_j - 1) of M (for N = 2,
+  det M - 1, the paper's test), zero where a pair has mu_i mu_j = 1: a complex pair on
+  the unit circle or a neutral real saddle; a located zero is named neimark_sacker only
+  where the pair is complex.
+"""
+import math
+
+import numpy as np
+
+from ..common import validate
+from ..dynamics import nlink, nshooting
+from ..dynamics.shooting import IntegrationError
+from ..model.params import PARAM_INDEX
+from ..numerics.continuation import continuation
+
+#: how close to the unit circle a located pair must be to be named Neimark-Sacker
+PAIR_TOLERANCE = 1e-4
+
+
+def _shift(phase, logs, sigma):
+    """prod_i (mu_i - sigma) / (1 + |mu_i|), mu_i = e^(logs_i) phase_i, without forming
+    mu_i (its real part: the product is real for a real matrix)."""
+    small = logs <= 0
+    r = np.exp(np.where(small, logs, -logs))          # |mu| or 1 / |mu|, at most 1
+    f = np.where(small, (r * phase - sigma) / (1 + r), (phase - sigma * r) / (1 + r))
+    return float(np.real(np.prod(f)))
+
+
+def _bialternate(phase, logs):
+    """prod_{i<j} (mu_i mu_j - 1) / (1 + |mu_i mu_j|)."""
+    n = len(logs)
+    i, j = np.triu_indices(n, 1)
+    return _shift(phase[i] * phase[j], logs[i] + logs[j], 1.0)
+
+
+def test_functions(kind, seg):
+    """The problem's test functions (module docstring) from the segments' multipliers."""
+    phase, logs = seg.floquet()
+    if kind == "symmetric":
+        full_phase, full_logs = phase * phase, 2 * logs
+        return np.array([_shift(phase, logs, -1.0), _shift(phase, logs, 1.0),
+                         _shift(full_phase, full_logs, -1.0),
+                         _bialternate(full_phase, full_logs)])
+    return np.array([_shift(phase, logs, 1.0), _shift(phase, logs, -1.0),
+                     _bialternate(phase, logs)])
+
+
+class ChainProblem:
+    """Periodic orbits of ``model`` as zeros of G(u, lam), lam one of beta, gamma, omega,
+    u the states at the nodes of ``mesh`` (nshooting), re-placed as the orbit's growth
+    changes along the branch."""
+
+    def __init__(self, model, params, vary, kind, branch, center, integ, mesh):
+        self.model, self.params, self.vary, self.kind = model, params, vary, kind
+        self.branch, self.center, self.integ, self.mesh = branch, center, integ, mesh
+        self.dimension = model.n_links
+        self.test_names = (("fold", "pitchfork", "period_doubling", "neimark_sacker")
+                           if kind == "symmetric" else
+                           ("fold", "period_doubling", "neimark_sacker"))
+
+    def at(self, lam):
+        return self.params.replace(**{self.vary: float(lam)})
+
+    def residual(self, u, lam):
+        seg = nshooting.evaluate(self.model, self.at(lam), u, self.kind, self.mesh, self.integ)
+        return (nshooting.residual(seg, u, self.kind, self.center),
+                nshooting.jacobian(seg, self.kind),
+                seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel(), seg)
+
+    def noise_floor(self, u, seg):
+        return nshooting.noise_floor(seg, self.integ)
+
+    def remesh(self, u, lam, seg):
+        if not nshooting.growth_mismatch(seg):
+            return None
+        try:
+            self.mesh, nodes = nshooting.mesh_for_growth(self.model, self.at(lam), u, self.kind,
+                                                         seg.mesh, self.integ)
+        except IntegrationError:
+            return None
+        return nodes.ravel()
+
+    def test_functions(self, u, lam, seg):
+        return test_functions(self.kind, seg)
+
+    def orbit(self, u, lam, seg):
+        return nshooting.orbit(self.model, self.at(lam), self.branch, self.kind, self.center,
+                               u, seg.mesh, self.integ)
+
+    def classify(self, result, crossing):
+        """The type of a located test-function zero (None: no bifurcation), as
+        branches._classify: a fold once, by the turning point; a multiplier +1 of a periodic
+        branch without a turn, a branch point; the bialternate zero of a real pair, none."""
+        pts = result.points
+        name = crossing.name
+        if name == "neimark_sacker":
+            phase, logs = crossing.point.info.floquet(self.kind == "symmetric")
+            pair = np.abs(phase.imag) > 1e-12
+            return ("neimark_sacker" if np.any(pair & (np.abs(logs) < PAIR_TOLERANCE))
+                    else None)
+        turned = pts[crossing.index - 1].tangent[-1] * pts[crossing.index].tangent[-1] < 0
+        if name == "turning_point":
+            return "fold"
+        if name == "fold":
+            return None if turned else ("branch_point" if self.kind == "periodic" else "fold")
+        return name
+
+
+def _integ(rtol, atol, max_steps=200_000):
+    return {"tol": None, "max_iter": 30, "rtol": rtol, "atol": atol, "max_steps": max_steps}
+
+
+def _start(model, params, branch, kind, start, integ):
+    """(nodes, mesh, center) of the branch's orbit at params: nshooting.find_orbit, or
+    Newton from ``start`` (z0, N values) on one segment."""
+    center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
+    if start is None:
+        o = nshooting.find_orbit(params, branch, method=kind, rtol=integ["rtol"],
+                                 atol=integ["atol"], model=model)
+        if not o.converged:
+            raise RuntimeError(f"no starting orbit: {o.message}")
+        return o.shooting.nodes, o.shooting.mesh, center
+    start = validate.point("start", start, model.n_links)
+    try:
+        nodes, _, _, ok, message = nshooting.newton(model, params, start, kind, center,
+                                                    nshooting.SINGLE, integ)
+    except IntegrationError as exc:
+        ok, message = False, str(exc)
+    if not ok:
+        raise RuntimeError(f"no orbit from the given start: {message}")
+    return nodes.reshape(1, -1), nshooting.SINGLE, center
+
+
+def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_max,
+                    max_points, rtol, atol, progress, label, *, model):
+    """branches.continue_branch for ``model`` (a Model other than the paper's; arguments
+    validated there): ``kind`` "symmetric" for a model without the half-period symmetry
+    is full-period shooting (family.find_orbit's convention: the branch's kind says
+    which)."""
+    if not model.has_symmetry:
+        kind = "periodic"
+    from .branches import _make_branch
+    integ = _integ(rtol, atol)
+    lam0 = getattr(params, vary)
+    nodes, mesh, center = _start(model, params, branch, kind, start, integ)
+    problem = ChainProblem(model, params, vary, kind, branch, center, integ, mesh)
+    result = continuation(problem, nodes.ravel(), lam0, to, step=step, step_min=step_min,
+                          step_max=step_max, max_points=max_points, tol=1e-10,
+                          progress=progress, bounds=(min(lam0, to), max(lam0, to)))
+    return _make_branch(problem, result, label or branch)
+
+
+def crossing(model, params, special_point, kind):
+    """What crosses the unit circle at a located bifurcation (branches.crossing for N
+    multipliers): the multipliers of M (and, symmetric, of M_half) there, the one nearest
+    the unit circle named; the criticality not computed (the normal form, normal_form.py,
+    is the paper's two-link one)."""
+    from .branches import CROSSING_TOLERANCE
+    n = model.n_links
+    mesh = nshooting.Mesh(tuple(special_point["mesh"]))
+    nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, n)
+    seg = nshooting.evaluate(model, params, nodes, kind, mesh, _integ(1e-11, 1e-13), False)
+    phase, logs = seg.floquet(kind == "symmetric")
+    k = int(np.argmin(np.abs(logs)))
+    name = None
+    if abs(logs[k]) <= CROSSING_TOLERANCE:
+        name = ("complex pair" if abs(phase[k].imag) > CROSSING_TOLERANCE else
+                "+1" if phase[k].real > 0 else "-1")
+
+    def listed(vals):
+        return [[float(m.real), float(m.imag)] if np.isfinite(m) else None for m in vals]
+    out = {"multipliers": listed(nshooting.multipliers(phase, logs)), "multiplier": name,
+           "log_multipliers": logs.tolist(), "criticality_coefficient": None,
+           "criticality_coefficient_error": None,
+           "normal_form_criticality": ("none (a fold)" if special_point["type"] == "fold"
+                                       else f"not computed (model of {n} links)")}
+    if kind == "symmetric":
+        out["half_multipliers"] = listed(nshooting.multipliers(*seg.floquet()))
+    return out
+
+
+def as_chain(model):
+    """The Model of ``model`` where it is one other than the paper's, else None."""
+    if model is None:
+        return None
+    model = nlink.as_model(model)
+    return None if model.is_paper else model
