@@ -6,8 +6,6 @@ against the paper's own; multiple shooting against single shooting and against a
 mesh; the test functions against determinants of the monodromy."""
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +14,8 @@ from scipy.optimize import brentq
 
 from swimcore.bifurcations import chain
 from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
+from swimcore.bifurcations.curves import transition_curve
+from swimcore.cli import main
 from swimcore.dynamics import nlink, nshooting
 from swimcore.model import Model
 from swimcore.model.params import Params
@@ -134,26 +134,56 @@ def test_branch_round_trip_and_continuation_in_omega(three, tmp_path):
                                                              b.log_multipliers)
 
 
-def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "swimcore", *args], capture_output=True,
-                          text=True, cwd=ROOT)
-
-
-def test_cli_continue_and_transition_take_model():
+def test_cli_continue_transition_and_curve_take_model(capsys):
+    """The commands in process (main: their exit codes and output, as a run prints them)."""
+    def cli(*args):
+        rc = main(list(args))
+        out, err = capsys.readouterr()
+        return rc, out, err
     common = ["--model", THREE_LINK, "--vary", "beta", "--gamma", "1", "--omega", "10"]
-    r = _cli("transition", *common, "--near", "5.3", "--method", "numeric", "--json")
-    assert r.returncode == 0, r.stderr
+    rc, out, err = cli("transition", *common, "--near", "5.3", "--method", "numeric", "--json")
+    assert rc == 0, err
     api = transition_numeric(Params(5.3, 1.0, 10.0), "beta", 5.3, "backward",
                              model=THREE_LINK)
-    assert abs(json.loads(r.stdout)["value"] - api["value"]) < 1e-9
-    r = _cli("continue", *common, "--from", "5", "--to", "5.5", "--branch", "backward",
-             "--json")
-    assert r.returncode == 0, r.stderr
-    d = json.loads(r.stdout)
+    assert abs(json.loads(out)["value"] - api["value"]) < 1e-9
+    rc, out, err = cli("curve", "--model", THREE_LINK, "--vary", "beta", "--over", "omega",
+                       "--gamma", "1", "--from", "10", "--to", "10.5", "--near", "5.3", "--json")
+    assert rc == 0, err
+    assert json.loads(out)["points"][0]["beta"] == pytest.approx(api["value"], abs=1e-8)
+    rc, out, err = cli("continue", *common, "--from", "5", "--to", "5.5", "--branch",
+                       "backward", "--json")
+    assert rc == 0, err
+    d = json.loads(out)
     assert d["model"]["n_links"] == 3 and len(d["points"][0]["z0"]) == 3
     assert [sp["type"] for sp in d["special_points"]] == ["pitchfork"]
     for args, flag in ((("continue", *common, "--from", "5", "--to", "5.5", "--branch",
                          "backward", "--switch"), "--switch"),
                        (("transition", *common, "--near", "5", "--method", "hb"), "--method")):
-        r = _cli(*args)
-        assert r.returncode == 2 and r.stderr.count("\n") == 1 and flag in r.stderr
+        rc, out, err = cli(*args)
+        assert rc == 2 and err.count("\n") == 1 and flag in err, err
+
+
+def test_three_link_pitchfork_curve_agrees_with_one_parameter_transitions(three):
+    """The pitchfork curve in (omega, beta) crosses omega = 11 where transition_numeric
+    finds the pitchfork at omega = 11 (a continuation in beta alone)."""
+    c = transition_curve(Params(5.3, 1.0, 10.0), "beta", "omega", 11.5, near=5.3,
+                         model=three)
+    assert c.stop_reason == "end of the parameter range reached"
+    assert c.to_dict()["model"]["n_links"] == 3 and len(c.points[0]["z0"]) == 3
+    (beta,) = c.values_at(11.0)
+    r = transition_numeric(Params(beta, 1.0, 11.0), "beta", beta, "backward", window=0.05,
+                           model=three)
+    assert r["type"] == "pitchfork" and abs(r["value"] - beta) < 1e-7
+    with pytest.raises(ValueError, match="near"):
+        transition_curve(Params(5.3, 1.0, 10.0), "beta", "omega", 11.5, model=three)
+
+
+def test_model_without_symmetry_continues_its_full_period_orbit():
+    """A tilted magnetisation in an elliptic field (no half-period symmetry): the branch
+    is full-period shooting and ends on find_orbit's orbit."""
+    m = Model(magnetization_angle=[0.4, 0.0], ellipticity=0.5)
+    b = continue_branch(Params(3.0, 1.0, 10.0), "gamma", 1.5, "backward", model=m)
+    assert b.kind == "periodic" and b.stop_reason == "end of the parameter range reached"
+    o = nlink.find_orbit(Params(3.0, 1.5, 10.0), "backward", model=m)
+    assert o.method == "periodic"
+    assert np.allclose(b.z0[-1], o.z0, atol=1e-8) and abs(b.V[-1] - o.V) < 1e-10

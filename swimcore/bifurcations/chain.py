@@ -201,3 +201,146 @@ def as_chain(model):
         return None
     model = nlink.as_model(model)
     return None if model.is_paper else model
+
+
+#: which multiplier each curve follows: (the test function's sigma, of M_half or of M)
+CURVE_SIGMA = {("symmetric", "pitchfork"): 1.0, ("symmetric", "fold"): -1.0,
+               ("periodic", "fold"): 1.0}
+#: forward-difference step of psi's derivatives (curves.FD_STEP's)
+FD_STEP = 1e-6
+
+
+class ChainCurveProblem:
+    """u = (nodes, vary), lam = over: the orbit of ``model`` at a fold or pitchfork
+    (curves.CurveProblem in N dimensions): the shooting conditions and
+    psi = prod_i (mu_i - sigma) / (1 + |mu_i|) = 0 (the test function of ChainProblem),
+    its derivatives forward differences, a node's only through its own segment."""
+
+    def __init__(self, model, params, vary, over, branch, kind, shooting, center, integ, mesh,
+                 vary_range):
+        self.model, self.params, self.vary, self.over = model, params, vary, over
+        self.branch, self.kind, self.shooting, self.center = branch, kind, shooting, center
+        self.sigma = CURVE_SIGMA[shooting, kind]
+        self.integ, self.mesh, self.vary_range = integ, mesh, vary_range
+        self.dimension, self.criticality, self.test_names = model.n_links, False, ()
+        self.tangent_tests = ((f"turning point in {over}", -1), (f"turning point in {vary}", -2))
+
+    def at(self, v, lam):
+        return self.params.replace(**{self.vary: float(v), self.over: float(lam)})
+
+    def _psi(self, jacobians, log_dets):
+        seg = nshooting.ChainSegments(self.mesh, np.zeros((len(log_dets), self.dimension)),
+                                      jacobians, log_dets, 0)
+        return _shift(*seg.floquet(), self.sigma)
+
+    def residual(self, u, lam):
+        v, n = float(u[-1]), len(u) - 1
+        p = self.at(v, lam)
+        nodes = np.asarray(u[:-1], float).reshape(self.mesh.K, self.dimension)
+        seg = nshooting.evaluate(self.model, p, nodes, self.shooting, self.mesh, self.integ)
+        psi = self._psi(seg.jacobians, seg.log_dets)
+        J = np.zeros((n + 1, n + 1))
+        J[:n, :n] = nshooting.jacobian(seg, self.shooting)
+        J[:n, n] = seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel()
+        Jl = np.append(seg.sensitivities[:, :, PARAM_INDEX[self.over]].ravel(), 0.0)
+        flow, t = self.model.package.flow, nshooting.node_times(p, self.shooting, self.mesh)
+        for k in range(self.mesh.K):
+            for j in range(self.dimension):
+                z = nodes[k].copy()
+                h = FD_STEP * max(1.0, abs(z[j]))
+                z[j] += h
+                y, _ = nlink._integrate(self.model, p, z, t[k + 1], flow.MONODROMY,
+                                        self.integ["rtol"], self.integ["atol"],
+                                        self.integ["max_steps"], t0=float(t[k]))
+                jacs, dets = seg.jacobians.copy(), seg.log_dets.copy()
+                jacs[k] = y[flow.I_PHI:flow.I_LOGDET].reshape(self.dimension, self.dimension)
+                dets[k] = y[flow.I_LOGDET]
+                J[n, k * self.dimension + j] = (self._psi(jacs, dets) - psi) / h
+        for which, value in ((self.vary, v), (self.over, lam)):
+            h = FD_STEP * max(1.0, abs(value))
+            s2 = nshooting.evaluate(self.model, p.replace(**{which: value + h}), nodes,
+                                    self.shooting, self.mesh, self.integ, False)
+            d = (self._psi(s2.jacobians, s2.log_dets) - psi) / h
+            if which == self.vary:
+                J[n, n] = d
+            else:
+                Jl[n] = d
+        r = nshooting.residual(seg, nodes, self.shooting, self.center)
+        return np.append(r, psi), J, Jl, seg
+
+    def noise_floor(self, u, seg):
+        return 10 * nshooting.noise_floor(seg, self.integ)
+
+    def stop(self, u, lam, seg):
+        lo, hi = self.vary_range if self.vary_range is not None else (-np.inf, np.inf)
+        if not lo <= u[-1] <= hi:
+            return (f"left the range of {self.vary} [{lo:g}, {hi:g}] at {self.vary} = "
+                    f"{u[-1]:.10g}")
+        return None
+
+    def remesh(self, u, lam, seg):
+        if not nshooting.growth_mismatch(seg):
+            return None
+        try:
+            self.mesh, nodes = nshooting.mesh_for_growth(self.model, self.at(u[-1], lam),
+                                                         u[:-1], self.shooting, seg.mesh,
+                                                         self.integ)
+        except IntegrationError:
+            return None
+        return np.append(nodes.ravel(), u[-1])
+
+    def solve_point(self, u, lam, tol=1e-10, max_iter=20):
+        """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""
+        u = np.asarray(u, float).copy()
+        for _ in range(max_iter):
+            try:
+                r, J, _, seg = self.residual(u, lam)
+            except (IntegrationError, ValueError):
+                return None
+            if np.linalg.norm(r) < max(tol, self.noise_floor(u, seg)):
+                return u, seg
+            try:
+                u = u - np.linalg.solve(J, r)
+            except np.linalg.LinAlgError:
+                return None
+        return None
+
+
+def transition_curve(params, vary, over, to, near, branch, kind, step, step_min, step_max,
+                     max_points, rtol, atol, vary_range, progress, *, model):
+    """curves.transition_curve for ``model`` (arguments validated there; ``near``
+    required: the asymptotic guess, Eq. 20, is the paper's model's).  The criticality
+    along the curve is not computed (normal_form.py is the two-link one)."""
+    from .branches import transition_numeric
+    from .curves import _make_curve
+    shooting = "symmetric" if model.has_symmetry else "periodic"
+    if (shooting, kind) not in CURVE_SIGMA:
+        raise validate.ArgumentError("kind", f"'pitchfork' needs the half-period symmetry, "
+                                             f"which model {model.name!r} lacks: use 'fold'")
+    start = getattr(params, over)
+    for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
+        found = transition_numeric(params.replace(**{vary: near}), vary, near, branch,
+                                   window=window, rtol=rtol, atol=atol, model=model)
+        if found is not None and found["type"] == kind:
+            break
+    if found is None or found["type"] != kind:
+        raise RuntimeError(f"no {kind} of the {branch} orbit of model {model.name!r} near "
+                           f"{vary} = {near:g} at {over} = {start:g}")
+    sp = found["special_point"]
+    integ = _integ(rtol, atol)
+    center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
+    problem = ChainCurveProblem(model, params, vary, over, branch, kind, shooting, center,
+                                integ, nshooting.Mesh(tuple(sp["mesh"])), vary_range)
+    got = problem.solve_point(np.append(np.asarray(sp["nodes"], float), sp["value"]), start)
+    if got is None:
+        raise RuntimeError(f"the {kind} at {vary} = {sp['value']:g} could not be refined")
+    try:
+        result = continuation(problem, got[0], start, to, step=step, step_min=step_min,
+                              step_max=step_max, max_points=max_points, tol=1e-10,
+                              progress=progress, bounds=(min(start, to), max(start, to)))
+    except (IntegrationError, ValueError, np.linalg.LinAlgError) as exc:
+        raise RuntimeError(f"the curve could not start: {exc}") from None
+    curve = _make_curve(problem, result)
+    curve.model = {"name": model.name, "model_hash": model.content_hash,
+                   "n_links": model.n_links}
+    return curve

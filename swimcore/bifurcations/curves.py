@@ -151,6 +151,8 @@ class Curve:
     stop_reason: str = ""
     problem: object = field(default=None, repr=False, compare=False)
     raw: list = field(default=None, repr=False, compare=False)
+    #: the model of the family ({name, model_hash, n_links}; None: the paper's)
+    model: dict = None
 
     def arrays(self):
         """(over values, vary values) along the curve, in order."""
@@ -189,9 +191,12 @@ class Curve:
         return out
 
     def to_dict(self):
-        return {"vary": self.vary, "over": self.over, "fixed": dict(self.fixed),
-                "kind": self.kind, "branch": self.branch, "points": list(self.points),
-                "special_points": list(self.special_points), "stop_reason": self.stop_reason}
+        d = {"vary": self.vary, "over": self.over, "fixed": dict(self.fixed),
+             "kind": self.kind, "branch": self.branch, "points": list(self.points),
+             "special_points": list(self.special_points), "stop_reason": self.stop_reason}
+        if self.model is not None:
+            d["model"] = dict(self.model)
+        return d
 
     def save(self, path):
         """Write the curve's JSON form to ``path`` (.json), atomically."""
@@ -202,7 +207,7 @@ class Curve:
 
 def transition_curve(params, vary, over, to, near=None, branch="backward", kind="pitchfork",
                      step=0.05, step_min=1e-5, step_max=None, max_points=400, rtol=1e-11,
-                     atol=1e-13, criticality=True, vary_range=None, progress=None):
+                     atol=1e-13, criticality=True, vary_range=None, progress=None, model=None):
     """Continue the ``kind`` bifurcation of the symmetric orbit of ``branch`` in the plane
     (over, vary), from ``over`` = its value in ``params`` towards ``to``.
 
@@ -211,8 +216,11 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     through either end, at the step floor or at ``max_points`` (``stop_reason`` says
     which), or where ``vary`` leaves ``vary_range`` = (lo, hi) when given.  Numerical
     failures end the curve with a reason, they do not raise; a start that cannot be found
-    raises RuntimeError.
+    raises RuntimeError.  ``model``: as branches.continue_branch's; any model other than
+    the paper's is continued in N dimensions (chain.transition_curve: ``near`` required,
+    no criticality; a model without the symmetry has folds only).
     """
+    from .chain import as_chain, transition_curve as chain_curve
     params = as_params(params)
     for name, v in (("vary", vary), ("over", over)):
         validate.choice(name, v, PARAM_NAMES)
@@ -230,6 +238,15 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     rtol, atol = validate.tolerances(rtol, atol)
     progress = validate.callback("progress", progress)
     criticality = validate.flag("criticality", criticality)
+    chain = as_chain(model)
+    if chain is not None:
+        if near is None:
+            raise validate.ArgumentError("near", f"is required for model {chain.name!r} (the "
+                                                 f"asymptotic guess, Eq. 20, is the paper's "
+                                                 f"model's)")
+        near = validate.param_value("near", vary, near)
+        return chain_curve(params, vary, over, to, near, branch, kind, step, step_min,
+                           step_max, max_points, rtol, atol, vary_range, progress, model=chain)
     if near is None:
         from ..approximations.harmonic import transition_asymptotic
         sol = transition_asymptotic(params, vary, getattr(params, vary))
@@ -270,6 +287,7 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
 def _make_curve(problem, result):
     vary, over = problem.vary, problem.over
     names = (problem.test_names + tuple(n for n, _ in problem.tangent_tests))
+    n = getattr(problem, "dimension", 2)          # N of a model of the family (chain.py)
     points = []
     raw = list(result.points)
     if problem.vary_range is not None and raw and "left the range" in result.stop_reason:
@@ -277,14 +295,14 @@ def _make_curve(problem, result):
     for p in raw:
         nf = (problem.coefficient(p.u, p.lam, p.info) if problem.criticality else
               {"criticality_coefficient": None, "criticality_coefficient_error": None})
-        points.append({over: float(p.lam), vary: float(p.u[-1]), "z0": p.u[:2].tolist(),
+        points.append({over: float(p.lam), vary: float(p.u[-1]), "z0": p.u[:n].tolist(),
                        "segments": p.info.mesh.K, **{k: nf[k] for k in (
                            "criticality_coefficient", "criticality_coefficient_error")}})
     special = []
     for cr in result.crossings:
         kind = ("turning point" if cr.name.startswith("turning point") else cr.name)
         sp = {"type": kind, over: float(cr.point.lam), vary: float(cr.point.u[-1]),
-              "z0": cr.point.u[:2].tolist(), "index": cr.index}
+              "z0": cr.point.u[:n].tolist(), "index": cr.index}
         if kind == "turning point":
             sp["in"] = cr.name.rsplit(" ", 1)[-1]
         else:

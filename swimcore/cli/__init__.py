@@ -58,7 +58,7 @@ BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta me
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit", "continue", "transition")
+MODEL_COMMANDS = ("orbit", "continue", "transition", "curve")
 
 
 def _add_params(p, required=True):
@@ -225,7 +225,8 @@ def cmd_curve(args):
     c = transition_curve(Params(**vals), args.vary, args.over, args.to, near=args.near,
                          branch=args.branch, kind=args.kind, max_points=args.max_points,
                          vary_range=args.vary_range,
-                         progress=None if args.json else _progress_printer(args.over))
+                         progress=None if args.json else _progress_printer(args.over),
+                         model=_model(args))
     if out is not None:
         with outputs.atomic_file(out) as tmp:
             c.save(tmp)
@@ -399,6 +400,7 @@ def build_parser():
                    help="most points on the curve (default 400)")
     p.add_argument("--out", help="save the curve (.json)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_curve)
 
     p = sub.add_parser("transition",
