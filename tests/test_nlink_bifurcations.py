@@ -13,7 +13,8 @@ import pytest
 from scipy.optimize import brentq
 
 from swimcore.bifurcations import chain
-from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
+from swimcore.bifurcations.branches import (Branch, _make_branch, continue_branch,
+                                            transition_numeric)
 from swimcore.bifurcations.curves import transition_curve
 from swimcore.cli import main
 from swimcore.dynamics import nlink, nshooting
@@ -51,7 +52,8 @@ def test_paper_model_through_the_chain_path_agrees():
     p = Params(4.3, 1.0, 10.0)
     paper = continue_branch(p, "beta", 4.7, "backward", step_max=0.05)
     forced = chain.continue_branch(p, "beta", 4.7, "backward", "symmetric", None, 0.02, 1e-6,
-                                   0.05, 500, 1e-11, 1e-13, None, None, model=Model())
+                                   0.05, 500, 1e-11, 1e-13, None, None, _make_branch,
+                                   model=Model())
     (a,), (b,) = paper.special_points, forced.special_points
     assert a["type"] == b["type"] == "pitchfork"
     assert abs(a["value"] - b["value"]) < 1e-8

@@ -30,6 +30,8 @@ from ..dynamics.floquet import multipliers
 from ..dynamics.orbits import CENTERS, find_orbit, finite_or_none, inaccurate, orbit_from_shooting
 from ..model.params import PARAM_INDEX
 from ..numerics.continuation import continuation, ContinuationResult
+from .chain import (as_chain, continue_branch as continue_chain, crossing as chain_crossing,
+                    model_info)
 from ..model.params import as_params
 
 
@@ -117,8 +119,7 @@ class Branch:
     stability: np.ndarray = None
     X_error: np.ndarray = None
     log_multipliers_error: np.ndarray = None
-    #: the model of the family the branch belongs to ({name, model_hash, n_links}; None:
-    #: the paper's), and then z0 and the multipliers have N columns
+    #: its model of the family ({name, model_hash, n_links}: N columns; None: the paper's)
     model: dict = None
 
     def __post_init__(self):
@@ -176,7 +177,7 @@ class Branch:
                    np.array([o.log_multipliers for o in orbits], dtype=float).reshape(-1, width),
                    arr(lambda o: o.segments, int), arr(lambda o: o.stability, str),
                    arr(lambda o: o.X_error), arr(lambda o: o.log_multipliers_error),
-                   _model_of(orbits[0]) if orbits else None)
+                   model_info(getattr(orbits[0], "model", None)) if orbits else None)
 
     def __len__(self):
         return len(self.values)
@@ -205,12 +206,10 @@ class Branch:
                            "X_error": finite_or_none(self.X_error[i]),
                            "log_multipliers_error": finite_or_none(self.log_multipliers_error[i]),
                            "inaccurate": self.inaccurate(i)})
-        d = {"vary": self.vary, "fixed": self.fixed, "label": self.label, "kind": self.kind,
-             "stop_reason": self.stop_reason, "points": points,
-             "special_points": [dict(sp) for sp in self.special_points]}
-        if self.model is not None:
-            d["model"] = dict(self.model)
-        return d
+        return {"vary": self.vary, "fixed": self.fixed, "label": self.label, "kind": self.kind,
+                "stop_reason": self.stop_reason, "points": points,
+                "special_points": [dict(sp) for sp in self.special_points],
+                **({} if self.model is None else {"model": dict(self.model)})}
 
     def save(self, path):
         """Write the branch to ``path``: .json (the to_dict form) or .npz (arrays)."""
@@ -241,7 +240,7 @@ class Branch:
             if path.suffix == ".json":
                 d = json.loads(path.read_text())
                 pts, model = d["points"], d.get("model")
-                width = 2 if model is None else model["n_links"]
+                width = (model or {}).get("n_links", 2)
                 get = lambda k: np.array([np.nan if p[k] is None else p[k]  # noqa: E731
                                           for p in pts], dtype=float)
                 mult = np.array([[np.nan if m is None else complex(*m) for m in
@@ -268,7 +267,7 @@ class Branch:
                 with np.load(path, allow_pickle=False) as f:
                     meta = json.loads(str(f["meta"]))
                     model = meta.get("model")
-                    width = 2 if model is None else model["n_links"]
+                    width = (model or {}).get("n_links", 2)
                     b = cls(meta["vary"], dict(meta["fixed"]), meta["label"], meta["kind"],
                             f["values"], f["z0"].reshape(-1, width), f["theta_mean"],
                             f["phi_mean"], f["multipliers"].reshape(-1, width),
@@ -290,13 +289,6 @@ class Branch:
             raise ValueError(f"{path} is not a readable branch file (inconsistent arrays "
                              f"or unknown varied parameter)")
         return b
-
-
-def _model_of(orbit):
-    """The Branch's ``model`` of an orbit: None for the paper's (an orbits.Orbit)."""
-    model = getattr(orbit, "model", None)
-    return None if model is None else {"name": model.name, "model_hash": model.content_hash,
-                                       "n_links": model.n_links}
 
 
 def _classify(problem, result, crossing):
@@ -358,11 +350,9 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
 
     The branch starts from ``find_orbit`` (or from ``start`` = z0); steps are in the
     arclength of (theta0, phi0, lam) and adapt between ``step_min`` and ``step_max``.
-    ``model``: a swimcore.Model, ModelSpec or model file (None: the paper's); any other
-    model than the paper's is continued in N dimensions (chain.continue_branch: ``start``
-    of N values, the half period where the model has the symmetry, else the full period).
+    ``model``: a Model, ModelSpec or model file (None: the paper's); another model is
+    continued in N dimensions (chain.continue_branch: ``start`` of N values).
     """
-    from .chain import as_chain, continue_branch as continue_chain
     params = as_params(params)
     _check_vary(vary)
     validate.choice("branch", branch, tuple(CENTERS))
@@ -375,8 +365,7 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     chain = as_chain(model)
     if chain is not None:
         return continue_chain(params, vary, to, branch, kind, start, step, step_min, step_max,
-                              max_points, rtol, atol, progress,
-                              label, model=chain)
+                              max_points, rtol, atol, progress, label, _make_branch, model=chain)
     start = None if start is None else validate.point("start", start)
     lam0 = getattr(params, vary)
     if start is None:
@@ -450,10 +439,8 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     The branch is continued over near * (1 -+ window); every change of stability on it is
     located (Brent's method on the test functions) and classified; the change closest
     to ``near`` is returned as a dict (vary, value, method, type, z0, and the multipliers
-    at the crossing with its criticality: ``crossing``), or None.  ``model``: as
-    continue_branch's (a model without the symmetry: its full-period orbit).
+    at the crossing with its criticality: ``crossing``), or None.  ``model``: continue_branch's.
     """
-    from .chain import as_chain, crossing as chain_crossing
     chain = as_chain(model)
     params = as_params(params)
     _check_vary(vary)
@@ -473,7 +460,7 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     return {"vary": vary, "value": best["value"], "method": "numeric", "type": best["type"],
             "z0": best["z0"], "branch": b, "special_point": best,
             "crossing": (crossing(at, best, branch, rtol, atol) if chain is None else
-                         chain_crossing(chain, at, best, b.kind))}
+                         chain_crossing(chain, at, best, b.kind, CROSSING_TOLERANCE))}
 
 
 def crossing(params, special_point, branch="backward", rtol=1e-11, atol=1e-13):

@@ -148,14 +148,14 @@ def _start(model, params, branch, kind, start, integ):
 
 
 def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_max,
-                    max_points, rtol, atol, progress, label, *, model):
+                    max_points, rtol, atol, progress, label, make_branch, *, model):
     """branches.continue_branch for ``model`` (a Model other than the paper's; arguments
-    validated there): ``kind`` "symmetric" for a model without the half-period symmetry
+    validated there; ``make_branch``: branches._make_branch, given by it as this module
+    is below it): ``kind`` "symmetric" for a model without the half-period symmetry
     is full-period shooting (family.find_orbit's convention: the branch's kind says
     which)."""
     if not model.has_symmetry:
         kind = "periodic"
-    from .branches import _make_branch
     integ = _integ(rtol, atol)
     lam0 = getattr(params, vary)
     nodes, mesh, center = _start(model, params, branch, kind, start, integ)
@@ -163,15 +163,14 @@ def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_
     result = continuation(problem, nodes.ravel(), lam0, to, step=step, step_min=step_min,
                           step_max=step_max, max_points=max_points, tol=1e-10,
                           progress=progress, bounds=(min(lam0, to), max(lam0, to)))
-    return _make_branch(problem, result, label or branch)
+    return make_branch(problem, result, label or branch)
 
 
-def crossing(model, params, special_point, kind):
+def crossing(model, params, special_point, kind, tolerance):
     """What crosses the unit circle at a located bifurcation (branches.crossing for N
     multipliers): the multipliers of M (and, symmetric, of M_half) there, the one nearest
-    the unit circle named; the criticality not computed (the normal form, normal_form.py,
-    is the paper's two-link one)."""
-    from .branches import CROSSING_TOLERANCE
+    the unit circle named where within ``tolerance`` of it (branches.CROSSING_TOLERANCE);
+    the criticality not computed (normal_form.py is the paper's two-link one)."""
     n = model.n_links
     mesh = nshooting.Mesh(tuple(special_point["mesh"]))
     nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, n)
@@ -179,8 +178,8 @@ def crossing(model, params, special_point, kind):
     phase, logs = seg.floquet(kind == "symmetric")
     k = int(np.argmin(np.abs(logs)))
     name = None
-    if abs(logs[k]) <= CROSSING_TOLERANCE:
-        name = ("complex pair" if abs(phase[k].imag) > CROSSING_TOLERANCE else
+    if abs(logs[k]) <= tolerance:
+        name = ("complex pair" if abs(phase[k].imag) > tolerance else
                 "+1" if phase[k].real > 0 else "-1")
 
     def listed(vals):
@@ -193,6 +192,13 @@ def crossing(model, params, special_point, kind):
     if kind == "symmetric":
         out["half_multipliers"] = listed(nshooting.multipliers(*seg.floquet()))
     return out
+
+
+def model_info(model):
+    """{name, model_hash, n_links} of a model of the family (a Branch's or a Curve's
+    ``model``); None for None (the paper's path)."""
+    return None if model is None else {"name": model.name, "model_hash": model.content_hash,
+                                       "n_links": model.n_links}
 
 
 def as_chain(model):
@@ -307,12 +313,13 @@ class ChainCurveProblem:
 
 
 def transition_curve(params, vary, over, to, near, branch, kind, step, step_min, step_max,
-                     max_points, rtol, atol, vary_range, progress, *, model):
+                     max_points, rtol, atol, vary_range, progress, transition_numeric,
+                     make_curve, *, model):
     """curves.transition_curve for ``model`` (arguments validated there; ``near``
-    required: the asymptotic guess, Eq. 20, is the paper's model's).  The criticality
-    along the curve is not computed (normal_form.py is the two-link one)."""
-    from .branches import transition_numeric
-    from .curves import _make_curve
+    required: the asymptotic guess, Eq. 20, is the paper's model's; ``transition_numeric``
+    and ``make_curve``: branches' and curves._make_curve, given by curves as this module is
+    below both).  The criticality along the curve is not computed (normal_form.py is the
+    two-link one)."""
     shooting = "symmetric" if model.has_symmetry else "periodic"
     if (shooting, kind) not in CURVE_SIGMA:
         raise validate.ArgumentError("kind", f"'pitchfork' needs the half-period symmetry, "
@@ -340,7 +347,6 @@ def transition_curve(params, vary, over, to, near, branch, kind, step, step_min,
                               progress=progress, bounds=(min(start, to), max(start, to)))
     except (IntegrationError, ValueError, np.linalg.LinAlgError) as exc:
         raise RuntimeError(f"the curve could not start: {exc}") from None
-    curve = _make_curve(problem, result)
-    curve.model = {"name": model.name, "model_hash": model.content_hash,
-                   "n_links": model.n_links}
+    curve = make_curve(problem, result)
+    curve.model = model_info(model)
     return curve

@@ -22,6 +22,7 @@ from ..dynamics import shooting
 from ..dynamics.floquet import LogMonodromy
 from ..common import validate
 from .branches import transition_numeric
+from .chain import as_chain, transition_curve as chain_curve
 from ..numerics.continuation import continuation
 from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
@@ -220,7 +221,6 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     the paper's is continued in N dimensions (chain.transition_curve: ``near`` required,
     no criticality; a model without the symmetry has folds only).
     """
-    from .chain import as_chain, transition_curve as chain_curve
     params = as_params(params)
     for name, v in (("vary", vary), ("over", over)):
         validate.choice(name, v, PARAM_NAMES)
@@ -246,7 +246,8 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
                                                  f"model's)")
         near = validate.param_value("near", vary, near)
         return chain_curve(params, vary, over, to, near, branch, kind, step, step_min,
-                           step_max, max_points, rtol, atol, vary_range, progress, model=chain)
+                           step_max, max_points, rtol, atol, vary_range, progress,
+                           transition_numeric, _make_curve, model=chain)
     if near is None:
         from ..approximations.harmonic import transition_asymptotic
         sol = transition_asymptotic(params, vary, getattr(params, vary))

@@ -127,13 +127,15 @@ def _format_orbit(o):
     return "\n".join(lines)
 
 
-def _model(args):
-    """The model of --model (None where not given); a model other than the paper's only
-    for the commands that run it in N dimensions (MODEL_COMMANDS)."""
+def _model(args, paper_only=None):
+    """The model of --model (None where not given); another than the paper's only for the
+    commands that run it (MODEL_COMMANDS), and not with their option ``paper_only``."""
     if args.model is None:
         return None
     from ..dynamics.nlink import as_model
     model = as_model(args.model)
+    if paper_only and not model.is_paper:
+        raise ValueError(f"{paper_only}: the paper's model's only so far, not {model.name!r}")
     if not model.is_paper and args.command not in MODEL_COMMANDS:
         raise ValueError(f"--model: {args.command} runs the paper's model only so far; "
                          f"model {model.name!r} ({model.n_links} links) runs with "
@@ -162,12 +164,8 @@ def cmd_continue(args):
     validate.range_end("to", args.vary, args.to, start)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
     p = _fixed_params(args, start, "--from")
-    model = _model(args)
-    if args.switch and model is not None and not model.is_paper:
-        raise ValueError(f"--switch: the asymmetric branches are the paper's model's only so "
-                         f"far; model {model.name!r} has {model.n_links} links")
     b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
-                        step_max=args.step_max, model=model)
+                        step_max=args.step_max, model=_model(args, args.switch and "--switch"))
     branches = [b]
     if args.switch:
         for sp in b.special_points:
@@ -224,9 +222,8 @@ def cmd_curve(args):
     vals[args.vary], vals[args.over] = args.near, getattr(args, "from")
     c = transition_curve(Params(**vals), args.vary, args.over, args.to, near=args.near,
                          branch=args.branch, kind=args.kind, max_points=args.max_points,
-                         vary_range=args.vary_range,
-                         progress=None if args.json else _progress_printer(args.over),
-                         model=_model(args))
+                         vary_range=args.vary_range, model=_model(args),
+                         progress=None if args.json else _progress_printer(args.over))
     if out is not None:
         with outputs.atomic_file(out) as tmp:
             c.save(tmp)
@@ -259,10 +256,7 @@ def cmd_transition(args):
     from ..bifurcations.branches import transition_numeric
     validate.param_value("near", args.vary, args.near)
     p = _fixed_params(args, args.near, "--near")
-    model = _model(args)
-    if args.method != "numeric" and model is not None and not model.is_paper:
-        raise ValueError(f"--method {args.method}: the paper's model's only; model "
-                         f"{model.name!r} ({model.n_links} links) takes --method numeric")
+    model = _model(args, None if args.method == "numeric" else f"--method {args.method}")
     if args.method == "numeric":
         r = transition_numeric(p, args.vary, args.near, args.branch, model=model)
         value, kind, ok, why, cross = ((None, None, False, "no stability change within 30 % "
@@ -355,7 +349,6 @@ def build_parser():
                    help="Newton residual tolerance (default: 1e-10, or the integration's "
                         "noise floor where that is larger)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_orbit)
 
     p = sub.add_parser("continue", description="continue the symmetric orbit in one parameter")
@@ -375,7 +368,6 @@ def build_parser():
                                  "branch, one file each: OUT, then OUT's name with "
                                  "'.asymmetric+-N' / '.asymmetric--N' before the suffix")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_continue)
 
     p = sub.add_parser("curve", description="continue a bifurcation of the symmetric orbit in two "
@@ -400,7 +392,6 @@ def build_parser():
                    help="most points on the curve (default 400)")
     p.add_argument("--out", help="save the curve (.json)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_curve)
 
     p = sub.add_parser("transition",
@@ -416,7 +407,6 @@ def build_parser():
     p.add_argument("--near", type=float, required=True, metavar="X",
                    help="where to look: a guess of the value of --vary")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_transition)
 
     p = sub.add_parser("basins",
@@ -443,10 +433,10 @@ def build_parser():
     add_attractors_parser(sub)
     parser.commands = sub.choices
     for name, command in sub.choices.items():
-        if name not in MODEL_COMMANDS:
-            command.add_argument("--model", metavar="FILE", default=None,
-                                 help=MODEL_HELP + "; this command: the paper's model only "
-                                                   "so far (another is refused, exit 2)")
+        command.add_argument("--model", metavar="FILE", default=None,
+                             help=MODEL_HELP + ("" if name in MODEL_COMMANDS else
+                                                "; this command: the paper's model only "
+                                                "so far (another is refused, exit 2)"))
     for command in sub.choices.values():
         command.set_defaults(flags=_flags(command))
     parser.description = _listing(sub.choices)

@@ -14,7 +14,8 @@ in N dimensions:
 F_k the flow from t_k to t_{k+1}, S the half-period symmetry (nlink._reflect, dS = -I).
 The interval's monodromy is the product of the segments' M_k, never formed: its N log
 multipliers come from the product's periodic Schur form (periodic_spectrum), each finite
-and accurate to its own size however strongly the orbit grows or decays.  The mesh is chosen so that each segment grows by about shooting's
+and accurate to its own size however strongly the orbit grows or decays.  The mesh is
+chosen so that each segment strains (grows or contracts) by about shooting's
 GROWTH_TARGET (mesh_for_growth); K = 1 is single shooting (nlink's conditions).
 """
 import math
