@@ -13,6 +13,7 @@ import pytest
 from scipy.optimize import brentq
 
 from swimcore.bifurcations import chain
+from swimcore.bifurcations.asymmetric import switch_branches
 from swimcore.bifurcations.branches import (Branch, _make_branch, continue_branch,
                                             transition_numeric)
 from swimcore.bifurcations.curves import transition_curve
@@ -44,6 +45,8 @@ def test_three_link_pitchfork_agrees_with_bracketed_multiplier(three):
         return o.log_multipliers[0]
     direct = brentq(lead, 4.9, 5.6, xtol=1e-12)
     assert abs(r["value"] - direct) < 1e-7
+    with pytest.raises(ValueError, match="paper's model's only"):
+        switch_branches(r["branch"], r["special_point"])
 
 
 def test_paper_model_through_the_chain_path_agrees():

@@ -96,6 +96,9 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     """
     from ..numerics.continuation import _correct
     from .normal_form import pitchfork_coefficient
+    if isinstance(branch, Branch) and branch.model is not None:
+        raise ValueError(f"branch: switching at a pitchfork is the paper's model's only so far, "
+                         f"not model {branch.model['name']!r} ({branch.model['n_links']} links)")
     validate.special_point("special_point", special_point, "pitchfork")
     eps, step = validate.positive("eps", eps), validate.positive("step", step)
     max_points = validate.max_points(max_points)

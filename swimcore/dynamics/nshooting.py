@@ -418,7 +418,8 @@ def find_orbit(params, branch="forward", guess=None, method=None, segments=None,
     other = nlink.static_equilibrium(model, params.gamma,
                                      "forward" if branch == "backward" else "backward")
     center = float(equilibrium[0])
-    start = equilibrium if guess is None else validate.point("guess", guess, n)
+    guess = None if guess is None else validate.point("guess", guess, n)
+    start = equilibrium if guess is None else guess
     if segments is not None:
         mesh = Mesh.uniform(segments)
         try:
@@ -429,16 +430,17 @@ def find_orbit(params, branch="forward", guess=None, method=None, segments=None,
             nodes, its, ok, message = np.tile(start, (segments, 1)), 0, False, str(exc)
         return orbit(model, params, branch, method, center, nodes, mesh, integ, its, message,
                      ok, float(other[0]))
-    return _follow(model, params, branch, method, center, float(other[0]), start, integ,
+    return _follow(model, params, branch, method, center, float(other[0]), guess, integ,
                    homotopy_steps, single)
 
 
-def _follow(model, params, branch, method, center, other_center, start, integ, steps, single):
-    """The orbit followed in beta from beta / steps (single shooting there), the mesh
-    re-placed for the growth at each step; a step that fails is halved (down to 1/64 of
-    the first).  ``single``: the single-shooting orbit, returned where this fails too."""
+def _follow(model, params, branch, method, center, other_center, guess, integ, steps, single):
+    """The orbit followed in beta from beta / steps (single shooting there, from ``guess``
+    or as nlink.find_orbit starts), the mesh re-placed for the growth at each step; a step
+    that fails is halved (down to 1/64 of the first).  ``single``: the single-shooting
+    orbit, returned where this fails too."""
     first = params.replace(beta=params.beta / steps)
-    o = nlink.find_orbit(first, branch, None if start is None else start, method,
+    o = nlink.find_orbit(first, branch, guess, method,
                          integ["tol"], integ["max_iter"], integ["rtol"], integ["atol"],
                          steps, integ["max_steps"], model=model)
     if not o.converged:
