@@ -48,7 +48,7 @@ BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta me
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit",)
+MODEL_COMMANDS = ("orbit", "continue", "transition", "curve")
 
 
 def _add_params(p, required=True):
@@ -117,13 +117,15 @@ def _format_orbit(o):
     return "\n".join(lines)
 
 
-def _model(args):
-    """The model of --model (None where not given); a model other than the paper's only
-    for the commands that run it in N dimensions (MODEL_COMMANDS)."""
+def _model(args, paper_only=None):
+    """The model of --model (None where not given); another than the paper's only for the
+    commands that run it (MODEL_COMMANDS), and not with their option ``paper_only``."""
     if args.model is None:
         return None
     from ..dynamics.nlink import as_model
     model = as_model(args.model)
+    if paper_only and not model.is_paper:
+        raise ValueError(f"{paper_only}: the paper's model's only so far, not {model.name!r}")
     if not model.is_paper and args.command not in MODEL_COMMANDS:
         raise ValueError(f"--model: {args.command} runs the paper's model only so far; "
                          f"model {model.name!r} ({model.n_links} links) runs with "
@@ -153,7 +155,7 @@ def cmd_continue(args):
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
     p = _fixed_params(args, start, "--from")
     b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
-                        step_max=args.step_max)
+                        step_max=args.step_max, model=_model(args, args.switch and "--switch"))
     branches = [b]
     if args.switch:
         for sp in b.special_points:
@@ -210,7 +212,7 @@ def cmd_curve(args):
     vals[args.vary], vals[args.over] = args.near, getattr(args, "from")
     c = transition_curve(Params(**vals), args.vary, args.over, args.to, near=args.near,
                          branch=args.branch, kind=args.kind, max_points=args.max_points,
-                         vary_range=args.vary_range,
+                         vary_range=args.vary_range, model=_model(args),
                          progress=None if args.json else _progress_printer(args.over))
     if out is not None:
         with outputs.atomic_file(out) as tmp:
@@ -244,8 +246,9 @@ def cmd_transition(args):
     from ..bifurcations.branches import transition_numeric
     validate.param_value("near", args.vary, args.near)
     p = _fixed_params(args, args.near, "--near")
+    model = _model(args, None if args.method == "numeric" else f"--method {args.method}")
     if args.method == "numeric":
-        r = transition_numeric(p, args.vary, args.near, args.branch)
+        r = transition_numeric(p, args.vary, args.near, args.branch, model=model)
         value, kind, ok, why, cross = ((None, None, False, "no stability change within 30 % "
                                         "of it", {}) if r is None else
                                        (r["value"], r["type"], True, "", r["crossing"]))
@@ -336,7 +339,6 @@ def build_parser():
                    help="Newton residual tolerance (default: 1e-10, or the integration's "
                         "noise floor where that is larger)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--model", metavar="FILE", default=None, help=MODEL_HELP)
     p.set_defaults(func=cmd_orbit)
 
     p = sub.add_parser("continue", description="continue the symmetric orbit in one parameter")
@@ -421,10 +423,10 @@ def build_parser():
     add_attractors_parser(sub)
     parser.commands = sub.choices
     for name, command in sub.choices.items():
-        if name not in MODEL_COMMANDS:
-            command.add_argument("--model", metavar="FILE", default=None,
-                                 help=MODEL_HELP + "; this command: the paper's model only "
-                                                   "so far (another is refused, exit 2)")
+        command.add_argument("--model", metavar="FILE", default=None,
+                             help=MODEL_HELP + ("" if name in MODEL_COMMANDS else
+                                                "; this command: the paper's model only "
+                                                "so far (another is refused, exit 2)"))
     for command in sub.choices.values():
         command.set_defaults(flags=_flags(command))
     parser.description = _listing(sub.choices)

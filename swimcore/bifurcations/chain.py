@@ -1,0 +1,352 @@
+"""Continuation and bifurcations of the periodic orbits of any model of the family in N
+dimensions (issue 19, item 2): branches.continue_branch and transition_numeric, given a
+model other than the paper's, come here.
+
+The problem for the driver (numerics/continuation.py) is nshooting's: u = the states at the
+K shooting nodes (K = 1: single shooting), the conditions G(u, lam) = 0 those of the
+symmetric half period where the model has the symmetry (nlink.py), of the full period
+otherwise.  The test functions are those of branches.ShootingProblem for N multipliers,
+each a product over them of (mu - sigma) / (1 + |mu|), from the multipliers' phases and
+log moduli (finite however unstable the orbit), zero exactly where a multiplier is sigma:
+
+- symmetric, with mu_i those of the half-period map M_h (M = M_h^2, dS = -I): fold,
+  sigma = -1 (G_u = M_h + I singular); pitchfork, sigma = +1 (G_u regular: the
+  symmetry-breaking multiplier +1 of M = M_h^2, the S-reflected map -M_h through -1);
+  period doubling, a multiplier mu_i^2 of M through -1 (mu_i -> +-i);
+- periodic: fold, sigma = +1 of M; period doubling, sigma = -1;
+- Neimark-Sacker: the bialternate product prod_{i<j} (mu_i mu_j - 1) of M (for N = 2,
+  det M - 1, the paper's test), zero where a pair has mu_i mu_j = 1: a complex pair on
+  the unit circle or a neutral real saddle; a located zero is named neimark_sacker only
+  where the pair is complex.
+"""
+import math
+
+import numpy as np
+
+from ..common import validate
+from ..dynamics import nlink, nshooting
+from ..dynamics.shooting import IntegrationError
+from ..model.params import PARAM_INDEX
+from ..numerics.continuation import continuation
+
+#: how close to the unit circle a located pair must be to be named Neimark-Sacker
+PAIR_TOLERANCE = 1e-4
+
+
+def _shift(phase, logs, sigma):
+    """prod_i (mu_i - sigma) / (1 + |mu_i|), mu_i = e^(logs_i) phase_i, without forming
+    mu_i (its real part: the product is real for a real matrix)."""
+    small = logs <= 0
+    r = np.exp(np.where(small, logs, -logs))          # |mu| or 1 / |mu|, at most 1
+    f = np.where(small, (r * phase - sigma) / (1 + r), (phase - sigma * r) / (1 + r))
+    return float(np.real(np.prod(f)))
+
+
+def _bialternate(phase, logs):
+    """prod_{i<j} (mu_i mu_j - 1) / (1 + |mu_i mu_j|)."""
+    n = len(logs)
+    i, j = np.triu_indices(n, 1)
+    return _shift(phase[i] * phase[j], logs[i] + logs[j], 1.0)
+
+
+def test_functions(kind, seg):
+    """The problem's test functions (module docstring) from the segments' multipliers."""
+    phase, logs = seg.floquet()
+    if kind == "symmetric":
+        full_phase, full_logs = phase * phase, 2 * logs
+        return np.array([_shift(phase, logs, -1.0), _shift(phase, logs, 1.0),
+                         _shift(full_phase, full_logs, -1.0),
+                         _bialternate(full_phase, full_logs)])
+    return np.array([_shift(phase, logs, 1.0), _shift(phase, logs, -1.0),
+                     _bialternate(phase, logs)])
+
+
+class ChainProblem:
+    """Periodic orbits of ``model`` as zeros of G(u, lam), lam one of beta, gamma, omega,
+    u the states at the nodes of ``mesh`` (nshooting), re-placed as the orbit's growth
+    changes along the branch."""
+
+    def __init__(self, model, params, vary, kind, branch, center, integ, mesh):
+        self.model, self.params, self.vary, self.kind = model, params, vary, kind
+        self.branch, self.center, self.integ, self.mesh = branch, center, integ, mesh
+        self.dimension = model.n_links
+        self.test_names = (("fold", "pitchfork", "period_doubling", "neimark_sacker")
+                           if kind == "symmetric" else
+                           ("fold", "period_doubling", "neimark_sacker"))
+
+    def at(self, lam):
+        return self.params.replace(**{self.vary: float(lam)})
+
+    def residual(self, u, lam):
+        seg = nshooting.evaluate(self.model, self.at(lam), u, self.kind, self.mesh, self.integ)
+        return (nshooting.residual(seg, u, self.kind, self.center),
+                nshooting.jacobian(seg, self.kind),
+                seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel(), seg)
+
+    def noise_floor(self, u, seg):
+        return nshooting.noise_floor(seg, self.integ)
+
+    def remesh(self, u, lam, seg):
+        if not nshooting.growth_mismatch(seg):
+            return None
+        try:
+            self.mesh, nodes = nshooting.mesh_for_growth(self.model, self.at(lam), u, self.kind,
+                                                         seg.mesh, self.integ)
+        except IntegrationError:
+            return None
+        return nodes.ravel()
+
+    def test_functions(self, u, lam, seg):
+        return test_functions(self.kind, seg)
+
+    def orbit(self, u, lam, seg):
+        return nshooting.orbit(self.model, self.at(lam), self.branch, self.kind, self.center,
+                               u, seg.mesh, self.integ)
+
+    def classify(self, result, crossing):
+        """The type of a located test-function zero (None: no bifurcation), as
+        branches._classify: a fold once, by the turning point; a multiplier +1 of a periodic
+        branch without a turn, a branch point; the bialternate zero of a real pair, none."""
+        pts = result.points
+        name = crossing.name
+        if name == "neimark_sacker":
+            phase, logs = crossing.point.info.floquet(self.kind == "symmetric")
+            pair = np.abs(phase.imag) > 1e-12
+            return ("neimark_sacker" if np.any(pair & (np.abs(logs) < PAIR_TOLERANCE))
+                    else None)
+        turned = pts[crossing.index - 1].tangent[-1] * pts[crossing.index].tangent[-1] < 0
+        if name == "turning_point":
+            return "fold"
+        if name == "fold":
+            return None if turned else ("branch_point" if self.kind == "periodic" else "fold")
+        return name
+
+
+def _integ(rtol, atol, max_steps=200_000):
+    return {"tol": None, "max_iter": 30, "rtol": rtol, "atol": atol, "max_steps": max_steps}
+
+
+def _start(model, params, branch, kind, start, integ):
+    """(nodes, mesh, center) of the branch's orbit at params: nshooting.find_orbit, or
+    Newton from ``start`` (z0, N values) on one segment."""
+    center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
+    if start is None:
+        o = nshooting.find_orbit(params, branch, method=kind, rtol=integ["rtol"],
+                                 atol=integ["atol"], model=model)
+        if not o.converged:
+            raise RuntimeError(f"no starting orbit: {o.message}")
+        return o.shooting.nodes, o.shooting.mesh, center
+    start = validate.point("start", start, model.n_links)
+    try:
+        nodes, _, _, ok, message = nshooting.newton(model, params, start, kind, center,
+                                                    nshooting.SINGLE, integ)
+    except IntegrationError as exc:
+        ok, message = False, str(exc)
+    if not ok:
+        raise RuntimeError(f"no orbit from the given start: {message}")
+    return nodes.reshape(1, -1), nshooting.SINGLE, center
+
+
+def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_max,
+                    max_points, rtol, atol, progress, label, make_branch, *, model):
+    """branches.continue_branch for ``model`` (a Model other than the paper's; arguments
+    validated there; ``make_branch``: branches._make_branch, given by it as this module
+    is below it): ``kind`` "symmetric" for a model without the half-period symmetry
+    is full-period shooting (family.find_orbit's convention: the branch's kind says
+    which)."""
+    if not model.has_symmetry:
+        kind = "periodic"
+    integ = _integ(rtol, atol)
+    lam0 = getattr(params, vary)
+    nodes, mesh, center = _start(model, params, branch, kind, start, integ)
+    problem = ChainProblem(model, params, vary, kind, branch, center, integ, mesh)
+    result = continuation(problem, nodes.ravel(), lam0, to, step=step, step_min=step_min,
+                          step_max=step_max, max_points=max_points, tol=1e-10,
+                          progress=progress, bounds=(min(lam0, to), max(lam0, to)))
+    return make_branch(problem, result, label or branch)
+
+
+def crossing(model, params, special_point, kind, tolerance):
+    """What crosses the unit circle at a located bifurcation (branches.crossing for N
+    multipliers): the multipliers of M (and, symmetric, of M_half) there, the one nearest
+    the unit circle named where within ``tolerance`` of it (branches.CROSSING_TOLERANCE);
+    the criticality not computed (normal_form.py is the paper's two-link one)."""
+    n = model.n_links
+    mesh = nshooting.Mesh(tuple(special_point["mesh"]))
+    nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, n)
+    seg = nshooting.evaluate(model, params, nodes, kind, mesh, _integ(1e-11, 1e-13), False)
+    phase, logs = seg.floquet(kind == "symmetric")
+    k = int(np.argmin(np.abs(logs)))
+    name = None
+    if abs(logs[k]) <= tolerance:
+        name = ("complex pair" if abs(phase[k].imag) > tolerance else
+                "+1" if phase[k].real > 0 else "-1")
+
+    def listed(vals):
+        return [[float(m.real), float(m.imag)] if np.isfinite(m) else None for m in vals]
+    out = {"multipliers": listed(nshooting.multipliers(phase, logs)), "multiplier": name,
+           "log_multipliers": logs.tolist(), "criticality_coefficient": None,
+           "criticality_coefficient_error": None,
+           "normal_form_criticality": ("none (a fold)" if special_point["type"] == "fold"
+                                       else f"not computed (model of {n} links)")}
+    if kind == "symmetric":
+        out["half_multipliers"] = listed(nshooting.multipliers(*seg.floquet()))
+    return out
+
+
+def model_info(model):
+    """{name, model_hash, n_links} of a model of the family (a Branch's or a Curve's
+    ``model``); None for None (the paper's path)."""
+    return None if model is None else {"name": model.name, "model_hash": model.content_hash,
+                                       "n_links": model.n_links}
+
+
+def as_chain(model):
+    """The Model of ``model`` where it is one other than the paper's, else None."""
+    if model is None:
+        return None
+    model = nlink.as_model(model)
+    return None if model.is_paper else model
+
+
+#: which multiplier each curve follows: (the test function's sigma, of M_half or of M)
+CURVE_SIGMA = {("symmetric", "pitchfork"): 1.0, ("symmetric", "fold"): -1.0,
+               ("periodic", "fold"): 1.0}
+#: forward-difference step of psi's derivatives (curves.FD_STEP's)
+FD_STEP = 1e-6
+
+
+class ChainCurveProblem:
+    """u = (nodes, vary), lam = over: the orbit of ``model`` at a fold or pitchfork
+    (curves.CurveProblem in N dimensions): the shooting conditions and
+    psi = prod_i (mu_i - sigma) / (1 + |mu_i|) = 0 (the test function of ChainProblem),
+    its derivatives forward differences, a node's only through its own segment."""
+
+    def __init__(self, model, params, vary, over, branch, kind, shooting, center, integ, mesh,
+                 vary_range):
+        self.model, self.params, self.vary, self.over = model, params, vary, over
+        self.branch, self.kind, self.shooting, self.center = branch, kind, shooting, center
+        self.sigma = CURVE_SIGMA[shooting, kind]
+        self.integ, self.mesh, self.vary_range = integ, mesh, vary_range
+        self.dimension, self.criticality, self.test_names = model.n_links, False, ()
+        self.tangent_tests = ((f"turning point in {over}", -1), (f"turning point in {vary}", -2))
+
+    def at(self, v, lam):
+        return self.params.replace(**{self.vary: float(v), self.over: float(lam)})
+
+    def _psi(self, jacobians, log_dets):
+        seg = nshooting.ChainSegments(self.mesh, np.zeros((len(log_dets), self.dimension)),
+                                      jacobians, log_dets, 0)
+        return _shift(*seg.floquet(), self.sigma)
+
+    def residual(self, u, lam):
+        v, n = float(u[-1]), len(u) - 1
+        p = self.at(v, lam)
+        nodes = np.asarray(u[:-1], float).reshape(self.mesh.K, self.dimension)
+        seg = nshooting.evaluate(self.model, p, nodes, self.shooting, self.mesh, self.integ)
+        psi = self._psi(seg.jacobians, seg.log_dets)
+        J = np.zeros((n + 1, n + 1))
+        J[:n, :n] = nshooting.jacobian(seg, self.shooting)
+        J[:n, n] = seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel()
+        Jl = np.append(seg.sensitivities[:, :, PARAM_INDEX[self.over]].ravel(), 0.0)
+        flow, t = self.model.package.flow, nshooting.node_times(p, self.shooting, self.mesh)
+        for k in range(self.mesh.K):
+            for j in range(self.dimension):
+                z = nodes[k].copy()
+                h = FD_STEP * max(1.0, abs(z[j]))
+                z[j] += h
+                y, _ = nlink._integrate(self.model, p, z, t[k + 1], flow.MONODROMY,
+                                        self.integ["rtol"], self.integ["atol"],
+                                        self.integ["max_steps"], t0=float(t[k]))
+                jacs, dets = seg.jacobians.copy(), seg.log_dets.copy()
+                jacs[k] = y[flow.I_PHI:flow.I_LOGDET].reshape(self.dimension, self.dimension)
+                dets[k] = y[flow.I_LOGDET]
+                J[n, k * self.dimension + j] = (self._psi(jacs, dets) - psi) / h
+        for which, value in ((self.vary, v), (self.over, lam)):
+            h = FD_STEP * max(1.0, abs(value))
+            s2 = nshooting.evaluate(self.model, p.replace(**{which: value + h}), nodes,
+                                    self.shooting, self.mesh, self.integ, False)
+            d = (self._psi(s2.jacobians, s2.log_dets) - psi) / h
+            if which == self.vary:
+                J[n, n] = d
+            else:
+                Jl[n] = d
+        r = nshooting.residual(seg, nodes, self.shooting, self.center)
+        return np.append(r, psi), J, Jl, seg
+
+    def noise_floor(self, u, seg):
+        return 10 * nshooting.noise_floor(seg, self.integ)
+
+    def stop(self, u, lam, seg):
+        lo, hi = self.vary_range if self.vary_range is not None else (-np.inf, np.inf)
+        if not lo <= u[-1] <= hi:
+            return (f"left the range of {self.vary} [{lo:g}, {hi:g}] at {self.vary} = "
+                    f"{u[-1]:.10g}")
+        return None
+
+    def remesh(self, u, lam, seg):
+        if not nshooting.growth_mismatch(seg):
+            return None
+        try:
+            self.mesh, nodes = nshooting.mesh_for_growth(self.model, self.at(u[-1], lam),
+                                                         u[:-1], self.shooting, seg.mesh,
+                                                         self.integ)
+        except IntegrationError:
+            return None
+        return np.append(nodes.ravel(), u[-1])
+
+    def solve_point(self, u, lam, tol=1e-10, max_iter=20):
+        """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""
+        u = np.asarray(u, float).copy()
+        for _ in range(max_iter):
+            try:
+                r, J, _, seg = self.residual(u, lam)
+            except (IntegrationError, ValueError):
+                return None
+            if np.linalg.norm(r) < max(tol, self.noise_floor(u, seg)):
+                return u, seg
+            try:
+                u = u - np.linalg.solve(J, r)
+            except np.linalg.LinAlgError:
+                return None
+        return None
+
+
+def transition_curve(params, vary, over, to, near, branch, kind, step, step_min, step_max,
+                     max_points, rtol, atol, vary_range, progress, transition_numeric,
+                     make_curve, *, model):
+    """curves.transition_curve for ``model`` (arguments validated there; ``near``
+    required: the asymptotic guess, Eq. 20, is the paper's model's; ``transition_numeric``
+    and ``make_curve``: branches' and curves._make_curve, given by curves as this module is
+    below both).  The criticality along the curve is not computed (normal_form.py is the
+    two-link one)."""
+    shooting = "symmetric" if model.has_symmetry else "periodic"
+    if (shooting, kind) not in CURVE_SIGMA:
+        raise validate.ArgumentError("kind", f"'pitchfork' needs the half-period symmetry, "
+                                             f"which model {model.name!r} lacks: use 'fold'")
+    start = getattr(params, over)
+    for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
+        found = transition_numeric(params.replace(**{vary: near}), vary, near, branch,
+                                   window=window, rtol=rtol, atol=atol, model=model)
+        if found is not None and found["type"] == kind:
+            break
+    if found is None or found["type"] != kind:
+        raise RuntimeError(f"no {kind} of the {branch} orbit of model {model.name!r} near "
+                           f"{vary} = {near:g} at {over} = {start:g}")
+    sp = found["special_point"]
+    integ = _integ(rtol, atol)
+    center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
+    problem = ChainCurveProblem(model, params, vary, over, branch, kind, shooting, center,
+                                integ, nshooting.Mesh(tuple(sp["mesh"])), vary_range)
+    got = problem.solve_point(np.append(np.asarray(sp["nodes"], float), sp["value"]), start)
+    if got is None:
+        raise RuntimeError(f"the {kind} at {vary} = {sp['value']:g} could not be refined")
+    try:
+        result = continuation(problem, got[0], start, to, step=step, step_min=step_min,
+                              step_max=step_max, max_points=max_points, tol=1e-10,
+                              progress=progress, bounds=(min(start, to), max(start, to)))
+    except (IntegrationError, ValueError, np.linalg.LinAlgError) as exc:
+        raise RuntimeError(f"the curve could not start: {exc}") from None
+    curve = make_curve(problem, result)
+    curve.model = model_info(model)
+    return curve
