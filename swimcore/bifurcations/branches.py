@@ -19,7 +19,6 @@ The asymmetric branches born at its pitchforks are asymmetric.py's.
 """
 import json
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -32,6 +31,7 @@ from ..dynamics.orbits import (CENTERS, equilibrium_distance, find_orbit, finite
                                inaccurate, orbit_from_shooting, unresolved_reason)
 from ..model.params import PARAM_INDEX, Params
 from ..numerics.continuation import continuation, ContinuationResult
+from .crossing import CROSSING_TOLERANCE, crossing
 from .chain import (as_chain, continue_branch as continue_chain, crossing as chain_crossing,
                     model_info)
 from ..model.params import as_params
@@ -167,8 +167,10 @@ class Branch:
     def unresolved(self, i):
         """Why the orbit at point i is not resolved in double precision, or None: as
         Orbit.unresolved, it passes within orbits.EQUILIBRIUM_RESOLUTION of theta = +-pi/2
-        (computed once per point, from its z0)."""
+        (computed once per point, from its z0; the paper's model only, as ChainOrbit's)."""
         cache = self.__dict__.setdefault("_unresolved", {})
+        if self.model is not None:
+            return None
         if i not in cache:
             d = (equilibrium_distance(self.params(i), self.z0[i], self.kind)
                  if np.all(np.isfinite(self.z0[i])) else math.nan)
@@ -447,11 +449,6 @@ def _stable_side(a, b, vary):
 #: STEP_FLOOR_FRACTION of the search range where that is narrower than 0.1 (a transition at
 #: a tiny gamma, e.g. gamma_c ~ 1e-5 near gamma -> 0, has a range far below 1e-5 wide)
 STEP_FLOOR_FRACTION = 1e-5
-#: how close to the unit circle the crossing multiplier of M must be to be named (its
-#: distance at a located crossing is the location's error, ~1e-9)
-CROSSING_TOLERANCE = 1e-4
-
-
 def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0.02,
                        rtol=1e-11, atol=1e-13, model=None):
     """The stability transition of the symmetric orbit of ``branch`` in ``vary`` nearest ``near``.
@@ -464,20 +461,8 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     chain = as_chain(model)
     params = as_params(params)
     _check_vary(vary)
-    value = validate.param_value("near", vary, near)
-    window = validate.positive("window", window, 0.99)
-    span = 2 * abs(value) * window
-    step_min = min(1e-6, STEP_FLOOR_FRACTION * span)
-    if value != 0 and not step_min >= sys.float_info.min:
-        # the search range's step floor would be a subnormal number (or 0): below double
-        # precision's normal range, where the steps and the range itself lose their digits
-        floor = sys.float_info.min / STEP_FLOOR_FRACTION
-        raise validate.ArgumentError("near", f"must be at least {floor / (2 * window):.2g} in "
-                                     f"magnitude with window = {validate.show(window)} (a "
-                                     f"search range near (1 -+ window) narrower than "
-                                     f"{floor:.2g} is below double precision), got "
-                                     f"{validate.show(value)}", ("near", "window"))
-    near, lo, hi = validate.transition_window("near", vary, near, window, step_min)
+    near, lo, hi, step_min = validate.transition_window("near", vary, near, window,
+                                                        STEP_FLOOR_FRACTION)
     step_max = (hi - lo) / 10
     b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch,
                         step=min(validate.positive("step", step), step_max), step_min=step_min,
@@ -491,39 +476,3 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
             "z0": best["z0"], "branch": b, "special_point": best,
             "crossing": (crossing(at, best, branch, rtol, atol) if chain is None else
                          chain_crossing(chain, at, best, b.kind, CROSSING_TOLERANCE))}
-
-
-def crossing(params, special_point, branch="backward", rtol=1e-11, atol=1e-13):
-    """What crosses the unit circle at a located bifurcation of the symmetric orbit
-    (``special_point`` of a continuation, at ``params``), read from the multipliers there.
-
-    Returns {"multipliers": those of M = M_half^2 ([re, im] each, largest first; null where
-    not representable), "half_multipliers": those of M_half, "multiplier": "+1", "-1" or
-    "complex pair" (the multiplier of M nearest the unit circle, named when within
-    CROSSING_TOLERANCE of it; None otherwise), and the criticality: for a pitchfork the
-    cubic normal-form coefficient (normal_form.pitchfork_coefficient), for a fold none
-    (a saddle-node has no criticality), for the others not computed}."""
-    from .normal_form import pitchfork_coefficient
-    nodes = np.asarray(special_point["nodes"], float).reshape(-1, 2)
-    seg = shooting.evaluate(params, nodes, "symmetric",
-                            shooting.Mesh(tuple(special_point["mesh"])), rtol, atol)
-    half = multipliers(seg.log_monodromy())
-    full = multipliers(seg.log_monodromy().squared())
-    k = int(np.argmin(np.abs(full.log_moduli)))
-    mu = complex(full.values[k])
-    name = None
-    if abs(full.log_moduli[k]) <= CROSSING_TOLERANCE and np.isfinite(mu):
-        name = ("complex pair" if abs(mu.imag) > CROSSING_TOLERANCE else
-                "+1" if mu.real > 0 else "-1")
-
-    def listed(vals):
-        return [[float(m.real), float(m.imag)] if np.isfinite(m) else None for m in vals]
-    out = {"multipliers": listed(full.values), "half_multipliers": listed(half.values),
-           "multiplier": name}
-    if special_point["type"] == "pitchfork":
-        out.update(pitchfork_coefficient(params, special_point, branch))
-    else:
-        out.update({"criticality_coefficient": None, "criticality_coefficient_error": None,
-                    "normal_form_criticality": ("none (a fold)" if special_point["type"] ==
-                                                "fold" else "not computed")})
-    return out

@@ -169,7 +169,7 @@ def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_
 def crossing(model, params, special_point, kind, tolerance):
     """What crosses the unit circle at a located bifurcation (branches.crossing for N
     multipliers): the multipliers of M (and, symmetric, of M_half) there, the one nearest
-    the unit circle named where within ``tolerance`` of it (branches.CROSSING_TOLERANCE);
+    the unit circle named where within ``tolerance`` of it (crossing.CROSSING_TOLERANCE);
     the criticality not computed (normal_form.py is the paper's two-link one)."""
     n = model.n_links
     mesh = nshooting.Mesh(tuple(special_point["mesh"]))

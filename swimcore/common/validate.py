@@ -13,6 +13,7 @@ argument: the API prints it with that name, the command line renders it once, in
 """
 import math
 import numbers
+import sys
 import os
 import re
 import tempfile
@@ -228,23 +229,34 @@ def special_point(name, value, kind=None):
     return nodes, tuple(float(f) for f in mesh)
 
 
-def transition_window(name, vary, near, window, step_min=1e-6):
-    """(near, lo, hi): the search range near (1 -+ window) of a transition in ``vary``
-    (omega from 1e-3), continued in steps of a tenth of it: near is nonzero (the window
-    is a fraction of it), and the step lies in [step_min, MAX_STEP_RATIO step_min]."""
+def transition_window(name, vary, near, window, floor_fraction):
+    """(near, lo, hi, step_min): the search range near (1 -+ window) of a transition in
+    ``vary`` (omega from 1e-3), continued in steps of a tenth of it down to step_min, 1e-6
+    or ``floor_fraction`` of the range where that is narrower (a transition at a tiny
+    gamma, gamma_c ~ 1e-5 near gamma -> 0): near is nonzero (the window is a fraction of
+    it), the floor a normal double, and the step in [step_min, MAX_STEP_RATIO step_min]."""
     near = param_value(name, vary, near)
     window = positive("window", window, 0.99)
     if near == 0:
         raise ArgumentError(name, "must be nonzero (the window is a fraction of it)")
+    step_min = min(1e-6, floor_fraction * 2 * abs(near) * window)
+    if not step_min >= sys.float_info.min:
+        # the floor would be a subnormal number (or 0): below double precision's normal
+        # range, where the steps and the range itself lose their digits
+        floor = sys.float_info.min / floor_fraction
+        raise ArgumentError(name, f"must be at least {floor / (2 * window):.2g} in magnitude "
+                                  f"with window = {show(window)} (a search range {name} "
+                                  f"(1 -+ window) narrower than {floor:.2g} is below double "
+                                  f"precision), got {show(near)}", (name, "window"))
     lo, hi = sorted((near * (1 - window), near * (1 + window)))
     lo = max(lo, 1e-3) if vary == "omega" else lo
     if not step_min <= (hi - lo) / 10 <= MAX_STEP_RATIO * step_min:
         raise ArgumentError(name, f"must give a search range {vary} = {name} (1 -+ window) "
                                   f"{10 * step_min:g} to {10 * MAX_STEP_RATIO * step_min:g} "
                                   f"wide{' (omega >= 1e-3)' if vary == 'omega' else ''}, "
-                                  f"got {show(near)} with window = "
-                                  f"{show(window)}", (name, "window"))
-    return near, lo, hi
+                                  f"got {show(near)} with window = {show(window)}",
+                                  (name, "window"))
+    return near, lo, hi, step_min
 
 
 def callback(name, value):

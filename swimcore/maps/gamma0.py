@@ -11,7 +11,7 @@ family (one of beta, omega fixed, the other stepping) each root is bracketed fro
 secant predictor of the two before it in (ln x, ln gamma_c); without one, from
 GAMMA_FLOOR up in half decades, so that the first loss of stability from gamma = 0 is
 found.  At each root the crossing is read from the multipliers
-(``branches.crossing``: +1, -1 or a complex pair; for a pitchfork its criticality from
+(``crossing.crossing``: +1, -1 or a complex pair; for a pitchfork its criticality from
 the cubic normal-form coefficient), and the orbit's closest approach to theta = +-pi/2
 is checked (``Orbit.unresolved``: where rounding decides the orbit, the root is flagged,
 not reported as a plain number).
@@ -28,7 +28,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from ..bifurcations.branches import crossing
+from ..bifurcations.crossing import crossing
 from ..common import validate
 from ..dynamics import shooting
 from ..dynamics.floquet import multipliers
