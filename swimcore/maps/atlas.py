@@ -84,10 +84,11 @@ def _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, kee
     return _Run(out, plot, folder, scheduler, workers, resume, progress, keep_tiles)
 
 
-def _compute(kind, names, grid, settings, run):
+def _compute(kind, names, grid, settings, run, fn=None):
     """The tiles of the atlas: those of the checkpoint when resuming, the others computed
-    (and checkpointed as they finish).  Returns (tasks, results, fingerprint, info)."""
-    fn = TILE_FUNCTIONS[kind]
+    (and checkpointed as they finish) by ``fn`` (default: the kind's tile function).
+    Returns (tasks, results, fingerprint, info)."""
+    fn = TILE_FUNCTIONS[kind] if fn is None else fn
     tasks = _tasks(grid, settings)
     fp = _fingerprint(kind, grid, settings)
     store = None
@@ -131,7 +132,7 @@ def _compute(kind, names, grid, settings, run):
 
 def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), out=None,
           scheduler=None, workers=None, resume=False, tile=(20, 20), progress=True,
-          checkpoint=None, keep_tiles=False, plot=None, **settings):
+          checkpoint=None, keep_tiles=False, plot=None, model=None, **settings):
     """The stability atlas of the symmetric forward and backward orbits.
 
     gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega), at most
@@ -142,16 +143,27 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
     (tcp://HOST:PORT) or Client; else ``workers`` local processes (default all cores; 1:
     in this process; more, from a script, need its work under ``if __name__ ==
     "__main__":``).  plot: the regime map's file (.png, .pdf, .svg).  settings: fields of
-    :class:`Settings`.  Every argument is checked, and every output path, before anything
-    is computed.  Returns an xarray.Dataset.
+    :class:`Settings`.  model: a swimcore.Model, ModelSpec or model file (None: the
+    paper's, by its compiled walk); any other model's orbits are solved in N dimensions
+    (chain_atlas.py: N log multipliers and z0 per point, the model in the attributes).
+    Every argument is checked, and every output path, before anything is computed.
+    Returns an xarray.Dataset.
     """
     return _orbit_atlas(**locals())       # the arguments, checked and named as here
 
 
 def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
-                 progress, checkpoint, keep_tiles, plot, settings, names=None):
+                 progress, checkpoint, keep_tiles, plot, settings, names=None, model=None):
     names = names or {}
+    if model is not None:
+        from ..dynamics.nlink import as_model
+        model = as_model(model, names.get("model", "model"))
     g = _grid(names, gamma, beta, omega, grid, log, tile)
+    if model is not None and not model.is_paper:
+        from .chain_atlas import chain_atlas
+        run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress,
+                   keep_tiles)
+        return chain_atlas(names, g, settings, run, model)
     s = _orbit_settings(settings)
     run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("orbits", names, g, s, run)

@@ -237,12 +237,21 @@ def capture_regions(params, orbits, linear=True):
 
 def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, math.pi),
            max_periods=200, capture=1e-3, settle=1e-9, rtol=1e-7, atol=1e-9, chunks=16,
-           progress=True, linear_capture=True):
+           progress=True, linear_capture=True, model=None):
     """Basins of the stable forward and backward orbits on a grid x grid of (theta0, phi0).
     ``linear_capture``: capture inside each orbit's linear capture region too (module
     docstring); False: only within ``capture`` of it.  Raises RuntimeError where either
     symmetric orbit cannot be computed or its stability is marginal (never an answer
-    without an attractor that may be there)."""
+    without an attractor that may be there).  ``model``: a swimcore.Model, ModelSpec or
+    model file (None: the paper's); any other model's basins are N-dimensional, over
+    (theta0, phi_1_0) with the other joints straight (chain_basins.py)."""
+    if model is not None:
+        from ..dynamics.nlink import as_model
+        model = as_model(model)
+        if not model.is_paper:
+            from .chain_basins import chain_basins
+            return chain_basins(params, model, grid, theta_range, phi_range, max_periods,
+                                capture, settle, rtol, atol, progress, linear_capture)
     params = as_params(params)
     grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
     theta_range = validate.interval("theta_range", theta_range)

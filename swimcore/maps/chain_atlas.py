@@ -1,0 +1,231 @@
+"""The stability atlas of a model of the family other than the paper's (issue 19): the
+forward and backward orbits of an N-link chain over a (beta, omega) grid, for one or
+several gamma, through the same grid, tiles, checkpoints, schedulers and Dataset as the
+paper's atlas (atlas.py; the paper's model keeps its compiled walk, walk.py).
+
+A tile is walked in the paper's tile order (rows from large to small omega, each from
+small to large beta), each point started from the predictors of ``tiles._predictors``
+(bilinear, secant, nearest converged neighbour), each solved by nlink.find_orbit with
+that guess (N-dimensional single shooting: half-period symmetric where the model has the
+symmetry, full-period otherwise); where none converges, a cold nlink.find_orbit (from the
+branch's static equilibrium, following beta up).  Per point and branch the dataset holds
+the N log Floquet multipliers, the spectral radius's log, the stability, V, X and z0 in
+the model's state (theta, phi_1, ..., phi_{N-1}); the model itself (its TOML and content
+hash) is in the attributes, so that a dataset says which swimmer it maps.
+"""
+import json
+import math
+import os
+import time
+
+import numpy as np
+
+from ..dynamics import nlink
+from ..model import Model
+from ..model.params import Params
+from .grid import _MSG_NUMBERS, BRANCHES, NOT_ATTEMPTED, status_code
+from .tiles import _predictors
+
+KIND = "chain_orbits"
+
+#: per-point variables of every branch (name: dtype), before the model's N-sized ones
+CHAIN_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
+              "X": float, "fixed_point_index": np.int8, "leading_multiplier_sign": np.int8,
+              "status": np.int8, "iterations": np.int16}
+
+
+def chain_vars(n):
+    """The per-branch variables of an N-link atlas: CHAIN_VARS, z0 by state component
+    (``z0_0`` theta, ``z0_j`` phi_j) and the N log multipliers, largest first."""
+    return {**CHAIN_VARS, **{f"z0_{k}": float for k in range(n)},
+            **{f"log_multiplier_{k}": float for k in range(n)}}
+
+
+def chain_settings(settings, model):
+    """The checked orbit settings (grid._orbit_settings) with the model written in: its
+    file text and content hash, so that the fingerprint (and a resumed checkpoint) is the
+    model's; the amplitudes, which this atlas does not compute, left out."""
+    from .grid import _orbit_settings
+    s = _orbit_settings(settings)
+    for k in ("amplitude_samples", "amplitude_rtol"):
+        s.pop(k)
+    s["model"] = json.dumps(model.spec.as_dict(), sort_keys=True)
+    s["model_hash"] = model.content_hash
+    return s
+
+
+def signs(multipliers):
+    """(sign of the leading multiplier: +1 real positive, -1 real negative, 0 complex;
+    fixed-point index sign det(I - M) = sign prod (1 - mu_i)).  A modulus that
+    underflows (nan in nlink.log_floquet) is 0 there: 1 - mu > 0."""
+    mu = np.where(np.isnan(multipliers), 0.0, multipliers)
+    lead = complex(mu[0])
+    sign = 0 if abs(lead.imag) > 1e-9 * abs(lead) or lead == 0 else (1 if lead.real > 0
+                                                                       else -1)
+    return sign, int(np.sign(np.prod(1.0 - mu).real))
+
+
+def _record(arr, jb, io, orbit):
+    arr["status"][jb, io] = 0
+    arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+    arr["converged"][jb, io] = True
+    arr["stable"][jb, io] = bool(orbit.stable)
+    arr["log_spectral_radius"][jb, io] = float(orbit.log_multipliers[0])
+    arr["V"][jb, io], arr["X"][jb, io] = orbit.V, orbit.X
+    for k, v in enumerate(orbit.z0):
+        arr[f"z0_{k}"][jb, io] = v
+    for k, v in enumerate(orbit.log_multipliers):
+        arr[f"log_multiplier_{k}"][jb, io] = v
+    arr["leading_multiplier_sign"][jb, io], arr["fixed_point_index"][jb, io] = \
+        signs(orbit.multipliers)
+
+
+def chain_orbit_tile(task):
+    """One tile of an N-link atlas: task = (gamma, betas, omegas, settings dict with the
+    model).  Returns (n_beta, n_omega) arrays named like the dataset's variables, and
+    'stats' (as tiles.orbit_tile)."""
+    gamma, betas, omegas, sd = task
+    model = Model(**json.loads(sd["model"]))
+    n = model.n_links
+    varspec = chain_vars(n)
+    betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
+    nb, no = betas.size, omegas.size
+    order = [(jb, io) for io in range(no - 1, -1, -1) for jb in range(nb)]
+    solve = dict(tol=sd["tol"], max_iter=sd["max_iter"], rtol=sd["rtol"], atol=sd["atol"],
+                 model=model)
+    out, messages = {}, {}
+    stats = {"solves": 0, "cold": 0, "points": 0}
+    t0, c0 = time.perf_counter(), time.process_time()
+    for branch in BRANCHES:
+        arr = {k: np.zeros((nb, no), dtype=dt) if dt is not float
+               else np.full((nb, no), np.nan) for k, dt in varspec.items()}
+        arr["status"][:] = NOT_ATTEMPTED
+        z = np.full((nb, no, n), np.nan)
+        ok = np.zeros((nb, no), dtype=bool)
+        cold_left = sd["cold_starts"] + int(sd["cold_fraction"] * nb * no)
+        for jb, io in order:
+            p = Params(betas[jb], gamma, omegas[io])
+            orbit, tried = None, []
+            for combo in _predictors(ok, jb, io, betas, omegas):
+                g = sum(c * z[ji] for c, ji in combo)
+                if any(np.max(np.abs(g - u)) <= 1e-12 for u in tried):
+                    continue
+                tried.append(g)
+                stats["solves"] += 1
+                orbit = nlink.find_orbit(p, branch, guess=g, **solve)
+                if orbit.converged or len(tried) == sd["max_guesses"]:
+                    break
+            if (orbit is None or not orbit.converged) and cold_left > 0:
+                cold_left -= 1
+                stats["cold"] += 1
+                stats["solves"] += 1
+                orbit = nlink.find_orbit(p, branch, **solve)
+            stats["points"] += 1
+            if orbit is None:
+                continue
+            if not orbit.converged:
+                arr["status"][jb, io] = status_code(orbit.message)
+                arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+                key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
+                messages[key] = messages.get(key, 0) + 1
+                continue
+            z[jb, io], ok[jb, io] = orbit.z0, True
+            _record(arr, jb, io, orbit)
+        for k, v in arr.items():
+            out[f"{branch}_{k}"] = v
+    stats.update(seconds=time.perf_counter() - t0, cpu_seconds=time.process_time() - c0,
+                 pid=os.getpid(), messages=messages)
+    out["stats"] = stats
+    return out
+
+
+def _var_attrs(model):
+    from .dataset import _orbit_var_attrs
+    paper = _orbit_var_attrs({"amplitude_samples": 0})
+    names = model.state_names
+    out = {}
+    for b in BRANCHES:
+        for k in CHAIN_VARS:
+            out[f"{b}_{k}"] = paper[f"{b}_{k}"]
+        out[f"{b}_fixed_point_index"] = {"description": f"{b} orbit: sign det(I - M) = sign "
+                                                        "prod (1 - mu_i)"}
+        for k, name in enumerate(names):
+            out[f"{b}_z0_{k}"] = {"description": f"{b} orbit: {name}(0)"
+                                                 + (" (modulo 2 pi about its mean)"
+                                                    if k == 0 else "")}
+            out[f"{b}_log_multiplier_{k}"] = {
+                "description": f"{b} orbit: natural log of the modulus of Floquet multiplier "
+                               f"{k + 1} of {model.n_links}, largest first (the smallest "
+                               "by Liouville)"}
+    return out
+
+
+def chain_atlas(names, g, settings, run, model):
+    """The N-link atlas of ``model`` on the checked grid and run (atlas._orbit_atlas's):
+    an xarray Dataset, written and plotted as the paper's."""
+    from .atlas import _compute, _finish
+    from .dataset import _assemble, _common_attrs, _dataset
+    s = chain_settings(settings, model)
+    tasks, results, fp, info = _compute(KIND, names, g, s, run, fn=chain_orbit_tile)
+    varspec = {f"{b}_{k}": dt for b in BRANCHES for k, dt in chain_vars(model.n_links).items()}
+    data = _assemble(g, tasks, results, varspec)
+    attrs = _common_attrs(KIND, g, s, fp, info, run.scheduler)
+    attrs.update(title=f"swimmer orbit atlas of model {model.name!r} ({model.n_links} links)",
+                 model=model.name, model_hash=model.content_hash, n_links=model.n_links,
+                 model_toml=model.spec.to_toml(), state_names=",".join(model.state_names),
+                 shooting=("symmetric (half period)" if model.has_symmetry
+                           else "periodic (full period)"),
+                 not_computed="the amplitudes and asymmetric_exist of the paper's atlas")
+    for b in BRANCHES:
+        attrs[f"{b}_converged_fraction"] = float(data[f"{b}_converged"].mean())
+    msgs = {}
+    for r in results.values():
+        for m, c in r["stats"].get("messages", {}).items():
+            msgs[m] = msgs.get(m, 0) + c
+    attrs["failure_messages"] = json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20]))
+    attrs["solves"] = int(sum(r["stats"].get("solves", 0) for r in results.values()))
+    attrs["cold_starts"] = int(sum(r["stats"].get("cold", 0) for r in results.values()))
+    ds = _dataset(g, data, attrs, _var_attrs(model))
+    _finish(ds, run)
+    if run.plot is not None:
+        import matplotlib.pyplot as plt
+
+        from ..common import outputs
+        fig = stability_map([ds])
+        with outputs.atomic_file(run.plot) as tmp:
+            fig.savefig(tmp, dpi=130, format=run.plot.suffix[1:].lower())
+        plt.close(fig)
+    return ds
+
+
+def stability_map(datasets, branch="backward", titles=None):
+    """Panels, one per atlas (the paper's or a chain's, one gamma each): where ``branch``'s
+    orbit is stable (blue), unstable (white), not converged (grey), over (beta, omega),
+    omega logarithmic where the atlas's is."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+    fig, axes = plt.subplots(1, len(datasets), figsize=(4.6 * len(datasets), 4), squeeze=False,
+                             sharey=True)
+    cmap = ListedColormap(["#ffffff", "#9cc3e6", "#bdbdbd"])
+    for k, (ax, ds) in enumerate(zip(axes[0], datasets)):
+        conv, stab = ds[f"{branch}_converged"].values, ds[f"{branch}_stable"].values
+        code = np.where(conv, stab.astype(int), 2).T
+        b, o = ds.beta.values, ds.omega.values
+        ax.pcolormesh(b, o, code, cmap=cmap, vmin=-0.5, vmax=2.5, shading="nearest")
+        if "omega" in str(ds.attrs.get("log_axes", "")):
+            ax.set_yscale("log")
+        if "beta" in str(ds.attrs.get("log_axes", "")):
+            ax.set_xscale("log")
+        ax.set_xlabel("beta")
+        n = int(ds.attrs.get("n_links", 2))
+        ax.set_title(titles[k] if titles else
+                     f"{ds.attrs.get('model', 'paper')} ({n} links), gamma = {float(ds.gamma):g}")
+    axes[0, 0].set_ylabel("omega")
+    from matplotlib.patches import Patch
+    fig.legend([Patch(color=c, ec="k", lw=0.3) for c in ("#9cc3e6", "#ffffff", "#bdbdbd")],
+               [f"{branch} stable", f"{branch} unstable", "not converged"],
+               loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    return fig
