@@ -156,7 +156,18 @@ def harmonic_balance_orbit(params, n_harmonics, branch="backward", model="eq4", 
 
     Without a guess, Newton starts from the Fourier coefficients of the shooting orbit;
     the solution is that of the balance equations, whatever the guess.
+
+    ``model`` may also be a model of the family (a swimcore.Model, ModelSpec, or a model
+    file's path ending in .toml): the paper's is Eq. 4; any other has its full equations
+    balanced in N dimensions (hbchain.chain_harmonic_balance).
     """
+    if not isinstance(model, str) or model.endswith(".toml"):
+        from ..dynamics.nlink import as_model
+        swimmer = as_model(model)
+        if not swimmer.is_paper:
+            from .hbchain import chain_harmonic_balance
+            return chain_harmonic_balance(params, n_harmonics, branch, swimmer, guess, tol)
+        model = "eq4"
     params = as_params(params)
     n_harmonics = validate.integer("n_harmonics", n_harmonics, 1, 200)
     validate.choice("branch", branch, tuple(CENTERS))
