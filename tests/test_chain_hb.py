@@ -50,3 +50,16 @@ def test_model_argument_dispatches():
     assert type(b) is HarmonicSolution and np.array_equal(a.coefficients, b.coefficients)
     with pytest.raises(ValueError, match="^model"):
         harmonic_balance_orbit(p, 3, model=42)
+
+
+def test_cli_hb_with_a_model():
+    import json
+    from tests.test_nlink import _cli
+    r = _cli("hb", "--model", THREE_LINK, "--beta", "0.5", "--gamma", "1", "--omega", "10",
+             "--harmonics", "8", "--json")
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert d["n_links"] == 3 and d["converged"] and d["max_z0_difference"] < 1e-9
+    r = _cli("hb", "--beta", "0.5", "--gamma", "1", "--omega", "10", "--harmonics", "0")
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "--harmonics" in lines[0], r.stderr

@@ -135,3 +135,33 @@ def test_paper_basins_keep_their_path():
     p = Params(3.0, 0.1, 3.0)
     a, b = basins(p, 6, progress=False), basins(p, 6, progress=False, model=Model())
     assert type(a) is type(b) and np.array_equal(a.labels, b.labels)
+
+
+def test_cli_atlas_and_basins_take_a_model(tmp_path):
+    from tests.test_nlink import _cli
+    out = tmp_path / "a.nc"
+    r = _cli("atlas", "--model", THREE_LINK, "--gamma", "0.1", "--beta", "1", "2", "--omega",
+             "4", "8", "--grid", "2", "2", "--tile", "2", "2", "--workers", "1", "--out",
+             str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    summary = __import__("json").loads(r.stdout)
+    assert summary["model"] == "three_link" and summary["n_links"] == 3
+    ds = xr.open_dataset(out)
+    p = Params(2.0, 0.1, 4.0)
+    cold = nlink.find_orbit(p, "backward", model=THREE_LINK)
+    assert _angles_close([float(ds[f"backward_z0_{k}"].sel(beta=2.0, omega=4.0))
+                          for k in range(3)], cold.z0, 1e-8)[0]
+    r = _cli("basins", "--model", THREE_LINK, "--beta", "3", "--gamma", "0.1", "--omega", "3",
+             "--grid", "4", "--json")
+    assert r.returncode == 0, r.stderr
+    d = __import__("json").loads(r.stdout)
+    assert d["n_links"] == 3 and "other joints straight" in d["plane"]
+    assert len(d["attractors"]["backward"]) == 3
+    r = _cli("atlas", "--model", THREE_LINK, "--gamma", "0.1", "--grid", "2", "2",
+             "--basins", "4", "--out", str(tmp_path / "b.nc"))
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "--basins" in lines[0], r.stderr
+    r = _cli("basins", "--model", str(tmp_path / "none.toml"), "--beta", "3", "--gamma",
+             "0.1", "--omega", "3")
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "--model" in lines[0], r.stderr

@@ -239,7 +239,6 @@ def test_cli_orbit_with_a_three_link_model():
 @pytest.mark.parametrize("argv", [
     ("continue", "--vary", "beta", "--from", "1", "--to", "2", "--gamma", "1", "--omega", "10",
      "--branch", "backward"),
-    ("basins", "--beta", "1", "--gamma", "1", "--omega", "10"),
     ("transition", "--vary", "omega", "--method", "numeric", "--near", "3", "--beta", "1",
      "--gamma", "1"),
     ("reproduce", "--quick"),

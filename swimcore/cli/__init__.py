@@ -58,7 +58,7 @@ BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta me
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit",)
+MODEL_COMMANDS = ("orbit", "atlas", "basins", "hb")
 
 
 def _add_params(p, required=True):
@@ -285,11 +285,13 @@ def cmd_basins(args):
     from ..maps.basins import basins
     p = Params(args.beta, args.gamma, args.omega)
     out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
-    b = basins(p, args.grid, progress=not args.json)
+    b = basins(p, args.grid, progress=not args.json, model=_model(args))
+    plane = b.to_dict().get("plane")            # a model other than the paper's says which
     if out is not None:
         from ..paper import figures  # matplotlib only where a figure is drawn
         fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
-                                        f"omega={p.omega:g}, {args.grid}x{args.grid}")
+                                        f"omega={p.omega:g}, {args.grid}x{args.grid}"
+                                + (f"\nover {plane}" if plane else ""))
         about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
                             "version": outputs.version(), "fractions": b.fractions()})
         with outputs.atomic_file(out) as tmp:                  # self-describing: Title
@@ -298,6 +300,8 @@ def cmd_basins(args):
     if args.json:
         print(json.dumps(b.to_dict()))
     else:
+        if plane:
+            print(f"initial conditions over {plane}")
         print(", ".join(f"{k}: {100 * v:.2f} %" for k, v in b.fractions().items()))
         if args.out:
             print(f"wrote {args.out}")
@@ -411,6 +415,9 @@ def build_parser():
                        description="basins of attraction of the stable orbits (Fig. 2(c))")
     _add_params(p)
     p.add_argument("--grid", type=int, default=128, metavar="N", help="N x N initial conditions")
+    p.add_argument("--model", metavar="FILE", default=None,
+                   help=MODEL_HELP + "; beyond two links over (theta0, phi_1_0), the other "
+                                     "joints straight")
     p.add_argument("--out", help="write the picture here (PNG or PDF)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_basins)
@@ -429,6 +436,8 @@ def build_parser():
     add_optimize_parser(sub)
     from .attractors import add_parser as add_attractors_parser
     add_attractors_parser(sub)
+    from .hb import add_parser as add_hb_parser
+    add_hb_parser(sub, _add_params, MODEL_HELP, BRANCH_HELP)
     parser.commands = sub.choices
     for name, command in sub.choices.items():
         if name not in MODEL_COMMANDS:
@@ -444,7 +453,7 @@ def build_parser():
 #: the commands by the layer of the library they run (docs/design.md, 'Layers')
 GROUPS = (("periodic orbits (swimcore.dynamics)", ("orbit",)),
           ("bifurcations and optima (swimcore.bifurcations, swimcore.approximations)",
-           ("continue", "transition", "curve", "optimize")),
+           ("continue", "transition", "curve", "optimize", "hb")),
           ("maps over parameters and initial conditions (swimcore.maps)", ("basins", "attractors",
                                                                         "atlas")),
           ("the paper (swimcore.paper)", ("reproduce",)))

@@ -41,6 +41,10 @@ def add_parser(sub):
     p.add_argument("--basins", type=int, metavar="N", default=None,
                    help="basin-share atlas instead: an N x N grid of initial conditions "
                         f"per point, N at most {validate.MAX_GRID} (use a coarse --grid)")
+    p.add_argument("--model", metavar="FILE", default=None,
+                   help="a model file (TOML, docs/models.md; default: the paper's two-link "
+                        "model); another model's orbits are solved in N dimensions (not "
+                        "with --basins)")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(func=cmd_atlas)
     return p
@@ -57,6 +61,13 @@ def _warnings_on_stderr(prog):
 
 
 def cmd_atlas(args):
+    from . import _model
+    model = _model(args)
+    chain = model is not None and not model.is_paper
+    if args.basins is not None and chain:
+        raise ValueError(f"--basins: the basin-share atlas runs the paper's model only so "
+                         f"far (model {model.name!r} has {model.n_links} links; its basins at "
+                         f"one point: the basins command with --model)")
     if args.basins is not None and args.plot is not None:
         raise ValueError("--plot draws the regime map of the orbit atlas; the basin-share "
                          "atlas (--basins) has none")
@@ -70,8 +81,9 @@ def cmd_atlas(args):
                               max_periods=200, capture=1e-3, rtol=1e-7, **common)
         else:
             ds = _orbit_atlas(tile=tuple(args.tile or (20, 20)), plot=args.plot, settings={},
-                              **common)
+                              model=model if chain else None, **common)
     summary = {"out": args.out, "kind": "orbits" if args.basins is None else "basins",
+               **({"model": model.name, "n_links": model.n_links} if chain else {}),
                "seconds": ds.attrs["seconds"], "tiles": ds.attrs["tiles"],
                "tiles_reused": ds.attrs["tiles_reused"]}
     for b in BRANCHES:
