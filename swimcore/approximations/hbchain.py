@@ -17,7 +17,7 @@ from ..common import validate
 from ..dynamics import nlink
 from ..model.params import as_params
 from .harmonic import newton
-from .hbnum import Basis, HarmonicSolution
+from .fourier import Basis, HarmonicSolution
 
 
 def _collocate(model, basis, C, params):

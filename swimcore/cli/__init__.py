@@ -9,6 +9,7 @@ from ..dynamics.orbits import ACCURACY
 from ..model.params import PARAM_NAMES as PARAMS
 from ..model.params import Params
 from ..common import outputs
+from .basins import cmd_basins
 
 
 #: how long ``reproduce --quick`` takes (the README states the same)
@@ -279,33 +280,6 @@ def cmd_transition(args):
             print(f"  multiplier {cross['multiplier']} crosses the unit circle; criticality "
                   f"{cross['normal_form_criticality']}")
     return 0 if ok else 1
-
-
-def cmd_basins(args):
-    from ..maps.basins import basins
-    p = Params(args.beta, args.gamma, args.omega)
-    out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
-    b = basins(p, args.grid, progress=not args.json, model=_model(args))
-    plane = b.to_dict().get("plane")            # a model other than the paper's says which
-    if out is not None:
-        from ..paper import figures  # matplotlib only where a figure is drawn
-        fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
-                                        f"omega={p.omega:g}, {args.grid}x{args.grid}"
-                                + (f"\nover {plane}" if plane else ""))
-        about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
-                            "version": outputs.version(), "fractions": b.fractions()})
-        with outputs.atomic_file(out) as tmp:                  # self-describing: Title
-            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=out.suffix[1:].lower(),
-                        metadata={"Title": about})
-    if args.json:
-        print(json.dumps(b.to_dict()))
-    else:
-        if plane:
-            print(f"initial conditions over {plane}")
-        print(", ".join(f"{k}: {100 * v:.2f} %" for k, v in b.fractions().items()))
-        if args.out:
-            print(f"wrote {args.out}")
-    return 0
 
 
 def cmd_reproduce(args):

@@ -61,9 +61,9 @@ def _warnings_on_stderr(prog):
 
 
 def cmd_atlas(args):
-    from . import _model
-    model = _model(args)
-    chain = model is not None and not model.is_paper
+    from ..dynamics.nlink import as_model
+    model = as_model(args.model)                # None: the paper's
+    chain = not model.is_paper
     if args.basins is not None and chain:
         raise ValueError(f"--basins: the basin-share atlas runs the paper's model only so "
                          f"far (model {model.name!r} has {model.n_links} links; its basins at "

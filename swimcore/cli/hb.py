@@ -26,10 +26,10 @@ def add_parser(sub, add_params, model_help, branch_help):
 def cmd_hb(args):
     from ..approximations.hbnum import harmonic_balance_orbit
     from ..dynamics.family import find_orbit
-    from . import _model
+    from ..dynamics.nlink import as_model
     p = Params(args.beta, args.gamma, args.omega)
-    model = _model(args)
-    chain = model is not None and not model.is_paper
+    model = as_model(args.model)                    # None: the paper's
+    chain = not model.is_paper
     sol = harmonic_balance_orbit(p, args.harmonics, args.branch,
                                  model=model if chain else "eq4")
     shot = find_orbit(p, args.branch, model=model)

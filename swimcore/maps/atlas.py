@@ -160,10 +160,8 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
         model = as_model(model, names.get("model", "model"))
     g = _grid(names, gamma, beta, omega, grid, log, tile)
     if model is not None and not model.is_paper:
-        from .chain_atlas import chain_atlas
-        run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress,
-                   keep_tiles)
-        return chain_atlas(names, g, settings, run, model)
+        return _chain_atlas(names, g, settings, model, _run(
+            names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles))
     s = _orbit_settings(settings)
     run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("orbits", names, g, s, run)
@@ -193,6 +191,24 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
         from .atlas_plot import regime_map
         with outputs.atomic_file(run.plot) as tmp:
             fig, _ = regime_map(ds, tmp)
+        plt.close(fig)
+    return ds
+
+
+def _chain_atlas(names, g, settings, model, run):
+    """The atlas of a model other than the paper's: its tiles by chain_atlas.py's
+    continuation in N dimensions, through the same checkpoints and schedulers."""
+    from . import chain_atlas
+    s = chain_atlas.chain_settings(settings, model)
+    tasks, results, fp, info = _compute(chain_atlas.KIND, names, g, s, run,
+                                        fn=chain_atlas.chain_orbit_tile)
+    ds = chain_atlas.chain_dataset(g, s, fp, info, run.scheduler, tasks, results, model)
+    _finish(ds, run)
+    if run.plot is not None:
+        import matplotlib.pyplot as plt
+        fig = chain_atlas.stability_map([ds])
+        with outputs.atomic_file(run.plot) as tmp:
+            fig.savefig(tmp, dpi=130, format=run.plot.suffix[1:].lower())
         plt.close(fig)
     return ds
 

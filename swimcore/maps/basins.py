@@ -14,7 +14,6 @@ not until it is within ``capture`` of the orbit: fewer periods for the same labe
 The trajectories integrate theta and phi alone (``integrate.REDUCED``), the error norm
 over both."""
 import math
-from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -22,11 +21,8 @@ import numpy as np
 from ..common import validate
 from ..dynamics.integrate import N_VAR, REDUCED, SUCCESS, integrate_level
 from ..dynamics.orbits import checked_orbit, find_orbit
-from ..model.params import Params, as_params
-
-NOT_CONVERGED, OTHER = -1, -2
-#: the largest period budget per trajectory
-MAX_PERIODS = 100_000
+from ..model.params import as_params
+from .basin_result import MAX_PERIODS, NOT_CONVERGED, OTHER, REGION_AXIS, Basins  # noqa: F401
 
 
 @numba.njit(cache=True)
@@ -90,38 +86,6 @@ def _basin_chunk(thetas, phis, beta, gamma, omega, attractors, shapes, radii2, m
                                                 capture, settle, rtol, atol)
 
 
-@dataclass
-class Basins:
-    """The basins on a grid: ``labels[i, j]`` is the label of the initial condition
-    (theta[j], phi[i]), rows phi and columns theta (np.meshgrid(theta, phi); imshow with
-    origin="lower" puts theta across, phi up): the index of the attractor reached in
-    ``attractor_names``, NOT_CONVERGED (-1) or OTHER (-2)."""
-    params: Params
-    theta: np.ndarray               # grid axes
-    phi: np.ndarray
-    labels: np.ndarray              # (len(phi), len(theta)): attractor index, -1 or -2
-    attractor_names: list
-    attractors: np.ndarray          # z0 of each attractor
-    periods: np.ndarray
-
-    def fractions(self):
-        n = self.labels.size
-        out = {name: float(np.count_nonzero(self.labels == i)) / n
-               for i, name in enumerate(self.attractor_names)}
-        out["other"] = float(np.count_nonzero(self.labels == OTHER)) / n
-        out["not_converged"] = float(np.count_nonzero(self.labels == NOT_CONVERGED)) / n
-        return out
-
-    def to_dict(self):
-        return {**self.params.as_dict(), "grid": [len(self.theta), len(self.phi)],
-                "theta_range": [float(self.theta[0]), float(self.theta[-1])],
-                "phi_range": [float(self.phi[0]), float(self.phi[-1])],
-                "attractors": {n: z.tolist() for n, z in zip(self.attractor_names,
-                                                              self.attractors)},
-                "fractions": self.fractions(),
-                "mean_periods": float(self.periods.mean())}
-
-
 def stable_orbits(params, strict=False):
     """The stable symmetric forward and backward orbits of params, by name.  ``strict``:
     an orbit that is not converged, or whose stability is marginal, raises RuntimeError
@@ -147,8 +111,6 @@ def stable_attractors(params):
     return list(orbits), np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
 
 
-#: the linear capture region's largest semi-axis, before any halving
-REGION_AXIS = 0.25
 #: rings and points per ring on which a capture region is checked
 _RINGS, _RING_POINTS = (1.0, 0.75, 0.5, 0.25), 24
 

@@ -14,7 +14,6 @@ the model's state (theta, phi_1, ..., phi_{N-1}); the model itself (its TOML and
 hash) is in the attributes, so that a dataset says which swimmer it maps.
 """
 import json
-import math
 import os
 import time
 
@@ -160,16 +159,12 @@ def _var_attrs(model):
     return out
 
 
-def chain_atlas(names, g, settings, run, model):
-    """The N-link atlas of ``model`` on the checked grid and run (atlas._orbit_atlas's):
-    an xarray Dataset, written and plotted as the paper's."""
-    from .atlas import _compute, _finish
+def chain_dataset(g, s, fp, info, scheduler, tasks, results, model):
+    """The N-link atlas's xarray Dataset from its tiles (atlas._chain_atlas runs them)."""
     from .dataset import _assemble, _common_attrs, _dataset
-    s = chain_settings(settings, model)
-    tasks, results, fp, info = _compute(KIND, names, g, s, run, fn=chain_orbit_tile)
     varspec = {f"{b}_{k}": dt for b in BRANCHES for k, dt in chain_vars(model.n_links).items()}
     data = _assemble(g, tasks, results, varspec)
-    attrs = _common_attrs(KIND, g, s, fp, info, run.scheduler)
+    attrs = _common_attrs(KIND, g, s, fp, info, scheduler)
     attrs.update(title=f"swimmer orbit atlas of model {model.name!r} ({model.n_links} links)",
                  model=model.name, model_hash=model.content_hash, n_links=model.n_links,
                  model_toml=model.spec.to_toml(), state_names=",".join(model.state_names),
@@ -185,17 +180,7 @@ def chain_atlas(names, g, settings, run, model):
     attrs["failure_messages"] = json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20]))
     attrs["solves"] = int(sum(r["stats"].get("solves", 0) for r in results.values()))
     attrs["cold_starts"] = int(sum(r["stats"].get("cold", 0) for r in results.values()))
-    ds = _dataset(g, data, attrs, _var_attrs(model))
-    _finish(ds, run)
-    if run.plot is not None:
-        import matplotlib.pyplot as plt
-
-        from ..common import outputs
-        fig = stability_map([ds])
-        with outputs.atomic_file(run.plot) as tmp:
-            fig.savefig(tmp, dpi=130, format=run.plot.suffix[1:].lower())
-        plt.close(fig)
-    return ds
+    return _dataset(g, data, attrs, _var_attrs(model))
 
 
 def stability_map(datasets, branch="backward", titles=None):

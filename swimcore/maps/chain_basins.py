@@ -21,7 +21,7 @@ import numpy as np
 from ..common import validate
 from ..dynamics import nlink
 from ..model.params import as_params
-from .basins import MAX_PERIODS, NOT_CONVERGED, OTHER, REGION_AXIS, Basins
+from .basin_result import MAX_PERIODS, NOT_CONVERGED, OTHER, REGION_AXIS, Basins
 
 _RINGS = (1.0, 0.75, 0.5, 0.25)
 
