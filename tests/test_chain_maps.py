@@ -165,3 +165,41 @@ def test_cli_atlas_and_basins_take_a_model(tmp_path):
              "0.1", "--omega", "3")
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1 and "--model" in lines[0], r.stderr
+
+
+@pytest.mark.parametrize("axes, ranges, fixed", [
+    (("beta", "gamma"), dict(beta=(1.0, 4.0), gamma=(-0.5, 1.0)), dict(omega=5.0)),
+    (("gamma", "omega"), dict(gamma=(0.1, 1.0), omega=(2.0, 10.0)), dict(beta=3.0)),
+])
+@pytest.mark.parametrize("model", [THREE_LINK, None])
+def test_atlas_over_other_axes_points_are_cold_orbits(axes, ranges, fixed, model):
+    from swimcore.dynamics.family import find_orbit
+    ds = atlas(**ranges, **fixed, axes=axes, grid=(2, 2), tile=(2, 2), workers=1,
+               progress=False, model=model)
+    first, second = ("gamma", "omega") if "omega" in axes else ("gamma", "beta")
+    assert ds.backward_converged.dims == (first, second)
+    assert ds.attrs["axes"] == f"{first},{second}" and ds.attrs[f"{first}_range"][0] == \
+        ranges[first][0]
+    (name, value), = fixed.items()
+    assert float(ds[name]) == value
+    n = 3 if model else 2
+    for i in range(2):
+        for j in range(2):
+            p = Params(**{name: value, first: float(ds[first][i]), second: float(ds[second][j])})
+            cold = find_orbit(p, "backward", model=model)
+            assert bool(ds.backward_converged[i, j]) == cold.converged
+            if cold.converged:
+                z = [float(ds[f"backward_z0_{k}"][i, j]) for k in range(n)]
+                assert _angles_close(z, cold.z0, 1e-8)[0], (p, z, cold.z0)
+                assert float(ds.backward_V[i, j]) == pytest.approx(cold.V, abs=1e-9)
+
+
+def test_axes_errors_name_the_argument():
+    for bad in (("beta",), ("beta", "beta"), ("beta", "speed"), 3):
+        with pytest.raises(validate.ArgumentError, match="^axes"):
+            atlas(0.1, axes=bad, grid=(2, 2))
+    with pytest.raises(validate.ArgumentError, match="^gamma"):      # an axis: a range
+        atlas(0.1, beta=(1, 2), omega=3.0, axes=("beta", "gamma"), grid=(2, 2))
+    with pytest.raises(validate.ArgumentError, match="^log"):         # not an axis
+        atlas((0, 1), beta=(1, 2), omega=3.0, axes=("beta", "gamma"), log="omega",
+              grid=(2, 2))

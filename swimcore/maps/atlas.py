@@ -132,7 +132,8 @@ def _compute(kind, names, grid, settings, run, fn=None):
 
 def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), out=None,
           scheduler=None, workers=None, resume=False, tile=(20, 20), progress=True,
-          checkpoint=None, keep_tiles=False, plot=None, model=None, **settings):
+          checkpoint=None, keep_tiles=False, plot=None, model=None, axes=("beta", "omega"),
+          **settings):
     """The stability atlas of the symmetric forward and backward orbits.
 
     gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega), at most
@@ -146,6 +147,11 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
     :class:`Settings`.  model: a swimcore.Model, ModelSpec or model file (None: the
     paper's, by its compiled walk); any other model's orbits are solved in N dimensions
     (chain_atlas.py: N log multipliers and z0 per point, the model in the attributes).
+    axes: the two parameters of the grid, any two of beta, gamma, omega, each a (lo, hi)
+    range, the third a number or a list (another dimension); grid, log and tile in the
+    order of the dataset's dimensions (omega last where it is an axis, else beta; gamma
+    first).  Axes other than (beta, omega) run the N-dimensional tiles, for the paper's
+    model too (its compiled walk is over (beta, omega)).
     Every argument is checked, and every output path, before anything is computed.
     Returns an xarray.Dataset.
     """
@@ -153,15 +159,21 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
 
 
 def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
-                 progress, checkpoint, keep_tiles, plot, settings, names=None, model=None):
+                 progress, checkpoint, keep_tiles, plot, settings, names=None, model=None,
+                 axes=("beta", "omega")):
     names = names or {}
-    if model is not None:
+    if model is not None or axes != ("beta", "omega"):
         from ..dynamics.nlink import as_model
+        from .chain_atlas import slot_grid, slots
         model = as_model(model, names.get("model", "model"))
+        order = slots(names, axes)
+        if order != ("beta", "omega", "gamma") or not model.is_paper:
+            g = slot_grid(names, axes, {"beta": beta, "gamma": gamma, "omega": omega}, grid,
+                          log, tile)
+            return _chain_atlas(names, g, settings, model, order, _run(
+                names, out, plot, checkpoint, scheduler, workers, resume, progress,
+                keep_tiles))
     g = _grid(names, gamma, beta, omega, grid, log, tile)
-    if model is not None and not model.is_paper:
-        return _chain_atlas(names, g, settings, model, _run(
-            names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles))
     s = _orbit_settings(settings)
     run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("orbits", names, g, s, run)
@@ -195,11 +207,12 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
     return ds
 
 
-def _chain_atlas(names, g, settings, model, run):
-    """The atlas of a model other than the paper's: its tiles by chain_atlas.py's
-    continuation in N dimensions, through the same checkpoints and schedulers."""
+def _chain_atlas(names, g, settings, model, axes, run):
+    """The atlas of a model other than the paper's, or over other axes: its tiles by
+    chain_atlas.py's continuation in N dimensions, through the same checkpoints and
+    schedulers; ``axes`` the parameters of the grid's (beta, omega, gamma) slots."""
     from . import chain_atlas
-    s = chain_atlas.chain_settings(settings, model)
+    s = chain_atlas.chain_settings(settings, model, axes)
     tasks, results, fp, info = _compute(chain_atlas.KIND, names, g, s, run,
                                         fn=chain_atlas.chain_orbit_tile)
     ds = chain_atlas.chain_dataset(g, s, fp, info, run.scheduler, tasks, results, model)

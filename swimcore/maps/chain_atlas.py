@@ -21,8 +21,9 @@ import numpy as np
 
 from ..dynamics import nlink
 from ..model import Model
+from ..common import validate
 from ..model.params import Params
-from .grid import _MSG_NUMBERS, BRANCHES, NOT_ATTEMPTED, status_code
+from .grid import _MSG_NUMBERS, BRANCHES, NOT_ATTEMPTED, _grid, _orbit_settings, status_code
 from .tiles import _predictors
 
 KIND = "chain_orbits"
@@ -40,17 +41,70 @@ def chain_vars(n):
             **{f"log_multiplier_{k}": float for k in range(n)}}
 
 
-def chain_settings(settings, model):
+#: the parameters an atlas can be over
+PARAMETERS = ("beta", "gamma", "omega")
+#: the grid's slots (grid.Grid: its beta and omega axes, its gammas)
+SLOTS = ("beta", "omega", "gamma")
+LONG_NAMES = {"beta": "beta = b h / k", "gamma": "gamma = c h / k",
+              "omega": "omega = Omega t_k"}
+
+
+def slots(names, axes):
+    """(parameter in the grid's beta slot, in its omega slot, the fixed one) of an atlas
+    over ``axes`` (two of PARAMETERS, any order): omega in the omega slot where it is an
+    axis, else beta (grid._grid checks that slot's range for lo > 0), gamma in the beta
+    slot where it is an axis (any sign)."""
+    name = names.get("axes", "axes")
+    if isinstance(axes, str):
+        axes = (axes,)
+    try:
+        axes = tuple(axes)
+    except TypeError:
+        raise validate.ArgumentError(name, f"must be two of {', '.join(PARAMETERS)}, got "
+                                           f"{validate.show(axes)}") from None
+    if len(axes) != 2 or len(set(axes)) != 2 or not set(axes) <= set(PARAMETERS):
+        raise validate.ArgumentError(name, f"must be two of {', '.join(PARAMETERS)}, got "
+                                           f"{validate.show(axes)}")
+    second = "omega" if "omega" in axes else "beta"
+    first = next(a for a in axes if a != second)
+    return first, second, next(p for p in PARAMETERS if p not in axes)
+
+
+def slot_grid(names, axes, values, grid, log, tile):
+    """The checked Grid of an atlas over ``axes``: grid._grid on the slots (``values``:
+    each parameter's range, or the fixed one's value or list), its errors naming the
+    parameters; ``grid`` and ``tile`` in the order of the slots."""
+    first, second, fixed = slots(names, axes)
+    logs = (log,) if isinstance(log, str) else tuple(log)
+    for a in logs:
+        validate.choice(names.get("log", "log"), a, (first, second))
+    to_slot = {first: "beta", second: "omega"}
+    slot_names = {**names, "beta": names.get(first, first), "omega": names.get(second, second),
+                  "gamma": names.get(fixed, fixed)}
+    if fixed == "omega":
+        for w in np.atleast_1d(values["omega"]):
+            validate.positive(names.get("omega", "omega"), w)
+    return _grid(slot_names, values[fixed], values[first], values[second], grid,
+                 tuple(to_slot[a] for a in logs), tile)
+
+
+def chain_settings(settings, model, axes=SLOTS):
     """The checked orbit settings (grid._orbit_settings) with the model written in: its
     file text and content hash, so that the fingerprint (and a resumed checkpoint) is the
-    model's; the amplitudes, which this atlas does not compute, left out."""
-    from .grid import _orbit_settings
+    model's; the amplitudes, which this atlas does not compute, left out; ``axes``: the
+    parameters of the grid's (beta, omega, gamma) slots (``slots``)."""
     s = _orbit_settings(settings)
     for k in ("amplitude_samples", "amplitude_rtol"):
         s.pop(k)
     s["model"] = json.dumps(model.spec.as_dict(), sort_keys=True)
     s["model_hash"] = model.content_hash
+    s["axes"] = ",".join(axes)
     return s
+
+
+def _params(slot_values, axes):
+    """Params from the values of the (beta, omega, gamma) slots, ``axes`` naming them."""
+    return Params(**dict(zip(axes.split(","), slot_values)))
 
 
 def signs(multipliers):
@@ -103,7 +157,7 @@ def chain_orbit_tile(task):
         ok = np.zeros((nb, no), dtype=bool)
         cold_left = sd["cold_starts"] + int(sd["cold_fraction"] * nb * no)
         for jb, io in order:
-            p = Params(betas[jb], gamma, omegas[io])
+            p = _params((betas[jb], omegas[io], gamma), sd["axes"])
             orbit, tried = None, []
             for combo in _predictors(ok, jb, io, betas, omegas):
                 g = sum(c * z[ji] for c, ji in combo)
@@ -180,7 +234,35 @@ def chain_dataset(g, s, fp, info, scheduler, tasks, results, model):
     attrs["failure_messages"] = json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20]))
     attrs["solves"] = int(sum(r["stats"].get("solves", 0) for r in results.values()))
     attrs["cold_starts"] = int(sum(r["stats"].get("cold", 0) for r in results.values()))
-    return _dataset(g, data, attrs, _var_attrs(model))
+    ds = _dataset(g, data, attrs, _var_attrs(model))
+    return _renamed(ds, s["axes"].split(","), g)
+
+
+def _renamed(ds, axes, g):
+    """The dataset's slot coordinates (beta, omega, gamma) named by the parameters they
+    hold, and the ranges in the attributes with them."""
+    if tuple(axes) == SLOTS:
+        return ds
+    ds = ds.rename({k: f"_{k}" for k in SLOTS if k in ds.variables})
+    ds = ds.rename({f"_{k}": a for k, a in zip(SLOTS, axes) if f"_{k}" in ds.variables})
+    for a in axes:
+        ds[a].attrs["long_name"] = LONG_NAMES[a]
+    for k in ("gammas", "beta_range", "omega_range"):
+        ds.attrs.pop(k)
+    ds.attrs.update({f"{axes[0]}_range": np.array(g.beta), f"{axes[1]}_range": np.array(g.omega),
+                     f"{axes[2]}_values": np.array(g.gammas),
+                     "axes": f"{axes[0]},{axes[1]}",
+                     "log_axes": ",".join({"beta": axes[0], "omega": axes[1]}[a]
+                                          for a in g.log) or "none"})
+    return ds
+
+
+def _edges(values, log):
+    """The cell edges of grid points (midway between them, in log where ``log``)."""
+    v = np.log(values) if log else np.asarray(values, float)
+    step = np.diff(v) if v.size > 1 else np.ones(1)
+    e = np.concatenate([[v[0] - step[0] / 2], (v[1:] + v[:-1]) / 2, [v[-1] + step[-1] / 2]])
+    return np.exp(e) if log else e
 
 
 def stability_map(datasets, branch="backward", titles=None):
@@ -191,23 +273,28 @@ def stability_map(datasets, branch="backward", titles=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
-    fig, axes = plt.subplots(1, len(datasets), figsize=(4.6 * len(datasets), 4), squeeze=False,
+    fig, axes = plt.subplots(1, len(datasets), figsize=(max(4.6 * len(datasets), 6.4), 4), squeeze=False,
                              sharey=True)
     cmap = ListedColormap(["#ffffff", "#9cc3e6", "#bdbdbd"])
     for k, (ax, ds) in enumerate(zip(axes[0], datasets)):
-        conv, stab = ds[f"{branch}_converged"].values, ds[f"{branch}_stable"].values
-        code = np.where(conv, stab.astype(int), 2).T
-        b, o = ds.beta.values, ds.omega.values
-        ax.pcolormesh(b, o, code, cmap=cmap, vmin=-0.5, vmax=2.5, shading="nearest")
-        if "omega" in str(ds.attrs.get("log_axes", "")):
+        conv, stab = ds[f"{branch}_converged"], ds[f"{branch}_stable"].values
+        xname, yname = conv.dims[-2:]
+        fixed = next(c for c in ("beta", "gamma", "omega") if c not in (xname, yname))
+        code = np.where(conv.values, stab.astype(int), 2).T
+        log_axes = str(ds.attrs.get("log_axes", "")).split(",")
+        ax.pcolormesh(_edges(ds[xname].values, xname in log_axes),
+                      _edges(ds[yname].values, yname in log_axes), code, cmap=cmap,
+                      vmin=-0.5, vmax=2.5)
+        if yname in log_axes:
             ax.set_yscale("log")
-        if "beta" in str(ds.attrs.get("log_axes", "")):
+        if xname in log_axes:
             ax.set_xscale("log")
-        ax.set_xlabel("beta")
+        ax.set_xlabel(xname)
+        ax.set_ylabel(yname)
         n = int(ds.attrs.get("n_links", 2))
         ax.set_title(titles[k] if titles else
-                     f"{ds.attrs.get('model', 'paper')} ({n} links), gamma = {float(ds.gamma):g}")
-    axes[0, 0].set_ylabel("omega")
+                     f"{ds.attrs.get('model', 'paper')} ({n} links), {fixed} = "
+                     f"{float(ds[fixed]):g}")
     from matplotlib.patches import Patch
     fig.legend([Patch(color=c, ec="k", lw=0.3) for c in ("#9cc3e6", "#ffffff", "#bdbdbd")],
                [f"{branch} stable", f"{branch} unstable", "not converged"],
