@@ -273,8 +273,8 @@ def stability_map(datasets, branch="backward", titles=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
-    fig, axes = plt.subplots(1, len(datasets), figsize=(max(4.6 * len(datasets), 6.4), 4), squeeze=False,
-                             sharey=True)
+    fig, axes = plt.subplots(1, len(datasets), figsize=(max(4.6 * len(datasets), 6.4), 4),
+                             squeeze=False, sharey=True)
     cmap = ListedColormap(["#ffffff", "#9cc3e6", "#bdbdbd"])
     for k, (ax, ds) in enumerate(zip(axes[0], datasets)):
         conv, stab = ds[f"{branch}_converged"], ds[f"{branch}_stable"].values
