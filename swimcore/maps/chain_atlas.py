@@ -1,7 +1,9 @@
 """The stability atlas of a model of the family other than the paper's (issue 19): the
 forward and backward orbits of an N-link chain over a (beta, omega) grid, for one or
-several gamma, through the same grid, tiles, checkpoints, schedulers and Dataset as the
-paper's atlas (atlas.py; the paper's model keeps its compiled walk, walk.py).
+several gamma, or over any two of beta, gamma, omega (``axes``: the parameters put in the
+grid's beta, omega and gamma slots, ``slots``), through the same grid, tiles,
+checkpoints, schedulers and Dataset as the paper's atlas (atlas.py; the paper's model
+keeps its compiled walk, walk.py, over (beta, omega)).
 
 A tile is walked in the paper's tile order (rows from large to small omega, each from
 small to large beta), each point started from the predictors of ``tiles._predictors``
@@ -266,9 +268,9 @@ def _edges(values, log):
 
 
 def stability_map(datasets, branch="backward", titles=None):
-    """Panels, one per atlas (the paper's or a chain's, one gamma each): where ``branch``'s
-    orbit is stable (blue), unstable (white), not converged (grey), over (beta, omega),
-    omega logarithmic where the atlas's is."""
+    """Panels, one per atlas (the paper's or a chain's, one value of the fixed parameter
+    each): where ``branch``'s orbit is stable (blue), unstable (white), not converged
+    (grey), over the atlas's two axes, logarithmic where the atlas's are."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
