@@ -237,7 +237,6 @@ def test_cli_orbit_with_a_three_link_model():
 
 
 @pytest.mark.parametrize("argv", [
-    ("basins", "--beta", "1", "--gamma", "1", "--omega", "10"),
     ("reproduce", "--quick"),
 ])
 def test_cli_commands_without_n_link_support_refuse_a_model(argv):

@@ -7,8 +7,6 @@ basis [1, cos wt, sin wt, ..., cos Nwt, sin Nwt]; the residual zdot - f(z, t) is
 evaluated in the time domain at M equally spaced points (compiled, on the generated
 right-hand side and its Jacobian) and projected back on the basis (Galerkin).
 """
-import math
-from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -17,9 +15,9 @@ from generated.small_phi import rhs_theta_equation
 from generated.variational import rhs_variational
 
 from ..common import validate
+from .fourier import Basis, HarmonicSolution
 from .harmonic import newton
 from ..dynamics.orbits import CENTERS, find_orbit
-from ..model.params import Params
 from ..dynamics.simulate import simulate
 from ..model.params import as_params
 
@@ -51,50 +49,6 @@ def _collocate_eq8(ts, theta, theta_dot, beta, gamma, omega):
                  - rhs_theta_equation(ts[i], theta[i], theta_dot[i] - h, beta, gamma, omega)[1]
                  ) / (2 * h)
     return g, gt, gd
-
-
-class Basis:
-    """Fourier basis up to harmonic N sampled at M times over one period."""
-
-    def __init__(self, n_harmonics, omega, n_samples=None):
-        if int(n_harmonics) < 1:
-            raise ValueError(f"n_harmonics must be >= 1, got {n_harmonics!r}")
-        self.N = int(n_harmonics)
-        self.M = n_samples or max(64, 8 * self.N + 16)
-        self.omega = omega
-        self.t = np.arange(self.M) * (2 * math.pi / omega) / self.M
-        cols, dcols, ddcols = [np.ones(self.M)], [np.zeros(self.M)], [np.zeros(self.M)]
-        for k in range(1, self.N + 1):
-            c, s, kw = np.cos(k * omega * self.t), np.sin(k * omega * self.t), k * omega
-            cols += [c, s]
-            dcols += [-kw * s, kw * c]
-            ddcols += [-kw**2 * c, -kw**2 * s]
-        self.E, self.dE, self.ddE = (np.array(cols).T, np.array(dcols).T, np.array(ddcols).T)
-        self.P = np.linalg.pinv(self.E)                    # Galerkin projection
-        self.size = 2 * self.N + 1
-
-    def project(self, samples):
-        return self.P @ samples
-
-
-@dataclass
-class HarmonicSolution:
-    params: Params
-    model: str
-    n_harmonics: int
-    coefficients: np.ndarray        # (variables, 2N+1)
-    residual: float
-    converged: bool
-
-    @property
-    def z0(self):
-        """(theta(0), phi(0)) (phi only for Eq. 4): the sum of the cos coefficients."""
-        c = self.coefficients
-        return np.array([c[i, 0] + c[i, 1::2].sum() for i in range(c.shape[0])])
-
-    @property
-    def theta_mean(self):
-        return float(self.coefficients[0, 0])
 
 
 class NHarmonicProblem:
@@ -156,7 +110,18 @@ def harmonic_balance_orbit(params, n_harmonics, branch="backward", model="eq4", 
 
     Without a guess, Newton starts from the Fourier coefficients of the shooting orbit;
     the solution is that of the balance equations, whatever the guess.
+
+    ``model`` may also be a model of the family (a swimcore.Model, ModelSpec, or a model
+    file's path ending in .toml): the paper's is Eq. 4; any other has its full equations
+    balanced in N dimensions (hbchain.chain_harmonic_balance).
     """
+    if not isinstance(model, str) or model.endswith(".toml"):
+        from ..dynamics.nlink import as_model
+        swimmer = as_model(model)
+        if not swimmer.is_paper:
+            from .hbchain import chain_harmonic_balance
+            return chain_harmonic_balance(params, n_harmonics, branch, swimmer, guess, tol)
+        model = "eq4"
     params = as_params(params)
     n_harmonics = validate.integer("n_harmonics", n_harmonics, 1, 200)
     validate.choice("branch", branch, tuple(CENTERS))

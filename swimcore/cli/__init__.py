@@ -10,6 +10,7 @@ from ..model.params import PARAM_NAMES as PARAMS
 from ..model.params import Params
 from ..common import outputs
 from . import exits
+from .basins import cmd_basins
 
 
 #: how long ``reproduce --quick`` takes (the README states the same)
@@ -48,7 +49,7 @@ BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta me
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit", "continue", "transition", "curve")
+MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb")
 
 
 def _add_params(p, required=True):
@@ -274,29 +275,6 @@ def cmd_transition(args):
     return 0 if ok else 1
 
 
-def cmd_basins(args):
-    from ..maps.basins import basins
-    p = Params(args.beta, args.gamma, args.omega)
-    out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
-    b = basins(p, args.grid, progress=not args.json)
-    if out is not None:
-        from ..paper import figures  # matplotlib only where a figure is drawn
-        fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
-                                        f"omega={p.omega:g}, {args.grid}x{args.grid}")
-        about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
-                            "version": outputs.version(), "fractions": b.fractions()})
-        with outputs.atomic_file(out) as tmp:                  # self-describing: Title
-            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=out.suffix[1:].lower(),
-                        metadata={"Title": about})
-    if args.json:
-        print(json.dumps(b.to_dict()))
-    else:
-        print(", ".join(f"{k}: {100 * v:.2f} %" for k, v in b.fractions().items()))
-        if args.out:
-            print(f"wrote {args.out}")
-    return 0
-
-
 def cmd_reproduce(args):
     from ..paper.reproduce import check, expectations, output_folder, reproduce
     output_folder("--out", args.out)
@@ -403,6 +381,9 @@ def build_parser():
                        description="basins of attraction of the stable orbits (Fig. 2(c))")
     _add_params(p)
     p.add_argument("--grid", type=int, default=128, metavar="N", help="N x N initial conditions")
+    p.add_argument("--model", metavar="FILE", default=None,
+                   help=MODEL_HELP + "; beyond two links over (theta0, phi_1_0), the other "
+                                     "joints straight")
     p.add_argument("--out", help="write the picture here (PNG or PDF)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_basins)
@@ -421,8 +402,12 @@ def build_parser():
     add_optimize_parser(sub)
     from .attractors import add_parser as add_attractors_parser
     add_attractors_parser(sub)
+    from .hb import add_parser as add_hb_parser
+    add_hb_parser(sub, _add_params, MODEL_HELP, BRANCH_HELP)
     parser.commands = sub.choices
     for name, command in sub.choices.items():
+        if any("--model" in a.option_strings for a in command._actions):
+            continue                    # its own --model, with what it does with one
         command.add_argument("--model", metavar="FILE", default=None,
                              help=MODEL_HELP + ("" if name in MODEL_COMMANDS else
                                                 "; this command: the paper's model only "
@@ -436,7 +421,7 @@ def build_parser():
 #: the commands by the layer of the library they run (docs/design.md, 'Layers')
 GROUPS = (("periodic orbits (swimcore.dynamics)", ("orbit",)),
           ("bifurcations and optima (swimcore.bifurcations, swimcore.approximations)",
-           ("continue", "transition", "curve", "optimize")),
+           ("continue", "transition", "curve", "optimize", "hb")),
           ("maps over parameters and initial conditions (swimcore.maps)", ("basins", "attractors",
                                                                         "atlas")),
           ("the paper (swimcore.paper)", ("reproduce",)))

@@ -61,9 +61,16 @@ def _warnings_on_stderr(prog):
 
 
 def cmd_atlas(args):
+    from ..dynamics.nlink import as_model
+    model = as_model(args.model)                # None: the paper's
+    chain = not model.is_paper
     if args.basins is not None and args.attractors is not None:
         raise ValueError("--basins and --attractors are two atlases: give one of them")
     for flag, given in (("--basins", args.basins), ("--attractors", args.attractors)):
+        if given is not None and chain:
+            raise ValueError(f"{flag}: this atlas runs the paper's model only so far (model "
+                             f"{model.name!r} has {model.n_links} links; at one point: the "
+                             f"{flag[2:]} command with --model)")
         if given is not None and args.plot is not None:
             raise ValueError(f"--plot draws the regime map of the orbit atlas; the {flag} "
                              "atlas has none")
@@ -83,10 +90,11 @@ def cmd_atlas(args):
                               max_periods=200, capture=1e-3, rtol=1e-7, **common)
         else:
             ds = _orbit_atlas(tile=tuple(args.tile or (20, 20)), plot=args.plot, settings={},
-                              **common)
+                              model=model if chain else None, **common)
     kind = ("attractors" if args.attractors is not None else
             "basins" if args.basins is not None else "orbits")
     summary = {"out": args.out, "kind": kind,
+               **({"model": model.name, "n_links": model.n_links} if chain else {}),
                "seconds": ds.attrs["seconds"], "tiles": ds.attrs["tiles"],
                "tiles_reused": ds.attrs["tiles_reused"]}
     if kind == "attractors":

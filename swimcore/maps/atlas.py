@@ -84,10 +84,11 @@ def _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, kee
     return _Run(out, plot, folder, scheduler, workers, resume, progress, keep_tiles)
 
 
-def _compute(kind, names, grid, settings, run):
+def _compute(kind, names, grid, settings, run, fn=None):
     """The tiles of the atlas: those of the checkpoint when resuming, the others computed
-    (and checkpointed as they finish).  Returns (tasks, results, fingerprint, info)."""
-    fn = TILE_FUNCTIONS[kind]
+    (and checkpointed as they finish) by ``fn`` (default: the kind's tile function).
+    Returns (tasks, results, fingerprint, info)."""
+    fn = TILE_FUNCTIONS[kind] if fn is None else fn
     tasks = _tasks(grid, settings)
     fp = _fingerprint(kind, grid, settings)
     store = None
@@ -131,7 +132,8 @@ def _compute(kind, names, grid, settings, run):
 
 def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), out=None,
           scheduler=None, workers=None, resume=False, tile=(20, 20), progress=True,
-          checkpoint=None, keep_tiles=False, plot=None, **settings):
+          checkpoint=None, keep_tiles=False, plot=None, model=None, axes=("beta", "omega"),
+          **settings):
     """The stability atlas of the symmetric forward and backward orbits.
 
     gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega), at most
@@ -142,15 +144,35 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
     (tcp://HOST:PORT) or Client; else ``workers`` local processes (default all cores; 1:
     in this process; more, from a script, need its work under ``if __name__ ==
     "__main__":``).  plot: the regime map's file (.png, .pdf, .svg).  settings: fields of
-    :class:`Settings`.  Every argument is checked, and every output path, before anything
-    is computed.  Returns an xarray.Dataset.
+    :class:`Settings`.  model: a swimcore.Model, ModelSpec or model file (None: the
+    paper's, by its compiled walk); any other model's orbits are solved in N dimensions
+    (chain_atlas.py: N log multipliers and z0 per point, the model in the attributes).
+    axes: the two parameters of the grid, any two of beta, gamma, omega, each a (lo, hi)
+    range, the third a number or a list (another dimension); grid, log and tile in the
+    order of the dataset's dimensions (omega last where it is an axis, else beta; gamma
+    first).  Axes other than (beta, omega) run the N-dimensional tiles, for the paper's
+    model too (its compiled walk is over (beta, omega)).
+    Every argument is checked, and every output path, before anything is computed.
+    Returns an xarray.Dataset.
     """
     return _orbit_atlas(**locals())       # the arguments, checked and named as here
 
 
 def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
-                 progress, checkpoint, keep_tiles, plot, settings, names=None):
+                 progress, checkpoint, keep_tiles, plot, settings, names=None, model=None,
+                 axes=("beta", "omega")):
     names = names or {}
+    if model is not None or axes != ("beta", "omega"):
+        from ..dynamics.nlink import as_model
+        from .chain_atlas import slot_grid, slots
+        model = as_model(model, names.get("model", "model"))
+        order = slots(names, axes)
+        if order != ("beta", "omega", "gamma") or not model.is_paper:
+            g = slot_grid(names, axes, {"beta": beta, "gamma": gamma, "omega": omega}, grid,
+                          log, tile)
+            return _chain_atlas(names, g, settings, model, order, _run(
+                names, out, plot, checkpoint, scheduler, workers, resume, progress,
+                keep_tiles))
     g = _grid(names, gamma, beta, omega, grid, log, tile)
     s = _orbit_settings(settings)
     run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles)
@@ -181,6 +203,25 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
         from .atlas_plot import regime_map
         with outputs.atomic_file(run.plot) as tmp:
             fig, _ = regime_map(ds, tmp)
+        plt.close(fig)
+    return ds
+
+
+def _chain_atlas(names, g, settings, model, axes, run):
+    """The atlas of a model other than the paper's, or over other axes: its tiles by
+    chain_atlas.py's continuation in N dimensions, through the same checkpoints and
+    schedulers; ``axes`` the parameters of the grid's (beta, omega, gamma) slots."""
+    from . import chain_atlas
+    s = chain_atlas.chain_settings(settings, model, axes)
+    tasks, results, fp, info = _compute(chain_atlas.KIND, names, g, s, run,
+                                        fn=chain_atlas.chain_orbit_tile)
+    ds = chain_atlas.chain_dataset(g, s, fp, info, run.scheduler, tasks, results, model)
+    _finish(ds, run)
+    if run.plot is not None:
+        import matplotlib.pyplot as plt
+        fig = chain_atlas.stability_map([ds])
+        with outputs.atomic_file(run.plot) as tmp:
+            fig.savefig(tmp, dpi=130, format=run.plot.suffix[1:].lower())
         plt.close(fig)
     return ds
 

@@ -1,0 +1,305 @@
+"""The stability atlas of a model of the family other than the paper's (issue 19): the
+forward and backward orbits of an N-link chain over a (beta, omega) grid, for one or
+several gamma, or over any two of beta, gamma, omega (``axes``: the parameters put in the
+grid's beta, omega and gamma slots, ``slots``), through the same grid, tiles,
+checkpoints, schedulers and Dataset as the paper's atlas (atlas.py; the paper's model
+keeps its compiled walk, walk.py, over (beta, omega)).
+
+A tile is walked in the paper's tile order (rows from large to small omega, each from
+small to large beta), each point started from the predictors of ``tiles._predictors``
+(bilinear, secant, nearest converged neighbour), each solved by nlink.find_orbit with
+that guess (N-dimensional single shooting: half-period symmetric where the model has the
+symmetry, full-period otherwise); where none converges, a cold nlink.find_orbit (from the
+branch's static equilibrium, following beta up).  Per point and branch the dataset holds
+the N log Floquet multipliers, the spectral radius's log, the stability, V, X and z0 in
+the model's state (theta, phi_1, ..., phi_{N-1}); the model itself (its TOML and content
+hash) is in the attributes, so that a dataset says which swimmer it maps.
+"""
+import json
+import os
+import time
+
+import numpy as np
+
+from ..dynamics import nlink
+from ..model import Model
+from ..common import validate
+from ..model.params import Params
+from .grid import _MSG_NUMBERS, BRANCHES, NOT_ATTEMPTED, _grid, _orbit_settings, status_code
+from .tiles import _predictors
+
+KIND = "chain_orbits"
+
+#: per-point variables of every branch (name: dtype), before the model's N-sized ones
+CHAIN_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
+              "X": float, "fixed_point_index": np.int8, "leading_multiplier_sign": np.int8,
+              "status": np.int8, "iterations": np.int16}
+
+
+def chain_vars(n):
+    """The per-branch variables of an N-link atlas: CHAIN_VARS, z0 by state component
+    (``z0_0`` theta, ``z0_j`` phi_j) and the N log multipliers, largest first."""
+    return {**CHAIN_VARS, **{f"z0_{k}": float for k in range(n)},
+            **{f"log_multiplier_{k}": float for k in range(n)}}
+
+
+#: the parameters an atlas can be over
+PARAMETERS = ("beta", "gamma", "omega")
+#: the grid's slots (grid.Grid: its beta and omega axes, its gammas)
+SLOTS = ("beta", "omega", "gamma")
+LONG_NAMES = {"beta": "beta = b h / k", "gamma": "gamma = c h / k",
+              "omega": "omega = Omega t_k"}
+
+
+def slots(names, axes):
+    """(parameter in the grid's beta slot, in its omega slot, the fixed one) of an atlas
+    over ``axes`` (two of PARAMETERS, any order): omega in the omega slot where it is an
+    axis, else beta (grid._grid checks that slot's range for lo > 0), gamma in the beta
+    slot where it is an axis (any sign)."""
+    name = names.get("axes", "axes")
+    if isinstance(axes, str):
+        axes = (axes,)
+    try:
+        axes = tuple(axes)
+    except TypeError:
+        raise validate.ArgumentError(name, f"must be two of {', '.join(PARAMETERS)}, got "
+                                           f"{validate.show(axes)}") from None
+    if len(axes) != 2 or len(set(axes)) != 2 or not set(axes) <= set(PARAMETERS):
+        raise validate.ArgumentError(name, f"must be two of {', '.join(PARAMETERS)}, got "
+                                           f"{validate.show(axes)}")
+    second = "omega" if "omega" in axes else "beta"
+    first = next(a for a in axes if a != second)
+    return first, second, next(p for p in PARAMETERS if p not in axes)
+
+
+def slot_grid(names, axes, values, grid, log, tile):
+    """The checked Grid of an atlas over ``axes``: grid._grid on the slots (``values``:
+    each parameter's range, or the fixed one's value or list), its errors naming the
+    parameters; ``grid`` and ``tile`` in the order of the slots."""
+    first, second, fixed = slots(names, axes)
+    logs = (log,) if isinstance(log, str) else tuple(log)
+    for a in logs:
+        validate.choice(names.get("log", "log"), a, (first, second))
+    to_slot = {first: "beta", second: "omega"}
+    slot_names = {**names, "beta": names.get(first, first), "omega": names.get(second, second),
+                  "gamma": names.get(fixed, fixed)}
+    if fixed == "omega":
+        for w in np.atleast_1d(values["omega"]):
+            validate.positive(names.get("omega", "omega"), w)
+    return _grid(slot_names, values[fixed], values[first], values[second], grid,
+                 tuple(to_slot[a] for a in logs), tile)
+
+
+def chain_settings(settings, model, axes=SLOTS):
+    """The checked orbit settings (grid._orbit_settings) with the model written in: its
+    file text and content hash, so that the fingerprint (and a resumed checkpoint) is the
+    model's; the amplitudes, which this atlas does not compute, left out; ``axes``: the
+    parameters of the grid's (beta, omega, gamma) slots (``slots``)."""
+    s = _orbit_settings(settings)
+    for k in ("amplitude_samples", "amplitude_rtol"):
+        s.pop(k)
+    s["model"] = json.dumps(model.spec.as_dict(), sort_keys=True)
+    s["model_hash"] = model.content_hash
+    s["axes"] = ",".join(axes)
+    return s
+
+
+def _params(slot_values, axes):
+    """Params from the values of the (beta, omega, gamma) slots, ``axes`` naming them."""
+    return Params(**dict(zip(axes.split(","), slot_values)))
+
+
+def signs(multipliers):
+    """(sign of the leading multiplier: +1 real positive, -1 real negative, 0 complex;
+    fixed-point index sign det(I - M) = sign prod (1 - mu_i)).  A modulus that
+    underflows (nan in nlink.log_floquet) is 0 there: 1 - mu > 0."""
+    mu = np.where(np.isnan(multipliers), 0.0, multipliers)
+    lead = complex(mu[0])
+    sign = 0 if abs(lead.imag) > 1e-9 * abs(lead) or lead == 0 else (1 if lead.real > 0
+                                                                       else -1)
+    return sign, int(np.sign(np.prod(1.0 - mu).real))
+
+
+def _record(arr, jb, io, orbit):
+    arr["status"][jb, io] = 0
+    arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+    arr["converged"][jb, io] = True
+    arr["stable"][jb, io] = bool(orbit.stable)
+    arr["log_spectral_radius"][jb, io] = float(orbit.log_multipliers[0])
+    arr["V"][jb, io], arr["X"][jb, io] = orbit.V, orbit.X
+    for k, v in enumerate(orbit.z0):
+        arr[f"z0_{k}"][jb, io] = v
+    for k, v in enumerate(orbit.log_multipliers):
+        arr[f"log_multiplier_{k}"][jb, io] = v
+    arr["leading_multiplier_sign"][jb, io], arr["fixed_point_index"][jb, io] = \
+        signs(orbit.multipliers)
+
+
+def chain_orbit_tile(task):
+    """One tile of an N-link atlas: task = (gamma, betas, omegas, settings dict with the
+    model).  Returns (n_beta, n_omega) arrays named like the dataset's variables, and
+    'stats' (as tiles.orbit_tile)."""
+    gamma, betas, omegas, sd = task
+    model = Model(**json.loads(sd["model"]))
+    n = model.n_links
+    varspec = chain_vars(n)
+    betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
+    nb, no = betas.size, omegas.size
+    order = [(jb, io) for io in range(no - 1, -1, -1) for jb in range(nb)]
+    solve = dict(tol=sd["tol"], max_iter=sd["max_iter"], rtol=sd["rtol"], atol=sd["atol"],
+                 model=model)
+    out, messages = {}, {}
+    stats = {"solves": 0, "cold": 0, "points": 0}
+    t0, c0 = time.perf_counter(), time.process_time()
+    for branch in BRANCHES:
+        arr = {k: np.zeros((nb, no), dtype=dt) if dt is not float
+               else np.full((nb, no), np.nan) for k, dt in varspec.items()}
+        arr["status"][:] = NOT_ATTEMPTED
+        z = np.full((nb, no, n), np.nan)
+        ok = np.zeros((nb, no), dtype=bool)
+        cold_left = sd["cold_starts"] + int(sd["cold_fraction"] * nb * no)
+        for jb, io in order:
+            p = _params((betas[jb], omegas[io], gamma), sd["axes"])
+            orbit, tried = None, []
+            for combo in _predictors(ok, jb, io, betas, omegas):
+                g = sum(c * z[ji] for c, ji in combo)
+                if any(np.max(np.abs(g - u)) <= 1e-12 for u in tried):
+                    continue
+                tried.append(g)
+                stats["solves"] += 1
+                orbit = nlink.find_orbit(p, branch, guess=g, **solve)
+                if orbit.converged or len(tried) == sd["max_guesses"]:
+                    break
+            if (orbit is None or not orbit.converged) and cold_left > 0:
+                cold_left -= 1
+                stats["cold"] += 1
+                stats["solves"] += 1
+                orbit = nlink.find_orbit(p, branch, **solve)
+            stats["points"] += 1
+            if orbit is None:
+                continue
+            if not orbit.converged:
+                arr["status"][jb, io] = status_code(orbit.message)
+                arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+                key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
+                messages[key] = messages.get(key, 0) + 1
+                continue
+            z[jb, io], ok[jb, io] = orbit.z0, True
+            _record(arr, jb, io, orbit)
+        for k, v in arr.items():
+            out[f"{branch}_{k}"] = v
+    stats.update(seconds=time.perf_counter() - t0, cpu_seconds=time.process_time() - c0,
+                 pid=os.getpid(), messages=messages)
+    out["stats"] = stats
+    return out
+
+
+def _var_attrs(model):
+    from .dataset import _orbit_var_attrs
+    paper = _orbit_var_attrs({"amplitude_samples": 0})
+    names = model.state_names
+    out = {}
+    for b in BRANCHES:
+        for k in CHAIN_VARS:
+            out[f"{b}_{k}"] = paper[f"{b}_{k}"]
+        out[f"{b}_fixed_point_index"] = {"description": f"{b} orbit: sign det(I - M) = sign "
+                                                        "prod (1 - mu_i)"}
+        for k, name in enumerate(names):
+            out[f"{b}_z0_{k}"] = {"description": f"{b} orbit: {name}(0)"
+                                                 + (" (modulo 2 pi about its mean)"
+                                                    if k == 0 else "")}
+            out[f"{b}_log_multiplier_{k}"] = {
+                "description": f"{b} orbit: natural log of the modulus of Floquet multiplier "
+                               f"{k + 1} of {model.n_links}, largest first (the smallest "
+                               "by Liouville)"}
+    return out
+
+
+def chain_dataset(g, s, fp, info, scheduler, tasks, results, model):
+    """The N-link atlas's xarray Dataset from its tiles (atlas._chain_atlas runs them)."""
+    from .dataset import _assemble, _common_attrs, _dataset
+    varspec = {f"{b}_{k}": dt for b in BRANCHES for k, dt in chain_vars(model.n_links).items()}
+    data = _assemble(g, tasks, results, varspec)
+    attrs = _common_attrs(KIND, g, s, fp, info, scheduler)
+    attrs.update(title=f"swimmer orbit atlas of model {model.name!r} ({model.n_links} links)",
+                 model=model.name, model_hash=model.content_hash, n_links=model.n_links,
+                 model_toml=model.spec.to_toml(), state_names=",".join(model.state_names),
+                 shooting=("symmetric (half period)" if model.has_symmetry
+                           else "periodic (full period)"),
+                 not_computed="the amplitudes and asymmetric_exist of the paper's atlas")
+    for b in BRANCHES:
+        attrs[f"{b}_converged_fraction"] = float(data[f"{b}_converged"].mean())
+    msgs = {}
+    for r in results.values():
+        for m, c in r["stats"].get("messages", {}).items():
+            msgs[m] = msgs.get(m, 0) + c
+    attrs["failure_messages"] = json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20]))
+    attrs["solves"] = int(sum(r["stats"].get("solves", 0) for r in results.values()))
+    attrs["cold_starts"] = int(sum(r["stats"].get("cold", 0) for r in results.values()))
+    ds = _dataset(g, data, attrs, _var_attrs(model))
+    return _renamed(ds, s["axes"].split(","), g)
+
+
+def _renamed(ds, axes, g):
+    """The dataset's slot coordinates (beta, omega, gamma) named by the parameters they
+    hold, and the ranges in the attributes with them."""
+    if tuple(axes) == SLOTS:
+        return ds
+    ds = ds.rename({k: f"_{k}" for k in SLOTS if k in ds.variables})
+    ds = ds.rename({f"_{k}": a for k, a in zip(SLOTS, axes) if f"_{k}" in ds.variables})
+    for a in axes:
+        ds[a].attrs["long_name"] = LONG_NAMES[a]
+    for k in ("gammas", "beta_range", "omega_range"):
+        ds.attrs.pop(k)
+    ds.attrs.update({f"{axes[0]}_range": np.array(g.beta), f"{axes[1]}_range": np.array(g.omega),
+                     f"{axes[2]}_values": np.array(g.gammas),
+                     "axes": f"{axes[0]},{axes[1]}",
+                     "log_axes": ",".join({"beta": axes[0], "omega": axes[1]}[a]
+                                          for a in g.log) or "none"})
+    return ds
+
+
+def _edges(values, log):
+    """The cell edges of grid points (midway between them, in log where ``log``)."""
+    v = np.log(values) if log else np.asarray(values, float)
+    step = np.diff(v) if v.size > 1 else np.ones(1)
+    e = np.concatenate([[v[0] - step[0] / 2], (v[1:] + v[:-1]) / 2, [v[-1] + step[-1] / 2]])
+    return np.exp(e) if log else e
+
+
+def stability_map(datasets, branch="backward", titles=None):
+    """Panels, one per atlas (the paper's or a chain's, one value of the fixed parameter
+    each): where ``branch``'s orbit is stable (blue), unstable (white), not converged
+    (grey), over the atlas's two axes, logarithmic where the atlas's are."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+    fig, axes = plt.subplots(1, len(datasets), figsize=(max(4.6 * len(datasets), 6.4), 4),
+                             squeeze=False, sharey=True)
+    cmap = ListedColormap(["#ffffff", "#9cc3e6", "#bdbdbd"])
+    for k, (ax, ds) in enumerate(zip(axes[0], datasets)):
+        conv, stab = ds[f"{branch}_converged"], ds[f"{branch}_stable"].values
+        xname, yname = conv.dims[-2:]
+        fixed = next(c for c in ("beta", "gamma", "omega") if c not in (xname, yname))
+        code = np.where(conv.values, stab.astype(int), 2).T
+        log_axes = str(ds.attrs.get("log_axes", "")).split(",")
+        ax.pcolormesh(_edges(ds[xname].values, xname in log_axes),
+                      _edges(ds[yname].values, yname in log_axes), code, cmap=cmap,
+                      vmin=-0.5, vmax=2.5)
+        if yname in log_axes:
+            ax.set_yscale("log")
+        if xname in log_axes:
+            ax.set_xscale("log")
+        ax.set_xlabel(xname)
+        ax.set_ylabel(yname)
+        n = int(ds.attrs.get("n_links", 2))
+        ax.set_title(titles[k] if titles else
+                     f"{ds.attrs.get('model', 'paper')} ({n} links), {fixed} = "
+                     f"{float(ds[fixed]):g}")
+    from matplotlib.patches import Patch
+    fig.legend([Patch(color=c, ec="k", lw=0.3) for c in ("#9cc3e6", "#ffffff", "#bdbdbd")],
+               [f"{branch} stable", f"{branch} unstable", "not converged"],
+               loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    return fig
