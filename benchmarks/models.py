@@ -60,7 +60,7 @@ def map_cost(package, repeats):
     y0[0] = np.pi
     y0[flow.I_PHI:flow.I_LOGDET:flow.N + 1] = 1.0
     args = (y0, 0.0, P.period, *P.as_tuple(), flow.MONODROMY, flow.N_ERR_MONODROMY, RTOL,
-            ATOL, 200_000)
+            ATOL, 200_000, np.ones(flow.P))     # q: a model's own package does not read it
     return median_time(lambda: flow.integrate_level(*args), repeats)[0]
 
 

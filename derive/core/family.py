@@ -47,6 +47,19 @@ SOLVES = ("closed form", "kernel")
 #: whole package 4 s
 CLOSED_FORM_MAX_LINKS = 3
 
+#: a parametric package's cost against a model's own (closed form, constants compiled in),
+#: measured on 2 shared cores (ns per call of the flow's derivative at the levels of rhs /
+#: rhs_monodromy / rhs_variational; one stroboscopic map with its monodromy at beta = 10,
+#: gamma = 1, omega = 10).  So a model keeps its own package, and only a model at changed
+#: values (Model.with_values, Model.replace) takes the parametric one; cold, deriving and
+#: compiling the parametric package took 36 s at N = 3 (its own: 30 s)
+PARAMETRIC_COST = {
+    2: "rhs / rhs_monodromy / rhs_variational 368 / 432 / 592 ns against 365 / 430 / 580 ns; "
+       "a stroboscopic map 706 us against 457 us",
+    3: "rhs / rhs_monodromy / rhs_variational 857 / 1169 / 1710 ns against 283 / 450 / 342 "
+       "ns; a stroboscopic map 1234 us against 411 us",
+}
+
 COMMAND = "python -m derive --model <model file>"
 SOURCE = "derive/core/family.py, derive/core/chain.py"
 
@@ -60,9 +73,12 @@ def state_symbols(n):
     return (theta,) + chain.chain_symbols(n).joints
 
 
-def arguments(n):
-    """(t, theta, phi_1..phi_{N-1}, beta, gamma, omega): every generated function's."""
-    return (t,) + state_symbols(n) + PARAMS
+def arguments(n, parametric=False):
+    """(t, theta, phi_1..phi_{N-1}, beta, gamma, omega): every generated function's; a
+    parametric package's functions take the model parameters q after them (in the order
+    of ``model_parameter_names``)."""
+    q = chain.chain_symbols(n).parameters() if parametric else ()
+    return (t,) + state_symbols(n) + PARAMS + q
 
 
 def model_parameter_names(n):
@@ -107,10 +123,8 @@ class _Kernel:
     parameters.  ``first``: how many directions make the outputs computed first, by the
     same code as a function of those directions alone (codegen.Function.first)."""
 
-    def __init__(self, spec, directions, world=True, first=None):
-        n = len(spec.lengths)
-        self.n, self.size = n, n + 2
-        values = chain.chain_symbols(n).values(spec)
+    def __init__(self, n, values, directions, world=True, first=None):
+        self.n, self.size, self.parametric = n, n + 2, not values
         A_sym, b_sym = chain.assembled_system(n)
         A, b = A_sym.xreplace(values), b_sym.xreplace(values)
         self.outputs, self.first = [], ()
@@ -159,7 +173,8 @@ class _Kernel:
         return out
 
     def function(self, name, returns, doc):
-        return Function(name, arguments(self.n), tuple(self.outputs), doc, inline=True,
+        return Function(name, arguments(self.n, self.parametric), tuple(self.outputs), doc,
+                        inline=True,
                         first=self.first, steps=self.steps, returns=tuple(returns),
                         optimizations=None)
 
@@ -179,12 +194,18 @@ _DOCS = {
 }
 
 
-def _kernel_functions(spec):
-    n = len(spec.lengths)
+def _values(n, spec):
+    """{model parameter symbol: value} of a model; {} (the symbols kept) for None, the
+    parametric package of N links."""
+    return {} if spec is None else chain.chain_symbols(n).values(spec)
+
+
+def _kernel_functions(n, spec):
     z = state_symbols(n)
-    rhs = _Kernel(spec, ())
-    mono = _Kernel(spec, z, world=False)
-    var = _Kernel(spec, z + PARAMS, first=len(z))
+    values = _values(n, spec)
+    rhs = _Kernel(n, values, ())
+    mono = _Kernel(n, values, z, world=False)
+    var = _Kernel(n, values, z + PARAMS, first=len(z))
     zcols = [var.rows(k, dtheta=(k == 0)) for k in range(n)]
     pcols = [var.rows(n + k) for k in range(3)]
     return (rhs.function("rhs", rhs.f(), _DOCS["rhs"]),
@@ -211,10 +232,9 @@ def _closed_form_functions(spec):
                      _DOCS["rhs_variational"], inline=True, first=first))
 
 
-def _sensitivities(spec):
-    n = len(spec.lengths)
+def _sensitivities(n, spec):
     params = chain.chain_symbols(n).parameters()
-    k = _Kernel(spec, params)
+    k = _Kernel(n, _values(n, spec), params)
     return k.function("rhs_model_sensitivities",
                       _row_major([k.rows(i) for i in range(len(params))]),
                       _DOCS["rhs_model_sensitivities"])
@@ -240,17 +260,38 @@ def package(spec, solve=None):
 @functools.lru_cache(maxsize=None)
 def _package(spec, solve):
     n = len(spec.lengths)
-    digest = source_hash("core")
     content_hash = spec.content_hash()
     how = ("closed form, u = A^-1 b solved symbolically (A12 for N links) and differentiated"
            if solve == "closed form" else
            "kernel, A(q), b(q, t) generated and A u = b solved in the kernel by Cholesky")
     how += (f" (the default up to {CLOSED_FORM_MAX_LINKS} links: family.CLOSED_FORM_MAX_LINKS)"
             if solve == default_solve(n) else " (chosen by --solve)")
-    notes = (f"Model: {n} links, content sha256 {content_hash}",
-             f"Solve: {how}")
+    notes = (f"Model: {n} links, content sha256 {content_hash}", f"Solve: {how}",
+             "Model parameters: compiled in as constants (the model's values)")
+    fns = _closed_form_functions(spec) if solve == "closed form" else _kernel_functions(n, spec)
+    return _files(n, spec, fns, notes, solve, content_hash)
+
+
+@functools.lru_cache(maxsize=None)
+def parametric_package(n):
+    """{file name: text} of the parametric package of N links: every function (and the
+    flow) takes the model parameters q (``model_parameter_names``) as run-time arguments,
+    the kernel solve of A(q) u = b(q, t), so that one package serves every model of N
+    links: a model at changed values needs no derivation (issue 19's continuation in a
+    model parameter, issue 20's design optimisation).  Its cost against a model's own
+    package, measured: PARAMETRIC_COST."""
+    notes = (f"Model: {n} links, parametric (the model parameters q are run-time "
+             f"arguments)", "Solve: kernel, A(q), b(q, t) generated and A u = b solved in "
+             "the kernel by Cholesky (every N: a closed form in symbolic q is not derived)",
+             f"Cost against a model's own package (constants compiled in): "
+             f"{PARAMETRIC_COST.get(n, 'not measured')}")
+    return dict(_files(n, None, _kernel_functions(n, None), notes, "kernel", None))
+
+
+def _files(n, spec, fns, notes, solve, content_hash):
+    """The package's files (sorted (name, text) pairs); ``spec`` None: parametric."""
+    digest = source_hash("core")
     head = dict(command=COMMAND, hashed="every derive/core source", notes=notes)
-    fns = _closed_form_functions(spec) if solve == "closed form" else _kernel_functions(spec)
     sens_notes = notes[:1] + ("Solve: kernel (implicit differentiation of A u = b), for "
                               "every model",)
     files = {
@@ -261,19 +302,18 @@ def _package(spec, solve):
                                         SOURCE, fns[1:], digest, **head),
         "sensitivities.py": render_module(
             f"Sensitivities of the {n}-link swimmer to its model parameters.", SOURCE,
-            (_sensitivities(spec),), digest, **{**head, "notes": sens_notes}),
+            (_sensitivities(n, spec),), digest, **{**head, "notes": sens_notes}),
     }
     files["flow.py"] = flow.render(n, comments(
         "derive/core/flow.py", digest, "none derived (a template)", COMMAND,
-        "every derive/core source", notes[:1]))
-    files["__init__.py"] = _init(spec, solve, digest, content_hash, notes)
+        "every derive/core source", notes[:1]), parametric=spec is None)
+    files["__init__.py"] = _init(n, spec, solve, digest, content_hash, notes)
     return tuple(sorted(files.items()))
 
 
-def _init(spec, solve, digest, content_hash, notes):
-    n = len(spec.lengths)
+def _init(n, spec, solve, digest, content_hash, notes):
     names = tuple(str(s) for s in state_symbols(n))
-    model = json.dumps(_content(spec), sort_keys=True)
+    model = None if spec is None else json.dumps(_content(spec), sort_keys=True)
     lines = [
         f"# This file was generated by `{COMMAND}`; do not edit it by hand.",
         f"# Source hash (sha256 of every derive/core source): {digest}",
@@ -285,7 +325,8 @@ def _init(spec, solve, digest, content_hash, notes):
         f"STATE_NAMES = {names!r}",
         f"PARAMETER_NAMES = {tuple(str(p) for p in PARAMS)!r}",
         f"MODEL_PARAMETER_NAMES = {model_parameter_names(n)!r}",
-        f"HAS_SYMMETRY = {spec.has_symmetry!r}",
+        f"PARAMETRIC = {spec is None!r}",
+        f"HAS_SYMMETRY = {None if spec is None else spec.has_symmetry!r}",
         f"SOLVE = {solve!r}",
         f"MODEL = {model}",
         f"CONTENT_HASH = {content_hash!r}",

@@ -14,28 +14,34 @@ swimcore/dynamics/integrate.py for N = 2 (the paper's model); for N links
     dx/dz0 (N), dx/dp (3)
 
 and each level's state is a prefix of the next (STATE has its own layout: z, x, y,
-int z dt).  The model's parameters are compiled in as constants (the package is derived at
-the model's values): a continuation in a model parameter derives a package per value.  A
-kernel solve taking them as a run-time vector was not built (see docs/models.md).
+int z dt).  MODEL adds dz/dq (N x P, row-major) and dx/dq (P) after them, q the P model
+parameters (family.model_parameter_names), from rhs_model_sensitivities:
+(dz/dq)' = J dz/dq + dzdot/dq and (dx/dq)' = Jx dz/dq + dxdot/dq at fixed t1.
+
+Every function takes q, a float64 array of the P model parameters, last: a parametric
+package's right-hand sides read it (family.parametric_package: one package for every model
+of N links), a model's own package has them compiled in as constants and ignores it.
 """
 from string import Template
 
 BODY = Template('''"""Adaptive DOP853 flow of the $n-link swimmer: z, x, y, the means, the monodromy with
 log det (Liouville) and the sensitivities; the levels and layout of
-swimcore/dynamics/integrate.py generalised to N = $n (derive/core/flow.py).  The model's
-parameters are compiled in (not a run-time vector): another value of one is another
-package."""
+swimcore/dynamics/integrate.py generalised to N = $n (derive/core/flow.py).  $how"""
 import numba
 import numpy as np
 
 from generated.dop853 import C, N_STAGES, error_norm, solution, stage
 
 from .model import rhs
+from .sensitivities import rhs_model_sensitivities
 from .variational import rhs_monodromy, rhs_variational
 
 N = $n
-#: levels: what is integrated (REDUCED: z alone)
-STATE, MONODROMY, QUADRATURES, SENSITIVITY, FULL, REDUCED = 0, 1, 2, 3, 4, 5
+#: the model parameters q (family.model_parameter_names)
+P = $p
+PARAMETRIC = $parametric
+#: levels: what is integrated (REDUCED: z alone; MODEL: FULL and dz/dq, dx/dq)
+STATE, MONODROMY, QUADRATURES, SENSITIVITY, FULL, REDUCED, MODEL = 0, 1, 2, 3, 4, 5, 6
 #: where each quantity sits in the state with variations
 I_PHI = N
 I_LOGDET = N + N * N
@@ -45,9 +51,14 @@ I_S = I_MEAN + N
 I_DXDZ = I_S + 3 * N
 I_DXDP = I_DXDZ + N
 N_VAR = I_DXDP + 3
+I_SQ = N_VAR
+I_DXDQ = I_SQ + N * P
+N_MODEL = I_DXDQ + P
 N_STATE = 2 * N + 2
-N_LEVEL = (N_STATE, I_LOGDET + 1, I_S, I_DXDZ, N_VAR, N)
-N_FEEDBACK_LEVEL = (N, I_LOGDET, I_LOGDET, I_DXDZ, I_DXDZ, N)
+N_LEVEL = (N_STATE, I_LOGDET + 1, I_S, I_DXDZ, N_VAR, N, N_MODEL)
+#: the leading components that feed back into the derivative (dx/dz0, dx/dp do not,
+#: but sit before dz/dq, which does)
+N_FEEDBACK_LEVEL = (N, I_LOGDET, I_LOGDET, I_DXDZ, I_DXDZ, N, I_DXDQ)
 N_ERR_MONODROMY = I_LOGDET
 #: where J = d zdot / dz, Jx = d xdot / dz, P = d zdot / dp and Px start in rhs_variational
 _J, _JX = N + 2, N + 2 + N * N
@@ -58,18 +69,23 @@ SUCCESS, MAX_STEPS, STEP_TOO_SMALL, NOT_FINITE = 0, 1, 2, 3
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _rhs(t, y, beta, gamma, omega):
-    return rhs(t, $z, beta, gamma, omega)
+def _rhs(t, y, beta, gamma, omega, q):
+    return rhs(t, $z, beta, gamma, omega$q)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _monodromy(t, y, beta, gamma, omega):
-    return rhs_monodromy(t, $z, beta, gamma, omega)
+def _monodromy(t, y, beta, gamma, omega, q):
+    return rhs_monodromy(t, $z, beta, gamma, omega$q)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _variational(t, y, beta, gamma, omega):
-    return rhs_variational(t, $z, beta, gamma, omega)
+def _variational(t, y, beta, gamma, omega, q):
+    return rhs_variational(t, $z, beta, gamma, omega$q)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _model_sensitivities(t, y, beta, gamma, omega, q):
+    return rhs_model_sensitivities(t, $z, beta, gamma, omega$q)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -88,10 +104,10 @@ def _phi_derivative(y, out, row, r, j0):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def derivative(t, y, beta, gamma, omega, out, row, level):
+def derivative(t, y, beta, gamma, omega, out, row, level, q):
     """Right-hand side of the augmented system of ``level`` into out[row]."""
     if level == STATE or level == REDUCED:
-        f = _rhs(t, y, beta, gamma, omega)
+        f = _rhs(t, y, beta, gamma, omega, q)
         for i in range(N):
             out[row, i] = f[i]
         if level == STATE:
@@ -99,9 +115,9 @@ def derivative(t, y, beta, gamma, omega, out, row, level):
             for i in range(N):
                 out[row, N + 2 + i] = y[i]
     elif level == MONODROMY:
-        _phi_derivative(y, out, row, _monodromy(t, y, beta, gamma, omega), N)
+        _phi_derivative(y, out, row, _monodromy(t, y, beta, gamma, omega, q), N)
     else:
-        r = _variational(t, y, beta, gamma, omega)
+        r = _variational(t, y, beta, gamma, omega, q)
         _phi_derivative(y, out, row, r, _J)
         out[row, I_X], out[row, I_X + 1] = r[N], r[N + 1]
         for i in range(N):
@@ -114,7 +130,7 @@ def derivative(t, y, beta, gamma, omega, out, row, level):
                     for j in range(N):
                         acc += r[_J + i * N + j] * y[I_S + 3 * j + k]
                     out[row, I_S + 3 * i + k] = acc
-            if level == FULL:
+            if level == FULL or level == MODEL:
                 # (dx/dz0)' = Jx Phi, (dx/dp)' = Jx S + Px
                 for k in range(N):
                     acc = 0.0
@@ -126,12 +142,23 @@ def derivative(t, y, beta, gamma, omega, out, row, level):
                     for j in range(N):
                         acc += r[_JX + j] * y[I_S + 3 * j + k]
                     out[row, I_DXDP + k] = acc
+            if level == MODEL:
+                # (dz/dq)' = J dz/dq + dzdot/dq, (dx/dq)' = Jx dz/dq + dxdot/dq
+                rq = _model_sensitivities(t, y, beta, gamma, omega, q)
+                for i in range(N + 1):
+                    j0 = _J + i * N if i < N else _JX
+                    base = I_SQ + P * i if i < N else I_DXDQ
+                    for k in range(P):
+                        acc = rq[P * i + k]
+                        for j in range(N):
+                            acc += r[j0 + j] * y[I_SQ + P * j + k]
+                        out[row, base + k] = acc
 
 
 @numba.njit(cache=True, error_model="numpy")
-def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, max_steps):
+def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, max_steps, q):
     """Integrate the augmented system of ``level`` from t0 to t1 (> t0), the error norm
-    over its first ``n_err`` components.  Returns (y(t1), status, accepted steps,
+    over its first ``n_err`` components, at the model parameters q.  Returns (y(t1), status, accepted steps,
     rejected steps, right-hand-side evaluations)."""
     n = N_LEVEL[level]
     n_feedback = N_FEEDBACK_LEVEL[level]
@@ -141,7 +168,7 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
     tmp = np.empty(n)
     t = t0
     first_row = level * 0                    # not a literal: one specialisation
-    derivative(t, y, beta, gamma, omega, K, first_row, level)
+    derivative(t, y, beta, gamma, omega, K, first_row, level, q)
     nfev = 1
     d0, d1 = 0.0, 0.0
     for i in range(n_err):
@@ -170,7 +197,7 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
             else:
                 solution(y, h, K, tmp, n)
                 ts = t + h
-            derivative(ts, tmp, beta, gamma, omega, K, s, level)
+            derivative(ts, tmp, beta, gamma, omega, K, s, level, q)
         nfev += N_STAGES
         err = error_norm(K, h, y, tmp, rtol, atol, n_err)
         if not np.isfinite(err):
@@ -191,7 +218,14 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
 ''')
 
 
-def render(n, comments):
-    """The text of a package's flow.py for N links after ``comments`` (codegen.comments)."""
+def render(n, comments, parametric=False):
+    """The text of a package's flow.py for N links after ``comments`` (codegen.comments);
+    ``parametric``: the right-hand sides take the model parameters q[0..P-1]."""
     z = ", ".join(f"y[{i}]" for i in range(n))
-    return comments + "\n" + BODY.substitute(n=n, z=z)
+    p = 4 * n - 1                 # N - 1 lengths, N - 2 stiffnesses, 2 N magnetisations,
+    q = "".join(f", q[{k}]" for k in range(p)) if parametric else ""  # drag, ellipticity
+    how = ("The model parameters q are run-time arguments (a parametric package)."
+           if parametric else "The model's parameters are compiled in as constants (q, "
+           "every function's last argument, is not read).")
+    return comments + "\n" + BODY.substitute(n=n, z=z, p=p, q=q, parametric=parametric,
+                                              how=how)

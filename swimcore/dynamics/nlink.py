@@ -60,7 +60,7 @@ def _velocity(model, t, z, beta, gamma, omega):
     flow = _flow(model)
     out = np.empty((1, flow.N_LEVEL[flow.MONODROMY]))
     flow.derivative(float(t), _initial(flow, z, flow.MONODROMY), float(beta), float(gamma),
-                    float(omega), out, 0, flow.MONODROMY)
+                    float(omega), out, 0, flow.MONODROMY, model.q)
     n = flow.N
     return out[0, :n].copy(), out[0, flow.I_PHI:flow.I_LOGDET].reshape(n, n).copy()
 
@@ -72,7 +72,7 @@ def _integrate(model, params, z0, t1, level, rtol, atol, max_steps):
     n_err = flow.N_LEVEL[level] if level in (flow.STATE, flow.REDUCED) else flow.N_ERR_MONODROMY
     y, status, _, _, nfev = flow.integrate_level(y0, 0.0, float(t1), *params.as_tuple(), level,
                                                  n_err, float(rtol), float(atol),
-                                                 int(max_steps))
+                                                 int(max_steps), model.q)
     if status != 0:
         raise IntegrationError(f"{_STATUS[int(status)]} (t1 = {t1:g}, z0 = "
                                f"{[float(v) for v in z0]}, {params}, model {model.name!r})")
@@ -83,7 +83,8 @@ def _integrate(model, params, z0, t1, level, rtol, atol, max_steps):
 class ChainMap:
     """z(t1) from z0 at t = 0 with the monodromy dz/dz0 (N x N) and log det of it
     (Liouville); with ``sensitivities``, dz/dp (p = (beta, gamma, omega), t1 fixed),
-    x(t1) - x(0), dx/dz0 and dx/dp."""
+    x(t1) - x(0), dx/dz0 and dx/dp; with ``model_sensitivities`` also dz/dq (N x P) and
+    dx/dq (P) at fixed t1, q the model parameters (Model.model_parameter_names)."""
     z: np.ndarray
     monodromy: np.ndarray
     log_det: float
@@ -93,13 +94,16 @@ class ChainMap:
     dx_dz: np.ndarray = None
     dx_dp: np.ndarray = None
     z_mean: np.ndarray = None
+    dz_dq: np.ndarray = None
+    dx_dq: np.ndarray = None
 
 
 def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000, *, model,
-             sensitivities=True):
+             sensitivities=True, model_sensitivities=False):
     """The flow of ``model`` from t = 0 to t1 with its monodromy (and, with
-    ``sensitivities``, everything else the flow integrates); raises IntegrationError.
-    The arguments of orbits.flow_map."""
+    ``sensitivities``, everything else the flow integrates but, unless
+    ``model_sensitivities``, dz/dq and dx/dq); raises IntegrationError.  The arguments of
+    orbits.flow_map."""
     model, params = as_model(model), as_params(params)
     n = model.n_links
     z0 = validate.point("z0", z0, n)
@@ -107,16 +111,20 @@ def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000, *, model
     rtol, atol = validate.tolerances(rtol, atol)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
     flow = _flow(model)
-    level = flow.FULL if sensitivities else flow.MONODROMY
+    level = (flow.MODEL if model_sensitivities else
+             flow.FULL if sensitivities else flow.MONODROMY)
     y, nfev = _integrate(model, params, z0, t1, level, rtol, atol, max_steps)
     m = ChainMap(y[:n].copy(), y[flow.I_PHI:flow.I_LOGDET].reshape(n, n).copy(),
                  float(y[flow.I_LOGDET]), nfev)
-    if sensitivities:
+    if sensitivities or model_sensitivities:
         m.x = float(y[flow.I_X])
         m.z_mean = y[flow.I_MEAN:flow.I_MEAN + n] / t1
         m.sensitivity = y[flow.I_S:flow.I_DXDZ].reshape(n, 3).copy()
         m.dx_dz = y[flow.I_DXDZ:flow.I_DXDP].copy()
         m.dx_dp = y[flow.I_DXDP:flow.N_VAR].copy()
+    if model_sensitivities:
+        m.dz_dq = y[flow.I_SQ:flow.I_DXDQ].reshape(n, flow.P).copy()
+        m.dx_dq = y[flow.I_DXDQ:flow.N_MODEL].copy()
     return m
 
 
@@ -393,3 +401,50 @@ def _orbit(model, params, branch, method, center, other_center, res, message, ma
                       float(logs[0]), logs.copy(), 1, None, stability, margin, log_error,
                       x_error if converged else math.nan, model=model,
                       state_names=model.state_names, z_mean=z_mean)
+
+
+@dataclass
+class ChainOrbitDerivatives:
+    """The derivatives of a converged orbit in its parameters ``names`` (beta, gamma,
+    omega, then the model parameters q, Model.model_parameter_names): dz0 (N x (3 + P)),
+    dV and dX (3 + P each), by the implicit function theorem on the shooting condition."""
+    names: tuple
+    dz0: np.ndarray
+    dV: np.ndarray
+    dX: np.ndarray
+
+
+def _xdot(model, t, z, params):
+    """xdot at (t, z): the flow's compiled derivative at the STATE level."""
+    flow = _flow(model)
+    out = np.empty((1, flow.N_STATE))
+    flow.derivative(float(t), _initial(flow, z, flow.STATE), *params.as_tuple(), out, 0,
+                    flow.STATE, model.q)
+    return float(out[0, flow.N])
+
+
+def orbit_derivatives(orbit, rtol=None, atol=None):
+    """dz0, dV and dX of a converged ChainOrbit with respect to (beta, gamma, omega) and
+    the model parameters q, by the implicit function theorem on the full-period condition
+    r(z0, p) = z(T; z0, p) - z0 = 0 (for a symmetric orbit too: a magnetisation angle or
+    the ellipticity breaks the half-period symmetry, and the half-period condition has no
+    solution off it): dz0/dp = -(Phi - I)^-1 dr/dp with dr/dp = dz/dp at fixed T (the
+    flow's sensitivities; dz/dq for the model's own) plus zdot(T) dT/domega for omega
+    (T = 2 pi / omega).  X = x(T) moves with z0 (dx/dz0), p and T, and V = X / T."""
+    if not orbit.converged:
+        raise ValueError("orbit must be a converged orbit")
+    model, params = orbit.model, orbit.params
+    T = orbit.period
+    tol = {"rtol": 1e-11 if rtol is None else rtol, "atol": 1e-13 if atol is None else atol}
+    m = flow_map(params, orbit.z0, T, model=model, model_sensitivities=True, **tol)
+    f, _ = _velocity(model, T, m.z, *params.as_tuple())
+    dT = np.zeros(3 + len(model.q))
+    dT[2] = -T / params.omega
+    dr = np.hstack([m.sensitivity, m.dz_dq]) + np.outer(f, dT)
+    dz0 = -np.linalg.solve(m.monodromy - np.eye(model.n_links), dr)
+    dX = (m.dx_dz @ dz0 + np.concatenate([m.dx_dp, m.dx_dq])
+          + _xdot(model, T, m.z, params) * dT)
+    dV = dX / T
+    dV[2] += m.x / (T * params.omega)              # dT/domega = -T/omega
+    return ChainOrbitDerivatives(("beta", "gamma", "omega") + model.model_parameter_names,
+                                 dz0, dV, dX)

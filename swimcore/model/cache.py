@@ -3,7 +3,9 @@ per-user cache (issue 19), never into the installed package (which may be read-o
 
 An entry is ``<root>/<model content sha256>/<derive/core sha256, 16 digits>/``: the
 package that ``python -m derive --model`` emits (derive/core/family.py) plus a
-``manifest.json`` with the sha256 of each of its files, written last.  ``<root>`` is
+``manifest.json`` with the sha256 of each of its files, written last; the parametric
+package of N links (family.parametric_package: the model parameters as run-time
+arguments, one package for every model of N links) is ``<root>/parametric-<N>/...``.  ``<root>`` is
 $SWIMMER_MODEL_CACHE, else ~/.cache/swimmer/models.  Keying on derive/core's sources too
 means a changed derivation derives again, and two checkouts of different versions do not
 take turns overwriting one entry.
@@ -52,9 +54,14 @@ def _derive_version():
     return source_hash("core")
 
 
-def entry(spec):
-    """The folder of a model's package in the cache."""
-    return cache_root() / spec.content_hash() / _derive_version()[:16]
+def _key(spec, parametric):
+    return f"parametric-{spec.n_links}" if parametric else spec.content_hash()
+
+
+def entry(spec, parametric=False):
+    """The folder of a model's package in the cache (``parametric``: of the parametric
+    package of its number of links)."""
+    return cache_root() / _key(spec, parametric) / _derive_version()[:16]
 
 
 def _digest(path):
@@ -124,8 +131,9 @@ def compile_package(package):
     compiles on its own only when first called from Python: rhs_variational alone takes
     a third of the flow's time)."""
     flow = package.flow
-    flow.integrate_level(np.zeros(flow.N_VAR), 0.0, 0.01, 1.0, 0.5, 2.0, flow.FULL,
-                         flow.N_VAR, 1e-6, 1e-8, 100)
+    q = np.ones(flow.P)
+    flow.integrate_level(np.zeros(flow.N_MODEL), 0.0, 0.01, 1.0, 0.5, 2.0, flow.FULL,
+                         flow.N_VAR, 1e-6, 1e-8, 100, q)
 
 
 def _module_name(folder):
@@ -156,10 +164,13 @@ def _locked(path, shared, waiting):
             fcntl.flock(f, fcntl.LOCK_UN)
 
 
-def load(spec, label):
+def load(spec, label, parametric=False):
     """The package of model ``spec`` from the cache, derived and compiled first where the
-    cache has none (or a damaged one); ``label`` names the model in what is printed."""
-    folder = entry(spec)
+    cache has none (or a damaged one); ``label`` names the model in what is printed;
+    ``parametric``: the parametric package of its number of links."""
+    folder = entry(spec, parametric)
+    if parametric:
+        label = f"{spec.n_links}-link parametric package (for {label})"
     lock = folder.with_name(folder.name + ".lock")
     waiting = f"model {label}: waiting for another process deriving it into {folder}"
     with _locked(lock, shared=True, waiting=waiting):
@@ -168,22 +179,23 @@ def load(spec, label):
     with _locked(lock, shared=False, waiting=waiting):
         why = damage(folder)
         if why is not None:
-            _build(spec, label, folder, why if folder.exists() else None)
+            _build(spec, label, folder, why if folder.exists() else None, parametric)
         return import_package(folder, _module_name(folder))
 
 
-def _build(spec, label, folder, damaged):
+def _build(spec, label, folder, damaged, parametric):
     """Derive the model's package into a temporary folder, rename it into place, compile."""
     from derive.core import family  # sympy: only to derive
     t0 = time.perf_counter()
+    solve = "kernel" if parametric else family.default_solve(spec.n_links)
     what = (f"the cached package of model {label} in {folder} is damaged ({damaged}): "
             "deriving it again" if damaged else
-            f"deriving model {label} ({len(spec.lengths)} links, "
-            f"{family.default_solve(len(spec.lengths))}) into {folder}")
+            f"deriving model {label} ({spec.n_links} links, {solve}) into {folder}")
     print(f"swimcore: {what} and compiling it ...", end="", file=sys.stderr, flush=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
     try:
-        write_package(family.package(spec), tmp)
+        write_package(family.parametric_package(spec.n_links) if parametric
+                      else family.package(spec), tmp)
         if folder.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.old.", dir=folder.parent))
             os.rename(folder, old / "entry")

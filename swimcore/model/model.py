@@ -8,9 +8,19 @@ Every model has the same interface, that of derive/core/family.py: ``rhs``,
 N = 2); every other model, and the paper's model sensitivities, the package derived and
 compiled on first use into the per-user cache (swimcore/model/cache.py).  A model is
 validated when it is made; nothing is derived before its code is first asked for.
+
+``model.with_values({"lengths[1]": 2.0})`` and ``model.replace(lengths=[1, 2])`` give the
+model at changed values with no new derivation: a *parametric* model, whose code is the
+parametric package of its number of links (derive/core/family.py's parametric_package:
+the model parameters q a run-time vector, ``Model.q``), shared by every model of N links.
+A parametric model never takes the paper's path (generated/), even at the paper's values,
+so that a model varied about the paper's stays on one code path.
 """
 import functools
 import importlib
+import re
+
+import numpy as np
 
 from . import cache
 from .spec import PAPER, ModelSpec
@@ -40,8 +50,10 @@ def model_parameter_names(n):
 class Model:
     """A chain of N magnetic links and its generated right-hand sides."""
 
-    def __init__(self, model=None, **keys):
+    def __init__(self, model=None, *, parametric=False, **keys):
+        self.parametric = bool(parametric)
         if isinstance(model, Model):
+            self.parametric = self.parametric or model.parametric
             model = model.spec
         if model is not None and keys:
             raise ValueError("model: give a model (file or ModelSpec) or keys, not both")
@@ -53,13 +65,49 @@ class Model:
             self.spec = ModelSpec.from_file(model)
 
     def __repr__(self):
-        return f"Model({self.spec.name!r}, {self.n_links} links)"
+        return (f"Model({self.spec.name!r}, {self.n_links} links"
+                f"{', parametric' if self.parametric else ''})")
 
     def __eq__(self, other):
-        return isinstance(other, Model) and self.content_hash == other.content_hash
+        return (isinstance(other, Model) and self.content_hash == other.content_hash
+                and self.parametric == other.parametric)
 
     def __hash__(self):
-        return hash(self.content_hash)
+        return hash((self.content_hash, self.parametric))
+
+    @functools.cached_property
+    def q(self):
+        """The model parameters' values in the order of ``model_parameter_names`` (the
+        run-time vector of a parametric package; a model's own package ignores it)."""
+        return np.array([self.value(name) for name in self.model_parameter_names])
+
+    def value(self, name):
+        """The value of a model parameter (``lengths[1]``, ``drag_ratio``, ...)."""
+        key, index = _parse(name, self.n_links)
+        v = getattr(self.spec, key)
+        return float(v if index is None else v[index])
+
+    def with_values(self, values, name="values"):
+        """The model with some model parameters changed ({"lengths[1]": 2.0, ...}, the
+        names of ``model_parameter_names``), validated as a model file is (one-line
+        errors naming the key); a parametric model (no derivation: the module docstring)."""
+        if not isinstance(values, dict):
+            raise ValueError(f"{name} must be a dict of model parameter values, got "
+                             f"{type(values).__name__}")
+        keys = self.spec.as_dict()
+        for key, v in values.items():
+            field, index = _parse(key, self.n_links, name)
+            if index is None:
+                keys[field] = v
+            else:
+                keys[field] = list(keys[field])
+                keys[field][index] = v
+        return self.replace(**{k: keys[k] for k in keys if k != "name"})
+
+    def replace(self, **keys):
+        """The model with some of its file's keys changed (``lengths=[1, 2]``), validated
+        as a model file is; a parametric model (no derivation: the module docstring)."""
+        return Model(self.spec.replace(**keys), parametric=True)
 
     @property
     def name(self):
@@ -80,7 +128,7 @@ class Model:
     @property
     def is_paper(self):
         """Whether this is the paper's model (however written): it uses generated/."""
-        return self.content_hash == _PAPER_HASH
+        return self.content_hash == _PAPER_HASH and not self.parametric
 
     @property
     def state_names(self):
@@ -99,13 +147,18 @@ class Model:
 
     @functools.cached_property
     def package(self):
-        """The model's generated package from the cache (derived on first use)."""
-        return cache.load(self.spec, f"{self.name!r}")
+        """The model's generated package from the cache (derived on first use): its own,
+        or for a parametric model the parametric package of its number of links."""
+        return cache.load(self.spec, f"{self.name!r}", self.parametric)
 
     def _function(self, name):
         if self.is_paper and name in _PAPER_MODULES:
             return getattr(importlib.import_module(_PAPER_MODULES[name]), name)
-        return cache.function(self.package, name)
+        fn = cache.function(self.package, name)
+        if not self.parametric:
+            return fn
+        q = tuple(self.q)
+        return lambda *args: fn(*args, *q)
 
     @property
     def rhs(self):
@@ -127,6 +180,20 @@ class Model:
     def rhs_model_sensitivities(self):
         """d(zdot, xdot) / d(model_parameter_names) row-major ((N + 1) x P)."""
         return self._function("rhs_model_sensitivities")
+
+
+def _parse(name, n, argument=None):
+    """(model file key, index or None) of a model parameter's name; one-line errors
+    naming it (and ``argument``, where given)."""
+    where = f"{argument}: " if argument else ""
+    names = model_parameter_names(n)
+    if name not in names:
+        m = re.fullmatch(r"(lengths|stiffness)\[0\]", str(name))
+        why = (f" ({m.group(1)}[0] is the unit, 1)" if m else
+               f" (the model parameters of {n} links: {', '.join(names)})")
+        raise ValueError(f"{where}unknown model parameter {name!r}{why}")
+    m = re.fullmatch(r"(\w+)\[(\d+)\]", name)
+    return (m.group(1), int(m.group(2))) if m else (name, None)
 
 
 _PAPER_HASH = PAPER.content_hash()
