@@ -16,9 +16,16 @@ parameters within bounds, optionally subject to its stability (issue 20; docs/op
 - Every orbit is continued from the nearest one already solved (its shooting nodes and
   mesh, moved by dnodes/dp when they are known), never found cold unless that fails.
 
-Parameters are looked up in model/registry.py's ``PARAMETERS`` (name -> index into the
-sensitivities, domain): the field's (beta, gamma, omega) now; the model family's own
-parameters register there with their sensitivities when the model has them (issue 19).
+Parameters are looked up in model/registry.py's ``parameters(model)`` (name -> index into
+the sensitivities, domain): the field's (beta, gamma, omega) and, with ``model``, the
+model's own (``lengths[1]``, ``stiffness[1]``, ``magnetization[i]``, ..., issue 19).  A
+model other than the paper's, or any optimisation over a model parameter, runs in N
+dimensions (``_ChainProblem``): each point's orbit by dynamics/nlink.py, the model at the
+point's values a parametric model (Model.with_values: no derivation per point; the paper's
+model varied too), the gradients of |V| and |X| by nlink.orbit_derivatives (the implicit
+function theorem on the full-period condition, exact), the constraint's gradient by the
+same central differences; the efficiency objective and the bifurcation check beside an
+active constraint need the paper's model's power and transitions (not for such a model).
 """
 import math
 import time
@@ -32,8 +39,9 @@ from ..dynamics.orbits import CENTERS, find_orbit, orbit_from_shooting
 from ..dynamics.power import lighthill_efficiency, lighthill_gradient
 from ..dynamics.sensitivity import orbit_derivatives
 from ..dynamics.shooting import IntegrationError
+from ..dynamics import nlink
 from ..model.params import Params
-from ..model.registry import PARAMETERS, check_box
+from ..model.registry import PARAMETERS, check_box, parameters
 
 OBJECTIVES = ("speed", "displacement", "efficiency")
 #: the default stability margin: log rho <= -MARGIN (a multiplier at most e^-1e-4 ~ 0.9999)
@@ -61,6 +69,7 @@ class _Point:
     params: Params
     orbit: object
     derivatives: object = None
+    model: object = None          # a _ChainProblem's: the model at the point's values
 
 
 @dataclass
@@ -99,19 +108,33 @@ class Optimum:
 
 class _Problem:
     """The objective and the constraint on the unit box, with the orbits behind them."""
+    known = PARAMETERS
 
     def __init__(self, objective, over, lo, hi, fixed, branch, stable, margin, integ):
         self.objective, self.over, self.lo, self.hi = objective, over, lo, hi
         self.fixed, self.branch, self.stable, self.margin = fixed, branch, stable, margin
         self.integ = integ
-        self.columns = [PARAMETERS[n].index for n in over]
-        self.scale = np.ones(len(PARAMETERS))  # distances between points in the unit box
+        self.columns = [self.known[n].index for n in over]
+        self.scale = np.ones(len(self.known))  # distances between points in the unit box
         self.scale[self.columns] = hi - lo
         self.points, self.where, self.cache, self.solved = [], [], {}, 0
 
+    def coordinates(self, pt):
+        """The point's parameters in the order of the sensitivities' columns."""
+        return np.array(pt.params.as_tuple())
+
     def add(self, pt):
         self.points.append(pt)
-        self.where.append(np.array(pt.params.as_tuple()) / self.scale)
+        self.where.append(self.coordinates(pt) / self.scale)
+
+    def values(self, pt):
+        """{name: value} of the point's parameters (the result's ``params``)."""
+        return pt.params.as_dict()
+
+    def efficiency(self, pt):
+        d = orbit_derivatives(pt.orbit, power=True, rtol=self.integ["rtol"],
+                              atol=self.integ["atol"])
+        return lighthill_efficiency(d.V, d.power)
 
     def params_at(self, x, clip=True):
         """Params at x of the unit box (``clip``: held inside it, its ends exact)."""
@@ -187,7 +210,7 @@ class _Problem:
         for i, name in enumerate(self.over):
             width = self.hi[i] - self.lo[i]
             p_i = self.lo[i] + x[i] * width
-            h = min(FD_STEP, 0.5 * (p_i - PARAMETERS[name].lower) / width)
+            h = min(FD_STEP, 0.5 * (p_i - self.known[name].lower) / width)
             up, down = x.copy(), x.copy()
             up[i] += h
             down[i] -= h
@@ -215,14 +238,99 @@ class _Problem:
         return np.array([[a[k] for a, k in zip(axes, row)] for row in index]), index
 
 
+class _ChainProblem(_Problem):
+    """The problem for a model in N dimensions (the module docstring): a point is the
+    field's Params and the model at the point's values; orbits by nlink."""
+
+    def __init__(self, model, *args):
+        self.model = model
+        self.known = parameters(model)
+        super().__init__(*args)
+        self.model_over = [(i, n) for i, n in enumerate(self.over) if n not in PARAMETERS]
+
+    def coordinates(self, pt):
+        return np.concatenate([pt.params.as_tuple(), pt.model.q])
+
+    def values(self, pt):
+        return {**pt.params.as_dict(), **{n: pt.model.value(n) for _, n in self.model_over}}
+
+    def efficiency(self, pt):
+        return math.nan
+
+    def params_at(self, x, clip=True):
+        """(Params, the model) at x of the unit box."""
+        x = np.asarray(x, float)
+        p = self.lo + x * (self.hi - self.lo)
+        if clip:
+            p = np.where(x <= 0, self.lo, np.where(x >= 1, self.hi, p))
+        field = {n: float(v) for n, v in zip(self.over, p) if n in PARAMETERS}
+        model = (self.model.with_values({n: float(p[i]) for i, n in self.model_over})
+                 if self.model_over else self.model)
+        return Params(**self.fixed, **field), model
+
+    def point_at(self, at):
+        params, model = at
+        key = params.as_tuple() + tuple(model.q)
+        if key in self.cache:
+            return self.cache[key]
+        pt = _Point(params, self._solve(params, model))
+        pt.model = model
+        if not pt.orbit.converged:
+            raise IntegrationError(f"no {self.branch} orbit at {params}, "
+                                   f"{self.values(pt)} ({pt.orbit.message})")
+        self.cache[key] = pt
+        self.add(pt)
+        return pt
+
+    def _solve(self, params, model):
+        """The orbit continued from the nearest solved one (its z0 moved by dz0/dp where
+        known), else found as find_orbit does."""
+        v = np.concatenate([params.as_tuple(), model.q])
+        s = {"rtol": self.integ["rtol"], "atol": self.integ["atol"]}
+        if self.integ["tol"] is not None:
+            s["tol"] = self.integ["tol"]
+        if self.points:
+            near = self.points[int(np.argmin(np.sum((np.array(self.where) - v / self.scale)
+                                                    ** 2, axis=1)))]
+            guess = near.orbit.z0
+            if near.derivatives is not None:       # the first-order predictor
+                guess = guess + near.derivatives.dz0 @ (v - self.coordinates(near))
+            self.solved += 1
+            try:
+                o = nlink.find_orbit(params, self.branch, guess=guess, model=model, **s)
+                if o.converged:
+                    return o
+            except IntegrationError:
+                pass
+        self.solved += 1
+        return nlink.find_orbit(params, self.branch, model=model, **s)
+
+    def derivatives(self, pt):
+        if pt.derivatives is None:
+            pt.derivatives = nlink.orbit_derivatives(pt.orbit, **{
+                k: self.integ[k] for k in ("rtol", "atol")})
+        return pt.derivatives
+
+    def value(self, pt, gradient=False):
+        q = pt.orbit.V if self.objective == "speed" else pt.orbit.X
+        if not gradient:
+            return abs(q)
+        d = self.derivatives(pt)
+        g = math.copysign(1.0, q) * (d.dV if self.objective == "speed" else d.dX)
+        return abs(q), g[self.columns] * (self.hi - self.lo)
+
+
 def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (0.7, 20.0)),
              fixed=None, branch="backward", stable=False, margin=MARGIN, grid=6, starts=3,
              check_boundary=True, rtol=1e-11, atol=1e-13, tol=None, max_iter=100,
-             ftol=1e-12, start=None, seed=None):
+             ftol=1e-12, start=None, seed=None, model=None):
     """The maximum of ``objective`` ("speed" |V|, "displacement" |X| or "efficiency"
     eta = c_t L V^2 / <P>) of the symmetric orbit of ``branch`` over the parameters
     ``over`` within ``bounds`` (one (lo, hi) each), the others ``fixed`` ({name: value});
-    with ``stable``, subject to log rho <= -``margin``.
+    with ``stable``, subject to log rho <= -``margin``.  ``model``: a swimcore.Model,
+    ModelSpec or model file (None: the paper's); ``over`` may then name its own
+    parameters (``lengths[1]``, ``drag_ratio``, ...: Model.model_parameter_names), which
+    run in N dimensions (the module docstring), the others keeping the model's values.
 
     Starts: the best ``starts`` local maxima of a ``grid``^d grid of the box (module
     docstring), or ``start`` ({name: value}, one start without a grid); ``seed``: an
@@ -236,7 +344,14 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
     t0 = time.perf_counter()
     validate.choice("objective", objective, OBJECTIVES)
     validate.choice("branch", branch, tuple(CENTERS))
-    over, lo, hi, fixed = check_box(over, bounds, fixed)
+    model = nlink.as_model(model)                 # None: the paper's
+    over, lo, hi, fixed = check_box(over, bounds, fixed, model=model)
+    chain = not model.is_paper or any(n not in PARAMETERS for n in over)
+    if chain and objective == "efficiency":
+        raise ValueError(f"objective 'efficiency' needs the field's power, which only the "
+                         f"paper's model has at present: optimise speed or displacement "
+                         f"of model {model.name!r}"
+                         + (" over its own parameters" if model.is_paper else ""))
     margin = validate.nonnegative("margin", margin)
     grid = validate.integer("grid", grid, 2, 50)
     starts = validate.integer("starts", starts, 1, 100)
@@ -246,12 +361,15 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
     ftol = validate.positive("ftol", ftol, 1e-3)
     if grid ** len(over) > 10_000:
         raise ValueError(f"grid ** {len(over)} = {grid ** len(over)} points: at most 10000")
-    prob = _Problem(objective, over, lo, hi, fixed, branch, bool(stable), margin,
-                    {"tol": tol, "rtol": rtol, "atol": atol})
+    args = (objective, over, lo, hi, fixed, branch, bool(stable), margin,
+            {"tol": tol, "rtol": rtol, "atol": atol})
+    prob = _ChainProblem(model, *args) if chain else _Problem(*args)
     if seed is not None:
         if not getattr(seed, "converged", False) or getattr(seed, "branch", None) != branch:
             raise ValueError(f"seed must be a converged {branch} orbit")
-        prob.add(_Point(seed.params, seed))
+        if chain != isinstance(seed, nlink.ChainOrbit):
+            raise ValueError("seed must be an orbit of the model optimised")
+        prob.add(_Point(seed.params, seed, model=getattr(seed, "model", None)))
     if start is not None:
         candidates = [np.array([_unit(prob, start, i) for i in range(len(over))])]
     else:
@@ -342,7 +460,6 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
     (feasible, success, value), x, msg = best
     pt = prob.point(x)
     o = pt.orbit
-    d = orbit_derivatives(o, power=True, rtol=prob.integ["rtol"], atol=prob.integ["atol"])
     active = []
     lam, boundary = None, None
     on_boundary = prob.stable and abs(o.log_spectral_radius + prob.margin) <= ACTIVE_TOL
@@ -355,13 +472,14 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
             active.append(f"{name} upper bound")
     if "stability" in active:
         lam = _stability_multiplier(prob, pt, x)
-        if check_boundary:
+        if check_boundary and not isinstance(prob, _ChainProblem):
             boundary = _boundary(prob, pt, x)
     # V (every objective is |V|, |X| or eta ~ V^2) below its accuracy floor at the optimum:
     # the value is rounding noise (e.g. beta = 0, where V = 0), not a located optimum
     unresolved = "V" in o.inaccurate
     converged = bool(feasible and success and not unresolved)
-    where = ", ".join(f"{k} = {v:.8g}" for k, v in pt.params.as_dict().items())
+    params = prob.values(pt)
+    where = ", ".join(f"{k} = {v:.8g}" for k, v in params.items())
     if not feasible:
         message = (f"infeasible: no point of the box found with log spectral radius <= "
                    f"{-prob.margin:g} (the least unstable has {o.log_spectral_radius:.4g}, "
@@ -374,9 +492,8 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
         if unresolved:
             message += (f"; V = {o.V:.3g} is below its error estimate's accuracy floor "
                         f"(V_error {o.V_error:.2g}): the objective is not resolved there")
-    params = pt.params.as_dict()
     return Optimum(prob.objective, value if feasible else math.nan, params, o, o.V, o.X,
-                   lighthill_efficiency(d.V, d.power), active, lam, prob.solved, n_starts,
+                   prob.efficiency(pt), active, lam, prob.solved, n_starts,
                    converged, bool(feasible), message, boundary, seconds)
 
 

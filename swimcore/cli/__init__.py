@@ -58,7 +58,7 @@ BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta me
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit",)
+MODEL_COMMANDS = ("orbit", "optimize")
 
 
 def _add_params(p, required=True):

@@ -1,12 +1,14 @@
-"""python -m swimcore optimize: the best (stable) gait over field parameters (issue 20,
-docs/optimize.md)."""
+"""python -m swimcore optimize: the best (stable) gait over field and model parameters
+(issue 20, docs/optimize.md; the model's own with --model, docs/models.md)."""
 import json
 
 import numpy as np
 
 from ..bifurcations.optimize import MARGIN, OBJECTIVES, optimize, optimize_along
 from ..common import validate
+from ..dynamics.nlink import as_model
 from ..model.registry import PARAMETERS, check_box
+from . import MODEL_HELP, _model
 
 
 def add_parser(sub):
@@ -15,8 +17,11 @@ def add_parser(sub):
     p.add_argument("--objective", choices=OBJECTIVES, required=True,
                    help="speed |V|, displacement |X| = |V| T, or Lighthill's efficiency "
                         "c_t L V^2 / <P>")
-    p.add_argument("--over", nargs="+", choices=list(PARAMETERS), required=True,
-                   metavar="NAME", help=f"the parameters optimised ({', '.join(PARAMETERS)})")
+    p.add_argument("--over", nargs="+", required=True, metavar="NAME",
+                   help=f"the parameters optimised ({', '.join(PARAMETERS)} and, with "
+                        f"--model, the model's own: lengths[1], stiffness[1], "
+                        f"magnetization[0], magnetization_angle[0], drag_ratio, "
+                        f"ellipticity, ...)")
     p.add_argument("--bounds", nargs="+", type=float, required=True, metavar="LO HI",
                    help="LO HI for each --over parameter, in its order")
     for name in PARAMETERS:
@@ -36,12 +41,14 @@ def add_parser(sub):
                    help="trace the optimum as NAME goes from FROM to TO (with --points)")
     p.add_argument("--points", type=int, default=None, metavar="N",
                    help="values of the --along parameter (default 10)")
+    p.add_argument("--model", metavar="FILE", default=None,
+                   help=MODEL_HELP + "; its own parameters may be optimised (--over)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_optimize)
 
 
 def _options(args):
-    return {"branch": args.branch, "stable": args.stable,
+    return {"branch": args.branch, "stable": args.stable, "model": _model(args),
             "margin": validate.nonnegative("--margin", args.margin),
             "grid": validate.integer("--grid", args.grid, 2, 50),
             "starts": validate.integer("--starts", args.starts, 1, 100)}
@@ -54,7 +61,7 @@ def cmd_optimize(args):
         if args.points is not None:
             raise ValueError("--points needs --along")
         over, lo, hi, fixed = check_box(args.over, args.bounds, fixed, "--over", "--bounds",
-                                        "--{}")
+                                        "--{}", model=as_model(opts["model"]))
         r = optimize(args.objective, over, list(zip(lo, hi)), fixed, **opts)
         print(json.dumps(r.to_dict()) if args.json else _format(r, args))
         return 0 if r.converged else 1
@@ -68,7 +75,7 @@ def cmd_optimize(args):
     points = validate.integer("--points", 10 if args.points is None else args.points, 1, 1000)
     values = np.linspace(*lo_hi, points)
     over, lo, hi, _ = check_box(args.over, args.bounds, {**fixed, name: lo_hi[0]}, "--over",
-                                "--bounds", "--{}")
+                                "--bounds", "--{}", model=as_model(opts["model"]))
     rs, changes = optimize_along(name, values, args.objective, over, list(zip(lo, hi)), fixed,
                                  **opts)
     if args.json:
@@ -98,14 +105,16 @@ def _float(name, text):
 def _format(r, args):
     o = r.orbit
     stable = f", stable (log spectral radius <= {-args.margin:g})" if args.stable else ""
+    eta = (f"{r.efficiency:.8g}" if np.isfinite(r.efficiency) else
+           "not computed (the field's power: the paper's model only)")
     lines = [f"{r.objective} optimum of the {args.branch} orbit over {', '.join(args.over)}"
              f"{stable}",
              f"  {r.message}",
-             f"  V = {o.V:.10g}, X = {o.X:.10g}, efficiency = {r.efficiency:.8g}, "
+             f"  V = {o.V:.10g}, X = {o.X:.10g}, efficiency = {eta}, "
              f"period T = {o.period:.8g}",
              f"  log spectral radius {o.log_spectral_radius:.8g} "
-             f"({'stable' if o.stable else 'unstable'}), z0 = ({o.z0[0]:.10f}, "
-             f"{o.z0[1]:.10f})",
+             f"({'stable' if o.stable else 'unstable'}), z0 = "
+             f"({', '.join(f'{v:.10f}' for v in o.z0)})",
              f"  active: {', '.join(r.active) or 'none'}"]
     if r.stability_multiplier is not None:
         lines.append(f"  stability multiplier {r.stability_multiplier:.6g} ({r.objective} "

@@ -2,10 +2,9 @@
 and the check of a box of them.
 
 Each entry names its column in the sensitivities d(.)/dp that the integrator carries
-(integrate.py: p = (beta, gamma, omega)).  The field's three parameters are all there is
-today; the model family (issue 19) adds its own (a length or stiffness ratio, a
-magnetisation ratio, the ellipticity) here, with their sensitivities, and ``over`` then
-accepts them with no other change.
+(integrate.py: p = (beta, gamma, omega)); ``parameters(model)`` adds a model's own (a
+length or stiffness ratio, a magnetisation or its angle, the drag ratio, the ellipticity:
+Model.model_parameter_names), columns 3, 4, ... of nlink.orbit_derivatives.
 """
 import math
 from dataclasses import dataclass
@@ -32,19 +31,42 @@ PARAMETERS = {
 }
 
 
+#: the domains of the model parameters (swimcore.model.spec validates a model the same way)
+_MODEL_LOWER = {"lengths": 0.0, "stiffness": 0.0, "drag_ratio": 0.0}
+_MODEL_MEANING = {"lengths": "link length / the head's", "stiffness": "joint stiffness / the "
+                  "first joint's", "magnetization": "link magnetisation / h",
+                  "magnetization_angle": "magnetisation angle to the link, radians",
+                  "drag_ratio": "c_n / c_t", "ellipticity": "the field's ellipticity"}
+
+
+def parameters(model=None):
+    """{name: Parameter} of the field's parameters and, with a ``model``
+    (swimcore.model.Model), its own."""
+    if model is None:
+        return dict(PARAMETERS)
+    out = dict(PARAMETERS)
+    for k, name in enumerate(model.model_parameter_names):
+        key = name.split("[")[0]
+        out[name] = Parameter(name, 3 + k, _MODEL_LOWER.get(key, -math.inf),
+                              _MODEL_MEANING[key])
+    return out
+
+
 def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
-              fixed_name="{}"):
-    """(names, lo, hi, fixed values) from the parameters optimised, their bounds (one
-    (lo, hi) pair each) and the fixed values of the others; one-line ValueErrors that
-    name the argument (``fixed_name`` formats a fixed parameter's name)."""
+              fixed_name="{}", model=None):
+    """(names, lo, hi, fixed values) from the parameters optimised (the field's and, with
+    a ``model``, its own), their bounds (one (lo, hi) pair each) and the fixed values of
+    the field's others (a model parameter not optimised keeps the model's value);
+    one-line ValueErrors that name the argument (``fixed_name`` formats a fixed
+    parameter's name)."""
+    known = parameters(model)
     over = [over] if isinstance(over, str) else list(over)
     if not over:
         raise ValueError(f"{over_name} must name at least one parameter")
     for name in over:
-        if name not in PARAMETERS:
+        if name not in known:
             raise ValueError(f"{over_name}: unknown parameter {validate.show(name)} (known: "
-                             f"{', '.join(PARAMETERS)}; the model's own parameters come "
-                             f"with the model family)")
+                             f"{', '.join(known)})")
     if len(set(over)) < len(over):
         raise ValueError(f"{over_name} names a parameter twice: {' '.join(over)}")
     pairs = np.asarray(bounds, dtype=object).reshape(-1) if bounds is not None else []
@@ -54,9 +76,9 @@ def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
     lo, hi = np.empty(len(over)), np.empty(len(over))
     for i, name in enumerate(over):
         lo[i], hi[i] = validate.interval(f"{bounds_name} of {name}", pairs[2 * i:2 * i + 2])
-        if lo[i] <= PARAMETERS[name].lower:
+        if lo[i] <= known[name].lower:
             raise ValueError(f"{bounds_name} of {name} must lie above "
-                             f"{PARAMETERS[name].lower:g}, got {validate.show(lo[i])}")
+                             f"{known[name].lower:g}, got {validate.show(lo[i])}")
     fixed = dict(fixed or {})
     for name in fixed:
         if name in over:
