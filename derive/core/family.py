@@ -20,6 +20,12 @@ its attributes), the files of one self-contained package:
   head's and every stiffness but the first joint's (the units), every magnetisation and
   magnetisation angle, the drag ratio and the ellipticity.
 
+``parametric_package(n)`` renders the same files for N links with the model parameters q
+as run-time arguments (every function takes them after omega, the flow as a vector): one
+package for every model of N links, so that a model at changed values (a continuation or
+an optimisation in a tail length, issues 19 and 20) needs no derivation.  It always takes
+the kernel solve; its cost against a model's own package is PARAMETRIC_COST.
+
 Two solves of A u = b (A9 for N links, derive/core/chain.py): "closed form", u = A^-1 b
 solved symbolically (A12 generalised) and differentiated; "kernel", A(q) and b(q, t) and
 their derivatives generated and solved in the kernel by a written-out Cholesky
