@@ -16,9 +16,16 @@ parameters within bounds, optionally subject to its stability (issue 20; docs/op
 - Every orbit is continued from the nearest one already solved (its shooting nodes and
   mesh, moved by dnodes/dp when they are known), never found cold unless that fails.
 
-Parameters are looked up in model/registry.py's ``PARAMETERS`` (name -> index into the
-sensitivities, domain): the field's (beta, gamma, omega) now; the model family's own
-parameters register there with their sensitivities when the model has them (issue 19).
+Parameters are looked up in model/registry.py's ``parameters(model)`` (name -> index into
+the sensitivities, domain): the field's (beta, gamma, omega) and, with ``model``, the
+model's own (``lengths[1]``, ``stiffness[1]``, ``magnetization[i]``, ..., issue 19).  A
+model other than the paper's, or any optimisation over a model parameter, runs in N
+dimensions (``_ChainProblem``): each point's orbit by dynamics/nlink.py, the model at the
+point's values a parametric model (Model.with_values: no derivation per point; the paper's
+model varied too), the gradients of |V| and |X| by nlink.orbit_derivatives (the implicit
+function theorem on the full-period condition, exact), the constraint's gradient by the
+same central differences; the efficiency objective and the bifurcation check beside an
+active constraint need the paper's model's power and transitions (not for such a model).
 """
 import math
 import time
@@ -27,40 +34,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..common import validate
-from ..dynamics import shooting
-from ..dynamics.orbits import CENTERS, find_orbit, orbit_from_shooting
-from ..dynamics.power import lighthill_efficiency, lighthill_gradient
-from ..dynamics.sensitivity import orbit_derivatives
+from ..dynamics.orbits import CENTERS
 from ..dynamics.shooting import IntegrationError
-from ..model.params import Params
+from ..dynamics import nlink
 from ..model.registry import PARAMETERS, check_box
+from .problem import FD_STEP, _ChainProblem, _Point, _Problem, objective_value  # noqa: F401
 
 OBJECTIVES = ("speed", "displacement", "efficiency")
 #: the default stability margin: log rho <= -MARGIN (a multiplier at most e^-1e-4 ~ 0.9999)
 MARGIN = 1e-4
-#: the central difference step of the constraint's gradient, in the unit box
-FD_STEP = 1e-5
 #: a bound or the constraint is reported active within this of it (unit box, log rho)
 ACTIVE_TOL = 1e-6
-
-
-def objective_value(derivatives, objective):
-    """(value, d value / d(beta, gamma, omega)) of ``objective`` from an orbit's
-    ``sensitivity.orbit_derivatives`` (with its power for "efficiency"): |V|, |X| or
-    eta = 2 V^2 / <P> (power.lighthill_efficiency)."""
-    d = derivatives
-    if objective == "efficiency":
-        return (lighthill_efficiency(d.V, d.power),
-                lighthill_gradient(d.V, d.dV_dp, d.power, d.dpower_dp))
-    q, dq = (d.V, d.dV_dp) if objective == "speed" else (d.X, d.dX_dp)
-    return abs(q), math.copysign(1.0, q) * dq
-
-
-@dataclass
-class _Point:
-    params: Params
-    orbit: object
-    derivatives: object = None
 
 
 @dataclass
@@ -97,132 +81,17 @@ class Optimum:
                 "message": self.message}
 
 
-class _Problem:
-    """The objective and the constraint on the unit box, with the orbits behind them."""
-
-    def __init__(self, objective, over, lo, hi, fixed, branch, stable, margin, integ):
-        self.objective, self.over, self.lo, self.hi = objective, over, lo, hi
-        self.fixed, self.branch, self.stable, self.margin = fixed, branch, stable, margin
-        self.integ = integ
-        self.columns = [PARAMETERS[n].index for n in over]
-        self.scale = np.ones(len(PARAMETERS))  # distances between points in the unit box
-        self.scale[self.columns] = hi - lo
-        self.points, self.where, self.cache, self.solved = [], [], {}, 0
-
-    def add(self, pt):
-        self.points.append(pt)
-        self.where.append(np.array(pt.params.as_tuple()) / self.scale)
-
-    def params_at(self, x, clip=True):
-        """Params at x of the unit box (``clip``: held inside it, its ends exact)."""
-        x = np.asarray(x, float)
-        p = self.lo + x * (self.hi - self.lo)
-        if clip:
-            p = np.where(x <= 0, self.lo, np.where(x >= 1, self.hi, p))
-        return Params(**self.fixed, **{n: float(v) for n, v in zip(self.over, p)})
-
-    def point(self, x):
-        """The orbit at x, continued from the nearest solved point (cached)."""
-        return self.point_at(self.params_at(x))
-
-    def point_at(self, params):
-        key = params.as_tuple()
-        if key in self.cache:
-            return self.cache[key]
-        pt = _Point(params, self._solve(params))
-        if not pt.orbit.converged:
-            raise IntegrationError(f"no {self.branch} orbit at {params} "
-                                   f"({pt.orbit.message})")
-        self.cache[key] = pt
-        self.add(pt)
-        return pt
-
-    def _solve(self, params):
-        p = np.array(params.as_tuple())
-        near = None
-        if self.points:
-            d = np.sum((np.array(self.where) - p / self.scale) ** 2, axis=1)
-            near = self.points[int(np.argmin(d))]
-        center, s = CENTERS[self.branch], self.integ
-        if near is not None:
-            res = near.orbit.shooting
-            nodes = res.nodes
-            if near.derivatives is not None:       # the first-order predictor
-                nodes = nodes + near.derivatives.dnodes_dp @ (p - near.params.as_tuple())
-            self.solved += 1
-            try:
-                o = orbit_from_shooting(params, self.branch, "symmetric", shooting.solve(
-                    params, nodes, "symmetric", center, mesh=res.mesh, **s))
-                if o.converged:
-                    return o
-            except IntegrationError:
-                pass
-        self.solved += 1
-        return find_orbit(params, self.branch, **s)
-
-    def derivatives(self, pt):
-        if pt.derivatives is None:
-            pt.derivatives = orbit_derivatives(pt.orbit, power=self.objective == "efficiency",
-                                               rtol=self.integ["rtol"],
-                                               atol=self.integ["atol"])
-        return pt.derivatives
-
-    def value(self, pt, gradient=False):
-        """The objective at a point (and its gradient in the unit box)."""
-        if not gradient and self.objective != "efficiency":
-            return abs(pt.orbit.V if self.objective == "speed" else pt.orbit.X)
-        v, g = objective_value(self.derivatives(pt), self.objective)
-        return (v, g[self.columns] * (self.hi - self.lo)) if gradient else v
-
-    def log_rho(self, x):
-        return self.point(x).orbit.log_spectral_radius
-
-    def log_rho_gradient(self, x):
-        """d log rho / dx by central differences of step FD_STEP (less where the domain
-        ends), each neighbour continued from the orbit at x."""
-        x = np.asarray(x, float)
-        center = self.point(x)
-        self.derivatives(center)               # the neighbours' predictor
-        g = np.empty(x.size)
-        for i, name in enumerate(self.over):
-            width = self.hi[i] - self.lo[i]
-            p_i = self.lo[i] + x[i] * width
-            h = min(FD_STEP, 0.5 * (p_i - PARAMETERS[name].lower) / width)
-            up, down = x.copy(), x.copy()
-            up[i] += h
-            down[i] -= h
-            g[i] = (self._log_rho_outside(up) - self._log_rho_outside(down)) / (2 * h)
-        return g
-
-    def _log_rho_outside(self, x):
-        """log rho at x, which may lie just outside the box (a difference quotient)."""
-        return self.point_at(self.params_at(x, clip=False)).orbit.log_spectral_radius
-
-    def grid(self, n):
-        """The points of an n^d grid of the box (geometric where hi / lo >= 10 > 0) and
-        their indices on it, in an order in which each is next to the one before (so
-        that each orbit continues the previous one)."""
-        axes = []
-        for lo, hi in zip(self.lo, self.hi):
-            u = (np.geomspace(lo, hi, n) if lo > 0 and hi / lo >= 10
-                 else np.linspace(lo, hi, n))
-            axes.append((u - lo) / (hi - lo))
-        index = [[]]
-        for _ in axes:                   # snake order: every other row reversed
-            index = [q + [k] for j, q in enumerate(index)
-                     for k in (range(n) if j % 2 == 0 else range(n - 1, -1, -1))]
-        index = np.array(index)
-        return np.array([[a[k] for a, k in zip(axes, row)] for row in index]), index
-
-
 def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (0.7, 20.0)),
              fixed=None, branch="backward", stable=False, margin=MARGIN, grid=6, starts=3,
              check_boundary=True, rtol=1e-11, atol=1e-13, tol=None, max_iter=100,
-             ftol=1e-12, start=None, seed=None):
+             ftol=1e-12, start=None, seed=None, model=None):
     """The maximum of ``objective`` ("speed" |V|, "displacement" |X| or "efficiency"
     eta = c_t L V^2 / <P>) of the symmetric orbit of ``branch`` over the parameters
     ``over`` within ``bounds`` (one (lo, hi) each), the others ``fixed`` ({name: value});
-    with ``stable``, subject to log rho <= -``margin``.
+    with ``stable``, subject to log rho <= -``margin``.  ``model``: a swimcore.Model,
+    ModelSpec or model file (None: the paper's); ``over`` may then name its own
+    parameters (``lengths[1]``, ``drag_ratio``, ...: Model.model_parameter_names), which
+    run in N dimensions (the module docstring), the others keeping the model's values.
 
     Starts: the best ``starts`` local maxima of a ``grid``^d grid of the box (module
     docstring), or ``start`` ({name: value}, one start without a grid); ``seed``: an
@@ -236,7 +105,14 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
     t0 = time.perf_counter()
     validate.choice("objective", objective, OBJECTIVES)
     validate.choice("branch", branch, tuple(CENTERS))
-    over, lo, hi, fixed = check_box(over, bounds, fixed)
+    model = nlink.as_model(model)                 # None: the paper's
+    over, lo, hi, fixed = check_box(over, bounds, fixed, model=model)
+    chain = not model.is_paper or any(n not in PARAMETERS for n in over)
+    if chain and objective == "efficiency":
+        raise ValueError(f"objective 'efficiency' needs the field's power, which only the "
+                         f"paper's model has at present: optimise speed or displacement "
+                         f"of model {model.name!r}"
+                         + (" over its own parameters" if model.is_paper else ""))
     margin = validate.nonnegative("margin", margin)
     grid = validate.integer("grid", grid, 2, 50)
     starts = validate.integer("starts", starts, 1, 100)
@@ -246,12 +122,15 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
     ftol = validate.positive("ftol", ftol, 1e-3)
     if grid ** len(over) > 10_000:
         raise ValueError(f"grid ** {len(over)} = {grid ** len(over)} points: at most 10000")
-    prob = _Problem(objective, over, lo, hi, fixed, branch, bool(stable), margin,
-                    {"tol": tol, "rtol": rtol, "atol": atol})
+    args = (objective, over, lo, hi, fixed, branch, bool(stable), margin,
+            {"tol": tol, "rtol": rtol, "atol": atol})
+    prob = _ChainProblem(model, *args) if chain else _Problem(*args)
     if seed is not None:
         if not getattr(seed, "converged", False) or getattr(seed, "branch", None) != branch:
             raise ValueError(f"seed must be a converged {branch} orbit")
-        prob.add(_Point(seed.params, seed))
+        if chain != isinstance(seed, nlink.ChainOrbit):
+            raise ValueError("seed must be an orbit of the model optimised")
+        prob.add(_Point(seed.params, seed, model=getattr(seed, "model", None)))
     if start is not None:
         candidates = [np.array([_unit(prob, start, i) for i in range(len(over))])]
     else:
@@ -350,7 +229,6 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
     (feasible, success, value), x, msg = best
     pt = prob.point(x)
     o = pt.orbit
-    d = orbit_derivatives(o, power=True, rtol=prob.integ["rtol"], atol=prob.integ["atol"])
     active = []
     lam, boundary = None, None
     on_boundary = prob.stable and abs(o.log_spectral_radius + prob.margin) <= ACTIVE_TOL
@@ -363,13 +241,14 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
             active.append(f"{name} upper bound")
     if "stability" in active:
         lam = _stability_multiplier(prob, pt, x)
-        if check_boundary:
+        if check_boundary and not isinstance(prob, _ChainProblem):
             boundary = _boundary(prob, pt, x)
     # V (every objective is |V|, |X| or eta ~ V^2) below its accuracy floor at the optimum:
     # the value is rounding noise (e.g. beta = 0, where V = 0), not a located optimum
     unresolved = "V" in o.inaccurate
     converged = bool(feasible and success and not unresolved)
-    where = ", ".join(f"{k} = {v:.8g}" for k, v in pt.params.as_dict().items())
+    params = prob.values(pt)
+    where = ", ".join(f"{k} = {v:.8g}" for k, v in params.items())
     if not feasible:
         message = (f"infeasible: no point of the box found with log spectral radius <= "
                    f"{-prob.margin:g} (the least unstable has {o.log_spectral_radius:.4g}, "
@@ -382,9 +261,8 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
         if unresolved:
             message += (f"; V = {o.V:.3g} is below its error estimate's accuracy floor "
                         f"(V_error {o.V_error:.2g}): the objective is not resolved there")
-    params = pt.params.as_dict()
     return Optimum(prob.objective, value if feasible else math.nan, params, o, o.V, o.X,
-                   lighthill_efficiency(d.V, d.power), active, lam, prob.solved, n_starts,
+                   prob.efficiency(pt), active, lam, prob.solved, n_starts,
                    converged, bool(feasible), message, boundary, seconds)
 
 

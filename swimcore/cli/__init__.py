@@ -49,7 +49,8 @@ BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta me
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb")
+MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb",
+                  "optimize")
 
 
 def _add_params(p, required=True):
