@@ -99,17 +99,23 @@ def number(name, value):
 
 def positive(name, value, maximum=None, minimum=None):
     """A finite number > 0 (and within [minimum, maximum] when given)."""
-    if maximum is None and minimum is None:
-        what = "a positive finite number"
-    elif minimum is None:
-        what = f"a positive finite number <= {maximum:g}"
+    if type(value) is float:                # the common case, without _real's checks
+        v = value
     else:
-        what = f"a finite number in [{minimum:g}, {maximum:g}]"
-    v = _real(name, value, what)
+        v = _real(name, value, _positive_what(maximum, minimum))
     if not (math.isfinite(v) and v > 0 and (maximum is None or v <= maximum)
             and (minimum is None or v >= minimum)):
-        raise invalid(name, what, value)
+        raise invalid(name, _positive_what(maximum, minimum), value)
     return v
+
+
+def _positive_what(maximum, minimum):
+    """What ``positive`` asks for (formatted only for an error: f-strings cost)."""
+    if maximum is None and minimum is None:
+        return "a positive finite number"
+    if minimum is None:
+        return f"a positive finite number <= {maximum:g}"
+    return f"a finite number in [{minimum:g}, {maximum:g}]"
 
 
 def nonnegative(name, value):
@@ -121,19 +127,22 @@ def nonnegative(name, value):
 
 def integer(name, value, minimum=1, maximum=None):
     """An integer (an integral float is accepted) in [minimum, maximum]."""
-    what = (f"an integer >= {minimum}" if maximum is None
-            else f"an integer in [{minimum}, {maximum}]")
-    if isinstance(value, (bool, np.bool_)):
-        raise invalid(name, what, value)
-    if isinstance(value, numbers.Integral):
+    def what():                    # formatted only for an error: f-strings cost
+        return (f"an integer >= {minimum}" if maximum is None
+                else f"an integer in [{minimum}, {maximum}]")
+    if type(value) is int:                  # the common case, without the ABC checks
+        v = value
+    elif isinstance(value, (bool, np.bool_)):
+        raise invalid(name, what(), value)
+    elif isinstance(value, numbers.Integral):
         v = int(value)
     else:
-        f = _real(name, value, what)
+        f = _real(name, value, what())
         if not (math.isfinite(f) and f.is_integer()):
-            raise invalid(name, what, value)
+            raise invalid(name, what(), value)
         v = int(f)
     if v < minimum or (maximum is not None and v > maximum):
-        raise invalid(name, what, value)
+        raise invalid(name, what(), value)
     return v
 
 
@@ -146,15 +155,14 @@ def choice(name, value, options):
 
 def point(name, value, n=2):
     """A vector of n finite numbers (tuple, list or array)."""
-    what = f"{n} finite numbers"
     if isinstance(value, (str, bytes)):
-        raise invalid(name, what, value)
+        raise invalid(name, f"{n} finite numbers", value)
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError, OverflowError):
-        raise invalid(name, what, value) from None
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise invalid(name, what, value)
+        raise invalid(name, f"{n} finite numbers", value) from None
+    if arr.shape != (n,) or not all(map(math.isfinite, arr.tolist())):
+        raise invalid(name, f"{n} finite numbers", value)
     return arr
 
 

@@ -16,7 +16,7 @@ from generated.model import rhs
 
 from . import shooting
 from ..common import validate
-from .floquet import multipliers
+from .floquet import _value, multipliers
 from .integrate import I_DXDP, I_DXDZ, I_MEAN, I_PHI, I_S, I_X, SUCCESS, run
 from ..model.params import Params
 from .shooting import IntegrationError
@@ -305,16 +305,24 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=Non
              "max_steps": max_steps}
     center = CENTERS[branch]
     start = np.array([center, 0.0]) if guess is None else np.asarray(guess, dtype=float)
+    # single shooting and its Floquet values in one compiled call; other meshes where
+    # shooting.solve needs them (from this first result, not computed again)
     try:
-        res = shooting.solve(params, start, method, center, **integ)
+        res, strain, floquet = shooting.single_orbit(params, start, method, center, **integ)
     except IntegrationError as exc:
-        res, failure = None, str(exc)
+        res, strain, floquet = exc, math.nan, None
+    if isinstance(res, IntegrationError) or not shooting.settled(res, strain):
+        floquet = None
+        try:
+            res = shooting.solve(params, start, method, center, first=res, **integ)
+        except IntegrationError as exc:
+            res, failure = None, str(exc)
     if (res is None or not res.converged) and guess is None and homotopy_steps > 0:
         res, failure = _homotopy(params, start, method, center, integ, homotopy_steps)
     if res is None:
         return _failed(params, branch, start, method, failure)
     return validate.branch_found(orbit_from_shooting(
-        params, branch, method, res, MAX_RESIDUAL if tol is None else math.inf))
+        params, branch, method, res, MAX_RESIDUAL if tol is None else math.inf, floquet))
 
 
 def _homotopy(params, start, method, center, integ, steps):
@@ -343,13 +351,15 @@ def _failed(params, branch, z, method, message):
                  message, np.full((2, 2), np.nan), method)
 
 
-def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL):
+def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL, floquet=None):
     """Multipliers, means and speed of a shooting result (shooting.ShootingResult).
 
     Full-period shooting (method "periodic"): M, X and the means come from the
     full-period segments.  Symmetric shooting: F = (S F_half)^2 with dS = -I, so
     M = M_half^2; xdot is invariant under the symmetry, so X = 2 x(T/2); and the means are
-    exactly (c, 0).  M is kept in log form (floquet.py).
+    exactly (c, 0).  M is kept in log form (floquet.py).  ``floquet``: the multipliers,
+    their log moduli, M and the offset max |J^-1 r| where the caller has them
+    (``shooting.single_orbit``, compiled), else they are computed here.
     """
     seg = res.segments
     converged, message = bool(res.converged), res.message
@@ -357,16 +367,23 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL):
         converged, message = False, (f"residual {res.residual:.1e} above {max_residual:g}: "
                                      f"the integration is too loose for this orbit "
                                      f"(tighten rtol)")
-    lm = seg.log_monodromy()
     if method == "symmetric":
-        lm, X = lm.squared(), 2 * seg.x
+        X = 2 * seg.x
         th_mean, ph_mean = CENTERS[branch], 0.0
     else:
         X = seg.x
         th_mean = wrap_angle(seg.int_theta / params.period, math.pi / 2)
         ph_mean = seg.int_phi / params.period
-    mult = multipliers(lm)
-    if converged and not math.isfinite(mult.log_spectral_radius):
+    if floquet is None:
+        lm = seg.log_monodromy()
+        lm = lm.squared() if method == "symmetric" else lm
+        mult = multipliers(lm)
+        values, log_moduli, monodromy, offset = (mult.values, mult.log_moduli.copy(),
+                                                 lm.matrix(), None)
+    else:
+        values, log_moduli, monodromy, offset = floquet
+    log_rho = float(log_moduli[0])
+    if converged and not math.isfinite(log_rho):
         converged, message = False, "the Floquet multipliers are not representable"
     if not converged:                   # nothing of a non-orbit is reported as a value
         X, th_mean, ph_mean = math.nan, math.nan, math.nan
@@ -374,19 +391,18 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL):
     z0 = np.array([wrap_angle(z[0], th_mean if converged else CENTERS[branch]), z[1]])
     stability, margin, log_error = None, STABILITY_MARGIN, math.nan
     if converged:
-        log_error = _floquet_error(res, method, CENTERS[branch])
+        log_error = _floquet_error(res, method, CENTERS[branch], offset)
         margin = max(STABILITY_MARGIN, log_error)
         # rho - 1, however small (and, capped, however large: e^710 overflows, and a
         # log spectral radius of 700 is unstable whatever the margin)
-        distance = math.expm1(min(mult.log_spectral_radius, 700.0))
+        distance = math.expm1(min(log_rho, 700.0))
         stability = ("marginal" if abs(distance) <= margin else
                      "stable" if distance < 0 else "unstable")
     stable = {"stable": True, "marginal": None}.get(stability, False)
-    return Orbit(params, branch, z0, params.period, mult.values, mult.spectral_radius,
+    return Orbit(params, branch, z0, params.period, values, float(_value(log_rho)),
                  stable, float(th_mean), float(ph_mean), X / params.period, X,
-                 float(res.residual), res.iterations, converged, message, lm.matrix(), method,
-                 mult.log_spectral_radius, mult.log_moduli.copy(), res.mesh.K, res,
-                 stability, margin, log_error)
+                 float(res.residual), res.iterations, converged, message, monodromy, method,
+                 log_rho, log_moduli, res.mesh.K, res, stability, margin, log_error)
 
 
 def _solve_linearised(seg, nodes, method, center, transpose=False, rhs=None):
@@ -401,16 +417,18 @@ def _solve_linearised(seg, nodes, method, center, transpose=False, rhs=None):
         return np.full(r.shape, math.inf), r
 
 
-def _floquet_error(res, method, center):
+def _floquet_error(res, method, center, offset=None):
     """Error estimate of the log multipliers: the relative error of the product of K
     segment monodromies, each about the noise floor (the integration's error of a
-    segment, scaled by its growth), plus the nodes' offset J^-1 r (multipliers move by
-    about as much as the orbit does), solved in O(K) on the block-bidiagonal J
-    (``shooting.solve_cyclic``; inf where J is singular: a fold)."""
-    seg = res.segments
-    r = shooting.residual(seg, res.nodes, method, center)
-    delta, ok = shooting.solve_cyclic(seg.jacobians, shooting.corner(method), r)
-    offset = float(np.max(np.abs(delta))) if ok else math.inf
+    segment, scaled by its growth), plus the nodes' offset max |J^-1 r| (multipliers
+    move by about as much as the orbit does; ``offset`` where the caller has it), solved
+    in O(K) on the block-bidiagonal J (``shooting.solve_cyclic``; inf where J is
+    singular: a fold)."""
+    if offset is None:
+        seg = res.segments
+        r = shooting.residual(seg, res.nodes, method, center)
+        delta, ok = shooting.solve_cyclic(seg.jacobians, shooting.corner(method), r)
+        offset = float(np.max(np.abs(delta))) if ok else math.inf
     return float(res.mesh.K * res.noise_floor + offset)
 
 

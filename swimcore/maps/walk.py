@@ -16,22 +16,17 @@ predictor, so bit for bit the same nodes; the multipliers as floquet.py forms th
 (``amplitudes``, which the Python loop calls too).
 """
 import math
-import sys
 
 import numba
 import numpy as np
 
 from ..dynamics.integrate import integrate_level, N_STATE, REDUCED, SUCCESS
-from ..dynamics.shooting.kernel import _CONVERGED, _newton_kernel
+from ..dynamics.shooting.kernel import (_CONVERGED, _newton_kernel, DECAY_WEIGHT,
+                                        floquet_values)
 from ..dynamics.orbits import STABILITY_MARGIN
-from ..dynamics.shooting.segments import DECAY_TARGET, GROWTH_TARGET
 
 #: the largest integration step budget of an amplitude integration
 AMPLITUDE_MAX_STEPS = 200_000
-#: the smallest normal float (floquet.LogMonodromy.product)
-FLOAT_MIN = sys.float_info.min
-#: shooting.strain's weight of a log decay
-DECAY_WEIGHT = math.log(GROWTH_TARGET) / math.log(DECAY_TARGET)
 
 
 @numba.njit(cache=True)
@@ -136,53 +131,14 @@ def _first_predictor(ok, jb, io, betas, omegas, coef, at):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _exp(x):
-    """floquet._exp: exp, inf beyond the float range."""
-    return x if x != x else (math.exp(x) if x < 709.0 else math.inf)
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _normalised(a, b, c, d):
-    """(a, b, c, d) / their norm and its log (floquet.LogMonodromy.product's step); nan
-    where the norm is not a normal float."""
-    big = max(abs(a), abs(b), abs(c), abs(d))       # scaled, as math.hypot: no underflow
-    nrm = big * math.sqrt((a / big) ** 2 + (b / big) ** 2 + (c / big) ** 2
-                          + (d / big) ** 2) if 0.0 < big < math.inf else big
-    if not (FLOAT_MIN < nrm < math.inf):
-        return math.nan, math.nan, math.nan, math.nan, math.nan
-    return a / nrm, b / nrm, c / nrm, d / nrm, math.log(nrm)
-
-
-@numba.njit(cache=True, error_model="numpy")
 def orbit_values(node, end, jac, logdet, center, floor_k):
     """What ``orbits.orbit_from_shooting`` and ``tiles.floquet_signs`` make of a converged
     single-shooting symmetric result (node z_0, end z(T/2), M_half = jac, int tr J dt,
     the noise floor): (log spectral radius, log of the other modulus, stability code
     (1 stable, 0 marginal, -1 unstable, 2 multipliers not representable), fixed-point
-    index, leading multiplier's sign).  M = M_half^2 in log form (floquet.py: the product
-    normalised as formed, det M from Liouville)."""
-    p00, p01, p10, p11, s = _normalised(jac[0, 0], jac[0, 1], jac[1, 0], jac[1, 1])
-    a, b, c, d, s1 = _normalised(p00, p01, p10, p11)  # the product (P, P) of ``squared``
-    a, b, c, d, s2 = _normalised(p00 * a + p01 * c, p00 * b + p01 * d, p10 * a + p11 * c,
-                                 p10 * b + p11 * d)
-    s, L = s1 + s2 + 2 * s, 2 * logdet
-    if not (math.isfinite(s) and math.isfinite(L)):
-        return math.nan, math.nan, 2, 0, 0
-    tr = a + d
-    det = _exp(L - 2 * s)
-    disc = tr * tr - 4 * det
-    if disc >= 0:
-        mu1 = 0.5 * (tr + math.copysign(math.sqrt(disc), tr))
-        if mu1 == 0.0:
-            return -math.inf, -math.inf, 2, 0, 0
-        log1 = s + math.log(abs(mu1))
-        log2 = L - log1
-        lead_re, lead_im = (math.nan if log1 < -708.0 else math.copysign(_exp(log1), mu1)), 0.0
-    else:
-        log1 = log2 = L / 2
-        angle = math.atan2(math.sqrt(-disc), tr)
-        r = math.nan if log1 < -708.0 else _exp(log1)
-        lead_re, lead_im = r * math.cos(angle), r * math.sin(angle)
+    index, leading multiplier's sign).  M = M_half^2 in log form
+    (``shooting.kernel.floquet_values``, as ``find_orbit`` forms it)."""
+    log1, log2, lead_re, lead_im, _, _, _, _, _, _, _ = floquet_values(jac, logdet, True)
     if not math.isfinite(log1):
         return log1, log2, 2, 0, 0
     # the Floquet error (orbits._floquet_error, K = 1): noise floor + |J^-1 r|,

@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from .mesh import mesh_for_growth, remesh, sample_nodes
-from .kernel import ShootingResult, newton, newton_python, solve_cyclic
+from .kernel import ShootingResult, newton, newton_python, single_orbit, solve_cyclic
 from .segments import (DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, IntegrationError, Mesh,
                        Segments, corner, dense_jacobian, evaluate, evaluate_segment, node_times,
                        noise_floor, residual, strain, symmetry)
@@ -34,17 +34,25 @@ from .segments import (DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, Integrat
 __all__ = ["DECAY_TARGET", "GROWTH_MAX", "GROWTH_TARGET", "SINGLE", "IntegrationError", "Mesh",
            "Segments", "ShootingResult", "corner", "dense_jacobian", "evaluate",
            "evaluate_segment", "mesh_for_growth", "newton", "newton_python", "node_times",
-           "noise_floor", "remesh", "residual", "sample_nodes", "solve", "solve_cyclic", "strain",
-           "symmetry"]
+           "noise_floor", "remesh", "residual", "sample_nodes", "settled", "single_orbit", "solve", "solve_cyclic",
+           "strain", "symmetry"]
+
+
+def settled(res, strain):
+    """Whether a shooting result needs no other mesh: converged, no segment growing by more
+    than GROWTH_MAX (``strain``, its log, the result's ``segments.strain()``)."""
+    return res.converged and strain <= math.log(GROWTH_MAX)
 
 
 def solve(params, nodes, kind, center, mesh=None, auto=True, tol=None, max_iter=30,
-          rtol=1e-11, atol=1e-13, max_steps=200_000, max_remesh=4):
+          rtol=1e-11, atol=1e-13, max_steps=200_000, max_remesh=4, first=None):
     """Shooting from ``nodes`` on ``mesh`` (by default uniform, K = len(nodes): one node
     is single shooting).  With ``auto`` the mesh follows the growth of the monodromy:
     where Newton fails, or converges with a segment that grows by more than GROWTH_MAX
     (or decays by the weighted equivalent, ``strain``: its monodromy near underflow),
     the nodes are re-placed (``mesh_for_growth``) and Newton runs again.
+    ``first``: the outcome of ``newton`` from ``nodes`` on ``mesh`` where the caller has
+    it (a ShootingResult, or the IntegrationError it raised), not computed again.
     Raises IntegrationError only when no mesh allows an evaluation."""
     integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol,
              "max_steps": max_steps}
@@ -53,7 +61,10 @@ def solve(params, nodes, kind, center, mesh=None, auto=True, tol=None, max_iter=
                                           else Mesh.uniform(nodes.shape[0]))
     first_error = None
     try:
-        res = newton(params, nodes, kind, center, mesh, **integ)
+        if isinstance(first, IntegrationError):
+            raise first
+        res = first if first is not None else newton(params, nodes, kind, center, mesh,
+                                                     **integ)
     except IntegrationError as exc:
         if not auto:
             raise
@@ -62,7 +73,7 @@ def solve(params, nodes, kind, center, mesh=None, auto=True, tol=None, max_iter=
         return res
     nfev = 0 if res is None else res.nfev
     for _ in range(max_remesh):
-        if res is not None and res.converged and res.segments.strain() <= math.log(GROWTH_MAX):
+        if res is not None and settled(res, res.segments.strain()):
             break
         if res is not None and (res.converged or res.mesh.K > 1):
             base_nodes, base_mesh = res.nodes, res.mesh

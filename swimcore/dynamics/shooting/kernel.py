@@ -5,6 +5,7 @@ tests compare with), and the O(K) block solver of the cyclic block-bidiagonal sy
 own file only, so the kernel and the compiled functions it calls stay together.
 """
 import math
+import sys
 from dataclasses import dataclass
 
 import numba
@@ -12,8 +13,13 @@ import numpy as np
 
 from ..integrate import (I_LOGDET, I_MEAN, I_X, integrate_level, MONODROMY, N_ERR_MONODROMY, N_VAR,
                          QUADRATURES, STATUS_MESSAGES, SUCCESS)
-from .segments import (corner, evaluate, IntegrationError, LOOSEST_RTOL, Mesh, node_times,
-                       noise_floor, residual, Segments)
+from .segments import (corner, DECAY_TARGET, evaluate, FRACTION, GROWTH_TARGET, IntegrationError,
+                       LOOSEST_RTOL, Mesh, node_times, noise_floor, residual, Segments, SINGLE)
+
+#: the smallest normal float (floquet.LogMonodromy.product)
+FLOAT_MIN = sys.float_info.min
+#: shooting.strain's weight of a log decay
+DECAY_WEIGHT = math.log(GROWTH_TARGET) / math.log(DECAY_TARGET)
 
 
 @numba.njit(cache=True)
@@ -370,6 +376,138 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
             iph)
 
 
+@numba.njit(cache=True, error_model="numpy")
+def _exp(x):
+    """floquet._exp: exp, inf beyond the float range."""
+    return x if x != x else (math.exp(x) if x < 709.0 else math.inf)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _normalised(a, b, c, d):
+    """(a, b, c, d) / their norm and its log (floquet.LogMonodromy.product's step); nan
+    where the norm is not a normal float."""
+    big = max(abs(a), abs(b), abs(c), abs(d))       # scaled, as math.hypot: no underflow
+    nrm = big * math.sqrt((a / big) ** 2 + (b / big) ** 2 + (c / big) ** 2
+                          + (d / big) ** 2) if 0.0 < big < math.inf else big
+    if not (FLOAT_MIN < nrm < math.inf):
+        return math.nan, math.nan, math.nan, math.nan, math.nan
+    return a / nrm, b / nrm, c / nrm, d / nrm, math.log(nrm)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def floquet_values(jac, logdet, symmetric):
+    """floquet.py's multipliers of a single-shooting result, compiled: M = M_half^2 for
+    symmetric shooting (dS = -I), M = jac for full-period shooting, in log form
+    (M = e^s P, ||P||_F = 1, normalised as the product is formed; det M from Liouville,
+    L = int tr J dt).  Returns (log1, log2, multiplier 1 (re, im), multiplier 2 (re, im),
+    s, P (4 entries, row-major)); the logs are nan where M is not representable, and
+    -inf where P is nilpotent to working accuracy (``floquet.multipliers``)."""
+    nan = math.nan
+    p00, p01, p10, p11, s = _normalised(jac[0, 0], jac[0, 1], jac[1, 0], jac[1, 1])
+    L = logdet
+    if symmetric:                                   # LogMonodromy.squared: product (P, P)
+        a, b, c, d, s1 = _normalised(p00, p01, p10, p11)
+        p00, p01, p10, p11, s2 = _normalised(p00 * a + p01 * c, p00 * b + p01 * d,
+                                             p10 * a + p11 * c, p10 * b + p11 * d)
+        s, L = s1 + s2 + 2 * s, 2 * logdet
+    if not (math.isfinite(s) and math.isfinite(L)):
+        return nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan
+    tr = p00 + p11
+    disc = tr * tr - 4 * _exp(L - 2 * s)
+    if disc >= 0:
+        mu1 = 0.5 * (tr + math.copysign(math.sqrt(disc), tr))
+        if mu1 == 0.0:
+            return (-math.inf, -math.inf, 0.0, 0.0, 0.0, 0.0, s, p00, p01, p10, p11)
+        log1 = s + math.log(abs(mu1))
+        log2 = L - log1
+        v1 = math.copysign(nan if log1 < -708.0 else _exp(log1), mu1)
+        v2 = math.copysign(1.0, mu1) * (nan if log2 < -708.0 else _exp(log2))
+        return log1, log2, v1, 0.0, v2, 0.0, s, p00, p01, p10, p11
+    angle = math.atan2(math.sqrt(-disc), tr)
+    r = nan if L / 2 < -708.0 else _exp(L / 2)
+    return (L / 2, L / 2, r * math.cos(angle), r * math.sin(angle), r * math.cos(angle),
+            -(r * math.sin(angle)), s, p00, p01, p10, p11)
+
+
+#: the entries of ``_single_orbit``'s flat output
+(O_OUTCOME, O_STATUS, O_ITERATIONS, O_NFEV, O_NORM, O_FLOOR, O_X, O_INT_THETA, O_INT_PHI,
+ O_Z, O_END, O_JAC, O_LOGDET, O_STRAIN, O_LOG, O_VALUES, O_MONODROMY, O_OFFSET,
+ N_OUT) = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 17, 18, 19, 21, 25, 29, 30)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _single_orbit(z0, t1, symmetric, center, beta, gamma, omega, tol, max_iter, rtol, atol,
+                  max_steps):
+    """``_newton_kernel`` on one segment [0, t1] from z0, and what a single-shooting orbit
+    takes from its result, in one flat array (the O_* entries): the outcome, the
+    final node, end, monodromy and int tr J, the noise floor, x and the means, the
+    segment's strain (``shooting.strain``) and, where converged, ``floquet_values`` (the
+    monodromy M = e^s P as its entries, inf where they overflow, as
+    ``LogMonodromy.matrix``) and max |J^-1 r| (``orbits._floquet_error``'s offset)."""
+    nodes = np.empty((1, 2))
+    nodes[0, 0], nodes[0, 1] = z0[0], z0[1]
+    t = np.empty(2)
+    t[0], t[1] = 0.0, t1
+    (outcome, status, _, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
+     iph) = _newton_kernel(nodes, t, symmetric, center, beta, gamma, omega, tol, max_iter,
+                           rtol, atol, max_steps)
+    out = np.full(N_OUT, math.nan)
+    out[O_OUTCOME], out[O_STATUS], out[O_ITERATIONS], out[O_NFEV] = outcome, status, it, nfev
+    if outcome == _FAILED:
+        return out
+    out[O_NORM], out[O_FLOOR], out[O_X], out[O_INT_THETA], out[O_INT_PHI] = (norm, floor, x,
+                                                                            ith, iph)
+    out[O_Z], out[O_Z + 1], out[O_END], out[O_END + 1] = z[0, 0], z[0, 1], ends[0, 0], ends[0, 1]
+    for i in range(4):
+        out[O_JAC + i] = jacs[0, i // 2, i % 2]
+    out[O_LOGDET] = logdets[0]
+    n = math.sqrt(jacs[0, 0, 0] ** 2 + jacs[0, 0, 1] ** 2 + jacs[0, 1, 0] ** 2
+                  + jacs[0, 1, 1] ** 2)
+    g = n if n != n else (math.log(n) if n > 0.0 else -math.inf)
+    out[O_STRAIN] = 0.0 if g != g else (g if g >= 0 else g * DECAY_WEIGHT)
+    if outcome != _CONVERGED:
+        return out
+    v = floquet_values(jacs[0], logdets[0], symmetric)
+    for i in range(6):
+        out[O_LOG + i] = v[i]
+    e = _exp(v[6])
+    for i in range(4):
+        out[O_MONODROMY + i] = v[7 + i] * e
+    r = np.empty(2)
+    _residual_into(ends, z, symmetric, center, r)
+    delta, ok = solve_cyclic(jacs, 1.0 if symmetric else -1.0, r)
+    out[O_OFFSET] = max(abs(delta[0]), abs(delta[1])) if ok else math.inf
+    return out
+
+
+def single_orbit(params, z0, kind, center, tol=None, max_iter=30, rtol=1e-11, atol=1e-13,
+                 max_steps=200_000):
+    """``newton`` on one segment (single shooting) from z0, with the Floquet values of its
+    result, in one compiled call: (ShootingResult, its strain (``Segments.strain``),
+    floquet) where floquet is None unless converged, else (multipliers, log moduli,
+    monodromy, max |J^-1 r|) as ``orbits.orbit_from_shooting`` takes them.  Raises IntegrationError as ``newton``."""
+    t1 = FRACTION[kind] * params.period             # node_times of SINGLE
+    out = _single_orbit(z0, t1, kind == "symmetric", center, *params.as_tuple(),
+                        math.nan if tol is None else tol, max_iter, rtol, atol, max_steps)
+    outcome = int(out[O_OUTCOME])
+    if outcome == _FAILED:
+        raise _failure(out[O_STATUS], 0, (0.0, t1), 1, params)
+    z = out[O_Z:O_Z + 2].reshape(1, 2)
+    nfev, norm, floor = int(out[O_NFEV]), float(out[O_NORM]), float(out[O_FLOOR])
+    seg = Segments(out[O_END:O_END + 2].reshape(1, 2), out[O_JAC:O_JAC + 4].reshape(1, 2, 2),
+                   None, float(out[O_X]), float(out[O_INT_THETA]), float(out[O_INT_PHI]),
+                   float(out[O_LOGDET]), nfev, SINGLE, out[O_LOGDET:O_LOGDET + 1])
+    res = ShootingResult(z, SINGLE, seg, norm, int(out[O_ITERATIONS]), outcome == _CONVERGED,
+                         _message(outcome, norm, max_iter, floor), nfev, floor,
+                         {"rtol": rtol, "atol": atol, "max_steps": max_steps})
+    strain = float(out[O_STRAIN])
+    if outcome != _CONVERGED:
+        return res, strain, None
+    v = out[O_VALUES:O_VALUES + 4]
+    return res, strain, (np.array([complex(v[0], v[1]), complex(v[2], v[3])]), out[O_LOG:O_LOG + 2],
+                 out[O_MONODROMY:O_MONODROMY + 4].reshape(2, 2), float(out[O_OFFSET]))
+
+
 def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11, atol=1e-13,
            max_steps=200_000):
     """Damped, inexact Newton on the shooting conditions, compiled end to end (one call
@@ -397,23 +535,31 @@ def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
                            math.nan if tol is None else float(tol), int(max_iter),
                            float(rtol), float(atol), int(max_steps))
     if outcome == _FAILED:
-        raise IntegrationError(f"segment {kfail + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
-                               f"(t = {t[kfail]:.6g} to {t[kfail + 1]:.6g}, {params})")
+        raise _failure(status, kfail, t, K, params)
     seg = Segments(ends, jacs, None, float(x), float(ith), float(iph), float(logdets.sum()),
                    int(nfev), mesh, logdets)
     norm = float(norm)
-    if outcome == _CONVERGED:            # the message of the outcome only (f-strings cost)
-        message = "converged"
-    elif outcome == _MAX_ITER:
-        message = f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})"
-    elif outcome == _SINGULAR:
-        message = "singular Jacobian in Newton's method"
-    else:
-        message = (f"Newton stalled at |r| = {norm:.2e} (noise floor of the integration "
-                   f"{floor:.1e})")
-    return ShootingResult(z, mesh, seg, norm, int(it), outcome == _CONVERGED, message,
-                          int(nfev), noise_floor(seg, z, rtol, atol),
+    return ShootingResult(z, mesh, seg, norm, int(it), outcome == _CONVERGED,
+                          _message(outcome, norm, max_iter, floor), int(nfev),
+                          noise_floor(seg, z, rtol, atol),
                           {"rtol": rtol, "atol": atol, "max_steps": max_steps})
+
+
+def _message(outcome, norm, max_iter, floor):
+    """The message of a Newton outcome (formatted for that outcome only: f-strings cost)."""
+    if outcome == _CONVERGED:
+        return "converged"
+    if outcome == _MAX_ITER:
+        return f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})"
+    if outcome == _SINGULAR:
+        return "singular Jacobian in Newton's method"
+    return f"Newton stalled at |r| = {norm:.2e} (noise floor of the integration {floor:.1e})"
+
+
+def _failure(status, kfail, t, K, params):
+    """The IntegrationError of a failed evaluation at the current nodes."""
+    return IntegrationError(f"segment {kfail + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
+                            f"(t = {t[kfail]:.6g} to {t[kfail + 1]:.6g}, {params})")
 
 
 def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
