@@ -7,9 +7,10 @@
 """
 import generated  # noqa: F401  (first: it points NUMBA_CACHE_DIR away from read-only installs)
 
-from .common.numba_cache import allow_uncached
+from .common.numba_cache import allow_uncached, track_dependencies
 
 allow_uncached()
+track_dependencies()
 
 from .dynamics.orbits import Orbit, wrap_angle  # noqa: E402
 from .dynamics.family import find_orbit, flow_map, stroboscopic_map  # noqa: E402

@@ -7,9 +7,11 @@ dispatcher's ``enable_caching`` is wrapped: where numba finds no writable locati
 function is compiled without a cache, and one warning says so (docs/design.md, 'numba
 cache').  Everything still runs; each process compiles again.
 """
+import hashlib
+import os
 import warnings
 
-_state = {"installed": False, "warned": False}
+_state = {"installed": False, "warned": False, "tracking": False}
 
 
 class UncachedWarning(UserWarning):
@@ -39,3 +41,88 @@ def allow_uncached():
 
     Dispatcher.enable_caching = enable_caching
     _state["installed"] = True
+
+
+# ------------------------------------------------------------- stamps with dependencies
+#
+# numba stamps a function's cache with the hash of its own source file only, but a
+# compiled function carries the compiled code of every function it calls, also those
+# from other files (inlined or linked into its cache entry): when only the callee's file
+# changes, the caller's cache would stay valid and run the old callee (numba's docs,
+# 'Cache invalidation'; numba issue 1833).  Here a cached function's stamp also holds the
+# hashes of the source files of the compiled functions its module can call (every
+# dispatcher among the module's globals, or an attribute of a module among them, from
+# another file), transitively: the module-level names are where numba resolves a
+# callee, so a callee from another file is reached through them.
+
+def _dispatchers(namespace):
+    """The numba dispatchers among the values of a module namespace and of the modules in
+    it (``from . import integrate`` and ``integrate.integrate_level``)."""
+    from types import ModuleType
+
+    from numba.core.dispatcher import Dispatcher
+    for value in list(namespace.values()):
+        if isinstance(value, Dispatcher):
+            yield value
+        elif isinstance(value, ModuleType) and value.__dict__ is not namespace:
+            for attr in list(vars(value).values()):
+                if isinstance(attr, Dispatcher):
+                    yield attr
+
+
+def _dependency_files(namespace, own_file, seen):
+    """The source files of the dispatchers reachable from a module namespace (through the
+    namespaces of their own modules), other than ``own_file``."""
+    files = set()
+    for d in _dispatchers(namespace):
+        path = d.py_func.__code__.co_filename
+        key = id(d.py_func.__globals__)
+        if path != own_file:
+            files.add(path)
+        if key not in seen:
+            seen.add(key)
+            files |= _dependency_files(d.py_func.__globals__, own_file, seen)
+    return files
+
+
+def _file_hash(path):
+    st = os.stat(path)
+    key = (path, st.st_mtime_ns, st.st_size)
+    if key not in _hashes:
+        with open(path, "rb") as f:
+            _hashes[key] = hashlib.sha256(f.read()).hexdigest()
+    return _hashes[key]
+
+
+_hashes = {}
+
+
+class _DependencyStamp:
+    """A numba cache locator's stamp extended by its function's dependencies' hashes."""
+
+    def __init__(self, py_func, py_file):
+        super().__init__(py_func, py_file)
+        self._py_func = py_func
+
+    def get_source_stamp(self):
+        own = super().get_source_stamp()
+        files = _dependency_files(self._py_func.__globals__, self._py_file,
+                                  {id(self._py_func.__globals__)})
+        here = os.path.dirname(self._py_file)       # relative: a moved checkout stays valid
+        return own if not files else (own, tuple(sorted((os.path.relpath(f, here), _file_hash(f))
+                                                        for f in files)))
+
+
+def track_dependencies():
+    """Make numba's source-file cache locators stamp a function's cache with its
+    dependencies too (above), so that a change to a callee's file recompiles its callers.
+    Installed before any function of swimcore is decorated (``swimcore/__init__``)."""
+    if _state["tracking"]:
+        return
+    from numba.core import caching
+    mixin = caching._SourceFileBackedLocatorMixin
+    caching.CacheImpl._locator_classes = [
+        type(cls.__name__, (_DependencyStamp, cls), {})
+        if cls.get_source_stamp is mixin.get_source_stamp else cls
+        for cls in caching.CacheImpl._locator_classes]
+    _state["tracking"] = True
