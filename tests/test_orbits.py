@@ -182,3 +182,55 @@ def test_cli_json_and_errors():
         assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and not r.stdout
     r = _cli("orbit", "--beta", "1", "--gamma", "1", "--omega", "1", "--branch", "sideways")
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("params, branch, method", [
+    (FIG2A, "forward", "symmetric"), (FIG2A, "backward", "symmetric"),
+    (FIG2B, "backward", "symmetric"), (Params(10.0, 1.0, 0.3), "forward", "symmetric"),
+    (Params(2.0, 1.0, 0.5), "backward", "symmetric"), (FIG2B, "backward", "periodic")])
+def test_compiled_single_orbit_matches_the_python_path(params, branch, method):
+    # find_orbit takes single shooting and its Floquet values from one compiled call
+    # (shooting.single_orbit); against shooting.solve and orbit_from_shooting's Python
+    # Floquet values (floquet.py) on the same result, and where multiple shooting takes
+    # over (2, 1, 0.5 backward: 6 segments) against the same path from scratch
+    from swimcore.dynamics import orbits, shooting
+    c = orbits.CENTERS[branch]
+    guess = find_orbit(params, branch).z0 + 0.01
+    o = find_orbit(params, branch, guess=guess, method=method)
+    res = shooting.solve(params, guess, method, c)
+    assert o.converged and o.segments == res.mesh.K
+    np.testing.assert_array_equal(o.shooting.nodes, res.nodes)
+    py = orbits.orbit_from_shooting(params, branch, method, o.shooting)
+    assert (o.stability, o.iterations, o.V, o.residual) == (py.stability, py.iterations, py.V,
+                                                           py.residual)
+    np.testing.assert_array_equal(o.z0, py.z0)
+    np.testing.assert_allclose(o.log_multipliers, py.log_multipliers, rtol=1e-14)
+    np.testing.assert_allclose(o.multipliers, py.multipliers, rtol=1e-14)
+    np.testing.assert_allclose(o.monodromy, py.monodromy, rtol=1e-14)
+    assert o.log_multipliers_error == pytest.approx(py.log_multipliers_error, rel=1e-12)
+
+
+def test_compiled_floquet_values_match_floquet_py():
+    # the compiled multipliers (shooting.kernel.floquet_values) against floquet.py's, real,
+    # complex, underflowing and not representable, for M = M_half^2 and M itself
+    from swimcore.dynamics.floquet import LogMonodromy, multipliers
+    from swimcore.dynamics.shooting.kernel import floquet_values
+    from .test_walk import _cases
+    kinds = set()
+    for jac, logdet in _cases():
+        for symmetric in (True, False):
+            lm = LogMonodromy.product(jac[None], logdet)
+            lm = lm.squared() if symmetric else lm
+            m = multipliers(lm)
+            v = floquet_values(jac, logdet, symmetric)
+            np.testing.assert_allclose(v[:2], m.log_moduli, rtol=1e-13, atol=0)
+            # a double root (M = -I) is known to sqrt(eps) of it only, by either formula
+            big = float(np.max(np.abs(np.nan_to_num(m.values))))
+            np.testing.assert_allclose([complex(v[2], v[3]), complex(v[4], v[5])], m.values,
+                                       rtol=1e-13, atol=3e-8 * big)
+            if math.isfinite(v[0]):
+                np.testing.assert_allclose(np.array(v[7:]).reshape(2, 2) * math.exp(v[6]),
+                                           lm.matrix(), rtol=1e-13)
+            kinds.add("nan" if not math.isfinite(v[0]) else
+                      "complex" if v[3] != 0 else "underflow" if v[4] != v[4] else "real")
+    assert kinds >= {"real", "complex"}, kinds
