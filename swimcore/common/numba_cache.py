@@ -51,38 +51,46 @@ def allow_uncached():
 # changes, the caller's cache would stay valid and run the old callee (numba's docs,
 # 'Cache invalidation'; numba issue 1833).  Here a cached function's stamp also holds the
 # hashes of the source files of the compiled functions its module can call (every
-# dispatcher among the module's globals, or an attribute of a module among them, from
-# another file), transitively: the module-level names are where numba resolves a
-# callee, so a callee from another file is reached through them.
+# dispatcher among the module's globals, or an attribute of a module of the same package
+# among them, as ``integrate.integrate_level``), transitively: the module-level names
+# are where numba resolves a callee, so a callee from another file is reached through them.
 
 def _dispatchers(namespace):
-    """The numba dispatchers among the values of a module namespace and of the modules in
-    it (``from . import integrate`` and ``integrate.integrate_level``)."""
+    """The numba dispatchers among the values of a module namespace and of the modules of
+    its own top-level package in it."""
     from types import ModuleType
 
     from numba.core.dispatcher import Dispatcher
+    package = str(namespace.get("__name__", "")).partition(".")[0]
     for value in list(namespace.values()):
         if isinstance(value, Dispatcher):
             yield value
-        elif isinstance(value, ModuleType) and value.__dict__ is not namespace:
+        elif (isinstance(value, ModuleType) and value.__dict__ is not namespace
+              and value.__name__.partition(".")[0] == package):
             for attr in list(vars(value).values()):
                 if isinstance(attr, Dispatcher):
                     yield attr
 
 
-def _dependency_files(namespace, own_file, seen):
+def _dependency_files(namespace, seen=None):
     """The source files of the dispatchers reachable from a module namespace (through the
-    namespaces of their own modules), other than ``own_file``."""
+    namespaces of their own modules).  Memoised per namespace and size: a module still
+    being imported grows, and is looked at again."""
+    key = (id(namespace), len(namespace))
+    if key in _reach:
+        return _reach[key]
+    seen = set() if seen is None else seen
+    seen.add(id(namespace))
     files = set()
     for d in _dispatchers(namespace):
-        path = d.py_func.__code__.co_filename
-        key = id(d.py_func.__globals__)
-        if path != own_file:
-            files.add(path)
-        if key not in seen:
-            seen.add(key)
-            files |= _dependency_files(d.py_func.__globals__, own_file, seen)
+        files.add(d.py_func.__code__.co_filename)
+        if id(d.py_func.__globals__) not in seen:
+            files |= _dependency_files(d.py_func.__globals__, seen)
+    _reach[key] = files
     return files
+
+
+_reach = {}
 
 
 def _file_hash(path):
@@ -97,6 +105,15 @@ def _file_hash(path):
 _hashes = {}
 
 
+def _relative(path, folder):
+    if (path, folder) not in _relatives:
+        _relatives[path, folder] = os.path.relpath(path, folder)
+    return _relatives[path, folder]
+
+
+_relatives = {}
+
+
 class _DependencyStamp:
     """A numba cache locator's stamp extended by its function's dependencies' hashes."""
 
@@ -106,10 +123,9 @@ class _DependencyStamp:
 
     def get_source_stamp(self):
         own = super().get_source_stamp()
-        files = _dependency_files(self._py_func.__globals__, self._py_file,
-                                  {id(self._py_func.__globals__)})
+        files = _dependency_files(self._py_func.__globals__) - {self._py_file}
         here = os.path.dirname(self._py_file)       # relative: a moved checkout stays valid
-        return own if not files else (own, tuple(sorted((os.path.relpath(f, here), _file_hash(f))
+        return own if not files else (own, tuple(sorted((_relative(f, here), _file_hash(f))
                                                         for f in files)))
 
 
