@@ -10,6 +10,8 @@ In one run, on the Fig. 2 cases from guesses 0.02 away, rtol 1e-11 / atol 1e-13:
   on the half-period map with numbalsoda's DOP853 and a numba cfunc right-hand side with
   the 2 x 2 variational equations) and scipy (fsolve on solve_ivp DOP853,
   ``swimcore.dynamics.reference``);
+- the right-hand sides each evaluates (the floor of the compiled Newton's time: each of
+  swimcore's evaluations costs about 0.8 of numbalsoda's, the map timings below);
 - one stroboscopic map with its monodromy at rtol 1e-10 (and the state alone): swimcore's
   compiled integrator at the MONODROMY and FULL levels (and STATE, REDUCED) against
   numbalsoda's DOP853 on the same outputs (MONODROMY and REDUCED), with their ratios.
@@ -92,6 +94,23 @@ def make_peer():
     return newton, strobe
 
 
+def peer_evaluations(params, z, center, tol=1e-10, max_iter=30):
+    """(evaluations, right-hand sides) of the peer's Newton from z: its iterates, each
+    integrated by swimcore's DOP853 at the peer's tolerances (numbalsoda does not count its
+    right-hand sides; the two DOP853s take about the same steps)."""
+    t1, p = params.period / 2, params.as_tuple()
+    nfev = 0
+    for k in range(1, max_iter + 1):
+        y, _, _, _, nf = integrate_level(initial_state(z, MONODROMY), 0.0, t1, *p, MONODROMY,
+                                         6, RTOL, ATOL, 10**6, np.empty(0), np.empty((0, 22)))
+        nfev += nf
+        r = np.array([y[0] - (2 * center - z[0]), y[1] + z[1]])
+        if np.max(np.abs(r)) <= tol:
+            break
+        z = z - np.linalg.solve(y[2:6].reshape(2, 2) + np.eye(2), r)
+    return k, nfev
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=200, help="repeats of each timing")
@@ -133,6 +152,10 @@ def main(argv=None):
                   f"{t_py / t_n:5.2f}, {t_c / t_peer:5.2f}, {t_n / t_peer:5.2f}, "
                   f"{t_sp / t_c:6.0f}")
             goals.append((t_c / t_peer, t_sp / t_c))
+            k, nf = peer_evaluations(p, g.copy(), c)
+            print(f"  {'':20} right-hand sides: find_orbit {oc.shooting.nfev} "
+                  f"({oc.iterations} Newton steps), the peer's Newton {nf} ({k} "
+                  f"evaluations at rtol {RTOL:g}; ratio {oc.shooting.nfev / nf:.2f})")
     if peer is not None:
         worst = max(g[0] for g in goals)
         print(f"  goal find_orbit/numbalsoda <= 0.6: largest {worst:.2f} "
