@@ -1,8 +1,10 @@
 """Newton's method on the shooting conditions, compiled from the guess to the result in one
 call (``newton``), with its Python twin step by step (``newton_python``, the reference its
 tests compare with), and the O(K) block solver of the cyclic block-bidiagonal system
-(``solve_cyclic``, Householder elimination).  One module: numba caches a kernel keyed on its
-own file only, so the kernel and the compiled functions it calls stay together.
+(``solve_cyclic``, Householder elimination), and single shooting with the Floquet values
+of its result in one call (``single_orbit``, ``floquet_values``).  One module that reads
+best whole: the one compiled path from a guess to an orbit's values, each part called
+only from the others here or from the atlas's walk, which runs the same path.
 """
 import math
 import sys
