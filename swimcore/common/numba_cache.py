@@ -7,9 +7,11 @@ dispatcher's ``enable_caching`` is wrapped: where numba finds no writable locati
 function is compiled without a cache, and one warning says so (docs/design.md, 'numba
 cache').  Everything still runs; each process compiles again.
 """
+import hashlib
+import os
 import warnings
 
-_state = {"installed": False, "warned": False}
+_state = {"installed": False, "warned": False, "tracking": False}
 
 
 class UncachedWarning(UserWarning):
@@ -39,3 +41,104 @@ def allow_uncached():
 
     Dispatcher.enable_caching = enable_caching
     _state["installed"] = True
+
+
+# ------------------------------------------------------------- stamps with dependencies
+#
+# numba stamps a function's cache with the hash of its own source file only, but a
+# compiled function carries the compiled code of every function it calls, also those
+# from other files (inlined or linked into its cache entry): when only the callee's file
+# changes, the caller's cache would stay valid and run the old callee (numba's docs,
+# 'Cache invalidation'; numba issue 1833).  Here a cached function's stamp also holds the
+# hashes of the source files of the compiled functions its module can call (every
+# dispatcher among the module's globals, or an attribute of a module of the same package
+# among them, as ``integrate.integrate_level``), transitively: the module-level names
+# are where numba resolves a callee, so a callee from another file is reached through them.
+
+def _dispatchers(namespace):
+    """The numba dispatchers among the values of a module namespace and of the modules of
+    its own top-level package in it."""
+    from types import ModuleType
+
+    from numba.core.dispatcher import Dispatcher
+    package = str(namespace.get("__name__", "")).partition(".")[0]
+    for value in list(namespace.values()):
+        if isinstance(value, Dispatcher):
+            yield value
+        elif (isinstance(value, ModuleType) and value.__dict__ is not namespace
+              and value.__name__.partition(".")[0] == package):
+            for attr in list(vars(value).values()):
+                if isinstance(attr, Dispatcher):
+                    yield attr
+
+
+def _dependency_files(namespace, seen=None):
+    """The source files of the dispatchers reachable from a module namespace (through the
+    namespaces of their own modules).  Memoised per namespace and size: a module still
+    being imported grows, and is looked at again."""
+    key = (id(namespace), len(namespace))
+    if key in _reach:
+        return _reach[key]
+    seen = set() if seen is None else seen
+    seen.add(id(namespace))
+    files = set()
+    for d in _dispatchers(namespace):
+        files.add(d.py_func.__code__.co_filename)
+        if id(d.py_func.__globals__) not in seen:
+            files |= _dependency_files(d.py_func.__globals__, seen)
+    _reach[key] = files
+    return files
+
+
+_reach = {}
+
+
+def _file_hash(path):
+    st = os.stat(path)
+    key = (path, st.st_mtime_ns, st.st_size)
+    if key not in _hashes:
+        with open(path, "rb") as f:
+            _hashes[key] = hashlib.sha256(f.read()).hexdigest()
+    return _hashes[key]
+
+
+_hashes = {}
+
+
+def _relative(path, folder):
+    if (path, folder) not in _relatives:
+        _relatives[path, folder] = os.path.relpath(path, folder)
+    return _relatives[path, folder]
+
+
+_relatives = {}
+
+
+class _DependencyStamp:
+    """A numba cache locator's stamp extended by its function's dependencies' hashes."""
+
+    def __init__(self, py_func, py_file):
+        super().__init__(py_func, py_file)
+        self._py_func = py_func
+
+    def get_source_stamp(self):
+        own = super().get_source_stamp()
+        files = _dependency_files(self._py_func.__globals__) - {self._py_file}
+        here = os.path.dirname(self._py_file)       # relative: a moved checkout stays valid
+        return own if not files else (own, tuple(sorted((_relative(f, here), _file_hash(f))
+                                                        for f in files)))
+
+
+def track_dependencies():
+    """Make numba's source-file cache locators stamp a function's cache with its
+    dependencies too (above), so that a change to a callee's file recompiles its callers.
+    Installed before any function of swimcore is decorated (``swimcore/__init__``)."""
+    if _state["tracking"]:
+        return
+    from numba.core import caching
+    mixin = caching._SourceFileBackedLocatorMixin
+    caching.CacheImpl._locator_classes = [
+        type(cls.__name__, (_DependencyStamp, cls), {})
+        if cls.get_source_stamp is mixin.get_source_stamp else cls
+        for cls in caching.CacheImpl._locator_classes]
+    _state["tracking"] = True
