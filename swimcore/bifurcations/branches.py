@@ -33,12 +33,15 @@ from ..model.params import PARAM_INDEX, Params
 from ..numerics.continuation import continuation, ContinuationResult
 from .crossing import CROSSING_TOLERANCE, crossing
 from .chain import (as_chain, continue_branch as continue_chain, crossing as chain_crossing,
-                    model_info)
+                    model_info, model_value, moved, orbit_value, value as parameter_value)
+from ..model.model import model_parameter_names
 from ..model.params import as_params
 
 
-def _check_vary(vary):
-    validate.choice("vary", vary, tuple(PARAM_INDEX))
+def _check_vary(vary, model=None):
+    """beta, gamma, omega or, with a ``model``, one of its own (model_parameter_names)."""
+    validate.choice("vary", vary, tuple(PARAM_INDEX) + (model.model_parameter_names if model
+                                                        else ()))
 
 
 class ShootingProblem:
@@ -161,7 +164,10 @@ class Branch:
         return self.X_error / self.period
 
     def params(self, i):
-        """The parameters of point i."""
+        """The field's parameters at point i (a branch in a model parameter: the fixed
+        ones, its model there the branch's with ``vary`` at ``values[i]``)."""
+        if self.vary not in PARAM_INDEX:
+            return Params(**self.fixed)
         return Params(**{**self.fixed, self.vary: float(self.values[i])})
 
     def unresolved(self, i):
@@ -190,7 +196,7 @@ class Branch:
         arr = lambda f, dt=float: np.array([f(o) for o in orbits], dtype=dt)  # noqa: E731
         width = len(orbits[0].z0) if orbits else 2       # N of a model of the family
         return cls(vary, dict(fixed), label, kind,
-                   arr(lambda o: getattr(o.params, vary)),
+                   arr(lambda o: orbit_value(o, vary)),
                    np.array([o.z0 for o in orbits]).reshape(-1, width),
                    arr(lambda o: o.theta_mean), arr(lambda o: o.phi_mean),
                    np.array([o.multipliers for o in orbits], dtype=complex).reshape(-1, width),
@@ -305,7 +311,8 @@ class Branch:
             why = f"{type(exc).__name__}: {exc}".splitlines()[0][:120]
             raise ValueError(f"{path} is not a readable branch file ({why})") from None
         n = len(b.values)
-        if b.vary not in PARAM_INDEX or any(len(a) != n for a in (
+        if b.vary not in (*PARAM_INDEX, *(model_parameter_names(b.model["n_links"])
+                                          if b.model else ())) or any(len(a) != n for a in (
                 b.z0, b.theta_mean, b.phi_mean, b.multipliers, b.spectral_radius, b.stable,
                 b.V, b.X)):
             raise ValueError(f"{path} is not a readable branch file (inconsistent arrays "
@@ -373,23 +380,28 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     The branch starts from ``find_orbit`` (or from ``start`` = z0); steps are in the
     arclength of (theta0, phi0, lam) and adapt between ``step_min`` and ``step_max``.
     ``model``: a Model, ModelSpec or model file (None: the paper's); another model is
-    continued in N dimensions (chain.continue_branch: ``start`` of N values).
+    continued in N dimensions (chain.continue_branch: ``start`` of N values).  ``vary``
+    may be one of the model's own parameters (Model.model_parameter_names: ``lengths[1]``,
+    ``stiffness[1]``, ...; the paper's model's too), continued from the model's value,
+    in N dimensions (chain.ChainProblem), the branch's ``values`` those of it.
     """
     params = as_params(params)
-    _check_vary(vary)
+    chain = as_chain(model, vary)
+    _check_vary(vary, chain)
     validate.choice("branch", branch, tuple(CENTERS))
     validate.choice("kind", kind, ("symmetric", "periodic"))
-    to = validate.range_end("to", vary, to, getattr(params, vary))
+    lam0 = parameter_value(chain, params, vary)
+    to = validate.range_end("to", vary, to, lam0)
+    if vary not in PARAM_INDEX:
+        model_value(chain, vary, to, "to")
     step, step_min, step_max = validate.step_bounds(step, step_min, step_max,
-                                                    abs(to - getattr(params, vary)), 20)
+                                                    abs(to - lam0), 20)
     max_points = validate.max_points(max_points)
     rtol, atol = validate.tolerances(rtol, atol)
-    chain = as_chain(model)
     if chain is not None:
         return continue_chain(params, vary, to, branch, kind, start, step, step_min, step_max,
                               max_points, rtol, atol, progress, label, _make_branch, model=chain)
     start = None if start is None else validate.point("start", start)
-    lam0 = getattr(params, vary)
     if start is None:
         o = find_orbit(params, branch, method=kind, rtol=rtol, atol=atol)
         if not o.converged:
@@ -437,7 +449,7 @@ def _make_branch(problem, result, label):
 
 def _stable_side(a, b, vary):
     """'above' or 'below' the bifurcation (in the varied parameter): where the orbit is stable."""
-    lo, hi = (a, b) if getattr(a.params, vary) < getattr(b.params, vary) else (b, a)
+    lo, hi = (a, b) if orbit_value(a, vary) < orbit_value(b, vary) else (b, a)
     if hi.stable and not lo.stable:
         return "above"
     if lo.stable and not hi.stable:
@@ -456,23 +468,31 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     The branch is continued over near * (1 -+ window); every change of stability on it is
     located (Brent's method on the test functions) and classified; the change closest
     to ``near`` is returned as a dict (vary, value, method, type, z0, and the multipliers
-    at the crossing with its criticality: ``crossing``), or None.  ``model``: continue_branch's.
+    at the crossing with its criticality: ``crossing``), or None.  ``model`` and ``vary``
+    (a model parameter too): continue_branch's.
     """
-    chain = as_chain(model)
+    chain = as_chain(model, vary)
     params = as_params(params)
-    _check_vary(vary)
+    _check_vary(vary, chain)
     near, lo, hi, step_min = validate.transition_window("near", vary, near, window,
                                                         STEP_FLOOR_FRACTION)
+    if vary not in PARAM_INDEX:
+        for end in (lo, hi):
+            model_value(chain, vary, end, "near")
     step_max = (hi - lo) / 10
-    b = continue_branch(params.replace(**{vary: lo}), vary, hi, branch,
+    start_model, start = (None, params.replace(**{vary: lo})) if chain is None else moved(
+        chain, params, vary, lo)
+    b = continue_branch(start, vary, hi, branch,
                         step=min(validate.positive("step", step), step_max), step_min=step_min,
-                        step_max=step_max, rtol=rtol, atol=atol, model=chain)
+                        step_max=step_max, rtol=rtol, atol=atol, model=start_model)
     found = [sp for sp in b.special_points if sp["type"] != "branch_point"]
     if not found:
         return None
     best = min(found, key=lambda sp: abs(sp["value"] - near))
-    at = params.replace(**{vary: best["value"]})
+    if chain is None:
+        cross = crossing(params.replace(**{vary: best["value"]}), best, branch, rtol, atol)
+    else:
+        cross = chain_crossing(*moved(chain, params, vary, best["value"]), best, b.kind,
+                               CROSSING_TOLERANCE)
     return {"vary": vary, "value": best["value"], "method": "numeric", "type": best["type"],
-            "z0": best["z0"], "branch": b, "special_point": best,
-            "crossing": (crossing(at, best, branch, rtol, atol) if chain is None else
-                         chain_crossing(chain, at, best, b.kind, CROSSING_TOLERANCE))}
+            "z0": best["z0"], "branch": b, "special_point": best, "crossing": cross}

@@ -1,6 +1,7 @@
 """Continuation and bifurcations of the periodic orbits of any model of the family in N
 dimensions (issue 19, item 2): branches.continue_branch and transition_numeric, given a
-model other than the paper's, come here.
+model other than the paper's, or a parameter of the model's own to vary (the paper's too:
+a tail's length, a stiffness ratio), come here.
 
 The problem for the driver (numerics/continuation.py) is nshooting's: u = the states at the
 K shooting nodes (K = 1: single shooting), the conditions G(u, lam) = 0 those of the
@@ -62,26 +63,44 @@ def test_functions(kind, seg):
 
 
 class ChainProblem:
-    """Periodic orbits of ``model`` as zeros of G(u, lam), lam one of beta, gamma, omega,
-    u the states at the nodes of ``mesh`` (nshooting), re-placed as the orbit's growth
-    changes along the branch."""
+    """Periodic orbits of ``model`` as zeros of G(u, lam), u the states at the nodes of
+    ``mesh`` (nshooting), re-placed as the orbit's growth changes along the branch; lam
+    one of beta, gamma, omega, or one of the model's own parameters
+    (Model.model_parameter_names): then G at lam is that of the model with that parameter
+    at lam (Model.with_values: the parametric package, nothing derived per value) and
+    dG/dlam the flow's model sensitivity dF_k/dq (nshooting.evaluate), exact as dF_k/dp
+    is for the field's."""
 
     def __init__(self, model, params, vary, kind, branch, center, integ, mesh):
         self.model, self.params, self.vary, self.kind = model, params, vary, kind
         self.branch, self.center, self.integ, self.mesh = branch, center, integ, mesh
         self.dimension = model.n_links
+        self.q_index = (None if vary in PARAM_INDEX else
+                        model.model_parameter_names.index(vary))
+        self._last = (None, model)            # (lam, the model at lam): the last asked
         self.test_names = (("fold", "pitchfork", "period_doubling", "neimark_sacker")
                            if kind == "symmetric" else
                            ("fold", "period_doubling", "neimark_sacker"))
 
     def at(self, lam):
-        return self.params.replace(**{self.vary: float(lam)})
+        """The field's parameters at lam."""
+        return self.params if self.q_index is not None else moved(self.model, self.params,
+                                                                  self.vary, lam)[1]
+
+    def model_at(self, lam):
+        """The model at lam: ``model`` for a field parameter, else moved to lam."""
+        if self.q_index is not None and self._last[0] != lam:
+            self._last = (lam, moved(self.model, self.params, self.vary, lam)[0])
+        return self._last[1]
 
     def residual(self, u, lam):
-        seg = nshooting.evaluate(self.model, self.at(lam), u, self.kind, self.mesh, self.integ)
+        q = self.q_index is not None
+        seg = nshooting.evaluate(self.model_at(lam), self.at(lam), u, self.kind, self.mesh,
+                                 self.integ, model_sensitivities=q)
+        column = (seg.model_sensitivities[:, :, self.q_index] if q else
+                  seg.sensitivities[:, :, PARAM_INDEX[self.vary]])
         return (nshooting.residual(seg, u, self.kind, self.center),
-                nshooting.jacobian(seg, self.kind),
-                seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel(), seg)
+                nshooting.jacobian(seg, self.kind), column.ravel(), seg)
 
     def noise_floor(self, u, seg):
         return nshooting.noise_floor(seg, self.integ)
@@ -90,8 +109,8 @@ class ChainProblem:
         if not nshooting.growth_mismatch(seg):
             return None
         try:
-            self.mesh, nodes = nshooting.mesh_for_growth(self.model, self.at(lam), u, self.kind,
-                                                         seg.mesh, self.integ)
+            self.mesh, nodes = nshooting.mesh_for_growth(self.model_at(lam), self.at(lam), u,
+                                                         self.kind, seg.mesh, self.integ)
         except IntegrationError:
             return None
         return nodes.ravel()
@@ -100,8 +119,8 @@ class ChainProblem:
         return test_functions(self.kind, seg)
 
     def orbit(self, u, lam, seg):
-        return nshooting.orbit(self.model, self.at(lam), self.branch, self.kind, self.center,
-                               u, seg.mesh, self.integ)
+        return nshooting.orbit(self.model_at(lam), self.at(lam), self.branch, self.kind,
+                               self.center, u, seg.mesh, self.integ)
 
     def classify(self, result, crossing):
         """The type of a located test-function zero (None: no bifurcation), as
@@ -147,19 +166,50 @@ def _start(model, params, branch, kind, start, integ):
     return nodes.reshape(1, -1), nshooting.SINGLE, center
 
 
+def value(model, params, vary):
+    """The value of ``vary``: a field parameter's in ``params``, or ``model``'s own."""
+    return getattr(params, vary) if vary in PARAM_INDEX else model.value(vary)
+
+
+def orbit_value(orbit, vary):
+    """The value of ``vary`` at an orbit (its model's own, for a model parameter)."""
+    return value(getattr(orbit, "model", None), orbit.params, vary)
+
+
+def moved(model, params, vary, lam):
+    """(model, params) with ``vary`` at lam: the field's parameters replaced, or the model
+    at changed values (a parametric model, Model.with_values)."""
+    if vary in PARAM_INDEX:
+        return model, params.replace(**{vary: float(lam)})
+    return model.with_values({vary: float(lam)}), params
+
+
+def model_value(model, vary, lam, name):
+    """``lam`` as a value of the model parameter ``vary`` of ``model``: the model there
+    valid as a model file is (a positive length, stiffness or drag ratio, not every
+    magnetisation 0); a one-line error naming the argument ``name`` otherwise."""
+    try:
+        model.with_values({vary: lam})
+    except ValueError as exc:
+        raise validate.ArgumentError(name, f"puts {vary} = {validate.show(lam)} outside "
+                                           f"the model's domain ({exc})") from None
+    return lam
+
+
 def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_max,
                     max_points, rtol, atol, progress, label, make_branch, *, model):
-    """branches.continue_branch for ``model`` (a Model other than the paper's; arguments
-    validated there; ``make_branch``: branches._make_branch, given by it as this module
-    is below it): ``kind`` "symmetric" for a model without the half-period symmetry
-    is full-period shooting (family.find_orbit's convention: the branch's kind says
-    which)."""
+    """branches.continue_branch for ``model`` (a Model other than the paper's, or any in
+    a model parameter ``vary``; arguments validated there; ``make_branch``:
+    branches._make_branch, given by it as this module is below it): ``kind`` "symmetric"
+    for a model without the half-period symmetry is full-period shooting
+    (family.find_orbit's convention: the branch's kind says which)."""
     if not model.has_symmetry:
         kind = "periodic"
     integ = _integ(rtol, atol)
-    lam0 = getattr(params, vary)
-    nodes, mesh, center = _start(model, params, branch, kind, start, integ)
-    problem = ChainProblem(model, params, vary, kind, branch, center, integ, mesh)
+    lam0 = value(model, params, vary)
+    problem = ChainProblem(model, params, vary, kind, branch, None, integ, None)
+    nodes, problem.mesh, problem.center = _start(problem.model_at(lam0), params, branch, kind,
+                                                 start, integ)
     result = continuation(problem, nodes.ravel(), lam0, to, step=step, step_min=step_min,
                           step_max=step_max, max_points=max_points, tol=1e-10,
                           progress=progress, bounds=(min(lam0, to), max(lam0, to)))
@@ -201,12 +251,15 @@ def model_info(model):
                                        "n_links": model.n_links}
 
 
-def as_chain(model):
-    """The Model of ``model`` where it is one other than the paper's, else None."""
-    if model is None:
+def as_chain(model, vary=None):
+    """The Model of ``model`` where it is one other than the paper's, or where ``vary``
+    is none of the field's beta, gamma, omega (a model parameter: the paper's model
+    varied runs in N dimensions too, Model.with_values), else None (the paper's path)."""
+    field = vary is None or vary in tuple(PARAM_INDEX)      # any vary: validated after
+    if model is None and field:
         return None
     model = nlink.as_model(model)
-    return None if model.is_paper else model
+    return None if model.is_paper and field else model
 
 
 #: which multiplier each curve follows: (the test function's sigma, of M_half or of M)

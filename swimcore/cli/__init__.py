@@ -48,6 +48,9 @@ PARAM_HELP = {"beta": "oscillating field amplitude beta = b h / k (dimensionless
 BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta mean pi)"
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
+VARY_HELP = ("the parameter continued in: beta, gamma, omega, or one of the model's own "
+             "(docs/models.md: lengths[1], stiffness[1], magnetization[0], "
+             "magnetization_angle[0], drag_ratio, ellipticity, ...)")
 #: the commands that run any model of the family (the others: the paper's only, so far)
 MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb",
                   "optimize")
@@ -62,7 +65,7 @@ def _add_params(p, required=True):
 
 def _fixed_params(args, value, given_by):
     """Params with the varied one at ``value`` (the option ``given_by``); the two others
-    must be given."""
+    (all three, where --vary is a model parameter) must be given."""
     vals = {}
     for name in PARAMS:
         v = getattr(args, name)
@@ -149,15 +152,34 @@ def cmd_orbit(args):
     return 0 if o.converged else 1
 
 
+def _varied_model(args, value, given_by):
+    """The model to run with --vary: that of --model (None: the paper's path) or, where
+    --vary names one of the model's own parameters (the paper's model's too), the model
+    with it at ``value`` (the option ``given_by``); one-line errors naming --vary (a name
+    neither the field's nor the model's) and ``given_by`` (outside the model's domain)."""
+    from ..bifurcations.branches import _check_vary
+    from ..bifurcations.chain import as_chain, model_value
+    model = _model(args, args.switch and "--switch")
+    if args.vary in PARAMS:
+        return model
+    chain = as_chain(model, args.vary)
+    _check_vary(args.vary, chain)
+    if args.switch:
+        raise ValueError(f"--switch: the paper's branches in beta, gamma or omega only so "
+                         f"far, not in the model parameter {args.vary}")
+    return chain.with_values({args.vary: model_value(chain, args.vary, value, given_by)})
+
+
 def cmd_continue(args):
     from ..bifurcations.asymmetric import switch_branches
     from ..bifurcations.branches import continue_branch
     start = validate.param_value("from", args.vary, getattr(args, "from"))
     validate.range_end("to", args.vary, args.to, start)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
+    model = _varied_model(args, start, "from")
     p = _fixed_params(args, start, "--from")
     b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
-                        step_max=args.step_max, model=_model(args, args.switch and "--switch"))
+                        step_max=args.step_max, model=model)
     branches = [b]
     if args.switch:
         for sp in b.special_points:
@@ -321,7 +343,7 @@ def build_parser():
     p.set_defaults(func=cmd_orbit)
 
     p = sub.add_parser("continue", description="continue the symmetric orbit in one parameter")
-    p.add_argument("--vary", choices=PARAMS, required=True, help="the parameter continued in")
+    p.add_argument("--vary", required=True, metavar="NAME", help=VARY_HELP)
     p.add_argument("--from", type=float, required=True, metavar="A", help="start value of --vary")
     p.add_argument("--to", type=float, required=True, metavar="B", help="end value of --vary")
     _add_params(p, required=False)

@@ -43,7 +43,8 @@ class ChainSegments:
     """The K segments' flows from their nodes: the ends F_k(z_k), the monodromies M_k and
     log det M_k; with sensitivities, dF_k/d(beta, gamma, omega) (the node times moving
     with omega), the x gained on each segment, its derivative by the node, and the
-    integral of z over each segment."""
+    integral of z over each segment; with model sensitivities, dF_k/dq (K x N x P, q the
+    model parameters, Model.model_parameter_names: the node times do not move with q)."""
     mesh: Mesh
     ends: np.ndarray
     jacobians: np.ndarray
@@ -53,6 +54,7 @@ class ChainSegments:
     x: np.ndarray = None
     dx_dz: np.ndarray = None
     z_integral: np.ndarray = None
+    model_sensitivities: np.ndarray = None
 
     @property
     def log_det(self):
@@ -153,16 +155,22 @@ def multipliers(phase, logs):
     return phase * moduli
 
 
-def evaluate(model, params, nodes, kind, mesh, integ, sensitivities=True):
-    """The segments of ``mesh`` from ``nodes`` (K x N); raises IntegrationError."""
+def evaluate(model, params, nodes, kind, mesh, integ, sensitivities=True,
+             model_sensitivities=False):
+    """The segments of ``mesh`` from ``nodes`` (K x N), with ``model_sensitivities``
+    dF_k/dq too (the flow's MODEL level; implies ``sensitivities``); raises
+    IntegrationError."""
     flow = model.package.flow
     n, K = model.n_links, mesh.K
     nodes = np.asarray(nodes, dtype=float).reshape(K, n)
     t = node_times(params, kind, mesh)
-    level = flow.FULL if sensitivities else flow.MONODROMY
+    sensitivities = sensitivities or model_sensitivities
+    level = (flow.MODEL if model_sensitivities else
+             flow.FULL if sensitivities else flow.MONODROMY)
     ends, jacs, log_dets, nfev = np.empty((K, n)), np.empty((K, n, n)), np.empty(K), 0
     if sensitivities:
         sens, x, dx_dz, z_int = np.empty((K, n, 3)), np.empty(K), np.empty((K, n)), np.empty((K, n))
+    sens_q = np.empty((K, n, flow.P)) if model_sensitivities else None
     for k in range(K):
         y, f = nlink._integrate(model, params, nodes[k], t[k + 1], level, integ["rtol"],
                                 integ["atol"], integ["max_steps"], t0=float(t[k]))
@@ -179,7 +187,9 @@ def evaluate(model, params, nodes, kind, mesh, integ, sensitivities=True):
                 s[:, 2] += jacs[k] @ f0 * t[k] / params.omega
             sens[k], x[k] = s, y[flow.I_X]
             dx_dz[k], z_int[k] = y[flow.I_DXDZ:flow.I_DXDP], y[flow.I_MEAN:flow.I_MEAN + n]
-    seg = ChainSegments(mesh, ends, jacs, log_dets, nfev)
+        if model_sensitivities:
+            sens_q[k] = y[flow.I_SQ:flow.I_DXDQ].reshape(n, flow.P)
+    seg = ChainSegments(mesh, ends, jacs, log_dets, nfev, model_sensitivities=sens_q)
     if sensitivities:
         seg.sensitivities, seg.x, seg.dx_dz, seg.z_integral = sens, x, dx_dz, z_int
     return seg
