@@ -83,6 +83,23 @@ def test_pitchfork_in_tail_length_agrees_with_bracketed_multiplier():
     assert sp["stable_side"] == "above"        # the longer tail keeps it stable
 
 
+def test_three_link_pitchfork_in_stiffness_ratio_agrees_with_bracketed_multiplier():
+    """The three-link backward orbit at beta = 5.3, gamma = 1, omega = 10 is stable for a
+    softer second joint: its pitchfork in stiffness[1] against brentq as above."""
+    three = Model(THREE_LINK)
+    field = Params(5.3, 1.0, 10.0)
+    r = transition_numeric(field, "stiffness[1]", 0.97, "backward", window=0.05, model=three)
+    assert r["type"] == "pitchfork" and r["branch"].model["n_links"] == 3
+
+    def lead(k2):
+        o = nlink.find_orbit(field, "backward", model=three.with_values({"stiffness[1]": k2}))
+        assert o.converged
+        return o.log_multipliers[0]
+    direct = brentq(lead, 0.93, 1.0, xtol=1e-12)
+    assert abs(r["value"] - direct) < 1e-7, (r["value"], direct)
+    assert r["special_point"]["stable_side"] == "below"
+
+
 def test_cli_continue_in_model_parameter(capsys):
     """`continue --vary 'lengths[1]'` in process: the branch (its pitchfork that of the
     API), and one-line errors (exit 2) naming --vary, --from, --to and --switch."""
