@@ -275,6 +275,8 @@ def stability_map(datasets, branch="backward", titles=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
+
+    from .atlas_plot import readable_log_ticks
     fig, axes = plt.subplots(1, len(datasets), figsize=(max(4.6 * len(datasets), 6.4), 4),
                              squeeze=False, sharey=True)
     cmap = ListedColormap(["#ffffff", "#9cc3e6", "#bdbdbd"])
@@ -287,10 +289,11 @@ def stability_map(datasets, branch="backward", titles=None):
         ax.pcolormesh(_edges(ds[xname].values, xname in log_axes),
                       _edges(ds[yname].values, yname in log_axes), code, cmap=cmap,
                       vmin=-0.5, vmax=2.5)
-        if yname in log_axes:
-            ax.set_yscale("log")
-        if xname in log_axes:
-            ax.set_xscale("log")
+        for name, axis, scale in ((yname, ax.yaxis, ax.set_yscale),
+                                  (xname, ax.xaxis, ax.set_xscale)):
+            if name in log_axes:
+                scale("log")
+                readable_log_ticks(axis)
         ax.set_xlabel(xname)
         ax.set_ylabel(yname)
         n = int(ds.attrs.get("n_links", 2))
