@@ -20,15 +20,13 @@ log moduli (finite however unstable the orbit), zero exactly where a multiplier 
   the unit circle or a neutral real saddle; a located zero is named neimark_sacker only
   where the pair is complex.
 """
-import math
-
 import numpy as np
 
 from ..common import validate
 from ..dynamics import nlink, nshooting
 from ..dynamics.shooting import IntegrationError
 from ..model.params import PARAM_INDEX
-from ..numerics.continuation import continuation
+from ..numerics.continuation import continuation, solve_at
 
 #: how close to the unit circle a located pair must be to be named Neimark-Sacker
 PAIR_TOLERANCE = 1e-4
@@ -350,18 +348,8 @@ class ChainCurveProblem:
 
     def solve_point(self, u, lam, tol=1e-10, max_iter=20):
         """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""
-        u = np.asarray(u, float).copy()
-        for _ in range(max_iter):
-            try:
-                r, J, _, seg = self.residual(u, lam)
-            except (IntegrationError, ValueError):
-                return None
-            if np.linalg.norm(r) < max(tol, self.noise_floor(u, seg)):
-                return u, seg
-            try:
-                u = u - np.linalg.solve(J, r)
-            except np.linalg.LinAlgError:
-                return None
+        got = solve_at(self, u, lam, tol, max_iter, (IntegrationError,))
+        return None if got is None else (got[0], got[1][3])
         return None
 
 

@@ -23,7 +23,7 @@ from ..dynamics.floquet import LogMonodromy
 from ..common import validate
 from .branches import transition_numeric
 from .chain import as_chain, transition_curve as chain_curve
-from ..numerics.continuation import continuation
+from ..numerics.continuation import continuation, solve_at
 from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
 from ..dynamics.orbits import CENTERS
@@ -123,18 +123,8 @@ class CurveProblem:
 
     def solve_point(self, u, lam, tol=1e-10, max_iter=20):
         """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""
-        u = np.asarray(u, float).copy()
-        for _ in range(max_iter):
-            try:
-                r, J, _, seg = self.residual(u, lam)
-            except (shooting.IntegrationError, ValueError):
-                return None
-            if np.linalg.norm(r) < max(tol, self.noise_floor(u, seg)):
-                return u, seg
-            try:
-                u = u - np.linalg.solve(J, r)
-            except np.linalg.LinAlgError:
-                return None
+        got = solve_at(self, u, lam, tol, max_iter, (shooting.IntegrationError,))
+        return None if got is None else (got[0], got[1][3])
         return None
 
 

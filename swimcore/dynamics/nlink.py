@@ -387,14 +387,7 @@ def _orbit(model, params, branch, method, center, other_center, res, message, ma
         mult, logs = nan.astype(complex), nan
     z0 = np.asarray(z, dtype=float).copy()
     z0[0] = wrap_angle(z0[0], center)
-    stability, margin, stable = None, STABILITY_MARGIN, False
-    if converged:
-        margin = max(STABILITY_MARGIN, log_error)
-        distance = math.expm1(float(logs[0]))
-        stability = ("marginal" if abs(distance) <= margin else
-                     "stable" if distance < 0 else "unstable")
-        stable = {"stable": True, "marginal": None}.get(stability, False)
-    rho = float(np.abs(mult[0])) if converged else math.nan
+    stability, margin, stable, rho = classify_stability(converged, logs, mult, log_error)
     return ChainOrbit(params, branch, z0, T, mult, rho, stable, float(z_mean[0]),
                       float(z_mean[1]), X / T, X,
                       math.nan if res is None else float(res.residual),
@@ -402,6 +395,21 @@ def _orbit(model, params, branch, method, center, other_center, res, message, ma
                       float(logs[0]), logs.copy(), 1, None, stability, margin, log_error,
                       x_error if converged else math.nan, model=model,
                       state_names=model.state_names, z_mean=z_mean)
+
+
+def classify_stability(converged, logs, mult, log_error):
+    """(stability, margin, stable, rho) of an orbit from its log multipliers (largest
+    first) and their error: "marginal" within the margin max(STABILITY_MARGIN, error) of
+    the unit circle, else "stable" or "unstable" (stable then None, True or False); all
+    undecided (None, STABILITY_MARGIN, False, nan) for an orbit that did not converge."""
+    if not converged:
+        return None, STABILITY_MARGIN, False, math.nan
+    margin = max(STABILITY_MARGIN, log_error)
+    distance = math.expm1(float(logs[0]))
+    stability = ("marginal" if abs(distance) <= margin else
+                 "stable" if distance < 0 else "unstable")
+    return (stability, margin, {"stable": True, "marginal": None}.get(stability, False),
+            float(np.abs(mult[0])))
 
 
 @dataclass

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..common import validate
 from . import nlink
-from .orbits import MAX_RESIDUAL, STABILITY_MARGIN, wrap_angle
+from .orbits import MAX_RESIDUAL, wrap_angle
 from .shooting import DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, IntegrationError, Mesh
 from .shooting.segments import FRACTION, MAX_SEGMENTS
 
@@ -385,14 +385,7 @@ def orbit(model, params, branch, kind, center, nodes, mesh, integ, iterations=0,
     mult = multipliers(phase, logs)
     z0 = nodes[0].copy()
     z0[0] = wrap_angle(z0[0], center)
-    stability, margin, stable = None, STABILITY_MARGIN, False
-    if converged:
-        margin = max(STABILITY_MARGIN, log_error)
-        distance = math.expm1(float(logs[0]))
-        stability = ("marginal" if abs(distance) <= margin else
-                     "stable" if distance < 0 else "unstable")
-        stable = {"stable": True, "marginal": None}.get(stability, False)
-    rho = float(np.abs(mult[0])) if converged else math.nan
+    stability, margin, stable, rho = nlink.classify_stability(converged, logs, mult, log_error)
     return nlink.ChainOrbit(params, branch, z0, T, mult, rho, stable, float(z_mean[0]),
                             float(z_mean[1]), X / T, X, res, iterations, converged, message, M,
                             kind, float(logs[0]), logs.copy(), mesh.K,

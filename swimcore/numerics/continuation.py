@@ -97,15 +97,18 @@ def _stays_on_branch(res, w_prev, h, tangent):
             and _tangent(Ju, Jl, tangent) @ tangent >= 0.9)
 
 
-def _fixed_lambda(problem, u, lam, tol, max_iter=20):
-    """Newton in u at fixed lam (to land exactly on the end of the range)."""
+def solve_at(problem, u, lam, tol, max_iter=20, errors=()):
+    """Newton in u at fixed lam: (u, (r, dr/du, dr/dlam, info)) once |r| is below tol (or
+    the problem's noise floor), None where it does not converge in ``max_iter`` steps or an
+    evaluation fails (StepFailed, ValueError, a singular dr/du, or one of ``errors``)."""
+    u = np.asarray(u, float).copy()
     for _ in range(max_iter):
         try:
             r, Ju, Jl, info = problem.residual(u, lam)
             if np.linalg.norm(r) < _tolerance(problem, u, info, tol):
                 return u, (r, Ju, Jl, info)
             u = u + np.linalg.solve(Ju, -r)
-        except (StepFailed, ValueError, np.linalg.LinAlgError):
+        except (StepFailed, ValueError, np.linalg.LinAlgError, *errors):
             return None
     return None
 
@@ -178,8 +181,8 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
         lam = w[n]
         if lam < lo or lam > hi:                                # passed an end of the range
             edge = lo if lam < lo else hi
-            landed = _fixed_lambda(problem, prev.u + (w[:n] - prev.u) * (edge - prev.lam)
-                                   / (lam - prev.lam), edge, tol)
+            landed = solve_at(problem, prev.u + (w[:n] - prev.u) * (edge - prev.lam)
+                              / (lam - prev.lam), edge, tol)
             if landed is not None:
                 u_end, (r, Ju, Jl, info) = landed
                 w = np.append(u_end, edge)
