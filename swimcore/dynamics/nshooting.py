@@ -27,6 +27,7 @@ from ..common import validate
 from . import nlink
 from .orbits import MAX_RESIDUAL, wrap_angle
 from .shooting import DECAY_TARGET, GROWTH_MAX, GROWTH_TARGET, SINGLE, IntegrationError, Mesh
+from .shooting.mesh import coarsen
 from .shooting.segments import FRACTION, MAX_SEGMENTS
 
 #: the pieces the interval is cut into to measure the orbit's growth (mesh_for_growth)
@@ -292,13 +293,7 @@ def mesh_for_growth(model, params, nodes, kind, mesh, integ):
         if g.max() <= math.log(GROWTH_MAX) or probe >= MAX_SEGMENTS:
             break
         probe *= 4
-    keep, acc = [0], 0.0
-    for k in range(1, probe):
-        acc += g[k - 1]
-        if acc + g[k] > math.log(GROWTH_TARGET):
-            keep.append(k)
-            acc = 0.0
-    new = Mesh(tuple(fine.fractions[k] for k in keep) + (1.0,))
+    keep, new = coarsen(fine, g)
     return new, fine_nodes[keep]
 
 

@@ -32,6 +32,18 @@ def sample_nodes(params, nodes, kind, mesh, new_mesh, rtol=1e-11, atol=1e-13,
     return out
 
 
+def coarsen(fine, g):
+    """The nodes of the mesh ``fine`` to keep so that each merged segment's growth, the sum
+    of its fine segments' log strains ``g``, stays under GROWTH_TARGET: (indices, Mesh)."""
+    keep, acc = [0], 0.0
+    for k in range(1, fine.K):
+        acc += g[k - 1]
+        if acc + g[k] > math.log(GROWTH_TARGET):
+            keep.append(k)
+            acc = 0.0
+    return keep, Mesh(tuple(fine.fractions[k] for k in keep) + (1.0,))
+
+
 def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000,
                     probe=64):
     """A mesh whose segments each grow by about GROWTH_TARGET, and the states at its
@@ -52,13 +64,7 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
         if g.max() <= math.log(GROWTH_MAX) or probe >= MAX_SEGMENTS:
             break
         probe *= 4
-    keep, acc = [0], 0.0
-    for k in range(1, probe):
-        acc += g[k - 1]
-        if acc + g[k] > math.log(GROWTH_TARGET):
-            keep.append(k)
-            acc = 0.0
-    new = Mesh(tuple(fine.fractions[k] for k in keep) + (1.0,))
+    keep, new = coarsen(fine, g)
     if new.K > MAX_SEGMENTS:
         raise IntegrationError(f"the orbit needs {new.K} shooting segments, more than "
                                f"{MAX_SEGMENTS}")
