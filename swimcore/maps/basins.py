@@ -207,13 +207,6 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     without an attractor that may be there).  ``model``: a swimcore.Model, ModelSpec or
     model file (None: the paper's); any other model's basins are N-dimensional, over
     (theta0, phi_1_0) with the other joints straight (chain_basins.py)."""
-    if model is not None:
-        from ..dynamics.nlink import as_model
-        model = as_model(model)
-        if not model.is_paper:
-            from .chain_basins import chain_basins
-            return chain_basins(params, model, grid, theta_range, phi_range, max_periods,
-                                capture, settle, rtol, atol, progress, linear_capture)
     params = as_params(params)
     grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
     theta_range = validate.interval("theta_range", theta_range)
@@ -225,6 +218,13 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     chunks = validate.integer("chunks", chunks, 1)
     linear_capture, progress = (validate.flag("linear_capture", linear_capture),
                                 validate.flag("progress", progress))
+    if model is not None:
+        from ..dynamics.nlink import as_model
+        model = as_model(model)
+        if not model.is_paper:
+            from .chain_basins import chain_basins
+            return chain_basins(params, model, grid, theta_range, phi_range, max_periods,
+                                capture, settle, rtol, atol, progress, linear_capture)
     orbits = stable_orbits(params, strict=True)
     names = list(orbits)
     att, shapes, radii2 = capture_regions(params, orbits, linear_capture)

@@ -18,10 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..common import validate
 from ..dynamics import nlink
-from ..model.params import as_params
-from .basin_result import MAX_PERIODS, NOT_CONVERGED, OTHER, REGION_AXIS, Basins
+from .basin_result import NOT_CONVERGED, OTHER, REGION_AXIS, Basins
 
 _RINGS = (1.0, 0.75, 0.5, 0.25)
 
@@ -158,19 +156,9 @@ def chain_basins(params, model, grid=32, theta_range=(-math.pi, math.pi),
                  phi_range=(-math.pi, math.pi), max_periods=200, capture=1e-3, settle=1e-9,
                  rtol=1e-7, atol=1e-9, progress=True, linear_capture=True):
     """Basins of the stable forward and backward orbits of ``model`` on a grid x grid of
-    (theta0, phi_1_0), the other joints straight (``plane``); the arguments checked as
-    basins.basins checks them.  Raises RuntimeError where either orbit cannot be computed
+    (theta0, phi_1_0), the other joints straight (``plane``); called by basins.basins with
+    its arguments checked (params a Params, model a Model).  Raises RuntimeError where either orbit cannot be computed
     or its stability is marginal."""
-    params, model = as_params(params), nlink.as_model(model)
-    grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
-    theta_range = validate.interval("theta_range", theta_range)
-    phi_range = validate.interval("phi_range", phi_range)
-    max_periods = validate.integer("max_periods", max_periods, 1, MAX_PERIODS)
-    capture = validate.positive("capture", capture, math.pi)
-    settle = validate.positive("settle", settle, math.pi)
-    rtol, atol = validate.tolerances(rtol, atol)
-    linear_capture, progress = (validate.flag("linear_capture", linear_capture),
-                                validate.flag("progress", progress))
     orbits = stable_orbits(params, model, strict=True)
     names = list(orbits)
     n = model.n_links
