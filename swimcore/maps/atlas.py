@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..common import outputs, validate
-from .grid import _basin_settings, _grid, _orbit_settings, BRANCHES, MAX_WORKERS
+from .grid import _basin_settings, _grid, _orbit_settings, BRANCHES, MAX_WORKERS, run_attrs
 from .tiles import _tasks, ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTIONS
 from .checkpoint import _clear, _foreign, _spec_key, Checkpoint, SPEC
 from .runner import _check_spawn, _client, run_tiles
@@ -184,13 +184,7 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
     for b in BRANCHES:
         conv = data[f"{b}_converged"]
         attrs[f"{b}_converged_fraction"] = float(conv.mean())
-    msgs = {}
-    for r in results.values():
-        for m, c in r["stats"].get("messages", {}).items():
-            msgs[m] = msgs.get(m, 0) + c
-    attrs["failure_messages"] = json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20]))
-    attrs["solves"] = int(sum(r["stats"].get("solves", 0) for r in results.values()))
-    attrs["cold_starts"] = int(sum(r["stats"].get("cold", 0) for r in results.values()))
+    attrs.update(run_attrs(results))
     attrs["log_spectral_radius_source"] = (
         "Orbit.log_spectral_radius" if _orbit_has_log_rho() else
         "log(Orbit.spectral_radius) (the solver has no log_spectral_radius yet)")

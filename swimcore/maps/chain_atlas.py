@@ -25,7 +25,8 @@ from ..dynamics import nlink
 from ..model import Model
 from ..common import validate
 from ..model.params import Params
-from .grid import _MSG_NUMBERS, BRANCHES, NOT_ATTEMPTED, _grid, _orbit_settings, status_code
+from .grid import (BRANCHES, NOT_ATTEMPTED, _grid, _orbit_settings, record_failure,
+                   run_attrs)
 from .tiles import _predictors
 
 KIND = "chain_orbits"
@@ -179,10 +180,7 @@ def chain_orbit_tile(task):
             if orbit is None:
                 continue
             if not orbit.converged:
-                arr["status"][jb, io] = status_code(orbit.message)
-                arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
-                key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
-                messages[key] = messages.get(key, 0) + 1
+                record_failure(arr, jb, io, orbit, messages)
                 continue
             z[jb, io], ok[jb, io] = orbit.z0, True
             _record(arr, jb, io, orbit)
@@ -229,13 +227,7 @@ def chain_dataset(g, s, fp, info, scheduler, tasks, results, model):
                  not_computed="the amplitudes and asymmetric_exist of the paper's atlas")
     for b in BRANCHES:
         attrs[f"{b}_converged_fraction"] = float(data[f"{b}_converged"].mean())
-    msgs = {}
-    for r in results.values():
-        for m, c in r["stats"].get("messages", {}).items():
-            msgs[m] = msgs.get(m, 0) + c
-    attrs["failure_messages"] = json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20]))
-    attrs["solves"] = int(sum(r["stats"].get("solves", 0) for r in results.values()))
-    attrs["cold_starts"] = int(sum(r["stats"].get("cold", 0) for r in results.values()))
+    attrs.update(run_attrs(results))
     ds = _dataset(g, data, attrs, _var_attrs(model))
     return _renamed(ds, s["axes"].split(","), g)
 

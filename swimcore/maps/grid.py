@@ -3,6 +3,7 @@ sizes, the status codes of a point, and the checks of the atlas's arguments (one
 the API and the command line: errors name the Python argument, or the flag in CLI_NAMES).
 """
 import dataclasses
+import json
 import math
 import re
 from dataclasses import asdict, dataclass
@@ -220,3 +221,25 @@ def status_code(message):
         if pattern in low:
             return code
     return STATUS.index("other_failure")
+
+
+def record_failure(arr, jb, io, orbit, messages):
+    """A point whose orbit did not converge: its status and iterations in the tile's
+    arrays, its message (numbers stripped) counted in ``messages``."""
+    arr["status"][jb, io] = status_code(orbit.message)
+    arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
+    key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
+    messages[key] = messages.get(key, 0) + 1
+
+
+def run_attrs(results):
+    """What the tiles' statistics add to an atlas's attributes: the 20 commonest failure
+    messages (JSON), the orbits solved and the cold starts."""
+    msgs = {}
+    for r in results.values():
+        for m, c in r["stats"].get("messages", {}).items():
+            msgs[m] = msgs.get(m, 0) + c
+    return {"failure_messages": json.dumps(dict(sorted(msgs.items(),
+                                                       key=lambda kv: -kv[1])[:20])),
+            "solves": int(sum(r["stats"].get("solves", 0) for r in results.values())),
+            "cold_starts": int(sum(r["stats"].get("cold", 0) for r in results.values()))}

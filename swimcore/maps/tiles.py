@@ -13,7 +13,7 @@ from ..dynamics.orbits import MAX_RESIDUAL, find_orbit
 from ..model.params import Params
 from . import walk
 from .attractors import TYPES as ATTRACTOR_TYPES
-from .grid import _MSG_NUMBERS, BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, status_code, tile_name
+from .grid import BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, record_failure, tile_name
 
 
 #: per-point variables of the orbit atlas (name: dtype); each is prefixed by the branch
@@ -218,10 +218,7 @@ def orbit_tile(task, compiled=True):
             if orbit is None:
                 continue
             if not orbit.converged:
-                arr["status"][jb, io] = status_code(orbit.message)
-                arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
-                key = _MSG_NUMBERS.sub("", orbit.message).strip()[:80]
-                messages[key] = messages.get(key, 0) + 1
+                record_failure(arr, jb, io, orbit, messages)
                 continue
             z[jb, io] = orbit.z0
             ok[jb, io] = True
