@@ -11,6 +11,7 @@ import pytest
 
 import swimcore
 from swimcore.bifurcations import optimize as O
+from swimcore.bifurcations import problem
 from swimcore.cli import main
 from swimcore.dynamics import orbits, shooting
 from swimcore.dynamics.power import field_torque
@@ -202,7 +203,9 @@ def test_orbits_are_continued_not_found_cold(monkeypatch):
     """One cold find_orbit in a whole run (the first orbit); every later one is continued
     from the nearest solved orbit."""
     calls = []
-    monkeypatch.setattr(O, "find_orbit", lambda *a, **k: calls.append(a) or
+    # the problem's own module finds orbits (bifurcations/problem.py, where optimize's
+    # problem classes live)
+    monkeypatch.setattr(problem, "find_orbit", lambda *a, **k: calls.append(a) or
                         orbits.find_orbit(*a, **k))
     r = swimcore.optimize("speed", over=["omega"], bounds=[(0.7, 20.0)],
                           fixed={"beta": 1.0, "gamma": 0.05}, stable=True)
