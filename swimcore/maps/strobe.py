@@ -151,7 +151,7 @@ class ModelMap(StroboscopicMap):
             for k in range(1, n + 1):
                 y, status, _, _, _ = flow.integrate_level(y, 0.0, T, *self.params.as_tuple(),
                                                           level, 2, self.rtol, self.atol,
-                                                          100000)
+                                                          100000, self.model.q)
                 if status != flow.SUCCESS:
                     break
                 out[k, i] = y[:2]
