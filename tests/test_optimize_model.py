@@ -70,6 +70,15 @@ def test_tail_length_design_optimisation():
     assert free.value > stable.value and free.orbit.log_spectral_radius > 0
     assert stable.value >= _grid_best(stable=True)
     assert free.value >= _grid_best(stable=False)
+    # on the boundary: the bifurcation located by N-link continuation in the parameter
+    # along which log rho changes fastest, where the margin puts it, and the orbit there
+    # has a multiplier on the unit circle (a cold find_orbit: the second method)
+    b = stable.boundary
+    assert b["agrees"] and b["located_type"] in ("pitchfork", "fold"), b
+    at = dict(stable.params, **{b["vary"]: b["located"]})
+    model = Model().with_values({"lengths[1]": at.pop("lengths[1]")})
+    o = swimcore.find_orbit(swimcore.Params(**at), "backward", model=model)
+    assert o.converged and abs(o.log_spectral_radius) < 1e-6
 
 
 def test_cli_json_over_a_model_parameter(capsys):

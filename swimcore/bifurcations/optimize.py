@@ -24,8 +24,9 @@ dimensions (``_ChainProblem``): each point's orbit by dynamics/nlink.py, the mod
 point's values a parametric model (Model.with_values: no derivation per point; the paper's
 model varied too), the gradients of |V| and |X| by nlink.orbit_derivatives (the implicit
 function theorem on the full-period condition, exact), the constraint's gradient by the
-same central differences; the efficiency objective and the bifurcation check beside an
-active constraint need the paper's model's power and transitions (not for such a model).
+same central differences; the bifurcation beside an active constraint located by the
+N-link transition_numeric on the model at the optimum (chain.py; in a model parameter too);
+the efficiency objective needs the paper's model's power (not for such a model).
 """
 import math
 import time
@@ -241,7 +242,7 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
             active.append(f"{name} upper bound")
     if "stability" in active:
         lam = _stability_multiplier(prob, pt, x)
-        if check_boundary and not isinstance(prob, _ChainProblem):
+        if check_boundary:
             boundary = _boundary(prob, pt, x)
     # V (every objective is |V|, |X| or eta ~ V^2) below its accuracy floor at the optimum:
     # the value is rounding noise (e.g. beta = 0, where V = 0), not a located optimum
@@ -280,33 +281,42 @@ def _stability_multiplier(prob, pt, x):
 def _boundary(prob, pt, x):
     """The bifurcation beside an optimum on the stability boundary: the half-period
     multipliers say which (branches.py: M_h -> +1 a pitchfork, -> -1 a fold, complex a
-    Neimark-Sacker), and ``transition_numeric`` locates it in the parameter along which
-    log rho changes fastest; it should lie about margin / |d log rho / dp| away."""
+    Neimark-Sacker; for a model of the family, N links, the located crossing's own
+    classification, chain.py), and ``transition_numeric`` locates it in the parameter
+    along which log rho changes fastest (a model's own parameter too, on the model at the
+    optimum); it should lie about margin / |d log rho / dp| away."""
     from ..dynamics.floquet import multipliers
     from .branches import transition_numeric
-    half = multipliers(pt.orbit.shooting.segments.log_monodromy())
-    lead = half.values[0]
-    kind = ("neimark_sacker" if abs(lead.imag) > 1e-9 * abs(lead) else
-            "pitchfork" if lead.real > 0 else "fold")
+    chain = isinstance(prob, _ChainProblem)
+    out, kind = {}, None
+    if not chain:
+        lead = multipliers(pt.orbit.shooting.segments.log_monodromy()).values[0]
+        kind = ("neimark_sacker" if abs(lead.imag) > 1e-9 * abs(lead) else
+                "pitchfork" if lead.real > 0 else "fold")
+        out["half_period_multiplier"] = [float(lead.real), float(lead.imag)]
     c = prob.log_rho_gradient(x) / (prob.hi - prob.lo)        # d log rho / dp
     i = int(np.argmax(np.abs(c) * (prob.hi - prob.lo)))
-    name, value = prob.over[i], getattr(pt.params, prob.over[i])
+    name = prob.over[i]
+    value = prob.values(pt)[name]
     expected = value + prob.margin / c[i]
-    out = {"type": kind, "half_period_multiplier": [float(lead.real), float(lead.imag)],
-           "vary": name, "optimum": value, "expected": float(expected)}
+    out.update({"type": kind, "vary": name, "optimum": value, "expected": float(expected)})
     window = min(0.3, max(20 * abs(expected - value) / abs(value), 1e-3))
     try:
         r = transition_numeric(pt.params, name, value, prob.branch, window=window,
-                               step=window * abs(value) / 20)
+                               step=window * abs(value) / 20,
+                               **({"model": pt.model} if chain else {}))
     except (IntegrationError, ValueError) as exc:
         r, out["error"] = None, str(exc)
+    what = kind or "bifurcation"
     if r is None:
         out.update(located=None, agrees=False,
-                   note=f"a {kind} expected near {name} = {expected:.8g}, none located")
+                   note=f"a {what} expected near {name} = {expected:.8g}, none located")
         return out
     gap = abs(r["value"] - expected)
-    agrees = r["type"] == kind and gap <= max(1e-6 * abs(value), 0.1 * abs(expected - value))
+    agrees = ((kind is None or r["type"] == kind)
+              and gap <= max(1e-6 * abs(value), 0.1 * abs(expected - value)))
     out.update(located=float(r["value"]), located_type=r["type"], agrees=bool(agrees),
+               type=kind or r["type"],
                note=f"{r['type']} of the {prob.branch} orbit at {name} = {r['value']:.8g} "
                     f"(expected {expected:.8g} from the margin)"
                     + ("" if agrees else ", which does not match"))
