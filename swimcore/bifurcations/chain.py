@@ -329,11 +329,7 @@ class ChainCurveProblem:
         return 10 * nshooting.noise_floor(seg, self.integ)
 
     def stop(self, u, lam, seg):
-        lo, hi = self.vary_range if self.vary_range is not None else (-np.inf, np.inf)
-        if not lo <= u[-1] <= hi:
-            return (f"left the range of {self.vary} [{lo:g}, {hi:g}] at {self.vary} = "
-                    f"{u[-1]:.10g}")
-        return None
+        return left_range(self.vary, self.vary_range, u[-1])
 
     def remesh(self, u, lam, seg):
         if not nshooting.growth_mismatch(seg):
@@ -351,6 +347,15 @@ class ChainCurveProblem:
         got = solve_at(self, u, lam, tol, max_iter, (IntegrationError,))
         return None if got is None else (got[0], got[1][3])
         return None
+
+
+def left_range(vary, vary_range, value):
+    """Why a two-parameter curve stops: ``vary`` (the curve's other parameter) at ``value``
+    has left ``vary_range`` (lo, hi; None: unbounded), else None (the problems' stop)."""
+    lo, hi = vary_range if vary_range is not None else (-np.inf, np.inf)
+    if not lo <= value <= hi:
+        return f"left the range of {vary} [{lo:g}, {hi:g}] at {vary} = {value:.10g}"
+    return None
 
 
 def transition_curve(params, vary, over, to, near, branch, kind, step, step_min, step_max,

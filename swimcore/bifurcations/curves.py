@@ -22,7 +22,7 @@ from ..dynamics import shooting
 from ..dynamics.floquet import LogMonodromy
 from ..common import validate
 from .branches import transition_numeric
-from .chain import as_chain, transition_curve as chain_curve
+from .chain import as_chain, left_range, transition_curve as chain_curve
 from ..numerics.continuation import continuation, solve_at
 from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
@@ -52,11 +52,7 @@ class CurveProblem:
         self.vary_range = vary_range
 
     def stop(self, u, lam, seg):
-        lo, hi = self.vary_range if self.vary_range is not None else (-np.inf, np.inf)
-        if not lo <= u[-1] <= hi:
-            return (f"left the range of {self.vary} [{self.vary_range[0]:g}, "
-                    f"{self.vary_range[1]:g}] at {self.vary} = {u[-1]:.10g}")
-        return None
+        return left_range(self.vary, self.vary_range, u[-1])
 
     def at(self, v, lam):
         return self.params.replace(**{self.vary: float(v), self.over: float(lam)})
