@@ -264,3 +264,28 @@ def test_generated_code_with_integers_beyond_64_bits_compiles():
     text = NumbaPrinter().doprint(1 / (big * x - 3 * big))
     f = numba.njit(eval(f"lambda x: {text}"))
     assert f(4.0) == pytest.approx(1 / float(big))
+
+
+def test_simulate_a_model_against_the_independent_formulation():
+    """swimcore.simulate(model=): the samples of z and the head's centre (x, y) against the
+    numpy resistance matrix integrated by scipy, dense output at the same times; a step
+    budget too small for the run is an honest failure with NaN samples after it."""
+    from swimcore import simulate
+    model = Model(**VARIANTS["tilted_elliptic"])
+    params, z0 = Params(2.0, 0.5, 3.0), np.array([0.3, -0.2])
+    traj = simulate(params, z0, 2, samples_per_period=8, model=model)
+    assert traj.success and traj.z.shape == (17, 2)
+
+    def f(t, y):
+        return reference_rhs(model.spec, t, y[:2], *params.as_tuple())
+    sol = solve_ivp(f, (0.0, traj.t[-1]), np.r_[z0, 0.0, 0.0], method="DOP853", rtol=1e-12,
+                    atol=1e-12, t_eval=traj.t)
+    assert sol.success
+    np.testing.assert_allclose(traj.z, sol.y[:2].T, atol=1e-8)
+    np.testing.assert_allclose(np.c_[traj.x, traj.y], sol.y[2:].T, atol=1e-8)
+    assert np.array_equal(traj.theta, traj.z[:, 0]) and np.array_equal(traj.phi, traj.z[:, 1])
+    short = simulate(params, z0, 2, samples_per_period=8, model=model, max_steps=20)
+    assert not short.success and "maximum number of steps" in short.message
+    assert np.isnan(short.z[-1]).all()
+    with pytest.raises(ValueError, match="z0 must be 2 finite numbers"):
+        simulate(params, [0.3, np.nan], 2, model=model)

@@ -6,6 +6,7 @@ The dispatch sits here, above both, rather than in orbits.py: nlink builds on or
 ChainOrbit is an Orbit), so orbits importing nlink would be an import cycle.
 """
 import functools
+import inspect
 
 from . import nlink, orbits
 
@@ -22,6 +23,12 @@ def _dispatch(paper, chain, adapt=None):
                     adapt(model, kwargs)
                 return chain(*args, model=model, **kwargs)
         return paper(*args, **kwargs)
+    # the signature help() shows: the paper's, with ``model`` before any **kwargs
+    signature = inspect.signature(paper)
+    params = list(signature.parameters.values())
+    at = len(params) - (params and params[-1].kind == inspect.Parameter.VAR_KEYWORD)
+    params.insert(at, inspect.Parameter("model", inspect.Parameter.KEYWORD_ONLY, default=None))
+    function.__signature__ = signature.replace(parameters=params)
     function.__doc__ = (paper.__doc__ or "") + (
         "\n    ``model``: a swimcore.Model, ModelSpec or model file (None: the paper's); any "
         f"model but the paper's runs in N dimensions (nlink.{chain.__name__}).\n")

@@ -80,6 +80,29 @@ def _integrate(model, params, z0, t1, level, rtol, atol, max_steps, t0=0.0):
     return y, int(nfev)
 
 
+def sampled_run(model, params, z0, ts, rtol, atol, max_steps):
+    """z (len(ts) x N) and the head's centre (x, y) at the times ts (ts[0] = 0), integrated
+    from z0, x = y = 0 interval by interval by the compiled flow (simulate's path for a model
+    of the family); ``max_steps`` bounds the steps of the whole run.  Returns (z, xy,
+    success, message); after a failure the samples are NaN."""
+    flow = _flow(model)
+    z = np.full((len(ts), flow.N), np.nan)
+    xy = np.full((len(ts), 2), np.nan)
+    z[0], xy[0] = z0, 0.0
+    steps_left = int(max_steps)
+    for k in range(1, len(ts)):
+        y, status, accepted, rejected, _ = flow.integrate_level(
+            _initial(flow, z[k - 1], flow.STATE), float(ts[k - 1]), float(ts[k]),
+            *params.as_tuple(), flow.STATE, flow.N, float(rtol), float(atol), steps_left,
+            model.q)
+        if status != 0:
+            return z, xy, False, f"{_STATUS[int(status)]} at t = {ts[k - 1]:g}"
+        steps_left -= accepted + rejected
+        z[k] = y[:flow.N]
+        xy[k] = xy[k - 1] + y[flow.N:flow.N + 2]
+    return z, xy, True, "success"
+
+
 @dataclass
 class ChainMap:
     """z(t1) from z0 at t = 0 with the monodromy dz/dz0 (N x N) and log det of it
