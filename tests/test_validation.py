@@ -371,7 +371,7 @@ def test_reproduce_interrupted_leaves_previous_run(tmp_path, monkeypatch):
     exp.write_text('{"c1": "supported"}')
     assert reproduce.check(out, exp) == []
     exp.write_text('{"c1": "not supported"}')
-    assert reproduce.check(out, exp) == [f"claim c1: supported here, not supported in the full run"]
+    assert reproduce.check(out, exp) == ["claim c1: supported here, not supported in the full run"]
     exp.write_text('{"c1": "supported", "c2": "supported"}')
     assert any("c2" in p and "not checked" in p for p in reproduce.check(out, exp))
     (out / "fig2a.png").unlink()
@@ -394,7 +394,7 @@ def test_expect_file_inside_out_is_read_before_the_run(tmp_path, monkeypatch):
     verdict["v"] = "supported"
     reproduce.reproduce(out, quick=True, progress=False)
     assert reproduce.check(out, want) == [
-        f"claim c1: supported here, not supported in the full run"]
+        "claim c1: supported here, not supported in the full run"]
     assert reproduce.check(out, out / "verdicts.json") == []       # read after: vacuous
 
 
