@@ -9,8 +9,14 @@ in the unknowns (nodes, vary), continued in ``over`` by pseudo-arclength
 lower and upper boundaries of the stable region meet) or in ``vary``; both are turning
 points, located by Brent's method on the tangent.  Along a pitchfork curve the cubic
 normal-form coefficient (normal_form.py) is computed at every point and a change of its
-sign, a change of criticality, is located.  The derivatives of psi are forward
-differences: with respect to a node only that node's segment is integrated again.
+sign, a change of criticality, is located.  The derivatives of psi are central
+differences, Richardson-extrapolated at halving steps until they agree (``_derivative``):
+psi varies on the scale of gamma itself as gamma -> 0 (in a node on a scale ~1e-5 at
+gamma_c = 3e-5, beta 6, omega 0.31), where a forward difference at a fixed step of 1e-6
+was off by 30 % (5 % in gamma, whose step was 1e-6 absolute) and the corrector converged
+only linearly, its steps shrinking until it stalled (at gamma ~ 1e-4).  The step in a
+parameter is relative to its value.  With respect to a node only that node's segment is
+integrated again.
 """
 import json
 import math
@@ -32,8 +38,32 @@ from ..model.params import as_params
 from ..common import outputs
 
 SIGMA = {"pitchfork": 1.0, "fold": -1.0}
-#: forward-difference step for the derivatives of psi (about sqrt of the map's accuracy)
-FD_STEP = 1e-6
+#: the first step of the extrapolated central differences of psi's derivatives (relative
+#: to the parameter's value, or to max(1, |z|) for a node), their relative accuracy, and
+#: the most halvings: psi's scale in a node falls with gamma (~1e-6 at gamma_c = 5e-6)
+FD_STEP = 1e-4
+DERIVATIVE_RTOL = 1e-6
+DERIVATIVE_LEVELS = 14
+
+
+def _derivative(f, x, h, rtol=DERIVATIVE_RTOL, levels=DERIVATIVE_LEVELS):
+    """f'(x) by Richardson extrapolation of central differences, R(h) = (4 D(h/2) - D(h)) / 3
+    (error O(h^4)), at halving h until R agrees with D(h/2) to ``rtol``; where they never
+    do (rounding dominates first), the R that came closest."""
+    def central(step):
+        return (f(x + step) - f(x - step)) / (2 * step)
+    d_prev, best = central(h), None
+    for _ in range(levels):
+        h /= 2
+        d = central(h)
+        r = (4 * d - d_prev) / 3
+        err = abs(r - d) / abs(r) if r else math.inf
+        if err <= rtol:
+            return r
+        if best is None or err < best[0]:
+            best = (err, r)
+        d_prev = d
+    return best[1]
 
 
 class CurveProblem:
@@ -75,21 +105,23 @@ class CurveProblem:
         t = shooting.node_times(p, "symmetric", self.mesh)
         for k in range(nodes.shape[0]):
             for j in range(2):
-                z = nodes[k].copy()
-                h = FD_STEP * max(1.0, abs(z[j]))
-                z[j] += h
-                _, Mk, _, y, _ = shooting.evaluate_segment(p, z, t[k], t[k + 1], k == 0,
-                                                           **self.integ)
-                jacs = seg.jacobians.copy()
-                jacs[k] = Mk
-                ld = seg.log_det - seg.log_dets[k] + y[I_LOGDET]
-                J[n, 2 * k + j] = (self._psi(jacs, ld) - psi) / h
-        # d psi / d vary and d psi / d over
+                def psi_at(x, k=k, j=j):
+                    z = nodes[k].copy()
+                    z[j] = x
+                    _, Mk, _, y, _ = shooting.evaluate_segment(p, z, t[k], t[k + 1], k == 0,
+                                                               need="monodromy", **self.integ)
+                    jacs = seg.jacobians.copy()
+                    jacs[k] = Mk
+                    return self._psi(jacs, seg.log_det - seg.log_dets[k] + y[I_LOGDET])
+                J[n, 2 * k + j] = _derivative(psi_at, nodes[k, j], FD_STEP * max(1.0, abs(
+                    nodes[k, j])))
+        # d psi / d vary and d psi / d over, at steps relative to the parameter's value
         for which, value in ((self.vary, v), (self.over, lam)):
-            h = FD_STEP * max(1.0, abs(value))
-            q = p.replace(**{which: value + h})
-            s2 = shooting.evaluate(q, nodes, "symmetric", self.mesh, **self.integ)
-            d = (self._psi(s2.jacobians, s2.log_det) - psi) / h
+            def psi_at(x, which=which):
+                s2 = shooting.evaluate(p.replace(**{which: x}), nodes, "symmetric", self.mesh,
+                                       need="monodromy", **self.integ)
+                return self._psi(s2.jacobians, s2.log_det)
+            d = _derivative(psi_at, value, FD_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
             else:
