@@ -48,7 +48,7 @@ def test_extrapolated_derivative_resolves_a_narrow_scale():
     saturates beyond: the exact slope to 1e-6, from a first step 100 times the scale."""
     from swimcore.bifurcations.curves import _derivative
     s, x0 = 1e-6, 0.3
-    f = lambda x: math.tanh((x - x0) / s) + 0.2 * x                      # noqa: E731
+    f = lambda x: math.tanh((x - x0) / s) + 0.2 * x
     x = x0 + 0.5 * s
     exact = 1.0 / (s * math.cosh(0.5) ** 2) + 0.2
     assert _derivative(f, x, 1e-4) == pytest.approx(exact, rel=1e-6)

@@ -17,11 +17,10 @@ is checked (``Orbit.unresolved``: where rounding decides the orbit, the root is 
 not reported as a plain number).
 
 The two-parameter continuation of ``bifurcations.curves`` (pseudo-arclength in the
-parameters themselves) follows the same surface where gamma_c is not small; below
-gamma_c ~ 1e-4 its corrector needs 6-8 Newton steps per point (the finite-difference
-Jacobian of the test function on a surface that varies on the scale of gamma itself),
-so its steps shrink by 0.7 a point and it stalls (beta 6: at omega 0.2987 after 60
-points from omega 0.5); the root in ln gamma does not.
+parameters themselves) follows the same surface as a curve, into gamma_c ~ 3e-7 at
+beta 6 (omega 0.2158; docs/gamma0_curve.py), its corrector quadratic since the test
+function's derivatives resolve its scale, which shrinks with gamma; the lines here are
+roots in ln gamma, which need no start on the surface.
 """
 import math
 

@@ -122,8 +122,8 @@ def gamma0(out, cfg, data):
             "gamma_c as the root of ln rho = 0 in ln gamma (Brent), along lines of fixed beta "
             f"{BETA_LINES} and fixed omega {OMEGA_LINES}, the first loss of stability from "
             f"gamma = {G.GAMMA_FLOOR:g}",
-            "the surface falls by decades as omega falls; in ln gamma it is smooth, and "
-            "the parameter-step continuation (curves.py) stalls below gamma_c ~ 1e-4")
+            "the surface falls by decades as omega falls; in ln gamma it is smooth (the "
+            "two-parameter curve, curves.py, follows it too: docs/gamma0_curve.py)")
     _choice(data, "gamma -> 0: scaling laws",
             f"power gamma_c ~ x^p and exponential gamma_c ~ exp(p beta/omega), fitted on "
             f"gamma_c in {G.SCALING_WINDOW}; 'holds' = at least {G.SCALING_MIN_POINTS} roots "
