@@ -21,6 +21,7 @@ from swimcore.bifurcations.period2 import (
     period2_branch,
     switch_period2,
 )
+from swimcore.maps.strobe import SwimmerMap
 from tests.test_attractors import Pendulum, _flow
 
 A0, A1, A2 = 1.05, 1.075, 1.082       # period 1 from A0 to A1, period 2 to A2
@@ -125,13 +126,23 @@ def test_the_swimmer_family_and_the_period_two_jacobian_against_differences():
     Jln = (problem.residual(u, lam + h)[0] - problem.residual(u, lam - h)[0]) / (2 * h)
     assert np.allclose(J, Jn, rtol=1e-5, atol=1e-7)
     assert np.allclose(Jl, Jln, rtol=1e-5, atol=1e-7)
+    # the same map as a stroboscopic map of the family (its d F / d lam by differences)
+    strobe = StroboscopicFamily(lambda w: SwimmerMap(Params(3.0, 0.3, w)))
+    for a, b in zip(fam.step(u[:2], lam), strobe.step(u[:2], lam)):
+        assert np.allclose(a, b, rtol=1e-5, atol=1e-7)
 
 
 def test_switching_refuses_what_has_no_period_doubling():
-    """switch_period2: a symmetric branch (M = -I at a period doubling) and a special
-    point of another type are refused with one-line errors naming the argument."""
+    """switch_period2: a symmetric branch (M = -I at a period doubling), a special point
+    of another type, and a point of a periodic branch whose multipliers are not -1 are
+    refused with one-line errors naming the argument."""
     b = continue_branch(Params(1.1, 1.0, 2.5), "omega", 2.6, step_max=0.05)
     with pytest.raises(ValueError, match="special_point"):
         switch_period2(b, {"type": "period_doubling", "value": 2.55, "z0": [3.0, 0.0]})
     with pytest.raises(ValueError, match="special_point"):
         switch_period2(b, {"type": "pitchfork", "value": 2.55, "z0": [3.0, 0.0]})
+    per = continue_branch(Params(1.1, 1.0, 2.5), "omega", 2.6, "forward", kind="periodic",
+                          step_max=0.05)
+    sp = {"type": "period_doubling", "value": float(per.values[1]), "z0": per.z0[1].tolist()}
+    with pytest.raises(ValueError, match="special_point is no period doubling"):
+        switch_period2(per, sp)

@@ -2,9 +2,11 @@
 branch born there, and continuing that branch in the same parameter with its own
 multipliers (those of F^2) and its own bifurcations (issue 21).
 
-F is the stroboscopic map of a family in one parameter lam (a ``MapFamily``: the paper's
-swimmer by its variational equations, ``SwimmerFamily``; any stroboscopic map of the
-cylinder, ``StroboscopicFamily``).  A period-1 orbit z* = F(z*) has a period doubling
+F is the stroboscopic map of a family in one parameter lam (an object with
+``step(z, lam)`` -> (F(z), dF/dz, dF/dlam, log det dF/dz)): the paper's swimmer by its
+variational equations, ``SwimmerFamily``; any stroboscopic map of the cylinder,
+``StroboscopicFamily`` (a two-link model of the family: ``lambda lam:
+maps.strobe.ModelMap(params.replace(omega=lam), model)``, or an injected map).  A period-1 orbit z* = F(z*) has a period doubling
 where M = dF/dz has the multiplier -1 (ShootingProblem's test function det(M + I)); F^2
 then has the multiplier +1 with eigenvector v (M v = -v), and the period-2 orbits
 {z_a, z_b = F(z_a)} branch off along (v, -v).  They are zeros of the shooting on F^2
