@@ -18,7 +18,10 @@ What it showed (2026-12, rtol 1e-11):
   (gamma_c 1.3e-6 .. 1.9e-3), the local slope settling to -0.5448 by beta / omega 27.8;
   as a power of omega the exponent drifts (12.3, only over 4 points).
 - omega = 0.5: beta 6 -> 30 in 30 points, gamma_c 1.94e-3 -> 2.56e-5; no law holds over
-  the run: the local power exponent d ln gamma_c / d ln beta drifts from -3.19 to -1.94.
+  the run: the local power exponent d ln gamma_c / d ln beta drifts from -3.19 to -1.94
+  (and -1.66 from beta 30 to 52, where a run to 80 had reached after 46 points and
+  530 s, its steps shrinking near beta 48.6 and growing again: gamma_c 1.03e-5 there,
+  so gamma ~ 1e-6 lies at beta in the hundreds on this line).
 - Against transition --method numeric: within 1e-7 at gamma_c >= 3e-6 (beta 6) and
   4e-9 at beta 17.3; 1.2e-6 at gamma_c ~ 6e-7 and 3e-7, where the orbit passes within
   7e-7 of theta = 3 pi / 2 and its multiplier moves by 3e-5 for a change of 3e-13 in its
