@@ -45,10 +45,12 @@ def test_small_gamma_c_newton_quadratic_and_on_the_stability_boundary(beta, omeg
 
 def test_extrapolated_derivative_resolves_a_narrow_scale():
     """_derivative on a function that varies on a scale 1e-6 (tanh((x - x0) / s)) and
-    saturates beyond: the exact slope to 1e-6, from a first step 100 times the scale."""
+    saturates beyond: the exact slope to 1e-6, from a first step 100 times the scale; a
+    constant's zero slope."""
     from swimcore.bifurcations.curves import _derivative
     s, x0 = 1e-6, 0.3
     f = lambda x: math.tanh((x - x0) / s) + 0.2 * x
     x = x0 + 0.5 * s
     exact = 1.0 / (s * math.cosh(0.5) ** 2) + 0.2
     assert _derivative(f, x, 1e-4) == pytest.approx(exact, rel=1e-6)
+    assert _derivative(lambda x: 2.0, x, 1e-4) == 0.0          # a zero slope, at once

@@ -57,6 +57,8 @@ def _derivative(f, x, h, rtol=DERIVATIVE_RTOL, levels=DERIVATIVE_LEVELS):
         h /= 2
         d = central(h)
         r = (4 * d - d_prev) / 3
+        if r == d:                             # exact agreement (a zero slope too)
+            return r
         err = abs(r - d) / abs(r) if r else math.inf
         if err <= rtol:
             return r
