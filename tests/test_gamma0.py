@@ -147,7 +147,8 @@ def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
     monkeypatch.setitem(step.SETTINGS, "quick", {"atlas_grid": (2, 2), "atlas_workers": 1,
                                                  "line_points": 3,
                                                  "lines": 1, "basin_grid": 4,
-                                                 "basin_gammas": 2})
+                                                 "basin_gammas": 2, "curve_to": 0.45,
+                                                 "curve_check_every": 2})
     monkeypatch.setattr(step, "GAMMAS", (0.0, 1e-3))
     monkeypatch.setattr(step, "BETA", (1.0, 6.0))
     monkeypatch.setattr(step, "OMEGA", (0.5, 2.0))
@@ -167,5 +168,14 @@ def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
             par = swimcore.Params(p["beta"], p["gamma_c"], p["omega"])
             assert _log_rho(par.replace(gamma=p["gamma_c"] * 0.99)) < 0 < _log_rho(
                 par.replace(gamma=p["gamma_c"] * 1.01))
+    # the continued curve: every point a sign change of ln rho (a second evaluation), the
+    # roots in ln gamma beside it at the checked points
+    c = d["curve"]
+    assert c["omega"][0] == 0.5 and c["omega"][-1] == 0.45 and len(c["omega"]) >= 3
+    for omega, g in zip(c["omega"], c["gamma_c"]):
+        par = swimcore.Params(6.0, g, omega)
+        assert _log_rho(par.replace(gamma=g * 0.99)) < 0 < _log_rho(par.replace(gamma=g * 1.01))
+    assert all(k["relative"] < 1e-6 for k in c["checks"]) and len(c["checks"]) >= 2
     title, text = step.section(back)
+    assert "continued as a two-parameter curve" in text
     assert title == "gamma -> 0" and text.startswith("The paper's closing question") and f"{d['issue_point']['gamma_c']:.10g}" in text

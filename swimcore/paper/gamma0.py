@@ -11,9 +11,11 @@ import time
 
 import numpy as np
 
+from ..bifurcations.curves import transition_curve
 from ..dynamics.orbits import find_orbit
 from ..maps import gamma0 as G
 from ..maps.atlas import atlas
+from ..maps.atlas_plot import readable_log_ticks
 from ..maps.basins import basins
 from ..model.params import Params
 from .claims.rules import record_choice as _choice
@@ -31,12 +33,21 @@ BETA, OMEGA = (0.5, 6.0), (0.3, 20.0)
 BETA_LINES, OMEGA_LINES = (6.0, 1.0), (0.5, 2.0)
 #: the basin point: the issue's (beta, omega), at gammas up to its gamma_c
 BASIN_POINT = (6.0, 0.5)
+#: the surface continued as a two-parameter curve (curves.transition_curve, vary gamma):
+#: along beta = 6 from the issue's point (omega 0.5, gamma_c ~ 2e-3) down in omega; the
+#: full run to omega 0.2 (gamma_c ~ 3e-7, where the curve's step floor stops it:
+#: docs/gamma0_curve.py), the quick run to 0.3 (gamma_c ~ 2e-5); each checked by the root
+#: in ln gamma at every CURVE_CHECK_EVERY-th point
+CURVE_BETA, CURVE_FROM, CURVE_STEP = 6.0, 0.5, 0.02
 
 #: (the quick atlas runs in this process: spawning workers costs more than its 80 points)
 SETTINGS = {"quick": {"atlas_grid": (4, 4), "atlas_workers": 1, "line_points": 14, "lines": 1,
                       "basin_grid": 12, "basin_gammas": 4},
             "full": {"atlas_grid": (12, 12), "atlas_workers": None, "line_points": 28,
                      "lines": 2, "basin_grid": 40, "basin_gammas": 8}}
+for _mode, _to, _every in (("quick", 0.3, 6), ("full", 0.2, 4)):
+    SETTINGS[_mode].update(curve_to=_to, curve_check_every=_every)
+
 
 
 def _line_values(over, n):
@@ -73,6 +84,28 @@ def surface(n, k):
     return lines
 
 
+def continued_curve(to, every):
+    """gamma_c(omega) at beta = CURVE_BETA continued as a two-parameter curve from omega =
+    CURVE_FROM down to ``to``, its exponential law fitted by the same criterion as the
+    lines', and the root in ln gamma (maps.gamma0.gamma_c, a second method) at every
+    ``every``-th point and the last."""
+    start = Params(CURVE_BETA, 0.0, CURVE_FROM)
+    t0 = time.perf_counter()
+    c = transition_curve(start, "gamma", "omega", to, near=2e-3, step=CURVE_STEP,
+                         max_points=300, criticality=False, vary_range=(1e-9, 1.0))
+    omega, g = c.arrays()
+    seconds = time.perf_counter() - t0
+    checks = []
+    for i in sorted({*range(0, len(omega), every), len(omega) - 1}):
+        r = G.gamma_c(Params(CURVE_BETA, 0.0, float(omega[i])), guess=float(g[i]))
+        root = r["gamma_c"] if r["status"] == "found" else None
+        checks.append({"omega": float(omega[i]), "curve": float(g[i]), "root": root,
+                       "relative": None if root is None else float(abs(root - g[i]) / g[i])})
+    return {"beta": CURVE_BETA, "omega": omega.tolist(), "gamma_c": g.tolist(),
+            "stop_reason": c.stop_reason, "seconds": seconds, "checks": checks,
+            "fit": G.scaling_fit(CURVE_BETA / omega, g, "exponential")}
+
+
 def basin_shares(grid, n):
     """The backward orbit's basin share and ln rho at BASIN_POINT for gammas from 0 to just
     below its gamma_c (a grid x grid of initial conditions in [-pi, pi)^2)."""
@@ -100,10 +133,11 @@ def gamma0(out, cfg, data):
     t_atlas = time.perf_counter() - t0
     lines = surface(s["line_points"], s["lines"])
     t_lines = time.perf_counter() - t0 - t_atlas
+    curve = continued_curve(s["curve_to"], s["curve_check_every"])
     shares = basin_shares(s["basin_grid"], s["basin_gammas"])
     issue = G.gamma_c(Params(6.0, 0.0, 0.5))
     seconds = time.perf_counter() - t0
-    figure(out, ds, lines, shares)
+    figure(out, ds, lines, shares, curve)
     maps = []
     for i, g in enumerate(GAMMAS):
         sub = ds.isel(gamma=i)
@@ -115,15 +149,16 @@ def gamma0(out, cfg, data):
     data["gamma0"] = {"issue_point": _compact(issue), "atlas": {
         "gammas": list(GAMMAS), "beta": list(BETA), "omega": list(OMEGA),
         "grid": list(s["atlas_grid"]), "log": ["beta", "omega"], "maps": maps},
-        "lines": lines, "basins": shares, "settings": {k: list(v) if isinstance(v, tuple)
-                                                       else v for k, v in s.items()},
+        "lines": lines, "curve": curve, "basins": shares,
+        "settings": {k: list(v) if isinstance(v, tuple) else v for k, v in s.items()},
         "seconds": {"atlas": t_atlas, "lines": t_lines, "all": seconds}}
     _choice(data, "gamma -> 0: the surface",
             "gamma_c as the root of ln rho = 0 in ln gamma (Brent), along lines of fixed beta "
             f"{BETA_LINES} and fixed omega {OMEGA_LINES}, the first loss of stability from "
             f"gamma = {G.GAMMA_FLOOR:g}",
-            "the surface falls by decades as omega falls; in ln gamma it is smooth (the "
-            "two-parameter curve, curves.py, follows it too: docs/gamma0_curve.py)")
+            "the surface falls by decades as omega falls; in ln gamma it is smooth, and the "
+            "two-parameter curve (curves.py) continues it along beta = 6, checked by those "
+            "roots")
     _choice(data, "gamma -> 0: scaling laws",
             f"power gamma_c ~ x^p and exponential gamma_c ~ exp(p beta/omega), fitted on "
             f"gamma_c in {G.SCALING_WINDOW}; 'holds' = at least {G.SCALING_MIN_POINTS} roots "
@@ -132,13 +167,13 @@ def gamma0(out, cfg, data):
             "fixed in swimcore/maps/gamma0.py before the curves were computed")
 
 
-def figure(out, ds, lines, shares):
+def figure(out, ds, lines, shares, curve):
     """gamma0.png/.pdf: top, ln rho of the backward orbit over (omega, beta) at each gamma
     (log axes, the ln rho = 0 contour between the classes, grey where not converged);
-    bottom, gamma_c along the lines, and the basin share beside ln rho."""
+    bottom, gamma_c along the lines (roots) and the continued curve, and the basin share
+    beside ln rho."""
     import matplotlib.pyplot as plt
     from matplotlib.colors import TwoSlopeNorm
-    from matplotlib.ticker import NullFormatter
 
     from . import figures as F
     n = len(GAMMAS)
@@ -163,6 +198,8 @@ def figure(out, ds, lines, shares):
             ax.contour(beta, omega, shown, levels=[0.0], colors="k", linewidths=1.0)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        readable_log_ticks(ax.xaxis)
+        readable_log_ticks(ax.yaxis)
         ax.set_title(rf"$\gamma = {g:g}$", fontsize=10)
         ax.set_xlabel(r"$\beta$")
         if i == 0:
@@ -189,12 +226,15 @@ def figure(out, ds, lines, shares):
                     ax.plot(x[inside], y[inside], style, lw=5, alpha=0.35, color=colours[k],
                             label=f"{law} law holds (p = {fit['slope']:.3g})")
             k += 1
+        if over == "omega":
+            ax.plot(curve["omega"], curve["gamma_c"], "-", color="k", lw=1.0,
+                    label=rf"continued curve, $\beta = {curve['beta']:g}$")
         ax.axhspan(*G.SCALING_WINDOW, color="0.9", zorder=0)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(rf"$\{over}$")
         ax.set_ylabel(r"$\gamma_c$")
-        ax.xaxis.set_minor_formatter(NullFormatter())
+        readable_log_ticks(ax.xaxis)
         ax.set_title(rf"$\gamma_c$ vs $\{over}$ (grey band: the fit window)", fontsize=9)
         ax.legend(fontsize=8)
     ax = fig.add_subplot(bottom[0, 4])
@@ -272,6 +312,21 @@ def section(data):
         lines.append(f"| {name} = {value:g}, {ln['over']} stepping | {len(found)} of "
                      f"{len(ln['points'])} | {'; '.join(kinds)} | {fit(fp)} | {fit(fe)} | "
                      f"{held} | {c2} |")
+    c = d["curve"]
+    checked = [k for k in c["checks"] if k["relative"] is not None]
+    fe = c["fit"]
+    lines += ["", f"The surface continued as a two-parameter curve (`curves.transition_curve`"
+              f", vary gamma, over omega) along beta = {c['beta']:g}: {len(c['omega'])} "
+              f"points from omega = {c['omega'][0]:.4g} (gamma_c = {c['gamma_c'][0]:.3g}) to "
+              f"{c['omega'][-1]:.4g} (gamma_c = {c['gamma_c'][-1]:.3g}), {c['seconds']:.0f} s; "
+              f"stopped: {c['stop_reason']}. Against the root in ln gamma at "
+              f"{len(checked)} of its points (of {len(c['checks'])} tried): largest relative "
+              "difference "
+              + (f"{max(k['relative'] for k in checked):.1e}" if checked else "-")
+              + ". Exponential law gamma_c ~ exp(p beta/omega) on it: "
+              + (f"p = {fe['slope']:.4f} +- {fe['slope_error']:.2g} over beta/omega "
+                 f"{fe['range'][0]:.3g} to {fe['range'][1]:.3g}" if fe["holds"]
+                 else "does not hold by the criterion") + "."]
     lines += ["", "Roots not found or flagged are listed by status in data.json "
               "(`gamma0.lines`): 'unstable at the floor' (gamma_c below "
               f"{G.GAMMA_FLOOR:g}), 'not converged', 'unresolved' (the orbit passes within "
