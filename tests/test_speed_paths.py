@@ -84,6 +84,26 @@ def test_levels_integrate_the_same_trajectory():
     assert abs(np.log(np.linalg.det(y[2:6].reshape(2, 2))) - y[I_LOGDET]) < 1e-8
 
 
+@pytest.mark.parametrize("params,branch", CASES)
+def test_quadratures_call_site_gives_the_full_systems_bits(params, branch):
+    """The QUADRATURES level has its own call site of rhs_variational (the compiler drops
+    the outputs it does not use): its trajectory, x and the means are the full system's to
+    the bit, from the converged orbit (find_orbit's final evaluation) and from a point off
+    it, at the default tolerance and a loose one; find_orbit's X and monodromy are those of
+    the full system's evaluation at its node."""
+    o = find_orbit(params, branch)
+    t1 = params.period / 2
+    for z0, rtol in ((o.z0, 1e-11), (o.z0 + 0.3, 1e-11), (o.z0 - 0.2, 1e-6)):
+        full = run(params, z0, t1, variational=FULL, rtol=rtol, atol=rtol * 1e-2)
+        quad = run(params, z0, t1, variational=QUADRATURES, rtol=rtol, atol=rtol * 1e-2)
+        assert quad["nfev"] == full["nfev"]
+        assert np.array_equal(quad["y"], full["y"][:11])
+    seg = shooting.evaluate(params, o.shooting.nodes, "symmetric", shooting.SINGLE)
+    assert o.X == 2 * seg.x
+    assert np.array_equal(o.shooting.segments.jacobians, seg.jacobians)
+    assert o.shooting.segments.log_det == seg.log_det
+
+
 def test_evaluate_needs():
     p, z = Params(10.0, 1.0, 10.0), np.array([[math.pi, 0.2]])
     full = shooting.evaluate(p, z, "symmetric", shooting.SINGLE)

@@ -23,7 +23,9 @@ by default for the variational levels, never the quadratures (x, y, the means, i
 whose errors follow the state's.  The components that the right-hand side reads come
 first; the others are quadratures, whose intermediate Runge-Kutta stage values are never
 needed.  One compiled kernel serves every level (the level is a run-time argument): one
-specialisation and one call site of each right-hand side to compile.
+specialisation, and one call site of each right-hand side, but for ``rhs_variational``'s
+second at QUADRATURES (the converged orbit's evaluation, where the compiler drops the
+derivatives of x and the sensitivities it does not use: a fifth of that evaluation).
 """
 import numba
 import numpy as np
@@ -83,23 +85,29 @@ def derivative(t, y, beta, gamma, omega, out, row, level):
     elif level == MONODROMY:
         m = rhs_monodromy(t, y[0], y[1], beta, gamma, omega)
         _monodromy_derivative(y, out, row, m[0], m[1], m[2], m[3], m[4], m[5])
+    elif level == QUADRATURES:
+        # a call site of its own: the compiler drops the outputs it does not use (the
+        # derivatives of x and the sensitivities); the same operations on the rest, so
+        # the same bits as the other variational levels
+        r = rhs_variational(t, y[0], y[1], beta, gamma, omega)
+        _monodromy_derivative(y, out, row, r[0], r[1], r[4], r[5], r[6], r[7])
+        out[row, 7], out[row, 8], out[row, 9], out[row, 10] = r[2], r[3], y[0], y[1]
     else:
         r = rhs_variational(t, y[0], y[1], beta, gamma, omega)
         j00, j01, j10, j11, jx0, jx1 = r[4], r[5], r[6], r[7], r[8], r[9]
         _monodromy_derivative(y, out, row, r[0], r[1], j00, j01, j10, j11)
         out[row, 7], out[row, 8], out[row, 9], out[row, 10] = r[2], r[3], y[0], y[1]
-        if level != QUADRATURES:
-            # S' = J S + P
+        # S' = J S + P
+        for k in range(3):
+            s0, s1 = y[11 + k], y[14 + k]
+            out[row, 11 + k] = j00 * s0 + j01 * s1 + r[10 + k]
+            out[row, 14 + k] = j10 * s0 + j11 * s1 + r[13 + k]
+        if level == FULL:
+            # (dx/dz0)' = Jx Phi, (dx/dp)' = Jx S + Px
+            for k in range(2):
+                out[row, 17 + k] = jx0 * y[2 + k] + jx1 * y[4 + k]
             for k in range(3):
-                s0, s1 = y[11 + k], y[14 + k]
-                out[row, 11 + k] = j00 * s0 + j01 * s1 + r[10 + k]
-                out[row, 14 + k] = j10 * s0 + j11 * s1 + r[13 + k]
-            if level == FULL:
-                # (dx/dz0)' = Jx Phi, (dx/dp)' = Jx S + Px
-                for k in range(2):
-                    out[row, 17 + k] = jx0 * y[2 + k] + jx1 * y[4 + k]
-                for k in range(3):
-                    out[row, 19 + k] = jx0 * y[11 + k] + jx1 * y[14 + k] + r[16 + k]
+                out[row, 19 + k] = jx0 * y[11 + k] + jx1 * y[14 + k] + r[16 + k]
 
 
 @numba.njit(cache=True, error_model="numpy")
