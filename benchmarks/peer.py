@@ -10,7 +10,8 @@ In one run, on the Fig. 2 cases from guesses 0.02 away, rtol 1e-11 / atol 1e-13:
   on the half-period map with numbalsoda's DOP853 and a numba cfunc right-hand side with
   the 2 x 2 variational equations) and scipy (fsolve on solve_ivp DOP853,
   ``swimcore.dynamics.reference``);
-- the right-hand sides each evaluates (the floor of the compiled Newton's time: each of
+- the compiled call alone (find_orbit without any Python around it: its floor on the
+  present path of evaluations) and the right-hand sides each evaluates (each of
   swimcore's evaluations costs about 0.8 of numbalsoda's, the map timings below);
 - one stroboscopic map with its monodromy at rtol 1e-10 (and the state alone): swimcore's
   compiled integrator at the MONODROMY and FULL levels (and STATE, REDUCED) against
@@ -28,6 +29,7 @@ import numpy as np
 
 from swimcore import Params, find_orbit
 from swimcore.dynamics import shooting
+from swimcore.dynamics.shooting import kernel
 from swimcore.dynamics import reference as ref
 from swimcore.dynamics.integrate import (FULL, MONODROMY, REDUCED, STATE, initial_state,
                                          integrate_level)
@@ -133,16 +135,18 @@ def main(argv=None):
             c = 0.0 if branch == "forward" else math.pi
             o = find_orbit(p, branch)
             g = o.z0 + 0.02
+            a = (g, p.period / 2, True, c, *p.as_tuple(), math.nan, 30, RTOL, ATOL, 200_000)
             fns = [lambda: find_orbit(p, branch, guess=g),
                    lambda: shooting.newton(p, g, "symmetric", c, shooting.SINGLE),
-                   lambda: shooting.newton_python(p, g, "symmetric", c, shooting.SINGLE)]
+                   lambda: shooting.newton_python(p, g, "symmetric", c, shooting.SINGLE),
+                   lambda: kernel._single_orbit(*a)]
             if peer is not None:
                 fns.append(lambda: peer[0](p, g.copy(), c))
             for fn in fns:
                 fn()
             times, (oc, _, rp, *_) = median_times(fns, n)
-            t_c, t_n, t_py = times[:3]
-            t_peer = times[3] if peer is not None else math.nan
+            t_c, t_n, t_py, t_k = times[:4]
+            t_peer = times[4] if peer is not None else math.nan
             t_sp, _ = median_time(lambda: ref.find_orbit(g, *p.as_tuple(), xtol=1e-13),
                                   max(2, n // 50))
             assert oc.converged and rp.converged
@@ -153,6 +157,9 @@ def main(argv=None):
                   f"{t_sp / t_c:6.0f}")
             goals.append((t_c / t_peer, t_sp / t_c))
             k, nf = peer_evaluations(p, g.copy(), c)
+            print(f"  {'':20} the compiled call alone (shooting.kernel._single_orbit: "
+                  f"find_orbit without its Python) {t_k * 1e3:.3f} ms, /numbalsoda "
+                  f"{t_k / t_peer:.2f}: find_orbit's floor on this path")
             print(f"  {'':20} right-hand sides: find_orbit {oc.shooting.nfev} "
                   f"({oc.iterations} Newton steps), the peer's Newton {nf} ({k} "
                   f"evaluations at rtol {RTOL:g}; ratio {oc.shooting.nfev / nf:.2f})")
