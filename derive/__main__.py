@@ -14,13 +14,35 @@ GENERATED_DIR = ROOT / "generated"
 MODELS_DIR = ROOT / "models"
 #: where the package of each committed model file is kept, compared by --check
 MODEL_PACKAGES_DIR = MODELS_DIR / "generated"
+#: the paper's model file: generated/model.py and generated/variational.py (what swimcore's
+#: paper path imports) are its package's modules, byte for byte (issue 19: one pipeline for
+#: every model; derive/paper keeps the derivation that the paper prints, and
+#: tests/test_paper_package.py holds the two equal symbolically)
+PAPER_MODEL = MODELS_DIR / "paper.toml"
+#: generated/'s modules that are the paper's model package's, with their functions in order
+PAPER_MODULES = {"model": slice(0, 1), "variational": slice(1, 3)}
+
+
+def paper_spec():
+    """models/paper.toml, refused unless it is the paper's model (swimcore takes generated/
+    for the paper's model however written, swimcore/model/model.py)."""
+    from swimcore.model.spec import PAPER
+    spec = _read_model(PAPER_MODEL)
+    if spec.content_hash() != PAPER.content_hash():
+        raise SystemExit(f"{PAPER_MODEL} is not the paper's model (an empty model file): "
+                         "generated/ holds the paper's model's code")
+    return spec
 
 
 def all_targets():
-    """Every generated module: the model's (derive/core), then the paper's analysis'."""
-    from .core.targets import TARGETS as MODEL
+    """Every module of generated/ -> (docstring, source, builder of its functions): the
+    paper's model's (its package's, derive/core/family.py), then the paper's analysis'."""
+    from .core import family
     from .paper.targets import TARGETS as PAPER
-    return {**MODEL, **PAPER}
+    model = {name: (f"the paper's model package's {name}.py", family.SOURCE,
+                    lambda part=part: family.right_hand_sides(paper_spec())[part])
+             for name, part in PAPER_MODULES.items()}
+    return {**model, **PAPER}
 
 
 def render_all():
@@ -28,9 +50,14 @@ def render_all():
     from .core.codegen import header, render_module
     from .core.provenance import source_hash
     from .paper.report import render_report
+    from .paper.targets import TARGETS as PAPER
     digest = source_hash()
     files = {GENERATED_DIR / "__init__.py": _package_init(digest)}
-    for name, (title, src, build) in all_targets().items():
+    paper = model_files(paper_spec(), MODEL_PACKAGES_DIR / PAPER_MODEL.stem)
+    for name in PAPER_MODULES:
+        files[GENERATED_DIR / f"{name}.py"] = paper[MODEL_PACKAGES_DIR / PAPER_MODEL.stem
+                                                   / f"{name}.py"]
+    for name, (title, src, build) in PAPER.items():
         files[GENERATED_DIR / f"{name}.py"] = render_module(title, src, build(), digest)
     from .core import integrator
     ops = sum(int(c != 0) for c in integrator.tab.A.flat) + 2 * len(integrator.tab.B)

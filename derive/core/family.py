@@ -254,13 +254,32 @@ def _content(spec):
             for key in keys for v in (getattr(spec, key),)}
 
 
-def package(spec, solve=None):
-    """{file name: text} of the model's package; ``solve``: "closed form" or "kernel"
-    (default: ``default_solve``)."""
+def _chosen(spec, solve):
+    """``solve``, checked, or the model's default (``default_solve``)."""
     solve = default_solve(len(spec.lengths)) if solve is None else solve
     if solve not in SOLVES:
         raise ValueError(f"solve must be one of {', '.join(SOLVES)}, got {solve!r}")
-    return dict(_package(spec, solve))
+    return solve
+
+
+def package(spec, solve=None):
+    """{file name: text} of the model's package; ``solve``: "closed form" or "kernel"
+    (default: ``default_solve``)."""
+    return dict(_package(spec, _chosen(spec, solve)))
+
+
+def right_hand_sides(spec, solve=None):
+    """(rhs, rhs_monodromy, rhs_variational) of the model's package (codegen.Function):
+    what its model.py and variational.py render (generated/ holds the paper's model's,
+    derive/__main__.py)."""
+    return _right_hand_sides(spec, _chosen(spec, solve))
+
+
+@functools.lru_cache(maxsize=None)
+def _right_hand_sides(spec, solve):
+    if solve == "closed form":
+        return _closed_form_functions(spec)
+    return _kernel_functions(len(spec.lengths), spec)
 
 
 @functools.lru_cache(maxsize=None)
@@ -274,7 +293,7 @@ def _package(spec, solve):
             if solve == default_solve(n) else " (chosen by --solve)")
     notes = (f"Model: {n} links, content sha256 {content_hash}", f"Solve: {how}",
              "Model parameters: compiled in as constants (the model's values)")
-    fns = _closed_form_functions(spec) if solve == "closed form" else _kernel_functions(n, spec)
+    fns = _right_hand_sides(spec, solve)
     return _files(n, spec, fns, notes, solve, content_hash)
 
 

@@ -12,7 +12,6 @@ import sympy as sp
 from ..core import mechanics as M
 from ..core import nondim as N
 from ..core.compare import max_relative_difference
-from ..core.symbols import gamma
 from . import asymptotic as As
 from . import expansion as Ex
 from . import harmonic as H

@@ -2,8 +2,7 @@
 import sympy as sp
 
 from ..core.codegen import Function
-from ..core.symbols import PARAMS, gamma, t, theta, theta_dot
-from ..core.targets import STATE_ARGS
+from ..core.symbols import PARAMS, gamma, phi, t, theta, theta_dot
 from . import asymptotic as As
 from . import harmonic as H
 from . import linear_response as LR
@@ -11,6 +10,9 @@ from . import speed_difference as SD
 from .reduction import small_phi_system, theta_first_order_system
 from .small_amplitude import small_amplitude_speed
 from .symbols import harmonic_unknowns
+
+#: the arguments of the paper's two-dimensional right-hand sides (those of generated/model.py)
+STATE_ARGS = (t, theta, phi) + PARAMS
 
 
 def _small_phi():

@@ -7,7 +7,7 @@ from .. import asymptotic as As
 from .. import speed_difference as SD
 from ..notes import DIFFERENCE_POINTS
 from ..texfmt import same
-from .common import _d, _mat, _sys, _tex, box, num, value
+from .common import _d, _mat, _sys, box, num, value
 
 BOX15 = r"""
 import sympy as sp

@@ -6,7 +6,7 @@ import sympy as sp
 
 from ...core import mechanics as M
 from ...core import nondim as N
-from ...core.symbols import Omega, b, beta, c, c_t, gamma, h, k, l, omega, phi, t, theta
+from ...core.symbols import beta, c_t, gamma, k, l, omega, phi, t, theta
 from .. import schur as Sc
 from ..texfmt import same
 from .common import L_sym, _d, _mat, _sys, _tex, agrees, box, cos, erratum, mu_sym, sin
