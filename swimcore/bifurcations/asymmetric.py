@@ -9,26 +9,23 @@ import numpy as np
 
 from ..common import validate
 from ..dynamics import shooting
+from ..dynamics.nlink import as_model
 from ..dynamics.orbits import CENTERS, find_orbit
 from ..model.params import PARAM_INDEX, Params
 from ..numerics.continuation import continuation, ContinuationResult, test_names
 from .branches import _make_branch, _means, Branch, ShootingProblem
 
 
-class AsymmetricProblem(ShootingProblem):
-    """Full-period shooting for an asymmetric orbit (theta_mean = c +- a0) that watches
-    its asymmetry a0 = theta_mean - c: the branch ends where a0 reaches zero, at the
+class Asymmetry:
+    """What an asymmetric branch's problem (a full-period shooting problem, with
+    ``center``, ``side`` and ``theta_mean(lam, seg)``) adds to its base: it watches its
+    asymmetry a0 = theta_mean - c, and the branch ends where a0 reaches zero, at the
     pitchfork where it rejoins the symmetric orbit (and not on that orbit, or on its own
     mirror image beyond)."""
 
-    def __init__(self, params, vary, branch, side, rtol, atol, mesh):
-        super().__init__(params, vary, "periodic", branch, rtol, atol, mesh)
-        self.side = side
-        self.test_names = self.test_names + ("asymmetry",)
-
     def asymmetry(self, lam, seg):
-        th, _ = _means(seg, self.at(lam))
-        return self.side * math.remainder(th - self.center, 2 * math.pi)
+        return self.side * math.remainder(self.theta_mean(lam, seg) - self.center,
+                                          2 * math.pi)
 
     def test_functions(self, u, lam, seg):
         return np.append(super().test_functions(u, lam, seg), self.asymmetry(lam, seg))
@@ -38,6 +35,22 @@ class AsymmetricProblem(ShootingProblem):
         if a <= ASYMMETRY_FLOOR:
             return f"rejoined the symmetric orbit (asymmetry {a:.1e})"
         return None
+
+
+class AsymmetricProblem(Asymmetry, ShootingProblem):
+    """Full-period shooting for an asymmetric orbit (theta_mean = c +- a0) of the paper's
+    model (Asymmetry)."""
+
+    def __init__(self, params, vary, branch, side, rtol, atol, mesh):
+        super().__init__(params, vary, "periodic", branch, rtol, atol, mesh)
+        self.side = side
+        self.test_names = self.test_names + ("asymmetry",)
+
+    def theta_mean(self, lam, seg):
+        return _means(seg, self.at(lam))[0]
+
+    def rejoining_pitchfork(self, lam_asym, lam_sym):
+        return _rejoining_pitchfork(self, lam_asym, lam_sym)
 
 
 #: an asymmetry |theta_mean - c| below this is the symmetric orbit
@@ -60,27 +73,34 @@ def _check_pitchfork(params, sp, branch, rtol, atol, tol=1e-6):
 
 
 def _full_period_nodes(params, sp, branch, rtol, atol):
-    """The symmetric orbit at a pitchfork on a full-period mesh (its half-period nodes z_k
-    and S z_k half a period later), with the direction in which the asymmetric orbits
-    branch off: the Floquet vector of M_half for +1 carried to every node."""
+    """The symmetric orbit at a pitchfork on a full-period mesh with the direction in
+    which the asymmetric orbits branch off (full_period)."""
     center = CENTERS[branch]
     nodes = np.asarray(sp["nodes"], float).reshape(-1, 2)
     half = shooting.Mesh(tuple(sp["mesh"]))
     seg = shooting.evaluate(params, nodes, "symmetric", half, rtol, atol)
     vals, vecs = np.linalg.eig(seg.log_monodromy().P)
     v = np.real(vecs[:, np.argmax(np.real(vals))])
+    sym = np.array([shooting.symmetry(z, center) for z in nodes])
+    return full_period(half, nodes, sym, seg.jacobians, v)
+
+
+def full_period(half, nodes, sym, jacobians, v):
+    """(mesh, nodes, directions) of the symmetric orbit on a full-period mesh: its
+    half-period nodes z_k on ``half`` and S z_k (``sym``) half a period later, with the
+    Floquet vector ``v`` of M_half for +1 carried to every node by the segments'
+    ``jacobians`` (M_half v = v: the same directions in the second half)."""
     dirs = [v]
-    for M in seg.jacobians[:-1]:
+    for M in jacobians[:-1]:
         dirs.append(M @ dirs[-1])
     dirs = np.array(dirs) / np.linalg.norm(v)
     full = shooting.Mesh(tuple(0.5 * f for f in half.fractions[:-1])
                          + tuple(0.5 + 0.5 * f for f in half.fractions))
-    sym = np.array([shooting.symmetry(z, center) for z in nodes])
     return full, np.vstack([nodes, sym]), np.vstack([dirs, dirs])
 
 
 def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_points=300,
-                    rtol=1e-11, atol=1e-13):
+                    rtol=1e-11, atol=1e-13, model=None):
     """The two asymmetric branches (theta_mean = c +- a0) born at a pitchfork of ``branch``.
 
     The asymmetric orbits are fixed points of the full-period map near z* + eps v, with v
@@ -92,14 +112,13 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     pitchfork is the branch's last special point).  Returns (branch_plus, branch_minus,
     criticality): the pitchfork is subcritical when the asymmetric orbits lie on the side
     where the symmetric orbit is stable; the cubic normal-form coefficient of the
-    pitchfork (normal_form.py) is added to ``special_point``.
+    pitchfork (normal_form.py) is added to ``special_point``.  A branch of a model of the
+    family (its ``model`` set) needs that Model as ``model``, and switches in N
+    dimensions (chain_pitchfork.switching; the rejoining pitchfork is not solved there).
     """
     from ..numerics.continuation import _correct
-    from .normal_form import pitchfork_coefficient
-    if isinstance(branch, Branch) and branch.model is not None:
-        raise ValueError(f"branch: switching at a pitchfork is the paper's model's only so far, "
-                         f"not model {branch.model['name']!r} ({branch.model['n_links']} links)")
-    validate.special_point("special_point", special_point, "pitchfork")
+    width = branch.model["n_links"] if getattr(branch, "model", None) else 2
+    validate.special_point("special_point", special_point, "pitchfork", width)
     eps, step = validate.positive("eps", eps), validate.positive("step", step)
     max_points = validate.max_points(max_points)
     to = None if to is None else validate.interval("to", to)
@@ -108,18 +127,22 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
         raise ValueError("branch must be a symmetric Branch from continue_branch")
     vary = branch.vary
     lam_star = special_point["value"]
-    params = Params(**{**branch.fixed, vary: lam_star})
     lo, hi = to if to is not None else (float(branch.values.min()), float(branch.values.max()))
     if not lo < lam_star < hi:
         raise ValueError(f"to = ({validate.show(lo)}, {validate.show(hi)}) must contain the "
                          f"pitchfork at {vary} = {validate.show(lam_star)}")
-    _check_pitchfork(params, special_point, branch.label, rtol, atol)
-    mesh, nodes, dirs = _full_period_nodes(params, special_point, branch.label, rtol, atol)
+    if branch.model is not None:
+        from .chain_pitchfork import switching
+        make, mesh, nodes, dirs, coefficient = switching(branch, special_point, model,
+                                                         rtol, atol)
+    else:
+        make, mesh, nodes, dirs, coefficient = _switching(branch, special_point, model,
+                                                          rtol, atol)
     w_star = np.append(nodes.ravel(), lam_star)
     d = np.append(dirs.ravel(), 0.0)
     out = []
     for sign, label in ((1, "asymmetric+"), (-1, "asymmetric-")):
-        problem = AsymmetricProblem(params, vary, branch.label, 1.0, rtol, atol, mesh)
+        problem = make(mesh)
         res = _correct(problem, w_star + sign * eps * d, d, 1e-10, 12)
         if res is None:
             raise RuntimeError("branch switching failed: no asymmetric orbit near the pitchfork")
@@ -137,8 +160,25 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     criticality = "subcritical" if side == stable_side else (
         "supercritical" if stable_side != "neither" else "undetermined")
     special_point["criticality"] = criticality
-    special_point.update(pitchfork_coefficient(params, special_point, branch.label))
+    special_point.update(coefficient())
     return out[0], out[1], criticality
+
+
+def _switching(branch, special_point, model, rtol, atol):
+    """switch_branches' pieces for a branch of the paper's model: (the asymmetric
+    problem on a mesh, the full-period mesh, nodes and directions, the normal-form
+    coefficient)."""
+    from .normal_form import pitchfork_coefficient
+    if model is not None and not as_model(model).is_paper:
+        raise validate.ArgumentError("model", f"is {as_model(model).name!r}, not the "
+                                              f"branch's (the paper's model)")
+    params = Params(**{**branch.fixed, branch.vary: special_point["value"]})
+    _check_pitchfork(params, special_point, branch.label, rtol, atol)
+    mesh, nodes, dirs = _full_period_nodes(params, special_point, branch.label, rtol, atol)
+    return (lambda mesh: AsymmetricProblem(params, branch.vary, branch.label, 1.0, rtol, atol,
+                                           mesh),
+            mesh, nodes, dirs, lambda: pitchfork_coefficient(params, special_point,
+                                                             branch.label))
 
 
 def _asymmetric_branch(problem, result, label, w_star):
@@ -164,7 +204,7 @@ def _asymmetric_branch(problem, result, label, w_star):
         return b
     pts = pts[:cut]
     crossings = [c for c in result.crossings if c.name != "asymmetry" and c.index < cut]
-    end = _rejoining_pitchfork(problem, pts[-1].lam, result.points[cut].lam)
+    end = problem.rejoining_pitchfork(pts[-1].lam, result.points[cut].lam)
     if end is None:
         reason = (f"reached the symmetric orbit between {problem.vary} = {pts[-1].lam:.10g} "
                   f"and {result.points[cut].lam:.10g} (the pitchfork there was not solved)")

@@ -493,6 +493,6 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
         cross = crossing(params.replace(**{vary: best["value"]}), best, branch, rtol, atol)
     else:
         cross = chain_crossing(*moved(chain, params, vary, best["value"]), best, b.kind,
-                               CROSSING_TOLERANCE)
+                               CROSSING_TOLERANCE, branch)
     return {"vary": vary, "value": best["value"], "method": "numeric", "type": best["type"],
             "z0": best["z0"], "branch": b, "special_point": best, "crossing": cross}

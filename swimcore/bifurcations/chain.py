@@ -214,11 +214,13 @@ def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_
     return make_branch(problem, result, label or branch)
 
 
-def crossing(model, params, special_point, kind, tolerance):
+def crossing(model, params, special_point, kind, tolerance, branch):
     """What crosses the unit circle at a located bifurcation (branches.crossing for N
     multipliers): the multipliers of M (and, symmetric, of M_half) there, the one nearest
     the unit circle named where within ``tolerance`` of it (crossing.CROSSING_TOLERANCE);
-    the criticality not computed (normal_form.py is the paper's two-link one)."""
+    at a pitchfork of the symmetric orbit of ``branch`` its criticality, the normal-form
+    coefficient of the half-period map (chain_pitchfork.pitchfork_coefficient)."""
+    from .chain_pitchfork import pitchfork_coefficient
     n = model.n_links
     mesh = nshooting.Mesh(tuple(special_point["mesh"]))
     nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, n)
@@ -232,11 +234,17 @@ def crossing(model, params, special_point, kind, tolerance):
 
     def listed(vals):
         return [[float(m.real), float(m.imag)] if np.isfinite(m) else None for m in vals]
-    out = {"multipliers": listed(nshooting.multipliers(phase, logs)), "multiplier": name,
-           "log_multipliers": logs.tolist(), "criticality_coefficient": None,
-           "criticality_coefficient_error": None,
-           "normal_form_criticality": ("none (a fold)" if special_point["type"] == "fold"
-                                       else f"not computed (model of {n} links)")}
+    out = {"multipliers": listed(nshooting.multipliers(phase, logs)), "multiplier": name}
+    if special_point["type"] == "pitchfork" and kind == "symmetric":
+        center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
+        out.update(pitchfork_coefficient(model, params, special_point, center))
+    else:
+        out.update({"criticality_coefficient": None,
+                    "criticality_coefficient_error": None,
+                    "normal_form_criticality": ("none (a fold)" if special_point["type"] ==
+                                                "fold" else f"not computed (model of {n} "
+                                                            f"links)")})
+    out["log_multipliers"] = logs.tolist()
     if kind == "symmetric":
         out["half_multipliers"] = listed(nshooting.multipliers(*seg.floquet()))
     return out

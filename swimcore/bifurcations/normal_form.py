@@ -52,10 +52,10 @@ def _coefficient(H, z, A, q, p, eps):
     Bqq = (H(z + eps * q) - 2 * Hz + H(z - eps * q)) / eps ** 2
     Cqqq = (H(z + 2 * eps * q) - 2 * H(z + eps * q) + 2 * H(z - eps * q)
             - H(z - 2 * eps * q)) / (2 * eps ** 3)
-    h2 = np.linalg.solve(np.eye(2) - A, Bqq)
+    h2 = np.linalg.solve(np.eye(len(z)) - A, Bqq)
     nh = float(np.linalg.norm(h2))
     if nh == 0.0:
-        Bqh = np.zeros(2)
+        Bqh = np.zeros(len(z))
     else:
         h = h2 / nh
         Bqh = nh * (H(z + eps * (q + h)) - H(z + eps * (q - h)) - H(z - eps * (q - h))
@@ -92,22 +92,34 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
     try:
         seg = shooting.evaluate(params, nodes, "symmetric", mesh, rtol, atol)
         Mh = seg.log_monodromy().matrix()
-        if not np.all(np.isfinite(Mh)):
-            raise shooting.IntegrationError("the half-period monodromy is not representable")
-        A = -Mh
-        vals, vecs = np.linalg.eig(Mh)
-        i = int(np.argmin(np.abs(vals - 1.0)))
-        q = np.real(vecs[:, i])
-        q /= np.linalg.norm(q)
-        lvals, lvecs = np.linalg.eig(Mh.T)
-        p = np.real(lvecs[:, int(np.argmin(np.abs(lvals - 1.0)))])
-        p /= p @ q
-        H = _half_map(params, center, rtol, atol)
-        c_fine, err = _converged(lambda eps: _coefficient(H, nodes[0], A, q, p, eps),
-                                 10 * rtol * (1.0 + float(np.max(np.abs(nodes[0])))))
+        return half_map_coefficient(_half_map(params, center, rtol, atol), nodes[0], Mh, rtol)
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
-        return {"criticality_coefficient": None, "criticality_coefficient_error": None,
-                "normal_form_criticality": f"undetermined ({exc})"}
+        return undetermined(exc)
+
+
+def undetermined(exc):
+    """pitchfork_coefficient's result where the coefficient could not be computed."""
+    return {"criticality_coefficient": None, "criticality_coefficient_error": None,
+            "normal_form_criticality": f"undetermined ({exc})"}
+
+
+def half_map_coefficient(H, z, Mh, rtol):
+    """The coefficient c (module docstring) of the half-period map ``H`` (a function of
+    z, N values) at its fixed point ``z`` with dH = -``Mh``, M_half having the multiplier
+    +1 (any N: the paper's two links, chain_pitchfork.py's N), integrated at ``rtol``:
+    pitchfork_coefficient's dict; raises IntegrationError or LinAlgError."""
+    if not np.all(np.isfinite(Mh)):
+        raise shooting.IntegrationError("the half-period monodromy is not representable")
+    A = -Mh
+    vals, vecs = np.linalg.eig(Mh)
+    i = int(np.argmin(np.abs(vals - 1.0)))
+    q = np.real(vecs[:, i])
+    q /= np.linalg.norm(q)
+    lvals, lvecs = np.linalg.eig(Mh.T)
+    p = np.real(lvecs[:, int(np.argmin(np.abs(lvals - 1.0)))])
+    p /= p @ q
+    c_fine, err = _converged(lambda eps: _coefficient(H, z, A, q, p, eps),
+                             10 * rtol * (1.0 + float(np.max(np.abs(z)))))
     verdict = ("degenerate" if abs(c_fine) <= err or not math.isfinite(c_fine) else
                "supercritical" if c_fine > 0 else "subcritical")
     return {"criticality_coefficient": c_fine, "criticality_coefficient_error": err,

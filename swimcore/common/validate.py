@@ -210,11 +210,11 @@ def flag(name, value):
     return bool(value)
 
 
-def special_point(name, value, kind=None):
+def special_point(name, value, kind=None, width=2):
     """A special point found by continuation: a dict with its shooting "nodes" (or its
     "z0", one node) and "mesh" (the node times as fractions 0 = f0 < ... < fK = 1 of the
     period); with ``kind``, of that "type" and at a finite "value" of the parameter.
-    Returns (nodes as a (K, 2) array, mesh fractions)."""
+    Returns (nodes as a (K, width) array, mesh fractions); ``width``: the states' N."""
     what = ("a special point: a dict with 'nodes' (or 'z0') and 'mesh'" if kind is None else
             f"a {kind} of the branch: a dict with 'type', 'value', 'nodes' (or 'z0'), 'mesh'")
     if not isinstance(value, dict) or not ("nodes" in value or "z0" in value) or (
@@ -223,13 +223,15 @@ def special_point(name, value, kind=None):
     if kind is not None:
         number(f"{name}['value']", value.get("value"))
     raw = value["nodes"] if "nodes" in value else value["z0"]
+    per_node = f"finite numbers, {'two' if width == 2 else width} per node"
     try:
         size = np.size(np.array(raw, dtype=float))
     except (TypeError, ValueError, OverflowError):
-        raise invalid(f"{name}['nodes']", "finite numbers, two per node", raw) from None
-    if size < 2 or size % 2:
-        raise invalid(f"{name}['nodes']", "finite numbers, two per node", raw)
-    nodes = point(f"{name}['nodes']", np.ravel(np.array(raw, dtype=float)), size).reshape(-1, 2)
+        raise invalid(f"{name}['nodes']", per_node, raw) from None
+    if size < width or size % width:
+        raise invalid(f"{name}['nodes']", per_node, raw)
+    nodes = point(f"{name}['nodes']", np.ravel(np.array(raw, dtype=float)),
+                  size).reshape(-1, width)
     mesh = point(f"{name}['mesh']", value.get("mesh", (0.0, 1.0)), nodes.shape[0] + 1)
     if not (mesh[0] == 0.0 and mesh[-1] == 1.0 and np.all(np.diff(mesh) > 0)):
         raise invalid(f"{name}['mesh']", "increasing fractions of the period from 0 to 1",
