@@ -101,7 +101,7 @@ def test_criticality_agrees_with_the_switched_branch_amplitude(three, switched):
 
 
 def test_switched_points_are_genuine_full_period_orbits(three, switched):
-    """Cold full-period shooting (nshooting.find_orbit, from the branch's z0 alone) at a
+    """Cold full-period shooting (nshooting.find_orbit, from near the branch's z0) at a
     point of each asymmetric branch converges to that orbit, which is not symmetric:
     its theta mean is off pi, F_half(z0) != S z0, and the symmetric orbit there is
     another."""
@@ -110,8 +110,8 @@ def test_switched_points_are_genuine_full_period_orbits(three, switched):
         assert br.model["n_links"] == 3 and br.kind == "periodic" and len(br) > 5
         i = len(br) // 2
         p = FIELD.replace(beta=float(br.values[i]))
-        o = nshooting.find_orbit(p, "backward", guess=br.z0[i], method="periodic",
-                                 model=three)
+        guess = br.z0[i] + 1e-3 * np.array([1.0, -1.0, 1.0])   # not the orbit itself
+        o = nshooting.find_orbit(p, "backward", guess=guess, method="periodic", model=three)
         assert o.converged and o.method == "periodic"
         assert np.allclose(o.z0, br.z0[i], atol=1e-8)
         assert abs(o.theta_mean - br.theta_mean[i]) < 1e-8

@@ -102,7 +102,7 @@ def test_three_link_pitchfork_in_stiffness_ratio_agrees_with_bracketed_multiplie
 
 def test_cli_continue_in_model_parameter(capsys):
     """`continue --vary 'lengths[1]'` in process: the branch (its pitchfork that of the
-    API), and one-line errors (exit 2) naming --vary, --from, --to and --switch."""
+    API), and one-line errors (exit 2) naming --vary, --from and --to."""
     def cli(*args):
         rc = main(list(args))
         out, err = capsys.readouterr()
@@ -123,7 +123,6 @@ def test_cli_continue_in_model_parameter(capsys):
             (("--vary", "lengths[1]", "--from", "-1", "--to", "2"), "--from"),
             (("--vary", "lengths[1]", "--from", "1", "--to", "0"), "--to"),
             (("--vary", "drag_ratio", "--from", "2", "--to", "-1"), "--to"),
-            (("--vary", "lengths[1]", "--from", "1", "--to", "2", "--switch"), "--switch"),
             (("--model", THREE_LINK, "--vary", "stiffness[2]", "--from", "1", "--to", "2"),
              "--vary")):
         rc, out, err = cli("continue", *args, *fixed)

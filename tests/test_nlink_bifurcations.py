@@ -161,9 +161,7 @@ def test_cli_continue_transition_and_curve_take_model(capsys):
     d = json.loads(out)
     assert d["model"]["n_links"] == 3 and len(d["points"][0]["z0"]) == 3
     assert [sp["type"] for sp in d["special_points"]] == ["pitchfork"]
-    for args, flag in ((("continue", *common, "--from", "5", "--to", "5.5", "--branch",
-                         "backward", "--switch"), "--switch"),
-                       (("transition", *common, "--near", "5", "--method", "hb"), "--method")):
+    for args, flag in ((("transition", *common, "--near", "5", "--method", "hb"), "--method"),):
         rc, out, err = cli(*args)
         assert rc == 2 and err.count("\n") == 1 and flag in err, err
 

@@ -95,10 +95,8 @@ class ChainProblem:
         q = self.q_index is not None
         seg = nshooting.evaluate(self.model_at(lam), self.at(lam), u, self.kind, self.mesh,
                                  self.integ, model_sensitivities=q)
-        column = (seg.model_sensitivities[:, :, self.q_index] if q else
-                  seg.sensitivities[:, :, PARAM_INDEX[self.vary]])
         return (nshooting.residual(seg, u, self.kind, self.center),
-                nshooting.jacobian(seg, self.kind), column.ravel(), seg)
+                nshooting.jacobian(seg, self.kind), column(seg, self.model, self.vary), seg)
 
     def noise_floor(self, u, seg):
         return nshooting.noise_floor(seg, self.integ)
@@ -137,6 +135,13 @@ class ChainProblem:
         if name == "fold":
             return None if turned else ("branch_point" if self.kind == "periodic" else "fold")
         return name
+
+
+def column(seg, model, name):
+    """dr/d(name) of the shooting conditions (K N): the segments' dF_k/dp of a field
+    parameter, or their dF_k/dq of one of ``model``'s own (evaluated with them)."""
+    return (seg.sensitivities[:, :, PARAM_INDEX[name]] if name in PARAM_INDEX else
+            seg.model_sensitivities[:, :, model.model_parameter_names.index(name)]).ravel()
 
 
 def _integ(rtol, atol, max_steps=200_000):
@@ -291,7 +296,9 @@ class ChainCurveProblem:
         self.tangent_tests = ((f"turning point in {over}", -1), (f"turning point in {vary}", -2))
 
     def at(self, v, lam):
-        return self.params.replace(**{self.vary: float(v), self.over: float(lam)})
+        """(model, params) with ``vary`` at v and ``over`` at lam (either a field
+        parameter or one of the model's own: moved)."""
+        return moved(*moved(self.model, self.params, self.vary, v), self.over, lam)
 
     def _psi(self, jacobians, log_dets):
         seg = nshooting.ChainSegments(self.mesh, np.zeros((len(log_dets), self.dimension)),
@@ -300,21 +307,23 @@ class ChainCurveProblem:
 
     def residual(self, u, lam):
         v, n = float(u[-1]), len(u) - 1
-        p = self.at(v, lam)
+        model, p = self.at(v, lam)
         nodes = np.asarray(u[:-1], float).reshape(self.mesh.K, self.dimension)
-        seg = nshooting.evaluate(self.model, p, nodes, self.shooting, self.mesh, self.integ)
+        own = not {self.vary, self.over} <= set(PARAM_INDEX)
+        seg = nshooting.evaluate(model, p, nodes, self.shooting, self.mesh, self.integ,
+                                 model_sensitivities=own)
         psi = self._psi(seg.jacobians, seg.log_dets)
         J = np.zeros((n + 1, n + 1))
         J[:n, :n] = nshooting.jacobian(seg, self.shooting)
-        J[:n, n] = seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel()
-        Jl = np.append(seg.sensitivities[:, :, PARAM_INDEX[self.over]].ravel(), 0.0)
-        flow, t = self.model.package.flow, nshooting.node_times(p, self.shooting, self.mesh)
+        J[:n, n] = column(seg, model, self.vary)
+        Jl = np.append(column(seg, model, self.over), 0.0)
+        flow, t = model.package.flow, nshooting.node_times(p, self.shooting, self.mesh)
         for k in range(self.mesh.K):
             for j in range(self.dimension):
                 z = nodes[k].copy()
                 h = FD_STEP * max(1.0, abs(z[j]))
                 z[j] += h
-                y, _ = nlink._integrate(self.model, p, z, t[k + 1], flow.MONODROMY,
+                y, _ = nlink._integrate(model, p, z, t[k + 1], flow.MONODROMY,
                                         self.integ["rtol"], self.integ["atol"],
                                         self.integ["max_steps"], t0=float(t[k]))
                 jacs, dets = seg.jacobians.copy(), seg.log_dets.copy()
@@ -323,8 +332,8 @@ class ChainCurveProblem:
                 J[n, k * self.dimension + j] = (self._psi(jacs, dets) - psi) / h
         for which, value in ((self.vary, v), (self.over, lam)):
             h = FD_STEP * max(1.0, abs(value))
-            s2 = nshooting.evaluate(self.model, p.replace(**{which: value + h}), nodes,
-                                    self.shooting, self.mesh, self.integ, False)
+            s2 = nshooting.evaluate(*moved(model, p, which, value + h), nodes, self.shooting,
+                                    self.mesh, self.integ, False)
             d = (self._psi(s2.jacobians, s2.log_dets) - psi) / h
             if which == self.vary:
                 J[n, n] = d
@@ -343,9 +352,8 @@ class ChainCurveProblem:
         if not nshooting.growth_mismatch(seg):
             return None
         try:
-            self.mesh, nodes = nshooting.mesh_for_growth(self.model, self.at(u[-1], lam),
-                                                         u[:-1], self.shooting, seg.mesh,
-                                                         self.integ)
+            self.mesh, nodes = nshooting.mesh_for_growth(*self.at(u[-1], lam), u[:-1],
+                                                         self.shooting, seg.mesh, self.integ)
         except IntegrationError:
             return None
         return np.append(nodes.ravel(), u[-1])
@@ -354,7 +362,6 @@ class ChainCurveProblem:
         """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""
         got = solve_at(self, u, lam, tol, max_iter, (IntegrationError,))
         return None if got is None else (got[0], got[1][3])
-        return None
 
 
 def left_range(vary, vary_range, value):
@@ -372,16 +379,17 @@ def transition_curve(params, vary, over, to, near, branch, kind, step, step_min,
     """curves.transition_curve for ``model`` (arguments validated there; ``near``
     required: the asymptotic guess, Eq. 20, is the paper's model's; ``transition_numeric``
     and ``make_curve``: branches' and curves._make_curve, given by curves as this module is
-    below both).  The criticality along the curve is not computed (normal_form.py is the
-    two-link one)."""
+    below both).  ``vary`` and ``over`` may be model parameters (ChainCurveProblem.at).
+    The criticality along the curve is not computed."""
     shooting = "symmetric" if model.has_symmetry else "periodic"
     if (shooting, kind) not in CURVE_SIGMA:
         raise validate.ArgumentError("kind", f"'pitchfork' needs the half-period symmetry, "
                                              f"which model {model.name!r} lacks: use 'fold'")
-    start = getattr(params, over)
+    start = value(model, params, over)
+    near_model, near_params = moved(model, params, vary, near)
     for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
-        found = transition_numeric(params.replace(**{vary: near}), vary, near, branch,
-                                   window=window, rtol=rtol, atol=atol, model=model)
+        found = transition_numeric(near_params, vary, near, branch, window=window, rtol=rtol,
+                                   atol=atol, model=near_model)
         if found is not None and found["type"] == kind:
             break
     if found is None or found["type"] != kind:

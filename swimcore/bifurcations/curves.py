@@ -22,7 +22,8 @@ from ..dynamics import shooting
 from ..dynamics.floquet import LogMonodromy
 from ..common import validate
 from .branches import transition_numeric
-from .chain import as_chain, left_range, transition_curve as chain_curve
+from .chain import (as_chain, left_range, model_value, transition_curve as chain_curve,
+                    value as parameter_value)
 from ..numerics.continuation import continuation, solve_at
 from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
@@ -204,33 +205,39 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     which), or where ``vary`` leaves ``vary_range`` = (lo, hi) when given.  Numerical
     failures end the curve with a reason, they do not raise; a start that cannot be found
     raises RuntimeError.  ``model``: as branches.continue_branch's; any model other than
-    the paper's is continued in N dimensions (chain.transition_curve: ``near`` required,
-    no criticality; a model without the symmetry has folds only).
+    the paper's, or any with ``vary`` or ``over`` one of its own parameters
+    (``lengths[1]``, ...), is continued in N dimensions (chain.transition_curve: ``near``
+    required, no criticality; a model without the symmetry has folds only).
     """
     params = as_params(params)
+    # a model parameter as vary or over: the model (the paper's too) in N dimensions
+    chain = as_chain(model, next((v for v in (vary, over) if v not in PARAM_NAMES), None))
     for name, v in (("vary", vary), ("over", over)):
-        validate.choice(name, v, PARAM_NAMES)
+        validate.choice(name, v, PARAM_NAMES + (chain.model_parameter_names if chain else ()))
     if vary == over:
         raise validate.ArgumentError("over", f"must differ from vary, got {over!r} twice",
                                      ("vary",))
     validate.choice("kind", kind, tuple(SIGMA))
     validate.choice("branch", branch, tuple(CENTERS))
-    to = validate.range_end("to", over, to, getattr(params, over))
+    start = parameter_value(chain, params, over)
+    to = validate.range_end("to", over, to, start)
+    if over not in PARAM_NAMES:
+        model_value(chain, over, to, "to")
     vary_range = None if vary_range is None else validate.interval("vary_range", vary_range)
     max_points = validate.max_points(max_points)
-    start = getattr(params, over)
     step, step_min, step_max = validate.step_bounds(step, step_min, step_max, abs(to - start),
                                                     25)
     rtol, atol = validate.tolerances(rtol, atol)
     progress = validate.callback("progress", progress)
     criticality = validate.flag("criticality", criticality)
-    chain = as_chain(model)
     if chain is not None:
         if near is None:
             raise validate.ArgumentError("near", f"is required for model {chain.name!r} (the "
                                                  f"asymptotic guess, Eq. 20, is the paper's "
                                                  f"model's)")
         near = validate.param_value("near", vary, near)
+        if vary not in PARAM_NAMES:
+            model_value(chain, vary, near, "near")
         return chain_curve(params, vary, over, to, near, branch, kind, step, step_min,
                            step_max, max_points, rtol, atol, vary_range, progress,
                            transition_numeric, _make_curve, model=chain)

@@ -48,9 +48,10 @@ PARAM_HELP = {"beta": "oscillating field amplitude beta = b h / k (dimensionless
 BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta mean pi)"
 MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
               "derived and compiled into the per-user cache on first use")
-VARY_HELP = ("the parameter continued in: beta, gamma, omega, or one of the model's own "
-             "(docs/models.md: lengths[1], stiffness[1], magnetization[0], "
-             "magnetization_angle[0], drag_ratio, ellipticity, ...)")
+OWN_HELP = ("beta, gamma, omega, or one of the model's own (docs/models.md: lengths[1], "
+            "stiffness[1], magnetization[0], magnetization_angle[0], drag_ratio, "
+            "ellipticity, ...)")
+VARY_HELP = "the parameter continued in: " + OWN_HELP
 #: the commands that run any model of the family (the others: the paper's only, so far)
 MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb",
                   "optimize")
@@ -152,22 +153,24 @@ def cmd_orbit(args):
     return 0 if o.converged else 1
 
 
-def _varied_model(args, value, given_by):
-    """The model to run with --vary: that of --model (None: the paper's path) or, where
-    --vary names one of the model's own parameters (the paper's model's too), the model
-    with it at ``value`` (the option ``given_by``); one-line errors naming --vary (a name
-    neither the field's nor the model's) and ``given_by`` (outside the model's domain)."""
-    from ..bifurcations.branches import _check_vary
+def _varied_model(args, settings, paper_only=None):
+    """The model to run with: that of --model (None: the paper's path; ``paper_only`` as
+    _model's) or, where a parameter named in ``settings`` -- (flag, name, value, given_by):
+    --vary or --over, its value from --from or --near -- is one of the model's own (the
+    paper's model's too), the model with it at that value; one-line errors naming the flag
+    (a name neither the field's nor the model's) and ``given_by`` (outside the model's
+    domain)."""
     from ..bifurcations.chain import as_chain, model_value
-    model = _model(args, args.switch and "--switch")
-    if args.vary in PARAMS:
+    model = _model(args, paper_only)
+    own = [s for s in settings if s[1] not in PARAMS]
+    if not own:
         return model
-    chain = as_chain(model, args.vary)
-    _check_vary(args.vary, chain)
-    if args.switch:
-        raise ValueError(f"--switch: the paper's branches in beta, gamma or omega only so "
-                         f"far, not in the model parameter {args.vary}")
-    return chain.with_values({args.vary: model_value(chain, args.vary, value, given_by)})
+    chain = as_chain(model, own[0][1])
+    values = {}
+    for flag, name, value, given_by in own:
+        validate.choice(flag, name, PARAMS + chain.model_parameter_names)
+        values[name] = model_value(chain, name, value, given_by)
+    return chain.with_values(values)
 
 
 def cmd_continue(args):
@@ -176,7 +179,7 @@ def cmd_continue(args):
     start = validate.param_value("from", args.vary, getattr(args, "from"))
     validate.range_end("to", args.vary, args.to, start)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
-    model = _varied_model(args, start, "from")
+    model = _varied_model(args, [("vary", args.vary, start, "from")])
     p = _fixed_params(args, start, "--from")
     b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
                         step_max=args.step_max, model=model)
@@ -187,7 +190,7 @@ def cmd_continue(args):
             ends = [x.special_points[-1]["value"] for x in branches[1:]
                     if x.special_points and x.special_points[-1].get("rejoins")]
             if sp["type"] == "pitchfork" and not any(abs(e - sp["value"]) < 1e-8 for e in ends):
-                branches += switch_branches(b, sp)[:2]
+                branches += switch_branches(b, sp, model=model)[:2]
     if out is not None:
         # with --switch, one file per branch: OUT, then OUT's stem + ".<label>-<n>"
         for i, br in enumerate(branches):
@@ -226,17 +229,21 @@ def cmd_curve(args):
     validate.range_end("to", args.over, args.to, start)
     validate.param_value("near", args.vary, args.near)
     out = validate.output_file("--out", args.out, (".json",)) if args.out else None
+    model = _varied_model(args, [("vary", args.vary, args.near, "near"),
+                                 ("over", args.over, getattr(args, "from"), "from")])
     vals = {name: getattr(args, name) for name in PARAMS}
     for name, given_by in ((args.vary, "--near"), (args.over, "--from")):
-        if vals[name] is not None:
+        if vals.get(name) is not None:
             raise ValueError(f"--{name} is continued: leave it out, {given_by} gives its value")
     missing = [n for n in PARAMS if n not in (args.vary, args.over) and vals[n] is None]
     if missing:
         raise ValueError(f"--{missing[0]} is required (it is held fixed)")
-    vals[args.vary], vals[args.over] = args.near, getattr(args, "from")
+    for name, value in ((args.vary, args.near), (args.over, getattr(args, "from"))):
+        if name in PARAMS:
+            vals[name] = value
     c = transition_curve(Params(**vals), args.vary, args.over, args.to, near=args.near,
                          branch=args.branch, kind=args.kind, max_points=args.max_points,
-                         vary_range=args.vary_range, model=_model(args),
+                         vary_range=args.vary_range, model=model,
                          progress=None if args.json else _progress_printer(args.over))
     if out is not None:
         with outputs.atomic_file(out) as tmp:
@@ -269,8 +276,12 @@ def cmd_transition(args):
     from ..approximations.harmonic import transition_asymptotic, transition_hb
     from ..bifurcations.branches import transition_numeric
     validate.param_value("near", args.vary, args.near)
+    model = _varied_model(args, [("vary", args.vary, args.near, "near")],
+                          None if args.method == "numeric" else f"--method {args.method}")
+    if args.method != "numeric" and args.vary not in PARAMS:
+        raise ValueError(f"--method {args.method}: beta, gamma or omega only, not the model "
+                         f"parameter {args.vary} (use --method numeric)")
     p = _fixed_params(args, args.near, "--near")
-    model = _model(args, None if args.method == "numeric" else f"--method {args.method}")
     if args.method == "numeric":
         r = transition_numeric(p, args.vary, args.near, args.branch, model=model)
         value, kind, ok, why, cross = ((None, None, False, "no stability change within 30 % "
@@ -363,10 +374,10 @@ def build_parser():
 
     p = sub.add_parser("curve", description="continue a bifurcation of the symmetric orbit in two "
                                             "parameters (Fig. 3)")
-    p.add_argument("--vary", choices=PARAMS, required=True,
-                   help="the parameter solved for on the curve")
-    p.add_argument("--over", choices=PARAMS, required=True,
-                   help="the parameter the curve is continued in")
+    p.add_argument("--vary", required=True, metavar="NAME",
+                   help="the parameter solved for on the curve: " + OWN_HELP)
+    p.add_argument("--over", required=True, metavar="NAME",
+                   help="the parameter the curve is continued in: " + OWN_HELP)
     p.add_argument("--from", type=float, required=True, metavar="A", help="start value of --over")
     p.add_argument("--to", type=float, required=True, metavar="B", help="end value of --over")
     p.add_argument("--near", type=float, required=True, metavar="X",
@@ -387,8 +398,9 @@ def build_parser():
 
     p = sub.add_parser("transition",
                        description="locate the stability transition of the backward orbit")
-    p.add_argument("--vary", choices=PARAMS, required=True,
-                   help="the parameter in which the transition is located")
+    p.add_argument("--vary", required=True, metavar="NAME",
+                   help="the parameter in which the transition is located: " + OWN_HELP
+                        + " (a model's own with --method numeric)")
     _add_params(p, required=False)
     p.add_argument("--branch", choices=["backward"], default="backward",
                    help="the orbit (backward, the one that changes stability; the default)")
