@@ -96,7 +96,7 @@ def test_criticality_agrees_with_the_switched_branch_amplitude(three, switched):
     c_amplitude = -mu / (eta_plus * eta_minus)
     c = sp["criticality_coefficient"]
     assert sp["criticality_coefficient_error"] < 1e-2 * abs(c)
-    assert abs(c_amplitude - c) < 0.02 * abs(c), (c_amplitude, c)
+    assert abs(c_amplitude - c) < 1e-3 * abs(c), (c_amplitude, c)
     assert sp["normal_form_criticality"] == criticality == "subcritical"
 
 
