@@ -1,5 +1,6 @@
 """Pitchforks of a model of the family in N dimensions (issue 19; bifurcations/
-chain_pitchfork.py): the criticality, the normal-form coefficient of the half-period map,
+normal_form.chain_pitchfork_coefficient, asymmetric.py): the criticality, the normal-form
+coefficient of the half-period map,
 against the paper's path on the paper's model and against the amplitude of the switched
 asymmetric branch (eta^2 = mu / c); branch switching at the three-link pitchfork
 (beta = 5.3127285806, gamma 1, omega 10, backward) against cold full-period shooting from

@@ -1,19 +1,23 @@
 """The asymmetric orbits born at a symmetry-breaking pitchfork of the symmetric orbit:
 switching onto both branches, following each to where it rejoins the symmetric orbit (a
 second pitchfork, solved on the extended system of curves.py) or to the range end, and
-the pitchfork's criticality from the side they lie on.
+the pitchfork's criticality from the side they lie on.  For a model of the family with
+the symmetry the same in N dimensions (issue 19: ChainAsymmetricProblem, chain.ChainProblem's
+full-period problem, in a field parameter or in one of the model's own).
 """
 import math
 
 import numpy as np
 
 from ..common import validate
-from ..dynamics import shooting
+from ..dynamics import nlink, nshooting, shooting
 from ..dynamics.nlink import as_model
 from ..dynamics.orbits import CENTERS, find_orbit
 from ..model.params import PARAM_INDEX, Params
 from ..numerics.continuation import continuation, ContinuationResult, test_names
 from .branches import _make_branch, _means, Branch, ShootingProblem
+from .chain import ChainProblem, _integ, moved
+from .normal_form import chain_pitchfork_coefficient, half_segments
 
 
 class Asymmetry:
@@ -114,7 +118,7 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     where the symmetric orbit is stable; the cubic normal-form coefficient of the
     pitchfork (normal_form.py) is added to ``special_point``.  A branch of a model of the
     family (its ``model`` set) needs that Model as ``model``, and switches in N
-    dimensions (chain_pitchfork.switching; the rejoining pitchfork is not solved there).
+    dimensions (_chain_switching; the rejoining pitchfork is not solved there).
     """
     from ..numerics.continuation import _correct
     width = branch.model["n_links"] if getattr(branch, "model", None) else 2
@@ -132,9 +136,8 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
         raise ValueError(f"to = ({validate.show(lo)}, {validate.show(hi)}) must contain the "
                          f"pitchfork at {vary} = {validate.show(lam_star)}")
     if branch.model is not None:
-        from .chain_pitchfork import switching
-        make, mesh, nodes, dirs, coefficient = switching(branch, special_point, model,
-                                                         rtol, atol)
+        make, mesh, nodes, dirs, coefficient = _chain_switching(branch, special_point, model,
+                                                                rtol, atol)
     else:
         make, mesh, nodes, dirs, coefficient = _switching(branch, special_point, model,
                                                           rtol, atol)
@@ -258,3 +261,81 @@ def _rejoining_pitchfork(problem, lam_asym, lam_sym):
         return RawPoint(nodes.ravel(), lam, seg, problem.test_functions(nodes.ravel(), lam, seg),
                         np.zeros(nodes.size + 1))
     return None
+
+
+class ChainAsymmetricProblem(Asymmetry, ChainProblem):
+    """Full-period shooting for an asymmetric orbit of a model of the family
+    (Asymmetry): theta_mean from the flow's integral of z."""
+
+    def __init__(self, model, params, vary, branch, center, integ, mesh):
+        super().__init__(model, params, vary, "periodic", branch, center, integ, mesh)
+        self.side = 1.0
+        self.test_names = self.test_names + ("asymmetry",)
+
+    def theta_mean(self, lam, seg):
+        return float(np.sum(seg.z_integral[:, 0])) / self.at(lam).period
+
+    def classify(self, result, crossing):
+        """ChainProblem's, but a turning point on the symmetric orbit is no fold: there
+        the branch rejoins the symmetric one at a pitchfork (branches._classify's rule)."""
+        if crossing.name == "turning_point" and abs(self.asymmetry(
+                crossing.point.lam, crossing.point.info)) < SYMMETRIC_TOLERANCE:
+            return None
+        return super().classify(result, crossing)
+
+    def rejoining_pitchfork(self, lam_asym, lam_sym):
+        """Not solved in N dimensions: the branch ends where its asymmetry vanishes."""
+        return None
+
+
+#: an asymmetry below this at a turning point: on the symmetric orbit (branches'
+#: _is_symmetric tolerance)
+SYMMETRIC_TOLERANCE = 1e-3
+#: how near +1 a multiplier of M_half must be at a special point to switch there
+PITCHFORK_TOLERANCE = 1e-6
+
+
+def _chain_switching(branch, special_point, model, rtol, atol):
+    """switch_branches' pieces for a branch of a model of the family: (the
+    asymmetric problem on a mesh, the full-period mesh, nodes and directions, the
+    normal-form coefficient).  ``model``: the branch's Model (for a branch in a model
+    parameter, the model at any value of it); a one-line error naming ``model`` where it
+    is missing or another, ``special_point`` where no symmetric orbit with a half-period
+    multiplier +1 is there."""
+    info = branch.model
+    if model is None:
+        raise validate.ArgumentError("model", f"is required for a branch of model "
+                                              f"{info['name']!r} ({info['n_links']} links): "
+                                              f"without it, switching is the paper's "
+                                              f"model's only")
+    model, vary = nlink.as_model(model), branch.vary
+    first = (model if vary in PARAM_INDEX else
+             moved(model, branch.params(0), vary, float(branch.values[0]))[0])
+    if first.content_hash != info["model_hash"]:
+        raise validate.ArgumentError("model", f"is not the branch's model {info['name']!r} "
+                                              f"(another content hash)")
+    lam_star = float(special_point["value"])
+    model_star, params = moved(model, branch.params(0), vary, lam_star)
+    integ = _integ(rtol, atol)
+    center = float(nlink.static_equilibrium(model_star, params.gamma, branch.label)[0])
+    try:
+        nodes, half, seg = half_segments(model_star, params, special_point, integ)
+        r = nshooting.residual(seg, nodes, "symmetric", center)
+        phase, logs = seg.floquet()
+    except (KeyError, TypeError, ValueError, shooting.IntegrationError) as exc:
+        raise validate.ArgumentError("special_point", f"is not a pitchfork of this branch "
+                                                      f"({exc})") from None
+    mu = nshooting.multipliers(phase, logs)
+    if np.abs(r).max() > 1e-6 or np.min(np.abs(mu - 1.0)) > PITCHFORK_TOLERANCE:
+        raise validate.ArgumentError("special_point", "is not a pitchfork of this branch (no "
+                                                      "symmetric orbit with a half-period "
+                                                      "multiplier +1 there)")
+    P, s = seg.product()
+    v = np.linalg.svd(P * math.exp(s) - np.eye(model.n_links))[2][-1]   # M_half v = v
+    sym = np.array([nlink._reflect(z, center) for z in nodes])
+    mesh, full_nodes, dirs = full_period(half, nodes, sym, seg.jacobians, v)
+    return (lambda mesh: ChainAsymmetricProblem(model, params, vary, branch.label, center,
+                                                integ, mesh),
+            mesh, full_nodes, dirs,
+            lambda: chain_pitchfork_coefficient(model_star, params, special_point,
+                                                center))

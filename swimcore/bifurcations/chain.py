@@ -224,8 +224,8 @@ def crossing(model, params, special_point, kind, tolerance, branch):
     multipliers): the multipliers of M (and, symmetric, of M_half) there, the one nearest
     the unit circle named where within ``tolerance`` of it (crossing.CROSSING_TOLERANCE);
     at a pitchfork of the symmetric orbit of ``branch`` its criticality, the normal-form
-    coefficient of the half-period map (chain_pitchfork.pitchfork_coefficient)."""
-    from .chain_pitchfork import pitchfork_coefficient
+    coefficient of the half-period map (normal_form.chain_pitchfork_coefficient)."""
+    from .normal_form import chain_pitchfork_coefficient
     n = model.n_links
     mesh = nshooting.Mesh(tuple(special_point["mesh"]))
     nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, n)
@@ -242,7 +242,7 @@ def crossing(model, params, special_point, kind, tolerance, branch):
     out = {"multipliers": listed(nshooting.multipliers(phase, logs)), "multiplier": name}
     if special_point["type"] == "pitchfork" and kind == "symmetric":
         center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
-        out.update(pitchfork_coefficient(model, params, special_point, center))
+        out.update(chain_pitchfork_coefficient(model, params, special_point, center))
     else:
         out.update({"criticality_coefficient": None,
                     "criticality_coefficient_error": None,

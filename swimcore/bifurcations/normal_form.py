@@ -15,13 +15,14 @@ where the symmetric orbit is unstable in q (supercritical), for c < 0 on the sid
 it is stable (subcritical).  B and C are central differences of H; the coefficient is
 computed at halving step sizes until two successive ones agree, and the difference of
 the best pair (plus rounding) is its error estimate; within that error of zero the
-pitchfork is "degenerate".
+pitchfork is "degenerate".  The same for a model of the family in N dimensions
+(chain_pitchfork_coefficient: H integrated by nlink, M_half from nshooting's segments).
 """
 import math
 
 import numpy as np
 
-from ..dynamics import shooting
+from ..dynamics import nlink, nshooting, shooting
 from ..common import validate
 from ..dynamics.integrate import SUCCESS, run
 from ..dynamics.orbits import CENTERS
@@ -106,7 +107,7 @@ def undetermined(exc):
 def half_map_coefficient(H, z, Mh, rtol):
     """The coefficient c (module docstring) of the half-period map ``H`` (a function of
     z, N values) at its fixed point ``z`` with dH = -``Mh``, M_half having the multiplier
-    +1 (any N: the paper's two links, chain_pitchfork.py's N), integrated at ``rtol``:
+    +1 (any N: the paper's two links, chain_pitchfork_coefficient's N), integrated at ``rtol``:
     pitchfork_coefficient's dict; raises IntegrationError or LinAlgError."""
     if not np.all(np.isfinite(Mh)):
         raise shooting.IntegrationError("the half-period monodromy is not representable")
@@ -124,3 +125,39 @@ def half_map_coefficient(H, z, Mh, rtol):
                "supercritical" if c_fine > 0 else "subcritical")
     return {"criticality_coefficient": c_fine, "criticality_coefficient_error": err,
             "normal_form_criticality": verdict}
+
+
+def chain_half_map(model, params, center, integ):
+    """H(z) = S F_half(z) of ``model`` at ``params`` (one integration over T/2)."""
+    flow, t1 = model.package.flow, params.period / 2
+
+    def H(z):
+        y, _ = nlink._integrate(model, params, z, t1, flow.STATE, integ["rtol"],
+                                integ["atol"], integ["max_steps"])
+        return nlink._reflect(y[:model.n_links], center)
+    return H
+
+
+def half_segments(model, params, special_point, integ):
+    """(nodes, mesh, segments) of the symmetric orbit of ``special_point``."""
+    mesh = nshooting.Mesh(tuple(special_point["mesh"]))
+    nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, model.n_links)
+    return nodes, mesh, nshooting.evaluate(model, params, nodes, "symmetric", mesh, integ,
+                                           False)
+
+
+def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13,
+                                atol=1e-15):
+    """pitchfork_coefficient for ``model`` of the family (N links): the coefficient c of the
+    pitchfork of the symmetric orbit (theta mean ``center``) at ``special_point`` (its
+    nodes and mesh, at ``params``), its error estimate and the criticality it gives."""
+    integ = {"rtol": rtol, "atol": atol, "max_steps": 200_000}
+    try:
+        nodes, _, seg = half_segments(model, params, special_point, integ)
+        P, s = seg.product()
+        with np.errstate(over="ignore", invalid="ignore"):
+            Mh = P * math.exp(s) if math.isfinite(s) and s < 709.0 else P * math.nan
+        return half_map_coefficient(chain_half_map(model, params, center, integ), nodes[0],
+                                    Mh, rtol)
+    except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
+        return undetermined(exc)
