@@ -15,13 +15,14 @@ where the symmetric orbit is unstable in q (supercritical), for c < 0 on the sid
 it is stable (subcritical).  B and C are central differences of H; the coefficient is
 computed at halving step sizes until two successive ones agree, and the difference of
 the best pair (plus rounding) is its error estimate; within that error of zero the
-pitchfork is "degenerate".
+pitchfork is "degenerate".  The same for a model of the family in N dimensions
+(chain_pitchfork_coefficient: H integrated by nlink, M_half from nshooting's segments).
 """
 import math
 
 import numpy as np
 
-from ..dynamics import shooting
+from ..dynamics import nlink, nshooting, shooting
 from ..common import validate
 from ..dynamics.integrate import SUCCESS, run
 from ..dynamics.orbits import CENTERS
@@ -52,10 +53,10 @@ def _coefficient(H, z, A, q, p, eps):
     Bqq = (H(z + eps * q) - 2 * Hz + H(z - eps * q)) / eps ** 2
     Cqqq = (H(z + 2 * eps * q) - 2 * H(z + eps * q) + 2 * H(z - eps * q)
             - H(z - 2 * eps * q)) / (2 * eps ** 3)
-    h2 = np.linalg.solve(np.eye(2) - A, Bqq)
+    h2 = np.linalg.solve(np.eye(len(z)) - A, Bqq)
     nh = float(np.linalg.norm(h2))
     if nh == 0.0:
-        Bqh = np.zeros(2)
+        Bqh = np.zeros(len(z))
     else:
         h = h2 / nh
         Bqh = nh * (H(z + eps * (q + h)) - H(z + eps * (q - h)) - H(z - eps * (q - h))
@@ -92,23 +93,71 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
     try:
         seg = shooting.evaluate(params, nodes, "symmetric", mesh, rtol, atol)
         Mh = seg.log_monodromy().matrix()
-        if not np.all(np.isfinite(Mh)):
-            raise shooting.IntegrationError("the half-period monodromy is not representable")
-        A = -Mh
-        vals, vecs = np.linalg.eig(Mh)
-        i = int(np.argmin(np.abs(vals - 1.0)))
-        q = np.real(vecs[:, i])
-        q /= np.linalg.norm(q)
-        lvals, lvecs = np.linalg.eig(Mh.T)
-        p = np.real(lvecs[:, int(np.argmin(np.abs(lvals - 1.0)))])
-        p /= p @ q
-        H = _half_map(params, center, rtol, atol)
-        c_fine, err = _converged(lambda eps: _coefficient(H, nodes[0], A, q, p, eps),
-                                 10 * rtol * (1.0 + float(np.max(np.abs(nodes[0])))))
+        return half_map_coefficient(_half_map(params, center, rtol, atol), nodes[0], Mh, rtol)
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
-        return {"criticality_coefficient": None, "criticality_coefficient_error": None,
-                "normal_form_criticality": f"undetermined ({exc})"}
+        return undetermined(exc)
+
+
+def undetermined(exc):
+    """pitchfork_coefficient's result where the coefficient could not be computed."""
+    return {"criticality_coefficient": None, "criticality_coefficient_error": None,
+            "normal_form_criticality": f"undetermined ({exc})"}
+
+
+def half_map_coefficient(H, z, Mh, rtol):
+    """The coefficient c (module docstring) of the half-period map ``H`` (a function of
+    z, N values) at its fixed point ``z`` with dH = -``Mh``, M_half having the multiplier
+    +1 (any N: the paper's two links, chain_pitchfork_coefficient's N), integrated at ``rtol``:
+    pitchfork_coefficient's dict; raises IntegrationError or LinAlgError."""
+    if not np.all(np.isfinite(Mh)):
+        raise shooting.IntegrationError("the half-period monodromy is not representable")
+    A = -Mh
+    vals, vecs = np.linalg.eig(Mh)
+    i = int(np.argmin(np.abs(vals - 1.0)))
+    q = np.real(vecs[:, i])
+    q /= np.linalg.norm(q)
+    lvals, lvecs = np.linalg.eig(Mh.T)
+    p = np.real(lvecs[:, int(np.argmin(np.abs(lvals - 1.0)))])
+    p /= p @ q
+    c_fine, err = _converged(lambda eps: _coefficient(H, z, A, q, p, eps),
+                             10 * rtol * (1.0 + float(np.max(np.abs(z)))))
     verdict = ("degenerate" if abs(c_fine) <= err or not math.isfinite(c_fine) else
                "supercritical" if c_fine > 0 else "subcritical")
     return {"criticality_coefficient": c_fine, "criticality_coefficient_error": err,
             "normal_form_criticality": verdict}
+
+
+def chain_half_map(model, params, center, integ):
+    """H(z) = S F_half(z) of ``model`` at ``params`` (one integration over T/2)."""
+    flow, t1 = model.package.flow, params.period / 2
+
+    def H(z):
+        y, _ = nlink._integrate(model, params, z, t1, flow.STATE, integ["rtol"],
+                                integ["atol"], integ["max_steps"])
+        return nlink._reflect(y[:model.n_links], center)
+    return H
+
+
+def half_segments(model, params, special_point, integ):
+    """(nodes, mesh, segments) of the symmetric orbit of ``special_point``."""
+    mesh = nshooting.Mesh(tuple(special_point["mesh"]))
+    nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, model.n_links)
+    return nodes, mesh, nshooting.evaluate(model, params, nodes, "symmetric", mesh, integ,
+                                           False)
+
+
+def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13,
+                                atol=1e-15):
+    """pitchfork_coefficient for ``model`` of the family (N links): the coefficient c of the
+    pitchfork of the symmetric orbit (theta mean ``center``) at ``special_point`` (its
+    nodes and mesh, at ``params``), its error estimate and the criticality it gives."""
+    integ = {"rtol": rtol, "atol": atol, "max_steps": 200_000}
+    try:
+        nodes, _, seg = half_segments(model, params, special_point, integ)
+        P, s = seg.product()
+        with np.errstate(over="ignore", invalid="ignore"):
+            Mh = P * math.exp(s) if math.isfinite(s) and s < 709.0 else P * math.nan
+        return half_map_coefficient(chain_half_map(model, params, center, integ), nodes[0],
+                                    Mh, rtol)
+    except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
+        return undetermined(exc)
