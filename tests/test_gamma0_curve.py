@@ -28,14 +28,16 @@ def _log_rho(beta, gamma, omega):
 ])
 def test_small_gamma_c_newton_quadratic_and_on_the_stability_boundary(beta, omega, gamma0,
                                                                       over):
-    """From the orbit at a gamma 4-6 % off gamma_c, Newton on the extended system at fixed
-    ``over`` converges to 1e-10 within 5 steps (it took more than 8, linearly, with the
-    forward differences), and ln rho of find_orbit changes sign across the root."""
+    """From the orbit at a gamma 4-6 % off gamma_c (|psi| ~ 0.3), Newton on the extended
+    system at fixed ``over`` converges to 1e-8 within 5 steps (it took more than 8, linearly
+    at rate ~0.1, with the forward differences; 1e-8, not less: psi's rounding is ~1e-10 at
+    beta 30, and a change of the right-hand side's last bits moved it across 1e-10), and
+    ln rho of find_orbit changes sign across the root."""
     p = Params(beta, gamma0, omega)
     o = find_orbit(p, "backward")
     problem = CurveProblem(p, "gamma", over, mesh=o.shooting.mesh, criticality=False)
     got = problem.solve_point(np.append(o.shooting.nodes.ravel(), gamma0), getattr(p, over),
-                              tol=1e-10, max_iter=5)
+                              tol=1e-8, max_iter=5)
     assert got is not None
     g = float(got[0][-1])
     assert abs(g - gamma0) < 0.1 * gamma0
@@ -44,13 +46,13 @@ def test_small_gamma_c_newton_quadratic_and_on_the_stability_boundary(beta, omeg
 
 
 def test_extrapolated_derivative_resolves_a_narrow_scale():
-    """_derivative on a function that varies on a scale 1e-6 (tanh((x - x0) / s)) and
+    """derivative on a function that varies on a scale 1e-6 (tanh((x - x0) / s)) and
     saturates beyond: the exact slope to 1e-6, from a first step 100 times the scale; a
     constant's zero slope."""
-    from swimcore.bifurcations.curves import _derivative
+    from swimcore.numerics.differences import derivative
     s, x0 = 1e-6, 0.3
     f = lambda x: math.tanh((x - x0) / s) + 0.2 * x
     x = x0 + 0.5 * s
     exact = 1.0 / (s * math.cosh(0.5) ** 2) + 0.2
-    assert _derivative(f, x, 1e-4) == pytest.approx(exact, rel=1e-6)
-    assert _derivative(lambda x: 2.0, x, 1e-4) == 0.0          # a zero slope, at once
+    assert derivative(f, x, 1e-4) == pytest.approx(exact, rel=1e-6)
+    assert derivative(lambda x: 2.0, x, 1e-4) == 0.0          # a zero slope, at once

@@ -27,6 +27,7 @@ from ..dynamics import nlink, nshooting
 from ..dynamics.shooting import IntegrationError
 from ..model.params import PARAM_INDEX
 from ..numerics.continuation import continuation, solve_at
+from ..numerics.differences import FIRST_STEP, derivative
 
 #: how close to the unit circle a located pair must be to be named Neimark-Sacker
 PAIR_TOLERANCE = 1e-4
@@ -276,15 +277,14 @@ def as_chain(model, vary=None):
 #: which multiplier each curve follows: (the test function's sigma, of M_half or of M)
 CURVE_SIGMA = {("symmetric", "pitchfork"): 1.0, ("symmetric", "fold"): -1.0,
                ("periodic", "fold"): 1.0}
-#: forward-difference step of psi's derivatives (curves.FD_STEP's)
-FD_STEP = 1e-6
 
 
 class ChainCurveProblem:
     """u = (nodes, vary), lam = over: the orbit of ``model`` at a fold or pitchfork
     (curves.CurveProblem in N dimensions): the shooting conditions and
     psi = prod_i (mu_i - sigma) / (1 + |mu_i|) = 0 (the test function of ChainProblem),
-    its derivatives forward differences, a node's only through its own segment."""
+    its derivatives extrapolated central differences (numerics.differences: psi varies on
+    the scale of gamma as gamma -> 0), a node's only through its own segment."""
 
     def __init__(self, model, params, vary, over, branch, kind, shooting, center, integ, mesh,
                  vary_range):
@@ -320,21 +320,25 @@ class ChainCurveProblem:
         flow, t = model.package.flow, nshooting.node_times(p, self.shooting, self.mesh)
         for k in range(self.mesh.K):
             for j in range(self.dimension):
-                z = nodes[k].copy()
-                h = FD_STEP * max(1.0, abs(z[j]))
-                z[j] += h
-                y, _ = nlink._integrate(model, p, z, t[k + 1], flow.MONODROMY,
-                                        self.integ["rtol"], self.integ["atol"],
-                                        self.integ["max_steps"], t0=float(t[k]))
-                jacs, dets = seg.jacobians.copy(), seg.log_dets.copy()
-                jacs[k] = y[flow.I_PHI:flow.I_LOGDET].reshape(self.dimension, self.dimension)
-                dets[k] = y[flow.I_LOGDET]
-                J[n, k * self.dimension + j] = (self._psi(jacs, dets) - psi) / h
+                def psi_at(x, k=k, j=j):
+                    z = nodes[k].copy()
+                    z[j] = x
+                    y, _ = nlink._integrate(model, p, z, t[k + 1], flow.MONODROMY,
+                                            self.integ["rtol"], self.integ["atol"],
+                                            self.integ["max_steps"], t0=float(t[k]))
+                    jacs, dets = seg.jacobians.copy(), seg.log_dets.copy()
+                    jacs[k] = y[flow.I_PHI:flow.I_LOGDET].reshape(self.dimension,
+                                                                  self.dimension)
+                    dets[k] = y[flow.I_LOGDET]
+                    return self._psi(jacs, dets)
+                J[n, k * self.dimension + j] = derivative(
+                    psi_at, nodes[k, j], FIRST_STEP * max(1.0, abs(nodes[k, j])))
         for which, value in ((self.vary, v), (self.over, lam)):
-            h = FD_STEP * max(1.0, abs(value))
-            s2 = nshooting.evaluate(*moved(model, p, which, value + h), nodes, self.shooting,
-                                    self.mesh, self.integ, False)
-            d = (self._psi(s2.jacobians, s2.log_dets) - psi) / h
+            def psi_at(x, which=which):
+                s2 = nshooting.evaluate(*moved(model, p, which, x), nodes, self.shooting,
+                                        self.mesh, self.integ, False)
+                return self._psi(s2.jacobians, s2.log_dets)
+            d = derivative(psi_at, value, FIRST_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
             else:

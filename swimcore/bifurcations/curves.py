@@ -10,8 +10,8 @@ lower and upper boundaries of the stable region meet) or in ``vary``; both are t
 points, located by Brent's method on the tangent.  Along a pitchfork curve the cubic
 normal-form coefficient (normal_form.py) is computed at every point and a change of its
 sign, a change of criticality, is located.  The derivatives of psi are central
-differences, Richardson-extrapolated at halving steps until they agree (``_derivative``):
-psi varies on the scale of gamma itself as gamma -> 0 (in a node on a scale ~1e-5 at
+differences, Richardson-extrapolated at halving steps until they agree
+(numerics/differences.py): psi varies on the scale of gamma itself as gamma -> 0 (in a node on a scale ~1e-5 at
 gamma_c = 3e-5, beta 6, omega 0.31), where a forward difference at a fixed step of 1e-6
 was off by 30 % (5 % in gamma, whose step was 1e-6 absolute) and the corrector converged
 only linearly, its steps shrinking until it stalled (at gamma ~ 1e-4).  The step in a
@@ -31,6 +31,7 @@ from .branches import transition_numeric
 from .chain import (as_chain, left_range, model_value, transition_curve as chain_curve,
                     value as parameter_value)
 from ..numerics.continuation import continuation, solve_at
+from ..numerics.differences import FIRST_STEP, derivative
 from ..dynamics.integrate import I_LOGDET
 from .normal_form import pitchfork_coefficient
 from ..dynamics.orbits import CENTERS
@@ -39,36 +40,6 @@ from ..model.params import as_params
 from ..common import outputs
 
 SIGMA = {"pitchfork": 1.0, "fold": -1.0}
-#: the first step of the extrapolated central differences of psi's derivatives (relative
-#: to the parameter's value, or to max(1, |z|) for a node), their relative accuracy, and
-#: the most halvings: psi's scale in a node falls with gamma (~1e-6 at gamma_c = 5e-6)
-FD_STEP = 1e-4
-DERIVATIVE_RTOL = 1e-6
-DERIVATIVE_LEVELS = 14
-
-
-def _derivative(f, x, h, rtol=DERIVATIVE_RTOL, levels=DERIVATIVE_LEVELS):
-    """f'(x) by Richardson extrapolation of central differences, R(h) = (4 D(h/2) - D(h)) / 3
-    (error O(h^4)), at halving h until R agrees with D(h/2) to ``rtol``; where they never
-    do (rounding dominates first), the R that came closest."""
-    def central(step):
-        return (f(x + step) - f(x - step)) / (2 * step)
-    d_prev, best = central(h), None
-    for _ in range(levels):
-        h /= 2
-        d = central(h)
-        r = (4 * d - d_prev) / 3
-        if r == d:                             # exact agreement (a zero slope too)
-            return r
-        err = abs(r - d) / abs(r) if r else math.inf
-        if err <= rtol:
-            return r
-        if best is None or err < best[0]:
-            best = (err, r)
-        d_prev = d
-    return best[1]
-
-
 class CurveProblem:
     """u = (nodes, vary), lam = over: the symmetric orbit of ``branch`` at a bifurcation."""
 
@@ -116,7 +87,7 @@ class CurveProblem:
                     jacs = seg.jacobians.copy()
                     jacs[k] = Mk
                     return self._psi(jacs, seg.log_det - seg.log_dets[k] + y[I_LOGDET])
-                J[n, 2 * k + j] = _derivative(psi_at, nodes[k, j], FD_STEP * max(1.0, abs(
+                J[n, 2 * k + j] = derivative(psi_at, nodes[k, j], FIRST_STEP * max(1.0, abs(
                     nodes[k, j])))
         # d psi / d vary and d psi / d over, at steps relative to the parameter's value
         for which, value in ((self.vary, v), (self.over, lam)):
@@ -124,7 +95,7 @@ class CurveProblem:
                 s2 = shooting.evaluate(p.replace(**{which: x}), nodes, "symmetric", self.mesh,
                                        need="monodromy", **self.integ)
                 return self._psi(s2.jacobians, s2.log_det)
-            d = _derivative(psi_at, value, FD_STEP * (abs(value) or 1.0))
+            d = derivative(psi_at, value, FIRST_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
             else:
