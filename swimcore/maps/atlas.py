@@ -38,7 +38,7 @@ from .tiles import _tasks, ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTION
 from .checkpoint import _clear, _foreign, _spec_key, Checkpoint, SPEC
 from .runner import _check_spawn, _client, run_tiles
 from .dataset import (_assemble, _common_attrs, _dataset, _fingerprint, _orbit_var_attrs,
-                      ASYMMETRIC_DETECTION)
+                      ASYMMETRIC_DETECTION, UNRESOLVED)
 
 
 @dataclass(frozen=True)
@@ -184,6 +184,9 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
     for b in BRANCHES:
         conv = data[f"{b}_converged"]
         attrs[f"{b}_converged_fraction"] = float(conv.mean())
+        attrs[f"{b}_unresolved_points"] = int(data[f"{b}_unresolved"].sum())
+    attrs["unresolved"] = (f"{{branch}}_unresolved: {UNRESOLVED}; the regime map marks "
+                           "those points with a cross")
     attrs.update(run_attrs(results))
     attrs["log_spectral_radius_source"] = (
         "Orbit.log_spectral_radius" if _orbit_has_log_rho() else

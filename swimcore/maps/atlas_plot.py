@@ -114,6 +114,7 @@ def regime_map(ds, path=None, curves=None, title=None, marks=None):
     ((omega lo, hi), (beta lo, hi), label) drawn dashed, cuts a list of ((omega lo, hi),
     beta, label) drawn dotted, note a text added to the panel's title.  Writes ``path``
     (PNG/PDF) when given; returns (figure, curves)."""
+    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch, Rectangle
     slices = _slices(ds)
     if curves is None:
@@ -135,6 +136,11 @@ def regime_map(ds, path=None, curves=None, title=None, marks=None):
                       shading="nearest", rasterized=True)
         for c in np.unique(code):
             used[int(c)] = True
+        if "forward_unresolved" in sl:        # issue 21: stability decided by rounding
+            jj, ii = np.nonzero(sl.forward_unresolved.values | sl.backward_unresolved.values)
+            if jj.size:
+                ax.scatter(W[ii], B[jj], marker="x", s=12, c="k", lw=0.8, zorder=4)
+                used["unresolved"] = True
         V = np.where(sl.backward_converged.values, sl.backward_V.values, np.nan)
         if np.isfinite(V).sum() > 4:
             cs = ax.contour(W, B, V, levels=8, colors="#1f3b73", linewidths=0.8,
@@ -165,7 +171,11 @@ def regime_map(ds, path=None, curves=None, title=None, marks=None):
                      r"backward $V$)" + note, fontsize=9)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
-    handles = [Patch(facecolor=COLOURS[c], edgecolor="0.5", label=REGIMES[c]) for c in sorted(used)]
+    handles = [Patch(facecolor=COLOURS[c], edgecolor="0.5", label=REGIMES[c])
+               for c in sorted(k for k in used if k != "unresolved")]
+    if "unresolved" in used:
+        handles.append(Line2D([], [], marker="x", ls="none", c="k",
+                              label="unresolved (within 1e-8 of theta = +-pi/2)"))
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8,
                frameon=False, bbox_to_anchor=(0.5, 0.0))
     fig.suptitle(title or "Stability atlas of the symmetric orbits", fontsize=11)

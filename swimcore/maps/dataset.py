@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..dynamics.orbits import EQUILIBRIUM_RESOLUTION
 from .grid import BRANCHES, STATUS
 
 
@@ -31,6 +32,14 @@ AMPLITUDE = ("half the peak-to-peak of theta(t) (resp. phi(t)) over one period, 
              "{n} points per half period (the half period suffices by the symmetry), the "
              "interval beside the largest sample integrated again with 16 samples, and a "
              "parabola through the largest of those and its neighbours")
+
+
+#: what ``{branch}_unresolved`` flags (issue 21; orbits.EQUILIBRIUM_RESOLUTION)
+UNRESOLVED = (f"the orbit passes within {EQUILIBRIUM_RESOLUTION:g} (|cos theta|) of theta = "
+              "+-pi/2, the exact equilibria at gamma = 0 (beta / omega above about 20 "
+              "there): rounding decides the orbit, so its values, the stability included, are not resolved in double "
+              "precision (find_orbit's Orbit.unresolved); the other variables keep the "
+              "values computed")
 
 
 def _software_version():
@@ -102,7 +111,11 @@ def _orbit_var_attrs(settings):
             "leading_multiplier_sign": "sign of the largest multiplier: +1 real positive "
                                        "(loses stability through a pitchfork or fold), -1 real "
                                        "negative (period doubling), 0 complex pair",
-            "status": "why the point did (not) converge", "iterations": "Newton iterations"}
+            "status": "why the point did (not) converge", "iterations": "Newton iterations",
+            "equilibrium_distance": "min |cos theta(t)| over the orbit, its distance to "
+                                    "theta = +-pi/2 (exact equilibria at gamma = 0; "
+                                    "orbits.equilibrium_distance)",
+            "unresolved": UNRESOLVED}
     out = {}
     for b in BRANCHES:
         for k, text in desc.items():

@@ -89,9 +89,9 @@ def tile_name(t):
     return f"g{g}-b{bs.start}-o{os_.start}"
 
 
-#: the most points an atlas holds, all gammas together: the orbit atlas keeps 127 bytes a
-#: point (26 variables), about four times over while its tiles are gathered, assembled
-#: and written, so about 2 GB at the limit (the 200 x 200 default is 40,000 points)
+#: the most points an atlas holds, all gammas together: the orbit atlas keeps 145 bytes a
+#: point (30 variables), about four times over while its tiles are gathered, assembled
+#: and written, so about 2.3 GB at the limit (the 200 x 200 default is 40,000 points)
 MAX_POINTS = 4_000_000
 
 
@@ -168,7 +168,7 @@ def _grid(names, gamma, beta, omega, grid, log, tile):
         raise ValueError(f"{name['grid']} {nb} x {no}"
                          + (f" at {len(gammas)} gammas" if len(gammas) > 1 else "")
                          + f" is {points:,} points; an atlas holds at most {MAX_POINTS:,} "
-                           "(127 bytes a point, held about 4 times over: 2 GB)")
+                           "(145 bytes a point, held about 4 times over: 2.3 GB)")
     tiles = len(gammas) * -(-nb // tb) * -(-no // to)
     if tiles > MAX_TILES:
         raise ValueError(f"{name['tile']} {tb} x {to} cuts the grid into {tiles:,} tiles; at "

@@ -9,7 +9,7 @@ import cmath
 import numpy as np
 
 from ..dynamics import shooting
-from ..dynamics.orbits import MAX_RESIDUAL, find_orbit
+from ..dynamics.orbits import EQUILIBRIUM_RESOLUTION, MAX_RESIDUAL, find_orbit
 from ..model.params import Params
 from . import walk
 from .attractors import TYPES as ATTRACTOR_TYPES
@@ -20,7 +20,8 @@ from .grid import BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, record_failure, ti
 ORBIT_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
               "X": float, "theta_amplitude": float, "phi_amplitude": float,
               "theta0": float, "phi0": float, "fixed_point_index": np.int8,
-              "leading_multiplier_sign": np.int8, "status": np.int8, "iterations": np.int16}
+              "leading_multiplier_sign": np.int8, "status": np.int8, "iterations": np.int16,
+              "equilibrium_distance": float, "unresolved": bool}
 
 
 def log_spectral_radius(orbit):
@@ -60,6 +61,22 @@ def _amplitudes(params, z0, center, settings):
     return walk.amplitudes(np.asarray(z0, dtype=float), float(center), 0.5 * params.period,
                            *params.as_tuple(), int(settings.amplitude_samples), rt, rt * 1e-2,
                            walk.AMPLITUDE_MAX_STEPS)
+
+
+def _equilibrium_distance(params, z0, settings):
+    """min |cos theta| over the symmetric orbit from z0 (``walk.equilibrium_distance``, as
+    find_orbit's guard computes it at the atlas's integration tolerances)."""
+    return walk.equilibrium_distance(np.asarray(z0, dtype=float), 0.5 * params.period,
+                                     *params.as_tuple(), float(settings.rtol),
+                                     float(settings.atol), walk.EQUILIBRIUM_SAMPLES,
+                                     walk.EQUILIBRIUM_MAX_STEPS)
+
+
+def unresolved(distance):
+    """Where the orbits are not resolved in double precision (orbits.unresolved_reason's
+    rule, elementwise: closer than EQUILIBRIUM_RESOLUTION to theta = +-pi/2; NaN, no
+    distance, is not flagged)."""
+    return np.asarray(distance) < EQUILIBRIUM_RESOLUTION
 
 
 def _predictors(ok, jb, io, betas, omegas):
@@ -187,7 +204,7 @@ def orbit_tile(task, compiled=True):
                     *(arr[k] for k in ("converged", "stable", "log_spectral_radius", "V", "X",
                                        "theta_amplitude", "phi_amplitude", "theta0", "phi0",
                                        "fixed_point_index", "leading_multiplier_sign",
-                                       "status", "iterations")))
+                                       "status", "iterations", "equilibrium_distance")))
                 stats["walked"] += stop - pos
                 stats["solves"] += stop - pos
                 stats["points"] += stop - pos
@@ -225,6 +242,8 @@ def orbit_tile(task, compiled=True):
             shots[jb, io] = getattr(orbit, "shooting", None)
             multi[jb, io] = shots[jb, io] is not None and len(shots[jb, io].nodes) >= 2
             _record(arr, jb, io, orbit, _amplitudes(p, orbit.z0, center, s))
+            arr["equilibrium_distance"][jb, io] = _equilibrium_distance(p, orbit.z0, s)
+        arr["unresolved"] = unresolved(arr["equilibrium_distance"])
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
     fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]

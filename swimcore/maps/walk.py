@@ -13,20 +13,25 @@ that one point, and the walk goes on after it.  For the points it takes, the wal
 what the Python loop computes: the same kernel (``shooting._newton_kernel``) from the same
 predictor, so bit for bit the same nodes; the multipliers as floquet.py forms them
 (``orbit_values``, tested against ``orbits.orbit_from_shooting``); the same amplitudes
-(``amplitudes``, which the Python loop calls too).
+(``amplitudes``, which the Python loop calls too); the same distance to the equilibria
+theta = +-pi/2 of gamma = 0 as find_orbit's guard (``equilibrium_distance``, issue 21).
 """
 import math
 
 import numba
 import numpy as np
 
-from ..dynamics.integrate import integrate_level, N_STATE, REDUCED, SUCCESS
+from ..dynamics.integrate import integrate_level, N_LEVEL, N_STATE, REDUCED, STATE, SUCCESS
 from ..dynamics.shooting.kernel import (_CONVERGED, _newton_kernel, DECAY_WEIGHT,
                                         floquet_values)
-from ..dynamics.orbits import STABILITY_MARGIN
+from ..dynamics.orbits import EQUILIBRIUM_RESOLUTION, STABILITY_MARGIN
 
 #: the largest integration step budget of an amplitude integration
 AMPLITUDE_MAX_STEPS = 200_000
+#: samples of the half period in the distance to theta = +-pi/2 (orbits.equilibrium_distance)
+EQUILIBRIUM_SAMPLES = 512
+#: the integration step budget of that distance (orbits.equilibrium_distance: run's default)
+EQUILIBRIUM_MAX_STEPS = 200_000
 
 
 @numba.njit(cache=True)
@@ -88,6 +93,39 @@ def amplitudes(z0, center, half, beta, gamma, omega, n, rtol, atol, max_steps):
             return math.nan, math.nan
         out[col] = _peak(np.abs(fine[:, col] - c))
     return out[0], out[1]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def equilibrium_distance(z0, half, beta, gamma, omega, rtol, atol, samples, max_steps):
+    """min |cos theta(t)| over the symmetric orbit from z0, its distance to the exact
+    equilibria theta = +-pi/2 of gamma = 0 (nan where an integration fails): what
+    ``orbits.equilibrium_distance`` computes (the half period sampled at ``samples``
+    points, then the two intervals beside the smallest sample 64 times again, each
+    integration of the STATE level from x = y = 0, as ``integrate.run`` starts it), so
+    that the atlas flags (``unresolved``) exactly the orbits that find_orbit flags
+    (``Orbit.unresolved``: below orbits.EQUILIBRIUM_RESOLUTION)."""
+    level = STATE + 0 * samples              # not literal constants (integrate.derivative)
+    n_err = N_LEVEL[STATE] + 0 * samples
+    ts = linspace(0.0, half, samples + 1)
+    rows = np.full((samples + 1, N_STATE), np.nan)
+    y0 = np.zeros(N_STATE)
+    y0[0], y0[1] = z0[0], z0[1]
+    if integrate_level(y0, 0.0, half, beta, gamma, omega, level, n_err, rtol, atol,
+                       max_steps, ts, rows)[1] != SUCCESS:
+        return math.nan
+    c = np.abs(np.cos(rows[:, 0]))
+    k = np.argmin(c)
+    a, b = ts[max(k - 1, 0)], ts[min(k + 1, samples)]
+    best = c[k]
+    if a > 0:
+        fine_t = linspace(a, b, 65)
+        fine = np.full((65, N_STATE), np.nan)
+        y0[:] = 0.0
+        y0[0], y0[1] = rows[k - 1, 0], rows[k - 1, 1]
+        if integrate_level(y0, a, b, beta, gamma, omega, level, n_err, rtol, atol, max_steps,
+                           fine_t, fine)[1] == SUCCESS:
+            best = min(best, np.min(np.abs(np.cos(fine[:, 0]))))
+    return best
 
 
 @numba.njit(cache=True)
@@ -168,7 +206,7 @@ def orbit_values(node, end, jac, logdet, center, floor_k):
 def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, atol, max_steps,
          max_residual, max_strain, n_amp, amp_rtol, amp_atol, amp_max_steps, z, ok, multi,
          converged, stable, log_rho, V, X, amp_theta, amp_phi, theta0, phi0, index, sign,
-         status, iters):
+         status, iters, eq_distance):
     """Solve the tile's points from walk position ``start`` on, each from its first
     predictor, into the dataset's arrays (``tiles.ORBIT_VARS``), marking each in z (its
     z0, theta wrapped about the centre) and ok; ``multi`` marks the points solved by
@@ -217,5 +255,8 @@ def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, at
         amp_theta[jb, io], amp_phi[jb, io] = amplitudes(
             z[jb, io], center, t[1], betas[jb], gamma, omega, n_amp, amp_rtol, amp_atol,
             amp_max_steps)
+        eq_distance[jb, io] = equilibrium_distance(
+            z[jb, io], t[1], betas[jb], gamma, omega, rtol, atol, EQUILIBRIUM_SAMPLES,
+            EQUILIBRIUM_MAX_STEPS)
         pos += 1
     return pos
