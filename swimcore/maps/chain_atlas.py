@@ -25,9 +25,10 @@ from ..dynamics import nlink
 from ..model import Model
 from ..common import validate
 from ..model.params import Params
-from .grid import (BRANCHES, NOT_ATTEMPTED, _grid, _orbit_settings, record_failure,
+from . import walk
+from .grid import (BRANCHES, CENTERS, NOT_ATTEMPTED, _grid, _orbit_settings, record_failure,
                    run_attrs)
-from .tiles import _predictors
+from .tiles import _predictors, asymmetric_exist
 
 KIND = "chain_orbits"
 
@@ -38,10 +39,63 @@ CHAIN_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "
 
 
 def chain_vars(n):
-    """The per-branch variables of an N-link atlas: CHAIN_VARS, z0 by state component
-    (``z0_0`` theta, ``z0_j`` phi_j) and the N log multipliers, largest first."""
-    return {**CHAIN_VARS, **{f"z0_{k}": float for k in range(n)},
+    """The per-branch variables of an N-link atlas: CHAIN_VARS, z0, the amplitude and the
+    mean by state component (``_0`` theta, ``_j`` phi_j) and the N log multipliers,
+    largest first."""
+    return {**CHAIN_VARS, **{f"{v}_{k}": float for v in ("z0", "amplitude", "mean")
+                             for k in range(n)},
             **{f"log_multiplier_{k}": float for k in range(n)}}
+
+
+def _sampled(model, params, z, ts, rtol, atol):
+    """The state at the times ts (increasing, from ts[0] where it is z), one compiled
+    integration between each two (nlink._integrate); NaN rows after one that fails."""
+    flow = model.package.flow
+    rows = np.full((len(ts), model.n_links), np.nan)
+    rows[0] = z
+    for i in range(1, len(ts)):
+        try:
+            y, _ = nlink._integrate(model, params, rows[i - 1], ts[i], flow.STATE, rtol, atol,
+                                    walk.AMPLITUDE_MAX_STEPS, t0=ts[i - 1])
+        except nlink.IntegrationError:
+            break
+        rows[i] = y[:model.n_links]
+    return rows
+
+
+def amplitudes(model, params, orbit, n, rtol):
+    """Half the peak-to-peak of every state component over the orbit (theta, phi_1, ...,
+    phi_{N-1}; NaN where an integration fails), as walk.amplitudes gets the paper's:
+    sampled at n points per shooting interval (the half period of a symmetric orbit, then
+    max |z_k - s_k| with s = (theta_c, 0, ..., 0) the fixed point of S, since z(t + T/2) =
+    S z(t); the period otherwise), the two intervals beside each extreme integrated again
+    with 16 samples and a parabola through the extreme of those and its neighbours
+    (walk._peak).  For N = 2 and a symmetric orbit these are the paper's atlas's
+    theta_amplitude and phi_amplitude."""
+    symmetric = orbit.method == "symmetric"
+    ref = np.zeros(model.n_links)
+    if symmetric:
+        ref[0] = CENTERS[orbit.branch]
+    end = params.period * (0.5 if symmetric else 1.0)
+    atol = rtol * 1e-2
+    ts = walk.linspace(0.0, end, n + 1)
+    rows = _sampled(model, params, np.asarray(orbit.z0, float), ts, rtol, atol) - ref
+    h = end / n
+    out = np.full(model.n_links, np.nan)
+    if np.isnan(rows).any():
+        return out
+    for k in range(model.n_links):
+        ext = []
+        for sign in (1.0, -1.0):                  # the maximum and the minimum
+            i = int(np.argmax(sign * rows[1:, k])) + 1   # samples 1..n; sample n ~ 0
+            fine_t = walk.linspace(ts[i] - h, ts[i] + h, 17)
+            fine = _sampled(model, params, rows[i - 1] + ref, fine_t, rtol, atol) - ref
+            if np.isnan(fine).any():
+                return np.full(model.n_links, np.nan)
+            ext.append(sign * walk._peak(sign * fine[:, k]))
+        top, bottom = ext
+        out[k] = max(top, -bottom) if symmetric else 0.5 * (top - bottom)
+    return out
 
 
 #: the parameters an atlas can be over
@@ -91,16 +145,30 @@ def slot_grid(names, axes, values, grid, log, tile):
                  tuple(to_slot[a] for a in logs), tile)
 
 
+def model_settings(model):
+    """What an atlas's settings hold of its model: its file text and content hash, so that
+    the fingerprint (and a resumed checkpoint) is the model's (``tile_model`` reads it)."""
+    return {"model": json.dumps(model.spec.as_dict(), sort_keys=True),
+            "model_hash": model.content_hash}
+
+
+def tile_model(settings):
+    """The Model of a tile's settings (``model_settings``)."""
+    return Model(**json.loads(settings["model"]))
+
+
+def model_attrs(model):
+    """The dataset attributes that say which swimmer an atlas maps."""
+    return {"model": model.name, "model_hash": model.content_hash, "n_links": model.n_links,
+            "model_toml": model.spec.to_toml(), "state_names": ",".join(model.state_names)}
+
+
 def chain_settings(settings, model, axes=SLOTS):
-    """The checked orbit settings (grid._orbit_settings) with the model written in: its
-    file text and content hash, so that the fingerprint (and a resumed checkpoint) is the
-    model's; the amplitudes, which this atlas does not compute, left out; ``axes``: the
-    parameters of the grid's (beta, omega, gamma) slots (``slots``)."""
+    """The checked orbit settings (grid._orbit_settings) with the model written in
+    (``model_settings``); ``axes``: the parameters of the grid's (beta, omega, gamma)
+    slots (``slots``)."""
     s = _orbit_settings(settings)
-    for k in ("amplitude_samples", "amplitude_rtol"):
-        s.pop(k)
-    s["model"] = json.dumps(model.spec.as_dict(), sort_keys=True)
-    s["model_hash"] = model.content_hash
+    s.update(model_settings(model))
     s["axes"] = ",".join(axes)
     return s
 
@@ -121,7 +189,7 @@ def signs(multipliers):
     return sign, int(np.sign(np.prod(1.0 - mu).real))
 
 
-def _record(arr, jb, io, orbit):
+def _record(arr, jb, io, orbit, amp):
     arr["status"][jb, io] = 0
     arr["iterations"][jb, io] = min(int(orbit.iterations), 32767)
     arr["converged"][jb, io] = True
@@ -132,6 +200,9 @@ def _record(arr, jb, io, orbit):
         arr[f"z0_{k}"][jb, io] = v
     for k, v in enumerate(orbit.log_multipliers):
         arr[f"log_multiplier_{k}"][jb, io] = v
+    for k in range(len(orbit.z0)):
+        arr[f"amplitude_{k}"][jb, io] = amp[k]
+        arr[f"mean_{k}"][jb, io] = orbit.z_mean[k]
     arr["leading_multiplier_sign"][jb, io], arr["fixed_point_index"][jb, io] = \
         signs(orbit.multipliers)
 
@@ -141,7 +212,7 @@ def chain_orbit_tile(task):
     model).  Returns (n_beta, n_omega) arrays named like the dataset's variables, and
     'stats' (as tiles.orbit_tile)."""
     gamma, betas, omegas, sd = task
-    model = Model(**json.loads(sd["model"]))
+    model = tile_model(sd)
     n = model.n_links
     varspec = chain_vars(n)
     betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
@@ -183,18 +254,34 @@ def chain_orbit_tile(task):
                 record_failure(arr, jb, io, orbit, messages)
                 continue
             z[jb, io], ok[jb, io] = orbit.z0, True
-            _record(arr, jb, io, orbit)
+            _record(arr, jb, io, orbit, amplitudes(model, p, orbit, sd["amplitude_samples"],
+                                                   sd["amplitude_rtol"]))
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
+    if model.has_symmetry:
+        out["asymmetric_exist"] = asymmetric_exist(out)
     stats.update(seconds=time.perf_counter() - t0, cpu_seconds=time.process_time() - c0,
                  pid=os.getpid(), messages=messages)
     out["stats"] = stats
     return out
 
 
-def _var_attrs(model):
+#: the asymmetric orbits of an N-link model with the symmetry: the paper's index argument
+ASYMMETRIC_N = ("For N links the same argument on the (theta mod 2 pi, phi_1, ..., "
+                "phi_{N-1}) cylinder S^1 x R^(N-1) (a compact S^1 x ball mapped into itself, "
+                "Euler characteristic 0), the index sign det(I - M) = sign prod (1 - mu_i) "
+                "over the N multipliers.")
+
+#: why a model without the symmetry has no asymmetric_exist
+NO_SYMMETRY = ("not computed: the model has no half-period symmetry S (a magnetisation off "
+               "its link's axis, or an elliptic field), so its forward and backward orbits "
+               "are periodic orbits of full-period shooting, not symmetric ones, and no "
+               "period-T orbit is 'asymmetric'")
+
+
+def _var_attrs(model, settings):
     from .dataset import _orbit_var_attrs
-    paper = _orbit_var_attrs({"amplitude_samples": 0})
+    paper = _orbit_var_attrs(settings)
     names = model.state_names
     out = {}
     for b in BRANCHES:
@@ -210,6 +297,17 @@ def _var_attrs(model):
                 "description": f"{b} orbit: natural log of the modulus of Floquet multiplier "
                                f"{k + 1} of {model.n_links}, largest first (the smallest "
                                "by Liouville)"}
+            out[f"{b}_amplitude_{k}"] = {
+                "description": f"{b} orbit: half the peak-to-peak of {name}(t) over one "
+                               "period (amplitudes(): sampled at "
+                               f"{settings['amplitude_samples']} points per shooting "
+                               "interval, each extreme refined by 16 samples and a "
+                               "parabola)"}
+            out[f"{b}_mean_{k}"] = {"description": f"{b} orbit: the mean of {name}(t) over "
+                                                   "one period"}
+    if model.has_symmetry:
+        a = paper["asymmetric_exist"]
+        out["asymmetric_exist"] = {**a, "detection": f"{a['detection']} {ASYMMETRIC_N}"}
     return out
 
 
@@ -217,18 +315,23 @@ def chain_dataset(g, s, fp, info, scheduler, tasks, results, model):
     """The N-link atlas's xarray Dataset from its tiles (atlas._chain_atlas runs them)."""
     from .dataset import _assemble, _common_attrs, _dataset
     varspec = {f"{b}_{k}": dt for b in BRANCHES for k, dt in chain_vars(model.n_links).items()}
+    if model.has_symmetry:
+        varspec["asymmetric_exist"] = np.int8
     data = _assemble(g, tasks, results, varspec)
     attrs = _common_attrs(KIND, g, s, fp, info, scheduler)
     attrs.update(title=f"swimmer orbit atlas of model {model.name!r} ({model.n_links} links)",
-                 model=model.name, model_hash=model.content_hash, n_links=model.n_links,
-                 model_toml=model.spec.to_toml(), state_names=",".join(model.state_names),
+                 **model_attrs(model),
                  shooting=("symmetric (half period)" if model.has_symmetry
                            else "periodic (full period)"),
-                 not_computed="the amplitudes and asymmetric_exist of the paper's atlas")
+                 asymmetric_exist=("the variable asymmetric_exist (its detection attribute)"
+                                   if model.has_symmetry else NO_SYMMETRY),
+                 not_computed="the distance to theta = +-pi/2 and unresolved of the paper's "
+                              "atlas (issue 21): a chain's equilibria at gamma = 0 depend on "
+                              "its magnetisations (nlink.ChainOrbit.equilibrium_distance)")
     for b in BRANCHES:
         attrs[f"{b}_converged_fraction"] = float(data[f"{b}_converged"].mean())
     attrs.update(run_attrs(results))
-    ds = _dataset(g, data, attrs, _var_attrs(model))
+    ds = _dataset(g, data, attrs, _var_attrs(model, s))
     return _renamed(ds, s["axes"].split(","), g)
 
 

@@ -37,9 +37,9 @@ AMPLITUDE = ("half the peak-to-peak of theta(t) (resp. phi(t)) over one period, 
 #: what ``{branch}_unresolved`` flags (issue 21; orbits.EQUILIBRIUM_RESOLUTION)
 UNRESOLVED = (f"the orbit passes within {EQUILIBRIUM_RESOLUTION:g} (|cos theta|) of theta = "
               "+-pi/2, the exact equilibria at gamma = 0 (beta / omega above about 20 "
-              "there): rounding decides the orbit, so its values, the stability included, are not resolved in double "
-              "precision (find_orbit's Orbit.unresolved); the other variables keep the "
-              "values computed")
+              "there): rounding decides the orbit, so its values, the stability included, "
+              "are not resolved in double precision (find_orbit's Orbit.unresolved); the "
+              "other variables keep the values computed")
 
 
 def _software_version():

@@ -246,10 +246,7 @@ def orbit_tile(task, compiled=True):
         arr["unresolved"] = unresolved(arr["equilibrium_distance"])
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
-    fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]
-    known = out["forward_converged"] & out["backward_converged"] & (fi != 0) & (bi != 0)
-    idx = fi.astype(int) + bi
-    out["asymmetric_exist"] = np.where(known, (idx != 0).astype(np.int8), -1).astype(np.int8)
+    out["asymmetric_exist"] = asymmetric_exist(out)
     stats["seconds"] = time.perf_counter() - t0
     stats["cpu_seconds"] = time.process_time() - c0
     stats["pid"] = os.getpid()
@@ -257,6 +254,16 @@ def orbit_tile(task, compiled=True):
     stats["slowest"] = sorted(slow, reverse=True)[:5]
     out["stats"] = stats
     return out
+
+
+def asymmetric_exist(out):
+    """Whether asymmetric period-T orbits exist (dataset.ASYMMETRIC_DETECTION: 1 forced by
+    the fixed-point indices of the symmetric forward and backward orbits, 0 not forced,
+    -1 unknown) from a tile's ``{branch}_converged`` and ``{branch}_fixed_point_index``."""
+    fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]
+    known = out["forward_converged"] & out["backward_converged"] & (fi != 0) & (bi != 0)
+    idx = fi.astype(int) + bi
+    return np.where(known, (idx != 0).astype(np.int8), -1).astype(np.int8)
 
 
 def _record(arr, jb, io, orbit, amplitudes):

@@ -1,0 +1,93 @@
+"""The atlas of a model of the family computes what the paper's does (issue 19: amplitudes
+and means of every joint angle, asymmetric_exist where the model has the symmetry),
+against second methods: cold nlink.find_orbit at each point (its z_mean, its fixed-point
+indices), a scipy integration of the independent formulation (tests/test_chain) for the
+amplitudes, and the paper's own atlas (its compiled walk) for the paper's model."""
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from scipy.integrate import solve_ivp
+
+from swimcore.dynamics import nlink
+from swimcore.maps import chain_atlas
+from swimcore.maps.atlas import atlas
+from swimcore.model import Model
+from swimcore.model.params import Params
+from tests.test_chain import reference_rhs
+from tests.test_nlink import THREE_LINK
+
+
+def _scipy_amplitudes(model, params, z0):
+    """Half the peak-to-peak of each component over one period, by solve_ivp's dense
+    output of the independent formulation sampled finely."""
+    n = model.n_links
+    sol = solve_ivp(lambda t, y: reference_rhs(model.spec, t, y, *params.as_tuple())[:n],
+                    (0.0, params.period), np.asarray(z0, float), method="DOP853",
+                    rtol=1e-12, atol=1e-12, dense_output=True)
+    assert sol.success
+    z = sol.sol(np.linspace(0.0, params.period, 40001))
+    return 0.5 * (z.max(axis=1) - z.min(axis=1))
+
+
+def test_three_link_atlas_amplitudes_means_and_asymmetric(tmp_path):
+    model = Model(THREE_LINK)
+    out = tmp_path / "a.nc"
+    atlas(0.1, beta=(1.0, 4.0), omega=(4.0, 8.0), grid=(2, 2), tile=(2, 2), workers=1,
+          progress=False, out=out, model=model)
+    ds = xr.open_dataset(out)
+    assert "asymmetric_exist" in ds and "variable" in ds.attrs["asymmetric_exist"]
+    checked = 0
+    for jb, beta in enumerate(ds.beta.values):
+        for io, omega in enumerate(ds.omega.values):
+            p = Params(beta, 0.1, omega)
+            index = {}
+            for b in ("forward", "backward"):
+                cold = nlink.find_orbit(p, b, model=model)
+                assert cold.converged
+                got = lambda v: np.array([float(ds[f"{b}_{v}_{k}"][jb, io])  # noqa: E731
+                                          for k in range(3)])
+                np.testing.assert_allclose(got("mean"), cold.z_mean, atol=1e-8)
+                amp = got("amplitude")
+                np.testing.assert_allclose(amp, chain_atlas.amplitudes(model, p, cold, 32,
+                                                                       1e-9), atol=1e-8)
+                if checked == 0:         # one point: the scipy integration
+                    np.testing.assert_allclose(amp, _scipy_amplitudes(model, p, cold.z0),
+                                               rtol=1e-6, atol=1e-9)
+                checked += 1
+                index[b] = int(np.sign(np.prod(1.0 - cold.multipliers).real))
+            forced = int(index["forward"] + index["backward"] != 0)
+            assert int(ds.asymmetric_exist[jb, io]) == forced
+    assert checked == 8
+
+
+def test_paper_model_through_the_chain_tiles_gives_the_paper_atlas():
+    # the paper's model over (beta, gamma) runs the N-dimensional tiles: its amplitudes
+    # and asymmetric_exist are those of the paper's compiled walk at the same points
+    kw = dict(beta=(9.0, 11.0), grid=(2, 2), tile=(2, 2), workers=1, progress=False)
+    chain = atlas((1.0, 1.5), omega=10.0, axes=("beta", "gamma"), **kw)
+    paper = atlas([1.0, 1.5], omega=(10.0, 11.0), **kw).sel(omega=10.0)
+    for b in ("forward", "backward"):
+        for k, name in enumerate(("theta", "phi")):
+            c = chain[f"{b}_amplitude_{k}"]
+            np.testing.assert_allclose(c.values, paper[f"{b}_{name}_amplitude"].transpose(
+                *c.dims).values, rtol=1e-7)
+        np.testing.assert_allclose(chain[f"{b}_mean_0"].values,
+                                   np.full((2, 2), 0.0 if b == "forward" else math.pi),
+                                   atol=1e-8)
+    a = chain.asymmetric_exist
+    np.testing.assert_array_equal(a.values, paper.asymmetric_exist.transpose(*a.dims).values)
+
+
+def test_model_without_the_symmetry_says_why_no_asymmetric_exist():
+    model = Model(magnetization_angle=[0.3, 0.0])
+    ds = atlas(0.1, beta=(1.0, 2.0), omega=(6.0, 8.0), grid=(2, 2), tile=(2, 2), workers=1,
+               progress=False, model=model)
+    assert "asymmetric_exist" not in ds
+    assert ds.attrs["asymmetric_exist"] == chain_atlas.NO_SYMMETRY
+    p = Params(1.0, 0.1, 6.0)
+    cold = nlink.find_orbit(p, "forward", model=model)
+    np.testing.assert_allclose([float(ds[f"forward_amplitude_{k}"].sel(beta=1.0, omega=6.0))
+                                for k in range(2)], _scipy_amplitudes(model, p, cold.z0),
+                               rtol=1e-6, atol=1e-9)
