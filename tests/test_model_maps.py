@@ -91,3 +91,28 @@ def test_model_without_the_symmetry_says_why_no_asymmetric_exist():
     np.testing.assert_allclose([float(ds[f"forward_amplitude_{k}"].sel(beta=1.0, omega=6.0))
                                 for k in range(2)], _scipy_amplitudes(model, p, cold.z0),
                                rtol=1e-6, atol=1e-9)
+
+
+def test_three_link_basin_atlas_is_basins_at_each_point(tmp_path):
+    from swimcore.maps.atlas import basin_atlas
+    from swimcore.maps.basins import basins
+    model = Model(THREE_LINK)
+    n = 4
+    out = tmp_path / "b.nc"
+    basin_atlas(0.1, beta=(2.0, 3.0), omega=(6.0, 8.0), grid=(2, 2), basin_grid=n,
+                workers=1, progress=False, out=out, model=model, max_periods=60)
+    ds = xr.open_dataset(out)
+    assert ds.attrs["model_hash"] == model.content_hash
+    assert "phi_2 = 0" in ds.attrs["initial_conditions"]
+    for beta in ds.beta.values:
+        for omega in ds.omega.values:
+            p = Params(beta, 0.1, omega)
+            # basins() on the same grid of initial conditions (theta over [-pi, pi))
+            ref = basins(p, grid=n, theta_range=(-math.pi, math.pi - 2 * math.pi / n),
+                         model=model, progress=False, max_periods=60).fractions()
+            at = ds.sel(beta=beta, omega=omega)
+            for name in ("forward", "backward"):
+                assert float(at[f"share_{name}"]) == pytest.approx(ref.get(name, 0.0))
+                assert bool(at[f"{name}_stable"]) == (name in ref)
+            assert float(at.share_other) == pytest.approx(ref["other"])
+            assert float(at.share_not_converged) == pytest.approx(ref["not_converged"])

@@ -36,7 +36,8 @@ def test_atlas_flags_exactly_what_find_orbit_flags(tmp_path):
 
 def test_no_point_flagged_away_from_the_equilibria():
     # gamma > 0 keeps the orbit about gamma / beta away from pi/2: nothing flagged, and
-    # the distances are find_orbit's
+    # the distances are find_orbit's (cos of the theta amplitude there, walk.orbit_distance;
+    # find_orbit's is a sampled minimum, above the true one by ~1e-7)
     ds = atlas(1.0, beta=(9.0, 11.0), omega=(9.0, 11.0), grid=(2, 2), workers=1,
                progress=False)
     assert not ds.forward_unresolved.any() and not ds.backward_unresolved.any()
@@ -44,4 +45,4 @@ def test_no_point_flagged_away_from_the_equilibria():
         o = find_orbit(Params(9.0, 1.0, 9.0), b)
         np.testing.assert_allclose(float(ds[f"{b}_equilibrium_distance"].sel(beta=9.0,
                                                                             omega=9.0)),
-                                   o.equilibrium_distance, rtol=1e-7)
+                                   o.equilibrium_distance, rtol=1e-6)

@@ -244,25 +244,54 @@ def _finish(ds, run):
 def basin_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(12, 12), basin_grid=32,
                 log=(), out=None, scheduler=None, workers=None, resume=False, tile=(1, 1),
                 progress=True, checkpoint=None, keep_tiles=False, max_periods=200,
-                capture=1e-3, rtol=1e-7):
+                capture=1e-3, rtol=1e-7, model=None):
     """The share of a basin_grid x basin_grid grid of initial conditions (theta0, phi0)
-    in [-pi, pi)^2 attracted to each stable symmetric orbit, at each (beta, omega) of a
-    coarse grid, through the same tiles, checkpoints and schedulers as :func:`atlas`.
+    in [-pi, pi) x [-pi, pi] attracted to each stable symmetric orbit, at each (beta,
+    omega) of a coarse grid, through the same tiles, checkpoints and schedulers as
+    :func:`atlas`.  model: a swimcore.Model, ModelSpec or model file (None: the paper's);
+    any other model's initial conditions are (theta0, phi_1_0) with the other joints
+    straight (chain_basins.py; the dataset's ``initial_conditions`` attribute says it).
     basin_grid, max_periods, capture and rtol are checked as ``basins.basins`` checks
     them (basin_grid at most validate.MAX_GRID), the rest as :func:`atlas` checks them."""
     return _basin_atlas(**locals())       # the arguments, checked and named as here
 
 
+def _model(names, model):
+    """The checked model of an atlas, or None for the paper's (its own tiles)."""
+    if model is None:
+        return None
+    from ..dynamics.nlink import as_model
+    model = as_model(model, names.get("model", "model"))
+    return None if model.is_paper else model
+
+
+def _model_attrs(model, attrs):
+    """The attributes that say which swimmer an atlas maps (none for the paper's)."""
+    if model is not None:
+        from .chain_atlas import model_attrs
+        attrs.update(model_attrs(model))
+        attrs["title"] += f" of model {model.name!r} ({model.n_links} links)"
+
+
 def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, workers, resume,
                  tile, progress, checkpoint, keep_tiles, max_periods, capture, rtol,
-                 names=None):
+                 names=None, model=None):
     names = names or {}
+    model = _model(names, model)
     g = _grid(names, gamma, beta, omega, grid, log, tile)
     s = _basin_settings(names, basin_grid, max_periods, capture, rtol)
+    if model is not None:
+        from .chain_atlas import model_settings
+        s.update(model_settings(model))
     run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("basins", names, g, s, run)
     data = _assemble(g, tasks, results, BASIN_VARS)
     attrs = _common_attrs("basins", g, s, fp, info, run.scheduler)
+    _model_attrs(model, attrs)
+    from .chain_basins import plane
+    attrs["initial_conditions"] = (f"{s['basin_grid']} x {s['basin_grid']} of "
+                                   f"{plane(model) if model else '(theta0, phi0)'}, theta0 in "
+                                   "[-pi, pi), the first joint's angle in [-pi, pi]")
     var_attrs = {k: {"description": f"share of the initial conditions attracted to the "
                                     f"{k[6:]} orbit" if k.startswith("share_f") or
                                     k.startswith("share_b") else k.replace("_", " ")}

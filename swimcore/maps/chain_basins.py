@@ -157,24 +157,33 @@ def chain_basins(params, model, grid=32, theta_range=(-math.pi, math.pi),
                  rtol=1e-7, atol=1e-9, progress=True, linear_capture=True):
     """Basins of the stable forward and backward orbits of ``model`` on a grid x grid of
     (theta0, phi_1_0), the other joints straight (``plane``); called by basins.basins with
-    its arguments checked (params a Params, model a Model).  Raises RuntimeError where either orbit cannot be computed
-    or its stability is marginal."""
+    its arguments checked (params a Params, model a Model).  Raises RuntimeError where
+    either orbit cannot be computed or its stability is marginal."""
     orbits = stable_orbits(params, model, strict=True)
-    names = list(orbits)
+    th = np.linspace(*theta_range, grid)
+    ph = np.linspace(*phi_range, grid)
+    labels, periods, att = labelled(params, model, orbits, th, ph, max_periods, capture,
+                                    settle, rtol, atol, linear_capture, progress)
+    return ChainBasins(params, th, ph, labels, list(orbits), att, periods, model=model)
+
+
+def labelled(params, model, orbits, th, ph, max_periods, capture, settle, rtol, atol,
+             linear_capture=True, progress=False):
+    """(labels, periods, attractors' z0) of the initial conditions (th[j], ph[i], 0, ...,
+    0) (``plane``) followed towards ``orbits`` ({name: stable orbit}, label = its index)
+    (``chain_basins``; the basin atlas's tiles, basin_tile)."""
     n = model.n_links
     att = np.array([o.z0 for o in orbits.values()], dtype=float).reshape(-1, n)
     shapes, radii2 = np.zeros((len(att), n, n)), np.zeros(len(att))
     if linear_capture:
         for i, o in enumerate(orbits.values()):
             shapes[i], radii2[i] = capture_region(model, params, o, np.delete(att, i, axis=0))
-    th = np.linspace(*theta_range, grid)
-    ph = np.linspace(*phi_range, grid)
-    labels = np.full((grid, grid), NOT_CONVERGED, dtype=np.int64)
-    periods = np.zeros((grid, grid), dtype=np.int64)
+    labels = np.full((len(ph), len(th)), NOT_CONVERGED, dtype=np.int64)
+    periods = np.zeros((len(ph), len(th)), dtype=np.int64)
     bar = None
     if progress:
         from tqdm import tqdm
-        bar = tqdm(total=grid * grid, desc="basins", unit="traj", leave=False)
+        bar = tqdm(total=labels.size, desc="basins", unit="traj", leave=False)
     for i, p1 in enumerate(ph):
         for j, t0 in enumerate(th):
             z = np.zeros(n)
@@ -182,7 +191,7 @@ def chain_basins(params, model, grid=32, theta_range=(-math.pi, math.pi),
             labels[i, j], periods[i, j] = _follow(model, params, z, att, shapes, radii2,
                                                   max_periods, capture, settle, rtol, atol)
         if bar is not None:
-            bar.update(grid)
+            bar.update(len(th))
     if bar is not None:
         bar.close()
-    return ChainBasins(params, th, ph, labels, names, att, periods, model=model)
+    return labels, periods, att

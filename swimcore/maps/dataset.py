@@ -113,8 +113,9 @@ def _orbit_var_attrs(settings):
                                        "negative (period doubling), 0 complex pair",
             "status": "why the point did (not) converge", "iterations": "Newton iterations",
             "equilibrium_distance": "min |cos theta(t)| over the orbit, its distance to "
-                                    "theta = +-pi/2 (exact equilibria at gamma = 0; "
-                                    "orbits.equilibrium_distance)",
+                                    "theta = +-pi/2 (exact equilibria at gamma = 0): "
+                                    "cos(theta_amplitude) where that exceeds 1e-3, else "
+                                    "orbits.equilibrium_distance (find_orbit's guard)",
             "unresolved": UNRESOLVED}
     out = {}
     for b in BRANCHES:

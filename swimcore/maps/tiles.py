@@ -63,13 +63,13 @@ def _amplitudes(params, z0, center, settings):
                            walk.AMPLITUDE_MAX_STEPS)
 
 
-def _equilibrium_distance(params, z0, settings):
-    """min |cos theta| over the symmetric orbit from z0 (``walk.equilibrium_distance``, as
-    find_orbit's guard computes it at the atlas's integration tolerances)."""
-    return walk.equilibrium_distance(np.asarray(z0, dtype=float), 0.5 * params.period,
-                                     *params.as_tuple(), float(settings.rtol),
-                                     float(settings.atol), walk.EQUILIBRIUM_SAMPLES,
-                                     walk.EQUILIBRIUM_MAX_STEPS)
+def _equilibrium_distance(params, z0, theta_amplitude, settings):
+    """min |cos theta| over the symmetric orbit from z0 (``walk.orbit_distance``: as
+    find_orbit's guard computes it, at the atlas's integration tolerances, where the
+    orbit comes near theta = +-pi/2)."""
+    return walk.orbit_distance(np.asarray(z0, dtype=float), float(theta_amplitude),
+                               0.5 * params.period, *params.as_tuple(), float(settings.rtol),
+                               float(settings.atol))
 
 
 def unresolved(distance):
@@ -242,7 +242,8 @@ def orbit_tile(task, compiled=True):
             shots[jb, io] = getattr(orbit, "shooting", None)
             multi[jb, io] = shots[jb, io] is not None and len(shots[jb, io].nodes) >= 2
             _record(arr, jb, io, orbit, _amplitudes(p, orbit.z0, center, s))
-            arr["equilibrium_distance"][jb, io] = _equilibrium_distance(p, orbit.z0, s)
+            arr["equilibrium_distance"][jb, io] = _equilibrium_distance(
+                p, orbit.z0, arr["theta_amplitude"][jb, io], s)
         arr["unresolved"] = unresolved(arr["equilibrium_distance"])
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
@@ -285,51 +286,65 @@ BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": fl
               "share_not_converged": float, "forward_stable": bool, "backward_stable": bool}
 
 
+def initial_conditions(n):
+    """The basin atlas's n x n grid of initial conditions: (theta0 axis, phi0 axis), theta
+    over [-pi, pi) (its ends are one point of the cylinder), phi over [-pi, pi]."""
+    return (np.linspace(-math.pi, math.pi, n, endpoint=False),
+            np.linspace(-math.pi, math.pi, n))
+
+
+def _shares(out, jb, io, names, labels):
+    """The shares of a point's labels (basin_result: the index of names, OTHER,
+    NOT_CONVERGED) into the tile's BASIN_VARS; each named orbit is marked stable."""
+    from .basin_result import NOT_CONVERGED, OTHER
+    counts = {}
+    for lab in np.asarray(labels).ravel():
+        counts[int(lab)] = counts.get(int(lab), 0) + 1
+    total = np.size(labels)
+    for i, name in enumerate(names):
+        out[f"share_{name}"][jb, io] = counts.get(i, 0) / total
+        out[f"{name}_stable"][jb, io] = True
+    out["share_other"][jb, io] = counts.get(OTHER, 0) / total
+    out["share_not_converged"][jb, io] = counts.get(NOT_CONVERGED, 0) / total
+
+
 def basin_tile(task):
     """Basin shares at each point of a tile: task = (gamma, betas, omegas, settings).
     Each initial condition is followed as ``basins.basins`` follows it (captured inside a
     stable orbit's linear capture region where basins.py has them), serially: one tile
     per worker process, and numba's parallel layer is not to be entered from several dask
-    threads at once."""
+    threads at once.  With a model in the settings (chain_atlas.model_settings), as
+    chain_basins.chain_basins follows it, over (theta0, phi_1_0) with the other joints
+    straight (chain_basins.plane)."""
     from . import basins as B
     gamma, betas, omegas, sd = task
-    n = int(sd["basin_grid"])
-    th = np.linspace(-math.pi, math.pi, n, endpoint=False)
-    ph = np.linspace(-math.pi, math.pi, n)
+    th, ph = initial_conditions(int(sd["basin_grid"]))
     TH, PH = (a.ravel() for a in np.meshgrid(th, ph))
     nb, no = len(betas), len(omegas)
     out = {k: np.zeros((nb, no), dtype=dt) for k, dt in BASIN_VARS.items()}
     t0, c0 = time.perf_counter(), time.process_time()
-    regions = hasattr(B, "_follow_regions") and hasattr(B, "capture_regions")
     rtol, atol = sd["rtol"], sd["rtol"] * 1e-2
+    model = None
+    if "model" in sd:
+        from . import chain_basins
+        from .chain_atlas import tile_model
+        model = tile_model(sd)
     for jb in range(nb):
         for io in range(no):
             p = Params(betas[jb], gamma, omegas[io])
-            if regions:
-                orbits = B.stable_orbits(p)
-                names = list(orbits)
-                att, shapes, radii2 = B.capture_regions(p, orbits)
-
-                def follow(t, f):
-                    return B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,
-                                             int(sd["max_periods"]), sd["capture"], 1e-9,
-                                             rtol, atol)[0]
-            else:
-                names, att = B.stable_attractors(p)
-
-                def follow(t, f):
-                    return B._follow(t, f, *p.as_tuple(), att, int(sd["max_periods"]),
-                                     sd["capture"], 1e-9, rtol, atol)[0]
-            counts = {}
-            for t, f in zip(TH, PH):
-                lab = int(follow(t, f))
-                counts[lab] = counts.get(lab, 0) + 1
-            total = TH.size
-            for i, name in enumerate(names):
-                out[f"share_{name}"][jb, io] = counts.get(i, 0) / total
-                out[f"{name}_stable"][jb, io] = True
-            out["share_other"][jb, io] = counts.get(B.OTHER, 0) / total
-            out["share_not_converged"][jb, io] = counts.get(B.NOT_CONVERGED, 0) / total
+            if model is not None:
+                orbits = chain_basins.stable_orbits(p, model)
+                labels = chain_basins.labelled(p, model, orbits, th, ph,
+                                               int(sd["max_periods"]), sd["capture"], 1e-9,
+                                               rtol, atol)[0]
+                _shares(out, jb, io, list(orbits), labels)
+                continue
+            orbits = B.stable_orbits(p)
+            att, shapes, radii2 = B.capture_regions(p, orbits)
+            labels = [B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,
+                                        int(sd["max_periods"]), sd["capture"], 1e-9, rtol,
+                                        atol)[0] for t, f in zip(TH, PH)]
+            _shares(out, jb, io, list(orbits), labels)
     out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
                     "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
     return out

@@ -14,7 +14,8 @@ what the Python loop computes: the same kernel (``shooting._newton_kernel``) fro
 predictor, so bit for bit the same nodes; the multipliers as floquet.py forms them
 (``orbit_values``, tested against ``orbits.orbit_from_shooting``); the same amplitudes
 (``amplitudes``, which the Python loop calls too); the same distance to the equilibria
-theta = +-pi/2 of gamma = 0 as find_orbit's guard (``equilibrium_distance``, issue 21).
+theta = +-pi/2 of gamma = 0 as find_orbit's guard where it matters (``orbit_distance``,
+issue 21).
 """
 import math
 
@@ -32,6 +33,10 @@ AMPLITUDE_MAX_STEPS = 200_000
 EQUILIBRIUM_SAMPLES = 512
 #: the integration step budget of that distance (orbits.equilibrium_distance: run's default)
 EQUILIBRIUM_MAX_STEPS = 200_000
+#: where cos(theta amplitude) exceeds this the orbit keeps that far from theta = +-pi/2
+#: (``orbit_distance``), 1e5 times orbits.EQUILIBRIUM_RESOLUTION, far beyond the
+#: amplitude's error (its rtol 1e-9): find_orbit's sampled distance is needed only below
+EQUILIBRIUM_SCREEN = 1e-3
 
 
 @numba.njit(cache=True)
@@ -126,6 +131,22 @@ def equilibrium_distance(z0, half, beta, gamma, omega, rtol, atol, samples, max_
                            fine_t, fine)[1] == SUCCESS:
             best = min(best, np.min(np.abs(np.cos(fine[:, 0]))))
     return best
+
+
+@numba.njit(cache=True, error_model="numpy")
+def orbit_distance(z0, theta_amplitude, half, beta, gamma, omega, rtol, atol):
+    """The atlas's distance of the symmetric orbit from z0 to theta = +-pi/2: while
+    |theta - c| <= A < pi/2 (A the theta amplitude, c = 0 or pi) min |cos theta| =
+    cos A, which is used where it exceeds EQUILIBRIUM_SCREEN (there the orbit is
+    resolved, whatever the amplitude's error); closer, or where the orbit may reach pi/2,
+    ``equilibrium_distance`` as find_orbit computes it (its cost, 512 clipped steps per
+    half period, four times a tile's solves, is spent only there)."""
+    if theta_amplitude < 0.5 * math.pi:
+        est = math.cos(theta_amplitude)
+        if est > EQUILIBRIUM_SCREEN:
+            return est
+    return equilibrium_distance(z0, half, beta, gamma, omega, rtol, atol, EQUILIBRIUM_SAMPLES,
+                                EQUILIBRIUM_MAX_STEPS)
 
 
 @numba.njit(cache=True)
@@ -255,8 +276,7 @@ def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, at
         amp_theta[jb, io], amp_phi[jb, io] = amplitudes(
             z[jb, io], center, t[1], betas[jb], gamma, omega, n_amp, amp_rtol, amp_atol,
             amp_max_steps)
-        eq_distance[jb, io] = equilibrium_distance(
-            z[jb, io], t[1], betas[jb], gamma, omega, rtol, atol, EQUILIBRIUM_SAMPLES,
-            EQUILIBRIUM_MAX_STEPS)
+        eq_distance[jb, io] = orbit_distance(z[jb, io], amp_theta[jb, io], t[1], betas[jb],
+                                             gamma, omega, rtol, atol)
         pos += 1
     return pos
