@@ -158,9 +158,9 @@ def test_cli_atlas_and_basins_take_a_model(tmp_path):
     assert d["n_links"] == 3 and "other joints straight" in d["plane"]
     assert len(d["attractors"]["backward"]) == 3
     r = _cli("atlas", "--model", THREE_LINK, "--gamma", "0.1", "--grid", "2", "2",
-             "--basins", "4", "--out", str(tmp_path / "b.nc"))
+             "--attractors", "4", "--out", str(tmp_path / "b.nc"))
     lines = r.stderr.strip().splitlines()
-    assert r.returncode == 2 and len(lines) == 1 and "--basins" in lines[0], r.stderr
+    assert r.returncode == 2 and len(lines) == 1 and "--model" in lines[0], r.stderr
     r = _cli("basins", "--model", str(tmp_path / "none.toml"), "--beta", "3", "--gamma",
              "0.1", "--omega", "3")
     lines = r.stderr.strip().splitlines()

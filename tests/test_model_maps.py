@@ -116,3 +116,61 @@ def test_three_link_basin_atlas_is_basins_at_each_point(tmp_path):
                 assert bool(at[f"{name}_stable"]) == (name in ref)
             assert float(at.share_other) == pytest.approx(ref["other"])
             assert float(at.share_not_converged) == pytest.approx(ref["not_converged"])
+
+
+def test_two_link_model_attractor_atlas_is_attractors_at_each_point(tmp_path):
+    from swimcore.maps.atlas import attractor_atlas
+    from swimcore.maps.attractors import attractors
+    model = Model(lengths=[1.0, 1.5], drag_ratio=1.5)
+    out = tmp_path / "c.nc"
+    attractor_atlas(1.0, beta=(2.0, 3.0), omega=(4.0, 8.0), grid=(2, 2), basin_grid=(4, 4),
+                    workers=1, progress=False, out=out, model=model, transient=200)
+    ds = xr.open_dataset(out)
+    assert ds.attrs["model_hash"] == model.content_hash
+    for beta in ds.beta.values:
+        for omega in ds.omega.values:
+            r = attractors(Params(beta, 1.0, omega), model=model, grid=(4, 4), transient=200)
+            at = ds.sel(beta=beta, omega=omega)
+            assert int(at.n_attractors) == len(r.attractors)
+            for t, share in r.shares().items():
+                assert float(at[f"share_{t.replace('-', '_')}"]) == pytest.approx(share)
+            for b in ("forward", "backward"):
+                mine = sum(a.count for a in r.attractors if a.branch == b)
+                assert float(at[f"share_{b}"]) == pytest.approx(
+                    mine / r.coverage["initial_conditions"])
+    assert float(ds.share_forward.max()) > 0
+
+
+def test_attractor_atlas_refuses_a_three_link_model_before_computing(tmp_path):
+    from swimcore.maps.atlas import attractor_atlas
+    from swimcore.common import validate
+    with pytest.raises(validate.ArgumentError, match="^model must have two links"):
+        attractor_atlas(0.1, grid=(2, 2), model=THREE_LINK, workers=1, progress=False,
+                        out=tmp_path / "x.nc")
+    assert not (tmp_path / "x.nc.tiles").exists()
+
+
+def test_cli_atlas_basins_and_attractors_take_a_model(tmp_path):
+    import json
+    from tests.test_nlink import _cli
+    out = tmp_path / "b.nc"
+    r = _cli("atlas", "--model", THREE_LINK, "--gamma", "0.1", "--beta", "2", "3", "--omega",
+             "6", "8", "--grid", "2", "2", "--basins", "3", "--workers", "1", "--out",
+             str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["model"] == "three_link"
+    ds = xr.open_dataset(out)
+    assert ds.attrs["n_links"] == 3 and "phi_2 = 0" in ds.attrs["initial_conditions"]
+    two = tmp_path / "two.toml"
+    two.write_text("lengths = [1.0, 1.5]\ndrag_ratio = 1.5\n")
+    r = _cli("attractors", "--model", str(two), "--beta", "2", "--gamma", "1", "--omega",
+             "4", "--grid", "3", "3", "--transient", "200", "--json")
+    assert r.returncode == 0, r.stderr
+    from swimcore.maps.attractors import attractors
+    ref = attractors(Params(2.0, 1.0, 4.0), model=str(two), grid=(3, 3), transient=200)
+    assert [a["basin_share"] for a in json.loads(r.stdout)["attractors"]] == pytest.approx(
+        [a["basin_share"] for a in ref.to_dict()["attractors"]])
+    r = _cli("attractors", "--model", THREE_LINK, "--beta", "2", "--gamma", "1", "--omega",
+             "4")
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "--model" in lines[0], r.stderr

@@ -53,7 +53,7 @@ VARY_HELP = ("the parameter continued in: beta, gamma, omega, or one of the mode
              "magnetization_angle[0], drag_ratio, ellipticity, ...)")
 #: the commands that run any model of the family (the others: the paper's only, so far)
 MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb",
-                  "optimize")
+                  "optimize", "attractors")
 
 
 def _add_params(p, required=True):

@@ -40,11 +40,12 @@ def add_parser(sub):
                                                  ".svg; not with --basins)")
     p.add_argument("--basins", type=int, metavar="N", default=None,
                    help="basin-share atlas instead: an N x N grid of initial conditions "
-                        f"per point, N at most {validate.MAX_GRID} (use a coarse --grid)")
+                        f"per point, N at most {validate.MAX_GRID} (use a coarse --grid; "
+                        "with --model over (theta, phi_1), the other joints straight)")
     p.add_argument("--attractors", type=int, metavar="N", default=None,
                    help="attractor atlas instead (swimcore.attractors at every point, "
                         "docs/attractors.md): an N x N grid of initial conditions per point "
-                        "(use a coarse --grid)")
+                        "(use a coarse --grid; with --model, a two-link model)")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(func=cmd_atlas)
     return p
@@ -67,17 +68,14 @@ def cmd_atlas(args):
     if args.basins is not None and args.attractors is not None:
         raise ValueError("--basins and --attractors are two atlases: give one of them")
     for flag, given in (("--basins", args.basins), ("--attractors", args.attractors)):
-        if given is not None and chain:
-            raise ValueError(f"{flag}: this atlas runs the paper's model only so far (model "
-                             f"{model.name!r} has {model.n_links} links; at one point: the "
-                             f"{flag[2:]} command with --model)")
         if given is not None and args.plot is not None:
             raise ValueError(f"--plot draws the regime map of the orbit atlas; the {flag} "
                              "atlas has none")
     common = dict(gamma=args.gamma, beta=tuple(args.beta), omega=tuple(args.omega),
                   grid=tuple(args.grid), log=tuple(args.log), out=args.out,
                   scheduler=args.scheduler, workers=args.workers, resume=args.resume,
-                  progress=not args.json, checkpoint=None, keep_tiles=False, names=CLI_NAMES)
+                  progress=not args.json, checkpoint=None, keep_tiles=False, names=CLI_NAMES,
+                  model=model if chain else None)
     with _warnings_on_stderr("python -m swimcore atlas"):
         if args.attractors is not None:
             ds = _attractor_atlas(basin_grid=(args.attractors, args.attractors),
@@ -90,7 +88,7 @@ def cmd_atlas(args):
                               max_periods=200, capture=1e-3, rtol=1e-7, **common)
         else:
             ds = _orbit_atlas(tile=tuple(args.tile or (20, 20)), plot=args.plot, settings={},
-                              model=model if chain else None, **common)
+                              **common)
     kind = ("attractors" if args.attractors is not None else
             "basins" if args.basins is not None else "orbits")
     summary = {"out": args.out, "kind": kind,

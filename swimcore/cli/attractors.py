@@ -1,7 +1,7 @@
 """The attractors command: ``python -m swimcore attractors`` (swimcore.maps.attractors)."""
 import json
 
-from ..maps.attractors import Search, SwimmerMap, classify, search_settings
+from ..maps.attractors import Search, attractors
 from ..model.params import Params
 
 DEFAULTS = Search()
@@ -38,10 +38,10 @@ def add_parser(sub):
 
 def cmd_attractors(args):
     p = Params(args.beta, args.gamma, args.omega)
-    s = search_settings(grid=tuple(args.grid), transient=args.transient, k_max=args.k_max,
-                        tol=args.tol, record=args.record,
-                        lyapunov_periods=args.lyapunov_periods)
-    r = classify(SwimmerMap(p), s)
+    # a two-link model of --model: its map (strobe.ModelMap), as attractors() chooses it
+    r = attractors(p, model=args.model, grid=tuple(args.grid), transient=args.transient,
+                   k_max=args.k_max, tol=args.tol, record=args.record,
+                   lyapunov_periods=args.lyapunov_periods)
     d = r.to_dict()
     if args.json:
         print(json.dumps(d))

@@ -303,7 +303,8 @@ def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, work
 
 def attractor_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(4, 4), log=(), out=None,
                     scheduler=None, workers=None, resume=False, tile=(1, 1), progress=True,
-                    checkpoint=None, keep_tiles=False, basin_grid=(12, 12), **search):
+                    checkpoint=None, keep_tiles=False, basin_grid=(12, 12), model=None,
+                    **search):
     """Which attractors exist where: at each (beta, omega) of a coarse grid, the
     attractors of the stroboscopic map (attractors.attractors) from a basin_grid =
     (n_theta, n_phi) grid of initial conditions, as counts per type and basin shares (per
@@ -311,26 +312,39 @@ def attractor_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(4, 4), log=
     and not classified), through the same tiles, checkpoints and schedulers as
     :func:`atlas`.  search: the fields of
     attractors.Search (checked as attractors() checks them), the rest as :func:`atlas`
-    checks them.  The dataset's ``search`` attribute states the coverage."""
+    checks them.  model: a two-link swimcore.Model, ModelSpec or model file (None: the
+    paper's), classified as attractors(params, model=) does (strobe.ModelMap).  The
+    dataset's ``search`` attribute states the coverage."""
     return _attractor_atlas(**locals())   # the arguments, checked and named as here
 
 
 def _attractor_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
-                     progress, checkpoint, keep_tiles, basin_grid, search, names=None):
+                     progress, checkpoint, keep_tiles, basin_grid, search, names=None,
+                     model=None):
     from .attractors import TYPES as ATTRACTOR_TYPES, search_dict, search_settings
     names = {"grid_of_initial_conditions": "basin_grid", **(names or {})}
+    model = _model(names, model)
     g = _grid(names, gamma, beta, omega, grid, log, tile)
+    if model is not None:                 # its map's checks (two links), before computing
+        from ..model.params import Params
+        from .strobe import ModelMap
+        ModelMap(Params(g.beta[0], g.gammas[0], g.omega[0]), model)
     if "grid" in search:
         raise ValueError("the grid of initial conditions is basin_grid here (grid is the "
                          "(beta, omega) grid)")
     # the search's grid is the grid of initial conditions (names' "grid" is the atlas's)
     s = search_dict(search_settings({**names, "grid": names["grid_of_initial_conditions"]},
                                     grid=basin_grid, **search))
+    search_only = dict(s)
+    if model is not None:
+        from .chain_atlas import model_settings
+        s.update(model_settings(model))
     run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("attractors", names, g, s, run)
     data = _assemble(g, tasks, results, ATTRACTOR_VARS)
     attrs = _common_attrs("attractors", g, s, fp, info, run.scheduler)
-    attrs["search"] = json.dumps(s)
+    _model_attrs(model, attrs)
+    attrs["search"] = json.dumps(search_only)
     found = [t for t in ATTRACTOR_TYPES if np.any(data[f"n_{t.replace('-', '_')}"] > 0)]
     attrs["types_found"] = ",".join(found) or "none"
     attrs["not_classified_largest_share"] = float(np.max(data["share_not_classified"]))

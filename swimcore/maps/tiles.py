@@ -361,16 +361,26 @@ ATTRACTOR_VARS = {"n_attractors": np.int16, "largest_k": np.int16,
 
 def attractor_tile(task):
     """The attractors at each point of a tile (attractors.classify, its trajectories in
-    this thread alone, as basin_tile's): task = (gamma, betas, omegas, search dict)."""
+    this thread alone, as basin_tile's): task = (gamma, betas, omegas, search dict); with
+    a model in it (chain_atlas.model_settings), of that two-link model's map
+    (strobe.ModelMap, as attractors(params, model=) classifies it)."""
     from .attractors import SwimmerMap, classify, search_settings
+    from .strobe import ModelMap
     gamma, betas, omegas, sd = task
+    model = None
+    if "model" in sd:                     # a model of the family (chain_atlas.model_settings)
+        from .chain_atlas import tile_model
+        model = tile_model(sd)
+        sd = {k: v for k, v in sd.items() if k not in ("model", "model_hash")}
     s = search_settings(**sd)
     nb, no = len(betas), len(omegas)
     out = {k: np.zeros((nb, no), dtype=dt) for k, dt in ATTRACTOR_VARS.items()}
     t0, c0 = time.perf_counter(), time.process_time()
     for jb in range(nb):
         for io in range(no):
-            r = classify(SwimmerMap(Params(betas[jb], gamma, omegas[io]), parallel=False), s)
+            p = Params(betas[jb], gamma, omegas[io])
+            r = classify(SwimmerMap(p, parallel=False) if model is None else ModelMap(p, model),
+                         s)
             total = r.coverage["initial_conditions"]
             out["n_attractors"][jb, io] = len(r.attractors)
             out["largest_k"][jb, io] = max([a.k or 0 for a in r.attractors] + [0])
