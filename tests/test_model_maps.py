@@ -174,3 +174,19 @@ def test_cli_atlas_basins_and_attractors_take_a_model(tmp_path):
              "4")
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1 and "--model" in lines[0], r.stderr
+
+
+def test_model_basin_atlas_on_dask_equals_local():
+    distributed = pytest.importorskip("distributed")
+    from swimcore.maps.atlas import basin_atlas
+    kw = dict(beta=(2.0, 3.0), omega=(6.0, 8.0), grid=(2, 2), basin_grid=3, tile=(1, 2),
+              progress=False, model=THREE_LINK, max_periods=40)
+    local = basin_atlas(0.1, workers=1, **kw)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=":0") as cluster, \
+            distributed.Client(cluster) as client:
+        remote = basin_atlas(0.1, scheduler=client, **kw)
+    assert remote.attrs["run_on"] == "dask.distributed"
+    xr.testing.assert_identical(local.drop_attrs(), remote.drop_attrs())
+    assert local.attrs["fingerprint"] != basin_atlas(0.1, workers=1, **{
+        **kw, "model": None}).attrs["fingerprint"]           # the checkpoint is the model's

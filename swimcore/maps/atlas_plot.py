@@ -139,7 +139,8 @@ def regime_map(ds, path=None, curves=None, title=None, marks=None):
         if "forward_unresolved" in sl:        # issue 21: stability decided by rounding
             jj, ii = np.nonzero(sl.forward_unresolved.values | sl.backward_unresolved.values)
             if jj.size:
-                ax.scatter(W[ii], B[jj], marker="x", s=12, c="k", lw=0.8, zorder=4)
+                ax.scatter(W[ii], B[jj], marker="x", s=30, c="k", lw=1.2, zorder=4,
+                           clip_on=False)          # points on the frame too
                 used["unresolved"] = True
         V = np.where(sl.backward_converged.values, sl.backward_V.values, np.nan)
         if np.isfinite(V).sum() > 4:
