@@ -146,7 +146,9 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
     "__main__":``).  plot: the regime map's file (.png, .pdf, .svg).  settings: fields of
     :class:`Settings`.  model: a swimcore.Model, ModelSpec or model file (None: the
     paper's, by its compiled walk); any other model's orbits are solved in N dimensions
-    (chain_atlas.py: N log multipliers and z0 per point, the model in the attributes).
+    (chain_atlas.py: N log multipliers, z0, amplitudes and means of every joint angle per
+    point, asymmetric_exist where the model has the symmetry, the model in the
+    attributes).
     axes: the two parameters of the grid, any two of beta, gamma, omega, each a (lo, hi)
     range, the third a number or a list (another dimension); grid, log and tile in the
     order of the dataset's dimensions (omega last where it is an axis, else beta; gamma

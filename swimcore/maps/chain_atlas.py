@@ -11,9 +11,13 @@ small to large beta), each point started from the predictors of ``tiles._predict
 that guess (N-dimensional single shooting: half-period symmetric where the model has the
 symmetry, full-period otherwise); where none converges, a cold nlink.find_orbit (from the
 branch's static equilibrium, following beta up).  Per point and branch the dataset holds
-the N log Floquet multipliers, the spectral radius's log, the stability, V, X and z0 in
-the model's state (theta, phi_1, ..., phi_{N-1}); the model itself (its TOML and content
-hash) is in the attributes, so that a dataset says which swimmer it maps.
+the N log Floquet multipliers, the spectral radius's log, the stability, V, X, and z0,
+the amplitude and the mean of every component of the model's state (theta, phi_1, ...,
+phi_{N-1}); where the model has the symmetry, ``asymmetric_exist`` by the paper's index
+rule (tiles.asymmetric_exist); the model itself (its TOML and content hash) is in the
+attributes, so that a dataset says which swimmer it maps.  The basin and attractor
+atlases of a model run the paper's tile functions with the model in their settings
+(``model_settings``; tiles.basin_tile, tiles.attractor_tile).
 """
 import json
 import os
