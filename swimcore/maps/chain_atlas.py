@@ -26,13 +26,12 @@ import time
 import numpy as np
 
 from ..dynamics import nlink
-from ..model import Model
 from ..common import validate
 from ..model.params import Params
 from . import walk
 from .grid import (BRANCHES, CENTERS, NOT_ATTEMPTED, _grid, _orbit_settings, record_failure,
                    run_attrs)
-from .tiles import _predictors, asymmetric_exist
+from .tiles import _predictors, asymmetric_exist, tile_model
 
 KIND = "chain_orbits"
 
@@ -151,14 +150,9 @@ def slot_grid(names, axes, values, grid, log, tile):
 
 def model_settings(model):
     """What an atlas's settings hold of its model: its file text and content hash, so that
-    the fingerprint (and a resumed checkpoint) is the model's (``tile_model`` reads it)."""
+    the fingerprint (and a resumed checkpoint) is the model's (tiles.tile_model reads it)."""
     return {"model": json.dumps(model.spec.as_dict(), sort_keys=True),
             "model_hash": model.content_hash}
-
-
-def tile_model(settings):
-    """The Model of a tile's settings (``model_settings``)."""
-    return Model(**json.loads(settings["model"]))
 
 
 def model_attrs(model):

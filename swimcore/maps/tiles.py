@@ -1,6 +1,7 @@
 """One tile of the atlas: its orbits solved as a continuation from converged neighbours
 (predictors, warm Newton, amplitudes, Floquet signs), or its basin shares.
 """
+import json
 import math
 import os
 import time
@@ -286,6 +287,12 @@ BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": fl
               "share_not_converged": float, "forward_stable": bool, "backward_stable": bool}
 
 
+def tile_model(settings):
+    """The Model of a tile's settings (chain_atlas.model_settings)."""
+    from ..model import Model
+    return Model(**json.loads(settings["model"]))
+
+
 def initial_conditions(n):
     """The basin atlas's n x n grid of initial conditions: (theta0 axis, phi0 axis), theta
     over [-pi, pi) (its ends are one point of the cylinder), phi over [-pi, pi]."""
@@ -327,7 +334,6 @@ def basin_tile(task):
     model = None
     if "model" in sd:
         from . import chain_basins
-        from .chain_atlas import tile_model
         model = tile_model(sd)
     for jb in range(nb):
         for io in range(no):
@@ -369,7 +375,6 @@ def attractor_tile(task):
     gamma, betas, omegas, sd = task
     model = None
     if "model" in sd:                     # a model of the family (chain_atlas.model_settings)
-        from .chain_atlas import tile_model
         model = tile_model(sd)
         sd = {k: v for k, v in sd.items() if k not in ("model", "model_hash")}
     s = search_settings(**sd)
