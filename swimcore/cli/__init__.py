@@ -54,7 +54,7 @@ OWN_HELP = ("beta, gamma, omega, or one of the model's own (docs/models.md: leng
 VARY_HELP = "the parameter continued in: " + OWN_HELP
 #: the commands that run any model of the family (the others: the paper's only, so far)
 MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb",
-                  "optimize")
+                  "optimize", "attractors")
 
 
 def _add_params(p, required=True):

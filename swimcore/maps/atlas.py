@@ -38,7 +38,7 @@ from .tiles import _tasks, ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTION
 from .checkpoint import _clear, _foreign, _spec_key, Checkpoint, SPEC
 from .runner import _check_spawn, _client, run_tiles
 from .dataset import (_assemble, _common_attrs, _dataset, _fingerprint, _orbit_var_attrs,
-                      ASYMMETRIC_DETECTION)
+                      ASYMMETRIC_DETECTION, UNRESOLVED)
 
 
 @dataclass(frozen=True)
@@ -146,7 +146,9 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
     "__main__":``).  plot: the regime map's file (.png, .pdf, .svg).  settings: fields of
     :class:`Settings`.  model: a swimcore.Model, ModelSpec or model file (None: the
     paper's, by its compiled walk); any other model's orbits are solved in N dimensions
-    (chain_atlas.py: N log multipliers and z0 per point, the model in the attributes).
+    (chain_atlas.py: N log multipliers, z0, amplitudes and means of every joint angle per
+    point, asymmetric_exist where the model has the symmetry, the model in the
+    attributes).
     axes: the two parameters of the grid, any two of beta, gamma, omega, each a (lo, hi)
     range, the third a number or a list (another dimension); grid, log and tile in the
     order of the dataset's dimensions (omega last where it is an axis, else beta; gamma
@@ -184,6 +186,9 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
     for b in BRANCHES:
         conv = data[f"{b}_converged"]
         attrs[f"{b}_converged_fraction"] = float(conv.mean())
+        attrs[f"{b}_unresolved_points"] = int(data[f"{b}_unresolved"].sum())
+    attrs["unresolved"] = (f"{{branch}}_unresolved: {UNRESOLVED}; the regime map marks "
+                           "those points with a cross")
     attrs.update(run_attrs(results))
     attrs["log_spectral_radius_source"] = (
         "Orbit.log_spectral_radius" if _orbit_has_log_rho() else
@@ -241,25 +246,54 @@ def _finish(ds, run):
 def basin_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(12, 12), basin_grid=32,
                 log=(), out=None, scheduler=None, workers=None, resume=False, tile=(1, 1),
                 progress=True, checkpoint=None, keep_tiles=False, max_periods=200,
-                capture=1e-3, rtol=1e-7):
+                capture=1e-3, rtol=1e-7, model=None):
     """The share of a basin_grid x basin_grid grid of initial conditions (theta0, phi0)
-    in [-pi, pi)^2 attracted to each stable symmetric orbit, at each (beta, omega) of a
-    coarse grid, through the same tiles, checkpoints and schedulers as :func:`atlas`.
+    in [-pi, pi) x [-pi, pi] attracted to each stable symmetric orbit, at each (beta,
+    omega) of a coarse grid, through the same tiles, checkpoints and schedulers as
+    :func:`atlas`.  model: a swimcore.Model, ModelSpec or model file (None: the paper's);
+    any other model's initial conditions are (theta0, phi_1_0) with the other joints
+    straight (chain_basins.py; the dataset's ``initial_conditions`` attribute says it).
     basin_grid, max_periods, capture and rtol are checked as ``basins.basins`` checks
     them (basin_grid at most validate.MAX_GRID), the rest as :func:`atlas` checks them."""
     return _basin_atlas(**locals())       # the arguments, checked and named as here
 
 
+def _model(names, model):
+    """The checked model of an atlas, or None for the paper's (its own tiles)."""
+    if model is None:
+        return None
+    from ..dynamics.nlink import as_model
+    model = as_model(model, names.get("model", "model"))
+    return None if model.is_paper else model
+
+
+def _model_attrs(model, attrs):
+    """The attributes that say which swimmer an atlas maps (none for the paper's)."""
+    if model is not None:
+        from .chain_atlas import model_attrs
+        attrs.update(model_attrs(model))
+        attrs["title"] += f" of model {model.name!r} ({model.n_links} links)"
+
+
 def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, workers, resume,
                  tile, progress, checkpoint, keep_tiles, max_periods, capture, rtol,
-                 names=None):
+                 names=None, model=None):
     names = names or {}
+    model = _model(names, model)
     g = _grid(names, gamma, beta, omega, grid, log, tile)
     s = _basin_settings(names, basin_grid, max_periods, capture, rtol)
+    if model is not None:
+        from .chain_atlas import model_settings
+        s.update(model_settings(model))
     run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("basins", names, g, s, run)
     data = _assemble(g, tasks, results, BASIN_VARS)
     attrs = _common_attrs("basins", g, s, fp, info, run.scheduler)
+    _model_attrs(model, attrs)
+    from .chain_basins import plane
+    attrs["initial_conditions"] = (f"{s['basin_grid']} x {s['basin_grid']} of "
+                                   f"{plane(model) if model else '(theta0, phi0)'}, theta0 in "
+                                   "[-pi, pi), the first joint's angle in [-pi, pi]")
     var_attrs = {k: {"description": f"share of the initial conditions attracted to the "
                                     f"{k[6:]} orbit" if k.startswith("share_f") or
                                     k.startswith("share_b") else k.replace("_", " ")}
@@ -271,7 +305,8 @@ def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, work
 
 def attractor_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(4, 4), log=(), out=None,
                     scheduler=None, workers=None, resume=False, tile=(1, 1), progress=True,
-                    checkpoint=None, keep_tiles=False, basin_grid=(12, 12), **search):
+                    checkpoint=None, keep_tiles=False, basin_grid=(12, 12), model=None,
+                    **search):
     """Which attractors exist where: at each (beta, omega) of a coarse grid, the
     attractors of the stroboscopic map (attractors.attractors) from a basin_grid =
     (n_theta, n_phi) grid of initial conditions, as counts per type and basin shares (per
@@ -279,26 +314,39 @@ def attractor_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(4, 4), log=
     and not classified), through the same tiles, checkpoints and schedulers as
     :func:`atlas`.  search: the fields of
     attractors.Search (checked as attractors() checks them), the rest as :func:`atlas`
-    checks them.  The dataset's ``search`` attribute states the coverage."""
+    checks them.  model: a two-link swimcore.Model, ModelSpec or model file (None: the
+    paper's), classified as attractors(params, model=) does (strobe.ModelMap).  The
+    dataset's ``search`` attribute states the coverage."""
     return _attractor_atlas(**locals())   # the arguments, checked and named as here
 
 
 def _attractor_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
-                     progress, checkpoint, keep_tiles, basin_grid, search, names=None):
+                     progress, checkpoint, keep_tiles, basin_grid, search, names=None,
+                     model=None):
     from .attractors import TYPES as ATTRACTOR_TYPES, search_dict, search_settings
     names = {"grid_of_initial_conditions": "basin_grid", **(names or {})}
+    model = _model(names, model)
     g = _grid(names, gamma, beta, omega, grid, log, tile)
+    if model is not None:                 # its map's checks (two links), before computing
+        from ..model.params import Params
+        from .strobe import ModelMap
+        ModelMap(Params(g.beta[0], g.gammas[0], g.omega[0]), model)
     if "grid" in search:
         raise ValueError("the grid of initial conditions is basin_grid here (grid is the "
                          "(beta, omega) grid)")
     # the search's grid is the grid of initial conditions (names' "grid" is the atlas's)
     s = search_dict(search_settings({**names, "grid": names["grid_of_initial_conditions"]},
                                     grid=basin_grid, **search))
+    search_only = dict(s)
+    if model is not None:
+        from .chain_atlas import model_settings
+        s.update(model_settings(model))
     run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("attractors", names, g, s, run)
     data = _assemble(g, tasks, results, ATTRACTOR_VARS)
     attrs = _common_attrs("attractors", g, s, fp, info, run.scheduler)
-    attrs["search"] = json.dumps(s)
+    _model_attrs(model, attrs)
+    attrs["search"] = json.dumps(search_only)
     found = [t for t in ATTRACTOR_TYPES if np.any(data[f"n_{t.replace('-', '_')}"] > 0)]
     attrs["types_found"] = ",".join(found) or "none"
     attrs["not_classified_largest_share"] = float(np.max(data["share_not_classified"]))

@@ -1,6 +1,7 @@
 """One tile of the atlas: its orbits solved as a continuation from converged neighbours
 (predictors, warm Newton, amplitudes, Floquet signs), or its basin shares.
 """
+import json
 import math
 import os
 import time
@@ -9,7 +10,7 @@ import cmath
 import numpy as np
 
 from ..dynamics import shooting
-from ..dynamics.orbits import MAX_RESIDUAL, find_orbit
+from ..dynamics.orbits import EQUILIBRIUM_RESOLUTION, MAX_RESIDUAL, find_orbit
 from ..model.params import Params
 from . import walk
 from .attractors import TYPES as ATTRACTOR_TYPES
@@ -20,7 +21,8 @@ from .grid import BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, record_failure, ti
 ORBIT_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
               "X": float, "theta_amplitude": float, "phi_amplitude": float,
               "theta0": float, "phi0": float, "fixed_point_index": np.int8,
-              "leading_multiplier_sign": np.int8, "status": np.int8, "iterations": np.int16}
+              "leading_multiplier_sign": np.int8, "status": np.int8, "iterations": np.int16,
+              "equilibrium_distance": float, "unresolved": bool}
 
 
 def log_spectral_radius(orbit):
@@ -60,6 +62,22 @@ def _amplitudes(params, z0, center, settings):
     return walk.amplitudes(np.asarray(z0, dtype=float), float(center), 0.5 * params.period,
                            *params.as_tuple(), int(settings.amplitude_samples), rt, rt * 1e-2,
                            walk.AMPLITUDE_MAX_STEPS)
+
+
+def _equilibrium_distance(params, z0, theta_amplitude, settings):
+    """min |cos theta| over the symmetric orbit from z0 (``walk.orbit_distance``: as
+    find_orbit's guard computes it, at the atlas's integration tolerances, where the
+    orbit comes near theta = +-pi/2)."""
+    return walk.orbit_distance(np.asarray(z0, dtype=float), float(theta_amplitude),
+                               0.5 * params.period, *params.as_tuple(), float(settings.rtol),
+                               float(settings.atol))
+
+
+def unresolved(distance):
+    """Where the orbits are not resolved in double precision (orbits.unresolved_reason's
+    rule, elementwise: closer than EQUILIBRIUM_RESOLUTION to theta = +-pi/2; NaN, no
+    distance, is not flagged)."""
+    return np.asarray(distance) < EQUILIBRIUM_RESOLUTION
 
 
 def _predictors(ok, jb, io, betas, omegas):
@@ -187,7 +205,7 @@ def orbit_tile(task, compiled=True):
                     *(arr[k] for k in ("converged", "stable", "log_spectral_radius", "V", "X",
                                        "theta_amplitude", "phi_amplitude", "theta0", "phi0",
                                        "fixed_point_index", "leading_multiplier_sign",
-                                       "status", "iterations")))
+                                       "status", "iterations", "equilibrium_distance")))
                 stats["walked"] += stop - pos
                 stats["solves"] += stop - pos
                 stats["points"] += stop - pos
@@ -225,12 +243,12 @@ def orbit_tile(task, compiled=True):
             shots[jb, io] = getattr(orbit, "shooting", None)
             multi[jb, io] = shots[jb, io] is not None and len(shots[jb, io].nodes) >= 2
             _record(arr, jb, io, orbit, _amplitudes(p, orbit.z0, center, s))
+            arr["equilibrium_distance"][jb, io] = _equilibrium_distance(
+                p, orbit.z0, arr["theta_amplitude"][jb, io], s)
+        arr["unresolved"] = unresolved(arr["equilibrium_distance"])
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
-    fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]
-    known = out["forward_converged"] & out["backward_converged"] & (fi != 0) & (bi != 0)
-    idx = fi.astype(int) + bi
-    out["asymmetric_exist"] = np.where(known, (idx != 0).astype(np.int8), -1).astype(np.int8)
+    out["asymmetric_exist"] = asymmetric_exist(out)
     stats["seconds"] = time.perf_counter() - t0
     stats["cpu_seconds"] = time.process_time() - c0
     stats["pid"] = os.getpid()
@@ -238,6 +256,16 @@ def orbit_tile(task, compiled=True):
     stats["slowest"] = sorted(slow, reverse=True)[:5]
     out["stats"] = stats
     return out
+
+
+def asymmetric_exist(out):
+    """Whether asymmetric period-T orbits exist (dataset.ASYMMETRIC_DETECTION: 1 forced by
+    the fixed-point indices of the symmetric forward and backward orbits, 0 not forced,
+    -1 unknown) from a tile's ``{branch}_converged`` and ``{branch}_fixed_point_index``."""
+    fi, bi = out["forward_fixed_point_index"], out["backward_fixed_point_index"]
+    known = out["forward_converged"] & out["backward_converged"] & (fi != 0) & (bi != 0)
+    idx = fi.astype(int) + bi
+    return np.where(known, (idx != 0).astype(np.int8), -1).astype(np.int8)
 
 
 def _record(arr, jb, io, orbit, amplitudes):
@@ -259,51 +287,70 @@ BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": fl
               "share_not_converged": float, "forward_stable": bool, "backward_stable": bool}
 
 
+def tile_model(settings):
+    """The Model of a tile's settings (chain_atlas.model_settings)."""
+    from ..model import Model
+    return Model(**json.loads(settings["model"]))
+
+
+def initial_conditions(n):
+    """The basin atlas's n x n grid of initial conditions: (theta0 axis, phi0 axis), theta
+    over [-pi, pi) (its ends are one point of the cylinder), phi over [-pi, pi]."""
+    return (np.linspace(-math.pi, math.pi, n, endpoint=False),
+            np.linspace(-math.pi, math.pi, n))
+
+
+def _shares(out, jb, io, names, labels):
+    """The shares of a point's labels (basin_result: the index of names, OTHER,
+    NOT_CONVERGED) into the tile's BASIN_VARS; each named orbit is marked stable."""
+    from .basin_result import NOT_CONVERGED, OTHER
+    counts = {}
+    for lab in np.asarray(labels).ravel():
+        counts[int(lab)] = counts.get(int(lab), 0) + 1
+    total = np.size(labels)
+    for i, name in enumerate(names):
+        out[f"share_{name}"][jb, io] = counts.get(i, 0) / total
+        out[f"{name}_stable"][jb, io] = True
+    out["share_other"][jb, io] = counts.get(OTHER, 0) / total
+    out["share_not_converged"][jb, io] = counts.get(NOT_CONVERGED, 0) / total
+
+
 def basin_tile(task):
     """Basin shares at each point of a tile: task = (gamma, betas, omegas, settings).
     Each initial condition is followed as ``basins.basins`` follows it (captured inside a
     stable orbit's linear capture region where basins.py has them), serially: one tile
     per worker process, and numba's parallel layer is not to be entered from several dask
-    threads at once."""
+    threads at once.  With a model in the settings (chain_atlas.model_settings), as
+    chain_basins.chain_basins follows it, over (theta0, phi_1_0) with the other joints
+    straight (chain_basins.plane)."""
     from . import basins as B
     gamma, betas, omegas, sd = task
-    n = int(sd["basin_grid"])
-    th = np.linspace(-math.pi, math.pi, n, endpoint=False)
-    ph = np.linspace(-math.pi, math.pi, n)
+    th, ph = initial_conditions(int(sd["basin_grid"]))
     TH, PH = (a.ravel() for a in np.meshgrid(th, ph))
     nb, no = len(betas), len(omegas)
     out = {k: np.zeros((nb, no), dtype=dt) for k, dt in BASIN_VARS.items()}
     t0, c0 = time.perf_counter(), time.process_time()
-    regions = hasattr(B, "_follow_regions") and hasattr(B, "capture_regions")
     rtol, atol = sd["rtol"], sd["rtol"] * 1e-2
+    model = None
+    if "model" in sd:
+        from . import chain_basins
+        model = tile_model(sd)
     for jb in range(nb):
         for io in range(no):
             p = Params(betas[jb], gamma, omegas[io])
-            if regions:
-                orbits = B.stable_orbits(p)
-                names = list(orbits)
-                att, shapes, radii2 = B.capture_regions(p, orbits)
-
-                def follow(t, f):
-                    return B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,
-                                             int(sd["max_periods"]), sd["capture"], 1e-9,
-                                             rtol, atol)[0]
-            else:
-                names, att = B.stable_attractors(p)
-
-                def follow(t, f):
-                    return B._follow(t, f, *p.as_tuple(), att, int(sd["max_periods"]),
-                                     sd["capture"], 1e-9, rtol, atol)[0]
-            counts = {}
-            for t, f in zip(TH, PH):
-                lab = int(follow(t, f))
-                counts[lab] = counts.get(lab, 0) + 1
-            total = TH.size
-            for i, name in enumerate(names):
-                out[f"share_{name}"][jb, io] = counts.get(i, 0) / total
-                out[f"{name}_stable"][jb, io] = True
-            out["share_other"][jb, io] = counts.get(B.OTHER, 0) / total
-            out["share_not_converged"][jb, io] = counts.get(B.NOT_CONVERGED, 0) / total
+            if model is not None:
+                orbits = chain_basins.stable_orbits(p, model)
+                labels = chain_basins.labelled(p, model, orbits, th, ph,
+                                               int(sd["max_periods"]), sd["capture"], 1e-9,
+                                               rtol, atol)[0]
+                _shares(out, jb, io, list(orbits), labels)
+                continue
+            orbits = B.stable_orbits(p)
+            att, shapes, radii2 = B.capture_regions(p, orbits)
+            labels = [B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,
+                                        int(sd["max_periods"]), sd["capture"], 1e-9, rtol,
+                                        atol)[0] for t, f in zip(TH, PH)]
+            _shares(out, jb, io, list(orbits), labels)
     out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
                     "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
     return out
@@ -320,16 +367,25 @@ ATTRACTOR_VARS = {"n_attractors": np.int16, "largest_k": np.int16,
 
 def attractor_tile(task):
     """The attractors at each point of a tile (attractors.classify, its trajectories in
-    this thread alone, as basin_tile's): task = (gamma, betas, omegas, search dict)."""
+    this thread alone, as basin_tile's): task = (gamma, betas, omegas, search dict); with
+    a model in it (chain_atlas.model_settings), of that two-link model's map
+    (strobe.ModelMap, as attractors(params, model=) classifies it)."""
     from .attractors import SwimmerMap, classify, search_settings
+    from .strobe import ModelMap
     gamma, betas, omegas, sd = task
+    model = None
+    if "model" in sd:                     # a model of the family (chain_atlas.model_settings)
+        model = tile_model(sd)
+        sd = {k: v for k, v in sd.items() if k not in ("model", "model_hash")}
     s = search_settings(**sd)
     nb, no = len(betas), len(omegas)
     out = {k: np.zeros((nb, no), dtype=dt) for k, dt in ATTRACTOR_VARS.items()}
     t0, c0 = time.perf_counter(), time.process_time()
     for jb in range(nb):
         for io in range(no):
-            r = classify(SwimmerMap(Params(betas[jb], gamma, omegas[io]), parallel=False), s)
+            p = Params(betas[jb], gamma, omegas[io])
+            r = classify(SwimmerMap(p, parallel=False) if model is None else ModelMap(p, model),
+                         s)
             total = r.coverage["initial_conditions"]
             out["n_attractors"][jb, io] = len(r.attractors)
             out["largest_k"][jb, io] = max([a.k or 0 for a in r.attractors] + [0])
