@@ -115,13 +115,30 @@ def test_fig2c_has_a_key_and_states_its_grid(run):
 
 # Fig. 3
 
+def _nose_beta(omega_nose, gamma=0.1):
+    """beta at the nose of Fig. 3(a)'s pitchfork curve by a second method: at three omegas
+    just above the nose the two roots of the backward orbit's ln rho in beta (Brent on
+    find_orbit), their midpoints extrapolated to the nose's omega (quadratic in omega).
+    At a turning point in omega beta is ill-conditioned along the curve (omega - omega_n
+    ~ (beta - beta_n)^2): the curve's tangent from forward differences had put it 3.3e-5
+    off (1.6093922; the extrapolated differences: 6e-9 from this)."""
+    from scipy.optimize import brentq
+
+    def log_rho(beta, omega):
+        return find_orbit(Params(beta, gamma, omega), "backward").log_spectral_radius
+    omegas = omega_nose + np.array([5e-4, 1.5e-3, 2.5e-3])
+    mids = [0.5 * (brentq(log_rho, 1.35, 1.6, args=(w,), xtol=1e-12)
+                   + brentq(log_rho, 1.62, 1.9, args=(w,), xtol=1e-12)) for w in omegas]
+    return float(np.polyval(np.polyfit(omegas, mids, 2), omega_nose))
+
+
 def test_fig3a_boundary_passes_through_the_nose(run):
     _, data = run
     f = data["fig3"]["a"]
     nose = [t for t in f["turning_points"] if t["in"] == "omega"]
     assert len(nose) == 1
     assert nose[0]["omega"] == pytest.approx(0.72753, abs=2e-5)
-    assert nose[0]["value"] == pytest.approx(1.60939, abs=2e-5)
+    assert nose[0]["value"] == pytest.approx(_nose_beta(nose[0]["omega"]), abs=2e-6)
     b = f["boundary"]
     n = len(b["omega"])
     assert all(len(b[k]) == n for k in ("value", "asymptotic", "hb", "asymptotic_messages",

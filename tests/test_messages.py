@@ -279,7 +279,8 @@ def test_ctrl_c_while_the_cli_loads_is_one_line(delay):
     import signal
     import time
     proc = subprocess.Popen([sys.executable, "-m", "swimcore", "orbit", "--beta", "1",
-                             "--gamma", "0.1", "--omega", "1"], stdout=subprocess.PIPE,
+                             "--gamma", "0.1", "--omega", "1", "--branch", "backward"],
+                            stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, cwd=ROOT,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
     time.sleep(delay)

@@ -148,10 +148,16 @@ def test_capture_region_is_inside_the_basin():
 
 
 def test_one_specialisation_per_kernel():
-    """Orbits, multiple shooting, maps at every level and basins share one compiled copy
-    of each kernel (a literal constant passed by a compiled caller would add one)."""
+    """Orbits, multiple shooting, maps at every level, basins and the atlas's compiled walk
+    (with its distance to theta = +-pi/2 at gamma = 0, where it passes module constants)
+    share one compiled copy of each kernel (a literal constant passed by a compiled caller
+    would add one)."""
     from swimcore.maps import basins as B
+    from swimcore.maps.atlas import atlas
     from swimcore.dynamics import integrate
+    ds = atlas(0.0, beta=(2.0, 12.0), omega=(0.2, 2.0), grid=(3, 3), log=("beta", "omega"),
+               workers=1, progress=False)
+    assert int(ds["backward_unresolved"].sum()) >= 1      # the distance's full path ran
     p = Params(10.0, 1.0, 10.0)
     find_orbit(p, "backward")
     find_orbit(Params(10.0, 0.06, 0.3), "backward")

@@ -107,9 +107,14 @@ def gamma_c(params, branch="backward", guess=None, floor=GAMMA_FLOOR, ceiling=GA
     if isinstance(bracket, str):
         return {**out, "status": bracket, "evaluations": memo["n"]}
     (a, fa), (b, fb) = bracket
+    # the bracket's own values at its ends: re-evaluated from another warm start, an end
+    # within rounding of the root (a guess that is the root) can change sign
+    known = {math.log(a): fa, math.log(b): fb}
+
+    def f(lg):
+        return known[lg] if lg in known else log_rho(math.exp(lg))[0]
     try:
-        root = math.exp(brentq(lambda lg: log_rho(math.exp(lg))[0], math.log(a),
-                               math.log(b), xtol=ROOT_RTOL, rtol=ROOT_RTOL))
+        root = math.exp(brentq(f, math.log(a), math.log(b), xtol=ROOT_RTOL, rtol=ROOT_RTOL))
         _, o = log_rho(root)
     except _NoOrbit as exc:
         return {**out, "status": "not converged", "message": str(exc),

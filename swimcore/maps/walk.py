@@ -111,6 +111,7 @@ def equilibrium_distance(z0, half, beta, gamma, omega, rtol, atol, samples, max_
     (``Orbit.unresolved``: below orbits.EQUILIBRIUM_RESOLUTION)."""
     level = STATE + 0 * samples              # not literal constants (integrate.derivative)
     n_err = N_LEVEL[STATE] + 0 * samples
+    max_steps = max_steps + 0 * samples      # the walk passes module constants (literals)
     ts = linspace(0.0, half, samples + 1)
     rows = np.full((samples + 1, N_STATE), np.nan)
     y0 = np.zeros(N_STATE)
