@@ -25,7 +25,7 @@ import numpy as np
 from ..dynamics.integrate import integrate_level, N_LEVEL, N_STATE, REDUCED, STATE, SUCCESS
 from ..dynamics.shooting.kernel import (_CONVERGED, _newton_kernel, DECAY_WEIGHT,
                                         floquet_values)
-from ..dynamics.orbits import EQUILIBRIUM_RESOLUTION, STABILITY_MARGIN
+from ..dynamics.orbits import STABILITY_MARGIN
 
 #: the largest integration step budget of an amplitude integration
 AMPLITUDE_MAX_STEPS = 200_000
