@@ -1,5 +1,6 @@
 """The one timing helper of the benchmark scripts (run as `python benchmarks/NAME.py`, so
 this folder is first on sys.path)."""
+
 import statistics
 import time
 

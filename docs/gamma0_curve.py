@@ -30,6 +30,7 @@ What it showed (2026-12, rtol 1e-11):
   off by 6e-6 (ln rho of find_orbit changes sign within 3e-7 of the curve's value, not
   at the transition's).
 """
+
 import argparse
 import json
 import subprocess
@@ -41,21 +42,40 @@ from swimcore.bifurcations.curves import transition_curve
 from swimcore.maps.gamma0 import scaling_fit
 
 #: (fixed, over, start, to, near gamma_c at the start, first step)
-LINES = (({"beta": 6.0}, "omega", 0.5, 0.2, 2e-3, 0.02),
-         ({"omega": 0.5}, "beta", 6.0, 30.0, 2e-3, 0.2))
+LINES = (
+    ({"beta": 6.0}, "omega", 0.5, 0.2, 2e-3, 0.02),
+    ({"omega": 0.5}, "beta", 6.0, 30.0, 2e-3, 0.2),
+)
 
 
 def line(fixed, over, start, to, near, step):
     params = Params(**{"beta": 1.0, "gamma": 0.0, "omega": 1.0, **fixed, over: start})
     t0 = time.perf_counter()
-    c = transition_curve(params, "gamma", over, to, near=near, step=step, max_points=300,
-                         criticality=False, vary_range=(1e-9, 1.0))
+    c = transition_curve(
+        params,
+        "gamma",
+        over,
+        to,
+        near=near,
+        step=step,
+        max_points=300,
+        criticality=False,
+        vary_range=(1e-9, 1.0),
+    )
     x, g = c.arrays()
     ratio = x / fixed["omega"] if over == "beta" else fixed["beta"] / x
-    return {"fixed": fixed, "over": over, "values": x.tolist(), "gamma_c": g.tolist(),
-            "stop_reason": c.stop_reason, "seconds": time.perf_counter() - t0,
-            "fits": {"power": scaling_fit(x, g, "power"),
-                     "exponential (beta / omega)": scaling_fit(ratio, g, "exponential")}}
+    return {
+        "fixed": fixed,
+        "over": over,
+        "values": x.tolist(),
+        "gamma_c": g.tolist(),
+        "stop_reason": c.stop_reason,
+        "seconds": time.perf_counter() - t0,
+        "fits": {
+            "power": scaling_fit(x, g, "power"),
+            "exponential (beta / omega)": scaling_fit(ratio, g, "exponential"),
+        },
+    }
 
 
 def check(res, every=4):
@@ -63,13 +83,33 @@ def check(res, every=4):
     out = []
     for x, g in list(zip(res["values"], res["gamma_c"]))[::every]:
         p = {**res["fixed"], res["over"]: x}
-        cmd = [sys.executable, "-m", "swimcore", "transition", "--vary", "gamma", "--beta",
-               repr(p["beta"]), "--omega", repr(p["omega"]), "--method", "numeric",
-               "--near", repr(g), "--json"]
+        cmd = [
+            sys.executable,
+            "-m",
+            "swimcore",
+            "transition",
+            "--vary",
+            "gamma",
+            "--beta",
+            repr(p["beta"]),
+            "--omega",
+            repr(p["omega"]),
+            "--method",
+            "numeric",
+            "--near",
+            repr(g),
+            "--json",
+        ]
         r = subprocess.run(cmd, capture_output=True, text=True, check=False)
         value = json.loads(r.stdout)["value"] if r.returncode == 0 else None
-        out.append({res["over"]: x, "curve": g, "transition": value,
-                    "relative": None if value is None else (value - g) / g})
+        out.append(
+            {
+                res["over"]: x,
+                "curve": g,
+                "transition": value,
+                "relative": None if value is None else (value - g) / g,
+            }
+        )
     return out
 
 
@@ -82,15 +122,25 @@ def main():
         res = line(*spec)
         res["checks"] = check(res)
         result.append(res)
-        print(f"{res['fixed']}, over {res['over']}: {len(res['values'])} points, gamma_c "
-              f"{res['gamma_c'][0]:.3g} -> {res['gamma_c'][-1]:.3g} ({res['stop_reason']}, "
-              f"{res['seconds']:.0f} s)")
+        print(
+            f"{res['fixed']}, over {res['over']}: {len(res['values'])} points, gamma_c "
+            f"{res['gamma_c'][0]:.3g} -> {res['gamma_c'][-1]:.3g} ({res['stop_reason']}, "
+            f"{res['seconds']:.0f} s)"
+        )
         for name, fit in res["fits"].items():
-            print(f"  {name}: " + (f"slope {fit['slope']:.4g} +- {fit['slope_error']:.2g} "
-                                   f"over {fit['range']}" if fit["holds"] else "holds nowhere"))
+            print(
+                f"  {name}: "
+                + (
+                    f"slope {fit['slope']:.4g} +- {fit['slope_error']:.2g} over {fit['range']}"
+                    if fit["holds"]
+                    else "holds nowhere"
+                )
+            )
         for c in res["checks"]:
-            print(f"  check at {res['over']} = {c[res['over']]:.6g}: curve {c['curve']:.10g}, "
-                  f"transition {c['transition']}, relative {c['relative']}")
+            print(
+                f"  check at {res['over']} = {c[res['over']]:.6g}: curve {c['curve']:.10g}, "
+                f"transition {c['transition']}, relative {c['relative']}"
+            )
     if args.out:
         with open(args.out, "w") as f:
             json.dump(result, f, indent=1)

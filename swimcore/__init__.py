@@ -1,10 +1,11 @@
 """swimcore: fast numerics for the two-link magnetic microswimmer, on the generated code.
 
-    import swimcore
-    p = swimcore.Params(beta=10, gamma=1, omega=10)
-    orbit = swimcore.find_orbit(p, branch="backward")
-    orbit.V, orbit.stable, orbit.multipliers, orbit.to_dict()
+import swimcore
+p = swimcore.Params(beta=10, gamma=1, omega=10)
+orbit = swimcore.find_orbit(p, branch="backward")
+orbit.V, orbit.stable, orbit.multipliers, orbit.to_dict()
 """
+
 import sys
 
 try:
@@ -15,16 +16,17 @@ try:
     allow_uncached()
     track_dependencies()
 
-    from .dynamics.orbits import Orbit, wrap_angle  # noqa: E402
-    from .dynamics.family import find_orbit, flow_map, stroboscopic_map  # noqa: E402
-    from .bifurcations.optimize import optimize, optimize_along  # noqa: E402
+    from .bifurcations.optimize import optimize, optimize_along
+    from .dynamics.family import find_orbit, flow_map, stroboscopic_map
+    from .dynamics.orbits import Orbit, wrap_angle
+    from .dynamics.simulate import Trajectory, simulate
+
     # atlas is the function (DESIGN: each command a function of swimcore); its module is
     # maps/atlas.py
-    from .maps.atlas import atlas, attractor_atlas, basin_atlas  # noqa: E402
-    from .maps.attractors import attractors  # noqa: E402
-    from .model import Model  # noqa: E402
-    from .model.params import Params, Scales, from_physical  # noqa: E402
-    from .dynamics.simulate import Trajectory, simulate  # noqa: E402
+    from .maps.atlas import atlas, attractor_atlas, basin_atlas
+    from .maps.attractors import attractors
+    from .model import Model
+    from .model.params import Params, Scales, from_physical
 except KeyboardInterrupt:
     # Ctrl-C while `python -m swimcore` loads the library (runpy imports this package with
     # sys.argv[0] == "-m" before the CLI's main can catch anything): the CLI's exit 130,
@@ -34,6 +36,22 @@ except KeyboardInterrupt:
         raise SystemExit(130) from None
     raise
 
-__all__ = ["Model", "Orbit", "Params", "Scales", "Trajectory", "atlas", "attractor_atlas",
-           "attractors", "basin_atlas", "find_orbit", "flow_map", "from_physical", "optimize",
-           "optimize_along", "simulate", "stroboscopic_map", "wrap_angle"]
+__all__ = [
+    "Model",
+    "Orbit",
+    "Params",
+    "Scales",
+    "Trajectory",
+    "atlas",
+    "attractor_atlas",
+    "attractors",
+    "basin_atlas",
+    "find_orbit",
+    "flow_map",
+    "from_physical",
+    "optimize",
+    "optimize_along",
+    "simulate",
+    "stroboscopic_map",
+    "wrap_angle",
+]

@@ -1,6 +1,8 @@
 """Accuracy floors (issue 18, class 2): error estimates of V and X checked against an
 independent scipy integration, the "marginal" stability inside the stability margin, and
 the log multipliers of strongly stable orbits."""
+
+import itertools
 import json
 import math
 import subprocess
@@ -11,18 +13,19 @@ import pytest
 from scipy.optimize import fsolve
 
 from swimcore import Params, find_orbit
-from swimcore.paper.claims import rules as claims
+from swimcore.bifurcations.branches import continue_branch
 from swimcore.dynamics import orbits, shooting
 from swimcore.dynamics import reference as ref
-from swimcore.bifurcations.branches import continue_branch
+from swimcore.paper.claims import rules as claims
 
 #: the pitchfork of the backward orbit at beta 1, gamma 0.06 near omega 12.425 (issue 18)
 PITCHFORK = (12.4251439845, 12.4251439840)
 
 
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "swimcore", *map(str, args)],
-                          capture_output=True, text=True)
+    return subprocess.run(
+        [sys.executable, "-m", "swimcore", *map(str, args)], capture_output=True, text=True
+    )
 
 
 def _reference_V(params, branch, z0, tight=None):
@@ -35,7 +38,8 @@ def _reference_V(params, branch, z0, tight=None):
     def condition(z):
         end = ref.flow(z, params.period / 2, *p, **tight).y[:2, -1]
         return end - np.array([2 * c - z[0], -z[1]])
-    z = fsolve(condition, z0, xtol=1e-14, full_output=True)[0]      # ends at its floor
+
+    z = fsolve(condition, z0, xtol=1e-14, full_output=True)[0]  # ends at its floor
     return ref.flow(z, params.period, *p, **tight).y[2, -1] / params.period
 
 
@@ -73,8 +77,11 @@ def test_inaccurate_values_carry_their_estimate_in_text_and_json():
     # an accurate one is printed plainly, with its estimate in JSON
     r = _cli("orbit", "--beta", 1, "--gamma", 0.06, "--omega", 2, "--branch", "backward")
     assert r.returncode == 0 and "INACCURATE" not in r.stdout
-    d = json.loads(_cli("orbit", "--beta", 1, "--gamma", 0.06, "--omega", 2, "--branch",
-                        "backward", "--json").stdout)
+    d = json.loads(
+        _cli(
+            "orbit", "--beta", 1, "--gamma", 0.06, "--omega", 2, "--branch", "backward", "--json"
+        ).stdout
+    )
     assert d["inaccurate"] == [] and 0 < d["V_error"] < 1e-8
 
 
@@ -89,16 +96,32 @@ def test_continued_points_carry_the_same_flags():
         err = abs(b.V[i] - v_ref)
         assert err <= b.V_error[i] + 1e-3 * abs(v_ref)
         assert "V" in b.inaccurate(i) or err <= orbits.ACCURACY * abs(v_ref)
-    assert "V" in b.inaccurate(len(b) - 1)                  # omega 3e6: V ~ 7e-11
+    assert "V" in b.inaccurate(len(b) - 1)  # omega 3e6: V ~ 7e-11
     point = b.to_dict()["points"][-1]
     assert point["inaccurate"][:2] == ["V", "X"] and point["V_error"] > 0
-    r = _cli("continue", "--vary", "omega", "--from", 3e5, "--to", 3e6, "--beta", 10,
-             "--gamma", 1, "--branch", "backward", "--max-points", 8)
+    r = _cli(
+        "continue",
+        "--vary",
+        "omega",
+        "--from",
+        3e5,
+        "--to",
+        3e6,
+        "--beta",
+        10,
+        "--gamma",
+        1,
+        "--branch",
+        "backward",
+        "--max-points",
+        8,
+    )
     assert r.returncode == 0 and "V INACCURATE" in r.stdout, r.stdout + r.stderr
 
 
 def test_branch_file_keeps_stability_and_estimates(tmp_path):
     from swimcore.bifurcations.branches import Branch
+
     b = continue_branch(Params(10.0, 1.0, 3e5), "omega", 1e6, "backward", max_points=4)
     for suffix in (".json", ".npz"):
         b.save(tmp_path / f"b{suffix}")
@@ -115,7 +138,7 @@ def test_stability_inside_the_margin_is_marginal(omega):
     o = find_orbit(Params(1.0, 0.06, omega), "backward")
     assert o.converged and abs(o.spectral_radius - 1) < 1e-10
     assert o.stability == "marginal" and o.stable is None
-    assert "log_multipliers" in o.inaccurate            # 1e-13 against an error 5e-11
+    assert "log_multipliers" in o.inaccurate  # 1e-13 against an error 5e-11
     d = o.to_dict()
     assert d["stability"] == "marginal" and d["stable"] is None
     assert d["stability_margin"] >= claims.threshold("stability_margin")
@@ -126,7 +149,7 @@ def test_stability_inside_the_margin_is_marginal(omega):
 def test_stability_margin_is_the_claims_convention_and_decides_alike():
     """An orbit is stable/unstable exactly where the claims decide it (same margin), here
     on both sides of the pitchfork near omega 12.4 and of the one near 0.579."""
-    assert orbits.STABILITY_MARGIN == claims.threshold("stability_margin")
+    assert claims.threshold("stability_margin") == orbits.STABILITY_MARGIN
     b = continue_branch(Params(1.0, 0.06, 12.0), "omega", 13.0, "backward", max_points=40)
     (sp,) = [s for s in b.special_points if s["type"] == "pitchfork"]
     for dw in (-1e-3, -1e-7, 1e-7, 1e-3):
@@ -142,12 +165,13 @@ def test_marginal_orbits_pass_through_branch_consumers():
     """stable None: the branch arrays count a marginal point as not stable and say why;
     the JSON has null; _stable_side and manifolds' ordering take None."""
     from swimcore.bifurcations.branches import Branch, _stable_side
+
     o = find_orbit(Params(1.0, 0.06, PITCHFORK[0]), "backward")
     s = find_orbit(Params(1.0, 0.06, 12.0), "backward")
-    b = Branch.from_orbits("omega", {"beta": 1.0, "gamma": 0.06}, "backward", "symmetric",
-                           [s, o], [], "test")
-    assert list(b.stable) == [s.stable, False] and list(b.stability) == [s.stability,
-                                                                          "marginal"]
+    b = Branch.from_orbits(
+        "omega", {"beta": 1.0, "gamma": 0.06}, "backward", "symmetric", [s, o], [], "test"
+    )
+    assert list(b.stable) == [s.stable, False] and list(b.stability) == [s.stability, "marginal"]
     assert b.to_dict()["points"][1]["stable"] is None
     assert _stable_side(s, o, "omega") in ("above", "below", "neither")
     assert sorted([o, s], key=lambda x: (not x.stable, x.theta_mean))
@@ -172,11 +196,12 @@ def _piecewise_log_spectral_radius(params, z0, pieces):
     (integrate.run; its monodromy is checked against scipy in test_orbits), the product
     normalised as it is formed in numpy; M = (S M_half)^2 with dS = -I."""
     from swimcore.dynamics.integrate import I_PHI, run
+
     ts = np.linspace(0.0, params.period / 2, pieces + 1)
     z, P, scale = np.asarray(z0, float), np.eye(2), 0.0
-    for t0, t1 in zip(ts[:-1], ts[1:]):
+    for t0, t1 in itertools.pairwise(ts):
         y = run(params, z, t1, variational=True, rtol=1e-12, atol=1e-14, t0=t0)["y"]
-        P = y[I_PHI:I_PHI + 4].reshape(2, 2) @ P
+        P = y[I_PHI : I_PHI + 4].reshape(2, 2) @ P
         n = np.linalg.norm(P)
         P, scale, z = P / n, scale + math.log(n), y[:2]
     return 2 * scale + math.log(np.max(np.abs(np.linalg.eigvals(P @ P))))
@@ -193,8 +218,13 @@ def test_strongly_stable_log_spectral_radius_matches_pieces(params):
 def test_mesh_bounds_decay_as_it_bounds_growth():
     """The strain of a segment: log growth, or log decay weighted so that DECAY_TARGET
     counts as GROWTH_TARGET; an underflowed monodromy is infinitely strained."""
-    g = shooting.strain([np.eye(2) * shooting.GROWTH_TARGET / math.sqrt(2),
-                         np.eye(2) * shooting.DECAY_TARGET / math.sqrt(2), np.zeros((2, 2))])
+    g = shooting.strain(
+        [
+            np.eye(2) * shooting.GROWTH_TARGET / math.sqrt(2),
+            np.eye(2) * shooting.DECAY_TARGET / math.sqrt(2),
+            np.zeros((2, 2)),
+        ]
+    )
     assert g[0] == pytest.approx(math.log(shooting.GROWTH_TARGET))
     assert g[1] == pytest.approx(math.log(shooting.GROWTH_TARGET))
     assert g[2] == math.inf

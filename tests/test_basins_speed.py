@@ -1,4 +1,5 @@
 """Basins of attraction (Fig. 2(c)), speed optima (Fig. 5) and the reproduction check."""
+
 import json
 import math
 
@@ -6,10 +7,10 @@ import numpy as np
 import pytest
 
 from swimcore import Params, find_orbit, flow_map
-from swimcore.maps.basins import NOT_CONVERGED, basins
 from swimcore.bifurcations.branches import continue_branch
-from swimcore.paper.reproduce import FIGURES, check
 from swimcore.bifurcations.speed import optimum
+from swimcore.maps.basins import NOT_CONVERGED, basins
+from swimcore.paper.reproduce import FIGURES, check
 
 FIG2B = Params(10.0, 1.0, 10.0)
 
@@ -23,7 +24,7 @@ def test_basin_labels_match_long_simulations():
     for _ in range(10):
         i, j = rng.integers(0, 12, size=2)
         z = np.array([b.theta[j], b.phi[i]])
-        for _ in range(60):                        # 60 periods at tight tolerance
+        for _ in range(60):  # 60 periods at tight tolerance
             z = flow_map(FIG2B, z, FIG2B.period, rtol=1e-10, atol=1e-12).z
         label = b.labels[i, j]
         assert label != NOT_CONVERGED
@@ -57,10 +58,13 @@ def test_reproduction_check_finds_missing_files_and_changed_verdicts(tmp_path):
     assert sum("missing" in p for p in problems) == 2 * len(FIGURES) + 1
 
 
-@pytest.mark.parametrize("params,why", [
-    (Params(10.0, 1.0, 1e-3), "not converged"),          # the backward orbit is not found
-    (Params(1.0, 0.06, 12.4251439845), "marginal"),      # the backward orbit at its pitchfork
-])
+@pytest.mark.parametrize(
+    "params,why",
+    [
+        (Params(10.0, 1.0, 1e-3), "not converged"),  # the backward orbit is not found
+        (Params(1.0, 0.06, 12.4251439845), "marginal"),  # the backward orbit at its pitchfork
+    ],
+)
 def test_basins_without_a_known_attractor_fail(params, why):
     """An attractor that cannot be computed is a failure, never an empty answer: at
     beta 10, gamma 1, omega 1e-3 basins returned no attractors and 'other: 100 %'."""
@@ -71,9 +75,25 @@ def test_basins_without_a_known_attractor_fail(params, why):
 def test_basins_command_exits_1_without_its_attractors():
     import subprocess
     import sys
-    r = subprocess.run([sys.executable, "-m", "swimcore", "basins", "--beta", "1", "--gamma",
-                        "0.06", "--omega", "12.4251439840", "--grid", "8", "--json"],
-                       capture_output=True, text=True)
+
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swimcore",
+            "basins",
+            "--beta",
+            "1",
+            "--gamma",
+            "0.06",
+            "--omega",
+            "12.4251439840",
+            "--grid",
+            "8",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1 and r.stdout == "" and len(r.stderr.splitlines()) == 1
     assert "is an attractor is not known" in r.stderr and "marginal" in r.stderr
-

@@ -3,6 +3,7 @@ the resistance matrix of the generalised coordinates (x, y, theta, phi_j) assemb
 numpy from the world-frame geometry of the links, no sympy; against the paper's two-link
 system (derive/core/mechanics.py, A9) and Eq. 4 / Eq. 25 (derive/core/nondim.py) for the
 paper's model; and the rigid limit (a stiff second joint makes one link of the two)."""
+
 import functools
 
 import numpy as np
@@ -25,10 +26,14 @@ VARIANTS = {
     "drag_ratio_1.5": ModelSpec(drag_ratio=1.5),
     "tilted": ModelSpec(magnetization_angle=[0.4, 0.0]),
     "elliptic": ModelSpec(ellipticity=0.5),
-    "four_links_mixed": ModelSpec(lengths=[1, 0.7, 1.3, 0.5], stiffness=[1, 2, 0.5],
-                                  magnetization=[1, 0, -0.5, 0.3],
-                                  magnetization_angle=[0.2, 0, 0.1, -0.3],
-                                  drag_ratio=1.7, ellipticity=0.3),
+    "four_links_mixed": ModelSpec(
+        lengths=[1, 0.7, 1.3, 0.5],
+        stiffness=[1, 2, 0.5],
+        magnetization=[1, 0, -0.5, 0.3],
+        magnetization_angle=[0.2, 0, 0.1, -0.3],
+        drag_ratio=1.7,
+        ellipticity=0.3,
+    ),
 }
 
 
@@ -43,25 +48,28 @@ def reference_rhs(spec, t, z, beta, gamma, omega):
     c_n = spec.drag_ratio
     theta, phis = z[0], np.asarray(z[1:], dtype=float)
     angles = theta - np.concatenate([[0.0], np.cumsum(phis)])
-    dangle = np.zeros((n, n + 2))                     # d theta_i / d q
+    dangle = np.zeros((n, n + 2))  # d theta_i / d q
     dangle[:, 2] = 1.0
     for i in range(n):
-        dangle[i, 3:3 + i] = -1.0
+        dangle[i, 3 : 3 + i] = -1.0
     tangents = np.stack([np.cos(angles), np.sin(angles)], axis=1)
     normals = np.stack([-np.sin(angles), np.cos(angles)], axis=1)
-    field = np.array([gamma + spec.ellipticity * beta * np.cos(omega * t),
-                      beta * np.sin(omega * t), 0.0])
+    field = np.array(
+        [gamma + spec.ellipticity * beta * np.cos(omega * t), beta * np.sin(omega * t), 0.0]
+    )
     resistance = np.zeros((n + 2, n + 2))
     force = np.zeros(n + 2)
     for i in range(n):
-        # X_i = (x, y) - l_1/2 t_1 - l_2 t_2 - ... - l_{i-1} t_{i-1} - l_i/2 t_i, dt_j = n_j dtheta_j
+        # X_i = (x, y) - l_1/2 t_1 - l_2 t_2 - ... - l_{i-1} t_{i-1} - l_i/2 t_i, dt_j = n_j
+        # dtheta_j
         arms = [] if i == 0 else [lengths[0] / 2, *lengths[1:i], lengths[i] / 2]
         G = np.zeros((2, n + 2))
         G[0, 0] = G[1, 1] = 1.0
         for j, arm in enumerate(arms):
             G -= arm * np.outer(normals[j], dangle[j])
-        drag = lengths[i] * (np.outer(tangents[i], tangents[i])
-                             + c_n * np.outer(normals[i], normals[i]))
+        drag = lengths[i] * (
+            np.outer(tangents[i], tangents[i]) + c_n * np.outer(normals[i], normals[i])
+        )
         resistance += G.T @ drag @ G
         resistance += c_n * lengths[i] ** 3 / 12 * np.outer(dangle[i], dangle[i])
         a = angles[i] + spec.magnetization_angle[i]
@@ -76,7 +84,7 @@ def _joint_args(n):
     return (sym.t, sym.theta, *chain.chain_symbols(n).joints, sym.beta, sym.gamma, sym.omega)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _numeric_solve(spec):
     """The chain's (A, b) lambdified and solved with numpy; world velocities by A13."""
     A, b = chain.model_system(spec)
@@ -89,10 +97,11 @@ def _numeric_solve(spec):
         p = (t, *z, beta, gamma, omega)
         u = np.linalg.solve(np.array(fA(*p), dtype=float), np.array(fb(*p), dtype=float).ravel())
         return np.concatenate([u[2:], fw(z[0], u[0], u[1])])
+
     return rhs
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _closed_form(spec):
     return sp.lambdify(_joint_args(spec.n_links), chain.dimensionless_rhs(spec), "numpy")
 
@@ -100,8 +109,13 @@ def _closed_form(spec):
 def _random_points(n, count=20):
     for _ in range(count):
         z = np.concatenate([RNG.uniform(-np.pi, np.pi, 1), RNG.uniform(-2.5, 2.5, n - 1)])
-        yield (RNG.uniform(0, 10), z, RNG.uniform(-10, 10), RNG.uniform(-2, 2),
-               RNG.uniform(0.1, 20))
+        yield (
+            RNG.uniform(0, 10),
+            z,
+            RNG.uniform(-10, 10),
+            RNG.uniform(-2, 2),
+            RNG.uniform(0.1, 20),
+        )
 
 
 @pytest.mark.parametrize("name", VARIANTS)
@@ -126,8 +140,15 @@ def test_closed_form_matches_independent_formulation(name):
 
 def _paper_units():
     """The dimensional symbols of mechanics.py at the dimensionless units (Section 2)."""
-    return {sym.l: 1, sym.c_t: 1, sym.k: 1, sym.h: 1, sym.b: sym.beta, sym.c: sym.gamma,
-            sym.Omega: sym.omega}
+    return {
+        sym.l: 1,
+        sym.c_t: 1,
+        sym.k: 1,
+        sym.h: 1,
+        sym.b: sym.beta,
+        sym.c: sym.gamma,
+        sym.Omega: sym.omega,
+    }
 
 
 def test_paper_system_equals_appendix_a():
@@ -182,8 +203,9 @@ def test_rigid_limit_static():
         three = _numeric_solve(ModelSpec(lengths=[1, 1, 1], stiffness=[1, k_2]))
         point = []
         for t, z, beta, gamma, omega in points:
-            p2 = brentq(_phidot_2, -50 / k_2, 50 / k_2, args=(three, t, z, beta, gamma, omega),
-                        xtol=1e-15)
+            p2 = brentq(
+                _phidot_2, -50 / k_2, 50 / k_2, args=(three, t, z, beta, gamma, omega), xtol=1e-15
+            )
             got = three(t, [z[0], z[1], p2], beta, gamma, omega)
             want = rigid(t, z, beta, gamma, omega)
             point.append(np.max(np.abs(got[[0, 1, 3, 4]] - want)) / (1 + np.max(np.abs(want))))

@@ -2,6 +2,7 @@
 against N-link shooting (nlink.find_orbit): at small beta the balance's z0 and V converge
 to the shooting orbit's spectrally in the number of harmonics; at N = 2 the N-dimensional
 balance (on the model package's flow) is hbnum's Eq. 4 balance (on generated/)."""
+
 import numpy as np
 import pytest
 
@@ -13,8 +14,10 @@ from swimcore.model.params import Params
 from tests.test_nlink import THREE_LINK, _angles_close
 
 #: a model with the symmetry and one without (as tests/test_chain_maps.py's)
-MODELS = {"three_link": (THREE_LINK, "backward"),
-          "tilted": (dict(magnetization_angle=[0.3, 0.0]), "forward")}
+MODELS = {
+    "three_link": (THREE_LINK, "backward"),
+    "tilted": (dict(magnetization_angle=[0.3, 0.0]), "forward"),
+}
 
 
 @pytest.mark.parametrize("name", MODELS)
@@ -31,12 +34,12 @@ def test_balance_converges_to_shooting_at_small_beta(name):
         errors.append(np.max(np.abs(_angles_close(s.z0, shot.z0, np.inf)[1])))
     assert errors[0] > 10 * errors[1] > 100 * errors[2], errors
     assert errors[2] < 1e-9
-    assert s.V == pytest.approx(shot.V, abs=1e-12)
+    assert pytest.approx(shot.V, abs=1e-12) == s.V
 
 
 def test_two_link_balance_is_the_papers_eq4():
     p = Params(2.0, 1.0, 10.0)
-    chain = chain_harmonic_balance(p, 6, "backward", Model())     # the model's own flow
+    chain = chain_harmonic_balance(p, 6, "backward", Model())  # the model's own flow
     paper = harmonic_balance_orbit(p, 6, "backward", model="eq4")  # generated/
     assert chain.converged and paper.converged
     assert np.allclose(chain.coefficients, paper.coefficients, rtol=0, atol=1e-10)
@@ -48,15 +51,29 @@ def test_model_argument_dispatches():
     assert isinstance(s, ChainHarmonicSolution) and s.to_dict()["n_links"] == 3
     a, b = (harmonic_balance_orbit(p, 3, "backward", model=m) for m in ("eq4", Model()))
     assert type(b) is HarmonicSolution and np.array_equal(a.coefficients, b.coefficients)
-    with pytest.raises(ValueError, match="^model"):
+    with pytest.raises(ValueError, match=r"^model"):
         harmonic_balance_orbit(p, 3, model=42)
 
 
 def test_cli_hb_with_a_model():
     import json
+
     from tests.test_nlink import _cli
-    r = _cli("hb", "--model", THREE_LINK, "--beta", "0.5", "--gamma", "1", "--omega", "10",
-             "--harmonics", "8", "--json")
+
+    r = _cli(
+        "hb",
+        "--model",
+        THREE_LINK,
+        "--beta",
+        "0.5",
+        "--gamma",
+        "1",
+        "--omega",
+        "10",
+        "--harmonics",
+        "8",
+        "--json",
+    )
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
     assert d["n_links"] == 3 and d["converged"] and d["max_z0_difference"] < 1e-9

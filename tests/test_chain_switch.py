@@ -5,6 +5,7 @@ against the paper's path on the paper's model and against the amplitude of the s
 asymmetric branch (eta^2 = mu / c); branch switching at the three-link pitchfork
 (beta = 5.3127285806, gamma 1, omega 10, backward) against cold full-period shooting from
 its points, its emanation from the pitchfork and the mirror symmetry of its two halves."""
+
 import math
 from pathlib import Path
 
@@ -55,15 +56,21 @@ def test_paper_model_criticality_through_the_chain_path_agrees():
     forced = chain.crossing(Model(), at, sp, "symmetric", 1e-4, "backward")
     c, err = forced["criticality_coefficient"], forced["criticality_coefficient_error"]
     assert forced["normal_form_criticality"] == paper["normal_form_criticality"]
-    assert abs(c - paper["criticality_coefficient"]) < err + paper[
-        "criticality_coefficient_error"]
+    assert abs(c - paper["criticality_coefficient"]) < err + paper["criticality_coefficient_error"]
     assert 0 < err < 0.01 * abs(c)
 
 
 def _half(three, beta, z):
     """F_half(z) and its monodromy at beta (gamma 1, omega 10), one integration."""
-    m = nlink.flow_map(FIELD.replace(beta=beta), z, FIELD.period / 2, 1e-12, 1e-14,
-                       model=three, sensitivities=False)
+    m = nlink.flow_map(
+        FIELD.replace(beta=beta),
+        z,
+        FIELD.period / 2,
+        1e-12,
+        1e-14,
+        model=three,
+        sensitivities=False,
+    )
     return m.z, m.monodromy
 
 
@@ -106,12 +113,12 @@ def test_switched_points_are_genuine_full_period_orbits(three, switched):
     point of each asymmetric branch converges to that orbit, which is not symmetric:
     its theta mean is off pi, F_half(z0) != S z0, and the symmetric orbit there is
     another."""
-    sp, plus, minus, _ = switched
+    _sp, plus, minus, _ = switched
     for br in (plus, minus):
         assert br.model["n_links"] == 3 and br.kind == "periodic" and len(br) > 5
         i = len(br) // 2
         p = FIELD.replace(beta=float(br.values[i]))
-        guess = br.z0[i] + 1e-3 * np.array([1.0, -1.0, 1.0])   # not the orbit itself
+        guess = br.z0[i] + 1e-3 * np.array([1.0, -1.0, 1.0])  # not the orbit itself
         o = nshooting.find_orbit(p, "backward", guess=guess, method="periodic", model=three)
         assert o.converged and o.method == "periodic"
         assert np.allclose(o.z0, br.z0[i], atol=1e-8)
@@ -136,7 +143,7 @@ def test_switched_branch_emanates_from_the_pitchfork(symmetric, switched):
         assert br.values[0] == sp["value"] and br.stability[0] == "marginal"
         assert np.allclose(br.z0[0], sp["z0"], atol=1e-12)
         a2 = (br.theta_mean[1:4] - math.pi) ** 2 / (br.values[1:4] - sp["value"])
-        assert np.all(br.values[1:] > sp["value"])           # sp["stable_side"] "above"
+        assert np.all(br.values[1:] > sp["value"])  # sp["stable_side"] "above"
         assert np.ptp(a2) < 0.02 * np.mean(a2), a2
         assert not br.stable[1:].any()
     assert sp["stable_side"] == "above" and b.stable[k] and not b.stable[k - 1]
@@ -154,6 +161,9 @@ def test_switch_errors_name_the_argument(three, symmetric):
     off = {**sp, "value": sp["value"] - 0.05}
     with pytest.raises(ValueError, match=r"^special_point is not a pitchfork"):
         switch_branches(b, off, model=three)
-    with pytest.raises(ValueError, match=r"^special_point\['nodes'\] must be finite numbers, "
-                                         r"3 per node"):
+    with pytest.raises(
+        ValueError,
+        match=r"^special_point\['nodes'\] must be finite numbers, "
+        r"3 per node",
+    ):
         switch_branches(b, {**sp, "nodes": sp["nodes"][:2]}, model=three)

@@ -1,4 +1,6 @@
 """Continuation, bifurcations of the backward orbit (Fig. 3, Fig. 4) and harmonic balance."""
+
+import itertools
 import json
 import math
 import subprocess
@@ -8,12 +10,16 @@ import numpy as np
 import pytest
 
 from swimcore import Params, find_orbit, flow_map
+from swimcore.approximations.harmonic import (
+    hb1_asymmetric,
+    hb1_symmetric,
+    transition_asymptotic,
+    transition_hb,
+)
+from swimcore.approximations.hbnum import harmonic_balance_orbit
 from swimcore.bifurcations.asymmetric import switch_branches
 from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
 from swimcore.bifurcations.curves import transition_curve
-from swimcore.approximations.harmonic import (hb1_asymmetric, hb1_symmetric, transition_asymptotic,
-                                              transition_hb)
-from swimcore.approximations.hbnum import harmonic_balance_orbit
 
 # the three settings of Fig. 4: (fixed params, varied, start, end, expected transition)
 FIG4 = {
@@ -33,12 +39,14 @@ def fig4(request):
 
 
 def test_fig4_backward_branch_has_one_subcritical_pitchfork(fig4):
-    params, vary, b, pitchforks, plus, minus, crit = fig4
+    params, vary, b, pitchforks, _plus, _minus, crit = fig4
     assert b.stop_reason == "end of the parameter range reached"
     assert len(pitchforks) == 1 and crit == "subcritical"
     # the cubic normal-form coefficient says the same as the side the branches lie on
     assert pitchforks[0]["normal_form_criticality"] == crit
-    assert pitchforks[0]["criticality_coefficient"] < -pitchforks[0]["criticality_coefficient_error"]
+    assert (
+        pitchforks[0]["criticality_coefficient"] < -pitchforks[0]["criticality_coefficient_error"]
+    )
     assert not [sp for sp in b.special_points if sp["type"] != "pitchfork"]
     lam = pitchforks[0]["value"]
     # stability changes exactly there
@@ -51,7 +59,7 @@ def test_fig4_backward_branch_has_one_subcritical_pitchfork(fig4):
 
 
 def test_fig4_asymmetric_branches_are_unstable_mirror_images(fig4):
-    params, vary, b, pitchforks, plus, minus, crit = fig4
+    _params, _vary, _b, pitchforks, plus, minus, _crit = fig4
     for br in (plus, minus):
         # the first point is the pitchfork itself (a multiplier exactly 1)
         assert br.values[0] == pitchforks[0]["value"]
@@ -64,7 +72,7 @@ def test_fig4_asymmetric_branches_are_unstable_mirror_images(fig4):
 def test_fig4_three_methods_agree(fig4):
     """Numeric, first-harmonic (Eq. 15) and asymptotic (Eq. 20) transitions within 2 %,
     the paper's 'excellent agreement' in Fig. 3."""
-    params, vary, b, pitchforks, *_ = fig4
+    params, vary, _b, pitchforks, *_ = fig4
     lam = pitchforks[0]["value"]
     hb, _, ok_hb = transition_hb(params, vary, lam)
     asym, ok_as = transition_asymptotic(params, vary, lam)
@@ -75,7 +83,7 @@ def test_fig4_three_methods_agree(fig4):
 
 @pytest.mark.parametrize("vary", sorted(FIG4))
 def test_numeric_transition_independent_of_step_and_tolerance(vary):
-    params, _, start, end = FIG4[vary]
+    params, _, _start, _end = FIG4[vary]
     near = {"beta": 0.9, "gamma": 0.07, "omega": 12.0}[vary]
     a = transition_numeric(params, vary, near, step=0.02, rtol=1e-11, atol=1e-13)
     b = transition_numeric(params, vary, near, step=0.08, rtol=1e-12, atol=1e-14)
@@ -87,13 +95,16 @@ def test_first_harmonic_asymmetric_solution_near_the_pitchfork():
     """theta_mean = pi + a0 of Eq. 12 (Q = 0) against shooting, at beta = 1.1 > beta* (Fig. 4a)."""
     params = Params(1.1, 0.1, 2.0)
     b = continue_branch(params.replace(beta=0.8), "beta", 1.3, "backward")
-    sp = [s for s in b.special_points if s["type"] == "pitchfork"][0]
+    sp = next(s for s in b.special_points if s["type"] == "pitchfork")
     plus, _, _ = switch_branches(b, sp, to=(0.8, 1.3))
     i = int(np.argmin(np.abs(plus.values - 1.1)))
-    o = find_orbit(params.replace(beta=float(plus.values[i])), "backward",
-                   guess=plus.z0[i], method="periodic")
-    (a1, b1), ok = hb1_symmetric(o.params)
-    u, ok2 = hb1_asymmetric(o.params, [o.theta_mean - math.pi, a1, -2 * o.params.gamma / o.params.beta])
+    o = find_orbit(
+        params.replace(beta=float(plus.values[i])), "backward", guess=plus.z0[i], method="periodic"
+    )
+    (a1, _b1), ok = hb1_symmetric(o.params)
+    u, ok2 = hb1_asymmetric(
+        o.params, [o.theta_mean - math.pi, a1, -2 * o.params.gamma / o.params.beta]
+    )
     assert ok and ok2
     a0_shoot, a0_hb = o.theta_mean - math.pi, u[0]
     assert a0_shoot * a0_hb > 0 and abs(a0_hb - a0_shoot) / abs(a0_shoot) < 0.15
@@ -103,7 +114,7 @@ def test_n_harmonic_balance_of_eq4_converges_to_shooting():
     p = Params(0.95, 0.1, 2.0)
     o = find_orbit(p, "backward", rtol=1e-13, atol=1e-15, tol=1e-12)
     errs = [np.abs(harmonic_balance_orbit(p, n).z0 - o.z0).max() for n in (1, 3, 6, 10, 16)]
-    assert all(e1 > e2 for e1, e2 in zip(errs, errs[1:]))
+    assert all(e1 > e2 for e1, e2 in itertools.pairwise(errs))
     assert errs[0] > 1e-3 and errs[-1] < 1e-10
     # Eq. 8 (small phi) converges to its own, different, solution
     s8 = [harmonic_balance_orbit(p, n, model="eq8").z0[0] for n in (10, 16)]
@@ -111,16 +122,25 @@ def test_n_harmonic_balance_of_eq4_converges_to_shooting():
 
 
 def test_n_harmonic_balance_has_its_own_continuation():
-    """The 9-harmonic balance of Eq. 4 continued in beta from 0.9 to 1.2 ends on the shooting orbit."""
-    from swimcore.numerics.continuation import continuation
+    """The 9-harmonic balance of Eq. 4 continued in beta from 0.9 to 1.2 ends on the shooting
+    orbit."""
     from swimcore.approximations.hbnum import HarmonicSolution, NHarmonicProblem
+    from swimcore.numerics.continuation import continuation
+
     p = Params(0.9, 0.1, 2.0)
     start = harmonic_balance_orbit(p, 9)
-    res = continuation(NHarmonicProblem(p, "beta", 9), start.coefficients.ravel(), 0.9, 1.2,
-                       step=0.05, step_max=0.05)
+    res = continuation(
+        NHarmonicProblem(p, "beta", 9),
+        start.coefficients.ravel(),
+        0.9,
+        1.2,
+        step=0.05,
+        step_max=0.05,
+    )
     assert res.stop_reason == "end of the parameter range reached"
-    z0 = HarmonicSolution(p.replace(beta=1.2), "eq4", 9, res.points[-1].u.reshape(2, -1),
-                          0.0, True).z0
+    z0 = HarmonicSolution(
+        p.replace(beta=1.2), "eq4", 9, res.points[-1].u.reshape(2, -1), 0.0, True
+    ).z0
     o = find_orbit(p.replace(beta=1.2), "backward", rtol=1e-13, atol=1e-15, tol=1e-12)
     assert np.abs(z0 - o.z0).max() < 1e-6
 
@@ -136,8 +156,10 @@ def test_transition_curve_fig3a():
         (bj,) = c.values_at(wj)
         single = transition_numeric(Params(1.0, 0.1, wj), "beta", bj)
         assert abs(single["value"] - bj) < 1e-7
-    asym = [transition_asymptotic(Params(1, 0.1, float(wj)), "beta", float(bj))[0]
-            for wj, bj in zip(w, beta)]
+    asym = [
+        transition_asymptotic(Params(1, 0.1, float(wj)), "beta", float(bj))[0]
+        for wj, bj in zip(w, beta)
+    ]
     assert np.all(np.abs(np.array(asym) - beta) / beta < 0.03)
 
 
@@ -146,8 +168,15 @@ def test_pitchfork_curve_turns_at_the_nose_fig3a():
     runs down to a nose near omega ~ 0.7-0.8, turns, and comes back up as the upper
     boundary.  Both boundaries at omega = 1 agree with the pitchforks that a continuation
     in beta at omega = 1 locates (an independent computation) to 1e-6."""
-    c = transition_curve(Params(1.0, 0.1, 20.0), "beta", "omega", 0.5, near=1.0,
-                         criticality=False, vary_range=(0.3, 5.0))
+    c = transition_curve(
+        Params(1.0, 0.1, 20.0),
+        "beta",
+        "omega",
+        0.5,
+        near=1.0,
+        criticality=False,
+        vary_range=(0.3, 5.0),
+    )
     assert "left the range of beta" in c.stop_reason
     turns = [s for s in c.special_points if s["type"] == "turning point" and s["in"] == "omega"]
     assert len(turns) == 1 and 0.7 < turns[0]["omega"] < 0.8
@@ -187,16 +216,44 @@ def _cli(*args):
 
 def test_cli_continue_and_transition(tmp_path):
     out = tmp_path / "branch.json"
-    r = _cli("continue", "--vary", "beta", "--from", "0.5", "--to", "1.5", "--gamma", "0.1",
-             "--omega", "2", "--branch", "backward", "--json", "--out", str(out))
+    r = _cli(
+        "continue",
+        "--vary",
+        "beta",
+        "--from",
+        "0.5",
+        "--to",
+        "1.5",
+        "--gamma",
+        "0.1",
+        "--omega",
+        "2",
+        "--branch",
+        "backward",
+        "--json",
+        "--out",
+        str(out),
+    )
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
     assert d["points"] and d["special_points"][0]["type"] == "pitchfork"
     assert Branch.load(out).vary == "beta"
     values = {}
     for m in ("numeric", "hb", "asymptotic"):
-        r = _cli("transition", "--vary", "omega", "--beta", "1", "--gamma", "0.06", "--method", m,
-                 "--near", "12", "--json")
+        r = _cli(
+            "transition",
+            "--vary",
+            "omega",
+            "--beta",
+            "1",
+            "--gamma",
+            "0.06",
+            "--method",
+            m,
+            "--near",
+            "12",
+            "--json",
+        )
         assert r.returncode == 0, r.stderr
         d = json.loads(r.stdout)
         assert d["vary"] == "omega" and d["type"] == "pitchfork" and d["method"] == m
@@ -208,17 +265,18 @@ def test_cli_continue_and_transition(tmp_path):
 
 class _ToyFold:
     """r(u, lam) = u^2 + lam - 1: a fold at lam = 1, u = 0."""
+
     test_names = ()
 
     def residual(self, u, lam):
-        return (np.array([u[0] ** 2 + lam - 1.0]), np.array([[2 * u[0]]]), np.array([1.0]),
-                None)
+        return (np.array([u[0] ** 2 + lam - 1.0]), np.array([[2 * u[0]]]), np.array([1.0]), None)
 
 
 def test_continuation_turns_around_a_fold():
     """The driver follows u^2 + lam = 1 from (u, lam) = (-1, 0) through its fold at lam = 1
     and back down, instead of stopping there; the fold is located."""
     from swimcore.numerics.continuation import continuation
+
     res = continuation(_ToyFold(), [-1.0], 0.0, 2.0, step=0.1, step_max=0.1, bounds=(-0.5, 2.0))
     lam = np.array([p.lam for p in res.points])
     u = np.array([p.u[0] for p in res.points])
@@ -236,11 +294,11 @@ def test_asymmetric_branches_end_where_they_rejoin_the_symmetric_orbit():
     b = continue_branch(Params(1.0, 0.06, 0.4), "omega", 100.0, "backward")
     pfs = sorted(s["value"] for s in b.special_points if s["type"] == "pitchfork")
     assert len(pfs) == 2 and 0.5 < pfs[0] < 0.65 and 12 < pfs[1] < 13
-    sp = [s for s in b.special_points if s["type"] == "pitchfork" and s["value"] < 1][0]
+    sp = next(s for s in b.special_points if s["type"] == "pitchfork" and s["value"] < 1)
     for br in switch_branches(b, sp)[:2]:
         assert br.values[0] == sp["value"]
         assert br.values[-1] == pytest.approx(pfs[1], abs=1e-8)
-        assert br.values.max() <= pfs[1] + 1e-8          # nothing beyond the rejoin
+        assert br.values.max() <= pfs[1] + 1e-8  # nothing beyond the rejoin
         assert "rejoined the symmetric orbit" in br.stop_reason
         ends = [s for s in br.special_points if s.get("rejoins")]
         assert len(ends) == 1 and ends[0]["value"] == pytest.approx(pfs[1], abs=1e-8)
@@ -250,18 +308,62 @@ def test_asymmetric_branches_end_where_they_rejoin_the_symmetric_orbit():
 
 
 def test_cli_curve_json_and_switch_out_saves_every_branch(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "swimcore", "curve", "--vary", "beta", "--over",
-                          "omega", "--from", "14", "--to", "10", "--gamma", "0.1", "--near",
-                          "1.4", "--json"], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swimcore",
+            "curve",
+            "--vary",
+            "beta",
+            "--over",
+            "omega",
+            "--from",
+            "14",
+            "--to",
+            "10",
+            "--gamma",
+            "0.1",
+            "--near",
+            "1.4",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     d = json.loads(out.stdout)
     assert d["vary"] == "beta" and d["over"] == "omega" and d["fixed"] == {"gamma": 0.1}
     assert d["stop_reason"] == "end of the parameter range reached"
     assert d["points"][0]["omega"] == 14 and d["points"][-1]["omega"] == 10
     assert all(set(p) >= {"omega", "beta", "z0", "criticality_coefficient"} for p in d["points"])
     path = tmp_path / "b.json"
-    subprocess.run([sys.executable, "-m", "swimcore", "continue", "--vary", "beta", "--from",
-                    "0.5", "--to", "2", "--gamma", "0.1", "--omega", "2", "--branch", "backward",
-                    "--switch", "--out", str(path)], capture_output=True, text=True, check=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swimcore",
+            "continue",
+            "--vary",
+            "beta",
+            "--from",
+            "0.5",
+            "--to",
+            "2",
+            "--gamma",
+            "0.1",
+            "--omega",
+            "2",
+            "--branch",
+            "backward",
+            "--switch",
+            "--out",
+            str(path),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     files = sorted(p.name for p in tmp_path.iterdir())
     assert files == ["b.asymmetric+-1.json", "b.asymmetric--1.json", "b.json"]
     assert Branch.load(tmp_path / "b.asymmetric+-1.json").label == "asymmetric+"
@@ -277,16 +379,35 @@ def test_curve_and_switching_refuse_what_they_cannot_use(tmp_path):
     c.save(tmp_path / "c.json")
     assert json.loads((tmp_path / "c.json").read_text())["vary"] == "beta"
     b = continue_branch(Params(0.5, 0.1, 2.0), "beta", 2.0, "backward")
-    sp = [s for s in b.special_points if s["type"] == "pitchfork"][0]
+    sp = next(s for s in b.special_points if s["type"] == "pitchfork")
     fake = {**sp, "value": 1.7}
     with pytest.raises(ValueError, match="not a pitchfork"):
         switch_branches(b, fake)
     with pytest.raises(ValueError, match="must contain"):
         switch_branches(b, sp, to=(0.5, 0.9))
     # no pitchfork to start from: a computation that does not succeed, exit 1
-    r = subprocess.run([sys.executable, "-m", "swimcore", "curve", "--vary", "beta", "--over",
-                        "omega", "--from", "10", "--to", "5", "--gamma", "0", "--near", "1"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swimcore",
+            "curve",
+            "--vary",
+            "beta",
+            "--over",
+            "omega",
+            "--from",
+            "10",
+            "--to",
+            "5",
+            "--gamma",
+            "0",
+            "--near",
+            "1",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1, r.stderr
 
 
@@ -296,6 +417,7 @@ def test_criticality_on_the_upper_boundary_agrees_with_the_branches_side():
     2e-2 it was 7e3 +- 9e5, 'degenerate'); it must be decided and give the criticality of
     the side test of switch_branches, where the asymmetric orbits actually lie."""
     from swimcore.bifurcations.normal_form import pitchfork_coefficient
+
     sym = continue_branch(Params(4.0, 0.1, 1.0), "beta", 4.5, "backward", step_max=0.05)
     pf = next(s for s in sym.special_points if s["type"] == "pitchfork")
     assert pf["value"] == pytest.approx(4.2031057438, abs=1e-8)
@@ -319,11 +441,13 @@ def test_a_point_that_is_no_orbit_ends_the_branch(monkeypatch):
     ends there and says why: it had 6 points of NaN V, theta_mean and multipliers
     counted among its points."""
     from swimcore.dynamics.shooting import mesh, segments
-    for module in (mesh, segments):          # the mesh's growth, wherever it is measured
+
+    for module in (mesh, segments):  # the mesh's growth, wherever it is measured
         monkeypatch.setattr(module, "strain", _growth_only)
     p = Params(10.0, 1.0, 0.012)
-    b = continue_branch(p, "omega", 0.004, "forward", max_points=30,
-                        start=find_orbit(p, "forward").z0)
+    b = continue_branch(
+        p, "omega", 0.004, "forward", max_points=30, start=find_orbit(p, "forward").z0
+    )
     assert "not a converged orbit" in b.stop_reason and "not representable" in b.stop_reason
     assert b.values.min() > 0.004
     for a in (b.V, b.X, b.theta_mean, b.log_multipliers):
@@ -337,7 +461,8 @@ def test_a_point_that_is_no_orbit_ends_the_branch(monkeypatch):
 
 def test_a_start_that_is_no_orbit_is_an_error(monkeypatch):
     from swimcore.dynamics import orbits
-    monkeypatch.setattr(orbits, "MAX_RESIDUAL", 0.0)        # no residual is small enough
+
+    monkeypatch.setattr(orbits, "MAX_RESIDUAL", 0.0)  # no residual is small enough
     with pytest.raises(RuntimeError, match="no starting orbit"):
         continue_branch(Params(1.0, 0.06, 2.0), "omega", 3.0, "backward", max_points=5)
 
@@ -355,11 +480,11 @@ def test_branch_inaccurate_has_the_equilibrium_guard(tmp_path):
     """Branch.inaccurate flags a point whose orbit passes within EQUILIBRIUM_RESOLUTION of
     theta = +-pi/2 as Orbit.inaccurate does (gamma = 0, beta / omega = 100: rounding
     decides the orbit), also after a JSON round trip; the resolved point is not flagged."""
-    orbits = [find_orbit(Params(10.0, 0.0, w), "backward")
-              for w in (0.1, 0.5)]
+    orbits = [find_orbit(Params(10.0, 0.0, w), "backward") for w in (0.1, 0.5)]
     assert orbits[0].unresolved and not orbits[1].unresolved
-    b = Branch.from_orbits("omega", {"beta": 10.0, "gamma": 0.0}, "backward", "symmetric",
-                           orbits, [], "")
+    b = Branch.from_orbits(
+        "omega", {"beta": 10.0, "gamma": 0.0}, "backward", "symmetric", orbits, [], ""
+    )
     b.save(tmp_path / "b.json")
     for branch in (b, Branch.load(tmp_path / "b.json")):
         assert [branch.inaccurate(i) for i in range(2)] == [o.inaccurate for o in orbits]

@@ -1,6 +1,7 @@
 """docs/derivation.md as a student's text (issue 22): math that GitHub renders, every
 "Reproduce this step" box runs, and the two results the paper does not state (the
 linear-response transition R1 and the exact small-beta speed R2) against the full model."""
+
 import math
 import re
 from pathlib import Path
@@ -22,19 +23,26 @@ def _boxes(text):
 
 # ------------------------------------------------------------------ rendering on GitHub
 
+
 def test_math_renders_on_github():
     assert render_problems(DOC) == []
 
 
-@pytest.mark.parametrize("snippet, rule", [
-    ("| $c_t$ | drag | N s m$^{-2}$ |", "letter or digit before an opening $"),
-    ("the speed $V$s of", "letter or digit after a closing $"),
-    ("where $\\beta\nomega$ is", "inline math across a line break"),
-    ("\n$$\nT = \\begin{pmatrix}1 & 0\\\\ 0 & 1\\end{pmatrix}\n$$\n", "more than one row"),
-    ("\n$$\n" + "x + " * 40 + "y\n$$\n", f"display line over {MAX_LINE}"),
-    ("<details>\n<summary>as printed</summary>\n\n$x = 1$\n\n</details>", "math inside <details>"),
-    ("text\n$$\nx = 1\n$$\n", "no blank line before $$"),
-])
+@pytest.mark.parametrize(
+    "snippet, rule",
+    [
+        ("| $c_t$ | drag | N s m$^{-2}$ |", "letter or digit before an opening $"),
+        ("the speed $V$s of", "letter or digit after a closing $"),
+        ("where $\\beta\nomega$ is", "inline math across a line break"),
+        ("\n$$\nT = \\begin{pmatrix}1 & 0\\\\ 0 & 1\\end{pmatrix}\n$$\n", "more than one row"),
+        ("\n$$\n" + "x + " * 40 + "y\n$$\n", f"display line over {MAX_LINE}"),
+        (
+            "<details>\n<summary>as printed</summary>\n\n$x = 1$\n\n</details>",
+            "math inside <details>",
+        ),
+        ("text\n$$\nx = 1\n$$\n", "no blank line before $$"),
+    ],
+)
 def test_render_rules_catch_each_problem(snippet, rule):
     """Each rule of ``render_problems`` on the kind of line issue 22 found in the old file."""
     assert any(r.startswith(rule) for _, r, _ in render_problems(snippet)), snippet
@@ -60,6 +68,7 @@ def test_every_display_line_short_and_no_details():
 
 # ------------------------------------------------------------------ the main line
 
+
 def test_each_section_has_a_goal_and_a_box_and_no_code_names():
     sections = re.split(r"\n## \d+\. ", MAIN)[1:]
     assert len(sections) == 15
@@ -67,7 +76,7 @@ def test_each_section_has_a_goal_and_a_box_and_no_code_names():
         assert "**Goal.**" in s and BOX_HEADING in s, s[:60]
     prose = re.sub(r"```python.*?```", "", MAIN, flags=re.S)
     for word in ("the code", "swimcore", "generated/", "derive/paper", "_speed", "transition_"):
-        assert word not in prose.split("\n", 3)[3], word     # the header names the generator
+        assert word not in prose.split("\n", 3)[3], word  # the header names the generator
 
 
 def test_one_epsilon_per_section_and_no_reused_names():
@@ -82,8 +91,13 @@ def test_one_epsilon_per_section_and_no_reused_names():
 
 def test_forward_and_backward_speed_formulas_written_out():
     speed = MAIN.split("## 13.")[1].split("## 14.")[0]
-    for lhs in ("a_1^{\\rm fwd}", "c_1^{\\rm fwd}", "d_1^{\\rm fwd}", "\\dot x^{\\rm fwd}",
-                "V^{\\rm fwd}"):
+    for lhs in (
+        "a_1^{\\rm fwd}",
+        "c_1^{\\rm fwd}",
+        "d_1^{\\rm fwd}",
+        "\\dot x^{\\rm fwd}",
+        "V^{\\rm fwd}",
+    ):
         assert lhs + " &=" in speed, lhs
 
 
@@ -114,8 +128,12 @@ def test_a_box_fails_when_its_claim_is_wrong():
 
 # ------------------------------------------------------------------ R1 and R2 against the model
 
-TRANSITIONS = [((1.0, 0.1, 2.0), "beta"), ((1.0, 0.1, 10.0), "beta"), ((1.0, 0.06, 12.0), "omega"),
-               ((1.0, 0.05, 5.0), "gamma")]
+TRANSITIONS = [
+    ((1.0, 0.1, 2.0), "beta"),
+    ((1.0, 0.1, 10.0), "beta"),
+    ((1.0, 0.06, 12.0), "omega"),
+    ((1.0, 0.05, 5.0), "gamma"),
+]
 
 
 def test_linear_response_transition():
@@ -125,16 +143,18 @@ def test_linear_response_transition():
     from generated.asymptotic import transition_linear_response
     from swimcore.bifurcations.branches import transition_numeric
     from swimcore.model.params import Params
+
     for (b, g, w), vary in TRANSITIONS:
         F, beta_c, gamma_c, omega_c = transition_linear_response(b, g, w)
-        assert F == pytest.approx(g * (w**2 + 144) - 18 * b**2, rel=1e-13)
+        assert pytest.approx(g * (w**2 + 144) - 18 * b**2, rel=1e-13) == F
         root = {"beta": beta_c, "gamma": gamma_c, "omega": omega_c}[vary]
         p = dict(zip(("beta", "gamma", "omega"), (b, g, w)), **{vary: root})
-        assert transition_linear_response(p["beta"], p["gamma"], p["omega"])[0] == \
-            pytest.approx(0.0, abs=1e-9)
+        assert transition_linear_response(p["beta"], p["gamma"], p["omega"])[0] == pytest.approx(
+            0.0, abs=1e-9
+        )
         floquet = transition_numeric(Params(b, g, w), vary, root)["value"]
         assert abs(root / floquet - 1) < 0.02, (vary, root, floquet)
-    assert math.isnan(transition_linear_response(0.1, 1.0, 2.0)[3])   # 18 beta^2 < 144 gamma
+    assert math.isnan(transition_linear_response(0.1, 1.0, 2.0)[3])  # 18 beta^2 < 144 gamma
 
 
 SPEED_POINTS = [(0.06, 2.0), (0.1, 2.0), (0.1, 10.0), (0.3, 5.0)]
@@ -149,6 +169,7 @@ def test_small_beta_speed(gamma, omega):
     from generated.asymptotic import small_amplitude_speed_backward as back
     from generated.asymptotic import small_amplitude_speed_forward as fwd
     from swimcore.approximations.harmonic import asymptotic_speed
+
     b = 0.01
     p = swimcore.Params(b, gamma, omega)
     assert back(b, gamma, omega)[0] == pytest.approx(-fwd(b, -gamma, omega)[0], rel=1e-13)
@@ -165,33 +186,50 @@ def test_small_beta_optimum():
     import swimcore
     from generated.asymptotic import small_amplitude_speed_backward as back
     from generated.asymptotic import small_amplitude_speed_forward as fwd
+
     for gamma in (0.02, 0.06, 0.5):
         w = np.linspace(0.05, 5, 200001)
         for law in (fwd, back):
             v = np.abs(np.array([law(1.0, gamma, x)[0] for x in w[::50]]))
             k = int(np.argmax(v)) * 50
-            fine = np.abs(np.array([law(1.0, gamma, x)[0] for x in w[max(k - 60, 0):k + 60]]))
-            assert w[max(k - 60, 0) + int(np.argmax(fine))] == pytest.approx(3 * gamma**0.5,
-                                                                             abs=1e-4)
+            fine = np.abs(np.array([law(1.0, gamma, x)[0] for x in w[max(k - 60, 0) : k + 60]]))
+            assert w[max(k - 60, 0) + int(np.argmax(fine))] == pytest.approx(
+                3 * gamma**0.5, abs=1e-4
+            )
     gamma, b = 0.06, 0.01
     w_opt = 3 * gamma**0.5
-    V = {w: swimcore.find_orbit(swimcore.Params(b, gamma, w), "forward", rtol=1e-13,
-                                atol=1e-15, tol=1e-12).V for w in (0.7 * w_opt, w_opt, 1.3 * w_opt)}
+    V = {
+        w: swimcore.find_orbit(
+            swimcore.Params(b, gamma, w), "forward", rtol=1e-13, atol=1e-15, tol=1e-12
+        ).V
+        for w in (0.7 * w_opt, w_opt, 1.3 * w_opt)
+    }
     assert V[w_opt] > V[0.7 * w_opt] and V[w_opt] > V[1.3 * w_opt]
 
 
 # ------------------------------------------------------------------ the reproduction's rows
 
+
 def _fig3(linear, value):
     n = len(value)
-    return {"boundary": {"omega": list(np.linspace(1, 20, n)), "value": value, "linear": linear,
-                         "asymptotic": value, "hb": value, "part": ["lower"] * n,
-                         "criticality_coefficient": [-1.0] * n, "criticality_error": [0.1] * n},
-            "plot_window": {"omega": [0.0, 100.0], "value": [0.0, 2.0]}}
+    return {
+        "boundary": {
+            "omega": list(np.linspace(1, 20, n)),
+            "value": value,
+            "linear": linear,
+            "asymptotic": value,
+            "hb": value,
+            "part": ["lower"] * n,
+            "criticality_coefficient": [-1.0] * n,
+            "criticality_error": [0.1] * n,
+        },
+        "plot_window": {"omega": [0.0, 100.0], "value": [0.0, 2.0]},
+    }
 
 
 def test_linear_response_row_decides_by_the_agree_convention():
     from swimcore.paper.claims import bifurcations as C
+
     good = _fig3([1.0, 1.04, 0.97], [1.0, 1.0, 1.0])
     assert C._linear_transition({"fig3": {"a": good, "b": good}})[0] == "supported"
     off = _fig3([1.0, 1.06, 1.0], [1.0, 1.0, 1.0])
@@ -203,12 +241,17 @@ def test_linear_response_row_decides_by_the_agree_convention():
 
 def test_small_beta_row_names_where_it_holds():
     from swimcore.paper.claims import speed as C
+
     beta = np.array([0.1, 0.5, 1.0, 2.0])
     X = 2 * math.pi / 2.0 * 0.04 * beta**2
-    curve = {"values": beta.tolist(), "X": X.tolist(),
-             "small_beta": (0.04 * beta**2 * np.array([1.0, 1.01, 1.2, 2.0])).tolist()}
-    data = {"fig5": {"c": {"fixed": {"omega": 2.0}, "curves": {"forward": curve,
-                                                                 "backward": curve}}}}
+    curve = {
+        "values": beta.tolist(),
+        "X": X.tolist(),
+        "small_beta": (0.04 * beta**2 * np.array([1.0, 1.01, 1.2, 2.0])).tolist(),
+    }
+    data = {
+        "fig5": {"c": {"fixed": {"omega": 2.0}, "curves": {"forward": curve, "backward": curve}}}
+    }
     verdict, text = C._small_beta(data)
     assert verdict == "partly supported" and "beta in [0.1, 0.5]" in text
 
@@ -216,8 +259,13 @@ def test_small_beta_row_names_where_it_holds():
 def test_linear_response_on_the_fig3_boundary_is_the_closed_form():
     from swimcore.model.params import Params
     from swimcore.paper.fig3 import _linear_response
+
     w = np.array([0.5, 2.0, 10.0])
-    np.testing.assert_allclose(_linear_response(Params(1.0, 0.1, 20.0), "beta", w),
-                               np.sqrt(0.1 * (w**2 + 144) / 18), rtol=1e-13)
-    np.testing.assert_allclose(_linear_response(Params(1.0, 0.07, 20.0), "gamma", w),
-                               18 / (w**2 + 144), rtol=1e-13)
+    np.testing.assert_allclose(
+        _linear_response(Params(1.0, 0.1, 20.0), "beta", w),
+        np.sqrt(0.1 * (w**2 + 144) / 18),
+        rtol=1e-13,
+    )
+    np.testing.assert_allclose(
+        _linear_response(Params(1.0, 0.07, 20.0), "gamma", w), 18 / (w**2 + 144), rtol=1e-13
+    )

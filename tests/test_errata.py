@@ -1,16 +1,17 @@
 """Every erratum: the print differs from the derivation and the correction agrees."""
+
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
 
+from derive.core import mechanics as M
+from derive.core.symbols import beta, gamma, k, omega, phi
 from derive.paper import harmonic as H
 from derive.paper import printed as P
-from derive.core import mechanics as M
 from derive.paper.errata import ERRATA, NOTES, corrected
 from derive.paper.steps import STEPS
-from derive.core.symbols import beta, gamma, k, omega, phi
 
 ROOT = Path(__file__).resolve().parents[1]
 BY_KEY = {k: s for s in STEPS for k in s.errata}
@@ -35,7 +36,7 @@ def test_eq11_labels():
     cos1, sin1 = BY_KEY["eq11_labels"].derived()
     _, M1, N1 = P.eq12()
     assert sp.expand(cos1 - M1) == 0 and sp.expand(sin1 - N1) == 0
-    assert sp.expand(sin1 - M1) != 0          # Eq. 11's labelling would pair M1 with sin
+    assert sp.expand(sin1 - M1) != 0  # Eq. 11's labelling would pair M1 with sin
 
 
 def test_eq20_root():
@@ -45,10 +46,11 @@ def test_eq20_root():
     exact = sp.lambdify((beta, gamma, omega), H.bifurcation_condition())
     # as printed there is no transition: every term is positive
     for b in np.linspace(0.05, 3, 30):
-        for w in (2.0, 5.0, 10.0):             # where the square root is real
+        for w in (2.0, 5.0, 10.0):  # where the square root is real
             assert printed(b, 0.05, w) > 0
     # the corrected form changes sign, at the same beta as the exact Eq. 15 for small gamma
     from scipy.optimize import brentq
+
     g, w = 1e-3, 4.0
     b_fix = brentq(lambda b: fixed(b, g, w), 0.05, 1.0)
     b_exact = brentq(lambda b: exact(b, g, w), 0.05, 1.0)
@@ -66,9 +68,9 @@ def test_eq1_time():
 
 def test_a8_transpose():
     step = BY_KEY["a8_transpose"]
-    assert step.difference() == float("inf")              # 3x1 where 1x3 is needed
+    assert step.difference() == float("inf")  # 3x1 where 1x3 is needed
     assert step.difference(corrected("a8_transpose")) == 0.0
-    with pytest.raises(sp.ShapeError):                      # R_bu v_b is not defined
+    with pytest.raises(sp.ShapeError):  # R_bu v_b is not defined
         P.a8_coupling() * sp.Matrix(sp.symbols("v_t v_n thetadot"))
 
 
@@ -84,6 +86,7 @@ def test_eq27_truncation():
     """Eq. 27 is the mean of Eq. 26 to O(eps^4) on the solution, not a misprint: what it drops
     is O(eps^5) and beyond, the order of the error of Eq. 21 itself."""
     from derive.paper import asymptotic as As
+
     full, kept = As.mean_speed(), As.eq27_speed()
     assert sp.expand(kept - P.eq27()) == 0
     dropped = As.term_orders(full - kept)
@@ -99,6 +102,7 @@ def test_eq27_truncation():
 def test_numbers_in_the_derivation_are_reproduced():
     """The numerical checks quoted in docs/derivation.md, recomputed with swimcore."""
     from derive.paper.notes import NUMERIC_CHECKS, recompute
+
     for key, (value, digits) in NUMERIC_CHECKS.items():
         got = recompute(key)
         assert abs(got - value) <= 0.6 * 10.0**-digits, (key, got, value)

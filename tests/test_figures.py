@@ -2,6 +2,7 @@
 they give the claims, each checked against something computed another way (find_orbit
 on either side of a shaded boundary, the forward integrator on the backward-grown
 manifolds, a shifted manifold on the basin grid, the legends against the drawn lines)."""
+
 import math
 
 import matplotlib.colors as mcolors
@@ -11,11 +12,11 @@ from matplotlib.lines import Line2D
 from matplotlib.path import Path
 
 from swimcore import Params, find_orbit, flow_map
-from swimcore.paper import figures as F
 from swimcore.maps import manifolds
-from swimcore.paper import reproduce
-from swimcore.paper import fig2 as reproduce_fig2
 from swimcore.maps.basins import basins
+from swimcore.paper import fig2 as reproduce_fig2
+from swimcore.paper import figures as F
+from swimcore.paper import reproduce
 
 FIG2B = Params(10.0, 1.0, 10.0)
 
@@ -36,12 +37,19 @@ def test_every_choice_has_a_reason(run):
     _, data = run
     items = [c["item"] for c in data["choices"]]
     assert all(c["choice"] and c["reason"] for c in data["choices"])
-    for needed in ("Fig. 2(c) window and grid", "Fig. 3(a) window", "Fig. 3(b) window",
-                   "Fig. 4(c) window", "Fig. 5(a) parameters", "manifold_on_boundary_fraction"):
+    for needed in (
+        "Fig. 2(c) window and grid",
+        "Fig. 3(a) window",
+        "Fig. 3(b) window",
+        "Fig. 4(c) window",
+        "Fig. 5(a) parameters",
+        "manifold_on_boundary_fraction",
+    ):
         assert needed in items
 
 
 # Fig. 2(c)
+
 
 def test_saddles_are_the_asymmetric_orbits_of_fig2b(run):
     _, data = run
@@ -49,8 +57,11 @@ def test_saddles_are_the_asymmetric_orbits_of_fig2b(run):
     asym = data["fig2"]["b"]["asymmetric"]
     assert len(saddles) == 2 == len(asym)
     for s in saddles:
-        assert any(abs(math.remainder(s["z0"][0] - a["z0"][0], 2 * math.pi)) < 1e-6
-                   and abs(s["z0"][1] - a["z0"][1]) < 1e-6 for a in asym)
+        assert any(
+            abs(math.remainder(s["z0"][0] - a["z0"][0], 2 * math.pi)) < 1e-6
+            and abs(s["z0"][1] - a["z0"][1]) < 1e-6
+            for a in asym
+        )
         assert not s["stable"] and s["spectral_radius"] > 1
 
 
@@ -79,24 +90,26 @@ def test_fig2c_window_holds_the_backward_basin_whole():
 def test_manifold_measure_can_tell():
     """Shifted off the boundary, the same curves are not on it: the measure discriminates."""
     bas = basins(FIG2B, 48, progress=False)
-    saddle = next(o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12))
-                  if manifolds.is_saddle(o))
+    saddle = next(
+        o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12)) if manifolds.is_saddle(o)
+    )
     pts = np.vstack([p for p, _ in manifolds.stable_manifold(FIG2B, saddle, 0.13)])
     assert manifolds.manifold_on_boundary_fraction(bas, pts) > 0.95
-    shifted = pts + [0.8, 0.0]
+    shifted = [*pts, 0.8, 0.0]
     assert manifolds.manifold_on_boundary_fraction(bas, shifted) < 0.5
 
 
 def test_manifold_points_go_to_the_saddle_forward():
     """Grown backwards with scipy, checked forwards with swimcore's integrator: two periods
     bring every point of W^s (however far out) to the saddle."""
-    saddle = next(o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12))
-                  if manifolds.is_saddle(o))
+    saddle = next(
+        o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12)) if manifolds.is_saddle(o)
+    )
     sides = manifolds.stable_manifold(FIG2B, saddle, 0.13)
     assert all("left the window" in stop for _, stop in sides)
     for pts, _ in sides:
-        assert np.ptp(pts[:, 1]) > 1.0                  # reaches across the window
-        for z in pts[::max(1, len(pts) // 8)]:
+        assert np.ptp(pts[:, 1]) > 1.0  # reaches across the window
+        for z in pts[:: max(1, len(pts) // 8)]:
             for _ in range(2):
                 z = flow_map(FIG2B, z, FIG2B.period, rtol=1e-12, atol=1e-14).z
             d = math.hypot(math.remainder(z[0] - saddle.z0[0], 2 * math.pi), z[1] - saddle.z0[1])
@@ -115,6 +128,7 @@ def test_fig2c_has_a_key_and_states_its_grid(run):
 
 # Fig. 3
 
+
 def _nose_beta(omega_nose, gamma=0.1):
     """beta at the nose of Fig. 3(a)'s pitchfork curve by a second method: at three omegas
     just above the nose the two roots of the backward orbit's ln rho in beta (Brent on
@@ -126,9 +140,16 @@ def _nose_beta(omega_nose, gamma=0.1):
 
     def log_rho(beta, omega):
         return find_orbit(Params(beta, gamma, omega), "backward").log_spectral_radius
+
     omegas = omega_nose + np.array([5e-4, 1.5e-3, 2.5e-3])
-    mids = [0.5 * (brentq(log_rho, 1.35, 1.6, args=(w,), xtol=1e-12)
-                   + brentq(log_rho, 1.62, 1.9, args=(w,), xtol=1e-12)) for w in omegas]
+    mids = [
+        0.5
+        * (
+            brentq(log_rho, 1.35, 1.6, args=(w,), xtol=1e-12)
+            + brentq(log_rho, 1.62, 1.9, args=(w,), xtol=1e-12)
+        )
+        for w in omegas
+    ]
     return float(np.polyval(np.polyfit(omegas, mids, 2), omega_nose))
 
 
@@ -141,11 +162,21 @@ def test_fig3a_boundary_passes_through_the_nose(run):
     assert nose[0]["value"] == pytest.approx(_nose_beta(nose[0]["omega"]), abs=2e-6)
     b = f["boundary"]
     n = len(b["omega"])
-    assert all(len(b[k]) == n for k in ("value", "asymptotic", "hb", "asymptotic_messages",
-                                          "hb_messages", "part", "criticality_coefficient",
-                                          "criticality_error"))
+    assert all(
+        len(b[k]) == n
+        for k in (
+            "value",
+            "asymptotic",
+            "hb",
+            "asymptotic_messages",
+            "hb_messages",
+            "part",
+            "criticality_coefficient",
+            "criticality_error",
+        )
+    )
     upper = [v for v, p in zip(b["value"], b["part"]) if p == "upper"]
-    assert upper and max(upper) > f["plot_window"]["value"][1]     # to the window's top
+    assert upper and max(upper) > f["plot_window"]["value"][1]  # to the window's top
     assert min(b["omega"]) == pytest.approx(nose[0]["omega"], abs=0.01)
     # the closed forms: a value, or nan with the reason
     for key in ("asymptotic", "hb"):
@@ -161,16 +192,21 @@ def test_fig3b_has_no_nose_in_its_window(run):
     assert min(f["boundary"]["omega"]) == pytest.approx(f["plot_window"]["omega"][0])
 
 
-@pytest.mark.parametrize("tag, probes", [
-    ("a", [(5.0, 3.0), (3.0, 1.5), (15.0, 5.0), (0.6, 1.2), (1.0, 5.0), (10.0, 0.8)]),
-    ("b", [(5.0, 0.05), (1.0, 0.05), (5.0, 0.12), (0.5, 0.08), (15.0, 0.06)])])
+@pytest.mark.parametrize(
+    "tag, probes",
+    [
+        ("a", [(5.0, 3.0), (3.0, 1.5), (15.0, 5.0), (0.6, 1.2), (1.0, 5.0), (10.0, 0.8)]),
+        ("b", [(5.0, 0.05), (1.0, 0.05), (5.0, 0.12), (0.5, 0.08), (15.0, 0.06)]),
+    ],
+)
 def test_fig3_shading_is_the_stable_region(run, tag, probes):
     """The shaded polygon against find_orbit at points away from the boundary."""
     _, data = run
     f = data["fig3"][tag]
     b = f["boundary"]
-    poly = F.stable_polygon(np.array(b["omega"]), np.array(b["value"]), f["stable_side"],
-                            f["plot_window"])
+    poly = F.stable_polygon(
+        np.array(b["omega"]), np.array(b["value"]), f["stable_side"], f["plot_window"]
+    )
     inside_count = 0
     for omega, value in probes:
         p = Params(**{**f["fixed"], "omega": omega, f["vary"]: value})
@@ -183,6 +219,7 @@ def test_fig3_shading_is_the_stable_region(run, tag, probes):
 
 
 # Fig. 4
+
 
 def test_fig4b_first_harmonic_curve_reaches_the_window_end(run):
     _, data = run
@@ -210,10 +247,13 @@ def test_fig4c_both_pitchforks_subcritical(run):
 
 # Fig. 5
 
+
 def _style(line):
     ls = line.get_linestyle()
-    return (None if ls in ("None", "", " ") else ls,
-            None if line.get_marker() in ("None", "", " ", None) else line.get_marker())
+    return (
+        None if ls in ("None", "", " ") else ls,
+        None if line.get_marker() in ("None", "", " ", None) else line.get_marker(),
+    )
 
 
 def _pattern(line):
@@ -233,12 +273,18 @@ def _panels(fig):
 
 def _legends(ax):
     from matplotlib.legend import Legend
+
     return [a for a in ax.get_children() if isinstance(a, Legend)]
 
 
 def _drawn(ax):
-    return [ln for ln in ax.lines if ln.get_visible() and _style(ln) != (None, None)
-            and len(np.atleast_1d(ln.get_xdata())) > 0]
+    return [
+        ln
+        for ln in ax.lines
+        if ln.get_visible()
+        and _style(ln) != (None, None)
+        and len(np.atleast_1d(ln.get_xdata())) > 0
+    ]
 
 
 @pytest.mark.parametrize("tag", "abc")
@@ -252,11 +298,14 @@ def test_fig5_every_line_style_is_in_a_legend(run, tag):
     for ln in _drawn(ax):
         ls, marker = _style(ln)
         # a line's style (or its marker) and its colour are each in a legend
-        assert (ls, None) in styles or (None, marker) in styles or (ls, marker) in styles, \
-            (ls, marker)
+        assert (ls, None) in styles or (None, marker) in styles or (ls, marker) in styles, (
+            ls,
+            marker,
+        )
         assert mcolors.to_hex(ln.get_color()) in colours, ln.get_color()
-    assert {"numerical, unstable", "Eq. (27)", "optimum",
-            "stability transition (backward)"} <= {h.get_label() for h in handles}
+    assert {"numerical, unstable", "Eq. (27)", "optimum", "stability transition (backward)"} <= {
+        h.get_label() for h in handles
+    }
     # the dash-dot curve (the whole mean of Eq. 26, not in the paper) is no longer drawn,
     # so it is not in the legend either (issue 21: clutter)
     assert F.SPEED_STYLES["eq27_full"][1] not in {h.get_label() for h in handles}
@@ -308,13 +357,15 @@ def test_fig4_mirror_multipliers_both_show(run, tag):
         by.setdefault(mcolors.to_hex(ln.get_color()), []).append(ln)
     assert F.GREEN in by and F.BLUE in by
     for g, b in zip(by[F.GREEN], by[F.BLUE]):
-        (xg, yg), (xb, yb) = ((np.asarray(x.get_xdata(), float), np.asarray(x.get_ydata(), float))
-                              for x in (g, b))
+        (xg, yg), (xb, yb) = (
+            (np.asarray(x.get_xdata(), float), np.asarray(x.get_ydata(), float)) for x in (g, b)
+        )
         ok = np.isfinite(yg) & (xg >= np.nanmin(xb)) & (xg <= np.nanmax(xb))
         assert ok.sum() > 3
         order = np.argsort(xb)
-        np.testing.assert_allclose(np.interp(xg[ok], xb[order], yb[order]), yg[ok],
-                                   rtol=5e-2)     # the same curve (to linear interpolation)
+        np.testing.assert_allclose(
+            np.interp(xg[ok], xb[order], yb[order]), yg[ok], rtol=5e-2
+        )  # the same curve (to linear interpolation)
         (og, sg), (ob, sb) = g._unscaled_dash_pattern, b._unscaled_dash_pattern
         assert tuple(sg) == tuple(sb)
         assert abs(ob - og) == pytest.approx(sum(sg) / 2)
@@ -329,10 +380,13 @@ def test_fig5c_unstable_backward_branch_is_visible(run):
     fig = figs["fig5c"]
     beta_t = data["fig5"]["c"]["transitions"][0]
     panels = _panels(fig)
-    assert len(panels) == 2                                  # the axes and the inset
+    assert len(panels) == 2  # the axes and the inset
     for ax in panels:
-        dotted = [ln for ln in _drawn(ax) if ln.get_linestyle() == ":"
-                  and mcolors.to_hex(ln.get_color()) == F.BLUE]
+        dotted = [
+            ln
+            for ln in _drawn(ax)
+            if ln.get_linestyle() == ":" and mcolors.to_hex(ln.get_color()) == F.BLUE
+        ]
         assert dotted
         x = np.asarray(dotted[0].get_xdata(), float)
         y = np.asarray(dotted[0].get_ydata(), float)
@@ -373,15 +427,23 @@ def test_fig5_draws_no_dash_dot_and_clips_c_to_the_numerical_branches(run):
     lo, hi = ax.get_ylim()
     assert lo < ys.min() and ys.max() < hi and hi - lo < 1.3 * np.ptp(ys)
     X27 = np.array(c["backward"]["eq27"]) * 2 * math.pi / 2.0
-    assert X27.max() > hi                       # Eq. 27 runs off: it is clipped
+    assert X27.max() > hi  # Eq. 27 runs off: it is clipped
     assert any("clipped" in t.get_text() for t in ax.texts)
     for t in "ab":
         lg = data["fig5"][t]["larger_gamma"]
         assert lg["gamma"] > data["fig5"][t]["fixed"]["gamma"] and not lg["optimum"]["stable"]
         assert data["fig5"][t]["optima"]["backward"]["stable"]
-        o = find_orbit(Params(**{**data["fig5"][t]["fixed"], "gamma": lg["gamma"],
-                                 "omega": lg["optimum"]["value"]}), "backward")
-        assert o.spectral_radius > 1                     # unstable, by a separate orbit
+        o = find_orbit(
+            Params(
+                **{
+                    **data["fig5"][t]["fixed"],
+                    "gamma": lg["gamma"],
+                    "omega": lg["optimum"]["value"],
+                }
+            ),
+            "backward",
+        )
+        assert o.spectral_radius > 1  # unstable, by a separate orbit
 
 
 def test_fig4_radius_axis_is_readable(run):
@@ -396,6 +458,7 @@ def test_fig4_radius_axis_is_readable(run):
         fmt, ticks = bx.yaxis.get_major_formatter(), bx.get_yticks()
         assert not any("times" in fmt(v, i) for i, v in enumerate(ticks))
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots()
     F._radius_axis(ax, [np.array([0.01, 3.0])])
     assert ax.get_yscale() == "log"
@@ -418,27 +481,34 @@ def test_fig3a_upper_markers_say_they_are_the_lower_root(run):
 
 # the atlas
 
+
 def test_atlas_log_rho_map_is_continuous_and_log_in_omega():
     """atlas_rho: ln rho on a continuous diverging scale centred on 0 (colour at 0 the
     middle of the map), omega on a log axis, non-converged points grey."""
     xr = pytest.importorskip("xarray")
     from swimcore.paper.atlas_maps import log_rho_map
+
     W = np.geomspace(0.5, 20, 12)
     B = np.linspace(0.5, 6, 10)
     lr = np.log(np.outer(B, 1 / W))[None]
     conv = np.ones_like(lr, bool)
     conv[0, 0, 0] = False
-    ds = xr.Dataset({"backward_log_spectral_radius": (("gamma", "beta", "omega"), lr),
-                     "backward_converged": (("gamma", "beta", "omega"), conv)},
-                    coords={"gamma": [0.1], "beta": B, "omega": W})
+    ds = xr.Dataset(
+        {
+            "backward_log_spectral_radius": (("gamma", "beta", "omega"), lr),
+            "backward_converged": (("gamma", "beta", "omega"), conv),
+        },
+        coords={"gamma": [0.1], "beta": B, "omega": W},
+    )
     fig = log_rho_map(ds, {0.1: []})
     ax = fig.axes[0]
     mesh = ax.collections[0]
     assert ax.get_xscale() == "log"
     assert mesh.norm(0.0) == pytest.approx(0.5)
     assert mesh.norm(-np.abs(lr).max()) == pytest.approx(0.0)
-    assert np.ma.is_masked(mesh.get_array()[0])             # not converged: not coloured
-    assert len(fig.axes) == 2                               # the colour bar
+    assert np.ma.is_masked(mesh.get_array()[0])  # not converged: not coloured
+    assert len(fig.axes) == 2  # the colour bar
+
 
 def _regime_ds(omega, beta, gamma=0.1):
     xr = pytest.importorskip("xarray")
@@ -446,17 +516,24 @@ def _regime_ds(omega, beta, gamma=0.1):
     stable = B > 1.0 + 0.02 * W
     true = np.ones_like(stable)
     return xr.Dataset(
-        {"forward_stable": (("beta", "omega"), true),
-         "backward_stable": (("beta", "omega"), stable),
-         "forward_converged": (("beta", "omega"), true),
-         "backward_converged": (("beta", "omega"), true),
-         "backward_V": (("beta", "omega"), -0.01 * B * W / (1 + W))},
-        coords={"beta": B[:, 0], "omega": W[0], "gamma": gamma})
+        {
+            "forward_stable": (("beta", "omega"), true),
+            "backward_stable": (("beta", "omega"), stable),
+            "forward_converged": (("beta", "omega"), true),
+            "backward_converged": (("beta", "omega"), true),
+            "backward_V": (("beta", "omega"), -0.01 * B * W / (1 + W)),
+        },
+        coords={"beta": B[:, 0], "omega": W[0], "gamma": gamma},
+    )
 
 
-@pytest.mark.parametrize("omega, beta, boxes", [
-    ((0.5, 20.0), (0.5, 6.0), ["Fig. 3(a) zoom window"]),      # reproduce's atlas
-    ((0.2, 40.0), (0.2, 10.0), ["Fig. 3(a) window", "Fig. 3(a) zoom window"])])
+@pytest.mark.parametrize(
+    "omega, beta, boxes",
+    [
+        ((0.5, 20.0), (0.5, 6.0), ["Fig. 3(a) zoom window"]),  # reproduce's atlas
+        ((0.2, 40.0), (0.2, 10.0), ["Fig. 3(a) window", "Fig. 3(a) zoom window"]),
+    ],
+)
 def test_atlas_fig3a_boxes_are_visible(omega, beta, boxes):
     """A box of Fig. 3(a) is drawn only where it shows: not where it is the panel's frame
     (Fig. 3(a)'s window holds the whole atlas of reproduce), and each drawn box has an
@@ -465,10 +542,14 @@ def test_atlas_fig3a_boxes_are_visible(omega, beta, boxes):
 
     from swimcore.maps.atlas_plot import regime_map
     from swimcore.paper.atlas_maps import fig3_marks
+
     fig, _ = regime_map(_regime_ds(omega, beta), curves={0.1: []}, marks=fig3_marks)
     ax = fig.axes[0]
-    rects = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_label()
-             and not p.get_label().startswith("_")]
+    rects = [
+        p
+        for p in ax.patches
+        if isinstance(p, Rectangle) and p.get_label() and not p.get_label().startswith("_")
+    ]
     assert [r.get_label().split(",")[0] for r in rects] == boxes
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     for r in rects:
@@ -476,11 +557,12 @@ def test_atlas_fig3a_boxes_are_visible(omega, beta, boxes):
         rx1, ry1 = rx0 + r.get_width(), ry0 + r.get_height()
         assert x0 <= rx0 < rx1 <= x1 and y0 <= ry0 < ry1 <= y1
         inside = [x0 < rx0, rx1 < x1, y0 < ry0, ry1 < y1]
-        assert sum(inside) >= 2, r.get_label()                # not the frame
+        assert sum(inside) >= 2, r.get_label()  # not the frame
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert any("zoom" in t for t in labels)
     assert ("holds this whole panel" in ax.get_title()) == (len(boxes) == 1)
     import matplotlib.pyplot as plt
+
     plt.close(fig)
 
 
@@ -494,7 +576,7 @@ def test_fig5_no_curve_hides_another(run, tag):
     curves = [ln for ln in _drawn(ax) if _style(ln)[0] in ("-", ":") and len(ln.get_xdata()) > 2]
     overlaps = 0
     for i, a in enumerate(curves):
-        for b in curves[i + 1:]:
+        for b in curves[i + 1 :]:
             if a.get_color() == b.get_color():
                 continue
             xa, ya = np.asarray(a.get_xdata(), float), np.asarray(a.get_ydata(), float)
@@ -507,7 +589,7 @@ def test_fig5_no_curve_hides_another(run, tag):
                 overlaps += 1
                 assert b.get_linewidth() < a.get_linewidth(), (a.get_color(), b.get_color())
     if tag == "a":
-        assert overlaps >= 1                  # forward at gamma = 0.06 and at gamma = 0
+        assert overlaps >= 1  # forward at gamma = 0.06 and at gamma = 0
 
 
 def test_fig5_data_curves(run):
@@ -517,21 +599,26 @@ def test_fig5_data_curves(run):
         assert set(f["curves"]) == {"forward", "backward", "forward_gamma0"}
         for c in f["curves"].values():
             n = len(c["values"])
-            assert all(len(c[k]) == n for k in ("V", "X", "stable", "spectral_radius", "eq27",
-                                                "eq27_full"))
+            assert all(
+                len(c[k]) == n for k in ("V", "X", "stable", "spectral_radius", "eq27", "eq27_full")
+            )
             assert c["values"][0] == pytest.approx(f["window"][0])
             assert c["values"][-1] == pytest.approx(f["window"][1])
     assert data["fig5"]["a"]["transitions"] == pytest.approx([0.578624, 12.425144], abs=1e-5)
 
 
-@pytest.mark.parametrize("call,match", [
-    (lambda: manifolds.fixed_points(FIG2B, theta_range=(1, -1)), "theta_range"),
-    (lambda: manifolds.fixed_points(FIG2B, guesses=(0, 3)), "guesses"),
-    (lambda: manifolds.fixed_points(FIG2B, seeds=[(math.inf, 0)]), "seeds"),
-    (lambda: manifolds.stable_manifold(FIG2B, "x", 0.1), "saddle"),
-    (lambda: manifolds.stable_manifold(FIG2B, find_orbit(FIG2B, "backward"), 0.1), "saddle"),
-    (lambda: manifolds.stable_manifold(FIG2B, None, 1e-12), "spacing"),
-    (lambda: manifolds.inverse_map(FIG2B, (math.nan, 0)), "z must be")])
+@pytest.mark.parametrize(
+    "call,match",
+    [
+        (lambda: manifolds.fixed_points(FIG2B, theta_range=(1, -1)), "theta_range"),
+        (lambda: manifolds.fixed_points(FIG2B, guesses=(0, 3)), "guesses"),
+        (lambda: manifolds.fixed_points(FIG2B, seeds=[(math.inf, 0)]), "seeds"),
+        (lambda: manifolds.stable_manifold(FIG2B, "x", 0.1), "saddle"),
+        (lambda: manifolds.stable_manifold(FIG2B, find_orbit(FIG2B, "backward"), 0.1), "saddle"),
+        (lambda: manifolds.stable_manifold(FIG2B, None, 1e-12), "spacing"),
+        (lambda: manifolds.inverse_map(FIG2B, (math.nan, 0)), "z must be"),
+    ],
+)
 def test_manifold_functions_refuse_what_they_cannot_use(call, match):
     """One-line ValueErrors, at once: a stable orbit has no stable manifold curve, and a
     spacing below MIN_SPACING would take minutes (one backward integration a point)."""
@@ -543,16 +630,20 @@ def test_regime_map_log_axis_labels_are_readable():
     """On a log omega axis over 0.5-20 (the atlas's) every 1-2-5 tick inside the axis is
     labelled with its plain value (the default labelled only 10^0 and 10^1)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     from swimcore.maps.atlas_plot import readable_log_ticks
+
     fig, ax = plt.subplots()
     ax.plot([0.5, 20], [1, 2])
     ax.set_xscale("log")
     readable_log_ticks(ax.xaxis)
     ax.set_xlim(0.5, 20)
     fig.canvas.draw()
-    shown = {float(t.get_text()) for t, v in zip(ax.get_xticklabels(), ax.get_xticks())
-             if 0.5 <= v <= 20}
+    shown = {
+        float(t.get_text()) for t, v in zip(ax.get_xticklabels(), ax.get_xticks()) if 0.5 <= v <= 20
+    }
     plt.close(fig)
     assert shown == {0.5, 1.0, 2.0, 5.0, 10.0, 20.0}

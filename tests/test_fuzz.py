@@ -7,6 +7,7 @@ garbage or a wrong label.  Each call below is counted; with every test of this f
 the count must reach 2,000.  Examples are derandomized, so CI runs the same calls every
 time (and the time stays predictable: well under a minute on a 2-core machine).
 """
+
 import contextlib
 import inspect
 import io
@@ -21,34 +22,72 @@ from hypothesis import strategies as st
 
 from swimcore import Params, find_orbit, flow_map, from_physical, simulate, stroboscopic_map
 from swimcore.approximations import harmonic
-from swimcore.maps import manifolds
-from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
 from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
-from swimcore.cli import build_parser, main
-from swimcore.numerics.continuation import continuation
 from swimcore.bifurcations.curves import transition_curve
 from swimcore.bifurcations.normal_form import pitchfork_coefficient
-from swimcore.dynamics.orbits import IntegrationError
+from swimcore.cli import build_parser, main
 from swimcore.common.validate import branch_side
+from swimcore.dynamics.orbits import IntegrationError
+from swimcore.maps import manifolds
+from swimcore.maps.basins import NOT_CONVERGED, OTHER, basins
+from swimcore.numerics.continuation import continuation
 
 from .limits import time_limit
 
 #: per call; a hang (e.g. a NaN that disables a loop bound) fails the test instead
 CALL_LIMIT_S = 20
 STATS = {"calls": 0, "errors": 0, "flagged": 0, "seconds": 0.0, "tests": set()}
-FUZZ = settings(deadline=None, derandomize=True, database=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
-                                       HealthCheck.data_too_large])
+FUZZ = settings(
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.filter_too_much,
+        HealthCheck.data_too_large,
+    ],
+)
 
 WILD = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
-    st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e-300, 5e-324, 1e300,
-                     -1e300, 1e-14, 1e-3, 1.0]),
-    st.integers(-10 ** 30, 10 ** 30),
-    st.sampled_from([None, "1.0", "nan", True, 1j, (1.0, 2.0), [], np.float64(math.nan),
-                     np.int64(-3), np.array([1.0, 2.0])]))
-NICE_BETA, NICE_GAMMA, NICE_OMEGA = (st.floats(0.05, 12.0), st.floats(0.0, 1.5),
-                                     st.floats(0.5, 15.0))
+    st.sampled_from(
+        [
+            math.nan,
+            math.inf,
+            -math.inf,
+            0.0,
+            -0.0,
+            -1.0,
+            1e-300,
+            5e-324,
+            1e300,
+            -1e300,
+            1e-14,
+            1e-3,
+            1.0,
+        ]
+    ),
+    st.integers(-(10**30), 10**30),
+    st.sampled_from(
+        [
+            None,
+            "1.0",
+            "nan",
+            True,
+            1j,
+            (1.0, 2.0),
+            [],
+            np.float64(math.nan),
+            np.int64(-3),
+            np.array([1.0, 2.0]),
+        ]
+    ),
+)
+NICE_BETA, NICE_GAMMA, NICE_OMEGA = (
+    st.floats(0.05, 12.0),
+    st.floats(0.0, 1.5),
+    st.floats(0.5, 15.0),
+)
 
 
 def maybe(nice, p_wild=0.1, wild=WILD):
@@ -58,8 +97,11 @@ def maybe(nice, p_wild=0.1, wild=WILD):
     return st.integers(0, n - 1).flatmap(lambda k: wild if k == 0 else nice)
 
 
-BRANCH = maybe(st.sampled_from(["forward", "backward"]), 0.15,
-               st.one_of(WILD, st.sampled_from(["sideways", "Forward", "BACKWARD", ""])))
+BRANCH = maybe(
+    st.sampled_from(["forward", "backward"]),
+    0.15,
+    st.one_of(WILD, st.sampled_from(["sideways", "Forward", "BACKWARD", ""])),
+)
 
 
 def call(fn, *args, names=(), flagged=(), **kwargs):
@@ -112,6 +154,7 @@ def _check_params(p):
 
 # ------------------------------------------------------------------------ parameters
 
+
 @settings(FUZZ, max_examples=400)
 @given(beta=WILD, gamma=WILD, omega=WILD)
 def test_params(beta, gamma, omega):
@@ -133,26 +176,48 @@ def test_from_physical(vals):
 
 # ---------------------------------------------------------------- maps and orbits
 
+
 @settings(FUZZ, max_examples=250)
-@given(beta=maybe(NICE_BETA), gamma=maybe(NICE_GAMMA), omega=maybe(NICE_OMEGA),
-       z0=maybe(st.tuples(maybe(st.floats(-7, 7)), maybe(st.floats(-3, 3)))),
-       t1=maybe(st.floats(1e-3, 3.0)), rtol=maybe(st.floats(1e-12, 1e-4)),
-       max_steps=maybe(st.integers(1, 3000)))
+@given(
+    beta=maybe(NICE_BETA),
+    gamma=maybe(NICE_GAMMA),
+    omega=maybe(NICE_OMEGA),
+    z0=maybe(st.tuples(maybe(st.floats(-7, 7)), maybe(st.floats(-3, 3)))),
+    t1=maybe(st.floats(1e-3, 3.0)),
+    rtol=maybe(st.floats(1e-12, 1e-4)),
+    max_steps=maybe(st.integers(1, 3000)),
+)
 def test_flow_map(beta, gamma, omega, z0, t1, rtol, max_steps):
-    kind, out = call(flow_map, (beta, gamma, omega), z0, t1, rtol=rtol, max_steps=max_steps,
-                     flagged=(IntegrationError,))
+    kind, out = call(
+        flow_map,
+        (beta, gamma, omega),
+        z0,
+        t1,
+        rtol=rtol,
+        max_steps=max_steps,
+        flagged=(IntegrationError,),
+    )
     if kind == "ok":
         assert np.all(np.isfinite(out.z)) and np.all(np.isfinite(out.jacobian))
         assert out.steps <= max_steps
 
 
 @settings(FUZZ, max_examples=150)
-@given(beta=maybe(NICE_BETA), gamma=maybe(NICE_GAMMA), omega=maybe(NICE_OMEGA),
-       z0=maybe(st.tuples(st.floats(-4, 4), st.floats(-2, 2))))
+@given(
+    beta=maybe(NICE_BETA),
+    gamma=maybe(NICE_GAMMA),
+    omega=maybe(NICE_OMEGA),
+    z0=maybe(st.tuples(st.floats(-4, 4), st.floats(-2, 2))),
+)
 def test_stroboscopic_map(beta, gamma, omega, z0):
-    kind, out = call(stroboscopic_map, {"beta": beta, "gamma": gamma, "omega": omega}, z0,
-                     max_steps=5000, flagged=(IntegrationError,),
-                     names=("z0", "params", "beta", "gamma", "omega"))
+    kind, out = call(
+        stroboscopic_map,
+        {"beta": beta, "gamma": gamma, "omega": omega},
+        z0,
+        max_steps=5000,
+        flagged=(IntegrationError,),
+        names=("z0", "params", "beta", "gamma", "omega"),
+    )
     if kind == "ok":
         F, M, S = out
         assert F.shape == (2,) and M.shape == (2, 2) and S.shape == (2, 3)
@@ -160,38 +225,68 @@ def test_stroboscopic_map(beta, gamma, omega, z0):
 
 
 @settings(FUZZ, max_examples=200)
-@given(beta=maybe(NICE_BETA), gamma=maybe(NICE_GAMMA), omega=maybe(NICE_OMEGA),
-       branch=BRANCH, method=maybe(st.sampled_from(["symmetric", "periodic"]), 0.1,
-                                   st.one_of(WILD, st.just("multiple"))),
-       guess=maybe(st.one_of(st.none(), st.tuples(st.floats(-7, 7), st.floats(-2, 2)))),
-       tol=maybe(st.floats(1e-12, 1e-4)), rtol=maybe(st.floats(1e-12, 1e-6)),
-       max_iter=maybe(st.integers(1, 6)))
+@given(
+    beta=maybe(NICE_BETA),
+    gamma=maybe(NICE_GAMMA),
+    omega=maybe(NICE_OMEGA),
+    branch=BRANCH,
+    method=maybe(
+        st.sampled_from(["symmetric", "periodic"]), 0.1, st.one_of(WILD, st.just("multiple"))
+    ),
+    guess=maybe(st.one_of(st.none(), st.tuples(st.floats(-7, 7), st.floats(-2, 2)))),
+    tol=maybe(st.floats(1e-12, 1e-4)),
+    rtol=maybe(st.floats(1e-12, 1e-6)),
+    max_iter=maybe(st.integers(1, 6)),
+)
 def test_find_orbit(beta, gamma, omega, branch, method, guess, tol, rtol, max_iter):
-    kind, o = call(find_orbit, (beta, gamma, omega), branch, guess=guess, method=method,
-                   tol=tol, rtol=rtol, atol=1e-13, max_iter=max_iter, homotopy_steps=2,
-                   max_steps=20_000)
+    kind, o = call(
+        find_orbit,
+        (beta, gamma, omega),
+        branch,
+        guess=guess,
+        method=method,
+        tol=tol,
+        rtol=rtol,
+        atol=1e-13,
+        max_iter=max_iter,
+        homotopy_steps=2,
+        max_steps=20_000,
+    )
     if kind != "ok":
         return
     assert o.branch == branch and isinstance(o.converged, bool) and o.message
     if o.converged:
-        assert o.residual < tol, (o.residual, tol)              # converged means converged
+        assert o.residual < tol, (o.residual, tol)  # converged means converged
         assert np.all(np.isfinite(o.z0)) and math.isfinite(o.V) and math.isfinite(o.X)
-        if o.stability == "marginal":                           # |rho - 1| within the margin
+        if o.stability == "marginal":  # |rho - 1| within the margin
             assert o.stable is None and abs(o.spectral_radius - 1) <= o.stability_margin
         elif math.isfinite(o.spectral_radius):
             assert o.stable == (o.spectral_radius < 1)
-        assert branch_side(o.theta_mean) == branch              # the label is what was found
+        assert branch_side(o.theta_mean) == branch  # the label is what was found
     else:
         assert not o.stable
 
 
 @settings(FUZZ, max_examples=150)
-@given(beta=maybe(NICE_BETA), gamma=maybe(NICE_GAMMA), omega=maybe(NICE_OMEGA),
-       periods=maybe(st.floats(0.01, 3.0)), spp=maybe(st.integers(1, 50)),
-       rtol=maybe(st.floats(1e-12, 1e-5)), max_steps=maybe(st.integers(1, 20_000)))
+@given(
+    beta=maybe(NICE_BETA),
+    gamma=maybe(NICE_GAMMA),
+    omega=maybe(NICE_OMEGA),
+    periods=maybe(st.floats(0.01, 3.0)),
+    spp=maybe(st.integers(1, 50)),
+    rtol=maybe(st.floats(1e-12, 1e-5)),
+    max_steps=maybe(st.integers(1, 20_000)),
+)
 def test_simulate(beta, gamma, omega, periods, spp, rtol, max_steps):
-    kind, tr = call(simulate, (beta, gamma, omega), (0.3, -0.1), periods,
-                    samples_per_period=spp, rtol=rtol, max_steps=max_steps)
+    kind, tr = call(
+        simulate,
+        (beta, gamma, omega),
+        (0.3, -0.1),
+        periods,
+        samples_per_period=spp,
+        rtol=rtol,
+        max_steps=max_steps,
+    )
     if kind == "ok":
         assert tr.t.shape == tr.theta.shape == tr.x.shape and tr.t[0] == 0.0
         if tr.success:
@@ -202,31 +297,56 @@ def test_simulate(beta, gamma, omega, periods, spp, rtol, max_steps):
 
 # ---------------------------------------------------------------- basins, branches
 
+
 @settings(FUZZ, max_examples=60)
-@given(beta=maybe(NICE_BETA), grid=maybe(st.integers(2, 3), 0.2),
-       chunks=maybe(st.integers(1, 20), 0.2), max_periods=maybe(st.integers(1, 5)),
-       capture=maybe(st.floats(1e-4, 0.5)), theta_range=maybe(
-           st.just((-math.pi, math.pi)), 0.2, st.tuples(WILD, WILD)))
+@given(
+    beta=maybe(NICE_BETA),
+    grid=maybe(st.integers(2, 3), 0.2),
+    chunks=maybe(st.integers(1, 20), 0.2),
+    max_periods=maybe(st.integers(1, 5)),
+    capture=maybe(st.floats(1e-4, 0.5)),
+    theta_range=maybe(st.just((-math.pi, math.pi)), 0.2, st.tuples(WILD, WILD)),
+)
 def test_basins(beta, grid, chunks, max_periods, capture, theta_range):
-    kind, b = call(basins, (beta, 1.0, 10.0), grid=grid, chunks=chunks,
-                   max_periods=max_periods, capture=capture, theta_range=theta_range,
-                   progress=False)
+    kind, b = call(
+        basins,
+        (beta, 1.0, 10.0),
+        grid=grid,
+        chunks=chunks,
+        max_periods=max_periods,
+        capture=capture,
+        theta_range=theta_range,
+        progress=False,
+    )
     if kind == "ok":
         valid = {NOT_CONVERGED, OTHER, *range(len(b.attractor_names))}
-        assert set(np.unique(b.labels)) <= valid                # never uninitialised memory
+        assert set(np.unique(b.labels)) <= valid  # never uninitialised memory
         assert b.labels.shape == (b.phi.size, b.theta.size)
         assert abs(sum(b.fractions().values()) - 1.0) < 1e-12
 
 
 @settings(FUZZ, max_examples=60)
-@given(to=maybe(st.floats(0.55, 0.8)), step=maybe(st.floats(1e-3, 0.1)),
-       step_min=maybe(st.floats(1e-8, 1e-4)),
-       step_max=maybe(st.one_of(st.none(), st.floats(0.01, 0.2))),
-       max_points=maybe(st.integers(2, 4)), vary=maybe(st.sampled_from(["beta", "gamma"])))
+@given(
+    to=maybe(st.floats(0.55, 0.8)),
+    step=maybe(st.floats(1e-3, 0.1)),
+    step_min=maybe(st.floats(1e-8, 1e-4)),
+    step_max=maybe(st.one_of(st.none(), st.floats(0.01, 0.2))),
+    max_points=maybe(st.integers(2, 4)),
+    vary=maybe(st.sampled_from(["beta", "gamma"])),
+)
 def test_continue_branch(to, step, step_min, step_max, max_points, vary):
-    kind, br = call(continue_branch, Params(0.5, 0.1, 2.0), vary, to, "backward", step=step,
-                    step_min=step_min, step_max=step_max, max_points=max_points,
-                    flagged=(RuntimeError,))
+    kind, br = call(
+        continue_branch,
+        Params(0.5, 0.1, 2.0),
+        vary,
+        to,
+        "backward",
+        step=step,
+        step_min=step_min,
+        step_max=step_max,
+        max_points=max_points,
+        flagged=(RuntimeError,),
+    )
     if kind == "ok":
         assert 1 <= len(br) <= max_points and br.stop_reason
         lo, hi = sorted((getattr(Params(0.5, 0.1, 2.0), vary), to))
@@ -236,44 +356,65 @@ def test_continue_branch(to, step, step_min, step_max, max_points, vary):
 
 class _Line:
     """r(u, lam) = u - lam: the continuation driver on a problem with a known answer."""
+
     def residual(self, u, lam):
         return u - lam, np.eye(1), -np.ones(1), None
 
 
 @settings(FUZZ, max_examples=200)
-@given(lam_end=maybe(st.floats(-3, 3)), step=maybe(st.floats(1e-3, 1.0)),
-       step_min=maybe(st.floats(1e-9, 1e-3)), step_max=maybe(st.floats(1e-2, 1.0)),
-       max_points=maybe(st.integers(2, 50)), tol=maybe(st.floats(1e-12, 1e-6)))
+@given(
+    lam_end=maybe(st.floats(-3, 3)),
+    step=maybe(st.floats(1e-3, 1.0)),
+    step_min=maybe(st.floats(1e-9, 1e-3)),
+    step_max=maybe(st.floats(1e-2, 1.0)),
+    max_points=maybe(st.integers(2, 50)),
+    tol=maybe(st.floats(1e-12, 1e-6)),
+)
 def test_continuation_driver(lam_end, step, step_min, step_max, max_points, tol):
-    kind, res = call(continuation, _Line(), [0.0], 0.0, lam_end, step=step, step_min=step_min,
-                     step_max=step_max, max_points=max_points, tol=tol)
+    kind, res = call(
+        continuation,
+        _Line(),
+        [0.0],
+        0.0,
+        lam_end,
+        step=step,
+        step_min=step_min,
+        step_max=step_max,
+        max_points=max_points,
+        tol=tol,
+    )
     if kind == "ok":
         assert 1 <= len(res.points) <= max_points
         for pt in res.points:
-            assert abs(pt.u[0] - pt.lam) < 1e3 * tol                # on the solution set
+            assert abs(pt.u[0] - pt.lam) < 1e3 * tol  # on the solution set
         if res.stop_reason.startswith("end of the parameter range reached"):
             assert abs(res.points[-1].lam - lam_end) < 1e-9
 
 
 # --------------------------------------------------------------------- harmonic
 
+
 @settings(FUZZ, max_examples=300)
-@given(beta=maybe(NICE_BETA), gamma=maybe(st.floats(0.0, 0.3)), omega=maybe(NICE_OMEGA),
-       vary=maybe(st.sampled_from(["beta", "gamma", "omega"])),
-       near=maybe(st.floats(-5, 20)), which=st.sampled_from(["hb", "asymptotic"]))
+@given(
+    beta=maybe(NICE_BETA),
+    gamma=maybe(st.floats(0.0, 0.3)),
+    omega=maybe(NICE_OMEGA),
+    vary=maybe(st.sampled_from(["beta", "gamma", "omega"])),
+    near=maybe(st.floats(-5, 20)),
+    which=st.sampled_from(["hb", "asymptotic"]),
+)
 def test_transitions(beta, gamma, omega, vary, near, which):
     fn = harmonic.transition_hb if which == "hb" else harmonic.transition_asymptotic
     kind, out = call(fn, (beta, gamma, omega), vary, near)
     if kind == "ok":
         value, ok = out[0], out[-1]
         assert isinstance(ok, (bool, np.bool_))
-        if ok:                                   # a reported transition lies in the domain
+        if ok:  # a reported transition lies in the domain
             assert math.isfinite(value) and (vary != "omega" or value > 0)
 
 
 @settings(FUZZ, max_examples=200)
-@given(beta=maybe(NICE_BETA), gamma=maybe(NICE_GAMMA), omega=maybe(NICE_OMEGA),
-       branch=BRANCH)
+@given(beta=maybe(NICE_BETA), gamma=maybe(NICE_GAMMA), omega=maybe(NICE_OMEGA), branch=BRANCH)
 def test_asymptotic_speed(beta, gamma, omega, branch):
     kind, v = call(harmonic.asymptotic_speed, (beta, gamma, omega), branch)
     if kind == "ok":
@@ -290,8 +431,9 @@ FIG2B = Params(10.0, 1.0, 10.0)
 
 @pytest.fixture(scope="module")
 def saddle():
-    return next(o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12))
-                if manifolds.is_saddle(o))
+    return next(
+        o for o in manifolds.fixed_points(FIG2B, guesses=(16, 12)) if manifolds.is_saddle(o)
+    )
 
 
 @pytest.fixture(scope="module")
@@ -303,32 +445,60 @@ def pitchfork():
 
 #: WILD without its ordinary floats: a wild parameter of a curve is refused or fails
 #: fast, where an ordinary one (omega = 0.125) starts a legitimate, slow search
-EXTREME = st.one_of(st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e-300,
-                                     5e-324, 1e300, -1e300]),
-                    st.sampled_from([None, "1.0", "nan", True, 1j, (1.0, 2.0), [],
-                                     np.float64(math.nan), np.int64(-3),
-                                     np.array([1.0, 2.0])]))
+EXTREME = st.one_of(
+    st.sampled_from(
+        [math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e-300, 5e-324, 1e300, -1e300]
+    ),
+    st.sampled_from(
+        [
+            None,
+            "1.0",
+            "nan",
+            True,
+            1j,
+            (1.0, 2.0),
+            [],
+            np.float64(math.nan),
+            np.int64(-3),
+            np.array([1.0, 2.0]),
+        ]
+    ),
+)
 
 
 @settings(FUZZ, max_examples=40)
-@given(beta=maybe(st.floats(0.98, 1.0), 0.1, EXTREME),
-       omega=maybe(st.floats(12.2, 12.5), 0.1, EXTREME),
-       over=maybe(st.just("beta"), 0.1, st.one_of(WILD, st.sampled_from(["omega", "delta"]))),
-       to=maybe(st.floats(1.005, 1.02), 0.1, EXTREME),
-       near=maybe(st.one_of(st.none(), st.floats(12.2, 12.5)), 0.1, EXTREME),
-       kind=maybe(st.just("pitchfork"), 0.1, st.one_of(WILD, st.sampled_from(["fold", "hopf"]))),
-       step=maybe(st.floats(1e-3, 0.05)), max_points=maybe(st.integers(2, 3)),
-       vary_range=maybe(st.one_of(st.none(), st.just((5.0, 20.0))), 0.15,
-                        st.tuples(WILD, WILD)),
-       criticality=maybe(st.booleans()))
-def test_transition_curve(beta, omega, over, to, near, kind, step, max_points, vary_range,
-                          criticality):
-    kind_, c = call(transition_curve, (beta, 0.06, omega), "omega", over, to, near=near,
-                    kind=kind, step=step, max_points=max_points, vary_range=vary_range,
-                    criticality=criticality, flagged=(RuntimeError,))
+@given(
+    beta=maybe(st.floats(0.98, 1.0), 0.1, EXTREME),
+    omega=maybe(st.floats(12.2, 12.5), 0.1, EXTREME),
+    over=maybe(st.just("beta"), 0.1, st.one_of(WILD, st.sampled_from(["omega", "delta"]))),
+    to=maybe(st.floats(1.005, 1.02), 0.1, EXTREME),
+    near=maybe(st.one_of(st.none(), st.floats(12.2, 12.5)), 0.1, EXTREME),
+    kind=maybe(st.just("pitchfork"), 0.1, st.one_of(WILD, st.sampled_from(["fold", "hopf"]))),
+    step=maybe(st.floats(1e-3, 0.05)),
+    max_points=maybe(st.integers(2, 3)),
+    vary_range=maybe(st.one_of(st.none(), st.just((5.0, 20.0))), 0.15, st.tuples(WILD, WILD)),
+    criticality=maybe(st.booleans()),
+)
+def test_transition_curve(
+    beta, omega, over, to, near, kind, step, max_points, vary_range, criticality
+):
+    kind_, c = call(
+        transition_curve,
+        (beta, 0.06, omega),
+        "omega",
+        over,
+        to,
+        near=near,
+        kind=kind,
+        step=step,
+        max_points=max_points,
+        vary_range=vary_range,
+        criticality=criticality,
+        flagged=(RuntimeError,),
+    )
     if kind_ != "ok":
         return
-    assert isinstance(criticality, bool) and kind in ("pitchfork", "fold")   # never a guess
+    assert isinstance(criticality, bool) and kind in ("pitchfork", "fold")  # never a guess
     x, y = c.arrays()
     assert 1 <= len(x) <= max_points and c.stop_reason
     assert np.all(np.isfinite(x)) and np.all(np.isfinite(y)) and np.all(y > 0)
@@ -343,64 +513,102 @@ def test_transition_curve(beta, omega, over, to, near, kind, step, max_points, v
 
 
 @settings(FUZZ, max_examples=30)
-@given(beta=maybe(st.just(10.0), 0.1), which=st.sampled_from(["saddle"] * 8 + ["stable", "wild"]),
-       spacing=maybe(st.floats(0.4, 2.0)),
-       phi_range=maybe(st.just((-math.pi, math.pi)), 0.15, st.tuples(WILD, WILD)),
-       phi_bound=maybe(st.floats(4.0, 8.0)), rtol=maybe(st.floats(1e-10, 1e-7)),
-       wild=WILD)
+@given(
+    beta=maybe(st.just(10.0), 0.1),
+    which=st.sampled_from(["saddle"] * 8 + ["stable", "wild"]),
+    spacing=maybe(st.floats(0.4, 2.0)),
+    phi_range=maybe(st.just((-math.pi, math.pi)), 0.15, st.tuples(WILD, WILD)),
+    phi_bound=maybe(st.floats(4.0, 8.0)),
+    rtol=maybe(st.floats(1e-10, 1e-7)),
+    wild=WILD,
+)
 def test_stable_manifold(saddle, beta, which, spacing, phi_range, phi_bound, rtol, wild):
     orbit = {"saddle": saddle, "stable": find_orbit(FIG2B, "forward"), "wild": wild}[which]
-    kind, sides = call(manifolds.stable_manifold, (beta, 1.0, 10.0), orbit, spacing,
-                       phi_range=phi_range, phi_bound=phi_bound, rtol=rtol, atol=1e-12)
+    kind, sides = call(
+        manifolds.stable_manifold,
+        (beta, 1.0, 10.0),
+        orbit,
+        spacing,
+        phi_range=phi_range,
+        phi_bound=phi_bound,
+        rtol=rtol,
+        atol=1e-12,
+    )
     if kind != "ok":
         return
-    assert which == "saddle" and beta == 10.0 and len(sides) == 2    # the orbit's own params
+    assert which == "saddle" and beta == 10.0 and len(sides) == 2  # the orbit's own params
     for pts, stop in sides:
         assert pts.ndim == 2 and pts.shape[1] == 2 and np.all(np.isfinite(pts)) and stop
         assert np.all((pts[:, 1] >= phi_range[0]) & (pts[:, 1] <= phi_range[1]))
-        if len(pts) > 1:                 # a second method: F brings W^s towards the saddle
+        if len(pts) > 1:  # a second method: F brings W^s towards the saddle
             z = pts[1]
             Fz = stroboscopic_map(FIG2B, z)[0]
             assert np.hypot(*(Fz - saddle.z0)) < np.hypot(*(z - saddle.z0))
 
 
-SP_WILD = st.one_of(WILD, st.sampled_from([{}, {"z0": [math.nan, 0.0]}, {"nodes": [1.0]},
-                                           {"z0": [0.1, 0.2], "mesh": [0.0, 0.5]},
-                                           {"z0": [0.1, 0.2], "mesh": [1.0, 0.0]},
-                                           {"nodes": "ab"}, {"nodes": [[1.0, 2.0], [3.0]]}]))
+SP_WILD = st.one_of(
+    WILD,
+    st.sampled_from(
+        [
+            {},
+            {"z0": [math.nan, 0.0]},
+            {"nodes": [1.0]},
+            {"z0": [0.1, 0.2], "mesh": [0.0, 0.5]},
+            {"z0": [0.1, 0.2], "mesh": [1.0, 0.0]},
+            {"nodes": "ab"},
+            {"nodes": [[1.0, 2.0], [3.0]]},
+        ]
+    ),
+)
 
 
 @settings(FUZZ, max_examples=80)
-@given(omega=maybe(st.floats(-1e-3, 1e-3), 0.1), use=maybe(st.just(True), 0.2, SP_WILD),
-       branch=maybe(st.just("backward"), 0.15, BRANCH), rtol=maybe(st.floats(1e-13, 1e-9)),
-       atol=maybe(st.floats(1e-15, 1e-11)))
+@given(
+    omega=maybe(st.floats(-1e-3, 1e-3), 0.1),
+    use=maybe(st.just(True), 0.2, SP_WILD),
+    branch=maybe(st.just("backward"), 0.15, BRANCH),
+    rtol=maybe(st.floats(1e-13, 1e-9)),
+    atol=maybe(st.floats(1e-15, 1e-11)),
+)
 def test_pitchfork_coefficient(pitchfork, omega, use, branch, rtol, atol):
     sp = pitchfork if use is True else use
     if isinstance(omega, float) and math.isfinite(omega):
         omega = pitchfork["value"] + omega
-    kind, nf = call(pitchfork_coefficient, (1.0, 0.06, omega), sp, branch, rtol=rtol,
-                    atol=atol)
+    kind, nf = call(pitchfork_coefficient, (1.0, 0.06, omega), sp, branch, rtol=rtol, atol=atol)
     if kind != "ok":
         return
-    assert sp is pitchfork                                     # every SP_WILD is refused
-    assert set(nf) == {"criticality_coefficient", "criticality_coefficient_error",
-                       "normal_form_criticality"}
-    c, err, verdict = (nf[k] for k in ("criticality_coefficient",
-                                       "criticality_coefficient_error",
-                                       "normal_form_criticality"))
+    assert sp is pitchfork  # every SP_WILD is refused
+    assert set(nf) == {
+        "criticality_coefficient",
+        "criticality_coefficient_error",
+        "normal_form_criticality",
+    }
+    c, err, verdict = (
+        nf[k]
+        for k in (
+            "criticality_coefficient",
+            "criticality_coefficient_error",
+            "normal_form_criticality",
+        )
+    )
     if c is None:
         assert verdict.startswith("undetermined")
         return
     assert math.isfinite(err) and err >= 0
-    assert verdict == ("degenerate" if abs(c) <= err else
-                       "supercritical" if c > 0 else "subcritical")
+    assert verdict == (
+        "degenerate" if abs(c) <= err else "supercritical" if c > 0 else "subcritical"
+    )
 
 
 # -------------------------------------------------------------------- files, CLI
 
+
 @settings(FUZZ, max_examples=150)
-@given(data=st.binary(max_size=400), suffix=st.sampled_from([".json", ".npz"]),
-       prefix=st.sampled_from([b"", b'{"points": [', b"PK\x03\x04", b'{"vary": "beta"}']))
+@given(
+    data=st.binary(max_size=400),
+    suffix=st.sampled_from([".json", ".npz"]),
+    prefix=st.sampled_from([b"", b'{"points": [', b"PK\x03\x04", b'{"vary": "beta"}']),
+)
 def test_branch_load(tmp_path_factory, data, suffix, prefix):
     f = tmp_path_factory.getbasetemp() / f"fuzz{suffix}"
     f.write_bytes(prefix + data)
@@ -423,30 +631,77 @@ def _text(x):
     return x if isinstance(x, str) else repr(float(x)) if isinstance(x, float) else str(x)
 
 
-CLI_VALUE = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(0.5, 3.0),
-                      st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e400", "abc", "",
-                                       "1,5", "0x10"]))
+CLI_VALUE = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(0.5, 3.0),
+    st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e400", "abc", "", "1,5", "0x10"]),
+)
 
 
 @settings(FUZZ, max_examples=200)
-@given(command=st.sampled_from(["orbit", "transition", "basins", "continue"]),
-       a=CLI_VALUE, b=CLI_VALUE, c=CLI_VALUE, d=CLI_VALUE, grid=st.sampled_from(
-           ["2", "3", "0", "1", "-5", "2.5", "nan", "100000000", "abc", ""]),
-       extra=st.sampled_from([[], ["--json"], ["--tol", "inf"], ["--tol", "-1"]]))
+@given(
+    command=st.sampled_from(["orbit", "transition", "basins", "continue"]),
+    a=CLI_VALUE,
+    b=CLI_VALUE,
+    c=CLI_VALUE,
+    d=CLI_VALUE,
+    grid=st.sampled_from(["2", "3", "0", "1", "-5", "2.5", "nan", "100000000", "abc", ""]),
+    extra=st.sampled_from([[], ["--json"], ["--tol", "inf"], ["--tol", "-1"]]),
+)
 def test_cli(command, a, b, c, d, grid, extra):
     a, b, c, d = map(_text, (a, b, c, d))
     if command == "orbit":
-        argv = ["orbit", "--beta", a, "--gamma", b, "--omega", c, "--branch", "forward",
-                "--guess", d, "0.0", *extra]
+        argv = [
+            "orbit",
+            "--beta",
+            a,
+            "--gamma",
+            b,
+            "--omega",
+            c,
+            "--branch",
+            "forward",
+            "--guess",
+            d,
+            "0.0",
+            *extra,
+        ]
     elif command == "transition":
-        argv = ["transition", "--vary", "omega", "--beta", a, "--gamma", b, "--method",
-                "asymptotic" if "json" in str(extra) else "hb", "--near", c]
+        argv = [
+            "transition",
+            "--vary",
+            "omega",
+            "--beta",
+            a,
+            "--gamma",
+            b,
+            "--method",
+            "asymptotic" if "json" in str(extra) else "hb",
+            "--near",
+            c,
+        ]
     elif command == "basins":
         argv = ["basins", "--beta", a, "--gamma", "1", "--omega", "10", "--grid", grid]
     else:
-        argv = ["continue", "--vary", "beta", "--from", a, "--to", b, "--gamma", "0.1",
-                "--omega", "2", "--branch", "backward", "--max-points", "3",
-                "--step-max", c]
+        argv = [
+            "continue",
+            "--vary",
+            "beta",
+            "--from",
+            a,
+            "--to",
+            b,
+            "--gamma",
+            "0.1",
+            "--omega",
+            "2",
+            "--branch",
+            "backward",
+            "--max-points",
+            "3",
+            "--step-max",
+            c,
+        ]
     STATS["calls"] += 1
     STATS["tests"].add("test_cli")
     with time_limit(CALL_LIMIT_S):
@@ -464,8 +719,9 @@ def assert_names_own_flags(command, text):
     (issue 18: "give --from/--near" in a command without --near, "step_min must be ..."
     where only --step-max exists)."""
     import re
+
     flags = _OPTIONS[command]
-    text = re.sub(r"unrecognized arguments: .*? \(see --help\)", "", text)   # the user's words
+    text = re.sub(r"unrecognized arguments: .*? \(see --help\)", "", text)  # the user's words
     named = set(re.findall(r"(?<![\w-])--[a-z][a-z-]*", text))
     assert named <= set(flags.values()) | {"--help"}, (text, named - set(flags.values()))
     for dest in flags:
@@ -473,9 +729,12 @@ def assert_names_own_flags(command, text):
             assert not re.search(rf"(?<![\w-]){dest}\b", text), (text, dest)
 
 
-_OPTIONS = {name: {a.dest: a.option_strings[-1] for a in p._actions if a.option_strings}
-            for a in build_parser()._actions if a.choices and isinstance(a.choices, dict)
-            for name, p in a.choices.items()}
+_OPTIONS = {
+    name: {a.dest: a.option_strings[-1] for a in p._actions if a.option_strings}
+    for a in build_parser()._actions
+    if a.choices and isinstance(a.choices, dict)
+    for name, p in a.choices.items()
+}
 
 
 # ------------------------------------------------------------------------- count
@@ -487,8 +746,10 @@ def test_call_count():
     """With every fuzz test of this file run, at least 2,000 generated calls were made."""
     if STATS["tests"] != FUZZ_TESTS:
         pytest.skip(f"only {sorted(STATS['tests'])} of the fuzz tests ran")
-    print(f"\nfuzz: {STATS['calls']} calls ({STATS['errors']} ValueErrors, "
-          f"{STATS['flagged']} flagged failures) in {STATS['seconds']:.1f} s of calls")
+    print(
+        f"\nfuzz: {STATS['calls']} calls ({STATS['errors']} ValueErrors, "
+        f"{STATS['flagged']} flagged failures) in {STATS['seconds']:.1f} s of calls"
+    )
     for name in sorted(FUZZ_TESTS):
         if name in STATS:
             print(f"  {name}: {STATS[name][0]} calls, {STATS[name][1]} ValueErrors")

@@ -1,6 +1,7 @@
 """gamma -> 0 (issue 21, item 1): the transition at tiny gamma with its crossing, the guard on
 the exact equilibria theta = +-pi/2 at gamma = 0, the basins there, the scaling fit and
 the reproduction step's data."""
+
 import json
 import math
 import os
@@ -25,16 +26,41 @@ def _log_rho(params):
 
 def _bracket(params, lo, hi):
     """gamma_c by Brent's method on ln rho of find_orbit's backward orbit (in ln gamma)."""
-    return math.exp(brentq(lambda lg: _log_rho(params.replace(gamma=math.exp(lg))),
-                           math.log(lo), math.log(hi), xtol=1e-12))
+    return math.exp(
+        brentq(
+            lambda lg: _log_rho(params.replace(gamma=math.exp(lg))),
+            math.log(lo),
+            math.log(hi),
+            xtol=1e-12,
+        )
+    )
 
 
 def test_transition_command_at_the_issues_point_against_a_bracket():
     env = dict(os.environ, PYTHONPATH=os.getcwd())
-    out = subprocess.run([sys.executable, "-m", "swimcore", "transition", "--vary", "gamma",
-                          "--beta", "6", "--omega", "0.5", "--method", "numeric", "--near",
-                          "0.002", "--json"], capture_output=True, text=True, env=env,
-                         timeout=300)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swimcore",
+            "transition",
+            "--vary",
+            "gamma",
+            "--beta",
+            "6",
+            "--omega",
+            "0.5",
+            "--method",
+            "numeric",
+            "--near",
+            "0.002",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
     assert out.returncode == 0, out.stderr
     r = json.loads(out.stdout)
     p = swimcore.Params(6, 0, 0.5)
@@ -63,26 +89,35 @@ def test_transition_at_a_gamma_below_the_old_step_floor():
 def _closest_approach_scipy(params, z0):
     """min |cos theta| over the half period by scipy's Radau at rtol 1e-12 (second method)."""
     T = params.period / 2
-    sol = solve_ivp(lambda t, y: _rhs(params, t, y), (0, T), z0, method="DOP853", rtol=1e-12,
-                    atol=1e-14, dense_output=True)
+    sol = solve_ivp(
+        lambda t, y: _rhs(params, t, y),
+        (0, T),
+        z0,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14,
+        dense_output=True,
+    )
     t = np.linspace(0, T, 20001)
     return float(np.min(np.abs(np.cos(sol.sol(t)[0]))))
 
 
 def _rhs(params, t, y):
     from generated.model import rhs
+
     return list(rhs(t, y[0], y[1], params.beta, params.gamma, params.omega))[:2]
 
 
-@pytest.mark.parametrize("beta,omega,resolved", [(6, 0.5, True), (10, 0.3, True),
-                                                 (10, 0.2, False), (10, 0.1, False)])
+@pytest.mark.parametrize(
+    "beta,omega,resolved", [(6, 0.5, True), (10, 0.3, True), (10, 0.2, False), (10, 0.1, False)]
+)
 def test_the_guard_at_gamma_zero(beta, omega, resolved):
     p = swimcore.Params(beta, 0.0, omega)
     b = swimcore.find_orbit(p, branch="backward")
     f = swimcore.find_orbit(p, branch="forward")
     assert b.converged and f.converged
     d = b.equilibrium_distance
-    if d > 1e-6:      # a second method where double precision can tell
+    if d > 1e-6:  # a second method where double precision can tell
         assert d == pytest.approx(_closest_approach_scipy(p, b.z0), rel=1e-3)
     assert (b.unresolved is None) == resolved and (f.unresolved is None) == resolved
     if resolved:
@@ -114,16 +149,20 @@ def test_basins_at_small_gamma_against_capture_at_the_orbit_alone(gamma):
 @pytest.mark.parametrize("law,p", [("power", 2.5), ("exponential", -0.55)])
 def test_scaling_fit_recovers_a_known_exponent(law, p):
     from swimcore.maps.gamma0 import scaling_fit
+
     rng = np.random.default_rng(0)
     x = np.geomspace(0.2, 2.0, 12) if law == "power" else np.linspace(10, 25, 12)
-    y = 1e-4 * (x ** p if law == "power" else np.exp(p * (x - 17)))
+    y = 1e-4 * (x**p if law == "power" else np.exp(p * (x - 17)))
     y *= np.exp(1e-3 * rng.standard_normal(x.size))
     # a bend outside the law's range: the tail above 1e-2 and below 1e-6 is cut by the
     # window, a kink inside by the 'holds' criterion
     fit = scaling_fit(x, y, law)
     assert fit["holds"] and abs(fit["slope"] - p) < 5 * fit["slope_error"] + 1e-3
-    kinked = np.where(x > np.median(x), y * (x / np.median(x)) ** 3 if law == "power"
-                      else y * np.exp(0.5 * (x - np.median(x))), y)
+    kinked = np.where(
+        x > np.median(x),
+        y * (x / np.median(x)) ** 3 if law == "power" else y * np.exp(0.5 * (x - np.median(x))),
+        y,
+    )
     part = scaling_fit(x, kinked, law)
     assert part["points"] < fit["points"] or not part["holds"]
     assert not scaling_fit(x, np.exp(np.sin(x)) * 1e-4, law)["holds"]
@@ -131,12 +170,24 @@ def test_scaling_fit_recovers_a_known_exponent(law, p):
 
 def test_codim2_finds_a_criticality_change_across_a_degenerate_root():
     from swimcore.maps.gamma0 import codim2
+
     def root(x, g, c, e, crit):
-        return {"omega": x, "gamma_c": g, "unresolved": None, "multiplier": "+1",
-                "criticality_coefficient": c, "criticality_coefficient_error": e,
-                "normal_form_criticality": crit}
-    line = [root(2.0, 0.5, -10.0, 1.0, "subcritical"), root(1.5, 0.2, 0.1, 1.0, "degenerate"),
-            root(1.0, 0.1, 8.0, 1.0, "supercritical"), root(0.5, 0.2, 9.0, 1.0, "supercritical")]
+        return {
+            "omega": x,
+            "gamma_c": g,
+            "unresolved": None,
+            "multiplier": "+1",
+            "criticality_coefficient": c,
+            "criticality_coefficient_error": e,
+            "normal_form_criticality": crit,
+        }
+
+    line = [
+        root(2.0, 0.5, -10.0, 1.0, "subcritical"),
+        root(1.5, 0.2, 0.1, 1.0, "degenerate"),
+        root(1.0, 0.1, 8.0, 1.0, "supercritical"),
+        root(0.5, 0.2, 9.0, 1.0, "supercritical"),
+    ]
     found = codim2(line, "omega")
     assert [c["type"] for c in found] == ["criticality change", "nose (extremum of gamma_c)"]
     assert found[0]["between"] == [2.0, 1.0]
@@ -144,11 +195,21 @@ def test_codim2_finds_a_criticality_change_across_a_degenerate_root():
 
 def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
     from swimcore.paper import gamma0 as step
-    monkeypatch.setitem(step.SETTINGS, "quick", {"atlas_grid": (2, 2), "atlas_workers": 1,
-                                                 "line_points": 3,
-                                                 "lines": 1, "basin_grid": 4,
-                                                 "basin_gammas": 2, "curve_to": 0.45,
-                                                 "curve_check_every": 2})
+
+    monkeypatch.setitem(
+        step.SETTINGS,
+        "quick",
+        {
+            "atlas_grid": (2, 2),
+            "atlas_workers": 1,
+            "line_points": 3,
+            "lines": 1,
+            "basin_grid": 4,
+            "basin_gammas": 2,
+            "curve_to": 0.45,
+            "curve_check_every": 2,
+        },
+    )
     monkeypatch.setattr(step, "GAMMAS", (0.0, 1e-3))
     monkeypatch.setattr(step, "BETA", (1.0, 6.0))
     monkeypatch.setattr(step, "OMEGA", (0.5, 2.0))
@@ -166,8 +227,11 @@ def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
             if p["gamma_c"] is None:
                 continue
             par = swimcore.Params(p["beta"], p["gamma_c"], p["omega"])
-            assert _log_rho(par.replace(gamma=p["gamma_c"] * 0.99)) < 0 < _log_rho(
-                par.replace(gamma=p["gamma_c"] * 1.01))
+            assert (
+                _log_rho(par.replace(gamma=p["gamma_c"] * 0.99))
+                < 0
+                < _log_rho(par.replace(gamma=p["gamma_c"] * 1.01))
+            )
     # the continued curve: every point a sign change of ln rho (a second evaluation), the
     # roots in ln gamma beside it at the checked points
     c = d["curve"]
@@ -178,4 +242,8 @@ def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
     assert all(k["relative"] < 1e-6 for k in c["checks"]) and len(c["checks"]) >= 2
     title, text = step.section(back)
     assert "continued as a two-parameter curve" in text
-    assert title == "gamma -> 0" and text.startswith("The paper's closing question") and f"{d['issue_point']['gamma_c']:.10g}" in text
+    assert (
+        title == "gamma -> 0"
+        and text.startswith("The paper's closing question")
+        and f"{d['issue_point']['gamma_c']:.10g}" in text
+    )

@@ -1,5 +1,6 @@
 """The generated numba code against the sympy expressions it came from, and the
 right-hand side against an independent numpy solve of the 4x4 system (A9)."""
+
 import functools
 import importlib
 import math
@@ -13,8 +14,8 @@ import pytest
 import sympy as sp
 
 from derive import __main__ as cli
-from derive.core.compare import DEFAULT_RANGES
 from derive.__main__ import all_targets
+from derive.core.compare import DEFAULT_RANGES
 
 ROOT = Path(__file__).resolve().parents[1]
 RNG = np.random.default_rng(1)
@@ -46,12 +47,14 @@ def _numpy_rhs(t, theta, phi, beta, gamma, omega):
     """Independent evaluation: A assembled numerically from Eq. 2 and the link kinematics
     (l = c_t = k = h = 1), solved with numpy, rotated by A2."""
     s, c = np.sin(phi), np.cos(phi)
+
     def resistance(tx, ty):
         tvec, nvec = np.array([tx, ty]), np.array([-ty, tx])
         R = np.zeros((3, 3))
         R[:2, :2] = np.outer(tvec, tvec) + 2 * np.outer(nvec, nvec)
         R[2, 2] = 2.0 / 12
         return R
+
     R1, R2 = resistance(1.0, 0.0), resistance(c, -s)
     T1 = np.eye(3)
     T2 = np.array([[1, 0, -0.5 * s], [0, 1, -0.5 - 0.5 * c], [0, 0, 1]])
@@ -69,6 +72,7 @@ def _numpy_rhs(t, theta, phi, beta, gamma, omega):
 
 def test_rhs_matches_numpy_solve_of_A9():
     from generated.model import rhs
+
     for _ in range(200):
         t, theta, phi = RNG.uniform(0, 10), RNG.uniform(-np.pi, np.pi), RNG.uniform(-2.5, 2.5)
         beta, gamma, omega = RNG.uniform(0, 10), RNG.uniform(0, 2), RNG.uniform(0.1, 20)
@@ -80,6 +84,7 @@ def test_rhs_matches_numpy_solve_of_A9():
 def test_variational_matches_finite_differences():
     from generated.model import rhs
     from generated.variational import rhs_variational
+
     t, z, p = 0.7, np.array([2.5, 0.3]), np.array([1.1, 0.4, 2.5])
     out = np.array(rhs_variational(t, *z, *p))
     dz, dp = out[4:10].reshape(3, 2), out[10:19].reshape(3, 3)
@@ -102,7 +107,7 @@ def test_generated_files_are_fresh_and_self_contained():
         assert "Source hash" in text
         imports = {line.split()[1] for line in text.splitlines() if line.startswith("import ")}
         assert imports <= {"math", "numba", "os"}, path
-        assert "from " not in "".join(l for l in text.splitlines() if l.startswith("from "))
+        assert "from " not in "".join(s for s in text.splitlines() if s.startswith("from "))
 
 
 def test_check_names_stale_files(monkeypatch, capsys):
@@ -114,8 +119,9 @@ def test_check_names_stale_files(monkeypatch, capsys):
 
 
 def test_cli_rejects_unknown_option():
-    r = subprocess.run([sys.executable, "-m", "derive", "--frobnicate"], cwd=ROOT,
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "derive", "--frobnicate"], cwd=ROOT, capture_output=True, text=True
+    )
     assert r.returncode == 2 and "usage:" in r.stderr
 
 
@@ -124,21 +130,22 @@ def test_cli_rejects_unknown_option():
 HARD_BETAS = (1e-8, 1e-6, 1e-4, 1e-2, 1.0, 5.0)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _reference_speed(center):
     """f(beta, gamma, omega) -> (a1, b1, c1, d1, V, V_full) in 50-digit arithmetic, from the
     textbook quadratic formula (the form that cancels catastrophically in double precision)
     and Eq. 24, 27."""
-    from derive.paper import asymptotic as As
     from derive.core.symbols import PARAMS
+    from derive.paper import asymptotic as As
     from derive.paper.symbols import c1, d1, harmonic_unknowns
+
     _, a1, b1 = harmonic_unknowns(1)
     b1_of_a1, quad = As.symmetric_quadratic(center)
     c1e, d1e = As.phi_harmonic_coefficients(center)
     coeffs = sp.lambdify(PARAMS, list(quad), "mpmath")
-    b1f = sp.lambdify(PARAMS + (a1,), b1_of_a1, "mpmath")
-    phif = sp.lambdify(PARAMS + (a1, b1), [c1e, d1e], "mpmath")
-    args = PARAMS + (a1, b1, c1, d1)
+    b1f = sp.lambdify((*PARAMS, a1), b1_of_a1, "mpmath")
+    phif = sp.lambdify((*PARAMS, a1, b1), [c1e, d1e], "mpmath")
+    args = (*PARAMS, a1, b1, c1, d1)
     Vf = sp.lambdify(args, [As.eq27_speed(center), As.mean_speed(center)], "mpmath")
 
     def f(*p):
@@ -146,10 +153,11 @@ def _reference_speed(center):
             p = [mpmath.mpf(v) for v in p]
             A, B, C = coeffs(*p)
             s = 1 if B > 0 else -1
-            a = (-B + s * mpmath.sqrt(B**2 - 4 * A * C)) / (2 * A)     # the small root
+            a = (-B + s * mpmath.sqrt(B**2 - 4 * A * C)) / (2 * A)  # the small root
             b = b1f(*p, a)
             c, d = phif(*p, a, b)
             return [float(v) for v in [a, b, c, d, *Vf(*p, a, b, c, d)]]
+
     return f
 
 
@@ -163,8 +171,9 @@ def test_asymptotic_speed_accurate_at_small_beta(branch, center):
             for omega in (0.5, 2.0, 10.0, 100.0):
                 got = np.array(fn(beta, gamma, omega))
                 want = np.array(_reference_speed(center)(beta, gamma, omega))
-                np.testing.assert_allclose(got, want, rtol=1e-12, atol=0,
-                                           err_msg=f"{branch} {beta} {gamma} {omega}")
+                np.testing.assert_allclose(
+                    got, want, rtol=1e-12, atol=0, err_msg=f"{branch} {beta} {gamma} {omega}"
+                )
 
 
 def test_eq20_and_eq15_report_their_radicands():
@@ -172,6 +181,7 @@ def test_eq20_and_eq15_report_their_radicands():
     generated functions return them, so that swimcore can say there is no root there."""
     from generated.asymptotic import bifurcation_condition_eq20
     from generated.harmonic_balance import bifurcation_condition_eq15
+
     out = bifurcation_condition_eq20(1.0, 1.0, 5.0)
     assert out[4] == 450 + 64 * (25 - 45) and all(math.isnan(v) for v in out[:4])
     cond, disc = bifurcation_condition_eq15(1.0, 1.0, 5.0)

@@ -1,16 +1,23 @@
-"""swimcore.approximations.harmonic at the hard inputs: outside the domain of the closed-form conditions
+"""swimcore.approximations.harmonic at the hard inputs: outside the domain of the closed-form
+conditions
 (Eq. 15, Eq. 20) there is no root, and that is said, never returned as a number."""
+
 import math
 
 import numpy as np
 import pytest
 
-from swimcore.approximations.harmonic import (Solution, asymptotic_speed, condition,
-                                              transition_asymptotic, transition_eq15,
-                                              transition_hb)
+from swimcore.approximations.harmonic import (
+    Solution,
+    asymptotic_speed,
+    condition,
+    transition_asymptotic,
+    transition_eq15,
+    transition_hb,
+)
 from swimcore.model.params import Params
 
-OUTSIDE = Params(1.0, 1.0, 5.0)        # S = 450 + 64 (25 - 45) = -830 < 0
+OUTSIDE = Params(1.0, 1.0, 5.0)  # S = 450 + 64 (25 - 45) = -830 < 0
 
 
 def test_conditions_report_their_radicands_outside_the_domain():
@@ -24,7 +31,7 @@ def test_conditions_report_their_radicands_outside_the_domain():
 @pytest.mark.parametrize("solve", [transition_asymptotic, transition_eq15])
 def test_no_root_in_the_domain_is_a_clear_result(solve):
     r = solve(OUTSIDE, "beta", 1.0)
-    value, ok = r                                   # unpacks like the old (value, converged)
+    value, ok = r  # unpacks like the old (value, converged)
     assert not ok and not r.converged and r.status == "no_root_in_domain"
     assert math.isnan(value) and "no root in the domain" in r.message and "< 0" in r.message
 
@@ -32,12 +39,15 @@ def test_no_root_in_the_domain_is_a_clear_result(solve):
 @pytest.mark.parametrize("vary,near", [("beta", 1.0), ("gamma", 0.1), ("omega", 5.0)])
 def test_eq15_eq20_and_hb_agree_inside_the_domain(vary, near):
     p = Params(1.0, 0.1, 5.0)
-    r20, r15, rhb = (transition_asymptotic(p, vary, near), transition_eq15(p, vary, near),
-                     transition_hb(p, vary, near))
+    r20, r15, rhb = (
+        transition_asymptotic(p, vary, near),
+        transition_eq15(p, vary, near),
+        transition_hb(p, vary, near),
+    )
     assert r20.converged and r15.converged and rhb.converged
     assert isinstance(r20, Solution) and len(rhb) == 3
-    assert abs(r15.value - rhb.value) < 1e-8 * abs(rhb.value)      # the same condition
-    assert abs(r20.value - rhb.value) < 0.05 * abs(rhb.value)      # its asymptotic form
+    assert abs(r15.value - rhb.value) < 1e-8 * abs(rhb.value)  # the same condition
+    assert abs(r20.value - rhb.value) < 0.05 * abs(rhb.value)  # its asymptotic form
     assert condition(p.replace(**{vary: r20.value}), "eq20")[1] > 0
 
 
@@ -66,7 +76,9 @@ def test_eq20_transition_is_never_a_vanishing_tail(near):
     "converged" to beta ~ 4e14 from near = 3 (gamma 0.1, omega 0.8).  The root must be the
     sign change of F that brentq brackets (second method)."""
     from scipy.optimize import brentq
+
     from swimcore.approximations.harmonic import condition, transition_asymptotic
+
     p = Params(1.0, 0.1, 0.8)
     s = transition_asymptotic(p, "beta", near)
     want = brentq(lambda b: condition(p.replace(beta=b))[0], 0.8, 1.5, xtol=1e-14)
@@ -77,15 +89,25 @@ def _branch_pitchforks(params, lo, hi):
     """The first-harmonic pitchforks by a second method: the symmetric branch continued in
     omega from hi (large omega, the asymptotic regime) down to lo, and the sign changes
     of b1 + 2 gamma / beta along it (Eq. 13: the pitchfork has b1 = -2 gamma / beta)."""
-    from swimcore.numerics.continuation import continuation
     from swimcore.approximations.harmonic import HarmonicBalanceProblem, hb1_symmetric
+    from swimcore.numerics.continuation import continuation
+
     start = params.replace(omega=hi)
     x0, ok = hb1_symmetric(start)
     assert ok
-    res = continuation(HarmonicBalanceProblem(start, "omega"), x0, hi, lo, step_max=0.5,
-                       max_points=3000, bounds=(lo, hi))
+    res = continuation(
+        HarmonicBalanceProblem(start, "omega"),
+        x0,
+        hi,
+        lo,
+        step_max=0.5,
+        max_points=3000,
+        bounds=(lo, hi),
+    )
     from scipy.optimize import brentq
+
     from swimcore.approximations.harmonic import newton
+
     pts = res.points
     g = [p.u[1] + 2 * params.gamma / params.beta for p in pts]
     out = []
@@ -97,6 +119,7 @@ def _branch_pitchforks(params, lo, hi):
                 x, _, ok = newton(lambda v: prob.residual(v, w)[:2], u)
                 assert ok
                 return x[1] + 2 * params.gamma / params.beta
+
             out.append(brentq(f, a.lam, b.lam, xtol=1e-13))
     return np.array(out)
 
@@ -129,8 +152,27 @@ def test_off_branch_roots_are_not_converged_in_every_parameter(vary, near):
 def test_off_branch_root_exits_1_on_the_command_line():
     import subprocess
     import sys
-    r = subprocess.run([sys.executable, "-m", "swimcore", "transition", "--vary", "omega",
-                        "--beta", "1", "--gamma", "0.06", "--method", "hb", "--near", "1e-6",
-                        "--json"], capture_output=True, text=True)
+
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swimcore",
+            "transition",
+            "--vary",
+            "omega",
+            "--beta",
+            "1",
+            "--gamma",
+            "0.06",
+            "--method",
+            "hb",
+            "--near",
+            "1e-6",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1 and "not on the symmetric first-harmonic branch" in r.stderr
     assert __import__("json").loads(r.stdout)["value"] is None

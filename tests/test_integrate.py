@@ -1,4 +1,5 @@
 """The compiled integrator against scipy's DOP853, and its failure reporting."""
+
 import numpy as np
 import pytest
 
@@ -14,12 +15,22 @@ def test_reference_rhs_matches_the_4x4_solve():
     for _ in range(50):
         t, th, ph = rng.uniform(0, 5), rng.uniform(-3, 3), rng.uniform(-2, 2)
         b, g, w = rng.uniform(0, 5), rng.uniform(0, 2), rng.uniform(0.5, 10)
-        np.testing.assert_allclose(ref.rhs(t, [th, ph], b, g, w),
-                                   _numpy_rhs(t, th, ph, b, g, w)[:3], rtol=1e-12, atol=1e-13)
+        np.testing.assert_allclose(
+            ref.rhs(t, [th, ph], b, g, w),
+            _numpy_rhs(t, th, ph, b, g, w)[:3],
+            rtol=1e-12,
+            atol=1e-13,
+        )
 
 
-@pytest.mark.parametrize("p,z0", [((1.1, 1.0, 2.5), (0.3, -0.2)), ((10.0, 1.0, 10.0), (2.0, 0.5)),
-                                  ((0.5, 0.0, 1.0), (3.0, 0.1))])
+@pytest.mark.parametrize(
+    "p,z0",
+    [
+        ((1.1, 1.0, 2.5), (0.3, -0.2)),
+        ((10.0, 1.0, 10.0), (2.0, 0.5)),
+        ((0.5, 0.0, 1.0), (3.0, 0.1)),
+    ],
+)
 def test_against_scipy_dop853(p, z0):
     params = Params(*p)
     t1 = 3 * params.period
@@ -47,16 +58,20 @@ def test_integrator_converges_at_fifth_order():
     """Fixed tolerance sweep: the error against a tight solution shrinks with rtol."""
     p = Params(1.1, 1.0, 2.5)
     tight = run(p, np.array([0.3, 0.1]), p.period, rtol=1e-13, atol=1e-15)["y"][:2]
-    errs = [np.abs(run(p, np.array([0.3, 0.1]), p.period, rtol=r, atol=r * 1e-2)["y"][:2]
-                   - tight).max() for r in (1e-6, 1e-8, 1e-10)]
+    errs = [
+        np.abs(run(p, np.array([0.3, 0.1]), p.period, rtol=r, atol=r * 1e-2)["y"][:2] - tight).max()
+        for r in (1e-6, 1e-8, 1e-10)
+    ]
     assert errs[0] > errs[1] > errs[2] and errs[2] < 1e-8
 
 
 def test_dop853_tableau_and_generated_stages():
     """The tableau is Hairer's (scipy's copy) and generated/dop853.py implements it."""
     import scipy.integrate._ivp.dop853_coefficients as dc
+
     from derive.core import dop853_tableau as tab
     from generated import dop853 as gen
+
     n = tab.N_STAGES
     assert np.array_equal(tab.A, dc.A[:n, :n]) and np.array_equal(tab.B, dc.B)
     assert np.array_equal(tab.E3, dc.E3) and np.array_equal(tab.E5, dc.E5)

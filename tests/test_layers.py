@@ -1,10 +1,13 @@
 """The layout's contracts (docs/design.md, 'Layers'): import-linter's contracts in
 pyproject.toml hold, and they fail when a module imports upwards; `import swimcore` loads
 no plotting, symbolic or distributed library; no module is long without a reason."""
+
 import ast
+import io
 import shutil
 import subprocess
 import sys
+import tokenize
 from pathlib import Path
 
 import pytest
@@ -13,15 +16,25 @@ ROOT = Path(__file__).resolve().parents[1]
 LINT = shutil.which("lint-imports")
 pytestmark = pytest.mark.skipif(LINT is None, reason="import-linter is not installed")
 
-#: a module above this many lines says in its docstring why it reads best whole
-LONG_MODULE = 500
+#: a module above this many statements says in its docstring why it reads best whole.
+#: Statements (logical lines), not text lines: `ruff format` spreads one call over as many
+#: lines as it has arguments. The rule was 500 text lines in the hand-wrapped style before
+#: the formatter, whose modules above 150 lines held a median 0.62 statements a line.
+LONG_MODULE = 310
+
+
+def _statements(text):
+    """The number of logical lines (tokenize's NEWLINE tokens) of a module's source."""
+    tokens = tokenize.generate_tokens(io.StringIO(text).readline)
+    return sum(t.type == tokenize.NEWLINE for t in tokens)
 
 
 def _lint(tree):
     """lint-imports run on the checkout at ``tree`` (its pyproject.toml, its sources)."""
     env = {"PYTHONPATH": str(tree), "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
-    return subprocess.run([LINT, "--no-cache"], cwd=tree, env=env, capture_output=True,
-                          text=True, timeout=120)
+    return subprocess.run(
+        [LINT, "--no-cache"], cwd=tree, env=env, capture_output=True, text=True, timeout=120
+    )
 
 
 def test_contracts_hold():
@@ -30,18 +43,24 @@ def test_contracts_hold():
     assert "broken" not in r.stdout.lower().replace("0 broken", "")
 
 
-@pytest.mark.parametrize("module, upward", [
-    ("swimcore/dynamics/orbits.py", "from ..maps import basins"),
-    ("swimcore/maps/basins.py", "from ..paper import claims"),
-    ("swimcore/common/validate.py", "from ..dynamics import orbits"),
-    ("derive/core/mechanics.py", "from ..paper import printed"),
-])
+@pytest.mark.parametrize(
+    "module, upward",
+    [
+        ("swimcore/dynamics/orbits.py", "from ..maps import basins"),
+        ("swimcore/maps/basins.py", "from ..paper import claims"),
+        ("swimcore/common/validate.py", "from ..dynamics import orbits"),
+        ("derive/core/mechanics.py", "from ..paper import printed"),
+    ],
+)
 def test_an_upward_import_breaks_a_contract(tmp_path, module, upward):
     """A copy of the sources with one upward import added (inside a function, where a
     cycle hides most easily): lint-imports must fail and name the offending import."""
     for part in ("swimcore", "derive", "generated"):
-        shutil.copytree(ROOT / part, tmp_path / part,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+        shutil.copytree(
+            ROOT / part,
+            tmp_path / part,
+            ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"),
+        )
     shutil.copy(ROOT / "pyproject.toml", tmp_path / "pyproject.toml")
     path = tmp_path / module
     path.write_text(path.read_text() + f"\n\ndef _upward():\n    {upward}\n")
@@ -54,22 +73,32 @@ def test_an_upward_import_breaks_a_contract(tmp_path, module, upward):
 def test_import_swimcore_is_light():
     """`import swimcore` pulls in no matplotlib, sympy, xarray or dask (they load with the
     features that need them)."""
-    code = ("import sys, swimcore; heavy = [m for m in ('matplotlib', 'sympy', 'xarray', "
-            "'dask', 'distributed') if m in sys.modules]; print(','.join(heavy))")
-    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                       timeout=300, env={**__import__("os").environ, "PYTHONPATH": str(ROOT)})
+    code = (
+        "import sys, swimcore; heavy = [m for m in ('matplotlib', 'sympy', 'xarray', "
+        "'dask', 'distributed') if m in sys.modules]; print(','.join(heavy))"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**__import__("os").environ, "PYTHONPATH": str(ROOT)},
+    )
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.strip() == ""
 
 
 def test_long_modules_say_why():
-    """No module of the library or the derivation above ~500 lines unless its docstring
-    says why it is one concept that reads best whole ('reads best whole')."""
+    """No module of the library or the derivation above LONG_MODULE statements unless its
+    docstring says why it is one concept that reads best whole ('reads best whole')."""
     long = []
     for f in [*ROOT.glob("swimcore/**/*.py"), *ROOT.glob("derive/**/*.py")]:
         text = f.read_text(encoding="utf-8")
-        if text.count("\n") > LONG_MODULE:
+        if (n := _statements(text)) > LONG_MODULE:
             doc = ast.get_docstring(ast.parse(text)) or ""
             if "reads best whole" not in " ".join(doc.split()):
-                long.append(f"{f.relative_to(ROOT)} ({text.count(chr(10))} lines)")
-    assert not long, "modules above ~500 lines without their reason: " + ", ".join(long)
+                long.append(f"{f.relative_to(ROOT)} ({n} statements)")
+    assert not long, f"modules above {LONG_MODULE} statements without their reason: " + ", ".join(
+        long
+    )

@@ -7,6 +7,7 @@ anything is derived.
 The numerical checks run the generated functions' Python source (``py_func``: the text
 numba compiles) so that each variant costs a derivation and no compilation; the compiled
 code is checked against it for both solves."""
+
 import fcntl
 import functools
 import itertools
@@ -34,10 +35,16 @@ _names = itertools.count()
 #: variant -> solve (None: the model's default); three links and the paper's model are the
 #: committed packages of models/*.toml
 CASES = {
-    "paper": None, "three_links": None, "magnetised_tail": None, "long_tail": None,
-    "drag_ratio_1.5": None, "tilted": None, "elliptic": None,
-    "four_links_mixed": None,                 # N = 4: the kernel solve by default
-    "tilted_kernel": "kernel", "three_links_kernel": "kernel",
+    "paper": None,
+    "three_links": None,
+    "magnetised_tail": None,
+    "long_tail": None,
+    "drag_ratio_1.5": None,
+    "tilted": None,
+    "elliptic": None,
+    "four_links_mixed": None,  # N = 4: the kernel solve by default
+    "tilted_kernel": "kernel",
+    "three_links_kernel": "kernel",
 }
 COMMITTED = {"paper": "paper", "three_links": "three_link"}
 
@@ -46,7 +53,7 @@ def _spec(case):
     return VARIANTS[case.removesuffix("_kernel")]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _package(case, tmp_root):
     """The case's package imported (the committed one where there is one)."""
     if case in COMMITTED:
@@ -70,14 +77,19 @@ def _python(package, name):
 def _points(n, count=20):
     for _ in range(count):
         z = np.concatenate([RNG.uniform(-np.pi, np.pi, 1), RNG.uniform(-2.5, 2.5, n - 1)])
-        yield (RNG.uniform(0, 10), z, RNG.uniform(-10, 10), RNG.uniform(-2, 2),
-               RNG.uniform(0.1, 20))
+        yield (
+            RNG.uniform(0, 10),
+            z,
+            RNG.uniform(-10, 10),
+            RNG.uniform(-2, 2),
+            RNG.uniform(0.1, 20),
+        )
 
 
 @pytest.mark.parametrize("case", CASES)
 def test_rhs_matches_independent_formulation(packages, case):
     spec, pkg = _spec(case), packages(case)
-    assert pkg.SOLVE == (CASES[case] or family.default_solve(spec.n_links))
+    assert (CASES[case] or family.default_solve(spec.n_links)) == pkg.SOLVE
     rhs = _python(pkg, "rhs")
     for t, z, beta, gamma, omega in _points(spec.n_links):
         want = reference_rhs(spec, t, z, beta, gamma, omega)
@@ -105,11 +117,11 @@ def test_variational_matches_finite_differences(packages, case):
     rhs, var, mono = (_python(pkg, f) for f in ("rhs", "rhs_variational", "rhs_monodromy"))
     for t, z, beta, gamma, omega in _points(n, 8):
         v = np.array(var(t, *z, beta, gamma, omega))
-        f, dz, dp = v[:n + 2], v[n + 2:n + 2 + (n + 1) * n], v[n + 2 + (n + 1) * n:]
+        f, dz, dp = v[: n + 2], v[n + 2 : n + 2 + (n + 1) * n], v[n + 2 + (n + 1) * n :]
         assert len(dp) == (n + 1) * 3
         assert np.allclose(f, rhs(t, *z, beta, gamma, omega), rtol=1e-12, atol=1e-12)
-        fd_z = _central(lambda x: rhs(t, *x, beta, gamma, omega)[:n + 1], z, 1e-6)
-        fd_p = _central(lambda p: rhs(t, *z, *p)[:n + 1], [beta, gamma, omega], 1e-6)
+        fd_z = _central(lambda x: rhs(t, *x, beta, gamma, omega)[: n + 1], z, 1e-6)
+        fd_p = _central(lambda p: rhs(t, *z, *p)[: n + 1], [beta, gamma, omega], 1e-6)
         scale = 1 + np.max(np.abs(f))
         assert np.allclose(dz.reshape(n + 1, n), fd_z, rtol=1e-6, atol=1e-6 * scale)
         assert np.allclose(dp.reshape(n + 1, 3), fd_p, rtol=1e-6, atol=1e-6 * scale)
@@ -137,8 +149,7 @@ def _value(spec, name):
     return getattr(spec, name)
 
 
-@pytest.mark.parametrize("case", ["paper", "three_links", "tilted", "elliptic",
-                                  "four_links_mixed"])
+@pytest.mark.parametrize("case", ["paper", "three_links", "tilted", "elliptic", "four_links_mixed"])
 def test_model_sensitivities_match_finite_differences(packages, case):
     """d(zdot, xdot)/d(every model parameter) against central differences of the
     independent formulation in that parameter."""
@@ -151,11 +162,15 @@ def test_model_sensitivities_match_finite_differences(packages, case):
         got = np.array(sens(t, *z, beta, gamma, omega)).reshape(n + 1, len(names))
         for k, name in enumerate(names):
             v = _value(spec, name)
-            up, down = (reference_rhs(_with(spec, name, v + s), t, z, beta, gamma, omega)
-                        for s in (h, -h))
-            want = (up - down)[:n + 1] / (2 * h)
-            assert np.allclose(got[:, k], want, rtol=1e-6, atol=1e-6 * (1 + abs(beta))), \
-                (name, got[:, k], want)
+            up, down = (
+                reference_rhs(_with(spec, name, v + s), t, z, beta, gamma, omega) for s in (h, -h)
+            )
+            want = (up - down)[: n + 1] / (2 * h)
+            assert np.allclose(got[:, k], want, rtol=1e-6, atol=1e-6 * (1 + abs(beta))), (
+                name,
+                got[:, k],
+                want,
+            )
 
 
 @pytest.mark.parametrize("case", ["paper", "tilted_kernel"])
@@ -174,10 +189,13 @@ def test_generic_paper_package_equals_generated(packages):
     derivation, derive/core/nondim.py) give the same rhs and variational outputs."""
     import generated.model
     import generated.variational
+
     pkg = packages("paper")
-    pairs = [(generated.model.rhs, "rhs"), (generated.variational.rhs_variational,
-                                            "rhs_variational"),
-             (generated.variational.rhs_monodromy, "rhs_monodromy")]
+    pairs = [
+        (generated.model.rhs, "rhs"),
+        (generated.variational.rhs_variational, "rhs_variational"),
+        (generated.variational.rhs_monodromy, "rhs_monodromy"),
+    ]
     for t, z, beta, gamma, omega in _points(2, 10):
         for paper, name in pairs:
             want = np.array(paper.py_func(t, *z, beta, gamma, omega))
@@ -190,22 +208,27 @@ def test_metadata(packages, case):
     spec, pkg = _spec(case), packages(case)
     model = Model(spec)
     assert pkg.N_LINKS == model.n_links == spec.n_links
-    assert pkg.STATE_NAMES == model.state_names == tuple(
-        str(s) for s in family.state_symbols(spec.n_links))
-    assert pkg.MODEL_PARAMETER_NAMES == model.model_parameter_names
-    assert pkg.PARAMETER_NAMES == model.parameter_names
-    assert pkg.HAS_SYMMETRY == spec.has_symmetry
-    assert pkg.CONTENT_HASH == spec.content_hash()
+    assert (
+        pkg.STATE_NAMES
+        == model.state_names
+        == tuple(str(s) for s in family.state_symbols(spec.n_links))
+    )
+    assert model.model_parameter_names == pkg.MODEL_PARAMETER_NAMES
+    assert model.parameter_names == pkg.PARAMETER_NAMES
+    assert spec.has_symmetry == pkg.HAS_SYMMETRY
+    assert spec.content_hash() == pkg.CONTENT_HASH
     assert ModelSpec(**pkg.MODEL) == spec.replace(name="model")
-    for name in model.model_parameter_names:      # every name is a key of the model file
+    for name in model.model_parameter_names:  # every name is a key of the model file
         assert _with(spec, name, _value(spec, name)) == spec
 
 
 # --- Model and the cache ------------------------------------------------------------------
 
+
 def test_paper_model_uses_generated():
     import generated.model
     import generated.variational
+
     for model in (Model(), Model(ROOT / "models" / "paper.toml"), Model(lengths=[1, 1])):
         assert model.is_paper and model.solve == "closed form"
         assert model.rhs is generated.model.rhs
@@ -224,24 +247,38 @@ def test_model_arguments():
 
 
 def test_import_model_loads_no_sympy():
-    code = ("import sys; from swimcore.model import Model; m = Model(); m.rhs; "
-            "print([k for k in ('sympy', 'derive') if k in sys.modules])")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       timeout=300, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    code = (
+        "import sys; from swimcore.model import Model; m = Model(); m.rhs; "
+        "print([k for k in ('sympy', 'derive') if k in sys.modules])"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
     assert r.returncode == 0 and r.stdout.strip() == "[]", r.stderr[-2000:]
 
 
 #: what a subprocess runs: the model's rhs at one point, printed
-_USE = ("import sys; from swimcore.model import Model; "
-        "m = Model(**__import__('json').loads(sys.argv[1])); "
-        "print(repr(m.rhs(0.3, 0.2, -0.4, 2.0, 0.5, 3.0)))")
+_USE = (
+    "import sys; from swimcore.model import Model; "
+    "m = Model(**__import__('json').loads(sys.argv[1])); "
+    "print(repr(m.rhs(0.3, 0.2, -0.4, 2.0, 0.5, 3.0)))"
+)
 
 
 def _use(keys, cache_dir, wait=True):
     env = {**os.environ, "PYTHONPATH": str(ROOT), cache.ENV: str(cache_dir)}
-    p = subprocess.Popen([sys.executable, "-c", _USE, json.dumps(keys)], env=env, text=True,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    return p.communicate(timeout=600) + (p.returncode,) if wait else p
+    p = subprocess.Popen(
+        [sys.executable, "-c", _USE, json.dumps(keys)],
+        env=env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    return (*p.communicate(timeout=600), p.returncode) if wait else p
 
 
 KEYS = {"drag_ratio": 1.5}
@@ -266,7 +303,7 @@ def test_first_use_derives_second_does_not(built):
     assert np.allclose(eval(first), eval(_reference_line(KEYS)), rtol=1e-12)
     out, err, rc = _use(KEYS, folder)
     assert rc == 0 and out == first and err == ""
-    assert len(list(folder.iterdir())) == 1               # one model, nothing else
+    assert len(list(folder.iterdir())) == 1  # one model, nothing else
 
 
 def test_derive_model_without_out_uses_the_cache(built, tmp_path):
@@ -274,9 +311,13 @@ def test_derive_model_without_out_uses_the_cache(built, tmp_path):
     folder, _ = built
     path = tmp_path / "m.toml"
     path.write_text(ModelSpec(**KEYS).to_toml())
-    r = subprocess.run([sys.executable, "-m", "derive", "--model", str(path)], text=True,
-                       capture_output=True, timeout=600,
-                       env={**os.environ, "PYTHONPATH": str(ROOT), cache.ENV: str(folder)})
+    r = subprocess.run(
+        [sys.executable, "-m", "derive", "--model", str(path)],
+        text=True,
+        capture_output=True,
+        timeout=600,
+        env={**os.environ, "PYTHONPATH": str(ROOT), cache.ENV: str(folder)},
+    )
     assert r.returncode == 0 and r.stderr == "", r.stderr[-2000:]
     assert "its package is" in r.stdout and str(folder) in r.stdout
 
@@ -285,7 +326,7 @@ def test_unwritable_cache_is_one_clear_error(tmp_path, monkeypatch):
     (tmp_path / "file").write_text("")
     monkeypatch.setenv(cache.ENV, str(tmp_path / "file"))
     with pytest.raises(OSError, match=f"cannot be written.*set {cache.ENV}"):
-        Model(drag_ratio=1.25).rhs
+        _ = Model(drag_ratio=1.25).rhs
 
 
 def test_damaged_entry_is_rebuilt(built, monkeypatch):
@@ -294,7 +335,7 @@ def test_damaged_entry_is_rebuilt(built, monkeypatch):
     entry = cache.entry(ModelSpec(**KEYS))
     assert cache.damage(entry) is None
     good = (entry / "model.py").read_text()
-    (entry / "model.py").write_text(good[:len(good) // 2])
+    (entry / "model.py").write_text(good[: len(good) // 2])
     assert cache.damage(entry) == "model.py does not match its manifest"
     out, err, rc = _use(KEYS, folder)
     assert rc == 0 and out == first
@@ -303,8 +344,13 @@ def test_damaged_entry_is_rebuilt(built, monkeypatch):
 
 
 def test_damage_names_what_is_wrong(tmp_path):
-    files = {"__init__.py": "N = 1\n", "model.py": "", "variational.py": "",
-             "sensitivities.py": "", "flow.py": ""}
+    files = {
+        "__init__.py": "N = 1\n",
+        "model.py": "",
+        "variational.py": "",
+        "sensitivities.py": "",
+        "flow.py": "",
+    }
     cache.write_package(files, tmp_path)
     assert cache.damage(tmp_path) is None
     (tmp_path / "variational.py").unlink()
@@ -331,7 +377,7 @@ def test_concurrent_second_process_waits(tmp_path, monkeypatch):
                     fcntl.flock(f, fcntl.LOCK_SH | fcntl.LOCK_NB)
                     fcntl.flock(f, fcntl.LOCK_UN)
                 except BlockingIOError:
-                    break                               # the first process is deriving
+                    break  # the first process is deriving
         time.sleep(0.05)
     assert first.poll() is None, "the first process ended before it was seen deriving"
     out2, err2, rc2 = _use(keys, tmp_path)
@@ -365,13 +411,19 @@ def test_bad_model_file_one_line_exit_2_before_deriving(tmp_path, case):
     path = tmp_path / "bad.toml"
     path.write_text(text)
     out = tmp_path / "out"
-    code = ("import sys; from derive.__main__ import main; rc = main(sys.argv[1:]); "
-            "print('sympy' in sys.modules); sys.exit(rc)")
-    r = subprocess.run([sys.executable, "-c", code, "--model", str(path), "--out", str(out)],
-                       capture_output=True, text=True, timeout=300,
-                       env={**os.environ, "PYTHONPATH": str(ROOT)})
+    code = (
+        "import sys; from derive.__main__ import main; rc = main(sys.argv[1:]); "
+        "print('sympy' in sys.modules); sys.exit(rc)"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code, "--model", str(path), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
     assert r.returncode == 2
-    assert r.stdout.strip() == "False"                    # nothing derived, sympy not loaded
+    assert r.stdout.strip() == "False"  # nothing derived, sympy not loaded
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("python -m derive: error: model file")
     assert named in lines[0] and "Traceback" not in r.stderr
@@ -395,21 +447,22 @@ def test_model_out_writes_a_package_that_imports_and_checks(tmp_path, capsys):
     assert cli.main(["--model", model, "--out", str(out), "--check"]) == 1
     err = capsys.readouterr().err
     assert "stale:" in err and "model.py" in err and "--model FILE --out DIR" in err
-    assert cli.main(["--model", model, "--out", str(out)]) == 0       # rewritten
+    assert cli.main(["--model", model, "--out", str(out)]) == 0  # rewritten
     assert cli.main(["--model", model, "--out", str(out), "--check"]) == 0
 
 
 def test_model_out_refuses_a_foreign_folder(tmp_path, capsys):
     (tmp_path / "notes.txt").write_text("mine")
-    assert cli.main(["--model", str(ROOT / "models" / "paper.toml"), "--out",
-                     str(tmp_path)]) == 2
+    assert cli.main(["--model", str(ROOT / "models" / "paper.toml"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "--out" in err and "notes.txt" in err and len(err.strip().splitlines()) == 1
     assert (tmp_path / "notes.txt").read_text() == "mine"
 
 
-@pytest.mark.parametrize("argv, flag", [(["--out", "x"], "--out needs --model"),
-                                        (["--solve", "kernel"], "--solve needs --model")])
+@pytest.mark.parametrize(
+    "argv, flag",
+    [(["--out", "x"], "--out needs --model"), (["--solve", "kernel"], "--solve needs --model")],
+)
 def test_model_options_need_model(argv, flag, capsys):
     assert cli.main(argv) == 2
     assert flag in capsys.readouterr().err

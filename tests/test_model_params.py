@@ -3,6 +3,7 @@
 path, the flow's sensitivities dz/dq, dx/dq against central differences of the flow at
 changed values, the orbit's dz0/dq and dV/dq by the implicit function theorem against
 central differences of orbits found at changed values, and Model.with_values' errors."""
+
 import numpy as np
 import pytest
 
@@ -52,17 +53,17 @@ def test_flow_model_sensitivities_against_central_differences():
     z0, t1, h = np.array([3.0, 0.4]), 0.8, 1e-5
     m = nlink.flow_map(P, z0, t1, model=model, model_sensitivities=True)
     plain = nlink.flow_map(P, z0, t1, model=model)
-    assert np.array_equal(m.z, plain.z) and m.x == plain.x      # the same steps
+    assert np.array_equal(m.z, plain.z) and m.x == plain.x  # the same steps
     assert m.dz_dq.shape == (2, len(model.model_parameter_names))
     for k, name in enumerate(model.model_parameter_names):
-        up, down = (nlink.flow_map(P, z0, t1, model=_changed(model, name, s))
-                    for s in (h, -h))
+        up, down = (nlink.flow_map(P, z0, t1, model=_changed(model, name, s)) for s in (h, -h))
         assert np.max(np.abs(m.dz_dq[:, k] - (up.z - down.z) / (2 * h))) < 1e-7, name
         assert abs(m.dx_dq[k] - (up.x - down.x) / (2 * h)) < 1e-7, name
 
 
-@pytest.mark.parametrize("name", ["lengths[1]", "magnetization[1]", "drag_ratio",
-                                  "magnetization_angle[0]", "omega"])
+@pytest.mark.parametrize(
+    "name", ["lengths[1]", "magnetization[1]", "drag_ratio", "magnetization_angle[0]", "omega"]
+)
 def test_orbit_derivatives_against_central_differences(name):
     """dz0/dq and dV/dq (and a field parameter's) by the implicit function theorem against
     central differences of orbits found at changed values; a magnetisation angle breaks
@@ -72,11 +73,14 @@ def test_orbit_derivatives_against_central_differences(name):
     d = nlink.orbit_derivatives(o)
     k, h = d.names.index(name), 1e-5
     if name == "omega":
-        near = [find_orbit(P.replace(omega=P.omega + s), "backward", guess=o.z0, model=model)
-                for s in (h, -h)]
+        near = [
+            find_orbit(P.replace(omega=P.omega + s), "backward", guess=o.z0, model=model)
+            for s in (h, -h)
+        ]
     else:
-        near = [find_orbit(P, "backward", guess=o.z0, model=_changed(model, name, s))
-                for s in (h, -h)]
+        near = [
+            find_orbit(P, "backward", guess=o.z0, model=_changed(model, name, s)) for s in (h, -h)
+        ]
     assert all(x.converged for x in near)
     fd_z0 = (near[0].z0 - near[1].z0) / (2 * h)
     fd_V = (near[0].V - near[1].V) / (2 * h)
@@ -85,17 +89,26 @@ def test_orbit_derivatives_against_central_differences(name):
     assert abs(d.dX[k] - (near[0].X - near[1].X) / (2 * h)) < 1e-6
 
 
-@pytest.mark.parametrize("values, message", [
-    ({"length[1]": 2.0}, r"^values: unknown model parameter 'length\[1\]' \(the model "
-                         r"parameters of 2 links: lengths\[1\], magnetization\[0\]"),
-    ({"lengths[0]": 2.0}, r"^values: unknown model parameter 'lengths\[0\]' \(lengths\[0\] "
-                          r"is the unit, 1\)$"),
-    ({"lengths[2]": 2.0}, r"^values: unknown model parameter 'lengths\[2\]'"),
-    ({"lengths[1]": -1.0}, r"^lengths\[1\] must be"),
-    ({"drag_ratio": 0.0}, r"^drag_ratio must be"),
-    ({"magnetization[0]": 0.0}, r"^magnetization must not be all 0"),
-    ({"ellipticity": float("nan")}, r"^ellipticity must be"),
-])
+@pytest.mark.parametrize(
+    "values, message",
+    [
+        (
+            {"length[1]": 2.0},
+            r"^values: unknown model parameter 'length\[1\]' \(the model "
+            r"parameters of 2 links: lengths\[1\], magnetization\[0\]",
+        ),
+        (
+            {"lengths[0]": 2.0},
+            r"^values: unknown model parameter 'lengths\[0\]' \(lengths\[0\] "
+            r"is the unit, 1\)$",
+        ),
+        ({"lengths[2]": 2.0}, r"^values: unknown model parameter 'lengths\[2\]'"),
+        ({"lengths[1]": -1.0}, r"^lengths\[1\] must be"),
+        ({"drag_ratio": 0.0}, r"^drag_ratio must be"),
+        ({"magnetization[0]": 0.0}, r"^magnetization must not be all 0"),
+        ({"ellipticity": float("nan")}, r"^ellipticity must be"),
+    ],
+)
 def test_with_values_errors_name_the_key(values, message):
     with pytest.raises(ValueError, match=message) as err:
         Model().with_values(values)
@@ -106,6 +119,6 @@ def test_replace_and_with_values_agree():
     a = Model().replace(lengths=[1, 2])
     b = Model().with_values({"lengths[1]": 2})
     assert a == b and a.parametric and a.q[0] == 2.0
-    assert Model(a).parametric                      # a Model of a Model keeps its code path
+    assert Model(a).parametric  # a Model of a Model keeps its code path
     assert a.value("lengths[1]") == 2.0
     assert np.array_equal(Model().q, Model().with_values({}).q)

@@ -1,6 +1,7 @@
 """Multiple shooting and Floquet exponents in log form, against an independent scipy
 multiple shooting (solve_ivp on the hand-typed equations of swimcore/reference.py,
 finite-difference segment Jacobians, a dense Newton) at a coarse K."""
+
 import json
 import math
 
@@ -9,15 +10,21 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from swimcore import Params, find_orbit, wrap_angle
-from swimcore.dynamics import shooting
 from swimcore.bifurcations.branches import continue_branch
+from swimcore.dynamics import shooting
 from swimcore.dynamics.floquet import LogMonodromy, multipliers
 from swimcore.dynamics.reference import rhs as reference_rhs
 
 
 def _scipy_segment(p, z, t0, t1):
-    sol = solve_ivp(lambda t, y: reference_rhs(t, y, p.beta, p.gamma, p.omega)[:2], (t0, t1),
-                    z, method="DOP853", rtol=1e-12, atol=1e-14)
+    sol = solve_ivp(
+        lambda t, y: reference_rhs(t, y, p.beta, p.gamma, p.omega)[:2],
+        (t0, t1),
+        z,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14,
+    )
     assert sol.success
     return sol.y[:, -1]
 
@@ -37,9 +44,12 @@ def _scipy_trace_integral(p, z, t0, t1, h=1e-6):
         for j in range(2):
             e = np.zeros(2)
             e[j] = h
-            d += (reference_rhs(t, y[:2] + e, p.beta, p.gamma, p.omega)[j]
-                  - reference_rhs(t, y[:2] - e, p.beta, p.gamma, p.omega)[j]) / (2 * h)
+            d += (
+                reference_rhs(t, y[:2] + e, p.beta, p.gamma, p.omega)[j]
+                - reference_rhs(t, y[:2] - e, p.beta, p.gamma, p.omega)[j]
+            ) / (2 * h)
         return [*reference_rhs(t, y[:2], p.beta, p.gamma, p.omega)[:2], d]
+
     sol = solve_ivp(f, (t0, t1), [z[0], z[1], 0.0], method="DOP853", rtol=1e-12, atol=1e-12)
     assert sol.success
     return sol.y[2, -1]
@@ -63,9 +73,9 @@ def _scipy_multiple_shooting(p, nodes, center, iterations, h=1e-7):
         r = (ends - target).ravel()
         J = np.zeros((2 * K, 2 * K))
         for k in range(K):
-            J[2 * k:2 * k + 2, 2 * k:2 * k + 2] = jac[k]
+            J[2 * k : 2 * k + 2, 2 * k : 2 * k + 2] = jac[k]
             if k < K - 1:
-                J[2 * k:2 * k + 2, 2 * k + 2:2 * k + 4] = -np.eye(2)
+                J[2 * k : 2 * k + 2, 2 * k + 2 : 2 * k + 4] = -np.eye(2)
         J[-2:, :2] += np.eye(2)
         z = z + np.linalg.solve(J, -r).reshape(K, 2)
     return z, jac
@@ -76,10 +86,10 @@ HARD = [Params(1.0, 0.5, 0.1), Params(1.0, 0.5, 0.05), Params(4.0, 0.1, 0.5)]
 
 @pytest.mark.parametrize("p", HARD, ids=lambda p: f"{p.beta:g}-{p.gamma:g}-{p.omega:g}")
 def test_hard_backward_orbits_against_scipy_multiple_shooting(p):
-    o = find_orbit(p, "backward")                        # no guess
+    o = find_orbit(p, "backward")  # no guess
     assert o.converged, o.message
-    assert o.segments > 1                                # single shooting cannot hold it
-    assert o.log_spectral_radius > 25                    # spectral radius > 1e10
+    assert o.segments > 1  # single shooting cannot hold it
+    assert o.log_spectral_radius > 25  # spectral radius > 1e10
     # scipy on 8 uniform segments, from swimcore's orbit at those times moved by 1e-4
     K = 8
     sol = o.shooting
@@ -107,7 +117,7 @@ def test_log_multipliers_where_the_multipliers_overflow():
     assert d["multipliers"] is None and math.isnan(o.multipliers[1].real)
     assert d["spectral_radius"] == pytest.approx(math.exp(d["log_spectral_radius"]))
     assert not o.stable
-    json.dumps(d, allow_nan=False)                       # valid JSON: no NaN or Infinity
+    json.dumps(d, allow_nan=False)  # valid JSON: no NaN or Infinity
     # accurate to 1e-8 relative: the same at a hundred times tighter tolerances
     tight = find_orbit(Params(1.0, 0.5, 0.05), "backward", rtol=1e-13, atol=1e-15)
     np.testing.assert_allclose(tight.log_multipliers, o.log_multipliers, rtol=1e-8)
@@ -133,8 +143,9 @@ def test_floquet_log_form_matches_eigenvalues_of_mild_matrices():
         ref = np.linalg.eigvals(M)
         ref = ref[np.argsort(-np.abs(ref))]
         np.testing.assert_allclose(got.log_moduli, np.log(np.abs(ref)), atol=1e-9)
-        np.testing.assert_allclose(np.sort_complex(got.values), np.sort_complex(ref),
-                                   rtol=1e-8, atol=1e-12)
+        np.testing.assert_allclose(
+            np.sort_complex(got.values), np.sort_complex(ref), rtol=1e-8, atol=1e-12
+        )
         for sigma in (1.0, -1.0):
             expect = np.linalg.det(M - sigma * np.eye(2)) / (1 + np.linalg.norm(M))
             assert lm.scaled_det_shift(sigma) == pytest.approx(expect, rel=1e-8, abs=1e-12)
@@ -187,8 +198,9 @@ def test_loose_integration_is_not_reported_as_converged():
 
 def test_branch_json_round_trip_keeps_what_is_representable(tmp_path):
     from swimcore.bifurcations.branches import Branch
+
     b = continue_branch(Params(1.0, 0.5, 0.07), "omega", 0.05, "backward")
-    assert np.isnan(b.multipliers[-1, 1])                 # det M underflows there
+    assert np.isnan(b.multipliers[-1, 1])  # det M underflows there
     b.save(tmp_path / "b.json")
     c = Branch.load(tmp_path / "b.json")
     np.testing.assert_allclose(c.multipliers[-1, 0], b.multipliers[-1, 0])

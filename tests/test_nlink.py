@@ -8,6 +8,7 @@ path against its own path; the CLI's --model.
 
 The models use the per-user cache as any use does: a first run derives and compiles
 each (seconds each), later runs load them."""
+
 import json
 import math
 import subprocess
@@ -18,8 +19,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from swimcore.dynamics import nlink
-from swimcore.dynamics import orbits
+from swimcore.dynamics import nlink, orbits
 from swimcore.dynamics.family import find_orbit
 from swimcore.model import Model
 from swimcore.model.params import Params
@@ -34,8 +34,7 @@ P = Params(5.0, 1.0, 10.0)
 #: elliptic field (no symmetry: full-period shooting)
 VARIANTS = {
     "three_links": dict(lengths=[1, 1.2, 0.9], stiffness=[1, 1.3]),
-    "long_magnetised_tail_drag_1.5": dict(lengths=[1, 2], magnetization=[1, 1.4],
-                                          drag_ratio=1.5),
+    "long_magnetised_tail_drag_1.5": dict(lengths=[1, 2], magnetization=[1, 1.4], drag_ratio=1.5),
     "tilted_elliptic": dict(magnetization_angle=[0.4, 0.0], ellipticity=0.5),
 }
 #: where both orbits of a variant exist when not at P (the tilted magnetisation's backward
@@ -50,9 +49,11 @@ def _reference_flow(spec, params, z0):
     n = spec.n_links
 
     def f(t, y):
-        return reference_rhs(spec, t, y[:n], *params.as_tuple())[:n + 1]
-    sol = solve_ivp(f, (0.0, params.period), np.r_[z0, 0.0], method="DOP853", rtol=1e-12,
-                    atol=1e-12)
+        return reference_rhs(spec, t, y[:n], *params.as_tuple())[: n + 1]
+
+    sol = solve_ivp(
+        f, (0.0, params.period), np.r_[z0, 0.0], method="DOP853", rtol=1e-12, atol=1e-12
+    )
     assert sol.success
     return sol.y[:n, -1], sol.y[n, -1]
 
@@ -67,8 +68,9 @@ def _reference_orbit(spec, params, z, h=1e-6):
         for k in range(n):
             e = np.zeros(n)
             e[k] = h
-            M[:, k] = (_reference_flow(spec, params, z + e)[0]
-                       - _reference_flow(spec, params, z - e)[0]) / (2 * h)
+            M[:, k] = (
+                _reference_flow(spec, params, z + e)[0] - _reference_flow(spec, params, z - e)[0]
+            ) / (2 * h)
         r = F - z
         if np.max(np.abs(r)) < 1e-11:
             break
@@ -94,8 +96,7 @@ def test_orbit_matches_independent_formulation(name, branch):
     close, d = _angles_close(o.z0, z, 1e-6)
     assert close, d
     assert abs(o.V - V) <= 1e-6, (o.V, V)
-    assert np.max(np.abs(np.exp(o.log_multipliers) - moduli)) <= 1e-6, (o.log_multipliers,
-                                                                         moduli)
+    assert np.max(np.abs(np.exp(o.log_multipliers) - moduli)) <= 1e-6, (o.log_multipliers, moduli)
     # the orbit's own error estimates bound what it is off by
     assert abs(o.V - V) <= max(10 * o.V_error, 1e-9)
 
@@ -106,8 +107,14 @@ def test_symmetric_orbit_has_the_half_period_symmetry():
     model = Model(lengths=[1, 1, 1])
     o = find_orbit(P, "backward", model=model)
     half = Params(P.beta, P.gamma, P.omega)
-    sol = solve_ivp(lambda t, y: reference_rhs(model.spec, t, y, *half.as_tuple())[:3],
-                    (0.0, P.period / 2), o.z0, method="DOP853", rtol=1e-12, atol=1e-12)
+    sol = solve_ivp(
+        lambda t, y: reference_rhs(model.spec, t, y, *half.as_tuple())[:3],
+        (0.0, P.period / 2),
+        o.z0,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-12,
+    )
     want = -np.array(o.z0)
     want[0] += 2 * math.pi
     assert np.max(np.abs(sol.y[:, -1] - want)) < 1e-8
@@ -121,9 +128,10 @@ def test_rigid_limit_at_rate_one_over_k2():
     for k2 in (100.0, 1000.0):
         o = find_orbit(P, "backward", model=Model(**RIGID, stiffness=[1.0, k2]))
         assert o.converged, o.message
-        errors.append(np.r_[o.V - two.V, np.exp(o.log_multipliers[:2])
-                            - np.exp(two.log_multipliers)])
-        assert o.log_multipliers[2] < -50          # the stiff joint's mode relaxes fast
+        errors.append(
+            np.r_[o.V - two.V, np.exp(o.log_multipliers[:2]) - np.exp(two.log_multipliers)]
+        )
+        assert o.log_multipliers[2] < -50  # the stiff joint's mode relaxes fast
     ratio = np.abs(errors[0]) / np.abs(errors[1])
     assert np.all((ratio > 7) & (ratio < 13)), (errors, ratio)
     assert np.max(np.abs(errors[1])) < 1e-2
@@ -156,11 +164,11 @@ def test_model_argument_forms_and_the_paper_path():
 
 def test_errors_name_the_argument():
     model = Model(**VARIANTS["tilted_elliptic"])
-    with pytest.raises(ValueError, match="^method 'symmetric' needs the half-period"):
+    with pytest.raises(ValueError, match=r"^method 'symmetric' needs the half-period"):
         nlink.find_orbit(P, "backward", model=model, method="symmetric")
-    with pytest.raises(ValueError, match="^guess must be 3 finite numbers"):
+    with pytest.raises(ValueError, match=r"^guess must be 3 finite numbers"):
         find_orbit(P, "backward", guess=(3.0, 0.0), model=Model(lengths=[1, 1, 1]))
-    with pytest.raises(ValueError, match="^model is not a model: model file nowhere.toml"):
+    with pytest.raises(ValueError, match=r"^model is not a model: model file nowhere.toml"):
         find_orbit(P, "backward", model="nowhere.toml")
 
 
@@ -180,10 +188,12 @@ def test_stroboscopic_map_against_finite_differences():
     model=) against central differences of its own F (omega moves the period too), and
     F itself against the independent formulation."""
     import swimcore
+
     model = swimcore.Model(lengths=[1, 1, 1])
 
     def F(params, z):
         return swimcore.stroboscopic_map(params, z, model=model)[0]
+
     z0 = np.array([3.0, 0.4, -0.2])
     F0, M, S = swimcore.stroboscopic_map(P, z0, model=model)
     assert np.max(np.abs(F0 - _reference_flow(model.spec, P, z0)[0])) < 1e-9
@@ -201,44 +211,68 @@ def test_flow_map_log_det_is_liouville():
     its own monodromy; x(t1) and dx/dz0 against the independent formulation and central
     differences."""
     import swimcore
+
     model = swimcore.Model(lengths=[1, 1, 1])
     z0, t1 = np.array([3.0, 0.4, -0.2]), 0.3
     m = swimcore.flow_map(P, z0, t1, model=model)
     assert m.monodromy.shape == (3, 3)
     assert abs(m.log_det - math.log(abs(np.linalg.det(m.monodromy)))) < 1e-9
-    sol = solve_ivp(lambda t, y: reference_rhs(model.spec, t, y[:3], *P.as_tuple())[:4],
-                    (0.0, t1), np.r_[z0, 0.0], method="DOP853", rtol=1e-12, atol=1e-12)
+    sol = solve_ivp(
+        lambda t, y: reference_rhs(model.spec, t, y[:3], *P.as_tuple())[:4],
+        (0.0, t1),
+        np.r_[z0, 0.0],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-12,
+    )
     assert abs(m.x - sol.y[3, -1]) < 1e-9
     h = 1e-6
     for k in range(3):
         e = np.eye(3)[k] * h
-        fd = (swimcore.flow_map(P, z0 + e, t1, model=model).x
-              - swimcore.flow_map(P, z0 - e, t1, model=model).x) / (2 * h)
+        fd = (
+            swimcore.flow_map(P, z0 + e, t1, model=model).x
+            - swimcore.flow_map(P, z0 - e, t1, model=model).x
+        ) / (2 * h)
         assert abs(m.dx_dz[k] - fd) < 1e-7
 
 
 def _cli(*argv):
-    return subprocess.run([sys.executable, "-m", "swimcore", *argv], capture_output=True,
-                          text=True, cwd=ROOT)
+    return subprocess.run(
+        [sys.executable, "-m", "swimcore", *argv], capture_output=True, text=True, cwd=ROOT
+    )
 
 
 def test_cli_orbit_with_a_three_link_model():
-    argv = ("orbit", "--model", THREE_LINK, "--beta", "10", "--gamma", "1",
-            "--omega", "10", "--branch", "backward")
+    argv = (
+        "orbit",
+        "--model",
+        THREE_LINK,
+        "--beta",
+        "10",
+        "--gamma",
+        "1",
+        "--omega",
+        "10",
+        "--branch",
+        "backward",
+    )
     r = _cli(*argv, "--json")
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
     want = find_orbit(Params(10, 1, 10), "backward", model=THREE_LINK)
     assert d["z0"] == [float(v) for v in want.z0] and d["n_links"] == 3
-    again = _cli(*argv, "--json")               # cached: derives nothing
+    again = _cli(*argv, "--json")  # cached: derives nothing
     assert again.returncode == 0 and again.stdout == r.stdout and "deriving" not in again.stderr
     text = _cli(*argv)
     assert "z0 = (theta, phi_1, phi_2) = (" in text.stdout
 
 
-@pytest.mark.parametrize("argv", [
-    ("reproduce", "--quick"),
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ("reproduce", "--quick"),
+    ],
+)
 def test_cli_commands_without_n_link_support_refuse_a_model(argv):
     r = _cli(*argv, "--model", THREE_LINK)
     assert r.returncode == 2 and r.stdout == ""
@@ -247,8 +281,22 @@ def test_cli_commands_without_n_link_support_refuse_a_model(argv):
 
 
 def test_cli_guess_of_two_values_for_three_links_is_refused():
-    r = _cli("orbit", "--model", THREE_LINK, "--beta", "1", "--gamma", "1",
-             "--omega", "10", "--branch", "backward", "--guess", "3", "0")
+    r = _cli(
+        "orbit",
+        "--model",
+        THREE_LINK,
+        "--beta",
+        "1",
+        "--gamma",
+        "1",
+        "--omega",
+        "10",
+        "--branch",
+        "backward",
+        "--guess",
+        "3",
+        "0",
+    )
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
     assert "--guess" in r.stderr and "Traceback" not in r.stderr
 
@@ -258,7 +306,9 @@ def test_generated_code_with_integers_beyond_64_bits_compiles():
     integer literal beyond 64 bits (a closed form's coefficients reach 10^48)."""
     import numba
     import sympy as sp
+
     from derive.core.codegen import NumbaPrinter
+
     x = sp.Symbol("x")
     big = sp.Integer(879641297968537180507452470281010497758217371648)
     text = NumbaPrinter().doprint(1 / (big * x - 3 * big))
@@ -271,6 +321,7 @@ def test_simulate_a_model_against_the_independent_formulation():
     numpy resistance matrix integrated by scipy, dense output at the same times; a step
     budget too small for the run is an honest failure with NaN samples after it."""
     from swimcore import simulate
+
     model = Model(**VARIANTS["tilted_elliptic"])
     params, z0 = Params(2.0, 0.5, 3.0), np.array([0.3, -0.2])
     traj = simulate(params, z0, 2, samples_per_period=8, model=model)
@@ -278,8 +329,16 @@ def test_simulate_a_model_against_the_independent_formulation():
 
     def f(t, y):
         return reference_rhs(model.spec, t, y[:2], *params.as_tuple())
-    sol = solve_ivp(f, (0.0, traj.t[-1]), np.r_[z0, 0.0, 0.0], method="DOP853", rtol=1e-12,
-                    atol=1e-12, t_eval=traj.t)
+
+    sol = solve_ivp(
+        f,
+        (0.0, traj.t[-1]),
+        np.r_[z0, 0.0, 0.0],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-12,
+        t_eval=traj.t,
+    )
     assert sol.success
     np.testing.assert_allclose(traj.z, sol.y[:2].T, atol=1e-8)
     np.testing.assert_allclose(np.c_[traj.x, traj.y], sol.y[2:].T, atol=1e-8)

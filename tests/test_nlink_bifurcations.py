@@ -4,6 +4,7 @@ against a second method: a pitchfork located by continuation against the multipl
 bracketed by find_orbit at fixed parameters; the paper's model sent down the N-link path
 against the paper's own; multiple shooting against single shooting and against another
 mesh; the test functions against determinants of the monodromy."""
+
 import json
 import math
 from pathlib import Path
@@ -14,8 +15,7 @@ from scipy.optimize import brentq
 
 from swimcore.bifurcations import chain
 from swimcore.bifurcations.asymmetric import switch_branches
-from swimcore.bifurcations.branches import (Branch, _make_branch, continue_branch,
-                                            transition_numeric)
+from swimcore.bifurcations.branches import Branch, _make_branch, continue_branch, transition_numeric
 from swimcore.bifurcations.curves import transition_curve
 from swimcore.cli import main
 from swimcore.dynamics import nlink, nshooting
@@ -34,8 +34,7 @@ def three():
 def test_three_link_pitchfork_agrees_with_bracketed_multiplier(three):
     """transition_numeric(model=) against brentq on the leading log multiplier of the
     orbits find_orbit gives at fixed beta (single shooting, no continuation)."""
-    r = transition_numeric(Params(5.0, 1.0, 10.0), "beta", 5.0, "backward", window=0.1,
-                           model=three)
+    r = transition_numeric(Params(5.0, 1.0, 10.0), "beta", 5.0, "backward", window=0.1, model=three)
     assert r["type"] == "pitchfork" and r["crossing"]["multiplier"] == "+1"
     assert r["branch"].model["n_links"] == 3 and r["branch"].z0.shape[1] == 3
 
@@ -43,6 +42,7 @@ def test_three_link_pitchfork_agrees_with_bracketed_multiplier(three):
         o = nlink.find_orbit(Params(beta, 1.0, 10.0), "backward", model=three)
         assert o.converged
         return o.log_multipliers[0]
+
     direct = brentq(lead, 4.9, 5.6, xtol=1e-12)
     assert abs(r["value"] - direct) < 1e-7
     with pytest.raises(ValueError, match="paper's model's only"):
@@ -54,9 +54,24 @@ def test_paper_model_through_the_chain_path_agrees():
     finds the paper path's pitchfork, and the same orbits along the branch."""
     p = Params(4.3, 1.0, 10.0)
     paper = continue_branch(p, "beta", 4.7, "backward", step_max=0.05)
-    forced = chain.continue_branch(p, "beta", 4.7, "backward", "symmetric", None, 0.02, 1e-6,
-                                   0.05, 500, 1e-11, 1e-13, None, None, _make_branch,
-                                   model=Model())
+    forced = chain.continue_branch(
+        p,
+        "beta",
+        4.7,
+        "backward",
+        "symmetric",
+        None,
+        0.02,
+        1e-6,
+        0.05,
+        500,
+        1e-11,
+        1e-13,
+        None,
+        None,
+        _make_branch,
+        model=Model(),
+    )
     (a,), (b,) = paper.special_points, forced.special_points
     assert a["type"] == b["type"] == "pitchfork"
     assert abs(a["value"] - b["value"]) < 1e-8
@@ -76,13 +91,21 @@ def test_test_functions_against_determinants():
         for K in (1, 3, 1, 3, 1, 3, 1, 3, 1, 3):
             factors = rng.normal(size=(K, n, n)) * rng.uniform(0.3, 2)
             M = np.linalg.multi_dot([*factors[::-1], np.eye(n)])
-            seg = nshooting.ChainSegments(nshooting.Mesh.uniform(K), np.zeros((K, n)), factors,
-                                          np.log(np.abs(np.linalg.det(factors))), 0)
+            seg = nshooting.ChainSegments(
+                nshooting.Mesh.uniform(K),
+                np.zeros((K, n)),
+                factors,
+                np.log(np.abs(np.linalg.det(factors))),
+                0,
+            )
             phase, logs = seg.floquet()
             mu = np.linalg.eigvals(M)
             assert np.allclose(np.sort(logs), np.sort(np.log(np.abs(mu))), atol=1e-8)
-            assert np.allclose(np.sort_complex(np.round(phase * np.exp(logs), 8)),
-                               np.sort_complex(np.round(mu, 8)), atol=1e-6)
+            assert np.allclose(
+                np.sort_complex(np.round(phase * np.exp(logs), 8)),
+                np.sort_complex(np.round(mu, 8)),
+                atol=1e-6,
+            )
             for sigma in (1.0, -1.0):
                 d = np.linalg.det(M - sigma * np.eye(n))
                 assert np.sign(chain._shift(phase, logs, sigma)) == np.sign(d)
@@ -114,9 +137,10 @@ def test_multiple_shooting_where_single_shooting_fails(three):
     assert not nlink.find_orbit(p, "backward", guess=o.z0, model=three).converged
     integ = chain._integ(1e-11, 1e-13)
     center, mesh = math.pi, nshooting.Mesh.uniform(o.segments + 20)
-    nodes = nshooting.sample_nodes(three, p, o.shooting.nodes, "symmetric", o.shooting.mesh,
-                                   mesh, integ)
-    nodes, _, its, ok, _ = nshooting.newton(three, p, nodes, "symmetric", center, mesh, integ)
+    nodes = nshooting.sample_nodes(
+        three, p, o.shooting.nodes, "symmetric", o.shooting.mesh, mesh, integ
+    )
+    nodes, _, _its, ok, _ = nshooting.newton(three, p, nodes, "symmetric", center, mesh, integ)
     assert ok
     other = nshooting.orbit(three, p, "backward", "symmetric", center, nodes, mesh, integ)
     assert other.converged and other.segments == o.segments + 20
@@ -135,28 +159,45 @@ def test_branch_round_trip_and_continuation_in_omega(three, tmp_path):
     for name in ("b.json", "b.npz"):
         b.save(tmp_path / name)
         back = Branch.load(tmp_path / name)
-        assert back.z0.shape == (len(b), 3) and np.allclose(back.log_multipliers,
-                                                             b.log_multipliers)
+        assert back.z0.shape == (len(b), 3) and np.allclose(back.log_multipliers, b.log_multipliers)
 
 
 def test_cli_continue_transition_and_curve_take_model(capsys):
     """The commands in process (main: their exit codes and output, as a run prints them)."""
+
     def cli(*args):
         rc = main(list(args))
         out, err = capsys.readouterr()
         return rc, out, err
+
     common = ["--model", THREE_LINK, "--vary", "beta", "--gamma", "1", "--omega", "10"]
     rc, out, err = cli("transition", *common, "--near", "5.3", "--method", "numeric", "--json")
     assert rc == 0, err
-    api = transition_numeric(Params(5.3, 1.0, 10.0), "beta", 5.3, "backward",
-                             model=THREE_LINK)
+    api = transition_numeric(Params(5.3, 1.0, 10.0), "beta", 5.3, "backward", model=THREE_LINK)
     assert abs(json.loads(out)["value"] - api["value"]) < 1e-9
-    rc, out, err = cli("curve", "--model", THREE_LINK, "--vary", "beta", "--over", "omega",
-                       "--gamma", "1", "--from", "10", "--to", "10.5", "--near", "5.3", "--json")
+    rc, out, err = cli(
+        "curve",
+        "--model",
+        THREE_LINK,
+        "--vary",
+        "beta",
+        "--over",
+        "omega",
+        "--gamma",
+        "1",
+        "--from",
+        "10",
+        "--to",
+        "10.5",
+        "--near",
+        "5.3",
+        "--json",
+    )
     assert rc == 0, err
     assert json.loads(out)["points"][0]["beta"] == pytest.approx(api["value"], abs=1e-8)
-    rc, out, err = cli("continue", *common, "--from", "5", "--to", "5.5", "--branch",
-                       "backward", "--json")
+    rc, out, err = cli(
+        "continue", *common, "--from", "5", "--to", "5.5", "--branch", "backward", "--json"
+    )
     assert rc == 0, err
     d = json.loads(out)
     assert d["model"]["n_links"] == 3 and len(d["points"][0]["z0"]) == 3
@@ -169,13 +210,13 @@ def test_cli_continue_transition_and_curve_take_model(capsys):
 def test_three_link_pitchfork_curve_agrees_with_one_parameter_transitions(three):
     """The pitchfork curve in (omega, beta) crosses omega = 11 where transition_numeric
     finds the pitchfork at omega = 11 (a continuation in beta alone)."""
-    c = transition_curve(Params(5.3, 1.0, 10.0), "beta", "omega", 11.5, near=5.3,
-                         model=three)
+    c = transition_curve(Params(5.3, 1.0, 10.0), "beta", "omega", 11.5, near=5.3, model=three)
     assert c.stop_reason == "end of the parameter range reached"
     assert c.to_dict()["model"]["n_links"] == 3 and len(c.points[0]["z0"]) == 3
     (beta,) = c.values_at(11.0)
-    r = transition_numeric(Params(beta, 1.0, 11.0), "beta", beta, "backward", window=0.05,
-                           model=three)
+    r = transition_numeric(
+        Params(beta, 1.0, 11.0), "beta", beta, "backward", window=0.05, model=three
+    )
     assert r["type"] == "pitchfork" and abs(r["value"] - beta) < 1e-7
     with pytest.raises(ValueError, match="near"):
         transition_curve(Params(5.3, 1.0, 10.0), "beta", "omega", 11.5, model=three)

@@ -2,6 +2,7 @@
 power against the power dissipated in the fluid, the constrained backward speed optimum
 at beta = 1 against the atlas, the stability multiplier against re-optimising with
 another margin, continuation between evaluations, and bad input."""
+
 import json
 import math
 import time
@@ -10,13 +11,13 @@ import numpy as np
 import pytest
 
 import swimcore
+from generated.model import rhs
 from swimcore.bifurcations import optimize as O
 from swimcore.bifurcations import problem
 from swimcore.cli import main
 from swimcore.dynamics import orbits, shooting
 from swimcore.dynamics.power import field_torque
 from swimcore.dynamics.sensitivity import orbit_derivatives
-from generated.model import rhs
 
 TIGHT = {"tol": 1e-12, "rtol": 1e-12, "atol": 1e-14}
 BOX = {"over": ["gamma", "omega"], "bounds": [(0.005, 1.0), (0.7, 20.0)], "fixed": {"beta": 1.0}}
@@ -51,8 +52,10 @@ def test_gradients_match_central_differences(objective):
             up, down = list(p), list(p)
             up[j] += h
             down[j] -= h
-            fd[j] = (_objective(_orbit(up, branch, o.z0), objective)[0]
-                     - _objective(_orbit(down, branch, o.z0), objective)[0]) / (2 * h)
+            fd[j] = (
+                _objective(_orbit(up, branch, o.z0), objective)[0]
+                - _objective(_orbit(down, branch, o.z0), objective)[0]
+            ) / (2 * h)
         err = np.max(np.abs(g - fd)) / np.max(np.abs(fd))
         worst = max(worst, err)
         assert err < 1e-6, (objective, p, branch, g, fd)
@@ -90,11 +93,13 @@ def test_torque_is_the_generated_one():
         c = math.cos(ph)
         tau = field_torque(t, th, b, g, abs(w))
         assert rhs(t, th, ph, b, g, abs(w))[1] == pytest.approx(
-            3 * (c + 3) / (c - 3) * (2 * ph - tau), rel=1e-12, abs=1e-12)
+            3 * (c + 3) / (c - 3) * (2 * ph - tau), rel=1e-12, abs=1e-12
+        )
 
 
-@pytest.mark.parametrize("p, branch", [((1.0, 0.1, 2.7), "backward"),
-                                       ((3.0, 0.3, 10.0), "forward")])
+@pytest.mark.parametrize(
+    "p, branch", [((1.0, 0.1, 2.7), "backward"), ((3.0, 0.3, 10.0), "forward")]
+)
 def test_field_power_is_the_dissipated_power(p, branch):
     """The mean power the field puts in (Gauss-Legendre on the orbit, sensitivity.py)
     equals the mean power dissipated in the fluid, u^T A u with A the resistance matrix of
@@ -102,7 +107,9 @@ def test_field_power_is_the_dissipated_power(p, branch):
     the orbit sampled uniformly over a period (the periodic trapezoid rule); pointwise
     u^T A u = tau thetadot - phi phidot (A u = b of A9)."""
     import sympy as sp
+
     from derive.core import mechanics, symbols
+
     A, _ = mechanics.assembled_system()
     A_num = sp.lambdify(symbols.phi, A.subs({symbols.l: 1, symbols.c_t: 1}), "numpy")
     o = _orbit(p, branch)
@@ -128,8 +135,14 @@ def test_field_power_is_the_dissipated_power(p, branch):
 def _atlas_best(n):
     """The largest |V| of a stable backward orbit at beta = 1 on an n x n atlas grid of
     gamma in [0.005, 1], omega in [0.7, 20] (the atlas needs two beta values: 1 and 2)."""
-    ds = swimcore.atlas(list(np.linspace(0.005, 1.0, n)), beta=(1.0, 2.0), omega=(0.7, 20.0),
-                        grid=(2, n), workers=1, progress=False)
+    ds = swimcore.atlas(
+        list(np.linspace(0.005, 1.0, n)),
+        beta=(1.0, 2.0),
+        omega=(0.7, 20.0),
+        grid=(2, n),
+        workers=1,
+        progress=False,
+    )
     b = ds.sel(beta=1.0)
     ok = b.backward_converged.values & b.backward_stable.values
     return float(np.max(np.where(ok, np.abs(b.backward_V.values), -1.0)))
@@ -148,8 +161,10 @@ def test_backward_speed_optimum_at_beta_1():
     t0, c0 = time.perf_counter(), time.process_time()
     r = swimcore.optimize("speed", **BOX, branch="backward", stable=True)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    print(f"constrained optimum: |V| = {abs(r.V):.10g} at {r.params}, {r.orbits_solved} "
-          f"orbits, {wall:.1f} s ({cpu:.1f} s CPU); {r.message}")
+    print(
+        f"constrained optimum: |V| = {abs(r.V):.10g} at {r.params}, {r.orbits_solved} "
+        f"orbits, {wall:.1f} s ({cpu:.1f} s CPU); {r.message}"
+    )
     assert wall < 30
     assert r.converged and r.feasible and r.orbit.converged and r.orbit.stable
     assert r.active == ["stability"]
@@ -183,15 +198,26 @@ def test_constraint_gradient_matches_richardson_differences():
     """The constraint's gradient (central differences of step FD_STEP in the unit box, at
     the default tolerances) against Richardson's extrapolation of central differences of
     steps 1e-4 and 2e-4 at tighter tolerances (fourth order)."""
+
     def problem(integ):
-        return O._Problem("speed", ["gamma", "omega"], np.array([0.005, 0.7]),
-                          np.array([1.0, 20.0]), {"beta": 1.0}, "backward", True, O.MARGIN,
-                          integ)
+        return O._Problem(
+            "speed",
+            ["gamma", "omega"],
+            np.array([0.005, 0.7]),
+            np.array([1.0, 20.0]),
+            {"beta": 1.0},
+            "backward",
+            True,
+            O.MARGIN,
+            integ,
+        )
+
     prob = problem({"tol": None, "rtol": 1e-11, "atol": 1e-13})
     ref = problem(TIGHT)
 
     def central(x, e, h):
         return (ref.log_rho(x + h * e) - ref.log_rho(x - h * e)) / (2 * h)
+
     for x in ([0.1, 0.1], [0.11, 0.09], [0.5, 0.5]):
         x = np.array(x)
         g = prob.log_rho_gradient(x)
@@ -205,10 +231,16 @@ def test_orbits_are_continued_not_found_cold(monkeypatch):
     calls = []
     # the problem's own module finds orbits (bifurcations/problem.py, where optimize's
     # problem classes live)
-    monkeypatch.setattr(problem, "find_orbit", lambda *a, **k: calls.append(a) or
-                        orbits.find_orbit(*a, **k))
-    r = swimcore.optimize("speed", over=["omega"], bounds=[(0.7, 20.0)],
-                          fixed={"beta": 1.0, "gamma": 0.05}, stable=True)
+    monkeypatch.setattr(
+        problem, "find_orbit", lambda *a, **k: calls.append(a) or orbits.find_orbit(*a, **k)
+    )
+    r = swimcore.optimize(
+        "speed",
+        over=["omega"],
+        bounds=[(0.7, 20.0)],
+        fixed={"beta": 1.0, "gamma": 0.05},
+        stable=True,
+    )
     assert r.converged and r.orbits_solved > 20
     assert len(calls) == 1
 
@@ -217,8 +249,9 @@ def test_along_beta_follows_the_optimum():
     """The traced optimum at each beta equals a fresh multi-start optimisation there, and
     the stability constraint is reported to turn inactive where gamma reaches its upper
     bound."""
-    rs, changes = swimcore.optimize_along("beta", [3.8, 4.9], "speed", **{
-        k: v for k, v in BOX.items() if k != "fixed"}, stable=True)
+    rs, changes = swimcore.optimize_along(
+        "beta", [3.8, 4.9], "speed", **{k: v for k, v in BOX.items() if k != "fixed"}, stable=True
+    )
     assert [r.converged for r in rs] == [True, True]
     assert "stability" in rs[0].active and rs[1].active == ["gamma upper bound"]
     assert changes == [{"between": [3.8, 4.9], "stability": "inactive"}]
@@ -229,8 +262,15 @@ def test_along_beta_follows_the_optimum():
 def test_infeasible_box_is_reported_as_such():
     """No stable backward orbit for gamma in [0.5, 1] at beta = 1: an honest infeasible
     result (not the unconstrained optimum), exit 1 on the command line."""
-    r = swimcore.optimize("speed", over=["gamma", "omega"], bounds=[(0.5, 1.0), (0.7, 20.0)],
-                          fixed={"beta": 1.0}, stable=True, grid=3, starts=1)
+    r = swimcore.optimize(
+        "speed",
+        over=["gamma", "omega"],
+        bounds=[(0.5, 1.0), (0.7, 20.0)],
+        fixed={"beta": 1.0},
+        stable=True,
+        grid=3,
+        starts=1,
+    )
     assert not r.feasible and not r.converged and math.isnan(r.value)
     assert r.message.startswith("infeasible") and r.active == []
     assert r.orbit.log_spectral_radius > 0
@@ -238,35 +278,64 @@ def test_infeasible_box_is_reported_as_such():
 
 def test_cli_json(capsys):
     """--json prints one object with exactly the keys of the issue; exit 0."""
-    rc = main(["optimize", "--objective", "speed", "--over", "omega", "--bounds", "0.7", "20",
-               "--beta", "1", "--gamma", "0.05", "--branch", "backward", "--stable",
-               "--json"])
+    rc = main(
+        [
+            "optimize",
+            "--objective",
+            "speed",
+            "--over",
+            "omega",
+            "--bounds",
+            "0.7",
+            "20",
+            "--beta",
+            "1",
+            "--gamma",
+            "0.05",
+            "--branch",
+            "backward",
+            "--stable",
+            "--json",
+        ]
+    )
     d = json.loads(capsys.readouterr().out)
     assert rc == 0
-    assert list(d) == ["objective", "value", "params", "orbit", "active",
-                       "stability_multiplier", "orbits_solved", "starts", "message"]
+    assert list(d) == [
+        "objective",
+        "value",
+        "params",
+        "orbit",
+        "active",
+        "stability_multiplier",
+        "orbits_solved",
+        "starts",
+        "message",
+    ]
     assert set(d["params"]) == {"beta", "gamma", "omega"} and d["orbit"]["converged"]
     assert d["value"] == pytest.approx(abs(d["orbit"]["V"]))
 
 
-@pytest.mark.parametrize("kwargs, words", [
-    ({"bounds": [(1.0, 0.005), (0.7, 20.0)]}, "bounds of gamma"),
-    ({"bounds": [(0.005, math.nan), (0.7, 20.0)]}, "bounds of gamma"),
-    ({"bounds": [(0.005, 1.0), (0.7, math.inf)]}, "bounds of omega"),
-    ({"bounds": [(0.005, 1.0), (-1.0, 20.0)]}, "bounds of omega must lie above 0"),
-    ({"bounds": [(0.005, 1.0)]}, "bounds needs a (lo, hi) pair"),
-    ({"over": ["gamma", "tail"]}, "over: unknown parameter 'tail'"),
-    ({"over": ["gamma", "gamma"]}, "over names a parameter twice"),
-    ({"objective": "power"}, "objective must be one of"),
-    ({"fixed": {}}, "beta is required"),
-    ({"fixed": {"beta": 1.0, "gamma": 0.1}}, "gamma is optimised"),
-    ({"fixed": {"beta": math.nan}}, "beta must be a finite number"),
-    ({"margin": -1.0}, "margin"),
-    ({"branch": "sideways"}, "branch must be one of"),
-    ({"grid": 1}, "grid"),
-    ({"start": {"gamma": 0.1}}, "start must give a value of each of gamma, omega"),
-    ({"start": {"gamma": 0.1, "omega": 30.0}}, "start of omega must lie in the bounds"),
-])
+@pytest.mark.parametrize(
+    "kwargs, words",
+    [
+        ({"bounds": [(1.0, 0.005), (0.7, 20.0)]}, "bounds of gamma"),
+        ({"bounds": [(0.005, math.nan), (0.7, 20.0)]}, "bounds of gamma"),
+        ({"bounds": [(0.005, 1.0), (0.7, math.inf)]}, "bounds of omega"),
+        ({"bounds": [(0.005, 1.0), (-1.0, 20.0)]}, "bounds of omega must lie above 0"),
+        ({"bounds": [(0.005, 1.0)]}, "bounds needs a (lo, hi) pair"),
+        ({"over": ["gamma", "tail"]}, "over: unknown parameter 'tail'"),
+        ({"over": ["gamma", "gamma"]}, "over names a parameter twice"),
+        ({"objective": "power"}, "objective must be one of"),
+        ({"fixed": {}}, "beta is required"),
+        ({"fixed": {"beta": 1.0, "gamma": 0.1}}, "gamma is optimised"),
+        ({"fixed": {"beta": math.nan}}, "beta must be a finite number"),
+        ({"margin": -1.0}, "margin"),
+        ({"branch": "sideways"}, "branch must be one of"),
+        ({"grid": 1}, "grid"),
+        ({"start": {"gamma": 0.1}}, "start must give a value of each of gamma, omega"),
+        ({"start": {"gamma": 0.1, "omega": 30.0}}, "start of omega must lie in the bounds"),
+    ],
+)
 def test_bad_input_is_one_line(kwargs, words):
     args = {"objective": "speed", **BOX, **kwargs}
     with pytest.raises(ValueError) as e:
@@ -275,26 +344,34 @@ def test_bad_input_is_one_line(kwargs, words):
     assert words in msg and "\n" not in msg
 
 
-@pytest.mark.parametrize("argv, flag", [
-    (["--bounds", "1", "0.005", "0.7", "20"], "--bounds of gamma"),
-    (["--bounds", "0.005", "nan", "0.7", "20"], "--bounds of gamma"),
-    (["--bounds", "0.005", "1", "0.7"], "--bounds needs"),
-    (["--over", "gamma", "tail"], "--over"),
-    (["--objective", "power"], "--objective"),
-    (["--gamma", "0.1"], "--gamma is optimised"),
-    (["--margin", "-1"], "--margin"),
-    (["--points", "3"], "--points needs --along"),
-    (["--along", "beta", "0.5", "6"], "--along beta"),
-    (["--along", "tail", "0.5", "6"], "--along: unknown parameter"),
-])
+@pytest.mark.parametrize(
+    "argv, flag",
+    [
+        (["--bounds", "1", "0.005", "0.7", "20"], "--bounds of gamma"),
+        (["--bounds", "0.005", "nan", "0.7", "20"], "--bounds of gamma"),
+        (["--bounds", "0.005", "1", "0.7"], "--bounds needs"),
+        (["--over", "gamma", "tail"], "--over"),
+        (["--objective", "power"], "--objective"),
+        (["--gamma", "0.1"], "--gamma is optimised"),
+        (["--margin", "-1"], "--margin"),
+        (["--points", "3"], "--points needs --along"),
+        (["--along", "beta", "0.5", "6"], "--along beta"),
+        (["--along", "tail", "0.5", "6"], "--along: unknown parameter"),
+    ],
+)
 def test_cli_bad_input_exits_2_with_one_line(capsys, argv, flag):
-    base = {"--objective": ["speed"], "--over": ["gamma", "omega"],
-            "--bounds": ["0.005", "1", "0.7", "20"], "--beta": ["1"], "--branch": ["backward"]}
+    base = {
+        "--objective": ["speed"],
+        "--over": ["gamma", "omega"],
+        "--bounds": ["0.005", "1", "0.7", "20"],
+        "--beta": ["1"],
+        "--branch": ["backward"],
+    }
     for k in [a for a in argv if a.startswith("--")]:
         base.pop(k, None)
     try:
         rc = main(["optimize", *[x for k, v in base.items() for x in (k, *v)], *argv])
-    except SystemExit as exc:                  # argparse's own checks (choices)
+    except SystemExit as exc:  # argparse's own checks (choices)
         rc = exc.code
     err = capsys.readouterr().err.strip()
     assert rc == 2
@@ -304,8 +381,13 @@ def test_cli_bad_input_exits_2_with_one_line(capsys, argv, flag):
 def test_an_objective_below_its_accuracy_floor_is_not_a_converged_optimum():
     # was: beta = 0 gave "converged", efficiency 5.06e-33 (V = 2.8e-35, rounding noise),
     # exit 0 (hostile test); V's own error estimate says it is not resolved
-    r = swimcore.optimize("efficiency", over=("gamma",), bounds=((0.005, 1.0),),
-                          fixed={"beta": 0.0, "omega": 1.0}, branch="backward")
+    r = swimcore.optimize(
+        "efficiency",
+        over=("gamma",),
+        bounds=((0.005, 1.0),),
+        fixed={"beta": 0.0, "omega": 1.0},
+        branch="backward",
+    )
     assert "V" in r.orbit.inaccurate and abs(r.orbit.V) < r.orbit.V_error
     assert not r.converged and "not resolved" in r.message
 
@@ -316,11 +398,26 @@ def test_grid_points_without_an_orbit_are_no_starts():
     optimisation with that point's error.  Now such points are skipped: the result is
     the optimum over the points that have orbits (its orbit re-found cold here), and a
     box where no grid point has one says so."""
-    r = swimcore.optimize("speed", over=["gamma", "omega"], bounds=[(0.005, 1.0), (0.7, 1e300)],
-                          fixed={"beta": 1.0}, branch="backward", stable=True, grid=3, starts=1)
+    r = swimcore.optimize(
+        "speed",
+        over=["gamma", "omega"],
+        bounds=[(0.005, 1.0), (0.7, 1e300)],
+        fixed={"beta": 1.0},
+        branch="backward",
+        stable=True,
+        grid=3,
+        starts=1,
+    )
     assert r.orbit.converged and r.feasible
     cold = swimcore.find_orbit(swimcore.Params(**r.params), "backward")
-    assert cold.converged and cold.V == pytest.approx(r.orbit.V, rel=1e-9)
+    assert cold.converged and pytest.approx(r.orbit.V, rel=1e-9) == cold.V
     with pytest.raises(shooting.IntegrationError, match="no grid point of the box"):
-        swimcore.optimize("speed", over=["gamma", "omega"], bounds=[(0.005, 1.0), (1e250, 1e300)],
-                          fixed={"beta": 1.0}, branch="backward", grid=3, starts=1)
+        swimcore.optimize(
+            "speed",
+            over=["gamma", "omega"],
+            bounds=[(0.005, 1.0), (1e250, 1e300)],
+            fixed={"beta": 1.0},
+            branch="backward",
+            grid=3,
+            starts=1,
+        )

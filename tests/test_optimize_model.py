@@ -2,6 +2,7 @@
 function theorem, nlink.orbit_derivatives) against central differences at random points,
 the tail-length design optimisation of docs/models.md against a grid of orbits, the CLI
 and its one-line errors."""
+
 import json
 
 import numpy as np
@@ -13,8 +14,12 @@ from swimcore.cli import main
 from swimcore.model import Model
 
 #: the design optimisation of docs/models.md: the two-link swimmer's tail length and omega
-DESIGN = {"over": ["lengths[1]", "omega"], "bounds": [(0.5, 3.0), (0.7, 20.0)],
-          "fixed": {"beta": 1.0, "gamma": 0.1}, "branch": "backward"}
+DESIGN = {
+    "over": ["lengths[1]", "omega"],
+    "bounds": [(0.5, 3.0), (0.7, 20.0)],
+    "fixed": {"beta": 1.0, "gamma": 0.1},
+    "branch": "backward",
+}
 
 
 @pytest.mark.parametrize("objective", ["speed", "displacement"])
@@ -28,13 +33,27 @@ def test_gradients_over_model_parameters_match_central_differences(objective):
     rng = np.random.default_rng(19 + (objective == "speed"))
     for k in range(4):
         branch = ("forward", "backward")[k % 2]
-        prob = O._ChainProblem(Model(), objective, over, lo, hi, {"beta": 1.5}, branch,
-                               False, O.MARGIN, {"tol": None, "rtol": 1e-12, "atol": 1e-14})
+        prob = O._ChainProblem(
+            Model(),
+            objective,
+            over,
+            lo,
+            hi,
+            {"beta": 1.5},
+            branch,
+            False,
+            O.MARGIN,
+            {"tol": None, "rtol": 1e-12, "atol": 1e-14},
+        )
         x = rng.uniform(0.1, 0.9, len(over))
         _, g = prob.value(prob.point(x), gradient=True)
         h = 1e-5
-        fd = np.array([(prob.value(prob.point(x + h * e)) - prob.value(prob.point(x - h * e)))
-                       / (2 * h) for e in np.eye(len(over))])
+        fd = np.array(
+            [
+                (prob.value(prob.point(x + h * e)) - prob.value(prob.point(x - h * e))) / (2 * h)
+                for e in np.eye(len(over))
+            ]
+        )
         assert np.max(np.abs(g - fd)) < 1e-6 * np.max(np.abs(fd)), (x, branch, g, fd)
 
 
@@ -45,11 +64,13 @@ def _grid_best(stable, n=12):
     for length in np.linspace(0.5, 3.0, n):
         model, guess = Model().with_values({"lengths[1]": float(length)}), None
         for omega in np.geomspace(0.7, 20.0, n):
-            o = swimcore.find_orbit(swimcore.Params(1.0, 0.1, float(omega)), "backward",
-                                    guess=guess, model=model)
+            o = swimcore.find_orbit(
+                swimcore.Params(1.0, 0.1, float(omega)), "backward", guess=guess, model=model
+            )
             if not o.converged:
-                o = swimcore.find_orbit(swimcore.Params(1.0, 0.1, float(omega)), "backward",
-                                        model=model)
+                o = swimcore.find_orbit(
+                    swimcore.Params(1.0, 0.1, float(omega)), "backward", model=model
+                )
             guess = o.z0 if o.converged else None
             if o.converged and (not stable or o.log_spectral_radius <= -O.MARGIN):
                 best = max(best, abs(o.V))
@@ -82,30 +103,62 @@ def test_tail_length_design_optimisation():
 
 
 def test_cli_json_over_a_model_parameter(capsys):
-    rc = main(["optimize", "--objective", "speed", "--over", "lengths[1]", "--bounds", "0.5",
-               "3", "--beta", "1", "--gamma", "0.1", "--omega", "3", "--branch", "backward",
-               "--model", "models/paper.toml", "--json"])
+    rc = main(
+        [
+            "optimize",
+            "--objective",
+            "speed",
+            "--over",
+            "lengths[1]",
+            "--bounds",
+            "0.5",
+            "3",
+            "--beta",
+            "1",
+            "--gamma",
+            "0.1",
+            "--omega",
+            "3",
+            "--branch",
+            "backward",
+            "--model",
+            "models/paper.toml",
+            "--json",
+        ]
+    )
     d = json.loads(capsys.readouterr().out)
     assert rc == 0 and d["orbit"]["converged"] and d["orbit"]["n_links"] == 2
     assert set(d["params"]) == {"beta", "gamma", "omega", "lengths[1]"}
     assert d["value"] == pytest.approx(abs(d["orbit"]["V"]))
 
 
-@pytest.mark.parametrize("argv, words", [
-    (["--over", "tail", "omega"], "--over: unknown parameter 'tail' (known: beta, gamma, "
-                                  "omega, lengths[1]"),
-    (["--over", "lengths[0]", "omega"], "--over: unknown parameter 'lengths[0]'"),
-    (["--bounds", "0", "3", "0.7", "20"], "--bounds of lengths[1] must lie above 0"),
-    (["--bounds", "-1", "3", "0.7", "20"], "--bounds of lengths[1] must lie above 0"),
-    (["--over", "drag_ratio", "omega", "--bounds", "-1", "3", "0.7", "20"],
-     "--bounds of drag_ratio must lie above 0"),
-    (["--objective", "efficiency"], "objective 'efficiency' needs the field's power"),
-    (["--model", "nowhere.toml"], "model file nowhere.toml: no such file"),
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (
+            ["--over", "tail", "omega"],
+            "--over: unknown parameter 'tail' (known: beta, gamma, omega, lengths[1]",
+        ),
+        (["--over", "lengths[0]", "omega"], "--over: unknown parameter 'lengths[0]'"),
+        (["--bounds", "0", "3", "0.7", "20"], "--bounds of lengths[1] must lie above 0"),
+        (["--bounds", "-1", "3", "0.7", "20"], "--bounds of lengths[1] must lie above 0"),
+        (
+            ["--over", "drag_ratio", "omega", "--bounds", "-1", "3", "0.7", "20"],
+            "--bounds of drag_ratio must lie above 0",
+        ),
+        (["--objective", "efficiency"], "objective 'efficiency' needs the field's power"),
+        (["--model", "nowhere.toml"], "model file nowhere.toml: no such file"),
+    ],
+)
 def test_cli_bad_model_parameter_input_exits_2_with_one_line(capsys, argv, words):
-    base = {"--objective": ["speed"], "--over": ["lengths[1]", "omega"],
-            "--bounds": ["0.5", "3", "0.7", "20"], "--beta": ["1"], "--gamma": ["0.1"],
-            "--branch": ["backward"]}
+    base = {
+        "--objective": ["speed"],
+        "--over": ["lengths[1]", "omega"],
+        "--bounds": ["0.5", "3", "0.7", "20"],
+        "--beta": ["1"],
+        "--gamma": ["0.1"],
+        "--branch": ["backward"],
+    }
     for k in [a for a in argv if a.startswith("--")]:
         base.pop(k, None)
     rc = main(["optimize", *[x for k, v in base.items() for x in (k, *v)], *argv])

@@ -7,6 +7,7 @@ are checked before computing, and a failed run leaves nothing behind.  Computati
 replaced by stubs that fail the test when called (the checks must come first) or by a
 fast fake, except in the two script runs at the end.
 """
+
 import contextlib
 import importlib
 import io
@@ -20,17 +21,30 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swimcore.paper import reproduce
 from swimcore.cli import main
 from swimcore.common import outputs
+from swimcore.paper import reproduce
 
-A = importlib.import_module("swimcore.maps.atlas")       # the module (swimcore.atlas is the function)
-T = importlib.import_module("swimcore.maps.tiles")       # one tile's computation
+A = importlib.import_module("swimcore.maps.atlas")  # the module (swimcore.atlas is the function)
+T = importlib.import_module("swimcore.maps.tiles")  # one tile's computation
 
 ROOT = Path(__file__).resolve().parents[1]
 #: a window where both symmetric orbits converge at once (Fig. 2(b))
-FAST = ["--gamma", "1", "--beta", "9.9", "10", "--omega", "9.9", "10", "--grid", "2", "2",
-        "--workers", "1"]
+FAST = [
+    "--gamma",
+    "1",
+    "--beta",
+    "9.9",
+    "10",
+    "--omega",
+    "9.9",
+    "10",
+    "--grid",
+    "2",
+    "2",
+    "--workers",
+    "1",
+]
 
 
 def cli(*argv):
@@ -76,19 +90,26 @@ def _fake_figures(out, cfg, data):
 def fake_reproduce(monkeypatch):
     """reproduce with its figure steps, claims and report replaced by fast fakes."""
     monkeypatch.setattr(reproduce, "fig2", _fake_figures)
-    for name in reproduce.STEP_NAMES[1:]:   # all but fig2
+    for name in reproduce.STEP_NAMES[1:]:  # all but fig2
         monkeypatch.setattr(reproduce, name, lambda out, cfg, data: None)
-    monkeypatch.setattr(reproduce, "claims", lambda data: [
-        {"id": "c1", "claim": "one", "verdict": "supported", "evidence": "e"}])
+    monkeypatch.setattr(
+        reproduce,
+        "claims",
+        lambda data: [{"id": "c1", "claim": "one", "verdict": "supported", "evidence": "e"}],
+    )
     monkeypatch.setattr(reproduce, "_report", lambda *a: "# report\n")
 
 
 def _tree(folder):
-    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in Path(folder).rglob("*")
-            if p.is_file()}
+    return {
+        p.relative_to(folder).as_posix(): p.read_bytes()
+        for p in Path(folder).rglob("*")
+        if p.is_file()
+    }
 
 
 # ------------------------------------------------------------- class 1: data loss
+
 
 def _user_folders(tmp_path):
     """Folders holding a user's files, each a way of not being an earlier output."""
@@ -116,15 +137,17 @@ def test_reproduce_refuses_a_folder_that_is_not_its_output(tmp_path, no_computin
     for folder in _user_folders(tmp_path):
         before = _tree(folder)
         t0 = time.perf_counter()
-        usage_error(cli("reproduce", "--quick", "--out", folder), "--out", "not empty",
-                    "left alone")
+        usage_error(
+            cli("reproduce", "--quick", "--out", folder), "--out", "not empty", "left alone"
+        )
         assert time.perf_counter() - t0 < 5
         assert _tree(folder) == before
         with pytest.raises(ValueError, match=r"^out .*not an earlier output of reproduce"):
             reproduce.reproduce(folder, quick=True, progress=False)
         assert _tree(folder) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
-        ["userdata", "nested", "other", "broken", "hidden"])       # no temporary left
+        ["userdata", "nested", "other", "broken", "hidden"]
+    )  # no temporary left
 
 
 def test_reproduce_replaces_its_earlier_output_only(tmp_path, fake_reproduce):
@@ -132,11 +155,11 @@ def test_reproduce_replaces_its_earlier_output_only(tmp_path, fake_reproduce):
     assert cli("reproduce", "--quick", "--out", out)[0] == 0
     first = outputs.read_manifest(out)
     assert first["command"] == "python -m swimcore reproduce --quick"
-    (out / "fig2a.png").write_text("edited by hand")        # still one of its files
-    assert cli("reproduce", "--out", out)[0] == 0             # a full run over a quick one
+    (out / "fig2a.png").write_text("edited by hand")  # still one of its files
+    assert cli("reproduce", "--out", out)[0] == 0  # a full run over a quick one
     assert outputs.read_manifest(out)["mode"] == "full"
     assert (out / "fig2a.png").read_text() == "fig2a full"
-    (out / "my notes.txt").write_text("mine")                 # a file it did not write
+    (out / "my notes.txt").write_text("mine")  # a file it did not write
     before = _tree(out)
     usage_error(cli("reproduce", "--quick", "--out", out), "my notes.txt")
     assert _tree(out) == before
@@ -155,7 +178,7 @@ def test_current_folder_is_never_replaced(tmp_path, monkeypatch, fake_reproduce)
     for out in (".", "./", str(work), ".."):
         usage_error(cli("reproduce", "--quick", "--out", out), "--out", "left alone")
         assert (work / "keep.txt").read_text() == "keep" and Path.cwd() == work
-    monkeypatch.chdir(work / "inner")                         # empty, but the current one
+    monkeypatch.chdir(work / "inner")  # empty, but the current one
     usage_error(cli("reproduce", "--quick", "--out", "."), "the current folder")
     assert Path.cwd() == work / "inner" and not any((work / "inner").iterdir())
     # an earlier output that is the current folder is not replaced either
@@ -169,6 +192,7 @@ def test_current_folder_is_never_replaced(tmp_path, monkeypatch, fake_reproduce)
 def umask():
     def set_mask(mask):
         os.umask(mask)
+
     old = os.umask(0o022)
     yield set_mask
     os.umask(old)
@@ -183,8 +207,16 @@ def test_outputs_follow_the_umask(tmp_path, fake_reproduce, umask, mask):
     assert out.stat().st_mode & 0o777 == 0o777 & ~mask
     for f in out.iterdir():
         assert f.stat().st_mode & 0o777 == 0o666 & ~mask, f
-    ds = A.atlas(1.0, beta=(9.9, 10.0), omega=(9.9, 10.0), grid=(2, 2), workers=1,
-                 progress=False, out=tmp_path / "a.nc", keep_tiles=True)
+    ds = A.atlas(
+        1.0,
+        beta=(9.9, 10.0),
+        omega=(9.9, 10.0),
+        grid=(2, 2),
+        workers=1,
+        progress=False,
+        out=tmp_path / "a.nc",
+        keep_tiles=True,
+    )
     ds.close()
     tiles = tmp_path / "a.nc.tiles"
     assert tiles.stat().st_mode & 0o777 == 0o777 & ~mask
@@ -197,13 +229,13 @@ def test_atlas_refuses_a_tiles_folder_that_is_not_its_checkpoint(tmp_path, no_co
     out = tmp_path / "a.nc"
     tiles = tmp_path / "a.nc.tiles"
     tiles.mkdir()
-    np.savez(tiles / "g0-b0-o0.npz", mine=np.arange(3))        # a tile's name, not ours
+    np.savez(tiles / "g0-b0-o0.npz", mine=np.arange(3))  # a tile's name, not ours
     before = _tree(tiles)
     for extra in ([], ["--resume"]):
         usage_error(cli("atlas", *FAST, "--out", out, *extra), "tiles folder", "no atlas.json")
     with pytest.raises(ValueError, match=r"^checkpoint .*no atlas.json"):
         A.atlas(1.0, grid=(2, 2), workers=1, progress=False, checkpoint=tiles)
-    with pytest.raises(ValueError, match=r"^basin_grid"):             # the argument first
+    with pytest.raises(ValueError, match=r"^basin_grid"):  # the argument first
         A.basin_atlas(1.0, grid=(2, 2), basin_grid=1, progress=False, checkpoint=tiles)
     with pytest.raises(ValueError, match=r"^checkpoint .*no atlas.json"):
         A.basin_atlas(1.0, grid=(2, 2), workers=1, progress=False, checkpoint=tiles)
@@ -229,14 +261,14 @@ def test_corrupt_checkpoint_marker_names_the_file(tmp_path, no_computing, text):
 
 def test_atlas_replaces_its_own_checkpoint(tmp_path):
     out = tmp_path / "a.nc"
-    tiles = A.Checkpoint(tmp_path / "a.nc.tiles", {"key": "another grid", "spec": {}},
-                         resume=False)
-    tiles.save("g0-b5-o5", {"x": np.zeros(2), "stats": {}})              # a stale tile
+    tiles = A.Checkpoint(tmp_path / "a.nc.tiles", {"key": "another grid", "spec": {}}, resume=False)
+    tiles.save("g0-b5-o5", {"x": np.zeros(2), "stats": {}})  # a stale tile
     rc, _, _ = cli("atlas", *FAST, "--out", out)
     assert rc == 0 and out.exists() and not tiles.folder.exists()
 
 
 # --------------------------------------- class 5: outputs checked before computing
+
 
 def test_atlas_outputs_checked_before_computing(tmp_path, no_computing):
     # was: each of these computed the whole atlas first, then failed, or created folders
@@ -244,27 +276,31 @@ def test_atlas_outputs_checked_before_computing(tmp_path, no_computing):
     (tmp_path / "dir.png").mkdir()
     (tmp_path / "dir.png" / "f").write_text("a file")
     missing = tmp_path / "missing"
-    cases = [(["--out", tmp_path / "dir.nc"], "is a folder"),
-             (["--out", missing / "a.nc"], "does not exist"),
-             (["--out", tmp_path / "a.txt"], "--out must end in .nc"),
-             (["--out", tmp_path / "a.nc", "--plot", missing / "p.png"], "--plot"),
-             (["--out", tmp_path / "a.nc", "--plot", tmp_path / "dir.png"], "--plot"),
-             (["--out", tmp_path / "a.nc", "--plot", tmp_path / "p.jpg"], "--plot"),
-             (["--out", tmp_path / "a.nc", "--basins", "16", "--plot", tmp_path / "b.png"],
-              "--plot"),
-             (["--out", tmp_path / "a.nc", "--basins", "3000"], "2048"),
-             (["--out", tmp_path / "a.nc", "--grid", "100000", "100000"], "4,000,000"),
-             (["--out", tmp_path / "a.nc", "--grid", "2000", "2001"], "4,000,000")]
+    cases = [
+        (["--out", tmp_path / "dir.nc"], "is a folder"),
+        (["--out", missing / "a.nc"], "does not exist"),
+        (["--out", tmp_path / "a.txt"], "--out must end in .nc"),
+        (["--out", tmp_path / "a.nc", "--plot", missing / "p.png"], "--plot"),
+        (["--out", tmp_path / "a.nc", "--plot", tmp_path / "dir.png"], "--plot"),
+        (["--out", tmp_path / "a.nc", "--plot", tmp_path / "p.jpg"], "--plot"),
+        (["--out", tmp_path / "a.nc", "--basins", "16", "--plot", tmp_path / "b.png"], "--plot"),
+        (["--out", tmp_path / "a.nc", "--basins", "3000"], "2048"),
+        (["--out", tmp_path / "a.nc", "--grid", "100000", "100000"], "4,000,000"),
+        (["--out", tmp_path / "a.nc", "--grid", "2000", "2001"], "4,000,000"),
+    ]
     for argv, words in cases:
         t0 = time.perf_counter()
         usage_error(cli("atlas", *FAST, *argv), words)
         assert time.perf_counter() - t0 < 5, argv
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dir.nc", "dir.png"]
     # the API alike, naming its arguments
-    for kw, words in [({"out": tmp_path / "dir.nc"}, "out "), ({"out": "x.txt"}, "out "),
-                      ({"plot": missing / "p.png"}, "plot "),
-                      ({"plot": tmp_path / "dir.png"}, "plot "),
-                      ({"checkpoint": tmp_path / "dir.png" / "f"}, "checkpoint ")]:
+    for kw, words in [
+        ({"out": tmp_path / "dir.nc"}, "out "),
+        ({"out": "x.txt"}, "out "),
+        ({"plot": missing / "p.png"}, "plot "),
+        ({"plot": tmp_path / "dir.png"}, "plot "),
+        ({"checkpoint": tmp_path / "dir.png" / "f"}, "checkpoint "),
+    ]:
         with pytest.raises(ValueError, match=f"^{words}"):
             A.atlas(1.0, grid=(2, 2), workers=1, progress=False, **kw)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dir.nc", "dir.png"]
@@ -274,12 +310,21 @@ def test_unreachable_scheduler_leaves_nothing(tmp_path, no_computing):
     # was: a failed --scheduler tcp://127.0.0.1:1 left a.nc.tiles/atlas.json behind
     pytest.importorskip("distributed")
     import dask
+
     with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
-        usage_error(cli("atlas", *FAST, "--out", tmp_path / "a.nc", "--scheduler",
-                        "tcp://127.0.0.1:1"), "--scheduler tcp://127.0.0.1:1", "cannot connect")
-        with pytest.raises(ValueError, match="^scheduler tcp://127.0.0.1:1: cannot connect"):
-            A.basin_atlas(1.0, grid=(2, 2), progress=False, out=tmp_path / "b.nc",
-                          scheduler="tcp://127.0.0.1:1")
+        usage_error(
+            cli("atlas", *FAST, "--out", tmp_path / "a.nc", "--scheduler", "tcp://127.0.0.1:1"),
+            "--scheduler tcp://127.0.0.1:1",
+            "cannot connect",
+        )
+        with pytest.raises(ValueError, match=r"^scheduler tcp://127.0.0.1:1: cannot connect"):
+            A.basin_atlas(
+                1.0,
+                grid=(2, 2),
+                progress=False,
+                out=tmp_path / "b.nc",
+                scheduler="tcp://127.0.0.1:1",
+            )
     assert list(tmp_path.iterdir()) == []
 
 
@@ -287,6 +332,7 @@ def test_failed_first_tile_leaves_nothing(tmp_path, monkeypatch):
     # was: a run that failed in its first tile left its tiles folder (and atlas.json)
     def fails(task):
         raise RuntimeError("this tile failed")
+
     monkeypatch.setitem(A.TILE_FUNCTIONS, "orbits", fails)
     code, _, err = cli("atlas", *FAST, "--out", tmp_path / "a.nc", "--plot", tmp_path / "a.png")
     assert code == 1 and "this tile failed" in err
@@ -313,19 +359,28 @@ print(int(ds.forward_converged.sum()))
 def _run_script(tmp_path, workers):
     script = tmp_path / f"s{workers}.py"
     script.write_text(SCRIPT.format(workers=workers))
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get(
-        "PYTHONPATH", "")]))
-    proc = subprocess.Popen([sys.executable, str(script)], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
-    children = set()                    # multiprocessing's: spawn workers, resource tracker
+    env = dict(
+        os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
+    )
+    proc = subprocess.Popen(
+        [sys.executable, str(script)],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    children = set()  # multiprocessing's: spawn workers, resource tracker
     psutil = pytest.importorskip("psutil")
     try:
         while proc.poll() is None:
             with contextlib.suppress(psutil.Error):
-                children |= {" ".join(c.cmdline()) for c in
-                             psutil.Process(proc.pid).children(recursive=True)
-                             if "multiprocessing" in " ".join(c.cmdline())}
+                children |= {
+                    " ".join(c.cmdline())
+                    for c in psutil.Process(proc.pid).children(recursive=True)
+                    if "multiprocessing" in " ".join(c.cmdline())
+                }
             time.sleep(0.05)
         out, err = proc.communicate(timeout=120)
     finally:
@@ -338,13 +393,14 @@ def test_one_worker_runs_in_the_calling_process(tmp_path):
     # was: workers=1 started a spawn worker, which ran the unguarded script again and
     # failed in multiprocessing's bootstrap
     code, out, err, children = _run_script(tmp_path, 1)
-    assert code == 0 and out.split() == ["4"], err[-2000:]          # 2 x 2, all converged
-    assert not children                             # no worker process, no resource tracker
+    assert code == 0 and out.split() == ["4"], err[-2000:]  # 2 x 2, all converged
+    assert not children  # no worker process, no resource tracker
 
 
 def test_more_workers_say_what_a_script_needs(tmp_path):
     code, out, err, children = _run_script(tmp_path, 2)
     assert code == 1 and not out and not children
     last = err.strip().splitlines()[-1]
-    assert last.startswith("ValueError: workers 2: worker processes run") and \
-        "if __name__ == " in last, err[-2000:]
+    assert (
+        last.startswith("ValueError: workers 2: worker processes run") and "if __name__ == " in last
+    ), err[-2000:]

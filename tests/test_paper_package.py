@@ -2,6 +2,7 @@
 generated/variational.py are its package's (``python -m derive --model models/paper.toml``),
 and what they are rendered from equals the teaching derivation (derive/core/mechanics.py,
 nondim.py: A10-A13, Eq. 4 and Eq. 25) symbolically, so that the two cannot drift."""
+
 import pytest
 import sympy as sp
 
@@ -22,7 +23,8 @@ def test_generated_modules_are_the_paper_packages(name, tmp_path):
     emitted = (tmp_path / f"{name}.py").read_text(encoding="utf-8")
     assert (ROOT / "generated" / f"{name}.py").read_text(encoding="utf-8") == emitted
     assert (ROOT / "models" / "generated" / "paper" / f"{name}.py").read_text(
-        encoding="utf-8") == emitted
+        encoding="utf-8"
+    ) == emitted
 
 
 def _derivation():
@@ -45,13 +47,13 @@ def test_emitted_equations_are_the_derivations():
     targets = cli.all_targets()
     (rhs,) = targets["model"][2]()
     mono, var = targets["variational"][2]()
-    assert rhs.args == mono.args == var.args == STATE_ARGS   # (t, theta, phi, beta, gamma, omega)
+    assert rhs.args == mono.args == var.args == STATE_ARGS  # (t, theta, phi, beta, gamma, omega)
     want = tuple(f) + tuple(dz) + tuple(dp)
     assert len(var.outputs) == len(want)
     for k, (got, expected) in enumerate(zip(var.outputs, want)):
         assert _equal(got, expected), k
     assert rhs.outputs == var.outputs[:4]
-    assert mono.outputs == var.outputs[:2] + var.outputs[4:8]     # zdot, d zdot / dz
+    assert mono.outputs == var.outputs[:2] + var.outputs[4:8]  # zdot, d zdot / dz
 
 
 def test_paper_model_file_must_be_the_papers(tmp_path, monkeypatch):

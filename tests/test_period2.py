@@ -5,6 +5,7 @@ period-1 orbits of the model family have no negative multiplier beyond 1e-20), s
 machinery is checked on a map that has one: the forced damped pendulum of
 test_attractors (period-1 -> period-2 at A ~ 1.0664 -> period-4 at A ~ 1.0793, Baker and
 Gollub), each result against scipy's flow (the second method)."""
+
 import math
 
 import numpy as np
@@ -24,14 +25,15 @@ from swimcore.bifurcations.period2 import (
 from swimcore.maps.strobe import SwimmerMap
 from tests.test_attractors import Pendulum, _flow
 
-A0, A1, A2 = 1.05, 1.075, 1.082       # period 1 from A0 to A1, period 2 to A2
+A0, A1, A2 = 1.05, 1.075, 1.082  # period 1 from A0 to A1, period 2 to A2
 
 
 def _jacobian(A, z, periods):
     """D F^periods by central differences of scipy's flow."""
     h = 1e-6
-    return np.array([(_flow(A, z + h * e, periods) - _flow(A, z - h * e, periods)) / (2 * h)
-                     for e in np.eye(2)]).T
+    return np.array(
+        [(_flow(A, z + h * e, periods) - _flow(A, z - h * e, periods)) / (2 * h) for e in np.eye(2)]
+    ).T
 
 
 @pytest.fixture(scope="module")
@@ -44,8 +46,7 @@ def branches():
     one = continue_period1(family, z, A0, A1, step=0.005)
     pds = [sp for sp in one.special_points if sp["type"] == "period_doubling"]
     assert len(pds) == 1
-    two = period2_branch(family, np.array(pds[0]["points"][0]), pds[0]["value"], A2,
-                         step=0.002)
+    two = period2_branch(family, np.array(pds[0]["points"][0]), pds[0]["value"], A2, step=0.002)
     return one, pds[0], two
 
 
@@ -60,7 +61,8 @@ def test_the_period_doubling_has_the_multiplier_minus_one(branches):
 
 def test_a_period_two_point_is_a_fixed_point_of_f2_not_of_f(branches):
     """The period-2 point nearest A = 1.07: fsolve on scipy's F^2 from a perturbed guess
-    returns it (1e-6: the RK4 map is the flow's to ~1e-8), F maps z_a to z_b, it is no fixed point of F, the multipliers of
+    returns it (1e-6: the RK4 map is the flow's to ~1e-8), F maps z_a to z_b, it is no fixed point
+    of F, the multipliers of
     F^2 are scipy's, and iterating the map from nearby (it is stable) returns to it."""
     _, _, two = branches
     i = int(np.argmin(np.abs(two.values - 1.07)))
@@ -69,6 +71,7 @@ def test_a_period_two_point_is_a_fixed_point_of_f2_not_of_f(branches):
     def g(u):
         y = _flow(A, u, 2)
         return [math.remainder(y[0] - u[0], 2 * math.pi), y[1] - u[1]]
+
     u = fsolve(g, za + np.array([2e-3, -1e-3]), xtol=1e-13)
     assert np.max(np.abs(u - za)) < 1e-6
     Fa = _flow(A, za)
@@ -78,7 +81,7 @@ def test_a_period_two_point_is_a_fixed_point_of_f2_not_of_f(branches):
     assert np.allclose(sorted(two.multipliers[i], key=abs)[::-1], lead, rtol=1e-4, atol=1e-6)
     assert two.stability[i] == "stable"
     path = Pendulum(A).paths(np.array([za + 1e-3]), 400)
-    for z, w in ((path[-1, 0], za), (path[-2, 0], zb)):       # F^400 and F^399
+    for z, w in ((path[-1, 0], za), (path[-2, 0], zb)):  # F^400 and F^399
         assert abs(math.remainder(z[0] - w[0], 2 * math.pi)) < 1e-7 and abs(z[1] - w[1]) < 1e-7
 
 
@@ -91,7 +94,7 @@ def test_it_meets_the_period_one_branch_with_a_square_root_amplitude(branches):
     assert np.allclose(two.points[0], [pd["points"][0]] * 2)
     d = two.values[1:] - pd["value"]
     near = (np.abs(d) < 2e-5) & (np.abs(d) > 0)
-    assert near.sum() >= 4 and np.all(d > 0)            # born above A_c (supercritical)
+    assert near.sum() >= 4 and np.all(d > 0)  # born above A_c (supercritical)
     slope = np.polyfit(np.log(np.abs(d[near])), np.log(two.amplitude[1:][near]), 1)[0]
     assert slope == pytest.approx(0.5, rel=0.02)
     # the period-1 orbit is unstable beyond A_c, the period-2 orbit stable
@@ -121,8 +124,12 @@ def test_the_swimmer_family_and_the_period_two_jacobian_against_differences():
     u, lam = np.array([2.0, 0.3, 4.0, -0.2]), 1.5
     _, J, Jl, _ = problem.residual(u, lam)
     h = 1e-6
-    Jn = np.array([(problem.residual(u + h * e, lam)[0] - problem.residual(u - h * e, lam)[0])
-                   / (2 * h) for e in np.eye(4)]).T
+    Jn = np.array(
+        [
+            (problem.residual(u + h * e, lam)[0] - problem.residual(u - h * e, lam)[0]) / (2 * h)
+            for e in np.eye(4)
+        ]
+    ).T
     Jln = (problem.residual(u, lam + h)[0] - problem.residual(u, lam - h)[0]) / (2 * h)
     assert np.allclose(J, Jn, rtol=1e-5, atol=1e-7)
     assert np.allclose(Jl, Jln, rtol=1e-5, atol=1e-7)
@@ -141,8 +148,9 @@ def test_switching_refuses_what_has_no_period_doubling():
         switch_period2(b, {"type": "period_doubling", "value": 2.55, "z0": [3.0, 0.0]})
     with pytest.raises(ValueError, match="special_point"):
         switch_period2(b, {"type": "pitchfork", "value": 2.55, "z0": [3.0, 0.0]})
-    per = continue_branch(Params(1.1, 1.0, 2.5), "omega", 2.6, "forward", kind="periodic",
-                          step_max=0.05)
+    per = continue_branch(
+        Params(1.1, 1.0, 2.5), "omega", 2.6, "forward", kind="periodic", step_max=0.05
+    )
     sp = {"type": "period_doubling", "value": float(per.values[1]), "z0": per.z0[1].tolist()}
     with pytest.raises(ValueError, match="special_point is no period doubling"):
         switch_period2(per, sp)

@@ -15,6 +15,8 @@ must exit 0.  Three kinds of command are not run as such, each for a stated reas
 Every inline ``python ...`` in the prose must also appear in a code block, so that no
 command escapes this test.
 """
+
+import itertools
 import os
 import re
 import shlex
@@ -27,7 +29,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
-INSTALLS = {'pip install -e .', 'pip install -e ".[test]"'}
+INSTALLS = {"pip install -e .", 'pip install -e ".[test]"'}
 TIMEOUT_S = 900
 
 
@@ -58,8 +60,8 @@ EXAMPLES = ["\n".join(b) + "\n" for b in BLOCKS if not _is_shell(b)]
 
 def test_readme_has_commands_and_examples():
     assert len(COMMANDS) >= 15 and EXAMPLES
-    for cmd in COMMANDS:                # the synopsis forms that fail when pasted
-        bare = re.sub(r'"[^"]*"', "", cmd)             # quoted words are literal
+    for cmd in COMMANDS:  # the synopsis forms that fail when pasted
+        bare = re.sub(r'"[^"]*"', "", cmd)  # quoted words are literal
         assert not re.search(r"\[|\]|\w\|\w|\.\.\.|<\w+>", bare), cmd
 
 
@@ -75,12 +77,19 @@ def checkout(tmp_path_factory):
     cache files (mtimes kept, so that the cache stays warm)."""
     dest = tmp_path_factory.mktemp("readme") / "swimmer"
     try:
-        listed = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"],
-                                cwd=ROOT, capture_output=True, check=True).stdout
+        listed = subprocess.run(
+            ["git", "ls-files", "-co", "--exclude-standard", "-z"],
+            cwd=ROOT,
+            capture_output=True,
+            check=True,
+        ).stdout
         files = [f for f in listed.decode().split("\0") if f]
     except (OSError, subprocess.CalledProcessError):
-        files = [str(p.relative_to(ROOT)) for p in ROOT.rglob("*") if p.is_file()
-                 and not {".git", "__pycache__", ".hypothesis"} & set(p.parts)]
+        files = [
+            str(p.relative_to(ROOT))
+            for p in ROOT.rglob("*")
+            if p.is_file() and not {".git", "__pycache__", ".hypothesis"} & set(p.parts)
+        ]
     files += [str(p.relative_to(ROOT)) for p in ROOT.glob("*/__pycache__/*.nb[ic]")]
     for f in files:
         src = ROOT / f
@@ -92,8 +101,7 @@ def checkout(tmp_path_factory):
 
 def _run(args, cwd):
     env = {**os.environ, "PYTHONPATH": str(cwd)}
-    return subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True,
-                          timeout=TIMEOUT_S)
+    return subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=TIMEOUT_S)
 
 
 def _runnable(command):
@@ -113,9 +121,12 @@ def _runnable(command):
     args = shlex.split(run[0])
     if args[0] == "python":
         args[0] = sys.executable
-    if len(args) == 2 and args[1].startswith("benchmarks/"):
-        if "argparse" in (ROOT / args[1]).read_text():
-            args.append("--help")
+    if (
+        len(args) == 2
+        and args[1].startswith("benchmarks/")
+        and "argparse" in (ROOT / args[1]).read_text()
+    ):
+        args.append("--help")
     return args
 
 
@@ -125,15 +136,17 @@ def test_readme_command(command, checkout):
     if args is None:
         pytest.skip(f"{command!r}: install / the test suite itself (see the module docstring)")
     r = _run(args, checkout)
-    assert r.returncode == 0, (f"{command}\nexit {r.returncode}\nstdout: {r.stdout[-2000:]}"
-                               f"\nstderr: {r.stderr[-3000:]}")
+    assert r.returncode == 0, (
+        f"{command}\nexit {r.returncode}\nstdout: {r.stdout[-2000:]}\nstderr: {r.stderr[-3000:]}"
+    )
     assert "Traceback" not in r.stderr
-    outs = [a for flag, a in zip(args, args[1:]) if flag in ("--out", "--plot")]
+    outs = [a for flag, a in itertools.pairwise(args) if flag in ("--out", "--plot")]
     for out in outs:
         assert (checkout / out).exists(), f"{command}: {out} was not written"
     if "--json" in args:
         import json
-        json.loads(r.stdout)                       # one JSON object, nothing else
+
+        json.loads(r.stdout)  # one JSON object, nothing else
 
 
 @pytest.mark.parametrize("example", EXAMPLES)

@@ -1,6 +1,7 @@
 """The cheaper generated right-hand sides of issue 13: integer powers printed as products,
 the monodromy's right-hand side alone (rhs_monodromy), computed by rhs_variational with
 the same code (so that every integration level takes the same steps)."""
+
 from pathlib import Path
 
 import numpy as np
@@ -15,11 +16,11 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_small_integer_powers_are_products():
     x, y = sp.symbols("x y")
     p = NumbaPrinter()
-    assert p.doprint(x ** 3) == "(x*x*x)"
-    assert p.doprint(x ** -1) == "1.0/x"
-    assert p.doprint(x ** -2) == "(1.0/(x*x))"
+    assert p.doprint(x**3) == "(x*x*x)"
+    assert p.doprint(x**-1) == "1.0/x"
+    assert p.doprint(x**-2) == "(1.0/(x*x))"
     assert p.doprint((x + y) ** -2) == "(1.0/((x + y)*(x + y)))"
-    for name in ("model", "variational"):        # no libm pow in the right-hand sides
+    for name in ("model", "variational"):  # no libm pow in the right-hand sides
         assert "**" not in (ROOT / "generated" / f"{name}.py").read_text()
 
 
@@ -30,4 +31,4 @@ def test_monodromy_outputs_are_those_of_the_variational_system():
         p = (rng.uniform(0, 20), rng.uniform(0, 2), rng.uniform(0.05, 20))
         m = rhs_monodromy(t, theta, phi, *p)
         r = rhs_variational(t, theta, phi, *p)
-        assert m == (r[0], r[1], r[4], r[5], r[6], r[7])        # to the last bit
+        assert m == (r[0], r[1], r[4], r[5], r[6], r[7])  # to the last bit

@@ -1,6 +1,8 @@
 """The backward/forward difference to first order in gamma (docs/derivation.md, Section 15;
 derive/paper/speed_difference.py -> generated/asymptotic.py speed_first_order_gamma),
 against shooting on the full Eq. 4."""
+
+import itertools
 import math
 
 import pytest
@@ -26,7 +28,7 @@ def test_difference_error_falls_at_third_order_along_the_scaling():
     for beta in (0.2, 0.1, 0.05):
         p = Params(beta, beta / 2, 10.0)
         errors.append(abs(SD.first_order_speed(p)["difference"] - SD.numeric_difference(p)))
-    slopes = [math.log2(a / b) for a, b in zip(errors, errors[1:])]
+    slopes = [math.log2(a / b) for a, b in itertools.pairwise(errors)]
     assert all(2.5 < s < 3.5 for s in slopes), (errors, slopes)
 
 
@@ -38,7 +40,7 @@ def test_difference_error_falls_at_sixth_order_in_the_papers_scaling():
     for beta in (0.4, 0.2, 0.1):
         p = Params(beta, beta**2 / 2, 10.0)
         errors.append(abs(SD.first_order_speed(p)["difference"] - SD.numeric_difference(p)))
-    slopes = [math.log2(a / b) for a, b in zip(errors, errors[1:])]
+    slopes = [math.log2(a / b) for a, b in itertools.pairwise(errors)]
     assert all(5.0 < s < 7.0 for s in slopes), (errors, slopes)
 
 
@@ -76,6 +78,6 @@ def test_findings_table_counts_its_rows():
     points = SD.POINTS[2:4]
     out = SD.findings(points)
     assert out["points"] == 2 and len(out["rows"]) == 2
-    assert out["markdown"].count("\n| ") == 3            # the header and two rows
+    assert out["markdown"].count("\n| ") == 3  # the header and two rows
     assert out["within"]["first_order"]["5 %"] == 2
     assert out["within"]["eq27"]["20 %"] == 0

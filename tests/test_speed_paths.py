@@ -1,6 +1,7 @@
 """The fast paths of issue 13 against the reference paths they replace: the compiled
 Newton against shooting.newton_python (every evaluation integrating everything), and
 the integration levels against the full variational system."""
+
 import math
 
 import numpy as np
@@ -8,13 +9,27 @@ import pytest
 
 from swimcore import Params, find_orbit
 from swimcore.dynamics import shooting
-from swimcore.dynamics.shooting import kernel as shooting_newton
-from swimcore.dynamics.integrate import (FULL, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY,
-                                         QUADRATURES, SENSITIVITY, run)
+from swimcore.dynamics.integrate import (
+    FULL,
+    I_LOGDET,
+    I_MEAN,
+    I_PHI,
+    I_S,
+    I_X,
+    MONODROMY,
+    QUADRATURES,
+    SENSITIVITY,
+    run,
+)
 from swimcore.dynamics.orbits import CENTERS
+from swimcore.dynamics.shooting import kernel as shooting_newton
 
-CASES = [(Params(1.1, 1.0, 2.5), "forward"), (Params(1.1, 1.0, 2.5), "backward"),
-         (Params(10.0, 1.0, 10.0), "forward"), (Params(10.0, 1.0, 10.0), "backward")]
+CASES = [
+    (Params(1.1, 1.0, 2.5), "forward"),
+    (Params(1.1, 1.0, 2.5), "backward"),
+    (Params(10.0, 1.0, 10.0), "forward"),
+    (Params(10.0, 1.0, 10.0), "backward"),
+]
 
 
 @pytest.mark.parametrize("params,branch", CASES)
@@ -99,7 +114,7 @@ def test_quadratures_call_site_gives_the_full_systems_bits(params, branch):
         assert quad["nfev"] == full["nfev"]
         assert np.array_equal(quad["y"], full["y"][:11])
     seg = shooting.evaluate(params, o.shooting.nodes, "symmetric", shooting.SINGLE)
-    assert o.X == 2 * seg.x
+    assert 2 * seg.x == o.X
     assert np.array_equal(o.shooting.segments.jacobians, seg.jacobians)
     assert o.shooting.segments.log_det == seg.log_det
 
@@ -119,10 +134,12 @@ def test_basin_labels_unchanged_against_a_tight_run():
     followed at rtol 1e-11 into a 1e-5 ball, in fewer periods; one compiled chunk kernel
     for all chunks."""
     from swimcore.maps.basins import _basin_chunk, basins
+
     p = Params(10.0, 1.0, 10.0)
     fast = basins(p, 24, progress=False, chunks=5)
-    tight = basins(p, 24, progress=False, linear_capture=False, rtol=1e-11, atol=1e-13,
-                   capture=1e-5)
+    tight = basins(
+        p, 24, progress=False, linear_capture=False, rtol=1e-11, atol=1e-13, capture=1e-5
+    )
     assert np.array_equal(fast.labels, tight.labels)
     assert fast.fractions()["not_converged"] == 0
     assert fast.periods.mean() < 0.6 * tight.periods.mean()
@@ -131,16 +148,16 @@ def test_basin_labels_unchanged_against_a_tight_run():
 
 def test_capture_region_is_inside_the_basin():
     """Points on the boundary of each capture region converge to its orbit."""
-    from swimcore.maps.basins import capture_region, stable_orbits
     from swimcore.dynamics.orbits import flow_map
+    from swimcore.maps.basins import capture_region, stable_orbits
+
     p = Params(10.0, 1.0, 10.0)
-    for name, o in stable_orbits(p).items():
+    for _name, o in stable_orbits(p).items():
         P, R2 = capture_region(p, o)
         assert R2 > 0
         lam, vec = np.linalg.eigh(P)
         for a in np.linspace(0, 2 * math.pi, 7, endpoint=False):
-            z = o.z0 + (vec / np.sqrt(lam)) @ (math.sqrt(R2) * np.array([math.cos(a),
-                                                                          math.sin(a)]))
+            z = o.z0 + (vec / np.sqrt(lam)) @ (math.sqrt(R2) * np.array([math.cos(a), math.sin(a)]))
             for _ in range(30):
                 z = flow_map(p, z, p.period, rtol=1e-11, atol=1e-13).z
             assert abs(math.remainder(z[0] - o.z0[0], 2 * math.pi)) < 1e-8
@@ -152,19 +169,33 @@ def test_one_specialisation_per_kernel():
     (with its distance to theta = +-pi/2 at gamma = 0, where it passes module constants)
     share one compiled copy of each kernel (a literal constant passed by a compiled caller
     would add one)."""
+    from swimcore.dynamics import integrate
     from swimcore.maps import basins as B
     from swimcore.maps.atlas import atlas
-    from swimcore.dynamics import integrate
-    ds = atlas(0.0, beta=(2.0, 12.0), omega=(0.2, 2.0), grid=(3, 3), log=("beta", "omega"),
-               workers=1, progress=False)
-    assert int(ds["backward_unresolved"].sum()) >= 1      # the distance's full path ran
+
+    ds = atlas(
+        0.0,
+        beta=(2.0, 12.0),
+        omega=(0.2, 2.0),
+        grid=(3, 3),
+        log=("beta", "omega"),
+        workers=1,
+        progress=False,
+    )
+    assert int(ds["backward_unresolved"].sum()) >= 1  # the distance's full path ran
     p = Params(10.0, 1.0, 10.0)
     find_orbit(p, "backward")
     find_orbit(Params(10.0, 0.06, 0.3), "backward")
     for level in (False, True, MONODROMY, QUADRATURES, SENSITIVITY):
         run(p, np.array([0.3, 0.1]), 1.0, variational=level)
     B.basins(p, 4, progress=False)
-    for f in (integrate.integrate_level, integrate.derivative, shooting_newton._flow_nodes,
-              shooting_newton._newton_kernel, shooting.solve_cyclic, B._follow_regions,
-              B._decreases):
-        assert len(f.signatures) <= 1, (f.__name__, f.signatures)   # 0: from the cache
+    for f in (
+        integrate.integrate_level,
+        integrate.derivative,
+        shooting_newton._flow_nodes,
+        shooting_newton._newton_kernel,
+        shooting.solve_cyclic,
+        B._follow_regions,
+        B._decreases,
+    ):
+        assert len(f.signatures) <= 1, (f.__name__, f.signatures)  # 0: from the cache

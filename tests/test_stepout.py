@@ -2,6 +2,7 @@
 synchronous orbit against the rotating frame's equilibria (no integration), the rigid
 chain's omega_s in the limit beta -> 0, and the attractor classification on the model's
 map (tumbling of winding 1 below, quasi-periodic above) against scipy integrations."""
+
 import math
 
 import numpy as np
@@ -24,12 +25,17 @@ def _frame_step_out(beta):
     """omega_s as the rotating frame's saddle-node: the largest thetadot at t = 0 (field
     along +x) over the curve phidot = 0 (an equilibrium of the turning frame turns at
     thetadot = omega), phi on it by brentq, the maximum over theta by minimize_scalar."""
-    f = _rhs(beta, 1.0)            # at t = 0 omega enters only through t omega
+    f = _rhs(beta, 1.0)  # at t = 0 omega enters only through t omega
 
     def phi_on(theta):
         return brentq(lambda p: f(0.0, (theta, p))[1], -1.5, 1.5, xtol=1e-15)
-    r = minimize_scalar(lambda th: -f(0.0, (th, phi_on(th)))[0], bounds=(-math.pi, 0.0),
-                        method="bounded", options={"xatol": 1e-10})
+
+    r = minimize_scalar(
+        lambda th: -f(0.0, (th, phi_on(th)))[0],
+        bounds=(-math.pi, 0.0),
+        method="bounded",
+        options={"xatol": 1e-10},
+    )
     return -r.fun
 
 
@@ -67,7 +73,7 @@ def test_classification_either_side_against_scipy():
     # an equilibrium of the turning frame: thetadot = omega, phidot = 0 at t = 0
     assert np.allclose(_rhs(beta, omega)(0.0, z), [omega, 0.0], atol=1e-8)
     sol = solve_ivp(_rhs(beta, omega), (0, 2 * math.pi / omega), z, rtol=1e-11, atol=1e-13)
-    assert np.allclose(sol.y[:, -1], z + [2 * math.pi, 0], atol=1e-8)
+    assert np.allclose(sol.y[:, -1], [*z, 2 * math.pi, 0], atol=1e-8)
     # above: quasi-periodic; its recorded points those of a scipy integration, and its
     # winding, the mean turns per period of the record, theirs
     omega = 1.03 * omega_s
@@ -76,9 +82,15 @@ def test_classification_either_side_against_scipy():
     (q,) = r.attractors
     assert q.type == "quasi-periodic" and q.count == 4 and 0 < q.winding < 1
     T, n = 2 * math.pi / omega, 20
-    sol = solve_ivp(_rhs(beta, omega), (0, n * T), q.points[0], rtol=1e-10, atol=1e-12,
-                    t_eval=np.arange(n + 1) * T)
-    assert np.allclose(sol.y.T, q.points[:n + 1], atol=1e-5)
+    sol = solve_ivp(
+        _rhs(beta, omega),
+        (0, n * T),
+        q.points[0],
+        rtol=1e-10,
+        atol=1e-12,
+        t_eval=np.arange(n + 1) * T,
+    )
+    assert np.allclose(sol.y.T, q.points[: n + 1], atol=1e-5)
     turns = (q.points[-1, 0] - q.points[0, 0]) / (2 * math.pi * (len(q.points) - 1))
     assert q.winding == pytest.approx(turns, rel=1e-12)
 
@@ -91,22 +103,19 @@ def test_bisection_brackets_the_fold():
 
 
 def test_errors_name_the_argument():
-    with pytest.raises(ValueError, match="^model must be in a rotating field"):
+    with pytest.raises(ValueError, match=r"^model must be in a rotating field"):
         stepout.fold(0.4, model=swimcore.Model())
-    with pytest.raises(ValueError, match="^beta must be"):
+    with pytest.raises(ValueError, match=r"^beta must be"):
         stepout.rigid_step_out(-1.0)
 
 
 def test_attractors_of_a_model():
     """swimcore.attractors(params, model=): the model's map (the synchronous orbit at low
     omega), the paper's model through SwimmerMap as before, errors naming the argument."""
-    r = swimcore.attractors(swimcore.Params(0.4, 0.0, 0.1), model=MODEL, grid=(2, 2),
-                            k_max=1)
+    r = swimcore.attractors(swimcore.Params(0.4, 0.0, 0.1), model=MODEL, grid=(2, 2), k_max=1)
     assert [(a.type, a.winding) for a in r.attractors] == [("tumbling", 1.0)]
     assert r.to_dict()["model"] == MODEL.name
-    with pytest.raises(ValueError, match="^model is the model of params"):
-        swimcore.attractors(fmap=stepout.ModelMap(swimcore.Params(0.4, 0, 0.1), MODEL),
-                            model=MODEL)
-    with pytest.raises(ValueError, match="^model must have two links"):
-        swimcore.attractors(swimcore.Params(0.4, 0.0, 0.1), model=swimcore.Model(
-            lengths=[1, 1, 1]))
+    with pytest.raises(ValueError, match=r"^model is the model of params"):
+        swimcore.attractors(fmap=stepout.ModelMap(swimcore.Params(0.4, 0, 0.1), MODEL), model=MODEL)
+    with pytest.raises(ValueError, match=r"^model must have two links"):
+        swimcore.attractors(swimcore.Params(0.4, 0.0, 0.1), model=swimcore.Model(lengths=[1, 1, 1]))

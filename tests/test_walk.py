@@ -2,6 +2,7 @@
 (find_orbit from each predictor, orbit_from_shooting, tiles.floquet_signs): the same
 numbers on tiles that the walk takes whole and on tiles where it hands points back (cold
 starts, multiple shooting), and its Floquet values on monodromies of every kind."""
+
 import dataclasses
 import math
 
@@ -24,21 +25,25 @@ def _tiles_agree(task, atol=1e-12):
         y = fast[k]
         if x.dtype.kind == "f":
             assert np.array_equal(np.isnan(x), np.isnan(y)), k
-            np.testing.assert_allclose(y[~np.isnan(y)], x[~np.isnan(x)], rtol=0, atol=atol,
-                                       err_msg=k)
+            np.testing.assert_allclose(
+                y[~np.isnan(y)], x[~np.isnan(x)], rtol=0, atol=atol, err_msg=k
+            )
         else:
             np.testing.assert_array_equal(y, x, err_msg=k)
     assert fast["stats"]["solves"] == slow["stats"]["solves"]
     return fast["stats"]
 
 
-@pytest.mark.parametrize("gamma, betas, omegas", [
-    (0.1, np.linspace(0.6, 2.2, 6), np.linspace(2.0, 12.0, 5)),     # Fig. 3(a)'s window
-    (1.0, np.linspace(9.0, 11.0, 4), np.linspace(9.0, 11.0, 4)),    # Fig. 2(b)
-])
+@pytest.mark.parametrize(
+    "gamma, betas, omegas",
+    [
+        (0.1, np.linspace(0.6, 2.2, 6), np.linspace(2.0, 12.0, 5)),  # Fig. 3(a)'s window
+        (1.0, np.linspace(9.0, 11.0, 4), np.linspace(9.0, 11.0, 4)),  # Fig. 2(b)
+    ],
+)
 def test_walk_gives_the_python_loops_numbers(gamma, betas, omegas):
     st = _tiles_agree((gamma, betas, omegas, SETTINGS))
-    assert st["walked"] >= st["points"] - 4          # the walk took all but the cold starts
+    assert st["walked"] >= st["points"] - 4  # the walk took all but the cold starts
 
 
 def test_walk_hands_back_multiple_shooting_points():
@@ -59,10 +64,12 @@ def _cases():
         d = np.linalg.det(m)
         if d > 0:
             out.append((m, math.log(d) / 2 if rng.random() < 0.5 else math.log(d)))
-    out += [(np.array([[1e-200, 0.0], [0.0, 1e-201]]), -401 * math.log(10.0)),
-            (np.array([[-3.0, 1.0], [0.5, -0.4]]), math.log(0.7)),
-            (np.array([[0.0, 1.0], [-1.0, 0.0]]), 0.0),
-            (np.array([[-1.0, 0.0], [0.0, -1.0]]), 0.0)]
+    out += [
+        (np.array([[1e-200, 0.0], [0.0, 1e-201]]), -401 * math.log(10.0)),
+        (np.array([[-3.0, 1.0], [0.5, -0.4]]), math.log(0.7)),
+        (np.array([[0.0, 1.0], [-1.0, 0.0]]), 0.0),
+        (np.array([[-1.0, 0.0], [0.0, -1.0]]), 0.0),
+    ]
     return out
 
 
@@ -72,11 +79,22 @@ def test_orbit_values_match_orbit_from_shooting():
         for branch, c in orbits.CENTERS.items():
             node = np.array([c + 0.3, -0.2])
             end = np.array([2 * c - node[0] + 1e-11 * (k % 3), -node[1] - 2e-11])
-            seg = shooting.Segments(end[None], jac[None], None, 0.1, math.nan, math.nan,
-                                    logdet, 0, shooting.SINGLE, np.array([logdet]))
+            seg = shooting.Segments(
+                end[None],
+                jac[None],
+                None,
+                0.1,
+                math.nan,
+                math.nan,
+                logdet,
+                0,
+                shooting.SINGLE,
+                np.array([logdet]),
+            )
             floor = shooting.noise_floor(seg, node[None], 1e-11, 1e-13)
-            res = shooting.ShootingResult(node[None], shooting.SINGLE, seg, 1e-11, 3, True,
-                                          "converged", 0, floor)
+            res = shooting.ShootingResult(
+                node[None], shooting.SINGLE, seg, 1e-11, 3, True, "converged", 0, floor
+            )
             o = orbits.orbit_from_shooting(p, branch, "symmetric", res)
             log1, log2, code, index, sign = walk.orbit_values(node, end, jac, logdet, c, floor)
             if not o.converged:

@@ -17,6 +17,7 @@ substitutes the values of a model (any object with the attributes ``lengths``,
 ``body_velocities(spec)``, the closed form A^-1 b (A12 generalised; its cost grows fast
 with N), and ``model_system(spec)``, the pair (A, b) for a numeric solve in the kernel.
 """
+
 import functools
 from dataclasses import dataclass
 
@@ -34,6 +35,7 @@ class ChainSymbols:
     ``length`` and ``stiffness`` start with the literal 1 (head length and first joint
     stiffness are the units); every other entry is a symbol.
     """
+
     n: int
     joints: tuple
     length: tuple
@@ -45,16 +47,25 @@ class ChainSymbols:
 
     def parameters(self):
         """The free model parameters, in the order of ``values``."""
-        return (self.length[1:] + self.stiffness[1:] + self.magnetization
-                + self.magnetization_angle + (self.drag_ratio, self.ellipticity))
+        return (
+            self.length[1:]
+            + self.stiffness[1:]
+            + self.magnetization
+            + self.magnetization_angle
+            + (self.drag_ratio, self.ellipticity)
+        )
 
     def values(self, spec):
         """{symbol: exact value} of a model (floats as the exact rationals they are)."""
         if len(spec.lengths) != self.n:
             raise ValueError(f"the model has {len(spec.lengths)} links, the chain {self.n}")
-        numbers = (tuple(spec.lengths[1:]) + tuple(spec.stiffness[1:])
-                   + tuple(spec.magnetization) + tuple(spec.magnetization_angle)
-                   + (spec.drag_ratio, spec.ellipticity))
+        numbers = (
+            tuple(spec.lengths[1:])
+            + tuple(spec.stiffness[1:])
+            + tuple(spec.magnetization)
+            + tuple(spec.magnetization_angle)
+            + (spec.drag_ratio, spec.ellipticity)
+        )
         return {s: sp.Rational(float(v)) for s, v in zip(self.parameters(), numbers)}
 
 
@@ -70,19 +81,22 @@ def _positive(name):
 c_n, epsilon = _positive("c_n"), _real("epsilon")
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def chain_symbols(n):
     """The chain's symbols; for N = 2 the joint angle is the paper's ``phi``."""
     if not (isinstance(n, int) and n >= 2):
         raise ValueError(f"n must be an integer >= 2, got {n!r}")
     joints = (phi,) if n == 2 else tuple(_real(f"phi_{j}") for j in range(1, n))
     return ChainSymbols(
-        n=n, joints=joints,
-        length=(sp.Integer(1),) + tuple(_positive(f"l_{i}") for i in range(2, n + 1)),
-        stiffness=(sp.Integer(1),) + tuple(_positive(f"k_{j}") for j in range(2, n)),
+        n=n,
+        joints=joints,
+        length=(sp.Integer(1), *(_positive(f"l_{i}") for i in range(2, n + 1))),
+        stiffness=(sp.Integer(1), *(_positive(f"k_{j}") for j in range(2, n))),
         magnetization=tuple(_real(f"M_{i}") for i in range(1, n + 1)),
         magnetization_angle=tuple(_real(f"alpha_{i}") for i in range(1, n + 1)),
-        drag_ratio=c_n, ellipticity=epsilon)
+        drag_ratio=c_n,
+        ellipticity=epsilon,
+    )
 
 
 def link_angles(n):
@@ -143,7 +157,7 @@ def magnetic_torques(n):
     return tuple(torques)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def assembled_system(n):
     """A (N+2 square) and b of A9 for N links, by A5-A8, in symbolic model parameters.
 
@@ -166,7 +180,7 @@ def assembled_system(n):
     return A, bvec
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def model_system(spec):
     """(A, b) of A9 for a model's values: what a numeric solve A u = b needs.
 
@@ -185,8 +199,9 @@ def _trig_polynomials(joints):
     C = sp.symbols(f"_C1:{len(joints) + 1}")
     ring = sp.QQ[tuple(g for pair in zip(S, C) for g in pair)]
     ideal = [ring.from_sympy(s_j**2 + c_j**2 - 1) for s_j, c_j in zip(S, C)]
-    forward = {f(p): g for p, s_j, c_j in zip(joints, S, C)
-               for f, g in ((sp.sin, s_j), (sp.cos, c_j))}
+    forward = {
+        f(p): g for p, s_j, c_j in zip(joints, S, C) for f, g in ((sp.sin, s_j), (sp.cos, c_j))
+    }
     back = {g: e for e, g in forward.items()}
 
     def to_ring(expr):
@@ -198,7 +213,7 @@ def _trig_polynomials(joints):
     return ring, ideal, to_ring, back
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def body_velocities(spec):
     """u = (v_t, v_n, thetadot, phidot_1..phidot_{N-1}) solving A u = b in closed form (A12).
 
@@ -212,11 +227,15 @@ def body_velocities(spec):
     A, bvec = model_system(spec)
     ring, ideal, to_ring, back = _trig_polynomials(chain_symbols(len(spec.lengths)).joints)
     size = A.rows
-    matrix = DomainMatrix([[to_ring(A[i, j]) for j in range(size)] for i in range(size)],
-                          (size, size), ring)
+    matrix = DomainMatrix(
+        [[to_ring(A[i, j]) for j in range(size)] for i in range(size)], (size, size), ring
+    )
     used = [j for j in range(size) if bvec[j] != 0]
-    unit = DomainMatrix([[ring.one if i == j else ring.zero for j in used]
-                         for i in range(size)], (size, len(used)), ring)
+    unit = DomainMatrix(
+        [[ring.one if i == j else ring.zero for j in used] for i in range(size)],
+        (size, len(used)),
+        ring,
+    )
     numerators, det = matrix.solve_den_charpoly(unit)
     det = det.rem(ideal)
     velocities = []
@@ -235,7 +254,7 @@ def world_velocities(v_t, v_n):
     return tuple(rotation_matrix().T * sp.Matrix([v_t, v_n]))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def dimensionless_rhs(spec):
     """(thetadot, phidot_1..phidot_{N-1}, xdot, ydot) in closed form: Eq. 4 and Eq. 25
     generalised to N links."""

@@ -4,6 +4,7 @@ A symbolic zero test is used where it is cheap; otherwise expressions are compar
 ``n`` seeded random points, so that a wrong sign or factor shows as an O(1) relative
 difference while rounding stays near 1e-30.
 """
+
 import random
 
 import mpmath
@@ -30,8 +31,9 @@ def sample_points(symbols, n=12, seed=0, ranges=None):
 def max_relative_difference(e1, e2, n=12, seed=0, ranges=None):
     """max |e1 - e2| / max(|e1|, |e2|, 1e-20) over random points (both may be tuples)."""
     if isinstance(e1, (tuple, list, sp.MatrixBase)):
-        return max(max_relative_difference(a, b, n, seed, ranges)
-                   for a, b in zip(list(e1), list(e2)))
+        return max(
+            max_relative_difference(a, b, n, seed, ranges) for a, b in zip(list(e1), list(e2))
+        )
     e1, e2 = sp.sympify(e1), sp.sympify(e2)
     syms = e1.free_symbols | e2.free_symbols
     ordered = sorted(syms, key=lambda s: s.name)

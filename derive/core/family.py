@@ -33,6 +33,7 @@ factorisation (derive/core/linsolve.py), the derivatives by implicit differentia
 A du/ds = db/ds - (dA/ds) u for every direction s.  The model sensitivities always take
 the kernel solve (the closed form is derived at the model's values, not in symbols).
 """
+
 import functools
 import json
 
@@ -61,22 +62,21 @@ CLOSED_FORM_MAX_LINKS = 3
 #: compiling the parametric package took 36 s at N = 3 (its own: 30 s)
 PARAMETRIC_COST = {
     2: "rhs / rhs_monodromy / rhs_variational 368 / 432 / 592 ns against 365 / 430 / 580 ns; "
-       "a stroboscopic map 706 us against 457 us",
+    "a stroboscopic map 706 us against 457 us",
     3: "rhs / rhs_monodromy / rhs_variational 857 / 1169 / 1710 ns against 283 / 450 / 342 "
-       "ns; a stroboscopic map 1234 us against 411 us",
+    "ns; a stroboscopic map 1234 us against 411 us",
 }
 
 COMMAND = "python -m derive --model <model file>"
 SOURCE = "derive/core/family.py, derive/core/chain.py"
 
 #: model parameter symbols' names in the model file's keys
-_KEYS = {"l": "lengths", "k": "stiffness", "M": "magnetization",
-         "alpha": "magnetization_angle"}
+_KEYS = {"l": "lengths", "k": "stiffness", "M": "magnetization", "alpha": "magnetization_angle"}
 
 
 def state_symbols(n):
     """z = (theta, phi_1, ..., phi_{N-1}) (for N = 2: the paper's (theta, phi))."""
-    return (theta,) + chain.chain_symbols(n).joints
+    return (theta, *chain.chain_symbols(n).joints)
 
 
 def arguments(n, parametric=False):
@@ -84,7 +84,7 @@ def arguments(n, parametric=False):
     parametric package's functions take the model parameters q after them (in the order
     of ``model_parameter_names``)."""
     q = chain.chain_symbols(n).parameters() if parametric else ()
-    return (t,) + state_symbols(n) + PARAMS + q
+    return (t, *state_symbols(n), *PARAMS, *q)
 
 
 def model_parameter_names(n):
@@ -112,7 +112,7 @@ def _world(u0, u1, cos_t, sin_t):
     return cos_t * u0 - sin_t * u1, sin_t * u0 + cos_t * u1
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _system_derivative(n, s):
     """(dA/ds, db/ds) of the chain in symbolic model parameters (shared by every function
     and every model of N links).  A depends on the joint angles and the drag (A8), not on
@@ -141,8 +141,12 @@ class _Kernel:
             if k == first:
                 self.first = tuple(range(len(self.outputs)))
             dA, db = (m.xreplace(values) for m in _system_derivative(n, s))
-            derivatives.append(({(i, j): self._input(dA[i, j]) for i in range(self.size)
-                                 for j in range(i + 1)}, [self._input(e) for e in db]))
+            derivatives.append(
+                (
+                    {(i, j): self._input(dA[i, j]) for i in range(self.size) for j in range(i + 1)},
+                    [self._input(e) for e in db],
+                )
+            )
         if world:
             self.cos_t, self.sin_t = self._input(sp.cos(theta)), self._input(sp.sin(theta))
         factor = linsolve.cholesky(a, self.size)
@@ -150,8 +154,11 @@ class _Kernel:
         steps = factor[0] + steps
         self.u, self.du = u, []
         for k, (dA, db) in enumerate(derivatives):
-            rhs = [db[i] - sum((dA[max(i, j), min(i, j)] * u[j] for j in range(self.size)),
-                               sp.Integer(0)) for i in range(self.size)]
+            rhs = [
+                db[i]
+                - sum((dA[max(i, j), min(i, j)] * u[j] for j in range(self.size)), sp.Integer(0))
+                for i in range(self.size)
+            ]
             more, du = linsolve.solve(factor, rhs, f"du{k}")
             steps += more
             self.du.append(du)
@@ -179,10 +186,17 @@ class _Kernel:
         return out
 
     def function(self, name, returns, doc):
-        return Function(name, arguments(self.n, self.parametric), tuple(self.outputs), doc,
-                        inline=True,
-                        first=self.first, steps=self.steps, returns=tuple(returns),
-                        optimizations=None)
+        return Function(
+            name,
+            arguments(self.n, self.parametric),
+            tuple(self.outputs),
+            doc,
+            inline=True,
+            first=self.first,
+            steps=self.steps,
+            returns=tuple(returns),
+            optimizations=None,
+        )
 
 
 def _row_major(columns):
@@ -193,10 +207,13 @@ def _row_major(columns):
 _DOCS = {
     "rhs": "(thetadot, phidot_1..phidot_{N-1}, xdot, ydot): Eq. 4 and Eq. 25 for N links.",
     "rhs_monodromy": "zdot (N), then d zdot / d z row-major (N x N): what the monodromy needs.",
-    "rhs_variational": ("f (N + 2), then d(zdot, xdot) / d z row-major ((N + 1) x N), then "
-                        "d(zdot, xdot) / d(beta, gamma, omega) row-major ((N + 1) x 3)."),
-    "rhs_model_sensitivities": ("d(zdot, xdot) / d(MODEL_PARAMETER_NAMES) row-major "
-                                "((N + 1) x P), by the kernel solve."),
+    "rhs_variational": (
+        "f (N + 2), then d(zdot, xdot) / d z row-major ((N + 1) x N), then "
+        "d(zdot, xdot) / d(beta, gamma, omega) row-major ((N + 1) x 3)."
+    ),
+    "rhs_model_sensitivities": (
+        "d(zdot, xdot) / d(MODEL_PARAMETER_NAMES) row-major ((N + 1) x P), by the kernel solve."
+    ),
 }
 
 
@@ -214,44 +231,71 @@ def _kernel_functions(n, spec):
     var = _Kernel(n, values, z + PARAMS, first=len(z))
     zcols = [var.rows(k, dtheta=(k == 0)) for k in range(n)]
     pcols = [var.rows(n + k) for k in range(3)]
-    return (rhs.function("rhs", rhs.f(), _DOCS["rhs"]),
-            mono.function("rhs_monodromy", tuple(mono.u[2:]) + tuple(_row_major(
-                [mono.rows(k, with_x=False) for k in range(n)])), _DOCS["rhs_monodromy"]),
-            var.function("rhs_variational", var.f() + tuple(_row_major(zcols))
-                         + tuple(_row_major(pcols)), _DOCS["rhs_variational"]))
+    return (
+        rhs.function("rhs", rhs.f(), _DOCS["rhs"]),
+        mono.function(
+            "rhs_monodromy",
+            tuple(mono.u[2:]) + tuple(_row_major([mono.rows(k, with_x=False) for k in range(n)])),
+            _DOCS["rhs_monodromy"],
+        ),
+        var.function(
+            "rhs_variational",
+            var.f() + tuple(_row_major(zcols)) + tuple(_row_major(pcols)),
+            _DOCS["rhs_variational"],
+        ),
+    )
 
 
 def _closed_form_functions(spec):
     n = len(spec.lengths)
     z = state_symbols(n)
     f = chain.dimensionless_rhs(spec)
-    rows = sp.Matrix(f[:n + 1])
+    rows = sp.Matrix(f[: n + 1])
     dz, dp = rows.jacobian(z), rows.jacobian(PARAMS)
     mono = tuple(f[:n]) + tuple(dz[:n, :])
     # the monodromy's outputs first and on their own: rhs_variational and rhs_monodromy
     # agree to the last bit (codegen.Function.first)
     first = tuple(range(n)) + tuple(range(n + 2, n + 2 + n * n))
     args = arguments(n)
-    return (Function("rhs", args, f, _DOCS["rhs"], inline=True),
-            Function("rhs_monodromy", args, mono, _DOCS["rhs_monodromy"], inline=True),
-            Function("rhs_variational", args, tuple(f) + tuple(dz) + tuple(dp),
-                     _DOCS["rhs_variational"], inline=True, first=first))
+    return (
+        Function("rhs", args, f, _DOCS["rhs"], inline=True),
+        Function("rhs_monodromy", args, mono, _DOCS["rhs_monodromy"], inline=True),
+        Function(
+            "rhs_variational",
+            args,
+            tuple(f) + tuple(dz) + tuple(dp),
+            _DOCS["rhs_variational"],
+            inline=True,
+            first=first,
+        ),
+    )
 
 
 def _sensitivities(n, spec):
     params = chain.chain_symbols(n).parameters()
     k = _Kernel(n, _values(n, spec), params)
-    return k.function("rhs_model_sensitivities",
-                      _row_major([k.rows(i) for i in range(len(params))]),
-                      _DOCS["rhs_model_sensitivities"])
+    return k.function(
+        "rhs_model_sensitivities",
+        _row_major([k.rows(i) for i in range(len(params))]),
+        _DOCS["rhs_model_sensitivities"],
+    )
 
 
 def _content(spec):
     """The model's keys but its name, as the package records them."""
-    keys = ("lengths", "stiffness", "magnetization", "magnetization_angle", "drag_ratio",
-            "ellipticity")
-    return {key: list(v) if isinstance(v, (tuple, list)) else v
-            for key in keys for v in (getattr(spec, key),)}
+    keys = (
+        "lengths",
+        "stiffness",
+        "magnetization",
+        "magnetization_angle",
+        "drag_ratio",
+        "ellipticity",
+    )
+    return {
+        key: list(v) if isinstance(v, (tuple, list)) else v
+        for key in keys
+        for v in (getattr(spec, key),)
+    }
 
 
 def _chosen(spec, solve):
@@ -275,29 +319,37 @@ def right_hand_sides(spec, solve=None):
     return _right_hand_sides(spec, _chosen(spec, solve))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _right_hand_sides(spec, solve):
     if solve == "closed form":
         return _closed_form_functions(spec)
     return _kernel_functions(len(spec.lengths), spec)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _package(spec, solve):
     n = len(spec.lengths)
     content_hash = spec.content_hash()
-    how = ("closed form, u = A^-1 b solved symbolically (A12 for N links) and differentiated"
-           if solve == "closed form" else
-           "kernel, A(q), b(q, t) generated and A u = b solved in the kernel by Cholesky")
-    how += (f" (the default up to {CLOSED_FORM_MAX_LINKS} links: family.CLOSED_FORM_MAX_LINKS)"
-            if solve == default_solve(n) else " (chosen by --solve)")
-    notes = (f"Model: {n} links, content sha256 {content_hash}", f"Solve: {how}",
-             "Model parameters: compiled in as constants (the model's values)")
+    how = (
+        "closed form, u = A^-1 b solved symbolically (A12 for N links) and differentiated"
+        if solve == "closed form"
+        else "kernel, A(q), b(q, t) generated and A u = b solved in the kernel by Cholesky"
+    )
+    how += (
+        f" (the default up to {CLOSED_FORM_MAX_LINKS} links: family.CLOSED_FORM_MAX_LINKS)"
+        if solve == default_solve(n)
+        else " (chosen by --solve)"
+    )
+    notes = (
+        f"Model: {n} links, content sha256 {content_hash}",
+        f"Solve: {how}",
+        "Model parameters: compiled in as constants (the model's values)",
+    )
     fns = _right_hand_sides(spec, solve)
     return _files(n, spec, fns, notes, solve, content_hash)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def parametric_package(n):
     """{file name: text} of the parametric package of N links: every function (and the
     flow) takes the model parameters q (``model_parameter_names``) as run-time arguments,
@@ -305,11 +357,13 @@ def parametric_package(n):
     links: a model at changed values needs no derivation (issue 19's continuation in a
     model parameter, issue 20's design optimisation).  Its cost against a model's own
     package, measured: PARAMETRIC_COST."""
-    notes = (f"Model: {n} links, parametric (the model parameters q are run-time "
-             f"arguments)", "Solve: kernel, A(q), b(q, t) generated and A u = b solved in "
-             "the kernel by Cholesky (every N: a closed form in symbolic q is not derived)",
-             f"Cost against a model's own package (constants compiled in): "
-             f"{PARAMETRIC_COST.get(n, 'not measured')}")
+    notes = (
+        f"Model: {n} links, parametric (the model parameters q are run-time arguments)",
+        "Solve: kernel, A(q), b(q, t) generated and A u = b solved in "
+        "the kernel by Cholesky (every N: a closed form in symbolic q is not derived)",
+        f"Cost against a model's own package (constants compiled in): "
+        f"{PARAMETRIC_COST.get(n, 'not measured')}",
+    )
     return dict(_files(n, None, _kernel_functions(n, None), notes, "kernel", None))
 
 
@@ -317,21 +371,46 @@ def _files(n, spec, fns, notes, solve, content_hash):
     """The package's files (sorted (name, text) pairs); ``spec`` None: parametric."""
     digest = source_hash("core")
     head = dict(command=COMMAND, hashed="every derive/core source", notes=notes)
-    sens_notes = notes[:1] + ("Solve: kernel (implicit differentiation of A u = b), for "
-                              "every model",)
+    sens_notes = (
+        *notes[:1],
+        "Solve: kernel (implicit differentiation of A u = b), for every model",
+    )
     files = {
-        "model.py": render_module(f"Right-hand side of the {n}-link swimmer (Eq. 4, Eq. 25 "
-                                  f"for N links).", SOURCE, fns[:1], digest, **head),
-        "variational.py": render_module(f"Variational equations of the {n}-link swimmer "
-                                        "(monodromy and sensitivities to beta, gamma, omega).",
-                                        SOURCE, fns[1:], digest, **head),
+        "model.py": render_module(
+            f"Right-hand side of the {n}-link swimmer (Eq. 4, Eq. 25 for N links).",
+            SOURCE,
+            fns[:1],
+            digest,
+            **head,
+        ),
+        "variational.py": render_module(
+            f"Variational equations of the {n}-link swimmer "
+            "(monodromy and sensitivities to beta, gamma, omega).",
+            SOURCE,
+            fns[1:],
+            digest,
+            **head,
+        ),
         "sensitivities.py": render_module(
-            f"Sensitivities of the {n}-link swimmer to its model parameters.", SOURCE,
-            (_sensitivities(n, spec),), digest, **{**head, "notes": sens_notes}),
+            f"Sensitivities of the {n}-link swimmer to its model parameters.",
+            SOURCE,
+            (_sensitivities(n, spec),),
+            digest,
+            **{**head, "notes": sens_notes},
+        ),
     }
-    files["flow.py"] = flow.render(n, comments(
-        "derive/core/flow.py", digest, "none derived (a template)", COMMAND,
-        "every derive/core source", notes[:1]), parametric=spec is None)
+    files["flow.py"] = flow.render(
+        n,
+        comments(
+            "derive/core/flow.py",
+            digest,
+            "none derived (a template)",
+            COMMAND,
+            "every derive/core source",
+            notes[:1],
+        ),
+        parametric=spec is None,
+    )
     files["__init__.py"] = _init(n, spec, solve, digest, content_hash, notes)
     return tuple(sorted(files.items()))
 
@@ -344,7 +423,7 @@ def _init(n, spec, solve, digest, content_hash, notes):
         f"# Source hash (sha256 of every derive/core source): {digest}",
         *(f"# {line}" for line in notes),
         f'"""Generated numba modules of a {n}-link swimmer: model (rhs), variational '
-        '(rhs_monodromy,\nrhs_variational), sensitivities (rhs_model_sensitivities); '
+        "(rhs_monodromy,\nrhs_variational), sensitivities (rhs_model_sensitivities); "
         'derive/core/family.py says\nwhat each returns."""',
         f"N_LINKS = {n}",
         f"STATE_NAMES = {names!r}",

@@ -22,6 +22,7 @@ Every function takes q, a float64 array of the P model parameters, last: a param
 package's right-hand sides read it (family.parametric_package: one package for every model
 of N links), a model's own package has them compiled in as constants and ignores it.
 """
+
 from string import Template
 
 BODY = Template('''"""Adaptive DOP853 flow of the $n-link swimmer: z, x, y, the means, the monodromy with
@@ -222,10 +223,12 @@ def render(n, comments, parametric=False):
     """The text of a package's flow.py for N links after ``comments`` (codegen.comments);
     ``parametric``: the right-hand sides take the model parameters q[0..P-1]."""
     z = ", ".join(f"y[{i}]" for i in range(n))
-    p = 4 * n - 1                 # N - 1 lengths, N - 2 stiffnesses, 2 N magnetisations,
+    p = 4 * n - 1  # N - 1 lengths, N - 2 stiffnesses, 2 N magnetisations,
     q = "".join(f", q[{k}]" for k in range(p)) if parametric else ""  # drag, ellipticity
-    how = ("The model parameters q are run-time arguments (a parametric package)."
-           if parametric else "The model's parameters are compiled in as constants (q, "
-           "every function's last argument, is not read).")
-    return comments + "\n" + BODY.substitute(n=n, z=z, p=p, q=q, parametric=parametric,
-                                              how=how)
+    how = (
+        "The model parameters q are run-time arguments (a parametric package)."
+        if parametric
+        else "The model's parameters are compiled in as constants (q, "
+        "every function's last argument, is not read)."
+    )
+    return comments + "\n" + BODY.substitute(n=n, z=z, p=p, q=q, parametric=parametric, how=how)

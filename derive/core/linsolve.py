@@ -9,6 +9,7 @@ out for a fixed size (N + 2 <= 10) it is a few hundred scalar operations, with n
 allocated per call and nothing numba cannot inline.  Each step is (symbol, expression)
 for ``codegen.Function.steps``; zero entries drop out of the sums as sympy builds them.
 """
+
 import sympy as sp
 
 
@@ -27,8 +28,12 @@ def cholesky(a, n):
         steps.append((r[j], 1 / sp.sqrt(pivot)))
         for i in range(j + 1, n):
             L[i, j] = _real(f"L_{i}_{j}")
-            steps.append((L[i, j], (a[i, j] - sum((L[i, k] * L[j, k] for k in range(j)),
-                                                  sp.Integer(0))) * r[j]))
+            steps.append(
+                (
+                    L[i, j],
+                    (a[i, j] - sum((L[i, k] * L[j, k] for k in range(j)), sp.Integer(0))) * r[j],
+                )
+            )
     return steps, L, r
 
 

@@ -1,6 +1,7 @@
 """Appendix A: resistive-force theory of the two-link swimmer, from the
 resistance matrices (A3) and the link kinematics (A4) to the body velocities
 (A12) and the world-frame velocities (A2, A13)."""
+
 import functools
 
 import sympy as sp
@@ -10,8 +11,7 @@ from .symbols import Omega, b, c, c_t, h, k, l, phi, t, theta
 
 def _link_frame(angle):
     """Unit tangent and normal of a link at ``angle`` to the head, in the head frame."""
-    return (sp.Matrix([sp.cos(angle), sp.sin(angle)]),
-            sp.Matrix([-sp.sin(angle), sp.cos(angle)]))
+    return (sp.Matrix([sp.cos(angle), sp.sin(angle)]), sp.Matrix([-sp.sin(angle), sp.cos(angle)]))
 
 
 def resistance_matrices():
@@ -39,10 +39,10 @@ def transformation_matrices():
     at the joint minus l/2 t_2.  In the plane, w x r = w (-r_y, r_x).
     """
     vt, vn, th_d, ph_d = sp.symbols("_vt _vn _thd _phd")
-    cross = lambda w, r: w * sp.Matrix([-r[1], r[0]])          # noqa: E731
+    cross = lambda w, r: w * sp.Matrix([-r[1], r[0]])  # noqa: E731
     t2, _ = _link_frame(-phi)
     r_joint = sp.Matrix([-l / 2, 0])
-    v2 = (sp.Matrix([vt, vn]) + cross(th_d, r_joint) + cross(th_d - ph_d, -l / 2 * t2))
+    v2 = sp.Matrix([vt, vn]) + cross(th_d, r_joint) + cross(th_d - ph_d, -l / 2 * t2)
     V2 = sp.Matrix([v2[0], v2[1], th_d - ph_d]).applyfunc(sp.expand)
     T2 = V2.jacobian([vt, vn, th_d])
     E2 = V2.jacobian([ph_d])
@@ -74,7 +74,7 @@ def balance_coupling():
     return (E1.T * R[0] * T1 + E2.T * R[1] * T2).applyfunc(lambda e: sp.factor_terms(sp.expand(e)))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def assembled_system():
     """A and b of Eq. A9, assembled by A5-A8 (A and b are not copied from A10, A11).
 
@@ -115,7 +115,7 @@ def _to_polynomial(expr):
     return sp.reduced(p, _PYTHAGORAS, _S, _C)[1]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def body_velocities():
     """(v_t, v_n, thetadot, phidot) solving A (v_b, phidot) = b (A12).
 

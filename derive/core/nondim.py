@@ -4,6 +4,7 @@ Eq. 25 (xdot) with the matching ydot, from A12 and A13.
 beta = b h / k, gamma = c h / k, t_k = c_t l^3 / k, omega = Omega t_k; time is
 measured in t_k and lengths in l.
 """
+
 import functools
 
 import sympy as sp
@@ -25,7 +26,7 @@ def _dimensionless(expr, scale):
     return sp.collect(sp.factor_terms(e), [beta, gamma], func=sp.factor)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def dimensionless_rhs():
     """(thetadot, phidot, xdot, ydot) in units of 1/t_k and l/t_k: Eq. 4 and Eq. 25.
 
@@ -34,5 +35,9 @@ def dimensionless_rhs():
     _, _, th_dot, ph_dot = body_velocities()
     x_dot, y_dot = world_velocities()
     t_k = time_scale()
-    return (_dimensionless(th_dot, t_k), _dimensionless(ph_dot, t_k),
-            _dimensionless(x_dot, t_k / l), _dimensionless(y_dot, t_k / l))
+    return (
+        _dimensionless(th_dot, t_k),
+        _dimensionless(ph_dot, t_k),
+        _dimensionless(x_dot, t_k / l),
+        _dimensionless(y_dot, t_k / l),
+    )

@@ -1,6 +1,7 @@
 """What generated code is generated from: the hash of derive/'s sources.  No sympy here, so
 that the library can tell whether a cached model's package is current without loading it
 (swimcore/model/cache.py)."""
+
 import hashlib
 from pathlib import Path
 

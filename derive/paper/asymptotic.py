@@ -6,6 +6,7 @@ truncation of Eq. 12 to Eq. 16 and Eq. 19 is reproduced exactly when, in additio
 a1 ~ eps^0 and b1 ~ eps^1 (b1 = -2 gamma / beta at the bifurcation, Eq. 13) and every
 term of order higher than eps^1 is dropped; ``PAPER_SCALING`` holds these exponents.
 """
+
 import functools
 
 import sympy as sp
@@ -18,7 +19,7 @@ from .reduction import small_phi_system
 from .symbols import c1, d1, harmonic_unknowns, vartheta
 
 a0, a1, b1 = harmonic_unknowns(1)
-_eps = sp.Symbol("epsilon", positive=True)   # bookkeeping parameter of Eq. 26
+_eps = sp.Symbol("epsilon", positive=True)  # bookkeeping parameter of Eq. 26
 PAPER_SCALING = {gamma: 2, beta: 1, omega: sp.Rational(-1, 2), a1: 0, b1: 1}
 
 
@@ -34,10 +35,10 @@ def truncate(expr, scaling=None, keep=1):
     return sp.Add(*kept)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def truncated_balance(center=sp.pi):
     """Eq. 16 (M1) and Eq. 19 (N1) at a0 = 0, truncated under the paper's scaling."""
-    _, (M0, M1, N1) = harmonic_balance(1, 2, center)
+    _, (_M0, M1, N1) = harmonic_balance(1, 2, center)
     return truncate(M1.subs(a0, 0)), truncate(N1.subs(a0, 0))
 
 
@@ -93,7 +94,7 @@ def small_root(qa, qb, qc):
     return 2 * qc / (-qb - sign * sp.sqrt(disc))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def symmetric_quadratic(center=sp.pi):
     """Eq. 16 and Eq. 19 at a0 = 0 reduced to one quadratic in a1 and b1 linear in a1.
 
@@ -108,7 +109,7 @@ def symmetric_quadratic(center=sp.pi):
     return sp.factor(b1_of_a1), tuple(sp.factor(q) for q in quad.all_coeffs())
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def asymptotic_symmetric_solution(center=sp.pi):
     """Eq. 21: (a1, b1) of the symmetric solution solving the truncated Eq. 16 and Eq. 19.
 
@@ -132,20 +133,19 @@ def phi_equation_expanded(center=sp.pi, order=2):
     return phi_dot - sp.expand(phidot)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def phi_harmonic_coefficients(center=sp.pi):
     """Eq. 24: phi = c1 cos + d1 sin (Eq. 22) balanced in Eq. 23 with vartheta = a1 cos + b1 sin."""
     th = vartheta
     theta_t = a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t)
     phi_t = c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t)
-    e = phi_equation_expanded(center).subs({phi_dot: sp.diff(phi_t, t),
-                                            th: theta_t, phi: phi_t})
+    e = phi_equation_expanded(center).subs({phi_dot: sp.diff(phi_t, t), th: theta_t, phi: phi_t})
     _, (cos1,), (sin1,) = fourier_coefficients(e, 1)
     sol = sp.solve([cos1, sin1], [c1, d1], dict=True)[0]
     return sp.factor(sol[c1]), sp.factor(sol[d1])
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def xdot_series(center=sp.pi, order=2, xdot=None):
     """Coefficients (x_0, ..., x_order) of Eq. 25 in a bookkeeping parameter eps.
 
@@ -153,8 +153,9 @@ def xdot_series(center=sp.pi, order=2, xdot=None):
     the motion and of the forcing are small together; gamma is a parameter.
     """
     xdot = dimensionless_rhs()[2] if xdot is None else xdot
-    e = xdot.subs({theta: center + _eps * vartheta, phi: _eps * phi, beta: _eps * beta},
-                  simultaneous=True)
+    e = xdot.subs(
+        {theta: center + _eps * vartheta, phi: _eps * phi, beta: _eps * beta}, simultaneous=True
+    )
     series = sp.expand(sp.series(e, _eps, 0, order + 1).removeO())
     return tuple(sp.expand(sp.simplify(series.coeff(_eps, n))) for n in range(order + 1))
 
@@ -174,8 +175,12 @@ def xdot_linearised(center=sp.pi, xdot=None):
 
 
 def _on_first_harmonics(expr):
-    return expr.subs({vartheta: a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t),
-                      phi: c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t)})
+    return expr.subs(
+        {
+            vartheta: a1 * sp.cos(omega * t) + b1 * sp.sin(omega * t),
+            phi: c1 * sp.cos(omega * t) + d1 * sp.sin(omega * t),
+        }
+    )
 
 
 def mean_of_series_term(n, center=sp.pi):
@@ -186,7 +191,7 @@ def mean_of_series_term(n, center=sp.pi):
     return sp.expand(mean)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def mean_speed(center=sp.pi):
     """The time mean of Eq. 26 with vartheta = a1 cos + b1 sin, phi = c1 cos + d1 sin, in full.
 
@@ -200,20 +205,30 @@ def mean_speed(center=sp.pi):
 
 #: orders in eps of the asymptotic symmetric solution (Eq. 21, 24) under the scaling of
 #: Section 3.2.2: a1 ~ beta / omega, b1 ~ beta / omega^2, and c1, d1 alike
-SOLUTION_SCALING = {beta: 1, gamma: 2, omega: sp.Rational(-1, 2), a1: sp.Rational(3, 2), b1: 2,
-                    c1: sp.Rational(3, 2), d1: 2}
+SOLUTION_SCALING = {
+    beta: 1,
+    gamma: 2,
+    omega: sp.Rational(-1, 2),
+    a1: sp.Rational(3, 2),
+    b1: 2,
+    c1: sp.Rational(3, 2),
+    d1: 2,
+}
 #: Eq. 27 keeps the mean speed to this order
 EQ27_ORDER = 4
 
 
 def term_orders(expr, scaling=None):
-    """{term: order in eps} of each term of ``expr`` under ``scaling`` (default SOLUTION_SCALING)."""
+    """{term: order in eps} of each term of ``expr`` under ``scaling`` (default
+    SOLUTION_SCALING)."""
     scaling = SOLUTION_SCALING if scaling is None else scaling
-    return {term: sum(sp.degree(term, s) * p for s, p in scaling.items() if term.has(s))
-            for term in sp.Add.make_args(sp.expand(expr))}
+    return {
+        term: sum(sp.degree(term, s) * p for s, p in scaling.items() if term.has(s))
+        for term in sp.Add.make_args(sp.expand(expr))
+    }
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def eq27_speed(center=sp.pi):
     """Eq. 27: the mean of Eq. 26 to O(eps^4) on the solution; the gamma terms are O(eps^5)."""
     return truncate(mean_speed(center), SOLUTION_SCALING, keep=EQ27_ORDER)

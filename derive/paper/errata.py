@@ -5,6 +5,7 @@ it; ``corrected(key)`` returns the corrected form that the test checks against t
 derivation (the printed one is checked to differ).  The table in README.md and in
 docs/derivation.md is generated from ``ERRATA``.
 """
+
 from dataclasses import dataclass
 
 import sympy as sp
@@ -26,73 +27,107 @@ class Erratum:
 
 
 ERRATA = (
-    Erratum("eq1_time", "Eq. 1",
-            r"$\mathbf B(t) = c\hat{\mathbf x} + b\sin(\Omega\tau)\hat{\mathbf y}$",
-            r"$\mathbf B(t) = c\hat{\mathbf x} + b\sin(\Omega t)\hat{\mathbf y}$",
-            "the field is a function of $t$ (as Section 2 writes it); $\\tau$ is defined nowhere "
-            "before and is the spring torque $\\tau=-k\\phi$ in Eq. 2's text and A6",
-            "tests/test_errata.py::test_eq1_time"),
-    Erratum("eq3_vt", "Eq. 3, $v_t$",
-            r"$\cos\phi\,(bh\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
-            r"$\cos\phi\,(ch\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
-            "the static field enters through $c$, as in A11 and A12", "tests/test_errata.py::test_eq3"),
-    Erratum("eq3_vn", "Eq. 3, $v_n$",
-            r"$\cos^2\phi\,(c\sin\theta+\dots)$ and $\sin(t\omega)$",
-            r"$\cos^2\phi\,(ch\sin\theta+\dots)$ and $\sin(t\Omega)$",
-            "the torque is $h(b\\cos\\theta\\sin\\Omega t - c\\sin\\theta)$; Eq. 3 is dimensional",
-            "tests/test_errata.py::test_eq3"),
-    Erratum("eq3_thetadot", "Eq. 3, $\\dot\\theta$",
-            r"$(\sin^2\phi-19)(ch\sin\theta + kh\phi - \dots)$",
-            r"$(\sin^2\phi-19)(ch\sin\theta + k\phi - \dots)$",
-            "the spring torque is $-k\\phi$ (A6); $kh\\phi$ is not even a torque",
-            "tests/test_errata.py::test_eq3"),
-    Erratum("eq4_alpha", "Eq. 4, $\\dot\\theta$",
-            r"$\dots + 36\alpha\phi\cos\phi$, split over two rows",
-            r"$\dots + 36\phi\cos\phi$, one row",
-            "$\\alpha$ is defined nowhere; A12 made dimensionless gives 1",
-            "tests/test_errata.py::test_eq4_alpha"),
-    Erratum("eq11_labels", "Eq. 11",
-            r"$M_0 + \sum M_k \sin k\omega t + N_k\cos k\omega t$",
-            r"$M_0 + \sum M_k \cos k\omega t + N_k\sin k\omega t$",
-            "Eq. 12's $M_1$ holds $-a_1\\omega^2$, the $\\cos$ part of $\\ddot{\\tilde\\theta}$ "
-            "(also: the sum's upper limit is printed $k$, its own index, and the brackets around "
-            "$M_k\\sin + N_k\\cos$ are missing; the residual has harmonics up to $3\\omega$)",
-            "tests/test_errata.py::test_eq11_labels"),
-    Erratum("eq20_root", "Eq. 20",
-            r"$32\omega(\sqrt{S}+8\omega) + 10\gamma(5\omega^2+144) = 0$",
-            r"$32\omega(8\omega-\sqrt{S}) + 10\gamma(5\omega^2+144) = 0$",
-            "the print takes the root $a_1=-2(\\sqrt S+8\\omega)/(15\\beta)$ of Eq. 17, which does not "
-            "vanish with the forcing; with it every term is positive and there is no transition. "
-            "The small root $a_1=2(\\sqrt S-8\\omega)/(15\\beta)$ gives the corrected form, whose "
-            "root agrees with Eq. 15",
-            "tests/test_errata.py::test_eq20_root"),
-    Erratum("eq23_phi", "Eq. 23",
-            r"$\ddot\phi + 6(\gamma(\pi-\theta) - 2\phi + \beta(-1+\tfrac12(\theta-\pi)^2)\sin\omega t) = 0$",
-            r"$\dot\phi + 6(\gamma(\pi-\theta) + 2\phi + \beta(1-\tfrac12(\theta-\pi)^2)\sin\omega t) = 0$",
-            "the second row of Eq. 5 is first order in $\\phi$; two signs are flipped. Eq. 24 "
-            "follows from the corrected form, not from the printed one",
-            "tests/test_errata.py::test_eq23"),
-    Erratum("a2_shape", "A2",
-            r"$(\dot x,\dot y)^T = R_{3\times3}^T (v_t, v_n)^T$",
-            r"$(\dot x,\dot y)^T = R_{2\times2}^T (v_t, v_n)^T$",
-            "a 3x3 matrix cannot act on a 2-vector; its upper 2x2 block gives A13",
-            "tests/test_errata.py::test_a2_shape"),
-    Erratum("a8_transpose", "A8, second equation",
-            r"$\mathbf R_{bu}\mathbf v_b + R_{uu}\dot\phi = \dots$",
-            r"$\mathbf R_{bu}^T\mathbf v_b + R_{uu}\dot\phi = \dots$",
-            "$\\mathbf R_{bu}$ is $3\\times1$ and $\\mathbf v_b$ is $3\\times1$: the product is not "
-            "defined; $\\sum\\mathbf E_i^T\\mathbf R_i\\mathbf T_i = \\mathbf R_{bu}^T$ "
-            "($\\mathbf R_i$ symmetric), as A9 writes it",
-            "tests/test_errata.py::test_a8_transpose"),
-    Erratum("a8_link_index", "A8 (and A6)",
-            r"$\sum\mathbf T_i^T\mathbf F_b$, $\sum\mathbf E_i^T\mathbf F_b - k\phi$",
-            r"$\sum\mathbf T_i^T\mathbf F_{b,i}$, $\sum\mathbf E_i^T\mathbf F_{b,i} - k\phi$, "
-            r"$\mathbf F_{b,1} = (0,0,\mathbf L\cdot\hat{\mathbf z})$, $\mathbf F_{b,2} = 0$",
-            "only the head is magnetised; with the one $\\mathbf F_b$ of A6 on both links the sums "
-            "give $(0, 0, 2\\mathbf L\\cdot\\hat{\\mathbf z}, -\\mathbf L\\cdot\\hat{\\mathbf z}-k\\phi)$ "
-            "instead of A11's $(0, 0, \\mathbf L\\cdot\\hat{\\mathbf z}, -k\\phi)$; A7 and A9 "
-            "carry the index",
-            "tests/test_errata.py::test_a8_link_index"),
+    Erratum(
+        "eq1_time",
+        "Eq. 1",
+        r"$\mathbf B(t) = c\hat{\mathbf x} + b\sin(\Omega\tau)\hat{\mathbf y}$",
+        r"$\mathbf B(t) = c\hat{\mathbf x} + b\sin(\Omega t)\hat{\mathbf y}$",
+        "the field is a function of $t$ (as Section 2 writes it); $\\tau$ is defined nowhere "
+        "before and is the spring torque $\\tau=-k\\phi$ in Eq. 2's text and A6",
+        "tests/test_errata.py::test_eq1_time",
+    ),
+    Erratum(
+        "eq3_vt",
+        "Eq. 3, $v_t$",
+        r"$\cos\phi\,(bh\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
+        r"$\cos\phi\,(ch\sin\theta + k\phi - bh\cos\theta\sin\Omega t)$",
+        "the static field enters through $c$, as in A11 and A12",
+        "tests/test_errata.py::test_eq3",
+    ),
+    Erratum(
+        "eq3_vn",
+        "Eq. 3, $v_n$",
+        r"$\cos^2\phi\,(c\sin\theta+\dots)$ and $\sin(t\omega)$",
+        r"$\cos^2\phi\,(ch\sin\theta+\dots)$ and $\sin(t\Omega)$",
+        "the torque is $h(b\\cos\\theta\\sin\\Omega t - c\\sin\\theta)$; Eq. 3 is dimensional",
+        "tests/test_errata.py::test_eq3",
+    ),
+    Erratum(
+        "eq3_thetadot",
+        "Eq. 3, $\\dot\\theta$",
+        r"$(\sin^2\phi-19)(ch\sin\theta + kh\phi - \dots)$",
+        r"$(\sin^2\phi-19)(ch\sin\theta + k\phi - \dots)$",
+        "the spring torque is $-k\\phi$ (A6); $kh\\phi$ is not even a torque",
+        "tests/test_errata.py::test_eq3",
+    ),
+    Erratum(
+        "eq4_alpha",
+        "Eq. 4, $\\dot\\theta$",
+        r"$\dots + 36\alpha\phi\cos\phi$, split over two rows",
+        r"$\dots + 36\phi\cos\phi$, one row",
+        "$\\alpha$ is defined nowhere; A12 made dimensionless gives 1",
+        "tests/test_errata.py::test_eq4_alpha",
+    ),
+    Erratum(
+        "eq11_labels",
+        "Eq. 11",
+        r"$M_0 + \sum M_k \sin k\omega t + N_k\cos k\omega t$",
+        r"$M_0 + \sum M_k \cos k\omega t + N_k\sin k\omega t$",
+        "Eq. 12's $M_1$ holds $-a_1\\omega^2$, the $\\cos$ part of $\\ddot{\\tilde\\theta}$ "
+        "(also: the sum's upper limit is printed $k$, its own index, and the brackets around "
+        "$M_k\\sin + N_k\\cos$ are missing; the residual has harmonics up to $3\\omega$)",
+        "tests/test_errata.py::test_eq11_labels",
+    ),
+    Erratum(
+        "eq20_root",
+        "Eq. 20",
+        r"$32\omega(\sqrt{S}+8\omega) + 10\gamma(5\omega^2+144) = 0$",
+        r"$32\omega(8\omega-\sqrt{S}) + 10\gamma(5\omega^2+144) = 0$",
+        "the print takes the root $a_1=-2(\\sqrt S+8\\omega)/(15\\beta)$ of Eq. 17, which does not "
+        "vanish with the forcing; with it every term is positive and there is no transition. "
+        "The small root $a_1=2(\\sqrt S-8\\omega)/(15\\beta)$ gives the corrected form, whose "
+        "root agrees with Eq. 15",
+        "tests/test_errata.py::test_eq20_root",
+    ),
+    Erratum(
+        "eq23_phi",
+        "Eq. 23",
+        r"$\ddot\phi + 6(\gamma(\pi-\theta) - 2\phi + \beta(-1+\tfrac12(\theta-\pi)^2)\sin\omega t) = 0$",
+        r"$\dot\phi + 6(\gamma(\pi-\theta) + 2\phi + \beta(1-\tfrac12(\theta-\pi)^2)\sin\omega t) = 0$",
+        "the second row of Eq. 5 is first order in $\\phi$; two signs are flipped. Eq. 24 "
+        "follows from the corrected form, not from the printed one",
+        "tests/test_errata.py::test_eq23",
+    ),
+    Erratum(
+        "a2_shape",
+        "A2",
+        r"$(\dot x,\dot y)^T = R_{3\times3}^T (v_t, v_n)^T$",
+        r"$(\dot x,\dot y)^T = R_{2\times2}^T (v_t, v_n)^T$",
+        "a 3x3 matrix cannot act on a 2-vector; its upper 2x2 block gives A13",
+        "tests/test_errata.py::test_a2_shape",
+    ),
+    Erratum(
+        "a8_transpose",
+        "A8, second equation",
+        r"$\mathbf R_{bu}\mathbf v_b + R_{uu}\dot\phi = \dots$",
+        r"$\mathbf R_{bu}^T\mathbf v_b + R_{uu}\dot\phi = \dots$",
+        "$\\mathbf R_{bu}$ is $3\\times1$ and $\\mathbf v_b$ is $3\\times1$: the product is not "
+        "defined; $\\sum\\mathbf E_i^T\\mathbf R_i\\mathbf T_i = \\mathbf R_{bu}^T$ "
+        "($\\mathbf R_i$ symmetric), as A9 writes it",
+        "tests/test_errata.py::test_a8_transpose",
+    ),
+    Erratum(
+        "a8_link_index",
+        "A8 (and A6)",
+        r"$\sum\mathbf T_i^T\mathbf F_b$, $\sum\mathbf E_i^T\mathbf F_b - k\phi$",
+        r"$\sum\mathbf T_i^T\mathbf F_{b,i}$, $\sum\mathbf E_i^T\mathbf F_{b,i} - k\phi$, "
+        r"$\mathbf F_{b,1} = (0,0,\mathbf L\cdot\hat{\mathbf z})$, $\mathbf F_{b,2} = 0$",
+        "only the head is magnetised; with the one $\\mathbf F_b$ of A6 on both links the sums "
+        "give $(0, 0, 2\\mathbf L\\cdot\\hat{\\mathbf z}, -\\mathbf L\\cdot\\hat{\\mathbf z}-k\\phi)$ "
+        "instead of A11's $(0, 0, \\mathbf L\\cdot\\hat{\\mathbf z}, -k\\phi)$; A7 and A9 "
+        "carry the index",
+        "tests/test_errata.py::test_a8_link_index",
+    ),
 )
 
 
@@ -100,6 +135,7 @@ ERRATA = (
 class Note:
     """Where the print is a deliberate approximation, not a misprint: what it keeps, what
     it drops and why that is consistent, and the test that shows it."""
+
     key: str
     equation: str
     printed: str
@@ -111,29 +147,34 @@ class Note:
 def _eq27_small_beta_error():
     """|Eq. 27 / shooting - 1| of the backward V / beta^2 at beta = 0.01, gamma = 0.06, omega = 2
     (derive/paper/notes.py, recomputed by the tests)."""
-    return abs(NUMERIC_CHECKS["Vb2_back_eq27_g006_w2"][0]
-               / NUMERIC_CHECKS["Vb2_back_numeric_g006_w2"][0] - 1)
+    return abs(
+        NUMERIC_CHECKS["Vb2_back_eq27_g006_w2"][0] / NUMERIC_CHECKS["Vb2_back_numeric_g006_w2"][0]
+        - 1
+    )
 
 
 NOTES = (
-    Note("eq27_truncation", "Eq. 27",
-         r"$V \approx -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2)$",
-         r"$\bar{\dot x} = -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2) "
-         r"+ \tfrac{3}{16}\gamma(a_1^2 + b_1^2 + a_1c_1 + b_1 d_1)$",
-         "the time mean of Eq. 26 has four $\\gamma$ terms more. The paper does not state its "
-         "truncation; the one that gives Eq. 27 counts $a_1, c_1 = O(\\varepsilon^{3/2})$ and "
-         "$b_1, d_1 = O(\\varepsilon^2)$ on the solution ($\\gamma\\sim\\varepsilon^2$, "
-         "$\\beta\\sim\\varepsilon$, $\\omega\\sim\\varepsilon^{-1/2}$) and keeps $O(\\varepsilon^3)$ "
-         "and $O(\\varepsilon^4)$: the dropped terms are $O(\\varepsilon^5)$ and "
-         "$O(\\varepsilon^6)$, and the terms of Eq. 25 beyond Eq. 26 add $O(\\varepsilon^6)$. "
-         "Consistent is not accurate at the paper's own parameters: there the formally small "
-         "$\\gamma$ corrections are not small (the $\\gamma$ term of Eq. 17's radicand, "
-         "$64\\omega^2(1 - 45\\gamma/\\omega^2)$, is $45\\gamma/\\omega^2 \\approx 0.7$ of the leading "
-         "one at $\\omega = 2$, $\\gamma = 0.06$), and Eq. 21 drops the $\\gamma$ terms of "
-         "Eqs. 16, 19 altogether, so that even at $\\beta = 0.01$ Eq. 27 is "
-         f"{100 * _eq27_small_beta_error():.1f} % off the exact speed there "
-         "(docs/derivation.md, Section 14)",
-         "tests/test_errata.py::test_eq27_truncation"),
+    Note(
+        "eq27_truncation",
+        "Eq. 27",
+        r"$V \approx -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2)$",
+        r"$\bar{\dot x} = -\tfrac{3}{64}(4\beta b_1 + 16c_1^2 + 4\beta d_1 + 16 d_1^2) "
+        r"+ \tfrac{3}{16}\gamma(a_1^2 + b_1^2 + a_1c_1 + b_1 d_1)$",
+        "the time mean of Eq. 26 has four $\\gamma$ terms more. The paper does not state its "
+        "truncation; the one that gives Eq. 27 counts $a_1, c_1 = O(\\varepsilon^{3/2})$ and "
+        "$b_1, d_1 = O(\\varepsilon^2)$ on the solution ($\\gamma\\sim\\varepsilon^2$, "
+        "$\\beta\\sim\\varepsilon$, $\\omega\\sim\\varepsilon^{-1/2}$) and keeps $O(\\varepsilon^3)$ "
+        "and $O(\\varepsilon^4)$: the dropped terms are $O(\\varepsilon^5)$ and "
+        "$O(\\varepsilon^6)$, and the terms of Eq. 25 beyond Eq. 26 add $O(\\varepsilon^6)$. "
+        "Consistent is not accurate at the paper's own parameters: there the formally small "
+        "$\\gamma$ corrections are not small (the $\\gamma$ term of Eq. 17's radicand, "
+        "$64\\omega^2(1 - 45\\gamma/\\omega^2)$, is $45\\gamma/\\omega^2 \\approx 0.7$ of the leading "
+        "one at $\\omega = 2$, $\\gamma = 0.06$), and Eq. 21 drops the $\\gamma$ terms of "
+        "Eqs. 16, 19 altogether, so that even at $\\beta = 0.01$ Eq. 27 is "
+        f"{100 * _eq27_small_beta_error():.1f} % off the exact speed there "
+        "(docs/derivation.md, Section 14)",
+        "tests/test_errata.py::test_eq27_truncation",
+    ),
 )
 
 
@@ -180,26 +221,36 @@ def corrected(key):
     """The corrected form of an erratum, in the shape of the printed one."""
     sin, cos = sp.sin, sp.cos
     if key == "eq3_vt":
-        return -(3 * sin(phi) * (cos(phi) * _G() + 3 * k * phi) / (c_t * l**2 * (cos(phi)**2 - 9)))
+        return -(
+            3 * sin(phi) * (cos(phi) * _G() + 3 * k * phi) / (c_t * l**2 * (cos(phi) ** 2 - 9))
+        )
     if key == "eq3_vn":
-        return (6 * (cos(phi)**2 * _G() - (sin(phi)**2 + 5) * _G() + 4 * k * phi * cos(phi))
-                / (c_t * l**2 * (68 - 4 * cos(2 * phi))))
+        return (
+            6
+            * (cos(phi) ** 2 * _G() - (sin(phi) ** 2 + 5) * _G() + 4 * k * phi * cos(phi))
+            / (c_t * l**2 * (68 - 4 * cos(2 * phi)))
+        )
     if key == "eq3_thetadot":
-        return ((3 * cos(phi)**2 * _G() - 3 * (sin(phi)**2 - 19) * _G() + 36 * k * phi * cos(phi))
-                / (c_t * l**3 * (cos(2 * phi) - 17)))
+        return (
+            3 * cos(phi) ** 2 * _G() - 3 * (sin(phi) ** 2 - 19) * _G() + 36 * k * phi * cos(phi)
+        ) / (c_t * l**3 * (cos(2 * phi) - 17))
     if key == "eq4_alpha":
         return P.eq4()[0].subs(P.alpha, 1)
     if key == "eq20_root":
         return (32 * omega * (8 * omega - P._S()) + 10 * gamma * (5 * omega**2 + 144)) / (25 * beta)
     if key == "eq23_phi":
-        return P.phi_dot_symbol + 6 * (gamma * (-vartheta) + 2 * phi
-                                       + beta * (1 - sp.Rational(1, 2) * vartheta**2) * sin(t * omega))
+        return P.phi_dot_symbol + 6 * (
+            gamma * (-vartheta)
+            + 2 * phi
+            + beta * (1 - sp.Rational(1, 2) * vartheta**2) * sin(t * omega)
+        )
     if key == "eq1_time":
         return P.eq1().subs(P.tau, t)
     if key == "a8_transpose":
         return P.a8_coupling().T
     if key == "a8_link_index":
         from ..core.mechanics import magnetic_torque, transformation_matrices
+
         T1, T2, E1, E2 = transformation_matrices()
         F1, F2 = sp.Matrix([0, 0, magnetic_torque()]), sp.zeros(3, 1)
         rb = T1.T * F1 + T2.T * F2
@@ -217,8 +268,10 @@ def markdown_table():
 
 
 def notes_table():
-    rows = ["| equation | as printed | in full | why the print stands | test |",
-            "|---|---|---|---|---|"]
+    rows = [
+        "| equation | as printed | in full | why the print stands | test |",
+        "|---|---|---|---|---|",
+    ]
     for n in NOTES:
         rows.append(f"| {n.equation} | {n.printed} | {n.full} | {n.why} | `{n.test}` |")
     return "\n".join(rows)

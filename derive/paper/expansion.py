@@ -1,5 +1,6 @@
 """Eq. 9: the second-order Taylor expansion of Eq. 8 about theta = pi (backward,
 theta = pi + vartheta) and likewise about theta = 0 (forward)."""
+
 import sympy as sp
 
 from ..core.symbols import theta, theta_dot

@@ -5,6 +5,7 @@ Labelling: M_k is the coefficient of cos(k omega t) and N_k that of sin(k omega 
 This is the content of Eq. 12 (M1 holds -a1 omega^2, the cos part of thetaddot);
 Eq. 11 prints the labels the other way round (an erratum, see derive/errata.py).
 """
+
 import functools
 
 import sympy as sp
@@ -13,14 +14,17 @@ from ..core.symbols import omega, t
 from .expansion import expanded_theta_equation
 from .symbols import harmonic_unknowns, vartheta, vartheta_ddot, vartheta_dot
 
-_z = sp.Symbol("z")   # exp(i omega t)
+_z = sp.Symbol("z")  # exp(i omega t)
 
 
 def fourier_ansatz(n_harmonics):
-    """vartheta(t) = a0 + sum_k (a_k cos k omega t + b_k sin k omega t) and its derivatives (Eq. 10)."""
+    """vartheta(t) = a0 + sum_k (a_k cos k omega t + b_k sin k omega t) and its derivatives (Eq.
+    10)."""
     u = harmonic_unknowns(n_harmonics)
-    th = u[0] + sum(u[2 * j - 1] * sp.cos(j * omega * t) + u[2 * j] * sp.sin(j * omega * t)
-                    for j in range(1, n_harmonics + 1))
+    th = u[0] + sum(
+        u[2 * j - 1] * sp.cos(j * omega * t) + u[2 * j] * sp.sin(j * omega * t)
+        for j in range(1, n_harmonics + 1)
+    )
     return u, th, sp.diff(th, t), sp.diff(th, t, 2)
 
 
@@ -44,7 +48,7 @@ def fourier_coefficients(expr, n_harmonics):
     return sp.expand(C(0)), cos_parts, sin_parts
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def harmonic_balance(n_harmonics=1, order=2, center=sp.pi):
     """The harmonic-balance equations of Eq. 9 (Eq. 11-12).
 
@@ -72,15 +76,15 @@ def symmetry_factor():
 
 def bifurcation_b1():
     """Eq. 13: a0 = 0 and Q = 0 give b1."""
-    _, a1, b1 = harmonic_unknowns(1)
+    _, _a1, b1 = harmonic_unknowns(1)
     (sol,) = sp.solve(symmetry_factor(), b1)
     return sol
 
 
 def bifurcation_M1():
     """M1 at the bifurcation (a0 = 0, b1 from Eq. 13): a quadratic in a1 (Eq. 14 solves it)."""
-    a0, a1, b1 = harmonic_unknowns(1)
-    _, (M0, M1, N1) = harmonic_balance(1, 2)
+    a0, _a1, b1 = harmonic_unknowns(1)
+    _, (_M0, M1, _N1) = harmonic_balance(1, 2)
     return sp.expand(M1.subs({a0: 0, b1: bifurcation_b1()}))
 
 
@@ -90,7 +94,7 @@ def bifurcation_a1_roots():
     The first root tends to zero with the forcing; it is the one that continues the
     small-amplitude symmetric solution.
     """
-    a0, a1, b1 = harmonic_unknowns(1)
+    _a0, a1, _b1 = harmonic_unknowns(1)
     qa, qb, qc = sp.Poly(bifurcation_M1(), a1).all_coeffs()
     disc = sp.expand(qb**2 - 4 * qa * qc)
     small = (-qb - sp.sqrt(disc)) / (2 * qa)
@@ -100,14 +104,13 @@ def bifurcation_a1_roots():
 
 def bifurcation_N1():
     """N1 at a0 = 0 with b1 from Eq. 13, as a function of a1 (Eq. 15 before substituting Eq. 14)."""
-    a0, a1, b1 = harmonic_unknowns(1)
-    _, (M0, M1, N1) = harmonic_balance(1, 2)
+    a0, _a1, b1 = harmonic_unknowns(1)
+    _, (_M0, _M1, N1) = harmonic_balance(1, 2)
     return sp.expand(N1.subs({a0: 0, b1: bifurcation_b1()}))
 
 
 def bifurcation_condition():
     """Eq. 15 with Eq. 13 and the small root of Eq. 14 substituted: F(beta, gamma, omega) = 0."""
-    a0, a1, b1 = harmonic_unknowns(1)
+    _a0, a1, _b1 = harmonic_unknowns(1)
     small, _, _ = bifurcation_a1_roots()
     return bifurcation_N1().subs(a1, small)
-

@@ -16,6 +16,7 @@ Sections 12 and 15).
    omega)^2 + (12 + 15 gamma / 4)^2) is largest at omega = 3 sqrt(gamma), the backward
    |V2(-gamma)| likewise.
 """
+
 import functools
 
 import sympy as sp
@@ -31,25 +32,26 @@ a0, a1, b1 = harmonic_unknowns(1)
 def _linear_part(expr):
     """The terms of ``expr`` of first degree in (a1, b1, beta), at gamma = 0."""
     e = sp.expand(expr.subs(gamma, 0))
-    return sp.Add(*[term for term in sp.Add.make_args(e)
-                    if sp.Poly(term, a1, b1, beta).total_degree() == 1])
+    return sp.Add(
+        *[term for term in sp.Add.make_args(e) if sp.Poly(term, a1, b1, beta).total_degree() == 1]
+    )
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def linear_balance():
     """(M1, N1) of Eq. 12 at a0 = 0, linear part: the balance of the linear forced response."""
-    _, (M0, M1, N1) = harmonic_balance(1, 2)
+    _, (_M0, M1, N1) = harmonic_balance(1, 2)
     return _linear_part(M1.subs(a0, 0)), _linear_part(N1.subs(a0, 0))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def linear_response():
     """(a1, b1) of the linear forced response of the backward orbit (O(beta))."""
     sol = sp.solve(linear_balance(), [a1, b1], dict=True)[0]
     return sp.factor(sol[a1]), sp.factor(sol[b1])
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def linear_transition():
     """F(beta, gamma, omega) = gamma (omega^2 + 144) - 18 beta^2, zero at the transition:
     Q(b1) = -(9/2) beta b1 - 9 gamma with b1 of the linear response, times -(omega^2+144)/9."""
@@ -78,11 +80,11 @@ def V2():
     return sp.factor(small_amplitude_speed() / beta**2)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def backward_speed():
     """beta^2 times the backward orbit's V2: -beta^2 V2(-gamma, omega), checked equal to
     the small-amplitude expansion about theta = pi."""
-    by_symmetry = sp.factor(-beta**2 * V2().subs(gamma, -gamma))
+    by_symmetry = sp.factor(-(beta**2) * V2().subs(gamma, -gamma))
     direct = small_amplitude_speed(sp.pi)
     if sp.simplify(by_symmetry - direct) != 0:
         raise RuntimeError("the backward small-beta speed is not -beta^2 V2(-gamma)")

@@ -1,5 +1,6 @@
 """Section 3.2: the small-phi reduction (Eq. 5) and the elimination of phi with the
 D operator (Eq. 6-8), giving a second-order equation in theta alone."""
+
 import functools
 
 import sympy as sp
@@ -16,7 +17,7 @@ def linearise_in_phi(expr):
     return e0 + e1 * phi
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def small_phi_system():
     """(thetadot, phidot) of Eq. 4 linearised in phi about phi = 0 (Eq. 5)."""
     th_dot, ph_dot = dimensionless_rhs()[:2]
@@ -31,7 +32,7 @@ def _split(expr):
     return sp.expand(expr.subs(phi, 0)), e1
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def phi_operator_equation():
     """Eq. 6: (D - g1) phi = g0 from the second row of Eq. 5; returns (-g1, g0)."""
     g0, g1 = _split(small_phi_system()[1])
@@ -46,12 +47,12 @@ def d_operator_step():
     f0, f1 = _split(small_phi_system()[0])
     shift, _ = phi_operator_equation()
     Th, Ph = sp.Function("theta")(t), sp.Function("phi")(t)
-    D = lambda e: sp.diff(e, t) + shift * e            # noqa: E731  the operator D + 12
+    D = lambda e: sp.diff(e, t) + shift * e  # noqa: E731  the operator D + 12
     f0_t = f0.subs(theta, Th)
     return D(sp.diff(Th, t)), D(f0_t) + f1 * D(Ph)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def theta_equation():
     """Eq. 8: substituting Eq. 6 into Eq. 7 eliminates phi.
 

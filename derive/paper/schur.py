@@ -7,6 +7,7 @@ b = (0, 0, L, -k phi) (A11) has no force entries, so the first two rows of A9 gi
 A = c_t l D Ah D, D = diag(1, 1, l, l), in S = sin(phi), C = cos(phi) reduced modulo
 S^2 + C^2 = 1 (derive/core/mechanics.py's polynomial form).
 """
+
 import functools
 
 import sympy as sp
@@ -23,7 +24,7 @@ def _reduce(e):
     return sp.factor(M._to_polynomial(n)) / sp.factor(M._to_polynomial(d))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def blocks():
     """(Ah_vv, Ah_vw, Ah_ww): the 2 x 2 blocks of Ah in S, C."""
     A, _ = M.assembled_system()
@@ -32,21 +33,21 @@ def blocks():
     return Ah[:2, :2], Ah[:2, 2:], Ah[2:, 2:]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def elimination():
     """Y = Ah_vv^-1 Ah_vw: rows 1-2 of A9 give (v_t, v_n) = -l Y (thetadot, phidot)."""
     Avv, Avw, _ = blocks()
     return (Avv.adjugate() * Avw / _reduce(Avv.det())).applyfunc(_reduce)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def reduced_resistance():
     """K = Ah_ww - Ah_vw^T Ah_vv^-1 Ah_vw: c_t l^3 K (thetadot, phidot) = (L, -k phi)."""
     _, Avw, Aww = blocks()
     return (Aww - Avw.T * elimination()).applyfunc(_reduce)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def velocities():
     """(v_t, v_n, thetadot, phidot) by the elimination, in sin(phi), cos(phi)."""
     _, bvec = M.assembled_system()
@@ -61,6 +62,3 @@ def determinants():
     """(det Ah_vv, det K) in S, C: 9 - C^2 and the constant 1/9."""
     Avv, _, _ = blocks()
     return _reduce(Avv.det()), _reduce(reduced_resistance().det())
-
-
-

@@ -13,6 +13,7 @@ that tests/test_orbits.py checks the computed forward speed against at small bet
 linear_response.py derives the backward one from it and checks it against this expansion
 about pi.
 """
+
 import functools
 
 import sympy as sp
@@ -26,8 +27,9 @@ _eps = sp.Symbol("_eps")
 
 def _order(expr, n, center=sp.S.Zero):
     """Coefficient of eps^n of expr with theta - center, phi, beta scaled by eps."""
-    e = expr.subs({theta: center + _eps * theta, phi: _eps * phi, beta: _eps * beta},
-                  simultaneous=True)
+    e = expr.subs(
+        {theta: center + _eps * theta, phi: _eps * phi, beta: _eps * beta}, simultaneous=True
+    )
     return sp.expand(sp.series(e, _eps, 0, n + 1).removeO().coeff(_eps, n))
 
 
@@ -36,7 +38,7 @@ _TH = beta * (_pc * sp.cos(omega * t) + _ps * sp.sin(omega * t))
 _PH = beta * (_qc * sp.cos(omega * t) + _qs * sp.sin(omega * t))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def first_order_coefficients(center=sp.S.Zero):
     """(p_c, p_s, q_c, q_s) of the periodic solution of the linearised Eq. 4 at O(beta)."""
     th_dot, ph_dot = dimensionless_rhs()[:2]
@@ -49,7 +51,7 @@ def first_order_coefficients(center=sp.S.Zero):
     return tuple(sp.factor(sol[s]) for s in (_pc, _ps, _qc, _qs))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def small_amplitude_speed(center=sp.S.Zero):
     """beta^2 V2(gamma, omega) (forward; ``center`` pi: the backward orbit's): the mean of
     Eq. 25 at second order along the O(beta) solution."""

@@ -26,15 +26,18 @@ thetadot = -6 phi, phidot = -12 phi (Eq. 5): invertible on every harmonic k != 0
 symmetric orbit has no k = 0 part, so the theta shift (neutral at gamma = 0) never enters.
 The mean of Eq. 25 then gives
 
-    V_f = sum_{m = 1}^{ORDER} beta^(2m) (V0_2m(omega) + gamma V1_2m(omega)) + O(gamma^2, beta^(2 ORDER + 2)),
+    V_f = sum_{m = 1}^{ORDER} beta^(2m) (V0_2m(omega) + gamma V1_2m(omega)) + O(gamma^2, beta^(2
+    ORDER + 2)),
 
 and with (S) the prediction of the headline effect, with V_0 = V_f at gamma = 0:
 
-    D = (|V_b| - |V_f|) / (2 V_0) = -gamma V1(beta, omega) / V0(beta, omega) + O(gamma^3, gamma beta^(2 ORDER)).
+    D = (|V_b| - |V_f|) / (2 V_0) = -gamma V1(beta, omega) / V0(beta, omega) + O(gamma^3, gamma
+    beta^(2 ORDER)).
 
 Time is carried by z = exp(i omega t): a periodic function is a dict {k: coefficient of
 z^k}, d/dt multiplies the k-th coefficient by i k omega, and the mean is the k = 0 one.
 """
+
 import functools
 
 import sympy as sp
@@ -44,9 +47,9 @@ from ..core.symbols import beta, gamma, omega, phi, t, theta
 
 #: V is kept to beta^(2 ORDER): the orbit to beta^(2 ORDER - 1), Eq. 4 and 25 to that degree
 ORDER = 2
-_e = sp.Symbol("_e")              # bookkeeping: theta - centre, phi, beta are O(_e)
-_s = sp.Symbol("_s")              # sin(omega t)
-_v, _p = sp.symbols("_v _p")      # theta - centre, phi
+_e = sp.Symbol("_e")  # bookkeeping: theta - centre, phi, beta are O(_e)
+_s = sp.Symbol("_s")  # sin(omega t)
+_v, _p = sp.symbols("_v _p")  # theta - centre, phi
 
 
 def first_order(expr):
@@ -59,11 +62,15 @@ def _truncated_series(expr, degree):
     """The Taylor polynomial in _e of ``expr`` to _e^degree, where sin and cos have arguments
     O(_e) or constant centres: each is replaced by its Taylor polynomial and the quotient of
     the two polynomials is divided out as power series (faster than sympy's series)."""
+
     def trig(arg):
         a0 = arg.subs(_e, 0)
-        return (sp.series(sp.sin(a0 + _e * sp.Symbol("_x")), _e, 0, degree + 1).removeO(),
-                sp.series(sp.cos(a0 + _e * sp.Symbol("_x")), _e, 0, degree + 1).removeO(),
-                sp.expand((arg - a0) / _e))
+        return (
+            sp.series(sp.sin(a0 + _e * sp.Symbol("_x")), _e, 0, degree + 1).removeO(),
+            sp.series(sp.cos(a0 + _e * sp.Symbol("_x")), _e, 0, degree + 1).removeO(),
+            sp.expand((arg - a0) / _e),
+        )
+
     rep = {}
     for f in expr.atoms(sp.sin, sp.cos):
         s, c, x = trig(f.args[0])
@@ -75,21 +82,24 @@ def _truncated_series(expr, degree):
     if den[0] == 0:
         raise RuntimeError("the denominator vanishes at the centre")
     out = []
-    for j in range(degree + 1):   # num = den * out, term by term
-        out.append(sp.expand((coeff(num, j) - sum(coeff(den, j - i) * out[i]
-                                                   for i in range(j))) / den[0]))
+    for j in range(degree + 1):  # num = den * out, term by term
+        out.append(
+            sp.expand((coeff(num, j) - sum(coeff(den, j - i) * out[i] for i in range(j))) / den[0])
+        )
     return out
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def taylor_terms(center, degree):
     """[(thetadot_m, phidot_m, xdot_m) for m = 0..degree]: Eq. 4 and Eq. 25 with theta =
-    centre + _v, phi = _p, beta sin(omega t) = beta _s (the forcing), expanded in (_v, _p, beta); the m-th
+    centre + _v, phi = _p, beta sin(omega t) = beta _s (the forcing), expanded in (_v, _p, beta);
+    the m-th
     entry is homogeneous of degree m in (_v, _p, beta), to first order in gamma."""
     series = []
     for f in dimensionless_rhs()[:3]:
-        e = f.subs(sp.sin(omega * t), _s).subs({theta: center + _e * _v, phi: _e * _p,
-                                                beta: _e * beta}, simultaneous=True)
+        e = f.subs(sp.sin(omega * t), _s).subs(
+            {theta: center + _e * _v, phi: _e * _p, beta: _e * beta}, simultaneous=True
+        )
         series.append([first_order(c) for c in _truncated_series(e, degree)])
     out = [tuple(series[i][m] for i in range(3)) for m in range(degree + 1)]
     if any(x != 0 for x in out[0]):
@@ -149,16 +159,18 @@ def _evaluate(poly, series, top, powers):
     """The polynomial ``poly`` in (_v, _p, _s) on the beta-series ``series`` (of theta -
     centre, phi, beta sin(omega t); ``poly`` homogeneous, beta already counted), to beta^top;
     ``powers`` caches the powers of the series."""
+
     def power(var, j):
         if (var, j) not in powers:
-            powers[(var, j)] = ({0: {0: (K.one, K.zero)}} if j == 0
-                                else _mul(power(var, j - 1), series[var], top))
+            powers[(var, j)] = (
+                {0: {0: (K.one, K.zero)}} if j == 0 else _mul(power(var, j - 1), series[var], top)
+            )
         return powers[(var, j)]
 
     total = {}
-    for (i, j, l), coeff in sp.Poly(sp.expand(poly), _v, _p, _s).terms():
+    for (i, j, m), coeff in sp.Poly(sp.expand(poly), _v, _p, _s).terms():
         c = _dual(coeff.subs(beta, 1))
-        for n, row in _mul(_mul(power(_v, i), power(_p, j), top), power(_s, l), top).items():
+        for n, row in _mul(_mul(power(_v, i), power(_p, j), top), power(_s, m), top).items():
             dst = total.setdefault(n, {})
             for k, x in row.items():
                 dst[k] = _dadd(dst.get(k, _ZERO), _dmul(c, x))
@@ -186,7 +198,7 @@ def _solve(A, r):
     return [(A[1][1] * r[0] - A[0][1] * r[1]) / det, (A[0][0] * r[1] - A[1][0] * r[0]) / det]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def orbit_series(center, order=ORDER):
     """{n: (v_n, p_n)} for odd n < 2 order: theta - centre = sum beta^n v_n(t), phi = sum
     beta^n p_n(t), each {k: (z_n0, z_n1)} (the coefficient z_n0 + gamma z_n1 of
@@ -228,7 +240,7 @@ def orbit_series(center, order=ORDER):
     return sol
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def speed_coefficients(center=sp.S.Zero, order=ORDER):
     """((V0_2, V1_2), (V0_4, V1_4), ...): V = sum beta^(2m) (V0_2m + gamma V1_2m) of the
     orbit about ``centre`` (0: forward, pi: backward), the mean of Eq. 25 on ``orbit_series``."""
@@ -247,7 +259,7 @@ def speed_coefficients(center=sp.S.Zero, order=ORDER):
     return tuple(out)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def first_order_speed(order=ORDER):
     """(V0, V1): V_f = V0(beta, omega) + gamma V1(beta, omega) + O(gamma^2), each to
     beta^(2 order).  Checked: the backward orbit's own expansion is -V0 + gamma V1 (the
@@ -259,11 +271,12 @@ def first_order_speed(order=ORDER):
         if sp.simplify(f0 + b0) != 0 or sp.simplify(f1 - b1) != 0:
             raise RuntimeError("the backward expansion is not V_b(gamma) = -V_f(-gamma)")
     from .small_amplitude import small_amplitude_speed
+
     exact2 = sp.series(small_amplitude_speed() / beta**2, gamma, 0, 2).removeO()
     if any(sp.simplify(exact2.coeff(gamma, j) - fwd[0][j]) != 0 for j in (0, 1)):
         raise RuntimeError("the beta^2 terms differ from the small-beta law V2")
-    V0 = sum(beta**(2 * m + 2) * c[0] for m, c in enumerate(fwd))
-    V1 = sum(beta**(2 * m + 2) * c[1] for m, c in enumerate(fwd))
+    V0 = sum(beta ** (2 * m + 2) * c[0] for m, c in enumerate(fwd))
+    V1 = sum(beta ** (2 * m + 2) * c[1] for m, c in enumerate(fwd))
     return V0, V1
 
 

@@ -1,9 +1,10 @@
 """The symbols of the paper's analysis (Eq. 8-27), beside the model's (derive/core/symbols.py)."""
+
 import sympy as sp
 
 # theta-only equation (Eq. 8) and its expansion (Eq. 9): deviation from the centre
 theta_ddot = sp.Symbol("thetaddot", real=True)
-vartheta = sp.Symbol("vartheta", real=True)            # \tilde\theta = theta - centre
+vartheta = sp.Symbol("vartheta", real=True)  # \tilde\theta = theta - centre
 vartheta_dot, vartheta_ddot = sp.symbols("varthetadot varthetaddot", real=True)
 
 

@@ -2,6 +2,7 @@
 renders: blank lines around ``$$``, one ``aligned`` or matrix row per line, no display line
 longer than ``MAX_LINE`` characters, prose reflowed so that no inline math spans a line
 break (``reflow``); ``render_problems`` lists what breaks these rules."""
+
 import re
 
 import sympy as sp
@@ -10,16 +11,21 @@ from ..core.compare import max_relative_difference
 from ..core.symbols import phi_dot, theta_dot
 from .symbols import theta_ddot, vartheta, vartheta_ddot, vartheta_dot
 
-MAX_LINE = 120     # the longest display line (GitHub scrolls, and a reader loses the row)
-ROW = 104          # target length of one row of an aligned display, its lhs included
-WIDTH = 100        # prose is reflowed to lines of about this length
+MAX_LINE = 120  # the longest display line (GitHub scrolls, and a reader loses the row)
+ROW = 104  # target length of one row of an aligned display, its lhs included
+WIDTH = 100  # prose is reflowed to lines of about this length
 
-NAMES = {vartheta: r"\tilde\theta", vartheta_dot: r"\dot{\tilde\theta}",
-         vartheta_ddot: r"\ddot{\tilde\theta}", theta_dot: r"\dot\theta",
-         theta_ddot: r"\ddot\theta", phi_dot: r"\dot\phi",
-         sp.Symbol("phiddot", real=True): r"\ddot\phi",
-         sp.Symbol("omega_printed", positive=True): r"\omega",
-         sp.Symbol("epsilon", positive=True): r"\varepsilon"}
+NAMES = {
+    vartheta: r"\tilde\theta",
+    vartheta_dot: r"\dot{\tilde\theta}",
+    vartheta_ddot: r"\ddot{\tilde\theta}",
+    theta_dot: r"\dot\theta",
+    theta_ddot: r"\ddot\theta",
+    phi_dot: r"\dot\phi",
+    sp.Symbol("phiddot", real=True): r"\ddot\phi",
+    sp.Symbol("omega_printed", positive=True): r"\omega",
+    sp.Symbol("epsilon", positive=True): r"\varepsilon",
+}
 
 _TRIG = re.compile(r"\\(sin|cos)(\^\{\d+\})?\{\\left\((.+?) \\right\)\}")
 _SINGLE = re.compile(r"\\?[A-Za-z]+|\\tilde\\theta")
@@ -128,24 +134,33 @@ def system(pairs, tag=None, names=None):
     for lhs, rhs, *rel in pairs:
         lines += _lines(lhs, rhs, names, rel[0] if rel else "=")
     tagged = f" \\tag{{{tag}}}" if tag else ""
-    return "\n$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}" + tagged + "\n$$\n"
+    return (
+        "\n$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}" + tagged + "\n$$\n"
+    )
 
 
 def matrix(lhs, M, tag=None, names=None, factor=None):
     """A small matrix written out (its entries must be short)."""
     rows = [" & ".join(tex(M[i, j], names) for j in range(M.shape[1])) for i in range(M.shape[0])]
-    pre = "" if factor is None else (factor if isinstance(factor, str) else tex(factor, names)) + " "
+    pre = (
+        "" if factor is None else (factor if isinstance(factor, str) else tex(factor, names)) + " "
+    )
     tagged = f" \\tag{{{tag}}}" if tag else ""
-    return (f"\n$$\n{lhs} = {pre}\\begin{{pmatrix}}\n" + " \\\\\n".join(rows)
-            + f"\n\\end{{pmatrix}}{tagged}\n$$\n")
+    return (
+        f"\n$$\n{lhs} = {pre}\\begin{{pmatrix}}\n"
+        + " \\\\\n".join(rows)
+        + f"\n\\end{{pmatrix}}{tagged}\n$$\n"
+    )
 
 
 def same(compact, derived, what, ranges=None):
     """Raise unless ``compact`` (what the document shows) equals ``derived``."""
     d = max_relative_difference(compact, derived, ranges=ranges)
     if not d < 1e-20:
-        raise RuntimeError(f"docs/derivation.md: the form shown for {what} differs from the "
-                           f"derivation (relative difference {d:.3g})")
+        raise RuntimeError(
+            f"docs/derivation.md: the form shown for {what} differs from the "
+            f"derivation (relative difference {d:.3g})"
+        )
     return compact
 
 
@@ -203,16 +218,16 @@ def _math_words(text):
 def _reflow_block(lines, width):
     """One prose block (no blank line inside) reflowed; list items and quotes keep their
     markers and hang their continuation lines."""
-    items = []                       # (marker prefix, hanging indent, text)
+    items = []  # (marker prefix, hanging indent, text)
     for line in lines:
         m = _LIST_ITEM.match(line)
         if m:
             indent, marker = m.group(1), m.group(2)
             hang = indent + ("> " if marker == "> " else " " * len(marker))
             if marker == "> " and items and items[-1][0].endswith("> "):
-                items[-1][2].append(line[m.end():].strip())
+                items[-1][2].append(line[m.end() :].strip())
                 continue
-            items.append([indent + marker, hang, [line[m.end():].strip()]])
+            items.append([indent + marker, hang, [line[m.end() :].strip()]])
         elif items:
             items[-1][2].append(line.strip())
         else:
@@ -232,6 +247,7 @@ def reflow(text, width=WIDTH):
         if block:
             out.extend(_reflow_block(block, width))
             block.clear()
+
     for line in text.split("\n"):
         s = line.strip()
         if s.startswith("```"):

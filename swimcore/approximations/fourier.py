@@ -1,5 +1,6 @@
 """The Fourier basis of the numerical harmonic balance and its solution (hbnum.py for the
 paper's model, hbchain.py for any model of the family)."""
+
 import math
 from dataclasses import dataclass
 
@@ -23,9 +24,9 @@ class Basis:
             c, s, kw = np.cos(k * omega * self.t), np.sin(k * omega * self.t), k * omega
             cols += [c, s]
             dcols += [-kw * s, kw * c]
-            ddcols += [-kw**2 * c, -kw**2 * s]
+            ddcols += [-(kw**2) * c, -(kw**2) * s]
         self.E, self.dE, self.ddE = (np.array(cols).T, np.array(dcols).T, np.array(ddcols).T)
-        self.P = np.linalg.pinv(self.E)                    # Galerkin projection
+        self.P = np.linalg.pinv(self.E)  # Galerkin projection
         self.size = 2 * self.N + 1
 
     def project(self, samples):
@@ -37,7 +38,7 @@ class HarmonicSolution:
     params: Params
     model: str
     n_harmonics: int
-    coefficients: np.ndarray        # (variables, 2N+1)
+    coefficients: np.ndarray  # (variables, 2N+1)
     residual: float
     converged: bool
 

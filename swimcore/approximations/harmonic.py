@@ -2,6 +2,7 @@
 the first-harmonic symmetric (a0 = 0) and asymmetric (Q = 0) solutions of Eq. 12 and
 their continuation, the first-harmonic pitchfork condition (Eq. 13-15), the asymptotic
 condition (Eq. 20) and the asymptotic mean speed (Eq. 21-27)."""
+
 import math
 
 import numpy as np
@@ -37,8 +38,10 @@ class Solution(tuple):
 
 #: the radicands under the square roots of the closed-form conditions: (name, formula)
 EQ_NAMES = {"eq20": "Eq. 20", "eq15": "Eq. 15"}
-RADICANDS = {"eq20": "S = 450 beta^2 + 64 (omega^2 - 45 gamma) of Eq. 17",
-             "eq15": "the discriminant of Eq. 14 (M1 = 0 as a quadratic in a1)"}
+RADICANDS = {
+    "eq20": "S = 450 beta^2 + 64 (omega^2 - 45 gamma) of Eq. 17",
+    "eq15": "the discriminant of Eq. 14 (M1 = 0 as a quadratic in a1)",
+}
 
 
 def condition(params, eq="eq20"):
@@ -62,15 +65,22 @@ def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
     x = float(x0)
     F, dF, rad = fun(x)
     if not rad >= 0:
-        return Solution((math.nan,), "no_root_in_domain",
-                        f"no root in the domain: at {vary} = {x:g}, {where} is {rad:.6g} < 0, "
-                        f"so the condition {EQ_NAMES[eq]} has no real value there")
+        return Solution(
+            (math.nan,),
+            "no_root_in_domain",
+            f"no root in the domain: at {vary} = {x:g}, {where} is {rad:.6g} < 0, "
+            f"so the condition {EQ_NAMES[eq]} has no real value there",
+        )
+
     def done(x):
         why = validate.domain_problem(vary, x, x0)
         if why is not None:
-            return Solution((math.nan,), "no_root_in_domain",
-                            f"no root in the domain: Newton on {EQ_NAMES[eq]} from {vary} = "
-                            f"{x0:g} converged, but {why}")
+            return Solution(
+                (math.nan,),
+                "no_root_in_domain",
+                f"no root in the domain: Newton on {EQ_NAMES[eq]} from {vary} = "
+                f"{x0:g} converged, but {why}",
+            )
         return Solution((x,), "converged")
 
     for _ in range(max_iter):
@@ -86,14 +96,20 @@ def _domain_newton(fun, x0, eq, vary, tol=1e-12, max_iter=60):
                     break
             step /= 2
         else:
-            return Solution((math.nan,), "no_root_in_domain",
-                            f"no root in the domain: Newton from {vary} = {x0:g} is driven to "
-                            f"the edge where {where} vanishes")
+            return Solution(
+                (math.nan,),
+                "no_root_in_domain",
+                f"no root in the domain: Newton from {vary} = {x0:g} is driven to "
+                f"the edge where {where} vanishes",
+            )
         x, F, dF, rad = x + step, Fn, dFn, radn
         if abs(step) < 1e-15 * max(1.0, abs(x)) and abs(F) < 1e-8:
             return done(x)
-    return Solution((math.nan,), "not_converged",
-                    f"Newton on {EQ_NAMES[eq]} from {vary} = {x0:g} did not converge (|F| = {abs(F):.3g})")
+    return Solution(
+        (math.nan,),
+        "not_converged",
+        f"Newton on {EQ_NAMES[eq]} from {vary} = {x0:g} did not converge (|F| = {abs(F):.3g})",
+    )
 
 
 def newton(fun, x0, tol=1e-12, max_iter=50):
@@ -117,8 +133,8 @@ def newton(fun, x0, tol=1e-12, max_iter=50):
 def _split_jacobian(out, n_res, n_unk):
     """(residual, d/d unknowns, d/d params) from a generated flat tuple."""
     r = np.array(out[:n_res])
-    Ju = np.array(out[n_res:n_res + n_res * n_unk]).reshape(n_res, n_unk)
-    Jp = np.array(out[n_res + n_res * n_unk:]).reshape(n_res, 3)
+    Ju = np.array(out[n_res : n_res + n_res * n_unk]).reshape(n_res, n_unk)
+    Jp = np.array(out[n_res + n_res * n_unk :]).reshape(n_res, 3)
     return r, Ju, Jp
 
 
@@ -167,7 +183,7 @@ def hb1_symmetric(params, guess=None):
     if guess is None:
         guess = gen_asym.asymptotic_speed_backward(*p)[:2]
     prob = HarmonicBalanceProblem(params, "beta")
-    x, norm, ok = newton(lambda u: prob.residual(u, params.beta)[:2], guess)
+    x, _norm, ok = newton(lambda u: prob.residual(u, params.beta)[:2], guess)
     return x, ok
 
 
@@ -175,7 +191,7 @@ def hb1_asymmetric(params, guess):
     """(a0, a1, b1) of a first-harmonic asymmetric solution (Q = M1 = N1 = 0) from a guess."""
     params, guess = as_params(params), validate.point("guess", guess, 3)
     prob = HarmonicBalanceProblem(params, "beta", "asymmetric")
-    x, norm, ok = newton(lambda u: prob.residual(u, params.beta)[:2], guess)
+    x, _norm, ok = newton(lambda u: prob.residual(u, params.beta)[:2], guess)
     return x, ok
 
 
@@ -190,20 +206,29 @@ def symmetric_branch(params):
     params.beta (hb1_symmetric from the asymptotic guess at params itself can land on
     another solution of Eq. 12).  Returns ((a1, b1), None), or (None, why)."""
     from ..numerics.continuation import continuation
+
     if params.beta == 0:
         return None, "at beta = 0 there is no amplitude to follow the branch in"
     start = params.replace(beta=SMALL_BETA * params.beta)
     x0, ok = hb1_symmetric(start)
     if not ok:
         return None, f"no first-harmonic solution at the small amplitude beta = {start.beta:g}"
-    res = continuation(HarmonicBalanceProblem(params, "beta"), x0, start.beta, params.beta,
-                       step_max=max(0.05, abs(params.beta) / 20), max_points=2000,
-                       bounds=tuple(sorted((start.beta, params.beta))))
+    res = continuation(
+        HarmonicBalanceProblem(params, "beta"),
+        x0,
+        start.beta,
+        params.beta,
+        step_max=max(0.05, abs(params.beta) / 20),
+        max_points=2000,
+        bounds=tuple(sorted((start.beta, params.beta))),
+    )
     last = res.points[-1]
     if last.lam != params.beta:
-        return None, (f"the first-harmonic branch continued in beta from {start.beta:g} did "
-                      f"not reach beta = {params.beta:g} ({res.stop_reason} at "
-                      f"beta = {last.lam:.6g})")
+        return None, (
+            f"the first-harmonic branch continued in beta from {start.beta:g} did "
+            f"not reach beta = {params.beta:g} ({res.stop_reason} at "
+            f"beta = {last.lam:.6g})"
+        )
     return last.u, None
 
 
@@ -229,34 +254,48 @@ def transition_hb(params, vary, near):
         out = np.array(gen_hb.bifurcation_residual(x[0], *p))
         J = out[2:].reshape(2, 4)
         return out[:2], J[:, [0, 1 + k]]
+
     x, norm, ok = newton(fun, [a1_guess, near])
     why = validate.domain_problem(vary, x[1], near) if ok else None
     if not ok:
-        return Solution((math.nan, math.nan), "not_converged",
-                        f"Newton on (M1, N1) of Eq. 13-15 from {vary} = {near:g} did not "
-                        f"converge (|r| = {norm:.3g})")
+        return Solution(
+            (math.nan, math.nan),
+            "not_converged",
+            f"Newton on (M1, N1) of Eq. 13-15 from {vary} = {near:g} did not "
+            f"converge (|r| = {norm:.3g})",
+        )
     if why is not None:
-        return Solution((math.nan, math.nan), "no_root_in_domain",
-                        f"no root in the domain: Newton on (M1, N1) of Eq. 13-15 from {vary} = "
-                        f"{near:g} converged (|r| = {norm:.3g}), but {why}")
+        return Solution(
+            (math.nan, math.nan),
+            "no_root_in_domain",
+            f"no root in the domain: Newton on (M1, N1) of Eq. 13-15 from {vary} = "
+            f"{near:g} converged (|r| = {norm:.3g}), but {why}",
+        )
     root = params.replace(**{vary: float(x[1])})
     on, why = symmetric_branch(root)
     where = f"{vary} = {x[1]:.10g}, a1 = {x[0]:.6g}"
     if on is None:
-        return Solution((math.nan, math.nan), "not_converged",
-                        f"the root at {where} could not be checked to lie on the symmetric "
-                        f"first-harmonic branch: {why}")
+        return Solution(
+            (math.nan, math.nan),
+            "not_converged",
+            f"the root at {where} could not be checked to lie on the symmetric "
+            f"first-harmonic branch: {why}",
+        )
     b1 = -2 * root.gamma / root.beta
     if not np.allclose(on, (x[0], b1), rtol=1e-6, atol=1e-6):
-        return Solution((math.nan, math.nan), "not_converged",
-                        f"the root at {where} is not on the symmetric first-harmonic branch, "
-                        f"which has (a1, b1) = ({on[0]:.6g}, {on[1]:.6g}) there, not "
-                        f"({x[0]:.6g}, {b1:.6g})")
+        return Solution(
+            (math.nan, math.nan),
+            "not_converged",
+            f"the root at {where} is not on the symmetric first-harmonic branch, "
+            f"which has (a1, b1) = ({on[0]:.6g}, {on[1]:.6g}) there, not "
+            f"({x[0]:.6g}, {b1:.6g})",
+        )
     return Solution((float(x[1]), float(x[0])), "converged")
 
 
 def transition_asymptotic(params, vary, near):
-    """The asymptotic pitchfork condition (Eq. 20, corrected root) solved for ``vary`` near ``near``.
+    """The asymptotic pitchfork condition (Eq. 20, corrected root) solved for ``vary`` near
+    ``near``.
 
     Returns a Solution ``(value, converged)``; where Eq. 20 is not defined (its radicand
     S < 0, e.g. beta 1, gamma 1, omega 5) the status is "no_root_in_domain" and the value nan.
@@ -271,8 +310,8 @@ def transition_asymptotic(params, vary, near):
         # root (it "converged" to beta ~ 1e14 from beta = 3 at gamma 0.1, omega 0.8)
         p = params.replace(**{vary: x})
         out = gen_asym.bifurcation_condition_eq20(*p.as_tuple())
-        return (p.beta * out[0], p.beta * out[1 + k] + (out[0] if vary == "beta" else 0.0),
-                out[4])
+        return (p.beta * out[0], p.beta * out[1 + k] + (out[0] if vary == "beta" else 0.0), out[4])
+
     return _domain_newton(fun, near, "eq20", vary)
 
 
@@ -292,10 +331,11 @@ def transition_eq15(params, vary, near, h=1e-7):
     def fun(x):
         F, rad = at(x)
         d = h * max(1.0, abs(x))
-        if vary == "omega":              # x - d stays in the domain omega > 0
+        if vary == "omega":  # x - d stays in the domain omega > 0
             d = min(d, x / 2)
         dF = (at(x + d)[0] - at(x - d)[0]) / (2 * d)
         return F, dF, rad
+
     return _domain_newton(fun, near, "eq15", vary, tol=1e-10)
 
 
@@ -306,6 +346,9 @@ def asymptotic_speed(params, branch="backward", form="eq27"):
     params = as_params(params)
     validate.choice("branch", branch, ("forward", "backward"))
     validate.choice("form", form, ("eq27", "full"))
-    f = (gen_asym.asymptotic_speed_backward if branch == "backward"
-         else gen_asym.asymptotic_speed_forward)
+    f = (
+        gen_asym.asymptotic_speed_backward
+        if branch == "backward"
+        else gen_asym.asymptotic_speed_forward
+    )
     return float(f(*params.as_tuple())[4 if form == "eq27" else 5])

@@ -9,6 +9,7 @@ from the model's compiled derivative, nlink._velocity) and projected back on the
 (Galerkin); Newton is harmonic.newton.  V is the mean of xdot over the M samples (the
 trapezoidal rule of a periodic function: spectrally accurate).
 """
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,8 +17,8 @@ import numpy as np
 from ..common import validate
 from ..dynamics import nlink
 from ..model.params import as_params
-from .harmonic import newton
 from .fourier import Basis, HarmonicSolution
+from .harmonic import newton
 
 
 def _collocate(model, basis, C, params):
@@ -36,8 +37,15 @@ def balance(model, basis, u, params):
     C = u.reshape(n, k)
     f, J = _collocate(model, basis, C, params)
     r = np.concatenate([basis.P @ (basis.dE @ C[i] - f[:, i]) for i in range(n)])
-    jac = np.block([[basis.P @ ((basis.dE if i == j else 0.0) - J[:, i, j, None] * basis.E)
-                     for j in range(n)] for i in range(n)])
+    jac = np.block(
+        [
+            [
+                basis.P @ ((basis.dE if i == j else 0.0) - J[:, i, j, None] * basis.E)
+                for j in range(n)
+            ]
+            for i in range(n)
+        ]
+    )
     return r, jac
 
 
@@ -46,17 +54,26 @@ class ChainHarmonicSolution(HarmonicSolution):
     """A harmonic balance solution of an N-link model: ``coefficients`` (N, 2H + 1) in the
     order of the model's state (theta, phi_1, ..., phi_{N-1}); ``z0`` their values at
     t = 0; ``V`` the mean speed."""
+
     swimmer: object = None
     V: float = float("nan")
     branch: str = ""
 
     def to_dict(self):
-        return {**self.params.as_dict(), "model": self.swimmer.name,
-                "model_hash": self.swimmer.content_hash, "n_links": self.swimmer.n_links,
-                "state_names": list(self.swimmer.state_names), "branch": self.branch,
-                "n_harmonics": self.n_harmonics, "converged": bool(self.converged),
-                "residual": float(self.residual), "z0": [float(v) for v in self.z0],
-                "V": float(self.V), "coefficients": self.coefficients.tolist()}
+        return {
+            **self.params.as_dict(),
+            "model": self.swimmer.name,
+            "model_hash": self.swimmer.content_hash,
+            "n_links": self.swimmer.n_links,
+            "state_names": list(self.swimmer.state_names),
+            "branch": self.branch,
+            "n_harmonics": self.n_harmonics,
+            "converged": bool(self.converged),
+            "residual": float(self.residual),
+            "z0": [float(v) for v in self.z0],
+            "V": float(self.V),
+            "coefficients": self.coefficients.tolist(),
+        }
 
 
 def _guess_from_orbit(model, params, branch, basis):
@@ -68,13 +85,15 @@ def _guess_from_orbit(model, params, branch, basis):
         c = np.zeros((n, basis.size))
         c[:, 0] = nlink.static_equilibrium(model, params.gamma, branch)
         return c.ravel()
-    samples = [o.z0] + [nlink.flow_map(params, o.z0, t, model=model, sensitivities=False).z
-                        for t in basis.t[1:]]
+    samples = [o.z0] + [
+        nlink.flow_map(params, o.z0, t, model=model, sensitivities=False).z for t in basis.t[1:]
+    ]
     return np.array([basis.project(np.array(samples)[:, i]) for i in range(n)]).ravel()
 
 
-def chain_harmonic_balance(params, n_harmonics, branch="backward", model=None, guess=None,
-                           tol=1e-11):
+def chain_harmonic_balance(
+    params, n_harmonics, branch="backward", model=None, guess=None, tol=1e-11
+):
     """The H-harmonic balance solution of ``model``'s full equations (N dimensions).
 
     Without a guess Newton starts from the Fourier coefficients of the shooting orbit
@@ -86,12 +105,23 @@ def chain_harmonic_balance(params, n_harmonics, branch="backward", model=None, g
     tol = validate.positive("tol", tol, validate.MAX_TOL)
     basis = Basis(n_harmonics, params.omega)
     n = model.n_links
-    u0 = (_guess_from_orbit(model, params, branch, basis) if guess is None
-          else validate.point("guess", guess, n * basis.size))
+    u0 = (
+        _guess_from_orbit(model, params, branch, basis)
+        if guess is None
+        else validate.point("guess", guess, n * basis.size)
+    )
     u, norm, ok = newton(lambda u: balance(model, basis, u, params), u0, tol=tol)
     C = u.reshape(n, -1)
     z = basis.E @ C.T
     xdot = [model.rhs(t, *z[m], *params.as_tuple())[n] for m, t in enumerate(basis.t)]
-    return ChainHarmonicSolution(params, "full", n_harmonics, C, norm, ok, swimmer=model,
-                                 V=float(np.mean(xdot)) if ok else float("nan"),
-                                 branch=branch)
+    return ChainHarmonicSolution(
+        params,
+        "full",
+        n_harmonics,
+        C,
+        norm,
+        ok,
+        swimmer=model,
+        V=float(np.mean(xdot)) if ok else float("nan"),
+        branch=branch,
+    )

@@ -15,11 +15,11 @@ from generated.small_phi import rhs_theta_equation
 from generated.variational import rhs_variational
 
 from ..common import validate
-from .fourier import Basis, HarmonicSolution
-from .harmonic import newton
 from ..dynamics.orbits import CENTERS, find_orbit
 from ..dynamics.simulate import simulate
 from ..model.params import as_params
+from .fourier import Basis, HarmonicSolution
+from .harmonic import newton
 
 
 @numba.njit(cache=True)
@@ -42,12 +42,14 @@ def _collocate_eq8(ts, theta, theta_dot, beta, gamma, omega):
     for i in range(m):
         g[i] = rhs_theta_equation(ts[i], theta[i], theta_dot[i], beta, gamma, omega)[1]
         h = 1e-6
-        gt[i] = (rhs_theta_equation(ts[i], theta[i] + h, theta_dot[i], beta, gamma, omega)[1]
-                 - rhs_theta_equation(ts[i], theta[i] - h, theta_dot[i], beta, gamma, omega)[1]
-                 ) / (2 * h)
-        gd[i] = (rhs_theta_equation(ts[i], theta[i], theta_dot[i] + h, beta, gamma, omega)[1]
-                 - rhs_theta_equation(ts[i], theta[i], theta_dot[i] - h, beta, gamma, omega)[1]
-                 ) / (2 * h)
+        gt[i] = (
+            rhs_theta_equation(ts[i], theta[i] + h, theta_dot[i], beta, gamma, omega)[1]
+            - rhs_theta_equation(ts[i], theta[i] - h, theta_dot[i], beta, gamma, omega)[1]
+        ) / (2 * h)
+        gd[i] = (
+            rhs_theta_equation(ts[i], theta[i], theta_dot[i] + h, beta, gamma, omega)[1]
+            - rhs_theta_equation(ts[i], theta[i], theta_dot[i] - h, beta, gamma, omega)[1]
+        ) / (2 * h)
     return g, gt, gd
 
 
@@ -73,9 +75,12 @@ class NHarmonicProblem:
             th, ph = B.E @ ct, B.E @ cp
             f, J = _collocate_eq4(B.t, th, ph, *p.as_tuple())
             r = np.concatenate([B.P @ (B.dE @ ct - f[:, 0]), B.P @ (B.dE @ cp - f[:, 1])])
-            Jac = np.block([
-                [B.P @ (B.dE - J[:, 0, 0, None] * B.E), -B.P @ (J[:, 0, 1, None] * B.E)],
-                [-B.P @ (J[:, 1, 0, None] * B.E), B.P @ (B.dE - J[:, 1, 1, None] * B.E)]])
+            Jac = np.block(
+                [
+                    [B.P @ (B.dE - J[:, 0, 0, None] * B.E), -B.P @ (J[:, 0, 1, None] * B.E)],
+                    [-B.P @ (J[:, 1, 0, None] * B.E), B.P @ (B.dE - J[:, 1, 1, None] * B.E)],
+                ]
+            )
             return r, Jac
         th, thd, thdd = B.E @ u, B.dE @ u, B.ddE @ u
         g, gt, gd = _collocate_eq8(B.t, th, thd, *p.as_tuple())
@@ -104,8 +109,9 @@ def _guess_from_orbit(params, branch, basis, model):
     return c.ravel() if model == "eq4" else c[0]
 
 
-def harmonic_balance_orbit(params, n_harmonics, branch="backward", model="eq4", guess=None,
-                           tol=1e-11):
+def harmonic_balance_orbit(
+    params, n_harmonics, branch="backward", model="eq4", guess=None, tol=1e-11
+):
     """The N-harmonic balance solution of Eq. 4 (theta, phi) or Eq. 8 (theta).
 
     Without a guess, Newton starts from the Fourier coefficients of the shooting orbit;
@@ -117,9 +123,11 @@ def harmonic_balance_orbit(params, n_harmonics, branch="backward", model="eq4", 
     """
     if not isinstance(model, str) or model.endswith(".toml"):
         from ..dynamics.nlink import as_model
+
         swimmer = as_model(model)
         if not swimmer.is_paper:
             from .hbchain import chain_harmonic_balance
+
             return chain_harmonic_balance(params, n_harmonics, branch, swimmer, guess, tol)
         model = "eq4"
     params = as_params(params)
@@ -130,8 +138,11 @@ def harmonic_balance_orbit(params, n_harmonics, branch="backward", model="eq4", 
     prob = NHarmonicProblem(params, "beta", n_harmonics, model)
     B = Basis(n_harmonics, params.omega)
     n_unknowns = (2 if model == "eq4" else 1) * B.size
-    u0 = (_guess_from_orbit(params, branch, B, model) if guess is None
-          else validate.point("guess", guess, n_unknowns))
+    u0 = (
+        _guess_from_orbit(params, branch, B, model)
+        if guess is None
+        else validate.point("guess", guess, n_unknowns)
+    )
     u, norm, ok = newton(lambda u: prob.balance(u, params), u0, tol=tol)
     coef = u.reshape(2, -1) if model == "eq4" else u.reshape(1, -1)
     return HarmonicSolution(params, model, n_harmonics, coef, norm, ok)

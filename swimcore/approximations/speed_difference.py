@@ -1,6 +1,7 @@
 """The headline effect (backward faster than forward) to first order in gamma, beyond the
 paper (docs/derivation.md, Section 15; derive/paper/speed_difference.py): the prediction,
 and its comparison with shooting and Eq. 27 as a "findings beyond the paper" row."""
+
 import math
 
 from generated import asymptotic as gen_asym
@@ -11,17 +12,23 @@ from .harmonic import asymptotic_speed
 
 #: where the comparison is made: (beta -> 0, gamma / beta = 1/2) at omega = 10, the paper's
 #: regime (gamma << beta << 1 < omega), and points of Fig. 5(a), (b), (c)
-POINTS = (("scaling gamma/beta = 1/2", Params(0.4, 0.2, 10.0)),
-          ("scaling gamma/beta = 1/2", Params(0.2, 0.1, 10.0)),
-          ("scaling gamma/beta = 1/2", Params(0.1, 0.05, 10.0)),
-          ("paper's regime", Params(0.1, 0.001, 10.0)),
-          ("paper's regime", Params(0.1, 0.001, 20.0)),
-          ("Fig. 5(a)", Params(1.0, 0.06, 2.0)), ("Fig. 5(a)", Params(1.0, 0.06, 5.0)),
-          ("Fig. 5(a)", Params(1.0, 0.06, 10.0)), ("Fig. 5(a)", Params(1.0, 0.06, 30.0)),
-          ("Fig. 5(b)", Params(2.0, 0.3, 3.0)), ("Fig. 5(b)", Params(2.0, 0.3, 10.0)),
-          ("Fig. 5(b)", Params(2.0, 0.3, 30.0)),
-          ("Fig. 5(c)", Params(0.5, 0.1, 2.0)), ("Fig. 5(c)", Params(1.0, 0.1, 2.0)),
-          ("Fig. 5(c)", Params(2.0, 0.1, 2.0)))
+POINTS = (
+    ("scaling gamma/beta = 1/2", Params(0.4, 0.2, 10.0)),
+    ("scaling gamma/beta = 1/2", Params(0.2, 0.1, 10.0)),
+    ("scaling gamma/beta = 1/2", Params(0.1, 0.05, 10.0)),
+    ("paper's regime", Params(0.1, 0.001, 10.0)),
+    ("paper's regime", Params(0.1, 0.001, 20.0)),
+    ("Fig. 5(a)", Params(1.0, 0.06, 2.0)),
+    ("Fig. 5(a)", Params(1.0, 0.06, 5.0)),
+    ("Fig. 5(a)", Params(1.0, 0.06, 10.0)),
+    ("Fig. 5(a)", Params(1.0, 0.06, 30.0)),
+    ("Fig. 5(b)", Params(2.0, 0.3, 3.0)),
+    ("Fig. 5(b)", Params(2.0, 0.3, 10.0)),
+    ("Fig. 5(b)", Params(2.0, 0.3, 30.0)),
+    ("Fig. 5(c)", Params(0.5, 0.1, 2.0)),
+    ("Fig. 5(c)", Params(1.0, 0.1, 2.0)),
+    ("Fig. 5(c)", Params(2.0, 0.1, 2.0)),
+)
 
 
 def first_order_speed(params):
@@ -61,9 +68,19 @@ def comparison(points=POINTS):
     for where, p in points:
         D = numeric_difference(p)
         e27, e1 = eq27_difference(p), first_order_speed(p)["difference"]
-        rows.append({"where": where, "beta": p.beta, "gamma": p.gamma, "omega": p.omega,
-                     "numeric": D, "eq27": e27, "first_order": e1,
-                     "err_eq27": abs(e27 / D - 1), "err_first_order": abs(e1 / D - 1)})
+        rows.append(
+            {
+                "where": where,
+                "beta": p.beta,
+                "gamma": p.gamma,
+                "omega": p.omega,
+                "numeric": D,
+                "eq27": e27,
+                "first_order": e1,
+                "err_eq27": abs(e27 / D - 1),
+                "err_first_order": abs(e1 / D - 1),
+            }
+        )
     return rows
 
 
@@ -76,23 +93,36 @@ def findings(points=POINTS):
     {"markdown": a table and a summary, "rows": comparison(points), "within": {form:
     {"5 %": n, "20 %": n}}, "points": len(points)}."""
     rows = comparison(points)
-    lines = ["| where | beta | gamma | omega | D numeric | Eq. 27 (error) | first order in "
-             "gamma (error) |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| where | beta | gamma | omega | D numeric | Eq. 27 (error) | first order in "
+        "gamma (error) |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['where']} | {r['beta']:g} | {r['gamma']:g} | {r['omega']:g} | "
-                     f"{r['numeric']:.5g} | {r['eq27']:.4g} ({100 * r['err_eq27']:.3g} %) | "
-                     f"{r['first_order']:.5g} ({100 * r['err_first_order']:.3g} %) |")
-    within = {k: {"5 %": _within(rows, k, 0.05), "20 %": _within(rows, k, 0.2)}
-              for k in ("err_eq27", "err_first_order")}
+        lines.append(
+            f"| {r['where']} | {r['beta']:g} | {r['gamma']:g} | {r['omega']:g} | "
+            f"{r['numeric']:.5g} | {r['eq27']:.4g} ({100 * r['err_eq27']:.3g} %) | "
+            f"{r['first_order']:.5g} ({100 * r['err_first_order']:.3g} %) |"
+        )
+    within = {
+        k: {"5 %": _within(rows, k, 0.05), "20 %": _within(rows, k, 0.2)}
+        for k in ("err_eq27", "err_first_order")
+    }
     n = len(rows)
     worst = max(r["err_first_order"] for r in rows)
-    summary = (f"The backward/forward difference D = (|V_b| - |V_f|) / (2 V_0): Eq. 27 is within "
-               f"5 % at {within['err_eq27']['5 %']} and within 20 % at "
-               f"{within['err_eq27']['20 %']} of {n} points; the expansion to first order in "
-               f"gamma (V0 + gamma V1 to beta^4) at {within['err_first_order']['5 %']} and "
-               f"{within['err_first_order']['20 %']} (largest error {100 * worst:.3g} %).")
+    summary = (
+        f"The backward/forward difference D = (|V_b| - |V_f|) / (2 V_0): Eq. 27 is within "
+        f"5 % at {within['err_eq27']['5 %']} and within 20 % at "
+        f"{within['err_eq27']['20 %']} of {n} points; the expansion to first order in "
+        f"gamma (V0 + gamma V1 to beta^4) at {within['err_first_order']['5 %']} and "
+        f"{within['err_first_order']['20 %']} (largest error {100 * worst:.3g} %)."
+    )
     md = summary + "\n\n" + "\n".join(lines) + "\n"
     if not math.isfinite(worst):
         raise RuntimeError("a prediction of D is not finite")
-    return {"markdown": md, "rows": rows, "points": n,
-            "within": {"eq27": within["err_eq27"], "first_order": within["err_first_order"]}}
+    return {
+        "markdown": md,
+        "rows": rows,
+        "points": n,
+        "within": {"eq27": within["err_eq27"], "first_order": within["err_first_order"]},
+    }

@@ -5,6 +5,7 @@ the pitchfork's criticality from the side they lie on.  For a model of the famil
 the symmetry the same in N dimensions (issue 19: ChainAsymmetricProblem, chain.ChainProblem's
 full-period problem, in a field parameter or in one of the model's own).
 """
+
 import math
 
 import numpy as np
@@ -14,8 +15,8 @@ from ..dynamics import nlink, nshooting, shooting
 from ..dynamics.nlink import as_model
 from ..dynamics.orbits import CENTERS, find_orbit
 from ..model.params import PARAM_INDEX, Params
-from ..numerics.continuation import continuation, ContinuationResult, test_names
-from .branches import _make_branch, _means, Branch, ShootingProblem
+from ..numerics.continuation import ContinuationResult, continuation, test_names
+from .branches import Branch, ShootingProblem, _make_branch, _means
 from .chain import ChainProblem, _integ, moved
 from .normal_form import chain_pitchfork_coefficient, half_segments
 
@@ -28,8 +29,7 @@ class Asymmetry:
     mirror image beyond)."""
 
     def asymmetry(self, lam, seg):
-        return self.side * math.remainder(self.theta_mean(lam, seg) - self.center,
-                                          2 * math.pi)
+        return self.side * math.remainder(self.theta_mean(lam, seg) - self.center, 2 * math.pi)
 
     def test_functions(self, u, lam, seg):
         return np.append(super().test_functions(u, lam, seg), self.asymmetry(lam, seg))
@@ -48,7 +48,7 @@ class AsymmetricProblem(Asymmetry, ShootingProblem):
     def __init__(self, params, vary, branch, side, rtol, atol, mesh):
         super().__init__(params, vary, "periodic", branch, rtol, atol, mesh)
         self.side = side
-        self.test_names = self.test_names + ("asymmetry",)
+        self.test_names = (*self.test_names, "asymmetry")
 
     def theta_mean(self, lam, seg):
         return _means(seg, self.at(lam))[0]
@@ -72,8 +72,10 @@ def _check_pitchfork(params, sp, branch, rtol, atol, tol=1e-6):
     except (KeyError, TypeError, ValueError, shooting.IntegrationError) as exc:
         raise ValueError(f"special_point is not a pitchfork of this branch ({exc})") from None
     if np.abs(r).max() > 1e-6 or np.min(np.abs(vals - 1.0)) > tol:
-        raise ValueError("special_point is not a pitchfork of this branch (no symmetric orbit "
-                         "with a half-period multiplier +1 there)")
+        raise ValueError(
+            "special_point is not a pitchfork of this branch (no symmetric orbit "
+            "with a half-period multiplier +1 there)"
+        )
 
 
 def _full_period_nodes(params, sp, branch, rtol, atol):
@@ -98,13 +100,23 @@ def full_period(half, nodes, sym, jacobians, v):
     for M in jacobians[:-1]:
         dirs.append(M @ dirs[-1])
     dirs = np.array(dirs) / np.linalg.norm(v)
-    full = shooting.Mesh(tuple(0.5 * f for f in half.fractions[:-1])
-                         + tuple(0.5 + 0.5 * f for f in half.fractions))
+    full = shooting.Mesh(
+        tuple(0.5 * f for f in half.fractions[:-1]) + tuple(0.5 + 0.5 * f for f in half.fractions)
+    )
     return full, np.vstack([nodes, sym]), np.vstack([dirs, dirs])
 
 
-def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_points=300,
-                    rtol=1e-11, atol=1e-13, model=None):
+def switch_branches(
+    branch,
+    special_point,
+    to=None,
+    eps=0.02,
+    step=0.02,
+    max_points=300,
+    rtol=1e-11,
+    atol=1e-13,
+    model=None,
+):
     """The two asymmetric branches (theta_mean = c +- a0) born at a pitchfork of ``branch``.
 
     The asymmetric orbits are fixed points of the full-period map near z* + eps v, with v
@@ -121,6 +133,7 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     dimensions (_chain_switching; the rejoining pitchfork is not solved there).
     """
     from ..numerics.continuation import _correct
+
     width = branch.model["n_links"] if getattr(branch, "model", None) else 2
     validate.special_point("special_point", special_point, "pitchfork", width)
     eps, step = validate.positive("eps", eps), validate.positive("step", step)
@@ -133,14 +146,16 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
     lam_star = special_point["value"]
     lo, hi = to if to is not None else (float(branch.values.min()), float(branch.values.max()))
     if not lo < lam_star < hi:
-        raise ValueError(f"to = ({validate.show(lo)}, {validate.show(hi)}) must contain the "
-                         f"pitchfork at {vary} = {validate.show(lam_star)}")
+        raise ValueError(
+            f"to = ({validate.show(lo)}, {validate.show(hi)}) must contain the "
+            f"pitchfork at {vary} = {validate.show(lam_star)}"
+        )
     if branch.model is not None:
-        make, mesh, nodes, dirs, coefficient = _chain_switching(branch, special_point, model,
-                                                                rtol, atol)
+        make, mesh, nodes, dirs, coefficient = _chain_switching(
+            branch, special_point, model, rtol, atol
+        )
     else:
-        make, mesh, nodes, dirs, coefficient = _switching(branch, special_point, model,
-                                                          rtol, atol)
+        make, mesh, nodes, dirs, coefficient = _switching(branch, special_point, model, rtol, atol)
     w_star = np.append(nodes.ravel(), lam_star)
     d = np.append(dirs.ravel(), 0.0)
     out = []
@@ -154,14 +169,26 @@ def switch_branches(branch, special_point, to=None, eps=0.02, step=0.02, max_poi
         end = hi if w[-1] > lam_star else lo
         # steps of at most 0.5: an asymmetric branch bends sharply where it rejoins, and
         # a longer step could land on the symmetric orbit or on the mirror branch
-        result = continuation(problem, w[:-1], w[-1], end, step=step, max_points=max_points,
-                              tol=1e-10, seed=w - w_star, bounds=(lo, hi),
-                              step_max=min(0.5, max(0.05, abs(hi - lo) / 20)))
+        result = continuation(
+            problem,
+            w[:-1],
+            w[-1],
+            end,
+            step=step,
+            max_points=max_points,
+            tol=1e-10,
+            seed=w - w_star,
+            bounds=(lo, hi),
+            step_max=min(0.5, max(0.05, abs(hi - lo) / 20)),
+        )
         out.append(_asymmetric_branch(problem, result, label, w_star))
-    side = "above" if out[0].values[1] > lam_star else "below"     # [0] is the pitchfork
+    side = "above" if out[0].values[1] > lam_star else "below"  # [0] is the pitchfork
     stable_side = special_point.get("stable_side", "neither")
-    criticality = "subcritical" if side == stable_side else (
-        "supercritical" if stable_side != "neither" else "undetermined")
+    criticality = (
+        "subcritical"
+        if side == stable_side
+        else ("supercritical" if stable_side != "neither" else "undetermined")
+    )
     special_point["criticality"] = criticality
     special_point.update(coefficient())
     return out[0], out[1], criticality
@@ -172,16 +199,21 @@ def _switching(branch, special_point, model, rtol, atol):
     problem on a mesh, the full-period mesh, nodes and directions, the normal-form
     coefficient)."""
     from .normal_form import pitchfork_coefficient
+
     if model is not None and not as_model(model).is_paper:
-        raise validate.ArgumentError("model", f"is {as_model(model).name!r}, not the "
-                                              f"branch's (the paper's model)")
+        raise validate.ArgumentError(
+            "model", f"is {as_model(model).name!r}, not the branch's (the paper's model)"
+        )
     params = Params(**{**branch.fixed, branch.vary: special_point["value"]})
     _check_pitchfork(params, special_point, branch.label, rtol, atol)
     mesh, nodes, dirs = _full_period_nodes(params, special_point, branch.label, rtol, atol)
-    return (lambda mesh: AsymmetricProblem(params, branch.vary, branch.label, 1.0, rtol, atol,
-                                           mesh),
-            mesh, nodes, dirs, lambda: pitchfork_coefficient(params, special_point,
-                                                             branch.label))
+    return (
+        lambda mesh: AsymmetricProblem(params, branch.vary, branch.label, 1.0, rtol, atol, mesh),
+        mesh,
+        nodes,
+        dirs,
+        lambda: pitchfork_coefficient(params, special_point, branch.label),
+    )
 
 
 def _asymmetric_branch(problem, result, label, w_star):
@@ -191,13 +223,19 @@ def _asymmetric_branch(problem, result, label, w_star):
     where the branch rejoins it, solved on the extended system (orbit +
     det(M_half - I) = 0), ends the branch."""
     from ..numerics.continuation import RawPoint
+
     k = test_names(problem).index("asymmetry")
     mesh, problem.mesh = problem.mesh, result.points[0].info.mesh
     _, _, _, seg = problem.residual(w_star[:-1], w_star[-1])
     problem.mesh = mesh
-    born = RawPoint(w_star[:-1], float(w_star[-1]), seg,
-                    problem.test_functions(w_star[:-1], w_star[-1], seg), np.zeros(w_star.size))
-    result.points = [born] + result.points
+    born = RawPoint(
+        w_star[:-1],
+        float(w_star[-1]),
+        seg,
+        problem.test_functions(w_star[:-1], w_star[-1], seg),
+        np.zeros(w_star.size),
+    )
+    result.points = [born, *result.points]
     result.crossings = [c.__class__(c.name, c.index + 1, c.point) for c in result.crossings]
     pts = result.points
     cut = next((i for i, p in enumerate(pts[1:], 1) if p.tests[k] <= ASYMMETRY_FLOOR), None)
@@ -209,20 +247,30 @@ def _asymmetric_branch(problem, result, label, w_star):
     crossings = [c for c in result.crossings if c.name != "asymmetry" and c.index < cut]
     end = problem.rejoining_pitchfork(pts[-1].lam, result.points[cut].lam)
     if end is None:
-        reason = (f"reached the symmetric orbit between {problem.vary} = {pts[-1].lam:.10g} "
-                  f"and {result.points[cut].lam:.10g} (the pitchfork there was not solved)")
+        reason = (
+            f"reached the symmetric orbit between {problem.vary} = {pts[-1].lam:.10g} "
+            f"and {result.points[cut].lam:.10g} (the pitchfork there was not solved)"
+        )
     else:
-        pts = pts + [end]
+        pts = [*pts, end]
         reason = f"rejoined the symmetric orbit at the pitchfork {problem.vary} = {end.lam:.10g}"
-    b = _make_branch(problem, ContinuationResult(pts, crossings, reason,
-                                                 result.steps_rejected), label)
+    b = _make_branch(
+        problem, ContinuationResult(pts, crossings, reason, result.steps_rejected), label
+    )
     # the end points are pitchforks: a multiplier is 1 there (neutral, not stable)
     b.stable[0], b.stability[0] = False, "marginal"
     if end is not None and len(b) == len(pts):
         b.stable[-1], b.stability[-1] = False, "marginal"
-        b.special_points.append({"type": "pitchfork", "value": end.lam, "index": len(pts) - 1,
-                                 "z0": end.u[:2].tolist(), "vary": problem.vary,
-                                 "rejoins": True})
+        b.special_points.append(
+            {
+                "type": "pitchfork",
+                "value": end.lam,
+                "index": len(pts) - 1,
+                "z0": end.u[:2].tolist(),
+                "vary": problem.vary,
+                "rejoins": True,
+            }
+        )
     return b
 
 
@@ -232,6 +280,7 @@ def _rejoining_pitchfork(problem, lam_asym, lam_sym):
     problem (u on its mesh), or None."""
     from ..numerics.continuation import RawPoint
     from .curves import CurveProblem
+
     over = next(n for n in PARAM_INDEX if n != problem.vary)
     for guess in (lam_asym, 0.5 * (lam_asym + lam_sym), lam_sym):
         p = problem.at(guess)
@@ -239,8 +288,16 @@ def _rejoining_pitchfork(problem, lam_asym, lam_sym):
         if not o.converged:
             continue
         sol = o.shooting
-        cp = CurveProblem(p, problem.vary, over, problem.branch, "pitchfork",
-                          mesh=sol.mesh, criticality=False, **problem.integ)
+        cp = CurveProblem(
+            p,
+            problem.vary,
+            over,
+            problem.branch,
+            "pitchfork",
+            mesh=sol.mesh,
+            criticality=False,
+            **problem.integ,
+        )
         got = cp.solve_point(np.append(sol.nodes.ravel(), guess), getattr(p, over))
         if got is None:
             continue
@@ -251,15 +308,19 @@ def _rejoining_pitchfork(problem, lam_asym, lam_sym):
         if abs(lam - lam_asym) > max(2 * abs(lam_sym - lam_asym), 0.05 * abs(lam_asym)):
             continue
         sp = {"nodes": u[:-1].tolist(), "mesh": list(seg_half.mesh.fractions)}
-        mesh, nodes, _ = _full_period_nodes(problem.at(lam), sp, problem.branch,
-                                            **problem.integ)
+        mesh, nodes, _ = _full_period_nodes(problem.at(lam), sp, problem.branch, **problem.integ)
         problem.mesh = mesh
         try:
-            r, Ju, Jl, seg = problem.residual(nodes.ravel(), lam)
+            _r, _Ju, _Jl, seg = problem.residual(nodes.ravel(), lam)
         except shooting.IntegrationError:
             return None
-        return RawPoint(nodes.ravel(), lam, seg, problem.test_functions(nodes.ravel(), lam, seg),
-                        np.zeros(nodes.size + 1))
+        return RawPoint(
+            nodes.ravel(),
+            lam,
+            seg,
+            problem.test_functions(nodes.ravel(), lam, seg),
+            np.zeros(nodes.size + 1),
+        )
     return None
 
 
@@ -270,7 +331,7 @@ class ChainAsymmetricProblem(Asymmetry, ChainProblem):
     def __init__(self, model, params, vary, branch, center, integ, mesh):
         super().__init__(model, params, vary, "periodic", branch, center, integ, mesh)
         self.side = 1.0
-        self.test_names = self.test_names + ("asymmetry",)
+        self.test_names = (*self.test_names, "asymmetry")
 
     def theta_mean(self, lam, seg):
         return float(np.sum(seg.z_integral[:, 0])) / self.at(lam).period
@@ -278,8 +339,10 @@ class ChainAsymmetricProblem(Asymmetry, ChainProblem):
     def classify(self, result, crossing):
         """ChainProblem's, but a turning point on the symmetric orbit is no fold: there
         the branch rejoins the symmetric one at a pitchfork (branches._classify's rule)."""
-        if crossing.name == "turning_point" and abs(self.asymmetry(
-                crossing.point.lam, crossing.point.info)) < SYMMETRIC_TOLERANCE:
+        if (
+            crossing.name == "turning_point"
+            and abs(self.asymmetry(crossing.point.lam, crossing.point.info)) < SYMMETRIC_TOLERANCE
+        ):
             return None
         return super().classify(result, crossing)
 
@@ -304,16 +367,23 @@ def _chain_switching(branch, special_point, model, rtol, atol):
     multiplier +1 is there."""
     info = branch.model
     if model is None:
-        raise validate.ArgumentError("model", f"is required for a branch of model "
-                                              f"{info['name']!r} ({info['n_links']} links): "
-                                              f"without it, switching is the paper's "
-                                              f"model's only")
+        raise validate.ArgumentError(
+            "model",
+            f"is required for a branch of model "
+            f"{info['name']!r} ({info['n_links']} links): "
+            f"without it, switching is the paper's "
+            f"model's only",
+        )
     model, vary = nlink.as_model(model), branch.vary
-    first = (model if vary in PARAM_INDEX else
-             moved(model, branch.params(0), vary, float(branch.values[0]))[0])
+    first = (
+        model
+        if vary in PARAM_INDEX
+        else moved(model, branch.params(0), vary, float(branch.values[0]))[0]
+    )
     if first.content_hash != info["model_hash"]:
-        raise validate.ArgumentError("model", f"is not the branch's model {info['name']!r} "
-                                              f"(another content hash)")
+        raise validate.ArgumentError(
+            "model", f"is not the branch's model {info['name']!r} (another content hash)"
+        )
     lam_star = float(special_point["value"])
     model_star, params = moved(model, branch.params(0), vary, lam_star)
     integ = _integ(rtol, atol)
@@ -323,19 +393,25 @@ def _chain_switching(branch, special_point, model, rtol, atol):
         r = nshooting.residual(seg, nodes, "symmetric", center)
         phase, logs = seg.floquet()
     except (KeyError, TypeError, ValueError, shooting.IntegrationError) as exc:
-        raise validate.ArgumentError("special_point", f"is not a pitchfork of this branch "
-                                                      f"({exc})") from None
+        raise validate.ArgumentError(
+            "special_point", f"is not a pitchfork of this branch ({exc})"
+        ) from None
     mu = nshooting.multipliers(phase, logs)
     if np.abs(r).max() > 1e-6 or np.min(np.abs(mu - 1.0)) > PITCHFORK_TOLERANCE:
-        raise validate.ArgumentError("special_point", "is not a pitchfork of this branch (no "
-                                                      "symmetric orbit with a half-period "
-                                                      "multiplier +1 there)")
+        raise validate.ArgumentError(
+            "special_point",
+            "is not a pitchfork of this branch (no "
+            "symmetric orbit with a half-period "
+            "multiplier +1 there)",
+        )
     P, s = seg.product()
-    v = np.linalg.svd(P * math.exp(s) - np.eye(model.n_links))[2][-1]   # M_half v = v
+    v = np.linalg.svd(P * math.exp(s) - np.eye(model.n_links))[2][-1]  # M_half v = v
     sym = np.array([nlink._reflect(z, center) for z in nodes])
     mesh, full_nodes, dirs = full_period(half, nodes, sym, seg.jacobians, v)
-    return (lambda mesh: ChainAsymmetricProblem(model, params, vary, branch.label, center,
-                                                integ, mesh),
-            mesh, full_nodes, dirs,
-            lambda: chain_pitchfork_coefficient(model_star, params, special_point,
-                                                center))
+    return (
+        lambda mesh: ChainAsymmetricProblem(model, params, vary, branch.label, center, integ, mesh),
+        mesh,
+        full_nodes,
+        dirs,
+        lambda: chain_pitchfork_coefficient(model_star, params, special_point, center),
+    )

@@ -17,6 +17,7 @@ finite however unstable the orbit.
 
 The asymmetric branches born at its pitchforks are asymmetric.py's.
 """
+
 import json
 import math
 from dataclasses import dataclass, field
@@ -27,37 +28,62 @@ import numpy as np
 from ..common import validate
 from ..dynamics import shooting
 from ..dynamics.floquet import multipliers
-from ..dynamics.orbits import (CENTERS, equilibrium_distance, find_orbit, finite_or_none,
-                               inaccurate, orbit_from_shooting, unresolved_reason)
-from ..model.params import PARAM_INDEX, Params
-from ..numerics.continuation import continuation, ContinuationResult
-from .crossing import CROSSING_TOLERANCE, crossing
-from .chain import (as_chain, continue_branch as continue_chain, crossing as chain_crossing,
-                    model_info, model_value, moved, orbit_value, value as parameter_value)
+from ..dynamics.orbits import (
+    CENTERS,
+    equilibrium_distance,
+    find_orbit,
+    finite_or_none,
+    inaccurate,
+    orbit_from_shooting,
+    unresolved_reason,
+)
 from ..model.model import model_parameter_names
-from ..model.params import as_params
+from ..model.params import PARAM_INDEX, Params, as_params
+from ..numerics.continuation import ContinuationResult, continuation
+from .chain import (
+    as_chain,
+    model_info,
+    model_value,
+    moved,
+    orbit_value,
+)
+from .chain import continue_branch as continue_chain
+from .chain import crossing as chain_crossing
+from .chain import value as parameter_value
+from .crossing import CROSSING_TOLERANCE, crossing
 
 
 def _check_vary(vary, model=None):
     """beta, gamma, omega or, with a ``model``, one of its own (model_parameter_names)."""
-    validate.choice("vary", vary, tuple(PARAM_INDEX) + (model.model_parameter_names if model
-                                                        else ()))
+    validate.choice(
+        "vary", vary, tuple(PARAM_INDEX) + (model.model_parameter_names if model else ())
+    )
 
 
 class ShootingProblem:
     """Periodic orbits of the swimmer as zeros of G(u, lam), lam = one of beta, gamma,
     omega, u = the states at the shooting nodes of ``mesh`` (one node: single shooting)."""
 
-    def __init__(self, params, vary, kind="symmetric", branch="backward", rtol=1e-11,
-                 atol=1e-13, mesh=shooting.SINGLE):
+    def __init__(
+        self,
+        params,
+        vary,
+        kind="symmetric",
+        branch="backward",
+        rtol=1e-11,
+        atol=1e-13,
+        mesh=shooting.SINGLE,
+    ):
         _check_vary(vary)
         self.params, self.vary, self.kind, self.branch = params, vary, kind, branch
         self.center = CENTERS[branch]
         self.integ = {"rtol": rtol, "atol": atol}
         self.mesh = mesh
-        self.test_names = (("fold", "pitchfork", "period_doubling", "neimark_sacker")
-                           if kind == "symmetric" else
-                           ("fold", "period_doubling", "neimark_sacker"))
+        self.test_names = (
+            ("fold", "pitchfork", "period_doubling", "neimark_sacker")
+            if kind == "symmetric"
+            else ("fold", "period_doubling", "neimark_sacker")
+        )
 
     def at(self, lam):
         return self.params.replace(**{self.vary: float(lam)})
@@ -65,8 +91,12 @@ class ShootingProblem:
     def residual(self, u, lam):
         seg = shooting.evaluate(self.at(lam), u, self.kind, self.mesh, **self.integ)
         r = shooting.residual(seg, u, self.kind, self.center)
-        return (r, shooting.dense_jacobian(seg, self.kind),
-                seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel(), seg)
+        return (
+            r,
+            shooting.dense_jacobian(seg, self.kind),
+            seg.sensitivities[:, :, PARAM_INDEX[self.vary]].ravel(),
+            seg,
+        )
 
     def noise_floor(self, u, seg):
         return shooting.noise_floor(seg, u, **self.integ)
@@ -83,23 +113,40 @@ class ShootingProblem:
         lm = seg.log_monodromy()
         if self.kind == "symmetric":
             full = lm.squared()
-            return np.array([lm.scaled_det_shift(-1.0), lm.scaled_det_shift(1.0),
-                             full.scaled_det_shift(-1.0), math.expm1(full.log_det)])
-        return np.array([lm.scaled_det_shift(1.0), lm.scaled_det_shift(-1.0),
-                         math.expm1(lm.log_det)])
+            return np.array(
+                [
+                    lm.scaled_det_shift(-1.0),
+                    lm.scaled_det_shift(1.0),
+                    full.scaled_det_shift(-1.0),
+                    math.expm1(full.log_det),
+                ]
+            )
+        return np.array(
+            [lm.scaled_det_shift(1.0), lm.scaled_det_shift(-1.0), math.expm1(lm.log_det)]
+        )
 
     def orbit(self, u, lam, seg):
         nodes = np.asarray(u, float).reshape(-1, 2)
         r = shooting.residual(seg, nodes, self.kind, self.center)
-        res = shooting.ShootingResult(nodes, seg.mesh, seg, float(np.max(np.abs(r))), 0,
-                                      True, "converged", seg.nfev,
-                                      self.noise_floor(nodes, seg), dict(self.integ))
+        res = shooting.ShootingResult(
+            nodes,
+            seg.mesh,
+            seg,
+            float(np.max(np.abs(r))),
+            0,
+            True,
+            "converged",
+            seg.nfev,
+            self.noise_floor(nodes, seg),
+            dict(self.integ),
+        )
         return orbit_from_shooting(self.at(lam), self.branch, self.kind, res)
 
 
 @dataclass
 class Branch:
     """A continued branch: arrays over its points and the special points found on it."""
+
     vary: str
     fixed: dict
     label: str
@@ -135,8 +182,11 @@ class Branch:
         self.stability = np.asarray(self.stability, dtype=str).reshape(n)
         for name in ("X_error", "log_multipliers_error"):
             v = getattr(self, name)
-            setattr(self, name, np.full(n, np.nan) if v is None
-                    else np.asarray(v, dtype=float).reshape(n))
+            setattr(
+                self,
+                name,
+                np.full(n, np.nan) if v is None else np.asarray(v, dtype=float).reshape(n),
+            )
         if self.log_multipliers is None:
             with np.errstate(divide="ignore"):
                 self.log_multipliers = np.log(np.abs(np.asarray(self.multipliers)))
@@ -178,8 +228,11 @@ class Branch:
         if self.model is not None:
             return None
         if i not in cache:
-            d = (equilibrium_distance(self.params(i), self.z0[i], self.kind)
-                 if np.all(np.isfinite(self.z0[i])) else math.nan)
+            d = (
+                equilibrium_distance(self.params(i), self.z0[i], self.kind)
+                if np.all(np.isfinite(self.z0[i]))
+                else math.nan
+            )
             cache[i] = unresolved_reason(d)
         return cache[i]
 
@@ -188,24 +241,37 @@ class Branch:
         all of V, X and the multipliers where the orbit is unresolved (Orbit.inaccurate)."""
         if self.unresolved(i):
             return ["V", "X", "log_multipliers"]
-        return inaccurate(self.X[i], self.X_error[i], self.log_multipliers[i],
-                          self.log_multipliers_error[i])
+        return inaccurate(
+            self.X[i], self.X_error[i], self.log_multipliers[i], self.log_multipliers_error[i]
+        )
 
     @classmethod
     def from_orbits(cls, vary, fixed, label, kind, orbits, special_points, stop_reason):
         arr = lambda f, dt=float: np.array([f(o) for o in orbits], dtype=dt)  # noqa: E731
-        width = len(orbits[0].z0) if orbits else 2       # N of a model of the family
-        return cls(vary, dict(fixed), label, kind,
-                   arr(lambda o: orbit_value(o, vary)),
-                   np.array([o.z0 for o in orbits]).reshape(-1, width),
-                   arr(lambda o: o.theta_mean), arr(lambda o: o.phi_mean),
-                   np.array([o.multipliers for o in orbits], dtype=complex).reshape(-1, width),
-                   arr(lambda o: o.spectral_radius), arr(lambda o: o.stable, bool),
-                   arr(lambda o: o.V), arr(lambda o: o.X), list(special_points), stop_reason,
-                   np.array([o.log_multipliers for o in orbits], dtype=float).reshape(-1, width),
-                   arr(lambda o: o.segments, int), arr(lambda o: o.stability, str),
-                   arr(lambda o: o.X_error), arr(lambda o: o.log_multipliers_error),
-                   model_info(getattr(orbits[0], "model", None)) if orbits else None)
+        width = len(orbits[0].z0) if orbits else 2  # N of a model of the family
+        return cls(
+            vary,
+            dict(fixed),
+            label,
+            kind,
+            arr(lambda o: orbit_value(o, vary)),
+            np.array([o.z0 for o in orbits]).reshape(-1, width),
+            arr(lambda o: o.theta_mean),
+            arr(lambda o: o.phi_mean),
+            np.array([o.multipliers for o in orbits], dtype=complex).reshape(-1, width),
+            arr(lambda o: o.spectral_radius),
+            arr(lambda o: o.stable, bool),
+            arr(lambda o: o.V),
+            arr(lambda o: o.X),
+            list(special_points),
+            stop_reason,
+            np.array([o.log_multipliers for o in orbits], dtype=float).reshape(-1, width),
+            arr(lambda o: o.segments, int),
+            arr(lambda o: o.stability, str),
+            arr(lambda o: o.X_error),
+            arr(lambda o: o.log_multipliers_error),
+            model_info(getattr(orbits[0], "model", None)) if orbits else None,
+        )
 
     def __len__(self):
         return len(self.values)
@@ -213,31 +279,45 @@ class Branch:
     def to_dict(self):
         points = []
         for i in range(len(self)):
-            points.append({self.vary: float(self.values[i]), "z0": self.z0[i].tolist(),
-                           "theta_mean": float(self.theta_mean[i]),
-                           "phi_mean": float(self.phi_mean[i]),
-                           "V": float(self.V[i]), "X": float(self.X[i]),
-                           # each multiplier null where it over- or underflows
-                           "multipliers": [[float(m.real), float(m.imag)]
-                                           if np.isfinite(m) else None
-                                           for m in self.multipliers[i]],
-                           "spectral_radius": (float(self.spectral_radius[i])
-                                               if np.isfinite(self.spectral_radius[i])
-                                               else None),
-                           "log_spectral_radius": float(self.log_multipliers[i, 0]),
-                           "log_multipliers": self.log_multipliers[i].tolist(),
-                           "segments": int(self.segments[i]),
-                           "stability": str(self.stability[i]),
-                           "stable": (None if self.stability[i] == "marginal"
-                                      else bool(self.stable[i])),
-                           "V_error": finite_or_none(self.V_error[i]),
-                           "X_error": finite_or_none(self.X_error[i]),
-                           "log_multipliers_error": finite_or_none(self.log_multipliers_error[i]),
-                           "inaccurate": self.inaccurate(i)})
-        return {"vary": self.vary, "fixed": self.fixed, "label": self.label, "kind": self.kind,
-                "stop_reason": self.stop_reason, "points": points,
-                "special_points": [dict(sp) for sp in self.special_points],
-                **({} if self.model is None else {"model": dict(self.model)})}
+            points.append(
+                {
+                    self.vary: float(self.values[i]),
+                    "z0": self.z0[i].tolist(),
+                    "theta_mean": float(self.theta_mean[i]),
+                    "phi_mean": float(self.phi_mean[i]),
+                    "V": float(self.V[i]),
+                    "X": float(self.X[i]),
+                    # each multiplier null where it over- or underflows
+                    "multipliers": [
+                        [float(m.real), float(m.imag)] if np.isfinite(m) else None
+                        for m in self.multipliers[i]
+                    ],
+                    "spectral_radius": (
+                        float(self.spectral_radius[i])
+                        if np.isfinite(self.spectral_radius[i])
+                        else None
+                    ),
+                    "log_spectral_radius": float(self.log_multipliers[i, 0]),
+                    "log_multipliers": self.log_multipliers[i].tolist(),
+                    "segments": int(self.segments[i]),
+                    "stability": str(self.stability[i]),
+                    "stable": (None if self.stability[i] == "marginal" else bool(self.stable[i])),
+                    "V_error": finite_or_none(self.V_error[i]),
+                    "X_error": finite_or_none(self.X_error[i]),
+                    "log_multipliers_error": finite_or_none(self.log_multipliers_error[i]),
+                    "inaccurate": self.inaccurate(i),
+                }
+            )
+        return {
+            "vary": self.vary,
+            "fixed": self.fixed,
+            "label": self.label,
+            "kind": self.kind,
+            "stop_reason": self.stop_reason,
+            "points": points,
+            "special_points": [dict(sp) for sp in self.special_points],
+            **({} if self.model is None else {"model": dict(self.model)}),
+        }
 
     def save(self, path):
         """Write the branch to ``path``: .json (the to_dict form) or .npz (arrays)."""
@@ -245,14 +325,24 @@ class Branch:
         if path.suffix == ".json":
             path.write_text(json.dumps(self.to_dict(), indent=1))
         elif path.suffix == ".npz":
-            np.savez(path, values=self.values, z0=self.z0, theta_mean=self.theta_mean,
-                     phi_mean=self.phi_mean, multipliers=self.multipliers,
-                     spectral_radius=self.spectral_radius, stable=self.stable, V=self.V,
-                     X=self.X, log_multipliers=self.log_multipliers, segments=self.segments,
-                     stability=self.stability, X_error=self.X_error,
-                     log_multipliers_error=self.log_multipliers_error,
-                     meta=json.dumps({k: v for k, v in self.to_dict().items()
-                                                if k != "points"}))
+            np.savez(
+                path,
+                values=self.values,
+                z0=self.z0,
+                theta_mean=self.theta_mean,
+                phi_mean=self.phi_mean,
+                multipliers=self.multipliers,
+                spectral_radius=self.spectral_radius,
+                stable=self.stable,
+                V=self.V,
+                X=self.X,
+                log_multipliers=self.log_multipliers,
+                segments=self.segments,
+                stability=self.stability,
+                X_error=self.X_error,
+                log_multipliers_error=self.log_multipliers_error,
+                meta=json.dumps({k: v for k, v in self.to_dict().items() if k != "points"}),
+            )
         else:
             raise ValueError(f"unknown branch file type {path.suffix!r} (use .json or .npz)")
 
@@ -261,6 +351,7 @@ class Branch:
         """The branch saved in ``path`` (.json or .npz); a missing, truncated or corrupt
         file raises a one-line ValueError naming it."""
         import zipfile
+
         path = Path(path)
         if path.suffix not in (".json", ".npz"):
             raise ValueError(f"unknown branch file type {path.suffix!r} (use .json or .npz)")
@@ -269,54 +360,138 @@ class Branch:
                 d = json.loads(path.read_text())
                 pts, model = d["points"], d.get("model")
                 width = (model or {}).get("n_links", 2)
-                get = lambda k: np.array([np.nan if p[k] is None else p[k]  # noqa: E731
-                                          for p in pts], dtype=float)
-                mult = np.array([[np.nan if m is None else complex(*m) for m in
-                                  (p["multipliers"] or [None] * width)]
-                                 for p in pts], dtype=complex).reshape(-1, width)
+
+                def get(k):
+                    return np.array(
+                        [np.nan if p[k] is None else p[k] for p in pts],
+                        dtype=float,
+                    )
+
+                mult = np.array(
+                    [
+                        [
+                            np.nan if m is None else complex(*m)
+                            for m in (p["multipliers"] or [None] * width)
+                        ]
+                        for p in pts
+                    ],
+                    dtype=complex,
+                ).reshape(-1, width)
                 # null: overflow (inf) or, with a negative log, underflow (nan)
-                rho = np.array([p["spectral_radius"] if p["spectral_radius"] is not None
-                                else np.inf if p.get("log_spectral_radius", 1.0) > 0
-                                else np.nan for p in pts], dtype=float)
-                logs = (np.array([p["log_multipliers"] for p in pts], dtype=float)
-                        if all("log_multipliers" in p for p in pts) else None)
-                segs = (np.array([p["segments"] for p in pts], dtype=int)
-                        if all("segments" in p for p in pts) else None)
-                new = all("stability" in p for p in pts)      # files before these fields
-                b = cls(d["vary"], dict(d["fixed"]), d["label"], d["kind"], get(d["vary"]),
-                        np.array([p["z0"] for p in pts], dtype=float).reshape(-1, width),
-                        get("theta_mean"), get("phi_mean"), mult, rho,
-                        np.array([bool(p["stable"]) for p in pts], dtype=bool), get("V"),
-                        get("X"), list(d["special_points"]), str(d["stop_reason"]), logs, segs,
-                        [p["stability"] for p in pts] if new else None,
-                        get("X_error") if new else None,
-                        get("log_multipliers_error") if new else None, model)
+                rho = np.array(
+                    [
+                        p["spectral_radius"]
+                        if p["spectral_radius"] is not None
+                        else np.inf
+                        if p.get("log_spectral_radius", 1.0) > 0
+                        else np.nan
+                        for p in pts
+                    ],
+                    dtype=float,
+                )
+                logs = (
+                    np.array([p["log_multipliers"] for p in pts], dtype=float)
+                    if all("log_multipliers" in p for p in pts)
+                    else None
+                )
+                segs = (
+                    np.array([p["segments"] for p in pts], dtype=int)
+                    if all("segments" in p for p in pts)
+                    else None
+                )
+                new = all("stability" in p for p in pts)  # files before these fields
+                b = cls(
+                    d["vary"],
+                    dict(d["fixed"]),
+                    d["label"],
+                    d["kind"],
+                    get(d["vary"]),
+                    np.array([p["z0"] for p in pts], dtype=float).reshape(-1, width),
+                    get("theta_mean"),
+                    get("phi_mean"),
+                    mult,
+                    rho,
+                    np.array([bool(p["stable"]) for p in pts], dtype=bool),
+                    get("V"),
+                    get("X"),
+                    list(d["special_points"]),
+                    str(d["stop_reason"]),
+                    logs,
+                    segs,
+                    [p["stability"] for p in pts] if new else None,
+                    get("X_error") if new else None,
+                    get("log_multipliers_error") if new else None,
+                    model,
+                )
             else:
                 with np.load(path, allow_pickle=False) as f:
                     meta = json.loads(str(f["meta"]))
                     model = meta.get("model")
                     width = (model or {}).get("n_links", 2)
-                    b = cls(meta["vary"], dict(meta["fixed"]), meta["label"], meta["kind"],
-                            f["values"], f["z0"].reshape(-1, width), f["theta_mean"],
-                            f["phi_mean"], f["multipliers"].reshape(-1, width),
-                            f["spectral_radius"], f["stable"], f["V"], f["X"],
-                            list(meta["special_points"]), str(meta["stop_reason"]),
-                            *(f[k] if k in f else None for k in (
-                                "log_multipliers", "segments", "stability", "X_error",
-                                "log_multipliers_error")), model)
+                    b = cls(
+                        meta["vary"],
+                        dict(meta["fixed"]),
+                        meta["label"],
+                        meta["kind"],
+                        f["values"],
+                        f["z0"].reshape(-1, width),
+                        f["theta_mean"],
+                        f["phi_mean"],
+                        f["multipliers"].reshape(-1, width),
+                        f["spectral_radius"],
+                        f["stable"],
+                        f["V"],
+                        f["X"],
+                        list(meta["special_points"]),
+                        str(meta["stop_reason"]),
+                        *(
+                            f.get(k, None)
+                            for k in (
+                                "log_multipliers",
+                                "segments",
+                                "stability",
+                                "X_error",
+                                "log_multipliers_error",
+                            )
+                        ),
+                        model,
+                    )
         except FileNotFoundError:
             raise ValueError(f"{path}: no such branch file") from None
-        except (OSError, EOFError, UnicodeDecodeError, ValueError, KeyError, IndexError,
-                TypeError, AttributeError, zipfile.BadZipFile) as exc:
+        except (
+            OSError,
+            EOFError,
+            UnicodeDecodeError,
+            ValueError,
+            KeyError,
+            IndexError,
+            TypeError,
+            AttributeError,
+            zipfile.BadZipFile,
+        ) as exc:
             why = f"{type(exc).__name__}: {exc}".splitlines()[0][:120]
             raise ValueError(f"{path} is not a readable branch file ({why})") from None
         n = len(b.values)
-        if b.vary not in (*PARAM_INDEX, *(model_parameter_names(b.model["n_links"])
-                                          if b.model else ())) or any(len(a) != n for a in (
-                b.z0, b.theta_mean, b.phi_mean, b.multipliers, b.spectral_radius, b.stable,
-                b.V, b.X)):
-            raise ValueError(f"{path} is not a readable branch file (inconsistent arrays "
-                             f"or unknown varied parameter)")
+        if b.vary not in (
+            *PARAM_INDEX,
+            *(model_parameter_names(b.model["n_links"]) if b.model else ()),
+        ) or any(
+            len(a) != n
+            for a in (
+                b.z0,
+                b.theta_mean,
+                b.phi_mean,
+                b.multipliers,
+                b.spectral_radius,
+                b.stable,
+                b.V,
+                b.X,
+            )
+        ):
+            raise ValueError(
+                f"{path} is not a readable branch file (inconsistent arrays "
+                f"or unknown varied parameter)"
+            )
         return b
 
 
@@ -331,8 +506,9 @@ def _classify(problem, result, crossing):
         return "neimark_sacker" if abs(mult.values[0].imag) > 1e-12 else None
     turned = before.tangent[-1] * after.tangent[-1] < 0
     if name == "turning_point":
-        if problem.kind == "periodic" and _is_symmetric(crossing.point.info,
-                                                        problem.at(crossing.point.lam)):
+        if problem.kind == "periodic" and _is_symmetric(
+            crossing.point.info, problem.at(crossing.point.lam)
+        ):
             # an asymmetric branch turns where it runs into a symmetric orbit: there it
             # rejoins the symmetric branch at a pitchfork, reported as the branch's end
             return None
@@ -365,16 +541,37 @@ def _special_points(problem, result):
         kind = classify(result, c)
         if kind is None:
             continue
-        out.append({"type": kind, "value": c.point.lam, "index": c.index,
-                    "z0": c.point.u[:n].tolist(), "vary": problem.vary,
-                    "nodes": c.point.u.tolist(),
-                    "mesh": list(c.point.info.mesh.fractions)})
+        out.append(
+            {
+                "type": kind,
+                "value": c.point.lam,
+                "index": c.index,
+                "z0": c.point.u[:n].tolist(),
+                "vary": problem.vary,
+                "nodes": c.point.u.tolist(),
+                "mesh": list(c.point.info.mesh.fractions),
+            }
+        )
     return out
 
 
-def continue_branch(params, vary, to, branch="backward", kind="symmetric", start=None,
-                    step=0.02, step_min=1e-6, step_max=None, max_points=500, rtol=1e-11,
-                    atol=1e-13, progress=None, label=None, model=None):
+def continue_branch(
+    params,
+    vary,
+    to,
+    branch="backward",
+    kind="symmetric",
+    start=None,
+    step=0.02,
+    step_min=1e-6,
+    step_max=None,
+    max_points=500,
+    rtol=1e-11,
+    atol=1e-13,
+    progress=None,
+    label=None,
+    model=None,
+):
     """Continue the (symmetric, by default) orbit of ``branch`` from params in ``vary`` to ``to``.
 
     The branch starts from ``find_orbit`` (or from ``start`` = z0); steps are in the
@@ -394,13 +591,28 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
     to = validate.range_end("to", vary, to, lam0)
     if vary not in PARAM_INDEX:
         model_value(chain, vary, to, "to")
-    step, step_min, step_max = validate.step_bounds(step, step_min, step_max,
-                                                    abs(to - lam0), 20)
+    step, step_min, step_max = validate.step_bounds(step, step_min, step_max, abs(to - lam0), 20)
     max_points = validate.max_points(max_points)
     rtol, atol = validate.tolerances(rtol, atol)
     if chain is not None:
-        return continue_chain(params, vary, to, branch, kind, start, step, step_min, step_max,
-                              max_points, rtol, atol, progress, label, _make_branch, model=chain)
+        return continue_chain(
+            params,
+            vary,
+            to,
+            branch,
+            kind,
+            start,
+            step,
+            step_min,
+            step_max,
+            max_points,
+            rtol,
+            atol,
+            progress,
+            label,
+            _make_branch,
+            model=chain,
+        )
     start = None if start is None else validate.point("start", start)
     if start is None:
         o = find_orbit(params, branch, method=kind, rtol=rtol, atol=atol)
@@ -413,9 +625,19 @@ def continue_branch(params, vary, to, branch="backward", kind="symmetric", start
             raise RuntimeError(f"no orbit from the given start: {sol.message}")
     problem = ShootingProblem(params, vary, kind, branch, rtol, atol, sol.mesh)
     start = sol.nodes.ravel()
-    result = continuation(problem, start, lam0, to, step=step, step_min=step_min,
-                          step_max=step_max, max_points=max_points, tol=1e-10,
-                          progress=progress, bounds=(min(lam0, to), max(lam0, to)))
+    result = continuation(
+        problem,
+        start,
+        lam0,
+        to,
+        step=step,
+        step_min=step_min,
+        step_max=step_max,
+        max_points=max_points,
+        tol=1e-10,
+        progress=progress,
+        bounds=(min(lam0, to), max(lam0, to)),
+    )
     return _make_branch(problem, result, label or branch)
 
 
@@ -429,22 +651,26 @@ def _make_branch(problem, result, label):
         if not o.converged:
             if not orbits:
                 raise RuntimeError(f"no starting orbit: {o.message}")
-            result = ContinuationResult(result.points[:len(orbits)],
-                                        [c for c in result.crossings
-                                         if c.index < len(orbits)],
-                                        f"ended at {problem.vary} = {p.lam:.10g}, where the "
-                                        f"continued point is not a converged orbit "
-                                        f"({o.message})", result.steps_rejected)
+            result = ContinuationResult(
+                result.points[: len(orbits)],
+                [c for c in result.crossings if c.index < len(orbits)],
+                f"ended at {problem.vary} = {p.lam:.10g}, where the "
+                f"continued point is not a converged orbit "
+                f"({o.message})",
+                result.steps_rejected,
+            )
             break
         orbits.append(o)
     special = _special_points(problem, result)
     for sp in special:
         if sp["type"] == "pitchfork":
-            sp["stable_side"] = _stable_side(orbits[sp["index"] - 1], orbits[sp["index"]],
-                                             problem.vary)
+            sp["stable_side"] = _stable_side(
+                orbits[sp["index"] - 1], orbits[sp["index"]], problem.vary
+            )
     fixed = {k: v for k, v in problem.params.as_dict().items() if k != problem.vary}
-    return Branch.from_orbits(problem.vary, fixed, label, problem.kind, orbits, special,
-                              result.stop_reason)
+    return Branch.from_orbits(
+        problem.vary, fixed, label, problem.kind, orbits, special, result.stop_reason
+    )
 
 
 def _stable_side(a, b, vary):
@@ -461,8 +687,11 @@ def _stable_side(a, b, vary):
 #: STEP_FLOOR_FRACTION of the search range where that is narrower than 0.1 (a transition at
 #: a tiny gamma, e.g. gamma_c ~ 1e-5 near gamma -> 0, has a range far below 1e-5 wide)
 STEP_FLOOR_FRACTION = 1e-5
-def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0.02,
-                       rtol=1e-11, atol=1e-13, model=None):
+
+
+def transition_numeric(
+    params, vary, near, branch="backward", window=0.3, step=0.02, rtol=1e-11, atol=1e-13, model=None
+):
     """The stability transition of the symmetric orbit of ``branch`` in ``vary`` nearest ``near``.
 
     The branch is continued over near * (1 -+ window); every change of stability on it is
@@ -474,17 +703,28 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     chain = as_chain(model, vary)
     params = as_params(params)
     _check_vary(vary, chain)
-    near, lo, hi, step_min = validate.transition_window("near", vary, near, window,
-                                                        STEP_FLOOR_FRACTION)
+    near, lo, hi, step_min = validate.transition_window(
+        "near", vary, near, window, STEP_FLOOR_FRACTION
+    )
     if vary not in PARAM_INDEX:
         for end in (lo, hi):
             model_value(chain, vary, end, "near")
     step_max = (hi - lo) / 10
-    start_model, start = (None, params.replace(**{vary: lo})) if chain is None else moved(
-        chain, params, vary, lo)
-    b = continue_branch(start, vary, hi, branch,
-                        step=min(validate.positive("step", step), step_max), step_min=step_min,
-                        step_max=step_max, rtol=rtol, atol=atol, model=start_model)
+    start_model, start = (
+        (None, params.replace(**{vary: lo})) if chain is None else moved(chain, params, vary, lo)
+    )
+    b = continue_branch(
+        start,
+        vary,
+        hi,
+        branch,
+        step=min(validate.positive("step", step), step_max),
+        step_min=step_min,
+        step_max=step_max,
+        rtol=rtol,
+        atol=atol,
+        model=start_model,
+    )
     found = [sp for sp in b.special_points if sp["type"] != "branch_point"]
     if not found:
         return None
@@ -492,7 +732,16 @@ def transition_numeric(params, vary, near, branch="backward", window=0.3, step=0
     if chain is None:
         cross = crossing(params.replace(**{vary: best["value"]}), best, branch, rtol, atol)
     else:
-        cross = chain_crossing(*moved(chain, params, vary, best["value"]), best, b.kind,
-                               CROSSING_TOLERANCE, branch)
-    return {"vary": vary, "value": best["value"], "method": "numeric", "type": best["type"],
-            "z0": best["z0"], "branch": b, "special_point": best, "crossing": cross}
+        cross = chain_crossing(
+            *moved(chain, params, vary, best["value"]), best, b.kind, CROSSING_TOLERANCE, branch
+        )
+    return {
+        "vary": vary,
+        "value": best["value"],
+        "method": "numeric",
+        "type": best["type"],
+        "z0": best["z0"],
+        "branch": b,
+        "special_point": best,
+        "crossing": cross,
+    }

@@ -20,6 +20,7 @@ log moduli (finite however unstable the orbit), zero exactly where a multiplier 
   the unit circle or a neutral real saddle; a located zero is named neimark_sacker only
   where the pair is complex.
 """
+
 import numpy as np
 
 from ..common import validate
@@ -37,7 +38,7 @@ def _shift(phase, logs, sigma):
     """prod_i (mu_i - sigma) / (1 + |mu_i|), mu_i = e^(logs_i) phase_i, without forming
     mu_i (its real part: the product is real for a real matrix)."""
     small = logs <= 0
-    r = np.exp(np.where(small, logs, -logs))          # |mu| or 1 / |mu|, at most 1
+    r = np.exp(np.where(small, logs, -logs))  # |mu| or 1 / |mu|, at most 1
     f = np.where(small, (r * phase - sigma) / (1 + r), (phase - sigma * r) / (1 + r))
     return float(np.real(np.prod(f)))
 
@@ -54,11 +55,17 @@ def test_functions(kind, seg):
     phase, logs = seg.floquet()
     if kind == "symmetric":
         full_phase, full_logs = phase * phase, 2 * logs
-        return np.array([_shift(phase, logs, -1.0), _shift(phase, logs, 1.0),
-                         _shift(full_phase, full_logs, -1.0),
-                         _bialternate(full_phase, full_logs)])
-    return np.array([_shift(phase, logs, 1.0), _shift(phase, logs, -1.0),
-                     _bialternate(phase, logs)])
+        return np.array(
+            [
+                _shift(phase, logs, -1.0),
+                _shift(phase, logs, 1.0),
+                _shift(full_phase, full_logs, -1.0),
+                _bialternate(full_phase, full_logs),
+            ]
+        )
+    return np.array(
+        [_shift(phase, logs, 1.0), _shift(phase, logs, -1.0), _bialternate(phase, logs)]
+    )
 
 
 class ChainProblem:
@@ -74,17 +81,21 @@ class ChainProblem:
         self.model, self.params, self.vary, self.kind = model, params, vary, kind
         self.branch, self.center, self.integ, self.mesh = branch, center, integ, mesh
         self.dimension = model.n_links
-        self.q_index = (None if vary in PARAM_INDEX else
-                        model.model_parameter_names.index(vary))
-        self._last = (None, model)            # (lam, the model at lam): the last asked
-        self.test_names = (("fold", "pitchfork", "period_doubling", "neimark_sacker")
-                           if kind == "symmetric" else
-                           ("fold", "period_doubling", "neimark_sacker"))
+        self.q_index = None if vary in PARAM_INDEX else model.model_parameter_names.index(vary)
+        self._last = (None, model)  # (lam, the model at lam): the last asked
+        self.test_names = (
+            ("fold", "pitchfork", "period_doubling", "neimark_sacker")
+            if kind == "symmetric"
+            else ("fold", "period_doubling", "neimark_sacker")
+        )
 
     def at(self, lam):
         """The field's parameters at lam."""
-        return self.params if self.q_index is not None else moved(self.model, self.params,
-                                                                  self.vary, lam)[1]
+        return (
+            self.params
+            if self.q_index is not None
+            else moved(self.model, self.params, self.vary, lam)[1]
+        )
 
     def model_at(self, lam):
         """The model at lam: ``model`` for a field parameter, else moved to lam."""
@@ -94,10 +105,21 @@ class ChainProblem:
 
     def residual(self, u, lam):
         q = self.q_index is not None
-        seg = nshooting.evaluate(self.model_at(lam), self.at(lam), u, self.kind, self.mesh,
-                                 self.integ, model_sensitivities=q)
-        return (nshooting.residual(seg, u, self.kind, self.center),
-                nshooting.jacobian(seg, self.kind), column(seg, self.model, self.vary), seg)
+        seg = nshooting.evaluate(
+            self.model_at(lam),
+            self.at(lam),
+            u,
+            self.kind,
+            self.mesh,
+            self.integ,
+            model_sensitivities=q,
+        )
+        return (
+            nshooting.residual(seg, u, self.kind, self.center),
+            nshooting.jacobian(seg, self.kind),
+            column(seg, self.model, self.vary),
+            seg,
+        )
 
     def noise_floor(self, u, seg):
         return nshooting.noise_floor(seg, self.integ)
@@ -106,8 +128,9 @@ class ChainProblem:
         if not nshooting.growth_mismatch(seg):
             return None
         try:
-            self.mesh, nodes = nshooting.mesh_for_growth(self.model_at(lam), self.at(lam), u,
-                                                         self.kind, seg.mesh, self.integ)
+            self.mesh, nodes = nshooting.mesh_for_growth(
+                self.model_at(lam), self.at(lam), u, self.kind, seg.mesh, self.integ
+            )
         except IntegrationError:
             return None
         return nodes.ravel()
@@ -116,8 +139,16 @@ class ChainProblem:
         return test_functions(self.kind, seg)
 
     def orbit(self, u, lam, seg):
-        return nshooting.orbit(self.model_at(lam), self.at(lam), self.branch, self.kind,
-                               self.center, u, seg.mesh, self.integ)
+        return nshooting.orbit(
+            self.model_at(lam),
+            self.at(lam),
+            self.branch,
+            self.kind,
+            self.center,
+            u,
+            seg.mesh,
+            self.integ,
+        )
 
     def classify(self, result, crossing):
         """The type of a located test-function zero (None: no bifurcation), as
@@ -128,8 +159,7 @@ class ChainProblem:
         if name == "neimark_sacker":
             phase, logs = crossing.point.info.floquet(self.kind == "symmetric")
             pair = np.abs(phase.imag) > 1e-12
-            return ("neimark_sacker" if np.any(pair & (np.abs(logs) < PAIR_TOLERANCE))
-                    else None)
+            return "neimark_sacker" if np.any(pair & (np.abs(logs) < PAIR_TOLERANCE)) else None
         turned = pts[crossing.index - 1].tangent[-1] * pts[crossing.index].tangent[-1] < 0
         if name == "turning_point":
             return "fold"
@@ -141,8 +171,11 @@ class ChainProblem:
 def column(seg, model, name):
     """dr/d(name) of the shooting conditions (K N): the segments' dF_k/dp of a field
     parameter, or their dF_k/dq of one of ``model``'s own (evaluated with them)."""
-    return (seg.sensitivities[:, :, PARAM_INDEX[name]] if name in PARAM_INDEX else
-            seg.model_sensitivities[:, :, model.model_parameter_names.index(name)]).ravel()
+    return (
+        seg.sensitivities[:, :, PARAM_INDEX[name]]
+        if name in PARAM_INDEX
+        else seg.model_sensitivities[:, :, model.model_parameter_names.index(name)]
+    ).ravel()
 
 
 def _integ(rtol, atol, max_steps=200_000):
@@ -154,15 +187,17 @@ def _start(model, params, branch, kind, start, integ):
     Newton from ``start`` (z0, N values) on one segment."""
     center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
     if start is None:
-        o = nshooting.find_orbit(params, branch, method=kind, rtol=integ["rtol"],
-                                 atol=integ["atol"], model=model)
+        o = nshooting.find_orbit(
+            params, branch, method=kind, rtol=integ["rtol"], atol=integ["atol"], model=model
+        )
         if not o.converged:
             raise RuntimeError(f"no starting orbit: {o.message}")
         return o.shooting.nodes, o.shooting.mesh, center
     start = validate.point("start", start, model.n_links)
     try:
-        nodes, _, _, ok, message = nshooting.newton(model, params, start, kind, center,
-                                                    nshooting.SINGLE, integ)
+        nodes, _, _, ok, message = nshooting.newton(
+            model, params, start, kind, center, nshooting.SINGLE, integ
+        )
     except IntegrationError as exc:
         ok, message = False, str(exc)
     if not ok:
@@ -195,13 +230,31 @@ def model_value(model, vary, lam, name):
     try:
         model.with_values({vary: lam})
     except ValueError as exc:
-        raise validate.ArgumentError(name, f"puts {vary} = {validate.show(lam)} outside "
-                                           f"the model's domain ({exc})") from None
+        raise validate.ArgumentError(
+            name, f"puts {vary} = {validate.show(lam)} outside the model's domain ({exc})"
+        ) from None
     return lam
 
 
-def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_max,
-                    max_points, rtol, atol, progress, label, make_branch, *, model):
+def continue_branch(
+    params,
+    vary,
+    to,
+    branch,
+    kind,
+    start,
+    step,
+    step_min,
+    step_max,
+    max_points,
+    rtol,
+    atol,
+    progress,
+    label,
+    make_branch,
+    *,
+    model,
+):
     """branches.continue_branch for ``model`` (a Model other than the paper's, or any in
     a model parameter ``vary``; arguments validated there; ``make_branch``:
     branches._make_branch, given by it as this module is below it): ``kind`` "symmetric"
@@ -212,11 +265,22 @@ def continue_branch(params, vary, to, branch, kind, start, step, step_min, step_
     integ = _integ(rtol, atol)
     lam0 = value(model, params, vary)
     problem = ChainProblem(model, params, vary, kind, branch, None, integ, None)
-    nodes, problem.mesh, problem.center = _start(problem.model_at(lam0), params, branch, kind,
-                                                 start, integ)
-    result = continuation(problem, nodes.ravel(), lam0, to, step=step, step_min=step_min,
-                          step_max=step_max, max_points=max_points, tol=1e-10,
-                          progress=progress, bounds=(min(lam0, to), max(lam0, to)))
+    nodes, problem.mesh, problem.center = _start(
+        problem.model_at(lam0), params, branch, kind, start, integ
+    )
+    result = continuation(
+        problem,
+        nodes.ravel(),
+        lam0,
+        to,
+        step=step,
+        step_min=step_min,
+        step_max=step_max,
+        max_points=max_points,
+        tol=1e-10,
+        progress=progress,
+        bounds=(min(lam0, to), max(lam0, to)),
+    )
     return make_branch(problem, result, label or branch)
 
 
@@ -227,6 +291,7 @@ def crossing(model, params, special_point, kind, tolerance, branch):
     at a pitchfork of the symmetric orbit of ``branch`` its criticality, the normal-form
     coefficient of the half-period map (normal_form.chain_pitchfork_coefficient)."""
     from .normal_form import chain_pitchfork_coefficient
+
     n = model.n_links
     mesh = nshooting.Mesh(tuple(special_point["mesh"]))
     nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, n)
@@ -235,21 +300,33 @@ def crossing(model, params, special_point, kind, tolerance, branch):
     k = int(np.argmin(np.abs(logs)))
     name = None
     if abs(logs[k]) <= tolerance:
-        name = ("complex pair" if abs(phase[k].imag) > tolerance else
-                "+1" if phase[k].real > 0 else "-1")
+        name = (
+            "complex pair"
+            if abs(phase[k].imag) > tolerance
+            else "+1"
+            if phase[k].real > 0
+            else "-1"
+        )
 
     def listed(vals):
         return [[float(m.real), float(m.imag)] if np.isfinite(m) else None for m in vals]
+
     out = {"multipliers": listed(nshooting.multipliers(phase, logs)), "multiplier": name}
     if special_point["type"] == "pitchfork" and kind == "symmetric":
         center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
         out.update(chain_pitchfork_coefficient(model, params, special_point, center))
     else:
-        out.update({"criticality_coefficient": None,
-                    "criticality_coefficient_error": None,
-                    "normal_form_criticality": ("none (a fold)" if special_point["type"] ==
-                                                "fold" else f"not computed (model of {n} "
-                                                            f"links)")})
+        out.update(
+            {
+                "criticality_coefficient": None,
+                "criticality_coefficient_error": None,
+                "normal_form_criticality": (
+                    "none (a fold)"
+                    if special_point["type"] == "fold"
+                    else f"not computed (model of {n} links)"
+                ),
+            }
+        )
     out["log_multipliers"] = logs.tolist()
     if kind == "symmetric":
         out["half_multipliers"] = listed(nshooting.multipliers(*seg.floquet()))
@@ -259,15 +336,18 @@ def crossing(model, params, special_point, kind, tolerance, branch):
 def model_info(model):
     """{name, model_hash, n_links} of a model of the family (a Branch's or a Curve's
     ``model``); None for None (the paper's path)."""
-    return None if model is None else {"name": model.name, "model_hash": model.content_hash,
-                                       "n_links": model.n_links}
+    return (
+        None
+        if model is None
+        else {"name": model.name, "model_hash": model.content_hash, "n_links": model.n_links}
+    )
 
 
 def as_chain(model, vary=None):
     """The Model of ``model`` where it is one other than the paper's, or where ``vary``
     is none of the field's beta, gamma, omega (a model parameter: the paper's model
     varied runs in N dimensions too, Model.with_values), else None (the paper's path)."""
-    field = vary is None or vary in tuple(PARAM_INDEX)      # any vary: validated after
+    field = vary is None or vary in tuple(PARAM_INDEX)  # any vary: validated after
     if model is None and field:
         return None
     model = nlink.as_model(model)
@@ -275,8 +355,11 @@ def as_chain(model, vary=None):
 
 
 #: which multiplier each curve follows: (the test function's sigma, of M_half or of M)
-CURVE_SIGMA = {("symmetric", "pitchfork"): 1.0, ("symmetric", "fold"): -1.0,
-               ("periodic", "fold"): 1.0}
+CURVE_SIGMA = {
+    ("symmetric", "pitchfork"): 1.0,
+    ("symmetric", "fold"): -1.0,
+    ("periodic", "fold"): 1.0,
+}
 
 
 class ChainCurveProblem:
@@ -286,8 +369,9 @@ class ChainCurveProblem:
     its derivatives extrapolated central differences (numerics.differences: psi varies on
     the scale of gamma as gamma -> 0), a node's only through its own segment."""
 
-    def __init__(self, model, params, vary, over, branch, kind, shooting, center, integ, mesh,
-                 vary_range):
+    def __init__(
+        self, model, params, vary, over, branch, kind, shooting, center, integ, mesh, vary_range
+    ):
         self.model, self.params, self.vary, self.over = model, params, vary, over
         self.branch, self.kind, self.shooting, self.center = branch, kind, shooting, center
         self.sigma = CURVE_SIGMA[shooting, kind]
@@ -301,8 +385,9 @@ class ChainCurveProblem:
         return moved(*moved(self.model, self.params, self.vary, v), self.over, lam)
 
     def _psi(self, jacobians, log_dets):
-        seg = nshooting.ChainSegments(self.mesh, np.zeros((len(log_dets), self.dimension)),
-                                      jacobians, log_dets, 0)
+        seg = nshooting.ChainSegments(
+            self.mesh, np.zeros((len(log_dets), self.dimension)), jacobians, log_dets, 0
+        )
         return _shift(*seg.floquet(), self.sigma)
 
     def residual(self, u, lam):
@@ -310,8 +395,9 @@ class ChainCurveProblem:
         model, p = self.at(v, lam)
         nodes = np.asarray(u[:-1], float).reshape(self.mesh.K, self.dimension)
         own = not {self.vary, self.over} <= set(PARAM_INDEX)
-        seg = nshooting.evaluate(model, p, nodes, self.shooting, self.mesh, self.integ,
-                                 model_sensitivities=own)
+        seg = nshooting.evaluate(
+            model, p, nodes, self.shooting, self.mesh, self.integ, model_sensitivities=own
+        )
         psi = self._psi(seg.jacobians, seg.log_dets)
         J = np.zeros((n + 1, n + 1))
         J[:n, :n] = nshooting.jacobian(seg, self.shooting)
@@ -320,24 +406,37 @@ class ChainCurveProblem:
         flow, t = model.package.flow, nshooting.node_times(p, self.shooting, self.mesh)
         for k in range(self.mesh.K):
             for j in range(self.dimension):
+
                 def psi_at(x, k=k, j=j):
                     z = nodes[k].copy()
                     z[j] = x
-                    y, _ = nlink._integrate(model, p, z, t[k + 1], flow.MONODROMY,
-                                            self.integ["rtol"], self.integ["atol"],
-                                            self.integ["max_steps"], t0=float(t[k]))
+                    y, _ = nlink._integrate(
+                        model,
+                        p,
+                        z,
+                        t[k + 1],
+                        flow.MONODROMY,
+                        self.integ["rtol"],
+                        self.integ["atol"],
+                        self.integ["max_steps"],
+                        t0=float(t[k]),
+                    )
                     jacs, dets = seg.jacobians.copy(), seg.log_dets.copy()
-                    jacs[k] = y[flow.I_PHI:flow.I_LOGDET].reshape(self.dimension,
-                                                                  self.dimension)
+                    jacs[k] = y[flow.I_PHI : flow.I_LOGDET].reshape(self.dimension, self.dimension)
                     dets[k] = y[flow.I_LOGDET]
                     return self._psi(jacs, dets)
+
                 J[n, k * self.dimension + j] = derivative(
-                    psi_at, nodes[k, j], FIRST_STEP * max(1.0, abs(nodes[k, j])))
+                    psi_at, nodes[k, j], FIRST_STEP * max(1.0, abs(nodes[k, j]))
+                )
         for which, value in ((self.vary, v), (self.over, lam)):
+
             def psi_at(x, which=which):
-                s2 = nshooting.evaluate(*moved(model, p, which, x), nodes, self.shooting,
-                                        self.mesh, self.integ, False)
+                s2 = nshooting.evaluate(
+                    *moved(model, p, which, x), nodes, self.shooting, self.mesh, self.integ, False
+                )
                 return self._psi(s2.jacobians, s2.log_dets)
+
             d = derivative(psi_at, value, FIRST_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
@@ -356,8 +455,9 @@ class ChainCurveProblem:
         if not nshooting.growth_mismatch(seg):
             return None
         try:
-            self.mesh, nodes = nshooting.mesh_for_growth(*self.at(u[-1], lam), u[:-1],
-                                                         self.shooting, seg.mesh, self.integ)
+            self.mesh, nodes = nshooting.mesh_for_growth(
+                *self.at(u[-1], lam), u[:-1], self.shooting, seg.mesh, self.integ
+            )
         except IntegrationError:
             return None
         return np.append(nodes.ravel(), u[-1])
@@ -377,9 +477,27 @@ def left_range(vary, vary_range, value):
     return None
 
 
-def transition_curve(params, vary, over, to, near, branch, kind, step, step_min, step_max,
-                     max_points, rtol, atol, vary_range, progress, transition_numeric,
-                     make_curve, *, model):
+def transition_curve(
+    params,
+    vary,
+    over,
+    to,
+    near,
+    branch,
+    kind,
+    step,
+    step_min,
+    step_max,
+    max_points,
+    rtol,
+    atol,
+    vary_range,
+    progress,
+    transition_numeric,
+    make_curve,
+    *,
+    model,
+):
     """curves.transition_curve for ``model`` (arguments validated there; ``near``
     required: the asymptotic guess, Eq. 20, is the paper's model's; ``transition_numeric``
     and ``make_curve``: branches' and curves._make_curve, given by curves as this module is
@@ -387,30 +505,57 @@ def transition_curve(params, vary, over, to, near, branch, kind, step, step_min,
     The criticality along the curve is not computed."""
     shooting = "symmetric" if model.has_symmetry else "periodic"
     if (shooting, kind) not in CURVE_SIGMA:
-        raise validate.ArgumentError("kind", f"'pitchfork' needs the half-period symmetry, "
-                                             f"which model {model.name!r} lacks: use 'fold'")
+        raise validate.ArgumentError(
+            "kind",
+            f"'pitchfork' needs the half-period symmetry, "
+            f"which model {model.name!r} lacks: use 'fold'",
+        )
     start = value(model, params, over)
     near_model, near_params = moved(model, params, vary, near)
-    for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
-        found = transition_numeric(near_params, vary, near, branch, window=window, rtol=rtol,
-                                   atol=atol, model=near_model)
+    for window in (0.3, 0.6, 0.9):  # widen the search until a transition shows
+        found = transition_numeric(
+            near_params, vary, near, branch, window=window, rtol=rtol, atol=atol, model=near_model
+        )
         if found is not None and found["type"] == kind:
             break
     if found is None or found["type"] != kind:
-        raise RuntimeError(f"no {kind} of the {branch} orbit of model {model.name!r} near "
-                           f"{vary} = {near:g} at {over} = {start:g}")
+        raise RuntimeError(
+            f"no {kind} of the {branch} orbit of model {model.name!r} near "
+            f"{vary} = {near:g} at {over} = {start:g}"
+        )
     sp = found["special_point"]
     integ = _integ(rtol, atol)
     center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
-    problem = ChainCurveProblem(model, params, vary, over, branch, kind, shooting, center,
-                                integ, nshooting.Mesh(tuple(sp["mesh"])), vary_range)
+    problem = ChainCurveProblem(
+        model,
+        params,
+        vary,
+        over,
+        branch,
+        kind,
+        shooting,
+        center,
+        integ,
+        nshooting.Mesh(tuple(sp["mesh"])),
+        vary_range,
+    )
     got = problem.solve_point(np.append(np.asarray(sp["nodes"], float), sp["value"]), start)
     if got is None:
         raise RuntimeError(f"the {kind} at {vary} = {sp['value']:g} could not be refined")
     try:
-        result = continuation(problem, got[0], start, to, step=step, step_min=step_min,
-                              step_max=step_max, max_points=max_points, tol=1e-10,
-                              progress=progress, bounds=(min(start, to), max(start, to)))
+        result = continuation(
+            problem,
+            got[0],
+            start,
+            to,
+            step=step,
+            step_min=step_min,
+            step_max=step_max,
+            max_points=max_points,
+            tol=1e-10,
+            progress=progress,
+            bounds=(min(start, to), max(start, to)),
+        )
     except (IntegrationError, ValueError, np.linalg.LinAlgError) as exc:
         raise RuntimeError(f"the curve could not start: {exc}") from None
     curve = make_curve(problem, result)

@@ -11,40 +11,58 @@ points, located by Brent's method on the tangent.  Along a pitchfork curve the c
 normal-form coefficient (normal_form.py) is computed at every point and a change of its
 sign, a change of criticality, is located.  The derivatives of psi are central
 differences, Richardson-extrapolated at halving steps until they agree
-(numerics/differences.py): psi varies on the scale of gamma itself as gamma -> 0 (in a node on a scale ~1e-5 at
+(numerics/differences.py): psi varies on the scale of gamma itself as gamma -> 0 (in a node on a
+scale ~1e-5 at
 gamma_c = 3e-5, beta 6, omega 0.31), where a forward difference at a fixed step of 1e-6
 was off by 30 % (5 % in gamma, whose step was 1e-6 absolute) and the corrector converged
 only linearly, its steps shrinking until it stalled (at gamma ~ 1e-4).  The step in a
 parameter is relative to its value.  With respect to a node only that node's segment is
 integrated again.
 """
+
 import json
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..common import outputs, validate
 from ..dynamics import shooting
 from ..dynamics.floquet import LogMonodromy
-from ..common import validate
-from .branches import transition_numeric
-from .chain import (as_chain, left_range, model_value, transition_curve as chain_curve,
-                    value as parameter_value)
+from ..dynamics.integrate import I_LOGDET
+from ..dynamics.orbits import CENTERS
+from ..model.params import PARAM_INDEX, PARAM_NAMES, as_params
 from ..numerics.continuation import continuation, solve_at
 from ..numerics.differences import FIRST_STEP, derivative
-from ..dynamics.integrate import I_LOGDET
+from .branches import transition_numeric
+from .chain import (
+    as_chain,
+    left_range,
+    model_value,
+)
+from .chain import transition_curve as chain_curve
+from .chain import value as parameter_value
 from .normal_form import pitchfork_coefficient
-from ..dynamics.orbits import CENTERS
-from ..model.params import PARAM_INDEX, PARAM_NAMES
-from ..model.params import as_params
-from ..common import outputs
 
 SIGMA = {"pitchfork": 1.0, "fold": -1.0}
+
+
 class CurveProblem:
     """u = (nodes, vary), lam = over: the symmetric orbit of ``branch`` at a bifurcation."""
 
-    def __init__(self, params, vary, over, branch="backward", kind="pitchfork", rtol=1e-11,
-                 atol=1e-13, mesh=shooting.SINGLE, criticality=True, vary_range=None):
+    def __init__(
+        self,
+        params,
+        vary,
+        over,
+        branch="backward",
+        kind="pitchfork",
+        rtol=1e-11,
+        atol=1e-13,
+        mesh=shooting.SINGLE,
+        criticality=True,
+        vary_range=None,
+    ):
         self.params, self.vary, self.over, self.branch, self.kind = params, vary, over, branch, kind
         self.center = CENTERS[branch]
         self.sigma = SIGMA[kind]
@@ -79,22 +97,34 @@ class CurveProblem:
         t = shooting.node_times(p, "symmetric", self.mesh)
         for k in range(nodes.shape[0]):
             for j in range(2):
+
                 def psi_at(x, k=k, j=j):
                     z = nodes[k].copy()
                     z[j] = x
-                    _, Mk, _, y, _ = shooting.evaluate_segment(p, z, t[k], t[k + 1], k == 0,
-                                                               need="monodromy", **self.integ)
+                    _, Mk, _, y, _ = shooting.evaluate_segment(
+                        p, z, t[k], t[k + 1], k == 0, need="monodromy", **self.integ
+                    )
                     jacs = seg.jacobians.copy()
                     jacs[k] = Mk
                     return self._psi(jacs, seg.log_det - seg.log_dets[k] + y[I_LOGDET])
-                J[n, 2 * k + j] = derivative(psi_at, nodes[k, j], FIRST_STEP * max(1.0, abs(
-                    nodes[k, j])))
+
+                J[n, 2 * k + j] = derivative(
+                    psi_at, nodes[k, j], FIRST_STEP * max(1.0, abs(nodes[k, j]))
+                )
         # d psi / d vary and d psi / d over, at steps relative to the parameter's value
         for which, value in ((self.vary, v), (self.over, lam)):
+
             def psi_at(x, which=which):
-                s2 = shooting.evaluate(p.replace(**{which: x}), nodes, "symmetric", self.mesh,
-                                       need="monodromy", **self.integ)
+                s2 = shooting.evaluate(
+                    p.replace(**{which: x}),
+                    nodes,
+                    "symmetric",
+                    self.mesh,
+                    need="monodromy",
+                    **self.integ,
+                )
                 return self._psi(s2.jacobians, s2.log_det)
+
             d = derivative(psi_at, value, FIRST_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
@@ -134,6 +164,7 @@ class CurveProblem:
 class Curve:
     """A continued bifurcation curve: its points (both parameters, z0, the normal-form
     coefficient), its special points and why it stopped."""
+
     vary: str
     over: str
     fixed: dict
@@ -149,8 +180,10 @@ class Curve:
 
     def arrays(self):
         """(over values, vary values) along the curve, in order."""
-        return (np.array([p[self.over] for p in self.points]),
-                np.array([p[self.vary] for p in self.points]))
+        return (
+            np.array([p[self.over] for p in self.points]),
+            np.array([p[self.vary] for p in self.points]),
+        )
 
     def values_at(self, value, tol=1e-10):
         """Every value of ``vary`` at which the curve crosses ``over`` = value, each solved
@@ -170,23 +203,32 @@ class Curve:
                 continue
             f = a / (a - b)
             u0, u1 = self.raw[i].u, self.raw[i + 1].u
-            if u0.size != u1.size:           # re-meshed in between: the later mesh
+            if u0.size != u1.size:  # re-meshed in between: the later mesh
                 u0 = u1
             guess = u0 + f * (u1 - u0)
             self.problem.mesh = self.raw[i + 1].info.mesh
             got = self.problem.solve_point(guess, value, tol)
             if got is None:
-                raise RuntimeError(f"the crossing of the curve with {self.over} = {value:g} "
-                                   f"between points {i} and {i + 1} could not be solved")
+                raise RuntimeError(
+                    f"the crossing of the curve with {self.over} = {value:g} "
+                    f"between points {i} and {i + 1} could not be solved"
+                )
             out.append(float(got[0][-1]))
         if len(x) and x[-1] == value:
             out.append(self.points[-1][self.vary])
         return out
 
     def to_dict(self):
-        d = {"vary": self.vary, "over": self.over, "fixed": dict(self.fixed),
-             "kind": self.kind, "branch": self.branch, "points": list(self.points),
-             "special_points": list(self.special_points), "stop_reason": self.stop_reason}
+        d = {
+            "vary": self.vary,
+            "over": self.over,
+            "fixed": dict(self.fixed),
+            "kind": self.kind,
+            "branch": self.branch,
+            "points": list(self.points),
+            "special_points": list(self.special_points),
+            "stop_reason": self.stop_reason,
+        }
         if self.model is not None:
             d["model"] = dict(self.model)
         return d
@@ -198,9 +240,25 @@ class Curve:
             tmp.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False))
 
 
-def transition_curve(params, vary, over, to, near=None, branch="backward", kind="pitchfork",
-                     step=0.05, step_min=1e-5, step_max=None, max_points=400, rtol=1e-11,
-                     atol=1e-13, criticality=True, vary_range=None, progress=None, model=None):
+def transition_curve(
+    params,
+    vary,
+    over,
+    to,
+    near=None,
+    branch="backward",
+    kind="pitchfork",
+    step=0.05,
+    step_min=1e-5,
+    step_max=None,
+    max_points=400,
+    rtol=1e-11,
+    atol=1e-13,
+    criticality=True,
+    vary_range=None,
+    progress=None,
+    model=None,
+):
     """Continue the ``kind`` bifurcation of the symmetric orbit of ``branch`` in the plane
     (over, vary), from ``over`` = its value in ``params`` towards ``to``.
 
@@ -220,8 +278,9 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     for name, v in (("vary", vary), ("over", over)):
         validate.choice(name, v, PARAM_NAMES + (chain.model_parameter_names if chain else ()))
     if vary == over:
-        raise validate.ArgumentError("over", f"must differ from vary, got {over!r} twice",
-                                     ("vary",))
+        raise validate.ArgumentError(
+            "over", f"must differ from vary, got {over!r} twice", ("vary",)
+        )
     validate.choice("kind", kind, tuple(SIGMA))
     validate.choice("branch", branch, tuple(CENTERS))
     start = parameter_value(chain, params, over)
@@ -230,24 +289,44 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
         model_value(chain, over, to, "to")
     vary_range = None if vary_range is None else validate.interval("vary_range", vary_range)
     max_points = validate.max_points(max_points)
-    step, step_min, step_max = validate.step_bounds(step, step_min, step_max, abs(to - start),
-                                                    25)
+    step, step_min, step_max = validate.step_bounds(step, step_min, step_max, abs(to - start), 25)
     rtol, atol = validate.tolerances(rtol, atol)
     progress = validate.callback("progress", progress)
     criticality = validate.flag("criticality", criticality)
     if chain is not None:
         if near is None:
-            raise validate.ArgumentError("near", f"is required for model {chain.name!r} (the "
-                                                 f"asymptotic guess, Eq. 20, is the paper's "
-                                                 f"model's)")
+            raise validate.ArgumentError(
+                "near",
+                f"is required for model {chain.name!r} (the "
+                f"asymptotic guess, Eq. 20, is the paper's "
+                f"model's)",
+            )
         near = validate.param_value("near", vary, near)
         if vary not in PARAM_NAMES:
             model_value(chain, vary, near, "near")
-        return chain_curve(params, vary, over, to, near, branch, kind, step, step_min,
-                           step_max, max_points, rtol, atol, vary_range, progress,
-                           transition_numeric, _make_curve, model=chain)
+        return chain_curve(
+            params,
+            vary,
+            over,
+            to,
+            near,
+            branch,
+            kind,
+            step,
+            step_min,
+            step_max,
+            max_points,
+            rtol,
+            atol,
+            vary_range,
+            progress,
+            transition_numeric,
+            _make_curve,
+            model=chain,
+        )
     if near is None:
         from ..approximations.harmonic import transition_asymptotic
+
         sol = transition_asymptotic(params, vary, getattr(params, vary))
         if not sol.converged:
             raise RuntimeError(f"no asymptotic guess for {vary}; give near")
@@ -255,29 +334,45 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
     near = validate.param_value("near", vary, near)
     if vary_range is not None and not vary_range[0] <= near <= vary_range[1]:
         raise validate.ArgumentError(
-            "near", f"must lie in vary_range [{validate.show(vary_range[0])}, "
-                    f"{validate.show(vary_range[1])}], got {validate.show(near)}", ("vary_range",))
-    for window in (0.3, 0.6, 0.9):           # widen the search until a transition shows
-        found = transition_numeric(params.replace(**{vary: near}), vary, near, branch,
-                                   window=window, rtol=rtol, atol=atol)
+            "near",
+            f"must lie in vary_range [{validate.show(vary_range[0])}, "
+            f"{validate.show(vary_range[1])}], got {validate.show(near)}",
+            ("vary_range",),
+        )
+    for window in (0.3, 0.6, 0.9):  # widen the search until a transition shows
+        found = transition_numeric(
+            params.replace(**{vary: near}), vary, near, branch, window=window, rtol=rtol, atol=atol
+        )
         if found is not None and found["type"] == kind:
             break
     if found is None or found["type"] != kind:
-        raise RuntimeError(f"no {kind} of the {branch} orbit near {vary} = {near:g} "
-                           f"at {over} = {start:g}")
+        raise RuntimeError(
+            f"no {kind} of the {branch} orbit near {vary} = {near:g} at {over} = {start:g}"
+        )
     sp = found["special_point"]
     mesh = shooting.Mesh(tuple(sp["mesh"]))
-    problem = CurveProblem(params, vary, over, branch, kind, rtol, atol, mesh, criticality,
-                           vary_range)
+    problem = CurveProblem(
+        params, vary, over, branch, kind, rtol, atol, mesh, criticality, vary_range
+    )
     u0 = np.append(np.asarray(sp["nodes"], float), sp["value"])
     got = problem.solve_point(u0, start)
     if got is None:
         raise RuntimeError(f"the {kind} at {vary} = {sp['value']:g} could not be refined")
     u0 = got[0]
     try:
-        result = continuation(problem, u0, start, to, step=step, step_min=step_min,
-                              step_max=step_max, max_points=max_points, tol=1e-10,
-                              progress=progress, bounds=(min(start, to), max(start, to)))
+        result = continuation(
+            problem,
+            u0,
+            start,
+            to,
+            step=step,
+            step_min=step_min,
+            step_max=step_max,
+            max_points=max_points,
+            tol=1e-10,
+            progress=progress,
+            bounds=(min(start, to), max(start, to)),
+        )
     except (shooting.IntegrationError, ValueError, np.linalg.LinAlgError) as exc:
         raise RuntimeError(f"the curve could not start: {exc}") from None
     return _make_curve(problem, result)
@@ -285,23 +380,37 @@ def transition_curve(params, vary, over, to, near=None, branch="backward", kind=
 
 def _make_curve(problem, result):
     vary, over = problem.vary, problem.over
-    names = (problem.test_names + tuple(n for n, _ in problem.tangent_tests))
-    n = getattr(problem, "dimension", 2)          # N of a model of the family (chain.py)
+    names = problem.test_names + tuple(n for n, _ in problem.tangent_tests)
+    n = getattr(problem, "dimension", 2)  # N of a model of the family (chain.py)
     points = []
     raw = list(result.points)
     if problem.vary_range is not None and raw and "left the range" in result.stop_reason:
-        raw = raw[:-1]                       # the point outside the range of vary
+        raw = raw[:-1]  # the point outside the range of vary
     for p in raw:
-        nf = (problem.coefficient(p.u, p.lam, p.info) if problem.criticality else
-              {"criticality_coefficient": None, "criticality_coefficient_error": None})
-        points.append({over: float(p.lam), vary: float(p.u[-1]), "z0": p.u[:n].tolist(),
-                       "segments": p.info.mesh.K, **{k: nf[k] for k in (
-                           "criticality_coefficient", "criticality_coefficient_error")}})
+        nf = (
+            problem.coefficient(p.u, p.lam, p.info)
+            if problem.criticality
+            else {"criticality_coefficient": None, "criticality_coefficient_error": None}
+        )
+        points.append(
+            {
+                over: float(p.lam),
+                vary: float(p.u[-1]),
+                "z0": p.u[:n].tolist(),
+                "segments": p.info.mesh.K,
+                **{k: nf[k] for k in ("criticality_coefficient", "criticality_coefficient_error")},
+            }
+        )
     special = []
     for cr in result.crossings:
-        kind = ("turning point" if cr.name.startswith("turning point") else cr.name)
-        sp = {"type": kind, over: float(cr.point.lam), vary: float(cr.point.u[-1]),
-              "z0": cr.point.u[:n].tolist(), "index": cr.index}
+        kind = "turning point" if cr.name.startswith("turning point") else cr.name
+        sp = {
+            "type": kind,
+            over: float(cr.point.lam),
+            vary: float(cr.point.u[-1]),
+            "z0": cr.point.u[:n].tolist(),
+            "index": cr.index,
+        }
         if kind == "turning point":
             sp["in"] = cr.name.rsplit(" ", 1)[-1]
         else:
@@ -312,17 +421,33 @@ def _make_curve(problem, result):
             nf = problem.coefficient(cr.point.u, cr.point.lam, cr.point.info)
             c, err = nf["criticality_coefficient"], nf["criticality_coefficient_error"]
             sides = [points[i] for i in (cr.index - 1, cr.index) if 0 <= i < len(points)]
-            resolved = all(p["criticality_coefficient"] is not None and
-                           p["criticality_coefficient_error"] is not None and
-                           abs(p["criticality_coefficient"]) > p["criticality_coefficient_error"]
-                           for p in sides)
-            if c is None or abs(c) > 10 * err or not resolved or err > 0.1 * min(
-                    abs(p["criticality_coefficient"]) for p in sides):
+            resolved = all(
+                p["criticality_coefficient"] is not None
+                and p["criticality_coefficient_error"] is not None
+                and abs(p["criticality_coefficient"]) > p["criticality_coefficient_error"]
+                for p in sides
+            )
+            if (
+                c is None
+                or abs(c) > 10 * err
+                or not resolved
+                or err > 0.1 * min(abs(p["criticality_coefficient"]) for p in sides)
+            ):
                 sp["type"] = "criticality undetermined"
             sp["criticality_coefficient_error"] = err
         special.append(sp)
     assert len(names) == len(result.points[0].tests)
     fixed = {k: v for k, v in problem.params.as_dict().items() if k not in (vary, over)}
     special = [sp for sp in special if sp["index"] < len(points) or sp["type"] == "turning point"]
-    return Curve(vary, over, fixed, problem.kind, problem.branch, points, special,
-                 result.stop_reason, problem, raw)
+    return Curve(
+        vary,
+        over,
+        fixed,
+        problem.kind,
+        problem.branch,
+        points,
+        special,
+        result.stop_reason,
+        problem,
+        raw,
+    )

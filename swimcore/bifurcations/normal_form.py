@@ -18,12 +18,13 @@ the best pair (plus rounding) is its error estimate; within that error of zero t
 pitchfork is "degenerate".  The same for a model of the family in N dimensions
 (chain_pitchfork_coefficient: H integrated by nlink, M_half from nshooting's segments).
 """
+
 import math
 
 import numpy as np
 
-from ..dynamics import nlink, nshooting, shooting
 from ..common import validate
+from ..dynamics import nlink, nshooting, shooting
 from ..dynamics.integrate import SUCCESS, run
 from ..dynamics.orbits import CENTERS
 from ..model.params import as_params
@@ -45,22 +46,32 @@ def _half_map(params, center, rtol, atol):
         if r["status"] != SUCCESS:
             raise shooting.IntegrationError(r["message"])
         return shooting.symmetry(r["y"][0:2], center)
+
     return H
 
 
 def _coefficient(H, z, A, q, p, eps):
     Hz = H(z)
-    Bqq = (H(z + eps * q) - 2 * Hz + H(z - eps * q)) / eps ** 2
-    Cqqq = (H(z + 2 * eps * q) - 2 * H(z + eps * q) + 2 * H(z - eps * q)
-            - H(z - 2 * eps * q)) / (2 * eps ** 3)
+    Bqq = (H(z + eps * q) - 2 * Hz + H(z - eps * q)) / eps**2
+    Cqqq = (H(z + 2 * eps * q) - 2 * H(z + eps * q) + 2 * H(z - eps * q) - H(z - 2 * eps * q)) / (
+        2 * eps**3
+    )
     h2 = np.linalg.solve(np.eye(len(z)) - A, Bqq)
     nh = float(np.linalg.norm(h2))
     if nh == 0.0:
         Bqh = np.zeros(len(z))
     else:
         h = h2 / nh
-        Bqh = nh * (H(z + eps * (q + h)) - H(z + eps * (q - h)) - H(z - eps * (q - h))
-                    + H(z - eps * (q + h))) / (4 * eps ** 2)
+        Bqh = (
+            nh
+            * (
+                H(z + eps * (q + h))
+                - H(z + eps * (q - h))
+                - H(z - eps * (q - h))
+                + H(z - eps * (q + h))
+            )
+            / (4 * eps**2)
+        )
     return float(p @ Cqqq / 6 + p @ Bqh / 2)
 
 
@@ -71,7 +82,7 @@ def _converged(coefficient, rounding):
     best, prev = (math.nan, math.inf), coefficient(STEPS[0])
     for eps in STEPS[1:]:
         c = coefficient(eps)
-        err = abs(c - prev) + rounding / eps ** 3
+        err = abs(c - prev) + rounding / eps**3
         if err < best[1]:
             best = (c, err)
         if abs(c - prev) <= CONVERGED * abs(c):
@@ -100,8 +111,11 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
 
 def undetermined(exc):
     """pitchfork_coefficient's result where the coefficient could not be computed."""
-    return {"criticality_coefficient": None, "criticality_coefficient_error": None,
-            "normal_form_criticality": f"undetermined ({exc})"}
+    return {
+        "criticality_coefficient": None,
+        "criticality_coefficient_error": None,
+        "normal_form_criticality": f"undetermined ({exc})",
+    }
 
 
 def half_map_coefficient(H, z, Mh, rtol):
@@ -119,12 +133,21 @@ def half_map_coefficient(H, z, Mh, rtol):
     lvals, lvecs = np.linalg.eig(Mh.T)
     p = np.real(lvecs[:, int(np.argmin(np.abs(lvals - 1.0)))])
     p /= p @ q
-    c_fine, err = _converged(lambda eps: _coefficient(H, z, A, q, p, eps),
-                             10 * rtol * (1.0 + float(np.max(np.abs(z)))))
-    verdict = ("degenerate" if abs(c_fine) <= err or not math.isfinite(c_fine) else
-               "supercritical" if c_fine > 0 else "subcritical")
-    return {"criticality_coefficient": c_fine, "criticality_coefficient_error": err,
-            "normal_form_criticality": verdict}
+    c_fine, err = _converged(
+        lambda eps: _coefficient(H, z, A, q, p, eps), 10 * rtol * (1.0 + float(np.max(np.abs(z))))
+    )
+    verdict = (
+        "degenerate"
+        if abs(c_fine) <= err or not math.isfinite(c_fine)
+        else "supercritical"
+        if c_fine > 0
+        else "subcritical"
+    )
+    return {
+        "criticality_coefficient": c_fine,
+        "criticality_coefficient_error": err,
+        "normal_form_criticality": verdict,
+    }
 
 
 def chain_half_map(model, params, center, integ):
@@ -132,9 +155,11 @@ def chain_half_map(model, params, center, integ):
     flow, t1 = model.package.flow, params.period / 2
 
     def H(z):
-        y, _ = nlink._integrate(model, params, z, t1, flow.STATE, integ["rtol"],
-                                integ["atol"], integ["max_steps"])
-        return nlink._reflect(y[:model.n_links], center)
+        y, _ = nlink._integrate(
+            model, params, z, t1, flow.STATE, integ["rtol"], integ["atol"], integ["max_steps"]
+        )
+        return nlink._reflect(y[: model.n_links], center)
+
     return H
 
 
@@ -142,12 +167,10 @@ def half_segments(model, params, special_point, integ):
     """(nodes, mesh, segments) of the symmetric orbit of ``special_point``."""
     mesh = nshooting.Mesh(tuple(special_point["mesh"]))
     nodes = np.asarray(special_point["nodes"], float).reshape(mesh.K, model.n_links)
-    return nodes, mesh, nshooting.evaluate(model, params, nodes, "symmetric", mesh, integ,
-                                           False)
+    return nodes, mesh, nshooting.evaluate(model, params, nodes, "symmetric", mesh, integ, False)
 
 
-def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13,
-                                atol=1e-15):
+def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13, atol=1e-15):
     """pitchfork_coefficient for ``model`` of the family (N links): the coefficient c of the
     pitchfork of the symmetric orbit (theta mean ``center``) at ``special_point`` (its
     nodes and mesh, at ``params``), its error estimate and the criticality it gives."""
@@ -157,7 +180,8 @@ def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13
         P, s = seg.product()
         with np.errstate(over="ignore", invalid="ignore"):
             Mh = P * math.exp(s) if math.isfinite(s) and s < 709.0 else P * math.nan
-        return half_map_coefficient(chain_half_map(model, params, center, integ), nodes[0],
-                                    Mh, rtol)
+        return half_map_coefficient(
+            chain_half_map(model, params, center, integ), nodes[0], Mh, rtol
+        )
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
         return undetermined(exc)

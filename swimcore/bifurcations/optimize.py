@@ -28,6 +28,7 @@ same central differences; the bifurcation beside an active constraint located by
 N-link transition_numeric on the model at the optimum (chain.py; in a model parameter too);
 the efficiency objective needs the paper's model's power (not for such a model).
 """
+
 import math
 import time
 from dataclasses import dataclass
@@ -35,9 +36,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..common import validate
+from ..dynamics import nlink
 from ..dynamics.orbits import CENTERS
 from ..dynamics.shooting import IntegrationError
-from ..dynamics import nlink
 from ..model.registry import PARAMETERS, check_box
 from .problem import FD_STEP, _ChainProblem, _Point, _Problem, objective_value  # noqa: F401
 
@@ -54,6 +55,7 @@ class Optimum:
     multipliers in ``orbit``), which constraints are active, the stability constraint's
     Lagrange multiplier (d value / d(allowed log rho), None when it is not imposed or
     inactive), and what it took."""
+
     objective: str
     value: float
     params: dict
@@ -74,18 +76,39 @@ class Optimum:
     def to_dict(self):
         """The JSON form of ``python -m swimcore optimize --json`` (issue 20)."""
         fin = lambda v: None if v is None or not math.isfinite(v) else float(v)  # noqa: E731
-        return {"objective": self.objective, "value": fin(self.value),
-                "params": dict(self.params), "orbit": self.orbit.to_dict(),
-                "active": list(self.active),
-                "stability_multiplier": fin(self.stability_multiplier),
-                "orbits_solved": int(self.orbits_solved), "starts": int(self.starts),
-                "message": self.message}
+        return {
+            "objective": self.objective,
+            "value": fin(self.value),
+            "params": dict(self.params),
+            "orbit": self.orbit.to_dict(),
+            "active": list(self.active),
+            "stability_multiplier": fin(self.stability_multiplier),
+            "orbits_solved": int(self.orbits_solved),
+            "starts": int(self.starts),
+            "message": self.message,
+        }
 
 
-def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (0.7, 20.0)),
-             fixed=None, branch="backward", stable=False, margin=MARGIN, grid=6, starts=3,
-             check_boundary=True, rtol=1e-11, atol=1e-13, tol=None, max_iter=100,
-             ftol=1e-12, start=None, seed=None, model=None):
+def optimize(
+    objective="speed",
+    over=("gamma", "omega"),
+    bounds=((0.005, 1.0), (0.7, 20.0)),
+    fixed=None,
+    branch="backward",
+    stable=False,
+    margin=MARGIN,
+    grid=6,
+    starts=3,
+    check_boundary=True,
+    rtol=1e-11,
+    atol=1e-13,
+    tol=None,
+    max_iter=100,
+    ftol=1e-12,
+    start=None,
+    seed=None,
+    model=None,
+):
     """The maximum of ``objective`` ("speed" |V|, "displacement" |X| or "efficiency"
     eta = c_t L V^2 / <P>) of the symmetric orbit of ``branch`` over the parameters
     ``over`` within ``bounds`` (one (lo, hi) each), the others ``fixed`` ({name: value});
@@ -106,14 +129,15 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
     t0 = time.perf_counter()
     validate.choice("objective", objective, OBJECTIVES)
     validate.choice("branch", branch, tuple(CENTERS))
-    model = nlink.as_model(model)                 # None: the paper's
+    model = nlink.as_model(model)  # None: the paper's
     over, lo, hi, fixed = check_box(over, bounds, fixed, model=model)
     chain = not model.is_paper or any(n not in PARAMETERS for n in over)
     if chain and objective == "efficiency":
-        raise ValueError(f"objective 'efficiency' needs the field's power, which only the "
-                         f"paper's model has at present: optimise speed or displacement "
-                         f"of model {model.name!r}"
-                         + (" over its own parameters" if model.is_paper else ""))
+        raise ValueError(
+            f"objective 'efficiency' needs the field's power, which only the "
+            f"paper's model has at present: optimise speed or displacement "
+            f"of model {model.name!r}" + (" over its own parameters" if model.is_paper else "")
+        )
     margin = validate.nonnegative("margin", margin)
     grid = validate.integer("grid", grid, 2, 50)
     starts = validate.integer("starts", starts, 1, 100)
@@ -123,8 +147,17 @@ def optimize(objective="speed", over=("gamma", "omega"), bounds=((0.005, 1.0), (
     ftol = validate.positive("ftol", ftol, 1e-3)
     if grid ** len(over) > 10_000:
         raise ValueError(f"grid ** {len(over)} = {grid ** len(over)} points: at most 10000")
-    args = (objective, over, lo, hi, fixed, branch, bool(stable), margin,
-            {"tol": tol, "rtol": rtol, "atol": atol})
+    args = (
+        objective,
+        over,
+        lo,
+        hi,
+        fixed,
+        branch,
+        bool(stable),
+        margin,
+        {"tol": tol, "rtol": rtol, "atol": atol},
+    )
     prob = _ChainProblem(model, *args) if chain else _Problem(*args)
     if seed is not None:
         if not getattr(seed, "converged", False) or getattr(seed, "branch", None) != branch:
@@ -145,12 +178,15 @@ def _unit(prob, start, i):
     """The start's value of parameter i in the unit box."""
     name = prob.over[i]
     if not isinstance(start, dict) or name not in start:
-        raise ValueError(f"start must give a value of each of {', '.join(prob.over)}, got "
-                         f"{validate.show(start)}")
+        raise ValueError(
+            f"start must give a value of each of {', '.join(prob.over)}, got {validate.show(start)}"
+        )
     value = validate.number(f"start[{name!r}]", start[name])
     if not prob.lo[i] <= value <= prob.hi[i]:
-        raise ValueError(f"start of {prob.over[i]} must lie in the bounds "
-                         f"[{prob.lo[i]:g}, {prob.hi[i]:g}], got {validate.show(value)}")
+        raise ValueError(
+            f"start of {prob.over[i]} must lie in the bounds "
+            f"[{prob.lo[i]:g}, {prob.hi[i]:g}], got {validate.show(value)}"
+        )
     return (value - prob.lo[i]) / (prob.hi[i] - prob.lo[i])
 
 
@@ -160,22 +196,25 @@ def _starts(prob, n, count):
     unstable ones."""
     xs, index = prob.grid(n)
     vals, rho, failures = np.full(len(xs), -np.inf), np.full(len(xs), np.inf), []
-    for i, x in enumerate(xs):          # a grid point without an orbit is no start
+    for i, x in enumerate(xs):  # a grid point without an orbit is no start
         try:
             vals[i], rho[i] = prob.value(prob.point(x)), prob.log_rho(x)
         except (IntegrationError, ValueError) as exc:
             failures.append(str(exc))
     if len(failures) == len(xs):
-        raise IntegrationError(f"no grid point of the box has a {prob.branch} orbit "
-                               f"({len(xs)} tried; the first: {failures[0]})")
+        raise IntegrationError(
+            f"no grid point of the box has a {prob.branch} orbit "
+            f"({len(xs)} tried; the first: {failures[0]})"
+        )
     solved = np.isfinite(rho)
     ok = (rho <= -prob.margin) if prob.stable else solved
     if not ok.any():
-        return [xs[i] for i in np.argsort(rho)[:min(count, int(solved.sum()))]]
+        return [xs[i] for i in np.argsort(rho)[: min(count, int(solved.sum()))]]
 
     def neighbours(i):
         near = np.max(np.abs(index - index[i]), axis=1) == 1
         return np.nonzero(near & ok)[0]
+
     order = [int(i) for i in np.argsort(-np.where(ok, vals, -np.inf)) if ok[i]]
     peaks = [i for i in order if all(vals[j] <= vals[i] for j in neighbours(i))]
     chosen = (peaks + [i for i in order if i not in peaks])[:count]
@@ -184,7 +223,8 @@ def _starts(prob, n, count):
 
 def _run(prob, x0, max_iter, ftol):
     """One SLSQP run from x0: (x, scipy's result or None, failure message)."""
-    from scipy.optimize import minimize     # loaded where it is used: import swimcore stays light
+    from scipy.optimize import minimize  # loaded where it is used: import swimcore stays light
+
     try:
         v0 = prob.value(prob.point(x0))
     except (IntegrationError, ValueError) as exc:
@@ -197,15 +237,27 @@ def _run(prob, x0, max_iter, ftol):
 
     cons = []
     if prob.stable:
-        cons = [{"type": "ineq", "fun": lambda x: -prob.margin - prob.log_rho(x),
-                 "jac": lambda x: -prob.log_rho_gradient(x)}]
+        cons = [
+            {
+                "type": "ineq",
+                "fun": lambda x: -prob.margin - prob.log_rho(x),
+                "jac": lambda x: -prob.log_rho_gradient(x),
+            }
+        ]
     try:
-        res = minimize(fun, x0, jac=True, method="SLSQP", bounds=[(0.0, 1.0)] * len(x0),
-                       constraints=cons, options={"maxiter": max_iter, "ftol": ftol})
+        res = minimize(
+            fun,
+            x0,
+            jac=True,
+            method="SLSQP",
+            bounds=[(0.0, 1.0)] * len(x0),
+            constraints=cons,
+            options={"maxiter": max_iter, "ftol": ftol},
+        )
     except (IntegrationError, ValueError) as exc:
         return x0, None, f"stopped: {' '.join(str(exc).split())}"
     x = np.clip(res.x, 0.0, 1.0)
-    x[x < 1e-10], x[x > 1 - 1e-10] = 0.0, 1.0        # on a bound: exactly on it
+    x[x < 1e-10], x[x > 1 - 1e-10] = 0.0, 1.0  # on a bound: exactly on it
     return x, res, res.message
 
 
@@ -251,20 +303,41 @@ def _finish(prob, best, n_starts, check_boundary, seconds):
     params = prob.values(pt)
     where = ", ".join(f"{k} = {v:.8g}" for k, v in params.items())
     if not feasible:
-        message = (f"infeasible: no point of the box found with log spectral radius <= "
-                   f"{-prob.margin:g} (the least unstable has {o.log_spectral_radius:.4g}, "
-                   f"at {where})")
+        message = (
+            f"infeasible: no point of the box found with log spectral radius <= "
+            f"{-prob.margin:g} (the least unstable has {o.log_spectral_radius:.4g}, "
+            f"at {where})"
+        )
     else:
-        message = (f"{'converged' if converged else 'NOT CONVERGED'} ({msg}): "
-                   f"{prob.objective} {value:.10g} at {where}")
+        message = (
+            f"{'converged' if converged else 'NOT CONVERGED'} ({msg}): "
+            f"{prob.objective} {value:.10g} at {where}"
+        )
         if boundary is not None:
             message += f"; on the stability boundary: {boundary['note']}"
         if unresolved:
-            message += (f"; V = {o.V:.3g} is below its error estimate's accuracy floor "
-                        f"(V_error {o.V_error:.2g}): the objective is not resolved there")
-    return Optimum(prob.objective, value if feasible else math.nan, params, o, o.V, o.X,
-                   prob.efficiency(pt), active, lam, prob.solved, n_starts,
-                   converged, bool(feasible), message, boundary, seconds)
+            message += (
+                f"; V = {o.V:.3g} is below its error estimate's accuracy floor "
+                f"(V_error {o.V_error:.2g}): the objective is not resolved there"
+            )
+    return Optimum(
+        prob.objective,
+        value if feasible else math.nan,
+        params,
+        o,
+        o.V,
+        o.X,
+        prob.efficiency(pt),
+        active,
+        lam,
+        prob.solved,
+        n_starts,
+        converged,
+        bool(feasible),
+        message,
+        boundary,
+        seconds,
+    )
 
 
 def _stability_multiplier(prob, pt, x):
@@ -287,14 +360,20 @@ def _boundary(prob, pt, x):
     optimum); it should lie about margin / |d log rho / dp| away."""
     from ..dynamics.floquet import multipliers
     from .branches import transition_numeric
+
     chain = isinstance(prob, _ChainProblem)
     out, kind = {}, None
     if not chain:
         lead = multipliers(pt.orbit.shooting.segments.log_monodromy()).values[0]
-        kind = ("neimark_sacker" if abs(lead.imag) > 1e-9 * abs(lead) else
-                "pitchfork" if lead.real > 0 else "fold")
+        kind = (
+            "neimark_sacker"
+            if abs(lead.imag) > 1e-9 * abs(lead)
+            else "pitchfork"
+            if lead.real > 0
+            else "fold"
+        )
         out["half_period_multiplier"] = [float(lead.real), float(lead.imag)]
-    c = prob.log_rho_gradient(x) / (prob.hi - prob.lo)        # d log rho / dp
+    c = prob.log_rho_gradient(x) / (prob.hi - prob.lo)  # d log rho / dp
     i = int(np.argmax(np.abs(c) * (prob.hi - prob.lo)))
     name = prob.over[i]
     value = prob.values(pt)[name]
@@ -302,37 +381,58 @@ def _boundary(prob, pt, x):
     out.update({"type": kind, "vary": name, "optimum": value, "expected": float(expected)})
     window = min(0.3, max(20 * abs(expected - value) / abs(value), 1e-3))
     try:
-        r = transition_numeric(pt.params, name, value, prob.branch, window=window,
-                               step=window * abs(value) / 20,
-                               **({"model": pt.model} if chain else {}))
+        r = transition_numeric(
+            pt.params,
+            name,
+            value,
+            prob.branch,
+            window=window,
+            step=window * abs(value) / 20,
+            **({"model": pt.model} if chain else {}),
+        )
     except (IntegrationError, ValueError) as exc:
         r, out["error"] = None, str(exc)
     what = kind or "bifurcation"
     if r is None:
-        out.update(located=None, agrees=False,
-                   note=f"a {what} expected near {name} = {expected:.8g}, none located")
+        out.update(
+            located=None,
+            agrees=False,
+            note=f"a {what} expected near {name} = {expected:.8g}, none located",
+        )
         return out
     gap = abs(r["value"] - expected)
-    agrees = ((kind is None or r["type"] == kind)
-              and gap <= max(1e-6 * abs(value), 0.1 * abs(expected - value)))
-    out.update(located=float(r["value"]), located_type=r["type"], agrees=bool(agrees),
-               type=kind or r["type"],
-               note=f"{r['type']} of the {prob.branch} orbit at {name} = {r['value']:.8g} "
-                    f"(expected {expected:.8g} from the margin)"
-                    + ("" if agrees else ", which does not match"))
+    agrees = (kind is None or r["type"] == kind) and gap <= max(
+        1e-6 * abs(value), 0.1 * abs(expected - value)
+    )
+    out.update(
+        located=float(r["value"]),
+        located_type=r["type"],
+        agrees=bool(agrees),
+        type=kind or r["type"],
+        note=f"{r['type']} of the {prob.branch} orbit at {name} = {r['value']:.8g} "
+        f"(expected {expected:.8g} from the margin)" + ("" if agrees else ", which does not match"),
+    )
     return out
 
 
-def optimize_along(along, values, objective="speed", over=("gamma", "omega"),
-                   bounds=((0.005, 1.0), (0.7, 20.0)), fixed=None, **options):
+def optimize_along(
+    along,
+    values,
+    objective="speed",
+    over=("gamma", "omega"),
+    bounds=((0.005, 1.0), (0.7, 20.0)),
+    fixed=None,
+    **options,
+):
     """``optimize`` at each value of the parameter ``along`` (in order), each started from
     the optimum before it (a full multi-start where that does not converge).  Returns
     (list of Optimum, changes: where the stability constraint becomes active or inactive
     between consecutive values)."""
     fixed = dict(fixed or {})
     if along not in PARAMETERS:
-        raise ValueError(f"along: unknown parameter {validate.show(along)} (known: "
-                         f"{', '.join(PARAMETERS)})")
+        raise ValueError(
+            f"along: unknown parameter {validate.show(along)} (known: {', '.join(PARAMETERS)})"
+        )
     if along in ([over] if isinstance(over, str) else list(over)) or along in fixed:
         raise ValueError(f"along: {along} is optimised or fixed; it cannot also be traced")
     values = [validate.number(f"values[{i}]", v) for i, v in enumerate(values)]
@@ -351,8 +451,12 @@ def optimize_along(along, values, objective="speed", over=("gamma", "omega"),
             opts.pop("start")
             r = optimize(objective, over, bounds, {**fixed, along: v}, **opts)
         if out and ("stability" in out[-1].active) != ("stability" in r.active):
-            changes.append({"between": [out[-1].params[along], v],
-                            "stability": "active" if "stability" in r.active else "inactive"})
+            changes.append(
+                {
+                    "between": [out[-1].params[along], v],
+                    "stability": "active" if "stability" in r.active else "inactive",
+                }
+            )
         out.append(r)
         previous = r
     return out, changes

@@ -6,7 +6,8 @@ F is the stroboscopic map of a family in one parameter lam (an object with
 ``step(z, lam)`` -> (F(z), dF/dz, dF/dlam, log det dF/dz)): the paper's swimmer by its
 variational equations, ``SwimmerFamily``; any stroboscopic map of the cylinder,
 ``StroboscopicFamily`` (a two-link model of the family: ``lambda lam:
-maps.strobe.ModelMap(params.replace(omega=lam), model)``, or an injected map).  A period-1 orbit z* = F(z*) has a period doubling
+maps.strobe.ModelMap(params.replace(omega=lam), model)``, or an injected map).  A period-1 orbit z*
+= F(z*) has a period doubling
 where M = dF/dz has the multiplier -1 (ShootingProblem's test function det(M + I)); F^2
 then has the multiplier +1 with eigenvector v (M v = -v), and the period-2 orbits
 {z_a, z_b = F(z_a)} branch off along (v, -v).  They are zeros of the shooting on F^2
@@ -27,6 +28,7 @@ period doubling of that orbit).  Near the birth the amplitude grows as
 sqrt|lam - lam_c| (the normal form of a flip, Kuznetsov, Elements of Applied
 Bifurcation Theory, Sec. 4.4).
 """
+
 import math
 from dataclasses import dataclass, field
 
@@ -60,9 +62,9 @@ class SwimmerFamily:
 
     def step(self, z, lam):
         p = self.at(lam)
-        end, M, sens, y, _ = shooting.evaluate_segment(p, np.asarray(z, float), 0.0, p.period,
-                                                       True, need="sensitivities",
-                                                       **self.integ)
+        end, M, sens, y, _ = shooting.evaluate_segment(
+            p, np.asarray(z, float), 0.0, p.period, True, need="sensitivities", **self.integ
+        )
         return end, M, sens[:, PARAM_INDEX[self.vary]], float(y[I_LOGDET])
 
 
@@ -101,8 +103,7 @@ def _wrapped(d):
 
 
 def _tests(lm):
-    return np.array([lm.scaled_det_shift(1.0), lm.scaled_det_shift(-1.0),
-                     math.expm1(lm.log_det)])
+    return np.array([lm.scaled_det_shift(1.0), lm.scaled_det_shift(-1.0), math.expm1(lm.log_det)])
 
 
 class PeriodOneProblem:
@@ -136,16 +137,19 @@ class PeriodTwoProblem:
         Fa, Ma, la, da = _step(self.family, za, lam)
         Fb, Mb, lb, db = _step(self.family, zb, lam)
         J = np.block([[Ma, -np.eye(2)], [-np.eye(2), Mb]])
-        return (np.concatenate([_wrapped(Fa - zb), _wrapped(Fb - za)]), J,
-                np.concatenate([la, lb]), LogMonodromy.product([Ma, Mb], da + db))
+        return (
+            np.concatenate([_wrapped(Fa - zb), _wrapped(Fb - za)]),
+            J,
+            np.concatenate([la, lb]),
+            LogMonodromy.product([Ma, Mb], da + db),
+        )
 
     def test_functions(self, u, lam, lm):
         return _tests(lm)
 
     def stop(self, u, lam, lm):
         a = amplitude(u)
-        return (f"rejoined a period-1 orbit (amplitude {a:.1e})" if a < AMPLITUDE_FLOOR
-                else None)
+        return f"rejoined a period-1 orbit (amplitude {a:.1e})" if a < AMPLITUDE_FLOOR else None
 
 
 def amplitude(u):
@@ -159,12 +163,13 @@ class OrbitBranch:
     lam, the orbit's points (k of them, one a period), the multipliers of M^(k) (largest
     modulus first; log moduli finite where the values over- or underflow), stability,
     and for k = 2 the amplitude; the special points located on it and why it stopped."""
+
     k: int
     values: np.ndarray
-    points: np.ndarray                # (n, k, 2)
-    multipliers: np.ndarray           # (n, 2) complex
-    log_multipliers: np.ndarray       # (n, 2)
-    stability: np.ndarray             # (n,) "stable", "unstable", "marginal"
+    points: np.ndarray  # (n, k, 2)
+    multipliers: np.ndarray  # (n, 2) complex
+    log_multipliers: np.ndarray  # (n, 2)
+    stability: np.ndarray  # (n,) "stable", "unstable", "marginal"
     special_points: list = field(default_factory=list)
     stop_reason: str = ""
 
@@ -177,17 +182,25 @@ class OrbitBranch:
         return len(self.values)
 
     def to_dict(self):
-        return {"k": self.k, "stop_reason": self.stop_reason,
-                "special_points": [dict(sp) for sp in self.special_points],
-                "points": [{"value": float(self.values[i]),
-                            "points": self.points[i].tolist(),
-                            "amplitude": float(self.amplitude[i]),
-                            "multipliers": [[float(m.real), float(m.imag)]
-                                            if np.isfinite(m) else None
-                                            for m in self.multipliers[i]],
-                            "log_multipliers": self.log_multipliers[i].tolist(),
-                            "stability": str(self.stability[i])}
-                           for i in range(len(self))]}
+        return {
+            "k": self.k,
+            "stop_reason": self.stop_reason,
+            "special_points": [dict(sp) for sp in self.special_points],
+            "points": [
+                {
+                    "value": float(self.values[i]),
+                    "points": self.points[i].tolist(),
+                    "amplitude": float(self.amplitude[i]),
+                    "multipliers": [
+                        [float(m.real), float(m.imag)] if np.isfinite(m) else None
+                        for m in self.multipliers[i]
+                    ],
+                    "log_multipliers": self.log_multipliers[i].tolist(),
+                    "stability": str(self.stability[i]),
+                }
+                for i in range(len(self))
+            ],
+        }
 
 
 def _stability(log_moduli):
@@ -200,11 +213,11 @@ def _branch(k, result, names, born=None):
     period doubling the branch starts from, prepended as a marginal point."""
     rows = [(p.u, p.lam, p.info) for p in result.points]
     if born is not None:
-        rows = [born] + rows
+        rows = [born, *rows]
     mults = [multipliers(lm) for _, _, lm in rows]
     stab = [_stability(m.log_moduli) for m in mults]
     if born is not None:
-        stab[0] = "marginal"                  # a multiplier +1 of F^2 there
+        stab[0] = "marginal"  # a multiplier +1 of F^2 there
     special = []
     offset = 1 if born is not None else 0
     for c in result.crossings:
@@ -212,14 +225,25 @@ def _branch(k, result, names, born=None):
         if kind is None:
             continue
         m = multipliers(c.point.info)
-        special.append({"type": kind, "value": float(c.point.lam),
-                        "index": c.index + offset, "points": c.point.u.reshape(k, 2).tolist(),
-                        "multipliers": [[float(v.real), float(v.imag)] for v in m.values]})
-    return OrbitBranch(k, np.array([lam for _, lam, _ in rows], float),
-                       np.array([np.asarray(u, float).reshape(k, 2) for u, _, _ in rows]),
-                       np.array([m.values for m in mults], complex),
-                       np.array([m.log_moduli for m in mults], float), np.array(stab),
-                       special, result.stop_reason)
+        special.append(
+            {
+                "type": kind,
+                "value": float(c.point.lam),
+                "index": c.index + offset,
+                "points": c.point.u.reshape(k, 2).tolist(),
+                "multipliers": [[float(v.real), float(v.imag)] for v in m.values],
+            }
+        )
+    return OrbitBranch(
+        k,
+        np.array([lam for _, lam, _ in rows], float),
+        np.array([np.asarray(u, float).reshape(k, 2) for u, _, _ in rows]),
+        np.array([m.values for m in mults], complex),
+        np.array([m.log_moduli for m in mults], float),
+        np.array(stab),
+        special,
+        result.stop_reason,
+    )
 
 
 def _classify(crossing, result, names):
@@ -238,20 +262,29 @@ def _classify(crossing, result, names):
     return crossing.name
 
 
-def continue_period1(family, z0, lam0, to, step=0.01, step_max=None, max_points=300,
-                     tol=1e-10):
+def continue_period1(family, z0, lam0, to, step=0.01, step_max=None, max_points=300, tol=1e-10):
     """The fixed point of F near ``z0`` at ``lam0``, solved and continued in lam to ``to``:
     an OrbitBranch (k = 1) whose special points include its period doublings
     ("period_doubling", located where det(M + I) = 0)."""
     from ..numerics.continuation import solve_at
+
     lam0, to = validate.number("lam0", lam0), validate.number("to", to)
     problem = PeriodOneProblem(family)
     got = solve_at(problem, validate.point("z0", z0), lam0, tol)
     if got is None:
         raise RuntimeError(f"no fixed point of F near z0 = {list(z0)} at {lam0:g}")
     step_max = step_max if step_max is not None else max(step, abs(to - lam0) / 10)
-    result = continuation(problem, got[0], lam0, to, step=step, step_max=step_max,
-                          max_points=max_points, tol=tol, bounds=(min(lam0, to), max(lam0, to)))
+    result = continuation(
+        problem,
+        got[0],
+        lam0,
+        to,
+        step=step,
+        step_max=step_max,
+        max_points=max_points,
+        tol=tol,
+        bounds=(min(lam0, to), max(lam0, to)),
+    )
     return _branch(1, result, problem.test_names)
 
 
@@ -264,17 +297,22 @@ def period_doubling_direction(family, z, lam):
     vals, vecs = np.linalg.eig(M)
     i = int(np.argmin(np.abs(vals + 1.0)))
     if abs(vals[i] + 1.0) > 1e-4 or abs(vals[i].imag) > 1e-8:
-        raise ValueError(f"special_point is no period doubling: the multipliers of M there "
-                         f"are {vals[0]:.6g}, {vals[1]:.6g}")
+        raise ValueError(
+            f"special_point is no period doubling: the multipliers of M there "
+            f"are {vals[0]:.6g}, {vals[1]:.6g}"
+        )
     if np.all(np.abs(vals + 1.0) < 1e-4):
-        raise ValueError("special_point: M = -I there (both multipliers -1), so the "
-                         "period-2 direction is not unique")
+        raise ValueError(
+            "special_point: M = -I there (both multipliers -1), so the "
+            "period-2 direction is not unique"
+        )
     v = np.real(vecs[:, i])
     return v / np.linalg.norm(v), float(vals[i].real)
 
 
-def period2_branch(family, z, lam, to, eps=1e-3, step=0.01, step_max=None, max_points=300,
-                   tol=1e-10):
+def period2_branch(
+    family, z, lam, to, eps=1e-3, step=0.01, step_max=None, max_points=300, tol=1e-10
+):
     """Switch from the period-1 orbit z at its period doubling lam onto the period-2
     branch and continue it on the side of lam where it is born (that of ``to`` for a
     supercritical flip of a stable orbit), up to |to - lam| from lam or to where it
@@ -292,33 +330,48 @@ def period2_branch(family, z, lam, to, eps=1e-3, step=0.01, step_max=None, max_p
     if res is None or amplitude(res[0][:4]) < AMPLITUDE_FLOOR:
         raise RuntimeError(f"no period-2 orbit near the period doubling at {lam:g}")
     w = res[0]
-    end = lam + math.copysign(abs(to - lam), w[4] - lam)      # the side it is born on
+    end = lam + math.copysign(abs(to - lam), w[4] - lam)  # the side it is born on
     lo, hi = sorted((lam, end))
     step_max = step_max if step_max is not None else max(step, (hi - lo) / 10)
-    result = continuation(problem, w[:4], w[4], end, step=step, step_max=step_max,
-                          max_points=max_points, tol=tol, seed=w - w_star, bounds=(lo, hi))
+    result = continuation(
+        problem,
+        w[:4],
+        w[4],
+        end,
+        step=step,
+        step_max=step_max,
+        max_points=max_points,
+        tol=tol,
+        seed=w - w_star,
+        bounds=(lo, hi),
+    )
     _, _, _, lm_star = problem.residual(w_star[:4], lam)
     return _branch(2, result, problem.test_names, (w_star[:4], lam, lm_star))
 
 
-def switch_period2(branch, special_point, to=None, eps=1e-3, step=0.01, max_points=300,
-                   rtol=1e-11, atol=1e-13):
+def switch_period2(
+    branch, special_point, to=None, eps=1e-3, step=0.01, max_points=300, rtol=1e-11, atol=1e-13
+):
     """The period-2 branch born at a "period_doubling" special point of a period-1
     Branch of the paper's swimmer (continue_branch, kind "periodic": a symmetric orbit's
     M = M_half^2 has the multiplier -1 only as M = -I), continued in the branch's
     parameter on the side where it is born, up to |to - lam| from the period doubling
     (default: the branch's widest extent from it; period2_branch's rule)."""
     from .branches import Branch
+
     if not isinstance(branch, Branch) or branch.model is not None:
         raise ValueError("branch must be a Branch of the paper's model (continue_branch)")
     validate.special_point("special_point", special_point, "period_doubling")
     if branch.kind == "symmetric":
-        raise ValueError("special_point: a period doubling of a symmetric orbit has "
-                         "M = M_half^2 = -I (no single period-2 direction)")
+        raise ValueError(
+            "special_point: a period doubling of a symmetric orbit has "
+            "M = M_half^2 = -I (no single period-2 direction)"
+        )
     lam = float(special_point["value"])
     family = SwimmerFamily({**branch.fixed, branch.vary: lam}, branch.vary, rtol, atol)
     if to is None:
         lo, hi = float(branch.values.min()), float(branch.values.max())
         to = hi if hi - lam >= lam - lo else lo
-    return period2_branch(family, np.asarray(special_point["z0"], float), lam, to, eps, step,
-                          max_points=max_points)
+    return period2_branch(
+        family, np.asarray(special_point["z0"], float), lam, to, eps, step, max_points=max_points
+    )

@@ -4,6 +4,7 @@ behind them, each continued from the nearest one solved.  ``_Problem``: the pape
 on its own path (multiple shooting, dynamics/sensitivity.py's derivatives); ``_ChainProblem``:
 any model in N dimensions, over its own parameters too (dynamics/nlink.py, each point a
 parametric model: Model.with_values)."""
+
 import math
 from dataclasses import dataclass
 
@@ -27,8 +28,10 @@ def objective_value(derivatives, objective):
     eta = 2 V^2 / <P> (power.lighthill_efficiency)."""
     d = derivatives
     if objective == "efficiency":
-        return (lighthill_efficiency(d.V, d.power),
-                lighthill_gradient(d.V, d.dV_dp, d.power, d.dpower_dp))
+        return (
+            lighthill_efficiency(d.V, d.power),
+            lighthill_gradient(d.V, d.dV_dp, d.power, d.dpower_dp),
+        )
     q, dq = (d.V, d.dV_dp) if objective == "speed" else (d.X, d.dX_dp)
     return abs(q), math.copysign(1.0, q) * dq
 
@@ -38,11 +41,12 @@ class _Point:
     params: Params
     orbit: object
     derivatives: object = None
-    model: object = None          # a _ChainProblem's: the model at the point's values
+    model: object = None  # a _ChainProblem's: the model at the point's values
 
 
 class _Problem:
     """The objective and the constraint on the unit box, with the orbits behind them."""
+
     known = PARAMETERS
 
     def __init__(self, objective, over, lo, hi, fixed, branch, stable, margin, integ):
@@ -67,8 +71,9 @@ class _Problem:
         return pt.params.as_dict()
 
     def efficiency(self, pt):
-        d = orbit_derivatives(pt.orbit, power=True, rtol=self.integ["rtol"],
-                              atol=self.integ["atol"])
+        d = orbit_derivatives(
+            pt.orbit, power=True, rtol=self.integ["rtol"], atol=self.integ["atol"]
+        )
         return lighthill_efficiency(d.V, d.power)
 
     def params_at(self, x, clip=True):
@@ -89,8 +94,7 @@ class _Problem:
             return self.cache[key]
         pt = _Point(params, self._solve(params))
         if not pt.orbit.converged:
-            raise IntegrationError(f"no {self.branch} orbit at {params} "
-                                   f"({pt.orbit.message})")
+            raise IntegrationError(f"no {self.branch} orbit at {params} ({pt.orbit.message})")
         self.cache[key] = pt
         self.add(pt)
         return pt
@@ -105,12 +109,16 @@ class _Problem:
         if near is not None:
             res = near.orbit.shooting
             nodes = res.nodes
-            if near.derivatives is not None:       # the first-order predictor
+            if near.derivatives is not None:  # the first-order predictor
                 nodes = nodes + near.derivatives.dnodes_dp @ (p - near.params.as_tuple())
             self.solved += 1
             try:
-                o = orbit_from_shooting(params, self.branch, "symmetric", shooting.solve(
-                    params, nodes, "symmetric", center, mesh=res.mesh, **s))
+                o = orbit_from_shooting(
+                    params,
+                    self.branch,
+                    "symmetric",
+                    shooting.solve(params, nodes, "symmetric", center, mesh=res.mesh, **s),
+                )
                 if o.converged:
                     return o
             except IntegrationError:
@@ -120,9 +128,12 @@ class _Problem:
 
     def derivatives(self, pt):
         if pt.derivatives is None:
-            pt.derivatives = orbit_derivatives(pt.orbit, power=self.objective == "efficiency",
-                                               rtol=self.integ["rtol"],
-                                               atol=self.integ["atol"])
+            pt.derivatives = orbit_derivatives(
+                pt.orbit,
+                power=self.objective == "efficiency",
+                rtol=self.integ["rtol"],
+                atol=self.integ["atol"],
+            )
         return pt.derivatives
 
     def value(self, pt, gradient=False):
@@ -140,7 +151,7 @@ class _Problem:
         ends), each neighbour continued from the orbit at x."""
         x = np.asarray(x, float)
         center = self.point(x)
-        self.derivatives(center)               # the neighbours' predictor
+        self.derivatives(center)  # the neighbours' predictor
         g = np.empty(x.size)
         for i, name in enumerate(self.over):
             width = self.hi[i] - self.lo[i]
@@ -162,13 +173,15 @@ class _Problem:
         that each orbit continues the previous one)."""
         axes = []
         for lo, hi in zip(self.lo, self.hi):
-            u = (np.geomspace(lo, hi, n) if lo > 0 and hi / lo >= 10
-                 else np.linspace(lo, hi, n))
+            u = np.geomspace(lo, hi, n) if lo > 0 and hi / lo >= 10 else np.linspace(lo, hi, n)
             axes.append((u - lo) / (hi - lo))
         index = [[]]
-        for _ in axes:                   # snake order: every other row reversed
-            index = [q + [k] for j, q in enumerate(index)
-                     for k in (range(n) if j % 2 == 0 else range(n - 1, -1, -1))]
+        for _ in axes:  # snake order: every other row reversed
+            index = [
+                [*q, k]
+                for j, q in enumerate(index)
+                for k in (range(n) if j % 2 == 0 else range(n - 1, -1, -1))
+            ]
         index = np.array(index)
         return np.array([[a[k] for a, k in zip(axes, row)] for row in index]), index
 
@@ -199,8 +212,11 @@ class _ChainProblem(_Problem):
         if clip:
             p = np.where(x <= 0, self.lo, np.where(x >= 1, self.hi, p))
         field = {n: float(v) for n, v in zip(self.over, p) if n in PARAMETERS}
-        model = (self.model.with_values({n: float(p[i]) for i, n in self.model_over})
-                 if self.model_over else self.model)
+        model = (
+            self.model.with_values({n: float(p[i]) for i, n in self.model_over})
+            if self.model_over
+            else self.model
+        )
         return Params(**self.fixed, **field), model
 
     def point_at(self, at):
@@ -211,8 +227,9 @@ class _ChainProblem(_Problem):
         pt = _Point(params, self._solve(params, model))
         pt.model = model
         if not pt.orbit.converged:
-            raise IntegrationError(f"no {self.branch} orbit at {params}, "
-                                   f"{self.values(pt)} ({pt.orbit.message})")
+            raise IntegrationError(
+                f"no {self.branch} orbit at {params}, {self.values(pt)} ({pt.orbit.message})"
+            )
         self.cache[key] = pt
         self.add(pt)
         return pt
@@ -225,10 +242,11 @@ class _ChainProblem(_Problem):
         if self.integ["tol"] is not None:
             s["tol"] = self.integ["tol"]
         if self.points:
-            near = self.points[int(np.argmin(np.sum((np.array(self.where) - v / self.scale)
-                                                    ** 2, axis=1)))]
+            near = self.points[
+                int(np.argmin(np.sum((np.array(self.where) - v / self.scale) ** 2, axis=1)))
+            ]
             guess = near.orbit.z0
-            if near.derivatives is not None:       # the first-order predictor
+            if near.derivatives is not None:  # the first-order predictor
                 guess = guess + near.derivatives.dz0 @ (v - self.coordinates(near))
             self.solved += 1
             try:
@@ -242,8 +260,9 @@ class _ChainProblem(_Problem):
 
     def derivatives(self, pt):
         if pt.derivatives is None:
-            pt.derivatives = nlink.orbit_derivatives(pt.orbit, **{
-                k: self.integ[k] for k in ("rtol", "atol")})
+            pt.derivatives = nlink.orbit_derivatives(
+                pt.orbit, **{k: self.integ[k] for k in ("rtol", "atol")}
+            )
         return pt.derivatives
 
     def value(self, pt, gradient=False):

@@ -1,12 +1,13 @@
 """Mean speed V and displacement per cycle X along the symmetric branches (Fig. 5), and
 their optima over one parameter, located by a bounded scalar optimiser."""
+
 import math
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ..dynamics.orbits import find_orbit
 from ..common import validate
+from ..dynamics.orbits import find_orbit
 from ..model.params import Params
 
 
@@ -15,8 +16,9 @@ def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol
     bounded method on the orbit found at each trial value (guess from the nearest branch
     point).  Returns a dict (value of the varied parameter, quantity, interior, converged)."""
     if not hasattr(branch_result, "values") or len(branch_result) < 1:
-        raise ValueError(f"branch_result must be a Branch with points, got "
-                         f"{validate.show(branch_result)}")
+        raise ValueError(
+            f"branch_result must be a Branch with points, got {validate.show(branch_result)}"
+        )
     validate.choice("quantity", quantity, ("V", "X"))
     if sign is not None and sign not in (1, -1):
         raise ValueError(f"sign must be None, 1 or -1, got {validate.show(sign)}")
@@ -34,21 +36,33 @@ def optimum(branch_result, quantity="V", sign=None, xatol=1e-8, rtol=1e-12, atol
 
     def objective(x):
         j = int(np.argmin(np.abs(b.values - x)))
-        o = find_orbit(Params(**{**base, b.vary: x}), b.label, guess=b.z0[j], rtol=rtol,
-                       atol=atol, tol=1e-11)
+        o = find_orbit(
+            Params(**{**base, b.vary: x}), b.label, guess=b.z0[j], rtol=rtol, atol=atol, tol=1e-11
+        )
         if not o.converged:
             failures.append(x)
             return math.inf
         return -s * getattr(o, quantity)
 
     if not interior:
-        return {"vary": b.vary, "value": float(b.values[k]), quantity: float(q[k]),
-                "interior": False, "converged": False, "stable": bool(b.stable[k]),
-                "branch": b.label}
-    res = minimize_scalar(objective, bounds=(lo, hi), method="bounded",
-                          options={"xatol": xatol})
+        return {
+            "vary": b.vary,
+            "value": float(b.values[k]),
+            quantity: float(q[k]),
+            "interior": False,
+            "converged": False,
+            "stable": bool(b.stable[k]),
+            "branch": b.label,
+        }
+    res = minimize_scalar(objective, bounds=(lo, hi), method="bounded", options={"xatol": xatol})
     j = int(np.argmin(np.abs(b.values - res.x)))
     at = find_orbit(Params(**{**base, b.vary: float(res.x)}), b.label, guess=b.z0[j])
-    return {"vary": b.vary, "value": float(res.x), quantity: float(-s * res.fun),
-            "interior": True, "converged": bool(res.success and not failures),
-            "stable": bool(at.stable), "branch": b.label}
+    return {
+        "vary": b.vary,
+        "value": float(res.x),
+        quantity: float(-s * res.fun),
+        "interior": True,
+        "converged": bool(res.success and not failures),
+        "stable": bool(at.stable),
+        "branch": b.label,
+    }

@@ -1,17 +1,19 @@
-"""python -m swimcore: the command line (docs/design.md, 'Interfaces')."""
+"""python -m swimcore: the command line (docs/design.md, 'Interfaces').
+
+One parser with every command's options and their checks beside the commands that share
+them (the groups' own modules hold their runners): it reads best whole."""
+
 import argparse
 import json
 import sys
 
-from ..common import validate
+from ..common import outputs, validate
 from ..dynamics.family import find_orbit
 from ..dynamics.orbits import ACCURACY
 from ..model.params import PARAM_NAMES as PARAMS
 from ..model.params import Params
-from ..common import outputs
 from . import exits
 from .basins import cmd_basins
-
 
 #: how long ``reproduce --quick`` takes (the README states the same)
 QUICK_TIME = "about 80 s on a 2-core machine, numba's cache warm"
@@ -29,39 +31,62 @@ class _Parser(argparse.ArgumentParser):
         if extra:
             commands = getattr(self, "commands", {})
             commands.get(getattr(args, "command", None), self).error(
-                f"unrecognized arguments: {' '.join(extra)}")
+                f"unrecognized arguments: {' '.join(extra)}"
+            )
         return args
 
 
 def _flags(parser):
     """{Python argument name: flag} of a subcommand: each option's dest (``step_max`` ->
     ``--step-max``), and the ``flags`` default where the API's name differs."""
-    flags = {a.dest: a.option_strings[-1] for a in parser._actions
-             if a.option_strings and a.dest != "help"}
+    flags = {
+        a.dest: a.option_strings[-1]
+        for a in parser._actions
+        if a.option_strings and a.dest != "help"
+    }
     return {**flags, **(parser.get_default("flags") or {})}
 
 
 #: what each parameter is (Section 2), for the options' help
-PARAM_HELP = {"beta": "oscillating field amplitude beta = b h / k (dimensionless)",
-              "gamma": "static field gamma = c h / k (dimensionless)",
-              "omega": "forcing frequency omega = Omega t_k (dimensionless, > 0)"}
+PARAM_HELP = {
+    "beta": "oscillating field amplitude beta = b h / k (dimensionless)",
+    "gamma": "static field gamma = c h / k (dimensionless)",
+    "omega": "forcing frequency omega = Omega t_k (dimensionless, > 0)",
+}
 BRANCH_HELP = "the symmetric orbit: forward (theta mean 0) or backward (theta mean pi)"
-MODEL_HELP = ("a model file (TOML, docs/models.md; default: the paper's two-link model), "
-              "derived and compiled into the per-user cache on first use")
-OWN_HELP = ("beta, gamma, omega, or one of the model's own (docs/models.md: lengths[1], "
-            "stiffness[1], magnetization[0], magnetization_angle[0], drag_ratio, "
-            "ellipticity, ...)")
+MODEL_HELP = (
+    "a model file (TOML, docs/models.md; default: the paper's two-link model), "
+    "derived and compiled into the per-user cache on first use"
+)
+OWN_HELP = (
+    "beta, gamma, omega, or one of the model's own (docs/models.md: lengths[1], "
+    "stiffness[1], magnetization[0], magnetization_angle[0], drag_ratio, "
+    "ellipticity, ...)"
+)
 VARY_HELP = "the parameter continued in: " + OWN_HELP
 #: the commands that run any model of the family (the others: the paper's only, so far)
-MODEL_COMMANDS = ("orbit", "continue", "transition", "curve", "atlas", "basins", "hb",
-                  "optimize", "attractors")
+MODEL_COMMANDS = (
+    "orbit",
+    "continue",
+    "transition",
+    "curve",
+    "atlas",
+    "basins",
+    "hb",
+    "optimize",
+    "attractors",
+)
 
 
 def _add_params(p, required=True):
     for name in PARAMS:
-        p.add_argument(f"--{name}", type=float, required=required, metavar=name[0].upper(),
-                       help=PARAM_HELP[name] + ("" if required else
-                                                "; the two not varied are required"))
+        p.add_argument(
+            f"--{name}",
+            type=float,
+            required=required,
+            metavar=name[0].upper(),
+            help=PARAM_HELP[name] + ("" if required else "; the two not varied are required"),
+        )
 
 
 def _fixed_params(args, value, given_by):
@@ -72,8 +97,9 @@ def _fixed_params(args, value, given_by):
         v = getattr(args, name)
         if name == args.vary:
             if v is not None:
-                raise ValueError(f"--{name} is the varied parameter: leave it out, {given_by} "
-                                 f"gives its value")
+                raise ValueError(
+                    f"--{name} is the varied parameter: leave it out, {given_by} gives its value"
+                )
             v = value
         elif v is None:
             raise ValueError(f"--{name} is required (it is held fixed)")
@@ -89,27 +115,38 @@ def _format_multipliers(o):
     logs = ", ".join(f"{v:.10g}" for v in o.log_multipliers)
     if "log_multipliers" in o.inaccurate:
         logs += f" (INACCURATE: error estimate {o.log_multipliers_error:.1e})"
-    verdict = o.stability + (f" (|rho - 1| within the stability margin "
-                             f"{o.stability_margin:.1e}: not decided)"
-                             if o.stability == "marginal" else "")
+    verdict = o.stability + (
+        f" (|rho - 1| within the stability margin {o.stability_margin:.1e}: not decided)"
+        if o.stability == "marginal"
+        else ""
+    )
     if all(abs(v) < 50 for v in o.log_multipliers):
         mult = ", ".join(f"{m.real:.6g}{m.imag:+.3g}j" for m in o.multipliers)
-        return (f"  Floquet multipliers: {mult}; spectral radius {o.spectral_radius:.8g} -> "
-                f"{verdict}\n  log |multipliers| = {logs}")
-    return (f"  Floquet multipliers: log |mu| = {logs} (log spectral radius "
-            f"{o.log_spectral_radius:.10g}) -> {verdict}")
+        return (
+            f"  Floquet multipliers: {mult}; spectral radius {o.spectral_radius:.8g} -> "
+            f"{verdict}\n  log |multipliers| = {logs}"
+        )
+    return (
+        f"  Floquet multipliers: log |mu| = {logs} (log spectral radius "
+        f"{o.log_spectral_radius:.10g}) -> {verdict}"
+    )
 
 
 def _format_orbit(o):
     detail = "" if o.message == "converged" else f"{o.message}, "
     names = ", ".join(getattr(o, "state_names", None) or ("theta", "phi"))
     means = o.z_mean if getattr(o, "z_mean", None) is not None else (o.theta_mean, o.phi_mean)
-    model = f" of model {o.model.name!r} ({o.model.n_links} links)" if getattr(
-        o, "model", None) is not None else ""
+    model = (
+        f" of model {o.model.name!r} ({o.model.n_links} links)"
+        if getattr(o, "model", None) is not None
+        else ""
+    )
     speed = f"V = {o.V:.10g}, X = {o.X:.10g}"
     if "V" in o.inaccurate:
-        speed = (f"V = {o.V:.3g} +- {o.V_error:.1g}, X = {o.X:.3g} +- {o.X_error:.1g} "
-                 f"(INACCURATE: error estimate above {100 * ACCURACY:g} % of the value)")
+        speed = (
+            f"V = {o.V:.3g} +- {o.V_error:.1g}, X = {o.X:.3g} +- {o.X_error:.1g} "
+            f"(INACCURATE: error estimate above {100 * ACCURACY:g} % of the value)"
+        )
     lines = [
         f"{o.branch} orbit{model} at beta={o.params.beta:g}, gamma={o.params.gamma:g}, "
         f"omega={o.params.omega:g}: {'converged' if o.converged else 'NOT CONVERGED'} "
@@ -129,13 +166,16 @@ def _model(args, paper_only=None):
     if args.model is None:
         return None
     from ..dynamics.nlink import as_model
+
     model = as_model(args.model)
     if paper_only and not model.is_paper:
         raise ValueError(f"{paper_only}: the paper's model's only so far, not {model.name!r}")
     if not model.is_paper and args.command not in MODEL_COMMANDS:
-        raise ValueError(f"--model: {args.command} runs the paper's model only so far; "
-                         f"model {model.name!r} ({model.n_links} links) runs with "
-                         f"{', '.join(MODEL_COMMANDS)}")
+        raise ValueError(
+            f"--model: {args.command} runs the paper's model only so far; "
+            f"model {model.name!r} ({model.n_links} links) runs with "
+            f"{', '.join(MODEL_COMMANDS)}"
+        )
     return model
 
 
@@ -144,11 +184,14 @@ def cmd_orbit(args):
     guess = None if args.guess is None else tuple(args.guess)
     model = _model(args)
     if guess is not None and model is not None and model.n_links != 2:
-        raise ValueError(f"--guess takes (theta, phi) of two links; model {model.name!r} has "
-                         f"{model.n_links} (give its guess through the API: "
-                         f"swimcore.find_orbit(..., guess=...))")
-    o = find_orbit(p, branch=args.branch, guess=guess, method=args.method, tol=args.tol,
-                   model=model)
+        raise ValueError(
+            f"--guess takes (theta, phi) of two links; model {model.name!r} has "
+            f"{model.n_links} (give its guess through the API: "
+            f"swimcore.find_orbit(..., guess=...))"
+        )
+    o = find_orbit(
+        p, branch=args.branch, guess=guess, method=args.method, tol=args.tol, model=model
+    )
     print(json.dumps(o.to_dict()) if args.json else _format_orbit(o))
     return 0 if o.converged else 1
 
@@ -161,6 +204,7 @@ def _varied_model(args, settings, paper_only=None):
     (a name neither the field's nor the model's) and ``given_by`` (outside the model's
     domain)."""
     from ..bifurcations.chain import as_chain, model_value
+
     model = _model(args, paper_only)
     own = [s for s in settings if s[1] not in PARAMS]
     if not own:
@@ -176,26 +220,40 @@ def _varied_model(args, settings, paper_only=None):
 def cmd_continue(args):
     from ..bifurcations.asymmetric import switch_branches
     from ..bifurcations.branches import continue_branch
+
     start = validate.param_value("from", args.vary, getattr(args, "from"))
     validate.range_end("to", args.vary, args.to, start)
     out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
     model = _varied_model(args, [("vary", args.vary, start, "from")])
     p = _fixed_params(args, start, "--from")
-    b = continue_branch(p, args.vary, args.to, args.branch, max_points=args.max_points,
-                        step_max=args.step_max, model=model)
+    b = continue_branch(
+        p,
+        args.vary,
+        args.to,
+        args.branch,
+        max_points=args.max_points,
+        step_max=args.step_max,
+        model=model,
+    )
     branches = [b]
     if args.switch:
         for sp in b.special_points:
             # a pitchfork where earlier asymmetric branches already ended gives them again
-            ends = [x.special_points[-1]["value"] for x in branches[1:]
-                    if x.special_points and x.special_points[-1].get("rejoins")]
+            ends = [
+                x.special_points[-1]["value"]
+                for x in branches[1:]
+                if x.special_points and x.special_points[-1].get("rejoins")
+            ]
             if sp["type"] == "pitchfork" and not any(abs(e - sp["value"]) < 1e-8 for e in ends):
                 branches += switch_branches(b, sp, model=model)[:2]
     if out is not None:
         # with --switch, one file per branch: OUT, then OUT's stem + ".<label>-<n>"
         for i, br in enumerate(branches):
-            path = out if i == 0 else out.with_name(f"{out.stem}.{br.label}-{(i + 1) // 2}"
-                                                    f"{out.suffix}")
+            path = (
+                out
+                if i == 0
+                else out.with_name(f"{out.stem}.{br.label}-{(i + 1) // 2}{out.suffix}")
+            )
             with outputs.atomic_file(path) as tmp:
                 br.save(tmp)
     if args.json:
@@ -207,30 +265,47 @@ def cmd_continue(args):
     for br in branches:
         marginal = int((br.stability == "marginal").sum())
         inaccurate = sum("V" in br.inaccurate(i) for i in range(len(br)))
-        print(f"{br.label} branch in {br.vary} from {br.values[0]:.8g} to {br.values[-1]:.8g}: "
-              f"{len(br)} points ({br.stop_reason}); stable at {int(br.stable.sum())} of them"
-              + (f", marginal at {marginal}" if marginal else "")
-              + (f"; V INACCURATE (error estimate above {100 * ACCURACY:g} %) at "
-                 f"{inaccurate}" if inaccurate else ""))
+        print(
+            f"{br.label} branch in {br.vary} from {br.values[0]:.8g} to {br.values[-1]:.8g}: "
+            f"{len(br)} points ({br.stop_reason}); stable at {int(br.stable.sum())} of them"
+            + (f", marginal at {marginal}" if marginal else "")
+            + (
+                f"; V INACCURATE (error estimate above {100 * ACCURACY:g} %) at {inaccurate}"
+                if inaccurate
+                else ""
+            )
+        )
         for sp in br.special_points:
             extra = f", {sp['criticality']}" if "criticality" in sp else ""
             print(f"  {sp['type']} at {br.vary} = {sp['value']:.10f}{extra}")
     if out is not None:
-        print(f"wrote {out}" + (f" and {len(branches) - 1} asymmetric branch files beside it"
-                                if len(branches) > 1 else ""))
+        print(
+            f"wrote {out}"
+            + (
+                f" and {len(branches) - 1} asymmetric branch files beside it"
+                if len(branches) > 1
+                else ""
+            )
+        )
     return 0
 
 
 def cmd_curve(args):
     from ..bifurcations.curves import transition_curve
+
     if args.over == args.vary:
         raise ValueError("--over must differ from --vary")
     start = validate.param_value("from", args.over, getattr(args, "from"))
     validate.range_end("to", args.over, args.to, start)
     validate.param_value("near", args.vary, args.near)
     out = validate.output_file("--out", args.out, (".json",)) if args.out else None
-    model = _varied_model(args, [("vary", args.vary, args.near, "near"),
-                                 ("over", args.over, getattr(args, "from"), "from")])
+    model = _varied_model(
+        args,
+        [
+            ("vary", args.vary, args.near, "near"),
+            ("over", args.over, getattr(args, "from"), "from"),
+        ],
+    )
     vals = {name: getattr(args, name) for name in PARAMS}
     for name, given_by in ((args.vary, "--near"), (args.over, "--from")):
         if vals.get(name) is not None:
@@ -241,10 +316,19 @@ def cmd_curve(args):
     for name, value in ((args.vary, args.near), (args.over, getattr(args, "from"))):
         if name in PARAMS:
             vals[name] = value
-    c = transition_curve(Params(**vals), args.vary, args.over, args.to, near=args.near,
-                         branch=args.branch, kind=args.kind, max_points=args.max_points,
-                         vary_range=args.vary_range, model=model,
-                         progress=None if args.json else _progress_printer(args.over))
+    c = transition_curve(
+        Params(**vals),
+        args.vary,
+        args.over,
+        args.to,
+        near=args.near,
+        branch=args.branch,
+        kind=args.kind,
+        max_points=args.max_points,
+        vary_range=args.vary_range,
+        model=model,
+        progress=None if args.json else _progress_printer(args.over),
+    )
     if out is not None:
         with outputs.atomic_file(out) as tmp:
             c.save(tmp)
@@ -252,10 +336,12 @@ def cmd_curve(args):
         print(json.dumps(c.to_dict()))
         return 0
     x, y = c.arrays()
-    print(f"{c.kind} curve of the {c.branch} orbit in ({args.over}, {args.vary}), "
-          f"{', '.join(f'{k} = {v:g}' for k, v in c.fixed.items())}: {len(x)} points, "
-          f"{args.over} in [{x.min():.6g}, {x.max():.6g}], {args.vary} in "
-          f"[{y.min():.6g}, {y.max():.6g}] ({c.stop_reason})")
+    print(
+        f"{c.kind} curve of the {c.branch} orbit in ({args.over}, {args.vary}), "
+        f"{', '.join(f'{k} = {v:g}' for k, v in c.fixed.items())}: {len(x)} points, "
+        f"{args.over} in [{x.min():.6g}, {x.max():.6g}], {args.vary} in "
+        f"[{y.min():.6g}, {y.max():.6g}] ({c.stop_reason})"
+    )
     for sp in c.special_points:
         where = ", ".join(f"{k} = {sp[k]:.10g}" for k in (args.over, args.vary))
         extra = f" (in {sp['in']})" if "in" in sp else ""
@@ -269,53 +355,75 @@ def _progress_printer(name):
     def show(n, value):
         if n % 25 == 0:
             print(f"  ... {n} points, {name} = {value:.6g}", file=sys.stderr, flush=True)
+
     return show
 
 
 def cmd_transition(args):
     from ..approximations.harmonic import transition_asymptotic, transition_hb
     from ..bifurcations.branches import transition_numeric
+
     validate.param_value("near", args.vary, args.near)
-    model = _varied_model(args, [("vary", args.vary, args.near, "near")],
-                          None if args.method == "numeric" else f"--method {args.method}")
+    model = _varied_model(
+        args,
+        [("vary", args.vary, args.near, "near")],
+        None if args.method == "numeric" else f"--method {args.method}",
+    )
     if args.method != "numeric" and args.vary not in PARAMS:
-        raise ValueError(f"--method {args.method}: beta, gamma or omega only, not the model "
-                         f"parameter {args.vary} (use --method numeric)")
+        raise ValueError(
+            f"--method {args.method}: beta, gamma or omega only, not the model "
+            f"parameter {args.vary} (use --method numeric)"
+        )
     p = _fixed_params(args, args.near, "--near")
     if args.method == "numeric":
         r = transition_numeric(p, args.vary, args.near, args.branch, model=model)
-        value, kind, ok, why, cross = ((None, None, False, "no stability change within 30 % "
-                                        "of it", {}) if r is None else
-                                       (r["value"], r["type"], True, "", r["crossing"]))
+        value, kind, ok, why, cross = (
+            (None, None, False, "no stability change within 30 % of it", {})
+            if r is None
+            else (r["value"], r["type"], True, "", r["crossing"])
+        )
     else:
         sol = (transition_hb if args.method == "hb" else transition_asymptotic)(
-            p, args.vary, args.near)
+            p, args.vary, args.near
+        )
         value, kind, ok, why = sol[0], "pitchfork", bool(sol.converged), sol.message
         cross = {}
-    out = {"vary": args.vary, "value": value if ok else None, "method": args.method,
-           "type": kind, "converged": bool(ok),
-           **{k: v for k, v in p.as_dict().items() if k != args.vary}, **cross}
+    out = {
+        "vary": args.vary,
+        "value": value if ok else None,
+        "method": args.method,
+        "type": kind,
+        "converged": bool(ok),
+        **{k: v for k, v in p.as_dict().items() if k != args.vary},
+        **cross,
+    }
     if not ok:
         out["type"] = None
-        print(f"{args.method}: no {kind or 'stability change'} of the {args.branch} orbit "
-              f"found near {args.vary} = {args.near:g} ({why})", file=sys.stderr)
+        print(
+            f"{args.method}: no {kind or 'stability change'} of the {args.branch} orbit "
+            f"found near {args.vary} = {args.near:g} ({why})",
+            file=sys.stderr,
+        )
     if args.json:
         print(json.dumps(out))
     elif ok:
         print(f"{args.method}: {kind} of the {args.branch} orbit at {args.vary} = {value:.10f}")
         if cross:
-            print(f"  multiplier {cross['multiplier']} crosses the unit circle; criticality "
-                  f"{cross['normal_form_criticality']}")
+            print(
+                f"  multiplier {cross['multiplier']} crosses the unit circle; criticality "
+                f"{cross['normal_form_criticality']}"
+            )
     return 0 if ok else 1
 
 
 def cmd_reproduce(args):
     from ..paper.reproduce import check, expectations, output_folder, reproduce
+
     output_folder("--out", args.out)
     # read now: a bad file fails before the run, and a file inside --out is read as it was
     want = expectations(args.expect) if args.expect else None
     data, checklist = reproduce(args.out, quick=args.quick)
-    for c in checklist:                  # by id: one sentence may be tested twice
+    for c in checklist:  # by id: one sentence may be tested twice
         print(f"{c['verdict']:>16}  {c['id']}: {c['claim']}  [{c['evidence']}]")
     print(f"wrote {args.out}/report.md and the figures in {data['seconds']:.0f} s")
     if args.expect:
@@ -323,33 +431,55 @@ def cmd_reproduce(args):
         for pr in problems:
             print(f"check: {pr}", file=sys.stderr)
         if not problems:
-            print(f"check: the {len(checklist)} verdicts match {args.expect}, and every file "
-                  f"its manifest")
+            print(
+                f"check: the {len(checklist)} verdicts match {args.expect}, and every file "
+                f"its manifest"
+            )
         return 1 if problems else 0
     return 0
 
 
 def build_parser():
-    parser = _Parser(prog="python -m swimcore",
-                     formatter_class=argparse.RawDescriptionHelpFormatter,
-                     usage="python -m swimcore [-h] [--version] COMMAND [options]",
-                     epilog="python -m swimcore COMMAND --help: the options of one command.")
-    parser.add_argument("--version", action="version",
-                        version=f"%(prog)s {outputs.version()}")
+    parser = _Parser(
+        prog="python -m swimcore",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        usage="python -m swimcore [-h] [--version] COMMAND [options]",
+        epilog="python -m swimcore COMMAND --help: the options of one command.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {outputs.version()}")
     # the commands are listed by group in the description (below), not by argparse
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
-                                prog=parser.prog, metavar="COMMAND", help=argparse.SUPPRESS)
+    sub = parser.add_subparsers(
+        dest="command",
+        required=True,
+        parser_class=_Parser,
+        prog=parser.prog,
+        metavar="COMMAND",
+        help=argparse.SUPPRESS,
+    )
     p = sub.add_parser("orbit", description="find a periodic orbit and its Floquet multipliers")
     _add_params(p)
     p.add_argument("--branch", choices=["forward", "backward"], required=True, help=BRANCH_HELP)
-    p.add_argument("--method", choices=["symmetric", "periodic"], default="symmetric",
-                   help="half-period symmetry condition (default) or F(z) = z")
-    p.add_argument("--guess", type=float, nargs=2, metavar=("THETA0", "PHI0"),
-                   help="initial (theta, phi) at t = 0, radians (default: the static "
-                        "equilibrium, continued from small beta)")
-    p.add_argument("--tol", type=float, default=None,
-                   help="Newton residual tolerance (default: 1e-10, or the integration's "
-                        "noise floor where that is larger)")
+    p.add_argument(
+        "--method",
+        choices=["symmetric", "periodic"],
+        default="symmetric",
+        help="half-period symmetry condition (default) or F(z) = z",
+    )
+    p.add_argument(
+        "--guess",
+        type=float,
+        nargs=2,
+        metavar=("THETA0", "PHI0"),
+        help="initial (theta, phi) at t = 0, radians (default: the static "
+        "equilibrium, continued from small beta)",
+    )
+    p.add_argument(
+        "--tol",
+        type=float,
+        default=None,
+        help="Newton residual tolerance (default: 1e-10, or the integration's "
+        "noise floor where that is larger)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_orbit)
 
@@ -359,94 +489,168 @@ def build_parser():
     p.add_argument("--to", type=float, required=True, metavar="B", help="end value of --vary")
     _add_params(p, required=False)
     p.add_argument("--branch", choices=["forward", "backward"], required=True, help=BRANCH_HELP)
-    p.add_argument("--switch", action="store_true",
-                   help="also continue the asymmetric branches born at each pitchfork")
-    p.add_argument("--max-points", type=int, default=500,
-                   help="most points on the branch (default 500)")
-    p.add_argument("--step-max", type=float, default=None,
-                   help="largest pseudo-arclength step (default: from the range, 1/20 of it "
-                        "or 0.05, whichever is larger)")
-    p.add_argument("--out", help="save the branch (.json or .npz); with --switch every "
-                                 "branch, one file each: OUT, then OUT's name with "
-                                 "'.asymmetric+-N' / '.asymmetric--N' before the suffix")
+    p.add_argument(
+        "--switch",
+        action="store_true",
+        help="also continue the asymmetric branches born at each pitchfork",
+    )
+    p.add_argument(
+        "--max-points", type=int, default=500, help="most points on the branch (default 500)"
+    )
+    p.add_argument(
+        "--step-max",
+        type=float,
+        default=None,
+        help="largest pseudo-arclength step (default: from the range, 1/20 of it "
+        "or 0.05, whichever is larger)",
+    )
+    p.add_argument(
+        "--out",
+        help="save the branch (.json or .npz); with --switch every "
+        "branch, one file each: OUT, then OUT's name with "
+        "'.asymmetric+-N' / '.asymmetric--N' before the suffix",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_continue)
 
-    p = sub.add_parser("curve", description="continue a bifurcation of the symmetric orbit in two "
-                                            "parameters (Fig. 3)")
-    p.add_argument("--vary", required=True, metavar="NAME",
-                   help="the parameter solved for on the curve: " + OWN_HELP)
-    p.add_argument("--over", required=True, metavar="NAME",
-                   help="the parameter the curve is continued in: " + OWN_HELP)
+    p = sub.add_parser(
+        "curve",
+        description="continue a bifurcation of the symmetric orbit in two parameters (Fig. 3)",
+    )
+    p.add_argument(
+        "--vary",
+        required=True,
+        metavar="NAME",
+        help="the parameter solved for on the curve: " + OWN_HELP,
+    )
+    p.add_argument(
+        "--over",
+        required=True,
+        metavar="NAME",
+        help="the parameter the curve is continued in: " + OWN_HELP,
+    )
     p.add_argument("--from", type=float, required=True, metavar="A", help="start value of --over")
     p.add_argument("--to", type=float, required=True, metavar="B", help="end value of --over")
-    p.add_argument("--near", type=float, required=True, metavar="X",
-                   help="guess for --vary at --over = --from")
+    p.add_argument(
+        "--near", type=float, required=True, metavar="X", help="guess for --vary at --over = --from"
+    )
     _add_params(p, required=False)
-    p.add_argument("--branch", choices=["forward", "backward"], default="backward",
-                   help=BRANCH_HELP + " (default backward)")
-    p.add_argument("--kind", choices=["pitchfork", "fold"], default="pitchfork",
-                   help="the bifurcation followed: pitchfork (a half-period multiplier +1) or "
-                        "fold (-1) (default pitchfork)")
-    p.add_argument("--vary-range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
-                   help="stop where --vary leaves [LO, HI]")
-    p.add_argument("--max-points", type=int, default=400,
-                   help="most points on the curve (default 400)")
+    p.add_argument(
+        "--branch",
+        choices=["forward", "backward"],
+        default="backward",
+        help=BRANCH_HELP + " (default backward)",
+    )
+    p.add_argument(
+        "--kind",
+        choices=["pitchfork", "fold"],
+        default="pitchfork",
+        help="the bifurcation followed: pitchfork (a half-period multiplier +1) or "
+        "fold (-1) (default pitchfork)",
+    )
+    p.add_argument(
+        "--vary-range",
+        type=float,
+        nargs=2,
+        metavar=("LO", "HI"),
+        default=None,
+        help="stop where --vary leaves [LO, HI]",
+    )
+    p.add_argument(
+        "--max-points", type=int, default=400, help="most points on the curve (default 400)"
+    )
     p.add_argument("--out", help="save the curve (.json)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_curve)
 
-    p = sub.add_parser("transition",
-                       description="locate the stability transition of the backward orbit")
-    p.add_argument("--vary", required=True, metavar="NAME",
-                   help="the parameter in which the transition is located: " + OWN_HELP
-                        + " (a model's own with --method numeric)")
+    p = sub.add_parser(
+        "transition", description="locate the stability transition of the backward orbit"
+    )
+    p.add_argument(
+        "--vary",
+        required=True,
+        metavar="NAME",
+        help="the parameter in which the transition is located: "
+        + OWN_HELP
+        + " (a model's own with --method numeric)",
+    )
     _add_params(p, required=False)
-    p.add_argument("--branch", choices=["backward"], default="backward",
-                   help="the orbit (backward, the one that changes stability; the default)")
-    p.add_argument("--method", choices=["numeric", "hb", "asymptotic"], required=True,
-                   help="numeric: continuation and Floquet multipliers; hb: first-harmonic "
-                        "balance (Eq. 15); asymptotic: Eq. 20")
-    p.add_argument("--near", type=float, required=True, metavar="X",
-                   help="where to look: a guess of the value of --vary")
+    p.add_argument(
+        "--branch",
+        choices=["backward"],
+        default="backward",
+        help="the orbit (backward, the one that changes stability; the default)",
+    )
+    p.add_argument(
+        "--method",
+        choices=["numeric", "hb", "asymptotic"],
+        required=True,
+        help="numeric: continuation and Floquet multipliers; hb: first-harmonic "
+        "balance (Eq. 15); asymptotic: Eq. 20",
+    )
+    p.add_argument(
+        "--near",
+        type=float,
+        required=True,
+        metavar="X",
+        help="where to look: a guess of the value of --vary",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_transition)
 
-    p = sub.add_parser("basins",
-                       description="basins of attraction of the stable orbits (Fig. 2(c))")
+    p = sub.add_parser(
+        "basins", description="basins of attraction of the stable orbits (Fig. 2(c))"
+    )
     _add_params(p)
     p.add_argument("--grid", type=int, default=128, metavar="N", help="N x N initial conditions")
-    p.add_argument("--model", metavar="FILE", default=None,
-                   help=MODEL_HELP + "; beyond two links over (theta0, phi_1_0), the other "
-                                     "joints straight")
+    p.add_argument(
+        "--model",
+        metavar="FILE",
+        default=None,
+        help=MODEL_HELP + "; beyond two links over (theta0, phi_1_0), the other joints straight",
+    )
     p.add_argument("--out", help="write the picture here (PNG or PDF)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_basins)
 
     p = sub.add_parser("reproduce", description="all figures and the report of the paper")
     p.add_argument("--out", default="reproduction", help="output folder (default reproduction)")
-    p.add_argument("--quick", action="store_true",
-                   help=f"coarser grids ({QUICK_TIME}; README.md, Quick start)")
-    p.add_argument("--expect", help="verdicts.json of a full run: fail when a verdict differs "
-                                    "or a figure is missing")
+    p.add_argument(
+        "--quick", action="store_true", help=f"coarser grids ({QUICK_TIME}; README.md, Quick start)"
+    )
+    p.add_argument(
+        "--expect",
+        help="verdicts.json of a full run: fail when a verdict differs or a figure is missing",
+    )
     p.set_defaults(func=cmd_reproduce)
 
     from .atlas import add_parser as add_atlas_parser
+
     add_atlas_parser(sub)
     from .optimize import add_parser as add_optimize_parser
+
     add_optimize_parser(sub)
     from .attractors import add_parser as add_attractors_parser
+
     add_attractors_parser(sub)
     from .hb import add_parser as add_hb_parser
+
     add_hb_parser(sub, _add_params, MODEL_HELP, BRANCH_HELP)
     parser.commands = sub.choices
     for name, command in sub.choices.items():
         if any("--model" in a.option_strings for a in command._actions):
-            continue                    # its own --model, with what it does with one
-        command.add_argument("--model", metavar="FILE", default=None,
-                             help=MODEL_HELP + ("" if name in MODEL_COMMANDS else
-                                                "; this command: the paper's model only "
-                                                "so far (another is refused, exit 2)"))
+            continue  # its own --model, with what it does with one
+        command.add_argument(
+            "--model",
+            metavar="FILE",
+            default=None,
+            help=MODEL_HELP
+            + (
+                ""
+                if name in MODEL_COMMANDS
+                else "; this command: the paper's model only so far (another is refused, exit 2)"
+            ),
+        )
     for command in sub.choices.values():
         command.set_defaults(flags=_flags(command))
     parser.description = _listing(sub.choices)
@@ -454,12 +658,18 @@ def build_parser():
 
 
 #: the commands by the layer of the library they run (docs/design.md, 'Layers')
-GROUPS = (("periodic orbits (swimcore.dynamics)", ("orbit",)),
-          ("bifurcations and optima (swimcore.bifurcations, swimcore.approximations)",
-           ("continue", "transition", "curve", "optimize", "hb")),
-          ("maps over parameters and initial conditions (swimcore.maps)", ("basins", "attractors",
-                                                                        "atlas")),
-          ("the paper (swimcore.paper)", ("reproduce",)))
+GROUPS = (
+    ("periodic orbits (swimcore.dynamics)", ("orbit",)),
+    (
+        "bifurcations and optima (swimcore.bifurcations, swimcore.approximations)",
+        ("continue", "transition", "curve", "optimize", "hb"),
+    ),
+    (
+        "maps over parameters and initial conditions (swimcore.maps)",
+        ("basins", "attractors", "atlas"),
+    ),
+    ("the paper (swimcore.paper)", ("reproduce",)),
+)
 
 
 def _listing(commands):
@@ -480,6 +690,7 @@ def main(argv=None):
 
     def command(args):
         if args.command not in MODEL_COMMANDS:
-            _model(args)                 # a model the command cannot run: exit 2 first
+            _model(args)  # a model the command cannot run: exit 2 first
         return args.func(args)
+
     return exits.run(f"{parser.prog} {args.command}", command, args)

@@ -1,5 +1,6 @@
 """The basins command: ``python -m swimcore basins`` (swimcore.maps.basins; any model of
 the family, beyond two links over (theta0, phi_1_0) with the other joints straight)."""
+
 import json
 
 from ..common import outputs, validate
@@ -7,22 +8,39 @@ from ..model.params import Params
 
 
 def cmd_basins(args):
-    from ..maps.basins import basins
     from ..dynamics.nlink import as_model
+    from ..maps.basins import basins
+
     p = Params(args.beta, args.gamma, args.omega)
     out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
     b = basins(p, args.grid, progress=not args.json, model=as_model(args.model))
-    plane = b.to_dict().get("plane")            # a model other than the paper's says which
+    plane = b.to_dict().get("plane")  # a model other than the paper's says which
     if out is not None:
         from ..paper import figures  # matplotlib only where a figure is drawn
-        fig = figures.basin_map(b, [], f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
-                                        f"omega={p.omega:g}, {args.grid}x{args.grid}"
-                                + (f"\nover {plane}" if plane else ""))
-        about = json.dumps({"command": "basins", **p.as_dict(), "grid": args.grid,
-                            "version": outputs.version(), "fractions": b.fractions()})
-        with outputs.atomic_file(out) as tmp:                  # self-describing: Title
-            fig.savefig(tmp, dpi=130, bbox_inches="tight", format=out.suffix[1:].lower(),
-                        metadata={"Title": about})
+
+        fig = figures.basin_map(
+            b,
+            [],
+            f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
+            f"omega={p.omega:g}, {args.grid}x{args.grid}" + (f"\nover {plane}" if plane else ""),
+        )
+        about = json.dumps(
+            {
+                "command": "basins",
+                **p.as_dict(),
+                "grid": args.grid,
+                "version": outputs.version(),
+                "fractions": b.fractions(),
+            }
+        )
+        with outputs.atomic_file(out) as tmp:  # self-describing: Title
+            fig.savefig(
+                tmp,
+                dpi=130,
+                bbox_inches="tight",
+                format=out.suffix[1:].lower(),
+                metadata={"Title": about},
+            )
     if args.json:
         print(json.dumps(b.to_dict()))
     else:

@@ -2,6 +2,8 @@
 (docs/design.md, 'Interfaces'): 0 success, 1 a computation that did not succeed, 2 a usage
 error, 130 interrupted (Ctrl-C), 141 the reader of stdout went away (`... | head`: the
 shell's 128 + SIGPIPE, nothing printed)."""
+
+import contextlib
 import os
 import sys
 
@@ -33,10 +35,8 @@ def interrupted(exc):
 def _reader_gone():
     """stdout's reader closed it: point stdout at /dev/null so that Python's own flush at
     exit does not fail again (the Python docs' recipe for SIGPIPE), nothing printed."""
-    try:
+    with contextlib.suppress(OSError, ValueError, AttributeError):  # stdout is no file (in-process)
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-    except (OSError, ValueError, AttributeError):     # stdout is no file (in-process)
-        pass
     return BROKEN_PIPE
 
 
@@ -45,11 +45,11 @@ def run(name, command, args):
     ``name`` (the program and the subcommand)."""
     try:
         code = command(args)
-        sys.stdout.flush()               # a closed reader shows here, not at exit
+        sys.stdout.flush()  # a closed reader shows here, not at exit
         return code
     except BrokenPipeError:
         return _reader_gone()
-    except RuntimeError as exc:          # a computation that did not succeed: exit 1
+    except RuntimeError as exc:  # a computation that did not succeed: exit 1
         if interrupted(exc):
             print(f"{name}: interrupted", file=sys.stderr)
             return 130
@@ -61,7 +61,7 @@ def run(name, command, args):
     except KeyboardInterrupt:
         print(f"{name}: interrupted", file=sys.stderr)
         return 130
-    except SystemError as exc:           # Ctrl-C inside a compiled kernel
+    except SystemError as exc:  # Ctrl-C inside a compiled kernel
         if not interrupted(exc):
             raise
         print(f"{name}: interrupted", file=sys.stderr)

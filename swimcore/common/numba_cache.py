@@ -7,6 +7,7 @@ dispatcher's ``enable_caching`` is wrapped: where numba finds no writable locati
 function is compiled without a cache, and one warning says so (docs/design.md, 'numba
 cache').  Everything still runs; each process compiles again.
 """
+
 import hashlib
 import os
 import warnings
@@ -23,6 +24,7 @@ def allow_uncached():
         return
     from numba.core import config
     from numba.core.dispatcher import Dispatcher
+
     original = Dispatcher.enable_caching
 
     def enable_caching(self):
@@ -33,11 +35,17 @@ def allow_uncached():
                 raise
             if not _state["warned"]:
                 _state["warned"] = True
-                where = (f"NUMBA_CACHE_DIR={config.CACHE_DIR}" if config.CACHE_DIR
-                         else "__pycache__ beside the sources or the user cache folder")
-                warnings.warn(f"swimcore: no writable numba cache location ({where}); "
-                              "compiled code is not cached, so every run compiles again",
-                              UncachedWarning, stacklevel=2)
+                where = (
+                    f"NUMBA_CACHE_DIR={config.CACHE_DIR}"
+                    if config.CACHE_DIR
+                    else "__pycache__ beside the sources or the user cache folder"
+                )
+                warnings.warn(
+                    f"swimcore: no writable numba cache location ({where}); "
+                    "compiled code is not cached, so every run compiles again",
+                    UncachedWarning,
+                    stacklevel=2,
+                )
 
     Dispatcher.enable_caching = enable_caching
     _state["installed"] = True
@@ -55,18 +63,23 @@ def allow_uncached():
 # among them, as ``integrate.integrate_level``), transitively: the module-level names
 # are where numba resolves a callee, so a callee from another file is reached through them.
 
+
 def _dispatchers(namespace):
     """The numba dispatchers among the values of a module namespace and of the modules of
     its own top-level package in it."""
     from types import ModuleType
 
     from numba.core.dispatcher import Dispatcher
+
     package = str(namespace.get("__name__", "")).partition(".")[0]
     for value in list(namespace.values()):
         if isinstance(value, Dispatcher):
             yield value
-        elif (isinstance(value, ModuleType) and value.__dict__ is not namespace
-              and value.__name__.partition(".")[0] == package):
+        elif (
+            isinstance(value, ModuleType)
+            and value.__dict__ is not namespace
+            and value.__name__.partition(".")[0] == package
+        ):
             for attr in list(vars(value).values()):
                 if isinstance(attr, Dispatcher):
                     yield attr
@@ -124,9 +137,12 @@ class _DependencyStamp:
     def get_source_stamp(self):
         own = super().get_source_stamp()
         files = _dependency_files(self._py_func.__globals__) - {self._py_file}
-        here = os.path.dirname(self._py_file)       # relative: a moved checkout stays valid
-        return own if not files else (own, tuple(sorted((_relative(f, here), _file_hash(f))
-                                                        for f in files)))
+        here = os.path.dirname(self._py_file)  # relative: a moved checkout stays valid
+        return (
+            own
+            if not files
+            else (own, tuple(sorted((_relative(f, here), _file_hash(f)) for f in files)))
+        )
 
 
 def track_dependencies():
@@ -136,9 +152,12 @@ def track_dependencies():
     if _state["tracking"]:
         return
     from numba.core import caching
+
     mixin = caching._SourceFileBackedLocatorMixin
     caching.CacheImpl._locator_classes = [
         type(cls.__name__, (_DependencyStamp, cls), {})
-        if cls.get_source_stamp is mixin.get_source_stamp else cls
-        for cls in caching.CacheImpl._locator_classes]
+        if cls.get_source_stamp is mixin.get_source_stamp
+        else cls
+        for cls in caching.CacheImpl._locator_classes
+    ]
     _state["tracking"] = True

@@ -13,6 +13,7 @@ Every file and folder is written atomically: a file under a temporary name besid
 onto it (``atomic_file``); a folder built beside its target and swapped in whole, with its
 ``manifest.json`` (settings, version, the sha256 and size of every file) written last.
 """
+
 import contextlib
 import hashlib
 import json
@@ -39,14 +40,17 @@ def output_folder(name, path, command, foreign):
     if any(p.iterdir()):
         why = foreign(p)
         if why is not None:
-            raise ValueError(f"{name} {path} is not empty and is not an earlier output of "
-                             f"{command} ({why}); its files are left alone: name a new or "
-                             "empty folder")
+            raise ValueError(
+                f"{name} {path} is not empty and is not an earlier output of "
+                f"{command} ({why}); its files are left alone: name a new or "
+                "empty folder"
+            )
     real, cwd = p.resolve(), Path.cwd().resolve()
     if real == cwd or real in cwd.parents:
         where = "the current folder" if real == cwd else "a folder that holds the current one"
-        raise ValueError(f"{name} {path} is {where}, which an output never replaces; "
-                         "name another folder")
+        raise ValueError(
+            f"{name} {path} is {where}, which an output never replaces; name another folder"
+        )
     return p
 
 
@@ -84,10 +88,11 @@ def atomic_file(path):
     """Yields a temporary path beside ``path`` (same suffix); renamed onto ``path`` when the
     block completes, removed when it fails."""
     p = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=p.parent if str(p.parent) else ".",
-                               prefix=f".{p.name}.", suffix=f".part{p.suffix}")
+    fd, tmp = tempfile.mkstemp(
+        dir=p.parent if str(p.parent) else ".", prefix=f".{p.name}.", suffix=f".part{p.suffix}"
+    )
     os.close(fd)
-    os.chmod(tmp, 0o666 & ~umask())      # mkstemp makes 0600; a file gets the umask's mode
+    os.chmod(tmp, 0o666 & ~umask())  # mkstemp makes 0600; a file gets the umask's mode
     try:
         yield Path(tmp)
         os.replace(tmp, p)
@@ -108,8 +113,9 @@ def sha256(path):
 def version():
     try:
         from importlib.metadata import version as _v
+
         return _v("swimmer")
-    except Exception:                                    # noqa: BLE001 - not installed
+    except Exception:
         return "unknown"
 
 
@@ -123,13 +129,20 @@ def write_manifest(folder, description):
     files = {}
     for f in sorted(folder.rglob("*")):
         if f.is_file() and f.name != MANIFEST:
-            files[f.relative_to(folder).as_posix()] = {"sha256": sha256(f),
-                                                       "bytes": f.stat().st_size}
-    manifest = {"complete": True, "version": version(),
-                "written": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-                **description, "files": files}
-    (folder / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True,
-                                              default=float) + "\n")
+            files[f.relative_to(folder).as_posix()] = {
+                "sha256": sha256(f),
+                "bytes": f.stat().st_size,
+            }
+    manifest = {
+        "complete": True,
+        "version": version(),
+        "written": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        **description,
+        "files": files,
+    }
+    (folder / MANIFEST).write_text(
+        json.dumps(manifest, indent=1, sort_keys=True, default=float) + "\n"
+    )
     return manifest
 
 
@@ -163,7 +176,7 @@ def atomic_folder(path):
     p = Path(path).absolute()
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=p.parent, prefix=f".{p.name}.part-"))
-    os.chmod(tmp, 0o777 & ~umask())      # mkdtemp makes 0700; a folder gets the umask's mode
+    os.chmod(tmp, 0o777 & ~umask())  # mkdtemp makes 0700; a folder gets the umask's mode
     try:
         yield tmp
     except BaseException:

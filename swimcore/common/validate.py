@@ -11,11 +11,12 @@ An error is an ``ArgumentError`` (a ``ValueError``) that knows the Python name o
 argument: the API prints it with that name, the command line renders it once, in
 ``cli.main``, with its own flag for each argument it has (``step_max`` -> ``--step-max``).
 """
+
 import math
 import numbers
-import sys
 import os
 import re
+import sys
 import tempfile
 from pathlib import Path
 
@@ -34,7 +35,7 @@ MAX_GRID = 2048
 #: the largest point budget of a continuation
 MAX_POINTS = 100_000
 #: the largest step budget of one integration (fits the integrator's int64)
-MAX_STEPS = 10 ** 9
+MAX_STEPS = 10**9
 
 
 class ArgumentError(ValueError):
@@ -47,7 +48,7 @@ class ArgumentError(ValueError):
         self.argument, self.text, self.mentions = argument, text, tuple(mentions)
         super().__init__(self.render())
 
-    def __reduce__(self):                        # pickled across worker processes
+    def __reduce__(self):  # pickled across worker processes
         return type(self), (self.argument, self.text, self.mentions)
 
     def render(self, name=str):
@@ -80,9 +81,11 @@ def show(value):
 
 def _real(name, value, what):
     """float(value) for a real number (not a bool, string or complex), else ValueError."""
-    if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(
-            value, (numbers.Real, np.ndarray)) or (isinstance(value, np.ndarray)
-                                                   and value.shape != ()):
+    if (
+        isinstance(value, (bool, np.bool_, str, bytes))
+        or not isinstance(value, (numbers.Real, np.ndarray))
+        or (isinstance(value, np.ndarray) and value.shape != ())
+    ):
         raise invalid(name, what, value)
     try:
         return float(value)
@@ -100,12 +103,14 @@ def number(name, value):
 
 def positive(name, value, maximum=None, minimum=None):
     """A finite number > 0 (and within [minimum, maximum] when given)."""
-    if type(value) is float:                # the common case, without _real's checks
-        v = value
-    else:
-        v = _real(name, value, _positive_what(maximum, minimum))
-    if not (math.isfinite(v) and v > 0 and (maximum is None or v <= maximum)
-            and (minimum is None or v >= minimum)):
+    # the common case, a float, without _real's checks
+    v = value if type(value) is float else _real(name, value, _positive_what(maximum, minimum))
+    if not (
+        math.isfinite(v)
+        and v > 0
+        and (maximum is None or v <= maximum)
+        and (minimum is None or v >= minimum)
+    ):
         raise invalid(name, _positive_what(maximum, minimum), value)
     return v
 
@@ -128,10 +133,15 @@ def nonnegative(name, value):
 
 def integer(name, value, minimum=1, maximum=None):
     """An integer (an integral float is accepted) in [minimum, maximum]."""
-    def what():                    # formatted only for an error: f-strings cost
-        return (f"an integer >= {minimum}" if maximum is None
-                else f"an integer in [{minimum}, {maximum}]")
-    if type(value) is int:                  # the common case, without the ABC checks
+
+    def what():  # formatted only for an error: f-strings cost
+        return (
+            f"an integer >= {minimum}"
+            if maximum is None
+            else f"an integer in [{minimum}, {maximum}]"
+        )
+
+    if type(value) is int:  # the common case, without the ABC checks
         v = value
     elif isinstance(value, (bool, np.bool_)):
         raise invalid(name, what(), value)
@@ -198,8 +208,9 @@ def range_end(name, vary, value, start):
     ``vary`` (param_value) other than the start (else the range is empty)."""
     v = param_value(name, vary, value)
     if v == start:
-        raise ArgumentError(name, f"must differ from the start {vary} = {show(start)} (the "
-                                  f"range is empty)")
+        raise ArgumentError(
+            name, f"must differ from the start {vary} = {show(start)} (the range is empty)"
+        )
     return v
 
 
@@ -215,10 +226,16 @@ def special_point(name, value, kind=None, width=2):
     "z0", one node) and "mesh" (the node times as fractions 0 = f0 < ... < fK = 1 of the
     period); with ``kind``, of that "type" and at a finite "value" of the parameter.
     Returns (nodes as a (K, width) array, mesh fractions); ``width``: the states' N."""
-    what = ("a special point: a dict with 'nodes' (or 'z0') and 'mesh'" if kind is None else
-            f"a {kind} of the branch: a dict with 'type', 'value', 'nodes' (or 'z0'), 'mesh'")
-    if not isinstance(value, dict) or not ("nodes" in value or "z0" in value) or (
-            kind is not None and value.get("type") != kind):
+    what = (
+        "a special point: a dict with 'nodes' (or 'z0') and 'mesh'"
+        if kind is None
+        else f"a {kind} of the branch: a dict with 'type', 'value', 'nodes' (or 'z0'), 'mesh'"
+    )
+    if (
+        not isinstance(value, dict)
+        or not ("nodes" in value or "z0" in value)
+        or (kind is not None and value.get("type") != kind)
+    ):
         raise invalid(name, what, value)
     if kind is not None:
         number(f"{name}['value']", value.get("value"))
@@ -230,12 +247,12 @@ def special_point(name, value, kind=None, width=2):
         raise invalid(f"{name}['nodes']", per_node, raw) from None
     if size < width or size % width:
         raise invalid(f"{name}['nodes']", per_node, raw)
-    nodes = point(f"{name}['nodes']", np.ravel(np.array(raw, dtype=float)),
-                  size).reshape(-1, width)
+    nodes = point(f"{name}['nodes']", np.ravel(np.array(raw, dtype=float)), size).reshape(-1, width)
     mesh = point(f"{name}['mesh']", value.get("mesh", (0.0, 1.0)), nodes.shape[0] + 1)
     if not (mesh[0] == 0.0 and mesh[-1] == 1.0 and np.all(np.diff(mesh) > 0)):
-        raise invalid(f"{name}['mesh']", "increasing fractions of the period from 0 to 1",
-                      value.get("mesh"))
+        raise invalid(
+            f"{name}['mesh']", "increasing fractions of the period from 0 to 1", value.get("mesh")
+        )
     return nodes, tuple(float(f) for f in mesh)
 
 
@@ -254,18 +271,25 @@ def transition_window(name, vary, near, window, floor_fraction):
         # the floor would be a subnormal number (or 0): below double precision's normal
         # range, where the steps and the range itself lose their digits
         floor = sys.float_info.min / floor_fraction
-        raise ArgumentError(name, f"must be at least {floor / (2 * window):.2g} in magnitude "
-                                  f"with window = {show(window)} (a search range {name} "
-                                  f"(1 -+ window) narrower than {floor:.2g} is below double "
-                                  f"precision), got {show(near)}", (name, "window"))
+        raise ArgumentError(
+            name,
+            f"must be at least {floor / (2 * window):.2g} in magnitude "
+            f"with window = {show(window)} (a search range {name} "
+            f"(1 -+ window) narrower than {floor:.2g} is below double "
+            f"precision), got {show(near)}",
+            (name, "window"),
+        )
     lo, hi = sorted((near * (1 - window), near * (1 + window)))
     lo = max(lo, 1e-3) if vary == "omega" else lo
     if not step_min <= (hi - lo) / 10 <= MAX_STEP_RATIO * step_min:
-        raise ArgumentError(name, f"must give a search range {vary} = {name} (1 -+ window) "
-                                  f"{10 * step_min:g} to {10 * MAX_STEP_RATIO * step_min:g} "
-                                  f"wide{' (omega >= 1e-3)' if vary == 'omega' else ''}, "
-                                  f"got {show(near)} with window = {show(window)}",
-                                  (name, "window"))
+        raise ArgumentError(
+            name,
+            f"must give a search range {vary} = {name} (1 -+ window) "
+            f"{10 * step_min:g} to {10 * MAX_STEP_RATIO * step_min:g} "
+            f"wide{' (omega >= 1e-3)' if vary == 'omega' else ''}, "
+            f"got {show(near)} with window = {show(window)}",
+            (name, "window"),
+        )
     return near, lo, hi, step_min
 
 
@@ -289,15 +313,25 @@ def steps(step, step_min, step_max):
     most MAX_STEP_RATIO between the largest and step_min (so the halvings are bounded).
     A bound that does not fit step_min is the larger step's error: step_min is the fixed
     floor (the command line has no option for it)."""
-    step, step_min, step_max = (positive("step", step), positive("step_min", step_min),
-                                positive("step_max", step_max))
+    step, step_min, step_max = (
+        positive("step", step),
+        positive("step_min", step_min),
+        positive("step_max", step_max),
+    )
     if step_min > step_max:
-        raise ArgumentError("step_max", f"must be >= step_min = {show(step_min)}, got "
-                                        f"{show(step_max)}", ("step_min",))
+        raise ArgumentError(
+            "step_max",
+            f"must be >= step_min = {show(step_min)}, got {show(step_max)}",
+            ("step_min",),
+        )
     name, big = ("step", step) if step > step_max else ("step_max", step_max)
     if big / step_min > MAX_STEP_RATIO:
-        raise ArgumentError(name, f"must be at most {MAX_STEP_RATIO:g} times step_min = "
-                                  f"{show(step_min)}, got {show(big)}", ("step_min",))
+        raise ArgumentError(
+            name,
+            f"must be at most {MAX_STEP_RATIO:g} times step_min = "
+            f"{show(step_min)}, got {show(big)}",
+            ("step_min",),
+        )
     return step, step_min, step_max
 
 
@@ -331,8 +365,10 @@ def domain_problem(vary, value, start=None):
     if not math.isfinite(v):
         return f"the root {vary} = {show(v)} is not finite"
     if vary == "omega" and not v > (0.0 if start is None else 1e-6 * abs(float(start))):
-        return (f"the root omega = {v:.3g} is the edge omega = 0 of the domain omega > 0, "
-                f"not a bifurcation")
+        return (
+            f"the root omega = {v:.3g} is the edge omega = 0 of the domain omega > 0, "
+            f"not a bifurcation"
+        )
     return None
 
 
@@ -355,10 +391,15 @@ def branch_found(orbit):
     if side == orbit.branch:
         return orbit
     import dataclasses
+
     return dataclasses.replace(
-        orbit, converged=False, stable=False, stability=None,
+        orbit,
+        converged=False,
+        stable=False,
+        stability=None,
         message=f"found an orbit on the {side} side (theta mean {orbit.theta_mean:.6g}), "
-                f"not a {orbit.branch} orbit")
+        f"not a {orbit.branch} orbit",
+    )
 
 
 def boolean(name, value):
@@ -370,6 +411,7 @@ def boolean(name, value):
 
 # ---------------------------------------------------------------------------- outputs
 
+
 def _writable_folder(name, folder, path):
     if not folder.exists():
         raise ValueError(f"{name} {path}: the folder {folder} does not exist")
@@ -380,8 +422,9 @@ def _writable_folder(name, folder, path):
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:
-        raise ValueError(f"{name} {path}: the folder {folder} is not writable "
-                         f"({exc.strerror or exc})") from None
+        raise ValueError(
+            f"{name} {path}: the folder {folder} is not writable ({exc.strerror or exc})"
+        ) from None
 
 
 def output_file(name, path, suffixes=None):

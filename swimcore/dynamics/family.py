@@ -5,6 +5,7 @@ written) goes to orbits.py exactly as it is; any other model to nlink.py, in N d
 The dispatch sits here, above both, rather than in orbits.py: nlink builds on orbits (its
 ChainOrbit is an Orbit), so orbits importing nlink would be an import cycle.
 """
+
 import functools
 import inspect
 
@@ -14,6 +15,7 @@ from . import nlink, orbits
 def _dispatch(paper, chain, adapt=None):
     """``paper`` with a keyword ``model``: ``chain`` for a model other than the paper's
     (``adapt(model, kwargs)`` adjusts its keywords first)."""
+
     @functools.wraps(paper)
     def function(*args, model=None, **kwargs):
         if model is not None:
@@ -23,6 +25,7 @@ def _dispatch(paper, chain, adapt=None):
                     adapt(model, kwargs)
                 return chain(*args, model=model, **kwargs)
         return paper(*args, **kwargs)
+
     # the signature help() shows: the paper's, with ``model`` before any **kwargs
     signature = inspect.signature(paper)
     params = list(signature.parameters.values())
@@ -31,7 +34,8 @@ def _dispatch(paper, chain, adapt=None):
     function.__signature__ = signature.replace(parameters=params)
     function.__doc__ = (paper.__doc__ or "") + (
         "\n    ``model``: a swimcore.Model, ModelSpec or model file (None: the paper's); any "
-        f"model but the paper's runs in N dimensions (nlink.{chain.__name__}).\n")
+        f"model but the paper's runs in N dimensions (nlink.{chain.__name__}).\n"
+    )
     return function
 
 

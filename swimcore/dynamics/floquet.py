@@ -12,6 +12,7 @@ monodromy would underflow within one shooting segment instead: the shooting mesh
 each segment's decay as it bounds its growth (shooting.strain), so the product stays
 representable in this form (log spectral radius -9879 at beta 10, gamma 1, omega 1e-3).
 """
+
 import math
 import sys
 from dataclasses import dataclass
@@ -22,6 +23,7 @@ import numpy as np
 @dataclass
 class LogMonodromy:
     """M = exp(log_scale) * P with ||P||_F = 1, and log det M."""
+
     P: np.ndarray
     log_scale: float
     log_det: float
@@ -32,8 +34,12 @@ class LogMonodromy:
         (2 x 2 products in floats: a numpy call per product would cost more)."""
         a, b, c, d, s = 1.0, 0.0, 0.0, 1.0, 0.0
         for (m00, m01), (m10, m11) in np.asarray(jacobians, dtype=float).tolist():
-            a, b, c, d = (m00 * a + m01 * c, m00 * b + m01 * d,
-                          m10 * a + m11 * c, m10 * b + m11 * d)
+            a, b, c, d = (
+                m00 * a + m01 * c,
+                m00 * b + m01 * d,
+                m10 * a + m11 * c,
+                m10 * b + m11 * d,
+            )
             nrm = math.hypot(a, b, c, d)
             # not representable (a monodromy of subnormal entries has lost its digits:
             # single shooting gave log rho -1487, the subnormal floor, for -2470)
@@ -57,9 +63,12 @@ class LogMonodromy:
         """det(M - sigma I) / (1 + ||M||_F): a smooth test function whose zero is a
         multiplier sigma (real), bounded however large M is."""
         s = self.log_scale
-        norm = np.logaddexp(0.0, s)                      # log(1 + e^s)
-        return float(_exp(self.log_det - norm) - sigma * np.trace(self.P) * _exp(s - norm)
-                     + sigma * sigma * _exp(-norm))
+        norm = np.logaddexp(0.0, s)  # log(1 + e^s)
+        return float(
+            _exp(self.log_det - norm)
+            - sigma * np.trace(self.P) * _exp(s - norm)
+            + sigma * sigma * _exp(-norm)
+        )
 
 
 @dataclass
@@ -67,8 +76,9 @@ class Multipliers:
     """Floquet multipliers, largest modulus first: their values where representable
     (inf where they overflow, nan where they underflow) and the natural logs of their
     moduli, always finite."""
-    values: np.ndarray            # complex, shape (2,)
-    log_moduli: np.ndarray        # float, shape (2,), largest first
+
+    values: np.ndarray  # complex, shape (2,)
+    log_moduli: np.ndarray  # float, shape (2,), largest first
 
     @property
     def log_spectral_radius(self):
@@ -89,22 +99,25 @@ def multipliers(lm):
     if not (math.isfinite(s) and math.isfinite(L)):
         return Multipliers(np.full(2, np.nan, complex), np.full(2, np.nan))
     tr = float(np.trace(P))
-    d = _exp(L - 2 * s)                  # det P, from Liouville (no cancellation)
+    d = _exp(L - 2 * s)  # det P, from Liouville (no cancellation)
     disc = tr * tr - 4 * d
     if disc >= 0:
         mu1 = 0.5 * (tr + math.copysign(math.sqrt(disc), tr))
-        if mu1 == 0.0:                   # P nilpotent to working accuracy
+        if mu1 == 0.0:  # P nilpotent to working accuracy
             return Multipliers(np.zeros(2, complex), np.array([-math.inf, -math.inf]))
         log1 = s + math.log(abs(mu1))
         log2 = L - log1
         sign2 = math.copysign(1.0, mu1)  # det > 0: both real multipliers have one sign
-        vals = np.array([math.copysign(_value(log1), mu1), sign2 * _value(log2)],
-                        dtype=complex)
+        vals = np.array([math.copysign(_value(log1), mu1), sign2 * _value(log2)], dtype=complex)
         return Multipliers(vals, np.array([log1, log2]))
     angle = math.atan2(math.sqrt(-disc), tr)
     r = _value(L / 2)
-    vals = np.array([r * complex(math.cos(angle), math.sin(angle)),
-                     r * complex(math.cos(angle), -math.sin(angle))])
+    vals = np.array(
+        [
+            r * complex(math.cos(angle), math.sin(angle)),
+            r * complex(math.cos(angle), -math.sin(angle)),
+        ]
+    )
     return Multipliers(vals, np.array([L / 2, L / 2]))
 
 

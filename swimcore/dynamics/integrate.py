@@ -27,13 +27,13 @@ specialisation, and one call site of each right-hand side, but for ``rhs_variati
 second at QUADRATURES (the converged orbit's evaluation, where the compiler drops the
 derivatives of x and the sensitivities it does not use: a fifth of that evaluation).
 """
+
 import numba
 import numpy as np
 
+from generated.dop853 import N_STAGES, C, error_norm, solution, stage
 from generated.model import rhs
 from generated.variational import rhs_monodromy, rhs_variational
-
-from generated.dop853 import C, N_STAGES, error_norm, solution, stage
 
 #: levels: what is integrated (REDUCED: theta and phi alone, for basins)
 STATE, MONODROMY, QUADRATURES, SENSITIVITY, FULL, REDUCED = 0, 1, 2, 3, 4, 5
@@ -50,10 +50,12 @@ N_ERR_STATE, N_ERR_MONODROMY = 2, 6
 
 #: integration status codes
 SUCCESS, MAX_STEPS, STEP_TOO_SMALL, NOT_FINITE = 0, 1, 2, 3
-STATUS_MESSAGES = {SUCCESS: "integration succeeded",
-                   MAX_STEPS: "integration stopped: maximum number of steps reached",
-                   STEP_TOO_SMALL: "integration stopped: step size underflow",
-                   NOT_FINITE: "integration stopped: the solution is not finite"}
+STATUS_MESSAGES = {
+    SUCCESS: "integration succeeded",
+    MAX_STEPS: "integration stopped: maximum number of steps reached",
+    STEP_TOO_SMALL: "integration stopped: step size underflow",
+    NOT_FINITE: "integration stopped: the solution is not finite",
+}
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -77,7 +79,7 @@ def derivative(t, y, beta, gamma, omega, out, row, level):
     """Right-hand side of the augmented system of ``level`` into out[row] (a row index
     rather than a row view: no array view is created, and reference-counted, per
     evaluation)."""
-    if level == STATE or level == REDUCED:
+    if level == STATE or level == REDUCED:  # noqa: SIM109 (two integer compares in the kernel)
         f = rhs(t, y[0], y[1], beta, gamma, omega)
         out[row, 0], out[row, 1] = f[0], f[1]
         if level == STATE:
@@ -111,18 +113,33 @@ def derivative(t, y, beta, gamma, omega, out, row, level):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def integrate(y0, t0, t1, beta, gamma, omega, variational, rtol, atol, max_steps, t_samples,
-              samples):
+def integrate(
+    y0, t0, t1, beta, gamma, omega, variational, rtol, atol, max_steps, t_samples, samples
+):
     """Integrate the STATE (``variational`` False) or FULL system from t0 to t1 (> t0),
     the error norm over every component (``integrate_level`` chooses both)."""
     level = FULL if variational else STATE
-    return integrate_level(y0, t0, t1, beta, gamma, omega, level, N_LEVEL[level], rtol, atol,
-                           max_steps, t_samples, samples)
+    return integrate_level(
+        y0,
+        t0,
+        t1,
+        beta,
+        gamma,
+        omega,
+        level,
+        N_LEVEL[level],
+        rtol,
+        atol,
+        max_steps,
+        t_samples,
+        samples,
+    )
 
 
 @numba.njit(cache=True, error_model="numpy")
-def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, max_steps,
-                    t_samples, samples):
+def integrate_level(
+    y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, max_steps, t_samples, samples
+):
     """Integrate the augmented system of ``level`` from t0 to t1 (> t0), the error norm
     over its first ``n_err`` components.
 
@@ -135,9 +152,9 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
     n_err = min(max(n_err, 1), n)
     y = y0[:n].copy()
     K = np.empty((N_STAGES + 1, n))
-    tmp = np.empty(n)             # stage input; after the last stage, the new solution
+    tmp = np.empty(n)  # stage input; after the last stage, the new solution
     t = t0
-    first_row = level * 0                    # not a literal: see derivative
+    first_row = level * 0  # not a literal: see derivative
     derivative(t, y, beta, gamma, omega, K, first_row, level)
     nfev = 1
     # initial step (Hairer-Wanner's heuristic, simplified)
@@ -153,7 +170,7 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
     next_sample = 0
     n_samples = t_samples.shape[0]
     while next_sample < n_samples and t_samples[next_sample] <= t:
-        for i in range(n):        # loops, not slices: no shape-checking code to compile
+        for i in range(n):  # loops, not slices: no shape-checking code to compile
             samples[next_sample, i] = y[i]
         next_sample += 1
     status = SUCCESS
@@ -187,7 +204,7 @@ def integrate_level(y0, t0, t1, beta, gamma, omega, level, n_err, rtol, atol, ma
             t = target if clipped else t + h
             for i in range(n):
                 y[i] = tmp[i]
-                K[0, i] = K[N_STAGES, i]            # first same as last
+                K[0, i] = K[N_STAGES, i]  # first same as last
             accepted += 1
             if clipped and next_sample < n_samples and t >= t_samples[next_sample]:
                 for i in range(n):
@@ -222,8 +239,18 @@ _NO_SAMPLES = np.empty(0)
 _NO_SAMPLE_ROWS = np.empty((0, N_VAR))
 
 
-def run(params, z0, t1, variational=False, rtol=1e-10, atol=1e-12, max_steps=200_000,
-        t_samples=None, t0=0.0, n_err=None):
+def run(
+    params,
+    z0,
+    t1,
+    variational=False,
+    rtol=1e-10,
+    atol=1e-12,
+    max_steps=200_000,
+    t_samples=None,
+    t0=0.0,
+    n_err=None,
+):
     """Integrate from t0 to t1 (forcing phase 0 at t = 0) and return a result dict.
 
     ``variational``: False (STATE), True (FULL) or a level; ``n_err``: the components in
@@ -237,10 +264,25 @@ def run(params, z0, t1, variational=False, rtol=1e-10, atol=1e-12, max_steps=200
     else:
         ts = np.ascontiguousarray(t_samples, dtype=float)
         rows = np.full((ts.shape[0], N_VAR), np.nan)
-    y, status, acc, rej, nfev = integrate_level(initial_state(z0, level), float(t0),
-                                                float(t1), *params.as_tuple(), level,
-                                                int(n_err), float(rtol), float(atol),
-                                                int(max_steps), ts, rows)
-    return {"y": y, "status": int(status), "message": STATUS_MESSAGES[int(status)],
-            "accepted": int(acc), "rejected": int(rej), "nfev": int(nfev),
-            "samples": rows[:, :N_STATE] if t_samples is not None else None}
+    y, status, acc, rej, nfev = integrate_level(
+        initial_state(z0, level),
+        float(t0),
+        float(t1),
+        *params.as_tuple(),
+        level,
+        int(n_err),
+        float(rtol),
+        float(atol),
+        int(max_steps),
+        ts,
+        rows,
+    )
+    return {
+        "y": y,
+        "status": int(status),
+        "message": STATUS_MESSAGES[int(status)],
+        "accepted": int(acc),
+        "rejected": int(rej),
+        "nfev": int(nfev),
+        "samples": rows[:, :N_STATE] if t_samples is not None else None,
+    }

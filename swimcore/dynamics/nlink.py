@@ -3,7 +3,8 @@ map with its N x N monodromy from the model package's compiled flow (derive/core
 Newton's single shooting, N log Floquet multipliers, V and X.
 
 The paper's model keeps its own path (orbits.py, integrate.py, shooting/); family.py's
-find_orbit, flow_map and stroboscopic_map (swimcore's) send any other model here.  A model with the half-period symmetry
+find_orbit, flow_map and stroboscopic_map (swimcore's) send any other model here.  A model with the
+half-period symmetry
 (ModelSpec.has_symmetry: every magnetisation along its link, no ellipticity) has symmetric
 orbits z(t + T/2) = S z(t), S(theta, phi_1..phi_{N-1}) = (2 theta_c - theta, -phi_1, ...,
 -phi_{N-1}) (the paper's symmetry of docs/design.md, 'Symmetry', for N links), and is shot
@@ -12,7 +13,10 @@ from the branch's static equilibrium (beta = 0: forward, the chain's net magneti
 along +x; backward, along -x), and where that fails follows the orbit from small beta, as
 orbits.find_orbit does.  Single shooting only: an orbit whose monodromy overflows over one
 (half) period is reported as not converged (multiple shooting is the paper's path alone).
+
+The map, its Newton and the orbit it returns are one computation, which reads best whole.
 """
+
 import math
 from dataclasses import dataclass, field
 
@@ -26,9 +30,11 @@ from .shooting import IntegrationError
 
 TWO_PI = 2 * math.pi
 #: the flow's status codes (derive/core/flow.py), as integrate.STATUS_MESSAGES
-_STATUS = {1: "integration stopped: maximum number of steps reached",
-           2: "integration stopped: step size underflow",
-           3: "integration stopped: the solution is not finite"}
+_STATUS = {
+    1: "integration stopped: maximum number of steps reached",
+    2: "integration stopped: step size underflow",
+    3: "integration stopped: the solution is not finite",
+}
 
 
 def as_model(model, name="model"):
@@ -48,9 +54,9 @@ def _flow(model):
 def _initial(flow, z0, level):
     """The augmented state of ``level`` at z0: Phi = I, the rest 0."""
     y0 = np.zeros(flow.N_LEVEL[level])
-    y0[:flow.N] = z0
+    y0[: flow.N] = z0
     if level not in (flow.STATE, flow.REDUCED):
-        y0[flow.I_PHI:flow.I_LOGDET:flow.N + 1] = 1.0
+        y0[flow.I_PHI : flow.I_LOGDET : flow.N + 1] = 1.0
     return y0
 
 
@@ -59,10 +65,19 @@ def _velocity(model, t, z, beta, gamma, omega):
     integration uses: nothing more to compile)."""
     flow = _flow(model)
     out = np.empty((1, flow.N_LEVEL[flow.MONODROMY]))
-    flow.derivative(float(t), _initial(flow, z, flow.MONODROMY), float(beta), float(gamma),
-                    float(omega), out, 0, flow.MONODROMY, model.q)
+    flow.derivative(
+        float(t),
+        _initial(flow, z, flow.MONODROMY),
+        float(beta),
+        float(gamma),
+        float(omega),
+        out,
+        0,
+        flow.MONODROMY,
+        model.q,
+    )
     n = flow.N
-    return out[0, :n].copy(), out[0, flow.I_PHI:flow.I_LOGDET].reshape(n, n).copy()
+    return out[0, :n].copy(), out[0, flow.I_PHI : flow.I_LOGDET].reshape(n, n).copy()
 
 
 def _integrate(model, params, z0, t1, level, rtol, atol, max_steps, t0=0.0):
@@ -71,12 +86,23 @@ def _integrate(model, params, z0, t1, level, rtol, atol, max_steps, t0=0.0):
     flow = _flow(model)
     y0 = _initial(flow, z0, level)
     n_err = flow.N_LEVEL[level] if level in (flow.STATE, flow.REDUCED) else flow.N_ERR_MONODROMY
-    y, status, _, _, nfev = flow.integrate_level(y0, t0, float(t1), *params.as_tuple(), level,
-                                                 n_err, float(rtol), float(atol),
-                                                 int(max_steps), model.q)
+    y, status, _, _, nfev = flow.integrate_level(
+        y0,
+        t0,
+        float(t1),
+        *params.as_tuple(),
+        level,
+        n_err,
+        float(rtol),
+        float(atol),
+        int(max_steps),
+        model.q,
+    )
     if status != 0:
-        raise IntegrationError(f"{_STATUS[int(status)]} (t1 = {t1:g}, z0 = "
-                               f"{[float(v) for v in z0]}, {params}, model {model.name!r})")
+        raise IntegrationError(
+            f"{_STATUS[int(status)]} (t1 = {t1:g}, z0 = "
+            f"{[float(v) for v in z0]}, {params}, model {model.name!r})"
+        )
     return y, int(nfev)
 
 
@@ -92,14 +118,22 @@ def sampled_run(model, params, z0, ts, rtol, atol, max_steps):
     steps_left = int(max_steps)
     for k in range(1, len(ts)):
         y, status, accepted, rejected, _ = flow.integrate_level(
-            _initial(flow, z[k - 1], flow.STATE), float(ts[k - 1]), float(ts[k]),
-            *params.as_tuple(), flow.STATE, flow.N, float(rtol), float(atol), steps_left,
-            model.q)
+            _initial(flow, z[k - 1], flow.STATE),
+            float(ts[k - 1]),
+            float(ts[k]),
+            *params.as_tuple(),
+            flow.STATE,
+            flow.N,
+            float(rtol),
+            float(atol),
+            steps_left,
+            model.q,
+        )
         if status != 0:
             return z, xy, False, f"{_STATUS[int(status)]} at t = {ts[k - 1]:g}"
         steps_left -= accepted + rejected
-        z[k] = y[:flow.N]
-        xy[k] = xy[k - 1] + y[flow.N:flow.N + 2]
+        z[k] = y[: flow.N]
+        xy[k] = xy[k - 1] + y[flow.N : flow.N + 2]
     return z, xy, True, "success"
 
 
@@ -109,6 +143,7 @@ class ChainMap:
     (Liouville); with ``sensitivities``, dz/dp (p = (beta, gamma, omega), t1 fixed),
     x(t1) - x(0), dx/dz0 and dx/dp; with ``model_sensitivities`` also dz/dq (N x P) and
     dx/dq (P) at fixed t1, q the model parameters (Model.model_parameter_names)."""
+
     z: np.ndarray
     monodromy: np.ndarray
     log_det: float
@@ -122,8 +157,18 @@ class ChainMap:
     dx_dq: np.ndarray = None
 
 
-def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000, *, model,
-             sensitivities=True, model_sensitivities=False):
+def flow_map(
+    params,
+    z0,
+    t1,
+    rtol=1e-11,
+    atol=1e-13,
+    max_steps=200_000,
+    *,
+    model,
+    sensitivities=True,
+    model_sensitivities=False,
+):
     """The flow of ``model`` from t = 0 to t1 with its monodromy (and, with
     ``sensitivities``, everything else the flow integrates but, unless
     ``model_sensitivities``, dz/dq and dx/dq); raises IntegrationError.  The arguments of
@@ -135,20 +180,23 @@ def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000, *, model
     rtol, atol = validate.tolerances(rtol, atol)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
     flow = _flow(model)
-    level = (flow.MODEL if model_sensitivities else
-             flow.FULL if sensitivities else flow.MONODROMY)
+    level = flow.MODEL if model_sensitivities else flow.FULL if sensitivities else flow.MONODROMY
     y, nfev = _integrate(model, params, z0, t1, level, rtol, atol, max_steps)
-    m = ChainMap(y[:n].copy(), y[flow.I_PHI:flow.I_LOGDET].reshape(n, n).copy(),
-                 float(y[flow.I_LOGDET]), nfev)
+    m = ChainMap(
+        y[:n].copy(),
+        y[flow.I_PHI : flow.I_LOGDET].reshape(n, n).copy(),
+        float(y[flow.I_LOGDET]),
+        nfev,
+    )
     if sensitivities or model_sensitivities:
         m.x = float(y[flow.I_X])
-        m.z_mean = y[flow.I_MEAN:flow.I_MEAN + n] / t1
-        m.sensitivity = y[flow.I_S:flow.I_DXDZ].reshape(n, 3).copy()
-        m.dx_dz = y[flow.I_DXDZ:flow.I_DXDP].copy()
-        m.dx_dp = y[flow.I_DXDP:flow.N_VAR].copy()
+        m.z_mean = y[flow.I_MEAN : flow.I_MEAN + n] / t1
+        m.sensitivity = y[flow.I_S : flow.I_DXDZ].reshape(n, 3).copy()
+        m.dx_dz = y[flow.I_DXDZ : flow.I_DXDP].copy()
+        m.dx_dp = y[flow.I_DXDP : flow.N_VAR].copy()
     if model_sensitivities:
-        m.dz_dq = y[flow.I_SQ:flow.I_DXDQ].reshape(n, flow.P).copy()
-        m.dx_dq = y[flow.I_DXDQ:flow.N_MODEL].copy()
+        m.dz_dq = y[flow.I_SQ : flow.I_DXDQ].reshape(n, flow.P).copy()
+        m.dx_dq = y[flow.I_DXDQ : flow.N_MODEL].copy()
     return m
 
 
@@ -170,8 +218,10 @@ def static_equilibrium(model, gamma, branch):
     mixed magnetisation bends the chain); the straight chain where gamma = 0 (every
     orientation is at rest) or Newton does not converge."""
     s = model.spec
-    net = sum(m * complex(math.cos(a), math.sin(a))
-              for m, a in zip(s.magnetization, s.magnetization_angle))
+    net = sum(
+        m * complex(math.cos(a), math.sin(a))
+        for m, a in zip(s.magnetization, s.magnetization_angle)
+    )
     theta = -math.atan2(net.imag, net.real) + (math.pi if branch == "backward" else 0.0)
     z = np.zeros(model.n_links)
     z[0] = wrap_angle(theta, math.pi / 2)
@@ -200,7 +250,7 @@ class _Newton:
     iterations: int
     converged: bool
     message: str
-    jacobian: np.ndarray          # of the shooting conditions
+    jacobian: np.ndarray  # of the shooting conditions
     r: np.ndarray
     noise_floor: float
 
@@ -209,8 +259,16 @@ def _conditions(model, params, z, method, center, integ):
     """(r, dr/dz, monodromy, log det, noise floor) of the shooting conditions at z:
     symmetric r = z(T/2) - S z, periodic r = z(T) - z."""
     frac = 0.5 if method == "symmetric" else 1.0
-    m = flow_map(params, z, frac * params.period, integ["rtol"], integ["atol"],
-                 integ["max_steps"], model=model, sensitivities=False)
+    m = flow_map(
+        params,
+        z,
+        frac * params.period,
+        integ["rtol"],
+        integ["atol"],
+        integ["max_steps"],
+        model=model,
+        sensitivities=False,
+    )
     if method == "symmetric":
         r, J = m.z - _reflect(z, center), m.monodromy + np.eye(len(z))
     else:
@@ -236,8 +294,7 @@ def _newton(model, params, z, method, center, integ):
         try:
             step = np.linalg.solve(J, -r)
         except np.linalg.LinAlgError:
-            return _Newton(z, norm, it, False, "the shooting Jacobian is singular", J, r,
-                           noise)
+            return _Newton(z, norm, it, False, "the shooting Jacobian is singular", J, r, noise)
         lam = 1.0
         for _ in range(11):
             trial = z + lam * step
@@ -247,12 +304,20 @@ def _newton(model, params, z, method, center, integ):
                 break
             lam /= 2
         else:
-            return _Newton(z, norm, it, False, f"Newton stalled at residual {norm:.2e}", J,
-                           r, noise)
+            return _Newton(
+                z, norm, it, False, f"Newton stalled at residual {norm:.2e}", J, r, noise
+            )
         z, r, J, noise, norm = trial, tr, tJ, tnoise, tnorm
-    return _Newton(z, norm, integ["max_iter"], False,
-                   f"no convergence in {integ['max_iter']} Newton iterations "
-                   f"(residual {norm:.2e})", J, r, noise)
+    return _Newton(
+        z,
+        norm,
+        integ["max_iter"],
+        False,
+        f"no convergence in {integ['max_iter']} Newton iterations (residual {norm:.2e})",
+        J,
+        r,
+        noise,
+    )
 
 
 def _solve(model, params, start, method, center, integ, homotopy_steps):
@@ -309,6 +374,7 @@ def log_floquet(monodromy, log_det, squared=False):
 class ChainOrbit(Orbit):
     """An Orbit of a model of the family: z0 and ``z_mean`` of length N in the order of
     ``state_names`` (theta_mean and phi_mean: their first two), ``model`` its Model."""
+
     model: object = field(default=None, repr=False, compare=False)
     state_names: tuple = ()
     z_mean: np.ndarray = None
@@ -323,14 +389,30 @@ class ChainOrbit(Orbit):
     def to_dict(self):
         d = super().to_dict()
         ok = bool(self.converged)
-        d.update(model=self.model.name, model_hash=self.model.content_hash,
-                 n_links=self.model.n_links, state_names=list(self.state_names),
-                 z_mean=([finite_or_none(v) for v in self.z_mean] if ok else None))
+        d.update(
+            model=self.model.name,
+            model_hash=self.model.content_hash,
+            n_links=self.model.n_links,
+            state_names=list(self.state_names),
+            z_mean=([finite_or_none(v) for v in self.z_mean] if ok else None),
+        )
         return d
 
 
-def find_orbit(params, branch="forward", guess=None, method=None, tol=None, max_iter=30,
-               rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000, *, model):
+def find_orbit(
+    params,
+    branch="forward",
+    guess=None,
+    method=None,
+    tol=None,
+    max_iter=30,
+    rtol=1e-11,
+    atol=1e-13,
+    homotopy_steps=12,
+    max_steps=200_000,
+    *,
+    model,
+):
     """A periodic orbit of ``model``'s branch with its N Floquet multipliers.
 
     ``method``: "symmetric" (the half-period condition; only for a model with the
@@ -344,45 +426,78 @@ def find_orbit(params, branch="forward", guess=None, method=None, tol=None, max_
         method = "symmetric" if model.has_symmetry else "periodic"
     validate.choice("method", method, ("symmetric", "periodic"))
     if method == "symmetric" and not model.has_symmetry:
-        raise validate.ArgumentError("method", f"'symmetric' needs the half-period symmetry, "
-                                               f"which model {model.name!r} lacks (a tilted "
-                                               f"magnetisation or an elliptic field): use "
-                                               f"'periodic'")
+        raise validate.ArgumentError(
+            "method",
+            f"'symmetric' needs the half-period symmetry, "
+            f"which model {model.name!r} lacks (a tilted "
+            f"magnetisation or an elliptic field): use "
+            f"'periodic'",
+        )
     guess = None if guess is None else validate.point("guess", guess, n)
     rtol, atol = validate.tolerances(rtol, atol)
     tol = None if tol is None else validate.tolerances(rtol, atol, tol)[2]
-    integ = {"tol": tol, "max_iter": validate.integer("max_iter", max_iter, 1, 1000),
-             "rtol": rtol, "atol": atol,
-             "max_steps": validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)}
+    integ = {
+        "tol": tol,
+        "max_iter": validate.integer("max_iter", max_iter, 1, 1000),
+        "rtol": rtol,
+        "atol": atol,
+        "max_steps": validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS),
+    }
     homotopy_steps = validate.integer("homotopy_steps", homotopy_steps, 0, 1000)
     equilibrium = static_equilibrium(model, params.gamma, branch)
-    other = static_equilibrium(model, params.gamma,
-                               "forward" if branch == "backward" else "backward")
+    other = static_equilibrium(
+        model, params.gamma, "forward" if branch == "backward" else "backward"
+    )
     center = float(equilibrium[0])
     start = equilibrium if guess is None else guess
-    res, message = _solve(model, params, start, method, center, integ,
-                          homotopy_steps if guess is None else 0)
-    return _orbit(model, params, branch, method, center, float(other[0]), res, message,
-                  MAX_RESIDUAL if tol is None else math.inf, start, integ)
+    res, message = _solve(
+        model, params, start, method, center, integ, homotopy_steps if guess is None else 0
+    )
+    return _orbit(
+        model,
+        params,
+        branch,
+        method,
+        center,
+        float(other[0]),
+        res,
+        message,
+        MAX_RESIDUAL if tol is None else math.inf,
+        start,
+        integ,
+    )
 
 
-def _orbit(model, params, branch, method, center, other_center, res, message, max_residual,
-           start, integ):
+def _orbit(
+    model, params, branch, method, center, other_center, res, message, max_residual, start, integ
+):
     n, T = model.n_links, params.period
     converged = res is not None and res.converged
     if converged and res.residual > max_residual:
-        converged, message = False, (f"residual {res.residual:.1e} above {max_residual:g}: "
-                                     f"the integration is too loose for this orbit "
-                                     f"(tighten rtol)")
+        converged, message = (
+            False,
+            (
+                f"residual {res.residual:.1e} above {max_residual:g}: "
+                f"the integration is too loose for this orbit "
+                f"(tighten rtol)"
+            ),
+        )
     z = start if res is None else res.z
     nan = np.full(n, np.nan)
-    mult, logs, M, X, x_error, log_error, z_mean = (nan.astype(complex), nan,
-                                                    np.full((n, n), np.nan), math.nan,
-                                                    math.nan, math.nan, nan)
+    mult, logs, M, X, x_error, log_error, z_mean = (
+        nan.astype(complex),
+        nan,
+        np.full((n, n), np.nan),
+        math.nan,
+        math.nan,
+        math.nan,
+        nan,
+    )
     if converged:
         frac = 0.5 if method == "symmetric" else 1.0
-        m = flow_map(params, z, frac * T, integ["rtol"], integ["atol"], integ["max_steps"],
-                     model=model)
+        m = flow_map(
+            params, z, frac * T, integ["rtol"], integ["atol"], integ["max_steps"], model=model
+        )
         squared = method == "symmetric"
         mult, logs = log_floquet(m.monodromy, m.log_det, squared)
         M = m.monodromy @ m.monodromy if squared else m.monodromy
@@ -400,24 +515,53 @@ def _orbit(model, params, branch, method, center, other_center, res, message, ma
             log_error = x_error = math.inf
         if not np.all(np.isfinite(logs)):
             converged, message = False, "the Floquet multipliers are not representable"
-        elif method == "periodic" and (abs(wrap_angle(z_mean[0] - center))
-                                       > abs(wrap_angle(z_mean[0] - other_center))):
-            converged, message = False, (f"the orbit found has theta mean {z_mean[0]:.4g}, "
-                                         f"nearer the other branch's centre "
-                                         f"{other_center:.4g}: not the {branch} orbit")
+        elif method == "periodic" and (
+            abs(wrap_angle(z_mean[0] - center)) > abs(wrap_angle(z_mean[0] - other_center))
+        ):
+            converged, message = (
+                False,
+                (
+                    f"the orbit found has theta mean {z_mean[0]:.4g}, "
+                    f"nearer the other branch's centre "
+                    f"{other_center:.4g}: not the {branch} orbit"
+                ),
+            )
     if not converged:
         X, z_mean = math.nan, nan
         mult, logs = nan.astype(complex), nan
     z0 = np.asarray(z, dtype=float).copy()
     z0[0] = wrap_angle(z0[0], center)
     stability, margin, stable, rho = classify_stability(converged, logs, mult, log_error)
-    return ChainOrbit(params, branch, z0, T, mult, rho, stable, float(z_mean[0]),
-                      float(z_mean[1]), X / T, X,
-                      math.nan if res is None else float(res.residual),
-                      0 if res is None else res.iterations, converged, message, M, method,
-                      float(logs[0]), logs.copy(), 1, None, stability, margin, log_error,
-                      x_error if converged else math.nan, model=model,
-                      state_names=model.state_names, z_mean=z_mean)
+    return ChainOrbit(
+        params,
+        branch,
+        z0,
+        T,
+        mult,
+        rho,
+        stable,
+        float(z_mean[0]),
+        float(z_mean[1]),
+        X / T,
+        X,
+        math.nan if res is None else float(res.residual),
+        0 if res is None else res.iterations,
+        converged,
+        message,
+        M,
+        method,
+        float(logs[0]),
+        logs.copy(),
+        1,
+        None,
+        stability,
+        margin,
+        log_error,
+        x_error if converged else math.nan,
+        model=model,
+        state_names=model.state_names,
+        z_mean=z_mean,
+    )
 
 
 def classify_stability(converged, logs, mult, log_error):
@@ -429,10 +573,13 @@ def classify_stability(converged, logs, mult, log_error):
         return None, STABILITY_MARGIN, False, math.nan
     margin = max(STABILITY_MARGIN, log_error)
     distance = math.expm1(float(logs[0]))
-    stability = ("marginal" if abs(distance) <= margin else
-                 "stable" if distance < 0 else "unstable")
-    return (stability, margin, {"stable": True, "marginal": None}.get(stability, False),
-            float(np.abs(mult[0])))
+    stability = "marginal" if abs(distance) <= margin else "stable" if distance < 0 else "unstable"
+    return (
+        stability,
+        margin,
+        {"stable": True, "marginal": None}.get(stability, False),
+        float(np.abs(mult[0])),
+    )
 
 
 @dataclass
@@ -440,6 +587,7 @@ class ChainOrbitDerivatives:
     """The derivatives of a converged orbit in its parameters ``names`` (beta, gamma,
     omega, then the model parameters q, Model.model_parameter_names): dz0 (N x (3 + P)),
     dV and dX (3 + P each), by the implicit function theorem on the shooting condition."""
+
     names: tuple
     dz0: np.ndarray
     dV: np.ndarray
@@ -450,8 +598,9 @@ def _xdot(model, t, z, params):
     """xdot at (t, z): the flow's compiled derivative at the STATE level."""
     flow = _flow(model)
     out = np.empty((1, flow.N_STATE))
-    flow.derivative(float(t), _initial(flow, z, flow.STATE), *params.as_tuple(), out, 0,
-                    flow.STATE, model.q)
+    flow.derivative(
+        float(t), _initial(flow, z, flow.STATE), *params.as_tuple(), out, 0, flow.STATE, model.q
+    )
     return float(out[0, flow.N])
 
 
@@ -474,9 +623,9 @@ def orbit_derivatives(orbit, rtol=None, atol=None):
     dT[2] = -T / params.omega
     dr = np.hstack([m.sensitivity, m.dz_dq]) + np.outer(f, dT)
     dz0 = -np.linalg.solve(m.monodromy - np.eye(model.n_links), dr)
-    dX = (m.dx_dz @ dz0 + np.concatenate([m.dx_dp, m.dx_dq])
-          + _xdot(model, T, m.z, params) * dT)
+    dX = m.dx_dz @ dz0 + np.concatenate([m.dx_dp, m.dx_dq]) + _xdot(model, T, m.z, params) * dT
     dV = dX / T
-    dV[2] += m.x / (T * params.omega)              # dT/domega = -T/omega
-    return ChainOrbitDerivatives(("beta", "gamma", "omega") + model.model_parameter_names,
-                                 dz0, dV, dX)
+    dV[2] += m.x / (T * params.omega)  # dT/domega = -T/omega
+    return ChainOrbitDerivatives(
+        ("beta", "gamma", "omega", *model.model_parameter_names), dz0, dV, dX
+    )

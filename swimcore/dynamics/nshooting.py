@@ -17,7 +17,11 @@ multipliers come from the product's periodic Schur form (periodic_spectrum), eac
 and accurate to its own size however strongly the orbit grows or decays.  The mesh is
 chosen so that each segment strains (grows or contracts) by about shooting's
 GROWTH_TARGET (mesh_for_growth); K = 1 is single shooting (nlink's conditions).
+
+The conditions, their block-cyclic Newton and the product's spectrum are one method, which
+reads best whole.
 """
+
 import math
 from dataclasses import dataclass
 
@@ -46,6 +50,7 @@ class ChainSegments:
     with omega), the x gained on each segment, its derivative by the node, and the
     integral of z over each segment; with model sensitivities, dF_k/dq (K x N x P, q the
     model parameters, Model.model_parameter_names: the node times do not move with q)."""
+
     mesh: Mesh
     ends: np.ndarray
     jacobians: np.ndarray
@@ -79,10 +84,11 @@ class ChainSegments:
         Schur form of the product (periodic_spectrum): each accurate to its own size, not
         to the largest's (an eigenvalue of the formed product e^-70 below the largest
         would be rounding)."""
-        if self.mesh.K == 1:                        # single shooting: nlink's multipliers
+        if self.mesh.K == 1:  # single shooting: nlink's multipliers
             mult, logs = nlink.log_floquet(self.jacobians[0], self.log_det, squared)
-            return np.where(np.isfinite(mult) & (mult != 0),
-                            mult / np.where(mult == 0, 1.0, np.abs(mult)), 1.0), logs
+            return np.where(
+                np.isfinite(mult) & (mult != 0), mult / np.where(mult == 0, 1.0, np.abs(mult)), 1.0
+            ), logs
         phase, logs = periodic_spectrum(self.jacobians, self.log_dets)
         if squared:
             phase, logs = phase * phase, 2 * logs
@@ -124,7 +130,7 @@ def periodic_spectrum(jacobians, log_dets):
         T = Q0.T @ Q
         coupled = np.abs(np.diag(T, -1)) > SCHUR_COUPLING
         starts = [0] + [i + 1 for i in range(n - 1) if not coupled[i]]
-        blocks = [range(a, b) for a, b in zip(starts, starts[1:] + [n])]
+        blocks = [range(a, b) for a, b in zip(starts, [*starts[1:], n])]
         label = np.concatenate([[k] * len(b) for k, b in enumerate(blocks)])
         outside = np.tril(label[:, None] != label[None, :])
         if max(map(len, blocks)) <= 2 and not np.any(np.abs(T[outside]) > SCHUR_CONVERGED):
@@ -139,12 +145,16 @@ def periodic_spectrum(jacobians, log_dets):
             norm = float(np.linalg.norm(B))
             B, scale = B / norm, scale + math.log(norm)
         # the block's smallest by its determinant (Liouville within the block)
-        log_det = (math.log(abs(np.linalg.det(T[idx]))) - len(b) * scale
-                   + sum(float(np.sum(np.log(np.diag(R)[list(b)]))) for R in Rs))
+        log_det = (
+            math.log(abs(np.linalg.det(T[idx])))
+            - len(b) * scale
+            + sum(float(np.sum(np.log(np.diag(R)[list(b)]))) for R in Rs)
+        )
         mult, block_logs = nlink.log_floquet(T[idx] @ B, log_det)
         logs[list(b)] = scale + block_logs
-        phase[list(b)] = np.where(np.isfinite(mult) & (mult != 0),
-                                  mult / np.where(mult == 0, 1.0, np.abs(mult)), 1.0)
+        phase[list(b)] = np.where(
+            np.isfinite(mult) & (mult != 0), mult / np.where(mult == 0, 1.0, np.abs(mult)), 1.0
+        )
     return phase, logs
 
 
@@ -156,8 +166,9 @@ def multipliers(phase, logs):
     return phase * moduli
 
 
-def evaluate(model, params, nodes, kind, mesh, integ, sensitivities=True,
-             model_sensitivities=False):
+def evaluate(
+    model, params, nodes, kind, mesh, integ, sensitivities=True, model_sensitivities=False
+):
     """The segments of ``mesh`` from ``nodes`` (K x N), with ``model_sensitivities``
     dF_k/dq too (the flow's MODEL level; implies ``sensitivities``); raises
     IntegrationError."""
@@ -166,20 +177,28 @@ def evaluate(model, params, nodes, kind, mesh, integ, sensitivities=True,
     nodes = np.asarray(nodes, dtype=float).reshape(K, n)
     t = node_times(params, kind, mesh)
     sensitivities = sensitivities or model_sensitivities
-    level = (flow.MODEL if model_sensitivities else
-             flow.FULL if sensitivities else flow.MONODROMY)
+    level = flow.MODEL if model_sensitivities else flow.FULL if sensitivities else flow.MONODROMY
     ends, jacs, log_dets, nfev = np.empty((K, n)), np.empty((K, n, n)), np.empty(K), 0
     if sensitivities:
         sens, x, dx_dz, z_int = np.empty((K, n, 3)), np.empty(K), np.empty((K, n)), np.empty((K, n))
     sens_q = np.empty((K, n, flow.P)) if model_sensitivities else None
     for k in range(K):
-        y, f = nlink._integrate(model, params, nodes[k], t[k + 1], level, integ["rtol"],
-                                integ["atol"], integ["max_steps"], t0=float(t[k]))
+        y, f = nlink._integrate(
+            model,
+            params,
+            nodes[k],
+            t[k + 1],
+            level,
+            integ["rtol"],
+            integ["atol"],
+            integ["max_steps"],
+            t0=float(t[k]),
+        )
         nfev += f
-        ends[k], jacs[k] = y[:n], y[flow.I_PHI:flow.I_LOGDET].reshape(n, n)
+        ends[k], jacs[k] = y[:n], y[flow.I_PHI : flow.I_LOGDET].reshape(n, n)
         log_dets[k] = y[flow.I_LOGDET]
         if sensitivities:
-            s = y[flow.I_S:flow.I_DXDZ].reshape(n, 3).copy()
+            s = y[flow.I_S : flow.I_DXDZ].reshape(n, 3).copy()
             # t_k = s_k f 2 pi / omega moves with omega: dt_k / domega = -t_k / omega
             f1, _ = nlink._velocity(model, t[k + 1], ends[k], *params.as_tuple())
             s[:, 2] -= f1 * t[k + 1] / params.omega
@@ -187,9 +206,9 @@ def evaluate(model, params, nodes, kind, mesh, integ, sensitivities=True,
                 f0, _ = nlink._velocity(model, t[k], nodes[k], *params.as_tuple())
                 s[:, 2] += jacs[k] @ f0 * t[k] / params.omega
             sens[k], x[k] = s, y[flow.I_X]
-            dx_dz[k], z_int[k] = y[flow.I_DXDZ:flow.I_DXDP], y[flow.I_MEAN:flow.I_MEAN + n]
+            dx_dz[k], z_int[k] = y[flow.I_DXDZ : flow.I_DXDP], y[flow.I_MEAN : flow.I_MEAN + n]
         if model_sensitivities:
-            sens_q[k] = y[flow.I_SQ:flow.I_DXDQ].reshape(n, flow.P)
+            sens_q[k] = y[flow.I_SQ : flow.I_DXDQ].reshape(n, flow.P)
     seg = ChainSegments(mesh, ends, jacs, log_dets, nfev, model_sensitivities=sens_q)
     if sensitivities:
         seg.sensitivities, seg.x, seg.dx_dz, seg.z_integral = sens, x, dx_dz, z_int
@@ -212,8 +231,8 @@ def jacobian(seg, kind):
     eye = np.eye(n)
     for k in range(K):
         rows, j = slice(k * n, (k + 1) * n), (k + 1) % K
-        J[rows, k * n:(k + 1) * n] += seg.jacobians[k]
-        J[rows, j * n:(j + 1) * n] += eye if (k == K - 1 and kind == "symmetric") else -eye
+        J[rows, k * n : (k + 1) * n] += seg.jacobians[k]
+        J[rows, j * n : (j + 1) * n] += eye if (k == K - 1 and kind == "symmetric") else -eye
     return J
 
 
@@ -234,6 +253,7 @@ def newton(model, params, nodes, kind, center, mesh, integ):
     def conditions(u):
         seg = evaluate(model, params, u, kind, mesh, integ, sensitivities=False)
         return residual(seg, u, kind, center), jacobian(seg, kind), noise_floor(seg, integ)
+
     r, J, noise = conditions(nodes)
     norm = float(np.max(np.abs(r)))
     for it in range(integ["max_iter"] + 1):
@@ -256,8 +276,13 @@ def newton(model, params, nodes, kind, center, mesh, integ):
         else:
             return nodes, norm, it, False, f"Newton stalled at residual {norm:.2e}"
         nodes, r, J, noise, norm = trial, tr, tJ, tnoise, tnorm
-    return nodes, norm, integ["max_iter"], False, (f"no convergence in {integ['max_iter']} "
-                                                   f"Newton iterations (residual {norm:.2e})")
+    return (
+        nodes,
+        norm,
+        integ["max_iter"],
+        False,
+        (f"no convergence in {integ['max_iter']} Newton iterations (residual {norm:.2e})"),
+    )
 
 
 def sample_nodes(model, params, nodes, kind, mesh, new_mesh, integ):
@@ -272,8 +297,17 @@ def sample_nodes(model, params, nodes, kind, mesh, new_mesh, integ):
         if t - t_old[k] <= 1e-14 * max(1.0, t):
             out[i] = nodes[k]
             continue
-        y, _ = nlink._integrate(model, params, nodes[k], t, flow.STATE, integ["rtol"],
-                                integ["atol"], integ["max_steps"], t0=float(t_old[k]))
+        y, _ = nlink._integrate(
+            model,
+            params,
+            nodes[k],
+            t,
+            flow.STATE,
+            integ["rtol"],
+            integ["atol"],
+            integ["max_steps"],
+            t0=float(t_old[k]),
+        )
         out[i] = y[:n]
     return out
 
@@ -321,12 +355,26 @@ def growth_mismatch(seg):
 @dataclass
 class ChainShooting:
     """The nodes (K x N) and mesh behind an orbit of nshooting."""
+
     nodes: np.ndarray
     mesh: Mesh
 
 
-def orbit(model, params, branch, kind, center, nodes, mesh, integ, iterations=0,
-          message="converged", converged=True, other_center=None, max_residual=MAX_RESIDUAL):
+def orbit(
+    model,
+    params,
+    branch,
+    kind,
+    center,
+    nodes,
+    mesh,
+    integ,
+    iterations=0,
+    message="converged",
+    converged=True,
+    other_center=None,
+    max_residual=MAX_RESIDUAL,
+):
     """The ChainOrbit at converged ``nodes`` on ``mesh``: its N multipliers from the
     segments' product, X, the means, the error estimates (as nlink's: the Newton
     correction left and X's first-order response to the residual) and the stability.
@@ -335,18 +383,29 @@ def orbit(model, params, branch, kind, center, nodes, mesh, integ, iterations=0,
     n, T = model.n_links, params.period
     nodes = np.asarray(nodes, dtype=float).reshape(mesh.K, n)
     nan = np.full(n, np.nan)
-    phase, logs, M, X, x_error, log_error, z_mean = (nan.astype(complex), nan,
-                                                     np.full((n, n), np.nan), math.nan,
-                                                     math.nan, math.nan, nan)
+    phase, logs, M, X, x_error, log_error, z_mean = (
+        nan.astype(complex),
+        nan,
+        np.full((n, n), np.nan),
+        math.nan,
+        math.nan,
+        math.nan,
+        nan,
+    )
     res = math.nan
     if converged:
         seg = evaluate(model, params, nodes, kind, mesh, integ)
         r = residual(seg, nodes, kind, center)
         res = float(np.max(np.abs(r)))
         if res > max_residual:
-            converged, message = False, (f"residual {res:.1e} above {max_residual:g}: the "
-                                         f"integration is too loose for this orbit "
-                                         f"(tighten rtol)")
+            converged, message = (
+                False,
+                (
+                    f"residual {res:.1e} above {max_residual:g}: the "
+                    f"integration is too loose for this orbit "
+                    f"(tighten rtol)"
+                ),
+            )
     if converged:
         squared = kind == "symmetric"
         fac = 2.0 if squared else 1.0
@@ -370,28 +429,72 @@ def orbit(model, params, branch, kind, center, nodes, mesh, integ, iterations=0,
             log_error = x_error = math.inf
         if not np.all(np.isfinite(logs)):
             converged, message = False, "the Floquet multipliers are not representable"
-        elif kind == "periodic" and other_center is not None and (
-                abs(wrap_angle(z_mean[0] - center)) > abs(wrap_angle(z_mean[0] - other_center))):
-            converged, message = False, (f"the orbit found has theta mean {z_mean[0]:.4g}, "
-                                         f"nearer the other branch's centre "
-                                         f"{other_center:.4g}: not the {branch} orbit")
+        elif (
+            kind == "periodic"
+            and other_center is not None
+            and (abs(wrap_angle(z_mean[0] - center)) > abs(wrap_angle(z_mean[0] - other_center)))
+        ):
+            converged, message = (
+                False,
+                (
+                    f"the orbit found has theta mean {z_mean[0]:.4g}, "
+                    f"nearer the other branch's centre "
+                    f"{other_center:.4g}: not the {branch} orbit"
+                ),
+            )
     if not converged:
         X, z_mean, phase, logs = math.nan, nan, nan.astype(complex), nan
     mult = multipliers(phase, logs)
     z0 = nodes[0].copy()
     z0[0] = wrap_angle(z0[0], center)
     stability, margin, stable, rho = nlink.classify_stability(converged, logs, mult, log_error)
-    return nlink.ChainOrbit(params, branch, z0, T, mult, rho, stable, float(z_mean[0]),
-                            float(z_mean[1]), X / T, X, res, iterations, converged, message, M,
-                            kind, float(logs[0]), logs.copy(), mesh.K,
-                            ChainShooting(nodes, mesh), stability, margin, log_error,
-                            x_error if converged else math.nan, model=model,
-                            state_names=model.state_names, z_mean=z_mean)
+    return nlink.ChainOrbit(
+        params,
+        branch,
+        z0,
+        T,
+        mult,
+        rho,
+        stable,
+        float(z_mean[0]),
+        float(z_mean[1]),
+        X / T,
+        X,
+        res,
+        iterations,
+        converged,
+        message,
+        M,
+        kind,
+        float(logs[0]),
+        logs.copy(),
+        mesh.K,
+        ChainShooting(nodes, mesh),
+        stability,
+        margin,
+        log_error,
+        x_error if converged else math.nan,
+        model=model,
+        state_names=model.state_names,
+        z_mean=z_mean,
+    )
 
 
-def find_orbit(params, branch="forward", guess=None, method=None, segments=None, tol=None,
-               max_iter=30, rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000, *,
-               model):
+def find_orbit(
+    params,
+    branch="forward",
+    guess=None,
+    method=None,
+    segments=None,
+    tol=None,
+    max_iter=30,
+    rtol=1e-11,
+    atol=1e-13,
+    homotopy_steps=12,
+    max_steps=200_000,
+    *,
+    model,
+):
     """A periodic orbit of ``model``'s branch by multiple shooting where single shooting
     (nlink.find_orbit) does not converge.
 
@@ -404,17 +507,28 @@ def find_orbit(params, branch="forward", guess=None, method=None, segments=None,
     n = model.n_links
     if segments is not None:
         segments = validate.integer("segments", segments, 1, MAX_SEGMENTS)
-    single = nlink.find_orbit(params, branch, guess, method, tol, max_iter, rtol, atol,
-                              homotopy_steps if segments is None else 0, max_steps, model=model)
+    single = nlink.find_orbit(
+        params,
+        branch,
+        guess,
+        method,
+        tol,
+        max_iter,
+        rtol,
+        atol,
+        homotopy_steps if segments is None else 0,
+        max_steps,
+        model=model,
+    )
     if segments is None and single.converged:
         single.shooting = ChainShooting(single.z0[None, :].copy(), SINGLE)
         return single
     method = single.method
-    integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol,
-             "max_steps": max_steps}
+    integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol, "max_steps": max_steps}
     equilibrium = nlink.static_equilibrium(model, params.gamma, branch)
-    other = nlink.static_equilibrium(model, params.gamma,
-                                     "forward" if branch == "backward" else "backward")
+    other = nlink.static_equilibrium(
+        model, params.gamma, "forward" if branch == "backward" else "backward"
+    )
     center = float(equilibrium[0])
     guess = None if guess is None else validate.point("guess", guess, n)
     start = equilibrium if guess is None else guess
@@ -422,14 +536,26 @@ def find_orbit(params, branch="forward", guess=None, method=None, segments=None,
         mesh = Mesh.uniform(segments)
         try:
             nodes = sample_nodes(model, params, start[None, :], method, SINGLE, mesh, integ)
-            nodes, _, its, ok, message = newton(model, params, nodes, method, center, mesh,
-                                                integ)
+            nodes, _, its, ok, message = newton(model, params, nodes, method, center, mesh, integ)
         except IntegrationError as exc:
             nodes, its, ok, message = np.tile(start, (segments, 1)), 0, False, str(exc)
-        return orbit(model, params, branch, method, center, nodes, mesh, integ, its, message,
-                     ok, float(other[0]))
-    return _follow(model, params, branch, method, center, float(other[0]), guess, integ,
-                   homotopy_steps, single)
+        return orbit(
+            model,
+            params,
+            branch,
+            method,
+            center,
+            nodes,
+            mesh,
+            integ,
+            its,
+            message,
+            ok,
+            float(other[0]),
+        )
+    return _follow(
+        model, params, branch, method, center, float(other[0]), guess, integ, homotopy_steps, single
+    )
 
 
 def _follow(model, params, branch, method, center, other_center, guess, integ, steps, single):
@@ -438,9 +564,19 @@ def _follow(model, params, branch, method, center, other_center, guess, integ, s
     that fails is halved (down to 1/64 of the first).  ``single``: the single-shooting
     orbit, returned where this fails too."""
     first = params.replace(beta=params.beta / steps)
-    o = nlink.find_orbit(first, branch, guess, method,
-                         integ["tol"], integ["max_iter"], integ["rtol"], integ["atol"],
-                         steps, integ["max_steps"], model=model)
+    o = nlink.find_orbit(
+        first,
+        branch,
+        guess,
+        method,
+        integ["tol"],
+        integ["max_iter"],
+        integ["rtol"],
+        integ["atol"],
+        steps,
+        integ["max_steps"],
+        model=model,
+    )
     if not o.converged:
         return single
     nodes, mesh, beta, h = o.z0[None, :].copy(), SINGLE, first.beta, first.beta
@@ -450,8 +586,7 @@ def _follow(model, params, branch, method, center, other_center, guess, integ, s
         p = params.replace(beta=b)
         try:
             new_mesh, trial = mesh_for_growth(model, p, nodes, method, mesh, integ)
-            trial, _, its, ok, message = newton(model, p, trial, method, center, new_mesh,
-                                                integ)
+            trial, _, its, ok, message = newton(model, p, trial, method, center, new_mesh, integ)
         except IntegrationError as exc:
             ok, message = False, str(exc)
         if ok:
@@ -462,5 +597,17 @@ def _follow(model, params, branch, method, center, other_center, guess, integ, s
         if h < params.beta / steps / 64:
             single.message += f"; multiple shooting stopped at beta = {beta:g} ({message})"
             return single
-    return orbit(model, params, branch, method, center, nodes, mesh, integ, total,
-                 "converged (multiple shooting, followed from small beta)", True, other_center)
+    return orbit(
+        model,
+        params,
+        branch,
+        method,
+        center,
+        nodes,
+        mesh,
+        integ,
+        total,
+        "converged (multiple shooting, followed from small beta)",
+        True,
+        other_center,
+    )

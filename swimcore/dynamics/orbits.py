@@ -7,6 +7,7 @@ half-period condition z(T/2) = S z(0), S(theta, phi) = (2c - theta, -phi), c = 0
 (forward) or pi (backward) (docs/design.md, 'Symmetry'); shooting on it finds them
 whether stable or not.
 """
+
 import math
 from dataclasses import dataclass, field
 
@@ -14,13 +15,12 @@ import numpy as np
 
 from generated.model import rhs
 
-from . import shooting
 from ..common import validate
+from ..model.params import Params, as_params
+from . import shooting
 from .floquet import _value, multipliers
 from .integrate import I_DXDP, I_DXDZ, I_MEAN, I_PHI, I_S, I_X, SUCCESS, run
-from ..model.params import Params
 from .shooting import IntegrationError
-from ..model.params import as_params
 
 CENTERS = {"forward": 0.0, "backward": math.pi}
 #: the largest residual the default tolerance accepts as converged, whatever the
@@ -60,10 +60,11 @@ def wrap_angle(theta, center=0.0):
 @dataclass
 class MapResult:
     """z(t1) of the flow from z0 at t = 0, with dz/dz0 and dz/dp, p = (beta, gamma, omega)."""
+
     z: np.ndarray
-    jacobian: np.ndarray          # dz(t1)/dz0, 2x2
-    sensitivity: np.ndarray       # dz(t1)/dp with t1 fixed, 2x3
-    x: float                      # x(t1) - x(0)
+    jacobian: np.ndarray  # dz(t1)/dz0, 2x2
+    sensitivity: np.ndarray  # dz(t1)/dp with t1 fixed, 2x3
+    x: float  # x(t1) - x(0)
     dx_dz: np.ndarray
     dx_dp: np.ndarray
     mean_theta: float
@@ -78,17 +79,30 @@ def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000):
     t1 = validate.positive("t1", t1)
     rtol, atol = validate.tolerances(rtol, atol)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
-    r = run(params, np.asarray(z0, dtype=float), t1, variational=True, rtol=rtol, atol=atol,
-            max_steps=max_steps)
+    r = run(
+        params,
+        np.asarray(z0, dtype=float),
+        t1,
+        variational=True,
+        rtol=rtol,
+        atol=atol,
+        max_steps=max_steps,
+    )
     if r["status"] != SUCCESS:
-        raise IntegrationError(f"{r['message']} (t1 = {t1:g}, z0 = {list(z0)}, "
-                               f"{params})")
+        raise IntegrationError(f"{r['message']} (t1 = {t1:g}, z0 = {list(z0)}, {params})")
     y = r["y"]
-    return MapResult(z=y[0:2].copy(), jacobian=y[I_PHI:I_PHI + 4].reshape(2, 2).copy(),
-                     sensitivity=y[I_S:I_S + 6].reshape(2, 3).copy(), x=float(y[I_X]),
-                     dx_dz=y[I_DXDZ:I_DXDZ + 2].copy(), dx_dp=y[I_DXDP:I_DXDP + 3].copy(),
-                     mean_theta=float(y[I_MEAN] / t1), mean_phi=float(y[I_MEAN + 1] / t1),
-                     nfev=r["nfev"], steps=r["accepted"] + r["rejected"])
+    return MapResult(
+        z=y[0:2].copy(),
+        jacobian=y[I_PHI : I_PHI + 4].reshape(2, 2).copy(),
+        sensitivity=y[I_S : I_S + 6].reshape(2, 3).copy(),
+        x=float(y[I_X]),
+        dx_dz=y[I_DXDZ : I_DXDZ + 2].copy(),
+        dx_dp=y[I_DXDP : I_DXDP + 3].copy(),
+        mean_theta=float(y[I_MEAN] / t1),
+        mean_phi=float(y[I_MEAN + 1] / t1),
+        nfev=r["nfev"],
+        steps=r["accepted"] + r["rejected"],
+    )
 
 
 def period_map(params, z0, fraction=1.0, **tol):
@@ -128,6 +142,7 @@ class Orbit:
     are error estimates (docs/design.md, 'Accuracy'); ``inaccurate`` names the values
     whose estimate exceeds ACCURACY of them.
     """
+
     params: Params
     branch: str
     z0: np.ndarray
@@ -164,9 +179,11 @@ class Orbit:
         converged.  Computed on first use: it may integrate the derivatives of x at the
         shooting nodes once."""
         if self._x_error is None:
-            self._x_error = (_quadrature_error(self.params, self.branch, self.method,
-                                               self.shooting)
-                             if self.converged and self.shooting is not None else math.nan)
+            self._x_error = (
+                _quadrature_error(self.params, self.branch, self.method, self.shooting)
+                if self.converged and self.shooting is not None
+                else math.nan
+            )
         return self._x_error
 
     @property
@@ -180,9 +197,16 @@ class Orbit:
         if self._equilibrium_distance is None:
             integ = (self.shooting.integration or {}) if self.shooting is not None else {}
             self._equilibrium_distance = (
-                equilibrium_distance(self.params, self.z0, self.method,
-                                     integ.get("rtol", 1e-11), integ.get("atol", 1e-13))
-                if self.converged else math.nan)
+                equilibrium_distance(
+                    self.params,
+                    self.z0,
+                    self.method,
+                    integ.get("rtol", 1e-11),
+                    integ.get("atol", 1e-13),
+                )
+                if self.converged
+                else math.nan
+            )
         return self._equilibrium_distance
 
     @property
@@ -198,8 +222,7 @@ class Orbit:
             return []
         if self.unresolved:
             return ["V", "X", "log_multipliers"]
-        return inaccurate(self.X, self.X_error, self.log_multipliers,
-                          self.log_multipliers_error)
+        return inaccurate(self.X, self.X_error, self.log_multipliers, self.log_multipliers_error)
 
     def to_dict(self):
         """The JSON form (docs/design.md): multipliers and spectral radius are null where
@@ -209,26 +232,38 @@ class Orbit:
         if ok and np.all(np.isfinite(self.multipliers)):
             mult = [[float(m.real), float(m.imag)] for m in self.multipliers]
         rho = self.spectral_radius if ok and math.isfinite(self.spectral_radius) else None
-        return {"beta": self.params.beta, "gamma": self.params.gamma, "omega": self.params.omega,
-                "branch": self.branch, "method": self.method,
-                "z0": [float(v) for v in self.z0], "period": self.period,
-                "theta_mean": finite_or_none(self.theta_mean), "phi_mean": finite_or_none(self.phi_mean),
-                "V": finite_or_none(self.V), "X": finite_or_none(self.X),
-                "multipliers": mult, "spectral_radius": rho,
-                "log_spectral_radius": finite_or_none(self.log_spectral_radius) if ok else None,
-                "log_multipliers": ([float(v) for v in self.log_multipliers] if ok else None),
-                "stability": self.stability if ok else None,
-                "stable": None if self.stable is None else bool(self.stable),
-                "stability_margin": self.stability_margin if ok else None,
-                "V_error": finite_or_none(self.V_error) if ok else None,
-                "X_error": finite_or_none(self.X_error) if ok else None,
-                "log_multipliers_error": finite_or_none(self.log_multipliers_error) if ok else None,
-                "inaccurate": self.inaccurate, "accuracy": ACCURACY,
-                "equilibrium_distance": finite_or_none(self.equilibrium_distance) if ok else None,
-                "unresolved": self.unresolved if ok else None,
-                "segments": int(self.segments),
-                "residual": finite_or_none(self.residual), "iterations": self.iterations,
-                "converged": ok, "message": self.message}
+        return {
+            "beta": self.params.beta,
+            "gamma": self.params.gamma,
+            "omega": self.params.omega,
+            "branch": self.branch,
+            "method": self.method,
+            "z0": [float(v) for v in self.z0],
+            "period": self.period,
+            "theta_mean": finite_or_none(self.theta_mean),
+            "phi_mean": finite_or_none(self.phi_mean),
+            "V": finite_or_none(self.V),
+            "X": finite_or_none(self.X),
+            "multipliers": mult,
+            "spectral_radius": rho,
+            "log_spectral_radius": finite_or_none(self.log_spectral_radius) if ok else None,
+            "log_multipliers": ([float(v) for v in self.log_multipliers] if ok else None),
+            "stability": self.stability if ok else None,
+            "stable": None if self.stable is None else bool(self.stable),
+            "stability_margin": self.stability_margin if ok else None,
+            "V_error": finite_or_none(self.V_error) if ok else None,
+            "X_error": finite_or_none(self.X_error) if ok else None,
+            "log_multipliers_error": finite_or_none(self.log_multipliers_error) if ok else None,
+            "inaccurate": self.inaccurate,
+            "accuracy": ACCURACY,
+            "equilibrium_distance": finite_or_none(self.equilibrium_distance) if ok else None,
+            "unresolved": self.unresolved if ok else None,
+            "segments": int(self.segments),
+            "residual": finite_or_none(self.residual),
+            "iterations": self.iterations,
+            "converged": ok,
+            "message": self.message,
+        }
 
 
 def unresolved_reason(distance):
@@ -236,9 +271,11 @@ def unresolved_reason(distance):
     resolved in double precision, or None (Orbit.unresolved, Branch.unresolved)."""
     if not distance < EQUILIBRIUM_RESOLUTION:
         return None
-    return (f"passes within {distance:.1e} of theta = +-pi/2 (|cos theta|; below "
-            f"{EQUILIBRIUM_RESOLUTION:g}): rounding decides the orbit there, its values "
-            f"are not resolved")
+    return (
+        f"passes within {distance:.1e} of theta = +-pi/2 (|cos theta|; below "
+        f"{EQUILIBRIUM_RESOLUTION:g}): rounding decides the orbit there, its values "
+        f"are not resolved"
+    )
 
 
 def inaccurate(X, X_error, log_multipliers, log_multipliers_error):
@@ -251,8 +288,7 @@ def inaccurate(X, X_error, log_multipliers, log_multipliers_error):
     return out
 
 
-def equilibrium_distance(params, z0, method="symmetric", rtol=1e-11, atol=1e-13,
-                         samples=512):
+def equilibrium_distance(params, z0, method="symmetric", rtol=1e-11, atol=1e-13, samples=512):
     """min |cos theta(t)| over the orbit through z0 (its distance to theta = +-pi/2, the
     exact equilibria at gamma = 0; see EQUILIBRIUM_RESOLUTION): ``samples`` points of the
     half period (|cos theta| is invariant under the symmetry S; the full period for
@@ -269,8 +305,7 @@ def equilibrium_distance(params, z0, method="symmetric", rtol=1e-11, atol=1e-13,
     a, b = ts[max(k - 1, 0)], ts[min(k + 1, samples)]
     if a > 0:
         start = r["samples"][max(k - 1, 0), 0:2]
-        fine = run(params, start, b, rtol=rtol, atol=atol, t0=a,
-                   t_samples=np.linspace(a, b, 65))
+        fine = run(params, start, b, rtol=rtol, atol=atol, t0=a, t_samples=np.linspace(a, b, 65))
         if fine["status"] == SUCCESS:
             return float(min(c[k], np.min(np.abs(np.cos(fine["samples"][:, 0])))))
     return float(c[k])
@@ -282,8 +317,18 @@ def finite_or_none(v):
     return v if math.isfinite(v) else None
 
 
-def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=None,
-               max_iter=30, rtol=1e-11, atol=1e-13, homotopy_steps=12, max_steps=200_000):
+def find_orbit(
+    params,
+    branch="forward",
+    guess=None,
+    method="symmetric",
+    tol=None,
+    max_iter=30,
+    rtol=1e-11,
+    atol=1e-13,
+    homotopy_steps=12,
+    max_steps=200_000,
+):
     """A periodic orbit of the given branch, with its Floquet multipliers.
 
     method "symmetric" shoots on z(T/2) = S z(0) (symmetric forward or backward orbits,
@@ -306,8 +351,7 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=Non
     max_iter = validate.integer("max_iter", max_iter, 1, 1000)
     homotopy_steps = validate.integer("homotopy_steps", homotopy_steps, 0, 1000)
     max_steps = validate.integer("max_steps", max_steps, 1, validate.MAX_STEPS)
-    integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol,
-             "max_steps": max_steps}
+    integ = {"tol": tol, "max_iter": max_iter, "rtol": rtol, "atol": atol, "max_steps": max_steps}
     center = CENTERS[branch]
     start = np.array([center, 0.0]) if guess is None else np.asarray(guess, dtype=float)
     # single shooting and its Floquet values in one compiled call; other meshes where
@@ -326,8 +370,11 @@ def find_orbit(params, branch="forward", guess=None, method="symmetric", tol=Non
         res, failure = _homotopy(params, start, method, center, integ, homotopy_steps)
     if res is None:
         return _failed(params, branch, start, method, failure)
-    return validate.branch_found(orbit_from_shooting(
-        params, branch, method, res, MAX_RESIDUAL if tol is None else math.inf, floquet))
+    return validate.branch_found(
+        orbit_from_shooting(
+            params, branch, method, res, MAX_RESIDUAL if tol is None else math.inf, floquet
+        )
+    )
 
 
 def _homotopy(params, start, method, center, integ, steps):
@@ -336,8 +383,9 @@ def _homotopy(params, start, method, center, integ, steps):
     nodes, mesh, total = start[None, :], None, 0
     for beta in np.linspace(params.beta / steps, params.beta, steps):
         try:
-            res = shooting.solve(params.replace(beta=float(beta)), nodes, method, center,
-                                 mesh=mesh, **integ)
+            res = shooting.solve(
+                params.replace(beta=float(beta)), nodes, method, center, mesh=mesh, **integ
+            )
         except IntegrationError as exc:
             return None, f"{exc} (while following beta up to {beta:g})"
         total += res.iterations
@@ -351,9 +399,25 @@ def _homotopy(params, start, method, center, integ, steps):
 
 def _failed(params, branch, z, method, message):
     nan2 = np.full(2, np.nan)
-    return Orbit(params, branch, np.asarray(z, float), params.period, nan2.astype(complex),
-                 math.nan, False, math.nan, math.nan, math.nan, math.nan, math.nan, 0, False,
-                 message, np.full((2, 2), np.nan), method)
+    return Orbit(
+        params,
+        branch,
+        np.asarray(z, float),
+        params.period,
+        nan2.astype(complex),
+        math.nan,
+        False,
+        math.nan,
+        math.nan,
+        math.nan,
+        math.nan,
+        math.nan,
+        0,
+        False,
+        message,
+        np.full((2, 2), np.nan),
+        method,
+    )
 
 
 def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL, floquet=None):
@@ -369,9 +433,14 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL, 
     seg = res.segments
     converged, message = bool(res.converged), res.message
     if converged and res.residual > max_residual:
-        converged, message = False, (f"residual {res.residual:.1e} above {max_residual:g}: "
-                                     f"the integration is too loose for this orbit "
-                                     f"(tighten rtol)")
+        converged, message = (
+            False,
+            (
+                f"residual {res.residual:.1e} above {max_residual:g}: "
+                f"the integration is too loose for this orbit "
+                f"(tighten rtol)"
+            ),
+        )
     if method == "symmetric":
         X = 2 * seg.x
         th_mean, ph_mean = CENTERS[branch], 0.0
@@ -383,14 +452,18 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL, 
         lm = seg.log_monodromy()
         lm = lm.squared() if method == "symmetric" else lm
         mult = multipliers(lm)
-        values, log_moduli, monodromy, offset = (mult.values, mult.log_moduli.copy(),
-                                                 lm.matrix(), None)
+        values, log_moduli, monodromy, offset = (
+            mult.values,
+            mult.log_moduli.copy(),
+            lm.matrix(),
+            None,
+        )
     else:
         values, log_moduli, monodromy, offset = floquet
     log_rho = float(log_moduli[0])
     if converged and not math.isfinite(log_rho):
         converged, message = False, "the Floquet multipliers are not representable"
-    if not converged:                   # nothing of a non-orbit is reported as a value
+    if not converged:  # nothing of a non-orbit is reported as a value
         X, th_mean, ph_mean = math.nan, math.nan, math.nan
     z = res.nodes[0]
     z0 = np.array([wrap_angle(z[0], th_mean if converged else CENTERS[branch]), z[1]])
@@ -401,13 +474,36 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL, 
         # rho - 1, however small (and, capped, however large: e^710 overflows, and a
         # log spectral radius of 700 is unstable whatever the margin)
         distance = math.expm1(min(log_rho, 700.0))
-        stability = ("marginal" if abs(distance) <= margin else
-                     "stable" if distance < 0 else "unstable")
+        stability = (
+            "marginal" if abs(distance) <= margin else "stable" if distance < 0 else "unstable"
+        )
     stable = {"stable": True, "marginal": None}.get(stability, False)
-    return Orbit(params, branch, z0, params.period, values, float(_value(log_rho)),
-                 stable, float(th_mean), float(ph_mean), X / params.period, X,
-                 float(res.residual), res.iterations, converged, message, monodromy, method,
-                 log_rho, log_moduli, res.mesh.K, res, stability, margin, log_error)
+    return Orbit(
+        params,
+        branch,
+        z0,
+        params.period,
+        values,
+        float(_value(log_rho)),
+        stable,
+        float(th_mean),
+        float(ph_mean),
+        X / params.period,
+        X,
+        float(res.residual),
+        res.iterations,
+        converged,
+        message,
+        monodromy,
+        method,
+        log_rho,
+        log_moduli,
+        res.mesh.K,
+        res,
+        stability,
+        margin,
+        log_error,
+    )
 
 
 def _solve_linearised(seg, nodes, method, center, transpose=False, rhs=None):
@@ -447,12 +543,10 @@ def _quadrature_error(params, branch, method, res):
     period short, this is no longer small against X (e.g. V ~ 1e-9 at omega = 1e6).
     """
     seg = res.segments
-    if seg.dx_dz is None:        # Newton integrates no derivatives of x: one evaluation
-        seg = shooting.evaluate(params, res.nodes, method, res.mesh,
-                                **(res.integration or {}))
+    if seg.dx_dz is None:  # Newton integrates no derivatives of x: one evaluation
+        seg = shooting.evaluate(params, res.nodes, method, res.mesh, **(res.integration or {}))
     fac = 2.0 if method == "symmetric" else 1.0
-    w, r = _solve_linearised(seg, res.nodes, method, CENTERS[branch], True,
-                             fac * seg.dx_dz.ravel())
+    w, r = _solve_linearised(seg, res.nodes, method, CENTERS[branch], True, fac * seg.dx_dz.ravel())
     return float(abs(w @ r) + res.noise_floor * np.sum(np.abs(w)))
 
 
@@ -462,6 +556,9 @@ def checked_orbit(name, value, params=None):
         raise validate.invalid(name, "an Orbit from find_orbit", value)
     if params is not None and value.params != params:
         raise validate.ArgumentError(
-            name, f"must be an orbit at params = {validate.show(params.as_tuple())}, got one at "
-                  f"{validate.show(value.params.as_tuple())}", ("params",))
+            name,
+            f"must be an orbit at params = {validate.show(params.as_tuple())}, got one at "
+            f"{validate.show(value.params.as_tuple())}",
+            ("params",),
+        )
     return value

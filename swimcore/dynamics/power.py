@@ -17,6 +17,7 @@ The torque is not among the generated functions (generated/model.py gives the
 velocities); it is written here from Eq. 1 and Section 2 and checked against the
 generated phidot, which is 3 (cos phi + 3) / (cos phi - 3) (2 phi - tau).
 """
+
 import math
 
 import numba
@@ -66,4 +67,4 @@ def lighthill_efficiency(V, power):
 
 def lighthill_gradient(V, dV, power, dpower):
     """d eta / dp of ``lighthill_efficiency`` from dV/dp and d<P>/dp."""
-    return 4.0 * V * np.asarray(dV) / power - 2.0 * V * V * np.asarray(dpower) / power ** 2
+    return 4.0 * V * np.asarray(dV) / power - 2.0 * V * V * np.asarray(dpower) / power**2

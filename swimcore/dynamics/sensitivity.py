@@ -26,6 +26,7 @@ orbit the integrand is T/2-periodic, so the half period gives the mean) is a com
 Gauss-Legendre sum over the shooting interval in scaled time s = t / tau, the states at
 its nodes integrated with their variational equations, and differentiated as above.
 """
+
 import math
 from dataclasses import dataclass
 
@@ -34,8 +35,20 @@ import numpy as np
 from generated.model import rhs
 
 from . import shooting
-from .integrate import FULL, I_DXDP, I_DXDZ, I_PHI, I_S, I_X, N_ERR_MONODROMY, N_VAR, SUCCESS
-from .integrate import STATUS_MESSAGES, initial_state, integrate_level
+from .integrate import (
+    FULL,
+    I_DXDP,
+    I_DXDZ,
+    I_PHI,
+    I_S,
+    I_X,
+    N_ERR_MONODROMY,
+    N_VAR,
+    STATUS_MESSAGES,
+    SUCCESS,
+    initial_state,
+    integrate_level,
+)
 from .power import field_power_terms
 from .shooting import IntegrationError
 
@@ -52,7 +65,8 @@ PANELS_PER_PERIOD = 16
 class OrbitDerivatives:
     """An orbit's speed V, displacement X and (with ``power``) mean power, each with its
     derivatives with respect to (beta, gamma, omega) along the family of orbits."""
-    dnodes_dp: np.ndarray       # (K, 2, 3): the shooting nodes' derivatives
+
+    dnodes_dp: np.ndarray  # (K, 2, 3): the shooting nodes' derivatives
     X: float
     dX_dp: np.ndarray
     V: float
@@ -99,27 +113,47 @@ def orbit_derivatives(orbit, power=False, rtol=1e-11, atol=1e-13, max_steps=200_
     samples = []
     for k in range(K):
         f_k = np.array(rhs(t[k], nodes[k, 0], nodes[k, 1], *p))
-        node_shift = -np.outer(f_k[:2], _moving(t[k], omega))   # the node time's motion
-        ts, ws = (_gauss_times(t[k], t[k + 1], params.period) if power
-                  else (np.empty(0), np.empty(0)))
+        node_shift = -np.outer(f_k[:2], _moving(t[k], omega))  # the node time's motion
+        ts, ws = (
+            _gauss_times(t[k], t[k + 1], params.period) if power else (np.empty(0), np.empty(0))
+        )
         rows = np.full((ts.size, N_VAR), np.nan)
-        y, status, _, _, _ = integrate_level(initial_state(nodes[k], FULL), t[k], t[k + 1],
-                                             *p, FULL, N_ERR_MONODROMY, rtol, atol,
-                                             max_steps, ts, rows)
+        y, status, _, _, _ = integrate_level(
+            initial_state(nodes[k], FULL),
+            t[k],
+            t[k + 1],
+            *p,
+            FULL,
+            N_ERR_MONODROMY,
+            rtol,
+            atol,
+            max_steps,
+            ts,
+            rows,
+        )
         if status != SUCCESS:
-            raise IntegrationError(f"segment {k + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
-                                   f"(t = {t[k]:.6g} to {t[k + 1]:.6g}, {params})")
+            raise IntegrationError(
+                f"segment {k + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
+                f"(t = {t[k]:.6g} to {t[k + 1]:.6g}, {params})"
+            )
         f_end = np.array(rhs(t[k + 1], y[0], y[1], *p))
-        M = y[I_PHI:I_PHI + 4].reshape(2, 2)
+        M = y[I_PHI : I_PHI + 4].reshape(2, 2)
         jacs[k] = M
         # the end state and x: d/dz_k is M (dx/dz0); the rest is known once dz_k/dp is
-        sens[k] = (M @ node_shift + y[I_S:I_S + 6].reshape(2, 3)
-                   + np.outer(f_end[:2], _moving(t[k + 1], omega)))
-        dxz = y[I_DXDZ:I_DXDZ + 2]
+        sens[k] = (
+            M @ node_shift
+            + y[I_S : I_S + 6].reshape(2, 3)
+            + np.outer(f_end[:2], _moving(t[k + 1], omega))
+        )
+        dxz = y[I_DXDZ : I_DXDZ + 2]
         dx_dz[k] = dxz
         # x_k = int_{t_k}^{t_{k+1}} xdot dt: both limits move, and the start state with t_k
-        dx_b += (dxz @ node_shift + y[I_DXDP:I_DXDP + 3] + f_end[2] * _moving(t[k + 1], omega)
-                 - f_k[2] * _moving(t[k], omega))
+        dx_b += (
+            dxz @ node_shift
+            + y[I_DXDP : I_DXDP + 3]
+            + f_end[2] * _moving(t[k + 1], omega)
+            - f_k[2] * _moving(t[k], omega)
+        )
         x_total += y[I_X]
         if power:
             samples.append((k, ts, ws, rows, node_shift))
@@ -129,8 +163,10 @@ def orbit_derivatives(orbit, power=False, rtol=1e-11, atol=1e-13, max_steps=200_
     for j in range(3):
         d, ok = shooting.solve_cyclic(jacs, c, -sens[:, :, j].ravel())
         if not ok:
-            raise ValueError(f"the shooting Jacobian of {params} is singular: the orbit is "
-                             f"at a fold, where it has no derivative in the parameters")
+            raise ValueError(
+                f"the shooting Jacobian of {params} is singular: the orbit is "
+                f"at a fold, where it has no derivative in the parameters"
+            )
         dnodes[:, :, j] = d.reshape(K, 2)
     factor = 2.0 if kind == "symmetric" else 1.0
     X = factor * x_total
@@ -153,8 +189,8 @@ def _mean_power(samples, dnodes, p, tau):
         q, dq_dz, dq_dp = field_power_terms(ts, zs, *p)
         base = dnodes[k] + node_shift
         for i in range(ts.size):
-            Phi = rows[i, I_PHI:I_PHI + 4].reshape(2, 2)
-            S = rows[i, I_S:I_S + 6].reshape(2, 3)
+            Phi = rows[i, I_PHI : I_PHI + 4].reshape(2, 2)
+            S = rows[i, I_S : I_S + 6].reshape(2, 3)
             f = rhs(ts[i], zs[i, 0], zs[i, 1], *p)
             dz = Phi @ base + S + np.outer(f[:2], _moving(ts[i], omega))
             total += ws[i] * q[i]

@@ -22,6 +22,7 @@ The parts: ``grid`` (points, tiles, bounds, argument checks), ``tiles`` (one til
 orbits or basin shares), ``checkpoint``, ``runner`` (in-process, local pool, dask),
 ``dataset`` (the xarray Dataset and its attributes); this module runs them.
 """
+
 import contextlib
 import dataclasses
 import json
@@ -33,21 +34,29 @@ from pathlib import Path
 import numpy as np
 
 from ..common import outputs, validate
-from .grid import _basin_settings, _grid, _orbit_settings, BRANCHES, MAX_WORKERS, run_attrs
-from .tiles import _tasks, ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTIONS
-from .checkpoint import _clear, _foreign, _spec_key, Checkpoint, SPEC
+from .checkpoint import SPEC, Checkpoint, _clear, _foreign, _spec_key
+from .dataset import (
+    ASYMMETRIC_DETECTION,
+    UNRESOLVED,
+    _assemble,
+    _common_attrs,
+    _dataset,
+    _fingerprint,
+    _orbit_var_attrs,
+)
+from .grid import BRANCHES, MAX_WORKERS, _basin_settings, _grid, _orbit_settings, run_attrs
 from .runner import _check_spawn, _client, run_tiles
-from .dataset import (_assemble, _common_attrs, _dataset, _fingerprint, _orbit_var_attrs,
-                      ASYMMETRIC_DETECTION, UNRESOLVED)
+from .tiles import ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTIONS, _tasks
 
 
 @dataclass(frozen=True)
 class _Run:
     """How an atlas runs and what it writes (checked)."""
-    out: Path = None                   # the .nc file
-    plot: Path = None                  # the regime map
-    folder: Path = None                # the checkpoint (tiles) folder
-    scheduler: object = None           # a dask address or Client
+
+    out: Path = None  # the .nc file
+    plot: Path = None  # the regime map
+    folder: Path = None  # the checkpoint (tiles) folder
+    scheduler: object = None  # a dask address or Client
     workers: int = None
     resume: bool = False
     progress: bool = True
@@ -57,26 +66,38 @@ class _Run:
 def _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles):
     """The checked _Run: every output checked before anything is computed (the file's
     folder exists, the tiles folder is ours or new, outputs.py)."""
+
     def name(k):
         return names.get(k, k)
-    resume, progress, keep_tiles = (validate.boolean(name(k), v) for k, v in (
-        ("resume", resume), ("progress", progress), ("keep_tiles", keep_tiles)))
+
+    resume, progress, keep_tiles = (
+        validate.boolean(name(k), v)
+        for k, v in (("resume", resume), ("progress", progress), ("keep_tiles", keep_tiles))
+    )
     out = None if out is None else validate.output_file(name("out"), out, (".nc",))
-    plot = None if plot is None else validate.output_file(name("plot"), plot,
-                                                          (".png", ".pdf", ".svg"))
+    plot = (
+        None if plot is None else validate.output_file(name("plot"), plot, (".png", ".pdf", ".svg"))
+    )
     folder = None
     if checkpoint is not None:
         folder = outputs.output_folder(name("checkpoint"), checkpoint, "atlas", _foreign)
     elif out is not None:
-        folder = outputs.output_folder(f"{name('out')} {out}: its tiles folder",
-                                       Path(f"{out}.tiles"), "atlas", _foreign)
+        folder = outputs.output_folder(
+            f"{name('out')} {out}: its tiles folder", Path(f"{out}.tiles"), "atlas", _foreign
+        )
     if resume and folder is None:
-        raise ValueError(f"{name('resume')} needs {name('out')} or checkpoint (where the tiles "
-                         "are)")
-    if scheduler is not None and not hasattr(scheduler, "submit") and (
-            not isinstance(scheduler, str) or not scheduler.strip()):
-        raise ValueError(f"{name('scheduler')} must be a dask.distributed address "
-                         f"(tcp://HOST:PORT) or Client, got {validate.show(scheduler)}")
+        raise ValueError(
+            f"{name('resume')} needs {name('out')} or checkpoint (where the tiles are)"
+        )
+    if (
+        scheduler is not None
+        and not hasattr(scheduler, "submit")
+        and (not isinstance(scheduler, str) or not scheduler.strip())
+    ):
+        raise ValueError(
+            f"{name('scheduler')} must be a dask.distributed address "
+            f"(tcp://HOST:PORT) or Client, got {validate.show(scheduler)}"
+        )
     if workers is not None:
         workers = validate.integer(name("workers"), workers, 0, MAX_WORKERS)
     if scheduler is None and ((os.cpu_count() or 1) if workers is None else workers) > 1:
@@ -94,9 +115,11 @@ def _compute(kind, names, grid, settings, run, fn=None):
     store = None
     if run.resume and (run.folder / SPEC).exists():
         if _spec_key(run.folder) != fp["key"]:
-            raise ValueError(f"cannot resume: the tiles in {run.folder} belong to another grid "
-                             f"or other settings (remove the folder, or drop "
-                             f"{names.get('resume', 'resume')})")
+            raise ValueError(
+                f"cannot resume: the tiles in {run.folder} belong to another grid "
+                f"or other settings (remove the folder, or drop "
+                f"{names.get('resume', 'resume')})"
+            )
         store = Checkpoint(run.folder, fp, resume=True)
     results = {}
     for n in tasks if store is not None else ():
@@ -109,31 +132,60 @@ def _compute(kind, names, grid, settings, run, fn=None):
     def on_result(n, r):
         nonlocal store
         if run.folder is not None:
-            if store is None:             # the first tile: the checkpoint folder now
+            if store is None:  # the first tile: the checkpoint folder now
                 store = Checkpoint(run.folder, fp, run.resume)
             store.save(n, r)
         results[n] = r
+
     t0 = time.perf_counter()
     with _client(names.get("scheduler", "scheduler"), run.scheduler) as client:
-        run_tiles(fn, tasks, set(results), on_result, client, run.workers, run.progress,
-                  desc=f"{kind} atlas")
-    info = {"seconds": time.perf_counter() - t0, "tiles": len(tasks), "tiles_reused": reused,
-            "tiles_computed": len(tasks) - reused,
-            "tile_seconds": sum(r["stats"].get("seconds", 0.0) for r in results.values())}
+        run_tiles(
+            fn,
+            tasks,
+            set(results),
+            on_result,
+            client,
+            run.workers,
+            run.progress,
+            desc=f"{kind} atlas",
+        )
+    info = {
+        "seconds": time.perf_counter() - t0,
+        "tiles": len(tasks),
+        "tiles_reused": reused,
+        "tiles_computed": len(tasks) - reused,
+        "tile_seconds": sum(r["stats"].get("seconds", 0.0) for r in results.values()),
+    }
     per_worker = {}
     for n in tasks:
         if n in results and n not in resumed:
             st = results[n]["stats"]
-            per_worker[st.get("pid", 0)] = per_worker.get(st.get("pid", 0), 0.0) + \
-                st.get("cpu_seconds", 0.0)
+            per_worker[st.get("pid", 0)] = per_worker.get(st.get("pid", 0), 0.0) + st.get(
+                "cpu_seconds", 0.0
+            )
     info["worker_cpu_seconds"] = sorted(per_worker.values(), reverse=True)
     return tasks, results, fp, info
 
 
-def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), out=None,
-          scheduler=None, workers=None, resume=False, tile=(20, 20), progress=True,
-          checkpoint=None, keep_tiles=False, plot=None, model=None, axes=("beta", "omega"),
-          **settings):
+def atlas(
+    gamma,
+    beta=(0.5, 6.0),
+    omega=(0.5, 20.0),
+    grid=(200, 200),
+    log=(),
+    out=None,
+    scheduler=None,
+    workers=None,
+    resume=False,
+    tile=(20, 20),
+    progress=True,
+    checkpoint=None,
+    keep_tiles=False,
+    plot=None,
+    model=None,
+    axes=("beta", "omega"),
+    **settings,
+):
     """The stability atlas of the symmetric forward and backward orbits.
 
     gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega), at most
@@ -157,24 +209,50 @@ def atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(200, 200), log=(), ou
     Every argument is checked, and every output path, before anything is computed.
     Returns an xarray.Dataset.
     """
-    return _orbit_atlas(**locals())       # the arguments, checked and named as here
+    return _orbit_atlas(**locals())  # the arguments, checked and named as here
 
 
-def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
-                 progress, checkpoint, keep_tiles, plot, settings, names=None, model=None,
-                 axes=("beta", "omega")):
+def _orbit_atlas(
+    gamma,
+    beta,
+    omega,
+    grid,
+    log,
+    out,
+    scheduler,
+    workers,
+    resume,
+    tile,
+    progress,
+    checkpoint,
+    keep_tiles,
+    plot,
+    settings,
+    names=None,
+    model=None,
+    axes=("beta", "omega"),
+):
     names = names or {}
     if model is not None or axes != ("beta", "omega"):
         from ..dynamics.nlink import as_model
         from .chain_atlas import slot_grid, slots
+
         model = as_model(model, names.get("model", "model"))
         order = slots(names, axes)
         if order != ("beta", "omega", "gamma") or not model.is_paper:
-            g = slot_grid(names, axes, {"beta": beta, "gamma": gamma, "omega": omega}, grid,
-                          log, tile)
-            return _chain_atlas(names, g, settings, model, order, _run(
-                names, out, plot, checkpoint, scheduler, workers, resume, progress,
-                keep_tiles))
+            g = slot_grid(
+                names, axes, {"beta": beta, "gamma": gamma, "omega": omega}, grid, log, tile
+            )
+            return _chain_atlas(
+                names,
+                g,
+                settings,
+                model,
+                order,
+                _run(
+                    names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles
+                ),
+            )
     g = _grid(names, gamma, beta, omega, grid, log, tile)
     s = _orbit_settings(settings)
     run = _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles)
@@ -187,12 +265,15 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
         conv = data[f"{b}_converged"]
         attrs[f"{b}_converged_fraction"] = float(conv.mean())
         attrs[f"{b}_unresolved_points"] = int(data[f"{b}_unresolved"].sum())
-    attrs["unresolved"] = (f"{{branch}}_unresolved: {UNRESOLVED}; the regime map marks "
-                           "those points with a cross")
+    attrs["unresolved"] = (
+        f"{{branch}}_unresolved: {UNRESOLVED}; the regime map marks those points with a cross"
+    )
     attrs.update(run_attrs(results))
     attrs["log_spectral_radius_source"] = (
-        "Orbit.log_spectral_radius" if _orbit_has_log_rho() else
-        "log(Orbit.spectral_radius) (the solver has no log_spectral_radius yet)")
+        "Orbit.log_spectral_radius"
+        if _orbit_has_log_rho()
+        else "log(Orbit.spectral_radius) (the solver has no log_spectral_radius yet)"
+    )
     attrs["asymmetric_detection"] = ASYMMETRIC_DETECTION
     ds = _dataset(g, data, attrs, _orbit_var_attrs(s))
     _finish(ds, run)
@@ -200,6 +281,7 @@ def _orbit_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume,
         import matplotlib.pyplot as plt
 
         from .atlas_plot import regime_map
+
         with outputs.atomic_file(run.plot) as tmp:
             fig, _ = regime_map(ds, tmp)
         plt.close(fig)
@@ -211,13 +293,16 @@ def _chain_atlas(names, g, settings, model, axes, run):
     chain_atlas.py's continuation in N dimensions, through the same checkpoints and
     schedulers; ``axes`` the parameters of the grid's (beta, omega, gamma) slots."""
     from . import chain_atlas
+
     s = chain_atlas.chain_settings(settings, model, axes)
-    tasks, results, fp, info = _compute(chain_atlas.KIND, names, g, s, run,
-                                        fn=chain_atlas.chain_orbit_tile)
+    tasks, results, fp, info = _compute(
+        chain_atlas.KIND, names, g, s, run, fn=chain_atlas.chain_orbit_tile
+    )
     ds = chain_atlas.chain_dataset(g, s, fp, info, run.scheduler, tasks, results, model)
     _finish(ds, run)
     if run.plot is not None:
         import matplotlib.pyplot as plt
+
         fig = chain_atlas.stability_map([ds])
         with outputs.atomic_file(run.plot) as tmp:
             fig.savefig(tmp, dpi=130, format=run.plot.suffix[1:].lower())
@@ -227,6 +312,7 @@ def _chain_atlas(names, g, settings, model, axes, run):
 
 def _orbit_has_log_rho():
     from ..dynamics.orbits import Orbit
+
     names = {f.name for f in dataclasses.fields(Orbit)}
     return "log_spectral_radius" in names or hasattr(Orbit, "log_spectral_radius")
 
@@ -243,10 +329,26 @@ def _finish(ds, run):
             run.folder.rmdir()
 
 
-def basin_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(12, 12), basin_grid=32,
-                log=(), out=None, scheduler=None, workers=None, resume=False, tile=(1, 1),
-                progress=True, checkpoint=None, keep_tiles=False, max_periods=200,
-                capture=1e-3, rtol=1e-7, model=None):
+def basin_atlas(
+    gamma,
+    beta=(0.5, 6.0),
+    omega=(0.5, 20.0),
+    grid=(12, 12),
+    basin_grid=32,
+    log=(),
+    out=None,
+    scheduler=None,
+    workers=None,
+    resume=False,
+    tile=(1, 1),
+    progress=True,
+    checkpoint=None,
+    keep_tiles=False,
+    max_periods=200,
+    capture=1e-3,
+    rtol=1e-7,
+    model=None,
+):
     """The share of a basin_grid x basin_grid grid of initial conditions (theta0, phi0)
     in [-pi, pi) x [-pi, pi] attracted to each stable symmetric orbit, at each (beta,
     omega) of a coarse grid, through the same tiles, checkpoints and schedulers as
@@ -255,7 +357,7 @@ def basin_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(12, 12), basin_
     straight (chain_basins.py; the dataset's ``initial_conditions`` attribute says it).
     basin_grid, max_periods, capture and rtol are checked as ``basins.basins`` checks
     them (basin_grid at most validate.MAX_GRID), the rest as :func:`atlas` checks them."""
-    return _basin_atlas(**locals())       # the arguments, checked and named as here
+    return _basin_atlas(**locals())  # the arguments, checked and named as here
 
 
 def _model(names, model):
@@ -263,6 +365,7 @@ def _model(names, model):
     if model is None:
         return None
     from ..dynamics.nlink import as_model
+
     model = as_model(model, names.get("model", "model"))
     return None if model.is_paper else model
 
@@ -271,19 +374,39 @@ def _model_attrs(model, attrs):
     """The attributes that say which swimmer an atlas maps (none for the paper's)."""
     if model is not None:
         from .chain_atlas import model_attrs
+
         attrs.update(model_attrs(model))
         attrs["title"] += f" of model {model.name!r} ({model.n_links} links)"
 
 
-def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, workers, resume,
-                 tile, progress, checkpoint, keep_tiles, max_periods, capture, rtol,
-                 names=None, model=None):
+def _basin_atlas(
+    gamma,
+    beta,
+    omega,
+    grid,
+    basin_grid,
+    log,
+    out,
+    scheduler,
+    workers,
+    resume,
+    tile,
+    progress,
+    checkpoint,
+    keep_tiles,
+    max_periods,
+    capture,
+    rtol,
+    names=None,
+    model=None,
+):
     names = names or {}
     model = _model(names, model)
     g = _grid(names, gamma, beta, omega, grid, log, tile)
     s = _basin_settings(names, basin_grid, max_periods, capture, rtol)
     if model is not None:
         from .chain_atlas import model_settings
+
         s.update(model_settings(model))
     run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("basins", names, g, s, run)
@@ -291,22 +414,43 @@ def _basin_atlas(gamma, beta, omega, grid, basin_grid, log, out, scheduler, work
     attrs = _common_attrs("basins", g, s, fp, info, run.scheduler)
     _model_attrs(model, attrs)
     from .chain_basins import plane
-    attrs["initial_conditions"] = (f"{s['basin_grid']} x {s['basin_grid']} of "
-                                   f"{plane(model) if model else '(theta0, phi0)'}, theta0 in "
-                                   "[-pi, pi), the first joint's angle in [-pi, pi]")
-    var_attrs = {k: {"description": f"share of the initial conditions attracted to the "
-                                    f"{k[6:]} orbit" if k.startswith("share_f") or
-                                    k.startswith("share_b") else k.replace("_", " ")}
-                 for k in BASIN_VARS}
+
+    attrs["initial_conditions"] = (
+        f"{s['basin_grid']} x {s['basin_grid']} of "
+        f"{plane(model) if model else '(theta0, phi0)'}, theta0 in "
+        "[-pi, pi), the first joint's angle in [-pi, pi]"
+    )
+    var_attrs = {
+        k: {
+            "description": f"share of the initial conditions attracted to the {k[6:]} orbit"
+            if k.startswith("share_f") or k.startswith("share_b")
+            else k.replace("_", " ")
+        }
+        for k in BASIN_VARS
+    }
     ds = _dataset(g, data, attrs, var_attrs)
     _finish(ds, run)
     return ds
 
 
-def attractor_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(4, 4), log=(), out=None,
-                    scheduler=None, workers=None, resume=False, tile=(1, 1), progress=True,
-                    checkpoint=None, keep_tiles=False, basin_grid=(12, 12), model=None,
-                    **search):
+def attractor_atlas(
+    gamma,
+    beta=(0.5, 6.0),
+    omega=(0.5, 20.0),
+    grid=(4, 4),
+    log=(),
+    out=None,
+    scheduler=None,
+    workers=None,
+    resume=False,
+    tile=(1, 1),
+    progress=True,
+    checkpoint=None,
+    keep_tiles=False,
+    basin_grid=(12, 12),
+    model=None,
+    **search,
+):
     """Which attractors exist where: at each (beta, omega) of a coarse grid, the
     attractors of the stroboscopic map (attractors.attractors) from a basin_grid =
     (n_theta, n_phi) grid of initial conditions, as counts per type and basin shares (per
@@ -317,29 +461,53 @@ def attractor_atlas(gamma, beta=(0.5, 6.0), omega=(0.5, 20.0), grid=(4, 4), log=
     checks them.  model: a two-link swimcore.Model, ModelSpec or model file (None: the
     paper's), classified as attractors(params, model=) does (strobe.ModelMap).  The
     dataset's ``search`` attribute states the coverage."""
-    return _attractor_atlas(**locals())   # the arguments, checked and named as here
+    return _attractor_atlas(**locals())  # the arguments, checked and named as here
 
 
-def _attractor_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, resume, tile,
-                     progress, checkpoint, keep_tiles, basin_grid, search, names=None,
-                     model=None):
-    from .attractors import TYPES as ATTRACTOR_TYPES, search_dict, search_settings
+def _attractor_atlas(
+    gamma,
+    beta,
+    omega,
+    grid,
+    log,
+    out,
+    scheduler,
+    workers,
+    resume,
+    tile,
+    progress,
+    checkpoint,
+    keep_tiles,
+    basin_grid,
+    search,
+    names=None,
+    model=None,
+):
+    from .attractors import TYPES as ATTRACTOR_TYPES
+    from .attractors import search_dict, search_settings
+
     names = {"grid_of_initial_conditions": "basin_grid", **(names or {})}
     model = _model(names, model)
     g = _grid(names, gamma, beta, omega, grid, log, tile)
-    if model is not None:                 # its map's checks (two links), before computing
+    if model is not None:  # its map's checks (two links), before computing
         from ..model.params import Params
         from .strobe import ModelMap
+
         ModelMap(Params(g.beta[0], g.gammas[0], g.omega[0]), model)
     if "grid" in search:
-        raise ValueError("the grid of initial conditions is basin_grid here (grid is the "
-                         "(beta, omega) grid)")
+        raise ValueError(
+            "the grid of initial conditions is basin_grid here (grid is the (beta, omega) grid)"
+        )
     # the search's grid is the grid of initial conditions (names' "grid" is the atlas's)
-    s = search_dict(search_settings({**names, "grid": names["grid_of_initial_conditions"]},
-                                    grid=basin_grid, **search))
+    s = search_dict(
+        search_settings(
+            {**names, "grid": names["grid_of_initial_conditions"]}, grid=basin_grid, **search
+        )
+    )
     search_only = dict(s)
     if model is not None:
         from .chain_atlas import model_settings
+
         s.update(model_settings(model))
     run = _run(names, out, None, checkpoint, scheduler, workers, resume, progress, keep_tiles)
     tasks, results, fp, info = _compute("attractors", names, g, s, run)
@@ -351,15 +519,28 @@ def _attractor_atlas(gamma, beta, omega, grid, log, out, scheduler, workers, res
     attrs["types_found"] = ",".join(found) or "none"
     attrs["not_classified_largest_share"] = float(np.max(data["share_not_classified"]))
     points = int(np.size(data["n_attractors"]))
-    kinds = ("only period-1 attractors" if found == ["period-1"] else
-             f"attractors of type {', '.join(found) or 'none'}")
-    attrs["summary"] = (f"{kinds} at the {points} points; search per point: {s['grid'][0]} x "
-                        f"{s['grid'][1]} initial conditions, transient {s['transient']} "
-                        f"periods, k <= {s['k_max']}; at most "
-                        f"{100 * attrs['not_classified_largest_share']:.2f} % not classified")
-    var_attrs = {k: {"description": ("number of attractors of type " if k.startswith("n_")
-                                     else "share of the initial conditions attracted to ")
-                     + k.split("_", 1)[1].replace("_", " ")} for k in ATTRACTOR_VARS}
+    kinds = (
+        "only period-1 attractors"
+        if found == ["period-1"]
+        else f"attractors of type {', '.join(found) or 'none'}"
+    )
+    attrs["summary"] = (
+        f"{kinds} at the {points} points; search per point: {s['grid'][0]} x "
+        f"{s['grid'][1]} initial conditions, transient {s['transient']} "
+        f"periods, k <= {s['k_max']}; at most "
+        f"{100 * attrs['not_classified_largest_share']:.2f} % not classified"
+    )
+    var_attrs = {
+        k: {
+            "description": (
+                "number of attractors of type "
+                if k.startswith("n_")
+                else "share of the initial conditions attracted to "
+            )
+            + k.split("_", 1)[1].replace("_", " ")
+        }
+        for k in ATTRACTOR_VARS
+    }
     ds = _dataset(g, data, attrs, var_attrs)
     _finish(ds, run)
     return ds

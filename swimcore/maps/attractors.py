@@ -39,7 +39,11 @@ the paper's swimmer, whose grid trajectories integrate theta and phi alone
 integrate the monodromy (``integrate.MONODROMY``) (strobe.py); :class:`ModelMap` is a
 two-link model of the family (``attractors(params, model=...)``; the rotating field's
 step-out: stepout.py).
+
+Following, confirming and classifying are one pipeline over the same grid state, which
+reads best whole.
 """
+
 import math
 import time
 from dataclasses import asdict, dataclass, field
@@ -50,12 +54,31 @@ from ..common import validate
 from ..dynamics import nlink, shooting
 from ..dynamics.floquet import LogMonodromy, multipliers
 from ..dynamics.orbits import wrap_angle
-from .strobe import (LYAPUNOV_BLOCKS, TWO_PI, ModelMap, StroboscopicMap, SwimmerMap,
-                     lyapunov_exponent, newton_periodic)
+from .strobe import (
+    LYAPUNOV_BLOCKS,
+    TWO_PI,
+    ModelMap,
+    StroboscopicMap,
+    SwimmerMap,
+    lyapunov_exponent,
+    newton_periodic,
+)
 
-__all__ = ["Attractor", "Attractors", "ModelMap", "Search", "StroboscopicMap", "SwimmerMap",
-           "TYPES", "attractors", "classify", "lyapunov_exponent", "newton_periodic",
-           "search_dict", "search_settings"]
+__all__ = [
+    "TYPES",
+    "Attractor",
+    "Attractors",
+    "ModelMap",
+    "Search",
+    "StroboscopicMap",
+    "SwimmerMap",
+    "attractors",
+    "classify",
+    "lyapunov_exponent",
+    "newton_periodic",
+    "search_dict",
+    "search_settings",
+]
 
 #: the attractor types (the JSON's ``type``)
 TYPES = ("period-1", "period-k", "tumbling", "quasi-periodic", "chaotic")
@@ -80,16 +103,17 @@ def _distance(a, b):
 @dataclass(frozen=True)
 class Search:
     """What is searched (the coverage the result states)."""
-    grid: tuple = (24, 24)                       # (n_theta, n_phi) initial conditions
-    theta_range: tuple = (-math.pi, math.pi)     # both ends included (basins.basins' grid)
+
+    grid: tuple = (24, 24)  # (n_theta, n_phi) initial conditions
+    theta_range: tuple = (-math.pi, math.pi)  # both ends included (basins.basins' grid)
     phi_range: tuple = (-math.pi, math.pi)
-    transient: int = 400                         # most periods before a trajectory settles
-    k_max: int = 8                               # periods of period-k orbits searched
-    tol: float = 1e-8                            # recurrence |F^k z - z|
-    record: int = 400                            # periods recorded of unsettled ones
-    lyapunov_periods: int = 2000                 # periods of the Lyapunov estimate
-    zero_band: float = 5e-3                      # |lambda| below this (+ 3 error): zero
-    newton_tol: float = 1e-9                     # Newton residual on F^k
+    transient: int = 400  # most periods before a trajectory settles
+    k_max: int = 8  # periods of period-k orbits searched
+    tol: float = 1e-8  # recurrence |F^k z - z|
+    record: int = 400  # periods recorded of unsettled ones
+    lyapunov_periods: int = 2000  # periods of the Lyapunov estimate
+    zero_band: float = 5e-3  # |lambda| below this (+ 3 error): zero
+    newton_tol: float = 1e-9  # Newton residual on F^k
 
 
 def search_settings(names=None, **kwargs):
@@ -98,28 +122,32 @@ def search_settings(names=None, **kwargs):
 
     def name(k):
         return names.get(k, k)
+
     known = [f.name for f in Search.__dataclass_fields__.values()]
     for k in kwargs:
         if k not in known:
-            raise ValueError(f"{k} is not a setting of attractors (its settings: "
-                             f"{', '.join(known)})")
+            raise ValueError(
+                f"{k} is not a setting of attractors (its settings: {', '.join(known)})"
+            )
     s = Search(**kwargs)
     grid = s.grid
     if isinstance(grid, (str, bytes)) or np.ndim(grid) != 1 or len(grid) != 2:
         raise validate.invalid(name("grid"), "two integers (n_theta, n_phi) >= 2", grid)
     grid = tuple(validate.integer(name("grid"), g, 2, validate.MAX_GRID) for g in grid)
-    return Search(grid=grid,
-                  theta_range=validate.interval(name("theta_range"), s.theta_range),
-                  phi_range=validate.interval(name("phi_range"), s.phi_range),
-                  transient=validate.integer(name("transient"), s.transient, 1, 1_000_000),
-                  k_max=validate.integer(name("k_max"), s.k_max, 1, 64),
-                  tol=validate.positive(name("tol"), s.tol, 1e-3),
-                  record=validate.integer(name("record"), s.record, 10, 1_000_000),
-                  lyapunov_periods=validate.integer(name("lyapunov_periods"),
-                                                    s.lyapunov_periods, 10 * LYAPUNOV_BLOCKS,
-                                                    10_000_000),
-                  zero_band=validate.positive(name("zero_band"), s.zero_band),
-                  newton_tol=validate.positive(name("newton_tol"), s.newton_tol, 1e-3))
+    return Search(
+        grid=grid,
+        theta_range=validate.interval(name("theta_range"), s.theta_range),
+        phi_range=validate.interval(name("phi_range"), s.phi_range),
+        transient=validate.integer(name("transient"), s.transient, 1, 1_000_000),
+        k_max=validate.integer(name("k_max"), s.k_max, 1, 64),
+        tol=validate.positive(name("tol"), s.tol, 1e-3),
+        record=validate.integer(name("record"), s.record, 10, 1_000_000),
+        lyapunov_periods=validate.integer(
+            name("lyapunov_periods"), s.lyapunov_periods, 10 * LYAPUNOV_BLOCKS, 10_000_000
+        ),
+        zero_band=validate.positive(name("zero_band"), s.zero_band),
+        newton_tol=validate.positive(name("newton_tol"), s.newton_tol, 1e-3),
+    )
 
 
 @dataclass
@@ -127,6 +155,7 @@ class Attractor:
     """One attractor: its type, k and winding (periodic ones), its points (the k points of
     a periodic orbit, or the recorded cloud), multipliers of F^k or Lyapunov exponent, and
     how many of the grid's initial conditions reach it."""
+
     type: str
     count: int = 0
     k: int = None
@@ -149,10 +178,13 @@ class Attractor:
         if self.winding is not None:
             d["winding"] = self.winding
         if self.type in ("period-1", "period-k", "tumbling"):
-            center = math.pi if self.branch == "backward" else 0.0     # about its mean
+            center = math.pi if self.branch == "backward" else 0.0  # about its mean
             d["points"] = [[float(wrap_angle(p[0], center)), float(p[1])] for p in self.points]
-            d["multipliers"] = ([[float(m.real), float(m.imag)] for m in self.multipliers]
-                                if np.all(np.isfinite(self.multipliers)) else None)
+            d["multipliers"] = (
+                [[float(m.real), float(m.imag)] for m in self.multipliers]
+                if np.all(np.isfinite(self.multipliers))
+                else None
+            )
             d["log_multipliers"] = [float(v) for v in self.log_multipliers]
             d["newton_residual"], d["newton_iterations"] = self.residual, self.iterations
             if self.log_multipliers[0] < LOG_EPSILON * self.k:
@@ -169,6 +201,7 @@ class Attractor:
 @dataclass
 class Attractors:
     """The classification of one parameter point (``to_dict``: the JSON)."""
+
     attractors: list
     coverage: dict
     map: dict
@@ -185,15 +218,22 @@ class Attractors:
     def to_dict(self):
         total = self.coverage["initial_conditions"]
         types = sorted({a.type for a in self.attractors})
-        return {**self.map, "attractors": [a.to_dict(total) for a in self.attractors],
-                "shares": self.shares(), "coverage": self.coverage,
-                "summary": _summary(types, self.coverage), "seconds": self.seconds}
+        return {
+            **self.map,
+            "attractors": [a.to_dict(total) for a in self.attractors],
+            "shares": self.shares(),
+            "coverage": self.coverage,
+            "summary": _summary(types, self.coverage),
+            "seconds": self.seconds,
+        }
 
 
 def _summary(types, coverage):
-    cov = (f"{coverage['initial_conditions']} initial conditions on a "
-           f"{coverage['grid'][0]} x {coverage['grid'][1]} grid, transient "
-           f"{coverage['transient']} periods, periods k <= {coverage['k_max']}")
+    cov = (
+        f"{coverage['initial_conditions']} initial conditions on a "
+        f"{coverage['grid'][0]} x {coverage['grid'][1]} grid, transient "
+        f"{coverage['transient']} periods, periods k <= {coverage['k_max']}"
+    )
     left = coverage["not_classified_share"]
     tail = f"; {100 * left:.2f} % not classified" if left else "; every one classified"
     if types == ["period-1"]:
@@ -215,7 +255,7 @@ def _recurrence(P, k_max, tol):
     m = P.shape[1]
     ks, adv = np.zeros(m, int), np.zeros(m)
     with np.errstate(invalid="ignore"):
-        for k in range(k_max, 0, -1):          # the smallest k is the one kept
+        for k in range(k_max, 0, -1):  # the smallest k is the one kept
             hit = (_distance(P[-1], P[-1 - k]) < tol) & (_distance(P[-2], P[-2 - k]) < tol)
             ks[hit] = k
             adv[hit] = P[-1, hit, 0] - P[-1 - k, hit, 0]
@@ -232,15 +272,22 @@ def _confirm(fmap, k, m, nodes, s, symmetric):
     if not ok:
         return None
     d = _minimal_period(z, max(s.tol, 10 * s.newton_tol, SAME_POINT))
-    if d < k:                   # Newton on F^k found an orbit of period d | k: solve that
-        return _confirm(fmap, d, m * d // k, z[:d], s, symmetric) if (m * d) % k == 0 \
-            else None
+    if d < k:  # Newton on F^k found an orbit of period d | k: solve that
+        return _confirm(fmap, d, m * d // k, z[:d], s, symmetric) if (m * d) % k == 0 else None
     mult = multipliers(LogMonodromy.product(J, float(np.sum(logdet))))
     if not mult.log_spectral_radius < 0:
         return None
     kind = "tumbling" if m else ("period-1" if k == 1 else "period-k")
-    a = Attractor(kind, k=int(k), winding=float(m / k), points=z, multipliers=mult.values,
-                  log_multipliers=mult.log_moduli, residual=res, iterations=int(it))
+    a = Attractor(
+        kind,
+        k=int(k),
+        winding=float(m / k),
+        points=z,
+        multipliers=mult.values,
+        log_multipliers=mult.log_moduli,
+        residual=res,
+        iterations=int(it),
+    )
     if kind == "period-1":
         a.symmetric, a.branch = False, None
         for name, z0 in symmetric.items():
@@ -299,8 +346,12 @@ def _dilated(cells):
     out = set()
     for c in cells:
         i, j = divmod(c, CELLS)
-        out.update(((i + di) % CELLS) * CELLS + j + dj for di in (-1, 0, 1) for dj in (-1, 0, 1)
-                   if 0 <= j + dj < CELLS)
+        out.update(
+            ((i + di) % CELLS) * CELLS + j + dj
+            for di in (-1, 0, 1)
+            for dj in (-1, 0, 1)
+            if 0 <= j + dj < CELLS
+        )
     return frozenset(out)
 
 
@@ -316,15 +367,16 @@ def attractors(params=None, fmap=None, *, model=None, **search):
     ``search``: the fields of :class:`Search`.
     Returns an :class:`Attractors` (``to_dict()``: the JSON)."""
     if (params is None) == (fmap is None):
-        raise ValueError("attractors needs params (the swimmer's) or fmap (a "
-                         "StroboscopicMap), one of them")
+        raise ValueError(
+            "attractors needs params (the swimmer's) or fmap (a StroboscopicMap), one of them"
+        )
     if fmap is not None and model is not None:
-        raise validate.ArgumentError("model", "is the model of params: with fmap (a "
-                                              "StroboscopicMap) give neither", ["fmap"])
+        raise validate.ArgumentError(
+            "model", "is the model of params: with fmap (a StroboscopicMap) give neither", ["fmap"]
+        )
     if fmap is None:
         model = None if model is None else nlink.as_model(model)
-        fmap = (SwimmerMap(params) if model is None or model.is_paper
-                else ModelMap(params, model))
+        fmap = SwimmerMap(params) if model is None or model.is_paper else ModelMap(params, model)
     elif not isinstance(fmap, StroboscopicMap):
         raise validate.invalid("fmap", "a StroboscopicMap", fmap)
     s = search_settings(**search)
@@ -337,9 +389,9 @@ def classify(fmap, s):
     Z0 = _grid_points(s)
     n = Z0.shape[0]
     z = Z0.copy()
-    block = s.k_max + 2              # the recurrence test needs k_max + 2 iterates
+    block = s.k_max + 2  # the recurrence test needs k_max + 2 iterates
     settled_k, settled_m = np.zeros(n, int), np.zeros(n, int)
-    tails = {}                          # index -> its last k + 1 points (unwrapped)
+    tails = {}  # index -> its last k + 1 points (unwrapped)
     failed = np.zeros(n, bool)
     active = np.ones(n, bool)
     periods = 0
@@ -353,7 +405,7 @@ def classify(fmap, s):
         for c in np.nonzero((ks > 0) & ~bad)[0]:
             i = idx[c]
             settled_k[i], settled_m[i] = ks[c], int(round(adv[c] / TWO_PI))
-            tails[i] = P[-1 - ks[c]:-1, c].copy()
+            tails[i] = P[-1 - ks[c] : -1, c].copy()
             active[i] = False
         last = P[-1].copy()
         last[:, 0] = wrap_angle(last[:, 0])
@@ -363,6 +415,7 @@ def classify(fmap, s):
 
     def note(why, count):
         reasons[why] = reasons.get(why, 0) + int(count)
+
     # the recurrent trajectories: one Newton per distinct orbit
     todo = [i for i in np.nonzero(settled_k)[0]]
     finals = z
@@ -377,8 +430,10 @@ def classify(fmap, s):
         if a is None:
             near = same & (_distance(finals, finals[i]) < 1e-4)
             near[i] = True
-            note(f"recurrent with period {k} but not confirmed by Newton on F^{k} as a stable "
-                 "orbit", near.sum())
+            note(
+                f"recurrent with period {k} but not confirmed by Newton on F^{k} as a stable orbit",
+                near.sum(),
+            )
             pending &= ~near
             continue
         a = _known(found, a)
@@ -398,15 +453,23 @@ def classify(fmap, s):
     note("an integration failed", failed.sum())
     reasons = {k: v for k, v in reasons.items() if v}
     classified = sum(a.count for a in found)
-    coverage = {"grid": list(s.grid), "theta_range": list(s.theta_range),
-                "phi_range": list(s.phi_range), "initial_conditions": n,
-                "transient": s.transient, "block": block, "k_max": s.k_max,
-                "recurrence_tol": s.tol, "record": s.record,
-                "lyapunov_periods": s.lyapunov_periods, "zero_band": s.zero_band,
-                "settled_within_transient": int(np.count_nonzero(settled_k)),
-                "not_classified_share": (n - classified) / n,
-                "not_classified": {k: v / n for k, v in reasons.items()},
-                "searched": list(TYPES)}
+    coverage = {
+        "grid": list(s.grid),
+        "theta_range": list(s.theta_range),
+        "phi_range": list(s.phi_range),
+        "initial_conditions": n,
+        "transient": s.transient,
+        "block": block,
+        "k_max": s.k_max,
+        "recurrence_tol": s.tol,
+        "record": s.record,
+        "lyapunov_periods": s.lyapunov_periods,
+        "zero_band": s.zero_band,
+        "settled_within_transient": int(np.count_nonzero(settled_k)),
+        "not_classified_share": (n - classified) / n,
+        "not_classified": {k: v / n for k, v in reasons.items()},
+        "searched": list(TYPES),
+    }
     return Attractors(found, coverage, fmap.describe(), time.perf_counter() - t0)
 
 
@@ -429,8 +492,11 @@ def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
     # centroid (within DRIFT of the cloud's extent); a slow transient, drifting still, has
     # not (its largest exponent may be within the zero band: a multiplier near 1)
     drifting = [c for c in moving if _drifting(P[:, c])]
-    note(f"still drifting after {s.transient} + {s.record} periods (a slow transient: "
-         "longer transient or record)", len(drifting))
+    note(
+        f"still drifting after {s.transient} + {s.record} periods (a slow transient: "
+        "longer transient or record)",
+        len(drifting),
+    )
     moving = [c for c in moving if c not in drifting]
     if not moving:
         return
@@ -439,7 +505,7 @@ def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
     cells = [_cells(P[:, c], lo, hi) for c in range(P.shape[1])]
     winding = (P[-1, :, 0] - P[0, :, 0]) / (TWO_PI * s.record)
     group = -np.ones(P.shape[1], int)
-    reps, union = [], []                # a representative and the cells of each group
+    reps, union = [], []  # a representative and the cells of each group
     for c in range(P.shape[1]):
         for g, u in enumerate(union):
             if len(cells[c] & u) >= OVERLAP * len(cells[c]):
@@ -459,13 +525,24 @@ def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
             continue
         band = s.zero_band + 3 * err
         if lam < -band:
-            note(f"contracting (Lyapunov exponent {lam:.3g}) without a stable orbit of "
-                 f"period <= {s.k_max}: the transient is too short or the period above "
-                 "the bound", members)
+            note(
+                f"contracting (Lyapunov exponent {lam:.3g}) without a stable orbit of "
+                f"period <= {s.k_max}: the transient is too short or the period above "
+                "the bound",
+                members,
+            )
             continue
-        found.append(Attractor("chaotic" if lam > band else "quasi-periodic", count=members,
-                               winding=float(winding[r]), points=P[:, r].copy(),
-                               exponent=lam, exponent_error=err, cells=cells[r]))
+        found.append(
+            Attractor(
+                "chaotic" if lam > band else "quasi-periodic",
+                count=members,
+                winding=float(winding[r]),
+                points=P[:, r].copy(),
+                exponent=lam,
+                exponent_error=err,
+                cells=cells[r],
+            )
+        )
 
 
 def _approached(fmap, s, path, symmetric):
@@ -479,8 +556,9 @@ def _approached(fmap, s, path, symmetric):
         a = _confirm(fmap, k, m, path[-k:], s, symmetric)
         if a is None:
             continue
-        before, last = (float(np.min(_distance(p[None, :], a.points)))
-                        for p in (path[-s.k_max - 2], path[-1]))
+        before, last = (
+            float(np.min(_distance(p[None, :], a.points))) for p in (path[-s.k_max - 2], path[-1])
+        )
         if last < before or last < s.tol:
             return a
     return None

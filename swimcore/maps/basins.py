@@ -13,6 +13,8 @@ does (``capture_regions``).  A trajectory is followed only until it enters the r
 not until it is within ``capture`` of the orbit: fewer periods for the same labels.
 The trajectories integrate theta and phi alone (``integrate.REDUCED``), the error norm
 over both."""
+
+import itertools
 import math
 
 import numba
@@ -22,7 +24,7 @@ from ..common import validate
 from ..dynamics.integrate import N_VAR, REDUCED, SUCCESS, integrate_level
 from ..dynamics.orbits import checked_orbit, find_orbit
 from ..model.params import as_params
-from .basin_result import MAX_PERIODS, NOT_CONVERGED, OTHER, REGION_AXIS, Basins  # noqa: F401
+from .basin_result import MAX_PERIODS, NOT_CONVERGED, OTHER, REGION_AXIS, Basins
 
 
 @numba.njit(cache=True)
@@ -32,8 +34,21 @@ def _angle_distance(a, b):
 
 
 @numba.njit(cache=True)
-def _follow_regions(theta0, phi0, beta, gamma, omega, attractors, shapes, radii2, max_periods,
-                    capture, settle, rtol, atol):
+def _follow_regions(
+    theta0,
+    phi0,
+    beta,
+    gamma,
+    omega,
+    attractors,
+    shapes,
+    radii2,
+    max_periods,
+    capture,
+    settle,
+    rtol,
+    atol,
+):
     """Label of the attractor that (theta0, phi0) converges to, and the periods it took;
     captured within ``capture`` of attractor a, or where e^T shapes[a] e < radii2[a]."""
     T = 2 * math.pi / omega
@@ -42,11 +57,12 @@ def _follow_regions(theta0, phi0, beta, gamma, omega, attractors, shapes, radii2
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
     prev0, prev1 = theta0, phi0
     n_regions = shapes.shape[0]
-    zero = 0 * max_periods        # no literal constants as arguments (integrate.derivative)
+    zero = 0 * max_periods  # no literal constants as arguments (integrate.derivative)
     level, n_err, max_steps = REDUCED + zero, 2 + zero, 100000 + zero
     for k in range(1, max_periods + 1):
-        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, level, n_err, rtol,
-                                             atol, max_steps, none_t, none_rows)
+        y, status, _, _, _ = integrate_level(
+            y, 0.0, T, beta, gamma, omega, level, n_err, rtol, atol, max_steps, none_t, none_rows
+        )
         if status != SUCCESS:
             return NOT_CONVERGED, k
         for a in range(attractors.shape[0]):
@@ -55,8 +71,11 @@ def _follow_regions(theta0, phi0, beta, gamma, omega, attractors, shapes, radii2
             if abs(d0) < capture and abs(d1) < capture:
                 return a, k
             if a < n_regions:
-                v = (shapes[a, 0, 0] * d0 * d0 + 2.0 * shapes[a, 0, 1] * d0 * d1
-                     + shapes[a, 1, 1] * d1 * d1)
+                v = (
+                    shapes[a, 0, 0] * d0 * d0
+                    + 2.0 * shapes[a, 0, 1] * d0 * d1
+                    + shapes[a, 1, 1] * d1 * d1
+                )
                 if v < radii2[a]:
                     return a, k
         if _angle_distance(y[0], prev0) < settle and abs(y[1] - prev1) < settle:
@@ -65,25 +84,62 @@ def _follow_regions(theta0, phi0, beta, gamma, omega, attractors, shapes, radii2
     return NOT_CONVERGED, max_periods
 
 
-
-
 @numba.njit(cache=True)
-def _follow(theta0, phi0, beta, gamma, omega, attractors, max_periods, capture, settle,
-            rtol, atol):
+def _follow(theta0, phi0, beta, gamma, omega, attractors, max_periods, capture, settle, rtol, atol):
     """Label of the attractor that (theta0, phi0) converges to, and the periods it took
     (captured within ``capture`` of an attractor only)."""
-    return _follow_regions(theta0, phi0, beta, gamma, omega, attractors, np.zeros((0, 2, 2)),
-                           np.zeros(0), max_periods, capture, settle, rtol, atol)
+    return _follow_regions(
+        theta0,
+        phi0,
+        beta,
+        gamma,
+        omega,
+        attractors,
+        np.zeros((0, 2, 2)),
+        np.zeros(0),
+        max_periods,
+        capture,
+        settle,
+        rtol,
+        atol,
+    )
 
 
 @numba.njit(cache=True, parallel=True)
-def _basin_chunk(thetas, phis, beta, gamma, omega, attractors, shapes, radii2, max_periods,
-                 capture, settle, rtol, atol, labels, periods):
+def _basin_chunk(
+    thetas,
+    phis,
+    beta,
+    gamma,
+    omega,
+    attractors,
+    shapes,
+    radii2,
+    max_periods,
+    capture,
+    settle,
+    rtol,
+    atol,
+    labels,
+    periods,
+):
     n = thetas.shape[0]
     for i in numba.prange(n):
-        labels[i], periods[i] = _follow_regions(thetas[i], phis[i], beta, gamma, omega,
-                                                attractors, shapes, radii2, max_periods,
-                                                capture, settle, rtol, atol)
+        labels[i], periods[i] = _follow_regions(
+            thetas[i],
+            phis[i],
+            beta,
+            gamma,
+            omega,
+            attractors,
+            shapes,
+            radii2,
+            max_periods,
+            capture,
+            settle,
+            rtol,
+            atol,
+        )
 
 
 def stable_orbits(params, strict=False):
@@ -95,11 +151,16 @@ def stable_orbits(params, strict=False):
     for branch in ("forward", "backward"):
         o = find_orbit(params, branch)
         if strict and o.stability in (None, "marginal"):
-            why = f"not converged: {o.message}" if not o.converged else (
-                f"its stability is marginal, |rho - 1| within {o.stability_margin:.1e}")
+            why = (
+                f"not converged: {o.message}"
+                if not o.converged
+                else (f"its stability is marginal, |rho - 1| within {o.stability_margin:.1e}")
+            )
             at = ", ".join(f"{k} = {v:g}" for k, v in params.as_dict().items())
-            raise RuntimeError(f"whether the {branch} orbit at {at} is an attractor is not "
-                               f"known ({why}), so its basin cannot be computed")
+            raise RuntimeError(
+                f"whether the {branch} orbit at {at} is an attractor is not "
+                f"known ({why}), so its basin cannot be computed"
+            )
         if o.converged and o.stable:
             out[branch] = o
     return out
@@ -130,13 +191,14 @@ def _decreases(points, z0, P, beta, gamma, omega, rtol, atol):
     T = 2 * math.pi / omega
     y = np.zeros(2)
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
-    zero = 0 * points.shape[0]    # no literal constants as arguments (integrate.derivative)
+    zero = 0 * points.shape[0]  # no literal constants as arguments (integrate.derivative)
     level, n_err, max_steps = REDUCED + zero, 2 + zero, 100000 + zero
     for i in range(points.shape[0]):
         e0, e1 = points[i, 0], points[i, 1]
         y[0], y[1] = z0[0] + e0, z0[1] + e1
-        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, level, n_err, rtol,
-                                             atol, max_steps, none_t, none_rows)
+        y, status, _, _, _ = integrate_level(
+            y, 0.0, T, beta, gamma, omega, level, n_err, rtol, atol, max_steps, none_t, none_rows
+        )
         if status != SUCCESS:
             return False
         d0 = (y[0] - z0[0] + math.pi) % (2 * math.pi) - math.pi
@@ -168,15 +230,16 @@ def capture_region(params, orbit, rtol=1e-10, atol=1e-12, halvings=12, exclude=(
     lam, vec = np.linalg.eigh(P)
     if not np.all(lam > 0):
         return np.eye(2), 0.0
-    L_inv_T = vec / np.sqrt(lam)               # e = L^-T u has e^T P e = |u|^2
-    R = REGION_AXIS * math.sqrt(lam.min())     # the largest semi-axis is REGION_AXIS
+    L_inv_T = vec / np.sqrt(lam)  # e = L^-T u has e^T P e = |u|^2
+    R = REGION_AXIS * math.sqrt(lam.min())  # the largest semi-axis is REGION_AXIS
     z0 = np.asarray(orbit.z0, float)
     for other in exclude:
         d = np.array([math.remainder(other[0] - z0[0], 2 * math.pi), other[1] - z0[1]])
         R = min(R, 0.5 * math.sqrt(float(d @ P @ d)))
     angles = np.linspace(0.0, 2 * math.pi, _RING_POINTS, endpoint=False)
-    units = np.concatenate([ring * np.stack([np.cos(angles), np.sin(angles)], axis=1)
-                            for ring in _RINGS])
+    units = np.concatenate(
+        [ring * np.stack([np.cos(angles), np.sin(angles)], axis=1) for ring in _RINGS]
+    )
     for _ in range(halvings):
         points = np.ascontiguousarray((R * units) @ L_inv_T.T)
         if _decreases(points, z0, P, *params.as_tuple(), rtol, atol):
@@ -197,9 +260,21 @@ def capture_regions(params, orbits, linear=True):
     return att, shapes, radii2
 
 
-def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, math.pi),
-           max_periods=200, capture=1e-3, settle=1e-9, rtol=1e-7, atol=1e-9, chunks=16,
-           progress=True, linear_capture=True, model=None):
+def basins(
+    params,
+    grid=128,
+    theta_range=(-math.pi, math.pi),
+    phi_range=(-math.pi, math.pi),
+    max_periods=200,
+    capture=1e-3,
+    settle=1e-9,
+    rtol=1e-7,
+    atol=1e-9,
+    chunks=16,
+    progress=True,
+    linear_capture=True,
+    model=None,
+):
     """Basins of the stable forward and backward orbits on a grid x grid of (theta0, phi0).
     ``linear_capture``: capture inside each orbit's linear capture region too (module
     docstring); False: only within ``capture`` of it.  Raises RuntimeError where either
@@ -216,15 +291,31 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     settle = validate.positive("settle", settle, math.pi)
     rtol, atol = validate.tolerances(rtol, atol)
     chunks = validate.integer("chunks", chunks, 1)
-    linear_capture, progress = (validate.flag("linear_capture", linear_capture),
-                                validate.flag("progress", progress))
+    linear_capture, progress = (
+        validate.flag("linear_capture", linear_capture),
+        validate.flag("progress", progress),
+    )
     if model is not None:
         from ..dynamics.nlink import as_model
+
         model = as_model(model)
         if not model.is_paper:
             from .chain_basins import chain_basins
-            return chain_basins(params, model, grid, theta_range, phi_range, max_periods,
-                                capture, settle, rtol, atol, progress, linear_capture)
+
+            return chain_basins(
+                params,
+                model,
+                grid,
+                theta_range,
+                phi_range,
+                max_periods,
+                capture,
+                settle,
+                rtol,
+                atol,
+                progress,
+                linear_capture,
+            )
     orbits = stable_orbits(params, strict=True)
     names = list(orbits)
     att, shapes, radii2 = capture_regions(params, orbits, linear_capture)
@@ -232,19 +323,34 @@ def basins(params, grid=128, theta_range=(-math.pi, math.pi), phi_range=(-math.p
     ph = np.linspace(*phi_range, grid)
     TH, PH = np.meshgrid(th, ph)
     flat_t, flat_p = TH.ravel(), PH.ravel()
-    labels = np.full(flat_t.size, NOT_CONVERGED, dtype=np.int64)   # never uninitialised
+    labels = np.full(flat_t.size, NOT_CONVERGED, dtype=np.int64)  # never uninitialised
     periods = np.zeros(flat_t.size, dtype=np.int64)
     bounds = np.linspace(0, flat_t.size, min(chunks, flat_t.size) + 1).astype(int)
     bar = None
     if progress:
         from tqdm import tqdm
+
         bar = tqdm(total=flat_t.size, desc="basins", unit="traj", leave=False)
-    for a, b in zip(bounds[:-1], bounds[1:]):
-        _basin_chunk(flat_t[a:b], flat_p[a:b], *params.as_tuple(), att, shapes, radii2,
-                     max_periods, capture, settle, rtol, atol, labels[a:b], periods[a:b])
+    for a, b in itertools.pairwise(bounds):
+        _basin_chunk(
+            flat_t[a:b],
+            flat_p[a:b],
+            *params.as_tuple(),
+            att,
+            shapes,
+            radii2,
+            max_periods,
+            capture,
+            settle,
+            rtol,
+            atol,
+            labels[a:b],
+            periods[a:b],
+        )
         if bar is not None:
             bar.update(b - a)
     if bar is not None:
         bar.close()
-    return Basins(params, th, ph, labels.reshape(grid, grid), names, att,
-                  periods.reshape(grid, grid))
+    return Basins(
+        params, th, ph, labels.reshape(grid, grid), names, att, periods.reshape(grid, grid)
+    )

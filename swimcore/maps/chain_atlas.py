@@ -19,35 +19,53 @@ attributes, so that a dataset says which swimmer it maps.  The basin and attract
 atlases of a model run the paper's tile functions with the model in their settings
 (``model_settings``; tiles.basin_tile, tiles.attractor_tile).
 """
+
 import json
 import os
 import time
 
 import numpy as np
 
-from ..dynamics import nlink
 from ..common import validate
+from ..dynamics import nlink
 from ..model.params import Params
 from . import walk
-from .grid import (BRANCHES, CENTERS, NOT_ATTEMPTED, _grid, _orbit_settings, record_failure,
-                   run_attrs)
+from .grid import (
+    BRANCHES,
+    CENTERS,
+    NOT_ATTEMPTED,
+    _grid,
+    _orbit_settings,
+    record_failure,
+    run_attrs,
+)
 from .tiles import _predictors, asymmetric_exist, tile_model
 
 KIND = "chain_orbits"
 
 #: per-point variables of every branch (name: dtype), before the model's N-sized ones
-CHAIN_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
-              "X": float, "fixed_point_index": np.int8, "leading_multiplier_sign": np.int8,
-              "status": np.int8, "iterations": np.int16}
+CHAIN_VARS = {
+    "converged": bool,
+    "stable": bool,
+    "log_spectral_radius": float,
+    "V": float,
+    "X": float,
+    "fixed_point_index": np.int8,
+    "leading_multiplier_sign": np.int8,
+    "status": np.int8,
+    "iterations": np.int16,
+}
 
 
 def chain_vars(n):
     """The per-branch variables of an N-link atlas: CHAIN_VARS, z0, the amplitude and the
     mean by state component (``_0`` theta, ``_j`` phi_j) and the N log multipliers,
     largest first."""
-    return {**CHAIN_VARS, **{f"{v}_{k}": float for v in ("z0", "amplitude", "mean")
-                             for k in range(n)},
-            **{f"log_multiplier_{k}": float for k in range(n)}}
+    return {
+        **CHAIN_VARS,
+        **{f"{v}_{k}": float for v in ("z0", "amplitude", "mean") for k in range(n)},
+        **{f"log_multiplier_{k}": float for k in range(n)},
+    }
 
 
 def _sampled(model, params, z, ts, rtol, atol):
@@ -58,11 +76,20 @@ def _sampled(model, params, z, ts, rtol, atol):
     rows[0] = z
     for i in range(1, len(ts)):
         try:
-            y, _ = nlink._integrate(model, params, rows[i - 1], ts[i], flow.STATE, rtol, atol,
-                                    walk.AMPLITUDE_MAX_STEPS, t0=ts[i - 1])
+            y, _ = nlink._integrate(
+                model,
+                params,
+                rows[i - 1],
+                ts[i],
+                flow.STATE,
+                rtol,
+                atol,
+                walk.AMPLITUDE_MAX_STEPS,
+                t0=ts[i - 1],
+            )
         except nlink.IntegrationError:
             break
-        rows[i] = y[:model.n_links]
+        rows[i] = y[: model.n_links]
     return rows
 
 
@@ -89,8 +116,8 @@ def amplitudes(model, params, orbit, n, rtol):
         return out
     for k in range(model.n_links):
         ext = []
-        for sign in (1.0, -1.0):                  # the maximum and the minimum
-            i = int(np.argmax(sign * rows[1:, k])) + 1   # samples 1..n; sample n ~ 0
+        for sign in (1.0, -1.0):  # the maximum and the minimum
+            i = int(np.argmax(sign * rows[1:, k])) + 1  # samples 1..n; sample n ~ 0
             fine_t = walk.linspace(ts[i] - h, ts[i] + h, 17)
             fine = _sampled(model, params, rows[i - 1] + ref, fine_t, rtol, atol) - ref
             if np.isnan(fine).any():
@@ -105,8 +132,7 @@ def amplitudes(model, params, orbit, n, rtol):
 PARAMETERS = ("beta", "gamma", "omega")
 #: the grid's slots (grid.Grid: its beta and omega axes, its gammas)
 SLOTS = ("beta", "omega", "gamma")
-LONG_NAMES = {"beta": "beta = b h / k", "gamma": "gamma = c h / k",
-              "omega": "omega = Omega t_k"}
+LONG_NAMES = {"beta": "beta = b h / k", "gamma": "gamma = c h / k", "omega": "omega = Omega t_k"}
 
 
 def slots(names, axes):
@@ -120,11 +146,13 @@ def slots(names, axes):
     try:
         axes = tuple(axes)
     except TypeError:
-        raise validate.ArgumentError(name, f"must be two of {', '.join(PARAMETERS)}, got "
-                                           f"{validate.show(axes)}") from None
+        raise validate.ArgumentError(
+            name, f"must be two of {', '.join(PARAMETERS)}, got {validate.show(axes)}"
+        ) from None
     if len(axes) != 2 or len(set(axes)) != 2 or not set(axes) <= set(PARAMETERS):
-        raise validate.ArgumentError(name, f"must be two of {', '.join(PARAMETERS)}, got "
-                                           f"{validate.show(axes)}")
+        raise validate.ArgumentError(
+            name, f"must be two of {', '.join(PARAMETERS)}, got {validate.show(axes)}"
+        )
     second = "omega" if "omega" in axes else "beta"
     first = next(a for a in axes if a != second)
     return first, second, next(p for p in PARAMETERS if p not in axes)
@@ -139,26 +167,44 @@ def slot_grid(names, axes, values, grid, log, tile):
     for a in logs:
         validate.choice(names.get("log", "log"), a, (first, second))
     to_slot = {first: "beta", second: "omega"}
-    slot_names = {**names, "beta": names.get(first, first), "omega": names.get(second, second),
-                  "gamma": names.get(fixed, fixed)}
+    slot_names = {
+        **names,
+        "beta": names.get(first, first),
+        "omega": names.get(second, second),
+        "gamma": names.get(fixed, fixed),
+    }
     if fixed == "omega":
         for w in np.atleast_1d(values["omega"]):
             validate.positive(names.get("omega", "omega"), w)
-    return _grid(slot_names, values[fixed], values[first], values[second], grid,
-                 tuple(to_slot[a] for a in logs), tile)
+    return _grid(
+        slot_names,
+        values[fixed],
+        values[first],
+        values[second],
+        grid,
+        tuple(to_slot[a] for a in logs),
+        tile,
+    )
 
 
 def model_settings(model):
     """What an atlas's settings hold of its model: its file text and content hash, so that
     the fingerprint (and a resumed checkpoint) is the model's (tiles.tile_model reads it)."""
-    return {"model": json.dumps(model.spec.as_dict(), sort_keys=True),
-            "model_hash": model.content_hash}
+    return {
+        "model": json.dumps(model.spec.as_dict(), sort_keys=True),
+        "model_hash": model.content_hash,
+    }
 
 
 def model_attrs(model):
     """The dataset attributes that say which swimmer an atlas maps."""
-    return {"model": model.name, "model_hash": model.content_hash, "n_links": model.n_links,
-            "model_toml": model.spec.to_toml(), "state_names": ",".join(model.state_names)}
+    return {
+        "model": model.name,
+        "model_hash": model.content_hash,
+        "n_links": model.n_links,
+        "model_toml": model.spec.to_toml(),
+        "state_names": ",".join(model.state_names),
+    }
 
 
 def chain_settings(settings, model, axes=SLOTS):
@@ -182,8 +228,7 @@ def signs(multipliers):
     underflows (nan in nlink.log_floquet) is 0 there: 1 - mu > 0."""
     mu = np.where(np.isnan(multipliers), 0.0, multipliers)
     lead = complex(mu[0])
-    sign = 0 if abs(lead.imag) > 1e-9 * abs(lead) or lead == 0 else (1 if lead.real > 0
-                                                                       else -1)
+    sign = 0 if abs(lead.imag) > 1e-9 * abs(lead) or lead == 0 else (1 if lead.real > 0 else -1)
     return sign, int(np.sign(np.prod(1.0 - mu).real))
 
 
@@ -201,8 +246,9 @@ def _record(arr, jb, io, orbit, amp):
     for k in range(len(orbit.z0)):
         arr[f"amplitude_{k}"][jb, io] = amp[k]
         arr[f"mean_{k}"][jb, io] = orbit.z_mean[k]
-    arr["leading_multiplier_sign"][jb, io], arr["fixed_point_index"][jb, io] = \
-        signs(orbit.multipliers)
+    arr["leading_multiplier_sign"][jb, io], arr["fixed_point_index"][jb, io] = signs(
+        orbit.multipliers
+    )
 
 
 def chain_orbit_tile(task):
@@ -216,14 +262,17 @@ def chain_orbit_tile(task):
     betas, omegas = np.asarray(betas, float), np.asarray(omegas, float)
     nb, no = betas.size, omegas.size
     order = [(jb, io) for io in range(no - 1, -1, -1) for jb in range(nb)]
-    solve = dict(tol=sd["tol"], max_iter=sd["max_iter"], rtol=sd["rtol"], atol=sd["atol"],
-                 model=model)
+    solve = dict(
+        tol=sd["tol"], max_iter=sd["max_iter"], rtol=sd["rtol"], atol=sd["atol"], model=model
+    )
     out, messages = {}, {}
     stats = {"solves": 0, "cold": 0, "points": 0}
     t0, c0 = time.perf_counter(), time.process_time()
     for branch in BRANCHES:
-        arr = {k: np.zeros((nb, no), dtype=dt) if dt is not float
-               else np.full((nb, no), np.nan) for k, dt in varspec.items()}
+        arr = {
+            k: np.zeros((nb, no), dtype=dt) if dt is not float else np.full((nb, no), np.nan)
+            for k, dt in varspec.items()
+        }
         arr["status"][:] = NOT_ATTEMPTED
         z = np.full((nb, no, n), np.nan)
         ok = np.zeros((nb, no), dtype=bool)
@@ -252,57 +301,76 @@ def chain_orbit_tile(task):
                 record_failure(arr, jb, io, orbit, messages)
                 continue
             z[jb, io], ok[jb, io] = orbit.z0, True
-            _record(arr, jb, io, orbit, amplitudes(model, p, orbit, sd["amplitude_samples"],
-                                                   sd["amplitude_rtol"]))
+            _record(
+                arr,
+                jb,
+                io,
+                orbit,
+                amplitudes(model, p, orbit, sd["amplitude_samples"], sd["amplitude_rtol"]),
+            )
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
     if model.has_symmetry:
         out["asymmetric_exist"] = asymmetric_exist(out)
-    stats.update(seconds=time.perf_counter() - t0, cpu_seconds=time.process_time() - c0,
-                 pid=os.getpid(), messages=messages)
+    stats.update(
+        seconds=time.perf_counter() - t0,
+        cpu_seconds=time.process_time() - c0,
+        pid=os.getpid(),
+        messages=messages,
+    )
     out["stats"] = stats
     return out
 
 
 #: the asymmetric orbits of an N-link model with the symmetry: the paper's index argument
-ASYMMETRIC_N = ("For N links the same argument on the (theta mod 2 pi, phi_1, ..., "
-                "phi_{N-1}) cylinder S^1 x R^(N-1) (a compact S^1 x ball mapped into itself, "
-                "Euler characteristic 0), the index sign det(I - M) = sign prod (1 - mu_i) "
-                "over the N multipliers.")
+ASYMMETRIC_N = (
+    "For N links the same argument on the (theta mod 2 pi, phi_1, ..., "
+    "phi_{N-1}) cylinder S^1 x R^(N-1) (a compact S^1 x ball mapped into itself, "
+    "Euler characteristic 0), the index sign det(I - M) = sign prod (1 - mu_i) "
+    "over the N multipliers."
+)
 
 #: why a model without the symmetry has no asymmetric_exist
-NO_SYMMETRY = ("not computed: the model has no half-period symmetry S (a magnetisation off "
-               "its link's axis, or an elliptic field), so its forward and backward orbits "
-               "are periodic orbits of full-period shooting, not symmetric ones, and no "
-               "period-T orbit is 'asymmetric'")
+NO_SYMMETRY = (
+    "not computed: the model has no half-period symmetry S (a magnetisation off "
+    "its link's axis, or an elliptic field), so its forward and backward orbits "
+    "are periodic orbits of full-period shooting, not symmetric ones, and no "
+    "period-T orbit is 'asymmetric'"
+)
 
 
 def _var_attrs(model, settings):
     from .dataset import _orbit_var_attrs
+
     paper = _orbit_var_attrs(settings)
     names = model.state_names
     out = {}
     for b in BRANCHES:
         for k in CHAIN_VARS:
             out[f"{b}_{k}"] = paper[f"{b}_{k}"]
-        out[f"{b}_fixed_point_index"] = {"description": f"{b} orbit: sign det(I - M) = sign "
-                                                        "prod (1 - mu_i)"}
+        out[f"{b}_fixed_point_index"] = {
+            "description": f"{b} orbit: sign det(I - M) = sign prod (1 - mu_i)"
+        }
         for k, name in enumerate(names):
-            out[f"{b}_z0_{k}"] = {"description": f"{b} orbit: {name}(0)"
-                                                 + (" (modulo 2 pi about its mean)"
-                                                    if k == 0 else "")}
+            out[f"{b}_z0_{k}"] = {
+                "description": f"{b} orbit: {name}(0)"
+                + (" (modulo 2 pi about its mean)" if k == 0 else "")
+            }
             out[f"{b}_log_multiplier_{k}"] = {
                 "description": f"{b} orbit: natural log of the modulus of Floquet multiplier "
-                               f"{k + 1} of {model.n_links}, largest first (the smallest "
-                               "by Liouville)"}
+                f"{k + 1} of {model.n_links}, largest first (the smallest "
+                "by Liouville)"
+            }
             out[f"{b}_amplitude_{k}"] = {
                 "description": f"{b} orbit: half the peak-to-peak of {name}(t) over one "
-                               "period (amplitudes(): sampled at "
-                               f"{settings['amplitude_samples']} points per shooting "
-                               "interval, each extreme refined by 16 samples and a "
-                               "parabola)"}
-            out[f"{b}_mean_{k}"] = {"description": f"{b} orbit: the mean of {name}(t) over "
-                                                   "one period"}
+                "period (amplitudes(): sampled at "
+                f"{settings['amplitude_samples']} points per shooting "
+                "interval, each extreme refined by 16 samples and a "
+                "parabola)"
+            }
+            out[f"{b}_mean_{k}"] = {
+                "description": f"{b} orbit: the mean of {name}(t) over one period"
+            }
     if model.has_symmetry:
         a = paper["asymmetric_exist"]
         out["asymmetric_exist"] = {**a, "detection": f"{a['detection']} {ASYMMETRIC_N}"}
@@ -312,20 +380,25 @@ def _var_attrs(model, settings):
 def chain_dataset(g, s, fp, info, scheduler, tasks, results, model):
     """The N-link atlas's xarray Dataset from its tiles (atlas._chain_atlas runs them)."""
     from .dataset import _assemble, _common_attrs, _dataset
+
     varspec = {f"{b}_{k}": dt for b in BRANCHES for k, dt in chain_vars(model.n_links).items()}
     if model.has_symmetry:
         varspec["asymmetric_exist"] = np.int8
     data = _assemble(g, tasks, results, varspec)
     attrs = _common_attrs(KIND, g, s, fp, info, scheduler)
-    attrs.update(title=f"swimmer orbit atlas of model {model.name!r} ({model.n_links} links)",
-                 **model_attrs(model),
-                 shooting=("symmetric (half period)" if model.has_symmetry
-                           else "periodic (full period)"),
-                 asymmetric_exist=("the variable asymmetric_exist (its detection attribute)"
-                                   if model.has_symmetry else NO_SYMMETRY),
-                 not_computed="the distance to theta = +-pi/2 and unresolved of the paper's "
-                              "atlas (issue 21): a chain's equilibria at gamma = 0 depend on "
-                              "its magnetisations (nlink.ChainOrbit.equilibrium_distance)")
+    attrs.update(
+        title=f"swimmer orbit atlas of model {model.name!r} ({model.n_links} links)",
+        **model_attrs(model),
+        shooting=("symmetric (half period)" if model.has_symmetry else "periodic (full period)"),
+        asymmetric_exist=(
+            "the variable asymmetric_exist (its detection attribute)"
+            if model.has_symmetry
+            else NO_SYMMETRY
+        ),
+        not_computed="the distance to theta = +-pi/2 and unresolved of the paper's "
+        "atlas (issue 21): a chain's equilibria at gamma = 0 depend on "
+        "its magnetisations (nlink.ChainOrbit.equilibrium_distance)",
+    )
     for b in BRANCHES:
         attrs[f"{b}_converged_fraction"] = float(data[f"{b}_converged"].mean())
     attrs.update(run_attrs(results))
@@ -344,11 +417,15 @@ def _renamed(ds, axes, g):
         ds[a].attrs["long_name"] = LONG_NAMES[a]
     for k in ("gammas", "beta_range", "omega_range"):
         ds.attrs.pop(k)
-    ds.attrs.update({f"{axes[0]}_range": np.array(g.beta), f"{axes[1]}_range": np.array(g.omega),
-                     f"{axes[2]}_values": np.array(g.gammas),
-                     "axes": f"{axes[0]},{axes[1]}",
-                     "log_axes": ",".join({"beta": axes[0], "omega": axes[1]}[a]
-                                          for a in g.log) or "none"})
+    ds.attrs.update(
+        {
+            f"{axes[0]}_range": np.array(g.beta),
+            f"{axes[1]}_range": np.array(g.omega),
+            f"{axes[2]}_values": np.array(g.gammas),
+            "axes": f"{axes[0]},{axes[1]}",
+            "log_axes": ",".join({"beta": axes[0], "omega": axes[1]}[a] for a in g.log) or "none",
+        }
+    )
     return ds
 
 
@@ -365,13 +442,16 @@ def stability_map(datasets, branch="backward", titles=None):
     each): where ``branch``'s orbit is stable (blue), unstable (white), not converged
     (grey), over the atlas's two axes, logarithmic where the atlas's are."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
 
     from .atlas_plot import readable_log_ticks
-    fig, axes = plt.subplots(1, len(datasets), figsize=(max(4.6 * len(datasets), 6.4), 4),
-                             squeeze=False, sharey=True)
+
+    fig, axes = plt.subplots(
+        1, len(datasets), figsize=(max(4.6 * len(datasets), 6.4), 4), squeeze=False, sharey=True
+    )
     cmap = ListedColormap(["#ffffff", "#9cc3e6", "#bdbdbd"])
     for k, (ax, ds) in enumerate(zip(axes[0], datasets)):
         conv, stab = ds[f"{branch}_converged"], ds[f"{branch}_stable"].values
@@ -379,23 +459,37 @@ def stability_map(datasets, branch="backward", titles=None):
         fixed = next(c for c in ("beta", "gamma", "omega") if c not in (xname, yname))
         code = np.where(conv.values, stab.astype(int), 2).T
         log_axes = str(ds.attrs.get("log_axes", "")).split(",")
-        ax.pcolormesh(_edges(ds[xname].values, xname in log_axes),
-                      _edges(ds[yname].values, yname in log_axes), code, cmap=cmap,
-                      vmin=-0.5, vmax=2.5)
-        for name, axis, scale in ((yname, ax.yaxis, ax.set_yscale),
-                                  (xname, ax.xaxis, ax.set_xscale)):
+        ax.pcolormesh(
+            _edges(ds[xname].values, xname in log_axes),
+            _edges(ds[yname].values, yname in log_axes),
+            code,
+            cmap=cmap,
+            vmin=-0.5,
+            vmax=2.5,
+        )
+        for name, axis, scale in (
+            (yname, ax.yaxis, ax.set_yscale),
+            (xname, ax.xaxis, ax.set_xscale),
+        ):
             if name in log_axes:
                 scale("log")
                 readable_log_ticks(axis)
         ax.set_xlabel(xname)
         ax.set_ylabel(yname)
         n = int(ds.attrs.get("n_links", 2))
-        ax.set_title(titles[k] if titles else
-                     f"{ds.attrs.get('model', 'paper')} ({n} links), {fixed} = "
-                     f"{float(ds[fixed]):g}")
+        ax.set_title(
+            titles[k]
+            if titles
+            else f"{ds.attrs.get('model', 'paper')} ({n} links), {fixed} = {float(ds[fixed]):g}"
+        )
     from matplotlib.patches import Patch
-    fig.legend([Patch(color=c, ec="k", lw=0.3) for c in ("#9cc3e6", "#ffffff", "#bdbdbd")],
-               [f"{branch} stable", f"{branch} unstable", "not converged"],
-               loc="lower center", ncol=3, frameon=False)
+
+    fig.legend(
+        [Patch(color=c, ec="k", lw=0.3) for c in ("#9cc3e6", "#ffffff", "#bdbdbd")],
+        [f"{branch} stable", f"{branch} unstable", "not converged"],
+        loc="lower center",
+        ncol=3,
+        frameon=False,
+    )
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     return fig

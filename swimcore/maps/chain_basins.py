@@ -12,6 +12,7 @@ nonlinear map decreases e^T P e from every point checked on it (the ends of its 
 principal axes and the diagonals between each pair of them, on rings of 1, 3/4, 1/2 and
 1/4 of R).  The trajectories are followed in Python, one compiled integration per period.
 """
+
 import itertools
 import math
 from dataclasses import dataclass
@@ -37,13 +38,18 @@ def plane(model):
 class ChainBasins(Basins):
     """Basins of an N-link model: ``phi`` is phi_1's axis, the other joints start at 0
     (``plane``); ``attractors`` holds each stable orbit's N-vector z0."""
+
     model: object = None
 
     def to_dict(self):
         d = super().to_dict()
-        d.update(model=self.model.name, model_hash=self.model.content_hash,
-                 n_links=self.model.n_links, state_names=list(self.model.state_names),
-                 plane=plane(self.model))
+        d.update(
+            model=self.model.name,
+            model_hash=self.model.content_hash,
+            n_links=self.model.n_links,
+            state_names=list(self.model.state_names),
+            plane=plane(self.model),
+        )
         return d
 
 
@@ -55,12 +61,17 @@ def stable_orbits(params, model, strict=False):
     for branch in ("forward", "backward"):
         o = nlink.find_orbit(params, branch, model=model)
         if strict and o.stability in (None, "marginal"):
-            why = f"not converged: {o.message}" if not o.converged else (
-                f"its stability is marginal, |rho - 1| within {o.stability_margin:.1e}")
+            why = (
+                f"not converged: {o.message}"
+                if not o.converged
+                else (f"its stability is marginal, |rho - 1| within {o.stability_margin:.1e}")
+            )
             at = ", ".join(f"{k} = {v:g}" for k, v in params.as_dict().items())
-            raise RuntimeError(f"whether the {branch} orbit of model {model.name!r} at {at} "
-                               f"is an attractor is not known ({why}), so its basin cannot "
-                               f"be computed")
+            raise RuntimeError(
+                f"whether the {branch} orbit of model {model.name!r} at {at} "
+                f"is an attractor is not known ({why}), so its basin cannot "
+                f"be computed"
+            )
         if o.converged and o.stable:
             out[branch] = o
     return out
@@ -70,11 +81,10 @@ def _period(model, params, z, rtol, atol):
     """z after one period (None where the integration fails)."""
     flow = model.package.flow
     try:
-        y, _ = nlink._integrate(model, params, z, params.period, flow.STATE, rtol, atol,
-                                100_000)
+        y, _ = nlink._integrate(model, params, z, params.period, flow.STATE, rtol, atol, 100_000)
     except nlink.IntegrationError:
         return None
-    return y[:model.n_links]
+    return y[: model.n_links]
 
 
 def _offset(z, a):
@@ -111,9 +121,13 @@ def capture_region(model, params, orbit, exclude, rtol=1e-10, atol=1e-12, halvin
     n = len(M)
     axes = [np.eye(n)[i] for i in range(n)]
     units = [s * u for u in axes for s in (1, -1)]
-    units += [(s * a + t * b) / math.sqrt(2) for a, b in itertools.combinations(axes, 2)
-              for s in (1, -1) for t in (1, -1)]
-    L_inv_T = vec / np.sqrt(lam)              # e = L^-T u has e^T P e = |u|^2
+    units += [
+        (s * a + t * b) / math.sqrt(2)
+        for a, b in itertools.combinations(axes, 2)
+        for s in (1, -1)
+        for t in (1, -1)
+    ]
+    L_inv_T = vec / np.sqrt(lam)  # e = L^-T u has e^T P e = |u|^2
     for _ in range(halvings):
         good = True
         for ring in _RINGS:
@@ -152,9 +166,20 @@ def _follow(model, params, z, att, shapes, radii2, max_periods, capture, settle,
     return NOT_CONVERGED, max_periods
 
 
-def chain_basins(params, model, grid=32, theta_range=(-math.pi, math.pi),
-                 phi_range=(-math.pi, math.pi), max_periods=200, capture=1e-3, settle=1e-9,
-                 rtol=1e-7, atol=1e-9, progress=True, linear_capture=True):
+def chain_basins(
+    params,
+    model,
+    grid=32,
+    theta_range=(-math.pi, math.pi),
+    phi_range=(-math.pi, math.pi),
+    max_periods=200,
+    capture=1e-3,
+    settle=1e-9,
+    rtol=1e-7,
+    atol=1e-9,
+    progress=True,
+    linear_capture=True,
+):
     """Basins of the stable forward and backward orbits of ``model`` on a grid x grid of
     (theta0, phi_1_0), the other joints straight (``plane``); called by basins.basins with
     its arguments checked (params a Params, model a Model).  Raises RuntimeError where
@@ -162,13 +187,37 @@ def chain_basins(params, model, grid=32, theta_range=(-math.pi, math.pi),
     orbits = stable_orbits(params, model, strict=True)
     th = np.linspace(*theta_range, grid)
     ph = np.linspace(*phi_range, grid)
-    labels, periods, att = labelled(params, model, orbits, th, ph, max_periods, capture,
-                                    settle, rtol, atol, linear_capture, progress)
+    labels, periods, att = labelled(
+        params,
+        model,
+        orbits,
+        th,
+        ph,
+        max_periods,
+        capture,
+        settle,
+        rtol,
+        atol,
+        linear_capture,
+        progress,
+    )
     return ChainBasins(params, th, ph, labels, list(orbits), att, periods, model=model)
 
 
-def labelled(params, model, orbits, th, ph, max_periods, capture, settle, rtol, atol,
-             linear_capture=True, progress=False):
+def labelled(
+    params,
+    model,
+    orbits,
+    th,
+    ph,
+    max_periods,
+    capture,
+    settle,
+    rtol,
+    atol,
+    linear_capture=True,
+    progress=False,
+):
     """(labels, periods, attractors' z0) of the initial conditions (th[j], ph[i], 0, ...,
     0) (``plane``) followed towards ``orbits`` ({name: stable orbit}, label = its index)
     (``chain_basins``; the basin atlas's tiles, basin_tile)."""
@@ -183,13 +232,15 @@ def labelled(params, model, orbits, th, ph, max_periods, capture, settle, rtol, 
     bar = None
     if progress:
         from tqdm import tqdm
+
         bar = tqdm(total=labels.size, desc="basins", unit="traj", leave=False)
     for i, p1 in enumerate(ph):
         for j, t0 in enumerate(th):
             z = np.zeros(n)
             z[0], z[1] = t0, p1
-            labels[i, j], periods[i, j] = _follow(model, params, z, att, shapes, radii2,
-                                                  max_periods, capture, settle, rtol, atol)
+            labels[i, j], periods[i, j] = _follow(
+                model, params, z, att, shapes, radii2, max_periods, capture, settle, rtol, atol
+            )
         if bar is not None:
             bar.update(len(th))
     if bar is not None:

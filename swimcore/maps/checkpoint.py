@@ -1,6 +1,7 @@
 """The atlas's checkpoint: one .npz per finished tile beside the output, written atomically,
 with the spec they belong to (atlas.json); a folder that is not ours is never touched.
 """
+
 import json
 import os
 import re
@@ -9,7 +10,6 @@ from pathlib import Path
 import numpy as np
 
 from ..common import outputs
-
 
 #: the marker of a checkpoint folder (the grid and settings its tiles belong to)
 SPEC = "atlas.json"
@@ -26,8 +26,9 @@ def _spec_key(folder):
     try:
         spec = json.loads(path.read_text())
     except (OSError, UnicodeDecodeError, ValueError) as exc:
-        raise ValueError(f"{path} cannot be read ({' '.join(str(exc).split())}): not a "
-                         "checkpoint of the atlas") from None
+        raise ValueError(
+            f"{path} cannot be read ({' '.join(str(exc).split())}): not a checkpoint of the atlas"
+        ) from None
     if not isinstance(spec, dict) or not isinstance(spec.get("fingerprint"), str):
         raise ValueError(f"{path} holds no fingerprint: not a checkpoint of the atlas")
     return spec["fingerprint"]
@@ -54,9 +55,10 @@ def _clear(folder):
 
 def _replace(path, write):
     """write(file object) to a part file beside ``path``, then renamed onto it."""
-    tmp = path.with_name(f".{path.name[:-4] if path.suffix == '.npz' else path.name}"
-                         f".{os.getpid()}.part")
-    with open(tmp, "wb") as f:                # a file object: no .npz appended
+    tmp = path.with_name(
+        f".{path.name[:-4] if path.suffix == '.npz' else path.name}.{os.getpid()}.part"
+    )
+    with open(tmp, "wb") as f:  # a file object: no .npz appended
         write(f)
     os.replace(tmp, path)
 
@@ -73,12 +75,15 @@ class Checkpoint:
         spec = self.folder / SPEC
         if resume and spec.exists():
             if _spec_key(self.folder) != fingerprint["key"]:
-                raise ValueError(f"cannot resume: the tiles in {self.folder} belong to another "
-                                 "grid or other settings (remove the folder, or do not resume)")
+                raise ValueError(
+                    f"cannot resume: the tiles in {self.folder} belong to another "
+                    "grid or other settings (remove the folder, or do not resume)"
+                )
         else:
             _clear(self.folder)
-            text = json.dumps({"fingerprint": fingerprint["key"], "spec": fingerprint["spec"]},
-                              indent=1)
+            text = json.dumps(
+                {"fingerprint": fingerprint["key"], "spec": fingerprint["spec"]}, indent=1
+            )
             _replace(spec, lambda f: f.write(text.encode()))
 
     def load(self, name):
@@ -90,10 +95,12 @@ class Checkpoint:
                 res = {k: f[k] for k in f.files if k != "stats"}
                 res["stats"] = json.loads(str(f["stats"]))
             return res
-        except Exception:             # a torn or foreign file: compute the tile again
+        except Exception:  # a torn or foreign file: compute the tile again
             return None
 
     def save(self, name, result):
         arrays = {k: v for k, v in result.items() if k != "stats"}
-        _replace(self.folder / f"{name}.npz", lambda f: np.savez(
-            f, stats=np.array(json.dumps(result["stats"])), **arrays))
+        _replace(
+            self.folder / f"{name}.npz",
+            lambda f: np.savez(f, stats=np.array(json.dumps(result["stats"])), **arrays),
+        )

@@ -22,6 +22,8 @@ beta 6 (omega 0.2158; docs/gamma0_curve.py), its corrector quadratic since the t
 function's derivatives resolve its scale, which shrinks with gamma; the lines here are
 roots in ln gamma, which need no start on the surface.
 """
+
+import itertools
 import math
 
 import numpy as np
@@ -97,13 +99,18 @@ def gamma_c(params, branch="backward", guess=None, floor=GAMMA_FLOOR, ceiling=GA
         memo["z"] = o.z0
         return o.log_spectral_radius, o
 
-    out = {"beta": params.beta, "omega": params.omega, "gamma_c": None, "type": None,
-           "multiplier": None, "unresolved": None}
+    out = {
+        "beta": params.beta,
+        "omega": params.omega,
+        "gamma_c": None,
+        "type": None,
+        "multiplier": None,
+        "unresolved": None,
+    }
     try:
         bracket = _bracket(log_rho, guess, floor, ceiling)
     except _NoOrbit as exc:
-        return {**out, "status": "not converged", "message": str(exc),
-                "evaluations": memo["n"]}
+        return {**out, "status": "not converged", "message": str(exc), "evaluations": memo["n"]}
     if isinstance(bracket, str):
         return {**out, "status": bracket, "evaluations": memo["n"]}
     (a, fa), (b, fb) = bracket
@@ -113,20 +120,30 @@ def gamma_c(params, branch="backward", guess=None, floor=GAMMA_FLOOR, ceiling=GA
 
     def f(lg):
         return known[lg] if lg in known else log_rho(math.exp(lg))[0]
+
     try:
         root = math.exp(brentq(f, math.log(a), math.log(b), xtol=ROOT_RTOL, rtol=ROOT_RTOL))
         _, o = log_rho(root)
     except _NoOrbit as exc:
-        return {**out, "status": "not converged", "message": str(exc),
-                "evaluations": memo["n"]}
+        return {**out, "status": "not converged", "message": str(exc), "evaluations": memo["n"]}
     res = o.shooting
     seg = shooting.evaluate(o.params, res.nodes, "symmetric", res.mesh)
-    sp = {"nodes": res.nodes.ravel().tolist(), "mesh": list(res.mesh.fractions),
-          "type": _kind(multipliers(seg.log_monodromy()))}
+    sp = {
+        "nodes": res.nodes.ravel().tolist(),
+        "mesh": list(res.mesh.fractions),
+        "type": _kind(multipliers(seg.log_monodromy())),
+    }
     cr = crossing(o.params, sp, branch)
-    out.update({"gamma_c": root, "type": sp["type"], **cr, "unresolved": o.unresolved,
-                "status": "unresolved" if o.unresolved else "found",
-                "evaluations": memo["n"]})
+    out.update(
+        {
+            "gamma_c": root,
+            "type": sp["type"],
+            **cr,
+            "unresolved": o.unresolved,
+            "status": "unresolved" if o.unresolved else "found",
+            "evaluations": memo["n"],
+        }
+    )
     return out
 
 
@@ -142,10 +159,10 @@ def _bracket(log_rho, guess, floor, ceiling):
         f = log_rho(g)[0]
         step = 2.0
         lo, hi = (g, f), (g, f)
-        while lo[1] >= 0 and lo[0] > floor:            # down until stable
+        while lo[1] >= 0 and lo[0] > floor:  # down until stable
             hi, x = lo, max(lo[0] / step, floor)
             lo = (x, log_rho(x)[0])
-        while hi[1] <= 0 and hi[0] < ceiling:          # up until unstable
+        while hi[1] <= 0 and hi[0] < ceiling:  # up until unstable
             lo, x = hi, min(hi[0] * step, ceiling)
             hi = (x, log_rho(x)[0])
         if lo[1] < 0 < hi[1]:
@@ -187,8 +204,15 @@ def surface_line(fixed, over, values, branch="backward"):
     return out
 
 
-def scaling_fit(x, y, law="power", window=SCALING_WINDOW, tolerance=SCALING_TOLERANCE,
-                min_points=SCALING_MIN_POINTS, min_decades=SCALING_MIN_DECADES):
+def scaling_fit(
+    x,
+    y,
+    law="power",
+    window=SCALING_WINDOW,
+    tolerance=SCALING_TOLERANCE,
+    min_points=SCALING_MIN_POINTS,
+    min_decades=SCALING_MIN_DECADES,
+):
     """Fit y ~ x^p ("power") or y ~ exp(p x) ("exponential") where it holds (the criterion
     above SCALING_WINDOW).  Returns {"law", "holds", "slope", "slope_error" (standard
     error), "local_slopes" ([min, max]), "range" ([x_lo, x_hi]), "gamma_range", "points"};
@@ -212,17 +236,32 @@ def scaling_fit(x, y, law="power", window=SCALING_WINDOW, tolerance=SCALING_TOLE
                 key = (j - i, uu[-1] - uu[0])
                 if best is None or key > best[0]:
                     best = (key, i, j, fit, local)
-    out = {"law": law, "holds": best is not None, "window": list(window),
-           "tolerance": tolerance, "points": int(n)}
+    out = {
+        "law": law,
+        "holds": best is not None,
+        "window": list(window),
+        "tolerance": tolerance,
+        "points": int(n),
+    }
     if best is None:
-        return {**out, "slope": None, "slope_error": None, "local_slopes": None,
-                "range": None, "gamma_range": None}
+        return {
+            **out,
+            "slope": None,
+            "slope_error": None,
+            "local_slopes": None,
+            "range": None,
+            "gamma_range": None,
+        }
     _, i, j, (p, err), local = best
-    return {**out, "slope": float(p), "slope_error": float(err),
-            "local_slopes": [float(local.min()), float(local.max())],
-            "range": [float(xs[i]), float(xs[j - 1])],
-            "gamma_range": [float(min(ys[i], ys[j - 1])), float(max(ys[i], ys[j - 1]))],
-            "points": int(j - i)}
+    return {
+        **out,
+        "slope": float(p),
+        "slope_error": float(err),
+        "local_slopes": [float(local.min()), float(local.max())],
+        "range": [float(xs[i]), float(xs[j - 1])],
+        "gamma_range": [float(min(ys[i], ys[j - 1])), float(max(ys[i], ys[j - 1]))],
+        "points": int(j - i),
+    }
 
 
 def _line(u, v):
@@ -248,19 +287,37 @@ def codim2(line, over):
     def resolved(r):
         c, e = r.get("criticality_coefficient"), r.get("criticality_coefficient_error")
         return c is not None and e is not None and abs(c) > e
-    decided = [r for r in pts if resolved(r)]     # a degenerate root between is skipped
-    for a, b in zip(decided, decided[1:]):
+
+    decided = [r for r in pts if resolved(r)]  # a degenerate root between is skipped
+    for a, b in itertools.pairwise(decided):
         if a["criticality_coefficient"] * b["criticality_coefficient"] < 0:
-            out.append({"type": "criticality change", "between": [a[over], b[over]],
-                        "from": a["normal_form_criticality"],
-                        "to": b["normal_form_criticality"]})
-    for a, b in zip(pts, pts[1:]):
+            out.append(
+                {
+                    "type": "criticality change",
+                    "between": [a[over], b[over]],
+                    "from": a["normal_form_criticality"],
+                    "to": b["normal_form_criticality"],
+                }
+            )
+    for a, b in itertools.pairwise(pts):
         if a["multiplier"] != b["multiplier"]:
-            out.append({"type": "crossing change", "between": [a[over], b[over]],
-                        "from": a["multiplier"], "to": b["multiplier"]})
+            out.append(
+                {
+                    "type": "crossing change",
+                    "between": [a[over], b[over]],
+                    "from": a["multiplier"],
+                    "to": b["multiplier"],
+                }
+            )
     for a, b, c in zip(pts, pts[1:], pts[2:]):
         d1, d2 = b["gamma_c"] - a["gamma_c"], c["gamma_c"] - b["gamma_c"]
         if d1 * d2 < 0:
-            out.append({"type": "nose (extremum of gamma_c)", "between": [a[over], c[over]],
-                        "gamma_c": b["gamma_c"], "kind": "maximum" if d1 > 0 else "minimum"})
+            out.append(
+                {
+                    "type": "nose (extremum of gamma_c)",
+                    "between": [a[over], c[over]],
+                    "gamma_c": b["gamma_c"],
+                    "kind": "maximum" if d1 > 0 else "minimum",
+                }
+            )
     return out

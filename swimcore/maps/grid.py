@@ -2,6 +2,7 @@
 sizes, the status codes of a point, and the checks of the atlas's arguments (one layer for
 the API and the command line: errors name the Python argument, or the flag in CLI_NAMES).
 """
+
 import dataclasses
 import json
 import math
@@ -12,7 +13,6 @@ import numpy as np
 
 from ..common import validate
 
-
 BRANCHES = ("forward", "backward")
 
 
@@ -20,12 +20,24 @@ CENTERS = {"forward": 0.0, "backward": math.pi}
 
 
 #: why a point is (not) converged: the values of ``{branch}_status``
-STATUS = ("converged", "newton_no_convergence", "line_search_failed", "integration_failed",
-          "singular_jacobian", "other_failure", "not_attempted")
+STATUS = (
+    "converged",
+    "newton_no_convergence",
+    "line_search_failed",
+    "integration_failed",
+    "singular_jacobian",
+    "other_failure",
+    "not_attempted",
+)
 
 
-_STATUS_PATTERNS = (("no convergence in", 1), ("line search failed", 2),
-                    ("integration stopped", 3), ("not finite", 3), ("singular", 4))
+_STATUS_PATTERNS = (
+    ("no convergence in", 1),
+    ("line search failed", 2),
+    ("integration stopped", 3),
+    ("not finite", 3),
+    ("singular", 4),
+)
 
 
 NOT_ATTEMPTED = STATUS.index("not_attempted")
@@ -34,27 +46,29 @@ NOT_ATTEMPTED = STATUS.index("not_attempted")
 @dataclass(frozen=True)
 class Settings:
     """Solver settings of an atlas (all of them go into the dataset's attributes)."""
-    tol: float = None                  # shooting tolerance; None: find_orbit's default,
+
+    tol: float = None  # shooting tolerance; None: find_orbit's default,
     #                                    max(1e-10, the integration's noise floor)
-    rtol: float = 1e-11                # integration tolerances
+    rtol: float = 1e-11  # integration tolerances
     atol: float = 1e-13
-    max_iter: int = 30                 # Newton iterations (find_orbit's default)
-    max_guesses: int = 3               # predictors tried per point before a cold start
-    cold_starts: int = 3               # cold find_orbit calls per tile and branch, plus
-    cold_fraction: float = 0.02        # this share of the tile's points
-    amplitude_samples: int = 32        # samples per half period for the amplitudes
+    max_iter: int = 30  # Newton iterations (find_orbit's default)
+    max_guesses: int = 3  # predictors tried per point before a cold start
+    cold_starts: int = 3  # cold find_orbit calls per tile and branch, plus
+    cold_fraction: float = 0.02  # this share of the tile's points
+    amplitude_samples: int = 32  # samples per half period for the amplitudes
     amplitude_rtol: float = 1e-9
 
 
 @dataclass(frozen=True)
 class Grid:
     """The (gamma, beta, omega) grid and its cutting into tiles."""
+
     gammas: tuple
-    beta: tuple                        # (lo, hi)
+    beta: tuple  # (lo, hi)
     omega: tuple
-    shape: tuple                       # (n_beta, n_omega)
-    log: tuple = ()                    # names of the axes with logarithmic spacing
-    tile: tuple = (20, 20)             # (n_beta, n_omega) of a tile
+    shape: tuple  # (n_beta, n_omega)
+    log: tuple = ()  # names of the axes with logarithmic spacing
+    tile: tuple = (20, 20)  # (n_beta, n_omega) of a tile
 
     def __post_init__(self):
         # plain tuples of floats and ints (the checks are in _grid, before a Grid is made)
@@ -105,10 +119,20 @@ MAX_WORKERS = 256
 
 #: the command line's flag for each argument: its errors name the flag, the API's the
 #: argument
-CLI_NAMES = {"gamma": "--gamma", "beta": "--beta", "omega": "--omega", "grid": "--grid",
-             "log": "--log", "tile": "--tile", "out": "--out", "plot": "--plot",
-             "scheduler": "--scheduler", "workers": "--workers", "resume": "--resume",
-             "basin_grid": "--basins"}
+CLI_NAMES = {
+    "gamma": "--gamma",
+    "beta": "--beta",
+    "omega": "--omega",
+    "grid": "--grid",
+    "log": "--log",
+    "tile": "--tile",
+    "out": "--out",
+    "plot": "--plot",
+    "scheduler": "--scheduler",
+    "workers": "--workers",
+    "resume": "--resume",
+    "basin_grid": "--basins",
+}
 
 
 def _pair(name, value, minimum):
@@ -132,8 +156,9 @@ def _gammas(name, gamma):
     except (TypeError, ValueError):
         ndim = -1
     if ndim not in (0, 1) or isinstance(gamma, (str, bytes)):
-        raise ValueError(f"{name} must be a number or a list of numbers, got "
-                         f"{validate.show(gamma)}")
+        raise ValueError(
+            f"{name} must be a number or a list of numbers, got {validate.show(gamma)}"
+        )
     values = tuple(validate.number(name, g) for g in ([gamma] if ndim == 0 else list(gamma)))
     if not values:
         raise ValueError(f"{name} needs at least one value")
@@ -149,31 +174,39 @@ def _grid(names, gamma, beta, omega, grid, log, tile):
     beta = validate.interval(name["beta"], beta)
     omega = validate.interval(name["omega"], omega)
     if omega[0] <= 0:
-        raise ValueError(f"{name['omega']} must be two finite numbers 0 < lo < hi, got "
-                         f"{validate.show(omega)}")
+        raise ValueError(
+            f"{name['omega']} must be two finite numbers 0 < lo < hi, got {validate.show(omega)}"
+        )
     logs = (log,) if isinstance(log, str) else log
     try:
         logs = tuple(validate.choice(name["log"], a, ("beta", "omega")) for a in logs)
     except TypeError:
-        raise ValueError(f"{name['log']} must be 'beta', 'omega' or a list of them, got "
-                         f"{validate.show(log)}") from None
+        raise ValueError(
+            f"{name['log']} must be 'beta', 'omega' or a list of them, got {validate.show(log)}"
+        ) from None
     for axis in logs:
         if (beta, omega)[axis == "omega"][0] <= 0:
-            raise ValueError(f"{name['log']} {axis} needs {names.get(axis, axis)} > 0, got "
-                             f"{validate.show((beta, omega)[axis == 'omega'])}")
+            raise ValueError(
+                f"{name['log']} {axis} needs {names.get(axis, axis)} > 0, got "
+                f"{validate.show((beta, omega)[axis == 'omega'])}"
+            )
     nb, no = _pair(name["grid"], grid, 2)
     tb, to = _pair(name["tile"], tile, 1)
     points = len(gammas) * nb * no
     if points > MAX_POINTS:
-        raise ValueError(f"{name['grid']} {nb} x {no}"
-                         + (f" at {len(gammas)} gammas" if len(gammas) > 1 else "")
-                         + f" is {points:,} points; an atlas holds at most {MAX_POINTS:,} "
-                           "(145 bytes a point, held about 4 times over: 2.3 GB)")
+        raise ValueError(
+            f"{name['grid']} {nb} x {no}"
+            + (f" at {len(gammas)} gammas" if len(gammas) > 1 else "")
+            + f" is {points:,} points; an atlas holds at most {MAX_POINTS:,} "
+            "(145 bytes a point, held about 4 times over: 2.3 GB)"
+        )
     tiles = len(gammas) * -(-nb // tb) * -(-no // to)
     if tiles > MAX_TILES:
-        raise ValueError(f"{name['tile']} {tb} x {to} cuts the grid into {tiles:,} tiles; at "
-                         f"most {MAX_TILES:,} (each is a task and a checkpoint file): give "
-                         "larger tiles")
+        raise ValueError(
+            f"{name['tile']} {tb} x {to} cuts the grid into {tiles:,} tiles; at "
+            f"most {MAX_TILES:,} (each is a task and a checkpoint file): give "
+            "larger tiles"
+        )
     return Grid(gammas, beta, omega, (nb, no), logs, (tb, to))
 
 
@@ -182,32 +215,41 @@ def _orbit_settings(settings):
     known = [f.name for f in dataclasses.fields(Settings)]
     for k in settings:
         if k not in known:
-            raise ValueError(f"{k} is not an argument of atlas (its settings: "
-                             f"{', '.join(known)})")
+            raise ValueError(f"{k} is not an argument of atlas (its settings: {', '.join(known)})")
     s = asdict(Settings(**settings))
     s["rtol"], s["atol"] = validate.tolerances(s["rtol"], s["atol"])
     if s["tol"] is not None:
         s["tol"] = validate.tolerances(s["rtol"], s["atol"], s["tol"])[2]
-    for k, lo, hi in (("max_iter", 1, 1000), ("max_guesses", 0, 100),
-                      ("cold_starts", 0, MAX_POINTS), ("amplitude_samples", 2, 100_000)):
+    for k, lo, hi in (
+        ("max_iter", 1, 1000),
+        ("max_guesses", 0, 100),
+        ("cold_starts", 0, MAX_POINTS),
+        ("amplitude_samples", 2, 100_000),
+    ):
         s[k] = validate.integer(k, s[k], lo, hi)
     if validate.nonnegative("cold_fraction", s["cold_fraction"]) > 1:
-        raise ValueError(f"cold_fraction must be a share in [0, 1], got "
-                         f"{validate.show(s['cold_fraction'])}")
+        raise ValueError(
+            f"cold_fraction must be a share in [0, 1], got {validate.show(s['cold_fraction'])}"
+        )
     s["cold_fraction"] = float(s["cold_fraction"])
-    s["amplitude_rtol"] = validate.positive("amplitude_rtol", s["amplitude_rtol"],
-                                            validate.MAX_RTOL, validate.MIN_RTOL)
+    s["amplitude_rtol"] = validate.positive(
+        "amplitude_rtol", s["amplitude_rtol"], validate.MAX_RTOL, validate.MIN_RTOL
+    )
     return s
 
 
 def _basin_settings(names, basin_grid, max_periods, capture, rtol):
     """The checked settings of the basin-share atlas: as basins.basins checks them."""
     from .basins import MAX_PERIODS
-    return {"basin_grid": validate.integer(names.get("basin_grid", "basin_grid"), basin_grid,
-                                           2, validate.MAX_GRID),
-            "max_periods": validate.integer("max_periods", max_periods, 1, MAX_PERIODS),
-            "capture": validate.positive("capture", capture, math.pi),
-            "rtol": validate.positive("rtol", rtol, validate.MAX_RTOL, validate.MIN_RTOL)}
+
+    return {
+        "basin_grid": validate.integer(
+            names.get("basin_grid", "basin_grid"), basin_grid, 2, validate.MAX_GRID
+        ),
+        "max_periods": validate.integer("max_periods", max_periods, 1, MAX_PERIODS),
+        "capture": validate.positive("capture", capture, math.pi),
+        "rtol": validate.positive("rtol", rtol, validate.MAX_RTOL, validate.MIN_RTOL),
+    }
 
 
 _MSG_NUMBERS = re.compile(r"\s*\([^)]*\)")
@@ -239,7 +281,8 @@ def run_attrs(results):
     for r in results.values():
         for m, c in r["stats"].get("messages", {}).items():
             msgs[m] = msgs.get(m, 0) + c
-    return {"failure_messages": json.dumps(dict(sorted(msgs.items(),
-                                                       key=lambda kv: -kv[1])[:20])),
-            "solves": int(sum(r["stats"].get("solves", 0) for r in results.values())),
-            "cold_starts": int(sum(r["stats"].get("cold", 0) for r in results.values()))}
+    return {
+        "failure_messages": json.dumps(dict(sorted(msgs.items(), key=lambda kv: -kv[1])[:20])),
+        "solves": int(sum(r["stats"].get("solves", 0) for r in results.values())),
+        "cold_starts": int(sum(r["stats"].get("cold", 0) for r in results.values())),
+    }

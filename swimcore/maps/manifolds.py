@@ -16,6 +16,7 @@ integrator runs forward only (integrate_level needs t1 > t0).  A trajectory whos
 passes ``phi_bound`` is stopped there (an event): backwards in time phi grows like
 e^(12 |t|) off the manifold, and such a point is outside the window anyway.
 """
+
 import math
 
 import numpy as np
@@ -37,8 +38,14 @@ S_LIMIT = 0.05
 MIN_SPACING = 1e-3
 
 
-def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, math.pi),
-                 guesses=(16, 12), seeds=(), tol_same=1e-6):
+def fixed_points(
+    params,
+    theta_range=(-math.pi, math.pi),
+    phi_range=(-math.pi, math.pi),
+    guesses=(16, 12),
+    seeds=(),
+    tol_same=1e-6,
+):
     """Every fixed point of F that Newton (full-period shooting, ``find_orbit`` with
     method "periodic") finds from ``seeds`` and from a ``guesses`` = (n_theta, n_phi) grid
     of starts in the window, each once (theta modulo 2 pi): converged Orbits, stable
@@ -49,25 +56,32 @@ def fixed_points(params, theta_range=(-math.pi, math.pi), phi_range=(-math.pi, m
     try:
         n_theta, n_phi = guesses
     except (TypeError, ValueError):
-        raise ValueError(f"guesses must be two grid sizes (n_theta, n_phi), got "
-                         f"{validate.show(guesses)}") from None
-    guesses = (validate.integer("guesses[0]", n_theta, 1, 256),
-               validate.integer("guesses[1]", n_phi, 1, 256))
+        raise ValueError(
+            f"guesses must be two grid sizes (n_theta, n_phi), got {validate.show(guesses)}"
+        ) from None
+    guesses = (
+        validate.integer("guesses[0]", n_theta, 1, 256),
+        validate.integer("guesses[1]", n_phi, 1, 256),
+    )
     if isinstance(seeds, (str, bytes)) or not hasattr(seeds, "__iter__"):
         raise validate.invalid("seeds", "a sequence of (theta, phi) points", seeds)
     seeds = [validate.point("seeds[i]", z) for z in seeds]
     tol_same = validate.positive("tol_same", tol_same)
     starts = seeds + [
-        np.array([th, ph]) for th in np.linspace(*theta_range, guesses[0], endpoint=False)
-        for ph in np.linspace(*phi_range, guesses[1])]
+        np.array([th, ph])
+        for th in np.linspace(*theta_range, guesses[0], endpoint=False)
+        for ph in np.linspace(*phi_range, guesses[1])
+    ]
     found = []
     for z in starts:
-        for branch in ("backward", "forward"):          # the label follows theta_mean
+        for branch in ("backward", "forward"):  # the label follows theta_mean
             o = find_orbit(params, branch, guess=z, method="periodic", homotopy_steps=0)
             if o.converged:
                 break
-        if o.converged and not any(abs(wrap_angle(o.z0[0] - f.z0[0])) < tol_same
-                                   and abs(o.z0[1] - f.z0[1]) < tol_same for f in found):
+        if o.converged and not any(
+            abs(wrap_angle(o.z0[0] - f.z0[0])) < tol_same and abs(o.z0[1] - f.z0[1]) < tol_same
+            for f in found
+        ):
             found.append(o)
     return sorted(found, key=lambda o: (not o.stable, o.theta_mean))
 
@@ -76,8 +90,7 @@ def is_saddle(orbit):
     """One Floquet multiplier inside the unit circle and one outside, both real."""
     orbit = checked_orbit("orbit", orbit)
     m = np.abs(np.asarray(orbit.multipliers))
-    return bool(orbit.converged and np.all(np.isreal(orbit.multipliers))
-                and m.min() < 1 < m.max())
+    return bool(orbit.converged and np.all(np.isreal(orbit.multipliers)) and m.min() < 1 < m.max())
 
 
 def inverse_map(params, z, rtol=1e-10, atol=1e-12, phi_bound=2 * math.pi):
@@ -95,14 +108,29 @@ def inverse_map(params, z, rtol=1e-10, atol=1e-12, phi_bound=2 * math.pi):
 
     def leaves(t, y):
         return phi_bound - abs(y[1])
+
     leaves.terminal = True
-    sol = solve_ivp(f, (params.period, 0.0), np.asarray(z, float), method="DOP853",
-                    rtol=rtol, atol=atol, events=leaves)
+    sol = solve_ivp(
+        f,
+        (params.period, 0.0),
+        np.asarray(z, float),
+        method="DOP853",
+        rtol=rtol,
+        atol=atol,
+        events=leaves,
+    )
     return sol.y[:, -1].copy() if sol.status == 0 else None
 
 
-def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
-                    phi_bound=2 * math.pi, rtol=1e-10, atol=1e-12):
+def stable_manifold(
+    params,
+    orbit,
+    spacing,
+    phi_range=(-math.pi, math.pi),
+    phi_bound=2 * math.pi,
+    rtol=1e-10,
+    atol=1e-12,
+):
     """The two sides of the stable manifold of the saddle ``orbit`` (module docstring):
     a list of (points, stop), points an (N, 2) array of (theta, phi) from the saddle
     outwards (theta continuous, not wrapped), stop why the side ended."""
@@ -112,8 +140,11 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
     phi_bound = validate.positive("phi_bound", phi_bound)
     rtol, atol = validate.tolerances(rtol, atol)
     if not (isinstance(orbit, Orbit) and is_saddle(orbit)):
-        raise validate.invalid("orbit", "a converged saddle Orbit (one real multiplier inside "
-                                        "the unit circle, one outside)", orbit)
+        raise validate.invalid(
+            "orbit",
+            "a converged saddle Orbit (one real multiplier inside the unit circle, one outside)",
+            orbit,
+        )
     checked_orbit("orbit", orbit, params)
     M = np.asarray(orbit.monodromy, float)
     lam, vec = np.linalg.eig(M)
@@ -122,20 +153,24 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
     z0 = np.asarray(orbit.z0, float)
     sides = []
     for sign in (1.0, -1.0):
-        image = {0.0: z0.copy()}                       # F^-1(z*) = z*
+        image = {0.0: z0.copy()}  # F^-1(z*) = z*
 
-        def at(s):
+        def at(s, image=image, sign=sign):
             if s not in image:
                 image[s] = inverse_map(params, z0 + sign * s * v, rtol, atol, phi_bound)
             return image[s]
 
         def outside(z):
             return z is None or not phi_range[0] <= z[1] <= phi_range[1]
+
         s_max = 1e-3
         while not outside(at(s_max)) and 2 * s_max <= S_LIMIT:
             s_max *= 2
-        reach = ("left the window in phi" if outside(at(s_max)) else
-                 f"still inside the window at the largest local piece |s| = {s_max:g}")
+        reach = (
+            "left the window in phi"
+            if outside(at(s_max))
+            else f"still inside the window at the largest local piece |s| = {s_max:g}"
+        )
         s = list(np.linspace(0.0, s_max, 9))
         stop = f"{reach} (local piece |s| <= {s_max:.3g}, lambda_s = {lam[k].real:.4g})"
         while True:
@@ -144,8 +179,9 @@ def stable_manifold(params, orbit, spacing, phi_range=(-math.pi, math.pi),
             for a, b, za, zb in zip(s[:-1], s[1:], zs[:-1], zs[1:]):
                 if outside(za) and outside(zb):
                     continue
-                if (za is None or zb is None or np.hypot(*(za - zb)) > spacing) \
-                        and b - a > 1e-15 * s_max:
+                if (
+                    za is None or zb is None or np.hypot(*(za - zb)) > spacing
+                ) and b - a > 1e-15 * s_max:
                     new.append(0.5 * (a + b))
             if not new:
                 break
@@ -167,7 +203,7 @@ def _grid_index(axis, values, periodic):
     i = np.rint((values - lo) / d).astype(int)
     ok = (i >= 0) & (i < n)
     if periodic:
-        i, ok = np.mod(i, n - 1), np.ones_like(ok)      # node n - 1 is node 0
+        i, ok = np.mod(i, n - 1), np.ones_like(ok)  # node n - 1 is node 0
     return i, ok
 
 
@@ -198,13 +234,14 @@ def boundary_near_manifold_fraction(b, points, reach=1.5):
     """The converse: the fraction of boundary nodes of the basin grid ``b`` (a node with a
     4-neighbour of another attractor) within ``reach`` grid cells of one of ``points``."""
     from scipy.spatial import cKDTree
+
     per = _periodic_theta(b)
     L = b.labels[:, :-1] if per else b.labels
     th = b.theta[:-1] if per else b.theta
     edge = np.zeros(L.shape, bool)
     for axis, periodic in ((0, False), (1, per)):
         other = np.roll(L, 1, axis=axis)
-        diff = (L >= 0) & (other >= 0) & (L != other)
+        diff = (L >= 0) & (other >= 0) & (other != L)
         if not periodic:
             (diff[0, :] if axis == 0 else diff[:, 0])[...] = False
         edge |= diff | np.roll(diff, -1, axis=axis)
@@ -213,8 +250,9 @@ def boundary_near_manifold_fraction(b, points, reach=1.5):
     cell = np.array([th[1] - th[0], b.phi[1] - b.phi[0]])
     jj, ii = np.nonzero(edge)
     nodes = np.column_stack([th[ii], b.phi[jj]]) / cell
-    p = np.column_stack([th[0] + np.mod(points[:, 0] - th[0], 2 * math.pi) if per
-                         else points[:, 0], points[:, 1]])
-    shifts = (-2 * math.pi, 0.0, 2 * math.pi) if per else (0.0,)     # across the seam
-    pts = np.vstack([p + [sh, 0.0] for sh in shifts]) / cell
+    p = np.column_stack(
+        [th[0] + np.mod(points[:, 0] - th[0], 2 * math.pi) if per else points[:, 0], points[:, 1]]
+    )
+    shifts = (-2 * math.pi, 0.0, 2 * math.pi) if per else (0.0,)  # across the seam
+    pts = np.vstack([[*p, sh, 0.0] for sh in shifts]) / cell
     return float(np.mean(cKDTree(pts).query(nodes)[0] <= reach))

@@ -2,15 +2,14 @@
 cluster (tiles of a dying worker are submitted again; a cluster without workers gives up
 after NO_WORKER_TIMEOUT_S), with a progress bar.
 """
+
+import ast
 import contextlib
 import os
 import sys
 import time
 import warnings
 from pathlib import Path
-
-import ast
-
 
 #: how long a dask run waits for a worker while its cluster has none; then it gives up
 #: (the finished tiles stay checkpointed, so that a resumed run goes on from them)
@@ -25,12 +24,12 @@ def _check_spawn(name, workers):
     main = sys.modules.get("__main__")
     spec = getattr(main, "__spec__", None)
     if spec is not None:
-        if spec.name.rpartition(".")[2] == "__main__":   # python -m package: not run again
+        if spec.name.rpartition(".")[2] == "__main__":  # python -m package: not run again
             return
         path = spec.origin
     else:
         path = getattr(main, "__file__", None)
-    if not path:                                         # interactive, python -c
+    if not path:  # interactive, python -c
         return
     try:
         tree = ast.parse(Path(path).read_text())
@@ -40,20 +39,32 @@ def _check_spawn(name, workers):
     if any(isinstance(n, ast.Compare) and ast.unparse(n) in guards for n in ast.walk(tree)):
         return
     shown = "all cores" if workers is None else workers
-    raise ValueError(f"{name} {shown}: worker processes run {path} again (multiprocessing's "
-                     "spawn), so it needs its work under 'if __name__ == \"__main__\":' "
-                     f"(or {name} 1, in this process)")
+    raise ValueError(
+        f"{name} {shown}: worker processes run {path} again (multiprocessing's "
+        "spawn), so it needs its work under 'if __name__ == \"__main__\":' "
+        f"(or {name} 1, in this process)"
+    )
 
 
 def _progress(total, initial, enabled, desc):
     if not enabled:
         return None
     from tqdm import tqdm
+
     return tqdm(total=total, initial=initial, desc=desc, unit="tile", leave=False)
 
 
-def run_tiles(fn, tasks, done, on_result, client=None, workers=None, progress=True,
-              desc="atlas", max_retries=3):
+def run_tiles(
+    fn,
+    tasks,
+    done,
+    on_result,
+    client=None,
+    workers=None,
+    progress=True,
+    desc="atlas",
+    max_retries=3,
+):
     """Run fn over the tasks not in ``done``; on_result(name, result) as each finishes.
 
     client None: ``workers`` local processes (default all cores; 0 or 1 runs in this
@@ -81,9 +92,10 @@ def _run_local(fn, tasks, todo, on_result, workers, bar, max_retries):
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
+
     remaining = list(todo)
     broken = 0
-    ctx = mp.get_context("spawn")       # no fork of a process that may hold threads
+    ctx = mp.get_context("spawn")  # no fork of a process that may hold threads
     while remaining:
         pool = ProcessPoolExecutor(max_workers=min(workers, len(remaining)), mp_context=ctx)
         try:
@@ -107,26 +119,34 @@ def _run_local(fn, tasks, todo, on_result, workers, bar, max_retries):
             raise
         pool.shutdown(wait=True, cancel_futures=True)
         if remaining:
-            broken += 1                 # a worker process died: a new pool for the rest
+            broken += 1  # a worker process died: a new pool for the rest
             if broken > max_retries:
                 raise RuntimeError(
                     f"local worker processes died {broken} times; {len(remaining)} tiles left "
                     "undone (from a script, the workers run it again: it needs its work under "
-                    "'if __name__ == \"__main__\":')")
+                    "'if __name__ == \"__main__\":')"
+                )
 
 
 def _run_dask(fn, tasks, todo, on_result, client, bar, max_retries):
     from distributed import as_completed
+
     tries = {n: 0 for n in todo}
     futures = {}
 
     def submit(n):
-        fut = client.submit(fn, tasks[n][1], key=f"atlas-{n}-{tries[n]}-{os.urandom(4).hex()}",
-                            pure=False, retries=max_retries)
+        fut = client.submit(
+            fn,
+            tasks[n][1],
+            key=f"atlas-{n}-{tries[n]}-{os.urandom(4).hex()}",
+            pure=False,
+            retries=max_retries,
+        )
         futures[fut.key] = fut, n
         return fut
+
     ac = as_completed([submit(n) for n in todo])
-    alone = None                        # since when the cluster has had no worker
+    alone = None  # since when the cluster has had no worker
     try:
         while not ac.is_empty():
             if not ac.has_ready():
@@ -158,7 +178,7 @@ def _run_dask(fn, tasks, todo, on_result, client, bar, max_retries):
             if bar is not None:
                 bar.update(1)
     finally:
-        if futures:                     # given up or interrupted: nothing left running
+        if futures:  # given up or interrupted: nothing left running
             client.cancel([f for f, _ in futures.values()])
 
 
@@ -169,14 +189,19 @@ def _no_worker_since(client, since):
         return None
     now = time.monotonic()
     if since is None:
-        warnings.warn(f"the dask cluster has no worker (the last one died or left): waiting "
-                      f"{NO_WORKER_TIMEOUT_S:g} s for one, then giving up", RuntimeWarning,
-                      stacklevel=2)
+        warnings.warn(
+            f"the dask cluster has no worker (the last one died or left): waiting "
+            f"{NO_WORKER_TIMEOUT_S:g} s for one, then giving up",
+            RuntimeWarning,
+            stacklevel=2,
+        )
         return now
     if now - since > NO_WORKER_TIMEOUT_S:
-        raise RuntimeError(f"the dask cluster had no worker for {NO_WORKER_TIMEOUT_S:g} s: "
-                           "gave up (the finished tiles are checkpointed; resume goes on from "
-                           "them)")
+        raise RuntimeError(
+            f"the dask cluster had no worker for {NO_WORKER_TIMEOUT_S:g} s: "
+            "gave up (the finished tiles are checkpointed; resume goes on from "
+            "them)"
+        )
     return since
 
 
@@ -194,8 +219,9 @@ def _client(name, scheduler):
     try:
         client = Client(scheduler)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise ValueError(f"{name} {scheduler}: cannot connect "
-                         f"({' '.join(str(exc).split())})") from None
+        raise ValueError(
+            f"{name} {scheduler}: cannot connect ({' '.join(str(exc).split())})"
+        ) from None
     try:
         yield client
     finally:

@@ -25,11 +25,12 @@ thetadot (the links' own c_n l_i^3 / 12 and their arms, docs/models.md 'Drag'), 
 the magnetic torque beta |sum_i M_i e^(i alpha_i)| sin(omega t - theta - arg): it keeps up
 while the torque's maximum can balance the drag of turning at omega,
 
-    omega_s = 12 beta |sum_i M_i e^(i alpha_i)| / (c_n L^3)        (3 beta / 4 for the paper's chain),
+    omega_s = 12 beta |sum_i M_i e^(i alpha_i)| / (c_n L^3)   (3 beta / 4 for the paper's chain),
 
 which a flexible chain approaches where its joint is stiff against the field (beta -> 0:
 the joint's deflection phi is O(beta)).
 """
+
 import math
 from dataclasses import dataclass, field
 
@@ -42,12 +43,24 @@ from ..model.params import Params
 from .attractors import classify, search_settings
 from .strobe import TWO_PI, ModelMap, newton_periodic
 
-__all__ = ["StepOut", "bisect", "fold", "rigid_step_out", "rotating_model", "step_out",
-           "synchronous_orbit"]
+__all__ = [
+    "StepOut",
+    "bisect",
+    "fold",
+    "rigid_step_out",
+    "rotating_model",
+    "step_out",
+    "synchronous_orbit",
+]
 
 #: the coarse search of the bisection (k = 1 alone: the synchronous orbit has period 1)
-BISECT_SEARCH = {"grid": (2, 2), "transient": 200, "k_max": 1, "record": 200,
-                 "lyapunov_periods": 200}
+BISECT_SEARCH = {
+    "grid": (2, 2),
+    "transient": 200,
+    "k_max": 1,
+    "record": 200,
+    "lyapunov_periods": 200,
+}
 
 
 def rotating_model(model=None):
@@ -55,9 +68,12 @@ def rotating_model(model=None):
     two links and ellipticity 1."""
     model = Model(ellipticity=1.0) if model is None else nlink.as_model(model)
     if model.spec.ellipticity != 1.0:
-        raise validate.ArgumentError("model", f"must be in a rotating field (ellipticity 1), "
-                                              f"{model.name!r} has ellipticity "
-                                              f"{model.spec.ellipticity:g}")
+        raise validate.ArgumentError(
+            "model",
+            f"must be in a rotating field (ellipticity 1), "
+            f"{model.name!r} has ellipticity "
+            f"{model.spec.ellipticity:g}",
+        )
     return model
 
 
@@ -65,8 +81,12 @@ def rigid_step_out(beta, model=None):
     """omega_s of the rigid straight chain (module docstring):
     12 beta |sum M_i e^(i alpha_i)| / (c_n L^3)."""
     s = rotating_model(model).spec
-    net = abs(sum(m * complex(math.cos(a), math.sin(a))
-                  for m, a in zip(s.magnetization, s.magnetization_angle)))
+    net = abs(
+        sum(
+            m * complex(math.cos(a), math.sin(a))
+            for m, a in zip(s.magnetization, s.magnetization_angle)
+        )
+    )
     return 12.0 * validate.positive("beta", beta) * net / (s.drag_ratio * sum(s.lengths) ** 3)
 
 
@@ -104,20 +124,26 @@ def _gap(fmap, z):
 @dataclass
 class StepOut:
     """omega_s at one beta by both methods, with the rigid chain's."""
+
     beta: float
-    omega_fold: float = math.nan             # the saddle-node of the synchronous orbit
+    omega_fold: float = math.nan  # the saddle-node of the synchronous orbit
     z_fold: np.ndarray = None
     fold_residual: float = math.nan
-    omega_bisect: float = math.nan           # the classification's bisection
+    omega_bisect: float = math.nan  # the classification's bisection
     bisect_bracket: tuple = (math.nan, math.nan)
     omega_rigid: float = math.nan
-    branch: list = field(default_factory=list)   # (omega, theta0, phi0, log mu1) continued
+    branch: list = field(default_factory=list)  # (omega, theta0, phi0, log mu1) continued
 
     def to_dict(self):
-        return {"beta": self.beta, "omega_fold": self.omega_fold,
-                "z_fold": None if self.z_fold is None else [float(v) for v in self.z_fold],
-                "fold_residual": self.fold_residual, "omega_bisect": self.omega_bisect,
-                "bisect_bracket": list(self.bisect_bracket), "omega_rigid": self.omega_rigid}
+        return {
+            "beta": self.beta,
+            "omega_fold": self.omega_fold,
+            "z_fold": None if self.z_fold is None else [float(v) for v in self.z_fold],
+            "fold_residual": self.fold_residual,
+            "omega_bisect": self.omega_bisect,
+            "bisect_bracket": list(self.bisect_bracket),
+            "omega_rigid": self.omega_rigid,
+        }
 
 
 def fold(beta, model=None, start=0.5, tol=1e-10, max_iter=30):
@@ -136,8 +162,10 @@ def fold(beta, model=None, start=0.5, tol=1e-10, max_iter=30):
         got = synchronous_orbit(beta, omega, z, model)
         if got is None:
             if not branch:
-                raise ArithmeticError(f"no synchronous orbit at beta = {beta:g}, omega = "
-                                      f"{omega:g} from the rigid chain's phase")
+                raise ArithmeticError(
+                    f"no synchronous orbit at beta = {beta:g}, omega = "
+                    f"{omega:g} from the rigid chain's phase"
+                )
             omega, z = branch[-1][0], np.array(branch[-1][1:3])
             step /= 2
         else:
@@ -163,14 +191,16 @@ def fold(beta, model=None, start=0.5, tol=1e-10, max_iter=30):
             h = 1e-6 * max(1.0, abs(u[j]))
             e = np.zeros(3)
             e[j] = h
-            grad[j] = (_gap(ModelMap(_params(beta, u[2] + e[2]), model), u[:2] + e[:2])
-                       - _gap(ModelMap(_params(beta, u[2] - e[2]), model),
-                              u[:2] - e[:2])) / (2 * h)
+            grad[j] = (
+                _gap(ModelMap(_params(beta, u[2] + e[2]), model), u[:2] + e[:2])
+                - _gap(ModelMap(_params(beta, u[2] - e[2]), model), u[:2] - e[:2])
+            ) / (2 * h)
         A = np.zeros((3, 3))
         A[:2, :2], A[:2, 2], A[2] = M - np.eye(2), sens[:, 2], grad
         u = u - np.linalg.solve(A, r)
-    raise ArithmeticError(f"the saddle-node at beta = {beta:g} did not converge (residual "
-                          f"{res:.1e})")
+    raise ArithmeticError(
+        f"the saddle-node at beta = {beta:g} did not converge (residual {res:.1e})"
+    )
 
 
 def synchronous(beta, omega, model=None, **search):
@@ -178,8 +208,7 @@ def synchronous(beta, omega, model=None, **search):
     tumbling attractor of winding 1 (the synchronous orbit), and the classification."""
     s = search_settings(**{**BISECT_SEARCH, **search})
     r = classify(ModelMap(_params(beta, omega), rotating_model(model)), s)
-    return any(a.type == "tumbling" and a.k == 1 and a.winding == 1.0
-               for a in r.attractors), r
+    return any(a.type == "tumbling" and a.k == 1 and a.winding == 1.0 for a in r.attractors), r
 
 
 def bisect(beta, lo, hi, model=None, rtol=1e-3, **search):
@@ -208,7 +237,8 @@ def step_out(beta, model=None, bisection=True, rtol=1e-3, **search):
     out.omega_fold, out.z_fold, out.fold_residual, out.branch = fold(beta, model)
     if bisection:
         out.omega_bisect, out.bisect_bracket = bisect(
-            beta, 0.95 * out.omega_fold, 1.05 * out.omega_fold, model, rtol, **search)
+            beta, 0.95 * out.omega_fold, 1.05 * out.omega_fold, model, rtol, **search
+        )
     return out
 
 
@@ -220,28 +250,50 @@ def winding(beta, omega, model=None, **search):
     return [(a.type, a.winding, a.count / n) for a in r.attractors]
 
 
-def figure(path, betas=tuple(np.geomspace(0.01, 3.0, 12)), bisected=(0.1, 1.0, 3.0),
-           windings=(0.4, 4.0), ratios=tuple(np.linspace(0.6, 2.0, 12)), model=None):
+#: the figure's field strengths (log-spaced over the step-out's range) and speed ratios
+FIGURE_BETAS = tuple(float(b) for b in np.geomspace(0.01, 3.0, 12))
+FIGURE_RATIOS = tuple(float(r) for r in np.linspace(0.6, 2.0, 12))
+
+
+def figure(
+    path,
+    betas=FIGURE_BETAS,
+    bisected=(0.1, 1.0, 3.0),
+    windings=(0.4, 4.0),
+    ratios=FIGURE_RATIOS,
+    model=None,
+):
     """docs/attractors.md's step-out figure: (a) omega_s(beta) / beta by the saddle-node
     at ``betas``, by bisection at ``bisected``, and the rigid chain's 3/4; (b) the winding
     number against omega / omega_s at ``windings`` (beta), the classification's, with the
     rigid chain's Adler law 1 - sqrt(1 - (omega_s / omega)^2) above the step-out."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     model = rotating_model(model)
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
     folds = [fold(b, model)[0] for b in betas]
-    ax.semilogx(betas, np.array(folds) / np.array(betas), "o-", label="saddle-node of the "
-                "synchronous orbit")
+    ax.semilogx(
+        betas, np.array(folds) / np.array(betas), "o-", label="saddle-node of the synchronous orbit"
+    )
     for b in bisected:
         w = fold(b, model)[0]
         mid, (lo, hi) = bisect(b, 0.93 * w, 1.05 * w, model)
-        ax.errorbar([b], [mid / b], yerr=[[(mid - lo) / b], [(hi - mid) / b]], fmt="s",
-                    color="C3", ms=7, mfc="none",
-                    label="bisection of the classification" if b == bisected[0] else None)
-    ax.axhline(rigid_step_out(1.0, model), color="k", ls="--",
-               label="rigid chain 12 |M| / (c_n L^3) = 3/4")
+        ax.errorbar(
+            [b],
+            [mid / b],
+            yerr=[[(mid - lo) / b], [(hi - mid) / b]],
+            fmt="s",
+            color="C3",
+            ms=7,
+            mfc="none",
+            label="bisection of the classification" if b == bisected[0] else None,
+        )
+    ax.axhline(
+        rigid_step_out(1.0, model), color="k", ls="--", label="rigid chain 12 |M| / (c_n L^3) = 3/4"
+    )
     ax.set_xlabel("beta")
     ax.set_ylabel("omega_s / beta")
     ax.set_title("(a) step-out of the rotating field (gamma = 0)")
@@ -253,10 +305,15 @@ def figure(path, betas=tuple(np.geomspace(0.01, 3.0, 12)), bisected=(0.1, 1.0, 3
         for t, mk in (("tumbling", "o"), ("quasi-periodic", "^")):
             sel = [(x, wi) for x, wi, tt in pts if tt == t]
             if sel:
-                bx.plot(*zip(*sel), mk, color=f"C{j}", mfc="none" if t == "tumbling" else None,
-                        label=f"beta = {b:g}: {t}")
+                bx.plot(
+                    *zip(*sel),
+                    mk,
+                    color=f"C{j}",
+                    mfc="none" if t == "tumbling" else None,
+                    label=f"beta = {b:g}: {t}",
+                )
     x = np.linspace(1.0, max(ratios), 200)
-    bx.plot(x, 1 - np.sqrt(1 - 1 / x ** 2), "k--", lw=1, label="rigid chain (Adler)")
+    bx.plot(x, 1 - np.sqrt(1 - 1 / x**2), "k--", lw=1, label="rigid chain (Adler)")
     bx.axvline(1.0, color="0.6", lw=0.8)
     bx.set_xlabel("omega / omega_s(beta)")
     bx.set_ylabel("winding (turns of theta per period)")

@@ -4,6 +4,7 @@ cylinder (theta modulo 2 pi, phi) (``StroboscopicMap``), the paper's swimmer
 ``Model(ellipticity=1.0)``), and the two computations on any such map: Newton on F^k
 (``newton_periodic``) and the largest Lyapunov exponent (``lyapunov_exponent``).
 """
+
 import math
 
 import numba
@@ -51,12 +52,13 @@ def _path(z, n, beta, gamma, omega, rtol, atol, out, i):
     y = np.zeros(2)
     y[0], y[1] = z[0], z[1]
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
-    zero = 0 * n                  # no literal constants as arguments (integrate.derivative)
+    zero = 0 * n  # no literal constants as arguments (integrate.derivative)
     level, n_err, max_steps = REDUCED + zero, 2 + zero, 100000 + zero
     out[0, i, 0], out[0, i, 1] = y[0], y[1]
     for k in range(1, n + 1):
-        y, status, _, _, _ = integrate_level(y, 0.0, T, beta, gamma, omega, level, n_err, rtol,
-                                             atol, max_steps, none_t, none_rows)
+        y, status, _, _, _ = integrate_level(
+            y, 0.0, T, beta, gamma, omega, level, n_err, rtol, atol, max_steps, none_t, none_rows
+        )
         if status != SUCCESS:
             for j in range(k, n + 1):
                 out[j, i, 0], out[j, i, 1] = np.nan, np.nan
@@ -82,8 +84,9 @@ class SwimmerMap(StroboscopicMap):
     int tr J (Liouville) at (newton_rtol, newton_atol).  ``parallel``: the trajectories
     on all cores (numba prange); False in one thread (the atlas's tiles)."""
 
-    def __init__(self, params, rtol=1e-7, atol=1e-9, newton_rtol=1e-11, newton_atol=1e-13,
-                 parallel=True):
+    def __init__(
+        self, params, rtol=1e-7, atol=1e-9, newton_rtol=1e-11, newton_atol=1e-13, parallel=True
+    ):
         self.params = as_params(params)
         self.rtol, self.atol = validate.tolerances(rtol, atol)
         self.newton_rtol, self.newton_atol = validate.tolerances(newton_rtol, newton_atol)
@@ -98,8 +101,14 @@ class SwimmerMap(StroboscopicMap):
         return out
 
     def linear(self, z):
-        r = run(self.params, np.asarray(z, float), self.params.period, variational=MONODROMY,
-                rtol=self.newton_rtol, atol=self.newton_atol)
+        r = run(
+            self.params,
+            np.asarray(z, float),
+            self.params.period,
+            variational=MONODROMY,
+            rtol=self.newton_rtol,
+            atol=self.newton_atol,
+        )
         if r["status"] != SUCCESS:
             raise shooting.IntegrationError(f"{r['message']} (z0 = {list(z)}, {self.params})")
         y = r["y"]
@@ -116,8 +125,13 @@ class SwimmerMap(StroboscopicMap):
         return {b: o.z0 for b, o in self._symmetric.items()}
 
     def describe(self):
-        return {"map": "swimmer stroboscopic map", **self.params.as_dict(),
-                "rtol": self.rtol, "atol": self.atol, "newton_rtol": self.newton_rtol}
+        return {
+            "map": "swimmer stroboscopic map",
+            **self.params.as_dict(),
+            "rtol": self.rtol,
+            "atol": self.atol,
+            "newton_rtol": self.newton_rtol,
+        }
 
 
 class ModelMap(StroboscopicMap):
@@ -127,14 +141,16 @@ class ModelMap(StroboscopicMap):
     Liouville at (newton_rtol, newton_atol).  A model with the half-period symmetry gives
     its converged symmetric orbits (family find_orbit); any other none."""
 
-    def __init__(self, params, model, rtol=1e-7, atol=1e-9, newton_rtol=1e-11,
-                 newton_atol=1e-13):
+    def __init__(self, params, model, rtol=1e-7, atol=1e-9, newton_rtol=1e-11, newton_atol=1e-13):
         self.model = nlink.as_model(model)
         if self.model.n_links != 2:
-            raise validate.ArgumentError("model", f"must have two links (the map of the "
-                                                  f"cylinder (theta, phi)), "
-                                                  f"{self.model.name!r} has "
-                                                  f"{self.model.n_links}")
+            raise validate.ArgumentError(
+                "model",
+                f"must have two links (the map of the "
+                f"cylinder (theta, phi)), "
+                f"{self.model.name!r} has "
+                f"{self.model.n_links}",
+            )
         self.params = as_params(params)
         self.rtol, self.atol = validate.tolerances(rtol, atol)
         self.newton_rtol, self.newton_atol = validate.tolerances(newton_rtol, newton_atol)
@@ -149,18 +165,33 @@ class ModelMap(StroboscopicMap):
         for i, z in enumerate(Z):
             y = z.copy()
             for k in range(1, n + 1):
-                y, status, _, _, _ = flow.integrate_level(y, 0.0, T, *self.params.as_tuple(),
-                                                          level, 2, self.rtol, self.atol,
-                                                          100000, self.model.q)
+                y, status, _, _, _ = flow.integrate_level(
+                    y,
+                    0.0,
+                    T,
+                    *self.params.as_tuple(),
+                    level,
+                    2,
+                    self.rtol,
+                    self.atol,
+                    100000,
+                    self.model.q,
+                )
                 if status != flow.SUCCESS:
                     break
                 out[k, i] = y[:2]
         return out
 
     def linear(self, z):
-        m = nlink.flow_map(self.params, np.asarray(z, float), self.params.period,
-                           self.newton_rtol, self.newton_atol, model=self.model,
-                           sensitivities=False)
+        m = nlink.flow_map(
+            self.params,
+            np.asarray(z, float),
+            self.params.period,
+            self.newton_rtol,
+            self.newton_atol,
+            model=self.model,
+            sensitivities=False,
+        )
         return m.z.copy(), m.monodromy.copy(), m.log_det
 
     def symmetric_orbits(self):
@@ -174,10 +205,15 @@ class ModelMap(StroboscopicMap):
         return dict(self._symmetric)
 
     def describe(self):
-        return {"map": f"stroboscopic map of model {self.model.name!r}",
-                "model": self.model.name, "model_hash": self.model.content_hash,
-                **self.params.as_dict(), "rtol": self.rtol, "atol": self.atol,
-                "newton_rtol": self.newton_rtol}
+        return {
+            "map": f"stroboscopic map of model {self.model.name!r}",
+            "model": self.model.name,
+            "model_hash": self.model.content_hash,
+            **self.params.as_dict(),
+            "rtol": self.rtol,
+            "atol": self.atol,
+            "newton_rtol": self.newton_rtol,
+        }
 
 
 def newton_periodic(fmap, nodes, tol=1e-9, max_iter=30):

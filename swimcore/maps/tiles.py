@@ -1,12 +1,13 @@
 """One tile of the atlas: its orbits solved as a continuation from converged neighbours
 (predictors, warm Newton, amplitudes, Floquet signs), or its basin shares.
 """
+
+import cmath
 import json
 import math
 import os
 import time
 
-import cmath
 import numpy as np
 
 from ..dynamics import shooting
@@ -16,13 +17,24 @@ from . import walk
 from .attractors import TYPES as ATTRACTOR_TYPES
 from .grid import BRANCHES, CENTERS, NOT_ATTEMPTED, Settings, record_failure, tile_name
 
-
 #: per-point variables of the orbit atlas (name: dtype); each is prefixed by the branch
-ORBIT_VARS = {"converged": bool, "stable": bool, "log_spectral_radius": float, "V": float,
-              "X": float, "theta_amplitude": float, "phi_amplitude": float,
-              "theta0": float, "phi0": float, "fixed_point_index": np.int8,
-              "leading_multiplier_sign": np.int8, "status": np.int8, "iterations": np.int16,
-              "equilibrium_distance": float, "unresolved": bool}
+ORBIT_VARS = {
+    "converged": bool,
+    "stable": bool,
+    "log_spectral_radius": float,
+    "V": float,
+    "X": float,
+    "theta_amplitude": float,
+    "phi_amplitude": float,
+    "theta0": float,
+    "phi0": float,
+    "fixed_point_index": np.int8,
+    "leading_multiplier_sign": np.int8,
+    "status": np.int8,
+    "iterations": np.int16,
+    "equilibrium_distance": float,
+    "unresolved": bool,
+}
 
 
 def log_spectral_radius(orbit):
@@ -49,7 +61,7 @@ def floquet_signs(orbit):
         return 0, 0
     if math.isnan(lead.real) or lead == 0:  # |mu| < 1e-308 for both: 1 - mu > 0
         return 0, 1
-    if abs(math.sin(cmath.phase(lead))) > 1e-9:   # a complex pair (of any modulus)
+    if abs(math.sin(cmath.phase(lead))) > 1e-9:  # a complex pair (of any modulus)
         return 0, 1
     if lead.real < 0:
         return -1, 1
@@ -59,18 +71,30 @@ def floquet_signs(orbit):
 def _amplitudes(params, z0, center, settings):
     """max |theta - c| and max |phi| of the symmetric orbit from z0 (``walk.amplitudes``)."""
     rt = settings.amplitude_rtol
-    return walk.amplitudes(np.asarray(z0, dtype=float), float(center), 0.5 * params.period,
-                           *params.as_tuple(), int(settings.amplitude_samples), rt, rt * 1e-2,
-                           walk.AMPLITUDE_MAX_STEPS)
+    return walk.amplitudes(
+        np.asarray(z0, dtype=float),
+        float(center),
+        0.5 * params.period,
+        *params.as_tuple(),
+        int(settings.amplitude_samples),
+        rt,
+        rt * 1e-2,
+        walk.AMPLITUDE_MAX_STEPS,
+    )
 
 
 def _equilibrium_distance(params, z0, theta_amplitude, settings):
     """min |cos theta| over the symmetric orbit from z0 (``walk.orbit_distance``: as
     find_orbit's guard computes it, at the atlas's integration tolerances, where the
     orbit comes near theta = +-pi/2)."""
-    return walk.orbit_distance(np.asarray(z0, dtype=float), float(theta_amplitude),
-                               0.5 * params.period, *params.as_tuple(), float(settings.rtol),
-                               float(settings.atol))
+    return walk.orbit_distance(
+        np.asarray(z0, dtype=float),
+        float(theta_amplitude),
+        0.5 * params.period,
+        *params.as_tuple(),
+        float(settings.rtol),
+        float(settings.atol),
+    )
 
 
 def unresolved(distance):
@@ -90,6 +114,7 @@ def _predictors(ok, jb, io, betas, omegas):
 
     def good(j, i):
         return 0 <= j < nb and 0 <= i < no and ok[j, i]
+
     left, up = good(jb - 1, io), good(jb, io + 1)
     if left and up and good(jb - 1, io + 1):
         yield [(1.0, (jb - 1, io)), (1.0, (jb, io + 1)), (-1.0, (jb - 1, io + 1))]
@@ -145,16 +170,31 @@ def _solve_warm(p, branch, guess, s):
     if nodes is not None:
         try:
             from ..dynamics import orbits, shooting
-            res = shooting.solve(p, nodes[0], "symmetric", CENTERS[branch], mesh=nodes[1],
-                                 tol=s.tol, max_iter=s.max_iter, rtol=s.rtol, atol=s.atol)
+
+            res = shooting.solve(
+                p,
+                nodes[0],
+                "symmetric",
+                CENTERS[branch],
+                mesh=nodes[1],
+                tol=s.tol,
+                max_iter=s.max_iter,
+                rtol=s.rtol,
+                atol=s.atol,
+            )
             o = orbits.orbit_from_shooting(p, branch, "symmetric", res)
             if o.converged:
                 return o
-        except (ImportError, AttributeError, TypeError, RuntimeError, ValueError,
-                np.linalg.LinAlgError):
+        except (
+            ImportError,
+            AttributeError,
+            TypeError,
+            RuntimeError,
+            ValueError,
+            np.linalg.LinAlgError,
+        ):
             pass
-    return find_orbit(p, branch, guess=z0, tol=s.tol, max_iter=s.max_iter, rtol=s.rtol,
-                      atol=s.atol)
+    return find_orbit(p, branch, guess=z0, tol=s.tol, max_iter=s.max_iter, rtol=s.rtol, atol=s.atol)
 
 
 #: the integration step budget of a tile's Newton solves (find_orbit's default)
@@ -183,29 +223,60 @@ def orbit_tile(task, compiled=True):
     messages = {}
     for branch in BRANCHES:
         center = CENTERS[branch]
-        arr = {k: np.zeros((nb, no), dtype=dt) if dt is not float
-               else np.full((nb, no), np.nan) for k, dt in ORBIT_VARS.items()}
+        arr = {
+            k: np.zeros((nb, no), dtype=dt) if dt is not float else np.full((nb, no), np.nan)
+            for k, dt in ORBIT_VARS.items()
+        }
         arr["status"][:] = NOT_ATTEMPTED
         z = np.full((nb, no, 2), np.nan)
         ok = np.zeros((nb, no), dtype=bool)
-        multi = np.zeros((nb, no), dtype=bool)     # solved by multiple shooting
+        multi = np.zeros((nb, no), dtype=bool)  # solved by multiple shooting
         shots = {}
         cold_left = s.cold_starts + int(s.cold_fraction * nb * no)
         pos = 0
         while pos < len(order):
             if compiled:
                 stop = walk.walk(
-                    pos, betas, omegas, float(gamma), True, float(center),
-                    math.nan if s.tol is None else float(s.tol), int(s.max_iter),
-                    float(s.rtol), float(s.atol), WALK_MAX_STEPS,
+                    pos,
+                    betas,
+                    omegas,
+                    float(gamma),
+                    True,
+                    float(center),
+                    math.nan if s.tol is None else float(s.tol),
+                    int(s.max_iter),
+                    float(s.rtol),
+                    float(s.atol),
+                    WALK_MAX_STEPS,
                     MAX_RESIDUAL if s.tol is None else math.inf,
-                    math.log(shooting.GROWTH_MAX), int(s.amplitude_samples),
-                    float(s.amplitude_rtol), float(s.amplitude_rtol) * 1e-2,
-                    walk.AMPLITUDE_MAX_STEPS, z, ok, multi,
-                    *(arr[k] for k in ("converged", "stable", "log_spectral_radius", "V", "X",
-                                       "theta_amplitude", "phi_amplitude", "theta0", "phi0",
-                                       "fixed_point_index", "leading_multiplier_sign",
-                                       "status", "iterations", "equilibrium_distance")))
+                    math.log(shooting.GROWTH_MAX),
+                    int(s.amplitude_samples),
+                    float(s.amplitude_rtol),
+                    float(s.amplitude_rtol) * 1e-2,
+                    walk.AMPLITUDE_MAX_STEPS,
+                    z,
+                    ok,
+                    multi,
+                    *(
+                        arr[k]
+                        for k in (
+                            "converged",
+                            "stable",
+                            "log_spectral_radius",
+                            "V",
+                            "X",
+                            "theta_amplitude",
+                            "phi_amplitude",
+                            "theta0",
+                            "phi0",
+                            "fixed_point_index",
+                            "leading_multiplier_sign",
+                            "status",
+                            "iterations",
+                            "equilibrium_distance",
+                        )
+                    ),
+                )
                 stats["walked"] += stop - pos
                 stats["solves"] += stop - pos
                 stats["points"] += stop - pos
@@ -231,8 +302,16 @@ def orbit_tile(task, compiled=True):
                 stats["solves"] += 1
                 orbit = find_orbit(p, branch, tol=s.tol, rtol=s.rtol, atol=s.atol)
             stats["points"] += 1
-            slow.append((time.perf_counter() - tp, branch, float(p.beta), float(p.omega),
-                         len(guesses), orbit.message[:60] if orbit is not None else ""))
+            slow.append(
+                (
+                    time.perf_counter() - tp,
+                    branch,
+                    float(p.beta),
+                    float(p.omega),
+                    len(guesses),
+                    orbit.message[:60] if orbit is not None else "",
+                )
+            )
             if orbit is None:
                 continue
             if not orbit.converged:
@@ -244,7 +323,8 @@ def orbit_tile(task, compiled=True):
             multi[jb, io] = shots[jb, io] is not None and len(shots[jb, io].nodes) >= 2
             _record(arr, jb, io, orbit, _amplitudes(p, orbit.z0, center, s))
             arr["equilibrium_distance"][jb, io] = _equilibrium_distance(
-                p, orbit.z0, arr["theta_amplitude"][jb, io], s)
+                p, orbit.z0, arr["theta_amplitude"][jb, io], s
+            )
         arr["unresolved"] = unresolved(arr["equilibrium_distance"])
         for k, v in arr.items():
             out[f"{branch}_{k}"] = v
@@ -278,32 +358,40 @@ def _record(arr, jb, io, orbit, amplitudes):
     arr["V"][jb, io] = orbit.V
     arr["X"][jb, io] = orbit.X
     arr["theta0"][jb, io], arr["phi0"][jb, io] = orbit.z0
-    (arr["leading_multiplier_sign"][jb, io],
-     arr["fixed_point_index"][jb, io]) = floquet_signs(orbit)
+    (arr["leading_multiplier_sign"][jb, io], arr["fixed_point_index"][jb, io]) = floquet_signs(
+        orbit
+    )
     arr["theta_amplitude"][jb, io], arr["phi_amplitude"][jb, io] = amplitudes
 
 
-BASIN_VARS = {"share_forward": float, "share_backward": float, "share_other": float,
-              "share_not_converged": float, "forward_stable": bool, "backward_stable": bool}
+BASIN_VARS = {
+    "share_forward": float,
+    "share_backward": float,
+    "share_other": float,
+    "share_not_converged": float,
+    "forward_stable": bool,
+    "backward_stable": bool,
+}
 
 
 def tile_model(settings):
     """The Model of a tile's settings (chain_atlas.model_settings)."""
     from ..model import Model
+
     return Model(**json.loads(settings["model"]))
 
 
 def initial_conditions(n):
     """The basin atlas's n x n grid of initial conditions: (theta0 axis, phi0 axis), theta
     over [-pi, pi) (its ends are one point of the cylinder), phi over [-pi, pi]."""
-    return (np.linspace(-math.pi, math.pi, n, endpoint=False),
-            np.linspace(-math.pi, math.pi, n))
+    return (np.linspace(-math.pi, math.pi, n, endpoint=False), np.linspace(-math.pi, math.pi, n))
 
 
 def _shares(out, jb, io, names, labels):
     """The shares of a point's labels (basin_result: the index of names, OTHER,
     NOT_CONVERGED) into the tile's BASIN_VARS; each named orbit is marked stable."""
     from .basin_result import NOT_CONVERGED, OTHER
+
     counts = {}
     for lab in np.asarray(labels).ravel():
         counts[int(lab)] = counts.get(int(lab), 0) + 1
@@ -324,6 +412,7 @@ def basin_tile(task):
     chain_basins.chain_basins follows it, over (theta0, phi_1_0) with the other joints
     straight (chain_basins.plane)."""
     from . import basins as B
+
     gamma, betas, omegas, sd = task
     th, ph = initial_conditions(int(sd["basin_grid"]))
     TH, PH = (a.ravel() for a in np.meshgrid(th, ph))
@@ -334,35 +423,67 @@ def basin_tile(task):
     model = None
     if "model" in sd:
         from . import chain_basins
+
         model = tile_model(sd)
     for jb in range(nb):
         for io in range(no):
             p = Params(betas[jb], gamma, omegas[io])
             if model is not None:
                 orbits = chain_basins.stable_orbits(p, model)
-                labels = chain_basins.labelled(p, model, orbits, th, ph,
-                                               int(sd["max_periods"]), sd["capture"], 1e-9,
-                                               rtol, atol)[0]
+                labels = chain_basins.labelled(
+                    p,
+                    model,
+                    orbits,
+                    th,
+                    ph,
+                    int(sd["max_periods"]),
+                    sd["capture"],
+                    1e-9,
+                    rtol,
+                    atol,
+                )[0]
                 _shares(out, jb, io, list(orbits), labels)
                 continue
             orbits = B.stable_orbits(p)
             att, shapes, radii2 = B.capture_regions(p, orbits)
-            labels = [B._follow_regions(t, f, *p.as_tuple(), att, shapes, radii2,
-                                        int(sd["max_periods"]), sd["capture"], 1e-9, rtol,
-                                        atol)[0] for t, f in zip(TH, PH)]
+            labels = [
+                B._follow_regions(
+                    t,
+                    f,
+                    *p.as_tuple(),
+                    att,
+                    shapes,
+                    radii2,
+                    int(sd["max_periods"]),
+                    sd["capture"],
+                    1e-9,
+                    rtol,
+                    atol,
+                )[0]
+                for t, f in zip(TH, PH)
+            ]
             _shares(out, jb, io, list(orbits), labels)
-    out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
-                    "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
+    out["stats"] = {
+        "seconds": time.perf_counter() - t0,
+        "points": nb * no,
+        "cpu_seconds": time.process_time() - c0,
+        "pid": os.getpid(),
+    }
     return out
 
 
 #: per-point variables of the attractor atlas: how many attractors of each type, the
 #: share of the initial conditions each type attracts, the symmetric orbits' shares
-ATTRACTOR_VARS = {"n_attractors": np.int16, "largest_k": np.int16,
-                  **{f"n_{t.replace('-', '_')}": np.int16 for t in ATTRACTOR_TYPES},
-                  **{f"share_{t.replace('-', '_')}": float for t in ATTRACTOR_TYPES},
-                  "share_forward": float, "share_backward": float,
-                  "share_asymmetric_period_1": float, "share_not_classified": float}
+ATTRACTOR_VARS = {
+    "n_attractors": np.int16,
+    "largest_k": np.int16,
+    **{f"n_{t.replace('-', '_')}": np.int16 for t in ATTRACTOR_TYPES},
+    **{f"share_{t.replace('-', '_')}": float for t in ATTRACTOR_TYPES},
+    "share_forward": float,
+    "share_backward": float,
+    "share_asymmetric_period_1": float,
+    "share_not_classified": float,
+}
 
 
 def attractor_tile(task):
@@ -372,9 +493,10 @@ def attractor_tile(task):
     (strobe.ModelMap, as attractors(params, model=) classifies it)."""
     from .attractors import SwimmerMap, classify, search_settings
     from .strobe import ModelMap
+
     gamma, betas, omegas, sd = task
     model = None
-    if "model" in sd:                     # a model of the family (chain_atlas.model_settings)
+    if "model" in sd:  # a model of the family (chain_atlas.model_settings)
         model = tile_model(sd)
         sd = {k: v for k, v in sd.items() if k not in ("model", "model_hash")}
     s = search_settings(**sd)
@@ -384,8 +506,7 @@ def attractor_tile(task):
     for jb in range(nb):
         for io in range(no):
             p = Params(betas[jb], gamma, omegas[io])
-            r = classify(SwimmerMap(p, parallel=False) if model is None else ModelMap(p, model),
-                         s)
+            r = classify(SwimmerMap(p, parallel=False) if model is None else ModelMap(p, model), s)
             total = r.coverage["initial_conditions"]
             out["n_attractors"][jb, io] = len(r.attractors)
             out["largest_k"][jb, io] = max([a.k or 0 for a in r.attractors] + [0])
@@ -394,13 +515,20 @@ def attractor_tile(task):
                 out[f"share_{key}"][jb, io] = share
                 out[f"n_{key}"][jb, io] = sum(a.type == t for a in r.attractors)
             for a in r.attractors:
-                name = a.branch if a.branch else ("asymmetric_period_1" if a.type == "period-1"
-                                                  else None)
+                name = (
+                    a.branch
+                    if a.branch
+                    else ("asymmetric_period_1" if a.type == "period-1" else None)
+                )
                 if name is not None:
                     out[f"share_{name}"][jb, io] += a.count / total
             out["share_not_classified"][jb, io] = r.coverage["not_classified_share"]
-    out["stats"] = {"seconds": time.perf_counter() - t0, "points": nb * no,
-                    "cpu_seconds": time.process_time() - c0, "pid": os.getpid()}
+    out["stats"] = {
+        "seconds": time.perf_counter() - t0,
+        "points": nb * no,
+        "cpu_seconds": time.process_time() - c0,
+        "pid": os.getpid(),
+    }
     return out
 
 
@@ -409,5 +537,7 @@ TILE_FUNCTIONS = {"orbits": orbit_tile, "basins": basin_tile, "attractors": attr
 
 def _tasks(grid, settings):
     betas, omegas = grid.axis("beta"), grid.axis("omega")
-    return {tile_name(t): (t, (grid.gammas[t[0]], betas[t[1]], omegas[t[2]], settings))
-            for t in grid.tiles()}
+    return {
+        tile_name(t): (t, (grid.gammas[t[0]], betas[t[1]], omegas[t[2]], settings))
+        for t in grid.tiles()
+    }

@@ -17,15 +17,15 @@ predictor, so bit for bit the same nodes; the multipliers as floquet.py forms th
 theta = +-pi/2 of gamma = 0 as find_orbit's guard where it matters (``orbit_distance``,
 issue 21).
 """
+
 import math
 
 import numba
 import numpy as np
 
-from ..dynamics.integrate import integrate_level, N_LEVEL, N_STATE, REDUCED, STATE, SUCCESS
-from ..dynamics.shooting.kernel import (_CONVERGED, _newton_kernel, DECAY_WEIGHT,
-                                        floquet_values)
+from ..dynamics.integrate import N_LEVEL, N_STATE, REDUCED, STATE, SUCCESS, integrate_level
 from ..dynamics.orbits import STABILITY_MARGIN
+from ..dynamics.shooting.kernel import _CONVERGED, DECAY_WEIGHT, _newton_kernel, floquet_values
 
 #: the largest integration step budget of an amplitude integration
 AMPLITUDE_MAX_STEPS = 200_000
@@ -72,14 +72,18 @@ def amplitudes(z0, center, half, beta, gamma, omega, n, rtol, atol, max_steps):
     the half period (``half``) is sampled at n points, then the interval of the two
     samples beside each maximum is integrated again with 16 samples, and a parabola
     through the largest of those and its neighbours gives the peak."""
-    level = REDUCED + 0 * n                  # not literal constants (integrate.derivative)
+    level = REDUCED + 0 * n  # not literal constants (integrate.derivative)
     n_err = 2 + 0 * n
     ts = linspace(0.0, half, n + 1)
     rows = np.full((n + 1, N_STATE), np.nan)
     y0 = np.empty(2)
     y0[0], y0[1] = z0[0], z0[1]
-    if integrate_level(y0, 0.0, half, beta, gamma, omega, level, n_err, rtol, atol,
-                       max_steps, ts, rows)[1] != SUCCESS:
+    if (
+        integrate_level(
+            y0, 0.0, half, beta, gamma, omega, level, n_err, rtol, atol, max_steps, ts, rows
+        )[1]
+        != SUCCESS
+    ):
         return math.nan, math.nan
     h = half / n
     out = np.empty(2)
@@ -87,14 +91,30 @@ def amplitudes(z0, center, half, beta, gamma, omega, n, rtol, atol, max_steps):
     y = np.empty(n)
     for col in range(2):
         c = center if col == 0 else 0.0
-        for i in range(n):                   # samples 1..n; sample n ~ sample 0
+        for i in range(n):  # samples 1..n; sample n ~ sample 0
             y[i] = abs(rows[i + 1, col] - c)
-        k = np.argmax(y) + 1                 # index into rows, 1..n
+        k = np.argmax(y) + 1  # index into rows, 1..n
         fine_t = linspace(ts[k] - h, ts[k] + h, 17)
         fine[:] = np.nan
         y0[0], y0[1] = rows[k - 1, 0], rows[k - 1, 1]
-        if integrate_level(y0, fine_t[0], fine_t[16], beta, gamma, omega, level, n_err, rtol,
-                           atol, max_steps, fine_t, fine)[1] != SUCCESS:
+        if (
+            integrate_level(
+                y0,
+                fine_t[0],
+                fine_t[16],
+                beta,
+                gamma,
+                omega,
+                level,
+                n_err,
+                rtol,
+                atol,
+                max_steps,
+                fine_t,
+                fine,
+            )[1]
+            != SUCCESS
+        ):
             return math.nan, math.nan
         out[col] = _peak(np.abs(fine[:, col] - c))
     return out[0], out[1]
@@ -109,15 +129,19 @@ def equilibrium_distance(z0, half, beta, gamma, omega, rtol, atol, samples, max_
     integration of the STATE level from x = y = 0, as ``integrate.run`` starts it), so
     that the atlas flags (``unresolved``) exactly the orbits that find_orbit flags
     (``Orbit.unresolved``: below orbits.EQUILIBRIUM_RESOLUTION)."""
-    level = STATE + 0 * samples              # not literal constants (integrate.derivative)
+    level = STATE + 0 * samples  # not literal constants (integrate.derivative)
     n_err = N_LEVEL[STATE] + 0 * samples
-    max_steps = max_steps + 0 * samples      # the walk passes module constants (literals)
+    max_steps = max_steps + 0 * samples  # the walk passes module constants (literals)
     ts = linspace(0.0, half, samples + 1)
     rows = np.full((samples + 1, N_STATE), np.nan)
     y0 = np.zeros(N_STATE)
     y0[0], y0[1] = z0[0], z0[1]
-    if integrate_level(y0, 0.0, half, beta, gamma, omega, level, n_err, rtol, atol,
-                       max_steps, ts, rows)[1] != SUCCESS:
+    if (
+        integrate_level(
+            y0, 0.0, half, beta, gamma, omega, level, n_err, rtol, atol, max_steps, ts, rows
+        )[1]
+        != SUCCESS
+    ):
         return math.nan
     c = np.abs(np.cos(rows[:, 0]))
     k = np.argmin(c)
@@ -128,8 +152,12 @@ def equilibrium_distance(z0, half, beta, gamma, omega, rtol, atol, samples, max_
         fine = np.full((65, N_STATE), np.nan)
         y0[:] = 0.0
         y0[0], y0[1] = rows[k - 1, 0], rows[k - 1, 1]
-        if integrate_level(y0, a, b, beta, gamma, omega, level, n_err, rtol, atol, max_steps,
-                           fine_t, fine)[1] == SUCCESS:
+        if (
+            integrate_level(
+                y0, a, b, beta, gamma, omega, level, n_err, rtol, atol, max_steps, fine_t, fine
+            )[1]
+            == SUCCESS
+        ):
             best = min(best, np.min(np.abs(np.cos(fine[:, 0]))))
     return best
 
@@ -146,8 +174,9 @@ def orbit_distance(z0, theta_amplitude, half, beta, gamma, omega, rtol, atol):
         est = math.cos(theta_amplitude)
         if est > EQUILIBRIUM_SCREEN:
             return est
-    return equilibrium_distance(z0, half, beta, gamma, omega, rtol, atol, EQUILIBRIUM_SAMPLES,
-                                EQUILIBRIUM_MAX_STEPS)
+    return equilibrium_distance(
+        z0, half, beta, gamma, omega, rtol, atol, EQUILIBRIUM_SAMPLES, EQUILIBRIUM_MAX_STEPS
+    )
 
 
 @numba.njit(cache=True)
@@ -158,11 +187,18 @@ def _first_predictor(ok, jb, io, betas, omegas, coef, at):
 
     def good(j, i):
         return 0 <= j < nb and 0 <= i < no and ok[j, i]
+
     left, up = good(jb - 1, io), good(jb, io + 1)
     if left and up and good(jb - 1, io + 1):
         coef[0], coef[1], coef[2] = 1.0, 1.0, -1.0
-        at[0, 0], at[0, 1], at[1, 0], at[1, 1], at[2, 0], at[2, 1] = (jb - 1, io, jb, io + 1,
-                                                                      jb - 1, io + 1)
+        at[0, 0], at[0, 1], at[1, 0], at[1, 1], at[2, 0], at[2, 1] = (
+            jb - 1,
+            io,
+            jb,
+            io + 1,
+            jb - 1,
+            io + 1,
+        )
         return 3
     if left and good(jb - 2, io):
         s = (betas[jb] - betas[jb - 1]) / (betas[jb - 1] - betas[jb - 2])
@@ -180,7 +216,7 @@ def _first_predictor(ok, jb, io, betas, omegas, coef, at):
             at[0, 0], at[0, 1] = j, i
             return 1
     best = -1
-    for j in range(nb):                      # the nearest converged point, first in order
+    for j in range(nb):  # the nearest converged point, first in order
         for i in range(no):
             if ok[j, i]:
                 d = (j - jb) ** 2 + (i - io) ** 2
@@ -225,10 +261,42 @@ def orbit_values(node, end, jac, logdet, center, floor_k):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, atol, max_steps,
-         max_residual, max_strain, n_amp, amp_rtol, amp_atol, amp_max_steps, z, ok, multi,
-         converged, stable, log_rho, V, X, amp_theta, amp_phi, theta0, phi0, index, sign,
-         status, iters, eq_distance):
+def walk(
+    start,
+    betas,
+    omegas,
+    gamma,
+    symmetric,
+    center,
+    tol,
+    max_iter,
+    rtol,
+    atol,
+    max_steps,
+    max_residual,
+    max_strain,
+    n_amp,
+    amp_rtol,
+    amp_atol,
+    amp_max_steps,
+    z,
+    ok,
+    multi,
+    converged,
+    stable,
+    log_rho,
+    V,
+    X,
+    amp_theta,
+    amp_phi,
+    theta0,
+    phi0,
+    index,
+    sign,
+    status,
+    iters,
+    eq_distance,
+):
     """Solve the tile's points from walk position ``start`` on, each from its first
     predictor, into the dataset's arrays (``tiles.ORBIT_VARS``), marking each in z (its
     z0, theta wrapped about the centre) and ok; ``multi`` marks the points solved by
@@ -244,23 +312,24 @@ def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, at
         terms = _first_predictor(ok, jb, io, betas, omegas, coef, at)
         if terms == 0 or multi[at[0, 0], at[0, 1]]:
             return pos
-        g0 = g1 = 0.0                        # sum(c * z) as Python sums it, from 0
+        g0 = g1 = 0.0  # sum(c * z) as Python sums it, from 0
         for m in range(terms):
             g0 += coef[m] * z[at[m, 0], at[m, 1], 0]
             g1 += coef[m] * z[at[m, 0], at[m, 1], 1]
         g[0, 0], g[0, 1] = g0, g1
         omega = omegas[io]
-        period = 2 * math.pi / omega         # Params.period
-        t[1] = 1.0 * (0.5 * period)          # node_times of the single mesh
+        period = 2 * math.pi / omega  # Params.period
+        t[1] = 1.0 * (0.5 * period)  # node_times of the single mesh
         (oc, _, _, zz, ee, jj, ll, nr, it, _, fl, x, _, _) = _newton_kernel(
-            g, t, symmetric, center, betas[jb], gamma, omega, tol, max_iter, rtol, atol,
-            max_steps)
+            g, t, symmetric, center, betas[jb], gamma, omega, tol, max_iter, rtol, atol, max_steps
+        )
         if oc != _CONVERGED or not nr <= max_residual:
             return pos
-        lg = math.log(math.sqrt(jj[0, 0, 0] ** 2 + jj[0, 0, 1] ** 2 + jj[0, 1, 0] ** 2
-                                + jj[0, 1, 1] ** 2))
+        lg = math.log(
+            math.sqrt(jj[0, 0, 0] ** 2 + jj[0, 0, 1] ** 2 + jj[0, 1, 0] ** 2 + jj[0, 1, 1] ** 2)
+        )
         if (lg if lg >= 0 else lg * DECAY_WEIGHT) > max_strain:
-            return pos                       # shooting.strain: a mesh of more segments
+            return pos  # shooting.strain: a mesh of more segments
         log1, _, code, idx, sg = orbit_values(zz[0], ee[0], jj[0], ll[0], center, fl)
         if code == 2:
             return pos
@@ -275,9 +344,19 @@ def walk(start, betas, omegas, gamma, symmetric, center, tol, max_iter, rtol, at
         index[jb, io], sign[jb, io], status[jb, io] = idx, sg, 0
         iters[jb, io] = min(it, 32767)
         amp_theta[jb, io], amp_phi[jb, io] = amplitudes(
-            z[jb, io], center, t[1], betas[jb], gamma, omega, n_amp, amp_rtol, amp_atol,
-            amp_max_steps)
-        eq_distance[jb, io] = orbit_distance(z[jb, io], amp_theta[jb, io], t[1], betas[jb],
-                                             gamma, omega, rtol, atol)
+            z[jb, io],
+            center,
+            t[1],
+            betas[jb],
+            gamma,
+            omega,
+            n_amp,
+            amp_rtol,
+            amp_atol,
+            amp_max_steps,
+        )
+        eq_distance[jb, io] = orbit_distance(
+            z[jb, io], amp_theta[jb, io], t[1], betas[jb], gamma, omega, rtol, atol
+        )
         pos += 1
     return pos

@@ -20,6 +20,7 @@ then imports what the first one built.  An entry whose files do not match its ma
 Deriving needs derive/ (sympy): it is imported inside ``_build`` only, so that using a
 cached model, or the paper's, loads no sympy.
 """
+
 import contextlib
 import fcntl
 import hashlib
@@ -38,8 +39,12 @@ import numpy as np
 ENV = "SWIMMER_MODEL_CACHE"
 MANIFEST = "manifest.json"
 #: the modules of a model's package (derive/core/family.py) and what they define
-MODULES = {"model": ("rhs",), "variational": ("rhs_monodromy", "rhs_variational"),
-           "sensitivities": ("rhs_model_sensitivities",), "flow": ("integrate_level",)}
+MODULES = {
+    "model": ("rhs",),
+    "variational": ("rhs_monodromy", "rhs_variational"),
+    "sensitivities": ("rhs_model_sensitivities",),
+    "flow": ("integrate_level",),
+}
 
 
 def cache_root():
@@ -51,6 +56,7 @@ def cache_root():
 def _derive_version():
     """sha256 of derive/core's sources (derive/core/provenance.py, which loads no sympy)."""
     from derive.core.provenance import source_hash  # deriving's inputs: imported when used
+
     return source_hash("core")
 
 
@@ -94,8 +100,9 @@ def write_package(files, folder):
     for name, text in files.items():
         (folder / name).write_text(text, encoding="utf-8")
     manifest = {"files": {name: _digest(folder / name) for name in files}}
-    (folder / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n",
-                                   encoding="utf-8")
+    (folder / MANIFEST).write_text(
+        json.dumps(manifest, indent=1, sort_keys=True) + "\n", encoding="utf-8"
+    )
 
 
 def import_package(folder, name):
@@ -103,7 +110,8 @@ def import_package(folder, name):
     of its functions and metadata (its ``__init__``'s constants)."""
     if name not in sys.modules:
         spec = importlib.util.spec_from_file_location(
-            name, folder / "__init__.py", submodule_search_locations=[str(folder)])
+            name, folder / "__init__.py", submodule_search_locations=[str(folder)]
+        )
         module = importlib.util.module_from_spec(spec)
         sys.modules[name] = module
         try:
@@ -132,8 +140,9 @@ def compile_package(package):
     a third of the flow's time)."""
     flow = package.flow
     q = np.ones(flow.P)
-    flow.integrate_level(np.zeros(flow.N_MODEL), 0.0, 0.01, 1.0, 0.5, 2.0, flow.FULL,
-                         flow.N_VAR, 1e-6, 1e-8, 100, q)
+    flow.integrate_level(
+        np.zeros(flow.N_MODEL), 0.0, 0.01, 1.0, 0.5, 2.0, flow.FULL, flow.N_VAR, 1e-6, 1e-8, 100, q
+    )
 
 
 def _module_name(folder):
@@ -145,10 +154,12 @@ def _locked(path, shared, waiting):
     """flock on ``path``; when another process holds it, prints ``waiting`` and how long."""
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        f = open(path, "a+b")
+        f = open(path, "a+b")  # noqa: SIM115 (held open for the lock, closed below)
     except OSError as exc:
-        raise OSError(f"the model cache {cache_root()} cannot be written "
-                      f"({exc.strerror or exc}); set {ENV} to a writable folder") from None
+        raise OSError(
+            f"the model cache {cache_root()} cannot be written "
+            f"({exc.strerror or exc}); set {ENV} to a writable folder"
+        ) from None
     with f:
         mode = fcntl.LOCK_SH if shared else fcntl.LOCK_EX
         try:
@@ -186,16 +197,20 @@ def load(spec, label, parametric=False):
 def _build(spec, label, folder, damaged, parametric):
     """Derive the model's package into a temporary folder, rename it into place, compile."""
     from derive.core import family  # sympy: only to derive
+
     t0 = time.perf_counter()
     solve = "kernel" if parametric else family.default_solve(spec.n_links)
-    what = (f"the cached package of model {label} in {folder} is damaged ({damaged}): "
-            "deriving it again" if damaged else
-            f"deriving model {label} ({spec.n_links} links, {solve}) into {folder}")
+    what = (
+        f"the cached package of model {label} in {folder} is damaged ({damaged}): deriving it again"
+        if damaged
+        else f"deriving model {label} ({spec.n_links} links, {solve}) into {folder}"
+    )
     print(f"swimcore: {what} and compiling it ...", end="", file=sys.stderr, flush=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
     try:
-        write_package(family.parametric_package(spec.n_links) if parametric
-                      else family.package(spec), tmp)
+        write_package(
+            family.parametric_package(spec.n_links) if parametric else family.package(spec), tmp
+        )
         if folder.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.old.", dir=folder.parent))
             os.rename(folder, old / "entry")

@@ -16,6 +16,7 @@ the model parameters q a run-time vector, ``Model.q``), shared by every model of
 A parametric model never takes the paper's path (generated/), even at the paper's values,
 so that a model varied about the paper's stays on one code path.
 """
+
 import functools
 import importlib
 import re
@@ -27,8 +28,11 @@ from .spec import PAPER, ModelSpec
 
 PARAMETER_NAMES = ("beta", "gamma", "omega")
 
-_PAPER_MODULES = {"rhs": "generated.model", "rhs_monodromy": "generated.variational",
-                  "rhs_variational": "generated.variational"}
+_PAPER_MODULES = {
+    "rhs": "generated.model",
+    "rhs_monodromy": "generated.variational",
+    "rhs_variational": "generated.variational",
+}
 
 
 def state_names(n):
@@ -40,11 +44,13 @@ def model_parameter_names(n):
     """The model parameters of ``rhs_model_sensitivities``, in its order: every length but
     the head's and every stiffness but the first joint's (they are the units), every
     magnetisation and magnetisation angle, the drag ratio, the ellipticity."""
-    return (tuple(f"lengths[{i}]" for i in range(1, n))
-            + tuple(f"stiffness[{j}]" for j in range(1, n - 1))
-            + tuple(f"magnetization[{i}]" for i in range(n))
-            + tuple(f"magnetization_angle[{i}]" for i in range(n))
-            + ("drag_ratio", "ellipticity"))
+    return (
+        tuple(f"lengths[{i}]" for i in range(1, n))
+        + tuple(f"stiffness[{j}]" for j in range(1, n - 1))
+        + tuple(f"magnetization[{i}]" for i in range(n))
+        + tuple(f"magnetization_angle[{i}]" for i in range(n))
+        + ("drag_ratio", "ellipticity")
+    )
 
 
 class Model:
@@ -65,12 +71,17 @@ class Model:
             self.spec = ModelSpec.from_file(model)
 
     def __repr__(self):
-        return (f"Model({self.spec.name!r}, {self.n_links} links"
-                f"{', parametric' if self.parametric else ''})")
+        return (
+            f"Model({self.spec.name!r}, {self.n_links} links"
+            f"{', parametric' if self.parametric else ''})"
+        )
 
     def __eq__(self, other):
-        return (isinstance(other, Model) and self.content_hash == other.content_hash
-                and self.parametric == other.parametric)
+        return (
+            isinstance(other, Model)
+            and self.content_hash == other.content_hash
+            and self.parametric == other.parametric
+        )
 
     def __hash__(self):
         return hash((self.content_hash, self.parametric))
@@ -92,8 +103,9 @@ class Model:
         names of ``model_parameter_names``), validated as a model file is (one-line
         errors naming the key); a parametric model (no derivation: the module docstring)."""
         if not isinstance(values, dict):
-            raise ValueError(f"{name} must be a dict of model parameter values, got "
-                             f"{type(values).__name__}")
+            raise ValueError(
+                f"{name} must be a dict of model parameter values, got {type(values).__name__}"
+            )
         keys = self.spec.as_dict()
         for key, v in values.items():
             field, index = _parse(key, self.n_links, name)
@@ -189,8 +201,11 @@ def _parse(name, n, argument=None):
     names = model_parameter_names(n)
     if name not in names:
         m = re.fullmatch(r"(lengths|stiffness)\[0\]", str(name))
-        why = (f" ({m.group(1)}[0] is the unit, 1)" if m else
-               f" (the model parameters of {n} links: {', '.join(names)})")
+        why = (
+            f" ({m.group(1)}[0] is the unit, 1)"
+            if m
+            else f" (the model parameters of {n} links: {', '.join(names)})"
+        )
         raise ValueError(f"{where}unknown model parameter {name!r}{why}")
     m = re.fullmatch(r"(\w+)\[(\d+)\]", name)
     return (m.group(1), int(m.group(2))) if m else (name, None)

@@ -1,4 +1,5 @@
 """Dimensionless parameters (beta, gamma, omega) of Section 2 and their physical origin."""
+
 import math
 from dataclasses import dataclass
 
@@ -18,6 +19,7 @@ def _finite(name, value):
 @dataclass(frozen=True)
 class Params:
     """beta = b h / k, gamma = c h / k, omega = Omega t_k (Section 2); omega > 0."""
+
     beta: float
     gamma: float
     omega: float
@@ -27,8 +29,11 @@ class Params:
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
         object.__setattr__(self, "omega", validate.positive("omega", self.omega))
         if not math.isfinite(2 * math.pi / self.omega):
-            raise validate.ArgumentError("omega", f"is too small: the period 2 pi / omega = "
-                                                  f"2 pi / {self.omega!r} is not a finite number")
+            raise validate.ArgumentError(
+                "omega",
+                f"is too small: the period 2 pi / omega = "
+                f"2 pi / {self.omega!r} is not a finite number",
+            )
 
     @property
     def period(self):
@@ -56,8 +61,9 @@ def as_params(value, name="params"):
         extra = set(value) - {"beta", "gamma", "omega"}
         missing = {"beta", "gamma", "omega"} - set(value)
         if extra or missing:
-            raise validate.ArgumentError(name, f"must have the keys beta, gamma, omega, got "
-                                               f"{sorted(map(str, value))}")
+            raise validate.ArgumentError(
+                name, f"must have the keys beta, gamma, omega, got {sorted(map(str, value))}"
+            )
         return Params(**value)
     if isinstance(value, (tuple, list, np.ndarray)) and len(value) == 3:
         return Params(*value)
@@ -67,6 +73,7 @@ def as_params(value, name="params"):
 @dataclass(frozen=True)
 class Scales:
     """SI units of the dimensionless results: time t_k [s], length l [m], speed l / t_k [m/s]."""
+
     time: float
     length: float
 
@@ -75,15 +82,16 @@ class Scales:
         return self.length / self.time
 
 
-def from_physical(l, c_t, k, h, b, c, Omega):
+def from_physical(l, c_t, k, h, b, c, Omega):  # noqa: E741 (l: the paper's link length)
     """Dimensionless parameters and scales from SI values (Section 2).
 
     l link length [m], c_t tangential drag coefficient [N s / m^2], k spring stiffness
     [N m / rad], h magnetisation [A m^2], b, c field amplitudes [T], Omega [rad/s].
     Returns (Params, Scales); multiply a dimensionless speed by ``scales.speed``.
     """
-    vals = {n: _finite(n, v) for n, v in dict(l=l, c_t=c_t, k=k, h=h, b=b, c=c,
-                                                Omega=Omega).items()}
+    vals = {
+        n: _finite(n, v) for n, v in dict(l=l, c_t=c_t, k=k, h=h, b=b, c=c, Omega=Omega).items()
+    }
     for n in ("l", "c_t", "k", "Omega"):
         validate.positive(n, vals[n])
     try:
@@ -92,6 +100,9 @@ def from_physical(l, c_t, k, h, b, c, Omega):
         t_k = math.inf
     if not (math.isfinite(t_k) and t_k > 0 and math.isfinite(vals["l"] / t_k)):
         raise ValueError(f"c_t l^3 / k = {validate.show(t_k)} s is not a usable time scale")
-    p = Params(beta=vals["b"] * vals["h"] / vals["k"], gamma=vals["c"] * vals["h"] / vals["k"],
-               omega=vals["Omega"] * t_k)
+    p = Params(
+        beta=vals["b"] * vals["h"] / vals["k"],
+        gamma=vals["c"] * vals["h"] / vals["k"],
+        omega=vals["Omega"] * t_k,
+    )
     return p, Scales(time=t_k, length=vals["l"])

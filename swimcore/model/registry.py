@@ -6,6 +6,7 @@ Each entry names its column in the sensitivities d(.)/dp that the integrator car
 length or stiffness ratio, a magnetisation or its angle, the drag ratio, the ellipticity:
 Model.model_parameter_names), columns 3, 4, ... of nlink.orbit_derivatives.
 """
+
 import math
 from dataclasses import dataclass
 
@@ -18,6 +19,7 @@ from ..common import validate
 class Parameter:
     """An optimisable parameter: its column in the sensitivities d(.)/dp and its domain
     (values > ``lower``)."""
+
     name: str
     index: int
     lower: float
@@ -33,10 +35,14 @@ PARAMETERS = {
 
 #: the domains of the model parameters (swimcore.model.spec validates a model the same way)
 _MODEL_LOWER = {"lengths": 0.0, "stiffness": 0.0, "drag_ratio": 0.0}
-_MODEL_MEANING = {"lengths": "link length / the head's", "stiffness": "joint stiffness / the "
-                  "first joint's", "magnetization": "link magnetisation / h",
-                  "magnetization_angle": "magnetisation angle to the link, radians",
-                  "drag_ratio": "c_n / c_t", "ellipticity": "the field's ellipticity"}
+_MODEL_MEANING = {
+    "lengths": "link length / the head's",
+    "stiffness": "joint stiffness / the first joint's",
+    "magnetization": "link magnetisation / h",
+    "magnetization_angle": "magnetisation angle to the link, radians",
+    "drag_ratio": "c_n / c_t",
+    "ellipticity": "the field's ellipticity",
+}
 
 
 def parameters(model=None):
@@ -47,13 +53,13 @@ def parameters(model=None):
     out = dict(PARAMETERS)
     for k, name in enumerate(model.model_parameter_names):
         key = name.split("[")[0]
-        out[name] = Parameter(name, 3 + k, _MODEL_LOWER.get(key, -math.inf),
-                              _MODEL_MEANING[key])
+        out[name] = Parameter(name, 3 + k, _MODEL_LOWER.get(key, -math.inf), _MODEL_MEANING[key])
     return out
 
 
-def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
-              fixed_name="{}", model=None):
+def check_box(
+    over, bounds, fixed, over_name="over", bounds_name="bounds", fixed_name="{}", model=None
+):
     """(names, lo, hi, fixed values) from the parameters optimised (the field's and, with
     a ``model``, its own), their bounds (one (lo, hi) pair each) and the fixed values of
     the field's others (a model parameter not optimised keeps the model's value);
@@ -65,25 +71,32 @@ def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
         raise ValueError(f"{over_name} must name at least one parameter")
     for name in over:
         if name not in known:
-            raise ValueError(f"{over_name}: unknown parameter {validate.show(name)} (known: "
-                             f"{', '.join(known)})")
+            raise ValueError(
+                f"{over_name}: unknown parameter {validate.show(name)} (known: {', '.join(known)})"
+            )
     if len(set(over)) < len(over):
         raise ValueError(f"{over_name} names a parameter twice: {' '.join(over)}")
     pairs = np.asarray(bounds, dtype=object).reshape(-1) if bounds is not None else []
     if len(pairs) != 2 * len(over):
-        raise ValueError(f"{bounds_name} needs a (lo, hi) pair for each of {', '.join(over)} "
-                         f"({2 * len(over)} numbers), got {validate.show(list(pairs))}")
+        raise ValueError(
+            f"{bounds_name} needs a (lo, hi) pair for each of {', '.join(over)} "
+            f"({2 * len(over)} numbers), got {validate.show(list(pairs))}"
+        )
     lo, hi = np.empty(len(over)), np.empty(len(over))
     for i, name in enumerate(over):
-        lo[i], hi[i] = validate.interval(f"{bounds_name} of {name}", pairs[2 * i:2 * i + 2])
+        lo[i], hi[i] = validate.interval(f"{bounds_name} of {name}", pairs[2 * i : 2 * i + 2])
         if lo[i] <= known[name].lower:
-            raise ValueError(f"{bounds_name} of {name} must lie above "
-                             f"{known[name].lower:g}, got {validate.show(lo[i])}")
+            raise ValueError(
+                f"{bounds_name} of {name} must lie above "
+                f"{known[name].lower:g}, got {validate.show(lo[i])}"
+            )
     fixed = dict(fixed or {})
     for name in fixed:
         if name in over:
-            raise ValueError(f"{fixed_name.format(name)} is optimised ({over_name}): give "
-                             f"its range in {bounds_name}, not a value")
+            raise ValueError(
+                f"{fixed_name.format(name)} is optimised ({over_name}): give "
+                f"its range in {bounds_name}, not a value"
+            )
         if name not in PARAMETERS:
             raise ValueError(f"{fixed_name.format(name)}: unknown parameter")
     for name, par in PARAMETERS.items():
@@ -93,6 +106,8 @@ def check_box(over, bounds, fixed, over_name="over", bounds_name="bounds",
             raise ValueError(f"{fixed_name.format(name)} is required (it is held fixed)")
         fixed[name] = validate.number(fixed_name.format(name), fixed[name])
         if fixed[name] <= par.lower:
-            raise ValueError(f"{fixed_name.format(name)} must be > {par.lower:g}, got "
-                             f"{validate.show(fixed[name])}")
+            raise ValueError(
+                f"{fixed_name.format(name)} must be > {par.lower:g}, got "
+                f"{validate.show(fixed[name])}"
+            )
     return over, lo, hi, fixed

@@ -6,6 +6,7 @@ stiffness k = 1, the magnetisation scale h = 1.  Link 1 is the head.  An omitted
 the paper's value, generalised to N links where N is set by another key (equal links,
 equal joints, only the head magnetised, along its axis); an empty file is the paper's model.
 """
+
 import hashlib
 import json
 import tomllib
@@ -23,22 +24,36 @@ from ..common import validate
 MAX_LINKS = 8
 
 #: the keys of a model file, in the order of the issue's example
-KEYS = ("name", "lengths", "stiffness", "magnetization", "magnetization_angle", "drag_ratio",
-        "ellipticity")
+KEYS = (
+    "name",
+    "lengths",
+    "stiffness",
+    "magnetization",
+    "magnetization_angle",
+    "drag_ratio",
+    "ellipticity",
+)
 #: the list keys and how many values each has for N links
-_LIST_SIZE = {"lengths": lambda n: n, "stiffness": lambda n: n - 1,
-              "magnetization": lambda n: n, "magnetization_angle": lambda n: n}
+_LIST_SIZE = {
+    "lengths": lambda n: n,
+    "stiffness": lambda n: n - 1,
+    "magnetization": lambda n: n,
+    "magnetization_angle": lambda n: n,
+}
 
 
 def _paper_lists(n):
     """The paper's values generalised to N links."""
-    return {"lengths": (1.0,) * n, "stiffness": (1.0,) * (n - 1),
-            "magnetization": (1.0,) + (0.0,) * (n - 1), "magnetization_angle": (0.0,) * n}
+    return {
+        "lengths": (1.0,) * n,
+        "stiffness": (1.0,) * (n - 1),
+        "magnetization": (1.0,) + (0.0,) * (n - 1),
+        "magnetization_angle": (0.0,) * n,
+    }
 
 
 def _is_list(value):
-    return isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray)
-                                                and value.ndim == 1)
+    return isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim == 1)
 
 
 def _links(keys):
@@ -53,9 +68,11 @@ def _links(keys):
         if n < 2:
             raise ValueError(f"{key} must describe N >= 2 links, got {len(value)} values")
         if n > MAX_LINKS:
-            raise ValueError(f"{key} describes {n} links; models of at most {MAX_LINKS} links "
-                             f"are supported (deriving one takes about 45 s at N = 8 "
-                             f"and grows fast with N)")
+            raise ValueError(
+                f"{key} describes {n} links; models of at most {MAX_LINKS} links "
+                f"are supported (deriving one takes about 45 s at N = 8 "
+                f"and grows fast with N)"
+            )
         return key, n
     return None, 2
 
@@ -65,15 +82,17 @@ def _numbers(key, value, n, first_key, check):
         raise ValueError(f"{key} must be a list of numbers, got {validate.show(value)}")
     want = _LIST_SIZE[key](n)
     if len(value) != want:
-        raise ValueError(f"{key} must have {want} values for the {n} links of {first_key}, "
-                         f"got {len(value)}")
+        raise ValueError(
+            f"{key} must have {want} values for the {n} links of {first_key}, got {len(value)}"
+        )
     return tuple(check(f"{key}[{i}]", v) + 0.0 for i, v in enumerate(value))
 
 
 def _unit_first(key, values, what):
     if values[0] != 1.0:
-        raise ValueError(f"{key}[0] must be 1 ({key} are in units of {what}), "
-                         f"got {validate.show(values[0])}")
+        raise ValueError(
+            f"{key}[0] must be 1 ({key} are in units of {what}), got {validate.show(values[0])}"
+        )
 
 
 @dataclass(frozen=True, init=False)
@@ -86,6 +105,7 @@ class ModelSpec:
     its axis, radians), drag_ratio c_n / c_t > 0 (the paper: 2), ellipticity epsilon of
     the field B(t) = (gamma + epsilon beta cos(omega t), beta sin(omega t)).
     """
+
     name: str
     lengths: tuple
     stiffness: tuple
@@ -97,19 +117,24 @@ class ModelSpec:
     def __init__(self, **keys):
         unknown = [k for k in keys if k not in KEYS]
         if unknown:
-            raise ValueError(f"unknown model key {unknown[0]!r} (the keys are "
-                             f"{', '.join(KEYS)})")
+            raise ValueError(f"unknown model key {unknown[0]!r} (the keys are {', '.join(KEYS)})")
         first_key, n = _links(keys)
         fields = {"name": keys.get("name", "paper" if not keys else "model")}
         if not isinstance(fields["name"], str) or not fields["name"].strip():
-            raise ValueError(f"name must be a non-empty string, got "
-                             f"{validate.show(fields['name'])}")
-        checks = {"lengths": validate.positive, "stiffness": validate.positive,
-                  "magnetization": validate.number, "magnetization_angle": validate.number}
+            raise ValueError(
+                f"name must be a non-empty string, got {validate.show(fields['name'])}"
+            )
+        checks = {
+            "lengths": validate.positive,
+            "stiffness": validate.positive,
+            "magnetization": validate.number,
+            "magnetization_angle": validate.number,
+        }
         for key, default in _paper_lists(n).items():
             value = keys.get(key)
-            fields[key] = (default if value is None
-                           else _numbers(key, value, n, first_key, checks[key]))
+            fields[key] = (
+                default if value is None else _numbers(key, value, n, first_key, checks[key])
+            )
         _unit_first("lengths", fields["lengths"], "the head's length")
         _unit_first("stiffness", fields["stiffness"], "the first joint's stiffness")
         if not any(fields["magnetization"]):
@@ -118,8 +143,9 @@ class ModelSpec:
         fields["ellipticity"] = validate.number("ellipticity", keys.get("ellipticity", 0.0))
         for key, value in fields.items():
             # + 0.0 turns -0.0 into 0.0: the same model, the same canonical form
-            object.__setattr__(self, key, value if key == "name" or isinstance(value, tuple)
-                               else value + 0.0)
+            object.__setattr__(
+                self, key, value if key == "name" or isinstance(value, tuple) else value + 0.0
+            )
 
     @classmethod
     def from_dict(cls, keys):
@@ -143,8 +169,7 @@ class ModelSpec:
         except IsADirectoryError:
             raise ValueError(f"model file {path}: is a folder, not a file") from None
         except OSError as exc:
-            raise ValueError(f"model file {path}: cannot be read "
-                             f"({exc.strerror or exc})") from None
+            raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
             raise ValueError(f"model file {path}: not TOML ({exc})") from None
         try:
@@ -165,8 +190,11 @@ class ModelSpec:
 
     def as_dict(self):
         """The model written out: every key, lists as lists."""
-        return {key: list(v) if isinstance(v, tuple) else v
-                for key in KEYS for v in (getattr(self, key),)}
+        return {
+            key: list(v) if isinstance(v, tuple) else v
+            for key in KEYS
+            for v in (getattr(self, key),)
+        }
 
     def replace(self, **changes):
         """A copy with some keys changed (validated as a new model)."""
@@ -185,10 +213,12 @@ class ModelSpec:
         lines = [f"name = {json.dumps(self.name)}"]
         for key in KEYS[1:]:
             value = getattr(self, key)
-            lines.append(f"{key} = [{', '.join(map(repr, value))}]" if isinstance(value, tuple)
-                         else f"{key} = {value!r}")
+            lines.append(
+                f"{key} = [{', '.join(map(repr, value))}]"
+                if isinstance(value, tuple)
+                else f"{key} = {value!r}"
+            )
         return "\n".join(lines) + "\n"
 
 
 PAPER = ModelSpec()
-

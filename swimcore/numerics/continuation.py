@@ -14,6 +14,7 @@ knows nothing of swimmers; a problem is any object with
 
 where u has n entries and r has n entries).
 """
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,7 +39,9 @@ class RawPoint:
 
 @dataclass
 class Crossing:
-    """A located sign change of test function ``name`` between points ``index - 1`` and ``index``."""
+    """A located sign change of test function ``name`` between points ``index - 1`` and
+    ``index``."""
+
     name: str
     index: int
     point: RawPoint
@@ -69,7 +72,7 @@ def _correct(problem, w_pred, normal, tol, max_iter):
     for it in range(max_iter + 1):
         try:
             r, Ju, Jl, info = problem.residual(w[:n], w[n])
-        except (StepFailed, ValueError):          # ValueError: parameter out of domain
+        except (StepFailed, ValueError):  # ValueError: parameter out of domain
             return None
         if it > 0 and np.linalg.norm(r) < _tolerance(problem, w[:n], info, tol):
             return w, (r, Ju, Jl, info), it
@@ -92,9 +95,11 @@ def _tolerance(problem, u, info, tol):
 def _stays_on_branch(res, w_prev, h, tangent):
     """False when the corrector went far from the predictor or the branch bends sharply:
     a smaller step then keeps the continuation on this branch (no jump to another one)."""
-    w, (r, Ju, Jl, info), _ = res
-    return (np.linalg.norm(w - w_prev - h * tangent) <= 0.5 * h
-            and _tangent(Ju, Jl, tangent) @ tangent >= 0.9)
+    w, (_r, Ju, Jl, _info), _ = res
+    return (
+        np.linalg.norm(w - w_prev - h * tangent) <= 0.5 * h
+        and _tangent(Ju, Jl, tangent) @ tangent >= 0.9
+    )
 
 
 def solve_at(problem, u, lam, tol, max_iter=20, errors=()):
@@ -129,9 +134,22 @@ def test_names(problem):
     return tuple(getattr(problem, "test_names", ())) + tuple(n for n, _ in _tangent_tests(problem))
 
 
-def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=0.2,
-                 max_points=500, tol=1e-10, max_corrector=8, locate_tol=1e-11,
-                 progress=None, seed=None, bounds=None):
+def continuation(
+    problem,
+    u0,
+    lam0,
+    lam_end,
+    step=0.02,
+    step_min=1e-6,
+    step_max=0.2,
+    max_points=500,
+    tol=1e-10,
+    max_corrector=8,
+    locate_tol=1e-11,
+    progress=None,
+    seed=None,
+    bounds=None,
+):
     """Follow the solution through (u0, lam0) towards lam_end with adaptive arclength steps.
 
     Stops at the end of the range (the last point lands exactly on lam_end, or on either
@@ -160,8 +178,11 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
         seed = np.zeros(n + 1)
         seed[n] = direction
     t = _tangent(Ju, Jl, np.asarray(seed, dtype=float))
-    lo, hi = bounds if bounds is not None else ((lam_end, np.inf) if direction < 0
-                                                 else (-np.inf, lam_end))
+    lo, hi = (
+        bounds
+        if bounds is not None
+        else ((lam_end, np.inf) if direction < 0 else (-np.inf, lam_end))
+    )
     pts = [RawPoint(u0, float(lam0), info, _tests(problem, u0, lam0, info, t), t)]
     crossings, rejected, h = [], 0, step
     reason = f"maximum number of points ({max_points}) reached"
@@ -177,12 +198,13 @@ def continuation(problem, u0, lam0, lam_end, step=0.02, step_min=1e-6, step_max=
                 break
             continue
         w, (r, Ju, Jl, info), its = res
-        n = w.size - 1                      # the problem may have re-meshed (remesh)
+        n = w.size - 1  # the problem may have re-meshed (remesh)
         lam = w[n]
-        if lam < lo or lam > hi:                                # passed an end of the range
+        if lam < lo or lam > hi:  # passed an end of the range
             edge = lo if lam < lo else hi
-            landed = solve_at(problem, prev.u + (w[:n] - prev.u) * (edge - prev.lam)
-                              / (lam - prev.lam), edge, tol)
+            landed = solve_at(
+                problem, prev.u + (w[:n] - prev.u) * (edge - prev.lam) / (lam - prev.lam), edge, tol
+            )
             if landed is not None:
                 u_end, (r, Ju, Jl, info) = landed
                 w = np.append(u_end, edge)
@@ -213,12 +235,13 @@ def _remesh(problem, pts):
     u_new = hook(last.u, last.lam, last.info) if hook else None
     if u_new is None:
         return
-    r, Ju, Jl, info = problem.residual(u_new, last.lam)
+    _r, Ju, Jl, info = problem.residual(u_new, last.lam)
     shared = np.zeros(u_new.size + 1)
     shared[:2], shared[-1] = last.tangent[:2], last.tangent[-1]
     t = _tangent(Ju, Jl, shared)
-    pts[-1] = RawPoint(np.asarray(u_new, float), last.lam, info,
-                       _tests(problem, u_new, last.lam, info, t), t)
+    pts[-1] = RawPoint(
+        np.asarray(u_new, float), last.lam, info, _tests(problem, u_new, last.lam, info, t), t
+    )
 
 
 def _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corrector):
@@ -247,7 +270,7 @@ def _locate(problem, prev, w_next, k, locate_tol, tol, max_corrector):
         res = _correct(problem, w_prev + s * direction, direction, tol, max_corrector)
         if res is None:
             raise RuntimeError("corrector failed while locating a test-function zero")
-        w, (r, Ju, Jl, info), _ = res
+        w, (_r, Ju, Jl, info), _ = res
         t = _tangent(Ju, Jl, prev.tangent)
         cache[s] = (w, info, t)
         return _tests(problem, w[:n], w[n], info, t)[k]

@@ -2,6 +2,7 @@
 agree: the derivatives of the bifurcation curves' test functions (bifurcations/curves.py,
 chain.py), which vary on the scale of gamma as gamma -> 0, where a fixed forward
 difference is off by tens of per cent and Newton's corrector converges only linearly."""
+
 import math
 
 #: the first step of a test function's derivative, relative to the parameter's value, or to
@@ -16,14 +17,16 @@ def derivative(f, x, h, rtol=DERIVATIVE_RTOL, levels=DERIVATIVE_LEVELS):
     """f'(x) by Richardson extrapolation of central differences, R(h) = (4 D(h/2) - D(h)) / 3
     (error O(h^4)), at halving h until R agrees with D(h/2) to ``rtol``; where they never
     do (rounding dominates first), the R that came closest."""
+
     def central(step):
         return (f(x + step) - f(x - step)) / (2 * step)
+
     d_prev, best = central(h), None
     for _ in range(levels):
         h /= 2
         d = central(h)
         r = (4 * d - d_prev) / 3
-        if r == d:                             # exact agreement (a zero slope too)
+        if r == d:  # exact agreement (a zero slope too)
             return r
         err = abs(r - d) / abs(r) if r else math.inf
         if err <= rtol:

@@ -4,24 +4,25 @@ Each function adds one entry to ``data`` and states its grid or window, with the
 in ``data["choices"]``.  The grids are the same in the quick and the full run (they are
 small), so the verdicts cannot depend on the mode.
 """
+
 import math
 
 import numba
 import numpy as np
 
+from generated.small_phi import rhs_theta_equation
 from generated.variational import rhs_variational
 
-from ..bifurcations.branches import continue_branch
-from .claims.rules import record_choice as _choice
-from .claims.rules import threshold
 from ..approximations.harmonic import hb1_symmetric
 from ..approximations.hbnum import harmonic_balance_orbit
-from ..dynamics.orbits import CENTERS, find_orbit
-from ..model.params import Params
-from ..dynamics.simulate import simulate
-from ..bifurcations.speed import optimum
+from ..bifurcations.branches import continue_branch
 from ..bifurcations.optimize import optimize
-from generated.small_phi import rhs_theta_equation
+from ..bifurcations.speed import optimum
+from ..dynamics.orbits import CENTERS, find_orbit
+from ..dynamics.simulate import simulate
+from ..model.params import Params
+from .claims.rules import record_choice as _choice
+from .claims.rules import threshold
 
 #: Sec. 1's statics: gamma from near 0 to ten times the paper's largest gamma (1)
 STATIC_GAMMAS = tuple(np.logspace(-3, 1, 9))
@@ -58,8 +59,12 @@ def static_stability(data):
             J = np.array([[r[4], r[5]], [r[6], r[7]]])
             out[key].append(float(np.linalg.eigvals(J).real.max()))
     data["static"] = out
-    _choice(data, "static stability (Sec. 1)", "gamma = 1e-3 .. 10, 9 values (log-spaced), "
-            "beta = 0", "from near gamma = 0 to ten times the paper's largest gamma")
+    _choice(
+        data,
+        "static stability (Sec. 1)",
+        "gamma = 1e-3 .. 10, 9 values (log-spaced), beta = 0",
+        "from near gamma = 0 to ten times the paper's largest gamma",
+    )
 
 
 def symmetric_means(data):
@@ -102,9 +107,17 @@ def _fastest_stable(br, bounds):
     if not st.any():
         return 0.0
     k = int(np.flatnonzero(st)[np.argmax(q[st])])
-    r = optimize("speed", over=[br.vary], bounds=[bounds], fixed=dict(br.fixed),
-                 branch=br.label, stable=True, margin=threshold("stability_margin"),
-                 start={br.vary: float(br.values[k])}, check_boundary=False)
+    r = optimize(
+        "speed",
+        over=[br.vary],
+        bounds=[bounds],
+        fixed=dict(br.fixed),
+        branch=br.label,
+        stable=True,
+        margin=threshold("stability_margin"),
+        start={br.vary: float(br.values[k])},
+        check_boundary=False,
+    )
     return max(float(r.value), float(q[k])) if r.feasible and r.converged else float(q[k])
 
 
@@ -116,30 +129,36 @@ def speed_grid(data):
     for b in SPEED_BETAS:
         for g in SPEED_GAMMAS:
             p = Params(b, g, w0)
-            fwd, bwd = (_fastest_stable(_branch(p, "omega", w1, b), (w1, w0))
-                        for b in ("forward", "backward"))
+            fwd, bwd = (
+                _fastest_stable(_branch(p, "omega", w1, b), (w1, w0))
+                for b in ("forward", "backward")
+            )
             out["beta"].append(b)
             out["gamma"].append(g)
             out["ratio_stable"].append(bwd / fwd)
     data["speed_grid"] = out
-    _choice(data, "speed ratio grid (backward faster, amplified)",
-            f"beta in {SPEED_BETAS} x gamma in {SPEED_GAMMAS}, omega from {w0:g} down to {w1:g}",
-            "beta doubling across the atlas window, gamma from below Fig. 4(c)'s to Fig. 2's; "
-            "holds Fig. 5(a) and 5(b)'s settings; omega from 0.7, below every speed optimum "
-            "(2.4 - 3.9 in Fig. 5), to Fig. 5's 30; where no "
-            "backward orbit in the window is stable its stable speed counts as 0 (vacuous); "
-            "where the optimum is unstable, the fastest stable orbit is located by "
-            "swimcore.optimize over omega (log rho <= -1e-6), on the stability boundary "
-            "where that binds")
+    _choice(
+        data,
+        "speed ratio grid (backward faster, amplified)",
+        f"beta in {SPEED_BETAS} x gamma in {SPEED_GAMMAS}, omega from {w0:g} down to {w1:g}",
+        "beta doubling across the atlas window, gamma from below Fig. 4(c)'s to Fig. 2's; "
+        "holds Fig. 5(a) and 5(b)'s settings; omega from 0.7, below every speed optimum "
+        "(2.4 - 3.9 in Fig. 5), to Fig. 5's 30; where no "
+        "backward orbit in the window is stable its stable speed counts as 0 (vacuous); "
+        "where the optimum is unstable, the fastest stable orbit is located by "
+        "swimcore.optimize over omega (log rho <= -1e-6), on the stability boundary "
+        "where that binds",
+    )
 
 
 def gamma_optimum(data):
     """Sec. 4: the backward optimum of V over omega (beta = 1, Fig. 3(b)'s setting) and of
     X over beta (omega = 2, Fig. 5(c)'s), and whether it is stable, for OPTIMUM_GAMMAS."""
     out = {}
-    for key, start, vary, to in (("V", lambda g: Params(1.0, g, SPEED_OMEGA[0]), "omega",
-                                  SPEED_OMEGA[1]),
-                                 ("X", lambda g: Params(0.05, g, 2.0), "beta", 6.0)):
+    for key, start, vary, to in (
+        ("V", lambda g: Params(1.0, g, SPEED_OMEGA[0]), "omega", SPEED_OMEGA[1]),
+        ("X", lambda g: Params(0.05, g, 2.0), "beta", 6.0),
+    ):
         at, stable = [], []
         for g in OPTIMUM_GAMMAS:
             o = optimum(_branch(start(g), vary, to, "backward"), key)
@@ -148,14 +167,20 @@ def gamma_optimum(data):
         out[key] = {"gamma": list(OPTIMUM_GAMMAS), "at": at, "stable": stable}
     w, v = _lower_boundary(data, "b")
     # the stable region of Fig. 3(b) lies below its lower boundary gamma_c(omega)
-    out["V"]["fig3b_gamma_c"] = (np.interp(out["V"]["at"], w, v, left=np.nan, right=np.nan)
-                                 if w.size else np.full(len(OPTIMUM_GAMMAS), np.nan)).tolist()
+    out["V"]["fig3b_gamma_c"] = (
+        np.interp(out["V"]["at"], w, v, left=np.nan, right=np.nan)
+        if w.size
+        else np.full(len(OPTIMUM_GAMMAS), np.nan)
+    ).tolist()
     data["gamma_optimum"] = out
-    _choice(data, "gamma -> 0 (optimum into the stable region)",
-            f"gamma in {OPTIMUM_GAMMAS}; V over omega in [{SPEED_OMEGA[1]:g}, "
-            f"{SPEED_OMEGA[0]:g}] at beta = 1; X over beta in [0.05, 6] at omega = 2",
-            "from near 0 to past Fig. 4(b)'s transition gamma = 0.074; beta = 1 is Fig. 3(b)'s, "
-            "omega = 2 Fig. 5(c)'s")
+    _choice(
+        data,
+        "gamma -> 0 (optimum into the stable region)",
+        f"gamma in {OPTIMUM_GAMMAS}; V over omega in [{SPEED_OMEGA[1]:g}, "
+        f"{SPEED_OMEGA[0]:g}] at beta = 1; X over beta in [0.05, 6] at omega = 2",
+        "from near 0 to past Fig. 4(b)'s transition gamma = 0.074; beta = 1 is Fig. 3(b)'s, "
+        "omega = 2 Fig. 5(c)'s",
+    )
 
 
 def _theta_samples(params, z0, m, angle="theta"):
@@ -180,33 +205,42 @@ def small_phi(data):
     for tag, f in data["fig4"].items():
         fixed = Params(**{**f["fixed"], f["vary"]: f["window"][0]})
         points.append((f"4({tag}) start", fixed))
-        points.append((f"4({tag}) transition",
-                       fixed.replace(**{f["vary"]: f["pitchfork_list"][-1]["value"]})))
+        points.append(
+            (f"4({tag}) transition", fixed.replace(**{f["vary"]: f["pitchfork_list"][-1]["value"]}))
+        )
     out = {"labels": [], "error": [], "converged": [], "phi_max": []}
     m = 256
     for label, p in points:
         for branch in ("forward", "backward"):
             o = find_orbit(p, branch)
-            sols = [harmonic_balance_orbit(p, n, branch, model="eq8")
-                    for n in SMALL_PHI_HARMONICS]
+            sols = [harmonic_balance_orbit(p, n, branch, model="eq8") for n in SMALL_PHI_HARMONICS]
             th4 = _theta_samples(p, o.z0, m) if o.converged else np.full(m, np.nan)
             th8, th8_fine = (_eq8_theta(s, m) for s in sols)
             amp = 0.5 * (th4.max() - th4.min())
-            ok = (o.converged and all(s.converged for s in sols)
-                  and np.max(np.abs(th8 - th8_fine)) < 1e-3 * amp)
+            ok = (
+                o.converged
+                and all(s.converged for s in sols)
+                and np.max(np.abs(th8 - th8_fine)) < 1e-3 * amp
+            )
             err = float(np.max(np.abs(th8_fine - th4)) / amp) if ok else None
             out["labels"].append(f"{label} {branch}")
-            out["phi_max"].append(float(np.max(np.abs(_theta_samples(p, o.z0, m, "phi"))))
-                                  if o.converged else math.nan)
+            out["phi_max"].append(
+                float(np.max(np.abs(_theta_samples(p, o.z0, m, "phi"))))
+                if o.converged
+                else math.nan
+            )
             out["error"].append(err)
             out["converged"].append(bool(ok))
     data["small_phi"] = out
-    _choice(data, "small-phi reduction (Eq. 8 vs Eq. 4)",
-            f"Fig. 2(a), 2(b), the Fig. 4 starting points and transitions; N = "
-            f"{SMALL_PHI_HARMONICS[1]} harmonics (converged: N = {SMALL_PHI_HARMONICS[0]} "
-            "within 1e-3 of the amplitude), 256 samples",
-            "the parameter points the paper computes on; the Eq. 8 solution's own error is "
-            "far below the 5 % threshold")
+    _choice(
+        data,
+        "small-phi reduction (Eq. 8 vs Eq. 4)",
+        f"Fig. 2(a), 2(b), the Fig. 4 starting points and transitions; N = "
+        f"{SMALL_PHI_HARMONICS[1]} harmonics (converged: N = {SMALL_PHI_HARMONICS[0]} "
+        "within 1e-3 of the amplitude), 256 samples",
+        "the parameter points the paper computes on; the Eq. 8 solution's own error is "
+        "far below the 5 % threshold",
+    )
 
 
 def hb_symmetric(data):
@@ -226,12 +260,20 @@ def hb_symmetric(data):
             num.append(float(2 * abs(np.mean(th * np.exp(-1j * wt)))))
             (a1, b1), ok = hb1_symmetric(p)
             hb.append(float(math.hypot(a1, b1)) if ok else math.nan)
-        out[tag] = {"vary": f["vary"], "values": xs.tolist(), "numeric_amplitude": num,
-                    "hb_amplitude": hb, "numeric_theta_mean": mean}
+        out[tag] = {
+            "vary": f["vary"],
+            "values": xs.tolist(),
+            "numeric_amplitude": num,
+            "hb_amplitude": hb,
+            "numeric_theta_mean": mean,
+        }
     data["hb_symmetric"] = out
-    _choice(data, "symmetric first harmonic (Eq. 12, a0 = 0)",
-            f"{HB_POINTS} equally spaced points across each Fig. 4 window",
-            "both sides of each transition")
+    _choice(
+        data,
+        "symmetric first harmonic (Eq. 12, a0 = 0)",
+        f"{HB_POINTS} equally spaced points across each Fig. 4 window",
+        "both sides of each transition",
+    )
 
 
 def displacement_omega(data):
@@ -243,9 +285,13 @@ def displacement_omega(data):
         o = optimum(_branch(Params(1.0, 0.06, w0), "omega", w1, branch), "X")
         out[branch] = {k: o[k] for k in ("value", "X", "interior", "converged", "stable")}
     data["displacement_omega"] = out
-    _choice(data, "X over omega (Sec. 3.1)", f"beta = 1, gamma = 0.06 (Fig. 5(a)'s), omega "
-            f"from {w0:g} down to {w1:g}", "the optimum of X lies near omega ~ 0.3, below "
-            "every Fig. 5 window; the window reaches a factor 3 below it")
+    _choice(
+        data,
+        "X over omega (Sec. 3.1)",
+        f"beta = 1, gamma = 0.06 (Fig. 5(a)'s), omega from {w0:g} down to {w1:g}",
+        "the optimum of X lies near omega ~ 0.3, below "
+        "every Fig. 5 window; the window reaches a factor 3 below it",
+    )
 
 
 def pitchfork_multipliers(data):
@@ -278,7 +324,7 @@ def _eq8_step(t, y, beta, gamma, omega):
     j10, j11 = (a[1] - b[1]) / (2 * h), (c[1] - d[1]) / (2 * h)
     out = np.empty(6)
     out[0], out[1] = f[0], f[1]
-    for k in range(2):       # d Phi / dt = J Phi, J = [[0, 1], [j10, j11]]
+    for k in range(2):  # d Phi / dt = J Phi, J = [[0, 1], [j10, j11]]
         out[2 + k] = y[4 + k]
         out[4 + k] = j10 * y[2 + k] + j11 * y[4 + k]
     return out
@@ -314,8 +360,10 @@ def eq8_orbit_start(params, branch):
         return None
     c = sol.coefficients[0]
     n = (len(c) - 1) // 2
-    return (c[0] + sum(c[2 * k - 1] for k in range(1, n + 1)),
-            sum(k * params.omega * c[2 * k] for k in range(1, n + 1)))
+    return (
+        c[0] + sum(c[2 * k - 1] for k in range(1, n + 1)),
+        sum(k * params.omega * c[2 * k] for k in range(1, n + 1)),
+    )
 
 
 def eq8_radius(params, branch):
@@ -349,12 +397,16 @@ def kapitza(data):
     for branch in ("forward", "backward"):
         out[f"{branch}_rho"] = [eq8_radius(Params(1.0, 0.06, w), branch) for w in KAPITZA_OMEGAS]
     data["kapitza"] = out
-    _choice(data, "Kapitza statements for Eq. 8", f"beta = 0: gamma as static stability; "
-            f"beta = 1, gamma = 0.06 (Fig. 4(c)'s line), omega in {KAPITZA_OMEGAS}; Eq. 8's "
-            f"orbits from {SMALL_PHI_HARMONICS[1]}-harmonic balance, multipliers from the "
-            "variational equations (classical Runge-Kutta, at least 4000 steps a period and 1200 "
-            "per unit time)",
-            "Fig. 4(c)'s line holds both of Eq. 4's backward transitions (omega 0.579, 12.43)")
+    _choice(
+        data,
+        "Kapitza statements for Eq. 8",
+        f"beta = 0: gamma as static stability; "
+        f"beta = 1, gamma = 0.06 (Fig. 4(c)'s line), omega in {KAPITZA_OMEGAS}; Eq. 8's "
+        f"orbits from {SMALL_PHI_HARMONICS[1]}-harmonic balance, multipliers from the "
+        "variational equations (classical Runge-Kutta, at least 4000 steps a period and 1200 "
+        "per unit time)",
+        "Fig. 4(c)'s line holds both of Eq. 4's backward transitions (omega 0.579, 12.43)",
+    )
 
 
 def _forward_radius(ds):
@@ -363,11 +415,15 @@ def _forward_radius(ds):
     rho = np.exp(ds["forward_log_spectral_radius"].where(ds["forward_converged"]))
     k = np.unravel_index(int(np.nanargmax(rho.values)), rho.shape)
     r = rho.values
-    return {"n": int(r.size), "stable": int((r < 1 - margin).sum()),
-            "unstable": int((r > 1 + margin).sum()),
-            "undecided": int((~(np.abs(r - 1) > margin)).sum()),
-            "unconverged": int(np.isnan(r).sum()), "max": float(np.nanmax(r)),
-            "worst": ", ".join(f"{d} = {float(ds[d][i]):.4g}" for d, i in zip(rho.dims, k))}
+    return {
+        "n": int(r.size),
+        "stable": int((r < 1 - margin).sum()),
+        "unstable": int((r > 1 + margin).sum()),
+        "undecided": int((~(np.abs(r - 1) > margin)).sum()),
+        "unconverged": int(np.isnan(r).sum()),
+        "max": float(np.nanmax(r)),
+        "worst": ", ".join(f"{d} = {float(ds[d][i]):.4g}" for d, i in zip(rho.dims, k)),
+    }
 
 
 def _speed_elasticity(ds):
@@ -381,8 +437,12 @@ def _speed_elasticity(ds):
     e = np.abs(np.concatenate(el))
     f = e[np.isfinite(e)]
     stats = (float(f.min()), float(f.max()), float(np.median(f))) if f.size else (math.nan,) * 3
-    return {"n": int(f.size), "elastic": int((f > threshold("sensitive")).sum()),
-            "undecided": int(e.size - f.size), **dict(zip(("min", "max", "median"), stats))}
+    return {
+        "n": int(f.size),
+        "elastic": int((f > threshold("sensitive")).sum()),
+        "undecided": int(e.size - f.size),
+        **dict(zip(("min", "max", "median"), stats)),
+    }
 
 
 def sensitivity(out, data):
@@ -390,24 +450,34 @@ def sensitivity(out, data):
     boundary, central differences along the curve) and of |V| (the atlas); and the
     forward radius over the atlas (atlas.nc, read back with xarray, opened once)."""
     import xarray as xr
+
     w, g = np.log(_lower_boundary(data, "b"))
     e = (w[2:] - w[:-2]) / (g[2:] - g[:-2]) if len(w) > 2 else np.array([])
     with xr.open_dataset(out / "atlas.nc") as ds:
         data["atlas"]["forward_radius"] = _forward_radius(ds)
         speed = _speed_elasticity(ds)
-    data["sensitivity"] = {"transition_omega": np.exp(w[1:-1]).tolist(),
-                           "transition_elasticity": e.tolist(), "speed": speed}
-    _choice(data, "gamma sensitivity", "d ln omega_c / d ln gamma along Fig. 3(b)'s lower "
-            "boundary; d ln |V| / d ln gamma between the atlas's gamma = 0.06 and 0.1 at every "
-            "(beta, omega)", "the transition and the speed are what the paper computes")
+    data["sensitivity"] = {
+        "transition_omega": np.exp(w[1:-1]).tolist(),
+        "transition_elasticity": e.tolist(),
+        "speed": speed,
+    }
+    _choice(
+        data,
+        "gamma sensitivity",
+        "d ln omega_c / d ln gamma along Fig. 3(b)'s lower "
+        "boundary; d ln |V| / d ln gamma between the atlas's gamma = 0.06 and 0.1 at every "
+        "(beta, omega)",
+        "the transition and the speed are what the paper computes",
+    )
 
 
 def evidence(out, cfg, data):
     """The reproduce step: every entry above (after the figures and the atlas)."""
     static_stability(data)
     symmetric_means(data)
-    data["forward_branch_radii"] = ([f["forward_max_radius"] for f in data["fig4"].values()]
-                                    + [data["fig5"][t]["forward_max_radius"] for t in "abc"])
+    data["forward_branch_radii"] = [f["forward_max_radius"] for f in data["fig4"].values()] + [
+        data["fig5"][t]["forward_max_radius"] for t in "abc"
+    ]
     sensitivity(out, data)
     hb_symmetric(data)
     small_phi(data)

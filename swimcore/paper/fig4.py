@@ -1,20 +1,26 @@
 """Fig. 4: the bifurcation diagrams of the backward orbit in beta, gamma and omega, the
 asymmetric branches and their pitchforks, with harmonic balance beside them.
 """
+
 import math
 
 import numpy as np
 
-from . import figures as F
-from ..approximations.harmonic import (HarmonicBalanceProblem, hb1_asymmetric, hb1_symmetric,
-                                        transition_asymptotic, transition_hb)
+from ..approximations.harmonic import (
+    HarmonicBalanceProblem,
+    hb1_asymmetric,
+    hb1_symmetric,
+    transition_asymptotic,
+    transition_hb,
+)
 from ..bifurcations.asymmetric import switch_branches
 from ..bifurcations.branches import continue_branch
 from ..common import validate
 from ..numerics.continuation import continuation
+from . import figures as F
 from .claims.rules import record_choice as _choice
-from .windows import FIG4
 from .fig5 import _step_max
+from .windows import FIG4
 
 
 class _StopWhereClosed:
@@ -56,22 +62,35 @@ def _hb_asymmetric_curve(params, vary, rng, asym_branch, steps):
         if ok:
             break
     else:
-        return np.zeros(0), np.zeros(0), ("no first-harmonic asymmetric solution near the "
-                                          "shooting branch to start from")
+        return (
+            np.zeros(0),
+            np.zeros(0),
+            ("no first-harmonic asymmetric solution near the shooting branch to start from"),
+        )
     h = (rng[1] - rng[0]) / steps
     lam, a0, stops = [], [], []
     for k, end in enumerate(rng):
-        prob = _StopWhereClosed(HarmonicBalanceProblem(params, vary, "asymmetric"), u, lam0,
-                                near=h, far=4 * h)
-        res = continuation(prob, u, lam0, end, step=min(0.01, h), step_max=h,
-                           max_points=validate.MAX_POINTS, bounds=rng)
+        prob = _StopWhereClosed(
+            HarmonicBalanceProblem(params, vary, "asymmetric"), u, lam0, near=h, far=4 * h
+        )
+        res = continuation(
+            prob,
+            u,
+            lam0,
+            end,
+            step=min(0.01, h),
+            step_max=h,
+            max_points=validate.MAX_POINTS,
+            bounds=rng,
+        )
         pts = res.points[::-1] if k == 0 else res.points[1:]
         lam += [pt.lam for pt in pts]
         a0 += [pt.u[0] for pt in pts]
-        stops.append(f"towards {vary} = {end:g}: {res.stop_reason} at {vary} = "
-                     f"{res.points[-1].lam:.6g}")
+        stops.append(
+            f"towards {vary} = {end:g}: {res.stop_reason} at {vary} = {res.points[-1].lam:.6g}"
+        )
         if res.stop_reason.startswith("the curve closed"):
-            break                                   # the whole loop, from one side
+            break  # the whole loop, from one side
     return np.array(lam), np.array(a0), "; ".join(stops)
 
 
@@ -102,28 +121,48 @@ def _pitchforks(sym, window, params, vary):
     listed, branches = [], []
     for pf in pfs:
         plus, minus, crit = switch_branches(sym, pf, to=window, step=0.01)
-        sol_hb, sol_as = (transition_hb(params, vary, pf["value"]),
-                          transition_asymptotic(params, vary, pf["value"]))
+        sol_hb, sol_as = (
+            transition_hb(params, vary, pf["value"]),
+            transition_asymptotic(params, vary, pf["value"]),
+        )
         labels = []
         for br in (plus, minus):
             label = f"{br.label} from {vary} = {pf['value']:.6g}"
             end = _rejoins(br)
             dup = next((lab for lab, other, _ in branches if _same_branch(br, other)), None)
             labels.append(label)
-            branches.append((label, br, {
-                "label": label, "born": pf["value"], "rejoins": end, "stop": br.stop_reason,
-                "duplicate_of": dup, "values": br.values.tolist(),
-                "theta_mean": br.theta_mean.tolist(),
-                "spectral_radius": br.spectral_radius.tolist(), "stable": br.stable.tolist()}))
-        listed.append({"value": pf["value"], "criticality": crit,
-                       "coefficient": pf.get("criticality_coefficient"),
-                       "coefficient_error": pf.get("criticality_coefficient_error"),
-                       "normal_form_criticality": pf.get("normal_form_criticality"),
-                       "stable_side": pf.get("stable_side"),
-                       "hb": sol_hb.value if sol_hb.converged else math.nan,
-                       "hb_message": sol_hb.message,
-                       "asymptotic": sol_as.value if sol_as.converged else math.nan,
-                       "asymptotic_message": sol_as.message, "branches": labels})
+            branches.append(
+                (
+                    label,
+                    br,
+                    {
+                        "label": label,
+                        "born": pf["value"],
+                        "rejoins": end,
+                        "stop": br.stop_reason,
+                        "duplicate_of": dup,
+                        "values": br.values.tolist(),
+                        "theta_mean": br.theta_mean.tolist(),
+                        "spectral_radius": br.spectral_radius.tolist(),
+                        "stable": br.stable.tolist(),
+                    },
+                )
+            )
+        listed.append(
+            {
+                "value": pf["value"],
+                "criticality": crit,
+                "coefficient": pf.get("criticality_coefficient"),
+                "coefficient_error": pf.get("criticality_coefficient_error"),
+                "normal_form_criticality": pf.get("normal_form_criticality"),
+                "stable_side": pf.get("stable_side"),
+                "hb": sol_hb.value if sol_hb.converged else math.nan,
+                "hb_message": sol_hb.message,
+                "asymptotic": sol_as.value if sol_as.converged else math.nan,
+                "asymptotic_message": sol_as.message,
+                "branches": labels,
+            }
+        )
     return listed, branches
 
 
@@ -140,25 +179,52 @@ def fig4(out, cfg, data):
         hb_asym = [(hb_lam, math.pi + hb_a0), (hb_lam, math.pi - hb_a0)]
         fixed = ", ".join(f"{k} = {v:g}" for k, v in sym.fixed.items())
         # omega over [0.4, 20] on a log axis: both pitchforks, 0.579 and 12.4, visible
-        F.save(F.bifurcation_diagram(sym, drawn, fwd, hb_sym, hb_asym, label,
-                                     f"Fig. 4({tag}) / 4({'def'['abc'.index(tag)]}): {fixed}",
-                                     log_x=vary == "omega"),
-               out, f"fig4{tag}")
-        res[tag] = {"vary": vary, "fixed": sym.fixed, "window": list(rng),
-                    "pitchfork_list": pf_list,
-                    "asymmetric": [e for _, _, e in branches],
-                    "hb_asymmetric": {"values": hb_lam.tolist(), "a0": hb_a0.tolist()},
-                    "hb_stop": hb_stop,
-                    "forward_max_radius": float(fwd.spectral_radius.max()),
-                    "other_special_points": [s["type"] for s in sym.special_points
-                                             if s["type"] != "pitchfork"]}
-        _choice(data, f"Fig. 4({tag}) window",
-                f"{vary} in [{rng[0]:g}, {rng[1]:g}], {fixed}",
-                "the fixed values are the caption's; the paper prints no range: this one "
-                "holds every pitchfork of the backward orbit found in it (" + ", ".join(f"{p['value']:.6g}" for p in pf_list) + ")"
-                + (" down to omega = 0.4, below the second pitchfork at omega ~ 0.579"
-                   if tag == "c" else ""))
-    _choice(data, "Fig. 4(c) axis", "omega on a log axis",
-            "the window spans a factor 50 (0.4 to 20); on a linear axis the pitchfork at "
-            "omega ~ 0.579 and the first-harmonic one at 0.43 merge into the axis")
+        F.save(
+            F.bifurcation_diagram(
+                sym,
+                drawn,
+                fwd,
+                hb_sym,
+                hb_asym,
+                label,
+                f"Fig. 4({tag}) / 4({'def'['abc'.index(tag)]}): {fixed}",
+                log_x=vary == "omega",
+            ),
+            out,
+            f"fig4{tag}",
+        )
+        res[tag] = {
+            "vary": vary,
+            "fixed": sym.fixed,
+            "window": list(rng),
+            "pitchfork_list": pf_list,
+            "asymmetric": [e for _, _, e in branches],
+            "hb_asymmetric": {"values": hb_lam.tolist(), "a0": hb_a0.tolist()},
+            "hb_stop": hb_stop,
+            "forward_max_radius": float(fwd.spectral_radius.max()),
+            "other_special_points": [
+                s["type"] for s in sym.special_points if s["type"] != "pitchfork"
+            ],
+        }
+        _choice(
+            data,
+            f"Fig. 4({tag}) window",
+            f"{vary} in [{rng[0]:g}, {rng[1]:g}], {fixed}",
+            "the fixed values are the caption's; the paper prints no range: this one "
+            "holds every pitchfork of the backward orbit found in it ("
+            + ", ".join(f"{p['value']:.6g}" for p in pf_list)
+            + ")"
+            + (
+                " down to omega = 0.4, below the second pitchfork at omega ~ 0.579"
+                if tag == "c"
+                else ""
+            ),
+        )
+    _choice(
+        data,
+        "Fig. 4(c) axis",
+        "omega on a log axis",
+        "the window spans a factor 50 (0.4 to 20); on a linear axis the pitchfork at "
+        "omega ~ 0.579 and the first-harmonic one at 0.43 merge into the axis",
+    )
     data["fig4"] = res

@@ -8,14 +8,15 @@ black dotted, asymptotic dashed.  Every colour and style drawn is in a legend (F
 the numerical branches above the asymptotic curves).  Each figure is written as PNG and
 PDF.
 """
+
 import math
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib import patheffects  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import patheffects
 
 RED, BLUE, GREEN, PURPLE = "#d62728", "#1f77b4", "#2ca02c", "#9467bd"
 LIGHT_BLUE = "#9ecae1"
@@ -26,8 +27,12 @@ def save(fig, out_dir, name):
     for ext in ("png", "pdf"):
         p = out_dir / f"{name}.{ext}"
         # no creation date in the PDF: the same data give the same file
-        fig.savefig(p, dpi=130, bbox_inches="tight",
-                    metadata={"CreationDate": None} if ext == "pdf" else None)
+        fig.savefig(
+            p,
+            dpi=130,
+            bbox_inches="tight",
+            metadata={"CreationDate": None} if ext == "pdf" else None,
+        )
         paths.append(p)
     plt.close(fig)
     return paths
@@ -75,6 +80,7 @@ def basin_map(b, attractors, title, saddles=(), manifolds=()):
     from matplotlib.colors import ListedColormap
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
+
     colours = {"forward": RED, "backward": BLUE}
     img = np.full(b.labels.shape, np.nan)
     cmap_list = []
@@ -85,9 +91,17 @@ def basin_map(b, attractors, title, saddles=(), manifolds=()):
     # each pixel centred on its grid node (the nodes include both ends of the window)
     dth, dph = (b.theta[1] - b.theta[0]) / 2, (b.phi[1] - b.phi[0]) / 2
     extent = (b.theta[0] - dth, b.theta[-1] + dth, b.phi[0] - dph, b.phi[-1] + dph)
-    ax.imshow(img, origin="lower", aspect="auto", interpolation="nearest", extent=extent,
-              cmap=ListedColormap(cmap_list or ["grey"]), vmin=-0.5,
-              vmax=max(len(cmap_list) - 0.5, 0.5), alpha=0.45)
+    ax.imshow(
+        img,
+        origin="lower",
+        aspect="auto",
+        interpolation="nearest",
+        extent=extent,
+        cmap=ListedColormap(cmap_list or ["grey"]),
+        vmin=-0.5,
+        vmax=max(len(cmap_list) - 0.5, 0.5),
+        alpha=0.45,
+    )
     lo = b.theta[0]
     for points in manifolds:
         ax.plot(*_wrapped(points[:, 0], points[:, 1], lo), "-", color="k", lw=1.3)
@@ -103,19 +117,43 @@ def basin_map(b, attractors, title, saddles=(), manifolds=()):
     ax.set_xlabel(r"$\theta(0)$ [rad]")
     ax.set_ylabel(r"$\phi(0)$ [rad]")
     fr = b.fractions()
-    ax.set_title(title + "\n" + ", ".join(f"{k} {100 * v:.1f}%" for k, v in fr.items()
-                                         if v > 0), fontsize=9)
-    key = [Patch(facecolor=colours.get(n, "grey"), alpha=0.45, label=f"basin of the {n} orbit")
-           for n in b.attractor_names]
+    ax.set_title(
+        title + "\n" + ", ".join(f"{k} {100 * v:.1f}%" for k, v in fr.items() if v > 0), fontsize=9
+    )
+    key = [
+        Patch(facecolor=colours.get(n, "grey"), alpha=0.45, label=f"basin of the {n} orbit")
+        for n in b.attractor_names
+    ]
     if (b.labels < 0).any():
         key.append(Patch(facecolor="white", edgecolor="0.5", label="other / not converged"))
     for drawn, handle in (
-            (attractors, Line2D([], [], color="0.3", marker="o", mec="k", lw=1.8,
-                                label="stable orbit: z(0) and one period")),
-            (saddles, Line2D([], [], color=PURPLE, marker="X", mec="k", ls="--", lw=1.5,
-                             label="saddle orbit: z(0) and one period")),
-            (manifolds, Line2D([], [], color="k", lw=1.3,
-                               label="stable manifolds of the saddles"))):
+        (
+            attractors,
+            Line2D(
+                [],
+                [],
+                color="0.3",
+                marker="o",
+                mec="k",
+                lw=1.8,
+                label="stable orbit: z(0) and one period",
+            ),
+        ),
+        (
+            saddles,
+            Line2D(
+                [],
+                [],
+                color=PURPLE,
+                marker="X",
+                mec="k",
+                ls="--",
+                lw=1.5,
+                label="saddle orbit: z(0) and one period",
+            ),
+        ),
+        (manifolds, Line2D([], [], color="k", lw=1.3, label="stable manifolds of the saddles")),
+    ):
         if len(drawn):
             key.append(handle)
     ax.legend(handles=key, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
@@ -128,7 +166,7 @@ def _perimeter(x, y, window):
     side, distances measured as drawn: log x, linear y)."""
     (x0, x1), (y0, y1) = window["omega"], window["value"]
     u, v = math.log(x / x0) / math.log(x1 / x0), (y - y0) / (y1 - y0)
-    d = {0: v, 1: 1 - u, 2: 1 - v, 3: u}                 # distance to each side
+    d = {0: v, 1: 1 - u, 2: 1 - v, 3: u}  # distance to each side
     side = min(d, key=d.get)
     return {0: u, 1: 1 + v, 2: 3 - u, 3: 4 - v}[side] % 4
 
@@ -139,24 +177,30 @@ def stable_polygon(x, y, stable_side, window):
     side of the curve's first point (``stable_side`` "above" or "below" in y).  Returns the
     polygon's vertices (N x 2)."""
     from matplotlib.path import Path
+
     (x0, x1), (y0, y1) = window["omega"], window["value"]
     corners = {0.0: (x0, y0), 1.0: (x1, y0), 2.0: (x1, y1), 3.0: (x0, y1)}
     s_end, s_start = _perimeter(x[-1], y[-1], window), _perimeter(x[0], y[0], window)
     curve = np.column_stack([x, y])
-    probe = (x[0] - 1e-3 * (x[0] - x[1]) if len(x) > 1 else x[0],
-             y[0] + (1 if stable_side == "above" else -1) * 1e-3 * (y1 - y0))
-    for sense in (1, -1):           # counter-clockwise, then clockwise, from end to start
+    probe = (
+        x[0] - 1e-3 * (x[0] - x[1]) if len(x) > 1 else x[0],
+        y[0] + (1 if stable_side == "above" else -1) * 1e-3 * (y1 - y0),
+    )
+    for sense in (1, -1):  # counter-clockwise, then clockwise, from end to start
         span = (s_start - s_end) % 4 if sense == 1 else (s_end - s_start) % 4
-        passed = sorted((c for c in corners if 0 < (sense * (c - s_end)) % 4 < span),
-                        key=lambda c: (sense * (c - s_end)) % 4)
+        passed = sorted(
+            (c for c in corners if 0 < (sense * (c - s_end)) % 4 < span),
+            key=lambda c: (sense * (c - s_end)) % 4,
+        )
         poly = np.vstack([curve] + [np.array([corners[c]]) for c in passed])
         if Path(poly).contains_point(probe):
             return poly
     raise RuntimeError("neither closure of the boundary holds its stable side")
 
 
-def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, ylabel,
-                       windows, title, linear=None):
+def stability_boundary(
+    omega, value, asymptotic, hb, part, noses, stable_side, ylabel, windows, title, linear=None
+):
     """Fig. 3: the boundary of the backward orbit's stable region in the (omega, value)
     plane, continued through the nose (numeric, solid), the stable region shaded, and at
     every boundary point Eq. 20 (dashed) and Eq. 15 (dotted) solved from it; at the omegas
@@ -168,24 +212,46 @@ def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, y
     fig, axes = plt.subplots(1, len(windows), figsize=(5.4 * len(windows), 4.2), squeeze=False)
     upper = part == "upper"
     for ax, window in zip(axes[0], windows):
-        ax.fill(*stable_polygon(omega, value, stable_side, windows[0]).T, color=BLUE,
-                alpha=0.15, lw=0, label="backward orbit stable")
+        ax.fill(
+            *stable_polygon(omega, value, stable_side, windows[0]).T,
+            color=BLUE,
+            alpha=0.15,
+            lw=0,
+            label="backward orbit stable",
+        )
         ax.plot(omega, value, "-", color=BLUE, lw=2, label="numerical (shooting)")
-        for ys, ls, marker, colour, name in ((asymptotic, "--", "x", "k", "asymptotic, Eq. (20)"),
-                                             (hb, ":", "+", GREEN, "first harmonic, Eq. (15)")):
+        for ys, ls, marker, colour, name in (
+            (asymptotic, "--", "x", "k", "asymptotic, Eq. (20)"),
+            (hb, ":", "+", GREEN, "first harmonic, Eq. (15)"),
+        ):
             ax.plot(omega, np.where(upper, np.nan, ys), ls, color=colour, lw=1.6, label=name)
             if upper.any():
                 # solved at the upper boundary's omega, Eq. 20 / 15 have only the root
                 # near the lower boundary: these markers are that lower root
-                ax.plot(omega[upper], ys[upper], marker, color=colour, ms=5, ls="none",
-                        label=f"{name.split(',')[1].strip()} at the upper boundary's "
-                              r"$\omega$: its lower root (no upper one)")
+                ax.plot(
+                    omega[upper],
+                    ys[upper],
+                    marker,
+                    color=colour,
+                    ms=5,
+                    ls="none",
+                    label=f"{name.split(',')[1].strip()} at the upper boundary's "
+                    r"$\omega$: its lower root (no upper one)",
+                )
         if linear is not None:
-            ax.plot(*linear, "-.", color=RED, lw=1.3,
-                    label="linear response, R1 (not in the paper)")
+            ax.plot(
+                *linear, "-.", color=RED, lw=1.3, label="linear response, R1 (not in the paper)"
+            )
         for sp in noses:
-            ax.plot(sp["omega"], sp["value"], "o", color="k", mfc="none", ms=8,
-                    label=rf"nose, $\omega$ = {sp['omega']:.4f}")
+            ax.plot(
+                sp["omega"],
+                sp["value"],
+                "o",
+                color="k",
+                mfc="none",
+                ms=8,
+                label=rf"nose, $\omega$ = {sp['omega']:.4f}",
+            )
         ax.set_xscale("log")
         ax.set_xlim(*window["omega"])
         ax.set_ylim(*window["value"])
@@ -199,8 +265,19 @@ def stability_boundary(omega, value, asymptotic, hb, part, noses, stable_side, y
     return fig
 
 
-def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8, stable_ls="-",
-                    zorder=2.5, unstable_kw=None):
+def _stability_line(
+    ax,
+    x,
+    y,
+    stable,
+    colour,
+    label,
+    unstable_ls="--",
+    lw=1.8,
+    stable_ls="-",
+    zorder=2.5,
+    unstable_kw=None,
+):
     """``stable_ls`` where stable, ``unstable_ls`` where unstable (one legend entry);
     ``unstable_kw``: further keywords of the unstable part's line."""
     stable = np.asarray(stable, bool)
@@ -214,9 +291,16 @@ def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8, s
                 yy[j] = y[j]
         if np.isfinite(yy).any():
             # the unstable part just under the stable one: where they join, the solid shows
-            ax.plot(x, yy, ls=ls, color=colour, lw=lw, label=label if first else None,
-                    zorder=zorder if flag else zorder - 0.01,
-                    **({} if flag else unstable_kw or {}))
+            ax.plot(
+                x,
+                yy,
+                ls=ls,
+                color=colour,
+                lw=lw,
+                label=label if first else None,
+                zorder=zorder if flag else zorder - 0.01,
+                **({} if flag else unstable_kw or {}),
+            )
             first = False
 
 
@@ -224,15 +308,20 @@ def _stability_line(ax, x, y, stable, colour, label, unstable_ls="--", lw=1.8, s
 #: Fig. 5).  The harmonic-balance curves are drawn thin over the wider shooting branches:
 #: on the symmetric branch (theta_mean = pi in both) the red line's solid or dashed stroke
 #: shows round the black dots.
-BIF_STYLES = {"stable": ("-", "numerical, stable"), "unstable": ("--", "numerical, unstable"),
-              "hb": (":", "harmonic balance (Sec. 3.2.1)")}
+BIF_STYLES = {
+    "stable": ("-", "numerical, stable"),
+    "unstable": ("--", "numerical, unstable"),
+    "hb": (":", "harmonic balance (Sec. 3.2.1)"),
+}
 BIF_LW, HB_LW = 2.6, 1.1
 #: the mirror asymmetric branches have equal multipliers: in max |lambda| (+) and (-) are
 #: drawn in alternating dashes, so that both show on the one curve: {stability: (pattern of
 #: (+), pattern of (-))}; stable, the dashes join (a solid line in two colours), unstable,
 #: gaps part them (a dashed line in two colours).  In units of the line width.
-MIRROR_DASHES = {True: ((0.0, (3.0, 3.0)), (3.0, (3.0, 3.0))),
-                 False: ((0.0, (2.5, 5.0)), (3.75, (2.5, 5.0)))}
+MIRROR_DASHES = {
+    True: ((0.0, (3.0, 3.0)), (3.0, (3.0, 3.0))),
+    False: ((0.0, (2.5, 5.0)), (3.75, (2.5, 5.0))),
+}
 
 
 def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, log_x=False):
@@ -242,6 +331,7 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, 
     mirror branches' alternating dashes and |lambda| = 1 beside the lower one."""
     from matplotlib.legend_handler import HandlerTuple
     from matplotlib.lines import Line2D
+
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(5.2, 6.4), sharex=True)
     colours = [(RED, r"backward, $\bar\theta=\pi$")]
     _stability_line(ax, sym.values, sym.theta_mean, sym.stable, RED, None, lw=BIF_LW)
@@ -252,36 +342,67 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, 
         colours.append((colour, f"asymmetric ({br.label[-1]})"))
     if forward is not None:
         for offset in (0.0, 2 * math.pi):
-            _stability_line(ax, forward.values, forward.theta_mean + offset, forward.stable,
-                            PURPLE, None, lw=BIF_LW)
+            _stability_line(
+                ax,
+                forward.values,
+                forward.theta_mean + offset,
+                forward.stable,
+                PURPLE,
+                None,
+                lw=BIF_LW,
+            )
         colours.append((PURPLE, r"forward, $\bar\theta=0$ ($\equiv 2\pi$)"))
-    for x, th in [hb_sym] + list(hb_asym):
+    for x, th in [hb_sym, *hb_asym]:
         ax.plot(x, th, BIF_STYLES["hb"][0], color="k", lw=HB_LW, zorder=3)
     ax.set_ylabel(r"$\bar\theta$ [rad]")
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
     # outside the axes: they hide no curve
-    key = ax.legend(handles=[Line2D([], [], color=c, lw=BIF_LW, label=label)
-                             for c, label in colours],
-                    fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
-                    title="branch", title_fontsize=7)
+    key = ax.legend(
+        handles=[Line2D([], [], color=c, lw=BIF_LW, label=label) for c, label in colours],
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        title="branch",
+        title_fontsize=7,
+    )
     ax.add_artist(key)
-    ax.legend(handles=[Line2D([], [], color="k", ls=ls, lw=HB_LW if k == "hb" else 1.6,
-                              label=label) for k, (ls, label) in BIF_STYLES.items()],
-              fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 0.42),
-              title="line style", title_fontsize=7)
+    ax.legend(
+        handles=[
+            Line2D([], [], color="k", ls=ls, lw=HB_LW if k == "hb" else 1.6, label=label)
+            for k, (ls, label) in BIF_STYLES.items()
+        ],
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 0.42),
+        title="line style",
+        title_fontsize=7,
+    )
 
     _stability_line(bx, sym.values, sym.spectral_radius, sym.stable, RED, None, lw=1.8)
     for i, (br, colour) in enumerate(mirror):
-        _stability_line(bx, br.values, br.spectral_radius, br.stable, colour, None, lw=1.8,
-                        stable_ls=MIRROR_DASHES[True][i % 2],
-                        unstable_ls=MIRROR_DASHES[False][i % 2])
+        _stability_line(
+            bx,
+            br.values,
+            br.spectral_radius,
+            br.stable,
+            colour,
+            None,
+            lw=1.8,
+            stable_ls=MIRROR_DASHES[True][i % 2],
+            unstable_ls=MIRROR_DASHES[False][i % 2],
+        )
     if forward is not None:
-        _stability_line(bx, forward.values, forward.spectral_radius, forward.stable, PURPLE,
-                        None, lw=1.8)
+        _stability_line(
+            bx, forward.values, forward.spectral_radius, forward.stable, PURPLE, None, lw=1.8
+        )
     bx.axhline(1.0, color="grey", lw=0.8)
-    _radius_axis(bx, [sym.spectral_radius] + [br.spectral_radius for br in asym]
-                 + ([forward.spectral_radius] if forward is not None else []))
+    _radius_axis(
+        bx,
+        [sym.spectral_radius]
+        + [br.spectral_radius for br in asym]
+        + ([forward.spectral_radius] if forward is not None else []),
+    )
     if log_x:
         _log_axis(bx.xaxis, [sym.values[0], sym.values[-1]])
     bx.set_xlabel(vary_label)
@@ -291,14 +412,27 @@ def bifurcation_diagram(sym, asym, forward, hb_sym, hb_asym, vary_label, title, 
     if len(mirror) >= 2:
         for flag, word in ((False, "unstable"), (True, "stable")):
             if any((np.asarray(br.stable, bool) == flag).any() for br, _ in mirror):
-                handles.append(tuple(Line2D([], [], color=c, ls=MIRROR_DASHES[flag][i], lw=1.8)
-                                     for i, (_, c) in enumerate(mirror[:2])))
-                labels.append(f"asymmetric (+) and (-), {word}:\nequal multipliers, one "
-                              "curve\nin alternating colours")
+                handles.append(
+                    tuple(
+                        Line2D([], [], color=c, ls=MIRROR_DASHES[flag][i], lw=1.8)
+                        for i, (_, c) in enumerate(mirror[:2])
+                    )
+                )
+                labels.append(
+                    f"asymmetric (+) and (-), {word}:\nequal multipliers, one "
+                    "curve\nin alternating colours"
+                )
     handles.append(Line2D([], [], color="grey", lw=0.8))
     labels.append(r"$|\lambda| = 1$ (stability transition)")
-    bx.legend(handles, labels, handler_map={tuple: HandlerTuple(ndivide=1)}, fontsize=7,
-              loc="upper left", bbox_to_anchor=(1.01, 1.0), handlelength=3.0)
+    bx.legend(
+        handles,
+        labels,
+        handler_map={tuple: HandlerTuple(ndivide=1)},
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        handlelength=3.0,
+    )
     return fig
 
 
@@ -313,7 +447,7 @@ def _radius_axis(ax, radii):
         ax.set_yscale("linear")
         return
     k = range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
-    _log_axis(ax.yaxis, [lo, hi], ticks=[m * 10.0 ** e for e in k for m in (1, 2, 5)])
+    _log_axis(ax.yaxis, [lo, hi], ticks=[m * 10.0**e for e in k for m in (1, 2, 5)])
 
 
 def _log_axis(axis, values, ticks=(0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100)):
@@ -321,6 +455,7 @@ def _log_axis(axis, values, ticks=(0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100)):
     ``values``' range (the default labels 2 x 10^0, 3 x 10^0 ... of a window under a factor
     100 overlap), minor ticks unlabelled."""
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+
     if axis.axis_name == "x":
         axis.axes.set_xscale("log")
     else:
@@ -334,24 +469,45 @@ def _log_axis(axis, values, ticks=(0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100)):
 #: Fig. 5's line styles: what each means (one legend, in black, beside the colour legend)
 #: "eq27_full" is not in the paper: the whole time mean of Eq. (26), i.e. Eq. (27) with the
 #: gamma terms it drops as higher order (docs/derivation.md; harmonic.asymptotic_speed)
-SPEED_STYLES = {"stable": ("-", "numerical, stable"), "unstable": (":", "numerical, unstable"),
-                "eq27": ("--", "Eq. (27)"),
-                "eq27_full": ("-.", "whole mean of Eq. (26):\nEq. (27) + the $\\gamma$ terms\n"
-                                    "it drops (not in the paper)"),
-                "small_beta": ((0, (6, 2, 1, 2, 1, 2)), "exact small-$\\beta$ law\n"
-                               "$\\pm\\beta^2 V_2(\\pm\\gamma)$, R2 (not in the paper)")}
+SPEED_STYLES = {
+    "stable": ("-", "numerical, stable"),
+    "unstable": (":", "numerical, unstable"),
+    "eq27": ("--", "Eq. (27)"),
+    "eq27_full": (
+        "-.",
+        "whole mean of Eq. (26):\nEq. (27) + the $\\gamma$ terms\nit drops (not in the paper)",
+    ),
+    "small_beta": (
+        (0, (6, 2, 1, 2, 1, 2)),
+        "exact small-$\\beta$ law\n$\\pm\\beta^2 V_2(\\pm\\gamma)$, R2 (not in the paper)",
+    ),
+}
 #: drawing order: the numerical branches above the asymptotic curves, so that where they
 #: meet (small beta in Fig. 5(c), the unstable dotted backward branch) the numerical shows
 NUMERIC_Z, ASYMPTOTIC_Z = 3.0, 2.0
 #: the asymptotic curves a shade lighter than the numerical ones; the unstable (dotted)
 #: numerical parts in round dots, each in a white rim, so that they show over what they cross
 ASYMPTOTIC_ALPHA = 0.7
-UNSTABLE_KW = {"dash_capstyle": "round",
-               "path_effects": [patheffects.withStroke(linewidth=3.4, foreground="white")]}
+UNSTABLE_KW = {
+    "dash_capstyle": "round",
+    "path_effects": [patheffects.withStroke(linewidth=3.4, foreground="white")],
+}
 
 
-def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, title, optima,
-                 log_x=False, inset=None, clip=False, larger_gamma=None):
+def speed_figure(
+    curves,
+    asymptotic,
+    transitions,
+    quantity,
+    xlabel,
+    ylabel,
+    title,
+    optima,
+    log_x=False,
+    inset=None,
+    clip=False,
+    larger_gamma=None,
+):
     """Fig. 5: V (or X) along the branches, solid stable / dotted unstable, Eq. 27 dashed,
     the whole mean of Eq. 26 (Eq. 27 with the gamma terms it drops; not in the paper)
     dash-dot and the exact small-beta law R2 (not in the paper) dash-dot-dot, where given
@@ -370,23 +526,41 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
     unstable) and an arrow to the optimum at the figure's gamma (Sec. 3.1: the optimum
     tuned into the stable region by lowering gamma)."""
     from matplotlib.lines import Line2D
+
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     widths = (3.4, 2.2, 1.3)
 
     def draw(a, scale=1.0):
-        for (br, colour, label), lw in zip(curves, widths):
-            _stability_line(a, br.values, getattr(br, quantity), br.stable, colour, None,
-                            unstable_ls=SPEED_STYLES["unstable"][0], lw=lw * scale,
-                            zorder=NUMERIC_Z, unstable_kw=UNSTABLE_KW)
+        for (br, colour, _label), lw in zip(curves, widths):
+            _stability_line(
+                a,
+                br.values,
+                getattr(br, quantity),
+                br.stable,
+                colour,
+                None,
+                unstable_ls=SPEED_STYLES["unstable"][0],
+                lw=lw * scale,
+                zorder=NUMERIC_Z,
+                unstable_kw=UNSTABLE_KW,
+            )
         for x, y, colour, style in asymptotic:
-            a.plot(x, y, ls=SPEED_STYLES[style][0], color=colour, lw=1.2 * scale,
-                   alpha=ASYMPTOTIC_ALPHA, zorder=ASYMPTOTIC_Z)
+            a.plot(
+                x,
+                y,
+                ls=SPEED_STYLES[style][0],
+                color=colour,
+                lw=1.2 * scale,
+                alpha=ASYMPTOTIC_ALPHA,
+                zorder=ASYMPTOTIC_Z,
+            )
         for xv in transitions:
             a.axvline(xv, color="k", lw=0.9)
         for o, colour in optima:
             if o.get("interior"):
-                a.plot(o["value"], o[quantity], "o", color=colour, ms=7, mfc="none", mew=1.5,
-                       zorder=4)
+                a.plot(
+                    o["value"], o[quantity], "o", color=colour, ms=7, mfc="none", mew=1.5, zorder=4
+                )
         a.axhline(0.0, color="grey", lw=0.6)
         if log_x:
             _log_axis(a.xaxis, [x for br, _, _ in curves for x in (br.values[0], br.values[-1])])
@@ -394,14 +568,36 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
 
     draw(ax)
     if larger_gamma is not None:
-        br, o, g, target = larger_gamma
-        _stability_line(ax, br.values, getattr(br, quantity), br.stable, LIGHT_BLUE, None,
-                        unstable_ls=SPEED_STYLES["unstable"][0], lw=1.2, zorder=NUMERIC_Z,
-                        unstable_kw=UNSTABLE_KW)
-        ax.plot(o["value"], o[quantity], "s", color=BLUE, ms=7,
-                mfc=BLUE if o["stable"] else "white", mew=1.4, zorder=5)
-        ax.annotate("", xy=(target["value"], target[quantity]), xytext=(o["value"], o[quantity]),
-                    arrowprops={"arrowstyle": "->", "color": "k", "lw": 0.9}, zorder=5)
+        br, o, _g, target = larger_gamma
+        _stability_line(
+            ax,
+            br.values,
+            getattr(br, quantity),
+            br.stable,
+            LIGHT_BLUE,
+            None,
+            unstable_ls=SPEED_STYLES["unstable"][0],
+            lw=1.2,
+            zorder=NUMERIC_Z,
+            unstable_kw=UNSTABLE_KW,
+        )
+        ax.plot(
+            o["value"],
+            o[quantity],
+            "s",
+            color=BLUE,
+            ms=7,
+            mfc=BLUE if o["stable"] else "white",
+            mew=1.4,
+            zorder=5,
+        )
+        ax.annotate(
+            "",
+            xy=(target["value"], target[quantity]),
+            xytext=(o["value"], o[quantity]),
+            arrowprops={"arrowstyle": "->", "color": "k", "lw": 0.9},
+            zorder=5,
+        )
     if clip:
         ys = np.concatenate([np.asarray(getattr(br, quantity), float) for br, _, _ in curves])
         lo, hi = float(np.nanmin(ys)), float(np.nanmax(ys))
@@ -411,13 +607,22 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
         for x, y, colour, style in asymptotic:
             out = np.flatnonzero((np.asarray(y) < lo - pad) | (np.asarray(y) > hi + pad))
             if out.size:
-                notes.append(f"{SPEED_STYLES[style][1].splitlines()[0]} "
-                             f"({'forward' if colour == RED else 'backward'}) leaves the axes "
-                             f"at {xlabel} = {x[out[0]]:.2g}")
+                notes.append(
+                    f"{SPEED_STYLES[style][1].splitlines()[0]} "
+                    f"({'forward' if colour == RED else 'backward'}) leaves the axes "
+                    f"at {xlabel} = {x[out[0]]:.2g}"
+                )
         if notes:
-            ax.text(0.98, 0.53, "y range: the numerical branches'; clipped:\n"
-                    + "\n".join(notes), transform=ax.transAxes, ha="right", va="bottom",
-                    fontsize=6, color="0.25")
+            ax.text(
+                0.98,
+                0.53,
+                "y range: the numerical branches'; clipped:\n" + "\n".join(notes),
+                transform=ax.transAxes,
+                ha="right",
+                va="bottom",
+                fontsize=6,
+                color="0.25",
+            )
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
@@ -430,26 +635,75 @@ def speed_figure(curves, asymptotic, transitions, quantity, xlabel, ylabel, titl
         axins.tick_params(labelsize=6)
         axins.set_facecolor("white")
         ax.indicate_inset_zoom(axins, edgecolor="0.3", lw=0.8)
-    extra = [] if larger_gamma is None else [
-        Line2D([], [], color=LIGHT_BLUE, lw=1.2,
-               label=rf"backward, $\gamma$ = {larger_gamma[2]:g}" + "\n(arrow: its optimum "
-                     "to the one at\n" + r"the panel's $\gamma$, Sec. 3.1)")]
-    colours = ax.legend(handles=[Line2D([], [], color=c, lw=lw, label=label)
-                                 for (_, c, label), lw in zip(curves, widths)] + extra,
-                        fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
-                        title="branch", title_fontsize=7)
+    extra = (
+        []
+        if larger_gamma is None
+        else [
+            Line2D(
+                [],
+                [],
+                color=LIGHT_BLUE,
+                lw=1.2,
+                label=rf"backward, $\gamma$ = {larger_gamma[2]:g}" + "\n(arrow: its optimum "
+                "to the one at\n" + r"the panel's $\gamma$, Sec. 3.1)",
+            )
+        ]
+    )
+    colours = ax.legend(
+        handles=[
+            Line2D([], [], color=c, lw=lw, label=label) for (_, c, label), lw in zip(curves, widths)
+        ]
+        + extra,
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        title="branch",
+        title_fontsize=7,
+    )
     ax.add_artist(colours)
     drawn = {"stable", "unstable"} | {style for *_, style in asymptotic}
-    styles = [Line2D([], [], color="k", ls=ls, lw=1.4, label=label)
-              for key, (ls, label) in SPEED_STYLES.items() if key in drawn]
-    styles += [Line2D([], [], color="k", lw=0.9, marker="|", ms=10, ls="none",
-                      label="stability transition (backward)"),
-               Line2D([], [], color="k", marker="o", mfc="none", ls="none", label="optimum"),
-               *([] if larger_gamma is None else [Line2D(
-                   [], [], color=BLUE, marker="s", mfc=BLUE if larger_gamma[1]["stable"]
-                   else "white", ls="none", label=rf"optimum at $\gamma$ = {larger_gamma[2]:g} "
-                   f"({'stable' if larger_gamma[1]['stable'] else 'unstable'})")]),
-               Line2D([], [], color="grey", lw=0.6, label=f"{quantity} = 0")]
-    ax.legend(handles=styles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 0.55),
-              title="line style", title_fontsize=7, handlelength=3.2)
+    styles = [
+        Line2D([], [], color="k", ls=ls, lw=1.4, label=label)
+        for key, (ls, label) in SPEED_STYLES.items()
+        if key in drawn
+    ]
+    styles += [
+        Line2D(
+            [],
+            [],
+            color="k",
+            lw=0.9,
+            marker="|",
+            ms=10,
+            ls="none",
+            label="stability transition (backward)",
+        ),
+        Line2D([], [], color="k", marker="o", mfc="none", ls="none", label="optimum"),
+        *(
+            []
+            if larger_gamma is None
+            else [
+                Line2D(
+                    [],
+                    [],
+                    color=BLUE,
+                    marker="s",
+                    mfc=BLUE if larger_gamma[1]["stable"] else "white",
+                    ls="none",
+                    label=rf"optimum at $\gamma$ = {larger_gamma[2]:g} "
+                    f"({'stable' if larger_gamma[1]['stable'] else 'unstable'})",
+                )
+            ]
+        ),
+        Line2D([], [], color="grey", lw=0.6, label=f"{quantity} = 0"),
+    ]
+    ax.legend(
+        handles=styles,
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 0.55),
+        title="line style",
+        title_fontsize=7,
+        handlelength=3.2,
+    )
     return fig

@@ -7,6 +7,7 @@ fixed omega into gamma -> 0 (swimcore.maps.gamma0), the crossing and its critica
 along them, the codimension-2 points, and the scaling laws fitted where they hold.
 Writes gamma0.png/.pdf and data["gamma0"]; ``section`` gives the report's "gamma -> 0"
 section from that data."""
+
 import time
 
 import numpy as np
@@ -41,13 +42,26 @@ BASIN_POINT = (6.0, 0.5)
 CURVE_BETA, CURVE_FROM, CURVE_STEP = 6.0, 0.5, 0.02
 
 #: (the quick atlas runs in this process: spawning workers costs more than its 80 points)
-SETTINGS = {"quick": {"atlas_grid": (4, 4), "atlas_workers": 1, "line_points": 14, "lines": 1,
-                      "basin_grid": 12, "basin_gammas": 4},
-            "full": {"atlas_grid": (12, 12), "atlas_workers": None, "line_points": 28,
-                     "lines": 2, "basin_grid": 40, "basin_gammas": 8}}
+SETTINGS = {
+    "quick": {
+        "atlas_grid": (4, 4),
+        "atlas_workers": 1,
+        "line_points": 14,
+        "lines": 1,
+        "basin_grid": 12,
+        "basin_gammas": 4,
+    },
+    "full": {
+        "atlas_grid": (12, 12),
+        "atlas_workers": None,
+        "line_points": 28,
+        "lines": 2,
+        "basin_grid": 40,
+        "basin_gammas": 8,
+    },
+}
 for _mode, _to, _every in (("quick", 0.3, 6), ("full", 0.2, 4)):
     SETTINGS[_mode].update(curve_to=_to, curve_check_every=_every)
-
 
 
 def _line_values(over, n):
@@ -57,9 +71,18 @@ def _line_values(over, n):
 
 
 def _compact(r):
-    keep = ("beta", "omega", "gamma_c", "status", "type", "multiplier",
-            "normal_form_criticality", "criticality_coefficient",
-            "criticality_coefficient_error", "unresolved")
+    keep = (
+        "beta",
+        "omega",
+        "gamma_c",
+        "status",
+        "type",
+        "multiplier",
+        "normal_form_criticality",
+        "criticality_coefficient",
+        "criticality_coefficient_error",
+        "unresolved",
+    )
     return {k: r.get(k) for k in keep}
 
 
@@ -67,20 +90,31 @@ def surface(n, k):
     """The first k lines of fixed beta and of fixed omega (n roots each), with their fits
     and codimension-2 points."""
     lines = []
-    for fixed, over, values in ([({"beta": b}, "omega", _line_values("omega", n))
-                                 for b in BETA_LINES[:k]]
-                                + [({"omega": w}, "beta", _line_values("beta", n))
-                                   for w in OMEGA_LINES[:k]]):
+    for fixed, over, values in [
+        ({"beta": b}, "omega", _line_values("omega", n)) for b in BETA_LINES[:k]
+    ] + [({"omega": w}, "beta", _line_values("beta", n)) for w in OMEGA_LINES[:k]]:
         pts = G.surface_line(fixed, over, values)
         x = np.array([p[over] for p in pts])
-        g = np.array([p["gamma_c"] if p["gamma_c"] is not None and not p["unresolved"]
-                      else np.nan for p in pts], dtype=float)
+        g = np.array(
+            [
+                p["gamma_c"] if p["gamma_c"] is not None and not p["unresolved"] else np.nan
+                for p in pts
+            ],
+            dtype=float,
+        )
         ratio = np.array([p["beta"] / p["omega"] for p in pts])
-        lines.append({"fixed": fixed, "over": over,
-                      "points": [_compact(p) for p in pts],
-                      "fits": {"power": G.scaling_fit(x, g, "power"),
-                               "exponential": G.scaling_fit(ratio, g, "exponential")},
-                      "codim2": G.codim2(pts, over)})
+        lines.append(
+            {
+                "fixed": fixed,
+                "over": over,
+                "points": [_compact(p) for p in pts],
+                "fits": {
+                    "power": G.scaling_fit(x, g, "power"),
+                    "exponential": G.scaling_fit(ratio, g, "exponential"),
+                },
+                "codim2": G.codim2(pts, over),
+            }
+        )
     return lines
 
 
@@ -91,19 +125,40 @@ def continued_curve(to, every):
     ``every``-th point and the last."""
     start = Params(CURVE_BETA, 0.0, CURVE_FROM)
     t0 = time.perf_counter()
-    c = transition_curve(start, "gamma", "omega", to, near=2e-3, step=CURVE_STEP,
-                         max_points=300, criticality=False, vary_range=(1e-9, 1.0))
+    c = transition_curve(
+        start,
+        "gamma",
+        "omega",
+        to,
+        near=2e-3,
+        step=CURVE_STEP,
+        max_points=300,
+        criticality=False,
+        vary_range=(1e-9, 1.0),
+    )
     omega, g = c.arrays()
     seconds = time.perf_counter() - t0
     checks = []
     for i in sorted({*range(0, len(omega), every), len(omega) - 1}):
         r = G.gamma_c(Params(CURVE_BETA, 0.0, float(omega[i])), guess=float(g[i]))
         root = r["gamma_c"] if r["status"] == "found" else None
-        checks.append({"omega": float(omega[i]), "curve": float(g[i]), "root": root,
-                       "relative": None if root is None else float(abs(root - g[i]) / g[i])})
-    return {"beta": CURVE_BETA, "omega": omega.tolist(), "gamma_c": g.tolist(),
-            "stop_reason": c.stop_reason, "seconds": seconds, "checks": checks,
-            "fit": G.scaling_fit(CURVE_BETA / omega, g, "exponential")}
+        checks.append(
+            {
+                "omega": float(omega[i]),
+                "curve": float(g[i]),
+                "root": root,
+                "relative": None if root is None else float(abs(root - g[i]) / g[i]),
+            }
+        )
+    return {
+        "beta": CURVE_BETA,
+        "omega": omega.tolist(),
+        "gamma_c": g.tolist(),
+        "stop_reason": c.stop_reason,
+        "seconds": seconds,
+        "checks": checks,
+        "fit": G.scaling_fit(CURVE_BETA / omega, g, "exponential"),
+    }
 
 
 def basin_shares(grid, n):
@@ -111,15 +166,20 @@ def basin_shares(grid, n):
     below its gamma_c (a grid x grid of initial conditions in [-pi, pi)^2)."""
     beta, omega = BASIN_POINT
     gc = G.gamma_c(Params(beta, 0.0, omega))["gamma_c"]
-    gammas = [0.0] + list(np.geomspace(1e-4, 0.99 * gc, n - 1))
+    gammas = [0.0, *np.geomspace(0.0001, 0.99 * gc, n - 1)]
     out = []
     for g in gammas:
         p = Params(beta, float(g), omega)
         o = find_orbit(p, "backward")
         share = basins(p, grid, progress=False).fractions()["backward"]
-        out.append({"gamma": float(g), "share": float(share),
-                    "log_spectral_radius": float(o.log_spectral_radius),
-                    "stability": o.stability})
+        out.append(
+            {
+                "gamma": float(g),
+                "share": float(share),
+                "log_spectral_radius": float(o.log_spectral_radius),
+                "stability": o.stability,
+            }
+        )
     return {"beta": beta, "omega": omega, "gamma_c": gc, "grid": grid, "points": out}
 
 
@@ -128,8 +188,15 @@ def gamma0(out, cfg, data):
     mode = data.get("mode", "full")
     s = SETTINGS[mode]
     t0 = time.perf_counter()
-    ds = atlas(list(GAMMAS), beta=BETA, omega=OMEGA, grid=s["atlas_grid"],
-               log=("beta", "omega"), workers=s["atlas_workers"], progress=False)
+    ds = atlas(
+        list(GAMMAS),
+        beta=BETA,
+        omega=OMEGA,
+        grid=s["atlas_grid"],
+        log=("beta", "omega"),
+        workers=s["atlas_workers"],
+        progress=False,
+    )
     t_atlas = time.perf_counter() - t0
     lines = surface(s["line_points"], s["lines"])
     t_lines = time.perf_counter() - t0 - t_atlas
@@ -143,28 +210,49 @@ def gamma0(out, cfg, data):
         sub = ds.isel(gamma=i)
         lr = np.asarray(sub["backward_log_spectral_radius"].values, float)
         conv = np.asarray(sub["backward_converged"].values, bool)
-        maps.append({"gamma": g, "stable_fraction": float(np.mean(conv & (lr < 0))),
-                     "converged_fraction": float(conv.mean()),
-                     "log_rho_range": [float(np.nanmin(lr)), float(np.nanmax(lr))]})
-    data["gamma0"] = {"issue_point": _compact(issue), "atlas": {
-        "gammas": list(GAMMAS), "beta": list(BETA), "omega": list(OMEGA),
-        "grid": list(s["atlas_grid"]), "log": ["beta", "omega"], "maps": maps},
-        "lines": lines, "curve": curve, "basins": shares,
+        maps.append(
+            {
+                "gamma": g,
+                "stable_fraction": float(np.mean(conv & (lr < 0))),
+                "converged_fraction": float(conv.mean()),
+                "log_rho_range": [float(np.nanmin(lr)), float(np.nanmax(lr))],
+            }
+        )
+    data["gamma0"] = {
+        "issue_point": _compact(issue),
+        "atlas": {
+            "gammas": list(GAMMAS),
+            "beta": list(BETA),
+            "omega": list(OMEGA),
+            "grid": list(s["atlas_grid"]),
+            "log": ["beta", "omega"],
+            "maps": maps,
+        },
+        "lines": lines,
+        "curve": curve,
+        "basins": shares,
         "settings": {k: list(v) if isinstance(v, tuple) else v for k, v in s.items()},
-        "seconds": {"atlas": t_atlas, "lines": t_lines, "all": seconds}}
-    _choice(data, "gamma -> 0: the surface",
-            "gamma_c as the root of ln rho = 0 in ln gamma (Brent), along lines of fixed beta "
-            f"{BETA_LINES} and fixed omega {OMEGA_LINES}, the first loss of stability from "
-            f"gamma = {G.GAMMA_FLOOR:g}",
-            "the surface falls by decades as omega falls; in ln gamma it is smooth, and the "
-            "two-parameter curve (curves.py) continues it along beta = 6, checked by those "
-            "roots")
-    _choice(data, "gamma -> 0: scaling laws",
-            f"power gamma_c ~ x^p and exponential gamma_c ~ exp(p beta/omega), fitted on "
-            f"gamma_c in {G.SCALING_WINDOW}; 'holds' = at least {G.SCALING_MIN_POINTS} roots "
-            f"over {G.SCALING_MIN_DECADES:g} decade with every local slope within "
-            f"{100 * G.SCALING_TOLERANCE:g} % of the fitted one",
-            "fixed in swimcore/maps/gamma0.py before the curves were computed")
+        "seconds": {"atlas": t_atlas, "lines": t_lines, "all": seconds},
+    }
+    _choice(
+        data,
+        "gamma -> 0: the surface",
+        "gamma_c as the root of ln rho = 0 in ln gamma (Brent), along lines of fixed beta "
+        f"{BETA_LINES} and fixed omega {OMEGA_LINES}, the first loss of stability from "
+        f"gamma = {G.GAMMA_FLOOR:g}",
+        "the surface falls by decades as omega falls; in ln gamma it is smooth, and the "
+        "two-parameter curve (curves.py) continues it along beta = 6, checked by those "
+        "roots",
+    )
+    _choice(
+        data,
+        "gamma -> 0: scaling laws",
+        f"power gamma_c ~ x^p and exponential gamma_c ~ exp(p beta/omega), fitted on "
+        f"gamma_c in {G.SCALING_WINDOW}; 'holds' = at least {G.SCALING_MIN_POINTS} roots "
+        f"over {G.SCALING_MIN_DECADES:g} decade with every local slope within "
+        f"{100 * G.SCALING_TOLERANCE:g} % of the fitted one",
+        "fixed in swimcore/maps/gamma0.py before the curves were computed",
+    )
 
 
 def figure(out, ds, lines, shares, curve):
@@ -176,6 +264,7 @@ def figure(out, ds, lines, shares, curve):
     from matplotlib.colors import TwoSlopeNorm
 
     from . import figures as F
+
     n = len(GAMMAS)
     fig = plt.figure(figsize=(15.0, 7.2))
     outer = fig.add_gridspec(2, 1, height_ratios=(1, 1.05), hspace=0.45)
@@ -192,8 +281,15 @@ def figure(out, ds, lines, shares, curve):
         conv = np.asarray(sub["backward_converged"].values, bool).T
         shown = np.where(conv, np.clip(lr, -8.0, 8.0), np.nan)
         mesh = ax.pcolormesh(beta, omega, shown, cmap="RdBu_r", norm=norm, shading="nearest")
-        ax.pcolormesh(beta, omega, np.where(conv, np.nan, 1.0), cmap="Greys", vmin=0, vmax=2,
-                      shading="nearest")
+        ax.pcolormesh(
+            beta,
+            omega,
+            np.where(conv, np.nan, 1.0),
+            cmap="Greys",
+            vmin=0,
+            vmax=2,
+            shading="nearest",
+        )
         if np.nanmin(shown) < 0 < np.nanmax(shown):
             ax.contour(beta, omega, shown, levels=[0.0], colors="k", linewidths=1.0)
         ax.set_xscale("log")
@@ -208,27 +304,45 @@ def figure(out, ds, lines, shares, curve):
     cb.set_label(r"$\ln\rho$ backward (clipped to $\pm 8$; black: $\ln\rho = 0$)")
     colours = [F.BLUE, F.RED, F.PURPLE, "0.3"]
     for col, over in enumerate(("omega", "beta")):
-        ax = fig.add_subplot(bottom[0, 2 * col:2 * col + 2])
+        ax = fig.add_subplot(bottom[0, 2 * col : 2 * col + 2])
         k = 0
         for ln in lines:
             if ln["over"] != over:
                 continue
             x = np.array([p[over] for p in ln["points"]], float)
-            y = np.array([p["gamma_c"] if p["gamma_c"] is not None and not p["unresolved"]
-                          else np.nan for p in ln["points"]], float)
+            y = np.array(
+                [
+                    p["gamma_c"] if p["gamma_c"] is not None and not p["unresolved"] else np.nan
+                    for p in ln["points"]
+                ],
+                float,
+            )
             name, value = next(iter(ln["fixed"].items()))
             ax.plot(x, y, "o-", ms=3, color=colours[k], label=rf"$\{name} = {value:g}$")
             ratio = np.array([p["beta"] / p["omega"] for p in ln["points"]])
             for law, on, style in (("power", x, "-"), ("exponential", ratio, ":")):
                 fit = ln["fits"][law]
-                if fit["holds"]:                # thick over the roots where it holds
+                if fit["holds"]:  # thick over the roots where it holds
                     inside = (on >= fit["range"][0]) & (on <= fit["range"][1])
-                    ax.plot(x[inside], y[inside], style, lw=5, alpha=0.35, color=colours[k],
-                            label=f"{law} law holds (p = {fit['slope']:.3g})")
+                    ax.plot(
+                        x[inside],
+                        y[inside],
+                        style,
+                        lw=5,
+                        alpha=0.35,
+                        color=colours[k],
+                        label=f"{law} law holds (p = {fit['slope']:.3g})",
+                    )
             k += 1
         if over == "omega":
-            ax.plot(curve["omega"], curve["gamma_c"], "-", color="k", lw=1.0,
-                    label=rf"continued curve, $\beta = {curve['beta']:g}$")
+            ax.plot(
+                curve["omega"],
+                curve["gamma_c"],
+                "-",
+                color="k",
+                lw=1.0,
+                label=rf"continued curve, $\beta = {curve['beta']:g}$",
+            )
         ax.axhspan(*G.SCALING_WINDOW, color="0.9", zorder=0)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -240,21 +354,38 @@ def figure(out, ds, lines, shares, curve):
     ax = fig.add_subplot(bottom[0, 4])
     g = np.array([p["gamma"] for p in shares["points"]])
     gplot = np.where(g > 0, g, 0.3 * np.min(g[g > 0]))
-    ax.plot(gplot, [100 * p["share"] for p in shares["points"]], "o-", color=F.BLUE,
-            label="backward basin share (%)")
+    ax.plot(
+        gplot,
+        [100 * p["share"] for p in shares["points"]],
+        "o-",
+        color=F.BLUE,
+        label="backward basin share (%)",
+    )
     ax.set_xscale("log")
     ax.set_ylabel("basin share (%)")
     ax.set_xlabel(r"$\gamma$ (leftmost point: $\gamma = 0$)")
     ax2 = ax.twinx()
-    ax2.plot(gplot, [p["log_spectral_radius"] for p in shares["points"]], "s--",
-             color=F.RED, ms=3, label=r"$\ln\rho$")
+    ax2.plot(
+        gplot,
+        [p["log_spectral_radius"] for p in shares["points"]],
+        "s--",
+        color=F.RED,
+        ms=3,
+        label=r"$\ln\rho$",
+    )
     ax2.axhline(0, color="k", lw=0.6)
     ax2.set_ylabel(r"$\ln\rho$ backward", color=F.RED)
     ax.axvline(shares["gamma_c"], color="k", ls=":", lw=1)
-    ax.set_title(rf"$\beta={shares['beta']:g}, \omega={shares['omega']:g}$, "
-                 rf"{shares['grid']}$^2$ grid; dotted: $\gamma_c$", fontsize=9)
-    fig.suptitle(r"$\gamma \to 0$: backward orbit's stability, $\gamma_c(\beta, \omega)$ "
-                 "and basin share", fontsize=11)
+    ax.set_title(
+        rf"$\beta={shares['beta']:g}, \omega={shares['omega']:g}$, "
+        rf"{shares['grid']}$^2$ grid; dotted: $\gamma_c$",
+        fontsize=9,
+    )
+    fig.suptitle(
+        r"$\gamma \to 0$: backward orbit's stability, $\gamma_c(\beta, \omega)$ "
+        "and basin share",
+        fontsize=11,
+    )
     F.save(fig, out, "gamma0")
 
 
@@ -266,69 +397,112 @@ def section(data):
     """The report's "gamma -> 0" section, (title, markdown), from data["gamma0"]."""
     d = data["gamma0"]
     ip = d["issue_point"]
-    lines = ["The paper's closing question (\"the dynamics at gamma -> 0 needs further "
-             "investigation\"), answered for the backward orbit (`gamma0.png`).", "",
-             f"- At beta = 6, omega = 0.5 the backward orbit loses stability at gamma_c = "
-             f"{_num(ip['gamma_c'], '.10g')} ({ip['type']}: multiplier {ip['multiplier']} "
-             f"of M; normal form {ip['normal_form_criticality']}, c = "
-             f"{_num(ip['criticality_coefficient'])} +- "
-             f"{_num(ip['criticality_coefficient_error'], '.2g')}).",
-             f"- Atlas: beta {d['atlas']['beta']}, omega {d['atlas']['omega']} on log axes, "
-             f"{d['atlas']['grid'][0]} x {d['atlas']['grid'][1]} points, at gamma "
-             + ", ".join(f"{m['gamma']:g} (stable {100 * m['stable_fraction']:.0f} %, "
-                         f"converged {100 * m['converged_fraction']:.0f} %)"
-                         for m in d["atlas"]["maps"]) + ".", ""]
+    lines = [
+        "The paper's closing question (\"the dynamics at gamma -> 0 needs further "
+        'investigation"), answered for the backward orbit (`gamma0.png`).',
+        "",
+        f"- At beta = 6, omega = 0.5 the backward orbit loses stability at gamma_c = "
+        f"{_num(ip['gamma_c'], '.10g')} ({ip['type']}: multiplier {ip['multiplier']} "
+        f"of M; normal form {ip['normal_form_criticality']}, c = "
+        f"{_num(ip['criticality_coefficient'])} +- "
+        f"{_num(ip['criticality_coefficient_error'], '.2g')}).",
+        f"- Atlas: beta {d['atlas']['beta']}, omega {d['atlas']['omega']} on log axes, "
+        f"{d['atlas']['grid'][0]} x {d['atlas']['grid'][1]} points, at gamma "
+        + ", ".join(
+            f"{m['gamma']:g} (stable {100 * m['stable_fraction']:.0f} %, "
+            f"converged {100 * m['converged_fraction']:.0f} %)"
+            for m in d["atlas"]["maps"]
+        )
+        + ".",
+        "",
+    ]
     b = d["basins"]
-    lines += [f"Backward basin share at beta = {b['beta']:g}, omega = {b['omega']:g} "
-              f"({b['grid']} x {b['grid']} initial conditions in [-pi, pi)^2), beside ln rho:",
-              "", "| gamma | basin share | ln rho | stability |", "|---|---|---|---|"]
-    lines += [f"| {p['gamma']:.3g} | {100 * p['share']:.1f} % | {p['log_spectral_radius']:.3g} "
-              f"| {p['stability']} |" for p in b["points"]]
-    lines += ["", "Stability surface gamma_c along lines (root of ln rho = 0 in ln gamma); "
-              "scaling laws fitted on gamma_c in "
-              f"{G.SCALING_WINDOW} where they hold (criterion fixed in "
-              "`swimcore/maps/gamma0.py`):", "",
-              "| line | roots | crossings | power law p (+- s.e.) | exponential law "
-              "gamma_c ~ exp(p beta/omega) (+- s.e.) | held over | codim-2 points |",
-              "|---|---|---|---|---|---|---|"]
+    lines += [
+        f"Backward basin share at beta = {b['beta']:g}, omega = {b['omega']:g} "
+        f"({b['grid']} x {b['grid']} initial conditions in [-pi, pi)^2), beside ln rho:",
+        "",
+        "| gamma | basin share | ln rho | stability |",
+        "|---|---|---|---|",
+    ]
+    lines += [
+        f"| {p['gamma']:.3g} | {100 * p['share']:.1f} % | {p['log_spectral_radius']:.3g} "
+        f"| {p['stability']} |"
+        for p in b["points"]
+    ]
+    lines += [
+        "",
+        "Stability surface gamma_c along lines (root of ln rho = 0 in ln gamma); "
+        "scaling laws fitted on gamma_c in "
+        f"{G.SCALING_WINDOW} where they hold (criterion fixed in "
+        "`swimcore/maps/gamma0.py`):",
+        "",
+        "| line | roots | crossings | power law p (+- s.e.) | exponential law "
+        "gamma_c ~ exp(p beta/omega) (+- s.e.) | held over | codim-2 points |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for ln in d["lines"]:
         name, value = next(iter(ln["fixed"].items()))
         found = [p for p in ln["points"] if p["gamma_c"] is not None and not p["unresolved"]]
-        kinds = sorted({f"{p['type']} ({p['multiplier']}, {p['normal_form_criticality']})"
-                        for p in found})
+        kinds = sorted(
+            {f"{p['type']} ({p['multiplier']}, {p['normal_form_criticality']})" for p in found}
+        )
         fp, fe = ln["fits"]["power"], ln["fits"]["exponential"]
 
         def fit(f):
-            return (f"{f['slope']:.3f} +- {f['slope_error']:.2g} (local "
-                    f"{f['local_slopes'][0]:.3f} to {f['local_slopes'][1]:.3f})"
-                    if f["holds"] else "does not hold")
-        held = (f"beta/omega {fe['range'][0]:.3g} to {fe['range'][1]:.3g} (gamma_c "
-                f"{fe['gamma_range'][0]:.2g} to {fe['gamma_range'][1]:.2g})"
-                if fe["holds"] else "-")
-        c2 = "; ".join(f"{c['type']} between {ln['over']} = {c['between'][0]:.4g} and "
-                       f"{c['between'][1]:.4g}" + (f" ({c['from']} to {c['to']})"
-                                                   if "from" in c else "")
-                       for c in ln["codim2"]) or "none"
-        lines.append(f"| {name} = {value:g}, {ln['over']} stepping | {len(found)} of "
-                     f"{len(ln['points'])} | {'; '.join(kinds)} | {fit(fp)} | {fit(fe)} | "
-                     f"{held} | {c2} |")
+            return (
+                f"{f['slope']:.3f} +- {f['slope_error']:.2g} (local "
+                f"{f['local_slopes'][0]:.3f} to {f['local_slopes'][1]:.3f})"
+                if f["holds"]
+                else "does not hold"
+            )
+
+        held = (
+            f"beta/omega {fe['range'][0]:.3g} to {fe['range'][1]:.3g} (gamma_c "
+            f"{fe['gamma_range'][0]:.2g} to {fe['gamma_range'][1]:.2g})"
+            if fe["holds"]
+            else "-"
+        )
+        c2 = (
+            "; ".join(
+                f"{c['type']} between {ln['over']} = {c['between'][0]:.4g} and "
+                f"{c['between'][1]:.4g}" + (f" ({c['from']} to {c['to']})" if "from" in c else "")
+                for c in ln["codim2"]
+            )
+            or "none"
+        )
+        lines.append(
+            f"| {name} = {value:g}, {ln['over']} stepping | {len(found)} of "
+            f"{len(ln['points'])} | {'; '.join(kinds)} | {fit(fp)} | {fit(fe)} | "
+            f"{held} | {c2} |"
+        )
     c = d["curve"]
     checked = [k for k in c["checks"] if k["relative"] is not None]
     fe = c["fit"]
-    lines += ["", f"The surface continued as a two-parameter curve (`curves.transition_curve`"
-              f", vary gamma, over omega) along beta = {c['beta']:g}: {len(c['omega'])} "
-              f"points from omega = {c['omega'][0]:.4g} (gamma_c = {c['gamma_c'][0]:.3g}) to "
-              f"{c['omega'][-1]:.4g} (gamma_c = {c['gamma_c'][-1]:.3g}), {c['seconds']:.0f} s; "
-              f"stopped: {c['stop_reason']}. Against the root in ln gamma at "
-              f"{len(checked)} of its points (of {len(c['checks'])} tried): largest relative "
-              "difference "
-              + (f"{max(k['relative'] for k in checked):.1e}" if checked else "-")
-              + ". Exponential law gamma_c ~ exp(p beta/omega) on it: "
-              + (f"p = {fe['slope']:.4f} +- {fe['slope_error']:.2g} over beta/omega "
-                 f"{fe['range'][0]:.3g} to {fe['range'][1]:.3g}" if fe["holds"]
-                 else "does not hold by the criterion") + "."]
-    lines += ["", "Roots not found or flagged are listed by status in data.json "
-              "(`gamma0.lines`): 'unstable at the floor' (gamma_c below "
-              f"{G.GAMMA_FLOOR:g}), 'not converged', 'unresolved' (the orbit passes within "
-              "1e-8 of theta = +-pi/2, where rounding decides it).", ""]
+    lines += [
+        "",
+        f"The surface continued as a two-parameter curve (`curves.transition_curve`"
+        f", vary gamma, over omega) along beta = {c['beta']:g}: {len(c['omega'])} "
+        f"points from omega = {c['omega'][0]:.4g} (gamma_c = {c['gamma_c'][0]:.3g}) to "
+        f"{c['omega'][-1]:.4g} (gamma_c = {c['gamma_c'][-1]:.3g}), {c['seconds']:.0f} s; "
+        f"stopped: {c['stop_reason']}. Against the root in ln gamma at "
+        f"{len(checked)} of its points (of {len(c['checks'])} tried): largest relative "
+        "difference "
+        + (f"{max(k['relative'] for k in checked):.1e}" if checked else "-")
+        + ". Exponential law gamma_c ~ exp(p beta/omega) on it: "
+        + (
+            f"p = {fe['slope']:.4f} +- {fe['slope_error']:.2g} over beta/omega "
+            f"{fe['range'][0]:.3g} to {fe['range'][1]:.3g}"
+            if fe["holds"]
+            else "does not hold by the criterion"
+        )
+        + ".",
+    ]
+    lines += [
+        "",
+        "Roots not found or flagged are listed by status in data.json "
+        "(`gamma0.lines`): 'unstable at the floor' (gamma_c below "
+        f"{G.GAMMA_FLOOR:g}), 'not converged', 'unresolved' (the orbit passes within "
+        "1e-8 of theta = +-pi/2, where rounding decides it).",
+        "",
+    ]
     return "gamma -> 0", "\n".join(lines)

@@ -13,71 +13,95 @@ last.  An interrupted run leaves the previous output untouched (docs/design.md).
 The figure steps are fig2.py .. fig5.py and atlas_maps.py; each takes (out, cfg, data) and
 adds its numbers to data.
 """
+
 import json
 import time
 from pathlib import Path
 
 from tqdm import tqdm
 
-from ..common import outputs, validate
+from ..common import outputs
 from ..model.params import Params
-from .claims import claims, findings, VERDICTS
+from .claims import VERDICTS, claims, findings
 from .claims.report import report
-from .evidence import evidence
 from .windows import FIG3, FIG4, FIG5
-from .fig2 import fig2
-from .fig3 import fig3
-from .fig4 import fig4
-from .fig5 import fig5
-from .atlas_maps import atlas_maps
-from .beyond import optimum_beyond, optimum_section
-from .gamma0 import gamma0, section as gamma0_section
-from .headline import headline, section as headline_section
-from .attractor_survey import attractor_survey, section as attractor_section
 
-
-SETTINGS = {"full": {"basin_grid": 256, "curve_points": 96, "steps": 80, "atlas_grid": (100, 100),
-                     "optimum_points": 12},
-            "quick": {"basin_grid": 48, "curve_points": 20, "steps": 25, "atlas_grid": (30, 30),
-                      "optimum_points": 4}}
+SETTINGS = {
+    "full": {
+        "basin_grid": 256,
+        "curve_points": 96,
+        "steps": 80,
+        "atlas_grid": (100, 100),
+        "optimum_points": 12,
+    },
+    "quick": {
+        "basin_grid": 48,
+        "curve_points": 20,
+        "steps": 25,
+        "atlas_grid": (30, 30),
+        "optimum_points": 4,
+    },
+}
 
 #: the steps (out, cfg, data) of the reproduction before the claims: (progress label, the
 #: step's name in this module, looked up when run, so that tests can replace each one)
-STEPS = [("Fig. 2 (orbits, basins)", "fig2"), ("Fig. 3 (transition curves)", "fig3"),
-         ("Fig. 4 (bifurcation diagrams)", "fig4"), ("Fig. 5 (speed, optima)", "fig5"),
-         ("stability atlas (regime maps)", "atlas_maps"),
-         ("evidence for the claims", "evidence")]
+STEPS = [
+    ("Fig. 2 (orbits, basins)", "fig2"),
+    ("Fig. 3 (transition curves)", "fig3"),
+    ("Fig. 4 (bifurcation diagrams)", "fig4"),
+    ("Fig. 5 (speed, optima)", "fig5"),
+    ("stability atlas (regime maps)", "atlas_maps"),
+    ("evidence for the claims", "evidence"),
+]
 
 #: the report's 'Findings beyond the paper' beside the claims' own (claims.findings):
 #: (progress label, the name in this module of a step (out, cfg, data) run after the
 #: evidence and before the claims, the name of its section data -> (title, markdown)), in
 #: the report's order (names, looked up when run, as the other steps).  A result the paper
 #: does not state is added here (its figures to FIGURES), never as a claim.
-BEYOND = [("beyond the paper: fastest stable gait", "optimum_beyond", "optimum_section"),
-          ("gamma -> 0 (atlas, surface, scaling)", "gamma0", "gamma0_section"),
-          ("beyond the paper: the headline effect to first order in gamma", "headline",
-           "headline_section"),
-          ("beyond the paper: every attractor", "attractor_survey", "attractor_section")]
+BEYOND = [
+    ("beyond the paper: fastest stable gait", "optimum_beyond", "optimum_section"),
+    ("gamma -> 0 (atlas, surface, scaling)", "gamma0", "gamma0_section"),
+    (
+        "beyond the paper: the headline effect to first order in gamma",
+        "headline",
+        "headline_section",
+    ),
+    ("beyond the paper: every attractor", "attractor_survey", "attractor_section"),
+]
 
 #: the name of every step, in the order run
 STEP_NAMES = [step for _, step in STEPS] + [step for _, step, _ in BEYOND]
 
 
 #: what manifest.json records of the numerical settings (the library defaults used)
-TOLERANCES = {"find_orbit": {"rtol": 1e-11, "atol": 1e-13, "tol": 1e-10},
-              "continuation": {"rtol": 1e-11, "atol": 1e-13, "tol": 1e-10},
-              "basins": {"rtol": 1e-7, "atol": 1e-9, "capture": 1e-3}}
+TOLERANCES = {
+    "find_orbit": {"rtol": 1e-11, "atol": 1e-13, "tol": 1e-10},
+    "continuation": {"rtol": 1e-11, "atol": 1e-13, "tol": 1e-10},
+    "basins": {"rtol": 1e-7, "atol": 1e-9, "capture": 1e-3},
+}
 
 
 def _parameters():
-    return {"fig2": {"a": Params(1.1, 1.0, 2.5).as_dict(), "b": Params(10.0, 1.0, 10.0).as_dict()},
-            "fig3": {tag: {"start": p.as_dict(), "vary": vary, "over": "omega",
-                           "window": {k: list(v) for k, v in window.items()}}
-                     for tag, p, vary, window, _ in FIG3},
-            "fig4": {tag: {"start": p.as_dict(), "vary": vary, "range": list(rng)}
-                     for tag, p, vary, rng, _ in FIG4},
-            "fig5": {tag: {"start": p.as_dict(), "vary": vary, "to": to}
-                     for tag, p, vary, to, _ in FIG5}}
+    return {
+        "fig2": {"a": Params(1.1, 1.0, 2.5).as_dict(), "b": Params(10.0, 1.0, 10.0).as_dict()},
+        "fig3": {
+            tag: {
+                "start": p.as_dict(),
+                "vary": vary,
+                "over": "omega",
+                "window": {k: list(v) for k, v in window.items()},
+            }
+            for tag, p, vary, window, _ in FIG3
+        },
+        "fig4": {
+            tag: {"start": p.as_dict(), "vary": vary, "range": list(rng)}
+            for tag, p, vary, rng, _ in FIG4
+        },
+        "fig5": {
+            tag: {"start": p.as_dict(), "vary": vary, "to": to} for tag, p, vary, to, _ in FIG5
+        },
+    }
 
 
 #: the command that manifest.json names: a folder whose manifest names it is ours to replace
@@ -112,12 +136,18 @@ def reproduce(out="reproduction", quick=False, progress=True):
     final = output_folder("out", out)
     with outputs.atomic_folder(final) as tmp:
         data, checklist = _reproduce(tmp, quick, progress)
-        outputs.write_manifest(tmp, {
-            "command": COMMAND + (" --quick" if quick else ""),
-            "mode": data["mode"], "settings": SETTINGS[data["mode"]],
-            "parameters": _parameters(), "tolerances": TOLERANCES,
-            "seconds": data["seconds"],
-            "verdicts": {c["id"]: c["verdict"] for c in checklist}})
+        outputs.write_manifest(
+            tmp,
+            {
+                "command": COMMAND + (" --quick" if quick else ""),
+                "mode": data["mode"],
+                "settings": SETTINGS[data["mode"]],
+                "parameters": _parameters(),
+                "tolerances": TOLERANCES,
+                "seconds": data["seconds"],
+                "verdicts": {c["id"]: c["verdict"] for c in checklist},
+            },
+        )
     return data, checklist
 
 
@@ -135,8 +165,9 @@ def _reproduce(out, quick, progress):
     seconds = time.perf_counter() - t0
     data["seconds"] = seconds
     (out / "report.md").write_text(_report(data, checklist, mode, seconds))
-    (out / "verdicts.json").write_text(json.dumps({c["id"]: c["verdict"] for c in checklist},
-                                                  indent=1, sort_keys=True) + "\n")
+    (out / "verdicts.json").write_text(
+        json.dumps({c["id"]: c["verdict"] for c in checklist}, indent=1, sort_keys=True) + "\n"
+    )
     (out / "data.json").write_text(json.dumps(data, indent=1, default=float))
     return data, checklist
 
@@ -147,12 +178,28 @@ def _report(data, checklist, mode, seconds):
     return report(data, checklist, mode, seconds, beyond)
 
 
-FIGURES = ("fig2a", "fig2b", "fig2c", "fig3a", "fig3b", "fig4a", "fig4b", "fig4c",
-           "fig5a", "fig5b", "fig5c", "atlas", "atlas_rho", "optimum", "gamma0")
+FIGURES = (
+    "fig2a",
+    "fig2b",
+    "fig2c",
+    "fig3a",
+    "fig3b",
+    "fig4a",
+    "fig4b",
+    "fig4c",
+    "fig5a",
+    "fig5b",
+    "fig5c",
+    "atlas",
+    "atlas_rho",
+    "optimum",
+    "gamma0",
+)
 
 
 class Expectations(dict):
     """Expected verdicts, with the file they came from (``source``)."""
+
     source = None
 
 
@@ -173,12 +220,13 @@ def expectations(path):
     except json.JSONDecodeError as exc:
         raise ValueError(f"--expect {path}: not JSON ({exc})") from None
     if not isinstance(want, dict) or not want:
-        raise ValueError(f"--expect {path}: must be a non-empty JSON object "
-                         "{claim id: verdict}")
+        raise ValueError(f"--expect {path}: must be a non-empty JSON object {{claim id: verdict}}")
     for k, v in want.items():
         if v not in VERDICTS:
-            raise ValueError(f"--expect {path}: claim {k} has verdict {v!r}, not one of "
-                             f"{', '.join(map(repr, VERDICTS))}")
+            raise ValueError(
+                f"--expect {path}: claim {k} has verdict {v!r}, not one of "
+                f"{', '.join(map(repr, VERDICTS))}"
+            )
     out = Expectations(want)
     out.source = path
     return out
@@ -201,18 +249,23 @@ def check(out, expected):
         outputs.read_manifest(out)
     except ValueError as exc:
         problems.append(str(exc))
-    problems += [f"missing {out / f'{n}.{e}'}" for n in FIGURES for e in ("png", "pdf")
-                 if not (out / f"{n}.{e}").exists()]
+    problems += [
+        f"missing {out / f'{n}.{e}'}"
+        for n in FIGURES
+        for e in ("png", "pdf")
+        if not (out / f"{n}.{e}").exists()
+    ]
     if not (out / "report.md").exists():
         problems.append(f"missing {out / 'report.md'}")
     try:
         got = json.loads((out / "verdicts.json").read_text())
     except (OSError, ValueError):
-        return problems + [f"missing or unreadable {out / 'verdicts.json'}"]
+        return [*problems, f"missing or unreadable {out / 'verdicts.json'}"]
     for k in sorted(set(got) | set(want)):
         if k not in want:
-            problems.append(f"claim {k}: no expected verdict in {expected} (it must list "
-                            "every claim)")
+            problems.append(
+                f"claim {k}: no expected verdict in {expected} (it must list every claim)"
+            )
         elif k not in got:
             problems.append(f"claim {k}: expected in {expected} but not checked by this run")
         elif got[k] != want[k]:

@@ -12,29 +12,59 @@ Eq. 21-27 and the exact small-beta speed), difference (Section 15: the backward/
 difference to first order in gamma), audit (the appendices).  The prose is reflowed
 and the result checked against GitHub's rendering rules (``texfmt.render_problems``).
 """
+
 from ..errata import ERRATA
 from ..texfmt import reflow, render_problems
 from .audit import section_appendix
+from .bifurcations import (
+    section_asymptotic,
+    section_expansion,
+    section_harmonic,
+    section_linear_response,
+    section_pitchfork,
+    section_reduction,
+)
 from .difference import section_speed_difference
-from .bifurcations import (section_asymptotic, section_expansion, section_harmonic,
-                           section_linear_response, section_pitchfork, section_reduction)
 from .intro import section_intro
-from .mechanics import (section_balance, section_drag, section_kinematics, section_nondim,
-                        section_solve)
+from .mechanics import (
+    section_balance,
+    section_drag,
+    section_kinematics,
+    section_nondim,
+    section_solve,
+)
 from .speed import section_small_beta, section_speed
 
 
 def render_report():
     assert len(ERRATA) == len({e.key for e in ERRATA})
-    text = reflow("".join([
-        section_intro(), section_drag(), section_kinematics(), section_balance(),
-        section_solve(), section_nondim(), section_reduction(), section_expansion(),
-        section_harmonic(), section_pitchfork(), section_linear_response(),
-        section_asymptotic(), section_speed(), section_small_beta(), section_speed_difference(),
-        section_appendix()]))
+    text = reflow(
+        "".join(
+            [
+                section_intro(),
+                section_drag(),
+                section_kinematics(),
+                section_balance(),
+                section_solve(),
+                section_nondim(),
+                section_reduction(),
+                section_expansion(),
+                section_harmonic(),
+                section_pitchfork(),
+                section_linear_response(),
+                section_asymptotic(),
+                section_speed(),
+                section_small_beta(),
+                section_speed_difference(),
+                section_appendix(),
+            ]
+        )
+    )
     problems = render_problems(text)
     if problems:
         n, rule, line = problems[0]
-        raise RuntimeError(f"docs/derivation.md: {len(problems)} lines break GitHub's math "
-                           f"rendering, the first (line {n}, {rule}): {line[:120]}")
+        raise RuntimeError(
+            f"docs/derivation.md: {len(problems)} lines break GitHub's math "
+            f"rendering, the first (line {n}, {rule}): {line[:120]}"
+        )
     return text

@@ -2,6 +2,7 @@
 the expansion (Eq. 9), harmonic balance (Eq. 10-15), the linear-response transition (not in
 the paper) and its refinement, the asymptotic condition (Eq. 16-20).
 """
+
 import math
 
 import sympy as sp
@@ -14,8 +15,24 @@ from .. import linear_response as LR
 from .. import reduction as Rd
 from ..symbols import theta_ddot, vartheta_dot
 from ..texfmt import same
-from .common import (S_sym, _d, _sys, _tex, a0, a1, agrees, b1, box, cos, erratum, mu_sym, num,
-                     pct, sin, value)
+from .common import (
+    S_sym,
+    _d,
+    _sys,
+    _tex,
+    a0,
+    a1,
+    agrees,
+    b1,
+    box,
+    cos,
+    erratum,
+    mu_sym,
+    num,
+    pct,
+    sin,
+    value,
+)
 
 MU = beta * cos(theta) * sin(omega * t) - gamma * sin(theta)
 
@@ -23,17 +40,24 @@ MU = beta * cos(theta) * sin(omega * t) - gamma * sin(theta)
 def _phi_table():
     """|phi| on the orbits against the linear estimate 6 beta / sqrt(omega^2 + 144), and the
     coefficient (cos phi + 3)^2 / (9 - cos^2 phi) of Eq. 4 there against its value 2 at 0."""
-    rows = ["| where | $\\beta, \\gamma, \\omega$ | estimate $6\\beta/\\sqrt{\\omega^2+144}$ | "
-            "largest $\\lvert\\phi\\rvert$, forward / backward | coefficient at the larger, "
-            "against 2 |", "|---|---|---|---|---|"]
-    for label, (bb, gg, ww), key in (("Section 12, 13 check point", (1, 0.06, 2), "check"),
-                                     ("Fig. 2(b)", (10, 1, 10), "fig2b")):
+    rows = [
+        "| where | $\\beta, \\gamma, \\omega$ | estimate $6\\beta/\\sqrt{\\omega^2+144}$ | "
+        "largest $\\lvert\\phi\\rvert$, forward / backward | coefficient at the larger, "
+        "against 2 |",
+        "|---|---|---|---|---|",
+    ]
+    for label, (bb, gg, ww), key in (
+        ("Section 12, 13 check point", (1, 0.06, 2), "check"),
+        ("Fig. 2(b)", (10, 1, 10), "fig2b"),
+    ):
         f, bk = value(f"phi_max_{key}_forward"), value(f"phi_max_{key}_backward")
         c = math.cos(max(f, bk))
-        coef = (c + 3)**2 / (9 - c**2)
-        rows.append(f"| {label} | {bb}, {gg}, {ww} | {6 * bb / math.sqrt(ww**2 + 144):.2f} | "
-                    f"{num(f'phi_max_{key}_forward')} / {num(f'phi_max_{key}_backward')} rad | "
-                    f"{coef:.2f} ({100 * abs(coef / 2 - 1):.0f} % off) |")
+        coef = (c + 3) ** 2 / (9 - c**2)
+        rows.append(
+            f"| {label} | {bb}, {gg}, {ww} | {6 * bb / math.sqrt(ww**2 + 144):.2f} | "
+            f"{num(f'phi_max_{key}_forward')} / {num(f'phi_max_{key}_backward')} rad | "
+            f"{coef:.2f} ({100 * abs(coef / 2 - 1):.0f} % off) |"
+        )
     return "\n" + "\n".join(rows) + "\n"
 
 
@@ -57,12 +81,15 @@ def section_reduction():
     e8 = Rd.theta_equation()
     mu_dot = sp.diff(MU.subs(theta, sp.Function("th")(t)), t)
     mu_dot = mu_dot.subs(sp.Derivative(sp.Function("th")(t), t), theta_dot).subs(
-        sp.Function("th")(t), theta)
+        sp.Function("th")(t), theta
+    )
     if sp.expand(e8 - (theta_ddot + 12 * theta_dot - sp.Rational(15, 4) * mu_dot - 9 * MU)) != 0:
         raise RuntimeError("Eq. 8 is expected to read thetaddot + 12 thetadot = 15/4 mudot + 9 mu")
     for eq in ("Eq. 5", "Eq. 6", "Eq. 7", "Eq. 8"):
         agrees(eq)
-    return "".join([r"""
+    return "".join(
+        [
+            r"""
 ## 7. Small joint angle and the elimination of $\phi$ (Eq. 5-8)
 
 **Goal.** One second-order equation for $\theta$ alone, valid when $\phi$ is small, and the
@@ -73,30 +100,35 @@ $1 + O(\phi^2)$, and linearly. To first order in $\phi$ every coefficient is tak
 $\cos\phi = 1$: $(\cos^2\phi + 9)/(9 - \cos^2\phi) \to \tfrac54$ and
 $(\cos\phi + 3)^2/(9 - \cos^2\phi) \to 2$, so
 """,
-        _sys([(r"\dot\theta", sp.Rational(15, 4) * mu_sym - 6 * phi),
-              (r"\dot\phi", 6 * mu_sym - 12 * phi)], "5"),
-        r"""
+            _sys(
+                [
+                    (r"\dot\theta", sp.Rational(15, 4) * mu_sym - 6 * phi),
+                    (r"\dot\phi", 6 * mu_sym - 12 * phi),
+                ],
+                "5",
+            ),
+            r"""
 **Step 2: the joint angle as a filtered torque.** The second row, with $D = d/dt$, is
 """,
-        _d(r"(D + 12)\,\phi", 6 * mu_sym, "6"),
-        r"""
+            _d(r"(D + 12)\,\phi", 6 * mu_sym, "6"),
+            r"""
 **Step 3: apply $(D + 12)$ to the first row** (the left side becomes $\ddot\theta + 12\dot\theta$):
 """,
-        _d(r"(D+12)\,\dot\theta", r"\tfrac{15}{4}(D+12)\,\mu - 6\,(D+12)\,\phi", "7"),
-        r"""
+            _d(r"(D+12)\,\dot\theta", r"\tfrac{15}{4}(D+12)\,\mu - 6\,(D+12)\,\phi", "7"),
+            r"""
 **Step 4: insert Eq. 6.** $-6(D+12)\phi = -36\mu$, and $\tfrac{15}{4}\cdot12\,\mu = 45\mu$: the
 two torque terms combine to $45\mu - 36\mu = 9\mu$. This is where the 9s of Eq. 8 come from:
 """,
-        _d(r"\ddot\theta + 12\dot\theta", r"\tfrac{15}{4}\dot\mu + 9\mu"),
-        r"""
+            _d(r"\ddot\theta + 12\dot\theta", r"\tfrac{15}{4}\dot\mu + 9\mu"),
+            r"""
 **Step 5: the chain rule.** $\mu = \beta\cos\theta\sin\omega t - \gamma\sin\theta$ depends on
 time directly and through $\theta$:
 $\dot\mu = -\beta\sin\theta\,\dot\theta\sin\omega t + \beta\omega\cos\theta\cos\omega t - \gamma\cos\theta\,\dot\theta$.
 The first and the last term carry $\dot\theta$ and join the damping; the middle one is a
 forcing. With $9\mu = 9\beta\cos\theta\sin\omega t - 9\gamma\sin\theta$:
 """,
-        _d("0", sp.collect(e8, theta_dot), "8"),
-        r"""
+            _d("0", sp.collect(e8, theta_dot), "8"),
+            r"""
 It is a damped pendulum ($\ddot\theta + 12\dot\theta + 9\gamma\sin\theta$: the static field is
 gravity, $\theta = 0$ the hanging and $\theta = \pi$ the inverted position) with parametric,
 state-dependent damping and a forcing through the oscillating field: the Kapitza pendulum with
@@ -110,13 +142,15 @@ with $\cos\phi$. At the point where Sections 12 and 13 check their formulas the 
 and $\phi$ is moderate; at Fig. 2(b) it is not small at all (the largest $\lvert\phi\rvert$ on
 the numerical orbits of the full Eq. 4):
 """,
-        _phi_table(),
-        r"""
+            _phi_table(),
+            r"""
 So the reduction is a fair approximation for $6\beta/\sqrt{\omega^2+144} \lesssim 0.5$ (a
 coefficient off by about 10 %), and not a small-angle approximation at the paper's Fig. 2(b),
 where the joint swings by more than a right angle.
 """,
-        box(BOX7)])
+            box(BOX7),
+        ]
+    )
 
 
 BOX8 = r"""
@@ -132,7 +166,9 @@ assert sp.expand(flip + e9) == 0                                      # (u, t) -
 def section_expansion():
     e9 = sp.collect(Ex.expanded_theta_equation(), vartheta_dot)
     agrees("Eq. 9")
-    return "".join([r"""
+    return "".join(
+        [
+            r"""
 ## 8. The backward orientation (Eq. 9)
 
 **Goal.** A polynomial equation for the deviation from $\theta = \pi$.
@@ -141,14 +177,16 @@ def section_expansion():
 $\cos\theta = -1 + \tilde\theta^2/2$ (second order: the lowest that keeps a nonlinearity, and
 with it the pitchfork). Eq. 8 becomes
 """,
-        _d("0", e9, "9"),
-        r"""
+            _d("0", e9, "9"),
+            r"""
 **Step 2: its symmetry.** $(\tilde\theta, t) \to (-\tilde\theta, t + T/2)$ changes the sign of
 every term, so the mirror image of a solution, shifted by half a period, is a solution. A
 *symmetric* orbit is its own image (mean $\bar{\tilde\theta} = 0$); an asymmetric one comes
 with its twin.
 """,
-        box(BOX8)])
+            box(BOX8),
+        ]
+    )
 
 
 BOX9 = r"""
@@ -162,20 +200,28 @@ assert sp.factor(M0) == sp.factor(-9*a0*(b*b1 + 2*g)/2)
 
 
 def section_harmonic():
-    u, th, thd, thdd = H.fourier_ansatz(1)
+    _u, th, thd, thdd = H.fourier_ansatz(1)
     _, (M0, M1, N1) = H.harmonic_balance(1, 2)
     for eq in ("Eq. 10", "Eq. 12"):
         agrees(eq)
-    return "".join([r"""
+    return "".join(
+        [
+            r"""
 ## 9. Harmonic balance (Eq. 10-12)
 
 **Goal.** Algebraic equations for the first harmonics of a periodic solution of Eq. 9.
 
 **Step 1: the ansatz.**
 """,
-        _sys([(r"\tilde\theta", th), (r"\dot{\tilde\theta}", thd), (r"\ddot{\tilde\theta}", thdd)],
-             "10"),
-        r"""
+            _sys(
+                [
+                    (r"\tilde\theta", th),
+                    (r"\dot{\tilde\theta}", thd),
+                    (r"\ddot{\tilde\theta}", thdd),
+                ],
+                "10",
+            ),
+            r"""
 **Step 2: project the residual.** Substituted into Eq. 9 the ansatz cannot satisfy it exactly:
 the cubic and product terms create harmonics $2\omega$ and $3\omega$. The method asks instead
 that the residual $r(t)$ be orthogonal to the functions the ansatz is made of (a Galerkin
@@ -183,9 +229,9 @@ projection): $\frac1T\int_0^T r\,dt = 0$, $\frac2T\int_0^T r\cos\omega t\,dt = 0
 $\frac2T\int_0^T r\sin\omega t\,dt = 0$. The residual is a trigonometric polynomial, so these
 are its coefficients in
 """,
-        _d("r(t)", r"M_0 + \sum_{k\ge1}\big(M_k\cos k\omega t + N_k\sin k\omega t\big)", "11"),
-        erratum("eq11_labels"),
-        r"""
+            _d("r(t)", r"M_0 + \sum_{k\ge1}\big(M_k\cos k\omega t + N_k\sin k\omega t\big)", "11"),
+            erratum("eq11_labels"),
+            r"""
 **Step 3: the mean, by hand.** Average each term of Eq. 9 over a period, using that a product
 of an odd number of first harmonics has mean zero and
 $\overline{\cos^2\omega t} = \overline{\sin^2\omega t} = \tfrac12$. The derivatives average to
@@ -196,8 +242,10 @@ and $-\tfrac{15}{8}\beta\omega\tilde\theta^2\cos\omega t$, give $+\tfrac{15}{8}\
 $-\tfrac{15}{8}\beta\omega a_0a_1$, which cancel. The $\cos$ and $\sin$ coefficients are
 collected the same way (more terms, no new idea). Together:
 """,
-        _sys([("M_0", sp.factor(M0)), ("M_1", M1), ("N_1", N1)], "12"),
-        box(BOX9)])
+            _sys([("M_0", sp.factor(M0)), ("M_1", M1), ("N_1", N1)], "12"),
+            box(BOX9),
+        ]
+    )
 
 
 BOX10 = r"""
@@ -210,12 +258,14 @@ assert b1c == -2*g/b and sp.expand(lin + a1*(9*g + 2*w**2)/2) == 0
 
 
 def section_pitchfork():
-    small, large, disc = H.bifurcation_a1_roots()
+    _small, _large, disc = H.bifurcation_a1_roots()
     m2, m1, m0 = sp.Poly(H.bifurcation_M1(), a1).all_coeffs()
     e15 = sp.collect(H.bifurcation_N1(), a1)
     for eq in ("Eq. 13", "Eq. 14", "Eq. 15"):
         agrees(eq)
-    return "".join([r"""
+    return "".join(
+        [
+            r"""
 ## 10. The pitchfork (Eq. 13-15)
 
 **Goal.** The condition on $(\beta, \gamma, \omega)$ at which the symmetric backward orbit
@@ -230,48 +280,65 @@ or *asymmetric* pairs $\pm a_0$ with $Q = 0$.
 $a_0 = 0$ and $Q = 0$ hold together, with $M_1 = N_1 = 0$: four equations for the three
 unknowns $a_0, a_1, b_1$, hence one condition on $(\beta, \gamma, \omega)$. $Q = 0$ fixes
 """,
-        _d("b_1", H.bifurcation_b1(), "13"),
-        r"""
+            _d("b_1", H.bifurcation_b1(), "13"),
+            r"""
 **Step 3: $M_1 = 0$ is a quadratic** $m_2a_1^2 + m_1a_1 + m_0 = 0$ in $a_1$ with
 """,
-        _sys([("m_2", sp.factor(m2)), ("m_1", sp.factor(m1)), ("m_0", sp.factor(m0))]),
-        r"""
+            _sys([("m_2", sp.factor(m2)), ("m_1", sp.factor(m1)), ("m_0", sp.factor(m0))]),
+            r"""
 and discriminant $\Delta = m_1^2 - 4m_2m_0$. **Why the small root.** Of the two roots one tends
 to zero with the forcing and continues the small oscillation of the symmetric orbit; the
 other grows like $\omega/\beta$ and lies outside the expansion. The small one is
 """,
-        _d("a_1", r"\frac{-m_1 - \sqrt{\Delta}}{2m_2}", "14"),
-        _d(r"\Delta", disc),
-        r"""
+            _d("a_1", r"\frac{-m_1 - \sqrt{\Delta}}{2m_2}", "14"),
+            _d(r"\Delta", disc),
+            r"""
 Where $\Delta < 0$ there is no real $a_1$ and no pitchfork of this kind.
 
 **Step 4: $N_1 = 0$,** a cubic in $a_1$, with the small root inserted, is the first-harmonic
 pitchfork condition:
 """,
-        _d("0", e15, "15"),
-        box(BOX10)])
+            _d("0", e15, "15"),
+            box(BOX10),
+        ]
+    )
 
 
 def _transition_table(methods):
     """The transition at the three settings of Appendix A by the given methods."""
-    heads = {"floquet": "Floquet (full model)", "eq15": "Eq. 15", "eq20": "Eq. 20",
-             "linear": "linear response (R1)"}
-    rows = ["| setting | " + " | ".join(heads[m] for m in methods) + " |",
-            "|---" * (len(methods) + 1) + "|"]
-    for key, label in (("beta_c_w2", "$\\beta_c$ at $\\gamma = 0.1$, $\\omega = 2$"),
-                       ("beta_c_w10", "$\\beta_c$ at $\\gamma = 0.1$, $\\omega = 10$"),
-                       ("omega_c", "$\\omega_c$ at $\\beta = 1$, $\\gamma = 0.06$")):
+    heads = {
+        "floquet": "Floquet (full model)",
+        "eq15": "Eq. 15",
+        "eq20": "Eq. 20",
+        "linear": "linear response (R1)",
+    }
+    rows = [
+        "| setting | " + " | ".join(heads[m] for m in methods) + " |",
+        "|---" * (len(methods) + 1) + "|",
+    ]
+    for key, label in (
+        ("beta_c_w2", "$\\beta_c$ at $\\gamma = 0.1$, $\\omega = 2$"),
+        ("beta_c_w10", "$\\beta_c$ at $\\gamma = 0.1$, $\\omega = 10$"),
+        ("omega_c", "$\\omega_c$ at $\\beta = 1$, $\\gamma = 0.06$"),
+    ):
         ref = value(f"{key}_floquet")
-        cells = [num(f"{key}_{m}") + ("" if m == "floquet" else
-                                      f" ({pct(value(f'{key}_{m}'), ref)} %)") for m in methods]
+        cells = [
+            num(f"{key}_{m}") + ("" if m == "floquet" else f" ({pct(value(f'{key}_{m}'), ref)} %)")
+            for m in methods
+        ]
         rows.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n" + "\n".join(rows) + "\n"
 
 
 def worst(method):
     """The largest difference (per cent) from Floquet over the three settings."""
-    return max(abs(value(f"{k}_{method}") / value(f"{k}_floquet") - 1)
-               for k in ("beta_c_w2", "beta_c_w10", "omega_c")) * 100
+    return (
+        max(
+            abs(value(f"{k}_{method}") / value(f"{k}_floquet") - 1)
+            for k in ("beta_c_w2", "beta_c_w10", "omega_c")
+        )
+        * 100
+    )
 
 
 BOX11 = r"""
@@ -289,7 +356,9 @@ def section_linear_response():
     F = LR.linear_transition()
     bc, gc, wc = LR.critical_values()
     Qb = sp.factor(H.symmetry_factor().subs(b1, b1l))
-    return "".join([r"""
+    return "".join(
+        [
+            r"""
 ## 11. The transition from the linear response (not in the paper)
 
 **Goal.** The stability transition of the symmetric backward orbit at leading order, in one
@@ -306,23 +375,25 @@ on the symmetric orbit.
 response of the linear part of Eq. 9: drop the nonlinear terms and (as $\gamma$ is a size
 smaller than $\beta$) the $\gamma$ terms. What is left of $M_1 = 0$ and $N_1 = 0$ at $a_0 = 0$:
 """,
-        _sys([("0", M1l), ("0", N1l)]),
-        r"""
+            _sys([("0", M1l), ("0", N1l)]),
+            r"""
 The first gives $a_1 = (12b_1 + \tfrac{15}{4}\beta)/\omega$; in the second,
 $-144b_1 - 45\beta - \omega^2 b_1 + 9\beta = 0$, so
 """,
-        _sys([("a_1", a1l), ("b_1", b1l)]),
-        r"""
-**Step 3: the transition.** Then $Q = """ + _tex(Qb) + r"""$: the static field destabilises the
+            _sys([("a_1", a1l), ("b_1", b1l)]),
+            r"""
+**Step 3: the transition.** Then $Q = """
+            + _tex(Qb)
+            + r"""$: the static field destabilises the
 inverted position by $9\gamma$, the fast forcing stabilises it by $162\beta^2/(\omega^2+144)$ (the
 Kapitza effect). $Q = 0$ is
 """,
-        _d("0", F, "R1"),
-        r"""
+            _d("0", F, "R1"),
+            r"""
 that is $\gamma(\omega^2 + 144) = 18\beta^2$, or
 """,
-        _sys([(r"\beta_c", bc), (r"\gamma_c", gc), (r"\omega_c", wc)]),
-        r"""
+            _sys([(r"\beta_c", bc), (r"\gamma_c", gc), (r"\omega_c", wc)]),
+            r"""
 The orbit is stable for $\beta > \beta_c$ (where $Q > 0$). $\omega_c$ exists where
 $18\beta^2 > 144\gamma$; for larger $\gamma$ the orbit is unstable at every frequency.
 
@@ -330,30 +401,36 @@ $18\beta^2 > 144\gamma$; for larger $\gamma$ the orbit is unstable at every freq
 multiplier of the backward orbit crosses $+1$), of the first-harmonic Eq. 15 and of R1, with
 the difference from Floquet:
 """,
-        _transition_table(("floquet", "eq15", "linear")),
-        f"""
-R1 is within {worst('linear'):.1f} % of the full model at these settings, although its
+            _transition_table(("floquet", "eq15", "linear")),
+            f"""
+R1 is within {worst("linear"):.1f} % of the full model at these settings, although its
 assumptions (small $\\beta$, $\\gamma \\ll \\beta$) do not hold there ($\\beta \\approx 1$). It
 cannot follow the boundary beyond the nose of Fig. 3(a) (R1 has one $\\beta_c$ per $\\omega$), and
 it degrades towards low $\\omega$, where $a_1 \\sim \\beta/\\omega$ is no longer small. The
 reproduction draws it beside Eq. 15 and 20 in Fig. 3 and names the range of $\\omega$ where it
 is within 5 % (Appendix A).
 """,
-        box(BOX11)])
+            box(BOX11),
+        ]
+    )
 
 
 def _order_table(exprs, names):
-    rows = ["| equation | term | order, counting $a_1\\sim1$, $b_1\\sim\\varepsilon$ | in Eq. 16, 19 "
-            "| order on the orbit, $a_1\\sim\\varepsilon^{3/2}$, $b_1\\sim\\varepsilon$ |",
-            "|---|---|---|---|---|"]
+    rows = [
+        "| equation | term | order, counting $a_1\\sim1$, $b_1\\sim\\varepsilon$ | in Eq. 16, 19 "
+        "| order on the orbit, $a_1\\sim\\varepsilon^{3/2}$, $b_1\\sim\\varepsilon$ |",
+        "|---|---|---|---|---|",
+    ]
     on_orbit = {gamma: 2, beta: 1, omega: sp.Rational(-1, 2), a1: sp.Rational(3, 2), b1: 1}
     for expr, name in zip(exprs, names):
         paper = As.term_orders(expr, As.PAPER_SCALING)
         orbit = As.term_orders(expr, on_orbit)
         for term in sorted(paper, key=lambda x: (paper[x], str(x))):
-            rows.append(f"| {name} | ${_tex(term)}$ | $\\varepsilon^{{{_tex(paper[term])}}}$ | "
-                        f"{'yes' if paper[term] <= 1 else 'no'} | "
-                        f"$\\varepsilon^{{{_tex(orbit[term])}}}$ |")
+            rows.append(
+                f"| {name} | ${_tex(term)}$ | $\\varepsilon^{{{_tex(paper[term])}}}$ | "
+                f"{'yes' if paper[term] <= 1 else 'no'} | "
+                f"$\\varepsilon^{{{_tex(orbit[term])}}}$ |"
+            )
     return "\n" + "\n".join(rows) + "\n"
 
 
@@ -379,7 +456,7 @@ assert sp.expand(sp.series(F, d, 0, 2).removeO().subs(d, 1)/50 - (g*(w**2 + 144)
 
 
 def section_asymptotic():
-    _, (M0, M1, N1) = H.harmonic_balance(1, 2)
+    _, (_M0, M1, N1) = H.harmonic_balance(1, 2)
     M1t, N1t = As.truncated_balance()
     M1l, N1l = LR.linear_balance()
     for kept, lin, name in ((M1t, M1l, "Eq. 16"), (N1t, N1l, "Eq. 19")):
@@ -393,12 +470,16 @@ def section_asymptotic():
     same(a1_small.subs(S_sym, Sx), small, "small root (Eq. 17)")
     same(a1_large.subs(S_sym, Sx), large, "large root (Eq. 17)")
     cond = As.asymptotic_bifurcation_condition()
-    shown = (32 * omega * (8 * omega - sp.sqrt(S_sym)) + 10 * gamma * (5 * omega**2 + 144)) / (25 * beta)
+    shown = (32 * omega * (8 * omega - sp.sqrt(S_sym)) + 10 * gamma * (5 * omega**2 + 144)) / (
+        25 * beta
+    )
     same(shown.subs(S_sym, Sx), cond, "Eq. 20")
     for eq in ("Eq. 16", "Eq. 17", "Eq. 18", "Eq. 19"):
         agrees(eq)
     S_neg = Sx.subs({beta: 1, gamma: 1, omega: 5})
-    return "".join([r"""
+    return "".join(
+        [
+            r"""
 ## 12. The paper's asymptotic condition (Eq. 16-20) as a refinement
 
 **Goal.** Follow Section 3.2.2 of the paper in its order, and see what it adds to R1.
@@ -410,40 +491,42 @@ large $a_1$ and $b_1$ count; its truncation is reproduced exactly by counting $a
 $b_1\sim\varepsilon$ (third column of the table below). What it keeps of $M_1$ at $a_0 = 0$ is
 the linear balance of Section 11 plus one quadratic term:
 """,
-        _d("0", M1t, "16"),
-        r"""
+            _d("0", M1t, "16"),
+            r"""
 **Step 2: solve for $a_1$** with $b_1 = -2\gamma/\beta$ of Eq. 13 (which the paper uses here
 without saying so); the two roots are
 """,
-        _sys([(r"a_1^{\rm small}", a1_small), (r"a_1^{\rm large}", a1_large)], "17"),
-        _d("S", Sx),
-        r"""
+            _sys([(r"a_1^{\rm small}", a1_small), (r"a_1^{\rm large}", a1_large)], "17"),
+            _d("S", Sx),
+            r"""
 The small root is the one that vanishes with the forcing:
 $\sqrt S - 8\omega \approx (450\beta^2 - 2880\gamma)/(16\omega)$, while the large one tends to
 $-32\omega/(15\beta)$ (Step 3 of Section 10 again).
 
 **Step 3: Eq. 16 solved for $a_1^2$:**
 """,
-        _d("a_1^2", As.a1_squared(), "18"),
-        r"""
+            _d("a_1^2", As.a1_squared(), "18"),
+            r"""
 **Step 4: $N_1$ kept the same way,** the linear balance plus one quadratic term:
 """,
-        _d("0", N1t, "19"),
-        r"""
+            _d("0", N1t, "19"),
+            r"""
 **Step 5: the condition.** Eq. 18 for $a_1^2$ in Eq. 19, then the small root of Eq. 17 and
 $b_1 = -2\gamma/\beta$, give
 """,
-        _d("0", shown, "20"),
-        erratum("eq20_root"),
-        r"""
+            _d("0", shown, "20"),
+            erratum("eq20_root"),
+            r"""
 Where $S < 0$ there is no real $a_1$ and Eq. 20 has no root (for instance at $\beta = 1$,
-$\gamma = 1$, $\omega = 5$, where $S = """ + _tex(S_neg) + r"""$).
+$\gamma = 1$, $\omega = 5$, where $S = """
+            + _tex(S_neg)
+            + r"""$).
 
 **Step 6: Eq. 20 refines R1.** Expanding $\sqrt S$ to first order about $8\omega$ in Eq. 20
 gives back the linear-response condition of Section 11 exactly:
 """,
-        _d("0", _eq20_leading()),
-        r"""
+            _d("0", _eq20_leading()),
+            r"""
 Eq. 20 adds the quadratic terms $-\tfrac{15}{32}a_1^2\beta\omega$ and $-\tfrac98a_1^2\beta$ to R1.
 
 **A caveat on the ordering.** On the orbit $a_1 = O(\beta/\omega) = O(\varepsilon^{3/2})$ (Section
@@ -454,10 +537,12 @@ while $-\tfrac{15}{4}b_1\gamma\omega$ is $O(\varepsilon^{5/2})$). So Eqs. 16-20 
 consistent expansion beyond R1: they are R1 with one nonlinearity of each balance kept. The
 comparison with the full model decides whether that helps:
 """,
-        _order_table([M1.subs(a0, 0), N1.subs(a0, 0)], ["$M_1$", "$N_1$"]),
-        _transition_table(("floquet", "eq20", "linear")),
-        f"""
-Here it helps: Eq. 20 is within {worst('eq20'):.1f} % of the full model, R1 within
-{worst('linear'):.1f} %, and at each setting Eq. 20 is the closer of the two.
+            _order_table([M1.subs(a0, 0), N1.subs(a0, 0)], ["$M_1$", "$N_1$"]),
+            _transition_table(("floquet", "eq20", "linear")),
+            f"""
+Here it helps: Eq. 20 is within {worst("eq20"):.1f} % of the full model, R1 within
+{worst("linear"):.1f} %, and at each setting Eq. 20 is the closer of the two.
 """,
-        box(BOX12)])
+            box(BOX12),
+        ]
+    )

@@ -2,6 +2,7 @@
 sub-expressions, the one-line erratum pointers, the "Reproduce this step" boxes, the
 numbers quoted from derive/paper/notes.py.
 """
+
 import sympy as sp
 
 from ..errata import ERRATA
@@ -18,8 +19,17 @@ ERR = {e.key: e for e in ERRATA}
 # named sub-expressions of the displays (each name has one meaning in the whole document)
 G_sym, L_sym, mu_sym, S_sym, D_sym = sp.symbols("G L mu S Delta")
 W1_sym, W5_sym, Sig_sym, A1F_sym = sp.symbols("W1 W5 Sigma a1fwd")
-NAMES = {G_sym: "G", L_sym: "L", mu_sym: r"\mu", S_sym: "S", D_sym: r"\Delta",
-         W1_sym: "W_1", W5_sym: "W_5", Sig_sym: r"\Sigma", A1F_sym: r"a_1^{\rm fwd}"}
+NAMES = {
+    G_sym: "G",
+    L_sym: "L",
+    mu_sym: r"\mu",
+    S_sym: "S",
+    D_sym: r"\Delta",
+    W1_sym: "W_1",
+    W5_sym: "W_5",
+    Sig_sym: r"\Sigma",
+    A1F_sym: r"a_1^{\rm fwd}",
+}
 
 BOX_HEADING = "**Reproduce this step** (sympy; each box is run by a test):"
 
@@ -62,8 +72,10 @@ def erratum(key):
     for s in STEPS:
         if key in s.errata and s.difference() < 1e-3:
             raise RuntimeError(f"erratum {key}: the print does not differ from the derivation")
-    return (f"\n> Erratum ({e.equation}, Appendix B): the paper prints {e.printed}; the "
-            f"derivation gives {e.derived}.\n")
+    return (
+        f"\n> Erratum ({e.equation}, Appendix B): the paper prints {e.printed}; the "
+        f"derivation gives {e.derived}.\n"
+    )
 
 
 def agrees(eq):

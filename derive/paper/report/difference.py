@@ -1,5 +1,6 @@
 """The section of docs/derivation.md on the headline effect to first order in gamma (not in
 the paper): derive/paper/speed_difference.py, and its comparison with shooting."""
+
 import sympy as sp
 
 from ...core.symbols import beta, gamma, omega
@@ -23,7 +24,7 @@ def _expanded_difference():
     (a0, a1), (b0, b1) = SD.speed_coefficients(sp.S.Zero, 2)
     d1, d3 = sp.factor(-a1 / a0), sp.factor(-(b1 / a0 - a1 * b0 / a0**2))
     same(d1, 72 / (omega**2 + 144), "d1")
-    same(d3, -81 * (17 * omega**2 + 1872) / (omega**2 + 144)**3, "d3")
+    same(d3, -81 * (17 * omega**2 + 1872) / (omega**2 + 144) ** 3, "d3")
     D = SD.speed_difference(2)
     check = sp.series(D.subs(beta, sp.sqrt(sp.Symbol("_b2"))) / gamma, sp.Symbol("_b2"), 0, 2)
     if sp.simplify(check.removeO() - d1 - sp.Symbol("_b2") * d3) != 0:
@@ -42,17 +43,22 @@ def _eq27_difference(b, g, w):
 
 def _table():
     D = SD.speed_difference()
-    rows = ["| where | $\\beta$ | $\\gamma$ | $\\omega$ | $D$ numerical | Eq. 27 (error) | "
-            "first order in $\\gamma$ (error) |", "|---|---|---|---|---|---|---|"]
+    rows = [
+        "| where | $\\beta$ | $\\gamma$ | $\\omega$ | $D$ numerical | Eq. 27 (error) | "
+        "first order in $\\gamma$ (error) |",
+        "|---|---|---|---|---|---|---|",
+    ]
     errs = {"27": {}, "1": {}}
     for tag, (where, (b, g, w)) in DIFFERENCE_POINTS.items():
         ref = value(f"D_{tag}")
         e27 = _eq27_difference(b, g, w)
         e1 = float(D.subs({beta: b, gamma: g, omega: w}))
         errs["27"][tag], errs["1"][tag] = e27 / ref - 1, abs(e1 / ref - 1)
-        rows.append(f"| {where} | {b:g} | {g:g} | {w:g} | {num(f'D_{tag}')} | {e27:.4g} "
-                    f"({100 * abs(errs['27'][tag]):.3g} %) | {e1:.6g} "
-                    f"({100 * errs['1'][tag]:.3g} %) |")
+        rows.append(
+            f"| {where} | {b:g} | {g:g} | {w:g} | {num(f'D_{tag}')} | {e27:.4g} "
+            f"({100 * abs(errs['27'][tag]):.3g} %) | {e1:.6g} "
+            f"({100 * errs['1'][tag]:.3g} %) |"
+        )
     return "\n" + "\n".join(rows) + "\n", errs
 
 
@@ -74,17 +80,25 @@ def section_speed_difference():
     n = len(errs["1"])
     if not min(errs["27"].values()) > 0:
         raise RuntimeError("Eq. 27 should overestimate D everywhere in the table")
-    if sp.simplify(V0 + gamma * V1 - (beta**2 * (v02 + gamma * v12)
-                                      + beta**4 * (v04 + gamma * v14))) != 0:
+    if (
+        sp.simplify(
+            V0 + gamma * V1 - (beta**2 * (v02 + gamma * v12) + beta**4 * (v04 + gamma * v14))
+        )
+        != 0
+    ):
         raise RuntimeError("V0, V1 are not the sums of their orders")
     lo = [tag for tag in DIFFERENCE_POINTS if tag.startswith("s")]
     ratio = [value(f"D_{t}") for t in lo]
-    return "".join([r"""
+    return "".join(
+        [
+            r"""
 ## 15. The backward/forward difference to first order in $\gamma$ (not in the paper)
 
 **Goal.** The headline effect, that the backward orbit is faster than the forward one, as a
 formula: $D = (\lvert V_b\rvert - \lvert V_f\rvert)/2V_0$, with $V_0$ the speed at $\gamma = 0$.
-Eq. 27 predicts it """ + f"{1 + min(errs['27'].values()):.1f} to {1 + max(errs['27'].values()):.0f}" + r""" times too large (the table below), and adding back the $\gamma$ terms
+Eq. 27 predicts it """
+            + f"{1 + min(errs['27'].values()):.1f} to {1 + max(errs['27'].values()):.0f}"
+            + r""" times too large (the table below), and adding back the $\gamma$ terms
 of the mean of Eq. 26 that Eq. 27 drops (Section 13) does not repair it: those terms are only
 part of the $O(\gamma)$ change, and the change of the orbit itself is missing.
 
@@ -95,8 +109,11 @@ $\lvert V_b\rvert - \lvert V_f\rvert = V_f(-\gamma) - V_f(\gamma)$: twice the od
 in $\gamma$, with a minus sign. At $\gamma = 0$ both orbits swim equally fast, and the
 difference is, to leading order,
 """,
-        _d("D", r"-\frac{\gamma}{V_0}\,\frac{\partial V_f}{\partial\gamma}\Big|_{\gamma=0} + O(\gamma^3)"),
-        r"""
+            _d(
+                "D",
+                r"-\frac{\gamma}{V_0}\,\frac{\partial V_f}{\partial\gamma}\Big|_{\gamma=0} + O(\gamma^3)",
+            ),
+            r"""
 **Step 2: a regular expansion about the $\gamma = 0$ orbit.** Write the forward orbit as
 $z = (\theta, \phi) = z_0(t) + \gamma z_1(t) + O(\gamma^2)$: $z_0$ is the orbit at $\gamma = 0$ and
 $z_1$ the periodic solution of Eq. 4 linearised about $z_0$, forced by $\partial(\text{Eq. 4})/\partial\gamma$.
@@ -105,8 +122,8 @@ symmetric orbit satisfies $z(t + T/2) = -z(t)$ (odd harmonics only) and is odd i
 $z = \sum_{n\ \rm odd}\beta^n\big(z_{n0}(t) + \gamma z_{n1}(t)\big)$. At each order $n$ the
 unknown $z_n$ enters only through the linear part of Eq. 4 about $(0, 0)$,
 """,
-        _mat(r"\mathbf L_0 + \gamma\mathbf L_1", L),
-        r"""
+            _mat(r"\mathbf L_0 + \gamma\mathbf L_1", L),
+            r"""
 and the rest, $R_n$, is made of the lower orders (for $n = 1$ the forcing
 $\beta\sin\omega t\,(\tfrac{15}{4}, 6)^T$). On the harmonic $e^{ik\omega t}$ the problem is
 $(ik\omega - \mathbf L_0)z_{n0,k} = R_{n0,k}$ (the $\gamma = 0$ orbit) and then
@@ -119,15 +136,16 @@ $\beta^2/\omega^2$: the expansion is in $\beta$ and $\beta/\omega$.
 **Step 3: the mean speed.** Eq. 25 expanded in $(\theta, \phi, \beta)$ to fourth degree and
 averaged on the orbit (to $\beta^3$) gives $V_f = V_0 + \gamma V_1 + O(\gamma^2)$ with
 """,
-        _d("V_j", r"\beta^2 V_{j,2}(\omega) + \beta^4 V_{j,4}(\omega), \quad j = 0, 1"),
-        _sys([("V_{0,2}", v02), ("V_{0,4}", v04), ("V_{1,2}", v12), ("V_{1,4}", v14)]),
-        r"""
+            _d("V_j", r"\beta^2 V_{j,2}(\omega) + \beta^4 V_{j,4}(\omega), \quad j = 0, 1"),
+            _sys([("V_{0,2}", v02), ("V_{0,4}", v04), ("V_{1,2}", v12), ("V_{1,4}", v14)]),
+            r"""
 (the $\beta^2$ terms are R2 of Section 14 to first order in $\gamma$; the expansion about
 $\theta = \pi$ gives $-V_0 + \gamma V_1$, as Step 1 says), so that $V_b = -V_0 + \gamma V_1$ and
 """,
-        _sys([("D", r"-\gamma\,\frac{V_1}{V_0}"),
-              ("", gamma * d1 + gamma * beta**2 * d3)], "R3"),
-        r"""
+            _sys(
+                [("D", r"-\gamma\,\frac{V_1}{V_0}"), ("", gamma * d1 + gamma * beta**2 * d3)], "R3"
+            ),
+            r"""
 up to $O(\gamma^3, \gamma\beta^4)$. The effect is $72\gamma/(\omega^2 + 144)$ at small amplitude, and a larger amplitude
 lowers it. The table below and the reproduction evaluate the ratio
 $-\gamma V_1/V_0$ unexpanded (the same to this order).
@@ -144,18 +162,20 @@ its relative error does not fall with $\beta$.
 **Step 5: against the full model.** $D$ by shooting on the full Eq. 4 (both orbits and the
 forward one at $\gamma = 0$), and the two predictions (relative error in brackets):
 """,
-        table,
-        f"""
-Of the {n} points: Eq. 27 within 5 % at {_count(errs['27'], 0.05)}, within 20 % at
-{_count(errs['27'], 0.2)}; Eq. R3 within 5 % at {_count(errs['1'], 0.05)}, within 20 % at
-{_count(errs['1'], 0.2)} of them. Along the scaling the numerical $D$ halves with $\\beta$
+            table,
+            f"""
+Of the {n} points: Eq. 27 within 5 % at {_count(errs["27"], 0.05)}, within 20 % at
+{_count(errs["27"], 0.2)}; Eq. R3 within 5 % at {_count(errs["1"], 0.05)}, within 20 % at
+{_count(errs["1"], 0.2)} of them. Along the scaling the numerical $D$ halves with $\\beta$
 ({ratio[0]:.4f}, {ratio[1]:.4f}, {ratio[2]:.4f}) and Eq. R3's error falls by about 4 each time,
 its relative $O(\\beta^2)$ ($O(\\gamma^2)$ here, the $\\gamma^3$ term). Eq. R3 holds where
 $\\beta/\\omega$ and $\\gamma$ are small: along Fig. 5(a) ($\\beta = 1$, $\\gamma = 0.06$) from
-$\\omega = 2$ to 30 ({_pct(errs['1'], 'a_w2', 'a_w5', 'a_w10', 'a_w30')}) and along Fig. 5(c)
-($\\omega = 2$) to $\\beta = 1$ ({_pct(errs['1'], 'c_b05', 'c_b1')}), not at $\\beta = 2$
-({_pct(errs['1'], 'c_b2')}); in Fig. 5(b) ($\\beta = 2$, $\\gamma = 0.3$) only at large $\\omega$
-({_pct(errs['1'], 'b_w30', 'b_w10', 'b_w3')} at $\\omega$ = 30, 10, 3). Eq. 27 holds nowhere
+$\\omega = 2$ to 30 ({_pct(errs["1"], "a_w2", "a_w5", "a_w10", "a_w30")}) and along Fig. 5(c)
+($\\omega = 2$) to $\\beta = 1$ ({_pct(errs["1"], "c_b05", "c_b1")}), not at $\\beta = 2$
+({_pct(errs["1"], "c_b2")}); in Fig. 5(b) ($\\beta = 2$, $\\gamma = 0.3$) only at large $\\omega$
+({_pct(errs["1"], "b_w30", "b_w10", "b_w3")} at $\\omega$ = 30, 10, 3). Eq. 27 holds nowhere
 for $D$, although it gets $V$ itself (Section 13).
 """,
-        box(BOX15)])
+            box(BOX15),
+        ]
+    )

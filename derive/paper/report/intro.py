@@ -1,6 +1,7 @@
 """The opening of docs/derivation.md: what it derives, how to read it, Section 1 (the
 swimmer, the assumptions, the notation).
 """
+
 from ...core import mechanics as M
 from .common import _d, _tex, box, erratum
 
@@ -104,20 +105,26 @@ assert sp.expand(h*tt.cross(B)[2] - h*(b*sp.sin(W*t)*sp.cos(th) - c*sp.sin(th)))
 
 def section_intro():
     Bx, By = M.magnetic_field()
-    return "".join([
-        HEAD, SECTION1,
-        _d(r"\mathbf B(t)", _tex(Bx) + r"\,\hat{\mathbf x} + " + _tex(By) + r"\,\hat{\mathbf y}",
-           "1"),
-        erratum("eq1_time"),
-        r"""
+    return "".join(
+        [
+            HEAD,
+            SECTION1,
+            _d(
+                r"\mathbf B(t)",
+                _tex(Bx) + r"\,\hat{\mathbf x} + " + _tex(By) + r"\,\hat{\mathbf y}",
+                "1",
+            ),
+            erratum("eq1_time"),
+            r"""
 **Step 1: the torque.** With $\hat{\mathbf t} = (\cos\theta, \sin\theta, 0)$ and
 $\mathbf B = (c, b\sin\Omega t, 0)$ the cross product has only a $z$ component,
 $L = h(\hat{\mathbf t}\times\mathbf B)\cdot\hat{\mathbf z}$:
 """,
-        _d("L", M.magnetic_torque()),
-        r"""
+            _d("L", M.magnetic_torque()),
+            r"""
 The paper groups its formulas by $G = k\phi - L$, minus the sum of the spring torque $-k\phi$
 and the magnetic torque; the derivation below uses $L$ and $k\phi$ themselves.
 """,
-        box(BOX1),
-    ])
+            box(BOX1),
+        ]
+    )

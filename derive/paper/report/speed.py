@@ -1,6 +1,7 @@
 """The sections of docs/derivation.md on the mean speed: Eq. 21-27 for both orbits, and the
 exact small-beta speeds with their optimum (not in the paper).
 """
+
 import sympy as sp
 
 from ...core.symbols import beta, gamma, omega, t
@@ -10,8 +11,25 @@ from .. import printed as P
 from ..notes import SMALL_BETA, SMALL_BETA_POINTS
 from ..symbols import c1, d1
 from ..texfmt import same
-from .common import (A1F_sym, Sig_sym, W1_sym, W5_sym, _d, _mat, _sys, _tex, a1, agrees, box, cos,
-                     erratum, num, pct, sin, value)
+from .common import (
+    A1F_sym,
+    Sig_sym,
+    W1_sym,
+    W5_sym,
+    _d,
+    _mat,
+    _sys,
+    _tex,
+    a1,
+    agrees,
+    box,
+    cos,
+    erratum,
+    num,
+    pct,
+    sin,
+    value,
+)
 
 W1, W5 = omega**2 + 144, 5 * omega**2 + 144
 SIGMA = 2 * (9 * beta**2 * W5**2 + 32 * omega**2 * W1**2)
@@ -38,12 +56,16 @@ def _quadratic():
 
 def _speed_table():
     rows = ["| orbit | numerical $V$ | Eq. 27 | whole mean of Eq. 26 |", "|---|---|---|---|"]
-    for key, label in (("back", "backward ($\\bar\\theta = \\pi$)"),
-                       ("fwd", "forward ($\\bar\\theta = 0$)")):
+    for key, label in (
+        ("back", "backward ($\\bar\\theta = \\pi$)"),
+        ("fwd", "forward ($\\bar\\theta = 0$)"),
+    ):
         ref = value(f"V_{key}_numeric")
-        rows.append(f"| {label} | {num(f'V_{key}_numeric')} | {num(f'V_{key}_eq27')} "
-                    f"({pct(value(f'V_{key}_eq27'), ref)} %) | {num(f'V_{key}_full')} "
-                    f"({pct(value(f'V_{key}_full'), ref)} %) |")
+        rows.append(
+            f"| {label} | {num(f'V_{key}_numeric')} | {num(f'V_{key}_eq27')} "
+            f"({pct(value(f'V_{key}_eq27'), ref)} %) | {num(f'V_{key}_full')} "
+            f"({pct(value(f'V_{key}_full'), ref)} %) |"
+        )
     return "\n" + "\n".join(rows) + "\n"
 
 
@@ -69,7 +91,7 @@ assert sp.expand(V + sp.Rational(3, 64)*(4*b*b1 + 16*c1**2 + 4*b*d1 + 16*d1**2) 
 
 
 def section_speed():
-    b1_of_a1, (k2, k1, k0) = _quadratic()
+    _b1_of_a1, (k2, k1, k0) = _quadratic()
     sols = {name: _solution(center) for center, name in CENTERS}
     phi_eqs = {name: As.phi_equation_expanded(center) for center, name in CENTERS}
     cd = {name: As.phi_harmonic_coefficients(center) for center, name in CENTERS}
@@ -80,20 +102,30 @@ def section_speed():
     if x0 != 0 or x1 != 0:
         raise RuntimeError("Eq. 25 should have no terms below delta^2")
     orders = As.term_orders(full["backward"])
-    order_rows = "\n".join(f"| ${_tex(term)}$ | $\\varepsilon^{{{_tex(o)}}}$ | "
-                           f"{'yes' if o <= As.EQ27_ORDER else 'no'} |"
-                           for term, o in sorted(orders.items(), key=lambda x: (x[1], str(x[0]))))
+    order_rows = "\n".join(
+        f"| ${_tex(term)}$ | $\\varepsilon^{{{_tex(o)}}}$ | "
+        f"{'yes' if o <= As.EQ27_ORDER else 'no'} |"
+        for term, o in sorted(orders.items(), key=lambda x: (x[1], str(x[0])))
+    )
     first = _eq27_small_beta()
     g0, w0 = SMALL_BETA_POINTS["g006_w2"]
     first_num = float(first.subs({omega: w0})) * g0
     for eq in ("Eq. 21", "Eq. 24", "Eq. 26", "Eq. 27"):
         agrees(eq)
     a1p, b1p = P.eq21()
-    same((2 * (sp.sqrt(Sig_sym) - 8 * omega * W1_sym) / (3 * beta * W5_sym)).subs(SUB), a1p,
-         "a1 as printed (Eq. 21)")
-    same((32 * omega * (8 * omega * W1_sym - sp.sqrt(Sig_sym)) / (beta * W5_sym**2)).subs(SUB), b1p,
-         "b1 as printed (Eq. 21)")
-    return "".join([r"""
+    same(
+        (2 * (sp.sqrt(Sig_sym) - 8 * omega * W1_sym) / (3 * beta * W5_sym)).subs(SUB),
+        a1p,
+        "a1 as printed (Eq. 21)",
+    )
+    same(
+        (32 * omega * (8 * omega * W1_sym - sp.sqrt(Sig_sym)) / (beta * W5_sym**2)).subs(SUB),
+        b1p,
+        "b1 as printed (Eq. 21)",
+    )
+    return "".join(
+        [
+            r"""
 ## 13. The mean speed (Eq. 21-27), backward and forward
 
 **Goal.** A closed formula for the mean speed $V$ on the symmetric orbits, following Section
@@ -109,48 +141,52 @@ $-\tfrac35(-4a_1\omega + 15\beta + 48b_1) - 12a_1\omega - b_1\omega^2 + 9\beta =
 $\beta$ terms cancel and $-\tfrac{48}{5}a_1\omega - (\omega^2 + \tfrac{144}{5})b_1 = 0$ is left: $b_1$ is
 linear in $a_1$. With $W_1 = \omega^2 + 144$ and $W_5 = 5\omega^2 + 144$,
 """,
-        _d("b_1", -48 * omega * a1 / W5_sym),
-        r"""
+            _d("b_1", -48 * omega * a1 / W5_sym),
+            r"""
 and Eq. 16 with it, multiplied by $32W_5$, becomes the quadratic
 $\kappa_2a_1^2 + \kappa_1a_1 + \kappa_0 = 0$ with
 """,
-        _sys([(r"\kappa_2", k2), (r"\kappa_1", k1), (r"\kappa_0", k0)]),
-        r"""
+            _sys([(r"\kappa_2", k2), (r"\kappa_1", k1), (r"\kappa_0", k0)]),
+            r"""
 Its small root (the one that vanishes with $\beta$), with $\Sigma = 2(9\beta^2W_5^2 + 32\omega^2W_1^2)$,
 written without the difference of nearly equal numbers that the textbook root formula forms
 at small $\beta$ (multiply numerator and denominator by the conjugate):
 """,
-        _sys([("a_1", sols["backward"][0]), ("b_1", sols["backward"][1])], "21"),
-        r"""
+            _sys([("a_1", sols["backward"][0]), ("b_1", sols["backward"][1])], "21"),
+            r"""
 The paper prints the textbook form, $a_1 = 2(\sqrt\Sigma - 8\omega W_1)/(3\beta W_5)$ and
 $b_1 = 32\omega(8\omega W_1 - \sqrt\Sigma)/(\beta W_5^2)$, with $W_1$, $W_5$, $\Sigma$ written out:
 the same functions. About $\theta = 0$ the same steps give the same magnitudes with the
 opposite sign of $a_1$:
 """,
-        _sys([(r"a_1^{\rm fwd}", sols["forward"][0]),
-              (r"b_1^{\rm fwd}", -48 * omega * A1F_sym / W5_sym)]),
-        r"""
+            _sys(
+                [
+                    (r"a_1^{\rm fwd}", sols["forward"][0]),
+                    (r"b_1^{\rm fwd}", -48 * omega * A1F_sym / W5_sym),
+                ]
+            ),
+            r"""
 **Step 2: the joint angle.** For $\phi$ the same first-harmonic ansatz, without a mean (the
 orbit is symmetric):
 """,
-        _d(r"\phi", c1 * cos(omega * t) + d1 * sin(omega * t), "22"),
-        r"""
+            _d(r"\phi", c1 * cos(omega * t) + d1 * sin(omega * t), "22"),
+            r"""
 $\phi$ obeys Eq. 6, a first-order equation. With $\sin\theta$, $\cos\theta$ expanded to second
 order about $\pi$ (backward) and about 0 (forward), with $\tilde\theta$ the deviation,
 """,
-        _sys([("0", phi_eqs["backward"]), ("0", phi_eqs["forward"])], "23"),
-        erratum("eq23_phi"),
-        r"""
+            _sys([("0", phi_eqs["backward"]), ("0", phi_eqs["forward"])], "23"),
+            erratum("eq23_phi"),
+            r"""
 **Step 3: project** on $\cos\omega t$ and $\sin\omega t$ with
 $\tilde\theta = a_1\cos\omega t + b_1\sin\omega t$: two linear equations for $c_1$, $d_1$.
 Backward:
 """,
-        _sys([("c_1", cd["backward"][0]), ("d_1", cd["backward"][1])], "24"),
-        r"""
+            _sys([("c_1", cd["backward"][0]), ("d_1", cd["backward"][1])], "24"),
+            r"""
 and forward:
 """,
-        _sys([(r"c_1^{\rm fwd}", cd["forward"][0]), (r"d_1^{\rm fwd}", cd["forward"][1])]),
-        r"""
+            _sys([(r"c_1^{\rm fwd}", cd["forward"][0]), (r"d_1^{\rm fwd}", cd["forward"][1])]),
+            r"""
 **Step 4: expand $\dot x$ for small motions.** Put $\theta = \pi + \delta\tilde\theta$ (or
 $\delta\tilde\theta$ forward), $\phi \to \delta\phi$ and $\beta \to \delta\beta$ in Eq. 25 (the
 motion and the forcing are small together; $\gamma$ is a parameter) and expand in $\delta$.
@@ -162,32 +198,36 @@ $\mu \approx \beta\sin\omega t - \gamma\tilde\theta$. The $\delta^0$ and $\delta
 identically zero (a swimmer that does not flap does not move, and to first order it only
 wobbles), and the $\delta^2$ term is, backward and forward,
 """,
-        _sys([(r"\dot x", x26["backward"]), (r"\dot x^{\rm fwd}", x26["forward"])], "26"),
-        r"""
+            _sys([(r"\dot x", x26["backward"]), (r"\dot x^{\rm fwd}", x26["forward"])], "26"),
+            r"""
 **Step 5: average** over a period on the first harmonics of $\tilde\theta$ and $\phi$ (the mean
 of a product of two first harmonics: $\overline{\cos^2} = \overline{\sin^2} = \tfrac12$,
 $\overline{\sin\cos} = 0$; for instance $\overline{\beta\sin\omega t\,\tilde\theta} = \tfrac12\beta b_1$):
 """,
-        _sys([(r"\overline{\dot x}", full["backward"]),
-              (r"\overline{\dot x}^{\rm fwd}", full["forward"])]),
-        r"""
+            _sys(
+                [
+                    (r"\overline{\dot x}", full["backward"]),
+                    (r"\overline{\dot x}^{\rm fwd}", full["forward"]),
+                ]
+            ),
+            r"""
 **Step 6: keep what Eq. 27 keeps.** On the solution $a_1, c_1 = O(\beta/\omega) = O(\varepsilon^{3/2})$
 and $b_1, d_1 = O(\beta/\omega^2) = O(\varepsilon^2)$, and the terms of the backward mean have
 the orders (the forward ones alike)
 """,
-        "\n| term | order | in Eq. 27 |\n|---|---|---|\n" + order_rows + "\n",
-        r"""
+            "\n| term | order | in Eq. 27 |\n|---|---|---|\n" + order_rows + "\n",
+            r"""
 Eq. 27 keeps everything to $O(\varepsilon^4)$, and so does its forward analogue:
 """,
-        _sys([("V", kept["backward"]), (r"V^{\rm fwd}", kept["forward"])], "27"),
-        r"""
+            _sys([("V", kept["backward"]), (r"V^{\rm fwd}", kept["forward"])], "27"),
+            r"""
 With Eq. 21 and Eq. 24 inserted, each is a closed formula $V(\beta, \gamma, \omega)$. At
 $\beta = 1$, $\gamma = 0.06$, $\omega = 2$ the backward orbit swims towards $-\hat{\mathbf x}$, the
 forward one towards $+\hat{\mathbf x}$, the backward one faster, as the paper finds (difference
 from the numerical $V$ of the full model in brackets):
 """,
-        _speed_table(),
-        r"""
+            _speed_table(),
+            r"""
 **What "consistent" means here.** Eq. 27 is a consistent truncation of the mean in Step 5
 *given* $a_1, b_1, c_1, d_1$: what it drops is $O(\varepsilon^5)$. It is not a consistent
 expansion of $V$ itself, for the reason of Section 12: Eq. 21 comes from Eqs. 16 and 19, which
@@ -195,27 +235,33 @@ drop $\gamma$ terms (such as $-9a_1\gamma$ and $\tfrac{15}{4}a_1\gamma\omega$) o
 as terms of Eq. 27. Section 14 measures the effect exactly: for small $\beta$, Eq. 27 differs
 from the exact speed by the factor $1 + \gamma\,f(\omega) + O(\gamma^2)$ with
 """,
-        _d(r"f(\omega)", first),
-        f"""
+            _d(r"f(\omega)", first),
+            f"""
 $f(2) = {float(first.subs(omega, 2)):.3f}$, so at $\\gamma = {g0}$, $\\omega = {w0:g}$ Eq. 27 is
 {100 * first_num:.1f} % off even where the expansion should be best (Section 14 gives the
 numbers).
 """,
-        box(BOX13)])
+            box(BOX13),
+        ]
+    )
 
 
 def _small_beta_table():
-    rows = ["| $\\gamma$, $\\omega$ | orbit | numerical $V/\\beta^2$ | exact | Eq. 27 |",
-            "|---|---|---|---|---|"]
+    rows = [
+        "| $\\gamma$, $\\omega$ | orbit | numerical $V/\\beta^2$ | exact | Eq. 27 |",
+        "|---|---|---|---|---|",
+    ]
     for tag in ("g006_w2", "g01_w2", "g01_w10"):
         g, w = SMALL_BETA_POINTS[tag]
         for key, label in (("back", "backward"), ("fwd", "forward")):
             ref = value(f"Vb2_{key}_numeric_{tag}")
-            rows.append(f"| {g:g}, {w:g} | {label} | {num(f'Vb2_{key}_numeric_{tag}')} | "
-                        f"{num(f'Vb2_{key}_exact_{tag}')} "
-                        f"({pct(value(f'Vb2_{key}_exact_{tag}'), ref, 4)} %) | "
-                        f"{num(f'Vb2_{key}_eq27_{tag}')} "
-                        f"({pct(value(f'Vb2_{key}_eq27_{tag}'), ref)} %) |")
+            rows.append(
+                f"| {g:g}, {w:g} | {label} | {num(f'Vb2_{key}_numeric_{tag}')} | "
+                f"{num(f'Vb2_{key}_exact_{tag}')} "
+                f"({pct(value(f'Vb2_{key}_exact_{tag}'), ref, 4)} %) | "
+                f"{num(f'Vb2_{key}_eq27_{tag}')} "
+                f"({pct(value(f'Vb2_{key}_eq27_{tag}'), ref)} %) |"
+            )
     return "\n" + "\n".join(rows) + "\n"
 
 
@@ -223,7 +269,9 @@ def _optimum_table():
     rows = ["| $\\omega$ | numerical $V/\\beta^2$ | exact $V_2$ |", "|---|---|---|"]
     for tag in ("g006_w05", "g006_wopt", "g006_w1"):
         _, w = SMALL_BETA_POINTS[tag]
-        rows.append(f"| {w:.4g} | {num(f'Vb2_fwd_numeric_{tag}')} | {num(f'Vb2_fwd_exact_{tag}')} |")
+        rows.append(
+            f"| {w:.4g} | {num(f'Vb2_fwd_numeric_{tag}')} | {num(f'Vb2_fwd_exact_{tag}')} |"
+        )
     return "\n" + "\n".join(rows) + "\n"
 
 
@@ -237,28 +285,39 @@ assert sp.simplify(V2 - sp.Rational(27, 4)/((w - 9*g/w)**2 + (12 + sp.Rational(1
 """
 
 
-TIDY_V2 = (r"\frac{27/4}{(\omega - 9\gamma/\omega)^2 + (12 + \tfrac{15}{4}\gamma)^2}")
-TIDY_BACK = (r"-\frac{27/4}{(\omega + 9\gamma/\omega)^2 + (12 - \tfrac{15}{4}\gamma)^2}")
+TIDY_V2 = r"\frac{27/4}{(\omega - 9\gamma/\omega)^2 + (12 + \tfrac{15}{4}\gamma)^2}"
+TIDY_BACK = r"-\frac{27/4}{(\omega + 9\gamma/\omega)^2 + (12 - \tfrac{15}{4}\gamma)^2}"
 
 
 def section_small_beta():
     V2 = LR.V2()
-    tidy = sp.Rational(27, 4) / ((omega - 9 * gamma / omega)**2 + (12 + sp.Rational(15, 4) * gamma)**2)
+    tidy = sp.Rational(27, 4) / (
+        (omega - 9 * gamma / omega) ** 2 + (12 + sp.Rational(15, 4) * gamma) ** 2
+    )
     same(tidy, V2, "V2")
     back = LR.backward_speed() / beta**2
-    back_tidy = -sp.Rational(27, 4) / ((omega + 9 * gamma / omega)**2
-                                       + (12 - sp.Rational(15, 4) * gamma)**2)
+    back_tidy = -sp.Rational(27, 4) / (
+        (omega + 9 * gamma / omega) ** 2 + (12 - sp.Rational(15, 4) * gamma) ** 2
+    )
     same(back_tidy, back, "backward V2")
     w_opt = LR.speed_optimum()
     if w_opt != 3 * sp.sqrt(gamma):
         raise RuntimeError(f"unexpected optimum {w_opt}")
     g_opt, w_num = SMALL_BETA_POINTS["g006_wopt"]
     J = sp.Matrix([[-sp.Rational(15, 4) * gamma, -6], [-6 * gamma, -12]])
-    worst = max(abs(value(f"Vb2_{k}_exact_{tag}") / value(f"Vb2_{k}_numeric_{tag}") - 1)
-                for tag in ("g006_w2", "g01_w2", "g01_w10") for k in ("back", "fwd"))
-    worst27 = [abs(value(f"Vb2_{k}_eq27_{tag}") / value(f"Vb2_{k}_numeric_{tag}") - 1)
-               for tag in ("g006_w2", "g01_w2", "g01_w10") for k in ("back", "fwd")]
-    return "".join([r"""
+    worst = max(
+        abs(value(f"Vb2_{k}_exact_{tag}") / value(f"Vb2_{k}_numeric_{tag}") - 1)
+        for tag in ("g006_w2", "g01_w2", "g01_w10")
+        for k in ("back", "fwd")
+    )
+    worst27 = [
+        abs(value(f"Vb2_{k}_eq27_{tag}") / value(f"Vb2_{k}_numeric_{tag}") - 1)
+        for tag in ("g006_w2", "g01_w2", "g01_w10")
+        for k in ("back", "fwd")
+    ]
+    return "".join(
+        [
+            r"""
 ## 14. The exact small-$\beta$ speed and its optimum (not in the paper)
 
 **Goal.** The mean speed of both orbits to leading order in $\beta$ exactly, without the
@@ -270,10 +329,13 @@ first order Eq. 4 (or Eq. 5, the same at this order) about $(0, 0)$ is a linear 
 by $\beta\sin\omega t$: $\dot\theta = -\tfrac{15}{4}\gamma\theta - 6\phi + \tfrac{15}{4}\beta\sin\omega t$ and
 $\dot\phi = -6\gamma\theta - 12\phi + 6\beta\sin\omega t$, that is
 """,
-        _d(r"\frac{d}{dt}(\theta, \phi)^T", r"\mathbf J(\theta, \phi)^T + \beta\sin\omega t\,"
-           r"(\tfrac{15}{4}, 6)^T"),
-        _mat(r"\mathbf J", J),
-        r"""
+            _d(
+                r"\frac{d}{dt}(\theta, \phi)^T",
+                r"\mathbf J(\theta, \phi)^T + \beta\sin\omega t\,"
+                r"(\tfrac{15}{4}, 6)^T",
+            ),
+            _mat(r"\mathbf J", J),
+            r"""
 **Step 2: complex amplitudes.** Write $\sin\omega t = \mathrm{Im}\,e^{i\omega t}$ and
 $(\theta, \phi) = \beta\,\mathrm{Im}\big((\Theta, \Phi)\,e^{i\omega t}\big)$; then
 $(i\omega - \mathbf J)(\Theta, \Phi)^T = (\tfrac{15}{4}, 6)^T$, with
@@ -289,22 +351,24 @@ $V/\beta^2 = \tfrac34\lvert\Phi\rvert^2 + \tfrac{3}{16}\big(\gamma\lvert\Theta\r
 Over the common denominator $\lvert\Delta_J\rvert^2$ the numerator collects to $\tfrac{27}{4}\omega^2$:
 $V = \beta^2V_2 + O(\beta^4)$ ($V$ is even in $\beta$, Section 6) with
 """,
-        _d("V_2", TIDY_V2, "R2"),
-        r"""
-that is $V_2 = """ + _tex(V2) + r"""$.
+            _d("V_2", TIDY_V2, "R2"),
+            r"""
+that is $V_2 = """
+            + _tex(V2)
+            + r"""$.
 
 **Step 4: the backward orbit by symmetry.** By Section 6 the backward orbit at $(\beta, \gamma)$
 is the forward one at $(\beta, -\gamma)$ turned round, so its speed is $-\beta^2V_2(-\gamma)$, which
 the expansion about $\theta = \pi$ confirms term by term:
 """,
-        _d(r"V^{\rm back}/\beta^2", TIDY_BACK),
-        r"""
+            _d(r"V^{\rm back}/\beta^2", TIDY_BACK),
+            r"""
 **Step 5: the optimum.** Only $(\omega \mp 9\gamma/\omega)^2$ depends on $\omega$. Forward, it is
 zero at $\omega^2 = 9\gamma$; backward, $\omega + 9\gamma/\omega \ge 6\sqrt\gamma$ with equality at
 the same place. Both speeds are largest at
 """,
-        _d(r"\omega^*", w_opt),
-        r"""
+            _d(r"\omega^*", w_opt),
+            r"""
 with $V_2(\omega^*) = 108/(48 + 15\gamma)^2$ forward and
 $\tfrac{27}{4}/\big(36\gamma + (12 - \tfrac{15}{4}\gamma)^2\big)$ backward: the frequency at which the
 forcing resonates with the static field's restoring stiffness $9\gamma$ (the determinant of
@@ -313,20 +377,23 @@ decreases with $\omega$: the "no interior optimum" of the $\gamma$-free leading 
 describes that truncation, not the swimmer. (The optima of the paper's Fig. 5, at
 $\beta \approx 1$ and $\omega \approx 2$-4, are not this small-$\beta$ one.)
 
-**Step 6: against the full model.** Shooting on the full Eq. 4 at $\beta = """ + f"{SMALL_BETA:g}"
-        + r"""$ (difference from the numerical value in brackets):
+**Step 6: against the full model.** Shooting on the full Eq. 4 at $\beta = """
+            + f"{SMALL_BETA:g}"
+            + r"""$ (difference from the numerical value in brackets):
 """,
-        _small_beta_table(),
-        f"""
+            _small_beta_table(),
+            f"""
 The exact law agrees with the full model to {100 * worst:.4f} % (the $O(\\beta^2)$ relative
 correction), where Eq. 27 is {100 * min(worst27):.1f}-{100 * max(worst27):.1f} % off. Around the
 optimum, at $\\gamma = {g_opt}$ ($\\omega^* = {w_num:.4f}$), the numerical speed has the interior
 maximum that R2 predicts:
 """,
-        _optimum_table(),
-        r"""
+            _optimum_table(),
+            r"""
 The reproduction draws R2 beside Eq. 27 in Fig. 5(a) and (c) and names the range of $\beta$
 along Fig. 5(c) where it is within 5 % of the full model (Appendix A): a law for small $\beta$,
 it is not meant for the $\beta \approx 1$ of Fig. 5(a).
 """,
-        box(BOX14)])
+            box(BOX14),
+        ]
+    )

@@ -6,6 +6,7 @@ of its result in one call (``single_orbit``, ``floquet_values``).  One module th
 best whole: the one compiled path from a guess to an orbit's values, each part called
 only from the others here or from the atlas's walk, which runs the same path.
 """
+
 import math
 import sys
 from dataclasses import dataclass
@@ -13,10 +14,33 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ..integrate import (I_LOGDET, I_MEAN, I_X, integrate_level, MONODROMY, N_ERR_MONODROMY, N_VAR,
-                         QUADRATURES, STATUS_MESSAGES, SUCCESS)
-from .segments import (corner, DECAY_TARGET, evaluate, FRACTION, GROWTH_TARGET, IntegrationError,
-                       LOOSEST_RTOL, Mesh, node_times, noise_floor, residual, Segments, SINGLE)
+from ..integrate import (
+    I_LOGDET,
+    I_MEAN,
+    I_X,
+    MONODROMY,
+    N_ERR_MONODROMY,
+    N_VAR,
+    QUADRATURES,
+    STATUS_MESSAGES,
+    SUCCESS,
+    integrate_level,
+)
+from .segments import (
+    DECAY_TARGET,
+    FRACTION,
+    GROWTH_TARGET,
+    LOOSEST_RTOL,
+    SINGLE,
+    IntegrationError,
+    Mesh,
+    Segments,
+    corner,
+    evaluate,
+    node_times,
+    noise_floor,
+    residual,
+)
 
 #: the smallest normal float (floquet.LogMonodromy.product)
 FLOAT_MIN = sys.float_info.min
@@ -149,7 +173,7 @@ def solve_cyclic(M, c, b):
     n0, n1 = last[0], last[1]
     for k in range(K - 2, -1, -1):
         u0, u1 = _mul2(U2[k], last[0], last[1])
-        v0, v1 = _mul2(U1[k], n0, n1)        # at k = K-2 the next node is the last one
+        v0, v1 = _mul2(U1[k], n0, n1)  # at k = K-2 the next node is the last one
         r0 = rho[k, 0] - u0 - v0
         r1 = rho[k, 1] - u1 - v1
         if R[k, 0, 0] == 0.0 or R[k, 1, 1] == 0.0:
@@ -166,13 +190,13 @@ def solve_cyclic(M, c, b):
 class ShootingResult:
     nodes: np.ndarray
     mesh: Mesh
-    segments: Segments      # at the final integration tolerance
-    residual: float         # max |r_k|
+    segments: Segments  # at the final integration tolerance
+    residual: float  # max |r_k|
     iterations: int
     converged: bool
     message: str
     nfev: int
-    noise_floor: float = math.nan       # at the final nodes (``noise_floor``)
+    noise_floor: float = math.nan  # at the final nodes (``noise_floor``)
     #: the integration's rtol, atol and max_steps (for evaluations at the final nodes)
     integration: dict = None
 
@@ -186,15 +210,14 @@ _CONVERGED, _MAX_ITER, _SINGULAR, _STALLED, _FAILED = 0, 1, 2, 3, 4
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs, logdets,
-                quad):
+def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs, logdets, quad):
     """The flow over every segment into ends, jacs, logdets: the state, the monodromy and
     int tr J (error norm over the state and the monodromy), with x and the means where
     ``quad`` (the same steps: quadratures are not in the norm).  Returns (status,
     failing segment, nfev, x, int theta, int phi), the sums nan without ``quad``."""
     K = nodes.shape[0]
     level = QUADRATURES if quad else MONODROMY
-    n_err = N_ERR_MONODROMY + 0 * K          # not literal constants (integrate.derivative)
+    n_err = N_ERR_MONODROMY + 0 * K  # not literal constants (integrate.derivative)
     y0 = np.zeros(11)
     none_t, none_rows = np.empty(0), np.empty((0, N_VAR))
     nfev = 0
@@ -203,9 +226,21 @@ def _flow_nodes(nodes, t, beta, gamma, omega, rtol, atol, max_steps, ends, jacs,
         for i in range(11):
             y0[i] = 0.0
         y0[0], y0[1], y0[2], y0[5] = nodes[k, 0], nodes[k, 1], 1.0, 1.0
-        y, status, _, _, nf = integrate_level(y0, t[k], t[k + 1], beta, gamma, omega, level,
-                                              n_err, rtol, atol, max_steps, none_t,
-                                              none_rows)
+        y, status, _, _, nf = integrate_level(
+            y0,
+            t[k],
+            t[k + 1],
+            beta,
+            gamma,
+            omega,
+            level,
+            n_err,
+            rtol,
+            atol,
+            max_steps,
+            none_t,
+            none_rows,
+        )
         if status != SUCCESS:
             return status, k, nfev, x, ith, iph
         nfev += nf
@@ -257,20 +292,22 @@ def _noise_floor_of(jacs, nodes, rtol, atol):
                 zmax = a
     g = 0.0
     for k in range(K):
-        nrm = math.sqrt(jacs[k, 0, 0] ** 2 + jacs[k, 0, 1] ** 2 + jacs[k, 1, 0] ** 2
-                        + jacs[k, 1, 1] ** 2)
+        nrm = math.sqrt(
+            jacs[k, 0, 0] ** 2 + jacs[k, 0, 1] ** 2 + jacs[k, 1, 0] ** 2 + jacs[k, 1, 1] ** 2
+        )
         if nrm != nrm:
             g = math.nan
             break
         if nrm > g:
             g = nrm
-    growth = 1.0 if not g > 1.0 else g          # max(1.0, nan) is 1.0, as in Python
+    growth = 1.0 if not g > 1.0 else g  # max(1.0, nan) is 1.0, as in Python
     return (rtol * (1.0 + zmax) + atol) * growth
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_iter, rtol,
-                   atol, max_steps):
+def _newton_kernel(
+    nodes0, t, symmetric, center, beta, gamma, omega, tol, max_iter, rtol, atol, max_steps
+):
     """``newton`` compiled end to end (tol nan: the default test).  Returns (outcome,
     integration status, failing segment, nodes, ends, jacs, logdets, |r|, iterations,
     nfev, noise floor, x, int theta, int phi)."""
@@ -282,19 +319,45 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
     ends_t, jacs_t, logdets_t = np.empty((K, 2)), np.empty((K, 2, 2)), np.empty(K)
     r, r_t, b = np.empty(2 * K), np.empty(2 * K), np.empty(2 * K)
     has_tol = not math.isnan(tol)
-    always = has_tol or not has_tol         # True, not a literal (integrate.derivative)
+    always = has_tol or not has_tol  # noqa: SIM221 True, not a literal (integrate.derivative)
     tol_ls = tol if has_tol else 0.0
     nfev = 0
     it = 0
     x_t = ith_t = iph_t = math.nan
     floor = math.nan
     acc = LOOSEST_RTOL
-    st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc, atol * acc / rtol,
-                                          max_steps, ends, jacs, logdets, acc <= rtol)
+    st, kf, nf, x, ith, iph = _flow_nodes(
+        nodes,
+        t,
+        beta,
+        gamma,
+        omega,
+        acc,
+        atol * acc / rtol,
+        max_steps,
+        ends,
+        jacs,
+        logdets,
+        acc <= rtol,
+    )
     nfev += nf
     if st != SUCCESS:
-        return (_FAILED, st, kf, nodes, ends, jacs, logdets, math.nan, it, nfev, floor,
-                math.nan, math.nan, math.nan)
+        return (
+            _FAILED,
+            st,
+            kf,
+            nodes,
+            ends,
+            jacs,
+            logdets,
+            math.nan,
+            it,
+            nfev,
+            floor,
+            math.nan,
+            math.nan,
+            math.nan,
+        )
     norm = _residual_into(ends, nodes, symmetric, center, r)
     outcome = _CONVERGED
     while True:
@@ -303,14 +366,39 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
             if acc <= rtol:
                 outcome = _CONVERGED
                 break
-            acc = rtol                                   # confirm at the final tolerance
-            st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
-                                                  atol * acc / rtol, max_steps, ends, jacs,
-                                                  logdets, always)
+            acc = rtol  # confirm at the final tolerance
+            st, kf, nf, x, ith, iph = _flow_nodes(
+                nodes,
+                t,
+                beta,
+                gamma,
+                omega,
+                acc,
+                atol * acc / rtol,
+                max_steps,
+                ends,
+                jacs,
+                logdets,
+                always,
+            )
             nfev += nf
             if st != SUCCESS:
-                return (_FAILED, st, kf, nodes, ends, jacs, logdets, norm, it, nfev, floor,
-                        x, ith, iph)
+                return (
+                    _FAILED,
+                    st,
+                    kf,
+                    nodes,
+                    ends,
+                    jacs,
+                    logdets,
+                    norm,
+                    it,
+                    nfev,
+                    floor,
+                    x,
+                    ith,
+                    iph,
+                )
             norm = _residual_into(ends, nodes, symmetric, center, r)
             continue
         if it >= max_iter:
@@ -335,9 +423,20 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
             for k in range(K):
                 z_try[k, 0] = nodes[k, 0] + lam * dz[2 * k]
                 z_try[k, 1] = nodes[k, 1] + lam * dz[2 * k + 1]
-            st, kf, nf, x_t, ith_t, iph_t = _flow_nodes(z_try, t, beta, gamma, omega, acc,
-                                                        atol * acc / rtol, max_steps, ends_t,
-                                                        jacs_t, logdets_t, acc <= rtol)
+            st, kf, nf, x_t, ith_t, iph_t = _flow_nodes(
+                z_try,
+                t,
+                beta,
+                gamma,
+                omega,
+                acc,
+                atol * acc / rtol,
+                max_steps,
+                ends_t,
+                jacs_t,
+                logdets_t,
+                acc <= rtol,
+            )
             if st == SUCCESS:
                 nfev += nf
                 n_try = _residual_into(ends_t, z_try, symmetric, center, r_t)
@@ -349,15 +448,40 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
             if lam < 1e-4:
                 break
         if lam < 1e-4:
-            if acc_now > rtol:           # the step came from a loose evaluation: redo it
+            if acc_now > rtol:  # the step came from a loose evaluation: redo it
                 acc = rtol
-                st, kf, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
-                                                      atol * acc / rtol, max_steps, ends,
-                                                      jacs, logdets, always)
+                st, kf, nf, x, ith, iph = _flow_nodes(
+                    nodes,
+                    t,
+                    beta,
+                    gamma,
+                    omega,
+                    acc,
+                    atol * acc / rtol,
+                    max_steps,
+                    ends,
+                    jacs,
+                    logdets,
+                    always,
+                )
                 nfev += nf
                 if st != SUCCESS:
-                    return (_FAILED, st, kf, nodes, ends, jacs, logdets, norm, it, nfev,
-                            floor, math.nan, math.nan, math.nan)
+                    return (
+                        _FAILED,
+                        st,
+                        kf,
+                        nodes,
+                        ends,
+                        jacs,
+                        logdets,
+                        norm,
+                        it,
+                        nfev,
+                        floor,
+                        math.nan,
+                        math.nan,
+                        math.nan,
+                    )
                 norm = _residual_into(ends, nodes, symmetric, center, r)
                 continue
             outcome = _STALLED
@@ -369,13 +493,23 @@ def _newton_kernel(nodes0, t, symmetric, center, beta, gamma, omega, tol, max_it
         r, r_t = r_t, r
         x, ith, iph = x_t, ith_t, iph_t
         norm = n_try
-    if math.isnan(x):      # not converged, the last evaluation a loose one: x at its nodes
-        _, _, nf, x, ith, iph = _flow_nodes(nodes, t, beta, gamma, omega, acc,
-                                            atol * acc / rtol, max_steps, ends_t, jacs_t,
-                                            logdets_t, always)
+    if math.isnan(x):  # not converged, the last evaluation a loose one: x at its nodes
+        _, _, nf, x, ith, iph = _flow_nodes(
+            nodes,
+            t,
+            beta,
+            gamma,
+            omega,
+            acc,
+            atol * acc / rtol,
+            max_steps,
+            ends_t,
+            jacs_t,
+            logdets_t,
+            always,
+        )
         nfev += nf
-    return (outcome, SUCCESS, -1, nodes, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
-            iph)
+    return (outcome, SUCCESS, -1, nodes, ends, jacs, logdets, norm, it, nfev, floor, x, ith, iph)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -388,9 +522,12 @@ def _exp(x):
 def _normalised(a, b, c, d):
     """(a, b, c, d) / their norm and its log (floquet.LogMonodromy.product's step); nan
     where the norm is not a normal float."""
-    big = max(abs(a), abs(b), abs(c), abs(d))       # scaled, as math.hypot: no underflow
-    nrm = big * math.sqrt((a / big) ** 2 + (b / big) ** 2 + (c / big) ** 2
-                          + (d / big) ** 2) if 0.0 < big < math.inf else big
+    big = max(abs(a), abs(b), abs(c), abs(d))  # scaled, as math.hypot: no underflow
+    nrm = (
+        big * math.sqrt((a / big) ** 2 + (b / big) ** 2 + (c / big) ** 2 + (d / big) ** 2)
+        if 0.0 < big < math.inf
+        else big
+    )
     if not (FLOAT_MIN < nrm < math.inf):
         return math.nan, math.nan, math.nan, math.nan, math.nan
     return a / nrm, b / nrm, c / nrm, d / nrm, math.log(nrm)
@@ -407,10 +544,11 @@ def floquet_values(jac, logdet, symmetric):
     nan = math.nan
     p00, p01, p10, p11, s = _normalised(jac[0, 0], jac[0, 1], jac[1, 0], jac[1, 1])
     L = logdet
-    if symmetric:                                   # LogMonodromy.squared: product (P, P)
+    if symmetric:  # LogMonodromy.squared: product (P, P)
         a, b, c, d, s1 = _normalised(p00, p01, p10, p11)
-        p00, p01, p10, p11, s2 = _normalised(p00 * a + p01 * c, p00 * b + p01 * d,
-                                             p10 * a + p11 * c, p10 * b + p11 * d)
+        p00, p01, p10, p11, s2 = _normalised(
+            p00 * a + p01 * c, p00 * b + p01 * d, p10 * a + p11 * c, p10 * b + p11 * d
+        )
         s, L = s1 + s2 + 2 * s, 2 * logdet
     if not (math.isfinite(s) and math.isfinite(L)):
         return nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan
@@ -427,19 +565,49 @@ def floquet_values(jac, logdet, symmetric):
         return log1, log2, v1, 0.0, v2, 0.0, s, p00, p01, p10, p11
     angle = math.atan2(math.sqrt(-disc), tr)
     r = nan if L / 2 < -708.0 else _exp(L / 2)
-    return (L / 2, L / 2, r * math.cos(angle), r * math.sin(angle), r * math.cos(angle),
-            -(r * math.sin(angle)), s, p00, p01, p10, p11)
+    return (
+        L / 2,
+        L / 2,
+        r * math.cos(angle),
+        r * math.sin(angle),
+        r * math.cos(angle),
+        -(r * math.sin(angle)),
+        s,
+        p00,
+        p01,
+        p10,
+        p11,
+    )
 
 
 #: the entries of ``_single_orbit``'s flat output
-(O_OUTCOME, O_STATUS, O_ITERATIONS, O_NFEV, O_NORM, O_FLOOR, O_X, O_INT_THETA, O_INT_PHI,
- O_Z, O_END, O_JAC, O_LOGDET, O_STRAIN, O_LOG, O_VALUES, O_MONODROMY, O_OFFSET,
- N_OUT) = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 17, 18, 19, 21, 25, 29, 30)
+(
+    O_OUTCOME,
+    O_STATUS,
+    O_ITERATIONS,
+    O_NFEV,
+    O_NORM,
+    O_FLOOR,
+    O_X,
+    O_INT_THETA,
+    O_INT_PHI,
+    O_Z,
+    O_END,
+    O_JAC,
+    O_LOGDET,
+    O_STRAIN,
+    O_LOG,
+    O_VALUES,
+    O_MONODROMY,
+    O_OFFSET,
+    N_OUT,
+) = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 17, 18, 19, 21, 25, 29, 30)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _single_orbit(z0, t1, symmetric, center, beta, gamma, omega, tol, max_iter, rtol, atol,
-                  max_steps):
+def _single_orbit(
+    z0, t1, symmetric, center, beta, gamma, omega, tol, max_iter, rtol, atol, max_steps
+):
     """``_newton_kernel`` on one segment [0, t1] from z0, and what a single-shooting orbit
     takes from its result, in one flat array (the O_* entries): the outcome, the
     final node, end, monodromy and int tr J, the noise floor, x and the means, the
@@ -450,21 +618,27 @@ def _single_orbit(z0, t1, symmetric, center, beta, gamma, omega, tol, max_iter, 
     nodes[0, 0], nodes[0, 1] = z0[0], z0[1]
     t = np.empty(2)
     t[0], t[1] = 0.0, t1
-    (outcome, status, _, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
-     iph) = _newton_kernel(nodes, t, symmetric, center, beta, gamma, omega, tol, max_iter,
-                           rtol, atol, max_steps)
+    (outcome, status, _, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith, iph) = (
+        _newton_kernel(
+            nodes, t, symmetric, center, beta, gamma, omega, tol, max_iter, rtol, atol, max_steps
+        )
+    )
     out = np.full(N_OUT, math.nan)
     out[O_OUTCOME], out[O_STATUS], out[O_ITERATIONS], out[O_NFEV] = outcome, status, it, nfev
     if outcome == _FAILED:
         return out
-    out[O_NORM], out[O_FLOOR], out[O_X], out[O_INT_THETA], out[O_INT_PHI] = (norm, floor, x,
-                                                                            ith, iph)
+    out[O_NORM], out[O_FLOOR], out[O_X], out[O_INT_THETA], out[O_INT_PHI] = (
+        norm,
+        floor,
+        x,
+        ith,
+        iph,
+    )
     out[O_Z], out[O_Z + 1], out[O_END], out[O_END + 1] = z[0, 0], z[0, 1], ends[0, 0], ends[0, 1]
     for i in range(4):
         out[O_JAC + i] = jacs[0, i // 2, i % 2]
     out[O_LOGDET] = logdets[0]
-    n = math.sqrt(jacs[0, 0, 0] ** 2 + jacs[0, 0, 1] ** 2 + jacs[0, 1, 0] ** 2
-                  + jacs[0, 1, 1] ** 2)
+    n = math.sqrt(jacs[0, 0, 0] ** 2 + jacs[0, 0, 1] ** 2 + jacs[0, 1, 0] ** 2 + jacs[0, 1, 1] ** 2)
     g = n if n != n else (math.log(n) if n > 0.0 else -math.inf)
     out[O_STRAIN] = 0.0 if g != g else (g if g >= 0 else g * DECAY_WEIGHT)
     if outcome != _CONVERGED:
@@ -482,36 +656,84 @@ def _single_orbit(z0, t1, symmetric, center, beta, gamma, omega, tol, max_iter, 
     return out
 
 
-def single_orbit(params, z0, kind, center, tol=None, max_iter=30, rtol=1e-11, atol=1e-13,
-                 max_steps=200_000):
+def single_orbit(
+    params, z0, kind, center, tol=None, max_iter=30, rtol=1e-11, atol=1e-13, max_steps=200_000
+):
     """``newton`` on one segment (single shooting) from z0, with the Floquet values of its
     result, in one compiled call: (ShootingResult, its strain (``Segments.strain``),
     floquet) where floquet is None unless converged, else (multipliers, log moduli,
-    monodromy, max |J^-1 r|) as ``orbits.orbit_from_shooting`` takes them.  Raises IntegrationError as ``newton``."""
-    t1 = FRACTION[kind] * params.period             # node_times of SINGLE
-    out = _single_orbit(z0, t1, kind == "symmetric", center, *params.as_tuple(),
-                        math.nan if tol is None else tol, max_iter, rtol, atol, max_steps)
+    monodromy, max |J^-1 r|) as ``orbits.orbit_from_shooting`` takes them.  Raises IntegrationError
+    as ``newton``."""
+    t1 = FRACTION[kind] * params.period  # node_times of SINGLE
+    out = _single_orbit(
+        z0,
+        t1,
+        kind == "symmetric",
+        center,
+        *params.as_tuple(),
+        math.nan if tol is None else tol,
+        max_iter,
+        rtol,
+        atol,
+        max_steps,
+    )
     outcome = int(out[O_OUTCOME])
     if outcome == _FAILED:
         raise _failure(out[O_STATUS], 0, (0.0, t1), 1, params)
-    z = out[O_Z:O_Z + 2].reshape(1, 2)
+    z = out[O_Z : O_Z + 2].reshape(1, 2)
     nfev, norm, floor = int(out[O_NFEV]), float(out[O_NORM]), float(out[O_FLOOR])
-    seg = Segments(out[O_END:O_END + 2].reshape(1, 2), out[O_JAC:O_JAC + 4].reshape(1, 2, 2),
-                   None, float(out[O_X]), float(out[O_INT_THETA]), float(out[O_INT_PHI]),
-                   float(out[O_LOGDET]), nfev, SINGLE, out[O_LOGDET:O_LOGDET + 1])
-    res = ShootingResult(z, SINGLE, seg, norm, int(out[O_ITERATIONS]), outcome == _CONVERGED,
-                         _message(outcome, norm, max_iter, floor), nfev, floor,
-                         {"rtol": rtol, "atol": atol, "max_steps": max_steps})
+    seg = Segments(
+        out[O_END : O_END + 2].reshape(1, 2),
+        out[O_JAC : O_JAC + 4].reshape(1, 2, 2),
+        None,
+        float(out[O_X]),
+        float(out[O_INT_THETA]),
+        float(out[O_INT_PHI]),
+        float(out[O_LOGDET]),
+        nfev,
+        SINGLE,
+        out[O_LOGDET : O_LOGDET + 1],
+    )
+    res = ShootingResult(
+        z,
+        SINGLE,
+        seg,
+        norm,
+        int(out[O_ITERATIONS]),
+        outcome == _CONVERGED,
+        _message(outcome, norm, max_iter, floor),
+        nfev,
+        floor,
+        {"rtol": rtol, "atol": atol, "max_steps": max_steps},
+    )
     strain = float(out[O_STRAIN])
     if outcome != _CONVERGED:
         return res, strain, None
-    v = out[O_VALUES:O_VALUES + 4]
-    return res, strain, (np.array([complex(v[0], v[1]), complex(v[2], v[3])]), out[O_LOG:O_LOG + 2],
-                 out[O_MONODROMY:O_MONODROMY + 4].reshape(2, 2), float(out[O_OFFSET]))
+    v = out[O_VALUES : O_VALUES + 4]
+    return (
+        res,
+        strain,
+        (
+            np.array([complex(v[0], v[1]), complex(v[2], v[3])]),
+            out[O_LOG : O_LOG + 2],
+            out[O_MONODROMY : O_MONODROMY + 4].reshape(2, 2),
+            float(out[O_OFFSET]),
+        ),
+    )
 
 
-def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11, atol=1e-13,
-           max_steps=200_000):
+def newton(
+    params,
+    nodes,
+    kind,
+    center,
+    mesh,
+    tol=None,
+    max_iter=30,
+    rtol=1e-11,
+    atol=1e-13,
+    max_steps=200_000,
+):
     """Damped, inexact Newton on the shooting conditions, compiled end to end (one call
     from the guess to the result; ``newton_python`` is the same iteration in Python).
 
@@ -532,19 +754,47 @@ def newton(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
     if nodes.shape[0] != K:
         raise ValueError(f"{nodes.shape[0]} nodes for a mesh of {K} segments")
     t = node_times(params, kind, mesh)
-    (outcome, status, kfail, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith,
-     iph) = _newton_kernel(nodes, t, kind == "symmetric", float(center), *params.as_tuple(),
-                           math.nan if tol is None else float(tol), int(max_iter),
-                           float(rtol), float(atol), int(max_steps))
+    (outcome, status, kfail, z, ends, jacs, logdets, norm, it, nfev, floor, x, ith, iph) = (
+        _newton_kernel(
+            nodes,
+            t,
+            kind == "symmetric",
+            float(center),
+            *params.as_tuple(),
+            math.nan if tol is None else float(tol),
+            int(max_iter),
+            float(rtol),
+            float(atol),
+            int(max_steps),
+        )
+    )
     if outcome == _FAILED:
         raise _failure(status, kfail, t, K, params)
-    seg = Segments(ends, jacs, None, float(x), float(ith), float(iph), float(logdets.sum()),
-                   int(nfev), mesh, logdets)
+    seg = Segments(
+        ends,
+        jacs,
+        None,
+        float(x),
+        float(ith),
+        float(iph),
+        float(logdets.sum()),
+        int(nfev),
+        mesh,
+        logdets,
+    )
     norm = float(norm)
-    return ShootingResult(z, mesh, seg, norm, int(it), outcome == _CONVERGED,
-                          _message(outcome, norm, max_iter, floor), int(nfev),
-                          noise_floor(seg, z, rtol, atol),
-                          {"rtol": rtol, "atol": atol, "max_steps": max_steps})
+    return ShootingResult(
+        z,
+        mesh,
+        seg,
+        norm,
+        int(it),
+        outcome == _CONVERGED,
+        _message(outcome, norm, max_iter, floor),
+        int(nfev),
+        noise_floor(seg, z, rtol, atol),
+        {"rtol": rtol, "atol": atol, "max_steps": max_steps},
+    )
 
 
 def _message(outcome, norm, max_iter, floor):
@@ -560,12 +810,24 @@ def _message(outcome, norm, max_iter, floor):
 
 def _failure(status, kfail, t, K, params):
     """The IntegrationError of a failed evaluation at the current nodes."""
-    return IntegrationError(f"segment {kfail + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
-                            f"(t = {t[kfail]:.6g} to {t[kfail + 1]:.6g}, {params})")
+    return IntegrationError(
+        f"segment {kfail + 1} of {K}: {STATUS_MESSAGES[int(status)]} "
+        f"(t = {t[kfail]:.6g} to {t[kfail + 1]:.6g}, {params})"
+    )
 
 
-def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol=1e-11,
-                  atol=1e-13, max_steps=200_000):
+def newton_python(
+    params,
+    nodes,
+    kind,
+    center,
+    mesh,
+    tol=None,
+    max_iter=30,
+    rtol=1e-11,
+    atol=1e-13,
+    max_steps=200_000,
+):
     """``newton`` step by step in Python, each evaluation integrating everything
     (``evaluate``): the reference that the compiled ``newton`` is tested against.
 
@@ -583,8 +845,18 @@ def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol
     integration = {"rtol": rtol, "atol": atol, "max_steps": max_steps}
 
     def result(converged, message):
-        return ShootingResult(nodes, mesh, seg, norm, it, converged, message, nfev,
-                              noise_floor(seg, nodes, rtol, atol), integration)
+        return ShootingResult(
+            nodes,
+            mesh,
+            seg,
+            norm,
+            it,
+            converged,
+            message,
+            nfev,
+            noise_floor(seg, nodes, rtol, atol),
+            integration,
+        )
 
     def at(z, acc):
         seg = evaluate(params, z, kind, mesh, acc, atol * acc / rtol, max_steps)
@@ -600,14 +872,15 @@ def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol
         if norm <= (max(DEFAULT_TOL, floor) if tol is None else tol):
             if acc <= rtol:
                 return result(True, "converged")
-            acc = rtol                                   # confirm at the final tolerance
+            acc = rtol  # confirm at the final tolerance
             seg, r = at(nodes, acc)
             nfev += seg.nfev
             norm = float(np.max(np.abs(r)))
             continue
         if it >= max_iter:
-            return result(False, f"no convergence in {max_iter} Newton iterations "
-                                 f"(|r| = {norm:.2e})")
+            return result(
+                False, f"no convergence in {max_iter} Newton iterations (|r| = {norm:.2e})"
+            )
         it += 1
         dz, ok = solve_cyclic(seg.jacobians, c, -r)
         if not ok or not np.all(np.isfinite(dz)):
@@ -629,12 +902,14 @@ def newton_python(params, nodes, kind, center, mesh, tol=None, max_iter=30, rtol
             if lam < 1e-4:
                 break
         if lam < 1e-4:
-            if acc_now > rtol:           # the step came from a loose evaluation: redo it
+            if acc_now > rtol:  # the step came from a loose evaluation: redo it
                 acc = rtol
                 seg, r = at(nodes, acc)
                 nfev += seg.nfev
                 norm = float(np.max(np.abs(r)))
                 continue
-            return result(False, f"Newton stalled at |r| = {norm:.2e} (noise floor of "
-                                 f"the integration {floor:.1e})")
+            return result(
+                False,
+                f"Newton stalled at |r| = {norm:.2e} (noise floor of the integration {floor:.1e})",
+            )
         nodes, seg, r, norm = z_try, seg_try, r_try, n_try

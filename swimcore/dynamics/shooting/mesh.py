@@ -2,17 +2,26 @@
 the targets, the nodes sampled on a new mesh from an old one, and re-meshing as the
 orbit's growth changes (continuation).
 """
+
 import math
 
 import numpy as np
 
-from ..integrate import run, STATUS_MESSAGES, SUCCESS
-from .segments import (evaluate, GROWTH_MAX, GROWTH_TARGET, IntegrationError, MAX_SEGMENTS, Mesh,
-                       node_times, SINGLE, strain)
+from ..integrate import STATUS_MESSAGES, SUCCESS, run
+from .segments import (
+    GROWTH_MAX,
+    GROWTH_TARGET,
+    MAX_SEGMENTS,
+    SINGLE,
+    IntegrationError,
+    Mesh,
+    evaluate,
+    node_times,
+    strain,
+)
 
 
-def sample_nodes(params, nodes, kind, mesh, new_mesh, rtol=1e-11, atol=1e-13,
-                 max_steps=200_000):
+def sample_nodes(params, nodes, kind, mesh, new_mesh, rtol=1e-11, atol=1e-13, max_steps=200_000):
     """States at the nodes of ``new_mesh``, each integrated from the latest node of
     ``mesh`` at or before it (short, mild pieces of trajectory)."""
     nodes = np.asarray(nodes, dtype=float).reshape(-1, 2)
@@ -41,11 +50,10 @@ def coarsen(fine, g):
         if acc + g[k] > math.log(GROWTH_TARGET):
             keep.append(k)
             acc = 0.0
-    return keep, Mesh(tuple(fine.fractions[k] for k in keep) + (1.0,))
+    return keep, Mesh((*(fine.fractions[k] for k in keep), 1.0))
 
 
-def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000,
-                    probe=64):
+def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000, probe=64):
     """A mesh whose segments each grow by about GROWTH_TARGET, and the states at its
     nodes, from the trajectory pieces through ``nodes`` on ``mesh``.
 
@@ -58,16 +66,16 @@ def mesh_for_growth(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps
     while True:
         fine = Mesh.uniform(probe)
         fine_nodes = sample_nodes(params, nodes, kind, mesh, fine, rtol, atol, max_steps)
-        seg = evaluate(params, fine_nodes, kind, fine, rtol, atol, max_steps,
-                       need="monodromy")
+        seg = evaluate(params, fine_nodes, kind, fine, rtol, atol, max_steps, need="monodromy")
         g = strain(seg.jacobians)
         if g.max() <= math.log(GROWTH_MAX) or probe >= MAX_SEGMENTS:
             break
         probe *= 4
     keep, new = coarsen(fine, g)
     if new.K > MAX_SEGMENTS:
-        raise IntegrationError(f"the orbit needs {new.K} shooting segments, more than "
-                               f"{MAX_SEGMENTS}")
+        raise IntegrationError(
+            f"the orbit needs {new.K} shooting segments, more than {MAX_SEGMENTS}"
+        )
     return new, fine_nodes[keep]
 
 

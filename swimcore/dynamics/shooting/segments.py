@@ -2,17 +2,30 @@
 flows with their monodromies, the residual, its dense Jacobian, the growth (strain) of a
 mesh and the noise floor of a residual.
 """
+
 import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from generated.model import rhs
 
 from ...numerics.continuation import StepFailed
 from ..floquet import LogMonodromy
-from ..integrate import (FULL, I_DXDZ, I_LOGDET, I_MEAN, I_PHI, I_S, I_X, MONODROMY, QUADRATURES,
-                         run, SENSITIVITY, SUCCESS)
-
+from ..integrate import (
+    FULL,
+    I_DXDZ,
+    I_LOGDET,
+    I_MEAN,
+    I_PHI,
+    I_S,
+    I_X,
+    MONODROMY,
+    QUADRATURES,
+    SENSITIVITY,
+    SUCCESS,
+    run,
+)
 
 #: the shooting interval as a fraction of the period
 FRACTION = {"symmetric": 0.5, "periodic": 1.0}
@@ -48,6 +61,7 @@ class IntegrationError(StepFailed):
 @dataclass(frozen=True)
 class Mesh:
     """Node fractions s_0 = 0 < s_1 < ... < s_K = 1 of the shooting interval."""
+
     fractions: tuple
 
     @classmethod
@@ -69,8 +83,9 @@ class Segments:
     times with omega), and the sums over the interval of x, the time integrals of theta
     and phi, and int tr J dt.  What was not integrated is None (``sensitivities``) or
     nan (``x``, ``int_theta``, ``int_phi``): see ``evaluate``'s ``need``."""
-    ends: np.ndarray          # (K, 2)
-    jacobians: np.ndarray     # (K, 2, 2)
+
+    ends: np.ndarray  # (K, 2)
+    jacobians: np.ndarray  # (K, 2, 2)
     sensitivities: np.ndarray  # (K, 2, 3)
     x: float
     int_theta: float
@@ -78,8 +93,8 @@ class Segments:
     log_det: float
     nfev: int
     mesh: Mesh = SINGLE
-    log_dets: np.ndarray = None     # int tr J dt over each segment
-    dx_dz: np.ndarray = None        # (K, 2): d x_k / d z_k ("full" evaluations only)
+    log_dets: np.ndarray = None  # int tr J dt over each segment
+    dx_dz: np.ndarray = None  # (K, 2): d x_k / d z_k ("full" evaluations only)
 
     def growth(self):
         """max_k ||M_k||_F, at least 1 (1 where a norm is nan, as max(1.0, nan))."""
@@ -116,12 +131,17 @@ def node_times(params, kind, mesh):
 
 
 #: what an evaluation integrates, by the name a caller gives it
-LEVELS = {"monodromy": MONODROMY, "quadratures": QUADRATURES, "sensitivities": SENSITIVITY,
-          "full": FULL}
+LEVELS = {
+    "monodromy": MONODROMY,
+    "quadratures": QUADRATURES,
+    "sensitivities": SENSITIVITY,
+    "full": FULL,
+}
 
 
-def evaluate_segment(params, z, t0, t1, first, rtol=1e-11, atol=1e-13, max_steps=200_000,
-                     need="full"):
+def evaluate_segment(
+    params, z, t0, t1, first, rtol=1e-11, atol=1e-13, max_steps=200_000, need="full"
+):
     """The flow from z at t0 to t1 with its variational equations: (end, M, d end/dp, the
     integrated state, nfev); the node times are t_k = s_k tau, so they move with omega
     (dt/domega = -t/omega), with d phi(t1; t0, z)/dt1 = f(t1) and d phi/dt0 = -M f(t0, z)
@@ -131,24 +151,22 @@ def evaluate_segment(params, z, t0, t1, first, rtol=1e-11, atol=1e-13, max_steps
     integrated state).
     Raises IntegrationError."""
     level = LEVELS[need]
-    r = run(params, z, t1, variational=level, rtol=rtol, atol=atol, max_steps=max_steps,
-            t0=t0)
+    r = run(params, z, t1, variational=level, rtol=rtol, atol=atol, max_steps=max_steps, t0=t0)
     if r["status"] != SUCCESS:
         raise IntegrationError(f"{r['message']} (t = {t0:.6g} to {t1:.6g}, {params})")
     y = r["y"]
-    M = y[I_PHI:I_PHI + 4].reshape(2, 2).copy()
+    M = y[I_PHI : I_PHI + 4].reshape(2, 2).copy()
     sens = None
     if level >= SENSITIVITY:
         p = params.as_tuple()
-        sens = y[I_S:I_S + 6].reshape(2, 3).copy()
+        sens = y[I_S : I_S + 6].reshape(2, 3).copy()
         sens[:, 2] -= np.array(rhs(t1, y[0], y[1], *p)[:2]) * t1 / params.omega
         if not first:
             sens[:, 2] += M @ np.array(rhs(t0, z[0], z[1], *p)[:2]) * t0 / params.omega
     return y[0:2].copy(), M, sens, y, r["nfev"]
 
 
-def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000,
-             need="full"):
+def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_000, need="full"):
     """The flow with its variational equations over each segment; raises IntegrationError.
     ``need`` (see ``evaluate_segment``): "full" integrates everything (the default),
     "sensitivities" leaves out the derivatives of x, "quadratures" the sensitivities too,
@@ -168,7 +186,8 @@ def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_00
     for k in range(K):
         try:
             ends[k], jacs[k], s_k, y, n = evaluate_segment(
-                params, nodes[k], t[k], t[k + 1], k == 0, rtol, atol, max_steps, need)
+                params, nodes[k], t[k], t[k + 1], k == 0, rtol, atol, max_steps, need
+            )
         except IntegrationError as exc:
             raise IntegrationError(f"segment {k + 1} of {K}: {exc}") from None
         if sens is not None:
@@ -179,10 +198,21 @@ def evaluate(params, nodes, kind, mesh, rtol=1e-11, atol=1e-13, max_steps=200_00
             iph += y[I_MEAN + 1]
         logdets[k] = y[I_LOGDET]
         if dx_dz is not None:
-            dx_dz[k] = y[I_DXDZ:I_DXDZ + 2]
+            dx_dz[k] = y[I_DXDZ : I_DXDZ + 2]
         nfev += n
-    return Segments(ends, jacs, sens, float(x), float(ith), float(iph), float(logdets.sum()),
-                    nfev, mesh, logdets, dx_dz)
+    return Segments(
+        ends,
+        jacs,
+        sens,
+        float(x),
+        float(ith),
+        float(iph),
+        float(logdets.sum()),
+        nfev,
+        mesh,
+        logdets,
+        dx_dz,
+    )
 
 
 def symmetry(z, center):
@@ -209,10 +239,10 @@ def dense_jacobian(seg, kind):
     K = seg.jacobians.shape[0]
     J = np.zeros((2 * K, 2 * K))
     for k in range(K):
-        J[2 * k:2 * k + 2, 2 * k:2 * k + 2] = seg.jacobians[k]
+        J[2 * k : 2 * k + 2, 2 * k : 2 * k + 2] = seg.jacobians[k]
         if k < K - 1:
-            J[2 * k:2 * k + 2, 2 * k + 2:2 * k + 4] = -np.eye(2)
-    J[2 * K - 2:, 0:2] += corner(kind) * np.eye(2)
+            J[2 * k : 2 * k + 2, 2 * k + 2 : 2 * k + 4] = -np.eye(2)
+    J[2 * K - 2 :, 0:2] += corner(kind) * np.eye(2)
     return J
 
 

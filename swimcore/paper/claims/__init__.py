@@ -27,6 +27,7 @@ One module per part: ``rules`` (verdicts, conventions, grading), the rows in the
 report's order (``orbits``: Fig. 2 and stability; ``bifurcations``: Eq. 15, 20, harmonic
 balance, Eq. 8; ``speed``), and ``report`` (report.md).
 """
+
 from . import bifurcations, orbits, speed
 from .rules import FINDINGS, REGISTRY, VERDICTS
 
@@ -45,9 +46,18 @@ def claims(data):
     for c in CLAIMS:
         verdict, evidence = c.decide(data)
         assert verdict in VERDICTS, verdict
-        out.append({"id": c.id, "where": c.where, "claim": c.words, "threshold": c.threshold,
-                    "region": c.region, "reading": c.reading, "verdict": verdict,
-                    "evidence": evidence})
+        out.append(
+            {
+                "id": c.id,
+                "where": c.where,
+                "claim": c.words,
+                "threshold": c.threshold,
+                "region": c.region,
+                "reading": c.reading,
+                "verdict": verdict,
+                "evidence": evidence,
+            }
+        )
     return out
 
 

@@ -2,11 +2,11 @@
 registry of claims and the grading of a region's points (module docstring of
 swimcore.paper.claims).
 """
+
 import math
 from dataclasses import dataclass
 
 import numpy as np
-
 
 #: the only verdicts a claim can have
 VERDICTS = ("supported", "partly supported", "not supported", "undecided")
@@ -14,48 +14,86 @@ VERDICTS = ("supported", "partly supported", "not supported", "undecided")
 
 #: conventions fixed before the results were computed, each with its reason
 CONVENTIONS = {
-    "agree": (0.05, "'agrees', 'good/excellent agreement', 'very well predicts', "
-                    "'accurately captures': relative difference at most 5 % at every point of "
-                    "the region (the convention named in issue 12: within 5 % over the whole "
-                    "plotted range)"),
-    "visual": (0.01, "'not visually distinguishable': the two curves differ by at most 1 % of "
-                     "the plotted axis span (a 1.5 pt line on a 3 inch axis is 0.7 % of it)"),
-    "stability_margin": (1e-6, "a spectral radius decides stability only where |rho - 1| > "
-                               "1e-6 (the multipliers' error at the orbit tolerance 1e-10 with "
-                               "monodromy growth up to 1e3 is below 1e-6); closer it is "
-                               "undecided"),
-    "visible_basin": (0.01, "'each has its own basin' (Fig. 2(c)): each basin covers at least "
-                            "1 % of the grid (a region one can see), and at most 1 % of the "
-                            "grid converges to neither"),
-    "equal": (1e-8, "two computed values are 'equal' within 1e-8, a hundred times the orbit "
-                    "tolerance 1e-10"),
-    "nonzero": (1e-8, "'nonzero net propulsion': |V| above 1e-8, a hundred times the "
-                      "integration error of V at rtol 1e-11"),
-    "sensitive": (1.0, "'very sensitive parameter': |d ln Q / d ln gamma| > 1 (elastic "
-                       "response: a relative change of gamma changes Q by more, relatively)"),
-    "about": (0.5, "'up to beta ~ 1.5': the agreement holds up to beta = 1.5 and is first lost "
-                   "between 1.0 and 2.0 (one significant figure: 1.5 +- 0.5)"),
+    "agree": (
+        0.05,
+        "'agrees', 'good/excellent agreement', 'very well predicts', "
+        "'accurately captures': relative difference at most 5 % at every point of "
+        "the region (the convention named in issue 12: within 5 % over the whole "
+        "plotted range)",
+    ),
+    "visual": (
+        0.01,
+        "'not visually distinguishable': the two curves differ by at most 1 % of "
+        "the plotted axis span (a 1.5 pt line on a 3 inch axis is 0.7 % of it)",
+    ),
+    "stability_margin": (
+        1e-6,
+        "a spectral radius decides stability only where |rho - 1| > "
+        "1e-6 (the multipliers' error at the orbit tolerance 1e-10 with "
+        "monodromy growth up to 1e3 is below 1e-6); closer it is "
+        "undecided",
+    ),
+    "visible_basin": (
+        0.01,
+        "'each has its own basin' (Fig. 2(c)): each basin covers at least "
+        "1 % of the grid (a region one can see), and at most 1 % of the "
+        "grid converges to neither",
+    ),
+    "equal": (
+        1e-8,
+        "two computed values are 'equal' within 1e-8, a hundred times the orbit tolerance 1e-10",
+    ),
+    "nonzero": (
+        1e-8,
+        "'nonzero net propulsion': |V| above 1e-8, a hundred times the "
+        "integration error of V at rtol 1e-11",
+    ),
+    "sensitive": (
+        1.0,
+        "'very sensitive parameter': |d ln Q / d ln gamma| > 1 (elastic "
+        "response: a relative change of gamma changes Q by more, relatively)",
+    ),
+    "about": (
+        0.5,
+        "'up to beta ~ 1.5': the agreement holds up to beta = 1.5 and is first lost "
+        "between 1.0 and 2.0 (one significant figure: 1.5 +- 0.5)",
+    ),
     # added for issue 21, before any result was computed with them
-    "vacuous": (0.0, "a point where what the sentence speaks of does not exist (no stable "
-                     "backward orbit in the window) or lies outside the regime the sentence "
-                     "itself names (the small-angle or the scaling regime) is neither for nor "
-                     "against it: it counts as undecided, exactly as a point within the "
-                     "numerical margin, in every row; such points are named, and a verdict "
-                     "over a region holding them is at best 'partly supported'"),
-    "small_angle": (0.1 ** 0.5, "'small-angle approximation in phi' (Eq. 5): the largest term "
-                                "the linearisation drops, 1 - cos phi ~ phi^2 / 2, is within "
-                                "5 % ('agree') of the kept one: max |phi| <= sqrt(0.1) = "
-                                "0.316 rad over the orbit"),
-    "scaling": (1.0, "'the scaling assumptions gamma << beta << 1 < omega' (Sec. 3.2.2): a "
-                     "point is inside them only where at least gamma / beta < 1 and omega > 1 "
-                     "(the two orderings a point can violate on its own; beta << 1 is left to "
-                     "the sentence, since Sec. 3.2.3 itself reads agreement up to beta ~ 1.5)"),
-    "grows": (2.0, "'grows / diverges with x': at each point the value exceeds every value "
-                   "at x / 2 or less within the region (growth on the scale of the axis, a "
-                   "factor 2; a single continuation step, whose size is a numerical choice, "
-                   "does not decide)"),
-    "very_large": (0.5, "'very large deviation': relative difference at least 50 %, ten "
-                        "times the 5 % of 'agree' (an order of magnitude beyond agreement)"),
+    "vacuous": (
+        0.0,
+        "a point where what the sentence speaks of does not exist (no stable "
+        "backward orbit in the window) or lies outside the regime the sentence "
+        "itself names (the small-angle or the scaling regime) is neither for nor "
+        "against it: it counts as undecided, exactly as a point within the "
+        "numerical margin, in every row; such points are named, and a verdict "
+        "over a region holding them is at best 'partly supported'",
+    ),
+    "small_angle": (
+        0.1**0.5,
+        "'small-angle approximation in phi' (Eq. 5): the largest term "
+        "the linearisation drops, 1 - cos phi ~ phi^2 / 2, is within "
+        "5 % ('agree') of the kept one: max |phi| <= sqrt(0.1) = "
+        "0.316 rad over the orbit",
+    ),
+    "scaling": (
+        1.0,
+        "'the scaling assumptions gamma << beta << 1 < omega' (Sec. 3.2.2): a "
+        "point is inside them only where at least gamma / beta < 1 and omega > 1 "
+        "(the two orderings a point can violate on its own; beta << 1 is left to "
+        "the sentence, since Sec. 3.2.3 itself reads agreement up to beta ~ 1.5)",
+    ),
+    "grows": (
+        2.0,
+        "'grows / diverges with x': at each point the value exceeds every value "
+        "at x / 2 or less within the region (growth on the scale of the axis, a "
+        "factor 2; a single continuation step, whose size is a numerical choice, "
+        "does not decide)",
+    ),
+    "very_large": (
+        0.5,
+        "'very large deviation': relative difference at least 50 %, ten "
+        "times the 5 % of 'agree' (an order of magnitude beyond agreement)",
+    ),
 }
 
 
@@ -71,12 +109,12 @@ def record_choice(data, item, choice, reason):
 @dataclass
 class Claim:
     id: str
-    where: str          # the place in the paper
-    words: str          # the paper's words
-    threshold: str      # the criterion, and where it comes from
-    region: str         # what the verdict is decided over (and why)
-    decide: object      # data -> (verdict, numbers)
-    reading: str = ""   # how the sentence is read, and why (issue 21)
+    where: str  # the place in the paper
+    words: str  # the paper's words
+    threshold: str  # the criterion, and where it comes from
+    region: str  # what the verdict is decided over (and why)
+    decide: object  # data -> (verdict, numbers)
+    reading: str = ""  # how the sentence is read, and why (issue 21)
 
 
 #: every claim registered by @claim (swimcore.paper.claims.CLAIMS orders them)
@@ -87,6 +125,7 @@ def claim(id, where, words, threshold, region, reading=""):
     def register(fn):
         REGISTRY.append(Claim(id, where, words, threshold, region, fn, reading))
         return fn
+
     return register
 
 
@@ -94,10 +133,11 @@ def claim(id, where, words, threshold, region, reading=""):
 class Finding:
     """A result of the reproduction that the paper does not state: reported with its
     numbers, never given a verdict (the report's 'Findings beyond the paper')."""
+
     id: str
     title: str
-    why: str            # why it is here and not a claim
-    describe: object    # data -> markdown text with the numbers
+    why: str  # why it is here and not a claim
+    describe: object  # data -> markdown text with the numbers
 
 
 #: every finding registered by @finding, in the report's order
@@ -108,6 +148,7 @@ def finding(id, title, why):
     def register(fn):
         FINDINGS.append(Finding(id, title, why, fn))
         return fn
+
     return register
 
 
@@ -115,8 +156,7 @@ def vacuous(holds, decided, present):
     """(holds, decided) with the points where the sentence's subject is absent or outside
     the regime it names (``present`` False) counted as undecided (convention 'vacuous')."""
     present = np.asarray(present, bool).ravel()
-    return (np.asarray(holds, bool).ravel() & present,
-            np.asarray(decided, bool).ravel() & present)
+    return (np.asarray(holds, bool).ravel() & present, np.asarray(decided, bool).ravel() & present)
 
 
 def graded(holds, decided=None):
@@ -152,8 +192,7 @@ def intervals(x, mask, name, fmt="{:.4g}"):
         if start is not None and (not m or i == len(mask) - 1):
             end = i if m else i - 1
             lo, hi = sorted((x[start], x[end]))
-            parts.append(f"[{fmt.format(lo)}, {fmt.format(hi)}]" if lo != hi
-                         else fmt.format(lo))
+            parts.append(f"[{fmt.format(lo)}, {fmt.format(hi)}]" if lo != hi else fmt.format(lo))
             start = None
     return f"{name} in " + " U ".join(parts)
 
@@ -205,8 +244,12 @@ def _pct(x):
 def _where(pts, n=3):
     if not pts:
         return ""
-    return " (" + "; ".join(f"Fig. {f}: omega {w:.4g}, value {v:.4g}" for f, w, v in pts[:n]) \
-        + (f"; {len(pts) - n} more" if len(pts) > n else "") + ")"
+    return (
+        " ("
+        + "; ".join(f"Fig. {f}: omega {w:.4g}, value {v:.4g}" for f, w, v in pts[:n])
+        + (f"; {len(pts) - n} more" if len(pts) > n else "")
+        + ")"
+    )
 
 
 def _distinct(branches):
@@ -224,8 +267,14 @@ def _boundary(data, tag):
     b = f["boundary"]
     w, v = np.array(b["omega"], float), np.array(b["value"], float)
     inside = (w >= w0) & (w <= w1) & (v >= v0) & (v <= v1)
-    out = {k: (np.array(x, float) if k not in ("part", "asymptotic_messages", "hb_messages")
-               else np.array(x, object))[inside] for k, x in b.items()}
+    out = {
+        k: (
+            np.array(x, float)
+            if k not in ("part", "asymptotic_messages", "hb_messages")
+            else np.array(x, object)
+        )[inside]
+        for k, x in b.items()
+    }
     return out, int((~inside).sum())
 
 
@@ -236,6 +285,8 @@ def _agreement(rows):
     for label, x, r, name in rows:
         ok = r <= threshold("agree")
         holds.append(ok)
-        out.append(f"{label}: within 5 % at {_count(ok)} points, largest difference "
-                   f"{_pct(_nanmax(r))}, {intervals(x, ok, name)}")
+        out.append(
+            f"{label}: within 5 % at {_count(ok)} points, largest difference "
+            f"{_pct(_nanmax(r))}, {intervals(x, ok, name)}"
+        )
     return graded(np.concatenate(holds)), "; ".join(out)
