@@ -1,4 +1,4 @@
-"""Benchmark: the stability atlas (issue 9).
+"""Benchmark: the stability atlas.
 
     python benchmarks/atlas.py [--grid NB NO] [--scaling-grid NB NO] [--repeats R] [--dask]
     python benchmarks/atlas.py --compare CHECKOUT [--grid NB NO] [--repeats R]

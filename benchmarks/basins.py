@@ -1,10 +1,10 @@
-"""Benchmark: the 256 x 256 basin grid of Fig. 2(c) (issues 5 and 13).
+"""Benchmark: the 256 x 256 basin grid of Fig. 2(c).
 
     python benchmarks/basins.py [--grid N] [--repeats R]
 
 Prints, in one run, the median wall time (warm numba cache, all threads) of the grid with
 the linear capture regions (the default) and without them (capture within 1e-3 of an
-orbit only, as before issue 13), the mean number of periods followed, whether their labels
+orbit only), the mean number of periods followed, whether their labels
 agree, and the ratio of each to the time of 2e7 bare ``generated.model.rhs`` calls in a
 numba loop (one thread; the issue's yardstick).  The machine may be shared: medians of
 several rounds, each timing the three in turn, and the ratios are what to compare.

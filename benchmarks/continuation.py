@@ -1,4 +1,4 @@
-"""Benchmark: continuation and bifurcation analysis (issue 4).
+"""Benchmark: continuation and bifurcation analysis.
 
     python benchmarks/continuation.py
 

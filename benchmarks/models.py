@@ -1,4 +1,4 @@
-"""Benchmark: the model family in N dimensions (issue 19).
+"""Benchmark: the model family in N dimensions.
 
     python benchmarks/models.py [--links 2 3 4 6] [--repeats N] [--no-parametric]
                                 [--closed-form-timeout S] [--largest N ...]

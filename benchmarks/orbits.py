@@ -1,4 +1,4 @@
-"""Benchmark: periodic orbits with swimcore against a plain scipy reference (issue 3).
+"""Benchmark: periodic orbits with swimcore against a plain scipy reference.
 
     python benchmarks/orbits.py [--repeats N]
 

@@ -1,4 +1,4 @@
-"""Benchmark: swimcore's orbits against a hand-written peer (issue 13).
+"""Benchmark: swimcore's orbits against a hand-written peer.
 
     python benchmarks/peer.py [--repeats N]
 
@@ -6,7 +6,7 @@ In one run, on the Fig. 2 cases from guesses 0.02 away, rtol 1e-11 / atol 1e-13:
 
 - one orbit: ``swimcore.find_orbit`` (compiled Newton on the half-period map), the same
   Newton step by step in Python with every evaluation integrating the full variational
-  system (``shooting.newton_python``, the path before issue 13), a numbalsoda peer (Newton
+  system (``shooting.newton_python``, the slow reference path), a numbalsoda peer (Newton
   on the half-period map with numbalsoda's DOP853 and a numba cfunc right-hand side with
   the 2 x 2 variational equations) and scipy (fsolve on solve_ivp DOP853,
   ``swimcore.dynamics.reference``);

@@ -1,4 +1,4 @@
-"""Benchmark: orbits where single shooting fails (issue 8).
+"""Benchmark: orbits where single shooting fails.
 
     python benchmarks/robust_orbits.py [--repeats N]
 

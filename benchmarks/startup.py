@@ -1,4 +1,4 @@
-"""Benchmark: start-up times (issue 13).
+"""Benchmark: start-up times.
 
     python benchmarks/startup.py [--repeats N] [--cold-repeats N] [--reproduce]
                                  [--compare CHECKOUT]

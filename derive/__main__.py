@@ -16,7 +16,7 @@ MODELS_DIR = ROOT / "models"
 #: where the package of each committed model file is kept, compared by --check
 MODEL_PACKAGES_DIR = MODELS_DIR / "generated"
 #: the paper's model file: generated/model.py and generated/variational.py (what swimcore's
-#: paper path imports) are its package's modules, byte for byte (issue 19: one pipeline for
+#: paper path imports) are its package's modules, byte for byte (one pipeline for
 #: every model; derive/paper keeps the derivation that the paper prints, and
 #: tests/test_paper_package.py holds the two equal symbolically)
 PAPER_MODEL = MODELS_DIR / "paper.toml"

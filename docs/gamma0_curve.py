@@ -1,5 +1,5 @@
 """The stability surface gamma_c(beta, omega) of the backward orbit continued as two-parameter
-curves into gamma -> 0 (issue 21; the paper's closing question, Sec. 4): the pitchfork
+curves into gamma -> 0 (the paper's closing question, Sec. 4): the pitchfork
 curve (curves.transition_curve, vary gamma) along beta = 6 from omega = 0.5 down and
 along omega = 0.5 from beta = 6 up, a few of its points checked against
 ``transition --vary gamma --method numeric``, and the scaling laws of maps/gamma0.py

@@ -1,4 +1,4 @@
-"""Accuracy floors (issue 18, class 2): error estimates of V and X checked against an
+"""Accuracy floors: error estimates of V and X checked against an
 independent scipy integration, the "marginal" stability inside the stability margin, and
 the log multipliers of strongly stable orbits."""
 
@@ -18,7 +18,7 @@ from swimcore.dynamics import orbits, shooting
 from swimcore.dynamics import reference as ref
 from swimcore.paper.claims import rules as claims
 
-#: the pitchfork of the backward orbit at beta 1, gamma 0.06 near omega 12.425 (issue 18)
+#: the pitchfork of the backward orbit at beta 1, gamma 0.06 near omega 12.425
 PITCHFORK = (12.4251439845, 12.4251439840)
 
 

@@ -1,4 +1,4 @@
-"""Every attractor (swimcore.attractors, issue 21): Fig. 2's period-1 attractors with the
+"""Every attractor (swimcore.attractors): Fig. 2's period-1 attractors with the
 basin shares of Fig. 2(c), and every other type checked by a second method on maps that
 have them (the paper's swimmer has only period-1 attractors in reach): a forced damped
 pendulum (theta'' + b theta' + sin theta = A cos(w t), the same cylinder as the swimmer's

@@ -1,4 +1,4 @@
-"""The harmonic balance of models of the family (issue 19: approximations/hbchain.py)
+"""The harmonic balance of models of the family (approximations/hbchain.py)
 against N-link shooting (nlink.find_orbit): at small beta the balance's z0 and V converge
 to the shooting orbit's spectrally in the number of harmonics; at N = 2 the N-dimensional
 balance (on the model package's flow) is hbnum's Eq. 4 balance (on generated/)."""

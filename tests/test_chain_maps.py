@@ -1,5 +1,5 @@
-"""The atlas and the basins of models of the family other than the paper's (issue 19:
-swimcore/maps/chain_atlas.py and chain_basins.py), against a second method: every atlas
+"""The atlas and the basins of models of the family other than the paper's 
+(swimcore/maps/chain_atlas.py and chain_basins.py), against a second method: every atlas
 point is a cold nlink.find_orbit at that point (the tile reaches it by continuation from
 its neighbours), the dataset read back from NetCDF with xarray says which model it maps;
 a basin's attractor is where the flow itself goes (followed for many periods by

@@ -1,4 +1,4 @@
-"""Pitchforks of a model of the family in N dimensions (issue 19; bifurcations/
+"""Pitchforks of a model of the family in N dimensions (bifurcations/
 normal_form.chain_pitchfork_coefficient, asymmetric.py): the criticality, the normal-form
 coefficient of the half-period map,
 against the paper's path on the paper's model and against the amplitude of the switched

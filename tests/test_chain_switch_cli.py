@@ -1,4 +1,4 @@
-"""The command line at N-link pitchforks and in model parameters (issue 19): `continue
+"""The command line at N-link pitchforks and in model parameters: `continue
 --switch` for a model of the family (in beta and in a stiffness ratio), `transition` and
 `curve` with a model parameter as --vary / --over, each against a second method (cold
 full-period shooting from the switched points; one-parameter transitions located by

@@ -496,7 +496,7 @@ def test_eq15_decider_leaves_points_without_either_root_undecided():
 
 
 def test_optimum_beyond_the_paper_section_and_figure(tmp_path):
-    """The 'beyond the paper' optimum (issue 20 item 3): a row per beta in the report's
+    """The 'beyond the paper' optimum: a row per beta in the report's
     section, the ratio as computed, the figure written; and FIGURES lists it."""
     from swimcore.paper import beyond as B
     from swimcore.paper.reproduce import BEYOND, FIGURES

@@ -428,7 +428,7 @@ def test_criticality_on_the_upper_boundary_agrees_with_the_branches_side():
 
 
 def _growth_only(jacobians):
-    """The mesh measure before issue 18: growth alone (a decaying monodromy never refines
+    """A mesh measure of growth alone (a decaying monodromy never refines
     the mesh, so a strongly stable orbit's underflows)."""
     with np.errstate(divide="ignore"):
         n = np.linalg.norm(np.asarray(jacobians, float).reshape(-1, 2, 2), axis=(1, 2))

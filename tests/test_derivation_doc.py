@@ -1,4 +1,4 @@
-"""docs/derivation.md as a student's text (issue 22): math that GitHub renders, every
+"""docs/derivation.md as a student's text: math that GitHub renders, every
 "Reproduce this step" box runs, and the two results the paper does not state (the
 linear-response transition R1 and the exact small-beta speed R2) against the full model."""
 
@@ -44,7 +44,7 @@ def test_math_renders_on_github():
     ],
 )
 def test_render_rules_catch_each_problem(snippet, rule):
-    """Each rule of ``render_problems`` on the kind of line issue 22 found in the old file."""
+    """Each rule of ``render_problems`` on the kind of line it is there to catch."""
     assert any(r.startswith(rule) for _, r, _ in render_problems(snippet)), snippet
 
 

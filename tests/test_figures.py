@@ -1,4 +1,4 @@
-"""The figure steps of ``reproduce`` (issue 12): what Fig. 2(c), 3, 4 and 5 draw and the data
+"""The figure steps of ``reproduce``: what Fig. 2(c), 3, 4 and 5 draw and the data
 they give the claims, each checked against something computed another way (find_orbit
 on either side of a shaded boundary, the forward integrator on the backward-grown
 manifolds, a shifted manifold on the basin grid, the legends against the drawn lines)."""
@@ -307,7 +307,7 @@ def test_fig5_every_line_style_is_in_a_legend(run, tag):
         h.get_label() for h in handles
     }
     # the dash-dot curve (the whole mean of Eq. 26, not in the paper) is no longer drawn,
-    # so it is not in the legend either (issue 21: clutter)
+    # so it is not in the legend either (clutter)
     assert F.SPEED_STYLES["eq27_full"][1] not in {h.get_label() for h in handles}
 
 
@@ -398,7 +398,7 @@ def test_fig5c_unstable_backward_branch_is_visible(run):
     lo, hi = inset.get_xlim()
     assert lo <= data["fig5"]["c"]["window"][0] + 1e-9 and beta_t < hi
     # magnified: the inset's window is a small part of the axes' (in area: since the axes'
-    # y range is clipped to the numerical branches, issue 21, y alone magnifies only 2x)
+    # y range is clipped to the numerical branches, y alone magnifies only 2x)
     area = lambda a: np.diff(a.get_xlim())[0] * np.diff(a.get_ylim())[0]  # noqa: E731
     assert area(inset) < 0.25 * area(fig.axes[0])
 

@@ -1,4 +1,4 @@
-"""Property-based fuzzing of the public API and the command line (issue 11).
+"""Property-based fuzzing of the public API and the command line.
 
 Any float (NaN, +-inf, negative, huge, tiny, -0.0), integer or odd type in any argument
 gives either a valid result (converged, or flagged as not converged / failed), or a
@@ -421,7 +421,7 @@ def test_asymptotic_speed(beta, gamma, omega, branch):
         assert branch in ("forward", "backward") and isinstance(v, float)
 
 
-# ------------------------------------------ curves, manifolds, normal forms (issue 18)
+# ------------------------------------------ curves, manifolds, normal forms
 
 #: a point on the lower boundary of Fig. 3(a)'s stable region: the backward orbit's
 #: pitchfork near omega = 12.36 at beta = 1, gamma = 0.06
@@ -716,7 +716,7 @@ def test_cli(command, a, b, c, d, grid, extra):
 
 def assert_names_own_flags(command, text):
     """``text`` names only options of ``command``, and none of them by its Python name
-    (issue 18: "give --from/--near" in a command without --near, "step_min must be ..."
+    ("give --from/--near" in a command without --near, "step_min must be ..."
     where only --step-max exists)."""
     import re
 

@@ -1,4 +1,4 @@
-"""Fuzzing of atlas, basin_atlas and the atlas command (issue 18), by the rules of
+"""Fuzzing of atlas, basin_atlas and the atlas command, by the rules of
 test_fuzz.py: any value of an argument (NaN, +-inf, negative, zero, huge, a wrong type)
 gives a valid result or a one-line ValueError that names that argument (the command
 line: exit 2 and one line naming the flag), quickly.

@@ -1,4 +1,4 @@
-"""gamma -> 0 (issue 21, item 1): the transition at tiny gamma with its crossing, the guard on
+"""gamma -> 0: the transition at tiny gamma with its crossing, the guard on
 the exact equilibria theta = +-pi/2 at gamma = 0, the basins there, the scaling fit and
 the reproduction step's data."""
 

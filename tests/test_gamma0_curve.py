@@ -1,5 +1,5 @@
 """The stability surface gamma_c(beta, omega) as a two-parameter curve (curves.py) into
-gamma -> 0 (issue 21): the corrector of the extended system (shooting conditions +
+gamma -> 0: the corrector of the extended system (shooting conditions +
 psi = det(M_half - I) / (1 + ||M_half||)) converges quadratically at small gamma_c,
 where psi varies on the scale of gamma itself.  Its forward differences at a fixed
 step (1e-6, absolute in gamma) were off by 30 % in a node and 5 % in gamma there, and

@@ -1,4 +1,4 @@
-"""Issue 18, class 4 and the newcomer's list: every message in the terms of whoever reads
+"""Every message in the terms of whoever reads
 it (a command names its own flags, a function its Python arguments, from the one
 validation layer), honest results for roots at the edge of the domain, the subcommand
 named in argparse's errors, --version, --expect's one line, claims listed by id.  Each
@@ -235,7 +235,7 @@ def test_transition_window_names_near():
     text = str(_raised(transition_numeric, Params(10, 1, 10), "beta", 1e300).value)
     assert text.startswith("near must give a search range"), text
     # a tiny range is searched with a step floor relative to it (gamma_c ~ 1e-5 near
-    # gamma -> 0, issue 21): the first step is capped by the range, not refused naming
+    # gamma -> 0): the first step is capped by the range, not refused naming
     # step; there is no transition near beta = 1e-9, 1e-300 (the orbit's stability is the
     # same at both ends of the range)
     for near in (1e-9, 1e-300):

@@ -1,4 +1,4 @@
-"""The atlas of a model of the family computes what the paper's does (issue 19: amplitudes
+"""The atlas of a model of the family computes what the paper's does (amplitudes
 and means of every joint angle, asymmetric_exist where the model has the symmetry),
 against second methods: cold nlink.find_orbit at each point (its z_mean, its fixed-point
 indices), a scipy integration of the independent formulation (tests/test_chain) for the

@@ -1,4 +1,4 @@
-"""Issue 21: the atlas flags the orbits that sit on the exact equilibria theta = +-pi/2 of
+"""The atlas flags the orbits that sit on the exact equilibria theta = +-pi/2 of
 gamma = 0 (``{branch}_unresolved``), exactly where find_orbit flags them
 (``Orbit.unresolved``), and its distance to them is find_orbit's."""
 

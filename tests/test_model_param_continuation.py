@@ -1,4 +1,4 @@
-"""Continuation in a model's own parameter (issue 19 item 2: the tail's length, a stiffness
+"""Continuation in a model's own parameter (the tail's length, a stiffness
 ratio; swimcore/bifurcations/chain.py's ChainProblem), each against a second method: the
 branch's points against cold find_orbit on the model at that value (Model.with_values),
 dG/dlam (the flow's model sensitivities) against central differences of the residual, a

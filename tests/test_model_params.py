@@ -1,4 +1,4 @@
-"""Model parameters at run time (issues 19, 20): the parametric package of N links
+"""Model parameters at run time: the parametric package of N links
 (derive/core/family.py's parametric_package) against a model's own package and the paper's
 path, the flow's sensitivities dz/dq, dx/dq against central differences of the flow at
 changed values, the orbit's dz0/dq and dV/dq by the implicit function theorem against

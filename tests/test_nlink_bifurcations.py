@@ -1,5 +1,5 @@
 """Continuation, bifurcations and multiple shooting for models of the family in N dimensions
-(swimcore/bifurcations/chain.py, swimcore/dynamics/nshooting.py; issue 19 item 2), each
+(swimcore/bifurcations/chain.py, swimcore/dynamics/nshooting.py), each
 against a second method: a pitchfork located by continuation against the multiplier
 bracketed by find_orbit at fixed parameters; the paper's model sent down the N-link path
 against the paper's own; multiple shooting against single shooting and against another

@@ -1,4 +1,4 @@
-"""The optimiser (issue 20): exact gradients against central differences, the field's
+"""The optimiser: exact gradients against central differences, the field's
 power against the power dissipated in the fluid, the constrained backward speed optimum
 at beta = 1 against the atlas, the stability multiplier against re-optimising with
 another margin, continuation between evaluations, and bad input."""

@@ -1,4 +1,4 @@
-"""optimize over a model's own parameters (issues 19, 20): exact gradients (the implicit
+"""optimize over a model's own parameters: exact gradients (the implicit
 function theorem, nlink.orbit_derivatives) against central differences at random points,
 the tail-length design optimisation of docs/models.md against a grid of orbits, the CLI
 and its one-line errors."""

@@ -1,4 +1,4 @@
-"""Output folders and files of reproduce and atlas (issue 18, classes 1 and 5).
+"""Output folders and files of reproduce and atlas.
 
 A folder that is not empty and not an earlier output of the same command is refused, exit
 2, before anything is computed, and its files survive; an earlier output is replaced; the

@@ -1,4 +1,4 @@
-"""The paper's model goes through the family's pipeline (issue 19): generated/model.py and
+"""The paper's model goes through the family's pipeline: generated/model.py and
 generated/variational.py are its package's (``python -m derive --model models/paper.toml``),
 and what they are rendered from equals the teaching derivation (derive/core/mechanics.py,
 nondim.py: A10-A13, Eq. 4 and Eq. 25) symbolically, so that the two cannot drift."""

@@ -1,4 +1,4 @@
-"""Period doubling switched to the period-2 branch and continued (issue 21).  The paper's
+"""Period doubling switched to the period-2 branch and continued.  The paper's
 swimmer has none in reach (its symmetric orbits cannot: M = M_half^2 has a real
 multiplier -1 only as M = -I, with det M = 1, and the flow contracts areas; the scanned
 period-1 orbits of the model family have no negative multiplier beyond 1e-20), so the

@@ -1,4 +1,4 @@
-"""Every command and Python example in README.md, run as written (issue 11).
+"""Every command and Python example in README.md, run as written.
 
 The README's code blocks (indented four spaces) are either shell commands (each line a
 command) or Python examples.  Each command runs in a copy of the checkout (so that its

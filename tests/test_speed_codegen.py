@@ -1,4 +1,4 @@
-"""The cheaper generated right-hand sides of issue 13: integer powers printed as products,
+"""The cheaper generated right-hand sides: integer powers printed as products,
 the monodromy's right-hand side alone (rhs_monodromy), computed by rhs_variational with
 the same code (so that every integration level takes the same steps)."""
 

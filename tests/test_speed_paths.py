@@ -1,4 +1,4 @@
-"""The fast paths of issue 13 against the reference paths they replace: the compiled
+"""The fast paths against the reference paths they replace: the compiled
 Newton against shooting.newton_python (every evaluation integrating everything), and
 the integration levels against the full variational system."""
 

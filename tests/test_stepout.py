@@ -1,4 +1,4 @@
-"""The rotating field's step-out (swimcore.maps.stepout, issue 21): the saddle-node of the
+"""The rotating field's step-out (swimcore.maps.stepout): the saddle-node of the
 synchronous orbit against the rotating frame's equilibria (no integration), the rigid
 chain's omega_s in the limit beta -> 0, and the attractor classification on the model's
 map (tumbling of winding 1 below, quasi-periodic above) against scipy integrations."""

@@ -1,5 +1,5 @@
-"""Issue 11: every input checked, every output honest.  One test (or more) per reported
-failure; each was reproduced against the unvalidated code first (see the comments)."""
+"""Every input checked, every output honest: one test (or more) per kind of bad input or
+dishonest output, each of which fails without its check."""
 
 import json
 import math
@@ -103,7 +103,7 @@ def test_cli_step_and_point_bounds():
         "--branch",
         "backward",
     ]
-    # issue 18: the command names its own flags (was: "step_max", the Python argument)
+    # the command names its own flags, not the Python argument
     for extra, name in (
         (["--step-max", "nan"], "--step-max"),
         (["--step-max", "0"], "--step-max"),

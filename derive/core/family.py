@@ -1,4 +1,4 @@
-"""A model's generated package (issue 19): the same interface for every model of the family.
+"""A model's generated package: the same interface for every model of the family.
 
 ``package(spec)`` renders, for a model (swimcore.model.spec.ModelSpec or any object with
 its attributes), the files of one self-contained package:
@@ -23,7 +23,7 @@ its attributes), the files of one self-contained package:
 ``parametric_package(n)`` renders the same files for N links with the model parameters q
 as run-time arguments (every function takes them after omega, the flow as a vector): one
 package for every model of N links, so that a model at changed values (a continuation or
-an optimisation in a tail length, issues 19 and 20) needs no derivation.  It always takes
+an optimisation in a tail length) needs no derivation.  It always takes
 the kernel solve; its cost against a model's own package is PARAMETRIC_COST.
 
 Two solves of A u = b (A9 for N links, derive/core/chain.py): "closed form", u = A^-1 b
@@ -354,8 +354,8 @@ def parametric_package(n):
     """{file name: text} of the parametric package of N links: every function (and the
     flow) takes the model parameters q (``model_parameter_names``) as run-time arguments,
     the kernel solve of A(q) u = b(q, t), so that one package serves every model of N
-    links: a model at changed values needs no derivation (issue 19's continuation in a
-    model parameter, issue 20's design optimisation).  Its cost against a model's own
+    links: a model at changed values needs no derivation (a continuation in a
+    model parameter, a design optimisation).  Its cost against a model's own
     package, measured: PARAMETRIC_COST."""
     notes = (
         f"Model: {n} links, parametric (the model parameters q are run-time arguments)",

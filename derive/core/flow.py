@@ -1,4 +1,4 @@
-"""The compiled flow of a model's package (``flow.py``, issue 19): an adaptive DOP853
+"""The compiled flow of a model's package (``flow.py``): an adaptive DOP853
 integration (generated/dop853.py's stage, solution and error helpers, which take the
 number of components) of z = (theta, phi_1..phi_{N-1}), x, y, the means of z, the
 monodromy Phi = dz/dz0 (N x N) with log det Phi (Liouville), and optionally

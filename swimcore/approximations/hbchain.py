@@ -1,4 +1,4 @@
-"""Numerical harmonic balance of a model of the family (issue 19): hbnum.py's alternating
+"""Numerical harmonic balance of a model of the family: hbnum.py's alternating
 frequency-time balance of the full equations (Eq. 4 for the paper's two links) in N
 dimensions, on the model's compiled flow.
 

@@ -2,7 +2,7 @@
 switching onto both branches, following each to where it rejoins the symmetric orbit (a
 second pitchfork, solved on the extended system of curves.py) or to the range end, and
 the pitchfork's criticality from the side they lie on.  For a model of the family with
-the symmetry the same in N dimensions (issue 19: ChainAsymmetricProblem, chain.ChainProblem's
+the symmetry the same in N dimensions (ChainAsymmetricProblem, chain.ChainProblem's
 full-period problem, in a field parameter or in one of the model's own).
 """
 

@@ -1,5 +1,5 @@
 """Continuation and bifurcations of the periodic orbits of any model of the family in N
-dimensions (issue 19, item 2): branches.continue_branch and transition_numeric, given a
+dimensions: branches.continue_branch and transition_numeric, given a
 model other than the paper's, or a parameter of the model's own to vary (the paper's too:
 a tail's length, a stiffness ratio), come here.
 

@@ -1,6 +1,6 @@
 """The best gait: maximise the speed |V|, the displacement per cycle |X| = |V| T or
 Lighthill's efficiency eta = c_t L V^2 / <P> of a symmetric periodic orbit over chosen
-parameters within bounds, optionally subject to its stability (issue 20; docs/optimize.md).
+parameters within bounds, optionally subject to its stability (docs/optimize.md).
 
 - Gradients are exact: dV/dp, dX/dp and d<P>/dp by the implicit function theorem on the
   shooting conditions (dynamics/sensitivity.py); the stability constraint
@@ -18,7 +18,7 @@ parameters within bounds, optionally subject to its stability (issue 20; docs/op
 
 Parameters are looked up in model/registry.py's ``parameters(model)`` (name -> index into
 the sensitivities, domain): the field's (beta, gamma, omega) and, with ``model``, the
-model's own (``lengths[1]``, ``stiffness[1]``, ``magnetization[i]``, ..., issue 19).  A
+model's own (``lengths[1]``, ``stiffness[1]``, ``magnetization[i]``, ...).  A
 model other than the paper's, or any optimisation over a model parameter, runs in N
 dimensions (``_ChainProblem``): each point's orbit by dynamics/nlink.py, the model at the
 point's values a parametric model (Model.with_values: no derivation per point; the paper's
@@ -74,7 +74,7 @@ class Optimum:
     seconds: float = math.nan
 
     def to_dict(self):
-        """The JSON form of ``python -m swimcore optimize --json`` (issue 20)."""
+        """The JSON form of ``python -m swimcore optimize --json``."""
         fin = lambda v: None if v is None or not math.isfinite(v) else float(v)  # noqa: E731
         return {
             "objective": self.objective,

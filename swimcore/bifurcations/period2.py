@@ -1,6 +1,6 @@
 """Period doubling: switching from a period-1 orbit at a multiplier -1 onto the period-2
 branch born there, and continuing that branch in the same parameter with its own
-multipliers (those of F^2) and its own bifurcations (issue 21).
+multipliers (those of F^2) and its own bifurcations.
 
 F is the stroboscopic map of a family in one parameter lam (an object with
 ``step(z, lam)`` -> (F(z), dF/dz, dF/dlam, log det dF/dz)): the paper's swimmer by its

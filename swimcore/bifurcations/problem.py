@@ -1,4 +1,4 @@
-"""The problems ``optimize`` solves (bifurcations/optimize.py, issue 20): the objective and
+"""The problems ``optimize`` solves (bifurcations/optimize.py): the objective and
 the stability constraint on the unit box of the parameters optimised, with the orbits
 behind them, each continued from the nearest one solved.  ``_Problem``: the paper's model
 on its own path (multiple shooting, dynamics/sensitivity.py's derivatives); ``_ChainProblem``:

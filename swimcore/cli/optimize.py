@@ -1,5 +1,5 @@
 """python -m swimcore optimize: the best (stable) gait over field and model parameters
-(issue 20, docs/optimize.md; the model's own with --model, docs/models.md)."""
+(docs/optimize.md; the model's own with --model, docs/models.md)."""
 
 import json
 

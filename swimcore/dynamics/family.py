@@ -1,4 +1,4 @@
-"""find_orbit, flow_map and stroboscopic_map for any model of the family (issue 19): the
+"""find_orbit, flow_map and stroboscopic_map for any model of the family: the
 paper's model (model None, or a Model, ModelSpec or file that is the paper's however
 written) goes to orbits.py exactly as it is; any other model to nlink.py, in N dimensions.
 

@@ -1,4 +1,4 @@
-"""Periodic orbits of any model of the family in N dimensions (issue 19): the stroboscopic
+"""Periodic orbits of any model of the family in N dimensions: the stroboscopic
 map with its N x N monodromy from the model package's compiled flow (derive/core/flow.py),
 Newton's single shooting, N log Floquet multipliers, V and X.
 

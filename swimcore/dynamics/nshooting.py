@@ -1,4 +1,4 @@
-"""Multiple shooting for any model of the family in N dimensions (issue 19, item 2).
+"""Multiple shooting for any model of the family in N dimensions.
 
 nlink.py shoots once over the (half) period; where the orbit's monodromy over that interval
 outgrows floating point (long periods, large beta) its Newton iteration and multipliers

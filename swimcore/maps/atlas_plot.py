@@ -161,7 +161,7 @@ def regime_map(ds, path=None, curves=None, title=None, marks=None):
         )
         for c in np.unique(code):
             used[int(c)] = True
-        if "forward_unresolved" in sl:  # issue 21: stability decided by rounding
+        if "forward_unresolved" in sl:  # stability decided by rounding
             jj, ii = np.nonzero(sl.forward_unresolved.values | sl.backward_unresolved.values)
             if jj.size:
                 ax.scatter(

@@ -1,5 +1,5 @@
 """Every attractor of the stroboscopic map F (Section 3.1) from a grid of initial
-conditions (theta0, phi0), with its basin share (issue 21; docs/attractors.md).
+conditions (theta0, phi0), with its basin share (docs/attractors.md).
 
 Each initial condition is followed period by period, ``block`` periods at a time, for at
 most ``transient`` periods.  It has *settled* once it recurs: the smallest k <= k_max
@@ -91,7 +91,7 @@ OVERLAP = 0.5
 #: still drifting (a chaotic cloud's sampling noise is about 1 / sqrt(record / 2))
 DRIFT = 0.25
 #: a multiplier's log modulus below this is below double precision over one period: the
-#: grid's initial conditions collapse onto the orbit within one period (issue 21's guard)
+#: grid's initial conditions collapse onto the orbit within one period (the guard)
 LOG_EPSILON = math.log(np.finfo(float).eps)
 
 

@@ -1,4 +1,4 @@
-"""The stability atlas of a model of the family other than the paper's (issue 19): the
+"""The stability atlas of a model of the family other than the paper's: the
 forward and backward orbits of an N-link chain over a (beta, omega) grid, for one or
 several gamma, or over any two of beta, gamma, omega (``axes``: the parameters put in the
 grid's beta, omega and gamma slots, ``slots``), through the same grid, tiles,
@@ -396,7 +396,7 @@ def chain_dataset(g, s, fp, info, scheduler, tasks, results, model):
             else NO_SYMMETRY
         ),
         not_computed="the distance to theta = +-pi/2 and unresolved of the paper's "
-        "atlas (issue 21): a chain's equilibria at gamma = 0 depend on "
+        "atlas: a chain's equilibria at gamma = 0 depend on "
         "its magnetisations (nlink.ChainOrbit.equilibrium_distance)",
     )
     for b in BRANCHES:

@@ -1,4 +1,4 @@
-"""Basins of attraction of a model of the family other than the paper's (issue 19): the
+"""Basins of attraction of a model of the family other than the paper's: the
 initial conditions z0 = (theta0, phi_1_0, 0, ..., 0), on a grid of (theta0, phi_1_0), the
 joints beyond the first straight (for N = 2 the paper's (theta0, phi0) plane), each
 followed period by period (stroboscopically, N-dimensional: the model's compiled flow) as

@@ -37,7 +37,7 @@ AMPLITUDE = (
 )
 
 
-#: what ``{branch}_unresolved`` flags (issue 21; orbits.EQUILIBRIUM_RESOLUTION)
+#: what ``{branch}_unresolved`` flags (orbits.EQUILIBRIUM_RESOLUTION)
 UNRESOLVED = (
     f"the orbit passes within {EQUILIBRIUM_RESOLUTION:g} (|cos theta|) of theta = "
     "+-pi/2, the exact equilibria at gamma = 0 (beta / omega above about 20 "

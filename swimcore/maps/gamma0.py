@@ -1,6 +1,6 @@
 """gamma -> 0: the stability surface gamma_c(beta, omega) of a symmetric orbit as gamma
 falls to 0, the crossing at each of its points, its codimension-2 points and the scaling
-laws that hold along it (issue 21; the paper's closing question, Sec. 4: "the dynamics at
+laws that hold along it (the paper's closing question, Sec. 4: "the dynamics at
 gamma -> 0 needs further investigation").
 
 gamma_c is the root of ln rho(gamma) = 0 (rho the spectral radius of the orbit's
@@ -44,7 +44,7 @@ GAMMA_CEILING = 10.0
 #: the relative accuracy of a root in gamma
 ROOT_RTOL = 1e-10
 
-#: The scaling laws, fixed before any curve was computed (issue 21).  A law is fitted by
+#: The scaling laws, fixed before any curve was computed.  A law is fitted by
 #: least squares of ln gamma_c against ln x ("power": gamma_c ~ x^p) or against x
 #: ("exponential": gamma_c ~ exp(p x), with x = beta / omega, the equilibrium passage's
 #: contraction at gamma = 0 being exponential in it) on the resolved roots with gamma_c in

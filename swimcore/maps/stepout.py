@@ -1,4 +1,4 @@
-"""The step-out frequency of a rotating field (issue 21; docs/attractors.md, 'Step-out').
+"""The step-out frequency of a rotating field (docs/attractors.md, 'Step-out').
 
 A model of the family with ellipticity 1 and gamma = 0 (``swimcore.Model(ellipticity=1.0)``)
 sees B(t) = beta (cos omega t, sin omega t): a field of constant size turning at omega.

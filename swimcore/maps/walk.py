@@ -14,8 +14,7 @@ what the Python loop computes: the same kernel (``shooting._newton_kernel``) fro
 predictor, so bit for bit the same nodes; the multipliers as floquet.py forms them
 (``orbit_values``, tested against ``orbits.orbit_from_shooting``); the same amplitudes
 (``amplitudes``, which the Python loop calls too); the same distance to the equilibria
-theta = +-pi/2 of gamma = 0 as find_orbit's guard where it matters (``orbit_distance``,
-issue 21).
+theta = +-pi/2 of gamma = 0 as find_orbit's guard where it matters (``orbit_distance``).
 """
 
 import math

@@ -1,5 +1,5 @@
 """Generated packages of the family's models, derived and compiled on first use into a
-per-user cache (issue 19), never into the installed package (which may be read-only).
+per-user cache, never into the installed package (which may be read-only).
 
 An entry is ``<root>/<model content sha256>/<derive/core sha256, 16 digits>/``: the
 package that ``python -m derive --model`` emits (derive/core/family.py) plus a
@@ -175,10 +175,48 @@ def _locked(path, shared, waiting):
             fcntl.flock(f, fcntl.LOCK_UN)
 
 
+#: the packages of the committed model files (models/<name>.toml), in a source checkout
+COMMITTED = Path(__file__).resolve().parents[2] / "models" / "generated"
+
+
+def _constant(init_text, name):
+    """The string constant ``name = '...'`` of a generated package's __init__, or None."""
+    prefix = f"{name} = '"
+    for line in init_text.splitlines():
+        if line.startswith(prefix) and line.endswith("'"):
+            return line[len(prefix) : -1]
+    return None
+
+
+def committed(spec):
+    """The folder of the committed package of model ``spec`` (models/generated/<name>/):
+    one emitted from the same model by the same derive/core sources (``python -m derive
+    --check`` keeps them current), with all its modules; None where there is none (an
+    installed wheel has no models/)."""
+    if not COMMITTED.is_dir():
+        return None
+    content, source = spec.content_hash(), None
+    for init in sorted(COMMITTED.glob("*/__init__.py")):
+        try:
+            text = init.read_text(encoding="utf-8")
+        except OSError:
+            continue
+        if _constant(text, "CONTENT_HASH") != content:
+            continue
+        source = source or _derive_version()
+        modules = all((init.parent / f"{m}.py").is_file() for m in MODULES)
+        if _constant(text, "SOURCE_HASH") == source and modules:
+            return init.parent
+    return None
+
+
 def load(spec, label, parametric=False):
-    """The package of model ``spec`` from the cache, derived and compiled first where the
-    cache has none (or a damaged one); ``label`` names the model in what is printed;
-    ``parametric``: the parametric package of its number of links."""
+    """The package of model ``spec``: the committed one where it is current (``committed``),
+    else from the cache, derived and compiled first where the cache has none (or a damaged
+    one); ``label`` names the model in what is printed; ``parametric``: the parametric
+    package of its number of links."""
+    if not parametric and (folder := committed(spec)) is not None:
+        return import_package(folder, f"swimmer_model_committed_{folder.name}")
     folder = entry(spec, parametric)
     if parametric:
         label = f"{spec.n_links}-link parametric package (for {label})"

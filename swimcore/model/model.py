@@ -1,5 +1,5 @@
 """A model of the family with its generated code: ``Model()`` (the paper's), ``Model(path)``,
-``Model(lengths=[1, 1, 1])``, ``Model(spec)`` (issue 19).
+``Model(lengths=[1, 1, 1])``, ``Model(spec)``.
 
 Every model has the same interface, that of derive/core/family.py: ``rhs``,
 ``rhs_monodromy``, ``rhs_variational`` and ``rhs_model_sensitivities``, all taking

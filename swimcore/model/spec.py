@@ -1,4 +1,4 @@
-"""A model of the family (issue 19): a planar chain of N >= 2 magnetic links, from a TOML
+"""A model of the family: a planar chain of N >= 2 magnetic links, from a TOML
 file or keywords, the paper's two-link swimmer by default (DESIGN.md, 'Model family').
 
 Dimensionless as the paper's Section 2: c_t = 1, the head's length l = 1, the first joint's

@@ -1,4 +1,4 @@
-"""Beyond the paper: every attractor, not only the two symmetric orbits (issue 21), at the
+"""Beyond the paper: every attractor, not only the two symmetric orbits, at the
 paper's Fig. 2 points and at gamma = 0 (beta 6, omega 0.5, where the backward basin is
 largest), by swimcore.attractors on its default 24 x 24 grid of initial conditions.  The
 full run adds a 3 x 3 x 3 attractor atlas (gamma 0, 0.06, 1; beta 0.5 .. 10; omega 0.5 ..
@@ -12,7 +12,7 @@ from ..maps.attractors import attractors
 from ..model.params import Params
 
 TITLE = "Every attractor (not only the symmetric orbits)"
-#: the points searched in every run: Fig. 2(a), 2(b) and the gamma = 0 point of issue 21
+#: the points searched in every run: Fig. 2(a), 2(b) and a point at gamma = 0
 POINTS = {
     "Fig. 2(a)": (1.1, 1.0, 2.5),
     "Fig. 2(b)": (10.0, 1.0, 10.0),

@@ -1,4 +1,4 @@
-"""Beyond the paper (issue 20, item 3): the best stable backward and forward speed against
+"""Beyond the paper: the best stable backward and forward speed against
 the field amplitude beta, with gamma and omega free, and the ratio of the two; one
 reproduce step (``optimum_beyond``: the figure ``optimum`` and ``data["optimum_beyond"]``)
 and its section of the report's 'Findings beyond the paper' (``optimum_section``).

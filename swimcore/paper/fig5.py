@@ -77,7 +77,7 @@ def fig5(out, cfg, data):
         asym = []
         # Eq. 27 as printed (dashed); the whole mean of Eq. 26 (not in the paper) is in the
         # data only: drawn dash-dot beside Eq. 27 it added a curve per branch that the paper
-        # does not draw and hid the numerical ones (issue 21)
+        # does not draw and hid the numerical ones
         for key, colour in (("forward", F.RED), ("backward", F.BLUE)):
             br, eq27, _full, small = curves[key]
             scale = 2 * math.pi / br.values if vary == "omega" else 2 * math.pi / params.omega
@@ -187,7 +187,7 @@ def fig5(out, cfg, data):
         "on the same a1, b1, c1, d1 (Eq. 21, 24; harmonic.asymptotic_speed(form='full')), "
         "in the data as curves[key]['eq27_full'], not drawn",
         "not in the paper, which draws Eq. 27 alone (dashed); drawn dash-dot it added a "
-        "curve per branch and cluttered the figure (issue 21)",
+        "curve per branch and cluttered the figure",
     )
     _choice(
         data,

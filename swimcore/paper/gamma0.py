@@ -1,4 +1,4 @@
-"""The reproduction's gamma -> 0 step (issue 21: the paper's closing question, "the dynamics
+"""The reproduction's gamma -> 0 step (the paper's closing question, "the dynamics
 at gamma -> 0 needs further investigation"): the stability atlas of the backward orbit on
 log axes at gamma = 0 and on a log grid of gamma down to 1e-4, with ln rho as a continuous
 colour beside the stable/unstable classes; the backward basin's share beside its

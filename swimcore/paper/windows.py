@@ -49,7 +49,7 @@ FIG3 = (
     ("b", Params(1.0, 0.07, 20.0), "gamma", {"omega": (0.4, 20.0), "value": (0.0, 0.13)}, None),
 )
 
-#: the gammas of the regime maps that ``reproduce`` is to draw (issue 9)
+#: the gammas of the regime maps that ``reproduce`` is to draw
 PAPER_GAMMAS = (0.0, 0.06, 0.1, 1.0)
 
 

@@ -1,4 +1,4 @@
-"""The paper's claims, each decided by a threshold fixed before the results (issue 12),
+"""The paper's claims, each decided by a threshold fixed before the results,
 and the report that states them with the numbers that decide them.
 
 Every checkable sentence of the abstract, Sections 3-4 and the conclusions is a row of

@@ -18,7 +18,7 @@ CONVENTIONS = {
         0.05,
         "'agrees', 'good/excellent agreement', 'very well predicts', "
         "'accurately captures': relative difference at most 5 % at every point of "
-        "the region (the convention named in issue 12: within 5 % over the whole "
+        "the region (the project's convention: within 5 % over the whole "
         "plotted range)",
     ),
     "visual": (
@@ -58,7 +58,7 @@ CONVENTIONS = {
         "'up to beta ~ 1.5': the agreement holds up to beta = 1.5 and is first lost "
         "between 1.0 and 2.0 (one significant figure: 1.5 +- 0.5)",
     ),
-    # added for issue 21, before any result was computed with them
+    # fixed before any result was computed with them
     "vacuous": (
         0.0,
         "a point where what the sentence speaks of does not exist (no stable "
@@ -114,7 +114,7 @@ class Claim:
     threshold: str  # the criterion, and where it comes from
     region: str  # what the verdict is decided over (and why)
     decide: object  # data -> (verdict, numbers)
-    reading: str = ""  # how the sentence is read, and why (issue 21)
+    reading: str = ""  # how the sentence is read, and why
 
 
 #: every claim registered by @claim (swimcore.paper.claims.CLAIMS orders them)
