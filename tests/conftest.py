@@ -2,6 +2,8 @@
 equation at least once, in minutes); ``python -m pytest --full`` adds the tests marked
 ``slow`` (what CI runs). ``-m EXPRESSION`` selects by marker as usual and overrides both."""
 
+import pytest
+
 
 def pytest_addoption(parser):
     parser.addoption(
@@ -24,3 +26,11 @@ def pytest_report_header(config):
     if config.getoption("--full") or config.option.markexpr:
         return None
     return "default tier: tests marked slow are deselected (python -m pytest --full runs them)"
+
+
+@pytest.fixture(scope="session")
+def derived_files():
+    """{path: text} of everything ``python -m derive`` writes, rendered once a session."""
+    from derive import __main__ as cli
+
+    return cli.render_all()

@@ -19,7 +19,7 @@ from derive.core.compare import DEFAULT_RANGES
 
 ROOT = Path(__file__).resolve().parents[1]
 RNG = np.random.default_rng(1)
-ALL = [(mod, fn) for mod, (_, _, build) in all_targets().items() for fn in build()]
+TARGETS = all_targets()  # the builders, cheap; each builds its functions when a test asks
 
 
 def _point(args):
@@ -30,17 +30,22 @@ def _point(args):
     return vals
 
 
-@pytest.mark.parametrize("mod,fn", ALL, ids=[f"{m}.{f.name}" for m, f in ALL])
-def test_generated_function_matches_sympy(mod, fn):
-    compiled = getattr(importlib.import_module(f"generated.{mod}"), fn.name)
-    reference = sp.lambdify(fn.args, list(fn.outputs), modules="mpmath")
-    for _ in range(5):
-        p = _point(fn.args)
-        got = np.array(compiled(*p), dtype=float)
-        with mpmath.workdps(30):
-            want = np.array([complex(v).real for v in reference(*p)], dtype=float)
-        assert got.shape == want.shape
-        np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-12)
+@pytest.mark.parametrize("mod", sorted(TARGETS))
+def test_generated_functions_match_sympy(mod):
+    """Every function of generated/<mod>.py at 5 random points against its sympy
+    expression evaluated in 30-digit arithmetic."""
+    functions = TARGETS[mod][2]()
+    assert functions
+    for fn in functions:
+        compiled = getattr(importlib.import_module(f"generated.{mod}"), fn.name)
+        reference = sp.lambdify(fn.args, list(fn.outputs), modules="mpmath")
+        for _ in range(5):
+            p = _point(fn.args)
+            got = np.array(compiled(*p), dtype=float)
+            with mpmath.workdps(30):
+                want = np.array([complex(v).real for v in reference(*p)], dtype=float)
+            assert got.shape == want.shape, fn.name
+            np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-12, err_msg=fn.name)
 
 
 def _numpy_rhs(t, theta, phi, beta, gamma, omega):
@@ -99,7 +104,8 @@ def test_variational_matches_finite_differences():
         np.testing.assert_allclose(dp[:, j], fd, rtol=1e-7, atol=1e-8)
 
 
-def test_generated_files_are_fresh_and_self_contained():
+def test_generated_files_are_fresh_and_self_contained(derived_files, monkeypatch):
+    monkeypatch.setattr(cli, "render_all", lambda: derived_files)  # rendered once a session
     assert cli.main(["--check"]) == 0
     for path in (ROOT / "generated").glob("*.py"):
         text = path.read_text()
@@ -110,10 +116,10 @@ def test_generated_files_are_fresh_and_self_contained():
         assert "from " not in "".join(s for s in text.splitlines() if s.startswith("from "))
 
 
-def test_check_names_stale_files(monkeypatch, capsys):
-    real = cli.render_all()
+def test_check_names_stale_files(derived_files, monkeypatch, capsys):
     target = ROOT / "generated" / "model.py"
-    monkeypatch.setattr(cli, "render_all", lambda: {**real, target: real[target] + "# changed\n"})
+    stale = {**derived_files, target: derived_files[target] + "# changed\n"}
+    monkeypatch.setattr(cli, "render_all", lambda: stale)
     assert cli.main(["--check"]) == 1
     assert "generated/model.py" in capsys.readouterr().err
 

@@ -182,6 +182,11 @@ def switch_branches(
             step_max=min(0.5, max(0.05, abs(hi - lo) / 20)),
         )
         out.append(_asymmetric_branch(problem, result, label, w_star))
+    # the sign of the +1 eigenvector is LAPACK's choice: "asymmetric+" is the branch
+    # whose theta mean lies above the centre c (theta_mean = c + a0, a0 > 0)
+    if min(len(out[0]), len(out[1])) > 1 and out[0].theta_mean[1] < out[1].theta_mean[1]:
+        out[0].label, out[1].label = out[1].label, out[0].label
+        out.reverse()
     side = "above" if out[0].values[1] > lam_star else "below"  # [0] is the pitchfork
     stable_side = special_point.get("stable_side", "neither")
     criticality = (
