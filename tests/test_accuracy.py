@@ -46,8 +46,8 @@ def _reference_V(params, branch, z0, tight=None):
 @pytest.mark.parametrize("branch", ["backward", "forward"])
 def test_unflagged_speeds_are_accurate_and_estimates_cover_the_error(branch):
     """At large omega the orbit is small (1e-5 at omega 1e6) and V ~ 1e-9 falls below the
-    accuracy of the nodes: V was printed 15 % off at omega 1e6, 13x at 1e7.  Every V is
-    now either within 1 % of scipy's or flagged, and its error estimate covers the error."""
+    accuracy of the nodes: unflagged, V would be 15 % off at omega 1e6, 13x at 1e7.  Every
+    V is either within 1 % of scipy's or flagged, and its error estimate covers the error."""
     flagged = []
     for omega in (1e3, 1e4, 1e5, 1e6, 1e7):
         p = Params(10.0, 1.0, omega)
@@ -134,7 +134,7 @@ def test_branch_file_keeps_stability_and_estimates(tmp_path):
 @pytest.mark.parametrize("omega", PITCHFORK)
 def test_stability_inside_the_margin_is_marginal(omega):
     """At the pitchfork |rho - 1| ~ 1e-13: "unstable" at one omega and "stable" 5e-10
-    away was noise.  Within the margin the orbit is marginal, stable None/null."""
+    away would be noise.  Within the margin the orbit is marginal, stable None/null."""
     o = find_orbit(Params(1.0, 0.06, omega), "backward")
     assert o.converged and abs(o.spectral_radius - 1) < 1e-10
     assert o.stability == "marginal" and o.stable is None
@@ -179,7 +179,7 @@ def test_marginal_orbits_pass_through_branch_consumers():
 
 def test_strongly_stable_orbit_keeps_finite_log_multipliers():
     """beta 10, gamma 1, omega 1e-3: the forward orbit's monodromy decays below the float
-    range; it was reported NOT CONVERGED ("multipliers not representable")."""
+    range; it must not be reported NOT CONVERGED ("multipliers not representable")."""
     o = find_orbit(Params(10.0, 1.0, 1e-3), "forward")
     assert o.converged and o.stability == "stable" and o.stable is True
     assert np.all(np.isfinite(o.log_multipliers)) and o.log_spectral_radius < -708

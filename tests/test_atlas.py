@@ -266,7 +266,7 @@ def _group(pgid):
 
 
 def test_only_worker_dying_gives_up_and_resumes(reference22, tmp_path, monkeypatch):
-    # was: a dask run whose only worker died waited silently forever
+    # a dask run whose only worker dies gives up (to be resumed), not wait silently forever
     from distributed import Client, LocalCluster
 
     monkeypatch.setattr(importlib.import_module("swimcore.maps.runner"), "NO_WORKER_TIMEOUT_S", 4.0)
@@ -381,8 +381,8 @@ def test_floquet_signs_match_the_determinant():
 
 
 def test_nonrepresentable_multipliers_do_not_stop_a_tile(monkeypatch):
-    # was: atlas --gamma 0.1 --beta 0.5 6 --omega 1e-4 1e-3 ended with "cannot convert
-    # float NaN to integer" where a converged stable orbit's multipliers underflowed
+    # atlas --gamma 0.1 --beta 0.5 6 --omega 1e-4 1e-3 must not end with "cannot convert
+    # float NaN to integer" where a converged stable orbit's multipliers underflow
     import dataclasses
 
     real = T.find_orbit

@@ -380,7 +380,7 @@ class SlowNode(StroboscopicMap):
 def test_a_slowly_reached_orbit_is_one_attractor():
     """Trajectories that have not settled after the transient fall into several groups
     (their clouds do not overlap), each contracting to the same orbit: one attractor with
-    every initial condition, not one per group (they were listed once each)."""
+    every initial condition, not one attractor listed per group."""
     r = attractors(fmap=SlowNode(), grid=(4, 4), transient=40, record=100, lyapunov_periods=200)
     assert len(r.attractors) == 1 and r.attractors[0].count == 16
     a = r.attractors[0]
@@ -408,7 +408,7 @@ class SlowDrift(StroboscopicMap):
 
 def test_a_slow_transient_is_not_quasi_periodic():
     """The largest exponent of a slow transient (log 0.997) lies within the zero band:
-    it was reported quasi-periodic; it is the period-1 attractor where Newton confirms
+    it is not quasi-periodic; it is the period-1 attractor where Newton confirms
     the orbit it approaches, and otherwise not classified, saying it still drifts."""
     r = attractors(
         fmap=SlowDrift(), grid=(7, 3), theta_range=(-3, 3), record=200, lyapunov_periods=200
@@ -424,7 +424,7 @@ def test_a_slow_transient_is_not_quasi_periodic():
 
 def test_newton_on_f_k_at_a_shorter_orbit_reports_its_own_period():
     """Newton on F^2 from two points near a fixed point converges to it twice over: a
-    period-1 attractor with the multipliers of F (it was period-k, k = 2, with their
+    period-1 attractor with the multipliers of F (not period-k, k = 2, with their
     squares)."""
     from swimcore.maps.attractors import _confirm, search_settings
 
@@ -434,7 +434,7 @@ def test_newton_on_f_k_at_a_shorter_orbit_reports_its_own_period():
 
 
 def test_a_recurrence_tol_below_rounding_finds_no_spurious_period():
-    # was: tol = 1e-15 reported the backward fixed point as "period-5" and "period-6"
+    # tol = 1e-15 must not report the backward fixed point as "period-5" and "period-6"
     # attractors (its points equal to 1e-15), splitting its basin share (hostile test)
     r = swimcore.attractors(swimcore.Params(10.0, 1.0, 10.0), grid=(3, 3), tol=1e-15)
     d = r.to_dict()

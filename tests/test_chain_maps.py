@@ -1,4 +1,4 @@
-"""The atlas and the basins of models of the family other than the paper's 
+"""The atlas and the basins of models of the family other than the paper's
 (swimcore/maps/chain_atlas.py and chain_basins.py), against a second method: every atlas
 point is a cold nlink.find_orbit at that point (the tile reaches it by continuation from
 its neighbours), the dataset read back from NetCDF with xarray says which model it maps;

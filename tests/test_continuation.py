@@ -414,7 +414,7 @@ def test_curve_and_switching_refuse_what_they_cannot_use(tmp_path):
 def test_criticality_on_the_upper_boundary_agrees_with_the_branches_side():
     """Fig. 3(a)'s upper boundary (omega 1, beta 4.2; the half map strongly expanding):
     the normal-form coefficient needs smaller difference steps there (with only 4e-2 and
-    2e-2 it was 7e3 +- 9e5, 'degenerate'); it must be decided and give the criticality of
+    2e-2 it is 7e3 +- 9e5, 'degenerate'); it must be decided and give the criticality of
     the side test of switch_branches, where the asymmetric orbits actually lie."""
     from swimcore.bifurcations.normal_form import pitchfork_coefficient
 
@@ -469,7 +469,7 @@ def test_a_start_that_is_no_orbit_is_an_error(monkeypatch):
 
 def test_the_strongly_stable_forward_branch_is_continued_to_small_omega():
     """The same branch without the patch: converged and stable at every point, with
-    finite log multipliers below the float range (they were NaN)."""
+    finite log multipliers below the float range (not NaN)."""
     b = continue_branch(Params(10.0, 1.0, 0.012), "omega", 0.004, "forward", max_points=30)
     assert b.stop_reason == "end of the parameter range reached" and b.values[-1] == 0.004
     assert b.stable.all() and np.all(np.isfinite(b.log_multipliers))

@@ -306,8 +306,8 @@ def test_fig5_every_line_style_is_in_a_legend(run, tag):
     assert {"numerical, unstable", "Eq. (27)", "optimum", "stability transition (backward)"} <= {
         h.get_label() for h in handles
     }
-    # the dash-dot curve (the whole mean of Eq. 26, not in the paper) is no longer drawn,
-    # so it is not in the legend either (clutter)
+    # the dash-dot curve (the whole mean of Eq. 26, not in the paper) is not drawn (clutter),
+    # so it is not in the legend either
     assert F.SPEED_STYLES["eq27_full"][1] not in {h.get_label() for h in handles}
 
 

@@ -78,7 +78,7 @@ def test_transition_command_at_the_issues_point_against_a_bracket():
 
 def test_transition_at_a_gamma_below_the_old_step_floor():
     # gamma_c ~ 1e-5 at beta 6, omega 0.28: the search range near (1 -+ 0.3) is 6e-6
-    # wide, below ten times the old fixed step floor 1e-6 (a usage error before)
+    # wide, below ten times a fixed step floor of 1e-6 (the floor is relative to the range)
     p = swimcore.Params(6, 0, 0.28)
     g = _bracket(p, 3e-6, 3e-5)
     r = transition_numeric(p.replace(gamma=g), "gamma", g)

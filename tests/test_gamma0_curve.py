@@ -1,9 +1,9 @@
 """The stability surface gamma_c(beta, omega) as a two-parameter curve (curves.py) into
 gamma -> 0: the corrector of the extended system (shooting conditions +
 psi = det(M_half - I) / (1 + ||M_half||)) converges quadratically at small gamma_c,
-where psi varies on the scale of gamma itself.  Its forward differences at a fixed
-step (1e-6, absolute in gamma) were off by 30 % in a node and 5 % in gamma there, and
-Newton converged linearly (rate ~0.1), so the curve's steps shrank until it stalled.
+where psi varies on the scale of gamma itself.  Forward differences at a fixed step
+(1e-6, absolute in gamma) are off by 30 % in a node and 5 % in gamma there, and Newton
+with them converges linearly (rate ~0.1), the curve's steps shrinking until it stalls.
 Each solved point is checked by a second method: ln rho of find_orbit's orbit changes
 sign at the solved gamma."""
 

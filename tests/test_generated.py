@@ -163,8 +163,8 @@ def _reference_speed(center):
 
 @pytest.mark.parametrize("branch,center", [("backward", sp.pi), ("forward", sp.S.Zero)])
 def test_asymptotic_speed_accurate_at_small_beta(branch, center):
-    """Each output to 1e-12 relative down to beta = 1e-8 (before the rationalisation of
-    Eq. 21 the error was 1e-2 at beta = 1e-6 and the sign was wrong at 1e-8)."""
+    """Each output to 1e-12 relative down to beta = 1e-8 (Eq. 21 unrationalised is 1e-2
+    off at beta = 1e-6 and has the wrong sign at 1e-8)."""
     fn = getattr(importlib.import_module("generated.asymptotic"), f"asymptotic_speed_{branch}")
     for beta in HARD_BETAS:
         for gamma in (0.0, 0.06, 1.0):

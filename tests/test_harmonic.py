@@ -31,7 +31,7 @@ def test_conditions_report_their_radicands_outside_the_domain():
 @pytest.mark.parametrize("solve", [transition_asymptotic, transition_eq15])
 def test_no_root_in_the_domain_is_a_clear_result(solve):
     r = solve(OUTSIDE, "beta", 1.0)
-    value, ok = r  # unpacks like the old (value, converged)
+    value, ok = r  # unpacks as a (value, converged) pair
     assert not ok and not r.converged and r.status == "no_root_in_domain"
     assert math.isnan(value) and "no root in the domain" in r.message and "< 0" in r.message
 

@@ -18,8 +18,8 @@ pytestmark = pytest.mark.skipif(LINT is None, reason="import-linter is not insta
 
 #: a module above this many statements says in its docstring why it reads best whole.
 #: Statements (logical lines), not text lines: `ruff format` spreads one call over as many
-#: lines as it has arguments. The rule was 500 text lines in the hand-wrapped style before
-#: the formatter, whose modules above 150 lines held a median 0.62 statements a line.
+#: lines as it has arguments. 310 statements are about 500 text lines in the hand-wrapped
+#: style, whose modules above 150 lines hold a median 0.62 statements a line.
 LONG_MODULE = 310
 
 

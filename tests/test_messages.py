@@ -2,7 +2,7 @@
 it (a command names its own flags, a function its Python arguments, from the one
 validation layer), honest results for roots at the edge of the domain, the subcommand
 named in argparse's errors, --version, --expect's one line, claims listed by id.  Each
-test failed on the code before the fix (noted per test)."""
+test notes the wrong message or result it catches."""
 
 import contextlib
 import io
@@ -76,8 +76,8 @@ TRANSITION = ["transition", "--vary", "omega", "--beta", "1", "--gamma", "0.06"]
 ORBIT = ["orbit", "--beta", "1", "--gamma", "1", "--omega", "1", "--branch", "forward"]
 BASINS = ["basins", "--beta", "10", "--gamma", "1", "--omega", "10"]
 
-#: usage errors of every subcommand: (argv, a word the message must contain); was, before
-#: the fix: "step_min must be ...", "to must differ", "vary_range[0] must be",
+#: usage errors of every subcommand: (argv, a word the message must contain); not, in the
+#: wrong terms: "step_min must be ...", "to must differ", "vary_range[0] must be",
 #: "near = 12.0 must lie in vary_range", "give --from/--near" (transition has no --from,
 #: continue no --near), "python -m swimcore: error: unrecognized arguments" (no command)
 USAGE = [
@@ -137,7 +137,7 @@ def test_usage_errors_name_the_commands_own_flags(argv, word):
 
 
 def test_leftover_words_in_a_subprocess():
-    # was: "python -m swimcore: error: unrecognized arguments: 3" (the subcommand lost)
+    # not "python -m swimcore: error: unrecognized arguments: 3" (the subcommand lost)
     r = subprocess.run(
         [sys.executable, "-m", "swimcore", *ORBIT, "--guess", "1", "2", "3"],
         capture_output=True,
@@ -158,7 +158,7 @@ def _raised(fn, *args, **kwargs):
 
 def test_one_check_two_namings():
     """The same check names the Python argument from the API and the flag from the CLI
-    (was: the CLI printed the API's names, "step_min must be <= step_max")."""
+    (the CLI must not print the API's names, "step_min must be <= step_max")."""
     p = Params(0.5, 0.1, 2.0)
     api = str(_raised(continue_branch, p, "beta", 2.0, "backward", step_max=1e-20).value)
     assert api == "step_max must be >= step_min = 1e-06, got 1e-20"
@@ -200,7 +200,7 @@ def test_argument_error_survives_pickling():
 
 
 def test_huge_range_keeps_the_default_step_valid():
-    # was: continue --to 1e20 said "step_min must be at least 1e-12 times the largest
+    # continue --to 1e20 must not say "step_min must be at least 1e-12 times the largest
     # step" (the default step_max span / 20 = 5e18; the user gave no step option)
     code, out, err = run([*CONTINUE[:6], "1e20", *CONTINUE[7:], "--max-points", "3"])
     assert code == 0, err
@@ -211,7 +211,7 @@ def test_huge_range_keeps_the_default_step_valid():
 def test_root_at_the_domain_edge_is_not_reported_as_not_converged(method):
     """At gamma = 0 the first-harmonic conditions have their only root at omega = 0
     (Newton converges there: |r| ~ 4e-13); that is no bifurcation, and not a failure
-    to converge (was: "did not converge (|r| = 4.35e-13)" from hb, and from near = 0.5
+    to converge (not "did not converge (|r| = 4.35e-13)" from hb, nor from near = 0.5
     a "converged" pitchfork at omega = 1.2e-7).  Second method: the closed form Eq. 15
     has no root in the domain either, and at gamma = 0.06 all three agree on a root."""
     fn = harmonic.transition_hb if method == "hb" else harmonic.transition_asymptotic
@@ -231,7 +231,7 @@ def test_root_at_the_domain_edge_is_not_reported_as_not_converged(method):
 
 
 def test_transition_window_names_near():
-    # was: transition_numeric(near=1e300) said "step_max must be ..." (no such argument)
+    # transition_numeric(near=1e300) names near, not "step_max must be ..." (no such argument)
     text = str(_raised(transition_numeric, Params(10, 1, 10), "beta", 1e300).value)
     assert text.startswith("near must give a search range"), text
     # a tiny range is searched with a step floor relative to it (gamma_c ~ 1e-5 near
@@ -242,9 +242,9 @@ def test_transition_window_names_near():
         assert transition_numeric(Params(10, 1, 10), "beta", near) is None
         ends = [find_orbit(Params(near * f, 1, 10), "backward") for f in (0.7, 1.3)]
         assert all(o.converged for o in ends) and ends[0].stable == ends[1].stable
-    # was: near = 1e-320 (its range's step floor a subnormal) stated the absolute rule
-    # "1e-05 to 1e+07 wide (omega >= 1e-3)", which is not the one applied, for gamma too;
-    # now the least |near| that the relative floor allows, and the same for window
+    # near = 1e-320 (its range's step floor a subnormal) states the least |near| that the
+    # relative floor allows, not the absolute rule "1e-05 to 1e+07 wide (omega >= 1e-3)",
+    # which is not the one applied; for gamma too, and the same for window
     for near, window in ((1e-320, 0.3), (-1e-318, 0.3), (5e-303, 0.1)):
         text = str(
             _raised(transition_numeric, Params(6, 0.1, 0.5), "gamma", near, window=window).value
@@ -257,7 +257,7 @@ def test_transition_window_names_near():
 
 
 def test_version():
-    # was: "unrecognized arguments: --version"
+    # --version is an option, not "unrecognized arguments: --version"
     want = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     code, out, err = run(["--version"])
     assert code == 0 and out.strip() == f"python -m swimcore {want}", (out, err)
@@ -295,8 +295,8 @@ def _fake_reproduce(monkeypatch, verdict):
 
 
 def test_console_lists_claims_by_id_and_expect_says_it_matched(tmp_path, monkeypatch):
-    # was: two identical lines "supported: the orbit is stable [...]" with no key, and
-    # nothing at all printed when --expect matched
+    # each claim is listed by its id, not as two identical lines "supported: the orbit is
+    # stable [...]", and a matching --expect prints that it matched
     _fake_reproduce(monkeypatch, "supported")
     out = tmp_path / "run"
     code, text, err = run(["reproduce", "--quick", "--out", out])
@@ -316,7 +316,7 @@ def test_console_lists_claims_by_id_and_expect_says_it_matched(tmp_path, monkeyp
 
 
 def test_quick_time_agrees_with_readme():
-    # was: --help "a few minutes at most", README "about 17 s warm"
+    # --help and README state the same time for --quick, not two different ones
     help_text = " ".join(build_parser().commands["reproduce"].format_help().split())
     assert QUICK_TIME in help_text
     readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())

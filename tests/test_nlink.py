@@ -178,8 +178,8 @@ def test_json_of_an_n_link_orbit():
     assert d["state_names"] == ["theta", "phi_1", "phi_2"] and d["n_links"] == 3
     assert len(d["z0"]) == 3 and len(d["log_multipliers"]) == 3 and len(d["z_mean"]) == 3
     assert d["model_hash"] == Model(lengths=[1, 1, 1]).content_hash
-    # the equilibrium guard is the paper's model's: not computed for a chain (was: to_dict
-    # raised "z0 must be 2 finite numbers" for every N > 2 orbit, and the CLI exited 2)
+    # the equilibrium guard is the paper's model's: not computed for a chain (to_dict must
+    # not raise "z0 must be 2 finite numbers" for an N > 2 orbit, nor the CLI exit 2)
     assert d["equilibrium_distance"] is None and d["unresolved"] is None
 
 

@@ -57,7 +57,7 @@ def test_a_callee_changed_in_its_own_file_recompiles_its_callers(tmp_path):
     assert "values 1 1" in _run(tmp_path)
     # the same size, and possibly the same mtime: the stamp is the content's hash
     (pkg / "c.py").write_text(FILES["c.py"].replace("return 1", "return 7"))
-    assert "values 7 7" in _run(tmp_path)  # was: 1 1, the stale callers
+    assert "values 7 7" in _run(tmp_path)  # 1 1 would be the stale callers
     out = _run(tmp_path, debug=True)  # and the cache is still used
     assert "values 7 7" in out
     assert "data loaded" in out and "data saved" not in out, out

@@ -379,8 +379,8 @@ def test_cli_bad_input_exits_2_with_one_line(capsys, argv, flag):
 
 
 def test_an_objective_below_its_accuracy_floor_is_not_a_converged_optimum():
-    # was: beta = 0 gave "converged", efficiency 5.06e-33 (V = 2.8e-35, rounding noise),
-    # exit 0 (hostile test); V's own error estimate says it is not resolved
+    # beta = 0 must not give "converged", efficiency 5.06e-33 (V = 2.8e-35, rounding noise),
+    # exit 0 (hostile test): V's own error estimate says it is not resolved
     r = swimcore.optimize(
         "efficiency",
         over=("gamma",),

@@ -133,7 +133,7 @@ def _user_folders(tmp_path):
 
 
 def test_reproduce_refuses_a_folder_that_is_not_its_output(tmp_path, no_computing):
-    # was: reproduce --out userdata deleted the user's files (exit 0)
+    # reproduce --out userdata must not delete the user's files (and exit 0)
     for folder in _user_folders(tmp_path):
         before = _tree(folder)
         t0 = time.perf_counter()
@@ -170,7 +170,7 @@ def test_reproduce_replaces_its_earlier_output_only(tmp_path, fake_reproduce):
 
 
 def test_current_folder_is_never_replaced(tmp_path, monkeypatch, fake_reproduce):
-    # was: cd dir && reproduce --out . emptied the folder and left it mode 0700
+    # cd dir && reproduce --out . must not empty the folder, nor leave it mode 0700
     work = tmp_path / "work"
     (work / "inner").mkdir(parents=True)
     (work / "keep.txt").write_text("keep")
@@ -200,7 +200,7 @@ def umask():
 
 @pytest.mark.parametrize("mask", [0o022, 0o027, 0o002])
 def test_outputs_follow_the_umask(tmp_path, fake_reproduce, umask, mask):
-    # was: reproduce's folder was made 0700 whatever the umask
+    # reproduce's folder and files follow the umask, not 0700 whatever it is
     umask(mask)
     out = tmp_path / "rep"
     reproduce.reproduce(out, quick=True, progress=False)
@@ -225,7 +225,7 @@ def test_outputs_follow_the_umask(tmp_path, fake_reproduce, umask, mask):
 
 
 def test_atlas_refuses_a_tiles_folder_that_is_not_its_checkpoint(tmp_path, no_computing):
-    # was: a checkpoint folder's *.npz files were deleted, whoever's they were
+    # a checkpoint folder's *.npz files are not deleted unless they are the atlas's own
     out = tmp_path / "a.nc"
     tiles = tmp_path / "a.nc.tiles"
     tiles.mkdir()
@@ -271,7 +271,7 @@ def test_atlas_replaces_its_own_checkpoint(tmp_path):
 
 
 def test_atlas_outputs_checked_before_computing(tmp_path, no_computing):
-    # was: each of these computed the whole atlas first, then failed, or created folders
+    # each of these fails before the atlas is computed, and creates no folder
     (tmp_path / "dir.nc").mkdir()
     (tmp_path / "dir.png").mkdir()
     (tmp_path / "dir.png" / "f").write_text("a file")
@@ -307,7 +307,7 @@ def test_atlas_outputs_checked_before_computing(tmp_path, no_computing):
 
 
 def test_unreachable_scheduler_leaves_nothing(tmp_path, no_computing):
-    # was: a failed --scheduler tcp://127.0.0.1:1 left a.nc.tiles/atlas.json behind
+    # a failed --scheduler tcp://127.0.0.1:1 must not leave a.nc.tiles/atlas.json behind
     pytest.importorskip("distributed")
     import dask
 
@@ -329,7 +329,7 @@ def test_unreachable_scheduler_leaves_nothing(tmp_path, no_computing):
 
 
 def test_failed_first_tile_leaves_nothing(tmp_path, monkeypatch):
-    # was: a run that failed in its first tile left its tiles folder (and atlas.json)
+    # a run that fails in its first tile leaves no tiles folder (nor atlas.json)
     def fails(task):
         raise RuntimeError("this tile failed")
 
@@ -340,7 +340,7 @@ def test_failed_first_tile_leaves_nothing(tmp_path, monkeypatch):
 
 
 def test_plot_is_written_where_it_says(tmp_path):
-    # was: atlas --basins N --plot b.png said "wrote b.png" and wrote nothing
+    # atlas --basins N --plot b.png must not say "wrote b.png" and write nothing
     code, out, _ = cli("atlas", *FAST, "--out", tmp_path / "a.nc", "--plot", tmp_path / "a.svg")
     assert code == 0 and f"wrote {tmp_path / 'a.svg'}" in out
     assert (tmp_path / "a.svg").read_text().lstrip().startswith("<?xml")
@@ -390,8 +390,8 @@ def _run_script(tmp_path, workers):
 
 
 def test_one_worker_runs_in_the_calling_process(tmp_path):
-    # was: workers=1 started a spawn worker, which ran the unguarded script again and
-    # failed in multiprocessing's bootstrap
+    # workers=1 starts no spawn worker, which would run the unguarded script again and
+    # fail in multiprocessing's bootstrap
     code, out, err, children = _run_script(tmp_path, 1)
     assert code == 0 and out.split() == ["4"], err[-2000:]  # 2 x 2, all converged
     assert not children  # no worker process, no resource tracker

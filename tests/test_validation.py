@@ -61,7 +61,8 @@ def assert_usage_error(r, match=None):
 
 
 def test_nan_step_bound_does_not_hang():
-    # was: h = min(nan, ...) = nan, every corrector fails, h *= 0.5 stays nan: 100 % CPU
+    # a nan bound is refused: h = min(nan, ...) = nan fails every corrector and h *= 0.5
+    # stays nan, a loop at 100 % CPU
     for name in ("step_max", "step", "step_min"):
         for bad in (NAN, INF, 0.0, -0.1):
             text = one_line_error(
@@ -118,7 +119,7 @@ def test_cli_step_and_point_bounds():
 
 
 def test_infinite_newton_tolerance_is_refused():
-    # was: tol=inf accepted the starting guess (pi, 0) as a converged, stable orbit
+    # tol=inf must not pass the starting guess (pi, 0) off as a converged, stable orbit
     for bad in (INF, NAN, 0.0, -1e-10, 1.0):
         one_line_error("^tol", find_orbit, P, "backward", tol=bad)
     o = find_orbit(P, "backward", tol=1e-3)
@@ -131,7 +132,7 @@ def test_infinite_newton_tolerance_is_refused():
 
 @pytest.mark.parametrize("method", ["asymptotic", "hb"])
 def test_transition_at_gamma0_reports_no_bifurcation(method):
-    # was: "pitchfork of the backward orbit at omega = -0.0000000000", converged true
+    # at gamma = 0 no "pitchfork of the backward orbit at omega = -0.0000000000" converges
     fn = harmonic.transition_asymptotic if method == "asymptotic" else harmonic.transition_hb
     out = fn(Params(1.0, 0.0, 10.0), "omega", 12.0)
     assert out[-1] is False
@@ -170,7 +171,7 @@ def test_transition_at_gamma0_reports_no_bifurcation(method):
 
 
 def test_numeric_transition_not_found_prints_its_json():
-    # was: exit 1 with nothing on stdout under --json (hb and asymptotic print the object)
+    # under --json the object is printed, as hb and asymptotic do: not exit 1 with no stdout
     r = cli(
         "transition",
         "--vary",
@@ -196,7 +197,7 @@ def test_transition_still_found_where_it_exists():
 
 
 def test_nan_range_end_is_refused():
-    # was: "from 0.5 to 0.5: 2 points (end of the parameter range reached)"
+    # a nan or empty range is refused, not run as "from 0.5 to 0.5: 2 points (end of ...)"
     for bad in (NAN, INF, -INF):
         one_line_error("^to ", continue_branch, Params(0.5, 0.1, 2.0), "beta", bad, "backward")
     one_line_error("^to ", continue_branch, Params(0.5, 0.1, 2.0), "beta", 0.5, "backward")
@@ -208,7 +209,7 @@ def test_nan_range_end_is_refused():
 
 
 def test_flow_map_end_time_must_be_positive():
-    # was: t1 = -1 or nan returned z0 unchanged as if it were the flow
+    # t1 = -1 or nan is refused, not answered with z0 unchanged as if it were the flow
     for bad in (-1.0, 0.0, NAN, INF):
         one_line_error("^t1", flow_map, P, (0.1, 0.2), bad)
     one_line_error("^z0", flow_map, P, (NAN, 0.2), 1.0)
@@ -217,7 +218,7 @@ def test_flow_map_end_time_must_be_positive():
 
 
 def test_basins_chunks_and_labels():
-    # was: chunks=0 computed nothing and returned np.empty memory as labels
+    # chunks=0 is refused: it would compute nothing and return np.empty memory as labels
     one_line_error("^chunks", basins, P, grid=4, chunks=0, progress=False)
     one_line_error("^grid", basins, P, grid=10**6, progress=False)
     one_line_error("^grid", basins, P, grid=1, progress=False)
@@ -232,7 +233,7 @@ def test_basins_chunks_and_labels():
 
 
 def test_periodic_method_label_matches_the_orbit_found():
-    # was: --branch forward --method periodic --guess <backward orbit> said "forward orbit"
+    # --branch forward --method periodic --guess <backward orbit> must not say "forward orbit"
     bwd = find_orbit(P, "backward")
     o = find_orbit(P, "forward", guess=bwd.z0, method="periodic")
     assert not o.converged and not o.stable and "backward side" in o.message
@@ -262,7 +263,7 @@ def test_periodic_method_label_matches_the_orbit_found():
 
 
 def test_unknown_speed_branch_is_refused():
-    # was: asymptotic_speed(p, "sideways") returned the forward speed
+    # asymptotic_speed(p, "sideways") is refused, not answered with the forward speed
     one_line_error("^branch", harmonic.asymptotic_speed, P, "sideways")
     assert harmonic.asymptotic_speed(P, "forward") != harmonic.asymptotic_speed(P, "backward")
 
@@ -277,7 +278,7 @@ def _fast(r, seconds, t0):
 
 @pytest.mark.parametrize("command", ["continue", "basins", "reproduce"])
 def test_output_paths_checked_before_computing(command, tmp_path):
-    # was: continue/basins/reproduce --out computed everything, then raised a traceback
+    # continue/basins/reproduce check --out first, not compute everything, then raise a traceback
     a_file = tmp_path / "a_file"
     a_file.write_text("x")
     args = {
@@ -312,7 +313,7 @@ def test_output_paths_checked_before_computing(command, tmp_path):
 
 
 def test_output_suffix_is_what_gets_written(tmp_path):
-    # was: basins --out bpic said "wrote bpic" and wrote bpic.png
+    # basins --out bpic must not say "wrote bpic" and write bpic.png
     assert_usage_error(
         cli(
             "basins",
@@ -431,7 +432,7 @@ def _branch(n=3):
 
 @pytest.mark.parametrize("suffix", [".json", ".npz"])
 def test_branch_load_corrupt_files(tmp_path, suffix):
-    # was: raw JSONDecodeError / BadZipFile / KeyError tracebacks
+    # a bad file gives one line, not a raw JSONDecodeError / BadZipFile / KeyError traceback
     good = tmp_path / f"good{suffix}"
     _branch().save(good)
     b = Branch.load(good)
@@ -453,14 +454,14 @@ def test_branch_load_corrupt_files(tmp_path, suffix):
 
 
 def test_huge_grid_is_refused_before_allocating():
-    # was: --grid 1000000 allocated until it died
+    # --grid 1000000 is refused up front, not allocated until the process dies
     t0 = time.perf_counter()
     r = cli("basins", "--beta", "10", "--gamma", "1", "--omega", "10", "--grid", "1000000")
     assert_usage_error(_fast(r, 15, t0), "grid")
 
 
 def test_derive_outside_a_source_checkout(tmp_path):
-    # was: python -m derive from a non-editable install read README.md in site-packages
+    # python -m derive from a non-editable install must not read README.md in site-packages
     site = tmp_path / "site"
     for pkg in ("derive", "generated"):
         shutil.copytree(ROOT / pkg, site / pkg, ignore=shutil.ignore_patterns("__pycache__"))
@@ -478,7 +479,7 @@ def test_derive_outside_a_source_checkout(tmp_path):
 
 
 def test_unwritable_numba_cache_switches_caching_off():
-    # was: import swimcore raised "cannot cache function 'rhs': no locator available"
+    # import swimcore must not raise "cannot cache function 'rhs': no locator available"
     pytest.importorskip("numba.core.caching")
     from numba.core import config
 
@@ -528,7 +529,7 @@ def _fake_figures(out, cfg, data):
 
 
 def test_reproduce_interrupted_leaves_previous_run(tmp_path, monkeypatch):
-    # was: an interrupted reproduce --out D over an earlier run left old and new files mixed
+    # an interrupted reproduce --out D over an earlier run must not leave old and new files mixed
     monkeypatch.setattr(reproduce, "fig2", _fake_figures)
     for name in reproduce.STEP_NAMES[1:]:  # all but fig2
         monkeypatch.setattr(reproduce, name, lambda out, cfg, data: None)
@@ -602,7 +603,7 @@ def test_expect_file_inside_out_is_read_before_the_run(tmp_path, monkeypatch):
     ],
 )
 def test_expect_file_must_be_a_full_verdict_set(tmp_path, content, match):
-    # was: --expect passed on an empty or partial file, and a missing one gave a traceback
+    # --expect fails on an empty or partial file, and on a missing one without a traceback
     f = tmp_path / "v.json"
     if content is not None:
         f.write_text(content)
@@ -637,7 +638,7 @@ def test_committed_verdicts_are_a_full_set():
 
 
 def test_tolerances_and_counts():
-    one_line_error("^rtol", find_orbit, P, "backward", rtol=0.0)  # was ZeroDivisionError
+    one_line_error("^rtol", find_orbit, P, "backward", rtol=0.0)  # not a ZeroDivisionError
     one_line_error("^rtol", find_orbit, P, "backward", rtol=-1e-10)
     one_line_error("^atol", find_orbit, P, "backward", atol=NAN)
     one_line_error("^max_iter", find_orbit, P, "backward", max_iter=0)
@@ -646,7 +647,7 @@ def test_tolerances_and_counts():
     one_line_error("^guess", find_orbit, P, "backward", guess="pi")
     one_line_error("^method", find_orbit, P, "backward", method="multiple")
     one_line_error("^branch", find_orbit, P, None)
-    one_line_error("^periods", simulate, P, (0.1, 0.0), INF)  # was OverflowError
+    one_line_error("^periods", simulate, P, (0.1, 0.0), INF)  # not an OverflowError
     one_line_error("^periods", simulate, P, (0.1, 0.0), -1)
     one_line_error("^samples_per_period", simulate, P, (0.1, 0.0), 1, samples_per_period=0)
     one_line_error("samples_per_period", simulate, P, (0.1, 0.0), 1e5, samples_per_period=10**5)
@@ -658,7 +659,7 @@ def test_tolerances_and_counts():
 
 
 def test_params_accepted_alike_and_shown_plainly():
-    # was: find_orbit rejected a tuple that stroboscopic_map accepted
+    # find_orbit accepts the tuple that stroboscopic_map accepts (and a dict)
     assert find_orbit((10.0, 1.0, 10.0), "backward").converged
     assert find_orbit({"beta": 10.0, "gamma": 1.0, "omega": 10.0}, "backward").converged
     np.testing.assert_allclose(
@@ -666,7 +667,7 @@ def test_params_accepted_alike_and_shown_plainly():
     )
     one_line_error("params", find_orbit, (1.0, 2.0), "backward")
     one_line_error("keys", find_orbit, {"beta": 1.0}, "backward")
-    # was: "beta must be finite, got np.float64(nan)"
+    # a numpy scalar is shown as a plain number, not as "got np.float64(nan)"
     text = one_line_error("^beta", Params, np.float64(NAN), 1.0, 1.0)
     assert text == "beta must be a finite number, got nan"
     assert (
@@ -793,7 +794,7 @@ def test_speed_optimum_arguments():
 
 @pytest.mark.parametrize("omega", [5e-324, 1e-320, 1e-310])
 def test_an_omega_whose_period_overflows_is_refused(omega):
-    # was: "converged (0 iterations)", V = 0 and T = inf with rc 0 at omega = 5e-324
+    # omega = 5e-324 is refused, not "converged (0 iterations)", V = 0 and T = inf with rc 0
     one_line_error("^omega is too small", Params, 1.0, 0.1, omega)
     assert_usage_error(
         cli("orbit", "--beta", "1", "--gamma", "0.1", "--omega", omega, "--branch", "backward"),

@@ -14,8 +14,8 @@ differences, Richardson-extrapolated at halving steps until they agree
 (numerics/differences.py): psi varies on the scale of gamma itself as gamma -> 0 (in a node on a
 scale ~1e-5 at
 gamma_c = 3e-5, beta 6, omega 0.31), where a forward difference at a fixed step of 1e-6
-was off by 30 % (5 % in gamma, whose step was 1e-6 absolute) and the corrector converged
-only linearly, its steps shrinking until it stalled (at gamma ~ 1e-4).  The step in a
+is off by 30 % (5 % in gamma, with a step of 1e-6 absolute) and the corrector converges
+only linearly, its steps shrinking until it stalls (at gamma ~ 1e-4).  The step in a
 parameter is relative to its value.  With respect to a node only that node's segment is
 integrated again.
 """

@@ -57,8 +57,8 @@ def allow_uncached():
 # compiled function carries the compiled code of every function it calls, also those
 # from other files (inlined or linked into its cache entry): when only the callee's file
 # changes, the caller's cache would stay valid and run the old callee (numba's docs,
-# 'Cache invalidation'; numba's issue tracker, #1833).  Here a cached function's stamp also holds the
-# hashes of the source files of the compiled functions its module can call (every
+# 'Cache invalidation'; numba's issue tracker, #1833).  Here a cached function's stamp
+# also holds the hashes of the source files of the compiled functions its module can call (every
 # dispatcher among the module's globals, or an attribute of a module of the same package
 # among them, as ``integrate.integrate_level``), transitively: the module-level names
 # are where numba resolves a callee, so a callee from another file is reached through them.

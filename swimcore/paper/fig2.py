@@ -19,7 +19,7 @@ from .claims.rules import record_choice as _choice
 
 #: Fig. 2(c)'s theta(0) window, 2 pi wide (theta is 2 pi-periodic): it starts at -0.5, in
 #: the forward basin's interior at every phi(0), so that the backward basin lies whole
-#: inside it (on [-pi, pi] it was split across both edges); checked in the run
+#: inside it (on [-pi, pi] it would be split across both edges); checked in the run
 #: (data["basins"]["backward_on_theta_edges"])
 BASIN_THETA = (-0.5, 2 * math.pi - 0.5)
 
