@@ -1,4 +1,4 @@
-"""The one timing helper of the benchmark scripts (run as `python benchmarks/NAME.py`, so
+"""The one timing helper of the benchmark scripts (run as `python benchmarks/<name>.py`, so
 this folder is first on sys.path)."""
 
 import statistics

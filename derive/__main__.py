@@ -107,7 +107,8 @@ START, END = "<!-- errata:start -->", "<!-- errata:end -->"
 
 
 def _with_errata_table(readme):
-    """README.md with the errata table between its markers regenerated from derive/errata.py."""
+    """README.md with the errata table between its markers regenerated from
+    derive/paper/errata.py."""
     from .paper.errata import TEXT_SLIPS, markdown_table, notes_table
 
     if START not in readme or END not in readme:

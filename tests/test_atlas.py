@@ -1,4 +1,4 @@
-"""The stability atlas (swimcore/atlas.py): local processes against a real dask
+"""The stability atlas (swimcore/maps/atlas.py): local processes against a real dask
 LocalCluster, a worker killed mid-run, an interrupted run resumed, agreement with
 find_orbit and with the continued pitchfork curve, the NetCDF form, the basin shares."""
 

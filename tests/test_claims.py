@@ -1,6 +1,6 @@
-"""The claims checklist (swimcore/claims.py) and the evidence behind it (evidence.py):
-verdict semantics, deciders that fail when a point fails, and the evidence cross-checked
-against a second method."""
+"""The claims checklist (swimcore/paper/claims/__init__.py) and the evidence behind it
+(swimcore/paper/evidence.py): verdict semantics, deciders that fail when a point fails, and
+the evidence cross-checked against a second method."""
 
 import json
 import math

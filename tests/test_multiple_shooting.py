@@ -1,5 +1,5 @@
 """Multiple shooting and Floquet exponents in log form, against an independent scipy
-multiple shooting (solve_ivp on the hand-typed equations of swimcore/reference.py,
+multiple shooting (solve_ivp on the hand-typed equations of swimcore/dynamics/reference.py,
 finite-difference segment Jacobians, a dense Newton) at a coarse K."""
 
 import json

@@ -122,7 +122,7 @@ def test_periodic_method_finds_the_same_orbit():
 
 def test_small_beta_forward_speed_matches_expansion():
     """V = 108 beta^2 omega^2 / (16 omega^4 + (15 gamma + 48)^2 omega^2 + 1296 gamma^2)
-    + O(beta^4) (derive/small_amplitude.py); the relative error falls as beta^2."""
+    + O(beta^4) (derive/paper/small_amplitude.py); the relative error falls as beta^2."""
     errs = []
     for beta in (0.04, 0.02):
         p = Params(beta, 0.5, 3.0)

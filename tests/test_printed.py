@@ -1,4 +1,4 @@
-"""Each derived step against the paper's printed form (derive/steps.py)."""
+"""Each derived step against the paper's printed form (derive/paper/steps.py)."""
 
 import pytest
 

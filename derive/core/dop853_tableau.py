@@ -1,6 +1,6 @@
 """Butcher tableau of DOP853 (data for the generated stage combinations of
-generated/dop853.py, see derive/integrator.py), the explicit Runge-Kutta method of order 8 with the
-embedded 5th- and 3rd-order error estimators (Hairer, Norsett & Wanner, *Solving
+generated/dop853.py, see derive/core/integrator.py), the explicit Runge-Kutta method of
+order 8 with the embedded 5th- and 3rd-order error estimators (Hairer, Norsett & Wanner, *Solving
 Ordinary Differential Equations I*, Sec. II.10; the coefficients are those of
 Hairer's Fortran DOP853, as also used by scipy.integrate.DOP853; tests check them
 against scipy's copy).

@@ -1,4 +1,4 @@
-"""Errata: where the printed equations (derive/printed.py) and the derivation disagree.
+"""Errata: where the printed equations (derive/paper/printed.py) and the derivation disagree.
 
 Each entry says what is printed, what the derivation gives, why, and which test shows
 it; ``corrected(key)`` returns the corrected form that the test checks against the

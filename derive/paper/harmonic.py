@@ -3,7 +3,7 @@ bifurcation conditions (Eq. 13-15).
 
 Labelling: M_k is the coefficient of cos(k omega t) and N_k that of sin(k omega t).
 This is the content of Eq. 12 (M1 holds -a1 omega^2, the cos part of thetaddot);
-Eq. 11 prints the labels the other way round (an erratum, see derive/errata.py).
+Eq. 11 prints the labels the other way round (an erratum, see derive/paper/errata.py).
 """
 
 import functools

@@ -1,6 +1,6 @@
 """The paper's equations transcribed exactly as printed, apparent typos included.
 
-Nothing here is corrected: derive/errata.py holds the corrections and tests compare
+Nothing here is corrected: derive/paper/errata.py holds the corrections and tests compare
 both against the derivation.  Conventions of the print that are not typos:
 - an operator repeated at a line break ("a - \\\\ - b", "a + \\\\ + b") is one operator;
 - in Eq. 4 the first row (thetadot) is split over two rows of the column vector, each

@@ -2,7 +2,7 @@
 
 Shared by the tests (tests/test_printed.py, tests/test_errata.py) and the report
 (docs/derivation.md): one place says what is derived, what is printed, and which
-errata (derive/errata.py) separate the two.
+errata (derive/paper/errata.py) separate the two.
 """
 
 from collections.abc import Callable
