@@ -47,7 +47,3 @@ def max_relative_difference(e1, e2, n=12, seed=0, ranges=None):
         scale = max(abs(v1), abs(v2), 1e-20)
         worst = max(worst, abs(v1 - v2) / scale)
     return worst
-
-
-def agree(e1, e2, tol=1e-20, **kw):
-    return max_relative_difference(e1, e2, **kw) < tol

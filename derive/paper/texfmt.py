@@ -164,10 +164,6 @@ def same(compact, derived, what, ranges=None):
     return compact
 
 
-def longest_line(text):
-    return max((len(line) for line in text.splitlines()), default=0)
-
-
 def display_lines(text):
     """The lines of ``text`` inside $$ ... $$ displays."""
     out, inside = [], False

@@ -157,7 +157,6 @@ class CurveProblem:
         """Newton on the extended system at fixed ``over`` = lam; (u, seg) or None."""
         got = solve_at(self, u, lam, tol, max_iter, (shooting.IntegrationError,))
         return None if got is None else (got[0], got[1][3])
-        return None
 
 
 @dataclass

@@ -348,11 +348,6 @@ def max_points(value, name="max_points"):
     return integer(name, value, 2, MAX_POINTS)
 
 
-def in_domain(vary, value):
-    """Whether ``value`` is an admissible value of parameter ``vary`` (a found transition)."""
-    return domain_problem(vary, value) is None
-
-
 def domain_problem(vary, value, start=None):
     """Why a root ``value`` of a transition condition in ``vary`` is not a transition, or
     None.  Outside the domain (not finite; omega <= 0), or, from a start ``start``, at

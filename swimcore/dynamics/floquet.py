@@ -89,9 +89,6 @@ class Multipliers:
         """inf where it overflows, nan where it underflows (as ``values``)."""
         return float(_value(self.log_moduli[0]))
 
-    def representable(self):
-        return bool(np.all(np.isfinite(self.values)))
-
 
 def multipliers(lm):
     """The eigenvalues of M = e^s P (log_det = log det M) in log form."""

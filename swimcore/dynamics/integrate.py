@@ -42,11 +42,10 @@ N_LEVEL = (6, 7, 11, 17, 22, 2)
 N_FEEDBACK_LEVEL = (2, 6, 6, 17, 17, 2)
 N_STATE = 6
 N_VAR = 22
-N_FEEDBACK = {False: 2, True: 17}
 #: where each quantity sits in the state with variations
 I_PHI, I_LOGDET, I_X, I_MEAN, I_S, I_DXDZ, I_DXDP = 2, 6, 7, 9, 11, 17, 19
-#: error norm over the state only, or over the state and the monodromy
-N_ERR_STATE, N_ERR_MONODROMY = 2, 6
+#: error norm over the state and the monodromy (a level without it: over N_LEVEL's entries)
+N_ERR_MONODROMY = 6
 
 #: integration status codes
 SUCCESS, MAX_STEPS, STEP_TOO_SMALL, NOT_FINITE = 0, 1, 2, 3

@@ -166,12 +166,6 @@ def stable_orbits(params, strict=False):
     return out
 
 
-def stable_attractors(params):
-    """The stable symmetric forward and backward orbits of params, by name."""
-    orbits = stable_orbits(params)
-    return list(orbits), np.array([o.z0 for o in orbits.values()]).reshape(-1, 2)
-
-
 #: rings and points per ring on which a capture region is checked
 _RINGS, _RING_POINTS = (1.0, 0.75, 0.5, 0.25), 24
 

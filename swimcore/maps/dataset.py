@@ -75,7 +75,7 @@ def _fingerprint(kind, grid, settings):
     return {"key": hashlib.sha256(text.encode()).hexdigest()[:16], "spec": json.loads(text)}
 
 
-def _assemble(grid, tasks, results, varspec, dims_extra=()):
+def _assemble(grid, tasks, results, varspec):
     ng = len(grid.gammas)
     nb, no = grid.shape
     data = {}
