@@ -61,8 +61,8 @@ def assert_usage_error(r, match=None):
 
 
 def test_nan_step_bound_does_not_hang():
-    # a nan bound is refused: h = min(nan, ...) = nan fails every corrector and h *= 0.5
-    # stays nan, a loop at 100 % CPU
+    # a nan, infinite, zero or negative step bound is refused: with h = min(nan, ...) = nan
+    # every corrector fails and h *= 0.5 stays nan, a loop at 100 % CPU
     for name in ("step_max", "step", "step_min"):
         for bad in (NAN, INF, 0.0, -0.1):
             text = one_line_error(
