@@ -65,6 +65,7 @@ def test_unflagged_speeds_are_accurate_and_estimates_cover_the_error(branch):
     assert flagged and 1e7 in flagged and 1e3 not in flagged
 
 
+@pytest.mark.slow
 def test_inaccurate_values_carry_their_estimate_in_text_and_json():
     args = ("orbit", "--beta", 10, "--gamma", 1, "--omega", 1e6, "--branch", "backward")
     r = _cli(*args)
@@ -177,6 +178,7 @@ def test_marginal_orbits_pass_through_branch_consumers():
     assert sorted([o, s], key=lambda x: (not x.stable, x.theta_mean))
 
 
+@pytest.mark.slow
 def test_strongly_stable_orbit_keeps_finite_log_multipliers():
     """beta 10, gamma 1, omega 1e-3: the forward orbit's monodromy decays below the float
     range; it must not be reported NOT CONVERGED ("multipliers not representable")."""

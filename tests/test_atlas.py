@@ -120,6 +120,7 @@ def test_dataset_form(reference, tmp_path):
     back.close()
 
 
+@pytest.mark.slow
 def test_local_processes_and_local_cluster_agree(reference, cluster, tmp_path):
     _, _client = cluster
     t0 = time.perf_counter()
@@ -172,6 +173,7 @@ def test_dying_worker_loses_nothing(reference22, cluster, tmp_path):
     _same(ref, ds)
 
 
+@pytest.mark.slow
 def test_dying_local_process_loses_nothing(reference22, tmp_path):
     psutil = pytest.importorskip("psutil")
     spec = dict(SMALL, tile=(2, 2))
@@ -265,6 +267,7 @@ def _group(pgid):
     return out
 
 
+@pytest.mark.slow
 def test_only_worker_dying_gives_up_and_resumes(reference22, tmp_path, monkeypatch):
     # a dask run whose only worker dies gives up (to be resumed), not wait silently forever
     from distributed import Client, LocalCluster

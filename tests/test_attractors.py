@@ -328,6 +328,7 @@ def test_cli_json_and_usage_errors(capsys):
 # ------------------------------------------------------------------ over parameters
 
 
+@pytest.mark.slow
 def test_attractor_atlas_local_pool_and_dask_agree_with_single_points(tmp_path):
     from distributed import Client, LocalCluster
 
@@ -446,6 +447,7 @@ def test_a_recurrence_tol_below_rounding_finds_no_spurious_period():
         assert np.allclose(np.cos(a["points"][0][0] - o.z0[0]), 1.0, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_atlas_command_attractors(tmp_path):
     """python -m swimcore atlas --attractors N: the attractor atlas, each point's shares
     those of swimcore.attractors there on the N x N grid (the direct call); usage errors

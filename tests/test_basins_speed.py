@@ -65,6 +65,7 @@ def test_reproduction_check_finds_missing_files_and_changed_verdicts(tmp_path):
         (Params(1.0, 0.06, 12.4251439845), "marginal"),  # the backward orbit at its pitchfork
     ],
 )
+@pytest.mark.slow
 def test_basins_without_a_known_attractor_fail(params, why):
     """An attractor that cannot be computed is a failure, never an empty answer: at
     beta 10, gamma 1, omega 1e-3 basins returned no attractors and 'other: 100 %'."""

@@ -169,6 +169,7 @@ def test_paper_basins_keep_their_path():
     assert type(a) is type(b) and np.array_equal(a.labels, b.labels)
 
 
+@pytest.mark.slow
 def test_cli_atlas_and_basins_take_a_model(tmp_path):
     from tests.test_nlink import _cli
 

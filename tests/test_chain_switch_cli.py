@@ -90,6 +90,7 @@ def test_continue_switch_in_beta_for_three_links(cli, three):
     _check_switched(d, lambda v: three, lambda v: Params(v, 1.0, 10.0), "beta")
 
 
+@pytest.mark.slow
 def test_continue_switch_in_stiffness_ratio_for_three_links(cli, three):
     rc, out, err = cli(
         "continue",
@@ -124,6 +125,7 @@ def test_continue_switch_in_stiffness_ratio_for_three_links(cli, three):
         (None, "lengths[1]", 0.9, ["--beta", "1", "--gamma", "0.1", "--omega", "3"]),
     ],
 )
+@pytest.mark.slow
 def test_transition_in_model_parameter(cli, model, vary, near, fixed):
     """`transition --vary <model parameter>` is transition_numeric's (brentq-checked in
     test_model_param_continuation), with the criticality of its pitchfork."""

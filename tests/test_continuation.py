@@ -214,6 +214,7 @@ def _cli(*args):
     return subprocess.run([sys.executable, "-m", "swimcore", *args], capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_cli_continue_and_transition(tmp_path):
     out = tmp_path / "branch.json"
     r = _cli(
@@ -307,6 +308,7 @@ def test_asymmetric_branches_end_where_they_rejoin_the_symmetric_orbit():
         assert abs(br.theta_mean[-1] - math.pi) < 1e-8
 
 
+@pytest.mark.slow
 def test_cli_curve_json_and_switch_out_saves_every_branch(tmp_path):
     out = subprocess.run(
         [

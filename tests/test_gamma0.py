@@ -193,6 +193,7 @@ def test_codim2_finds_a_criticality_change_across_a_degenerate_root():
     assert found[0]["between"] == [2.0, 1.0]
 
 
+@pytest.mark.slow
 def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
     from swimcore.paper import gamma0 as step
 

@@ -104,6 +104,7 @@ def test_variational_matches_finite_differences():
         np.testing.assert_allclose(dp[:, j], fd, rtol=1e-7, atol=1e-8)
 
 
+@pytest.mark.slow
 def test_generated_files_are_fresh_and_self_contained(derived_files, monkeypatch):
     monkeypatch.setattr(cli, "render_all", lambda: derived_files)  # rendered once a session
     assert cli.main(["--check"]) == 0
@@ -116,6 +117,7 @@ def test_generated_files_are_fresh_and_self_contained(derived_files, monkeypatch
         assert "from " not in "".join(s for s in text.splitlines() if s.startswith("from "))
 
 
+@pytest.mark.slow
 def test_check_names_stale_files(derived_files, monkeypatch, capsys):
     target = ROOT / "generated" / "model.py"
     stale = {**derived_files, target: derived_files[target] + "# changed\n"}

@@ -298,6 +298,7 @@ def _reference_line(keys):
     return repr(tuple(reference_rhs(ModelSpec(**keys), 0.3, [0.2, -0.4], 2.0, 0.5, 3.0)))
 
 
+@pytest.mark.slow
 def test_first_use_derives_second_does_not(built):
     folder, first = built
     assert np.allclose(eval(first), eval(_reference_line(KEYS)), rtol=1e-12)
@@ -329,6 +330,7 @@ def test_unwritable_cache_is_one_clear_error(tmp_path, monkeypatch):
         _ = Model(drag_ratio=1.25).rhs
 
 
+@pytest.mark.slow
 def test_damaged_entry_is_rebuilt(built, monkeypatch):
     folder, first = built
     monkeypatch.setenv(cache.ENV, str(folder))
@@ -361,6 +363,7 @@ def test_damage_names_what_is_wrong(tmp_path):
     assert cache.damage(tmp_path) == "it has no manifest"
 
 
+@pytest.mark.slow
 def test_concurrent_second_process_waits(tmp_path, monkeypatch):
     """A second process asking for a model the first is deriving waits for it and derives
     nothing itself (it is started once the first holds the entry's lock exclusively)."""
@@ -405,7 +408,11 @@ BAD = {
 }
 
 
-@pytest.mark.parametrize("case", BAD)
+@pytest.mark.parametrize(
+    "case",
+    # each case is a process importing sympy (~3 s): one in the default tier
+    [c if c == "unknown key" else pytest.param(c, marks=pytest.mark.slow) for c in BAD],
+)
 def test_bad_model_file_one_line_exit_2_before_deriving(tmp_path, case):
     text, named = BAD[case]
     path = tmp_path / "bad.toml"

@@ -169,6 +169,7 @@ def test_three_link_basin_atlas_is_basins_at_each_point(tmp_path):
             assert float(at.share_not_converged) == pytest.approx(ref["not_converged"])
 
 
+@pytest.mark.slow
 def test_two_link_model_attractor_atlas_is_attractors_at_each_point(tmp_path):
     from swimcore.maps.atlas import attractor_atlas
     from swimcore.maps.attractors import attractors
@@ -215,6 +216,7 @@ def test_attractor_atlas_refuses_a_three_link_model_before_computing(tmp_path):
     assert not (tmp_path / "x.nc.tiles").exists()
 
 
+@pytest.mark.slow
 def test_cli_atlas_basins_and_attractors_take_a_model(tmp_path):
     import json
 

@@ -30,6 +30,7 @@ def test_parametric_model_at_the_papers_values_matches_the_papers_path():
     assert np.max(np.abs(o.log_multipliers - paper.log_multipliers)) < 1e-8
 
 
+@pytest.mark.slow
 def test_parametric_model_matches_the_models_own_package():
     """A model at changed values (parametric) against the same model derived on its own
     (its values compiled in): the same orbit to 1e-12."""

@@ -84,6 +84,7 @@ def _scipy_multiple_shooting(p, nodes, center, iterations, h=1e-7):
 HARD = [Params(1.0, 0.5, 0.1), Params(1.0, 0.5, 0.05), Params(4.0, 0.1, 0.5)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("p", HARD, ids=lambda p: f"{p.beta:g}-{p.gamma:g}-{p.omega:g}")
 def test_hard_backward_orbits_against_scipy_multiple_shooting(p):
     o = find_orbit(p, "backward")  # no guess

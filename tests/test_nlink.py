@@ -84,7 +84,14 @@ def _angles_close(a, b, tol):
     return np.max(np.abs(d)) <= tol, d
 
 
-@pytest.mark.parametrize("name", VARIANTS)
+@pytest.mark.parametrize(
+    "name",
+    # the scipy formulation of three links and of the tilted elliptic head take 5-30 s
+    [
+        pytest.param(n, marks=pytest.mark.slow) if n in ("three_links", "tilted_elliptic") else n
+        for n in VARIANTS
+    ],
+)
 @pytest.mark.parametrize("branch", ["backward", "forward"])
 def test_orbit_matches_independent_formulation(name, branch):
     model, params = Model(**VARIANTS[name]), AT.get(name, P)
@@ -120,6 +127,7 @@ def test_symmetric_orbit_has_the_half_period_symmetry():
     assert np.max(np.abs(sol.y[:, -1] - want)) < 1e-8
 
 
+@pytest.mark.slow
 def test_rigid_limit_at_rate_one_over_k2():
     """Three links with the second joint's stiffness k_2 -> infinity approach two links
     with the last two fused (V and the two slow multipliers), the difference ~ 1/k_2."""
@@ -242,6 +250,7 @@ def _cli(*argv):
     )
 
 
+@pytest.mark.slow
 def test_cli_orbit_with_a_three_link_model():
     argv = (
         "orbit",

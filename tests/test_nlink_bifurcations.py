@@ -126,6 +126,7 @@ def test_multiple_shooting_agrees_with_single_shooting(three):
     assert abs(single.V - multi.V) < 1e-10
 
 
+@pytest.mark.slow
 def test_multiple_shooting_where_single_shooting_fails(three):
     """At beta = 30, omega = 1 single shooting's half-period map amplifies its own error
     beyond the residual bound (not converged, also from the orbit itself); multiple
@@ -207,6 +208,7 @@ def test_cli_continue_transition_and_curve_take_model(capsys):
         assert rc == 2 and err.count("\n") == 1 and flag in err, err
 
 
+@pytest.mark.slow
 def test_three_link_pitchfork_curve_agrees_with_one_parameter_transitions(three):
     """The pitchfork curve in (omega, beta) crosses omega = 11 where transition_numeric
     finds the pitchfork at omega = 11 (a continuation in beta alone)."""

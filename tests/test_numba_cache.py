@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 FILES = {
@@ -49,6 +51,7 @@ def _run(tmp_path, debug=False):
     return r.stdout
 
 
+@pytest.mark.slow
 def test_a_callee_changed_in_its_own_file_recompiles_its_callers(tmp_path):
     pkg = tmp_path / "pkg"
     pkg.mkdir()

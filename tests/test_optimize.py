@@ -153,6 +153,7 @@ def _atlas_best(n):
 ATLAS_GRID = 100
 
 
+@pytest.mark.slow
 def test_backward_speed_optimum_at_beta_1():
     """The constrained optimum is a converged orbit on the stability boundary (a
     pitchfork located there), at least as fast as every stable backward orbit of an

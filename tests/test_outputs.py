@@ -389,6 +389,7 @@ def _run_script(tmp_path, workers):
     return proc.returncode, out, err, children
 
 
+@pytest.mark.slow
 def test_one_worker_runs_in_the_calling_process(tmp_path):
     # workers=1 starts no spawn worker, which would run the unguarded script again and
     # fail in multiprocessing's bootstrap

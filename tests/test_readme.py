@@ -130,6 +130,7 @@ def _runnable(command):
     return args
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", COMMANDS)
 def test_readme_command(command, checkout):
     args = _runnable(command)
@@ -149,6 +150,7 @@ def test_readme_command(command, checkout):
         json.loads(r.stdout)  # one JSON object, nothing else
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("example", EXAMPLES)
 def test_readme_python_example(example, checkout, tmp_path):
     script = tmp_path / "example.py"

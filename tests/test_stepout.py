@@ -39,6 +39,7 @@ def _frame_step_out(beta):
     return -r.fun
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("beta", [0.4, 2.0])
 def test_fold_is_the_rotating_frames_saddle_node(beta):
     omega_s, _, res, branch = stepout.fold(beta)
@@ -61,6 +62,7 @@ def test_rigid_limit():
     assert dev[0.02] / dev[0.01] == pytest.approx(4.0, rel=0.01)
 
 
+@pytest.mark.slow
 def test_classification_either_side_against_scipy():
     beta = 0.4
     omega_s = stepout.fold(beta)[0]
@@ -95,6 +97,7 @@ def test_classification_either_side_against_scipy():
     assert q.winding == pytest.approx(turns, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_bisection_brackets_the_fold():
     beta = 0.4
     omega_s = stepout.fold(beta)[0]

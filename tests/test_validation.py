@@ -88,6 +88,7 @@ def test_continuation_driver_validates_its_loop_bounds():
     assert abs(res.points[-1].lam - 1.0) < 1e-12
 
 
+@pytest.mark.slow
 def test_cli_step_and_point_bounds():
     base = [
         "continue",
@@ -130,6 +131,7 @@ def test_infinite_newton_tolerance_is_refused():
     assert np.linalg.norm(stroboscopic_map(P, tight.z0)[0] - tight.z0) < 1e-8
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["asymptotic", "hb"])
 def test_transition_at_gamma0_reports_no_bifurcation(method):
     # at gamma = 0 no "pitchfork of the backward orbit at omega = -0.0000000000" converges
@@ -170,6 +172,7 @@ def test_transition_at_gamma0_reports_no_bifurcation(method):
     assert json.loads(r.stdout)["type"] is None
 
 
+@pytest.mark.slow
 def test_numeric_transition_not_found_prints_its_json():
     # under --json the object is printed, as hb and asymptotic do: not exit 1 with no stdout
     r = cli(
@@ -196,6 +199,7 @@ def test_transition_still_found_where_it_exists():
     assert ok and lam > 0
 
 
+@pytest.mark.slow
 def test_nan_range_end_is_refused():
     # a nan or empty range is refused, not run as "from 0.5 to 0.5: 2 points (end of ...)"
     for bad in (NAN, INF, -INF):
@@ -232,6 +236,7 @@ def test_basins_chunks_and_labels():
     assert abs(sum(b.fractions().values()) - 1.0) < 1e-12
 
 
+@pytest.mark.slow
 def test_periodic_method_label_matches_the_orbit_found():
     # --branch forward --method periodic --guess <backward orbit> must not say "forward orbit"
     bwd = find_orbit(P, "backward")
@@ -276,6 +281,7 @@ def _fast(r, seconds, t0):
     return r
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", ["continue", "basins", "reproduce"])
 def test_output_paths_checked_before_computing(command, tmp_path):
     # continue/basins/reproduce check --out first, not compute everything, then raise a traceback
@@ -312,6 +318,7 @@ def test_output_paths_checked_before_computing(command, tmp_path):
         assert_usage_error(_fast(cli(*args, "--out", out), 15, t0), "--out")
 
 
+@pytest.mark.slow
 def test_output_suffix_is_what_gets_written(tmp_path):
     # basins --out bpic must not say "wrote bpic" and write bpic.png
     assert_usage_error(
@@ -385,6 +392,7 @@ def test_output_suffix_is_what_gets_written(tmp_path):
     assert about["grid"] == 4 and about["beta"] == 10 and "fractions" in about
 
 
+@pytest.mark.slow
 def test_continue_out_is_written_atomically(tmp_path):
     out = tmp_path / "b.json"
     r = cli(
@@ -478,6 +486,7 @@ def test_derive_outside_a_source_checkout(tmp_path):
     assert "source checkout" in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_unwritable_numba_cache_switches_caching_off():
     # import swimcore must not raise "cannot cache function 'rhs': no locator available"
     pytest.importorskip("numba.core.caching")
@@ -602,6 +611,7 @@ def test_expect_file_inside_out_is_read_before_the_run(tmp_path, monkeypatch):
         ('{"a": "maybe"}', "verdict"),
     ],
 )
+@pytest.mark.slow
 def test_expect_file_must_be_a_full_verdict_set(tmp_path, content, match):
     # --expect fails on an empty or partial file, and on a missing one without a traceback
     f = tmp_path / "v.json"
@@ -686,6 +696,7 @@ def test_params_accepted_alike_and_shown_plainly():
     )
 
 
+@pytest.mark.slow
 def test_cli_never_prints_a_traceback():
     cases = [
         [
@@ -792,6 +803,7 @@ def test_speed_optimum_arguments():
     one_line_error("^branch_result", optimum, None, "V")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("omega", [5e-324, 1e-320, 1e-310])
 def test_an_omega_whose_period_overflows_is_refused(omega):
     # omega = 5e-324 is refused, not "converged (0 iterations)", V = 0 and T = inf with rc 0
