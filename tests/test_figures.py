@@ -95,7 +95,7 @@ def test_manifold_measure_can_tell():
     )
     pts = np.vstack([p for p, _ in manifolds.stable_manifold(FIG2B, saddle, 0.13)])
     assert manifolds.manifold_on_boundary_fraction(bas, pts) > 0.95
-    shifted = [*pts, 0.8, 0.0]
+    shifted = pts + np.array([0.8, 0.0])
     assert manifolds.manifold_on_boundary_fraction(bas, shifted) < 0.5
 
 

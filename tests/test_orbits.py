@@ -159,9 +159,9 @@ def test_symmetry_and_periodicity(beta, gamma, omega, branch):
     np.testing.assert_allclose(half, [2 * c - o.z0[0], -o.z0[1]], atol=1e-7)
     np.testing.assert_allclose(full, o.z0, atol=1e-7)
     assert abs(math.remainder(th - c, 2 * math.pi)) < 1e-6 and abs(ph) < 1e-6
-    shifted = flow_map(p, [*o.z0, 2 * math.pi, 0.0], p.period).z
+    shifted = flow_map(p, o.z0 + np.array([2 * math.pi, 0.0]), p.period).z
     np.testing.assert_allclose(
-        shifted, [*flow_map(p, o.z0, p.period).z, 2 * math.pi, 0.0], atol=1e-8
+        shifted, flow_map(p, o.z0, p.period).z + np.array([2 * math.pi, 0.0]), atol=1e-8
     )
 
 

@@ -8,7 +8,7 @@ must exit 0.  Three kinds of command are not run as such, each for a stated reas
 - ``pip install ...`` (before ``&&``): the suite runs in the installed environment, and
   reinstalling from the copy would point the editable install at it; the install line
   must be one of the two that CI runs, and the rest of the line is run;
-- ``python -m pytest``: this test is part of it;
+- ``python -m pytest`` (with or without ``--full``): this test is part of it;
 - a benchmark script with options runs with ``--help`` (its full run is a timing of
   minutes; ``--help`` shows that it imports and parses); one without options runs in full.
 
@@ -112,7 +112,7 @@ def _runnable(command):
         if part.startswith("pip "):
             assert part in INSTALLS, f"unexpected install line {part!r}"
             continue
-        if part == "python -m pytest":
+        if part.split()[:3] == ["python", "-m", "pytest"]:
             continue
         run.append(part)
     if not run:

@@ -75,7 +75,7 @@ def test_classification_either_side_against_scipy():
     # an equilibrium of the turning frame: thetadot = omega, phidot = 0 at t = 0
     assert np.allclose(_rhs(beta, omega)(0.0, z), [omega, 0.0], atol=1e-8)
     sol = solve_ivp(_rhs(beta, omega), (0, 2 * math.pi / omega), z, rtol=1e-11, atol=1e-13)
-    assert np.allclose(sol.y[:, -1], [*z, 2 * math.pi, 0], atol=1e-8)
+    assert np.allclose(sol.y[:, -1], z + np.array([2 * math.pi, 0.0]), atol=1e-8)
     # above: quasi-periodic; its recorded points those of a scipy integration, and its
     # winding, the mean turns per period of the record, theirs
     omega = 1.03 * omega_s
