@@ -11,6 +11,15 @@ cache').  Everything still runs; each process compiles again.
 import hashlib
 import os
 import warnings
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    # the locators a stamp is combined with (track_dependencies) take (py_func, py_file)
+    # and keep _py_file, as this one does
+    from numba.core.caching import UserProvidedCacheLocator as _Locator
+else:
+    _Locator = object
 
 _state = {"installed": False, "warned": False, "tracking": False}
 
@@ -19,7 +28,7 @@ class UncachedWarning(UserWarning):
     """No writable numba cache location: compiled code is not cached."""
 
 
-def allow_uncached():
+def allow_uncached() -> None:
     if _state["installed"]:
         return
     from numba.core import config
@@ -27,7 +36,7 @@ def allow_uncached():
 
     original = Dispatcher.enable_caching
 
-    def enable_caching(self):
+    def enable_caching(self: Any) -> None:
         try:
             original(self)
         except RuntimeError as exc:
@@ -35,9 +44,11 @@ def allow_uncached():
                 raise
             if not _state["warned"]:
                 _state["warned"] = True
+                # numba.core.config sets its settings at import (from the environment,
+                # into its globals), which its annotations do not show
                 where = (
-                    f"NUMBA_CACHE_DIR={config.CACHE_DIR}"
-                    if config.CACHE_DIR
+                    f"NUMBA_CACHE_DIR={config.CACHE_DIR}"  # type: ignore[attr-defined]
+                    if config.CACHE_DIR  # type: ignore[attr-defined]
                     else "__pycache__ beside the sources or the user cache folder"
                 )
                 warnings.warn(
@@ -47,7 +58,7 @@ def allow_uncached():
                     stacklevel=2,
                 )
 
-    Dispatcher.enable_caching = enable_caching
+    Dispatcher.enable_caching = enable_caching  # type: ignore[method-assign]  # on purpose
     _state["installed"] = True
 
 
@@ -64,7 +75,7 @@ def allow_uncached():
 # are where numba resolves a callee, so a callee from another file is reached through them.
 
 
-def _dispatchers(namespace):
+def _dispatchers(namespace: dict[str, Any]) -> Iterator[Any]:
     """The numba dispatchers among the values of a module namespace and of the modules of
     its own top-level package in it."""
     from types import ModuleType
@@ -85,7 +96,7 @@ def _dispatchers(namespace):
                     yield attr
 
 
-def _dependency_files(namespace, seen=None):
+def _dependency_files(namespace: dict[str, Any], seen: set[int] | None = None) -> set[str]:
     """The source files of the dispatchers reachable from a module namespace (through the
     namespaces of their own modules).  Memoised per namespace and size: a module still
     being imported grows, and is looked at again."""
@@ -103,10 +114,10 @@ def _dependency_files(namespace, seen=None):
     return files
 
 
-_reach = {}
+_reach: dict[tuple[int, int], set[str]] = {}
 
 
-def _file_hash(path):
+def _file_hash(path: str) -> str:
     st = os.stat(path)
     key = (path, st.st_mtime_ns, st.st_size)
     if key not in _hashes:
@@ -115,26 +126,26 @@ def _file_hash(path):
     return _hashes[key]
 
 
-_hashes = {}
+_hashes: dict[tuple[str, int, int], str] = {}
 
 
-def _relative(path, folder):
+def _relative(path: str, folder: str) -> str:
     if (path, folder) not in _relatives:
         _relatives[path, folder] = os.path.relpath(path, folder)
     return _relatives[path, folder]
 
 
-_relatives = {}
+_relatives: dict[tuple[str, str], str] = {}
 
 
-class _DependencyStamp:
+class _DependencyStamp(_Locator):
     """A numba cache locator's stamp extended by its function's dependencies' hashes."""
 
-    def __init__(self, py_func, py_file):
+    def __init__(self, py_func: Callable[..., Any], py_file: str) -> None:
         super().__init__(py_func, py_file)
         self._py_func = py_func
 
-    def get_source_stamp(self):
+    def get_source_stamp(self) -> Any:
         own = super().get_source_stamp()
         files = _dependency_files(self._py_func.__globals__) - {self._py_file}
         here = os.path.dirname(self._py_file)  # relative: a moved checkout stays valid
@@ -145,7 +156,7 @@ class _DependencyStamp:
         )
 
 
-def track_dependencies():
+def track_dependencies() -> None:
     """Make numba's source-file cache locators stamp a function's cache with its
     dependencies too (above), so that a change to a callee's file recompiles its callers.
     Installed before any function of swimcore is decorated (``swimcore/__init__``)."""
@@ -154,10 +165,12 @@ def track_dependencies():
     from numba.core import caching
 
     mixin = caching._SourceFileBackedLocatorMixin
-    caching.CacheImpl._locator_classes = [
+    known: list[Any] = caching.CacheImpl._locator_classes  # classes of several bases
+    locators: list[Any] = [
         type(cls.__name__, (_DependencyStamp, cls), {})
         if cls.get_source_stamp is mixin.get_source_stamp
         else cls
-        for cls in caching.CacheImpl._locator_classes
+        for cls in known
     ]
+    caching.CacheImpl._locator_classes = locators
     _state["tracking"] = True

@@ -21,12 +21,19 @@ import os
 import shutil
 import tempfile
 import time
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
+from typing import Any
 
 from . import validate
 
+#: a file or folder name as the API takes it
+PathLike = str | os.PathLike[str]
 
-def output_folder(name, path, command, foreign):
+
+def output_folder(
+    name: str, path: PathLike, command: str, foreign: Callable[[Path], str | None]
+) -> Path:
     """``path`` as a Path when ``command`` may write the folder there (else ValueError).
 
     ``foreign(folder)`` says why an existing folder that is not empty is not an earlier
@@ -54,7 +61,7 @@ def output_folder(name, path, command, foreign):
     return p
 
 
-def files(folder):
+def files(folder: PathLike) -> list[str]:
     """The relative names (a/b.txt) of everything in ``folder`` that is not a folder
     (links to folders included, not followed), sorted."""
     folder = Path(folder)
@@ -66,7 +73,7 @@ def files(folder):
     return sorted(out)
 
 
-def unlisted(folder, listed):
+def unlisted(folder: PathLike, listed: Callable[[str], bool]) -> str | None:
     """Why ``folder`` holds more than ``listed(name)`` accepts (None when it does not):
     the first few names it does not accept."""
     extra = [f for f in files(folder) if not listed(f)]
@@ -76,7 +83,7 @@ def unlisted(folder, listed):
     return f"it holds {', '.join(extra[:3])}{more}"
 
 
-def umask():
+def umask() -> int:
     """The process's umask (read without changing it for longer than the call)."""
     mask = os.umask(0)
     os.umask(mask)
@@ -84,7 +91,7 @@ def umask():
 
 
 @contextlib.contextmanager
-def atomic_file(path):
+def atomic_file(path: PathLike) -> Iterator[Path]:
     """Yields a temporary path beside ``path`` (same suffix); renamed onto ``path`` when the
     block completes, removed when it fails."""
     p = Path(path)
@@ -102,7 +109,7 @@ def atomic_file(path):
         raise
 
 
-def sha256(path):
+def sha256(path: PathLike) -> str:
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -110,7 +117,7 @@ def sha256(path):
     return h.hexdigest()
 
 
-def version():
+def version() -> str:
     try:
         from importlib.metadata import version as _v
 
@@ -122,7 +129,7 @@ def version():
 MANIFEST = "manifest.json"
 
 
-def write_manifest(folder, description):
+def write_manifest(folder: PathLike, description: Mapping[str, Any]) -> dict[str, Any]:
     """manifest.json in ``folder``: ``description`` (parameters, tolerances, ...), the
     version, the sha256 and size of every other file, and ``"complete": true``."""
     folder = Path(folder)
@@ -146,7 +153,7 @@ def write_manifest(folder, description):
     return manifest
 
 
-def read_manifest(folder):
+def read_manifest(folder: PathLike) -> dict[str, Any]:
     """The manifest of a complete output folder; ValueError when it is missing, not
     complete, or a file differs from its recorded hash."""
     folder = Path(folder)
@@ -169,7 +176,7 @@ def read_manifest(folder):
 
 
 @contextlib.contextmanager
-def atomic_folder(path):
+def atomic_folder(path: PathLike) -> Iterator[Path]:
     """Yields a fresh temporary folder beside ``path``; when the block completes, it
     replaces ``path`` (the previous output is moved aside, then removed).  When the block
     fails or is interrupted, the temporary folder is removed and ``path`` is untouched."""

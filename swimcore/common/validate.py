@@ -18,9 +18,12 @@ import os
 import re
 import sys
 import tempfile
+from collections.abc import Callable, Collection, Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 #: the loosest relative integration tolerance accepted anywhere (looser answers are noise)
 MAX_RTOL = 1e-3
@@ -44,26 +47,27 @@ class ArgumentError(ValueError):
     words.  ``render(name)`` spells every argument as ``name(argument)``: the command
     line passes its flags, so the API and the CLI share one validation and one wording."""
 
-    def __init__(self, argument, text, mentions=()):
+    def __init__(self, argument: str, text: str, mentions: Iterable[str] = ()) -> None:
         self.argument, self.text, self.mentions = argument, text, tuple(mentions)
         super().__init__(self.render())
 
-    def __reduce__(self):  # pickled across worker processes
+    def __reduce__(self) -> tuple[type, tuple[str, str, tuple[str, ...]]]:  # pickled
         return type(self), (self.argument, self.text, self.mentions)
 
-    def render(self, name=str):
+    def render(self, name: Callable[[str], str] = str) -> str:
         text = self.text
         for m in self.mentions:
-            text = re.sub(rf"\b{re.escape(m)}\b", lambda _, m=m: name(m), text)
+            # mypy infers no lambda with a default (m=m binds this iteration's m)
+            text = re.sub(rf"\b{re.escape(m)}\b", lambda _, m=m: name(m), text)  # type: ignore[misc]
         return f"{name(self.argument)} {text}"
 
 
-def invalid(name, what, value):
+def invalid(name: str, what: str, value: Any) -> ArgumentError:
     """The error "NAME must be WHAT, got VALUE" (value shown as typed)."""
     return ArgumentError(name, f"must be {what}, got {show(value)}")
 
 
-def show(value):
+def show(value: Any) -> str:
     """``value`` as the user wrote it: plain floats and ints, no numpy reprs."""
     if isinstance(value, (bool, np.bool_)):
         return repr(bool(value))
@@ -79,7 +83,7 @@ def show(value):
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _real(name, value, what):
+def _real(name: str, value: Any, what: str) -> float:
     """float(value) for a real number (not a bool, string or complex), else ValueError."""
     if (
         isinstance(value, (bool, np.bool_, str, bytes))
@@ -93,7 +97,7 @@ def _real(name, value, what):
         raise invalid(name, what, value) from None
 
 
-def number(name, value):
+def number(name: str, value: Any) -> float:
     """A finite real number."""
     v = _real(name, value, "a finite number")
     if not math.isfinite(v):
@@ -101,7 +105,9 @@ def number(name, value):
     return v
 
 
-def positive(name, value, maximum=None, minimum=None):
+def positive(
+    name: str, value: Any, maximum: float | None = None, minimum: float | None = None
+) -> float:
     """A finite number > 0 (and within [minimum, maximum] when given)."""
     # the common case, a float, without _real's checks
     v = value if type(value) is float else _real(name, value, _positive_what(maximum, minimum))
@@ -115,7 +121,7 @@ def positive(name, value, maximum=None, minimum=None):
     return v
 
 
-def _positive_what(maximum, minimum):
+def _positive_what(maximum: float | None, minimum: float | None) -> str:
     """What ``positive`` asks for (formatted only for an error: f-strings cost)."""
     if maximum is None and minimum is None:
         return "a positive finite number"
@@ -124,17 +130,17 @@ def _positive_what(maximum, minimum):
     return f"a finite number in [{minimum:g}, {maximum:g}]"
 
 
-def nonnegative(name, value):
+def nonnegative(name: str, value: Any) -> float:
     v = _real(name, value, "a non-negative finite number")
     if not (math.isfinite(v) and v >= 0):
         raise invalid(name, "a non-negative finite number", value)
     return v
 
 
-def integer(name, value, minimum=1, maximum=None):
+def integer(name: str, value: Any, minimum: int = 1, maximum: int | None = None) -> int:
     """An integer (an integral float is accepted) in [minimum, maximum]."""
 
-    def what():  # formatted only for an error: f-strings cost
+    def what() -> str:  # formatted only for an error: f-strings cost
         return (
             f"an integer >= {minimum}"
             if maximum is None
@@ -157,14 +163,14 @@ def integer(name, value, minimum=1, maximum=None):
     return v
 
 
-def choice(name, value, options):
+def choice(name: str, value: Any, options: Collection[str]) -> str:
     if not isinstance(value, str) or value not in options:
         listed = ", ".join(repr(o) for o in options)
         raise invalid(name, f"one of {listed}", value)
     return value
 
 
-def point(name, value, n=2):
+def point(name: str, value: Any, n: int = 2) -> NDArray[np.float64]:
     """A vector of n finite numbers (tuple, list or array)."""
     if isinstance(value, (str, bytes)):
         raise invalid(name, f"{n} finite numbers", value)
@@ -177,7 +183,7 @@ def point(name, value, n=2):
     return arr
 
 
-def interval(name, value):
+def interval(name: str, value: Any) -> tuple[float, float]:
     """(lo, hi): two finite numbers, lo < hi."""
     what = "two finite numbers lo < hi"
     if isinstance(value, (str, bytes)):
@@ -195,7 +201,7 @@ def interval(name, value):
     return lo, hi
 
 
-def param_value(name, vary, value):
+def param_value(name: str, vary: str, value: Any) -> float:
     """``value`` as a value of parameter ``vary`` (finite; omega > 0)."""
     v = number(name, value)
     if vary == "omega" and v <= 0:
@@ -203,7 +209,7 @@ def param_value(name, vary, value):
     return v
 
 
-def range_end(name, vary, value, start):
+def range_end(name: str, vary: str, value: Any, start: float) -> float:
     """``value`` as the end of a range of ``vary`` that starts at ``start``: a value of
     ``vary`` (param_value) other than the start (else the range is empty)."""
     v = param_value(name, vary, value)
@@ -214,14 +220,16 @@ def range_end(name, vary, value, start):
     return v
 
 
-def flag(name, value):
+def flag(name: str, value: Any) -> bool:
     """True or False (a truthy string or number is not a yes)."""
     if not isinstance(value, (bool, np.bool_)):
         raise invalid(name, "True or False", value)
     return bool(value)
 
 
-def special_point(name, value, kind=None, width=2):
+def special_point(
+    name: str, value: Any, kind: str | None = None, width: int = 2
+) -> tuple[NDArray[np.float64], tuple[float, ...]]:
     """A special point found by continuation: a dict with its shooting "nodes" (or its
     "z0", one node) and "mesh" (the node times as fractions 0 = f0 < ... < fK = 1 of the
     period); with ``kind``, of that "type" and at a finite "value" of the parameter.
@@ -256,7 +264,9 @@ def special_point(name, value, kind=None, width=2):
     return nodes, tuple(float(f) for f in mesh)
 
 
-def transition_window(name, vary, near, window, floor_fraction):
+def transition_window(
+    name: str, vary: str, near: Any, window: Any, floor_fraction: float
+) -> tuple[float, float, float, float]:
     """(near, lo, hi, step_min): the search range near (1 -+ window) of a transition in
     ``vary`` (omega from 1e-3), continued in steps of a tenth of it down to step_min, 1e-6
     or ``floor_fraction`` of the range where that is narrower (a transition at a tiny
@@ -293,22 +303,25 @@ def transition_window(name, vary, near, window, floor_fraction):
     return near, lo, hi, step_min
 
 
-def callback(name, value):
+def callback(name: str, value: Any) -> Callable[..., Any] | None:
     """None or a callable (a progress report)."""
     if value is not None and not callable(value):
         raise invalid(name, "None or a function", value)
     return value
 
 
-def tolerances(rtol, atol, tol=None):
+def tolerances(rtol: Any, atol: Any, tol: Any = None) -> tuple[float, ...]:
     """Integration tolerances rtol in [MIN_RTOL, MAX_RTOL], atol in (0, 1]; Newton tol."""
-    out = (positive("rtol", rtol, MAX_RTOL, MIN_RTOL), positive("atol", atol, 1.0))
+    out: tuple[float, ...] = (
+        positive("rtol", rtol, MAX_RTOL, MIN_RTOL),
+        positive("atol", atol, 1.0),
+    )
     if tol is not None:
         out += (positive("tol", tol, MAX_TOL),)
     return out
 
 
-def steps(step, step_min, step_max):
+def steps(step: Any, step_min: Any, step_max: Any) -> tuple[float, float, float]:
     """Continuation step bounds: positive, finite, step_min <= step_max, and a ratio of at
     most MAX_STEP_RATIO between the largest and step_min (so the halvings are bounded).
     A bound that does not fit step_min is the larger step's error: step_min is the fixed
@@ -335,7 +348,9 @@ def steps(step, step_min, step_max):
     return step, step_min, step_max
 
 
-def step_bounds(step, step_min, step_max, span, parts):
+def step_bounds(
+    step: Any, step_min: Any, step_max: Any, span: float, parts: float
+) -> tuple[float, float, float]:
     """``steps`` for a continuation over a range ``span`` wide; step_max None gives the
     default span / parts, at least 0.05 and within MAX_STEP_RATIO of step_min (a huge
     range must not make the default invalid)."""
@@ -344,16 +359,16 @@ def step_bounds(step, step_min, step_max, span, parts):
     return steps(step, step_min, step_max)
 
 
-def max_points(value, name="max_points"):
+def max_points(value: Any, name: str = "max_points") -> int:
     return integer(name, value, 2, MAX_POINTS)
 
 
-def in_domain(vary, value):
+def in_domain(vary: str, value: Any) -> bool:
     """Whether ``value`` is an admissible value of parameter ``vary`` (a found transition)."""
     return domain_problem(vary, value) is None
 
 
-def domain_problem(vary, value, start=None):
+def domain_problem(vary: str, value: Any, start: float | None = None) -> str | None:
     """Why a root ``value`` of a transition condition in ``vary`` is not a transition, or
     None.  Outside the domain (not finite; omega <= 0), or, from a start ``start``, at
     omega <= 1e-6 start: Newton running to the edge omega = 0, where the harmonic
@@ -372,12 +387,12 @@ def domain_problem(vary, value, start=None):
     return None
 
 
-def branch_side(theta_mean):
+def branch_side(theta_mean: float) -> str:
     """'forward' where the mean angle is nearer 0 than pi (modulo 2 pi), else 'backward'."""
     return "forward" if abs(math.remainder(theta_mean, 2 * math.pi)) < math.pi / 2 else "backward"
 
 
-def branch_found(orbit):
+def branch_found(orbit: Any) -> Any:  # a dynamics.orbits.Orbit (a layer above this one)
     """``orbit`` when its label matches what was found, else a failed copy saying what was.
 
     Symmetric shooting finds the orbit of its centre by construction (its means are
@@ -402,7 +417,7 @@ def branch_found(orbit):
     )
 
 
-def boolean(name, value):
+def boolean(name: str, value: Any) -> bool:
     """True or False (numpy's bools too); not 0/1, strings or None."""
     if not isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be True or False, got {show(value)}")
@@ -412,7 +427,7 @@ def boolean(name, value):
 # ---------------------------------------------------------------------------- outputs
 
 
-def _writable_folder(name, folder, path):
+def _writable_folder(name: str, folder: Path, path: Any) -> None:
     if not folder.exists():
         raise ValueError(f"{name} {path}: the folder {folder} does not exist")
     if not folder.is_dir():
@@ -427,7 +442,7 @@ def _writable_folder(name, folder, path):
         ) from None
 
 
-def output_file(name, path, suffixes=None):
+def output_file(name: str, path: Any, suffixes: Collection[str] | None = None) -> Path:
     """A file path that can be written: not a folder, its folder exists and is writable,
     its suffix one of ``suffixes`` when given.  Checked before any computation starts."""
     if not isinstance(path, (str, os.PathLike)) or str(path) == "":
@@ -441,7 +456,7 @@ def output_file(name, path, suffixes=None):
     return p
 
 
-def output_folder(name, path):
+def output_folder(name: str, path: Any) -> Path:
     """A folder that can be (re)written atomically: not a file; its nearest existing
     ancestor is a writable folder (missing parents are created, as by mkdir -p; the new
     output is built beside the target and renamed onto it)."""
