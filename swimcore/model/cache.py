@@ -32,9 +32,14 @@ import shutil
 import sys
 import tempfile
 import time
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
+from types import ModuleType
+from typing import Any
 
 import numpy as np
+
+from .spec import ModelSpec
 
 ENV = "SWIMMER_MODEL_CACHE"
 MANIFEST = "manifest.json"
@@ -47,34 +52,34 @@ MODULES = {
 }
 
 
-def cache_root():
+def cache_root() -> Path:
     """$SWIMMER_MODEL_CACHE, else ~/.cache/swimmer/models."""
     env = os.environ.get(ENV)
     return Path(env).expanduser() if env else Path.home() / ".cache" / "swimmer" / "models"
 
 
-def _derive_version():
+def _derive_version() -> str:
     """sha256 of derive/core's sources (derive/core/provenance.py, which loads no sympy)."""
     from derive.core.provenance import source_hash  # deriving's inputs: imported when used
 
     return source_hash("core")
 
 
-def _key(spec, parametric):
+def _key(spec: ModelSpec, parametric: bool) -> str:
     return f"parametric-{spec.n_links}" if parametric else spec.content_hash()
 
 
-def entry(spec, parametric=False):
+def entry(spec: ModelSpec, parametric: bool = False) -> Path:
     """The folder of a model's package in the cache (``parametric``: of the parametric
     package of its number of links)."""
     return cache_root() / _key(spec, parametric) / _derive_version()[:16]
 
 
-def _digest(path):
+def _digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def damage(folder):
+def damage(folder: Path) -> str | None:
     """Why ``folder`` is not a complete package (None when it is one)."""
     try:
         files = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))["files"]
@@ -94,7 +99,7 @@ def damage(folder):
     return None
 
 
-def write_package(files, folder):
+def write_package(files: Mapping[str, str], folder: Path) -> None:
     """Write a package's files ({name: text}) into ``folder``, then the manifest."""
     folder.mkdir(parents=True, exist_ok=True)
     for name, text in files.items():
@@ -105,13 +110,15 @@ def write_package(files, folder):
     )
 
 
-def import_package(folder, name):
+def import_package(folder: Path, name: str) -> ModuleType:
     """The package in ``folder`` imported as ``name`` with its modules loaded: a namespace
     of its functions and metadata (its ``__init__``'s constants)."""
     if name not in sys.modules:
         spec = importlib.util.spec_from_file_location(
             name, folder / "__init__.py", submodule_search_locations=[str(folder)]
         )
+        if spec is None or spec.loader is None:  # never for a .py file; for the type checker
+            raise ImportError(f"{folder / '__init__.py'} has no module loader")
         module = importlib.util.module_from_spec(spec)
         sys.modules[name] = module
         try:
@@ -125,7 +132,7 @@ def import_package(folder, name):
     return package
 
 
-def function(package, name):
+def function(package: ModuleType, name: str) -> Callable[..., Any]:
     """A generated function of a package by name."""
     for sub, names in MODULES.items():
         if name in names:
@@ -133,7 +140,7 @@ def function(package, name):
     raise KeyError(name)
 
 
-def compile_package(package):
+def compile_package(package: ModuleType) -> None:
     """Compile (or load from numba's cache) what every use needs: the flow, one
     specialisation for every level, with the right-hand sides inlined (each of them
     compiles on its own only when first called from Python: rhs_variational alone takes
@@ -145,12 +152,12 @@ def compile_package(package):
     )
 
 
-def _module_name(folder):
+def _module_name(folder: Path) -> str:
     return f"swimmer_model_{folder.parent.name[:16]}_{folder.name}"
 
 
 @contextlib.contextmanager
-def _locked(path, shared, waiting):
+def _locked(path: Path, shared: bool, waiting: str) -> Iterator[None]:
     """flock on ``path``; when another process holds it, prints ``waiting`` and how long."""
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -175,7 +182,7 @@ def _locked(path, shared, waiting):
             fcntl.flock(f, fcntl.LOCK_UN)
 
 
-def load(spec, label, parametric=False):
+def load(spec: ModelSpec, label: str, parametric: bool = False) -> ModuleType:
     """The package of model ``spec`` from the cache, derived and compiled first where the
     cache has none (or a damaged one); ``label`` names the model in what is printed;
     ``parametric``: the parametric package of its number of links."""
@@ -194,7 +201,9 @@ def load(spec, label, parametric=False):
         return import_package(folder, _module_name(folder))
 
 
-def _build(spec, label, folder, damaged, parametric):
+def _build(
+    spec: ModelSpec, label: str, folder: Path, damaged: str | None, parametric: bool
+) -> None:
     """Derive the model's package into a temporary folder, rename it into place, compile."""
     from derive.core import family  # sympy: only to derive
 

@@ -1,9 +1,12 @@
 """Dimensionless parameters (beta, gamma, omega) of Section 2 and their physical origin."""
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..common import validate
 
@@ -12,7 +15,7 @@ PARAM_NAMES = ("beta", "gamma", "omega")
 PARAM_INDEX = {name: i for i, name in enumerate(PARAM_NAMES)}
 
 
-def _finite(name, value):
+def _finite(name: str, value: Any) -> float:
     return validate.number(name, value)
 
 
@@ -24,7 +27,7 @@ class Params:
     gamma: float
     omega: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("beta", "gamma"):
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
         object.__setattr__(self, "omega", validate.positive("omega", self.omega))
@@ -36,24 +39,29 @@ class Params:
             )
 
     @property
-    def period(self):
+    def period(self) -> float:
         """T = 2 pi / omega, in units of t_k."""
         return 2 * math.pi / self.omega
 
-    def replace(self, **changes):
+    def replace(self, **changes: float) -> "Params":
         unknown = set(changes) - set(PARAM_NAMES)
         if unknown:
             raise ValueError(f"unknown parameter {sorted(unknown)[0]!r} (use beta, gamma, omega)")
         return Params(**{**self.as_dict(), **changes})
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, float]:
         return {"beta": self.beta, "gamma": self.gamma, "omega": self.omega}
 
-    def as_tuple(self):
+    def as_tuple(self) -> tuple[float, float, float]:
         return (self.beta, self.gamma, self.omega)
 
 
-def as_params(value, name="params"):
+#: what the API takes as parameters: Params, {"beta": .., "gamma": .., "omega": ..} or a
+#: (beta, gamma, omega) sequence
+ParamsLike = Params | Mapping[str, float] | Sequence[float] | NDArray[np.float64]
+
+
+def as_params(value: ParamsLike, name: str = "params") -> Params:
     """Params from a Params, a mapping (beta=, gamma=, omega=) or a (beta, gamma, omega)."""
     if isinstance(value, Params):
         return value
@@ -78,11 +86,19 @@ class Scales:
     length: float
 
     @property
-    def speed(self):
+    def speed(self) -> float:
         return self.length / self.time
 
 
-def from_physical(l, c_t, k, h, b, c, Omega):  # noqa: E741 (l: the paper's link length)
+def from_physical(
+    l: float,  # noqa: E741 (the paper's link length)
+    c_t: float,
+    k: float,
+    h: float,
+    b: float,
+    c: float,
+    Omega: float,
+) -> tuple[Params, Scales]:
     """Dimensionless parameters and scales from SI values (Section 2).
 
     l link length [m], c_t tangential drag coefficient [N s / m^2], k spring stiffness

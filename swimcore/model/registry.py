@@ -8,11 +8,17 @@ Model.model_parameter_names), columns 3, 4, ... of nlink.orbit_derivatives.
 """
 
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..common import validate
+
+if TYPE_CHECKING:
+    from .model import Model
 
 
 @dataclass(frozen=True)
@@ -45,7 +51,7 @@ _MODEL_MEANING = {
 }
 
 
-def parameters(model=None):
+def parameters(model: "Model | None" = None) -> dict[str, Parameter]:
     """{name: Parameter} of the field's parameters and, with a ``model``
     (swimcore.model.Model), its own."""
     if model is None:
@@ -58,8 +64,14 @@ def parameters(model=None):
 
 
 def check_box(
-    over, bounds, fixed, over_name="over", bounds_name="bounds", fixed_name="{}", model=None
-):
+    over: str | Iterable[str],
+    bounds: Any,
+    fixed: Mapping[str, Any] | None,
+    over_name: str = "over",
+    bounds_name: str = "bounds",
+    fixed_name: str = "{}",
+    model: "Model | None" = None,
+) -> tuple[list[str], NDArray[np.float64], NDArray[np.float64], dict[str, float]]:
     """(names, lo, hi, fixed values) from the parameters optimised (the field's and, with
     a ``model``, its own), their bounds (one (lo, hi) pair each) and the fixed values of
     the field's others (a model parameter not optimised keeps the model's value);
@@ -76,7 +88,9 @@ def check_box(
             )
     if len(set(over)) < len(over):
         raise ValueError(f"{over_name} names a parameter twice: {' '.join(over)}")
-    pairs = np.asarray(bounds, dtype=object).reshape(-1) if bounds is not None else []
+    pairs: NDArray[np.object_] | list[Any] = (
+        np.asarray(bounds, dtype=object).reshape(-1) if bounds is not None else []
+    )
     if len(pairs) != 2 * len(over):
         raise ValueError(
             f"{bounds_name} needs a (lo, hi) pair for each of {', '.join(over)} "

@@ -9,9 +9,12 @@ equal joints, only the head magnetised, along its axis); an empty file is the pa
 
 import hashlib
 import json
+import os
 import tomllib
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Self
 
 import numpy as np
 
@@ -42,7 +45,7 @@ _LIST_SIZE = {
 }
 
 
-def _paper_lists(n):
+def _paper_lists(n: int) -> dict[str, tuple[float, ...]]:
     """The paper's values generalised to N links."""
     return {
         "lengths": (1.0,) * n,
@@ -52,11 +55,11 @@ def _paper_lists(n):
     }
 
 
-def _is_list(value):
+def _is_list(value: Any) -> bool:
     return isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim == 1)
 
 
-def _links(keys):
+def _links(keys: Mapping[str, Any]) -> tuple[str | None, int]:
     """N from the first list key given (2, the paper's, when none is)."""
     for key in _LIST_SIZE:
         value = keys.get(key)
@@ -77,7 +80,9 @@ def _links(keys):
     return None, 2
 
 
-def _numbers(key, value, n, first_key, check):
+def _numbers(
+    key: str, value: Any, n: int, first_key: str | None, check: Callable[[str, Any], float]
+) -> tuple[float, ...]:
     if not _is_list(value):
         raise ValueError(f"{key} must be a list of numbers, got {validate.show(value)}")
     want = _LIST_SIZE[key](n)
@@ -88,7 +93,7 @@ def _numbers(key, value, n, first_key, check):
     return tuple(check(f"{key}[{i}]", v) + 0.0 for i, v in enumerate(value))
 
 
-def _unit_first(key, values, what):
+def _unit_first(key: str, values: tuple[float, ...], what: str) -> None:
     if values[0] != 1.0:
         raise ValueError(
             f"{key}[0] must be 1 ({key} are in units of {what}), got {validate.show(values[0])}"
@@ -107,14 +112,14 @@ class ModelSpec:
     """
 
     name: str
-    lengths: tuple
-    stiffness: tuple
-    magnetization: tuple
-    magnetization_angle: tuple
+    lengths: tuple[float, ...]
+    stiffness: tuple[float, ...]
+    magnetization: tuple[float, ...]
+    magnetization_angle: tuple[float, ...]
     drag_ratio: float
     ellipticity: float
 
-    def __init__(self, **keys):
+    def __init__(self, **keys: Any) -> None:
         unknown = [k for k in keys if k not in KEYS]
         if unknown:
             raise ValueError(f"unknown model key {unknown[0]!r} (the keys are {', '.join(KEYS)})")
@@ -148,7 +153,7 @@ class ModelSpec:
             )
 
     @classmethod
-    def from_dict(cls, keys):
+    def from_dict(cls, keys: dict[str, Any]) -> Self:
         """A model from a mapping of the file's keys (a parsed TOML document)."""
         if not isinstance(keys, dict):
             raise ValueError(f"a model must be a table of keys, got {validate.show(keys)}")
@@ -158,7 +163,7 @@ class ModelSpec:
         return cls(**keys)
 
     @classmethod
-    def from_file(cls, path):
+    def from_file(cls, path: str | os.PathLike[str]) -> Self:
         """A model from a TOML file (named after the file unless it says ``name``); every
         error is one line naming the file."""
         try:
@@ -178,17 +183,17 @@ class ModelSpec:
             raise ValueError(f"model file {path}: {exc}") from None
 
     @property
-    def n_links(self):
+    def n_links(self) -> int:
         return len(self.lengths)
 
     @property
-    def has_symmetry(self):
+    def has_symmetry(self) -> bool:
         """Whether the half-period symmetry exists: every magnetisation along its link's
         axis and a field without ellipticity (then z -> -z, t -> t + T/2 maps solutions
         to solutions, as for the paper's model)."""
         return not any(self.magnetization_angle) and self.ellipticity == 0.0
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, Any]:
         """The model written out: every key, lists as lists."""
         return {
             key: list(v) if isinstance(v, tuple) else v
@@ -196,11 +201,11 @@ class ModelSpec:
             for v in (getattr(self, key),)
         }
 
-    def replace(self, **changes):
+    def replace(self, **changes: Any) -> "ModelSpec":
         """A copy with some keys changed (validated as a new model)."""
         return ModelSpec(**{**self.as_dict(), **changes})
 
-    def content_hash(self):
+    def content_hash(self) -> str:
         """sha256 of the model's content: every key but the name, numbers as their exact
         float repr, so that the same model written differently (omitted keys, 1 for 1.0,
         another key order, another name) hashes the same."""
@@ -208,7 +213,7 @@ class ModelSpec:
         text = json.dumps(content, sort_keys=True, separators=(",", ":"), allow_nan=False)
         return hashlib.sha256(text.encode()).hexdigest()
 
-    def to_toml(self):
+    def to_toml(self) -> str:
         """The model as a TOML file's text (read back by ``from_file``)."""
         lines = [f"name = {json.dumps(self.name)}"]
         for key in KEYS[1:]:
