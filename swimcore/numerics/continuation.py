@@ -15,12 +15,26 @@ knows nothing of swimmers; a problem is any object with
 where u has n entries and r has n entries).
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
 from ..common import validate
+
+#: a vector or matrix of the problem
+Array = NDArray[np.float64]
+#: residual(u, lam): (r, dr/du, dr/dlam, info)
+Evaluation = tuple[Array, Array, Array, Any]
+
+
+class Problem(Protocol):
+    """What the driver needs of a problem (the optional methods: the module docstring)."""
+
+    def residual(self, u: Array, lam: float, /) -> Evaluation: ...
 
 
 class StepFailed(RuntimeError):
@@ -30,11 +44,11 @@ class StepFailed(RuntimeError):
 
 @dataclass
 class RawPoint:
-    u: np.ndarray
+    u: Array
     lam: float
     info: object
-    tests: np.ndarray
-    tangent: np.ndarray
+    tests: Array
+    tangent: Array
 
 
 @dataclass
@@ -49,13 +63,13 @@ class Crossing:
 
 @dataclass
 class ContinuationResult:
-    points: list
-    crossings: list
+    points: list[RawPoint]
+    crossings: list[Crossing]
     stop_reason: str
     steps_rejected: int = 0
 
 
-def _tangent(Ju, Jl, previous):
+def _tangent(Ju: Array, Jl: Array, previous: Array) -> Array:
     """Unit null vector of [Ju | Jl], oriented along ``previous``."""
     A = np.hstack([Ju, Jl[:, None]])
     _, _, vt = np.linalg.svd(A)
@@ -63,7 +77,9 @@ def _tangent(Ju, Jl, previous):
     return t if t @ previous >= 0 else -t
 
 
-def _correct(problem, w_pred, normal, tol, max_iter):
+def _correct(
+    problem: Problem, w_pred: Array, normal: Array, tol: float, max_iter: int
+) -> tuple[Array, Evaluation, int] | None:
     """Newton on [r(w); normal . (w - w_pred)] = 0; returns (w, (r, Ju, Jl, info), iterations)
     or None.  The constraint is linear, so it holds after any Newton step; the point is
     accepted when, after at least one step, |r| < tol."""
@@ -87,42 +103,52 @@ def _correct(problem, w_pred, normal, tol, max_iter):
     return None
 
 
-def _tolerance(problem, u, info, tol):
+def _tolerance(problem: Problem, u: Array, info: Any, tol: float) -> float:
     floor = getattr(problem, "noise_floor", None)
     return max(tol, floor(u, info)) if floor else tol
 
 
-def _stays_on_branch(res, w_prev, h, tangent):
+def _stays_on_branch(
+    res: tuple[Array, Evaluation, int], w_prev: Array, h: float, tangent: Array
+) -> bool:
     """False when the corrector went far from the predictor or the branch bends sharply:
     a smaller step then keeps the continuation on this branch (no jump to another one)."""
     w, (_r, Ju, Jl, _info), _ = res
-    return (
+    return bool(
         np.linalg.norm(w - w_prev - h * tangent) <= 0.5 * h
         and _tangent(Ju, Jl, tangent) @ tangent >= 0.9
     )
 
 
-def solve_at(problem, u, lam, tol, max_iter=20, errors=()):
+def solve_at(
+    problem: Problem,
+    u: ArrayLike,
+    lam: float,
+    tol: float,
+    max_iter: int = 20,
+    errors: tuple[type[Exception], ...] = (),
+) -> tuple[Array, Evaluation] | None:
     """Newton in u at fixed lam: (u, (r, dr/du, dr/dlam, info)) once |r| is below tol (or
     the problem's noise floor), None where it does not converge in ``max_iter`` steps or an
     evaluation fails (StepFailed, ValueError, a singular dr/du, or one of ``errors``)."""
     u = np.asarray(u, float).copy()
+    failed: tuple[type[Exception], ...] = (StepFailed, ValueError, np.linalg.LinAlgError, *errors)
     for _ in range(max_iter):
         try:
             r, Ju, Jl, info = problem.residual(u, lam)
             if np.linalg.norm(r) < _tolerance(problem, u, info, tol):
                 return u, (r, Ju, Jl, info)
             u = u + np.linalg.solve(Ju, -r)
-        except (StepFailed, ValueError, np.linalg.LinAlgError, *errors):
+        except failed:
             return None
     return None
 
 
-def _tangent_tests(problem):
+def _tangent_tests(problem: Problem) -> tuple[tuple[str, int], ...]:
     return tuple(getattr(problem, "tangent_tests", (("turning_point", -1),)))
 
 
-def _tests(problem, u, lam, info, tangent):
+def _tests(problem: Problem, u: Array, lam: float, info: Any, tangent: Array) -> Array:
     """The problem's test functions, then the tangent components watched for turning
     points (by default the lam component)."""
     f = getattr(problem, "test_functions", None)
@@ -130,26 +156,26 @@ def _tests(problem, u, lam, info, tangent):
     return np.append(own, [tangent[i] for _, i in _tangent_tests(problem)])
 
 
-def test_names(problem):
+def test_names(problem: Problem) -> tuple[str, ...]:
     return tuple(getattr(problem, "test_names", ())) + tuple(n for n, _ in _tangent_tests(problem))
 
 
 def continuation(
-    problem,
-    u0,
-    lam0,
-    lam_end,
-    step=0.02,
-    step_min=1e-6,
-    step_max=0.2,
-    max_points=500,
-    tol=1e-10,
-    max_corrector=8,
-    locate_tol=1e-11,
-    progress=None,
-    seed=None,
-    bounds=None,
-):
+    problem: Problem,
+    u0: ArrayLike,
+    lam0: float,
+    lam_end: float,
+    step: float = 0.02,
+    step_min: float = 1e-6,
+    step_max: float = 0.2,
+    max_points: int = 500,
+    tol: float = 1e-10,
+    max_corrector: int = 8,
+    locate_tol: float = 1e-11,
+    progress: Callable[[int, float], object] | None = None,
+    seed: ArrayLike | None = None,
+    bounds: tuple[float, float] | None = None,
+) -> ContinuationResult:
     """Follow the solution through (u0, lam0) towards lam_end with adaptive arclength steps.
 
     Stops at the end of the range (the last point lands exactly on lam_end, or on either
@@ -184,6 +210,7 @@ def continuation(
         else ((lam_end, np.inf) if direction < 0 else (-np.inf, lam_end))
     )
     pts = [RawPoint(u0, float(lam0), info, _tests(problem, u0, lam0, info, t), t)]
+    crossings: list[Crossing]
     crossings, rejected, h = [], 0, step
     reason = f"maximum number of points ({max_points}) reached"
     while len(pts) < max_points:
@@ -226,7 +253,7 @@ def continuation(
     return ContinuationResult(pts, crossings, reason, rejected)
 
 
-def _remesh(problem, pts):
+def _remesh(problem: Problem, pts: list[RawPoint]) -> None:
     """Let the problem re-discretise the last point (``remesh``); the tangent is then
     recomputed and oriented like the old one on the entries both share (the first two
     entries of u, as the first shooting node, and lam)."""
@@ -244,7 +271,18 @@ def _remesh(problem, pts):
     )
 
 
-def _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corrector):
+def _accept(
+    problem: Problem,
+    pts: list[RawPoint],
+    crossings: list[Crossing],
+    w: Array,
+    Ju: Array,
+    Jl: Array,
+    info: Any,
+    locate_tol: float,
+    tol: float,
+    max_corrector: int,
+) -> None:
     n = w.size - 1
     prev = pts[-1]
     t = _tangent(Ju, Jl, prev.tangent)
@@ -257,16 +295,24 @@ def _accept(problem, pts, crossings, w, Ju, Jl, info, locate_tol, tol, max_corre
     pts.append(point)
 
 
-def _locate(problem, prev, w_next, k, locate_tol, tol, max_corrector):
+def _locate(
+    problem: Problem,
+    prev: RawPoint,
+    w_next: Array,
+    k: int,
+    locate_tol: float,
+    tol: float,
+    max_corrector: int,
+) -> RawPoint | None:
     """The zero of test function k between prev and w_next, along the secant."""
     w_prev = np.append(prev.u, prev.lam)
     secant = w_next - w_prev
     length = np.linalg.norm(secant)
     direction = secant / length
     n = w_prev.size - 1
-    cache = {}
+    cache: dict[float, tuple[Array, Any, Array]] = {}
 
-    def on_branch(s):
+    def on_branch(s: float) -> float:
         res = _correct(problem, w_prev + s * direction, direction, tol, max_corrector)
         if res is None:
             raise RuntimeError("corrector failed while locating a test-function zero")
