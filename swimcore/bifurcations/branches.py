@@ -164,15 +164,15 @@ class Branch:
     stop_reason: str = ""
     #: natural logs of the multipliers' moduli (largest first), finite where the
     #: multipliers overflow; and the number of shooting segments at each point
-    log_multipliers: np.ndarray = None
-    segments: np.ndarray = None
+    log_multipliers: np.ndarray | None = None
+    segments: np.ndarray | None = None
     #: "stable", "unstable" or "marginal" at each point (``stable`` is True only where
     #: stable), and the error estimates of X, V and the log multipliers (orbits.Orbit)
-    stability: np.ndarray = None
-    X_error: np.ndarray = None
-    log_multipliers_error: np.ndarray = None
+    stability: np.ndarray | None = None
+    X_error: np.ndarray | None = None
+    log_multipliers_error: np.ndarray | None = None
     #: its model of the family ({name, model_hash, n_links}: N columns; None: the paper's)
-    model: dict = None
+    model: dict | None = None
 
     def __post_init__(self):
         n = len(self.values)

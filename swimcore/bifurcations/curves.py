@@ -174,9 +174,9 @@ class Curve:
     special_points: list = field(default_factory=list)
     stop_reason: str = ""
     problem: object = field(default=None, repr=False, compare=False)
-    raw: list = field(default=None, repr=False, compare=False)
+    raw: list | None = field(default=None, repr=False, compare=False)
     #: the model of the family ({name, model_hash, n_links}; None: the paper's)
-    model: dict = None
+    model: dict | None = None
 
     def arrays(self):
         """(over values, vary values) along the curve, in order."""

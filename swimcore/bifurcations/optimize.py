@@ -70,7 +70,7 @@ class Optimum:
     converged: bool
     feasible: bool
     message: str
-    boundary: dict = None
+    boundary: dict | None = None
     seconds: float = math.nan
 
     def to_dict(self):

@@ -149,12 +149,12 @@ class ChainMap:
     log_det: float
     nfev: int
     x: float = math.nan
-    sensitivity: np.ndarray = None
-    dx_dz: np.ndarray = None
-    dx_dp: np.ndarray = None
-    z_mean: np.ndarray = None
-    dz_dq: np.ndarray = None
-    dx_dq: np.ndarray = None
+    sensitivity: np.ndarray | None = None
+    dx_dz: np.ndarray | None = None
+    dx_dp: np.ndarray | None = None
+    z_mean: np.ndarray | None = None
+    dz_dq: np.ndarray | None = None
+    dx_dq: np.ndarray | None = None
 
 
 def flow_map(
@@ -377,7 +377,7 @@ class ChainOrbit(Orbit):
 
     model: object = field(default=None, repr=False, compare=False)
     state_names: tuple = ()
-    z_mean: np.ndarray = None
+    z_mean: np.ndarray | None = None
 
     @property
     def equilibrium_distance(self):

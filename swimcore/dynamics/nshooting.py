@@ -56,11 +56,11 @@ class ChainSegments:
     jacobians: np.ndarray
     log_dets: np.ndarray
     nfev: int
-    sensitivities: np.ndarray = None
-    x: np.ndarray = None
-    dx_dz: np.ndarray = None
-    z_integral: np.ndarray = None
-    model_sensitivities: np.ndarray = None
+    sensitivities: np.ndarray | None = None
+    x: np.ndarray | None = None
+    dx_dz: np.ndarray | None = None
+    z_integral: np.ndarray | None = None
+    model_sensitivities: np.ndarray | None = None
 
     @property
     def log_det(self):

@@ -72,7 +72,7 @@ class OrbitDerivatives:
     V: float
     dV_dp: np.ndarray
     power: float = math.nan
-    dpower_dp: np.ndarray = None
+    dpower_dp: np.ndarray | None = None
 
     @property
     def dz0_dp(self):

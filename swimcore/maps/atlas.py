@@ -53,11 +53,11 @@ from .tiles import ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTIONS, _task
 class _Run:
     """How an atlas runs and what it writes (checked)."""
 
-    out: Path = None  # the .nc file
-    plot: Path = None  # the regime map
-    folder: Path = None  # the checkpoint (tiles) folder
+    out: Path | None = None  # the .nc file
+    plot: Path | None = None  # the regime map
+    folder: Path | None = None  # the checkpoint (tiles) folder
     scheduler: object = None  # a dask address or Client
-    workers: int = None
+    workers: int | None = None
     resume: bool = False
     progress: bool = True
     keep_tiles: bool = False

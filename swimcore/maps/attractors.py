@@ -158,18 +158,18 @@ class Attractor:
 
     type: str
     count: int = 0
-    k: int = None
-    winding: float = None
-    points: np.ndarray = None
-    multipliers: np.ndarray = None
-    log_multipliers: np.ndarray = None
-    exponent: float = None
-    exponent_error: float = None
-    symmetric: bool = None
-    branch: str = None
-    residual: float = None
-    iterations: int = None
-    cells: frozenset = field(default=None, repr=False)
+    k: int | None = None
+    winding: float | None = None
+    points: np.ndarray | None = None
+    multipliers: np.ndarray | None = None
+    log_multipliers: np.ndarray | None = None
+    exponent: float | None = None
+    exponent_error: float | None = None
+    symmetric: bool | None = None
+    branch: str | None = None
+    residual: float | None = None
+    iterations: int | None = None
+    cells: frozenset | None = field(default=None, repr=False)
 
     def to_dict(self, total):
         d = {"type": self.type, "basin_share": self.count / total, "count": self.count}

@@ -47,7 +47,7 @@ NOT_ATTEMPTED = STATUS.index("not_attempted")
 class Settings:
     """Solver settings of an atlas (all of them go into the dataset's attributes)."""
 
-    tol: float = None  # shooting tolerance; None: find_orbit's default,
+    tol: float | None = None  # shooting tolerance; None: find_orbit's default,
     #                                    max(1e-10, the integration's noise floor)
     rtol: float = 1e-11  # integration tolerances
     atol: float = 1e-13

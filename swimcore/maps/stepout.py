@@ -127,7 +127,7 @@ class StepOut:
 
     beta: float
     omega_fold: float = math.nan  # the saddle-node of the synchronous orbit
-    z_fold: np.ndarray = None
+    z_fold: np.ndarray | None = None
     fold_residual: float = math.nan
     omega_bisect: float = math.nan  # the classification's bisection
     bisect_bracket: tuple = (math.nan, math.nan)

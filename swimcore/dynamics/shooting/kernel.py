@@ -198,7 +198,7 @@ class ShootingResult:
     nfev: int
     noise_floor: float = math.nan  # at the final nodes (``noise_floor``)
     #: the integration's rtol, atol and max_steps (for evaluations at the final nodes)
-    integration: dict = None
+    integration: dict | None = None
 
 
 #: the residual aimed at by default, where the noise floor is lower

@@ -93,8 +93,8 @@ class Segments:
     log_det: float
     nfev: int
     mesh: Mesh = SINGLE
-    log_dets: np.ndarray = None  # int tr J dt over each segment
-    dx_dz: np.ndarray = None  # (K, 2): d x_k / d z_k ("full" evaluations only)
+    log_dets: np.ndarray | None = None  # int tr J dt over each segment
+    dx_dz: np.ndarray | None = None  # (K, 2): d x_k / d z_k ("full" evaluations only)
 
     def growth(self):
         """max_k ||M_k||_F, at least 1 (1 where a norm is nan, as max(1.0, nan))."""
