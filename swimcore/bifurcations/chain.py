@@ -431,13 +431,13 @@ class ChainCurveProblem:
                 )
         for which, value in ((self.vary, v), (self.over, lam)):
 
-            def psi_at(x, which=which):
+            def psi_of(x, which=which):
                 s2 = nshooting.evaluate(
                     *moved(model, p, which, x), nodes, self.shooting, self.mesh, self.integ, False
                 )
                 return self._psi(s2.jacobians, s2.log_dets)
 
-            d = derivative(psi_at, value, FIRST_STEP * (abs(value) or 1.0))
+            d = derivative(psi_of, value, FIRST_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
             else:

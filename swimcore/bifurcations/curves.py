@@ -114,7 +114,7 @@ class CurveProblem:
         # d psi / d vary and d psi / d over, at steps relative to the parameter's value
         for which, value in ((self.vary, v), (self.over, lam)):
 
-            def psi_at(x, which=which):
+            def psi_of(x, which=which):
                 s2 = shooting.evaluate(
                     p.replace(**{which: x}),
                     nodes,
@@ -125,7 +125,7 @@ class CurveProblem:
                 )
                 return self._psi(s2.jacobians, s2.log_det)
 
-            d = derivative(psi_at, value, FIRST_STEP * (abs(value) or 1.0))
+            d = derivative(psi_of, value, FIRST_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
             else:
