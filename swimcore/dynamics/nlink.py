@@ -24,6 +24,7 @@ import numpy as np
 
 from ..common import validate
 from ..model import Model
+from ..model.model import ModelLike
 from ..model.params import as_params
 from .orbits import MAX_RESIDUAL, STABILITY_MARGIN, Orbit, finite_or_none, wrap_angle
 from .shooting import IntegrationError
@@ -37,7 +38,7 @@ _STATUS = {
 }
 
 
-def as_model(model, name="model"):
+def as_model(model: ModelLike | None, name: str = "model") -> Model:
     """A Model from a Model, a ModelSpec, a model file's path or None (the paper's)."""
     if isinstance(model, Model):
         return model

@@ -10,13 +10,15 @@ whether stable or not.
 
 import math
 from dataclasses import dataclass, field
+from typing import Any, TypeVar
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from generated.model import rhs
 
 from ..common import validate
-from ..model.params import Params, as_params
+from ..model.params import Params, ParamsLike, as_params
 from . import shooting
 from .floquet import _value, multipliers
 from .integrate import I_DXDP, I_DXDZ, I_MEAN, I_PHI, I_S, I_X, SUCCESS, run
@@ -52,7 +54,11 @@ TWO_PI = 2 * math.pi
 EQUILIBRIUM_RESOLUTION = 1e-8
 
 
-def wrap_angle(theta, center=0.0):
+#: an angle or an array of them
+_Angle = TypeVar("_Angle", float, NDArray[np.float64])
+
+
+def wrap_angle(theta: _Angle, center: float = 0.0) -> _Angle:
     """theta modulo 2 pi, in [center - pi, center + pi)."""
     return (theta - center + math.pi) % TWO_PI - math.pi + center
 
@@ -61,19 +67,26 @@ def wrap_angle(theta, center=0.0):
 class MapResult:
     """z(t1) of the flow from z0 at t = 0, with dz/dz0 and dz/dp, p = (beta, gamma, omega)."""
 
-    z: np.ndarray
-    jacobian: np.ndarray  # dz(t1)/dz0, 2x2
-    sensitivity: np.ndarray  # dz(t1)/dp with t1 fixed, 2x3
+    z: NDArray[np.float64]
+    jacobian: NDArray[np.float64]  # dz(t1)/dz0, 2x2
+    sensitivity: NDArray[np.float64]  # dz(t1)/dp with t1 fixed, 2x3
     x: float  # x(t1) - x(0)
-    dx_dz: np.ndarray
-    dx_dp: np.ndarray
+    dx_dz: NDArray[np.float64]
+    dx_dp: NDArray[np.float64]
     mean_theta: float
     mean_phi: float
     nfev: int
     steps: int
 
 
-def flow_map(params, z0, t1, rtol=1e-11, atol=1e-13, max_steps=200_000):
+def flow_map(
+    params: ParamsLike,
+    z0: ArrayLike,
+    t1: float,
+    rtol: float = 1e-11,
+    atol: float = 1e-13,
+    max_steps: int = 200_000,
+) -> MapResult:
     """The flow from t = 0 to t1 with its variational equations; raises IntegrationError."""
     params, z0 = as_params(params), validate.point("z0", z0)
     t1 = validate.positive("t1", t1)
@@ -119,7 +132,9 @@ def period_map(params, z0, fraction=1.0, **tol):
     return m, sens
 
 
-def stroboscopic_map(params, z0, **tol):
+def stroboscopic_map(
+    params: ParamsLike, z0: ArrayLike, **tol: Any
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """F(z0) = z(T), the monodromy dF/dz and dF/d(beta, gamma, omega)."""
     params = as_params(params)
     m, sens = period_map(params, z0, 1.0, **tol)
@@ -145,11 +160,11 @@ class Orbit:
 
     params: Params
     branch: str
-    z0: np.ndarray
+    z0: NDArray[np.float64]
     period: float
-    multipliers: np.ndarray
+    multipliers: NDArray[np.complex128]
     spectral_radius: float
-    stable: bool
+    stable: bool | None
     theta_mean: float
     phi_mean: float
     V: float
@@ -158,23 +173,24 @@ class Orbit:
     iterations: int
     converged: bool
     message: str
-    monodromy: np.ndarray = field(repr=False)
+    monodromy: NDArray[np.float64] = field(repr=False)
     method: str = "symmetric"
     log_spectral_radius: float = math.nan
-    log_multipliers: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
+    log_multipliers: NDArray[np.float64] = field(default_factory=lambda: np.full(2, np.nan))
     segments: int = 1
     #: the shooting solution (nodes, mesh, segments) behind the orbit, when there is one
-    shooting: object = field(default=None, repr=False, compare=False)
-    stability: str = None
+    #: (shooting.ShootingResult; a model of the family's: nshooting.ChainShooting)
+    shooting: Any = field(default=None, repr=False, compare=False)
+    stability: str | None = None
     stability_margin: float = STABILITY_MARGIN
     log_multipliers_error: float = math.nan
     #: X's error estimate, computed on first use (``X_error``)
-    _x_error: float = field(default=None, repr=False, compare=False)
+    _x_error: float | None = field(default=None, repr=False, compare=False)
     #: the closest approach to theta = +-pi/2, computed on first use
-    _equilibrium_distance: float = field(default=None, repr=False, compare=False)
+    _equilibrium_distance: float | None = field(default=None, repr=False, compare=False)
 
     @property
-    def X_error(self):
+    def X_error(self) -> float:
         """First-order error estimate of X (docs/design.md, 'Accuracy'); nan when not
         converged.  Computed on first use: it may integrate the derivatives of x at the
         shooting nodes once."""
@@ -187,11 +203,11 @@ class Orbit:
         return self._x_error
 
     @property
-    def V_error(self):
+    def V_error(self) -> float:
         return self.X_error / self.period
 
     @property
-    def equilibrium_distance(self):
+    def equilibrium_distance(self) -> float:
         """min |cos theta(t)| over the orbit (``equilibrium_distance``); nan when not
         converged.  Computed on first use (one integration of the state)."""
         if self._equilibrium_distance is None:
@@ -210,21 +226,21 @@ class Orbit:
         return self._equilibrium_distance
 
     @property
-    def unresolved(self):
+    def unresolved(self) -> str | None:
         """Why the orbit is not resolved in double precision, or None: it passes within
         EQUILIBRIUM_RESOLUTION of theta = +-pi/2 (exact equilibria at gamma = 0), where
         every value of it (z0, V, X, the multipliers) is set by rounding."""
         return unresolved_reason(self.equilibrium_distance)
 
     @property
-    def inaccurate(self):
+    def inaccurate(self) -> list[str]:
         if not self.converged:
             return []
         if self.unresolved:
             return ["V", "X", "log_multipliers"]
         return inaccurate(self.X, self.X_error, self.log_multipliers, self.log_multipliers_error)
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """The JSON form (docs/design.md): multipliers and spectral radius are null where
         they are not representable, and every Floquet entry is null when not converged."""
         ok = bool(self.converged)
@@ -318,17 +334,17 @@ def finite_or_none(v):
 
 
 def find_orbit(
-    params,
-    branch="forward",
-    guess=None,
-    method="symmetric",
-    tol=None,
-    max_iter=30,
-    rtol=1e-11,
-    atol=1e-13,
-    homotopy_steps=12,
-    max_steps=200_000,
-):
+    params: ParamsLike,
+    branch: str = "forward",
+    guess: ArrayLike | None = None,
+    method: str = "symmetric",
+    tol: float | None = None,
+    max_iter: int = 30,
+    rtol: float = 1e-11,
+    atol: float = 1e-13,
+    homotopy_steps: int = 12,
+    max_steps: int = 200_000,
+) -> Orbit:
     """A periodic orbit of the given branch, with its Floquet multipliers.
 
     method "symmetric" shoots on z(T/2) = S z(0) (symmetric forward or backward orbits,

@@ -5,9 +5,11 @@ compiled flow, one call per sampling interval: nlink.py)."""
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..common import validate
-from ..model.params import as_params
+from ..model.model import ModelLike
+from ..model.params import ParamsLike, as_params
 from .integrate import SUCCESS, run
 
 #: at most this many periods, and this many samples in all (a 21-column float64 array)
@@ -20,26 +22,26 @@ class Trajectory:
     """Samples at ``t``: theta (the head's angle), phi (the first joint's), the head's centre
     (x, y) and ``z``, the whole state (theta, phi_1, ..., phi_{N-1}) as an (n, N) array."""
 
-    t: np.ndarray
-    theta: np.ndarray
-    phi: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
+    t: NDArray[np.float64]
+    theta: NDArray[np.float64]
+    phi: NDArray[np.float64]
+    x: NDArray[np.float64]
+    y: NDArray[np.float64]
     success: bool
     message: str
-    z: np.ndarray = None
+    z: NDArray[np.float64] | None = None
 
 
 def simulate(
-    params,
-    z0,
-    periods,
-    samples_per_period=200,
-    rtol=1e-10,
-    atol=1e-12,
-    max_steps=2_000_000,
-    model=None,
-):
+    params: ParamsLike,
+    z0: ArrayLike,
+    periods: float,
+    samples_per_period: int = 200,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    max_steps: int = 2_000_000,
+    model: ModelLike | None = None,
+) -> Trajectory:
     """Integrate from z0 = (theta0, phi0) (N values for an N-link model), x = y = 0, over
     ``periods`` forcing periods.
 

@@ -226,3 +226,6 @@ def _parse(name: str, n: int, argument: str | None = None) -> tuple[str, int | N
 
 
 _PAPER_HASH = PAPER.content_hash()
+
+#: what the API takes as a model: a Model, a ModelSpec or a model file's path
+ModelLike = Model | ModelSpec | str | os.PathLike[str]

@@ -9,6 +9,7 @@ Writes gamma0.png/.pdf and data["gamma0"]; ``section`` gives the report's "gamma
 section from that data."""
 
 import time
+from typing import Any
 
 import numpy as np
 
@@ -42,7 +43,7 @@ BASIN_POINT = (6.0, 0.5)
 CURVE_BETA, CURVE_FROM, CURVE_STEP = 6.0, 0.5, 0.02
 
 #: (the quick atlas runs in this process: spawning workers costs more than its 80 points)
-SETTINGS = {
+SETTINGS: dict[str, dict[str, Any]] = {
     "quick": {
         "atlas_grid": (4, 4),
         "atlas_workers": 1,

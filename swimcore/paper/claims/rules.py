@@ -118,7 +118,7 @@ class Claim:
 
 
 #: every claim registered by @claim (swimcore.paper.claims.CLAIMS orders them)
-REGISTRY = []
+REGISTRY: list[Claim] = []
 
 
 def claim(id, where, words, threshold, region, reading=""):
@@ -141,7 +141,7 @@ class Finding:
 
 
 #: every finding registered by @finding, in the report's order
-FINDINGS = []
+FINDINGS: list[Finding] = []
 
 
 def finding(id, title, why):
