@@ -8,6 +8,8 @@ half-period condition z(T/2) = S z(0), S(theta, phi) = (2c - theta, -phi), c = 0
 whether stable or not.
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass, field
 from typing import Any, TypeVar

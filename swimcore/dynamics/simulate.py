@@ -2,6 +2,8 @@
 the paper's model (integrate.py's sampled run) and any model of the family (its package's
 compiled flow, one call per sampling interval: nlink.py)."""
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 import numpy as np
