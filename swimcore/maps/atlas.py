@@ -23,17 +23,22 @@ orbits or basin shares), ``checkpoint``, ``runner`` (in-process, local pool, das
 ``dataset`` (the xarray Dataset and its attributes); this module runs them.
 """
 
+from __future__ import annotations
+
 import contextlib
 import dataclasses
 import json
 import os
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..common import outputs, validate
+from ..model.model import ModelLike
 from .checkpoint import SPEC, Checkpoint, _clear, _foreign, _spec_key
 from .dataset import (
     ASYMMETRIC_DETECTION,
@@ -47,6 +52,14 @@ from .dataset import (
 from .grid import BRANCHES, MAX_WORKERS, _basin_settings, _grid, _orbit_settings, run_attrs
 from .runner import _check_spawn, _client, run_tiles
 from .tiles import ATTRACTOR_VARS, BASIN_VARS, ORBIT_VARS, TILE_FUNCTIONS, _tasks
+
+if TYPE_CHECKING:
+    import xarray
+    from distributed import Client
+
+#: a parameter of an atlas: a (lo, hi) range where it is an axis of the grid, else a
+#: number or a list of them
+Axis = float | Sequence[float]
 
 
 @dataclass(frozen=True)
@@ -168,24 +181,24 @@ def _compute(kind, names, grid, settings, run, fn=None):
 
 
 def atlas(
-    gamma,
-    beta=(0.5, 6.0),
-    omega=(0.5, 20.0),
-    grid=(200, 200),
-    log=(),
-    out=None,
-    scheduler=None,
-    workers=None,
-    resume=False,
-    tile=(20, 20),
-    progress=True,
-    checkpoint=None,
-    keep_tiles=False,
-    plot=None,
-    model=None,
-    axes=("beta", "omega"),
-    **settings,
-):
+    gamma: Axis,
+    beta: Axis = (0.5, 6.0),
+    omega: Axis = (0.5, 20.0),
+    grid: Sequence[int] = (200, 200),
+    log: str | Sequence[str] = (),
+    out: outputs.PathLike | None = None,
+    scheduler: str | Client | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    tile: Sequence[int] = (20, 20),
+    progress: bool = True,
+    checkpoint: outputs.PathLike | None = None,
+    keep_tiles: bool = False,
+    plot: outputs.PathLike | None = None,
+    model: ModelLike | None = None,
+    axes: tuple[str, str] = ("beta", "omega"),
+    **settings: Any,
+) -> xarray.Dataset:
     """The stability atlas of the symmetric forward and backward orbits.
 
     gamma: a number or a list; beta, omega: (lo, hi); grid: (n_beta, n_omega), at most
@@ -330,25 +343,25 @@ def _finish(ds, run):
 
 
 def basin_atlas(
-    gamma,
-    beta=(0.5, 6.0),
-    omega=(0.5, 20.0),
-    grid=(12, 12),
-    basin_grid=32,
-    log=(),
-    out=None,
-    scheduler=None,
-    workers=None,
-    resume=False,
-    tile=(1, 1),
-    progress=True,
-    checkpoint=None,
-    keep_tiles=False,
-    max_periods=200,
-    capture=1e-3,
-    rtol=1e-7,
-    model=None,
-):
+    gamma: Axis,
+    beta: Axis = (0.5, 6.0),
+    omega: Axis = (0.5, 20.0),
+    grid: Sequence[int] = (12, 12),
+    basin_grid: int = 32,
+    log: str | Sequence[str] = (),
+    out: outputs.PathLike | None = None,
+    scheduler: str | Client | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    tile: Sequence[int] = (1, 1),
+    progress: bool = True,
+    checkpoint: outputs.PathLike | None = None,
+    keep_tiles: bool = False,
+    max_periods: int = 200,
+    capture: float = 1e-3,
+    rtol: float = 1e-7,
+    model: ModelLike | None = None,
+) -> xarray.Dataset:
     """The share of a basin_grid x basin_grid grid of initial conditions (theta0, phi0)
     in [-pi, pi) x [-pi, pi] attracted to each stable symmetric orbit, at each (beta,
     omega) of a coarse grid, through the same tiles, checkpoints and schedulers as
@@ -434,23 +447,23 @@ def _basin_atlas(
 
 
 def attractor_atlas(
-    gamma,
-    beta=(0.5, 6.0),
-    omega=(0.5, 20.0),
-    grid=(4, 4),
-    log=(),
-    out=None,
-    scheduler=None,
-    workers=None,
-    resume=False,
-    tile=(1, 1),
-    progress=True,
-    checkpoint=None,
-    keep_tiles=False,
-    basin_grid=(12, 12),
-    model=None,
-    **search,
-):
+    gamma: Axis,
+    beta: Axis = (0.5, 6.0),
+    omega: Axis = (0.5, 20.0),
+    grid: Sequence[int] = (4, 4),
+    log: str | Sequence[str] = (),
+    out: outputs.PathLike | None = None,
+    scheduler: str | Client | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    tile: Sequence[int] = (1, 1),
+    progress: bool = True,
+    checkpoint: outputs.PathLike | None = None,
+    keep_tiles: bool = False,
+    basin_grid: Sequence[int] = (12, 12),
+    model: ModelLike | None = None,
+    **search: Any,
+) -> xarray.Dataset:
     """Which attractors exist where: at each (beta, omega) of a coarse grid, the
     attractors of the stroboscopic map (attractors.attractors) from a basin_grid =
     (n_theta, n_phi) grid of initial conditions, as counts per type and basin shares (per
