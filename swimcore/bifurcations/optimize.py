@@ -29,16 +29,21 @@ N-link transition_numeric on the model at the optimum (chain.py; in a model para
 the efficiency objective needs the paper's model's power (not for such a model).
 """
 
+from __future__ import annotations
+
 import math
 import time
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ..common import validate
 from ..dynamics import nlink
-from ..dynamics.orbits import CENTERS
+from ..dynamics.orbits import CENTERS, Orbit
 from ..dynamics.shooting import IntegrationError
+from ..model.model import ModelLike
 from ..model.registry import PARAMETERS, check_box
 from .problem import FD_STEP, _ChainProblem, _Point, _Problem, objective_value  # noqa: F401
 
@@ -90,25 +95,25 @@ class Optimum:
 
 
 def optimize(
-    objective="speed",
-    over=("gamma", "omega"),
-    bounds=((0.005, 1.0), (0.7, 20.0)),
-    fixed=None,
-    branch="backward",
-    stable=False,
-    margin=MARGIN,
-    grid=6,
-    starts=3,
-    check_boundary=True,
-    rtol=1e-11,
-    atol=1e-13,
-    tol=None,
-    max_iter=100,
-    ftol=1e-12,
-    start=None,
-    seed=None,
-    model=None,
-):
+    objective: str = "speed",
+    over: str | Sequence[str] = ("gamma", "omega"),
+    bounds: Sequence[Sequence[float]] = ((0.005, 1.0), (0.7, 20.0)),
+    fixed: Mapping[str, float] | None = None,
+    branch: str = "backward",
+    stable: bool = False,
+    margin: float = MARGIN,
+    grid: int = 6,
+    starts: int = 3,
+    check_boundary: bool = True,
+    rtol: float = 1e-11,
+    atol: float = 1e-13,
+    tol: float | None = None,
+    max_iter: int = 100,
+    ftol: float = 1e-12,
+    start: Mapping[str, float] | None = None,
+    seed: Orbit | None = None,
+    model: ModelLike | None = None,
+) -> Optimum:
     """The maximum of ``objective`` ("speed" |V|, "displacement" |X| or "efficiency"
     eta = c_t L V^2 / <P>) of the symmetric orbit of ``branch`` over the parameters
     ``over`` within ``bounds`` (one (lo, hi) each), the others ``fixed`` ({name: value});
@@ -416,14 +421,14 @@ def _boundary(prob, pt, x):
 
 
 def optimize_along(
-    along,
-    values,
-    objective="speed",
-    over=("gamma", "omega"),
-    bounds=((0.005, 1.0), (0.7, 20.0)),
-    fixed=None,
-    **options,
-):
+    along: str,
+    values: Iterable[float],
+    objective: str = "speed",
+    over: str | Sequence[str] = ("gamma", "omega"),
+    bounds: Sequence[Sequence[float]] = ((0.005, 1.0), (0.7, 20.0)),
+    fixed: Mapping[str, float] | None = None,
+    **options: Any,
+) -> tuple[list[Optimum], list[dict[str, Any]]]:
     """``optimize`` at each value of the parameter ``along`` (in order), each started from
     the optimum before it (a full multi-start where that does not converge).  Returns
     (list of Optimum, changes: where the stability constraint becomes active or inactive
@@ -439,6 +444,8 @@ def optimize_along(
     if not values:
         raise ValueError("values must hold at least one value")
     names = [over] if isinstance(over, str) else list(over)
+    out: list[Optimum]
+    changes: list[dict[str, Any]]
     out, changes, previous = [], [], None
     for v in values:
         opts = dict(options)

@@ -44,9 +44,12 @@ Following, confirming and classifying are one pipeline over the same grid state,
 reads best whole.
 """
 
+from __future__ import annotations
+
 import math
 import time
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -54,6 +57,8 @@ from ..common import validate
 from ..dynamics import nlink, shooting
 from ..dynamics.floquet import LogMonodromy, multipliers
 from ..dynamics.orbits import wrap_angle
+from ..model.model import ModelLike
+from ..model.params import ParamsLike
 from .strobe import (
     LYAPUNOV_BLOCKS,
     TWO_PI,
@@ -202,9 +207,9 @@ class Attractor:
 class Attractors:
     """The classification of one parameter point (``to_dict``: the JSON)."""
 
-    attractors: list
-    coverage: dict
-    map: dict
+    attractors: list[Attractor]
+    coverage: dict[str, Any]
+    map: dict[str, Any]
     seconds: float
 
     def shares(self):
@@ -355,7 +360,13 @@ def _dilated(cells):
     return frozenset(out)
 
 
-def attractors(params=None, fmap=None, *, model=None, **search):
+def attractors(
+    params: ParamsLike | None = None,
+    fmap: StroboscopicMap | None = None,
+    *,
+    model: ModelLike | None = None,
+    **search: Any,
+) -> Attractors:
     """Classify the long-time behaviour of the stroboscopic map from a grid of initial
     conditions (module docstring): period-1 (symmetric or asymmetric), period-k (k <=
     k_max, each confirmed by Newton on F^k with its multipliers), tumbling (with its
