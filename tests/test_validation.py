@@ -236,7 +236,7 @@ def test_periodic_method_label_matches_the_orbit_found():
     bwd = find_orbit(P, "backward")
     o = find_orbit(P, "forward", guess=bwd.z0, method="periodic")
     assert not o.converged and not o.stable and "backward side" in o.message
-    ok = find_orbit(P, "backward", guess=[*bwd.z0, 0.05, 0.0], method="periodic")
+    ok = find_orbit(P, "backward", guess=bwd.z0 + np.array([0.05, 0.0]), method="periodic")
     assert ok.converged and ok.branch == "backward"
     # the label is checked against the mean of the full-period map, computed here anew
     m = flow_map(P, ok.z0, P.period)
