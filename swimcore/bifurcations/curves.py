@@ -114,7 +114,7 @@ class CurveProblem:
         # d psi / d vary and d psi / d over, at steps relative to the parameter's value
         for which, value in ((self.vary, v), (self.over, lam)):
 
-            def psi_at(x, which=which):
+            def psi_of(x, which=which):
                 s2 = shooting.evaluate(
                     p.replace(**{which: x}),
                     nodes,
@@ -125,7 +125,7 @@ class CurveProblem:
                 )
                 return self._psi(s2.jacobians, s2.log_det)
 
-            d = derivative(psi_at, value, FIRST_STEP * (abs(value) or 1.0))
+            d = derivative(psi_of, value, FIRST_STEP * (abs(value) or 1.0))
             if which == self.vary:
                 J[n, n] = d
             else:
@@ -173,9 +173,9 @@ class Curve:
     special_points: list = field(default_factory=list)
     stop_reason: str = ""
     problem: object = field(default=None, repr=False, compare=False)
-    raw: list = field(default=None, repr=False, compare=False)
+    raw: list | None = field(default=None, repr=False, compare=False)
     #: the model of the family ({name, model_hash, n_links}; None: the paper's)
-    model: dict = None
+    model: dict | None = None
 
     def arrays(self):
         """(over values, vary values) along the curve, in order."""

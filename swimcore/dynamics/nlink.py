@@ -24,6 +24,7 @@ import numpy as np
 
 from ..common import validate
 from ..model import Model
+from ..model.model import ModelLike
 from ..model.params import as_params
 from .orbits import MAX_RESIDUAL, STABILITY_MARGIN, Orbit, finite_or_none, wrap_angle
 from .shooting import IntegrationError
@@ -37,7 +38,7 @@ _STATUS = {
 }
 
 
-def as_model(model, name="model"):
+def as_model(model: ModelLike | None, name: str = "model") -> Model:
     """A Model from a Model, a ModelSpec, a model file's path or None (the paper's)."""
     if isinstance(model, Model):
         return model
@@ -149,12 +150,12 @@ class ChainMap:
     log_det: float
     nfev: int
     x: float = math.nan
-    sensitivity: np.ndarray = None
-    dx_dz: np.ndarray = None
-    dx_dp: np.ndarray = None
-    z_mean: np.ndarray = None
-    dz_dq: np.ndarray = None
-    dx_dq: np.ndarray = None
+    sensitivity: np.ndarray | None = None
+    dx_dz: np.ndarray | None = None
+    dx_dp: np.ndarray | None = None
+    z_mean: np.ndarray | None = None
+    dz_dq: np.ndarray | None = None
+    dx_dq: np.ndarray | None = None
 
 
 def flow_map(
@@ -377,7 +378,7 @@ class ChainOrbit(Orbit):
 
     model: object = field(default=None, repr=False, compare=False)
     state_names: tuple = ()
-    z_mean: np.ndarray = None
+    z_mean: np.ndarray | None = None
 
     @property
     def equilibrium_distance(self):
