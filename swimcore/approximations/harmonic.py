@@ -352,3 +352,48 @@ def asymptotic_speed(params, branch="backward", form="eq27"):
         else gen_asym.asymptotic_speed_forward
     )
     return float(f(*params.as_tuple())[4 if form == "eq27" else 5])
+
+
+def criticality_hb(params, vary, near):
+    """The criticality of the first-harmonic pitchfork (Eq. 13-15) in ``vary`` near
+    ``near``, in closed form.
+
+    Eq. 12's M0 = a0 Q(b1), Q = -(9/2) beta b1 - 9 gamma, is the mean of Eq. 9, whose mean
+    part reads a0'' + D a0' + M0 = 0 with D = 12 + (15/4) (-beta b1 / 2 - gamma + gamma
+    (a1^2 + b1^2) / 4) (the mean of Eq. 9's theta' terms), D = 12 + (15/16) gamma (a1^2 +
+    b1^2) at the pitchfork (b1 = -2 gamma / beta, Eq. 13).  The symmetric orbit is stable
+    against a0 where Q > 0.  M1 and N1 hold a0 only as a0^2 (Eq. 12), so near a0 = 0 the
+    first harmonic follows a0 as (a1, b1) + a0^2 (da1, db1), with J (da1, db1) = -dR/d(a0^2)
+    (J = d(M1, N1)/d(a1, b1)), and M0 = a0 (Q + g a0^2) with the cubic coefficient g =
+    -(9/2) beta db1.  The asymmetric solutions a0^2 = -Q / g exist where the symmetric one
+    is unstable (Q < 0) when g > 0: supercritical; where it is stable when g < 0:
+    subcritical.  Over a period T = 2 pi / omega the slow flow a0' = -(Q a0 + g a0^3) / D
+    is the stroboscopic map's normal form in the mean a0, a0 -> (1 + 2 mu) a0 - 2 c a0^3
+    (normal_form.py), so c = g T / (2 D), the numerical coefficient's counterpart in a
+    coordinate along theta (the first harmonic's neutral mode is a0 itself).
+
+    Returns {"value" (the pitchfork, Eq. 15), "g", "c" (= g T / (2 D)), "criticality":
+    "supercritical" | "subcritical" | "undecided (why)"}."""
+    sol = transition_hb(params, vary, near)
+    if not sol.converged:
+        return {"value": None, "g": None, "c": None, "criticality": f"undecided ({sol.message})"}
+    value, a1 = sol[0], sol[1]
+    p = as_params(params).replace(**{vary: value})
+    b1 = -2 * p.gamma / p.beta
+    args = p.as_tuple()
+    # M1, N1 are polynomials in a0^2 of degree one (Eq. 12): the difference of a0 = 1 and
+    # a0 = 0 is their a0^2 coefficient exactly
+    dr = (
+        np.array(gen_hb.hb1_residual(1.0, a1, b1, *args))[1:]
+        - np.array(gen_hb.hb1_residual(0.0, a1, b1, *args))[1:]
+    )
+    J = np.array(gen_hb.hb1_jacobian(0.0, a1, b1, *args))[:9].reshape(3, 3)[1:, 1:]
+    db1 = float(-np.linalg.solve(J, dr)[1])
+    g = -4.5 * p.beta * db1
+    D = 12 + 15 / 16 * p.gamma * (a1**2 + b1**2)
+    return {
+        "value": float(value),
+        "g": g,
+        "c": g * p.period / (2 * D),
+        "criticality": "supercritical" if g > 0 else "subcritical",
+    }

@@ -42,7 +42,7 @@ from .chain import (
 )
 from .chain import transition_curve as chain_curve
 from .chain import value as parameter_value
-from .normal_form import pitchfork_coefficient
+from .normal_form import decided, pitchfork_coefficient
 
 SIGMA = {"pitchfork": 1.0, "fold": -1.0}
 
@@ -415,16 +415,15 @@ def _make_curve(problem, result):
             sp["in"] = cr.name.rsplit(" ", 1)[-1]
         else:
             # a sign change of the coefficient is a change of criticality where it passes
-            # through zero while resolved on both sides (|c| above its error at the two
-            # bracketing points); through a pole (M_half near a double multiplier +1, where
-            # the centre-manifold reduction degenerates) or within its error it is not
+            # through zero while decided on both sides (|c| above DECIDED times its error
+            # at the two bracketing points); through a pole (M_half near a double
+            # multiplier +1, where the centre-manifold reduction degenerates) or within
+            # its error it is not
             nf = problem.coefficient(cr.point.u, cr.point.lam, cr.point.info)
             c, err = nf["criticality_coefficient"], nf["criticality_coefficient_error"]
             sides = [points[i] for i in (cr.index - 1, cr.index) if 0 <= i < len(points)]
             resolved = all(
-                p["criticality_coefficient"] is not None
-                and p["criticality_coefficient_error"] is not None
-                and abs(p["criticality_coefficient"]) > p["criticality_coefficient_error"]
+                decided(p["criticality_coefficient"], p["criticality_coefficient_error"])
                 for p in sides
             )
             if (

@@ -14,9 +14,15 @@ so the period-2 points (the asymmetric orbits) lie where mu / c > 0: for c > 0 o
 where the symmetric orbit is unstable in q (supercritical), for c < 0 on the side where
 it is stable (subcritical).  B and C are central differences of H; the coefficient is
 computed at halving step sizes until two successive ones agree, and the difference of
-the best pair (plus rounding) is its error estimate; within that error of zero the
-pitchfork is "degenerate".  The same for a model of the family in N dimensions
-(chain_pitchfork_coefficient: H integrated by nlink, M_half from nshooting's segments).
+the best pair (plus rounding) is its error estimate.  The coefficient decides the
+criticality only where |c| exceeds DECIDED times its error; closer to zero it is
+"undecided", for a second method to decide (the side of the asymmetric branches,
+asymmetric.switch_branches; the flow beside the transition, ``simulated_criticality``).
+Where the differences of H are not resolved at any step (H strongly contracting onto a
+curve, gamma -> 0: H(z + eps q) - H(z) nearly independent of eps) successive steps give
+c ~ eps^-3 and an error of 7/8 |c|: undecided, whatever the sign.  The same for a
+model of the family in N dimensions (chain_pitchfork_coefficient: H integrated by nlink,
+M_half from nshooting's segments).
 """
 
 import math
@@ -26,8 +32,8 @@ import numpy as np
 from ..common import validate
 from ..dynamics import nlink, nshooting, shooting
 from ..dynamics.integrate import SUCCESS, run
-from ..dynamics.orbits import CENTERS
-from ..model.params import as_params
+from ..dynamics.orbits import CENTERS, find_orbit
+from ..model.params import PARAM_NAMES, as_params
 
 #: the finite-difference steps (in the units of z, |q| = 1), tried in turn: truncation
 #: errors O(eps^2), rounding errors 10 rtol |z| / eps^3 (below 1e-6 at rtol 1e-13 down to
@@ -36,6 +42,28 @@ from ..model.params import as_params
 STEPS = (4e-2, 2e-2, 1e-2, 5e-3, 2.5e-3)
 #: the relative difference of two successive steps at which the coefficient has converged
 CONVERGED = 1e-3
+#: the coefficient decides the criticality only where |c| > DECIDED * its error estimate
+DECIDED = 2.0
+
+
+def decided(c, err):
+    """Whether a coefficient ``c`` with error estimate ``err`` decides its sign (both
+    known, finite, |c| > DECIDED err)."""
+    return (
+        c is not None
+        and err is not None
+        and math.isfinite(c)
+        and math.isfinite(err)
+        and abs(c) > DECIDED * err
+    )
+
+
+def criticality(c, err):
+    """The criticality a coefficient gives: "supercritical" (c > 0), "subcritical" (c < 0)
+    where it is decided, else "undecided"."""
+    if not decided(c, err):
+        return "undecided"
+    return "supercritical" if c > 0 else "subcritical"
 
 
 def _half_map(params, center, rtol, atol):
@@ -95,7 +123,7 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
     """The normal-form coefficient c of a pitchfork of the symmetric orbit of ``branch``
     (``special_point`` as found by continuation: its "nodes" and "mesh"), its error, and
     the criticality it gives: {"criticality_coefficient", "criticality_coefficient_error",
-    "normal_form_criticality": "subcritical" | "supercritical" | "degenerate"}."""
+    "normal_form_criticality": "subcritical" | "supercritical" | "undecided"}."""
     params = as_params(params)
     nodes, fractions = validate.special_point("special_point", special_point)
     center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
@@ -136,17 +164,10 @@ def half_map_coefficient(H, z, Mh, rtol):
     c_fine, err = _converged(
         lambda eps: _coefficient(H, z, A, q, p, eps), 10 * rtol * (1.0 + float(np.max(np.abs(z))))
     )
-    verdict = (
-        "degenerate"
-        if abs(c_fine) <= err or not math.isfinite(c_fine)
-        else "supercritical"
-        if c_fine > 0
-        else "subcritical"
-    )
     return {
         "criticality_coefficient": c_fine,
         "criticality_coefficient_error": err,
-        "normal_form_criticality": verdict,
+        "normal_form_criticality": criticality(c_fine, err),
     }
 
 
@@ -185,3 +206,70 @@ def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13
         )
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
         return undetermined(exc)
+
+
+#: where the integral of theta over the period sits in the integrator's state (run at its
+#: STATE level: theta, phi, x, y, then the integrals of theta and phi)
+I_THETA_INTEGRAL = 4
+#: simulated_criticality's defaults: the relative offset of the varied parameter from the
+#: pitchfork, the start's distance from the symmetric orbit along its unstable Floquet
+#: vector, the distance at which the flow has left the symmetric orbit, the settling
+#: tolerance of |F(z) - z|, and the most periods followed
+SIMULATION = {
+    "offset": 3e-2,
+    "start": 1e-5,
+    "radius": 0.3,
+    "settled": 1e-10,
+    "max_periods": 20000,
+}
+
+
+def simulated_criticality(params, vary, value, branch="backward", rtol=1e-11, atol=1e-13, **kw):
+    """The criticality of the pitchfork of the symmetric orbit of ``branch`` at ``vary`` =
+    ``value`` decided by the flow itself (a second method beside the normal form): on the
+    side of the pitchfork where the symmetric orbit is unstable (``vary`` = value (1 -+
+    offset)), the stroboscopic map F is iterated from the orbit plus ``start`` times its
+    unstable Floquet vector, and each period's mean theta_n is read.  A supercritical
+    pitchfork has stable asymmetric orbits on that side, their means c +- a0 with a0 ~
+    offset^(1/2): the iterates settle on one (|F(z) - z| < ``settled``, |theta_n - c|
+    within ``radius``).  A subcritical one has none there (its unstable asymmetric orbits
+    lie on the stable side): the iterates withdraw, |theta_n - c| > ``radius``.  (The
+    distance is measured on the mean, not on z(0): at gamma -> 0 every orbit passes the
+    equilibria theta = +-pi/2 at t = 0, the forward orbit within 5e-3 of the backward one
+    at beta 6, omega 0.5.)  Returns {"simulated_criticality": "subcritical" |
+    "supercritical" | "undecided (why)", "periods", "asymmetry" (the last |theta_n - c|),
+    "side" (the varied parameter's value there)}."""
+    params = as_params(params)
+    vary = validate.choice("vary", vary, PARAM_NAMES)
+    center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
+    o = {**SIMULATION, **kw}
+    out = {"periods": 0, "asymmetry": None, "side": None}
+    orbit = None
+    for sign in (-1.0, 1.0):
+        x = value * (1 + sign * o["offset"])
+        got = find_orbit(params.replace(**{vary: x}), branch, rtol=rtol, atol=atol)
+        if got.converged and got.log_spectral_radius > 0:
+            orbit, out["side"] = got, x
+            break
+    if orbit is None:
+        return {**out, "simulated_criticality": "undecided (no unstable symmetric orbit beside)"}
+    M = np.asarray(orbit.monodromy, float)
+    if not np.all(np.isfinite(M)):
+        return {**out, "simulated_criticality": "undecided (monodromy not representable)"}
+    vals, vecs = np.linalg.eig(M)
+    v = np.real(vecs[:, int(np.argmax(np.abs(vals)))])
+    p, T = orbit.params, orbit.params.period
+    z = orbit.z0 + o["start"] * v / np.linalg.norm(v)
+    for n in range(1, o["max_periods"] + 1):
+        r = run(p, z, T, rtol=rtol, atol=atol)
+        if r["status"] != SUCCESS:
+            return {**out, "periods": n, "simulated_criticality": f"undecided ({r['message']})"}
+        new = np.array(r["y"][0:2], float)
+        step = math.hypot(math.remainder(new[0] - z[0], 2 * math.pi), new[1] - z[1])
+        a = abs(math.remainder(r["y"][I_THETA_INTEGRAL] / T - center, 2 * math.pi))
+        z, out["periods"], out["asymmetry"] = new, n, a
+        if a > o["radius"]:
+            return {**out, "simulated_criticality": "subcritical"}
+        if step < o["settled"] and a > 10 * o["start"]:
+            return {**out, "simulated_criticality": "supercritical"}
+    return {**out, "simulated_criticality": f"undecided (neither after {n} periods)"}

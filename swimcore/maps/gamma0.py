@@ -30,6 +30,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..bifurcations.crossing import crossing
+from ..bifurcations.normal_form import simulated_criticality
 from ..common import validate
 from ..dynamics import shooting
 from ..dynamics.floquet import multipliers
@@ -139,12 +140,33 @@ def gamma_c(params, branch="backward", guess=None, floor=GAMMA_FLOOR, ceiling=GA
             "gamma_c": root,
             "type": sp["type"],
             **cr,
+            **_criticality(o.params, sp["type"], cr, branch),
             "unresolved": o.unresolved,
             "status": "unresolved" if o.unresolved else "found",
             "evaluations": memo["n"],
         }
     )
     return out
+
+
+def _criticality(params, kind, cr, branch):
+    """The pitchfork's criticality and the method that decided it: the normal form where
+    its coefficient decides (|c| > DECIDED times its error, normal_form.py), else the flow
+    beside the transition (normal_form.simulated_criticality in gamma), else undecided;
+    a crossing other than a pitchfork has none."""
+    if kind != "pitchfork":
+        return {"criticality": None, "criticality_method": None}
+    nf = cr["normal_form_criticality"]
+    if nf in ("subcritical", "supercritical"):
+        return {"criticality": nf, "criticality_method": "normal form"}
+    sim = simulated_criticality(params, "gamma", params.gamma, branch)
+    got = sim["simulated_criticality"]
+    decided = got in ("subcritical", "supercritical")
+    return {
+        "criticality": got if decided else "undecided",
+        "criticality_method": "simulation" if decided else None,
+        "simulation": sim,
+    }
 
 
 class _NoOrbit(RuntimeError):
@@ -277,26 +299,23 @@ def _line(u, v):
 
 def codim2(line, over):
     """The codimension-2 points along a line of the family (a list of gamma_c dicts in
-    order of ``over``): criticality changes (the normal-form coefficient changes sign, both
-    sides resolved: |c| above its error), changes of the crossing multiplier, and
+    order of ``over``): criticality changes (the decided criticality, by the normal form or
+    the flow beside the transition (``_criticality``), differs between two decided roots,
+    undecided roots between skipped), changes of the crossing multiplier, and
     extrema of gamma_c along the line (where d gamma_c / d over = 0: the fixed-gamma
     stability boundary turns there, a nose of it).  Each located between two roots."""
     pts = [r for r in line if r["gamma_c"] is not None and not r["unresolved"]]
     out = []
 
-    def resolved(r):
-        c, e = r.get("criticality_coefficient"), r.get("criticality_coefficient_error")
-        return c is not None and e is not None and abs(c) > e
-
-    decided = [r for r in pts if resolved(r)]  # a degenerate root between is skipped
+    decided = [r for r in pts if r.get("criticality") in ("subcritical", "supercritical")]
     for a, b in itertools.pairwise(decided):
-        if a["criticality_coefficient"] * b["criticality_coefficient"] < 0:
+        if a["criticality"] != b["criticality"]:
             out.append(
                 {
                     "type": "criticality change",
                     "between": [a[over], b[over]],
-                    "from": a["normal_form_criticality"],
-                    "to": b["normal_form_criticality"],
+                    "from": a["criticality"],
+                    "to": b["criticality"],
                 }
             )
     for a, b in itertools.pairwise(pts):

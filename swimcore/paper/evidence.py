@@ -123,19 +123,20 @@ def _fastest_stable(br, bounds):
 
 def speed_grid(data):
     """Sec. 3.1 / Fig. 5(b): |V| of the fastest stable backward orbit over that of the
-    fastest forward one, over SPEED_BETAS x SPEED_GAMMAS."""
-    out = {"beta": [], "gamma": [], "ratio_stable": []}
+    fastest forward one ("ratio_stable"), and of the fastest backward orbit, stable or not
+    (the orbits Fig. 5 draws, its dotted ones included: "ratio_any"), over SPEED_BETAS x
+    SPEED_GAMMAS."""
+    out = {"beta": [], "gamma": [], "ratio_stable": [], "ratio_any": []}
     w0, w1 = SPEED_OMEGA
     for b in SPEED_BETAS:
         for g in SPEED_GAMMAS:
             p = Params(b, g, w0)
-            fwd, bwd = (
-                _fastest_stable(_branch(p, "omega", w1, b), (w1, w0))
-                for b in ("forward", "backward")
-            )
+            fwd, bwd = (_branch(p, "omega", w1, br) for br in ("forward", "backward"))
+            fastest = _fastest_stable(fwd, (w1, w0))
             out["beta"].append(b)
             out["gamma"].append(g)
-            out["ratio_stable"].append(bwd / fwd)
+            out["ratio_stable"].append(_fastest_stable(bwd, (w1, w0)) / fastest)
+            out["ratio_any"].append(float(np.nanmax(np.abs(bwd.V))) / fastest)
     data["speed_grid"] = out
     _choice(
         data,

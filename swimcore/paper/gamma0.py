@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 
+from ..bifurcations import normal_form as NF
 from ..bifurcations.curves import transition_curve
 from ..dynamics.orbits import find_orbit
 from ..maps import gamma0 as G
@@ -81,6 +82,8 @@ def _compact(r):
         "normal_form_criticality",
         "criticality_coefficient",
         "criticality_coefficient_error",
+        "criticality",
+        "criticality_method",
         "unresolved",
     )
     return {k: r.get(k) for k in keep}
@@ -393,6 +396,29 @@ def _num(v, f=".4g"):
     return "-" if v is None else format(v, f)
 
 
+def _criticality(r):
+    """A root's criticality as the report states it: the decided one and its method, and
+    the normal-form coefficient with its error (it decides only beyond DECIDED errors)."""
+    c = (
+        f"normal-form c = {_num(r['criticality_coefficient'])} +- "
+        f"{_num(r['criticality_coefficient_error'], '.2g')}"
+    )
+    if r["criticality_method"] == "normal form":
+        return f"{r['criticality']} by the normal form, {c}"
+    if r["criticality_method"] == "simulation":
+        how = (
+            "withdraw from it"
+            if r["criticality"] == "subcritical"
+            else "settle on an asymmetric orbit beside it"
+        )
+        return (
+            f"{r['criticality']} by the flow beside the transition (the iterates started "
+            f"beside the unstable orbit {how}); the normal form undecided, {c}, "
+            f"|c| within {NF.DECIDED:g} errors of 0"
+        )
+    return f"criticality undecided (normal form: {c}; the flow beside it: undecided)"
+
+
 def section(data):
     """The report's "gamma -> 0" section, (title, markdown), from data["gamma0"]."""
     d = data["gamma0"]
@@ -403,9 +429,7 @@ def section(data):
         "",
         f"- At beta = 6, omega = 0.5 the backward orbit loses stability at gamma_c = "
         f"{_num(ip['gamma_c'], '.10g')} ({ip['type']}: multiplier {ip['multiplier']} "
-        f"of M; normal form {ip['normal_form_criticality']}, c = "
-        f"{_num(ip['criticality_coefficient'])} +- "
-        f"{_num(ip['criticality_coefficient_error'], '.2g')}).",
+        f"of M; {_criticality(ip)}).",
         f"- Atlas: beta {d['atlas']['beta']}, omega {d['atlas']['omega']} on log axes, "
         f"{d['atlas']['grid'][0]} x {d['atlas']['grid'][1]} points, at gamma "
         + ", ".join(
@@ -444,7 +468,11 @@ def section(data):
         name, value = next(iter(ln["fixed"].items()))
         found = [p for p in ln["points"] if p["gamma_c"] is not None and not p["unresolved"]]
         kinds = sorted(
-            {f"{p['type']} ({p['multiplier']}, {p['normal_form_criticality']})" for p in found}
+            {
+                f"{p['type']} ({p['multiplier']}, {p['criticality']}"
+                f"{'' if p['criticality_method'] is None else ' by ' + p['criticality_method']})"
+                for p in found
+            }
         )
         fp, fe = ln["fits"]["power"], ln["fits"]["exponential"]
 

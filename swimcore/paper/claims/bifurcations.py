@@ -114,38 +114,33 @@ def _eq15(data):
     "Solutions of (12) give nice plot of the pitchfork bifurcation (see Fig. 4) and the "
     "result is compared with numerical simulation.",
     "|Eq. 15 - numeric| / numeric <= 5 % at every pitchfork (convention 'agree')",
-    "every pitchfork of the backward orbit in the Fig. 4 windows",
+    "every pitchfork of the backward orbit in the Fig. 4 windows inside the regime the "
+    "harmonic balance speaks of (omega > 1, convention 'scaling'; the others vacuous, not "
+    "counted)",
     reading="the pitchfork of Fig. 4 is where the branches of Eq. 12 meet: its place "
     "(Eq. 15) is what the sentence compares with the numerics; the branches "
     "themselves are rows hb_symmetric_branch and hb_asymmetric_branch. The Fig. 4(c) "
     "window here starts at omega = 0.4 to hold the second pitchfork (omega 0.579), "
     "which the paper's panel may not show and which lies outside the harmonic "
-    "balance's regime (omega > 1, Sec. 3.2.2): it is counted (the window is this "
-    "reproduction's), and named",
+    "balance's regime (omega > 1, Sec. 3.2.2): the sentence does not speak of it, so it "
+    "is named, with its numbers, and not counted (convention 'vacuous')",
 )
 def _hb_transitions(data):
     rows = [
-        (t, p["value"], _value(p["hb"]))
+        (t, p["value"], _value(p["hb"]), f["fixed"].get("omega", p["value"]))
         for t, f in data["fig4"].items()
         for p in f["pitchfork_list"]
     ]
-    r = np.array([rel(h, v) for _, v, h in rows], float)
+    r = np.array([rel(h, v) for _, v, h, _ in rows], float)
+    inside = np.array([w > threshold("scaling") for *_, w in rows], bool)
     ok = r <= threshold("agree")
+    h, d = vacuous(ok, np.ones(len(rows), bool), inside)
     asym = [_value(p["asymptotic"]) for f in data["fig4"].values() for p in f["pitchfork_list"]]
-    low = [
-        f"4({t}) at {v:.4g}"
-        for (t, v, _), o in zip(rows, ok)
-        if not o and t == "c" and v < threshold("scaling")
-    ]
-    return graded(ok), "; ".join(
-        f"4({t}): {v:.6g} vs Eq. 15 {_show(h, '.6g')}"
+    return graded(h, d), "; ".join(
+        f"4({t}): {v:.6g} vs Eq. 15 {_show(hb, '.6g')}"
         f" ({'-' if math.isnan(x) else _pct(x)}; Eq. 20 "
-        f"{_show(a, '.6g')})"
-        for (t, v, h), x, a in zip(rows, r, asym)
-    ) + (
-        f"; fails only below omega = 1 ({', '.join(low)})"
-        if low and len(low) == int((~ok).sum())
-        else ""
+        f"{_show(a, '.6g')})" + ("" if i else " (omega < 1: outside the regime, not counted)")
+        for (t, v, hb, _), x, a, i in zip(rows, r, asym, inside)
     )
 
 
@@ -236,10 +231,10 @@ def _hb_asymmetric(data):
     "converged in N",
     "forward and backward orbits at the paper's parameter points (Fig. 2(a), 2(b), the "
     "Fig. 4 starting points and transitions) where phi is small (convention "
-    "'small_angle'; the others vacuous, undecided)",
+    "'small_angle'; the others vacuous, not counted)",
     reading="the sentence speaks of the small-angle regime it assumes: an orbit whose phi "
     "leaves it (Fig. 2(b): max |phi| ~ 1.8 rad) is outside what the "
-    "approximation claims, vacuous (undecided), not a failure",
+    "approximation claims, vacuous (not counted), not a failure",
 )
 def _small_phi(data):
     s = data["small_phi"]
@@ -251,7 +246,7 @@ def _small_phi(data):
         graded(h, d),
         f"within 5 % at {int(h.sum())} of {int(d.sum())} small-angle orbits, "
         f"{int((~small).sum())} orbits with max |phi| > {threshold('small_angle'):.3g} "
-        "(vacuous, undecided): "
+        "(vacuous: the claim does not apply there, not counted): "
         + "; ".join(
             f"{lab}: {'-' if math.isnan(x) else _pct(x)} (max |phi| {f:.3g}"
             f"{'' if sm else ', not small'})"

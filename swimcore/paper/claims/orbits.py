@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from ...bifurcations.normal_form import decided as nf_decided
 from .rules import (
     _boundary,
     _distinct,
@@ -178,9 +179,10 @@ def _pitchforks(data):
     "Sec. 3.1; Fig. 4 caption; Sec. 4; abstract",
     "In the backward direction the swimmer shows stability transition with subcritical "
     "pitchfork bifurcation, upon varying a single parameter out of beta, gamma, omega.",
-    "normal-form coefficient c < 0 (subcritical) by more than its error estimate at "
-    "every transition point (the statement itself; c's error: the difference at two "
-    "successive finite-difference steps, normal_form.py)",
+    "normal-form coefficient c < 0 (subcritical) by more than twice its error estimate "
+    "(normal_form.DECIDED) at every transition point (the statement itself; c's error: "
+    "the difference at two successive finite-difference steps, normal_form.py); closer "
+    "to 0 the point is undecided",
     "every point of the continued Fig. 3 boundaries in the plot windows (both sides of "
     "the nose) and every pitchfork in the Fig. 4 windows",
 )
@@ -188,7 +190,7 @@ def _subcritical(data):
     rows = _pitchforks(data)
     c = np.array([math.nan if r[3] is None else r[3] for r in rows], float)
     e = np.array([math.nan if r[4] is None else r[4] for r in rows], float)
-    decided = np.isfinite(c) & np.isfinite(e) & (np.abs(c) > e)
+    decided = np.array([nf_decided(*r[3:5]) for r in rows], bool)
     holds = decided & (c < 0)
     sup = [(r[0], r[1], r[2]) for r, ok, d in zip(rows, holds, decided) if d and not ok]
     und = [(r[0], r[1], r[2]) for r, d in zip(rows, decided) if not d]
@@ -217,7 +219,8 @@ def _beyond(data):
             c = np.array([_value(x) for x in b["criticality_coefficient"]])
             e = np.array([_value(x) for x in b["criticality_error"]])
             keep = ~np.isin(np.array(b["omega"], float), inside["omega"])
-            sub = int(((c < 0) & (np.abs(c) > e))[keep].sum())
+            ok = np.array([nf_decided(ci, ei) for ci, ei in zip(c, e)], bool)
+            sub = int(((c < 0) & ok)[keep].sum())
             out.append(
                 f"Fig. 3({tag}): {n} points beyond the plot window, not counted, "
                 f"{sub} of them decided subcritical"

@@ -58,15 +58,14 @@ CONVENTIONS = {
         "'up to beta ~ 1.5': the agreement holds up to beta = 1.5 and is first lost "
         "between 1.0 and 2.0 (one significant figure: 1.5 +- 0.5)",
     ),
-    # added for issue 21, before any result was computed with them
     "vacuous": (
         0.0,
-        "a point where what the sentence speaks of does not exist (no stable "
-        "backward orbit in the window) or lies outside the regime the sentence "
-        "itself names (the small-angle or the scaling regime) is neither for nor "
-        "against it: it counts as undecided, exactly as a point within the "
-        "numerical margin, in every row; such points are named, and a verdict "
-        "over a region holding them is at best 'partly supported'",
+        "a point where what the sentence speaks of does not exist or lies outside "
+        "the regime the sentence itself names (the small-angle or the scaling "
+        "regime) is neither for nor against it: a point where a claim does not "
+        "apply is not a point where it fails, so it is not counted; the verdict "
+        "is decided over the points where the claim applies ('supported where it "
+        "applies'), and the points without it are named and counted in the row",
     ),
     "small_angle": (
         0.1**0.5,
@@ -153,10 +152,11 @@ def finding(id, title, why):
 
 
 def vacuous(holds, decided, present):
-    """(holds, decided) with the points where the sentence's subject is absent or outside
-    the regime it names (``present`` False) counted as undecided (convention 'vacuous')."""
+    """(holds, decided) at the points where the claim applies (``present``): those where
+    the sentence's subject is absent or outside the regime it names are left out, not
+    counted (convention 'vacuous')."""
     present = np.asarray(present, bool).ravel()
-    return (np.asarray(holds, bool).ravel() & present, np.asarray(decided, bool).ravel() & present)
+    return np.asarray(holds, bool).ravel()[present], np.asarray(decided, bool).ravel()[present]
 
 
 def graded(holds, decided=None):

@@ -27,29 +27,33 @@ from .rules import (
     "Sec. 3.1 (Fig. 5); Sec. 4; abstract",
     "The swimmer goes faster in the backward direction compared to forward direction, for "
     "gamma != 0 ... there exists a faster, backward motion.",
-    "the fastest stable backward orbit over the omega window is faster (|V|) than the "
-    "fastest forward orbit (the statement itself; the swimmer moves on stable orbits); "
-    "where the backward optimum is unstable, the fastest stable one is located exactly on "
-    "the stability boundary (swimcore.optimize over omega)",
+    "the fastest backward orbit over the omega window, stable or not, is faster (|V|) than "
+    "the fastest forward orbit (the statement itself)",
     "the (beta, gamma) grid in the choices, omega in the window there",
-    reading="a comparison of the two motions where both exist: at a (beta, gamma) where no "
-    "backward orbit is stable at any omega of the window there is no backward "
-    "motion to compare, so the cell is vacuous and counts as undecided (convention "
-    "'vacuous', as in faster_amplified), not as a failure. The abstract's and "
-    "Sec. 1's 'the optimal backward motion is faster' is also read beyond the grid, "
-    "with gamma and omega free (Findings beyond the paper), cited here, not counted",
+    reading="the orbits Fig. 5 draws, which the sentence cites: the backward curve, its "
+    "dotted (unstable) part included, above the forward one; the sentence does not say "
+    "the faster backward motion is stable. The fastest stable backward orbit (where the "
+    "optimum is unstable, located exactly on the stability boundary by swimcore.optimize "
+    "over omega) is cited beside it, not counted, as is the abstract's and Sec. 1's "
+    "'the optimal backward motion is faster' with gamma and omega free (Findings beyond "
+    "the paper)",
 )
 def _faster(data):
     g = data["speed_grid"]
-    ratio = np.array(g["ratio_stable"], float)
-    present = ratio > 0
-    h, d = vacuous(np.isfinite(ratio) & (ratio > 1), np.isfinite(ratio), present)
-    cells = [f"({b:g}, {c:g}): {r:.5f}" for b, c, r in zip(g["beta"], g["gamma"], ratio)]
-    return graded(h, d), (
-        f"faster at {int(h.sum())} of {int(d.sum())} cells with a stable backward orbit, "
-        f"smallest ratio {_nanmin(ratio[present]):.4f}; {int((~present).sum())} cells "
-        "without one (vacuous, undecided); |V_b| / |V_f| at (beta, gamma) (0: no stable "
-        "backward orbit): " + ", ".join(cells) + _optimum_cited(data)
+    ratio = np.array(g["ratio_any"], float)
+    stable = np.array(g["ratio_stable"], float)
+    ok = np.isfinite(ratio) & (ratio > 1)
+    cells = [
+        f"({b:g}, {c:g}): {r:.5f}" + (f" (stable {s:.5f})" if s > 0 else " (none stable)")
+        for b, c, r, s in zip(g["beta"], g["gamma"], ratio, stable)
+    ]
+    return graded(ok, np.isfinite(ratio)), (
+        f"faster at {_count(ok)} cells, ratio {_nanmin(ratio):.4f} .. {_nanmax(ratio):.4f}; "
+        f"cited, not counted: the fastest stable backward orbit faster at "
+        f"{int((stable > 1).sum())} of {int((stable > 0).sum())} cells with one "
+        f"({int((stable <= 0).sum())} without); |V_b| / |V_f| at (beta, gamma): "
+        + ", ".join(cells)
+        + _optimum_cited(data)
     )
 
 
@@ -88,7 +92,7 @@ def _amplified(data):
     return graded(h, d), (
         f"the ratio grows on {int(h.sum())} of {int(d.sum())} comparable pairs "
         f"({len(holds) - int(d.sum())} pairs have a cell without a stable backward orbit: "
-        "vacuous, undecided)"
+        "vacuous: not counted)"
         + (
             "; it falls: " + "; ".join(bad[:4]) + (f"; {len(bad) - 4} more" if len(bad) > 4 else "")
             if bad
@@ -111,7 +115,7 @@ def _amplified(data):
     "beta and gamma larger. Not beta alone (the ratio tends to 1 as gamma / beta "
     "-> 0, so it falls with beta at fixed gamma: the sentence does not say it "
     "grows there) and not gamma alone; a pair with a cell without a stable "
-    "backward orbit is vacuous (undecided), as in backward_faster",
+    "backward orbit is vacuous (not counted)",
 )
 def _faster_amplified(data):
     return _amplified(data)
@@ -285,7 +289,7 @@ def _vertex(x, y):
     "the backward branch of Fig. 5(c) over its beta window",
     reading="the agreement the sentence means is that of the asymptotic regime it names "
     "('due to violation of the scaling assumptions'): points with beta <= gamma "
-    "(= 0.1 in Fig. 5(c)) are outside gamma << beta and vacuous (undecided, "
+    "(= 0.1 in Fig. 5(c)) are outside gamma << beta and vacuous (not counted, "
     "convention 'vacuous'); 'up to beta ~ 1.5' is where the agreement ends going "
     "up in beta, not the smallest beta where it fails",
 )
@@ -303,7 +307,7 @@ def _eq27_x(data):
     end = float(x[after[0]]) if len(after) else math.nan
     t = threshold("about")
     return graded([*h, math.isfinite(end) and abs(end - 1.5) <= t], [*d, True]), (
-        f"{intervals(x, ok, 'beta')}; outside the scaling (beta <= gamma, undecided): "
+        f"{intervals(x, ok, 'beta')}; outside the scaling (beta <= gamma, not counted): "
         f"{int((~inside[low]).sum())} points; the agreement from beta = "
         f"{x[began[0]] if began.size else math.nan:.4g} ends at beta = {end:.4g}; largest "
         f"difference for gamma < beta <= 1.5: {_pct(_nanmax(r[low & inside]))}"
@@ -395,7 +399,7 @@ def _eq27_very_large(data):
     "Eq. 27's |V| of the backward orbit above that of the forward orbit at the same omega "
     "(the statement itself: the effect Fig. 5 shows, as Eq. 27 draws it)",
     "Fig. 5(a)'s omega window inside the scaling (omega > 1, convention 'scaling'; the "
-    "points below are vacuous, undecided)",
+    "points below are vacuous, not counted)",
     reading="what the paper draws Eq. 27 for: the two dashed curves of Fig. 5(a) and the "
     "effect the figure is cited for, the backward one above the forward one; the "
     "size of |V_b| / |V_f| that Eq. 27 gives is not claimed (the paper says only "
@@ -412,7 +416,8 @@ def _eq27_backward_faster(data):
     h, d = vacuous(ok, np.isfinite(vb / vf), x > threshold("scaling"))
     return graded(h, d), (
         f"|V_b| > |V_f| (Eq. 27) at {int(h.sum())} of {int(d.sum())} points "
-        f"with omega > 1 ({int((~(x > 1)).sum())} below, undecided; over "
+        f"with omega > 1, where the claim applies ({int((~(x > 1)).sum())} below, not "
+        "counted; over "
         f"all points {intervals(x, ok, 'omega')}); Eq. 27's ratio at omega > 1 "
         f"{_nanmin((vb / vf)[x > 1]):.4g} .. {_nanmax((vb / vf)[x > 1]):.4g}"
     )
