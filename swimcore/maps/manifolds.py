@@ -254,5 +254,5 @@ def boundary_near_manifold_fraction(b, points, reach=1.5):
         [th[0] + np.mod(points[:, 0] - th[0], 2 * math.pi) if per else points[:, 0], points[:, 1]]
     )
     shifts = (-2 * math.pi, 0.0, 2 * math.pi) if per else (0.0,)  # across the seam
-    pts = np.vstack([[*p, sh, 0.0] for sh in shifts]) / cell
+    pts = np.vstack([p + np.array([sh, 0.0]) for sh in shifts]) / cell
     return float(np.mean(cKDTree(pts).query(nodes)[0] <= reach))

@@ -22,8 +22,23 @@ from tqdm import tqdm
 
 from ..common import outputs
 from ..model.params import Params
+
+# the steps and sections, looked up by their names in STEPS and BEYOND (globals())
+from .atlas_maps import atlas_maps  # noqa: F401
+from .attractor_survey import attractor_survey  # noqa: F401
+from .attractor_survey import section as attractor_section  # noqa: F401
+from .beyond import optimum_beyond, optimum_section  # noqa: F401
 from .claims import VERDICTS, claims, findings
 from .claims.report import report
+from .evidence import evidence  # noqa: F401
+from .fig2 import fig2  # noqa: F401
+from .fig3 import fig3  # noqa: F401
+from .fig4 import fig4  # noqa: F401
+from .fig5 import fig5  # noqa: F401
+from .gamma0 import gamma0  # noqa: F401
+from .gamma0 import section as gamma0_section  # noqa: F401
+from .headline import headline  # noqa: F401
+from .headline import section as headline_section  # noqa: F401
 from .windows import FIG3, FIG4, FIG5
 
 SETTINGS = {
