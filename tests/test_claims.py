@@ -99,6 +99,10 @@ def test_subcritical_decider_separates_supercritical_from_undetermined():
     assert verdict == "partly supported" and "1 undetermined" in text
     data["fig4"]["a"]["pitchfork_list"][-1]["coefficient"] = 0.3
     assert "1 supercritical" in CO._subcritical(data)[1]
+    # a coefficient within twice its error of 0 decides nothing (c = 6.27e4 +- 5.5e4 at
+    # beta 6, omega 0.5, where the flow says subcritical)
+    data["fig4"]["a"]["pitchfork_list"][-1].update(coefficient=6.27e4, coefficient_error=5.5e4)
+    assert "1 undetermined" in CO._subcritical(data)[1]
 
 
 def test_stability_margin_leaves_rho_near_one_undecided():
@@ -172,8 +176,9 @@ def test_first_harmonic_amplitude_against_scipy():
         assert 2 * abs(np.fft.rfft(th)[1]) / m == pytest.approx(amp, rel=1e-7)
 
 
-def _speed_grid(ratio):
+def _speed_grid(ratio, ratio_any=None):
     betas, gammas = (1.0, 2.0), (0.1, 0.3)
+    ratio_any = ratio if ratio_any is None else ratio_any
     cells = [(b, g) for b in betas for g in gammas]
     opt = {"forward": {"V": 1.0}, "backward": {"V": -1.1}}
     return {
@@ -181,13 +186,15 @@ def _speed_grid(ratio):
             "beta": [b for b, _ in cells],
             "gamma": [g for _, g in cells],
             "ratio_stable": [ratio[c] for c in cells],
+            "ratio_any": [ratio_any[c] for c in cells],
         },
         "fig5": {"a": {"optima": opt}, "b": {"optima": opt}},
     }
 
 
-def _grid(ratio):
+def _grid(ratio, ratio_any=None):
     betas, gammas = (1.0, 2.0, 4.0), (0.1, 0.3)
+    ratio_any = ratio if ratio_any is None else ratio_any
     cells = [(b, g) for b in betas for g in gammas]
     opt = {"forward": {"V": 1.0}, "backward": {"V": -1.1}}
     return {
@@ -195,15 +202,16 @@ def _grid(ratio):
             "beta": [b for b, _ in cells],
             "gamma": [g for _, g in cells],
             "ratio_stable": [ratio[c] for c in cells],
+            "ratio_any": [ratio_any[c] for c in cells],
         },
         "fig5": {"a": {"optima": opt}, "b": {"optima": opt}},
     }
 
 
-def test_amplified_is_the_joint_change_and_vacuous_pairs_are_undecided():
+def test_amplified_is_the_joint_change_and_vacuous_pairs_are_not_counted():
     """'amplified for larger beta and gamma' compares cells with both larger; the ratio
     falling with beta alone (as it must when gamma / beta -> 0) does not count; a pair with
-    a cell without a stable backward orbit is undecided, not a failure."""
+    a cell without a stable backward orbit is vacuous: not counted, not a failure."""
     ratio = {
         (1.0, 0.1): 1.1,
         (1.0, 0.3): 1.2,
@@ -214,7 +222,7 @@ def test_amplified_is_the_joint_change_and_vacuous_pairs_are_undecided():
     }
     verdict, text = CS._faster_amplified(_grid(ratio))
     # (1, 0.1) -> (2, 0.3) grows; (1, 0.1) -> (4, 0.3) and (2, 0.1) -> (4, 0.3) vacuous
-    assert verdict == "partly supported" and "grows on 1 of 1" in text
+    assert verdict == "supported" and "grows on 1 of 1" in text
     assert "2 pairs have a cell without" in text
     ratio[(4.0, 0.3)] = 1.4
     assert CS._faster_amplified(_grid(ratio))[0] == "supported"  # though it falls in beta
@@ -223,32 +231,70 @@ def test_amplified_is_the_joint_change_and_vacuous_pairs_are_undecided():
     assert "(1, 0.1) -> (2, 0.3): 1.1000 -> 1.0000" in CS._faster_amplified(_grid(ratio))[1]
 
 
-def test_backward_faster_counts_a_cell_without_backward_motion_as_undecided():
-    """A cell with no stable backward orbit is vacuous (undecided, as in faster_amplified),
-    never a failure; a cell where the backward orbit is slower fails."""
-    ratio = {
+def test_backward_faster_reads_every_backward_orbit_fig5_draws():
+    """The sentence cites Fig. 5, which draws the unstable backward orbits too: a cell
+    without a stable backward orbit is decided on its fastest backward orbit (faster there:
+    supported), and a cell where every backward orbit is slower fails."""
+    stable = {
         (1.0, 0.1): 1.1,
-        (1.0, 0.3): 1.2,
+        (1.0, 0.3): 0.0,
         (2.0, 0.1): 1.05,
         (2.0, 0.3): 1.3,
         (4.0, 0.1): 1.01,
-        (4.0, 0.3): 1.4,
+        (4.0, 0.3): 0.0,
     }
-    assert CS._faster(_grid(ratio))[0] == "supported"
-    ratio[(4.0, 0.3)] = 0.0
-    verdict, text = CS._faster(_grid(ratio))
-    assert verdict == "partly supported" and "1 cells without one (vacuous" in text
-    for k in ratio:
-        ratio[k] = 0.0 if k == (4.0, 0.3) else 0.9
-    assert CS._faster(_grid(ratio))[0] == "not supported"
+    every = {**stable, (1.0, 0.3): 1.6, (4.0, 0.3): 2.1}
+    verdict, text = CS._faster(_grid(stable, every))
+    assert verdict == "supported" and "faster at 6 of 6 cells" in text
+    assert "(4, 0.3): 2.10000 (none stable)" in text
+    every[(4.0, 0.3)] = 0.9
+    assert CS._faster(_grid(stable, every))[0] == "partly supported"
+    assert CS._faster(_grid(stable, dict.fromkeys(every, 0.9)))[0] == "not supported"
 
 
-def test_vacuous_points_are_undecided():
+def test_vacuous_points_are_not_counted():
+    """A point where the claim does not apply is not a point where it fails: left out, so
+    a claim that holds wherever it applies is supported (there)."""
     h, d = CR.vacuous([True, False, True], [True, True, True], [True, True, False])
-    assert list(h) == [True, False, False] and list(d) == [True, True, False]
+    assert list(h) == [True, False] and list(d) == [True, True]
     assert CR.graded(h, d) == "partly supported"
-    assert CR.graded(*CR.vacuous([True, True], [True, True], [True, False])) == "partly supported"
+    assert CR.graded(*CR.vacuous([True, True], [True, True], [True, False])) == "supported"
+    assert CR.graded(*CR.vacuous([True, False], [True, True], [True, False])) == "supported"
     assert CR.graded(*CR.vacuous([False, False], [True, True], [False, False])) == "undecided"
+
+
+def test_eq27_backward_faster_is_supported_where_it_applies():
+    """Points with omega <= 1 lie outside the scaling (omega > 1): not counted."""
+    w = np.array([0.5, 0.8, 2.0, 5.0, 10.0])
+    fwd = {"values": list(w), "eq27": list(0.1 * np.ones(5))}
+    bwd = {"values": list(w), "eq27": [-0.05, -0.05, -0.12, -0.13, -0.11]}
+    data = {"fig5": {"a": {"curves": {"forward": fwd, "backward": bwd}}}}
+    verdict, text = CS._eq27_backward_faster(data)
+    assert verdict == "supported" and "at 3 of 3 points" in text and "2 below" in text
+    bwd["eq27"][3] = -0.05
+    assert CS._eq27_backward_faster(data)[0] == "partly supported"
+
+
+def test_hb_transitions_leaves_a_pitchfork_below_omega_1_uncounted():
+    """The Fig. 4(c) pitchfork at omega 0.579 lies outside the harmonic balance's regime
+    (omega > 1, Sec. 3.2.2): named, not counted; one inside that misses by 26 % fails."""
+
+    def pf(value, hb):
+        return {"value": value, "hb": hb, "asymptotic": hb}
+
+    data = {
+        "fig4": {
+            "b": {"fixed": {"beta": 1.0, "omega": 10.0}, "pitchfork_list": [pf(0.0736, 0.0729)]},
+            "c": {
+                "fixed": {"beta": 1.0, "gamma": 0.06},
+                "pitchfork_list": [pf(0.5786, 0.4277), pf(12.425, 12.357)],
+            },
+        }
+    }
+    verdict, text = CB._hb_transitions(data)
+    assert verdict == "supported" and "outside the regime, not counted" in text
+    data["fig4"]["b"]["pitchfork_list"][0]["hb"] = 0.054
+    assert CB._hb_transitions(data)[0] == "partly supported"
 
 
 def _fig5c(beta, X, eq27, gamma=0.1):
@@ -263,19 +309,18 @@ def _fig5c(beta, X, eq27, gamma=0.1):
     }
 
 
-def test_eq27_displacement_leaves_points_outside_the_scaling_undecided():
-    """Points with beta <= gamma are outside gamma << beta: undecided, not failures; the
+def test_eq27_displacement_leaves_points_outside_the_scaling_uncounted():
+    """Points with beta <= gamma are outside gamma << beta: not counted, not failures; the
     agreement's end is where it stops going up from where it holds."""
     beta = np.array([0.05, 0.08, 0.3, 1.0, 1.4, 1.8, 3.0])
     X = -(beta**2)
     eq = X * np.array([1.5, 1.5, 1.01, 1.02, 1.03, 1.3, 2.0])
     verdict, text = CS._eq27_x(_fig5c(beta, X, eq))
-    assert verdict == "partly supported" and "2 points" in text and "ends at beta = 1.8" in text
+    assert verdict == "supported" and "2 points" in text and "ends at beta = 1.8" in text
     # inside the scaling a 5 % miss below 1.5 fails
     eq[2] = X[2] * 1.2
     assert "ends at beta = 1.8" in CS._eq27_x(_fig5c(beta, X, eq))[1]
-    _, d = CR.vacuous([True], [True], [False])
-    assert not d[0]
+    assert CS._eq27_x(_fig5c(beta, X, eq))[0] == "partly supported"
 
 
 def test_eq27_diverges_is_growth_on_the_axis_scale_not_at_each_step():
@@ -289,7 +334,7 @@ def test_eq27_diverges_is_growth_on_the_axis_scale_not_at_each_step():
     assert CS._eq27_diverges(_fig5c(beta, X, X * (1 + dev)))[0] == "partly supported"
 
 
-def test_small_phi_outside_the_small_angle_regime_is_undecided():
+def test_small_phi_outside_the_small_angle_regime_is_not_counted():
     s = {
         "labels": ["a", "b", "c"],
         "error": [0.01, 0.5, 0.02],
@@ -297,11 +342,11 @@ def test_small_phi_outside_the_small_angle_regime_is_undecided():
         "phi_max": [0.2, 1.8, 0.3],
     }
     verdict, text = CB._small_phi({"small_phi": s})
-    assert verdict == "partly supported" and "within 5 % at 2 of 2" in text
+    assert verdict == "supported" and "within 5 % at 2 of 2" in text
     s["error"][2] = 0.2
     assert CB._small_phi({"small_phi": s})[0] == "partly supported"
     s["phi_max"][1] = 0.2
-    assert CB._small_phi({"small_phi": s})[0] == "partly supported"  # now b fails
+    assert CB._small_phi({"small_phi": s})[0] == "partly supported"  # b now fails too
     s["error"] = [0.01, 0.02, 0.03]
     assert CB._small_phi({"small_phi": s})[0] == "supported"
 
