@@ -596,7 +596,7 @@ def test_pitchfork_coefficient(pitchfork, omega, use, branch, rtol, atol):
         return
     assert math.isfinite(err) and err >= 0
     assert verdict == (
-        "degenerate" if abs(c) <= err else "supercritical" if c > 0 else "subcritical"
+        "undecided" if abs(c) <= 2 * err else "supercritical" if c > 0 else "subcritical"
     )
 
 

@@ -16,6 +16,7 @@ from scipy.optimize import brentq
 import swimcore
 from swimcore.bifurcations.branches import transition_numeric
 from swimcore.maps.basins import basins
+from swimcore.maps.gamma0 import codim2
 
 
 def _log_rho(params):
@@ -73,7 +74,7 @@ def test_transition_command_at_the_issues_point_against_a_bracket():
     for o, side in ((below, -1), (above, 1)):
         mu = complex(o.multipliers[0])
         assert mu.imag == 0 and mu.real > 0 and np.sign(math.log(mu.real)) == side
-    assert r["normal_form_criticality"] in ("supercritical", "subcritical", "degenerate")
+    assert r["normal_form_criticality"] in ("supercritical", "subcritical", "undecided")
 
 
 def test_transition_at_a_gamma_below_the_old_step_floor():
@@ -168,29 +169,36 @@ def test_scaling_fit_recovers_a_known_exponent(law, p):
     assert not scaling_fit(x, np.exp(np.sin(x)) * 1e-4, law)["holds"]
 
 
-def test_codim2_finds_a_criticality_change_across_a_degenerate_root():
-    from swimcore.maps.gamma0 import codim2
+def _root(x, g, crit):
+    return {
+        "omega": x,
+        "gamma_c": g,
+        "unresolved": None,
+        "multiplier": "+1",
+        "criticality": crit,
+    }
 
-    def root(x, g, c, e, crit):
-        return {
-            "omega": x,
-            "gamma_c": g,
-            "unresolved": None,
-            "multiplier": "+1",
-            "criticality_coefficient": c,
-            "criticality_coefficient_error": e,
-            "normal_form_criticality": crit,
-        }
 
+def test_codim2_finds_a_criticality_change_across_an_undecided_root():
     line = [
-        root(2.0, 0.5, -10.0, 1.0, "subcritical"),
-        root(1.5, 0.2, 0.1, 1.0, "degenerate"),
-        root(1.0, 0.1, 8.0, 1.0, "supercritical"),
-        root(0.5, 0.2, 9.0, 1.0, "supercritical"),
+        _root(2.0, 0.5, "subcritical"),
+        _root(1.5, 0.2, "undecided"),
+        _root(1.0, 0.1, "supercritical"),
+        _root(0.5, 0.2, "supercritical"),
     ]
     found = codim2(line, "omega")
     assert [c["type"] for c in found] == ["criticality change", "nose (extremum of gamma_c)"]
     assert found[0]["between"] == [2.0, 1.0]
+
+
+def test_codim2_reads_the_decided_criticality_not_the_coefficients_sign():
+    """The roots past beta / omega ~ 10 have c ~ 6e4 +- 5.5e4 (the half map's differences
+    unresolved: c ~ eps^-3): the normal form decides nothing there and the flow beside
+    the transition says subcritical, so no criticality change is reported (one was, at
+    omega 1.196 .. 0.836 on beta = 6)."""
+    line = [_root(1.2, 0.11, "subcritical"), _root(0.84, 0.03, "subcritical")]
+    line[1].update(criticality_coefficient=1.5e7, criticality_coefficient_error=1.5e7)
+    assert codim2(line, "omega") == []
 
 
 def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):

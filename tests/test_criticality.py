@@ -1,0 +1,102 @@
+"""The criticality of the backward orbit's pitchfork by three methods: the numerical normal
+form (normal_form.pitchfork_coefficient, deciding only beyond twice its error), the flow
+beside the transition (normal_form.simulated_criticality) and the first-harmonic balance
+in closed form (harmonic.criticality_hb)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from generated import harmonic_balance as gen_hb
+from swimcore.approximations.harmonic import criticality_hb
+from swimcore.bifurcations.branches import transition_numeric
+from swimcore.bifurcations.normal_form import (
+    criticality,
+    pitchfork_coefficient,
+    simulated_criticality,
+)
+from swimcore.dynamics import shooting
+from swimcore.maps.gamma0 import gamma_c
+from swimcore.model.params import Params
+
+
+def test_a_coefficient_decides_only_beyond_twice_its_error():
+    assert criticality(6.27e4, 5.5e4) == "undecided"  # beta 6, omega 0.5
+    assert criticality(-3.0, 1.4) == "subcritical"
+    assert criticality(3.0, 1.4) == "supercritical"
+    assert criticality(3.0, 1.6) == "undecided"
+    assert criticality(math.nan, 1.0) == criticality(1.0, math.inf) == "undecided"
+    assert criticality(None, None) == "undecided"
+
+
+def _pitchfork(params, vary):
+    """The pitchfork of the backward orbit near params' ``vary``: (params there, special
+    point, normal form, the coefficient in the coordinate along theta, c / q_theta^2)."""
+    near = getattr(params, vary)
+    sp = transition_numeric(params, vary, near, "backward")["special_point"]
+    p = params.replace(**{vary: sp["value"]})
+    nf = pitchfork_coefficient(p, sp, "backward")
+    nodes = np.asarray(sp["nodes"], float).reshape(-1, 2)
+    seg = shooting.evaluate(p, nodes, "symmetric", shooting.Mesh(tuple(sp["mesh"])), 1e-12, 1e-14)
+    vals, vecs = np.linalg.eig(seg.log_monodromy().matrix())
+    q = np.real(vecs[:, int(np.argmin(np.abs(vals - 1.0)))])
+    return p, nf, nf["criticality_coefficient"] / (q[0] / np.linalg.norm(q)) ** 2
+
+
+#: the Fig. 4 pitchforks inside the harmonic balance's regime (omega > 1)
+FIG4 = [
+    (Params(0.9243, 0.1, 2.0), "beta"),
+    (Params(1.0, 0.0736, 10.0), "gamma"),
+    (Params(1.0, 0.06, 12.43), "omega"),
+]
+
+
+@pytest.mark.parametrize(("params", "vary"), FIG4)
+def test_the_flow_beside_the_pitchfork_agrees_with_the_normal_form(params, vary):
+    """Where the normal form decides (|c| ~ 1e3 errors at Fig. 4's pitchforks), the
+    iterates started beside the unstable orbit withdraw from it as it says: both
+    subcritical."""
+    p, nf, _ = _pitchfork(params, vary)
+    assert nf["normal_form_criticality"] == "subcritical"
+    sim = simulated_criticality(p, vary, getattr(p, vary))
+    assert sim["simulated_criticality"] == "subcritical"
+    assert sim["asymmetry"] > 0.3
+
+
+def test_first_harmonic_balance_holds_a0_only_as_a0_squared():
+    """criticality_hb reads M1, N1's a0^2 coefficient as their difference at a0 = 1 and 0
+    (Eq. 12: M1, N1 hold a0 only as a0^2)."""
+    a1, b1, p = -0.3, -0.2, (1.0, 0.1, 2.0)
+    r = [np.array(gen_hb.hb1_residual(a0, a1, b1, *p))[1:] for a0 in (0.0, 1.0, -2.0, 0.5)]
+    assert np.allclose(r[2] - r[0], 4 * (r[1] - r[0]), rtol=1e-12, atol=1e-14)
+    assert np.allclose(r[3] - r[0], 0.25 * (r[1] - r[0]), rtol=1e-12, atol=1e-14)
+
+
+def test_first_harmonic_cubic_coefficient_against_the_normal_form():
+    """The closed-form cubic coefficient of the first-harmonic balance, c = g T / (2 D),
+    against the numerical normal form in the same coordinate (along theta): within 1 %
+    at small beta (0.2, omega 10: 0.5 % apart), within 25 % at Fig. 4's pitchforks
+    (the first harmonic's place is 0.6-1 % off there), and always of the same sign."""
+    p, nf, c = _pitchfork(Params(0.2, 0.0036, 10.0), "gamma")
+    hb = criticality_hb(p, "gamma", p.gamma)
+    assert hb["criticality"] == nf["normal_form_criticality"] == "subcritical"
+    assert hb["c"] == pytest.approx(c, rel=0.01)
+    for params, vary in FIG4:
+        p, nf, c = _pitchfork(params, vary)
+        hb = criticality_hb(p, vary, getattr(p, vary))
+        assert hb["criticality"] == nf["normal_form_criticality"]
+        assert hb["c"] == pytest.approx(c, rel=0.25)
+
+
+def test_beta6_omega05_is_undecided_by_the_normal_form_and_subcritical_by_the_flow():
+    """At beta 6, omega 0.5 the normal-form coefficient is 6.3e4 +- 5.5e4 (the half map's
+    differences unresolved at every step): it decides nothing, and the flow decides: the
+    iterates started beside the unstable orbit withdraw from it onto the forward orbit
+    (mean theta ~ 0, pi from the backward one): subcritical."""
+    r = gamma_c(Params(6.0, 0.0, 0.5), "backward", guess=1.944e-3)
+    assert r["gamma_c"] == pytest.approx(1.944048894e-3, rel=1e-8)
+    assert abs(r["criticality_coefficient"]) <= 2 * r["criticality_coefficient_error"]
+    assert r["normal_form_criticality"] == "undecided"
+    assert r["criticality"] == "subcritical" and r["criticality_method"] == "simulation"
+    assert r["simulation"]["asymmetry"] > 3.0
