@@ -65,6 +65,8 @@ def _fig3(asymptotic, value, part):
             "part": part,
             "criticality_coefficient": [-1.0] * n,
             "criticality_error": [0.1] * n,
+            "criticality": ["subcritical"] * n,
+            "criticality_method": ["normal form"] * n,
         },
         "plot_window": {"omega": [0.0, 100.0], "value": [0.0, 2.0]},
     }
@@ -83,26 +85,26 @@ def test_eq20_decider_counts_a_point_without_a_root_as_a_failure():
 
 def test_subcritical_decider_separates_supercritical_from_undetermined():
     f3 = _fig3([1.0] * 3, [1.0] * 3, ["lower"] * 3)
-    data = {
-        "fig3": {"a": f3, "b": f3},
-        "fig4": {
-            "a": {
-                "pitchfork_list": [{"value": 1.0, "coefficient": -0.5, "coefficient_error": 1e-3}]
-            }
-        },
-    }
+    pf = {"value": 1.0, "coefficient": -0.5, "coefficient_error": 1e-3, "criticality": "x"}
+    data = {"fig3": {"a": f3, "b": f3}, "fig4": {"a": {"pitchfork_list": [pf]}}}
     assert CO._subcritical(data)[0] == "supported"
+    # within twice its error of 0 the normal form decides nothing: the branches' side does
     data["fig4"]["a"]["pitchfork_list"].append(
-        {"value": 2.0, "coefficient": 1e-4, "coefficient_error": 1e-3}
+        {"value": 2.0, "coefficient": 6.27e4, "coefficient_error": 5.5e4, "criticality": "?"}
     )
     verdict, text = CO._subcritical(data)
     assert verdict == "partly supported" and "1 undetermined" in text
-    data["fig4"]["a"]["pitchfork_list"][-1]["coefficient"] = 0.3
+    data["fig4"]["a"]["pitchfork_list"][-1]["criticality"] = "subcritical"
+    verdict, text = CO._subcritical(data)
+    assert verdict == "supported" and "1 of them by the second method" in text
+    data["fig4"]["a"]["pitchfork_list"][-1].update(coefficient=0.3, coefficient_error=1e-3)
     assert "1 supercritical" in CO._subcritical(data)[1]
-    # a coefficient within twice its error of 0 decides nothing (c = 6.27e4 +- 5.5e4 at
-    # beta 6, omega 0.5, where the flow says subcritical)
-    data["fig4"]["a"]["pitchfork_list"][-1].update(coefficient=6.27e4, coefficient_error=5.5e4)
-    assert "1 undetermined" in CO._subcritical(data)[1]
+    # on Fig. 3 the boundary's own decided criticality (normal form or the flow)
+    data["fig4"]["a"]["pitchfork_list"].pop()
+    f3 = _fig3([1.0] * 3, [1.0] * 3, ["lower"] * 3)
+    f3["boundary"]["criticality"][1] = "undecided"
+    data["fig3"]["a"] = f3
+    assert CO._subcritical(data)[0] == "partly supported"
 
 
 def test_stability_margin_leaves_rho_near_one_undecided():

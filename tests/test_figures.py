@@ -173,6 +173,8 @@ def test_fig3a_boundary_passes_through_the_nose(run):
             "part",
             "criticality_coefficient",
             "criticality_error",
+            "criticality",
+            "criticality_method",
         )
     )
     upper = [v for v, p in zip(b["value"], b["part"]) if p == "upper"]
@@ -182,6 +184,24 @@ def test_fig3a_boundary_passes_through_the_nose(run):
     for key in ("asymptotic", "hb"):
         for v, msg, st in zip(b[key], b[f"{key}_messages"], f["boundary_status"][key]):
             assert math.isfinite(v) == (st == "converged"), (v, msg, st)
+
+
+@pytest.mark.parametrize("tag", ["a", "b"])
+def test_fig3_criticality_is_the_normal_forms_only_where_it_decides(run, tag):
+    """Each boundary point's criticality: the normal form's where |c| > 2 errors, else the
+    flow's beside the transition (both subcritical along the paper's boundaries)."""
+    from swimcore.bifurcations.normal_form import criticality
+
+    b = run[1]["fig3"][tag]["boundary"]
+    for c, e, crit, how in zip(
+        b["criticality_coefficient"],
+        b["criticality_error"],
+        b["criticality"],
+        b["criticality_method"],
+    ):
+        nf = criticality(c, e)
+        assert how == ("normal form" if nf != "undecided" else "simulation")
+        assert crit == "subcritical" and nf in ("subcritical", "undecided")
 
 
 def test_fig3b_has_no_nose_in_its_window(run):

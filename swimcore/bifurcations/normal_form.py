@@ -273,3 +273,21 @@ def simulated_criticality(params, vary, value, branch="backward", rtol=1e-11, at
         if step < o["settled"] and a > 10 * o["start"]:
             return {**out, "simulated_criticality": "supercritical"}
     return {**out, "simulated_criticality": f"undecided (neither after {n} periods)"}
+
+
+def decided_criticality(params, vary, value, normal_form, branch="backward"):
+    """The pitchfork's criticality and the method that decided it, given the normal
+    form's verdict ``normal_form`` there: the normal form where its coefficient decides
+    (DECIDED), else the flow beside the transition (simulated_criticality in ``vary``),
+    else undecided.  Returns {"criticality", "criticality_method": "normal form" |
+    "simulation" | None, "simulation": simulated_criticality's dict where it ran}."""
+    if normal_form in ("subcritical", "supercritical"):
+        return {"criticality": normal_form, "criticality_method": "normal form"}
+    sim = simulated_criticality(params, vary, value, branch)
+    got = sim["simulated_criticality"]
+    ok = got in ("subcritical", "supercritical")
+    return {
+        "criticality": got if ok else "undecided",
+        "criticality_method": "simulation" if ok else None,
+        "simulation": sim,
+    }

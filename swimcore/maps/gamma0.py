@@ -30,7 +30,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..bifurcations.crossing import crossing
-from ..bifurcations.normal_form import simulated_criticality
+from ..bifurcations.normal_form import decided_criticality
 from ..common import validate
 from ..dynamics import shooting
 from ..dynamics.floquet import multipliers
@@ -150,23 +150,12 @@ def gamma_c(params, branch="backward", guess=None, floor=GAMMA_FLOOR, ceiling=GA
 
 
 def _criticality(params, kind, cr, branch):
-    """The pitchfork's criticality and the method that decided it: the normal form where
-    its coefficient decides (|c| > DECIDED times its error, normal_form.py), else the flow
-    beside the transition (normal_form.simulated_criticality in gamma), else undecided;
-    a crossing other than a pitchfork has none."""
+    """A pitchfork's criticality and the method that decided it (the normal form, else the
+    flow beside the transition in gamma: normal_form.decided_criticality); a crossing
+    other than a pitchfork has none."""
     if kind != "pitchfork":
         return {"criticality": None, "criticality_method": None}
-    nf = cr["normal_form_criticality"]
-    if nf in ("subcritical", "supercritical"):
-        return {"criticality": nf, "criticality_method": "normal form"}
-    sim = simulated_criticality(params, "gamma", params.gamma, branch)
-    got = sim["simulated_criticality"]
-    decided = got in ("subcritical", "supercritical")
-    return {
-        "criticality": got if decided else "undecided",
-        "criticality_method": "simulation" if decided else None,
-        "simulation": sim,
-    }
+    return decided_criticality(params, "gamma", params.gamma, cr["normal_form_criticality"], branch)
 
 
 class _NoOrbit(RuntimeError):

@@ -11,6 +11,7 @@ from generated.asymptotic import transition_linear_response
 
 from ..approximations.harmonic import transition_asymptotic, transition_hb
 from ..bifurcations.curves import transition_curve
+from ..bifurcations.normal_form import criticality, decided_criticality
 from ..dynamics.orbits import find_orbit
 from . import figures as F
 from .claims.rules import record_choice as _choice
@@ -118,6 +119,7 @@ def fig3(out, cfg, data):
                 "part": part,
                 "criticality_coefficient": [pt["criticality_coefficient"] for pt in curve.points],
                 "criticality_error": [pt["criticality_coefficient_error"] for pt in curve.points],
+                **_criticality(curve, vary),
             },
             "turning_points": [
                 {"omega": sp["omega"], "value": sp[vary], "in": sp["in"]}
@@ -177,6 +179,24 @@ def fig3(out, cfg, data):
         "curve_points of the run's settings: quick and full draw the same curve, coarser or finer",
     )
     data["fig3"] = res
+
+
+def _criticality(curve, vary):
+    """Each boundary point's criticality and its method: the normal form where it
+    decides, else the flow beside the transition (normal_form.decided_criticality)."""
+    got = [
+        decided_criticality(
+            curve.problem.at(pt[vary], pt["omega"]),
+            vary,
+            pt[vary],
+            criticality(pt["criticality_coefficient"], pt["criticality_coefficient_error"]),
+        )
+        for pt in curve.points
+    ]
+    return {
+        "criticality": [g["criticality"] for g in got],
+        "criticality_method": [g["criticality_method"] for g in got],
+    }
 
 
 def _stable_side(params, vary, value, rel=0.05):

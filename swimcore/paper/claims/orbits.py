@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ...bifurcations.normal_form import decided as nf_decided
+from ...bifurcations.normal_form import criticality as nf_criticality
 from .rules import (
     _boundary,
     _distinct,
@@ -14,7 +14,6 @@ from .rules import (
     _nanmin,
     _pct,
     _stability,
-    _value,
     _where,
     claim,
     graded,
@@ -157,20 +156,29 @@ def _forward(data):
 
 
 def _pitchforks(data):
-    """Every pitchfork the run computed: on the Fig. 3 boundaries (a criticality per
-    boundary point) and in the Fig. 4 windows."""
+    """Every pitchfork the run computed, with its criticality and the method that decided
+    it: on the Fig. 3 boundaries (the normal form, else the flow beside the transition)
+    and in the Fig. 4 windows (the normal form, else the side of the asymmetric branches,
+    switch_branches)."""
     rows = []
     for tag in "ab":
         b, _ = _boundary(data, tag)
-        for w, v, c, e in zip(
-            b["omega"], b["value"], b["criticality_coefficient"], b["criticality_error"]
+        for w, v, c, e, crit, how in zip(
+            b["omega"],
+            b["value"],
+            b["criticality_coefficient"],
+            b["criticality_error"],
+            b["criticality"],
+            b["criticality_method"],
         ):
-            rows.append((f"3({tag})", w, v, c, e))
+            rows.append((f"3({tag})", w, v, c, e, crit, how))
     for tag, f in data["fig4"].items():
         for p in f["pitchfork_list"]:
-            rows.append(
-                (f"4({tag})", p["value"], p["value"], p["coefficient"], p["coefficient_error"])
-            )
+            c, e = p["coefficient"], p["coefficient_error"]
+            nf = nf_criticality(c, e)
+            how = "normal form" if nf != "undecided" else "asymmetric branches"
+            crit = nf if nf != "undecided" else p["criticality"]
+            rows.append((f"4({tag})", p["value"], p["value"], c, e, crit, how))
     return rows
 
 
@@ -179,32 +187,31 @@ def _pitchforks(data):
     "Sec. 3.1; Fig. 4 caption; Sec. 4; abstract",
     "In the backward direction the swimmer shows stability transition with subcritical "
     "pitchfork bifurcation, upon varying a single parameter out of beta, gamma, omega.",
-    "normal-form coefficient c < 0 (subcritical) by more than twice its error estimate "
-    "(normal_form.DECIDED) at every transition point (the statement itself; c's error: "
-    "the difference at two successive finite-difference steps, normal_form.py); closer "
-    "to 0 the point is undecided",
+    "the criticality subcritical at every transition point: decided by the normal-form "
+    "coefficient c < 0 where |c| exceeds twice its error estimate (normal_form.DECIDED; "
+    "c's error: the difference at two successive finite-difference steps), else by a "
+    "second method (Fig. 3: the flow beside the transition, "
+    "normal_form.simulated_criticality; Fig. 4: the side of the asymmetric branches), "
+    "else undecided",
     "every point of the continued Fig. 3 boundaries in the plot windows (both sides of "
     "the nose) and every pitchfork in the Fig. 4 windows",
+    reading="the transitions the paper computes, Fig. 3's boundaries and Fig. 4's "
+    "pitchforks, each of which the sentence calls subcritical; a normal-form "
+    "coefficient within twice its error of 0 decides nothing, so there the criticality "
+    "is the second method's",
 )
 def _subcritical(data):
     rows = _pitchforks(data)
-    c = np.array([math.nan if r[3] is None else r[3] for r in rows], float)
-    e = np.array([math.nan if r[4] is None else r[4] for r in rows], float)
-    decided = np.array([nf_decided(*r[3:5]) for r in rows], bool)
-    holds = decided & (c < 0)
-    sup = [(r[0], r[1], r[2]) for r, ok, d in zip(rows, holds, decided) if d and not ok]
+    crit = [r[5] for r in rows]
+    decided = np.array([x in ("subcritical", "supercritical") for x in crit], bool)
+    holds = np.array([x == "subcritical" for x in crit], bool)
+    sup = [(r[0], r[1], r[2]) for r, x in zip(rows, crit) if x == "supercritical"]
     und = [(r[0], r[1], r[2]) for r, d in zip(rows, decided) if not d]
-    sup_err = e[decided & ~holds] / np.abs(c[decided & ~holds])
+    second = sum(1 for r, d in zip(rows, decided) if d and r[6] != "normal form")
     return graded(holds, decided), (
         f"{int(holds.sum())} of {len(rows)} transition points subcritical ({_beyond(data)}), "
-        f"{len(sup)} "
-        f"supercritical{_where(sup)}"
-        + (
-            f" with error estimates {_pct(sup_err.min())} .. {_pct(sup_err.max())} of |c|"
-            if sup
-            else ""
-        )
-        + f", {len(und)} undetermined{_where(und)}"
+        f"{second} of them by the second method (the normal form within twice its error of "
+        f"0), {len(sup)} supercritical{_where(sup)}, {len(und)} undetermined{_where(und)}"
     )
 
 
@@ -216,11 +223,8 @@ def _beyond(data):
         inside, _ = _boundary(data, tag)
         n = len(b["omega"]) - len(inside["omega"])
         if n:
-            c = np.array([_value(x) for x in b["criticality_coefficient"]])
-            e = np.array([_value(x) for x in b["criticality_error"]])
             keep = ~np.isin(np.array(b["omega"], float), inside["omega"])
-            ok = np.array([nf_decided(ci, ei) for ci, ei in zip(c, e)], bool)
-            sub = int(((c < 0) & ok)[keep].sum())
+            sub = int((np.array(b["criticality"]) == "subcritical")[keep].sum())
             out.append(
                 f"Fig. 3({tag}): {n} points beyond the plot window, not counted, "
                 f"{sub} of them decided subcritical"

@@ -258,6 +258,10 @@ def _distinct(branches):
     return [br for br in branches if br.get("duplicate_of") is None]
 
 
+#: the boundary's fields that hold text, not numbers
+TEXT_FIELDS = ("part", "asymptotic_messages", "hb_messages", "criticality", "criticality_method")
+
+
 def _boundary(data, tag):
     """The points of Fig. 3(tag)'s continued boundary inside its plot window (the curve is
     continued a little past the window's edge, which the axes clip), as arrays, and the
@@ -268,11 +272,7 @@ def _boundary(data, tag):
     w, v = np.array(b["omega"], float), np.array(b["value"], float)
     inside = (w >= w0) & (w <= w1) & (v >= v0) & (v <= v1)
     out = {
-        k: (
-            np.array(x, float)
-            if k not in ("part", "asymptotic_messages", "hb_messages")
-            else np.array(x, object)
-        )[inside]
+        k: (np.array(x, float) if k not in TEXT_FIELDS else np.array(x, object))[inside]
         for k, x in b.items()
     }
     return out, int((~inside).sum())
