@@ -250,8 +250,50 @@ def test_the_reproduction_step_data_read_back(tmp_path, monkeypatch):
     assert all(k["relative"] < 1e-6 for k in c["checks"]) and len(c["checks"]) >= 2
     title, text = step.section(back)
     assert "continued as a two-parameter curve" in text
+    # the issue point's criticality: decided, and by the flow (the normal form within
+    # twice its error of 0 there), as the section says
+    ip = d["issue_point"]
+    assert ip["criticality"] == "subcritical" and ip["criticality_method"] == "simulation"
+    assert "subcritical by the flow beside the transition" in text
+    from swimcore.paper.claims.speed import gamma0_sensitivity
+
+    assert gamma0_sensitivity(back) in text
     assert (
         title == "gamma -> 0"
         and text.startswith("The paper's closing question")
         and f"{d['issue_point']['gamma_c']:.10g}" in text
     )
+
+
+def test_the_transitions_sensitivity_to_gamma_against_the_exponential_law():
+    """Along gamma_c = exp(p beta / omega) the elasticity d ln omega / d ln gamma_c is
+    -omega / (p beta) exactly: the roots' differences give it at their midpoints."""
+    from swimcore.maps.gamma0 import elasticities
+
+    p, beta = -0.556, 6.0
+    omega = np.geomspace(2.0, 0.2, 60)
+    line = [_root(w, math.exp(p * beta / w), "subcritical") for w in omega]
+    el = elasticities(line, "omega")
+    mid = np.sqrt(omega[1:] * omega[:-1])
+    assert np.allclose(el["elasticity"], -mid / (p * beta), rtol=2e-3)
+    assert np.all(np.abs(el["elasticity"]) < 1)  # beta / omega > 1 / |p| throughout
+
+
+def test_the_gamma0_section_and_the_sensitivity_row_state_the_same_numbers():
+    """The gamma -> 0 section and row gamma_sensitive_transition follow the same computed
+    elasticities (they said opposite things)."""
+    from swimcore.paper.claims import speed as CS
+
+    omega = np.geomspace(2.0, 0.5, 6)
+    line = {
+        "fixed": {"beta": 6.0},
+        "over": "omega",
+        "points": [_root(w, math.exp(-0.556 * 6 / w), "subcritical") for w in omega],
+    }
+    data = {
+        "gamma0": {"lines": [line]},
+        "sensitivity": {"transition_elasticity": [0.5, 2.0], "transition_omega": [1.0, 2.0]},
+    }
+    text = CS.gamma0_sensitivity(data)
+    assert "beta = 6" in text and "> 1 at 0 of 5 root pairs" in text
+    assert text in CS._sensitive_transition(data)[1]

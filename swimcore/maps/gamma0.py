@@ -275,6 +275,19 @@ def scaling_fit(
     }
 
 
+def elasticities(line, over):
+    """d ln x / d ln gamma_c between successive resolved roots of a line of the family (x
+    = ``over``: the transition's sensitivity to gamma, |e| > 1 where a relative change of
+    gamma moves the transition by more): {"gamma_c" (the pairs' geometric means),
+    "elasticity"}."""
+    pts = [r for r in line if r["gamma_c"] is not None and not r["unresolved"]]
+    x = np.log([r[over] for r in pts])
+    g = np.log([r["gamma_c"] for r in pts])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = np.diff(x) / np.diff(g)
+    return {"gamma_c": np.exp((g[1:] + g[:-1]) / 2).tolist(), "elasticity": e.tolist()}
+
+
 def _line(u, v):
     """Least-squares slope of v against u and its standard error."""
     A = np.vstack([u, np.ones_like(u)]).T

@@ -21,6 +21,7 @@ from ..maps.atlas_plot import readable_log_ticks
 from ..maps.basins import basins
 from ..model.params import Params
 from .claims.rules import record_choice as _choice
+from .claims.speed import gamma0_sensitivity
 
 #: the atlas's gammas: 0 and a log grid down to 1e-4 (the paper's smallest nonzero gamma
 #: is 0.06); its window on log axes
@@ -526,6 +527,13 @@ def section(data):
         + ".",
     ]
     lines += [
+        "",
+        "The transition's sensitivity to gamma along the lines (Sec. 4: 'gamma is a very "
+        "sensitive parameter'; convention 'sensitive', |e| > 1; row "
+        "gamma_sensitive_transition cites the same numbers): "
+        f"{gamma0_sensitivity(data)}. Where the exponential law gamma_c ~ exp(p beta / "
+        "omega) holds, |d ln omega_c / d ln gamma| = omega / (|p| beta): below 1 for beta "
+        "/ omega > 1 / |p|.",
         "",
         "Roots not found or flagged are listed by status in data.json "
         "(`gamma0.lines`): 'unstable at the floor' (gamma_c below "

@@ -490,10 +490,35 @@ def _sensitive_transition(data):
     e = np.abs(np.array(s["transition_elasticity"], float))
     ok = e > threshold("sensitive")
     f = e[np.isfinite(e)]
+    beyond = gamma0_sensitivity(data)
     return graded(ok, np.isfinite(e)), (
         f"|e| {_nanmin(f):.3g} .. {_nanmax(f):.3g}, > 1 at {_count(ok)} boundary points "
         f"({intervals(s['transition_omega'], ok, 'omega')})"
+        + (f"; cited, not counted (the gamma -> 0 section): {beyond}" if beyond else "")
     )
+
+
+def gamma0_sensitivity(data):
+    """The transition's sensitivity to gamma along the gamma -> 0 lines (the report's
+    gamma -> 0 section and row gamma_sensitive_transition state the same numbers): |d ln x
+    / d ln gamma_c| between successive roots at the 'sensitive' threshold, and at the
+    smallest gamma_c; '' where the run has no such lines."""
+    from ...maps.gamma0 import elasticities
+
+    out = []
+    for ln in data.get("gamma0", {}).get("lines", []):
+        (name, value), over = next(iter(ln["fixed"].items())), ln["over"]
+        el = elasticities(ln["points"], over)
+        e = np.abs(np.array(el["elasticity"], float))
+        if not e.size:
+            continue
+        last = int(np.argmin(el["gamma_c"]))
+        out.append(
+            f"{name} = {value:g}, d ln {over} / d ln gamma_c: |e| {_nanmin(e):.3g} .. "
+            f"{_nanmax(e):.3g}, > 1 at {int((e > threshold('sensitive')).sum())} of {e.size} "
+            f"root pairs, {e[last]:.3g} at the smallest gamma_c ({el['gamma_c'][last]:.2g})"
+        )
+    return "; ".join(out)
 
 
 @finding(
