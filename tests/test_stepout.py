@@ -119,3 +119,23 @@ def test_attractors_of_a_model():
         swimcore.attractors(fmap=stepout.ModelMap(swimcore.Params(0.4, 0, 0.1), MODEL), model=MODEL)
     with pytest.raises(ValueError, match=r"^model must have two links"):
         swimcore.attractors(swimcore.Params(0.4, 0.0, 0.1), model=swimcore.Model(lengths=[1, 1, 1]))
+
+
+def test_the_measured_step_out_quoted_in_the_docs():
+    """docs/attractors.md's omega_s / beta at the figure's field strengths (quoted at two
+    significant figures of beta) against the rotating frame's saddle-node, to the digits
+    quoted (0.7516 at beta 0.13 was 3.4e-4 off: it is 0.75126)."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "attractors.md").read_text()
+    quoted = re.search(r"omega_s / beta = ([^:]*): the", " ".join(text.split())).group(1)
+    pairs = re.findall(r"([\d.]+) at (?:beta = )?([\d.]+)", quoted)
+    assert len(pairs) == 6
+    for value, at in pairs:
+        beta = min(stepout.FIGURE_BETAS, key=lambda b, at=at: abs(b - float(at)))
+        assert float(f"{beta:.2g}") == pytest.approx(float(at), rel=0.05)
+        if beta > 1.1:  # the fold's phi = beta / 2 beyond the frame search's range
+            continue
+        digits = len(value.split(".")[1])
+        assert abs(_frame_step_out(beta) / beta - float(value)) <= 0.5 * 10**-digits
