@@ -44,6 +44,8 @@ def test_fig4_backward_branch_has_one_subcritical_pitchfork(fig4):
     assert len(pitchforks) == 1 and crit == "subcritical"
     # the cubic normal-form coefficient says the same as the side the branches lie on
     assert pitchforks[0]["normal_form_criticality"] == crit
+    assert pitchforks[0]["criticality_method"] == "asymmetric branches"
+    assert pitchforks[0]["criticality_agrees"] is True
     assert (
         pitchforks[0]["criticality_coefficient"] < -pitchforks[0]["criticality_coefficient_error"]
     )

@@ -100,3 +100,20 @@ def test_beta6_omega05_is_undecided_by_the_normal_form_and_subcritical_by_the_fl
     assert r["normal_form_criticality"] == "undecided"
     assert r["criticality"] == "subcritical" and r["criticality_method"] == "simulation"
     assert r["simulation"]["asymmetry"] > 3.0
+
+
+def test_switch_branches_combines_the_branches_side_with_the_normal_form():
+    """The side of the asymmetric branches decides where it is known; else the normal
+    form where it decides; the two are compared where both decide."""
+    from swimcore.bifurcations.asymmetric import _combined
+
+    assert _combined("subcritical", "subcritical") == {
+        "criticality": "subcritical",
+        "criticality_method": "asymmetric branches",
+        "criticality_agrees": True,
+    }
+    assert _combined("subcritical", "supercritical")["criticality_agrees"] is False
+    got = _combined("undecided", "subcritical")
+    assert got["criticality"] == "subcritical" and got["criticality_method"] == "normal form"
+    assert got["criticality_agrees"] is None
+    assert _combined("undecided", "undecided")["criticality"] == "undecided"

@@ -127,10 +127,12 @@ def switch_branches(
     orbit, whichever comes first (``stop_reason`` says which, and the rejoining
     pitchfork is the branch's last special point).  Returns (branch_plus, branch_minus,
     criticality): the pitchfork is subcritical when the asymmetric orbits lie on the side
-    where the symmetric orbit is stable; the cubic normal-form coefficient of the
-    pitchfork (normal_form.py) is added to ``special_point``.  A branch of a model of the
-    family (its ``model`` set) needs that Model as ``model``, and switches in N
-    dimensions (_chain_switching; the rejoining pitchfork is not solved there).
+    where the symmetric orbit is stable (where that side is unknown, the normal form's
+    criticality where its coefficient decides, else "undecided"); the cubic normal-form
+    coefficient of the pitchfork (normal_form.py), the method ("criticality_method") and
+    whether the two agree ("criticality_agrees") are added to ``special_point``.  A
+    branch of a model of the family (its ``model`` set) needs that Model as ``model``,
+    and switches in N dimensions (_chain_switching; the rejoining pitchfork is not solved there).
     """
     from ..numerics.continuation import _correct
 
@@ -184,14 +186,30 @@ def switch_branches(
         out.append(_asymmetric_branch(problem, result, label, w_star))
     side = "above" if out[0].values[1] > lam_star else "below"  # [0] is the pitchfork
     stable_side = special_point.get("stable_side", "neither")
-    criticality = (
+    by_side = (
         "subcritical"
         if side == stable_side
-        else ("supercritical" if stable_side != "neither" else "undetermined")
+        else ("supercritical" if stable_side != "neither" else "undecided")
     )
-    special_point["criticality"] = criticality
-    special_point.update(coefficient())
-    return out[0], out[1], criticality
+    nf = coefficient()
+    special_point.update(nf)
+    special_point.update(_combined(by_side, nf["normal_form_criticality"]))
+    return out[0], out[1], special_point["criticality"]
+
+
+def _combined(by_side, normal_form):
+    """The criticality from the branches' side where it is known, else the normal form's
+    where its coefficient decides (normal_form.DECIDED), else undecided; the method, and
+    whether the two agree where both decide (None where either does not)."""
+    known = ("subcritical", "supercritical")
+    if by_side in known:
+        crit, method = by_side, "asymmetric branches"
+    elif normal_form in known:
+        crit, method = normal_form, "normal form"
+    else:
+        crit, method = "undecided", None
+    agree = by_side == normal_form if by_side in known and normal_form in known else None
+    return {"criticality": crit, "criticality_method": method, "criticality_agrees": agree}
 
 
 def _switching(branch, special_point, model, rtol, atol):
