@@ -117,3 +117,40 @@ def test_switch_branches_combines_the_branches_side_with_the_normal_form():
     assert got["criticality"] == "subcritical" and got["criticality_method"] == "normal form"
     assert got["criticality_agrees"] is None
     assert _combined("undecided", "undecided")["criticality"] == "undecided"
+
+
+def test_a_curves_criticality_change_needs_both_sides_decided():
+    """Along a pitchfork curve a sign change of c is a change of criticality only where c
+    decides on both sides (|c| > 2 errors): from -10 +- 1 to 6.3e4 +- 5.5e4 (the noise of
+    an unresolved half map at gamma -> 0) it is not one."""
+    from types import SimpleNamespace
+
+    from swimcore.bifurcations import curves
+    from swimcore.numerics.continuation import ContinuationResult, Crossing, RawPoint
+
+    def point(lam, c, e):
+        info = SimpleNamespace(mesh=SimpleNamespace(K=1), nf=(c, e))
+        return RawPoint(np.array([3.14, 0.0, 1.0]), lam, info, np.zeros(3), np.zeros(4))
+
+    def coefficient(u, lam, info):
+        return {"criticality_coefficient": info.nf[0], "criticality_coefficient_error": info.nf[1]}
+
+    def curve(far):
+        problem = SimpleNamespace(
+            vary="gamma",
+            over="omega",
+            kind="pitchfork",
+            branch="backward",
+            criticality=True,
+            test_names=("criticality change",),
+            tangent_tests=(("turning point in omega", -1), ("turning point in gamma", -2)),
+            vary_range=None,
+            params=Params(6.0, 1.0, 1.0),
+            coefficient=coefficient,
+        )
+        pts = [point(1.2, -10.0, 1.0), point(0.8, *far)]
+        cross = Crossing("criticality change", 1, point(1.0, 1e-3, 0.5))
+        return curves._make_curve(problem, ContinuationResult(pts, [cross], "end"))
+
+    assert curve((8.0, 1.0)).special_points[0]["type"] == "criticality change"
+    assert curve((6.27e4, 5.5e4)).special_points[0]["type"] == "criticality undetermined"
