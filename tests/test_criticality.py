@@ -13,10 +13,10 @@ from swimcore.approximations.harmonic import criticality_hb
 from swimcore.bifurcations.branches import transition_numeric
 from swimcore.bifurcations.normal_form import (
     criticality,
+    null_vector,
     pitchfork_coefficient,
     simulated_criticality,
 )
-from swimcore.dynamics import shooting
 from swimcore.maps.gamma0 import gamma_c
 from swimcore.model.params import Params
 
@@ -31,17 +31,13 @@ def test_a_coefficient_decides_only_beyond_twice_its_error():
 
 
 def _pitchfork(params, vary):
-    """The pitchfork of the backward orbit near params' ``vary``: (params there, special
-    point, normal form, the coefficient in the coordinate along theta, c / q_theta^2)."""
+    """The pitchfork of the backward orbit near params' ``vary``: (params there, normal
+    form, the coefficient in the coordinate along theta, c / q_theta^2)."""
     near = getattr(params, vary)
     sp = transition_numeric(params, vary, near, "backward")["special_point"]
     p = params.replace(**{vary: sp["value"]})
     nf = pitchfork_coefficient(p, sp, "backward")
-    nodes = np.asarray(sp["nodes"], float).reshape(-1, 2)
-    seg = shooting.evaluate(p, nodes, "symmetric", shooting.Mesh(tuple(sp["mesh"])), 1e-12, 1e-14)
-    vals, vecs = np.linalg.eig(seg.log_monodromy().matrix())
-    q = np.real(vecs[:, int(np.argmin(np.abs(vals - 1.0)))])
-    return p, nf, nf["criticality_coefficient"] / (q[0] / np.linalg.norm(q)) ** 2
+    return p, nf, nf["criticality_coefficient"] / null_vector(p, sp)[0] ** 2
 
 
 #: the Fig. 4 pitchforks inside the harmonic balance's regime (omega > 1)

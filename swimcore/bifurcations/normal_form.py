@@ -137,6 +137,19 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
         return undetermined(exc)
 
 
+def null_vector(params, special_point, rtol=1e-12, atol=1e-14):
+    """q, the unit eigenvector of M_half for the multiplier +1 at the pitchfork
+    ``special_point`` (its nodes and mesh, at ``params``): the direction of the
+    coordinate eta of the coefficient c (z = z* + eta q).  c / q[0]^2 is the coefficient
+    in the coordinate along theta (the first harmonic balance's a0, criticality_hb)."""
+    params = as_params(params)
+    nodes, fractions = validate.special_point("special_point", special_point)
+    seg = shooting.evaluate(params, nodes, "symmetric", shooting.Mesh(fractions), rtol, atol)
+    vals, vecs = np.linalg.eig(seg.log_monodromy().matrix())
+    q = np.real(vecs[:, int(np.argmin(np.abs(vals - 1.0)))])
+    return q / np.linalg.norm(q)
+
+
 def undetermined(exc):
     """pitchfork_coefficient's result where the coefficient could not be computed."""
     return {

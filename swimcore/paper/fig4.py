@@ -8,6 +8,7 @@ import numpy as np
 
 from ..approximations.harmonic import (
     HarmonicBalanceProblem,
+    criticality_hb,
     hb1_asymmetric,
     hb1_symmetric,
     transition_asymptotic,
@@ -15,7 +16,9 @@ from ..approximations.harmonic import (
 )
 from ..bifurcations.asymmetric import switch_branches
 from ..bifurcations.branches import continue_branch
+from ..bifurcations.normal_form import null_vector
 from ..common import validate
+from ..model.params import Params
 from ..numerics.continuation import continuation
 from . import figures as F
 from .claims.rules import record_choice as _choice
@@ -110,6 +113,17 @@ def _same_branch(a, b):
     return close(a.values[0], eb) and close(b.values[0], ea) and side(a) == side(b)
 
 
+def _hb_criticality(params, vary, pf, sym):
+    """The first harmonic's criticality in closed form at the pitchfork ``pf``
+    (harmonic.criticality_hb: its cubic coefficient c = g T / (2 D)) beside the normal
+    form's coefficient in the same coordinate (along theta: c / q_theta^2)."""
+    hb = criticality_hb(params, vary, pf["value"])
+    c = pf.get("criticality_coefficient")
+    at = Params(**{**sym.fixed, vary: pf["value"]})
+    q = null_vector(at, pf)
+    return {**hb, "normal_form_c_theta": None if c is None else c / q[0] ** 2}
+
+
 def _pitchforks(sym, window, params, vary):
     """Every pitchfork of the symmetric backward branch ``sym`` in the window (Fig. 4): its
     criticality (from switch_branches: the side of the asymmetric orbits against the
@@ -157,6 +171,7 @@ def _pitchforks(sym, window, params, vary):
                 "normal_form_criticality": pf.get("normal_form_criticality"),
                 "stable_side": pf.get("stable_side"),
                 "hb": sol_hb.value if sol_hb.converged else math.nan,
+                "hb_criticality": _hb_criticality(params, vary, pf, sym),
                 "hb_message": sol_hb.message,
                 "asymptotic": sol_as.value if sol_as.converged else math.nan,
                 "asymptotic_message": sol_as.message,

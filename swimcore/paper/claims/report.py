@@ -107,17 +107,30 @@ def report(data, checklist, mode, seconds, beyond=()):
         "## Stability transitions of the backward orbit (Fig. 4 windows)",
         "",
         "| figure | varied | fixed | numeric | first harmonic (Eq. 15) | asymptotic "
-        "(Eq. 20) | criticality |",
-        "|---|---|---|---|---|---|---|",
+        "(Eq. 20) | criticality | normal form c +- error | c along theta: normal form / "
+        "first harmonic (closed form) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for tag, v in data["fig4"].items():
         fixed = ", ".join(f"{k} = {x:g}" for k, x in v["fixed"].items())
         for p in v["pitchfork_list"]:
+            hb = p["hb_criticality"]
             lines.append(
                 f"| 4({tag}) | {v['vary']} | {fixed} | {p['value']:.8f} | "
                 f"{_show(p['hb'], '.8f')} | {_show(p['asymptotic'], '.8f')} | "
-                f"{p['criticality']} |"
+                f"{p['criticality']} | {_show(p['coefficient'], '.4g')} +- "
+                f"{_show(p['coefficient_error'], '.2g')} | "
+                f"{_show(hb['normal_form_c_theta'], '.4g')} / {_show(hb['c'], '.4g')} "
+                f"({hb['criticality']}) |"
             )
+    lines += [
+        "",
+        "The criticality column is switch_branches' (the side of the asymmetric branches "
+        "against the stable side); the normal form decides only where |c| exceeds twice its "
+        "error (normal_form.DECIDED).  The first harmonic's cubic coefficient in closed "
+        "form (harmonic.criticality_hb: M0 = a0 (Q + g a0^2) of Eq. 12, c = g T / (2 D)) "
+        "is the normal form's counterpart in the coordinate along theta (c / q_theta^2).",
+    ]
     lines += [
         "",
         "## Optima (Fig. 5)",
