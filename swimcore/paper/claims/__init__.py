@@ -17,8 +17,9 @@ Verdicts (``VERDICTS``), over the points of the stated region:
   its numerical error of the threshold).
 
 A point where what the sentence speaks of is absent, or outside the regime the sentence
-itself names, is undecided like a point within the numerical margin, in every row
-(convention ``vacuous``). A row that reads a sentence one of several ways says how and
+itself names, is not a point where it fails: it is not counted, in every row (convention
+``vacuous``), and a claim that holds wherever it applies is supported there, the points
+left out named in its row. A row that reads a sentence one of several ways says how and
 why (``Claim.reading``: the report's 'How each sentence is read'). What the reproduction
 finds that the paper does not state is a ``Finding`` (``FINDINGS_BEYOND``, ``findings``):
 reported with its numbers under 'Findings beyond the paper', never given a verdict.
