@@ -484,6 +484,11 @@ def _realistic(data):
     "Gamma is a very sensitive parameter in the system.",
     "|d ln omega_c / d ln gamma| > 1 (convention 'sensitive') for the transition frequency omega_c",
     "every interior point of Fig. 3(b)'s lower boundary (central differences along it)",
+    reading="the sentence closes the paper's discussion of the stability transition, which "
+    "Fig. 3(b) draws against gamma: it is decided there, on the transition the paper "
+    "computes. The same elasticity along the gamma -> 0 lines (the report's gamma -> 0 "
+    "section, beyond the paper's figures) is cited with the same numbers the section "
+    "states, not counted",
 )
 def _sensitive_transition(data):
     s = data["sensitivity"]
