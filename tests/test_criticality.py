@@ -150,3 +150,13 @@ def test_a_curves_criticality_change_needs_both_sides_decided():
 
     assert curve((8.0, 1.0)).special_points[0]["type"] == "criticality change"
     assert curve((6.27e4, 5.5e4)).special_points[0]["type"] == "criticality undetermined"
+
+
+def test_simulated_criticality_refuses_what_it_cannot_use():
+    p = Params(1.0, 0.0736, 10.0)
+    with pytest.raises(ValueError, match="setting"):
+        simulated_criticality(p, "gamma", 0.0736, radius_typo=0.3)
+    with pytest.raises(ValueError, match="offset"):
+        simulated_criticality(p, "gamma", 0.0736, offset=-1.0)
+    with pytest.raises(ValueError, match="vary"):
+        simulated_criticality(p, "delta", 0.0736)

@@ -255,6 +255,13 @@ def simulated_criticality(params, vary, value, branch="backward", rtol=1e-11, at
     params = as_params(params)
     vary = validate.choice("vary", vary, PARAM_NAMES)
     center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
+    for k in kw:
+        validate.choice("setting", k, tuple(SIMULATION))
+        kw[k] = (
+            validate.integer(k, kw[k], 1, 10**7)
+            if k == "max_periods"
+            else validate.positive(k, kw[k])
+        )
     o = {**SIMULATION, **kw}
     out = {"periods": 0, "asymmetry": None, "side": None}
     orbit = None
