@@ -160,3 +160,20 @@ def test_simulated_criticality_refuses_what_it_cannot_use():
         simulated_criticality(p, "gamma", 0.0736, offset=-1.0)
     with pytest.raises(ValueError, match="vary"):
         simulated_criticality(p, "delta", 0.0736)
+
+
+@pytest.mark.parametrize(("start", "offset"), [(1e-6, 3e-2), (1e-8, 3e-3)])
+def test_the_flows_verdict_does_not_hang_on_its_settings(start, offset):
+    """At beta 6, omega 0.5 the iterates withdraw gradually (tens to hundreds of periods,
+    as ln(radius / start) / ln rho) whatever the start and the offset."""
+    g = 1.944048894e-3
+    r = simulated_criticality(Params(6.0, g, 0.5), "gamma", g, start=start, offset=offset)
+    assert r["simulated_criticality"] == "subcritical" and r["periods"] > 10
+
+
+def test_no_start_beside_an_orbit_that_grazes_the_equilibria():
+    """At beta / omega = 30 (gamma_c ~ 1e-7) the orbit passes within 1e-7 of theta =
+    +-pi/2: a start small against that is below rounding, so the flow decides nothing."""
+    g = 9.528e-8
+    r = simulated_criticality(Params(6.0, g, 0.2), "gamma", g)
+    assert r["simulated_criticality"].startswith("undecided (the orbit passes within")

@@ -224,6 +224,9 @@ def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13
 #: where the integral of theta over the period sits in the integrator's state (run at its
 #: STATE level: theta, phi, x, y, then the integrals of theta and phi)
 I_THETA_INTEGRAL = 4
+#: the smallest start simulated_criticality takes (a hundred times the integration's
+#: rounding at rtol 1e-11 and |z| ~ 5)
+MIN_START = 5e-9
 #: simulated_criticality's defaults: the relative offset of the varied parameter from the
 #: pitchfork, the start's distance from the symmetric orbit along its unstable Floquet
 #: vector, the distance at which the flow has left the symmetric orbit, the settling
@@ -241,17 +244,22 @@ def simulated_criticality(params, vary, value, branch="backward", rtol=1e-11, at
     """The criticality of the pitchfork of the symmetric orbit of ``branch`` at ``vary`` =
     ``value`` decided by the flow itself (a second method beside the normal form): on the
     side of the pitchfork where the symmetric orbit is unstable (``vary`` = value (1 -+
-    offset)), the stroboscopic map F is iterated from the orbit plus ``start`` times its
-    unstable Floquet vector, and each period's mean theta_n is read.  A supercritical
+    offset)), the stroboscopic map F is iterated from the orbit plus a small multiple of
+    its unstable Floquet vector, and each period's mean theta_n is read.  A supercritical
     pitchfork has stable asymmetric orbits on that side, their means c +- a0 with a0 ~
-    offset^(1/2): the iterates settle on one (|F(z) - z| < ``settled``, |theta_n - c|
-    within ``radius``).  A subcritical one has none there (its unstable asymmetric orbits
-    lie on the stable side): the iterates withdraw, |theta_n - c| > ``radius``.  (The
-    distance is measured on the mean, not on z(0): at gamma -> 0 every orbit passes the
-    equilibria theta = +-pi/2 at t = 0, the forward orbit within 5e-3 of the backward one
-    at beta 6, omega 0.5.)  Returns {"simulated_criticality": "subcritical" |
-    "supercritical" | "undecided (why)", "periods", "asymmetry" (the last |theta_n - c|),
-    "side" (the varied parameter's value there)}."""
+    offset^(1/2): the iterates settle on one (|F(z) - z| < ``settled`` and theta_n steady,
+    |theta_n - c| within ``radius`` and clear of the orbit's own).  A subcritical one has
+    none there (its unstable asymmetric orbits lie on the stable side): the iterates
+    withdraw, |theta_n - c| > ``radius``.
+
+    The distance is measured on the mean, not on z(0): at gamma -> 0 every orbit passes the
+    equilibria theta = +-pi/2 at t = 0 (the forward orbit within 5e-3 of the backward one
+    at beta 6, omega 0.5).  The start is ``start`` or, where the orbit passes nearer than
+    100 ``start`` to an equilibrium, 1 % of that distance (a perturbation as large as the
+    distance changes the passage itself: it is not beside the orbit); where that is below
+    MIN_START (rounding) the result is undecided.  Returns {"simulated_criticality":
+    "subcritical" | "supercritical" | "undecided (why)", "periods", "asymmetry" (the last
+    |theta_n - c|), "side" (the varied parameter's value there), "start"}."""
     params = as_params(params)
     vary = validate.choice("vary", vary, PARAM_NAMES)
     center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
@@ -263,7 +271,7 @@ def simulated_criticality(params, vary, value, branch="backward", rtol=1e-11, at
             else validate.positive(k, kw[k])
         )
     o = {**SIMULATION, **kw}
-    out = {"periods": 0, "asymmetry": None, "side": None}
+    out = {"periods": 0, "asymmetry": None, "side": None, "start": None}
     orbit = None
     for sign in (-1.0, 1.0):
         x = value * (1 + sign * o["offset"])
@@ -276,22 +284,42 @@ def simulated_criticality(params, vary, value, branch="backward", rtol=1e-11, at
     M = np.asarray(orbit.monodromy, float)
     if not np.all(np.isfinite(M)):
         return {**out, "simulated_criticality": "undecided (monodromy not representable)"}
+    start = min(o["start"], 1e-2 * orbit.equilibrium_distance)
+    out["start"] = start
+    if start < MIN_START:
+        return {
+            **out,
+            "simulated_criticality": (
+                f"undecided (the orbit passes within {orbit.equilibrium_distance:.1e} of "
+                "theta = +-pi/2: no start beside it above rounding)"
+            ),
+        }
     vals, vecs = np.linalg.eig(M)
     v = np.real(vecs[:, int(np.argmax(np.abs(vals)))])
     p, T = orbit.params, orbit.params.period
-    z = orbit.z0 + o["start"] * v / np.linalg.norm(v)
-    for n in range(1, o["max_periods"] + 1):
+
+    def period(z):
         r = run(p, z, T, rtol=rtol, atol=atol)
         if r["status"] != SUCCESS:
-            return {**out, "periods": n, "simulated_criticality": f"undecided ({r['message']})"}
-        new = np.array(r["y"][0:2], float)
-        step = math.hypot(math.remainder(new[0] - z[0], 2 * math.pi), new[1] - z[1])
+            raise shooting.IntegrationError(r["message"])
         a = abs(math.remainder(r["y"][I_THETA_INTEGRAL] / T - center, 2 * math.pi))
-        z, out["periods"], out["asymmetry"] = new, n, a
-        if a > o["radius"]:
-            return {**out, "simulated_criticality": "subcritical"}
-        if step < o["settled"] and a > 10 * o["start"]:
-            return {**out, "simulated_criticality": "supercritical"}
+        return np.array(r["y"][0:2], float), a
+
+    try:
+        _, a_orbit = period(orbit.z0)  # the orbit's own mean, as this integration reads it
+        z, prev = orbit.z0 + start * v / np.linalg.norm(v), math.nan
+        for n in range(1, o["max_periods"] + 1):
+            new, a = period(z)
+            step = math.hypot(math.remainder(new[0] - z[0], 2 * math.pi), new[1] - z[1])
+            z, out["periods"], out["asymmetry"] = new, n, a
+            if a > o["radius"]:
+                return {**out, "simulated_criticality": "subcritical"}
+            steady = abs(a - prev) <= 1e-3 * a
+            if step < o["settled"] and steady and a > 10 * (a_orbit + start):
+                return {**out, "simulated_criticality": "supercritical"}
+            prev = a
+    except shooting.IntegrationError as exc:
+        return {**out, "simulated_criticality": f"undecided ({exc})"}
     return {**out, "simulated_criticality": f"undecided (neither after {n} periods)"}
 
 
