@@ -14,9 +14,15 @@ so the period-2 points (the asymmetric orbits) lie where mu / c > 0: for c > 0 o
 where the symmetric orbit is unstable in q (supercritical), for c < 0 on the side where
 it is stable (subcritical).  B and C are central differences of H; the coefficient is
 computed at halving step sizes until two successive ones agree, and the difference of
-the best pair (plus rounding) is its error estimate; within that error of zero the
-pitchfork is "degenerate".  The same for a model of the family in N dimensions
-(chain_pitchfork_coefficient: H integrated by nlink, M_half from nshooting's segments).
+the best pair (plus rounding) is its error estimate.  The coefficient decides the
+criticality only where |c| exceeds DECIDED times its error; closer to zero it is
+"undecided", for a second method to decide (the side of the asymmetric branches,
+asymmetric.switch_branches; the flow beside the transition, ``simulated_criticality``).
+Where the differences of H are not resolved at any step (H strongly contracting onto a
+curve, gamma -> 0: H(z + eps q) - H(z) nearly independent of eps) successive steps give
+c ~ eps^-3 and an error of 7/8 |c|: undecided, whatever the sign.  The same for a
+model of the family in N dimensions (chain_pitchfork_coefficient: H integrated by nlink,
+M_half from nshooting's segments).
 """
 
 import math
@@ -26,8 +32,8 @@ import numpy as np
 from ..common import validate
 from ..dynamics import nlink, nshooting, shooting
 from ..dynamics.integrate import SUCCESS, run
-from ..dynamics.orbits import CENTERS
-from ..model.params import as_params
+from ..dynamics.orbits import CENTERS, find_orbit
+from ..model.params import PARAM_NAMES, as_params
 
 #: the finite-difference steps (in the units of z, |q| = 1), tried in turn: truncation
 #: errors O(eps^2), rounding errors 10 rtol |z| / eps^3 (below 1e-6 at rtol 1e-13 down to
@@ -36,6 +42,28 @@ from ..model.params import as_params
 STEPS = (4e-2, 2e-2, 1e-2, 5e-3, 2.5e-3)
 #: the relative difference of two successive steps at which the coefficient has converged
 CONVERGED = 1e-3
+#: the coefficient decides the criticality only where |c| > DECIDED * its error estimate
+DECIDED = 2.0
+
+
+def decided(c, err):
+    """Whether a coefficient ``c`` with error estimate ``err`` decides its sign (both
+    known, finite, |c| > DECIDED err)."""
+    return (
+        c is not None
+        and err is not None
+        and math.isfinite(c)
+        and math.isfinite(err)
+        and abs(c) > DECIDED * err
+    )
+
+
+def criticality(c, err):
+    """The criticality a coefficient gives: "supercritical" (c > 0), "subcritical" (c < 0)
+    where it is decided, else "undecided"."""
+    if not decided(c, err):
+        return "undecided"
+    return "supercritical" if c > 0 else "subcritical"
 
 
 def _half_map(params, center, rtol, atol):
@@ -95,7 +123,7 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
     """The normal-form coefficient c of a pitchfork of the symmetric orbit of ``branch``
     (``special_point`` as found by continuation: its "nodes" and "mesh"), its error, and
     the criticality it gives: {"criticality_coefficient", "criticality_coefficient_error",
-    "normal_form_criticality": "subcritical" | "supercritical" | "degenerate"}."""
+    "normal_form_criticality": "subcritical" | "supercritical" | "undecided"}."""
     params = as_params(params)
     nodes, fractions = validate.special_point("special_point", special_point)
     center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
@@ -107,6 +135,19 @@ def pitchfork_coefficient(params, special_point, branch, rtol=1e-13, atol=1e-15)
         return half_map_coefficient(_half_map(params, center, rtol, atol), nodes[0], Mh, rtol)
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
         return undetermined(exc)
+
+
+def null_vector(params, special_point, rtol=1e-12, atol=1e-14):
+    """q, the unit eigenvector of M_half for the multiplier +1 at the pitchfork
+    ``special_point`` (its nodes and mesh, at ``params``): the direction of the
+    coordinate eta of the coefficient c (z = z* + eta q).  c / q[0]^2 is the coefficient
+    in the coordinate along theta (the first harmonic balance's a0, criticality_hb)."""
+    params = as_params(params)
+    nodes, fractions = validate.special_point("special_point", special_point)
+    seg = shooting.evaluate(params, nodes, "symmetric", shooting.Mesh(fractions), rtol, atol)
+    vals, vecs = np.linalg.eig(seg.log_monodromy().matrix())
+    q = np.real(vecs[:, int(np.argmin(np.abs(vals - 1.0)))])
+    return q / np.linalg.norm(q)
 
 
 def undetermined(exc):
@@ -136,17 +177,10 @@ def half_map_coefficient(H, z, Mh, rtol):
     c_fine, err = _converged(
         lambda eps: _coefficient(H, z, A, q, p, eps), 10 * rtol * (1.0 + float(np.max(np.abs(z))))
     )
-    verdict = (
-        "degenerate"
-        if abs(c_fine) <= err or not math.isfinite(c_fine)
-        else "supercritical"
-        if c_fine > 0
-        else "subcritical"
-    )
     return {
         "criticality_coefficient": c_fine,
         "criticality_coefficient_error": err,
-        "normal_form_criticality": verdict,
+        "normal_form_criticality": criticality(c_fine, err),
     }
 
 
@@ -185,3 +219,123 @@ def chain_pitchfork_coefficient(model, params, special_point, center, rtol=1e-13
         )
     except (shooting.IntegrationError, np.linalg.LinAlgError) as exc:
         return undetermined(exc)
+
+
+#: where the integral of theta over the period sits in the integrator's state (run at its
+#: STATE level: theta, phi, x, y, then the integrals of theta and phi)
+I_THETA_INTEGRAL = 4
+#: the smallest start simulated_criticality takes (a hundred times the integration's
+#: rounding at rtol 1e-11 and |z| ~ 5)
+MIN_START = 5e-9
+#: simulated_criticality's defaults: the relative offset of the varied parameter from the
+#: pitchfork, the start's distance from the symmetric orbit along its unstable Floquet
+#: vector, the distance at which the flow has left the symmetric orbit, the settling
+#: tolerance of |F(z) - z|, and the most periods followed
+SIMULATION = {
+    "offset": 3e-2,
+    "start": 1e-5,
+    "radius": 0.3,
+    "settled": 1e-10,
+    "max_periods": 20000,
+}
+
+
+def simulated_criticality(params, vary, value, branch="backward", rtol=1e-11, atol=1e-13, **kw):
+    """The criticality of the pitchfork of the symmetric orbit of ``branch`` at ``vary`` =
+    ``value`` decided by the flow itself (a second method beside the normal form): on the
+    side of the pitchfork where the symmetric orbit is unstable (``vary`` = value (1 -+
+    offset)), the stroboscopic map F is iterated from the orbit plus a small multiple of
+    its unstable Floquet vector, and each period's mean theta_n is read.  A supercritical
+    pitchfork has stable asymmetric orbits on that side, their means c +- a0 with a0 ~
+    offset^(1/2): the iterates settle on one (|F(z) - z| < ``settled`` and theta_n steady,
+    |theta_n - c| within ``radius`` and clear of the orbit's own).  A subcritical one has
+    none there (its unstable asymmetric orbits lie on the stable side): the iterates
+    withdraw, |theta_n - c| > ``radius``.
+
+    The distance is measured on the mean, not on z(0): at gamma -> 0 every orbit passes the
+    equilibria theta = +-pi/2 at t = 0 (the forward orbit within 5e-3 of the backward one
+    at beta 6, omega 0.5).  The start is ``start`` or, where the orbit passes nearer than
+    100 ``start`` to an equilibrium, 1 % of that distance (a perturbation as large as the
+    distance changes the passage itself: it is not beside the orbit); where that is below
+    MIN_START (rounding) the result is undecided.  Returns {"simulated_criticality":
+    "subcritical" | "supercritical" | "undecided (why)", "periods", "asymmetry" (the last
+    |theta_n - c|), "side" (the varied parameter's value there), "start"}."""
+    params = as_params(params)
+    vary = validate.choice("vary", vary, PARAM_NAMES)
+    center = CENTERS[validate.choice("branch", branch, tuple(CENTERS))]
+    for k in kw:
+        validate.choice("setting", k, tuple(SIMULATION))
+        kw[k] = (
+            validate.integer(k, kw[k], 1, 10**7)
+            if k == "max_periods"
+            else validate.positive(k, kw[k])
+        )
+    o = {**SIMULATION, **kw}
+    out = {"periods": 0, "asymmetry": None, "side": None, "start": None}
+    orbit = None
+    for sign in (-1.0, 1.0):
+        x = value * (1 + sign * o["offset"])
+        got = find_orbit(params.replace(**{vary: x}), branch, rtol=rtol, atol=atol)
+        if got.converged and got.log_spectral_radius > 0:
+            orbit, out["side"] = got, x
+            break
+    if orbit is None:
+        return {**out, "simulated_criticality": "undecided (no unstable symmetric orbit beside)"}
+    M = np.asarray(orbit.monodromy, float)
+    if not np.all(np.isfinite(M)):
+        return {**out, "simulated_criticality": "undecided (monodromy not representable)"}
+    start = min(o["start"], 1e-2 * orbit.equilibrium_distance)
+    out["start"] = start
+    if start < MIN_START:
+        return {
+            **out,
+            "simulated_criticality": (
+                f"undecided (the orbit passes within {orbit.equilibrium_distance:.1e} of "
+                "theta = +-pi/2: no start beside it above rounding)"
+            ),
+        }
+    vals, vecs = np.linalg.eig(M)
+    v = np.real(vecs[:, int(np.argmax(np.abs(vals)))])
+    p, T = orbit.params, orbit.params.period
+
+    def period(z):
+        r = run(p, z, T, rtol=rtol, atol=atol)
+        if r["status"] != SUCCESS:
+            raise shooting.IntegrationError(r["message"])
+        a = abs(math.remainder(r["y"][I_THETA_INTEGRAL] / T - center, 2 * math.pi))
+        return np.array(r["y"][0:2], float), a
+
+    try:
+        _, a_orbit = period(orbit.z0)  # the orbit's own mean, as this integration reads it
+        z, prev = orbit.z0 + start * v / np.linalg.norm(v), math.nan
+        for n in range(1, o["max_periods"] + 1):
+            new, a = period(z)
+            step = math.hypot(math.remainder(new[0] - z[0], 2 * math.pi), new[1] - z[1])
+            z, out["periods"], out["asymmetry"] = new, n, a
+            if a > o["radius"]:
+                return {**out, "simulated_criticality": "subcritical"}
+            steady = abs(a - prev) <= 1e-3 * a
+            if step < o["settled"] and steady and a > 10 * (a_orbit + start):
+                return {**out, "simulated_criticality": "supercritical"}
+            prev = a
+    except shooting.IntegrationError as exc:
+        return {**out, "simulated_criticality": f"undecided ({exc})"}
+    return {**out, "simulated_criticality": f"undecided (neither after {n} periods)"}
+
+
+def decided_criticality(params, vary, value, normal_form, branch="backward"):
+    """The pitchfork's criticality and the method that decided it, given the normal
+    form's verdict ``normal_form`` there: the normal form where its coefficient decides
+    (DECIDED), else the flow beside the transition (simulated_criticality in ``vary``),
+    else undecided.  Returns {"criticality", "criticality_method": "normal form" |
+    "simulation" | None, "simulation": simulated_criticality's dict where it ran}."""
+    if normal_form in ("subcritical", "supercritical"):
+        return {"criticality": normal_form, "criticality_method": "normal form"}
+    sim = simulated_criticality(params, vary, value, branch)
+    got = sim["simulated_criticality"]
+    ok = got in ("subcritical", "supercritical")
+    return {
+        "criticality": got if ok else "undecided",
+        "criticality_method": "simulation" if ok else None,
+        "simulation": sim,
+    }

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from ..bifurcations import normal_form as NF
 from ..bifurcations.curves import transition_curve
 from ..dynamics.orbits import find_orbit
 from ..maps import gamma0 as G
@@ -21,6 +22,7 @@ from ..maps.atlas_plot import readable_log_ticks
 from ..maps.basins import basins
 from ..model.params import Params
 from .claims.rules import record_choice as _choice
+from .claims.speed import gamma0_sensitivity
 
 #: the atlas's gammas: 0 and a log grid down to 1e-4 (the paper's smallest nonzero gamma
 #: is 0.06); its window on log axes
@@ -82,6 +84,8 @@ def _compact(r):
         "normal_form_criticality",
         "criticality_coefficient",
         "criticality_coefficient_error",
+        "criticality",
+        "criticality_method",
         "unresolved",
     )
     return {k: r.get(k) for k in keep}
@@ -394,6 +398,29 @@ def _num(v, f=".4g"):
     return "-" if v is None else format(v, f)
 
 
+def _criticality(r):
+    """A root's criticality as the report states it: the decided one and its method, and
+    the normal-form coefficient with its error (it decides only beyond DECIDED errors)."""
+    c = (
+        f"normal-form c = {_num(r['criticality_coefficient'])} +- "
+        f"{_num(r['criticality_coefficient_error'], '.2g')}"
+    )
+    if r["criticality_method"] == "normal form":
+        return f"{r['criticality']} by the normal form, {c}"
+    if r["criticality_method"] == "simulation":
+        how = (
+            "withdraw from it"
+            if r["criticality"] == "subcritical"
+            else "settle on an asymmetric orbit beside it"
+        )
+        return (
+            f"{r['criticality']} by the flow beside the transition (the iterates started "
+            f"beside the unstable orbit {how}); the normal form undecided, {c}, "
+            f"|c| within {NF.DECIDED:g} errors of 0"
+        )
+    return f"criticality undecided (normal form: {c}; the flow beside it: undecided)"
+
+
 def section(data):
     """The report's "gamma -> 0" section, (title, markdown), from data["gamma0"]."""
     d = data["gamma0"]
@@ -404,9 +431,7 @@ def section(data):
         "",
         f"- At beta = 6, omega = 0.5 the backward orbit loses stability at gamma_c = "
         f"{_num(ip['gamma_c'], '.10g')} ({ip['type']}: multiplier {ip['multiplier']} "
-        f"of M; normal form {ip['normal_form_criticality']}, c = "
-        f"{_num(ip['criticality_coefficient'])} +- "
-        f"{_num(ip['criticality_coefficient_error'], '.2g')}).",
+        f"of M; {_criticality(ip)}).",
         f"- Atlas: beta {d['atlas']['beta']}, omega {d['atlas']['omega']} on log axes, "
         f"{d['atlas']['grid'][0]} x {d['atlas']['grid'][1]} points, at gamma "
         + ", ".join(
@@ -445,7 +470,11 @@ def section(data):
         name, value = next(iter(ln["fixed"].items()))
         found = [p for p in ln["points"] if p["gamma_c"] is not None and not p["unresolved"]]
         kinds = sorted(
-            {f"{p['type']} ({p['multiplier']}, {p['normal_form_criticality']})" for p in found}
+            {
+                f"{p['type']} ({p['multiplier']}, {p['criticality']}"
+                f"{'' if p['criticality_method'] is None else ' by ' + p['criticality_method']})"
+                for p in found
+            }
         )
         fp, fe = ln["fits"]["power"], ln["fits"]["exponential"]
 
@@ -499,6 +528,13 @@ def section(data):
         + ".",
     ]
     lines += [
+        "",
+        "The transition's sensitivity to gamma along the lines (Sec. 4: 'gamma is a very "
+        "sensitive parameter'; convention 'sensitive', |e| > 1; row "
+        "gamma_sensitive_transition cites the same numbers): "
+        f"{gamma0_sensitivity(data)}. Where the exponential law gamma_c ~ exp(p beta / "
+        "omega) holds, |d ln omega_c / d ln gamma| = omega / (|p| beta): below 1 for beta "
+        "/ omega > 1 / |p|.",
         "",
         "Roots not found or flagged are listed by status in data.json "
         "(`gamma0.lines`): 'unstable at the floor' (gamma_c below "

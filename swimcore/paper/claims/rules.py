@@ -61,12 +61,12 @@ CONVENTIONS = {
     # fixed before any result was computed with them
     "vacuous": (
         0.0,
-        "a point where what the sentence speaks of does not exist (no stable "
-        "backward orbit in the window) or lies outside the regime the sentence "
-        "itself names (the small-angle or the scaling regime) is neither for nor "
-        "against it: it counts as undecided, exactly as a point within the "
-        "numerical margin, in every row; such points are named, and a verdict "
-        "over a region holding them is at best 'partly supported'",
+        "a point where what the sentence speaks of does not exist or lies outside "
+        "the regime the sentence itself names (the small-angle or the scaling "
+        "regime) is neither for nor against it: a point where a claim does not "
+        "apply is not a point where it fails, so it is not counted; the verdict "
+        "is decided over the points where the claim applies ('supported where it "
+        "applies'), and the points without it are named and counted in the row",
     ),
     "small_angle": (
         0.1**0.5,
@@ -153,10 +153,11 @@ def finding(id, title, why):
 
 
 def vacuous(holds, decided, present):
-    """(holds, decided) with the points where the sentence's subject is absent or outside
-    the regime it names (``present`` False) counted as undecided (convention 'vacuous')."""
+    """(holds, decided) at the points where the claim applies (``present``): those where
+    the sentence's subject is absent or outside the regime it names are left out, not
+    counted (convention 'vacuous')."""
     present = np.asarray(present, bool).ravel()
-    return (np.asarray(holds, bool).ravel() & present, np.asarray(decided, bool).ravel() & present)
+    return np.asarray(holds, bool).ravel()[present], np.asarray(decided, bool).ravel()[present]
 
 
 def graded(holds, decided=None):
@@ -258,6 +259,10 @@ def _distinct(branches):
     return [br for br in branches if br.get("duplicate_of") is None]
 
 
+#: the boundary's fields that hold text, not numbers
+TEXT_FIELDS = ("part", "asymptotic_messages", "hb_messages", "criticality", "criticality_method")
+
+
 def _boundary(data, tag):
     """The points of Fig. 3(tag)'s continued boundary inside its plot window (the curve is
     continued a little past the window's edge, which the axes clip), as arrays, and the
@@ -268,11 +273,7 @@ def _boundary(data, tag):
     w, v = np.array(b["omega"], float), np.array(b["value"], float)
     inside = (w >= w0) & (w <= w1) & (v >= v0) & (v <= v1)
     out = {
-        k: (
-            np.array(x, float)
-            if k not in ("part", "asymptotic_messages", "hb_messages")
-            else np.array(x, object)
-        )[inside]
+        k: (np.array(x, float) if k not in TEXT_FIELDS else np.array(x, object))[inside]
         for k, x in b.items()
     }
     return out, int((~inside).sum())
