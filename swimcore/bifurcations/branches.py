@@ -173,6 +173,9 @@ class Branch:
     log_multipliers_error: np.ndarray = None
     #: its model of the family ({name, model_hash, n_links}: N columns; None: the paper's)
     model: dict = None
+    #: where the path leaves the half-period symmetry and goes on shot on the full
+    #: period: {from, to, at (the value), reason}; None where it keeps one formulation
+    formulation_switch: dict = None
 
     def __post_init__(self):
         n = len(self.values)
@@ -316,6 +319,9 @@ class Branch:
             "stop_reason": self.stop_reason,
             "points": points,
             "special_points": [dict(sp) for sp in self.special_points],
+            "formulation_switch": (
+                None if self.formulation_switch is None else dict(self.formulation_switch)
+            ),
             **({} if self.model is None else {"model": dict(self.model)}),
         }
 
@@ -422,6 +428,7 @@ class Branch:
                     get("X_error") if new else None,
                     get("log_multipliers_error") if new else None,
                     model,
+                    d.get("formulation_switch"),
                 )
             else:
                 with np.load(path, allow_pickle=False) as f:
@@ -455,6 +462,7 @@ class Branch:
                             )
                         ),
                         model,
+                        meta.get("formulation_switch"),
                     )
         except FileNotFoundError:
             raise ValueError(f"{path}: no such branch file") from None

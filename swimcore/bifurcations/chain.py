@@ -21,12 +21,15 @@ log moduli (finite however unstable the orbit), zero exactly where a multiplier 
   where the pair is complex.
 """
 
+import math
+
 import numpy as np
 
 from ..common import validate
 from ..dynamics import nlink, nshooting
 from ..dynamics.shooting import IntegrationError
 from ..model.params import PARAM_INDEX
+from ..model.spec import SAME_TILT
 from ..numerics.continuation import continuation, solve_at
 from ..numerics.differences import FIRST_STEP, derivative
 
@@ -77,9 +80,10 @@ class ChainProblem:
     dG/dlam the flow's model sensitivity dF_k/dq (nshooting.evaluate), exact as dF_k/dp
     is for the field's."""
 
-    def __init__(self, model, params, vary, kind, branch, center, integ, mesh):
+    def __init__(self, model, params, vary, kind, branch, center, integ, mesh, turn=0.0):
         self.model, self.params, self.vary, self.kind = model, params, vary, kind
         self.branch, self.center, self.integ, self.mesh = branch, center, integ, mesh
+        self.turn, self.lam0 = turn, value(model, params, vary)
         self.dimension = model.n_links
         self.q_index = None if vary in PARAM_INDEX else model.model_parameter_names.index(vary)
         self._last = (None, model)  # (lam, the model at lam): the last asked
@@ -103,6 +107,11 @@ class ChainProblem:
             self._last = (lam, moved(self.model, self.params, self.vary, lam)[0])
         return self._last[1]
 
+    def center_at(self, lam):
+        """The symmetry's theta_c at lam: it turns with the tilt of the only magnetised
+        link where that is varied (``path_symmetry``'s turn), else stays."""
+        return self.center + self.turn * (lam - self.lam0)
+
     def residual(self, u, lam):
         q = self.q_index is not None
         seg = nshooting.evaluate(
@@ -114,10 +123,13 @@ class ChainProblem:
             self.integ,
             model_sensitivities=q,
         )
+        dlam = column(seg, self.model, self.vary).copy()
+        # r_{K-1} = F_{K-1}(z_{K-1}) - S z_0 and S theta = 2 theta_c - theta
+        dlam[-self.dimension] -= 2.0 * self.turn
         return (
-            nshooting.residual(seg, u, self.kind, self.center),
+            nshooting.residual(seg, u, self.kind, self.center_at(lam)),
             nshooting.jacobian(seg, self.kind),
-            column(seg, self.model, self.vary),
+            dlam,
             seg,
         )
 
@@ -144,7 +156,7 @@ class ChainProblem:
             self.at(lam),
             self.branch,
             self.kind,
-            self.center,
+            self.center_at(lam),
             u,
             seg.mesh,
             self.integ,
@@ -236,6 +248,62 @@ def model_value(model, vary, lam, name):
     return lam
 
 
+def path_symmetry(model, vary):
+    """(kind, turn, reason) for a path of ``model``'s orbits in ``vary``.  The half-period
+    symmetry (ModelSpec.symmetry_angle: every magnetised link at one tilt modulo pi, no
+    ellipticity) holds along the whole path, or only at isolated values of it: kind
+    "symmetric" in the first case, "periodic" in the second, with ``reason`` saying why
+    (None where the model has no symmetry to leave).  ``turn`` is d theta_c / d vary: -1
+    where the tilt of the only magnetised link is varied (the chain turns with it, the
+    paper's orbit turned by -alpha), else 0."""
+    spec = model.spec
+    if not spec.has_symmetry:
+        return "periodic", 0.0, None
+    if vary in PARAM_INDEX:
+        return "symmetric", 0.0, None
+    key, index = vary.split("[")[0], None if "[" not in vary else int(vary[vary.index("[") + 1])
+    magnetised = [i for i, m in enumerate(spec.magnetization) if m != 0.0]
+    if key == "ellipticity":
+        return "periodic", 0.0, "an elliptic field (ellipticity != 0) has no half-period symmetry"
+    if key == "magnetization_angle" and index in magnetised:
+        if magnetised == [index]:
+            return "symmetric", -1.0, None
+        return (
+            "periodic",
+            0.0,
+            f"{vary} away from the other magnetised links' tilt (modulo pi) breaks "
+            f"the half-period symmetry",
+        )
+    if key == "magnetization" and index not in magnetised:
+        off = math.remainder(spec.magnetization_angle[index] - spec.symmetry_angle, math.pi)
+        if abs(off) > SAME_TILT:
+            return (
+                "periodic",
+                0.0,
+                f"{vary} != 0 magnetises link {index} at a tilt other than the other "
+                f"magnetised links' (modulo pi): no half-period symmetry",
+            )
+    return "symmetric", 0.0, None
+
+
+def _periodic_start(model, params, branch, start, integ):
+    """(nodes, mesh, center) of the branch's symmetric orbit at params (``_start``) shot on
+    the full period: where a path leaves the symmetric set it goes on from that orbit."""
+    nodes, mesh, center = _start(model, params, branch, "symmetric", start, integ)
+    try:
+        full_mesh, full = nshooting.mesh_for_growth(
+            model, params, nodes[:1], "periodic", nshooting.SINGLE, integ
+        )
+        full, _, _, ok, message = nshooting.newton(
+            model, params, full, "periodic", center, full_mesh, integ
+        )
+    except IntegrationError as exc:
+        ok, message = False, str(exc)
+    if not ok:
+        raise RuntimeError(f"the symmetric orbit could not be shot on the full period: {message}")
+    return full, full_mesh, center
+
+
 def continue_branch(
     params,
     vary,
@@ -258,16 +326,28 @@ def continue_branch(
     """branches.continue_branch for ``model`` (a Model other than the paper's, or any in
     a model parameter ``vary``; arguments validated there; ``make_branch``:
     branches._make_branch, given by it as this module is below it): ``kind`` "symmetric"
-    for a model without the half-period symmetry is full-period shooting
-    (family.find_orbit's convention: the branch's kind says which)."""
-    if not model.has_symmetry:
+    is full-period shooting where the symmetry does not hold along the path
+    (``path_symmetry``; family.find_orbit's convention: the branch's kind says which).  A
+    path that leaves the symmetric set at its start goes on from the symmetric orbit there,
+    shot on the full period, and its ``formulation_switch`` says so."""
+    path_kind, turn, reason = path_symmetry(model, vary)
+    switch = None
+    if kind == "symmetric" and path_kind == "periodic":
         kind = "periodic"
+        if reason is not None:
+            switch = {"from": "symmetric", "to": "periodic", "at": None, "reason": reason}
     integ = _integ(rtol, atol)
     lam0 = value(model, params, vary)
-    problem = ChainProblem(model, params, vary, kind, branch, None, integ, None)
-    nodes, problem.mesh, problem.center = _start(
-        problem.model_at(lam0), params, branch, kind, start, integ
+    problem = ChainProblem(
+        model, params, vary, kind, branch, None, integ, None, turn if kind == "symmetric" else 0.0
     )
+    at_start = problem.model_at(lam0)
+    if switch is None:
+        nodes, problem.mesh, problem.center = _start(at_start, params, branch, kind, start, integ)
+    else:
+        nodes, problem.mesh, problem.center = _periodic_start(
+            at_start, params, branch, start, integ
+        )
     result = continuation(
         problem,
         nodes.ravel(),
@@ -281,7 +361,11 @@ def continue_branch(
         progress=progress,
         bounds=(min(lam0, to), max(lam0, to)),
     )
-    return make_branch(problem, result, label or branch)
+    made = make_branch(problem, result, label or branch)
+    if switch is not None:
+        switch["at"] = float(lam0)
+        made.formulation_switch = switch
+    return made
 
 
 def crossing(model, params, special_point, kind, tolerance, branch):

@@ -275,6 +275,12 @@ def cmd_continue(args):
                 else ""
             )
         )
+        if br.formulation_switch is not None:
+            sw = br.formulation_switch
+            print(
+                f"  shot on the full period from {br.vary} = {sw['at']:.10g} on (not a "
+                f"bifurcation): {sw['reason']}"
+            )
         for sp in br.special_points:
             extra = f", {sp['criticality']}" if "criticality" in sp else ""
             print(f"  {sp['type']} at {br.vary} = {sp['value']:.10f}{extra}")

@@ -346,6 +346,23 @@ def _solve(model, params, start, method, center, integ, homotopy_steps):
     return res, res.message
 
 
+def period_x(model, params, z0, method, x, dx_dz, integ):
+    """(X, dX/dz0) over the period of the orbit from z0 from its shooting interval's x and
+    dx/dz0.  The half-period symmetry reflects the chain in the line at theta_c
+    (ModelSpec.symmetry_angle), which carries the half period's displacement d to its
+    mirror image in that line: X = 2 (d . e) e_x, e along the line.  Along the x axis
+    (the paper's and every untilted model) that is 2 x(T/2); a tilted line needs y(T/2),
+    which the flow does not carry, so the full period is integrated instead."""
+    if method != "symmetric":
+        return x, dx_dz
+    if model.spec.symmetry_angle == 0.0:
+        return 2.0 * x, 2.0 * dx_dz
+    m = flow_map(
+        params, z0, params.period, integ["rtol"], integ["atol"], integ["max_steps"], model=model
+    )
+    return m.x, m.dx_dz
+
+
 def log_floquet(monodromy, log_det, squared=False):
     """(multipliers, log moduli), largest first, of M (``squared``: of M^2, the full
     period of a symmetric orbit from its half period, dS = -I), M normalised before its
@@ -501,14 +518,13 @@ def _orbit(
         squared = method == "symmetric"
         mult, logs = log_floquet(m.monodromy, m.log_det, squared)
         M = m.monodromy @ m.monodromy if squared else m.monodromy
-        fac = 2.0 if squared else 1.0
-        X = fac * m.x
+        X, dX_dz = period_x(model, params, z, method, m.x, m.dx_dz, integ)
         # the means: exactly (theta_c, 0, ..., 0) by the symmetry, else the flow's
         z_mean = np.zeros(n) if squared else m.z_mean.copy()
         z_mean[0] = center if squared else m.z_mean[0]
         try:
             delta = np.linalg.solve(res.jacobian, res.r)
-            w = np.linalg.solve(res.jacobian.T, fac * m.dx_dz)
+            w = np.linalg.solve(res.jacobian.T, dX_dz)
             log_error = float(res.noise_floor + np.max(np.abs(delta)))
             x_error = float(abs(w @ res.r) + res.noise_floor * np.sum(np.abs(w)))
         except np.linalg.LinAlgError:

@@ -408,12 +408,13 @@ def orbit(
             )
     if converged:
         squared = kind == "symmetric"
-        fac = 2.0 if squared else 1.0
         phase, logs = seg.floquet(squared)
         P, s = seg.product()
         with np.errstate(over="ignore", invalid="ignore"):
             M = (P @ P) * math.exp(min(2 * s, 709.0)) if squared else P * math.exp(min(s, 709.0))
-        X = fac * float(np.sum(seg.x))
+        X, dX_dz = nlink.period_x(
+            model, params, nodes[0], kind, float(np.sum(seg.x)), seg.dx_dz.ravel(), integ
+        )
         # the means: exactly (theta_c, 0, ..., 0) by the symmetry, else the flow's
         z_mean = np.zeros(n) if squared else np.sum(seg.z_integral, axis=0) / T
         if squared:
@@ -422,7 +423,7 @@ def orbit(
         try:
             J = jacobian(seg, kind)
             delta = np.linalg.solve(J, r)
-            w = np.linalg.solve(J.T, fac * seg.dx_dz.ravel())
+            w = np.linalg.solve(J.T, np.pad(dX_dz, (0, J.shape[0] - len(dX_dz))))
             log_error = float(noise + np.max(np.abs(delta)))
             x_error = float(abs(w @ r) + noise * np.sum(np.abs(w)))
         except np.linalg.LinAlgError:

@@ -9,6 +9,7 @@ equal joints, only the head magnetised, along its axis); an empty file is the pa
 
 import hashlib
 import json
+import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -93,6 +94,11 @@ def _unit_first(key, values, what):
         raise ValueError(
             f"{key}[0] must be 1 ({key} are in units of {what}), got {validate.show(values[0])}"
         )
+
+
+#: magnetisation angles this close modulo pi are one tilt (ModelSpec.symmetry_angle): the
+#: rounding of an angle written as a + pi
+SAME_TILT = 1e-12
 
 
 @dataclass(frozen=True, init=False)
@@ -182,11 +188,30 @@ class ModelSpec:
         return len(self.lengths)
 
     @property
+    def symmetry_angle(self):
+        """The angle a in [0, pi) of the half-period symmetry, or None where there is none.
+
+        The internal dynamics are invariant under turning or reflecting the whole chain
+        except for the magnetic torques tau_i = M_i |B| sin(arg B - theta_i - alpha_i).
+        Without ellipticity B(t + T/2) is B(t) reflected in the x axis, and reflecting the
+        chain in the line at angle c (theta_i -> 2 c - theta_i) turns each tau_i into
+        -tau_i exactly where 2 (c + alpha_i) = 0 mod 2 pi.  So the symmetry
+        S(theta, phi) = (2 theta_c - theta, -phi) exists where every magnetised link's
+        alpha_i is one angle alpha modulo pi, with theta_c = -alpha or pi - alpha: a chain
+        whose magnetised links all carry the same tilt is the untilted chain turned by it
+        (the paper's swimmer with its head magnetised at alpha to its axis is the paper's
+        orbit turned by -alpha, V = V0 cos alpha).  A field with ellipticity has none."""
+        if self.ellipticity != 0.0:
+            return None
+        tilts = [a for m, a in zip(self.magnetization, self.magnetization_angle) if m != 0.0]
+        if any(abs(math.remainder(a - tilts[0], math.pi)) > SAME_TILT for a in tilts):
+            return None
+        return tilts[0] % math.pi
+
+    @property
     def has_symmetry(self):
-        """Whether the half-period symmetry exists: every magnetisation along its link's
-        axis and a field without ellipticity (then z -> -z, t -> t + T/2 maps solutions
-        to solutions, as for the paper's model)."""
-        return not any(self.magnetization_angle) and self.ellipticity == 0.0
+        """Whether the half-period symmetry exists (``symmetry_angle``)."""
+        return self.symmetry_angle is not None
 
     def as_dict(self):
         """The model written out: every key, lists as lists."""
