@@ -289,7 +289,7 @@ def path_symmetry(model, vary):
 def _periodic_start(model, params, branch, start, integ):
     """(nodes, mesh, center) of the branch's symmetric orbit at params (``_start``) shot on
     the full period: where a path leaves the symmetric set it goes on from that orbit."""
-    nodes, mesh, center = _start(model, params, branch, "symmetric", start, integ)
+    nodes, _, center = _start(model, params, branch, "symmetric", start, integ)
     try:
         full_mesh, full = nshooting.mesh_for_growth(
             model, params, nodes[:1], "periodic", nshooting.SINGLE, integ
