@@ -454,10 +454,25 @@ class ChainCurveProblem:
     the scale of gamma as gamma -> 0), a node's only through its own segment."""
 
     def __init__(
-        self, model, params, vary, over, branch, kind, shooting, center, integ, mesh, vary_range
+        self,
+        model,
+        params,
+        vary,
+        over,
+        branch,
+        kind,
+        shooting,
+        center,
+        integ,
+        mesh,
+        vary_range,
+        turns=(0.0, 0.0),
     ):
         self.model, self.params, self.vary, self.over = model, params, vary, over
         self.branch, self.kind, self.shooting, self.center = branch, kind, shooting, center
+        # theta_c turns with the tilt of the only magnetised link (path_symmetry)
+        self.turns = turns
+        self.origin = (value(model, params, vary), value(model, params, over))
         self.sigma = CURVE_SIGMA[shooting, kind]
         self.integ, self.mesh, self.vary_range = integ, mesh, vary_range
         self.dimension, self.criticality, self.test_names = model.n_links, False, ()
@@ -526,7 +541,15 @@ class ChainCurveProblem:
                 J[n, n] = d
             else:
                 Jl[n] = d
-        r = nshooting.residual(seg, nodes, self.shooting, self.center)
+        # r_{K-1} = F_{K-1}(z_{K-1}) - S z_0 and S theta = 2 theta_c - theta
+        J[n - self.dimension, n] -= 2.0 * self.turns[0]
+        Jl[n - self.dimension] -= 2.0 * self.turns[1]
+        center = (
+            self.center
+            + self.turns[0] * (v - self.origin[0])
+            + self.turns[1] * (lam - self.origin[1])
+        )
+        r = nshooting.residual(seg, nodes, self.shooting, center)
         return np.append(r, psi), J, Jl, seg
 
     def noise_floor(self, u, seg):
@@ -586,13 +609,23 @@ def transition_curve(
     required: the asymptotic guess, Eq. 20, is the paper's model's; ``transition_numeric``
     and ``make_curve``: branches' and curves._make_curve, given by curves as this module is
     below both).  ``vary`` and ``over`` may be model parameters (ChainCurveProblem.at).
-    The criticality along the curve is not computed."""
-    shooting = "symmetric" if model.has_symmetry else "periodic"
+    The criticality along the curve is not computed.  The curve is shot on the half
+    period where the symmetry holds along both parameters (``path_symmetry``), else on
+    the full period (a fold of the full period's multiplier +1; its
+    ``formulation_switch`` says why where the start has the symmetry)."""
+    paths = [path_symmetry(model, name) for name in (vary, over)]
+    shooting = "symmetric" if all(k == "symmetric" for k, _, _ in paths) else "periodic"
+    reason = next((why for _, _, why in paths if why is not None), None)
     if (shooting, kind) not in CURVE_SIGMA:
         raise validate.ArgumentError(
             "kind",
-            f"'pitchfork' needs the half-period symmetry, "
-            f"which model {model.name!r} lacks: use 'fold'",
+            "'pitchfork' needs the half-period symmetry along the curve, "
+            + (
+                f"which model {model.name!r} lacks"
+                if reason is None
+                else f"which the curve leaves ({reason})"
+            )
+            + ": use 'fold'",
         )
     start = value(model, params, over)
     near_model, near_params = moved(model, params, vary, near)
@@ -610,6 +643,12 @@ def transition_curve(
     sp = found["special_point"]
     integ = _integ(rtol, atol)
     center = float(nlink.static_equilibrium(model, params.gamma, branch)[0])
+    nodes, mesh = np.asarray(sp["nodes"], float), nshooting.Mesh(tuple(sp["mesh"]))
+    if found["branch"].kind != shooting:  # found on the half period: shot on the full
+        nodes = nodes.reshape(mesh.K, model.n_links)[:1]
+        mesh, nodes = nshooting.mesh_for_growth(
+            near_model, near_params, nodes, shooting, nshooting.SINGLE, integ
+        )
     problem = ChainCurveProblem(
         model,
         params,
@@ -620,10 +659,11 @@ def transition_curve(
         shooting,
         center,
         integ,
-        nshooting.Mesh(tuple(sp["mesh"])),
+        mesh,
         vary_range,
+        tuple(turn if shooting == "symmetric" else 0.0 for _, turn, _ in paths),
     )
-    got = problem.solve_point(np.append(np.asarray(sp["nodes"], float), sp["value"]), start)
+    got = problem.solve_point(np.append(np.ravel(nodes), sp["value"]), start)
     if got is None:
         raise RuntimeError(f"the {kind} at {vary} = {sp['value']:g} could not be refined")
     try:
@@ -644,4 +684,11 @@ def transition_curve(
         raise RuntimeError(f"the curve could not start: {exc}") from None
     curve = make_curve(problem, result)
     curve.model = model_info(model)
+    if shooting == "periodic" and reason is not None:
+        curve.formulation_switch = {
+            "from": "symmetric",
+            "to": "periodic",
+            "at": float(start),
+            "reason": reason,
+        }
     return curve

@@ -177,6 +177,9 @@ class Curve:
     raw: list = field(default=None, repr=False, compare=False)
     #: the model of the family ({name, model_hash, n_links}; None: the paper's)
     model: dict = None
+    #: where the curve leaves the half-period symmetry and is shot on the full period:
+    #: {from, to, at (the value of ``over``), reason}; None where it keeps one formulation
+    formulation_switch: dict = None
 
     def arrays(self):
         """(over values, vary values) along the curve, in order."""
@@ -228,6 +231,9 @@ class Curve:
             "points": list(self.points),
             "special_points": list(self.special_points),
             "stop_reason": self.stop_reason,
+            "formulation_switch": (
+                None if self.formulation_switch is None else dict(self.formulation_switch)
+            ),
         }
         if self.model is not None:
             d["model"] = dict(self.model)

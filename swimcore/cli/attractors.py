@@ -84,7 +84,8 @@ def cmd_attractors(args):
         for a in d["attractors"]:
             what = a["type"] + (f" k = {a['k']}" if a["type"] != "period-1" and "k" in a else "")
             if a["type"] == "period-1":
-                what += f" ({a['branch']})" if a["symmetric"] else " (asymmetric)"
+                kind = "symmetric" if a["symmetric"] else "asymmetric"
+                what += f" ({a['branch']}, {kind})" if a["branch"] else f" ({kind})"
             if "winding" in a and a["type"] in ("tumbling", "quasi-periodic"):
                 what += f", winding {a['winding']:.6g} per period"
             if "exponent" in a:

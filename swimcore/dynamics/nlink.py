@@ -363,6 +363,40 @@ def period_x(model, params, z0, method, x, dx_dz, integ):
     return m.x, m.dx_dz
 
 
+#: the largest change of z0 (radians) one step of ``_follow`` may make: a larger one has
+#: jumped to another orbit, and the step is halved
+FOLLOW_JUMP = 0.3
+
+
+def _follow(model, params, start, method, center, integ, steps):
+    """The orbit born from the static equilibrium ``start`` at beta = 0, followed in beta
+    up to params.beta in ``steps`` steps, a step halved (down to 1/64 of one) where Newton
+    fails or moves z0 by more than FOLLOW_JUMP.  Returns (_Newton or None, message)."""
+    z, beta, h, total, res = np.asarray(start, float), 0.0, params.beta / steps, 0, None
+    while beta < params.beta:
+        b = min(params.beta, beta + h)
+        try:
+            trial = _newton(model, params.replace(beta=float(b)), z, method, center, integ)
+        except IntegrationError as exc:
+            trial, why = None, str(exc)
+        if trial is not None and trial.converged and np.max(np.abs(trial.z - z)) <= FOLLOW_JUMP:
+            res, z, beta, total = trial, trial.z, b, total + trial.iterations
+            h = min(2 * h, params.beta / steps)
+            continue
+        if trial is not None:
+            why = trial.message if not trial.converged else "a jump to another orbit"
+        h /= 2
+        if h < params.beta / steps / 64:
+            message = f"{why} (while following beta up to {b:g} from the static equilibrium)"
+            if trial is not None:
+                trial.converged, trial.message = False, message
+            return trial, message
+    if res is None:  # beta = 0: the static equilibrium itself
+        return _solve(model, params, start, method, center, integ, 0)
+    res.iterations, res.message = total, "converged (followed from the static equilibrium)"
+    return res, res.message
+
+
 def log_floquet(monodromy, log_det, squared=False):
     """(multipliers, log moduli), largest first, of M (``squared``: of M^2, the full
     period of a symmetric orbit from its half period, dS = -I), M normalised before its
@@ -467,9 +501,15 @@ def find_orbit(
     )
     center = float(equilibrium[0])
     start = equilibrium if guess is None else guess
-    res, message = _solve(
-        model, params, start, method, center, integ, homotopy_steps if guess is None else 0
-    )
+    if method == "periodic" and guess is None and homotopy_steps > 0:
+        # without the symmetry the branch is the orbit continued from its static
+        # equilibrium (docs/models.md, 'Branches'): Newton from the equilibrium at the
+        # full beta may converge onto another orbit
+        res, message = _follow(model, params, start, method, center, integ, homotopy_steps)
+    else:
+        res, message = _solve(
+            model, params, start, method, center, integ, homotopy_steps if guess is None else 0
+        )
     return _orbit(
         model,
         params,

@@ -11,9 +11,11 @@ z_0 modulo 2 pi in theta; the block-cyclic system solved by shooting.solve_cycli
 its multipliers are those of the product of the k period Jacobians (floquet.py, in log
 form).  It is reported as
 
-- ``period-1`` (k = 1, m = 0), symmetric when it is one of the symmetric orbits of
-  find_orbit (half-period condition z(T/2) = S z(0), docs/design.md 'Symmetry'; its
-  ``branch`` forward or backward) and asymmetric otherwise;
+- ``period-1`` (k = 1, m = 0), with its ``branch`` forward or backward where it is the
+  orbit find_orbit gives for that branch (the orbit born from the branch's static
+  equilibrium) and None otherwise, and ``symmetric`` where that orbit is symmetric
+  (half-period condition z(T/2) = S z(0), docs/design.md 'Symmetry': a model without the
+  symmetry has branches of asymmetric orbits);
 - ``period-k`` (k > 1, m = 0);
 - ``tumbling`` (m != 0: theta advances by 2 pi m every k periods);
 
@@ -189,10 +191,7 @@ class Attractor:
             d["newton_residual"], d["newton_iterations"] = self.residual, self.iterations
             if self.log_multipliers[0] < LOG_EPSILON * self.k:
                 d["below_double_precision"] = True
-        if self.type == "period-1":
-            d["symmetric"] = self.symmetric
-            if self.branch is not None:
-                d["branch"] = self.branch
+        d["branch"], d["symmetric"] = self.branch, bool(self.symmetric)
         if self.exponent is not None:
             d["exponent"], d["exponent_error"] = self.exponent, self.exponent_error
         return d
@@ -262,7 +261,7 @@ def _recurrence(P, k_max, tol):
     return ks, adv
 
 
-def _confirm(fmap, k, m, nodes, s, symmetric):
+def _confirm(fmap, k, m, nodes, s, branches):
     """An Attractor from Newton on F^k, or None where Newton fails or the orbit is not
     stable (a recurrent orbit that is not an attractor is not classified)."""
     try:
@@ -273,7 +272,7 @@ def _confirm(fmap, k, m, nodes, s, symmetric):
         return None
     d = _minimal_period(z, max(s.tol, 10 * s.newton_tol, SAME_POINT))
     if d < k:  # Newton on F^k found an orbit of period d | k: solve that
-        return _confirm(fmap, d, m * d // k, z[:d], s, symmetric) if (m * d) % k == 0 else None
+        return _confirm(fmap, d, m * d // k, z[:d], s, branches) if (m * d) % k == 0 else None
     mult = multipliers(LogMonodromy.product(J, float(np.sum(logdet))))
     if not mult.log_spectral_radius < 0:
         return None
@@ -290,9 +289,9 @@ def _confirm(fmap, k, m, nodes, s, symmetric):
     )
     if kind == "period-1":
         a.symmetric, a.branch = False, None
-        for name, z0 in symmetric.items():
+        for name, (z0, symmetric) in branches.items():
             if _distance(z[0], np.asarray(z0)) < 1e-6:
-                a.symmetric, a.branch = True, name
+                a.symmetric, a.branch = symmetric, name
     return a
 
 
@@ -411,7 +410,7 @@ def classify(fmap, s):
         last[:, 0] = wrap_angle(last[:, 0])
         z[idx[~bad]] = last[~bad]
     found, reasons = [], {}
-    symmetric = fmap.symmetric_orbits()
+    branches = fmap.branch_orbits()
 
     def note(why, count):
         reasons[why] = reasons.get(why, 0) + int(count)
@@ -426,7 +425,7 @@ def classify(fmap, s):
             continue
         k, m = settled_k[i], settled_m[i]
         same = pending & (settled_k == k) & (settled_m == m)
-        a = _confirm(fmap, k, m, tails[i], s, symmetric)
+        a = _confirm(fmap, k, m, tails[i], s, branches)
         if a is None:
             near = same & (_distance(finals, finals[i]) < 1e-4)
             near[i] = True
@@ -449,7 +448,7 @@ def classify(fmap, s):
             a.count += int(hit.sum())
             rest = rest[~hit]
     if rest.size:
-        _non_periodic(fmap, s, rest, finals, found, note, symmetric)
+        _non_periodic(fmap, s, rest, finals, found, note, branches)
     note("an integration failed", failed.sum())
     reasons = {k: v for k, v in reasons.items() if v}
     classified = sum(a.count for a in found)
@@ -473,7 +472,7 @@ def classify(fmap, s):
     return Attractors(found, coverage, fmap.describe(), time.perf_counter() - t0)
 
 
-def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
+def _non_periodic(fmap, s, rest, finals, found, note, branches):
     """Record the trajectories still moving; those approaching a stable periodic orbit
     (``_approached``) are its; group the others by the cells they visit and give each
     group its Lyapunov exponent and type (module docstring)."""
@@ -483,7 +482,7 @@ def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
     rest, P = rest[ok], P[:, ok]
     moving = []
     for c in range(rest.size):
-        a = _approached(fmap, s, P[:, c], symmetric)
+        a = _approached(fmap, s, P[:, c], branches)
         if a is None:
             moving.append(c)
         else:
@@ -545,7 +544,7 @@ def _non_periodic(fmap, s, rest, finals, found, note, symmetric):
         )
 
 
-def _approached(fmap, s, path, symmetric):
+def _approached(fmap, s, path, branches):
     """The stable periodic orbit (k <= k_max) that a trajectory still moving approaches:
     Newton on F^k from its last k points, accepted where its last point is nearer the
     orbit than the point k_max + 1 periods before (or within tol of it).  A weakly
@@ -553,7 +552,7 @@ def _approached(fmap, s, path, symmetric):
     invariant circle, which has no stable orbit to approach."""
     for k in range(1, s.k_max + 1):
         m = int(round((path[-1, 0] - path[-1 - k, 0]) / TWO_PI))
-        a = _confirm(fmap, k, m, path[-k:], s, symmetric)
+        a = _confirm(fmap, k, m, path[-k:], s, branches)
         if a is None:
             continue
         before, last = (

@@ -29,8 +29,9 @@ class StroboscopicMap:
     - ``linear(z)``: (F(z), DF(z), log |det DF(z)|) at one point (IntegrationError or
       ArithmeticError where it cannot be computed);
 
-    and may give ``symmetric_orbits()``: {name: z0} of the known symmetric period-1 orbits
-    (a period-1 attractor at one of them is symmetric), and ``describe()``: a dict."""
+    and may give ``branch_orbits()``: {branch: (z0, symmetric)} of the forward and backward
+    orbits (a period-1 attractor at one of them is that branch's), and ``describe()``: a
+    dict."""
 
     def paths(self, Z, n):
         raise NotImplementedError
@@ -38,7 +39,7 @@ class StroboscopicMap:
     def linear(self, z):
         raise NotImplementedError
 
-    def symmetric_orbits(self):
+    def branch_orbits(self):
         return {}
 
     def describe(self):
@@ -114,7 +115,7 @@ class SwimmerMap(StroboscopicMap):
         y = r["y"]
         return y[0:2].copy(), y[2:6].reshape(2, 2).copy(), float(y[6])
 
-    def symmetric_orbits(self):
+    def branch_orbits(self):
         """The converged symmetric forward and backward orbits (find_orbit), by branch."""
         if self._symmetric is None:
             self._symmetric = {}
@@ -122,7 +123,7 @@ class SwimmerMap(StroboscopicMap):
                 o = find_orbit(self.params, branch)
                 if o.converged:
                     self._symmetric[branch] = o
-        return {b: o.z0 for b, o in self._symmetric.items()}
+        return {b: (o.z0, True) for b, o in self._symmetric.items()}
 
     def describe(self):
         return {
@@ -138,8 +139,7 @@ class ModelMap(StroboscopicMap):
     """F of a two-link model of the family (nlink.py: its compiled flow) at ``params``:
     the grid's trajectories at (rtol, atol), theta and phi alone (the flow's REDUCED
     level), one period at a time; ``linear`` with the monodromy and its log det by
-    Liouville at (newton_rtol, newton_atol).  A model with the half-period symmetry gives
-    its converged symmetric orbits (family find_orbit); any other none."""
+    Liouville at (newton_rtol, newton_atol).  Its branch orbits are nlink.find_orbit's."""
 
     def __init__(self, params, model, rtol=1e-7, atol=1e-9, newton_rtol=1e-11, newton_atol=1e-13):
         self.model = nlink.as_model(model)
@@ -154,7 +154,7 @@ class ModelMap(StroboscopicMap):
         self.params = as_params(params)
         self.rtol, self.atol = validate.tolerances(rtol, atol)
         self.newton_rtol, self.newton_atol = validate.tolerances(newton_rtol, newton_atol)
-        self._symmetric = None
+        self._branches = None
 
     def paths(self, Z, n):
         Z = np.asarray(Z, dtype=float).reshape(-1, 2)
@@ -194,15 +194,16 @@ class ModelMap(StroboscopicMap):
         )
         return m.z.copy(), m.monodromy.copy(), m.log_det
 
-    def symmetric_orbits(self):
-        if self._symmetric is None:
-            self._symmetric = {}
-            if self.model.has_symmetry:
-                for branch in ("forward", "backward"):
-                    o = nlink.find_orbit(self.params, branch, model=self.model)
-                    if o.converged:
-                        self._symmetric[branch] = o.z0
-        return dict(self._symmetric)
+    def branch_orbits(self):
+        """The converged forward and backward orbits (nlink.find_orbit: symmetric where the
+        model has the symmetry, else followed from the static equilibria), by branch."""
+        if self._branches is None:
+            self._branches = {}
+            for branch in ("forward", "backward"):
+                o = nlink.find_orbit(self.params, branch, model=self.model)
+                if o.converged:
+                    self._branches[branch] = (o.z0, o.method == "symmetric")
+        return dict(self._branches)
 
     def describe(self):
         return {
