@@ -11,12 +11,12 @@ from swimcore.approximations.hbnum import HarmonicSolution, harmonic_balance_orb
 from swimcore.dynamics import nlink
 from swimcore.model import Model
 from swimcore.model.params import Params
-from tests.test_nlink import THREE_LINK, _angles_close
+from tests.test_nlink import ASYMMETRIC, THREE_LINK, _angles_close
 
 #: a model with the symmetry and one without (as tests/test_chain_maps.py's)
 MODELS = {
     "three_link": (THREE_LINK, "backward"),
-    "tilted": (dict(magnetization_angle=[0.3, 0.0]), "forward"),
+    "tilted": (ASYMMETRIC, "forward"),
 }
 
 

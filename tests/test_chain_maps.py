@@ -19,16 +19,13 @@ from swimcore.maps.atlas import atlas
 from swimcore.maps.basins import basins
 from swimcore.model import Model
 from swimcore.model.params import Params
-from tests.test_nlink import THREE_LINK, VARIANTS, _angles_close
+from tests.test_nlink import ASYMMETRIC, THREE_LINK, VARIANTS, _angles_close
 
-#: a model with the symmetry (half-period shooting) and one without (full period), and
-#: the omega range of each atlas: below omega = 4 the tilted model has two backward orbits
-#: (at beta = 1, omega = 2 the continuation's stable one of theta mean 2.84, the branch's
-#: centre pi - 0.3, and an unstable one of mean 2.32 that the cold start's beta homotopy
-#: lands on), so a cold solve is no reference there
+#: a model with the symmetry (half-period shooting) and one without (full period: the
+#: head tilted, the tail magnetised along itself), and the omega range of each atlas
 MODELS = {
     "three_link": (THREE_LINK, (2.0, 12.0)),
-    "tilted": (dict(magnetization_angle=[0.3, 0.0]), (4.0, 12.0)),
+    "tilted": (ASYMMETRIC, (4.0, 12.0)),
 }
 
 

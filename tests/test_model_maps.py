@@ -17,7 +17,7 @@ from swimcore.maps.atlas import atlas
 from swimcore.model import Model
 from swimcore.model.params import Params
 from tests.test_chain import reference_rhs
-from tests.test_nlink import THREE_LINK
+from tests.test_nlink import ASYMMETRIC, THREE_LINK
 
 
 def _scipy_amplitudes(model, params, z0):
@@ -104,7 +104,7 @@ def test_paper_model_through_the_chain_tiles_gives_the_paper_atlas():
 
 
 def test_model_without_the_symmetry_says_why_no_asymmetric_exist():
-    model = Model(magnetization_angle=[0.3, 0.0])
+    model = Model(**ASYMMETRIC)
     ds = atlas(
         0.1,
         beta=(1.0, 2.0),

@@ -132,7 +132,9 @@ def test_content_hash_differs_for_another_model(change):
         ({}, True),
         (dict(magnetization=[1, 1]), True),
         (dict(lengths=[1, 2, 1]), True),
-        (dict(magnetization_angle=[0.0, 0.2]), False),
+        (dict(magnetization_angle=[0.0, 0.2]), True),  # the tail is not magnetised
+        (dict(magnetization_angle=[0.3, 0.0]), True),  # the paper's swimmer turned
+        (dict(magnetization=[1, 1], magnetization_angle=[0.0, 0.2]), False),
         (dict(ellipticity=0.5), False),
     ],
 )

@@ -37,6 +37,10 @@ VARIANTS = {
     "long_magnetised_tail_drag_1.5": dict(lengths=[1, 2], magnetization=[1, 1.4], drag_ratio=1.5),
     "tilted_elliptic": dict(magnetization_angle=[0.4, 0.0], ellipticity=0.5),
 }
+#: a model without the half-period symmetry, as plain as it comes: the head's magnetisation
+#: tilted, the tail's along it (two tilts; a tilt of the head alone is the paper's swimmer
+#: turned, which keeps the symmetry)
+ASYMMETRIC = dict(magnetization=[1.0, 0.3], magnetization_angle=[0.3, 0.0])
 #: where both orbits of a variant exist when not at P (the tilted magnetisation's backward
 #: orbit is lost between beta = 3 and 5: Newton from its equilibrium finds the forward one)
 AT = {"tilted_elliptic": Params(3.0, 1.0, 10.0)}

@@ -3,16 +3,18 @@ map with its N x N monodromy from the model package's compiled flow (derive/core
 Newton's single shooting, N log Floquet multipliers, V and X.
 
 The paper's model keeps its own path (orbits.py, integrate.py, shooting/); family.py's
-find_orbit, flow_map and stroboscopic_map (swimcore's) send any other model here.  A model with the
-half-period symmetry
-(ModelSpec.has_symmetry: every magnetisation along its link, no ellipticity) has symmetric
-orbits z(t + T/2) = S z(t), S(theta, phi_1..phi_{N-1}) = (2 theta_c - theta, -phi_1, ...,
--phi_{N-1}) (the paper's symmetry of docs/design.md, 'Symmetry', for N links), and is shot
-on the half period; any other on the full period F(z) = z.  Without a guess Newton starts
-from the branch's static equilibrium (beta = 0: forward, the chain's net magnetisation
-along +x; backward, along -x), and where that fails follows the orbit from small beta, as
-orbits.find_orbit does.  Single shooting only: an orbit whose monodromy overflows over one
-(half) period is reported as not converged (multiple shooting is the paper's path alone).
+find_orbit, flow_map and stroboscopic_map (swimcore's) send any other model here.  A model
+with the half-period symmetry (ModelSpec.symmetry_angle: every magnetised link at one tilt
+modulo pi, no ellipticity) has symmetric orbits z(t + T/2) = S z(t),
+S(theta, phi_1..phi_{N-1}) = (2 theta_c - theta, -phi_1, ..., -phi_{N-1}) (the paper's
+symmetry of docs/design.md, 'Symmetry', for N links; theta_c turned by the tilt), and is
+shot on the half period; any other on the full period F(z) = z.  Without a guess Newton
+starts from the branch's static equilibrium (beta = 0: forward, the chain's net
+magnetisation along +x; backward, along -x), and where that fails follows the orbit from
+small beta, as orbits.find_orbit does; on the full period the orbit is always followed
+from the equilibrium (the branch's definition: Newton there at the full beta may find
+another orbit).  Single shooting only: an orbit whose monodromy overflows over one (half)
+period is reported as not converged (multiple shooting is the paper's path alone).
 
 The map, its Newton and the orbit it returns are one computation, which reads best whole.
 """

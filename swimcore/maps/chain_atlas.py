@@ -32,7 +32,6 @@ from ..model.params import Params
 from . import walk
 from .grid import (
     BRANCHES,
-    CENTERS,
     NOT_ATTEMPTED,
     _grid,
     _orbit_settings,
@@ -105,7 +104,7 @@ def amplitudes(model, params, orbit, n, rtol):
     symmetric = orbit.method == "symmetric"
     ref = np.zeros(model.n_links)
     if symmetric:
-        ref[0] = CENTERS[orbit.branch]
+        ref[0] = orbit.theta_mean  # theta_c exactly (a tilted chain's turned by its tilt)
     end = params.period * (0.5 if symmetric else 1.0)
     atol = rtol * 1e-2
     ts = walk.linspace(0.0, end, n + 1)
