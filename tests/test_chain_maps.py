@@ -22,21 +22,25 @@ from swimcore.model.params import Params
 from tests.test_nlink import ASYMMETRIC, THREE_LINK, VARIANTS, _angles_close
 
 #: a model with the symmetry (half-period shooting) and one without (full period: the
-#: head tilted, the tail magnetised along itself), and the omega range of each atlas
+#: head tilted, the tail magnetised along itself), and the beta and omega ranges of each
+#: atlas: at beta = 2.5, omega = 4 or 6 the model without the symmetry has two backward
+#: orbits 0.7 apart in theta0, the walk's from its neighbour at beta = 1 and the
+#: branch's (find_orbit's, continued from the static equilibrium; continue_branch from
+#: beta = 0.05 agrees), so a cold solve is no reference for the walk's coarse steps there
 MODELS = {
-    "three_link": (THREE_LINK, (2.0, 12.0)),
-    "tilted": (ASYMMETRIC, (4.0, 12.0)),
+    "three_link": (THREE_LINK, (1.0, 4.0), (2.0, 12.0)),
+    "tilted": (ASYMMETRIC, (1.0, 2.0), (4.0, 12.0)),
 }
 
 
 @pytest.mark.parametrize("name", MODELS)
 def test_atlas_points_are_cold_orbits(name, tmp_path):
-    spec, omega = MODELS[name]
+    spec, beta, omega = MODELS[name]
     model = Model(**spec) if isinstance(spec, dict) else Model(spec)
     out = tmp_path / "a.nc"
     atlas(
         0.1,
-        beta=(1.0, 4.0),
+        beta=beta,
         omega=omega,
         grid=(3, 3),
         log="omega",

@@ -141,6 +141,17 @@ def test_continuing_the_tilt_down_on_another_model():
     assert np.max(np.abs(b.z0[:, 1] - ref.z0[1])) < 1e-10
 
 
+def test_continuing_the_tilt_through_zero():
+    """From -0.5 to 0.5 through the untilted model: the symmetry throughout (the centre
+    turning), no bifurcation at 0, V = V0 cos alpha."""
+    p = Params(10.0, 1.0, 10.0)
+    ref = nlink.find_orbit(p, "backward", model=PAPER)
+    b = continue_branch(p, "magnetization_angle[0]", 0.5, "backward", model=tilted(PAPER, -0.5))
+    assert b.special_points == [] and b.kind == "symmetric" and b.values[0] == -0.5
+    assert np.min(np.abs(b.values)) < 0.1
+    assert np.max(np.abs(b.V - ref.V * np.cos(b.values))) < 1e-10
+
+
 def assert_orbits(branch, model_at, params, count=3):
     """Points of a full-period branch are orbits: |z(T) - z0| by scipy's integration."""
     for i in np.linspace(0, len(branch) - 1, count).astype(int):

@@ -365,30 +365,39 @@ def period_x(model, params, z0, method, x, dx_dz, integ):
     return m.x, m.dx_dz
 
 
-#: the largest change of z0 (radians) one step of ``_follow`` may make: a larger one has
-#: jumped to another orbit, and the step is halved
+#: the largest change of z0 (radians) one step of ``_follow`` may make beyond its
+#: predictor: a larger one has jumped to another orbit, and the step is halved
 FOLLOW_JUMP = 0.3
+#: Newton iterations per step of ``_follow`` (from its predictor a step converges in a few;
+#: more only spend time where the branch ends) and its smallest step, a fraction of one
+FOLLOW_ITERATIONS = 10
+FOLLOW_SMALLEST = 1 / 16
 
 
 def _follow(model, params, start, method, center, integ, steps):
     """The orbit born from the static equilibrium ``start`` at beta = 0, followed in beta
-    up to params.beta in ``steps`` steps, a step halved (down to 1/64 of one) where Newton
-    fails or moves z0 by more than FOLLOW_JUMP.  Returns (_Newton or None, message)."""
-    z, beta, h, total, res = np.asarray(start, float), 0.0, params.beta / steps, 0, None
+    up to params.beta in ``steps`` steps from the secant predictor, a step halved (down to
+    FOLLOW_SMALLEST of one) where Newton fails or lands more than FOLLOW_JUMP from the
+    predictor.  Returns (_Newton or None, message)."""
+    step_integ = {**integ, "max_iter": min(integ["max_iter"], FOLLOW_ITERATIONS)}
+    full = params.beta / steps
+    z, slope, beta, h, total, res = np.asarray(start, float), 0.0, 0.0, full, 0, None
     while beta < params.beta:
         b = min(params.beta, beta + h)
+        guess = z + slope * (b - beta)
         try:
-            trial = _newton(model, params.replace(beta=float(b)), z, method, center, integ)
+            trial = _newton(model, params.replace(beta=float(b)), guess, method, center, step_integ)
         except IntegrationError as exc:
             trial, why = None, str(exc)
-        if trial is not None and trial.converged and np.max(np.abs(trial.z - z)) <= FOLLOW_JUMP:
+        if trial is not None and trial.converged and np.max(np.abs(trial.z - guess)) <= FOLLOW_JUMP:
+            slope = (trial.z - z) / (b - beta)
             res, z, beta, total = trial, trial.z, b, total + trial.iterations
-            h = min(2 * h, params.beta / steps)
+            h = min(2 * h, full)
             continue
         if trial is not None:
             why = trial.message if not trial.converged else "a jump to another orbit"
         h /= 2
-        if h < params.beta / steps / 64:
+        if h < full * FOLLOW_SMALLEST:
             message = f"{why} (while following beta up to {b:g} from the static equilibrium)"
             if trial is not None:
                 trial.converged, trial.message = False, message
