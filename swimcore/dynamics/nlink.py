@@ -404,8 +404,24 @@ def _follow(model, params, start, method, center, integ, steps):
             return trial, message
     if res is None:  # beta = 0: the static equilibrium itself
         return _solve(model, params, start, method, center, integ, 0)
-    res.iterations, res.message = total, "converged (followed from the static equilibrium)"
+    res = _polish(model, params, res, method, center, integ)
+    res.iterations, res.message = total + 1, "converged (followed from the static equilibrium)"
     return res, res.message
+
+
+def _polish(model, params, res, method, center, integ):
+    """One more Newton step from a converged ``res`` (kept where it lowers the residual):
+    from a close predictor Newton stops just under its bound, a step more puts the orbit
+    at the accuracy a cold Newton's last, quadratic, step gives."""
+    try:
+        z = res.z + np.linalg.solve(res.jacobian, -res.r)
+        r, J, noise = _conditions(model, params, z, method, center, integ)
+    except (np.linalg.LinAlgError, IntegrationError):
+        return res
+    norm = float(np.max(np.abs(r)))
+    if not norm < res.residual:
+        return res
+    return _Newton(z, norm, res.iterations, True, res.message, J, r, noise)
 
 
 def log_floquet(monodromy, log_det, squared=False):
