@@ -28,6 +28,7 @@ import numpy as np
 from ..common import validate
 from ..dynamics import nlink, nshooting
 from ..dynamics.shooting import IntegrationError
+from ..model.model import parse_parameter
 from ..model.params import PARAM_INDEX
 from ..model.spec import SAME_TILT
 from ..numerics.continuation import continuation, solve_at
@@ -261,7 +262,7 @@ def path_symmetry(model, vary):
         return "periodic", 0.0, None
     if vary in PARAM_INDEX:
         return "symmetric", 0.0, None
-    key, index = vary.split("[")[0], None if "[" not in vary else int(vary[vary.index("[") + 1])
+    key, index = parse_parameter(vary, model.n_links)
     magnetised = [i for i, m in enumerate(spec.magnetization) if m != 0.0]
     if key == "ellipticity":
         return "periodic", 0.0, "an elliptic field (ellipticity != 0) has no half-period symmetry"

@@ -94,7 +94,7 @@ class Model:
 
     def value(self, name):
         """The value of a model parameter (``lengths[1]``, ``drag_ratio``, ...)."""
-        key, index = _parse(name, self.n_links)
+        key, index = parse_parameter(name, self.n_links)
         v = getattr(self.spec, key)
         return float(v if index is None else v[index])
 
@@ -108,7 +108,7 @@ class Model:
             )
         keys = self.spec.as_dict()
         for key, v in values.items():
-            field, index = _parse(key, self.n_links, name)
+            field, index = parse_parameter(key, self.n_links, name)
             if index is None:
                 keys[field] = v
             else:
@@ -194,7 +194,7 @@ class Model:
         return self._function("rhs_model_sensitivities")
 
 
-def _parse(name, n, argument=None):
+def parse_parameter(name, n, argument=None):
     """(model file key, index or None) of a model parameter's name; one-line errors
     naming it (and ``argument``, where given)."""
     where = f"{argument}: " if argument else ""
