@@ -507,8 +507,8 @@ def find_orbit(
         raise validate.ArgumentError(
             "method",
             f"'symmetric' needs the half-period symmetry, "
-            f"which model {model.name!r} lacks (a tilted "
-            f"magnetisation or an elliptic field): use "
+            f"which model {model.name!r} lacks (magnetised "
+            f"links at different tilts or an elliptic field): use "
             f"'periodic'",
         )
     guess = None if guess is None else validate.point("guess", guess, n)
@@ -691,10 +691,11 @@ def orbit_derivatives(orbit, rtol=None, atol=None):
     """dz0, dV and dX of a converged ChainOrbit with respect to (beta, gamma, omega) and
     the model parameters q, by the implicit function theorem on the full-period condition
     r(z0, p) = z(T; z0, p) - z0 = 0 (for a symmetric orbit too: a magnetisation angle or
-    the ellipticity breaks the half-period symmetry, and the half-period condition has no
-    solution off it): dz0/dp = -(Phi - I)^-1 dr/dp with dr/dp = dz/dp at fixed T (the
-    flow's sensitivities; dz/dq for the model's own) plus zdot(T) dT/domega for omega
-    (T = 2 pi / omega).  X = x(T) moves with z0 (dx/dz0), p and T, and V = X / T."""
+    the ellipticity may break the half-period symmetry or turn its centre, and the
+    half-period condition at a fixed centre has no solution there):
+    dz0/dp = -(Phi - I)^-1 dr/dp with dr/dp = dz/dp at fixed T (the flow's sensitivities;
+    dz/dq for the model's own) plus zdot(T) dT/domega for omega (T = 2 pi / omega).
+    X = x(T) moves with z0 (dx/dz0), p and T, and V = X / T."""
     if not orbit.converged:
         raise ValueError("orbit must be a converged orbit")
     model, params = orbit.model, orbit.params
