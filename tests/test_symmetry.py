@@ -18,6 +18,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from swimcore.bifurcations.branches import Branch, continue_branch, transition_numeric
+from swimcore.bifurcations.optimize import optimize
 from swimcore.dynamics import nlink
 from swimcore.maps.attractors import attractors
 from swimcore.model import Model
@@ -226,6 +227,31 @@ def test_a_branch_without_the_symmetry_is_the_orbit_from_its_static_equilibrium(
     assert b.values[-1] == pytest.approx(beta)
     assert abs(b.V[-1] - o.V) < 1e-9
     assert abs(math.remainder(b.z0[-1, 0] - o.z0[0], 2 * math.pi)) < 1e-8
+
+
+@pytest.mark.slow
+def test_optimize_over_a_model_without_the_symmetry_stays_on_the_branch():
+    """The fastest backward gait over the tail's magnetisation of a model without the
+    symmetry at (10, 1, 10): its orbit is the branch's (continue_branch in beta from
+    0.2 at the optimum's model reaches the same orbit), not an orbit Newton finds from
+    the static equilibrium at the full beta."""
+    model = PAPER.with_values(ASYMMETRIC)
+    fixed = {"beta": 10.0, "gamma": 1.0, "omega": 10.0}
+    r = optimize(
+        "speed",
+        ["magnetization[1]"],
+        [(0.2, 0.4)],
+        fixed,
+        "backward",
+        grid=3,
+        starts=1,
+        check_boundary=False,
+        model=model,
+    )
+    b = continue_branch(Params(0.2, 1.0, 10.0), "beta", 10.0, "backward", model=r.orbit.model)
+    assert b.values[-1] == pytest.approx(10.0)
+    assert abs(b.V[-1] - r.orbit.V) < 1e-9
+    assert abs(math.remainder(b.z0[-1, 0] - r.orbit.z0[0], 2 * math.pi)) < 1e-8
 
 
 def test_attractors_are_labelled_by_their_branch():
