@@ -3,16 +3,18 @@ map with its N x N monodromy from the model package's compiled flow (derive/core
 Newton's single shooting, N log Floquet multipliers, V and X.
 
 The paper's model keeps its own path (orbits.py, integrate.py, shooting/); family.py's
-find_orbit, flow_map and stroboscopic_map (swimcore's) send any other model here.  A model with the
-half-period symmetry
-(ModelSpec.has_symmetry: every magnetisation along its link, no ellipticity) has symmetric
-orbits z(t + T/2) = S z(t), S(theta, phi_1..phi_{N-1}) = (2 theta_c - theta, -phi_1, ...,
--phi_{N-1}) (the paper's symmetry of docs/design.md, 'Symmetry', for N links), and is shot
-on the half period; any other on the full period F(z) = z.  Without a guess Newton starts
-from the branch's static equilibrium (beta = 0: forward, the chain's net magnetisation
-along +x; backward, along -x), and where that fails follows the orbit from small beta, as
-orbits.find_orbit does.  Single shooting only: an orbit whose monodromy overflows over one
-(half) period is reported as not converged (multiple shooting is the paper's path alone).
+find_orbit, flow_map and stroboscopic_map (swimcore's) send any other model here.  A model
+with the half-period symmetry (ModelSpec.symmetry_angle: every magnetised link at one tilt
+modulo pi, no ellipticity) has symmetric orbits z(t + T/2) = S z(t),
+S(theta, phi_1..phi_{N-1}) = (2 theta_c - theta, -phi_1, ..., -phi_{N-1}) (the paper's
+symmetry of docs/design.md, 'Symmetry', for N links; theta_c turned by the tilt), and is
+shot on the half period; any other on the full period F(z) = z.  Without a guess Newton
+starts from the branch's static equilibrium (beta = 0: forward, the chain's net
+magnetisation along +x; backward, along -x), and where that fails follows the orbit from
+small beta, as orbits.find_orbit does; on the full period the orbit is always followed
+from the equilibrium (the branch's definition: Newton there at the full beta may find
+another orbit).  Single shooting only: an orbit whose monodromy overflows over one (half)
+period is reported as not converged (multiple shooting is the paper's path alone).
 
 The map, its Newton and the orbit it returns are one computation, which reads best whole.
 """
@@ -347,6 +349,82 @@ def _solve(model, params, start, method, center, integ, homotopy_steps):
     return res, res.message
 
 
+def period_x(model, params, z0, method, x, dx_dz, integ):
+    """(X, dX/dz0) over the period of the orbit from z0 from its shooting interval's x and
+    dx/dz0.  The half-period symmetry reflects the chain in the line at theta_c
+    (ModelSpec.symmetry_angle), which carries the half period's displacement d to its
+    mirror image in that line: X = 2 (d . e) e_x, e along the line.  Along the x axis
+    (the paper's and every untilted model) that is 2 x(T/2); a tilted line needs y(T/2),
+    which the flow does not carry, so the full period is integrated instead."""
+    if method != "symmetric":
+        return x, dx_dz
+    if model.spec.symmetry_angle == 0.0:
+        return 2.0 * x, 2.0 * dx_dz
+    m = flow_map(
+        params, z0, params.period, integ["rtol"], integ["atol"], integ["max_steps"], model=model
+    )
+    return m.x, m.dx_dz
+
+
+#: the largest change of z0 (radians) one step of ``_follow`` may make beyond its
+#: predictor: a larger one has jumped to another orbit, and the step is halved
+FOLLOW_JUMP = 0.3
+#: Newton iterations per step of ``_follow`` (from its predictor a step converges in a few;
+#: more only spend time where the branch ends) and its smallest step, a fraction of one
+FOLLOW_ITERATIONS = 10
+FOLLOW_SMALLEST = 1 / 16
+
+
+def _follow(model, params, start, method, center, integ, steps):
+    """The orbit born from the static equilibrium ``start`` at beta = 0, followed in beta
+    up to params.beta in ``steps`` steps from the secant predictor, a step halved (down to
+    FOLLOW_SMALLEST of one) where Newton fails or lands more than FOLLOW_JUMP from the
+    predictor.  Returns (_Newton or None, message)."""
+    step_integ = {**integ, "max_iter": min(integ["max_iter"], FOLLOW_ITERATIONS)}
+    full = params.beta / steps
+    z, slope, beta, h, total, res = np.asarray(start, float), 0.0, 0.0, full, 0, None
+    while beta < params.beta:
+        b = min(params.beta, beta + h)
+        guess = z + slope * (b - beta)
+        try:
+            trial = _newton(model, params.replace(beta=float(b)), guess, method, center, step_integ)
+        except IntegrationError as exc:
+            trial, why = None, str(exc)
+        if trial is not None and trial.converged and np.max(np.abs(trial.z - guess)) <= FOLLOW_JUMP:
+            slope = (trial.z - z) / (b - beta)
+            res, z, beta, total = trial, trial.z, b, total + trial.iterations
+            h = min(2 * h, full)
+            continue
+        if trial is not None:
+            why = trial.message if not trial.converged else "a jump to another orbit"
+        h /= 2
+        if h < full * FOLLOW_SMALLEST:
+            message = f"{why} (while following beta up to {b:g} from the static equilibrium)"
+            if trial is not None:
+                trial.converged, trial.message = False, message
+            return trial, message
+    if res is None:  # beta = 0: the static equilibrium itself
+        return _solve(model, params, start, method, center, integ, 0)
+    res = _polish(model, params, res, method, center, integ)
+    res.iterations, res.message = total + 1, "converged (followed from the static equilibrium)"
+    return res, res.message
+
+
+def _polish(model, params, res, method, center, integ):
+    """One more Newton step from a converged ``res`` (kept where it lowers the residual):
+    from a close predictor Newton stops just under its bound, a step more puts the orbit
+    at the accuracy a cold Newton's last, quadratic, step gives."""
+    try:
+        z = res.z + np.linalg.solve(res.jacobian, -res.r)
+        r, J, noise = _conditions(model, params, z, method, center, integ)
+    except (np.linalg.LinAlgError, IntegrationError):
+        return res
+    norm = float(np.max(np.abs(r)))
+    if not norm < res.residual:
+        return res
+    return _Newton(z, norm, res.iterations, True, res.message, J, r, noise)
+
+
 def log_floquet(monodromy, log_det, squared=False):
     """(multipliers, log moduli), largest first, of M (``squared``: of M^2, the full
     period of a symmetric orbit from its half period, dS = -I), M normalised before its
@@ -430,8 +508,8 @@ def find_orbit(
         raise validate.ArgumentError(
             "method",
             f"'symmetric' needs the half-period symmetry, "
-            f"which model {model.name!r} lacks (a tilted "
-            f"magnetisation or an elliptic field): use "
+            f"which model {model.name!r} lacks (magnetised "
+            f"links at different tilts or an elliptic field): use "
             f"'periodic'",
         )
     guess = None if guess is None else validate.point("guess", guess, n)
@@ -451,9 +529,15 @@ def find_orbit(
     )
     center = float(equilibrium[0])
     start = equilibrium if guess is None else guess
-    res, message = _solve(
-        model, params, start, method, center, integ, homotopy_steps if guess is None else 0
-    )
+    if method == "periodic" and guess is None and homotopy_steps > 0:
+        # without the symmetry the branch is the orbit continued from its static
+        # equilibrium (docs/models.md, 'Branches'): Newton from the equilibrium at the
+        # full beta may converge onto another orbit
+        res, message = _follow(model, params, start, method, center, integ, homotopy_steps)
+    else:
+        res, message = _solve(
+            model, params, start, method, center, integ, homotopy_steps if guess is None else 0
+        )
     return _orbit(
         model,
         params,
@@ -502,14 +586,13 @@ def _orbit(
         squared = method == "symmetric"
         mult, logs = log_floquet(m.monodromy, m.log_det, squared)
         M = m.monodromy @ m.monodromy if squared else m.monodromy
-        fac = 2.0 if squared else 1.0
-        X = fac * m.x
+        X, dX_dz = period_x(model, params, z, method, m.x, m.dx_dz, integ)
         # the means: exactly (theta_c, 0, ..., 0) by the symmetry, else the flow's
         z_mean = np.zeros(n) if squared else m.z_mean.copy()
         z_mean[0] = center if squared else m.z_mean[0]
         try:
             delta = np.linalg.solve(res.jacobian, res.r)
-            w = np.linalg.solve(res.jacobian.T, fac * m.dx_dz)
+            w = np.linalg.solve(res.jacobian.T, dX_dz)
             log_error = float(res.noise_floor + np.max(np.abs(delta)))
             x_error = float(abs(w @ res.r) + res.noise_floor * np.sum(np.abs(w)))
         except np.linalg.LinAlgError:
@@ -609,10 +692,11 @@ def orbit_derivatives(orbit, rtol=None, atol=None):
     """dz0, dV and dX of a converged ChainOrbit with respect to (beta, gamma, omega) and
     the model parameters q, by the implicit function theorem on the full-period condition
     r(z0, p) = z(T; z0, p) - z0 = 0 (for a symmetric orbit too: a magnetisation angle or
-    the ellipticity breaks the half-period symmetry, and the half-period condition has no
-    solution off it): dz0/dp = -(Phi - I)^-1 dr/dp with dr/dp = dz/dp at fixed T (the
-    flow's sensitivities; dz/dq for the model's own) plus zdot(T) dT/domega for omega
-    (T = 2 pi / omega).  X = x(T) moves with z0 (dx/dz0), p and T, and V = X / T."""
+    the ellipticity may break the half-period symmetry or turn its centre, and the
+    half-period condition at a fixed centre has no solution there):
+    dz0/dp = -(Phi - I)^-1 dr/dp with dr/dp = dz/dp at fixed T (the flow's sensitivities;
+    dz/dq for the model's own) plus zdot(T) dT/domega for omega (T = 2 pi / omega).
+    X = x(T) moves with z0 (dx/dz0), p and T, and V = X / T."""
     if not orbit.converged:
         raise ValueError("orbit must be a converged orbit")
     model, params = orbit.model, orbit.params

@@ -108,7 +108,7 @@ class Model:
 
     def value(self, name: str) -> float:
         """The value of a model parameter (``lengths[1]``, ``drag_ratio``, ...)."""
-        key, index = _parse(name, self.n_links)
+        key, index = parse_parameter(name, self.n_links)
         v = getattr(self.spec, key)
         return float(v if index is None else v[index])
 
@@ -122,7 +122,7 @@ class Model:
             )
         keys = self.spec.as_dict()
         for key, v in values.items():
-            field, index = _parse(key, self.n_links, name)
+            field, index = parse_parameter(key, self.n_links, name)
             if index is None:
                 keys[field] = v
             else:
@@ -208,7 +208,7 @@ class Model:
         return self._function("rhs_model_sensitivities")
 
 
-def _parse(name: str, n: int, argument: str | None = None) -> tuple[str, int | None]:
+def parse_parameter(name: str, n: int, argument: str | None = None) -> tuple[str, int | None]:
     """(model file key, index or None) of a model parameter's name; one-line errors
     naming it (and ``argument``, where given)."""
     where = f"{argument}: " if argument else ""
