@@ -4,6 +4,7 @@ import swimcore
 p = swimcore.Params(beta=10, gamma=1, omega=10)
 orbit = swimcore.find_orbit(p, branch="backward")
 orbit.V, orbit.stable, orbit.multipliers, orbit.to_dict()
+swimcore.animate(p, branch="both")  # a matplotlib animation (a notebook shows it)
 """
 
 import sys
@@ -36,12 +37,24 @@ except KeyboardInterrupt:
         raise SystemExit(130) from None
     raise
 
+
+def __getattr__(name):
+    """``swimcore.animate``, loaded on first use (it brings matplotlib, which ``import
+    swimcore`` does not)."""
+    if name == "animate":
+        from .visual.animation import animate
+
+        return animate
+    raise AttributeError(f"module 'swimcore' has no attribute {name!r}")
+
+
 __all__ = [
     "Model",
     "Orbit",
     "Params",
     "Scales",
     "Trajectory",
+    "animate",
     "atlas",
     "attractor_atlas",
     "attractors",

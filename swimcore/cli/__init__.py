@@ -75,6 +75,8 @@ MODEL_COMMANDS = (
     "hb",
     "optimize",
     "attractors",
+    "animate",
+    "explore",
 )
 
 
@@ -636,6 +638,9 @@ def build_parser():
     from .hb import add_parser as add_hb_parser
 
     add_hb_parser(sub, _add_params, MODEL_HELP, BRANCH_HELP)
+    from .visual import add_parsers as add_visual_parsers
+
+    add_visual_parsers(sub, _add_params)
     parser.commands = sub.choices
     for name, command in sub.choices.items():
         if any("--model" in a.option_strings for a in command._actions):
@@ -668,6 +673,7 @@ GROUPS = (
         "maps over parameters and initial conditions (swimcore.maps)",
         ("basins", "attractors", "atlas"),
     ),
+    ("animations and the explorer page (swimcore.visual)", ("animate", "explore")),
     ("the paper (swimcore.paper)", ("reproduce",)),
 )
 
