@@ -1,6 +1,6 @@
 """The animation's drawing (matplotlib, on an Agg canvas: no pyplot, no window) and its
-writers: Pillow for GIF, imageio-ffmpeg's ffmpeg for MP4, matplotlib's HTMLWriter (the
-frames inlined) for HTML."""
+writers: Pillow for GIF, imageio-ffmpeg's ffmpeg for MP4, matplotlib's JavaScript player
+(the frames inlined, nothing loaded from elsewhere) for HTML."""
 
 import numpy as np
 from matplotlib import animation as mpl_animation
@@ -208,6 +208,42 @@ def write(anim, path, suffix, fps, dpi):
             )
             anim.save(path, writer=writer, dpi=dpi)
     else:
-        with rc_context({"animation.embed_limit": 500.0}):
-            writer = mpl_animation.HTMLWriter(fps=fps, embed_frames=True, default_mode="loop")
-            anim.save(path, writer=writer, dpi=dpi)
+        path.write_text(page(anim, fps), encoding="utf-8")
+
+
+#: matplotlib's player draws its buttons with Font Awesome icons from a CDN: the page
+#: draws them with characters instead (and loads nothing)
+ICONS = {
+    "minus": "&#8722;",
+    "fast-backward": "&#9198;",
+    "step-backward": "|&#9664;",
+    "play fa-flip-horizontal": "&#9664;",
+    "pause": "&#10074;&#10074;",
+    "play": "&#9654;",
+    "step-forward": "&#9654;|",
+    "fast-forward": "&#9197;",
+    "plus": "+",
+}
+
+
+def page(anim, fps):
+    """The animation as one HTML document: matplotlib's JavaScript player with every frame
+    inlined (PNG), its stylesheet link to a CDN removed and its icons as characters."""
+    import html
+    import re
+
+    with rc_context({"animation.embed_limit": 500.0}):
+        body = anim.to_jshtml(fps=fps, embed_frames=True, default_mode="loop")
+    body = re.sub(r"<link[^>]*font-awesome[^>]*>", "", body)
+    body = re.sub(
+        r'<i class="fa fa-([a-z -]+?)"></i>', lambda m: ICONS.get(m.group(1), m.group(1)), body
+    )
+    m = anim.motion
+    title = html.escape(
+        f"{m.model.name} swimmer: {', '.join(p.branch for p in m.panels)} at beta = "
+        f"{m.params.beta:g}, gamma = {m.params.gamma:g}, omega = {m.params.omega:g}"
+    )
+    return (
+        "<!DOCTYPE html>\n<html lang='en'>\n<head>\n<meta charset='utf-8'>\n"
+        f"<title>{title}</title>\n</head>\n<body>\n<h3>{title}</h3>\n{body}\n</body>\n</html>\n"
+    )

@@ -26,7 +26,7 @@ DEFAULT_ATLAS = {
     "gamma": [0.1, 1.0],
     "beta": (0.5, 10.0),
     "omega": (0.5, 20.0),
-    "grid": (20, 20),
+    "grid": (30, 30),
     "log": ("omega",),
     "tile": (5, 5),
 }

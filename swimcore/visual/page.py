@@ -80,7 +80,8 @@ APP = r"""
       });
     } else {
       const parts = q.split(" "), z = s[parts[0]][parts[1]];
-      Object.assign(heat, {z: z, colorbar: {title: {text: parts[1] === "V" ? "V" : "ln \u03c1"}, thickness: 14}});
+      const label = parts[1] === "V" ? "V" : "ln \u03c1";
+      Object.assign(heat, {z: z, colorbar: {title: {text: label}, thickness: 14}});
       if (parts[1] === "log_rho") {
         Object.assign(heat, {colorscale: "RdBu", reversescale: true, zmid: 0});
       } else {
@@ -170,12 +171,12 @@ APP = r"""
       title: {text: "one period: \u03b8(t) and the joint angles", font: {size: 13}},
       xaxis: {title: {text: "t / T"}}, yaxis: {title: {text: "radians"}},
       margin: {l: 55, r: 10, t: 35, b: 40}, legend: {font: {size: 10}},
-    }, {displaylogo: false, responsive: true});
+    }, {displayModeBar: false, responsive: true});
     Plotly.react("shapes", shapes, {
       title: {text: "the shape at phases of the period (head's tip marked)", font: {size: 13}},
       xaxis: {visible: false}, yaxis: {visible: false, scaleanchor: "x"},
       annotations: notes, margin: {l: 10, r: 10, t: 35, b: 10},
-    }, {displaylogo: false, responsive: true});
+    }, {displayModeBar: false, responsive: true});
     drawMap();
   }
   function onClick(ev) {
