@@ -1,17 +1,19 @@
 """python -m swimcore reproduce: the paper's figures and numbers from nothing.
 
-Writes fig2a ... fig5c (PNG and PDF), report.md (the numbers behind the figures and a
-checklist of the paper's claims, each with the number that decides it), verdicts.json,
-data.json and manifest.json into the output folder.  ``quick`` uses coarser grids and
-steps (what CI runs); the verdicts must not depend on it.
+Writes fig2a ... fig5c (PNG and PDF), fig2_orbits.gif and explore.html (media.py),
+report.md (the numbers behind the figures and a checklist of the paper's claims, each with
+the number that decides it), verdicts.json, data.json and manifest.json into the output
+folder.  ``quick`` uses coarser grids and steps (what CI runs); the verdicts must not
+depend on it.
 
 The output is atomic: everything is written into a temporary folder beside the target,
 which replaces the target only when complete, with manifest.json (mode, settings,
 parameters, tolerances, version, the sha256 of every file, ``"complete": true``) written
 last.  An interrupted run leaves the previous output untouched (docs/design.md).
 
-The figure steps are fig2.py .. fig5.py and atlas_maps.py; each takes (out, cfg, data) and
-adds its numbers to data.
+The figure steps are fig2.py .. fig5.py, atlas_maps.py and media.py; each takes (out, cfg,
+data) and adds its numbers to data.  The steps are imported here and looked up by name
+when run (STEPS, BEYOND), so that tests can replace each one (hence the noqa F401).
 """
 
 import json
@@ -22,8 +24,22 @@ from tqdm import tqdm
 
 from ..common import outputs
 from ..model.params import Params
+from .atlas_maps import atlas_maps  # noqa: F401
+from .attractor_survey import attractor_survey  # noqa: F401
+from .attractor_survey import section as attractor_section  # noqa: F401
+from .beyond import optimum_beyond, optimum_section  # noqa: F401
 from .claims import VERDICTS, claims, findings
 from .claims.report import report
+from .evidence import evidence  # noqa: F401
+from .fig2 import fig2  # noqa: F401
+from .fig3 import fig3  # noqa: F401
+from .fig4 import fig4  # noqa: F401
+from .fig5 import fig5  # noqa: F401
+from .gamma0 import gamma0  # noqa: F401
+from .gamma0 import section as gamma0_section  # noqa: F401
+from .headline import headline  # noqa: F401
+from .headline import section as headline_section  # noqa: F401
+from .media import media  # noqa: F401
 from .windows import FIG3, FIG4, FIG5
 
 SETTINGS = {
@@ -33,6 +49,7 @@ SETTINGS = {
         "steps": 80,
         "atlas_grid": (100, 100),
         "optimum_points": 12,
+        "animation": {"periods": 2, "frames_per_period": 40, "fps": 20, "dpi": 80},
     },
     "quick": {
         "basin_grid": 48,
@@ -40,6 +57,7 @@ SETTINGS = {
         "steps": 25,
         "atlas_grid": (30, 30),
         "optimum_points": 4,
+        "animation": {"periods": 1, "frames_per_period": 24, "fps": 12, "dpi": 50},
     },
 }
 
@@ -51,6 +69,7 @@ STEPS = [
     ("Fig. 4 (bifurcation diagrams)", "fig4"),
     ("Fig. 5 (speed, optima)", "fig5"),
     ("stability atlas (regime maps)", "atlas_maps"),
+    ("Fig. 2(b) animated, the atlas's explorer page", "media"),
     ("evidence for the claims", "evidence"),
 ]
 

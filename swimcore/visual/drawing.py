@@ -23,6 +23,14 @@ class SwimmerAnimation(mpl_animation.FuncAnimation):
     """A FuncAnimation that a notebook shows as its JavaScript player (matplotlib's
     ``animation.html`` setting, where one is chosen, still decides)."""
 
+    #: set while a writer saves the frames: its grab_frame draws each frame, so the
+    #: animation's own redraw after each frame (matplotlib's _post_draw) is skipped
+    saving = False
+
+    def _post_draw(self, framedata, blit):
+        if not self.saving:
+            super()._post_draw(framedata, blit)
+
     def _repr_html_(self):
         from matplotlib import rcParams
 
@@ -189,6 +197,8 @@ def draw(m, fps, dpi):
         return [a for pa in artists for a in pa.update(k)]
 
     update(0)
+    fig.canvas.draw()  # the constrained layout once: the artists move, the axes do not
+    fig.set_layout_engine("none")
     anim = SwimmerAnimation(fig, update, frames=len(m.t), interval=1000.0 / fps, blit=False)
     anim.motion, anim.panel_artists, anim.fps, anim.dpi = m, artists, fps, dpi
     return anim
@@ -197,6 +207,14 @@ def draw(m, fps, dpi):
 def write(anim, path, suffix, fps, dpi):
     """Write the frames of ``anim`` to ``path`` in the format of ``suffix``."""
     dpi = anim.dpi if dpi is None else dpi
+    anim.saving = True
+    try:
+        _write(anim, path, suffix, fps, dpi)
+    finally:
+        anim.saving = False
+
+
+def _write(anim, path, suffix, fps, dpi):
     if suffix == ".gif":
         anim.save(path, writer=mpl_animation.PillowWriter(fps=fps), dpi=dpi)
     elif suffix == ".mp4":

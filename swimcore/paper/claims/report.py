@@ -155,6 +155,19 @@ def report(data, checklist, mode, seconds, beyond=()):
         f"forward {100 * a['forward_converged_fraction']:.2f} %, backward "
         f"{100 * a['backward_converged_fraction']:.2f} %.",
     ]
+    if "media" in data:
+        m = data["media"]
+        lines += [
+            "",
+            f"Fig. 2(b)'s orbits moving, forward and backward side by side "
+            f"([`{m['animation']}`]({m['animation']}), {m['frames']} frames, "
+            f"{m['animation_seconds']:.0f} s to make), and the explorer page of the atlas "
+            f"([`{m['explorer']}`]({m['explorer']}): one offline HTML file; hover a cell for "
+            "its numbers, click one for its orbits; "
+            f"{m['explorer_seconds']:.0f} s to make):",
+            "",
+            f"![Fig. 2(b)'s orbits moving]({m['animation']})",
+        ]
     b = data["basins"]
     lines += [
         "",
