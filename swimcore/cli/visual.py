@@ -11,7 +11,7 @@ def add_parsers(sub, add_params):
     """The ``animate`` and ``explore`` subcommands (added to the parser of cli/__init__.py;
     their --model is the common one)."""
     from ..visual.animation import MAX_FRAMES
-    from ..visual.explorer import DEFAULT_ATLAS
+    from ..visual.explorer import CHAIN_GRID, DEFAULT_ATLAS
 
     p = sub.add_parser(
         "animate", description="the swimmer moving over a few periods (GIF, MP4 or HTML)"
@@ -57,7 +57,8 @@ def add_parsers(sub, add_params):
         help="an orbit atlas (the atlas command's NetCDF, any model's); default: a coarse "
         f"one computed now ({DEFAULT_ATLAS['grid'][0]} x {DEFAULT_ATLAS['grid'][1]} "
         f"(beta, omega) points at gamma {', '.join(map(str, DEFAULT_ATLAS['gamma']))}, "
-        "of the paper's model or of --model)",
+        f"of the paper's model, or {CHAIN_GRID['grid'][0]} x {CHAIN_GRID['grid'][1]} of "
+        "another of --model)",
     )
     p.add_argument("--out", required=True, help="the page (.html)")
     p.add_argument(

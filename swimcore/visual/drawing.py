@@ -90,7 +90,7 @@ class _PanelArtists:
         self.magnetised = [i for i, v in enumerate(spec.magnetization) if v != 0]
         mags = np.asarray(spec.magnetization, dtype=float)
         lengths = np.asarray(spec.lengths, dtype=float)
-        self.arrow_length = (0.75 * lengths * mags / np.max(np.abs(mags)))[self.magnetised]
+        self.arrow_length = (0.6 * lengths * mags / np.max(np.abs(mags)))[self.magnetised]
         k = len(self.magnetised)
         self.magnets = ax.quiver(
             np.zeros(k),
@@ -104,7 +104,7 @@ class _PanelArtists:
             color="#f1c232",
             edgecolor="black",
             linewidth=0.6,
-            width=0.012,
+            width=0.008,
             zorder=5,
         )
         self.clock = ax.text(
@@ -201,6 +201,7 @@ def draw(m, fps, dpi):
     fig.set_layout_engine("none")
     anim = SwimmerAnimation(fig, update, frames=len(m.t), interval=1000.0 / fps, blit=False)
     anim.motion, anim.panel_artists, anim.fps, anim.dpi = m, artists, fps, dpi
+    anim._draw_was_started = True  # frame 0 is drawn: matplotlib's warning does not apply
     return anim
 
 

@@ -21,7 +21,9 @@ from ..model.params import Params
 from ..model.spec import ModelSpec
 from . import geometry
 
-#: the coarse atlas computed where none is given (at most two minutes on two cores)
+#: the coarse atlas computed where none is given (at most two minutes on two cores): of the
+#: paper's model by its compiled walk; of any other model (N-dimensional tiles, several
+#: times slower a point) on the coarser CHAIN_GRID in larger tiles
 DEFAULT_ATLAS = {
     "gamma": [0.1, 1.0],
     "beta": (0.5, 10.0),
@@ -30,6 +32,7 @@ DEFAULT_ATLAS = {
     "log": ("omega",),
     "tile": (5, 5),
 }
+CHAIN_GRID = {"grid": (16, 16), "tile": (8, 8)}
 #: the sub-grid whose orbits the page holds: at most this many points along each axis
 ORBIT_POINTS = 12
 #: samples of one period of each orbit, and the phases at which its shape is drawn
@@ -92,10 +95,13 @@ def atlas_model(ds):
 
 
 def default_atlas(model=None, progress=True, workers=None):
-    """The coarse atlas of ``model`` (None: the paper's) at DEFAULT_ATLAS's settings."""
+    """The coarse atlas of ``model`` (None: the paper's) at DEFAULT_ATLAS's settings
+    (CHAIN_GRID's grid and tiles for a model other than the paper's)."""
     from ..maps.atlas import atlas
 
-    return atlas(model=model, progress=progress, workers=workers, **DEFAULT_ATLAS)
+    model = as_model(model)
+    settings = DEFAULT_ATLAS if model.is_paper else {**DEFAULT_ATLAS, **CHAIN_GRID}
+    return atlas(model=model, progress=progress, workers=workers, **settings)
 
 
 def _slices(ds):
