@@ -80,10 +80,12 @@ APP = r"""
       });
     } else {
       const parts = q.split(" "), z = s[parts[0]][parts[1]];
-      const label = parts[1] === "V" ? "V" : "ln \u03c1";
+      const label = parts[1] === "V" ? "V" : "ln \u03c1<br>(colour<br>within \u00b13)";
       Object.assign(heat, {z: z, colorbar: {title: {text: label}, thickness: 14}});
       if (parts[1] === "log_rho") {
-        Object.assign(heat, {colorscale: "RdBu", reversescale: true, zmid: 0});
+        // Plotly's RdBu runs from blue (low) to red: stable blue, unstable red; the colour
+        // saturates beyond |ln rho| = 3 (up to ~150 where an orbit is far from stable)
+        Object.assign(heat, {colorscale: "RdBu", zmin: -3, zmax: 3});
       } else {
         heat.colorscale = "Viridis";
       }
