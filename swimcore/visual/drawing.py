@@ -164,9 +164,9 @@ class _PanelArtists:
         if p.periodic:
             self.speed.set_text(f"V = {p.orbit.V:.4g} (mean speed of the orbit)")
         else:
-            run = (tr.x[k] - self.x0) / t if t > 0 else float("nan")
+            run = f"{(tr.x[k] - self.x0) / t:.4g}" if t > 0 else "-"
             known = f"; the orbit's V = {p.orbit.V:.4g}" if p.orbit.converged else ""
-            self.speed.set_text(f"(x(t) - x(0)) / t = {run:.4g}{known}")
+            self.speed.set_text(f"(x(t) - x(0)) / t = {run}{known}")
         return [
             *self.links,
             self.joints,
@@ -234,13 +234,13 @@ def _write(anim, path, suffix, fps, dpi):
 #: draws them with characters instead (and loads nothing)
 ICONS = {
     "minus": "&#8722;",
-    "fast-backward": "&#9198;",
+    "fast-backward": "|&#9664;&#9664;",
     "step-backward": "|&#9664;",
     "play fa-flip-horizontal": "&#9664;",
     "pause": "&#10074;&#10074;",
     "play": "&#9654;",
     "step-forward": "&#9654;|",
-    "fast-forward": "&#9197;",
+    "fast-forward": "&#9654;&#9654;|",
     "plus": "+",
 }
 
