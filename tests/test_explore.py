@@ -199,3 +199,19 @@ def test_the_default_atlas_within_two_minutes(tmp_path):
     data = _embedded(tmp_path / "e.html")
     assert len(data["beta"]) == explorer.DEFAULT_ATLAS["grid"][0]
     assert data["gammas"] == explorer.DEFAULT_ATLAS["gamma"]
+
+
+def test_the_reproductions_media_step(small, tmp_path):
+    """reproduce's media step writes Fig. 2(b)'s orbits animated (a GIF, both orbits) and
+    the explorer page of the atlas in the output folder, and records them for report.md."""
+    from PIL import Image
+
+    from swimcore.paper.media import ANIMATION, EXPLORER, media
+
+    shutil.copy(small[1], tmp_path / "atlas.nc")
+    data = {}
+    cfg = {"animation": {"periods": 0.25, "frames_per_period": 8, "fps": 10, "dpi": 30}}
+    media(tmp_path, cfg, data)
+    assert Image.open(tmp_path / ANIMATION).n_frames == data["media"]["frames"] == 3
+    assert _embedded(tmp_path / EXPLORER)["slices"] == _embedded(small[2])["slices"]
+    assert data["media"]["explorer_bytes"] == (tmp_path / EXPLORER).stat().st_size
