@@ -177,6 +177,10 @@ def test_the_page_in_headless_chromium(small, tmp_path):
         assert float(panel.get_attribute("data-omega")) == pytest.approx(float(ds.omega[io]))
         assert f"\N{GREEK SMALL LETTER BETA} = {float(ds.beta[ib]):.5g}" in panel.text
         assert "\N{GREEK SMALL LETTER GAMMA} = 0.1" in panel.text
+        sl = ds.sel(gamma=0.1)
+        for b in ("forward", "backward"):  # the cell's speeds, as the atlas has them
+            shown = re.search(rf"{b}: [a-z ]+, V = ([-+.e\d]+)", panel.text)
+            assert float(shown.group(1)) == pytest.approx(float(sl[f"{b}_V"][ib, io]), rel=1e-4)
         lines = driver.execute_script("return document.querySelectorAll('#angles .scatter').length")
         assert lines == 4  # theta and phi of both branches
         driver.save_screenshot(str(tmp_path / "explore.png"))
