@@ -24,6 +24,8 @@ from tqdm import tqdm
 
 from ..common import outputs
 from ..model.params import Params
+
+# the steps and sections, looked up by their names in STEPS and BEYOND (globals())
 from .atlas_maps import atlas_maps  # noqa: F401
 from .attractor_survey import attractor_survey  # noqa: F401
 from .attractor_survey import section as attractor_section  # noqa: F401
