@@ -73,9 +73,11 @@ def test_each_frame_draws_the_simulated_motion():
     assert (u, v) == pytest.approx((P.gamma, P.beta * math.sin(P.omega * tr.t[4])))
 
 
+@pytest.mark.slow
 def test_both_share_one_time_axis_and_three_links_draw():
     """``both`` draws the forward and backward orbits side by side at the same times; a
-    three-link model draws three links whose head is at its simulated (x, y)."""
+    three-link model draws three links whose head is at its simulated (x, y).  (Slow: the
+    first use of the three-link model in a process loads its compiled flow, 7 to 40 s.)"""
     model = Model(THREE)
     anim = animation.animate(P, "both", model=model, periods=0.25, frames_per_period=8, dpi=40)
     forward, backward = anim.motion.panels
