@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from derive.paper.report.common import BOX_HEADING
-from derive.paper.texfmt import MAX_LINE, reflow, render_problems
+from derive.paper.texfmt import MAX_LINE, display_lines, reflow, render_problems
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = (ROOT / "docs" / "derivation.md").read_text(encoding="utf-8")
@@ -34,13 +34,17 @@ def test_math_renders_on_github():
         ("| $c_t$ | drag | N s m$^{-2}$ |", "letter or digit before an opening $"),
         ("the speed $V$s of", "letter or digit after a closing $"),
         ("where $\\beta\nomega$ is", "inline math across a line break"),
-        ("\n$$\nT = \\begin{pmatrix}1 & 0\\\\ 0 & 1\\end{pmatrix}\n$$\n", "more than one row"),
-        ("\n$$\n" + "x + " * 40 + "y\n$$\n", f"display line over {MAX_LINE}"),
+        (
+            "\n```math\nT = \\begin{pmatrix}1 & 0\\\\ 0 & 1\\end{pmatrix}\n```\n",
+            "more than one row",
+        ),
+        ("\n```math\n" + "x + " * 40 + "y\n```\n", f"display line over {MAX_LINE}"),
         (
             "<details>\n<summary>as printed</summary>\n\n$x = 1$\n\n</details>",
             "math inside <details>",
         ),
-        ("text\n$$\nx = 1\n$$\n", "no blank line before $$"),
+        ("text\n\n$$\nx = 1\n$$\n", "a $$ display"),
+        ("the pair $A_{12}$ and $A_{23}$", "risky inline math"),
     ],
 )
 def test_render_rules_catch_each_problem(snippet, rule):
@@ -56,13 +60,8 @@ def test_reflow_never_breaks_inline_math():
 
 
 def test_every_display_line_short_and_no_details():
-    assert "<details>" not in DOC
-    inside, lines = False, []
-    for line in DOC.splitlines():
-        if line.strip() == "$$":
-            inside = not inside
-        elif inside:
-            lines.append(line)
+    assert "<details>" not in DOC and "$$" not in DOC
+    lines = display_lines(DOC)
     assert lines and max(map(len, lines)) <= MAX_LINE
 
 
@@ -269,3 +268,30 @@ def test_linear_response_on_the_fig3_boundary_is_the_closed_form():
     np.testing.assert_allclose(
         _linear_response(Params(1.0, 0.07, 20.0), "gamma", w), 18 / (w**2 + 144), rtol=1e-13
     )
+
+
+# ------------------------------------------------------------------ Section 15's table
+
+
+def test_section15_tabulates_r3_as_printed():
+    """Section 15's R3 column is R3 as printed, gamma (d1 + beta^2 d3), to four significant
+    figures, beside the unexpanded ratio; its errors are against the shooting values of
+    derive/paper/notes.py, and the text states the beta^4 growth of the error."""
+    from derive.paper.notes import DIFFERENCE_POINTS, DIFFERENCES
+
+    section = MAIN.split("## 15.")[1]
+    rows = [r for r in section.splitlines() if r.startswith("| ") and "%" in r]
+    assert len(rows) == len(DIFFERENCE_POINTS)
+    within5 = 0
+    for row, (tag, (_, (b, g, w))) in zip(rows, DIFFERENCE_POINTS.items()):
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        assert [float(c) for c in cells[1:4]] == [b, g, w]
+        r3 = 72 * g / (w**2 + 144) - 81 * b**2 * g * (17 * w**2 + 1872) / (w**2 + 144) ** 3
+        shown, err = re.fullmatch(r"(\S+) \((\S+) %\)", cells[6]).groups()
+        assert float(shown) == float(f"{r3:.4g}"), (tag, shown, r3)
+        assert float(err) == pytest.approx(100 * abs(r3 / DIFFERENCES[tag] - 1), rel=5e-3)
+        within5 += abs(r3 / DIFFERENCES[tag] - 1) < 0.05
+        ratio = float(re.fullmatch(r"(\S+) \(\S+ %\)", cells[7]).group(1))
+        assert ratio != float(shown) or tag.startswith(("s", "p_"))  # unexpanded: not R3
+    assert within5 == 13
+    assert "grows with $\\beta^4$" in section and "R3 as printed" in section

@@ -36,19 +36,21 @@ def test_every_numbered_equation_has_a_step():
 
 
 def test_derivation_document_is_a_readable_derivation():
-    """docs/derivation.md: every display tagged with a left-hand side, no display line over
-    300 characters, math that GitHub renders (blank lines around $$), every equation of the
-    paper from Eq. 1 to Eq. 27 and A2 to A13 tagged."""
+    """docs/derivation.md: no display line over MAX_LINE characters, math that GitHub
+    renders (every display a ```math fence standing on its own, with blank lines around),
+    every equation of the paper from Eq. 1 to Eq. 27 and A2 to A13 tagged."""
     from pathlib import Path
 
     from derive.paper.texfmt import MAX_LINE, display_lines
 
     text = (Path(__file__).resolve().parents[1] / "docs" / "derivation.md").read_text()
     assert max(len(line) for line in display_lines(text)) <= MAX_LINE
+    assert "$$" not in text
     lines = text.splitlines()
-    opens = [i for i, line in enumerate(lines) if line.strip() == "$$"]
-    assert len(opens) % 2 == 0
-    for i, j in zip(opens[::2], opens[1::2]):
+    opens = [i for i, line in enumerate(lines) if line.strip() == "```math"]
+    assert len(opens) > 50
+    for i in opens:
+        j = lines.index("```", i)
         assert lines[i - 1].strip() == "" and lines[j + 1].strip() == "", lines[i + 1][:60]
     for tag in [str(n) for n in range(1, 28) if n not in (3,)] + [
         f"A{n}" for n in (2, 3, 4, 7, 8, 9, 10, 11, 12, 13)

@@ -1,7 +1,10 @@
 """LaTeX for docs/derivation.md: the paper's notation, compact trig, and math that GitHub
-renders: blank lines around ``$$``, one ``aligned`` or matrix row per line, no display line
-longer than ``MAX_LINE`` characters, prose reflowed so that no inline math spans a line
-break (``reflow``); ``render_problems`` lists what breaks these rules."""
+renders as written: every display in a ```` ```math ```` fence (``math_block``), one
+``aligned`` or matrix row per line, no display line longer than ``MAX_LINE`` characters;
+prose reflowed so that no inline math spans a line break (``reflow``), and every inline
+formula that holds a character Markdown acts on written ``$`...`$`` (``github_math``), so
+that emphasis, escapes and lists never reach it.  ``render_problems`` lists what breaks these
+rules."""
 
 import re
 
@@ -116,6 +119,11 @@ def _lines(lhs, rhs, names, rel):
     return [f"{lhs} &{rel} {rows[0]}"] + [f"&\\quad {r}" for r in rows[1:]]
 
 
+def math_block(body):
+    """A display: ``body`` (LaTeX, one row per line) in a ```` ```math ```` fence."""
+    return f"\n```math\n{body}\n```\n"
+
+
 def display(lhs, rhs, tag=None, names=None, rel="="):
     """A display equation ``lhs = rhs`` (rhs a sympy expression or a LaTeX string)."""
     rows = _split(lhs, rhs, names)
@@ -125,7 +133,7 @@ def display(lhs, rhs, tag=None, names=None, rel="="):
     else:
         lines = _lines(lhs, rhs, names, rel)
         body = "\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}" + tagged
-    return f"\n$$\n{body}\n$$\n"
+    return math_block(body)
 
 
 def system(pairs, tag=None, names=None):
@@ -134,9 +142,7 @@ def system(pairs, tag=None, names=None):
     for lhs, rhs, *rel in pairs:
         lines += _lines(lhs, rhs, names, rel[0] if rel else "=")
     tagged = f" \\tag{{{tag}}}" if tag else ""
-    return (
-        "\n$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}" + tagged + "\n$$\n"
-    )
+    return math_block("\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}" + tagged)
 
 
 def matrix(lhs, M, tag=None, names=None, factor=None):
@@ -146,10 +152,8 @@ def matrix(lhs, M, tag=None, names=None, factor=None):
         "" if factor is None else (factor if isinstance(factor, str) else tex(factor, names)) + " "
     )
     tagged = f" \\tag{{{tag}}}" if tag else ""
-    return (
-        f"\n$$\n{lhs} = {pre}\\begin{{pmatrix}}\n"
-        + " \\\\\n".join(rows)
-        + f"\n\\end{{pmatrix}}{tagged}\n$$\n"
+    return math_block(
+        f"{lhs} = {pre}\\begin{{pmatrix}}\n" + " \\\\\n".join(rows) + f"\n\\end{{pmatrix}}{tagged}"
     )
 
 
@@ -164,20 +168,85 @@ def same(compact, derived, what, ranges=None):
     return compact
 
 
-def longest_line(text):
-    return max((len(line) for line in text.splitlines()), default=0)
+MATH_FENCE = "```math"
 
 
 def display_lines(text):
-    """The lines of ``text`` inside $$ ... $$ displays."""
+    """The lines of ``text`` inside its ```` ```math ```` displays."""
     out, inside = [], False
     for line in text.splitlines():
-        if line.strip() == "$$":
-            inside = not inside
-            continue
-        if inside:
+        s = line.strip()
+        if not inside and s == MATH_FENCE:
+            inside = True
+        elif inside and s == "```":
+            inside = False
+        elif inside:
             out.append(line)
     return out
+
+
+#: what Markdown acts on inside a plain $...$: emphasis and strikethrough marks, table pipes,
+#: HTML and entities, link brackets, code spans, and a backslash before anything but a letter
+#: (CommonMark's escapes: \\, \, \; \{ ...)
+RISKY = re.compile(r"[_*|<>&~\[\]`]|\\[^A-Za-z]")
+
+
+def inline_math(line):
+    """The inline formulas of one Markdown line outside code spans: a list of
+    ``(start, end, source, coded)``, ``line[start:end]`` the whole span with its dollars and
+    ``coded`` true for the ``$`...`$`` form."""
+    spans, i, n = [], 0, len(line)
+    while i < n:
+        ch = line[i]
+        if ch == "`":  # a code span: skip to the closing run of as many backticks
+            run = len(line[i:]) - len(line[i:].lstrip("`"))
+            j = line.find("`" * run, i + run)
+            i = n if j < 0 else j + run
+        elif ch == "\\":
+            i += 2
+        elif ch == "$" and line.startswith("$`", i):
+            j = line.find("`$", i + 2)
+            if j < 0:
+                raise ValueError(f"an unclosed $`...`$ in: {line[:80]}")
+            spans.append((i, j + 2, line[i + 2 : j], True))
+            i = j + 2
+        elif ch == "$":
+            j = i + 1
+            while j < n and (line[j] != "$" or line[j - 1] == "\\"):
+                j += 1
+            if j == n:
+                raise ValueError(f"inline math across a line break in: {line[:80]}")
+            spans.append((i, j + 1, line[i + 1 : j], False))
+            i = j + 1
+        else:
+            i += 1
+    return spans
+
+
+def _prose_lines(text):
+    """(line number, line) of ``text`` outside code and math fences."""
+    fenced = False
+    for n, line in enumerate(text.split("\n"), 1):
+        if line.strip().startswith("```"):
+            fenced = not fenced
+        elif not fenced:
+            yield n, line
+
+
+def github_math(text):
+    """``text`` with every plain inline formula that Markdown would act on (``RISKY``)
+    written ``$`...`$``: GitHub renders its code span's text as the formula, verbatim."""
+    lines = text.split("\n")
+    for n, line in _prose_lines(text):
+        out, last = [], 0
+        for i, j, src, coded in inline_math(line):
+            if line.lstrip().startswith("|") and "|" in src:
+                raise ValueError(f"a | inside a formula splits a table row: {line[:80]}")
+            if not coded and RISKY.search(src):
+                out += [line[last:i], f"$`{src}`$"]
+                last = j
+        lines[n - 1] = "".join(out) + line[last:]
+    return "\n".join(lines)
 
 
 _LIST_ITEM = re.compile(r"^(\s*)(- |\d+\. |> )")
@@ -241,7 +310,7 @@ def _reflow_block(lines, width):
 def reflow(text, width=WIDTH):
     """Markdown ``text`` with its prose blocks rewrapped at spaces outside inline math;
     displays, code fences, tables, headings and HTML are left as they are."""
-    out, block, fenced, display = [], [], False, False
+    out, block, fenced = [], [], False
 
     def flush():
         if block:
@@ -254,11 +323,7 @@ def reflow(text, width=WIDTH):
             flush()
             fenced = not fenced
             out.append(line)
-        elif s == "$$":
-            flush()
-            display = not display
-            out.append(line)
-        elif fenced or display or not s or s.startswith(("|", "#", "<")):
+        elif fenced or not s or s.startswith(("|", "#", "<")):
             flush()
             out.append(line)
         else:
@@ -267,54 +332,52 @@ def reflow(text, width=WIDTH):
     return "\n".join(out)
 
 
-_OPEN = re.compile(r"(?<!\\)\$")
-
-
 def render_problems(text):
-    """What keeps GitHub from rendering the math of ``text``: a list of
-    ``(line number, rule, line)``.  The rules: no letter or digit directly before an
-    opening ``$`` (or after a closing one); no inline math across a line break; ``$$`` on
-    lines of their own with blank lines around; one matrix or ``aligned`` row per display
-    line (``\\\\`` only at a line's end); no display line over ``MAX_LINE`` characters;
-    no math inside ``<details>``."""
-    problems, fenced, display, details = [], False, False, False
-    lines = text.split("\n")
-    for n, line in enumerate(lines, 1):
+    """What keeps GitHub from rendering the math of ``text`` as written: a list of
+    ``(line number, rule, line)``.  The rules: no ``$$`` (a display goes in a ```` ```math ````
+    fence, one matrix or ``aligned`` row per line, ``\\\\`` only at a line's end, no line
+    over ``MAX_LINE`` characters); no plain inline ``$...$`` that Markdown would act on
+    (``RISKY``: write it ``$`...`$``); no inline math across a line break; no letter or digit
+    directly before an opening ``$`` (or after a closing one); no math inside
+    ``<details>``."""
+    problems, details = [], False
+    math_lines = set()
+    inside = False
+    for n, line in enumerate(text.split("\n"), 1):
         s = line.strip()
-        if s.startswith("```"):
-            fenced = not fenced
+        if not inside and s == MATH_FENCE:
+            inside = True
+        elif inside and s == "```":
+            inside = False
+        elif inside:
+            math_lines.add(n)
+            if len(line) > MAX_LINE:
+                problems.append((n, f"display line over {MAX_LINE} characters", line))
+            if "\\\\" in s.rstrip("\\").rstrip() or s.count("\\\\") > 1:
+                problems.append((n, "more than one row on a display line", line))
+    for n, line in _prose_lines(text):
+        if n in math_lines:
             continue
-        if fenced:
-            continue
+        s = line.strip()
         if "<details>" in s:
             details = True
         if "</details>" in s:
             details = False
         if details and "$" in s:
             problems.append((n, "math inside <details>", line))
-        if s == "$$":
-            if not display and n > 1 and lines[n - 2].strip():
-                problems.append((n, "no blank line before $$", line))
-            if display and n < len(lines) and lines[n].strip():
-                problems.append((n, "no blank line after $$", line))
-            display = not display
-            continue
-        if display:
-            if len(line) > MAX_LINE:
-                problems.append((n, f"display line over {MAX_LINE} characters", line))
-            if "\\\\" in s.rstrip("\\").rstrip() or s.count("\\\\") > 1:
-                problems.append((n, "more than one row on a display line", line))
-            continue
         if "$$" in s:
-            problems.append((n, "$$ not on a line of its own", line))
+            problems.append((n, "a $$ display (write it in a ```math fence)", line))
             continue
-        marks = [m.start() for m in _OPEN.finditer(line)]
-        if len(marks) % 2:
+        try:
+            spans = inline_math(line)
+        except ValueError:
             problems.append((n, "inline math across a line break", line))
             continue
-        for i, j in zip(marks[::2], marks[1::2]):
+        for i, j, src, coded in spans:
+            if not coded and RISKY.search(src):
+                problems.append((n, "risky inline math (write it $`...`$)", line))
             if i > 0 and line[i - 1].isalnum():
                 problems.append((n, "letter or digit before an opening $", line))
-            if j + 1 < len(line) and line[j + 1].isalnum():
+            if j < len(line) and line[j].isalnum():
                 problems.append((n, "letter or digit after a closing $", line))
     return problems

@@ -9,12 +9,13 @@ the numbers from derive/paper/notes.py (recomputed by the tests).  One module pe
 the document: intro (Section 1), mechanics (Sections 2-6: A1-A13, Eq. 4, 25), bifurcations
 (Sections 7-12: Eq. 5-20 and the linear-response transition), speed (Sections 13-14:
 Eq. 21-27 and the exact small-beta speed), difference (Section 15: the backward/forward
-difference to first order in gamma), audit (the appendices).  The prose is reflowed
-and the result checked against GitHub's rendering rules (``texfmt.render_problems``).
+difference to first order in gamma), audit (the appendices).  The prose is reflowed,
+its risky inline formulas written $`...`$ (``texfmt.github_math``) and the result checked
+against GitHub's rendering rules (``texfmt.render_problems``).
 """
 
 from ..errata import ERRATA
-from ..texfmt import reflow, render_problems
+from ..texfmt import github_math, reflow, render_problems
 from .audit import section_appendix
 from .bifurcations import (
     section_asymptotic,
@@ -38,26 +39,28 @@ from .speed import section_small_beta, section_speed
 
 def render_report():
     assert len(ERRATA) == len({e.key for e in ERRATA})
-    text = reflow(
-        "".join(
-            [
-                section_intro(),
-                section_drag(),
-                section_kinematics(),
-                section_balance(),
-                section_solve(),
-                section_nondim(),
-                section_reduction(),
-                section_expansion(),
-                section_harmonic(),
-                section_pitchfork(),
-                section_linear_response(),
-                section_asymptotic(),
-                section_speed(),
-                section_small_beta(),
-                section_speed_difference(),
-                section_appendix(),
-            ]
+    text = github_math(
+        reflow(
+            "".join(
+                [
+                    section_intro(),
+                    section_drag(),
+                    section_kinematics(),
+                    section_balance(),
+                    section_solve(),
+                    section_nondim(),
+                    section_reduction(),
+                    section_expansion(),
+                    section_harmonic(),
+                    section_pitchfork(),
+                    section_linear_response(),
+                    section_asymptotic(),
+                    section_speed(),
+                    section_small_beta(),
+                    section_speed_difference(),
+                    section_appendix(),
+                ]
+            )
         )
     )
     problems = render_problems(text)

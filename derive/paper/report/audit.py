@@ -232,12 +232,14 @@ def section_appendix():
             f"`{DOC_TEST}::test_reproduce_boxes`",
         ),
         (
-            "math that renders on GitHub (no letter or digit at an opening dollar, no inline math "
-            "across a line, one row per display line, display lines of at most 120 characters, "
-            "no math in collapsed blocks)",
+            "math that renders on GitHub as written (every display a math fence with one row "
+            "per line of at most 120 characters; every inline formula that Markdown would act "
+            "on written as a code span between dollars; no letter or digit at an opening "
+            "dollar, no inline math across a line, no math in collapsed blocks), and each "
+            "formula's source verbatim in GitHub's HTML (cmarkgfm)",
             "the whole file",
             "no violation",
-            f"`{DOC_TEST}::test_math_renders_on_github`",
+            f"`{DOC_TEST}::test_math_renders_on_github`, `tests/test_github_math.py`",
         ),
         *_numeric_rows(),
     ]

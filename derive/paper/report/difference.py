@@ -1,6 +1,8 @@
 """The section of docs/derivation.md on the headline effect to first order in gamma (not in
 the paper): derive/paper/speed_difference.py, and its comparison with shooting."""
 
+import math
+
 import sympy as sp
 
 from ...core.symbols import beta, gamma, omega
@@ -32,6 +34,32 @@ def _expanded_difference():
     return d1, d3
 
 
+def _next_amplitude_term(d1, d3):
+    """d5: D = gamma (d1 + beta^2 d3 + beta^4 d5) + O(gamma^3, gamma beta^6), from the orbit
+    carried one order further (V to beta^6)."""
+    (a0, a1), (b0, b1), (c0, c1) = SD.speed_coefficients(sp.S.Zero, SD.ORDER + 1)
+    x = sp.Symbol("_x")
+    ser = sp.series(-(a1 + b1 * x + c1 * x**2) / (a0 + b0 * x + c0 * x**2), x, 0, 3).removeO()
+    if sp.simplify(ser.coeff(x, 0) - d1) != 0 or sp.simplify(ser.coeff(x, 1) - d3) != 0:
+        raise RuntimeError("the next order does not continue R3")
+    return sp.factor(sp.simplify(ser.coeff(x, 2)))
+
+
+def _d5_display(d5):
+    """d5 as 9 P(omega) / (1024 omega^4 (omega^2 + 16)^2 (omega^2 + 144)^5), P written out."""
+    den = 1024 * omega**4 * (omega**2 + 16) ** 2 * (omega**2 + 144) ** 5
+    P = sp.expand(sp.cancel(d5 * den / 9))
+    if not P.is_polynomial(omega):
+        raise RuntimeError("d5 has another denominator")
+    same(9 * P / den, d5, "d5")
+    return _sys(
+        [
+            ("d_5", r"\frac{9\,P(\omega)}{1024\,\omega^4(\omega^2+16)^2(\omega^2+144)^5}"),
+            (r"P(\omega)", P),
+        ]
+    )
+
+
 def _eq27_difference(b, g, w):
     """D of Eq. 27 at a point (both orbits' speeds over the forward one at gamma = 0)."""
     at = {beta: b, gamma: g, omega: w}
@@ -41,23 +69,28 @@ def _eq27_difference(b, g, w):
     return (abs(Vb) - abs(Vf)) / (2 * V0)
 
 
-def _table():
+def _table(d1, d3):
+    """Section 15's table: D by shooting, Eq. 27's, R3 as printed (the expansion
+    gamma (d1 + beta^2 d3)) and the ratio -gamma V1 / V0 unexpanded, each with its error."""
     D = SD.speed_difference()
+    R3 = gamma * (d1 + beta**2 * d3)
     rows = [
         "| where | $\\beta$ | $\\gamma$ | $\\omega$ | $D$ numerical | Eq. 27 (error) | "
-        "first order in $\\gamma$ (error) |",
-        "|---|---|---|---|---|---|---|",
+        "R3 as printed, $\\gamma(d_1 + \\beta^2 d_3)$ (error) | "
+        "the ratio $-\\gamma V_1/V_0$ (error) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    errs = {"27": {}, "1": {}}
+    errs = {"27": {}, "R3": {}, "ratio": {}}
     for tag, (where, (b, g, w)) in DIFFERENCE_POINTS.items():
         ref = value(f"D_{tag}")
-        e27 = _eq27_difference(b, g, w)
-        e1 = float(D.subs({beta: b, gamma: g, omega: w}))
-        errs["27"][tag], errs["1"][tag] = e27 / ref - 1, abs(e1 / ref - 1)
+        at = {beta: b, gamma: g, omega: w}
+        e27, r3, ratio = _eq27_difference(b, g, w), float(R3.subs(at)), float(D.subs(at))
+        errs["27"][tag] = e27 / ref - 1
+        errs["R3"][tag], errs["ratio"][tag] = abs(r3 / ref - 1), abs(ratio / ref - 1)
         rows.append(
             f"| {where} | {b:g} | {g:g} | {w:g} | {num(f'D_{tag}')} | {e27:.4g} "
-            f"({100 * abs(errs['27'][tag]):.3g} %) | {e1:.6g} "
-            f"({100 * errs['1'][tag]:.3g} %) |"
+            f"({100 * abs(errs['27'][tag]):.3g} %) | {r3:.4g} ({100 * errs['R3'][tag]:.3g} %) | "
+            f"{ratio:.4g} ({100 * errs['ratio'][tag]:.3g} %) |"
         )
     return "\n" + "\n".join(rows) + "\n", errs
 
@@ -76,8 +109,15 @@ def section_speed_difference():
     d1, d3 = _expanded_difference()
     th1, ph1, _ = SD.taylor_terms(sp.S.Zero, 1)[1]
     L = sp.Matrix([[sp.diff(f, x) for x in (SD._v, SD._p)] for f in (th1, ph1)])
-    table, errs = _table()
-    n = len(errs["1"])
+    table, errs = _table(d1, d3)
+    n = len(errs["R3"])
+    d5 = _next_amplitude_term(d1, d3)
+    growth = [
+        100 * float((b**4 * d5 / d1).subs(omega, 2)) for b in (0.5, 1, 2)
+    ]  # beta^4 d5 / d1 along Fig. 5(c)
+    at2 = [float((v12 + b**2 * v14).subs(omega, 2)) for b in (1, 2)]
+    if not abs(at2[1]) < 0.05 * abs(at2[0]):
+        raise RuntimeError("V_1 at beta = 2, omega = 2 was expected to nearly vanish")
     if not min(errs["27"].values()) > 0:
         raise RuntimeError("Eq. 27 should overestimate D everywhere in the table")
     if (
@@ -146,9 +186,12 @@ $\theta = \pi$ gives $-V_0 + \gamma V_1$, as Step 1 says), so that $V_b = -V_0 +
                 [("D", r"-\gamma\,\frac{V_1}{V_0}"), ("", gamma * d1 + gamma * beta**2 * d3)], "R3"
             ),
             r"""
-up to $O(\gamma^3, \gamma\beta^4)$. The effect is $72\gamma/(\omega^2 + 144)$ at small amplitude, and a larger amplitude
-lowers it. The table below and the reproduction evaluate the ratio
-$-\gamma V_1/V_0$ unexpanded (the same to this order).
+up to $O(\gamma^3, \gamma\beta^4)$, with $d_1 = 72/(\omega^2 + 144)$ and
+$d_3 = -81(17\omega^2 + 1872)/(\omega^2 + 144)^3$: the effect is $72\gamma/(\omega^2 + 144)$ at small
+amplitude, and a larger amplitude lowers it. The ratio $-\gamma V_1/V_0$ left unexpanded is the
+same to this order but a different function at finite $\beta$ (at $\omega = 2$ its numerator
+$V_{1,2} + \beta^2V_{1,4}$ nearly vanishes at $\beta = 2$, where $D$ does not); the table shows
+both, R3 as printed being the expansion.
 
 **Step 4: what is left.** The neglected terms are $O(\gamma^3)$ (the next odd power) and
 $O(\gamma\beta^4)$ (the next order of the amplitude). Along $\beta \to 0$ with $\gamma/\beta$
@@ -160,21 +203,35 @@ $\gamma$ terms of Eq. 26, so its $D$ is proportional to $\gamma$ with the wrong 
 its relative error does not fall with $\beta$.
 
 **Step 5: against the full model.** $D$ by shooting on the full Eq. 4 (both orbits and the
-forward one at $\gamma = 0$), and the two predictions (relative error in brackets):
+forward one at $\gamma = 0$), and the three predictions (relative error in brackets):
 """,
             table,
             f"""
 Of the {n} points: Eq. 27 within 5 % at {_count(errs["27"], 0.05)}, within 20 % at
-{_count(errs["27"], 0.2)}; Eq. R3 within 5 % at {_count(errs["1"], 0.05)}, within 20 % at
-{_count(errs["1"], 0.2)} of them. Along the scaling the numerical $D$ halves with $\\beta$
-({ratio[0]:.4f}, {ratio[1]:.4f}, {ratio[2]:.4f}) and Eq. R3's error falls by about 4 each time,
-its relative $O(\\beta^2)$ ($O(\\gamma^2)$ here, the $\\gamma^3$ term). Eq. R3 holds where
+{_count(errs["27"], 0.2)}; R3 as printed within 5 % at {_count(errs["R3"], 0.05)} and within 20 %
+at {_count(errs["R3"], 0.2)}; the unexpanded ratio within 5 % at {_count(errs["ratio"], 0.05)} and
+within 20 % at {_count(errs["ratio"], 0.2)} of them. Along the scaling the numerical $D$ halves
+with $\\beta$ ({ratio[0]:.4f}, {ratio[1]:.4f}, {ratio[2]:.4f}) and R3's error falls by about 4
+each time, its relative $O(\\beta^2)$ ($O(\\gamma^2)$ here, the $\\gamma^3$ term). R3 holds where
 $\\beta/\\omega$ and $\\gamma$ are small: along Fig. 5(a) ($\\beta = 1$, $\\gamma = 0.06$) from
-$\\omega = 2$ to 30 ({_pct(errs["1"], "a_w2", "a_w5", "a_w10", "a_w30")}) and along Fig. 5(c)
-($\\omega = 2$) to $\\beta = 1$ ({_pct(errs["1"], "c_b05", "c_b1")}), not at $\\beta = 2$
-({_pct(errs["1"], "c_b2")}); in Fig. 5(b) ($\\beta = 2$, $\\gamma = 0.3$) only at large $\\omega$
-({_pct(errs["1"], "b_w30", "b_w10", "b_w3")} at $\\omega$ = 30, 10, 3). Eq. 27 holds nowhere
-for $D$, although it gets $V$ itself (Section 13).
+$\\omega = 2$ to 30 ({_pct(errs["R3"], "a_w2", "a_w5", "a_w10", "a_w30")}), along Fig. 5(c)
+($\\omega = 2$) to $\\beta = 2$ ({_pct(errs["R3"], "c_b05", "c_b1", "c_b2")} at $\\beta$ = 0.5, 1, 2),
+and in Fig. 5(b) ($\\beta = 2$, $\\gamma = 0.3$) to within {math.ceil(100 * max(errs["R3"][t] for t in ("b_w3", "b_w10", "b_w30")))} %
+({_pct(errs["R3"], "b_w30", "b_w10", "b_w3")} at $\\omega$ = 30, 10, 3). Eq. 27 holds nowhere for
+$D$, although it gets $V$ itself (Section 13).
+
+**How R3's error grows.** Carried one order further (the orbit to $\\beta^5$, $V$ to $\\beta^6$),
+the expansion continues $D = \\gamma(d_1 + \\beta^2d_3 + \\beta^4d_5) + O(\\gamma^3, \\gamma\\beta^6)$ with
+""",
+            _d5_display(d5),
+            f"""
+so R3's relative error is $\\beta^4d_5/d_1$ plus the $O(\\gamma^2)$ of the $\\gamma^3$ term: at fixed
+$\\gamma$ and $\\omega$ it grows with $\\beta^4$, sixteen times per doubling of $\\beta$ (the
+$\\omega^{{-4}}$ of $d_5$ at small $\\omega$ makes it a growth in $(\\beta/\\omega)^4$). Along Fig. 5(c)
+$\\beta^4d_5/d_1$ is {growth[0]:.2g} %, {growth[1]:.2g} % and {growth[2]:.2g} % at $\\beta$ = 0.5, 1 and
+2: below the $O(\\gamma^2)$ part (about 0.2 % at $\\gamma = 0.1$) at the first two, the larger part at
+$\\beta = 2$, where $\\beta/\\omega = 1$ and the next terms are as large (adding $\\gamma\\beta^4d_5$ there
+overshoots).
 """,
             box(BOX15),
         ]

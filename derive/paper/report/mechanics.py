@@ -9,7 +9,7 @@ from ...core import mechanics as M
 from ...core import nondim as N
 from ...core.symbols import beta, c_t, gamma, k, l, omega, phi, t, theta
 from .. import schur as Sc
-from ..texfmt import same
+from ..texfmt import math_block, same
 from .common import L_sym, _d, _mat, _sys, _tex, agrees, box, cos, erratum, mu_sym, sin
 
 Sphi, Cphi = sin(phi), cos(phi)
@@ -226,10 +226,10 @@ def _upper_triangle(A):
         ",\\qquad ".join(f"{p} = {_tex(e)}" for p, e in pairs[n : n + 2])
         for n in range(0, len(pairs), 2)
     ]
-    return (
-        "\n$$\n\\begin{aligned}\n"
+    return math_block(
+        "\\begin{aligned}\n"
         + " \\\\\n".join("&" + x for x in lines)
-        + "\n\\end{aligned} \\tag{A10}\n$$\n"
+        + "\n\\end{aligned} \\tag{A10}"
     )
 
 
