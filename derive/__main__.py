@@ -1,5 +1,6 @@
-"""python -m derive [--check]: regenerate generated/, docs/derivation.md and the packages of the
-committed model files (models/*.toml -> models/generated/<name>/); python -m derive --model FILE
+"""python -m derive [--check]: regenerate generated/, docs/derivation.md with its figures
+(docs/figures/, derive/paper/figures.py) and the packages of the committed model files
+(models/*.toml -> models/generated/<name>/); python -m derive --model FILE
 [--out DIR]: the package of any model (derive/core/family.py)."""
 
 import argparse
@@ -59,6 +60,7 @@ def render_all():
     """{path: text} of every generated file, in a fixed order."""
     from .core.codegen import header, render_module
     from .core.provenance import source_hash
+    from .paper import figures
     from .paper.report import render_report
     from .paper.targets import TARGETS as PAPER
 
@@ -82,6 +84,7 @@ def render_all():
             ops,
         )
     )
+    files.update(figures.render(ROOT / "docs" / "figures"))
     files[ROOT / "docs" / "derivation.md"] = render_report()
     readme = ROOT / "README.md"
     files[readme] = _with_errata_table(readme.read_text(encoding="utf-8"))
@@ -238,9 +241,7 @@ def _foreign_to_package(folder):
 def _emit(files, check, what, t0, command):
     """Compare (``check``) or write {path: text} (rendered since ``t0``); with ``check``,
     exit status 1 naming stale files and the ``command`` that regenerates them."""
-    stale = [
-        p for p, text in files.items() if not p.exists() or p.read_text(encoding="utf-8") != text
-    ]
+    stale = [p for p, text in files.items() if not p.exists() or _read(p, text) != text]
     if check:
         if stale:
             for p in stale:
@@ -252,7 +253,10 @@ def _emit(files, check, what, t0, command):
     for p in stale:
         p.parent.mkdir(parents=True, exist_ok=True)
         tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
-        tmp.write_text(files[p], encoding="utf-8")
+        if isinstance(files[p], bytes):
+            tmp.write_bytes(files[p])
+        else:
+            tmp.write_text(files[p], encoding="utf-8")
         os.replace(tmp, p)  # atomic: an interrupted run leaves each file old or new, never half
     cleared = _clear_numba_caches() if any(p.parent == GENERATED_DIR for p in stale) else 0
     print(
@@ -260,6 +264,11 @@ def _emit(files, check, what, t0, command):
         + (f"; cleared {cleared} numba cache files beside the sources" if cleared else "")
     )
     return 0
+
+
+def _read(path, like):
+    """The file as bytes or text, whichever ``like`` is (figures are bytes)."""
+    return path.read_bytes() if isinstance(like, bytes) else path.read_text(encoding="utf-8")
 
 
 def _shown(path):

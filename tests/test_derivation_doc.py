@@ -279,7 +279,7 @@ def test_section15_tabulates_r3_as_printed():
     derive/paper/notes.py, and the text states the beta^4 growth of the error."""
     from derive.paper.notes import DIFFERENCE_POINTS, DIFFERENCES
 
-    section = MAIN.split("## 15.")[1]
+    section = MAIN.split("## 15.")[1].split("## Summary of results")[0]
     rows = [r for r in section.splitlines() if r.startswith("| ") and "%" in r]
     assert len(rows) == len(DIFFERENCE_POINTS)
     within5 = 0
@@ -295,3 +295,37 @@ def test_section15_tabulates_r3_as_printed():
         assert ratio != float(shown) or tag.startswith(("s", "p_"))  # unexpanded: not R3
     assert within5 == 13
     assert "grows with $\\beta^4$" in section and "R3 as printed" in section
+
+
+# ------------------------------------------------------------------ the shape of a chapter
+
+
+def test_the_document_reads_as_a_chapter():
+    """A roadmap with the chain of equations, exercises (at least ten, each answered in
+    Appendix D), a summary of results, the worked example, sections 1-15 kept."""
+    road = " ".join(DOC.split("## Roadmap")[1].split("## 1.")[0].split())
+    assert "A3/A4 → A10 → A12 → Eq. 4 → Eq. 8 → Eq. 12 → Eq. 20, 27" in road
+    assert [int(n) for n in re.findall(r"\n## (\d+)\. ", DOC)] == list(range(1, 16))
+    questions = re.findall(r"\n(\d+)\. ", "".join(MAIN.split("### Exercises")[1:]))
+    answers = re.findall(r"\n(\d+)\. \(Section \d+\)", DOC.split("## Appendix D")[1])
+    assert len(answers) >= 10 and set(answers) <= set(questions)
+    assert "## Summary of results" in MAIN and "### Worked example" in MAIN
+    summary = MAIN.split("## Summary of results")[1]
+    for result in ("Eq. 15", "R1", "Eq. 20", "Eq. 27", "R2", "R3", "criticality"):
+        assert f"| {result}" in summary, result
+
+
+def test_symbols_defined_before_use():
+    """T and the Floquet multipliers are in the notation table before the text uses them."""
+    table = MAIN.index("| symbol | meaning | unit |")
+    for first_use in ("T/2", "Floquet"):
+        assert table < MAIN.index(first_use), first_use
+    assert "T = 2\\pi/\\omega" in MAIN[table : MAIN.index("T/2")]
+
+
+def test_section10_derives_the_criticality():
+    """Section 10: a0^2 = 2 (1 - beta_c^2 / beta^2) on the pair, hence subcritical, and the
+    numerical normal form agrees at its three transitions."""
+    section = MAIN.split("## 10.")[1].split("## 11.")[0]
+    assert "**subcritical**" in section and "stops being trustworthy" in section
+    assert section.count("| subcritical |") == 3

@@ -40,6 +40,11 @@ NUMERIC_CHECKS = {
     "phi_max_check_backward": (0.485, 3),
     "phi_max_fig2b_forward": (1.686, 3),
     "phi_max_fig2b_backward": (1.883, 3),
+    # the cubic normal-form coefficient c of the pitchfork at the three transitions above
+    # (negative: subcritical); its error estimate is below 1e-4 at each
+    "nf_c_w2": (-0.0746, 4),
+    "nf_c_w10": (-0.0138, 4),
+    "nf_c_omega": (-0.0063, 4),
 }
 
 #: (gamma, omega) of the small-beta checks (beta = SMALL_BETA): the check point, Fig. 4(a)'s
@@ -152,6 +157,16 @@ def recompute(key):
         return asymptotic_speed(p, branch, form)
 
     _head, _, tail = key.rpartition("_")
+    if key.startswith("nf_c_"):
+        p, vary, near = {
+            "w2": (Params(1.0, 0.1, 2.0), "beta", 0.92),
+            "w10": (Params(1.0, 0.1, 10.0), "beta", 1.17),
+            "omega": (Params(1.0, 0.06, 12.0), "omega", 12.4),
+        }[tail]
+        cross = transition_numeric(p, vary, near)["crossing"]
+        if not abs(cross["criticality_coefficient_error"]) < 1e-4:
+            raise RuntimeError(f"{key}: the coefficient is not converged")
+        return cross["criticality_coefficient"]
     if key.endswith("_linear"):
         from generated.asymptotic import transition_linear_response
 

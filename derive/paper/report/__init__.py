@@ -9,7 +9,8 @@ the numbers from derive/paper/notes.py (recomputed by the tests).  One module pe
 the document: intro (Section 1), mechanics (Sections 2-6: A1-A13, Eq. 4, 25), bifurcations
 (Sections 7-12: Eq. 5-20 and the linear-response transition), speed (Sections 13-14:
 Eq. 21-27 and the exact small-beta speed), difference (Section 15: the backward/forward
-difference to first order in gamma), audit (the appendices).  The prose is reflowed,
+difference to first order in gamma), audit (the appendices A-C), chapter (the worked
+example, the exercises with their answers in Appendix D, the summary of results).  The prose is reflowed,
 its risky inline formulas written $`...`$ (``texfmt.github_math``) and the result checked
 against GitHub's rendering rules (``texfmt.render_problems``).
 """
@@ -25,6 +26,7 @@ from .bifurcations import (
     section_pitchfork,
     section_reduction,
 )
+from .chapter import answers, exercises, summary, worked_example
 from .difference import section_speed_difference
 from .intro import section_intro
 from .mechanics import (
@@ -39,30 +41,31 @@ from .speed import section_small_beta, section_speed
 
 def render_report():
     assert len(ERRATA) == len({e.key for e in ERRATA})
-    text = github_math(
-        reflow(
-            "".join(
-                [
-                    section_intro(),
-                    section_drag(),
-                    section_kinematics(),
-                    section_balance(),
-                    section_solve(),
-                    section_nondim(),
-                    section_reduction(),
-                    section_expansion(),
-                    section_harmonic(),
-                    section_pitchfork(),
-                    section_linear_response(),
-                    section_asymptotic(),
-                    section_speed(),
-                    section_small_beta(),
-                    section_speed_difference(),
-                    section_appendix(),
-                ]
-            )
-        )
-    )
+    main = [
+        section_intro,
+        section_drag,
+        section_kinematics,
+        section_balance,
+        section_solve,
+        section_nondim,
+        section_reduction,
+        section_expansion,
+        section_harmonic,
+        section_pitchfork,
+        section_linear_response,
+        section_asymptotic,
+        section_speed,
+        section_small_beta,
+        section_speed_difference,
+    ]
+    parts = []
+    for n, section in enumerate(main, 1):
+        parts.append(section())
+        if n == 6:
+            parts.append(worked_example())
+        parts.append(exercises(n))
+    parts += [summary(), section_appendix(), answers()]
+    text = github_math(reflow("".join(parts)))
     problems = render_problems(text)
     if problems:
         n, rule, line = problems[0]

@@ -10,6 +10,7 @@ import sympy as sp
 from ...core.symbols import beta, gamma, omega, phi, t, theta, theta_dot
 from .. import asymptotic as As
 from .. import expansion as Ex
+from .. import figures as F
 from .. import harmonic as H
 from .. import linear_response as LR
 from .. import reduction as Rd
@@ -27,6 +28,7 @@ from .common import (
     box,
     cos,
     erratum,
+    figure,
     mu_sym,
     num,
     pct,
@@ -202,6 +204,15 @@ assert sp.factor(M0) == sp.factor(-9*a0*(b*b1 + 2*g)/2)
 def section_harmonic():
     _u, th, thd, thdd = H.fourier_ansatz(1)
     _, (M0, M1, N1) = H.harmonic_balance(1, 2)
+    bw = sum(
+        t
+        for t in sp.Add.make_args(sp.expand(M1))
+        if t.has(beta) and t.has(omega) and not t.has(gamma)
+    )
+    R = sp.Rational
+    worked = beta * omega * (R(15, 4) - R(15, 8) * a0**2 - R(15, 32) * a1**2 - R(45, 32) * b1**2)
+    if sp.expand(bw - worked) != 0:
+        raise RuntimeError(f"the beta omega terms of M_1 worked in Section 9 differ: {bw}")
     for eq in ("Eq. 10", "Eq. 12"):
         agrees(eq)
     return "".join(
@@ -239,8 +250,26 @@ zero, and so does $\tfrac{15}{8}\gamma\tilde\theta^2\dot{\tilde\theta} = \tfrac5
 $-9\gamma\tilde\theta$ gives $-9\gamma a_0$; $-\tfrac92\beta\tilde\theta^2\sin\omega t$ gives
 $-\tfrac92\beta a_0b_1$; and the two terms in $\beta\omega$, $-\tfrac{15}{4}\beta\tilde\theta\dot{\tilde\theta}\sin\omega t$
 and $-\tfrac{15}{8}\beta\omega\tilde\theta^2\cos\omega t$, give $+\tfrac{15}{8}\beta\omega a_0a_1$ and
-$-\tfrac{15}{8}\beta\omega a_0a_1$, which cancel. The $\cos$ and $\sin$ coefficients are
-collected the same way (more terms, no new idea). Together:
+$-\tfrac{15}{8}\beta\omega a_0a_1$, which cancel.
+
+**Step 4: $M_1$ and $N_1$, by hand.** $M_1 = 2\,\overline{r\cos\omega t}$ and
+$N_1 = 2\,\overline{r\sin\omega t}$. Now products of up to four first harmonics occur, and their
+means are needed: with $c = \cos\omega t$, $s = \sin\omega t$,
+$\overline{c^2} = \overline{s^2} = \tfrac12$, $\overline{c^4} = \overline{s^4} = \tfrac38$,
+$\overline{s^2c^2} = \tfrac18$ (from $s^2c^2 = \tfrac14\sin^22\omega t$), and every mean with an
+odd power of $c$ or of $s$ vanishes. Take the $\beta\omega$ terms of $M_1$. They come from two
+terms of Eq. 9. First, $-\tfrac{15}{4}\beta\omega\cos\theta\cos\omega t$ with
+$\cos\theta = -1 + \tilde\theta^2/2$ gives $\tfrac{15}{4}\beta\omega c - \tfrac{15}{8}\beta\omega\tilde\theta^2c$.
+With $\tilde\theta^2 = a_0^2 + a_1^2c^2 + b_1^2s^2 + 2a_0a_1c + 2a_0b_1s + 2a_1b_1sc$,
+$\overline{\tilde\theta^2c^2} = \tfrac12a_0^2 + \tfrac38a_1^2 + \tfrac18b_1^2$, so this term adds
+$\tfrac{15}{4}\beta\omega - \tfrac{15}{8}\beta\omega\big(a_0^2 + \tfrac34a_1^2 + \tfrac14b_1^2\big)$ to $M_1$.
+Second, $-\tfrac{15}{4}\beta\tilde\theta\dot{\tilde\theta}\sin\omega t$ with
+$\dot{\tilde\theta} = \omega(-a_1s + b_1c)$: of $\tilde\theta\dot{\tilde\theta}\,sc$ only
+$-a_1^2\omega s^2c^2$ and $b_1^2\omega s^2c^2$ survive the mean, $\omega(b_1^2 - a_1^2)/8$, which adds
+$-\tfrac{15}{16}\beta\omega(b_1^2 - a_1^2)$. Together
+$\tfrac{15}{4}\beta\omega - \tfrac{15}{8}\beta\omega a_0^2 - \tfrac{15}{32}\beta\omega a_1^2 - \tfrac{45}{32}\beta\omega b_1^2$:
+the $\beta\omega$ terms of $M_1$ below. The other terms, and $N_1$, are collected the same way
+(more terms, no new idea). Together:
 """,
             _sys([("M_0", sp.factor(M0)), ("M_1", M1), ("N_1", N1)], "12"),
             box(BOX9),
@@ -255,6 +284,69 @@ b, g, w, a1, b1 = sp.symbols('beta gamma omega a1 b1', real=True)
 lin = (-a1*w**2 - 9*a1*g - sp.Rational(9, 4)*a1*b1*b).subs(b1, b1c)                   # the a1 terms of M_1 (Eq. 12)
 assert b1c == -2*g/b and sp.expand(lin + a1*(9*g + 2*w**2)/2) == 0
 """
+
+
+def _criticality():
+    """The asymmetric pair near the pitchfork from Eq. 12: M_1, N_1 kept as the linear
+    response (Section 11: linear in a1, b1, no gamma) plus their lowest a0 terms, with Q = 0;
+    then with the cubic of sin(theta) that Eq. 9 drops added to M_0.  Returns the kept
+    (M_1, N_1) and a0^2 in both forms."""
+    _, (_M0, M1, N1) = H.harmonic_balance(1, 2)
+
+    def kept(e):
+        terms = sp.Add.make_args(sp.expand(e).subs(gamma, 0))
+        return sum(
+            t
+            for t in terms
+            if sp.Poly(t, a1, b1).total_degree() + sp.degree(t, a0) <= 1
+            or (sp.degree(t, a0) == 2 and sp.Poly(t, a1, b1).total_degree() == 0)
+        )
+
+    M1k, N1k = kept(M1), kept(N1)
+    tilt = 1 - a0**2 / 2
+    want = (
+        -a1 * omega**2 + 12 * b1 * omega + sp.Rational(15, 4) * beta * omega * tilt,
+        -12 * a1 * omega - b1 * omega**2 + 9 * beta * tilt,
+    )
+    if any(sp.expand(x - y) != 0 for x, y in zip((M1k, N1k), want)):
+        raise RuntimeError("the a0^2 terms of M_1, N_1 are not the tilted forcing")
+    sol = sp.solve([M1k, N1k], [a1, b1], dict=True)[0]
+    if sp.simplify(sol[b1] + 36 * beta * tilt / (omega**2 + 144)) != 0:
+        raise RuntimeError("b_1 on the asymmetric pair")
+    s2 = sp.Symbol("s2")
+    Q = H.symmetry_factor().subs(b1, sol[b1]).subs(a0**2, s2)
+    (pair,) = sp.solve(Q, s2)
+    bc2 = gamma * (omega**2 + 144) / 18
+    if sp.simplify(pair - 2 * (1 - bc2 / beta**2)) != 0:
+        raise RuntimeError(f"unexpected a0^2 on the pair: {pair}")
+    (cubic,) = sp.solve(Q + sp.Rational(3, 2) * gamma * s2, s2)
+    slopes = [
+        sp.simplify(
+            sp.diff(f.subs(gamma, 18 * sp.Symbol("bc") ** 2 / (omega**2 + 144)), beta)
+        ).subs(beta, sp.Symbol("bc"))
+        * sp.Symbol("bc")
+        for f in (pair, cubic)
+    ]
+    if [sp.simplify(x) for x in slopes] != [4, 6]:
+        raise RuntimeError(f"unexpected slopes {slopes}")
+    return M1k, N1k, pair, cubic
+
+
+def _criticality_table():
+    rows = [
+        "| transition (full model) | normal-form coefficient $c$ | criticality |",
+        "|---|---|---|",
+    ]
+    for key, label in (
+        ("w2", f"$\\beta_c = {num('beta_c_w2_floquet')}$ at $\\gamma = 0.1$, $\\omega = 2$"),
+        ("w10", f"$\\beta_c = {num('beta_c_w10_floquet')}$ at $\\gamma = 0.1$, $\\omega = 10$"),
+        ("omega", f"$\\omega_c = {num('omega_c_floquet')}$ at $\\beta = 1$, $\\gamma = 0.06$"),
+    ):
+        c = value(f"nf_c_{key}")
+        rows.append(
+            f"| {label} | {num(f'nf_c_{key}')} | {'subcritical' if c < 0 else 'supercritical'} |"
+        )
+    return "\n" + "\n".join(rows) + "\n"
 
 
 def section_pitchfork():
@@ -299,7 +391,68 @@ Where $\Delta < 0$ there is no real $a_1$ and no pitchfork of this kind.
 pitchfork condition:
 """,
             _d("0", e15, "15"),
+            _criticality_text(),
             box(BOX10),
+        ]
+    )
+
+
+def _tidy_cubic(cubic):
+    W = omega**2 + 144
+    same(6 * (18 * beta**2 - gamma * W) / (54 * beta**2 - gamma * W), cubic, "a0^2 with the cubic")
+    return r"\frac{6\,\big(18\beta^2 - \gamma(\omega^2 + 144)\big)}{54\beta^2 - \gamma(\omega^2 + 144)}"
+
+
+def _criticality_text():
+    M1k, N1k, _, cubic = _criticality()
+    return "".join(
+        [
+            r"""
+### The criticality: subcritical, from the first-harmonic balance
+
+**Step 5: the asymmetric pair near the pitchfork.** Keep in $M_1$ and $N_1$ (Eq. 12) what the
+linear response of Section 11 keeps (the terms linear in $a_1$, $b_1$, without $\gamma$) and the
+lowest terms in $a_0$, $-\tfrac{15}{8}\beta\omega a_0^2$ in $M_1$ and $-\tfrac92\beta a_0^2$ in
+$N_1$. They come from where the forcing comes from: $\cos\theta = -1 + \tilde\theta^2/2$ with
+$\tilde\theta = a_0 + \dots$ turns $-9\beta\cos\theta\sin\omega t$ into
+$9\beta(1 - a_0^2/2)\sin\omega t + \dots$: a swimmer tilted by $a_0$ feels the oscillating torque
+reduced by $\cos a_0 \approx 1 - a_0^2/2$. So
+""",
+            _sys([("0", M1k), ("0", N1k)]),
+            r"""
+which is Section 11's system with $\beta$ replaced by $\beta(1 - a_0^2/2)$, so that
+$b_1 = -36\beta(1 - a_0^2/2)/(\omega^2 + 144)$. The pair's own condition $Q = 0$,
+$-\tfrac92\beta b_1 = 9\gamma$, becomes $162\beta^2(1 - a_0^2/2) = 9\gamma(\omega^2 + 144)$:
+""",
+            _d("a_0^2", r"2\Big(1 - \frac{\gamma(\omega^2 + 144)}{18\beta^2}\Big)"),
+            r"""
+with $\beta_c^2 = \gamma(\omega^2 + 144)/18$ of R1 (Section 11): $a_0^2 = 2(1 - \beta_c^2/\beta^2)
+\approx 4(\beta - \beta_c)/\beta_c$ near the transition.
+
+**Step 6: the sign.** $a_0^2 > 0$ needs $\beta > \beta_c$: the asymmetric pair exists on the side
+where the symmetric orbit is *stable* ($Q > 0$ there: a small mean deviation obeys
+$12\dot a_0 \approx -Q a_0$, Section 11, Step 1), and none exists where it is unstable. That is a
+**subcritical** pitchfork: as $\beta$ falls to $\beta_c$ the unstable pair closes in on the
+symmetric orbit and hands it its instability, and below $\beta_c$ there is no nearby asymmetric
+orbit to settle on: the swimmer leaves the backward orbit for a distant attractor.
+
+**Where this stops being trustworthy.** (i) Eq. 9 keeps $\sin\theta$ to first order only. The
+cubic it drops, $9\gamma\sin\theta \ni \tfrac32\gamma\tilde\theta^3$, adds
+$\tfrac32\gamma a_0^3$ to $M_0$, the same order as the terms that decided the sign; with it
+$Q = 0$ gives
+""",
+            _d("a_0^2", _tidy_cubic(cubic)),
+            r"""
+and near $\beta_c$ $a_0^2 \approx 6(\beta - \beta_c)/\beta_c$ instead of 4: the size changes by
+half, the sign does not. The first-harmonic balance gives the criticality, not the size of
+the pair. (ii) It rests on the linear response, $a_1 \sim \beta/\omega$ small and
+$\gamma \ll \beta$; where $\beta/\omega$ is not small (low $\omega$: the nose and the upper part of
+Fig. 3(a)) the first harmonic is not the orbit, and only the full model decides. (iii) At the
+three transitions of Section 11 the full model agrees: the cubic coefficient $c$ of the normal
+form of the half-period map at the Floquet transition ($c < 0$: subcritical), with an error
+estimate below $10^{-4}$ at each:
+""",
+            _criticality_table(),
         ]
     )
 
@@ -415,13 +568,34 @@ is within 5 % (Appendix A).
     )
 
 
+#: the sizes on the orbit at the transition: a1 ~ beta/omega, b1 ~ beta/omega^2 and
+#: gamma ~ 18 beta^2/omega^2 (R1), with beta ~ eps, omega ~ eps^(-1/2)
+ON_ORBIT = {gamma: 3, beta: 1, omega: sp.Rational(-1, 2), a1: sp.Rational(3, 2), b1: 2}
+
+
+def _consistency(exprs):
+    """Per balance: (orders of the kept quadratic terms, largest order of a dropped term)
+    counted on the orbit (ON_ORBIT); Eq. 16, 19 keep what the paper's count puts at eps^1."""
+    out = []
+    for expr in exprs:
+        paper = As.term_orders(expr, As.PAPER_SCALING)
+        orbit = As.term_orders(expr, ON_ORBIT)
+        kept_nonlinear = sorted(
+            orbit[t] for t in paper if paper[t] <= 1 and sp.Poly(t, a1, b1).total_degree() > 1
+        )
+        dropped = min(orbit[t] for t in paper if paper[t] > 1)
+        out.append((kept_nonlinear, dropped))
+    return out
+
+
 def _order_table(exprs, names):
     rows = [
         "| equation | term | order, counting $a_1\\sim1$, $b_1\\sim\\varepsilon$ | in Eq. 16, 19 "
-        "| order on the orbit, $a_1\\sim\\varepsilon^{3/2}$, $b_1\\sim\\varepsilon$ |",
+        "| order on the orbit at the transition, $a_1\\sim\\varepsilon^{3/2}$, "
+        "$b_1\\sim\\varepsilon^2$, $\\gamma\\sim\\varepsilon^3$ |",
         "|---|---|---|---|---|",
     ]
-    on_orbit = {gamma: 2, beta: 1, omega: sp.Rational(-1, 2), a1: sp.Rational(3, 2), b1: 1}
+    on_orbit = ON_ORBIT
     for expr, name in zip(exprs, names):
         paper = As.term_orders(expr, As.PAPER_SCALING)
         orbit = As.term_orders(expr, on_orbit)
@@ -432,6 +606,31 @@ def _order_table(exprs, names):
                 f"$\\varepsilon^{{{_tex(orbit[term])}}}$ |"
             )
     return "\n" + "\n".join(rows) + "\n"
+
+
+def _transition_figure():
+    """Figure 5 with its caption's numbers: R1 and Eq. 20 against the recorded Floquet
+    transitions (docs/figures/numeric.json)."""
+    from scipy.optimize import brentq
+
+    d = F.numeric_data()["transition"]
+    g = d["gamma"]
+    cond = sp.lambdify((beta, omega), As.asymptotic_bifurcation_condition().subs(gamma, g))
+    err1, err20 = {}, {}
+    for w, bc in zip(d["omega"], d["beta_c"]):
+        err1[w] = abs(math.sqrt(g * (w**2 + 144) / 18) / bc - 1)
+        err20[w] = abs(brentq(lambda b, w=w: cond(b, w), 0.8, 3.0) / bc - 1)
+    hi = [w for w in d["omega"] if w >= 2]
+    lo = min(d["omega"])
+    return figure(
+        "transition",
+        f"Figure 5. The stability transition $\\beta_c(\\omega)$ of the backward orbit at "
+        f"$\\gamma = {g:g}$: R1, Eq. 20 and the Floquet transition of the full model. For "
+        f"$\\omega \\ge 2$ R1 is within {100 * max(err1[w] for w in hi):.1f} % and Eq. 20 within "
+        f"{100 * max(err20[w] for w in hi):.1f} %; at $\\omega = {lo:g}$, where "
+        f"$a_1 \\sim \\beta/\\omega$ is not small, they are {100 * err1[lo]:.0f} % and "
+        f"{100 * err20[lo]:.0f} % off.",
+    )
 
 
 def _eq20_leading():
@@ -477,6 +676,9 @@ def section_asymptotic():
     for eq in ("Eq. 16", "Eq. 17", "Eq. 18", "Eq. 19"):
         agrees(eq)
     S_neg = Sx.subs({beta: 1, gamma: 1, omega: 5})
+    cons = _consistency([M1.subs(a0, 0), N1.subs(a0, 0)])
+    if not (cons[0][0][0] < cons[0][1] and cons[1][0][0] == cons[1][1]):
+        raise RuntimeError(f"the order counting on the orbit changed: {cons}")
     return "".join(
         [
             r"""
@@ -529,16 +731,25 @@ gives back the linear-response condition of Section 11 exactly:
             r"""
 Eq. 20 adds the quadratic terms $-\tfrac{15}{32}a_1^2\beta\omega$ and $-\tfrac98a_1^2\beta$ to R1.
 
-**A caveat on the ordering.** On the orbit $a_1 = O(\beta/\omega) = O(\varepsilon^{3/2})$ (Section
-11), not $O(1)$, and at the transition $\gamma \approx 18\beta^2/\omega^2 = O(\varepsilon^3)$, not
-$O(\varepsilon^2)$. Counted with these sizes (last column), the kept quadratic terms are no
-larger than dropped ones (in $M_1$, $-\tfrac{15}{32}a_1^2\beta\omega$ is $O(\varepsilon^{7/2})$
-while $-\tfrac{15}{4}b_1\gamma\omega$ is $O(\varepsilon^{5/2})$). So Eqs. 16-20 are not a
-consistent expansion beyond R1: they are R1 with one nonlinearity of each balance kept. The
+**A caveat on the ordering.** The paper counts $\gamma\sim\varepsilon^2$, but at the transition
+$\gamma \approx 18\beta^2/\omega^2$ (R1) $= O(\varepsilon^3)$, and on the orbit
+$a_1 = O(\beta/\omega) = O(\varepsilon^{3/2})$ and $b_1 = -2\gamma/\beta = O(\beta/\omega^2)
+= O(\varepsilon^2)$ (Section 11), not $O(1)$ and $O(\varepsilon)$. Counted with these sizes (last
+column of the table), the truncation is consistent in $M_1$ and not in $N_1$: in $M_1$ the kept
+$-\tfrac{15}{32}a_1^2\beta\omega$ is $O(\varepsilon^{"""
+            + _tex(cons[0][0][0])
+            + r"""})$ and every dropped term is $O(\varepsilon^{"""
+            + _tex(cons[0][1])
+            + r"""})$ or smaller; in $N_1$ the kept $-\tfrac98a_1^2\beta$ is $O(\varepsilon^{"""
+            + _tex(cons[1][0][0])
+            + r"""})$, and so are two dropped ones, $\tfrac{15}{16}a_1b_1\beta\omega$ and
+$\tfrac{15}{4}a_1\gamma\omega$. So Eqs. 16-20 are not a consistent expansion beyond R1: they are R1
+with one nonlinearity of each balance kept, one of them among others of its order. The
 comparison with the full model decides whether that helps:
 """,
             _order_table([M1.subs(a0, 0), N1.subs(a0, 0)], ["$M_1$", "$N_1$"]),
             _transition_table(("floquet", "eq20", "linear")),
+            _transition_figure(),
             f"""
 Here it helps: Eq. 20 is within {worst("eq20"):.1f} % of the full model, R1 within
 {worst("linear"):.1f} %, and at each setting Eq. 20 is the closer of the two.

@@ -93,3 +93,8 @@ def box(code):
     if not 3 <= len(lines) <= 6:
         raise RuntimeError(f"a Reproduce box should have 3-6 lines, not {len(lines)}")
     return f"\n{BOX_HEADING}\n\n```python\n" + "\n".join(lines) + "\n```\n"
+
+
+def figure(name, caption):
+    """A figure of docs/figures/ (derive/paper/figures.py draws it) with its caption."""
+    return f"\n![{name}](figures/{name}.png)\n\n*{caption}*\n"

@@ -30,6 +30,43 @@ How to read it:
   recomputes it.
 """
 
+ROADMAP = r"""
+## Roadmap
+
+What is derived, in which order, and where each approximation enters:
+
+```text
+ drag law (Eq. 2, RFT)          geometry of the joint
+        |                                |
+   A3: R_1, R_2 (one link)        A4: T_2, E_2 (the tail's velocity)
+        \________________   ________________/
+                         \ /
+   A10: A = sum J^T R J (virtual power, Section 4)        exact
+                          |
+   A12: the velocities, by the Schur complement (Section 5)  exact
+                          |
+   Eq. 4: units t_k = c_t l^3 / k; beta, gamma, omega (Section 6)   exact
+                          |            phi small (cos phi = 1)
+   Eq. 8: one equation for theta (Section 7)                   O(phi^2) dropped
+                          |            theta = pi + small, 2nd order
+   Eq. 9 -> Eq. 12: first-harmonic balance (Sections 8-9)       harmonics >= 2 dropped
+                          |
+   Eq. 13-15: the pitchfork, its criticality (Section 10)
+                          |            linear response / eps-ordering
+   R1 (Section 11), Eq. 20 (Section 12): the transition
+                          |            delta-expansion of xdot, eps-truncation
+   Eq. 21-27: the mean speed (Section 13); R2 exact for small beta (Section 14);
+   R3: the backward/forward difference to first order in gamma (Section 15)
+```
+
+The chain of the main line, in the paper's numbers: A3/A4 → A10 → A12 → Eq. 4 → Eq. 8 →
+Eq. 12 → Eq. 20, 27. Sections 2-6 are exact: nothing is neglected beyond the model's assumptions (Section 1), and
+Eq. 4 is the equation the numerics solve. The approximations enter from Section 7 on, one per
+arrow, and each result is compared with the full Eq. 4 where it is derived (the **Summary of
+results** after Section 15 collects them). Each main section ends with **Exercises** (answers
+in Appendix D).
+"""
+
 SECTION1 = r"""
 ## 1. The swimmer, the assumptions and the notation
 
@@ -59,6 +96,12 @@ The assumptions, all of them used below:
    uniform, so it exerts a torque $\mathbf L = h\hat{\mathbf t}\times\mathbf B$ and no force.
 5. **A linear spring**: the joint torque is $\tau = -k\phi$.
 
+![swimmer](figures/swimmer.png)
+
+*Figure 1. The swimmer: the head (red, magnetic moment $h\hat{\mathbf t}$) at the angle $\theta$ to
+$\hat{\mathbf x}$, the tail (blue) bent by $\phi$ at the joint, so at $\theta - \phi$; the field's
+static part $c\,\hat{\mathbf x}$ and oscillating part $b\sin\Omega t\,\hat{\mathbf y}$.*
+
 | symbol | meaning | unit |
 |---|---|---|
 | $x, y$ | position of the centre of the head | $\mathrm{m}$ (later $l$) |
@@ -73,6 +116,7 @@ The assumptions, all of them used below:
 | $h$ | magnetic moment of the head | $\mathrm{N\,m\,T^{-1}}$ |
 | $b$, $c$ | oscillating ($\hat{\mathbf y}$) and static ($\hat{\mathbf x}$) field | $\mathrm{T}$ |
 | $\Omega$ | angular frequency of the field | $\mathrm{s^{-1}}$ |
+| $T = 2\pi/\omega$ | the forcing period, in units of $t_k$ ($2\pi/\Omega$ in seconds) | $t_k$ |
 | $L$ | magnetic torque on the head, $\mathbf L\cdot\hat{\mathbf z}$ | $\mathrm{N\,m}$ |
 | $t_k = c_t l^3/k$ | elastic relaxation time: the time unit from Section 6 on | $\mathrm{s}$ |
 | $\beta = bh/k$, $\gamma = ch/k$ | oscillating and static magnetic torque over the spring's | - |
@@ -84,6 +128,10 @@ The assumptions, all of them used below:
 | $M_k$, $N_k$ | coefficients of $\cos k\omega t$, $\sin k\omega t$ in the balance (Eq. 11) | |
 | $Q$ | the factor of $a_0$ in $M_0 = a_0 Q$ (Eq. 13) | |
 | $V$, $X$ | mean speed along $\hat{\mathbf x}$, displacement per period | $l/t_k$, $l$ |
+| $z = (\theta, \phi)$ | the state: Eq. 4 is a closed system for it | rad |
+| Floquet multipliers | of a periodic orbit: the eigenvalues of the Jacobian of the period map $z(0) \mapsto z(T)$ there, the factors by which a small deviation changes in one period; the orbit is stable when all have modulus below 1 | - |
+| $\beta_c, \gamma_c, \omega_c$ | the values at the stability transition of the backward orbit (a multiplier at $+1$) | - |
+| $V_0$, $D$ | the speed at $\gamma = 0$; the backward/forward difference $(\lvert V_b\rvert - \lvert V_f\rvert)/2V_0$ (Section 15) | $l/t_k$, - |
 | $\varepsilon$ | the paper's small parameter of Sections 12-13 ($\gamma\sim\varepsilon^2$, $\beta\sim\varepsilon$, $\omega\sim\varepsilon^{-1/2}$) | - |
 | $\delta$ | amplitude parameter of the expansion of $\dot x$ (Section 13) | - |
 
@@ -108,6 +156,7 @@ def section_intro():
     return "".join(
         [
             HEAD,
+            ROADMAP,
             SECTION1,
             _d(
                 r"\mathbf B(t)",

@@ -10,7 +10,20 @@ from ...core import nondim as N
 from ...core.symbols import beta, c_t, gamma, k, l, omega, phi, t, theta
 from .. import schur as Sc
 from ..texfmt import math_block, same
-from .common import L_sym, _d, _mat, _sys, _tex, agrees, box, cos, erratum, mu_sym, sin
+from .common import (
+    L_sym,
+    _d,
+    _mat,
+    _sys,
+    _tex,
+    agrees,
+    box,
+    cos,
+    erratum,
+    figure,
+    mu_sym,
+    sin,
+)
 
 Sphi, Cphi = sin(phi), cos(phi)
 
@@ -80,6 +93,13 @@ force block is $c_t l\,\hat{\mathbf t}_2\hat{\mathbf t}_2^T + c_n l\,\hat{\mathb
 Both are symmetric and positive definite: the power the fluid takes from a link,
 $\mathbf V_i^T\mathbf R_i\mathbf V_i$, is positive for every motion.
 """,
+            figure(
+                "drag",
+                "Figure 2. The drag on a link moving at 45° to its axis, from A3: with "
+                "$c_n = 2c_t$ the force $-c_tl\\,(v_t, 2v_n)$ leans towards the normal instead of "
+                "opposing the velocity (dashed). This anisotropy is what lets a bending chain push "
+                "itself along.",
+            ),
             box(BOX2),
         ]
     )
@@ -134,6 +154,8 @@ assert A == A.T and sp.simplify(A[1, 2] + l*(1 + c)**2/2) == 0 and sp.simplify(A
 
 def section_balance():
     A, bvec = M.assembled_system()
+    same(A[1, 2], -l * (1 + Cphi) ** 2 / 2 * c_t * l, "A23 (Section 4)")
+    same(A[3, 3], sp.Rational(2, 3) * l**2 * c_t * l, "A44 (Section 4)")
     agrees("A10")
     agrees("A11")
     return "".join(
@@ -204,7 +226,24 @@ $(\mathbf v_b, \dot\phi)$: the matrix of the dissipated power $\sum_i\mathbf V_i
 It is symmetric, and positive definite (the head's own block is $\mathbf T_1 = \mathbf I$, so no
 motion escapes the drag), hence invertible for every $\phi$.
 
-**Step 5: the entries.** Carried out, the sums give (the upper triangle; the matrix is
+**Step 5: one entry in full, $A_{23}$.** Write $s = \sin\phi$, $c = \cos\phi$ and divide by $c_tl$.
+Entry $(i, j)$ of $\mathbf J^T\mathbf R\mathbf J$ is $\mathbf j_i^T\mathbf R\mathbf j_j$, with $\mathbf j_i$ the
+$i$-th column of $\mathbf J$. The head has $\mathbf J_1 = (\mathbf I\;0)$, so it adds $\mathbf R_1$'s entry,
+$(\mathbf R_1)_{23} = 0$. For the tail, read the columns of $\mathbf J_2 = (\mathbf T_2\;\mathbf E_2)$
+off A4: the $v_n$ column is $(0, 1, 0)^T$ and the $\dot\theta$ column is
+$(-\tfrac l2 s, -\tfrac l2(1 + c), 1)^T$. The first picks row 2 of $\mathbf R_2/(c_tl)$,
+$(sc, 1 + c^2, 0)$, and
+$A_{23}/(c_tl) = sc\cdot(-\tfrac l2 s) + (1 + c^2)\cdot(-\tfrac l2(1 + c)) = -\tfrac l2\big(s^2c + 1 + c + c^2 + c^3\big)$.
+With $s^2c = c - c^3$ the cubes cancel: $A_{23} = -\tfrac l2(1 + 2c + c^2)\,c_tl = -\tfrac{l}{2}(1 + \cos\phi)^2\,c_tl$
+(the paper's $-2l\cos^4(\phi/2)$, since $1 + \cos\phi = 2\cos^2(\phi/2)$).
+
+**The pattern for the rest.** Every entry is the head's $\mathbf R_1$ entry (only in the
+$3\times3$ block of $v_t, v_n, \dot\theta$: $1$, $2$, $l^2/6$ on the diagonal) plus one product
+$\mathbf j_i^T\mathbf R_2\mathbf j_j$ of the tail ($\mathbf j_i$ the columns of $\mathbf J_2$); the $\dot\phi$ column of $\mathbf J_2$ is
+$(\tfrac l2 s, \tfrac l2 c, -1)^T$. Each product is a polynomial in $s, c$ that $s^2 + c^2 = 1$
+shortens. For instance
+$A_{44}/(c_tl) = \tfrac{l^2}{4}\big(s^2(1 + s^2) + 2s^2c^2 + c^2(1 + c^2)\big) + \tfrac{l^2}{6} = \tfrac{l^2}{4}\big(1 + (s^2 + c^2)^2\big) + \tfrac{l^2}{6} = \tfrac23l^2$,
+independent of $\phi$. Carried out, the sums give (the upper triangle; the matrix is
 symmetric):
 """,
             _upper_triangle(A),

@@ -6,6 +6,7 @@ import sympy as sp
 
 from ...core.symbols import beta, gamma, omega, t
 from .. import asymptotic as As
+from .. import figures as F
 from .. import linear_response as LR
 from .. import printed as P
 from ..notes import SMALL_BETA, SMALL_BETA_POINTS
@@ -25,6 +26,7 @@ from .common import (
     box,
     cos,
     erratum,
+    figure,
     num,
     pct,
     sin,
@@ -54,6 +56,48 @@ def _quadratic():
     return b1_of_a1, (k2, k1, k0)
 
 
+def _harmonic_figure():
+    """Figure 4 and its caption's numbers: Eq. 21 against shooting's first harmonic."""
+    data = F.numeric_data()
+    d = data["first_harmonic"]
+    g, w = data["check_point"][1], data["check_point"][2]
+    a1d, _ = As.asymptotic_symmetric_solution(sp.pi)
+    a1l, _ = LR.linear_response()
+    err = {}
+    for b, a in zip(d["beta"], d["a1"]):
+        at = {beta: b, gamma: g, omega: w}
+        err[b] = (abs(float(a1d.subs(at)) / a - 1), abs(float(a1l.subs(at)) / a - 1))
+    top = max(d["beta"])
+    return figure(
+        "harmonic",
+        f"Figure 4. The first harmonic $(a_1, b_1)$ of $\\theta - \\pi$ on the backward orbit at "
+        f"$\\gamma = {g:g}$, $\\omega = {w:g}$: Eq. 21 (lines), the linear response of Section 11 "
+        f"(dotted) and the Fourier coefficients of the orbit found by shooting on the full Eq. 4 "
+        f"(points). At $\\beta = 1$ Eq. 21's $a_1$ is {100 * err[1.0][0]:.1f} % from shooting; at "
+        f"$\\beta = {top:g}$ it is {100 * err[top][0]:.1f} % off and the linear response "
+        f"{100 * err[top][1]:.0f} %.",
+    )
+
+
+def _orbits_figure():
+    data = F.numeric_data()
+    b, g, w = data["check_point"]
+    o = data["orbits"]
+    for branch, key in (("forward", "fwd"), ("backward", "back")):
+        if abs(o[branch]["V"] - value(f"V_{key}_numeric")) > 1e-6:
+            raise RuntimeError("docs/figures/numeric.json and notes.py disagree on V")
+    return figure(
+        "orbits",
+        f"Figure 3. The forward (solid) and backward (dashed) orbits over one period $T$ at "
+        f"$\\beta = {b:g}$, $\\gamma = {g:g}$, $\\omega = {w:g}$, by shooting on the full Eq. 4: "
+        f"$\\tilde\\theta$ (the deviation from $0$ or $\\pi$) and $\\phi$. Both are nearly first "
+        f"harmonics, with $\\lvert\\phi\\rvert$ up to "
+        f"{max(abs(x) for x in o['forward']['phi']):.3f} (forward) and "
+        f"{max(abs(x) for x in o['backward']['phi']):.3f} (backward); the mean speeds are "
+        f"$V = {o['forward']['V']:.4f}$ and ${o['backward']['V']:.4f}$.",
+    )
+
+
 def _speed_table():
     rows = ["| orbit | numerical $V$ | Eq. 27 | whole mean of Eq. 26 |", "|---|---|---|---|"]
     for key, label in (
@@ -70,13 +114,25 @@ def _speed_table():
 
 
 def _eq27_small_beta():
-    """lim V / beta^2 of Eq. 27 (backward) over the exact -V2(-gamma), to first order in gamma."""
-    lead = sp.limit(As.asymptotic_speed(sp.pi) / beta**2, beta, 0)
-    exact = LR.backward_speed() / beta**2
-    ratio = sp.series(sp.cancel(sp.simplify(lead / exact)), gamma, 0, 2).removeO()
-    first = sp.factor(sp.simplify(ratio.coeff(gamma, 1)))
-    if sp.simplify(ratio.coeff(gamma, 0) - 1) != 0:
-        raise RuntimeError("Eq. 27 at small beta and gamma = 0 should be the exact speed")
+    """lim V / beta^2 of Eq. 27 (backward) over the exact -V2(-gamma), to first order in
+    gamma: f(omega); each piece checked in the form Section 13 derives it by hand, and the
+    forward orbit's factor 1 - gamma f."""
+    W = omega**2 + 144
+    first = (5 * omega**2 + 1296) / (8 * W)
+    exact = {sp.pi: LR.backward_speed() / beta**2, sp.S.Zero: LR.V2()}
+    for center, sign in ((sp.pi, 1), (sp.S.Zero, -1)):
+        lead = sp.limit(As.asymptotic_speed(center) / beta**2, beta, 0)
+        by_hand = (
+            -sign * sp.Rational(27, 4) / W * (1 + sign * gamma * (5 * omega**2 + 1872) / (8 * W)),
+            -sign * sp.Rational(27, 4) / W * (1 + sign * 72 * gamma / W),
+        )
+        for shown, derived in zip(by_hand, (lead, exact[center])):
+            d = sp.series(sp.simplify(derived - shown), gamma, 0, 2).removeO()
+            if sp.simplify(d) != 0:
+                raise RuntimeError(f"the small-beta speed about {center} to first order in gamma")
+        ratio = sp.series(sp.cancel(sp.simplify(lead / exact[center])), gamma, 0, 2).removeO()
+        if sp.simplify(ratio - 1 - sign * gamma * first) != 0:
+            raise RuntimeError(f"Eq. 27 over the exact speed about {center}")
     return first
 
 
@@ -153,6 +209,7 @@ written without the difference of nearly equal numbers that the textbook root fo
 at small $\beta$ (multiply numerator and denominator by the conjugate):
 """,
             _sys([("a_1", sols["backward"][0]), ("b_1", sols["backward"][1])], "21"),
+            _harmonic_figure(),
             r"""
 The paper prints the textbook form, $a_1 = 2(\sqrt\Sigma - 8\omega W_1)/(3\beta W_5)$ and
 $b_1 = 32\omega(8\omega W_1 - \sqrt\Sigma)/(\beta W_5^2)$, with $W_1$, $W_5$, $\Sigma$ written out:
@@ -227,19 +284,30 @@ forward one towards $+\hat{\mathbf x}$, the backward one faster, as the paper fi
 from the numerical $V$ of the full model in brackets):
 """,
             _speed_table(),
+            _orbits_figure(),
             r"""
 **What "consistent" means here.** Eq. 27 is a consistent truncation of the mean in Step 5
 *given* $a_1, b_1, c_1, d_1$: what it drops is $O(\varepsilon^5)$. It is not a consistent
 expansion of $V$ itself, for the reason of Section 12: Eq. 21 comes from Eqs. 16 and 19, which
 drop $\gamma$ terms (such as $-9a_1\gamma$ and $\tfrac{15}{4}a_1\gamma\omega$) of the same order
-as terms of Eq. 27. Section 14 measures the effect exactly: for small $\beta$, Eq. 27 differs
-from the exact speed by the factor $1 + \gamma\,f(\omega) + O(\gamma^2)$ with
+as terms of Eq. 27. Section 14 measures the effect exactly, and the comparison can be done by
+hand. For small $\beta$, with $W = \omega^2 + 144$, Eq. 27 with Eq. 21 and 24 inserted tends
+(backward, to first order in $\gamma$) to
+$V/\beta^2 \to -\frac{27}{4W}\Big(1 + \gamma\,\frac{5\omega^2 + 1872}{8W}\Big)$. The exact law
+of Section 14, $-\tfrac{27}{4}/\big((\omega + 9\gamma/\omega)^2 + (12 - \tfrac{15}{4}\gamma)^2\big)$, has
+the denominator $\omega^2 + 18\gamma + 144 - 90\gamma + O(\gamma^2) = W - 72\gamma + O(\gamma^2)$, so
+it is $-\frac{27}{4W}\big(1 + \frac{72\gamma}{W}\big)$. Their ratio is $1 + \gamma\,f(\omega) + O(\gamma^2)$
+with $f = (5\omega^2 + 1872 - 576)/(8W)$:
 """,
             _d(r"f(\omega)", first),
             f"""
 $f(2) = {float(first.subs(omega, 2)):.3f}$, so at $\\gamma = {g0}$, $\\omega = {w0:g}$ Eq. 27 is
 {100 * first_num:.1f} % off even where the expansion should be best (Section 14 gives the
-numbers).
+numbers). **The forward orbit** is the backward one at $-\\gamma$, turned round (Section 6),
+in Eq. 27 as in the exact law, so its factor is $1 - \\gamma f(\\omega)$: with $f > 0$, Eq. 27
+overstates the backward speed and understates the forward one by the same fraction to first
+order in $\\gamma$ (Section 14's table: {pct(value("Vb2_back_eq27_g006_w2"), value("Vb2_back_numeric_g006_w2"))} % too fast
+backward and {pct(value("Vb2_fwd_eq27_g006_w2"), value("Vb2_fwd_numeric_g006_w2"))} % too slow forward at this point).
 """,
             box(BOX13),
         ]
@@ -289,7 +357,39 @@ TIDY_V2 = r"\frac{27/4}{(\omega - 9\gamma/\omega)^2 + (12 + \tfrac{15}{4}\gamma)
 TIDY_BACK = r"-\frac{27/4}{(\omega + 9\gamma/\omega)^2 + (12 - \tfrac{15}{4}\gamma)^2}"
 
 
+def _small_beta_pieces():
+    """The five pieces of Section 14's Step 3 (times |Delta_J|^2), checked."""
+    w, g = omega, gamma
+    D = 9 * g - w**2 + sp.I * w * (12 + sp.Rational(15, 4) * g)
+    Th, Ph = (9 + sp.Rational(15, 4) * sp.I * w), 6 * sp.I * w
+    Db = sp.conjugate(D)
+    pieces = [
+        sp.expand(x)
+        for x in (
+            Ph * sp.conjugate(Ph),
+            Th * sp.conjugate(Th),
+            sp.re(Ph * sp.conjugate(Th)),
+            sp.re(Ph * Db),
+            sp.re(Th * Db),
+        )
+    ]
+    R = sp.Rational
+    shown = [
+        36 * w**2,
+        81 + R(225, 16) * w**2,
+        R(45, 2) * w**2,
+        6 * w**2 * (12 + R(15, 4) * g),
+        9 * (9 * g - w**2) + R(15, 4) * w**2 * (12 + R(15, 4) * g),
+    ]
+    if any(sp.expand(a - b) != 0 for a, b in zip(pieces, shown)):
+        raise RuntimeError("Section 14's pieces")
+    numerator = R(3, 4) * shown[0] + R(3, 16) * (g * shown[1] + g * shown[2] - shown[3] - shown[4])
+    if sp.expand(numerator - R(27, 4) * w**2) != 0:
+        raise RuntimeError("Section 14's numerator")
+
+
 def section_small_beta():
+    _small_beta_pieces()
     V2 = LR.V2()
     tidy = sp.Rational(27, 4) / (
         (omega - 9 * gamma / omega) ** 2 + (12 + sp.Rational(15, 4) * gamma) ** 2
@@ -348,7 +448,18 @@ $\overline{\mathrm{Im}(Ae^{i\omega t})\,\mathrm{Im}(Be^{i\omega t})} = \tfrac12\
 With $\Delta_J = \det(i\omega - \mathbf J)$, Cramer's rule gives $\Theta = (9 + \tfrac{15}{4}i\omega)/\Delta_J$
 and $\Phi = 6i\omega/\Delta_J$, and the mean of the forward Eq. 26 is
 $V/\beta^2 = \tfrac34\lvert\Phi\rvert^2 + \tfrac{3}{16}\big(\gamma\lvert\Theta\rvert^2 + \gamma\,\mathrm{Re}\,\Phi\bar\Theta - \mathrm{Re}\,\Phi - \mathrm{Re}\,\Theta\big)$.
-Over the common denominator $\lvert\Delta_J\rvert^2$ the numerator collects to $\tfrac{27}{4}\omega^2$:
+Over the common denominator $\lvert\Delta_J\rvert^2$, with
+$\bar\Delta_J = 9\gamma - \omega^2 - i\omega(12 + \tfrac{15}{4}\gamma)$, the five pieces are
+$\lvert\Phi\rvert^2 = 36\omega^2$, $\lvert\Theta\rvert^2 = 81 + \tfrac{225}{16}\omega^2$,
+$\mathrm{Re}\,\Phi\bar\Theta = \mathrm{Re}\,6i\omega(9 - \tfrac{15}{4}i\omega) = \tfrac{45}{2}\omega^2$,
+$\mathrm{Re}\,\Phi = \mathrm{Re}\,6i\omega\bar\Delta_J = 6\omega^2(12 + \tfrac{15}{4}\gamma)$ and
+$\mathrm{Re}\,\Theta = \mathrm{Re}(9 + \tfrac{15}{4}i\omega)\bar\Delta_J = 9(9\gamma - \omega^2) + \tfrac{15}{4}\omega^2(12 + \tfrac{15}{4}\gamma)$
+(each times $\lvert\Delta_J\rvert^{-2}$). In the bracket the $\gamma$ terms cancel in pairs
+($81\gamma$ against $-81\gamma$; $\tfrac{225}{16}\gamma\omega^2 + \tfrac{45}{2}\gamma\omega^2$ against
+$-\tfrac{45}{2}\gamma\omega^2 - \tfrac{225}{16}\gamma\omega^2$), leaving $(9 - 72 - 45)\omega^2 = -108\omega^2$; so the
+numerator is $\tfrac34\cdot36\omega^2 - \tfrac{3}{16}\cdot108\omega^2 = 27\omega^2 - \tfrac{81}{4}\omega^2 = \tfrac{27}{4}\omega^2$.
+Dividing numerator and denominator by $\omega^2$,
+$\lvert\Delta_J\rvert^2/\omega^2 = (\omega - 9\gamma/\omega)^2 + (12 + \tfrac{15}{4}\gamma)^2$:
 $V = \beta^2V_2 + O(\beta^4)$ ($V$ is even in $\beta$, Section 6) with
 """,
             _d("V_2", TIDY_V2, "R2"),
