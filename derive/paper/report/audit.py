@@ -242,6 +242,29 @@ def section_appendix():
             f"`{DOC_TEST}::test_math_renders_on_github`, `tests/test_github_math.py`",
         ),
         *_numeric_rows(),
+        (
+            "criticality of the pitchfork: the first-harmonic pair's $a_0^2$ (its sign) against "
+            "the cubic normal-form coefficient $c$ of the full model at the three transitions",
+            "Section 10",
+            "; ".join(f"$c$ = {num(f'nf_c_{k}')}" for k in ("w2", "w10", "omega"))
+            + ": subcritical, as the balance gives",
+            f"`{NUMBERS_TEST}`, `{DOC_TEST}::test_section10_derives_the_criticality`",
+        ),
+        (
+            "R3 as printed and the unexpanded ratio against $D$ by shooting at 15 points",
+            "Section 15",
+            "the table of Step 5, four significant figures",
+            f"`{NUMBERS_TEST}`, `{DOC_TEST}::test_section15_tabulates_r3_as_printed`",
+        ),
+        (
+            "the figures: each drawn by `python -m derive` (`derive/paper/figures.py`) from the "
+            "derivation or from `docs/figures/numeric.json`, which "
+            "`PYTHONPATH=$PWD python docs/figures/numeric_data.py` writes with the full model; "
+            "`docs/figures/manifest.json` records the hash of what made each",
+            "Figures 1-5",
+            "none stale; the data carry the hash of their script",
+            "`tests/test_figures_doc.py`",
+        ),
     ]
     lines = ["| # | what is compared | where | numbers | test |", "|---|---|---|---|---|"]
     lines += [f"| {i} | {w} | {where} | {n} | {t} |" for i, (w, where, n, t) in enumerate(rows, 1)]

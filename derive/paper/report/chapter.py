@@ -86,6 +86,8 @@ def _exercises():
     assert sp.simplify(V2.subs(omega, 3 * sp.sqrt(gamma)) - 108 / (48 + 15 * gamma) ** 2) == 0
     d0 = sp.series((V2.subs(gamma, -gamma) - V2) / (2 * V2.subs(gamma, 0)), gamma, 0, 2)
     assert sp.simplify(d0.removeO() - 72 * gamma / (omega**2 + 144)) == 0
+    v12 = sp.series(V2, gamma, 0, 2).removeO().coeff(gamma, 1)
+    assert sp.simplify(v12 + 486 / (omega**2 + 144) ** 2) == 0
     ex = {
         1: [
             (
@@ -179,6 +181,13 @@ def _exercises():
                 "$D = (V_2(-\\gamma) - V_2(\\gamma))/(2V_2(0))$; the denominator of $V_2$ is "
                 "$\\omega^2 + 144 + 72\\gamma + O(\\gamma^2)$, so $D = 72\\gamma/(\\omega^2 + 144) + "
                 "O(\\gamma^2)$ (the box of this section).",
+            ),
+            (
+                "Show from R2 that $V_{0,2} = \\tfrac{27}{4}/(\\omega^2 + 144)$ and "
+                "$V_{1,2} = -486/(\\omega^2 + 144)^2$ (the $\\beta^2$ terms of Step 3).",
+                "$V_2$'s denominator is $\\omega^2 + 144 + 72\\gamma + O(\\gamma^2)$, so "
+                "$V_2 = \\tfrac{27}{4}/(\\omega^2 + 144) - \\tfrac{27}{4}\\cdot72\\gamma/(\\omega^2 + 144)^2 + "
+                "O(\\gamma^2)$, and $\\tfrac{27}{4}\\cdot72 = 486$.",
             ),
             (
                 "Why is the effect $D$ odd in $\\gamma$, and why does it vanish at $\\gamma = 0$?",

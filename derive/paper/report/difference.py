@@ -179,6 +179,16 @@ averaged on the orbit (to $\beta^3$) gives $V_f = V_0 + \gamma V_1 + O(\gamma^2)
             _d("V_j", r"\beta^2 V_{j,2}(\omega) + \beta^4 V_{j,4}(\omega), \quad j = 0, 1"),
             _sys([("V_{0,2}", v02), ("V_{0,4}", v04), ("V_{1,2}", v12), ("V_{1,4}", v14)]),
             r"""
+**How the $\beta^4$ terms are obtained.** At order $\beta^3$ the orbit has the harmonics 1 and 3:
+$R_3$ collects the cubic terms of Eq. 4 expanded about $(0, 0)$ (from the $\phi$-dependence of the
+coefficients and from $\cos\theta$, $\sin\theta$ in $\mu$) evaluated on the $\beta^1$ solution,
+and each harmonic is solved with $(ik\omega - \mathbf L_0)^{-1}$ as in Step 2, then again with
+$\mathbf L_1$ for the $\gamma$ part. The mean of Eq. 25 to fourth degree in $(\theta, \phi, \beta)$
+is then a sum of products of these harmonics. No step is new (each is Step 2's, or Section 14's
+averaging), but the bookkeeping, dozens of terms with rational coefficients in $\omega$, is
+computer algebra's; by hand one checks the $\beta^2$ terms against R2 (Exercise 13) and the
+structure ($V_{j,4}$ carries $1/\omega^2$ from the $\theta$ row's $1/ik\omega$).
+
 (the $\beta^2$ terms are R2 of Section 14 to first order in $\gamma$; the expansion about
 $\theta = \pi$ gives $-V_0 + \gamma V_1$, as Step 1 says), so that $V_b = -V_0 + \gamma V_1$ and
 """,
