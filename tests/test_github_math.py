@@ -8,12 +8,11 @@ import html
 import re
 from pathlib import Path
 
+import cmarkgfm
 import pytest
+from cmarkgfm.cmark import Options
 
 from derive.paper.texfmt import MATH_FENCE, github_math, inline_math, render_problems
-
-cmarkgfm = pytest.importorskip("cmarkgfm")
-from cmarkgfm.cmark import Options  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ("derivation.md", "models.md")
