@@ -624,7 +624,7 @@ def _transition_figure():
     lo = min(d["omega"])
     return figure(
         "transition",
-        f"Figure 5. The stability transition $\\beta_c(\\omega)$ of the backward orbit at "
+        f"Figure 3. The stability transition $\\beta_c(\\omega)$ of the backward orbit at "
         f"$\\gamma = {g:g}$: R1, Eq. 20 and the Floquet transition of the full model. For "
         f"$\\omega \\ge 2$ R1 is within {100 * max(err1[w] for w in hi):.1f} % and Eq. 20 within "
         f"{100 * max(err20[w] for w in hi):.1f} %; at $\\omega = {lo:g}$, where "

@@ -88,7 +88,7 @@ def _orbits_figure():
             raise RuntimeError("docs/figures/numeric.json and notes.py disagree on V")
     return figure(
         "orbits",
-        f"Figure 3. The forward (solid) and backward (dashed) orbits over one period $T$ at "
+        f"Figure 5. The forward (solid) and backward (dashed) orbits over one period $T$ at "
         f"$\\beta = {b:g}$, $\\gamma = {g:g}$, $\\omega = {w:g}$, by shooting on the full Eq. 4: "
         f"$\\tilde\\theta$ (the deviation from $0$ or $\\pi$) and $\\phi$. Both are nearly first "
         f"harmonics, with $\\lvert\\phi\\rvert$ up to "
