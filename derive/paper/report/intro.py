@@ -63,7 +63,7 @@ The chain of the main line, in the paper's numbers: A3/A4 → A10 → A12 → Eq
 Eq. 12 → Eq. 20, 27. Sections 2-6 are exact: nothing is neglected beyond the model's assumptions (Section 1), and
 Eq. 4 is the equation the numerics solve. The approximations enter from Section 7 on, one per
 arrow, and each result is compared with the full Eq. 4 where it is derived (the **Summary of
-results** after Section 15 collects them). Each main section ends with **Exercises** (answers
+results** after Section 15 collects them). Most main sections end with **Exercises** (answers
 in Appendix D).
 """
 
