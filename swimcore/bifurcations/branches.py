@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..common import validate
+from ..common import outputs, validate
 from ..dynamics import shooting
 from ..dynamics.floquet import multipliers
 from ..dynamics.orbits import (
@@ -320,31 +320,36 @@ class Branch:
         }
 
     def save(self, path):
-        """Write the branch to ``path``: .json (the to_dict form) or .npz (arrays)."""
+        """Write the branch to ``path``: .json (the to_dict form) or .npz (arrays); the
+        suffix in any case (.JSON too)."""
         path = Path(path)
-        if path.suffix == ".json":
-            path.write_text(json.dumps(self.to_dict(), indent=1))
-        elif path.suffix == ".npz":
-            np.savez(
-                path,
-                values=self.values,
-                z0=self.z0,
-                theta_mean=self.theta_mean,
-                phi_mean=self.phi_mean,
-                multipliers=self.multipliers,
-                spectral_radius=self.spectral_radius,
-                stable=self.stable,
-                V=self.V,
-                X=self.X,
-                log_multipliers=self.log_multipliers,
-                segments=self.segments,
-                stability=self.stability,
-                X_error=self.X_error,
-                log_multipliers_error=self.log_multipliers_error,
-                meta=json.dumps({k: v for k, v in self.to_dict().items() if k != "points"}),
-            )
+        if path.suffix.lower() == ".json":
+            path.write_text(outputs.dumps(self.to_dict(), indent=1))
+        elif path.suffix.lower() == ".npz":
+            with open(path, "wb") as f:  # a file object: numpy appends no .npz to .NPZ
+                self._save_npz(f)
         else:
             raise ValueError(f"unknown branch file type {path.suffix!r} (use .json or .npz)")
+
+    def _save_npz(self, f):
+        np.savez(
+            f,
+            values=self.values,
+            z0=self.z0,
+            theta_mean=self.theta_mean,
+            phi_mean=self.phi_mean,
+            multipliers=self.multipliers,
+            spectral_radius=self.spectral_radius,
+            stable=self.stable,
+            V=self.V,
+            X=self.X,
+            log_multipliers=self.log_multipliers,
+            segments=self.segments,
+            stability=self.stability,
+            X_error=self.X_error,
+            log_multipliers_error=self.log_multipliers_error,
+            meta=outputs.dumps({k: v for k, v in self.to_dict().items() if k != "points"}),
+        )
 
     @classmethod
     def load(cls, path):
@@ -353,10 +358,10 @@ class Branch:
         import zipfile
 
         path = Path(path)
-        if path.suffix not in (".json", ".npz"):
+        if path.suffix.lower() not in (".json", ".npz"):
             raise ValueError(f"unknown branch file type {path.suffix!r} (use .json or .npz)")
         try:
-            if path.suffix == ".json":
+            if path.suffix.lower() == ".json":
                 d = json.loads(path.read_text())
                 pts, model = d["points"], d.get("model")
                 width = (model or {}).get("n_links", 2)

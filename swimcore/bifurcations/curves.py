@@ -20,7 +20,6 @@ parameter is relative to its value.  With respect to a node only that node's seg
 integrated again.
 """
 
-import json
 import math
 from dataclasses import dataclass, field
 
@@ -237,7 +236,7 @@ class Curve:
         """Write the curve's JSON form to ``path`` (.json), atomically."""
         path = validate.output_file("path", path, (".json",))
         with outputs.atomic_file(path) as tmp:
-            tmp.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False))
+            tmp.write_text(outputs.dumps(self.to_dict(), indent=1))
 
 
 def transition_curve(

@@ -4,8 +4,9 @@ One parser with every command's options and their checks beside the commands tha
 them (the groups' own modules hold their runners): it reads best whole."""
 
 import argparse
-import json
+import re
 import sys
+from pathlib import Path
 
 from ..common import outputs, validate
 from ..dynamics.family import find_orbit
@@ -192,7 +193,7 @@ def cmd_orbit(args):
     o = find_orbit(
         p, branch=args.branch, guess=guess, method=args.method, tol=args.tol, model=model
     )
-    print(json.dumps(o.to_dict()) if args.json else _format_orbit(o))
+    print(outputs.dumps(o.to_dict()) if args.json else _format_orbit(o))
     return 0 if o.converged else 1
 
 
@@ -223,7 +224,9 @@ def cmd_continue(args):
 
     start = validate.param_value("from", args.vary, getattr(args, "from"))
     validate.range_end("to", args.vary, args.to, start)
-    out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
+    out = (
+        validate.output_file("--out", args.out, (".json", ".npz")) if args.out is not None else None
+    )
     model = _varied_model(args, [("vary", args.vary, start, "from")])
     p = _fixed_params(args, start, "--from")
     b = continue_branch(
@@ -248,6 +251,7 @@ def cmd_continue(args):
                 branches += switch_branches(b, sp, model=model)[:2]
     if out is not None:
         # with --switch, one file per branch: OUT, then OUT's stem + ".<label>-<n>"
+        written = []
         for i, br in enumerate(branches):
             path = (
                 out
@@ -256,11 +260,13 @@ def cmd_continue(args):
             )
             with outputs.atomic_file(path) as tmp:
                 br.save(tmp)
+            written.append(path)
+        _remove_stale_branch_files(out, written)
     if args.json:
         d = b.to_dict()
         if args.switch:
             d["asymmetric_branches"] = [x.to_dict() for x in branches[1:]]
-        print(json.dumps(d))
+        print(outputs.dumps(d))
         return 0
     for br in branches:
         marginal = int((br.stability == "marginal").sum())
@@ -290,6 +296,17 @@ def cmd_continue(args):
     return 0
 
 
+def _remove_stale_branch_files(out, written):
+    """Remove the asymmetric branch files an earlier run to ``out`` wrote beside it
+    (OUT's stem + ".asymmetric+-<n>" / ".asymmetric--<n>" + its suffix) that this run did
+    not write again: left, they would pass for this run's branches.  Nothing else."""
+    own = re.compile(rf"{re.escape(out.stem)}\.asymmetric[+-]-\d+{re.escape(out.suffix)}")
+    names = {p.name for p in written}
+    for f in (out.parent if str(out.parent) else Path(".")).iterdir():
+        if own.fullmatch(f.name) and f.name not in names and f.is_file() and not f.is_symlink():
+            f.unlink()
+
+
 def cmd_curve(args):
     from ..bifurcations.curves import transition_curve
 
@@ -298,7 +315,7 @@ def cmd_curve(args):
     start = validate.param_value("from", args.over, getattr(args, "from"))
     validate.range_end("to", args.over, args.to, start)
     validate.param_value("near", args.vary, args.near)
-    out = validate.output_file("--out", args.out, (".json",)) if args.out else None
+    out = validate.output_file("--out", args.out, (".json",)) if args.out is not None else None
     model = _varied_model(
         args,
         [
@@ -333,7 +350,7 @@ def cmd_curve(args):
         with outputs.atomic_file(out) as tmp:
             c.save(tmp)
     if args.json:
-        print(json.dumps(c.to_dict()))
+        print(outputs.dumps(c.to_dict()))
         return 0
     x, y = c.arrays()
     print(
@@ -405,7 +422,7 @@ def cmd_transition(args):
             file=sys.stderr,
         )
     if args.json:
-        print(json.dumps(out))
+        print(outputs.dumps(out))
     elif ok:
         print(f"{args.method}: {kind} of the {args.branch} orbit at {args.vary} = {value:.10f}")
         if cross:

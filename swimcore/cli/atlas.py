@@ -1,11 +1,10 @@
 """The atlas command: ``python -m swimcore atlas`` (swimcore.maps.atlas)."""
 
 import contextlib
-import json
 import sys
 import warnings
 
-from ..common import validate
+from ..common import outputs, validate
 from ..maps.atlas import _attractor_atlas, _basin_atlas, _orbit_atlas
 from ..maps.grid import BRANCHES, CLI_NAMES, MAX_POINTS
 from ..maps.runner import NO_WORKER_TIMEOUT_S
@@ -193,7 +192,7 @@ def cmd_atlas(args):
     if args.plot:
         summary["plot"] = args.plot
     if args.json:
-        print(json.dumps(summary))
+        print(outputs.dumps(summary))
     else:
         extra = "".join(
             f", {k.split('_')[0]} converged at {100 * v:.2f} %"

@@ -1,7 +1,6 @@
 """The attractors command: ``python -m swimcore attractors`` (swimcore.maps.attractors)."""
 
-import json
-
+from ..common import outputs
 from ..maps.attractors import Search, attractors
 from ..model.params import Params
 
@@ -78,7 +77,7 @@ def cmd_attractors(args):
     )
     d = r.to_dict()
     if args.json:
-        print(json.dumps(d))
+        print(outputs.dumps(d))
     else:
         print(d["summary"])
         for a in d["attractors"]:

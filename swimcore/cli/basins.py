@@ -1,8 +1,6 @@
 """The basins command: ``python -m swimcore basins`` (swimcore.maps.basins; any model of
 the family, beyond two links over (theta0, phi_1_0) with the other joints straight)."""
 
-import json
-
 from ..common import outputs, validate
 from ..model.params import Params
 
@@ -12,7 +10,11 @@ def cmd_basins(args):
     from ..maps.basins import basins
 
     p = Params(args.beta, args.gamma, args.omega)
-    out = validate.output_file("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
+    out = (
+        validate.output_file("--out", args.out, (".png", ".pdf", ".svg"))
+        if args.out is not None
+        else None
+    )
     b = basins(p, args.grid, progress=not args.json, model=as_model(args.model))
     plane = b.to_dict().get("plane")  # a model other than the paper's says which
     if out is not None:
@@ -24,7 +26,7 @@ def cmd_basins(args):
             f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
             f"omega={p.omega:g}, {args.grid}x{args.grid}" + (f"\nover {plane}" if plane else ""),
         )
-        about = json.dumps(
+        about = outputs.dumps(
             {
                 "command": "basins",
                 **p.as_dict(),
@@ -42,11 +44,11 @@ def cmd_basins(args):
                 metadata={"Title": about},
             )
     if args.json:
-        print(json.dumps(b.to_dict()))
+        print(outputs.dumps(b.to_dict()))
     else:
         if plane:
             print(f"initial conditions over {plane}")
         print(", ".join(f"{k}: {100 * v:.2f} %" for k, v in b.fractions().items()))
-        if args.out:
-            print(f"wrote {args.out}")
+        if out is not None:
+            print(f"wrote {out}")
     return 0

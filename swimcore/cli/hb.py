@@ -2,10 +2,9 @@
 equations (approximations/hbnum.py for the paper's model, Eq. 4; hbchain.py for any other
 model of the family, in N dimensions), next to the shooting orbit it approximates."""
 
-import json
-
 import numpy as np
 
+from ..common import outputs
 from ..model.params import Params
 
 
@@ -69,7 +68,7 @@ def cmd_hb(args):
         d["shooting_V"] = float(shot.V)
     if args.json:
         d.pop("coefficients")
-        print(json.dumps(d))
+        print(outputs.dumps(d))
     else:
         what = f" of model {model.name!r} ({model.n_links} links)" if chain else ""
         print(

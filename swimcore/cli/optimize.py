@@ -1,12 +1,10 @@
 """python -m swimcore optimize: the best (stable) gait over field and model parameters
 (issue 20, docs/optimize.md; the model's own with --model, docs/models.md)."""
 
-import json
-
 import numpy as np
 
 from ..bifurcations.optimize import MARGIN, OBJECTIVES, optimize, optimize_along
-from ..common import validate
+from ..common import outputs, validate
 from ..dynamics.nlink import as_model
 from ..model.registry import PARAMETERS, check_box
 from . import MODEL_HELP, _model
@@ -129,7 +127,7 @@ def cmd_optimize(args):
             model=as_model(opts["model"]),
         )
         r = optimize(args.objective, over, list(zip(lo, hi)), fixed, **opts)
-        print(json.dumps(r.to_dict()) if args.json else _format(r, args))
+        print(outputs.dumps(r.to_dict()) if args.json else _format(r, args))
         return 0 if r.converged else 1
     name, a, b = args.along
     if name not in PARAMETERS:
@@ -155,7 +153,7 @@ def cmd_optimize(args):
     )
     if args.json:
         print(
-            json.dumps(
+            outputs.dumps(
                 {
                     "along": name,
                     "values": [float(v) for v in values],

@@ -17,6 +17,8 @@ onto it (``atomic_file``); a folder built beside its target and swapped in whole
 import contextlib
 import hashlib
 import json
+import math
+import numbers
 import os
 import shutil
 import tempfile
@@ -102,6 +104,46 @@ def atomic_file(path):
         raise
 
 
+#: the field of a JSON output that says why its nulls are null (``dumps``)
+NULLS = "nulls"
+_WHY = {"nan": "not a number (not computed, or undefined)", "inf": "+inf (overflows)"}
+
+
+def finite_json(obj):
+    """``obj`` with every NaN and infinity (Python's, numpy's) made None, and, where there
+    was one and ``obj`` is a dict, its field ``nulls``: {where: why} for each, ``where`` a
+    path such as ``points[3].V`` (JSON has no NaN or Infinity: json.loads of other
+    languages refuses them)."""
+    why = {}
+
+    def walk(x, where):
+        if isinstance(x, dict):
+            return {k: walk(v, f"{where}.{k}" if where else str(k)) for k, v in x.items()}
+        if isinstance(x, (list, tuple)):
+            return [walk(v, f"{where}[{i}]") for i, v in enumerate(x)]
+        if hasattr(x, "tolist") and not isinstance(x, (str, bytes)):
+            return walk(x.tolist(), where)  # numpy arrays and scalars
+        if isinstance(x, float) or (isinstance(x, numbers.Real) and not isinstance(x, int)):
+            v = float(x)
+            if not math.isfinite(v):
+                why[where] = (
+                    _WHY["nan"] if math.isnan(v) else (_WHY["inf"] if v > 0 else "-inf (overflows)")
+                )
+                return None
+            return v
+        return x
+
+    out = walk(obj, "")
+    if why and isinstance(out, dict):
+        out[NULLS] = {**out.get(NULLS, {}), **why}
+    return out
+
+
+def dumps(obj, **kwargs):
+    """json.dumps of ``finite_json(obj)``: never a NaN or Infinity (allow_nan=False)."""
+    return json.dumps(finite_json(obj), allow_nan=False, **kwargs)
+
+
 def sha256(path):
     h = hashlib.sha256()
     with open(path, "rb") as f:
@@ -140,9 +182,7 @@ def write_manifest(folder, description):
         **description,
         "files": files,
     }
-    (folder / MANIFEST).write_text(
-        json.dumps(manifest, indent=1, sort_keys=True, default=float) + "\n"
-    )
+    (folder / MANIFEST).write_text(dumps(manifest, indent=1, sort_keys=True, default=float) + "\n")
     return manifest
 
 

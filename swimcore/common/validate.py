@@ -395,7 +395,7 @@ def branch_found(orbit):
     return dataclasses.replace(
         orbit,
         converged=False,
-        stable=False,
+        stable=None,
         stability=None,
         message=f"found an orbit on the {side} side (theta mean {orbit.theta_mean:.6g}), "
         f"not a {orbit.branch} orbit",

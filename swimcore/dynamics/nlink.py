@@ -232,7 +232,12 @@ def static_equilibrium(model, gamma, branch):
         f, J = _velocity(model, 0.0, z, 0.0, gamma, 1.0)
         if np.max(np.abs(f)) < 1e-14:
             return z
-        z = z - np.linalg.lstsq(J, f, rcond=None)[0]
+        if not (np.all(np.isfinite(f)) and np.all(np.isfinite(J))):
+            break  # an extreme model's velocities overflow: no Newton step to take
+        try:
+            z = z - np.linalg.lstsq(J, f, rcond=None)[0]
+        except np.linalg.LinAlgError:
+            break
     return start
 
 
@@ -568,9 +573,10 @@ def classify_stability(converged, logs, mult, log_error):
     """(stability, margin, stable, rho) of an orbit from its log multipliers (largest
     first) and their error: "marginal" within the margin max(STABILITY_MARGIN, error) of
     the unit circle, else "stable" or "unstable" (stable then None, True or False); all
-    undecided (None, STABILITY_MARGIN, False, nan) for an orbit that did not converge."""
+    undecided (None, STABILITY_MARGIN, None, nan) for an orbit that did not converge:
+    nothing is known of its stability."""
     if not converged:
-        return None, STABILITY_MARGIN, False, math.nan
+        return None, STABILITY_MARGIN, None, math.nan
     margin = max(STABILITY_MARGIN, log_error)
     distance = math.expm1(float(logs[0]))
     stability = "marginal" if abs(distance) <= margin else "stable" if distance < 0 else "unstable"

@@ -15,7 +15,7 @@ import numpy as np
 
 from generated.model import rhs
 
-from ..common import validate
+from ..common import outputs, validate
 from ..model.params import Params, as_params
 from . import shooting
 from .floquet import _value, multipliers
@@ -138,9 +138,9 @@ class Orbit:
 
     ``stability`` is "stable", "unstable" or "marginal" (|rho - 1| within
     ``stability_margin``: not decided), None when not converged; ``stable`` is True,
-    False or None (marginal).  ``X_error``/``V_error`` and ``log_multipliers_error``
-    are error estimates (docs/design.md, 'Accuracy'); ``inaccurate`` names the values
-    whose estimate exceeds ACCURACY of them.
+    False or None (marginal, or not converged: nothing known).  ``X_error``/``V_error``
+    and ``log_multipliers_error`` are error estimates (docs/design.md, 'Accuracy');
+    ``inaccurate`` names the values whose estimate exceeds ACCURACY of them.
     """
 
     params: Params
@@ -232,6 +232,13 @@ class Orbit:
         if ok and np.all(np.isfinite(self.multipliers)):
             mult = [[float(m.real), float(m.imag)] for m in self.multipliers]
         rho = self.spectral_radius if ok and math.isfinite(self.spectral_radius) else None
+        unrepresentable = (
+            "not representable as a float (a modulus beyond e^+-708): see log_multipliers"
+        )
+        nulls = {
+            **({"multipliers": unrepresentable} if ok and mult is None else {}),
+            **({"spectral_radius": unrepresentable} if ok and rho is None else {}),
+        }
         return {
             "beta": self.params.beta,
             "gamma": self.params.gamma,
@@ -263,6 +270,7 @@ class Orbit:
             "iterations": self.iterations,
             "converged": ok,
             "message": self.message,
+            **({outputs.NULLS: nulls} if nulls else {}),
         }
 
 
@@ -477,7 +485,8 @@ def orbit_from_shooting(params, branch, method, res, max_residual=MAX_RESIDUAL, 
         stability = (
             "marginal" if abs(distance) <= margin else "stable" if distance < 0 else "unstable"
         )
-    stable = {"stable": True, "marginal": None}.get(stability, False)
+    # nothing is known of a non-orbit's stability: None, as for a marginal one
+    stable = None if stability is None else {"stable": True, "marginal": None}.get(stability, False)
     return Orbit(
         params,
         branch,

@@ -5,8 +5,9 @@ An entry is ``<root>/<model content sha256>/<derive/core sha256, 16 digits>/``: 
 package that ``python -m derive --model`` emits (derive/core/family.py) plus a
 ``manifest.json`` with the sha256 of each of its files, written last; the parametric
 package of N links (family.parametric_package: the model parameters as run-time
-arguments, one package for every model of N links) is ``<root>/parametric-<N>/...``.  ``<root>`` is
-$SWIMMER_MODEL_CACHE, else ~/.cache/swimmer/models.  Keying on derive/core's sources too
+arguments, one package for every model of N links) is ``<root>/parametric-<N>/...``.
+``<root>`` is $SWIMMER_MODEL_CACHE, else $XDG_CACHE_HOME/swimmer/models, else
+~/.cache/swimmer/models.  Keying on derive/core's sources too
 means a changed derivation derives again, and two checkouts of different versions do not
 take turns overwriting one entry.
 
@@ -15,7 +16,10 @@ check and import an entry; the one process that derives holds it exclusively, bu
 package in a temporary folder beside the entry, renames it into place (atomic) and
 compiles it before letting go, so a second process asking for the same model waits and
 then imports what the first one built.  An entry whose files do not match its manifest
-(or without one) is damaged: it is derived again.
+(or without one) is damaged: it is derived again.  numba's compiled code of an entry
+(its __pycache__: .nbi indexes, .nbc code, Python's .pyc) is checked by loading it: where
+that fails, __pycache__ is removed and compiled again, saying so in one line; where it
+fails again, the error is one line naming the entry to remove.
 
 Deriving needs derive/ (sympy): it is imported inside ``_build`` only, so that using a
 cached model, or the paper's, loads no sympy.
@@ -48,9 +52,15 @@ MODULES = {
 
 
 def cache_root():
-    """$SWIMMER_MODEL_CACHE, else ~/.cache/swimmer/models."""
+    """$SWIMMER_MODEL_CACHE, else $XDG_CACHE_HOME/swimmer/models, else
+    ~/.cache/swimmer/models (the XDG base directory specification: a relative
+    XDG_CACHE_HOME is invalid and ignored)."""
     env = os.environ.get(ENV)
-    return Path(env).expanduser() if env else Path.home() / ".cache" / "swimmer" / "models"
+    if env:
+        return Path(env).expanduser()
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = Path(xdg) if xdg and Path(xdg).is_absolute() else Path.home() / ".cache"
+    return base / "swimmer" / "models"
 
 
 def _derive_version():
@@ -82,6 +92,10 @@ def damage(folder):
         return "it has no manifest"
     except (OSError, ValueError, KeyError, TypeError) as exc:
         return f"its manifest cannot be read ({exc})"
+    if not isinstance(files, dict) or not all(
+        isinstance(k, str) and isinstance(v, str) and "/" not in k for k, v in files.items()
+    ):
+        return "its manifest is not a table of file names and digests"
     for name in [f"{m}.py" for m in MODULES] + ["__init__.py"]:
         if name not in files:
             return f"its manifest lacks {name}"
@@ -186,12 +200,50 @@ def load(spec, label, parametric=False):
     waiting = f"model {label}: waiting for another process deriving it into {folder}"
     with _locked(lock, shared=True, waiting=waiting):
         if damage(folder) is None:
-            return import_package(folder, _module_name(folder))
+            package, failure = _loaded(folder)
+            if failure is None:
+                return package
     with _locked(lock, shared=False, waiting=waiting):
         why = damage(folder)
         if why is not None:
             _build(spec, label, folder, why if folder.exists() else None, parametric)
-        return import_package(folder, _module_name(folder))
+            return import_package(folder, _module_name(folder))
+        package, failure = _loaded(folder)
+        if failure is None:
+            return package
+        print(
+            f"swimcore: the compiled code of model {label} in {folder / '__pycache__'} is "
+            f"damaged ({failure}): compiling it again ...",
+            end="",
+            file=sys.stderr,
+            flush=True,
+        )
+        t0 = time.perf_counter()
+        shutil.rmtree(folder / "__pycache__", ignore_errors=True)
+        package, failure = _loaded(folder)
+        if failure is not None:
+            print(" failed", file=sys.stderr, flush=True)
+            raise OSError(
+                f"the cached package of model {label} cannot be loaded ({failure}); "
+                f"remove {folder} and run again"
+            )
+        print(f" done in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+        return package
+
+
+def _loaded(folder):
+    """(package, None) where the entry imports and its flow runs from numba's cache (or
+    compiles), else (None, why): a truncated or foreign .nbi/.nbc or .pyc raises from
+    pickle, marshal or numba itself, whatever its type."""
+    name = _module_name(folder)
+    try:
+        package = import_package(folder, name)
+        compile_package(package)
+        return package, None
+    except Exception as exc:  # any damage, whatever its type: the caller says which
+        for key in [k for k in sys.modules if k == name or k.startswith(name + ".")]:
+            del sys.modules[key]
+        return None, f"{type(exc).__name__}: {' '.join(str(exc).split())[:200]}"
 
 
 def _build(spec, label, folder, damaged, parametric):

@@ -9,6 +9,10 @@ equal joints, only the head magnetised, along its axis); an empty file is the pa
 
 import hashlib
 import json
+import math
+import numbers
+import os
+import stat
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +26,16 @@ from ..common import validate
 #: (measured on 2 shared cores: 4 s at N = 4, 19 s at N = 6, 45 s at N = 8, then its
 #: compilation, 16 s at N = 4), so beyond 8 links a first use would take minutes
 MAX_LINKS = 8
+
+#: the range of a model's numbers, as ratios to the head's (its length, the first joint's
+#: stiffness, the magnetisation scale h, c_t): lengths, stiffnesses and the drag ratio
+#: within it, every magnetisation 0 or its size within it, the angles and the ellipticity
+#: at most its upper end in size.  Across it the integrator gives an orbit or says it did
+#: not converge, with no non-finite number (tests/test_model_spec.py); far beyond it the
+#: linear algebra of the shooting breaks down (1e300 gives LAPACK's "SVD did not converge")
+RANGE = (1e-6, 1e6)
+#: the largest model file read (a model file is a few lines; /dev/zero is endless)
+MAX_FILE_BYTES = 1 << 20
 
 #: the keys of a model file, in the order of the issue's example
 KEYS = (
@@ -88,11 +102,92 @@ def _numbers(key, value, n, first_key, check):
     return tuple(check(f"{key}[{i}]", v) + 0.0 for i, v in enumerate(value))
 
 
+def _what(key):
+    lo, hi = RANGE
+    if key in ("magnetization",):
+        return f"a finite number, 0 or of size within [{lo:g}, {hi:g}]"
+    if key in ("magnetization_angle", "ellipticity"):
+        return f"a finite number of size at most {hi:g}"
+    return f"a positive finite number within [{lo:g}, {hi:g}]"
+
+
+def _in_range(name, value):
+    """``value`` of the model key ``name`` (``lengths[1]``, ``drag_ratio``) checked against
+    RANGE; the one-line error names the key and the range."""
+    key = name.split("[")[0]
+    what = _what(key)
+    if isinstance(value, (bool, str, bytes)) or not isinstance(value, (numbers.Real, np.ndarray)):
+        raise validate.invalid(name, what, value)
+    try:
+        v = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise validate.invalid(name, what, value) from None
+    lo, hi = RANGE
+    size = abs(v)
+    ok = math.isfinite(v) and (
+        size <= hi
+        if key in ("magnetization_angle", "ellipticity")
+        else (v == 0 or lo <= size <= hi)
+        if key == "magnetization"
+        else lo <= v <= hi
+    )
+    if not ok:
+        raise validate.invalid(name, what, value)
+    return v
+
+
 def _unit_first(key, values, what):
     if values[0] != 1.0:
         raise ValueError(
             f"{key}[0] must be 1 ({key} are in units of {what}), got {validate.show(values[0])}"
         )
+
+
+def _read(path):
+    """The bytes of the model file ``path``: a regular file of at most MAX_FILE_BYTES (a
+    FIFO would block, /dev/zero never end; an int is no path, not a file descriptor)."""
+    if isinstance(path, (bool, int)) or not isinstance(path, (str, os.PathLike)):
+        raise ValueError(f"a model file must be a path, got {validate.show(path)}")
+    try:
+        # O_NONBLOCK: opening a FIFO does not wait for a writer; fstat then refuses it
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except FileNotFoundError:
+        raise ValueError(f"model file {path}: no such file") from None
+    except OSError as exc:
+        raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+    with os.fdopen(fd, "rb") as f:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise ValueError(f"model file {path}: is a folder, not a file")
+        if not stat.S_ISREG(info.st_mode):
+            raise ValueError(f"model file {path}: not a regular file (a model file is a TOML file)")
+        if info.st_size > MAX_FILE_BYTES:
+            raise ValueError(
+                f"model file {path}: {info.st_size} bytes, more than a model file's "
+                f"{MAX_FILE_BYTES} at most"
+            )
+        try:
+            data = f.read(MAX_FILE_BYTES + 1)
+        except OSError as exc:
+            raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(f"model file {path}: more than a model file's {MAX_FILE_BYTES} bytes")
+    return data
+
+
+def toml_string(text):
+    """``text`` as a TOML basic string: quotes, backslashes and the control characters
+    TOML forbids bare (U+0000-U+001F but tab, U+007F) escaped, everything else as is
+    (json.dumps would write an emoji as a surrogate pair, which TOML refuses)."""
+    out = []
+    for c in text:
+        if c in '"\\':
+            out.append("\\" + c)
+        elif c == "\t" or (c >= " " and c != "\x7f"):
+            out.append(c)
+        else:
+            out.append(f"\\u{ord(c):04X}")
+    return '"' + "".join(out) + '"'
 
 
 @dataclass(frozen=True, init=False)
@@ -124,23 +219,23 @@ class ModelSpec:
             raise ValueError(
                 f"name must be a non-empty string, got {validate.show(fields['name'])}"
             )
-        checks = {
-            "lengths": validate.positive,
-            "stiffness": validate.positive,
-            "magnetization": validate.number,
-            "magnetization_angle": validate.number,
-        }
+        try:
+            fields["name"].encode("utf-8")
+        except UnicodeEncodeError:
+            raise ValueError(
+                f"name must be text a file can hold (UTF-8), got {validate.show(fields['name'])}"
+            ) from None
         for key, default in _paper_lists(n).items():
             value = keys.get(key)
             fields[key] = (
-                default if value is None else _numbers(key, value, n, first_key, checks[key])
+                default if value is None else _numbers(key, value, n, first_key, _in_range)
             )
         _unit_first("lengths", fields["lengths"], "the head's length")
         _unit_first("stiffness", fields["stiffness"], "the first joint's stiffness")
         if not any(fields["magnetization"]):
             raise ValueError("magnetization must not be all 0: nothing would drive the swimmer")
-        fields["drag_ratio"] = validate.positive("drag_ratio", keys.get("drag_ratio", 2.0))
-        fields["ellipticity"] = validate.number("ellipticity", keys.get("ellipticity", 0.0))
+        fields["drag_ratio"] = _in_range("drag_ratio", keys.get("drag_ratio", 2.0))
+        fields["ellipticity"] = _in_range("ellipticity", keys.get("ellipticity", 0.0))
         for key, value in fields.items():
             # + 0.0 turns -0.0 into 0.0: the same model, the same canonical form
             object.__setattr__(
@@ -162,14 +257,7 @@ class ModelSpec:
         """A model from a TOML file (named after the file unless it says ``name``); every
         error is one line naming the file."""
         try:
-            with open(path, "rb") as f:
-                keys = tomllib.load(f)
-        except FileNotFoundError:
-            raise ValueError(f"model file {path}: no such file") from None
-        except IsADirectoryError:
-            raise ValueError(f"model file {path}: is a folder, not a file") from None
-        except OSError as exc:
-            raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+            keys = tomllib.loads(_read(path).decode("utf-8"))
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
             raise ValueError(f"model file {path}: not TOML ({exc})") from None
         try:
@@ -210,7 +298,7 @@ class ModelSpec:
 
     def to_toml(self):
         """The model as a TOML file's text (read back by ``from_file``)."""
-        lines = [f"name = {json.dumps(self.name)}"]
+        lines = [f"name = {toml_string(self.name)}"]
         for key in KEYS[1:]:
             value = getattr(self, key)
             lines.append(

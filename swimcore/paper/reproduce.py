@@ -168,7 +168,7 @@ def _reproduce(out, quick, progress):
     (out / "verdicts.json").write_text(
         json.dumps({c["id"]: c["verdict"] for c in checklist}, indent=1, sort_keys=True) + "\n"
     )
-    (out / "data.json").write_text(json.dumps(data, indent=1, default=float))
+    (out / "data.json").write_text(outputs.dumps(data, indent=1, default=float))
     return data, checklist
 
 
