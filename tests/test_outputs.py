@@ -71,13 +71,18 @@ def _never(*args, **kwargs):
     raise AssertionError("computed before the outputs were checked")
 
 
+def _block_tiles(monkeypatch):
+    """Every tile of the atlas fails the test when called."""
+    for kind in A.TILE_FUNCTIONS:
+        monkeypatch.setitem(A.TILE_FUNCTIONS, kind, _never)
+
+
 @pytest.fixture
 def no_computing(monkeypatch):
     """Every step of reproduce and every tile of the atlas fail the test when called."""
     for name in reproduce.STEP_NAMES:
         monkeypatch.setattr(reproduce, name, _never)
-    for kind in A.TILE_FUNCTIONS:
-        monkeypatch.setitem(A.TILE_FUNCTIONS, kind, _never)
+    _block_tiles(monkeypatch)
 
 
 def _fake_figures(out, cfg, data):
@@ -259,12 +264,52 @@ def test_corrupt_checkpoint_marker_names_the_file(tmp_path, no_computing, text):
     assert (tiles / "atlas.json").read_text() == text
 
 
+#: the atlas of FAST through the API
+FAST_API = dict(gamma=1.0, beta=(9.9, 10.0), omega=(9.9, 10.0), grid=(2, 2), workers=1)
+
+
+def _interrupted(tmp_path, **changes):
+    """The tiles folder an interrupted atlas run to a.nc leaves (FAST_API with
+    ``changes``): its own atlas.json and tiles (kept by keep_tiles, the .nc removed)."""
+    A.atlas(
+        **{**FAST_API, **changes},
+        progress=False,
+        out=tmp_path / "a.nc",
+        keep_tiles=True,
+    ).close()
+    (tmp_path / "a.nc").unlink()
+    return tmp_path / "a.nc.tiles"
+
+
 def test_atlas_replaces_its_own_checkpoint(tmp_path):
-    out = tmp_path / "a.nc"
-    tiles = A.Checkpoint(tmp_path / "a.nc.tiles", {"key": "another grid", "spec": {}}, resume=False)
-    tiles.save("g0-b5-o5", {"x": np.zeros(2), "stats": {}})  # a stale tile
-    rc, _, _ = cli("atlas", *FAST, "--out", out)
-    assert rc == 0 and out.exists() and not tiles.folder.exists()
+    tiles = _interrupted(tmp_path)
+    np.savez(tiles / "g0-b5-o5.npz", x=np.zeros(2))  # a stale tile of its own name pattern
+    rc, _, err = cli("atlas", *FAST, "--out", tmp_path / "a.nc")
+    assert rc == 0 and (tmp_path / "a.nc").exists() and not tiles.exists(), err
+
+
+@pytest.mark.parametrize(
+    "other",
+    [dict(grid=(2, 3)), dict(gamma=0.9), dict(omega=(9.8, 10.0)), dict(log=("beta",))],
+    ids=["grid", "gamma", "omega", "log"],
+)
+def test_atlas_leaves_another_runs_checkpoint_alone(tmp_path, monkeypatch, other):
+    """A new run to the same --out with other settings: the interrupted run's tiles are
+    refused (one line, exit 2) before anything is computed, not deleted; resuming that
+    run still finds every one of them."""
+    tiles = _interrupted(tmp_path, **other)
+    before = _tree(tiles)
+    _block_tiles(monkeypatch)
+    err = usage_error(cli("atlas", *FAST, "--out", tmp_path / "a.nc"), "another atlas run")
+    assert str(tiles) in err and _tree(tiles) == before
+    monkeypatch.undo()
+    ds = A.atlas(
+        **{**FAST_API, **other},
+        progress=False,
+        out=tmp_path / "a.nc",
+        resume=True,
+    )
+    assert ds.attrs["tiles_reused"] == ds.attrs["tiles"]
 
 
 # --------------------------------------- class 5: outputs checked before computing

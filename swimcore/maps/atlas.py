@@ -113,6 +113,18 @@ def _compute(kind, names, grid, settings, run, fn=None):
     tasks = _tasks(grid, settings)
     fp = _fingerprint(kind, grid, settings)
     store = None
+    if (
+        not run.resume
+        and run.folder is not None
+        and (run.folder / SPEC).exists()
+        and _spec_key(run.folder) != fp["key"]
+    ):
+        # only a run's own checkpoint (the same grid and settings) is ever cleared
+        raise ValueError(
+            f"{run.folder} holds the checkpoint of another atlas run (another grid or "
+            f"other settings), left alone: resume that run with its own settings, remove "
+            f"the folder, or name another {names.get('out', 'out')}"
+        )
     if run.resume and (run.folder / SPEC).exists():
         if _spec_key(run.folder) != fp["key"]:
             raise ValueError(

@@ -73,13 +73,13 @@ class Checkpoint:
         self.fingerprint = fingerprint
         self.folder.mkdir(parents=True, exist_ok=True)
         spec = self.folder / SPEC
-        if resume and spec.exists():
-            if _spec_key(self.folder) != fingerprint["key"]:
-                raise ValueError(
-                    f"cannot resume: the tiles in {self.folder} belong to another "
-                    "grid or other settings (remove the folder, or do not resume)"
-                )
-        else:
+        if spec.exists() and _spec_key(self.folder) != fingerprint["key"]:
+            # another run's tiles: never cleared (only a run's own checkpoint is)
+            raise ValueError(
+                f"the tiles in {self.folder} belong to another grid or other settings "
+                "(remove the folder, or name another)"
+            )
+        if not (resume and spec.exists()):
             _clear(self.folder)
             text = json.dumps(
                 {"fingerprint": fingerprint["key"], "spec": fingerprint["spec"]}, indent=1
