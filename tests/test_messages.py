@@ -81,7 +81,9 @@ BASINS = ["basins", "--beta", "10", "--gamma", "1", "--omega", "10"]
 #: "near = 12.0 must lie in vary_range", "give --from/--near" (transition has no --from,
 #: continue no --near), "python -m swimcore: error: unrecognized arguments" (no command)
 USAGE = [
-    ([*ORBIT, "--guess", "1", "2", "3"], "unrecognized arguments: 3"),
+    ([*ORBIT, "--tol", "1e-10", "3"], "unrecognized arguments: 3"),
+    ([*ORBIT, "--guess", "1", "2", "3"], "--guess takes the 2 values (theta, phi)"),
+    ([*ORBIT, "--guess", "1"], "--guess takes the 2 values (theta, phi)"),
     ([*ORBIT, "--tol", "1"], "--tol"),
     ([*ORBIT, "--guess", "nan", "0"], "--guess"),
     ([*CONTINUE, "--step-max", "1e-20"], "--step-max"),
@@ -120,7 +122,7 @@ USAGE = [
     ([*TRANSITION, "--method", "numeric", "--near", "1e-9"], "--near"),
     ([*TRANSITION, "--method", "hb", "--near", "nan"], "--near"),
     ([*BASINS, "--grid", "1"], "--grid"),
-    ([*BASINS, "--grid", "4", "4"], "unrecognized arguments: 4"),
+    ([*BASINS, "--grid", "4", "4", "4"], "--grid must be one integer N (N x N) or two"),
     (["reproduce", "--quick", "--bogus"], "unrecognized arguments: --bogus"),
     (["atlas", "--gamma", "0.1", "--out", "a.nc", "--bogus"], "unrecognized arguments"),
 ]
@@ -139,7 +141,7 @@ def test_usage_errors_name_the_commands_own_flags(argv, word):
 def test_leftover_words_in_a_subprocess():
     # was: "python -m swimcore: error: unrecognized arguments: 3" (the subcommand lost)
     r = subprocess.run(
-        [sys.executable, "-m", "swimcore", *ORBIT, "--guess", "1", "2", "3"],
+        [sys.executable, "-m", "swimcore", *ORBIT, "--tol", "1e-10", "3"],
         capture_output=True,
         text=True,
         timeout=120,

@@ -182,14 +182,17 @@ def _model(args, paper_only=None):
 
 def cmd_orbit(args):
     p = Params(args.beta, args.gamma, args.omega)
-    guess = None if args.guess is None else tuple(args.guess)
     model = _model(args)
-    if guess is not None and model is not None and model.n_links != 2:
-        raise ValueError(
-            f"--guess takes (theta, phi) of two links; model {model.name!r} has "
-            f"{model.n_links} (give its guess through the API: "
-            f"swimcore.find_orbit(..., guess=...))"
-        )
+    guess = None
+    if args.guess is not None:
+        names = ("theta", "phi") if model is None else model.state_names
+        if len(args.guess) != len(names):
+            raise ValueError(
+                f"--guess takes the {len(names)} values ({', '.join(names)}) of "
+                + ("the paper's model" if model is None else f"model {model.name!r}")
+                + f", got {len(args.guess)}"
+            )
+        guess = tuple(args.guess)
     o = find_orbit(
         p, branch=args.branch, guess=guess, method=args.method, tol=args.tol, model=model
     )
@@ -485,10 +488,11 @@ def build_parser():
     p.add_argument(
         "--guess",
         type=float,
-        nargs=2,
-        metavar=("THETA0", "PHI0"),
-        help="initial (theta, phi) at t = 0, radians (default: the static "
-        "equilibrium, continued from small beta)",
+        nargs="+",
+        metavar="Z0",
+        help="initial state at t = 0, radians: (theta, phi) of two links, (theta, phi_1, "
+        "..., phi_{N-1}) of a model of N (default: the static equilibrium, continued from "
+        "small beta)",
     )
     p.add_argument(
         "--tol",
@@ -619,7 +623,14 @@ def build_parser():
         "basins", description="basins of attraction of the stable orbits (Fig. 2(c))"
     )
     _add_params(p)
-    p.add_argument("--grid", type=int, default=128, metavar="N", help="N x N initial conditions")
+    p.add_argument(
+        "--grid",
+        type=int,
+        nargs="+",
+        default=(128,),
+        metavar="N",
+        help="initial conditions: N x N, or N M (N values of theta(0), M of phi(0)); default 128",
+    )
     p.add_argument(
         "--model",
         metavar="FILE",

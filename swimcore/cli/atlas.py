@@ -42,10 +42,11 @@ def add_parser(sub):
     p.add_argument(
         "--grid",
         type=int,
-        nargs=2,
+        nargs="+",
         default=(200, 200),
-        metavar=("NB", "NO"),
-        help=f"grid points in beta and omega (at most {MAX_POINTS:,} in all)",
+        metavar="N",
+        help=f"grid points: N x N, or N M (N in beta, M in omega; at most {MAX_POINTS:,} in "
+        "all; default 200 200)",
     )
     p.add_argument(
         "--log",

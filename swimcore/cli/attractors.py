@@ -18,10 +18,10 @@ def add_parser(sub):
     p.add_argument(
         "--grid",
         type=int,
-        nargs=2,
+        nargs="+",
         default=DEFAULTS.grid,
-        metavar=("NT", "NP"),
-        help="initial conditions: NT values of theta(0) times NP of phi(0) in "
+        metavar="N",
+        help="initial conditions: N x N, or N M (N values of theta(0), M of phi(0)) in "
         f"[-pi, pi], both ends included (default {DEFAULTS.grid[0]} "
         f"{DEFAULTS.grid[1]})",
     )

@@ -10,12 +10,13 @@ def cmd_basins(args):
     from ..maps.basins import basins
 
     p = Params(args.beta, args.gamma, args.omega)
+    grid = validate.grid_shape("grid", args.grid)
     out = (
         validate.output_file("--out", args.out, (".png", ".pdf", ".svg"))
         if args.out is not None
         else None
     )
-    b = basins(p, args.grid, progress=not args.json, model=as_model(args.model))
+    b = basins(p, grid, progress=not args.json, model=as_model(args.model))
     plane = b.to_dict().get("plane")  # a model other than the paper's says which
     if out is not None:
         from ..paper import figures  # matplotlib only where a figure is drawn
@@ -24,13 +25,13 @@ def cmd_basins(args):
             b,
             [],
             f"basins at beta={p.beta:g}, gamma={p.gamma:g}, "
-            f"omega={p.omega:g}, {args.grid}x{args.grid}" + (f"\nover {plane}" if plane else ""),
+            f"omega={p.omega:g}, {grid[0]}x{grid[1]}" + (f"\nover {plane}" if plane else ""),
         )
         about = outputs.dumps(
             {
                 "command": "basins",
                 **p.as_dict(),
-                "grid": args.grid,
+                "grid": list(grid),
                 "version": outputs.version(),
                 "fractions": b.fractions(),
             }

@@ -157,6 +157,29 @@ def integer(name, value, minimum=1, maximum=None):
     return v
 
 
+def grid_shape(name, value, minimum=2, maximum=MAX_GRID):
+    """A grid over two axes: N (N x N) or (N, M), one list of one value being N; each an
+    integer in [minimum, maximum].  The one convention of every --grid of two axes."""
+    what = f"one integer N (N x N) or two, N M, each in [{minimum}, {maximum}]"
+    if isinstance(value, (str, bytes, dict)):
+        raise invalid(name, what, value)
+    if isinstance(value, (numbers.Real, np.ndarray)) and np.ndim(value) == 0:
+        items = [value, value]
+    else:
+        try:
+            items = list(value)
+        except TypeError:
+            raise invalid(name, what, value) from None
+        if len(items) == 1:
+            items = items * 2
+    if len(items) != 2:
+        raise invalid(name, what, value)
+    try:
+        return tuple(integer(name, v, minimum, maximum) for v in items)
+    except ArgumentError:
+        raise invalid(name, what, value) from None
+
+
 def choice(name, value, options):
     if not isinstance(value, str) or value not in options:
         listed = ", ".join(repr(o) for o in options)

@@ -130,10 +130,7 @@ def search_settings(names=None, **kwargs):
                 f"{k} is not a setting of attractors (its settings: {', '.join(known)})"
             )
     s = Search(**kwargs)
-    grid = s.grid
-    if isinstance(grid, (str, bytes)) or np.ndim(grid) != 1 or len(grid) != 2:
-        raise validate.invalid(name("grid"), "two integers (n_theta, n_phi) >= 2", grid)
-    grid = tuple(validate.integer(name("grid"), g, 2, validate.MAX_GRID) for g in grid)
+    grid = validate.grid_shape(name("grid"), s.grid)
     return Search(
         grid=grid,
         theta_range=validate.interval(name("theta_range"), s.theta_range),

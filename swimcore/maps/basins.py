@@ -275,7 +275,8 @@ def basins(
     linear_capture=True,
     model=None,
 ):
-    """Basins of the stable forward and backward orbits on a grid x grid of (theta0, phi0).
+    """Basins of the stable forward and backward orbits on a grid of (theta0, phi0): grid N
+    (N x N) or (N_theta, N_phi).
     ``linear_capture``: capture inside each orbit's linear capture region too (module
     docstring); False: only within ``capture`` of it.  Raises RuntimeError where either
     symmetric orbit cannot be computed or its stability is marginal (never an answer
@@ -283,7 +284,7 @@ def basins(
     model file (None: the paper's); any other model's basins are N-dimensional, over
     (theta0, phi_1_0) with the other joints straight (chain_basins.py)."""
     params = as_params(params)
-    grid = validate.integer("grid", grid, 2, validate.MAX_GRID)
+    grid = validate.grid_shape("grid", grid)
     theta_range = validate.interval("theta_range", theta_range)
     phi_range = validate.interval("phi_range", phi_range)
     max_periods = validate.integer("max_periods", max_periods, 1, MAX_PERIODS)
@@ -319,8 +320,8 @@ def basins(
     orbits = stable_orbits(params, strict=True)
     names = list(orbits)
     att, shapes, radii2 = capture_regions(params, orbits, linear_capture)
-    th = np.linspace(*theta_range, grid)
-    ph = np.linspace(*phi_range, grid)
+    th = np.linspace(*theta_range, grid[0])
+    ph = np.linspace(*phi_range, grid[1])
     TH, PH = np.meshgrid(th, ph)
     flat_t, flat_p = TH.ravel(), PH.ravel()
     labels = np.full(flat_t.size, NOT_CONVERGED, dtype=np.int64)  # never uninitialised
@@ -351,6 +352,4 @@ def basins(
             bar.update(b - a)
     if bar is not None:
         bar.close()
-    return Basins(
-        params, th, ph, labels.reshape(grid, grid), names, att, periods.reshape(grid, grid)
-    )
+    return Basins(params, th, ph, labels.reshape(TH.shape), names, att, periods.reshape(TH.shape))

@@ -169,7 +169,7 @@ def _follow(model, params, z, att, shapes, radii2, max_periods, capture, settle,
 def chain_basins(
     params,
     model,
-    grid=32,
+    grid=(32, 32),
     theta_range=(-math.pi, math.pi),
     phi_range=(-math.pi, math.pi),
     max_periods=200,
@@ -180,13 +180,13 @@ def chain_basins(
     progress=True,
     linear_capture=True,
 ):
-    """Basins of the stable forward and backward orbits of ``model`` on a grid x grid of
-    (theta0, phi_1_0), the other joints straight (``plane``); called by basins.basins with
+    """Basins of the stable forward and backward orbits of ``model`` on a grid (N_theta,
+    N_phi) of (theta0, phi_1_0), the other joints straight (``plane``); called by basins.basins with
     its arguments checked (params a Params, model a Model).  Raises RuntimeError where
     either orbit cannot be computed or its stability is marginal."""
     orbits = stable_orbits(params, model, strict=True)
-    th = np.linspace(*theta_range, grid)
-    ph = np.linspace(*phi_range, grid)
+    th = np.linspace(*theta_range, grid[0])
+    ph = np.linspace(*phi_range, grid[1])
     labels, periods, att = labelled(
         params,
         model,

@@ -190,7 +190,7 @@ def _grid(names, gamma, beta, omega, grid, log, tile):
                 f"{name['log']} {axis} needs {names.get(axis, axis)} > 0, got "
                 f"{validate.show((beta, omega)[axis == 'omega'])}"
             )
-    nb, no = _pair(name["grid"], grid, 2)
+    nb, no = validate.grid_shape(name["grid"], grid, 2, MAX_POINTS)
     tb, to = _pair(name["tile"], tile, 1)
     points = len(gammas) * nb * no
     if points > MAX_POINTS:
