@@ -425,35 +425,45 @@ def optimize_along(
     **options,
 ):
     """``optimize`` at each value of the parameter ``along`` (in order), each started from
-    the optimum before it (a full multi-start where that does not converge).  Returns
-    (list of Optimum, changes: where the stability constraint becomes active or inactive
-    between consecutive values)."""
+    the optimum before it (a full multi-start where that does not converge).  ``along``
+    is a field parameter or one of the model's own (``lengths[1]``, ``drag_ratio``, ...:
+    the model of ``options["model"]``, the paper's by default, at each value; a
+    parametric model, docs/models.md).  Returns (list of Optimum, changes: where the
+    stability constraint becomes active or inactive between consecutive values)."""
     fixed = dict(fixed or {})
-    if along not in PARAMETERS:
+    model = nlink.as_model(options.get("model"))
+    known = (*PARAMETERS, *model.model_parameter_names)
+    if along not in known:
         raise ValueError(
-            f"along: unknown parameter {validate.show(along)} (known: {', '.join(PARAMETERS)})"
+            f"along: unknown parameter {validate.show(along)} (known: {', '.join(known)})"
         )
     if along in ([over] if isinstance(over, str) else list(over)) or along in fixed:
         raise ValueError(f"along: {along} is optimised or fixed; it cannot also be traced")
     values = [validate.number(f"values[{i}]", v) for i, v in enumerate(values)]
     if not values:
         raise ValueError("values must hold at least one value")
+    own = along not in PARAMETERS
+    # every value's model checked before the first optimisation (a non-positive length)
+    models = [model.with_values({along: v}, "along") for v in values] if own else None
     names = [over] if isinstance(over, str) else list(over)
     out, changes, previous = [], [], None
-    for v in values:
+    for i, v in enumerate(values):
         opts = dict(options)
+        at = dict(fixed) if own else {**fixed, along: v}
+        if own:
+            opts["model"] = models[i]
         if previous is not None:
             opts["seed"] = previous.orbit
             if previous.feasible:
                 opts["start"] = {n: previous.params[n] for n in names}
-        r = optimize(objective, over, bounds, {**fixed, along: v}, **opts)
+        r = optimize(objective, over, bounds, at, **opts)
         if not r.converged and "start" in opts:
             opts.pop("start")
-            r = optimize(objective, over, bounds, {**fixed, along: v}, **opts)
+            r = optimize(objective, over, bounds, at, **opts)
         if out and ("stability" in out[-1].active) != ("stability" in r.active):
             changes.append(
                 {
-                    "between": [out[-1].params[along], v],
+                    "between": [values[i - 1], v],
                     "stability": "active" if "stability" in r.active else "inactive",
                 }
             )

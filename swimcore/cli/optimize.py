@@ -81,7 +81,8 @@ def add_parser(sub):
         "--along",
         nargs=3,
         metavar=("NAME", "FROM", "TO"),
-        help="trace the optimum as NAME goes from FROM to TO (with --points)",
+        help="trace the optimum as NAME goes from FROM to TO (with --points): a field "
+        "parameter or one of the model's own (lengths[1], drag_ratio, ...)",
     )
     p.add_argument(
         "--points",
@@ -130,8 +131,10 @@ def cmd_optimize(args):
         print(outputs.dumps(r.to_dict()) if args.json else _format(r, args))
         return 0 if r.converged else 1
     name, a, b = args.along
-    if name not in PARAMETERS:
-        raise ValueError(f"--along: unknown parameter {name!r} (known: {', '.join(PARAMETERS)})")
+    model = as_model(opts["model"])
+    known = (*PARAMETERS, *model.model_parameter_names)
+    if name not in known:
+        raise ValueError(f"--along: unknown parameter {name!r} (known: {', '.join(known)})")
     if name in args.over or name in fixed:
         raise ValueError(f"--along {name}: it is optimised (--over) or held fixed (--{name})")
     lo_hi = validate.interval(
@@ -142,11 +145,11 @@ def cmd_optimize(args):
     over, lo, hi, _ = check_box(
         args.over,
         args.bounds,
-        {**fixed, name: lo_hi[0]},
+        {**fixed, name: lo_hi[0]} if name in PARAMETERS else fixed,
         "--over",
         "--bounds",
         "--{}",
-        model=as_model(opts["model"]),
+        model=model,
     )
     rs, changes = optimize_along(
         name, values, args.objective, over, list(zip(lo, hi)), fixed, **opts
