@@ -535,3 +535,55 @@ def test_basin_shares_match_basins(tmp_path):
     _same(ds, back, atol=0)
     back.close()
     json.dumps({k: str(v) for k, v in ds.attrs.items()})
+
+
+#: the longest an interrupted atlas may take to stop (a tile in flight is abandoned)
+STOP_S = 5.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "workers,group",
+    [("2", True), ("2", False), ("1", False)],
+    ids=["pool-ctrl-c", "pool-kill-int", "in-process"],
+)
+def test_ctrl_c_stops_the_atlas_within_seconds(tmp_path, workers, group):
+    """SIGINT (Ctrl-C: the terminal's whole process group; kill -INT: the main process
+    only) once tiles are being finished: exit 130 within STOP_S, one line, no process of
+    the run left, the finished tiles kept for --resume."""
+    out = tmp_path / "atlas.nc"
+    tiles = Path(str(out) + ".tiles")
+    cmd = [
+        *(sys.executable, "-m", "swimcore", "atlas", "--gamma", "0.1"),
+        *("--beta", "0.6", "6", "--omega", "2", "20", "--grid", "40", "--tile", "2", "2"),
+        *("--workers", workers, "--out", str(out), "--json"),
+    ]
+    proc = subprocess.Popen(
+        cmd,
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    try:
+        deadline = time.time() + 240
+        while not list(tiles.glob("*.npz")) and time.time() < deadline and proc.poll() is None:
+            time.sleep(0.05)
+        assert proc.poll() is None and list(tiles.glob("*.npz")), proc.stderr.read()[-2000:]
+        t0 = time.monotonic()
+        if group:
+            os.killpg(proc.pid, signal.SIGINT)
+        else:
+            proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+        stopped = time.monotonic() - t0
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err[-2000:]
+    assert stopped < STOP_S, f"stopped {stopped:.1f} s after SIGINT"
+    assert err.strip().splitlines()[-1] == "python -m swimcore atlas: interrupted", err[-2000:]
+    time.sleep(0.5)
+    assert _group(proc.pid) == []
+    assert list(tiles.glob("*.npz")) and not out.exists()

@@ -97,7 +97,9 @@ def _run_local(fn, tasks, todo, on_result, workers, bar, max_retries):
     broken = 0
     ctx = mp.get_context("spawn")  # no fork of a process that may hold threads
     while remaining:
-        pool = ProcessPoolExecutor(max_workers=min(workers, len(remaining)), mp_context=ctx)
+        pool = ProcessPoolExecutor(
+            max_workers=min(workers, len(remaining)), mp_context=ctx, initializer=_ignore_sigint
+        )
         try:
             pending = {pool.submit(fn, tasks[n][1]): n for n in remaining}
             while pending:
@@ -115,7 +117,7 @@ def _run_local(fn, tasks, todo, on_result, workers, bar, max_retries):
         except BrokenProcessPool:
             pass
         except BaseException:
-            pool.shutdown(wait=False, cancel_futures=True)
+            _abandon(pool)
             raise
         pool.shutdown(wait=True, cancel_futures=True)
         if remaining:
@@ -126,6 +128,31 @@ def _run_local(fn, tasks, todo, on_result, workers, bar, max_retries):
                     "undone (from a script, the workers run it again: it needs its work under "
                     "'if __name__ == \"__main__\":')"
                 )
+
+
+def _ignore_sigint():
+    """A worker process's initializer: Ctrl-C (the terminal's whole process group) is the
+    main process's to handle; it stops the workers (``_abandon``), with one line."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _abandon(pool, grace_s=2.0):
+    """Stop a pool now (interrupted, or failed): its workers terminated, their tiles in
+    flight abandoned (the finished ones are checkpointed).  shutdown alone would let each
+    worker finish its tile, and the interpreter's exit waits for them (tens of seconds)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for p in processes:
+        with contextlib.suppress(OSError, ValueError):
+            p.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+    deadline = time.monotonic() + grace_s
+    for p in processes:
+        with contextlib.suppress(OSError, ValueError, AssertionError):
+            p.join(max(0.0, deadline - time.monotonic()))
+            if p.is_alive():
+                p.kill()
 
 
 def _run_dask(fn, tasks, todo, on_result, client, bar, max_retries):
