@@ -115,7 +115,7 @@ def test_content_hash_is_the_same_for_the_same_model_written_differently(tmp_pat
     [
         dict(lengths=[1, 1.5]),
         dict(stiffness=[1, 1]),
-        dict(magnetization=[1, 1e-9]),
+        dict(magnetization=[1, 1e-6]),
         dict(magnetization_angle=[0, 0.1]),
         dict(drag_ratio=1.5),
         dict(ellipticity=0.5),

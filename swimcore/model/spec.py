@@ -155,7 +155,7 @@ def _read(path):
         raise ValueError(f"model file {path}: no such file") from None
     except OSError as exc:
         raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
-    with os.fdopen(fd, "rb") as f:
+    try:
         info = os.fstat(fd)
         if stat.S_ISDIR(info.st_mode):
             raise ValueError(f"model file {path}: is a folder, not a file")
@@ -166,10 +166,11 @@ def _read(path):
                 f"model file {path}: {info.st_size} bytes, more than a model file's "
                 f"{MAX_FILE_BYTES} at most"
             )
-        try:
-            data = f.read(MAX_FILE_BYTES + 1)
-        except OSError as exc:
-            raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+        data = os.read(fd, MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+    finally:
+        os.close(fd)
     if len(data) > MAX_FILE_BYTES:
         raise ValueError(f"model file {path}: more than a model file's {MAX_FILE_BYTES} bytes")
     return data
