@@ -12,6 +12,7 @@ import contextlib
 import inspect
 import io
 import math
+import os
 import sys
 import time
 
@@ -712,6 +713,150 @@ def test_cli(command, a, b, c, d, grid, extra):
         assert len(err.strip().splitlines()) == 1 and not out, (argv, out, err)
         assert err.startswith(f"python -m swimcore {command}: "), err
         assert_names_own_flags(command, err)
+
+
+#: cheap arguments of every command (the --model added after; a model equal to the
+#: paper's runs for real, so each is a small computation)
+MODEL_RUNS = {
+    "orbit": ["--beta", "10", "--gamma", "1", "--omega", "10", "--branch", "backward"],
+    "continue": [
+        *("--vary", "beta", "--from", "10", "--to", "10.05", "--gamma", "1", "--omega", "10"),
+        *("--branch", "backward", "--max-points", "2"),
+    ],
+    "transition": [
+        *("--vary", "omega", "--beta", "1", "--gamma", "0.06", "--near", "2"),
+        *("--method", "asymptotic"),
+    ],
+    "curve": [
+        *("--vary", "beta", "--over", "omega", "--from", "10", "--to", "10.1", "--near", "4"),
+        *("--gamma", "1", "--max-points", "2"),
+    ],
+    "atlas": [
+        *("--gamma", "1", "--beta", "9.9", "10", "--omega", "9.9", "10", "--grid", "2"),
+        *("--workers", "1", "--out", "{tmp}/a.nc"),
+    ],
+    "basins": ["--beta", "10", "--gamma", "1", "--omega", "10", "--grid", "2"],
+    "hb": ["--beta", "1", "--gamma", "0.1", "--omega", "2", "--branch", "backward"],
+    "optimize": [
+        *("--objective", "speed", "--over", "omega", "--bounds", "2", "3", "--beta", "1"),
+        *("--gamma", "0.1", "--branch", "backward", "--grid", "2", "--starts", "1"),
+    ],
+    "attractors": [
+        *("--beta", "10", "--gamma", "1", "--omega", "10", "--grid", "2", "--transient", "20"),
+        *("--k-max", "2"),
+    ],
+    "reproduce": ["--quick", "--out", "{tmp}/rep", "--expect", "{tmp}/missing.json"],
+}
+#: a model file's numbers: in the range, at its ends, beyond them, not numbers
+MODEL_NUMBER = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.0, -0.0, 1e-6, 1e6, 5e-7, 2e6, 1e-300, 1e300, -1.0, 0.5, 2.0]),
+    st.integers(-(10**20), 10**20),
+)
+MODEL_KEYS = ("lengths", "stiffness", "magnetization", "magnetization_angle", "drag_ratio",
+              "ellipticity")  # fmt: skip
+
+
+def _toml_number(v):
+    if isinstance(v, int):
+        return str(v)
+    return "nan" if math.isnan(v) else {math.inf: "inf", -math.inf: "-inf"}.get(v, repr(v))
+
+
+#: the paper's model written other ways (omitted keys, integers, a name)
+PAPER_WRITTEN = [
+    "",
+    "name = 'x'\n",
+    "lengths = [1, 1]\n",
+    "drag_ratio = 2\nellipticity = 0\n",
+    "magnetization = [1.0, 0]\nstiffness = [1]\n",
+]
+
+
+@st.composite
+def model_files(draw):
+    """(kind, how to make it in a folder): a special file, a file with one key at any
+    value, another TOML value, or the paper's model written another way."""
+    kind = draw(st.sampled_from(["special", "number", "number", "number", "value", "paper"]))
+    if kind == "special":
+        return kind, draw(
+            st.sampled_from(["fifo", "/dev/zero", "folder", "missing", "big", "binary", "3"])
+        )
+    if kind == "paper":
+        return kind, draw(st.sampled_from(PAPER_WRITTEN))
+    n = draw(st.integers(2, 4))
+    key = draw(st.sampled_from(MODEL_KEYS))
+    size = {"stiffness": n - 1, "drag_ratio": 0, "ellipticity": 0}.get(key, n)
+    head = f"lengths = [{', '.join(['1.0'] * n)}]\n" if key != "lengths" else ""
+    if kind == "value":
+        value = draw(st.sampled_from(["true", '"1"', "[]", "{}", "[[1.0]]", "1979-05-27"]))
+    else:
+        value = _toml_number(draw(MODEL_NUMBER))
+    if size == 0:
+        return kind, f"{head}{key} = {value}\n"
+    values = ["1.0"] * size if key != "magnetization" else ["1.0"] + ["0.0"] * (size - 1)
+    values[draw(st.integers(0, size - 1))] = value
+    return kind, f"{head}{key} = [{', '.join(values)}]\n"
+
+
+def _make_model(folder, kind, what):
+    path = folder / "m.toml"
+    if kind != "special":
+        path.write_text(what)
+        return str(path)
+    if what == "fifo":
+        os.mkfifo(path)
+    elif what == "folder":
+        path.mkdir()
+    elif what == "big":
+        with open(path, "wb") as f:
+            f.truncate(1 << 24)
+    elif what == "binary":
+        path.write_bytes(b"\xff\xfe\x00lengths")
+    elif what in ("/dev/zero", "3"):
+        return what
+    return str(path)
+
+
+class _NotDerived(RuntimeError):
+    """The fuzz derives no model: a valid model other than the paper's stops here."""
+
+
+@settings(FUZZ, max_examples=8)
+@given(model=model_files())
+@pytest.mark.parametrize("command", sorted(MODEL_RUNS))
+def test_cli_model(tmp_path_factory, command, model):
+    """Every command's --model with any model file: a run (the paper's model however
+    written), or one line naming --model or the file (exit 2), within a time bound; a
+    valid model other than the paper's reaches the model cache (exit 1 here: the fuzz
+    derives nothing)."""
+    from swimcore.model import cache
+
+    tmp = tmp_path_factory.mktemp("model")
+
+    def not_derived(*args, **kwargs):
+        raise _NotDerived("not derived in the fuzz")
+
+    path = _make_model(tmp, *model)
+    argv = [command, *(a.format(tmp=tmp) for a in MODEL_RUNS[command]), "--model", path]
+    STATS["calls"] += 1
+    STATS["tests"].add("test_cli_model")
+    with pytest.MonkeyPatch.context() as mp, time_limit(CALL_LIMIT_S * 3):
+        mp.setenv(cache.ENV, str(tmp / "cache"))
+        mp.setattr(cache, "_build", not_derived)
+        code, out, err = _run_cli(argv)
+    assert "Traceback" not in err, err
+    if code == 2:
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and not out, (argv, out, err)
+        assert lines[0].startswith(f"python -m swimcore {command}: "), err
+        if model[0] != "paper":
+            assert "--model" in lines[0] or "model file" in lines[0] or "--expect" in lines[0]
+        assert_names_own_flags(command, err)
+    elif code == 1:
+        assert "not derived in the fuzz" in err or command in ("orbit", "attractors"), err
+    else:
+        assert code == 0 and model[0] == "paper", (argv, code, err)
 
 
 def assert_names_own_flags(command, text):
