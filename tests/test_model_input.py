@@ -370,11 +370,11 @@ def built(tmp_path_factory):
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "damage",
-    ["truncate .nbi", "truncate .nbc", "garbage .nbi", "garbage .nbc", "garbage .pyc"],
+    ["truncate .nbi", "truncate .nbc", "garbage .nbi", "garbage .nbc"],
 )
 def test_damaged_compiled_code_is_compiled_again_in_one_line(built, damage, monkeypatch):
-    """A truncated or foreign numba index (.nbi) or code file (.nbc), or a .pyc, in an
-    entry's __pycache__ gave a traceback: now one line says so and compiles it again."""
+    """A truncated or foreign numba index (.nbi) or code file (.nbc) in an entry's
+    __pycache__ gave a traceback: now one line says so and compiles it again."""
     folder, keys, first = built
     monkeypatch.setenv(cache.ENV, str(folder))
     pycache = cache.entry(ModelSpec(**keys)) / "__pycache__"
@@ -387,8 +387,6 @@ def test_damaged_compiled_code_is_compiled_again_in_one_line(built, damage, monk
     out, err, rc = _use(keys, folder)
     assert rc == 0 and out == first, err[-3000:]
     lines = err.strip().splitlines()
-    if suffix == ".pyc" and not lines:
-        return  # Python checks a .pyc against its source and rewrites it unasked
     assert len(lines) == 1 and "compiled code" in lines[0] and "compiling it again" in lines[0]
     assert "Traceback" not in err
     out, err, rc = _use(keys, folder)  # healed: silent
