@@ -381,7 +381,7 @@ def test_output_suffix_is_what_gets_written(tmp_path):
     from PIL import Image
 
     about = json.loads(Image.open(tmp_path / "b.png").info["Title"])  # self-describing
-    assert about["grid"] == 4 and about["beta"] == 10 and "fractions" in about
+    assert about["grid"] == [4, 4] and about["beta"] == 10 and "fractions" in about
 
 
 def test_continue_out_is_written_atomically(tmp_path):
