@@ -35,7 +35,9 @@ def test_orbit_guess_of_three_values_for_three_links(shift):
     """--guess took (theta, phi) only: a model of three links was refused."""
     want = find_orbit(Params(10, 1, 10), "backward", model=THREE_LINK)
     guess = want.z0 + shift
-    code, out, err = cli(*ORBIT, "--model", THREE_LINK, "--guess", *map(repr, guess.tolist()), "--json")
+    code, out, err = cli(
+        *ORBIT, "--model", THREE_LINK, "--guess", *map(repr, guess.tolist()), "--json"
+    )
     assert code == 0, err
     d = json.loads(out)
     assert d["n_links"] == 3 and d["converged"]

@@ -780,7 +780,9 @@ def model_files(draw):
     kind = draw(st.sampled_from(["special", "number", "number", "number", "value", "paper"]))
     if kind == "special":
         return kind, draw(
-            st.sampled_from(["fifo", "/dev/zero", "folder", "missing", "big", "binary", "3"])
+            # not /dev/zero: in this process, a reader without a bound would take the
+            # machine's memory (tests/test_model_input.py reads it in a bounded process)
+            st.sampled_from(["fifo", "folder", "missing", "big", "binary", "3"])
         )
     if kind == "paper":
         return kind, draw(st.sampled_from(PAPER_WRITTEN))
@@ -813,7 +815,7 @@ def _make_model(folder, kind, what):
             f.truncate(1 << 24)
     elif what == "binary":
         path.write_bytes(b"\xff\xfe\x00lengths")
-    elif what in ("/dev/zero", "3"):
+    elif what == "3":
         return what
     return str(path)
 

@@ -153,12 +153,68 @@ def test_a_fifo_is_refused_at_once(tmp_path):
         ModelSpec.from_file(fifo)
 
 
-@pytest.mark.parametrize("device", ["/dev/zero", "/dev/null", "/dev/urandom"])
-def test_a_device_is_refused(device):
-    if not os.path.exists(device):
-        pytest.skip(f"no {device}")
-    with time_limit(5), pytest.raises(ValueError, match="not a regular file"):
+#: run in a process of bounded memory: a reader without a bound fills it from /dev/zero
+#: (and fails there) instead of taking the machine's memory
+_DEVICES = """
+import contextlib, io, json, sys
+from swimcore.cli import main
+from swimcore.model import Model
+out = {}
+for device in ("/dev/zero", "/dev/null", "/dev/urandom"):
+    try:
         Model(device)
+        out[device] = "read"
+    except ValueError as exc:
+        out[device] = str(exc)
+for argv in json.loads(sys.argv[1]):
+    err = io.StringIO()
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+        try:
+            code = main(argv + ["--model", "/dev/zero"])
+        except SystemExit as exc:
+            code = exc.code
+    out[argv[0]] = [code, err.getvalue()]
+print(json.dumps(out))
+"""
+#: cheap arguments of commands (the --model added after)
+COMMANDS = {
+    "orbit": ["--beta", "10", "--gamma", "1", "--omega", "10", "--branch", "backward"],
+    "basins": ["--beta", "10", "--gamma", "1", "--omega", "10", "--grid", "2"],
+    "transition": ["--vary", "beta", "--near", "4", "--gamma", "1", "--omega", "10",
+                   "--method", "numeric"],
+    "reproduce": ["--quick", "--out", "{tmp}/rep"],
+}  # fmt: skip
+
+
+def _memory_bound():
+    import resource
+
+    resource.setrlimit(resource.RLIMIT_AS, (6 << 30, 6 << 30))
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+def test_a_device_is_refused_by_the_api_and_every_command(tmp_path):
+    """/dev/zero was read without bound (a model file of endless zeros)."""
+    argv = [[c, *(str(a).format(tmp=tmp_path) for a in v)] for c, v in COMMANDS.items()]
+    r = subprocess.run(
+        [sys.executable, "-c", _DEVICES, json.dumps(argv)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=ROOT,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        preexec_fn=_memory_bound,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    got = json.loads(r.stdout)
+    for device in ("/dev/zero", "/dev/null", "/dev/urandom"):
+        assert (
+            got[device] == f"model file {device}: not a regular file (a model file is a TOML file)"
+        )
+    for command in COMMANDS:
+        code, err = got[command]
+        assert code == 2 and "not a regular file" in err, (command, code, err)
+        assert len(err.strip().splitlines()) == 1
 
 
 def test_a_file_beyond_the_size_bound_is_refused_unread(tmp_path):
@@ -185,21 +241,12 @@ def test_a_model_that_is_no_path_is_refused_and_no_descriptor_touched(tmp_path, 
         os.close(fd)
 
 
-@pytest.mark.parametrize("special", ["fifo", "/dev/zero"])
-@pytest.mark.parametrize("command", ["orbit", "basins", "transition", "reproduce"])
-def test_every_command_refuses_a_special_file_as_its_model(tmp_path, special, command):
+@pytest.mark.parametrize("command", sorted(COMMANDS))
+def test_every_command_refuses_a_fifo_as_its_model_at_once(tmp_path, command):
+    """A FIFO as a model file hung (opened for reading, waiting for a writer)."""
     path = tmp_path / "m.toml"
-    if special == "fifo":
-        os.mkfifo(path)
-    else:
-        path = Path(special)
-    argv = {
-        "orbit": ["--beta", "10", "--gamma", "1", "--omega", "10", "--branch", "backward"],
-        "basins": ["--beta", "10", "--gamma", "1", "--omega", "10", "--grid", "2"],
-        "transition": ["--vary", "beta", "--near", "4", "--gamma", "1", "--omega", "10",
-                       "--method", "numeric"],
-        "reproduce": ["--quick", "--out", tmp_path / "rep"],
-    }[command]  # fmt: skip
+    os.mkfifo(path)
+    argv = [str(a).format(tmp=tmp_path) for a in COMMANDS[command]]
     with time_limit(10):
         code, out, err = cli(command, *argv, "--model", path)
     assert code == 2 and out == "" and "not a regular file" in err, (code, out, err)
