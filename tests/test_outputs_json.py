@@ -158,6 +158,10 @@ def test_a_stiff_three_link_orbit_has_no_nan_beside_its_verdict():
     assert d["multipliers"] is None and "multipliers" in d[outputs.NULLS]
     assert all(math.isfinite(v) for v in d["log_multipliers"])
     assert d["stable"] is True
+    from swimcore.cli import _format_orbit
+
+    text = _format_orbit(o)
+    assert "nan" not in text.lower() and "-> stable" in text, text
 
 
 #: cheap runs of every command with --json (the paper's model)
