@@ -124,6 +124,32 @@ def _positive_what(maximum, minimum):
     return f"a finite number in [{minimum:g}, {maximum:g}]"
 
 
+#: what ``in_range`` asks of a value, by kind, for the range [lo, hi]
+_RANGE_WHAT = {
+    "positive": "a positive finite number within [{lo:g}, {hi:g}]",
+    "zero or size": "a finite number, 0 or of size within [{lo:g}, {hi:g}]",
+    "size": "a finite number of size at most {hi:g}",
+}
+
+
+def in_range(name, value, lo, hi, kind="positive"):
+    """A finite number within a range: ``kind`` "positive" lo <= v <= hi, "zero or size"
+    v = 0 or lo <= |v| <= hi, "size" |v| <= hi.  The one-line error names the range."""
+    what = _RANGE_WHAT[kind].format(lo=lo, hi=hi)
+    v = _real(name, value, what)
+    size = abs(v)
+    ok = math.isfinite(v) and (
+        lo <= v <= hi
+        if kind == "positive"
+        else (v == 0 or lo <= size <= hi)
+        if kind == "zero or size"
+        else size <= hi
+    )
+    if not ok:
+        raise invalid(name, what, value)
+    return v
+
+
 def nonnegative(name, value):
     v = _real(name, value, "a non-negative finite number")
     if not (math.isfinite(v) and v >= 0):

@@ -9,8 +9,6 @@ equal joints, only the head magnetised, along its axis); an empty file is the pa
 
 import hashlib
 import json
-import math
-import numbers
 import os
 import stat
 import tomllib
@@ -30,9 +28,10 @@ MAX_LINKS = 8
 #: the range of a model's numbers, as ratios to the head's (its length, the first joint's
 #: stiffness, the magnetisation scale h, c_t): lengths, stiffnesses and the drag ratio
 #: within it, every magnetisation 0 or its size within it, the angles and the ellipticity
-#: at most its upper end in size.  Across it the integrator gives an orbit or says it did
-#: not converge, with no non-finite number (tests/test_model_spec.py); far beyond it the
-#: linear algebra of the shooting breaks down (1e300 gives LAPACK's "SVD did not converge")
+#: at most its upper end in size.  Across it an orbit is found or said not to converge,
+#: with no non-finite number in its JSON (tests/test_model_input.py; docs/models.md lists
+#: where orbits converge); far beyond it the linear algebra breaks down (a tail of length
+#: 1e300 gave LAPACK's "SVD did not converge")
 RANGE = (1e-6, 1e6)
 #: the largest model file read (a model file is a few lines; /dev/zero is endless)
 MAX_FILE_BYTES = 1 << 20
@@ -102,38 +101,20 @@ def _numbers(key, value, n, first_key, check):
     return tuple(check(f"{key}[{i}]", v) + 0.0 for i, v in enumerate(value))
 
 
-def _what(key):
-    lo, hi = RANGE
-    if key in ("magnetization",):
-        return f"a finite number, 0 or of size within [{lo:g}, {hi:g}]"
-    if key in ("magnetization_angle", "ellipticity"):
-        return f"a finite number of size at most {hi:g}"
-    return f"a positive finite number within [{lo:g}, {hi:g}]"
+#: how each key's numbers lie in RANGE (validate.in_range)
+_RANGE_KIND = {
+    "lengths": "positive",
+    "stiffness": "positive",
+    "drag_ratio": "positive",
+    "magnetization": "zero or size",
+    "magnetization_angle": "size",
+    "ellipticity": "size",
+}
 
 
 def _in_range(name, value):
-    """``value`` of the model key ``name`` (``lengths[1]``, ``drag_ratio``) checked against
-    RANGE; the one-line error names the key and the range."""
-    key = name.split("[")[0]
-    what = _what(key)
-    if isinstance(value, (bool, str, bytes)) or not isinstance(value, (numbers.Real, np.ndarray)):
-        raise validate.invalid(name, what, value)
-    try:
-        v = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise validate.invalid(name, what, value) from None
-    lo, hi = RANGE
-    size = abs(v)
-    ok = math.isfinite(v) and (
-        size <= hi
-        if key in ("magnetization_angle", "ellipticity")
-        else (v == 0 or lo <= size <= hi)
-        if key == "magnetization"
-        else lo <= v <= hi
-    )
-    if not ok:
-        raise validate.invalid(name, what, value)
-    return v
+    """``value`` of the model key ``name`` (``lengths[1]``, ``drag_ratio``) in RANGE."""
+    return validate.in_range(name, value, *RANGE, _RANGE_KIND[name.split("[")[0]])
 
 
 def _unit_first(key, values, what):
