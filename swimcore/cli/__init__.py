@@ -4,8 +4,9 @@ One parser with every command's options and their checks beside the commands tha
 them (the groups' own modules hold their runners): it reads best whole."""
 
 import argparse
-import json
+import re
 import sys
+from pathlib import Path
 
 from ..common import outputs, validate
 from ..dynamics.family import find_orbit
@@ -183,18 +184,21 @@ def _model(args, paper_only=None):
 
 def cmd_orbit(args):
     p = Params(args.beta, args.gamma, args.omega)
-    guess = None if args.guess is None else tuple(args.guess)
     model = _model(args)
-    if guess is not None and model is not None and model.n_links != 2:
-        raise ValueError(
-            f"--guess takes (theta, phi) of two links; model {model.name!r} has "
-            f"{model.n_links} (give its guess through the API: "
-            f"swimcore.find_orbit(..., guess=...))"
-        )
+    guess = None
+    if args.guess is not None:
+        names = ("theta", "phi") if model is None else model.state_names
+        if len(args.guess) != len(names):
+            raise ValueError(
+                f"--guess takes the {len(names)} values ({', '.join(names)}) of "
+                + ("the paper's model" if model is None else f"model {model.name!r}")
+                + f", got {len(args.guess)}"
+            )
+        guess = tuple(args.guess)
     o = find_orbit(
         p, branch=args.branch, guess=guess, method=args.method, tol=args.tol, model=model
     )
-    print(json.dumps(o.to_dict()) if args.json else _format_orbit(o))
+    print(outputs.dumps(o.to_dict()) if args.json else _format_orbit(o))
     return 0 if o.converged else 1
 
 
@@ -225,7 +229,9 @@ def cmd_continue(args):
 
     start = validate.param_value("from", args.vary, getattr(args, "from"))
     validate.range_end("to", args.vary, args.to, start)
-    out = validate.output_file("--out", args.out, (".json", ".npz")) if args.out else None
+    out = (
+        validate.output_file("--out", args.out, (".json", ".npz")) if args.out is not None else None
+    )
     model = _varied_model(args, [("vary", args.vary, start, "from")])
     p = _fixed_params(args, start, "--from")
     b = continue_branch(
@@ -250,6 +256,7 @@ def cmd_continue(args):
                 branches += switch_branches(b, sp, model=model)[:2]
     if out is not None:
         # with --switch, one file per branch: OUT, then OUT's stem + ".<label>-<n>"
+        written = []
         for i, br in enumerate(branches):
             path = (
                 out
@@ -258,11 +265,13 @@ def cmd_continue(args):
             )
             with outputs.atomic_file(path) as tmp:
                 br.save(tmp)
+            written.append(path)
+        _remove_stale_branch_files(out, written)
     if args.json:
         d = b.to_dict()
         if args.switch:
             d["asymmetric_branches"] = [x.to_dict() for x in branches[1:]]
-        print(json.dumps(d))
+        print(outputs.dumps(d))
         return 0
     for br in branches:
         marginal = int((br.stability == "marginal").sum())
@@ -298,6 +307,17 @@ def cmd_continue(args):
     return 0
 
 
+def _remove_stale_branch_files(out, written):
+    """Remove the asymmetric branch files an earlier run to ``out`` wrote beside it
+    (OUT's stem + ".asymmetric+-<n>" / ".asymmetric--<n>" + its suffix) that this run did
+    not write again: left, they would pass for this run's branches.  Nothing else."""
+    own = re.compile(rf"{re.escape(out.stem)}\.asymmetric[+-]-\d+{re.escape(out.suffix)}")
+    names = {p.name for p in written}
+    for f in (out.parent if str(out.parent) else Path(".")).iterdir():
+        if own.fullmatch(f.name) and f.name not in names and f.is_file() and not f.is_symlink():
+            f.unlink()
+
+
 def cmd_curve(args):
     from ..bifurcations.curves import transition_curve
 
@@ -306,7 +326,7 @@ def cmd_curve(args):
     start = validate.param_value("from", args.over, getattr(args, "from"))
     validate.range_end("to", args.over, args.to, start)
     validate.param_value("near", args.vary, args.near)
-    out = validate.output_file("--out", args.out, (".json",)) if args.out else None
+    out = validate.output_file("--out", args.out, (".json",)) if args.out is not None else None
     model = _varied_model(
         args,
         [
@@ -341,7 +361,7 @@ def cmd_curve(args):
         with outputs.atomic_file(out) as tmp:
             c.save(tmp)
     if args.json:
-        print(json.dumps(c.to_dict()))
+        print(outputs.dumps(c.to_dict()))
         return 0
     x, y = c.arrays()
     print(
@@ -413,7 +433,7 @@ def cmd_transition(args):
             file=sys.stderr,
         )
     if args.json:
-        print(json.dumps(out))
+        print(outputs.dumps(out))
     elif ok:
         print(f"{args.method}: {kind} of the {args.branch} orbit at {args.vary} = {value:.10f}")
         if cross:
@@ -476,10 +496,11 @@ def build_parser():
     p.add_argument(
         "--guess",
         type=float,
-        nargs=2,
-        metavar=("THETA0", "PHI0"),
-        help="initial (theta, phi) at t = 0, radians (default: the static "
-        "equilibrium, continued from small beta)",
+        nargs="+",
+        metavar="Z0",
+        help="initial state at t = 0, radians: (theta, phi) of two links, (theta, phi_1, "
+        "..., phi_{N-1}) of a model of N (default: the static equilibrium, continued from "
+        "small beta)",
     )
     p.add_argument(
         "--tol",
@@ -610,7 +631,14 @@ def build_parser():
         "basins", description="basins of attraction of the stable orbits (Fig. 2(c))"
     )
     _add_params(p)
-    p.add_argument("--grid", type=int, default=128, metavar="N", help="N x N initial conditions")
+    p.add_argument(
+        "--grid",
+        type=int,
+        nargs="+",
+        default=(128,),
+        metavar="N",
+        help="initial conditions: N x N, or N M (N values of theta(0), M of phi(0)); default 128",
+    )
     p.add_argument(
         "--model",
         metavar="FILE",

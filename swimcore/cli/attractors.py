@@ -1,7 +1,6 @@
 """The attractors command: ``python -m swimcore attractors`` (swimcore.maps.attractors)."""
 
-import json
-
+from ..common import outputs
 from ..maps.attractors import Search, attractors
 from ..model.params import Params
 
@@ -19,10 +18,10 @@ def add_parser(sub):
     p.add_argument(
         "--grid",
         type=int,
-        nargs=2,
+        nargs="+",
         default=DEFAULTS.grid,
-        metavar=("NT", "NP"),
-        help="initial conditions: NT values of theta(0) times NP of phi(0) in "
+        metavar="N",
+        help="initial conditions: N x N, or N M (N values of theta(0), M of phi(0)) in "
         f"[-pi, pi], both ends included (default {DEFAULTS.grid[0]} "
         f"{DEFAULTS.grid[1]})",
     )
@@ -78,7 +77,7 @@ def cmd_attractors(args):
     )
     d = r.to_dict()
     if args.json:
-        print(json.dumps(d))
+        print(outputs.dumps(d))
     else:
         print(d["summary"])
         for a in d["attractors"]:

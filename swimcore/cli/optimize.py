@@ -1,12 +1,10 @@
 """python -m swimcore optimize: the best (stable) gait over field and model parameters
 (docs/optimize.md; the model's own with --model, docs/models.md)."""
 
-import json
-
 import numpy as np
 
 from ..bifurcations.optimize import MARGIN, OBJECTIVES, optimize, optimize_along
-from ..common import validate
+from ..common import outputs, validate
 from ..dynamics.nlink import as_model
 from ..model.registry import PARAMETERS, check_box
 from . import MODEL_HELP, _model
@@ -83,7 +81,8 @@ def add_parser(sub):
         "--along",
         nargs=3,
         metavar=("NAME", "FROM", "TO"),
-        help="trace the optimum as NAME goes from FROM to TO (with --points)",
+        help="trace the optimum as NAME goes from FROM to TO (with --points): a field "
+        "parameter or one of the model's own (lengths[1], drag_ratio, ...)",
     )
     p.add_argument(
         "--points",
@@ -129,11 +128,13 @@ def cmd_optimize(args):
             model=as_model(opts["model"]),
         )
         r = optimize(args.objective, over, list(zip(lo, hi)), fixed, **opts)
-        print(json.dumps(r.to_dict()) if args.json else _format(r, args))
+        print(outputs.dumps(r.to_dict()) if args.json else _format(r, args))
         return 0 if r.converged else 1
     name, a, b = args.along
-    if name not in PARAMETERS:
-        raise ValueError(f"--along: unknown parameter {name!r} (known: {', '.join(PARAMETERS)})")
+    model = as_model(opts["model"])
+    known = (*PARAMETERS, *model.model_parameter_names)
+    if name not in known:
+        raise ValueError(f"--along: unknown parameter {name!r} (known: {', '.join(known)})")
     if name in args.over or name in fixed:
         raise ValueError(f"--along {name}: it is optimised (--over) or held fixed (--{name})")
     lo_hi = validate.interval(
@@ -144,18 +145,18 @@ def cmd_optimize(args):
     over, lo, hi, _ = check_box(
         args.over,
         args.bounds,
-        {**fixed, name: lo_hi[0]},
+        {**fixed, name: lo_hi[0]} if name in PARAMETERS else fixed,
         "--over",
         "--bounds",
         "--{}",
-        model=as_model(opts["model"]),
+        model=model,
     )
     rs, changes = optimize_along(
         name, values, args.objective, over, list(zip(lo, hi)), fixed, **opts
     )
     if args.json:
         print(
-            json.dumps(
+            outputs.dumps(
                 {
                     "along": name,
                     "values": [float(v) for v in values],

@@ -130,6 +130,32 @@ def _positive_what(maximum: float | None, minimum: float | None) -> str:
     return f"a finite number in [{minimum:g}, {maximum:g}]"
 
 
+#: what ``in_range`` asks of a value, by kind, for the range [lo, hi]
+_RANGE_WHAT = {
+    "positive": "a positive finite number within [{lo:g}, {hi:g}]",
+    "zero or size": "a finite number, 0 or of size within [{lo:g}, {hi:g}]",
+    "size": "a finite number of size at most {hi:g}",
+}
+
+
+def in_range(name: str, value: Any, lo: float, hi: float, kind: str = "positive") -> float:
+    """A finite number within a range: ``kind`` "positive" lo <= v <= hi, "zero or size"
+    v = 0 or lo <= |v| <= hi, "size" |v| <= hi.  The one-line error names the range."""
+    what = _RANGE_WHAT[kind].format(lo=lo, hi=hi)
+    v = _real(name, value, what)
+    size = abs(v)
+    ok = math.isfinite(v) and (
+        lo <= v <= hi
+        if kind == "positive"
+        else (v == 0 or lo <= size <= hi)
+        if kind == "zero or size"
+        else size <= hi
+    )
+    if not ok:
+        raise invalid(name, what, value)
+    return v
+
+
 def nonnegative(name: str, value: Any) -> float:
     v = _real(name, value, "a non-negative finite number")
     if not (math.isfinite(v) and v >= 0):
@@ -161,6 +187,29 @@ def integer(name: str, value: Any, minimum: int = 1, maximum: int | None = None)
     if v < minimum or (maximum is not None and v > maximum):
         raise invalid(name, what(), value)
     return v
+
+
+def grid_shape(name: str, value: Any, minimum: int = 2, maximum: int = MAX_GRID) -> tuple[int, ...]:
+    """A grid over two axes: N (N x N) or (N, M), one list of one value being N; each an
+    integer in [minimum, maximum].  The one convention of every --grid of two axes."""
+    what = f"one integer N (N x N) or two, N M, each in [{minimum}, {maximum}]"
+    if isinstance(value, (str, bytes, dict)):
+        raise invalid(name, what, value)
+    if isinstance(value, (numbers.Real, np.ndarray)) and np.asarray(value).ndim == 0:
+        items = [value, value]
+    else:
+        try:
+            items = list(value)
+        except TypeError:
+            raise invalid(name, what, value) from None
+        if len(items) == 1:
+            items = items * 2
+    if len(items) != 2:
+        raise invalid(name, what, value)
+    try:
+        return tuple(integer(name, v, minimum, maximum) for v in items)
+    except ArgumentError:
+        raise invalid(name, what, value) from None
 
 
 def choice(name: str, value: Any, options: Collection[str]) -> str:
@@ -405,7 +454,7 @@ def branch_found(orbit: Any) -> Any:  # a dynamics.orbits.Orbit (a layer above t
     return dataclasses.replace(
         orbit,
         converged=False,
-        stable=False,
+        stable=None,
         stability=None,
         message=f"found an orbit on the {side} side (theta mean {orbit.theta_mean:.6g}), "
         f"not a {orbit.branch} orbit",

@@ -11,6 +11,7 @@ import hashlib
 import json
 import math
 import os
+import stat
 import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -26,6 +27,17 @@ from ..common import validate
 #: (measured on 2 shared cores: 4 s at N = 4, 19 s at N = 6, 45 s at N = 8, then its
 #: compilation, 16 s at N = 4), so beyond 8 links a first use would take minutes
 MAX_LINKS = 8
+
+#: the range of a model's numbers, as ratios to the head's (its length, the first joint's
+#: stiffness, the magnetisation scale h, c_t): lengths, stiffnesses and the drag ratio
+#: within it, every magnetisation 0 or its size within it, the angles and the ellipticity
+#: at most its upper end in size.  Across it an orbit is found or said not to converge,
+#: with no non-finite number in its JSON (tests/test_model_input.py; docs/models.md lists
+#: where orbits converge); far beyond it the linear algebra breaks down (a tail of length
+#: 1e300 gave LAPACK's "SVD did not converge")
+RANGE = (1e-6, 1e6)
+#: the largest model file read (a model file is a few lines; /dev/zero is endless)
+MAX_FILE_BYTES = 1 << 20
 
 #: the keys of a model file, in the order of the issue's example
 KEYS = (
@@ -94,6 +106,22 @@ def _numbers(
     return tuple(check(f"{key}[{i}]", v) + 0.0 for i, v in enumerate(value))
 
 
+#: how each key's numbers lie in RANGE (validate.in_range)
+_RANGE_KIND = {
+    "lengths": "positive",
+    "stiffness": "positive",
+    "drag_ratio": "positive",
+    "magnetization": "zero or size",
+    "magnetization_angle": "size",
+    "ellipticity": "size",
+}
+
+
+def _in_range(name: str, value: Any) -> float:
+    """``value`` of the model key ``name`` (``lengths[1]``, ``drag_ratio``) in RANGE."""
+    return validate.in_range(name, value, *RANGE, _RANGE_KIND[name.split("[")[0]])
+
+
 def _unit_first(key: str, values: tuple[float, ...], what: str) -> None:
     if values[0] != 1.0:
         raise ValueError(
@@ -104,6 +132,54 @@ def _unit_first(key: str, values: tuple[float, ...], what: str) -> None:
 #: magnetisation angles this close modulo pi are one tilt (ModelSpec.symmetry_angle): the
 #: rounding of an angle written as a + pi
 SAME_TILT = 1e-12
+
+
+def _read(path: Any) -> bytes:
+    """The bytes of the model file ``path``: a regular file of at most MAX_FILE_BYTES (a
+    FIFO would block, /dev/zero never end; an int is no path, not a file descriptor)."""
+    if isinstance(path, (bool, int)) or not isinstance(path, (str, os.PathLike)):
+        raise ValueError(f"a model file must be a path, got {validate.show(path)}")
+    try:
+        # O_NONBLOCK: opening a FIFO does not wait for a writer; fstat then refuses it
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except FileNotFoundError:
+        raise ValueError(f"model file {path}: no such file") from None
+    except OSError as exc:
+        raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise ValueError(f"model file {path}: is a folder, not a file")
+        if not stat.S_ISREG(info.st_mode):
+            raise ValueError(f"model file {path}: not a regular file (a model file is a TOML file)")
+        if info.st_size > MAX_FILE_BYTES:
+            raise ValueError(
+                f"model file {path}: {info.st_size} bytes, more than a model file's "
+                f"{MAX_FILE_BYTES} at most"
+            )
+        data = os.read(fd, MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+    finally:
+        os.close(fd)
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(f"model file {path}: more than a model file's {MAX_FILE_BYTES} bytes")
+    return data
+
+
+def toml_string(text: str) -> str:
+    """``text`` as a TOML basic string: quotes, backslashes and the control characters
+    TOML forbids bare (U+0000-U+001F but tab, U+007F) escaped, everything else as is
+    (json.dumps would write an emoji as a surrogate pair, which TOML refuses)."""
+    out = []
+    for c in text:
+        if c in '"\\':
+            out.append("\\" + c)
+        elif c == "\t" or (c >= " " and c != "\x7f"):
+            out.append(c)
+        else:
+            out.append(f"\\u{ord(c):04X}")
+    return '"' + "".join(out) + '"'
 
 
 @dataclass(frozen=True, init=False)
@@ -135,23 +211,23 @@ class ModelSpec:
             raise ValueError(
                 f"name must be a non-empty string, got {validate.show(fields['name'])}"
             )
-        checks = {
-            "lengths": validate.positive,
-            "stiffness": validate.positive,
-            "magnetization": validate.number,
-            "magnetization_angle": validate.number,
-        }
+        try:
+            fields["name"].encode("utf-8")
+        except UnicodeEncodeError:
+            raise ValueError(
+                f"name must be text a file can hold (UTF-8), got {validate.show(fields['name'])}"
+            ) from None
         for key, default in _paper_lists(n).items():
             value = keys.get(key)
             fields[key] = (
-                default if value is None else _numbers(key, value, n, first_key, checks[key])
+                default if value is None else _numbers(key, value, n, first_key, _in_range)
             )
         _unit_first("lengths", fields["lengths"], "the head's length")
         _unit_first("stiffness", fields["stiffness"], "the first joint's stiffness")
         if not any(fields["magnetization"]):
             raise ValueError("magnetization must not be all 0: nothing would drive the swimmer")
-        fields["drag_ratio"] = validate.positive("drag_ratio", keys.get("drag_ratio", 2.0))
-        fields["ellipticity"] = validate.number("ellipticity", keys.get("ellipticity", 0.0))
+        fields["drag_ratio"] = _in_range("drag_ratio", keys.get("drag_ratio", 2.0))
+        fields["ellipticity"] = _in_range("ellipticity", keys.get("ellipticity", 0.0))
         for key, value in fields.items():
             # + 0.0 turns -0.0 into 0.0: the same model, the same canonical form
             object.__setattr__(
@@ -173,14 +249,7 @@ class ModelSpec:
         """A model from a TOML file (named after the file unless it says ``name``); every
         error is one line naming the file."""
         try:
-            with open(path, "rb") as f:
-                keys = tomllib.load(f)
-        except FileNotFoundError:
-            raise ValueError(f"model file {path}: no such file") from None
-        except IsADirectoryError:
-            raise ValueError(f"model file {path}: is a folder, not a file") from None
-        except OSError as exc:
-            raise ValueError(f"model file {path}: cannot be read ({exc.strerror or exc})") from None
+            keys = tomllib.loads(_read(path).decode("utf-8"))
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
             raise ValueError(f"model file {path}: not TOML ({exc})") from None
         try:
@@ -240,7 +309,7 @@ class ModelSpec:
 
     def to_toml(self) -> str:
         """The model as a TOML file's text (read back by ``from_file``)."""
-        lines = [f"name = {json.dumps(self.name)}"]
+        lines = [f"name = {toml_string(self.name)}"]
         for key in KEYS[1:]:
             value = getattr(self, key)
             lines.append(
