@@ -348,16 +348,17 @@ def test_basin_label_axes():
 
 def test_readme_states_the_suite_time_and_the_basin_axes():
     readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
-    assert re.search(r"The whole suite takes about \d+ minutes on a 2-core machine", readme)
+    assert re.search(r"the default tier[^.]*?about \d+ minutes on a 2-core machine", readme)
+    assert re.search(r"The whole suite[^.]*?about \d+ minutes", readme)
     assert "`labels[i, j]` is the label of (θ, φ) = (`theta[j]`, `phi[i]`)" in readme
 
 
 @pytest.mark.parametrize("delay", [0.3, 0.8, 1.5])
 def test_ctrl_c_while_the_cli_loads_is_one_line(delay):
     """Ctrl-C at any moment of `python -m swimcore`, while it imports the library too:
-    exit 130 and one line, never a traceback.  Was: within the first second (runpy
-    importing the package, scipy and numba loading) Python printed a KeyboardInterrupt
-    traceback and exited 1.  A run that finished before the signal arrived is fine too,
+    exit 130 and one line, never a traceback, within the first second too (runpy
+    importing the package, scipy and numba loading), where Python itself would print a
+    KeyboardInterrupt traceback and exit 1.  A run that finished before the signal arrived is fine too,
     and so is one the signal ended before Python installed its handler (-SIGINT: the
     shell's 130 too, and nothing printed).  Not covered: a signal within Python's own
     start-up (its `site` import, the first ~0.1 s), where Python itself prints the
@@ -430,8 +431,8 @@ def test_ctrl_c_while_the_cli_loads_is_one_line(delay):
 )
 def test_a_closed_reader_is_exit_141_and_silent(argv):
     """`python -m swimcore ... | true`: stdout's reader is gone before the command writes.
-    Was: "error: [Errno 32] Broken pipe", exit 2, as if the user had typed something
-    wrong.  Now the shell's 128 + SIGPIPE and nothing on stderr (not even Python's
+    Not "error: [Errno 32] Broken pipe", exit 2, as if the user had typed something
+    wrong, but the shell's 128 + SIGPIPE and nothing on stderr (not even Python's
     'Exception ignored' at exit)."""
     import os
 

@@ -394,9 +394,9 @@ def test_an_objective_below_its_accuracy_floor_is_not_a_converged_optimum():
 
 
 def test_grid_points_without_an_orbit_are_no_starts():
-    """Was: one grid point of the start grid without an orbit (omega ~ 1e59 in a box
-    reaching 1e300: the period underflows the integrator's step) stopped the whole
-    optimisation with that point's error.  Now such points are skipped: the result is
+    """A grid point of the start grid without an orbit (omega ~ 1e59 in a box reaching
+    1e300: the period underflows the integrator's step) must not stop the whole
+    optimisation with that point's error.  Such points are skipped: the result is
     the optimum over the points that have orbits (its orbit re-found cold here), and a
     box where no grid point has one says so."""
     r = swimcore.optimize(

@@ -19,6 +19,9 @@ log moduli (finite however unstable the orbit), zero exactly where a multiplier 
   det M - 1, the paper's test), zero where a pair has mu_i mu_j = 1: a complex pair on
   the unit circle or a neutral real saddle; a located zero is named neimark_sacker only
   where the pair is complex.
+
+The problem, its test functions and the drivers that pose it (branches, transitions,
+curves, and where a path leaves the symmetry) are one construction, which reads best whole.
 """
 
 import math
