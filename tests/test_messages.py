@@ -358,8 +358,8 @@ def test_ctrl_c_while_the_cli_loads_is_one_line(delay):
     """Ctrl-C at any moment of `python -m swimcore`, while it imports the library too:
     exit 130 and one line, never a traceback, within the first second too (runpy
     importing the package, scipy and numba loading), where Python itself would print a
-    KeyboardInterrupt traceback and exit 1.  A run that finished before the signal arrived is fine too,
-    and so is one the signal ended before Python installed its handler (-SIGINT: the
+    KeyboardInterrupt traceback and exit 1.  A run that finished before the signal arrived
+    is fine too, and so is one the signal ended before Python installed its handler (-SIGINT: the
     shell's 130 too, and nothing printed).  Not covered: a signal within Python's own
     start-up (its `site` import, the first ~0.1 s), where Python itself prints the
     traceback before any of our code runs."""
