@@ -43,6 +43,7 @@ def _reference_V(params, branch, z0, tight=None):
     return ref.flow(z, params.period, *p, **tight).y[2, -1] / params.period
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("branch", ["backward", "forward"])
 def test_unflagged_speeds_are_accurate_and_estimates_cover_the_error(branch):
     """At large omega the orbit is small (1e-5 at omega 1e6) and V ~ 1e-9 falls below the

@@ -20,6 +20,7 @@ MODELS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", MODELS)
 def test_balance_converges_to_shooting_at_small_beta(name):
     spec, branch = MODELS[name]

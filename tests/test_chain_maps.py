@@ -157,6 +157,7 @@ def test_three_link_basins_reach_the_orbits_find_orbit_finds():
         assert close, (name, delta)
 
 
+@pytest.mark.slow
 def test_two_link_variant_basins_over_the_whole_state():
     model = Model(**VARIANTS["long_magnetised_tail_drag_1.5"])
     b = basins(Params(3.0, 0.1, 3.0), 6, model=model, progress=False)

@@ -150,6 +150,7 @@ def test_transition_in_model_parameter(cli, model, vary, near, fixed):
     assert d["normal_form_criticality"] in ("subcritical", "supercritical")
 
 
+@pytest.mark.slow
 def test_curve_over_model_parameter_agrees_with_one_parameter_transitions(cli, three):
     """The three-link pitchfork curve in (stiffness[1], beta) ends at stiffness[1] = 1.05
     where transition_numeric in beta on the model with that stiffness finds it."""
@@ -189,6 +190,7 @@ def test_curve_over_model_parameter_agrees_with_one_parameter_transitions(cli, t
     assert r["type"] == "pitchfork" and abs(r["value"] - end["beta"]) < 1e-7
 
 
+@pytest.mark.slow
 def test_curve_of_model_parameter_agrees_with_one_parameter_transitions(cli):
     """The paper model's pitchfork curve in (beta, lengths[1]) at beta = 1.05 against
     transition_numeric in lengths[1] there."""

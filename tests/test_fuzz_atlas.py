@@ -279,7 +279,11 @@ BASE = {
 }
 
 
-@pytest.mark.parametrize("flag", sorted(FLAGS))
+@pytest.mark.parametrize(
+    "flag",
+    # the grid's examples compute atlases of up to the largest grid: about 15 s
+    [pytest.param(f, marks=pytest.mark.slow) if f == "--grid" else f for f in sorted(FLAGS)],
+)
 def test_cli(stubbed, where, flag):
     @settings(FUZZ, max_examples=25)
     @given(

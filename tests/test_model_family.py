@@ -307,6 +307,7 @@ def test_first_use_derives_second_does_not(built):
     assert len(list(folder.iterdir())) == 1  # one model, nothing else
 
 
+@pytest.mark.slow
 def test_derive_model_without_out_uses_the_cache(built, tmp_path):
     """python -m derive --model FILE fills (here: finds) the cache swimcore uses."""
     folder, _ = built

@@ -329,6 +329,7 @@ def test_generated_code_with_integers_beyond_64_bits_compiles():
     assert f(4.0) == pytest.approx(1 / float(big))
 
 
+@pytest.mark.slow
 def test_simulate_a_model_against_the_independent_formulation():
     """swimcore.simulate(model=): the samples of z and the head's centre (x, y) against the
     numpy resistance matrix integrated by scipy, dense output at the same times; a step

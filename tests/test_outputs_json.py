@@ -53,6 +53,8 @@ WITH_OUT = {
         *("--workers", "1"),
     ],
     "reproduce": ["--quick"],
+    "animate": ["--beta", "10", "--gamma", "1", "--omega", "10", "--branch", "backward"],
+    "explore": [],
 }
 
 
@@ -68,7 +70,8 @@ def test_every_command_with_out_is_listed():
 
 @pytest.mark.parametrize("command", sorted(WITH_OUT))
 def test_an_empty_out_is_a_usage_error(command):
-    """curve/continue/basins --out '' exited 0 writing nothing."""
+    """--out '' is a usage error in every command that writes one (never exit 0 writing
+    nothing)."""
     code, out, err = cli(command, *WITH_OUT[command], "--out", "")
     assert code == 2 and out == "" and "--out" in err, (code, out, err)
     assert len(err.strip().splitlines()) == 1

@@ -20,7 +20,16 @@ from .basins import cmd_basins
 QUICK_TIME = "about 80 s on a 2-core machine, numba's cache warm"
 
 
+#: a negative number as a value, not an option: argparse's own rule takes only -12 and -1.5,
+#: so that "--grid -1 -1e+16" would end in "unrecognized arguments: -1e+16", not naming --grid
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
+
     def error(self, message):
         print(f"{self.prog}: error: {message} (see --help)", file=sys.stderr)
         sys.exit(2)

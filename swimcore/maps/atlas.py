@@ -74,6 +74,8 @@ class _Run:
     resume: bool = False
     progress: bool = True
     keep_tiles: bool = False
+    #: what names the checkpoint folder in a message (the argument, or the output's tiles)
+    folder_label: str = "checkpoint"
 
 
 def _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, keep_tiles):
@@ -91,13 +93,12 @@ def _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, kee
     plot = (
         None if plot is None else validate.output_file(name("plot"), plot, (".png", ".pdf", ".svg"))
     )
-    folder = None
+    folder, label = None, name("checkpoint")
     if checkpoint is not None:
-        folder = outputs.output_folder(name("checkpoint"), checkpoint, "atlas", _foreign)
+        folder = outputs.output_folder(label, checkpoint, "atlas", _foreign)
     elif out is not None:
-        folder = outputs.output_folder(
-            f"{name('out')} {out}: its tiles folder", Path(f"{out}.tiles"), "atlas", _foreign
-        )
+        label = f"{name('out')} {out}: its tiles folder"
+        folder = outputs.output_folder(label, Path(f"{out}.tiles"), "atlas", _foreign)
     if resume and folder is None:
         raise ValueError(
             f"{name('resume')} needs {name('out')} or checkpoint (where the tiles are)"
@@ -115,7 +116,7 @@ def _run(names, out, plot, checkpoint, scheduler, workers, resume, progress, kee
         workers = validate.integer(name("workers"), workers, 0, MAX_WORKERS)
     if scheduler is None and ((os.cpu_count() or 1) if workers is None else workers) > 1:
         _check_spawn(name("workers"), workers)
-    return _Run(out, plot, folder, scheduler, workers, resume, progress, keep_tiles)
+    return _Run(out, plot, folder, scheduler, workers, resume, progress, keep_tiles, label)
 
 
 def _compute(kind, names, grid, settings, run, fn=None):
@@ -134,9 +135,9 @@ def _compute(kind, names, grid, settings, run, fn=None):
     ):
         # only a run's own checkpoint (the same grid and settings) is ever cleared
         raise ValueError(
-            f"{run.folder} holds the checkpoint of another atlas run (another grid or "
-            f"other settings), left alone: resume that run with its own settings, remove "
-            f"the folder, or name another {names.get('out', 'out')}"
+            f"{run.folder_label} {run.folder} holds the checkpoint of another atlas run "
+            f"(another grid or other settings), left alone: resume that run with its own "
+            f"settings, remove the folder, or name another {names.get('out', 'out')}"
         )
     if run.resume and (run.folder / SPEC).exists():
         if _spec_key(run.folder) != fp["key"]:
