@@ -105,11 +105,20 @@ APP = r"""
     }
     return traces;
   }
+  // the axes end at the outer cells' edges: no padding around the map, which the
+  // background (the colour of a cell without a value) would show as a frame of such cells
+  function edges(v, log) {
+    const u = log ? v.map(Math.log10) : v, n = u.length;
+    const h0 = n > 1 ? (u[1] - u[0]) / 2 : 0.5, h1 = n > 1 ? (u[n - 1] - u[n - 2]) / 2 : 0.5;
+    return [u[0] - h0, u[n - 1] + h1];
+  }
   function drawMap() {
     const layout = {
       title: {text: D.title + "<br>\u03b3 = " + D.gammas[Number(gSel.value)], font: {size: 13}},
-      xaxis: {title: {text: "\u03c9"}, type: D.log_omega ? "log" : "linear"},
-      yaxis: {title: {text: "\u03b2"}}, margin: {l: 60, r: 20, t: 60, b: 50},
+      xaxis: {title: {text: "\u03c9"}, type: D.log_omega ? "log" : "linear",
+        range: edges(D.omega, D.log_omega)},
+      yaxis: {title: {text: "\u03b2"}, range: edges(D.beta, false)},
+      margin: {l: 60, r: 20, t: 60, b: 50},
       plot_bgcolor: "#bdbdbd", hovermode: "closest",
     };
     return Plotly.react("map", mapTraces(), layout, {displaylogo: false, responsive: true});
